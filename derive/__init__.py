@@ -1,0 +1,1 @@
+"""parloco_gen's derivation side (SymPy + jinja2). Never imported by the runtime package."""

@@ -1,0 +1,106 @@
+"""`python -m derive [--out DIR]`: run every derivation and write generated/.
+
+Byte-stable: canonical CSE order, sorted iteration, no dates or versions in the output, and
+a fixed PYTHONHASHSEED (the process re-executes itself with PYTHONHASHSEED=0 if needed, so
+SymPy's internal set iteration cannot change the emitted text).
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+GENERATED = ROOT / "generated"
+
+
+def _ensure_fixed_hash_seed() -> None:
+    if os.environ.get("PYTHONHASHSEED") != "0":
+        env = dict(os.environ, PYTHONHASHSEED="0")
+        os.execve(sys.executable, [sys.executable, "-m", "derive", *sys.argv[1:]], env)
+
+
+def robot_modules():
+    """Every robot module, in a fixed order."""
+    from derive.robots import strider
+
+    return [strider.module()]
+
+
+def lower_module(module, log):
+    from derive.codegen.cse import lower
+
+    lowered = []
+    for spec in module.functions:
+        start = time.perf_counter()
+        fn = lower(spec)
+        log(f"  {spec.name:48s} {fn.total_ops:7d} ops  {time.perf_counter() - start:6.2f} s")
+        lowered.append(fn)
+    return {
+        "module": module,
+        "public_functions": [f for f in lowered if not f.spec.static],
+        "static_functions": [f for f in lowered if f.spec.static],
+    }
+
+
+def render_all(log=print) -> dict[str, str]:
+    """Every generated file's name and text."""
+    from derive.codegen.render import environment
+    from derive.codegen.status import STATUSES
+
+    env = environment()
+    files: dict[str, str] = {}
+    common = {"statuses": STATUSES, "cdef": False}
+    files["parloco_common.h"] = env.get_template("parloco_common.h.jinja").render(common)
+    files["parloco_common.c"] = env.get_template("parloco_common.c.jinja").render(common)
+    entries = []
+    for module in robot_modules():
+        log(f"derive {module.name}:")
+        entry = lower_module(module, log)
+        entries.append(entry)
+        context = dict(common, **entry)
+        files[f"parloco_{module.name}.h"] = env.get_template("module.h.jinja").render(context)
+        files[f"parloco_{module.name}.c"] = env.get_template("module.c.jinja").render(context)
+    files["parloco_cdef.h"] = env.get_template("parloco_cdef.h.jinja").render(
+        dict(common, modules=entries)
+    )
+    sources = sorted(name for name in files if name.endswith(".c"))
+    headers = sorted(name for name in files if name.endswith(".h") and name != "parloco_cdef.h")
+    build = {"sources": sources, "headers": headers}
+    files["Makefile"] = env.get_template("generated.Makefile.jinja").render(build)
+    files["CMakeLists.txt"] = env.get_template("generated.CMakeLists.txt.jinja").render(build)
+    files["README.md"] = env.get_template("generated.README.md.jinja").render(build)
+    return files
+
+
+def write(files: dict[str, str], out: Path) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    for stale in sorted(out.iterdir()):
+        if stale.is_file() and stale.name not in files:
+            stale.unlink()
+    for name in sorted(files):
+        path = out / name
+        data = files[name].encode("utf-8")
+        if not path.exists() or path.read_bytes() != data:
+            path.write_bytes(data)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m derive", description=__doc__)
+    parser.add_argument("--out", type=Path, default=GENERATED, help="output folder (default generated/)")
+    parser.add_argument("--quiet", action="store_true")
+    args = parser.parse_args(argv)
+    _ensure_fixed_hash_seed()
+    sys.path.insert(0, str(ROOT))
+    start = time.perf_counter()
+    log = (lambda *_: None) if args.quiet else print
+    files = render_all(log)
+    write(files, args.out)
+    log(f"wrote {len(files)} files to {args.out} in {time.perf_counter() - start:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

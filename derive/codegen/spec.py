@@ -1,0 +1,114 @@
+"""Typed descriptions of the C functions that derive emits.
+
+A :class:`FunctionSpec` is what a derivation returns: the C name, the documentation that
+becomes the C doc comment (including the thesis equation it implements), the inputs (symbols
+bound to C parameters) and the outputs (SymPy expressions written into caller-allocated
+arrays).  Everything robot-specific lives in ``derive/robots``; this module is robot-agnostic.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import sympy as sp
+
+
+@dataclass(frozen=True)
+class Arg:
+    """One C parameter.
+
+    ``symbols`` is a single Symbol for a scalar ``double`` parameter, or a flat sequence of
+    Symbols for a ``const double name[N]`` array (row-major when the doc says it is a matrix).
+    """
+
+    name: str
+    doc: str
+    symbols: tuple[sp.Symbol, ...]
+    scalar: bool = False
+
+    @property
+    def size(self) -> int:
+        return len(self.symbols)
+
+    @staticmethod
+    def scalar_arg(symbol: sp.Symbol, doc: str) -> "Arg":
+        return Arg(name=str(symbol), doc=doc, symbols=(symbol,), scalar=True)
+
+    @staticmethod
+    def array_arg(name: str, symbols: Sequence[sp.Symbol], doc: str) -> "Arg":
+        return Arg(name=name, doc=doc, symbols=tuple(symbols), scalar=False)
+
+
+@dataclass(frozen=True)
+class Output:
+    """One caller-allocated output array ``double name[N]`` and the expressions filling it."""
+
+    name: str
+    doc: str
+    exprs: tuple[sp.Expr, ...]
+    scalar = False  # outputs are always caller-allocated arrays
+
+    @property
+    def size(self) -> int:
+        return len(self.exprs)
+
+
+@dataclass(frozen=True)
+class FunctionSpec:
+    """A derived closed form, emitted as one C function returning void.
+
+    ``static`` functions are private helpers of the runtime C in the same translation unit;
+    the others are part of the public C API (header and cffi cdef).
+    """
+
+    name: str
+    brief: str
+    equation: str
+    inputs: tuple[Arg, ...]
+    outputs: tuple[Output, ...]
+    details: str = ""
+    static: bool = False
+    tags: tuple[str, ...] = field(default_factory=tuple)
+
+    def __post_init__(self) -> None:
+        names = [a.name for a in self.inputs] + [o.name for o in self.outputs]
+        if len(set(names)) != len(names):
+            raise ValueError(f"{self.name}: duplicate parameter names {names}")
+        input_symbols = set()
+        for arg in self.inputs:
+            input_symbols.update(arg.symbols)
+        for out in self.outputs:
+            for expr in out.exprs:
+                unknown = sp.sympify(expr).free_symbols - input_symbols
+                if unknown:
+                    raise ValueError(
+                        f"{self.name}: output {out.name} uses symbols that are not inputs: "
+                        f"{sorted(map(str, unknown))}"
+                    )
+
+
+@dataclass(frozen=True)
+class Macro:
+    """A named constant in the public header (and the cffi cdef when it is an integer)."""
+
+    name: str
+    value: str
+    doc: str
+    integer: bool = True
+
+
+@dataclass(frozen=True)
+class CModule:
+    """One generated translation unit: ``parloco_<name>.h`` and ``parloco_<name>.c``.
+
+    ``api_template`` holds the hand-written (non-derived) runtime prototypes, shared by the
+    header and the cffi cdef; ``source_template`` holds the runtime C that calls the derived
+    functions (validation, branch selection, batch loops).
+    """
+
+    name: str
+    brief: str
+    functions: tuple[FunctionSpec, ...]
+    macros: tuple[Macro, ...] = ()
+    api_template: str = ""
+    source_template: str = ""

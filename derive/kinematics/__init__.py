@@ -1,0 +1,1 @@
+"""Reusable symbolic building blocks: DH transforms, elementary rotations, frames."""

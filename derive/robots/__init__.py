@@ -1,0 +1,1 @@
+"""One module per robot family; each exposes ``module()`` returning a CModule."""

@@ -1,0 +1,260 @@
+"""STriDER (thesis Ch. 1-2): DH leg chains, body pose, foot positions, inverse displacement.
+
+Conventions (see ../shared/THESIS_NOTES.md, checked against Table 3.3):
+- standard DH, Rz(theta) Tz(d) Tx(a) Rx(alpha), Table 1.2 with alpha_2 = +90 deg
+  (the printed 0 puts the feet 0.95 m off);
+- H_B^{0i} = Rz(psi_i) Tx(L0), psi = 0, 120, 240 deg for legs 1, 2, 3;
+- body orientation R = Rz(yaw) Ry(pitch) Rx(roll);
+- Arctan2(x, y) in Eqs. 2.5-2.8 is Spong's order, atan2(y, x) in C.
+
+Per-leg geometry is a runtime argument, ``leg_geometry[7] = (L0, L1, L2, L3, L4, theta1, psi)``.
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from derive.codegen.spec import Arg, CModule, FunctionSpec, Macro, Output
+from derive.kinematics.dh import chain, dh_transform
+from derive.kinematics.frames import (
+    rigid_inverse,
+    rot_x,
+    rot_y,
+    rot_z,
+    symbolic_transform,
+    translation,
+)
+
+L0, L1, L2, L3, L4 = sp.symbols("L0 L1 L2 L3 L4", real=True)
+theta1, psi = sp.symbols("theta1 psi", real=True)
+LEG_GEOMETRY = (L0, L1, L2, L3, L4, theta1, psi)
+LEG_GEOMETRY_FIELDS = ("L0", "L1", "L2", "L3", "L4", "theta1", "psi")
+theta2, theta3, theta4 = sp.symbols("theta2 theta3 theta4", real=True)
+JOINTS = (theta2, theta3, theta4)
+
+LEG_GEOMETRY_DOC = (
+    "per-leg geometry (L0, L1, L2, L3, L4, theta1, psi): body, hip, pelvis, thigh and shank "
+    "link lengths [m], the abductor angle theta1 [rad] and the leg's angle psi about z_B [rad]"
+)
+JOINTS_DOC = "DH joint angles (theta2, theta3, theta4) of the leg: rotator, flexure, knee [rad]"
+POSE_DOC = "o_T_b, the body pose in the global frame, 4x4 row-major (last row 0 0 0 1) [m]"
+
+HALF_PI = sp.pi / 2
+
+
+def body_to_leg_base(geometry=LEG_GEOMETRY) -> sp.Matrix:
+    """H_B^{0i} = Rz(psi_i) Tx(L0i): the abductor frame of leg i in the body frame (Fig. 1.5)."""
+    l0, psi_i = geometry[0], geometry[6]
+    return rot_z(psi_i) * translation(x=l0)
+
+
+def leg_link_transforms(geometry=LEG_GEOMETRY, joints=JOINTS) -> list[sp.Matrix]:
+    """H_{0i}^{1i}, H_{1i}^{2i}, H_{2i}^{3i}, H_{3i}^{4i} from Table 1.2 (alpha_2 = +90 deg)."""
+    _, l1, l2, l3, l4, th1, _ = geometry
+    th2, th3, th4 = joints
+    return [
+        dh_transform(th1 + HALF_PI, 0, l1, HALF_PI),
+        dh_transform(th2 - HALF_PI, l2, 0, HALF_PI),
+        dh_transform(th3, 0, l3, 0),
+        dh_transform(th4, 0, l4, 0),
+    ]
+
+
+def leg_frames_in_body(geometry=LEG_GEOMETRY, joints=JOINTS) -> list[sp.Matrix]:
+    """b_T_{ki} for k = 0..4: the abductor, rotator, flexure, knee and foot frames of leg i."""
+    frames = [body_to_leg_base(geometry)]
+    for link in leg_link_transforms(geometry, joints):
+        frames.append(frames[-1] * link)
+    return frames
+
+
+def foot_in_body(geometry=LEG_GEOMETRY, joints=JOINTS) -> sp.Matrix:
+    """Position of foot P_i in the body frame: the origin of frame {4i}."""
+    return leg_frames_in_body(geometry, joints)[-1][:3, 3]
+
+
+def body_rotation(roll, pitch, yaw) -> sp.Matrix:
+    """R = Rz(yaw) Ry(pitch) Rx(roll) (the order that reproduces Table 3.3)."""
+    return (rot_z(yaw) * rot_y(pitch) * rot_x(roll))[:3, :3]
+
+
+def hip_point(geometry, o_T_b: sp.Matrix, o_p_foot: sp.Matrix) -> sp.Matrix:
+    """Eqs. 2.1-2.4: the foot in the rotator base frame {1i}, d_{1i}^{Pi} = (x_P, y_P, z_P)."""
+    o_T_1 = o_T_b * body_to_leg_base(geometry) * leg_link_transforms(geometry)[0]
+    point = rigid_inverse(o_T_1) * sp.Matrix([*o_p_foot, 1])
+    return point[:3, 0]
+
+
+def knee_cosine(geometry, x, y, z) -> sp.Expr:
+    """Eq. 2.7: D = cos(theta4) from the foot position in frame {1i}."""
+    _, _, l2, l3, l4, _, _ = geometry
+    return (x**2 + y**2 + (z - l2) ** 2 - l3**2 - l4**2) / (2 * l3 * l4)
+
+
+def leg_ik_angles(geometry, x, y, z, d_cos, rho, knee_sign, rotator_sign):
+    """Eqs. 2.5, 2.6, 2.8 for all four branches.
+
+    knee_sign = -1 is the thesis's elbow down (theta4 < 0, the minus root of Eq. 2.6);
+    rotator_sign = -1 is the flipped rotator branch theta2 + pi, for which the planar
+    elbow problem sees the foot at -rho.  rho = sqrt(x^2 + y^2) and d_cos = D are inputs so
+    that the runtime can validate and clamp them before the angles are formed.
+    """
+    _, _, l2, l3, l4, _, _ = geometry
+    sin4 = knee_sign * sp.sqrt(1 - d_cos**2)
+    th2 = sp.atan2(rotator_sign * y, rotator_sign * x) + HALF_PI
+    th4 = sp.atan2(sin4, d_cos)
+    th3 = sp.atan2(z - l2, rotator_sign * rho) - sp.atan2(l4 * sin4, l3 + l4 * d_cos)
+    return th2, th3, th4
+
+
+# ---------------------------------------------------------------------------------------
+# Function specs
+# ---------------------------------------------------------------------------------------
+
+def _leg_geometry_arg() -> Arg:
+    return Arg.array_arg("leg_geometry", LEG_GEOMETRY, LEG_GEOMETRY_DOC)
+
+
+def _flatten(matrix: sp.Matrix) -> tuple[sp.Expr, ...]:
+    return tuple(matrix.reshape(matrix.rows * matrix.cols, 1))
+
+
+def spec_dh_transform() -> FunctionSpec:
+    th, d, a, al = sp.symbols("theta d a alpha", real=True)
+    return FunctionSpec(
+        name="parloco_strider_dh_transform",
+        brief="Standard Denavit-Hartenberg link transform H_{k-1}^{k}.",
+        equation="Sec. 1.2, Table 1.2 (Spong [53]): Rz(theta) Tz(d) Tx(a) Rx(alpha)",
+        inputs=(
+            Arg.scalar_arg(th, "joint angle theta [rad]"),
+            Arg.scalar_arg(d, "offset d along z_{k-1} [m]"),
+            Arg.scalar_arg(a, "length a along x_k [m]"),
+            Arg.scalar_arg(al, "twist alpha about x_k [rad]"),
+        ),
+        outputs=(Output("transform", "4x4 row-major homogeneous transform",
+                        _flatten(dh_transform(th, d, a, al))),),
+    )
+
+
+def spec_body_pose() -> FunctionSpec:
+    roll, pitch, yaw = sp.symbols("roll pitch yaw", real=True)
+    position = sp.symbols("position_0:3", real=True)
+    pose = sp.eye(4)
+    pose[:3, :3] = body_rotation(roll, pitch, yaw)
+    pose[:3, 3] = sp.Matrix(position)
+    return FunctionSpec(
+        name="parloco_strider_body_pose",
+        brief="Body pose o_T_b from roll, pitch, yaw and position.",
+        equation="Table 3.1 convention: R = Rz(yaw) Ry(pitch) Rx(roll)",
+        inputs=(
+            Arg.scalar_arg(roll, "rotation about X [rad]"),
+            Arg.scalar_arg(pitch, "rotation about Y [rad]"),
+            Arg.scalar_arg(yaw, "rotation about Z [rad]"),
+            Arg.array_arg("position", position, "body origin in the global frame [m]"),
+        ),
+        outputs=(Output("o_T_b", "4x4 row-major body pose in the global frame",
+                        _flatten(pose)),),
+    )
+
+
+def spec_leg_frames() -> FunctionSpec:
+    frames = leg_frames_in_body()
+    exprs = tuple(e for frame in frames for e in _flatten(frame))
+    return FunctionSpec(
+        name="parloco_strider_leg_frames",
+        brief="All link frames of one leg in the body frame.",
+        equation="Table 1.2 chain: H_B^{0i}, H_B^{0i} H_{0i}^{1i}, ..., H_B^{4i}",
+        details=(
+            "frames[16*k .. 16*k+15] is b_T_{ki}, k = 0 (abductor, after H_B^{0i} = "
+            "Rz(psi) Tx(L0)), 1 (rotator base), 2 (flexure), 3 (knee), 4 (foot)."
+        ),
+        inputs=(_leg_geometry_arg(),
+                Arg.array_arg("joints", JOINTS, JOINTS_DOC)),
+        outputs=(Output("frames", "five 4x4 row-major transforms, k = 0..4", exprs),),
+    )
+
+
+def spec_leg_foot_in_body() -> FunctionSpec:
+    return FunctionSpec(
+        name="parloco_strider_leg_foot_in_body",
+        brief="Foot position of one leg in the body frame.",
+        equation="Table 1.2 chain: origin of H_B^{0i} H_{0i}^{1i} H_{1i}^{2i} H_{2i}^{3i} H_{3i}^{4i}",
+        inputs=(_leg_geometry_arg(), Arg.array_arg("joints", JOINTS, JOINTS_DOC)),
+        outputs=(Output("b_p_foot", "foot P_i in the body frame [m]",
+                        tuple(foot_in_body())),),
+    )
+
+
+def spec_leg_foot_in_world() -> FunctionSpec:
+    o_T_b, pose_symbols = symbolic_transform("o_T_b")
+    foot = o_T_b * sp.Matrix([*foot_in_body(), 1])
+    return FunctionSpec(
+        name="parloco_strider_leg_foot_in_world",
+        brief="Foot position of one leg in the global frame.",
+        equation="o_T_b H_B^{4i} (Eq. 2.1 extended to the foot)",
+        inputs=(_leg_geometry_arg(), Arg.array_arg("o_T_b", pose_symbols, POSE_DOC),
+                Arg.array_arg("joints", JOINTS, JOINTS_DOC)),
+        outputs=(Output("o_p_foot", "foot P_i in the global frame [m]", tuple(foot[:3, 0])),),
+    )
+
+
+def spec_leg_hip_point() -> FunctionSpec:
+    o_T_b, pose_symbols = symbolic_transform("o_T_b")
+    o_p_foot = sp.symbols("o_p_foot_0:3", real=True)
+    x, y, z = hip_point(LEG_GEOMETRY, o_T_b, sp.Matrix(o_p_foot))
+    xs, ys, zs = sp.symbols("x y z", real=True)
+    d_cos = knee_cosine(LEG_GEOMETRY, xs, ys, zs).subs({xs: x, ys: y, zs: z})
+    rho = sp.sqrt(x**2 + y**2)
+    return FunctionSpec(
+        name="strider_leg_hip_point",
+        brief="Foot in the rotator base frame {1i}, the knee cosine D and the radial distance.",
+        equation="Eqs. 2.1-2.4 (foot in frame {1i}) and Eq. 2.7 (D)",
+        inputs=(_leg_geometry_arg(), Arg.array_arg("o_T_b", pose_symbols, POSE_DOC),
+                Arg.array_arg("o_p_foot", o_p_foot, "foot P_i in the global frame [m]")),
+        outputs=(Output("hip_point", "(x_P, y_P, z_P, D, rho), rho = sqrt(x_P^2 + y_P^2)",
+                        (x, y, z, d_cos, rho)),),
+        static=True,
+    )
+
+
+def spec_leg_ik_angles() -> FunctionSpec:
+    x, y, z, d_cos, rho = sp.symbols("x_P y_P z_P D rho", real=True)
+    knee_sign, rotator_sign = sp.symbols("knee_sign rotator_sign", real=True)
+    angles = leg_ik_angles(LEG_GEOMETRY, x, y, z, d_cos, rho, knee_sign, rotator_sign)
+    return FunctionSpec(
+        name="strider_leg_ik_angles",
+        brief="Joint angles of one leg from its hip point, for one of the four branches.",
+        equation="Eqs. 2.5, 2.6, 2.8 (with the rotator branch theta2 + pi)",
+        inputs=(_leg_geometry_arg(),
+                Arg.array_arg("hip_point", (x, y, z, d_cos, rho),
+                              "(x_P, y_P, z_P, D, rho) with D clamped to [-1, 1]"),
+                Arg.scalar_arg(knee_sign, "-1: knee down (theta4 < 0), +1: knee up"),
+                Arg.scalar_arg(rotator_sign, "+1: rotator normal, -1: flipped (theta2 + pi)")),
+        outputs=(Output("joints", "(theta2, theta3, theta4), theta2 not yet wrapped [rad]",
+                        angles),),
+        static=True,
+    )
+
+
+def module() -> CModule:
+    return CModule(
+        name="strider",
+        brief="STriDER tripod in triple stance (3-SRRR): leg chains and inverse displacement.",
+        functions=(
+            spec_dh_transform(),
+            spec_body_pose(),
+            spec_leg_frames(),
+            spec_leg_foot_in_body(),
+            spec_leg_foot_in_world(),
+            spec_leg_hip_point(),
+            spec_leg_ik_angles(),
+        ),
+        macros=(
+            Macro("PARLOCO_STRIDER_LEG_GEOMETRY_SIZE", "7",
+                  "doubles per leg: L0, L1, L2, L3, L4, theta1, psi"),
+            Macro("PARLOCO_STRIDER_GEOMETRY_SIZE", "21", "doubles for three legs, leg-major"),
+            Macro("PARLOCO_STRIDER_LEGS", "3", "legs"),
+            Macro("PARLOCO_STRIDER_JOINTS", "9", "actuated joints, (theta2, theta3, theta4) per leg"),
+        ),
+        api_template="strider_api.h.jinja",
+        source_template="strider_runtime.c.jinja",
+    )

@@ -1,0 +1,249 @@
+"""STriDER in triple stance (thesis Ch. 1-3): geometry, body pose, feet, inverse displacement.
+
+Units: metres and radians. Frames (thesis Fig. 1.5, Table 1.2):
+
+- the global frame {O} is fixed to the ground; ``pose`` is ``o_T_b``, the 4x4 pose of the
+  body frame {B} in {O} (row-major, last row 0 0 0 1);
+- leg i (1, 2, 3) leaves the body at angle psi_i (0, 120, 240 deg) about z_B:
+  H_B^{0i} = Rz(psi_i) Tx(L0); its chain is standard DH (Table 1.2 with alpha_2 = +90 deg);
+- ``joints`` is (3, 3): row i = (theta2i, theta3i, theta4i) = rotator, flexure, knee, the
+  DH angles of Table 1.2; ``feet`` is (3, 3): row i = foot P_i in {O}.
+
+Every function accepts leading batch dimensions ((N, 4, 4) poses, (N, 3, 3) feet or joints);
+the loop then runs in C and the result is ``(values, status)`` with ``status`` an int array of
+:class:`parloco_gen.Status` per item instead of an exception.
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+from typing import Sequence, Union
+
+import numpy as np
+
+from ._arrays import Batch, as_array, double_ptr, int_ptr, require_finite, require_rigid
+from ._core import ffi, lib
+from ._errors import SingularConfigurationWarning, Status, UnreachableError
+
+__all__ = [
+    "Geometry",
+    "body_pose",
+    "feet_from_joints",
+    "inverse_displacement",
+    "leg_frames",
+    "KNEE_BRANCHES",
+    "ROTATOR_BRANCHES",
+]
+
+PerLeg = Union[float, Sequence[float]]
+
+#: Knee branch names and their sign (thesis "elbow down" is theta4 < 0, Eq. 2.6's minus root).
+KNEE_BRANCHES = {"down": lib.PARLOCO_STRIDER_KNEE_DOWN, "up": lib.PARLOCO_STRIDER_KNEE_UP}
+#: Rotator branch names: Eq. 2.5's theta2, or theta2 + pi.
+ROTATOR_BRANCHES = {
+    "normal": lib.PARLOCO_STRIDER_ROTATOR_NORMAL,
+    "flipped": lib.PARLOCO_STRIDER_ROTATOR_FLIPPED,
+}
+_LEGS = lib.PARLOCO_STRIDER_LEGS
+_LEG_SIZE = lib.PARLOCO_STRIDER_LEG_GEOMETRY_SIZE
+
+
+def _per_leg(name: str, value: PerLeg) -> Union[float, tuple[float, float, float]]:
+    if np.ndim(value) == 0:
+        number = float(value)
+        values = (number,)
+        result: Union[float, tuple[float, float, float]] = number
+    else:
+        values = tuple(float(v) for v in np.asarray(value, dtype=float).ravel())
+        if np.shape(value) != (3,):
+            raise ValueError(f"Geometry.{name} must be a number or three per-leg values, "
+                             f"got shape {np.shape(value)}")
+        result = values  # type: ignore[assignment]
+    if not all(math.isfinite(v) for v in values):
+        raise ValueError(f"Geometry.{name} must be finite, got {value!r}")
+    return result
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """STriDER's link lengths [m] and constant angles [rad]; defaults: the thesis prototype.
+
+    Each field is one number for all three legs or three per-leg values. L0: body link
+    (body centre to abductor), L1: hip link (0 on the prototype), L2: pelvis, L3: thigh,
+    L4: shank; theta1: the abductor angle, held constant (Sec. 2.2); leg_angles: psi_i, the
+    angle of leg i about z_B (0, 120, 240 deg, Fig. 1.5). L3, L4 > 0 and L0, L1, L2 >= 0.
+    """
+
+    L0: PerLeg = 0.0935
+    L1: PerLeg = 0.0
+    L2: PerLeg = 0.0935
+    L3: PerLeg = 0.5
+    L4: PerLeg = 1.3
+    theta1: PerLeg = 0.0
+    leg_angles: Sequence[float] = field(
+        default=(0.0, 2.0 * math.pi / 3.0, 4.0 * math.pi / 3.0)
+    )
+
+    def __post_init__(self) -> None:
+        for name in ("L0", "L1", "L2", "L3", "L4", "theta1"):
+            object.__setattr__(self, name, _per_leg(name, getattr(self, name)))
+        angles = _per_leg("leg_angles", self.leg_angles)
+        if isinstance(angles, float):
+            raise ValueError("Geometry.leg_angles must be three per-leg angles")
+        object.__setattr__(self, "leg_angles", angles)
+        table = self.per_leg()
+        for column, name in ((0, "L0"), (1, "L1"), (2, "L2")):
+            if np.any(table[:, column] < 0.0):
+                raise ValueError(f"Geometry.{name} must be >= 0, got {getattr(self, name)!r}")
+        for column, name in ((3, "L3"), (4, "L4")):
+            if np.any(table[:, column] <= 0.0):
+                raise ValueError(f"Geometry.{name} must be > 0, got {getattr(self, name)!r}")
+        object.__setattr__(self, "_table", table)
+
+    def per_leg(self) -> np.ndarray:
+        """(3, 7) array, row i = (L0, L1, L2, L3, L4, theta1, psi) of leg i + 1."""
+        columns = [np.broadcast_to(np.asarray(getattr(self, n), dtype=float), (3,))
+                   for n in ("L0", "L1", "L2", "L3", "L4", "theta1", "leg_angles")]
+        return np.ascontiguousarray(np.stack(columns, axis=1))
+
+    def _c_array(self) -> np.ndarray:
+        return self._table  # type: ignore[attr-defined]
+
+
+_DEFAULT_GEOMETRY = Geometry()
+
+
+def _geometry(geometry: Geometry | None) -> np.ndarray:
+    if geometry is None:
+        geometry = _DEFAULT_GEOMETRY
+    if not isinstance(geometry, Geometry):
+        raise ValueError(f"geometry must be a parloco_gen.strider.Geometry, got {type(geometry).__name__}")
+    return geometry._c_array()
+
+
+def _branches(value, table: dict, name: str) -> np.ndarray:
+    labels = [value] * _LEGS if isinstance(value, str) else list(value)
+    if len(labels) != _LEGS or not all(isinstance(v, str) and v in table for v in labels):
+        raise ValueError(f"{name} must be one of {sorted(table)} or three of them, got {value!r}")
+    return np.array([table[v] for v in labels], dtype=np.intc)
+
+
+def body_pose(roll, pitch, yaw, position=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """Body pose o_T_b (4, 4) with R = Rz(yaw) Ry(pitch) Rx(roll) (Table 3.1's convention).
+
+    Angles in radians, position in metres. Arrays broadcast: angles of shape (N,) and/or
+    position of shape (N, 3) give (N, 4, 4) (computed in C). Raises ValueError on NaN/inf.
+    """
+    angles = [np.asarray(a, dtype=np.float64) for a in (roll, pitch, yaw)]
+    position_array = as_array(position, "position", (3,))
+    lead = np.broadcast_shapes(*(a.shape for a in angles), position_array.shape[:-1])
+    stacked = np.ascontiguousarray(np.stack([np.broadcast_to(a, lead) for a in angles], axis=-1))
+    positions = np.ascontiguousarray(np.broadcast_to(position_array, lead + (3,)))
+    for array, name in ((stacked, "roll/pitch/yaw"), (positions, "position")):
+        require_finite(array, name)
+    count = int(np.prod(lead, dtype=np.int64))
+    out = np.empty(lead + (4, 4))
+    status = np.empty(lead, dtype=np.intc)
+    lib.parloco_strider_body_pose_batch(count, double_ptr(stacked), double_ptr(positions),
+                                        double_ptr(out), int_ptr(status))
+    return out
+
+
+def _check_status_scalar(status: int, what: str) -> None:
+    if status == Status.BAD_INPUT:
+        raise ValueError(f"{what}: invalid input (PARLOCO_BAD_INPUT)")
+
+
+def feet_from_joints(joints, pose, geometry: Geometry | None = None):
+    """Feet (3, 3) in the global frame, row i = P_i, from joints (3, 3) and pose o_T_b.
+
+    Batched: joints (N, 3, 3) and/or pose (N, 4, 4) give ``(feet (N, 3, 3), status (N,))``.
+    """
+    geo = _geometry(geometry)
+    joints_array = as_array(joints, "joints", (3, 3))
+    pose_array = as_array(pose, "pose", (4, 4))
+    if joints_array.ndim == 2 and pose_array.ndim == 2:
+        require_finite(joints_array, "joints")
+        require_rigid(pose_array, "pose")
+        feet = np.empty((3, 3))
+        status = lib.parloco_strider_feet_from_joints(
+            double_ptr(geo), double_ptr(pose_array), double_ptr(joints_array), double_ptr(feet))
+        _check_status_scalar(status, "feet_from_joints")
+        return feet
+    batch = Batch([(pose_array, 2), (joints_array, 2)])
+    feet = np.empty(batch.shape + (3, 3))
+    status_array = np.empty(batch.shape, dtype=np.intc)
+    lib.parloco_strider_feet_from_joints_batch(
+        batch.count, double_ptr(geo), batch.pointer(0), batch.stride(0),
+        batch.pointer(1), batch.stride(1), double_ptr(feet), int_ptr(status_array))
+    return feet, status_array
+
+
+def inverse_displacement(pose, feet, geometry: Geometry | None = None,
+                         knee="down", rotator="normal"):
+    """Joint angles (3, 3), row i = (theta2i, theta3i, theta4i), from body pose and feet.
+
+    Thesis Eqs. 2.1-2.8. ``knee``: "down" (the thesis's elbow down, theta4 < 0) or "up";
+    ``rotator``: "normal" (Eq. 2.5) or "flipped" (theta2 + pi); each may also be a sequence of
+    three, one per leg. Angles are wrapped into (-pi, pi].
+
+    Raises :class:`parloco_gen.UnreachableError` naming the leg whose foot is out of reach,
+    ValueError for wrong shapes, NaN/inf, or a pose that is not rigid. When a foot lies on its
+    rotator axis (Eq. 5.1) theta2 is arbitrary: a valid solution is returned with a
+    :class:`parloco_gen.SingularConfigurationWarning`.
+
+    Batched: pose (N, 4, 4) and/or feet (N, 3, 3) give ``(joints (N, 3, 3), status (N,))``,
+    status per item the first non-OK leg status (NaN joints for UNREACHABLE and BAD_INPUT).
+    """
+    geo = _geometry(geometry)
+    knee_signs = _branches(knee, KNEE_BRANCHES, "knee")
+    rotator_signs = _branches(rotator, ROTATOR_BRANCHES, "rotator")
+    pose_array = as_array(pose, "pose", (4, 4))
+    feet_array = as_array(feet, "feet", (3, 3))
+    if pose_array.ndim == 2 and feet_array.ndim == 2:
+        require_rigid(pose_array, "pose")
+        require_finite(feet_array, "feet")
+        joints = np.empty((3, 3))
+        leg_status = np.empty(3, dtype=np.intc)
+        lib.parloco_strider_inverse_displacement(
+            double_ptr(geo), double_ptr(pose_array), double_ptr(feet_array),
+            int_ptr(knee_signs), int_ptr(rotator_signs), double_ptr(joints), int_ptr(leg_status))
+        for leg, status in enumerate(leg_status, start=1):
+            if status == Status.UNREACHABLE:
+                raise UnreachableError(
+                    f"foot of leg {leg} at {feet_array[leg - 1].tolist()} is out of reach "
+                    f"(Eq. 2.7: |cos theta4| > 1)", leg=leg)
+            _check_status_scalar(int(status), f"inverse_displacement, leg {leg}")
+        singular = [leg for leg, s in enumerate(leg_status, start=1) if s == Status.SINGULAR]
+        if singular:
+            warnings.warn(
+                f"leg(s) {singular}: the foot lies on the rotator axis (Eq. 5.1); theta2 is "
+                "arbitrary and the returned value is one of infinitely many",
+                SingularConfigurationWarning, stacklevel=2)
+        return joints
+    batch = Batch([(pose_array, 2), (feet_array, 2)])
+    joints = np.empty(batch.shape + (3, 3))
+    status_array = np.empty(batch.shape, dtype=np.intc)
+    lib.parloco_strider_inverse_displacement_batch(
+        batch.count, double_ptr(geo), batch.pointer(0), batch.stride(0),
+        batch.pointer(1), batch.stride(1), int_ptr(knee_signs), int_ptr(rotator_signs),
+        double_ptr(joints), int_ptr(status_array))
+    return joints, status_array
+
+
+def leg_frames(joints, geometry: Geometry | None = None) -> np.ndarray:
+    """(3, 5, 4, 4): for each leg, b_T_k of the abductor, rotator, flexure, knee, foot frames.
+
+    In the body frame; Table 1.2's chain. ``joints`` is (3, 3) as everywhere.
+    """
+    geo = _geometry(geometry)
+    joints_array = as_array(joints, "joints", (3, 3))
+    if joints_array.ndim != 2:
+        raise ValueError(f"joints must have shape (3, 3), got {joints_array.shape}")
+    require_finite(joints_array, "joints")
+    frames = np.empty((3, 5, 4, 4))
+    for leg in range(_LEGS):
+        lib.parloco_strider_leg_frames(double_ptr(geo[leg]), double_ptr(joints_array[leg]),
+                                       double_ptr(frames[leg]))
+    return frames
