@@ -1,0 +1,55 @@
+"""The runtime never needs the derivation tools, and generated/ is what derive writes."""
+import filecmp
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+BLOCKER = """
+import sys
+class Block:
+    def find_spec(self, name, path=None, target=None):
+        if name.split('.')[0] in ('sympy', 'jinja2', 'mpmath', 'derive'):
+            raise ImportError('blocked: ' + name)
+sys.meta_path.insert(0, Block())
+import numpy as np
+import parloco_gen
+from parloco_gen import strider
+pose = strider.body_pose(0.1, 0.2, 0.0, [0, 0, 1.6])
+feet = [[0.716, 0, 0], [-0.358, 0.62, 0], [-0.358, -0.62, 0]]
+assert np.all(np.isfinite(strider.inverse_displacement(pose, feet)))
+bad = [m for m in sys.modules if m.split('.')[0] in ('sympy', 'jinja2')]
+assert not bad, bad
+print('ok')
+"""
+
+
+def test_runtime_imports_with_sympy_and_jinja2_blocked():
+    result = subprocess.run([sys.executable, "-c", BLOCKER], capture_output=True, text=True,
+                            cwd=ROOT / "tests")
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "ok"
+
+
+def test_derive_reproduces_generated_byte_for_byte(tmp_path):
+    env = dict(os.environ, PYTHONHASHSEED="12345")  # derive pins its own hash seed
+    subprocess.run([sys.executable, "-m", "derive", "--quiet", "--out", str(tmp_path)],
+                   cwd=ROOT, env=env, check=True)
+    committed = sorted(p.name for p in (ROOT / "generated").iterdir() if p.is_file()
+                       and not p.name.endswith((".o", ".a")))
+    assert sorted(p.name for p in tmp_path.iterdir()) == committed
+    match, mismatch, errors = filecmp.cmpfiles(ROOT / "generated", tmp_path, committed, shallow=False)
+    assert not mismatch and not errors, f"generated/ differs from derive's output: {mismatch + errors}"
+
+
+def test_generated_c_has_no_allocation_io_or_mutable_statics():
+    for path in sorted((ROOT / "generated").glob("*.[ch]")):
+        text = path.read_text()
+        for forbidden in ("malloc(", "calloc(", "realloc(", "free(", "printf(", "fopen(", "exit("):
+            assert forbidden not in text, f"{path.name} calls {forbidden}"
+        for line in text.splitlines():
+            stripped = line.strip()
+            if stripped.startswith("static ") and "(" not in stripped:
+                assert stripped.startswith("static const"), f"{path.name}: mutable static: {line}"

@@ -1,0 +1,248 @@
+"""STriDER inverse displacement: Table 3.3, round trips, batches and bad input."""
+import math
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+import parloco_gen
+from parloco_gen import Status, UnreachableError, strider
+from parloco_gen.thesis_examples import (
+    TABLE_3_1,
+    TABLE_3_2,
+    TABLE_3_3_DEG,
+    TABLE_3_3_PRECISION_DEG,
+)
+
+BRANCHES = [(k, r) for k in ("down", "up") for r in ("normal", "flipped")]
+
+
+def table_3_1_pose():
+    return strider.body_pose(TABLE_3_1["roll"], TABLE_3_1["pitch"], TABLE_3_1["yaw"],
+                             TABLE_3_1["position"])
+
+
+def test_table_3_3_from_tables_3_1_and_3_2():
+    joints = strider.inverse_displacement(table_3_1_pose(), TABLE_3_2, knee="down")
+    np.testing.assert_allclose(np.degrees(joints), TABLE_3_3_DEG, rtol=0,
+                               atol=TABLE_3_3_PRECISION_DEG)
+
+
+def test_table_3_3_is_the_knee_down_branch_only():
+    """The header's "elbow down" is the branch that matches (Sec. 3.1's "knee-up" is wrong)."""
+    up = strider.inverse_displacement(table_3_1_pose(), TABLE_3_2, knee="up")
+    assert np.max(np.abs(np.degrees(up) - TABLE_3_3_DEG)) > 1.0
+
+
+def test_body_pose_convention_rz_ry_rx():
+    pose = strider.body_pose(0.1, 0.2, 0.3, [1.0, 2.0, 3.0])
+    c, s = np.cos, np.sin
+    rx = np.array([[1, 0, 0], [0, c(0.1), -s(0.1)], [0, s(0.1), c(0.1)]])
+    ry = np.array([[c(0.2), 0, s(0.2)], [0, 1, 0], [-s(0.2), 0, c(0.2)]])
+    rz = np.array([[c(0.3), -s(0.3), 0], [s(0.3), c(0.3), 0], [0, 0, 1]])
+    np.testing.assert_allclose(pose[:3, :3], rz @ ry @ rx, atol=1e-15)
+    np.testing.assert_array_equal(pose[:3, 3], [1.0, 2.0, 3.0])
+    np.testing.assert_array_equal(pose[3], [0, 0, 0, 1])
+
+
+def test_body_pose_batched_matches_scalar():
+    roll = np.linspace(-1, 1, 5)
+    batch = strider.body_pose(roll, 0.2, -0.4, [0.0, 0.1, 1.0])
+    assert batch.shape == (5, 4, 4)
+    for k in range(5):
+        np.testing.assert_array_equal(batch[k], strider.body_pose(roll[k], 0.2, -0.4, [0, 0.1, 1]))
+
+
+# ---- Round trips over random feasible poses and geometries (hypothesis) ----
+
+lengths = st.floats(0.0, 0.3)
+limbs = st.floats(0.2, 1.5)
+angles = st.floats(-math.pi, math.pi)
+
+
+@st.composite
+def geometries(draw):
+    return strider.Geometry(
+        L0=draw(st.tuples(lengths, lengths, lengths)),
+        L1=draw(st.floats(0.0, 0.1)),
+        L2=draw(lengths),
+        L3=draw(st.tuples(limbs, limbs, limbs)),
+        L4=draw(limbs),
+        theta1=draw(st.tuples(angles, angles, angles)),
+    )
+
+
+@st.composite
+def configurations(draw):
+    geometry = draw(geometries())
+    pose = strider.body_pose(draw(angles), draw(angles), draw(angles),
+                             [draw(st.floats(-2, 2)) for _ in range(3)])
+    knee_angle = st.floats(0.05, 3.0) | st.floats(-3.0, -0.05)
+    joints = np.array([[draw(angles), draw(angles), draw(knee_angle)] for _ in range(3)])
+    return geometry, pose, joints
+
+
+@given(configurations())
+def test_round_trip_all_four_branches(config):
+    geometry, pose, joints = config
+    feet = strider.feet_from_joints(joints, pose, geometry)
+    found = np.zeros(3, dtype=bool)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", parloco_gen.SingularConfigurationWarning)
+        for knee, rotator in BRANCHES:
+            solved = strider.inverse_displacement(pose, feet, geometry, knee=knee, rotator=rotator)
+            np.testing.assert_allclose(strider.feet_from_joints(solved, pose, geometry), feet,
+                                       rtol=0, atol=1e-12)
+            assert np.all(np.abs(solved) <= math.pi)
+            difference = np.abs((solved - joints + math.pi) % (2 * math.pi) - math.pi)
+            found |= np.all(difference < 1e-9, axis=1)
+    assert found.all(), "the original joints must be one of the four branches of every leg"
+
+
+@given(configurations())
+def test_batch_equals_scalar_calls(config):
+    geometry, pose, joints = config
+    feet = strider.feet_from_joints(joints, pose, geometry)
+    poses = np.stack([pose, pose])
+    batch_joints, status = strider.inverse_displacement(poses, feet, geometry, knee="up")
+    assert status.shape == (2,) and batch_joints.shape == (2, 3, 3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", parloco_gen.SingularConfigurationWarning)
+        single = strider.inverse_displacement(pose, feet, geometry, knee="up")
+    assert set(status.tolist()) <= {Status.OK, Status.SINGULAR}
+    np.testing.assert_array_equal(batch_joints[0], single)
+    feet_batch, feet_status = strider.feet_from_joints(batch_joints, poses, geometry)
+    assert np.all(feet_status == Status.OK)
+    np.testing.assert_allclose(feet_batch, np.stack([feet, feet]), rtol=0, atol=1e-12)
+
+
+def test_per_leg_branches():
+    pose, feet = table_3_1_pose(), TABLE_3_2
+    mixed = strider.inverse_displacement(pose, feet, knee=("down", "up", "down"),
+                                         rotator=("normal", "normal", "flipped"))
+    down = strider.inverse_displacement(pose, feet, knee="down")
+    up = strider.inverse_displacement(pose, feet, knee="up")
+    flipped = strider.inverse_displacement(pose, feet, knee="down", rotator="flipped")
+    np.testing.assert_array_equal(mixed[0], down[0])
+    np.testing.assert_array_equal(mixed[1], up[1])
+    np.testing.assert_array_equal(mixed[2], flipped[2])
+
+
+def test_leg_frames_end_at_the_feet_and_are_rigid():
+    joints = np.radians(TABLE_3_3_DEG)
+    frames = strider.leg_frames(joints)
+    pose = table_3_1_pose()
+    assert frames.shape == (3, 5, 4, 4)
+    for leg in range(3):
+        foot = pose @ frames[leg, 4] @ [0, 0, 0, 1]
+        np.testing.assert_allclose(foot[:3], strider.feet_from_joints(joints, pose)[leg], atol=1e-14)
+        for k in range(5):
+            rotation = frames[leg, k, :3, :3]
+            np.testing.assert_allclose(rotation.T @ rotation, np.eye(3), atol=1e-14)
+
+
+def test_geometry_per_leg_values_reach_the_c_core():
+    geometry = strider.Geometry(L3=(0.5, 0.6, 0.7))
+    table = geometry.per_leg()
+    assert table.shape == (3, 7)
+    np.testing.assert_array_equal(table[:, 3], [0.5, 0.6, 0.7])
+    np.testing.assert_allclose(table[:, 6], np.radians([0, 120, 240]))
+    joints = np.radians(TABLE_3_3_DEG)
+    pose = table_3_1_pose()
+    feet = strider.feet_from_joints(joints, pose, geometry)
+    assert not np.allclose(feet, strider.feet_from_joints(joints, pose))
+    np.testing.assert_allclose(
+        strider.feet_from_joints(strider.inverse_displacement(pose, feet, geometry), pose, geometry),
+        feet, atol=1e-12)
+
+
+# ---- Bad input ----
+
+def test_unreachable_foot_names_the_leg():
+    feet = np.array(TABLE_3_2)
+    feet[1] = [-3.0, 3.0, 0.0]
+    with pytest.raises(UnreachableError, match="leg 2") as info:
+        strider.inverse_displacement(table_3_1_pose(), feet)
+    assert info.value.leg == 2
+    assert isinstance(info.value, ValueError)
+
+
+def test_unreachable_in_batch_is_a_status_not_an_exception():
+    feet = np.array([TABLE_3_2, TABLE_3_2])
+    feet[1, 2] = [0.0, -5.0, 0.0]
+    joints, status = strider.inverse_displacement(table_3_1_pose(), feet)
+    assert status.tolist() == [Status.OK, Status.UNREACHABLE]
+    assert np.all(np.isfinite(joints[0])) and np.all(np.isnan(joints[1, 2]))
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_inputs(bad):
+    feet = np.array(TABLE_3_2)
+    feet[0, 1] = bad
+    with pytest.raises(ValueError, match="feet"):
+        strider.inverse_displacement(table_3_1_pose(), feet)
+    pose = table_3_1_pose()
+    pose[0, 3] = bad
+    with pytest.raises(ValueError, match="pose"):
+        strider.inverse_displacement(pose, TABLE_3_2)
+    joints = np.zeros((3, 3))
+    joints[2, 2] = bad
+    with pytest.raises(ValueError, match="joints"):
+        strider.feet_from_joints(joints, table_3_1_pose())
+    with pytest.raises(ValueError, match="roll"):
+        strider.body_pose(bad, 0.0, 0.0, [0, 0, 1])
+    _, status = strider.inverse_displacement(np.stack([pose, table_3_1_pose()]), TABLE_3_2)
+    assert status.tolist() == [Status.BAD_INPUT, Status.OK]
+
+
+@pytest.mark.parametrize("shape", [(3,), (4, 3), (2, 3, 4), ()])
+def test_wrong_shapes_name_the_argument(shape):
+    with pytest.raises(ValueError, match="feet"):
+        strider.inverse_displacement(table_3_1_pose(), np.zeros(shape))
+    with pytest.raises(ValueError, match="pose"):
+        strider.inverse_displacement(np.eye(3) if shape == () else np.zeros(shape), TABLE_3_2)
+    with pytest.raises(ValueError, match="joints"):
+        strider.feet_from_joints(np.zeros(shape), np.eye(4))
+
+
+def test_non_rigid_pose_is_rejected():
+    pose = table_3_1_pose()
+    pose[:3, :3] *= 1.01
+    with pytest.raises(ValueError, match="rotation"):
+        strider.inverse_displacement(pose, TABLE_3_2)
+    reflection = np.diag([1.0, 1.0, -1.0, 1.0])
+    with pytest.raises(ValueError, match="rotation"):
+        strider.inverse_displacement(reflection, TABLE_3_2)
+    _, status = strider.inverse_displacement(np.stack([pose]), TABLE_3_2)
+    assert status.tolist() == [Status.BAD_INPUT]
+
+
+def test_bad_branch_names():
+    with pytest.raises(ValueError, match="knee"):
+        strider.inverse_displacement(table_3_1_pose(), TABLE_3_2, knee="sideways")
+    with pytest.raises(ValueError, match="rotator"):
+        strider.inverse_displacement(table_3_1_pose(), TABLE_3_2, rotator=("normal", "flipped"))
+
+
+@pytest.mark.parametrize("field,value", [("L3", 0.0), ("L4", -1.0), ("L0", -0.1),
+                                         ("L2", np.nan), ("L3", (0.5, 0.5)), ("theta1", np.inf)])
+def test_degenerate_geometry(field, value):
+    with pytest.raises(ValueError, match=field):
+        strider.Geometry(**{field: value})
+
+
+def test_rotator_axis_singularity_warns_and_returns_a_valid_solution():
+    """Eq. 5.1: a foot on the rotator axis leaves theta2 arbitrary."""
+    joints = np.radians(TABLE_3_3_DEG)
+    geometry = strider.Geometry()
+    pose = table_3_1_pose()
+    # Put leg 1's foot on its rotator axis: thigh and shank folded into a line along z_1.
+    joints[0] = [0.3, math.pi / 2, 0.0]
+    feet = strider.feet_from_joints(joints, pose, geometry)
+    with pytest.warns(parloco_gen.SingularConfigurationWarning, match=r"\[1\]"):
+        solved = strider.inverse_displacement(pose, feet, geometry, knee="up")
+    np.testing.assert_allclose(strider.feet_from_joints(solved, pose, geometry), feet, atol=1e-12)
+    _, status = strider.inverse_displacement(np.stack([pose]), feet, geometry, knee="up")
+    assert status.tolist() == [Status.SINGULAR]
