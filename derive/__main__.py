@@ -45,16 +45,33 @@ def lower_module(module, log):
     }
 
 
+def sp_float(value: float):
+    import sympy
+
+    return sympy.Float(value, 17)
+
+
 def render_all(log=print) -> dict[str, str]:
     """Every generated file's name and text."""
     from derive.codegen.render import environment
     from derive.codegen.status import STATUSES
 
+    from derive.codegen.cse import lower
+    from derive.codegen.numeric import atan_coefficients, tan_pi_8
+    from derive.codegen.printer import ccode
+    from derive.kinematics.frames import spec_rigidity_residuals
+
     env = environment()
     files: dict[str, str] = {}
     common = {"statuses": STATUSES, "cdef": False}
+    common_source = dict(
+        common,
+        common_functions=[lower(spec_rigidity_residuals())],
+        atan_coefficients=[ccode(sp_float(c)) for c in atan_coefficients()],
+        tan_pi_8=ccode(sp_float(tan_pi_8())),
+    )
     files["parloco_common.h"] = env.get_template("parloco_common.h.jinja").render(common)
-    files["parloco_common.c"] = env.get_template("parloco_common.c.jinja").render(common)
+    files["parloco_common.c"] = env.get_template("parloco_common.c.jinja").render(common_source)
     entries = []
     for module in robot_modules():
         log(f"derive {module.name}:")

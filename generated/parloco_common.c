@@ -9,6 +9,45 @@
 
 #include "parloco_common.h"
 
+/**
+ * Residuals that vanish exactly for a rigid transform.
+ *
+ * Implements thesis Eqs. 2.2-2.3 (R^T is the inverse of R only for a rotation).
+ * Total ops: 52.
+ *
+ * @param[in]  transform 4x4 row-major transform (16 doubles)
+ * @param[out] residuals R^T R - I (upper triangle, 6), det R - 1, last row - (0, 0, 0, 1) (4) (11 doubles)
+ */
+static void common_rigidity_residuals(const double transform[16], double residuals[11])
+{
+    /* Total ops: 52 */
+    const double T_0 = transform[0];
+    const double T_1 = transform[1];
+    const double T_2 = transform[2];
+    const double T_4 = transform[4];
+    const double T_5 = transform[5];
+    const double T_6 = transform[6];
+    const double T_8 = transform[8];
+    const double T_9 = transform[9];
+    const double T_10 = transform[10];
+    const double T_12 = transform[12];
+    const double T_13 = transform[13];
+    const double T_14 = transform[14];
+    const double T_15 = transform[15];
+    residuals[0] = (T_0*T_0) + (T_4*T_4) + (T_8*T_8) - 1.0;
+    residuals[1] = T_0*T_1 + T_4*T_5 + T_8*T_9;
+    residuals[2] = T_0*T_2 + T_10*T_8 + T_4*T_6;
+    residuals[3] = (T_1*T_1) + (T_5*T_5) + (T_9*T_9) - 1.0;
+    residuals[4] = T_1*T_2 + T_10*T_9 + T_5*T_6;
+    residuals[5] = (T_10*T_10) + (T_2*T_2) + (T_6*T_6) - 1.0;
+    residuals[6] = T_0*T_10*T_5 - T_0*T_6*T_9 - T_1*T_10*T_4 + T_1*T_6*T_8 + T_2*T_4*T_9 - T_2*T_5*T_8 - 1.0;
+    residuals[7] = T_12;
+    residuals[8] = T_13;
+    residuals[9] = T_14;
+    residuals[10] = T_15 - 1.0;
+}
+
+
 const char *parloco_status_name(int status)
 {
     switch (status) {
@@ -31,7 +70,11 @@ const char *parloco_status_name(int status)
 
 double parloco_wrap_angle(double angle)
 {
-    double wrapped = fmod(angle + PARLOCO_PI, 2.0 * PARLOCO_PI); /* (-2 pi, 2 pi) */
+    double wrapped;
+    if (angle > -PARLOCO_PI && angle <= PARLOCO_PI) {
+        return angle; /* the common case: already wrapped (e.g. straight from atan2) */
+    }
+    wrapped = fmod(angle + PARLOCO_PI, 2.0 * PARLOCO_PI); /* (-2 pi, 2 pi) */
     if (wrapped <= 0.0) {
         wrapped += 2.0 * PARLOCO_PI; /* (0, 2 pi] */
     }
@@ -51,35 +94,61 @@ int parloco_all_finite(const double *values, size_t n)
 
 int parloco_check_rigid_transform(const double transform[16])
 {
-    int row, col, k;
-    if (!parloco_all_finite(transform, 16)) {
+    double residuals[11];
+    int k;
+    if (!isfinite(transform[3]) || !isfinite(transform[7]) || !isfinite(transform[11])) {
         return PARLOCO_BAD_INPUT;
     }
-    for (col = 0; col < 4; ++col) {
-        const double expected = (col == 3) ? 1.0 : 0.0;
-        if (fabs(transform[12 + col] - expected) > PARLOCO_RIGID_TOLERANCE) {
-            return PARLOCO_BAD_INPUT;
-        }
-    }
-    for (row = 0; row < 3; ++row) {
-        for (col = 0; col < 3; ++col) {
-            double dot = 0.0; /* (R^T R)[row][col] */
-            for (k = 0; k < 3; ++k) {
-                dot += transform[4 * k + row] * transform[4 * k + col];
-            }
-            if (fabs(dot - ((row == col) ? 1.0 : 0.0)) > PARLOCO_RIGID_TOLERANCE) {
-                return PARLOCO_BAD_INPUT;
-            }
-        }
-    }
-    {
-        const double *r = transform; /* det R = +1 rules out reflections */
-        const double det = r[0] * (r[5] * r[10] - r[6] * r[9])
-                         - r[1] * (r[4] * r[10] - r[6] * r[8])
-                         + r[2] * (r[4] * r[9] - r[5] * r[8]);
-        if (fabs(det - 1.0) > PARLOCO_RIGID_TOLERANCE) {
+    common_rigidity_residuals(transform, residuals);
+    for (k = 0; k < 11; ++k) {
+        if (!(fabs(residuals[k]) <= PARLOCO_RIGID_TOLERANCE)) { /* NaN/inf in R fail here too */
             return PARLOCO_BAD_INPUT;
         }
     }
     return PARLOCO_OK;
+}
+
+/* atan(t) = t + t^3 P(t^2) on |t| <= tan(pi/8): P interpolated at Chebyshev nodes at derive
+ * time (derive/codegen/numeric.py), relative kernel error 5e-18. */
+#define PARLOCO_TAN_PI_8 0.41421356237309503
+/* Beyond these magnitudes (and for NaN, inf, 0/0) parloco_atan2 defers to the C library. */
+#define PARLOCO_ATAN2_LARGE 0x1p500
+#define PARLOCO_ATAN2_SMALL 0x1p-500
+
+double parloco_atan2(double y, double x)
+{
+    const double ax = fabs(x), ay = fabs(y);
+    const int swapped = ay > ax;
+    const double num = swapped ? ax : ay; /* 0 <= num <= den */
+    const double den = swapped ? ay : ax;
+    double t, s, poly, angle, offset = 0.0;
+    if (!(ax <= PARLOCO_ATAN2_LARGE && ay <= PARLOCO_ATAN2_LARGE) || !(den >= PARLOCO_ATAN2_SMALL)) {
+        return atan2(y, x);
+    }
+    if (num > PARLOCO_TAN_PI_8 * den) {
+        t = (num - den) / (num + den); /* atan(r) = pi/4 + atan((r - 1)/(r + 1)) */
+        offset = 0.25 * PARLOCO_PI;
+    } else {
+        t = num / den;
+    }
+    s = t * t;
+    poly = -0.01917688711906226;
+    poly = poly * s + 0.03923165829558719;
+    poly = poly * s + -0.0508544973794026;
+    poly = poly * s + 0.0585814891280221;
+    poly = poly * s + -0.06664511447381948;
+    poly = poly * s + 0.07692183190826087;
+    poly = poly * s + -0.09090904578123903;
+    poly = poly * s + 0.11111111015256361;
+    poly = poly * s + -0.14285714284666542;
+    poly = poly * s + 0.1999999999999552;
+    poly = poly * s + -0.3333333333333333;
+    angle = offset + (t + t * s * poly);
+    if (swapped) {
+        angle = 0.5 * PARLOCO_PI - angle;
+    }
+    if (x < 0.0) {
+        angle = PARLOCO_PI - angle;
+    }
+    return copysign(angle, y);
 }

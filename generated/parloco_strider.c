@@ -13,19 +13,17 @@
 /* ---- Private derived helpers ---- */
 
 /**
- * Foot in the rotator base frame {1i}, the knee cosine D and the radial distance.
+ * The leg model: geometry with its trigonometry and knee constants precomputed.
  *
- * Implements thesis Eqs. 2.1-2.4 (foot in frame {1i}) and Eq. 2.7 (D).
- * Total ops: 112.
+ * Implements thesis Table 1.2 constants (theta1, psi) and the constants of Eq. 2.7.
+ * Total ops: 10.
  *
  * @param[in]  leg_geometry per-leg geometry (L0, L1, L2, L3, L4, theta1, psi): body, hip, pelvis, thigh and shank link lengths [m], the abductor angle theta1 [rad] and the leg's angle psi about z_B [rad] (7 doubles)
- * @param[in]  o_T_b o_T_b, the body pose in the global frame, 4x4 row-major (last row 0 0 0 1) [m] (16 doubles)
- * @param[in]  o_p_foot foot P_i in the global frame [m] (3 doubles)
- * @param[out] hip_point (x_P, y_P, z_P, D, rho), rho = sqrt(x_P^2 + y_P^2) (5 doubles)
+ * @param[out] leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
  */
-static void strider_leg_hip_point(const double leg_geometry[7], const double o_T_b[16], const double o_p_foot[3], double hip_point[5])
+static void strider_leg_model(const double leg_geometry[7], double leg_model[11])
 {
-    /* Total ops: 112 */
+    /* Total ops: 10 */
     const double L0 = leg_geometry[0];
     const double L1 = leg_geometry[1];
     const double L2 = leg_geometry[2];
@@ -33,6 +31,43 @@ static void strider_leg_hip_point(const double leg_geometry[7], const double o_T
     const double L4 = leg_geometry[4];
     const double theta1 = leg_geometry[5];
     const double psi = leg_geometry[6];
+    leg_model[0] = L0;
+    leg_model[1] = L1;
+    leg_model[2] = L2;
+    leg_model[3] = L3;
+    leg_model[4] = L4;
+    leg_model[5] = cos(theta1);
+    leg_model[6] = sin(theta1);
+    leg_model[7] = cos(psi);
+    leg_model[8] = sin(psi);
+    leg_model[9] = (L3*L3) + (L4*L4);
+    leg_model[10] = (0.5)/(L3*L4);
+}
+
+
+/**
+ * Foot in the rotator base frame {1i}, the knee cosine D and the radial distance.
+ *
+ * Implements thesis Eqs. 2.1-2.4 (foot in frame {1i}) and Eq. 2.7 (D).
+ * Total ops: 67.
+ *
+ * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
+ * @param[in]  o_T_b o_T_b, the body pose in the global frame, 4x4 row-major (last row 0 0 0 1) [m] (16 doubles)
+ * @param[in]  o_p_foot foot P_i in the global frame [m] (3 doubles)
+ * @param[out] hip_point (x_P, y_P, z_P, D, rho), rho = sqrt(x_P^2 + y_P^2) (5 doubles)
+ */
+static void strider_leg_hip_point(const double leg_model[11], const double o_T_b[16], const double o_p_foot[3], double hip_point[5])
+{
+    /* Total ops: 67 */
+    const double L0 = leg_model[0];
+    const double L1 = leg_model[1];
+    const double L2 = leg_model[2];
+    const double cos_theta1 = leg_model[5];
+    const double sin_theta1 = leg_model[6];
+    const double cos_psi = leg_model[7];
+    const double sin_psi = leg_model[8];
+    const double knee_sum = leg_model[9];
+    const double knee_inverse = leg_model[10];
     const double o_T_b_0 = o_T_b[0];
     const double o_T_b_1 = o_T_b[1];
     const double o_T_b_2 = o_T_b[2];
@@ -48,76 +83,53 @@ static void strider_leg_hip_point(const double leg_geometry[7], const double o_T
     const double o_p_foot_0 = o_p_foot[0];
     const double o_p_foot_1 = o_p_foot[1];
     const double o_p_foot_2 = o_p_foot[2];
-    const double _tmp0 = cos(theta1);
-    const double _tmp1 = sin(psi);
-    const double _tmp2 = cos(psi);
-    const double _tmp3 = -_tmp1*o_T_b_0 + _tmp2*o_T_b_1;
-    const double _tmp4 = _tmp0*_tmp3;
-    const double _tmp5 = sin(theta1);
-    const double _tmp6 = _tmp2*o_T_b_0;
-    const double _tmp7 = _tmp1*o_T_b_1;
-    const double _tmp8 = _tmp6 + _tmp7;
-    const double _tmp9 = _tmp5*_tmp8;
-    const double _tmp10 = _tmp4 - _tmp9;
-    const double _tmp11 = -_tmp1*o_T_b_4 + _tmp2*o_T_b_5;
-    const double _tmp12 = _tmp0*_tmp11;
-    const double _tmp13 = _tmp2*o_T_b_4;
-    const double _tmp14 = _tmp1*o_T_b_5;
-    const double _tmp15 = _tmp13 + _tmp14;
-    const double _tmp16 = _tmp15*_tmp5;
-    const double _tmp17 = _tmp12 - _tmp16;
-    const double _tmp18 = -_tmp1*o_T_b_8 + _tmp2*o_T_b_9;
-    const double _tmp19 = _tmp0*_tmp18;
-    const double _tmp20 = _tmp2*o_T_b_8;
-    const double _tmp21 = _tmp1*o_T_b_9;
-    const double _tmp22 = _tmp20 + _tmp21;
-    const double _tmp23 = _tmp22*_tmp5;
-    const double _tmp24 = _tmp19 - _tmp23;
-    const double _tmp25 = L0*_tmp6 + L0*_tmp7 + L1*_tmp4 - L1*_tmp9 + o_T_b_3;
-    const double _tmp26 = L0*_tmp13 + L0*_tmp14 + L1*_tmp12 - L1*_tmp16 + o_T_b_7;
-    const double _tmp27 = L0*_tmp20 + L0*_tmp21 + L1*_tmp19 - L1*_tmp23 + o_T_b_11;
-    const double _tmp28 = -_tmp10*_tmp25 + _tmp10*o_p_foot_0 - _tmp17*_tmp26 + _tmp17*o_p_foot_1 - _tmp24*_tmp27 + _tmp24*o_p_foot_2;
-    const double _tmp29 = -_tmp25*o_T_b_2 - _tmp26*o_T_b_6 - _tmp27*o_T_b_10 + o_T_b_10*o_p_foot_2 + o_T_b_2*o_p_foot_0 + o_T_b_6*o_p_foot_1;
-    const double _tmp30 = _tmp0*_tmp8 + _tmp3*_tmp5;
-    const double _tmp31 = _tmp0*_tmp15 + _tmp11*_tmp5;
-    const double _tmp32 = _tmp0*_tmp22 + _tmp18*_tmp5;
-    const double _tmp33 = -_tmp25*_tmp30 - _tmp26*_tmp31 - _tmp27*_tmp32 + _tmp30*o_p_foot_0 + _tmp31*o_p_foot_1 + _tmp32*o_p_foot_2;
-    const double _tmp34 = (_tmp28*_tmp28) + (_tmp29*_tmp29);
-    hip_point[0] = _tmp28;
-    hip_point[1] = _tmp29;
-    hip_point[2] = _tmp33;
-    hip_point[3] = (0.5)*(-(L3*L3) - (L4*L4) + _tmp34 + ((-L2 + _tmp33)*(-L2 + _tmp33)))/(L3*L4);
-    hip_point[4] = sqrt(_tmp34);
+    const double _tmp0 = -o_T_b_1*o_T_b_3 + o_T_b_1*o_p_foot_0 - o_T_b_11*o_T_b_9 - o_T_b_5*o_T_b_7 + o_T_b_5*o_p_foot_1 + o_T_b_9*o_p_foot_2;
+    const double _tmp1 = -o_T_b_0*o_T_b_3 + o_T_b_0*o_p_foot_0 - o_T_b_11*o_T_b_8 - o_T_b_4*o_T_b_7 + o_T_b_4*o_p_foot_1 + o_T_b_8*o_p_foot_2;
+    const double _tmp2 = _tmp0*cos_psi - _tmp1*sin_psi;
+    const double _tmp3 = -L0*(cos_psi*cos_psi) - L0*(sin_psi*sin_psi) + _tmp0*sin_psi + _tmp1*cos_psi;
+    const double _tmp4 = -L1*(cos_theta1*cos_theta1) - L1*(sin_theta1*sin_theta1) + _tmp2*cos_theta1 - _tmp3*sin_theta1;
+    const double _tmp5 = -o_T_b_10*o_T_b_11 + o_T_b_10*o_p_foot_2 - o_T_b_2*o_T_b_3 + o_T_b_2*o_p_foot_0 - o_T_b_6*o_T_b_7 + o_T_b_6*o_p_foot_1;
+    const double _tmp6 = _tmp2*sin_theta1 + _tmp3*cos_theta1;
+    const double _tmp7 = (_tmp4*_tmp4) + (_tmp5*_tmp5);
+    hip_point[0] = _tmp4;
+    hip_point[1] = _tmp5;
+    hip_point[2] = _tmp6;
+    hip_point[3] = knee_inverse*(_tmp7 - knee_sum + ((-L2 + _tmp6)*(-L2 + _tmp6)));
+    hip_point[4] = sqrt(_tmp7);
 }
 
 
 /**
  * Joint angles of one leg from its hip point, for one of the four branches.
  *
- * Implements thesis Eqs. 2.5, 2.6, 2.8 (with the rotator branch theta2 + pi).
- * Total ops: 19.
+ * Implements thesis Eqs. 2.5, 2.6, 2.8 (one atan2 per angle; with the rotator branch theta2 + pi).
+ * Total ops: 22.
  *
- * @param[in]  leg_geometry per-leg geometry (L0, L1, L2, L3, L4, theta1, psi): body, hip, pelvis, thigh and shank link lengths [m], the abductor angle theta1 [rad] and the leg's angle psi about z_B [rad] (7 doubles)
+ * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
  * @param[in]  hip_point (x_P, y_P, z_P, D, rho) with D clamped to [-1, 1] (5 doubles)
  * @param[in]  knee_sign -1: knee down (theta4 < 0), +1: knee up
  * @param[in]  rotator_sign +1: rotator normal, -1: flipped (theta2 + pi)
- * @param[out] joints (theta2, theta3, theta4), theta2 not yet wrapped [rad] (3 doubles)
+ * @param[out] joints (theta2, theta3, theta4) in [-pi, pi] [rad] (3 doubles)
  */
-static void strider_leg_ik_angles(const double leg_geometry[7], const double hip_point[5], double knee_sign, double rotator_sign, double joints[3])
+static void strider_leg_ik_angles(const double leg_model[11], const double hip_point[5], double knee_sign, double rotator_sign, double joints[3])
 {
-    /* Total ops: 19 */
-    const double L2 = leg_geometry[2];
-    const double L3 = leg_geometry[3];
-    const double L4 = leg_geometry[4];
+    /* Total ops: 22 */
+    const double L2 = leg_model[2];
+    const double L3 = leg_model[3];
+    const double L4 = leg_model[4];
     const double x_P = hip_point[0];
     const double y_P = hip_point[1];
     const double z_P = hip_point[2];
     const double D = hip_point[3];
     const double rho = hip_point[4];
-    const double _tmp0 = knee_sign*sqrt(1.0 - (D*D));
-    joints[0] = atan2(rotator_sign*y_P, rotator_sign*x_P) + (0.5)*PARLOCO_PI;
-    joints[1] = -atan2(L4*_tmp0, D*L4 + L3) + atan2(-L2 + z_P, rho*rotator_sign);
-    joints[2] = atan2(_tmp0, D);
+    const double _tmp0 = -L2 + z_P;
+    const double _tmp1 = D*L4 + L3;
+    const double _tmp2 = rho*rotator_sign;
+    const double _tmp3 = knee_sign*sqrt(1.0 - (D*D));
+    const double _tmp4 = L4*_tmp3;
+    joints[0] = parloco_atan2(rotator_sign*x_P, -rotator_sign*y_P);
+    joints[1] = parloco_atan2(_tmp0*_tmp1 - _tmp2*_tmp4, _tmp0*_tmp4 + _tmp1*_tmp2);
+    joints[2] = parloco_atan2(_tmp3, D);
 }
 
 
@@ -187,73 +199,72 @@ void parloco_strider_body_pose(double roll, double pitch, double yaw, const doub
 
 
 /* parloco_strider_leg_frames: thesis Table 1.2 chain: H_B^{0i}, H_B^{0i} H_{0i}^{1i}, ..., H_B^{4i} (documented in the header). */
-void parloco_strider_leg_frames(const double leg_geometry[7], const double joints[3], double frames[80])
+void parloco_strider_leg_frames(const double leg_model[11], const double joints[3], double frames[80])
 {
-    /* Total ops: 101 */
-    const double L0 = leg_geometry[0];
-    const double L1 = leg_geometry[1];
-    const double L2 = leg_geometry[2];
-    const double L3 = leg_geometry[3];
-    const double L4 = leg_geometry[4];
-    const double theta1 = leg_geometry[5];
-    const double psi = leg_geometry[6];
+    /* Total ops: 96 */
+    const double L0 = leg_model[0];
+    const double L1 = leg_model[1];
+    const double L2 = leg_model[2];
+    const double L3 = leg_model[3];
+    const double L4 = leg_model[4];
+    const double cos_theta1 = leg_model[5];
+    const double sin_theta1 = leg_model[6];
+    const double cos_psi = leg_model[7];
+    const double sin_psi = leg_model[8];
     const double theta2 = joints[0];
     const double theta3 = joints[1];
     const double theta4 = joints[2];
-    const double _tmp0 = cos(psi);
-    const double _tmp1 = sin(psi);
-    const double _tmp2 = L0*_tmp0;
-    const double _tmp3 = L0*_tmp1;
-    const double _tmp4 = cos(theta1);
-    const double _tmp5 = _tmp1*_tmp4;
-    const double _tmp6 = sin(theta1);
-    const double _tmp7 = _tmp0*_tmp6;
-    const double _tmp8 = _tmp5 + _tmp7;
-    const double _tmp9 = -_tmp8;
-    const double _tmp10 = _tmp1*_tmp6;
-    const double _tmp11 = _tmp0*_tmp4 - _tmp10;
-    const double _tmp12 = L1*_tmp5;
-    const double _tmp13 = L1*_tmp7;
-    const double _tmp14 = L1*_tmp0*_tmp4 - L1*_tmp10 + _tmp3;
-    const double _tmp15 = sin(theta2);
-    const double _tmp16 = _tmp15*_tmp9;
-    const double _tmp17 = cos(theta2);
-    const double _tmp18 = -_tmp17*_tmp9;
-    const double _tmp19 = L2*_tmp11 - _tmp12 - _tmp13 + _tmp2;
-    const double _tmp20 = _tmp11*_tmp15;
-    const double _tmp21 = -_tmp11*_tmp17;
-    const double _tmp22 = L2*_tmp8 + _tmp14;
-    const double _tmp23 = -_tmp15;
-    const double _tmp24 = sin(theta3);
-    const double _tmp25 = _tmp11*_tmp24;
-    const double _tmp26 = cos(theta3);
-    const double _tmp27 = _tmp16*_tmp26;
-    const double _tmp28 = _tmp25 + _tmp27;
-    const double _tmp29 = _tmp11*_tmp26 - _tmp16*_tmp24;
-    const double _tmp30 = L3*_tmp25 + L3*_tmp27 + _tmp19;
-    const double _tmp31 = _tmp24*_tmp8;
-    const double _tmp32 = _tmp20*_tmp26;
-    const double _tmp33 = _tmp31 + _tmp32;
-    const double _tmp34 = -_tmp20*_tmp24 + _tmp26*_tmp8;
-    const double _tmp35 = L3*_tmp31 + L3*_tmp32 + _tmp22;
-    const double _tmp36 = _tmp17*_tmp26;
-    const double _tmp37 = _tmp17*_tmp24;
-    const double _tmp38 = L3*_tmp36;
-    const double _tmp39 = cos(theta4);
-    const double _tmp40 = _tmp28*_tmp39;
-    const double _tmp41 = sin(theta4);
-    const double _tmp42 = _tmp29*_tmp41;
-    const double _tmp43 = _tmp33*_tmp39;
-    const double _tmp44 = _tmp34*_tmp41;
-    const double _tmp45 = _tmp36*_tmp39;
-    frames[0] = _tmp0;
-    frames[1] = -_tmp1;
+    const double _tmp0 = L0*cos_psi;
+    const double _tmp1 = L0*sin_psi;
+    const double _tmp2 = cos_psi*sin_theta1;
+    const double _tmp3 = cos_theta1*sin_psi;
+    const double _tmp4 = _tmp2 + _tmp3;
+    const double _tmp5 = -_tmp4;
+    const double _tmp6 = cos_psi*cos_theta1;
+    const double _tmp7 = sin_psi*sin_theta1;
+    const double _tmp8 = _tmp6 - _tmp7;
+    const double _tmp9 = L1*_tmp2;
+    const double _tmp10 = L1*_tmp3;
+    const double _tmp11 = L1*_tmp6 - L1*_tmp7 + _tmp1;
+    const double _tmp12 = sin(theta2);
+    const double _tmp13 = _tmp12*_tmp5;
+    const double _tmp14 = cos(theta2);
+    const double _tmp15 = -_tmp14*_tmp5;
+    const double _tmp16 = L2*_tmp8 + _tmp0 - _tmp10 - _tmp9;
+    const double _tmp17 = _tmp12*_tmp8;
+    const double _tmp18 = -_tmp14*_tmp8;
+    const double _tmp19 = L2*_tmp4 + _tmp11;
+    const double _tmp20 = -_tmp12;
+    const double _tmp21 = sin(theta3);
+    const double _tmp22 = _tmp21*_tmp8;
+    const double _tmp23 = cos(theta3);
+    const double _tmp24 = _tmp13*_tmp23;
+    const double _tmp25 = _tmp22 + _tmp24;
+    const double _tmp26 = -_tmp13*_tmp21 + _tmp23*_tmp8;
+    const double _tmp27 = L3*_tmp22 + L3*_tmp24 + _tmp16;
+    const double _tmp28 = _tmp21*_tmp4;
+    const double _tmp29 = _tmp17*_tmp23;
+    const double _tmp30 = _tmp28 + _tmp29;
+    const double _tmp31 = -_tmp17*_tmp21 + _tmp23*_tmp4;
+    const double _tmp32 = L3*_tmp28 + L3*_tmp29 + _tmp19;
+    const double _tmp33 = _tmp14*_tmp23;
+    const double _tmp34 = _tmp14*_tmp21;
+    const double _tmp35 = L3*_tmp33;
+    const double _tmp36 = cos(theta4);
+    const double _tmp37 = _tmp25*_tmp36;
+    const double _tmp38 = sin(theta4);
+    const double _tmp39 = _tmp26*_tmp38;
+    const double _tmp40 = _tmp30*_tmp36;
+    const double _tmp41 = _tmp31*_tmp38;
+    const double _tmp42 = _tmp33*_tmp36;
+    frames[0] = cos_psi;
+    frames[1] = -sin_psi;
     frames[2] = 0.0;
-    frames[3] = _tmp2;
-    frames[4] = _tmp1;
-    frames[5] = _tmp0;
+    frames[3] = _tmp0;
+    frames[4] = sin_psi;
+    frames[5] = cos_psi;
     frames[6] = 0.0;
-    frames[7] = _tmp3;
+    frames[7] = _tmp1;
     frames[8] = 0.0;
     frames[9] = 0.0;
     frames[10] = 1.0;
@@ -262,14 +273,14 @@ void parloco_strider_leg_frames(const double leg_geometry[7], const double joint
     frames[13] = 0.0;
     frames[14] = 0.0;
     frames[15] = 1.0;
-    frames[16] = _tmp9;
+    frames[16] = _tmp5;
     frames[17] = 0.0;
-    frames[18] = _tmp11;
-    frames[19] = L0*_tmp0 - _tmp12 - _tmp13;
-    frames[20] = _tmp11;
+    frames[18] = _tmp8;
+    frames[19] = L0*cos_psi - _tmp10 - _tmp9;
+    frames[20] = _tmp8;
     frames[21] = 0.0;
-    frames[22] = _tmp8;
-    frames[23] = _tmp14;
+    frames[22] = _tmp4;
+    frames[23] = _tmp11;
     frames[24] = 0.0;
     frames[25] = 1.0;
     frames[26] = 0.0;
@@ -278,50 +289,50 @@ void parloco_strider_leg_frames(const double leg_geometry[7], const double joint
     frames[29] = 0.0;
     frames[30] = 0.0;
     frames[31] = 1.0;
-    frames[32] = _tmp16;
-    frames[33] = _tmp11;
-    frames[34] = _tmp18;
-    frames[35] = _tmp19;
-    frames[36] = _tmp20;
-    frames[37] = _tmp8;
-    frames[38] = _tmp21;
-    frames[39] = _tmp22;
-    frames[40] = -_tmp17;
+    frames[32] = _tmp13;
+    frames[33] = _tmp8;
+    frames[34] = _tmp15;
+    frames[35] = _tmp16;
+    frames[36] = _tmp17;
+    frames[37] = _tmp4;
+    frames[38] = _tmp18;
+    frames[39] = _tmp19;
+    frames[40] = -_tmp14;
     frames[41] = 0.0;
-    frames[42] = _tmp23;
+    frames[42] = _tmp20;
     frames[43] = 0.0;
     frames[44] = 0.0;
     frames[45] = 0.0;
     frames[46] = 0.0;
     frames[47] = 1.0;
-    frames[48] = _tmp28;
-    frames[49] = _tmp29;
-    frames[50] = _tmp18;
-    frames[51] = _tmp30;
-    frames[52] = _tmp33;
-    frames[53] = _tmp34;
-    frames[54] = _tmp21;
-    frames[55] = _tmp35;
-    frames[56] = -_tmp36;
-    frames[57] = _tmp37;
-    frames[58] = _tmp23;
-    frames[59] = -_tmp38;
+    frames[48] = _tmp25;
+    frames[49] = _tmp26;
+    frames[50] = _tmp15;
+    frames[51] = _tmp27;
+    frames[52] = _tmp30;
+    frames[53] = _tmp31;
+    frames[54] = _tmp18;
+    frames[55] = _tmp32;
+    frames[56] = -_tmp33;
+    frames[57] = _tmp34;
+    frames[58] = _tmp20;
+    frames[59] = -_tmp35;
     frames[60] = 0.0;
     frames[61] = 0.0;
     frames[62] = 0.0;
     frames[63] = 1.0;
-    frames[64] = _tmp40 + _tmp42;
-    frames[65] = -_tmp28*_tmp41 + _tmp29*_tmp39;
-    frames[66] = _tmp18;
-    frames[67] = L4*_tmp40 + L4*_tmp42 + _tmp30;
-    frames[68] = _tmp43 + _tmp44;
-    frames[69] = -_tmp33*_tmp41 + _tmp34*_tmp39;
-    frames[70] = _tmp21;
-    frames[71] = L4*_tmp43 + L4*_tmp44 + _tmp35;
-    frames[72] = _tmp37*_tmp41 - _tmp45;
-    frames[73] = _tmp36*_tmp41 + _tmp37*_tmp39;
-    frames[74] = _tmp23;
-    frames[75] = L4*_tmp17*_tmp24*_tmp41 - L4*_tmp45 - _tmp38;
+    frames[64] = _tmp37 + _tmp39;
+    frames[65] = -_tmp25*_tmp38 + _tmp26*_tmp36;
+    frames[66] = _tmp15;
+    frames[67] = L4*_tmp37 + L4*_tmp39 + _tmp27;
+    frames[68] = _tmp40 + _tmp41;
+    frames[69] = -_tmp30*_tmp38 + _tmp31*_tmp36;
+    frames[70] = _tmp18;
+    frames[71] = L4*_tmp40 + L4*_tmp41 + _tmp32;
+    frames[72] = _tmp34*_tmp38 - _tmp42;
+    frames[73] = _tmp33*_tmp38 + _tmp34*_tmp36;
+    frames[74] = _tmp20;
+    frames[75] = L4*_tmp14*_tmp21*_tmp38 - L4*_tmp42 - _tmp35;
     frames[76] = 0.0;
     frames[77] = 0.0;
     frames[78] = 0.0;
@@ -330,59 +341,60 @@ void parloco_strider_leg_frames(const double leg_geometry[7], const double joint
 
 
 /* parloco_strider_leg_foot_in_body: thesis Table 1.2 chain: origin of H_B^{0i} H_{0i}^{1i} H_{1i}^{2i} H_{2i}^{3i} H_{3i}^{4i} (documented in the header). */
-void parloco_strider_leg_foot_in_body(const double leg_geometry[7], const double joints[3], double b_p_foot[3])
+void parloco_strider_leg_foot_in_body(const double leg_model[11], const double joints[3], double b_p_foot[3])
 {
-    /* Total ops: 71 */
-    const double L0 = leg_geometry[0];
-    const double L1 = leg_geometry[1];
-    const double L2 = leg_geometry[2];
-    const double L3 = leg_geometry[3];
-    const double L4 = leg_geometry[4];
-    const double theta1 = leg_geometry[5];
-    const double psi = leg_geometry[6];
+    /* Total ops: 66 */
+    const double L0 = leg_model[0];
+    const double L1 = leg_model[1];
+    const double L2 = leg_model[2];
+    const double L3 = leg_model[3];
+    const double L4 = leg_model[4];
+    const double cos_theta1 = leg_model[5];
+    const double sin_theta1 = leg_model[6];
+    const double cos_psi = leg_model[7];
+    const double sin_psi = leg_model[8];
     const double theta2 = joints[0];
     const double theta3 = joints[1];
     const double theta4 = joints[2];
-    const double _tmp0 = cos(psi);
-    const double _tmp1 = sin(psi);
-    const double _tmp2 = cos(theta1);
-    const double _tmp3 = _tmp1*_tmp2;
-    const double _tmp4 = sin(theta1);
-    const double _tmp5 = _tmp0*_tmp4;
-    const double _tmp6 = _tmp1*_tmp4;
-    const double _tmp7 = _tmp0*_tmp2 - _tmp6;
-    const double _tmp8 = sin(theta3);
-    const double _tmp9 = _tmp7*_tmp8;
-    const double _tmp10 = cos(theta3);
-    const double _tmp11 = _tmp3 + _tmp5;
-    const double _tmp12 = sin(theta2);
-    const double _tmp13 = -_tmp11*_tmp12;
-    const double _tmp14 = _tmp10*_tmp13;
-    const double _tmp15 = L4*cos(theta4);
-    const double _tmp16 = _tmp10*_tmp7;
-    const double _tmp17 = sin(theta4);
-    const double _tmp18 = L4*_tmp17;
-    const double _tmp19 = _tmp11*_tmp8;
-    const double _tmp20 = _tmp12*_tmp16;
-    const double _tmp21 = cos(theta2);
-    const double _tmp22 = _tmp10*_tmp21;
-    b_p_foot[0] = L0*_tmp0 - L1*_tmp3 - L1*_tmp5 + L2*_tmp7 + L3*_tmp14 + L3*_tmp9 + _tmp15*(_tmp14 + _tmp9) + _tmp18*(-_tmp13*_tmp8 + _tmp16);
-    b_p_foot[1] = L0*_tmp1 + L1*_tmp0*_tmp2 - L1*_tmp6 + L2*_tmp11 + L3*_tmp19 + L3*_tmp20 + _tmp15*(_tmp19 + _tmp20) + _tmp18*(_tmp10*_tmp11 - _tmp12*_tmp9);
-    b_p_foot[2] = -L3*_tmp22 + L4*_tmp17*_tmp21*_tmp8 - _tmp15*_tmp22;
+    const double _tmp0 = cos_psi*sin_theta1;
+    const double _tmp1 = cos_theta1*sin_psi;
+    const double _tmp2 = cos_psi*cos_theta1;
+    const double _tmp3 = sin_psi*sin_theta1;
+    const double _tmp4 = _tmp2 - _tmp3;
+    const double _tmp5 = sin(theta3);
+    const double _tmp6 = _tmp4*_tmp5;
+    const double _tmp7 = cos(theta3);
+    const double _tmp8 = _tmp0 + _tmp1;
+    const double _tmp9 = sin(theta2);
+    const double _tmp10 = -_tmp8*_tmp9;
+    const double _tmp11 = _tmp10*_tmp7;
+    const double _tmp12 = L4*cos(theta4);
+    const double _tmp13 = _tmp4*_tmp7;
+    const double _tmp14 = sin(theta4);
+    const double _tmp15 = L4*_tmp14;
+    const double _tmp16 = _tmp5*_tmp8;
+    const double _tmp17 = _tmp13*_tmp9;
+    const double _tmp18 = cos(theta2);
+    const double _tmp19 = _tmp18*_tmp7;
+    b_p_foot[0] = L0*cos_psi - L1*_tmp0 - L1*_tmp1 + L2*_tmp4 + L3*_tmp11 + L3*_tmp6 + _tmp12*(_tmp11 + _tmp6) + _tmp15*(-_tmp10*_tmp5 + _tmp13);
+    b_p_foot[1] = L0*sin_psi + L1*_tmp2 - L1*_tmp3 + L2*_tmp8 + L3*_tmp16 + L3*_tmp17 + _tmp12*(_tmp16 + _tmp17) + _tmp15*(-_tmp6*_tmp9 + _tmp7*_tmp8);
+    b_p_foot[2] = -L3*_tmp19 + L4*_tmp14*_tmp18*_tmp5 - _tmp12*_tmp19;
 }
 
 
 /* parloco_strider_leg_foot_in_world: thesis o_T_b H_B^{4i} (Eq. 2.1 extended to the foot) (documented in the header). */
-void parloco_strider_leg_foot_in_world(const double leg_geometry[7], const double o_T_b[16], const double joints[3], double o_p_foot[3])
+void parloco_strider_leg_foot_in_world(const double leg_model[11], const double o_T_b[16], const double joints[3], double o_p_foot[3])
 {
-    /* Total ops: 89 */
-    const double L0 = leg_geometry[0];
-    const double L1 = leg_geometry[1];
-    const double L2 = leg_geometry[2];
-    const double L3 = leg_geometry[3];
-    const double L4 = leg_geometry[4];
-    const double theta1 = leg_geometry[5];
-    const double psi = leg_geometry[6];
+    /* Total ops: 84 */
+    const double L0 = leg_model[0];
+    const double L1 = leg_model[1];
+    const double L2 = leg_model[2];
+    const double L3 = leg_model[3];
+    const double L4 = leg_model[4];
+    const double cos_theta1 = leg_model[5];
+    const double sin_theta1 = leg_model[6];
+    const double cos_psi = leg_model[7];
+    const double sin_psi = leg_model[8];
     const double o_T_b_0 = o_T_b[0];
     const double o_T_b_1 = o_T_b[1];
     const double o_T_b_2 = o_T_b[2];
@@ -405,28 +417,25 @@ void parloco_strider_leg_foot_in_world(const double leg_geometry[7], const doubl
     const double _tmp4 = sin(theta3);
     const double _tmp5 = sin(theta4);
     const double _tmp6 = -L3*_tmp2 + L4*_tmp1*_tmp4*_tmp5 - _tmp2*_tmp3;
-    const double _tmp7 = sin(psi);
-    const double _tmp8 = cos(psi);
-    const double _tmp9 = cos(theta1);
-    const double _tmp10 = sin(theta1);
-    const double _tmp11 = _tmp10*_tmp7;
-    const double _tmp12 = _tmp7*_tmp9;
-    const double _tmp13 = _tmp10*_tmp8;
-    const double _tmp14 = _tmp12 + _tmp13;
-    const double _tmp15 = _tmp14*_tmp4;
-    const double _tmp16 = sin(theta2);
-    const double _tmp17 = -_tmp11 + _tmp8*_tmp9;
-    const double _tmp18 = _tmp0*_tmp17;
-    const double _tmp19 = _tmp16*_tmp18;
-    const double _tmp20 = _tmp17*_tmp4;
-    const double _tmp21 = L4*_tmp5;
-    const double _tmp22 = L0*_tmp7 - L1*_tmp11 + L1*_tmp8*_tmp9 + L2*_tmp14 + L3*_tmp15 + L3*_tmp19 + _tmp21*(_tmp0*_tmp14 - _tmp16*_tmp20) + _tmp3*(_tmp15 + _tmp19);
-    const double _tmp23 = -_tmp14*_tmp16;
-    const double _tmp24 = _tmp0*_tmp23;
-    const double _tmp25 = L0*_tmp8 - L1*_tmp12 - L1*_tmp13 + L2*_tmp17 + L3*_tmp20 + L3*_tmp24 + _tmp21*(_tmp18 - _tmp23*_tmp4) + _tmp3*(_tmp20 + _tmp24);
-    o_p_foot[0] = _tmp22*o_T_b_1 + _tmp25*o_T_b_0 + _tmp6*o_T_b_2 + o_T_b_3;
-    o_p_foot[1] = _tmp22*o_T_b_5 + _tmp25*o_T_b_4 + _tmp6*o_T_b_6 + o_T_b_7;
-    o_p_foot[2] = _tmp22*o_T_b_9 + _tmp25*o_T_b_8 + _tmp6*o_T_b_10 + o_T_b_11;
+    const double _tmp7 = cos_psi*cos_theta1;
+    const double _tmp8 = sin_psi*sin_theta1;
+    const double _tmp9 = cos_psi*sin_theta1;
+    const double _tmp10 = cos_theta1*sin_psi;
+    const double _tmp11 = _tmp10 + _tmp9;
+    const double _tmp12 = _tmp11*_tmp4;
+    const double _tmp13 = sin(theta2);
+    const double _tmp14 = _tmp7 - _tmp8;
+    const double _tmp15 = _tmp0*_tmp14;
+    const double _tmp16 = _tmp13*_tmp15;
+    const double _tmp17 = _tmp14*_tmp4;
+    const double _tmp18 = L4*_tmp5;
+    const double _tmp19 = L0*sin_psi + L1*_tmp7 - L1*_tmp8 + L2*_tmp11 + L3*_tmp12 + L3*_tmp16 + _tmp18*(_tmp0*_tmp11 - _tmp13*_tmp17) + _tmp3*(_tmp12 + _tmp16);
+    const double _tmp20 = -_tmp11*_tmp13;
+    const double _tmp21 = _tmp0*_tmp20;
+    const double _tmp22 = L0*cos_psi - L1*_tmp10 - L1*_tmp9 + L2*_tmp14 + L3*_tmp17 + L3*_tmp21 + _tmp18*(_tmp15 - _tmp20*_tmp4) + _tmp3*(_tmp17 + _tmp21);
+    o_p_foot[0] = _tmp19*o_T_b_1 + _tmp22*o_T_b_0 + _tmp6*o_T_b_2 + o_T_b_3;
+    o_p_foot[1] = _tmp19*o_T_b_5 + _tmp22*o_T_b_4 + _tmp6*o_T_b_6 + o_T_b_7;
+    o_p_foot[2] = _tmp19*o_T_b_9 + _tmp22*o_T_b_8 + _tmp6*o_T_b_10 + o_T_b_11;
 }
 
 
@@ -437,6 +446,8 @@ void parloco_strider_leg_foot_in_world(const double leg_geometry[7], const doubl
 #define STRIDER_REACH_SLACK 1e-12
 /* rho below this fraction of (L3 + L4) is the rotator-axis singularity of Eq. 5.1. */
 #define STRIDER_AXIS_TOLERANCE 1e-12
+/* Index of the validity tag in the model. */
+#define STRIDER_MODEL_TAG_INDEX (PARLOCO_STRIDER_MODEL_SIZE - 1)
 
 static void strider_fill_nan(double *values, size_t n)
 {
@@ -446,16 +457,22 @@ static void strider_fill_nan(double *values, size_t n)
     }
 }
 
-static int strider_check_leg_geometry(const double leg_geometry[7])
+/* atan2's [-pi, pi] mapped onto the documented (-pi, pi]. */
+static double strider_half_open(double angle)
 {
-    if (!parloco_all_finite(leg_geometry, 7)) {
-        return PARLOCO_BAD_INPUT;
-    }
-    if (leg_geometry[0] < 0.0 || leg_geometry[1] < 0.0 || leg_geometry[2] < 0.0
-        || !(leg_geometry[3] > 0.0) || !(leg_geometry[4] > 0.0)) {
-        return PARLOCO_BAD_INPUT;
-    }
-    return PARLOCO_OK;
+    return angle <= -PARLOCO_PI ? PARLOCO_PI : angle; /* NaN stays NaN */
+}
+
+static int strider_valid_leg_geometry(const double leg_geometry[7])
+{
+    return parloco_all_finite(leg_geometry, PARLOCO_STRIDER_LEG_GEOMETRY_SIZE)
+        && leg_geometry[0] >= 0.0 && leg_geometry[1] >= 0.0 && leg_geometry[2] >= 0.0
+        && leg_geometry[3] > 0.0 && leg_geometry[4] > 0.0;
+}
+
+static int strider_valid_model(const double *model)
+{
+    return model != NULL && model[STRIDER_MODEL_TAG_INDEX] == PARLOCO_STRIDER_MODEL_TAG;
 }
 
 static int strider_valid_branch(int knee, int rotator)
@@ -464,27 +481,50 @@ static int strider_valid_branch(int knee, int rotator)
         && (rotator == PARLOCO_STRIDER_ROTATOR_NORMAL || rotator == PARLOCO_STRIDER_ROTATOR_FLIPPED);
 }
 
-int parloco_strider_check_geometry(const double geometry[21])
+static int strider_valid_branches(const int knee[3], const int rotator[3])
 {
     int leg;
+    if (knee == NULL || rotator == NULL) {
+        return 0;
+    }
+    for (leg = 0; leg < PARLOCO_STRIDER_LEGS; ++leg) {
+        if (!strider_valid_branch(knee[leg], rotator[leg])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+int parloco_strider_model_init(const double geometry[21], double model[34])
+{
+    int leg;
+    if (model == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    strider_fill_nan(model, PARLOCO_STRIDER_MODEL_SIZE);
     if (geometry == NULL) {
         return PARLOCO_BAD_INPUT;
     }
     for (leg = 0; leg < PARLOCO_STRIDER_LEGS; ++leg) {
-        if (strider_check_leg_geometry(geometry + PARLOCO_STRIDER_LEG_GEOMETRY_SIZE * leg) != PARLOCO_OK) {
+        if (!strider_valid_leg_geometry(geometry + PARLOCO_STRIDER_LEG_GEOMETRY_SIZE * leg)) {
             return PARLOCO_BAD_INPUT;
         }
     }
+    for (leg = 0; leg < PARLOCO_STRIDER_LEGS; ++leg) {
+        strider_leg_model(geometry + PARLOCO_STRIDER_LEG_GEOMETRY_SIZE * leg,
+                          model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg);
+    }
+    model[STRIDER_MODEL_TAG_INDEX] = PARLOCO_STRIDER_MODEL_TAG;
     return PARLOCO_OK;
 }
 
-/* Eqs. 2.1-2.8 for one leg once the inputs are known to be valid. */
-static int strider_leg_ik_checked(const double leg_geometry[7], const double o_T_b[16],
+/* Eqs. 2.1-2.8 for one leg, inputs already validated. */
+static int strider_leg_ik_checked(const double leg_model[11], const double o_T_b[16],
                                   const double o_p_foot[3], int knee, int rotator, double joints[3])
 {
     double hip_point[5]; /* x_P, y_P, z_P, D, rho */
     int status = PARLOCO_OK;
-    strider_leg_hip_point(leg_geometry, o_T_b, o_p_foot, hip_point);
+    strider_leg_hip_point(leg_model, o_T_b, o_p_foot, hip_point);
     if (!(fabs(hip_point[3]) <= 1.0 + STRIDER_REACH_SLACK)) {
         strider_fill_nan(joints, 3);
         return PARLOCO_UNREACHABLE;
@@ -494,50 +534,26 @@ static int strider_leg_ik_checked(const double leg_geometry[7], const double o_T
     } else if (hip_point[3] < -1.0) {
         hip_point[3] = -1.0;
     }
-    if (hip_point[4] <= STRIDER_AXIS_TOLERANCE * (leg_geometry[3] + leg_geometry[4])) {
+    if (hip_point[4] <= STRIDER_AXIS_TOLERANCE * (leg_model[3] + leg_model[4])) {
         status = PARLOCO_SINGULAR;
     }
-    strider_leg_ik_angles(leg_geometry, hip_point, (double)knee, (double)rotator, joints);
-    joints[0] = parloco_wrap_angle(joints[0]);
-    joints[1] = parloco_wrap_angle(joints[1]);
-    joints[2] = parloco_wrap_angle(joints[2]);
+    strider_leg_ik_angles(leg_model, hip_point, (double)knee, (double)rotator, joints);
+    joints[0] = strider_half_open(joints[0]);
+    joints[1] = strider_half_open(joints[1]);
+    joints[2] = strider_half_open(joints[2]);
     return status;
 }
 
-int parloco_strider_leg_inverse_displacement(const double leg_geometry[7], const double o_T_b[16],
-                                             const double o_p_foot[3], int knee, int rotator,
-                                             double joints[3])
-{
-    if (joints == NULL) {
-        return PARLOCO_BAD_INPUT;
-    }
-    if (leg_geometry == NULL || o_T_b == NULL || o_p_foot == NULL
-        || strider_check_leg_geometry(leg_geometry) != PARLOCO_OK
-        || !strider_valid_branch(knee, rotator)
-        || parloco_check_rigid_transform(o_T_b) != PARLOCO_OK
-        || !parloco_all_finite(o_p_foot, 3)) {
-        strider_fill_nan(joints, 3);
-        return PARLOCO_BAD_INPUT;
-    }
-    return strider_leg_ik_checked(leg_geometry, o_T_b, o_p_foot, knee, rotator, joints);
-}
-
-int parloco_strider_inverse_displacement(const double geometry[21], const double o_T_b[16],
-                                         const double o_p_feet[9], const int knee[3],
-                                         const int rotator[3], double joints[9], int leg_status[3])
+/* The three legs for one pose, inputs already validated. */
+static int strider_ik_checked(const double model[34], const double o_T_b[16], const double o_p_feet[9],
+                              const int knee[3], const int rotator[3], double joints[9],
+                              int leg_status[3])
 {
     int leg, first = PARLOCO_OK;
-    if (joints == NULL) {
-        return PARLOCO_BAD_INPUT;
-    }
-    if (geometry == NULL || o_T_b == NULL || o_p_feet == NULL || knee == NULL || rotator == NULL) {
-        strider_fill_nan(joints, PARLOCO_STRIDER_JOINTS);
-        return PARLOCO_BAD_INPUT;
-    }
     for (leg = 0; leg < PARLOCO_STRIDER_LEGS; ++leg) {
-        const int status = parloco_strider_leg_inverse_displacement(
-            geometry + PARLOCO_STRIDER_LEG_GEOMETRY_SIZE * leg, o_T_b, o_p_feet + 3 * leg,
-            knee[leg], rotator[leg], joints + 3 * leg);
+        const int status = strider_leg_ik_checked(model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg, o_T_b,
+                                                  o_p_feet + 3 * leg, knee[leg], rotator[leg],
+                                                  joints + 3 * leg);
         if (leg_status != NULL) {
             leg_status[leg] = status;
         }
@@ -548,78 +564,100 @@ int parloco_strider_inverse_displacement(const double geometry[21], const double
     return first;
 }
 
-int parloco_strider_inverse_displacement_batch(size_t count, const double geometry[21],
+int parloco_strider_leg_inverse_displacement(const double model[34], int leg, const double o_T_b[16],
+                                             const double o_p_foot[3], int knee, int rotator,
+                                             double joints[3])
+{
+    if (joints == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    if (!strider_valid_model(model) || leg < 0 || leg >= PARLOCO_STRIDER_LEGS || o_T_b == NULL
+        || o_p_foot == NULL || !strider_valid_branch(knee, rotator)
+        || parloco_check_rigid_transform(o_T_b) != PARLOCO_OK || !parloco_all_finite(o_p_foot, 3)) {
+        strider_fill_nan(joints, 3);
+        return PARLOCO_BAD_INPUT;
+    }
+    return strider_leg_ik_checked(model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg, o_T_b, o_p_foot, knee,
+                                  rotator, joints);
+}
+
+int parloco_strider_inverse_displacement(const double model[34], const double o_T_b[16],
+                                         const double o_p_feet[9], const int knee[3],
+                                         const int rotator[3], double joints[9], int leg_status[3])
+{
+    if (joints == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    if (!strider_valid_model(model) || o_T_b == NULL || o_p_feet == NULL
+        || !strider_valid_branches(knee, rotator) || parloco_check_rigid_transform(o_T_b) != PARLOCO_OK
+        || !parloco_all_finite(o_p_feet, 9)) {
+        int leg;
+        strider_fill_nan(joints, PARLOCO_STRIDER_JOINTS);
+        for (leg = 0; leg < PARLOCO_STRIDER_LEGS && leg_status != NULL; ++leg) {
+            leg_status[leg] = PARLOCO_BAD_INPUT;
+        }
+        return PARLOCO_BAD_INPUT;
+    }
+    return strider_ik_checked(model, o_T_b, o_p_feet, knee, rotator, joints, leg_status);
+}
+
+int parloco_strider_inverse_displacement_batch(size_t count, const double model[34],
                                                const double *o_T_b, size_t pose_stride,
                                                const double *o_p_feet, size_t feet_stride,
                                                const int knee[3], const int rotator[3],
                                                double *joints, int *status)
 {
     size_t item;
-    int leg;
-    if (geometry == NULL || o_T_b == NULL || o_p_feet == NULL || knee == NULL || rotator == NULL
-        || joints == NULL || status == NULL || parloco_strider_check_geometry(geometry) != PARLOCO_OK) {
+    if (!strider_valid_model(model) || o_T_b == NULL || o_p_feet == NULL || joints == NULL
+        || status == NULL || !strider_valid_branches(knee, rotator)) {
         return PARLOCO_BAD_INPUT;
-    }
-    for (leg = 0; leg < PARLOCO_STRIDER_LEGS; ++leg) {
-        if (!strider_valid_branch(knee[leg], rotator[leg])) {
-            return PARLOCO_BAD_INPUT;
-        }
     }
     for (item = 0; item < count; ++item) {
         const double *pose = o_T_b + item * pose_stride;
         const double *feet = o_p_feet + item * feet_stride;
         double *out = joints + item * PARLOCO_STRIDER_JOINTS;
-        int first = PARLOCO_OK;
         if (parloco_check_rigid_transform(pose) != PARLOCO_OK || !parloco_all_finite(feet, 9)) {
             strider_fill_nan(out, PARLOCO_STRIDER_JOINTS);
             status[item] = PARLOCO_BAD_INPUT;
             continue;
         }
-        for (leg = 0; leg < PARLOCO_STRIDER_LEGS; ++leg) {
-            const int leg_status = strider_leg_ik_checked(
-                geometry + PARLOCO_STRIDER_LEG_GEOMETRY_SIZE * leg, pose, feet + 3 * leg,
-                knee[leg], rotator[leg], out + 3 * leg);
-            if (first == PARLOCO_OK) {
-                first = leg_status;
-            }
-        }
-        status[item] = first;
+        status[item] = strider_ik_checked(model, pose, feet, knee, rotator, out, NULL);
     }
     return PARLOCO_OK;
 }
 
-int parloco_strider_feet_from_joints(const double geometry[21], const double o_T_b[16],
+int parloco_strider_feet_from_joints(const double model[34], const double o_T_b[16],
                                      const double joints[9], double o_p_feet[9])
 {
     int leg;
     if (o_p_feet == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    if (joints == NULL || o_T_b == NULL || parloco_strider_check_geometry(geometry) != PARLOCO_OK
+    if (!strider_valid_model(model) || joints == NULL || o_T_b == NULL
         || parloco_check_rigid_transform(o_T_b) != PARLOCO_OK
         || !parloco_all_finite(joints, PARLOCO_STRIDER_JOINTS)) {
         strider_fill_nan(o_p_feet, 9);
         return PARLOCO_BAD_INPUT;
     }
     for (leg = 0; leg < PARLOCO_STRIDER_LEGS; ++leg) {
-        parloco_strider_leg_foot_in_world(geometry + PARLOCO_STRIDER_LEG_GEOMETRY_SIZE * leg, o_T_b,
+        parloco_strider_leg_foot_in_world(model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg, o_T_b,
                                           joints + 3 * leg, o_p_feet + 3 * leg);
     }
     return PARLOCO_OK;
 }
 
-int parloco_strider_feet_from_joints_batch(size_t count, const double geometry[21],
+int parloco_strider_feet_from_joints_batch(size_t count, const double model[34],
                                            const double *o_T_b, size_t pose_stride,
                                            const double *joints, size_t joints_stride,
                                            double *o_p_feet, int *status)
 {
     size_t item;
-    if (o_T_b == NULL || joints == NULL || o_p_feet == NULL || status == NULL
-        || parloco_strider_check_geometry(geometry) != PARLOCO_OK) {
+    if (!strider_valid_model(model) || o_T_b == NULL || joints == NULL || o_p_feet == NULL
+        || status == NULL) {
         return PARLOCO_BAD_INPUT;
     }
     for (item = 0; item < count; ++item) {
-        status[item] = parloco_strider_feet_from_joints(geometry, o_T_b + item * pose_stride,
+        status[item] = parloco_strider_feet_from_joints(model, o_T_b + item * pose_stride,
                                                         joints + item * joints_stride,
                                                         o_p_feet + 9 * item);
     }

@@ -16,14 +16,20 @@
 extern "C" {
 #endif
 
-/* doubles per leg: L0, L1, L2, L3, L4, theta1, psi */
-#define PARLOCO_STRIDER_LEG_GEOMETRY_SIZE 7
-/* doubles for three legs, leg-major */
-#define PARLOCO_STRIDER_GEOMETRY_SIZE 21
 /* legs */
 #define PARLOCO_STRIDER_LEGS 3
 /* actuated joints, (theta2, theta3, theta4) per leg */
 #define PARLOCO_STRIDER_JOINTS 9
+/* doubles per leg of the geometry: L0, L1, L2, L3, L4, theta1, psi */
+#define PARLOCO_STRIDER_LEG_GEOMETRY_SIZE 7
+/* doubles of the geometry, leg-major */
+#define PARLOCO_STRIDER_GEOMETRY_SIZE 21
+/* doubles per leg of the model (see parloco_strider_model_init) */
+#define PARLOCO_STRIDER_LEG_MODEL_SIZE 11
+/* doubles of the model: three leg blocks and a validity tag */
+#define PARLOCO_STRIDER_MODEL_SIZE 34
+/* value of the model's last entry once parloco_strider_model_init has run */
+#define PARLOCO_STRIDER_MODEL_TAG 20100318.5
 
 /* ---- Derived closed forms (SymPy, derive/robots/strider.py) ---- */
 
@@ -64,40 +70,40 @@ void parloco_strider_body_pose(double roll, double pitch, double yaw, const doub
  * (rotator base), 2 (flexure), 3 (knee), 4 (foot).
  *
  * Implements thesis Table 1.2 chain: H_B^{0i}, H_B^{0i} H_{0i}^{1i}, ..., H_B^{4i}.
- * Total ops: 101.
+ * Total ops: 96.
  *
- * @param[in]  leg_geometry per-leg geometry (L0, L1, L2, L3, L4, theta1, psi): body, hip, pelvis, thigh and shank link lengths [m], the abductor angle theta1 [rad] and the leg's angle psi about z_B [rad] (7 doubles)
+ * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
  * @param[in]  joints DH joint angles (theta2, theta3, theta4) of the leg: rotator, flexure, knee [rad] (3 doubles)
  * @param[out] frames five 4x4 row-major transforms, k = 0..4 (80 doubles)
  */
-void parloco_strider_leg_frames(const double leg_geometry[7], const double joints[3], double frames[80]);
+void parloco_strider_leg_frames(const double leg_model[11], const double joints[3], double frames[80]);
 
 
 /**
  * Foot position of one leg in the body frame.
  *
  * Implements thesis Table 1.2 chain: origin of H_B^{0i} H_{0i}^{1i} H_{1i}^{2i} H_{2i}^{3i} H_{3i}^{4i}.
- * Total ops: 71.
+ * Total ops: 66.
  *
- * @param[in]  leg_geometry per-leg geometry (L0, L1, L2, L3, L4, theta1, psi): body, hip, pelvis, thigh and shank link lengths [m], the abductor angle theta1 [rad] and the leg's angle psi about z_B [rad] (7 doubles)
+ * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
  * @param[in]  joints DH joint angles (theta2, theta3, theta4) of the leg: rotator, flexure, knee [rad] (3 doubles)
  * @param[out] b_p_foot foot P_i in the body frame [m] (3 doubles)
  */
-void parloco_strider_leg_foot_in_body(const double leg_geometry[7], const double joints[3], double b_p_foot[3]);
+void parloco_strider_leg_foot_in_body(const double leg_model[11], const double joints[3], double b_p_foot[3]);
 
 
 /**
  * Foot position of one leg in the global frame.
  *
  * Implements thesis o_T_b H_B^{4i} (Eq. 2.1 extended to the foot).
- * Total ops: 89.
+ * Total ops: 84.
  *
- * @param[in]  leg_geometry per-leg geometry (L0, L1, L2, L3, L4, theta1, psi): body, hip, pelvis, thigh and shank link lengths [m], the abductor angle theta1 [rad] and the leg's angle psi about z_B [rad] (7 doubles)
+ * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
  * @param[in]  o_T_b o_T_b, the body pose in the global frame, 4x4 row-major (last row 0 0 0 1) [m] (16 doubles)
  * @param[in]  joints DH joint angles (theta2, theta3, theta4) of the leg: rotator, flexure, knee [rad] (3 doubles)
  * @param[out] o_p_foot foot P_i in the global frame [m] (3 doubles)
  */
-void parloco_strider_leg_foot_in_world(const double leg_geometry[7], const double o_T_b[16], const double joints[3], double o_p_foot[3]);
+void parloco_strider_leg_foot_in_world(const double leg_model[11], const double o_T_b[16], const double joints[3], double o_p_foot[3]);
 
 
 /* ---- Runtime entry points (templates/strider_api.h.jinja) ---- */
@@ -110,36 +116,43 @@ enum parloco_strider_branch {
 };
 
 /**
- * Validate a three-leg geometry (PARLOCO_STRIDER_GEOMETRY_SIZE doubles, leg-major,
- * per leg L0, L1, L2, L3, L4, theta1, psi): all finite, L3 > 0, L4 > 0, L0, L1, L2 >= 0.
- * Returns PARLOCO_OK or PARLOCO_BAD_INPUT.
+ * Validate a three-leg geometry and precompute the model every other STriDER function takes
+ * (the sin/cos of theta1 and psi and the constants of Eq. 2.7, so that per-call functions
+ * evaluate none of them).
+ *
+ * @param[in]  geometry PARLOCO_STRIDER_GEOMETRY_SIZE doubles, leg-major, per leg L0, L1, L2,
+ *                      L3, L4 [m], theta1, psi [rad]; all finite, L3 > 0, L4 > 0, L0, L1, L2 >= 0
+ * @param[out] model    PARLOCO_STRIDER_MODEL_SIZE doubles: leg i's block of
+ *                      PARLOCO_STRIDER_LEG_MODEL_SIZE starts at model + PARLOCO_STRIDER_LEG_MODEL_SIZE * i, then a tag
+ * @return PARLOCO_OK, or PARLOCO_BAD_INPUT (the model is then marked invalid).
  */
-int parloco_strider_check_geometry(const double geometry[21]);
+int parloco_strider_model_init(const double geometry[21], double model[34]);
 
 /**
  * Inverse displacement of one leg (Eqs. 2.1-2.8): joint angles that put foot P_i at
  * o_p_foot for the body pose o_T_b, on the branch (knee, rotator).
  *
- * @param[in]  leg_geometry L0, L1, L2, L3, L4 [m], theta1, psi [rad]
+ * @param[in]  model    from parloco_strider_model_init
+ * @param[in]  leg      0, 1 or 2 (legs 1, 2, 3 of the thesis)
  * @param[in]  o_T_b    body pose, 4x4 row-major, rigid
  * @param[in]  o_p_foot foot position in the global frame [m]
  * @param[in]  knee     PARLOCO_STRIDER_KNEE_DOWN or PARLOCO_STRIDER_KNEE_UP
  * @param[in]  rotator  PARLOCO_STRIDER_ROTATOR_NORMAL or PARLOCO_STRIDER_ROTATOR_FLIPPED
- * @param[out] joints   (theta2, theta3, theta4), each wrapped into (-pi, pi] [rad];
+ * @param[out] joints   (theta2, theta3, theta4), each in (-pi, pi] [rad];
  *                      NaN when the status is PARLOCO_UNREACHABLE or PARLOCO_BAD_INPUT
  * @return PARLOCO_OK; PARLOCO_UNREACHABLE when |D| of Eq. 2.7 exceeds 1 (+1e-12);
  *         PARLOCO_SINGULAR when the rotator axis passes through the foot (Eq. 5.1: theta2
- *         is arbitrary, 0 + pi/2 is returned); PARLOCO_BAD_INPUT for NaN/inf, a non-rigid
- *         pose, an invalid branch or geometry, or NULL pointers.
+ *         is arbitrary; a valid value is returned); PARLOCO_BAD_INPUT for NaN/inf, a
+ *         non-rigid pose, an invalid branch, leg or model, or NULL pointers.
  */
-int parloco_strider_leg_inverse_displacement(const double leg_geometry[7], const double o_T_b[16],
+int parloco_strider_leg_inverse_displacement(const double model[34], int leg, const double o_T_b[16],
                                              const double o_p_foot[3], int knee, int rotator,
                                              double joints[3]);
 
 /**
  * Inverse displacement of the whole robot: three legs, each on its own branch.
  *
- * @param[in]  geometry   three legs' geometry, leg-major (21 doubles)
+ * @param[in]  model      from parloco_strider_model_init
  * @param[in]  o_T_b      body pose, 4x4 row-major
  * @param[in]  o_p_feet   feet P1, P2, P3 in the global frame, row i = foot i (9 doubles)
  * @param[in]  knee       branch per leg (3 ints)
@@ -148,7 +161,7 @@ int parloco_strider_leg_inverse_displacement(const double leg_geometry[7], const
  * @param[out] leg_status status per leg (3 ints); may be NULL
  * @return the first non-OK leg status (legs in order), or PARLOCO_OK.
  */
-int parloco_strider_inverse_displacement(const double geometry[21], const double o_T_b[16],
+int parloco_strider_inverse_displacement(const double model[34], const double o_T_b[16],
                                          const double o_p_feet[9], const int knee[3],
                                          const int rotator[3], double joints[9], int leg_status[3]);
 
@@ -156,9 +169,9 @@ int parloco_strider_inverse_displacement(const double geometry[21], const double
  * Batched inverse displacement over count items. Item k reads o_T_b + k * pose_stride and
  * o_p_feet + k * feet_stride (a stride of 0 broadcasts one value) and writes joints + 9 k
  * and status[k] (the return value of parloco_strider_inverse_displacement for that item).
- * @return PARLOCO_BAD_INPUT for NULL pointers or an invalid geometry/branch, else PARLOCO_OK.
+ * @return PARLOCO_BAD_INPUT for NULL pointers or an invalid model/branch, else PARLOCO_OK.
  */
-int parloco_strider_inverse_displacement_batch(size_t count, const double geometry[21],
+int parloco_strider_inverse_displacement_batch(size_t count, const double model[34],
                                                const double *o_T_b, size_t pose_stride,
                                                const double *o_p_feet, size_t feet_stride,
                                                const int knee[3], const int rotator[3],
@@ -167,17 +180,17 @@ int parloco_strider_inverse_displacement_batch(size_t count, const double geomet
 /**
  * Feet of all three legs in the global frame from the nine joint angles (Table 1.2 chain).
  *
- * @param[in]  geometry three legs' geometry (21 doubles)
+ * @param[in]  model    from parloco_strider_model_init
  * @param[in]  o_T_b    body pose, 4x4 row-major, rigid
  * @param[in]  joints   row i = (theta2i, theta3i, theta4i) [rad] (9 doubles)
  * @param[out] o_p_feet row i = foot P_i in the global frame [m] (9 doubles); NaN on error
  * @return PARLOCO_OK or PARLOCO_BAD_INPUT.
  */
-int parloco_strider_feet_from_joints(const double geometry[21], const double o_T_b[16],
+int parloco_strider_feet_from_joints(const double model[34], const double o_T_b[16],
                                      const double joints[9], double o_p_feet[9]);
 
 /** Batched parloco_strider_feet_from_joints, strides as in the inverse displacement batch. */
-int parloco_strider_feet_from_joints_batch(size_t count, const double geometry[21],
+int parloco_strider_feet_from_joints_batch(size_t count, const double model[34],
                                            const double *o_T_b, size_t pose_stride,
                                            const double *joints, size_t joints_stride,
                                            double *o_p_feet, int *status);

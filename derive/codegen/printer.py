@@ -5,7 +5,8 @@ Rules (tested as golden strings in tests/test_printer.py):
 - ``x**(1/2)`` is ``sqrt(x)``, ``x**(-1)`` is ``1.0/x``;
 - dyadic rationals are exact decimal literals (``0.5``), other rationals ``(1.0/3.0)``;
 - every numeric literal is a double literal, so no integer division can appear;
-- pi is the named constant ``PARLOCO_PI`` from parloco_common.h.
+- pi is the named constant ``PARLOCO_PI`` from parloco_common.h;
+- atan2 is ``parloco_atan2`` (parloco_common.c: 2 ulp, several times faster than libm's).
 """
 from __future__ import annotations
 
@@ -31,6 +32,11 @@ class ParlocoCPrinter(C99CodePrinter):
     """C99 printer with the project's expression rules (see module docstring)."""
 
     _default_settings = dict(C99CodePrinter._default_settings)
+
+    def __init__(self, settings=None):
+        super().__init__(settings)
+        # atan2 goes through the runtime's faster kernel (parloco_common.c), same accuracy class.
+        self.known_functions = dict(self.known_functions, atan2="parloco_atan2")
 
     def _print_Pow(self, expr: sp.Pow) -> str:  # noqa: N802 (SymPy's naming)
         base, exp = expr.base, expr.exp

@@ -112,3 +112,10 @@ class CModule:
     macros: tuple[Macro, ...] = ()
     api_template: str = ""
     source_template: str = ""
+
+    def value(self, macro_name: str) -> str:
+        """The value of one of this module's macros (for sizes in prototypes)."""
+        for macro in self.macros:
+            if macro.name == macro_name:
+                return macro.value
+        raise KeyError(f"module {self.name} has no macro {macro_name}")

@@ -44,3 +44,30 @@ def symbolic_transform(prefix: str) -> tuple[sp.Matrix, tuple[sp.Symbol, ...]]:
     symbols = sp.symbols(f"{prefix}_0:16", real=True)
     matrix = sp.Matrix(4, 4, list(symbols[:12]) + [0, 0, 0, 1])
     return matrix, tuple(symbols)
+
+
+def rigidity_residuals(transform: sp.Matrix) -> tuple[sp.Expr, ...]:
+    """What must vanish for a rigid transform: the six distinct entries of R^T R - I,
+    det(R) - 1, and the last row minus (0, 0, 0, 1)."""
+    rotation = transform[:3, :3]
+    gram = rotation.T * rotation - sp.eye(3)
+    upper = [gram[i, j] for i in range(3) for j in range(i, 3)]
+    last_row = [transform[3, k] - (1 if k == 3 else 0) for k in range(4)]
+    return (*upper, rotation.det(method="berkowitz") - 1, *last_row)
+
+
+def spec_rigidity_residuals():
+    """The derived check behind parloco_check_rigid_transform (parloco_common.c)."""
+    from derive.codegen.spec import Arg, FunctionSpec, Output
+
+    symbols = sp.symbols("T_0:16", real=True)
+    residuals = rigidity_residuals(sp.Matrix(4, 4, symbols))
+    return FunctionSpec(
+        name="common_rigidity_residuals",
+        brief="Residuals that vanish exactly for a rigid transform.",
+        equation="Eqs. 2.2-2.3 (R^T is the inverse of R only for a rotation)",
+        inputs=(Arg.array_arg("transform", symbols, "4x4 row-major transform"),),
+        outputs=(Output("residuals", "R^T R - I (upper triangle, 6), det R - 1, last row - "
+                        "(0, 0, 0, 1) (4)", residuals),),
+        static=True,
+    )

@@ -7,7 +7,9 @@ Conventions (see ../shared/THESIS_NOTES.md, checked against Table 3.3):
 - body orientation R = Rz(yaw) Ry(pitch) Rx(roll);
 - Arctan2(x, y) in Eqs. 2.5-2.8 is Spong's order, atan2(y, x) in C.
 
-Per-leg geometry is a runtime argument, ``leg_geometry[7] = (L0, L1, L2, L3, L4, theta1, psi)``.
+Per-leg geometry is a runtime argument, ``leg_geometry[7] = (L0, L1, L2, L3, L4, theta1, psi)``,
+turned once into a leg model (its sin/cos and knee constants precomputed, Pinocchio's
+model/data split) by ``parloco_strider_model_init``; every per-call function takes the model.
 """
 from __future__ import annotations
 
@@ -27,7 +29,6 @@ from derive.kinematics.frames import (
 L0, L1, L2, L3, L4 = sp.symbols("L0 L1 L2 L3 L4", real=True)
 theta1, psi = sp.symbols("theta1 psi", real=True)
 LEG_GEOMETRY = (L0, L1, L2, L3, L4, theta1, psi)
-LEG_GEOMETRY_FIELDS = ("L0", "L1", "L2", "L3", "L4", "theta1", "psi")
 theta2, theta3, theta4 = sp.symbols("theta2 theta3 theta4", real=True)
 JOINTS = (theta2, theta3, theta4)
 
@@ -78,9 +79,14 @@ def body_rotation(roll, pitch, yaw) -> sp.Matrix:
 
 
 def hip_point(geometry, o_T_b: sp.Matrix, o_p_foot: sp.Matrix) -> sp.Matrix:
-    """Eqs. 2.1-2.4: the foot in the rotator base frame {1i}, d_{1i}^{Pi} = (x_P, y_P, z_P)."""
-    o_T_1 = o_T_b * body_to_leg_base(geometry) * leg_link_transforms(geometry)[0]
-    point = rigid_inverse(o_T_1) * sp.Matrix([*o_p_foot, 1])
+    """Eqs. 2.1-2.4: the foot in the rotator base frame {1i}, d_{1i}^{Pi} = (x_P, y_P, z_P).
+
+    (H_o^B H_B^{0i} H_{0i}^{1i})^{-1} applied to the foot one factor at a time, so that the
+    emitted code transforms a point (about 40 flops) instead of multiplying the matrices out.
+    """
+    point = sp.Matrix([*o_p_foot, 1])
+    for transform in (o_T_b, body_to_leg_base(geometry), leg_link_transforms(geometry)[0]):
+        point = rigid_inverse(transform) * point
     return point[:3, 0]
 
 
@@ -107,15 +113,68 @@ def leg_ik_angles(geometry, x, y, z, d_cos, rho, knee_sign, rotator_sign):
 
 
 # ---------------------------------------------------------------------------------------
+# The leg model: the geometry with its trigonometry and knee constants computed once
+# (parloco_strider_model_init), so that the per-call closed forms evaluate no sin/cos of
+# constants and no division by the link lengths.
+# ---------------------------------------------------------------------------------------
+
+cos_theta1, sin_theta1, cos_psi, sin_psi = sp.symbols("cos_theta1 sin_theta1 cos_psi sin_psi", real=True)
+knee_sum, knee_inverse = sp.symbols("knee_sum knee_inverse", positive=True)
+LEG_MODEL = (L0, L1, L2, L3, L4, cos_theta1, sin_theta1, cos_psi, sin_psi, knee_sum, knee_inverse)
+LEG_MODEL_DEFINITION = (L0, L1, L2, L3, L4, sp.cos(theta1), sp.sin(theta1), sp.cos(psi),
+                        sp.sin(psi), L3**2 + L4**2, 1 / (2 * L3 * L4))
+LEG_MODEL_DOC = (
+    "per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, "
+    "1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init"
+)
+_TRIG_TO_MODEL = {sp.cos(theta1): cos_theta1, sp.sin(theta1): sin_theta1,
+                  sp.cos(psi): cos_psi, sp.sin(psi): sin_psi}
+
+
+def in_model_terms(expr: sp.Expr) -> sp.Expr:
+    """Rewrite an expression of the geometry in the leg-model symbols (no theta1/psi left)."""
+    out = sp.sympify(expr).subs(_TRIG_TO_MODEL)
+    left = out.free_symbols & {theta1, psi}
+    if left:
+        raise ValueError(f"{expr} still depends on {left} after the model substitution")
+    return out
+
+
+def knee_cosine_model(x, y, z) -> sp.Expr:
+    """Eq. 2.7 with the model's constants: D = (x^2 + y^2 + (z - L2)^2 - (L3^2 + L4^2)) / (2 L3 L4)."""
+    return (x**2 + y**2 + (z - L2) ** 2 - knee_sum) * knee_inverse
+
+
+def leg_ik_angles_one_atan2_each(x, y, z, d_cos, rho, knee_sign, rotator_sign):
+    """Eqs. 2.5, 2.6, 2.8 rewritten with one atan2 per angle (same angles modulo 2 pi).
+
+    Eq. 2.5: atan2(y, x) + pi/2 = atan2(x, -y).  Eq. 2.8: atan2(a, b) - atan2(c, d) =
+    atan2(a d - b c, b d + a c) for a = z - L2, b = rho, c = L4 sin theta4, d = L3 + L4 D.
+    The results lie in [-pi, pi] already; tests check them against the printed forms.
+    """
+    sin4 = knee_sign * sp.sqrt(1 - d_cos**2)
+    a, b = z - L2, rotator_sign * rho
+    c, d = L4 * sin4, L3 + L4 * d_cos
+    th2 = sp.atan2(rotator_sign * x, -rotator_sign * y)
+    th3 = sp.atan2(a * d - b * c, b * d + a * c)
+    th4 = sp.atan2(sin4, d_cos)
+    return th2, th3, th4
+
+
+# ---------------------------------------------------------------------------------------
 # Function specs
 # ---------------------------------------------------------------------------------------
 
-def _leg_geometry_arg() -> Arg:
-    return Arg.array_arg("leg_geometry", LEG_GEOMETRY, LEG_GEOMETRY_DOC)
+def _leg_model_arg() -> Arg:
+    return Arg.array_arg("leg_model", LEG_MODEL, LEG_MODEL_DOC)
 
 
 def _flatten(matrix: sp.Matrix) -> tuple[sp.Expr, ...]:
     return tuple(matrix.reshape(matrix.rows * matrix.cols, 1))
+
+
+def _model_terms(exprs) -> tuple[sp.Expr, ...]:
+    return tuple(in_model_terms(e) for e in exprs)
 
 
 def spec_dh_transform() -> FunctionSpec:
@@ -156,6 +215,17 @@ def spec_body_pose() -> FunctionSpec:
     )
 
 
+def spec_leg_model() -> FunctionSpec:
+    return FunctionSpec(
+        name="strider_leg_model",
+        brief="The leg model: geometry with its trigonometry and knee constants precomputed.",
+        equation="Table 1.2 constants (theta1, psi) and the constants of Eq. 2.7",
+        inputs=(Arg.array_arg("leg_geometry", LEG_GEOMETRY, LEG_GEOMETRY_DOC),),
+        outputs=(Output("leg_model", LEG_MODEL_DOC, LEG_MODEL_DEFINITION),),
+        static=True,
+    )
+
+
 def spec_leg_frames() -> FunctionSpec:
     frames = leg_frames_in_body()
     exprs = tuple(e for frame in frames for e in _flatten(frame))
@@ -167,9 +237,8 @@ def spec_leg_frames() -> FunctionSpec:
             "frames[16*k .. 16*k+15] is b_T_{ki}, k = 0 (abductor, after H_B^{0i} = "
             "Rz(psi) Tx(L0)), 1 (rotator base), 2 (flexure), 3 (knee), 4 (foot)."
         ),
-        inputs=(_leg_geometry_arg(),
-                Arg.array_arg("joints", JOINTS, JOINTS_DOC)),
-        outputs=(Output("frames", "five 4x4 row-major transforms, k = 0..4", exprs),),
+        inputs=(_leg_model_arg(), Arg.array_arg("joints", JOINTS, JOINTS_DOC)),
+        outputs=(Output("frames", "five 4x4 row-major transforms, k = 0..4", _model_terms(exprs)),),
     )
 
 
@@ -178,9 +247,9 @@ def spec_leg_foot_in_body() -> FunctionSpec:
         name="parloco_strider_leg_foot_in_body",
         brief="Foot position of one leg in the body frame.",
         equation="Table 1.2 chain: origin of H_B^{0i} H_{0i}^{1i} H_{1i}^{2i} H_{2i}^{3i} H_{3i}^{4i}",
-        inputs=(_leg_geometry_arg(), Arg.array_arg("joints", JOINTS, JOINTS_DOC)),
+        inputs=(_leg_model_arg(), Arg.array_arg("joints", JOINTS, JOINTS_DOC)),
         outputs=(Output("b_p_foot", "foot P_i in the body frame [m]",
-                        tuple(foot_in_body())),),
+                        _model_terms(foot_in_body())),),
     )
 
 
@@ -191,27 +260,25 @@ def spec_leg_foot_in_world() -> FunctionSpec:
         name="parloco_strider_leg_foot_in_world",
         brief="Foot position of one leg in the global frame.",
         equation="o_T_b H_B^{4i} (Eq. 2.1 extended to the foot)",
-        inputs=(_leg_geometry_arg(), Arg.array_arg("o_T_b", pose_symbols, POSE_DOC),
+        inputs=(_leg_model_arg(), Arg.array_arg("o_T_b", pose_symbols, POSE_DOC),
                 Arg.array_arg("joints", JOINTS, JOINTS_DOC)),
-        outputs=(Output("o_p_foot", "foot P_i in the global frame [m]", tuple(foot[:3, 0])),),
+        outputs=(Output("o_p_foot", "foot P_i in the global frame [m]",
+                        _model_terms(foot[:3, 0])),),
     )
 
 
 def spec_leg_hip_point() -> FunctionSpec:
     o_T_b, pose_symbols = symbolic_transform("o_T_b")
     o_p_foot = sp.symbols("o_p_foot_0:3", real=True)
-    x, y, z = hip_point(LEG_GEOMETRY, o_T_b, sp.Matrix(o_p_foot))
-    xs, ys, zs = sp.symbols("x y z", real=True)
-    d_cos = knee_cosine(LEG_GEOMETRY, xs, ys, zs).subs({xs: x, ys: y, zs: z})
-    rho = sp.sqrt(x**2 + y**2)
+    x, y, z = _model_terms(hip_point(LEG_GEOMETRY, o_T_b, sp.Matrix(o_p_foot)))
     return FunctionSpec(
         name="strider_leg_hip_point",
         brief="Foot in the rotator base frame {1i}, the knee cosine D and the radial distance.",
         equation="Eqs. 2.1-2.4 (foot in frame {1i}) and Eq. 2.7 (D)",
-        inputs=(_leg_geometry_arg(), Arg.array_arg("o_T_b", pose_symbols, POSE_DOC),
+        inputs=(_leg_model_arg(), Arg.array_arg("o_T_b", pose_symbols, POSE_DOC),
                 Arg.array_arg("o_p_foot", o_p_foot, "foot P_i in the global frame [m]")),
         outputs=(Output("hip_point", "(x_P, y_P, z_P, D, rho), rho = sqrt(x_P^2 + y_P^2)",
-                        (x, y, z, d_cos, rho)),),
+                        (x, y, z, knee_cosine_model(x, y, z), sp.sqrt(x**2 + y**2))),),
         static=True,
     )
 
@@ -219,18 +286,17 @@ def spec_leg_hip_point() -> FunctionSpec:
 def spec_leg_ik_angles() -> FunctionSpec:
     x, y, z, d_cos, rho = sp.symbols("x_P y_P z_P D rho", real=True)
     knee_sign, rotator_sign = sp.symbols("knee_sign rotator_sign", real=True)
-    angles = leg_ik_angles(LEG_GEOMETRY, x, y, z, d_cos, rho, knee_sign, rotator_sign)
+    angles = leg_ik_angles_one_atan2_each(x, y, z, d_cos, rho, knee_sign, rotator_sign)
     return FunctionSpec(
         name="strider_leg_ik_angles",
         brief="Joint angles of one leg from its hip point, for one of the four branches.",
-        equation="Eqs. 2.5, 2.6, 2.8 (with the rotator branch theta2 + pi)",
-        inputs=(_leg_geometry_arg(),
+        equation="Eqs. 2.5, 2.6, 2.8 (one atan2 per angle; with the rotator branch theta2 + pi)",
+        inputs=(_leg_model_arg(),
                 Arg.array_arg("hip_point", (x, y, z, d_cos, rho),
                               "(x_P, y_P, z_P, D, rho) with D clamped to [-1, 1]"),
                 Arg.scalar_arg(knee_sign, "-1: knee down (theta4 < 0), +1: knee up"),
                 Arg.scalar_arg(rotator_sign, "+1: rotator normal, -1: flipped (theta2 + pi)")),
-        outputs=(Output("joints", "(theta2, theta3, theta4), theta2 not yet wrapped [rad]",
-                        angles),),
+        outputs=(Output("joints", "(theta2, theta3, theta4) in [-pi, pi] [rad]", angles),),
         static=True,
     )
 
@@ -242,6 +308,7 @@ def module() -> CModule:
         functions=(
             spec_dh_transform(),
             spec_body_pose(),
+            spec_leg_model(),
             spec_leg_frames(),
             spec_leg_foot_in_body(),
             spec_leg_foot_in_world(),
@@ -249,11 +316,18 @@ def module() -> CModule:
             spec_leg_ik_angles(),
         ),
         macros=(
-            Macro("PARLOCO_STRIDER_LEG_GEOMETRY_SIZE", "7",
-                  "doubles per leg: L0, L1, L2, L3, L4, theta1, psi"),
-            Macro("PARLOCO_STRIDER_GEOMETRY_SIZE", "21", "doubles for three legs, leg-major"),
             Macro("PARLOCO_STRIDER_LEGS", "3", "legs"),
             Macro("PARLOCO_STRIDER_JOINTS", "9", "actuated joints, (theta2, theta3, theta4) per leg"),
+            Macro("PARLOCO_STRIDER_LEG_GEOMETRY_SIZE", "7",
+                  "doubles per leg of the geometry: L0, L1, L2, L3, L4, theta1, psi"),
+            Macro("PARLOCO_STRIDER_GEOMETRY_SIZE", "21", "doubles of the geometry, leg-major"),
+            Macro("PARLOCO_STRIDER_LEG_MODEL_SIZE", str(len(LEG_MODEL)),
+                  "doubles per leg of the model (see parloco_strider_model_init)"),
+            Macro("PARLOCO_STRIDER_MODEL_SIZE", str(3 * len(LEG_MODEL) + 1),
+                  "doubles of the model: three leg blocks and a validity tag"),
+            Macro("PARLOCO_STRIDER_MODEL_TAG", "20100318.5",
+                  "value of the model's last entry once parloco_strider_model_init has run",
+                  integer=False),
         ),
         api_template="strider_api.h.jinja",
         source_template="strider_runtime.c.jinja",

@@ -8,10 +8,15 @@ import numpy as np
 from ._core import ffi
 
 RIGID_TOLERANCE = 1e-9  # PARLOCO_RIGID_TOLERANCE in parloco_common.h
+_DOUBLES = ffi.typeof("double[]")
+_INTS = ffi.typeof("int[]")
 
 
 def as_array(value, name: str, trailing: tuple[int, ...]) -> np.ndarray:
     """``value`` as a C-contiguous float64 array whose last dims are ``trailing``."""
+    if type(value) is np.ndarray and value.shape == trailing and value.dtype == np.float64 \
+            and value.flags.c_contiguous:
+        return value  # the common single-call case, without the general checks
     try:
         array = np.ascontiguousarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -73,7 +78,7 @@ class Batch:
                 self.items.append((full, size))
 
     def pointer(self, k: int):
-        return ffi.cast("double *", ffi.from_buffer(self.items[k][0]))
+        return ffi.from_buffer(_DOUBLES, self.items[k][0])
 
     def stride(self, k: int) -> int:
         return self.items[k][1]
@@ -81,8 +86,8 @@ class Batch:
 
 def double_ptr(array: np.ndarray):
     """cffi pointer to a C-contiguous float64 array (no copy)."""
-    return ffi.cast("double *", ffi.from_buffer(array))
+    return ffi.from_buffer(_DOUBLES, array)
 
 
 def int_ptr(array: np.ndarray):
-    return ffi.cast("int *", ffi.from_buffer(array))
+    return ffi.from_buffer(_INTS, array)

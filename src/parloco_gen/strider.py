@@ -46,7 +46,6 @@ ROTATOR_BRANCHES = {
     "flipped": lib.PARLOCO_STRIDER_ROTATOR_FLIPPED,
 }
 _LEGS = lib.PARLOCO_STRIDER_LEGS
-_LEG_SIZE = lib.PARLOCO_STRIDER_LEG_GEOMETRY_SIZE
 
 
 def _per_leg(name: str, value: PerLeg) -> Union[float, tuple[float, float, float]]:
@@ -99,7 +98,11 @@ class Geometry:
         for column, name in ((3, "L3"), (4, "L4")):
             if np.any(table[:, column] <= 0.0):
                 raise ValueError(f"Geometry.{name} must be > 0, got {getattr(self, name)!r}")
-        object.__setattr__(self, "_table", table)
+        model = np.empty(lib.PARLOCO_STRIDER_MODEL_SIZE)
+        if lib.parloco_strider_model_init(double_ptr(table), double_ptr(model)) != Status.OK:
+            raise ValueError(f"invalid geometry: {self!r}")  # pragma: no cover (checked above)
+        object.__setattr__(self, "_model", model)
+        object.__setattr__(self, "_model_ptr", double_ptr(model))
 
     def per_leg(self) -> np.ndarray:
         """(3, 7) array, row i = (L0, L1, L2, L3, L4, theta1, psi) of leg i + 1."""
@@ -107,26 +110,46 @@ class Geometry:
                    for n in ("L0", "L1", "L2", "L3", "L4", "theta1", "leg_angles")]
         return np.ascontiguousarray(np.stack(columns, axis=1))
 
-    def _c_array(self) -> np.ndarray:
-        return self._table  # type: ignore[attr-defined]
+    def model(self) -> np.ndarray:
+        """The C model (PARLOCO_STRIDER_MODEL_SIZE doubles) of parloco_strider_model_init."""
+        return self._model.copy()  # type: ignore[attr-defined]
 
 
 _DEFAULT_GEOMETRY = Geometry()
 
 
-def _geometry(geometry: Geometry | None) -> np.ndarray:
+def _model(geometry: Geometry | None):
+    """cffi pointer to the geometry's precomputed C model."""
     if geometry is None:
-        geometry = _DEFAULT_GEOMETRY
+        return _DEFAULT_GEOMETRY._model_ptr  # type: ignore[attr-defined]
     if not isinstance(geometry, Geometry):
         raise ValueError(f"geometry must be a parloco_gen.strider.Geometry, got {type(geometry).__name__}")
-    return geometry._c_array()
+    return geometry._model_ptr  # type: ignore[attr-defined]
 
 
-def _branches(value, table: dict, name: str) -> np.ndarray:
+def _branch_array(value, table: dict, name: str):
     labels = [value] * _LEGS if isinstance(value, str) else list(value)
     if len(labels) != _LEGS or not all(isinstance(v, str) and v in table for v in labels):
         raise ValueError(f"{name} must be one of {sorted(table)} or three of them, got {value!r}")
-    return np.array([table[v] for v in labels], dtype=np.intc)
+    return ffi.new("int[3]", [table[v] for v in labels])
+
+
+_BRANCH_CACHE: dict = {}
+
+
+def _branches(knee, rotator):
+    """(knee, rotator) as two cffi int[3] arrays, cached for the hashable spellings."""
+    try:
+        return _BRANCH_CACHE[knee, rotator]
+    except (KeyError, TypeError):
+        pass
+    pair = (_branch_array(knee, KNEE_BRANCHES, "knee"),
+            _branch_array(rotator, ROTATOR_BRANCHES, "rotator"))
+    try:
+        _BRANCH_CACHE[knee, rotator] = pair
+    except TypeError:  # unhashable (a list): not cached
+        pass
+    return pair
 
 
 def body_pose(roll, pitch, yaw, position=(0.0, 0.0, 0.0)) -> np.ndarray:
@@ -160,22 +183,23 @@ def feet_from_joints(joints, pose, geometry: Geometry | None = None):
 
     Batched: joints (N, 3, 3) and/or pose (N, 4, 4) give ``(feet (N, 3, 3), status (N,))``.
     """
-    geo = _geometry(geometry)
+    model = _model(geometry)
     joints_array = as_array(joints, "joints", (3, 3))
     pose_array = as_array(pose, "pose", (4, 4))
     if joints_array.ndim == 2 and pose_array.ndim == 2:
-        require_finite(joints_array, "joints")
-        require_rigid(pose_array, "pose")
         feet = np.empty((3, 3))
         status = lib.parloco_strider_feet_from_joints(
-            double_ptr(geo), double_ptr(pose_array), double_ptr(joints_array), double_ptr(feet))
-        _check_status_scalar(status, "feet_from_joints")
+            model, double_ptr(pose_array), double_ptr(joints_array), double_ptr(feet))
+        if status != Status.OK:  # diagnose in Python to name the argument
+            require_finite(joints_array, "joints")
+            require_rigid(pose_array, "pose")
+            _check_status_scalar(status, "feet_from_joints")
         return feet
     batch = Batch([(pose_array, 2), (joints_array, 2)])
     feet = np.empty(batch.shape + (3, 3))
     status_array = np.empty(batch.shape, dtype=np.intc)
     lib.parloco_strider_feet_from_joints_batch(
-        batch.count, double_ptr(geo), batch.pointer(0), batch.stride(0),
+        batch.count, model, batch.pointer(0), batch.stride(0),
         batch.pointer(1), batch.stride(1), double_ptr(feet), int_ptr(status_array))
     return feet, status_array
 
@@ -196,19 +220,27 @@ def inverse_displacement(pose, feet, geometry: Geometry | None = None,
     Batched: pose (N, 4, 4) and/or feet (N, 3, 3) give ``(joints (N, 3, 3), status (N,))``,
     status per item the first non-OK leg status (NaN joints for UNREACHABLE and BAD_INPUT).
     """
-    geo = _geometry(geometry)
-    knee_signs = _branches(knee, KNEE_BRANCHES, "knee")
-    rotator_signs = _branches(rotator, ROTATOR_BRANCHES, "rotator")
+    model = _model(geometry)
+    try:
+        knee_signs, rotator_signs = _BRANCH_CACHE[knee, rotator]
+    except (KeyError, TypeError):
+        knee_signs, rotator_signs = _branches(knee, rotator)
     pose_array = as_array(pose, "pose", (4, 4))
     feet_array = as_array(feet, "feet", (3, 3))
     if pose_array.ndim == 2 and feet_array.ndim == 2:
+        joints = np.empty((3, 3))
+        first = lib.parloco_strider_inverse_displacement(
+            model, double_ptr(pose_array), double_ptr(feet_array),
+            knee_signs, rotator_signs, double_ptr(joints), ffi.NULL)
+        if first == Status.OK:
+            return joints
+        # Slow path: name the argument or the leg.
         require_rigid(pose_array, "pose")
         require_finite(feet_array, "feet")
-        joints = np.empty((3, 3))
         leg_status = np.empty(3, dtype=np.intc)
         lib.parloco_strider_inverse_displacement(
-            double_ptr(geo), double_ptr(pose_array), double_ptr(feet_array),
-            int_ptr(knee_signs), int_ptr(rotator_signs), double_ptr(joints), int_ptr(leg_status))
+            model, double_ptr(pose_array), double_ptr(feet_array),
+            knee_signs, rotator_signs, double_ptr(joints), int_ptr(leg_status))
         for leg, status in enumerate(leg_status, start=1):
             if status == Status.UNREACHABLE:
                 raise UnreachableError(
@@ -226,8 +258,8 @@ def inverse_displacement(pose, feet, geometry: Geometry | None = None,
     joints = np.empty(batch.shape + (3, 3))
     status_array = np.empty(batch.shape, dtype=np.intc)
     lib.parloco_strider_inverse_displacement_batch(
-        batch.count, double_ptr(geo), batch.pointer(0), batch.stride(0),
-        batch.pointer(1), batch.stride(1), int_ptr(knee_signs), int_ptr(rotator_signs),
+        batch.count, model, batch.pointer(0), batch.stride(0),
+        batch.pointer(1), batch.stride(1), knee_signs, rotator_signs,
         double_ptr(joints), int_ptr(status_array))
     return joints, status_array
 
@@ -237,13 +269,13 @@ def leg_frames(joints, geometry: Geometry | None = None) -> np.ndarray:
 
     In the body frame; Table 1.2's chain. ``joints`` is (3, 3) as everywhere.
     """
-    geo = _geometry(geometry)
+    model = _model(geometry)
     joints_array = as_array(joints, "joints", (3, 3))
     if joints_array.ndim != 2:
         raise ValueError(f"joints must have shape (3, 3), got {joints_array.shape}")
     require_finite(joints_array, "joints")
     frames = np.empty((3, 5, 4, 4))
     for leg in range(_LEGS):
-        lib.parloco_strider_leg_frames(double_ptr(geo[leg]), double_ptr(joints_array[leg]),
-                                       double_ptr(frames[leg]))
+        lib.parloco_strider_leg_frames(model + lib.PARLOCO_STRIDER_LEG_MODEL_SIZE * leg,
+                                       double_ptr(joints_array[leg]), double_ptr(frames[leg]))
     return frames

@@ -19,7 +19,7 @@ static int failures = 0;
 
 static const double DEG = PARLOCO_PI / 180.0;
 
-static void prototype_geometry(double geometry[21])
+static void prototype_geometry(double geometry[PARLOCO_STRIDER_GEOMETRY_SIZE])
 {
     int leg;
     for (leg = 0; leg < 3; ++leg) {
@@ -27,6 +27,13 @@ static void prototype_geometry(double geometry[21])
         g[0] = 0.0935; g[1] = 0.0; g[2] = 0.0935; g[3] = 0.5; g[4] = 1.3; g[5] = 0.0;
         g[6] = 120.0 * DEG * leg;
     }
+}
+
+static void prototype_model(double model[PARLOCO_STRIDER_MODEL_SIZE])
+{
+    double geometry[PARLOCO_STRIDER_GEOMETRY_SIZE];
+    prototype_geometry(geometry);
+    CHECK(parloco_strider_model_init(geometry, model) == PARLOCO_OK, "prototype geometry rejected");
 }
 
 static void test_table_3_3(void)
@@ -39,17 +46,17 @@ static void test_table_3_3(void)
     const int knee[3] = {PARLOCO_STRIDER_KNEE_DOWN, PARLOCO_STRIDER_KNEE_DOWN, PARLOCO_STRIDER_KNEE_DOWN};
     const int rotator[3] = {PARLOCO_STRIDER_ROTATOR_NORMAL, PARLOCO_STRIDER_ROTATOR_NORMAL,
                             PARLOCO_STRIDER_ROTATOR_NORMAL};
-    double geometry[21], pose[16], joints[9], back[9];
+    double model[PARLOCO_STRIDER_MODEL_SIZE], pose[16], joints[9], back[9];
     int leg_status[3], k, status;
-    prototype_geometry(geometry);
+    prototype_model(model);
     parloco_strider_body_pose(10.0 * DEG, 5.0 * DEG, 0.0, position, pose);
-    status = parloco_strider_inverse_displacement(geometry, pose, feet, knee, rotator, joints, leg_status);
+    status = parloco_strider_inverse_displacement(model, pose, feet, knee, rotator, joints, leg_status);
     CHECK(status == PARLOCO_OK, "Table 3.3 status %s", parloco_status_name(status));
     for (k = 0; k < 9; ++k) {
         CHECK(fabs(joints[k] / DEG - table_3_3[k]) <= 0.0005 + 1e-9,
               "Table 3.3 entry %d: %.6f deg, printed %.3f", k, joints[k] / DEG, table_3_3[k]);
     }
-    status = parloco_strider_feet_from_joints(geometry, pose, joints, back);
+    status = parloco_strider_feet_from_joints(model, pose, joints, back);
     CHECK(status == PARLOCO_OK, "feet_from_joints status %d", status);
     for (k = 0; k < 9; ++k) {
         CHECK(fabs(back[k] - feet[k]) < 1e-12, "round trip foot coordinate %d off by %g", k, back[k] - feet[k]);
@@ -59,35 +66,43 @@ static void test_table_3_3(void)
 static void test_bad_inputs(void)
 {
     const double position[3] = {0.0, 0.0, 1.6};
-    double geometry[21], pose[16], joints[3], feet[3] = {0.716, 0.0, 0.0};
+    double geometry[PARLOCO_STRIDER_GEOMETRY_SIZE], model[PARLOCO_STRIDER_MODEL_SIZE], pose[16], joints[3];
+    double feet[3] = {0.716, 0.0, 0.0};
     int status;
     prototype_geometry(geometry);
+    prototype_model(model);
     parloco_strider_body_pose(0.1, 0.2, 0.3, position, pose);
 
     feet[0] = NAN;
-    status = parloco_strider_leg_inverse_displacement(geometry, pose, feet, -1, 1, joints);
+    status = parloco_strider_leg_inverse_displacement(model, 0, pose, feet, -1, 1, joints);
     CHECK(status == PARLOCO_BAD_INPUT, "NaN foot gave %d", status);
     CHECK(isnan(joints[0]), "NaN foot must give NaN joints with the status");
 
     feet[0] = 5.0;
-    status = parloco_strider_leg_inverse_displacement(geometry, pose, feet, -1, 1, joints);
+    status = parloco_strider_leg_inverse_displacement(model, 0, pose, feet, -1, 1, joints);
     CHECK(status == PARLOCO_UNREACHABLE, "foot 5 m away gave %d", status);
 
     feet[0] = 0.716;
-    status = parloco_strider_leg_inverse_displacement(geometry, pose, feet, 0, 1, joints);
+    status = parloco_strider_leg_inverse_displacement(model, 0, pose, feet, 0, 1, joints);
     CHECK(status == PARLOCO_BAD_INPUT, "knee 0 gave %d", status);
 
-    status = parloco_strider_leg_inverse_displacement(NULL, pose, feet, -1, 1, joints);
-    CHECK(status == PARLOCO_BAD_INPUT, "NULL geometry gave %d", status);
+    status = parloco_strider_leg_inverse_displacement(NULL, 0, pose, feet, -1, 1, joints);
+    CHECK(status == PARLOCO_BAD_INPUT, "NULL model gave %d", status);
+    status = parloco_strider_leg_inverse_displacement(model, 3, pose, feet, -1, 1, joints);
+    CHECK(status == PARLOCO_BAD_INPUT, "leg index 3 gave %d", status);
 
     pose[0] = 2.0; /* not a rotation */
-    status = parloco_strider_leg_inverse_displacement(geometry, pose, feet, -1, 1, joints);
+    status = parloco_strider_leg_inverse_displacement(model, 0, pose, feet, -1, 1, joints);
     CHECK(status == PARLOCO_BAD_INPUT, "non-rigid pose gave %d", status);
 
     geometry[3] = 0.0; /* zero thigh */
-    CHECK(parloco_strider_check_geometry(geometry) == PARLOCO_BAD_INPUT, "zero L3 accepted");
+    CHECK(parloco_strider_model_init(geometry, model) == PARLOCO_BAD_INPUT, "zero L3 accepted");
+    CHECK(isnan(model[0]), "a rejected geometry must leave a NaN model");
+    pose[0] = 1.0;
+    status = parloco_strider_leg_inverse_displacement(model, 0, pose, feet, -1, 1, joints);
+    CHECK(status == PARLOCO_BAD_INPUT, "invalid model gave %d", status);
     geometry[3] = INFINITY;
-    CHECK(parloco_strider_check_geometry(geometry) == PARLOCO_BAD_INPUT, "infinite L3 accepted");
+    CHECK(parloco_strider_model_init(geometry, model) == PARLOCO_BAD_INPUT, "infinite L3 accepted");
 }
 
 static void test_batch_matches_single(void)
@@ -95,20 +110,20 @@ static void test_batch_matches_single(void)
     enum { N = 8 };
     const int knee[3] = {1, -1, 1};
     const int rotator[3] = {-1, 1, 1};
-    double geometry[21], poses[16 * N], feet[9 * N], joints[9 * N], single[9];
+    double model[PARLOCO_STRIDER_MODEL_SIZE], poses[16 * N], feet[9 * N], joints[9 * N], single[9];
     int status[N], k, j;
-    prototype_geometry(geometry);
+    prototype_model(model);
     for (k = 0; k < N; ++k) {
         const double position[3] = {0.01 * k, -0.02 * k, 1.2 + 0.03 * k};
         const double q[9] = {0.1 * k, 0.6, -0.8, -0.2, 0.5 + 0.01 * k, -0.7, 0.3, 0.7, -0.9};
         parloco_strider_body_pose(0.05 * k, -0.03 * k, 0.2, position, poses + 16 * k);
-        parloco_strider_feet_from_joints(geometry, poses + 16 * k, q, feet + 9 * k);
+        parloco_strider_feet_from_joints(model, poses + 16 * k, q, feet + 9 * k);
     }
     feet[9 * 3] = NAN; /* one bad item gets its own status, the others are unaffected */
-    CHECK(parloco_strider_inverse_displacement_batch(N, geometry, poses, 16, feet, 9, knee, rotator,
+    CHECK(parloco_strider_inverse_displacement_batch(N, model, poses, 16, feet, 9, knee, rotator,
                                                      joints, status) == PARLOCO_OK, "batch call");
     for (k = 0; k < N; ++k) {
-        int single_status = parloco_strider_inverse_displacement(geometry, poses + 16 * k, feet + 9 * k,
+        int single_status = parloco_strider_inverse_displacement(model, poses + 16 * k, feet + 9 * k,
                                                                  knee, rotator, single, NULL);
         CHECK(single_status == status[k], "item %d status %d vs %d", k, status[k], single_status);
         for (j = 0; j < 9 && single_status == PARLOCO_OK; ++j) {
