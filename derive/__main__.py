@@ -24,9 +24,9 @@ def _ensure_fixed_hash_seed() -> None:
 
 def robot_modules():
     """Every robot module, in a fixed order."""
-    from derive.robots import strider
+    from derive.robots import strider, strider_jacobian
 
-    return [strider.module()]
+    return [strider.module(), strider_jacobian.module()]
 
 
 def lower_module(module, log):

@@ -212,3 +212,214 @@ int parloco_strider_feet_from_joints_batch(size_t count, const double model[34],
  */
 int parloco_strider_body_pose_batch(size_t count, const double *angles, const double *position,
                                     double *o_T_b, int *status);
+
+/* ==== parloco_strider_jacobian ==== */
+/* rows of J_x and entries of J_q: (rotator, flexure, knee) of leg 1, 2, 3 */
+#define PARLOCO_STRIDER_JACOBIAN_ROWS 9
+/* doubles of a twist [w; v] */
+#define PARLOCO_STRIDER_TWIST_SIZE 6
+/* doubles of a conditioning report: sigma_min, sigma_max, sigma_min / sigma_max, min |J_q| / (L3 + L4) */
+#define PARLOCO_STRIDER_CONDITIONING_SIZE 4
+
+/* ---- Derived closed forms (SymPy, derive/robots/strider_jacobian.py) ---- */
+
+/**
+ * The six joint screws of one leg in the body frame.
+ *
+ * screws[6*j .. 6*j+5] is $_(j+1) = [S; So], So = r x S, for j = 0 (rotator, axis z_1
+ * through the origin of frame {1i}), 1 (flexure, z_2 through r_2i), 2 (knee, z_3 = z_2
+ * through r_3i), 3, 4, 5 (the passive foot joints: x_B, y_B, z_B through the foot).
+ *
+ * Implements thesis Eqs. 4.5-4.6 (Ch. 4 numbering: $1, $2, $3 = rotator, flexure, knee).
+ * Total ops: 93.
+ *
+ * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
+ * @param[in]  joints DH joint angles (theta2, theta3, theta4) of the leg: rotator, flexure, knee [rad] (3 doubles)
+ * @param[out] screws six unit screws [S; So] in the body frame [-, m] (36 doubles)
+ */
+void parloco_strider_jacobian_leg_joint_screws(const double leg_model[11], const double joints[3], double screws[36]);
+
+
+/**
+ * Leg i's three rows of J_x (reciprocal screws) and its J_q diagonal entries.
+ *
+ * J_x_rows[6*j .. 6*j+5] = [Sor; Sr] of the reciprocal screw of joint j = 0 (rotator:
+ * through the foot along the flexure axis, Eq. 4.7), 1 (flexure: the shank line, Eq. 4.8),
+ * 2 (knee: from r_2i to the foot, Eq. 4.9); unit Sr. J_q[j] = $rj^T $j: -L3 cos th3 - L4
+ * cos(th3 + th4), L3 sin th4, -L3 L4 sin th4 / |r_4i - r_2i|. With $B the body twist
+ * relative to the ground in the body frame and q' the DH rates: J_x_rows[j] . $B = -J_q[j]
+ * q'_j.
+ *
+ * Implements thesis Eqs. 4.7-4.10 (J_q entries 2, 3 corrected to $r2i^T $2i, $r3i^T $3i).
+ * Total ops: 111.
+ *
+ * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
+ * @param[in]  joints DH joint angles (theta2, theta3, theta4) of the leg: rotator, flexure, knee [rad] (3 doubles)
+ * @param[out] J_x_rows three rows [Sor; Sr] of J_x [m, -] (18 doubles)
+ * @param[out] J_q three diagonal entries of J_q [m] (3 doubles)
+ */
+void parloco_strider_jacobian_leg_rows(const double leg_model[11], const double joints[3], double J_x_rows[18], double J_q[3]);
+
+
+/**
+ * Body twist in body-frame components to global-frame components.
+ *
+ * G_w = R B_w, G_v = R B_v with R = o_T_b[:3, :3]: the same angular velocity and the same
+ * velocity of the body origin, in the other frame's components.
+ *
+ * Implements thesis Eq. 4.11 with B_p_n = 0 (the body origin is the instantaneous reference point).
+ * Total ops: 30.
+ *
+ * @param[in]  o_T_b o_T_b, the body pose in the global frame, 4x4 row-major (last row 0 0 0 1) [m] (16 doubles)
+ * @param[in]  twist body-frame twist [w; v]: angular velocity [rad/s] and velocity of the body origin [m/s] (6 doubles)
+ * @param[out] global_twist global-frame twist [w; v]: angular velocity [rad/s] and velocity of the body origin [m/s] (6 doubles)
+ */
+void parloco_strider_twist_to_global(const double o_T_b[16], const double twist[6], double global_twist[6]);
+
+
+/**
+ * Body twist in global-frame components to body-frame components.
+ *
+ * B_w = R^T G_w, B_v = R^T G_v with R = o_T_b[:3, :3] (the inverse of Eq. 4.11).
+ *
+ * Implements thesis Eq. 4.11 with B_p_n = 0 (the body origin is the instantaneous reference point).
+ * Total ops: 30.
+ *
+ * @param[in]  o_T_b o_T_b, the body pose in the global frame, 4x4 row-major (last row 0 0 0 1) [m] (16 doubles)
+ * @param[in]  twist global-frame twist [w; v]: angular velocity [rad/s] and velocity of the body origin [m/s] (6 doubles)
+ * @param[out] body_twist body-frame twist [w; v]: angular velocity [rad/s] and velocity of the body origin [m/s] (6 doubles)
+ */
+void parloco_strider_twist_to_body(const double o_T_b[16], const double twist[6], double body_twist[6]);
+
+
+/* ---- Runtime entry points (templates/strider_jacobian_api.h.jinja) ---- */
+/*
+ * Conventions of every function below (thesis Ch. 4-5; see parloco_strider.h for the model):
+ * - joints[9]: row i = (theta2i, theta3i, theta4i), the DH angles of leg i (rotator, flexure,
+ *   knee) [rad]; the rows of J_x and the entries of J_q, q' and active[] follow the same order.
+ * - a twist is [w; v]: the angular velocity of the body relative to the ground [rad/s] and the
+ *   velocity of the body origin [m/s]. In the body frame ($B of Eq. 4.10) by default; when a
+ *   pose o_T_b is passed, in global-frame components (Eq. 4.11 with B_p_n = 0).
+ * - sign: J_x $B = -J_q q' (q' = DH angle rates; the printed "+" of Eq. 4.10 is for rates
+ *   measured from the ground to the body).
+ * - active[9]: 1 for an actuated joint, 0 for a passive one (same order as joints).
+ */
+
+/**
+ * The screw-based Jacobians of the whole robot (Eq. 4.10): J_x, 9x6 row-major, row 3 i + j =
+ * [Sor; Sr] of the reciprocal screw of joint j (0 rotator, 1 flexure, 2 knee) of leg i, and
+ * the diagonal J_q[9].
+ *
+ * @param[in]  model  from parloco_strider_model_init
+ * @param[in]  joints row i = (theta2i, theta3i, theta4i) [rad] (9 doubles)
+ * @param[out] J_x    9x6 row-major [m, -] (54 doubles); NaN on PARLOCO_BAD_INPUT
+ * @param[out] J_q    9 diagonal entries [m]; NaN on PARLOCO_BAD_INPUT
+ * @return PARLOCO_OK; PARLOCO_SINGULAR when a leg's foot is at its flexure joint (L3 = L4,
+ *         theta4 = pi: Eq. 4.9's direction is undefined and that leg's knee row is NaN);
+ *         PARLOCO_BAD_INPUT for NaN/inf joints, an invalid model or NULL pointers.
+ */
+int parloco_strider_jacobians(const double model[34], const double joints[9], double J_x[54],
+                              double J_q[9]);
+
+/**
+ * Batched parloco_strider_jacobians: item k reads joints + k * joints_stride (0 broadcasts),
+ * writes J_x + 54 k, J_q + 9 k and status[k].
+ * @return PARLOCO_BAD_INPUT for NULL pointers or an invalid model, else PARLOCO_OK.
+ */
+int parloco_strider_jacobians_batch(size_t count, const double model[34], const double *joints,
+                                    size_t joints_stride, double *J_x, double *J_q, int *status);
+
+/**
+ * Per-configuration conditioning check for a controller: the singular values of the active
+ * rows of J_x (one-sided Jacobi SVD, to a few ulps) and the smallest J_q entry.
+ *
+ * The rows mix unit directions and moments in metres about the body origin, so sigma depends
+ * on the length unit; the ratio sigma_min / sigma_max is the inverse condition number.
+ * All nine J_q entries are checked, active or not: a vanishing one means the leg itself is
+ * singular (Eqs. 5.1-5.2) and the body cannot move along that reciprocal screw whatever is
+ * actuated.
+ *
+ * @param[in]  model     from parloco_strider_model_init
+ * @param[in]  joints    (9 doubles) [rad]
+ * @param[in]  active    1 = actuated, 0 = passive, in joint order (9 ints); at least 6 active
+ * @param[in]  tolerance relative threshold, e.g. PARLOCO_STRIDER_RANK_TOLERANCE for exact
+ *                       singularities or a larger margin (1e-3) to stay clear of them
+ * @param[out] report    (sigma_min, sigma_max, sigma_min / sigma_max, min_k |J_q[k]| / (L3 + L4)
+ *                       of its leg) (PARLOCO_STRIDER_CONDITIONING_SIZE doubles); NaN on BAD_INPUT
+ * @return PARLOCO_OK; PARLOCO_SINGULAR when sigma_min <= tolerance * sigma_max (forward
+ *         singularity of the active joints) or a |J_q| / (L3 + L4) <= tolerance (inverse
+ *         singularity); PARLOCO_BAD_INPUT for fewer than 6 active joints, entries of active
+ *         other than 0/1, a negative or NaN tolerance, NaN joints, an invalid model or NULL.
+ */
+int parloco_strider_jacobian_conditioning(const double model[34], const double joints[9],
+                                          const int active[9], double tolerance,
+                                          double report[4]);
+
+/** Batched conditioning check: item k reads joints + k * joints_stride, writes report + 4 k
+ *  and status[k]. @return PARLOCO_BAD_INPUT for NULL pointers, an invalid model, mask or
+ *  tolerance, else PARLOCO_OK. */
+int parloco_strider_jacobian_conditioning_batch(size_t count, const double model[34],
+                                                const double *joints, size_t joints_stride,
+                                                const int active[9], double tolerance,
+                                                double *report, int *status);
+
+/**
+ * Inverse instantaneous kinematics: the nine DH joint rates that produce a body twist,
+ * q'_k = -(J_x[k] . $B) / J_q[k], and optionally the passive foot rates.
+ *
+ * @param[in]  model      from parloco_strider_model_init
+ * @param[in]  joints     (9 doubles) [rad]
+ * @param[in]  twist      [w; v] (6 doubles): body-frame $B when o_T_b is NULL, else global
+ * @param[in]  o_T_b      NULL, or the body pose (4x4 row-major, rigid) to read the twist in
+ *                        global-frame components (Eq. 4.11)
+ * @param[out] rates      row i = (theta2i', theta3i', theta4i') [rad/s] (9 doubles)
+ * @param[out] foot_rates NULL, or row i = the angular velocity of shank i relative to the
+ *                        ground [rad/s], i.e. the rates of the passive foot screws $4i, $5i,
+ *                        $6i, in the frame of the twist (9 doubles)
+ * @return PARLOCO_OK; PARLOCO_SINGULAR when a |J_q[k]| <= PARLOCO_STRIDER_RANK_TOLERANCE
+ *         (L3 + L4) (inverse singularity: that rate, and that leg's foot rates, are NaN, the
+ *         others valid); PARLOCO_BAD_INPUT for NaN/inf, a non-rigid pose, an invalid model.
+ */
+int parloco_strider_joint_rates(const double model[34], const double joints[9], const double twist[6],
+                                const double *o_T_b, double rates[9], double *foot_rates);
+
+/** Batched parloco_strider_joint_rates: item k reads joints + k * joints_stride, twist + k *
+ *  twist_stride and (when o_T_b is not NULL) o_T_b + k * pose_stride; writes rates + 9 k,
+ *  foot_rates + 9 k (when not NULL) and status[k].
+ *  @return PARLOCO_BAD_INPUT for NULL pointers or an invalid model, else PARLOCO_OK. */
+int parloco_strider_joint_rates_batch(size_t count, const double model[34], const double *joints,
+                                      size_t joints_stride, const double *twist, size_t twist_stride,
+                                      const double *o_T_b, size_t pose_stride, double *rates,
+                                      double *foot_rates, int *status);
+
+/**
+ * Forward instantaneous kinematics: the body twist from at least six active joint rates,
+ * J_x[A] $B = -J_q[A] q'[A] solved by least squares (SVD) when more than six are active.
+ *
+ * @param[in]  model       from parloco_strider_model_init
+ * @param[in]  joints      (9 doubles) [rad]
+ * @param[in]  active      1 = rate known (actuated), 0 = ignored, in joint order (9 ints)
+ * @param[in]  joint_rates (9 doubles) [rad/s]; entries of inactive joints are not read
+ * @param[in]  o_T_b       NULL for the body-frame twist, or the body pose for global
+ *                         components (Eq. 4.11)
+ * @param[out] twist       [w; v] (6 doubles); NaN unless PARLOCO_OK
+ * @param[out] residual    NULL, or the consistency residual |J_x[A] $B + J_q[A] q'[A]|_2 [m/s]:
+ *                         0 up to rounding for six rates, the disagreement of redundant ones
+ * @return PARLOCO_OK; PARLOCO_SINGULAR when the active rows have rank < 6 (sigma_min <=
+ *         PARLOCO_STRIDER_RANK_TOLERANCE sigma_max: a forward singularity, the twist is not
+ *         determined); PARLOCO_BAD_INPUT for fewer than 6 active joints, NaN/inf, a
+ *         non-rigid pose, an invalid model or mask.
+ */
+int parloco_strider_body_twist(const double model[34], const double joints[9], const int active[9],
+                               const double joint_rates[9], const double *o_T_b, double twist[6],
+                               double *residual);
+
+/** Batched parloco_strider_body_twist (strides as in parloco_strider_joint_rates_batch, the
+ *  rates read at joint_rates + k * rates_stride); writes twist + 6 k, residual[k] (when not
+ *  NULL) and status[k]. @return PARLOCO_BAD_INPUT for NULL pointers, an invalid model or
+ *  mask, else PARLOCO_OK. */
+int parloco_strider_body_twist_batch(size_t count, const double model[34], const double *joints,
+                                     size_t joints_stride, const int active[9],
+                                     const double *joint_rates, size_t rates_stride,
+                                     const double *o_T_b, size_t pose_stride, double *twist,
+                                     double *residual, int *status);

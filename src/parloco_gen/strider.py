@@ -34,6 +34,18 @@ __all__ = [
     "leg_frames",
     "KNEE_BRANCHES",
     "ROTATOR_BRANCHES",
+    # instantaneous kinematics and singularities (Ch. 4-5), from _strider_jacobian
+    "Conditioning",
+    "ScrewAxis",
+    "SingularJacobianError",
+    "SingularityReport",
+    "active_mask",
+    "body_twist",
+    "conditioning",
+    "jacobians",
+    "joint_rates",
+    "mobility",
+    "singularity",
 ]
 
 PerLeg = Union[float, Sequence[float]]
@@ -279,3 +291,6 @@ def leg_frames(joints, geometry: Geometry | None = None) -> np.ndarray:
         lib.parloco_strider_leg_frames(model + lib.PARLOCO_STRIDER_LEG_MODEL_SIZE * leg,
                                        double_ptr(joints_array[leg]), double_ptr(frames[leg]))
     return frames
+
+
+from ._strider_jacobian import *  # noqa: E402,F401,F403  (Ch. 4-5: jacobians, singularity, ...)

@@ -1,0 +1,614 @@
+"""STriDER instantaneous kinematics and singularities (thesis Ch. 4-5), re-exported by
+:mod:`parloco_gen.strider`.
+
+Conventions (thesis Eqs. 4.3-4.11; signs and errata in ../shared/THESIS_NOTES.md):
+
+- ``joints`` is (3, 3) as everywhere: row i = (theta2i, theta3i, theta4i), the DH angles of the
+  rotator, flexure and knee of leg i. Joint rates use the same layout.
+- A *twist* is ``[w; v]`` (6,): the angular velocity of the body **relative to the ground**
+  and the velocity of the body origin. ``frame="body"`` (default) gives body-frame components
+  (the thesis's $B); ``frame="global"`` gives global-frame components of the same two vectors
+  (Eq. 4.11 with B_p_n = 0) and needs ``pose`` (o_T_b).
+- ``jacobians`` returns J_x (9, 6) and the diagonal J_q (9,), rows ordered (rotator, flexure,
+  knee) of leg 1, then 2, then 3; row k of J_x is the reciprocal screw ``[Sor; Sr]`` of joint k
+  (Eqs. 4.7-4.10), and **J_x $B = -J_q q'** for the DH angle rates q' (the printed "+" of
+  Eq. 4.10 is for rates measured from the ground to the body).
+- ``active`` names the actuated joints, either as a (3, 3) boolean mask laid out like
+  ``joints`` (row = leg, columns = rotator, flexure, knee) or as ``(leg, joint)`` pairs with
+  leg 1-3 and joint 2 (rotator, theta2i), 3 (flexure, theta3i) or 4 (knee, theta4i) — the
+  thesis's theta_{joint, leg} numbering. E.g. 2-2-2 flexure-and-knee actuation is
+  ``[(1, 3), (1, 4), (2, 3), (2, 4), (3, 3), (3, 4)]``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from itertools import combinations
+from typing import Optional, Sequence
+
+import numpy as np
+
+from . import _line_geometry as lg
+from ._arrays import Batch, as_array, double_ptr, int_ptr, require_finite, require_rigid
+from ._core import ffi, lib
+from ._errors import Status
+from .strider import Geometry, _DEFAULT_GEOMETRY, _model, leg_frames
+
+__all__ = [
+    "JOINT_NAMES",
+    "RANK_TOLERANCE",
+    "Conditioning",
+    "ScrewAxis",
+    "SingularJacobianError",
+    "SingularityReport",
+    "active_mask",
+    "body_twist",
+    "conditioning",
+    "jacobians",
+    "joint_rates",
+    "mobility",
+    "singularity",
+]
+
+#: Default relative tolerance, PARLOCO_STRIDER_RANK_TOLERANCE in parloco_strider_jacobian.h:
+#: a singular value counts as zero when sigma <= RANK_TOLERANCE * sigma_max, a J_q entry when
+#: |J_q| <= RANK_TOLERANCE * (L3 + L4).
+RANK_TOLERANCE = 1e-9
+#: Geometric predicates (a point on a line or plane, two lines meeting) of the variety
+#: classification compare lengths with GEOMETRY_FACTOR * tolerance * (robot size).
+GEOMETRY_FACTOR = 1e3
+#: Joint numbers of ``(leg, joint)`` pairs (thesis theta_{joint, leg}) and their names.
+JOINT_NAMES = {2: "rotator", 3: "flexure", 4: "knee"}
+_FRAMES = ("body", "global")
+
+
+class SingularJacobianError(ValueError):
+    """The configuration is singular for the requested instantaneous kinematics.
+
+    ``.kind`` is ``"inverse"`` (a J_q entry vanishes, Eqs. 5.1-5.2: ``.joints`` lists the
+    ``(leg, joint)`` pairs whose rates are undetermined) or ``"forward"`` (the active rows of
+    J_x have rank < 6: the twist is not determined; see :func:`singularity`).
+    """
+
+    def __init__(self, message: str, kind: str, joints: Sequence[tuple[int, int]] = ()):
+        super().__init__(message)
+        self.kind = kind
+        self.joints = list(joints)
+
+
+# ---------------------------------------------------------------------------------------
+# Input helpers
+# ---------------------------------------------------------------------------------------
+
+def _pairs_from_mask(mask: np.ndarray) -> list[tuple[int, int]]:
+    return [(k // 3 + 1, k % 3 + 2) for k in range(9) if mask[k]]
+
+
+def active_mask(active, minimum: int = 6) -> np.ndarray:
+    """``active`` as the (9,) int mask the C functions take (row order of J_x).
+
+    Accepts a (3, 3) boolean (or 0/1) mask or a sequence of ``(leg, joint)`` pairs (leg 1-3,
+    joint 2-4). Raises ValueError naming the problem; at least ``minimum`` joints must be active.
+    """
+    if isinstance(active, str):
+        raise ValueError("active must be a (3, 3) mask or (leg, joint) pairs, not a string")
+    try:
+        array = np.asarray(active)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"active must be a (3, 3) mask or (leg, joint) pairs: {exc}") from None
+    if array.shape == (3, 3):
+        if array.dtype != bool and not np.all(np.isin(array, (0, 1))):
+            raise ValueError("a (3, 3) active mask must hold booleans or 0/1 (row = leg, columns = "
+                             f"rotator, flexure, knee); got {array.tolist()} — (leg, joint) "
+                             "pairs have two entries each")
+        mask = array.astype(bool).ravel()
+    elif array.ndim == 2 and array.shape[1] == 2 or array.size == 0:
+        pairs = [tuple(int(x) for x in pair) for pair in array.reshape(-1, 2)]
+        if not np.all(array.reshape(-1, 2) == np.asarray(pairs, dtype=float).reshape(-1, 2)):
+            raise ValueError(f"active (leg, joint) pairs must be integers, got {array.tolist()}")
+        mask = np.zeros(9, dtype=bool)
+        for leg, joint in pairs:
+            if leg not in (1, 2, 3) or joint not in JOINT_NAMES:
+                raise ValueError(f"active pair {(leg, joint)}: leg must be 1-3 and joint 2 "
+                                 "(rotator), 3 (flexure) or 4 (knee)")
+            if mask[3 * (leg - 1) + joint - 2]:
+                raise ValueError(f"active pair {(leg, joint)} is listed twice")
+            mask[3 * (leg - 1) + joint - 2] = True
+    else:
+        raise ValueError("active must be a (3, 3) boolean mask or a sequence of (leg, joint) "
+                         f"pairs, got shape {array.shape}")
+    if int(mask.sum()) < minimum:
+        raise ValueError(f"at least {minimum} active joints are needed to determine the body "
+                         f"twist (6 DOF), got {int(mask.sum())}: {_pairs_from_mask(mask)}")
+    return np.ascontiguousarray(mask.astype(np.intc))
+
+
+def _frame_pose(frame: str, pose):
+    if frame not in _FRAMES:
+        raise ValueError(f"frame must be 'body' or 'global', got {frame!r}")
+    if frame == "body":
+        return None
+    if pose is None:
+        raise ValueError("frame='global' needs pose (o_T_b) to map the twist (Eq. 4.11)")
+    return as_array(pose, "pose", (4, 4))
+
+
+def _single_joints(joints) -> np.ndarray:
+    array = as_array(joints, "joints", (3, 3))
+    if array.ndim != 2:
+        raise ValueError(f"joints must have shape (3, 3), got {array.shape}")
+    return array
+
+
+def _inverse_singular(J_q: np.ndarray, geometry: Geometry | None, tolerance: float):
+    """(leg, joint) pairs whose J_q entry vanishes relative to L3 + L4 of the leg."""
+    table = (geometry or _DEFAULT_GEOMETRY).per_leg()
+    scale = np.repeat(table[:, 3] + table[:, 4], 3)
+    return [(k // 3 + 1, k % 3 + 2) for k in range(9)
+            if not abs(J_q[k]) > tolerance * scale[k]]
+
+
+# ---------------------------------------------------------------------------------------
+# Jacobians, joint rates, body twist, conditioning
+# ---------------------------------------------------------------------------------------
+
+def jacobians(joints, geometry: Geometry | None = None):
+    """Screw-based Jacobians (Eq. 4.10): ``(J_x (9, 6), J_q (9,))`` in the body frame.
+
+    Row k = 3 (i - 1) + j of J_x is the reciprocal screw ``[Sor; Sr]`` of joint j (0 rotator,
+    1 flexure, 2 knee) of leg i (Eqs. 4.7-4.9, unit Sr, moments about the body origin [m]);
+    J_q holds -L3 cos th3 - L4 cos(th3 + th4), L3 sin th4 and -L3 L4 sin th4 / |r4 - r2| per
+    leg. They satisfy ``J_x @ twist == -J_q * rates`` for the body twist relative to the ground
+    (body frame) and the DH joint rates, both flattened leg-major.
+
+    Batched: joints (N, 3, 3) gives ``(J_x (N, 9, 6), J_q (N, 9), status (N,))``.
+    Raises ValueError for NaN/inf or a wrong shape, :class:`SingularJacobianError` when a foot
+    sits on its flexure joint (L3 = L4, theta4 = pi), where Eq. 4.9's direction is undefined.
+    """
+    model = _model(geometry)
+    joints_array = as_array(joints, "joints", (3, 3))
+    if joints_array.ndim == 2:
+        J_x, J_q = np.empty((9, 6)), np.empty(9)
+        status = lib.parloco_strider_jacobians(model, double_ptr(joints_array), double_ptr(J_x),
+                                               double_ptr(J_q))
+        if status != Status.OK:
+            require_finite(joints_array, "joints")
+            if status == Status.SINGULAR:
+                legs = [k // 3 + 1 for k in range(9) if not np.all(np.isfinite(J_x[k]))]
+                raise SingularJacobianError(
+                    f"leg(s) {sorted(set(legs))}: the foot is at the flexure joint (L3 = L4, "
+                    "theta4 = pi); the knee's reciprocal screw (Eq. 4.9) is undefined",
+                    "inverse", [(leg, 4) for leg in sorted(set(legs))])
+            raise ValueError(f"jacobians: invalid input ({Status(status).name})")
+        return J_x, J_q
+    batch = Batch([(joints_array, 2)])
+    J_x = np.empty(batch.shape + (9, 6))
+    J_q = np.empty(batch.shape + (9,))
+    status_array = np.empty(batch.shape, dtype=np.intc)
+    lib.parloco_strider_jacobians_batch(batch.count, model, batch.pointer(0), batch.stride(0),
+                                        double_ptr(J_x), double_ptr(J_q), int_ptr(status_array))
+    return J_x, J_q, status_array
+
+
+def joint_rates(twist, joints, geometry: Geometry | None = None, frame: str = "body", pose=None,
+                passive: bool = False):
+    """Inverse instantaneous kinematics: DH joint rates (3, 3) producing a body twist.
+
+    ``twist`` is ``[w; v]`` of the body relative to the ground, in body-frame components
+    (``frame="body"``) or global ones (``frame="global"``, with ``pose`` = o_T_b; Eq. 4.11).
+    Each rate is ``-(J_x[k] @ twist_B) / J_q[k]``; all nine are returned, whether actuated or
+    not. With ``passive=True`` the result is ``(rates, foot_rates)``, foot_rates (3, 3) row i =
+    the angular velocity of shank i relative to the ground [rad/s], i.e. the rates of the
+    passive foot screws $4i, $5i, $6i (axes x, y, z of the twist's frame through the foot).
+
+    Raises :class:`SingularJacobianError` (kind "inverse") when a J_q entry vanishes
+    (Eqs. 5.1-5.2): the rate of that joint is undetermined or unbounded.
+    Batched (leading dims on twist, joints or pose): ``(rates, [foot_rates,] status)`` with
+    NaN for the rates of singular joints and status SINGULAR.
+    """
+    model = _model(geometry)
+    pose_array = _frame_pose(frame, pose)
+    twist_array = as_array(twist, "twist", (6,))
+    joints_array = as_array(joints, "joints", (3, 3))
+    single = twist_array.ndim == 1 and joints_array.ndim == 2 and (
+        pose_array is None or pose_array.ndim == 2)
+    if single:
+        rates = np.empty((3, 3))
+        foot = np.empty((3, 3)) if passive else None
+        status = lib.parloco_strider_joint_rates(
+            model, double_ptr(joints_array), double_ptr(twist_array),
+            ffi.NULL if pose_array is None else double_ptr(pose_array), double_ptr(rates),
+            ffi.NULL if foot is None else double_ptr(foot))
+        if status != Status.OK:
+            require_finite(twist_array, "twist")
+            require_finite(joints_array, "joints")
+            if pose_array is not None:
+                require_rigid(pose_array, "pose")
+            if status == Status.SINGULAR:
+                singular = [(k // 3 + 1, k % 3 + 2) for k in range(9)
+                            if np.isnan(rates.ravel()[k])]
+                raise SingularJacobianError(
+                    f"inverse singularity (Eqs. 5.1-5.2): J_q vanishes for (leg, joint) "
+                    f"{singular}; their rates are undetermined or unbounded "
+                    f"(see strider.singularity)", "inverse", singular)
+            raise ValueError(f"joint_rates: invalid input ({Status(status).name})")
+        return (rates, foot) if passive else rates
+    items = [(twist_array, 1), (joints_array, 2)] + ([] if pose_array is None else [(pose_array, 2)])
+    batch = Batch(items)
+    rates = np.empty(batch.shape + (3, 3))
+    foot = np.empty(batch.shape + (3, 3)) if passive else None
+    status_array = np.empty(batch.shape, dtype=np.intc)
+    lib.parloco_strider_joint_rates_batch(
+        batch.count, model, batch.pointer(1), batch.stride(1), batch.pointer(0), batch.stride(0),
+        ffi.NULL if pose_array is None else batch.pointer(2),
+        0 if pose_array is None else batch.stride(2), double_ptr(rates),
+        ffi.NULL if foot is None else double_ptr(foot), int_ptr(status_array))
+    return (rates, foot, status_array) if passive else (rates, status_array)
+
+
+def body_twist(joint_rates, active, joints, geometry: Geometry | None = None,
+               frame: str = "body", pose=None):
+    """Forward instantaneous kinematics: ``(twist (6,), residual)`` from active joint rates.
+
+    ``joint_rates`` (3, 3) like ``joints`` [rad/s]; only the ``active`` entries are read (the
+    others may be NaN). Solves ``J_x[A] twist = -J_q[A] rates[A]`` — exactly for six active
+    joints, by least squares (SVD) for seven to nine — and returns the body twist relative to
+    the ground (``frame`` and ``pose`` as in :func:`joint_rates`) and the consistency residual
+    ``|J_x[A] twist + J_q[A] rates[A]|`` [m/s] (0 up to rounding for six joints; for redundant
+    rates it measures their disagreement).
+
+    Raises ValueError for fewer than six active joints or NaN inputs, and
+    :class:`SingularJacobianError` (kind "forward") when the active rows of J_x have rank < 6.
+    Batched (leading dims on joint_rates, joints or pose): ``(twist, residual, status)``.
+    """
+    model = _model(geometry)
+    mask = active_mask(active)
+    pose_array = _frame_pose(frame, pose)
+    rates_array = as_array(joint_rates, "joint_rates", (3, 3))
+    joints_array = as_array(joints, "joints", (3, 3))
+    single = rates_array.ndim == 2 and joints_array.ndim == 2 and (
+        pose_array is None or pose_array.ndim == 2)
+    if single:
+        twist = np.empty(6)
+        residual = ffi.new("double *")
+        status = lib.parloco_strider_body_twist(
+            model, double_ptr(joints_array), int_ptr(mask), double_ptr(rates_array),
+            ffi.NULL if pose_array is None else double_ptr(pose_array), double_ptr(twist), residual)
+        if status != Status.OK:
+            require_finite(joints_array, "joints")
+            require_finite(rates_array.ravel()[mask.astype(bool)], "joint_rates (active entries)")
+            if pose_array is not None:
+                require_rigid(pose_array, "pose")
+            if status == Status.SINGULAR:
+                raise SingularJacobianError(
+                    f"forward singularity: the active joints {_pairs_from_mask(mask)} leave the "
+                    "body twist undetermined (rank of J_x[active] < 6; strider.singularity tells "
+                    "which variety and which extra joints fix it)", "forward")
+            raise ValueError(f"body_twist: invalid input ({Status(status).name})")
+        return twist, float(residual[0])
+    items = [(rates_array, 2), (joints_array, 2)] + ([] if pose_array is None else [(pose_array, 2)])
+    batch = Batch(items)
+    twist = np.empty(batch.shape + (6,))
+    residual = np.empty(batch.shape)
+    status_array = np.empty(batch.shape, dtype=np.intc)
+    lib.parloco_strider_body_twist_batch(
+        batch.count, model, batch.pointer(1), batch.stride(1), int_ptr(mask), batch.pointer(0),
+        batch.stride(0), ffi.NULL if pose_array is None else batch.pointer(2),
+        0 if pose_array is None else batch.stride(2), double_ptr(twist), double_ptr(residual),
+        int_ptr(status_array))
+    return twist, residual, status_array
+
+
+@dataclass(frozen=True)
+class Conditioning:
+    """Result of :func:`conditioning` (arrays with the batch shape when batched).
+
+    sigma_min, sigma_max: extreme singular values of the active rows of J_x (moments in m
+    about the body origin); inverse_condition = sigma_min / sigma_max; jq_min = the smallest
+    |J_q| / (L3 + L4) over all nine joints; status: OK, or SINGULAR when inverse_condition or
+    jq_min <= the tolerance (an int array per item when batched).
+    """
+
+    sigma_min: float | np.ndarray
+    sigma_max: float | np.ndarray
+    inverse_condition: float | np.ndarray
+    jq_min: float | np.ndarray
+    status: Status | np.ndarray
+
+
+def conditioning(joints, active, geometry: Geometry | None = None,
+                 tolerance: float = RANK_TOLERANCE) -> Conditioning:
+    """The controller's per-configuration check (parloco_strider_jacobian_conditioning in C).
+
+    ``tolerance`` is relative: RANK_TOLERANCE flags exact singularities; a controller keeping
+    clear of them would use a margin such as 1e-3. Batched over joints (N, 3, 3).
+    """
+    model = _model(geometry)
+    mask = active_mask(active)
+    joints_array = as_array(joints, "joints", (3, 3))
+    if not (isinstance(tolerance, (int, float)) and tolerance >= 0 and math.isfinite(tolerance)):
+        raise ValueError(f"tolerance must be a finite number >= 0, got {tolerance!r}")
+    if joints_array.ndim == 2:
+        report = np.empty(4)
+        status = lib.parloco_strider_jacobian_conditioning(
+            model, double_ptr(joints_array), int_ptr(mask), float(tolerance), double_ptr(report))
+        if status == Status.BAD_INPUT:
+            require_finite(joints_array, "joints")
+            raise ValueError("conditioning: invalid input")
+        if status != Status.OK and not np.all(np.isfinite(report)):
+            jacobians(joints_array, geometry)  # raises the precise SingularJacobianError
+        return Conditioning(*(float(x) for x in report), Status(status))
+    batch = Batch([(joints_array, 2)])
+    report = np.empty(batch.shape + (4,))
+    status_array = np.empty(batch.shape, dtype=np.intc)
+    lib.parloco_strider_jacobian_conditioning_batch(
+        batch.count, model, batch.pointer(0), batch.stride(0), int_ptr(mask), float(tolerance),
+        double_ptr(report), int_ptr(status_array))
+    return Conditioning(report[..., 0], report[..., 1], report[..., 2], report[..., 3],
+                        status_array)
+
+
+def mobility(legs: int = 3) -> int:
+    """Grübler-Kutzbach mobility of the triple stance (Sec. 2.1): F = 6 (n - j - 1) + sum f_i.
+
+    n = ground + body + three links per leg (11 for three legs), j = three revolutes and one
+    spherical foot per leg (12), sum f_i = 1 per revolute + 3 per spherical (18): F = 6.
+    """
+    links = 2 + 3 * legs
+    freedoms = [1] * (3 * legs) + [3] * legs
+    return 6 * (links - len(freedoms) - 1) + sum(freedoms)
+
+
+# ---------------------------------------------------------------------------------------
+# Singularity analysis (Ch. 5)
+# ---------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class ScrewAxis:
+    """The axis of a free twist [w; v] (body frame): a point on it closest to the body origin
+    [m] (None for a pure translation), the unit direction, and the pitch |v_par| / |w| [m/rad]
+    (0 for a pure rotation, inf for a translation)."""
+
+    point: Optional[np.ndarray]
+    direction: np.ndarray
+    pitch: float
+
+
+@dataclass(frozen=True)
+class SingularityReport:
+    """What :func:`singularity` finds (all geometry in the body frame).
+
+    - ``active``: the actuated joints as (leg, joint) pairs.
+    - ``inverse``: ``(leg, kind)`` per inverse-singular leg (empty when none), kind
+      ``"rotator_axis"`` (Eq. 5.1: the rotator axis passes through the foot), ``"knee_straight"``
+      or ``"knee_folded"`` (Eq. 5.2: theta4 = 0 or pi).
+    - ``rank``: rank of the active reciprocal screws, the order of their line variety
+      (singular values > tolerance * sigma_max); 6 means no forward singularity.
+    - ``variety``: at rank < 6 the Merlet type (thesis Sec. 5.3 Case) of the smallest dependent
+      subset of the active reciprocal screws, ``circuit`` (its (leg, joint) pairs): "1", "2b",
+      "3a"-"3d", "4a"-"4d", "5a", "5b"; None at rank 6. ``circuits`` lists every smallest one.
+    - ``free_twists``: (6 - rank, 6) orthonormal basis of the twists [w; v] the locked active
+      joints cannot resist (J_x[active] @ t = 0); ``screw_axes`` their axes.
+    - ``fix``: the fewest extra joints (first in (leg, joint) order) whose actuation restores
+      rank 6; ``[]`` when the rank is already 6, None when even 3-3-3 actuation leaves it < 6.
+    - ``singular_values`` (descending) of J_x[active], and ``evidence``: the thesis's vector
+      conditions (Sec. 5.3) evaluated for the circuit, as text.
+    """
+
+    active: tuple[tuple[int, int], ...]
+    inverse: list[tuple[int, str]]
+    rank: int
+    variety: Optional[str]
+    circuit: tuple[tuple[int, int], ...]
+    circuits: list[tuple[tuple[tuple[int, int], ...], str]]
+    free_twists: np.ndarray
+    screw_axes: list[ScrewAxis]
+    fix: Optional[list[tuple[int, int]]]
+    singular_values: np.ndarray
+    evidence: list[str] = field(default_factory=list)
+
+    @property
+    def singular(self) -> bool:
+        """True for an inverse or a forward singularity."""
+        return bool(self.inverse) or self.rank < 6
+
+    def __str__(self) -> str:
+        lines = [f"active joints {list(self.active)}: rank {self.rank} of 6"]
+        if self.inverse:
+            lines.append("inverse singular legs: " + ", ".join(f"leg {l} ({k})" for l, k in self.inverse))
+        if self.variety is not None:
+            lines.append(f"variety {self.variety} (Case {self.variety}), dependent screws "
+                         f"{list(self.circuit)}")
+        for axis in self.screw_axes:
+            where = "at infinity" if axis.point is None else f"through {np.round(axis.point, 4).tolist()}"
+            lines.append(f"free twist: axis {np.round(axis.direction, 4).tolist()} {where}, "
+                         f"pitch {axis.pitch:.3g}")
+        if self.fix == []:
+            lines.append("no forward singularity")
+        elif self.fix is None:
+            lines.append("even 3-3-3 actuation does not restore rank 6")
+        else:
+            lines.append(f"actuate {self.fix} to restore rank 6")
+        lines.extend(self.evidence)
+        return "\n".join(lines)
+
+
+def _normalised_twists(basis: np.ndarray) -> np.ndarray:
+    out = []
+    for twist in basis:
+        twist = twist / np.linalg.norm(twist)
+        biggest = int(np.argmax(np.abs(twist)))
+        out.append(twist if twist[biggest] > 0 else -twist)
+    return np.array(out).reshape(-1, 6)
+
+
+def _screw_axis(twist: np.ndarray, scale: float, tolerance: float) -> ScrewAxis:
+    omega, velocity = twist[:3], twist[3:]
+    pitch = lg.twist_pitch(twist, scale, tolerance)
+    if not math.isfinite(pitch):
+        return ScrewAxis(None, velocity / np.linalg.norm(velocity), math.inf)
+    return ScrewAxis(np.cross(omega, velocity) / (omega @ omega), omega / np.linalg.norm(omega),
+                     pitch)
+
+
+def _fix(J_x: np.ndarray, mask: np.ndarray, tolerance: float):
+    if lg.rank(J_x[mask.astype(bool)], tolerance) == 6:
+        return []
+    passive = [k for k in range(9) if not mask[k]]
+    for size in range(1, len(passive) + 1):
+        for extra in combinations(passive, size):
+            rows = mask.astype(bool).copy()
+            rows[list(extra)] = True
+            if lg.rank(J_x[rows], tolerance) == 6:
+                return [(k // 3 + 1, k % 3 + 2) for k in extra]
+    return None
+
+
+def singularity(joints, active, geometry: Geometry | None = None,
+                tolerance: float = RANK_TOLERANCE) -> SingularityReport:
+    """Inverse and forward singularities of a configuration and how to eliminate them (Ch. 5).
+
+    ``active``: (3, 3) mask or (leg, joint) pairs, at least six. ``tolerance`` is relative: the
+    rank counts singular values of J_x[active] above ``tolerance * sigma_max``; J_q entries
+    vanish when ``|J_q| <= tolerance * (L3 + L4)``; the geometric predicates of the variety
+    classification use ``GEOMETRY_FACTOR * tolerance`` times the robot's size. Returns a
+    :class:`SingularityReport`; a single (3, 3) configuration only.
+    """
+    geometry = geometry or _DEFAULT_GEOMETRY
+    mask = active_mask(active)
+    joints_array = _single_joints(joints)
+    require_finite(joints_array, "joints")
+    if not (isinstance(tolerance, (int, float)) and 0 < tolerance < 1):
+        raise ValueError(f"tolerance must be in (0, 1), got {tolerance!r}")
+    J_x, J_q = jacobians(joints_array, geometry)
+    feet = leg_frames(joints_array, geometry)[:, 4, :3, 3]
+    scale = max(float(np.max(np.linalg.norm(feet, axis=1))), 1e-3)
+    geometric = GEOMETRY_FACTOR * tolerance
+
+    inverse = []
+    for leg, joint in _inverse_singular(J_q, geometry, tolerance):
+        if joint == 2:
+            kind = "rotator_axis"
+        else:
+            kind = "knee_straight" if math.cos(joints_array[leg - 1, 2]) > 0 else "knee_folded"
+        if (leg, kind) not in inverse:
+            inverse.append((leg, kind))
+
+    active_rows = J_x[mask.astype(bool)]
+    sigma = np.linalg.svd(active_rows, compute_uv=False)
+    rank_value = lg.rank(active_rows, tolerance)
+    free = _normalised_twists(lg.null_space(active_rows, tolerance)) if rank_value < 6 \
+        else np.zeros((0, 6))
+    axes = [_screw_axis(t, scale, geometric) for t in free]
+    pairs = tuple(_pairs_from_mask(mask))
+
+    variety, circuit, circuits, evidence = None, (), [], []
+    if rank_value < 6:
+        lines = [lg.Line.from_row(J_x[3 * (leg - 1) + joint - 2], feet[leg - 1])
+                 for leg, joint in pairs]
+        for subset in lg.minimal_circuits(lines, tolerance):
+            members = [lines[k] for k in subset]
+            circuits.append((tuple(pairs[k] for k in subset),
+                             lg.classify_circuit(members, geometric, scale)))
+        if circuits:
+            circuit, variety = circuits[0]
+            evidence = _thesis_conditions(variety, circuit, J_x, feet, geometric * scale)
+    return SingularityReport(
+        active=pairs, inverse=inverse, rank=rank_value, variety=variety, circuit=circuit,
+        circuits=circuits, free_twists=free, screw_axes=axes,
+        fix=_fix(J_x, mask, tolerance), singular_values=sigma, evidence=evidence)
+
+
+# ---------------------------------------------------------------------------------------
+# The thesis's vector conditions (Sec. 5.3), evaluated as evidence for a classification
+# ---------------------------------------------------------------------------------------
+
+def _line(J_x, feet, pair) -> lg.Line:
+    leg, joint = pair
+    return lg.Line.from_row(J_x[3 * (leg - 1) + joint - 2], feet[leg - 1])
+
+
+def _name(pair) -> str:
+    leg, joint = pair
+    return f"Lr({JOINT_NAMES[joint]}, leg {leg})"
+
+
+def _legs_of(circuit) -> dict[int, list[tuple[int, int]]]:
+    legs: dict[int, list[tuple[int, int]]] = {}
+    for pair in circuit:
+        legs.setdefault(pair[0], []).append(pair)
+    return legs
+
+
+def _thesis_conditions(variety, circuit, J_x, feet, length) -> list[str]:
+    """The vector equations of Sec. 5.3 for the circuit's case, with their residuals [m]."""
+    lines = {pair: _line(J_x, feet, pair) for pair in circuit}
+    legs = _legs_of(circuit)
+    out: list[str] = []
+
+    def residual_through(pair, leg) -> float:
+        line = lines[pair]
+        return float(np.linalg.norm(np.cross(feet[leg - 1], line.direction) - line.moment))
+
+    if variety == "1":
+        a, b = circuit
+        if a[0] == b[0]:
+            out.append(f"Case 1 within leg {a[0]}: {_name(a)} and {_name(b)} coincide "
+                       "(the thigh and shank are aligned, Eq. 5.2)")
+        else:
+            out.append(f"Case 1: P{b[0]} x Sr - Sor = {residual_through(a, b[0]):.1e} for "
+                       f"{_name(a)} and P{a[0]} x Sr - Sor = {residual_through(b, a[0]):.1e} for "
+                       f"{_name(b)}: both lie on the base side P{a[0]}P{b[0]}")
+    elif variety in ("2b", "3c"):
+        point = lg.concurrent(list(lines.values()), length)
+        foot = None
+        if isinstance(point, np.ndarray):
+            distances = np.linalg.norm(feet - point, axis=1)
+            foot = int(np.argmin(distances)) + 1 if distances.min() <= length else None
+        if foot is not None:
+            worst = max(residual_through(pair, foot) for pair in circuit)
+            out.append(f"Case {variety}: every dependent line passes P{foot} "
+                       f"(max |P{foot} x Sr - Sor| = {worst:.1e})")
+        if variety == "2b":
+            plane = lg.coplanar(list(lines.values()), 1e-6, 1.0)
+            if plane is not None:
+                out.append("Case 2b: the three lines lie in one plane (a flat pencil)")
+    elif variety == "3d":
+        plane = lg.coplanar(list(lines.values()), 1e-6, 1.0)
+        if plane is not None:
+            normal, offset = plane
+            worst = max(abs(float(lines[p].direction @ normal)) for p in circuit)
+            on_base = all(abs(float(normal @ f) - offset) <= length for f in feet)
+            out.append(f"Case 3d{'-1' if on_base else ''}: Sr . N = 0 for all four lines "
+                       f"(max {worst:.1e}), N = {np.round(normal, 4).tolist()}"
+                       + (" the base plane P1P2P3" if on_base else ""))
+    elif variety in ("3b", "4d"):
+        for leg_i, pairs_i in legs.items():
+            if len(pairs_i) != 2:
+                continue
+            plane = lg.wrench_plane(lines[pairs_i[0]], lines[pairs_i[1]])
+            for leg_j in legs:
+                if leg_j != leg_i and lg.on_plane(feet[leg_j - 1], plane, length):
+                    out.append(f"Case {variety}: P{leg_j} lies in the wrench plane X{leg_i} "
+                               f"(P . N - No = {float(plane[0] @ feet[leg_j - 1]) - plane[1]:.1e})")
+    elif variety in ("5a", "5b") and len(legs) == 3 and all(len(v) == 2 for v in legs.values()):
+        planes = {leg: lg.wrench_plane(lines[p[0]], lines[p[1]]) for leg, p in legs.items()}
+        if variety == "5b":
+            for printed in (False, True):
+                common = lg.plane_intersection(planes[1], planes[2], printed_sign=printed)
+                worst = max(abs(lg.reciprocal_product(common, l)) for l in lines.values())
+                out.append(f"Case 5b: L12 = X1 ∩ X2 "
+                           f"{'with the printed sign [N1 x N2; No1 N2 - No2 N1]' if printed else '= [N1 x N2; No2 N1 - No1 N2]'}"
+                           f": max reciprocal product with the six lines {worst:.1e}")
+        else:
+            base_normal = np.cross(feet[1] - feet[0], feet[2] - feet[0])
+            base_normal /= np.linalg.norm(base_normal)
+            base = (base_normal, float(base_normal @ feet[0]))
+            for printed in (False, True):
+                traces = [lg.plane_intersection(planes[leg], base, printed_sign=printed)
+                          for leg in (1, 2, 3)]
+                point = lg.concurrent(traces, length)
+                out.append(f"Case 5a: the traces L_i = X_i ∩ base "
+                           f"{'(printed sign)' if printed else '(corrected sign)'} "
+                           + ("meet at one point" if point is not None else "do not meet at one point"))
+    return out
