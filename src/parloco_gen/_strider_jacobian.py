@@ -46,6 +46,7 @@ __all__ = [
     "conditioning",
     "jacobians",
     "joint_rates",
+    "joint_screws",
     "mobility",
     "singularity",
 ]
@@ -188,6 +189,25 @@ def jacobians(joints, geometry: Geometry | None = None):
     lib.parloco_strider_jacobians_batch(batch.count, model, batch.pointer(0), batch.stride(0),
                                         double_ptr(J_x), double_ptr(J_q), int_ptr(status_array))
     return J_x, J_q, status_array
+
+
+def joint_screws(joints, geometry: Geometry | None = None) -> np.ndarray:
+    """The joint screws of Eqs. 4.5-4.6: (3, 6, 6), [leg, j] = $_(j+1) = [S; So] in the body frame.
+
+    j = 0 rotator, 1 flexure, 2 knee, 3-5 the passive foot joints (x_B, y_B, z_B through the
+    foot). ``J_x[3 leg + k] @ screws[leg, j]`` is the reciprocal product: 0 for j != k (Eqs.
+    4.7-4.9 make each reciprocal screw reciprocal to every other joint screw of its leg) and
+    J_q[3 leg + k] for j = k.
+    """
+    model = _model(geometry)
+    joints_array = _single_joints(joints)
+    require_finite(joints_array, "joints")
+    screws = np.empty((3, 6, 6))
+    for leg in range(3):
+        lib.parloco_strider_jacobian_leg_joint_screws(
+            model + lib.PARLOCO_STRIDER_LEG_MODEL_SIZE * leg, double_ptr(joints_array[leg]),
+            double_ptr(screws[leg]))
+    return screws
 
 
 def joint_rates(twist, joints, geometry: Geometry | None = None, frame: str = "body", pose=None,
@@ -599,7 +619,7 @@ def _thesis_conditions(variety, circuit, J_x, feet, length) -> list[str]:
                 worst = max(abs(lg.reciprocal_product(common, l)) for l in lines.values())
                 out.append(f"Case 5b: L12 = X1 ∩ X2 "
                            f"{'with the printed sign [N1 x N2; No1 N2 - No2 N1]' if printed else '= [N1 x N2; No2 N1 - No1 N2]'}"
-                           f": max reciprocal product with the six lines {worst:.1e}")
+                           f": max reciprocal product with the six lines {worst:.1e} m")
         else:
             base_normal = np.cross(feet[1] - feet[0], feet[2] - feet[0])
             base_normal /= np.linalg.norm(base_normal)
@@ -607,8 +627,14 @@ def _thesis_conditions(variety, circuit, J_x, feet, length) -> list[str]:
             for printed in (False, True):
                 traces = [lg.plane_intersection(planes[leg], base, printed_sign=printed)
                           for leg in (1, 2, 3)]
-                point = lg.concurrent(traces, length)
-                out.append(f"Case 5a: the traces L_i = X_i ∩ base "
-                           f"{'(printed sign)' if printed else '(corrected sign)'} "
-                           + ("meet at one point" if point is not None else "do not meet at one point"))
+                # Case 5a's common point ri_12 = [So_L1 x So_L2; S_L2 . So_L1], then L3 through it
+                homogeneous = lg.common_point(traces[0], traces[1])
+                point = homogeneous[:3] / homogeneous[3]
+                miss = float(np.linalg.norm(np.cross(point, traces[2].direction) - traces[2].moment))
+                off_feet = max(float(np.linalg.norm(np.cross(feet[k], traces[k].direction)
+                                                    - traces[k].moment)) for k in range(3))
+                out.append(f"Case 5a: traces L_i = X_i ∩ base "
+                           f"{'with the printed sign' if printed else '= [N_i x N_B; No_B N_i - No_i N_B]'}"
+                           f": L3 misses ri_12 by {miss:.1e} m, the L_i miss their feet by "
+                           f"up to {off_feet:.1e} m")
     return out

@@ -35,6 +35,8 @@ __all__ = [
     "KNEE_BRANCHES",
     "ROTATOR_BRANCHES",
     # instantaneous kinematics and singularities (Ch. 4-5), from _strider_jacobian
+    "JOINT_NAMES",
+    "RANK_TOLERANCE",
     "Conditioning",
     "ScrewAxis",
     "SingularJacobianError",
@@ -44,6 +46,7 @@ __all__ = [
     "conditioning",
     "jacobians",
     "joint_rates",
+    "joint_screws",
     "mobility",
     "singularity",
 ]
