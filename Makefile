@@ -58,6 +58,7 @@ c-check:
 
 bench: $(BUILT)
 	$(VPY) bench/bench_strider.py
+	$(VPY) bench/bench_strider_jacobian.py
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info src/parloco_gen/_core*.so

@@ -361,3 +361,11 @@ def test_classifier_on_textbook_varieties():
                for p, (dx, dy) in (([1, 0, 0], (0, 1)), ([0, 1, 0], (1, 0.3)), ([1, 1, 0], (1, -1)),
                                    ([2, 0, 1], (0.4, 1)), ([0, 2, -1], (1, 1)), ([1, -1, 2], (2, 1)))]
     assert kind(general) == "5a"
+
+
+def test_demo_singularity_example(capsys):
+    from parloco_gen.cli import _demo_singularity
+
+    assert _demo_singularity()
+    out = capsys.readouterr().out
+    assert "variety 5b" in out and "rank with the fix: 6" in out

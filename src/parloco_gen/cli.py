@@ -31,8 +31,39 @@ def _demo_table_3_3() -> bool:
     return ok
 
 
+def _demo_singularity() -> bool:
+    """Fig. 5.23: the level tripod stance is forward singular under flexure-and-knee actuation."""
+    import math
+
+    from . import strider
+
+    radius, height = 0.716, 1.6
+    feet = [[radius * math.cos(a), radius * math.sin(a), 0.0]
+            for a in (0.0, 2 * math.pi / 3, 4 * math.pi / 3)]
+    joints = strider.inverse_displacement(strider.body_pose(0, 0, 0, [0, 0, height]), feet)
+    active = [(leg, joint) for leg in (1, 2, 3) for joint in (3, 4)]
+    report = strider.singularity(joints, active)
+    print("Fig. 5.23  level body 1.6 m above an equilateral foot triangle, flexure and knee "
+          "actuated (2-2-2)")
+    print("  compiled: parloco_strider_jacobians (Eqs. 4.5-4.10); line geometry of Sec. 5.3")
+    print(f"  rank of the six reciprocal screws: {report.rank}, variety {report.variety} "
+          "(thesis: Case 5b, the three wrench planes share a line)")
+    axis = report.screw_axes[0] if report.screw_axes else None
+    if axis is not None:
+        print(f"  free twist: rotation about {np.round(axis.direction, 6).tolist()} through "
+              f"{np.round(axis.point, 6).tolist()} (pitch {abs(axis.pitch):.1e}): the body z axis")
+    print(f"  fix: actuate {report.fix} (thesis: any rotator joint)")
+    fixed = strider.singularity(joints, active + (report.fix or []))
+    print(f"  rank with the fix: {fixed.rank}; conditioning 1/cond = "
+          f"{strider.conditioning(joints, active + (report.fix or [])).inverse_condition:.3f}")
+    ok = (report.rank == 5 and report.variety == "5b" and axis is not None
+          and abs(abs(axis.direction[2]) - 1.0) < 1e-9 and fixed.rank == 6)
+    print(f"  {'matches the thesis' if ok else 'MISMATCH'}\n")
+    return ok
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
-    results = [_demo_table_3_3()]
+    results = [_demo_table_3_3(), _demo_singularity()]
     print(f"{sum(results)} of {len(results)} thesis examples reproduced")
     return 0 if all(results) else 1
 
