@@ -221,3 +221,34 @@ def collinear_feet():
     feet = [line_point + t * line_direction for t in (0.65, -0.3, 0.1)]
     return np.array([leg_ik(leg, foot) for leg, foot in zip((1, 2, 3), feet)]), line_point, \
         line_direction
+
+
+def leg_shank_through(leg, target, knee_angle=-1.0, toward=False, geometry=None):
+    """Leg whose shank line passes ``target`` (body frame): its leg plane is the plane of its
+    rotator axis and the target, the knee on the thigh circle at ``knee_angle`` in it."""
+    geometry = geometry or strider.Geometry()
+    l3, l4 = geometry.per_leg()[leg - 1, 3:5]
+    point, axis = rotator_axis(leg, geometry)
+    normal = unit(np.cross(axis, target - point))
+    knee = hip(leg, geometry) + l3 * (math.cos(knee_angle) * axis
+                                      + math.sin(knee_angle) * np.cross(normal, axis))
+    direction = unit(target - knee)
+    foot = knee + (l4 if toward else -l4) * direction
+    return leg_ik(leg, foot, geometry, knee_point=knee), foot
+
+
+def case_3c():
+    """Fig. 5.11: the shank lines of legs 2 and 3 pass P1, so four lines meet at P1."""
+    row_1 = np.array([0.1, 0.7, -0.9])
+    foot_1 = frames(np.array([row_1, np.zeros(3), np.zeros(3)]))[0, 4][:3, 3]
+    row_2, _ = leg_shank_through(2, foot_1, knee_angle=-1.0)
+    row_3, _ = leg_shank_through(3, foot_1, knee_angle=-1.1)
+    return np.array([row_1, row_2, row_3])
+
+
+def case_3b(t=0.7):
+    """Fig. 5.10: P2 in the wrench plane of leg 1 and P1 in that of leg 2 (flexure and knee):
+    with the prototype both leg planes hold the body origin, so P2 = t P1."""
+    row_1 = np.array([0.1, 0.7, -0.9])
+    foot_1 = frames(np.array([row_1, np.zeros(3), np.zeros(3)]))[0, 4][:3, 3]
+    return np.array([row_1, leg_ik(2, t * foot_1), GENERIC_LEG_3])

@@ -164,6 +164,48 @@ def test_case_3d_1_fig_5_12_four_coplanar_lines_in_the_base_plane():
     assert_fix_restores_rank(report, joints)
 
 
+def test_case_3d_2_coincident_wrench_planes_fully_actuated_is_5b():
+    """Sec. 5.3: if the two legs with coincident wrench planes are both actuated redundantly,
+    their six reciprocal screws still form a Case 5b set (all meet P1P2); leg 3 fixes it."""
+    joints = build.case_3d_body_plane()
+    report = strider.singularity(joints, FLEXURE_AND_KNEE)
+    assert report.evidence[0].startswith("Case 3d-2")
+    both = [(leg, joint) for leg in (1, 2) for joint in (2, 3, 4)]
+    assert rank_with(joints, both) == 5
+    lines = lines_of(joints, both)
+    feet = strider.feet_from_joints(joints, np.eye(4))
+    side = lg.Line.through(feet[0], feet[1] - feet[0])
+    assert max(abs(lg.reciprocal_product(side, l)) for l in lines.values()) < 1e-12
+    assert all(rank_with(joints, both + [(3, j)]) == 6 for j in (2, 3, 4))
+
+
+def test_case_3c_fig_5_11_bundle_not_fixed_by_leg_i():
+    joints = build.case_3c()
+    report = strider.singularity(joints, FLEXURE_AND_KNEE)
+    assert report.rank == 5 and report.variety == "3c"
+    assert report.circuit == ((1, 3), (1, 4), (2, 3), (3, 3))
+    feet = strider.feet_from_joints(joints, np.eye(4))
+    for line in lines_of(joints, report.circuit).values():
+        assert lg.passes_through(line, feet[0], 1e-12)  # P1 x Sr = Sor
+    # "the redundant actuation of leg i cannot eliminate the singularity"
+    assert rank_with(joints, FLEXURE_AND_KNEE + [(1, 2)]) == 5
+    assert report.fix and report.fix[0][0] != 1
+    assert_fix_restores_rank(report, joints)
+
+
+def test_case_3b_fig_5_10_two_pencils_sharing_a_base_side():
+    joints = build.case_3b()
+    report = strider.singularity(joints, FLEXURE_AND_KNEE)
+    assert report.rank == 5 and report.variety == "3b"
+    assert report.circuit == ((1, 3), (1, 4), (2, 3), (2, 4))
+    feet = strider.feet_from_joints(joints, np.eye(4))
+    lines = lines_of(joints, report.circuit)
+    assert lg.on_plane(feet[1], lg.wrench_plane(lines[1, 3], lines[1, 4]), 1e-12)
+    assert lg.on_plane(feet[0], lg.wrench_plane(lines[2, 3], lines[2, 4]), 1e-12)
+    assert len(report.fix) == 1  # "3-2-2 actuation will eliminate this singularity"
+    assert_fix_restores_rank(report, joints)
+
+
 def test_case_4d_fig_5_22_under_3_2_1_actuation():
     joints, active = build.case_4d()
     report = strider.singularity(joints, active)

@@ -599,9 +599,15 @@ def _thesis_conditions(variety, circuit, J_x, feet, length) -> list[str]:
             normal, offset = plane
             worst = max(abs(float(lines[p].direction @ normal)) for p in circuit)
             on_base = all(abs(float(normal @ f) - offset) <= length for f in feet)
-            out.append(f"Case 3d{'-1' if on_base else ''}: Sr . N = 0 for all four lines "
-                       f"(max {worst:.1e}), N = {np.round(normal, 4).tolist()}"
-                       + (" the base plane P1P2P3" if on_base else ""))
+            pairs = [leg for leg, members in legs.items() if len(members) == 2]
+            if on_base:
+                where = "-1: the plane is the base plane P1P2P3"
+            elif len(pairs) == 2:
+                where = f"-2: the wrench planes of legs {pairs[0]} and {pairs[1]} coincide"
+            else:
+                where = ""
+            out.append(f"Case 3d{where}; Sr . N = 0 for all four lines (max {worst:.1e}), "
+                       f"N = {np.round(normal, 4).tolist()}")
     elif variety in ("3b", "4d"):
         for leg_i, pairs_i in legs.items():
             if len(pairs_i) != 2:
