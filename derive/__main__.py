@@ -24,9 +24,9 @@ def _ensure_fixed_hash_seed() -> None:
 
 def robot_modules():
     """Every robot module, in a fixed order."""
-    from derive.robots import strider
+    from derive.robots import strider, strider_fk
 
-    return [strider.module()]
+    return [strider.module(), strider_fk.module()]
 
 
 def lower_module(module, log):
@@ -72,6 +72,8 @@ def render_all(log=print) -> dict[str, str]:
     )
     files["parloco_common.h"] = env.get_template("parloco_common.h.jinja").render(common)
     files["parloco_common.c"] = env.get_template("parloco_common.c.jinja").render(common_source)
+    files["parloco_roots.h"] = env.get_template("parloco_roots.h.jinja").render(common)
+    files["parloco_roots.c"] = env.get_template("parloco_roots.c.jinja").render(common)
     entries = []
     for module in robot_modules():
         log(f"derive {module.name}:")

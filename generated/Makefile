@@ -4,8 +4,8 @@ CC ?= cc
 AR ?= ar
 CFLAGS ?= -std=c99 -O2 -Wall -Wextra -Werror -pedantic
 
-SOURCES = parloco_common.c parloco_strider.c
-HEADERS = parloco_common.h parloco_strider.h
+SOURCES = parloco_common.c parloco_roots.c parloco_strider.c parloco_strider_fk.c
+HEADERS = parloco_common.h parloco_roots.h parloco_strider.h parloco_strider_fk.h
 OBJECTS = $(SOURCES:.c=.o)
 
 libparloco.a: $(OBJECTS)

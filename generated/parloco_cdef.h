@@ -212,3 +212,85 @@ int parloco_strider_feet_from_joints_batch(size_t count, const double model[34],
  */
 int parloco_strider_body_pose_batch(size_t count, const double *angles, const double *position,
                                     double *o_T_b, int *status);
+
+/* ==== parloco_strider_fk ==== */
+/* capacity of the solution arrays: 16 for 2-2-2 (and for 3-2-1 with a torus) */
+#define PARLOCO_STRIDER_MAX_FK_SOLUTIONS 16
+/* floating-point operations of the degree-16 coefficient program */
+#define PARLOCO_STRIDER_FK_POLY_FLOPS 4236
+
+/* ---- Derived closed forms (SymPy, derive/robots/strider_fk.py) ---- */
+
+/**
+ * Body pose in the base frame from the three feet in the body frame.
+ *
+ * The global frame has its origin at the feet's centroid, X toward P1 and Z = u_x x (P2 -
+ * Pc) normalised (feet counter-clockwise seen from above). degeneracy = (|P1 - Pc|, |u_x x
+ * (P2 - Pc)|): the base is degenerate when either is ~0.
+ *
+ * Implements thesis Eqs. 2.9.2, 2.10, 2.11.1-2.11.2.
+ * Total ops: 101.
+ *
+ * @param[in]  b_p_feet feet P1, P2, P3 in the body frame [m] (9 doubles)
+ * @param[out] o_T_b 4x4 row-major body pose in the base frame (16 doubles)
+ * @param[out] degeneracy (|P1 - Pc|, |u_x x (P2 - Pc)|) [m] (2 doubles)
+ */
+void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], double degeneracy[2]);
+
+
+/* ---- Runtime entry points (templates/strider_fk_api.h.jinja) ---- */
+/**
+ * Forward displacement of STriDER in triple stance for any sensing case (Sec. 2.3): every
+ * body pose and joint set consistent with the sensed joint angles and the base triangle.
+ *
+ * The body is put at the origin, the feet's loci are intersected (Sec. 2.3.2-2.3.5: closed
+ * forms for 3-3-3, 3-3-2, 3-3-1, 3-2-2, 3-2-1 in any leg order; the 16th-order polynomial
+ * of Eqs. 2.12-2.17 for 2-2-2, roots by parloco_poly_roots), and each candidate is accepted
+ * when the base sides it produces match base_sides to within tolerance. The pose is then
+ * expressed in the base frame of Eqs. 2.9-2.11 (origin at the feet's centroid, X toward P1,
+ * Z normal to the base).
+ *
+ * @param[in]  model           from parloco_strider_model_init
+ * @param[in]  joints          row i = (theta2i, theta3i, theta4i) [rad]; unsensed entries ignored
+ * @param[in]  sensed          9 flags, row-major like joints: nonzero = sensed. At least six,
+ *                             at least one per leg
+ * @param[in]  base_sides      (d12, d23, d31) [m]; may be NULL only when all nine are sensed
+ * @param[in]  tolerance       largest accepted base-side error [m] (e.g. 1e-6)
+ * @param[out] poses           o_T_b of each solution, 16 doubles each (capacity
+ *                             PARLOCO_STRIDER_MAX_FK_SOLUTIONS)
+ * @param[out] solution_joints all nine joint angles of each solution, wrapped into (-pi, pi]
+ * @param[out] residuals       largest base-side error of each solution [m]
+ * @param[out] stable          1 when the body is above the base plane and its projection lies
+ *                             inside the base triangle (Sec. 3.2), else 0
+ * @param[out] n_solutions     number of real solutions written
+ * @param[out] n_total         number of solutions over the complex numbers of the case's
+ *                             univariate problem (16 for 2-2-2), real candidates otherwise
+ * @param[out] closest         smallest base-side error over every candidate (accepted or not),
+ *                             HUGE_VAL when there was no candidate: how far off the readings are
+ * @return PARLOCO_OK (n_solutions >= 1); PARLOCO_NO_SOLUTION (consistent with no configuration;
+ *         see closest); PARLOCO_BAD_INPUT (fewer than six sensed, a leg with none, NaN/inf,
+ *         base sides that are not a triangle, invalid model, NULL pointers);
+ *         PARLOCO_SINGULAR (a degenerate locus or base, e.g. a zero-radius circle);
+ *         PARLOCO_NO_CONVERGENCE (the root finder hit its cap; solutions may be missing).
+ */
+int parloco_strider_forward_displacement(const double model[34], const double joints[9],
+                                         const int sensed[9], const double base_sides[3],
+                                         double tolerance, double poses[256],
+                                         double solution_joints[144], double residuals[16],
+                                         int stable[16], int *n_solutions, int *n_total,
+                                         double *closest);
+
+/**
+ * The 17 coefficients (ascending in t1 = tan((theta_1 - offset)/2)) of the 2-2-2 polynomial,
+ * for tests and for users who want their own root finder. unsensed[i] = 0, 1, 2 is leg i's
+ * unsensed joint (theta2, theta3, theta4); offset shifts the first leg's parameter
+ * (Eqs. 2.16-2.17 and the Sylvester elimination). Returns PARLOCO_OK or PARLOCO_BAD_INPUT.
+ */
+int parloco_strider_fk_polynomial(const double model[34], const double joints[9],
+                                  const int unsensed[3], const double base_sides[3], double offset,
+                                  double coefficients[17]);
+
+/* ==== parloco_roots (templates/parloco_roots.h.jinja) ==== */
+#define PARLOCO_ROOTS_MAX_DEGREE 16
+int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], double roots_im[],
+                       int *n_roots);

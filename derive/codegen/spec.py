@@ -112,6 +112,7 @@ class CModule:
     macros: tuple[Macro, ...] = ()
     api_template: str = ""
     source_template: str = ""
+    extra: dict = field(default_factory=dict, hash=False, compare=False)  # more template context
 
     def value(self, macro_name: str) -> str:
         """The value of one of this module's macros (for sizes in prototypes)."""

@@ -1,0 +1,154 @@
+"""Elimination tools: half-angle substitution, resultants, and polynomial-valued programs.
+
+A *polynomial program* evaluates an expression whose symbols stand for polynomials in one
+variable t (of known degrees) using fixed-size polynomial arithmetic: products are
+convolutions and sums are coefficient-wise. It is how the generated C builds the 17
+coefficients of STriDER's 16th-order polynomial from the determinant of a 6x6 Sylvester
+matrix without ever expanding that determinant into the ~1.9 million scalar terms of its
+coefficients (measured; see derive/robots/strider_fk.py).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+import sympy as sp
+
+
+def half_angle_polynomial(expr: sp.Expr, cos_s: sp.Symbol, sin_s: sp.Symbol, t: sp.Symbol,
+                          degree: int) -> list[sp.Expr]:
+    """Coefficients (ascending in t) of (1 + t^2)^degree * expr(c, s) with c = (1 - t^2)/(1 + t^2),
+    s = 2 t/(1 + t^2), t = tan(phi/2); expr must be a polynomial of total degree <= ``degree``
+    in (c, s). Each monomial c^i s^j is mapped exactly, so no rational simplification is needed.
+    """
+    poly = sp.Poly(sp.expand(expr), cos_s, sin_s)
+    if poly.total_degree() > degree:
+        raise ValueError(f"trigonometric degree {poly.total_degree()} exceeds {degree}")
+    out = sp.S(0)
+    for (i, j), coefficient in poly.terms():
+        out += coefficient * (1 - t**2) ** i * (2 * t) ** j * (1 + t**2) ** (degree - i - j)
+    return sp.Poly(sp.expand(out), t).all_coeffs()[::-1] if out != 0 else [sp.S(0)]
+
+
+def quadratic_resultant(alpha: tuple, beta: tuple) -> sp.Expr:
+    """Res_x(alpha2 x^2 + alpha1 x + alpha0, beta2 x^2 + beta1 x + beta0) from 2x2 minors:
+    (a2 b0 - a0 b2)^2 - (a2 b1 - a1 b2)(a1 b0 - a0 b1)."""
+    a0, a1, a2 = alpha
+    b0, b1, b2 = beta
+    return (a2 * b0 - a0 * b2) ** 2 - (a2 * b1 - a1 * b2) * (a1 * b0 - a0 * b1)
+
+
+def sylvester_matrix(p: tuple, r: tuple) -> sp.Matrix:
+    """Sylvester matrix of p (ascending coefficients, degree m) and r (degree n), (m+n)x(m+n)."""
+    m, n = len(p) - 1, len(r) - 1
+    rows = []
+    for shift in range(n):
+        rows.append([0] * shift + list(reversed(p)) + [0] * (n - 1 - shift))
+    for shift in range(m):
+        rows.append([0] * shift + list(reversed(r)) + [0] * (m - 1 - shift))
+    return sp.Matrix(rows)
+
+
+@dataclass(frozen=True)
+class PolyOp:
+    """One step of a polynomial program: ``out = sum(coef * a * b)`` over ``terms``.
+
+    ``terms`` is a tuple of (coefficient, a, b) with b None for a scaled copy; every name is a
+    polynomial variable of the program with the degree recorded in PolyProgram.degrees.
+    """
+
+    out: str
+    terms: tuple
+
+
+@dataclass
+class PolyProgram:
+    inputs: tuple[tuple[str, int], ...]
+    ops: list[PolyOp]
+    degrees: dict[str, int]
+    output: str
+
+    def flops(self) -> int:
+        total = 0
+        for op in self.ops:
+            for coefficient, a, b in op.terms:
+                if b is None:
+                    total += self.degrees[a] + 1
+                else:
+                    total += 2 * (self.degrees[a] + 1) * (self.degrees[b] + 1)
+        return total
+
+
+def determinant_program(p_symbols, p_degree: int, r_symbols, r_degree: int,
+                        determinant: sp.Expr, prefix: str = "poly") -> PolyProgram:
+    """A polynomial program for ``determinant`` (homogeneous in the p's and in the r's).
+
+    Grouped as sum over r-monomials of (r-monomial) * (its coefficient, a combination of
+    p-monomials): every p-monomial and r-monomial is built once by convolutions of pairs.
+    """
+    degrees = {str(s): p_degree for s in p_symbols}
+    degrees.update({str(s): r_degree for s in r_symbols})
+    ops: list[PolyOp] = []
+    built: dict[tuple, str] = {}
+
+    def monomial(symbols: tuple, exponents: tuple) -> str:
+        """Variable holding the product of symbols**exponents, built from halves."""
+        factors = tuple(s for s, e in zip(symbols, exponents) for _ in range(e))
+        return product(factors)
+
+    def product(factors: tuple) -> str:
+        if len(factors) == 1:
+            return str(factors[0])
+        key = tuple(sorted(str(f) for f in factors))
+        if key in built:
+            return built[key]
+        half = len(factors) // 2
+        left, right = product(factors[:half]), product(factors[half:])
+        name = f"{prefix}_m{len(built)}"
+        degrees[name] = degrees[left] + degrees[right]
+        ops.append(PolyOp(name, ((1, left, right),)))
+        built[key] = name
+        return name
+
+    poly = sp.Poly(sp.expand(determinant), *p_symbols, *r_symbols)
+    n_p = len(p_symbols)
+    by_r: dict[tuple, list] = {}
+    for exponents, coefficient in sorted(poly.terms()):
+        by_r.setdefault(exponents[n_p:], []).append((exponents[:n_p], coefficient))
+    final_terms = []
+    for k, (r_exp, p_terms) in enumerate(sorted(by_r.items())):
+        combo_terms = tuple((int(c), monomial(tuple(p_symbols), p_exp), None) for p_exp, c in p_terms)
+        combo = f"{prefix}_c{k}"
+        degrees[combo] = max(degrees[t[1]] for t in combo_terms)
+        ops.append(PolyOp(combo, combo_terms))
+        final_terms.append((1, monomial(tuple(r_symbols), r_exp), combo))
+    degrees[f"{prefix}_det"] = max(degrees[a] + degrees[b] for _, a, b in final_terms)
+    ops.append(PolyOp(f"{prefix}_det", tuple(final_terms)))
+    inputs = tuple((str(s), p_degree) for s in p_symbols) + tuple((str(s), r_degree) for s in r_symbols)
+    return PolyProgram(inputs=inputs, ops=ops, degrees=degrees, output=f"{prefix}_det")
+
+
+def evaluate_program(program: PolyProgram, values: dict) -> list:
+    """Run a polynomial program on coefficient lists (for tests): returns the output's coefficients."""
+    env = {name: list(values[name]) for name, _ in program.inputs}
+    for op in program.ops:
+        out = [0] * (program.degrees[op.out] + 1)
+        for coefficient, a, b in op.terms:
+            if b is None:
+                for i, x in enumerate(env[a]):
+                    out[i] += coefficient * x
+            else:
+                for i, x in enumerate(env[a]):
+                    for j, y in enumerate(env[b]):
+                        out[i + j] += coefficient * x * y
+        env[op.out] = out
+    return env[program.output]
+
+
+__all__ = [
+    "half_angle_polynomial",
+    "quadratic_resultant",
+    "sylvester_matrix",
+    "PolyOp",
+    "PolyProgram",
+    "determinant_program",
+    "evaluate_program",
+]
