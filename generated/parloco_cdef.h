@@ -270,7 +270,9 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  * @return PARLOCO_OK (n_solutions >= 1); PARLOCO_NO_SOLUTION (consistent with no configuration;
  *         see closest); PARLOCO_BAD_INPUT (fewer than six sensed, a leg with none, NaN/inf,
  *         base sides that are not a triangle, invalid model, NULL pointers);
- *         PARLOCO_SINGULAR (a degenerate locus or base, e.g. a zero-radius circle);
+ *         PARLOCO_SINGULAR (a continuum of solutions: a circle lies on the sphere, torus or
+ *         ring of Sec. 2.3.4, and the solutions written are only a sample; or a degenerate
+ *         base or locus);
  *         PARLOCO_NO_CONVERGENCE (the root finder hit its cap; solutions may be missing).
  */
 int parloco_strider_forward_displacement(const double model[34], const double joints[9],
@@ -289,6 +291,32 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
 int parloco_strider_fk_polynomial(const double model[34], const double joints[9],
                                   const int unsensed[3], const double base_sides[3], double offset,
                                   double coefficients[17]);
+
+/**
+ * Batched parloco_strider_forward_displacement over count readings with one sensing mask:
+ * item k reads joints + 9 k and writes poses + 256 k, solution_joints + 144 k,
+ * residuals + 16 k, stable + 16 k, n_solutions[k], n_total[k], closest[k], status[k].
+ * @return PARLOCO_BAD_INPUT for NULL pointers, an invalid mask, model or base; else PARLOCO_OK.
+ */
+int parloco_strider_forward_displacement_batch(size_t count, const double model[34],
+                                               const double *joints, const int sensed[9],
+                                               const double base_sides[3], double tolerance,
+                                               double *poses, double *solution_joints,
+                                               double *residuals, int *stable, int *n_solutions,
+                                               int *n_total, double *closest, int *status);
+
+/**
+ * The feet of leg `leg` (0-2) whose joint `unsensed` (0-2: theta2, theta3, theta4) is left
+ * free, at distance `radius` from `centre` (both in the body frame, body at the origin): the
+ * circle C_lj against the sphere SP_ji of Sec. 2.4.1's two-leg check. Writes up to two
+ * points (and their unsensed angles); *n_points is 0 when they miss (closest[] then holds
+ * the point of closest approach and *n_points = -1).
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT.
+ */
+int parloco_strider_fk_circle_sphere_points(const double model[34], int leg,
+                                            const double leg_joints[3], int unsensed,
+                                            const double centre[3], double radius,
+                                            double points[6], double angles[2], int *n_points);
 
 /* ==== parloco_roots (templates/parloco_roots.h.jinja) ==== */
 #define PARLOCO_ROOTS_MAX_DEGREE 16

@@ -1378,8 +1378,11 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
 #define FK_SENSED_MATCH 1e-6
 /* Two solutions whose joints agree to within this are the same solution [rad]. */
 #define FK_DUPLICATE 1e-9
-/* Newton steps on the three loop equations after 2-2-2 back-substitution. */
-#define FK_NEWTON_STEPS 4
+/* Newton on the three loop equations after 2-2-2 back-substitution: at most this many steps,
+ * and a root is real only when the loop equations (Eq. 2.16, in m^2) then vanish to within
+ * FK_LOOP_TOLERANCE * (1 + d^2). A complex pair near the real axis polishes to nothing. */
+#define FK_NEWTON_STEPS 40
+#define FK_LOOP_TOLERANCE 1e-11
 /* Parameter shifts tried, in order, when theta = pi (t = infinity) is (nearly) a root. */
 #define FK_SHIFTS 4
 static const double FK_SHIFT[FK_SHIFTS] = {0.0, 0.5, 1.1, 2.3};
@@ -1395,7 +1398,7 @@ typedef struct {
     double tolerance;
     double *poses, *joints, *residuals;
     int *stable;
-    int count, overflow, degenerate;
+    int count, overflow, degenerate, infinite;
     double closest;
 } fk_context;
 
@@ -1444,6 +1447,22 @@ static int fk_linear_trig(double alpha, double beta, double gamma, double angles
     return 2;
 }
 
+/* True when alpha cos + beta sin + gamma vanishes for every phi (to `relative` of `scale`):
+ * the circle lies on the locus and the intersection is a continuum (Sec. 2.3.4's
+ * "infinity intersections", a singular configuration). */
+static int fk_identically_zero(const double trig[3], double scale)
+{
+    const double limit = 1e-10 * scale;
+    return fabs(trig[0]) <= limit && fabs(trig[1]) <= limit && fabs(trig[2]) <= limit;
+}
+
+/* The size of a circle's terms against a point: |A| (|A| + |Q - C|). */
+static double fk_circle_scale(const double circle[9], const double centre[3])
+{
+    const double r = sqrt(fk_dot(circle + 3, circle + 3));
+    return r * (r + fk_distance(circle, centre));
+}
+
 static void fk_circle_point(const double circle[9], double phi, double point[3])
 {
     const double c = cos(phi), s = sin(phi);
@@ -1483,12 +1502,17 @@ static void fk_leg_circle(const double *leg_model, const double leg_joints[3], i
     }
 }
 
-/* Angles of a circle's points at distance `radius` from `centre` (0, 1 or 2). */
+/* Angles of a circle's points at distance `radius` from `centre` (0, 1 or 2); *infinite
+ * is set when the whole circle is at that distance. */
 static int fk_circle_sphere_angles(const double circle[9], const double centre[3], double radius,
-                                   double angles[2])
+                                   double angles[2], int *infinite)
 {
     double trig[3];
     strider_fk_circle_sphere(circle, centre, radius * radius, trig);
+    if (fk_identically_zero(trig, fk_circle_scale(circle, centre))) {
+        *infinite = 1;
+        return 0;
+    }
     return fk_linear_trig(trig[0], trig[1], trig[2], angles);
 }
 
@@ -1626,7 +1650,7 @@ static int fk_base_circle(const double p_i[3], const double p_j[3], double d_ik,
 /* Points of C_{i,j} on the locus of a leg whose only sensed joint is `sensed_index`: the
  * sphere (theta4 sensed), the torus (theta3 sensed) or the ring's plane (theta2 sensed). */
 static int fk_surface_points(const double *leg_model, const double leg_joints[3], int sensed_index,
-                             const double circle[9], double points[24], int *status)
+                             const double circle[9], double points[24], int *status, int *infinite)
 {
     double angles[8];
     int n = 0, k;
@@ -1634,11 +1658,19 @@ static int fk_surface_points(const double *leg_model, const double leg_joints[3]
         double sphere[4], trig[3];
         strider_fk_sphere(leg_model, leg_joints[2], sphere);
         strider_fk_circle_sphere(circle, sphere, sphere[3], trig);
+        if (fk_identically_zero(trig, fk_circle_scale(circle, sphere))) {
+            *infinite = 1;
+            return 0;
+        }
         n = fk_linear_trig(trig[0], trig[1], trig[2], angles);
     } else if (sensed_index == 0) {
         double ring[8], trig[3];
         strider_fk_ring(leg_model, leg_joints[0], ring);
         strider_fk_circle_plane(circle, ring, ring + 3, trig);
+        if (fk_identically_zero(trig, sqrt(fk_circle_scale(circle, ring)))) {
+            *infinite = 1; /* the circle lies in the leg's plane */
+            return 0;
+        }
         n = fk_linear_trig(trig[0], trig[1], trig[2], angles);
     } else {
         double torus[9], coefficients[9], re[8], im[8], shifted[9], m[3];
@@ -1717,19 +1749,19 @@ static void fk_third_leg_on_base_circle(fk_context *c, int i, int j, int leg, in
         return;
     }
     n = fk_surface_points(c->model + FK_LEG_MODEL * leg, c->readings + 3 * leg, sensed_index, circle, points,
-                          status);
+                          status, &c->infinite);
     for (k = 0; k < n; ++k) {
         fk_recover_leg(c, leg, points + 3 * k, sensed_index, work);
     }
 }
 
 /* Angles of leg `leg`'s unsensed joint putting its foot at distance d from a known foot. */
-static int fk_circle_against_foot(const fk_context *c, int leg, int unsensed, const double foot[3], double d,
+static int fk_circle_against_foot(fk_context *c, int leg, int unsensed, const double foot[3], double d,
                                   double angles[2])
 {
     double circle[9];
     fk_leg_circle(c->model + FK_LEG_MODEL * leg, c->readings + 3 * leg, unsensed, circle);
-    return fk_circle_sphere_angles(circle, foot, d, angles);
+    return fk_circle_sphere_angles(circle, foot, d, angles, &c->infinite);
 }
 
 /* ---- 2-2-2: Eqs. 2.12-2.17, the degree-16 polynomial and back-substitution ---- */
@@ -2017,13 +2049,17 @@ static int fk_solve3(double J[3][3], const double e[3], double x[3])
     return 1;
 }
 
-/* Newton on E1(t1, t2), E2(t2, t3), E3(t3, t1). */
-static void fk_newton(const double q[27], double theta[3])
+/* Newton on E1(t1, t2), E2(t2, t3), E3(t3, t1); returns the final max |E_k|. Stops when
+ * the residual no longer decreases (converged to rounding) or after FK_NEWTON_STEPS. */
+static double fk_newton(const double q[27], double theta[3])
 {
-    int step;
-    for (step = 0; step < FK_NEWTON_STEPS; ++step) {
-        double e[3], J[3][3], delta[3];
-        int k, j;
+    double best = HUGE_VAL, best_theta[3];
+    int step, k, j;
+    for (k = 0; k < 3; ++k) {
+        best_theta[k] = theta[k];
+    }
+    for (step = 0; step <= FK_NEWTON_STEPS; ++step) {
+        double e[3], J[3][3], delta[3], size = 0.0;
         for (k = 0; k < 3; ++k) {
             for (j = 0; j < 3; ++j) {
                 J[k][j] = 0.0;
@@ -2032,14 +2068,26 @@ static void fk_newton(const double q[27], double theta[3])
         for (k = 0; k < 3; ++k) {
             const int next = (k + 1) % 3;
             e[k] = fk_loop(q + 9 * k, theta[k], theta[next], &J[k][k], &J[k][next]);
+            size = fabs(e[k]) > size ? fabs(e[k]) : size;
         }
-        if (!(fabs(e[0]) + fabs(e[1]) + fabs(e[2]) > 0.0) || !fk_solve3(J, e, delta)) {
-            return;
+        if (!(size < best)) {
+            break; /* no progress: keep the best iterate */
+        }
+        best = size;
+        for (k = 0; k < 3; ++k) {
+            best_theta[k] = theta[k];
+        }
+        if (size == 0.0 || step == FK_NEWTON_STEPS || !fk_solve3(J, e, delta)) {
+            break;
         }
         for (k = 0; k < 3; ++k) {
             theta[k] -= delta[k];
         }
     }
+    for (k = 0; k < 3; ++k) {
+        theta[k] = best_theta[k];
+    }
+    return best;
 }
 
 /* theta3 for known theta1, theta2: the better of E2's and E3's roots (e^{i theta} form). */
@@ -2090,8 +2138,11 @@ static int fk_222_polynomial(const double circles[27], const double sides[3], do
 
 static int fk_222(fk_context *c, const int unsensed[3], int *n_total)
 {
-    double circles[27], q[27], a[27], coefficients[17], re[16], im[16], shift = 0.0;
+    double circles[27], q[27], a[27], coefficients[17], re[16], im[16], shift = 0.0, scale = 0.0;
     int leg, k, roots = 0, status;
+    for (k = 0; k < 3; ++k) {
+        scale = c->sides[k] * c->sides[k] > scale ? c->sides[k] * c->sides[k] : scale;
+    }
     for (leg = 0; leg < 3; ++leg) {
         fk_leg_circle(c->model + FK_LEG_MODEL * leg, c->readings + 3 * leg, unsensed[leg], circles + 9 * leg);
     }
@@ -2123,7 +2174,9 @@ static int fk_222(fk_context *c, const int unsensed[3], int *n_total)
             if (!fk_third_angle(q, solved[0], solved[1], &solved[2])) {
                 continue;
             }
-            fk_newton(q, solved);
+            if (!(fk_newton(q, solved) <= FK_LOOP_TOLERANCE * (1.0 + scale))) {
+                continue; /* not a real solution (a complex pair near the real axis) */
+            }
             for (i = 0; i < 9; ++i) {
                 work[i] = c->readings[i];
             }
@@ -2250,7 +2303,7 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
     c.joints = solution_joints;
     c.residuals = residuals;
     c.stable = stable;
-    c.count = c.overflow = c.degenerate = 0;
+    c.count = c.overflow = c.degenerate = c.infinite = 0;
     c.closest = HUGE_VAL;
     for (k = 0; k < 9; ++k) {
         work[k] = sensed[k] ? joints[k] : 0.0;
@@ -2325,11 +2378,68 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
     *n_solutions = c.count;
     *n_total = total;
     *closest = c.closest;
+    if (c.infinite) {
+        return PARLOCO_SINGULAR; /* a continuum of solutions: those written are a sample */
+    }
     if (status != PARLOCO_OK && c.count == 0) {
         return status;
     }
     if (c.count == 0) {
         return c.degenerate ? PARLOCO_SINGULAR : PARLOCO_NO_SOLUTION;
+    }
+    return PARLOCO_OK;
+}
+
+int parloco_strider_forward_displacement_batch(size_t count, const double model[34],
+                                               const double *joints, const int sensed[9],
+                                               const double base_sides[3], double tolerance,
+                                               double *poses, double *solution_joints,
+                                               double *residuals, int *stable, int *n_solutions,
+                                               int *n_total, double *closest, int *status)
+{
+    const double probe[9] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    int per_leg[3];
+    size_t item;
+    if (joints == NULL || poses == NULL || solution_joints == NULL || residuals == NULL || stable == NULL
+        || n_solutions == NULL || n_total == NULL || closest == NULL || status == NULL
+        || fk_validate(model, probe, sensed, base_sides, tolerance, per_leg) != PARLOCO_OK) {
+        return PARLOCO_BAD_INPUT;
+    }
+    for (item = 0; item < count; ++item) {
+        status[item] = parloco_strider_forward_displacement(
+            model, joints + 9 * item, sensed, base_sides, tolerance, poses + 256 * item,
+            solution_joints + 144 * item, residuals + 16 * item, stable + 16 * item, n_solutions + item,
+            n_total + item, closest + item);
+    }
+    return PARLOCO_OK;
+}
+
+int parloco_strider_fk_circle_sphere_points(const double model[34], int leg,
+                                            const double leg_joints[3], int unsensed,
+                                            const double centre[3], double radius,
+                                            double points[6], double angles[2], int *n_points)
+{
+    double circle[9], trig[3];
+    int n, k;
+    if (n_points == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    *n_points = 0;
+    if (model == NULL || leg_joints == NULL || centre == NULL || points == NULL || angles == NULL
+        || model[PARLOCO_STRIDER_MODEL_SIZE - 1] != PARLOCO_STRIDER_MODEL_TAG || leg < 0 || leg > 2
+        || unsensed < 0 || unsensed > 2 || !parloco_all_finite(leg_joints, 3) || !parloco_all_finite(centre, 3)
+        || !(radius > 0.0) || !isfinite(radius)) {
+        return PARLOCO_BAD_INPUT;
+    }
+    fk_leg_circle(model + FK_LEG_MODEL * leg, leg_joints, unsensed, circle);
+    strider_fk_circle_sphere(circle, centre, radius * radius, trig);
+    n = fk_linear_trig(trig[0], trig[1], trig[2], angles);
+    for (k = 0; k < n; ++k) {
+        fk_circle_point(circle, angles[k], points + 3 * k);
+    }
+    {
+        const double rho = sqrt(trig[0] * trig[0] + trig[1] * trig[1]);
+        *n_points = (n == 1 && rho > 0.0 && fabs(trig[2]) > rho) ? -1 : n;
     }
     return PARLOCO_OK;
 }

@@ -32,6 +32,14 @@ __all__ = [
     "feet_from_joints",
     "inverse_displacement",
     "leg_frames",
+    "forward_displacement",
+    "fk_polynomial",
+    "case_name",
+    "detect_sensor_faults",
+    "FKResult",
+    "FKSolution",
+    "FKBatch",
+    "SensorFaultReport",
     "KNEE_BRANCHES",
     "ROTATOR_BRANCHES",
 ]
@@ -279,3 +287,23 @@ def leg_frames(joints, geometry: Geometry | None = None) -> np.ndarray:
         lib.parloco_strider_leg_frames(model + lib.PARLOCO_STRIDER_LEG_MODEL_SIZE * leg,
                                        double_ptr(joints_array[leg]), double_ptr(frames[leg]))
     return frames
+
+
+def _feet_with_model(joints: np.ndarray, pose: np.ndarray, model) -> np.ndarray:
+    """Feet (3, 3) for validated joints and pose, with a model pointer (no checks)."""
+    feet = np.empty((3, 3))
+    lib.parloco_strider_feet_from_joints(model, double_ptr(np.ascontiguousarray(pose)),
+                                         double_ptr(np.ascontiguousarray(joints)), double_ptr(feet))
+    return feet
+
+
+from ._strider_fk import (  # noqa: E402  (forward displacement builds on the above)
+    FKBatch,
+    FKResult,
+    FKSolution,
+    SensorFaultReport,
+    case_name,
+    detect_sensor_faults,
+    fk_polynomial,
+    forward_displacement,
+)

@@ -30,3 +30,29 @@ TABLE_3_3_DEG = (
     (9.817, 61.252, -49.877),
 )
 TABLE_3_3_PRECISION_DEG = 0.0005  # half a unit in the last printed digit
+
+# Table 3.4: 2-2-2 forward displacement with theta21, theta32, theta43 unsensed, degrees,
+# printed to 0.001. Columns: theta21, theta32, theta43 (the printed third header "theta33" is
+# a misprint). Errata (THESIS_NOTES.md): row 1's theta32 is -100.922 (the printed +100.922
+# leaves loop residuals of 7.8 and 3.8 m^2); row 2's 190.845 is -169.155 wrapped.
+TABLE_3_4_PRINTED_DEG = (
+    (174.937, 100.922, 138.802),
+    (170.639, 190.845, 172.999),
+    (-11.224, 34.111, -132.854),
+    (-6.965, 36.389, -51.980),
+    (-10.0, 34.781, -49.877),
+    (-10.416, -38.078, -49.597),
+)
+TABLE_3_4_DEG = (
+    (174.937, -100.922, 138.802),  # erratum: sign of theta32
+    (170.639, 190.845, 172.999),
+    (-11.224, 34.111, -132.854),
+    (-6.965, 36.389, -51.980),
+    (-10.0, 34.781, -49.877),
+    (-10.416, -38.078, -49.597),
+)
+TABLE_3_4_UNSENSED = ((0, 0), (1, 1), (2, 2))  # (leg, joint): theta21, theta32, theta43
+TABLE_3_4_STABLE = (False, False, False, True, True, False)  # Sec. 3.2: solutions 4 and 5
+TABLE_3_4_POSE_ROW = 4  # solution 5 matches the pre-specified joint angles
+TABLE_3_4_TOTAL = 16
+TABLE_3_4_PRECISION_DEG = 0.001  # the issue's tolerance; THESIS_NOTES measured 0.0006

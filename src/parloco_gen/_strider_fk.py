@@ -1,0 +1,403 @@
+"""STriDER forward displacement (thesis Sec. 2.3) and joint-sensor fault detection (Sec. 2.4).
+
+Re-exported by :mod:`parloco_gen.strider`; see that module for frames and units.
+"""
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._arrays import as_array, double_ptr, int_ptr
+from ._core import ffi, lib
+from ._errors import Status
+
+MAX_SOLUTIONS = lib.PARLOCO_STRIDER_MAX_FK_SOLUTIONS
+JOINT_LABELS = ("theta2", "theta3", "theta4")  # rotator, flexure, knee (Table 1.2)
+
+
+@dataclass(frozen=True)
+class FKSolution:
+    """One real assembly mode.
+
+    ``pose``: o_T_b (4, 4) in the base frame of Eqs. 2.9-2.11 (origin at the feet's centroid,
+    X toward P1, Z up from the base); ``joints``: (3, 3), all nine angles [rad];
+    ``feet``: (3, 3), the feet in that frame [m]; ``residual``: largest base-side error [m];
+    ``stable``: the body is above the base plane and projects inside the base triangle.
+    """
+
+    pose: np.ndarray
+    joints: np.ndarray
+    feet: np.ndarray
+    residual: float
+    stable: bool
+
+
+@dataclass(frozen=True)
+class FKResult:
+    """Every real solution of one forward displacement problem.
+
+    ``solutions``: list of :class:`FKSolution`, possibly empty (inconsistent readings);
+    ``total``: the number of solutions over the complex numbers of the case's algebraic
+    problem (16 for 2-2-2, 8 for a torus locus in 3-3-1, ...); ``case``: the sensing case in the
+    thesis's N1-N2-N3 form (sensed joints of legs 1, 2, 3, e.g. "2-2-2"); ``closest``: the
+    smallest base-side error over all candidates [m] (how far off inconsistent readings are);
+    ``status``: :class:`parloco_gen.Status` (OK, NO_SOLUTION, SINGULAR, NO_CONVERGENCE).
+    """
+
+    solutions: list
+    total: int
+    case: str
+    closest: float
+    status: Status
+    sensed: np.ndarray = field(repr=False)
+
+
+def _mask(sensed) -> np.ndarray:
+    try:
+        mask = np.asarray(sensed, dtype=bool)
+    except (TypeError, ValueError):
+        raise ValueError(f"sensed must be a (3, 3) boolean mask, got {sensed!r}") from None
+    if mask.shape == (9,):
+        mask = mask.reshape(3, 3)
+    if mask.shape != (3, 3):
+        raise ValueError(f"sensed must be a (3, 3) boolean mask (row i = leg i), got shape {mask.shape}")
+    per_leg = mask.sum(axis=1)
+    if np.any(per_leg == 0):
+        legs = [int(i) + 1 for i in np.flatnonzero(per_leg == 0)]
+        raise ValueError(f"sensed: leg(s) {legs} have no sensed joint; every leg needs at least one")
+    if mask.sum() < 6:
+        raise ValueError(f"sensed: {int(mask.sum())} joints sensed; forward displacement needs at "
+                         "least six (the body has six DOF)")
+    return mask
+
+
+def case_name(sensed) -> str:
+    """The thesis's N1-N2-N3 name of a sensing mask (sensed joints in legs 1, 2, 3)."""
+    return "-".join(str(int(n)) for n in _mask(sensed).sum(axis=1))
+
+
+def _base_sides(base_sides, mask: np.ndarray):
+    if base_sides is None:
+        if not mask.all():
+            raise ValueError("base_sides (d12, d23, d31) is required when fewer than nine joints "
+                             "are sensed: the base triangle is what constrains the unsensed joints")
+        return None
+    sides = as_array(base_sides, "base_sides", (3,))
+    if sides.ndim != 1 or not np.all(np.isfinite(sides)) or np.any(sides <= 0):
+        raise ValueError(f"base_sides must be three positive lengths (d12, d23, d31), got {base_sides!r}")
+    for k in range(3):
+        if not sides[k] < sides[(k + 1) % 3] + sides[(k + 2) % 3]:
+            raise ValueError(f"base_sides {sides.tolist()} violate the triangle inequality")
+    return sides
+
+
+def _joints(joints, mask: np.ndarray) -> np.ndarray:
+    array = as_array(joints, "joints", (3, 3))
+    values = np.where(mask, array, 0.0)  # unsensed entries are ignored (NaN allowed)
+    if not np.all(np.isfinite(values)):
+        raise ValueError("joints: a sensed joint angle is NaN or inf")
+    return np.ascontiguousarray(values)
+
+
+class _Buffers:
+    """Caller-allocated outputs of the C forward displacement for `count` items."""
+
+    def __init__(self, count: int):
+        self.poses = np.zeros((count, MAX_SOLUTIONS, 4, 4))
+        self.joints = np.zeros((count, MAX_SOLUTIONS, 3, 3))
+        self.residuals = np.zeros((count, MAX_SOLUTIONS))
+        self.stable = np.zeros((count, MAX_SOLUTIONS), dtype=np.intc)
+        self.count = np.zeros(count, dtype=np.intc)
+        self.total = np.zeros(count, dtype=np.intc)
+        self.closest = np.zeros(count)
+        self.status = np.zeros(count, dtype=np.intc)
+
+
+def _result(buffers: _Buffers, k: int, mask: np.ndarray, model) -> FKResult:
+    from .strider import _feet_with_model  # local: strider imports this module
+
+    solutions = []
+    for s in range(int(buffers.count[k])):
+        pose = buffers.poses[k, s].copy()
+        joints = buffers.joints[k, s].copy()
+        solutions.append(FKSolution(pose=pose, joints=joints, feet=_feet_with_model(joints, pose, model),
+                                    residual=float(buffers.residuals[k, s]),
+                                    stable=bool(buffers.stable[k, s])))
+    return FKResult(solutions=solutions, total=int(buffers.total[k]),
+                    case="-".join(str(int(n)) for n in mask.sum(axis=1)),
+                    closest=float(buffers.closest[k]), status=Status(int(buffers.status[k])),
+                    sensed=mask.copy())
+
+
+@dataclass(frozen=True)
+class FKBatch:
+    """Forward displacement of N readings with one mask (arrays of fixed capacity 16).
+
+    ``poses`` (N, 16, 4, 4), ``joints`` (N, 16, 3, 3), ``residuals`` (N, 16), ``stable``
+    (N, 16): the first ``count[k]`` entries of item k are its solutions; ``total``,
+    ``closest``, ``status``: (N,) as in :class:`FKResult`. ``result(k)`` gives item k as an
+    :class:`FKResult`.
+    """
+
+    poses: np.ndarray
+    joints: np.ndarray
+    residuals: np.ndarray
+    stable: np.ndarray
+    count: np.ndarray
+    total: np.ndarray
+    closest: np.ndarray
+    status: np.ndarray
+    sensed: np.ndarray = field(repr=False)
+    _buffers: _Buffers = field(repr=False)
+    _model: object = field(repr=False)
+
+    def result(self, k: int) -> FKResult:
+        return _result(self._buffers, k, self.sensed, self._model)
+
+
+def forward_displacement(joints, sensed, geometry=None, base_sides=None, tolerance=1e-6):
+    """Every body pose and joint set consistent with the sensed joints (Sec. 2.3).
+
+    ``joints``: (3, 3), row i = (theta2i, theta3i, theta4i) [rad]; entries that are not sensed
+    are ignored (NaN is fine). ``sensed``: (3, 3) boolean mask, at least six sensed and at least
+    one per leg (3-3-3, 3-3-2, 3-3-1, 3-2-2, 3-2-1 and 2-2-2 in any leg order). ``base_sides``:
+    (d12, d23, d31) [m], required unless all nine are sensed. ``tolerance``: largest accepted
+    base-side error [m]; redundant sensing with noisy readings may need it larger.
+
+    Returns :class:`FKResult` (no exception for inconsistent readings: no solutions and
+    ``closest`` says how far off). Batched: joints (N, 3, 3) with one mask loops in C and
+    returns :class:`FKBatch`. Raises ValueError for a bad mask, shapes, NaN in a sensed joint
+    or base sides that are not a triangle.
+    """
+    from .strider import _model
+
+    model = _model(geometry)
+    mask = _mask(sensed)
+    sides = _base_sides(base_sides, mask)
+    if not (np.isfinite(tolerance) and tolerance >= 0):
+        raise ValueError(f"tolerance must be a finite non-negative length, got {tolerance!r}")
+    values = _joints(joints, mask)
+    c_mask = np.ascontiguousarray(mask.ravel(), dtype=np.intc)
+    sides_ptr = ffi.NULL if sides is None else double_ptr(sides)
+    if values.ndim == 2:
+        out = _Buffers(1)
+        n, total, closest = ffi.new("int *"), ffi.new("int *"), ffi.new("double *")
+        status = lib.parloco_strider_forward_displacement(
+            model, double_ptr(values), int_ptr(c_mask), sides_ptr, float(tolerance),
+            double_ptr(out.poses), double_ptr(out.joints), double_ptr(out.residuals),
+            int_ptr(out.stable), n, total, closest)
+        if status == Status.BAD_INPUT:  # pragma: no cover - validated above
+            raise ValueError("forward_displacement: invalid input (PARLOCO_BAD_INPUT)")
+        out.count[0], out.total[0], out.closest[0], out.status[0] = n[0], total[0], closest[0], status
+        return _result(out, 0, mask, model)
+    batch_shape = values.shape[:-2]
+    flat = np.ascontiguousarray(values.reshape(-1, 3, 3))
+    count = flat.shape[0]
+    out = _Buffers(count)
+    lib.parloco_strider_forward_displacement_batch(
+        count, model, double_ptr(flat), int_ptr(c_mask), sides_ptr, float(tolerance),
+        double_ptr(out.poses), double_ptr(out.joints), double_ptr(out.residuals),
+        int_ptr(out.stable), int_ptr(out.count), int_ptr(out.total), double_ptr(out.closest),
+        int_ptr(out.status))
+    shape = batch_shape
+    return FKBatch(poses=out.poses.reshape(shape + (MAX_SOLUTIONS, 4, 4)),
+                   joints=out.joints.reshape(shape + (MAX_SOLUTIONS, 3, 3)),
+                   residuals=out.residuals.reshape(shape + (MAX_SOLUTIONS,)),
+                   stable=out.stable.reshape(shape + (MAX_SOLUTIONS,)).astype(bool),
+                   count=out.count.reshape(shape), total=out.total.reshape(shape),
+                   closest=out.closest.reshape(shape), status=out.status.reshape(shape),
+                   sensed=mask, _buffers=out, _model=model)
+
+
+def fk_polynomial(joints, unsensed, geometry=None, base_sides=None, offset=0.0) -> np.ndarray:
+    """The 17 coefficients (ascending) of the 2-2-2 polynomial in t = tan((theta - offset)/2),
+    theta leg 1's unsensed angle; ``unsensed[i]`` in {0, 1, 2} is leg i's unsensed joint
+    (theta2, theta3, theta4). Eqs. 2.16-2.17 and the Sylvester elimination."""
+    from .strider import _model
+
+    model = _model(geometry)
+    values = as_array(joints, "joints", (3, 3))
+    choice = np.ascontiguousarray(unsensed, dtype=np.intc)
+    sides = as_array(base_sides, "base_sides", (3,))
+    if choice.shape != (3,) or np.any((choice < 0) | (choice > 2)):
+        raise ValueError(f"unsensed must be three joint indices in 0..2, got {unsensed!r}")
+    coefficients = np.empty(17)
+    if lib.parloco_strider_fk_polynomial(model, double_ptr(values), int_ptr(choice), double_ptr(sides),
+                                         float(offset), double_ptr(coefficients)) != Status.OK:
+        raise ValueError("fk_polynomial: joints, base_sides and offset must be finite")
+    return coefficients
+
+
+# ---------------------------------------------------------------------------------------
+# Sensor-fault detection (Sec. 2.4)
+# ---------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class SensorFaultReport:
+    """Sec. 2.4's verdict on the nine joint readings.
+
+    ``status``: "ok", "sensor" (one reading off: ``leg`` 1-3 and ``joint`` 2-4 name it, as in
+    theta_{joint,leg}), "leg" (two or more off in one leg: ``leg`` names it) or
+    "multiple_legs" (faults in more than one leg: only the case can be detected).
+    ``side_errors``: Step 1's |P_i - P_j| - p_i p_j for (d12, d23, d31) [m].
+    ``solution_sets``: Step 2, for each reading l of the suspect leg kept as sensed, the feet
+    of that leg over the 3-3-1 solutions (body frame) [m]. ``common``: which of those sets
+    share a solution. ``confirmation``: the two-leg method's findings (dict).
+    """
+
+    status: str
+    leg: int | None
+    joint: int | None
+    side_errors: np.ndarray
+    tolerance: float
+    solution_sets: dict = field(default_factory=dict)
+    common: list = field(default_factory=list)
+    confirmation: dict = field(default_factory=dict)
+    evidence: str = ""
+
+
+def _feet_in_body(joints: np.ndarray, model) -> np.ndarray:
+    feet = np.empty((3, 3))
+    for leg in range(3):
+        lib.parloco_strider_leg_foot_in_body(model + lib.PARLOCO_STRIDER_LEG_MODEL_SIZE * leg,
+                                             double_ptr(np.ascontiguousarray(joints[leg])),
+                                             double_ptr(feet[leg]))
+    return feet
+
+
+def _sphere_circle_points(model, joints, leg, unsensed, centre, radius):
+    points, angles = np.empty(6), np.empty(2)
+    n = ffi.new("int *")
+    lib.parloco_strider_fk_circle_sphere_points(model, leg, double_ptr(np.ascontiguousarray(joints[leg])),
+                                                unsensed, double_ptr(np.ascontiguousarray(centre)),
+                                                float(radius), double_ptr(points), double_ptr(angles), n)
+    return points.reshape(2, 3)[: max(n[0], 0)]
+
+
+LOCUS_ANGLE_TOLERANCE = 1e-6  # rad: a reading reproduced to this puts a foot on its locus
+
+
+def _on_locus(model, leg: int, point: np.ndarray, joint: int, reading: float) -> bool:
+    """Whether leg `leg` reaches `point` (body frame) with joint `joint` at `reading`."""
+    branch = np.empty(3)
+    pose = np.eye(4)
+    target = np.ascontiguousarray(point, dtype=float)
+    for knee in (lib.PARLOCO_STRIDER_KNEE_DOWN, lib.PARLOCO_STRIDER_KNEE_UP):
+        for rotator in (lib.PARLOCO_STRIDER_ROTATOR_NORMAL, lib.PARLOCO_STRIDER_ROTATOR_FLIPPED):
+            status = lib.parloco_strider_leg_inverse_displacement(
+                model, leg, double_ptr(pose), double_ptr(target), knee, rotator, double_ptr(branch))
+            if status in (Status.OK, Status.SINGULAR) and abs(
+                    (branch[joint] - reading + np.pi) % (2 * np.pi) - np.pi) <= LOCUS_ANGLE_TOLERANCE:
+                return True
+    return False
+
+
+def _share(a: np.ndarray, b: np.ndarray, tol: float) -> bool:
+    return any(np.linalg.norm(x - y) <= tol for x in a for y in b)
+
+
+def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> SensorFaultReport:
+    """Sec. 2.4.1: which joint sensors disagree with the premeasured base triangle.
+
+    ``joints``: all nine readings (3, 3) [rad]; ``base_sides``: the premeasured (d12, d23, d31)
+    [m]; ``tol``: the tolerance of Step 1's side check and of "common solution" [m].
+    Step 1 compares the base the nine readings produce with base_sides; Step 2 re-solves the
+    suspect leg k with one of its readings at a time (3-3-1, a sphere, torus or ring against
+    C_{i,j}) and looks for common solutions; the two-leg method (SP_ji against C_lj) confirms.
+    """
+    from .strider import _model
+
+    model = _model(geometry)
+    readings = as_array(joints, "joints", (3, 3))
+    if readings.ndim != 2:
+        raise ValueError(f"joints must have shape (3, 3), got {readings.shape}")
+    if not np.all(np.isfinite(readings)):
+        raise ValueError("joints contains NaN or inf")
+    if base_sides is None:
+        raise ValueError("base_sides (the premeasured d12, d23, d31) is required")
+    sides = _base_sides(base_sides, np.zeros((3, 3), dtype=bool))
+    if not (np.isfinite(tol) and tol > 0):
+        raise ValueError(f"tol must be a positive length, got {tol!r}")
+    feet = _feet_in_body(readings, model)
+    pairs = ((0, 1), (1, 2), (2, 0))
+    errors = np.array([np.linalg.norm(feet[i] - feet[j]) - sides[n] for n, (i, j) in enumerate(pairs)])
+    bad = np.abs(errors) > tol
+    if not bad.any():
+        return SensorFaultReport("ok", None, None, errors, tol,
+                                 evidence="Step 1: all three base sides match")
+    if bad.sum() != 2:
+        return SensorFaultReport(
+            "multiple_legs", None, None, errors, tol,
+            evidence=f"Step 1: {int(bad.sum())} base side(s) off; a single faulty leg changes "
+                     "exactly the two sides that meet at its foot")
+    good_side = int(np.flatnonzero(~bad)[0])
+    i, j = pairs[good_side]
+    k = 3 - i - j
+    # Step 2: leg k with one reading sensed at a time (3-3-1).
+    foot_sets, continua = {}, []
+    for keep in range(3):
+        mask = np.ones((3, 3), dtype=bool)
+        mask[k] = False
+        mask[k, keep] = True
+        result = forward_displacement(readings, mask, geometry, sides, tolerance=tol)
+        if result.status == Status.SINGULAR:
+            continua.append(keep + 2)
+        foot_sets[keep + 2] = np.array([_feet_in_body(s.joints, model)[k]
+                                        for s in result.solutions]).reshape(-1, 3)
+
+    def shares(a: int, b: int) -> bool:
+        """A foot of set a lies on set b's locus (leg k reaches it with reading b) or vice
+        versa: for finite sets this is a common solution, and it stays right when a set is
+        a continuum (SINGULAR: C_{i,j} lies on the locus)."""
+        return (any(_on_locus(model, k, p, b - 2, readings[k, b - 2]) for p in foot_sets[a])
+                or any(_on_locus(model, k, p, a - 2, readings[k, a - 2]) for p in foot_sets[b]))
+
+    common = [(a, b) for a, b in itertools.combinations(sorted(foot_sets), 2) if shares(a, b)]
+    confirmation = _two_leg_check(model, readings, sides, i, j, k, tol)
+    if len(common) == 1:
+        faulty = ({2, 3, 4} - set(common[0])).pop()
+        return SensorFaultReport(
+            "sensor", k + 1, faulty, errors, tol, foot_sets, common, confirmation,
+            evidence=f"Step 1: the sides at leg {k + 1}'s foot are off; Step 2: the 3-3-1 solutions "
+                     f"keeping theta{common[0][0]} and theta{common[0][1]} agree, the one keeping "
+                     f"theta{faulty} does not")
+    if not common:
+        return SensorFaultReport(
+            "leg", k + 1, None, errors, tol, foot_sets, common, confirmation,
+            evidence=f"Step 1: the sides at leg {k + 1}'s foot are off; Step 2: no two of its "
+                     "3-3-1 solution sets share a solution, so two or more of its sensors are off")
+    why = (f"keeping theta{continua} gives a continuum of solutions (C_(i,j) lies on its locus, "
+           "a singular configuration), consistent with either of the others"
+           if continua else f"common pairs {common}")
+    return SensorFaultReport(
+        "leg", k + 1, None, errors, tol, foot_sets, common, confirmation,
+        evidence=f"Step 1: the sides at leg {k + 1}'s foot are off; Step 2 is ambiguous ({why}): "
+                 "the leg is marked, not a sensor")
+
+
+def _two_leg_check(model, readings, sides, i, j, k, tol) -> dict:
+    """Sec. 2.4.1's second method: SP_ji (sphere about P_i) against C_lj, l = 2, 3, 4."""
+    feet = _feet_in_body(readings, model)
+    side = {(0, 1): sides[0], (1, 2): sides[1], (0, 2): sides[2]}
+
+    def d(a, b):
+        return side[(min(a, b), max(a, b))]
+
+    def sets(anchor, leg):
+        return {l + 2: _sphere_circle_points(model, readings, leg, l, feet[anchor], d(anchor, leg))
+                for l in range(3)}
+
+    def common_point(groups):
+        values = list(groups.values())
+        return any(_share(values[a], values[b], tol) for a, b in itertools.combinations(range(3), 2))
+
+    ij = sets(i, j)
+    ki, kj = sets(i, k), sets(j, k)
+    return {
+        f"legs {i + 1} and {j + 1} accurate": common_point(ij),
+        f"leg {k + 1} has a failed sensor": not (common_point(ki) and common_point(kj)),
+        f"leg {k + 1} has two or more failed sensors":
+            all(len(v) == 0 for v in ki.values()) and all(len(v) == 0 for v in kj.values()),
+    }

@@ -1,0 +1,399 @@
+"""STriDER forward displacement (Sec. 2.3): Table 3.4, every sensing case, the 16th-order
+polynomial against exact arithmetic, round trips, counts, fault detection, bad input."""
+import itertools
+import math
+
+import mpmath
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import given
+from hypothesis import strategies as st
+
+from derive.robots import strider_fk as derivation
+from parloco_gen import Status, strider
+from parloco_gen._arrays import double_ptr
+from parloco_gen._core import ffi, lib
+from parloco_gen.thesis_examples import (
+    TABLE_3_1,
+    TABLE_3_2,
+    TABLE_3_4_DEG,
+    TABLE_3_4_POSE_ROW,
+    TABLE_3_4_PRECISION_DEG,
+    TABLE_3_4_STABLE,
+    TABLE_3_4_TOTAL,
+    TABLE_3_4_UNSENSED,
+)
+
+
+def _sides(feet):
+    feet = np.asarray(feet, dtype=float)
+    return np.array([np.linalg.norm(feet[0] - feet[1]), np.linalg.norm(feet[1] - feet[2]),
+                     np.linalg.norm(feet[2] - feet[0])])
+
+
+def _table_3_1_pose():
+    return strider.body_pose(TABLE_3_1["roll"], TABLE_3_1["pitch"], TABLE_3_1["yaw"], TABLE_3_1["position"])
+
+
+def _wrapped(a, b):
+    return np.abs((np.asarray(a) - np.asarray(b) + math.pi) % (2 * math.pi) - math.pi)
+
+
+def _table_3_4_inputs():
+    """Full-precision Table 3.3 angles (from Tables 3.1-3.2) and the rounded Table 3.2 sides."""
+    joints = strider.inverse_displacement(_table_3_1_pose(), TABLE_3_2, knee="down")
+    mask = np.ones((3, 3), dtype=bool)
+    for leg, joint in TABLE_3_4_UNSENSED:
+        mask[leg, joint] = False
+    return joints, mask, _sides(TABLE_3_2)
+
+
+def _unsensed_angles(solution):
+    return np.degrees([solution.joints[leg, joint] for leg, joint in TABLE_3_4_UNSENSED])
+
+
+def _match_rows(solutions, rows, tolerance):
+    """Index of the solution matching each printed row (wrapped degrees), or None."""
+    matches = []
+    for row in rows:
+        found = [k for k, s in enumerate(solutions)
+                 if np.all(np.abs((_unsensed_angles(s) - row + 180.0) % 360.0 - 180.0) <= tolerance)]
+        matches.append(found[0] if len(found) == 1 else None)
+    return matches
+
+
+def test_table_3_4():
+    joints, mask, sides = _table_3_4_inputs()
+    np.testing.assert_allclose(sides, [1.240111, 1.24, 1.240111], atol=5e-7)
+    result = strider.forward_displacement(joints, mask, base_sides=sides)
+    assert result.case == "2-2-2"
+    assert result.total == TABLE_3_4_TOTAL
+    assert len(result.solutions) == 6, "16 complex solutions, exactly 6 real (Sec. 3.2)"
+    matches = _match_rows(result.solutions, TABLE_3_4_DEG, TABLE_3_4_PRECISION_DEG)
+    assert None not in matches and len(set(matches)) == 6, (
+        f"rows {matches}; computed {[_unsensed_angles(s).round(4).tolist() for s in result.solutions]}")
+    for row, index in enumerate(matches):
+        assert result.solutions[index].stable == TABLE_3_4_STABLE[row], f"row {row + 1} stability"
+        assert result.solutions[index].residual < 1e-9
+    pose_solution = result.solutions[matches[TABLE_3_4_POSE_ROW]]
+    np.testing.assert_allclose(pose_solution.pose, _table_3_1_pose(), atol=1e-9)
+    np.testing.assert_allclose(pose_solution.joints, joints, atol=1e-9)
+    np.testing.assert_allclose(pose_solution.feet, TABLE_3_2, atol=1e-9)
+
+
+def test_table_3_4_row_1_printed_sign_is_not_a_solution():
+    """Erratum: row 1's printed theta32 = +100.922 does not close the loops."""
+    joints, mask, sides = _table_3_4_inputs()
+    printed = joints.copy()
+    printed[0, 0], printed[1, 1], printed[2, 2] = np.radians([174.937, 100.922, 138.802])
+    feet = strider.feet_from_joints(printed, np.eye(4))
+    assert np.max(np.abs(_sides(feet) - sides)) > 0.5
+    corrected = printed.copy()
+    corrected[1, 1] = np.radians(-100.922)
+    assert np.max(np.abs(_sides(strider.feet_from_joints(corrected, np.eye(4))) - sides)) < 1e-4
+
+
+# ---- The polynomial against exact arithmetic ----
+
+def _exact_circles(joints, unsensed, geometry_row):
+    """Each leg's circle (Q, A, B) from the SymPy derivation at 40 digits, as exact rationals."""
+    from derive.robots import strider as leg_derivation
+
+    circles = []
+    for leg in range(3):
+        centre, a, b = derivation.foot_circle(unsensed[leg])
+        values = dict(zip(leg_derivation.LEG_GEOMETRY, geometry_row[leg]))
+        values.update({j: joints[leg, k] for k, j in enumerate(leg_derivation.JOINTS) if k != unsensed[leg]})
+        exprs = list(centre) + list(a) + list(b)
+        with mpmath.workdps(40):
+            function = sp.lambdify(list(values), exprs, modules="mpmath")
+            numbers = function(*[mpmath.mpf(float(v)) for v in values.values()])
+        circles.append([sp.Rational(str(mpmath.nstr(v, 40))) for v in numbers])
+    return circles
+
+
+def _exact_polynomial(circles, sides):
+    """Degree-16 coefficients in exact rationals via SymPy's own resultant (independent of the
+    generated program): Res_t2(E1, Res_t3(E2, E3))."""
+    t1, t2, t3 = sp.symbols("t1 t2 t3")
+    ts = (t1, t2, t3)
+    polys = []
+    for i, j, d in ((0, 1, sides[0]), (1, 2, sides[1]), (2, 0, sides[2])):
+        ci = (circles[i][0:3], circles[i][3:6], circles[i][6:9])
+        cj = (circles[j][0:3], circles[j][3:6], circles[j][6:9])
+        q = derivation.loop_q(ci, cj, sp.Rational(str(d)))
+        a = derivation.loop_a_from_q(q)
+        polys.append(sum(a[3 * m + n] * ts[i] ** m * ts[j] ** n for m in range(3) for n in range(3)))
+    r = sp.resultant(sp.Poly(polys[1], t3), sp.Poly(polys[2], t3))
+    final = sp.resultant(sp.Poly(polys[0], t2), sp.Poly(r.as_expr(), t2))
+    return [final.as_expr().coeff(t1, k) for k in range(17)]
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_polynomial_coefficients_and_roots_against_exact_arithmetic(seed):
+    rng = np.random.default_rng(seed)
+    geometry = strider.Geometry()
+    joints = np.column_stack([rng.uniform(-0.5, 0.5, 3), rng.uniform(0.4, 1.0, 3), rng.uniform(-1.2, -0.5, 3)])
+    unsensed = rng.integers(0, 3, 3)
+    sides = _sides(strider.feet_from_joints(joints, np.eye(4), geometry))
+    computed = strider.fk_polynomial(joints, unsensed, geometry, sides)
+    circles = _exact_circles(joints, unsensed, geometry.per_leg())
+    exact = np.array([float(c) for c in _exact_polynomial(circles, [float(s) for s in sides])])
+    scale = exact / np.linalg.norm(exact) * np.linalg.norm(computed)  # same polynomial up to a factor
+    if np.dot(scale, computed) < 0:
+        scale = -scale
+    assert np.linalg.norm(computed - scale) <= 1e-13 * np.linalg.norm(scale), (computed, scale)
+    # roots of the computed polynomial within 1e-6 of the exact polynomial's roots
+    with mpmath.workdps(50):
+        exact_roots = mpmath.polyroots([mpmath.mpf(float(c)) for c in exact[::-1]], maxsteps=400, extraprec=400)
+    re, im, n = np.empty(16), np.empty(16), ffi.new("int *")
+    lib.parloco_poly_roots(16, double_ptr(computed), double_ptr(re), double_ptr(im), n)
+    for root in (complex(z) for z in exact_roots):
+        distance = min(abs(complex(re[k], im[k]) - root) for k in range(n[0]))
+        assert distance <= 1e-6 * max(1.0, abs(root)), (root, distance)
+
+
+def test_the_generated_program_equals_the_symbolic_determinant():
+    """The Sylvester program evaluates the expanded 6x6 determinant exactly (rationals)."""
+    from derive.kinematics.elimination import evaluate_program
+
+    program = derivation.degree16_program()
+    p, r, det = derivation.sylvester_determinant()
+    rng = np.random.default_rng(5)
+    values = {str(s): [sp.Rational(int(v), 7) for v in rng.integers(-20, 20, 3)] for s in p}
+    values.update({str(s): [sp.Rational(int(v), 11) for v in rng.integers(-20, 20, 5)] for s in r})
+    t = sp.Symbol("t")
+    as_poly = {name: sum(c * t**k for k, c in enumerate(cs)) for name, cs in values.items()}
+    expected = sp.Poly(sp.expand(det.subs({s: as_poly[str(s)] for s in (*p, *r)})), t).all_coeffs()[::-1]
+    got = evaluate_program(program, values)
+    assert [sp.nsimplify(x) for x in got] == list(expected) + [0] * (len(got) - len(expected))
+
+
+def test_eq_2_17_as_printed():
+    """The a_jk the derivation produces are Eqs. 2.17.1-9."""
+    q = sp.symbols("q1:10")
+    a = derivation.loop_a_from_q(q)
+    printed = {
+        (0, 0): q[0] + q[4] + q[6] + q[8], (0, 1): 2 * (q[1] + q[7]), (0, 2): -q[0] + q[4] - q[6] + q[8],
+        (1, 0): 2 * (q[2] + q[5]), (1, 1): 4 * q[3], (1, 2): -2 * (q[2] - q[5]),
+        (2, 0): -q[0] - q[4] + q[6] + q[8], (2, 1): -2 * (q[1] - q[7]), (2, 2): q[0] - q[4] - q[6] + q[8],
+    }
+    for (j, k), expected in printed.items():
+        assert sp.expand(a[3 * j + k] - expected) == 0, (j, k)
+
+
+# ---- Every sensing case: round trips ----
+
+def _all_masks():
+    subsets = [s for n in (1, 2, 3) for s in itertools.combinations(range(3), n)]
+    masks = []
+    for choice in itertools.product(subsets, repeat=3):
+        if sum(len(c) for c in choice) >= 6:
+            mask = np.zeros((3, 3), dtype=bool)
+            for leg, joints in enumerate(choice):
+                mask[leg, list(joints)] = True
+            masks.append(mask)
+    return masks
+
+
+MASKS = _all_masks()
+
+
+def _random_configuration(rng):
+    geometry = strider.Geometry(L0=rng.uniform(0.05, 0.2), L2=rng.uniform(0.05, 0.2),
+                                L3=rng.uniform(0.4, 0.8), L4=rng.uniform(0.9, 1.5),
+                                theta1=tuple(rng.uniform(-0.3, 0.3, 3)))
+    joints = np.column_stack([rng.uniform(-0.6, 0.6, 3), rng.uniform(0.3, 1.2, 3),
+                              -rng.uniform(0.4, 1.6, 3)])
+    return geometry, joints
+
+
+def _check_round_trip(geometry, joints, mask):
+    feet_body = strider.feet_from_joints(joints, np.eye(4), geometry)
+    sides = _sides(feet_body)
+    result = strider.forward_displacement(np.where(mask, joints, np.nan), mask, geometry, sides)
+    assert result.status == Status.OK, (result.case, mask.astype(int).tolist(), result.closest)
+    assert len(result.solutions) >= 1
+    found = False
+    for s in result.solutions:
+        assert s.residual < 1e-9
+        assert np.all(_wrapped(s.joints[mask], joints[mask]) < 1e-12), "sensed angles reproduced"
+        feet = strider.feet_from_joints(s.joints, np.eye(4), geometry)
+        assert np.max(np.abs(_sides(feet) - sides)) < 1e-9, "the loops close"
+        found |= bool(np.all(_wrapped(s.joints, joints) < 1e-8))
+    assert found, f"the true joints are among the {len(result.solutions)} solutions ({result.case})"
+    return result
+
+
+@pytest.mark.parametrize("index", range(len(MASKS)))
+def test_every_sensing_mask_recovers_the_configuration(index):
+    mask = MASKS[index]
+    rng = np.random.default_rng(100 + index)
+    for _ in range(3):
+        geometry, joints = _random_configuration(rng)
+        result = _check_round_trip(geometry, joints, mask)
+        # the true pose (base frame of Eqs. 2.9-2.11) is one of the solutions' poses
+        reference = strider.forward_displacement(joints, np.ones((3, 3), bool), geometry).solutions[0].pose
+        assert any(np.max(np.abs(s.pose - reference)) < 1e-8 for s in result.solutions)
+
+
+@given(st.integers(0, len(MASKS) - 1), st.integers(0, 2**32 - 1))
+def test_round_trip_random_masks_and_geometries(index, seed):
+    geometry, joints = _random_configuration(np.random.default_rng(seed))
+    _check_round_trip(geometry, joints, MASKS[index])
+
+
+def _multistart_torus_solutions(geometry, joints, sides, starts=16):
+    """Independent count for 3-3-1 with theta23, theta43 unsensed: Newton (numerical Jacobian)
+    from a grid of starts on the two base-side equations, distinct converged points."""
+    def residual(x):
+        q = joints.copy()
+        q[2, 0], q[2, 2] = x
+        feet = strider.feet_from_joints(q, np.eye(4), geometry)
+        return np.array([np.linalg.norm(feet[2] - feet[0]) - sides[2],
+                         np.linalg.norm(feet[2] - feet[1]) - sides[1]])
+
+    found = []
+    for a in np.linspace(-math.pi, math.pi, starts, endpoint=False):
+        for b in np.linspace(-math.pi, math.pi, starts, endpoint=False):
+            x = np.array([a, b])
+            for _ in range(40):
+                f = residual(x)
+                jac = np.column_stack([(residual(x + h) - f) / 1e-7 for h in np.eye(2) * 1e-7])
+                try:
+                    x = x - np.linalg.solve(jac, f)
+                except np.linalg.LinAlgError:
+                    break
+            if np.max(np.abs(residual(x))) < 1e-10:
+                x = (x + math.pi) % (2 * math.pi) - math.pi
+                if not any(np.max(_wrapped(x, y)) < 1e-6 for y in found):
+                    found.append(x)
+    return len(found)
+
+
+def test_torus_counts_four_real_near_the_prototype_and_match_an_independent_count():
+    rng = np.random.default_rng(11)
+    mask = np.ones((3, 3), dtype=bool)
+    mask[2] = [False, True, False]  # theta23, theta43 unsensed: the torus locus
+    base_joints, _, _ = _table_3_4_inputs()
+    counts = []
+    for trial in range(6):
+        joints = base_joints + rng.uniform(-0.1, 0.1, (3, 3))
+        sides = _sides(strider.feet_from_joints(joints, np.eye(4)))
+        result = strider.forward_displacement(joints, mask, base_sides=sides)
+        assert result.total == 8
+        counts.append(len(result.solutions))
+        if trial < 2:
+            assert counts[-1] == _multistart_torus_solutions(strider.Geometry(), joints, sides)
+    assert counts.count(4) >= 5, counts
+    rng = np.random.default_rng(12)
+    geometry, joints = _random_configuration(rng)  # away from the prototype: 2 or 4
+    sides = _sides(strider.feet_from_joints(joints, np.eye(4), geometry))
+    assert (len(strider.forward_displacement(joints, mask, geometry, sides).solutions)
+            == _multistart_torus_solutions(geometry, joints, sides))
+
+
+def test_2_2_2_has_sixteen_solutions_in_total():
+    rng = np.random.default_rng(13)
+    for _ in range(10):
+        geometry, joints = _random_configuration(rng)
+        sides = _sides(strider.feet_from_joints(joints, np.eye(4), geometry))
+        mask = np.ones((3, 3), dtype=bool)
+        mask[[0, 1, 2], rng.integers(0, 3, 3)] = False
+        result = strider.forward_displacement(joints, mask, geometry, sides)
+        assert result.total == 16 and len(result.solutions) % 2 == 0, len(result.solutions)
+
+
+def test_batch_equals_single_calls():
+    joints, mask, sides = _table_3_4_inputs()
+    batch_joints = np.stack([joints, joints + 0.01, joints])
+    batch = strider.forward_displacement(batch_joints, mask, base_sides=sides)
+    assert batch.count.shape == (3,) and batch.poses.shape == (3, 16, 4, 4)
+    for k in range(3):
+        single = strider.forward_displacement(batch_joints[k], mask, base_sides=sides)
+        assert batch.count[k] == len(single.solutions)
+        for s, solution in enumerate(single.solutions):
+            np.testing.assert_array_equal(batch.joints[k, s], solution.joints)
+            np.testing.assert_array_equal(batch.result(k).solutions[s].pose, solution.pose)
+
+
+# ---- Bad input and inconsistent readings ----
+
+def test_too_few_sensed_or_a_leg_without_sensors():
+    joints, _, sides = _table_3_4_inputs()
+    five = np.array([[1, 1, 0], [1, 1, 0], [1, 0, 0]], dtype=bool)
+    with pytest.raises(ValueError, match="at least six"):
+        strider.forward_displacement(joints, five, base_sides=sides)
+    none = np.array([[1, 1, 1], [1, 1, 1], [0, 0, 0]], dtype=bool)
+    with pytest.raises(ValueError, match=r"leg\(s\) \[3\]"):
+        strider.forward_displacement(joints, none, base_sides=sides)
+    with pytest.raises(ValueError, match="base_sides"):
+        strider.forward_displacement(joints, np.ones((3, 3), bool) & ~np.eye(3, dtype=bool))
+    with pytest.raises(ValueError, match="triangle"):
+        strider.forward_displacement(joints, np.ones((3, 3), bool), base_sides=[1.0, 1.0, 3.0])
+    with pytest.raises(ValueError, match="sensed"):
+        strider.forward_displacement(joints, np.ones((2, 3), bool), base_sides=sides)
+    bad = joints.copy()
+    bad[0, 1] = np.nan
+    with pytest.raises(ValueError, match="NaN"):
+        strider.forward_displacement(bad, np.ones((3, 3), bool), base_sides=sides)
+
+
+def test_inconsistent_readings_give_no_solution_and_a_residual():
+    joints, _, sides = _table_3_4_inputs()
+    mask = np.ones((3, 3), dtype=bool)
+    mask[2, 2] = False  # 3-3-2
+    wrong = sides * [1.0, 1.3, 1.0]
+    result = strider.forward_displacement(joints, mask, base_sides=wrong)
+    assert result.solutions == [] and result.status == Status.NO_SOLUTION
+    assert 0.01 < result.closest < 1.0
+
+
+# ---- Sensor-fault detection (Sec. 2.4) ----
+
+def _fault_inputs():
+    """A generic configuration near the thesis's: Table 3.3's angles made asymmetric. (With
+    Table 3.3 itself, leg 1's ring locus contains the whole circle C_(2,3): see below.)"""
+    joints, _, _ = _table_3_4_inputs()
+    joints = joints + np.array([[0.03, -0.02, 0.05], [0.01, 0.04, -0.03], [-0.02, 0.03, 0.02]])
+    return joints, _sides(strider.feet_from_joints(joints, np.eye(4)))
+
+
+def test_thesis_configuration_is_singular_for_leg_1_ring_and_fault_detection_says_so():
+    joints, _, sides = _table_3_4_inputs()
+    mask = np.ones((3, 3), dtype=bool)
+    mask[0] = [True, False, False]  # theta31, theta41 unsensed: the ring of leg 1
+    assert strider.forward_displacement(joints, mask, base_sides=sides).status == Status.SINGULAR
+    faulty = joints.copy()
+    faulty[0, 1] += 0.02
+    report = strider.detect_sensor_faults(faulty, base_sides=sides)
+    assert (report.status, report.leg) == ("leg", 1) and "continuum" in report.evidence
+
+
+@pytest.mark.parametrize("leg,joint", [(leg, joint) for leg in range(3) for joint in range(3)])
+def test_each_single_faulty_sensor_is_marked(leg, joint):
+    joints, sides = _fault_inputs()
+    assert strider.detect_sensor_faults(joints, base_sides=sides).status == "ok"
+    faulty = joints.copy()
+    faulty[leg, joint] += 0.02
+    report = strider.detect_sensor_faults(faulty, base_sides=sides)
+    assert (report.status, report.leg, report.joint) == ("sensor", leg + 1, joint + 2), report.evidence
+
+
+@pytest.mark.parametrize("leg", range(3))
+def test_two_faults_in_one_leg_mark_the_leg(leg):
+    joints, sides = _fault_inputs()
+    faulty = joints.copy()
+    faulty[leg, 0] += 0.02
+    faulty[leg, 2] -= 0.03
+    report = strider.detect_sensor_faults(faulty, base_sides=sides)
+    assert (report.status, report.leg) == ("leg", leg + 1), report.evidence
+
+
+def test_faults_in_two_legs():
+    joints, sides = _fault_inputs()
+    faulty = joints.copy()
+    faulty[0, 1] += 0.02
+    faulty[2, 2] -= 0.02
+    assert strider.detect_sensor_faults(faulty, base_sides=sides).status == "multiple_legs"
