@@ -5,6 +5,7 @@
  * Do not edit: change the derivation in derive/ or the template, then regenerate.
  */
 
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 

@@ -5,11 +5,11 @@
  * Do not edit: change the derivation in derive/ or the template, then regenerate.
  */
 
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 
 #include "parloco_strider_fk.h"
-#include "parloco_strider.h"
 #include "parloco_roots.h"
 
 /* ---- Private derived helpers ---- */
@@ -1766,38 +1766,10 @@ static int fk_circle_against_foot(fk_context *c, int leg, int unsensed, const do
 
 /* ---- 2-2-2: Eqs. 2.12-2.17, the degree-16 polynomial and back-substitution ---- */
 
-static void fk_poly_zero(double *out, int n)
-{
-    int k;
-    for (k = 0; k < n; ++k) {
-        out[k] = 0.0;
-    }
-}
-
-/* out += scale * a */
-static void fk_poly_axpy(double scale, const double *a, int na, double *out)
-{
-    int k;
-    for (k = 0; k < na; ++k) {
-        out[k] += scale * a[k];
-    }
-}
-
-/* out += scale * (a * b), a convolution */
-static void fk_poly_mul_add(double scale, const double *a, int na, const double *b, int nb, double *out)
-{
-    int i, j;
-    for (i = 0; i < na; ++i) {
-        const double ai = scale * a[i];
-        for (j = 0; j < nb; ++j) {
-            out[i + j] += ai * b[j];
-        }
-    }
-}
-
 /* The 6x6 Sylvester determinant of E1 (coefficients p0..p2 in t2, each a polynomial of degree
  * 2 in t1) and R (r0..r4, degree 4 in t1), evaluated with polynomial arithmetic following its
- * 52-step derived program (4236 flops; derive/robots/strider_fk.py). */
+ * 52-step derived program (4236 flops, unrolled;
+ * derive/kinematics/elimination.py). */
 static void strider_fk_sylvester_program(const double p0[3], const double p1[3], const double p2[3],
                                          const double r0[5], const double r1[5], const double r2[5],
                                          const double r3[5], const double r4[5], double out[17])
@@ -1855,131 +1827,458 @@ static void strider_fk_sylvester_program(const double p0[3], const double p1[3],
     double poly_m35[9];
     double poly_det[17];
     int k;
-    fk_poly_zero(poly_m0, 5);
-    fk_poly_mul_add(1.0, p0, 3, p0, 3, poly_m0);
-    fk_poly_zero(poly_m1, 9);
-    fk_poly_mul_add(1.0, poly_m0, 5, poly_m0, 5, poly_m1);
-    fk_poly_zero(poly_c0, 9);
-    fk_poly_axpy(1.0, poly_m1, 9, poly_c0);
-    fk_poly_zero(poly_m2, 9);
-    fk_poly_mul_add(1.0, r4, 5, r4, 5, poly_m2);
-    fk_poly_zero(poly_m3, 5);
-    fk_poly_mul_add(1.0, p0, 3, p1, 3, poly_m3);
-    fk_poly_zero(poly_m4, 9);
-    fk_poly_mul_add(1.0, poly_m0, 5, poly_m3, 5, poly_m4);
-    fk_poly_zero(poly_c1, 9);
-    fk_poly_axpy(-1.0, poly_m4, 9, poly_c1);
-    fk_poly_zero(poly_m5, 9);
-    fk_poly_mul_add(1.0, r3, 5, r4, 5, poly_m5);
-    fk_poly_zero(poly_m6, 5);
-    fk_poly_mul_add(1.0, p0, 3, p2, 3, poly_m6);
-    fk_poly_zero(poly_m7, 9);
-    fk_poly_mul_add(1.0, poly_m0, 5, poly_m6, 5, poly_m7);
-    fk_poly_zero(poly_c2, 9);
-    fk_poly_axpy(1.0, poly_m7, 9, poly_c2);
-    fk_poly_zero(poly_m8, 9);
-    fk_poly_mul_add(1.0, r3, 5, r3, 5, poly_m8);
-    fk_poly_zero(poly_m9, 5);
-    fk_poly_mul_add(1.0, p1, 3, p1, 3, poly_m9);
-    fk_poly_zero(poly_m10, 9);
-    fk_poly_mul_add(1.0, poly_m0, 5, poly_m9, 5, poly_m10);
-    fk_poly_zero(poly_c3, 9);
-    fk_poly_axpy(1.0, poly_m10, 9, poly_c3);
-    fk_poly_axpy(-2.0, poly_m7, 9, poly_c3);
-    fk_poly_zero(poly_m11, 9);
-    fk_poly_mul_add(1.0, r2, 5, r4, 5, poly_m11);
-    fk_poly_zero(poly_m12, 5);
-    fk_poly_mul_add(1.0, p1, 3, p2, 3, poly_m12);
-    fk_poly_zero(poly_m13, 9);
-    fk_poly_mul_add(1.0, poly_m0, 5, poly_m12, 5, poly_m13);
-    fk_poly_zero(poly_c4, 9);
-    fk_poly_axpy(-1.0, poly_m13, 9, poly_c4);
-    fk_poly_zero(poly_m14, 9);
-    fk_poly_mul_add(1.0, r2, 5, r3, 5, poly_m14);
-    fk_poly_zero(poly_m15, 5);
-    fk_poly_mul_add(1.0, p2, 3, p2, 3, poly_m15);
-    fk_poly_zero(poly_m16, 9);
-    fk_poly_mul_add(1.0, poly_m0, 5, poly_m15, 5, poly_m16);
-    fk_poly_zero(poly_c5, 9);
-    fk_poly_axpy(1.0, poly_m16, 9, poly_c5);
-    fk_poly_zero(poly_m17, 9);
-    fk_poly_mul_add(1.0, r2, 5, r2, 5, poly_m17);
-    fk_poly_zero(poly_m18, 9);
-    fk_poly_mul_add(1.0, poly_m3, 5, poly_m9, 5, poly_m18);
-    fk_poly_zero(poly_c6, 9);
-    fk_poly_axpy(-1.0, poly_m18, 9, poly_c6);
-    fk_poly_axpy(3.0, poly_m13, 9, poly_c6);
-    fk_poly_zero(poly_m19, 9);
-    fk_poly_mul_add(1.0, r1, 5, r4, 5, poly_m19);
-    fk_poly_zero(poly_m20, 9);
-    fk_poly_mul_add(1.0, poly_m3, 5, poly_m12, 5, poly_m20);
-    fk_poly_zero(poly_c7, 9);
-    fk_poly_axpy(1.0, poly_m20, 9, poly_c7);
-    fk_poly_axpy(-2.0, poly_m16, 9, poly_c7);
-    fk_poly_zero(poly_m21, 9);
-    fk_poly_mul_add(1.0, r1, 5, r3, 5, poly_m21);
-    fk_poly_zero(poly_m22, 9);
-    fk_poly_mul_add(1.0, poly_m3, 5, poly_m15, 5, poly_m22);
-    fk_poly_zero(poly_c8, 9);
-    fk_poly_axpy(-1.0, poly_m22, 9, poly_c8);
-    fk_poly_zero(poly_m23, 9);
-    fk_poly_mul_add(1.0, r1, 5, r2, 5, poly_m23);
-    fk_poly_zero(poly_m24, 9);
-    fk_poly_mul_add(1.0, poly_m6, 5, poly_m15, 5, poly_m24);
-    fk_poly_zero(poly_c9, 9);
-    fk_poly_axpy(1.0, poly_m24, 9, poly_c9);
-    fk_poly_zero(poly_m25, 9);
-    fk_poly_mul_add(1.0, r1, 5, r1, 5, poly_m25);
-    fk_poly_zero(poly_m26, 9);
-    fk_poly_mul_add(1.0, poly_m9, 5, poly_m9, 5, poly_m26);
-    fk_poly_zero(poly_c10, 9);
-    fk_poly_axpy(1.0, poly_m26, 9, poly_c10);
-    fk_poly_axpy(-4.0, poly_m20, 9, poly_c10);
-    fk_poly_axpy(2.0, poly_m16, 9, poly_c10);
-    fk_poly_zero(poly_m27, 9);
-    fk_poly_mul_add(1.0, r0, 5, r4, 5, poly_m27);
-    fk_poly_zero(poly_m28, 9);
-    fk_poly_mul_add(1.0, poly_m9, 5, poly_m12, 5, poly_m28);
-    fk_poly_zero(poly_c11, 9);
-    fk_poly_axpy(-1.0, poly_m28, 9, poly_c11);
-    fk_poly_axpy(3.0, poly_m22, 9, poly_c11);
-    fk_poly_zero(poly_m29, 9);
-    fk_poly_mul_add(1.0, r0, 5, r3, 5, poly_m29);
-    fk_poly_zero(poly_m30, 9);
-    fk_poly_mul_add(1.0, poly_m9, 5, poly_m15, 5, poly_m30);
-    fk_poly_zero(poly_c12, 9);
-    fk_poly_axpy(1.0, poly_m30, 9, poly_c12);
-    fk_poly_axpy(-2.0, poly_m24, 9, poly_c12);
-    fk_poly_zero(poly_m31, 9);
-    fk_poly_mul_add(1.0, r0, 5, r2, 5, poly_m31);
-    fk_poly_zero(poly_m32, 9);
-    fk_poly_mul_add(1.0, poly_m12, 5, poly_m15, 5, poly_m32);
-    fk_poly_zero(poly_c13, 9);
-    fk_poly_axpy(-1.0, poly_m32, 9, poly_c13);
-    fk_poly_zero(poly_m33, 9);
-    fk_poly_mul_add(1.0, r0, 5, r1, 5, poly_m33);
-    fk_poly_zero(poly_m34, 9);
-    fk_poly_mul_add(1.0, poly_m15, 5, poly_m15, 5, poly_m34);
-    fk_poly_zero(poly_c14, 9);
-    fk_poly_axpy(1.0, poly_m34, 9, poly_c14);
-    fk_poly_zero(poly_m35, 9);
-    fk_poly_mul_add(1.0, r0, 5, r0, 5, poly_m35);
-    fk_poly_zero(poly_det, 17);
-    fk_poly_mul_add(1.0, poly_m2, 9, poly_c0, 9, poly_det);
-    fk_poly_mul_add(1.0, poly_m5, 9, poly_c1, 9, poly_det);
-    fk_poly_mul_add(1.0, poly_m8, 9, poly_c2, 9, poly_det);
-    fk_poly_mul_add(1.0, poly_m11, 9, poly_c3, 9, poly_det);
-    fk_poly_mul_add(1.0, poly_m14, 9, poly_c4, 9, poly_det);
-    fk_poly_mul_add(1.0, poly_m17, 9, poly_c5, 9, poly_det);
-    fk_poly_mul_add(1.0, poly_m19, 9, poly_c6, 9, poly_det);
-    fk_poly_mul_add(1.0, poly_m21, 9, poly_c7, 9, poly_det);
-    fk_poly_mul_add(1.0, poly_m23, 9, poly_c8, 9, poly_det);
-    fk_poly_mul_add(1.0, poly_m25, 9, poly_c9, 9, poly_det);
-    fk_poly_mul_add(1.0, poly_m27, 9, poly_c10, 9, poly_det);
-    fk_poly_mul_add(1.0, poly_m29, 9, poly_c11, 9, poly_det);
-    fk_poly_mul_add(1.0, poly_m31, 9, poly_c12, 9, poly_det);
-    fk_poly_mul_add(1.0, poly_m33, 9, poly_c13, 9, poly_det);
-    fk_poly_mul_add(1.0, poly_m35, 9, poly_c14, 9, poly_det);
+    poly_m0[0] = p0[0] * p0[0];
+    poly_m0[1] = p0[0] * p0[1] + p0[1] * p0[0];
+    poly_m0[2] = p0[0] * p0[2] + p0[1] * p0[1] + p0[2] * p0[0];
+    poly_m0[3] = p0[1] * p0[2] + p0[2] * p0[1];
+    poly_m0[4] = p0[2] * p0[2];
+    poly_m1[0] = poly_m0[0] * poly_m0[0];
+    poly_m1[1] = poly_m0[0] * poly_m0[1] + poly_m0[1] * poly_m0[0];
+    poly_m1[2] = poly_m0[0] * poly_m0[2] + poly_m0[1] * poly_m0[1] + poly_m0[2] * poly_m0[0];
+    poly_m1[3] = poly_m0[0] * poly_m0[3] + poly_m0[1] * poly_m0[2] + poly_m0[2] * poly_m0[1] + poly_m0[3] * poly_m0[0];
+    poly_m1[4] = poly_m0[0] * poly_m0[4] + poly_m0[1] * poly_m0[3] + poly_m0[2] * poly_m0[2] + poly_m0[3] * poly_m0[1] + poly_m0[4] * poly_m0[0];
+    poly_m1[5] = poly_m0[1] * poly_m0[4] + poly_m0[2] * poly_m0[3] + poly_m0[3] * poly_m0[2] + poly_m0[4] * poly_m0[1];
+    poly_m1[6] = poly_m0[2] * poly_m0[4] + poly_m0[3] * poly_m0[3] + poly_m0[4] * poly_m0[2];
+    poly_m1[7] = poly_m0[3] * poly_m0[4] + poly_m0[4] * poly_m0[3];
+    poly_m1[8] = poly_m0[4] * poly_m0[4];
+    poly_c0[0] = poly_m1[0];
+    poly_c0[1] = poly_m1[1];
+    poly_c0[2] = poly_m1[2];
+    poly_c0[3] = poly_m1[3];
+    poly_c0[4] = poly_m1[4];
+    poly_c0[5] = poly_m1[5];
+    poly_c0[6] = poly_m1[6];
+    poly_c0[7] = poly_m1[7];
+    poly_c0[8] = poly_m1[8];
+    poly_m2[0] = r4[0] * r4[0];
+    poly_m2[1] = r4[0] * r4[1] + r4[1] * r4[0];
+    poly_m2[2] = r4[0] * r4[2] + r4[1] * r4[1] + r4[2] * r4[0];
+    poly_m2[3] = r4[0] * r4[3] + r4[1] * r4[2] + r4[2] * r4[1] + r4[3] * r4[0];
+    poly_m2[4] = r4[0] * r4[4] + r4[1] * r4[3] + r4[2] * r4[2] + r4[3] * r4[1] + r4[4] * r4[0];
+    poly_m2[5] = r4[1] * r4[4] + r4[2] * r4[3] + r4[3] * r4[2] + r4[4] * r4[1];
+    poly_m2[6] = r4[2] * r4[4] + r4[3] * r4[3] + r4[4] * r4[2];
+    poly_m2[7] = r4[3] * r4[4] + r4[4] * r4[3];
+    poly_m2[8] = r4[4] * r4[4];
+    poly_m3[0] = p0[0] * p1[0];
+    poly_m3[1] = p0[0] * p1[1] + p0[1] * p1[0];
+    poly_m3[2] = p0[0] * p1[2] + p0[1] * p1[1] + p0[2] * p1[0];
+    poly_m3[3] = p0[1] * p1[2] + p0[2] * p1[1];
+    poly_m3[4] = p0[2] * p1[2];
+    poly_m4[0] = poly_m0[0] * poly_m3[0];
+    poly_m4[1] = poly_m0[0] * poly_m3[1] + poly_m0[1] * poly_m3[0];
+    poly_m4[2] = poly_m0[0] * poly_m3[2] + poly_m0[1] * poly_m3[1] + poly_m0[2] * poly_m3[0];
+    poly_m4[3] = poly_m0[0] * poly_m3[3] + poly_m0[1] * poly_m3[2] + poly_m0[2] * poly_m3[1] + poly_m0[3] * poly_m3[0];
+    poly_m4[4] = poly_m0[0] * poly_m3[4] + poly_m0[1] * poly_m3[3] + poly_m0[2] * poly_m3[2] + poly_m0[3] * poly_m3[1] + poly_m0[4] * poly_m3[0];
+    poly_m4[5] = poly_m0[1] * poly_m3[4] + poly_m0[2] * poly_m3[3] + poly_m0[3] * poly_m3[2] + poly_m0[4] * poly_m3[1];
+    poly_m4[6] = poly_m0[2] * poly_m3[4] + poly_m0[3] * poly_m3[3] + poly_m0[4] * poly_m3[2];
+    poly_m4[7] = poly_m0[3] * poly_m3[4] + poly_m0[4] * poly_m3[3];
+    poly_m4[8] = poly_m0[4] * poly_m3[4];
+    poly_c1[0] = -1.0 * poly_m4[0];
+    poly_c1[1] = -1.0 * poly_m4[1];
+    poly_c1[2] = -1.0 * poly_m4[2];
+    poly_c1[3] = -1.0 * poly_m4[3];
+    poly_c1[4] = -1.0 * poly_m4[4];
+    poly_c1[5] = -1.0 * poly_m4[5];
+    poly_c1[6] = -1.0 * poly_m4[6];
+    poly_c1[7] = -1.0 * poly_m4[7];
+    poly_c1[8] = -1.0 * poly_m4[8];
+    poly_m5[0] = r3[0] * r4[0];
+    poly_m5[1] = r3[0] * r4[1] + r3[1] * r4[0];
+    poly_m5[2] = r3[0] * r4[2] + r3[1] * r4[1] + r3[2] * r4[0];
+    poly_m5[3] = r3[0] * r4[3] + r3[1] * r4[2] + r3[2] * r4[1] + r3[3] * r4[0];
+    poly_m5[4] = r3[0] * r4[4] + r3[1] * r4[3] + r3[2] * r4[2] + r3[3] * r4[1] + r3[4] * r4[0];
+    poly_m5[5] = r3[1] * r4[4] + r3[2] * r4[3] + r3[3] * r4[2] + r3[4] * r4[1];
+    poly_m5[6] = r3[2] * r4[4] + r3[3] * r4[3] + r3[4] * r4[2];
+    poly_m5[7] = r3[3] * r4[4] + r3[4] * r4[3];
+    poly_m5[8] = r3[4] * r4[4];
+    poly_m6[0] = p0[0] * p2[0];
+    poly_m6[1] = p0[0] * p2[1] + p0[1] * p2[0];
+    poly_m6[2] = p0[0] * p2[2] + p0[1] * p2[1] + p0[2] * p2[0];
+    poly_m6[3] = p0[1] * p2[2] + p0[2] * p2[1];
+    poly_m6[4] = p0[2] * p2[2];
+    poly_m7[0] = poly_m0[0] * poly_m6[0];
+    poly_m7[1] = poly_m0[0] * poly_m6[1] + poly_m0[1] * poly_m6[0];
+    poly_m7[2] = poly_m0[0] * poly_m6[2] + poly_m0[1] * poly_m6[1] + poly_m0[2] * poly_m6[0];
+    poly_m7[3] = poly_m0[0] * poly_m6[3] + poly_m0[1] * poly_m6[2] + poly_m0[2] * poly_m6[1] + poly_m0[3] * poly_m6[0];
+    poly_m7[4] = poly_m0[0] * poly_m6[4] + poly_m0[1] * poly_m6[3] + poly_m0[2] * poly_m6[2] + poly_m0[3] * poly_m6[1] + poly_m0[4] * poly_m6[0];
+    poly_m7[5] = poly_m0[1] * poly_m6[4] + poly_m0[2] * poly_m6[3] + poly_m0[3] * poly_m6[2] + poly_m0[4] * poly_m6[1];
+    poly_m7[6] = poly_m0[2] * poly_m6[4] + poly_m0[3] * poly_m6[3] + poly_m0[4] * poly_m6[2];
+    poly_m7[7] = poly_m0[3] * poly_m6[4] + poly_m0[4] * poly_m6[3];
+    poly_m7[8] = poly_m0[4] * poly_m6[4];
+    poly_c2[0] = poly_m7[0];
+    poly_c2[1] = poly_m7[1];
+    poly_c2[2] = poly_m7[2];
+    poly_c2[3] = poly_m7[3];
+    poly_c2[4] = poly_m7[4];
+    poly_c2[5] = poly_m7[5];
+    poly_c2[6] = poly_m7[6];
+    poly_c2[7] = poly_m7[7];
+    poly_c2[8] = poly_m7[8];
+    poly_m8[0] = r3[0] * r3[0];
+    poly_m8[1] = r3[0] * r3[1] + r3[1] * r3[0];
+    poly_m8[2] = r3[0] * r3[2] + r3[1] * r3[1] + r3[2] * r3[0];
+    poly_m8[3] = r3[0] * r3[3] + r3[1] * r3[2] + r3[2] * r3[1] + r3[3] * r3[0];
+    poly_m8[4] = r3[0] * r3[4] + r3[1] * r3[3] + r3[2] * r3[2] + r3[3] * r3[1] + r3[4] * r3[0];
+    poly_m8[5] = r3[1] * r3[4] + r3[2] * r3[3] + r3[3] * r3[2] + r3[4] * r3[1];
+    poly_m8[6] = r3[2] * r3[4] + r3[3] * r3[3] + r3[4] * r3[2];
+    poly_m8[7] = r3[3] * r3[4] + r3[4] * r3[3];
+    poly_m8[8] = r3[4] * r3[4];
+    poly_m9[0] = p1[0] * p1[0];
+    poly_m9[1] = p1[0] * p1[1] + p1[1] * p1[0];
+    poly_m9[2] = p1[0] * p1[2] + p1[1] * p1[1] + p1[2] * p1[0];
+    poly_m9[3] = p1[1] * p1[2] + p1[2] * p1[1];
+    poly_m9[4] = p1[2] * p1[2];
+    poly_m10[0] = poly_m0[0] * poly_m9[0];
+    poly_m10[1] = poly_m0[0] * poly_m9[1] + poly_m0[1] * poly_m9[0];
+    poly_m10[2] = poly_m0[0] * poly_m9[2] + poly_m0[1] * poly_m9[1] + poly_m0[2] * poly_m9[0];
+    poly_m10[3] = poly_m0[0] * poly_m9[3] + poly_m0[1] * poly_m9[2] + poly_m0[2] * poly_m9[1] + poly_m0[3] * poly_m9[0];
+    poly_m10[4] = poly_m0[0] * poly_m9[4] + poly_m0[1] * poly_m9[3] + poly_m0[2] * poly_m9[2] + poly_m0[3] * poly_m9[1] + poly_m0[4] * poly_m9[0];
+    poly_m10[5] = poly_m0[1] * poly_m9[4] + poly_m0[2] * poly_m9[3] + poly_m0[3] * poly_m9[2] + poly_m0[4] * poly_m9[1];
+    poly_m10[6] = poly_m0[2] * poly_m9[4] + poly_m0[3] * poly_m9[3] + poly_m0[4] * poly_m9[2];
+    poly_m10[7] = poly_m0[3] * poly_m9[4] + poly_m0[4] * poly_m9[3];
+    poly_m10[8] = poly_m0[4] * poly_m9[4];
+    poly_c3[0] = poly_m10[0] + -2.0 * poly_m7[0];
+    poly_c3[1] = poly_m10[1] + -2.0 * poly_m7[1];
+    poly_c3[2] = poly_m10[2] + -2.0 * poly_m7[2];
+    poly_c3[3] = poly_m10[3] + -2.0 * poly_m7[3];
+    poly_c3[4] = poly_m10[4] + -2.0 * poly_m7[4];
+    poly_c3[5] = poly_m10[5] + -2.0 * poly_m7[5];
+    poly_c3[6] = poly_m10[6] + -2.0 * poly_m7[6];
+    poly_c3[7] = poly_m10[7] + -2.0 * poly_m7[7];
+    poly_c3[8] = poly_m10[8] + -2.0 * poly_m7[8];
+    poly_m11[0] = r2[0] * r4[0];
+    poly_m11[1] = r2[0] * r4[1] + r2[1] * r4[0];
+    poly_m11[2] = r2[0] * r4[2] + r2[1] * r4[1] + r2[2] * r4[0];
+    poly_m11[3] = r2[0] * r4[3] + r2[1] * r4[2] + r2[2] * r4[1] + r2[3] * r4[0];
+    poly_m11[4] = r2[0] * r4[4] + r2[1] * r4[3] + r2[2] * r4[2] + r2[3] * r4[1] + r2[4] * r4[0];
+    poly_m11[5] = r2[1] * r4[4] + r2[2] * r4[3] + r2[3] * r4[2] + r2[4] * r4[1];
+    poly_m11[6] = r2[2] * r4[4] + r2[3] * r4[3] + r2[4] * r4[2];
+    poly_m11[7] = r2[3] * r4[4] + r2[4] * r4[3];
+    poly_m11[8] = r2[4] * r4[4];
+    poly_m12[0] = p1[0] * p2[0];
+    poly_m12[1] = p1[0] * p2[1] + p1[1] * p2[0];
+    poly_m12[2] = p1[0] * p2[2] + p1[1] * p2[1] + p1[2] * p2[0];
+    poly_m12[3] = p1[1] * p2[2] + p1[2] * p2[1];
+    poly_m12[4] = p1[2] * p2[2];
+    poly_m13[0] = poly_m0[0] * poly_m12[0];
+    poly_m13[1] = poly_m0[0] * poly_m12[1] + poly_m0[1] * poly_m12[0];
+    poly_m13[2] = poly_m0[0] * poly_m12[2] + poly_m0[1] * poly_m12[1] + poly_m0[2] * poly_m12[0];
+    poly_m13[3] = poly_m0[0] * poly_m12[3] + poly_m0[1] * poly_m12[2] + poly_m0[2] * poly_m12[1] + poly_m0[3] * poly_m12[0];
+    poly_m13[4] = poly_m0[0] * poly_m12[4] + poly_m0[1] * poly_m12[3] + poly_m0[2] * poly_m12[2] + poly_m0[3] * poly_m12[1] + poly_m0[4] * poly_m12[0];
+    poly_m13[5] = poly_m0[1] * poly_m12[4] + poly_m0[2] * poly_m12[3] + poly_m0[3] * poly_m12[2] + poly_m0[4] * poly_m12[1];
+    poly_m13[6] = poly_m0[2] * poly_m12[4] + poly_m0[3] * poly_m12[3] + poly_m0[4] * poly_m12[2];
+    poly_m13[7] = poly_m0[3] * poly_m12[4] + poly_m0[4] * poly_m12[3];
+    poly_m13[8] = poly_m0[4] * poly_m12[4];
+    poly_c4[0] = -1.0 * poly_m13[0];
+    poly_c4[1] = -1.0 * poly_m13[1];
+    poly_c4[2] = -1.0 * poly_m13[2];
+    poly_c4[3] = -1.0 * poly_m13[3];
+    poly_c4[4] = -1.0 * poly_m13[4];
+    poly_c4[5] = -1.0 * poly_m13[5];
+    poly_c4[6] = -1.0 * poly_m13[6];
+    poly_c4[7] = -1.0 * poly_m13[7];
+    poly_c4[8] = -1.0 * poly_m13[8];
+    poly_m14[0] = r2[0] * r3[0];
+    poly_m14[1] = r2[0] * r3[1] + r2[1] * r3[0];
+    poly_m14[2] = r2[0] * r3[2] + r2[1] * r3[1] + r2[2] * r3[0];
+    poly_m14[3] = r2[0] * r3[3] + r2[1] * r3[2] + r2[2] * r3[1] + r2[3] * r3[0];
+    poly_m14[4] = r2[0] * r3[4] + r2[1] * r3[3] + r2[2] * r3[2] + r2[3] * r3[1] + r2[4] * r3[0];
+    poly_m14[5] = r2[1] * r3[4] + r2[2] * r3[3] + r2[3] * r3[2] + r2[4] * r3[1];
+    poly_m14[6] = r2[2] * r3[4] + r2[3] * r3[3] + r2[4] * r3[2];
+    poly_m14[7] = r2[3] * r3[4] + r2[4] * r3[3];
+    poly_m14[8] = r2[4] * r3[4];
+    poly_m15[0] = p2[0] * p2[0];
+    poly_m15[1] = p2[0] * p2[1] + p2[1] * p2[0];
+    poly_m15[2] = p2[0] * p2[2] + p2[1] * p2[1] + p2[2] * p2[0];
+    poly_m15[3] = p2[1] * p2[2] + p2[2] * p2[1];
+    poly_m15[4] = p2[2] * p2[2];
+    poly_m16[0] = poly_m0[0] * poly_m15[0];
+    poly_m16[1] = poly_m0[0] * poly_m15[1] + poly_m0[1] * poly_m15[0];
+    poly_m16[2] = poly_m0[0] * poly_m15[2] + poly_m0[1] * poly_m15[1] + poly_m0[2] * poly_m15[0];
+    poly_m16[3] = poly_m0[0] * poly_m15[3] + poly_m0[1] * poly_m15[2] + poly_m0[2] * poly_m15[1] + poly_m0[3] * poly_m15[0];
+    poly_m16[4] = poly_m0[0] * poly_m15[4] + poly_m0[1] * poly_m15[3] + poly_m0[2] * poly_m15[2] + poly_m0[3] * poly_m15[1] + poly_m0[4] * poly_m15[0];
+    poly_m16[5] = poly_m0[1] * poly_m15[4] + poly_m0[2] * poly_m15[3] + poly_m0[3] * poly_m15[2] + poly_m0[4] * poly_m15[1];
+    poly_m16[6] = poly_m0[2] * poly_m15[4] + poly_m0[3] * poly_m15[3] + poly_m0[4] * poly_m15[2];
+    poly_m16[7] = poly_m0[3] * poly_m15[4] + poly_m0[4] * poly_m15[3];
+    poly_m16[8] = poly_m0[4] * poly_m15[4];
+    poly_c5[0] = poly_m16[0];
+    poly_c5[1] = poly_m16[1];
+    poly_c5[2] = poly_m16[2];
+    poly_c5[3] = poly_m16[3];
+    poly_c5[4] = poly_m16[4];
+    poly_c5[5] = poly_m16[5];
+    poly_c5[6] = poly_m16[6];
+    poly_c5[7] = poly_m16[7];
+    poly_c5[8] = poly_m16[8];
+    poly_m17[0] = r2[0] * r2[0];
+    poly_m17[1] = r2[0] * r2[1] + r2[1] * r2[0];
+    poly_m17[2] = r2[0] * r2[2] + r2[1] * r2[1] + r2[2] * r2[0];
+    poly_m17[3] = r2[0] * r2[3] + r2[1] * r2[2] + r2[2] * r2[1] + r2[3] * r2[0];
+    poly_m17[4] = r2[0] * r2[4] + r2[1] * r2[3] + r2[2] * r2[2] + r2[3] * r2[1] + r2[4] * r2[0];
+    poly_m17[5] = r2[1] * r2[4] + r2[2] * r2[3] + r2[3] * r2[2] + r2[4] * r2[1];
+    poly_m17[6] = r2[2] * r2[4] + r2[3] * r2[3] + r2[4] * r2[2];
+    poly_m17[7] = r2[3] * r2[4] + r2[4] * r2[3];
+    poly_m17[8] = r2[4] * r2[4];
+    poly_m18[0] = poly_m3[0] * poly_m9[0];
+    poly_m18[1] = poly_m3[0] * poly_m9[1] + poly_m3[1] * poly_m9[0];
+    poly_m18[2] = poly_m3[0] * poly_m9[2] + poly_m3[1] * poly_m9[1] + poly_m3[2] * poly_m9[0];
+    poly_m18[3] = poly_m3[0] * poly_m9[3] + poly_m3[1] * poly_m9[2] + poly_m3[2] * poly_m9[1] + poly_m3[3] * poly_m9[0];
+    poly_m18[4] = poly_m3[0] * poly_m9[4] + poly_m3[1] * poly_m9[3] + poly_m3[2] * poly_m9[2] + poly_m3[3] * poly_m9[1] + poly_m3[4] * poly_m9[0];
+    poly_m18[5] = poly_m3[1] * poly_m9[4] + poly_m3[2] * poly_m9[3] + poly_m3[3] * poly_m9[2] + poly_m3[4] * poly_m9[1];
+    poly_m18[6] = poly_m3[2] * poly_m9[4] + poly_m3[3] * poly_m9[3] + poly_m3[4] * poly_m9[2];
+    poly_m18[7] = poly_m3[3] * poly_m9[4] + poly_m3[4] * poly_m9[3];
+    poly_m18[8] = poly_m3[4] * poly_m9[4];
+    poly_c6[0] = -1.0 * poly_m18[0] + 3.0 * poly_m13[0];
+    poly_c6[1] = -1.0 * poly_m18[1] + 3.0 * poly_m13[1];
+    poly_c6[2] = -1.0 * poly_m18[2] + 3.0 * poly_m13[2];
+    poly_c6[3] = -1.0 * poly_m18[3] + 3.0 * poly_m13[3];
+    poly_c6[4] = -1.0 * poly_m18[4] + 3.0 * poly_m13[4];
+    poly_c6[5] = -1.0 * poly_m18[5] + 3.0 * poly_m13[5];
+    poly_c6[6] = -1.0 * poly_m18[6] + 3.0 * poly_m13[6];
+    poly_c6[7] = -1.0 * poly_m18[7] + 3.0 * poly_m13[7];
+    poly_c6[8] = -1.0 * poly_m18[8] + 3.0 * poly_m13[8];
+    poly_m19[0] = r1[0] * r4[0];
+    poly_m19[1] = r1[0] * r4[1] + r1[1] * r4[0];
+    poly_m19[2] = r1[0] * r4[2] + r1[1] * r4[1] + r1[2] * r4[0];
+    poly_m19[3] = r1[0] * r4[3] + r1[1] * r4[2] + r1[2] * r4[1] + r1[3] * r4[0];
+    poly_m19[4] = r1[0] * r4[4] + r1[1] * r4[3] + r1[2] * r4[2] + r1[3] * r4[1] + r1[4] * r4[0];
+    poly_m19[5] = r1[1] * r4[4] + r1[2] * r4[3] + r1[3] * r4[2] + r1[4] * r4[1];
+    poly_m19[6] = r1[2] * r4[4] + r1[3] * r4[3] + r1[4] * r4[2];
+    poly_m19[7] = r1[3] * r4[4] + r1[4] * r4[3];
+    poly_m19[8] = r1[4] * r4[4];
+    poly_m20[0] = poly_m3[0] * poly_m12[0];
+    poly_m20[1] = poly_m3[0] * poly_m12[1] + poly_m3[1] * poly_m12[0];
+    poly_m20[2] = poly_m3[0] * poly_m12[2] + poly_m3[1] * poly_m12[1] + poly_m3[2] * poly_m12[0];
+    poly_m20[3] = poly_m3[0] * poly_m12[3] + poly_m3[1] * poly_m12[2] + poly_m3[2] * poly_m12[1] + poly_m3[3] * poly_m12[0];
+    poly_m20[4] = poly_m3[0] * poly_m12[4] + poly_m3[1] * poly_m12[3] + poly_m3[2] * poly_m12[2] + poly_m3[3] * poly_m12[1] + poly_m3[4] * poly_m12[0];
+    poly_m20[5] = poly_m3[1] * poly_m12[4] + poly_m3[2] * poly_m12[3] + poly_m3[3] * poly_m12[2] + poly_m3[4] * poly_m12[1];
+    poly_m20[6] = poly_m3[2] * poly_m12[4] + poly_m3[3] * poly_m12[3] + poly_m3[4] * poly_m12[2];
+    poly_m20[7] = poly_m3[3] * poly_m12[4] + poly_m3[4] * poly_m12[3];
+    poly_m20[8] = poly_m3[4] * poly_m12[4];
+    poly_c7[0] = poly_m20[0] + -2.0 * poly_m16[0];
+    poly_c7[1] = poly_m20[1] + -2.0 * poly_m16[1];
+    poly_c7[2] = poly_m20[2] + -2.0 * poly_m16[2];
+    poly_c7[3] = poly_m20[3] + -2.0 * poly_m16[3];
+    poly_c7[4] = poly_m20[4] + -2.0 * poly_m16[4];
+    poly_c7[5] = poly_m20[5] + -2.0 * poly_m16[5];
+    poly_c7[6] = poly_m20[6] + -2.0 * poly_m16[6];
+    poly_c7[7] = poly_m20[7] + -2.0 * poly_m16[7];
+    poly_c7[8] = poly_m20[8] + -2.0 * poly_m16[8];
+    poly_m21[0] = r1[0] * r3[0];
+    poly_m21[1] = r1[0] * r3[1] + r1[1] * r3[0];
+    poly_m21[2] = r1[0] * r3[2] + r1[1] * r3[1] + r1[2] * r3[0];
+    poly_m21[3] = r1[0] * r3[3] + r1[1] * r3[2] + r1[2] * r3[1] + r1[3] * r3[0];
+    poly_m21[4] = r1[0] * r3[4] + r1[1] * r3[3] + r1[2] * r3[2] + r1[3] * r3[1] + r1[4] * r3[0];
+    poly_m21[5] = r1[1] * r3[4] + r1[2] * r3[3] + r1[3] * r3[2] + r1[4] * r3[1];
+    poly_m21[6] = r1[2] * r3[4] + r1[3] * r3[3] + r1[4] * r3[2];
+    poly_m21[7] = r1[3] * r3[4] + r1[4] * r3[3];
+    poly_m21[8] = r1[4] * r3[4];
+    poly_m22[0] = poly_m3[0] * poly_m15[0];
+    poly_m22[1] = poly_m3[0] * poly_m15[1] + poly_m3[1] * poly_m15[0];
+    poly_m22[2] = poly_m3[0] * poly_m15[2] + poly_m3[1] * poly_m15[1] + poly_m3[2] * poly_m15[0];
+    poly_m22[3] = poly_m3[0] * poly_m15[3] + poly_m3[1] * poly_m15[2] + poly_m3[2] * poly_m15[1] + poly_m3[3] * poly_m15[0];
+    poly_m22[4] = poly_m3[0] * poly_m15[4] + poly_m3[1] * poly_m15[3] + poly_m3[2] * poly_m15[2] + poly_m3[3] * poly_m15[1] + poly_m3[4] * poly_m15[0];
+    poly_m22[5] = poly_m3[1] * poly_m15[4] + poly_m3[2] * poly_m15[3] + poly_m3[3] * poly_m15[2] + poly_m3[4] * poly_m15[1];
+    poly_m22[6] = poly_m3[2] * poly_m15[4] + poly_m3[3] * poly_m15[3] + poly_m3[4] * poly_m15[2];
+    poly_m22[7] = poly_m3[3] * poly_m15[4] + poly_m3[4] * poly_m15[3];
+    poly_m22[8] = poly_m3[4] * poly_m15[4];
+    poly_c8[0] = -1.0 * poly_m22[0];
+    poly_c8[1] = -1.0 * poly_m22[1];
+    poly_c8[2] = -1.0 * poly_m22[2];
+    poly_c8[3] = -1.0 * poly_m22[3];
+    poly_c8[4] = -1.0 * poly_m22[4];
+    poly_c8[5] = -1.0 * poly_m22[5];
+    poly_c8[6] = -1.0 * poly_m22[6];
+    poly_c8[7] = -1.0 * poly_m22[7];
+    poly_c8[8] = -1.0 * poly_m22[8];
+    poly_m23[0] = r1[0] * r2[0];
+    poly_m23[1] = r1[0] * r2[1] + r1[1] * r2[0];
+    poly_m23[2] = r1[0] * r2[2] + r1[1] * r2[1] + r1[2] * r2[0];
+    poly_m23[3] = r1[0] * r2[3] + r1[1] * r2[2] + r1[2] * r2[1] + r1[3] * r2[0];
+    poly_m23[4] = r1[0] * r2[4] + r1[1] * r2[3] + r1[2] * r2[2] + r1[3] * r2[1] + r1[4] * r2[0];
+    poly_m23[5] = r1[1] * r2[4] + r1[2] * r2[3] + r1[3] * r2[2] + r1[4] * r2[1];
+    poly_m23[6] = r1[2] * r2[4] + r1[3] * r2[3] + r1[4] * r2[2];
+    poly_m23[7] = r1[3] * r2[4] + r1[4] * r2[3];
+    poly_m23[8] = r1[4] * r2[4];
+    poly_m24[0] = poly_m6[0] * poly_m15[0];
+    poly_m24[1] = poly_m6[0] * poly_m15[1] + poly_m6[1] * poly_m15[0];
+    poly_m24[2] = poly_m6[0] * poly_m15[2] + poly_m6[1] * poly_m15[1] + poly_m6[2] * poly_m15[0];
+    poly_m24[3] = poly_m6[0] * poly_m15[3] + poly_m6[1] * poly_m15[2] + poly_m6[2] * poly_m15[1] + poly_m6[3] * poly_m15[0];
+    poly_m24[4] = poly_m6[0] * poly_m15[4] + poly_m6[1] * poly_m15[3] + poly_m6[2] * poly_m15[2] + poly_m6[3] * poly_m15[1] + poly_m6[4] * poly_m15[0];
+    poly_m24[5] = poly_m6[1] * poly_m15[4] + poly_m6[2] * poly_m15[3] + poly_m6[3] * poly_m15[2] + poly_m6[4] * poly_m15[1];
+    poly_m24[6] = poly_m6[2] * poly_m15[4] + poly_m6[3] * poly_m15[3] + poly_m6[4] * poly_m15[2];
+    poly_m24[7] = poly_m6[3] * poly_m15[4] + poly_m6[4] * poly_m15[3];
+    poly_m24[8] = poly_m6[4] * poly_m15[4];
+    poly_c9[0] = poly_m24[0];
+    poly_c9[1] = poly_m24[1];
+    poly_c9[2] = poly_m24[2];
+    poly_c9[3] = poly_m24[3];
+    poly_c9[4] = poly_m24[4];
+    poly_c9[5] = poly_m24[5];
+    poly_c9[6] = poly_m24[6];
+    poly_c9[7] = poly_m24[7];
+    poly_c9[8] = poly_m24[8];
+    poly_m25[0] = r1[0] * r1[0];
+    poly_m25[1] = r1[0] * r1[1] + r1[1] * r1[0];
+    poly_m25[2] = r1[0] * r1[2] + r1[1] * r1[1] + r1[2] * r1[0];
+    poly_m25[3] = r1[0] * r1[3] + r1[1] * r1[2] + r1[2] * r1[1] + r1[3] * r1[0];
+    poly_m25[4] = r1[0] * r1[4] + r1[1] * r1[3] + r1[2] * r1[2] + r1[3] * r1[1] + r1[4] * r1[0];
+    poly_m25[5] = r1[1] * r1[4] + r1[2] * r1[3] + r1[3] * r1[2] + r1[4] * r1[1];
+    poly_m25[6] = r1[2] * r1[4] + r1[3] * r1[3] + r1[4] * r1[2];
+    poly_m25[7] = r1[3] * r1[4] + r1[4] * r1[3];
+    poly_m25[8] = r1[4] * r1[4];
+    poly_m26[0] = poly_m9[0] * poly_m9[0];
+    poly_m26[1] = poly_m9[0] * poly_m9[1] + poly_m9[1] * poly_m9[0];
+    poly_m26[2] = poly_m9[0] * poly_m9[2] + poly_m9[1] * poly_m9[1] + poly_m9[2] * poly_m9[0];
+    poly_m26[3] = poly_m9[0] * poly_m9[3] + poly_m9[1] * poly_m9[2] + poly_m9[2] * poly_m9[1] + poly_m9[3] * poly_m9[0];
+    poly_m26[4] = poly_m9[0] * poly_m9[4] + poly_m9[1] * poly_m9[3] + poly_m9[2] * poly_m9[2] + poly_m9[3] * poly_m9[1] + poly_m9[4] * poly_m9[0];
+    poly_m26[5] = poly_m9[1] * poly_m9[4] + poly_m9[2] * poly_m9[3] + poly_m9[3] * poly_m9[2] + poly_m9[4] * poly_m9[1];
+    poly_m26[6] = poly_m9[2] * poly_m9[4] + poly_m9[3] * poly_m9[3] + poly_m9[4] * poly_m9[2];
+    poly_m26[7] = poly_m9[3] * poly_m9[4] + poly_m9[4] * poly_m9[3];
+    poly_m26[8] = poly_m9[4] * poly_m9[4];
+    poly_c10[0] = poly_m26[0] + -4.0 * poly_m20[0] + 2.0 * poly_m16[0];
+    poly_c10[1] = poly_m26[1] + -4.0 * poly_m20[1] + 2.0 * poly_m16[1];
+    poly_c10[2] = poly_m26[2] + -4.0 * poly_m20[2] + 2.0 * poly_m16[2];
+    poly_c10[3] = poly_m26[3] + -4.0 * poly_m20[3] + 2.0 * poly_m16[3];
+    poly_c10[4] = poly_m26[4] + -4.0 * poly_m20[4] + 2.0 * poly_m16[4];
+    poly_c10[5] = poly_m26[5] + -4.0 * poly_m20[5] + 2.0 * poly_m16[5];
+    poly_c10[6] = poly_m26[6] + -4.0 * poly_m20[6] + 2.0 * poly_m16[6];
+    poly_c10[7] = poly_m26[7] + -4.0 * poly_m20[7] + 2.0 * poly_m16[7];
+    poly_c10[8] = poly_m26[8] + -4.0 * poly_m20[8] + 2.0 * poly_m16[8];
+    poly_m27[0] = r0[0] * r4[0];
+    poly_m27[1] = r0[0] * r4[1] + r0[1] * r4[0];
+    poly_m27[2] = r0[0] * r4[2] + r0[1] * r4[1] + r0[2] * r4[0];
+    poly_m27[3] = r0[0] * r4[3] + r0[1] * r4[2] + r0[2] * r4[1] + r0[3] * r4[0];
+    poly_m27[4] = r0[0] * r4[4] + r0[1] * r4[3] + r0[2] * r4[2] + r0[3] * r4[1] + r0[4] * r4[0];
+    poly_m27[5] = r0[1] * r4[4] + r0[2] * r4[3] + r0[3] * r4[2] + r0[4] * r4[1];
+    poly_m27[6] = r0[2] * r4[4] + r0[3] * r4[3] + r0[4] * r4[2];
+    poly_m27[7] = r0[3] * r4[4] + r0[4] * r4[3];
+    poly_m27[8] = r0[4] * r4[4];
+    poly_m28[0] = poly_m9[0] * poly_m12[0];
+    poly_m28[1] = poly_m9[0] * poly_m12[1] + poly_m9[1] * poly_m12[0];
+    poly_m28[2] = poly_m9[0] * poly_m12[2] + poly_m9[1] * poly_m12[1] + poly_m9[2] * poly_m12[0];
+    poly_m28[3] = poly_m9[0] * poly_m12[3] + poly_m9[1] * poly_m12[2] + poly_m9[2] * poly_m12[1] + poly_m9[3] * poly_m12[0];
+    poly_m28[4] = poly_m9[0] * poly_m12[4] + poly_m9[1] * poly_m12[3] + poly_m9[2] * poly_m12[2] + poly_m9[3] * poly_m12[1] + poly_m9[4] * poly_m12[0];
+    poly_m28[5] = poly_m9[1] * poly_m12[4] + poly_m9[2] * poly_m12[3] + poly_m9[3] * poly_m12[2] + poly_m9[4] * poly_m12[1];
+    poly_m28[6] = poly_m9[2] * poly_m12[4] + poly_m9[3] * poly_m12[3] + poly_m9[4] * poly_m12[2];
+    poly_m28[7] = poly_m9[3] * poly_m12[4] + poly_m9[4] * poly_m12[3];
+    poly_m28[8] = poly_m9[4] * poly_m12[4];
+    poly_c11[0] = -1.0 * poly_m28[0] + 3.0 * poly_m22[0];
+    poly_c11[1] = -1.0 * poly_m28[1] + 3.0 * poly_m22[1];
+    poly_c11[2] = -1.0 * poly_m28[2] + 3.0 * poly_m22[2];
+    poly_c11[3] = -1.0 * poly_m28[3] + 3.0 * poly_m22[3];
+    poly_c11[4] = -1.0 * poly_m28[4] + 3.0 * poly_m22[4];
+    poly_c11[5] = -1.0 * poly_m28[5] + 3.0 * poly_m22[5];
+    poly_c11[6] = -1.0 * poly_m28[6] + 3.0 * poly_m22[6];
+    poly_c11[7] = -1.0 * poly_m28[7] + 3.0 * poly_m22[7];
+    poly_c11[8] = -1.0 * poly_m28[8] + 3.0 * poly_m22[8];
+    poly_m29[0] = r0[0] * r3[0];
+    poly_m29[1] = r0[0] * r3[1] + r0[1] * r3[0];
+    poly_m29[2] = r0[0] * r3[2] + r0[1] * r3[1] + r0[2] * r3[0];
+    poly_m29[3] = r0[0] * r3[3] + r0[1] * r3[2] + r0[2] * r3[1] + r0[3] * r3[0];
+    poly_m29[4] = r0[0] * r3[4] + r0[1] * r3[3] + r0[2] * r3[2] + r0[3] * r3[1] + r0[4] * r3[0];
+    poly_m29[5] = r0[1] * r3[4] + r0[2] * r3[3] + r0[3] * r3[2] + r0[4] * r3[1];
+    poly_m29[6] = r0[2] * r3[4] + r0[3] * r3[3] + r0[4] * r3[2];
+    poly_m29[7] = r0[3] * r3[4] + r0[4] * r3[3];
+    poly_m29[8] = r0[4] * r3[4];
+    poly_m30[0] = poly_m9[0] * poly_m15[0];
+    poly_m30[1] = poly_m9[0] * poly_m15[1] + poly_m9[1] * poly_m15[0];
+    poly_m30[2] = poly_m9[0] * poly_m15[2] + poly_m9[1] * poly_m15[1] + poly_m9[2] * poly_m15[0];
+    poly_m30[3] = poly_m9[0] * poly_m15[3] + poly_m9[1] * poly_m15[2] + poly_m9[2] * poly_m15[1] + poly_m9[3] * poly_m15[0];
+    poly_m30[4] = poly_m9[0] * poly_m15[4] + poly_m9[1] * poly_m15[3] + poly_m9[2] * poly_m15[2] + poly_m9[3] * poly_m15[1] + poly_m9[4] * poly_m15[0];
+    poly_m30[5] = poly_m9[1] * poly_m15[4] + poly_m9[2] * poly_m15[3] + poly_m9[3] * poly_m15[2] + poly_m9[4] * poly_m15[1];
+    poly_m30[6] = poly_m9[2] * poly_m15[4] + poly_m9[3] * poly_m15[3] + poly_m9[4] * poly_m15[2];
+    poly_m30[7] = poly_m9[3] * poly_m15[4] + poly_m9[4] * poly_m15[3];
+    poly_m30[8] = poly_m9[4] * poly_m15[4];
+    poly_c12[0] = poly_m30[0] + -2.0 * poly_m24[0];
+    poly_c12[1] = poly_m30[1] + -2.0 * poly_m24[1];
+    poly_c12[2] = poly_m30[2] + -2.0 * poly_m24[2];
+    poly_c12[3] = poly_m30[3] + -2.0 * poly_m24[3];
+    poly_c12[4] = poly_m30[4] + -2.0 * poly_m24[4];
+    poly_c12[5] = poly_m30[5] + -2.0 * poly_m24[5];
+    poly_c12[6] = poly_m30[6] + -2.0 * poly_m24[6];
+    poly_c12[7] = poly_m30[7] + -2.0 * poly_m24[7];
+    poly_c12[8] = poly_m30[8] + -2.0 * poly_m24[8];
+    poly_m31[0] = r0[0] * r2[0];
+    poly_m31[1] = r0[0] * r2[1] + r0[1] * r2[0];
+    poly_m31[2] = r0[0] * r2[2] + r0[1] * r2[1] + r0[2] * r2[0];
+    poly_m31[3] = r0[0] * r2[3] + r0[1] * r2[2] + r0[2] * r2[1] + r0[3] * r2[0];
+    poly_m31[4] = r0[0] * r2[4] + r0[1] * r2[3] + r0[2] * r2[2] + r0[3] * r2[1] + r0[4] * r2[0];
+    poly_m31[5] = r0[1] * r2[4] + r0[2] * r2[3] + r0[3] * r2[2] + r0[4] * r2[1];
+    poly_m31[6] = r0[2] * r2[4] + r0[3] * r2[3] + r0[4] * r2[2];
+    poly_m31[7] = r0[3] * r2[4] + r0[4] * r2[3];
+    poly_m31[8] = r0[4] * r2[4];
+    poly_m32[0] = poly_m12[0] * poly_m15[0];
+    poly_m32[1] = poly_m12[0] * poly_m15[1] + poly_m12[1] * poly_m15[0];
+    poly_m32[2] = poly_m12[0] * poly_m15[2] + poly_m12[1] * poly_m15[1] + poly_m12[2] * poly_m15[0];
+    poly_m32[3] = poly_m12[0] * poly_m15[3] + poly_m12[1] * poly_m15[2] + poly_m12[2] * poly_m15[1] + poly_m12[3] * poly_m15[0];
+    poly_m32[4] = poly_m12[0] * poly_m15[4] + poly_m12[1] * poly_m15[3] + poly_m12[2] * poly_m15[2] + poly_m12[3] * poly_m15[1] + poly_m12[4] * poly_m15[0];
+    poly_m32[5] = poly_m12[1] * poly_m15[4] + poly_m12[2] * poly_m15[3] + poly_m12[3] * poly_m15[2] + poly_m12[4] * poly_m15[1];
+    poly_m32[6] = poly_m12[2] * poly_m15[4] + poly_m12[3] * poly_m15[3] + poly_m12[4] * poly_m15[2];
+    poly_m32[7] = poly_m12[3] * poly_m15[4] + poly_m12[4] * poly_m15[3];
+    poly_m32[8] = poly_m12[4] * poly_m15[4];
+    poly_c13[0] = -1.0 * poly_m32[0];
+    poly_c13[1] = -1.0 * poly_m32[1];
+    poly_c13[2] = -1.0 * poly_m32[2];
+    poly_c13[3] = -1.0 * poly_m32[3];
+    poly_c13[4] = -1.0 * poly_m32[4];
+    poly_c13[5] = -1.0 * poly_m32[5];
+    poly_c13[6] = -1.0 * poly_m32[6];
+    poly_c13[7] = -1.0 * poly_m32[7];
+    poly_c13[8] = -1.0 * poly_m32[8];
+    poly_m33[0] = r0[0] * r1[0];
+    poly_m33[1] = r0[0] * r1[1] + r0[1] * r1[0];
+    poly_m33[2] = r0[0] * r1[2] + r0[1] * r1[1] + r0[2] * r1[0];
+    poly_m33[3] = r0[0] * r1[3] + r0[1] * r1[2] + r0[2] * r1[1] + r0[3] * r1[0];
+    poly_m33[4] = r0[0] * r1[4] + r0[1] * r1[3] + r0[2] * r1[2] + r0[3] * r1[1] + r0[4] * r1[0];
+    poly_m33[5] = r0[1] * r1[4] + r0[2] * r1[3] + r0[3] * r1[2] + r0[4] * r1[1];
+    poly_m33[6] = r0[2] * r1[4] + r0[3] * r1[3] + r0[4] * r1[2];
+    poly_m33[7] = r0[3] * r1[4] + r0[4] * r1[3];
+    poly_m33[8] = r0[4] * r1[4];
+    poly_m34[0] = poly_m15[0] * poly_m15[0];
+    poly_m34[1] = poly_m15[0] * poly_m15[1] + poly_m15[1] * poly_m15[0];
+    poly_m34[2] = poly_m15[0] * poly_m15[2] + poly_m15[1] * poly_m15[1] + poly_m15[2] * poly_m15[0];
+    poly_m34[3] = poly_m15[0] * poly_m15[3] + poly_m15[1] * poly_m15[2] + poly_m15[2] * poly_m15[1] + poly_m15[3] * poly_m15[0];
+    poly_m34[4] = poly_m15[0] * poly_m15[4] + poly_m15[1] * poly_m15[3] + poly_m15[2] * poly_m15[2] + poly_m15[3] * poly_m15[1] + poly_m15[4] * poly_m15[0];
+    poly_m34[5] = poly_m15[1] * poly_m15[4] + poly_m15[2] * poly_m15[3] + poly_m15[3] * poly_m15[2] + poly_m15[4] * poly_m15[1];
+    poly_m34[6] = poly_m15[2] * poly_m15[4] + poly_m15[3] * poly_m15[3] + poly_m15[4] * poly_m15[2];
+    poly_m34[7] = poly_m15[3] * poly_m15[4] + poly_m15[4] * poly_m15[3];
+    poly_m34[8] = poly_m15[4] * poly_m15[4];
+    poly_c14[0] = poly_m34[0];
+    poly_c14[1] = poly_m34[1];
+    poly_c14[2] = poly_m34[2];
+    poly_c14[3] = poly_m34[3];
+    poly_c14[4] = poly_m34[4];
+    poly_c14[5] = poly_m34[5];
+    poly_c14[6] = poly_m34[6];
+    poly_c14[7] = poly_m34[7];
+    poly_c14[8] = poly_m34[8];
+    poly_m35[0] = r0[0] * r0[0];
+    poly_m35[1] = r0[0] * r0[1] + r0[1] * r0[0];
+    poly_m35[2] = r0[0] * r0[2] + r0[1] * r0[1] + r0[2] * r0[0];
+    poly_m35[3] = r0[0] * r0[3] + r0[1] * r0[2] + r0[2] * r0[1] + r0[3] * r0[0];
+    poly_m35[4] = r0[0] * r0[4] + r0[1] * r0[3] + r0[2] * r0[2] + r0[3] * r0[1] + r0[4] * r0[0];
+    poly_m35[5] = r0[1] * r0[4] + r0[2] * r0[3] + r0[3] * r0[2] + r0[4] * r0[1];
+    poly_m35[6] = r0[2] * r0[4] + r0[3] * r0[3] + r0[4] * r0[2];
+    poly_m35[7] = r0[3] * r0[4] + r0[4] * r0[3];
+    poly_m35[8] = r0[4] * r0[4];
+    poly_det[0] = poly_m2[0] * poly_c0[0] + poly_m5[0] * poly_c1[0] + poly_m8[0] * poly_c2[0] + poly_m11[0] * poly_c3[0] + poly_m14[0] * poly_c4[0] + poly_m17[0] * poly_c5[0] + poly_m19[0] * poly_c6[0] + poly_m21[0] * poly_c7[0] + poly_m23[0] * poly_c8[0] + poly_m25[0] * poly_c9[0] + poly_m27[0] * poly_c10[0] + poly_m29[0] * poly_c11[0] + poly_m31[0] * poly_c12[0] + poly_m33[0] * poly_c13[0] + poly_m35[0] * poly_c14[0];
+    poly_det[1] = poly_m2[0] * poly_c0[1] + poly_m2[1] * poly_c0[0] + poly_m5[0] * poly_c1[1] + poly_m5[1] * poly_c1[0] + poly_m8[0] * poly_c2[1] + poly_m8[1] * poly_c2[0] + poly_m11[0] * poly_c3[1] + poly_m11[1] * poly_c3[0] + poly_m14[0] * poly_c4[1] + poly_m14[1] * poly_c4[0] + poly_m17[0] * poly_c5[1] + poly_m17[1] * poly_c5[0] + poly_m19[0] * poly_c6[1] + poly_m19[1] * poly_c6[0] + poly_m21[0] * poly_c7[1] + poly_m21[1] * poly_c7[0] + poly_m23[0] * poly_c8[1] + poly_m23[1] * poly_c8[0] + poly_m25[0] * poly_c9[1] + poly_m25[1] * poly_c9[0] + poly_m27[0] * poly_c10[1] + poly_m27[1] * poly_c10[0] + poly_m29[0] * poly_c11[1] + poly_m29[1] * poly_c11[0] + poly_m31[0] * poly_c12[1] + poly_m31[1] * poly_c12[0] + poly_m33[0] * poly_c13[1] + poly_m33[1] * poly_c13[0] + poly_m35[0] * poly_c14[1] + poly_m35[1] * poly_c14[0];
+    poly_det[2] = poly_m2[0] * poly_c0[2] + poly_m2[1] * poly_c0[1] + poly_m2[2] * poly_c0[0] + poly_m5[0] * poly_c1[2] + poly_m5[1] * poly_c1[1] + poly_m5[2] * poly_c1[0] + poly_m8[0] * poly_c2[2] + poly_m8[1] * poly_c2[1] + poly_m8[2] * poly_c2[0] + poly_m11[0] * poly_c3[2] + poly_m11[1] * poly_c3[1] + poly_m11[2] * poly_c3[0] + poly_m14[0] * poly_c4[2] + poly_m14[1] * poly_c4[1] + poly_m14[2] * poly_c4[0] + poly_m17[0] * poly_c5[2] + poly_m17[1] * poly_c5[1] + poly_m17[2] * poly_c5[0] + poly_m19[0] * poly_c6[2] + poly_m19[1] * poly_c6[1] + poly_m19[2] * poly_c6[0] + poly_m21[0] * poly_c7[2] + poly_m21[1] * poly_c7[1] + poly_m21[2] * poly_c7[0] + poly_m23[0] * poly_c8[2] + poly_m23[1] * poly_c8[1] + poly_m23[2] * poly_c8[0] + poly_m25[0] * poly_c9[2] + poly_m25[1] * poly_c9[1] + poly_m25[2] * poly_c9[0] + poly_m27[0] * poly_c10[2] + poly_m27[1] * poly_c10[1] + poly_m27[2] * poly_c10[0] + poly_m29[0] * poly_c11[2] + poly_m29[1] * poly_c11[1] + poly_m29[2] * poly_c11[0] + poly_m31[0] * poly_c12[2] + poly_m31[1] * poly_c12[1] + poly_m31[2] * poly_c12[0] + poly_m33[0] * poly_c13[2] + poly_m33[1] * poly_c13[1] + poly_m33[2] * poly_c13[0] + poly_m35[0] * poly_c14[2] + poly_m35[1] * poly_c14[1] + poly_m35[2] * poly_c14[0];
+    poly_det[3] = poly_m2[0] * poly_c0[3] + poly_m2[1] * poly_c0[2] + poly_m2[2] * poly_c0[1] + poly_m2[3] * poly_c0[0] + poly_m5[0] * poly_c1[3] + poly_m5[1] * poly_c1[2] + poly_m5[2] * poly_c1[1] + poly_m5[3] * poly_c1[0] + poly_m8[0] * poly_c2[3] + poly_m8[1] * poly_c2[2] + poly_m8[2] * poly_c2[1] + poly_m8[3] * poly_c2[0] + poly_m11[0] * poly_c3[3] + poly_m11[1] * poly_c3[2] + poly_m11[2] * poly_c3[1] + poly_m11[3] * poly_c3[0] + poly_m14[0] * poly_c4[3] + poly_m14[1] * poly_c4[2] + poly_m14[2] * poly_c4[1] + poly_m14[3] * poly_c4[0] + poly_m17[0] * poly_c5[3] + poly_m17[1] * poly_c5[2] + poly_m17[2] * poly_c5[1] + poly_m17[3] * poly_c5[0] + poly_m19[0] * poly_c6[3] + poly_m19[1] * poly_c6[2] + poly_m19[2] * poly_c6[1] + poly_m19[3] * poly_c6[0] + poly_m21[0] * poly_c7[3] + poly_m21[1] * poly_c7[2] + poly_m21[2] * poly_c7[1] + poly_m21[3] * poly_c7[0] + poly_m23[0] * poly_c8[3] + poly_m23[1] * poly_c8[2] + poly_m23[2] * poly_c8[1] + poly_m23[3] * poly_c8[0] + poly_m25[0] * poly_c9[3] + poly_m25[1] * poly_c9[2] + poly_m25[2] * poly_c9[1] + poly_m25[3] * poly_c9[0] + poly_m27[0] * poly_c10[3] + poly_m27[1] * poly_c10[2] + poly_m27[2] * poly_c10[1] + poly_m27[3] * poly_c10[0] + poly_m29[0] * poly_c11[3] + poly_m29[1] * poly_c11[2] + poly_m29[2] * poly_c11[1] + poly_m29[3] * poly_c11[0] + poly_m31[0] * poly_c12[3] + poly_m31[1] * poly_c12[2] + poly_m31[2] * poly_c12[1] + poly_m31[3] * poly_c12[0] + poly_m33[0] * poly_c13[3] + poly_m33[1] * poly_c13[2] + poly_m33[2] * poly_c13[1] + poly_m33[3] * poly_c13[0] + poly_m35[0] * poly_c14[3] + poly_m35[1] * poly_c14[2] + poly_m35[2] * poly_c14[1] + poly_m35[3] * poly_c14[0];
+    poly_det[4] = poly_m2[0] * poly_c0[4] + poly_m2[1] * poly_c0[3] + poly_m2[2] * poly_c0[2] + poly_m2[3] * poly_c0[1] + poly_m2[4] * poly_c0[0] + poly_m5[0] * poly_c1[4] + poly_m5[1] * poly_c1[3] + poly_m5[2] * poly_c1[2] + poly_m5[3] * poly_c1[1] + poly_m5[4] * poly_c1[0] + poly_m8[0] * poly_c2[4] + poly_m8[1] * poly_c2[3] + poly_m8[2] * poly_c2[2] + poly_m8[3] * poly_c2[1] + poly_m8[4] * poly_c2[0] + poly_m11[0] * poly_c3[4] + poly_m11[1] * poly_c3[3] + poly_m11[2] * poly_c3[2] + poly_m11[3] * poly_c3[1] + poly_m11[4] * poly_c3[0] + poly_m14[0] * poly_c4[4] + poly_m14[1] * poly_c4[3] + poly_m14[2] * poly_c4[2] + poly_m14[3] * poly_c4[1] + poly_m14[4] * poly_c4[0] + poly_m17[0] * poly_c5[4] + poly_m17[1] * poly_c5[3] + poly_m17[2] * poly_c5[2] + poly_m17[3] * poly_c5[1] + poly_m17[4] * poly_c5[0] + poly_m19[0] * poly_c6[4] + poly_m19[1] * poly_c6[3] + poly_m19[2] * poly_c6[2] + poly_m19[3] * poly_c6[1] + poly_m19[4] * poly_c6[0] + poly_m21[0] * poly_c7[4] + poly_m21[1] * poly_c7[3] + poly_m21[2] * poly_c7[2] + poly_m21[3] * poly_c7[1] + poly_m21[4] * poly_c7[0] + poly_m23[0] * poly_c8[4] + poly_m23[1] * poly_c8[3] + poly_m23[2] * poly_c8[2] + poly_m23[3] * poly_c8[1] + poly_m23[4] * poly_c8[0] + poly_m25[0] * poly_c9[4] + poly_m25[1] * poly_c9[3] + poly_m25[2] * poly_c9[2] + poly_m25[3] * poly_c9[1] + poly_m25[4] * poly_c9[0] + poly_m27[0] * poly_c10[4] + poly_m27[1] * poly_c10[3] + poly_m27[2] * poly_c10[2] + poly_m27[3] * poly_c10[1] + poly_m27[4] * poly_c10[0] + poly_m29[0] * poly_c11[4] + poly_m29[1] * poly_c11[3] + poly_m29[2] * poly_c11[2] + poly_m29[3] * poly_c11[1] + poly_m29[4] * poly_c11[0] + poly_m31[0] * poly_c12[4] + poly_m31[1] * poly_c12[3] + poly_m31[2] * poly_c12[2] + poly_m31[3] * poly_c12[1] + poly_m31[4] * poly_c12[0] + poly_m33[0] * poly_c13[4] + poly_m33[1] * poly_c13[3] + poly_m33[2] * poly_c13[2] + poly_m33[3] * poly_c13[1] + poly_m33[4] * poly_c13[0] + poly_m35[0] * poly_c14[4] + poly_m35[1] * poly_c14[3] + poly_m35[2] * poly_c14[2] + poly_m35[3] * poly_c14[1] + poly_m35[4] * poly_c14[0];
+    poly_det[5] = poly_m2[0] * poly_c0[5] + poly_m2[1] * poly_c0[4] + poly_m2[2] * poly_c0[3] + poly_m2[3] * poly_c0[2] + poly_m2[4] * poly_c0[1] + poly_m2[5] * poly_c0[0] + poly_m5[0] * poly_c1[5] + poly_m5[1] * poly_c1[4] + poly_m5[2] * poly_c1[3] + poly_m5[3] * poly_c1[2] + poly_m5[4] * poly_c1[1] + poly_m5[5] * poly_c1[0] + poly_m8[0] * poly_c2[5] + poly_m8[1] * poly_c2[4] + poly_m8[2] * poly_c2[3] + poly_m8[3] * poly_c2[2] + poly_m8[4] * poly_c2[1] + poly_m8[5] * poly_c2[0] + poly_m11[0] * poly_c3[5] + poly_m11[1] * poly_c3[4] + poly_m11[2] * poly_c3[3] + poly_m11[3] * poly_c3[2] + poly_m11[4] * poly_c3[1] + poly_m11[5] * poly_c3[0] + poly_m14[0] * poly_c4[5] + poly_m14[1] * poly_c4[4] + poly_m14[2] * poly_c4[3] + poly_m14[3] * poly_c4[2] + poly_m14[4] * poly_c4[1] + poly_m14[5] * poly_c4[0] + poly_m17[0] * poly_c5[5] + poly_m17[1] * poly_c5[4] + poly_m17[2] * poly_c5[3] + poly_m17[3] * poly_c5[2] + poly_m17[4] * poly_c5[1] + poly_m17[5] * poly_c5[0] + poly_m19[0] * poly_c6[5] + poly_m19[1] * poly_c6[4] + poly_m19[2] * poly_c6[3] + poly_m19[3] * poly_c6[2] + poly_m19[4] * poly_c6[1] + poly_m19[5] * poly_c6[0] + poly_m21[0] * poly_c7[5] + poly_m21[1] * poly_c7[4] + poly_m21[2] * poly_c7[3] + poly_m21[3] * poly_c7[2] + poly_m21[4] * poly_c7[1] + poly_m21[5] * poly_c7[0] + poly_m23[0] * poly_c8[5] + poly_m23[1] * poly_c8[4] + poly_m23[2] * poly_c8[3] + poly_m23[3] * poly_c8[2] + poly_m23[4] * poly_c8[1] + poly_m23[5] * poly_c8[0] + poly_m25[0] * poly_c9[5] + poly_m25[1] * poly_c9[4] + poly_m25[2] * poly_c9[3] + poly_m25[3] * poly_c9[2] + poly_m25[4] * poly_c9[1] + poly_m25[5] * poly_c9[0] + poly_m27[0] * poly_c10[5] + poly_m27[1] * poly_c10[4] + poly_m27[2] * poly_c10[3] + poly_m27[3] * poly_c10[2] + poly_m27[4] * poly_c10[1] + poly_m27[5] * poly_c10[0] + poly_m29[0] * poly_c11[5] + poly_m29[1] * poly_c11[4] + poly_m29[2] * poly_c11[3] + poly_m29[3] * poly_c11[2] + poly_m29[4] * poly_c11[1] + poly_m29[5] * poly_c11[0] + poly_m31[0] * poly_c12[5] + poly_m31[1] * poly_c12[4] + poly_m31[2] * poly_c12[3] + poly_m31[3] * poly_c12[2] + poly_m31[4] * poly_c12[1] + poly_m31[5] * poly_c12[0] + poly_m33[0] * poly_c13[5] + poly_m33[1] * poly_c13[4] + poly_m33[2] * poly_c13[3] + poly_m33[3] * poly_c13[2] + poly_m33[4] * poly_c13[1] + poly_m33[5] * poly_c13[0] + poly_m35[0] * poly_c14[5] + poly_m35[1] * poly_c14[4] + poly_m35[2] * poly_c14[3] + poly_m35[3] * poly_c14[2] + poly_m35[4] * poly_c14[1] + poly_m35[5] * poly_c14[0];
+    poly_det[6] = poly_m2[0] * poly_c0[6] + poly_m2[1] * poly_c0[5] + poly_m2[2] * poly_c0[4] + poly_m2[3] * poly_c0[3] + poly_m2[4] * poly_c0[2] + poly_m2[5] * poly_c0[1] + poly_m2[6] * poly_c0[0] + poly_m5[0] * poly_c1[6] + poly_m5[1] * poly_c1[5] + poly_m5[2] * poly_c1[4] + poly_m5[3] * poly_c1[3] + poly_m5[4] * poly_c1[2] + poly_m5[5] * poly_c1[1] + poly_m5[6] * poly_c1[0] + poly_m8[0] * poly_c2[6] + poly_m8[1] * poly_c2[5] + poly_m8[2] * poly_c2[4] + poly_m8[3] * poly_c2[3] + poly_m8[4] * poly_c2[2] + poly_m8[5] * poly_c2[1] + poly_m8[6] * poly_c2[0] + poly_m11[0] * poly_c3[6] + poly_m11[1] * poly_c3[5] + poly_m11[2] * poly_c3[4] + poly_m11[3] * poly_c3[3] + poly_m11[4] * poly_c3[2] + poly_m11[5] * poly_c3[1] + poly_m11[6] * poly_c3[0] + poly_m14[0] * poly_c4[6] + poly_m14[1] * poly_c4[5] + poly_m14[2] * poly_c4[4] + poly_m14[3] * poly_c4[3] + poly_m14[4] * poly_c4[2] + poly_m14[5] * poly_c4[1] + poly_m14[6] * poly_c4[0] + poly_m17[0] * poly_c5[6] + poly_m17[1] * poly_c5[5] + poly_m17[2] * poly_c5[4] + poly_m17[3] * poly_c5[3] + poly_m17[4] * poly_c5[2] + poly_m17[5] * poly_c5[1] + poly_m17[6] * poly_c5[0] + poly_m19[0] * poly_c6[6] + poly_m19[1] * poly_c6[5] + poly_m19[2] * poly_c6[4] + poly_m19[3] * poly_c6[3] + poly_m19[4] * poly_c6[2] + poly_m19[5] * poly_c6[1] + poly_m19[6] * poly_c6[0] + poly_m21[0] * poly_c7[6] + poly_m21[1] * poly_c7[5] + poly_m21[2] * poly_c7[4] + poly_m21[3] * poly_c7[3] + poly_m21[4] * poly_c7[2] + poly_m21[5] * poly_c7[1] + poly_m21[6] * poly_c7[0] + poly_m23[0] * poly_c8[6] + poly_m23[1] * poly_c8[5] + poly_m23[2] * poly_c8[4] + poly_m23[3] * poly_c8[3] + poly_m23[4] * poly_c8[2] + poly_m23[5] * poly_c8[1] + poly_m23[6] * poly_c8[0] + poly_m25[0] * poly_c9[6] + poly_m25[1] * poly_c9[5] + poly_m25[2] * poly_c9[4] + poly_m25[3] * poly_c9[3] + poly_m25[4] * poly_c9[2] + poly_m25[5] * poly_c9[1] + poly_m25[6] * poly_c9[0] + poly_m27[0] * poly_c10[6] + poly_m27[1] * poly_c10[5] + poly_m27[2] * poly_c10[4] + poly_m27[3] * poly_c10[3] + poly_m27[4] * poly_c10[2] + poly_m27[5] * poly_c10[1] + poly_m27[6] * poly_c10[0] + poly_m29[0] * poly_c11[6] + poly_m29[1] * poly_c11[5] + poly_m29[2] * poly_c11[4] + poly_m29[3] * poly_c11[3] + poly_m29[4] * poly_c11[2] + poly_m29[5] * poly_c11[1] + poly_m29[6] * poly_c11[0] + poly_m31[0] * poly_c12[6] + poly_m31[1] * poly_c12[5] + poly_m31[2] * poly_c12[4] + poly_m31[3] * poly_c12[3] + poly_m31[4] * poly_c12[2] + poly_m31[5] * poly_c12[1] + poly_m31[6] * poly_c12[0] + poly_m33[0] * poly_c13[6] + poly_m33[1] * poly_c13[5] + poly_m33[2] * poly_c13[4] + poly_m33[3] * poly_c13[3] + poly_m33[4] * poly_c13[2] + poly_m33[5] * poly_c13[1] + poly_m33[6] * poly_c13[0] + poly_m35[0] * poly_c14[6] + poly_m35[1] * poly_c14[5] + poly_m35[2] * poly_c14[4] + poly_m35[3] * poly_c14[3] + poly_m35[4] * poly_c14[2] + poly_m35[5] * poly_c14[1] + poly_m35[6] * poly_c14[0];
+    poly_det[7] = poly_m2[0] * poly_c0[7] + poly_m2[1] * poly_c0[6] + poly_m2[2] * poly_c0[5] + poly_m2[3] * poly_c0[4] + poly_m2[4] * poly_c0[3] + poly_m2[5] * poly_c0[2] + poly_m2[6] * poly_c0[1] + poly_m2[7] * poly_c0[0] + poly_m5[0] * poly_c1[7] + poly_m5[1] * poly_c1[6] + poly_m5[2] * poly_c1[5] + poly_m5[3] * poly_c1[4] + poly_m5[4] * poly_c1[3] + poly_m5[5] * poly_c1[2] + poly_m5[6] * poly_c1[1] + poly_m5[7] * poly_c1[0] + poly_m8[0] * poly_c2[7] + poly_m8[1] * poly_c2[6] + poly_m8[2] * poly_c2[5] + poly_m8[3] * poly_c2[4] + poly_m8[4] * poly_c2[3] + poly_m8[5] * poly_c2[2] + poly_m8[6] * poly_c2[1] + poly_m8[7] * poly_c2[0] + poly_m11[0] * poly_c3[7] + poly_m11[1] * poly_c3[6] + poly_m11[2] * poly_c3[5] + poly_m11[3] * poly_c3[4] + poly_m11[4] * poly_c3[3] + poly_m11[5] * poly_c3[2] + poly_m11[6] * poly_c3[1] + poly_m11[7] * poly_c3[0] + poly_m14[0] * poly_c4[7] + poly_m14[1] * poly_c4[6] + poly_m14[2] * poly_c4[5] + poly_m14[3] * poly_c4[4] + poly_m14[4] * poly_c4[3] + poly_m14[5] * poly_c4[2] + poly_m14[6] * poly_c4[1] + poly_m14[7] * poly_c4[0] + poly_m17[0] * poly_c5[7] + poly_m17[1] * poly_c5[6] + poly_m17[2] * poly_c5[5] + poly_m17[3] * poly_c5[4] + poly_m17[4] * poly_c5[3] + poly_m17[5] * poly_c5[2] + poly_m17[6] * poly_c5[1] + poly_m17[7] * poly_c5[0] + poly_m19[0] * poly_c6[7] + poly_m19[1] * poly_c6[6] + poly_m19[2] * poly_c6[5] + poly_m19[3] * poly_c6[4] + poly_m19[4] * poly_c6[3] + poly_m19[5] * poly_c6[2] + poly_m19[6] * poly_c6[1] + poly_m19[7] * poly_c6[0] + poly_m21[0] * poly_c7[7] + poly_m21[1] * poly_c7[6] + poly_m21[2] * poly_c7[5] + poly_m21[3] * poly_c7[4] + poly_m21[4] * poly_c7[3] + poly_m21[5] * poly_c7[2] + poly_m21[6] * poly_c7[1] + poly_m21[7] * poly_c7[0] + poly_m23[0] * poly_c8[7] + poly_m23[1] * poly_c8[6] + poly_m23[2] * poly_c8[5] + poly_m23[3] * poly_c8[4] + poly_m23[4] * poly_c8[3] + poly_m23[5] * poly_c8[2] + poly_m23[6] * poly_c8[1] + poly_m23[7] * poly_c8[0] + poly_m25[0] * poly_c9[7] + poly_m25[1] * poly_c9[6] + poly_m25[2] * poly_c9[5] + poly_m25[3] * poly_c9[4] + poly_m25[4] * poly_c9[3] + poly_m25[5] * poly_c9[2] + poly_m25[6] * poly_c9[1] + poly_m25[7] * poly_c9[0] + poly_m27[0] * poly_c10[7] + poly_m27[1] * poly_c10[6] + poly_m27[2] * poly_c10[5] + poly_m27[3] * poly_c10[4] + poly_m27[4] * poly_c10[3] + poly_m27[5] * poly_c10[2] + poly_m27[6] * poly_c10[1] + poly_m27[7] * poly_c10[0] + poly_m29[0] * poly_c11[7] + poly_m29[1] * poly_c11[6] + poly_m29[2] * poly_c11[5] + poly_m29[3] * poly_c11[4] + poly_m29[4] * poly_c11[3] + poly_m29[5] * poly_c11[2] + poly_m29[6] * poly_c11[1] + poly_m29[7] * poly_c11[0] + poly_m31[0] * poly_c12[7] + poly_m31[1] * poly_c12[6] + poly_m31[2] * poly_c12[5] + poly_m31[3] * poly_c12[4] + poly_m31[4] * poly_c12[3] + poly_m31[5] * poly_c12[2] + poly_m31[6] * poly_c12[1] + poly_m31[7] * poly_c12[0] + poly_m33[0] * poly_c13[7] + poly_m33[1] * poly_c13[6] + poly_m33[2] * poly_c13[5] + poly_m33[3] * poly_c13[4] + poly_m33[4] * poly_c13[3] + poly_m33[5] * poly_c13[2] + poly_m33[6] * poly_c13[1] + poly_m33[7] * poly_c13[0] + poly_m35[0] * poly_c14[7] + poly_m35[1] * poly_c14[6] + poly_m35[2] * poly_c14[5] + poly_m35[3] * poly_c14[4] + poly_m35[4] * poly_c14[3] + poly_m35[5] * poly_c14[2] + poly_m35[6] * poly_c14[1] + poly_m35[7] * poly_c14[0];
+    poly_det[8] = poly_m2[0] * poly_c0[8] + poly_m2[1] * poly_c0[7] + poly_m2[2] * poly_c0[6] + poly_m2[3] * poly_c0[5] + poly_m2[4] * poly_c0[4] + poly_m2[5] * poly_c0[3] + poly_m2[6] * poly_c0[2] + poly_m2[7] * poly_c0[1] + poly_m2[8] * poly_c0[0] + poly_m5[0] * poly_c1[8] + poly_m5[1] * poly_c1[7] + poly_m5[2] * poly_c1[6] + poly_m5[3] * poly_c1[5] + poly_m5[4] * poly_c1[4] + poly_m5[5] * poly_c1[3] + poly_m5[6] * poly_c1[2] + poly_m5[7] * poly_c1[1] + poly_m5[8] * poly_c1[0] + poly_m8[0] * poly_c2[8] + poly_m8[1] * poly_c2[7] + poly_m8[2] * poly_c2[6] + poly_m8[3] * poly_c2[5] + poly_m8[4] * poly_c2[4] + poly_m8[5] * poly_c2[3] + poly_m8[6] * poly_c2[2] + poly_m8[7] * poly_c2[1] + poly_m8[8] * poly_c2[0] + poly_m11[0] * poly_c3[8] + poly_m11[1] * poly_c3[7] + poly_m11[2] * poly_c3[6] + poly_m11[3] * poly_c3[5] + poly_m11[4] * poly_c3[4] + poly_m11[5] * poly_c3[3] + poly_m11[6] * poly_c3[2] + poly_m11[7] * poly_c3[1] + poly_m11[8] * poly_c3[0] + poly_m14[0] * poly_c4[8] + poly_m14[1] * poly_c4[7] + poly_m14[2] * poly_c4[6] + poly_m14[3] * poly_c4[5] + poly_m14[4] * poly_c4[4] + poly_m14[5] * poly_c4[3] + poly_m14[6] * poly_c4[2] + poly_m14[7] * poly_c4[1] + poly_m14[8] * poly_c4[0] + poly_m17[0] * poly_c5[8] + poly_m17[1] * poly_c5[7] + poly_m17[2] * poly_c5[6] + poly_m17[3] * poly_c5[5] + poly_m17[4] * poly_c5[4] + poly_m17[5] * poly_c5[3] + poly_m17[6] * poly_c5[2] + poly_m17[7] * poly_c5[1] + poly_m17[8] * poly_c5[0] + poly_m19[0] * poly_c6[8] + poly_m19[1] * poly_c6[7] + poly_m19[2] * poly_c6[6] + poly_m19[3] * poly_c6[5] + poly_m19[4] * poly_c6[4] + poly_m19[5] * poly_c6[3] + poly_m19[6] * poly_c6[2] + poly_m19[7] * poly_c6[1] + poly_m19[8] * poly_c6[0] + poly_m21[0] * poly_c7[8] + poly_m21[1] * poly_c7[7] + poly_m21[2] * poly_c7[6] + poly_m21[3] * poly_c7[5] + poly_m21[4] * poly_c7[4] + poly_m21[5] * poly_c7[3] + poly_m21[6] * poly_c7[2] + poly_m21[7] * poly_c7[1] + poly_m21[8] * poly_c7[0] + poly_m23[0] * poly_c8[8] + poly_m23[1] * poly_c8[7] + poly_m23[2] * poly_c8[6] + poly_m23[3] * poly_c8[5] + poly_m23[4] * poly_c8[4] + poly_m23[5] * poly_c8[3] + poly_m23[6] * poly_c8[2] + poly_m23[7] * poly_c8[1] + poly_m23[8] * poly_c8[0] + poly_m25[0] * poly_c9[8] + poly_m25[1] * poly_c9[7] + poly_m25[2] * poly_c9[6] + poly_m25[3] * poly_c9[5] + poly_m25[4] * poly_c9[4] + poly_m25[5] * poly_c9[3] + poly_m25[6] * poly_c9[2] + poly_m25[7] * poly_c9[1] + poly_m25[8] * poly_c9[0] + poly_m27[0] * poly_c10[8] + poly_m27[1] * poly_c10[7] + poly_m27[2] * poly_c10[6] + poly_m27[3] * poly_c10[5] + poly_m27[4] * poly_c10[4] + poly_m27[5] * poly_c10[3] + poly_m27[6] * poly_c10[2] + poly_m27[7] * poly_c10[1] + poly_m27[8] * poly_c10[0] + poly_m29[0] * poly_c11[8] + poly_m29[1] * poly_c11[7] + poly_m29[2] * poly_c11[6] + poly_m29[3] * poly_c11[5] + poly_m29[4] * poly_c11[4] + poly_m29[5] * poly_c11[3] + poly_m29[6] * poly_c11[2] + poly_m29[7] * poly_c11[1] + poly_m29[8] * poly_c11[0] + poly_m31[0] * poly_c12[8] + poly_m31[1] * poly_c12[7] + poly_m31[2] * poly_c12[6] + poly_m31[3] * poly_c12[5] + poly_m31[4] * poly_c12[4] + poly_m31[5] * poly_c12[3] + poly_m31[6] * poly_c12[2] + poly_m31[7] * poly_c12[1] + poly_m31[8] * poly_c12[0] + poly_m33[0] * poly_c13[8] + poly_m33[1] * poly_c13[7] + poly_m33[2] * poly_c13[6] + poly_m33[3] * poly_c13[5] + poly_m33[4] * poly_c13[4] + poly_m33[5] * poly_c13[3] + poly_m33[6] * poly_c13[2] + poly_m33[7] * poly_c13[1] + poly_m33[8] * poly_c13[0] + poly_m35[0] * poly_c14[8] + poly_m35[1] * poly_c14[7] + poly_m35[2] * poly_c14[6] + poly_m35[3] * poly_c14[5] + poly_m35[4] * poly_c14[4] + poly_m35[5] * poly_c14[3] + poly_m35[6] * poly_c14[2] + poly_m35[7] * poly_c14[1] + poly_m35[8] * poly_c14[0];
+    poly_det[9] = poly_m2[1] * poly_c0[8] + poly_m2[2] * poly_c0[7] + poly_m2[3] * poly_c0[6] + poly_m2[4] * poly_c0[5] + poly_m2[5] * poly_c0[4] + poly_m2[6] * poly_c0[3] + poly_m2[7] * poly_c0[2] + poly_m2[8] * poly_c0[1] + poly_m5[1] * poly_c1[8] + poly_m5[2] * poly_c1[7] + poly_m5[3] * poly_c1[6] + poly_m5[4] * poly_c1[5] + poly_m5[5] * poly_c1[4] + poly_m5[6] * poly_c1[3] + poly_m5[7] * poly_c1[2] + poly_m5[8] * poly_c1[1] + poly_m8[1] * poly_c2[8] + poly_m8[2] * poly_c2[7] + poly_m8[3] * poly_c2[6] + poly_m8[4] * poly_c2[5] + poly_m8[5] * poly_c2[4] + poly_m8[6] * poly_c2[3] + poly_m8[7] * poly_c2[2] + poly_m8[8] * poly_c2[1] + poly_m11[1] * poly_c3[8] + poly_m11[2] * poly_c3[7] + poly_m11[3] * poly_c3[6] + poly_m11[4] * poly_c3[5] + poly_m11[5] * poly_c3[4] + poly_m11[6] * poly_c3[3] + poly_m11[7] * poly_c3[2] + poly_m11[8] * poly_c3[1] + poly_m14[1] * poly_c4[8] + poly_m14[2] * poly_c4[7] + poly_m14[3] * poly_c4[6] + poly_m14[4] * poly_c4[5] + poly_m14[5] * poly_c4[4] + poly_m14[6] * poly_c4[3] + poly_m14[7] * poly_c4[2] + poly_m14[8] * poly_c4[1] + poly_m17[1] * poly_c5[8] + poly_m17[2] * poly_c5[7] + poly_m17[3] * poly_c5[6] + poly_m17[4] * poly_c5[5] + poly_m17[5] * poly_c5[4] + poly_m17[6] * poly_c5[3] + poly_m17[7] * poly_c5[2] + poly_m17[8] * poly_c5[1] + poly_m19[1] * poly_c6[8] + poly_m19[2] * poly_c6[7] + poly_m19[3] * poly_c6[6] + poly_m19[4] * poly_c6[5] + poly_m19[5] * poly_c6[4] + poly_m19[6] * poly_c6[3] + poly_m19[7] * poly_c6[2] + poly_m19[8] * poly_c6[1] + poly_m21[1] * poly_c7[8] + poly_m21[2] * poly_c7[7] + poly_m21[3] * poly_c7[6] + poly_m21[4] * poly_c7[5] + poly_m21[5] * poly_c7[4] + poly_m21[6] * poly_c7[3] + poly_m21[7] * poly_c7[2] + poly_m21[8] * poly_c7[1] + poly_m23[1] * poly_c8[8] + poly_m23[2] * poly_c8[7] + poly_m23[3] * poly_c8[6] + poly_m23[4] * poly_c8[5] + poly_m23[5] * poly_c8[4] + poly_m23[6] * poly_c8[3] + poly_m23[7] * poly_c8[2] + poly_m23[8] * poly_c8[1] + poly_m25[1] * poly_c9[8] + poly_m25[2] * poly_c9[7] + poly_m25[3] * poly_c9[6] + poly_m25[4] * poly_c9[5] + poly_m25[5] * poly_c9[4] + poly_m25[6] * poly_c9[3] + poly_m25[7] * poly_c9[2] + poly_m25[8] * poly_c9[1] + poly_m27[1] * poly_c10[8] + poly_m27[2] * poly_c10[7] + poly_m27[3] * poly_c10[6] + poly_m27[4] * poly_c10[5] + poly_m27[5] * poly_c10[4] + poly_m27[6] * poly_c10[3] + poly_m27[7] * poly_c10[2] + poly_m27[8] * poly_c10[1] + poly_m29[1] * poly_c11[8] + poly_m29[2] * poly_c11[7] + poly_m29[3] * poly_c11[6] + poly_m29[4] * poly_c11[5] + poly_m29[5] * poly_c11[4] + poly_m29[6] * poly_c11[3] + poly_m29[7] * poly_c11[2] + poly_m29[8] * poly_c11[1] + poly_m31[1] * poly_c12[8] + poly_m31[2] * poly_c12[7] + poly_m31[3] * poly_c12[6] + poly_m31[4] * poly_c12[5] + poly_m31[5] * poly_c12[4] + poly_m31[6] * poly_c12[3] + poly_m31[7] * poly_c12[2] + poly_m31[8] * poly_c12[1] + poly_m33[1] * poly_c13[8] + poly_m33[2] * poly_c13[7] + poly_m33[3] * poly_c13[6] + poly_m33[4] * poly_c13[5] + poly_m33[5] * poly_c13[4] + poly_m33[6] * poly_c13[3] + poly_m33[7] * poly_c13[2] + poly_m33[8] * poly_c13[1] + poly_m35[1] * poly_c14[8] + poly_m35[2] * poly_c14[7] + poly_m35[3] * poly_c14[6] + poly_m35[4] * poly_c14[5] + poly_m35[5] * poly_c14[4] + poly_m35[6] * poly_c14[3] + poly_m35[7] * poly_c14[2] + poly_m35[8] * poly_c14[1];
+    poly_det[10] = poly_m2[2] * poly_c0[8] + poly_m2[3] * poly_c0[7] + poly_m2[4] * poly_c0[6] + poly_m2[5] * poly_c0[5] + poly_m2[6] * poly_c0[4] + poly_m2[7] * poly_c0[3] + poly_m2[8] * poly_c0[2] + poly_m5[2] * poly_c1[8] + poly_m5[3] * poly_c1[7] + poly_m5[4] * poly_c1[6] + poly_m5[5] * poly_c1[5] + poly_m5[6] * poly_c1[4] + poly_m5[7] * poly_c1[3] + poly_m5[8] * poly_c1[2] + poly_m8[2] * poly_c2[8] + poly_m8[3] * poly_c2[7] + poly_m8[4] * poly_c2[6] + poly_m8[5] * poly_c2[5] + poly_m8[6] * poly_c2[4] + poly_m8[7] * poly_c2[3] + poly_m8[8] * poly_c2[2] + poly_m11[2] * poly_c3[8] + poly_m11[3] * poly_c3[7] + poly_m11[4] * poly_c3[6] + poly_m11[5] * poly_c3[5] + poly_m11[6] * poly_c3[4] + poly_m11[7] * poly_c3[3] + poly_m11[8] * poly_c3[2] + poly_m14[2] * poly_c4[8] + poly_m14[3] * poly_c4[7] + poly_m14[4] * poly_c4[6] + poly_m14[5] * poly_c4[5] + poly_m14[6] * poly_c4[4] + poly_m14[7] * poly_c4[3] + poly_m14[8] * poly_c4[2] + poly_m17[2] * poly_c5[8] + poly_m17[3] * poly_c5[7] + poly_m17[4] * poly_c5[6] + poly_m17[5] * poly_c5[5] + poly_m17[6] * poly_c5[4] + poly_m17[7] * poly_c5[3] + poly_m17[8] * poly_c5[2] + poly_m19[2] * poly_c6[8] + poly_m19[3] * poly_c6[7] + poly_m19[4] * poly_c6[6] + poly_m19[5] * poly_c6[5] + poly_m19[6] * poly_c6[4] + poly_m19[7] * poly_c6[3] + poly_m19[8] * poly_c6[2] + poly_m21[2] * poly_c7[8] + poly_m21[3] * poly_c7[7] + poly_m21[4] * poly_c7[6] + poly_m21[5] * poly_c7[5] + poly_m21[6] * poly_c7[4] + poly_m21[7] * poly_c7[3] + poly_m21[8] * poly_c7[2] + poly_m23[2] * poly_c8[8] + poly_m23[3] * poly_c8[7] + poly_m23[4] * poly_c8[6] + poly_m23[5] * poly_c8[5] + poly_m23[6] * poly_c8[4] + poly_m23[7] * poly_c8[3] + poly_m23[8] * poly_c8[2] + poly_m25[2] * poly_c9[8] + poly_m25[3] * poly_c9[7] + poly_m25[4] * poly_c9[6] + poly_m25[5] * poly_c9[5] + poly_m25[6] * poly_c9[4] + poly_m25[7] * poly_c9[3] + poly_m25[8] * poly_c9[2] + poly_m27[2] * poly_c10[8] + poly_m27[3] * poly_c10[7] + poly_m27[4] * poly_c10[6] + poly_m27[5] * poly_c10[5] + poly_m27[6] * poly_c10[4] + poly_m27[7] * poly_c10[3] + poly_m27[8] * poly_c10[2] + poly_m29[2] * poly_c11[8] + poly_m29[3] * poly_c11[7] + poly_m29[4] * poly_c11[6] + poly_m29[5] * poly_c11[5] + poly_m29[6] * poly_c11[4] + poly_m29[7] * poly_c11[3] + poly_m29[8] * poly_c11[2] + poly_m31[2] * poly_c12[8] + poly_m31[3] * poly_c12[7] + poly_m31[4] * poly_c12[6] + poly_m31[5] * poly_c12[5] + poly_m31[6] * poly_c12[4] + poly_m31[7] * poly_c12[3] + poly_m31[8] * poly_c12[2] + poly_m33[2] * poly_c13[8] + poly_m33[3] * poly_c13[7] + poly_m33[4] * poly_c13[6] + poly_m33[5] * poly_c13[5] + poly_m33[6] * poly_c13[4] + poly_m33[7] * poly_c13[3] + poly_m33[8] * poly_c13[2] + poly_m35[2] * poly_c14[8] + poly_m35[3] * poly_c14[7] + poly_m35[4] * poly_c14[6] + poly_m35[5] * poly_c14[5] + poly_m35[6] * poly_c14[4] + poly_m35[7] * poly_c14[3] + poly_m35[8] * poly_c14[2];
+    poly_det[11] = poly_m2[3] * poly_c0[8] + poly_m2[4] * poly_c0[7] + poly_m2[5] * poly_c0[6] + poly_m2[6] * poly_c0[5] + poly_m2[7] * poly_c0[4] + poly_m2[8] * poly_c0[3] + poly_m5[3] * poly_c1[8] + poly_m5[4] * poly_c1[7] + poly_m5[5] * poly_c1[6] + poly_m5[6] * poly_c1[5] + poly_m5[7] * poly_c1[4] + poly_m5[8] * poly_c1[3] + poly_m8[3] * poly_c2[8] + poly_m8[4] * poly_c2[7] + poly_m8[5] * poly_c2[6] + poly_m8[6] * poly_c2[5] + poly_m8[7] * poly_c2[4] + poly_m8[8] * poly_c2[3] + poly_m11[3] * poly_c3[8] + poly_m11[4] * poly_c3[7] + poly_m11[5] * poly_c3[6] + poly_m11[6] * poly_c3[5] + poly_m11[7] * poly_c3[4] + poly_m11[8] * poly_c3[3] + poly_m14[3] * poly_c4[8] + poly_m14[4] * poly_c4[7] + poly_m14[5] * poly_c4[6] + poly_m14[6] * poly_c4[5] + poly_m14[7] * poly_c4[4] + poly_m14[8] * poly_c4[3] + poly_m17[3] * poly_c5[8] + poly_m17[4] * poly_c5[7] + poly_m17[5] * poly_c5[6] + poly_m17[6] * poly_c5[5] + poly_m17[7] * poly_c5[4] + poly_m17[8] * poly_c5[3] + poly_m19[3] * poly_c6[8] + poly_m19[4] * poly_c6[7] + poly_m19[5] * poly_c6[6] + poly_m19[6] * poly_c6[5] + poly_m19[7] * poly_c6[4] + poly_m19[8] * poly_c6[3] + poly_m21[3] * poly_c7[8] + poly_m21[4] * poly_c7[7] + poly_m21[5] * poly_c7[6] + poly_m21[6] * poly_c7[5] + poly_m21[7] * poly_c7[4] + poly_m21[8] * poly_c7[3] + poly_m23[3] * poly_c8[8] + poly_m23[4] * poly_c8[7] + poly_m23[5] * poly_c8[6] + poly_m23[6] * poly_c8[5] + poly_m23[7] * poly_c8[4] + poly_m23[8] * poly_c8[3] + poly_m25[3] * poly_c9[8] + poly_m25[4] * poly_c9[7] + poly_m25[5] * poly_c9[6] + poly_m25[6] * poly_c9[5] + poly_m25[7] * poly_c9[4] + poly_m25[8] * poly_c9[3] + poly_m27[3] * poly_c10[8] + poly_m27[4] * poly_c10[7] + poly_m27[5] * poly_c10[6] + poly_m27[6] * poly_c10[5] + poly_m27[7] * poly_c10[4] + poly_m27[8] * poly_c10[3] + poly_m29[3] * poly_c11[8] + poly_m29[4] * poly_c11[7] + poly_m29[5] * poly_c11[6] + poly_m29[6] * poly_c11[5] + poly_m29[7] * poly_c11[4] + poly_m29[8] * poly_c11[3] + poly_m31[3] * poly_c12[8] + poly_m31[4] * poly_c12[7] + poly_m31[5] * poly_c12[6] + poly_m31[6] * poly_c12[5] + poly_m31[7] * poly_c12[4] + poly_m31[8] * poly_c12[3] + poly_m33[3] * poly_c13[8] + poly_m33[4] * poly_c13[7] + poly_m33[5] * poly_c13[6] + poly_m33[6] * poly_c13[5] + poly_m33[7] * poly_c13[4] + poly_m33[8] * poly_c13[3] + poly_m35[3] * poly_c14[8] + poly_m35[4] * poly_c14[7] + poly_m35[5] * poly_c14[6] + poly_m35[6] * poly_c14[5] + poly_m35[7] * poly_c14[4] + poly_m35[8] * poly_c14[3];
+    poly_det[12] = poly_m2[4] * poly_c0[8] + poly_m2[5] * poly_c0[7] + poly_m2[6] * poly_c0[6] + poly_m2[7] * poly_c0[5] + poly_m2[8] * poly_c0[4] + poly_m5[4] * poly_c1[8] + poly_m5[5] * poly_c1[7] + poly_m5[6] * poly_c1[6] + poly_m5[7] * poly_c1[5] + poly_m5[8] * poly_c1[4] + poly_m8[4] * poly_c2[8] + poly_m8[5] * poly_c2[7] + poly_m8[6] * poly_c2[6] + poly_m8[7] * poly_c2[5] + poly_m8[8] * poly_c2[4] + poly_m11[4] * poly_c3[8] + poly_m11[5] * poly_c3[7] + poly_m11[6] * poly_c3[6] + poly_m11[7] * poly_c3[5] + poly_m11[8] * poly_c3[4] + poly_m14[4] * poly_c4[8] + poly_m14[5] * poly_c4[7] + poly_m14[6] * poly_c4[6] + poly_m14[7] * poly_c4[5] + poly_m14[8] * poly_c4[4] + poly_m17[4] * poly_c5[8] + poly_m17[5] * poly_c5[7] + poly_m17[6] * poly_c5[6] + poly_m17[7] * poly_c5[5] + poly_m17[8] * poly_c5[4] + poly_m19[4] * poly_c6[8] + poly_m19[5] * poly_c6[7] + poly_m19[6] * poly_c6[6] + poly_m19[7] * poly_c6[5] + poly_m19[8] * poly_c6[4] + poly_m21[4] * poly_c7[8] + poly_m21[5] * poly_c7[7] + poly_m21[6] * poly_c7[6] + poly_m21[7] * poly_c7[5] + poly_m21[8] * poly_c7[4] + poly_m23[4] * poly_c8[8] + poly_m23[5] * poly_c8[7] + poly_m23[6] * poly_c8[6] + poly_m23[7] * poly_c8[5] + poly_m23[8] * poly_c8[4] + poly_m25[4] * poly_c9[8] + poly_m25[5] * poly_c9[7] + poly_m25[6] * poly_c9[6] + poly_m25[7] * poly_c9[5] + poly_m25[8] * poly_c9[4] + poly_m27[4] * poly_c10[8] + poly_m27[5] * poly_c10[7] + poly_m27[6] * poly_c10[6] + poly_m27[7] * poly_c10[5] + poly_m27[8] * poly_c10[4] + poly_m29[4] * poly_c11[8] + poly_m29[5] * poly_c11[7] + poly_m29[6] * poly_c11[6] + poly_m29[7] * poly_c11[5] + poly_m29[8] * poly_c11[4] + poly_m31[4] * poly_c12[8] + poly_m31[5] * poly_c12[7] + poly_m31[6] * poly_c12[6] + poly_m31[7] * poly_c12[5] + poly_m31[8] * poly_c12[4] + poly_m33[4] * poly_c13[8] + poly_m33[5] * poly_c13[7] + poly_m33[6] * poly_c13[6] + poly_m33[7] * poly_c13[5] + poly_m33[8] * poly_c13[4] + poly_m35[4] * poly_c14[8] + poly_m35[5] * poly_c14[7] + poly_m35[6] * poly_c14[6] + poly_m35[7] * poly_c14[5] + poly_m35[8] * poly_c14[4];
+    poly_det[13] = poly_m2[5] * poly_c0[8] + poly_m2[6] * poly_c0[7] + poly_m2[7] * poly_c0[6] + poly_m2[8] * poly_c0[5] + poly_m5[5] * poly_c1[8] + poly_m5[6] * poly_c1[7] + poly_m5[7] * poly_c1[6] + poly_m5[8] * poly_c1[5] + poly_m8[5] * poly_c2[8] + poly_m8[6] * poly_c2[7] + poly_m8[7] * poly_c2[6] + poly_m8[8] * poly_c2[5] + poly_m11[5] * poly_c3[8] + poly_m11[6] * poly_c3[7] + poly_m11[7] * poly_c3[6] + poly_m11[8] * poly_c3[5] + poly_m14[5] * poly_c4[8] + poly_m14[6] * poly_c4[7] + poly_m14[7] * poly_c4[6] + poly_m14[8] * poly_c4[5] + poly_m17[5] * poly_c5[8] + poly_m17[6] * poly_c5[7] + poly_m17[7] * poly_c5[6] + poly_m17[8] * poly_c5[5] + poly_m19[5] * poly_c6[8] + poly_m19[6] * poly_c6[7] + poly_m19[7] * poly_c6[6] + poly_m19[8] * poly_c6[5] + poly_m21[5] * poly_c7[8] + poly_m21[6] * poly_c7[7] + poly_m21[7] * poly_c7[6] + poly_m21[8] * poly_c7[5] + poly_m23[5] * poly_c8[8] + poly_m23[6] * poly_c8[7] + poly_m23[7] * poly_c8[6] + poly_m23[8] * poly_c8[5] + poly_m25[5] * poly_c9[8] + poly_m25[6] * poly_c9[7] + poly_m25[7] * poly_c9[6] + poly_m25[8] * poly_c9[5] + poly_m27[5] * poly_c10[8] + poly_m27[6] * poly_c10[7] + poly_m27[7] * poly_c10[6] + poly_m27[8] * poly_c10[5] + poly_m29[5] * poly_c11[8] + poly_m29[6] * poly_c11[7] + poly_m29[7] * poly_c11[6] + poly_m29[8] * poly_c11[5] + poly_m31[5] * poly_c12[8] + poly_m31[6] * poly_c12[7] + poly_m31[7] * poly_c12[6] + poly_m31[8] * poly_c12[5] + poly_m33[5] * poly_c13[8] + poly_m33[6] * poly_c13[7] + poly_m33[7] * poly_c13[6] + poly_m33[8] * poly_c13[5] + poly_m35[5] * poly_c14[8] + poly_m35[6] * poly_c14[7] + poly_m35[7] * poly_c14[6] + poly_m35[8] * poly_c14[5];
+    poly_det[14] = poly_m2[6] * poly_c0[8] + poly_m2[7] * poly_c0[7] + poly_m2[8] * poly_c0[6] + poly_m5[6] * poly_c1[8] + poly_m5[7] * poly_c1[7] + poly_m5[8] * poly_c1[6] + poly_m8[6] * poly_c2[8] + poly_m8[7] * poly_c2[7] + poly_m8[8] * poly_c2[6] + poly_m11[6] * poly_c3[8] + poly_m11[7] * poly_c3[7] + poly_m11[8] * poly_c3[6] + poly_m14[6] * poly_c4[8] + poly_m14[7] * poly_c4[7] + poly_m14[8] * poly_c4[6] + poly_m17[6] * poly_c5[8] + poly_m17[7] * poly_c5[7] + poly_m17[8] * poly_c5[6] + poly_m19[6] * poly_c6[8] + poly_m19[7] * poly_c6[7] + poly_m19[8] * poly_c6[6] + poly_m21[6] * poly_c7[8] + poly_m21[7] * poly_c7[7] + poly_m21[8] * poly_c7[6] + poly_m23[6] * poly_c8[8] + poly_m23[7] * poly_c8[7] + poly_m23[8] * poly_c8[6] + poly_m25[6] * poly_c9[8] + poly_m25[7] * poly_c9[7] + poly_m25[8] * poly_c9[6] + poly_m27[6] * poly_c10[8] + poly_m27[7] * poly_c10[7] + poly_m27[8] * poly_c10[6] + poly_m29[6] * poly_c11[8] + poly_m29[7] * poly_c11[7] + poly_m29[8] * poly_c11[6] + poly_m31[6] * poly_c12[8] + poly_m31[7] * poly_c12[7] + poly_m31[8] * poly_c12[6] + poly_m33[6] * poly_c13[8] + poly_m33[7] * poly_c13[7] + poly_m33[8] * poly_c13[6] + poly_m35[6] * poly_c14[8] + poly_m35[7] * poly_c14[7] + poly_m35[8] * poly_c14[6];
+    poly_det[15] = poly_m2[7] * poly_c0[8] + poly_m2[8] * poly_c0[7] + poly_m5[7] * poly_c1[8] + poly_m5[8] * poly_c1[7] + poly_m8[7] * poly_c2[8] + poly_m8[8] * poly_c2[7] + poly_m11[7] * poly_c3[8] + poly_m11[8] * poly_c3[7] + poly_m14[7] * poly_c4[8] + poly_m14[8] * poly_c4[7] + poly_m17[7] * poly_c5[8] + poly_m17[8] * poly_c5[7] + poly_m19[7] * poly_c6[8] + poly_m19[8] * poly_c6[7] + poly_m21[7] * poly_c7[8] + poly_m21[8] * poly_c7[7] + poly_m23[7] * poly_c8[8] + poly_m23[8] * poly_c8[7] + poly_m25[7] * poly_c9[8] + poly_m25[8] * poly_c9[7] + poly_m27[7] * poly_c10[8] + poly_m27[8] * poly_c10[7] + poly_m29[7] * poly_c11[8] + poly_m29[8] * poly_c11[7] + poly_m31[7] * poly_c12[8] + poly_m31[8] * poly_c12[7] + poly_m33[7] * poly_c13[8] + poly_m33[8] * poly_c13[7] + poly_m35[7] * poly_c14[8] + poly_m35[8] * poly_c14[7];
+    poly_det[16] = poly_m2[8] * poly_c0[8] + poly_m5[8] * poly_c1[8] + poly_m8[8] * poly_c2[8] + poly_m11[8] * poly_c3[8] + poly_m14[8] * poly_c4[8] + poly_m17[8] * poly_c5[8] + poly_m19[8] * poly_c6[8] + poly_m21[8] * poly_c7[8] + poly_m23[8] * poly_c8[8] + poly_m25[8] * poly_c9[8] + poly_m27[8] * poly_c10[8] + poly_m29[8] * poly_c11[8] + poly_m31[8] * poly_c12[8] + poly_m33[8] * poly_c13[8] + poly_m35[8] * poly_c14[8];
     for (k = 0; k < 17; ++k) {
         out[k] = poly_det[k];
     }
@@ -2013,16 +2312,40 @@ static void fk_degree16(const double a[27], double coefficients[17])
     strider_fk_sylvester_program(p[0], p[1], p[2], r[0], r[1], r[2], r[3], r[4], coefficients);
 }
 
-/* One loop equation (Eq. 2.16) and its partial derivatives in theta_i and theta_j. */
-static double fk_loop(const double q[9], double ti, double tj, double *d_i, double *d_j)
+/* One loop equation (Eq. 2.16) at (cos, sin) of theta_i and theta_j, and (when d_i is not
+ * NULL) its partial derivatives in theta_i and theta_j. */
+static double fk_loop(const double q[9], double ci, double si, double cj, double sj, double *d_i, double *d_j)
 {
-    const double ci = cos(ti), si = sin(ti), cj = cos(tj), sj = sin(tj);
     if (d_i != NULL) {
         *d_i = -si * (q[0] * cj + q[1] * sj + q[4]) + ci * (q[2] * cj + q[3] * sj + q[5]);
         *d_j = ci * (-q[0] * sj + q[1] * cj) + si * (-q[2] * sj + q[3] * cj) - q[6] * sj + q[7] * cj;
     }
     return q[0] * ci * cj + q[1] * ci * sj + q[2] * si * cj + q[3] * si * sj + q[4] * ci + q[5] * si
          + q[6] * cj + q[7] * sj + q[8];
+}
+
+/* max |E_k| of the three loop equations at theta, with the Jacobian when J is not NULL. */
+static double fk_loops_at(const double q[27], const double theta[3], double e[3], double J[3][3])
+{
+    double c[3], s[3], size = 0.0;
+    int k, j;
+    for (k = 0; k < 3; ++k) {
+        c[k] = cos(theta[k]);
+        s[k] = sin(theta[k]);
+    }
+    for (k = 0; k < 3; ++k) {
+        const int next = (k + 1) % 3;
+        if (J != NULL) {
+            for (j = 0; j < 3; ++j) {
+                J[k][j] = 0.0;
+            }
+            e[k] = fk_loop(q + 9 * k, c[k], s[k], c[next], s[next], &J[k][k], &J[k][next]);
+        } else {
+            e[k] = fk_loop(q + 9 * k, c[k], s[k], c[next], s[next], NULL, NULL);
+        }
+        size = fabs(e[k]) > size ? fabs(e[k]) : size;
+    }
+    return size;
 }
 
 /* Solve the 3x3 system J x = e by Cramer's rule; 0 when J is (numerically) singular. */
@@ -2049,68 +2372,52 @@ static int fk_solve3(double J[3][3], const double e[3], double x[3])
     return 1;
 }
 
-/* Newton on E1(t1, t2), E2(t2, t3), E3(t3, t1); returns the final max |E_k|. Stops when
- * the residual no longer decreases (converged to rounding) or after FK_NEWTON_STEPS. */
-static double fk_newton(const double q[27], double theta[3])
+/* Newton on E1(t1, t2), E2(t2, t3), E3(t3, t1); returns the final max |E_k|, keeping the best
+ * iterate. Stops at rounding level (`floor`), when a step does not reduce the residual, or
+ * after FK_NEWTON_STEPS (a near-double root converges linearly, halving per step). */
+static double fk_newton(const double q[27], double theta[3], double floor)
 {
-    double best = HUGE_VAL, best_theta[3];
-    int step, k, j;
-    for (k = 0; k < 3; ++k) {
-        best_theta[k] = theta[k];
-    }
-    for (step = 0; step <= FK_NEWTON_STEPS; ++step) {
-        double e[3], J[3][3], delta[3], size = 0.0;
+    double e[3], J[3][3], delta[3], trial[3];
+    double best = fk_loops_at(q, theta, e, J);
+    int step, k;
+    for (step = 0; step < FK_NEWTON_STEPS && best > floor && fk_solve3(J, e, delta); ++step) {
+        double size;
         for (k = 0; k < 3; ++k) {
-            for (j = 0; j < 3; ++j) {
-                J[k][j] = 0.0;
-            }
+            trial[k] = theta[k] - delta[k];
         }
-        for (k = 0; k < 3; ++k) {
-            const int next = (k + 1) % 3;
-            e[k] = fk_loop(q + 9 * k, theta[k], theta[next], &J[k][k], &J[k][next]);
-            size = fabs(e[k]) > size ? fabs(e[k]) : size;
-        }
+        size = fk_loops_at(q, trial, e, J);
         if (!(size < best)) {
-            break; /* no progress: keep the best iterate */
+            break;
         }
         best = size;
         for (k = 0; k < 3; ++k) {
-            best_theta[k] = theta[k];
+            theta[k] = trial[k];
         }
-        if (size == 0.0 || step == FK_NEWTON_STEPS || !fk_solve3(J, e, delta)) {
-            break;
-        }
-        for (k = 0; k < 3; ++k) {
-            theta[k] -= delta[k];
-        }
-    }
-    for (k = 0; k < 3; ++k) {
-        theta[k] = best_theta[k];
     }
     return best;
 }
 
-/* theta3 for known theta1, theta2: the better of E2's and E3's roots (e^{i theta} form). */
-static int fk_third_angle(const double q[27], double t1, double t2, double *t3)
+/* theta3 for known theta1, theta2: the better of E2's and E3's roots (e^{i theta} form);
+ * returns the score |E2| + |E3| (HUGE_VAL when neither has a root). */
+static double fk_third_angle(const double q[27], double t1, double t2, double *t3)
 {
     const double c1 = cos(t1), s1 = sin(t1), c2 = cos(t2), s2 = sin(t2);
     const double *q2 = q + 9, *q3 = q + 18;
     double candidates[4], best = HUGE_VAL;
-    int n, k, found = 0;
+    int n, k;
     n = fk_linear_trig(q2[0] * c2 + q2[2] * s2 + q2[6], q2[1] * c2 + q2[3] * s2 + q2[7],
                        q2[4] * c2 + q2[5] * s2 + q2[8], candidates);
     n += fk_linear_trig(q3[0] * c1 + q3[1] * s1 + q3[4], q3[2] * c1 + q3[3] * s1 + q3[5],
                         q3[6] * c1 + q3[7] * s1 + q3[8], candidates + n);
     for (k = 0; k < n; ++k) {
-        const double score = fabs(fk_loop(q2, t2, candidates[k], NULL, NULL))
-                           + fabs(fk_loop(q3, candidates[k], t1, NULL, NULL));
+        const double c3 = cos(candidates[k]), s3 = sin(candidates[k]);
+        const double score = fabs(fk_loop(q2, c2, s2, c3, s3, NULL, NULL)) + fabs(fk_loop(q3, c3, s3, c1, s1, NULL, NULL));
         if (score < best) {
             best = score;
             *t3 = candidates[k];
-            found = 1;
         }
     }
-    return found;
+    return best;
 }
 
 /* Polynomial coefficients for a shift, trying the next shift while theta = pi is a root. */
@@ -2156,35 +2463,37 @@ static int fk_222(fk_context *c, const int unsensed[3], int *n_total)
     }
     *n_total = roots;
     for (k = 0; k < roots; ++k) {
-        double t2[2], theta[3], work[9];
+        double t2[2], solved[3], work[9], best = HUGE_VAL;
         int n2, j, i;
         if (!(fabs(im[k]) <= FK_REAL_ROOT_TOLERANCE * (1.0 + fabs(re[k])))) {
             continue;
         }
-        theta[0] = 2.0 * atan(re[k]);
+        solved[0] = 2.0 * atan(re[k]);
         {
-            const double c1 = cos(theta[0]), s1 = sin(theta[0]);
+            const double c1 = cos(solved[0]), s1 = sin(solved[0]);
             n2 = fk_linear_trig(q[0] * c1 + q[2] * s1 + q[6], q[1] * c1 + q[3] * s1 + q[7],
                                 q[4] * c1 + q[5] * s1 + q[8], t2);
         }
-        for (j = 0; j < n2; ++j) {
-            double solved[3];
-            solved[0] = theta[0];
-            solved[1] = t2[j];
-            if (!fk_third_angle(q, solved[0], solved[1], &solved[2])) {
-                continue;
+        for (j = 0; j < n2; ++j) { /* the theta2 of E1 whose theta3 best closes E2 and E3 */
+            double t3 = 0.0;
+            const double score = fk_third_angle(q, solved[0], t2[j], &t3);
+            if (score < best) {
+                best = score;
+                solved[1] = t2[j];
+                solved[2] = t3;
             }
-            if (!(fk_newton(q, solved) <= FK_LOOP_TOLERANCE * (1.0 + scale))) {
-                continue; /* not a real solution (a complex pair near the real axis) */
-            }
-            for (i = 0; i < 9; ++i) {
-                work[i] = c->readings[i];
-            }
-            work[unsensed[0]] = solved[0] + shift;
-            work[3 + unsensed[1]] = solved[1];
-            work[6 + unsensed[2]] = solved[2];
-            fk_consider(c, work);
         }
+        if (!(best < HUGE_VAL)
+            || !(fk_newton(q, solved, 4.0 * DBL_EPSILON * scale) <= FK_LOOP_TOLERANCE * (1.0 + scale))) {
+            continue; /* not a real solution (a complex pair near the real axis) */
+        }
+        for (i = 0; i < 9; ++i) {
+            work[i] = c->readings[i];
+        }
+        work[unsensed[0]] = solved[0] + shift;
+        work[3 + unsensed[1]] = solved[1];
+        work[6 + unsensed[2]] = solved[2];
+        fk_consider(c, work);
     }
     return status;
 }

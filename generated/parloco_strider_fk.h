@@ -11,6 +11,7 @@
 #include <stddef.h>
 
 #include "parloco_common.h"
+#include "parloco_strider.h"
 
 #ifdef __cplusplus
 extern "C" {

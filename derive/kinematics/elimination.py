@@ -66,6 +66,23 @@ class PolyProgram:
     degrees: dict[str, int]
     output: str
 
+    def unrolled(self) -> list:
+        """Straight-line form: (out, k, terms) assigning out[k] = sum of coefficient * a[i] *
+        b[j] (b None for a scaled copy), for every coefficient of every step, in order."""
+        lines = []
+        for op in self.ops:
+            for k in range(self.degrees[op.out] + 1):
+                terms = []
+                for coefficient, a, b in op.terms:
+                    if b is None:
+                        if k <= self.degrees[a]:
+                            terms.append((coefficient, a, k, None, None))
+                        continue
+                    for i in range(max(0, k - self.degrees[b]), min(k, self.degrees[a]) + 1):
+                        terms.append((coefficient, a, i, b, k - i))
+                lines.append((op.out, k, terms))
+        return lines
+
     def flops(self) -> int:
         total = 0
         for op in self.ops:

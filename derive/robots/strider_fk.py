@@ -397,5 +397,5 @@ def module() -> CModule:
         api_template="strider_fk_api.h.jinja",
         source_template="strider_fk_runtime.c.jinja",
         extra={"poly_program": program, "model_size": leg.module().value("PARLOCO_STRIDER_MODEL_SIZE"),
-               "includes": ["parloco_strider.h", "parloco_roots.h"]},
+               "header_includes": ["parloco_strider.h"], "includes": ["parloco_roots.h"]},
     )

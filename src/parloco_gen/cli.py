@@ -31,8 +31,57 @@ def _demo_table_3_3() -> bool:
     return ok
 
 
+def _demo_table_3_4() -> bool:
+    from . import strider
+    from .thesis_examples import (TABLE_3_1, TABLE_3_2, TABLE_3_4_DEG, TABLE_3_4_PRECISION_DEG,
+                                  TABLE_3_4_PRINTED_DEG, TABLE_3_4_STABLE, TABLE_3_4_TOTAL,
+                                  TABLE_3_4_UNSENSED)
+
+    pose = strider.body_pose(TABLE_3_1["roll"], TABLE_3_1["pitch"], TABLE_3_1["yaw"],
+                             TABLE_3_1["position"])
+    joints = strider.inverse_displacement(pose, TABLE_3_2, knee="down")
+    feet = np.asarray(TABLE_3_2)
+    sides = [np.linalg.norm(feet[i] - feet[(i + 1) % 3]) for i in range(3)]
+    mask = np.ones((3, 3), dtype=bool)
+    for leg, joint in TABLE_3_4_UNSENSED:
+        mask[leg, joint] = False
+    result = strider.forward_displacement(joints, mask, base_sides=sides)
+    print("Table 3.4  STriDER forward displacement, 2-2-2 (theta21, theta32, theta43 unsensed)")
+    print("  inputs: the Table 3.3 angles at full precision; base sides from the rounded Table 3.2 "
+          f"feet: {', '.join(f'{d:.6f}' for d in sides)} m")
+    print(f"  compiled: parloco_strider_forward_displacement; total {result.total} (printed "
+          f"{TABLE_3_4_TOTAL}), real {len(result.solutions)} (printed 6)")
+    print(f"  {'row':>3} {'computed theta21 theta32 theta43 [deg]':>42} {'printed':>27} "
+          f"{'max diff':>8} {'stable':>7}")
+    ok = result.total == TABLE_3_4_TOTAL and len(result.solutions) == 6
+    used = set()
+    for row, (expected, printed) in enumerate(zip(TABLE_3_4_DEG, TABLE_3_4_PRINTED_DEG)):
+        best, best_diff = None, np.inf
+        for k, solution in enumerate(result.solutions):
+            angles = np.degrees([solution.joints[l, j] for l, j in TABLE_3_4_UNSENSED])
+            diff = np.max(np.abs((angles - np.array(expected) + 180.0) % 360.0 - 180.0))
+            if diff < best_diff and k not in used:
+                best, best_diff = k, diff
+        used.add(best)
+        solution = result.solutions[best]
+        angles = np.degrees([solution.joints[l, j] for l, j in TABLE_3_4_UNSENSED])
+        note = ""
+        if tuple(expected) != tuple(printed):
+            note = "  erratum: printed +100.922 leaves loop residuals of metres"
+        elif any(abs(p) > 180.0 for p in printed):
+            note = "  (printed 190.845 = -169.155 wrapped)"
+        match = best_diff <= TABLE_3_4_PRECISION_DEG and solution.stable == TABLE_3_4_STABLE[row]
+        ok &= match
+        print(f"  {row + 1:>3} {angles[0]:14.4f}{angles[1]:14.4f}{angles[2]:14.4f} "
+              f"{printed[0]:9.3f}{printed[1]:9.3f}{printed[2]:9.3f} {best_diff:8.1e} "
+              f"{'yes' if solution.stable else 'no':>7}{note}")
+    print(f"  {'matches the printed precision' if ok else 'MISMATCH'} (|diff| <= "
+          f"{TABLE_3_4_PRECISION_DEG} deg; solutions 4 and 5 stable, 5 is the pose)\n")
+    return ok
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
-    results = [_demo_table_3_3()]
+    results = [_demo_table_3_3(), _demo_table_3_4()]
     print(f"{sum(results)} of {len(results)} thesis examples reproduced")
     return 0 if all(results) else 1
 

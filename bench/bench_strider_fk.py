@@ -1,0 +1,185 @@
+"""`make bench`: STriDER 2-2-2 forward displacement (Table 3.4's case), compiled vs baselines.
+
+Baselines, what a user would otherwise write:
+(a) a numpy pipeline: circles, Eqs. 2.16-2.17 and the 6x6 Sylvester determinant evaluated
+    at 17 points and interpolated (numpy.polyfit), numpy.roots, back-substitution and the
+    pose from the feet, all in numpy;
+(b) scipy.optimize.fsolve on the three loop equations from one start (finds one of 16).
+One run prints every figure and the ratios; nothing is asserted.
+"""
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import timeit
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+from parloco_gen import strider  # noqa: E402
+
+UNSENSED = (0, 1, 2)  # theta21, theta32, theta43 (Table 3.4)
+
+
+def table_3_4_inputs():
+    pose = strider.body_pose(math.radians(10), math.radians(5), 0.0, [0, 0, 1.6])
+    feet = np.array([[0.716, 0, 0], [-0.358, 0.620, 0], [-0.358, -0.620, 0]])
+    joints = strider.inverse_displacement(pose, feet)
+    sides = np.array([np.linalg.norm(feet[i] - feet[(i + 1) % 3]) for i in range(3)])
+    mask = np.ones((3, 3), dtype=bool)
+    for leg, joint in enumerate(UNSENSED):
+        mask[leg, joint] = False
+    return joints, mask, sides
+
+
+# ---- (a) the numpy pipeline ----
+
+def _dh(theta, d, a, alpha):
+    ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
+    return np.array([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st],
+                     [0, sa, ca, d], [0, 0, 0, 1.0]])
+
+
+def _foot(leg, q):
+    psi = 2 * math.pi / 3 * leg
+    base = np.array([[math.cos(psi), -math.sin(psi), 0, 0.0935 * math.cos(psi)],
+                     [math.sin(psi), math.cos(psi), 0, 0.0935 * math.sin(psi)], [0, 0, 1, 0], [0, 0, 0, 1]])
+    t = base @ _dh(math.pi / 2, 0, 0, math.pi / 2) @ _dh(q[0] - math.pi / 2, 0.0935, 0, math.pi / 2)
+    t = t @ _dh(q[1], 0, 0.5, 0) @ _dh(q[2], 0, 1.3, 0)
+    return t[:3, 3]
+
+
+def numpy_pipeline(joints, sides):
+    circles = []
+    for leg, u in enumerate(UNSENSED):
+        q = joints[leg].copy()
+        points = []
+        for value in (0.0, math.pi, math.pi / 2):
+            q[u] = value
+            points.append(_foot(leg, q))
+        centre = (points[0] + points[1]) / 2
+        circles.append((centre, (points[0] - points[1]) / 2, points[2] - centre))
+    loops = []
+    for i, j, d in ((0, 1, sides[0]), (1, 2, sides[1]), (2, 0, sides[2])):
+        (qi, ai, bi), (qj, aj, bj) = circles[i], circles[j]
+        dq = qj - qi
+        q = [2 * ai @ aj, 2 * ai @ bj, 2 * bi @ aj, 2 * bi @ bj, 2 * dq @ ai, 2 * dq @ bi, -2 * dq @ aj,
+             -2 * dq @ bj, d * d - (ai @ ai + bi @ bi) / 2 - (aj @ aj + bj @ bj) / 2 - dq @ dq]
+        a = np.array([[q[0] + q[4] + q[6] + q[8], 2 * (q[1] + q[7]), -q[0] + q[4] - q[6] + q[8]],
+                      [2 * (q[2] + q[5]), 4 * q[3], -2 * (q[2] - q[5])],
+                      [-q[0] - q[4] + q[6] + q[8], -2 * (q[1] - q[7]), q[0] - q[4] - q[6] + q[8]]])
+        loops.append((np.array(q), a))  # a[j, k]: t_i^j t_j^k
+
+    def determinant(t1):
+        p = [sum(loops[0][1][j, k] * t1**j for j in range(3)) for k in range(3)]  # E1 in t2
+        a2, a3 = loops[1][1], loops[2][1]
+        alpha = [np.poly1d([a2[2, k], a2[1, k], a2[0, k]]) for k in range(3)]  # in t2
+        beta = [sum(a3[j, k] * t1**k for k in range(3)) for j in range(3)]
+        r = (alpha[2] * beta[0] - alpha[0] * beta[2]) ** 2 - (alpha[2] * beta[1] - alpha[1] * beta[2]) * (
+            alpha[1] * beta[0] - alpha[0] * beta[1])
+        rc = np.concatenate([np.zeros(5 - len(r.coeffs)), r.coeffs])  # descending in t2
+        m = np.zeros((6, 6))
+        for s in range(4):
+            m[s, s:s + 3] = [p[2], p[1], p[0]]
+        for s in range(2):
+            m[4 + s, s:s + 5] = rc
+        return np.linalg.det(m)
+
+    nodes = np.cos(np.pi * (np.arange(17) + 0.5) / 17) * 2.0
+    coefficients = np.polyfit(nodes, [determinant(t) for t in nodes], 16)
+    solutions = []
+    for root in np.roots(coefficients):
+        if abs(root.imag) > 1e-6 * (1 + abs(root)):
+            continue
+        t1 = 2 * math.atan(root.real)
+        q1 = loops[0][0]
+        c1, s1 = math.cos(t1), math.sin(t1)
+        alpha, beta, gamma = q1[0] * c1 + q1[2] * s1 + q1[6], q1[1] * c1 + q1[3] * s1 + q1[7], q1[4] * c1 + q1[5] * s1 + q1[8]
+        rho = math.hypot(alpha, beta)
+        if rho == 0 or abs(gamma) > rho:
+            continue
+        for t2 in (math.atan2(beta, alpha) + s * math.acos(-gamma / rho) for s in (-1, 1)):
+            q2, q3 = loops[1][0], loops[2][0]
+            c2, s2 = math.cos(t2), math.sin(t2)
+            mat = np.array([[q2[0] * c2 + q2[2] * s2 + q2[6], q2[1] * c2 + q2[3] * s2 + q2[7]],
+                            [q3[0] * c1 + q3[1] * s1 + q3[4], q3[2] * c1 + q3[3] * s1 + q3[5]]])
+            rhs = -np.array([q2[4] * c2 + q2[5] * s2 + q2[8], q3[6] * c1 + q3[7] * s1 + q3[8]])
+            c3, s3 = np.linalg.solve(mat, rhs)
+            if abs(c3 * c3 + s3 * s3 - 1) > 1e-6:
+                continue
+            q = joints.copy()
+            q[0, 0], q[1, 1], q[2, 2] = t1, t2, math.atan2(s3, c3)
+            feet = np.array([_foot(leg, q[leg]) for leg in range(3)])
+            centroid = feet.mean(axis=0)
+            ux = (feet[0] - centroid) / np.linalg.norm(feet[0] - centroid)
+            uz = np.cross(ux, feet[1] - centroid)
+            uz /= np.linalg.norm(uz)
+            rotation = np.array([ux, np.cross(uz, ux), uz])
+            pose = np.eye(4)
+            pose[:3, :3], pose[:3, 3] = rotation, -rotation @ centroid
+            solutions.append((q, pose))
+    return solutions
+
+
+def loop_residuals(theta, joints, sides):
+    q = joints.copy()
+    q[0, 0], q[1, 1], q[2, 2] = theta
+    feet = [_foot(leg, q[leg]) for leg in range(3)]
+    return [np.linalg.norm(feet[i] - feet[(i + 1) % 3]) - sides[i] for i in range(3)]
+
+
+def c_loop_us(joints, sides):
+    with tempfile.TemporaryDirectory() as tmp:
+        exe = Path(tmp) / "c_bench_strider_fk"
+        sources = sorted(str(p) for p in (ROOT / "generated").glob("*.c"))
+        subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O2", "-I", str(ROOT / "generated"),
+                        str(ROOT / "bench" / "c_bench_strider_fk.c"), *sources, "-lm", "-o", str(exe)], check=True)
+        args = [str(exe), "3000", *map(repr, joints.ravel().tolist()), *map(repr, sides.tolist())]
+        out = subprocess.run(args, check=True, capture_output=True, text=True).stdout.split()
+    return float(out[0]), int(out[1])
+
+
+def main() -> int:
+    joints, mask, sides = table_3_4_inputs()
+    print("STriDER 2-2-2 forward displacement (Table 3.4: all 16 roots and every real pose)")
+    us_c, n_c = c_loop_us(joints, sides)
+    calls = 2000
+    us_python = min(timeit.repeat(lambda: strider.forward_displacement(joints, mask, base_sides=sides),
+                                  number=calls, repeat=5)) / calls * 1e6
+    batch = np.broadcast_to(joints, (2000, 3, 3)).copy()
+    start = time.perf_counter()
+    strider.forward_displacement(batch, mask, base_sides=sides)
+    us_batch = (time.perf_counter() - start) / len(batch) * 1e6
+    found = numpy_pipeline(joints, sides)
+    us_numpy = min(timeit.repeat(lambda: numpy_pipeline(joints, sides), number=20, repeat=3)) / 20 * 1e6
+    rows = [("C loop (generated C, -O2)", us_c, f"{n_c} real"),
+            ("Python, one call", us_python, ""),
+            ("Python, batched over 2,000", us_batch, "")]
+    try:
+        from scipy.optimize import fsolve
+
+        start_point = np.radians([170.0, -160.0, 170.0])
+        us_fsolve = min(timeit.repeat(lambda: fsolve(loop_residuals, start_point, args=(joints, sides)),
+                                      number=50, repeat=3)) / 50 * 1e6
+    except ImportError:
+        us_fsolve = None
+    print(f"  {'':32s} {'us/solve':>10s} {'numpy x':>9s} {'fsolve x':>9s}")
+    for name, us, note in rows:
+        fsolve_ratio = f"{us_fsolve / us:8.1f}x" if us_fsolve else "        -"
+        print(f"  {name:32s} {us:10.2f} {us_numpy / us:8.0f}x {fsolve_ratio} {note}")
+    print(f"  baseline (a) numpy pipeline: {us_numpy:.0f} us, {len(found)} real solutions")
+    if us_fsolve:
+        print(f"  baseline (b) scipy.optimize.fsolve, one start: {us_fsolve:.0f} us, one solution of 16")
+    else:
+        print("  baseline (b) scipy not installed: `pip install scipy` to time fsolve")
+    print("  targets: C <= 10 us per complete solve; >= 300x faster than the numpy pipeline")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
