@@ -16,7 +16,7 @@ static double now_seconds(void)
 
 int main(int argc, char **argv)
 {
-    static double poses[256], joints_out[144];
+    static double poses[256], joints_out[144], feet_out[144];
     double geometry[PARLOCO_STRIDER_GEOMETRY_SIZE], model[PARLOCO_STRIDER_MODEL_SIZE];
     double joints[9], sides[3], residuals[16], closest, best = 1e30, checksum = 0.0;
     const int sensed[9] = {0, 1, 1, 1, 0, 1, 1, 1, 0};
@@ -44,7 +44,7 @@ int main(int argc, char **argv)
         const double start = now_seconds();
         for (r = 0; r < repeats; ++r) {
             joints[1] += 1e-12; /* defeat any hoisting */
-            parloco_strider_forward_displacement(model, joints, sensed, sides, 1e-6, poses, joints_out, residuals,
+            parloco_strider_forward_displacement(model, joints, sensed, sides, 1e-6, poses, joints_out, feet_out, residuals,
                                                  stable, &n, &total, &closest);
             checksum += joints_out[1] + n;
         }

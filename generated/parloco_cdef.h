@@ -259,6 +259,8 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  * @param[out] poses           o_T_b of each solution, 16 doubles each (capacity
  *                             PARLOCO_STRIDER_MAX_FK_SOLUTIONS)
  * @param[out] solution_joints all nine joint angles of each solution, wrapped into (-pi, pi]
+ * @param[out] feet            the feet P1, P2, P3 of each solution in the base frame, 9 doubles
+ *                             each (z = 0 by construction) [m]
  * @param[out] residuals       largest base-side error of each solution [m]
  * @param[out] stable          1 when the body is above the base plane and its projection lies
  *                             inside the base triangle (Sec. 3.2), else 0
@@ -278,9 +280,9 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
 int parloco_strider_forward_displacement(const double model[34], const double joints[9],
                                          const int sensed[9], const double base_sides[3],
                                          double tolerance, double poses[256],
-                                         double solution_joints[144], double residuals[16],
-                                         int stable[16], int *n_solutions, int *n_total,
-                                         double *closest);
+                                         double solution_joints[144], double feet[144],
+                                         double residuals[16], int stable[16], int *n_solutions,
+                                         int *n_total, double *closest);
 
 /**
  * The 17 coefficients (ascending in t1 = tan((theta_1 - offset)/2)) of the 2-2-2 polynomial,
@@ -294,14 +296,14 @@ int parloco_strider_fk_polynomial(const double model[34], const double joints[9]
 
 /**
  * Batched parloco_strider_forward_displacement over count readings with one sensing mask:
- * item k reads joints + 9 k and writes poses + 256 k, solution_joints + 144 k,
+ * item k reads joints + 9 k and writes poses + 256 k, solution_joints + 144 k, feet + 144 k,
  * residuals + 16 k, stable + 16 k, n_solutions[k], n_total[k], closest[k], status[k].
  * @return PARLOCO_BAD_INPUT for NULL pointers, an invalid mask, model or base; else PARLOCO_OK.
  */
 int parloco_strider_forward_displacement_batch(size_t count, const double model[34],
                                                const double *joints, const int sensed[9],
                                                const double base_sides[3], double tolerance,
-                                               double *poses, double *solution_joints,
+                                               double *poses, double *solution_joints, double *feet,
                                                double *residuals, int *stable, int *n_solutions,
                                                int *n_total, double *closest, int *status);
 

@@ -1396,7 +1396,7 @@ typedef struct {
     double sides[3];        /* d12, d23, d31 */
     int have_sides;
     double tolerance;
-    double *poses, *joints, *residuals;
+    double *poses, *joints, *feet, *residuals;
     int *stable;
     int count, overflow, degenerate, infinite;
     double closest;
@@ -1535,10 +1535,22 @@ static int fk_inside_triangle(const double feet[9], double x, double y)
     return 1;
 }
 
+/* Body-frame feet mapped by o_T_b into the base frame (z = 0 there by construction). */
+static void fk_base_feet(const double pose[16], const double feet[9], double out[9])
+{
+    int leg, k;
+    for (leg = 0; leg < 3; ++leg) {
+        for (k = 0; k < 3; ++k) {
+            out[3 * leg + k] = pose[4 * k] * feet[3 * leg] + pose[4 * k + 1] * feet[3 * leg + 1]
+                             + pose[4 * k + 2] * feet[3 * leg + 2] + pose[4 * k + 3];
+        }
+    }
+}
+
 /* A full set of nine joint angles: accept it when its base sides match (Eqs. 2.9-2.11). */
 static void fk_consider(fk_context *c, const double candidate[9])
 {
-    double feet[9], pose[16], degeneracy[2], q[9], base_feet[9], residual = 0.0;
+    double feet[9], pose[16], degeneracy[2], q[9], *base_feet, residual = 0.0;
     int leg, k, s;
     for (k = 0; k < 9; ++k) {
         q[k] = parloco_wrap_angle(candidate[k]);
@@ -1572,6 +1584,7 @@ static void fk_consider(fk_context *c, const double candidate[9])
         }
         if (worst < FK_DUPLICATE) {
             if (residual < c->residuals[s]) { /* keep the better of two copies */
+                fk_base_feet(pose, feet, c->feet + 9 * s);
                 for (k = 0; k < 9; ++k) {
                     c->joints[9 * s + k] = q[k];
                 }
@@ -1594,12 +1607,8 @@ static void fk_consider(fk_context *c, const double candidate[9])
         c->poses[16 * c->count + k] = pose[k];
     }
     c->residuals[c->count] = residual;
-    for (leg = 0; leg < 3; ++leg) { /* feet in the base frame: z = 0 by construction */
-        for (k = 0; k < 3; ++k) {
-            base_feet[3 * leg + k] = pose[4 * k] * feet[3 * leg] + pose[4 * k + 1] * feet[3 * leg + 1]
-                                   + pose[4 * k + 2] * feet[3 * leg + 2] + pose[4 * k + 3];
-        }
-    }
+    base_feet = c->feet + 9 * c->count;
+    fk_base_feet(pose, feet, base_feet);
     c->stable[c->count] = pose[11] > 0.0 && fk_inside_triangle(base_feet, pose[3], pose[7]);
     c->count += 1;
 }
@@ -2583,14 +2592,14 @@ static int fk_unsensed_index(const int sensed[9], int leg, int which)
 int parloco_strider_forward_displacement(const double model[34], const double joints[9],
                                          const int sensed[9], const double base_sides[3],
                                          double tolerance, double poses[256],
-                                         double solution_joints[144], double residuals[16],
-                                         int stable[16], int *n_solutions, int *n_total,
-                                         double *closest)
+                                         double solution_joints[144], double feet[144],
+                                         double residuals[16], int stable[16], int *n_solutions,
+                                         int *n_total, double *closest)
 {
     fk_context c;
     int per_leg[3], order[3], k, status = PARLOCO_OK, total = 0;
     double work[9];
-    if (poses == NULL || solution_joints == NULL || residuals == NULL || stable == NULL
+    if (poses == NULL || solution_joints == NULL || feet == NULL || residuals == NULL || stable == NULL
         || n_solutions == NULL || n_total == NULL || closest == NULL) {
         return PARLOCO_BAD_INPUT;
     }
@@ -2610,6 +2619,7 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
     c.tolerance = tolerance;
     c.poses = poses;
     c.joints = solution_joints;
+    c.feet = feet;
     c.residuals = residuals;
     c.stable = stable;
     c.count = c.overflow = c.degenerate = c.infinite = 0;
@@ -2702,14 +2712,15 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
 int parloco_strider_forward_displacement_batch(size_t count, const double model[34],
                                                const double *joints, const int sensed[9],
                                                const double base_sides[3], double tolerance,
-                                               double *poses, double *solution_joints,
+                                               double *poses, double *solution_joints, double *feet,
                                                double *residuals, int *stable, int *n_solutions,
                                                int *n_total, double *closest, int *status)
 {
     const double probe[9] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     int per_leg[3];
     size_t item;
-    if (joints == NULL || poses == NULL || solution_joints == NULL || residuals == NULL || stable == NULL
+    if (joints == NULL || poses == NULL || solution_joints == NULL || feet == NULL || residuals == NULL
+        || stable == NULL
         || n_solutions == NULL || n_total == NULL || closest == NULL || status == NULL
         || fk_validate(model, probe, sensed, base_sides, tolerance, per_leg) != PARLOCO_OK) {
         return PARLOCO_BAD_INPUT;
@@ -2717,7 +2728,7 @@ int parloco_strider_forward_displacement_batch(size_t count, const double model[
     for (item = 0; item < count; ++item) {
         status[item] = parloco_strider_forward_displacement(
             model, joints + 9 * item, sensed, base_sides, tolerance, poses + 256 * item,
-            solution_joints + 144 * item, residuals + 16 * item, stable + 16 * item, n_solutions + item,
+            solution_joints + 144 * item, feet + 144 * item, residuals + 16 * item, stable + 16 * item, n_solutions + item,
             n_total + item, closest + item);
     }
     return PARLOCO_OK;

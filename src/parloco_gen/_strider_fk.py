@@ -5,7 +5,9 @@ Re-exported by :mod:`parloco_gen.strider`; see that module for frames and units.
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -17,8 +19,7 @@ MAX_SOLUTIONS = lib.PARLOCO_STRIDER_MAX_FK_SOLUTIONS
 JOINT_LABELS = ("theta2", "theta3", "theta4")  # rotator, flexure, knee (Table 1.2)
 
 
-@dataclass(frozen=True)
-class FKSolution:
+class FKSolution(NamedTuple):
     """One real assembly mode.
 
     ``pose``: o_T_b (4, 4) in the base frame of Eqs. 2.9-2.11 (origin at the feet's centroid,
@@ -54,11 +55,19 @@ class FKResult:
     sensed: np.ndarray = field(repr=False)
 
 
-def _mask(sensed) -> np.ndarray:
+_MASKS: dict = {}  # validated masks by their bytes: (mask, C flags, case name)
+
+
+def _validated_mask(sensed):
+    """(bool mask (3, 3), C int flags (9,), case name), validated once per distinct mask."""
     try:
         mask = np.asarray(sensed, dtype=bool)
     except (TypeError, ValueError):
         raise ValueError(f"sensed must be a (3, 3) boolean mask, got {sensed!r}") from None
+    key = (mask.shape, mask.tobytes())
+    cached = _MASKS.get(key)
+    if cached is not None:
+        return cached
     if mask.shape == (9,):
         mask = mask.reshape(3, 3)
     if mask.shape != (3, 3):
@@ -70,7 +79,17 @@ def _mask(sensed) -> np.ndarray:
     if mask.sum() < 6:
         raise ValueError(f"sensed: {int(mask.sum())} joints sensed; forward displacement needs at "
                          "least six (the body has six DOF)")
-    return mask
+    mask = mask.copy()
+    mask.setflags(write=False)
+    entry = (mask, np.ascontiguousarray(mask.ravel(), dtype=np.intc),
+             "-".join(str(int(n)) for n in per_leg))
+    if len(_MASKS) < 1024:
+        _MASKS[key] = entry
+    return entry
+
+
+def _mask(sensed) -> np.ndarray:
+    return _validated_mask(sensed)[0]
 
 
 def case_name(sensed) -> str:
@@ -84,58 +103,59 @@ def _base_sides(base_sides, mask: np.ndarray):
             raise ValueError("base_sides (d12, d23, d31) is required when fewer than nine joints "
                              "are sensed: the base triangle is what constrains the unsensed joints")
         return None
-    sides = as_array(base_sides, "base_sides", (3,))
-    if sides.ndim != 1 or not np.all(np.isfinite(sides)) or np.any(sides <= 0):
+    try:
+        d = [float(x) for x in base_sides]
+    except (TypeError, ValueError):
+        raise ValueError(f"base_sides must be three lengths (d12, d23, d31), got {base_sides!r}") from None
+    if len(d) != 3 or not all(math.isfinite(x) and x > 0 for x in d):
         raise ValueError(f"base_sides must be three positive lengths (d12, d23, d31), got {base_sides!r}")
     for k in range(3):
-        if not sides[k] < sides[(k + 1) % 3] + sides[(k + 2) % 3]:
-            raise ValueError(f"base_sides {sides.tolist()} violate the triangle inequality")
-    return sides
+        if not d[k] < d[(k + 1) % 3] + d[(k + 2) % 3]:
+            raise ValueError(f"base_sides {d} violate the triangle inequality")
+    return np.array(d)
 
 
 def _joints(joints, mask: np.ndarray) -> np.ndarray:
     array = as_array(joints, "joints", (3, 3))
     values = np.where(mask, array, 0.0)  # unsensed entries are ignored (NaN allowed)
-    if not np.all(np.isfinite(values)):
+    if not np.isfinite(values).all():
         raise ValueError("joints: a sensed joint angle is NaN or inf")
-    return np.ascontiguousarray(values)
+    return values
 
 
 class _Buffers:
     """Caller-allocated outputs of the C forward displacement for `count` items."""
 
     def __init__(self, count: int):
-        self.poses = np.zeros((count, MAX_SOLUTIONS, 4, 4))
-        self.joints = np.zeros((count, MAX_SOLUTIONS, 3, 3))
-        self.residuals = np.zeros((count, MAX_SOLUTIONS))
-        self.stable = np.zeros((count, MAX_SOLUTIONS), dtype=np.intc)
+        self.poses = np.empty((count, MAX_SOLUTIONS, 4, 4))
+        self.joints = np.empty((count, MAX_SOLUTIONS, 3, 3))
+        self.feet = np.empty((count, MAX_SOLUTIONS, 3, 3))
+        self.residuals = np.empty((count, MAX_SOLUTIONS))
+        self.stable = np.empty((count, MAX_SOLUTIONS), dtype=np.intc)
         self.count = np.zeros(count, dtype=np.intc)
         self.total = np.zeros(count, dtype=np.intc)
         self.closest = np.zeros(count)
         self.status = np.zeros(count, dtype=np.intc)
 
 
-def _result(buffers: _Buffers, k: int, mask: np.ndarray, model) -> FKResult:
-    from .strider import _feet_with_model  # local: strider imports this module
+_STATUS = {int(s): s for s in Status}
 
-    solutions = []
-    for s in range(int(buffers.count[k])):
-        pose = buffers.poses[k, s].copy()
-        joints = buffers.joints[k, s].copy()
-        solutions.append(FKSolution(pose=pose, joints=joints, feet=_feet_with_model(joints, pose, model),
-                                    residual=float(buffers.residuals[k, s]),
-                                    stable=bool(buffers.stable[k, s])))
-    return FKResult(solutions=solutions, total=int(buffers.total[k]),
-                    case="-".join(str(int(n)) for n in mask.sum(axis=1)),
-                    closest=float(buffers.closest[k]), status=Status(int(buffers.status[k])),
-                    sensed=mask.copy())
+
+def _result(buffers: _Buffers, k: int, mask: np.ndarray, case: str) -> FKResult:
+    n = int(buffers.count[k])
+    poses, joints, feet = buffers.poses[k, :n], buffers.joints[k, :n], buffers.feet[k, :n]
+    residuals, stable = buffers.residuals[k, :n].tolist(), buffers.stable[k, :n].tolist()
+    solutions = [FKSolution(poses[s], joints[s], feet[s], residuals[s], bool(stable[s])) for s in range(n)]
+    return FKResult(solutions=solutions, total=int(buffers.total[k]), case=case,
+                    closest=float(buffers.closest[k]), status=_STATUS[int(buffers.status[k])],
+                    sensed=mask)
 
 
 @dataclass(frozen=True)
 class FKBatch:
     """Forward displacement of N readings with one mask (arrays of fixed capacity 16).
 
-    ``poses`` (N, 16, 4, 4), ``joints`` (N, 16, 3, 3), ``residuals`` (N, 16), ``stable``
+    ``poses`` (N, 16, 4, 4), ``joints`` and ``feet`` (N, 16, 3, 3), ``residuals`` (N, 16), ``stable``
     (N, 16): the first ``count[k]`` entries of item k are its solutions; ``total``,
     ``closest``, ``status``: (N,) as in :class:`FKResult`. ``result(k)`` gives item k as an
     :class:`FKResult`.
@@ -143,6 +163,7 @@ class FKBatch:
 
     poses: np.ndarray
     joints: np.ndarray
+    feet: np.ndarray
     residuals: np.ndarray
     stable: np.ndarray
     count: np.ndarray
@@ -154,7 +175,7 @@ class FKBatch:
     _model: object = field(repr=False)
 
     def result(self, k: int) -> FKResult:
-        return _result(self._buffers, k, self.sensed, self._model)
+        return _result(self._buffers, k, self.sensed, "-".join(str(int(n)) for n in self.sensed.sum(axis=1)))
 
 
 def forward_displacement(joints, sensed, geometry=None, base_sides=None, tolerance=1e-6):
@@ -174,36 +195,36 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
     from .strider import _model
 
     model = _model(geometry)
-    mask = _mask(sensed)
+    mask, c_mask, case = _validated_mask(sensed)
     sides = _base_sides(base_sides, mask)
     if not (np.isfinite(tolerance) and tolerance >= 0):
         raise ValueError(f"tolerance must be a finite non-negative length, got {tolerance!r}")
     values = _joints(joints, mask)
-    c_mask = np.ascontiguousarray(mask.ravel(), dtype=np.intc)
     sides_ptr = ffi.NULL if sides is None else double_ptr(sides)
     if values.ndim == 2:
         out = _Buffers(1)
         n, total, closest = ffi.new("int *"), ffi.new("int *"), ffi.new("double *")
         status = lib.parloco_strider_forward_displacement(
             model, double_ptr(values), int_ptr(c_mask), sides_ptr, float(tolerance),
-            double_ptr(out.poses), double_ptr(out.joints), double_ptr(out.residuals),
-            int_ptr(out.stable), n, total, closest)
+            double_ptr(out.poses), double_ptr(out.joints), double_ptr(out.feet),
+            double_ptr(out.residuals), int_ptr(out.stable), n, total, closest)
         if status == Status.BAD_INPUT:  # pragma: no cover - validated above
             raise ValueError("forward_displacement: invalid input (PARLOCO_BAD_INPUT)")
         out.count[0], out.total[0], out.closest[0], out.status[0] = n[0], total[0], closest[0], status
-        return _result(out, 0, mask, model)
+        return _result(out, 0, mask, case)
     batch_shape = values.shape[:-2]
     flat = np.ascontiguousarray(values.reshape(-1, 3, 3))
     count = flat.shape[0]
     out = _Buffers(count)
     lib.parloco_strider_forward_displacement_batch(
         count, model, double_ptr(flat), int_ptr(c_mask), sides_ptr, float(tolerance),
-        double_ptr(out.poses), double_ptr(out.joints), double_ptr(out.residuals),
+        double_ptr(out.poses), double_ptr(out.joints), double_ptr(out.feet), double_ptr(out.residuals),
         int_ptr(out.stable), int_ptr(out.count), int_ptr(out.total), double_ptr(out.closest),
         int_ptr(out.status))
     shape = batch_shape
     return FKBatch(poses=out.poses.reshape(shape + (MAX_SOLUTIONS, 4, 4)),
                    joints=out.joints.reshape(shape + (MAX_SOLUTIONS, 3, 3)),
+                   feet=out.feet.reshape(shape + (MAX_SOLUTIONS, 3, 3)),
                    residuals=out.residuals.reshape(shape + (MAX_SOLUTIONS,)),
                    stable=out.stable.reshape(shape + (MAX_SOLUTIONS,)).astype(bool),
                    count=out.count.reshape(shape), total=out.total.reshape(shape),

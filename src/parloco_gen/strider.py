@@ -289,14 +289,6 @@ def leg_frames(joints, geometry: Geometry | None = None) -> np.ndarray:
     return frames
 
 
-def _feet_with_model(joints: np.ndarray, pose: np.ndarray, model) -> np.ndarray:
-    """Feet (3, 3) for validated joints and pose, with a model pointer (no checks)."""
-    feet = np.empty((3, 3))
-    lib.parloco_strider_feet_from_joints(model, double_ptr(np.ascontiguousarray(pose)),
-                                         double_ptr(np.ascontiguousarray(joints)), double_ptr(feet))
-    return feet
-
-
 from ._strider_fk import (  # noqa: E402  (forward displacement builds on the above)
     FKBatch,
     FKResult,
