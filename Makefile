@@ -54,8 +54,11 @@ c-check:
 	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_core.c $$tmp/*.c -lm -o $$tmp/test_c_core && \
 	  $$tmp/test_c_core; status=$$?; rm -rf $$tmp; exit $$status
 
+# Benchmarks print ratios against the baselines a user would otherwise write (scipy for fsolve).
 bench: $(BUILT)
+	$(VPY) -c "import scipy" 2>/dev/null || $(VPY) -m pip install -q --no-build-isolation --no-deps -e '.[bench]' scipy
 	$(VPY) bench/bench_strider.py
+	$(VPY) bench/bench_strider_fk.py
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info src/parloco_gen/_core*.so

@@ -4,6 +4,7 @@
 #include <stdio.h>
 
 #include "parloco_strider.h"
+#include "parloco_strider_fk.h"
 
 static int failures = 0;
 
@@ -133,9 +134,63 @@ static void test_batch_matches_single(void)
     CHECK(status[3] == PARLOCO_BAD_INPUT, "NaN item status %d", status[3]);
 }
 
+static void test_table_3_4(void)
+{
+    /* 2-2-2 with theta21, theta32, theta43 unsensed, from the full-precision Table 3.3 angles
+     * and the rounded Table 3.2 base: 16 complex solutions, 6 real, 2 stable (Sec. 3.2). */
+    const double position[3] = {0.0, 0.0, 1.6};
+    const double feet[9] = {0.716, 0.0, 0.0, -0.358, 0.620, 0.0, -0.358, -0.620, 0.0};
+    const int knee[3] = {-1, -1, -1}, rotator[3] = {1, 1, 1};
+    const int sensed[9] = {0, 1, 1, 1, 0, 1, 1, 1, 0};
+    static double poses[256], solutions[144], solution_feet[144];
+    double model[PARLOCO_STRIDER_MODEL_SIZE], pose[16], joints[9], sides[3], residuals[16], closest;
+    int stable[16], n = 0, total = 0, k, n_stable = 0, found_pose = 0, status;
+    prototype_model(model);
+    parloco_strider_body_pose(10.0 * DEG, 5.0 * DEG, 0.0, position, pose);
+    parloco_strider_inverse_displacement(model, pose, feet, knee, rotator, joints, NULL);
+    for (k = 0; k < 3; ++k) {
+        const double *a = feet + 3 * k, *b = feet + 3 * ((k + 1) % 3);
+        sides[k] = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]));
+    }
+    status = parloco_strider_forward_displacement(model, joints, sensed, sides, 1e-6, poses, solutions,
+                                                  solution_feet, residuals, stable, &n, &total, &closest);
+    CHECK(status == PARLOCO_OK && n == 6 && total == 16, "Table 3.4: status %d, %d real of %d", status, n, total);
+    for (k = 0; k < n; ++k) {
+        int j;
+        double worst = 0.0;
+        n_stable += stable[k];
+        CHECK(residuals[k] < 1e-9, "solution %d residual %g", k, residuals[k]);
+        for (j = 0; j < 9; ++j) {
+            const double d = fabs(solutions[9 * k + j] - joints[j]);
+            worst = d > worst ? d : worst;
+        }
+        found_pose += worst < 1e-9;
+    }
+    CHECK(n_stable == 2, "Table 3.4: %d stable solutions, printed 2", n_stable);
+    CHECK(found_pose == 1, "Table 3.4: solution 5 (the pose) found %d times", found_pose);
+    {
+        const int five[9] = {1, 1, 0, 1, 1, 0, 1, 0, 0};
+        const int none[9] = {1, 1, 1, 1, 1, 1, 0, 0, 0};
+        const double bad_sides[3] = {1.0, 1.0, 3.0};
+        CHECK(parloco_strider_forward_displacement(model, joints, five, sides, 1e-6, poses, solutions,
+                                                   solution_feet, residuals, stable, &n, &total,
+                                                   &closest) == PARLOCO_BAD_INPUT, "five sensed accepted");
+        CHECK(parloco_strider_forward_displacement(model, joints, none, sides, 1e-6, poses, solutions,
+                                                   solution_feet, residuals, stable, &n, &total,
+                                                   &closest) == PARLOCO_BAD_INPUT, "a leg without sensors accepted");
+        CHECK(parloco_strider_forward_displacement(model, joints, sensed, NULL, 1e-6, poses, solutions,
+                                                   solution_feet, residuals, stable, &n, &total,
+                                                   &closest) == PARLOCO_BAD_INPUT, "missing base accepted");
+        CHECK(parloco_strider_forward_displacement(model, joints, sensed, bad_sides, 1e-6, poses, solutions,
+                                                   solution_feet, residuals, stable, &n, &total,
+                                                   &closest) == PARLOCO_BAD_INPUT, "non-triangle base accepted");
+    }
+}
+
 int main(void)
 {
     test_table_3_3();
+    test_table_3_4();
     test_bad_inputs();
     test_batch_matches_single();
     if (failures) {
