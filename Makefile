@@ -56,8 +56,11 @@ c-check:
 	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_jacobian.c $$tmp/*.c -lm -o $$tmp/test_c_jacobian && \
 	  $$tmp/test_c_jacobian; status=$$?; rm -rf $$tmp; exit $$status
 
+# Benchmarks print ratios against the baselines a user would otherwise write (scipy for fsolve).
 bench: $(BUILT)
+	$(VPY) -c "import scipy" 2>/dev/null || $(VPY) -m pip install -q --no-build-isolation --no-deps -e '.[bench]' scipy
 	$(VPY) bench/bench_strider.py
+	$(VPY) bench/bench_strider_fk.py
 	$(VPY) bench/bench_strider_jacobian.py
 
 clean:

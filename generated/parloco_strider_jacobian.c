@@ -5,6 +5,7 @@
  * Do not edit: change the derivation in derive/ or the template, then regenerate.
  */
 
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 
@@ -273,10 +274,7 @@ void parloco_strider_twist_to_body(const double o_T_b[16], const double twist[6]
 
 /* ---- Runtime (validation, branch selection, batch loops) ---- */
 
-/* The model layout, its validity tag and the per-leg block size come from the displacement
- * module. */
-#include "parloco_strider.h"
-
+/* The model layout and its validity tag come from parloco_strider.h (included by the header). */
 /* Index of the validity tag in the model (parloco_strider_model_init writes it last). */
 #define STRIDER_JACOBIAN_TAG_INDEX (PARLOCO_STRIDER_MODEL_SIZE - 1)
 /* Indices of L3 and L4 in a leg's model block. */

@@ -22,8 +22,6 @@ in the leg-model symbols, with unit directions exact rather than normalised by a
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import sympy as sp
 
 from derive.codegen.spec import Arg, CModule, FunctionSpec, Macro, Output
@@ -252,28 +250,10 @@ def _twist_mapping(name: str, to_global: bool) -> FunctionSpec:
     )
 
 
-@dataclass(frozen=True)
-class DependentModule(CModule):
-    """A CModule whose templates may also read the macros of the modules it builds on
-    (``module.value("PARLOCO_STRIDER_MODEL_SIZE")`` for the model array in prototypes)."""
-
-    depends: tuple[CModule, ...] = ()
-
-    def value(self, macro_name: str) -> str:
-        try:
-            return super().value(macro_name)
-        except KeyError:
-            for dependency in self.depends:
-                try:
-                    return dependency.value(macro_name)
-                except KeyError:
-                    continue
-            raise
-
-
 def module() -> CModule:
     plane = LegPlane()
-    return DependentModule(
+    displacement = strider.module()
+    return CModule(
         name="strider_jacobian",
         brief="STriDER instantaneous kinematics: screw-based Jacobians, conditioning, twists.",
         functions=(
@@ -297,5 +277,7 @@ def module() -> CModule:
         ),
         api_template="strider_jacobian_api.h.jinja",
         source_template="strider_jacobian_runtime.c.jinja",
-        depends=(strider.module(),),
+        extra={"model_size": displacement.value("PARLOCO_STRIDER_MODEL_SIZE"),
+               "leg_model_size": displacement.value("PARLOCO_STRIDER_LEG_MODEL_SIZE"),
+               "header_includes": ["parloco_strider.h"]},
     )

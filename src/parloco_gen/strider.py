@@ -32,6 +32,14 @@ __all__ = [
     "feet_from_joints",
     "inverse_displacement",
     "leg_frames",
+    "forward_displacement",
+    "fk_polynomial",
+    "case_name",
+    "detect_sensor_faults",
+    "FKResult",
+    "FKSolution",
+    "FKBatch",
+    "SensorFaultReport",
     "KNEE_BRANCHES",
     "ROTATOR_BRANCHES",
     # instantaneous kinematics and singularities (Ch. 4-5), from _strider_jacobian
@@ -296,4 +304,14 @@ def leg_frames(joints, geometry: Geometry | None = None) -> np.ndarray:
     return frames
 
 
+from ._strider_fk import (  # noqa: E402  (forward displacement builds on the above)
+    FKBatch,
+    FKResult,
+    FKSolution,
+    SensorFaultReport,
+    case_name,
+    detect_sensor_faults,
+    fk_polynomial,
+    forward_displacement,
+)
 from ._strider_jacobian import *  # noqa: E402,F401,F403  (Ch. 4-5: jacobians, singularity, ...)
