@@ -397,3 +397,25 @@ def test_faults_in_two_legs():
     faulty[0, 1] += 0.02
     faulty[2, 2] -= 0.02
     assert strider.detect_sensor_faults(faulty, base_sides=sides).status == "multiple_legs"
+
+
+@given(st.integers(0, 2**32 - 1))
+def test_inverse_then_forward_displacement_recovers_the_pose(seed):
+    """IK -> FK (2-2-2, random unsensed choice): the pose is among the solutions, expressed in
+    the base frame of Eqs. 2.9-2.11 built from the global feet."""
+    rng = np.random.default_rng(seed)
+    geometry, joints = _random_configuration(rng)
+    pose = strider.body_pose(*rng.uniform(-0.3, 0.3, 3), rng.uniform(-1, 1, 3))
+    feet = strider.feet_from_joints(joints, pose, geometry)
+    solved = strider.inverse_displacement(pose, feet, geometry)
+    centroid = feet.mean(axis=0)
+    u_x = (feet[0] - centroid) / np.linalg.norm(feet[0] - centroid)
+    u_z = np.cross(u_x, feet[1] - centroid)
+    u_z /= np.linalg.norm(u_z)
+    base_T_o = np.eye(4)
+    base_T_o[:3, :3] = np.array([u_x, np.cross(u_z, u_x), u_z])
+    base_T_o[:3, 3] = -base_T_o[:3, :3] @ centroid
+    mask = np.ones((3, 3), dtype=bool)
+    mask[[0, 1, 2], rng.integers(0, 3, 3)] = False
+    result = strider.forward_displacement(solved, mask, geometry, _sides(feet))
+    assert any(np.max(np.abs(s.pose - base_T_o @ pose)) < 1e-8 for s in result.solutions)

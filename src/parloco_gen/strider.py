@@ -22,7 +22,15 @@ from typing import Sequence, Union
 
 import numpy as np
 
-from ._arrays import Batch, as_array, double_ptr, int_ptr, require_finite, require_rigid
+from ._arrays import (
+    Batch,
+    as_array,
+    double_ptr,
+    fast_pointer,
+    int_ptr,
+    require_finite,
+    require_rigid,
+)
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
 
@@ -233,6 +241,12 @@ def inverse_displacement(pose, feet, geometry: Geometry | None = None,
         knee_signs, rotator_signs = _BRANCH_CACHE[knee, rotator]
     except (KeyError, TypeError):
         knee_signs, rotator_signs = _branches(knee, rotator)
+    pose_pointer, feet_pointer = fast_pointer(pose, (4, 4)), fast_pointer(feet, (3, 3))
+    if pose_pointer is not None and feet_pointer is not None:  # fast path: no copies, no checks
+        joints = np.empty((3, 3))
+        if lib.parloco_strider_inverse_displacement(model, pose_pointer, feet_pointer, knee_signs,
+                                                    rotator_signs, double_ptr(joints), ffi.NULL) == 0:
+            return joints
     pose_array = as_array(pose, "pose", (4, 4))
     feet_array = as_array(feet, "feet", (3, 3))
     if pose_array.ndim == 2 and feet_array.ndim == 2:
