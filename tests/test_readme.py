@@ -8,5 +8,8 @@ README = Path(__file__).resolve().parents[1] / "README.md"
 def test_readme_python_example_runs():
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
     assert blocks, "README has no Python example"
-    for block in blocks:
-        exec(compile(block, str(README), "exec"), {})
+    namespace: dict = {}
+    for block in blocks:  # the blocks continue one another, as a reader runs them
+        exec(compile(block, str(README), "exec"), namespace)
+    assert namespace["result"].total == 16 and len(namespace["result"].solutions) == 6
+    assert namespace["report"].status == "ok"
