@@ -52,7 +52,13 @@ c-check:
 	    $(MAKE) -s -C $$tmp clean && $(MAKE) -s -C $$tmp CC=clang CFLAGS="$(STRICT_CFLAGS)"; \
 	  else echo "c-check: clang not installed, gcc only"; fi && \
 	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_core.c $$tmp/*.c -lm -o $$tmp/test_c_core && \
-	  $$tmp/test_c_core; status=$$?; rm -rf $$tmp; exit $$status
+	  $$tmp/test_c_core && \
+	  if command -v valgrind >/dev/null 2>&1; then \
+	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_core.c $$tmp/*.c -lm -o $$tmp/test_c_core_plain && \
+	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_core_plain >/dev/null && \
+	    echo "c-check: valgrind memcheck clean"; \
+	  else echo "c-check: valgrind not installed, skipped"; fi; \
+	  status=$$?; rm -rf $$tmp; exit $$status
 
 # Benchmarks print ratios against the baselines a user would otherwise write (scipy for fsolve).
 bench: $(BUILT)
