@@ -70,7 +70,7 @@ def render_all(log=print) -> dict[str, str]:
         atan_coefficients=[ccode(sp_float(c)) for c in atan_coefficients()],
         tan_pi_8=ccode(sp_float(tan_pi_8())),
     )
-    files["parloco_common.h"] = env.get_template("parloco_common.h.jinja").render(common)
+    files["parloco_common.h"] = env.get_template("parloco_common.h.jinja").render(common_source)
     files["parloco_common.c"] = env.get_template("parloco_common.c.jinja").render(common_source)
     files["parloco_roots.h"] = env.get_template("parloco_roots.h.jinja").render(common)
     files["parloco_roots.c"] = env.get_template("parloco_roots.c.jinja").render(common)

@@ -23,9 +23,7 @@ int parloco_all_finite(const double *values, size_t n);
  *  else PARLOCO_BAD_INPUT. */
 int parloco_check_rigid_transform(const double transform[16]);
 
-/** atan2(y, x) in [-pi, pi] to within 2 ulp, several times faster than the C library's
- *  (which it defers to for NaN, inf, zeros and magnitudes beyond 2^+-500). The generated
- *  closed forms call it wherever the derivation has atan2. */
+/** atan2(y, x) in [-pi, pi] to within 2 ulp (parloco_common.h). */
 double parloco_atan2(double y, double x);
 
 /* ==== parloco_strider ==== */

@@ -40,9 +40,56 @@ int parloco_all_finite(const double *values, size_t n);
  *  else PARLOCO_BAD_INPUT. */
 int parloco_check_rigid_transform(const double transform[16]);
 
+
+#include <math.h>
+
+/* atan(t) = t + t^3 P(t^2) on |t| <= tan(pi/8): P interpolated at Chebyshev nodes at derive
+ * time (derive/codegen/numeric.py), relative kernel error 5e-18. */
+#define PARLOCO_TAN_PI_8 0.41421356237309503
+/* Beyond these magnitudes (and for NaN, inf, 0/0) parloco_atan2 defers to the C library. */
+#define PARLOCO_ATAN2_LARGE 0x1p500
+#define PARLOCO_ATAN2_SMALL 0x1p-500
+
 /** atan2(y, x) in [-pi, pi] to within 2 ulp, several times faster than the C library's
  *  (which it defers to for NaN, inf, zeros and magnitudes beyond 2^+-500). The generated
- *  closed forms call it wherever the derivation has atan2. */
-double parloco_atan2(double y, double x);
+ *  closed forms call it wherever the derivation has atan2; static inline so that they can
+ *  inline it. */
+static inline double parloco_atan2(double y, double x)
+{
+    const double ax = fabs(x), ay = fabs(y);
+    const int swapped = ay > ax;
+    const double num = swapped ? ax : ay; /* 0 <= num <= den */
+    const double den = swapped ? ay : ax;
+    double t, s, poly, angle, offset = 0.0;
+    if (!(ax <= PARLOCO_ATAN2_LARGE && ay <= PARLOCO_ATAN2_LARGE) || !(den >= PARLOCO_ATAN2_SMALL)) {
+        return atan2(y, x);
+    }
+    if (num > PARLOCO_TAN_PI_8 * den) {
+        t = (num - den) / (num + den); /* atan(r) = pi/4 + atan((r - 1)/(r + 1)) */
+        offset = 0.25 * PARLOCO_PI;
+    } else {
+        t = num / den;
+    }
+    s = t * t;
+    poly = -0.01917688711906226;
+    poly = poly * s + 0.03923165829558719;
+    poly = poly * s + -0.0508544973794026;
+    poly = poly * s + 0.0585814891280221;
+    poly = poly * s + -0.06664511447381948;
+    poly = poly * s + 0.07692183190826087;
+    poly = poly * s + -0.09090904578123903;
+    poly = poly * s + 0.11111111015256361;
+    poly = poly * s + -0.14285714284666542;
+    poly = poly * s + 0.1999999999999552;
+    poly = poly * s + -0.3333333333333333;
+    angle = offset + (t + t * s * poly);
+    if (swapped) {
+        angle = 0.5 * PARLOCO_PI - angle;
+    }
+    if (x < 0.0) {
+        angle = PARLOCO_PI - angle;
+    }
+    return copysign(angle, y);
+}
 
 #endif /* PARLOCO_COMMON_H */
