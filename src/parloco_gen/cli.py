@@ -121,15 +121,27 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(
         prog="parloco",
         description="Kinematics of parallel locomotion mechanisms (STriDER, IMPASS).",
-        epilog="example: parloco demo",
+        epilog="examples:\n  parloco demo\n  parloco strider ik --help",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     sub = parser.add_subparsers(dest="command", required=True)
     demo = sub.add_parser("demo", help="reproduce the thesis's numeric examples",
                           description="Compute every numeric example of the thesis with the "
                                       "compiled solvers and print it beside the printed values.")
     demo.set_defaults(func=cmd_demo)
+    from . import _cli_strider
+
+    _cli_strider.add_parser(sub)
     args = parser.parse_args(argv)
-    return args.func(args)
+    command = " ".join(filter(None, ["parloco", args.command, getattr(args, "strider_command", None)]))
+    try:
+        return args.func(args)
+    except _cli_strider.InputError as exc:
+        print(f"{command}: {exc}", file=sys.stderr)
+        return 2
+    except ValueError as exc:  # from the library: the message names the argument or the leg
+        print(f"{command}: {exc}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":
