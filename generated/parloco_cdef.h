@@ -130,7 +130,9 @@ enum parloco_strider_branch {
  * evaluate none of them).
  *
  * @param[in]  geometry PARLOCO_STRIDER_GEOMETRY_SIZE doubles, leg-major, per leg L0, L1, L2,
- *                      L3, L4 [m], theta1, psi [rad]; all finite, L3 > 0, L4 > 0, L0, L1, L2 >= 0
+ *                      L3, L4 [m], theta1, psi [rad]; all finite, L3 > 0, L4 > 0, L0, L1, L2 >= 0,
+ *                      every length <= PARLOCO_STRIDER_MAX_LENGTH, and a model without
+ *                      inf/NaN (a denormal L3 or L4 would make 1/(2 L3 L4) infinite)
  * @param[out] model    PARLOCO_STRIDER_MODEL_SIZE doubles: leg i's block of
  *                      PARLOCO_STRIDER_LEG_MODEL_SIZE starts at model + PARLOCO_STRIDER_LEG_MODEL_SIZE * i, then a tag
  * @return PARLOCO_OK, or PARLOCO_BAD_INPUT (the model is then marked invalid).
@@ -274,6 +276,8 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  *         ring of Sec. 2.3.4, and the solutions written are only a sample; or a degenerate
  *         base or locus);
  *         PARLOCO_NO_CONVERGENCE (the root finder hit its cap; solutions may be missing).
+ *         SINGULAR and NO_CONVERGENCE are returned even when solutions were found: those
+ *         written are valid (each passed the base-side test), but the set may be incomplete.
  */
 int parloco_strider_forward_displacement(const double model[34], const double joints[9],
                                          const int sensed[9], const double base_sides[3],
@@ -286,7 +290,9 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
  * The 17 coefficients (ascending in t1 = tan((theta_1 - offset)/2)) of the 2-2-2 polynomial,
  * for tests and for users who want their own root finder. unsensed[i] = 0, 1, 2 is leg i's
  * unsensed joint (theta2, theta3, theta4); offset shifts the first leg's parameter
- * (Eqs. 2.16-2.17 and the Sylvester elimination). Returns PARLOCO_OK or PARLOCO_BAD_INPUT.
+ * (Eqs. 2.16-2.17 and the Sylvester elimination). Returns PARLOCO_OK or PARLOCO_BAD_INPUT
+ * (NULL, NaN/inf, an index outside 0..2, or base sides so large that a coefficient overflows:
+ * the coefficients are then NaN).
  */
 int parloco_strider_fk_polynomial(const double model[34], const double joints[9],
                                   const int unsensed[3], const double base_sides[3], double offset,
@@ -356,7 +362,7 @@ void parloco_strider_jacobian_leg_joint_screws(const double leg_model[11], const
  * q'_j.
  *
  * Implements thesis Eqs. 4.7-4.10 (J_q entries 2, 3 corrected to $r2i^T $2i, $r3i^T $3i).
- * Total ops: 111.
+ * Total ops: 113.
  *
  * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
  * @param[in]  joints DH joint angles (theta2, theta3, theta4) of the leg: rotator, flexure, knee [rad] (3 doubles)
@@ -420,7 +426,8 @@ void parloco_strider_twist_to_body(const double o_T_b[16], const double twist[6]
  * @param[out] J_x    9x6 row-major [m, -] (54 doubles); NaN on PARLOCO_BAD_INPUT
  * @param[out] J_q    9 diagonal entries [m]; NaN on PARLOCO_BAD_INPUT
  * @return PARLOCO_OK; PARLOCO_SINGULAR when a leg's foot is at its flexure joint (L3 = L4,
- *         theta4 = pi: Eq. 4.9's direction is undefined and that leg's knee row is NaN);
+ *         theta4 = pi: Eq. 4.9's direction is undefined and that leg's knee row and J_q
+ *         entry are NaN), to within PARLOCO_STRIDER_FOOT_AT_FLEXURE (L3 + L4);
  *         PARLOCO_BAD_INPUT for NaN/inf joints, an invalid model or NULL pointers.
  */
 int parloco_strider_jacobians(const double model[34], const double joints[9], double J_x[54],
@@ -483,7 +490,8 @@ int parloco_strider_jacobian_conditioning_batch(size_t count, const double model
  *                        $6i, in the frame of the twist (9 doubles)
  * @return PARLOCO_OK; PARLOCO_SINGULAR when a |J_q[k]| <= PARLOCO_STRIDER_RANK_TOLERANCE
  *         (L3 + L4) (inverse singularity: that rate, and that leg's foot rates, are NaN, the
- *         others valid); PARLOCO_BAD_INPUT for NaN/inf, a non-rigid pose, an invalid model.
+ *         others valid); PARLOCO_BAD_INPUT for NaN/inf, a non-rigid pose, an invalid model,
+ *         or a twist so large that a rate overflows (all outputs NaN then).
  */
 int parloco_strider_joint_rates(const double model[34], const double joints[9], const double twist[6],
                                 const double *o_T_b, double rates[9], double *foot_rates);
@@ -513,7 +521,8 @@ int parloco_strider_joint_rates_batch(size_t count, const double model[34], cons
  * @return PARLOCO_OK; PARLOCO_SINGULAR when the active rows have rank < 6 (sigma_min <=
  *         PARLOCO_STRIDER_RANK_TOLERANCE sigma_max: a forward singularity, the twist is not
  *         determined); PARLOCO_BAD_INPUT for fewer than 6 active joints, NaN/inf, a
- *         non-rigid pose, an invalid model or mask.
+ *         non-rigid pose, an invalid model or mask, or rates so large that the twist or the
+ *         residual overflows (twist and residual NaN then).
  */
 int parloco_strider_body_twist(const double model[34], const double joints[9], const int active[9],
                                const double joint_rates[9], const double *o_T_b, double twist[6],

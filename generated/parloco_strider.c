@@ -466,6 +466,12 @@ static double strider_half_open(double angle)
 
 static int strider_valid_leg_geometry(const double leg_geometry[7])
 {
+    int k;
+    for (k = 0; k < 5; ++k) { /* lengths; NaN fails here too */
+        if (!(leg_geometry[k] <= PARLOCO_STRIDER_MAX_LENGTH)) {
+            return 0;
+        }
+    }
     return parloco_all_finite(leg_geometry, PARLOCO_STRIDER_LEG_GEOMETRY_SIZE)
         && leg_geometry[0] >= 0.0 && leg_geometry[1] >= 0.0 && leg_geometry[2] >= 0.0
         && leg_geometry[3] > 0.0 && leg_geometry[4] > 0.0;
@@ -514,6 +520,10 @@ int parloco_strider_model_init(const double geometry[21], double model[34])
     for (leg = 0; leg < PARLOCO_STRIDER_LEGS; ++leg) {
         strider_leg_model(geometry + PARLOCO_STRIDER_LEG_GEOMETRY_SIZE * leg,
                           model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg);
+    }
+    if (!parloco_all_finite(model, STRIDER_MODEL_TAG_INDEX)) { /* e.g. 1/(2 L3 L4) of denormals */
+        strider_fill_nan(model, PARLOCO_STRIDER_MODEL_SIZE);
+        return PARLOCO_BAD_INPUT;
     }
     model[STRIDER_MODEL_TAG_INDEX] = PARLOCO_STRIDER_MODEL_TAG;
     return PARLOCO_OK;

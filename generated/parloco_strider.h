@@ -30,6 +30,8 @@ extern "C" {
 #define PARLOCO_STRIDER_MODEL_SIZE 34
 /* value of the model's last entry once parloco_strider_model_init has run */
 #define PARLOCO_STRIDER_MODEL_TAG 20100318.5
+/* largest accepted link length [m]: keeps every square and product of lengths far from overflow */
+#define PARLOCO_STRIDER_MAX_LENGTH 1e6
 
 /* ---- Derived closed forms (SymPy, derive/robots/strider.py) ---- */
 
@@ -121,7 +123,9 @@ enum parloco_strider_branch {
  * evaluate none of them).
  *
  * @param[in]  geometry PARLOCO_STRIDER_GEOMETRY_SIZE doubles, leg-major, per leg L0, L1, L2,
- *                      L3, L4 [m], theta1, psi [rad]; all finite, L3 > 0, L4 > 0, L0, L1, L2 >= 0
+ *                      L3, L4 [m], theta1, psi [rad]; all finite, L3 > 0, L4 > 0, L0, L1, L2 >= 0,
+ *                      every length <= PARLOCO_STRIDER_MAX_LENGTH, and a model without
+ *                      inf/NaN (a denormal L3 or L4 would make 1/(2 L3 L4) infinite)
  * @param[out] model    PARLOCO_STRIDER_MODEL_SIZE doubles: leg i's block of
  *                      PARLOCO_STRIDER_LEG_MODEL_SIZE starts at model + PARLOCO_STRIDER_LEG_MODEL_SIZE * i, then a tag
  * @return PARLOCO_OK, or PARLOCO_BAD_INPUT (the model is then marked invalid).

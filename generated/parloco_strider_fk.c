@@ -2529,6 +2529,13 @@ int parloco_strider_fk_polynomial(const double model[34], const double joints[9]
     }
     fk_loops(circles, base_sides, offset, q, a, first);
     fk_degree16(a, coefficients);
+    if (!parloco_all_finite(coefficients, 17)) { /* base sides so large that a product overflows */
+        int k;
+        for (k = 0; k < 17; ++k) {
+            coefficients[k] = NAN;
+        }
+        return PARLOCO_BAD_INPUT;
+    }
     return PARLOCO_OK;
 }
 
@@ -2700,7 +2707,9 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
     if (c.infinite) {
         return PARLOCO_SINGULAR; /* a continuum of solutions: those written are a sample */
     }
-    if (status != PARLOCO_OK && c.count == 0) {
+    if (status != PARLOCO_OK) {
+        /* a stage was singular (a circle on a torus) or the root finder hit its cap: the
+         * solutions written are valid, but others may be missing, so say so even then */
         return status;
     }
     if (c.count == 0) {

@@ -79,6 +79,8 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  *         ring of Sec. 2.3.4, and the solutions written are only a sample; or a degenerate
  *         base or locus);
  *         PARLOCO_NO_CONVERGENCE (the root finder hit its cap; solutions may be missing).
+ *         SINGULAR and NO_CONVERGENCE are returned even when solutions were found: those
+ *         written are valid (each passed the base-side test), but the set may be incomplete.
  */
 int parloco_strider_forward_displacement(const double model[34], const double joints[9],
                                          const int sensed[9], const double base_sides[3],
@@ -91,7 +93,9 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
  * The 17 coefficients (ascending in t1 = tan((theta_1 - offset)/2)) of the 2-2-2 polynomial,
  * for tests and for users who want their own root finder. unsensed[i] = 0, 1, 2 is leg i's
  * unsensed joint (theta2, theta3, theta4); offset shifts the first leg's parameter
- * (Eqs. 2.16-2.17 and the Sylvester elimination). Returns PARLOCO_OK or PARLOCO_BAD_INPUT.
+ * (Eqs. 2.16-2.17 and the Sylvester elimination). Returns PARLOCO_OK or PARLOCO_BAD_INPUT
+ * (NULL, NaN/inf, an index outside 0..2, or base sides so large that a coefficient overflows:
+ * the coefficients are then NaN).
  */
 int parloco_strider_fk_polynomial(const double model[34], const double joints[9],
                                   const int unsensed[3], const double base_sides[3], double offset,

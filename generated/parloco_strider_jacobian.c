@@ -145,7 +145,7 @@ void parloco_strider_jacobian_leg_joint_screws(const double leg_model[11], const
 /* parloco_strider_jacobian_leg_rows: thesis Eqs. 4.7-4.10 (J_q entries 2, 3 corrected to $r2i^T $2i, $r3i^T $3i) (documented in the header). */
 void parloco_strider_jacobian_leg_rows(const double leg_model[11], const double joints[3], double J_x_rows[18], double J_q[3])
 {
-    /* Total ops: 111 */
+    /* Total ops: 113 */
     const double L0 = leg_model[0];
     const double L1 = leg_model[1];
     const double L2 = leg_model[2];
@@ -155,7 +155,6 @@ void parloco_strider_jacobian_leg_rows(const double leg_model[11], const double 
     const double sin_theta1 = leg_model[6];
     const double cos_psi = leg_model[7];
     const double sin_psi = leg_model[8];
-    const double knee_sum = leg_model[9];
     const double theta2 = joints[0];
     const double theta3 = joints[1];
     const double theta4 = joints[2];
@@ -189,9 +188,10 @@ void parloco_strider_jacobian_leg_rows(const double leg_model[11], const double 
     const double _tmp27 = L3*(_tmp1*_tmp25 + _tmp11*_tmp3) + L4*_tmp26;
     const double _tmp28 = L0*cos_psi - L1*_tmp14 - L1*_tmp15 + L2*_tmp11;
     const double _tmp29 = _tmp27 + _tmp28;
-    const double _tmp30 = (1.0/sqrt(2.0*L3*L4*_tmp5 + knee_sum));
-    const double _tmp31 = _tmp30*_tmp8;
-    const double _tmp32 = L3*_tmp4;
+    const double _tmp30 = L4*_tmp6 + _tmp2;
+    const double _tmp31 = (1.0/sqrt((_tmp30*_tmp30) + ((L3*_tmp3 + L4*_tmp18)*(L3*_tmp3 + L4*_tmp18))));
+    const double _tmp32 = _tmp31*_tmp8;
+    const double _tmp33 = L3*_tmp4;
     J_x_rows[0] = _tmp12*_tmp8 - _tmp13*_tmp22;
     J_x_rows[1] = _tmp13*_tmp29 - _tmp24*_tmp8;
     J_x_rows[2] = _tmp0*_tmp22*_tmp23 - _tmp12*_tmp29;
@@ -204,15 +204,15 @@ void parloco_strider_jacobian_leg_rows(const double leg_model[11], const double 
     J_x_rows[9] = _tmp26;
     J_x_rows[10] = _tmp19;
     J_x_rows[11] = -_tmp7;
-    J_x_rows[12] = _tmp21*_tmp31;
-    J_x_rows[13] = -_tmp28*_tmp31;
-    J_x_rows[14] = _tmp30*(-_tmp21*_tmp29 + _tmp22*_tmp28);
-    J_x_rows[15] = _tmp27*_tmp30;
-    J_x_rows[16] = _tmp20*_tmp30;
-    J_x_rows[17] = _tmp31;
-    J_q[0] = -L4*_tmp6 - _tmp2;
-    J_q[1] = _tmp32;
-    J_q[2] = -L4*_tmp30*_tmp32;
+    J_x_rows[12] = _tmp21*_tmp32;
+    J_x_rows[13] = -_tmp28*_tmp32;
+    J_x_rows[14] = _tmp31*(-_tmp21*_tmp29 + _tmp22*_tmp28);
+    J_x_rows[15] = _tmp27*_tmp31;
+    J_x_rows[16] = _tmp20*_tmp31;
+    J_x_rows[17] = _tmp32;
+    J_q[0] = -_tmp30;
+    J_q[1] = _tmp33;
+    J_q[2] = -L4*_tmp31*_tmp33;
 }
 
 
@@ -321,18 +321,39 @@ static double strider_jacobian_leg_scale(const double model[34], int leg)
     return leg_model[STRIDER_JACOBIAN_L3] + leg_model[STRIDER_JACOBIAN_L4];
 }
 
+/* 1 when the foot of a leg is within PARLOCO_STRIDER_FOOT_AT_FLEXURE (L3 + L4) of its
+ * flexure joint: |r4 - r2|^2 = (L3 - L4)^2 + 2 L3 L4 (1 + cos th4) (no cancellation). Since
+ * |r4 - r2| >= sqrt(L3 L4) |sin th4| and J_q[1] = L3 sin th4, the cosine is only evaluated
+ * when that cheap bound cannot rule the singularity out. */
+static int strider_jacobian_foot_at_flexure(const double *leg_model, double theta4, double jq_knee_flexure)
+{
+    const double L3 = leg_model[STRIDER_JACOBIAN_L3], L4 = leg_model[STRIDER_JACOBIAN_L4];
+    const double limit = PARLOCO_STRIDER_FOOT_AT_FLEXURE * (L3 + L4);
+    double squared;
+    if (sqrt(L3 * L4) * fabs(jq_knee_flexure / L3) > limit) {
+        return 0;
+    }
+    squared = (L3 - L4) * (L3 - L4) + 2.0 * L3 * L4 * (1.0 + cos(theta4));
+    return !(squared > limit * limit);
+}
+
 /* Whole-robot J_x and J_q (Eq. 4.10), inputs already validated. */
 static int strider_jacobians_checked(const double model[34], const double joints[9], double J_x[54],
                                      double J_q[9])
 {
-    int leg;
+    int leg, status = PARLOCO_OK;
     for (leg = 0; leg < PARLOCO_STRIDER_LEGS; ++leg) {
-        parloco_strider_jacobian_leg_rows(model + 11 * leg, joints + 3 * leg,
-                                          J_x + 18 * leg, J_q + 3 * leg);
+        const double *leg_model = model + 11 * leg;
+        parloco_strider_jacobian_leg_rows(leg_model, joints + 3 * leg, J_x + 18 * leg, J_q + 3 * leg);
+        /* L3 = L4 and theta4 = pi put the foot on the flexure joint, where the direction of
+         * Eq. 4.9 is undefined (0/0): near it the knee row is rounding noise, so it is NaN. */
+        if (strider_jacobian_foot_at_flexure(leg_model, joints[3 * leg + 2], J_q[3 * leg + 1])) {
+            strider_jacobian_fill_nan(J_x + 18 * leg + 12, 6);
+            J_q[3 * leg + 2] = NAN;
+            status = PARLOCO_SINGULAR;
+        }
     }
-    /* The only non-finite outcome: L3 = L4 and theta4 = pi put the foot on the flexure
-     * joint, where the direction of Eq. 4.9 is undefined (0/0). */
-    return parloco_all_finite(J_x, 54) && parloco_all_finite(J_q, 9) ? PARLOCO_OK : PARLOCO_SINGULAR;
+    return parloco_all_finite(J_x, 54) && parloco_all_finite(J_q, 9) ? status : PARLOCO_SINGULAR;
 }
 
 int parloco_strider_jacobians(const double model[34], const double joints[9], double J_x[54],
@@ -512,7 +533,7 @@ int parloco_strider_jacobian_conditioning_batch(size_t count, const double model
 /* Joint rates of validated inputs; twist in the body frame. */
 static int strider_joint_rates_checked(const double model[34], const double joints[9],
                                        const double body_twist[6], double rates[9],
-                                       double *foot_rates)
+                                       double *foot_rates, int singular[9])
 {
     double J_x[54], J_q[9];
     int leg, j, status = strider_jacobians_checked(model, joints, J_x, J_q);
@@ -526,9 +547,11 @@ static int strider_joint_rates_checked(const double model[34], const double join
             if (!(fabs(J_q[k]) > PARLOCO_STRIDER_RANK_TOLERANCE * strider_jacobian_leg_scale(model, leg))) {
                 rates[k] = NAN; /* Eqs. 5.1-5.2: the rate is undetermined or unbounded */
                 leg_ok = 0;
+                singular[k] = 1;
                 status = PARLOCO_SINGULAR;
             } else {
                 rates[k] = -work / J_q[k];
+                singular[k] = 0;
             }
         }
         if (foot_rates != NULL) {
@@ -543,11 +566,32 @@ static int strider_joint_rates_checked(const double model[34], const double join
     return status;
 }
 
+/* 1 (and every output NaN) when a rate that is not singular came out inf or NaN: a twist so
+ * large that J_x $B or the division by J_q overflowed. Only the singular joints' rates (and
+ * their legs' foot rates) are NaN by design. */
+static int strider_joint_rates_overflow(double rates[9], double *foot_rates, const int singular[9])
+{
+    int k, overflow = 0;
+    for (k = 0; k < PARLOCO_STRIDER_JOINTS; ++k) {
+        const int leg = k / 3;
+        const int leg_singular = singular[3 * leg] || singular[3 * leg + 1] || singular[3 * leg + 2];
+        overflow |= (!singular[k] && !isfinite(rates[k]))
+                    || (foot_rates != NULL && !leg_singular && !isfinite(foot_rates[k]));
+    }
+    if (overflow) {
+        strider_jacobian_fill_nan(rates, 9);
+        if (foot_rates != NULL) {
+            strider_jacobian_fill_nan(foot_rates, 9);
+        }
+    }
+    return overflow;
+}
+
 int parloco_strider_joint_rates(const double model[34], const double joints[9], const double twist[6],
                                 const double *o_T_b, double rates[9], double *foot_rates)
 {
     double body_twist[6];
-    int status, leg;
+    int status, leg, singular[9];
     if (rates == NULL) {
         return PARLOCO_BAD_INPUT;
     }
@@ -561,10 +605,11 @@ int parloco_strider_joint_rates(const double model[34], const double joints[9], 
         return PARLOCO_BAD_INPUT;
     }
     if (o_T_b == NULL) {
-        return strider_joint_rates_checked(model, joints, twist, rates, foot_rates);
+        status = strider_joint_rates_checked(model, joints, twist, rates, foot_rates, singular);
+        return strider_joint_rates_overflow(rates, foot_rates, singular) ? PARLOCO_BAD_INPUT : status;
     }
     parloco_strider_twist_to_body(o_T_b, twist, body_twist);
-    status = strider_joint_rates_checked(model, joints, body_twist, rates, foot_rates);
+    status = strider_joint_rates_checked(model, joints, body_twist, rates, foot_rates, singular);
     for (leg = 0; leg < PARLOCO_STRIDER_LEGS && foot_rates != NULL; ++leg) {
         /* An angular velocity changes components like the w part of a twist (Eq. 4.11). */
         const double body_part[6] = {foot_rates[3 * leg], foot_rates[3 * leg + 1],
@@ -575,7 +620,7 @@ int parloco_strider_joint_rates(const double model[34], const double joints[9], 
         foot_rates[3 * leg + 1] = global_part[1];
         foot_rates[3 * leg + 2] = global_part[2];
     }
-    return status;
+    return strider_joint_rates_overflow(rates, foot_rates, singular) ? PARLOCO_BAD_INPUT : status;
 }
 
 int parloco_strider_joint_rates_batch(size_t count, const double model[34], const double *joints,
@@ -641,6 +686,9 @@ static int strider_body_twist_checked(const double model[34], const double joint
             squares += r * r;
         }
     }
+    if (!parloco_all_finite(twist, 6) || !isfinite(squares)) {
+        return PARLOCO_BAD_INPUT; /* rates so large that the twist or the residual overflows */
+    }
     if (residual != NULL) {
         *residual = sqrt(squares);
     }
@@ -680,6 +728,9 @@ int parloco_strider_body_twist(const double model[34], const double joints[9], c
     }
     status = strider_body_twist_checked(model, joints, active, joint_rates, body, residual);
     if (status != PARLOCO_OK) {
+        if (residual != NULL) {
+            *residual = NAN;
+        }
         return status;
     }
     if (o_T_b == NULL) {

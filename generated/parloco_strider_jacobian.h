@@ -25,6 +25,8 @@ extern "C" {
 #define PARLOCO_STRIDER_CONDITIONING_SIZE 4
 /* default relative tolerance: singular value sigma_k counts as zero when sigma_k <= tolerance * sigma_max, a J_q entry when |J_q| <= tolerance (L3 + L4) */
 #define PARLOCO_STRIDER_RANK_TOLERANCE 1e-9
+/* a foot closer than this times (L3 + L4) to its flexure joint makes the knee's reciprocal screw (Eq. 4.9) undefined: its row is NaN and the status SINGULAR (beyond it the row is accurate to eps / this) */
+#define PARLOCO_STRIDER_FOOT_AT_FLEXURE 1e-6
 
 /* ---- Derived closed forms (SymPy, derive/robots/strider_jacobian.py) ---- */
 
@@ -56,7 +58,7 @@ void parloco_strider_jacobian_leg_joint_screws(const double leg_model[11], const
  * q'_j.
  *
  * Implements thesis Eqs. 4.7-4.10 (J_q entries 2, 3 corrected to $r2i^T $2i, $r3i^T $3i).
- * Total ops: 111.
+ * Total ops: 113.
  *
  * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
  * @param[in]  joints DH joint angles (theta2, theta3, theta4) of the leg: rotator, flexure, knee [rad] (3 doubles)
@@ -120,7 +122,8 @@ void parloco_strider_twist_to_body(const double o_T_b[16], const double twist[6]
  * @param[out] J_x    9x6 row-major [m, -] (54 doubles); NaN on PARLOCO_BAD_INPUT
  * @param[out] J_q    9 diagonal entries [m]; NaN on PARLOCO_BAD_INPUT
  * @return PARLOCO_OK; PARLOCO_SINGULAR when a leg's foot is at its flexure joint (L3 = L4,
- *         theta4 = pi: Eq. 4.9's direction is undefined and that leg's knee row is NaN);
+ *         theta4 = pi: Eq. 4.9's direction is undefined and that leg's knee row and J_q
+ *         entry are NaN), to within PARLOCO_STRIDER_FOOT_AT_FLEXURE (L3 + L4);
  *         PARLOCO_BAD_INPUT for NaN/inf joints, an invalid model or NULL pointers.
  */
 int parloco_strider_jacobians(const double model[34], const double joints[9], double J_x[54],
@@ -183,7 +186,8 @@ int parloco_strider_jacobian_conditioning_batch(size_t count, const double model
  *                        $6i, in the frame of the twist (9 doubles)
  * @return PARLOCO_OK; PARLOCO_SINGULAR when a |J_q[k]| <= PARLOCO_STRIDER_RANK_TOLERANCE
  *         (L3 + L4) (inverse singularity: that rate, and that leg's foot rates, are NaN, the
- *         others valid); PARLOCO_BAD_INPUT for NaN/inf, a non-rigid pose, an invalid model.
+ *         others valid); PARLOCO_BAD_INPUT for NaN/inf, a non-rigid pose, an invalid model,
+ *         or a twist so large that a rate overflows (all outputs NaN then).
  */
 int parloco_strider_joint_rates(const double model[34], const double joints[9], const double twist[6],
                                 const double *o_T_b, double rates[9], double *foot_rates);
@@ -213,7 +217,8 @@ int parloco_strider_joint_rates_batch(size_t count, const double model[34], cons
  * @return PARLOCO_OK; PARLOCO_SINGULAR when the active rows have rank < 6 (sigma_min <=
  *         PARLOCO_STRIDER_RANK_TOLERANCE sigma_max: a forward singularity, the twist is not
  *         determined); PARLOCO_BAD_INPUT for fewer than 6 active joints, NaN/inf, a
- *         non-rigid pose, an invalid model or mask.
+ *         non-rigid pose, an invalid model or mask, or rates so large that the twist or the
+ *         residual overflows (twist and residual NaN then).
  */
 int parloco_strider_body_twist(const double model[34], const double joints[9], const int active[9],
                                const double joint_rates[9], const double *o_T_b, double twist[6],

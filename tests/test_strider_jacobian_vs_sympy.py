@@ -76,10 +76,13 @@ def test_jq_closed_forms_equal_the_simplified_reciprocal_products():
         assert trig_reduce(product - expected[k] * norms[k]) == 0, f"J_q entry {k + 1}"
     # The printed misprint (Eq. 4.10's 2nd and 3rd entries as $2i^T $2i, $3i^T $3i) would be 0:
     assert trig_reduce(derivation.reciprocal_product(screws[1], screws[1])) == 0
-    # The emitted closed forms are these (model symbol knee_sum = L3^2 + L4^2).
-    emitted = derivation.LegPlane().jq_diagonal()
+    # The emitted closed forms are these. |r4 - r2| is emitted as the norm of r4 - r2 itself
+    # (accurate when L3 ~ L4 and the knee is folded); its square is (f2 / 4)^2.
+    plane = derivation.LegPlane()
+    assert trig_reduce(plane.hip_to_foot**2 - sp.expand((f2 / 4) ** 2)) == 0
+    emitted = plane.jq_diagonal()
     for k in range(3):
-        as_geometry = emitted[k].subs(displacement.knee_sum, L3**2 + L4**2)
+        as_geometry = emitted[k].subs(plane.hip_to_foot, f2 / 4)
         assert trig_reduce((as_geometry - expected[k]) * norms[k]) == 0, f"emitted entry {k + 1}"
 
 

@@ -328,6 +328,10 @@ def module() -> CModule:
             Macro("PARLOCO_STRIDER_MODEL_TAG", "20100318.5",
                   "value of the model's last entry once parloco_strider_model_init has run",
                   integer=False),
+            Macro("PARLOCO_STRIDER_MAX_LENGTH", "1e6",
+                  "largest accepted link length [m]: keeps every square and product of lengths "
+                  "far from overflow",
+                  integer=False),
         ),
         api_template="strider_api.h.jinja",
         source_template="strider_runtime.c.jinja",

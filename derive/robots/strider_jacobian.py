@@ -39,7 +39,6 @@ from derive.robots.strider import (
     L3,
     L4,
     in_model_terms,
-    knee_sum,
     leg_frames_in_body,
     theta2,
     theta3,
@@ -133,8 +132,13 @@ class LegPlane:
         self.x4 = self.c34 * self.x2 + self.s34 * self.y2
         self.knee = self.hip + L3 * self.x3  # r_3i
         self.foot = self.knee + L4 * self.x4  # r_4i = P_i
-        # |r4 - r2| = sqrt(L3^2 + L4^2 + 2 L3 L4 cos th4), f2 / 4 of Eq. 4.10
-        self.hip_to_foot = sp.sqrt(knee_sum + 2 * L3 * L4 * c4)
+        # |r4 - r2| (f2 / 4 of Eq. 4.10) as the norm of r4 - r2 = u x_2 + v y_2 itself, not as
+        # sqrt(L3^2 + L4^2 + 2 L3 L4 cos th4): that difference cancels when L3 ~ L4 and the
+        # knee is folded (th4 ~ pi), costing eps (L3 + L4)^2 / |r4 - r2|^2 of relative accuracy
+        # (the fuzzer found |Sr| = 1 + 3e-9); the norm of the vector keeps Sr unit to rounding.
+        u = L3 * c3 + L4 * self.c34
+        v = L3 * s3 + L4 * self.s34
+        self.hip_to_foot = sp.sqrt(u**2 + v**2)
 
     def joint_screws(self) -> list[sp.Matrix]:
         """$1..$6 of Eqs. 4.5-4.6 as [S; r x S]."""
@@ -273,6 +277,11 @@ def module() -> CModule:
             Macro("PARLOCO_STRIDER_RANK_TOLERANCE", "1e-9",
                   "default relative tolerance: singular value sigma_k counts as zero when "
                   "sigma_k <= tolerance * sigma_max, a J_q entry when |J_q| <= tolerance (L3 + L4)",
+                  integer=False),
+            Macro("PARLOCO_STRIDER_FOOT_AT_FLEXURE", "1e-6",
+                  "a foot closer than this times (L3 + L4) to its flexure joint makes the knee's "
+                  "reciprocal screw (Eq. 4.9) undefined: its row is NaN and the status SINGULAR "
+                  "(beyond it the row is accurate to eps / this)",
                   integer=False),
         ),
         api_template="strider_jacobian_api.h.jinja",

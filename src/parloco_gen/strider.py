@@ -49,6 +49,7 @@ __all__ = [
     "FKBatch",
     "SensorFaultReport",
     "KNEE_BRANCHES",
+    "MAX_LENGTH",
     "ROTATOR_BRANCHES",
     # instantaneous kinematics and singularities (Ch. 4-5), from _strider_jacobian
     "JOINT_NAMES",
@@ -77,6 +78,8 @@ ROTATOR_BRANCHES = {
     "flipped": lib.PARLOCO_STRIDER_ROTATOR_FLIPPED,
 }
 _LEGS = lib.PARLOCO_STRIDER_LEGS
+#: Largest accepted link length [m] (PARLOCO_STRIDER_MAX_LENGTH in parloco_strider.h).
+MAX_LENGTH = 1e6
 
 
 def _per_leg(name: str, value: PerLeg) -> Union[float, tuple[float, float, float]]:
@@ -102,7 +105,8 @@ class Geometry:
     Each field is one number for all three legs or three per-leg values. L0: body link
     (body centre to abductor), L1: hip link (0 on the prototype), L2: pelvis, L3: thigh,
     L4: shank; theta1: the abductor angle, held constant (Sec. 2.2); leg_angles: psi_i, the
-    angle of leg i about z_B (0, 120, 240 deg, Fig. 1.5). L3, L4 > 0 and L0, L1, L2 >= 0.
+    angle of leg i about z_B (0, 120, 240 deg, Fig. 1.5). L3, L4 > 0 and L0, L1, L2 >= 0, all
+    finite and at most MAX_LENGTH; ValueError otherwise.
     """
 
     L0: PerLeg = 0.0935
@@ -129,9 +133,14 @@ class Geometry:
         for column, name in ((3, "L3"), (4, "L4")):
             if np.any(table[:, column] <= 0.0):
                 raise ValueError(f"Geometry.{name} must be > 0, got {getattr(self, name)!r}")
+        for column, name in enumerate(("L0", "L1", "L2", "L3", "L4")):
+            if np.any(table[:, column] > MAX_LENGTH):
+                raise ValueError(f"Geometry.{name} must be <= {MAX_LENGTH:g} m, got "
+                                 f"{getattr(self, name)!r}")
         model = np.empty(lib.PARLOCO_STRIDER_MODEL_SIZE)
         if lib.parloco_strider_model_init(double_ptr(table), double_ptr(model)) != Status.OK:
-            raise ValueError(f"invalid geometry: {self!r}")  # pragma: no cover (checked above)
+            # e.g. denormal L3, L4: 1/(2 L3 L4) of Eq. 2.7 overflows
+            raise ValueError(f"invalid geometry (a derived constant is not finite): {self!r}")
         object.__setattr__(self, "_model", model)
         object.__setattr__(self, "_model_ptr", double_ptr(model))
 
