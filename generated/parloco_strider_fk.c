@@ -1383,6 +1383,12 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  * FK_LOOP_TOLERANCE * (1 + d^2). A complex pair near the real axis polishes to nothing. */
 #define FK_NEWTON_STEPS 40
 #define FK_LOOP_TOLERANCE 1e-11
+/* A base triangle whose third foot is closer than this times |P1 - Pc| to the line through
+ * P1 and the centroid is degenerate (collinear or coincident feet): the frame of Eqs.
+ * 2.9-2.11 is then undefined, and its rotation would be orthonormal only to eps / this.
+ * With 1e-6 a written pose is rigid to a few 1e-10 (the fuzzer found a 4e-13 m base side
+ * giving R^T R - I = 1e-7 under the former 1e-9). */
+#define FK_DEGENERATE_BASE 1e-6
 /* Parameter shifts tried, in order, when theta = pi (t = infinity) is (nearly) a root. */
 #define FK_SHIFTS 4
 static const double FK_SHIFT[FK_SHIFTS] = {0.0, 0.5, 1.1, 2.3};
@@ -1572,7 +1578,8 @@ static void fk_consider(fk_context *c, const double candidate[9])
         return;
     }
     parloco_strider_pose_from_feet(feet, pose, degeneracy);
-    if (!(degeneracy[0] > 1e-12 && degeneracy[1] > 1e-9 * degeneracy[0]) || !parloco_all_finite(pose, 16)) {
+    if (!(degeneracy[0] > 1e-12 && degeneracy[1] > FK_DEGENERATE_BASE * degeneracy[0])
+        || !parloco_all_finite(pose, 16)) {
         c->degenerate = 1;
         return;
     }
