@@ -1363,7 +1363,7 @@ int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], 
     }
     /* exact zero roots are deflated */
     nz = 0;
-    while (P.a[nz] == 0.0)
+    while (nz < d && P.a[nz] == 0.0) /* stops at the nonzero leading coefficient */
         ++nz;
     n = d - nz;
     P.n = n;

@@ -1668,7 +1668,7 @@ static int fk_base_circle(const double p_i[3], const double p_j[3], double d_ik,
 static int fk_surface_points(const double *leg_model, const double leg_joints[3], int sensed_index,
                              const double circle[9], double points[24], int *status, int *infinite)
 {
-    double angles[8];
+    double angles[8] = {0.0}; /* written up to n by fk_linear_trig; initialised for gcc -O3 -Wmaybe-uninitialized */
     int n = 0, k;
     if (sensed_index == 2) {
         double sphere[4], trig[3];
