@@ -10,12 +10,12 @@ GENERATED_FILES := $(wildcard generated/*)
 INSTALLED := $(VENV)/.installed
 BUILT := $(VENV)/.built
 
-.PHONY: demo test derive check-generated build bench c-check clean
+.PHONY: demo test derive check-generated build bench c-check fuzz-check fuzz clean
 
 demo: $(BUILT)
 	$(VENV)/bin/parloco demo
 
-test: $(BUILT) c-check
+test: $(BUILT) c-check fuzz-check
 	$(VPY) -m pytest -q
 
 # Virtual environment with the runtime, test and (pinned) derive dependencies.
@@ -63,6 +63,17 @@ c-check:
 	    echo "c-check: valgrind memcheck clean"; \
 	  else echo "c-check: valgrind not installed, skipped"; fi; \
 	  status=$$?; rm -rf $$tmp; exit $$status
+
+# C fuzzing of every public entry point (tests/fuzz/run.sh): FUZZ_RUNS seeded random inputs
+# under ASan/UBSan and a tenth of them under valgrind, then libFuzzer for FUZZ_SECONDS when
+# clang has it (skipped with a message otherwise). `make fuzz` is the long run.
+FUZZ_SECONDS ?= 20
+FUZZ_RUNS ?= 20000
+fuzz-check:
+	CC=$(CC) sh tests/fuzz/run.sh $(FUZZ_SECONDS) $(FUZZ_RUNS)
+
+fuzz:
+	CC=$(CC) sh tests/fuzz/run.sh $(or $(FUZZ_LONG_SECONDS),600) 200000
 
 # Benchmarks print ratios against the baselines a user would otherwise write (scipy for fsolve).
 bench: $(BUILT)

@@ -1,0 +1,13 @@
+/* The fuzz targets, one per module family; fuzz_main.c dispatches to them. */
+#ifndef PARLOCO_FUZZ_H
+#define PARLOCO_FUZZ_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+
+void parloco_fuzz_strider(const uint8_t *data, size_t size);
+
+#endif /* PARLOCO_FUZZ_H */
