@@ -44,7 +44,8 @@ def require_rigid(pose: np.ndarray, name: str = "pose") -> None:
     rotation = pose[:3, :3]
     if np.max(np.abs(pose[3] - (0.0, 0.0, 0.0, 1.0))) > RIGID_TOLERANCE:
         raise ValueError(f"{name} must have last row (0, 0, 0, 1), got {pose[3]}")
-    if (np.max(np.abs(rotation.T @ rotation - np.eye(3))) > RIGID_TOLERANCE
+    if (np.max(np.abs(rotation)) > 1.0 + RIGID_TOLERANCE  # (also keeps R^T R from overflowing)
+            or np.max(np.abs(rotation.T @ rotation - np.eye(3))) > RIGID_TOLERANCE
             or abs(np.linalg.det(rotation) - 1.0) > RIGID_TOLERANCE):
         raise ValueError(f"{name}[:3, :3] must be a rotation matrix (orthonormal, det +1)")
 

@@ -67,7 +67,11 @@ def _angle_scale(degrees):
 def _geometry(args, data):
     from . import strider
 
-    fields = dict(data.get("geometry") or {})
+    given = data.get("geometry") or {}
+    if not isinstance(given, dict):
+        raise InputError(f"geometry: expected an object of NAME: VALUE with NAME in "
+                         f"{', '.join(GEOMETRY_FIELDS)}, got {given!r}")
+    fields = dict(given)
     for text in getattr(args, "geometry", None) or []:
         key, _, raw = text.partition("=")
         if key not in GEOMETRY_FIELDS or not raw:

@@ -83,15 +83,22 @@ MAX_LENGTH = 1e6
 
 
 def _per_leg(name: str, value: PerLeg) -> Union[float, tuple[float, float, float]]:
-    if np.ndim(value) == 0:
-        number = float(value)
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"Geometry.{name} must be a number or three per-leg values, "
+                         f"got {value!r}") from None
+    if value is None or isinstance(value, (str, bytes)):
+        raise ValueError(f"Geometry.{name} must be a number or three per-leg values, got {value!r}")
+    if array.ndim == 0:
+        number = float(array)
         values = (number,)
         result: Union[float, tuple[float, float, float]] = number
     else:
-        values = tuple(float(v) for v in np.asarray(value, dtype=float).ravel())
-        if np.shape(value) != (3,):
+        if array.shape != (3,):
             raise ValueError(f"Geometry.{name} must be a number or three per-leg values, "
-                             f"got shape {np.shape(value)}")
+                             f"got shape {array.shape}")
+        values = tuple(float(v) for v in array)
         result = values  # type: ignore[assignment]
     if not all(math.isfinite(v) for v in values):
         raise ValueError(f"Geometry.{name} must be finite, got {value!r}")
@@ -168,7 +175,10 @@ def _model(geometry: Geometry | None):
 
 
 def _branch_array(value, table: dict, name: str):
-    labels = [value] * _LEGS if isinstance(value, str) else list(value)
+    try:
+        labels = [value] * _LEGS if isinstance(value, str) else list(value)
+    except TypeError:  # None, a number
+        labels = []
     if len(labels) != _LEGS or not all(isinstance(v, str) and v in table for v in labels):
         raise ValueError(f"{name} must be one of {sorted(table)} or three of them, got {value!r}")
     return ffi.new("int[3]", [table[v] for v in labels])
