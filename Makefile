@@ -10,7 +10,7 @@ GENERATED_FILES := $(wildcard generated/*)
 INSTALLED := $(VENV)/.installed
 BUILT := $(VENV)/.built
 
-.PHONY: demo test derive check-generated build bench c-check fuzz-check fuzz clean
+.PHONY: demo test derive check-generated build bench c-check fuzz-check fuzz soak clean
 
 demo: $(BUILT)
 	$(VENV)/bin/parloco demo
@@ -74,6 +74,12 @@ fuzz-check:
 
 fuzz:
 	CC=$(CC) sh tests/fuzz/run.sh $(or $(FUZZ_LONG_SECONDS),600) 200000
+
+# 10^5 random IK -> FK round trips over all 127 sensing masks (batched APIs): misses and the
+# worst residual (tests/soak_strider.py; summary in build/reliability/soak.json).
+SOAK_POSES ?= 100000
+soak: $(BUILT)
+	$(VPY) tests/soak_strider.py $(SOAK_POSES)
 
 # Benchmarks print ratios against the baselines a user would otherwise write (scipy for fsolve).
 bench: $(BUILT)
