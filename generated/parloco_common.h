@@ -41,6 +41,16 @@ int parloco_all_finite(const double *values, size_t n);
 int parloco_check_rigid_transform(const double transform[16]);
 
 
+/* Keeps a function with a large stack frame out of its callers (GCC, clang), so that the
+ * frames of callees that run one after the other do not add up in one merged frame: the
+ * worst stack of every entry point stays below 8 KB (`make cross` measures it). Inlining is
+ * only a speed choice; other compilers may ignore it. */
+#if defined(__GNUC__)
+#define PARLOCO_NOINLINE __attribute__((noinline))
+#else
+#define PARLOCO_NOINLINE
+#endif
+
 #include <math.h>
 
 /* atan(t) = t + t^3 P(t^2) on |t| <= tan(pi/8): P interpolated at Chebyshev nodes at derive

@@ -630,3 +630,21 @@ def test_cli_reports_bad_input_without_a_traceback(command, data):
         assert code in (0, 1, 2), (code, err.getvalue())
         if code:
             assert len(err.getvalue().strip().splitlines()) == 1, err.getvalue()
+
+
+# ---------------------------------------------------------------------------------------
+# Derivation changes made for the embedded target
+# ---------------------------------------------------------------------------------------
+
+def test_torus_polynomial_structured_form_equals_the_half_angle_expansion():
+    """derive emits the 3-3-1 torus polynomial as polynomial arithmetic in t (a small stack
+    frame on every compiler); it must be the same polynomial as the half-angle expansion."""
+    import sympy as sp
+
+    from derive.robots.strider_fk import torus_polynomial
+
+    _, structured = torus_polynomial()
+    _, expanded = torus_polynomial(expanded=True)
+    assert len(structured) == len(expanded) == 9
+    for k, (a, b) in enumerate(zip(structured, expanded)):
+        assert sp.expand(a - b) == 0, f"coefficient of t^{k}"

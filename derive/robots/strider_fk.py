@@ -88,19 +88,53 @@ def ring_locus():
     return tuple(frame2[:3, 3]), tuple(frame2[:3, 2]), (leg.L3 - leg.L4) ** 2, (leg.L3 + leg.L4) ** 2
 
 
-def torus_polynomial():
+def torus_polynomial(expanded: bool = False):
     """Degree-8 polynomial in t = tan(phi/2) whose roots put X(phi) = M + a cos + b sin on the
-    torus (Sec. 2.3.4, theta2 & theta4 unsensed): inputs M - O, a, b, n, z0, R^2, L4^2."""
+    torus (Sec. 2.3.4, theta2 & theta4 unsensed): inputs M - O, a, b, n, z0, R^2, L4^2.
+
+    The torus equation w^2 - 4 R^2 (|x|^2 - z^2) = 0, w = |x|^2 - 2 z z0 + z0^2 + R^2 - L4^2,
+    times (1 + t^2)^4. Emitted as polynomial arithmetic in t: (1 + t^2) x = X0 + X1 t + X2 t^2
+    with X0 = M + a, X1 = 2 b, X2 = M - a, so (1 + t^2)^2 |x|^2 = |X|^2 and (1 + t^2) z = n.X;
+    about 200 operations and a small stack frame. The fully expanded half-angle form
+    (``expanded=True``, the same polynomial: tests/test_reliability.py checks it exactly) was
+    592 temporaries, which clang -O2 spilled into an 8.5 KB stack frame.
+    """
     m, a, b, n = _vector("m"), _vector("a"), _vector("b"), _vector("n")
     z0, r_sq, l4_sq = sp.symbols("z0 R_sq L4_sq", real=True)
-    c, s, t = sp.symbols("c s t", real=True)
-    x = [m[k] + a[k] * c + b[k] * s for k in range(3)]
-    z = _dot(n, x)
-    distance_sq = _dot(x, x)
-    w = distance_sq - 2 * z * z0 + z0**2 + r_sq - l4_sq
-    torus = w**2 - 4 * r_sq * (distance_sq - z**2)
-    coefficients = half_angle_polynomial(torus, c, s, t, 4)
-    return (m, a, b, n, z0, r_sq, l4_sq), coefficients
+    inputs = (m, a, b, n, z0, r_sq, l4_sq)
+    if expanded:
+        c, s, t = sp.symbols("c s t", real=True)
+        x = [m[k] + a[k] * c + b[k] * s for k in range(3)]
+        z = _dot(n, x)
+        distance_sq = _dot(x, x)
+        w = distance_sq - 2 * z * z0 + z0**2 + r_sq - l4_sq
+        torus = w**2 - 4 * r_sq * (distance_sq - z**2)
+        return inputs, half_angle_polynomial(torus, c, s, t, 4)
+
+    def times(p, q):
+        out = [sp.S(0)] * (len(p) + len(q) - 1)
+        for i, pi in enumerate(p):
+            for j, qj in enumerate(q):
+                out[i + j] += pi * qj
+        return out
+
+    def plus(*polys):
+        out = [sp.S(0)] * max(len(p) for p in polys)
+        for p in polys:
+            for k, pk in enumerate(p):
+                out[k] += pk
+        return out
+
+    X = [[m[k] + a[k] for k in range(3)], [2 * b[k] for k in range(3)], [m[k] - a[k] for k in range(3)]]
+    squared = [sum((_dot(X[i], X[k - i]) for i in range(3) if 0 <= k - i <= 2), sp.S(0))
+               for k in range(5)]  # |X|^2, degree 4
+    axial = [_dot(n, X[k]) for k in range(3)]  # n.X, degree 2
+    one_plus_t_sq = [sp.S(1), sp.S(0), sp.S(1)]
+    w = plus(squared, [-2 * z0 * e for e in times(axial, one_plus_t_sq)],
+             [(z0**2 + r_sq - l4_sq) * e for e in times(one_plus_t_sq, one_plus_t_sq)])
+    radial = plus(squared, [-e for e in times(axial, axial)])  # (|x|^2 - z^2) (1 + t^2)^2
+    torus = plus(times(w, w), [-4 * r_sq * e for e in times(radial, times(one_plus_t_sq, one_plus_t_sq))])
+    return inputs, torus
 
 
 # ---------------------------------------------------------------------------------------
