@@ -10,7 +10,7 @@ GENERATED_FILES := $(wildcard generated/*)
 INSTALLED := $(VENV)/.installed
 BUILT := $(VENV)/.built
 
-.PHONY: demo test derive check-generated build bench c-check fuzz-check fuzz soak clean
+.PHONY: demo test derive check-generated build bench c-check fuzz-check fuzz soak cross clean
 
 demo: $(BUILT)
 	$(VENV)/bin/parloco demo
@@ -80,6 +80,13 @@ fuzz:
 SOAK_POSES ?= 100000
 soak: $(BUILT)
 	$(VPY) tests/soak_strider.py $(SOAK_POSES)
+
+# generated/ on the embedded targets (tests/cross/run.sh): built unchanged with the strict
+# flags by arm-linux-gnueabihf-gcc and aarch64-linux-gnu-gcc, .text, worst stack per entry
+# point and forbidden calls reported, the test suite's x86-64 vectors matched to 1e-12 under
+# qemu-user. Targets whose tools are missing are skipped with a message.
+cross: $(BUILT)
+	PYTHON=$(VPY) sh tests/cross/run.sh
 
 # Benchmarks print ratios against the baselines a user would otherwise write (scipy for fsolve).
 bench: $(BUILT)
