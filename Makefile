@@ -10,7 +10,7 @@ GENERATED_FILES := $(wildcard generated/*)
 INSTALLED := $(VENV)/.installed
 BUILT := $(VENV)/.built
 
-.PHONY: demo test derive check-generated build bench c-check fuzz-check fuzz soak cross clean
+.PHONY: demo test derive check-generated build bench check-generated-clean c-check fuzz-check fuzz soak cross lint clean
 
 demo: $(BUILT)
 	$(VENV)/bin/parloco demo
@@ -41,6 +41,19 @@ derive: $(INSTALLED)
 check-generated: $(INSTALLED)
 	@tmp=$$(mktemp -d) && $(VPY) -m derive --quiet --out $$tmp/generated \
 	  && diff -r generated $$tmp/generated && echo "generated/ is up to date" ; \
+	  status=$$?; rm -rf $$tmp; exit $$status
+
+# The same from a fresh virtual environment holding only the pinned derive extras of
+# pyproject.toml (nothing of .venv), run twice: both runs must equal the committed files.
+check-generated-clean:
+	@tmp=$$(mktemp -d) && $(PYTHON) -m venv $$tmp/venv \
+	  && pins=$$($(PYTHON) -c "import tomllib; print(' '.join(tomllib.load(open('pyproject.toml', 'rb'))['project']['optional-dependencies']['derive']))") \
+	  && echo "check-generated-clean: fresh venv with $$pins" \
+	  && $$tmp/venv/bin/python -m pip install -q $$pins \
+	  && $$tmp/venv/bin/python -m derive --quiet --out $$tmp/first \
+	  && $$tmp/venv/bin/python -m derive --quiet --out $$tmp/second \
+	  && diff -r $$tmp/first $$tmp/second && diff -r generated $$tmp/first \
+	  && echo "check-generated-clean: two runs in a clean venv reproduce generated/ byte for byte" ; \
 	  status=$$?; rm -rf $$tmp; exit $$status
 
 # generated/ copied alone (as onto a robot computer), built with its own Makefile under
