@@ -101,6 +101,26 @@ soak: $(BUILT)
 cross: $(BUILT)
 	PYTHON=$(VPY) sh tests/cross/run.sh
 
+# Tool hygiene. Python: ruff (rule set in pyproject.toml) on src/ derive/ tests/ bench/, mypy
+# on src/ and derive/. C: generated/ with gcc and clang (when installed) at -O0 -O1 -O2 -O3 -Os
+# under LINT_CFLAGS, and cppcheck (warning, style, performance, portability; not the
+# variableScope style note: the C89-style block-top declarations are deliberate).
+LINT_CFLAGS := -std=c99 -Wall -Wextra -Werror -pedantic -Wshadow -Wdouble-promotion -Wconversion
+lint: $(INSTALLED)
+	@$(VPY) -c "import ruff, mypy" 2>/dev/null || $(VPY) -m pip install -q ruff==0.17.7 mypy==2.4.1
+	$(VPY) -m ruff check src derive tests bench
+	$(VPY) -m mypy src/parloco_gen derive
+	@tmp=$$(mktemp -d) && for cc in gcc clang; do \
+	  if ! command -v $$cc >/dev/null 2>&1; then echo "lint: $$cc not installed, skipped"; continue; fi; \
+	  for opt in -O0 -O1 -O2 -O3 -Os; do for src in generated/*.c; do \
+	    $$cc $(LINT_CFLAGS) $$opt -c $$src -o $$tmp/x.o || { rm -rf $$tmp; exit 1; }; \
+	  done; done; echo "lint: generated/ warning-free with $$cc at -O0 -O1 -O2 -O3 -Os: $(LINT_CFLAGS)"; \
+	done; rm -rf $$tmp
+	@if command -v cppcheck >/dev/null 2>&1; then \
+	  cppcheck --std=c99 --enable=warning,style,performance,portability --suppress=variableScope \
+	    --error-exitcode=1 -q generated/ && echo "lint: cppcheck clean on generated/"; \
+	else echo "lint: cppcheck not installed, skipped"; fi
+
 # Benchmarks print ratios against the baselines a user would otherwise write (scipy for fsolve).
 bench: $(BUILT)
 	$(VPY) -c "import scipy" 2>/dev/null || $(VPY) -m pip install -q --no-build-isolation --no-deps -e '.[bench]' scipy

@@ -53,6 +53,10 @@ int parloco_check_rigid_transform(const double transform[16]);
 
 #include <math.h>
 
+/* A quiet NaN as a double: C99's NAN is a float constant, and assigning it to a double is a
+ * float-to-double promotion that clang -Wdouble-promotion reports. */
+#define PARLOCO_NAN ((double)NAN)
+
 /* atan(t) = t + t^3 P(t^2) on |t| <= tan(pi/8): P interpolated at Chebyshev nodes at derive
  * time (derive/codegen/numeric.py), relative kernel error 5e-18. */
 #define PARLOCO_TAN_PI_8 0.41421356237309503

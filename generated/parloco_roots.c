@@ -818,6 +818,8 @@ static void symmetric_start(const poly_t *P, approx_t *X, int *nr, approx_t *Y, 
                     best = e;
                 }
             }
+            if (best < 0) /* cannot happen: tot > c0 >= 0 counts some cnt[e] > 0 */
+                break;
             cnt[best]--;
             --tot;
         }
@@ -1239,6 +1241,8 @@ static void classify_and_pair(const poly_t *P, approx_t *Z, int n)
                 bestq = q;
             }
         }
+        if (best < 0) /* cannot happen: an odd count of non-real roots is not zero */
+            best = 0;
         isreal[best] = 1;
         paired[best] = 1;
         Z->err[best] = dmax(Z->err[best], fabs(Z->im[best]));
@@ -1361,9 +1365,11 @@ int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], 
         for (k = 0; k <= d; ++k)
             P.a[k] = ldexp(coeffs[k], -e);
     }
-    /* exact zero roots are deflated */
+    for (k = d + 1; k <= NMAX; ++k) /* (defined everywhere: gcc -O1 -Wmaybe-uninitialized) */
+        P.a[k] = 0.0;
+    /* exact zero roots are deflated (P.a[d] != 0 ends the loop) */
     nz = 0;
-    while (nz < d && P.a[nz] == 0.0) /* stops at the nonzero leading coefficient */
+    while (P.a[nz] == 0.0)
         ++nz;
     n = d - nz;
     P.n = n;

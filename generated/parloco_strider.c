@@ -454,7 +454,7 @@ static void strider_fill_nan(double *values, size_t n)
 {
     size_t k;
     for (k = 0; k < n; ++k) {
-        values[k] = NAN;
+        values[k] = PARLOCO_NAN;
     }
 }
 

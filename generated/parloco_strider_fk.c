@@ -2003,7 +2003,7 @@ int parloco_strider_fk_polynomial(const double model[34], const double joints[9]
     if (!parloco_all_finite(coefficients, 17)) { /* base sides so large that a product overflows */
         int k;
         for (k = 0; k < 17; ++k) {
-            coefficients[k] = NAN;
+            coefficients[k] = PARLOCO_NAN;
         }
         return PARLOCO_BAD_INPUT;
     }

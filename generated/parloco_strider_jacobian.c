@@ -289,7 +289,7 @@ static void strider_jacobian_fill_nan(double *values, size_t n)
 {
     size_t k;
     for (k = 0; k < n; ++k) {
-        values[k] = NAN;
+        values[k] = PARLOCO_NAN;
     }
 }
 
@@ -349,7 +349,7 @@ static int strider_jacobians_checked(const double model[34], const double joints
          * Eq. 4.9 is undefined (0/0): near it the knee row is rounding noise, so it is NaN. */
         if (strider_jacobian_foot_at_flexure(leg_model, joints[3 * leg + 2], J_q[3 * leg + 1])) {
             strider_jacobian_fill_nan(J_x + 18 * leg + 12, 6);
-            J_q[3 * leg + 2] = NAN;
+            J_q[3 * leg + 2] = PARLOCO_NAN;
             status = PARLOCO_SINGULAR;
         }
     }
@@ -545,7 +545,7 @@ static int strider_joint_rates_checked(const double model[34], const double join
             const double work = row[0] * body_twist[0] + row[1] * body_twist[1] + row[2] * body_twist[2]
                               + row[3] * body_twist[3] + row[4] * body_twist[4] + row[5] * body_twist[5];
             if (!(fabs(J_q[k]) > PARLOCO_STRIDER_RANK_TOLERANCE * strider_jacobian_leg_scale(model, leg))) {
-                rates[k] = NAN; /* Eqs. 5.1-5.2: the rate is undetermined or unbounded */
+                rates[k] = PARLOCO_NAN; /* Eqs. 5.1-5.2: the rate is undetermined or unbounded */
                 leg_ok = 0;
                 singular[k] = 1;
                 status = PARLOCO_SINGULAR;
@@ -718,7 +718,7 @@ int parloco_strider_body_twist(const double model[34], const double joints[9], c
     }
     strider_jacobian_fill_nan(twist, 6);
     if (residual != NULL) {
-        *residual = NAN;
+        *residual = PARLOCO_NAN;
     }
     if (!strider_jacobian_valid_model(model) || joints == NULL || joint_rates == NULL
         || !parloco_all_finite(joints, PARLOCO_STRIDER_JOINTS) || strider_jacobian_count_active(active) < 6
@@ -729,7 +729,7 @@ int parloco_strider_body_twist(const double model[34], const double joints[9], c
     status = strider_body_twist_checked(model, joints, active, joint_rates, body, residual);
     if (status != PARLOCO_OK) {
         if (residual != NULL) {
-            *residual = NAN;
+            *residual = PARLOCO_NAN;
         }
         return status;
     }

@@ -648,3 +648,17 @@ def test_torus_polynomial_structured_form_equals_the_half_angle_expansion():
     assert len(structured) == len(expanded) == 9
     for k, (a, b) in enumerate(zip(structured, expanded)):
         assert sp.expand(a - b) == 0, f"coefficient of t^{k}"
+
+
+def test_status_members_spelled_for_type_checkers_match_the_compiled_enum():
+    import inspect
+
+    from parloco_gen import _errors
+    from parloco_gen._core import ffi
+
+    compiled = {name.replace("PARLOCO_", ""): value
+                for value, name in ffi.typeof("enum parloco_status").elements.items()}
+    assert {s.name: int(s) for s in Status} == compiled
+    source = inspect.getsource(_errors)
+    for name, value in compiled.items():
+        assert f"        {name} = {value}\n" in source, f"TYPE_CHECKING Status lacks {name}"

@@ -11,7 +11,7 @@ TEMPLATE_DIR = Path(__file__).resolve().parents[2] / "templates"
 
 def _comment_lines(text: str, width: int = 92, prefix: str = " * ") -> str:
     """Wrap prose into C block-comment lines; blank lines separate paragraphs."""
-    out = []
+    out: list[str] = []
     for paragraph in textwrap.dedent(text).strip().split("\n\n"):
         lines = paragraph.splitlines()
         if any(line.startswith("  ") for line in lines):  # preformatted block

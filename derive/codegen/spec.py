@@ -74,7 +74,7 @@ class FunctionSpec:
         names = [a.name for a in self.inputs] + [o.name for o in self.outputs]
         if len(set(names)) != len(names):
             raise ValueError(f"{self.name}: duplicate parameter names {names}")
-        input_symbols = set()
+        input_symbols: set[sp.Symbol] = set()
         for arg in self.inputs:
             input_symbols.update(arg.symbols)
         for out in self.outputs:

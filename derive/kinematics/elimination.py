@@ -72,7 +72,7 @@ class PolyProgram:
         lines = []
         for op in self.ops:
             for k in range(self.degrees[op.out] + 1):
-                terms = []
+                terms: list[tuple] = []
                 for coefficient, a, b in op.terms:
                     if b is None:
                         if k <= self.degrees[a]:
@@ -86,7 +86,7 @@ class PolyProgram:
     def flops(self) -> int:
         total = 0
         for op in self.ops:
-            for coefficient, a, b in op.terms:
+            for _coefficient, a, b in op.terms:
                 if b is None:
                     total += self.degrees[a] + 1
                 else:

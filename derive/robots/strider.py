@@ -16,7 +16,7 @@ from __future__ import annotations
 import sympy as sp
 
 from derive.codegen.spec import Arg, CModule, FunctionSpec, Macro, Output
-from derive.kinematics.dh import chain, dh_transform
+from derive.kinematics.dh import dh_transform
 from derive.kinematics.frames import (
     rigid_inverse,
     rot_x,

@@ -40,7 +40,6 @@ from derive.robots.strider import (
     L4,
     in_model_terms,
     leg_frames_in_body,
-    theta2,
     theta3,
     theta4,
 )

@@ -2,17 +2,28 @@
 from __future__ import annotations
 
 import enum
+from typing import TYPE_CHECKING
 
 from ._core import ffi
 
-Status = enum.IntEnum(
-    "Status",
-    {
-        name.replace("PARLOCO_", ""): value
-        for value, name in sorted(ffi.typeof("enum parloco_status").elements.items())
-    },
-    module=__name__,
-)
+if TYPE_CHECKING:  # the members, spelled out for type checkers only (tests/test_reliability.py
+    # checks they match the compiled enum); at run time the C enum is the one source.
+    class Status(enum.IntEnum):
+        OK = 0
+        UNREACHABLE = 1
+        SINGULAR = 2
+        BAD_INPUT = 3
+        NO_CONVERGENCE = 4
+        NO_SOLUTION = 5
+else:
+    Status = enum.IntEnum(
+        "Status",
+        {
+            name.replace("PARLOCO_", ""): value
+            for value, name in sorted(ffi.typeof("enum parloco_status").elements.items())
+        },
+        module=__name__,
+    )
 Status.__doc__ = """Status codes of the C runtime (enum parloco_status in parloco_common.h).
 
 Batched functions return an int array of these per item: 0 (OK) is success."""

@@ -357,7 +357,8 @@ def conditioning(joints, active, geometry: Geometry | None = None,
             raise ValueError("conditioning: invalid input")
         if status != Status.OK and not np.all(np.isfinite(report)):
             jacobians(joints_array, geometry)  # raises the precise SingularJacobianError
-        return Conditioning(*(float(x) for x in report), Status(status))
+        return Conditioning(float(report[0]), float(report[1]), float(report[2]), float(report[3]),
+                            Status(status))
     batch = Batch([(joints_array, 2)])
     report = np.empty(batch.shape + (4,))
     status_array = np.empty(batch.shape, dtype=np.intc)
@@ -522,7 +523,10 @@ def singularity(joints, active, geometry: Geometry | None = None,
     axes = [_screw_axis(t, scale, geometric) for t in free]
     pairs = tuple(_pairs_from_mask(mask))
 
-    variety, circuit, circuits, evidence = None, (), [], []
+    variety: Optional[str] = None
+    circuit: tuple[tuple[int, int], ...] = ()
+    circuits: list = []
+    evidence: list[str] = []
     if rank_value < 6:
         lines = [lg.Line.from_row(J_x[3 * (leg - 1) + joint - 2], feet[leg - 1])
                  for leg, joint in pairs]

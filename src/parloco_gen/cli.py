@@ -98,7 +98,7 @@ def _demo_singularity() -> bool:
     print(f"  rank of the six reciprocal screws: {report.rank}, variety {report.variety} "
           "(thesis: Case 5b, the three wrench planes share a line)")
     axis = report.screw_axes[0] if report.screw_axes else None
-    if axis is not None:
+    if axis is not None and axis.point is not None:  # (None: a pure translation)
         print(f"  free twist: rotation about {np.round(axis.direction, 6).tolist()} through "
               f"{np.round(axis.point, 6).tolist()} (pitch {abs(axis.pitch):.1e}): the body z axis")
     print(f"  fix: actuate {report.fix} (thesis: any rotator joint)")

@@ -98,7 +98,7 @@ def _per_leg(name: str, value: PerLeg) -> Union[float, tuple[float, float, float
         if array.shape != (3,):
             raise ValueError(f"Geometry.{name} must be a number or three per-leg values, "
                              f"got shape {array.shape}")
-        values = tuple(float(v) for v in array)
+        values = tuple(float(v) for v in array)  # type: ignore[assignment]
         result = values  # type: ignore[assignment]
     if not all(math.isfinite(v) for v in values):
         raise ValueError(f"Geometry.{name} must be finite, got {value!r}")
@@ -347,4 +347,19 @@ from ._strider_fk import (  # noqa: E402  (forward displacement builds on the ab
     fk_polynomial,
     forward_displacement,
 )
-from ._strider_jacobian import *  # noqa: E402,F401,F403  (Ch. 4-5: jacobians, singularity, ...)
+from ._strider_jacobian import (  # noqa: E402  (Ch. 4-5: jacobians, singularity, ...)
+    JOINT_NAMES,
+    RANK_TOLERANCE,
+    Conditioning,
+    ScrewAxis,
+    SingularJacobianError,
+    SingularityReport,
+    active_mask,
+    body_twist,
+    conditioning,
+    jacobians,
+    joint_rates,
+    joint_screws,
+    mobility,
+    singularity,
+)

@@ -107,7 +107,7 @@ def main(argv):
         problems.append(f".text is {text} bytes (> {TEXT_GOAL})")
     print(f"  .text {text} B ({text / 1024:.1f} KB), .rodata {rodata} B; external calls: "
           f"{', '.join(c for c in calls if not c.startswith('parloco_'))}")
-    print(f"  worst stack per entry point [bytes] (own frames; libm frames not included):")
+    print("  worst stack per entry point [bytes] (own frames; libm frames not included):")
     for name in sorted(rows, key=lambda n: -rows[n]["stack"]):
         print(f"    {rows[name]['stack']:6d}  {name}")
     print(f"  deepest chain: {' -> '.join(rows[worst_name]['path'])}")
