@@ -24,9 +24,9 @@ def _ensure_fixed_hash_seed() -> None:
 
 def robot_modules():
     """Every robot module, in a fixed order."""
-    from derive.robots import strider
+    from derive.robots import impass, strider
 
-    return [strider.module()]
+    return [strider.module(), impass.module()]
 
 
 def lower_module(module, log):

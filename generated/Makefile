@@ -4,8 +4,8 @@ CC ?= cc
 AR ?= ar
 CFLAGS ?= -std=c99 -O2 -Wall -Wextra -Werror -pedantic
 
-SOURCES = parloco_common.c parloco_strider.c
-HEADERS = parloco_common.h parloco_strider.h
+SOURCES = parloco_common.c parloco_impass.c parloco_strider.c
+HEADERS = parloco_common.h parloco_impass.h parloco_strider.h
 OBJECTS = $(SOURCES:.c=.o)
 
 libparloco.a: $(OBJECTS)

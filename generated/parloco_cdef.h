@@ -212,3 +212,181 @@ int parloco_strider_feet_from_joints_batch(size_t count, const double model[34],
  */
 int parloco_strider_body_pose_batch(size_t count, const double *angles, const double *position,
                                     double *o_T_b, int *status);
+
+/* ==== parloco_impass ==== */
+/* doubles of the geometry: l_a, C_a, C_b, C_c, R, L (Table 9.1) */
+#define PARLOCO_IMPASS_GEOMETRY_SIZE 6
+/* most branches of the reduced inverse kinematics (skew contact) */
+#define PARLOCO_IMPASS_MAX_SOLUTIONS 8
+/* doubles of the parallel-contact chain model */
+#define PARLOCO_IMPASS_PARALLEL_MODEL_SIZE 10
+/* doubles of the skew-contact chain model */
+#define PARLOCO_IMPASS_SKEW_MODEL_SIZE 12
+
+/* ---- Derived closed forms (SymPy, derive/robots/impass.py) ---- */
+
+/* ---- Runtime entry points (templates/impass_api.h.jinja) ---- */
+/* Contact cases of Ch. 9 (Figs. 9.1, 9.2). The topology's constant passed as `topology` is
+ * the spoke difference dd = d1 - d2 (Eq. 9.4; 0 for "parallel & equal") for parallel contact
+ * and the contact distance e = |P1 P2| > l_a (Eq. 9.4*) for skew contact. */
+enum parloco_impass_contact {
+    PARLOCO_IMPASS_PARALLEL = 0, /* "1-1: parallel": two parallel spokes and the tail touch */
+    PARLOCO_IMPASS_SKEW = 1      /* "1-1: skew": two spokes 60 deg apart and the tail touch */
+};
+
+/* The two specified components of H_O^B (Eq. 9.10), in this order in targets[2]:
+ * components of the position B (Eq. 9.15) or of the direction y_b (Eqs. 9.23, 9.28). */
+enum parloco_impass_targets {
+    PARLOCO_IMPASS_H14_H24 = 0,
+    PARLOCO_IMPASS_H14_H34 = 1,
+    PARLOCO_IMPASS_H24_H34 = 2,
+    PARLOCO_IMPASS_H12_H22 = 3,
+    PARLOCO_IMPASS_H12_H32 = 4,
+    PARLOCO_IMPASS_H22_H32 = 5
+};
+
+/* Feasibility labels of a solution (bit flags; PARLOCO_IMPASS_FEASIBLE when all hold). */
+enum parloco_impass_flags {
+    /* The ground frame of Eq. 9.6 (z0 along x0 x (P2 - P3)) has the sphere centre above the
+     * ground: C_c,G = +R and the tail contact behind the pivot line (C_b,G < 0). This is the
+     * forward kinematics' physical tangent branch; its other branch fails it. */
+    PARLOCO_IMPASS_PHYSICAL_BRANCH = 1,
+    /* The tail touches the lower part of the sphere: P3 below the centre in the body frame
+     * (P3_z < C_c), the only part the prototype has (Sec. 9.1). */
+    PARLOCO_IMPASS_LOWER_HEMISPHERE = 2,
+    /* 0 <= d1, d2 <= L, the spoke length (Table 9.1). */
+    PARLOCO_IMPASS_SPOKES_IN_RANGE = 4,
+    /* Theta1 and gamma in [-pi/2, pi/2] (the thesis's rule after Eqs. 9.27, 9.28, 9.30). */
+    PARLOCO_IMPASS_ANGLES_IN_RANGE = 8,
+    PARLOCO_IMPASS_FEASIBLE = 15
+};
+
+/**
+ * PARLOCO_OK when the geometry (l_a, C_a, C_b, C_c, R, L) is finite with l_a > 0, R > 0,
+ * L > 0; else PARLOCO_BAD_INPUT.
+ */
+int parloco_impass_check_geometry(const double geometry[6]);
+
+/**
+ * Forward kinematics (Eqs. 9.1-9.8): body pose and tail contact from the actual joints, for
+ * both tangent planes through the line P1P2 (Eq. 9.5*, in closed form).
+ *
+ * @param[in]  geometry       l_a, C_a, C_b, C_c, R, L
+ * @param[in]  contact        PARLOCO_IMPASS_PARALLEL or PARLOCO_IMPASS_SKEW
+ * @param[in]  joints         (theta [rad], d1, d2)
+ * @param[out] o_T_b          32 doubles: the physical branch's pose H_O^B (4x4 row-major),
+ *                            then the other branch's (sphere centre below its ground frame)
+ * @param[out] tail_contact   6 doubles: P3 in the body frame, physical then other branch
+ * @param[out] virtual_joints 6 doubles: (Theta1, D2, gamma) or (Theta1, Theta2, gamma) of
+ *                            each branch, angles in (-pi, pi]
+ * @param[out] tips           6 doubles: P1, P2 in the body frame; may be NULL
+ * @return PARLOCO_OK; PARLOCO_UNREACHABLE when the line P1P2 meets the sphere (no tangent
+ *         plane); PARLOCO_SINGULAR when it is tangent to it (the ground normal is undefined)
+ *         or, skew contact, d1 = d2 = 0 (Theta2 undefined: NaN virtual joints);
+ *         PARLOCO_BAD_INPUT for NaN/inf, an invalid geometry or contact, NULL pointers.
+ *         Outputs are NaN when the status is not PARLOCO_OK (except as noted).
+ */
+int parloco_impass_forward_kinematics(const double geometry[6], int contact, const double joints[3],
+                                      double o_T_b[32], double tail_contact[6],
+                                      double virtual_joints[6], double tips[6]);
+
+/**
+ * Batched forward kinematics: item k reads joints + k * joints_stride (0 broadcasts) and
+ * writes o_T_b + 32 k, tail_contact + 6 k, virtual_joints + 6 k and status[k].
+ * @return PARLOCO_BAD_INPUT for NULL pointers, an invalid geometry or contact; else PARLOCO_OK.
+ */
+int parloco_impass_forward_kinematics_batch(size_t count, const double geometry[6], int contact,
+                                            const double *joints, size_t joints_stride,
+                                            double *o_T_b, double *tail_contact,
+                                            double *virtual_joints, int *status);
+
+/**
+ * Body pose of the virtual serial model: Eq. 9.13* (parallel, topology = dd != 0),
+ * Eq. 9.13** (parallel, dd == 0) or Eq. 9.14 (skew, topology = e > l_a).
+ *
+ * @param[in]  virtual_joints (Theta1, D2, gamma) or (Theta1, Theta2, gamma)
+ * @param[out] o_T_b          H_O^B, 4x4 row-major (NaN on error)
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT.
+ */
+int parloco_impass_virtual_serial_pose(const double geometry[6], int contact, double topology,
+                                       const double virtual_joints[3], double o_T_b[16]);
+
+/** Batched parloco_impass_virtual_serial_pose: item k reads virtual_joints + k * stride and
+ *  writes o_T_b + 16 k and status[k]. */
+int parloco_impass_virtual_serial_pose_batch(size_t count, const double geometry[6], int contact,
+                                             double topology, const double *virtual_joints,
+                                             size_t stride, double *o_T_b, int *status);
+
+/**
+ * Actual joints (theta, d1, d2) from the virtual joints: theta = gamma, d1,2 = D2 +- dd/2
+ * (parallel); theta = gamma + Theta2/2 + pi/6, d1 = 2 r sin(pi/3 - Theta2/2),
+ * d2 = 2 r cos(pi/6 - Theta2/2), r = sqrt(e^2 - l_a^2)/sqrt(3) (skew; d1 + d2 >= 0 for
+ * Theta2 in [-pi, pi]). theta is wrapped into (-pi, pi].
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT.
+ */
+int parloco_impass_actual_joints(const double geometry[6], int contact, double topology,
+                                 const double virtual_joints[3], double joints[3]);
+
+/**
+ * Eq. 9.26: actual joints read off a pose of the virtual model (P2 at the ground origin,
+ * P1 at (l_d or e, 0, 0)), the spoke vectors running hub -> tip: d1 = |H1 P1| >= 0, theta
+ * from the direction of H1 P1 in the body frame, d2 signed along its spoke's direction.
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, a non-rigid pose, invalid arguments).
+ */
+int parloco_impass_joints_from_pose(const double geometry[6], int contact, double topology,
+                                    const double o_T_b[16], double joints[3]);
+
+/**
+ * Labels an externally computed solution (e.g. the forward-model IK of Sec. 9.2): its
+ * virtual joints (as parloco_impass_forward_kinematics computes them), the tail contact in
+ * the body frame (the foot of the sphere centre on the ground) and the feasibility flags.
+ * @return PARLOCO_OK, PARLOCO_SINGULAR (skew, d1 = d2 = 0) or PARLOCO_BAD_INPUT.
+ */
+int parloco_impass_label(const double geometry[6], int contact, const double joints[3],
+                         const double o_T_b[16], double virtual_joints[3], double tail_contact[3],
+                         int *flags);
+
+/**
+ * Reduced inverse kinematics (Eqs. 9.15-9.25, 9.28) in closed form: every branch for two
+ * specified components of H_O^B, each labelled with parloco_impass_flags.
+ *
+ * Each target pair is two closed-form steps on H = R_x(Theta1) H' (the column variable x of
+ * the targets' column, then Theta1; or |column| for x, then the rotation Theta1), then the
+ * tangency C_c,G = +R (Eqs. 9.22, 9.24) for the last virtual joint. Up to 4 solutions for
+ * parallel contact, 8 for skew contact, in a fixed enumeration order.
+ *
+ * @param[in]  geometry       l_a, C_a, C_b, C_c, R, L
+ * @param[in]  contact        PARLOCO_IMPASS_PARALLEL or PARLOCO_IMPASS_SKEW
+ * @param[in]  topology       dd = d1 - d2 (parallel) or e = |P1 P2| > l_a (skew)
+ * @param[in]  pair           one of parloco_impass_targets
+ * @param[in]  targets        the two specified entries of H_O^B, in the pair's order
+ * @param[out] virtual_joints 24 doubles: row i = solution i's virtual joints
+ * @param[out] joints         24 doubles: row i = (theta in (-pi, pi], d1, d2)
+ * @param[out] o_T_b          128 doubles: block i = solution i's pose, 4x4 row-major
+ * @param[out] tail_contact   24 doubles: row i = P3 in the body frame
+ * @param[out] flags          8 ints: parloco_impass_flags of solution i
+ * @param[out] count          number of solutions written (rows beyond it are untouched)
+ * @return PARLOCO_OK (count >= 1); PARLOCO_UNREACHABLE (count 0: no configuration has these
+ *         targets); PARLOCO_SINGULAR when a step holds for every value of its variable (the
+ *         targets do not determine the configuration, e.g. equal spokes with h14: Eq. 9.13**
+ *         makes h14 = l_a/2 and h12 = 0 constant) — the branches that are determined are
+ *         still written; PARLOCO_BAD_INPUT for NaN/inf, invalid arguments, NULL pointers.
+ */
+int parloco_impass_inverse_kinematics(const double geometry[6], int contact, double topology,
+                                      int pair, const double targets[2],
+                                      double virtual_joints[24], double joints[24],
+                                      double o_T_b[128], double tail_contact[24],
+                                      int flags[8], int *count);
+
+/**
+ * Batched reduced inverse kinematics: item k reads targets + k * targets_stride and writes
+ * the blocks of parloco_impass_inverse_kinematics at virtual_joints + 24 k,
+ * joints + 24 k, o_T_b + 128 k, tail_contact + 24 k, flags + 8 k,
+ * counts[k] and status[k].
+ * @return PARLOCO_BAD_INPUT for NULL pointers or invalid common arguments; else PARLOCO_OK.
+ */
+int parloco_impass_inverse_kinematics_batch(size_t count, const double geometry[6], int contact,
+                                            double topology, int pair, const double *targets,
+                                            size_t targets_stride, double *virtual_joints,
+                                            double *joints, double *o_T_b, double *tail_contact,
+                                            int *flags, int *counts, int *status);

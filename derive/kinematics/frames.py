@@ -71,3 +71,20 @@ def spec_rigidity_residuals():
                         "(0, 0, 0, 1) (4)", residuals),),
         static=True,
     )
+
+
+# Trigonometry-free elementary rotations: the cosine and sine of the angle are free symbols
+# (or expressions), so that a chain can be evaluated from (cos, sin) pairs that an inverse
+# kinematics step produced algebraically, without calling sin/cos at run time.
+# rot_x(angle) == rot_x_cs(cos(angle), sin(angle)), and likewise for y and z.
+
+def rot_x_cs(c: sp.Expr, s: sp.Expr) -> sp.Matrix:
+    return sp.Matrix([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1]])
+
+
+def rot_y_cs(c: sp.Expr, s: sp.Expr) -> sp.Matrix:
+    return sp.Matrix([[c, 0, s, 0], [0, 1, 0, 0], [-s, 0, c, 0], [0, 0, 0, 1]])
+
+
+def rot_z_cs(c: sp.Expr, s: sp.Expr) -> sp.Matrix:
+    return sp.Matrix([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])

@@ -1,6 +1,7 @@
 """parloco_gen: symbolically derived, compiled kinematics of parallel locomotion mechanisms.
 
 ``parloco_gen.strider``: the STriDER tripod in triple stance (a 3-SRRR in-parallel manipulator).
+``parloco_gen.impass``: the IMPASS spoke-wheel robot in "1-1" contact (two spokes and the tail).
 The numbers come from C in generated/ (derived by SymPy, emitted through jinja2, compiled by
 cffi); this package only validates inputs, calls it and wraps the results. Units: metres and
 radians.
@@ -16,7 +17,7 @@ except ImportError as exc:  # pragma: no cover - depends on the installation
     ) from exc
 
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
-from . import strider
+from . import impass, strider
 
-__all__ = ["Status", "UnreachableError", "SingularConfigurationWarning", "strider"]
+__all__ = ["Status", "UnreachableError", "SingularConfigurationWarning", "impass", "strider"]
 __version__ = "0.1.0"

@@ -1,0 +1,535 @@
+"""IMPASS in "1-1" contact (thesis Ch. 9): forward kinematics with the spherical tail, the
+virtual serial models, and inverse kinematics.
+
+Units: any consistent length unit (the thesis uses inches) and radians. Frames (Sec. 9.1):
+
+- the body frame {b} has its origin at the middle of the axle, x_b toward the wheel whose
+  spoke touches at P1 (p1 = [+l_a/2, 0, -d1]), y_b forward in the body's plane;
+- the ground frame {o} has its origin at the contact P2, x_o toward P1 and z_o up
+  (z_o along x_o x (P2 - P3), Eq. 9.6); ``pose`` is o_T_b = H_O^B (Eq. 9.8), 4x4;
+- actual joints: theta, the wheels' phase (Eq. 9.3 as printed), and d1, d2, the contacting
+  spokes' lengths from the wheel centres; contact "parallel" (both spokes at theta) or "skew"
+  (the second spoke at theta - pi/3, Eq. 9.2* as corrected in THESIS_NOTES.md);
+- virtual joints (Sec. 9.4.1): (Theta1, D2, gamma) for parallel contact (Eq. 9.13*, 9.13**)
+  and (Theta1, Theta2, gamma) for skew contact (Eq. 9.14 as reconstructed in THESIS_NOTES.md).
+
+Every configuration of a "1-1" contact case belongs to a topology with a constant: the spoke
+difference dd = d1 - d2 for parallel contact (Eq. 9.4; 0 for "parallel & equal") and the
+contact distance e = |P1 P2| for skew contact (Eq. 9.4*). Inverse kinematics takes it as
+``spoke_difference`` or ``contact_distance`` (the forward kinematics result reports both).
+
+Feasibility (:data:`FLAGS`): every inverse kinematics branch is returned with four labels;
+``feasible`` is their conjunction. The thesis gives the angle rule (Theta1 and gamma in
+[-pi/2, pi/2], after Eqs. 9.27, 9.28 and 9.30) and says the tail's upper sphere is "imaginary"
+and that spoke lengths are bounded; the others are this package's reading of those remarks:
+
+- ``physical_branch``: in the ground frame of Eq. 9.6 the sphere centre is above the ground
+  (C_c,G = +R) and the tail touches behind the pivot line P1P2 (C_b,G < 0) — the forward
+  kinematics' physical tangent branch (its other branch fails it);
+- ``lower_hemisphere``: the tail touches below the sphere's centre in the body frame
+  (P3_z < C_c): only the lower part of the sphere exists on the prototype;
+- ``spokes_in_range``: 0 <= d1, d2 <= spoke_length;
+- ``angles_in_range``: Theta1 and gamma in [-pi/2, pi/2].
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+from typing import Mapping, Optional, Sequence
+
+import numpy as np
+
+from ._arrays import as_array, double_ptr, int_ptr, require_finite
+from ._core import ffi, lib
+from ._errors import SingularConfigurationWarning, Status, UnreachableError
+
+__all__ = [
+    "Geometry",
+    "ForwardResult",
+    "ForwardBatch",
+    "Solution",
+    "SolutionBatch",
+    "forward_kinematics",
+    "inverse_kinematics",
+    "virtual_serial_pose",
+    "actual_joints",
+    "joints_from_pose",
+    "CONTACTS",
+    "TARGETS",
+    "FLAGS",
+]
+
+#: Contact cases (Figs. 9.1, 9.2).
+CONTACTS = {"parallel": lib.PARLOCO_IMPASS_PARALLEL, "skew": lib.PARLOCO_IMPASS_SKEW}
+#: The specifiable entries of H_O^B (Eq. 9.10): y_b = (h12, h22, h32), B = (h14, h24, h34).
+TARGETS = ("h12", "h22", "h32", "h14", "h24", "h34")
+#: Target pairs solved in closed form by the virtual serial models, in their C order.
+_PAIRS = {
+    ("h14", "h24"): lib.PARLOCO_IMPASS_H14_H24,
+    ("h14", "h34"): lib.PARLOCO_IMPASS_H14_H34,
+    ("h24", "h34"): lib.PARLOCO_IMPASS_H24_H34,
+    ("h12", "h22"): lib.PARLOCO_IMPASS_H12_H22,
+    ("h12", "h32"): lib.PARLOCO_IMPASS_H12_H32,
+    ("h22", "h32"): lib.PARLOCO_IMPASS_H22_H32,
+}
+#: Feasibility labels and their bits (enum parloco_impass_flags); see the module docstring.
+FLAGS = {
+    "physical_branch": lib.PARLOCO_IMPASS_PHYSICAL_BRANCH,
+    "lower_hemisphere": lib.PARLOCO_IMPASS_LOWER_HEMISPHERE,
+    "spokes_in_range": lib.PARLOCO_IMPASS_SPOKES_IN_RANGE,
+    "angles_in_range": lib.PARLOCO_IMPASS_ANGLES_IN_RANGE,
+}
+_FEASIBLE = lib.PARLOCO_IMPASS_FEASIBLE
+_N = lib.PARLOCO_IMPASS_MAX_SOLUTIONS
+_METHODS = ("virtual_serial", "forward_model")
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """IMPASS's dimensions (Table 9.1; inches there, any consistent unit works).
+
+    axle_length: l_a, between the two wheels' spoke planes; tail_center: the centre of the
+    tail's spherical surface in the body frame; tail_radius: its radius R; spoke_length: the
+    longest a spoke extends (the spoke range of the feasibility labels).
+    """
+
+    axle_length: float = 16.0
+    tail_center: Sequence[float] = (0.0, -35.0, 14.0)
+    tail_radius: float = 21.0
+    spoke_length: float = 23.5
+
+    def __post_init__(self) -> None:
+        center = np.asarray(self.tail_center, dtype=float)
+        if center.shape != (3,):
+            raise ValueError(f"Geometry.tail_center must be three numbers, got {self.tail_center!r}")
+        object.__setattr__(self, "tail_center", tuple(float(v) for v in center))
+        for name in ("axle_length", "tail_radius", "spoke_length"):
+            value = float(getattr(self, name))
+            if not math.isfinite(value) or value <= 0.0:
+                raise ValueError(f"Geometry.{name} must be finite and > 0, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, value)
+        if not all(math.isfinite(v) for v in self.tail_center):
+            raise ValueError(f"Geometry.tail_center must be finite, got {self.tail_center!r}")
+        array = np.array([self.axle_length, *self.tail_center, self.tail_radius, self.spoke_length])
+        object.__setattr__(self, "_array", array)
+        object.__setattr__(self, "_ptr", double_ptr(array))
+
+    def array(self) -> np.ndarray:
+        """(l_a, C_a, C_b, C_c, R, L), the C geometry (PARLOCO_IMPASS_GEOMETRY_SIZE doubles)."""
+        return self._array.copy()  # type: ignore[attr-defined]
+
+
+_DEFAULT_GEOMETRY = Geometry()
+
+
+def _geometry(geometry: Optional[Geometry]) -> Geometry:
+    if geometry is None:
+        return _DEFAULT_GEOMETRY
+    if not isinstance(geometry, Geometry):
+        raise ValueError(f"geometry must be a parloco_gen.impass.Geometry, got {type(geometry).__name__}")
+    return geometry
+
+
+def _contact(contact) -> int:
+    try:
+        return CONTACTS[contact]
+    except (KeyError, TypeError):
+        raise ValueError(f"contact must be one of {sorted(CONTACTS)}, got {contact!r}") from None
+
+
+def _topology(contact: str, geometry: Geometry, spoke_difference, contact_distance) -> float:
+    """The topology constant passed to C: dd (parallel) or e (skew), validated."""
+    if contact == "parallel":
+        if contact_distance is not None:
+            raise ValueError("contact_distance applies to contact='skew'; parallel contact takes "
+                             "spoke_difference = d1 - d2 (Eq. 9.4)")
+        if spoke_difference is None:
+            raise ValueError("contact='parallel' needs spoke_difference = d1 - d2, the constant of "
+                             "the current topology (Eq. 9.4; 0 for equal spokes)")
+        value, name = spoke_difference, "spoke_difference"
+    else:
+        if spoke_difference is not None:
+            raise ValueError("spoke_difference applies to contact='parallel'; skew contact takes "
+                             "contact_distance = |P1 P2| (Eq. 9.4*)")
+        if contact_distance is None:
+            raise ValueError("contact='skew' needs contact_distance = |P1 P2|, the constant of the "
+                             "current topology (Eq. 9.4*)")
+        value, name = contact_distance, "contact_distance"
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(number):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    if contact == "skew" and not number > geometry.axle_length:
+        raise ValueError(f"contact_distance must exceed the axle length {geometry.axle_length} "
+                         f"(e^2 = l_a^2 + d1^2 - d1 d2 + d2^2, Eq. 9.4*), got {value!r}")
+    return number
+
+
+# ---------------------------------------------------------------------------------------
+# Forward kinematics
+# ---------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class ForwardResult:
+    """One forward kinematics solution (Eqs. 9.1-9.8).
+
+    pose: o_T_b (4, 4); tail_contact: P3 (3,) in the body frame; virtual_joints (3,);
+    spoke_tips: (2, 3), P1 and P2 in the body frame; alternate: the same for the other
+    tangent plane through P1P2 (the upper part of the sphere, sphere centre below its ground
+    frame; None on the alternate itself); spoke_difference = d1 - d2 and contact_distance
+    = |P1 P2| are the topology constants inverse_kinematics takes.
+    """
+
+    joints: np.ndarray
+    contact: str
+    pose: np.ndarray
+    tail_contact: np.ndarray
+    virtual_joints: np.ndarray
+    spoke_tips: np.ndarray
+    alternate: Optional["ForwardResult"] = None
+
+    @property
+    def spoke_difference(self) -> float:
+        return float(self.joints[1] - self.joints[2])
+
+    @property
+    def contact_distance(self) -> float:
+        return float(np.linalg.norm(self.spoke_tips[0] - self.spoke_tips[1]))
+
+
+@dataclass(frozen=True)
+class ForwardBatch:
+    """Batched forward kinematics: arrays with the input's batch shape in front; items whose
+    status is not OK are NaN (status: parloco_gen.Status per item)."""
+
+    pose: np.ndarray
+    tail_contact: np.ndarray
+    virtual_joints: np.ndarray
+    alternate_pose: np.ndarray
+    alternate_tail_contact: np.ndarray
+    alternate_virtual_joints: np.ndarray
+    status: np.ndarray
+
+
+def forward_kinematics(theta, d1, d2, contact: str = "parallel",
+                       geometry: Optional[Geometry] = None):
+    """Body pose and tail contact from the actual joints (Eqs. 9.1-9.8).
+
+    The tail contact P3 is in closed form: the two planes through the line P1P2 tangent to the
+    tail sphere (Eq. 9.5*). The result is the physical one (sphere centre above the ground of
+    Eq. 9.6); ``.alternate`` is the other. Raises :class:`parloco_gen.UnreachableError` when
+    the line P1P2 meets the sphere (no tangent plane exists) and ValueError for NaN/inf or an
+    unknown contact.
+
+    Batched: array-valued theta, d1, d2 (broadcast together) give a :class:`ForwardBatch`,
+    computed in one C loop.
+    """
+    geo = _geometry(geometry)
+    code = _contact(contact)
+    arrays = [np.asarray(v, dtype=np.float64) for v in (theta, d1, d2)]
+    if all(a.ndim == 0 for a in arrays):
+        joints = np.array([float(a) for a in arrays])
+        pose, tail, virtual, tips = np.empty(32), np.empty(6), np.empty(6), np.empty(6)
+        status = lib.parloco_impass_forward_kinematics(
+            geo._ptr, code, double_ptr(joints), double_ptr(pose), double_ptr(tail),  # type: ignore[attr-defined]
+            double_ptr(virtual), double_ptr(tips))
+        if status != Status.OK:
+            _forward_error(status, joints, pose)
+        poses, tails, virtuals = pose.reshape(2, 4, 4), tail.reshape(2, 3), virtual.reshape(2, 3)
+        spoke_tips = tips.reshape(2, 3)
+        alternate = ForwardResult(joints, contact, poses[1], tails[1], virtuals[1], spoke_tips)
+        return ForwardResult(joints, contact, poses[0], tails[0], virtuals[0], spoke_tips, alternate)
+    for array, name in zip(arrays, ("theta", "d1", "d2")):
+        require_finite(array, name)
+    shape = np.broadcast_shapes(*(a.shape for a in arrays))
+    joints = np.ascontiguousarray(np.stack([np.broadcast_to(a, shape) for a in arrays], axis=-1))
+    count = int(np.prod(shape, dtype=np.int64))
+    pose = np.empty(shape + (2, 4, 4))
+    tail = np.empty(shape + (2, 3))
+    virtual = np.empty(shape + (2, 3))
+    status_array = np.empty(shape, dtype=np.intc)
+    lib.parloco_impass_forward_kinematics_batch(
+        count, geo._ptr, code, double_ptr(joints), 3, double_ptr(pose),  # type: ignore[attr-defined]
+        double_ptr(tail), double_ptr(virtual), int_ptr(status_array))
+    return ForwardBatch(pose[..., 0, :, :], tail[..., 0, :], virtual[..., 0, :],
+                        pose[..., 1, :, :], tail[..., 1, :], virtual[..., 1, :], status_array)
+
+
+def _forward_error(status: int, joints: np.ndarray, pose: np.ndarray) -> None:
+    if status == Status.BAD_INPUT:
+        for value, name in zip(joints, ("theta", "d1", "d2")):
+            if not math.isfinite(value):
+                raise ValueError(f"{name} must be finite, got {value}")
+        raise ValueError("forward_kinematics: invalid input (PARLOCO_BAD_INPUT)")  # pragma: no cover
+    if status == Status.UNREACHABLE or np.isnan(pose[0]):
+        raise UnreachableError(
+            f"joints (theta, d1, d2) = {joints.tolist()}: the line through the spoke contacts "
+            "P1, P2 meets the tail sphere, so no ground plane touches all three (Eq. 9.5*)")
+    if status == Status.SINGULAR:  # skew contact with d1 = d2 = 0: Theta2 is undefined
+        warnings.warn("d1 = d2 = 0: the skew model's Theta2 is undefined (NaN virtual joints)",
+                      SingularConfigurationWarning, stacklevel=3)
+
+
+# ---------------------------------------------------------------------------------------
+# Virtual serial models and joint maps
+# ---------------------------------------------------------------------------------------
+
+def virtual_serial_pose(virtual_joints, contact: str = "parallel",
+                        geometry: Optional[Geometry] = None, spoke_difference=None,
+                        contact_distance=None) -> np.ndarray:
+    """o_T_b (4, 4) of the virtual serial model: Eq. 9.13* (parallel, spoke_difference != 0),
+    Eq. 9.13** (parallel, spoke_difference == 0) or Eq. 9.14 (skew, contact_distance).
+
+    ``virtual_joints``: (Theta1, D2, gamma) or (Theta1, Theta2, gamma); (N, 3) gives (N, 4, 4)
+    computed in one C loop.
+    """
+    geo = _geometry(geometry)
+    code = _contact(contact)
+    topology = _topology(contact, geo, spoke_difference, contact_distance)
+    virtual = as_array(virtual_joints, "virtual_joints", (3,))
+    require_finite(virtual, "virtual_joints")
+    if virtual.ndim == 1:
+        pose = np.empty((4, 4))
+        lib.parloco_impass_virtual_serial_pose(geo._ptr, code, topology, double_ptr(virtual),  # type: ignore[attr-defined]
+                                               double_ptr(pose))
+        return pose
+    lead = virtual.shape[:-1]
+    count = int(np.prod(lead, dtype=np.int64))
+    pose = np.empty(lead + (4, 4))
+    status = np.empty(lead, dtype=np.intc)
+    lib.parloco_impass_virtual_serial_pose_batch(count, geo._ptr, code, topology,  # type: ignore[attr-defined]
+                                                 double_ptr(virtual), 3, double_ptr(pose),
+                                                 int_ptr(status))
+    return pose
+
+
+def actual_joints(virtual_joints, contact: str = "parallel", geometry: Optional[Geometry] = None,
+                  spoke_difference=None, contact_distance=None) -> np.ndarray:
+    """(theta, d1, d2) from the virtual joints: theta = gamma, d1,2 = D2 +- dd/2 (parallel);
+    theta = gamma + Theta2/2 + pi/6, d1 = 2r sin(pi/3 - Theta2/2), d2 = 2r cos(pi/6 - Theta2/2)
+    (skew, r = sqrt(e^2 - l_a^2)/sqrt(3)). theta in (-pi, pi]."""
+    geo = _geometry(geometry)
+    code = _contact(contact)
+    topology = _topology(contact, geo, spoke_difference, contact_distance)
+    virtual = as_array(virtual_joints, "virtual_joints", (3,))
+    if virtual.ndim != 1:
+        raise ValueError(f"virtual_joints must have shape (3,), got {virtual.shape}")
+    require_finite(virtual, "virtual_joints")
+    joints = np.empty(3)
+    lib.parloco_impass_actual_joints(geo._ptr, code, topology, double_ptr(virtual),  # type: ignore[attr-defined]
+                                     double_ptr(joints))
+    return joints
+
+
+def joints_from_pose(pose, contact: str = "parallel", geometry: Optional[Geometry] = None,
+                     spoke_difference=None, contact_distance=None) -> np.ndarray:
+    """Eq. 9.26: (theta, d1, d2) read off a pose of the virtual model, the spokes running hub
+    to tip (d1 = |H1 P1| >= 0, d2 signed along its spoke). ValueError for a non-rigid pose."""
+    geo = _geometry(geometry)
+    code = _contact(contact)
+    topology = _topology(contact, geo, spoke_difference, contact_distance)
+    pose_array = as_array(pose, "pose", (4, 4))
+    if pose_array.ndim != 2:
+        raise ValueError(f"pose must have shape (4, 4), got {pose_array.shape}")
+    joints = np.empty(3)
+    status = lib.parloco_impass_joints_from_pose(geo._ptr, code, topology,  # type: ignore[attr-defined]
+                                                 double_ptr(pose_array), double_ptr(joints))
+    if status != Status.OK:
+        from ._arrays import require_rigid
+
+        require_rigid(pose_array, "pose")
+        raise ValueError("joints_from_pose: invalid input (PARLOCO_BAD_INPUT)")  # pragma: no cover
+    return joints
+
+
+# ---------------------------------------------------------------------------------------
+# Inverse kinematics
+# ---------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Solution:
+    """One inverse kinematics branch.
+
+    theta [rad, (-pi, pi]], d1, d2: actual joints; virtual_joints (3,); pose: o_T_b (4, 4);
+    tail_contact: P3 (3,) in the body frame; flags: the bits of :data:`FLAGS`; feasible: all
+    four labels hold; method: "virtual_serial" or "forward_model"; residual: the largest
+    residual of the six equations of Sec. 9.2 (0 for the closed form, which has none).
+    """
+
+    theta: float
+    d1: float
+    d2: float
+    virtual_joints: np.ndarray
+    pose: np.ndarray
+    tail_contact: np.ndarray
+    flags: int
+    method: str
+    residual: float = 0.0
+
+    @property
+    def feasible(self) -> bool:
+        return (self.flags & _FEASIBLE) == _FEASIBLE
+
+    @property
+    def joints(self) -> np.ndarray:
+        return np.array([self.theta, self.d1, self.d2])
+
+    @property
+    def checks(self) -> dict:
+        """Each feasibility label by name (see the module docstring)."""
+        return {name: bool(self.flags & bit) for name, bit in FLAGS.items()}
+
+
+@dataclass(frozen=True)
+class SolutionBatch:
+    """Batched reduced inverse kinematics: per item up to PARLOCO_IMPASS_MAX_SOLUTIONS
+    branches, padded with NaN (flags 0) beyond ``count``.
+
+    joints (..., 8, 3), virtual_joints (..., 8, 3), pose (..., 8, 4, 4), tail_contact
+    (..., 8, 3), flags (..., 8), feasible (..., 8), count (...), status (...).
+    """
+
+    joints: np.ndarray
+    virtual_joints: np.ndarray
+    pose: np.ndarray
+    tail_contact: np.ndarray
+    flags: np.ndarray
+    count: np.ndarray
+    status: np.ndarray
+    feasible: np.ndarray = field(init=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "feasible", (self.flags & _FEASIBLE) == _FEASIBLE)
+
+
+def _target_pair(targets) -> tuple[tuple[str, str], list]:
+    if not isinstance(targets, Mapping):
+        raise ValueError(f"targets must be a dict of two entries among {list(TARGETS)}, "
+                         f"got {type(targets).__name__}")
+    unknown = [k for k in targets if k not in TARGETS]
+    if unknown:
+        raise ValueError(f"unknown target name(s) {unknown}: targets are two of {list(TARGETS)} "
+                         "(H_O^B entries h_ij, Eq. 9.10)")
+    if len(targets) != 2:
+        raise ValueError(f"targets must specify exactly two entries of H_O^B (the 1-1 cases have "
+                         f"2 DOF, Sec. 9.2), got {len(targets)}: {sorted(targets)}")
+    names = tuple(sorted(targets, key=TARGETS.index))
+    return names, [targets[n] for n in names]  # type: ignore[return-value]
+
+
+def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Geometry] = None,
+                       spoke_difference=None, contact_distance=None,
+                       method: str = "virtual_serial"):
+    """Every configuration whose pose has the two specified entries of H_O^B.
+
+    ``targets``: a dict of two entries among h12, h22, h32 (y_b) and h14, h24, h34 (B), e.g.
+    ``{"h14": 5.336, "h24": 4.438}``. The topology's constant comes from the current contact
+    case: ``spoke_difference`` = d1 - d2 for contact="parallel" (Eq. 9.4), ``contact_distance``
+    = |P1 P2| for contact="skew" (Eq. 9.4*); ForwardResult reports both.
+
+    method="virtual_serial" (default): the reduced equation systems of Sec. 9.4 in closed form
+    in C — two entries of B or two of y_b (Eqs. 9.15, 9.23, 9.28): up to 4 branches for
+    parallel contact and 8 for skew contact, with the tangency C_c,G = +R (Eq. 9.22) imposed.
+    method="forward_model": the six equations of Sec. 9.2 (Eqs. 9.11, 9.5, 9.4/9.4*) in
+    theta, d1, d2 and P3, solved by Newton's method from a grid of starts (numpy; the
+    reference); any two targets, including mixed pairs; both tangent branches are found, as
+    in Tables 9.2 and 9.3.
+
+    Returns a list of :class:`Solution`, every branch with its feasibility labels (filter on
+    ``.feasible``). An empty list means no configuration reaches the targets. Raises
+    ValueError for unknown or too many/few target names, NaN/inf, a missing or misplaced
+    topology constant, a mixed pair with method="virtual_serial", and targets that do not
+    determine the configuration (equal spokes: Eq. 9.13** makes h14 = l_a/2 and h12 = 0
+    constant and h22, h32 fix only Theta1 + gamma; use h24, h34, Eq. 9.25.1). Branches that
+    are determined beside an undetermined one come with a SingularConfigurationWarning.
+
+    Batched (virtual_serial only): array-valued target values give a :class:`SolutionBatch`,
+    computed in one C loop.
+    """
+    geo = _geometry(geometry)
+    code = _contact(contact)
+    names, values = _target_pair(targets)
+    if method not in _METHODS:
+        raise ValueError(f"method must be one of {list(_METHODS)}, got {method!r}")
+    topology = _topology(contact, geo, spoke_difference, contact_distance)
+    arrays = []
+    for name, value in zip(names, values):
+        try:
+            array = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"targets[{name!r}] must be numeric, got {value!r}") from None
+        require_finite(array, f"targets[{name!r}]")
+        arrays.append(array)
+    if method == "forward_model":
+        if any(a.ndim for a in arrays):
+            raise ValueError("method='forward_model' takes scalar targets (it is the slow "
+                             "reference); use method='virtual_serial' for batches")
+        from ._forward_model import solve
+
+        return solve(geo, contact, code, topology, dict(zip(names, (float(a) for a in arrays))))
+    if names not in _PAIRS:
+        raise ValueError(f"targets {list(names)} mix B and y_b: the virtual serial method solves "
+                         "two entries of B (h14, h24, h34) or two of y_b (h12, h22, h32); use "
+                         "method='forward_model' for a mixed pair")
+    pair = _PAIRS[names]
+    if all(a.ndim == 0 for a in arrays):
+        return _reduced_single(geo, contact, code, topology, pair, names,
+                               np.array([float(arrays[0]), float(arrays[1])]))
+    shape = np.broadcast_shapes(arrays[0].shape, arrays[1].shape)
+    packed = np.ascontiguousarray(np.stack([np.broadcast_to(a, shape) for a in arrays], axis=-1))
+    count = int(np.prod(shape, dtype=np.int64))
+    joints = np.full(shape + (_N, 3), np.nan)
+    virtual = np.full(shape + (_N, 3), np.nan)
+    pose = np.full(shape + (_N, 4, 4), np.nan)
+    tail = np.full(shape + (_N, 3), np.nan)
+    flags = np.zeros(shape + (_N,), dtype=np.intc)
+    counts = np.empty(shape, dtype=np.intc)
+    status = np.empty(shape, dtype=np.intc)
+    lib.parloco_impass_inverse_kinematics_batch(
+        count, geo._ptr, code, topology, pair, double_ptr(packed), 2,  # type: ignore[attr-defined]
+        double_ptr(virtual), double_ptr(joints), double_ptr(pose), double_ptr(tail),
+        int_ptr(flags), int_ptr(counts), int_ptr(status))
+    return SolutionBatch(joints, virtual, pose, tail, flags, counts, status)
+
+
+def _reduced_single(geo, contact, code, topology, pair, names, targets) -> list:
+    virtual, joints, tail = np.empty(3 * _N), np.empty(3 * _N), np.empty(3 * _N)
+    pose = np.empty(16 * _N)
+    flags = np.empty(_N, dtype=np.intc)
+    count = ffi.new("int *")
+    status = lib.parloco_impass_inverse_kinematics(
+        geo._ptr, code, topology, pair, double_ptr(targets), double_ptr(virtual),
+        double_ptr(joints), double_ptr(pose), double_ptr(tail), int_ptr(flags), count)
+    n = count[0]
+    if status == Status.BAD_INPUT:  # pragma: no cover - validated above
+        raise ValueError("inverse_kinematics: invalid input (PARLOCO_BAD_INPUT)")
+    if status == Status.SINGULAR:
+        message = (f"targets {dict(zip(names, targets.tolist()))} do not determine the "
+                   f"{contact} configuration (a step of the reduced system holds for every "
+                   "value of its variable")
+        if contact == "parallel" and topology == 0.0:
+            message += ("; with equal spokes h14 = l_a/2 and h12 = 0 are constant and h22, h32 "
+                        "fix only Theta1 + gamma (Eq. 9.13**): specify h24 and h34 (Eq. 9.25.1)")
+        if n == 0:
+            raise ValueError(message + ")")
+        warnings.warn(message + "); only the determined branches are returned",
+                      SingularConfigurationWarning, stacklevel=3)
+    joints, virtual, tail = joints.reshape(_N, 3), virtual.reshape(_N, 3), tail.reshape(_N, 3)
+    pose = pose.reshape(_N, 4, 4)
+    return [Solution(float(joints[i, 0]), float(joints[i, 1]), float(joints[i, 2]),
+                     virtual[i].copy(), pose[i].copy(), tail[i].copy(), int(flags[i]),
+                     "virtual_serial")
+            for i in range(n)]
+
+
+def _label(geo: Geometry, code: int, joints: np.ndarray, pose: np.ndarray):
+    """Virtual joints, tail contact and flags of an externally computed solution (C)."""
+    virtual, tail = np.empty(3), np.empty(3)
+    flags = ffi.new("int *")
+    lib.parloco_impass_label(geo._ptr, code, double_ptr(np.ascontiguousarray(joints)),  # type: ignore[attr-defined]
+                             double_ptr(np.ascontiguousarray(pose)), double_ptr(virtual),
+                             double_ptr(tail), flags)
+    return virtual, tail, int(flags[0])
