@@ -576,7 +576,7 @@ static void impass_skew_joints_from_pose(const double geometry[6], double e, con
  * Constants of the parallel virtual serial chain for one topology.
  *
  * Implements thesis Eq. 9.13: l_d = sqrt(l_a^2 + dd^2), beta = -arctan(dd/l_a).
- * Total ops: 10.
+ * Total ops: 9.
  *
  * @param[in]  geometry geometry (l_a, C_a, C_b, C_c, R, L): axle length, tail sphere centre in the body frame, sphere radius, spoke length (Table 9.1) [length] (6 doubles)
  * @param[in]  dd spoke difference dd = d1 - d2 [length]
@@ -584,7 +584,7 @@ static void impass_skew_joints_from_pose(const double geometry[6], double e, con
  */
 static void impass_parallel_model(const double geometry[6], double dd, double model[10])
 {
-    /* Total ops: 10 */
+    /* Total ops: 9 */
     const double l_a = geometry[0];
     const double C_a = geometry[1];
     const double C_b = geometry[2];
@@ -592,7 +592,7 @@ static void impass_parallel_model(const double geometry[6], double dd, double mo
     const double R = geometry[4];
     const double L = geometry[5];
     const double _tmp0 = sqrt((dd*dd) + (l_a*l_a));
-    const double _tmp1 = fabs(l_a)/_tmp0;
+    const double _tmp1 = (1.0/_tmp0);
     model[0] = l_a;
     model[1] = C_a;
     model[2] = C_b;
@@ -601,8 +601,8 @@ static void impass_parallel_model(const double geometry[6], double dd, double mo
     model[5] = L;
     model[6] = dd;
     model[7] = _tmp0;
-    model[8] = _tmp1;
-    model[9] = -_tmp1*dd/l_a;
+    model[8] = _tmp1*l_a;
+    model[9] = -_tmp1*dd;
 }
 
 

@@ -56,7 +56,8 @@ from derive.kinematics.frames import (
 # Symbols
 # ---------------------------------------------------------------------------------------
 
-l_a, C_a, C_b, C_c = sp.symbols("l_a C_a C_b C_c", real=True)
+l_a = sp.symbols("l_a", positive=True)
+C_a, C_b, C_c = sp.symbols("C_a C_b C_c", real=True)
 R_tail, L_spoke = sp.symbols("R L", positive=True)
 GEOMETRY = (l_a, C_a, C_b, C_c, R_tail, L_spoke)
 GEOMETRY_DOC = ("geometry (l_a, C_a, C_b, C_c, R, L): axle length, tail sphere centre in the "

@@ -447,7 +447,8 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
     are determined beside an undetermined one come with a SingularConfigurationWarning.
 
     Batched (virtual_serial only): array-valued target values give a :class:`SolutionBatch`,
-    computed in one C loop.
+    computed in one C loop; items with NaN/inf targets get Status.BAD_INPUT, unreachable ones
+    Status.UNREACHABLE and count 0, undetermined ones Status.SINGULAR.
     """
     geo = _geometry(geometry)
     code = _contact(contact)
@@ -461,10 +462,13 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
             array = np.asarray(value, dtype=np.float64)
         except (TypeError, ValueError):
             raise ValueError(f"targets[{name!r}] must be numeric, got {value!r}") from None
-        require_finite(array, f"targets[{name!r}]")
         arrays.append(array)
+    batched = any(a.ndim for a in arrays)
+    if not batched:  # a batch flags NaN items with Status.BAD_INPUT instead
+        for name, array in zip(names, arrays):
+            require_finite(array, f"targets[{name!r}]")
     if method == "forward_model":
-        if any(a.ndim for a in arrays):
+        if batched:
             raise ValueError("method='forward_model' takes scalar targets (it is the slow "
                              "reference); use method='virtual_serial' for batches")
         from ._forward_model import solve
@@ -475,7 +479,7 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
                          "two entries of B (h14, h24, h34) or two of y_b (h12, h22, h32); use "
                          "method='forward_model' for a mixed pair")
     pair = _PAIRS[names]
-    if all(a.ndim == 0 for a in arrays):
+    if not batched:
         return _reduced_single(geo, contact, code, topology, pair, names,
                                np.array([float(arrays[0]), float(arrays[1])]))
     shape = np.broadcast_shapes(arrays[0].shape, arrays[1].shape)

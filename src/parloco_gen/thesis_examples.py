@@ -83,9 +83,11 @@ TABLE_9_2 = (
 )
 TABLE_9_2_FEASIBLE = (2,)  # "only one feasible solution ... Solution 3"
 # Like Table 9.3, Table 9.2 was computed from the unrounded H of Eq. 9.12: from the printed
-# 3-decimal inputs these entries move by one unit in the last digit (30.1304, 16.9767,
-# -22.3908); from the unrounded inputs every entry matches.
-TABLE_9_2_INPUT_SENSITIVE = ((0, "P3z"), (1, "P3z"), (3, "P3y"))
+# 3-decimal inputs these entries move by one unit in the last digit (d1 = 13.9991 and
+# d2 = 9.9991 everywhere, since sin(beta) = -0.24 amplifies the rounding of h14; P3z 30.1304,
+# 16.9767; P3y -22.3908); from the unrounded inputs every entry matches.
+TABLE_9_2_INPUT_SENSITIVE = tuple((r, c) for r in range(4) for c in ("d1", "d2")) + (
+    (0, "P3z"), (1, "P3z"), (3, "P3y"))
 
 # Table 9.3: the forward-model IK with y_bx = h12, y_by = h22 specified, from the unrounded H.
 TABLE_9_3_TARGETS = ("h12", "h22")  # printed as -0.116, 0.989 (ill-conditioned, see notes)
