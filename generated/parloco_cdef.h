@@ -382,7 +382,8 @@ int parloco_impass_inverse_kinematics(const double geometry[6], int contact, dou
  * Batched reduced inverse kinematics: item k reads targets + k * targets_stride and writes
  * the blocks of parloco_impass_inverse_kinematics at virtual_joints + 24 k,
  * joints + 24 k, o_T_b + 128 k, tail_contact + 24 k, flags + 8 k,
- * counts[k] and status[k].
+ * counts[k] and status[k]; the rows of an item beyond its counts[k] solutions are NaN
+ * (flags 0), so that every output row is defined.
  * @return PARLOCO_BAD_INPUT for NULL pointers or invalid common arguments; else PARLOCO_OK.
  */
 int parloco_impass_inverse_kinematics_batch(size_t count, const double geometry[6], int contact,

@@ -1908,6 +1908,20 @@ static int impass_ik_checked(const double geometry[6], int contact, double topol
     return sink->count > 0 ? PARLOCO_OK : PARLOCO_UNREACHABLE;
 }
 
+/* NaN (flags 0) in the rows of a batch item beyond its solutions. */
+static void impass_pad(const struct impass_sink *sink)
+{
+    const size_t used = (size_t)sink->count, rest = (size_t)(PARLOCO_IMPASS_MAX_SOLUTIONS - sink->count);
+    size_t k;
+    impass_fill_nan(sink->virtual_joints + 3 * used, 3 * rest);
+    impass_fill_nan(sink->joints + 3 * used, 3 * rest);
+    impass_fill_nan(sink->o_T_b + 16 * used, 16 * rest);
+    impass_fill_nan(sink->tail_contact + 3 * used, 3 * rest);
+    for (k = used; k < (size_t)PARLOCO_IMPASS_MAX_SOLUTIONS; ++k) {
+        sink->flags[k] = 0;
+    }
+}
+
 static int impass_valid_pair(int pair)
 {
     return pair >= PARLOCO_IMPASS_H14_H24 && pair <= PARLOCO_IMPASS_H22_H32;
@@ -1963,12 +1977,12 @@ int parloco_impass_inverse_kinematics_batch(size_t count, const double geometry[
         sink.flags = flags + 8 * item;
         sink.count = 0;
         if (!parloco_all_finite(t, 2)) {
-            counts[item] = 0;
             status[item] = PARLOCO_BAD_INPUT;
-            continue;
+        } else {
+            status[item] = impass_ik_checked(geometry, contact, topology, pair, t, &sink);
         }
-        status[item] = impass_ik_checked(geometry, contact, topology, pair, t, &sink);
         counts[item] = sink.count;
+        impass_pad(&sink);
     }
     return PARLOCO_OK;
 }

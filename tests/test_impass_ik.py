@@ -149,7 +149,7 @@ def _feasible_joints(solutions):
 def test_reduced_and_forward_model_agree_on_the_feasible_set(contact):
     rng = np.random.default_rng(8 if contact == "parallel" else 9)
     compared = 0
-    while compared < 6:
+    while compared < 12:
         joints = (rng.uniform(-0.9, 0.9), rng.uniform(4, 20), rng.uniform(4, 20))
         try:
             fk = impass.forward_kinematics(*joints, contact=contact)
@@ -166,6 +166,30 @@ def test_reduced_and_forward_model_agree_on_the_feasible_set(contact):
         assert find([s for s in reduced if s.feasible], joints, 1e-9) is not None
         assert all(s.residual < 1e-10 for s in reference)
         compared += 1
+
+
+@pytest.mark.parametrize("contact", ["parallel", "skew"])
+def test_physical_reduced_branches_solve_the_six_equations_of_sec_9_2(contact):
+    """Independent of Newton's coverage: every closed-form branch on the physical tangent
+    branch is a root of the forward-model system (Eqs. 9.11, 9.5*, 9.4/9.4*)."""
+    from parloco_gen._forward_model import residual
+
+    rng = np.random.default_rng(11)
+    geometry = impass.Geometry()
+    checked = 0
+    while checked < 60:
+        joints = (rng.uniform(-2, 2), rng.uniform(-5, 25), rng.uniform(-5, 25))
+        try:
+            fk = impass.forward_kinematics(*joints, contact=contact)
+        except UnreachableError:
+            continue
+        constant = fk.spoke_difference if contact == "parallel" else fk.contact_distance
+        pair = PAIRS[checked % len(PAIRS)]
+        targets = targets_of(fk.pose, pair)
+        for s in impass.inverse_kinematics(targets, contact=contact, **topology(fk, contact)):
+            if s.checks["physical_branch"]:
+                assert residual(geometry, contact, constant, targets, s.joints, s.tail_contact) < 1e-12
+        checked += 1
 
 
 def test_forward_model_solves_a_mixed_pair():

@@ -18,7 +18,7 @@ import numpy as np
 #: (row, column) of each target in H_O^B (Eq. 9.10), 0-based.
 _ENTRY = {"h12": (0, 1), "h22": (1, 1), "h32": (2, 1), "h14": (0, 3), "h24": (1, 3), "h34": (2, 3)}
 THETA_STARTS = 24
-SPOKE_STARTS = 16
+SPOKE_STARTS = 21
 ITERATIONS = 60
 TOLERANCE = 1e-11  # on the scaled residual (lengths / geometry size, areas / size^2)
 
@@ -96,43 +96,66 @@ def _tangent_points(P1, P2, center, radius):
 
 
 def _starts(problem):
+    """A grid over the two free coordinates of the topology, both tangent points each: theta
+    and d1 (d2 = d1 - dd, Eq. 9.4) for parallel contact; theta and the position on the ellipse
+    of Eq. 9.4* (d1 = 2r sin(pi/3 - phi), d2 = 2r cos(pi/6 - phi), r = c/sqrt(3)) for skew."""
     contact, center, radius, axle, constant, _, size = problem
     thetas = np.linspace(-math.pi, math.pi, THETA_STARTS, endpoint=False)
-    spokes = np.linspace(-3.0 * size, 3.0 * size, SPOKE_STARTS)
-    th, s1 = (a.ravel() for a in np.meshgrid(thetas, spokes, indexing="ij"))
     if contact == "parallel":
+        spokes = np.linspace(-2.5 * size, 2.5 * size, SPOKE_STARTS)
+        th, s1 = (a.ravel() for a in np.meshgrid(thetas, spokes, indexing="ij"))
         joints = np.stack([th, s1, s1 - constant], axis=-1)
     else:
-        c2 = constant**2 - axle**2
-        disc = 4.0 * c2 - 3.0 * s1 * s1
-        keep = disc >= 0.0
-        th, s1, root = th[keep], s1[keep], np.sqrt(disc[keep])
-        joints = np.concatenate([np.stack([th, s1, (s1 + root) / 2], -1),
-                                 np.stack([th, s1, (s1 - root) / 2], -1)])
+        r = math.sqrt(max(constant**2 - axle**2, 0.0)) / math.sqrt(3.0)
+        phases = np.linspace(-math.pi, math.pi, SPOKE_STARTS, endpoint=False)
+        th, phi = (a.ravel() for a in np.meshgrid(thetas, phases, indexing="ij"))
+        joints = np.stack([th, 2 * r * np.sin(math.pi / 3 - phi),
+                           2 * r * np.cos(math.pi / 6 - phi)], axis=-1)
     P1, P2 = spoke_tips(joints, contact, axle)
     guesses = [np.concatenate([joints, P3], axis=-1) for P3 in _tangent_points(P1, P2, center, radius)]
     return np.concatenate(guesses)
 
 
 def newton(problem):
-    """Converged, de-duplicated roots (M, 6) and their scaled residuals (M,)."""
+    """Converged, de-duplicated roots (M, 6) and their scaled residuals (M,).
+
+    Damped Newton from every start at once: each iteration solves J dx = -F per start, clips
+    the step, and backtracks (1, 1/2, 1/4, 1/8) to lower |F|. A start leaves the active set
+    when it converges (scaled residual below TOLERANCE after two polishing steps), diverges
+    (non-finite or beyond 10 sizes) or meets a singular Jacobian."""
     size = problem[-1]
     X = _starts(problem)
     limit = np.array([0.5, 0.25 * size, 0.25 * size, 0.25 * size, 0.25 * size, 0.25 * size])
+    converged = []
+    polish = np.zeros(len(X), dtype=int)
     with np.errstate(all="ignore"):
         for _ in range(ITERATIONS):
             F = _residuals(X, problem)
-            J = _jacobian(X, problem)
-            good = np.all(np.isfinite(F), -1) & np.all(np.isfinite(J), (-2, -1))
-            X, F, J = X[good], F[good], J[good]
+            error = np.max(np.abs(F), axis=-1)
+            polish = np.where(error < TOLERANCE, polish + 1, 0)
+            done = polish > 2
+            converged.append(X[done])
+            keep = ~done & np.all(np.isfinite(F), -1) & np.all(np.abs(X[:, 1:]) < 10 * size, -1)
+            X, F, polish = X[keep], F[keep], polish[keep]
             if len(X) == 0:
                 break
-            det = np.linalg.det(J)
-            regular = np.abs(det) > 1e-300
-            X, F, J = X[regular], F[regular], J[regular]
-            step = np.linalg.solve(J, -F[..., None])[..., 0]
-            X = X + np.clip(step, -limit, limit)
+            J = _jacobian(X, problem)
+            regular = np.all(np.isfinite(J), (-2, -1))
+            regular[regular] = np.abs(np.linalg.det(J[regular])) > 1e-300
+            X, F, J, polish = X[regular], F[regular], J[regular], polish[regular]
+            step = np.clip(np.linalg.solve(J, -F[..., None])[..., 0], -limit, limit)
+            norm = np.sum(F * F, axis=-1)
+            chosen = np.ones(len(X))
+            pending = np.ones(len(X), dtype=bool)
+            for alpha in (1.0, 0.5, 0.25, 0.125):
+                trial = _residuals(X + alpha * step, problem)
+                better = pending & (np.sum(trial * trial, axis=-1) < norm)
+                chosen[better] = alpha
+                pending &= ~better
+            X = X + chosen[:, None] * step
             X[:, 0] = np.mod(X[:, 0] + math.pi, 2 * math.pi) - math.pi
+        converged.append(X)  # the rest: kept only if within tolerance
+        X = np.concatenate(converged)
         F = _residuals(X, problem)
     error = np.max(np.abs(F), axis=-1)
     X, error = X[error < TOLERANCE], error[error < TOLERANCE]
@@ -169,3 +192,13 @@ def solve(geometry, contact: str, code: int, constant: float, targets: dict) -> 
         solutions.append(Solution(float(joints[0]), float(joints[1]), float(joints[2]), virtual,
                                   pose, x[3:].copy(), flags, "forward_model", float(residual)))
     return solutions
+
+
+def residual(geometry, contact: str, constant: float, targets: dict, joints, tail_contact) -> float:
+    """Largest scaled residual of the six equations of Sec. 9.2 at (theta, d1, d2, P3)."""
+    center = np.array(geometry.tail_center)
+    size = max(geometry.axle_length, geometry.tail_radius, geometry.spoke_length,
+               float(np.max(np.abs(center))))
+    problem = (contact, center, geometry.tail_radius, geometry.axle_length, constant, targets, size)
+    X = np.concatenate([np.asarray(joints, float), np.asarray(tail_contact, float)])[None, :]
+    return float(np.max(np.abs(_residuals(X, problem))))

@@ -405,6 +405,10 @@ class SolutionBatch:
         object.__setattr__(self, "feasible", (self.flags & _FEASIBLE) == _FEASIBLE)
 
 
+_MIXED = ("targets {} mix B and y_b: the virtual serial method solves two entries of B (h14, "
+          "h24, h34) or two of y_b (h12, h22, h32); use method='forward_model' for a mixed pair")
+
+
 def _target_pair(targets) -> tuple[tuple[str, str], list]:
     if not isinstance(targets, Mapping):
         raise ValueError(f"targets must be a dict of two entries among {list(TARGETS)}, "
@@ -456,6 +460,13 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
     if method not in _METHODS:
         raise ValueError(f"method must be one of {list(_METHODS)}, got {method!r}")
     topology = _topology(contact, geo, spoke_difference, contact_distance)
+    if method == "virtual_serial" and all(type(v) is float for v in values):  # fast path
+        if names not in _PAIRS:
+            raise ValueError(_MIXED.format(list(names)))
+        for name, value in zip(names, values):
+            if not math.isfinite(value):
+                raise ValueError(f"targets[{name!r}] must be finite, got {value}")
+        return _reduced_single(geo, contact, code, topology, _PAIRS[names], names, values)
     arrays = []
     for name, value in zip(names, values):
         try:
@@ -475,21 +486,19 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
 
         return solve(geo, contact, code, topology, dict(zip(names, (float(a) for a in arrays))))
     if names not in _PAIRS:
-        raise ValueError(f"targets {list(names)} mix B and y_b: the virtual serial method solves "
-                         "two entries of B (h14, h24, h34) or two of y_b (h12, h22, h32); use "
-                         "method='forward_model' for a mixed pair")
+        raise ValueError(_MIXED.format(list(names)))
     pair = _PAIRS[names]
     if not batched:
         return _reduced_single(geo, contact, code, topology, pair, names,
-                               np.array([float(arrays[0]), float(arrays[1])]))
+                               [float(arrays[0]), float(arrays[1])])
     shape = np.broadcast_shapes(arrays[0].shape, arrays[1].shape)
     packed = np.ascontiguousarray(np.stack([np.broadcast_to(a, shape) for a in arrays], axis=-1))
     count = int(np.prod(shape, dtype=np.int64))
-    joints = np.full(shape + (_N, 3), np.nan)
-    virtual = np.full(shape + (_N, 3), np.nan)
-    pose = np.full(shape + (_N, 4, 4), np.nan)
-    tail = np.full(shape + (_N, 3), np.nan)
-    flags = np.zeros(shape + (_N,), dtype=np.intc)
+    joints = np.empty(shape + (_N, 3))  # the C pads unused rows with NaN, flags 0
+    virtual = np.empty(shape + (_N, 3))
+    pose = np.empty(shape + (_N, 4, 4))
+    tail = np.empty(shape + (_N, 3))
+    flags = np.empty(shape + (_N,), dtype=np.intc)
     counts = np.empty(shape, dtype=np.intc)
     status = np.empty(shape, dtype=np.intc)
     lib.parloco_impass_inverse_kinematics_batch(
@@ -500,18 +509,19 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
 
 
 def _reduced_single(geo, contact, code, topology, pair, names, targets) -> list:
-    virtual, joints, tail = np.empty(3 * _N), np.empty(3 * _N), np.empty(3 * _N)
-    pose = np.empty(16 * _N)
+    buffer = np.empty(25 * _N)  # joints, virtual joints, tail contacts (3 N each), poses (16 N)
     flags = np.empty(_N, dtype=np.intc)
     count = ffi.new("int *")
+    joints, virtual = buffer[:3 * _N], buffer[3 * _N:6 * _N]
+    tail, pose = buffer[6 * _N:9 * _N], buffer[9 * _N:]
     status = lib.parloco_impass_inverse_kinematics(
-        geo._ptr, code, topology, pair, double_ptr(targets), double_ptr(virtual),
+        geo._ptr, code, topology, pair, ffi.new("double[2]", targets), double_ptr(virtual),
         double_ptr(joints), double_ptr(pose), double_ptr(tail), int_ptr(flags), count)
     n = count[0]
     if status == Status.BAD_INPUT:  # pragma: no cover - validated above
         raise ValueError("inverse_kinematics: invalid input (PARLOCO_BAD_INPUT)")
     if status == Status.SINGULAR:
-        message = (f"targets {dict(zip(names, targets.tolist()))} do not determine the "
+        message = (f"targets {dict(zip(names, targets))} do not determine the "
                    f"{contact} configuration (a step of the reduced system holds for every "
                    "value of its variable")
         if contact == "parallel" and topology == 0.0:
@@ -523,10 +533,10 @@ def _reduced_single(geo, contact, code, topology, pair, names, targets) -> list:
                       SingularConfigurationWarning, stacklevel=3)
     joints, virtual, tail = joints.reshape(_N, 3), virtual.reshape(_N, 3), tail.reshape(_N, 3)
     pose = pose.reshape(_N, 4, 4)
-    return [Solution(float(joints[i, 0]), float(joints[i, 1]), float(joints[i, 2]),
-                     virtual[i].copy(), pose[i].copy(), tail[i].copy(), int(flags[i]),
+    values = joints[:n].tolist()
+    return [Solution(q[0], q[1], q[2], virtual[i], pose[i], tail[i], int(flags[i]),
                      "virtual_serial")
-            for i in range(n)]
+            for i, q in enumerate(values)]
 
 
 def _label(geo: Geometry, code: int, joints: np.ndarray, pose: np.ndarray):
