@@ -315,3 +315,14 @@ def test_eq_9_37_printed_inputs_are_ill_conditioned():
     joints = np.array([[s.d1, s.d2, s.theta] for s in solutions])
     worst = max(np.min(np.max(np.abs(joints - row), axis=1)) for row in ex.EQ_9_38_JOINTS)
     assert worst > 0.01
+
+
+def test_demo_reproduces_the_impass_examples(capsys):
+    """`parloco demo`'s IMPASS entries (each True when it matches the printed precision or a
+    documented erratum)."""
+    from parloco_gen import cli
+
+    for demo in (cli._demo_eq_9_12, cli._demo_eq_9_33, cli._demo_table_9_2, cli._demo_table_9_3,
+                 cli._demo_reduced_parallel, cli._demo_reduced_skew):
+        assert demo(), demo.__name__
+    assert "MISMATCH" not in capsys.readouterr().out

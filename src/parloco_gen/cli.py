@@ -31,8 +31,180 @@ def _demo_table_3_3() -> bool:
     return ok
 
 
+# ---- IMPASS (Ch. 9) ----
+
+def _impass_check(title: str, source: str, entries) -> bool:
+    """Print (name, computed, printed, erratum) rows; True when every entry is within the
+    printed precision of the printed value, or of its corrected value where an erratum is
+    documented (thesis_examples.py, THESIS_NOTES.md)."""
+    from .thesis_examples import IMPASS_PRECISION
+
+    print(title)
+    print(f"  {source}")
+    print(f"  {'entry':>16} {'computed':>12} {'printed':>9} {'diff':>9}")
+    ok = True
+    for name, computed, printed, erratum in entries:
+        expected = printed if erratum is None else erratum[0]
+        good = abs(computed - expected) <= IMPASS_PRECISION + 1e-12
+        ok &= good
+        note = "" if erratum is None else f"  erratum: {erratum[1]}"
+        flag = "" if good else "  MISMATCH"
+        print(f"  {name:>16} {computed:12.6f} {printed:9.3f} {computed - printed:9.1e}{note}{flag}")
+    print(f"  {'matches the printed precision' if ok else 'MISMATCH'} "
+          f"(|diff| <= {IMPASS_PRECISION}, corrected values where an erratum is cited)\n")
+    return ok
+
+
+def _impass_fk(contact):
+    from . import impass
+    from .thesis_examples import EQ_9_12_JOINTS, EQ_9_33_JOINTS, TABLE_9_1
+
+    joints = EQ_9_12_JOINTS if contact == "parallel" else EQ_9_33_JOINTS
+    return impass.forward_kinematics(*joints, contact=contact, geometry=impass.Geometry(**TABLE_9_1))
+
+
+def _nearest(solutions, key, printed):
+    return min(solutions, key=lambda s: max(abs(a - b) for a, b in zip(key(s), printed)))
+
+
+def _demo_eq_9_12() -> bool:
+    from .thesis_examples import EQ_9_12, EQ_9_12_ERRATA, EQ_9_12_TANGENT_POINTS
+
+    fk = _impass_fk("parallel")
+    entries = [(f"h{r + 1}{c + 1}", fk.pose[r, c], EQ_9_12[r][c], EQ_9_12_ERRATA.get((r, c)))
+               for r in range(3) for c in range(4)]
+    for label, point, printed in (("P3", fk.tail_contact, EQ_9_12_TANGENT_POINTS[0]),
+                                  ("P3 (upper)", fk.alternate.tail_contact, EQ_9_12_TANGENT_POINTS[1])):
+        entries += [(f"{label} {axis}", point[k], printed[k], None) for k, axis in enumerate("xyz")]
+    return _impass_check("Eq. 9.12  IMPASS forward kinematics, parallel, theta = 0.5, d1 = 14, d2 = 10",
+                         "compiled: parloco_impass_forward_kinematics (Eqs. 9.1-9.8, both tangent "
+                         "points)", entries)
+
+
+def _demo_eq_9_33() -> bool:
+    from .thesis_examples import EQ_9_33
+
+    fk = _impass_fk("skew")
+    entries = [(f"h{r + 1}{c + 1}", fk.pose[r, c], EQ_9_33[r][c], None)
+               for r in range(3) for c in range(4)]
+    return _impass_check("Eq. 9.33  IMPASS forward kinematics, skew, theta = 0.1, d1 = d2 = 10",
+                         "compiled: parloco_impass_forward_kinematics (Eq. 9.2* with theta - pi/3)",
+                         entries)
+
+
+def _unrounded(pose, names):
+    index = {"h12": (0, 1), "h22": (1, 1), "h32": (2, 1), "h14": (0, 3), "h24": (1, 3), "h34": (2, 3)}
+    return {n: float(pose[index[n]]) for n in names}
+
+
+def _demo_forward_model_table(title, names, table, errata) -> bool:
+    from . import impass
+    from .thesis_examples import EQ_9_12_SPOKE_DIFFERENCE, TABLE_9_2_COLUMNS, corrected
+
+    fk = _impass_fk("parallel")
+    solutions = impass.inverse_kinematics(_unrounded(fk.pose, names),
+                                          spoke_difference=EQ_9_12_SPOKE_DIFFERENCE,
+                                          method="forward_model")
+    fixed = corrected(table, errata)
+    entries = []
+    for k, row in enumerate(fixed):
+        s = _nearest(solutions, lambda s: (s.theta, s.d1, s.d2, *s.tail_contact), row)
+        values = (s.theta, s.d1, s.d2, *s.tail_contact)
+        for c, column in enumerate(TABLE_9_2_COLUMNS):
+            entries.append((f"sol {k + 1} {column}", values[c], table[k][c], errata.get((k, column))))
+    ok = len(solutions) == len(table)
+    return _impass_check(title, f"forward-model IK (Sec. 9.2, Newton) from the unrounded H of "
+                         f"Eq. 9.12: {len(solutions)} solutions, printed {len(table)}",
+                         entries) and ok
+
+
+def _demo_table_9_2() -> bool:
+    from .thesis_examples import TABLE_9_2
+
+    return _demo_forward_model_table("Table 9.2  IMPASS IK, B_x and B_y specified (h14, h24)",
+                                     ("h14", "h24"), TABLE_9_2, {})
+
+
+def _demo_table_9_3() -> bool:
+    from .thesis_examples import TABLE_9_3, TABLE_9_3_ERRATA, TABLE_9_3_TARGETS
+
+    return _demo_forward_model_table("Table 9.3  IMPASS IK, y_bx and y_by specified (h12, h22)",
+                                     TABLE_9_3_TARGETS, TABLE_9_3, TABLE_9_3_ERRATA)
+
+
+def _demo_reduced_parallel() -> bool:
+    from . import impass
+    from . import thesis_examples as ex
+
+    fk = _impass_fk("parallel")
+    first = impass.inverse_kinematics(_unrounded(fk.pose, ("h14", "h24")), spoke_difference=4.0)
+    in_range = sorted((s for s in first if abs(s.virtual_joints[0]) <= 1.5708),
+                      key=lambda s: s.virtual_joints[2])
+    entries = [("9.27 D2", in_range[0].virtual_joints[1], ex.EQ_9_27_D2, None),
+               ("9.27 Theta1", in_range[0].virtual_joints[0], ex.EQ_9_27_THETA1, None)]
+    entries += [(f"9.28 gamma{k + 1}", s.virtual_joints[2], ex.EQ_9_28_GAMMA[k], None)
+                for k, s in enumerate(in_range)]
+    second = impass.inverse_kinematics(_unrounded(fk.pose, ex.EQ_9_29_TARGETS), spoke_difference=4.0)
+    pairs = []
+    for k, printed in enumerate(ex.corrected(ex.EQ_9_30, ex.EQ_9_30_ERRATA)):
+        s = _nearest(second, lambda s: (s.virtual_joints[0], s.virtual_joints[2]), printed)
+        pairs.append(s)
+        for c, name in enumerate(("Theta1", "gamma")):
+            entries.append((f"9.30 {name},{k + 1}", (s.virtual_joints[0], s.virtual_joints[2])[c],
+                            ex.EQ_9_30[k][c], ex.EQ_9_30_ERRATA.get((k, c))))
+    entries += [("9.31 D2,1", pairs[3].virtual_joints[1], ex.EQ_9_31[0], None),
+                ("9.31 D2,2", pairs[2].virtual_joints[1], ex.EQ_9_31[1], None)]
+    for k, s in enumerate((pairs[2], pairs[3])):
+        for name, value, printed in zip(("gamma", "d1", "d2"), (s.theta, s.d1, s.d2), ex.EQ_9_32[k]):
+            entries.append((f"9.32.{k + 1} {name}", value, printed, None))
+    feasible = (sum(s.feasible for s in first), sum(s.feasible for s in second))
+    ok = _impass_check("Eqs. 9.27-9.32  IMPASS reduced IK, parallel (h14, h24; then h22, h32)",
+                       "compiled: parloco_impass_inverse_kinematics (virtual serial model, "
+                       "Eq. 9.13*), targets from the unrounded H of Eq. 9.12", entries)
+    print(f"  feasible branches: {feasible[0]} of {len(first)} for Eq. 9.27, {feasible[1]} of "
+          f"{len(second)} for Eq. 9.29 (the thesis keeps 1 and 2)\n")
+    return ok and feasible == (1, 2)
+
+
+def _demo_reduced_skew() -> bool:
+    from . import impass
+    from . import thesis_examples as ex
+
+    fk = _impass_fk("skew")
+    first = impass.inverse_kinematics(ex.EQ_9_34_TARGETS, "skew", contact_distance=fk.contact_distance)
+    entries = []
+    for k, printed in enumerate(ex.EQ_9_35):
+        s = _nearest(first, lambda s: s.virtual_joints[:2], printed)
+        entries += [(f"9.35 Theta1,{k + 1}", s.virtual_joints[0], printed[0], None),
+                    (f"9.35 Theta2,{k + 1}", s.virtual_joints[1], printed[1], None)]
+    for k, printed in enumerate(ex.EQ_9_36_GAMMA):
+        s = _nearest(first, lambda s: (s.virtual_joints[0], s.virtual_joints[2]), (0.494, printed))
+        entries.append((f"9.36 gamma{k + 1}", s.virtual_joints[2], printed, None))
+    second = impass.inverse_kinematics(_unrounded(fk.pose, ex.EQ_9_37_TARGETS), "skew",
+                                       contact_distance=fk.contact_distance)
+    fixed = ex.corrected(ex.EQ_9_38_PAIRS, ex.EQ_9_38_PAIRS_ERRATA)
+    for k in (2, 3):  # the pairs with a real Theta2 (9.38.1-2 have none: out of range anyway)
+        s = _nearest(second, lambda s: (s.virtual_joints[0], s.virtual_joints[1] + s.virtual_joints[2]),
+                     fixed[k])
+        entries += [(f"9.38.{k + 1} Theta1", s.virtual_joints[0], ex.EQ_9_38_PAIRS[k][0], None),
+                    (f"9.38.{k + 1} Theta3", s.virtual_joints[1] + s.virtual_joints[2],
+                     ex.EQ_9_38_PAIRS[k][1], ex.EQ_9_38_PAIRS_ERRATA.get((k, 1)))]
+    for k, printed in enumerate(ex.EQ_9_38_JOINTS):
+        s = _nearest(second, lambda s: (s.d1, s.d2, s.theta), printed)
+        for name, value, p in zip(("d1", "d2", "theta"), (s.d1, s.d2, s.theta), printed):
+            entries.append((f"9.38.{k + 1} {name}", value, p, None))
+    feasible = (sum(s.feasible for s in first), sum(s.feasible for s in second))
+    ok = _impass_check("Eqs. 9.34-9.39  IMPASS reduced IK, skew (h14, h24 printed; then h22, h32)",
+                       "compiled: parloco_impass_inverse_kinematics (virtual serial model, "
+                       "Eq. 9.14 reconstructed); h22, h32 from the unrounded H of Eq. 9.33", entries)
+    print(f"  feasible branches: {feasible[0]} of {len(first)} for Eq. 9.34, {feasible[1]} of "
+          f"{len(second)} for Eq. 9.37 (the thesis keeps 1 and 4)\n")
+    return ok and feasible == (1, 4)
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
-    results = [_demo_table_3_3()]
+    results = [_demo_table_3_3(), _demo_eq_9_12(), _demo_eq_9_33(), _demo_table_9_2(),
+               _demo_table_9_3(), _demo_reduced_parallel(), _demo_reduced_skew()]
     print(f"{sum(results)} of {len(results)} thesis examples reproduced")
     return 0 if all(results) else 1
 
