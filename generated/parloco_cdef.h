@@ -533,3 +533,5 @@ int parloco_strider_body_twist_batch(size_t count, const double model[34], const
 #define PARLOCO_ROOTS_MAX_DEGREE 16
 int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], double roots_im[],
                        int *n_roots);
+int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], double roots_im[],
+                          int *n_roots, double root_error[], int converged[], int *iterations);

@@ -34,8 +34,10 @@
  * Details
  *   - Initial approximations: Newton polygon (upper convex hull of
  *     (k, log|a_k|)) gives circle radii u = (|a_k1|/|a_k2|)^(1/(k2-k1)) with
- *     k2-k1 roots each (Bini 1996).  Pairs are put at angles
- *     (2j+1) pi/(2c_e) + 0.1 on their circle, reals inside their annulus.
+ *     k2-k1 roots each (Bini 1996).  Reals are spread inside their annulus;
+ *     pairs are put on their circle as the upper half of an equally spaced
+ *     pattern whose real points sit where the annulus has real roots, rotated
+ *     by 0.02 rad (see symmetric_start).
  *   - Evaluation: Horner for p and p' together; for |z| > 1 the reversed
  *     polynomial q(w) = w^n p(1/w), w = 1/z, with p/p' = z q / (n q - w q').
  *     Two approximations are evaluated interleaved (independent recurrences,
@@ -49,9 +51,13 @@
  *     merely quadratic convergence).  The correction computed in the stopping
  *     sweep is applied (final Newton/Aberth polishing step); the root is then
  *     frozen (still used in the S_j of the others).
- *   - Iteration cap PARLOCO_ROOTS_MAX_ITER sweeps: always returns.
+ *   - Iteration cap PARLOCO_ROOTS_MAX_ITER sweeps per phase: always returns.
  *   - Post-processing: real/complex classification, exact conjugate pairs,
- *     one real Newton step for real roots, deterministic order.
+ *     one real Newton step for real roots that came from complex
+ *     approximations, deterministic order.
+ *   - Safety net: the result is checked against two Vieta relations (sum of
+ *     the roots and of their reciprocals); on failure the whole solve is
+ *     redone with the plain unconstrained Aberth iteration from Bini's start.
  *
  * Complex numbers are pairs of doubles.  Divisions use a conj(b)/|b|^2 fast
  * path when |b|^2 is safely representable and Smith's algorithm (R. L. Smith,
@@ -72,18 +78,16 @@
 #ifndef PARLOCO_ROOTS_CSTOP
 #define PARLOCO_ROOTS_CSTOP 0.5
 #endif
+/* the correction-based rule is used only once the previous correction was
+   already a small relative move (local, asymptotic regime) */
+#ifndef CSTOP_LOCAL
+#define CSTOP_LOCAL 1e-2
+#endif
 #ifndef SYM_SWEEPS_MIN
 #define SYM_SWEEPS_MIN 10
 #endif
 #ifndef SYM_SWEEPS_MAX
 #define SYM_SWEEPS_MAX 20
-#endif
-
-#ifdef PARLOCO_COUNT
-long parloco_evals, parloco_revals, parloco_switches; /* experiments only */
-#define COUNT(x) (x)
-#else
-#define COUNT(x) ((void)0)
 #endif
 
 /* cos(2 pi / m), sin(2 pi / m), m = 1..32 (index 0 unused). */
@@ -121,12 +125,13 @@ static const double ROT[33][2] = {{1.0, 0.0},
                                   {9.79529941252494485e-01, 2.01298520088660088e-01},
                                   {9.80785280403230431e-01, 1.95090322016128276e-01}};
 
-/* Phase offsets: cos, sin of 0.7 (Bini's sigma, general phase) and of 0.1
- * (pairs in the symmetric phase). */
+/* Phase offsets: cos, sin of 0.7 (Bini's sigma, general phase) and of 0.02
+ * (pairs in the symmetric phase: breaks the symmetry z -> -conj(z), which
+ * even/odd polynomials would otherwise preserve). */
 #define SIGMA_C 0.76484218728448845
 #define SIGMA_S 0.64421768723769102
-#define DELTA_C 9.95004165278025821e-01
-#define DELTA_S 9.98334166468281548e-02
+#define DELTA_C 9.99800006666577756e-01
+#define DELTA_S 1.99986666933330802e-02
 
 /* |d|^2 range in which 1/d = conj(d)/|d|^2 is safe (no overflow/underflow). */
 #define D2_MIN 1e-290
@@ -149,6 +154,8 @@ typedef struct {
     double err[NMAX];          /* error estimate once converged */
     double cprev[NMAX];        /* size of the previous correction */
     int conv[NMAX];
+    int sym[NMAX];             /* 1: from the symmetric phase, still exact
+                                  (a real, or a member of an exact pair) */
 } approx_t;
 
 /* ------------------------------------------------------------------------ */
@@ -296,79 +303,120 @@ static void horner1(int n, eval_t *A)
     A->s = s;
 }
 
-/* Two complex Horner evaluations interleaved. */
+/* Two complex Horner evaluations interleaved.  Written lane-wise (index l)
+ * so that compilers can pack the two independent recurrences into SIMD
+ * registers (gcc -O2 does); each lane performs exactly the scalar
+ * operations of horner1, so results are identical. */
 static void horner2(int n, eval_t *A, eval_t *B)
 {
-    const double *c = A->c, *g = A->g, *C = B->c, *G = B->g;
-    const double xr = A->xr, xi = A->xi, r = A->r;
-    const double yr = B->xr, yi = B->xi, q = B->r;
-    double pr = c[0], pi = 0.0, dr = 0.0, di = 0.0, s = g[0], t;
-    double Pr = C[0], Pi = 0.0, Dr = 0.0, Di = 0.0, S = G[0], T;
-    int k;
-    for (k = 1; k <= n; ++k) {
-        t = dr * xr - di * xi + pr;
-        T = Dr * yr - Di * yi + Pr;
-        di = dr * xi + di * xr + pi;
-        Di = Dr * yi + Di * yr + Pi;
-        dr = t;
-        Dr = T;
-        t = pr * xr - pi * xi + c[k];
-        T = Pr * yr - Pi * yi + C[k];
-        pi = pr * xi + pi * xr;
-        Pi = Pr * yi + Pi * yr;
-        pr = t;
-        Pr = T;
-        s = s * r + g[k];
-        S = S * q + G[k];
+    const double *c[2], *g[2];
+    double xr[2], xi[2], r[2], pr[2], pi[2], dr[2], di[2], s[2], t[2], u[2], ck[2], gk[2];
+    int k, l;
+    c[0] = A->c;
+    c[1] = B->c;
+    g[0] = A->g;
+    g[1] = B->g;
+    xr[0] = A->xr;
+    xr[1] = B->xr;
+    xi[0] = A->xi;
+    xi[1] = B->xi;
+    r[0] = A->r;
+    r[1] = B->r;
+    for (l = 0; l < 2; ++l) {
+        pr[l] = c[l][0];
+        pi[l] = 0.0;
+        dr[l] = 0.0;
+        di[l] = 0.0;
+        s[l] = g[l][0];
     }
-    A->pr = pr;
-    A->pi = pi;
-    A->dr = dr;
-    A->di = di;
-    A->s = s;
-    B->pr = Pr;
-    B->pi = Pi;
-    B->dr = Dr;
-    B->di = Di;
-    B->s = S;
+    for (k = 1; k <= n; ++k) {
+        ck[0] = c[0][k];
+        ck[1] = c[1][k];
+        gk[0] = g[0][k];
+        gk[1] = g[1][k];
+        for (l = 0; l < 2; ++l) {
+            t[l] = dr[l] * xr[l] - di[l] * xi[l] + pr[l];
+            u[l] = dr[l] * xi[l] + di[l] * xr[l] + pi[l];
+            dr[l] = t[l];
+            di[l] = u[l];
+            t[l] = pr[l] * xr[l] - pi[l] * xi[l] + ck[l];
+            u[l] = pr[l] * xi[l] + pi[l] * xr[l];
+            pr[l] = t[l];
+            pi[l] = u[l];
+            s[l] = s[l] * r[l] + gk[l];
+        }
+    }
+    A->pr = pr[0];
+    A->pi = pi[0];
+    A->dr = dr[0];
+    A->di = di[0];
+    A->s = s[0];
+    B->pr = pr[1];
+    B->pi = pi[1];
+    B->dr = dr[1];
+    B->di = di[1];
+    B->s = s[1];
 }
 
-/* Real Horner (xi = 0): two points interleaved; B may be NULL. */
-static void rhorner(int n, eval_t *A, eval_t *B)
+/* Real Horner (xi = 0) for one point. */
+static void rhorner1(int n, eval_t *A)
 {
     const double *c = A->c, *g = A->g;
     const double x = A->xr, r = A->r;
     double p = c[0], d = 0.0, s = g[0];
     int k;
-    if (B != NULL) {
-        const double *C = B->c, *G = B->g;
-        const double y = B->xr, q = B->r;
-        double P = C[0], D = 0.0, S = G[0];
-        for (k = 1; k <= n; ++k) {
-            d = d * x + p;
-            D = D * y + P;
-            p = p * x + c[k];
-            P = P * y + C[k];
-            s = s * r + g[k];
-            S = S * q + G[k];
-        }
-        B->pr = P;
-        B->pi = 0.0;
-        B->dr = D;
-        B->di = 0.0;
-        B->s = S;
-    } else {
-        for (k = 1; k <= n; ++k) {
-            d = d * x + p;
-            p = p * x + c[k];
-            s = s * r + g[k];
-        }
+    for (k = 1; k <= n; ++k) {
+        d = d * x + p;
+        p = p * x + c[k];
+        s = s * r + g[k];
     }
     A->pr = p;
     A->pi = 0.0;
     A->dr = d;
     A->di = 0.0;
     A->s = s;
+}
+
+/* Real Horner for two points, lane-wise (SIMD-friendly, see horner2). */
+static void rhorner2(int n, eval_t *A, eval_t *B)
+{
+    const double *c[2], *g[2];
+    double x[2], r[2], p[2], d[2], s[2], ck[2], gk[2];
+    int k, l;
+    c[0] = A->c;
+    c[1] = B->c;
+    g[0] = A->g;
+    g[1] = B->g;
+    x[0] = A->xr;
+    x[1] = B->xr;
+    r[0] = A->r;
+    r[1] = B->r;
+    for (l = 0; l < 2; ++l) {
+        p[l] = c[l][0];
+        d[l] = 0.0;
+        s[l] = g[l][0];
+    }
+    for (k = 1; k <= n; ++k) {
+        ck[0] = c[0][k];
+        ck[1] = c[1][k];
+        gk[0] = g[0][k];
+        gk[1] = g[1][k];
+        for (l = 0; l < 2; ++l) {
+            d[l] = d[l] * x[l] + p[l];
+            p[l] = p[l] * x[l] + ck[l];
+            s[l] = s[l] * r[l] + gk[l];
+        }
+    }
+    A->pr = p[0];
+    A->pi = 0.0;
+    A->dr = d[0];
+    A->di = 0.0;
+    A->s = s[0];
+    B->pr = p[1];
+    B->pi = 0.0;
+    B->dr = d[1];
+    B->di = 0.0;
+    B->s = s[1];
 }
 
 /* From the Horner results at z form (num, den) with num/den = p(z)/p'(z):
@@ -409,12 +457,19 @@ static int aberth_update(const poly_t *P, approx_t *Z, int i, const eval_t *E, d
     int cv = eval_finish(P->n, Z->re[i], Z->im[i], E, &nr, &ni, &dr, &di, &bnd);
     br = dr - (nr * Sr - ni * Si);
     bi = di - (nr * Si + ni * Sr);
-    if (br != 0.0 || bi != 0.0) {
-        cdiv(nr, ni, br, bi, &cr, &ci);
+    {
+        const double b2 = br * br + bi * bi;
+        if (b2 > D2_MIN && b2 < D2_MAX) { /* inline fast path of cdiv */
+            const double t = 1.0 / b2;
+            cr = (nr * br + ni * bi) * t;
+            ci = (ni * br - nr * bi) * t;
+        } else if (br != 0.0 || bi != 0.0) {
+            cdiv(nr, ni, br, bi, &cr, &ci);
+        } else {
+            cr = ci = HUGE_VAL;
+        }
         xr = Z->re[i] - cr;
         xi = Z->im[i] - ci;
-    } else {
-        xr = xi = HUGE_VAL;
     }
     if (!is_finite2(xr, xi)) {
         /* deterministic nudge off a critical point / coincident points */
@@ -424,9 +479,9 @@ static int aberth_update(const poly_t *P, approx_t *Z, int i, const eval_t *E, d
         cv = 0;
         Z->cprev[i] = 0.0;
     } else if (!cv) {
-        const double cm = fabs(cr) + fabs(ci);
-        if (cm * cm * cm <= PARLOCO_ROOTS_CSTOP * DBL_EPSILON * (fabs(xr) + fabs(xi)) *
-                                 Z->cprev[i] * Z->cprev[i])
+        const double cm = fabs(cr) + fabs(ci), cp = Z->cprev[i], zm = fabs(xr) + fabs(xi);
+        if (cp <= CSTOP_LOCAL * zm &&
+            cm * cm * cm <= PARLOCO_ROOTS_CSTOP * DBL_EPSILON * zm * cp * cp)
             cv = 1;
         Z->cprev[i] = cm;
     }
@@ -473,8 +528,9 @@ static int real_update(const poly_t *P, approx_t *X, int i, const eval_t *E, dou
         cv = 0;
         X->cprev[i] = 0.0;
     } else if (!cv) {
-        const double cm = fabs(c);
-        if (cm * cm * cm <= PARLOCO_ROOTS_CSTOP * DBL_EPSILON * fabs(xn) * X->cprev[i] * X->cprev[i])
+        const double cm = fabs(c), cp = X->cprev[i];
+        if (cp <= CSTOP_LOCAL * fabs(xn) &&
+            cm * cm * cm <= PARLOCO_ROOTS_CSTOP * DBL_EPSILON * fabs(xn) * cp * cp)
             cv = 1;
         X->cprev[i] = cm;
     }
@@ -492,32 +548,39 @@ static int real_update(const poly_t *P, approx_t *X, int i, const eval_t *E, dou
 #define STURM_SIZE ((NMAX + 1) * (NMAX + 2) / 2)
 
 typedef struct {
-    int m;              /* number of polynomials */
-    int deg[NMAX + 1];  /* their degrees */
-    int off[NMAX + 1];  /* offsets into c */
-    double c[STURM_SIZE]; /* ascending coefficients, max |coefficient| = 1 */
+    int m;                /* number of polynomials */
+    int deg[NMAX + 1];    /* their degrees */
+    int off[NMAX + 1];    /* offsets into c */
+    double c[STURM_SIZE]; /* ascending coefficients, leading one = +-1 */
 } sturm_t;
 
+/* p_0 = p, p_1 = p', p_{k+1} = -rem(p_{k-1}, p_k), each scaled so that its
+ * leading coefficient is +-1 (then no division is needed in the next
+ * remainder).  Stops when a remainder is negligible (|r| <= 1e-14 |p_{k-1}|,
+ * i.e. a numerical gcd / multiple root) or not finite. */
 static void sturm_build(const poly_t *P, sturm_t *T)
 {
     const int n = P->n;
-    double r[NMAX + 1], mx = 0.0, t;
+    double r[NMAX + 1], umax[NMAX + 1], t, mx;
     int k, j, pos;
 
-    for (k = 0; k <= n; ++k)
-        mx = dmax(mx, fabs(P->a[k]));
-    t = 1.0 / mx;
-    for (k = 0; k <= n; ++k)
+    t = 1.0 / fabs(P->a[n]);
+    mx = 0.0;
+    for (k = 0; k <= n; ++k) {
         T->c[k] = P->a[k] * t;
+        mx = dmax(mx, fabs(T->c[k]));
+    }
+    umax[0] = mx;
     T->deg[0] = n;
     T->off[0] = 0;
-    mx = 0.0;
-    for (k = 1; k <= n; ++k)
-        mx = dmax(mx, fabs((double)k * P->a[k]));
-    t = 1.0 / mx;
+    t /= (double)n;
     pos = n + 1;
-    for (k = 1; k <= n; ++k)
+    mx = 0.0;
+    for (k = 1; k <= n; ++k) {
         T->c[pos + k - 1] = (double)k * P->a[k] * t;
+        mx = dmax(mx, fabs(T->c[pos + k - 1]));
+    }
+    umax[1] = mx;
     T->deg[1] = n - 1;
     T->off[1] = pos;
     pos += n;
@@ -525,26 +588,34 @@ static void sturm_build(const poly_t *P, sturm_t *T)
     while (T->m <= n && T->deg[T->m - 1] > 0) {
         const double *u = T->c + T->off[T->m - 2], *v = T->c + T->off[T->m - 1];
         const int du = T->deg[T->m - 2], dv = T->deg[T->m - 1];
-        const double iv = 1.0 / v[dv];
+        const double lv = v[dv]; /* +-1 */
         int dr;
         for (k = 0; k <= du; ++k)
             r[k] = u[k];
         for (k = du - dv; k >= 0; --k) {
-            const double q = r[k + dv] * iv;
-            for (j = 0; j <= dv; ++j)
+            const double q = r[k + dv] * lv;
+            for (j = 0; j < dv; ++j)
                 r[k + j] -= q * v[j];
         }
-        mx = 0.0;
-        for (k = 0; k < dv; ++k)
-            mx = dmax(mx, fabs(r[k]));
-        if (!(mx > 1e-14) || !isfinite(mx))
-            break; /* remainder ~ 0: gcd reached (multiple roots) */
+        {   /* max |r_k| with two independent chains */
+            double m0 = 0.0, m1 = 0.0;
+            for (k = 0; k + 1 < dv; k += 2) {
+                m0 = dmax(m0, fabs(r[k]));
+                m1 = dmax(m1, fabs(r[k + 1]));
+            }
+            if (k < dv)
+                m0 = dmax(m0, fabs(r[k]));
+            mx = dmax(m0, m1);
+        }
+        if (!(mx > 1e-14 * umax[T->m - 2]) || !(mx < HUGE_VAL))
+            break;
         dr = dv - 1;
         while (dr > 0 && fabs(r[dr]) <= 1e-13 * mx)
             --dr;
-        t = -1.0 / mx;
+        t = -1.0 / fabs(r[dr]);
         for (k = 0; k <= dr; ++k)
             T->c[pos + k] = r[k] * t;
+        umax[T->m] = mx * (-t);
         T->deg[T->m] = dr;
         T->off[T->m] = pos;
         pos += dr + 1;
@@ -552,75 +623,63 @@ static void sturm_build(const poly_t *P, sturm_t *T)
     }
 }
 
-/* Sign changes of the Sturm sequence at the points +b[e] and -b[e],
- * e = 0..nb-1 (all b[e] > 0), written to vp[e] and vn[e]; also at 0 (*v0) and
- * at +-infinity (*vpinf, *vninf).  Each polynomial is split into even and odd
- * parts, f(+-t) = E(t^2) +- t O(t^2), so both signs cost one evaluation; for
- * b > 1 the reversed polynomial at 1/b is used (sign(f(x)) =
- * sign(x)^deg sign(f_rev(1/x))), so nothing overflows. */
+/* Sign changes of the Sturm sequence at +b[e] and -b[e], e = 0..nb-1
+ * (b[e] > 0), into vp[e], vn[e]; also at 0 (*v0) and +-infinity.  Each
+ * polynomial is split into even and odd parts, f(+-t) = E(t^2) +- t O(t^2),
+ * so both signs cost one evaluation; for b > 1 the reversed polynomial at
+ * 1/b is used (sign f(x) = sign(x)^deg sign f_rev(1/x)): no overflow.  A
+ * value that is exactly 0 counts as positive (this is only a guess). */
 static void sturm_counts(const sturm_t *T, const double *b, int nb, int *vp, int *vn, int *v0,
                          int *vpinf, int *vninf)
 {
-    int lp[NMAX], ln[NMAX], l0 = 0, lpi = 0, lni = 0, k, e, j;
+    int lp[NMAX], ln[NMAX], rev[NMAX], l0, lpi, lni, k, e, j;
+    double tt[NMAX], t2[NMAX];
     for (e = 0; e < nb; ++e) {
+        rev[e] = (b[e] > 1.0);
+        tt[e] = rev[e] ? 1.0 / b[e] : b[e];
+        t2[e] = tt[e] * tt[e];
         vp[e] = vn[e] = 0;
-        lp[e] = ln[e] = 0;
     }
     *v0 = *vpinf = *vninf = 0;
+    l0 = lpi = lni = -1; /* "no sign yet" */
     for (k = 0; k < T->m; ++k) {
         const double *c = T->c + T->off[k];
         const int d = T->deg[k];
         int s;
-        /* +-infinity: leading coefficient; 0: constant term */
-        s = (c[d] > 0.0) - (c[d] < 0.0);
-        if (s != 0) {
-            if (lpi != 0 && s != lpi)
-                ++*vpinf;
-            lpi = s;
-            if (d & 1)
-                s = -s;
-            if (lni != 0 && s != lni)
-                ++*vninf;
-            lni = s;
-        }
-        s = (c[0] > 0.0) - (c[0] < 0.0);
-        if (s != 0) {
-            if (l0 != 0 && s != l0)
-                ++*v0;
-            l0 = s;
-        }
+        s = (c[d] < 0.0);
+        *vpinf += (lpi >= 0) & (s ^ lpi);
+        lpi = s;
+        s ^= (d & 1);
+        *vninf += (lni >= 0) & (s ^ lni);
+        lni = s;
+        s = (c[0] < 0.0);
+        *v0 += (l0 >= 0) & (s ^ l0);
+        l0 = s;
         for (e = 0; e < nb; ++e) {
-            const int rev = (b[e] > 1.0);
-            const double t = rev ? 1.0 / b[e] : b[e], t2 = t * t;
-            double E = 0.0, O = 0.0, fp, fn;
+            double E = 0.0, O = 0.0;
             int sp, sn;
-            if (!rev) {
+            if (!rev[e]) {
                 for (j = d & ~1; j >= 0; j -= 2)
-                    E = E * t2 + c[j];
+                    E = E * t2[e] + c[j];
                 for (j = (d & 1) ? d : d - 1; j >= 1; j -= 2)
-                    O = O * t2 + c[j];
+                    O = O * t2[e] + c[j];
             } else { /* coefficient of t^j is c[d - j] */
                 for (j = d & ~1; j >= 0; j -= 2)
-                    E = E * t2 + c[d - j];
+                    E = E * t2[e] + c[d - j];
                 for (j = (d & 1) ? d : d - 1; j >= 1; j -= 2)
-                    O = O * t2 + c[d - j];
+                    O = O * t2[e] + c[d - j];
             }
-            fp = E + t * O;
-            fn = E - t * O;
-            if (rev && (d & 1))
-                fn = -fn;
-            sp = (fp > 0.0) - (fp < 0.0);
-            sn = (fn > 0.0) - (fn < 0.0);
-            if (sp != 0) {
-                if (lp[e] != 0 && sp != lp[e])
-                    ++vp[e];
+            O *= tt[e];
+            sp = (E + O < 0.0);
+            sn = (E - O < 0.0) ^ (rev[e] & d & 1);
+            if (k == 0) {
                 lp[e] = sp;
-            }
-            if (sn != 0) {
-                if (ln[e] != 0 && sn != ln[e])
-                    ++vn[e];
                 ln[e] = sn;
             }
+            vp[e] += sp ^ lp[e];
+            vn[e] += sn ^ ln[e];
+            lp[e] = sp;
+            ln[e] = sn;
         }
     }
 }
@@ -634,10 +693,11 @@ static int newton_polygon(const poly_t *P, int *k1s, int *ms, double *us)
     const int n = P->n;
     double la[NMAX + 1];
     int h[NMAX + 1], nh = 0, k, e;
+    for (k = 0; k <= n; ++k) /* independent: pipelined */
+        la[k] = (P->a[k] != 0.0) ? log(fabs(P->a[k])) : 0.0;
     for (k = 0; k <= n; ++k) {
         if (P->a[k] == 0.0)
             continue;
-        la[k] = log(fabs(P->a[k]));
         /* upper hull, left to right: drop the last vertex while it lies on or
            below the segment from the one before it to k */
         while (nh >= 2) {
@@ -651,9 +711,19 @@ static int newton_polygon(const poly_t *P, int *k1s, int *ms, double *us)
         h[nh++] = k;
     }
     for (e = 0; e + 1 < nh; ++e) {
+        const int m = h[e + 1] - h[e];
+        const double q = fabs(P->a[h[e]] / P->a[h[e + 1]]);
         k1s[e] = h[e];
-        ms[e] = h[e + 1] - h[e];
-        us[e] = exp((la[h[e]] - la[h[e + 1]]) / (double)ms[e]);
+        ms[e] = m;
+        /* u = q^(1/m) */
+        if (m == 1)
+            us[e] = q;
+        else if (m == 2)
+            us[e] = sqrt(q);
+        else if (m == 4)
+            us[e] = sqrt(sqrt(q));
+        else
+            us[e] = exp((la[h[e]] - la[h[e + 1]]) / (double)m);
     }
     return nh - 1;
 }
@@ -822,20 +892,35 @@ static void symmetric_start(const poly_t *P, approx_t *X, int *nr, approx_t *Y, 
             --tot;
         }
     }
-    /* pairs at angles (2j+1) pi / (2 c_e) + 0.1 */
+    /* Pairs: as if all m_e points of circle e were equally spaced on the
+     * full circle with the real ones sitting on the axis (at angle 0 if the
+     * annulus has positive reals, at pi if it has negative ones); the upper
+     * half of that pattern, rotated by 0.02. */
     *ncp = 0;
     for (e = 0; e < nc; ++e) {
         const int ce = cnt[e];
+        int first, step;
         double cr, ci, t;
         if (ce == 0)
             continue;
-        cr = us[e] * (ROT[4 * ce][0] * DELTA_C - ROT[4 * ce][1] * DELTA_S);
-        ci = us[e] * (ROT[4 * ce][0] * DELTA_S + ROT[4 * ce][1] * DELTA_C);
+        if (pos[e] > 0 && neg[e] > 0) { /* angles 2 pi k / (2c + 2) */
+            first = step = 2 * ce + 2;
+        } else if (pos[e] > 0) { /* 2 pi k / (2c + 1) */
+            first = step = 2 * ce + 1;
+        } else if (neg[e] > 0) { /* pi (2k - 1) / (2c + 1) */
+            first = 4 * ce + 2;
+            step = 2 * ce + 1;
+        } else { /* pi (2k - 1) / (2c) */
+            first = 4 * ce;
+            step = 2 * ce;
+        }
+        cr = us[e] * (ROT[first][0] * DELTA_C - ROT[first][1] * DELTA_S);
+        ci = us[e] * (ROT[first][0] * DELTA_S + ROT[first][1] * DELTA_C);
         for (j = 0; j < ce; ++j, ++*ncp) {
             Y->re[*ncp] = cr;
             Y->im[*ncp] = ci;
-            t = cr * ROT[2 * ce][0] - ci * ROT[2 * ce][1];
-            ci = cr * ROT[2 * ce][1] + ci * ROT[2 * ce][0];
+            t = cr * ROT[step][0] - ci * ROT[step][1];
+            ci = cr * ROT[step][1] + ci * ROT[step][0];
             cr = t;
         }
     }
@@ -856,38 +941,145 @@ static void gsum1(int n, int i, const approx_t *Z, double *Sr, double *Si)
     *Si = si;
 }
 
-/* Unconstrained, two roots, terms k not in {i, j}; one division per k. */
+/* Unconstrained, two roots i, j (lanes 0, 1), terms k not in {i, j}.
+ * S[0..1]: S_i (re, im), S[2..3]: S_j. */
 static void gsum2(int n, int i, int j, const approx_t *Z, double *S)
 {
-    const double xr = Z->re[i], xi = Z->im[i], yr = Z->re[j], yi = Z->im[j];
-    double ar = 0.0, ai = 0.0, br = 0.0, bi = 0.0;
-    int k;
+    double xr[2], xi[2], sr[2] = {0.0, 0.0}, si[2] = {0.0, 0.0};
+    int k, l;
+    xr[0] = Z->re[i];
+    xr[1] = Z->re[j];
+    xi[0] = Z->im[i];
+    xi[1] = Z->im[j];
     for (k = 0; k < n; ++k) {
-        double d1r, d1i, d2r, d2i, m1, m2, m;
+        double dr[2], di[2], m[2], t[2];
         if (k == i || k == j)
             continue;
-        d1r = xr - Z->re[k];
-        d1i = xi - Z->im[k];
-        d2r = yr - Z->re[k];
-        d2i = yi - Z->im[k];
-        m1 = d1r * d1r + d1i * d1i;
-        m2 = d2r * d2r + d2i * d2i;
-        m = m1 * m2;
-        if (m > PR_MIN && m < PR_MAX) {
-            const double t = 1.0 / m, t1 = m2 * t, t2 = m1 * t;
-            ar += d1r * t1;
-            ai -= d1i * t1;
-            br += d2r * t2;
-            bi -= d2i * t2;
+        for (l = 0; l < 2; ++l) {
+            dr[l] = xr[l] - Z->re[k];
+            di[l] = xi[l] - Z->im[k];
+            m[l] = dr[l] * dr[l] + di[l] * di[l];
+        }
+        if (m[0] > D2_MIN && m[0] < D2_MAX && m[1] > D2_MIN && m[1] < D2_MAX) {
+            for (l = 0; l < 2; ++l) {
+                t[l] = 1.0 / m[l];
+                sr[l] += dr[l] * t[l];
+                si[l] -= di[l] * t[l];
+            }
         } else {
-            add_inv(d1r, d1i, &ar, &ai);
-            add_inv(d2r, d2i, &br, &bi);
+            add_inv(dr[0], di[0], &sr[0], &si[0]);
+            add_inv(dr[1], di[1], &sr[1], &si[1]);
         }
     }
-    S[0] = ar;
-    S[1] = ai;
-    S[2] = br;
-    S[3] = bi;
+    S[0] = sr[0];
+    S[1] = si[0];
+    S[2] = sr[1];
+    S[3] = si[1];
+}
+
+/* Symmetric phase, two pair representatives y_i, y_j (lanes 0, 1): terms of
+ * the reals, of both members of the other pairs (not i, j), and of the own
+ * conjugate, 1/(y - conj y) = -i/(2 Im y).  For a pair (c +- i d):
+ * 1/(y - c - i d) + 1/(y - c + i d) = (u (m1 + m2) - i (p1 m2 + p2 m1))/(m1 m2),
+ * u = Re y - c, p1 = Im y - d, p2 = Im y + d, m1 = u^2 + p1^2, m2 = u^2 + p2^2. */
+static void ysum2(const approx_t *X, int nr, const approx_t *Y, int nc, int i, int j,
+                  double *S)
+{
+    double a[2], b[2], sr[2] = {0.0, 0.0}, si[2] = {0.0, 0.0};
+    int k, l;
+    a[0] = Y->re[i];
+    a[1] = Y->re[j];
+    b[0] = Y->im[i];
+    b[1] = Y->im[j];
+    for (k = 0; k < nr; ++k) {
+        double u[2], m[2], t[2];
+        for (l = 0; l < 2; ++l) {
+            u[l] = a[l] - X->re[k];
+            m[l] = u[l] * u[l] + b[l] * b[l];
+        }
+        if (m[0] > D2_MIN && m[0] < D2_MAX && m[1] > D2_MIN && m[1] < D2_MAX) {
+            for (l = 0; l < 2; ++l) {
+                t[l] = 1.0 / m[l];
+                sr[l] += u[l] * t[l];
+                si[l] -= b[l] * t[l];
+            }
+        } else {
+            add_inv(u[0], b[0], &sr[0], &si[0]);
+            add_inv(u[1], b[1], &sr[1], &si[1]);
+        }
+    }
+    for (k = 0; k < nc; ++k) {
+        double u[2], p1[2], p2[2], m1[2], m2[2], m[2], t[2];
+        if (k == i || k == j)
+            continue;
+        for (l = 0; l < 2; ++l) {
+            u[l] = a[l] - Y->re[k];
+            p1[l] = b[l] - Y->im[k];
+            p2[l] = b[l] + Y->im[k];
+            m1[l] = u[l] * u[l] + p1[l] * p1[l];
+            m2[l] = u[l] * u[l] + p2[l] * p2[l];
+            m[l] = m1[l] * m2[l];
+        }
+        if (m[0] > PR_MIN && m[0] < PR_MAX && m[1] > PR_MIN && m[1] < PR_MAX) {
+            for (l = 0; l < 2; ++l) {
+                t[l] = 1.0 / m[l];
+                sr[l] += u[l] * (m1[l] + m2[l]) * t[l];
+                si[l] -= (p1[l] * m2[l] + p2[l] * m1[l]) * t[l];
+            }
+        } else {
+            for (l = 0; l < 2; ++l)
+                add_inv_2(u[l], p1[l], u[l], p2[l], &sr[l], &si[l]);
+        }
+    }
+    for (l = 0; l < 2; ++l)
+        si[l] -= 0.5 / b[l];
+    S[0] = sr[0];
+    S[1] = si[0];
+    S[2] = sr[1];
+    S[3] = si[1];
+}
+
+/* Symmetric phase, two reals x_i, x_j (lanes 0, 1): other reals (not i, j)
+ * and pairs, 1/(x - y) + 1/(x - conj y) = 2 (x - Re y) / |x - y|^2. */
+static void xsum2(const approx_t *X, int nr, const approx_t *Y, int nc, int i, int j,
+                  double *S)
+{
+    double x[2], s[2] = {0.0, 0.0};
+    int k, l;
+    x[0] = X->re[i];
+    x[1] = X->re[j];
+    for (k = 0; k < nr; ++k) {
+        double d[2];
+        if (k == i || k == j)
+            continue;
+        for (l = 0; l < 2; ++l)
+            d[l] = x[l] - X->re[k];
+        if (fabs(d[0]) > 1e-300 && fabs(d[1]) > 1e-300) {
+            for (l = 0; l < 2; ++l)
+                s[l] += 1.0 / d[l];
+        } else {
+            for (l = 0; l < 2; ++l)
+                if (fabs(d[l]) > 1e-300)
+                    s[l] += 1.0 / d[l];
+        }
+    }
+    for (k = 0; k < nc; ++k) {
+        double d[2], m[2];
+        for (l = 0; l < 2; ++l) {
+            d[l] = x[l] - Y->re[k];
+            m[l] = d[l] * d[l] + Y->im[k] * Y->im[k];
+        }
+        if (m[0] > D2_MIN && m[0] < D2_MAX && m[1] > D2_MIN && m[1] < D2_MAX) {
+            for (l = 0; l < 2; ++l)
+                s[l] += 2.0 * d[l] / m[l];
+        } else {
+            for (l = 0; l < 2; ++l)
+                if (m[l] > D2_MIN && m[l] < D2_MAX)
+                    s[l] += 2.0 * d[l] / m[l];
+        }
+    }
+    S[0] = s[0];
+    S[1] = s[1];
 }
 
 /* Symmetric phase, pair representative y = Y_i: contributions of the reals,
@@ -910,11 +1102,19 @@ static void ysum(const approx_t *X, int nr, const approx_t *Y, int nc, int i, in
     *Si = si;
 }
 
-/* cross term between pair representatives y_i and y_j (both members of j) */
+/* cross term between pair representatives y_i and y_j (both members of j),
+ * same formula as in ysum2 */
 static void ysum_cross(const approx_t *Y, int i, int j, double *Sr, double *Si)
 {
-    const double dr = Y->re[i] - Y->re[j];
-    add_inv_2(dr, Y->im[i] - Y->im[j], dr, Y->im[i] + Y->im[j], Sr, Si);
+    const double u = Y->re[i] - Y->re[j], p1 = Y->im[i] - Y->im[j], p2 = Y->im[i] + Y->im[j];
+    const double m1 = u * u + p1 * p1, m2 = u * u + p2 * p2, m = m1 * m2;
+    if (m > PR_MIN && m < PR_MAX) {
+        const double t = 1.0 / m;
+        *Sr += u * (m1 + m2) * t;
+        *Si -= (p1 * m2 + p2 * m1) * t;
+    } else {
+        add_inv_2(u, p1, u, p2, Sr, Si);
+    }
 }
 
 /* Symmetric phase, real x = X_i: other reals (skipping `skip`) and pairs,
@@ -962,14 +1162,12 @@ static void general_sweep(const poly_t *P, approx_t *Z, int n)
         eval_prep(P, Z->re[i], Z->im[i], &A);
         if (j >= n) {
             horner1(n, &A);
-            COUNT(++parloco_evals);
             gsum1(n, i, Z, &S[0], &S[1]);
             (void)aberth_update(P, Z, i, &A, S[0], S[1], 0);
             break;
         }
         eval_prep(P, Z->re[j], Z->im[j], &B);
         horner2(n, &A, &B);
-        COUNT(parloco_evals += 2);
         gsum2(n, i, j, Z, S);
         add_inv(Z->re[i] - Z->re[j], Z->im[i] - Z->im[j], &S[0], &S[1]);
         (void)aberth_update(P, Z, i, &A, S[0], S[1], 0);
@@ -986,7 +1184,7 @@ static void symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, i
     int i = 0, j;
     for (;;) {
         eval_t A, B;
-        double s;
+        double s, d, S2[2];
         while (i < nr && X->conv[i])
             ++i;
         if (i >= nr)
@@ -996,25 +1194,28 @@ static void symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, i
             ++j;
         eval_prep(P, X->re[i], 0.0, &A);
         if (j >= nr) {
-            rhorner(n, &A, NULL);
-            COUNT(++parloco_revals);
+            rhorner1(n, &A);
             s = xsum(X, nr, Y, nc, i, -1);
             (void)real_update(P, X, i, &A, s);
             break;
         }
         eval_prep(P, X->re[j], 0.0, &B);
-        rhorner(n, &A, &B);
-        COUNT(parloco_revals += 2);
-        s = xsum(X, nr, Y, nc, i, -1);
-        (void)real_update(P, X, i, &A, s);
-        s = xsum(X, nr, Y, nc, j, -1);
-        (void)real_update(P, X, j, &B, s);
+        rhorner2(n, &A, &B);
+        xsum2(X, nr, Y, nc, i, j, S2);
+        d = X->re[i] - X->re[j];
+        if (fabs(d) > 1e-300)
+            S2[0] += 1.0 / d;
+        (void)real_update(P, X, i, &A, S2[0]);
+        d = X->re[j] - X->re[i];
+        if (fabs(d) > 1e-300)
+            S2[1] += 1.0 / d;
+        (void)real_update(P, X, j, &B, S2[1]);
         i = j + 1;
     }
     i = 0;
     for (;;) {
         eval_t A, B;
-        double Sr, Si, Tr, Ti;
+        double Sr, Si, S4[4];
         while (i < nc && Y->conv[i])
             ++i;
         if (i >= nc)
@@ -1025,20 +1226,17 @@ static void symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, i
         eval_prep(P, Y->re[i], Y->im[i], &A);
         if (j >= nc) {
             horner1(n, &A);
-            COUNT(++parloco_evals);
             ysum(X, nr, Y, nc, i, -1, &Sr, &Si);
             (void)aberth_update(P, Y, i, &A, Sr, Si, 1);
             break;
         }
         eval_prep(P, Y->re[j], Y->im[j], &B);
         horner2(n, &A, &B);
-        COUNT(parloco_evals += 2);
-        ysum(X, nr, Y, nc, i, j, &Sr, &Si);
-        ysum_cross(Y, i, j, &Sr, &Si);
-        (void)aberth_update(P, Y, i, &A, Sr, Si, 1);
-        ysum(X, nr, Y, nc, j, i, &Tr, &Ti);
-        ysum_cross(Y, j, i, &Tr, &Ti);
-        (void)aberth_update(P, Y, j, &B, Tr, Ti, 1);
+        ysum2(X, nr, Y, nc, i, j, S4);
+        ysum_cross(Y, i, j, &S4[0], &S4[1]);
+        (void)aberth_update(P, Y, i, &A, S4[0], S4[1], 1);
+        ysum_cross(Y, j, i, &S4[2], &S4[3]);
+        (void)aberth_update(P, Y, j, &B, S4[2], S4[3], 1);
         i = j + 1;
     }
 }
@@ -1086,6 +1284,7 @@ static int aberth(const poly_t *P, approx_t *Z)
         Z->err[k] = X.err[k];
         Z->cprev[k] = X.cprev[k];
         Z->conv[k] = X.conv[k];
+        Z->sym[k] = 1;
     }
     for (k = 0; k < nc; ++k) {
         const int a = nr + 2 * k, b = a + 1;
@@ -1095,14 +1294,15 @@ static int aberth(const poly_t *P, approx_t *Z)
         Z->err[a] = Z->err[b] = Y.err[k];
         Z->cprev[a] = Z->cprev[b] = Y.cprev[k];
         Z->conv[a] = Z->conv[b] = Y.conv[k];
+        Z->sym[a] = Z->sym[b] = 1;
     }
     if (act > 0 && it < PARLOCO_ROOTS_MAX_ITER) {
         /* stalled: leave the symmetric configuration (deterministic,
            index-dependent perturbation of relative size ~1e-3) */
-        COUNT(++parloco_switches);
         for (k = 0; k < n; ++k) {
             if (!Z->conv[k]) {
                 const double m = fabs(Z->re[k]) + fabs(Z->im[k]);
+                Z->sym[k] = 0;
                 const double fr = 1e-3 * ROT[k + 3][0], fi = 1e-3 * ROT[k + 3][1];
                 const double xr = Z->re[k], xi = Z->im[k];
                 Z->re[k] = xr + xr * fr - xi * fi;
@@ -1137,14 +1337,16 @@ static int aberth(const poly_t *P, approx_t *Z)
     return it;
 }
 
-/* Unconstrained iteration from the Bini start (kept for reference and
- * comparison: compile with -DPARLOCO_ROOTS_NO_SYMMETRY). */
+/* Plain unconstrained iteration from the Bini start: the fallback when the
+ * Vieta check fails, and (with -DPARLOCO_ROOTS_NO_SYMMETRY) the whole solver,
+ * for comparison. */
 static int aberth_general_only(const poly_t *P, approx_t *Z)
 {
     const int n = P->n;
     int k, it = 0;
     general_start(P, Z);
     for (k = 0; k < n; ++k) {
+        Z->sym[k] = 0;
         Z->conv[k] = 0;
         Z->cprev[k] = 0.0;
         Z->err[k] = 0.0;
@@ -1212,9 +1414,10 @@ static double real_newton(const poly_t *P, double x, double maxstep)
  *     odd, the non-real root with the smallest |Im z| / err becomes real.
  *  3. Each remaining non-real root is paired with the unpaired one closest to
  *     its conjugate; if they agree within 2 (err_i + err_j) the pair is
- *     replaced by an exact conjugate pair (averaged).
- *  4. Real roots: imaginary part set to 0, one real Newton step (step length
- *     bounded by err). */
+ *     replaced by an exact conjugate pair (averaged).  Roots that come from
+ *     the symmetric phase are exact reals / exact pairs already.
+ *  4. Real roots: imaginary part set to 0; those that were complex
+ *     approximations get one real Newton step (step bounded by err). */
 static void classify_and_pair(const poly_t *P, approx_t *Z, int n)
 {
     int isreal[NMAX], paired[NMAX], i, j, nonreal = 0;
@@ -1222,7 +1425,7 @@ static void classify_and_pair(const poly_t *P, approx_t *Z, int n)
         const double mag = fabs(Z->re[i]) + fabs(Z->im[i]);
         const double tol = dmax(Z->err[i], 8.0 * DBL_EPSILON * mag);
         isreal[i] = (fabs(Z->im[i]) <= tol);
-        paired[i] = isreal[i];
+        paired[i] = isreal[i] || Z->sym[i];
         if (!isreal[i])
             ++nonreal;
     }
@@ -1241,6 +1444,7 @@ static void classify_and_pair(const poly_t *P, approx_t *Z, int n)
         }
         isreal[best] = 1;
         paired[best] = 1;
+        Z->sym[best] = 0;
         Z->err[best] = dmax(Z->err[best], fabs(Z->im[best]));
     }
     for (i = 0; i < n; ++i) {
@@ -1276,13 +1480,58 @@ static void classify_and_pair(const poly_t *P, approx_t *Z, int n)
     }
     for (i = 0; i < n; ++i) {
         if (isreal[i]) {
+            if (Z->im[i] != 0.0 || !Z->sym[i])
+                Z->re[i] = real_newton(P, Z->re[i], Z->err[i]);
             Z->im[i] = 0.0;
-            Z->re[i] = real_newton(P, Z->re[i], Z->err[i]);
         }
     }
 }
 
-/* Order: real roots first by value, then non-real by (re, im). */
+/* A-posteriori consistency check with two Vieta relations,
+ *   sum z_i = -a_{n-1}/a_n   and   sum 1/z_i = -a_1/a_0,
+ * the first sensitive to the large roots, the second to the small ones.
+ * A root approximated twice while another one is missed (the failure mode
+ * of any simultaneous iteration with a too-early stop) shows up as a
+ * discrepancy far above the error estimates.  Tolerances: 4 sum err_i (resp.
+ * 4 sum err_i/|z_i|^2) plus a rounding term. */
+static int vieta_ok(const poly_t *P, const approx_t *Z, int n)
+{
+    const double *a = P->a;
+    double s1r = 0.0, s1i = 0.0, s2r = 0.0, s2i = 0.0, e1 = 0.0, e2 = 0.0, m1 = 0.0, m2 = 0.0;
+    double t1, t2;
+    int k;
+    for (k = 0; k < n; ++k) {
+        const double zr = Z->re[k], zi = Z->im[k], m2z = zr * zr + zi * zi;
+        double ir, ii;
+        s1r += zr;
+        s1i += zi;
+        e1 += Z->err[k];
+        m1 += fabs(zr) + fabs(zi);
+        if (m2z > D2_MIN && m2z < D2_MAX) {
+            const double t = 1.0 / m2z;
+            ir = zr * t;
+            ii = -zi * t;
+            e2 += Z->err[k] * t;
+        } else {
+            if (!(zr != 0.0 || zi != 0.0))
+                return 0;
+            cdiv(1.0, 0.0, zr, zi, &ir, &ii);
+            e2 += HUGE_VAL;
+        }
+        s2r += ir;
+        s2i += ii;
+        m2 += fabs(ir) + fabs(ii);
+    }
+    t1 = -a[n - 1] / a[n];
+    t2 = -a[1] / a[0];
+    m1 = 4.0 * e1 + 8.0 * (double)n * DBL_EPSILON * (m1 + fabs(t1));
+    m2 = 4.0 * e2 + 8.0 * (double)n * DBL_EPSILON * (m2 + fabs(t2));
+    return (fabs(s1r - t1) + fabs(s1i) <= m1) && (fabs(s2r - t2) + fabs(s2i) <= m2);
+}
+
+/* Order: real roots first by value; then non-real ones by real part, then
+ * by |imaginary part|, negative imaginary part first (so that conjugate
+ * pairs are adjacent even when several pairs share a real part). */
 static int root_before(double ar, double ai, double br, double bi)
 {
     const int areal = (ai == 0.0), breal = (bi == 0.0);
@@ -1290,6 +1539,8 @@ static int root_before(double ar, double ai, double br, double bi)
         return areal;
     if (ar != br)
         return ar < br;
+    if (fabs(ai) != fabs(bi))
+        return fabs(ai) < fabs(bi);
     return ai < bi;
 }
 
@@ -1361,9 +1612,15 @@ int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], 
         for (k = 0; k <= d; ++k)
             P.a[k] = ldexp(coeffs[k], -e);
     }
+    /* dynamic range beyond double precision: the scaled coefficients (max in
+       [0.5, 1)) are subnormal, the rounding-error bounds underflow and the
+       stopping rule is meaningless.  Still solved, but reported. */
+    for (k = 0; k <= d; ++k)
+        if (P.a[k] != 0.0 && fabs(P.a[k]) < DBL_MIN / DBL_EPSILON)
+            status = PARLOCO_NO_CONVERGENCE;
     /* exact zero roots are deflated */
     nz = 0;
-    while (P.a[nz] == 0.0)
+    while (nz < d && P.a[nz] == 0.0)
         ++nz;
     n = d - nz;
     P.n = n;
@@ -1379,14 +1636,22 @@ int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], 
     if (n >= 1) {
 #ifdef PARLOCO_ROOTS_NO_SYMMETRY
         iters = aberth_general_only(&P, &Z);
+        classify_and_pair(&P, &Z, n);
 #else
         iters = aberth(&P, &Z);
-        (void)aberth_general_only;
+        classify_and_pair(&P, &Z, n);
+        if (!vieta_ok(&P, &Z, n)) {
+            /* safety net: redo with the unconstrained iteration from Bini's
+               start (rare; counted in the sweeps) */
+            iters += aberth_general_only(&P, &Z);
+            classify_and_pair(&P, &Z, n);
+        }
 #endif
         for (k = 0; k < n; ++k)
             if (!Z.conv[k])
                 status = PARLOCO_NO_CONVERGENCE;
-        classify_and_pair(&P, &Z, n);
+        if (!vieta_ok(&P, &Z, n))
+            status = PARLOCO_NO_CONVERGENCE;
         for (k = 0; k < n; ++k)
             if (!is_finite2(Z.re[k], Z.im[k]))
                 status = PARLOCO_NO_CONVERGENCE;

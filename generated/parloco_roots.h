@@ -11,15 +11,18 @@
  * Simultaneous Aberth-Ehrlich iteration (Ehrlich 1967, Aberth 1973) with
  * Newton-polygon initial approximations and a backward-error stopping rule
  * (Bini 1996, "Numerical computation of polynomial zeros by means of Aberth's
- * method", Numer. Algorithms 13).  No malloc, no static mutable state, no I/O:
- * reentrant.  All work arrays live on the stack (a few hundred bytes).
+ * method", Numer. Algorithms 13), run first on a conjugate-symmetric set of
+ * approximations (real ones + upper-half-plane pair representatives, layout
+ * guessed with a Sturm sequence), then unconstrained if that stalls.
+ * No malloc, no static mutable state, no I/O: reentrant.  All work arrays
+ * live on the stack (about 5.5 KB in total at -O2, gcc -fstack-usage).
  *
  * Output convention (both entry points):
  *   - Roots classified as real have roots_im[k] == 0.0 exactly; the others come
  *     in exact conjugate pairs (same real part, opposite imaginary parts).
  *   - Order: real roots first, ascending by value; then the non-real roots
- *     ascending by real part, and within a conjugate pair the one with negative
- *     imaginary part first.
+ *     ascending by real part, then by |imaginary part|, and within a conjugate
+ *     pair the one with negative imaginary part first (pairs are adjacent).
  *   - Output arrays must have room for `degree` entries.
  */
 #ifndef PARLOCO_ROOTS_H
@@ -38,18 +41,22 @@
    Exact zero roots (coeffs[0] == 0, ...) are deflated exactly and returned as 0.
    Returns PARLOCO_OK, PARLOCO_BAD_INPUT (NaN/inf coefficient, degree out of
    range 1..16, all-zero polynomial, NULL pointers; *n_roots = 0 then), or
-   PARLOCO_NO_CONVERGENCE (iteration cap hit; the current approximations are
-   still returned).  A nonzero constant (effective degree 0) gives PARLOCO_OK
-   with *n_roots = 0. */
+   PARLOCO_NO_CONVERGENCE (iteration cap hit, or the a-posteriori Vieta check
+   failed, or the coefficients' dynamic range exceeds ~1e292 so that the
+   rounding-error bounds underflow; the current approximations are still
+   returned, converged[] tells which ones met the stopping rule).
+   A nonzero constant (effective degree 0) gives PARLOCO_OK, *n_roots = 0. */
 int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], double roots_im[],
                        int *n_roots);
 
 /* Same, plus optional outputs (each may be NULL):
  *   root_error[k]: a-posteriori error estimate for root k (absolute, in t).
- *     Converged roots: first-order rounding-limited bound
- *       (|p(z)| + g*S(|z|)) / |p'(z)|,  S(r) = sum |a_k| r^k,  g = 4*n*DBL_EPSILON,
- *     i.e. about 4n * (condition number) * eps * |z|; for a root of multiplicity
- *     m it is of the order of the actual m-th-root-of-eps error.
+ *     Converged roots: first-order rounding-limited estimate
+ *       (|p(z)| + g*S(|z|)) / |p'(z)|,  S(r) = sum |a_k| r^k,  g = 4*n*u
+ *     (u = DBL_EPSILON/2), i.e. about 4n * (condition number) * u * |z|,
+ *     evaluated just before the final polishing step; for a double root it
+ *     is of the order of the actual sqrt(eps)-level error.  (In the tests it
+ *     was never smaller than the actual error.)
  *     Not converged: the Newton inclusion radius n*|p(z)/p'(z)| (a disc of that
  *     radius around z contains at least one exact root).
  *   converged[k]: 1 if root k met the stopping rule, else 0.
@@ -59,9 +66,13 @@ int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], 
 
 /* Real-root test for a caller who wants a stricter or looser rule than the one
  * applied internally.  Returns 1 if |im| <= max(err, rel_tol * |re + i im|).
- * The internal rule (already applied to the outputs, so that a real root has
- * im == 0.0 exactly) is this test with err = root_error and rel_tol = 8*eps,
- * followed by a parity/conjugate-pairing repair; see parloco_roots.c. */
+ * The internal rule, already applied to the outputs (a root classified real
+ * has im == 0.0 exactly), is: real if |Im z| <= max(err_z, 8 DBL_EPSILON
+ * (|Re z| + |Im z|)), err_z being the internal error estimate (root_error);
+ * if that leaves an odd number of non-real roots, the one with the smallest
+ * |Im z|/err_z is made real; approximations from the conjugate-symmetric
+ * phase are exactly real or exact pairs by construction.  To apply a
+ * stricter rule, re-test the complex outputs with this helper. */
 int parloco_root_is_real(double re, double im, double err, double rel_tol);
 
 #endif /* PARLOCO_ROOTS_H */

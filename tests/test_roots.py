@@ -1,0 +1,111 @@
+"""The C root finder (templates/parloco_roots.c.jinja) against mpmath and known roots."""
+import math
+
+import mpmath
+import numpy as np
+import pytest
+
+from parloco_gen._core import ffi, lib
+
+U = 2.0**-53
+OK, BAD_INPUT, NO_CONVERGENCE = 0, 3, 4
+
+
+def solve(coefficients, degree=None):
+    c = ffi.new("double[]", [float(x) for x in coefficients])
+    d = len(coefficients) - 1 if degree is None else degree
+    re, im, n = ffi.new("double[16]"), ffi.new("double[16]"), ffi.new("int *")
+    status = lib.parloco_poly_roots(d, c, re, im, n)
+    return status, np.array([complex(re[k], im[k]) for k in range(n[0])])
+
+
+def condition(coefficients, root):
+    """Relative condition number of a simple root: S(|r|) / (|r| |p'(r)|)."""
+    with mpmath.workdps(40):
+        r = mpmath.mpc(root)
+        s = sum(abs(mpmath.mpf(a)) * abs(r) ** k for k, a in enumerate(coefficients))
+        dp = sum(k * mpmath.mpf(a) * r ** (k - 1) for k, a in enumerate(coefficients) if k)
+        return float(s / (abs(r) * abs(dp)))
+
+
+def match(found, expected):
+    """Greedy nearest matching (roots are well separated in these tests)."""
+    left = list(found)
+    pairs = []
+    for z in expected:
+        k = int(np.argmin([abs(z - w) for w in left]))
+        pairs.append((left.pop(k), z))
+    return pairs
+
+
+def check_structure(roots):
+    n_real = int(np.sum(roots.imag == 0.0))
+    assert np.all(roots[:n_real].imag == 0.0) and np.all(np.diff(roots[:n_real].real) >= 0)
+    pairs = roots[n_real:]
+    assert len(pairs) % 2 == 0
+    for k in range(0, len(pairs), 2):
+        assert pairs[k] == np.conj(pairs[k + 1])
+
+
+def test_random_degree_16_against_mpmath():
+    rng = np.random.default_rng(0)
+    for _ in range(12):
+        coefficients = rng.normal(size=17) * 10.0 ** rng.uniform(-3, 3, 17)
+        status, roots = solve(coefficients)
+        assert status == OK and len(roots) == 16
+        check_structure(roots)
+        with mpmath.workdps(50):
+            exact = [complex(z) for z in mpmath.polyroots([mpmath.mpf(c) for c in coefficients[::-1]],
+                                                          maxsteps=500, extraprec=500)]
+        for z, r in match(roots, exact):
+            tolerance = 64 * condition(coefficients, r) * U + 4 * U
+            assert abs(z - r) <= tolerance * abs(r), (z, r)
+
+
+def test_known_roots_real_and_complex_pairs():
+    """Polynomials built from chosen roots: the real count is right, and the roots match
+    mpmath's roots of the (rounded) double coefficients to the condition-number bound."""
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        n_real = 2 * rng.integers(0, 5)
+        real = rng.uniform(-3, 3, n_real)
+        pairs = rng.uniform(-2, 2, (8 - n_real // 2, 2)) + [0, 0.3]
+        expected = list(real) + [complex(a, b) for a, b in pairs] + [complex(a, -b) for a, b in pairs]
+        coefficients = np.real(np.polynomial.polynomial.polyfromroots(expected))
+        status, roots = solve(coefficients)
+        assert status == OK and len(roots) == 16
+        check_structure(roots)
+        assert int(np.sum(roots.imag == 0.0)) == n_real
+        with mpmath.workdps(50):
+            exact = [complex(z) for z in mpmath.polyroots([mpmath.mpf(c) for c in coefficients[::-1]],
+                                                          maxsteps=500, extraprec=500)]
+        for z, r in match(roots, exact):
+            assert abs(z - r) <= (64 * condition(coefficients, r) * U + 4 * U) * abs(r)
+
+
+def test_degree_reduction_and_zero_roots():
+    status, roots = solve([0.0, 0.0, 2.0, -3.0, 1.0])  # t^2 (t - 1)(t - 2)
+    assert status == OK and sorted(roots.real.tolist()) == pytest.approx([0, 0, 1, 2], abs=1e-15)
+    status, roots = solve([-1.0, 1.0, 0.0, 0.0])  # leading zeros: t - 1
+    assert status == OK and len(roots) == 1 and roots[0] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("coefficients,degree", [
+    ([1.0, math.nan, 1.0], None), ([1.0, math.inf, 1.0], None), ([0.0, 0.0, 0.0], None),
+    ([1.0], 0), ([1.0] * 18, 17),
+])
+def test_bad_input(coefficients, degree):
+    status, roots = solve(coefficients, degree)
+    assert status == BAD_INPUT and len(roots) == 0
+    re, im, n = ffi.new("double[16]"), ffi.new("double[16]"), ffi.new("int *")
+    assert lib.parloco_poly_roots(2, ffi.NULL, re, im, n) == BAD_INPUT
+
+
+def test_hostile_scales_never_return_nan_with_ok():
+    rng = np.random.default_rng(2)
+    for _ in range(300):
+        coefficients = rng.normal(size=17) * 10.0 ** rng.uniform(-300, 300, 17)
+        status, roots = solve(coefficients)
+        assert status in (OK, NO_CONVERGENCE)
+        if status == OK:
+            assert np.all(np.isfinite(roots.real)) and np.all(np.isfinite(roots.imag))
