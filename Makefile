@@ -53,11 +53,27 @@ c-check:
 	  else echo "c-check: clang not installed, gcc only"; fi && \
 	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_core.c $$tmp/*.c -lm -o $$tmp/test_c_core && \
 	  $$tmp/test_c_core && \
+	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_jacobian.c $$tmp/*.c -lm -o $$tmp/test_c_jacobian && \
+	  $$tmp/test_c_jacobian && \
 	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_impass.c $$tmp/*.c -lm -o $$tmp/test_c_impass && \
-	  $$tmp/test_c_impass; status=$$?; rm -rf $$tmp; exit $$status
+	  $$tmp/test_c_impass && \
+	  if command -v valgrind >/dev/null 2>&1; then \
+	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_core.c $$tmp/*.c -lm -o $$tmp/test_c_core_plain && \
+	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_core_plain >/dev/null && \
+	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_jacobian.c $$tmp/*.c -lm -o $$tmp/test_c_jacobian_plain && \
+	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_jacobian_plain >/dev/null && \
+	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_impass.c $$tmp/*.c -lm -o $$tmp/test_c_impass_plain && \
+	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_impass_plain >/dev/null && \
+	    echo "c-check: valgrind memcheck clean"; \
+	  else echo "c-check: valgrind not installed, skipped"; fi; \
+	  status=$$?; rm -rf $$tmp; exit $$status
 
+# Benchmarks print ratios against the baselines a user would otherwise write (scipy for fsolve).
 bench: $(BUILT)
+	$(VPY) -c "import scipy" 2>/dev/null || $(VPY) -m pip install -q --no-build-isolation --no-deps -e '.[bench]' scipy
 	$(VPY) bench/bench_strider.py
+	$(VPY) bench/bench_strider_fk.py
+	$(VPY) bench/bench_strider_jacobian.py
 	$(VPY) bench/bench_impass.py
 
 clean:

@@ -24,9 +24,9 @@ def _ensure_fixed_hash_seed() -> None:
 
 def robot_modules():
     """Every robot module, in a fixed order."""
-    from derive.robots import impass, strider
+    from derive.robots import impass, strider, strider_fk, strider_jacobian
 
-    return [strider.module(), impass.module()]
+    return [strider.module(), strider_fk.module(), strider_jacobian.module(), impass.module()]
 
 
 def lower_module(module, log):
@@ -70,8 +70,10 @@ def render_all(log=print) -> dict[str, str]:
         atan_coefficients=[ccode(sp_float(c)) for c in atan_coefficients()],
         tan_pi_8=ccode(sp_float(tan_pi_8())),
     )
-    files["parloco_common.h"] = env.get_template("parloco_common.h.jinja").render(common)
+    files["parloco_common.h"] = env.get_template("parloco_common.h.jinja").render(common_source)
     files["parloco_common.c"] = env.get_template("parloco_common.c.jinja").render(common_source)
+    files["parloco_roots.h"] = env.get_template("parloco_roots.h.jinja").render(common)
+    files["parloco_roots.c"] = env.get_template("parloco_roots.c.jinja").render(common)
     entries = []
     for module in robot_modules():
         log(f"derive {module.name}:")

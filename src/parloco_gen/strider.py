@@ -22,7 +22,15 @@ from typing import Sequence, Union
 
 import numpy as np
 
-from ._arrays import Batch, as_array, double_ptr, int_ptr, require_finite, require_rigid
+from ._arrays import (
+    Batch,
+    as_array,
+    double_ptr,
+    fast_pointer,
+    int_ptr,
+    require_finite,
+    require_rigid,
+)
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
 
@@ -32,8 +40,31 @@ __all__ = [
     "feet_from_joints",
     "inverse_displacement",
     "leg_frames",
+    "forward_displacement",
+    "fk_polynomial",
+    "case_name",
+    "detect_sensor_faults",
+    "FKResult",
+    "FKSolution",
+    "FKBatch",
+    "SensorFaultReport",
     "KNEE_BRANCHES",
     "ROTATOR_BRANCHES",
+    # instantaneous kinematics and singularities (Ch. 4-5), from _strider_jacobian
+    "JOINT_NAMES",
+    "RANK_TOLERANCE",
+    "Conditioning",
+    "ScrewAxis",
+    "SingularJacobianError",
+    "SingularityReport",
+    "active_mask",
+    "body_twist",
+    "conditioning",
+    "jacobians",
+    "joint_rates",
+    "joint_screws",
+    "mobility",
+    "singularity",
 ]
 
 PerLeg = Union[float, Sequence[float]]
@@ -225,6 +256,12 @@ def inverse_displacement(pose, feet, geometry: Geometry | None = None,
         knee_signs, rotator_signs = _BRANCH_CACHE[knee, rotator]
     except (KeyError, TypeError):
         knee_signs, rotator_signs = _branches(knee, rotator)
+    pose_pointer, feet_pointer = fast_pointer(pose, (4, 4)), fast_pointer(feet, (3, 3))
+    if pose_pointer is not None and feet_pointer is not None:  # fast path: no copies, no checks
+        joints = np.empty((3, 3))
+        if lib.parloco_strider_inverse_displacement(model, pose_pointer, feet_pointer, knee_signs,
+                                                    rotator_signs, double_ptr(joints), ffi.NULL) == 0:
+            return joints
     pose_array = as_array(pose, "pose", (4, 4))
     feet_array = as_array(feet, "feet", (3, 3))
     if pose_array.ndim == 2 and feet_array.ndim == 2:
@@ -279,3 +316,16 @@ def leg_frames(joints, geometry: Geometry | None = None) -> np.ndarray:
         lib.parloco_strider_leg_frames(model + lib.PARLOCO_STRIDER_LEG_MODEL_SIZE * leg,
                                        double_ptr(joints_array[leg]), double_ptr(frames[leg]))
     return frames
+
+
+from ._strider_fk import (  # noqa: E402  (forward displacement builds on the above)
+    FKBatch,
+    FKResult,
+    FKSolution,
+    SensorFaultReport,
+    case_name,
+    detect_sensor_faults,
+    fk_polynomial,
+    forward_displacement,
+)
+from ._strider_jacobian import *  # noqa: E402,F401,F403  (Ch. 4-5: jacobians, singularity, ...)
