@@ -305,9 +305,9 @@ def test_forward_kinematics_errors():
         impass.forward_kinematics(0.5, 14.0, 10.0, contact="both")
     with pytest.raises(UnreachableError, match="meets the tail sphere"):
         impass.forward_kinematics(1.95, 37.7, 37.7)  # the line P1P2 through the sphere centre
-    batch = impass.forward_kinematics([0.5, 1.95], [14.0, 37.7], [10.0, 37.7])
-    assert list(batch.status) == [Status.OK, Status.UNREACHABLE]
-    assert np.all(np.isnan(batch.pose[1]))
+    batch = impass.forward_kinematics([0.5, 1.95, 0.5], [14.0, 37.7, np.nan], [10.0, 37.7, 10.0])
+    assert list(batch.status) == [Status.OK, Status.UNREACHABLE, Status.BAD_INPUT]
+    assert np.all(np.isnan(batch.pose[1:])) and not np.any(np.isnan(batch.pose[0]))
 
 
 def test_virtual_pose_and_joint_map_errors():

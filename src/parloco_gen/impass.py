@@ -225,7 +225,8 @@ def forward_kinematics(theta, d1, d2, contact: str = "parallel",
     unknown contact.
 
     Batched: array-valued theta, d1, d2 (broadcast together) give a :class:`ForwardBatch`,
-    computed in one C loop.
+    computed in one C loop; items with NaN/inf get Status.BAD_INPUT, items without a tangent
+    plane Status.UNREACHABLE (their outputs are NaN).
     """
     geo = _geometry(geometry)
     code = _contact(contact)
@@ -242,8 +243,6 @@ def forward_kinematics(theta, d1, d2, contact: str = "parallel",
         spoke_tips = tips.reshape(2, 3)
         alternate = ForwardResult(joints, contact, poses[1], tails[1], virtuals[1], spoke_tips)
         return ForwardResult(joints, contact, poses[0], tails[0], virtuals[0], spoke_tips, alternate)
-    for array, name in zip(arrays, ("theta", "d1", "d2")):
-        require_finite(array, name)
     shape = np.broadcast_shapes(*(a.shape for a in arrays))
     joints = np.ascontiguousarray(np.stack([np.broadcast_to(a, shape) for a in arrays], axis=-1))
     count = int(np.prod(shape, dtype=np.int64))
@@ -264,10 +263,14 @@ def _forward_error(status: int, joints: np.ndarray, pose: np.ndarray) -> None:
             if not math.isfinite(value):
                 raise ValueError(f"{name} must be finite, got {value}")
         raise ValueError("forward_kinematics: invalid input (PARLOCO_BAD_INPUT)")  # pragma: no cover
-    if status == Status.UNREACHABLE or np.isnan(pose[0]):
+    if status == Status.UNREACHABLE:
         raise UnreachableError(
             f"joints (theta, d1, d2) = {joints.tolist()}: the line through the spoke contacts "
             "P1, P2 meets the tail sphere, so no ground plane touches all three (Eq. 9.5*)")
+    if np.isnan(pose[0]):
+        raise UnreachableError(
+            f"joints (theta, d1, d2) = {joints.tolist()}: the line through the spoke contacts "
+            "P1, P2 touches the tail sphere, so the ground plane is undefined (Eq. 9.6)")
     if status == Status.SINGULAR:  # skew contact with d1 = d2 = 0: Theta2 is undefined
         warnings.warn("d1 = d2 = 0: the skew model's Theta2 is undefined (NaN virtual joints)",
                       SingularConfigurationWarning, stacklevel=3)
