@@ -24,9 +24,9 @@ def _ensure_fixed_hash_seed() -> None:
 
 def robot_modules():
     """Every robot module, in a fixed order."""
-    from derive.robots import strider, strider_fk
+    from derive.robots import impass_topology, strider, strider_fk
 
-    return [strider.module(), strider_fk.module()]
+    return [strider.module(), strider_fk.module(), impass_topology.module()]
 
 
 def lower_module(module, log):

@@ -320,6 +320,216 @@ int parloco_strider_fk_circle_sphere_points(const double model[34], int leg,
                                             const double centre[3], double radius,
                                             double points[6], double angles[2], int *n_points);
 
+/* ==== parloco_impass_topology ==== */
+/* most pieces of the effective range of phi (Figs. 7.10-7.11) */
+#define PARLOCO_IMPASS_MAX_PHI_PIECES 3
+
+/* ---- Derived closed forms (SymPy, derive/robots/impass_topology.py) ---- */
+
+/**
+ * The no-slip constraint of two spokes of one wheel 60 deg apart, and its gradient.
+ *
+ * Zero on the constraint. Holds for "2-2: parallel & equal" and "2-1 / 1-2: parallel &
+ * equal" (the chord c of the two contacts of one wheel); for "1-1: skew" use c^2 = e^2 -
+ * l_a^2 (Eq. 7.17).
+ *
+ * Implements thesis Eq. 7.12: l1^2 + l2^2 - l1 l2 = c^2 (law of cosines, beta = 60 deg).
+ * Total ops: 11.
+ *
+ * @param[in]  l1 length l1 of the spoke touching at P1, >= 0 [length]
+ * @param[in]  l2 length l2 of the spoke touching at P2, >= 0 [length]
+ * @param[in]  c distance c = |P1P2| between the two contacts of one wheel (Eq. 7.12), > 0 [length]
+ * @param[out] constraint (l1^2 + l2^2 - l1 l2 - c^2, d/dl1, d/dl2) [length^2, length] (3 doubles)
+ */
+void parloco_impass_two_spoke_constraint(double l1, double l2, double c, double constraint[3]);
+
+
+/**
+ * The axle's circular path in "2-2: parallel & equal": radius, centre O and hub.
+ *
+ * Chord frame: origin at the midpoint of P1P2, x from P1 to P2, y normal to the ground on
+ * the hub's side (in the wheel plane); P1 = (-c/2, 0), P2 = (c/2, 0).
+ *
+ * Implements thesis Sec. 7.2.2, Fig. 7.8: r = c/sqrt 3, a = c/(2 sqrt 3); Fig. 7.12.
+ * Total ops: 10.
+ *
+ * @param[in]  c distance c = |P1P2| between the two contacts of one wheel (Eq. 7.12), > 0 [length]
+ * @param[in]  phi phi, the rotation of the hub about O (Fig. 7.12; 0: l1 = l2 = c) [rad]
+ * @param[out] circle (r, a, O_x, O_y, H_x, H_y): radius, distance of O from P1P2, the centre O and the hub H in the chord frame [length] (6 doubles)
+ */
+void parloco_impass_axle_circle(double c, double phi, double circle[6]);
+
+
+/**
+ * The "1-1: skew" constraint on the two contacting spokes, and its gradient.
+ *
+ * Derived from the contacts of Eq. 9.1 and the corrected Eq. 9.2* (right spoke at theta,
+ * left at theta - 60 deg): |P1P2|^2 - e^2. Zero on the constraint.
+ *
+ * Implements thesis Eq. 7.17: d1^2 + d2^2 - d1 d2 = e^2 - l_a^2 (Sec. 7.3, Fig. 9.8).
+ * Total ops: 13.
+ *
+ * @param[in]  d1 length d1 of the right contacting spoke [length]
+ * @param[in]  d2 length d2 of the left contacting spoke [length]
+ * @param[in]  e distance e = |P1P2| of the two contacts [length]
+ * @param[in]  axle_length axle length l_a [length]
+ * @param[out] constraint (d1^2 + d2^2 - d1 d2 - e^2 + l_a^2, d/dd1, d/dd2) [length^2, length, length] (3 doubles)
+ */
+void parloco_impass_skew_constraint(double d1, double d2, double e, double axle_length, double constraint[3]);
+
+
+/* ---- Runtime entry points (templates/impass_topology_api.h.jinja) ---- */
+/*
+ * Conventions. Lengths in any one unit (the thesis uses inches), angles in radians. "2-2:
+ * parallel & equal" (Sec. 7.2.2): c = |P1P2| is the distance between the two contacts of one
+ * wheel, whose spokes (lengths l1 to P1, l2 to P2) are 60 deg apart; the hub moves on a circle
+ * of radius r = c/sqrt 3 about O, and phi (Fig. 7.12) is its angle about O measured from the
+ * axis that runs from the midpoint of P1P2 through O: phi = 0 gives l1 = l2 = c, phi = -+120 deg
+ * puts the hub on P1 / P2. Eq. 7.13 is used in its consistent form (THESIS_NOTES.md).
+ */
+
+/**
+ * Spoke lengths of "2-2: parallel & equal" from phi (the consistent Eq. 7.13).
+ *
+ * @param[in]  phi     rotation of the hub about O, |phi| <= PARLOCO_IMPASS_PHI_LIMIT [rad]
+ * @param[in]  c       distance |P1P2| > 0 of the wheel's two contacts
+ * @param[out] lengths (l1, l2, dl1/dphi, dl2/dphi); NaN unless PARLOCO_OK
+ * @return PARLOCO_OK; PARLOCO_UNREACHABLE when |phi| > PARLOCO_IMPASS_PHI_LIMIT (the hub would
+ *         leave its arc: a spoke length would be negative); PARLOCO_BAD_INPUT for NaN/inf,
+ *         c <= 0 or a NULL pointer.
+ */
+int parloco_impass_lengths_from_phi(double phi, double c, double lengths[4]);
+
+/** Batched parloco_impass_lengths_from_phi: item k reads phi[k], writes lengths + 4 k and
+ *  status[k]. @return PARLOCO_BAD_INPUT for NULL pointers, else PARLOCO_OK. */
+int parloco_impass_lengths_from_phi_batch(size_t count, const double *phi, double c,
+                                          double *lengths, int *status);
+
+/**
+ * phi of "2-2: parallel & equal" from the two spoke lengths (Eq. 7.13, consistent form,
+ * solved for sin phi and cos phi; phi = atan2 of them).
+ *
+ * @param[in]  l1, l2    spoke lengths to P1 and P2, >= 0
+ * @param[in]  c         distance |P1P2| > 0
+ * @param[in]  tolerance largest accepted |l1^2 + l2^2 - l1 l2 - c^2| / c^2 (Eq. 7.12), >= 0
+ * @param[out] phi       in [-2 pi/3, 2 pi/3]; NaN unless PARLOCO_OK
+ * @param[out] residual  (l1^2 + l2^2 - l1 l2 - c^2) / c^2; may be NULL
+ * @return PARLOCO_OK; PARLOCO_NO_SOLUTION when the lengths violate Eq. 7.12 by more than
+ *         tolerance; PARLOCO_BAD_INPUT for NaN/inf, negative lengths or tolerance, c <= 0,
+ *         a NULL phi.
+ */
+int parloco_impass_phi_from_lengths(double l1, double l2, double c, double tolerance,
+                                    double *phi, double *residual);
+
+/** Batched parloco_impass_phi_from_lengths: item k reads lengths[2 k], lengths[2 k + 1],
+ *  writes phi[k] and status[k]. @return PARLOCO_BAD_INPUT for NULL pointers or a bad c or
+ *  tolerance, else PARLOCO_OK. */
+int parloco_impass_phi_from_lengths_batch(size_t count, const double *lengths, double c,
+                                          double tolerance, double *phi, int *status);
+
+/**
+ * phi-dot of "2-2: parallel & equal" from the spoke rates (Eq. 7.14, second line with l2-dot):
+ * C1 phi' = 2 l1 l1', C2 phi' = 2 l2 l2', C1 = sqrt3 r^2 cos phi - r^2 sin phi,
+ * C2 = -sqrt3 r^2 cos phi - r^2 sin phi. Both lines are used (least squares), so phi-dot is
+ * defined everywhere on the arc; with consistent rates it equals each line's value.
+ *
+ * @param[in]  l1, l2, c, tolerance  as for parloco_impass_phi_from_lengths
+ * @param[in]  l1_rate, l2_rate      dl1/dt, dl2/dt [length/s]
+ * @param[out] out (phi, phi-dot, C1 / (2 r^2), C2 / (2 r^2), rate residual) with the rate
+ *                 residual the time derivative of Eq. 7.12 divided by c^2, (2 l1 - l2) l1' +
+ *                 (2 l2 - l1) l2' over c^2 [1/s], zero for rates that keep the contacts fixed;
+ *                 NaN unless PARLOCO_OK or PARLOCO_SINGULAR
+ * @return PARLOCO_OK; PARLOCO_SINGULAR at the forward singularity phi = +-60 deg
+ *         (|C_i| / (2 r^2) <= PARLOCO_IMPASS_SINGULAR_TOLERANCE): spoke i is then at its
+ *         longest, 2c/sqrt 3, and its rate does not determine phi-dot (with only that pair
+ *         locked phi has an infinitesimal motion); the values written are valid;
+ *         PARLOCO_NO_SOLUTION / PARLOCO_BAD_INPUT as for parloco_impass_phi_from_lengths.
+ */
+int parloco_impass_phi_rate(double l1, double l2, double l1_rate, double l2_rate, double c,
+                            double tolerance, double out[5]);
+
+/**
+ * The effective range of phi for spokes limited to [l_min, l_max] (Figs. 7.9-7.11, corrected
+ * bounds): the set of phi in [-2 pi/3, 2 pi/3] with l_min <= l1, l2 <= l_max, as closed
+ * intervals in increasing order (a piece is a single point when a bound is touched exactly).
+ *
+ * n_intervals is 0 (empty: l_max < c or l_min > c), 1 (continuous: l_max >= 2c/sqrt 3, or
+ * l_min above the three-piece threshold of parloco_impass_phi_range_bounds) or 3 (three
+ * pieces: c <= l_max < 2c/sqrt 3 and l_min <= the threshold). The range is symmetric about 0.
+ *
+ * @param[in]  c            distance |P1P2| > 0
+ * @param[in]  l_min, l_max the spoke's length limits, 0 <= l_min <= l_max
+ * @param[out] intervals    (lo, hi) of each piece (2 PARLOCO_IMPASS_MAX_PHI_PIECES doubles;
+ *                          unused entries NaN) [rad]
+ * @param[out] n_intervals  number of pieces
+ * @return PARLOCO_OK (also when the range is empty), or PARLOCO_BAD_INPUT for NaN/inf, c <= 0,
+ *         l_min < 0, l_max < l_min, NULL pointers.
+ */
+int parloco_impass_phi_range(double c, double l_min, double l_max, double intervals[6],
+                             int *n_intervals);
+
+/**
+ * The bounds that classify parloco_impass_phi_range (Figs. 7.10-7.11 as corrected):
+ * (c, 2c/sqrt 3, t) where t is the largest l_min for which the range has three pieces,
+ * t = (l_max - sqrt(4c^2 - 3 l_max^2)) / 2 when c <= l_max < 2c/sqrt 3 (from Eq. 7.12 with
+ * l2 = l_max: where the square's top edge meets the rising branch of the ellipse), and
+ * -HUGE_VAL (no l_min) otherwise.
+ *
+ * @return PARLOCO_OK, or PARLOCO_BAD_INPUT for NaN/inf, c <= 0, l_max < 0, a NULL pointer.
+ */
+int parloco_impass_phi_range_bounds(double c, double l_max, double bounds[3]);
+
+/**
+ * The chord c = sqrt(e^2 - l_a^2) with which "1-1: skew" obeys Eqs. 7.12-7.14 (Eq. 7.17; the
+ * rectangle P1P3P2P4 of Fig. 9.8).
+ *
+ * @return PARLOCO_OK; PARLOCO_NO_SOLUTION when e < l_a (both spokes are normal to the axle, so
+ *         the contacts are at least l_a apart); PARLOCO_BAD_INPUT for NaN/inf, e <= 0,
+ *         axle_length <= 0, a NULL pointer.
+ */
+int parloco_impass_skew_chord(double e, double axle_length, double *c);
+
+/*
+ * Steady state turning (Sec. 8.4, Fig. 8.7): "1-1: parallel & unequal" and "2-2: parallel &
+ * unequal" alternate; the inner (left) contacting spokes have length l, the outer ones k l
+ * with k > 1 (a left turn; mirror for a right turn), the axle length is w. Both pivot lines of
+ * each "2-2" stance meet the axle line at one point O on the ground, about which every contact
+ * lies on a circle; the heading (normal to the pivot line) changes by Delta phi per step.
+ */
+
+/**
+ * One step with equal consecutive spokes, Eqs. 8.1-8.2.
+ *
+ * @param[out] turn (e, g, Delta phi): e = |A1A2| = sqrt((k l - l)^2 + w^2), the inner contact
+ *                  circle's radius g = e / (k - 1), Delta phi = arccos((2 g^2 - l^2) / (2 g^2))
+ *                  (computed as 2 asin(l / 2g)); NaN unless PARLOCO_OK
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, l <= 0, k <= 1, w <= 0, NULL).
+ */
+int parloco_impass_turning_step(double l, double k, double w, double turn[3]);
+
+/**
+ * One step whose next spokes are j times the current ones (jl inner, kjl outer), Eqs. 8.3-8.4
+ * ("jl^2" of Eq. 8.4 is j * l^2).
+ *
+ * @param[out] turn (e, g, f, h, c, Delta phi): e, g of Eq. 8.1; f = sqrt((kjl - jl)^2 + w^2),
+ *                  h = f / (k - 1) (Eq. 8.3, the next inner radius); c = |A1B1| =
+ *                  sqrt((jl)^2 + l^2 - j l^2) and Delta phi = arccos((e^2 + f^2 - (kc - c)^2) /
+ *                  (2 e f)) (Eq. 8.4, computed as an atan2); NaN unless PARLOCO_OK
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, l <= 0, k <= 1, j <= 0, w <= 0, NULL).
+ */
+int parloco_impass_turning_step_general(double l, double k, double j, double w, double turn[6]);
+
+/**
+ * Eqs. 8.1-8.2 inverted: the ratio k and inner radius g that turn the heading by heading_step
+ * per step with equal consecutive spokes (j = 1): g = l / (2 sin(step/2)), k = 1 + w /
+ * sqrt(g^2 - l^2).
+ *
+ * @param[out] ratio (k, g); NaN unless PARLOCO_OK
+ * @return PARLOCO_OK; PARLOCO_UNREACHABLE when heading_step >= 60 deg (the limit as k -> inf,
+ *         where g -> l); PARLOCO_BAD_INPUT for NaN/inf, l <= 0, w <= 0, heading_step <= 0, NULL.
+ */
+int parloco_impass_turning_ratio(double l, double heading_step, double w, double ratio[2]);
+
 /* ==== parloco_roots (templates/parloco_roots.h.jinja) ==== */
 #define PARLOCO_ROOTS_MAX_DEGREE 16
 int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], double roots_im[],

@@ -11,29 +11,11 @@ import pytest
 from hypothesis import given, settings, strategies as st, HealthCheck
 
 from parloco_gen import _impass_topology as it
+from parloco_gen.thesis_examples import CH7_MOBILITY_TABLE, EQ_7_15_CORRECTED, EQ_7_15_PRINTED
 
-# name, kwargs, thesis n, g, sum f, v (with S^c = empty, as printed), m, continuous DOF, source
-THESIS_CASES = [
-    ("1-1: parallel & unequal", {}, 4, 4, 8, 0, 2, 2, "Eq. 7.1, 7.3"),
-    ("1-1: parallel & equal", {}, 4, 4, 8, 1, 3, 2, "Eq. 7.2; Sec. 7.1 (omega_z instantaneous)"),
-    ("2-1: parallel & unequal", {}, 5, 6, 12, 0, 0, 0, "Eq. 7.9"),
-    ("1-2: parallel & unequal", {}, 5, 6, 12, 0, 0, 0, "Eq. 7.9"),
-    ("2-1: parallel & equal", {}, 5, 6, 12, 1, 1, 1, "Eq. 7.10"),
-    ("1-2: parallel & equal", {}, 5, 6, 12, 1, 1, 1, "Eq. 7.10"),
-    ("1-2: parallel & equal", {"separation": 120}, 5, 6, 12, 1, 1, 1, "Fig. 7.16a"),
-    ("2-2: parallel & equal", {}, 6, 8, 16, 3, 1, 1, "Eq. 7.11"),
-    ("2-2: parallel & equal", {"separation": 120}, 6, 8, 16, 3, 1, 1, "Fig. 7.16b"),
-    ("2-2: parallel & unequal", {}, 6, 8, 16, 2, 0, 0, "Eq. 7.15 (+16+2 erratum)"),
-    ("2-2: parallel & unequal", {"separation": 120}, 6, 8, 16, 2, 0, 0, "Eq. 7.15, 120 deg"),
-    ("1-1: skew", {}, 4, 4, 8, 0, 2, 2, "Eq. 7.16"),
-    ("3-3: parallel & equal", {}, 8, 12, 24, 6, 0, 0, "Sec. 7.4"),
-    ("1-3: parallel & equal", {}, 6, 8, 16, 3, 1, 0, "Fig. 7.17a (v derived from the text)"),
-    ("1-2: skew", {}, 5, 6, 12, 1, 1, 0, "Fig. 7.17b (v derived from the text)"),
-    ("fig7.18a", {}, 6, 8, 16, 2, 0, 0, "Fig. 7.18 (v = 2)"),
-    ("fig7.18b", {}, 7, 10, 20, 4, 0, 0, "Fig. 7.18 (v = 4)"),
-    ("fig7.18c", {}, 8, 12, 24, 6, 0, 0, "Fig. 7.18 (v = 6)"),
-    ("fig7.19", {}, 6, 8, 16, 2, 0, 0, "Fig. 7.19 (non-coplanar)"),
-]
+# name, kwargs, thesis n, g, sum f, v (with S^c = empty, as printed), m, continuous DOF, source:
+# the table lives in parloco_gen.thesis_examples (the demo prints it too).
+THESIS_CASES = list(CH7_MOBILITY_TABLE)
 IDS = [f"{c[0]}{' ' + str(c[1]) if c[1] else ''}" for c in THESIS_CASES]
 
 
@@ -67,7 +49,8 @@ def test_thesis_case_numbers(case, reports):
 def test_eq_7_15_erratum(reports):
     _, r = reports["2-2: parallel & unequal"]
     assert r.redundant == 2
-    assert r.criterion() == "m = 6(6-8-1) + 16 + 2 - 0 = 0"
+    assert r.criterion() == EQ_7_15_CORRECTED
+    assert EQ_7_15_PRINTED.replace("+ 3", "+ 2") == EQ_7_15_CORRECTED
     assert 6 * (6 - 8 - 1) + 16 + 3 - 0 == 1          # as printed: not 0
 
 

@@ -97,9 +97,15 @@ from __future__ import annotations
 
 import math
 import re
+import warnings
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
+
+from ._arrays import double_ptr, int_ptr
+from ._core import ffi, lib
+from ._errors import SingularConfigurationWarning, Status
 
 __all__ = [
     "Geometry",
@@ -120,6 +126,27 @@ __all__ = [
     "spoke_extensions",
     "lengths_from_phi",
     "phi_from_lengths",
+    "two_spoke_constraint",
+    "phi_rate",
+    "phi_range",
+    "phi_range_bounds",
+    "axle_circle",
+    "skew_constraint",
+    "skew_chord",
+    "turning_step",
+    "turning_ratio",
+    "plan_turn",
+    "Constraint",
+    "PhiRate",
+    "PhiRange",
+    "PhiRangeBounds",
+    "AxleCircle",
+    "TurningStep",
+    "Stance",
+    "TurnPlan",
+    "PLAN_ASSUMPTIONS",
+    "PHI_LIMIT",
+    "SINGULAR_TOLERANCE",
 ]
 
 LEFT, RIGHT = "left", "right"
@@ -1175,26 +1202,540 @@ def spoke_extensions(contact_points, spoke_directions, R, t) -> np.ndarray:
     return np.einsum("ki,ki->k", q - P, S)
 
 
-def lengths_from_phi(phi, c: float):
-    """Corrected Eq. 7.13 ("2-2: parallel & equal", 60 deg, chord c = |P1P2|, r = c/sqrt 3):
-    l1^2 = 2r^2 + sqrt3 r^2 sin(phi) + r^2 cos(phi),  l2^2 = 2r^2 - sqrt3 r^2 sin(phi) + r^2 cos(phi).
-    phi = 0: the hub on the far side of O from P1P2, l1 = l2 = c.  Returns (l1, l2)."""
-    r2 = c * c / 3.0
-    phi = np.asarray(phi, dtype=float)
-    l1 = np.sqrt(2 * r2 + math.sqrt(3) * r2 * np.sin(phi) + r2 * np.cos(phi))
-    l2 = np.sqrt(2 * r2 - math.sqrt(3) * r2 * np.sin(phi) + r2 * np.cos(phi))
-    return l1, l2
+# --------------------------------------------------------------------------------------------
+# Closed forms of Eqs. 7.12-7.17 and 8.1-8.4: compiled C (generated/parloco_impass_topology.c,
+# derived by SymPy in derive/robots/impass_topology.py). These wrappers validate, call C and
+# wrap the results; ValueError names the offending argument.
+# --------------------------------------------------------------------------------------------
+#: phi of "2-2: parallel & equal" stays within +-PHI_LIMIT (120 deg) on the hub's arc
+#: (PARLOCO_IMPASS_PHI_LIMIT in parloco_impass_topology.h; a test checks they agree).
+PHI_LIMIT = 2.0 * math.pi / 3.0
+#: |C_i| / (2 r^2) at or below this is reported as the Eq. 7.14 singularity phi = +-60 deg
+#: (PARLOCO_IMPASS_SINGULAR_TOLERANCE).
+SINGULAR_TOLERANCE = 1e-9
 
 
-def phi_from_lengths(l1, l2, c: float):
-    """Inverse of :func:`lengths_from_phi` (corrected Eq. 7.13): solve the 2x2 linear system for
-    (sin phi, cos phi) and return atan2.  Raises ValueError if (l1, l2) violate Eq. 7.12
-    (l1^2 + l2^2 - l1 l2 = c^2) by more than 1e-9 c^2."""
-    l1 = float(l1)
-    l2 = float(l2)
-    if abs(l1 * l1 + l2 * l2 - l1 * l2 - c * c) > 1e-9 * c * c:
-        raise ValueError("l1, l2 do not satisfy Eq. 7.12 for this c")
-    r2 = c * c / 3.0
-    M = np.array([[math.sqrt(3) * r2, r2], [-math.sqrt(3) * r2, r2]])
-    sc = np.linalg.solve(M, np.array([l1 * l1 - 2 * r2, l2 * l2 - 2 * r2]))
-    return math.atan2(sc[0], sc[1])
+def _number(value, name: str) -> float:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(number):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return number
+
+
+def _positive(value, name: str) -> float:
+    number = _number(value, name)
+    if not number > 0.0:
+        raise ValueError(f"{name} must be > 0, got {value!r}")
+    return number
+
+
+def _nonnegative(value, name: str) -> float:
+    number = _number(value, name)
+    if not number >= 0.0:
+        raise ValueError(f"{name} must be >= 0, got {value!r}")
+    return number
+
+
+def _float_array(value, name: str) -> np.ndarray:
+    """``value`` as a C-contiguous float64 array of its own shape (0-d for a scalar)."""
+    try:
+        return np.array(value, dtype=np.float64, order="C")
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be numeric, got {value!r}") from None
+
+
+def _axle_length(geometry) -> float:
+    return _geometry_lengths(Geometry() if geometry is None else geometry)[0]
+
+
+def _doubles(n: int):
+    return ffi.new(f"double[{n}]")
+
+
+def _bad(status: int, function: str) -> None:  # pragma: no cover - every input is checked first
+    raise ValueError(f"{function}: invalid input ({Status(status).name})")
+
+
+class Constraint(NamedTuple):
+    """A scalar constraint at a point: ``residual`` (zero on the constraint) and its
+    ``gradient`` (2,) with respect to the two spoke lengths."""
+
+    residual: float
+    gradient: np.ndarray
+
+
+def two_spoke_constraint(l1, l2, c) -> Constraint:
+    """Eq. 7.12 for two spokes of one wheel 60 deg apart touching the ground a chord c apart:
+    residual ``l1^2 + l2^2 - l1 l2 - c^2`` and its gradient ``(2 l1 - l2, 2 l2 - l1)``.
+
+    "2-2: parallel & equal" and "2-1 / 1-2: parallel & equal" keep it at zero (no slip); for
+    "1-1: skew" see :func:`skew_constraint`. Lengths in any unit; c > 0.
+    """
+    a, b = _nonnegative(l1, "l1"), _nonnegative(l2, "l2")
+    chord = _positive(c, "c")
+    out = _doubles(3)
+    lib.parloco_impass_two_spoke_constraint(a, b, chord, out)
+    return Constraint(out[0], np.array([out[1], out[2]]))
+
+
+def lengths_from_phi(phi, c, *, derivatives: bool = False):
+    """Spoke lengths ``(l1, l2)`` of "2-2: parallel & equal" at hub angle phi (Eq. 7.13, in its
+    consistent form ``[[sqrt3 r^2, r^2], [-sqrt3 r^2, r^2]] [sin phi, cos phi]^T =
+    [l1^2 - 2r^2, l2^2 - 2r^2]^T`` with r = c / sqrt 3).
+
+    phi (rad) is the hub's angle about the centre O of its circle, from the axis that runs from
+    the midpoint of P1P2 through O: phi = 0 gives l1 = l2 = c; |phi| <= 2 pi/3 (PHI_LIMIT, where a
+    length reaches 0). l1 = 2r cos(phi/2 - 30 deg), l2 = 2r cos(phi/2 + 30 deg). ``phi`` may be
+    an array (the loop runs in C); then l1 and l2 are arrays of its shape. With
+    ``derivatives=True`` also returns dl1/dphi and dl2/dphi. Raises ValueError for phi outside
+    the arc, NaN, or c <= 0.
+    """
+    chord = _positive(c, "c")
+    angles = _float_array(phi, "phi")
+    if not np.all(np.isfinite(angles)):
+        raise ValueError("phi contains NaN or inf")
+    out = np.empty(angles.shape + (4,))
+    status = np.empty(angles.shape, dtype=np.intc)
+    lib.parloco_impass_lengths_from_phi_batch(angles.size, double_ptr(angles), chord,
+                                              double_ptr(out), int_ptr(status))
+    if np.any(status != Status.OK):
+        bad = np.flatnonzero(status.ravel() != Status.OK)[0]
+        if status.ravel()[bad] == Status.UNREACHABLE:
+            raise ValueError(f"phi = {angles.ravel()[bad]!r} is outside the hub's arc "
+                             f"|phi| <= 2 pi/3 (a spoke length would be negative)")
+        _bad(int(status.ravel()[bad]), "lengths_from_phi")
+    columns = [out[..., i] if angles.ndim else float(out[..., i]) for i in range(4)]
+    return tuple(columns) if derivatives else (columns[0], columns[1])
+
+
+def phi_from_lengths(l1, l2, c, *, tolerance: float = 1e-9):
+    """phi of "2-2: parallel & equal" from the sensed spoke lengths (Eq. 7.13, consistent form,
+    solved for sin phi and cos phi): ``atan2((l1^2 - l2^2) / sqrt 3, l1^2 + l2^2 - 4 c^2 / 3)``.
+
+    Raises ValueError (naming l1, l2) when the lengths violate Eq. 7.12 by more than
+    ``tolerance`` relative to c^2 -- no hub position fits them. ``l1`` and ``l2`` may be arrays
+    (broadcast; the loop runs in C).
+    """
+    chord = _positive(c, "c")
+    tol = _nonnegative(tolerance, "tolerance")
+    try:
+        a, b = np.broadcast_arrays(_float_array(l1, "l1"), _float_array(l2, "l2"))
+    except ValueError as exc:
+        if str(exc).startswith("l"):
+            raise
+        raise ValueError("l1 and l2 must broadcast to one shape") from None
+    for array, name in ((a, "l1"), (b, "l2")):
+        if not np.all(np.isfinite(array)):
+            raise ValueError(f"{name} contains NaN or inf")
+        if np.any(array < 0.0):
+            raise ValueError(f"{name} must be >= 0")
+    pairs = np.array(np.stack([a, b], axis=-1), order="C")
+    phi = np.empty(a.shape)
+    status = np.empty(a.shape, dtype=np.intc)
+    lib.parloco_impass_phi_from_lengths_batch(a.size, double_ptr(pairs), chord, tol,
+                                              double_ptr(phi), int_ptr(status))
+    if np.any(status != Status.OK):
+        bad = np.flatnonzero(status.ravel() != Status.OK)[0]
+        x, y = pairs.reshape(-1, 2)[bad]
+        residual = (x * x + y * y - x * y - chord * chord) / (chord * chord)
+        raise ValueError(f"l1, l2 = {x!r}, {y!r} do not satisfy Eq. 7.12 for c = {chord!r}: "
+                         f"(l1^2 + l2^2 - l1 l2 - c^2) / c^2 = {residual:.3g}, tolerance {tol:g}")
+    return phi if a.ndim else float(phi)
+
+
+class PhiRate(NamedTuple):
+    """Eq. 7.14 at one configuration of "2-2: parallel & equal".
+
+    ``phi`` [rad], ``phi_rate`` [rad/s] (least squares of both lines of Eq. 7.14, so defined
+    everywhere on the arc), the thesis's ``c1 = sqrt3 r^2 cos phi - r^2 sin phi`` and
+    ``c2 = -sqrt3 r^2 cos phi - r^2 sin phi`` [length^2], ``rate_residual`` = the time
+    derivative of Eq. 7.12 over c^2 [1/s] (zero when the rates keep the contacts fixed), and
+    ``singular``: phi = +-60 deg, where C1 or C2 vanishes and that spoke's rate does not
+    determine phi-dot."""
+
+    phi: float
+    phi_rate: float
+    c1: float
+    c2: float
+    rate_residual: float
+    singular: bool
+
+
+def phi_rate(l1, l2, l1_rate, l2_rate, c, *, tolerance: float = 1e-9) -> PhiRate:
+    """phi-dot of "2-2: parallel & equal" from the spoke rates (Eq. 7.14, second line with
+    l2-dot): C1 phi' = 2 l1 l1', C2 phi' = 2 l2 l2'.
+
+    At the forward singularity phi = +-60 deg (one spoke along a diameter, length 2c/sqrt 3)
+    the result is still returned, with ``singular=True`` and a
+    :class:`parloco_gen.SingularConfigurationWarning`: with only that pair of spokes locked
+    phi has an infinitesimal motion (Sec. 7.2.2). Raises ValueError as :func:`phi_from_lengths`.
+    """
+    a, b = _nonnegative(l1, "l1"), _nonnegative(l2, "l2")
+    a_rate, b_rate = _number(l1_rate, "l1_rate"), _number(l2_rate, "l2_rate")
+    chord = _positive(c, "c")
+    tol = _nonnegative(tolerance, "tolerance")
+    out = _doubles(5)
+    status = lib.parloco_impass_phi_rate(a, b, a_rate, b_rate, chord, tol, out)
+    if status == Status.NO_SOLUTION:
+        phi_from_lengths(a, b, chord, tolerance=tol)  # raises with the residual
+    if status not in (Status.OK, Status.SINGULAR):
+        _bad(status, "phi_rate")
+    scale = 2.0 * chord * chord / 3.0  # 2 r^2
+    singular = status == Status.SINGULAR
+    if singular:
+        warnings.warn(f"phi = {math.degrees(out[0]):.6f} deg is the Eq. 7.14 singularity "
+                      "(phi = +-60 deg): one spoke's rate does not determine phi-dot",
+                      SingularConfigurationWarning, stacklevel=2)
+    return PhiRate(out[0], out[1], out[2] * scale, out[3] * scale, out[4], singular)
+
+
+class PhiRange(NamedTuple):
+    """The effective range of phi (Figs. 7.10-7.11): closed ``intervals`` ((lo, hi), ...) in
+    increasing order [rad] and their ``kind``: "empty", "continuous" or "three pieces"."""
+
+    intervals: tuple
+    kind: str
+
+    def contains(self, phi, atol: float = 0.0):
+        """Whether phi (scalar or array) lies in the range (within ``atol`` rad)."""
+        angles = np.asarray(phi, dtype=np.float64)
+        inside = np.zeros(angles.shape, dtype=bool)
+        for lo, hi in self.intervals:
+            inside |= (angles >= lo - atol) & (angles <= hi + atol)
+        return inside if angles.ndim else bool(inside)
+
+
+_RANGE_KINDS = {0: "empty", 1: "continuous", 3: "three pieces"}
+
+
+def phi_range(c, l_min, l_max) -> PhiRange:
+    """The effective range of phi of "2-2: parallel & equal" for spokes limited to
+    [l_min, l_max] (Figs. 7.9-7.11 with the corrected bounds).
+
+    The set of phi on the hub's arc with both lengths within the limits. For
+    l_min <= c <= l_max it contains phi = 0 and is one piece when l_max >= 2c/sqrt 3 (the
+    printed c/sqrt 3 is a misprint), three pieces when c <= l_max < 2c/sqrt 3 *and* l_min is
+    at most the threshold of :func:`phi_range_bounds`, and otherwise one (the middle) piece. It is
+    empty when l_max < c or l_min > c (Fig. 7.11).
+    """
+    chord = _positive(c, "c")
+    low = _nonnegative(l_min, "l_min")
+    high = _nonnegative(l_max, "l_max")
+    if high < low:
+        raise ValueError(f"l_max = {l_max!r} must be >= l_min = {l_min!r}")
+    intervals = _doubles(2 * lib.PARLOCO_IMPASS_MAX_PHI_PIECES)
+    count = ffi.new("int *")
+    status = lib.parloco_impass_phi_range(chord, low, high, intervals, count)
+    if status != Status.OK:
+        _bad(status, "phi_range")
+    n = int(count[0])
+    return PhiRange(tuple((intervals[2 * i], intervals[2 * i + 1]) for i in range(n)),
+                    _RANGE_KINDS[n])
+
+
+class PhiRangeBounds(NamedTuple):
+    """The bounds that classify :func:`phi_range` for a given c and l_max: ``c`` (empty below
+    it), ``longest`` = 2c/sqrt 3 (continuous at or above it) and ``three_piece_threshold``, the
+    largest l_min giving three pieces (-inf when no l_min does)."""
+
+    c: float
+    longest: float
+    three_piece_threshold: float
+
+
+def phi_range_bounds(c, l_max) -> PhiRangeBounds:
+    """See :class:`PhiRangeBounds`; threshold (l_max - sqrt(4c^2 - 3 l_max^2)) / 2 from Eq. 7.12."""
+    chord, high = _positive(c, "c"), _nonnegative(l_max, "l_max")
+    out = _doubles(3)
+    status = lib.parloco_impass_phi_range_bounds(chord, high, out)
+    if status != Status.OK:
+        _bad(status, "phi_range_bounds")
+    return PhiRangeBounds(out[0], out[1], out[2])
+
+
+class AxleCircle(NamedTuple):
+    """The axle's circular path in "2-2: parallel & equal" (Fig. 7.8), in the chord frame:
+    origin at the midpoint of P1P2, x from P1 to P2, y normal to the ground toward the hub
+    (wheel plane). ``radius`` r = c/sqrt 3, ``offset`` a = c/(2 sqrt 3) (O's distance from
+    P1P2), ``centre`` O (2,), ``hub`` H (2,) at the given phi."""
+
+    radius: float
+    offset: float
+    centre: np.ndarray
+    hub: np.ndarray
+
+
+def axle_circle(c, phi=0.0) -> AxleCircle:
+    """The hub's circle of "2-2: parallel & equal" and the hub at phi (see :class:`AxleCircle`)."""
+    chord, angle = _positive(c, "c"), _number(phi, "phi")
+    out = _doubles(6)
+    lib.parloco_impass_axle_circle(chord, angle, out)
+    return AxleCircle(out[0], out[1], np.array([out[2], out[3]]), np.array([out[4], out[5]]))
+
+
+def skew_constraint(d1, d2, e, geometry=None) -> Constraint:
+    """Eq. 7.17 of "1-1: skew": residual ``d1^2 + d2^2 - d1 d2 - (e^2 - l_a^2)`` and its gradient
+    in (d1, d2); d1 the right, d2 the left contacting spoke, e = |P1P2|, l_a the axle length
+    (``geometry.axle_length``)."""
+    a, b = _nonnegative(d1, "d1"), _nonnegative(d2, "d2")
+    distance = _positive(e, "e")
+    out = _doubles(3)
+    lib.parloco_impass_skew_constraint(a, b, distance, _axle_length(geometry), out)
+    return Constraint(out[0], np.array([out[1], out[2]]))
+
+
+def skew_chord(e, geometry=None) -> float:
+    """c = sqrt(e^2 - l_a^2): with it "1-1: skew" obeys Eqs. 7.12-7.14 (Eq. 7.17, Fig. 9.8)."""
+    distance = _positive(e, "e")
+    axle = _axle_length(geometry)
+    out = _doubles(1)
+    status = lib.parloco_impass_skew_chord(distance, axle, out)
+    if status == Status.NO_SOLUTION:
+        raise ValueError(f"e = {e!r} is shorter than the axle ({axle!r}): the contacting spokes "
+                         f"are normal to the axle, so their contacts are at least l_a apart")
+    if status != Status.OK:
+        _bad(status, "skew_chord")
+    return out[0]
+
+
+class TurningStep(NamedTuple):
+    """One step of steady state turning (Sec. 8.4, Fig. 8.7), lengths in the geometry's unit:
+    ``e`` = |A1A2| and ``g`` = the inner contact circle's radius (Eq. 8.1); ``f``, ``h`` the
+    same for the next pair (Eq. 8.3; = e, g when j = 1); ``c`` = |A1B1| (Eq. 8.4; = l when
+    j = 1); ``heading_change`` Delta phi [rad] (Eq. 8.2, or 8.4 when j != 1), positive for the
+    turn toward the inner (shorter-spoked) wheel."""
+
+    e: float
+    g: float
+    f: float
+    h: float
+    c: float
+    heading_change: float
+
+
+def turning_step(l, k, j=1.0, geometry=None) -> TurningStep:
+    """Eqs. 8.1-8.4: one step of steady state turning with inner spokes l (current) and j l
+    (next), outer spokes k l and k j l (k > 1; "jl^2" of Eq. 8.4 is j * l^2), axle length
+    w = ``geometry.axle_length``. The heading is the normal to the pivot line; both pivot
+    lines of the "2-2: parallel & unequal" stance meet the axle line at the centre O on the
+    ground, g = |O A1| away from the inner contact."""
+    length, ratio, next_ratio = _positive(l, "l"), _number(k, "k"), _positive(j, "j")
+    if not ratio > 1.0:
+        raise ValueError(f"k must be > 1 (the outer spoke longer; mirror the wheels for a turn "
+                         f"the other way), got {k!r}")
+    w = _axle_length(geometry)
+    if next_ratio == 1.0:
+        out = _doubles(3)
+        status = lib.parloco_impass_turning_step(length, ratio, w, out)
+        values = (out[0], out[1], out[0], out[1], length, out[2])
+    else:
+        out = _doubles(6)
+        status = lib.parloco_impass_turning_step_general(length, ratio, next_ratio, w, out)
+        values = tuple(out[i] for i in range(6))
+    if status != Status.OK:
+        _bad(status, "turning_step")
+    return TurningStep(*values)
+
+
+def turning_ratio(l, heading_change, geometry=None) -> tuple:
+    """Eqs. 8.1-8.2 inverted: ``(k, g)``, the spoke ratio and inner radius that turn the heading
+    by ``heading_change`` (0 < heading_change < 60 deg, rad) per step with inner spokes l."""
+    length, step = _positive(l, "l"), _positive(heading_change, "heading_change")
+    out = _doubles(2)
+    status = lib.parloco_impass_turning_ratio(length, step, _axle_length(geometry), out)
+    if status == Status.UNREACHABLE:
+        raise ValueError(f"heading_change must be below 60 deg per step (the limit k -> inf), "
+                         f"got {math.degrees(step):.6g} deg")
+    if status != Status.OK:
+        _bad(status, "turning_ratio")
+    return out[0], out[1]
+
+
+# --------------------------------------------------------------------------------------------
+# Steering planner (Sec. 6.2 and 8.3-8.4; the thesis leaves planning to future work)
+# --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Stance:
+    """One stance of a plan: which spoke tips touch the ground and how long they are.
+
+    ``left`` / ``right``: ((slot, length), ...) in the slot numbering of :func:`spoke_direction`
+    (the robot rolls forward, so each newly touching spoke is the slot before the last one);
+    ``name``: the contact case computed from this geometry; ``heading``: the heading after the
+    stance relative to the start [rad] (positive = left); ``note``: what happens."""
+
+    name: str
+    left: tuple
+    right: tuple
+    heading: float
+    note: str
+
+    def contact_case(self, geometry=None) -> "ContactCase":
+        """The stance as a :class:`ContactCase` at wheel phase 0 (its name is ``name``)."""
+        contacts = tuple(Contact(LEFT, s, d) for s, d in self.left) + \
+            tuple(Contact(RIGHT, s, d) for s, d in self.right)
+        return ContactCase(Geometry() if geometry is None else geometry, 0.0, contacts)
+
+
+@dataclass(frozen=True)
+class TurnPlan:
+    """A proposed steering sequence (see :func:`plan_turn`).
+
+    ``heading_change`` requested [rad]; ``direction`` "left", "right" or "straight";
+    ``steps``: steady-turning steps n, each turning by ``heading_per_step``;
+    ``inner_length`` l, ``ratio`` k, ``outer_length`` k l of the turning spokes,
+    ``walking_length`` of the straight stances; ``radius`` g and ``outer_radius`` k g of the
+    contact circles about the turning centre O (Eq. 8.1); ``stances``: the sequence;
+    ``assumptions``: what the plan takes for granted."""
+
+    heading_change: float
+    direction: str
+    steps: int
+    heading_per_step: float
+    inner_length: float
+    ratio: float
+    outer_length: float
+    walking_length: float
+    radius: float
+    outer_radius: float
+    stances: tuple
+    assumptions: tuple
+
+    def summary(self) -> str:
+        lines = [f"{self.direction} turn of {math.degrees(self.heading_change):.4f} deg: "
+                 f"{self.steps} steps of {math.degrees(self.heading_per_step):.4f} deg, "
+                 f"k = {self.ratio:.6f} (spokes {self.inner_length:g} / {self.outer_length:.6g}), "
+                 f"contact circles g = {self.radius:.6g}, k g = {self.outer_radius:.6g}"]
+        for i, stance in enumerate(self.stances):
+            lines.append(f"  {i:3d}. {stance.name:26s} heading {math.degrees(stance.heading):9.4f}"
+                         f" deg  {stance.note}")
+        return "\n".join(lines)
+
+
+PLAN_ASSUMPTIONS = (
+    "flat ground, no slip, both wheels in phase (Sec. 6.1, assumptions 1-3); the body's "
+    "rotation about the axle (the tail) is not planned",
+    "steady state turning (Sec. 8.4): the inner spokes keep length l and the outer k l (j = 1 "
+    "in Eq. 8.4), so every step turns the heading by the same Delta phi of Eq. 8.2 about the "
+    "same centre O; n is the fewest steps with k l <= l_max, and k is then solved exactly from "
+    "Eqs. 8.1-8.2",
+    "turning gait transition (Sec. 6.2, 8.3, Fig. 8.6): one contact changes per stance; entry "
+    "1-1: parallel & equal -> 2-1: parallel & equal -> 1-1: skew -> 1-2: parallel & unequal -> "
+    "1-1: parallel & unequal (mirrored for a right turn), exit the reverse with the roles of the "
+    "wheels swapped. The thesis's text goes from 1-1: skew to 2-2: parallel & unequal in one "
+    "move; the plan splits it into single contact changes",
+    "the transitions are taken as heading-neutral: the two DOF of 1-1: skew are assumed to be "
+    "used to land the next pair with its pivot line parallel to the previous one. The thesis "
+    "gives no formula for the heading change of a transition, and this plan does not verify "
+    "that the skew stance can reach that landing; only the steady-state steps are exact",
+)
+
+
+def plan_turn(heading_change, spoke_length=12.0, geometry=None, *, walking_length=None,
+              l_min: float = 0.0, l_max=None, steps=None, entry: bool = True,
+              exit: bool = True) -> TurnPlan:
+    """Propose the contact-case sequence and spoke ratios for a heading change (rad, positive =
+    left). Beyond the thesis, which leaves planning to future work (Sec. 8.4).
+
+    ``spoke_length`` l: the inner (shorter) contacting spoke during the turn; the outer spoke is
+    k l. ``walking_length``: the spokes of the straight-walking stances before and after
+    (default l). ``l_min``, ``l_max``: the spoke's limits (default 0 and the geometry's
+    ``spoke_length``, the only limit the thesis names; pass the real stroke). ``steps``: the
+    number of steady-turning steps (default: the fewest with k l <= l_max; more steps give a
+    smaller k and a wider turn). ``entry`` / ``exit``: include the turning gait transitions from
+    and back to straight walking. See ``PLAN_ASSUMPTIONS`` (also ``plan.assumptions``).
+    """
+    target = _number(heading_change, "heading_change")
+    geometry = Geometry() if geometry is None else geometry
+    axle, rod = _geometry_lengths(geometry)
+    inner = _positive(spoke_length, "spoke_length")
+    walking = inner if walking_length is None else _positive(walking_length, "walking_length")
+    low = _nonnegative(l_min, "l_min")
+    high = rod if l_max is None else _positive(l_max, "l_max")
+    if high > rod:
+        raise ValueError(f"l_max = {l_max!r} exceeds the geometry's spoke_length {rod!r}")
+    for value, name in ((inner, "spoke_length"), (walking, "walking_length")):
+        if not low <= value <= high:
+            raise ValueError(f"{name} = {value!r} is outside [l_min, l_max] = [{low!r}, {high!r}]")
+    direction = "straight" if target == 0.0 else ("left" if target > 0.0 else "right")
+    start = Stance("1-1: parallel & equal", ((0, walking),), ((0, walking),), 0.0,
+                   "straight walking (Sec. 6.2)")
+    if direction == "straight":
+        if steps not in (None, 0):
+            raise ValueError(f"steps must be 0 or None for heading_change = 0, got {steps!r}")
+        return TurnPlan(0.0, direction, 0, 0.0, inner, 1.0, inner, walking, math.inf, math.inf,
+                        (start,), PLAN_ASSUMPTIONS)
+    k_max = high / inner
+    if not k_max > 1.0:
+        raise ValueError(f"spoke_length = {inner!r} leaves no room to turn: the outer spoke k l "
+                         f"must exceed it within l_max = {high!r}")
+    widest = turning_step(inner, k_max, 1.0, geometry).heading_change
+    fewest = max(1, math.ceil(abs(target) / widest - 1e-12))
+    if steps is None:
+        n = fewest
+    else:
+        if not isinstance(steps, (int, np.integer)) or steps < fewest:
+            raise ValueError(f"steps must be an integer >= {fewest} (the fewest with k l <= "
+                             f"l_max for this heading_change), got {steps!r}")
+        n = int(steps)
+    per_step = abs(target) / n
+    k, radius = turning_ratio(inner, per_step, geometry)
+    k = min(k, k_max) if k > k_max else k  # k_max itself when n == fewest is tight
+    outer = k * inner
+    sign = 1.0 if direction == "left" else -1.0
+
+    def stance(inner_contacts, outer_contacts, heading, note):
+        left, right = (inner_contacts, outer_contacts) if sign > 0 else (outer_contacts, inner_contacts)
+        contacts = tuple(Contact(LEFT, s % 6, d) for s, d in left) + \
+            tuple(Contact(RIGHT, s % 6, d) for s, d in right)
+        name = ContactCase(geometry, 0.0, contacts).name  # computed from the geometry
+        return Stance(name, tuple((s % 6, d) for s, d in left), tuple((s % 6, d) for s, d in right),
+                      heading, note)
+
+    side = direction
+    other = "right" if side == "left" else "left"
+    stances = [start] if entry else []
+    slot = 0
+    if entry:
+        nxt = slot - 1
+        stances += [
+            stance(((slot, walking), (nxt, inner)), ((slot, walking),), 0.0,
+                   f"the {side} (inner) wheel's next spoke lands at length l"),
+            stance(((nxt, inner),), ((slot, walking),), 0.0,
+                   f"the {side} wheel's old spoke lifts: pivot line skew to the axle"),
+            stance(((nxt, inner),), ((slot, walking), (nxt, outer)), 0.0,
+                   f"the {other} (outer) wheel's next spoke lands at k l (skew DOF used to tilt "
+                   f"the axle)"),
+            stance(((nxt, inner),), ((nxt, outer),), 0.0,
+                   "steady state turning starts: the pivot line meets the axle line at O"),
+        ]
+        slot = nxt
+    else:
+        stances.append(stance(((slot, inner),), ((slot, outer),), 0.0,
+                              "steady state turning (start)"))
+    heading = 0.0
+    for i in range(n):
+        nxt = slot - 1
+        heading += sign * per_step
+        stances += [
+            stance(((slot, inner), (nxt, inner)), ((slot, outer), (nxt, outer)), heading,
+                   f"step {i + 1}/{n}: the next pair lands; both pivot lines meet the axle at O "
+                   f"(Eqs. 8.1-8.2)"),
+            stance(((nxt, inner),), ((nxt, outer),), heading, "the previous pair lifts"),
+        ]
+        slot = nxt
+    if exit:
+        nxt = slot - 1
+        stances += [
+            stance(((slot, inner), (nxt, walking)), ((slot, outer),), heading,
+                   f"the {side} wheel's next spoke lands at the walking length"),
+            stance(((nxt, walking),), ((slot, outer),), heading,
+                   f"the {side} wheel's turning spoke lifts: pivot line skew to the axle"),
+            stance(((nxt, walking),), ((slot, outer), (nxt, walking)), heading,
+                   f"the {other} wheel's next spoke lands at the walking length"),
+            stance(((nxt, walking),), ((nxt, walking),), heading, "straight walking again"),
+        ]
+    return TurnPlan(target, direction, n, per_step, inner, k, outer, walking, radius, k * radius,
+                    tuple(stances), PLAN_ASSUMPTIONS)

@@ -80,8 +80,77 @@ def _demo_table_3_4() -> bool:
     return ok
 
 
+def _demo_ch7_mobility() -> bool:
+    from . import _impass_topology as topology
+    from .thesis_examples import CH7_MOBILITY_TABLE, EQ_7_15_CORRECTED, EQ_7_15_PRINTED
+
+    print("Ch. 7  IMPASS mobility of the contact cases (Modified Grubler-Kutzbach, Eq. 7.3)")
+    print("  computed: rank of the stacked planar pencils (SVD), v = 2k - rank, m = 6(n-g-1) + "
+          "sum f + v; continuous DOF by finite motion + Newton projection")
+    print(f"  {'case':50s} {'printed n g sf v m cont':>24s} {'computed':>24s} {'rank':>4s}")
+    ok = True
+    for name, options, n, g, sum_f, v, m, cont, source in CH7_MOBILITY_TABLE:
+        case = topology.contact_case(name, **options)
+        report = case.mobility()
+        computed = (report.n_links, report.n_joints, report.sum_f, report.redundant_total,
+                    report.mobility, report.continuous)
+        match = computed == (n, g, sum_f, v, m, cont)
+        ok &= match
+        label = case.label + (" (120 deg)" if options.get("separation") == 120 else "")
+        if name.startswith("fig"):
+            label = f"{name}: {label}"
+        print(f"  {label:50s} {n:3d}{g:3d}{sum_f:4d}{v:3d}{m:3d}{cont:5d}      "
+              f"{computed[0]:3d}{computed[1]:3d}{computed[2]:4d}{computed[3]:3d}{computed[4]:3d}"
+              f"{computed[5]:5d}  {report.rank:4d}  {'ok' if match else 'MISMATCH'}  {source}")
+    print(f"  Eq. 7.15 erratum: printed {EQ_7_15_PRINTED!r} sums to 1; computed "
+          f"{topology.contact_case('2-2: parallel & unequal').mobility().criterion()!r} "
+          f"(expected {EQ_7_15_CORRECTED!r})")
+    print(f"  {'every case matches' if ok else 'MISMATCH'} (m counts instantaneous DOF; "
+          "'cont' is how many are continuous)\n")
+    return ok
+
+
+def _demo_sec_7_2_2() -> bool:
+    import math
+    import warnings
+
+    from . import _impass_topology as topology
+    from .thesis_examples import SEC_7_2_2, SEC_7_2_2_PRECISION
+
+    c = 10.0
+    circle = topology.axle_circle(c, 0.0)
+    l_equal = topology.lengths_from_phi(0.0, c)[0]
+    longest = max(topology.lengths_from_phi(math.radians(60.0), c))
+    singular = []
+    for degrees in (-60.0, 0.0, 60.0):
+        l1, l2 = topology.lengths_from_phi(math.radians(degrees), c)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            singular.append(topology.phi_rate(l1, l2, 0.0, 0.0, c).singular)
+    rows = [
+        ("r / c (Fig. 7.8)", circle.radius / c, SEC_7_2_2["r_over_c"]),
+        ("a / c (Fig. 7.8)", circle.offset / c, SEC_7_2_2["a_over_c"]),
+        ("l1 = l2 at phi = 0, / c (C1)", l_equal / c, SEC_7_2_2["equal_length_over_c"]),
+        ("longest spoke / c (C2, C3)", longest / c, SEC_7_2_2["longest_over_c"]),
+    ]
+    print("Sec. 7.2.2  \"2-2: parallel & equal\": the hub's circle and Eqs. 7.12-7.14 (c = 10)")
+    print("  compiled: parloco_impass_axle_circle, parloco_impass_lengths_from_phi (consistent "
+          "Eq. 7.13), parloco_impass_phi_rate")
+    ok = True
+    for label, computed, printed in rows:
+        match = abs(computed - printed) <= SEC_7_2_2_PRECISION
+        ok &= match
+        print(f"  {label:32s} {computed:.15f}  printed {printed:.15f}  {'ok' if match else 'MISMATCH'}")
+    match = singular == [True, False, True]
+    ok &= match
+    print(f"  Eq. 7.14 singular at phi = -60, 0, +60 deg: {singular} (printed: +-60 deg)  "
+          f"{'ok' if match else 'MISMATCH'}")
+    print(f"  {'matches the printed values' if ok else 'MISMATCH'}\n")
+    return ok
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
-    results = [_demo_table_3_3(), _demo_table_3_4()]
+    results = [_demo_table_3_3(), _demo_table_3_4(), _demo_ch7_mobility(), _demo_sec_7_2_2()]
     print(f"{sum(results)} of {len(results)} thesis examples reproduced")
     return 0 if all(results) else 1
 
