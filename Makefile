@@ -52,7 +52,9 @@ c-check:
 	    $(MAKE) -s -C $$tmp clean && $(MAKE) -s -C $$tmp CC=clang CFLAGS="$(STRICT_CFLAGS)"; \
 	  else echo "c-check: clang not installed, gcc only"; fi && \
 	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_core.c $$tmp/*.c -lm -o $$tmp/test_c_core && \
-	  $$tmp/test_c_core; status=$$?; rm -rf $$tmp; exit $$status
+	  $$tmp/test_c_core && \
+	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_topology.c $$tmp/*.c -lm -o $$tmp/test_c_topology && \
+	  $$tmp/test_c_topology; status=$$?; rm -rf $$tmp; exit $$status
 
 bench: $(BUILT)
 	$(VPY) bench/bench_strider.py

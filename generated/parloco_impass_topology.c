@@ -469,7 +469,7 @@ int parloco_impass_phi_range(double c, double l_min, double l_max, double interv
     impass_phi_range_bounds(c, l_max, derived);
     /* l1 >= l_min and l2 >= l_min: phi in [lo, -lo] (l1 rises through l_min at lo). */
     impass_crossings_of(l_min, derived[0], low);
-    lo = low[0];
+    lo = l_min > 0.0 ? low[0] : -PARLOCO_IMPASS_PHI_LIMIT; /* l_min = 0: the whole arc */
     if (lo > 0.0) {
         lo = 0.0; /* l_min == c rounded: the point phi = 0 */
     }

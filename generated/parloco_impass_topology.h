@@ -19,7 +19,7 @@ extern "C" {
 /* most pieces of the effective range of phi (Figs. 7.10-7.11) */
 #define PARLOCO_IMPASS_MAX_PHI_PIECES 3
 /* |phi| <= 2 pi/3 on the hub's arc: at +-120 deg one spoke has length 0 [rad] */
-#define PARLOCO_IMPASS_PHI_LIMIT 2.0943951023931957
+#define PARLOCO_IMPASS_PHI_LIMIT 2.09439510239319549231
 /* |C_i| / (2 r^2) at or below this is the Eq. 7.14 singularity phi = +-60 deg (|phi -+ 60 deg| <~ 1e-9 rad) */
 #define PARLOCO_IMPASS_SINGULAR_TOLERANCE 1e-9
 

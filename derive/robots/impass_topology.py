@@ -467,7 +467,7 @@ def module() -> CModule:
         macros=(
             Macro("PARLOCO_IMPASS_MAX_PHI_PIECES", "3",
                   "most pieces of the effective range of phi (Figs. 7.10-7.11)"),
-            Macro("PARLOCO_IMPASS_PHI_LIMIT", "2.0943951023931957",
+            Macro("PARLOCO_IMPASS_PHI_LIMIT", str(sp.N(2 * sp.pi / 3, 21)),
                   "|phi| <= 2 pi/3 on the hub's arc: at +-120 deg one spoke has length 0 [rad]",
                   integer=False),
             Macro("PARLOCO_IMPASS_SINGULAR_TOLERANCE", "1e-9",

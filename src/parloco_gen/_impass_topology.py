@@ -1209,7 +1209,7 @@ def spoke_extensions(contact_points, spoke_directions, R, t) -> np.ndarray:
 # --------------------------------------------------------------------------------------------
 #: phi of "2-2: parallel & equal" stays within +-PHI_LIMIT (120 deg) on the hub's arc
 #: (PARLOCO_IMPASS_PHI_LIMIT in parloco_impass_topology.h; a test checks they agree).
-PHI_LIMIT = 2.0 * math.pi / 3.0
+PHI_LIMIT = 2.0943951023931957  # the double nearest 2 pi / 3 (2 * math.pi / 3 is one ulp less)
 #: |C_i| / (2 r^2) at or below this is reported as the Eq. 7.14 singularity phi = +-60 deg
 #: (PARLOCO_IMPASS_SINGULAR_TOLERANCE).
 SINGULAR_TOLERANCE = 1e-9
