@@ -1573,7 +1573,8 @@ class Stance:
     note: str
 
     def contact_case(self, geometry=None) -> "ContactCase":
-        """The stance as a :class:`ContactCase` at wheel phase 0 (its name is ``name``)."""
+        """The stance as a :class:`ContactCase` at wheel phase 0 (its name is ``name``);
+        ``geometry``: the one the plan was made for (default Table 9.1)."""
         contacts = tuple(Contact(LEFT, s, d) for s, d in self.left) + \
             tuple(Contact(RIGHT, s, d) for s, d in self.right)
         return ContactCase(Geometry() if geometry is None else geometry, 0.0, contacts)
@@ -1682,7 +1683,7 @@ def plan_turn(heading_change, spoke_length=12.0, geometry=None, *, walking_lengt
         n = int(steps)
     per_step = abs(target) / n
     k, radius = turning_ratio(inner, per_step, geometry)
-    k = min(k, k_max) if k > k_max else k  # k_max itself when n == fewest is tight
+    k = min(k, k_max)  # rounding: with n == fewest the bound can be tight
     outer = k * inner
     sign = 1.0 if direction == "left" else -1.0
 
