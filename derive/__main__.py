@@ -24,9 +24,10 @@ def _ensure_fixed_hash_seed() -> None:
 
 def robot_modules():
     """Every robot module, in a fixed order."""
-    from derive.robots import impass_topology, strider, strider_fk
+    from derive.robots import impass_topology, strider, strider_fk, strider_jacobian
 
-    return [strider.module(), strider_fk.module(), impass_topology.module()]
+    return [strider.module(), strider_fk.module(), strider_jacobian.module(),
+            impass_topology.module()]
 
 
 def lower_module(module, log):
@@ -70,7 +71,7 @@ def render_all(log=print) -> dict[str, str]:
         atan_coefficients=[ccode(sp_float(c)) for c in atan_coefficients()],
         tan_pi_8=ccode(sp_float(tan_pi_8())),
     )
-    files["parloco_common.h"] = env.get_template("parloco_common.h.jinja").render(common)
+    files["parloco_common.h"] = env.get_template("parloco_common.h.jinja").render(common_source)
     files["parloco_common.c"] = env.get_template("parloco_common.c.jinja").render(common_source)
     files["parloco_roots.h"] = env.get_template("parloco_roots.h.jinja").render(common)
     files["parloco_roots.c"] = env.get_template("parloco_roots.c.jinja").render(common)

@@ -149,8 +149,40 @@ def _demo_sec_7_2_2() -> bool:
     return ok
 
 
+def _demo_singularity() -> bool:
+    """Fig. 5.23: the level tripod stance is forward singular under flexure-and-knee actuation."""
+    import math
+
+    from . import strider
+
+    radius, height = 0.716, 1.6
+    feet = [[radius * math.cos(a), radius * math.sin(a), 0.0]
+            for a in (0.0, 2 * math.pi / 3, 4 * math.pi / 3)]
+    joints = strider.inverse_displacement(strider.body_pose(0, 0, 0, [0, 0, height]), feet)
+    active = [(leg, joint) for leg in (1, 2, 3) for joint in (3, 4)]
+    report = strider.singularity(joints, active)
+    print("Fig. 5.23  level body 1.6 m above an equilateral foot triangle, flexure and knee "
+          "actuated (2-2-2)")
+    print("  compiled: parloco_strider_jacobians (Eqs. 4.5-4.10); line geometry of Sec. 5.3")
+    print(f"  rank of the six reciprocal screws: {report.rank}, variety {report.variety} "
+          "(thesis: Case 5b, the three wrench planes share a line)")
+    axis = report.screw_axes[0] if report.screw_axes else None
+    if axis is not None:
+        print(f"  free twist: rotation about {np.round(axis.direction, 6).tolist()} through "
+              f"{np.round(axis.point, 6).tolist()} (pitch {abs(axis.pitch):.1e}): the body z axis")
+    print(f"  fix: actuate {report.fix} (thesis: any rotator joint)")
+    fixed = strider.singularity(joints, active + (report.fix or []))
+    print(f"  rank with the fix: {fixed.rank}; conditioning 1/cond = "
+          f"{strider.conditioning(joints, active + (report.fix or [])).inverse_condition:.3f}")
+    ok = (report.rank == 5 and report.variety == "5b" and axis is not None
+          and abs(abs(axis.direction[2]) - 1.0) < 1e-9 and fixed.rank == 6)
+    print(f"  {'matches the thesis' if ok else 'MISMATCH'}\n")
+    return ok
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
-    results = [_demo_table_3_3(), _demo_table_3_4(), _demo_ch7_mobility(), _demo_sec_7_2_2()]
+    results = [_demo_table_3_3(), _demo_table_3_4(), _demo_singularity(), _demo_ch7_mobility(),
+               _demo_sec_7_2_2()]
     print(f"{sum(results)} of {len(results)} thesis examples reproduced")
     return 0 if all(results) else 1
 
@@ -159,15 +191,27 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(
         prog="parloco",
         description="Kinematics of parallel locomotion mechanisms (STriDER, IMPASS).",
-        epilog="example: parloco demo",
+        epilog="examples:\n  parloco demo\n  parloco strider ik --help",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     sub = parser.add_subparsers(dest="command", required=True)
     demo = sub.add_parser("demo", help="reproduce the thesis's numeric examples",
                           description="Compute every numeric example of the thesis with the "
                                       "compiled solvers and print it beside the printed values.")
     demo.set_defaults(func=cmd_demo)
+    from . import _cli_strider
+
+    _cli_strider.add_parser(sub)
     args = parser.parse_args(argv)
-    return args.func(args)
+    command = " ".join(filter(None, ["parloco", args.command, getattr(args, "strider_command", None)]))
+    try:
+        return args.func(args)
+    except _cli_strider.InputError as exc:
+        print(f"{command}: {exc}", file=sys.stderr)
+        return 2
+    except ValueError as exc:  # from the library: the message names the argument or the leg
+        print(f"{command}: {exc}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

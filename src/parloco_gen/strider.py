@@ -22,7 +22,15 @@ from typing import Sequence, Union
 
 import numpy as np
 
-from ._arrays import Batch, as_array, double_ptr, int_ptr, require_finite, require_rigid
+from ._arrays import (
+    Batch,
+    as_array,
+    double_ptr,
+    fast_pointer,
+    int_ptr,
+    require_finite,
+    require_rigid,
+)
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
 
@@ -42,6 +50,21 @@ __all__ = [
     "SensorFaultReport",
     "KNEE_BRANCHES",
     "ROTATOR_BRANCHES",
+    # instantaneous kinematics and singularities (Ch. 4-5), from _strider_jacobian
+    "JOINT_NAMES",
+    "RANK_TOLERANCE",
+    "Conditioning",
+    "ScrewAxis",
+    "SingularJacobianError",
+    "SingularityReport",
+    "active_mask",
+    "body_twist",
+    "conditioning",
+    "jacobians",
+    "joint_rates",
+    "joint_screws",
+    "mobility",
+    "singularity",
 ]
 
 PerLeg = Union[float, Sequence[float]]
@@ -233,6 +256,12 @@ def inverse_displacement(pose, feet, geometry: Geometry | None = None,
         knee_signs, rotator_signs = _BRANCH_CACHE[knee, rotator]
     except (KeyError, TypeError):
         knee_signs, rotator_signs = _branches(knee, rotator)
+    pose_pointer, feet_pointer = fast_pointer(pose, (4, 4)), fast_pointer(feet, (3, 3))
+    if pose_pointer is not None and feet_pointer is not None:  # fast path: no copies, no checks
+        joints = np.empty((3, 3))
+        if lib.parloco_strider_inverse_displacement(model, pose_pointer, feet_pointer, knee_signs,
+                                                    rotator_signs, double_ptr(joints), ffi.NULL) == 0:
+            return joints
     pose_array = as_array(pose, "pose", (4, 4))
     feet_array = as_array(feet, "feet", (3, 3))
     if pose_array.ndim == 2 and feet_array.ndim == 2:
@@ -299,3 +328,4 @@ from ._strider_fk import (  # noqa: E402  (forward displacement builds on the ab
     fk_polynomial,
     forward_displacement,
 )
+from ._strider_jacobian import *  # noqa: E402,F401,F403  (Ch. 4-5: jacobians, singularity, ...)
