@@ -544,3 +544,12 @@ def test_python_constants_match_the_header():
     tolerance = float(re.search(r"#define PARLOCO_IMPASS_SINGULAR_TOLERANCE (\S+)", header).group(1))
     assert limit == it.PHI_LIMIT and abs(limit - 2 * math.pi / 3) <= 5e-16
     assert tolerance == it.SINGULAR_TOLERANCE
+
+
+def test_demo_prints_and_reproduces_the_ch7_examples(capsys):
+    from parloco_gen import cli
+    assert cli._demo_ch7_mobility() is True
+    assert cli._demo_sec_7_2_2() is True
+    out = capsys.readouterr().out
+    assert "Ch. 7  IMPASS mobility" in out and out.count(" ok ") >= 19
+    assert "MISMATCH" not in out and "+ 16 + 3 - 0 = 0" in out
