@@ -743,3 +743,5 @@ int parloco_impass_turning_ratio(double l, double heading_step, double w, double
 #define PARLOCO_ROOTS_MAX_DEGREE 16
 int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], double roots_im[],
                        int *n_roots);
+int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], double roots_im[],
+                          int *n_roots, double root_error[], int converged[], int *iterations);
