@@ -57,6 +57,8 @@ c-check:
 	  $$tmp/test_c_jacobian && \
 	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_impass.c $$tmp/*.c -lm -o $$tmp/test_c_impass && \
 	  $$tmp/test_c_impass && \
+	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_topology.c $$tmp/*.c -lm -o $$tmp/test_c_topology && \
+	  $$tmp/test_c_topology && \
 	  if command -v valgrind >/dev/null 2>&1; then \
 	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_core.c $$tmp/*.c -lm -o $$tmp/test_c_core_plain && \
 	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_core_plain >/dev/null && \
@@ -64,6 +66,8 @@ c-check:
 	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_jacobian_plain >/dev/null && \
 	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_impass.c $$tmp/*.c -lm -o $$tmp/test_c_impass_plain && \
 	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_impass_plain >/dev/null && \
+	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_topology.c $$tmp/*.c -lm -o $$tmp/test_c_topology_plain && \
+	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_topology_plain >/dev/null && \
 	    echo "c-check: valgrind memcheck clean"; \
 	  else echo "c-check: valgrind not installed, skipped"; fi; \
 	  status=$$?; rm -rf $$tmp; exit $$status

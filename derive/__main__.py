@@ -24,9 +24,10 @@ def _ensure_fixed_hash_seed() -> None:
 
 def robot_modules():
     """Every robot module, in a fixed order."""
-    from derive.robots import impass, strider, strider_fk, strider_jacobian
+    from derive.robots import impass, impass_topology, strider, strider_fk, strider_jacobian
 
-    return [strider.module(), strider_fk.module(), strider_jacobian.module(), impass.module()]
+    return [strider.module(), strider_fk.module(), strider_jacobian.module(),
+            impass_topology.module(), impass.module()]
 
 
 def lower_module(module, log):

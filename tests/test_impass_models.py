@@ -211,3 +211,16 @@ def test_virtual_serial_pose_batch_matches_single():
     for k in range(7):
         np.testing.assert_array_equal(batch[k], impass.virtual_serial_pose(
             virtual[k], "skew", contact_distance=20.0))
+
+
+def test_ch7_8_names_are_reexported_and_take_this_geometry():
+    """parloco_gen.impass re-exports the Ch. 6-8 API of _impass_topology (its planned home);
+    those functions accept impass.Geometry (the topology module's Geometry was a stand-in)."""
+    from parloco_gen import _impass_topology
+
+    for name in _impass_topology.__all__:
+        if name != "Geometry":
+            assert getattr(impass, name) is getattr(_impass_topology, name)
+            assert name in impass.__all__
+    case = impass.contact_case("1-1: parallel & unequal", geometry=impass.Geometry(axle_length=12.0))
+    assert case.geometry.axle_length == 12.0

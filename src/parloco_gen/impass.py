@@ -550,3 +550,16 @@ def _label(geo: Geometry, code: int, joints: np.ndarray, pose: np.ndarray):
                              double_ptr(np.ascontiguousarray(pose)), double_ptr(virtual),
                              double_ptr(tail), flags)
     return virtual, tail, int(flags[0])
+
+
+# ---------------------------------------------------------------------------------------
+# Ch. 6-8 (variable topology, mobility, the 2-2 constraint, turning): implemented in
+# _impass_topology, re-exported here as its docstring plans. Its functions take this module's
+# Geometry (they read axle_length and spoke_length); its own Geometry was a stand-in.
+# ---------------------------------------------------------------------------------------
+
+from . import _impass_topology  # noqa: E402
+
+_TOPOLOGY_NAMES = [name for name in _impass_topology.__all__ if name != "Geometry"]
+globals().update({name: getattr(_impass_topology, name) for name in _TOPOLOGY_NAMES})
+__all__ += _TOPOLOGY_NAMES
