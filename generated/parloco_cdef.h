@@ -263,8 +263,10 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  * @param[out] stable          1 when the body is above the base plane and its projection lies
  *                             inside the base triangle (Sec. 3.2), else 0
  * @param[out] n_solutions     number of real solutions written
- * @param[out] n_total         number of solutions over the complex numbers of the case's
- *                             univariate problem (16 for 2-2-2), real candidates otherwise
+ * @param[out] n_total         number of solutions over the complex numbers: 16 for 2-2-2, 8
+ *                             for 3-3-1 with a torus locus (4 with a sphere or ring: 2 points,
+ *                             2 leg branches each), 2 for 3-3-2, 4 for 3-2-2, 16 or 8 for
+ *                             3-2-1, 1 for 3-3-3; n_solutions <= n_total
  * @param[out] closest         smallest base-side error over every candidate (accepted or not),
  *                             HUGE_VAL when there was no candidate: how far off the readings are
  * @return PARLOCO_OK (n_solutions >= 1); PARLOCO_NO_SOLUTION (consistent with no configuration;

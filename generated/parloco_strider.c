@@ -443,8 +443,11 @@ void parloco_strider_leg_foot_in_world(const double leg_model[11], const double 
 /* ---- Runtime (validation, branch selection, batch loops) ---- */
 
 /* Slack on |D| <= 1 (Eq. 2.7) absorbed by clamping: a foot at full stretch computed in
- * floating point lands up to a few ulps outside the workspace. Dimensionless. */
+ * floating point lands a few ulps outside the workspace. Dimensionless: a floor, plus the
+ * rounding of coordinates of size M (|o_T_b translation| + |foot|) carried into D, about
+ * eps M (L3 + L4) / (L3 L4) (a body kilometres from the origin loses digits in x_P, y_P, z_P). */
 #define STRIDER_REACH_SLACK 1e-12
+#define STRIDER_REACH_ROUNDING (16.0 * DBL_EPSILON)
 /* rho below this fraction of (L3 + L4) is the rotator-axis singularity of Eq. 5.1. */
 #define STRIDER_AXIS_TOLERANCE 1e-12
 /* Index of the validity tag in the model. */
@@ -512,8 +515,14 @@ int parloco_strider_model_init(const double geometry[21], double model[34])
         }
     }
     for (leg = 0; leg < PARLOCO_STRIDER_LEGS; ++leg) {
-        strider_leg_model(geometry + PARLOCO_STRIDER_LEG_GEOMETRY_SIZE * leg,
-                          model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg);
+        double *leg_model = model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg;
+        strider_leg_model(geometry + PARLOCO_STRIDER_LEG_GEOMETRY_SIZE * leg, leg_model);
+        /* L3^2 + L4^2 and 1/(2 L3 L4) must be representable (lengths near 1e+-154 are not) */
+        if (!parloco_all_finite(leg_model, PARLOCO_STRIDER_LEG_MODEL_SIZE) || !(leg_model[10] > 0.0)
+            || !(leg_model[9] > 0.0)) {
+            strider_fill_nan(model, PARLOCO_STRIDER_MODEL_SIZE);
+            return PARLOCO_BAD_INPUT;
+        }
     }
     model[STRIDER_MODEL_TAG_INDEX] = PARLOCO_STRIDER_MODEL_TAG;
     return PARLOCO_OK;
@@ -525,8 +534,12 @@ static int strider_leg_ik_checked(const double leg_model[11], const double o_T_b
 {
     double hip_point[5]; /* x_P, y_P, z_P, D, rho */
     int status = PARLOCO_OK;
+    const double size = fabs(o_T_b[3]) + fabs(o_T_b[7]) + fabs(o_T_b[11])
+                      + fabs(o_p_foot[0]) + fabs(o_p_foot[1]) + fabs(o_p_foot[2]);
+    const double slack = STRIDER_REACH_SLACK
+                       + STRIDER_REACH_ROUNDING * size * (leg_model[3] + leg_model[4]) * leg_model[10] * 2.0;
     strider_leg_hip_point(leg_model, o_T_b, o_p_foot, hip_point);
-    if (!(fabs(hip_point[3]) <= 1.0 + STRIDER_REACH_SLACK)) {
+    if (!(fabs(hip_point[3]) <= 1.0 + slack)) {
         strider_fill_nan(joints, 3);
         return PARLOCO_UNREACHABLE;
     }

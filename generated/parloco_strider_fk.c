@@ -2660,7 +2660,7 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
             }
         } else if (na == 3 && nb == 3 && nc == 1) { /* 3-3-1: C_{1,2} against sphere/torus/ring */
             const int s = fk_unsensed_index(sensed, C, -1);
-            total = (s == 1) ? 8 : 2;
+            total = (s == 1) ? 8 : 4; /* torus: 8 points; sphere, ring: 2 points x 2 leg branches */
             fk_third_leg_on_base_circle(&c, A, B, C, s, work, &status);
         } else if (na == 3 && nb == 2 && nc == 2) { /* 3-2-2: two circles against P_A */
             const int ub = fk_unsensed_index(sensed, B, 0), uc = fk_unsensed_index(sensed, C, 0);
@@ -2677,7 +2677,7 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
             }
         } else if (na == 3 && nb == 2 && nc == 1) { /* 3-2-1: circle against P_A, then 3-3-1 */
             const int ub = fk_unsensed_index(sensed, B, 0), s = fk_unsensed_index(sensed, C, -1);
-            total = (s == 1) ? 16 : 4;
+            total = (s == 1) ? 16 : 8; /* 2 feet of B, each as in 3-3-1 */
             parloco_strider_leg_foot_in_body(model + FK_LEG_MODEL * A, work + 3 * A, foot_a);
             n_b = fk_circle_against_foot(&c, B, ub, foot_a, fk_side(&c, A, B), angles_b);
             for (i = 0; i < n_b; ++i) {

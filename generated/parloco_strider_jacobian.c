@@ -540,6 +540,14 @@ static int strider_joint_rates_checked(const double model[34], const double join
             }
         }
     }
+    if (status == PARLOCO_OK && (!parloco_all_finite(rates, 9)
+                                 || (foot_rates != NULL && !parloco_all_finite(foot_rates, 9)))) {
+        strider_jacobian_fill_nan(rates, 9); /* overflow: the twist is out of range */
+        if (foot_rates != NULL) {
+            strider_jacobian_fill_nan(foot_rates, 9);
+        }
+        return PARLOCO_BAD_INPUT;
+    }
     return status;
 }
 
@@ -640,6 +648,13 @@ static int strider_body_twist_checked(const double model[34], const double joint
             }
             squares += r * r;
         }
+    }
+    if (!parloco_all_finite(twist, 6) || !isfinite(squares)) {
+        strider_jacobian_fill_nan(twist, 6); /* overflow: the rates are out of range */
+        if (residual != NULL) {
+            *residual = NAN;
+        }
+        return PARLOCO_BAD_INPUT;
     }
     if (residual != NULL) {
         *residual = sqrt(squares);

@@ -12,4 +12,5 @@ def test_readme_python_example_runs():
     for block in blocks:  # the blocks continue one another, as a reader runs them
         exec(compile(block, str(README), "exec"), namespace)
     assert namespace["result"].total == 16 and len(namespace["result"].solutions) == 6
-    assert namespace["report"].status == "ok"
+    assert namespace["faults"].status == "ok"
+    assert namespace["report"].rank == 6

@@ -214,7 +214,7 @@ def _check_round_trip(geometry, joints, mask):
     sides = _sides(feet_body)
     result = strider.forward_displacement(np.where(mask, joints, np.nan), mask, geometry, sides)
     assert result.status == Status.OK, (result.case, mask.astype(int).tolist(), result.closest)
-    assert len(result.solutions) >= 1
+    assert 1 <= len(result.solutions) <= result.total
     found = False
     for s in result.solutions:
         assert s.residual < 1e-9
@@ -419,3 +419,9 @@ def test_inverse_then_forward_displacement_recovers_the_pose(seed):
     mask[[0, 1, 2], rng.integers(0, 3, 3)] = False
     result = strider.forward_displacement(solved, mask, geometry, _sides(feet))
     assert any(np.max(np.abs(s.pose - base_T_o @ pose)) < 1e-8 for s in result.solutions)
+
+
+def test_sensed_mask_must_be_boolean():
+    joints, _, sides = _table_3_4_inputs()
+    with pytest.raises(ValueError, match="0/1"):
+        strider.forward_displacement(joints, np.full((3, 3), 2), base_sides=sides)

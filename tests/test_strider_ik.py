@@ -246,3 +246,24 @@ def test_rotator_axis_singularity_warns_and_returns_a_valid_solution():
     np.testing.assert_allclose(strider.feet_from_joints(solved, pose, geometry), feet, atol=1e-12)
     _, status = strider.inverse_displacement(np.stack([pose]), feet, geometry, knee="up")
     assert status.tolist() == [Status.SINGULAR]
+
+
+def test_full_stretch_far_from_the_origin_is_reachable():
+    """The reach slack scales with the coordinates' rounding (a body kilometres away)."""
+    geometry = strider.Geometry()
+    for knee in (0.0, math.pi):
+        joints = np.array([[0.2, 0.4, knee], [0.1, 0.5, -0.7], [-0.1, 0.6, -0.8]])
+        for offset in (1.5e3, 3e3, 1e5):
+            pose = strider.body_pose(0.1, -0.2, 0.3, [offset, -offset, 1.6])
+            feet = strider.feet_from_joints(joints, pose, geometry)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", parloco_gen.SingularConfigurationWarning)
+                solved = strider.inverse_displacement(pose, feet, geometry, knee="up")
+            np.testing.assert_allclose(strider.feet_from_joints(solved, pose, geometry), feet,
+                                       atol=1e-9 * offset)
+
+
+def test_lengths_beyond_double_precision_are_rejected():
+    for tiny_or_huge in (1e-170, 1e170):
+        with pytest.raises(ValueError, match="double precision"):
+            strider.Geometry(L3=tiny_or_huge, L4=tiny_or_huge)

@@ -396,3 +396,18 @@ def test_tolerance_constant_matches_the_header():
     import re
     value = re.search(r"#define PARLOCO_STRIDER_RANK_TOLERANCE (\S+)", header).group(1)
     assert float(value) == strider.RANK_TOLERANCE
+
+
+def test_overflowing_rates_and_twists_are_errors_not_nan():
+    """Finite but huge inputs whose results overflow: an error, never a NaN with OK."""
+    import numpy as np
+    import pytest
+
+    from parloco_gen import strider
+
+    joints = np.array([[0.1, 0.6, -0.8], [-0.2, 0.5, -0.7], [0.3, 0.7, -0.9]])
+    active = [(1, 3), (1, 4), (2, 3), (2, 4), (3, 3), (3, 4)]
+    with pytest.raises(ValueError, match="overflow"):
+        strider.body_twist(np.full((3, 3), 1e308), active, joints)
+    with pytest.raises(ValueError, match="overflow"):
+        strider.joint_rates(np.full(6, 1e308), joints)

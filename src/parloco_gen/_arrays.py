@@ -18,13 +18,15 @@ def as_array(value, name: str, trailing: tuple[int, ...]) -> np.ndarray:
             and value.flags.c_contiguous:
         return value  # the common single-call case, without the general checks
     try:
-        array = np.ascontiguousarray(value, dtype=np.float64)
+        array = np.asarray(value, dtype=np.float64)
+        shape = array.shape
+        array = np.ascontiguousarray(array)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{name} must be numeric with shape (..., {_dims(trailing)}): {exc}") from None
-    if array.ndim < len(trailing) or array.shape[array.ndim - len(trailing):] != trailing:
+    if len(shape) < len(trailing) or shape[len(shape) - len(trailing):] != trailing:
         raise ValueError(
             f"{name} must have shape ({_dims(trailing)}) or (N, ..., {_dims(trailing)}), "
-            f"got {array.shape}"
+            f"got {shape}"
         )
     return array
 
@@ -46,7 +48,8 @@ def require_rigid(pose: np.ndarray, name: str = "pose") -> None:
         raise ValueError(f"{name} must have last row (0, 0, 0, 1), got {pose[3]}")
     if (np.max(np.abs(rotation.T @ rotation - np.eye(3))) > RIGID_TOLERANCE
             or abs(np.linalg.det(rotation) - 1.0) > RIGID_TOLERANCE):
-        raise ValueError(f"{name}[:3, :3] must be a rotation matrix (orthonormal, det +1)")
+        raise ValueError(f"{name}[:3, :3] must be a rotation matrix (orthonormal and det +1 to "
+                         f"{RIGID_TOLERANCE:g}; float32 rotations are not accurate enough)")
 
 
 class Batch:

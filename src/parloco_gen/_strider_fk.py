@@ -61,9 +61,12 @@ _MASKS: dict = {}  # validated masks by their bytes: (mask, C flags, case name)
 def _validated_mask(sensed):
     """(bool mask (3, 3), C int flags (9,), case name), validated once per distinct mask."""
     try:
-        mask = np.asarray(sensed, dtype=bool)
+        raw = np.asarray(sensed)
+        mask = raw.astype(bool)
     except (TypeError, ValueError):
         raise ValueError(f"sensed must be a (3, 3) boolean mask, got {sensed!r}") from None
+    if raw.dtype != bool and not np.all((raw == 0) | (raw == 1)):
+        raise ValueError(f"sensed must hold booleans or 0/1 only, got {sensed!r}")
     key = (mask.shape, mask.tobytes())
     cached = _MASKS.get(key)
     if cached is not None:

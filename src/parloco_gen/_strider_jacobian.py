@@ -22,6 +22,7 @@ Conventions (thesis Eqs. 4.3-4.11; signs and errata in ../shared/THESIS_NOTES.md
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field
 from itertools import combinations
 from typing import Optional, Sequence
@@ -251,7 +252,8 @@ def joint_rates(twist, joints, geometry: Geometry | None = None, frame: str = "b
                     f"inverse singularity (Eqs. 5.1-5.2): J_q vanishes for (leg, joint) "
                     f"{singular}; their rates are undetermined or unbounded "
                     f"(see strider.singularity)", "inverse", singular)
-            raise ValueError(f"joint_rates: invalid input ({Status(status).name})")
+            raise ValueError(f"joint_rates: invalid input ({Status(status).name}): the twist is finite "
+                             "but the rates overflow double precision")
         return (rates, foot) if passive else rates
     items = [(twist_array, 1), (joints_array, 2)] + ([] if pose_array is None else [(pose_array, 2)])
     batch = Batch(items)
@@ -304,7 +306,8 @@ def body_twist(joint_rates, active, joints, geometry: Geometry | None = None,
                     f"forward singularity: the active joints {_pairs_from_mask(mask)} leave the "
                     "body twist undetermined (rank of J_x[active] < 6; strider.singularity tells "
                     "which variety and which extra joints fix it)", "forward")
-            raise ValueError(f"body_twist: invalid input ({Status(status).name})")
+            raise ValueError(f"body_twist: invalid input ({Status(status).name}): the rates are finite "
+                             "but the twist overflows double precision")
         return twist, float(residual[0])
     items = [(rates_array, 2), (joints_array, 2)] + ([] if pose_array is None else [(pose_array, 2)])
     batch = Batch(items)
@@ -346,7 +349,7 @@ def conditioning(joints, active, geometry: Geometry | None = None,
     model = _model(geometry)
     mask = active_mask(active)
     joints_array = as_array(joints, "joints", (3, 3))
-    if not (isinstance(tolerance, (int, float)) and tolerance >= 0 and math.isfinite(tolerance)):
+    if not (isinstance(tolerance, numbers.Real) and tolerance >= 0 and math.isfinite(tolerance)):
         raise ValueError(f"tolerance must be a finite number >= 0, got {tolerance!r}")
     if joints_array.ndim == 2:
         report = np.empty(4)
@@ -498,7 +501,7 @@ def singularity(joints, active, geometry: Geometry | None = None,
     mask = active_mask(active)
     joints_array = _single_joints(joints)
     require_finite(joints_array, "joints")
-    if not (isinstance(tolerance, (int, float)) and 0 < tolerance < 1):
+    if not (isinstance(tolerance, numbers.Real) and 0 < tolerance < 1):
         raise ValueError(f"tolerance must be in (0, 1), got {tolerance!r}")
     J_x, J_q = jacobians(joints_array, geometry)
     feet = leg_frames(joints_array, geometry)[:, 4, :3, 3]

@@ -131,7 +131,8 @@ class Geometry:
                 raise ValueError(f"Geometry.{name} must be > 0, got {getattr(self, name)!r}")
         model = np.empty(lib.PARLOCO_STRIDER_MODEL_SIZE)
         if lib.parloco_strider_model_init(double_ptr(table), double_ptr(model)) != Status.OK:
-            raise ValueError(f"invalid geometry: {self!r}")  # pragma: no cover (checked above)
+            raise ValueError("Geometry: L3 and L4 are too small or too large for double precision "
+                             f"(L3^2 + L4^2 and 1/(2 L3 L4) must be finite): {self!r}")
         object.__setattr__(self, "_model", model)
         object.__setattr__(self, "_model_ptr", double_ptr(model))
 
