@@ -39,8 +39,9 @@ derive: $(INSTALLED)
 
 # Regenerate into a temporary folder and compare byte for byte with the committed files.
 check-generated: $(INSTALLED)
-	@tmp=$$(mktemp -d) && $(VPY) -m derive --quiet --out $$tmp/generated \
-	  && diff -r generated $$tmp/generated && echo "generated/ is up to date" ; \
+	@tmp=$$(mktemp -d) && $(VPY) -m derive --quiet --out $$tmp/generated --docs-out $$tmp/docs \
+	  && diff -r generated $$tmp/generated && diff docs/c_api.md $$tmp/docs/c_api.md \
+	  && echo "generated/ and docs/c_api.md are up to date" ; \
 	  status=$$?; rm -rf $$tmp; exit $$status
 
 # generated/ copied alone (as onto a robot computer), built with its own Makefile under

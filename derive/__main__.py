@@ -1,4 +1,5 @@
-"""`python -m derive [--out DIR]`: run every derivation and write generated/.
+"""`python -m derive [--out DIR] [--docs-out DIR]`: run every derivation and write generated/
+and the C API reference docs/c_api.md (rendered from the generated headers).
 
 Byte-stable: canonical CSE order, sorted iteration, no dates or versions in the output, and
 a fixed PYTHONHASHSEED (the process re-executes itself with PYTHONHASHSEED=0 if needed, so
@@ -14,6 +15,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 GENERATED = ROOT / "generated"
+DOCS = ROOT / "docs"
 
 
 def _ensure_fixed_hash_seed() -> None:
@@ -95,6 +97,23 @@ def render_all(log=print) -> dict[str, str]:
     return files
 
 
+def render_docs(files: dict[str, str]) -> dict[str, str]:
+    """The documentation rendered from the generated files: docs/c_api.md."""
+    from derive.codegen.c_api_doc import c_api_markdown
+
+    return {"c_api.md": c_api_markdown(files)}
+
+
+def write_docs(docs: dict[str, str], out: Path) -> None:
+    """Write (only) the rendered docs into out, leaving its other files alone."""
+    out.mkdir(parents=True, exist_ok=True)
+    for name in sorted(docs):
+        path = out / name
+        data = docs[name].encode("utf-8")
+        if not path.exists() or path.read_bytes() != data:
+            path.write_bytes(data)
+
+
 def write(files: dict[str, str], out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     for stale in sorted(out.iterdir()):
@@ -110,6 +129,9 @@ def write(files: dict[str, str], out: Path) -> None:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m derive", description=__doc__)
     parser.add_argument("--out", type=Path, default=GENERATED, help="output folder (default generated/)")
+    parser.add_argument("--docs-out", type=Path, default=None,
+                        help="folder for c_api.md (default docs/ when --out is not given; "
+                             "with --out and no --docs-out the docs are not written)")
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
     _ensure_fixed_hash_seed()
@@ -118,6 +140,12 @@ def main(argv=None) -> int:
     log = (lambda *_: None) if args.quiet else print
     files = render_all(log)
     write(files, args.out)
+    docs_out = args.docs_out
+    if docs_out is None and args.out == GENERATED:
+        docs_out = DOCS
+    if docs_out is not None:
+        write_docs(render_docs(files), docs_out)
+        log(f"wrote c_api.md to {docs_out}")
     log(f"wrote {len(files)} files to {args.out} in {time.perf_counter() - start:.1f} s")
     return 0
 
