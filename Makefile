@@ -45,13 +45,16 @@ check-generated: $(INSTALLED)
 	  status=$$?; rm -rf $$tmp; exit $$status
 
 # generated/ copied alone (as onto a robot computer), built with its own Makefile under
-# strict flags with gcc and clang (when installed), then the C test program under ASan/UBSan.
+# strict flags with gcc and clang (when installed), docs/example_embed.c linked against its
+# libparloco.a and run, then the C test programs under ASan/UBSan.
 c-check:
 	@tmp=$$(mktemp -d) && cp generated/* $$tmp/ && \
 	  $(MAKE) -s -C $$tmp CC=$(CC) CFLAGS="$(STRICT_CFLAGS)" && \
 	  if command -v clang >/dev/null 2>&1; then \
 	    $(MAKE) -s -C $$tmp clean && $(MAKE) -s -C $$tmp CC=clang CFLAGS="$(STRICT_CFLAGS)"; \
 	  else echo "c-check: clang not installed, gcc only"; fi && \
+	  $(CC) $(STRICT_CFLAGS) -I$$tmp docs/example_embed.c $$tmp/libparloco.a -lm -o $$tmp/example_embed && \
+	  $$tmp/example_embed >/dev/null && echo "c-check: docs/example_embed.c built against libparloco.a and ran" && \
 	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_core.c $$tmp/*.c -lm -o $$tmp/test_c_core && \
 	  $$tmp/test_c_core && \
 	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_jacobian.c $$tmp/*.c -lm -o $$tmp/test_c_jacobian && \
