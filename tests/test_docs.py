@@ -1,0 +1,50 @@
+"""docs/ cannot drift from the code, and the examples run."""
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = sorted((ROOT / "examples").glob("*.py"))
+
+
+def test_api_md_is_build_api_output():
+    result = subprocess.run([sys.executable, str(ROOT / "docs" / "build_api.py"), "--check"],
+                            capture_output=True, text=True, cwd=ROOT)
+    assert result.returncode == 0, result.stderr + " (run .venv/bin/python docs/build_api.py)"
+
+
+def test_c_api_md_is_the_rendering_of_the_committed_headers():
+    # generated/*.h is what derive writes (test_packaging); c_api.md is rendered from them.
+    sys.path.insert(0, str(ROOT))
+    from derive.codegen.c_api_doc import HEADER_ORDER, c_api_markdown
+
+    headers = {name: (ROOT / "generated" / name).read_text() for name in HEADER_ORDER}
+    committed = (ROOT / "docs" / "c_api.md").read_text()
+    assert committed == c_api_markdown(headers), "docs/c_api.md is stale: run make derive"
+
+
+def test_c_api_md_documents_every_public_c_function():
+    text = (ROOT / "docs" / "c_api.md").read_text()
+    for name in sorted((ROOT / "generated").glob("*.h")):
+        if name.name == "parloco_cdef.h":
+            continue
+        import re
+
+        for fn in re.findall(r"^(?:static inline )?(?:const )?\w+ \**(parloco_\w+)\(",
+                             name.read_text(), flags=re.M):
+            assert f"#### `{fn}`" in text, f"{fn} ({name.name}) missing from docs/c_api.md"
+
+
+def test_every_example_is_run():
+    assert {p.name for p in EXAMPLES} >= {"thesis_walkthrough.py", "sensing_fault.py",
+                                          "impass_turning.py"}
+
+
+@pytest.mark.parametrize("script", EXAMPLES, ids=[p.name for p in EXAMPLES])
+def test_example_runs(script):
+    result = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                            cwd=ROOT, timeout=60)
+    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
+    assert "MISMATCH" not in result.stdout and "FAILED" not in result.stdout
