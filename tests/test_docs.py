@@ -48,3 +48,18 @@ def test_example_runs(script):
                             cwd=ROOT, timeout=60)
     assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
     assert "MISMATCH" not in result.stdout and "FAILED" not in result.stdout
+
+
+def test_errata_page_cites_tests_that_exist():
+    import re
+
+    text = (ROOT / "docs" / "errata.md").read_text()
+    cited = re.findall(r"`(tests/[\w/]+\.py)::(\w+)`", text)
+    assert len(cited) >= 15
+    last = None
+    for path, name in cited:
+        assert f"def {name}(" in (ROOT / path).read_text(), f"{path}::{name} does not exist"
+        last = path
+    for name in re.findall(r"`::(\w+)`", text):  # continuation of the previous file
+        assert f"def {name}(" in (ROOT / last).read_text() or any(
+            f"def {name}(" in (ROOT / p).read_text() for p, _ in cited), name
