@@ -100,3 +100,55 @@ def test_help_has_an_example_for_every_command():
         result = subprocess.run([sys.executable, "-m", "parloco_gen.cli", "strider", command, "--help"],
                                 capture_output=True, text=True)
         assert result.returncode == 0 and "example:" in result.stdout
+
+
+# ---- IMPASS and derive ----
+
+from parloco_gen import impass  # noqa: E402
+from parloco_gen._cli_impass import EXAMPLES as IMPASS_EXAMPLES  # noqa: E402
+import shlex  # noqa: E402
+
+
+@pytest.mark.parametrize("command", sorted(IMPASS_EXAMPLES))
+def test_every_impass_example_runs(command, capsys):
+    code, out, err = run(capsys, *shlex.split(IMPASS_EXAMPLES[command])[1:])
+    assert code == 0, err
+    assert out.strip()
+
+
+def test_impass_fk_and_ik_json_match_the_api(capsys):
+    code, out, _ = run(capsys, "impass", "fk", "--json", "--degrees", "--joints", "30", "5", "8")
+    assert code == 0
+    api = impass.forward_kinematics(np.radians(30), 5.0, 8.0)
+    np.testing.assert_allclose(json.loads(out)["pose"], api.pose, atol=1e-12)
+    targets = {"h24": float(api.pose[1, 3]), "h34": float(api.pose[2, 3])}
+    code, out, _ = run(capsys, "impass", "ik", "--json", "--target", f"h24={targets['h24']!r}",
+                       "--target", f"h34={targets['h34']!r}", "--spoke-difference", "-3")
+    assert code == 0
+    found = [s for s in json.loads(out)["solutions"] if s["feasible"]]
+    assert any(abs(s["theta"] - np.radians(30)) < 1e-9 and abs(s["d1"] - 5) < 1e-9 for s in found)
+
+
+def test_impass_mobility_json(capsys):
+    code, out, _ = run(capsys, "impass", "mobility", "--json", "--case", "1-1: parallel & equal")
+    payload = json.loads(out)
+    assert code == 0 and payload["mobility"] == 3 and payload["continuous"] == 2
+
+
+@pytest.mark.parametrize("argv,field", [
+    (["impass", "ik", "--target", "h99=1", "--target", "h34=2"], "target"),
+    (["impass", "ik", "--target", "h24=1"], "target"),
+    (["impass", "mobility"], "case"),
+    (["impass", "fk", "--joints", "0", "5", "5", "--geometry", "wheels=3"], "geometry"),
+    (["impass", "turning"], "heading"),
+])
+def test_impass_bad_input_one_line(argv, field, capsys):
+    code, out, err = run(capsys, *argv)
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert code != 0 and len(lines) == 1 and field in lines[0], err
+
+
+def test_derive_command_has_help():
+    result = subprocess.run([sys.executable, "-m", "parloco_gen.cli", "derive", "--help"],
+                            capture_output=True, text=True)
+    assert result.returncode == 0 and "example:" in result.stdout

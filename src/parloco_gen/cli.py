@@ -359,6 +359,27 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return 0 if all(results) else 1
 
 
+def cmd_derive(args: argparse.Namespace) -> int:
+    """`python -m derive` from the source tree (derive/ is repository tooling, not installed)."""
+    import os
+    import subprocess
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    if not (root / "derive" / "__main__.py").exists():
+        print("parloco derive: derive/ is not here: run it from a source checkout "
+              "(pip install -e '.[derive]')", file=sys.stderr)
+        return 2
+    try:
+        import jinja2  # noqa: F401
+        import sympy  # noqa: F401
+    except ImportError:
+        print("parloco derive: needs the 'derive' extra: pip install -e '.[derive]'", file=sys.stderr)
+        return 2
+    command = [sys.executable, "-m", "derive"] + (["--out", args.out] if args.out else [])
+    return subprocess.call(command, cwd=root, env=dict(os.environ, PYTHONPATH=str(root)))
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(
         prog="parloco",
@@ -371,11 +392,19 @@ def main(argv=None) -> int:
                           description="Compute every numeric example of the thesis with the "
                                       "compiled solvers and print it beside the printed values.")
     demo.set_defaults(func=cmd_demo)
-    from . import _cli_strider
+    from . import _cli_impass, _cli_strider
 
     _cli_strider.add_parser(sub)
+    _cli_impass.add_parser(sub)
+    derive = sub.add_parser("derive", help="regenerate generated/ (needs the 'derive' extra)",
+                            description="Run every SymPy derivation and write generated/, printing each "
+                                        "derivation with its time and op count (python -m derive).",
+                            epilog="example: parloco derive --out /tmp/generated")
+    derive.add_argument("--out", help="output folder (default: generated/ of the source tree)")
+    derive.set_defaults(func=cmd_derive)
     args = parser.parse_args(argv)
-    command = " ".join(filter(None, ["parloco", args.command, getattr(args, "strider_command", None)]))
+    command = " ".join(filter(None, ["parloco", args.command, getattr(args, "strider_command", None),
+                                     getattr(args, "impass_command", None)]))
     try:
         return args.func(args)
     except _cli_strider.InputError as exc:
