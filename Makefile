@@ -51,24 +51,17 @@ c-check:
 	  if command -v clang >/dev/null 2>&1; then \
 	    $(MAKE) -s -C $$tmp clean && $(MAKE) -s -C $$tmp CC=clang CFLAGS="$(STRICT_CFLAGS)"; \
 	  else echo "c-check: clang not installed, gcc only"; fi && \
-	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_core.c $$tmp/*.c -lm -o $$tmp/test_c_core && \
-	  $$tmp/test_c_core && \
-	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_jacobian.c $$tmp/*.c -lm -o $$tmp/test_c_jacobian && \
-	  $$tmp/test_c_jacobian && \
-	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_impass.c $$tmp/*.c -lm -o $$tmp/test_c_impass && \
-	  $$tmp/test_c_impass && \
-	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_topology.c $$tmp/*.c -lm -o $$tmp/test_c_topology && \
-	  $$tmp/test_c_topology && \
+	  for test in tests/c/test_c_*.c; do \
+	    name=$$(basename $$test .c); \
+	    $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp -Itests/c $$test $$tmp/*.c -lm -o $$tmp/$$name && \
+	    $$tmp/$$name || { rm -rf $$tmp; exit 1; }; \
+	  done && \
 	  if command -v valgrind >/dev/null 2>&1; then \
-	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_core.c $$tmp/*.c -lm -o $$tmp/test_c_core_plain && \
-	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_core_plain >/dev/null && \
-	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_jacobian.c $$tmp/*.c -lm -o $$tmp/test_c_jacobian_plain && \
-	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_jacobian_plain >/dev/null && \
-	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_impass.c $$tmp/*.c -lm -o $$tmp/test_c_impass_plain && \
-	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_impass_plain >/dev/null && \
-	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_topology.c $$tmp/*.c -lm -o $$tmp/test_c_topology_plain && \
-	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_topology_plain >/dev/null && \
-	    echo "c-check: valgrind memcheck clean"; \
+	    for test in tests/c/test_c_*.c; do \
+	      name=$$(basename $$test .c); \
+	      $(CC) $(STRICT_CFLAGS) -g -I$$tmp -Itests/c $$test $$tmp/*.c -lm -o $$tmp/$${name}_plain && \
+	      valgrind -q --error-exitcode=1 --leak-check=full $$tmp/$${name}_plain >/dev/null || { rm -rf $$tmp; exit 1; }; \
+	    done && echo "c-check: valgrind memcheck clean"; \
 	  else echo "c-check: valgrind not installed, skipped"; fi; \
 	  status=$$?; rm -rf $$tmp; exit $$status
 

@@ -16,6 +16,9 @@ const char *parloco_status_name(int status);
 /** Angle wrapped into (-pi, pi] [rad]. */
 double parloco_wrap_angle(double angle);
 
+/** Set n values to NaN (the outputs of a call that failed, alongside its status). */
+void parloco_fill_nan(double *values, size_t n);
+
 /** 1 when all n values are finite (no NaN, no inf), else 0. */
 int parloco_all_finite(const double *values, size_t n);
 
@@ -136,6 +139,9 @@ enum parloco_strider_branch {
  * @return PARLOCO_OK, or PARLOCO_BAD_INPUT (the model is then marked invalid).
  */
 int parloco_strider_model_init(const double geometry[21], double model[34]);
+
+/** 1 when model was written by a successful parloco_strider_model_init (its tag is set), else 0. */
+int parloco_strider_model_valid(const double model[34]);
 
 /**
  * Inverse displacement of one leg (Eqs. 2.1-2.8): joint angles that put foot P_i at

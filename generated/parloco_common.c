@@ -81,6 +81,14 @@ double parloco_wrap_angle(double angle)
     return wrapped - PARLOCO_PI;
 }
 
+void parloco_fill_nan(double *values, size_t n)
+{
+    size_t k;
+    for (k = 0; k < n; ++k) {
+        values[k] = NAN;
+    }
+}
+
 int parloco_all_finite(const double *values, size_t n)
 {
     size_t k;

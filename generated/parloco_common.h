@@ -33,6 +33,9 @@ const char *parloco_status_name(int status);
 /** Angle wrapped into (-pi, pi] [rad]. */
 double parloco_wrap_angle(double angle);
 
+/** Set n values to NaN (the outputs of a call that failed, alongside its status). */
+void parloco_fill_nan(double *values, size_t n);
+
 /** 1 when all n values are finite (no NaN, no inf), else 0. */
 int parloco_all_finite(const double *values, size_t n);
 

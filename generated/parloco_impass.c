@@ -1295,14 +1295,6 @@ static void impass_label_quantities(const double geometry[6], const double o_T_b
 /* Parallel or skew model, the larger. */
 #define IMPASS_MODEL_SIZE PARLOCO_IMPASS_SKEW_MODEL_SIZE
 
-static void impass_fill_nan(double *values, size_t n)
-{
-    size_t k;
-    for (k = 0; k < n; ++k) {
-        values[k] = NAN;
-    }
-}
-
 /* atan2's [-pi, pi] mapped onto the documented (-pi, pi]. */
 static double impass_half_open(double angle)
 {
@@ -1361,9 +1353,9 @@ static int impass_fk_checked(const double geometry[6], int contact, const double
         }
     }
     if (!(line[7] > IMPASS_SLACK * radius2)) {
-        impass_fill_nan(o_T_b, 32);
-        impass_fill_nan(tail_contact, 6);
-        impass_fill_nan(virtual_joints, 6);
+        parloco_fill_nan(o_T_b, 32);
+        parloco_fill_nan(tail_contact, 6);
+        parloco_fill_nan(virtual_joints, 6);
         return line[7] < -IMPASS_SLACK * radius2 ? PARLOCO_UNREACHABLE : PARLOCO_SINGULAR;
     }
     for (branch = 0; branch < 2; ++branch) {
@@ -1372,7 +1364,7 @@ static int impass_fk_checked(const double geometry[6], int contact, const double
         if (contact == PARLOCO_IMPASS_PARALLEL) {
             impass_parallel_virtual_from_pose(geometry, joints, pose, virtual_out);
         } else if (joints[1] == 0.0 && joints[2] == 0.0) {
-            impass_fill_nan(virtual_out, 3); /* c = 0: Theta2 undefined */
+            parloco_fill_nan(virtual_out, 3); /* c = 0: Theta2 undefined */
             status = PARLOCO_SINGULAR;
             continue;
         } else {
@@ -1394,11 +1386,11 @@ int parloco_impass_forward_kinematics(const double geometry[6], int contact, con
     }
     if (parloco_impass_check_geometry(geometry) != PARLOCO_OK || !impass_valid_contact(contact)
         || joints == NULL || !parloco_all_finite(joints, 3)) {
-        impass_fill_nan(o_T_b, 32);
-        impass_fill_nan(tail_contact, 6);
-        impass_fill_nan(virtual_joints, 6);
+        parloco_fill_nan(o_T_b, 32);
+        parloco_fill_nan(tail_contact, 6);
+        parloco_fill_nan(virtual_joints, 6);
         if (tips != NULL) {
-            impass_fill_nan(tips, 6);
+            parloco_fill_nan(tips, 6);
         }
         return PARLOCO_BAD_INPUT;
     }
@@ -1421,9 +1413,9 @@ int parloco_impass_forward_kinematics_batch(size_t count, const double geometry[
         double *pose = o_T_b + 32 * item, *tail = tail_contact + 6 * item;
         double *virtual_out = virtual_joints + 6 * item;
         if (!parloco_all_finite(q, 3)) {
-            impass_fill_nan(pose, 32);
-            impass_fill_nan(tail, 6);
-            impass_fill_nan(virtual_out, 6);
+            parloco_fill_nan(pose, 32);
+            parloco_fill_nan(tail, 6);
+            parloco_fill_nan(virtual_out, 6);
             status[item] = PARLOCO_BAD_INPUT;
             continue;
         }
@@ -1454,7 +1446,7 @@ int parloco_impass_virtual_serial_pose(const double geometry[6], int contact, do
     }
     if (!impass_valid_common(geometry, contact, topology) || virtual_joints == NULL
         || !parloco_all_finite(virtual_joints, 3)) {
-        impass_fill_nan(o_T_b, 16);
+        parloco_fill_nan(o_T_b, 16);
         return PARLOCO_BAD_INPUT;
     }
     impass_virtual_pose_checked(geometry, contact, topology, virtual_joints, o_T_b);
@@ -1473,7 +1465,7 @@ int parloco_impass_virtual_serial_pose_batch(size_t count, const double geometry
     for (item = 0; item < count; ++item) {
         const double *v = virtual_joints + item * stride;
         if (!parloco_all_finite(v, 3)) {
-            impass_fill_nan(o_T_b + 16 * item, 16);
+            parloco_fill_nan(o_T_b + 16 * item, 16);
             status[item] = PARLOCO_BAD_INPUT;
             continue;
         }
@@ -1491,7 +1483,7 @@ int parloco_impass_actual_joints(const double geometry[6], int contact, double t
     }
     if (!impass_valid_common(geometry, contact, topology) || virtual_joints == NULL
         || !parloco_all_finite(virtual_joints, 3)) {
-        impass_fill_nan(joints, 3);
+        parloco_fill_nan(joints, 3);
         return PARLOCO_BAD_INPUT;
     }
     if (contact == PARLOCO_IMPASS_PARALLEL) {
@@ -1511,7 +1503,7 @@ int parloco_impass_joints_from_pose(const double geometry[6], int contact, doubl
     }
     if (!impass_valid_common(geometry, contact, topology) || o_T_b == NULL
         || parloco_check_rigid_transform(o_T_b) != PARLOCO_OK) {
-        impass_fill_nan(joints, 3);
+        parloco_fill_nan(joints, 3);
         return PARLOCO_BAD_INPUT;
     }
     if (contact == PARLOCO_IMPASS_PARALLEL) {
@@ -1562,15 +1554,15 @@ int parloco_impass_label(const double geometry[6], int contact, const double joi
     if (parloco_impass_check_geometry(geometry) != PARLOCO_OK || !impass_valid_contact(contact)
         || joints == NULL || !parloco_all_finite(joints, 3) || o_T_b == NULL
         || parloco_check_rigid_transform(o_T_b) != PARLOCO_OK) {
-        impass_fill_nan(virtual_joints, 3);
-        impass_fill_nan(tail_contact, 3);
+        parloco_fill_nan(virtual_joints, 3);
+        parloco_fill_nan(tail_contact, 3);
         return PARLOCO_BAD_INPUT;
     }
     impass_label_quantities(geometry, o_T_b, tail_ground, tail_contact);
     if (contact == PARLOCO_IMPASS_PARALLEL) {
         impass_parallel_virtual_from_pose(geometry, joints, o_T_b, virtual_joints);
     } else if (joints[1] == 0.0 && joints[2] == 0.0) {
-        impass_fill_nan(virtual_joints, 3);
+        parloco_fill_nan(virtual_joints, 3);
         return PARLOCO_SINGULAR;
     } else {
         impass_skew_virtual_from_pose(geometry, joints, o_T_b, virtual_joints);
@@ -1914,10 +1906,10 @@ static void impass_pad(const struct impass_sink *sink)
 {
     const size_t used = (size_t)sink->count, rest = (size_t)(PARLOCO_IMPASS_MAX_SOLUTIONS - sink->count);
     size_t k;
-    impass_fill_nan(sink->virtual_joints + 3 * used, 3 * rest);
-    impass_fill_nan(sink->joints + 3 * used, 3 * rest);
-    impass_fill_nan(sink->o_T_b + 16 * used, 16 * rest);
-    impass_fill_nan(sink->tail_contact + 3 * used, 3 * rest);
+    parloco_fill_nan(sink->virtual_joints + 3 * used, 3 * rest);
+    parloco_fill_nan(sink->joints + 3 * used, 3 * rest);
+    parloco_fill_nan(sink->o_T_b + 16 * used, 16 * rest);
+    parloco_fill_nan(sink->tail_contact + 3 * used, 3 * rest);
     for (k = used; k < (size_t)PARLOCO_IMPASS_MAX_SOLUTIONS; ++k) {
         sink->flags[k] = 0;
     }

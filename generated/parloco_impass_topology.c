@@ -278,14 +278,6 @@ void parloco_impass_skew_constraint(double d1, double d2, double e, double axle_
 
 /* The piece count and the forward-singularity tolerance are documented in the header. */
 
-static void impass_fill_nan(double *values, size_t n)
-{
-    size_t k;
-    for (k = 0; k < n; ++k) {
-        values[k] = NAN;
-    }
-}
-
 static int impass_finite(double x)
 {
     return parloco_all_finite(&x, 1);
@@ -300,7 +292,7 @@ static double impass_nonnegative(double x)
 static int impass_lengths_checked(double phi, double c, double lengths[4])
 {
     if (!(fabs(phi) <= PARLOCO_IMPASS_PHI_LIMIT)) {
-        impass_fill_nan(lengths, 4);
+        parloco_fill_nan(lengths, 4);
         return PARLOCO_UNREACHABLE;
     }
     impass_lengths_from_phi(phi, c, lengths);
@@ -315,7 +307,7 @@ int parloco_impass_lengths_from_phi(double phi, double c, double lengths[4])
         return PARLOCO_BAD_INPUT;
     }
     if (!impass_finite(phi) || !impass_finite(c) || !(c > 0.0)) {
-        impass_fill_nan(lengths, 4);
+        parloco_fill_nan(lengths, 4);
         return PARLOCO_BAD_INPUT;
     }
     return impass_lengths_checked(phi, c, lengths);
@@ -387,7 +379,7 @@ int parloco_impass_phi_rate(double l1, double l2, double l1_rate, double l2_rate
     if (out == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    impass_fill_nan(out, 5);
+    parloco_fill_nan(out, 5);
     if (!impass_valid_lengths(l1, l2, c, tolerance) || !impass_finite(l1_rate)
         || !impass_finite(l2_rate)) {
         return PARLOCO_BAD_INPUT;
@@ -433,7 +425,7 @@ int parloco_impass_phi_range_bounds(double c, double l_max, double bounds[3])
         return PARLOCO_BAD_INPUT;
     }
     if (!impass_valid_range_input(c, l_max)) {
-        impass_fill_nan(bounds, 3);
+        parloco_fill_nan(bounds, 3);
         return PARLOCO_BAD_INPUT;
     }
     impass_phi_range_bounds(c, l_max, derived);
@@ -455,7 +447,7 @@ int parloco_impass_phi_range(double c, double l_min, double l_max, double interv
     if (intervals == NULL || n_intervals == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    impass_fill_nan(intervals, 2 * PARLOCO_IMPASS_MAX_PHI_PIECES);
+    parloco_fill_nan(intervals, 2 * PARLOCO_IMPASS_MAX_PHI_PIECES);
     *n_intervals = 0;
     if (!impass_valid_range_input(c, l_max) || !impass_finite(l_min) || !(l_min >= 0.0)
         || !(l_max >= l_min)) {
@@ -535,7 +527,7 @@ int parloco_impass_turning_step(double l, double k, double w, double turn[3])
         return PARLOCO_BAD_INPUT;
     }
     if (!impass_valid_turn(l, k, w)) {
-        impass_fill_nan(turn, 3);
+        parloco_fill_nan(turn, 3);
         return PARLOCO_BAD_INPUT;
     }
     impass_turning_step(l, k, w, turn);
@@ -548,7 +540,7 @@ int parloco_impass_turning_step_general(double l, double k, double j, double w, 
         return PARLOCO_BAD_INPUT;
     }
     if (!impass_valid_turn(l, k, w) || !impass_finite(j) || !(j > 0.0)) {
-        impass_fill_nan(turn, 6);
+        parloco_fill_nan(turn, 6);
         return PARLOCO_BAD_INPUT;
     }
     impass_turning_step_general(l, k, j, w, turn);
@@ -560,7 +552,7 @@ int parloco_impass_turning_ratio(double l, double heading_step, double w, double
     if (ratio == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    impass_fill_nan(ratio, 2);
+    parloco_fill_nan(ratio, 2);
     if (!impass_finite(l) || !impass_finite(heading_step) || !impass_finite(w) || !(l > 0.0)
         || !(w > 0.0) || !(heading_step > 0.0)) {
         return PARLOCO_BAD_INPUT;

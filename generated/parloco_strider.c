@@ -453,14 +453,6 @@ void parloco_strider_leg_foot_in_world(const double leg_model[11], const double 
 /* Index of the validity tag in the model. */
 #define STRIDER_MODEL_TAG_INDEX (PARLOCO_STRIDER_MODEL_SIZE - 1)
 
-static void strider_fill_nan(double *values, size_t n)
-{
-    size_t k;
-    for (k = 0; k < n; ++k) {
-        values[k] = NAN;
-    }
-}
-
 /* atan2's [-pi, pi] mapped onto the documented (-pi, pi]. */
 static double strider_half_open(double angle)
 {
@@ -474,7 +466,7 @@ static int strider_valid_leg_geometry(const double leg_geometry[7])
         && leg_geometry[3] > 0.0 && leg_geometry[4] > 0.0;
 }
 
-static int strider_valid_model(const double *model)
+int parloco_strider_model_valid(const double model[34])
 {
     return model != NULL && model[STRIDER_MODEL_TAG_INDEX] == PARLOCO_STRIDER_MODEL_TAG;
 }
@@ -505,7 +497,7 @@ int parloco_strider_model_init(const double geometry[21], double model[34])
     if (model == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    strider_fill_nan(model, PARLOCO_STRIDER_MODEL_SIZE);
+    parloco_fill_nan(model, PARLOCO_STRIDER_MODEL_SIZE);
     if (geometry == NULL) {
         return PARLOCO_BAD_INPUT;
     }
@@ -520,7 +512,7 @@ int parloco_strider_model_init(const double geometry[21], double model[34])
         /* L3^2 + L4^2 and 1/(2 L3 L4) must be representable (lengths near 1e+-154 are not) */
         if (!parloco_all_finite(leg_model, PARLOCO_STRIDER_LEG_MODEL_SIZE) || !(leg_model[10] > 0.0)
             || !(leg_model[9] > 0.0)) {
-            strider_fill_nan(model, PARLOCO_STRIDER_MODEL_SIZE);
+            parloco_fill_nan(model, PARLOCO_STRIDER_MODEL_SIZE);
             return PARLOCO_BAD_INPUT;
         }
     }
@@ -540,7 +532,7 @@ static int strider_leg_ik_checked(const double leg_model[11], const double o_T_b
                        + STRIDER_REACH_ROUNDING * size * (leg_model[3] + leg_model[4]) * leg_model[10] * 2.0;
     strider_leg_hip_point(leg_model, o_T_b, o_p_foot, hip_point);
     if (!(fabs(hip_point[3]) <= 1.0 + slack)) {
-        strider_fill_nan(joints, 3);
+        parloco_fill_nan(joints, 3);
         return PARLOCO_UNREACHABLE;
     }
     if (hip_point[3] > 1.0) {
@@ -585,10 +577,10 @@ int parloco_strider_leg_inverse_displacement(const double model[34], int leg, co
     if (joints == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    if (!strider_valid_model(model) || leg < 0 || leg >= PARLOCO_STRIDER_LEGS || o_T_b == NULL
+    if (!parloco_strider_model_valid(model) || leg < 0 || leg >= PARLOCO_STRIDER_LEGS || o_T_b == NULL
         || o_p_foot == NULL || !strider_valid_branch(knee, rotator)
         || parloco_check_rigid_transform(o_T_b) != PARLOCO_OK || !parloco_all_finite(o_p_foot, 3)) {
-        strider_fill_nan(joints, 3);
+        parloco_fill_nan(joints, 3);
         return PARLOCO_BAD_INPUT;
     }
     return strider_leg_ik_checked(model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg, o_T_b, o_p_foot, knee,
@@ -602,11 +594,11 @@ int parloco_strider_inverse_displacement(const double model[34], const double o_
     if (joints == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    if (!strider_valid_model(model) || o_T_b == NULL || o_p_feet == NULL
+    if (!parloco_strider_model_valid(model) || o_T_b == NULL || o_p_feet == NULL
         || !strider_valid_branches(knee, rotator) || parloco_check_rigid_transform(o_T_b) != PARLOCO_OK
         || !parloco_all_finite(o_p_feet, 9)) {
         int leg;
-        strider_fill_nan(joints, PARLOCO_STRIDER_JOINTS);
+        parloco_fill_nan(joints, PARLOCO_STRIDER_JOINTS);
         for (leg = 0; leg < PARLOCO_STRIDER_LEGS && leg_status != NULL; ++leg) {
             leg_status[leg] = PARLOCO_BAD_INPUT;
         }
@@ -622,7 +614,7 @@ int parloco_strider_inverse_displacement_batch(size_t count, const double model[
                                                double *joints, int *status)
 {
     size_t item;
-    if (!strider_valid_model(model) || o_T_b == NULL || o_p_feet == NULL || joints == NULL
+    if (!parloco_strider_model_valid(model) || o_T_b == NULL || o_p_feet == NULL || joints == NULL
         || status == NULL || !strider_valid_branches(knee, rotator)) {
         return PARLOCO_BAD_INPUT;
     }
@@ -631,7 +623,7 @@ int parloco_strider_inverse_displacement_batch(size_t count, const double model[
         const double *feet = o_p_feet + item * feet_stride;
         double *out = joints + item * PARLOCO_STRIDER_JOINTS;
         if (parloco_check_rigid_transform(pose) != PARLOCO_OK || !parloco_all_finite(feet, 9)) {
-            strider_fill_nan(out, PARLOCO_STRIDER_JOINTS);
+            parloco_fill_nan(out, PARLOCO_STRIDER_JOINTS);
             status[item] = PARLOCO_BAD_INPUT;
             continue;
         }
@@ -647,10 +639,10 @@ int parloco_strider_feet_from_joints(const double model[34], const double o_T_b[
     if (o_p_feet == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    if (!strider_valid_model(model) || joints == NULL || o_T_b == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL || o_T_b == NULL
         || parloco_check_rigid_transform(o_T_b) != PARLOCO_OK
         || !parloco_all_finite(joints, PARLOCO_STRIDER_JOINTS)) {
-        strider_fill_nan(o_p_feet, 9);
+        parloco_fill_nan(o_p_feet, 9);
         return PARLOCO_BAD_INPUT;
     }
     for (leg = 0; leg < PARLOCO_STRIDER_LEGS; ++leg) {
@@ -666,7 +658,7 @@ int parloco_strider_feet_from_joints_batch(size_t count, const double model[34],
                                            double *o_p_feet, int *status)
 {
     size_t item;
-    if (!strider_valid_model(model) || o_T_b == NULL || joints == NULL || o_p_feet == NULL
+    if (!parloco_strider_model_valid(model) || o_T_b == NULL || joints == NULL || o_p_feet == NULL
         || status == NULL) {
         return PARLOCO_BAD_INPUT;
     }
@@ -689,7 +681,7 @@ int parloco_strider_body_pose_batch(size_t count, const double *angles, const do
         const double *rpy = angles + 3 * item;
         double *pose = o_T_b + 16 * item;
         if (!parloco_all_finite(rpy, 3) || !parloco_all_finite(position + 3 * item, 3)) {
-            strider_fill_nan(pose, 16);
+            parloco_fill_nan(pose, 16);
             status[item] = PARLOCO_BAD_INPUT;
             continue;
         }

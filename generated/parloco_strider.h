@@ -128,6 +128,9 @@ enum parloco_strider_branch {
  */
 int parloco_strider_model_init(const double geometry[21], double model[34]);
 
+/** 1 when model was written by a successful parloco_strider_model_init (its tag is set), else 0. */
+int parloco_strider_model_valid(const double model[34]);
+
 /**
  * Inverse displacement of one leg (Eqs. 2.1-2.8): joint angles that put foot P_i at
  * o_p_foot for the body pose o_T_b, on the branch (knee, rotator).

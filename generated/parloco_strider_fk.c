@@ -2517,7 +2517,7 @@ int parloco_strider_fk_polynomial(const double model[34], const double joints[9]
         return PARLOCO_BAD_INPUT;
     }
     if (model == NULL || joints == NULL || unsensed == NULL || base_sides == NULL
-        || model[PARLOCO_STRIDER_MODEL_SIZE - 1] != PARLOCO_STRIDER_MODEL_TAG || !parloco_all_finite(joints, 9)
+        || !parloco_strider_model_valid(model) || !parloco_all_finite(joints, 9)
         || !parloco_all_finite(base_sides, 3) || !isfinite(offset)) {
         return PARLOCO_BAD_INPUT;
     }
@@ -2539,7 +2539,7 @@ static int fk_validate(const double *model, const double joints[9], const int se
 {
     int leg, k, total = 0;
     if (model == NULL || joints == NULL || sensed == NULL
-        || model[PARLOCO_STRIDER_MODEL_SIZE - 1] != PARLOCO_STRIDER_MODEL_TAG || !(tolerance >= 0.0)
+        || !parloco_strider_model_valid(model) || !(tolerance >= 0.0)
         || !isfinite(tolerance)) {
         return PARLOCO_BAD_INPUT;
     }
@@ -2746,7 +2746,7 @@ int parloco_strider_fk_circle_sphere_points(const double model[34], int leg,
     }
     *n_points = 0;
     if (model == NULL || leg_joints == NULL || centre == NULL || points == NULL || angles == NULL
-        || model[PARLOCO_STRIDER_MODEL_SIZE - 1] != PARLOCO_STRIDER_MODEL_TAG || leg < 0 || leg > 2
+        || !parloco_strider_model_valid(model) || leg < 0 || leg > 2
         || unsensed < 0 || unsensed > 2 || !parloco_all_finite(leg_joints, 3) || !parloco_all_finite(centre, 3)
         || !(radius > 0.0) || !isfinite(radius)) {
         return PARLOCO_BAD_INPUT;

@@ -274,29 +274,14 @@ void parloco_strider_twist_to_body(const double o_T_b[16], const double twist[6]
 
 /* ---- Runtime (validation, branch selection, batch loops) ---- */
 
-/* The model layout and its validity tag come from parloco_strider.h (included by the header). */
-/* Index of the validity tag in the model (parloco_strider_model_init writes it last). */
-#define STRIDER_JACOBIAN_TAG_INDEX (PARLOCO_STRIDER_MODEL_SIZE - 1)
-/* Indices of L3 and L4 in a leg's model block. */
+/* The model layout and its validity check come from parloco_strider.h (included by the header).
+ * Indices of L3 and L4 in a leg's model block: */
 #define STRIDER_JACOBIAN_L3 3
 #define STRIDER_JACOBIAN_L4 4
 /* One-sided Jacobi: a column pair counts as orthogonal when |a_p . a_q| <= this times
  * |a_p| |a_q|; sweeps are capped (6x6 converges in fewer than 10). */
 #define STRIDER_JACOBIAN_ORTHOGONALITY 1e-15
 #define STRIDER_JACOBIAN_MAX_SWEEPS 60
-
-static void strider_jacobian_fill_nan(double *values, size_t n)
-{
-    size_t k;
-    for (k = 0; k < n; ++k) {
-        values[k] = NAN;
-    }
-}
-
-static int strider_jacobian_valid_model(const double *model)
-{
-    return model != NULL && model[STRIDER_JACOBIAN_TAG_INDEX] == PARLOCO_STRIDER_MODEL_TAG;
-}
 
 /* Number of active joints, or -1 when the mask is NULL or has entries other than 0 and 1. */
 static int strider_jacobian_count_active(const int active[9])
@@ -341,10 +326,10 @@ int parloco_strider_jacobians(const double model[34], const double joints[9], do
     if (J_x == NULL || J_q == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    if (!strider_jacobian_valid_model(model) || joints == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL
         || !parloco_all_finite(joints, PARLOCO_STRIDER_JOINTS)) {
-        strider_jacobian_fill_nan(J_x, 54);
-        strider_jacobian_fill_nan(J_q, 9);
+        parloco_fill_nan(J_x, 54);
+        parloco_fill_nan(J_q, 9);
         return PARLOCO_BAD_INPUT;
     }
     return strider_jacobians_checked(model, joints, J_x, J_q);
@@ -354,7 +339,7 @@ int parloco_strider_jacobians_batch(size_t count, const double model[34], const 
                                     size_t joints_stride, double *J_x, double *J_q, int *status)
 {
     size_t item;
-    if (!strider_jacobian_valid_model(model) || joints == NULL || J_x == NULL || J_q == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL || J_x == NULL || J_q == NULL
         || status == NULL) {
         return PARLOCO_BAD_INPUT;
     }
@@ -464,7 +449,7 @@ static int strider_jacobian_conditioning_checked(const double model[34], const d
     double J_x[54], J_q[9], a[54], sigma[6], v[36], sigma_min, sigma_max;
     int rows;
     if (strider_jacobians_checked(model, joints, J_x, J_q) != PARLOCO_OK) {
-        strider_jacobian_fill_nan(report, 4);
+        parloco_fill_nan(report, 4);
         return PARLOCO_SINGULAR;
     }
     rows = strider_jacobian_active_rows(J_x, active, a);
@@ -483,10 +468,10 @@ int parloco_strider_jacobian_conditioning(const double model[34], const double j
     if (report == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    if (!strider_jacobian_valid_model(model) || joints == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL
         || !parloco_all_finite(joints, PARLOCO_STRIDER_JOINTS)
         || strider_jacobian_count_active(active) < 6 || !(tolerance >= 0.0)) {
-        strider_jacobian_fill_nan(report, 4);
+        parloco_fill_nan(report, 4);
         return PARLOCO_BAD_INPUT;
     }
     return strider_jacobian_conditioning_checked(model, joints, active, tolerance, report);
@@ -498,7 +483,7 @@ int parloco_strider_jacobian_conditioning_batch(size_t count, const double model
                                                 double *report, int *status)
 {
     size_t item;
-    if (!strider_jacobian_valid_model(model) || joints == NULL || report == NULL || status == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL || report == NULL || status == NULL
         || strider_jacobian_count_active(active) < 6 || !(tolerance >= 0.0)) {
         return PARLOCO_BAD_INPUT;
     }
@@ -536,15 +521,15 @@ static int strider_joint_rates_checked(const double model[34], const double join
                 strider_jacobian_leg_foot_rates(model + 11 * leg, joints + 3 * leg,
                                                 rates + 3 * leg, body_twist, foot_rates + 3 * leg);
             } else {
-                strider_jacobian_fill_nan(foot_rates + 3 * leg, 3);
+                parloco_fill_nan(foot_rates + 3 * leg, 3);
             }
         }
     }
     if (status == PARLOCO_OK && (!parloco_all_finite(rates, 9)
                                  || (foot_rates != NULL && !parloco_all_finite(foot_rates, 9)))) {
-        strider_jacobian_fill_nan(rates, 9); /* overflow: the twist is out of range */
+        parloco_fill_nan(rates, 9); /* overflow: the twist is out of range */
         if (foot_rates != NULL) {
-            strider_jacobian_fill_nan(foot_rates, 9);
+            parloco_fill_nan(foot_rates, 9);
         }
         return PARLOCO_BAD_INPUT;
     }
@@ -559,12 +544,12 @@ int parloco_strider_joint_rates(const double model[34], const double joints[9], 
     if (rates == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    if (!strider_jacobian_valid_model(model) || joints == NULL || twist == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL || twist == NULL
         || !parloco_all_finite(joints, PARLOCO_STRIDER_JOINTS) || !parloco_all_finite(twist, 6)
         || (o_T_b != NULL && parloco_check_rigid_transform(o_T_b) != PARLOCO_OK)) {
-        strider_jacobian_fill_nan(rates, 9);
+        parloco_fill_nan(rates, 9);
         if (foot_rates != NULL) {
-            strider_jacobian_fill_nan(foot_rates, 9);
+            parloco_fill_nan(foot_rates, 9);
         }
         return PARLOCO_BAD_INPUT;
     }
@@ -592,7 +577,7 @@ int parloco_strider_joint_rates_batch(size_t count, const double model[34], cons
                                       double *foot_rates, int *status)
 {
     size_t item;
-    if (!strider_jacobian_valid_model(model) || joints == NULL || twist == NULL || rates == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL || twist == NULL || rates == NULL
         || status == NULL) {
         return PARLOCO_BAD_INPUT;
     }
@@ -650,7 +635,7 @@ static int strider_body_twist_checked(const double model[34], const double joint
         }
     }
     if (!parloco_all_finite(twist, 6) || !isfinite(squares)) {
-        strider_jacobian_fill_nan(twist, 6); /* overflow: the rates are out of range */
+        parloco_fill_nan(twist, 6); /* overflow: the rates are out of range */
         if (residual != NULL) {
             *residual = NAN;
         }
@@ -683,11 +668,11 @@ int parloco_strider_body_twist(const double model[34], const double joints[9], c
     if (twist == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    strider_jacobian_fill_nan(twist, 6);
+    parloco_fill_nan(twist, 6);
     if (residual != NULL) {
         *residual = NAN;
     }
-    if (!strider_jacobian_valid_model(model) || joints == NULL || joint_rates == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL || joint_rates == NULL
         || !parloco_all_finite(joints, PARLOCO_STRIDER_JOINTS) || strider_jacobian_count_active(active) < 6
         || !strider_jacobian_active_finite(active, joint_rates)
         || (o_T_b != NULL && parloco_check_rigid_transform(o_T_b) != PARLOCO_OK)) {
@@ -715,7 +700,7 @@ int parloco_strider_body_twist_batch(size_t count, const double model[34], const
                                      double *residual, int *status)
 {
     size_t item;
-    if (!strider_jacobian_valid_model(model) || joints == NULL || joint_rates == NULL || twist == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL || joint_rates == NULL || twist == NULL
         || status == NULL || strider_jacobian_count_active(active) < 6) {
         return PARLOCO_BAD_INPUT;
     }

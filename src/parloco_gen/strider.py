@@ -50,22 +50,7 @@ __all__ = [
     "SensorFaultReport",
     "KNEE_BRANCHES",
     "ROTATOR_BRANCHES",
-    # instantaneous kinematics and singularities (Ch. 4-5), from _strider_jacobian
-    "JOINT_NAMES",
-    "RANK_TOLERANCE",
-    "Conditioning",
-    "ScrewAxis",
-    "SingularJacobianError",
-    "SingularityReport",
-    "active_mask",
-    "body_twist",
-    "conditioning",
-    "jacobians",
-    "joint_rates",
-    "joint_screws",
-    "mobility",
-    "singularity",
-]
+]  # + the instantaneous kinematics of Ch. 4-5, from _strider_jacobian (end of this file)
 
 PerLeg = Union[float, Sequence[float]]
 
@@ -329,4 +314,7 @@ from ._strider_fk import (  # noqa: E402  (forward displacement builds on the ab
     fk_polynomial,
     forward_displacement,
 )
+from . import _strider_jacobian  # noqa: E402
 from ._strider_jacobian import *  # noqa: E402,F401,F403  (Ch. 4-5: jacobians, singularity, ...)
+
+__all__ += _strider_jacobian.__all__

@@ -6,17 +6,7 @@
 
 #include "parloco_impass.h"
 
-static int failures = 0;
-
-#define CHECK(cond, ...)                                   \
-    do {                                                   \
-        if (!(cond)) {                                     \
-            printf("FAIL %s:%d: ", __FILE__, __LINE__);    \
-            printf(__VA_ARGS__);                           \
-            printf("\n");                                  \
-            ++failures;                                    \
-        }                                                  \
-    } while (0)
+#include "check.h"
 
 /* Table 9.1 */
 static const double GEOMETRY[PARLOCO_IMPASS_GEOMETRY_SIZE] = {16.0, 0.0, -35.0, 14.0, 21.0, 23.5};

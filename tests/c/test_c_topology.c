@@ -6,17 +6,7 @@
 
 #include "parloco_impass_topology.h"
 
-static int failures = 0;
-
-#define CHECK(cond, ...)                                   \
-    do {                                                   \
-        if (!(cond)) {                                     \
-            printf("FAIL %s:%d: ", __FILE__, __LINE__);    \
-            printf(__VA_ARGS__);                           \
-            printf("\n");                                  \
-            ++failures;                                    \
-        }                                                  \
-    } while (0)
+#include "check.h"
 
 static const double DEG = PARLOCO_PI / 180.0;
 
