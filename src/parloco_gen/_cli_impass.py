@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from ._cli_strider import InputError, _emit, _load_json, _numbers, _plot, _value
+from ._cli_strider import InputError, _emit, _load_json, _numbers, _plot, _value, subcommand_factory
 
 TARGET_NAMES = ("h12", "h22", "h32", "h14", "h24", "h34")
 
@@ -154,17 +154,8 @@ def add_parser(subparsers):
                                    description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     commands = parser.add_subparsers(dest="impass_command", required=True)
 
-    def common(name, help_text, func):
-        p = commands.add_parser(name, help=help_text, description=help_text,
-                                epilog=f"example:\n  {EXAMPLES[name]}",
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-        p.add_argument("--input", metavar="FILE", help="JSON file with the inputs (keys as the long flags)")
-        p.add_argument("--json", action="store_true", help="print JSON instead of a table")
-        p.add_argument("--degrees", action="store_true", default=None, help="angles in degrees (default radians)")
-        p.add_argument("--geometry", action="append", metavar="NAME=VALUE",
-                       help="override axle_length, tail_radius, spoke_length or tail_center=x,y,z")
-        p.set_defaults(func=func)
-        return p
+    common = subcommand_factory(commands, EXAMPLES, "override axle_length, tail_radius, spoke_length "
+                                                    "or tail_center=x,y,z")
 
     p = common("fk", "forward kinematics with the spherical tail (Eqs. 9.1-9.8)", cmd_fk)
     p.add_argument("--joints", nargs=3, type=float, metavar=("THETA", "D1", "D2"))

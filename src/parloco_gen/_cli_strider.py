@@ -288,23 +288,31 @@ EXAMPLES = {
 }
 
 
+def subcommand_factory(commands, examples, geometry_help):
+    """A function adding one subcommand with the options every command shares."""
+
+    def common(name, help_text, func):
+        p = commands.add_parser(name, help=help_text, description=help_text,
+                                epilog=f"example:\n  {examples[name]}",
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+        p.add_argument("--input", metavar="FILE", help="JSON file with the inputs (keys as the long flags)")
+        p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+        p.add_argument("--degrees", action="store_true", default=None, help="angles in degrees (default radians)")
+        p.add_argument("--geometry", action="append", metavar="NAME=VALUE", help=geometry_help)
+        p.set_defaults(func=func)
+        return p
+
+    return common
+
+
 def add_parser(subparsers):
     strider_parser = subparsers.add_parser("strider", help="STriDER tripod kinematics (thesis Ch. 1-5)",
                                            description=__doc__,
                                            formatter_class=argparse.RawDescriptionHelpFormatter)
     commands = strider_parser.add_subparsers(dest="strider_command", required=True)
 
-    def common(name, help_text, func):
-        p = commands.add_parser(name, help=help_text, description=help_text,
-                                epilog=f"example:\n  {EXAMPLES[name]}",
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-        p.add_argument("--input", metavar="FILE", help="JSON file with the inputs (keys as the long flags)")
-        p.add_argument("--json", action="store_true", help="print JSON instead of a table")
-        p.add_argument("--degrees", action="store_true", default=None, help="angles in degrees (default radians)")
-        p.add_argument("--geometry", action="append", metavar="NAME=VALUE",
-                       help="override a geometry field (L0..L4, theta1; one value or three per leg)")
-        p.set_defaults(func=func)
-        return p
+    common = subcommand_factory(commands, EXAMPLES, "override a geometry field (L0..L4, theta1; one "
+                                                    "value or three per leg)")
 
     p = common("ik", "inverse displacement: joint angles from the body pose and the feet (Eqs. 2.1-2.8)", cmd_ik)
     p.add_argument("--pose", nargs=6, type=float, metavar=("ROLL", "PITCH", "YAW", "X", "Y", "Z"))
