@@ -1,0 +1,389 @@
+"""3D pictures of STriDER and IMPASS configurations, as the thesis draws them (matplotlib).
+
+Optional: needs the ``plot`` extra (``pip install 'parloco_gen[plot]'``). matplotlib is
+imported inside the functions, so importing this module (or the rest of the package) never
+imports it; no backend is chosen here (use ``matplotlib.use("Agg")`` for headless rendering).
+
+Every function returns the matplotlib object it drew on (an ``Axes`` or a ``Figure``); nothing
+is shown or saved. Artists carry a ``gid`` (``artist.get_gid()``) naming what they draw, so
+scripts and tests can read the drawn geometry back:
+
+``strider``
+    lines (``Line3D``, read back with ``get_data_3d()``): ``"body"`` (the closed triangle
+    through the three abductor points), ``"leg{i}_hip"``, ``"leg{i}_pelvis"``,
+    ``"leg{i}_thigh"``, ``"leg{i}_shank"`` (i = 1, 2, 3; the hip link abductor -> rotator base
+    is drawn only when L1 > 0), ``"feet"`` (markers at ``strider.feet_from_joints``),
+    ``"base"`` (the closed triangle P1 P2 P3), ``"ground"`` (the outline of a patch of the
+    z = 0 plane of the global frame); the filled faces ``"body_face"`` and ``"ground_face"``
+    (``Poly3DCollection``); with ``frames=True`` ``"frame_global"``,
+    ``"frame_body"`` and ``"frame_leg{i}_{abductor|rotator|flexure|knee|foot}"``, each a
+    triad of three lines (x red, y green, z blue) with that gid.
+``singularity``
+    ``"screw_leg{i}_{rotator|flexure|knee}"`` per active reciprocal screw,
+    ``"free_twist{k}"`` per free twist axis, plus the robot's gids when joints are given.
+
+Units follow the inputs (metres for STriDER, the geometry's unit for IMPASS); angles in
+radians, as everywhere in parloco_gen.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._arrays import as_array, require_finite, require_rigid
+
+__all__ = ["strider", "strider_solutions", "singularity"]
+
+#: One colour per leg (legs 1, 2, 3), used for the links and their reciprocal screws.
+LEG_COLOURS = ("tab:blue", "tab:orange", "tab:purple")
+STABLE_COLOUR = "tab:green"
+UNSTABLE_COLOUR = "tab:red"
+_LINK_FRAMES = ("abductor", "rotator", "flexure", "knee", "foot")
+_JOINT_NAMES = {2: "rotator", 3: "flexure", 4: "knee"}
+
+
+# ---------------------------------------------------------------------------------------
+# matplotlib access and small helpers
+# ---------------------------------------------------------------------------------------
+
+def _pyplot():
+    try:
+        import matplotlib.pyplot as plt
+    except ImportError as exc:  # pragma: no cover - depends on the installation
+        raise ImportError("parloco_gen.plot needs matplotlib: pip install 'parloco_gen[plot]'"
+                          ) from exc
+    return plt
+
+
+def _poly3d(*args, **kwargs):
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    return Poly3DCollection(*args, **kwargs)
+
+
+def _axes3d(ax):
+    """``ax`` checked to be a 3D Axes, or a new one on a new figure."""
+    if ax is None:
+        figure = _pyplot().figure(figsize=(6.0, 6.0))
+        return figure.add_subplot(projection="3d")
+    if getattr(ax, "name", None) != "3d":
+        raise ValueError("ax must be a 3D matplotlib Axes (add_subplot(projection='3d')), "
+                         f"got {type(ax).__name__}")
+    return ax
+
+
+def _pose(pose, name: str = "pose") -> np.ndarray:
+    array = as_array(pose, name, (4, 4))
+    if array.ndim != 2:
+        raise ValueError(f"{name} must have shape (4, 4) (one pose), got {array.shape}")
+    require_rigid(array, name)
+    return array
+
+
+def _joints(joints, name: str = "joints") -> np.ndarray:
+    array = as_array(joints, name, (3, 3))
+    if array.ndim != 2:
+        raise ValueError(f"{name} must have shape (3, 3) (one configuration), got {array.shape}")
+    require_finite(array, name)
+    return array
+
+
+def _transform(pose: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Points (..., 3) mapped by the rigid transform pose (4, 4)."""
+    return points @ pose[:3, :3].T + pose[:3, 3]
+
+
+def _polyline(ax, points, gid, **style):
+    points = np.asarray(points, dtype=float)
+    (line,) = ax.plot(points[:, 0], points[:, 1], points[:, 2], **style)
+    line.set_gid(gid)
+    return line
+
+
+def _triad(ax, origin_T, length, gid):
+    """A frame's x, y, z axes as red, green, blue lines, all with ``gid``."""
+    origin = origin_T[:3, 3]
+    for column, colour in enumerate(("red", "green", "blue")):
+        tip = origin + length * origin_T[:3, column]
+        _polyline(ax, [origin, tip], gid, color=colour, linewidth=1.2)
+
+
+def _equal_limits(ax, points, margin: float = 0.05):
+    """Cube limits around ``points`` (N, 3) and a 1:1:1 box, so lengths look true."""
+    points = np.asarray(points, dtype=float).reshape(-1, 3)
+    low, high = points.min(axis=0), points.max(axis=0)
+    centre = 0.5 * (low + high)
+    half = 0.5 * float(np.max(high - low)) * (1.0 + margin)
+    half = half if half > 0 else 1.0
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
+    ax.set_box_aspect((1.0, 1.0, 1.0))
+    from matplotlib.ticker import MaxNLocator
+
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(5))
+    ax.tick_params(labelsize=7)
+
+
+def _limits_points(ax) -> np.ndarray:
+    """The 8 corners of the current limits of a 3D Axes."""
+    xs, ys, zs = ax.get_xlim(), ax.get_ylim(), ax.get_zlim()
+    return np.array([[x, y, z] for x in xs for y in ys for z in zs])
+
+
+# ---------------------------------------------------------------------------------------
+# STriDER
+# ---------------------------------------------------------------------------------------
+
+def _strider_points(pose: np.ndarray, joints: np.ndarray, geometry):
+    """(global link frames (3, 5, 4, 4), feet (3, 3)) of one configuration."""
+    from . import strider as _strider
+
+    frames = pose @ _strider.leg_frames(joints, geometry)  # (3, 5, 4, 4) o_T_k
+    feet = _strider.feet_from_joints(joints, pose, geometry)
+    return frames, feet
+
+
+def _draw_strider(ax, pose, joints, geometry, frames=False, ground=True, body_colour="0.35"):
+    link_frames, feet = _strider_points(pose, joints, geometry)
+    origins = link_frames[:, :, :3, 3]  # (3, 5, 3): abductor, rotator, flexure, knee, foot
+    drawn = [origins.reshape(-1, 3), pose[:3, 3][None, :]]
+
+    abductors = origins[:, 0]
+    body = _poly3d([abductors], facecolors=body_colour, edgecolors="none", alpha=0.6)
+    body.set_gid("body_face")
+    ax.add_collection3d(body)
+    _polyline(ax, np.vstack([abductors, abductors[:1]]), "body", color="black", linewidth=1.5)
+
+    for leg in range(3):
+        colour = LEG_COLOURS[leg]
+        o = origins[leg]
+        if np.linalg.norm(o[1] - o[0]) > 0.0:
+            _polyline(ax, o[0:2], f"leg{leg + 1}_hip", color=colour, linewidth=4.0)
+        _polyline(ax, o[1:3], f"leg{leg + 1}_pelvis", color=colour, linewidth=4.0,
+                  solid_capstyle="round")
+        _polyline(ax, o[2:4], f"leg{leg + 1}_thigh", color=colour, linewidth=3.0, marker="o",
+                  markersize=4, markevery=[0])
+        _polyline(ax, o[3:5], f"leg{leg + 1}_shank", color=colour, linewidth=2.0, marker="o",
+                  markersize=4, markevery=[0])
+
+    _polyline(ax, np.vstack([feet, feet[:1]]), "base", color="black", linewidth=1.0,
+              linestyle="--")
+    _polyline(ax, feet, "feet", linestyle="none", marker="o", markersize=7,
+              markerfacecolor="black", markeredgecolor="white", zorder=5)
+    drawn.append(feet)
+
+    size = float(np.max(np.linalg.norm(origins - pose[:3, 3], axis=-1)))
+    if ground:
+        xy = np.vstack([origins.reshape(-1, 3), pose[:3, 3][None, :]])[:, :2]
+        low, high = xy.min(axis=0), xy.max(axis=0)
+        pad = 0.15 * max(float(np.max(high - low)), size, 1e-3)
+        x0, y0 = low - pad
+        x1, y1 = high + pad
+        corners = np.array([[x0, y0, 0.0], [x1, y0, 0.0], [x1, y1, 0.0], [x0, y1, 0.0]])
+        plane = _poly3d([corners], facecolors="0.85", edgecolors="none", alpha=0.35)
+        plane.set_gid("ground_face")
+        ax.add_collection3d(plane)
+        _polyline(ax, np.vstack([corners, corners[:1]]), "ground", color="0.6", linewidth=0.8)
+        drawn.append(corners)
+
+    if frames:
+        length = 0.12 * max(size, 1e-3)
+        if ground:
+            _triad(ax, np.eye(4), length, "frame_global")
+            drawn.append(np.zeros((1, 3)))
+        _triad(ax, pose, length, "frame_body")
+        for leg in range(3):
+            for k, name in enumerate(_LINK_FRAMES):
+                _triad(ax, link_frames[leg, k], 0.5 * length, f"frame_leg{leg + 1}_{name}")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    return np.vstack(drawn), feet
+
+
+def strider(pose, joints, geometry=None, ax=None, frames=False):
+    """Draw STriDER in triple stance: body, legs, feet, base triangle and ground (Fig. 1.5).
+
+    ``pose``: o_T_b (4, 4); ``joints``: (3, 3), row i = (theta2i, theta3i, theta4i) [rad];
+    ``geometry``: :class:`parloco_gen.strider.Geometry` (default: the thesis prototype).
+    Draws the body triangle through the three abductor points, each leg as pelvis (rotator
+    base -> flexure), thigh (flexure -> knee) and shank (knee -> foot) from
+    ``strider.leg_frames`` mapped by ``pose``, the feet at ``strider.feet_from_joints``, the
+    base triangle through them and the z = 0 plane of the global frame; ``frames=True`` adds
+    RGB triads of the global, body and link frames. ``ax``: a 3D Axes to draw on (default: a
+    new figure). Returns the Axes. Raises ValueError naming the argument for wrong shapes,
+    NaN/inf, a pose that is not rigid or an ``ax`` that is not 3D.
+    """
+    pose_array = _pose(pose)
+    joints_array = _joints(joints)
+    ax = _axes3d(ax)
+    points, _ = _draw_strider(ax, pose_array, joints_array, geometry, frames=bool(frames))
+    _equal_limits(ax, points)
+    return ax
+
+
+def strider_solutions(fk_result, geometry=None, ncols=None, frames=False):
+    """A grid of every real assembly mode of a forward displacement (Figs. 3.1-3.6).
+
+    ``fk_result``: the :class:`parloco_gen.strider.FKResult` of ``strider.forward_displacement``;
+    ``geometry``: the Geometry it was computed with (default: the thesis prototype). One 3D
+    subplot per solution, in the result's order, in its base frame (origin at the feet's
+    centroid, z up from the base plane, which is drawn as the ground); titles give the number,
+    "stable" (green) or "unstable" (red) and the residual; all subplots share one scale.
+    ``ncols``: columns of the grid (default up to 3). Returns the Figure (with one text
+    panel when there is no real solution).
+
+    Raises ValueError when ``fk_result`` is not an FKResult or when the legs drawn with
+    ``geometry`` do not reach the result's feet (the wrong geometry).
+    """
+    from ._strider_fk import FKResult
+
+    if not isinstance(fk_result, FKResult):
+        raise ValueError("fk_result must be the FKResult of strider.forward_displacement, got "
+                         f"{type(fk_result).__name__}")
+    solutions = list(fk_result.solutions)
+    count = len(solutions)
+    plt = _pyplot()
+    if ncols is None:
+        ncols = min(3, max(count, 1))
+    if not (isinstance(ncols, (int, np.integer)) and ncols >= 1):
+        raise ValueError(f"ncols must be a positive integer, got {ncols!r}")
+    ncols = int(min(ncols, max(count, 1)))
+    nrows = max(1, math.ceil(count / ncols))
+    figure = plt.figure(figsize=(4.2 * ncols, 4.4 * nrows))
+    header = (f"{fk_result.case} forward displacement: {count} real of {fk_result.total} "
+              "solutions")
+    figure.suptitle(header)
+    if count == 0:
+        ax = figure.add_subplot()
+        ax.set_axis_off()
+        ax.text(0.5, 0.5, f"no real solution\n(closest base-side error "
+                f"{fk_result.closest:.3g} m, status {fk_result.status.name})",
+                ha="center", va="center", transform=ax.transAxes)
+        return figure
+    all_points, axes = [], []
+    for k, solution in enumerate(solutions):
+        ax = figure.add_subplot(nrows, ncols, k + 1, projection="3d")
+        colour = STABLE_COLOUR if solution.stable else UNSTABLE_COLOUR
+        pose = _pose(solution.pose, f"fk_result.solutions[{k}].pose")
+        joints = _joints(solution.joints, f"fk_result.solutions[{k}].joints")
+        points, feet = _draw_strider(ax, pose, joints, geometry, frames=frames,
+                                     body_colour=colour)
+        miss = float(np.max(np.linalg.norm(feet - np.asarray(solution.feet), axis=1)))
+        if not miss <= 1e-6 + 10.0 * float(solution.residual):
+            plt.close(figure)
+            raise ValueError(f"geometry: the legs of solution {k + 1} drawn with this geometry "
+                             f"miss fk_result's feet by {miss:.3g} m; pass the Geometry given "
+                             "to forward_displacement")
+        ax.set_title(f"Solution {k + 1}: {'stable' if solution.stable else 'unstable'}\n"
+                     f"residual {solution.residual:.1e} m", color=colour, fontsize=10)
+        all_points.append(points)
+        axes.append(ax)
+    union = np.vstack(all_points)
+    for ax in axes:
+        _equal_limits(ax, union)
+    figure.tight_layout()
+    return figure
+
+
+def _singular_values(J_x: np.ndarray, active) -> np.ndarray:
+    rows = [3 * (leg - 1) + joint - 2 for leg, joint in active]
+    return np.linalg.svd(J_x[rows], compute_uv=False)
+
+
+def singularity(report, joints=None, geometry=None, pose=None, ax=None, length=None):
+    """Draw a singularity report: the active reciprocal screws and the free twist axes
+    (Figs. 5.19-5.23).
+
+    ``report``: the :class:`parloco_gen.strider.SingularityReport` of ``strider.singularity``.
+    Its geometry is in the body frame. With ``joints`` (the (3, 3) configuration the report
+    was computed for) the robot is drawn and each active joint's reciprocal screw (row of
+    ``strider.jacobians(joints, geometry)[0]``, Plücker ``[Sor; Sr]``) as a segment of the
+    line through its point closest to the body origin, ``Sr x Sor``; without joints only the
+    free twist axes are drawn. Each free twist is drawn along its axis (through
+    ``ScrewAxis.point``; a translation as an arrow from the body origin). ``pose`` (o_T_b)
+    draws everything in the global frame with the ground; by default the picture is in the
+    body frame, without ground. ``length``: the segments' length [m] (default: 1.8 times the
+    longest leg, L0 + L1 + L2 + L3 + L4). The circuit's lines (``report.circuit``) are drawn thicker; the title
+    gives the rank, the Case and the fix. Returns the Axes.
+
+    Raises ValueError for a report that is not a SingularityReport, bad joints or pose, or
+    joints whose active reciprocal screws do not have the report's singular values.
+    """
+    from . import strider as _strider
+    from ._strider_jacobian import SingularityReport
+
+    if not isinstance(report, SingularityReport):
+        raise ValueError("report must be the SingularityReport of strider.singularity, got "
+                         f"{type(report).__name__}")
+    pose_array = np.eye(4) if pose is None else _pose(pose)
+    joints_array = None if joints is None else _joints(joints)
+    if length is not None and not (isinstance(length, (int, float)) and math.isfinite(length)
+                                   and length > 0):
+        raise ValueError(f"length must be a positive number [m], got {length!r}")
+    if geometry is not None and not isinstance(geometry, _strider.Geometry):
+        raise ValueError("geometry must be a parloco_gen.strider.Geometry, got "
+                         f"{type(geometry).__name__}")
+    table = (geometry or _strider._DEFAULT_GEOMETRY).per_leg()
+    reach = float(np.max(np.sum(table[:, :5], axis=1)))
+    half = 0.5 * length if length is not None else 0.9 * reach
+    ax = _axes3d(ax)
+    drawn = [pose_array[:3, 3][None, :]]
+
+    if joints_array is not None:
+        J_x, _ = _strider.jacobians(joints_array, geometry)
+        expected = np.asarray(report.singular_values, dtype=float)
+        got = _singular_values(J_x, report.active)
+        if got.shape != expected.shape or not np.allclose(got, expected, rtol=1e-9,
+                                                          atol=1e-12 * max(1.0, got.max())):
+            raise ValueError("joints: the active reciprocal screws of these joints do not have "
+                             "the report's singular values; pass the joints (and geometry) "
+                             "given to strider.singularity")
+        points, _ = _draw_strider(ax, pose_array, joints_array, geometry,
+                                  ground=pose is not None)
+        drawn.append(points)
+        circuit = set(report.circuit)
+        for leg, joint in report.active:
+            row = J_x[3 * (leg - 1) + joint - 2]
+            direction, moment = row[3:], row[:3]
+            closest = np.cross(direction, moment)  # Sr x Sor: the point nearest the origin
+            ends = np.array([closest - half * direction, closest + half * direction])
+            ends = _transform(pose_array, ends)
+            emphasised = (leg, joint) in circuit
+            _polyline(ax, ends, f"screw_leg{leg}_{_JOINT_NAMES[joint]}",
+                      color=LEG_COLOURS[leg - 1], linewidth=2.2 if emphasised else 1.1,
+                      linestyle="-" if emphasised else "-.", alpha=0.9)
+            drawn.append(ends)
+
+    for k, axis in enumerate(report.screw_axes):
+        direction = np.asarray(axis.direction, dtype=float)
+        if axis.point is None:  # a pure translation: an arrow from the body origin
+            ends = np.array([np.zeros(3), half * direction])
+            label = "free translation"
+            style = dict(marker=">", markevery=[1])
+        else:
+            point = np.asarray(axis.point, dtype=float)
+            ends = np.array([point - half * direction, point + half * direction])
+            pitch = 0.0 if abs(axis.pitch) <= 1e-9 * reach else axis.pitch
+            label = f"free twist axis (pitch {pitch:.3g} m/rad)"
+            style = {}
+        ends = _transform(pose_array, ends)
+        _polyline(ax, ends, f"free_twist{k}", color="black", linewidth=3.0, linestyle="--",
+                  label=label, **style)
+        drawn.append(ends)
+
+    title = f"rank {report.rank} of 6"
+    if report.variety is not None:
+        title += f", Case {report.variety}"
+    if report.fix:
+        title += f"\nfix: actuate {list(report.fix)}"
+    elif report.fix is None:
+        title += "\n3-3-3 actuation does not restore rank 6"
+    ax.set_title(title, fontsize=10)
+    if report.screw_axes:
+        ax.legend(loc="upper left", fontsize=8)
+    _equal_limits(ax, np.vstack(drawn))
+    return ax

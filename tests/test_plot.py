@@ -1,0 +1,335 @@
+"""Pictures (parloco_gen.plot): rendered headless to PNG, and the drawn geometry read back from
+the artists and compared with the numbers the solvers compute."""
+import dataclasses
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless, forced here only (the package never chooses a backend)
+import matplotlib.image  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+
+from parloco_gen import plot, strider  # noqa: E402
+from parloco_gen.thesis_examples import (  # noqa: E402
+    TABLE_3_1,
+    TABLE_3_2,
+    TABLE_3_4_STABLE,
+    TABLE_3_4_UNSENSED,
+)
+
+import strider_constructions as build  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    plt.close("all")
+
+
+@pytest.fixture(scope="module")
+def table_3_3():
+    pose = strider.body_pose(TABLE_3_1["roll"], TABLE_3_1["pitch"], TABLE_3_1["yaw"],
+                             TABLE_3_1["position"])
+    return pose, strider.inverse_displacement(pose, TABLE_3_2, knee="down")
+
+
+@pytest.fixture(scope="module")
+def table_3_4(table_3_3):
+    _, joints = table_3_3
+    feet = np.array(TABLE_3_2)
+    sides = [np.linalg.norm(feet[i] - feet[(i + 1) % 3]) for i in range(3)]
+    sensed = np.ones((3, 3), dtype=bool)
+    for leg, joint in TABLE_3_4_UNSENSED:
+        sensed[leg, joint] = False
+    return strider.forward_displacement(joints, sensed, base_sides=sides)
+
+
+@pytest.fixture(scope="module")
+def fig_5_23():
+    """The level tripod stance of Fig. 5.23 (flexure and knee actuated): Case 5b."""
+    feet = [[0.716 * math.cos(a), 0.716 * math.sin(a), 0.0]
+            for a in (0.0, 2 * math.pi / 3, 4 * math.pi / 3)]
+    pose = strider.body_pose(0.0, 0.0, 0.0, [0.0, 0.0, 1.6])
+    joints = strider.inverse_displacement(pose, feet)
+    return pose, joints, strider.singularity(joints, build.FLEXURE_AND_KNEE)
+
+
+def lines(ax, gid):
+    return [line for line in ax.lines if line.get_gid() == gid]
+
+
+def line_points(ax, gid) -> np.ndarray:
+    (line,) = lines(ax, gid)
+    return np.column_stack(line.get_data_3d())
+
+
+def assert_rendered(figure, path: Path, min_fraction=0.01):
+    """The PNG exists, is not tiny, and has enough pixels that are not background."""
+    figure.savefig(path, dpi=60)
+    assert path.stat().st_size > 5_000
+    image = matplotlib.image.imread(path)[..., :3]
+    drawn = np.any(image < 0.9, axis=-1)  # background is white
+    assert drawn.mean() > min_fraction, f"only {drawn.mean():.3%} of the pixels are drawn"
+    return image
+
+
+def to_body(pose, points):
+    return (np.asarray(points) - pose[:3, 3]) @ pose[:3, :3]
+
+
+# ---- the package never imports matplotlib unless a picture is asked for ------------------
+
+def test_importing_the_package_and_plot_does_not_import_matplotlib():
+    code = ("import sys, parloco_gen, parloco_gen.strider, parloco_gen.plot, parloco_gen.cli\n"
+            "assert 'matplotlib' not in sys.modules, 'matplotlib imported'\nprint('ok')")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    for path in (ROOT / "src" / "parloco_gen").glob("*.py"):
+        if path.name != "plot.py":
+            assert "matplotlib" not in path.read_text(), f"{path.name} mentions matplotlib"
+
+
+# ---- plot.strider -------------------------------------------------------------------------
+
+def test_strider_draws_the_computed_geometry(table_3_3, tmp_path):
+    pose, joints = table_3_3
+    ax = plot.strider(pose, joints)
+    assert ax.name == "3d"
+    feet = strider.feet_from_joints(joints, pose)
+    np.testing.assert_allclose(line_points(ax, "feet"), feet, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(feet, TABLE_3_2, atol=1e-12)  # Table 3.2, at the markers
+    frames = pose @ strider.leg_frames(joints)
+    origins = frames[:, :, :3, 3]
+    for leg in range(3):
+        name = f"leg{leg + 1}"
+        np.testing.assert_allclose(line_points(ax, f"{name}_pelvis"), origins[leg, 1:3], atol=1e-12)
+        np.testing.assert_allclose(line_points(ax, f"{name}_thigh"), origins[leg, 2:4], atol=1e-12)
+        np.testing.assert_allclose(line_points(ax, f"{name}_shank"), origins[leg, 3:5], atol=1e-12)
+        np.testing.assert_allclose(line_points(ax, f"{name}_shank")[-1], feet[leg], atol=1e-12)
+        assert not lines(ax, f"{name}_hip")  # L1 = 0 on the prototype
+        # link lengths as drawn: pelvis L2, thigh L3, shank L4
+        for gid, length in (("pelvis", 0.0935), ("thigh", 0.5), ("shank", 1.3)):
+            p = line_points(ax, f"{name}_{gid}")
+            assert np.linalg.norm(p[1] - p[0]) == pytest.approx(length, abs=1e-12)
+    body = line_points(ax, "body")
+    np.testing.assert_allclose(body, np.vstack([origins[:, 0], origins[:1, 0]]), atol=1e-12)
+    np.testing.assert_allclose(to_body(pose, body[:3])[:, 2], 0.0, atol=1e-12)  # in z_B = 0
+    np.testing.assert_allclose(np.linalg.norm(to_body(pose, body[:3]), axis=1), 0.0935, atol=1e-12)
+    np.testing.assert_allclose(line_points(ax, "base"), np.vstack([feet, feet[:1]]), atol=1e-12)
+    ground = line_points(ax, "ground")
+    np.testing.assert_array_equal(ground[:, 2], 0.0)
+    assert np.all(ground[:, :2].min(axis=0) < feet[:, :2].min(axis=0))
+    assert np.all(ground[:, :2].max(axis=0) > feet[:, :2].max(axis=0))
+    assert [c.get_gid() for c in ax.collections] == ["body_face", "ground_face"]
+    assert not [line for line in ax.lines if (line.get_gid() or "").startswith("frame")]
+    assert_rendered(ax.figure, tmp_path / "strider.png")
+
+
+def test_strider_frames_and_given_axes(table_3_3, tmp_path):
+    pose, joints = table_3_3
+    figure = plt.figure()
+    given = figure.add_subplot(projection="3d")
+    ax = plot.strider(pose, joints, ax=given, frames=True)
+    assert ax is given
+    for gid in ["frame_global", "frame_body"] + [f"frame_leg{i}_{n}" for i in (1, 2, 3) for n in
+                                                  ("abductor", "rotator", "flexure", "knee", "foot")]:
+        assert len(lines(ax, gid)) == 3, gid
+    body = lines(ax, "frame_body")
+    for column, line in enumerate(body):
+        points = np.column_stack(line.get_data_3d())
+        np.testing.assert_allclose(points[0], pose[:3, 3], atol=1e-12)
+        direction = (points[1] - points[0]) / np.linalg.norm(points[1] - points[0])
+        np.testing.assert_allclose(direction, pose[:3, column], atol=1e-12)
+        assert line.get_color() == ("red", "green", "blue")[column]
+    foot_frame = np.column_stack(lines(ax, "frame_leg2_foot")[0].get_data_3d())
+    np.testing.assert_allclose(foot_frame[0], strider.feet_from_joints(joints, pose)[1], atol=1e-12)
+    assert_rendered(figure, tmp_path / "frames.png")
+
+
+def test_strider_other_geometry(table_3_3):
+    pose, _ = table_3_3
+    geometry = strider.Geometry(L1=0.05, L3=0.6, L4=1.2)
+    joints = strider.inverse_displacement(pose, TABLE_3_2, geometry)
+    ax = plot.strider(pose, joints, geometry)
+    np.testing.assert_allclose(line_points(ax, "feet"), TABLE_3_2, atol=1e-12)
+    hip = line_points(ax, "leg1_hip")
+    assert np.linalg.norm(hip[1] - hip[0]) == pytest.approx(0.05, abs=1e-12)
+
+
+@pytest.mark.parametrize("pose, joints, match", [
+    (np.full((4, 4), np.nan), np.zeros((3, 3)), "pose"),
+    (np.eye(3), np.zeros((3, 3)), "pose"),
+    (np.stack([np.eye(4)] * 2), np.zeros((3, 3)), "pose"),
+    (2.0 * np.eye(4), np.zeros((3, 3)), "pose"),
+    (np.eye(4), np.zeros((3, 2)), "joints"),
+    (np.eye(4), [[0, 0, np.nan], [0, 0, 0], [0, 0, 0]], "joints"),
+    (np.eye(4), np.zeros((2, 3, 3)), "joints"),
+    (np.eye(4), "abc", "joints"),
+])
+def test_strider_bad_input_names_the_argument(pose, joints, match):
+    with pytest.raises(ValueError, match=match):
+        plot.strider(pose, joints)
+
+
+def test_strider_rejects_a_2d_axes_and_a_wrong_geometry(table_3_3):
+    pose, joints = table_3_3
+    with pytest.raises(ValueError, match="ax"):
+        plot.strider(pose, joints, ax=plt.figure().add_subplot())
+    with pytest.raises(ValueError, match="geometry"):
+        plot.strider(pose, joints, geometry={"L3": 0.5})
+
+
+# ---- plot.strider_solutions ---------------------------------------------------------------
+
+def test_strider_solutions_table_3_4(table_3_4, tmp_path):
+    result = table_3_4
+    figure = plot.strider_solutions(result)
+    axes = [ax for ax in figure.axes if ax.name == "3d"]
+    assert len(axes) == len(result.solutions) == 6
+    assert [s.stable for s in result.solutions].count(True) == TABLE_3_4_STABLE.count(True) == 2
+    limits = {(ax.get_xlim(), ax.get_ylim(), ax.get_zlim()) for ax in axes}
+    assert len(limits) == 1  # one scale for all
+    for k, (ax, solution) in enumerate(zip(axes, result.solutions)):
+        np.testing.assert_allclose(line_points(ax, "feet"), solution.feet, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(line_points(ax, "feet"),
+                                   strider.feet_from_joints(solution.joints, solution.pose),
+                                   rtol=0, atol=1e-15)
+        shank = line_points(ax, "leg3_shank")
+        np.testing.assert_allclose(shank[-1], solution.feet[2], atol=1e-12)
+        title = ax.get_title()
+        assert title.startswith(f"Solution {k + 1}: ")
+        assert ("unstable" not in title) == solution.stable
+        assert f"residual {solution.residual:.1e} m" in title
+        colour = ax.title.get_color()
+        assert colour == (plot.STABLE_COLOUR if solution.stable else plot.UNSTABLE_COLOUR)
+        face = [c for c in ax.collections if c.get_gid() == "body_face"][0]
+        np.testing.assert_allclose(face.get_facecolor()[0][:3],
+                                   matplotlib.colors.to_rgb(colour), atol=1e-12)
+        # the FK base frame: the feet in z = 0, which is the ground drawn
+        np.testing.assert_array_equal(line_points(ax, "ground")[:, 2], 0.0)
+    assert "6 real of 16" in figure._suptitle.get_text()
+    assert_rendered(figure, tmp_path / "solutions.png")
+
+
+def test_strider_solutions_other_grids_and_no_solution(table_3_4, tmp_path):
+    figure = plot.strider_solutions(table_3_4, ncols=2)
+    assert figure.axes[0].get_subplotspec().get_gridspec().get_geometry() == (3, 2)
+    one = dataclasses.replace(table_3_4, solutions=table_3_4.solutions[2:3])
+    assert len(plot.strider_solutions(one).axes) == 1
+    none = dataclasses.replace(table_3_4, solutions=[])
+    figure = plot.strider_solutions(none)
+    assert [ax.name for ax in figure.axes] == ["rectilinear"]
+    assert "no real solution" in figure.axes[0].texts[0].get_text()
+    assert_rendered(figure, tmp_path / "none.png", min_fraction=0.001)
+
+
+def test_strider_solutions_bad_input(table_3_4):
+    with pytest.raises(ValueError, match="fk_result"):
+        plot.strider_solutions(table_3_4.solutions)
+    with pytest.raises(ValueError, match="geometry"):
+        plot.strider_solutions(table_3_4, geometry=strider.Geometry(L4=1.2))
+    with pytest.raises(ValueError, match="ncols"):
+        plot.strider_solutions(table_3_4, ncols=0)
+    assert plt.get_fignums() == []  # the failed figure is not left open
+
+
+# ---- plot.singularity ---------------------------------------------------------------------
+
+def assert_screws_drawn(ax, report, joints, pose=np.eye(4)):
+    J_x, _ = strider.jacobians(joints)
+    for leg, joint in report.active:
+        row = J_x[3 * (leg - 1) + joint - 2]
+        name = {2: "rotator", 3: "flexure", 4: "knee"}[joint]
+        points = to_body(pose, line_points(ax, f"screw_leg{leg}_{name}"))
+        direction = (points[1] - points[0]) / np.linalg.norm(points[1] - points[0])
+        np.testing.assert_allclose(abs(direction @ row[3:]), 1.0, atol=1e-12)
+        for p in points:  # on the line: p x Sr = Sor (Eq. 4.7-4.9's Plücker form)
+            np.testing.assert_allclose(np.cross(p, row[3:]), row[:3], atol=1e-12)
+        # through the point nearest the body origin, Sr x Sor, at the segment's middle
+        np.testing.assert_allclose(points.mean(axis=0), np.cross(row[3:], row[:3]), atol=1e-12)
+    assert len([l for l in ax.lines if (l.get_gid() or "").startswith("screw")]) == len(report.active)
+
+
+def test_singularity_fig_5_23(fig_5_23, tmp_path):
+    pose, joints, report = fig_5_23
+    assert (report.rank, report.variety) == (5, "5b")
+    ax = plot.singularity(report, joints)  # body frame
+    assert_screws_drawn(ax, report, joints)
+    axis = line_points(ax, "free_twist0")
+    direction = (axis[1] - axis[0]) / np.linalg.norm(axis[1] - axis[0])
+    np.testing.assert_allclose(abs(direction[2]), 1.0, atol=1e-9)  # the body z axis ...
+    np.testing.assert_allclose(axis.mean(axis=0), report.screw_axes[0].point, atol=1e-12)
+    np.testing.assert_allclose(np.cross(axis[0], direction), 0.0, atol=1e-9)  # ... through B
+    assert "Case 5b" in ax.get_title() and "fix" in ax.get_title()
+    assert not lines(ax, "ground")  # body frame: no ground
+    np.testing.assert_allclose(line_points(ax, "feet"), strider.leg_frames(joints)[:, 4, :3, 3],
+                               atol=1e-12)
+    assert_rendered(ax.figure, tmp_path / "fig_5_23.png")
+
+
+def test_singularity_in_the_global_frame(fig_5_23, tmp_path):
+    pose, joints, report = fig_5_23
+    ax = plot.singularity(report, joints, pose=pose, length=3.0)
+    assert_screws_drawn(ax, report, joints, pose)
+    np.testing.assert_allclose(line_points(ax, "feet"), strider.feet_from_joints(joints, pose),
+                               atol=1e-12)
+    np.testing.assert_array_equal(line_points(ax, "ground")[:, 2], 0.0)
+    axis = line_points(ax, "free_twist0")
+    assert np.linalg.norm(axis[1] - axis[0]) == pytest.approx(3.0, abs=1e-12)
+    np.testing.assert_allclose(axis[:, :2], 0.0, atol=1e-9)  # vertical through the body centre
+    assert_rendered(ax.figure, tmp_path / "global.png")
+
+
+def test_singularity_case_4d_axis_off_the_origin():
+    joints, active = build.case_4d()
+    report = strider.singularity(joints, active)
+    ax = plot.singularity(report, joints)
+    assert_screws_drawn(ax, report, joints)
+    (axis,) = report.screw_axes
+    points = line_points(ax, "free_twist0")
+    np.testing.assert_allclose(points.mean(axis=0), axis.point, atol=1e-12)
+    direction = (points[1] - points[0]) / np.linalg.norm(points[1] - points[0])
+    np.testing.assert_allclose(direction, axis.direction, atol=1e-12)
+    circuit = {f"screw_leg{l}_{ {2: 'rotator', 3: 'flexure', 4: 'knee'}[j]}" for l, j in report.circuit}
+    for line in ax.lines:
+        if (line.get_gid() or "").startswith("screw"):
+            assert (line.get_linewidth() > 2) == (line.get_gid() in circuit)
+
+
+def test_singularity_without_joints_and_a_translation(fig_5_23, tmp_path):
+    _, _, report = fig_5_23
+    ax = plot.singularity(report)
+    assert {line.get_gid() for line in ax.lines} == {"free_twist0"}
+    translation = dataclasses.replace(report, screw_axes=[
+        strider.ScrewAxis(None, np.array([1.0, 0.0, 0.0]), math.inf)])
+    ax = plot.singularity(translation, length=2.0)
+    np.testing.assert_allclose(line_points(ax, "free_twist0"), [[0, 0, 0], [1, 0, 0]], atol=1e-15)
+    regular = strider.singularity(fig_5_23[1], build.ALL_JOINTS)
+    ax = plot.singularity(regular, fig_5_23[1])
+    assert not [l for l in ax.lines if (l.get_gid() or "").startswith("free")]
+    assert ax.get_title() == "rank 6 of 6"
+    assert_rendered(ax.figure, tmp_path / "regular.png")
+
+
+def test_singularity_bad_input(fig_5_23, table_3_3):
+    pose, joints, report = fig_5_23
+    with pytest.raises(ValueError, match="report"):
+        plot.singularity(joints)
+    with pytest.raises(ValueError, match="joints"):
+        plot.singularity(report, table_3_3[1])  # not the report's configuration
+    with pytest.raises(ValueError, match="joints"):
+        plot.singularity(report, np.zeros(3))
+    with pytest.raises(ValueError, match="pose"):
+        plot.singularity(report, joints, pose=np.zeros((4, 4)))
+    with pytest.raises(ValueError, match="length"):
+        plot.singularity(report, joints, length=-1.0)
+    with pytest.raises(ValueError, match="geometry"):
+        plot.singularity(report, joints, geometry="prototype")
