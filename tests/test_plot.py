@@ -333,3 +333,28 @@ def test_singularity_bad_input(fig_5_23, table_3_3):
         plot.singularity(report, joints, length=-1.0)
     with pytest.raises(ValueError, match="geometry"):
         plot.singularity(report, joints, geometry="prototype")
+
+
+# ---- examples/make_pictures.py and the committed README picture --------------------------
+
+def _load_example():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("make_pictures",
+                                                  ROOT / "examples" / "make_pictures.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_make_pictures_writes_the_readme_picture(tmp_path, capsys):
+    example = _load_example()
+    result = example.table_3_4_result()
+    assert [s.stable for s in result.solutions] == list(TABLE_3_4_STABLE)  # thesis numbering
+    (path,) = example.main(["--out", str(tmp_path)])
+    assert path.name == "strider_table_3_4.png" and "wrote" in capsys.readouterr().out
+    image = matplotlib.image.imread(path)[..., :3]
+    assert np.any(image < 0.9, axis=-1).mean() > 0.02
+    committed = ROOT / "docs" / "img" / "strider_table_3_4.png"
+    assert committed.is_file() and committed.stat().st_size < 300_000
+    assert matplotlib.image.imread(committed).shape == matplotlib.image.imread(path).shape

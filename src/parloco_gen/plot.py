@@ -119,7 +119,10 @@ def _equal_limits(ax, points, margin: float = 0.05):
     ax.set_xlim(centre[0] - half, centre[0] + half)
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_box_aspect((1.0, 1.0, 1.0))
+    try:
+        ax.set_box_aspect((1.0, 1.0, 1.0), zoom=1.1)
+    except TypeError:  # pragma: no cover - matplotlib < 3.6 has no zoom
+        ax.set_box_aspect((1.0, 1.0, 1.0))
     from matplotlib.ticker import MaxNLocator
 
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
@@ -253,7 +256,7 @@ def strider_solutions(fk_result, geometry=None, ncols=None, frames=False):
         raise ValueError(f"ncols must be a positive integer, got {ncols!r}")
     ncols = int(min(ncols, max(count, 1)))
     nrows = max(1, math.ceil(count / ncols))
-    figure = plt.figure(figsize=(4.2 * ncols, 4.4 * nrows))
+    figure = plt.figure(figsize=(4.2 * ncols, 4.6 * nrows))
     header = (f"{fk_result.case} forward displacement: {count} real of {fk_result.total} "
               "solutions")
     figure.suptitle(header)
@@ -285,7 +288,8 @@ def strider_solutions(fk_result, geometry=None, ncols=None, frames=False):
     union = np.vstack(all_points)
     for ax in axes:
         _equal_limits(ax, union)
-    figure.tight_layout()
+    figure.subplots_adjust(left=0.02, right=0.95, bottom=0.04, top=0.9, wspace=0.12,
+                           hspace=0.22)
     return figure
 
 
