@@ -358,3 +358,93 @@ def test_make_pictures_writes_the_readme_picture(tmp_path, capsys):
     committed = ROOT / "docs" / "img" / "strider_table_3_4.png"
     assert committed.is_file() and committed.stat().st_size < 300_000
     assert matplotlib.image.imread(committed).shape == matplotlib.image.imread(path).shape
+
+
+# ---- plot.two_two_range (Figs. 7.9-7.11) --------------------------------------------------
+
+C = 10.0
+LONGEST = 2 * C / math.sqrt(3)
+
+
+def brute_force_pieces(c, l_min, l_max, n=240_001):
+    """Pieces of phi in [-120, 120] deg with both lengths in range, by dense sampling of the
+    geometry itself: the hub on its circle, the lengths as distances to P1 and P2."""
+    r, a = c / math.sqrt(3), c / (2 * math.sqrt(3))
+    phi = np.linspace(-2 * math.pi / 3, 2 * math.pi / 3, n)
+    hub = np.column_stack([r * np.sin(phi), a + r * np.cos(phi)])
+    l1 = np.linalg.norm(hub - [-c / 2, 0.0], axis=1)
+    l2 = np.linalg.norm(hub - [c / 2, 0.0], axis=1)
+    ok = (l1 >= l_min) & (l1 <= l_max) & (l2 >= l_min) & (l2 <= l_max)
+    starts = np.flatnonzero(np.diff(np.concatenate([[0], ok.astype(int)])) == 1)
+    ends = np.flatnonzero(np.diff(np.concatenate([ok.astype(int), [0]])) == -1)
+    return [(phi[s], phi[e]) for s, e in zip(starts, ends)], phi[1] - phi[0]
+
+
+@pytest.mark.parametrize("l_min, l_max, kind, pieces", [
+    (3.0, 12.0, "continuous", 1),            # l_max >= 2c/sqrt3 = 11.547
+    (0.0, LONGEST, "continuous", 1),         # the whole arc, both ends (a zero spoke) included
+    (1.0, 10.5, "three pieces", 3),          # c <= l_max < 2c/sqrt3, l_min small
+    (6.0, 10.5, "continuous", 1),            # ... with l_min too long for the outer pieces
+    (3.0, 9.0, "empty", 0),                  # l_max < c (Fig. 7.11a)
+    (10.5, 11.0, "empty", 0),                # l_min > c (Fig. 7.11b)
+])
+def test_two_two_range_pieces_and_geometry(l_min, l_max, kind, pieces, tmp_path):
+    figure = plot.two_two_range(C, l_min, l_max)
+    left, right = figure.axes
+    assert kind in right.get_title()
+    ranges = sorted((l for l in left.lines if (l.get_gid() or "").startswith("range")),
+                    key=lambda l: l.get_gid())
+    arcs = sorted((l for l in right.lines if (l.get_gid() or "").startswith("arc")),
+                  key=lambda l: l.get_gid())
+    assert len(ranges) == len(arcs) == pieces
+    expected, step = brute_force_pieces(C, l_min, l_max)
+    assert len(expected) == pieces
+    r, a = C / math.sqrt(3), C / (2 * math.sqrt(3))
+    for k, (piece, arc) in enumerate(zip(ranges, arcs)):
+        l1, l2 = piece.get_xdata(), piece.get_ydata()
+        np.testing.assert_allclose(l1**2 + l2**2 - l1 * l2, C**2, rtol=1e-12)  # Eq. 7.12
+        assert np.all((l1 >= l_min - 1e-12) & (l1 <= l_max + 1e-12))
+        assert np.all((l2 >= l_min - 1e-12) & (l2 <= l_max + 1e-12))
+        x, y = arc.get_xdata(), arc.get_ydata()
+        np.testing.assert_allclose(np.hypot(x, y - a), r, rtol=1e-12)  # on the hub's circle
+        # the same configurations in both panels: l1 = |H P1|, l2 = |H P2|
+        np.testing.assert_allclose(np.hypot(x + C / 2, y), l1, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(np.hypot(x - C / 2, y), l2, rtol=1e-12, atol=1e-12)
+        phi = np.arctan2(x, y - a)
+        assert phi[0] == pytest.approx(expected[k][0], abs=step)
+        assert phi[-1] == pytest.approx(expected[k][1], abs=step)
+    ellipse = left.lines[0]
+    assert ellipse.get_gid() == "ellipse"
+    e1, e2 = ellipse.get_xdata(), ellipse.get_ydata()
+    np.testing.assert_allclose(e1**2 + e2**2 - e1 * e2, C**2, rtol=1e-12)
+    assert e1.min() < 0 < e1.max()  # the whole ellipse, semi-major sqrt2 c along l1 = l2
+    assert np.max(np.hypot(e1, e2)) == pytest.approx(math.sqrt(2) * C, rel=1e-4)
+    for name, point in (("C1", (C, C)), ("C2", (LONGEST, LONGEST / 2)), ("C3", (LONGEST / 2, LONGEST))):
+        (line,) = [l for l in left.lines if l.get_gid() == name]
+        np.testing.assert_allclose([line.get_xdata()[0], line.get_ydata()[0]], point, rtol=1e-15)
+    assert_rendered(figure, tmp_path / "two_two.png")
+
+
+def test_two_two_range_the_thesis_bounds():
+    # THESIS_NOTES: continuous iff l_max >= 2c/sqrt3 (printed c/sqrt3), empty iff l_max < c or
+    # l_min > c; just below and above each bound.
+    def kind(l_min, l_max):
+        return plot.two_two_range(C, l_min, l_max).axes[1].get_title().splitlines()[0]
+
+    assert kind(0.5, LONGEST * (1 + 1e-9)) == "φ: continuous"
+    assert kind(0.5, LONGEST * (1 - 1e-6)) == "φ: three pieces"
+    assert kind(0.5, C / math.sqrt(3)) == "φ: empty"  # the printed bound c/sqrt3 < c
+    assert kind(0.5, C * (1 - 1e-9)) == "φ: empty"
+    assert kind(C * (1 + 1e-9), 2 * C) == "φ: empty"
+    assert kind(C * (1 - 1e-6), 2 * C) == "φ: continuous"
+    plt.close("all")
+
+
+@pytest.mark.parametrize("args, match", [
+    ((0.0, 1.0, 2.0), "c"), ((-1.0, 1.0, 2.0), "c"), ((np.nan, 1.0, 2.0), "c"),
+    ((10.0, -1.0, 2.0), "l_min"), ((10.0, 1.0, np.inf), "l_max"), ((10.0, "a", 2.0), "l_min"),
+    ((10.0, 5.0, 4.0), "l_max"),
+])
+def test_two_two_range_bad_input(args, match):
+    with pytest.raises(ValueError, match=match):
+        plot.two_two_range(*args)
