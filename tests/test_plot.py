@@ -92,9 +92,15 @@ def test_importing_the_package_and_plot_does_not_import_matplotlib():
             "assert 'matplotlib' not in sys.modules, 'matplotlib imported'\nprint('ok')")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
+    import ast
+
     for path in (ROOT / "src" / "parloco_gen").glob("*.py"):
-        if path.name != "plot.py":
-            assert "matplotlib" not in path.read_text(), f"{path.name} mentions matplotlib"
+        if path.name == "plot.py":
+            continue
+        for node in ast.parse(path.read_text()).body:  # module level: imported on import
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import) else
+                     [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            assert not any(n.split(".")[0] == "matplotlib" for n in names), path.name
 
 
 # ---- plot.strider -------------------------------------------------------------------------
@@ -448,3 +454,28 @@ def test_two_two_range_the_thesis_bounds():
 def test_two_two_range_bad_input(args, match):
     with pytest.raises(ValueError, match=match):
         plot.two_two_range(*args)
+
+
+# ---- `parloco strider ... --plot` draws with these functions ------------------------------
+
+@pytest.mark.parametrize("command", ["ik", "fk", "singularity"])
+def test_cli_plot(command, tmp_path, capsys):
+    import shlex
+
+    from parloco_gen import cli
+    from parloco_gen._cli_strider import EXAMPLES
+
+    argv = shlex.split(EXAMPLES[command])[1:] + ["--plot", str(tmp_path / "out.png")]
+    if command == "fk":  # another robot of the family: the legs must be drawn with its geometry
+        geometry = strider.Geometry(L3=0.55, L4=1.25)
+        pose = strider.body_pose(0.1, 0.05, 0.0, [0.0, 0.0, 1.6])
+        joints = strider.inverse_displacement(pose, TABLE_3_2, geometry)
+        feet = np.asarray(TABLE_3_2)
+        sides = [float(np.linalg.norm(feet[i] - feet[(i + 1) % 3])) for i in range(3)]
+        argv = (["strider", "fk", "--joints", *map(repr, joints.ravel().tolist()), "--unsensed",
+                 "21", "32", "43", "--base-sides", *map(repr, sides), "--geometry", "L3=0.55",
+                 "--geometry", "L4=1.25", "--plot", str(tmp_path / "out.png")])
+    assert cli.main(argv) == 0
+    assert "wrote" in capsys.readouterr().err
+    image = matplotlib.image.imread(tmp_path / "out.png")[..., :3]
+    assert np.any(image < 0.9, axis=-1).mean() > 0.01

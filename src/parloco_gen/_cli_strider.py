@@ -199,7 +199,7 @@ def cmd_fk(args):
     if not result.solutions:
         lines.append(f"  no configuration matches; closest base-side error {result.closest:.3g} m")
     _emit(args, payload, lines)
-    _plot(args, lambda plot: plot.strider_solutions(result))
+    _plot(args, lambda plot: plot.strider_solutions(result, geometry))
     return 0 if result.solutions else 1
 
 
