@@ -553,5 +553,5 @@ def two_two_range(c, l_min, l_max, samples=400):
     right.set_title(f"φ: {kind}\n{pieces}\nl ∈ [{low:.4g}, {high:.4g}]", fontsize=10)
     right.set_xlabel("along P1P2")
     right.set_ylabel("normal to the ground")
-    figure.tight_layout()
+    figure.subplots_adjust(left=0.08, right=0.98, bottom=0.1, top=0.84, wspace=0.28)
     return figure
