@@ -397,66 +397,6 @@ def singularity(report, joints=None, geometry=None, pose=None, ax=None, length=N
 # IMPASS: the "2-2: parallel & equal" constraint (Ch. 7)
 # ---------------------------------------------------------------------------------------
 
-_PHI_LIMIT = 2.0 * math.pi / 3.0  # the hub's arc: |phi| <= 120 deg, where a spoke length is 0
-
-
-def _positive_number(value, name: str, allow_zero: bool = False) -> float:
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(number) or not (number >= 0.0 if allow_zero else number > 0.0):
-        raise ValueError(f"{name} must be finite and {'>= 0' if allow_zero else '> 0'}, "
-                         f"got {value!r}")
-    return number
-
-
-def _two_two_lengths(phi, c: float):
-    """Spoke lengths (l1, l2) at hub angle phi: Eq. 7.13 in its consistent form
-    [[sqrt3 r^2, r^2], [-sqrt3 r^2, r^2]] [sin phi, cos phi] = [l1^2 - 2r^2, l2^2 - 2r^2],
-    r = c / sqrt3, i.e. l1 = 2r cos(phi/2 - 30 deg), l2 = 2r cos(phi/2 + 30 deg)."""
-    r = c / math.sqrt(3.0)
-    phi = np.asarray(phi, dtype=float)
-    return 2.0 * r * np.cos(0.5 * phi - math.pi / 6.0), 2.0 * r * np.cos(0.5 * phi + math.pi / 6.0)
-
-
-def _intersect(a, b):
-    out = []
-    for lo_a, hi_a in a:
-        for lo_b, hi_b in b:
-            lo, hi = max(lo_a, lo_b), min(hi_a, hi_b)
-            if lo <= hi:
-                out.append((lo, hi))
-    return sorted(out)
-
-
-# Until parloco_gen.impass (issue 6: impass.phi_range, compiled) is on main, the range is
-# computed here from the formulas; the tests check it against dense sampling of the geometry.
-def _phi_range(c: float, l_min: float, l_max: float):
-    """The closed intervals of phi in [-120, 120] deg with l_min <= l1, l2 <= l_max [rad].
-
-    Each length is 2r cos(psi) with psi = phi/2 -+ 30 deg, so each bound is |psi| >= or <= an
-    arccos, an interval (or two) in phi; the range is their intersection with the arc.
-    """
-    two_r = 2.0 * c / math.sqrt(3.0)
-    outer = math.acos(min(l_min / two_r, 1.0)) if l_min <= two_r else None  # |psi| <= outer
-    inner = math.acos(min(l_max / two_r, 1.0))                               # |psi| >= inner
-    if outer is None:
-        return []
-    intervals = [(-_PHI_LIMIT, _PHI_LIMIT)]
-    for shift in (math.pi / 6.0, -math.pi / 6.0):  # psi = phi/2 - shift for l1, l2
-        allowed = [(-outer, -inner), (inner, outer)] if inner > 0.0 else [(-outer, outer)]
-        as_phi = [(2.0 * (lo + shift), 2.0 * (hi + shift)) for lo, hi in allowed]
-        intervals = _intersect(intervals, as_phi)
-    merged = []
-    for lo, hi in intervals:
-        if merged and lo <= merged[-1][1]:
-            merged[-1] = (merged[-1][0], max(hi, merged[-1][1]))
-        else:
-            merged.append((lo, hi))
-    return merged
-
-
 def two_two_range(c, l_min, l_max, samples=400):
     """The "2-2: parallel & equal" constraint and the effective range of phi (Figs. 7.9-7.11).
 
@@ -467,29 +407,33 @@ def two_two_range(c, l_min, l_max, samples=400):
     admissible pieces of the segment inside it (thick), with C1 = (c, c) and
     C2, C3 = (2c/sqrt3, c/sqrt3) and (c/sqrt3, 2c/sqrt3). Right, as Figs. 7.8 and 7.12: the
     wheel's lateral view, the hub's arc |phi| <= 120 deg on its circle (centre O, r = c/sqrt3,
-    a = c/(2 sqrt3) above P1P2),
-    the contacts P1, P2 and the admissible arcs of phi (phi = 0 above O, l1 = l2 = c; Eq. 7.13
-    in its consistent form); the title says whether the range is continuous, in three pieces
-    or empty, with the intervals in degrees.
+    a = c/(2 sqrt3) above P1P2), the contacts P1, P2 and the admissible arcs of phi (phi = 0
+    above O, l1 = l2 = c; Eq. 7.13 in its consistent form); the title says whether the range
+    is continuous, in three pieces or empty, with the intervals in degrees. The numbers come
+    from the compiled closed forms of the IMPASS topology (``phi_range``,
+    ``lengths_from_phi``, ``axle_circle``: Eqs. 7.12-7.13, the bounds corrected as in
+    THESIS_NOTES.md).
 
     gids: ``"ellipse"``, ``"effective"``, ``"square"``, ``"range{k}"`` (left),
     ``"hub_circle"``, ``"contacts"``, ``"arc{k}"`` (right), ``"C1"``, ``"C2"``, ``"C3"``.
     Returns the Figure. Raises ValueError for c <= 0, negative, NaN or inf limits, or
-    l_max < l_min.
+    l_max < l_min (naming the argument).
     """
-    chord = _positive_number(c, "c")
-    low = _positive_number(l_min, "l_min", allow_zero=True)
-    high = _positive_number(l_max, "l_max", allow_zero=True)
-    if high < low:
-        raise ValueError(f"l_max = {l_max!r} must be >= l_min = {l_min!r}")
+    from . import _impass_topology as topology
+
     if not (isinstance(samples, (int, np.integer)) and samples >= 16):
         raise ValueError(f"samples must be an integer >= 16, got {samples!r}")
-    intervals = _phi_range(chord, low, high)
-    kind = {0: "empty", 1: "continuous", 3: "three pieces"}.get(len(intervals),
-                                                                 f"{len(intervals)} pieces")
+    phi_range = topology.phi_range(c, l_min, l_max)  # validates c, l_min, l_max
+    chord, low, high = float(c), float(l_min), float(l_max)
+    intervals, kind = phi_range.intervals, phi_range.kind
+    limit = topology.PHI_LIMIT  # the hub's arc |phi| <= 120 deg
+    circle_of_hub = topology.axle_circle(chord)
+    r, (o_x, o_y) = circle_of_hub.radius, circle_of_hub.centre
     plt = _pyplot()
     figure, (left, right) = plt.subplots(1, 2, figsize=(10.0, 4.8))
-    r = chord / math.sqrt(3.0)
+
+    def piece(lo, hi):
+        return np.linspace(lo, hi, max(2, int(samples * (hi - lo) / (2 * limit)) + 2))
 
     # Left: the ellipse in the (l1, l2) plane.
     t = np.linspace(0.0, 2.0 * math.pi, 2 * samples + 1)
@@ -497,16 +441,14 @@ def two_two_range(c, l_min, l_max, samples=400):
     (line,) = left.plot((u + v) / math.sqrt(2.0), (u - v) / math.sqrt(2.0), ":", color="0.5",
                         linewidth=1.0, label="Eq. 7.12")
     line.set_gid("ellipse")
-    phi = np.linspace(-_PHI_LIMIT, _PHI_LIMIT, samples + 1)
-    l1, l2 = _two_two_lengths(phi, chord)
+    l1, l2 = topology.lengths_from_phi(np.linspace(-limit, limit, samples + 1), chord)
     (line,) = left.plot(l1, l2, color="0.6", linewidth=1.5, label="l1, l2 >= 0")
     line.set_gid("effective")
     (line,) = left.plot([low, high, high, low, low], [low, low, high, high, low], color="black",
                         linewidth=1.0, label="[l_min, l_max]²")
     line.set_gid("square")
     for k, (lo, hi) in enumerate(intervals):
-        piece = np.linspace(lo, hi, max(2, int(samples * (hi - lo) / (2 * _PHI_LIMIT)) + 2))
-        a, b = _two_two_lengths(piece, chord)
+        a, b = topology.lengths_from_phi(piece(lo, hi), chord)
         (line,) = left.plot(a, b, color=STABLE_COLOUR, linewidth=3.5,
                             label="effective range" if k == 0 else None)
         line.set_gid(f"range{k}")
@@ -522,32 +464,31 @@ def two_two_range(c, l_min, l_max, samples=400):
     left.set_title(f"l1² + l2² − l1 l2 = c², c = {chord:.4g}", fontsize=10)
     left.legend(loc="lower left", fontsize=7)
 
-    # Right: the wheel's lateral view; P1 = (-c/2, 0), P2 = (c/2, 0), O = (0, a).
-    offset = chord / (2.0 * math.sqrt(3.0))
-    circle = np.linspace(-_PHI_LIMIT, _PHI_LIMIT, samples + 1)  # the hub's arc, above P1P2
-    (line,) = right.plot(r * np.sin(circle), offset + r * np.cos(circle), color="0.6",
-                         linewidth=1.0)
+    # Right: the wheel's lateral view in the chord frame of impass.axle_circle: P1 = (-c/2, 0),
+    # P2 = (c/2, 0), O = (0, a), the hub at O + r (sin phi, cos phi).
+    arc = np.linspace(-limit, limit, samples + 1)
+    (line,) = right.plot(o_x + r * np.sin(arc), o_y + r * np.cos(arc), color="0.6", linewidth=1.0)
     line.set_gid("hub_circle")
-    below = np.linspace(_PHI_LIMIT, 2.0 * math.pi - _PHI_LIMIT, samples // 4 + 1)
-    right.plot(r * np.sin(below), offset + r * np.cos(below), ":", color="0.6", linewidth=1.0)
+    below = np.linspace(limit, 2.0 * math.pi - limit, samples // 4 + 1)
+    right.plot(o_x + r * np.sin(below), o_y + r * np.cos(below), ":", color="0.6", linewidth=1.0)
     (line,) = right.plot([-chord / 2, chord / 2], [0.0, 0.0], "o", color="black")
     line.set_gid("contacts")
     right.axhline(0.0, color="0.4", linewidth=1.0)
     for label, x in (("P1", -chord / 2), ("P2", chord / 2)):
         right.annotate(label, (x, 0.0), textcoords="offset points", xytext=(-6, -14), fontsize=9)
-    right.plot([0.0], [offset], "+", color="black")
-    right.annotate("O", (0.0, offset), textcoords="offset points", xytext=(4, -10), fontsize=9)
+    right.plot([o_x], [o_y], "+", color="black")
+    right.annotate("O", (o_x, o_y), textcoords="offset points", xytext=(4, -10), fontsize=9)
     for k, (lo, hi) in enumerate(intervals):
-        piece = np.linspace(lo, hi, max(2, int(samples * (hi - lo) / (2 * _PHI_LIMIT)) + 2))
-        (line,) = right.plot(r * np.sin(piece), offset + r * np.cos(piece), color=STABLE_COLOUR,
-                             linewidth=3.5)
+        angles = piece(lo, hi)
+        (line,) = right.plot(o_x + r * np.sin(angles), o_y + r * np.cos(angles),
+                             color=STABLE_COLOUR, linewidth=3.5)
         line.set_gid(f"arc{k}")
-    hub = np.array([0.0, offset + r])  # phi = 0: the two spokes, both of length c
+    hub = circle_of_hub.hub  # phi = 0: the two spokes, both of length c
     for x in (-chord / 2, chord / 2):
         right.plot([x, hub[0]], [0.0, hub[1]], "--", color="0.5", linewidth=0.8)
     right.set_aspect("equal")
     right.set_xlim(-1.2 * r - chord / 2, 1.2 * r + chord / 2)
-    right.set_ylim(-0.35 * r, offset + 1.3 * r)
+    right.set_ylim(-0.35 * r, o_y + 1.3 * r)
     pieces = " ∪ ".join(f"[{math.degrees(lo):.1f}°, {math.degrees(hi):.1f}°]"
                         for lo, hi in intervals) or "∅"
     right.set_title(f"φ: {kind}\n{pieces}\nl ∈ [{low:.4g}, {high:.4g}]", fontsize=10)
