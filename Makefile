@@ -55,6 +55,8 @@ c-check:
 	  $$tmp/test_c_core && \
 	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_jacobian.c $$tmp/*.c -lm -o $$tmp/test_c_jacobian && \
 	  $$tmp/test_c_jacobian && \
+	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_impass.c $$tmp/*.c -lm -o $$tmp/test_c_impass && \
+	  $$tmp/test_c_impass && \
 	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_topology.c $$tmp/*.c -lm -o $$tmp/test_c_topology && \
 	  $$tmp/test_c_topology && \
 	  if command -v valgrind >/dev/null 2>&1; then \
@@ -62,6 +64,8 @@ c-check:
 	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_core_plain >/dev/null && \
 	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_jacobian.c $$tmp/*.c -lm -o $$tmp/test_c_jacobian_plain && \
 	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_jacobian_plain >/dev/null && \
+	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_impass.c $$tmp/*.c -lm -o $$tmp/test_c_impass_plain && \
+	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_impass_plain >/dev/null && \
 	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_topology.c $$tmp/*.c -lm -o $$tmp/test_c_topology_plain && \
 	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_topology_plain >/dev/null && \
 	    echo "c-check: valgrind memcheck clean"; \
@@ -74,6 +78,7 @@ bench: $(BUILT)
 	$(VPY) bench/bench_strider.py
 	$(VPY) bench/bench_strider_fk.py
 	$(VPY) bench/bench_strider_jacobian.py
+	$(VPY) bench/bench_impass.py
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info src/parloco_gen/_core*.so
