@@ -15,12 +15,22 @@ matplotlib.use("Agg")  # headless, forced here only (the package never chooses a
 import matplotlib.image  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 
-from parloco_gen import plot, strider  # noqa: E402
+from parloco_gen import impass, plot, strider  # noqa: E402
 from parloco_gen.thesis_examples import (  # noqa: E402
+    EQ_9_12_JOINTS,
+    EQ_9_12_SPOKE_DIFFERENCE,
+    EQ_9_12_TANGENT_POINTS,
+    EQ_9_33,
+    EQ_9_33_JOINTS,
+    IMPASS_PRECISION,
     TABLE_3_1,
     TABLE_3_2,
     TABLE_3_4_STABLE,
     TABLE_3_4_UNSENSED,
+    TABLE_9_2,
+    TABLE_9_2_FEASIBLE,
+    TABLE_9_3,
+    TABLE_9_3_FEASIBLE,
 )
 
 import strider_constructions as build  # noqa: E402
@@ -479,3 +489,170 @@ def test_cli_plot(command, tmp_path, capsys):
     assert "wrote" in capsys.readouterr().err
     image = matplotlib.image.imread(tmp_path / "out.png")[..., :3]
     assert np.any(image < 0.9, axis=-1).mean() > 0.01
+
+
+# ---- plot.impass and plot.impass_solutions (Figs. 9.4-9.6) --------------------------------
+
+@pytest.fixture(scope="module")
+def eq_9_12():
+    return impass.forward_kinematics(*EQ_9_12_JOINTS)
+
+
+def test_impass_eq_9_12(eq_9_12, tmp_path):
+    geometry = impass.Geometry()
+    ax = plot.impass(EQ_9_12_JOINTS, frames=True)
+    pose = eq_9_12.pose
+    tips = line_points(ax, "contacts")
+    np.testing.assert_allclose(tips, (eq_9_12.spoke_tips @ pose[:3, :3].T) + pose[:3, 3], atol=1e-12)
+    np.testing.assert_allclose(tips[1], 0.0, atol=1e-12)  # the ground frame's origin is P2
+    np.testing.assert_allclose(tips[0], [eq_9_12.contact_distance, 0.0, 0.0], atol=1e-12)
+    p3 = line_points(ax, "tail_contact")[0]
+    np.testing.assert_allclose(p3, pose[:3, :3] @ eq_9_12.tail_contact + pose[:3, 3], atol=1e-12)
+    assert p3[2] == pytest.approx(0.0, abs=1e-12)  # the tail touches the ground
+    physical, upper = EQ_9_12_TANGENT_POINTS  # Sec. 9.3.1, printed to 3 decimals
+    np.testing.assert_allclose(to_body(pose, [p3])[0], physical, atol=IMPASS_PRECISION)
+    alternate = to_body(pose, line_points(ax, "alternate_contact"))[0]
+    np.testing.assert_allclose(alternate, upper, atol=IMPASS_PRECISION)
+    centre = line_points(ax, "tail_bar")[1]
+    np.testing.assert_allclose(to_body(pose, [centre])[0], geometry.tail_center, atol=1e-12)
+    assert centre[2] == pytest.approx(geometry.tail_radius, abs=1e-9)  # tangent: R above ground
+    assert np.linalg.norm(p3 - centre) == pytest.approx(geometry.tail_radius, abs=1e-9)
+    hubs = line_points(ax, "axle")
+    assert np.linalg.norm(hubs[0] - hubs[1]) == pytest.approx(geometry.axle_length, abs=1e-12)
+    for wheel, (tip, length) in enumerate(zip(tips, EQ_9_12_JOINTS[1:]), start=1):
+        spoke = line_points(ax, f"wheel{wheel}_spoke0")  # the contacting spoke, far end -> tip
+        np.testing.assert_allclose(spoke[1], tip, atol=1e-12)
+        assert np.linalg.norm(spoke[1] - spoke[0]) == pytest.approx(geometry.spoke_length, abs=1e-12)
+        assert np.linalg.norm(tip - hubs[wheel - 1]) == pytest.approx(length, abs=1e-12)
+        directions = []
+        for k in range(3):
+            seg = line_points(ax, f"wheel{wheel}_spoke{k}")
+            direction = (seg[1] - seg[0]) / np.linalg.norm(seg[1] - seg[0])
+            offset = hubs[wheel - 1] - seg[0]
+            np.testing.assert_allclose(np.cross(offset, direction), 0.0, atol=1e-12)  # through the hub
+            assert direction @ (hubs[0] - hubs[1]) == pytest.approx(0.0, abs=1e-12)
+            directions.append(direction)
+        for k in range(3):  # three spokes 60 deg apart
+            assert abs(directions[k] @ directions[(k + 1) % 3]) == pytest.approx(0.5, abs=1e-12)
+    np.testing.assert_allclose(line_points(ax, "support"), np.vstack([tips, [p3], tips[:1]]), atol=1e-12)
+    np.testing.assert_array_equal(line_points(ax, "ground")[:, 2], 0.0)
+    assert len(lines(ax, "frame_ground")) == len(lines(ax, "frame_body")) == 3
+    assert [c.get_gid() for c in ax.collections if c.get_gid()] == ["body_face", "tail_sphere",
+                                                                    "ground_face"]
+    assert_rendered(ax.figure, tmp_path / "fig_9_4.png")
+
+
+def test_impass_inputs_agree(eq_9_12):
+    drawn = []
+    for given in (EQ_9_12_JOINTS, eq_9_12, eq_9_12.pose):
+        extra = {"spoke_difference": EQ_9_12_SPOKE_DIFFERENCE} if np.shape(given) == (4, 4) else {}
+        ax = plot.impass(given, **extra)
+        drawn.append({line.get_gid(): np.column_stack(line.get_data_3d()) for line in ax.lines})
+    for other in drawn[1:]:
+        assert other.keys() == drawn[0].keys()
+        for gid in other:
+            np.testing.assert_allclose(other[gid], drawn[0][gid], atol=1e-9, err_msg=gid)
+
+
+def test_impass_skew_contact(tmp_path):
+    result = impass.forward_kinematics(*EQ_9_33_JOINTS, contact="skew")
+    ax = plot.impass(result)
+    tips = line_points(ax, "contacts")
+    np.testing.assert_allclose(tips[:, 2], 0.0, atol=1e-12)
+    assert np.linalg.norm(tips[0] - tips[1]) == pytest.approx(result.contact_distance, abs=1e-12)
+    one = np.diff(line_points(ax, "wheel1_spoke0"), axis=0)[0]
+    two = np.diff(line_points(ax, "wheel2_spoke0"), axis=0)[0]
+    cosine = one @ two / (np.linalg.norm(one) * np.linalg.norm(two))
+    assert cosine == pytest.approx(0.5, abs=1e-12)  # the contacting spokes are 60 deg apart
+    np.testing.assert_allclose(result.pose[:3], EQ_9_33, atol=IMPASS_PRECISION)  # Eq. 9.33
+    with pytest.raises(ValueError, match="contact"):
+        plot.impass(result, contact="parallel")
+    with pytest.raises(ValueError, match="contact"):
+        plot.impass(impass.Solution(0.5, 14.0, 10.0, result.virtual_joints, result.pose,
+                                    result.tail_contact, 0, "virtual_serial"), contact="parallel")
+    assert_rendered(ax.figure, tmp_path / "skew.png")
+
+
+@pytest.mark.parametrize("given, kwargs, match", [
+    ((0.5, 14.0), {}, "pose_or_joints"),
+    ((0.5, np.nan, 10.0), {}, "pose_or_joints"),
+    ("abc", {}, "pose_or_joints"),
+    (np.eye(4), {}, "spoke_difference"),
+    (EQ_9_12_JOINTS, {"contact": "diagonal"}, "contact"),
+    (EQ_9_12_JOINTS, {"geometry": "Table 9.1"}, "geometry"),
+])
+def test_impass_bad_input(given, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        plot.impass(given, **kwargs)
+
+
+def test_impass_pose_not_reached(eq_9_12):
+    moved = eq_9_12.pose.copy()
+    moved[2, 3] += 1.0  # lifted off the ground: no configuration of the case has this pose
+    with pytest.raises(ValueError, match="pose_or_joints"):
+        plot.impass(moved, spoke_difference=EQ_9_12_SPOKE_DIFFERENCE)
+
+
+@pytest.mark.parametrize("method", ["forward_model", "virtual_serial"])
+def test_impass_solutions_table_9_2(method, eq_9_12, tmp_path):
+    solutions = impass.inverse_kinematics({"h14": eq_9_12.pose[0, 3], "h24": eq_9_12.pose[1, 3]},
+                                          spoke_difference=EQ_9_12_SPOKE_DIFFERENCE, method=method)
+    assert len(solutions) == len(TABLE_9_2) == 4
+    figure = plot.impass_solutions(solutions)
+    axes = [ax for ax in figure.axes if ax.name == "3d"]
+    assert len(axes) == 4
+    for k, (ax, solution) in enumerate(zip(axes, solutions)):
+        tips = line_points(ax, "contacts")
+        np.testing.assert_allclose(tips[:, 2], 0.0, atol=1e-9)
+        p3 = line_points(ax, "tail_contact")[0]
+        np.testing.assert_allclose(p3, solution.pose[:3, :3] @ solution.tail_contact
+                                   + solution.pose[:3, 3], atol=1e-12)
+        assert p3[2] == pytest.approx(0.0, abs=1e-9)
+        title = ax.get_title()
+        assert title.startswith(f"Solution {k + 1}: ")
+        assert ("infeasible" not in title) == solution.feasible
+        assert f"θ = {solution.theta:.3f}" in title
+        assert ax.title.get_color() == (plot.STABLE_COLOUR if solution.feasible else plot.UNSTABLE_COLOUR)
+    feasible = [s for s in solutions if s.feasible]
+    assert len(feasible) == len(TABLE_9_2_FEASIBLE) == 1  # "only one feasible solution"
+    assert feasible[0].theta == pytest.approx(TABLE_9_2[TABLE_9_2_FEASIBLE[0]][0], abs=IMPASS_PRECISION)
+    assert_rendered(figure, tmp_path / f"table_9_2_{method}.png")
+
+
+def test_impass_solutions_table_9_3(eq_9_12):
+    # y_b specified (h12, h22 of the unrounded Eq. 9.12): eight solutions, some with spokes
+    # pushed through the hub (d < 0), two feasible (Sec. 9.3.2)
+    solutions = impass.inverse_kinematics({"h12": eq_9_12.pose[0, 1], "h22": eq_9_12.pose[1, 1]},
+                                          spoke_difference=EQ_9_12_SPOKE_DIFFERENCE,
+                                          method="forward_model")
+    assert len(solutions) == len(TABLE_9_3) == 8
+    figure = plot.impass_solutions(solutions)
+    axes = [ax for ax in figure.axes if ax.name == "3d"]
+    assert len(axes) == 8
+    assert sum(ax.title.get_color() == plot.STABLE_COLOUR for ax in axes) == len(TABLE_9_3_FEASIBLE)
+    for ax, solution in zip(axes, solutions):
+        hubs, tips = line_points(ax, "axle"), line_points(ax, "contacts")
+        np.testing.assert_allclose(tips[:, 2], 0.0, atol=1e-9)
+        for wheel, d in enumerate((solution.d1, solution.d2)):
+            spoke = line_points(ax, f"wheel{wheel + 1}_spoke0")
+            np.testing.assert_allclose(spoke[1], tips[wheel], atol=1e-12)
+            np.testing.assert_allclose(np.linalg.norm(tips[wheel] - hubs[wheel]), abs(d), atol=1e-9)
+        if not solution.checks["spokes_in_range"]:
+            assert "spokes" in ax.get_title()
+
+
+def test_impass_solutions_bad_input_and_empty(eq_9_12):
+    with pytest.raises(ValueError, match="ik_solutions"):
+        plot.impass_solutions([eq_9_12])
+    result = impass.forward_kinematics(0.5, 14.0, 10.0, contact="skew")
+    skew = impass.inverse_kinematics({"h14": result.pose[0, 3], "h24": result.pose[1, 3]},
+                                     contact="skew", contact_distance=result.contact_distance)
+    assert skew
+    with pytest.raises(ValueError, match="contact"):
+        plot.impass_solutions(skew, contact="parallel")
+    assert plt.get_fignums() == []  # the failed figure is not left open
+    figure = plot.impass_solutions(skew, contact="skew")
+    assert len([ax for ax in figure.axes if ax.name == "3d"]) == len(skew)
+    assert any(s.feasible for s in skew)
+    figure = plot.impass_solutions([])
+    assert "no solution" in figure.axes[0].texts[0].get_text()

@@ -21,6 +21,8 @@ scripts and tests can read the drawn geometry back:
 ``singularity``
     ``"screw_leg{i}_{rotator|flexure|knee}"`` per active reciprocal screw,
     ``"free_twist{k}"`` per free twist axis, plus the robot's gids when joints are given.
+``impass``, ``impass_solutions``, ``two_two_range``
+    listed in their docstrings.
 
 Units follow the inputs (metres for STriDER, the geometry's unit for IMPASS); angles in
 radians, as everywhere in parloco_gen.
@@ -33,7 +35,7 @@ import numpy as np
 
 from ._arrays import as_array, require_finite, require_rigid
 
-__all__ = ["strider", "strider_solutions", "singularity", "two_two_range"]
+__all__ = ["strider", "strider_solutions", "singularity", "two_two_range", "impass", "impass_solutions"]
 
 #: One colour per leg (legs 1, 2, 3), used for the links and their reciprocal screws.
 LEG_COLOURS = ("tab:blue", "tab:orange", "tab:purple")
@@ -495,4 +497,281 @@ def two_two_range(c, l_min, l_max, samples=400):
     right.set_xlabel("along P1P2")
     right.set_ylabel("normal to the ground")
     figure.subplots_adjust(left=0.08, right=0.98, bottom=0.1, top=0.84, wspace=0.28)
+    return figure
+
+
+# ---------------------------------------------------------------------------------------
+# IMPASS in "1-1" contact (Ch. 9)
+# ---------------------------------------------------------------------------------------
+
+_SPOKES_PER_WHEEL = 3  # each passes through the hub: six half-spokes 60 deg apart (Sec. 6.1)
+
+
+def _spoke_direction(phase: float) -> np.ndarray:
+    """Body-frame direction of the half-spoke at wheel phase ``phase``: Eq. 9.3's matrix as
+    printed applied to -z_b, (0, -sin, -cos) (p1 = M(theta) [l_a/2, 0, -d1], Eq. 9.1)."""
+    return np.array([0.0, -math.sin(phase), -math.cos(phase)])
+
+
+def _impass_wheels(joints: np.ndarray, contact: str, geometry):
+    """Body-frame hubs (2, 3), spoke tips P1, P2 (2, 3) and the spokes [(gid, end, end,
+    contacting)] of both wheels: each spoke is a bar of the spoke length through its hub
+    (when 0 <= d <= spoke length), the contacting one with its tip at signed distance d."""
+    theta, d1, d2 = (float(v) for v in joints)
+    half_axle, total = 0.5 * geometry.axle_length, geometry.spoke_length
+    hubs = np.array([[half_axle, 0.0, 0.0], [-half_axle, 0.0, 0.0]])
+    # wheel 1 (+x_b) touches at phase theta; wheel 2 at theta (parallel) or theta - pi/3 (skew,
+    # Eq. 9.2* as corrected in THESIS_NOTES.md)
+    phases = (theta, theta if contact == "parallel" else theta - math.pi / 3.0)
+    lengths = (d1, d2)
+    tips, spokes = [], []
+    for wheel in range(2):
+        for k in range(_SPOKES_PER_WHEEL):
+            direction = _spoke_direction(phases[wheel] + k * math.pi / 3.0)
+            if k == 0:  # the contacting spoke: tip at d, the other end spoke_length behind it
+                tip = hubs[wheel] + lengths[wheel] * direction
+                tips.append(tip)
+                ends = (tip - total * direction, tip)
+            else:
+                ends = (hubs[wheel] - 0.5 * total * direction, hubs[wheel] + 0.5 * total * direction)
+            spokes.append((f"wheel{wheel + 1}_spoke{k}", ends[0], ends[1], k == 0))
+    return hubs, np.array(tips), spokes
+
+
+def _impass_input(pose_or_joints, contact, geometry, spoke_difference, contact_distance):
+    """(pose, joints (3,), tail contact (3,), alternate tail contact or None, contact)."""
+    from . import impass as _impass
+
+    if hasattr(pose_or_joints, "pose") and hasattr(pose_or_joints, "tail_contact"):
+        item = pose_or_joints  # an impass.ForwardResult or impass.Solution
+        own = getattr(item, "contact", None)
+        if contact is not None and own is not None and contact != own:
+            raise ValueError(f"contact={contact!r} contradicts the result's contact {own!r}")
+        contact = contact or own or "parallel"
+        pose = _pose(item.pose, "pose_or_joints.pose")
+        joints = np.asarray(item.joints, dtype=float)
+        tail = np.asarray(item.tail_contact, dtype=float)
+        if joints.shape != (3,) or not np.all(np.isfinite(joints)):
+            raise ValueError("pose_or_joints.joints must be three finite numbers (theta, d1, d2)")
+        if tail.shape != (3,) or not np.all(np.isfinite(tail)):
+            raise ValueError("pose_or_joints.tail_contact must be three finite numbers")
+        alternate = getattr(item, "alternate", None)
+        return pose, joints, tail, None if alternate is None else alternate.tail_contact, contact
+    contact = contact or "parallel"
+    if contact not in _impass.CONTACTS:
+        raise ValueError(f"contact must be one of {sorted(_impass.CONTACTS)}, got {contact!r}")
+    try:
+        array = np.asarray(pose_or_joints, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError("pose_or_joints must be joints (theta, d1, d2), a (4, 4) pose or an "
+                         f"impass result, got {pose_or_joints!r}") from None
+    if array.shape == (3,):
+        require_finite(array, "pose_or_joints")
+        result = _impass.forward_kinematics(*array, contact=contact, geometry=geometry)
+        return result.pose, array, result.tail_contact, result.alternate.tail_contact, contact
+    if array.shape == (4, 4):
+        pose = _pose(array, "pose_or_joints")
+        joints = _impass.joints_from_pose(pose, contact, geometry, spoke_difference,
+                                          contact_distance)
+        result = _impass.forward_kinematics(*joints, contact=contact, geometry=geometry)
+        for candidate in (result, result.alternate):
+            scale = max(1.0, float(np.max(np.abs(candidate.pose[:3, 3]))))
+            if np.max(np.abs(candidate.pose - pose)) <= 1e-8 * scale:
+                other = result.alternate if candidate is result else result
+                return pose, joints, candidate.tail_contact, other.tail_contact, contact
+        raise ValueError("pose_or_joints: this pose is not reached by any configuration of the "
+                         f"contact case (contact={contact!r}, the given topology constant)")
+    raise ValueError("pose_or_joints must be joints (theta, d1, d2) of shape (3,), a pose of "
+                     f"shape (4, 4) or an impass result, got shape {array.shape}")
+
+
+def _draw_impass(ax, pose, joints, tail, alternate, contact, geometry, frames=False,
+                 body_colour="0.45"):
+    hubs_b, tips_b, segments = _impass_wheels(joints, contact, geometry)
+    hubs, tips = _transform(pose, hubs_b), _transform(pose, tips_b)
+    scale = max(geometry.spoke_length, geometry.axle_length)
+    miss = float(np.max(np.abs(tips[:, 2])))
+    if miss > 1e-6 * scale:
+        raise ValueError(f"contact: with contact={contact!r} the spoke tips are {miss:.3g} off "
+                         "the ground of this pose; pass the contact case the configuration "
+                         "was computed for")
+    drawn = [hubs, tips]
+    for gid, start, end, contacting in segments:
+        ends = _transform(pose, np.array([start, end]))
+        _polyline(ax, ends, gid, color="tab:blue" if contacting else "0.55",
+                  linewidth=3.0 if contacting else 1.5, alpha=1.0 if contacting else 0.6)
+        drawn.append(ends)
+    # the hubs, as small circles in the wheel planes x_b = +-l_a/2
+    angles = np.linspace(0.0, 2.0 * math.pi, 25)
+    radius = 0.06 * geometry.spoke_length
+    for wheel in range(2):
+        ring = np.column_stack([np.full(angles.shape, hubs_b[wheel, 0]), radius * np.cos(angles),
+                                radius * np.sin(angles)])
+        _polyline(ax, _transform(pose, ring), f"wheel{wheel + 1}_hub", color="black",
+                  linewidth=1.5)
+    _polyline(ax, hubs, "axle", color="black", linewidth=3.0)
+
+    # the body: a plane behind the axle joined to the tail sphere by a bar (Fig. 6.2)
+    center_b = np.asarray(geometry.tail_center, dtype=float)
+    width = 0.4 * geometry.axle_length
+    rear = 0.45 * center_b[1] if center_b[1] != 0.0 else -0.5 * geometry.axle_length
+    plate_b = np.array([[-width, 0.0, 0.0], [width, 0.0, 0.0], [width, rear, 0.0],
+                        [-width, rear, 0.0]])
+    plate = _transform(pose, plate_b)
+    face = _poly3d([plate], facecolors=body_colour, edgecolors="none", alpha=0.5)
+    face.set_gid("body_face")
+    ax.add_collection3d(face)
+    _polyline(ax, np.vstack([plate, plate[:1]]), "body", color="black", linewidth=1.0)
+    centre = _transform(pose, center_b)
+    _polyline(ax, [0.5 * (plate[2] + plate[3]), centre], "tail_bar", color="black", linewidth=2.0)
+    u, v = np.meshgrid(np.linspace(0.0, 2.0 * math.pi, 25), np.linspace(0.0, math.pi, 13))
+    sphere_b = center_b + geometry.tail_radius * np.stack(
+        [np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)], axis=-1)
+    sphere = _transform(pose, sphere_b)
+    surface = ax.plot_surface(sphere[..., 0], sphere[..., 1], sphere[..., 2], color="tab:orange",
+                              alpha=0.12, linewidth=0.0, shade=False)
+    surface.set_gid("tail_sphere")
+    drawn.extend([plate, centre[None, :], sphere.reshape(-1, 3)])
+
+    # contacts: spoke tips P1, P2, the tail's tangent point P3, the support triangle, ground
+    p3 = _transform(pose, np.asarray(tail, dtype=float))
+    _polyline(ax, tips, "contacts", linestyle="none", marker="o", markersize=7,
+              markerfacecolor="black", markeredgecolor="white", zorder=5)
+    _polyline(ax, [p3], "tail_contact", linestyle="none", marker="o", markersize=7,
+              markerfacecolor="tab:red", markeredgecolor="white", zorder=5)
+    if alternate is not None:
+        other = _transform(pose, np.asarray(alternate, dtype=float))
+        _polyline(ax, [other], "alternate_contact", linestyle="none", marker="o", markersize=6,
+                  markerfacecolor="none", markeredgecolor="tab:red")
+    support = np.vstack([tips, p3[None, :], tips[:1]])
+    _polyline(ax, support, "support", color="black", linewidth=1.0, linestyle="--")
+    points = np.vstack(drawn + [p3[None, :]])
+    low, high = points[:, :2].min(axis=0), points[:, :2].max(axis=0)
+    pad = 0.1 * float(np.max(high - low))
+    (x0, y0), (x1, y1) = low - pad, high + pad
+    corners = np.array([[x0, y0, 0.0], [x1, y0, 0.0], [x1, y1, 0.0], [x0, y1, 0.0]])
+    plane = _poly3d([corners], facecolors="0.85", edgecolors="none", alpha=0.35)
+    plane.set_gid("ground_face")
+    ax.add_collection3d(plane)
+    _polyline(ax, np.vstack([corners, corners[:1]]), "ground", color="0.6", linewidth=0.8)
+    if frames:
+        length = 0.25 * geometry.axle_length
+        _triad(ax, np.eye(4), length, "frame_ground")
+        _triad(ax, pose, length, "frame_body")
+    for setter, name in ((ax.set_xlabel, "x"), (ax.set_ylabel, "y"), (ax.set_zlabel, "z")):
+        setter(name)
+    return np.vstack([points, corners]), tips, p3
+
+
+def impass(pose_or_joints, contact=None, geometry=None, ax=None, frames=False,
+           spoke_difference=None, contact_distance=None):
+    """Draw IMPASS in "1-1" contact: wheels, spokes, axle, body, tail sphere, ground and the
+    tangent point (Figs. 9.4-9.6), in the ground frame of Eq. 9.6 (origin at P2, x toward P1,
+    z up).
+
+    ``pose_or_joints``: the actual joints (theta, d1, d2) (forward kinematics gives the pose),
+    an ``impass.ForwardResult`` or ``impass.Solution`` (drawn as they are, branch included), or
+    a pose o_T_b (4, 4) with the topology constant (``spoke_difference`` for parallel contact,
+    ``contact_distance`` for skew) from which Eq. 9.26 gives the joints. ``contact``:
+    "parallel" or "skew" (default: the result's, else "parallel"). ``geometry``:
+    :class:`parloco_gen.impass.Geometry` (default: Table 9.1).
+
+    Drawn: each wheel's three spokes, bars of the spoke length 60 deg apart through the hub
+    (Sec. 6.1; the contacting one in blue with its tip at P1 or P2, d from the hub and its
+    other end spoke_length - d beyond; the others centred on the hub, their extension being
+    irrelevant to the kinematics), the hubs, the
+    axle, the body as a plane behind the axle with a bar to the tail sphere (transparent and
+    whole, as Fig. 9.4), the tangent point P3 (red; the other tangent branch's point hollow
+    when known), the support triangle P1 P2 P3 and the ground z = 0. ``frames=True`` adds the
+    ground and body triads. gids: ``"wheel{w}_spoke{k}"`` (w = 1 the +x_b wheel, k = 0 the
+    contacting spoke, drawn from its far end to its tip), ``"wheel{w}_hub"``, ``"axle"``, ``"body"``, ``"body_face"``,
+    ``"tail_bar"``, ``"tail_sphere"``, ``"contacts"``, ``"tail_contact"``,
+    ``"alternate_contact"``, ``"support"``, ``"ground"``, ``"ground_face"``,
+    ``"frame_ground"``, ``"frame_body"``. Returns the Axes.
+
+    Raises ValueError naming the argument for bad shapes or NaN, a pose that no configuration
+    of the case reaches, or a contact case under which the spoke tips miss the ground.
+    """
+    from . import impass as _impass
+
+    if geometry is not None and not isinstance(geometry, _impass.Geometry):
+        raise ValueError(f"geometry must be a parloco_gen.impass.Geometry, got "
+                         f"{type(geometry).__name__}")
+    geometry = geometry or _impass.Geometry()
+    pose, joints, tail, alternate, contact = _impass_input(
+        pose_or_joints, contact, geometry, spoke_difference, contact_distance)
+    ax = _axes3d(ax)
+    points, _, _ = _draw_impass(ax, pose, joints, tail, alternate, contact, geometry,
+                                frames=bool(frames))
+    _equal_limits(ax, points)
+    return ax
+
+
+#: The feasibility labels of impass.FLAGS as the titles of impass_solutions name them.
+_SHORT_FLAGS = {"physical_branch": "branch", "lower_hemisphere": "hemisphere",
+                "spokes_in_range": "spokes", "angles_in_range": "angles"}
+
+
+def impass_solutions(ik_solutions, contact="parallel", geometry=None, ncols=None):
+    """A grid of inverse kinematics solutions (Figs. 9.5, 9.6): one 3D subplot per
+    ``impass.Solution`` of ``impass.inverse_kinematics``, titled with its number, "feasible"
+    (green) or "infeasible" (red) with the labels of ``impass.FLAGS`` it fails (branch:
+    physical_branch, hemisphere: lower_hemisphere, spokes: spokes_in_range, angles:
+    angles_in_range), and its joints (theta [rad], d1, d2). ``contact``:
+    the case they were computed for. Returns the Figure (a text panel for an empty list).
+    Raises ValueError for items that are not solutions or a contact under which their spoke
+    tips miss the ground.
+    """
+    from . import impass as _impass
+
+    solutions = list(ik_solutions) if not isinstance(ik_solutions, (str, bytes)) else None
+    if solutions is None or not all(isinstance(s, _impass.Solution) for s in solutions):
+        raise ValueError("ik_solutions must be a list of impass.Solution (the result of "
+                         "impass.inverse_kinematics)")
+    if contact not in _impass.CONTACTS:
+        raise ValueError(f"contact must be one of {sorted(_impass.CONTACTS)}, got {contact!r}")
+    if geometry is not None and not isinstance(geometry, _impass.Geometry):
+        raise ValueError(f"geometry must be a parloco_gen.impass.Geometry, got "
+                         f"{type(geometry).__name__}")
+    geometry = geometry or _impass.Geometry()
+    count = len(solutions)
+    if ncols is None:
+        ncols = min(4, max(count, 1))
+    if not (isinstance(ncols, (int, np.integer)) and ncols >= 1):
+        raise ValueError(f"ncols must be a positive integer, got {ncols!r}")
+    ncols = int(min(ncols, max(count, 1)))
+    nrows = max(1, math.ceil(count / ncols))
+    plt = _pyplot()
+    figure = plt.figure(figsize=(4.2 * ncols, 4.6 * nrows))
+    figure.suptitle(f"IMPASS inverse kinematics ({contact} contact): {count} solutions, "
+                    f"{sum(s.feasible for s in solutions)} feasible")
+    if count == 0:
+        ax = figure.add_subplot()
+        ax.set_axis_off()
+        ax.text(0.5, 0.5, "no solution", ha="center", va="center", transform=ax.transAxes)
+        return figure
+    axes, all_points = [], []
+    try:
+        for k, solution in enumerate(solutions):
+            ax = figure.add_subplot(nrows, ncols, k + 1, projection="3d")
+            colour = STABLE_COLOUR if solution.feasible else UNSTABLE_COLOUR
+            pose, joints, tail, _, _ = _impass_input(solution, contact, geometry, None, None)
+            points, _, _ = _draw_impass(ax, pose, joints, tail, None, contact, geometry,
+                                        body_colour=colour)
+            failed = [_SHORT_FLAGS.get(name, name) for name, ok in solution.checks.items()
+                      if not ok]
+            status = "feasible" if solution.feasible else f"infeasible ({', '.join(failed)})"
+            ax.set_title(f"Solution {k + 1}: {status}\nθ = {solution.theta:.3f}, "
+                         f"d1 = {solution.d1:.3f}, d2 = {solution.d2:.3f}", color=colour,
+                         fontsize=8)
+            axes.append(ax)
+            all_points.append(points)
+    except ValueError:
+        plt.close(figure)
+        raise
+    union = np.vstack(all_points)
+    for ax in axes:
+        _equal_limits(ax, union)
+    figure.subplots_adjust(left=0.02, right=0.95, bottom=0.04, top=0.88, wspace=0.12,
+                           hspace=0.25)
     return figure
