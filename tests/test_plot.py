@@ -155,8 +155,9 @@ def test_strider_frames_and_given_axes(table_3_3, tmp_path):
     given = figure.add_subplot(projection="3d")
     ax = plot.strider(pose, joints, ax=given, frames=True)
     assert ax is given
-    for gid in ["frame_global", "frame_body"] + [f"frame_leg{i}_{n}" for i in (1, 2, 3) for n in
-                                                  ("abductor", "rotator", "flexure", "knee", "foot")]:
+    names = ("abductor", "rotator", "flexure", "knee", "foot")
+    for gid in ["frame_global", "frame_body"] + [f"frame_leg{i}_{n}" for i in (1, 2, 3)
+                                                  for n in names]:
         assert len(lines(ax, gid)) == 3, gid
     body = lines(ax, "frame_body")
     for column, line in enumerate(body):
@@ -271,7 +272,8 @@ def assert_screws_drawn(ax, report, joints, pose=np.eye(4)):
             np.testing.assert_allclose(np.cross(p, row[3:]), row[:3], atol=1e-12)
         # through the point nearest the body origin, Sr x Sor, at the segment's middle
         np.testing.assert_allclose(points.mean(axis=0), np.cross(row[3:], row[:3]), atol=1e-12)
-    assert len([l for l in ax.lines if (l.get_gid() or "").startswith("screw")]) == len(report.active)
+    screws = [line for line in ax.lines if (line.get_gid() or "").startswith("screw")]
+    assert len(screws) == len(report.active)
 
 
 def test_singularity_fig_5_23(fig_5_23, tmp_path):
@@ -314,7 +316,8 @@ def test_singularity_case_4d_axis_off_the_origin():
     np.testing.assert_allclose(points.mean(axis=0), axis.point, atol=1e-12)
     direction = (points[1] - points[0]) / np.linalg.norm(points[1] - points[0])
     np.testing.assert_allclose(direction, axis.direction, atol=1e-12)
-    circuit = {f"screw_leg{l}_{ {2: 'rotator', 3: 'flexure', 4: 'knee'}[j]}" for l, j in report.circuit}
+    names = {2: "rotator", 3: "flexure", 4: "knee"}
+    circuit = {f"screw_leg{leg}_{names[joint]}" for leg, joint in report.circuit}
     for line in ax.lines:
         if (line.get_gid() or "").startswith("screw"):
             assert (line.get_linewidth() > 2) == (line.get_gid() in circuit)
@@ -435,7 +438,8 @@ def test_two_two_range_pieces_and_geometry(l_min, l_max, kind, pieces, tmp_path)
     np.testing.assert_allclose(e1**2 + e2**2 - e1 * e2, C**2, rtol=1e-12)
     assert e1.min() < 0 < e1.max()  # the whole ellipse, semi-major sqrt2 c along l1 = l2
     assert np.max(np.hypot(e1, e2)) == pytest.approx(math.sqrt(2) * C, rel=1e-4)
-    for name, point in (("C1", (C, C)), ("C2", (LONGEST, LONGEST / 2)), ("C3", (LONGEST / 2, LONGEST))):
+    marks = (("C1", (C, C)), ("C2", (LONGEST, LONGEST / 2)), ("C3", (LONGEST / 2, LONGEST)))
+    for name, point in marks:
         (line,) = [l for l in left.lines if l.get_gid() == name]
         np.testing.assert_allclose([line.get_xdata()[0], line.get_ydata()[0]], point, rtol=1e-15)
     assert_rendered(figure, tmp_path / "two_two.png")
@@ -503,7 +507,8 @@ def test_impass_eq_9_12(eq_9_12, tmp_path):
     ax = plot.impass(EQ_9_12_JOINTS, frames=True)
     pose = eq_9_12.pose
     tips = line_points(ax, "contacts")
-    np.testing.assert_allclose(tips, (eq_9_12.spoke_tips @ pose[:3, :3].T) + pose[:3, 3], atol=1e-12)
+    np.testing.assert_allclose(tips, eq_9_12.spoke_tips @ pose[:3, :3].T + pose[:3, 3],
+                               atol=1e-12)
     np.testing.assert_allclose(tips[1], 0.0, atol=1e-12)  # the ground frame's origin is P2
     np.testing.assert_allclose(tips[0], [eq_9_12.contact_distance, 0.0, 0.0], atol=1e-12)
     p3 = line_points(ax, "tail_contact")[0]
@@ -522,19 +527,22 @@ def test_impass_eq_9_12(eq_9_12, tmp_path):
     for wheel, (tip, length) in enumerate(zip(tips, EQ_9_12_JOINTS[1:]), start=1):
         spoke = line_points(ax, f"wheel{wheel}_spoke0")  # the contacting spoke, far end -> tip
         np.testing.assert_allclose(spoke[1], tip, atol=1e-12)
-        assert np.linalg.norm(spoke[1] - spoke[0]) == pytest.approx(geometry.spoke_length, abs=1e-12)
+        assert np.linalg.norm(spoke[1] - spoke[0]) == pytest.approx(geometry.spoke_length,
+                                                                    abs=1e-12)
         assert np.linalg.norm(tip - hubs[wheel - 1]) == pytest.approx(length, abs=1e-12)
         directions = []
         for k in range(3):
             seg = line_points(ax, f"wheel{wheel}_spoke{k}")
             direction = (seg[1] - seg[0]) / np.linalg.norm(seg[1] - seg[0])
             offset = hubs[wheel - 1] - seg[0]
-            np.testing.assert_allclose(np.cross(offset, direction), 0.0, atol=1e-12)  # through the hub
+            # through the hub
+            np.testing.assert_allclose(np.cross(offset, direction), 0.0, atol=1e-12)
             assert direction @ (hubs[0] - hubs[1]) == pytest.approx(0.0, abs=1e-12)
             directions.append(direction)
         for k in range(3):  # three spokes 60 deg apart
             assert abs(directions[k] @ directions[(k + 1) % 3]) == pytest.approx(0.5, abs=1e-12)
-    np.testing.assert_allclose(line_points(ax, "support"), np.vstack([tips, [p3], tips[:1]]), atol=1e-12)
+    np.testing.assert_allclose(line_points(ax, "support"), np.vstack([tips, [p3], tips[:1]]),
+                               atol=1e-12)
     np.testing.assert_array_equal(line_points(ax, "ground")[:, 2], 0.0)
     assert len(lines(ax, "frame_ground")) == len(lines(ax, "frame_body")) == 3
     assert [c.get_gid() for c in ax.collections if c.get_gid()] == ["body_face", "tail_sphere",
@@ -612,10 +620,12 @@ def test_impass_solutions_table_9_2(method, eq_9_12, tmp_path):
         assert title.startswith(f"Solution {k + 1}: ")
         assert ("infeasible" not in title) == solution.feasible
         assert f"θ = {solution.theta:.3f}" in title
-        assert ax.title.get_color() == (plot.STABLE_COLOUR if solution.feasible else plot.UNSTABLE_COLOUR)
+        colour = plot.STABLE_COLOUR if solution.feasible else plot.UNSTABLE_COLOUR
+        assert ax.title.get_color() == colour
     feasible = [s for s in solutions if s.feasible]
     assert len(feasible) == len(TABLE_9_2_FEASIBLE) == 1  # "only one feasible solution"
-    assert feasible[0].theta == pytest.approx(TABLE_9_2[TABLE_9_2_FEASIBLE[0]][0], abs=IMPASS_PRECISION)
+    printed_theta = TABLE_9_2[TABLE_9_2_FEASIBLE[0]][0]
+    assert feasible[0].theta == pytest.approx(printed_theta, abs=IMPASS_PRECISION)
     assert_rendered(figure, tmp_path / f"table_9_2_{method}.png")
 
 

@@ -35,7 +35,8 @@ import numpy as np
 
 from ._arrays import as_array, require_finite, require_rigid
 
-__all__ = ["strider", "strider_solutions", "singularity", "two_two_range", "impass", "impass_solutions"]
+__all__ = ["strider", "strider_solutions", "singularity", "impass", "impass_solutions",
+           "two_two_range"]
 
 #: One colour per leg (legs 1, 2, 3), used for the links and their reciprocal screws.
 LEG_COLOURS = ("tab:blue", "tab:orange", "tab:purple")
@@ -130,12 +131,6 @@ def _equal_limits(ax, points, margin: float = 0.05):
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
         axis.set_major_locator(MaxNLocator(5))
     ax.tick_params(labelsize=7)
-
-
-def _limits_points(ax) -> np.ndarray:
-    """The 8 corners of the current limits of a 3D Axes."""
-    xs, ys, zs = ax.get_xlim(), ax.get_ylim(), ax.get_zlim()
-    return np.array([[x, y, z] for x in xs for y in ys for z in zs])
 
 
 # ---------------------------------------------------------------------------------------
@@ -313,7 +308,8 @@ def singularity(report, joints=None, geometry=None, pose=None, ax=None, length=N
     ``ScrewAxis.point``; a translation as an arrow from the body origin). ``pose`` (o_T_b)
     draws everything in the global frame with the ground; by default the picture is in the
     body frame, without ground. ``length``: the segments' length [m] (default: 1.8 times the
-    longest leg, L0 + L1 + L2 + L3 + L4). The circuit's lines (``report.circuit``) are drawn thicker; the title
+    longest leg, L0 + L1 + L2 + L3 + L4). The circuit's lines (``report.circuit``) are drawn
+    thicker; the title
     gives the rank, the Case and the fix. Returns the Axes.
 
     Raises ValueError for a report that is not a SingularityReport, bad joints or pose, or
@@ -533,7 +529,8 @@ def _impass_wheels(joints: np.ndarray, contact: str, geometry):
                 tips.append(tip)
                 ends = (tip - total * direction, tip)
             else:
-                ends = (hubs[wheel] - 0.5 * total * direction, hubs[wheel] + 0.5 * total * direction)
+                half = 0.5 * total * direction
+                ends = (hubs[wheel] - half, hubs[wheel] + half)
             spokes.append((f"wheel{wheel + 1}_spoke{k}", ends[0], ends[1], k == 0))
     return hubs, np.array(tips), spokes
 
@@ -684,7 +681,8 @@ def impass(pose_or_joints, contact=None, geometry=None, ax=None, frames=False,
     whole, as Fig. 9.4), the tangent point P3 (red; the other tangent branch's point hollow
     when known), the support triangle P1 P2 P3 and the ground z = 0. ``frames=True`` adds the
     ground and body triads. gids: ``"wheel{w}_spoke{k}"`` (w = 1 the +x_b wheel, k = 0 the
-    contacting spoke, drawn from its far end to its tip), ``"wheel{w}_hub"``, ``"axle"``, ``"body"``, ``"body_face"``,
+    contacting spoke, drawn from its far end to its tip), ``"wheel{w}_hub"``, ``"axle"``,
+    ``"body"``, ``"body_face"``,
     ``"tail_bar"``, ``"tail_sphere"``, ``"contacts"``, ``"tail_contact"``,
     ``"alternate_contact"``, ``"support"``, ``"ground"``, ``"ground_face"``,
     ``"frame_ground"``, ``"frame_body"``. Returns the Axes.
