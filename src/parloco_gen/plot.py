@@ -417,7 +417,7 @@ def two_two_range(c, l_min, l_max, samples=400):
     Returns the Figure. Raises ValueError for c <= 0, negative, NaN or inf limits, or
     l_max < l_min (naming the argument).
     """
-    from . import _impass_topology as topology
+    from . import impass as topology  # the Ch. 6-8 closed forms, re-exported
 
     if not (isinstance(samples, (int, np.integer)) and samples >= 16):
         raise ValueError(f"samples must be an integer >= 16, got {samples!r}")
