@@ -83,7 +83,7 @@ def line_points(ax, gid) -> np.ndarray:
 
 def assert_rendered(figure, path: Path, min_fraction=0.01):
     """The PNG exists, is not tiny, and has enough pixels that are not background."""
-    figure.savefig(path, dpi=60)
+    figure.savefig(path, dpi=45)
     assert path.stat().st_size > 5_000
     image = matplotlib.image.imread(path)[..., :3]
     drawn = np.any(image < 0.9, axis=-1)  # background is white
