@@ -495,6 +495,22 @@ def test_cli_plot(command, tmp_path, capsys):
     assert np.any(image < 0.9, axis=-1).mean() > 0.01
 
 
+@pytest.mark.parametrize("argv", [
+    "impass fk --degrees --joints 30 5 8",
+    "impass fk --joints 0.1 10 10 --contact skew --geometry axle_length=15",
+    "impass ik --target h24=-3 --target h34=10 --spoke-difference -2",
+    "impass ik --target h14=9.434 --target h24=-4.109 --contact skew --contact-distance 20.3",
+])
+def test_cli_impass_plot(argv, tmp_path, capsys):
+    from parloco_gen import cli
+
+    code = cli.main(argv.split() + ["--plot", str(tmp_path / "out.png")])
+    assert code == 0, capsys.readouterr()
+    assert "wrote" in capsys.readouterr().err
+    image = matplotlib.image.imread(tmp_path / "out.png")[..., :3]
+    assert np.any(image < 0.9, axis=-1).mean() > 0.01
+
+
 # ---- plot.impass and plot.impass_solutions (Figs. 9.4-9.6) --------------------------------
 
 @pytest.fixture(scope="module")

@@ -44,7 +44,8 @@ def cmd_fk(args):
     scale = _scale(args, data)
     joints = _numbers(_value(args, data, "joints"), "joints", 3)
     contact = _value(args, data, "contact", "parallel")
-    result = impass.forward_kinematics(joints[0] * scale, joints[1], joints[2], contact, _geometry(args, data))
+    geometry = _geometry(args, data)
+    result = impass.forward_kinematics(joints[0] * scale, joints[1], joints[2], contact, geometry)
     pose = result.pose
     payload = {"pose": pose.tolist(), "tail_contact": result.tail_contact.tolist(),
                "virtual_joints": result.virtual_joints.tolist(),
@@ -55,7 +56,7 @@ def cmd_fk(args):
     if result.alternate is not None:
         lines.append("  other tangent branch P3:      " + ", ".join(f"{v:.5f}" for v in result.alternate.tail_contact))
     _emit(args, payload, lines)
-    _plot(args, lambda plot: plot.impass(result.pose, contact=contact))
+    _plot(args, lambda plot: plot.impass(result, geometry=geometry))
     return 0
 
 
@@ -79,8 +80,9 @@ def cmd_ik(args):
     method = _value(args, data, "method", "virtual_serial")
     spoke_difference = _value(args, data, "spoke_difference")
     contact_distance = _value(args, data, "contact_distance")
+    geometry = _geometry(args, data)
     try:
-        solutions = impass.inverse_kinematics(targets, contact, _geometry(args, data), spoke_difference,
+        solutions = impass.inverse_kinematics(targets, contact, geometry, spoke_difference,
                                               contact_distance, method)
     except ValueError as exc:
         raise InputError(str(exc)) from None
@@ -98,7 +100,7 @@ def cmd_ik(args):
         lines.append(f"  {k:>2} {theta:14.6f} {s.d1:10.5f} {s.d2:10.5f}  "
                      f"{'yes' if s.feasible else 'no (' + ', '.join(failed) + ')'}")
     _emit(args, payload, lines)
-    _plot(args, lambda plot: plot.impass_solutions(solutions))
+    _plot(args, lambda plot: plot.impass_solutions(solutions, contact, geometry))
     return 0 if solutions else 1
 
 
