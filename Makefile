@@ -39,8 +39,9 @@ derive: $(INSTALLED)
 
 # Regenerate into a temporary folder and compare byte for byte with the committed files.
 check-generated: $(INSTALLED)
-	@tmp=$$(mktemp -d) && $(VPY) -m derive --quiet --out $$tmp/generated \
-	  && diff -r generated $$tmp/generated && echo "generated/ is up to date" ; \
+	@tmp=$$(mktemp -d) && $(VPY) -m derive --quiet --out $$tmp/generated --docs-out $$tmp/docs \
+	  && diff -r generated $$tmp/generated && diff docs/c_api.md $$tmp/docs/c_api.md \
+	  && echo "generated/ and docs/c_api.md are up to date" ; \
 	  status=$$?; rm -rf $$tmp; exit $$status
 
 # The same from a fresh virtual environment holding only the pinned derive extras of
@@ -50,30 +51,35 @@ check-generated-clean:
 	  && pins=$$($(PYTHON) -c "import tomllib; print(' '.join(tomllib.load(open('pyproject.toml', 'rb'))['project']['optional-dependencies']['derive']))") \
 	  && echo "check-generated-clean: fresh venv with $$pins" \
 	  && $$tmp/venv/bin/python -m pip install -q $$pins \
-	  && $$tmp/venv/bin/python -m derive --quiet --out $$tmp/first \
-	  && $$tmp/venv/bin/python -m derive --quiet --out $$tmp/second \
-	  && diff -r $$tmp/first $$tmp/second && diff -r generated $$tmp/first \
-	  && echo "check-generated-clean: two runs in a clean venv reproduce generated/ byte for byte" ; \
+	  && $$tmp/venv/bin/python -m derive --quiet --out $$tmp/first --docs-out $$tmp/first-docs \
+	  && $$tmp/venv/bin/python -m derive --quiet --out $$tmp/second --docs-out $$tmp/second-docs \
+	  && diff -r $$tmp/first $$tmp/second && diff -r $$tmp/first-docs $$tmp/second-docs \
+	  && diff -r generated $$tmp/first && diff docs/c_api.md $$tmp/first-docs/c_api.md \
+	  && echo "check-generated-clean: two runs in a clean venv reproduce generated/ and docs/c_api.md byte for byte" ; \
 	  status=$$?; rm -rf $$tmp; exit $$status
 
 # generated/ copied alone (as onto a robot computer), built with its own Makefile under
-# strict flags with gcc and clang (when installed), then the C test program under ASan/UBSan.
+# strict flags with gcc and clang (when installed), docs/example_embed.c linked against its
+# libparloco.a and run, then the C test programs under ASan/UBSan.
 c-check:
 	@tmp=$$(mktemp -d) && cp generated/* $$tmp/ && \
 	  $(MAKE) -s -C $$tmp CC=$(CC) CFLAGS="$(STRICT_CFLAGS)" && \
 	  if command -v clang >/dev/null 2>&1; then \
 	    $(MAKE) -s -C $$tmp clean && $(MAKE) -s -C $$tmp CC=clang CFLAGS="$(STRICT_CFLAGS)"; \
 	  else echo "c-check: clang not installed, gcc only"; fi && \
-	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_core.c $$tmp/*.c -lm -o $$tmp/test_c_core && \
-	  $$tmp/test_c_core && \
-	  $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp tests/c/test_c_jacobian.c $$tmp/*.c -lm -o $$tmp/test_c_jacobian && \
-	  $$tmp/test_c_jacobian && \
+	  $(CC) $(STRICT_CFLAGS) -I$$tmp docs/example_embed.c $$tmp/libparloco.a -lm -o $$tmp/example_embed && \
+	  $$tmp/example_embed >/dev/null && echo "c-check: docs/example_embed.c built against libparloco.a and ran" && \
+	  for test in tests/c/test_c_*.c; do \
+	    name=$$(basename $$test .c); \
+	    $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp -Itests/c $$test $$tmp/*.c -lm -o $$tmp/$$name && \
+	    $$tmp/$$name || { rm -rf $$tmp; exit 1; }; \
+	  done && \
 	  if command -v valgrind >/dev/null 2>&1; then \
-	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_core.c $$tmp/*.c -lm -o $$tmp/test_c_core_plain && \
-	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_core_plain >/dev/null && \
-	    $(CC) $(STRICT_CFLAGS) -g -I$$tmp tests/c/test_c_jacobian.c $$tmp/*.c -lm -o $$tmp/test_c_jacobian_plain && \
-	    valgrind -q --error-exitcode=1 --leak-check=full $$tmp/test_c_jacobian_plain >/dev/null && \
-	    echo "c-check: valgrind memcheck clean"; \
+	    for test in tests/c/test_c_*.c; do \
+	      name=$$(basename $$test .c); \
+	      $(CC) $(STRICT_CFLAGS) -g -I$$tmp -Itests/c $$test $$tmp/*.c -lm -o $$tmp/$${name}_plain && \
+	      valgrind -q --error-exitcode=1 --leak-check=full $$tmp/$${name}_plain >/dev/null || { rm -rf $$tmp; exit 1; }; \
+	    done && echo "c-check: valgrind memcheck clean"; \
 	  else echo "c-check: valgrind not installed, skipped"; fi; \
 	  status=$$?; rm -rf $$tmp; exit $$status
 
@@ -127,6 +133,7 @@ bench: $(BUILT)
 	$(VPY) bench/bench_strider.py
 	$(VPY) bench/bench_strider_fk.py
 	$(VPY) bench/bench_strider_jacobian.py
+	$(VPY) bench/bench_impass.py
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info src/parloco_gen/_core*.so

@@ -16,6 +16,9 @@ const char *parloco_status_name(int status);
 /** Angle wrapped into (-pi, pi] [rad]. */
 double parloco_wrap_angle(double angle);
 
+/** Set n values to NaN (the outputs of a call that failed, alongside its status). */
+void parloco_fill_nan(double *values, size_t n);
+
 /** 1 when all n values are finite (no NaN, no inf), else 0. */
 int parloco_all_finite(const double *values, size_t n);
 
@@ -138,6 +141,9 @@ enum parloco_strider_branch {
  * @return PARLOCO_OK, or PARLOCO_BAD_INPUT (the model is then marked invalid).
  */
 int parloco_strider_model_init(const double geometry[21], double model[34]);
+
+/** 1 when model was written by a successful parloco_strider_model_init (its tag is set), else 0. */
+int parloco_strider_model_valid(const double model[34]);
 
 /**
  * Inverse displacement of one leg (Eqs. 2.1-2.8): joint angles that put foot P_i at
@@ -265,8 +271,10 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  * @param[out] stable          1 when the body is above the base plane and its projection lies
  *                             inside the base triangle (Sec. 3.2), else 0
  * @param[out] n_solutions     number of real solutions written
- * @param[out] n_total         number of solutions over the complex numbers of the case's
- *                             univariate problem (16 for 2-2-2), real candidates otherwise
+ * @param[out] n_total         number of solutions over the complex numbers: 16 for 2-2-2, 8
+ *                             for 3-3-1 with a torus locus (4 with a sphere or ring: 2 points,
+ *                             2 leg branches each), 2 for 3-3-2, 4 for 3-2-2, 16 or 8 for
+ *                             3-2-1, 1 for 3-3-3; n_solutions <= n_total
  * @param[out] closest         smallest base-side error over every candidate (accepted or not),
  *                             HUGE_VAL when there was no candidate: how far off the readings are
  * @return PARLOCO_OK (n_solutions >= 1); PARLOCO_NO_SOLUTION (consistent with no configuration;
@@ -538,7 +546,398 @@ int parloco_strider_body_twist_batch(size_t count, const double model[34], const
                                      const double *o_T_b, size_t pose_stride, double *twist,
                                      double *residual, int *status);
 
+/* ==== parloco_impass_topology ==== */
+/* most pieces of the effective range of phi (Figs. 7.10-7.11) */
+#define PARLOCO_IMPASS_MAX_PHI_PIECES 3
+
+/* ---- Derived closed forms (SymPy, derive/robots/impass_topology.py) ---- */
+
+/**
+ * The no-slip constraint of two spokes of one wheel 60 deg apart, and its gradient.
+ *
+ * Zero on the constraint. Holds for "2-2: parallel & equal" and "2-1 / 1-2: parallel &
+ * equal" (the chord c of the two contacts of one wheel); for "1-1: skew" use c^2 = e^2 -
+ * l_a^2 (Eq. 7.17).
+ *
+ * Implements thesis Eq. 7.12: l1^2 + l2^2 - l1 l2 = c^2 (law of cosines, beta = 60 deg).
+ * Total ops: 11.
+ *
+ * @param[in]  l1 length l1 of the spoke touching at P1, >= 0 [length]
+ * @param[in]  l2 length l2 of the spoke touching at P2, >= 0 [length]
+ * @param[in]  c distance c = |P1P2| between the two contacts of one wheel (Eq. 7.12), > 0 [length]
+ * @param[out] constraint (l1^2 + l2^2 - l1 l2 - c^2, d/dl1, d/dl2) [length^2, length] (3 doubles)
+ */
+void parloco_impass_two_spoke_constraint(double l1, double l2, double c, double constraint[3]);
+
+
+/**
+ * The axle's circular path in "2-2: parallel & equal": radius, centre O and hub.
+ *
+ * Chord frame: origin at the midpoint of P1P2, x from P1 to P2, y normal to the ground on
+ * the hub's side (in the wheel plane); P1 = (-c/2, 0), P2 = (c/2, 0).
+ *
+ * Implements thesis Sec. 7.2.2, Fig. 7.8: r = c/sqrt 3, a = c/(2 sqrt 3); Fig. 7.12.
+ * Total ops: 10.
+ *
+ * @param[in]  c distance c = |P1P2| between the two contacts of one wheel (Eq. 7.12), > 0 [length]
+ * @param[in]  phi phi, the rotation of the hub about O (Fig. 7.12; 0: l1 = l2 = c) [rad]
+ * @param[out] circle (r, a, O_x, O_y, H_x, H_y): radius, distance of O from P1P2, the centre O and the hub H in the chord frame [length] (6 doubles)
+ */
+void parloco_impass_axle_circle(double c, double phi, double circle[6]);
+
+
+/**
+ * The "1-1: skew" constraint on the two contacting spokes, and its gradient.
+ *
+ * Derived from the contacts of Eq. 9.1 and the corrected Eq. 9.2* (right spoke at theta,
+ * left at theta - 60 deg): |P1P2|^2 - e^2. Zero on the constraint.
+ *
+ * Implements thesis Eq. 7.17: d1^2 + d2^2 - d1 d2 = e^2 - l_a^2 (Sec. 7.3, Fig. 9.8).
+ * Total ops: 13.
+ *
+ * @param[in]  d1 length d1 of the right contacting spoke [length]
+ * @param[in]  d2 length d2 of the left contacting spoke [length]
+ * @param[in]  e distance e = |P1P2| of the two contacts [length]
+ * @param[in]  axle_length axle length l_a [length]
+ * @param[out] constraint (d1^2 + d2^2 - d1 d2 - e^2 + l_a^2, d/dd1, d/dd2) [length^2, length, length] (3 doubles)
+ */
+void parloco_impass_skew_constraint(double d1, double d2, double e, double axle_length, double constraint[3]);
+
+
+/* ---- Runtime entry points (templates/impass_topology_api.h.jinja) ---- */
+/*
+ * Conventions. Lengths in any one unit (the thesis uses inches), angles in radians. "2-2:
+ * parallel & equal" (Sec. 7.2.2): c = |P1P2| is the distance between the two contacts of one
+ * wheel, whose spokes (lengths l1 to P1, l2 to P2) are 60 deg apart; the hub moves on a circle
+ * of radius r = c/sqrt 3 about O, and phi (Fig. 7.12) is its angle about O measured from the
+ * axis that runs from the midpoint of P1P2 through O: phi = 0 gives l1 = l2 = c, phi = -+120 deg
+ * puts the hub on P1 / P2. Eq. 7.13 is used in its consistent form (THESIS_NOTES.md).
+ */
+
+/**
+ * Spoke lengths of "2-2: parallel & equal" from phi (the consistent Eq. 7.13).
+ *
+ * @param[in]  phi     rotation of the hub about O, |phi| <= PARLOCO_IMPASS_PHI_LIMIT [rad]
+ * @param[in]  c       distance |P1P2| > 0 of the wheel's two contacts
+ * @param[out] lengths (l1, l2, dl1/dphi, dl2/dphi); NaN unless PARLOCO_OK
+ * @return PARLOCO_OK; PARLOCO_UNREACHABLE when |phi| > PARLOCO_IMPASS_PHI_LIMIT (the hub would
+ *         leave its arc: a spoke length would be negative); PARLOCO_BAD_INPUT for NaN/inf,
+ *         c <= 0 or a NULL pointer.
+ */
+int parloco_impass_lengths_from_phi(double phi, double c, double lengths[4]);
+
+/** Batched parloco_impass_lengths_from_phi: item k reads phi[k], writes lengths + 4 k and
+ *  status[k]. @return PARLOCO_BAD_INPUT for NULL pointers, else PARLOCO_OK. */
+int parloco_impass_lengths_from_phi_batch(size_t count, const double *phi, double c,
+                                          double *lengths, int *status);
+
+/**
+ * phi of "2-2: parallel & equal" from the two spoke lengths (Eq. 7.13, consistent form,
+ * solved for sin phi and cos phi; phi = atan2 of them).
+ *
+ * @param[in]  l1, l2    spoke lengths to P1 and P2, >= 0
+ * @param[in]  c         distance |P1P2| > 0
+ * @param[in]  tolerance largest accepted |l1^2 + l2^2 - l1 l2 - c^2| / c^2 (Eq. 7.12), >= 0
+ * @param[out] phi       in [-2 pi/3, 2 pi/3]; NaN unless PARLOCO_OK
+ * @param[out] residual  (l1^2 + l2^2 - l1 l2 - c^2) / c^2; may be NULL
+ * @return PARLOCO_OK; PARLOCO_NO_SOLUTION when the lengths violate Eq. 7.12 by more than
+ *         tolerance; PARLOCO_BAD_INPUT for NaN/inf, negative lengths or tolerance, c <= 0,
+ *         a NULL phi.
+ */
+int parloco_impass_phi_from_lengths(double l1, double l2, double c, double tolerance,
+                                    double *phi, double *residual);
+
+/** Batched parloco_impass_phi_from_lengths: item k reads lengths[2 k], lengths[2 k + 1],
+ *  writes phi[k] and status[k]. @return PARLOCO_BAD_INPUT for NULL pointers or a bad c or
+ *  tolerance, else PARLOCO_OK. */
+int parloco_impass_phi_from_lengths_batch(size_t count, const double *lengths, double c,
+                                          double tolerance, double *phi, int *status);
+
+/**
+ * phi-dot of "2-2: parallel & equal" from the spoke rates (Eq. 7.14, second line with l2-dot):
+ * C1 phi' = 2 l1 l1', C2 phi' = 2 l2 l2', C1 = sqrt3 r^2 cos phi - r^2 sin phi,
+ * C2 = -sqrt3 r^2 cos phi - r^2 sin phi. Both lines are used (least squares), so phi-dot is
+ * defined everywhere on the arc; with consistent rates it equals each line's value.
+ *
+ * @param[in]  l1, l2, c, tolerance  as for parloco_impass_phi_from_lengths
+ * @param[in]  l1_rate, l2_rate      dl1/dt, dl2/dt [length/s]
+ * @param[out] out (phi, phi-dot, C1 / (2 r^2), C2 / (2 r^2), rate residual) with the rate
+ *                 residual the time derivative of Eq. 7.12 divided by c^2, (2 l1 - l2) l1' +
+ *                 (2 l2 - l1) l2' over c^2 [1/s], zero for rates that keep the contacts fixed;
+ *                 NaN unless PARLOCO_OK or PARLOCO_SINGULAR
+ * @return PARLOCO_OK; PARLOCO_SINGULAR at the forward singularity phi = +-60 deg
+ *         (|C_i| / (2 r^2) <= PARLOCO_IMPASS_SINGULAR_TOLERANCE): spoke i is then at its
+ *         longest, 2c/sqrt 3, and its rate does not determine phi-dot (with only that pair
+ *         locked phi has an infinitesimal motion); the values written are valid;
+ *         PARLOCO_NO_SOLUTION / PARLOCO_BAD_INPUT as for parloco_impass_phi_from_lengths.
+ */
+int parloco_impass_phi_rate(double l1, double l2, double l1_rate, double l2_rate, double c,
+                            double tolerance, double out[5]);
+
+/**
+ * The effective range of phi for spokes limited to [l_min, l_max] (Figs. 7.9-7.11, corrected
+ * bounds): the set of phi in [-2 pi/3, 2 pi/3] with l_min <= l1, l2 <= l_max, as closed
+ * intervals in increasing order (a piece is a single point when a bound is touched exactly).
+ *
+ * n_intervals is 0 (empty: l_max < c or l_min > c), 1 (continuous: l_max >= 2c/sqrt 3, or
+ * l_min above the three-piece threshold of parloco_impass_phi_range_bounds) or 3 (three
+ * pieces: c <= l_max < 2c/sqrt 3 and l_min <= the threshold). The range is symmetric about 0.
+ *
+ * @param[in]  c            distance |P1P2| > 0
+ * @param[in]  l_min, l_max the spoke's length limits, 0 <= l_min <= l_max
+ * @param[out] intervals    (lo, hi) of each piece (2 PARLOCO_IMPASS_MAX_PHI_PIECES doubles;
+ *                          unused entries NaN) [rad]
+ * @param[out] n_intervals  number of pieces
+ * @return PARLOCO_OK (also when the range is empty), or PARLOCO_BAD_INPUT for NaN/inf, c <= 0,
+ *         l_min < 0, l_max < l_min, NULL pointers.
+ */
+int parloco_impass_phi_range(double c, double l_min, double l_max, double intervals[6],
+                             int *n_intervals);
+
+/**
+ * The bounds that classify parloco_impass_phi_range (Figs. 7.10-7.11 as corrected):
+ * (c, 2c/sqrt 3, t) where t is the largest l_min for which the range has three pieces,
+ * t = (l_max - sqrt(4c^2 - 3 l_max^2)) / 2 when c <= l_max < 2c/sqrt 3 (from Eq. 7.12 with
+ * l2 = l_max: where the square's top edge meets the rising branch of the ellipse), and
+ * -HUGE_VAL (no l_min) otherwise.
+ *
+ * @return PARLOCO_OK, or PARLOCO_BAD_INPUT for NaN/inf, c <= 0, l_max < 0, a NULL pointer.
+ */
+int parloco_impass_phi_range_bounds(double c, double l_max, double bounds[3]);
+
+/**
+ * The chord c = sqrt(e^2 - l_a^2) with which "1-1: skew" obeys Eqs. 7.12-7.14 (Eq. 7.17; the
+ * rectangle P1P3P2P4 of Fig. 9.8).
+ *
+ * @return PARLOCO_OK; PARLOCO_NO_SOLUTION when e < l_a (both spokes are normal to the axle, so
+ *         the contacts are at least l_a apart); PARLOCO_BAD_INPUT for NaN/inf, e <= 0,
+ *         axle_length <= 0, a NULL pointer.
+ */
+int parloco_impass_skew_chord(double e, double axle_length, double *c);
+
+/*
+ * Steady state turning (Sec. 8.4, Fig. 8.7): "1-1: parallel & unequal" and "2-2: parallel &
+ * unequal" alternate; the inner (left) contacting spokes have length l, the outer ones k l
+ * with k > 1 (a left turn; mirror for a right turn), the axle length is w. Both pivot lines of
+ * each "2-2" stance meet the axle line at one point O on the ground, about which every contact
+ * lies on a circle; the heading (normal to the pivot line) changes by Delta phi per step.
+ */
+
+/**
+ * One step with equal consecutive spokes, Eqs. 8.1-8.2.
+ *
+ * @param[out] turn (e, g, Delta phi): e = |A1A2| = sqrt((k l - l)^2 + w^2), the inner contact
+ *                  circle's radius g = e / (k - 1), Delta phi = arccos((2 g^2 - l^2) / (2 g^2))
+ *                  (computed as 2 asin(l / 2g)); NaN unless PARLOCO_OK
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, l <= 0, k <= 1, w <= 0, NULL).
+ */
+int parloco_impass_turning_step(double l, double k, double w, double turn[3]);
+
+/**
+ * One step whose next spokes are j times the current ones (jl inner, kjl outer), Eqs. 8.3-8.4
+ * ("jl^2" of Eq. 8.4 is j * l^2).
+ *
+ * @param[out] turn (e, g, f, h, c, Delta phi): e, g of Eq. 8.1; f = sqrt((kjl - jl)^2 + w^2),
+ *                  h = f / (k - 1) (Eq. 8.3, the next inner radius); c = |A1B1| =
+ *                  sqrt((jl)^2 + l^2 - j l^2) and Delta phi = arccos((e^2 + f^2 - (kc - c)^2) /
+ *                  (2 e f)) (Eq. 8.4, computed as an atan2); NaN unless PARLOCO_OK
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, l <= 0, k <= 1, j <= 0, w <= 0, NULL).
+ */
+int parloco_impass_turning_step_general(double l, double k, double j, double w, double turn[6]);
+
+/**
+ * Eqs. 8.1-8.2 inverted: the ratio k and inner radius g that turn the heading by heading_step
+ * per step with equal consecutive spokes (j = 1): g = l / (2 sin(step/2)), k = 1 + w /
+ * sqrt(g^2 - l^2).
+ *
+ * @param[out] ratio (k, g); NaN unless PARLOCO_OK
+ * @return PARLOCO_OK; PARLOCO_UNREACHABLE when heading_step >= 60 deg (the limit as k -> inf,
+ *         where g -> l); PARLOCO_BAD_INPUT for NaN/inf, l <= 0, w <= 0, heading_step <= 0, NULL.
+ */
+int parloco_impass_turning_ratio(double l, double heading_step, double w, double ratio[2]);
+
+/* ==== parloco_impass ==== */
+/* doubles of the geometry: l_a, C_a, C_b, C_c, R, L (Table 9.1) */
+#define PARLOCO_IMPASS_GEOMETRY_SIZE 6
+/* most branches of the reduced inverse kinematics (skew contact) */
+#define PARLOCO_IMPASS_MAX_SOLUTIONS 8
+/* doubles of the parallel-contact chain model */
+#define PARLOCO_IMPASS_PARALLEL_MODEL_SIZE 10
+/* doubles of the skew-contact chain model */
+#define PARLOCO_IMPASS_SKEW_MODEL_SIZE 12
+
+/* ---- Derived closed forms (SymPy, derive/robots/impass.py) ---- */
+
+/* ---- Runtime entry points (templates/impass_api.h.jinja) ---- */
+/* Contact cases of Ch. 9 (Figs. 9.1, 9.2). The topology's constant passed as `topology` is
+ * the spoke difference dd = d1 - d2 (Eq. 9.4; 0 for "parallel & equal") for parallel contact
+ * and the contact distance e = |P1 P2| > l_a (Eq. 9.4*) for skew contact. */
+enum parloco_impass_contact {
+    PARLOCO_IMPASS_PARALLEL = 0, /* "1-1: parallel": two parallel spokes and the tail touch */
+    PARLOCO_IMPASS_SKEW = 1      /* "1-1: skew": two spokes 60 deg apart and the tail touch */
+};
+
+/* The two specified components of H_O^B (Eq. 9.10), in this order in targets[2]:
+ * components of the position B (Eq. 9.15) or of the direction y_b (Eqs. 9.23, 9.28). */
+enum parloco_impass_targets {
+    PARLOCO_IMPASS_H14_H24 = 0,
+    PARLOCO_IMPASS_H14_H34 = 1,
+    PARLOCO_IMPASS_H24_H34 = 2,
+    PARLOCO_IMPASS_H12_H22 = 3,
+    PARLOCO_IMPASS_H12_H32 = 4,
+    PARLOCO_IMPASS_H22_H32 = 5
+};
+
+/* Feasibility labels of a solution (bit flags; PARLOCO_IMPASS_FEASIBLE when all hold). */
+enum parloco_impass_flags {
+    /* The ground frame of Eq. 9.6 (z0 along x0 x (P2 - P3)) has the sphere centre above the
+     * ground: C_c,G = +R and the tail contact behind the pivot line (C_b,G < 0). This is the
+     * forward kinematics' physical tangent branch; its other branch fails it. */
+    PARLOCO_IMPASS_PHYSICAL_BRANCH = 1,
+    /* The tail touches the lower part of the sphere: P3 below the centre in the body frame
+     * (P3_z < C_c), the only part the prototype has (Sec. 9.1). */
+    PARLOCO_IMPASS_LOWER_HEMISPHERE = 2,
+    /* 0 <= d1, d2 <= L, the spoke length (Table 9.1). */
+    PARLOCO_IMPASS_SPOKES_IN_RANGE = 4,
+    /* Theta1 and gamma in [-pi/2, pi/2] (the thesis's rule after Eqs. 9.27, 9.28, 9.30). */
+    PARLOCO_IMPASS_ANGLES_IN_RANGE = 8,
+    PARLOCO_IMPASS_FEASIBLE = 15
+};
+
+/**
+ * PARLOCO_OK when the geometry (l_a, C_a, C_b, C_c, R, L) is finite with l_a > 0, R > 0,
+ * L > 0; else PARLOCO_BAD_INPUT.
+ */
+int parloco_impass_check_geometry(const double geometry[6]);
+
+/**
+ * Forward kinematics (Eqs. 9.1-9.8): body pose and tail contact from the actual joints, for
+ * both tangent planes through the line P1P2 (Eq. 9.5*, in closed form).
+ *
+ * @param[in]  geometry       l_a, C_a, C_b, C_c, R, L
+ * @param[in]  contact        PARLOCO_IMPASS_PARALLEL or PARLOCO_IMPASS_SKEW
+ * @param[in]  joints         (theta [rad], d1, d2)
+ * @param[out] o_T_b          32 doubles: the physical branch's pose H_O^B (4x4 row-major),
+ *                            then the other branch's (sphere centre below its ground frame)
+ * @param[out] tail_contact   6 doubles: P3 in the body frame, physical then other branch
+ * @param[out] virtual_joints 6 doubles: (Theta1, D2, gamma) or (Theta1, Theta2, gamma) of
+ *                            each branch, angles in (-pi, pi]
+ * @param[out] tips           6 doubles: P1, P2 in the body frame; may be NULL
+ * @return PARLOCO_OK; PARLOCO_UNREACHABLE when the line P1P2 meets the sphere (no tangent
+ *         plane); PARLOCO_SINGULAR when it is tangent to it (the ground normal is undefined)
+ *         or, skew contact, d1 = d2 = 0 (Theta2 undefined: NaN virtual joints);
+ *         PARLOCO_BAD_INPUT for NaN/inf, an invalid geometry or contact, NULL pointers.
+ *         Outputs are NaN when the status is not PARLOCO_OK (except as noted).
+ */
+int parloco_impass_forward_kinematics(const double geometry[6], int contact, const double joints[3],
+                                      double o_T_b[32], double tail_contact[6],
+                                      double virtual_joints[6], double tips[6]);
+
+/**
+ * Batched forward kinematics: item k reads joints + k * joints_stride (0 broadcasts) and
+ * writes o_T_b + 32 k, tail_contact + 6 k, virtual_joints + 6 k and status[k].
+ * @return PARLOCO_BAD_INPUT for NULL pointers, an invalid geometry or contact; else PARLOCO_OK.
+ */
+int parloco_impass_forward_kinematics_batch(size_t count, const double geometry[6], int contact,
+                                            const double *joints, size_t joints_stride,
+                                            double *o_T_b, double *tail_contact,
+                                            double *virtual_joints, int *status);
+
+/**
+ * Body pose of the virtual serial model: Eq. 9.13* (parallel, topology = dd != 0),
+ * Eq. 9.13** (parallel, dd == 0) or Eq. 9.14 (skew, topology = e > l_a).
+ *
+ * @param[in]  virtual_joints (Theta1, D2, gamma) or (Theta1, Theta2, gamma)
+ * @param[out] o_T_b          H_O^B, 4x4 row-major (NaN on error)
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT.
+ */
+int parloco_impass_virtual_serial_pose(const double geometry[6], int contact, double topology,
+                                       const double virtual_joints[3], double o_T_b[16]);
+
+/** Batched parloco_impass_virtual_serial_pose: item k reads virtual_joints + k * stride and
+ *  writes o_T_b + 16 k and status[k]. */
+int parloco_impass_virtual_serial_pose_batch(size_t count, const double geometry[6], int contact,
+                                             double topology, const double *virtual_joints,
+                                             size_t stride, double *o_T_b, int *status);
+
+/**
+ * Actual joints (theta, d1, d2) from the virtual joints: theta = gamma, d1,2 = D2 +- dd/2
+ * (parallel); theta = gamma + Theta2/2 + pi/6, d1 = 2 r sin(pi/3 - Theta2/2),
+ * d2 = 2 r cos(pi/6 - Theta2/2), r = sqrt(e^2 - l_a^2)/sqrt(3) (skew; d1 + d2 >= 0 for
+ * Theta2 in [-pi, pi]). theta is wrapped into (-pi, pi].
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT.
+ */
+int parloco_impass_actual_joints(const double geometry[6], int contact, double topology,
+                                 const double virtual_joints[3], double joints[3]);
+
+/**
+ * Eq. 9.26: actual joints read off a pose of the virtual model (P2 at the ground origin,
+ * P1 at (l_d or e, 0, 0)), the spoke vectors running hub -> tip: d1 = |H1 P1| >= 0, theta
+ * from the direction of H1 P1 in the body frame, d2 signed along its spoke's direction.
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, a non-rigid pose, invalid arguments).
+ */
+int parloco_impass_joints_from_pose(const double geometry[6], int contact, double topology,
+                                    const double o_T_b[16], double joints[3]);
+
+/**
+ * Labels an externally computed solution (e.g. the forward-model IK of Sec. 9.2): its
+ * virtual joints (as parloco_impass_forward_kinematics computes them), the tail contact in
+ * the body frame (the foot of the sphere centre on the ground) and the feasibility flags.
+ * @return PARLOCO_OK, PARLOCO_SINGULAR (skew, d1 = d2 = 0) or PARLOCO_BAD_INPUT.
+ */
+int parloco_impass_label(const double geometry[6], int contact, const double joints[3],
+                         const double o_T_b[16], double virtual_joints[3], double tail_contact[3],
+                         int *flags);
+
+/**
+ * Reduced inverse kinematics (Eqs. 9.15-9.25, 9.28) in closed form: every branch for two
+ * specified components of H_O^B, each labelled with parloco_impass_flags.
+ *
+ * Each target pair is two closed-form steps on H = R_x(Theta1) H' (the column variable x of
+ * the targets' column, then Theta1; or |column| for x, then the rotation Theta1), then the
+ * tangency C_c,G = +R (Eqs. 9.22, 9.24) for the last virtual joint. Up to 4 solutions for
+ * parallel contact, 8 for skew contact, in a fixed enumeration order.
+ *
+ * @param[in]  geometry       l_a, C_a, C_b, C_c, R, L
+ * @param[in]  contact        PARLOCO_IMPASS_PARALLEL or PARLOCO_IMPASS_SKEW
+ * @param[in]  topology       dd = d1 - d2 (parallel) or e = |P1 P2| > l_a (skew)
+ * @param[in]  pair           one of parloco_impass_targets
+ * @param[in]  targets        the two specified entries of H_O^B, in the pair's order
+ * @param[out] virtual_joints 24 doubles: row i = solution i's virtual joints
+ * @param[out] joints         24 doubles: row i = (theta in (-pi, pi], d1, d2)
+ * @param[out] o_T_b          128 doubles: block i = solution i's pose, 4x4 row-major
+ * @param[out] tail_contact   24 doubles: row i = P3 in the body frame
+ * @param[out] flags          8 ints: parloco_impass_flags of solution i
+ * @param[out] count          number of solutions written (rows beyond it are untouched)
+ * @return PARLOCO_OK (count >= 1); PARLOCO_UNREACHABLE (count 0: no configuration has these
+ *         targets); PARLOCO_SINGULAR when a step holds for every value of its variable (the
+ *         targets do not determine the configuration, e.g. equal spokes with h14: Eq. 9.13**
+ *         makes h14 = l_a/2 and h12 = 0 constant) — the branches that are determined are
+ *         still written; PARLOCO_BAD_INPUT for NaN/inf, invalid arguments, NULL pointers.
+ */
+int parloco_impass_inverse_kinematics(const double geometry[6], int contact, double topology,
+                                      int pair, const double targets[2],
+                                      double virtual_joints[24], double joints[24],
+                                      double o_T_b[128], double tail_contact[24],
+                                      int flags[8], int *count);
+
+/**
+ * Batched reduced inverse kinematics: item k reads targets + k * targets_stride and writes
+ * the blocks of parloco_impass_inverse_kinematics at virtual_joints + 24 k,
+ * joints + 24 k, o_T_b + 128 k, tail_contact + 24 k, flags + 8 k,
+ * counts[k] and status[k]; the rows of an item beyond its counts[k] solutions are NaN
+ * (flags 0), so that every output row is defined.
+ * @return PARLOCO_BAD_INPUT for NULL pointers or invalid common arguments; else PARLOCO_OK.
+ */
+int parloco_impass_inverse_kinematics_batch(size_t count, const double geometry[6], int contact,
+                                            double topology, int pair, const double *targets,
+                                            size_t targets_stride, double *virtual_joints,
+                                            double *joints, double *o_T_b, double *tail_contact,
+                                            int *flags, int *counts, int *status);
+
 /* ==== parloco_roots (templates/parloco_roots.h.jinja) ==== */
 #define PARLOCO_ROOTS_MAX_DEGREE 16
 int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], double roots_im[],
                        int *n_roots);
+int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], double roots_im[],
+                          int *n_roots, double root_error[], int converged[], int *iterations);

@@ -1988,7 +1988,7 @@ int parloco_strider_fk_polynomial(const double model[34], const double joints[9]
         return PARLOCO_BAD_INPUT;
     }
     if (model == NULL || joints == NULL || unsensed == NULL || base_sides == NULL
-        || model[PARLOCO_STRIDER_MODEL_SIZE - 1] != PARLOCO_STRIDER_MODEL_TAG || !parloco_all_finite(joints, 9)
+        || !parloco_strider_model_valid(model) || !parloco_all_finite(joints, 9)
         || !parloco_all_finite(base_sides, 3) || !isfinite(offset)) {
         return PARLOCO_BAD_INPUT;
     }
@@ -2017,7 +2017,7 @@ static int fk_validate(const double *model, const double joints[9], const int se
 {
     int leg, k, total = 0;
     if (model == NULL || joints == NULL || sensed == NULL
-        || model[PARLOCO_STRIDER_MODEL_SIZE - 1] != PARLOCO_STRIDER_MODEL_TAG || !(tolerance >= 0.0)
+        || !parloco_strider_model_valid(model) || !(tolerance >= 0.0)
         || !isfinite(tolerance)) {
         return PARLOCO_BAD_INPUT;
     }
@@ -2138,7 +2138,7 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
             }
         } else if (na == 3 && nb == 3 && nc == 1) { /* 3-3-1: C_{1,2} against sphere/torus/ring */
             const int s = fk_unsensed_index(sensed, C, -1);
-            total = (s == 1) ? 8 : 2;
+            total = (s == 1) ? 8 : 4; /* torus: 8 points; sphere, ring: 2 points x 2 leg branches */
             fk_third_leg_on_base_circle(&c, A, B, C, s, work, &status);
         } else if (na == 3 && nb == 2 && nc == 2) { /* 3-2-2: two circles against P_A */
             const int ub = fk_unsensed_index(sensed, B, 0), uc = fk_unsensed_index(sensed, C, 0);
@@ -2155,7 +2155,7 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
             }
         } else if (na == 3 && nb == 2 && nc == 1) { /* 3-2-1: circle against P_A, then 3-3-1 */
             const int ub = fk_unsensed_index(sensed, B, 0), s = fk_unsensed_index(sensed, C, -1);
-            total = (s == 1) ? 16 : 4;
+            total = (s == 1) ? 16 : 8; /* 2 feet of B, each as in 3-3-1 */
             parloco_strider_leg_foot_in_body(model + FK_LEG_MODEL * A, work + 3 * A, foot_a);
             n_b = fk_circle_against_foot(&c, B, ub, foot_a, fk_side(&c, A, B), angles_b);
             for (i = 0; i < n_b; ++i) {
@@ -2226,7 +2226,7 @@ int parloco_strider_fk_circle_sphere_points(const double model[34], int leg,
     }
     *n_points = 0;
     if (model == NULL || leg_joints == NULL || centre == NULL || points == NULL || angles == NULL
-        || model[PARLOCO_STRIDER_MODEL_SIZE - 1] != PARLOCO_STRIDER_MODEL_TAG || leg < 0 || leg > 2
+        || !parloco_strider_model_valid(model) || leg < 0 || leg > 2
         || unsensed < 0 || unsensed > 2 || !parloco_all_finite(leg_joints, 3) || !parloco_all_finite(centre, 3)
         || !(radius > 0.0) || !isfinite(radius)) {
         return PARLOCO_BAD_INPUT;

@@ -274,29 +274,14 @@ void parloco_strider_twist_to_body(const double o_T_b[16], const double twist[6]
 
 /* ---- Runtime (validation, branch selection, batch loops) ---- */
 
-/* The model layout and its validity tag come from parloco_strider.h (included by the header). */
-/* Index of the validity tag in the model (parloco_strider_model_init writes it last). */
-#define STRIDER_JACOBIAN_TAG_INDEX (PARLOCO_STRIDER_MODEL_SIZE - 1)
-/* Indices of L3 and L4 in a leg's model block. */
+/* The model layout and its validity check come from parloco_strider.h (included by the header).
+ * Indices of L3 and L4 in a leg's model block: */
 #define STRIDER_JACOBIAN_L3 3
 #define STRIDER_JACOBIAN_L4 4
 /* One-sided Jacobi: a column pair counts as orthogonal when |a_p . a_q| <= this times
  * |a_p| |a_q|; sweeps are capped (6x6 converges in fewer than 10). */
 #define STRIDER_JACOBIAN_ORTHOGONALITY 1e-15
 #define STRIDER_JACOBIAN_MAX_SWEEPS 60
-
-static void strider_jacobian_fill_nan(double *values, size_t n)
-{
-    size_t k;
-    for (k = 0; k < n; ++k) {
-        values[k] = PARLOCO_NAN;
-    }
-}
-
-static int strider_jacobian_valid_model(const double *model)
-{
-    return model != NULL && model[STRIDER_JACOBIAN_TAG_INDEX] == PARLOCO_STRIDER_MODEL_TAG;
-}
 
 /* Number of active joints, or -1 when the mask is NULL or has entries other than 0 and 1. */
 static int strider_jacobian_count_active(const int active[9])
@@ -348,7 +333,7 @@ static int strider_jacobians_checked(const double model[34], const double joints
         /* L3 = L4 and theta4 = pi put the foot on the flexure joint, where the direction of
          * Eq. 4.9 is undefined (0/0): near it the knee row is rounding noise, so it is NaN. */
         if (strider_jacobian_foot_at_flexure(leg_model, joints[3 * leg + 2], J_q[3 * leg + 1])) {
-            strider_jacobian_fill_nan(J_x + 18 * leg + 12, 6);
+            parloco_fill_nan(J_x + 18 * leg + 12, 6);
             J_q[3 * leg + 2] = PARLOCO_NAN;
             status = PARLOCO_SINGULAR;
         }
@@ -362,10 +347,10 @@ int parloco_strider_jacobians(const double model[34], const double joints[9], do
     if (J_x == NULL || J_q == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    if (!strider_jacobian_valid_model(model) || joints == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL
         || !parloco_all_finite(joints, PARLOCO_STRIDER_JOINTS)) {
-        strider_jacobian_fill_nan(J_x, 54);
-        strider_jacobian_fill_nan(J_q, 9);
+        parloco_fill_nan(J_x, 54);
+        parloco_fill_nan(J_q, 9);
         return PARLOCO_BAD_INPUT;
     }
     return strider_jacobians_checked(model, joints, J_x, J_q);
@@ -375,7 +360,7 @@ int parloco_strider_jacobians_batch(size_t count, const double model[34], const 
                                     size_t joints_stride, double *J_x, double *J_q, int *status)
 {
     size_t item;
-    if (!strider_jacobian_valid_model(model) || joints == NULL || J_x == NULL || J_q == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL || J_x == NULL || J_q == NULL
         || status == NULL) {
         return PARLOCO_BAD_INPUT;
     }
@@ -485,7 +470,7 @@ static int strider_jacobian_conditioning_checked(const double model[34], const d
     double J_x[54], J_q[9], a[54], sigma[6], v[36], sigma_min, sigma_max;
     int rows;
     if (strider_jacobians_checked(model, joints, J_x, J_q) != PARLOCO_OK) {
-        strider_jacobian_fill_nan(report, 4);
+        parloco_fill_nan(report, 4);
         return PARLOCO_SINGULAR;
     }
     rows = strider_jacobian_active_rows(J_x, active, a);
@@ -504,10 +489,10 @@ int parloco_strider_jacobian_conditioning(const double model[34], const double j
     if (report == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    if (!strider_jacobian_valid_model(model) || joints == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL
         || !parloco_all_finite(joints, PARLOCO_STRIDER_JOINTS)
         || strider_jacobian_count_active(active) < 6 || !(tolerance >= 0.0)) {
-        strider_jacobian_fill_nan(report, 4);
+        parloco_fill_nan(report, 4);
         return PARLOCO_BAD_INPUT;
     }
     return strider_jacobian_conditioning_checked(model, joints, active, tolerance, report);
@@ -519,7 +504,7 @@ int parloco_strider_jacobian_conditioning_batch(size_t count, const double model
                                                 double *report, int *status)
 {
     size_t item;
-    if (!strider_jacobian_valid_model(model) || joints == NULL || report == NULL || status == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL || report == NULL || status == NULL
         || strider_jacobian_count_active(active) < 6 || !(tolerance >= 0.0)) {
         return PARLOCO_BAD_INPUT;
     }
@@ -559,11 +544,11 @@ static int strider_joint_rates_checked(const double model[34], const double join
                 strider_jacobian_leg_foot_rates(model + 11 * leg, joints + 3 * leg,
                                                 rates + 3 * leg, body_twist, foot_rates + 3 * leg);
             } else {
-                strider_jacobian_fill_nan(foot_rates + 3 * leg, 3);
+                parloco_fill_nan(foot_rates + 3 * leg, 3);
             }
         }
     }
-    return status;
+    return status; /* overflow is checked by the caller (strider_joint_rates_overflow) */
 }
 
 /* 1 (and every output NaN) when a rate that is not singular came out inf or NaN: a twist so
@@ -579,9 +564,9 @@ static int strider_joint_rates_overflow(double rates[9], double *foot_rates, con
                     || (foot_rates != NULL && !leg_singular && !isfinite(foot_rates[k]));
     }
     if (overflow) {
-        strider_jacobian_fill_nan(rates, 9);
+        parloco_fill_nan(rates, 9);
         if (foot_rates != NULL) {
-            strider_jacobian_fill_nan(foot_rates, 9);
+            parloco_fill_nan(foot_rates, 9);
         }
     }
     return overflow;
@@ -595,12 +580,12 @@ int parloco_strider_joint_rates(const double model[34], const double joints[9], 
     if (rates == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    if (!strider_jacobian_valid_model(model) || joints == NULL || twist == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL || twist == NULL
         || !parloco_all_finite(joints, PARLOCO_STRIDER_JOINTS) || !parloco_all_finite(twist, 6)
         || (o_T_b != NULL && parloco_check_rigid_transform(o_T_b) != PARLOCO_OK)) {
-        strider_jacobian_fill_nan(rates, 9);
+        parloco_fill_nan(rates, 9);
         if (foot_rates != NULL) {
-            strider_jacobian_fill_nan(foot_rates, 9);
+            parloco_fill_nan(foot_rates, 9);
         }
         return PARLOCO_BAD_INPUT;
     }
@@ -629,7 +614,7 @@ int parloco_strider_joint_rates_batch(size_t count, const double model[34], cons
                                       double *foot_rates, int *status)
 {
     size_t item;
-    if (!strider_jacobian_valid_model(model) || joints == NULL || twist == NULL || rates == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL || twist == NULL || rates == NULL
         || status == NULL) {
         return PARLOCO_BAD_INPUT;
     }
@@ -687,7 +672,11 @@ static int strider_body_twist_checked(const double model[34], const double joint
         }
     }
     if (!parloco_all_finite(twist, 6) || !isfinite(squares)) {
-        return PARLOCO_BAD_INPUT; /* rates so large that the twist or the residual overflows */
+        parloco_fill_nan(twist, 6); /* overflow: the rates are out of range */
+        if (residual != NULL) {
+            *residual = PARLOCO_NAN;
+        }
+        return PARLOCO_BAD_INPUT;
     }
     if (residual != NULL) {
         *residual = sqrt(squares);
@@ -716,11 +705,11 @@ int parloco_strider_body_twist(const double model[34], const double joints[9], c
     if (twist == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    strider_jacobian_fill_nan(twist, 6);
+    parloco_fill_nan(twist, 6);
     if (residual != NULL) {
         *residual = PARLOCO_NAN;
     }
-    if (!strider_jacobian_valid_model(model) || joints == NULL || joint_rates == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL || joint_rates == NULL
         || !parloco_all_finite(joints, PARLOCO_STRIDER_JOINTS) || strider_jacobian_count_active(active) < 6
         || !strider_jacobian_active_finite(active, joint_rates)
         || (o_T_b != NULL && parloco_check_rigid_transform(o_T_b) != PARLOCO_OK)) {
@@ -751,7 +740,7 @@ int parloco_strider_body_twist_batch(size_t count, const double model[34], const
                                      double *residual, int *status)
 {
     size_t item;
-    if (!strider_jacobian_valid_model(model) || joints == NULL || joint_rates == NULL || twist == NULL
+    if (!parloco_strider_model_valid(model) || joints == NULL || joint_rates == NULL || twist == NULL
         || status == NULL || strider_jacobian_count_active(active) < 6) {
         return PARLOCO_BAD_INPUT;
     }

@@ -51,22 +51,7 @@ __all__ = [
     "KNEE_BRANCHES",
     "MAX_LENGTH",
     "ROTATOR_BRANCHES",
-    # instantaneous kinematics and singularities (Ch. 4-5), from _strider_jacobian
-    "JOINT_NAMES",
-    "RANK_TOLERANCE",
-    "Conditioning",
-    "ScrewAxis",
-    "SingularJacobianError",
-    "SingularityReport",
-    "active_mask",
-    "body_twist",
-    "conditioning",
-    "jacobians",
-    "joint_rates",
-    "joint_screws",
-    "mobility",
-    "singularity",
-]
+]  # + the instantaneous kinematics of Ch. 4-5, from _strider_jacobian (end of this file)
 
 PerLeg = Union[float, Sequence[float]]
 
@@ -142,12 +127,13 @@ class Geometry:
                 raise ValueError(f"Geometry.{name} must be > 0, got {getattr(self, name)!r}")
         for column, name in enumerate(("L0", "L1", "L2", "L3", "L4")):
             if np.any(table[:, column] > MAX_LENGTH):
-                raise ValueError(f"Geometry.{name} must be <= {MAX_LENGTH:g} m, got "
+                raise ValueError(f"Geometry.{name} must be <= {MAX_LENGTH:g} m (headroom in "
+                                 f"double precision for its squares and products), got "
                                  f"{getattr(self, name)!r}")
         model = np.empty(lib.PARLOCO_STRIDER_MODEL_SIZE)
         if lib.parloco_strider_model_init(double_ptr(table), double_ptr(model)) != Status.OK:
-            # e.g. denormal L3, L4: 1/(2 L3 L4) of Eq. 2.7 overflows
-            raise ValueError(f"invalid geometry (a derived constant is not finite): {self!r}")
+            raise ValueError("Geometry: L3 and L4 are too small or too large for double precision "
+                             f"(L3^2 + L4^2 and 1/(2 L3 L4) must be finite): {self!r}")
         object.__setattr__(self, "_model", model)
         object.__setattr__(self, "_model_ptr", double_ptr(model))
 
@@ -347,19 +333,7 @@ from ._strider_fk import (  # noqa: E402  (forward displacement builds on the ab
     fk_polynomial,
     forward_displacement,
 )
-from ._strider_jacobian import (  # noqa: E402  (Ch. 4-5: jacobians, singularity, ...)
-    JOINT_NAMES,
-    RANK_TOLERANCE,
-    Conditioning,
-    ScrewAxis,
-    SingularJacobianError,
-    SingularityReport,
-    active_mask,
-    body_twist,
-    conditioning,
-    jacobians,
-    joint_rates,
-    joint_screws,
-    mobility,
-    singularity,
-)
+from . import _strider_jacobian  # noqa: E402
+from ._strider_jacobian import *  # noqa: E402,F401,F403  (Ch. 4-5: jacobians, singularity, ...)
+
+__all__ += _strider_jacobian.__all__
