@@ -612,6 +612,7 @@ void parloco_impass_skew_constraint(double d1, double d2, double e, double axle_
  * of radius r = c/sqrt 3 about O, and phi (Fig. 7.12) is its angle about O measured from the
  * axis that runs from the midpoint of P1P2 through O: phi = 0 gives l1 = l2 = c, phi = -+120 deg
  * puts the hub on P1 / P2. Eq. 7.13 is used in its consistent form (THESIS_NOTES.md).
+ * "NaN/inf" below includes any scalar input beyond PARLOCO_IMPASS_TOPOLOGY_RANGE.
  */
 
 /**
@@ -641,7 +642,7 @@ int parloco_impass_lengths_from_phi_batch(size_t count, const double *phi, doubl
  * @param[out] phi       in [-2 pi/3, 2 pi/3]; NaN unless PARLOCO_OK
  * @param[out] residual  (l1^2 + l2^2 - l1 l2 - c^2) / c^2; may be NULL
  * @return PARLOCO_OK; PARLOCO_NO_SOLUTION when the lengths violate Eq. 7.12 by more than
- *         tolerance; PARLOCO_BAD_INPUT for NaN/inf, negative lengths or tolerance, c <= 0,
+ *         tolerance (or, with a large tolerance, put phi off the hub's arc); PARLOCO_BAD_INPUT for NaN/inf, negative lengths or tolerance, c <= 0,
  *         a NULL phi.
  */
 int parloco_impass_phi_from_lengths(double l1, double l2, double c, double tolerance,
@@ -729,7 +730,8 @@ int parloco_impass_skew_chord(double e, double axle_length, double *c);
  * @param[out] turn (e, g, Delta phi): e = |A1A2| = sqrt((k l - l)^2 + w^2), the inner contact
  *                  circle's radius g = e / (k - 1), Delta phi = arccos((2 g^2 - l^2) / (2 g^2))
  *                  (computed as 2 asin(l / 2g)); NaN unless PARLOCO_OK
- * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, l <= 0, k <= 1, w <= 0, NULL).
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, l <= 0, k <= 1, w <= 0, NULL, or
+ *         inputs so near 0 that a result overflows).
  */
 int parloco_impass_turning_step(double l, double k, double w, double turn[3]);
 
@@ -741,7 +743,8 @@ int parloco_impass_turning_step(double l, double k, double w, double turn[3]);
  *                  h = f / (k - 1) (Eq. 8.3, the next inner radius); c = |A1B1| =
  *                  sqrt((jl)^2 + l^2 - j l^2) and Delta phi = arccos((e^2 + f^2 - (kc - c)^2) /
  *                  (2 e f)) (Eq. 8.4, computed as an atan2); NaN unless PARLOCO_OK
- * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, l <= 0, k <= 1, j <= 0, w <= 0, NULL).
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, l <= 0, k <= 1, j <= 0, w <= 0, NULL,
+ *         or inputs so near 0 that a result overflows).
  */
 int parloco_impass_turning_step_general(double l, double k, double j, double w, double turn[6]);
 
@@ -752,7 +755,8 @@ int parloco_impass_turning_step_general(double l, double k, double j, double w, 
  *
  * @param[out] ratio (k, g); NaN unless PARLOCO_OK
  * @return PARLOCO_OK; PARLOCO_UNREACHABLE when heading_step >= 60 deg (the limit as k -> inf,
- *         where g -> l); PARLOCO_BAD_INPUT for NaN/inf, l <= 0, w <= 0, heading_step <= 0, NULL.
+ *         where g -> l); PARLOCO_BAD_INPUT for NaN/inf, l <= 0, w <= 0, heading_step <= 0, NULL,
+ *         or inputs so near 0 that a result overflows.
  */
 int parloco_impass_turning_ratio(double l, double heading_step, double w, double ratio[2]);
 
@@ -806,7 +810,8 @@ enum parloco_impass_flags {
 
 /**
  * PARLOCO_OK when the geometry (l_a, C_a, C_b, C_c, R, L) is finite with l_a > 0, R > 0,
- * L > 0; else PARLOCO_BAD_INPUT.
+ * L > 0, every |entry| <= PARLOCO_IMPASS_MAX_LENGTH and l_a, R, L >= PARLOCO_IMPASS_MIN_RATIO
+ * times the largest |entry|; else PARLOCO_BAD_INPUT.
  */
 int parloco_impass_check_geometry(const double geometry[6]);
 
@@ -826,7 +831,8 @@ int parloco_impass_check_geometry(const double geometry[6]);
  * @return PARLOCO_OK; PARLOCO_UNREACHABLE when the line P1P2 meets the sphere (no tangent
  *         plane); PARLOCO_SINGULAR when it is tangent to it (the ground normal is undefined)
  *         or, skew contact, d1 = d2 = 0 (Theta2 undefined: NaN virtual joints);
- *         PARLOCO_BAD_INPUT for NaN/inf, an invalid geometry or contact, NULL pointers.
+ *         PARLOCO_BAD_INPUT for NaN/inf, |d1| or |d2| > PARLOCO_IMPASS_MAX_LENGTH, an invalid
+ *         geometry or contact, NULL pointers.
  *         Outputs are NaN when the status is not PARLOCO_OK (except as noted).
  */
 int parloco_impass_forward_kinematics(const double geometry[6], int contact, const double joints[3],
@@ -874,7 +880,8 @@ int parloco_impass_actual_joints(const double geometry[6], int contact, double t
  * Eq. 9.26: actual joints read off a pose of the virtual model (P2 at the ground origin,
  * P1 at (l_d or e, 0, 0)), the spoke vectors running hub -> tip: d1 = |H1 P1| >= 0, theta
  * from the direction of H1 P1 in the body frame, d2 signed along its spoke's direction.
- * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, a non-rigid pose, invalid arguments).
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, a non-rigid pose, invalid arguments, or a
+ *         dd so close to 0 that the joints overflow: pass 0 for equal spokes).
  */
 int parloco_impass_joints_from_pose(const double geometry[6], int contact, double topology,
                                     const double o_T_b[16], double joints[3]);

@@ -1303,8 +1303,17 @@ static double impass_half_open(double angle)
 
 int parloco_impass_check_geometry(const double geometry[6])
 {
-    if (geometry == NULL || !parloco_all_finite(geometry, PARLOCO_IMPASS_GEOMETRY_SIZE)
-        || !(geometry[0] > 0.0) || !(geometry[4] > 0.0) || !(geometry[5] > 0.0)) {
+    double largest = 0.0, floor;
+    int k;
+    if (geometry == NULL || !parloco_all_finite(geometry, PARLOCO_IMPASS_GEOMETRY_SIZE)) {
+        return PARLOCO_BAD_INPUT;
+    }
+    for (k = 0; k < PARLOCO_IMPASS_GEOMETRY_SIZE; ++k) {
+        largest = fabs(geometry[k]) > largest ? fabs(geometry[k]) : largest;
+    }
+    floor = PARLOCO_IMPASS_MIN_RATIO * largest; /* > 0: l_a > 0 is part of it */
+    if (!(largest <= PARLOCO_IMPASS_MAX_LENGTH) || !(geometry[0] >= floor) || !(geometry[4] >= floor)
+        || !(geometry[5] >= floor) || !(geometry[0] > 0.0)) {
         return PARLOCO_BAD_INPUT;
     }
     return PARLOCO_OK;
@@ -1319,10 +1328,18 @@ static int impass_valid_contact(int contact)
  * chain degenerates). */
 static int impass_valid_topology(const double geometry[6], int contact, double topology)
 {
-    if (!isfinite(topology)) {
+    if (!(fabs(topology) <= PARLOCO_IMPASS_MAX_LENGTH)) { /* NaN fails too */
         return 0;
     }
     return contact == PARLOCO_IMPASS_PARALLEL || topology > geometry[0];
+}
+
+/* Actual joints (theta, d1, d2): finite, the spoke lengths within PARLOCO_IMPASS_MAX_LENGTH
+ * (a 1e300 spoke overflowed the forward kinematics into an OK status with inf). */
+static int impass_valid_joints(const double joints[3])
+{
+    return joints != NULL && isfinite(joints[0]) && fabs(joints[1]) <= PARLOCO_IMPASS_MAX_LENGTH
+        && fabs(joints[2]) <= PARLOCO_IMPASS_MAX_LENGTH;
 }
 
 static int impass_valid_common(const double geometry[6], int contact, double topology)
@@ -1385,7 +1402,7 @@ int parloco_impass_forward_kinematics(const double geometry[6], int contact, con
         return PARLOCO_BAD_INPUT;
     }
     if (parloco_impass_check_geometry(geometry) != PARLOCO_OK || !impass_valid_contact(contact)
-        || joints == NULL || !parloco_all_finite(joints, 3)) {
+        || !impass_valid_joints(joints)) {
         parloco_fill_nan(o_T_b, 32);
         parloco_fill_nan(tail_contact, 6);
         parloco_fill_nan(virtual_joints, 6);
@@ -1412,7 +1429,7 @@ int parloco_impass_forward_kinematics_batch(size_t count, const double geometry[
         const double *q = joints + item * joints_stride;
         double *pose = o_T_b + 32 * item, *tail = tail_contact + 6 * item;
         double *virtual_out = virtual_joints + 6 * item;
-        if (!parloco_all_finite(q, 3)) {
+        if (!impass_valid_joints(q)) {
             parloco_fill_nan(pose, 32);
             parloco_fill_nan(tail, 6);
             parloco_fill_nan(virtual_out, 6);
@@ -1511,6 +1528,10 @@ int parloco_impass_joints_from_pose(const double geometry[6], int contact, doubl
     } else {
         impass_skew_joints_from_pose(geometry, topology, o_T_b, joints);
     }
+    if (!parloco_all_finite(joints, 3)) { /* e.g. dd = 1e-308: pass 0 for equal spokes */
+        parloco_fill_nan(joints, 3);
+        return PARLOCO_BAD_INPUT;
+    }
     joints[0] = impass_half_open(joints[0]);
     return PARLOCO_OK;
 }
@@ -1552,7 +1573,7 @@ int parloco_impass_label(const double geometry[6], int contact, const double joi
     }
     *flags = 0;
     if (parloco_impass_check_geometry(geometry) != PARLOCO_OK || !impass_valid_contact(contact)
-        || joints == NULL || !parloco_all_finite(joints, 3) || o_T_b == NULL
+        || !impass_valid_joints(joints) || o_T_b == NULL
         || parloco_check_rigid_transform(o_T_b) != PARLOCO_OK) {
         parloco_fill_nan(virtual_joints, 3);
         parloco_fill_nan(tail_contact, 3);

@@ -24,6 +24,10 @@ extern "C" {
 #define PARLOCO_IMPASS_PARALLEL_MODEL_SIZE 10
 /* doubles of the skew-contact chain model */
 #define PARLOCO_IMPASS_SKEW_MODEL_SIZE 12
+/* largest accepted |dimension|, |topology constant| and |spoke length| (any unit): keeps the squares and products of lengths far from overflow */
+#define PARLOCO_IMPASS_MAX_LENGTH 1e6
+/* l_a, R and L must be at least this fraction of the largest dimension (a denormal axle made the virtual models 0/0) */
+#define PARLOCO_IMPASS_MIN_RATIO 1e-9
 
 /* ---- Derived closed forms (SymPy, derive/robots/impass.py) ---- */
 
@@ -65,7 +69,8 @@ enum parloco_impass_flags {
 
 /**
  * PARLOCO_OK when the geometry (l_a, C_a, C_b, C_c, R, L) is finite with l_a > 0, R > 0,
- * L > 0; else PARLOCO_BAD_INPUT.
+ * L > 0, every |entry| <= PARLOCO_IMPASS_MAX_LENGTH and l_a, R, L >= PARLOCO_IMPASS_MIN_RATIO
+ * times the largest |entry|; else PARLOCO_BAD_INPUT.
  */
 int parloco_impass_check_geometry(const double geometry[6]);
 
@@ -85,7 +90,8 @@ int parloco_impass_check_geometry(const double geometry[6]);
  * @return PARLOCO_OK; PARLOCO_UNREACHABLE when the line P1P2 meets the sphere (no tangent
  *         plane); PARLOCO_SINGULAR when it is tangent to it (the ground normal is undefined)
  *         or, skew contact, d1 = d2 = 0 (Theta2 undefined: NaN virtual joints);
- *         PARLOCO_BAD_INPUT for NaN/inf, an invalid geometry or contact, NULL pointers.
+ *         PARLOCO_BAD_INPUT for NaN/inf, |d1| or |d2| > PARLOCO_IMPASS_MAX_LENGTH, an invalid
+ *         geometry or contact, NULL pointers.
  *         Outputs are NaN when the status is not PARLOCO_OK (except as noted).
  */
 int parloco_impass_forward_kinematics(const double geometry[6], int contact, const double joints[3],
@@ -133,7 +139,8 @@ int parloco_impass_actual_joints(const double geometry[6], int contact, double t
  * Eq. 9.26: actual joints read off a pose of the virtual model (P2 at the ground origin,
  * P1 at (l_d or e, 0, 0)), the spoke vectors running hub -> tip: d1 = |H1 P1| >= 0, theta
  * from the direction of H1 P1 in the body frame, d2 signed along its spoke's direction.
- * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, a non-rigid pose, invalid arguments).
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, a non-rigid pose, invalid arguments, or a
+ *         dd so close to 0 that the joints overflow: pass 0 for equal spokes).
  */
 int parloco_impass_joints_from_pose(const double geometry[6], int contact, double topology,
                                     const double o_T_b[16], double joints[3]);

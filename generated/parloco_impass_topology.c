@@ -278,9 +278,11 @@ void parloco_impass_skew_constraint(double d1, double d2, double e, double axle_
 
 /* The piece count and the forward-singularity tolerance are documented in the header. */
 
+/* Finite and within PARLOCO_IMPASS_TOPOLOGY_RANGE: the fuzzer found c = 1e300 (and spoke
+ * lengths like it) overflowing squares into OK results with inf or NaN. */
 static int impass_finite(double x)
 {
-    return parloco_all_finite(&x, 1);
+    return fabs(x) <= PARLOCO_IMPASS_TOPOLOGY_RANGE; /* NaN fails too */
 }
 
 /* Lengths that round a few ulps below zero at phi = -+120 deg are clamped to 0. */
@@ -326,6 +328,34 @@ int parloco_impass_lengths_from_phi_batch(size_t count, const double *phi, doubl
     return PARLOCO_OK;
 }
 
+/* A tolerance large enough to accept lengths far off Eq. 7.12 gave phi beyond the hub's arc
+ * (the fuzzer found 2.73 rad with tolerance 0.58): phi must lie on it; a rounding overshoot at
+ * the arc's ends (l = 0) is clamped. */
+static int impass_on_arc(double *phi)
+{
+    const double slack = 1e-9;
+    if (!(fabs(*phi) <= PARLOCO_IMPASS_PHI_LIMIT + slack)) {
+        return 0;
+    }
+    if (*phi > PARLOCO_IMPASS_PHI_LIMIT) {
+        *phi = PARLOCO_IMPASS_PHI_LIMIT;
+    } else if (*phi < -PARLOCO_IMPASS_PHI_LIMIT) {
+        *phi = -PARLOCO_IMPASS_PHI_LIMIT;
+    }
+    return 1;
+}
+
+/* Every output finite, else all NaN and 1: positive inputs near the denormal range (l, w,
+ * heading steps of 1e-308) overflowed the turning formulas into OK results with inf/NaN. */
+static int impass_overflowed(double *values, size_t n)
+{
+    if (parloco_all_finite(values, n)) {
+        return 0;
+    }
+    parloco_fill_nan(values, n);
+    return 1;
+}
+
 static int impass_valid_lengths(double l1, double l2, double c, double tolerance)
 {
     return impass_finite(l1) && impass_finite(l2) && impass_finite(c) && impass_finite(tolerance)
@@ -350,7 +380,7 @@ int parloco_impass_phi_from_lengths(double l1, double l2, double c, double toler
     if (residual != NULL) {
         *residual = out[1];
     }
-    if (!(fabs(out[1]) <= tolerance)) {
+    if (!(fabs(out[1]) <= tolerance) || !impass_on_arc(&out[0])) {
         return PARLOCO_NO_SOLUTION;
     }
     *phi = out[0];
@@ -385,7 +415,7 @@ int parloco_impass_phi_rate(double l1, double l2, double l1_rate, double l2_rate
         return PARLOCO_BAD_INPUT;
     }
     impass_phi_from_lengths(l1, l2, c, angle);
-    if (!(fabs(angle[1]) <= tolerance)) {
+    if (!(fabs(angle[1]) <= tolerance) || !impass_on_arc(&angle[0])) {
         return PARLOCO_NO_SOLUTION;
     }
     impass_phi_rate(l1, l2, l1_rate, l2_rate, c, rates);
@@ -531,7 +561,7 @@ int parloco_impass_turning_step(double l, double k, double w, double turn[3])
         return PARLOCO_BAD_INPUT;
     }
     impass_turning_step(l, k, w, turn);
-    return PARLOCO_OK;
+    return impass_overflowed(turn, 3) ? PARLOCO_BAD_INPUT : PARLOCO_OK;
 }
 
 int parloco_impass_turning_step_general(double l, double k, double j, double w, double turn[6])
@@ -544,7 +574,7 @@ int parloco_impass_turning_step_general(double l, double k, double j, double w, 
         return PARLOCO_BAD_INPUT;
     }
     impass_turning_step_general(l, k, j, w, turn);
-    return PARLOCO_OK;
+    return impass_overflowed(turn, 6) ? PARLOCO_BAD_INPUT : PARLOCO_OK;
 }
 
 int parloco_impass_turning_ratio(double l, double heading_step, double w, double ratio[2])
@@ -561,5 +591,5 @@ int parloco_impass_turning_ratio(double l, double heading_step, double w, double
         return PARLOCO_UNREACHABLE;
     }
     impass_turning_ratio(l, heading_step, w, ratio);
-    return PARLOCO_OK;
+    return impass_overflowed(ratio, 2) ? PARLOCO_BAD_INPUT : PARLOCO_OK;
 }

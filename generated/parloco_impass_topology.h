@@ -22,6 +22,8 @@ extern "C" {
 #define PARLOCO_IMPASS_PHI_LIMIT 2.09439510239319549231
 /* |C_i| / (2 r^2) at or below this is the Eq. 7.14 singularity phi = +-60 deg (|phi -+ 60 deg| <~ 1e-9 rad) */
 #define PARLOCO_IMPASS_SINGULAR_TOLERANCE 1e-9
+/* every scalar input of the functions below (lengths, angles, rates, tolerances) must be finite and at most this in magnitude, else PARLOCO_BAD_INPUT: squares and products of lengths stay far from overflow */
+#define PARLOCO_IMPASS_TOPOLOGY_RANGE 1e6
 
 /* ---- Derived closed forms (SymPy, derive/robots/impass_topology.py) ---- */
 
@@ -85,6 +87,7 @@ void parloco_impass_skew_constraint(double d1, double d2, double e, double axle_
  * of radius r = c/sqrt 3 about O, and phi (Fig. 7.12) is its angle about O measured from the
  * axis that runs from the midpoint of P1P2 through O: phi = 0 gives l1 = l2 = c, phi = -+120 deg
  * puts the hub on P1 / P2. Eq. 7.13 is used in its consistent form (THESIS_NOTES.md).
+ * "NaN/inf" below includes any scalar input beyond PARLOCO_IMPASS_TOPOLOGY_RANGE.
  */
 
 /**
@@ -114,7 +117,7 @@ int parloco_impass_lengths_from_phi_batch(size_t count, const double *phi, doubl
  * @param[out] phi       in [-2 pi/3, 2 pi/3]; NaN unless PARLOCO_OK
  * @param[out] residual  (l1^2 + l2^2 - l1 l2 - c^2) / c^2; may be NULL
  * @return PARLOCO_OK; PARLOCO_NO_SOLUTION when the lengths violate Eq. 7.12 by more than
- *         tolerance; PARLOCO_BAD_INPUT for NaN/inf, negative lengths or tolerance, c <= 0,
+ *         tolerance (or, with a large tolerance, put phi off the hub's arc); PARLOCO_BAD_INPUT for NaN/inf, negative lengths or tolerance, c <= 0,
  *         a NULL phi.
  */
 int parloco_impass_phi_from_lengths(double l1, double l2, double c, double tolerance,
@@ -202,7 +205,8 @@ int parloco_impass_skew_chord(double e, double axle_length, double *c);
  * @param[out] turn (e, g, Delta phi): e = |A1A2| = sqrt((k l - l)^2 + w^2), the inner contact
  *                  circle's radius g = e / (k - 1), Delta phi = arccos((2 g^2 - l^2) / (2 g^2))
  *                  (computed as 2 asin(l / 2g)); NaN unless PARLOCO_OK
- * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, l <= 0, k <= 1, w <= 0, NULL).
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, l <= 0, k <= 1, w <= 0, NULL, or
+ *         inputs so near 0 that a result overflows).
  */
 int parloco_impass_turning_step(double l, double k, double w, double turn[3]);
 
@@ -214,7 +218,8 @@ int parloco_impass_turning_step(double l, double k, double w, double turn[3]);
  *                  h = f / (k - 1) (Eq. 8.3, the next inner radius); c = |A1B1| =
  *                  sqrt((jl)^2 + l^2 - j l^2) and Delta phi = arccos((e^2 + f^2 - (kc - c)^2) /
  *                  (2 e f)) (Eq. 8.4, computed as an atan2); NaN unless PARLOCO_OK
- * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, l <= 0, k <= 1, j <= 0, w <= 0, NULL).
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NaN/inf, l <= 0, k <= 1, j <= 0, w <= 0, NULL,
+ *         or inputs so near 0 that a result overflows).
  */
 int parloco_impass_turning_step_general(double l, double k, double j, double w, double turn[6]);
 
@@ -225,7 +230,8 @@ int parloco_impass_turning_step_general(double l, double k, double j, double w, 
  *
  * @param[out] ratio (k, g); NaN unless PARLOCO_OK
  * @return PARLOCO_OK; PARLOCO_UNREACHABLE when heading_step >= 60 deg (the limit as k -> inf,
- *         where g -> l); PARLOCO_BAD_INPUT for NaN/inf, l <= 0, w <= 0, heading_step <= 0, NULL.
+ *         where g -> l); PARLOCO_BAD_INPUT for NaN/inf, l <= 0, w <= 0, heading_step <= 0, NULL,
+ *         or inputs so near 0 that a result overflows.
  */
 int parloco_impass_turning_ratio(double l, double heading_step, double w, double ratio[2]);
 

@@ -747,6 +747,14 @@ def module() -> CModule:
                   "doubles of the parallel-contact chain model"),
             Macro("PARLOCO_IMPASS_SKEW_MODEL_SIZE", str(len(SKEW_MODEL)),
                   "doubles of the skew-contact chain model"),
+            Macro("PARLOCO_IMPASS_MAX_LENGTH", "1e6",
+                  "largest accepted |dimension|, |topology constant| and |spoke length| (any unit): "
+                  "keeps the squares and products of lengths far from overflow",
+                  integer=False),
+            Macro("PARLOCO_IMPASS_MIN_RATIO", "1e-9",
+                  "l_a, R and L must be at least this fraction of the largest dimension (a "
+                  "denormal axle made the virtual models 0/0)",
+                  integer=False),
         ),
         api_template="impass_api.h.jinja",
         source_template="impass_runtime.c.jinja",

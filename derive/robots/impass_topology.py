@@ -473,6 +473,11 @@ def module() -> CModule:
             Macro("PARLOCO_IMPASS_SINGULAR_TOLERANCE", "1e-9",
                   "|C_i| / (2 r^2) at or below this is the Eq. 7.14 singularity phi = +-60 deg "
                   "(|phi -+ 60 deg| <~ 1e-9 rad)", integer=False),
+            Macro("PARLOCO_IMPASS_TOPOLOGY_RANGE", "1e6",
+                  "every scalar input of the functions below (lengths, angles, rates, "
+                  "tolerances) must be finite and at most this in magnitude, else "
+                  "PARLOCO_BAD_INPUT: squares and products of lengths stay far from overflow",
+                  integer=False),
         ),
         api_template="impass_topology_api.h.jinja",
         source_template="impass_topology_runtime.c.jinja",

@@ -8,9 +8,14 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
+/* The first byte picks the module family (one in four inputs goes to IMPASS). */
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    parloco_fuzz_strider(data, size);
+    if (size > 0 && data[0] % 4 == 3) {
+        parloco_fuzz_impass(data + 1, size - 1);
+    } else {
+        parloco_fuzz_strider(data + (size > 0), size - (size > 0));
+    }
     return 0;
 }
 

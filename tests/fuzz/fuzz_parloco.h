@@ -9,5 +9,6 @@
 #include <stdlib.h>
 
 void parloco_fuzz_strider(const uint8_t *data, size_t size);
+void parloco_fuzz_impass(const uint8_t *data, size_t size);
 
 #endif /* PARLOCO_FUZZ_H */
