@@ -94,11 +94,14 @@ fuzz-check:
 fuzz:
 	CC=$(CC) sh tests/fuzz/run.sh $(or $(FUZZ_LONG_SECONDS),600) 200000
 
-# 10^5 random IK -> FK round trips over all 127 sensing masks (batched APIs): misses and the
-# worst residual (tests/soak_strider.py; summary in build/reliability/soak.json).
+# 10^5 random IK -> FK round trips over all 127 sensing masks, and 10^5 IMPASS FK -> IK -> FK
+# round trips in both "1-1" contact cases (batched APIs): misses and the worst residual
+# (tests/soak_strider.py, tests/soak_impass.py; summaries in build/reliability/).
 SOAK_POSES ?= 100000
 soak: $(BUILT)
 	$(VPY) tests/soak_strider.py $(SOAK_POSES)
+	$(VPY) tests/soak_impass.py $(SOAK_POSES)
+	$(VPY) tests/soak_impass.py $(SOAK_POSES)
 
 # generated/ on the embedded targets (tests/cross/run.sh): built unchanged with the strict
 # flags by arm-linux-gnueabihf-gcc and aarch64-linux-gnu-gcc, .text, worst stack per entry

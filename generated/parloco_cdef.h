@@ -278,7 +278,8 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  * @param[out] closest         smallest base-side error over every candidate (accepted or not),
  *                             HUGE_VAL when there was no candidate: how far off the readings are
  * @return PARLOCO_OK (n_solutions >= 1); PARLOCO_NO_SOLUTION (consistent with no configuration;
- *         see closest); PARLOCO_BAD_INPUT (fewer than six sensed, a leg with none, NaN/inf,
+ *         see closest); PARLOCO_BAD_INPUT (fewer than six sensed, a leg with none, NaN/inf
+ *         or a sensed |angle| > PARLOCO_STRIDER_MAX_READING,
  *         base sides that are not a triangle, invalid model, NULL pointers);
  *         PARLOCO_SINGULAR (a continuum of solutions: a circle lies on the sphere, torus or
  *         ring of Sec. 2.3.4, and the solutions written are only a sample; or a degenerate
@@ -830,7 +831,7 @@ int parloco_impass_check_geometry(const double geometry[6]);
  * @param[out] tips           6 doubles: P1, P2 in the body frame; may be NULL
  * @return PARLOCO_OK; PARLOCO_UNREACHABLE when the line P1P2 meets the sphere (no tangent
  *         plane); PARLOCO_SINGULAR when it is tangent to it (the ground normal is undefined)
- *         or, skew contact, d1 = d2 = 0 (Theta2 undefined: NaN virtual joints);
+ *         or, skew contact, d1 = d2 = 0 (to 1e-12 l_a) (Theta2 undefined: NaN virtual joints);
  *         PARLOCO_BAD_INPUT for NaN/inf, |d1| or |d2| > PARLOCO_IMPASS_MAX_LENGTH, an invalid
  *         geometry or contact, NULL pointers.
  *         Outputs are NaN when the status is not PARLOCO_OK (except as noted).
@@ -890,7 +891,7 @@ int parloco_impass_joints_from_pose(const double geometry[6], int contact, doubl
  * Labels an externally computed solution (e.g. the forward-model IK of Sec. 9.2): its
  * virtual joints (as parloco_impass_forward_kinematics computes them), the tail contact in
  * the body frame (the foot of the sphere centre on the ground) and the feasibility flags.
- * @return PARLOCO_OK, PARLOCO_SINGULAR (skew, d1 = d2 = 0) or PARLOCO_BAD_INPUT.
+ * @return PARLOCO_OK, PARLOCO_SINGULAR (skew, d1 = d2 = 0 (to 1e-12 l_a)) or PARLOCO_BAD_INPUT.
  */
 int parloco_impass_label(const double geometry[6], int contact, const double joints[3],
                          const double o_T_b[16], double virtual_joints[3], double tail_contact[3],

@@ -1348,6 +1348,15 @@ static int impass_valid_common(const double geometry[6], int contact, double top
         && impass_valid_topology(geometry, contact, topology);
 }
 
+/* Skew contact with d1 = d2 = 0 to within IMPASS_ZERO_SPOKES l_a: the chord P1P2 has no
+ * direction and Theta2 is undefined. Exactly 0 was the test before; d1 = 0, d2 = 3e-284 then
+ * gave an OK status with a NaN Theta2 (the fuzzer's find). */
+#define IMPASS_ZERO_SPOKES 1e-12
+static int impass_zero_spokes(const double geometry[6], const double joints[3])
+{
+    return fabs(joints[1]) + fabs(joints[2]) <= IMPASS_ZERO_SPOKES * geometry[0];
+}
+
 /* ---- Forward kinematics ---- */
 
 /* Eqs. 9.1-9.8 for validated inputs. */
@@ -1380,7 +1389,7 @@ static int impass_fk_checked(const double geometry[6], int contact, const double
         impass_fk_pose(geometry, line, branch == 0 ? 1.0 : -1.0, pose, tail_contact + 3 * branch);
         if (contact == PARLOCO_IMPASS_PARALLEL) {
             impass_parallel_virtual_from_pose(geometry, joints, pose, virtual_out);
-        } else if (joints[1] == 0.0 && joints[2] == 0.0) {
+        } else if (impass_zero_spokes(geometry, joints)) {
             parloco_fill_nan(virtual_out, 3); /* c = 0: Theta2 undefined */
             status = PARLOCO_SINGULAR;
             continue;
@@ -1582,7 +1591,7 @@ int parloco_impass_label(const double geometry[6], int contact, const double joi
     impass_label_quantities(geometry, o_T_b, tail_ground, tail_contact);
     if (contact == PARLOCO_IMPASS_PARALLEL) {
         impass_parallel_virtual_from_pose(geometry, joints, o_T_b, virtual_joints);
-    } else if (joints[1] == 0.0 && joints[2] == 0.0) {
+    } else if (impass_zero_spokes(geometry, joints)) {
         parloco_fill_nan(virtual_joints, 3);
         return PARLOCO_SINGULAR;
     } else {
@@ -1629,11 +1638,15 @@ static int impass_trig_roots(double a, double b, double c, double scale, double 
     return 2;
 }
 
-/* Real roots of A z^2 + B z + C0 = 0 in roots[0..1]: their number, or -1 when A = B = C0 = 0. */
-static int impass_quadratic_roots(const double coefficients[3], double roots[2])
+/* Real roots of A z^2 + B z + C0 = 0 in roots[0..1]: their number, or -1 when A = B = C0 = 0.
+ * `size` is the magnitude of the terms the coefficients were formed from (C0 = |v|^2 - rho2
+ * cancels when |v| is constant): without it a C0 of rounding size (1e-16) beside A = B = 0
+ * was a definite "no root" and the IK said UNREACHABLE for targets read off a real pose
+ * (equal spokes, h22 and h32; the soak's find) instead of SINGULAR. */
+static int impass_quadratic_roots(const double coefficients[3], double size_of_terms, double roots[2])
 {
     const double A = coefficients[0], B = coefficients[1], C0 = coefficients[2];
-    const double scale = fabs(A) + fabs(B) + fabs(C0);
+    const double scale = fabs(A) + fabs(B) + fabs(C0) + size_of_terms;
     double disc, size, q;
     if (!(fabs(A) > IMPASS_TINY * scale)) {
         if (!(fabs(B) > IMPASS_TINY * scale)) {
@@ -1886,7 +1899,7 @@ static int impass_ik_checked(const double geometry[6], int contact, double topol
         double quadratic[3], zs[2];
         int nz;
         impass_norm(&cs, model, rho2, quadratic);
-        nz = impass_quadratic_roots(quadratic, zs);
+        nz = impass_quadratic_roots(quadratic, rho2, zs);
         if (nz < 0) {
             return PARLOCO_SINGULAR;
         }

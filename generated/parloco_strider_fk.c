@@ -2026,7 +2026,7 @@ static int fk_validate(const double *model, const double joints[9], const int se
         for (k = 0; k < 3; ++k) {
             if (sensed[3 * leg + k]) {
                 per_leg[leg] += 1;
-                if (!isfinite(joints[3 * leg + k])) {
+                if (!(fabs(joints[3 * leg + k]) <= PARLOCO_STRIDER_MAX_READING)) { /* NaN too */
                     return PARLOCO_BAD_INPUT;
                 }
             }

@@ -21,6 +21,8 @@ extern "C" {
 #define PARLOCO_STRIDER_MAX_FK_SOLUTIONS 16
 /* floating-point operations of the degree-16 coefficient program */
 #define PARLOCO_STRIDER_FK_POLY_FLOPS 4236
+/* largest accepted |sensed joint angle| [rad]: beyond it the wrap into (-pi, pi] (fmod by a rounded 2 pi) no longer matches the angle that sin and cos see */
+#define PARLOCO_STRIDER_MAX_READING 1e6
 
 /* ---- Derived closed forms (SymPy, derive/robots/strider_fk.py) ---- */
 
@@ -75,7 +77,8 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  * @param[out] closest         smallest base-side error over every candidate (accepted or not),
  *                             HUGE_VAL when there was no candidate: how far off the readings are
  * @return PARLOCO_OK (n_solutions >= 1); PARLOCO_NO_SOLUTION (consistent with no configuration;
- *         see closest); PARLOCO_BAD_INPUT (fewer than six sensed, a leg with none, NaN/inf,
+ *         see closest); PARLOCO_BAD_INPUT (fewer than six sensed, a leg with none, NaN/inf
+ *         or a sensed |angle| > PARLOCO_STRIDER_MAX_READING,
  *         base sides that are not a triangle, invalid model, NULL pointers);
  *         PARLOCO_SINGULAR (a continuum of solutions: a circle lies on the sphere, torus or
  *         ring of Sec. 2.3.4, and the solutions written are only a sample; or a degenerate

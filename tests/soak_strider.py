@@ -5,10 +5,10 @@ planted feet) and N / 127 random body poses over it go through the batched inver
 displacement (knee down and knee up); the IK joints, read through the mask, go through the
 batched forward displacement with that base's sides. The stance must come back:
 
-- a *miss* is an item whose FK status is OK but whose solutions do not contain the IK joints
-  (all nine, to 1e-6 rad): an unflagged wrong answer. Want 0.
-- a *flagged* item has a non-OK status (SINGULAR, NO_CONVERGENCE, NO_SOLUTION) and the
-  stance is not among its solutions: the library said it could not be sure.
+- a *miss* is an item whose FK status is OK or NO_SOLUTION but whose solutions do not
+  contain the IK joints (all nine, to 1e-6 rad): an unflagged wrong answer. Want 0.
+- a *flagged* item has a SINGULAR or NO_CONVERGENCE status and the stance is not among its
+  solutions: the library said it could not be sure.
 - the worst residual is the largest joint error [rad] of the matching solution, and the
   largest base-side residual [m] it reports.
 
@@ -105,7 +105,7 @@ def main(argv=None) -> int:
                     entry["worst_joint_error"] = max(entry["worst_joint_error"], best)
                     entry["worst_residual"] = max(entry["worst_residual"],
                                                   float(batch.residuals[k, int(np.argmin(errors))]))
-                elif item_status == Status.OK:
+                elif item_status in (Status.OK, Status.NO_SOLUTION):  # wrong, and said to be sure
                     entry["misses"] += 1
                     if len(miss_examples) < 5:
                         miss_examples.append({"case": case, "mask": mask.astype(int).tolist(),

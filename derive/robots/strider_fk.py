@@ -427,6 +427,10 @@ def module() -> CModule:
                   "capacity of the solution arrays: 16 for 2-2-2 (and for 3-2-1 with a torus)"),
             Macro("PARLOCO_STRIDER_FK_POLY_FLOPS", str(program.flops()),
                   "floating-point operations of the degree-16 coefficient program"),
+            Macro("PARLOCO_STRIDER_MAX_READING", "1e6",
+                  "largest accepted |sensed joint angle| [rad]: beyond it the wrap into (-pi, pi] "
+                  "(fmod by a rounded 2 pi) no longer matches the angle that sin and cos see",
+                  integer=False),
         ),
         api_template="strider_fk_api.h.jinja",
         source_template="strider_fk_runtime.c.jinja",

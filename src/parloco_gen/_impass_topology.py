@@ -1222,7 +1222,14 @@ def _number(value, name: str) -> float:
         raise ValueError(f"{name} must be a number, got {value!r}") from None
     if not math.isfinite(number):
         raise ValueError(f"{name} must be finite, got {value!r}")
+    if abs(number) > TOPOLOGY_RANGE:
+        raise ValueError(f"{name} must be at most {TOPOLOGY_RANGE:g} in magnitude "
+                         f"(PARLOCO_IMPASS_TOPOLOGY_RANGE), got {value!r}")
     return number
+
+
+#: Largest |input| of the Ch. 7-8 functions (PARLOCO_IMPASS_TOPOLOGY_RANGE in C).
+TOPOLOGY_RANGE = 1e6
 
 
 def _positive(value, name: str) -> float:
@@ -1340,7 +1347,11 @@ def phi_from_lengths(l1, l2, c, *, tolerance: float = 1e-9):
     if np.any(status != Status.OK):
         bad = np.flatnonzero(status.ravel() != Status.OK)[0]
         x, y = pairs.reshape(-1, 2)[bad]
-        residual = (x * x + y * y - x * y - chord * chord) / (chord * chord)
+        if status.ravel()[bad] == Status.BAD_INPUT:
+            raise ValueError(f"l1, l2 = {x!r}, {y!r}: lengths must be at most {TOPOLOGY_RANGE:g} "
+                             "(PARLOCO_IMPASS_TOPOLOGY_RANGE)")
+        with np.errstate(all="ignore"):  # a c near 1e-308 overflows the message's residual
+            residual = (x * x + y * y - x * y - chord * chord) / (chord * chord)
         raise ValueError(f"l1, l2 = {x!r}, {y!r} do not satisfy Eq. 7.12 for c = {chord!r}: "
                          f"(l1^2 + l2^2 - l1 l2 - c^2) / c^2 = {residual:.3g}, tolerance {tol:g}")
     return phi if a.ndim else float(phi)

@@ -16,7 +16,8 @@ from ._core import ffi, lib
 from ._errors import Status
 
 MAX_SOLUTIONS = lib.PARLOCO_STRIDER_MAX_FK_SOLUTIONS
-JOINT_LABELS = ("theta2", "theta3", "theta4")  # rotator, flexure, knee (Table 1.2)
+JOINT_LABELS = ("theta2", "theta3", "theta4")
+MAX_READING = 1e6  # rad, PARLOCO_STRIDER_MAX_READING in parloco_strider_fk.h  # rotator, flexure, knee (Table 1.2)
 
 
 class FKSolution(NamedTuple):
@@ -123,6 +124,10 @@ def _joints(joints, mask: np.ndarray) -> np.ndarray:
     values = np.where(mask, array, 0.0)  # unsensed entries are ignored (NaN allowed)
     if not np.isfinite(values).all():
         raise ValueError("joints: a sensed joint angle is NaN or inf")
+    if np.any(np.abs(values) > MAX_READING):
+        raise ValueError(f"joints: a sensed joint angle exceeds {MAX_READING:g} rad in magnitude "
+                         "(PARLOCO_STRIDER_MAX_READING: beyond it wrapping it into (-pi, pi] loses "
+                         "the angle)")
     return values
 
 

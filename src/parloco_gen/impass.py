@@ -100,18 +100,30 @@ class Geometry:
     spoke_length: float = 23.5
 
     def __post_init__(self) -> None:
-        center = np.asarray(self.tail_center, dtype=float)
-        if center.shape != (3,):
+        try:
+            center = np.asarray(self.tail_center, dtype=float)
+        except (TypeError, ValueError):
+            center = np.zeros(0)
+        if center.shape != (3,) or isinstance(self.tail_center, (str, bytes)):
             raise ValueError(f"Geometry.tail_center must be three numbers, got {self.tail_center!r}")
         object.__setattr__(self, "tail_center", tuple(float(v) for v in center))
         for name in ("axle_length", "tail_radius", "spoke_length"):
-            value = float(getattr(self, name))
+            raw = getattr(self, name)
+            try:
+                value = float(raw) if np.ndim(raw) == 0 and not isinstance(raw, (str, bytes)) \
+                    else math.nan
+            except (TypeError, ValueError):
+                value = math.nan
             if not math.isfinite(value) or value <= 0.0:
-                raise ValueError(f"Geometry.{name} must be finite and > 0, got {getattr(self, name)!r}")
+                raise ValueError(f"Geometry.{name} must be a finite number > 0, got {raw!r}")
             object.__setattr__(self, name, value)
         if not all(math.isfinite(v) for v in self.tail_center):
             raise ValueError(f"Geometry.tail_center must be finite, got {self.tail_center!r}")
         array = np.array([self.axle_length, *self.tail_center, self.tail_radius, self.spoke_length])
+        if lib.parloco_impass_check_geometry(double_ptr(array)) != Status.OK:
+            raise ValueError("Geometry: every dimension must be at most 1e6 in magnitude and "
+                             "axle_length, tail_radius, spoke_length at least 1e-9 of the largest "
+                             f"(parloco_impass_check_geometry), got {tuple(array)}")
         object.__setattr__(self, "_array", array)
         object.__setattr__(self, "_ptr", double_ptr(array))
 
@@ -162,6 +174,9 @@ def _topology(contact: str, geometry: Geometry, spoke_difference, contact_distan
         raise ValueError(f"{name} must be a number, got {value!r}") from None
     if not math.isfinite(number):
         raise ValueError(f"{name} must be finite, got {value!r}")
+    if abs(number) > 1e6:  # PARLOCO_IMPASS_MAX_LENGTH (a float macro: not in the cdef)
+        raise ValueError(f"{name} must be at most 1e6 in magnitude (PARLOCO_IMPASS_MAX_LENGTH), "
+                         f"got {value!r}")
     if contact == "skew" and not number > geometry.axle_length:
         raise ValueError(f"contact_distance must exceed the axle length {geometry.axle_length} "
                          f"(e^2 = l_a^2 + d1^2 - d1 d2 + d2^2, Eq. 9.4*), got {value!r}")
@@ -296,8 +311,10 @@ def virtual_serial_pose(virtual_joints, contact: str = "parallel",
     require_finite(virtual, "virtual_joints")
     if virtual.ndim == 1:
         pose = np.empty((4, 4))
-        lib.parloco_impass_virtual_serial_pose(geo._ptr, code, topology, double_ptr(virtual),  # type: ignore[attr-defined]
-                                               double_ptr(pose))
+        status = lib.parloco_impass_virtual_serial_pose(geo._ptr, code, topology, double_ptr(virtual),  # type: ignore[attr-defined]
+                                                        double_ptr(pose))
+        if status != Status.OK:
+            raise ValueError(f"virtual_serial_pose: invalid input ({Status(status).name})")
         return pose
     lead = virtual.shape[:-1]
     count = int(np.prod(lead, dtype=np.int64))
@@ -322,8 +339,10 @@ def actual_joints(virtual_joints, contact: str = "parallel", geometry: Optional[
         raise ValueError(f"virtual_joints must have shape (3,), got {virtual.shape}")
     require_finite(virtual, "virtual_joints")
     joints = np.empty(3)
-    lib.parloco_impass_actual_joints(geo._ptr, code, topology, double_ptr(virtual),  # type: ignore[attr-defined]
+    status = lib.parloco_impass_actual_joints(geo._ptr, code, topology, double_ptr(virtual),  # type: ignore[attr-defined]
                                      double_ptr(joints))
+    if status != Status.OK:
+        raise ValueError(f"actual_joints: invalid input ({Status(status).name})")
     return joints
 
 
