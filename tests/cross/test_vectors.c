@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "parloco_common.h"
+#include "parloco_impass.h"
 #include "parloco_roots.h"
 #include "parloco_strider.h"
 #include "parloco_strider_fk.h"
@@ -190,6 +191,34 @@ static void check_roots_atan2(void)
     }
 }
 
+static void check_impass(void)
+{
+    static double vj[24], joints[24], poses[128], tails[24];
+    double pose[32], tail[6], virtual_joints[6];
+    int k, flags[8], count;
+    for (k = 0; k < PV_IFK; ++k) {
+        same_status("impass fk", k,
+                    parloco_impass_forward_kinematics(pv_impass_geometry, pv_ifk_contact[k], pv_ifk_joints + 3 * k,
+                                                      pose, tail, virtual_joints, NULL),
+                    pv_ifk_status[k]);
+        close_values("impass fk pose", k, pose, pv_ifk_pose + 32 * k, 32);
+        close_values("impass fk tail", k, tail, pv_ifk_tail + 6 * k, 6);
+        close_values("impass fk virtual", k, virtual_joints, pv_ifk_virtual + 6 * k, 6);
+    }
+    for (k = 0; k < PV_IIK; ++k) {
+        same_status("impass ik", k,
+                    parloco_impass_inverse_kinematics(pv_impass_geometry, pv_iik_contact[k], pv_iik_topology[k],
+                                                      pv_iik_pair[k], pv_iik_targets + 2 * k, vj, joints, poses,
+                                                      tails, flags, &count),
+                    pv_iik_status[k]);
+        same_status("impass ik count", k, count, pv_iik_count[k]);
+        if (count == pv_iik_count[k]) {
+            close_values("impass ik joints", k, joints, pv_iik_joints + 24 * k, 3 * count);
+            close_values("impass ik poses", k, poses, pv_iik_pose + 128 * k, 16 * count);
+        }
+    }
+}
+
 int main(void)
 {
     check_models();
@@ -197,6 +226,7 @@ int main(void)
     check_fk();
     check_jacobians();
     check_roots_atan2();
+    check_impass();
     printf("test_vectors: %ld values compared with the x86-64 results, worst deviation %.2e (%s), "
            "%d failure(s)\n", compared, worst, worst_where, failures);
     return failures ? 1 : 0;

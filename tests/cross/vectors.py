@@ -232,6 +232,60 @@ def build_vectors(seed: int = 8) -> dict[str, tuple[str, np.ndarray]]:
     put("pv_roots_im", [np.where(np.arange(16) < n, r, 0.0) for r, n in zip(roots_im, roots_n)])
     put("pv_roots_n", roots_n, "int")
 
+    # IMPASS (Ch. 9): forward kinematics and the reduced IK of its poses, both contact cases
+    geometry = np.array([16.0, 0.0, -35.0, 14.0, 21.0, 23.5])
+    fk_in, fk_contact, fk_status, fk_pose, fk_tail, fk_virtual = ([] for _ in range(6))
+    ik_contact, ik_topology, ik_pair, ik_targets, ik_status, ik_count, ik_joints, ik_pose = (
+        [] for _ in range(8))
+    entries = [(3, 7), (3, 11), (7, 11), (1, 5), (1, 9), (5, 9)]
+    for contact in (0, 1):
+        for _ in range(6):
+            q = np.array([rng.uniform(-1.2, 1.2), rng.uniform(2, 22), rng.uniform(2, 22)])
+            pose, tail, virtual, tips = np.empty(32), np.empty(6), np.empty(6), np.empty(6)
+            status = lib.parloco_impass_forward_kinematics(double_ptr(geometry), contact, double_ptr(q),
+                                                           double_ptr(pose), double_ptr(tail),
+                                                           double_ptr(virtual), double_ptr(tips))
+            fk_in.append(q)
+            fk_contact.append(contact)
+            fk_status.append(status)
+            fk_pose.append(pose)
+            fk_tail.append(tail)
+            fk_virtual.append(virtual)
+            if status != 0:
+                continue
+            topology = q[1] - q[2] if contact == 0 else float(np.linalg.norm(tips[:3] - tips[3:]))
+            for pair in range(6):
+                targets = np.array([pose[entries[pair][0]], pose[entries[pair][1]]])
+                vj, joints, poses = np.empty(24), np.empty(24), np.empty(128)
+                tails, flags, count = np.empty(24), np.empty(8, dtype=np.intc), ffi.new("int *")
+                status = lib.parloco_impass_inverse_kinematics(
+                    double_ptr(geometry), contact, topology, pair, double_ptr(targets), double_ptr(vj),
+                    double_ptr(joints), double_ptr(poses), double_ptr(tails), int_ptr(flags), count)
+                n = count[0]
+                ik_contact.append(contact)
+                ik_topology.append(topology)
+                ik_pair.append(pair)
+                ik_targets.append(targets)
+                ik_status.append(status)
+                ik_count.append(n)
+                ik_joints.append(np.where(np.arange(24) < 3 * n, joints, 0.0))
+                ik_pose.append(np.where(np.arange(128) < 16 * n, poses, 0.0))
+    put("pv_impass_geometry", geometry)
+    put("pv_ifk_joints", fk_in)
+    put("pv_ifk_contact", fk_contact, "int")
+    put("pv_ifk_status", fk_status, "int")
+    put("pv_ifk_pose", fk_pose)
+    put("pv_ifk_tail", fk_tail)
+    put("pv_ifk_virtual", fk_virtual)
+    put("pv_iik_contact", ik_contact, "int")
+    put("pv_iik_topology", ik_topology)
+    put("pv_iik_pair", ik_pair, "int")
+    put("pv_iik_targets", ik_targets)
+    put("pv_iik_status", ik_status, "int")
+    put("pv_iik_count", ik_count, "int")
+    put("pv_iik_joints", ik_joints)
+    put("pv_iik_pose", ik_pose)
+
     atan_in = np.concatenate([rng.uniform(-3, 3, (16, 2)), [[0.0, -1.0], [1e-200, 1.0], [1.0, 0.0]]])
     put("pv_atan2_in", atan_in)
     put("pv_atan2_out", [lib.parloco_atan2(y, x) for y, x in atan_in])
@@ -248,6 +302,7 @@ def header(vectors: dict[str, tuple[str, np.ndarray]]) -> str:
         "PV_IK": len(vectors["pv_ik_status"][1]), "PV_FJ": len(vectors["pv_fj_pose"][1]),
         "PV_FK": len(vectors["pv_fk_status"][1]), "PV_JAC": len(vectors["pv_jac_joints"][1]),
         "PV_ROOTS": len(vectors["pv_roots_n"][1]), "PV_ATAN2": len(vectors["pv_atan2_out"][1]),
+        "PV_IFK": len(vectors["pv_ifk_status"][1]), "PV_IIK": len(vectors["pv_iik_status"][1]),
     }
     parts += [f"#define {k} {v}\n" for k, v in counts.items()]
     for name, (ctype, values) in vectors.items():
