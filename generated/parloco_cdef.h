@@ -811,8 +811,8 @@ enum parloco_impass_flags {
 
 /**
  * PARLOCO_OK when the geometry (l_a, C_a, C_b, C_c, R, L) is finite with l_a > 0, R > 0,
- * L > 0, every |entry| <= PARLOCO_IMPASS_MAX_LENGTH and l_a, R, L >= PARLOCO_IMPASS_MIN_RATIO
- * times the largest |entry|; else PARLOCO_BAD_INPUT.
+ * L > 0, every |entry| <= PARLOCO_IMPASS_MAX_LENGTH and l_a, R, L >= PARLOCO_IMPASS_MIN_LENGTH
+ * and >= PARLOCO_IMPASS_MIN_RATIO times the largest |entry|; else PARLOCO_BAD_INPUT.
  */
 int parloco_impass_check_geometry(const double geometry[6]);
 

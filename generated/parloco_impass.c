@@ -1311,7 +1311,8 @@ int parloco_impass_check_geometry(const double geometry[6])
     for (k = 0; k < PARLOCO_IMPASS_GEOMETRY_SIZE; ++k) {
         largest = fabs(geometry[k]) > largest ? fabs(geometry[k]) : largest;
     }
-    floor = PARLOCO_IMPASS_MIN_RATIO * largest; /* > 0: l_a > 0 is part of it */
+    floor = PARLOCO_IMPASS_MIN_RATIO * largest; /* relative: a denormal axle beside R = 21 */
+    floor = floor > PARLOCO_IMPASS_MIN_LENGTH ? floor : PARLOCO_IMPASS_MIN_LENGTH; /* all denormal */
     if (!(largest <= PARLOCO_IMPASS_MAX_LENGTH) || !(geometry[0] >= floor) || !(geometry[4] >= floor)
         || !(geometry[5] >= floor) || !(geometry[0] > 0.0)) {
         return PARLOCO_BAD_INPUT;
@@ -1340,6 +1341,14 @@ static int impass_valid_joints(const double joints[3])
 {
     return joints != NULL && isfinite(joints[0]) && fabs(joints[1]) <= PARLOCO_IMPASS_MAX_LENGTH
         && fabs(joints[2]) <= PARLOCO_IMPASS_MAX_LENGTH;
+}
+
+/* Virtual joints: finite, the linear one (D2 of the parallel chain; Theta2 of the skew one is
+ * an angle) within PARLOCO_IMPASS_MAX_LENGTH: D2 = 1e300 overflowed the pose into an OK
+ * status with inf (the fuzzer's find). */
+static int impass_valid_virtual(const double virtual_joints[3])
+{
+    return parloco_all_finite(virtual_joints, 3) && fabs(virtual_joints[1]) <= PARLOCO_IMPASS_MAX_LENGTH;
 }
 
 static int impass_valid_common(const double geometry[6], int contact, double topology)
@@ -1471,7 +1480,7 @@ int parloco_impass_virtual_serial_pose(const double geometry[6], int contact, do
         return PARLOCO_BAD_INPUT;
     }
     if (!impass_valid_common(geometry, contact, topology) || virtual_joints == NULL
-        || !parloco_all_finite(virtual_joints, 3)) {
+        || !impass_valid_virtual(virtual_joints)) {
         parloco_fill_nan(o_T_b, 16);
         return PARLOCO_BAD_INPUT;
     }
@@ -1490,7 +1499,7 @@ int parloco_impass_virtual_serial_pose_batch(size_t count, const double geometry
     }
     for (item = 0; item < count; ++item) {
         const double *v = virtual_joints + item * stride;
-        if (!parloco_all_finite(v, 3)) {
+        if (!impass_valid_virtual(v)) {
             parloco_fill_nan(o_T_b + 16 * item, 16);
             status[item] = PARLOCO_BAD_INPUT;
             continue;
@@ -1508,7 +1517,7 @@ int parloco_impass_actual_joints(const double geometry[6], int contact, double t
         return PARLOCO_BAD_INPUT;
     }
     if (!impass_valid_common(geometry, contact, topology) || virtual_joints == NULL
-        || !parloco_all_finite(virtual_joints, 3)) {
+        || !impass_valid_virtual(virtual_joints)) {
         parloco_fill_nan(joints, 3);
         return PARLOCO_BAD_INPUT;
     }

@@ -26,6 +26,8 @@ extern "C" {
 #define PARLOCO_IMPASS_SKEW_MODEL_SIZE 12
 /* largest accepted |dimension|, |topology constant| and |spoke length| (any unit): keeps the squares and products of lengths far from overflow */
 #define PARLOCO_IMPASS_MAX_LENGTH 1e6
+/* l_a, R and L must be at least this (any unit; a geometry of denormals passed the relative test) */
+#define PARLOCO_IMPASS_MIN_LENGTH 1e-6
 /* l_a, R and L must be at least this fraction of the largest dimension (a denormal axle made the virtual models 0/0) */
 #define PARLOCO_IMPASS_MIN_RATIO 1e-9
 
@@ -69,8 +71,8 @@ enum parloco_impass_flags {
 
 /**
  * PARLOCO_OK when the geometry (l_a, C_a, C_b, C_c, R, L) is finite with l_a > 0, R > 0,
- * L > 0, every |entry| <= PARLOCO_IMPASS_MAX_LENGTH and l_a, R, L >= PARLOCO_IMPASS_MIN_RATIO
- * times the largest |entry|; else PARLOCO_BAD_INPUT.
+ * L > 0, every |entry| <= PARLOCO_IMPASS_MAX_LENGTH and l_a, R, L >= PARLOCO_IMPASS_MIN_LENGTH
+ * and >= PARLOCO_IMPASS_MIN_RATIO times the largest |entry|; else PARLOCO_BAD_INPUT.
  */
 int parloco_impass_check_geometry(const double geometry[6]);
 

@@ -751,6 +751,10 @@ def module() -> CModule:
                   "largest accepted |dimension|, |topology constant| and |spoke length| (any unit): "
                   "keeps the squares and products of lengths far from overflow",
                   integer=False),
+            Macro("PARLOCO_IMPASS_MIN_LENGTH", "1e-6",
+                  "l_a, R and L must be at least this (any unit; a geometry of denormals passed the "
+                  "relative test)",
+                  integer=False),
             Macro("PARLOCO_IMPASS_MIN_RATIO", "1e-9",
                   "l_a, R and L must be at least this fraction of the largest dimension (a "
                   "denormal axle made the virtual models 0/0)",

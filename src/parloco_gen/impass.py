@@ -122,7 +122,8 @@ class Geometry:
         array = np.array([self.axle_length, *self.tail_center, self.tail_radius, self.spoke_length])
         if lib.parloco_impass_check_geometry(double_ptr(array)) != Status.OK:
             raise ValueError("Geometry: every dimension must be at most 1e6 in magnitude and "
-                             "axle_length, tail_radius, spoke_length at least 1e-9 of the largest "
+                             "axle_length, tail_radius, spoke_length at least 1e-6 and at least "
+                             "1e-9 of the largest "
                              f"(parloco_impass_check_geometry), got {tuple(array)}")
         object.__setattr__(self, "_array", array)
         object.__setattr__(self, "_ptr", double_ptr(array))
@@ -309,6 +310,9 @@ def virtual_serial_pose(virtual_joints, contact: str = "parallel",
     topology = _topology(contact, geo, spoke_difference, contact_distance)
     virtual = as_array(virtual_joints, "virtual_joints", (3,))
     require_finite(virtual, "virtual_joints")
+    if np.any(np.abs(virtual[..., 1]) > 1e6):  # PARLOCO_IMPASS_MAX_LENGTH (D2 is a length)
+        raise ValueError("virtual_joints: the second virtual joint must be at most 1e6 in "
+                         "magnitude (PARLOCO_IMPASS_MAX_LENGTH)")
     if virtual.ndim == 1:
         pose = np.empty((4, 4))
         status = lib.parloco_impass_virtual_serial_pose(geo._ptr, code, topology, double_ptr(virtual),  # type: ignore[attr-defined]
@@ -338,6 +342,9 @@ def actual_joints(virtual_joints, contact: str = "parallel", geometry: Optional[
     if virtual.ndim != 1:
         raise ValueError(f"virtual_joints must have shape (3,), got {virtual.shape}")
     require_finite(virtual, "virtual_joints")
+    if np.any(np.abs(virtual[..., 1]) > 1e6):  # PARLOCO_IMPASS_MAX_LENGTH (D2 is a length)
+        raise ValueError("virtual_joints: the second virtual joint must be at most 1e6 in "
+                         "magnitude (PARLOCO_IMPASS_MAX_LENGTH)")
     joints = np.empty(3)
     status = lib.parloco_impass_actual_joints(geo._ptr, code, topology, double_ptr(virtual),  # type: ignore[attr-defined]
                                      double_ptr(joints))

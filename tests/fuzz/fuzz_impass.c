@@ -73,7 +73,9 @@ static int fz_valid_geometry(const double g[6])
         }
     }
     {
-        const double largest = fz_max_abs(g, 6), floor = PARLOCO_IMPASS_MIN_RATIO * fz_max_abs(g, 6);
+        const double largest = fz_max_abs(g, 6);
+        const double floor = PARLOCO_IMPASS_MIN_RATIO * largest > PARLOCO_IMPASS_MIN_LENGTH
+                           ? PARLOCO_IMPASS_MIN_RATIO * largest : PARLOCO_IMPASS_MIN_LENGTH;
         return g[0] > 0.0 && largest <= PARLOCO_IMPASS_MAX_LENGTH && g[0] >= floor && g[4] >= floor && g[5] >= floor;
     }
 }
