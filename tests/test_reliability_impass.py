@@ -7,9 +7,12 @@ spokes at 0 or equal, the phi = +-60 deg singularity of Eq. 7.14 and the ends of
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
+from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
@@ -17,6 +20,16 @@ from parloco_gen import Status, UnreachableError, impass
 from test_reliability import CALLS, array_of, call, finite, number
 
 GOOD = impass.Geometry()
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _report_call_counts():
+    before = dict(CALLS)
+    yield
+    out = Path(__file__).resolve().parents[1] / "build" / "reliability"
+    out.mkdir(parents=True, exist_ok=True)
+    mine = {k: CALLS[k] - before.get(k, 0) for k in CALLS}
+    (out / "python_calls_impass.json").write_text(json.dumps(mine, indent=2, sort_keys=True) + "\n")
 POSITIVE = st.one_of(st.floats(0.5, 40.0), st.sampled_from([5e-324, 1e-300, 1e300, math.inf, 0.0, -1.0]))
 SIXTY = math.pi / 3
 
