@@ -101,7 +101,6 @@ SOAK_POSES ?= 100000
 soak: $(BUILT)
 	$(VPY) tests/soak_strider.py $(SOAK_POSES)
 	$(VPY) tests/soak_impass.py $(SOAK_POSES)
-	$(VPY) tests/soak_impass.py $(SOAK_POSES)
 
 # generated/ on the embedded targets (tests/cross/run.sh): built unchanged with the strict
 # flags by arm-linux-gnueabihf-gcc and aarch64-linux-gnu-gcc, .text, worst stack per entry
