@@ -60,7 +60,7 @@ def render_all(log=print) -> dict[str, str]:
     from derive.codegen.status import STATUSES
 
     from derive.codegen.cse import lower
-    from derive.codegen.numeric import atan_coefficients, tan_pi_8
+    from derive.codegen.numeric import atan_coefficients, estrin_statements, tan_pi_8
     from derive.codegen.printer import ccode
     from derive.kinematics.frames import spec_rigidity_residuals
 
@@ -70,7 +70,7 @@ def render_all(log=print) -> dict[str, str]:
     common_source = dict(
         common,
         common_functions=[lower(spec_rigidity_residuals())],
-        atan_coefficients=[ccode(sp_float(c)) for c in atan_coefficients()],
+        atan_polynomial=estrin_statements([ccode(sp_float(c)) for c in atan_coefficients()], "s", "poly"),
         tan_pi_8=ccode(sp_float(tan_pi_8())),
     )
     files["parloco_common.h"] = env.get_template("parloco_common.h.jinja").render(common_source)

@@ -88,17 +88,20 @@ static inline double parloco_atan2(double y, double x)
         t = num / den;
     }
     s = t * t;
-    poly = -0.01917688711906226;
-    poly = poly * s + 0.03923165829558719;
-    poly = poly * s + -0.0508544973794026;
-    poly = poly * s + 0.0585814891280221;
-    poly = poly * s + -0.06664511447381948;
-    poly = poly * s + 0.07692183190826087;
-    poly = poly * s + -0.09090904578123903;
-    poly = poly * s + 0.11111111015256361;
-    poly = poly * s + -0.14285714284666542;
-    poly = poly * s + 0.1999999999999552;
-    poly = poly * s + -0.3333333333333333;
+    /* P(s) by Estrin's scheme (short dependency chain; see derive/codegen/numeric.py) */
+    const double poly_1_0 = -0.3333333333333333 + 0.1999999999999552 * s;
+    const double poly_1_1 = -0.14285714284666542 + 0.11111111015256361 * s;
+    const double poly_1_2 = -0.09090904578123903 + 0.07692183190826087 * s;
+    const double poly_1_3 = -0.06664511447381948 + 0.0585814891280221 * s;
+    const double poly_1_4 = -0.0508544973794026 + 0.03923165829558719 * s;
+    const double s_pow2 = s * s;
+    const double poly_2_0 = poly_1_0 + poly_1_1 * s_pow2;
+    const double poly_2_1 = poly_1_2 + poly_1_3 * s_pow2;
+    const double poly_2_2 = poly_1_4 + -0.01917688711906226 * s_pow2;
+    const double s_pow4 = s_pow2 * s_pow2;
+    const double poly_3_0 = poly_2_0 + poly_2_1 * s_pow4;
+    const double s_pow8 = s_pow4 * s_pow4;
+    poly = poly_3_0 + poly_2_2 * s_pow8;
     angle = offset + (t + t * s * poly);
     if (swapped) {
         angle = 0.5 * PARLOCO_PI - angle;

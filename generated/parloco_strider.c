@@ -538,8 +538,12 @@ static int strider_leg_ik_checked(const double leg_model[11], const double o_T_b
                        + STRIDER_REACH_ROUNDING * size * (leg_model[3] + leg_model[4]) * leg_model[10] * 2.0;
     strider_leg_hip_point(leg_model, o_T_b, o_p_foot, hip_point);
     /* A foot near DBL_MAX makes the slack (which grows with the coordinates) pass any D while
-     * x_P, y_P, z_P overflow: non-finite coordinates are out of reach too, not NaN angles. */
-    if (!parloco_all_finite(hip_point, 5) || !(fabs(hip_point[3]) <= 1.0 + slack)) {
+     * x_P, y_P, z_P overflow: non-finite coordinates are out of reach too, not NaN angles.
+     * Checked inline: passing hip_point to parloco_all_finite (another translation unit) kept
+     * it out of registers and cost 45 ns of the 135 ns whole-robot IK (make bench). */
+    if (!(isfinite(hip_point[0]) && isfinite(hip_point[1]) && isfinite(hip_point[2])
+          && isfinite(hip_point[3]) && isfinite(hip_point[4]))
+        || !(fabs(hip_point[3]) <= 1.0 + slack)) {
         parloco_fill_nan(joints, 3);
         return PARLOCO_UNREACHABLE;
     }

@@ -32,6 +32,43 @@ def atan_coefficients(degree: int = ATAN_DEGREE) -> tuple[float, ...]:
         return tuple(float(c) for c in coefficients)
 
 
+def estrin_statements(coefficients: list[str], variable: str, result: str) -> list[str]:
+    """C statements evaluating sum_j c_j x^j into `result` by Estrin's scheme.
+
+    Horner's rule is one chain of n multiply-adds: in parloco_atan2 (degree 10) that chain was
+    the longest latency of a whole-robot IK. Estrin pairs terms, c_2k + c_2k+1 x, then pairs the
+    pairs with x^2, x^4, ...: depth about 2 log2(n) instead of 2n, the same number of flops
+    plus log2(n) squarings. `coefficients` are C literals, lowest degree first.
+    """
+    terms = list(coefficients)
+    lines: list[str] = []
+    power = variable
+    level = 0
+    while len(terms) > 1:
+        paired = []
+        for k in range(0, len(terms), 2):
+            if k + 1 < len(terms):
+                paired.append(f"({terms[k]} + {terms[k + 1]} * {power})")
+            else:
+                paired.append(terms[k])
+        level += 1
+        names = []
+        for k, expression in enumerate(paired):
+            if expression.startswith("(") and len(paired) > 1:
+                name = f"{result}_{level}_{k}"
+                lines.append(f"const double {name} = {expression[1:-1]};")
+                names.append(name)
+            else:
+                names.append(expression[1:-1] if expression.startswith("(") else expression)
+        terms = names
+        if len(terms) > 1:
+            square = f"{variable}_pow{2 ** level}"
+            lines.append(f"const double {square} = {power} * {power};")
+            power = square
+    lines.append(f"{result} = {terms[0]};")
+    return lines
+
+
 def tan_pi_8() -> float:
     with mpmath.workdps(50):
         return float(mpmath.tan(mpmath.pi / 8))
