@@ -180,6 +180,55 @@ static void strider_fk_circle_theta4(const double leg_model[11], const double se
 
 
 /**
+ * Foot position of one leg in the body frame from the cos and sin of its joints.
+ *
+ * Implements thesis Table 1.2 chain (as parloco_strider_leg_foot_in_body), trigonometry as inputs.
+ * Total ops: 60.
+ *
+ * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
+ * @param[in]  joint_trig cos, sin of theta2, theta3, theta4 (6 doubles)
+ * @param[out] b_p_foot foot P_i in the body frame [m] (3 doubles)
+ */
+static void strider_fk_foot_from_trig(const double leg_model[11], const double joint_trig[6], double b_p_foot[3])
+{
+    /* Total ops: 60 */
+    const double L0 = leg_model[0];
+    const double L1 = leg_model[1];
+    const double L2 = leg_model[2];
+    const double L3 = leg_model[3];
+    const double L4 = leg_model[4];
+    const double cos_theta1 = leg_model[5];
+    const double sin_theta1 = leg_model[6];
+    const double cos_psi = leg_model[7];
+    const double sin_psi = leg_model[8];
+    const double cos_theta2 = joint_trig[0];
+    const double sin_theta2 = joint_trig[1];
+    const double cos_theta3 = joint_trig[2];
+    const double sin_theta3 = joint_trig[3];
+    const double cos_theta4 = joint_trig[4];
+    const double sin_theta4 = joint_trig[5];
+    const double _tmp0 = cos_psi*sin_theta1;
+    const double _tmp1 = cos_theta1*sin_psi;
+    const double _tmp2 = cos_psi*cos_theta1;
+    const double _tmp3 = sin_psi*sin_theta1;
+    const double _tmp4 = _tmp2 - _tmp3;
+    const double _tmp5 = _tmp4*sin_theta3;
+    const double _tmp6 = _tmp0 + _tmp1;
+    const double _tmp7 = -_tmp6*sin_theta2;
+    const double _tmp8 = _tmp7*cos_theta3;
+    const double _tmp9 = L4*cos_theta4;
+    const double _tmp10 = _tmp4*cos_theta3;
+    const double _tmp11 = L4*sin_theta4;
+    const double _tmp12 = _tmp6*sin_theta3;
+    const double _tmp13 = _tmp10*sin_theta2;
+    const double _tmp14 = cos_theta2*cos_theta3;
+    b_p_foot[0] = L0*cos_psi - L1*_tmp0 - L1*_tmp1 + L2*_tmp4 + L3*_tmp5 + L3*_tmp8 + _tmp11*(_tmp10 - _tmp7*sin_theta3) + _tmp9*(_tmp5 + _tmp8);
+    b_p_foot[1] = L0*sin_psi + L1*_tmp2 - L1*_tmp3 + L2*_tmp6 + L3*_tmp12 + L3*_tmp13 + _tmp11*(-_tmp5*sin_theta2 + _tmp6*cos_theta3) + _tmp9*(_tmp12 + _tmp13);
+    b_p_foot[2] = -L3*_tmp14 + L4*cos_theta2*sin_theta3*sin_theta4 - _tmp14*_tmp9;
+}
+
+
+/**
  * Foot sphere of a leg whose theta2 and theta3 are unsensed.
  *
  * Implements thesis Sec. 2.3.4, Fig. 2.3 (sphere S_3 about the intersection of z_1 and z_2).
@@ -863,6 +912,7 @@ static const double FK_IDENTITY[16] = {1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0,
 typedef struct {
     const double *model;
     const double *readings; /* joints as given */
+    double reading_trig[18]; /* cos, sin of each reading */
     double sides[3];        /* d12, d23, d31 */
     int have_sides;
     double tolerance;
@@ -893,28 +943,53 @@ static double fk_side(const fk_context *c, int i, int j)
 }
 
 /* alpha cos(phi) + beta sin(phi) + gamma = 0. Two roots when the line cuts the circle; when it
- * touches or misses, the one angle of closest approach (its residual shows how far off). */
-static int fk_linear_trig(double alpha, double beta, double gamma, double angles[2])
+ * touches or misses, the one angle of closest approach (its residual shows how far off).
+ * With `trig` not NULL, also (cos, sin) of each returned angle, from cos/sin of the base angle
+ * atan2(beta, alpha) and of the spread acos(k) by the angle-sum formulas: the 2-2-2
+ * back-substitution needs them and saves a sin/cos pair per angle (make bench). */
+static int fk_linear_trig_cs(double alpha, double beta, double gamma, double angles[2], double trig[4])
 {
     const double rho = sqrt(alpha * alpha + beta * beta);
-    double k, base, spread;
+    double k, base, spread, cb, sb, ss;
     if (!(rho > 0.0)) {
         return 0;
     }
     k = -gamma / rho;
     base = parloco_atan2(beta, alpha);
+    cb = alpha / rho;
+    sb = beta / rho;
     if (!(k < 1.0)) {
         angles[0] = base;
+        if (trig != NULL) {
+            trig[0] = cb;
+            trig[1] = sb;
+        }
         return (k >= 1.0) ? 1 : 0; /* NaN gives none */
     }
     if (k <= -1.0) {
         angles[0] = base + PARLOCO_PI;
+        if (trig != NULL) {
+            trig[0] = -cb;
+            trig[1] = -sb;
+        }
         return 1;
     }
     spread = acos(k);
     angles[0] = base - spread;
     angles[1] = base + spread;
+    if (trig != NULL) {
+        ss = sqrt((1.0 - k) * (1.0 + k)); /* sin(spread) >= 0 */
+        trig[0] = cb * k + sb * ss;
+        trig[1] = sb * k - cb * ss;
+        trig[2] = cb * k - sb * ss;
+        trig[3] = sb * k + cb * ss;
+    }
     return 2;
+}
+
+static int fk_linear_trig(double alpha, double beta, double gamma, double angles[2])
+{
+    return fk_linear_trig_cs(alpha, beta, gamma, angles, NULL);
 }
 
 /* True when alpha cos + beta sin + gamma vanishes for every phi (to `relative` of `scale`):
@@ -1026,7 +1101,18 @@ static void fk_consider(fk_context *c, const double candidate[9])
         q[k] = parloco_wrap_angle(candidate[k]);
     }
     for (leg = 0; leg < 3; ++leg) {
-        parloco_strider_leg_foot_in_body(c->model + FK_LEG_MODEL * leg, q + 3 * leg, feet + 3 * leg);
+        double trig[6];
+        for (k = 3 * leg; k < 3 * leg + 3; ++k) { /* sensed joints: sin/cos of the reading */
+            const int j = 2 * (k - 3 * leg);
+            if (candidate[k] == c->readings[k]) {
+                trig[j] = c->reading_trig[2 * k];
+                trig[j + 1] = c->reading_trig[2 * k + 1];
+            } else {
+                trig[j] = cos(candidate[k]);
+                trig[j + 1] = sin(candidate[k]);
+            }
+        }
+        strider_fk_foot_from_trig(c->model + FK_LEG_MODEL * leg, trig, feet + 3 * leg);
     }
     if (c->have_sides) {
         for (leg = 0; leg < 3; ++leg) {
@@ -1877,20 +1963,21 @@ static double fk_newton(const double q[27], double theta[3], double floor)
     return best;
 }
 
-/* theta3 for known theta1, theta2: the better of E2's and E3's roots (e^{i theta} form);
- * returns the score |E2| + |E3| (HUGE_VAL when neither has a root). */
-static double fk_third_angle(const double q[27], double t1, double t2, double *t3)
+/* theta3 for known theta1, theta2 (given with their cos, sin in `trig` = c1, s1, c2, s2): the
+ * better of E2's and E3's roots (e^{i theta} form); returns the score |E2| + |E3| (HUGE_VAL
+ * when neither has a root). */
+static double fk_third_angle(const double q[27], const double trig[4], double *t3)
 {
-    const double c1 = cos(t1), s1 = sin(t1), c2 = cos(t2), s2 = sin(t2);
+    const double c1 = trig[0], s1 = trig[1], c2 = trig[2], s2 = trig[3];
     const double *q2 = q + 9, *q3 = q + 18;
-    double candidates[4], best = HUGE_VAL;
+    double candidates[4], candidate_trig[8], best = HUGE_VAL;
     int n, k;
-    n = fk_linear_trig(q2[0] * c2 + q2[2] * s2 + q2[6], q2[1] * c2 + q2[3] * s2 + q2[7],
-                       q2[4] * c2 + q2[5] * s2 + q2[8], candidates);
-    n += fk_linear_trig(q3[0] * c1 + q3[1] * s1 + q3[4], q3[2] * c1 + q3[3] * s1 + q3[5],
-                        q3[6] * c1 + q3[7] * s1 + q3[8], candidates + n);
+    n = fk_linear_trig_cs(q2[0] * c2 + q2[2] * s2 + q2[6], q2[1] * c2 + q2[3] * s2 + q2[7],
+                          q2[4] * c2 + q2[5] * s2 + q2[8], candidates, candidate_trig);
+    n += fk_linear_trig_cs(q3[0] * c1 + q3[1] * s1 + q3[4], q3[2] * c1 + q3[3] * s1 + q3[5],
+                           q3[6] * c1 + q3[7] * s1 + q3[8], candidates + n, candidate_trig + 2 * n);
     for (k = 0; k < n; ++k) {
-        const double c3 = cos(candidates[k]), s3 = sin(candidates[k]);
+        const double c3 = candidate_trig[2 * k], s3 = candidate_trig[2 * k + 1];
         const double score = fabs(fk_loop(q2, c2, s2, c3, s3, NULL, NULL)) + fabs(fk_loop(q3, c3, s3, c1, s1, NULL, NULL));
         if (score < best) {
             best = score;
@@ -1943,20 +2030,21 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
     }
     *n_total = roots;
     for (k = 0; k < roots; ++k) {
-        double t2[2], solved[3], work[9], best = HUGE_VAL;
+        double t2[2], t2_trig[4], trig[4], solved[3], work[9], best = HUGE_VAL;
         int n2, j, i;
         if (!(fabs(im[k]) <= FK_REAL_ROOT_TOLERANCE * (1.0 + fabs(re[k])))) {
             continue;
         }
         solved[0] = 2.0 * atan(re[k]);
-        {
-            const double c1 = cos(solved[0]), s1 = sin(solved[0]);
-            n2 = fk_linear_trig(q[0] * c1 + q[2] * s1 + q[6], q[1] * c1 + q[3] * s1 + q[7],
-                                q[4] * c1 + q[5] * s1 + q[8], t2);
-        }
+        trig[0] = cos(solved[0]);
+        trig[1] = sin(solved[0]);
+        n2 = fk_linear_trig_cs(q[0] * trig[0] + q[2] * trig[1] + q[6], q[1] * trig[0] + q[3] * trig[1] + q[7],
+                               q[4] * trig[0] + q[5] * trig[1] + q[8], t2, t2_trig);
         for (j = 0; j < n2; ++j) { /* the theta2 of E1 whose theta3 best closes E2 and E3 */
-            double t3 = 0.0;
-            const double score = fk_third_angle(q, solved[0], t2[j], &t3);
+            double t3 = 0.0, score;
+            trig[2] = t2_trig[2 * j];
+            trig[3] = t2_trig[2 * j + 1];
+            score = fk_third_angle(q, trig, &t3);
             if (score < best) {
                 best = score;
                 solved[1] = t2[j];
@@ -2090,6 +2178,10 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
     }
     c.model = model;
     c.readings = joints;
+    for (k = 0; k < 9; ++k) {
+        c.reading_trig[2 * k] = cos(joints[k]);
+        c.reading_trig[2 * k + 1] = sin(joints[k]);
+    }
     c.have_sides = base_sides != NULL;
     for (k = 0; k < 3; ++k) {
         c.sides[k] = c.have_sides ? base_sides[k] : 0.0;

@@ -245,6 +245,26 @@ def spec_circle(unsensed: int) -> FunctionSpec:
     )
 
 
+def spec_foot_from_trig() -> FunctionSpec:
+    """The foot in the body frame with (cos, sin) of each joint as inputs: a candidate solution
+    shares its sensed joints with the readings, so their sin/cos are computed once per solve."""
+    trig = sp.symbols("cos_theta2 sin_theta2 cos_theta3 sin_theta3 cos_theta4 sin_theta4", real=True)
+    substitution = {}
+    for k, theta in enumerate(leg.JOINTS):
+        substitution[sp.cos(theta)] = trig[2 * k]
+        substitution[sp.sin(theta)] = trig[2 * k + 1]
+    foot = leg.foot_in_body().subs(substitution)
+    return FunctionSpec(
+        name="strider_fk_foot_from_trig",
+        brief="Foot position of one leg in the body frame from the cos and sin of its joints.",
+        equation="Table 1.2 chain (as parloco_strider_leg_foot_in_body), trigonometry as inputs",
+        inputs=(_leg_model_arg(),
+                Arg.array_arg("joint_trig", trig, "cos, sin of theta2, theta3, theta4")),
+        outputs=(Output("b_p_foot", "foot P_i in the body frame [m]", _model(tuple(foot))),),
+        static=True,
+    )
+
+
 def spec_sphere() -> FunctionSpec:
     centre, radius_sq = sphere_locus()
     return FunctionSpec(
@@ -417,7 +437,7 @@ def module() -> CModule:
         name="strider_fk",
         brief="STriDER forward displacement for every sensing case (Sec. 2.3) and fault detection (Sec. 2.4).",
         functions=(
-            spec_circle(0), spec_circle(1), spec_circle(2),
+            spec_circle(0), spec_circle(1), spec_circle(2), spec_foot_from_trig(),
             spec_sphere(), spec_torus(), spec_ring(), spec_torus_polynomial(),
             spec_circle_sphere(), spec_circle_plane(), spec_base_circle(),
             spec_loop_coefficients(), spec_resultant(), spec_pose_from_feet(),
