@@ -67,10 +67,79 @@ int parloco_check_rigid_transform(const double transform[16]);
 #define PARLOCO_ATAN2_LARGE 0x1p500
 #define PARLOCO_ATAN2_SMALL 0x1p-500
 
+/* Batch loops built twice, for AVX2 and for the baseline instruction set, the better one
+ * picked when the library loads (GCC's target_clones; x86-64 ELF with ifunc). Off unless the
+ * build defines PARLOCO_TARGET_CLONES (the Python extension does): plain C99 otherwise. */
+#if defined(PARLOCO_TARGET_CLONES) && defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) \
+    && defined(__ELF__)
+#define PARLOCO_BATCH_KERNEL __attribute__((target_clones("avx2", "default")))
+#else
+#define PARLOCO_BATCH_KERNEL
+#endif
+
+/* The helpers of a batch loop (lane kernels, the reach test) are inlined into it, so that
+ * each of its target clones runs them in its own instruction set. */
+#if defined(__GNUC__)
+#define PARLOCO_KERNEL_INLINE __attribute__((always_inline)) inline
+#else
+#define PARLOCO_KERNEL_INLINE inline
+#endif
+
+/* Items per batch-kernel call (the derived *_lanes functions): 4 doubles fill one AVX
+ * register, two SSE2 or NEON registers. */
+#define PARLOCO_LANES 4
+
+/* True when parloco_atan2_kernel does not apply: NaN, inf, both zero, magnitudes beyond
+ * 2^+-500 (the C library's atan2 handles those). */
+static PARLOCO_KERNEL_INLINE int parloco_atan2_special(double y, double x)
+{
+    const double ax = fabs(x), ay = fabs(y), den = ay > ax ? ay : ax;
+    return !(ax <= PARLOCO_ATAN2_LARGE && ay <= PARLOCO_ATAN2_LARGE) || !(den >= PARLOCO_ATAN2_SMALL);
+}
+
+/* atan2(y, x) for finite (y, x) not both tiny: octant reduction to |t| <= tan(pi/8), then
+ * atan(t) = t + t^3 P(t^2). Written without branches (every quantity computed, then
+ * selected), so that compilers vectorise parloco_atan2_lanes; parloco_atan2 runs the same
+ * operations with branches, so batch and single calls agree to the last bit (tested). */
+static PARLOCO_KERNEL_INLINE double parloco_atan2_kernel(double y, double x)
+{
+    const double ax = fabs(x), ay = fabs(y);
+    const double num = ay > ax ? ax : ay; /* 0 <= num <= den */
+    const double den = ay > ax ? ay : ax;
+    const double difference = num - den, sum = num + den;
+    /* atan(r) = pi/4 + atan((r - 1)/(r + 1)) above tan(pi/8) */
+    const double t = (num > PARLOCO_TAN_PI_8 * den ? difference : num)
+                   / (num > PARLOCO_TAN_PI_8 * den ? sum : den);
+    const double s = t * t;
+    double poly;
+    /* P(s) by Estrin's scheme (short dependency chain; see derive/codegen/numeric.py) */
+    const double poly_1_0 = -0.3333333333333333 + 0.1999999999999552 * s;
+    const double poly_1_1 = -0.14285714284666542 + 0.11111111015256361 * s;
+    const double poly_1_2 = -0.09090904578123903 + 0.07692183190826087 * s;
+    const double poly_1_3 = -0.06664511447381948 + 0.0585814891280221 * s;
+    const double poly_1_4 = -0.0508544973794026 + 0.03923165829558719 * s;
+    const double s_pow2 = s * s;
+    const double poly_2_0 = poly_1_0 + poly_1_1 * s_pow2;
+    const double poly_2_1 = poly_1_2 + poly_1_3 * s_pow2;
+    const double poly_2_2 = poly_1_4 + -0.01917688711906226 * s_pow2;
+    const double s_pow4 = s_pow2 * s_pow2;
+    const double poly_3_0 = poly_2_0 + poly_2_1 * s_pow4;
+    const double s_pow8 = s_pow4 * s_pow4;
+    poly = poly_3_0 + poly_2_2 * s_pow8;
+    {
+        const double octant = (num > PARLOCO_TAN_PI_8 * den ? 0.25 * PARLOCO_PI : 0.0) + (t + t * s * poly);
+        const double complement = 0.5 * PARLOCO_PI - octant;
+        const double first_quadrant = ay > ax ? complement : octant;
+        const double reflected = PARLOCO_PI - first_quadrant;
+        return copysign(x < 0.0 ? reflected : first_quadrant, y);
+    }
+}
+
 /** atan2(y, x) in [-pi, pi] to within 2 ulp, several times faster than the C library's
  *  (which it defers to for NaN, inf, zeros and magnitudes beyond 2^+-500). The generated
  *  closed forms call it wherever the derivation has atan2; static inline so that they can
- *  inline it. */
+ *  inline it. The operations are parloco_atan2_kernel's, with branches instead of selects
+ *  (faster for one value at a time: 130 against 220 ns per whole-robot IK at -O2). */
 static inline double parloco_atan2(double y, double x)
 {
     const double ax = fabs(x), ay = fabs(y);
@@ -110,6 +179,23 @@ static inline double parloco_atan2(double y, double x)
         angle = PARLOCO_PI - angle;
     }
     return copysign(angle, y);
+}
+
+/* out[k] = parloco_atan2(y[k], x[k]) for k < n: the kernel over all items in one
+ * branch-free loop (SIMD when the compiler vectorises it), then the rare special items
+ * redone by the C library. */
+static PARLOCO_KERNEL_INLINE void parloco_atan2_lanes(size_t n, const double *restrict y, const double *restrict x,
+                                       double *restrict out)
+{
+    size_t k;
+    for (k = 0; k < n; ++k) {
+        out[k] = parloco_atan2_kernel(y[k], x[k]);
+    }
+    for (k = 0; k < n; ++k) {
+        if (parloco_atan2_special(y[k], x[k])) {
+            out[k] = atan2(y[k], x[k]);
+        }
+    }
 }
 
 #endif /* PARLOCO_COMMON_H */

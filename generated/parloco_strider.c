@@ -101,20 +101,21 @@ static void strider_leg_hip_point(const double leg_model[11], const double o_T_b
 
 
 /**
- * Joint angles of one leg from its hip point, for one of the four branches.
+ * Arguments of the atan2 of each joint angle of one leg, from its hip point.
  *
  * Implements thesis Eqs. 2.5, 2.6, 2.8 (one atan2 per angle; with the rotator branch theta2 + pi).
- * Total ops: 22.
+ * Total ops: 19.
  *
  * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
  * @param[in]  hip_point (x_P, y_P, z_P, D, rho) with D clamped to [-1, 1] (5 doubles)
  * @param[in]  knee_sign -1: knee down (theta4 < 0), +1: knee up
  * @param[in]  rotator_sign +1: rotator normal, -1: flipped (theta2 + pi)
- * @param[out] joints (theta2, theta3, theta4) in [-pi, pi] [rad] (3 doubles)
+ * @param[out] atan2_y y of (theta2, theta3, theta4) = atan2(y, x) (3 doubles)
+ * @param[out] atan2_x x of (theta2, theta3, theta4) = atan2(y, x) (3 doubles)
  */
-static void strider_leg_ik_angles(const double leg_model[11], const double hip_point[5], double knee_sign, double rotator_sign, double joints[3])
+static void strider_leg_ik_atan2_arguments(const double leg_model[11], const double hip_point[5], double knee_sign, double rotator_sign, double atan2_y[3], double atan2_x[3])
 {
-    /* Total ops: 22 */
+    /* Total ops: 19 */
     const double L2 = leg_model[2];
     const double L3 = leg_model[3];
     const double L4 = leg_model[4];
@@ -128,9 +129,110 @@ static void strider_leg_ik_angles(const double leg_model[11], const double hip_p
     const double _tmp2 = rho*rotator_sign;
     const double _tmp3 = knee_sign*sqrt(1.0 - (D*D));
     const double _tmp4 = L4*_tmp3;
-    joints[0] = parloco_atan2(rotator_sign*x_P, -rotator_sign*y_P);
-    joints[1] = parloco_atan2(_tmp0*_tmp1 - _tmp2*_tmp4, _tmp0*_tmp4 + _tmp1*_tmp2);
-    joints[2] = parloco_atan2(_tmp3, D);
+    atan2_y[0] = rotator_sign*x_P;
+    atan2_y[1] = _tmp0*_tmp1 - _tmp2*_tmp4;
+    atan2_y[2] = _tmp3;
+    atan2_x[0] = -rotator_sign*y_P;
+    atan2_x[1] = _tmp0*_tmp4 + _tmp1*_tmp2;
+    atan2_x[2] = D;
+}
+
+
+/**
+ * Foot in the rotator base frame {1i}, the knee cosine D and the radial distance. PARLOCO_LANES items at once (lane-major arrays).
+ *
+ * Implements thesis Eqs. 2.1-2.4 (foot in frame {1i}) and Eq. 2.7 (D).
+ * Total ops: 67.
+ *
+ * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
+ * @param[in]  o_T_b o_T_b, the body pose in the global frame, 4x4 row-major (last row 0 0 0 1) [m] (16 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  o_p_foot foot P_i in the global frame [m] (3 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] hip_point (x_P, y_P, z_P, D, rho), rho = sqrt(x_P^2 + y_P^2) (5 x PARLOCO_LANES doubles, lane-major)
+ */
+static PARLOCO_KERNEL_INLINE void strider_leg_hip_point_lanes(const double leg_model[11], const double *restrict o_T_b, const double *restrict o_p_foot, double *restrict hip_point)
+{
+    /* Total ops: 67 per lane */
+    int lane;
+    const double L0 = leg_model[0];
+    const double L1 = leg_model[1];
+    const double L2 = leg_model[2];
+    const double cos_theta1 = leg_model[5];
+    const double sin_theta1 = leg_model[6];
+    const double cos_psi = leg_model[7];
+    const double sin_psi = leg_model[8];
+    const double knee_sum = leg_model[9];
+    const double knee_inverse = leg_model[10];
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double o_T_b_0 = o_T_b[0 * PARLOCO_LANES + lane];
+        const double o_T_b_1 = o_T_b[1 * PARLOCO_LANES + lane];
+        const double o_T_b_2 = o_T_b[2 * PARLOCO_LANES + lane];
+        const double o_T_b_3 = o_T_b[3 * PARLOCO_LANES + lane];
+        const double o_T_b_4 = o_T_b[4 * PARLOCO_LANES + lane];
+        const double o_T_b_5 = o_T_b[5 * PARLOCO_LANES + lane];
+        const double o_T_b_6 = o_T_b[6 * PARLOCO_LANES + lane];
+        const double o_T_b_7 = o_T_b[7 * PARLOCO_LANES + lane];
+        const double o_T_b_8 = o_T_b[8 * PARLOCO_LANES + lane];
+        const double o_T_b_9 = o_T_b[9 * PARLOCO_LANES + lane];
+        const double o_T_b_10 = o_T_b[10 * PARLOCO_LANES + lane];
+        const double o_T_b_11 = o_T_b[11 * PARLOCO_LANES + lane];
+        const double o_p_foot_0 = o_p_foot[0 * PARLOCO_LANES + lane];
+        const double o_p_foot_1 = o_p_foot[1 * PARLOCO_LANES + lane];
+        const double o_p_foot_2 = o_p_foot[2 * PARLOCO_LANES + lane];
+        const double _tmp0 = -o_T_b_1*o_T_b_3 + o_T_b_1*o_p_foot_0 - o_T_b_11*o_T_b_9 - o_T_b_5*o_T_b_7 + o_T_b_5*o_p_foot_1 + o_T_b_9*o_p_foot_2;
+        const double _tmp1 = -o_T_b_0*o_T_b_3 + o_T_b_0*o_p_foot_0 - o_T_b_11*o_T_b_8 - o_T_b_4*o_T_b_7 + o_T_b_4*o_p_foot_1 + o_T_b_8*o_p_foot_2;
+        const double _tmp2 = _tmp0*cos_psi - _tmp1*sin_psi;
+        const double _tmp3 = -L0*(cos_psi*cos_psi) - L0*(sin_psi*sin_psi) + _tmp0*sin_psi + _tmp1*cos_psi;
+        const double _tmp4 = -L1*(cos_theta1*cos_theta1) - L1*(sin_theta1*sin_theta1) + _tmp2*cos_theta1 - _tmp3*sin_theta1;
+        const double _tmp5 = -o_T_b_10*o_T_b_11 + o_T_b_10*o_p_foot_2 - o_T_b_2*o_T_b_3 + o_T_b_2*o_p_foot_0 - o_T_b_6*o_T_b_7 + o_T_b_6*o_p_foot_1;
+        const double _tmp6 = _tmp2*sin_theta1 + _tmp3*cos_theta1;
+        const double _tmp7 = (_tmp4*_tmp4) + (_tmp5*_tmp5);
+        hip_point[0 * PARLOCO_LANES + lane] = _tmp4;
+        hip_point[1 * PARLOCO_LANES + lane] = _tmp5;
+        hip_point[2 * PARLOCO_LANES + lane] = _tmp6;
+        hip_point[3 * PARLOCO_LANES + lane] = knee_inverse*(_tmp7 - knee_sum + ((-L2 + _tmp6)*(-L2 + _tmp6)));
+        hip_point[4 * PARLOCO_LANES + lane] = sqrt(_tmp7);
+    }
+}
+
+
+/**
+ * Arguments of the atan2 of each joint angle of one leg, from its hip point. PARLOCO_LANES items at once (lane-major arrays).
+ *
+ * Implements thesis Eqs. 2.5, 2.6, 2.8 (one atan2 per angle; with the rotator branch theta2 + pi).
+ * Total ops: 19.
+ *
+ * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
+ * @param[in]  hip_point (x_P, y_P, z_P, D, rho) with D clamped to [-1, 1] (5 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  knee_sign -1: knee down (theta4 < 0), +1: knee up
+ * @param[in]  rotator_sign +1: rotator normal, -1: flipped (theta2 + pi)
+ * @param[out] atan2_y y of (theta2, theta3, theta4) = atan2(y, x) (3 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] atan2_x x of (theta2, theta3, theta4) = atan2(y, x) (3 x PARLOCO_LANES doubles, lane-major)
+ */
+static PARLOCO_KERNEL_INLINE void strider_leg_ik_atan2_arguments_lanes(const double leg_model[11], const double *restrict hip_point, double knee_sign, double rotator_sign, double *restrict atan2_y, double *restrict atan2_x)
+{
+    /* Total ops: 19 per lane */
+    int lane;
+    const double L2 = leg_model[2];
+    const double L3 = leg_model[3];
+    const double L4 = leg_model[4];
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double x_P = hip_point[0 * PARLOCO_LANES + lane];
+        const double y_P = hip_point[1 * PARLOCO_LANES + lane];
+        const double z_P = hip_point[2 * PARLOCO_LANES + lane];
+        const double D = hip_point[3 * PARLOCO_LANES + lane];
+        const double rho = hip_point[4 * PARLOCO_LANES + lane];
+        const double _tmp0 = -L2 + z_P;
+        const double _tmp1 = D*L4 + L3;
+        const double _tmp2 = rho*rotator_sign;
+        const double _tmp3 = knee_sign*sqrt(1.0 - (D*D));
+        const double _tmp4 = L4*_tmp3;
+        atan2_y[0 * PARLOCO_LANES + lane] = rotator_sign*x_P;
+        atan2_y[1 * PARLOCO_LANES + lane] = _tmp0*_tmp1 - _tmp2*_tmp4;
+        atan2_y[2 * PARLOCO_LANES + lane] = _tmp3;
+        atan2_x[0 * PARLOCO_LANES + lane] = -rotator_sign*y_P;
+        atan2_x[1 * PARLOCO_LANES + lane] = _tmp0*_tmp4 + _tmp1*_tmp2;
+        atan2_x[2 * PARLOCO_LANES + lane] = D;
+    }
 }
 
 
@@ -526,17 +628,16 @@ int parloco_strider_model_init(const double geometry[21], double model[34])
     return PARLOCO_OK;
 }
 
-/* Eqs. 2.1-2.8 for one leg, inputs already validated. */
-static int strider_leg_ik_checked(const double leg_model[11], const double o_T_b[16],
-                                  const double o_p_foot[3], int knee, int rotator, double joints[3])
+/* Eq. 2.7's reach test on a hip point (x_P, y_P, z_P, D, rho) of the foot o_p_foot seen from
+ * the body pose o_T_b: PARLOCO_UNREACHABLE, or D clamped into [-1, 1] and PARLOCO_OK or
+ * PARLOCO_SINGULAR (foot on the rotator axis, Eq. 5.1). Shared by the single and batch paths. */
+static PARLOCO_KERNEL_INLINE int strider_leg_reach(const double leg_model[11], const double o_T_b[16],
+                             const double o_p_foot[3], double hip_point[5])
 {
-    double hip_point[5]; /* x_P, y_P, z_P, D, rho */
-    int status = PARLOCO_OK;
     const double size = fabs(o_T_b[3]) + fabs(o_T_b[7]) + fabs(o_T_b[11])
                       + fabs(o_p_foot[0]) + fabs(o_p_foot[1]) + fabs(o_p_foot[2]);
     const double slack = STRIDER_REACH_SLACK
                        + STRIDER_REACH_ROUNDING * size * (leg_model[3] + leg_model[4]) * leg_model[10] * 2.0;
-    strider_leg_hip_point(leg_model, o_T_b, o_p_foot, hip_point);
     /* A foot near DBL_MAX makes the slack (which grows with the coordinates) pass any D while
      * x_P, y_P, z_P overflow: non-finite coordinates are out of reach too, not NaN angles.
      * Checked inline: passing hip_point to parloco_all_finite (another translation unit) kept
@@ -544,7 +645,6 @@ static int strider_leg_ik_checked(const double leg_model[11], const double o_T_b
     if (!(isfinite(hip_point[0]) && isfinite(hip_point[1]) && isfinite(hip_point[2])
           && isfinite(hip_point[3]) && isfinite(hip_point[4]))
         || !(fabs(hip_point[3]) <= 1.0 + slack)) {
-        parloco_fill_nan(joints, 3);
         return PARLOCO_UNREACHABLE;
     }
     if (hip_point[3] > 1.0) {
@@ -552,13 +652,26 @@ static int strider_leg_ik_checked(const double leg_model[11], const double o_T_b
     } else if (hip_point[3] < -1.0) {
         hip_point[3] = -1.0;
     }
-    if (hip_point[4] <= STRIDER_AXIS_TOLERANCE * (leg_model[3] + leg_model[4])) {
-        status = PARLOCO_SINGULAR;
+    return hip_point[4] <= STRIDER_AXIS_TOLERANCE * (leg_model[3] + leg_model[4]) ? PARLOCO_SINGULAR
+                                                                                 : PARLOCO_OK;
+}
+
+/* Eqs. 2.1-2.8 for one leg, inputs already validated. */
+static int strider_leg_ik_checked(const double leg_model[11], const double o_T_b[16],
+                                  const double o_p_foot[3], int knee, int rotator, double joints[3])
+{
+    double hip_point[5], y[3], x[3]; /* x_P, y_P, z_P, D, rho; atan2 arguments */
+    int status;
+    strider_leg_hip_point(leg_model, o_T_b, o_p_foot, hip_point);
+    status = strider_leg_reach(leg_model, o_T_b, o_p_foot, hip_point);
+    if (status == PARLOCO_UNREACHABLE) {
+        parloco_fill_nan(joints, 3);
+        return status;
     }
-    strider_leg_ik_angles(leg_model, hip_point, (double)knee, (double)rotator, joints);
-    joints[0] = strider_half_open(joints[0]);
-    joints[1] = strider_half_open(joints[1]);
-    joints[2] = strider_half_open(joints[2]);
+    strider_leg_ik_atan2_arguments(leg_model, hip_point, (double)knee, (double)rotator, y, x);
+    joints[0] = strider_half_open(parloco_atan2(y[0], x[0]));
+    joints[1] = strider_half_open(parloco_atan2(y[1], x[1]));
+    joints[2] = strider_half_open(parloco_atan2(y[2], x[2]));
     return status;
 }
 
@@ -619,27 +732,91 @@ int parloco_strider_inverse_displacement(const double model[34], const double o_
     return strider_ik_checked(model, o_T_b, o_p_feet, knee, rotator, joints, leg_status);
 }
 
+/* Up to PARLOCO_LANES poses of a batch through the lane kernels: poses and feet transposed
+ * into lane-major blocks, hip points and atan2 arguments by the derived *_lanes closed forms,
+ * the nine atan2 per pose by parloco_atan2_lanes; validation, the reach test and statuses per
+ * item as in the single call (the same operations, so the same bits). A partial block repeats
+ * its last item in the unused lanes. */
+PARLOCO_BATCH_KERNEL static void strider_ik_block(const double model[34], size_t used,
+                                                  const double *o_T_b,
+                                                  size_t pose_stride, const double *o_p_feet, size_t feet_stride,
+                                                  const int knee[3], const int rotator[3], double *joints,
+                                                  int *status)
+{
+    double pose[16 * PARLOCO_LANES], foot[3 * PARLOCO_LANES], hip[5 * PARLOCO_LANES];
+    double y[9 * PARLOCO_LANES], x[9 * PARLOCO_LANES], angles[9 * PARLOCO_LANES];
+    int valid[PARLOCO_LANES], leg_status[3][PARLOCO_LANES], leg, lane, k;
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const size_t item = (size_t)lane < used ? (size_t)lane : used - 1;
+        const double *item_pose = o_T_b + item * pose_stride;
+        for (k = 0; k < 16; ++k) {
+            pose[k * PARLOCO_LANES + lane] = item_pose[k];
+        }
+        valid[lane] = parloco_check_rigid_transform(item_pose) == PARLOCO_OK
+                   && parloco_all_finite(o_p_feet + item * feet_stride, 9);
+    }
+    for (leg = 0; leg < PARLOCO_STRIDER_LEGS; ++leg) {
+        const double *leg_model = model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg;
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+            const size_t item = (size_t)lane < used ? (size_t)lane : used - 1;
+            for (k = 0; k < 3; ++k) {
+                foot[k * PARLOCO_LANES + lane] = (o_p_feet + item * feet_stride)[3 * leg + k];
+            }
+        }
+        strider_leg_hip_point_lanes(leg_model, pose, foot, hip);
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+            const size_t item = (size_t)lane < used ? (size_t)lane : used - 1;
+            double point[5];
+            for (k = 0; k < 5; ++k) {
+                point[k] = hip[k * PARLOCO_LANES + lane];
+            }
+            leg_status[leg][lane] = strider_leg_reach(leg_model, o_T_b + item * pose_stride,
+                                                      o_p_feet + item * feet_stride + 3 * leg, point);
+            hip[3 * PARLOCO_LANES + lane] = point[3]; /* D clamped */
+        }
+        strider_leg_ik_atan2_arguments_lanes(leg_model, hip, (double)knee[leg], (double)rotator[leg],
+                                             y + 3 * PARLOCO_LANES * leg, x + 3 * PARLOCO_LANES * leg);
+    }
+    parloco_atan2_lanes(9 * PARLOCO_LANES, y, x, angles);
+    for (lane = 0; (size_t)lane < used; ++lane) {
+        double *out = joints + (size_t)lane * PARLOCO_STRIDER_JOINTS;
+        int first = PARLOCO_OK;
+        if (!valid[lane]) {
+            parloco_fill_nan(out, PARLOCO_STRIDER_JOINTS);
+            status[lane] = PARLOCO_BAD_INPUT;
+            continue;
+        }
+        for (leg = 0; leg < PARLOCO_STRIDER_LEGS; ++leg) {
+            if (leg_status[leg][lane] == PARLOCO_UNREACHABLE) {
+                parloco_fill_nan(out + 3 * leg, 3);
+            } else {
+                for (k = 0; k < 3; ++k) {
+                    out[3 * leg + k] = strider_half_open(angles[(3 * leg + k) * PARLOCO_LANES + lane]);
+                }
+            }
+            if (first == PARLOCO_OK) {
+                first = leg_status[leg][lane];
+            }
+        }
+        status[lane] = first;
+    }
+}
+
 int parloco_strider_inverse_displacement_batch(size_t count, const double model[34],
                                                const double *o_T_b, size_t pose_stride,
                                                const double *o_p_feet, size_t feet_stride,
                                                const int knee[3], const int rotator[3],
                                                double *joints, int *status)
 {
-    size_t item;
+    size_t first;
     if (!parloco_strider_model_valid(model) || o_T_b == NULL || o_p_feet == NULL || joints == NULL
         || status == NULL || !strider_valid_branches(knee, rotator)) {
         return PARLOCO_BAD_INPUT;
     }
-    for (item = 0; item < count; ++item) {
-        const double *pose = o_T_b + item * pose_stride;
-        const double *feet = o_p_feet + item * feet_stride;
-        double *out = joints + item * PARLOCO_STRIDER_JOINTS;
-        if (parloco_check_rigid_transform(pose) != PARLOCO_OK || !parloco_all_finite(feet, 9)) {
-            parloco_fill_nan(out, PARLOCO_STRIDER_JOINTS);
-            status[item] = PARLOCO_BAD_INPUT;
-            continue;
-        }
-        status[item] = strider_ik_checked(model, pose, feet, knee, rotator, out, NULL);
+    for (first = 0; first < count; first += PARLOCO_LANES) {
+        const size_t used = count - first < PARLOCO_LANES ? count - first : PARLOCO_LANES;
+        strider_ik_block(model, used, o_T_b + first * pose_stride, pose_stride, o_p_feet + first * feet_stride,
+                         feet_stride, knee, rotator, joints + first * PARLOCO_STRIDER_JOINTS, status + first);
     }
     return PARLOCO_OK;
 }

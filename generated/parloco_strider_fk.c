@@ -1101,17 +1101,15 @@ static void fk_consider(fk_context *c, const double candidate[9])
         q[k] = parloco_wrap_angle(candidate[k]);
     }
     for (leg = 0; leg < 3; ++leg) {
-        double trig[6];
-        for (k = 3 * leg; k < 3 * leg + 3; ++k) { /* sensed joints: sin/cos of the reading */
-            const int j = 2 * (k - 3 * leg);
-            if (candidate[k] == c->readings[k]) {
-                trig[j] = c->reading_trig[2 * k];
-                trig[j + 1] = c->reading_trig[2 * k + 1];
-            } else {
-                trig[j] = cos(candidate[k]);
-                trig[j + 1] = sin(candidate[k]);
-            }
-        }
+        /* sensed joints: the readings' sin/cos, computed once per solve */
+        const int j = 3 * leg, same[3] = {candidate[j] == c->readings[j], candidate[j + 1] == c->readings[j + 1],
+                                          candidate[j + 2] == c->readings[j + 2]};
+        const double trig[6] = {same[0] ? c->reading_trig[2 * j] : cos(candidate[j]),
+                                same[0] ? c->reading_trig[2 * j + 1] : sin(candidate[j]),
+                                same[1] ? c->reading_trig[2 * j + 2] : cos(candidate[j + 1]),
+                                same[1] ? c->reading_trig[2 * j + 3] : sin(candidate[j + 1]),
+                                same[2] ? c->reading_trig[2 * j + 4] : cos(candidate[j + 2]),
+                                same[2] ? c->reading_trig[2 * j + 5] : sin(candidate[j + 2])};
         strider_fk_foot_from_trig(c->model + FK_LEG_MODEL * leg, trig, feet + 3 * leg);
     }
     if (c->have_sides) {

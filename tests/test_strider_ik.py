@@ -267,3 +267,61 @@ def test_lengths_beyond_double_precision_are_rejected():
     for tiny_or_huge in (1e-170, 1e170):
         with pytest.raises(ValueError, match="double precision"):
             strider.Geometry(L3=tiny_or_huge, L4=tiny_or_huge)
+
+
+def _single_call(model, pose, feet, knee, rotator):
+    """The C single-pose entry point: (joints, status), for comparing the lane-blocked batch."""
+    from parloco_gen._core import ffi, lib
+    joints = np.empty(9)
+    pose = np.ascontiguousarray(pose, dtype=float)
+    feet = np.ascontiguousarray(feet, dtype=float)
+    status = lib.parloco_strider_inverse_displacement(
+        model, ffi.cast("double *", pose.ctypes.data), ffi.cast("double *", feet.ctypes.data),
+        knee, rotator, ffi.cast("double *", joints.ctypes.data), ffi.NULL)
+    return joints.reshape(3, 3), status
+
+
+@pytest.mark.parametrize("count", [1, 2, 3, 4, 5, 7, 8, 9, 13])
+@pytest.mark.parametrize("branch", BRANCHES)
+def test_lane_blocked_batch_equals_single_calls_bit_for_bit(count, branch):
+    """The batch runs PARLOCO_LANES poses per lane kernel (SIMD) and the single call one pose
+    with scalar code: the same operations, so the same bits, the same statuses, in every
+    position of a partial block, for good and bad items alike, with strided inputs."""
+    from parloco_gen._core import ffi, lib
+    rng = np.random.default_rng(count)
+    geometry = strider.Geometry()
+    joints = rng.uniform(-1, 1, (count, 3, 3))
+    joints[..., 2] = -np.abs(joints[..., 2]) - 0.1
+    poses = strider.body_pose(rng.uniform(-0.3, 0.3, count), rng.uniform(-0.3, 0.3, count),
+                              rng.uniform(-3, 3, count), rng.uniform(-0.5, 0.5, (count, 3)))
+    feet, status = strider.feet_from_joints(joints, poses, geometry)
+    assert np.all(status == Status.OK)
+    kinds = rng.permutation(np.arange(count) % 6)  # every kind once count >= 6, anywhere in a block
+    on_axis = np.array(strider.leg_frames(np.zeros((3, 3)))[:, 1, :3, 3])  # rotator origins
+    for item, kind in enumerate(kinds):
+        if kind == 1:
+            feet[item, 1] += 10.0  # leg 2 out of reach
+        elif kind == 2:
+            poses[item, 0, 0] = 1.5  # not a rigid transform
+        elif kind == 3:
+            feet[item, 2, 0] = np.nan
+        elif kind == 4:  # a foot at a rotator origin: atan2(0, 0), the C library's case
+            poses[item] = np.eye(4)
+            feet[item, 0] = on_axis[0]
+    # every other row of a larger array: strided poses and feet
+    strided_poses = np.repeat(poses, 2, axis=0)[::2]
+    strided_feet = np.repeat(feet, 2, axis=0)[::2]
+    knee, rotator = branch
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", parloco_gen.SingularConfigurationWarning)
+        batch, batch_status = strider.inverse_displacement(strided_poses, strided_feet, geometry,
+                                                           knee=knee, rotator=rotator)
+    model_array = geometry.model()
+    model = ffi.cast("double *", model_array.ctypes.data)
+    signs = [ffi.new("int[3]", [v] * 3) for v in (
+        lib.PARLOCO_STRIDER_KNEE_DOWN if knee == "down" else lib.PARLOCO_STRIDER_KNEE_UP,
+        lib.PARLOCO_STRIDER_ROTATOR_NORMAL if rotator == "normal" else lib.PARLOCO_STRIDER_ROTATOR_FLIPPED)]
+    for item in range(count):
+        single, single_status = _single_call(model, poses[item], feet[item], *signs)
+        assert batch_status[item] == single_status, (item, kinds[item])
+        assert batch[item].tobytes() == single.tobytes(), (item, kinds[item])

@@ -7,7 +7,7 @@ arrays).  Everything robot-specific lives in ``derive/robots``; this module is r
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Sequence
 
 import sympy as sp
@@ -59,6 +59,11 @@ class FunctionSpec:
 
     ``static`` functions are private helpers of the runtime C in the same translation unit;
     the others are part of the public C API (header and cffi cdef).
+
+    ``lane_args`` names the array parameters laid out lane-major for batch kernels: element k
+    of lane l at ``name[k * PARLOCO_LANES + l]``. A function with lane arguments evaluates
+    its closed form for PARLOCO_LANES items in one loop with no branches, which compilers
+    turn into SIMD code; the other parameters (e.g. the robot model) are shared by the lanes.
     """
 
     name: str
@@ -69,11 +74,17 @@ class FunctionSpec:
     details: str = ""
     static: bool = False
     tags: tuple[str, ...] = field(default_factory=tuple)
+    lane_args: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         names = [a.name for a in self.inputs] + [o.name for o in self.outputs]
         if len(set(names)) != len(names):
             raise ValueError(f"{self.name}: duplicate parameter names {names}")
+        arrays = {a.name for a in self.inputs if not a.scalar} | {o.name for o in self.outputs}
+        if not set(self.lane_args) <= arrays:
+            raise ValueError(f"{self.name}: lane_args {self.lane_args} must name array parameters")
+        if self.lane_args and not self.static:
+            raise ValueError(f"{self.name}: lane kernels are private helpers (static)")
         input_symbols: set[sp.Symbol] = set()
         for arg in self.inputs:
             input_symbols.update(arg.symbols)
@@ -85,6 +96,11 @@ class FunctionSpec:
                         f"{self.name}: output {out.name} uses symbols that are not inputs: "
                         f"{sorted(map(str, unknown))}"
                     )
+
+    def in_lanes(self, lane_args: Sequence[str]) -> "FunctionSpec":
+        """The same closed form as a lane kernel named ``<name>_lanes`` (see ``lane_args``)."""
+        return replace(self, name=f"{self.name}_lanes", static=True, lane_args=tuple(lane_args),
+                       brief=f"{self.brief} PARLOCO_LANES items at once (lane-major arrays).")
 
 
 @dataclass(frozen=True)

@@ -283,20 +283,26 @@ def spec_leg_hip_point() -> FunctionSpec:
     )
 
 
-def spec_leg_ik_angles() -> FunctionSpec:
+def spec_leg_ik_atan2_arguments() -> FunctionSpec:
+    """The (y, x) of the one atan2 per angle of Eqs. 2.5, 2.6, 2.8; the runtime applies
+    parloco_atan2 (scalar) or parloco_atan2_lanes (batch), so both paths share these terms."""
     x, y, z, d_cos, rho = sp.symbols("x_P y_P z_P D rho", real=True)
     knee_sign, rotator_sign = sp.symbols("knee_sign rotator_sign", real=True)
     angles = leg_ik_angles_one_atan2_each(x, y, z, d_cos, rho, knee_sign, rotator_sign)
+    assert all(isinstance(angle, sp.atan2) for angle in angles)
     return FunctionSpec(
-        name="strider_leg_ik_angles",
-        brief="Joint angles of one leg from its hip point, for one of the four branches.",
+        name="strider_leg_ik_atan2_arguments",
+        brief="Arguments of the atan2 of each joint angle of one leg, from its hip point.",
         equation="Eqs. 2.5, 2.6, 2.8 (one atan2 per angle; with the rotator branch theta2 + pi)",
         inputs=(_leg_model_arg(),
                 Arg.array_arg("hip_point", (x, y, z, d_cos, rho),
                               "(x_P, y_P, z_P, D, rho) with D clamped to [-1, 1]"),
                 Arg.scalar_arg(knee_sign, "-1: knee down (theta4 < 0), +1: knee up"),
                 Arg.scalar_arg(rotator_sign, "+1: rotator normal, -1: flipped (theta2 + pi)")),
-        outputs=(Output("joints", "(theta2, theta3, theta4) in [-pi, pi] [rad]", angles),),
+        outputs=(Output("atan2_y", "y of (theta2, theta3, theta4) = atan2(y, x)",
+                        tuple(angle.args[0] for angle in angles)),
+                 Output("atan2_x", "x of (theta2, theta3, theta4) = atan2(y, x)",
+                        tuple(angle.args[1] for angle in angles))),
         static=True,
     )
 
@@ -313,7 +319,10 @@ def module() -> CModule:
             spec_leg_foot_in_body(),
             spec_leg_foot_in_world(),
             spec_leg_hip_point(),
-            spec_leg_ik_angles(),
+            spec_leg_ik_atan2_arguments(),
+            # the batch kernels: the same closed forms, PARLOCO_LANES poses per call
+            spec_leg_hip_point().in_lanes(("o_T_b", "o_p_foot", "hip_point")),
+            spec_leg_ik_atan2_arguments().in_lanes(("hip_point", "atan2_y", "atan2_x")),
         ),
         macros=(
             Macro("PARLOCO_STRIDER_LEGS", "3", "legs"),

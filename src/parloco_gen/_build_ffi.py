@@ -3,6 +3,8 @@
 The declarations come from generated/parloco_cdef.h, written by `make derive` from the same
 templates as the headers, so the Python binding cannot drift from the C.
 """
+import platform
+import sys
 from pathlib import Path
 
 from cffi import FFI
@@ -19,7 +21,15 @@ ffibuilder.set_source(
     # Paths relative to the project root, as setuptools requires.
     sources=[f"generated/{p.name}" for p in sorted(GENERATED.glob("*.c"))],
     include_dirs=["generated"],
-    extra_compile_args=["-std=c99", "-O2"],
+    # -O3 vectorises the lane-major batch kernels (PARLOCO_LANES poses per loop); no errno and
+    # no FP-exception semantics let it turn their selects into SIMD blends. Neither changes a
+    # result: no code here reads errno or the FP exception flags (tests compare the batch and
+    # single-call paths bit for bit). Measured with make bench: 135 -> 83 ns per batched IK.
+    extra_compile_args=["-std=c99", "-O3", "-fno-math-errno", "-fno-trapping-math"],
+    # GCC's target_clones builds the batch loops for AVX2 too, chosen at load time, so the
+    # extension stays portable across x86-64 machines (parloco_common.h).
+    define_macros=[("PARLOCO_TARGET_CLONES", "1")]
+    if sys.platform.startswith("linux") and platform.machine() in ("x86_64", "AMD64") else [],
     libraries=["m"],
 )
 
