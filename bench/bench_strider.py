@@ -35,8 +35,9 @@ def c_loop_ns() -> float:
         subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O2", "-I", str(ROOT / "generated"),
                         str(ROOT / "bench" / "c_bench_strider.c"), *sources, "-lm", "-o", str(exe)],
                        check=True)
-        out = subprocess.run([str(exe), "300"], check=True, capture_output=True, text=True).stdout
-    return float(out.split()[0])
+        # best of three runs (each already the best of five trials): the shared host's speed drifts
+        return min(float(subprocess.run([str(exe), "300"], check=True, capture_output=True,
+                                        text=True).stdout.split()[0]) for _ in range(3))
 
 
 def lambdified_whole_robot_ik():
@@ -69,34 +70,33 @@ def main() -> int:
     print("STriDER whole-robot inverse displacement (3 legs, Eqs. 2.1-2.8)")
     ns_c = c_loop_ns()
 
-    pose1, feet1 = poses[0], feet[0]
-    calls = 20000
-    ns_call = min(timeit.repeat(lambda: strider.inverse_displacement(pose1, feet1, geometry),
-                                number=calls, repeat=5)) / calls * 1e9
-    best = []
-    for _ in range(5):
-        start = time.perf_counter()
-        batch_joints, batch_status = strider.inverse_displacement(poses, feet, geometry)
-        best.append(time.perf_counter() - start)
-    ns_batch = min(best) / BATCH * 1e9
-
     start = time.perf_counter()
     baseline = lambdified_whole_robot_ik()
     lambdify_seconds = time.perf_counter() - start
-    pose_columns = poses.reshape(BATCH, 16)[:, :12].T
-    feet_columns = feet.reshape(BATCH, 9).T
+    pose_columns = list(poses.reshape(BATCH, 16)[:, :12].T)
+    feet_columns = list(feet.reshape(BATCH, 9).T)
     geometry_columns = list(table)
-    best = []
-    for _ in range(5):
+    pose1, feet1 = poses[0], feet[0]
+    p12, f9 = list(pose1.ravel()[:12]), list(feet1.ravel())
+
+    # Ours and the baseline alternate, best of each kept: this machine's speed drifts (shared
+    # host), and a drift between two separate series would show up in the ratio.
+    calls, baseline_calls = 20000, 2000
+    ns_call = ns_baseline_call = ns_batch = ns_baseline_batch = math.inf
+    for _ in range(7):
+        ns_call = min(ns_call, timeit.timeit(lambda: strider.inverse_displacement(pose1, feet1, geometry),
+                                             number=calls) / calls * 1e9)
+        ns_baseline_call = min(ns_baseline_call, timeit.timeit(lambda: baseline(p12, f9, geometry_columns),
+                                                               number=baseline_calls) / baseline_calls * 1e9)
         start = time.perf_counter()
-        reference = np.array(baseline(list(pose_columns), list(feet_columns), geometry_columns))
-        best.append(time.perf_counter() - start)
-    ns_baseline_batch = min(best) / BATCH * 1e9
+        batch_joints, batch_status = strider.inverse_displacement(poses, feet, geometry)
+        ns_batch = min(ns_batch, (time.perf_counter() - start) / BATCH * 1e9)
+        start = time.perf_counter()
+        reference = np.array(baseline(pose_columns, feet_columns, geometry_columns))
+        ns_baseline_batch = min(ns_baseline_batch, (time.perf_counter() - start) / BATCH * 1e9)
+    assert np.all(batch_status == 0)
     wrapped = (reference.T.reshape(BATCH, 3, 3) - batch_joints + math.pi) % (2 * math.pi) - math.pi
     agreement = float(np.max(np.abs(wrapped)))
-    p12, f9 = list(pose1.ravel()[:12]), list(feet1.ravel())
-    ns_baseline_call = min(timeit.repeat(lambda: baseline(p12, f9, geometry_columns),
-                                         number=2000, repeat=5)) / 2000 * 1e9
 
     start = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:

@@ -139,8 +139,11 @@ def c_loop_us(joints, sides):
         subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O2", "-I", str(ROOT / "generated"),
                         str(ROOT / "bench" / "c_bench_strider_fk.c"), *sources, "-lm", "-o", str(exe)], check=True)
         args = [str(exe), "3000", *map(repr, joints.ravel().tolist()), *map(repr, sides.tolist())]
-        out = subprocess.run(args, check=True, capture_output=True, text=True).stdout.split()
-    return float(out[0]), int(out[1])
+        # best of three runs (each already the best of five trials): the shared host's speed drifts
+        runs = [subprocess.run(args, check=True, capture_output=True, text=True).stdout.split()
+                for _ in range(3)]
+    best = min(runs, key=lambda out: float(out[0]))
+    return float(best[0]), int(best[1])
 
 
 def main() -> int:
