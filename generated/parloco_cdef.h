@@ -176,7 +176,8 @@ int parloco_strider_leg_inverse_displacement(const double model[34], int leg, co
  * @param[in]  rotator    branch per leg (3 ints)
  * @param[out] joints     row i = (theta2i, theta3i, theta4i) (9 doubles)
  * @param[out] leg_status status per leg (3 ints); may be NULL
- * @return the first non-OK leg status (legs in order), or PARLOCO_OK.
+ * @return PARLOCO_UNREACHABLE when a leg is out of reach (its joints NaN), else PARLOCO_SINGULAR
+ *         when a leg is singular, else PARLOCO_OK (leg_status has each leg's).
  */
 int parloco_strider_inverse_displacement(const double model[34], const double o_T_b[16],
                                          const double o_p_feet[9], const int knee[3],

@@ -656,6 +656,13 @@ static PARLOCO_KERNEL_INLINE int strider_leg_reach(const double leg_model[11], c
                                                                                  : PARLOCO_OK;
 }
 
+/* The status of a pose from its legs': PARLOCO_UNREACHABLE (NaN joints) outranks
+ * PARLOCO_SINGULAR (valid joints), so that a status never hides NaN angles. */
+static int strider_combined_status(int so_far, int leg_status)
+{
+    return (so_far == PARLOCO_OK || leg_status == PARLOCO_UNREACHABLE) ? leg_status : so_far;
+}
+
 /* Eqs. 2.1-2.8 for one leg, inputs already validated. */
 static int strider_leg_ik_checked(const double leg_model[11], const double o_T_b[16],
                                   const double o_p_foot[3], int knee, int rotator, double joints[3])
@@ -688,9 +695,7 @@ static int strider_ik_checked(const double model[34], const double o_T_b[16], co
         if (leg_status != NULL) {
             leg_status[leg] = status;
         }
-        if (first == PARLOCO_OK) {
-            first = status;
-        }
+        first = strider_combined_status(first, status);
     }
     return first;
 }
@@ -794,9 +799,7 @@ PARLOCO_BATCH_KERNEL static void strider_ik_block(const double model[34], size_t
                     out[3 * leg + k] = strider_half_open(angles[(3 * leg + k) * PARLOCO_LANES + lane]);
                 }
             }
-            if (first == PARLOCO_OK) {
-                first = leg_status[leg][lane];
-            }
+            first = strider_combined_status(first, leg_status[leg][lane]);
         }
         status[lane] = first;
     }

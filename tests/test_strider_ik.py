@@ -325,3 +325,24 @@ def test_lane_blocked_batch_equals_single_calls_bit_for_bit(count, branch):
         single, single_status = _single_call(model, poses[item], feet[item], *signs)
         assert batch_status[item] == single_status, (item, kinds[item])
         assert batch[item].tobytes() == single.tobytes(), (item, kinds[item])
+
+
+def test_batch_status_never_hides_nan_joints():
+    """A singular leg and an unreachable leg in one pose: the status is UNREACHABLE (the NaN
+    joints), not the first non-OK leg's SINGULAR; the single call raises for the leg."""
+    joints = np.array([[0.2, 0.6, -0.9], [0.1, 0.5, -1.0], [-0.1, 0.7, -1.2]])
+    rotator_axis_feet = strider.feet_from_joints(joints, np.eye(4))
+    # leg 1 exactly on its rotator axis (singular), leg 2 out of reach
+    axis_point = np.array(strider.leg_frames(np.zeros((3, 3)))[0, 1])  # rotator frame of leg 1
+    rotator_axis_feet[0] = axis_point[:3, 3] + 0.9 * axis_point[:3, 2]
+    rotator_axis_feet[1] += 10.0
+    for count in (1, 5):
+        values, status = strider.inverse_displacement(np.repeat(np.eye(4)[None], count, axis=0),
+                                                      np.repeat(rotator_axis_feet[None], count, axis=0))
+        assert np.all(status == Status.UNREACHABLE)
+        assert np.all(np.isnan(values[:, 1])) and np.all(np.isfinite(values[:, 0]))
+    with pytest.raises(UnreachableError) as info:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", parloco_gen.SingularConfigurationWarning)
+            strider.inverse_displacement(np.eye(4), rotator_axis_feet)
+    assert info.value.leg == 2

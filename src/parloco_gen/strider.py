@@ -254,7 +254,8 @@ def inverse_displacement(pose, feet, geometry: Geometry | None = None,
     :class:`parloco_gen.SingularConfigurationWarning`.
 
     Batched: pose (N, 4, 4) and/or feet (N, 3, 3) give ``(joints (N, 3, 3), status (N,))``,
-    status per item the first non-OK leg status (NaN joints for UNREACHABLE and BAD_INPUT).
+    status per item BAD_INPUT, else UNREACHABLE if any leg is out of reach, else SINGULAR if
+    any leg is singular, else OK (NaN joints for BAD_INPUT and for the unreachable legs).
     """
     model = _model(geometry)
     try:
