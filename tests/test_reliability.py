@@ -401,6 +401,12 @@ def test_forward_displacement_batch(readings, mask):
     batch = outcome.value
     for k in range(len(readings)):
         result = batch.result(k)
+        sensed = joints[k][mask]
+        if not (np.isfinite(sensed).all() and np.all(np.abs(sensed) <= 1e6)):
+            # a bad item is flagged, not raised, and has no solutions (its neighbours are solved)
+            assert result.status == Status.BAD_INPUT and batch.count[k] == 0
+            CALLS["statuses_or_warnings"] += 1
+            continue
         check_fk_result(result, joints[k], sides, 1e-6)
         n = int(batch.count[k])
         assert finite(batch.poses[k, :n], batch.joints[k, :n], batch.feet[k, :n])

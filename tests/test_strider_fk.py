@@ -318,6 +318,24 @@ def test_batch_equals_single_calls():
             np.testing.assert_array_equal(batch.result(k).solutions[s].pose, solution.pose)
 
 
+def test_batch_flags_a_bad_item_instead_of_raising_and_pads_with_nan():
+    joints, mask, sides = _table_3_4_inputs()
+    batch_joints = np.stack([joints, joints, joints, joints])
+    batch_joints[1, 0, 1] = np.nan   # a sensed reading NaN
+    batch_joints[2, 1, 2] = 1e9      # beyond PARLOCO_STRIDER_MAX_READING
+    batch_joints[3, 0, 0] = np.nan   # an unsensed entry: ignored
+    batch = strider.forward_displacement(batch_joints, mask, base_sides=sides)
+    assert batch.status.tolist() == [Status.OK, Status.BAD_INPUT, Status.BAD_INPUT, Status.OK]
+    assert batch.count.tolist() == [6, 0, 0, 6]
+    for k in range(4):  # nothing but NaN beyond each item's solutions
+        assert np.isnan(batch.poses[k, batch.count[k]:]).all()
+        assert np.isnan(batch.joints[k, batch.count[k]:]).all()
+        assert np.isnan(batch.residuals[k, batch.count[k]:]).all()
+        assert not batch.stable[k, batch.count[k]:].any()
+    with pytest.raises(ValueError, match="NaN or inf"):  # the single call still raises
+        strider.forward_displacement(batch_joints[1], mask, base_sides=sides)
+
+
 # ---- Bad input and inconsistent readings ----
 
 def test_too_few_sensed_or_a_leg_without_sensors():

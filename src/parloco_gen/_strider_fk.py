@@ -122,6 +122,8 @@ def _base_sides(base_sides, mask: np.ndarray):
 def _joints(joints, mask: np.ndarray) -> np.ndarray:
     array = as_array(joints, "joints", (3, 3))
     values = np.where(mask, array, 0.0)  # unsensed entries are ignored (NaN allowed)
+    if values.ndim > 2:  # batched: a bad item gets PARLOCO_BAD_INPUT from the C loop, not an exception
+        return values
     if not np.isfinite(values).all():
         raise ValueError("joints: a sensed joint angle is NaN or inf")
     if np.any(np.abs(values) > MAX_READING):
@@ -135,11 +137,12 @@ class _Buffers:
     """Caller-allocated outputs of the C forward displacement for `count` items."""
 
     def __init__(self, count: int):
-        self.poses = np.empty((count, MAX_SOLUTIONS, 4, 4))
-        self.joints = np.empty((count, MAX_SOLUTIONS, 3, 3))
-        self.feet = np.empty((count, MAX_SOLUTIONS, 3, 3))
-        self.residuals = np.empty((count, MAX_SOLUTIONS))
-        self.stable = np.empty((count, MAX_SOLUTIONS), dtype=np.intc)
+        # NaN beyond each item's `count` solutions (the C loop writes only those)
+        self.poses = np.full((count, MAX_SOLUTIONS, 4, 4), np.nan)
+        self.joints = np.full((count, MAX_SOLUTIONS, 3, 3), np.nan)
+        self.feet = np.full((count, MAX_SOLUTIONS, 3, 3), np.nan)
+        self.residuals = np.full((count, MAX_SOLUTIONS), np.nan)
+        self.stable = np.zeros((count, MAX_SOLUTIONS), dtype=np.intc)
         self.count = np.zeros(count, dtype=np.intc)
         self.total = np.zeros(count, dtype=np.intc)
         self.closest = np.zeros(count)
@@ -197,8 +200,10 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
 
     Returns :class:`FKResult` (no exception for inconsistent readings: no solutions and
     ``closest`` says how far off). Batched: joints (N, 3, 3) with one mask loops in C and
-    returns :class:`FKBatch`. Raises ValueError for a bad mask, shapes, NaN in a sensed joint
-    or base sides that are not a triangle.
+    returns :class:`FKBatch` (entries beyond an item's ``count`` are NaN; an item with a NaN,
+    inf or too large sensed reading gets status BAD_INPUT and no solutions). Raises ValueError
+    for a bad mask, shapes, base sides that are not a triangle, and (single call) a NaN, inf or
+    too large sensed joint.
     """
     from .strider import _model
 
