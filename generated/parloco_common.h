@@ -68,10 +68,11 @@ int parloco_check_rigid_transform(const double transform[16]);
 #define PARLOCO_ATAN2_SMALL 0x1p-500
 
 /* Batch loops built twice, for AVX2 and for the baseline instruction set, the better one
- * picked when the library loads (GCC's target_clones; x86-64 ELF with ifunc). Off unless the
- * build defines PARLOCO_TARGET_CLONES (the Python extension does): plain C99 otherwise. */
+ * picked when the library loads (GCC's target_clones; x86-64 glibc, which has ifunc; <math.h>
+ * above defines __GLIBC__). Off unless the build defines PARLOCO_TARGET_CLONES (the Python
+ * extension does): plain C99 otherwise. */
 #if defined(PARLOCO_TARGET_CLONES) && defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) \
-    && defined(__ELF__)
+    && defined(__ELF__) && defined(__GLIBC__)
 #define PARLOCO_BATCH_KERNEL __attribute__((target_clones("avx2", "default")))
 #else
 #define PARLOCO_BATCH_KERNEL

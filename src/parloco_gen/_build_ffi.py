@@ -29,7 +29,8 @@ ffibuilder.set_source(
     # GCC's target_clones builds the batch loops for AVX2 too, chosen at load time, so the
     # extension stays portable across x86-64 machines (parloco_common.h).
     define_macros=[("PARLOCO_TARGET_CLONES", "1")]
-    if sys.platform.startswith("linux") and platform.machine() in ("x86_64", "AMD64") else [],
+    if sys.platform.startswith("linux") and platform.machine() in ("x86_64", "AMD64")
+    and platform.libc_ver()[0] == "glibc" else [],
     libraries=["m"],
 )
 
