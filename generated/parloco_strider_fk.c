@@ -887,8 +887,12 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
 #define FK_REAL_ROOT_TOLERANCE 1e-6
 /* |leading coefficient| below this fraction of the coefficient norm: re-shift the parameter. */
 #define FK_LEAD_TOLERANCE 1e-8
-/* An inverse-displacement branch reproduces a sensed angle to within this [rad]. */
-#define FK_SENSED_MATCH 1e-6
+/* An inverse-displacement branch whose sensed angle is within this of the reading [rad] is
+ * tried with the reading put back in; the candidate's base-side residual then decides. Not a
+ * tight match: with noisy readings a circle misses a plane or sphere it should touch, and the
+ * closest point's branch is off the reading by the (small) miss; the other branches are off
+ * by far more (theta2 + pi, the other knee). */
+#define FK_SENSED_MATCH 0.05
 /* Two solutions whose joints agree to within this are the same solution [rad]. */
 #define FK_DUPLICATE 1e-9
 /* Newton on the three loop equations after 2-2-2 back-substitution: at most this many steps,

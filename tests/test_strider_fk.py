@@ -399,6 +399,45 @@ def test_each_single_faulty_sensor_is_marked(leg, joint):
     assert (report.status, report.leg, report.joint) == ("sensor", leg + 1, joint + 2), report.evidence
 
 
+@pytest.mark.parametrize("leg,joint", [(leg, joint) for leg in range(3) for joint in range(3)])
+def test_small_faults_are_marked_too(leg, joint):
+    """A 1e-4 rad fault moves the faulty set's foot by ~1e-4 m, sometimes along the locus of a
+    good reading: the sets are compared by their feet (to tol), not by whether a foot reproduces
+    a reading on a locus (which marked the leg instead for 6 of these 9)."""
+    joints, sides = _fault_inputs()
+    faulty = joints.copy()
+    faulty[leg, joint] += 1e-4
+    report = strider.detect_sensor_faults(faulty, base_sides=sides)
+    assert (report.status, report.leg, report.joint) == ("sensor", leg + 1, joint + 2), report.evidence
+    good = tuple(j for j in (2, 3, 4) if j != joint + 2)
+    assert report.pair_distances[good] <= 1e-6 < min(d for p, d in report.pair_distances.items() if p != good)
+
+
+def test_noisy_readings_with_a_tolerance_to_match():
+    """Gaussian noise on all nine readings (1e-6 rad) and one 0.05 rad fault, over random
+    generic configurations, tol = 40x the noise in metres: the fault is marked in nearly all
+    (the rest, near-tangential intersections that amplify the noise, say "leg" and report the
+    closest pair's distance); noise alone is never a fault."""
+    rng = np.random.default_rng(1)
+    marked, trials = 0, 40
+    for _ in range(trials):
+        joints = np.column_stack([rng.uniform(-0.6, 0.6, 3), rng.uniform(0.3, 1.2, 3),
+                                  -rng.uniform(0.4, 1.6, 3)])
+        sides = _sides(strider.feet_from_joints(joints, np.eye(4)))
+        leg, joint = rng.integers(0, 3), rng.integers(0, 3)
+        faulty = joints + rng.normal(0, 1e-6, (3, 3))
+        faulty[leg, joint] += 0.05
+        report = strider.detect_sensor_faults(faulty, base_sides=sides, tol=4e-5)
+        if (report.status, report.leg, report.joint) == ("sensor", leg + 1, joint + 2):
+            marked += 1
+        else:
+            assert (report.status, report.leg) == ("leg", leg + 1), report.evidence
+            assert "apart" in report.evidence or "ambiguous" in report.evidence
+        noisy = joints + rng.normal(0, 1e-6, (3, 3))
+        assert strider.detect_sensor_faults(noisy, base_sides=sides, tol=4e-5).status == "ok"
+    assert marked >= 36, marked  # 37 of 40 measured
+
+
 @pytest.mark.parametrize("leg", range(3))
 def test_two_faults_in_one_leg_mark_the_leg(leg):
     joints, sides = _fault_inputs()

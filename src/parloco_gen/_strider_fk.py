@@ -279,6 +279,10 @@ class SensorFaultReport:
     ``solution_sets``: Step 2, for each reading l of the suspect leg kept as sensed, the feet
     of that leg over the 3-3-1 solutions (body frame) [m]. ``common``: which of those sets
     share a solution. ``confirmation``: the two-leg method's findings (dict).
+    ``pair_distances``: for each pair of those sets, the distance between their closest feet
+    [m] (inf when a set is empty or a continuum). With noisy readings a verdict "leg" whose
+    closest pair lies just above ``tol`` while the other pairs are far off points at a
+    near-tangential intersection amplifying the noise: ``tol`` has to be larger there.
     """
 
     status: str
@@ -290,6 +294,7 @@ class SensorFaultReport:
     common: list = field(default_factory=list)
     confirmation: dict = field(default_factory=dict)
     evidence: str = ""
+    pair_distances: dict = field(default_factory=dict)
 
 
 def _feet_in_body(joints: np.ndarray, model) -> np.ndarray:
@@ -310,11 +315,9 @@ def _sphere_circle_points(model, joints, leg, unsensed, centre, radius):
     return points.reshape(2, 3)[: max(n[0], 0)]
 
 
-LOCUS_ANGLE_TOLERANCE = 1e-6  # rad: a reading reproduced to this puts a foot on its locus
-
-
-def _on_locus(model, leg: int, point: np.ndarray, joint: int, reading: float) -> bool:
-    """Whether leg `leg` reaches `point` (body frame) with joint `joint` at `reading`."""
+def _on_locus(model, leg: int, point: np.ndarray, joint: int, reading: float, angle_tol: float) -> bool:
+    """Whether leg `leg` reaches `point` (body frame) with joint `joint` at `reading` to
+    `angle_tol` [rad]."""
     branch = np.empty(3)
     pose = np.eye(4)
     target = np.ascontiguousarray(point, dtype=float)
@@ -323,7 +326,7 @@ def _on_locus(model, leg: int, point: np.ndarray, joint: int, reading: float) ->
             status = lib.parloco_strider_leg_inverse_displacement(
                 model, leg, double_ptr(pose), double_ptr(target), knee, rotator, double_ptr(branch))
             if status in (Status.OK, Status.SINGULAR) and abs(
-                    (branch[joint] - reading + np.pi) % (2 * np.pi) - np.pi) <= LOCUS_ANGLE_TOLERANCE:
+                    (branch[joint] - reading + np.pi) % (2 * np.pi) - np.pi) <= angle_tol:
                 return True
     return False
 
@@ -341,7 +344,7 @@ def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> Se
     suspect leg k with one of its readings at a time (3-3-1, a sphere, torus or ring against
     C_{i,j}) and looks for common solutions; the two-leg method (SP_ji against C_lj) confirms.
     """
-    from .strider import _model
+    from .strider import _DEFAULT_GEOMETRY, _model
 
     model = _model(geometry)
     readings = as_array(joints, "joints", (3, 3))
@@ -381,32 +384,46 @@ def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> Se
         foot_sets[keep + 2] = np.array([_feet_in_body(s.joints, model)[k]
                                         for s in result.solutions]).reshape(-1, 3)
 
+    # A foot error of tol [m] is at least an angle error of tol / reach at a joint whose axis
+    # lies within `reach` of the foot (the whole leg's length bounds that distance).
+    leg_geometry = (geometry or _DEFAULT_GEOMETRY).per_leg()[k]
+    angle_tol = tol / float(leg_geometry[1] + leg_geometry[2] + leg_geometry[3] + leg_geometry[4])
+
     def shares(a: int, b: int) -> bool:
-        """A foot of set a lies on set b's locus (leg k reaches it with reading b) or vice
-        versa: for finite sets this is a common solution, and it stays right when a set is
-        a continuum (SINGULAR: C_{i,j} lies on the locus)."""
-        return (any(_on_locus(model, k, p, b - 2, readings[k, b - 2]) for p in foot_sets[a])
-                or any(_on_locus(model, k, p, a - 2, readings[k, a - 2]) for p in foot_sets[b]))
+        """Sets a and b have a common solution: feet within tol [m] of each other (the thesis's
+        test). A continuum (SINGULAR: C_{i,j} lies on the locus) has no finite set to compare:
+        then a foot of the other set must lie on its locus (leg k reaches it with that reading).
+        Comparing feet, not readings on loci, matters: a foot of the faulty set lies within
+        rounding of the locus of a good reading whenever the fault moves it along that locus."""
+        if a not in continua and b not in continua:
+            return _share(foot_sets[a], foot_sets[b], tol)
+        return (any(_on_locus(model, k, p, b - 2, readings[k, b - 2], angle_tol) for p in foot_sets[a])
+                or any(_on_locus(model, k, p, a - 2, readings[k, a - 2], angle_tol) for p in foot_sets[b]))
 
     common = [(a, b) for a, b in itertools.combinations(sorted(foot_sets), 2) if shares(a, b)]
+    distances = {(a, b): min((float(np.linalg.norm(x - y)) for x in foot_sets[a] for y in foot_sets[b]),
+                             default=math.inf)
+                 for a, b in itertools.combinations(sorted(foot_sets), 2)}
     confirmation = _two_leg_check(model, readings, sides, i, j, k, tol)
     if len(common) == 1:
         faulty = ({2, 3, 4} - set(common[0])).pop()
         return SensorFaultReport(
-            "sensor", k + 1, faulty, errors, tol, foot_sets, common, confirmation,
+            "sensor", k + 1, faulty, errors, tol, foot_sets, common, confirmation, pair_distances=distances,
             evidence=f"Step 1: the sides at leg {k + 1}'s foot are off; Step 2: the 3-3-1 solutions "
                      f"keeping theta{common[0][0]} and theta{common[0][1]} agree, the one keeping "
                      f"theta{faulty} does not")
     if not common:
+        (a, b), closest = min(distances.items(), key=lambda item: item[1])
         return SensorFaultReport(
-            "leg", k + 1, None, errors, tol, foot_sets, common, confirmation,
+            "leg", k + 1, None, errors, tol, foot_sets, common, confirmation, pair_distances=distances,
             evidence=f"Step 1: the sides at leg {k + 1}'s foot are off; Step 2: no two of its "
-                     "3-3-1 solution sets share a solution, so two or more of its sensors are off")
+                     "3-3-1 solution sets share a solution, so two or more of its sensors are off "
+                     f"(closest: the sets keeping theta{a} and theta{b}, {closest:.2g} m apart, tol {tol:g} m)")
     why = (f"keeping theta{continua} gives a continuum of solutions (C_(i,j) lies on its locus, "
            "a singular configuration), consistent with either of the others"
            if continua else f"common pairs {common}")
     return SensorFaultReport(
-        "leg", k + 1, None, errors, tol, foot_sets, common, confirmation,
+        "leg", k + 1, None, errors, tol, foot_sets, common, confirmation, pair_distances=distances,
         evidence=f"Step 1: the sides at leg {k + 1}'s foot are off; Step 2 is ambiguous ({why}): "
                  "the leg is marked, not a sensor")
 
