@@ -130,12 +130,19 @@ def _exact_polynomial(circles, sides):
     return [final.as_expr().coeff(t1, k) for k in range(17)]
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2])
-def test_polynomial_coefficients_and_roots_against_exact_arithmetic(seed):
-    rng = np.random.default_rng(seed)
-    geometry = strider.Geometry()
+@pytest.mark.parametrize("unsensed", list(itertools.product(range(3), repeat=3)))
+def test_polynomial_coefficients_and_roots_against_exact_arithmetic(unsensed):
+    """Every one of the 27 choices of unsensed joints, each at its own random configuration;
+    all but the first with a random geometry (L1 > 0, per-leg theta1)."""
+    rng = np.random.default_rng(sum(u * 3**k for k, u in enumerate(unsensed)))
+    if unsensed == (0, 0, 0):
+        geometry = strider.Geometry()
+    else:
+        geometry = strider.Geometry(L0=rng.uniform(0.05, 0.2), L1=rng.uniform(0.0, 0.05),
+                                    L2=rng.uniform(0.05, 0.2), L3=rng.uniform(0.4, 0.8),
+                                    L4=rng.uniform(0.9, 1.5), theta1=tuple(rng.uniform(-0.3, 0.3, 3)))
     joints = np.column_stack([rng.uniform(-0.5, 0.5, 3), rng.uniform(0.4, 1.0, 3), rng.uniform(-1.2, -0.5, 3)])
-    unsensed = rng.integers(0, 3, 3)
+    unsensed = np.array(unsensed)
     sides = _sides(strider.feet_from_joints(joints, np.eye(4), geometry))
     computed = strider.fk_polynomial(joints, unsensed, geometry, sides)
     circles = _exact_circles(joints, unsensed, geometry.per_leg())
