@@ -240,6 +240,11 @@ def feet_from_joints(joints, pose, geometry: Geometry | None = None):
     return feet, status_array
 
 
+_FLOAT64 = np.dtype(np.float64)
+_DOUBLES = ffi.typeof("double[]")
+_DEFAULT_KNEE, _DEFAULT_ROTATOR = _branches("down", "normal")
+
+
 def inverse_displacement(pose, feet, geometry: Geometry | None = None,
                          knee="down", rotator="normal"):
     """Joint angles (3, 3), row i = (theta2i, theta3i, theta4i), from body pose and feet.
@@ -257,6 +262,22 @@ def inverse_displacement(pose, feet, geometry: Geometry | None = None,
     status per item BAD_INPUT, else UNREACHABLE if any leg is out of reach, else SINGULAR if
     any leg is singular, else OK (NaN joints for BAD_INPUT and for the unreachable legs).
     """
+    # Fast path for one pose as float64 arrays with the default branches (a controller's call):
+    # the checks inlined, since each Python call here is ~10% of the time (make bench).
+    if (type(pose) is np.ndarray and type(feet) is np.ndarray and pose.shape == (4, 4)
+            and feet.shape == (3, 3) and pose.dtype is _FLOAT64 and feet.dtype is _FLOAT64
+            and type(knee) is str and type(rotator) is str and knee == "down" and rotator == "normal"
+            and (geometry is None or type(geometry) is Geometry)):
+        try:
+            pose_pointer, feet_pointer = ffi.from_buffer(_DOUBLES, pose), ffi.from_buffer(_DOUBLES, feet)
+        except ValueError:  # not C-contiguous: the general path below
+            pass
+        else:
+            joints = np.empty((3, 3))
+            if lib.parloco_strider_inverse_displacement(
+                    (geometry or _DEFAULT_GEOMETRY)._model_ptr, pose_pointer, feet_pointer,  # type: ignore[attr-defined]
+                    _DEFAULT_KNEE, _DEFAULT_ROTATOR, ffi.from_buffer(_DOUBLES, joints), ffi.NULL) == 0:
+                return joints
     model = _model(geometry)
     try:
         knee_signs, rotator_signs = _BRANCH_CACHE[knee, rotator]
