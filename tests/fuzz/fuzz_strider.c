@@ -349,14 +349,17 @@ static void fuzz_ik(fz_reader *r, const double model[34], const double geometry[
         return;
     }
     {
-        int first = PARLOCO_OK;
+        /* the pose's status: BAD_INPUT, else UNREACHABLE if any leg is, else SINGULAR if any */
+        int any_unreachable = 0, any_singular = 0, any_bad = 0;
         for (leg = 0; leg < 3; ++leg) {
             check_ik_output(model, geometry, pose, feet + 3 * leg, leg, leg_status[leg], joints + 3 * leg);
-            if (first == PARLOCO_OK) {
-                first = leg_status[leg];
-            }
+            any_bad |= leg_status[leg] == PARLOCO_BAD_INPUT;
+            any_unreachable |= leg_status[leg] == PARLOCO_UNREACHABLE;
+            any_singular |= leg_status[leg] == PARLOCO_SINGULAR;
         }
-        FZ_CHECK(status == first);
+        FZ_CHECK(status == (any_bad ? PARLOCO_BAD_INPUT
+                            : any_unreachable ? PARLOCO_UNREACHABLE
+                            : any_singular ? PARLOCO_SINGULAR : PARLOCO_OK));
     }
     FZ_CHECK(parloco_strider_inverse_displacement(model, pose, feet, knee, rotator, single, NULL) == status);
     FZ_CHECK(fz_same(single, joints, 9));
