@@ -136,12 +136,14 @@ def _joints(joints, mask: np.ndarray) -> np.ndarray:
 class _Buffers:
     """Caller-allocated outputs of the C forward displacement for `count` items."""
 
-    def __init__(self, count: int):
-        # NaN beyond each item's `count` solutions (the C loop writes only those)
-        self.poses = np.full((count, MAX_SOLUTIONS, 4, 4), np.nan)
-        self.joints = np.full((count, MAX_SOLUTIONS, 3, 3), np.nan)
-        self.feet = np.full((count, MAX_SOLUTIONS, 3, 3), np.nan)
-        self.residuals = np.full((count, MAX_SOLUTIONS), np.nan)
+    def __init__(self, count: int, padded: bool = True):
+        # padded: NaN beyond each item's `count` solutions (the C loop writes only those), for
+        # FKBatch's fixed-capacity arrays; a single call's FKResult keeps only its solutions.
+        allocate = (lambda shape: np.full(shape, np.nan)) if padded else np.empty
+        self.poses = allocate((count, MAX_SOLUTIONS, 4, 4))
+        self.joints = allocate((count, MAX_SOLUTIONS, 3, 3))
+        self.feet = allocate((count, MAX_SOLUTIONS, 3, 3))
+        self.residuals = allocate((count, MAX_SOLUTIONS))
         self.stable = np.zeros((count, MAX_SOLUTIONS), dtype=np.intc)
         self.count = np.zeros(count, dtype=np.intc)
         self.total = np.zeros(count, dtype=np.intc)
@@ -215,7 +217,7 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
     values = _joints(joints, mask)
     sides_ptr = ffi.NULL if sides is None else double_ptr(sides)
     if values.ndim == 2:
-        out = _Buffers(1)
+        out = _Buffers(1, padded=False)
         n, total, closest = ffi.new("int *"), ffi.new("int *"), ffi.new("double *")
         status = lib.parloco_strider_forward_displacement(
             model, double_ptr(values), int_ptr(c_mask), sides_ptr, float(tolerance),
