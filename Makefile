@@ -69,6 +69,14 @@ c-check:
 	  else echo "c-check: clang not installed, gcc only"; fi && \
 	  $(CC) $(STRICT_CFLAGS) -I$$tmp docs/example_embed.c $$tmp/libparloco.a -lm -o $$tmp/example_embed && \
 	  $$tmp/example_embed >/dev/null && echo "c-check: docs/example_embed.c built against libparloco.a and ran" && \
+	  if command -v $(CXX) >/dev/null 2>&1; then \
+	    for header in $$tmp/parloco_*.h; do \
+	      [ "$$(basename $$header)" = parloco_cdef.h ] && continue; \
+	      printf '#include "%s"\nint main() { return 0; }\n' "$$(basename $$header)" > $$tmp/header_check.cpp && \
+	      $(CXX) -std=c++17 -Wall -Wextra -Werror -pedantic -fsyntax-only -I$$tmp $$tmp/header_check.cpp \
+	        || { rm -rf $$tmp; exit 1; }; \
+	    done && echo "c-check: every public header compiles as C++17 ($(CXX))"; \
+	  else echo "c-check: no C++ compiler, header check skipped"; fi && \
 	  for test in tests/c/test_c_*.c; do \
 	    name=$$(basename $$test .c); \
 	    $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp -Itests/c $$test $$tmp/*.c -lm -o $$tmp/$$name && \

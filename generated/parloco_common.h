@@ -71,8 +71,8 @@ int parloco_check_rigid_transform(const double transform[16]);
  * picked when the library loads (GCC's target_clones; x86-64 glibc, which has ifunc; <math.h>
  * above defines __GLIBC__). Off unless the build defines PARLOCO_TARGET_CLONES (the Python
  * extension does): plain C99 otherwise. */
-#if defined(PARLOCO_TARGET_CLONES) && defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) \
-    && defined(__ELF__) && defined(__GLIBC__)
+#if defined(PARLOCO_TARGET_CLONES) && defined(__GNUC__) && __GNUC__ >= 6 && !defined(__clang__) \
+    && defined(__x86_64__) && defined(__ELF__) && defined(__GLIBC__)
 #define PARLOCO_BATCH_KERNEL __attribute__((target_clones("avx2", "default")))
 #else
 #define PARLOCO_BATCH_KERNEL
@@ -84,6 +84,13 @@ int parloco_check_rigid_transform(const double transform[16]);
 #define PARLOCO_KERNEL_INLINE __attribute__((always_inline)) inline
 #else
 #define PARLOCO_KERNEL_INLINE inline
+#endif
+
+/* C99's restrict in this header, which C++ code may include (it has no restrict). */
+#if defined(__cplusplus)
+#define PARLOCO_RESTRICT
+#else
+#define PARLOCO_RESTRICT restrict
 #endif
 
 /* Items per batch-kernel call (the derived *_lanes functions): 4 doubles fill one AVX
@@ -101,7 +108,9 @@ static PARLOCO_KERNEL_INLINE int parloco_atan2_special(double y, double x)
 /* atan2(y, x) for finite (y, x) not both tiny: octant reduction to |t| <= tan(pi/8), then
  * atan(t) = t + t^3 P(t^2). Written without branches (every quantity computed, then
  * selected), so that compilers vectorise parloco_atan2_lanes; parloco_atan2 runs the same
- * operations with branches, so batch and single calls agree to the last bit (tested). */
+ * operations with branches, so batch and single calls agree to the last bit (tested) as long
+ * as the compiler does not fuse multiply-adds differently in the two (ISO -std=c99 turns FP
+ * contraction off in GCC; -std=gnu99 with FMA hardware does not). */
 static PARLOCO_KERNEL_INLINE double parloco_atan2_kernel(double y, double x)
 {
     const double ax = fabs(x), ay = fabs(y);
@@ -185,8 +194,9 @@ static inline double parloco_atan2(double y, double x)
 /* out[k] = parloco_atan2(y[k], x[k]) for k < n: the kernel over all items in one
  * branch-free loop (SIMD when the compiler vectorises it), then the rare special items
  * redone by the C library. */
-static PARLOCO_KERNEL_INLINE void parloco_atan2_lanes(size_t n, const double *restrict y, const double *restrict x,
-                                       double *restrict out)
+static PARLOCO_KERNEL_INLINE void parloco_atan2_lanes(size_t n, const double *PARLOCO_RESTRICT y,
+                                                       const double *PARLOCO_RESTRICT x,
+                                                       double *PARLOCO_RESTRICT out)
 {
     size_t k;
     for (k = 0; k < n; ++k) {

@@ -641,7 +641,7 @@ static PARLOCO_KERNEL_INLINE int strider_leg_reach(const double leg_model[11], c
     /* A foot near DBL_MAX makes the slack (which grows with the coordinates) pass any D while
      * x_P, y_P, z_P overflow: non-finite coordinates are out of reach too, not NaN angles.
      * Checked inline: passing hip_point to parloco_all_finite (another translation unit) kept
-     * it out of registers and cost 45 ns of the 135 ns whole-robot IK (make bench). */
+     * it out of registers and made the whole-robot IK 180 ns instead of 135 (make bench). */
     if (!(isfinite(hip_point[0]) && isfinite(hip_point[1]) && isfinite(hip_point[2])
           && isfinite(hip_point[3]) && isfinite(hip_point[4]))
         || !(fabs(hip_point[3]) <= 1.0 + slack)) {
@@ -740,8 +740,8 @@ int parloco_strider_inverse_displacement(const double model[34], const double o_
 /* Up to PARLOCO_LANES poses of a batch through the lane kernels: poses and feet transposed
  * into lane-major blocks, hip points and atan2 arguments by the derived *_lanes closed forms,
  * the nine atan2 per pose by parloco_atan2_lanes; validation, the reach test and statuses per
- * item as in the single call (the same operations, so the same bits). A partial block repeats
- * its last item in the unused lanes. */
+ * item as in the single call (the same operations, so the same bits under ISO C99's FP
+ * contraction rules). A partial block repeats its last item in the unused lanes. */
 PARLOCO_BATCH_KERNEL static void strider_ik_block(const double model[34], size_t used,
                                                   const double *o_T_b,
                                                   size_t pose_stride, const double *o_p_feet, size_t feet_stride,

@@ -887,14 +887,23 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
 #define FK_REAL_ROOT_TOLERANCE 1e-6
 /* |leading coefficient| below this fraction of the coefficient norm: re-shift the parameter. */
 #define FK_LEAD_TOLERANCE 1e-8
-/* An inverse-displacement branch whose sensed angle is within this of the reading [rad] is
- * tried with the reading put back in; the candidate's base-side residual then decides. Not a
- * tight match: with noisy readings a circle misses a plane or sphere it should touch, and the
- * closest point's branch is off the reading by the (small) miss; the other branches are off
- * by far more (theta2 + pi, the other knee). */
-#define FK_SENSED_MATCH 0.05
-/* Two solutions whose joints agree to within this are the same solution [rad]. */
-#define FK_DUPLICATE 1e-9
+/* An inverse-displacement branch reproduces a sensed angle to within this [rad]. */
+#define FK_SENSED_MATCH 1e-6
+/* When no branch does (noisy readings: a circle misses a plane or sphere it should touch, and
+ * the closest point's branches are off the reading by the small miss), the one nearest the
+ * reading, if within this [rad], is tried with the reading put back in, and the candidate's
+ * base-side residual decides. Only the nearest: near a straight knee both knee branches lie
+ * within it and would count one solution twice. */
+#define FK_SENSED_NEAR_MISS 0.05
+/* Two matching branches of one foot whose joints agree to within this [rad] are one solution
+ * seen twice (the knee branches meet at a straight knee, Eq. 5.2): the one nearer the reading
+ * is kept. Distinct branches of a foot differ by far more elsewhere. */
+#define FK_BRANCHES_COINCIDE 1e-5
+/* Two solutions whose joints agree to within this are the same solution [rad]. Near a
+ * singular configuration (a straight knee, Eq. 5.2) angles are computed only to about
+ * sqrt(eps) = 1.5e-8, and both knee branches land within that of each other: 1e-9 counted
+ * such a solution twice (more solutions than n_total). */
+#define FK_DUPLICATE 1e-7
 /* Newton on the three loop equations after 2-2-2 back-substitution: at most this many steps,
  * and a root is real only when the loop equations (Eq. 2.16, in m^2) then vanish to within
  * FK_LOOP_TOLERANCE * (1 + d^2). A complex pair near the real axis polishes to nothing. */
@@ -1280,27 +1289,60 @@ PARLOCO_NOINLINE static int fk_surface_points(const double *leg_model, const dou
 }
 
 /* Every inverse-displacement branch of `leg` reaching `point` (body frame) that reproduces
- * the leg's sensed joint: its unsensed joints complete `work`, which is then considered. */
+ * the leg's sensed joint (to FK_SENSED_MATCH; failing that, the nearest one within
+ * FK_SENSED_NEAR_MISS): its unsensed joints, with the reading, complete `work`, which is then
+ * considered. */
 static void fk_recover_leg(fk_context *c, int leg, const double point[3], int sensed_index, double work[9])
 {
     static const int knees[2] = {PARLOCO_STRIDER_KNEE_DOWN, PARLOCO_STRIDER_KNEE_UP};
     static const int rotators[2] = {PARLOCO_STRIDER_ROTATOR_NORMAL, PARLOCO_STRIDER_ROTATOR_FLIPPED};
     const double reading = c->readings[3 * leg + sensed_index];
-    int kn, ro, k;
-    for (kn = 0; kn < 2; ++kn) {
-        for (ro = 0; ro < 2; ++ro) {
-            double branch[3];
-            const int status = parloco_strider_leg_inverse_displacement(c->model, leg, FK_IDENTITY, point,
-                                                                        knees[kn], rotators[ro], branch);
-            if ((status != PARLOCO_OK && status != PARLOCO_SINGULAR)
-                || fk_wrapped_difference(branch[sensed_index], reading) > FK_SENSED_MATCH) {
+    double branches[4][3], misses[4], nearest_miss = HUGE_VAL;
+    int k, b, other, matched = 0, nearest = -1, usable[4];
+    for (b = 0; b < 4; ++b) {
+        const int status = parloco_strider_leg_inverse_displacement(c->model, leg, FK_IDENTITY, point,
+                                                                    knees[b / 2], rotators[b % 2], branches[b]);
+        usable[b] = status == PARLOCO_OK || status == PARLOCO_SINGULAR;
+        misses[b] = usable[b] ? fk_wrapped_difference(branches[b][sensed_index], reading) : HUGE_VAL;
+    }
+    for (b = 0; b < 4; ++b) {
+        int duplicate = 0;
+        if (!usable[b]) {
+            continue;
+        }
+        if (misses[b] > FK_SENSED_MATCH) {
+            if (misses[b] < nearest_miss) {
+                nearest_miss = misses[b];
+                nearest = b;
+            }
+            continue;
+        }
+        for (other = 0; other < 4 && !duplicate; ++other) { /* a coinciding branch nearer the reading */
+            double apart = 0.0;
+            if (other == b || !usable[other] || misses[other] > FK_SENSED_MATCH) {
                 continue;
             }
             for (k = 0; k < 3; ++k) {
-                work[3 * leg + k] = (k == sensed_index) ? reading : branch[k];
+                const double d = fk_wrapped_difference(branches[b][k], branches[other][k]);
+                apart = d > apart ? d : apart;
             }
-            fk_consider(c, work);
+            duplicate = apart < FK_BRANCHES_COINCIDE
+                     && (misses[other] < misses[b] || (misses[other] == misses[b] && other < b));
         }
+        if (duplicate) {
+            continue;
+        }
+        for (k = 0; k < 3; ++k) {
+            work[3 * leg + k] = (k == sensed_index) ? reading : branches[b][k];
+        }
+        fk_consider(c, work);
+        matched = 1;
+    }
+    if (!matched && nearest >= 0 && nearest_miss <= FK_SENSED_NEAR_MISS) {
+        for (k = 0; k < 3; ++k) {
+            work[3 * leg + k] = (k == sensed_index) ? reading : branches[nearest][k];
+        }
+        fk_consider(c, work);
     }
 }
 
@@ -2269,8 +2311,10 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
     *n_solutions = c.count;
     *n_total = total;
     *closest = c.closest;
-    if (c.infinite) {
-        return PARLOCO_SINGULAR; /* a continuum of solutions: those written are a sample */
+    if (c.infinite || c.overflow) {
+        /* a continuum of solutions, or more distinct candidates within the tolerance than the
+         * arrays hold (a near-continuum for a loose tolerance): those written are a sample */
+        return PARLOCO_SINGULAR;
     }
     if (status != PARLOCO_OK) {
         /* a stage was singular (a circle on a torus) or the root finder hit its cap: the

@@ -343,6 +343,23 @@ def test_batch_flags_a_bad_item_instead_of_raising_and_pads_with_nan():
         strider.forward_displacement(batch_joints[1], mask, base_sides=sides)
 
 
+@pytest.mark.parametrize("tolerance", [1e-6, 1e-4])
+@pytest.mark.parametrize("knee", [-1.5e-6, 3.4e-7, 0.0, 2e-3])
+def test_near_straight_legs_count_each_solution_once(tolerance, knee):
+    """Near a straight knee both knee branches of a foot lie within the near-miss window of the
+    sensed reading: each solution once, never more solutions than the count over the complex
+    numbers (n_solutions <= n_total; the 0.05 rad window with every branch kept gave 8 of 4)."""
+    joints = np.array([[0.1, 0.6, -0.8], [-0.2, 0.5, -0.7], [0.13, 0.81, knee]])
+    sides = _sides(strider.feet_from_joints(joints, np.eye(4)))
+    for sensed_joint in range(3):  # 3-3-1 with the ring, torus and sphere of leg 3
+        mask = np.ones((3, 3), dtype=bool)
+        mask[2] = [k == sensed_joint for k in range(3)]
+        result = strider.forward_displacement(joints, mask, base_sides=sides, tolerance=tolerance)
+        assert len(result.solutions) <= result.total, (sensed_joint, len(result.solutions), result.total)
+        for a, b in itertools.combinations(result.solutions, 2):  # distinct joint sets
+            assert np.max(np.abs(_wrapped(a.joints, b.joints))) > 1e-9, sensed_joint
+
+
 # ---- Bad input and inconsistent readings ----
 
 def test_too_few_sensed_or_a_leg_without_sensors():

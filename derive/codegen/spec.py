@@ -85,6 +85,8 @@ class FunctionSpec:
             raise ValueError(f"{self.name}: lane_args {self.lane_args} must name array parameters")
         if self.lane_args and not self.static:
             raise ValueError(f"{self.name}: lane kernels are private helpers (static)")
+        if self.lane_args and not {o.name for o in self.outputs} <= set(self.lane_args):
+            raise ValueError(f"{self.name}: every output of a lane kernel is per lane (lane_args)")
         input_symbols: set[sp.Symbol] = set()
         for arg in self.inputs:
             input_symbols.update(arg.symbols)
