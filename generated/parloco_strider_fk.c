@@ -1327,7 +1327,7 @@ static void fk_recover_leg(fk_context *c, int leg, const double point[3], int se
                 apart = d > apart ? d : apart;
             }
             duplicate = apart < FK_BRANCHES_COINCIDE
-                     && (misses[other] < misses[b] || (misses[other] == misses[b] && other < b));
+                     && (misses[other] < misses[b] || (other < b && misses[other] == misses[b]));
         }
         if (duplicate) {
             continue;
