@@ -107,10 +107,11 @@ static PARLOCO_KERNEL_INLINE int parloco_atan2_special(double y, double x)
 
 /* atan2(y, x) for finite (y, x) not both tiny: octant reduction to |t| <= tan(pi/8), then
  * atan(t) = t + t^3 P(t^2). Written without branches (every quantity computed, then
- * selected), so that compilers vectorise parloco_atan2_lanes; parloco_atan2 runs the same
- * operations with branches, so batch and single calls agree to the last bit (tested) as long
- * as the compiler does not fuse multiply-adds differently in the two (ISO -std=c99 turns FP
- * contraction off in GCC; -std=gnu99 with FMA hardware does not). */
+ * selected), so that compilers vectorise parloco_atan2_lanes; parloco_atan2 calls it too, so
+ * batch and single calls agree to the last bit (tested) as long as the compiler does not fuse
+ * multiply-adds differently in the two (ISO -std=c99 turns FP contraction off in GCC;
+ * -std=gnu99 with FMA hardware does not). Selects cost the scalar path nothing measurable
+ * (130-135 ns per whole-robot IK either way at -O2). */
 static PARLOCO_KERNEL_INLINE double parloco_atan2_kernel(double y, double x)
 {
     const double ax = fabs(x), ay = fabs(y);
@@ -148,47 +149,10 @@ static PARLOCO_KERNEL_INLINE double parloco_atan2_kernel(double y, double x)
 /** atan2(y, x) in [-pi, pi] to within 2 ulp, several times faster than the C library's
  *  (which it defers to for NaN, inf, zeros and magnitudes beyond 2^+-500). The generated
  *  closed forms call it wherever the derivation has atan2; static inline so that they can
- *  inline it. The operations are parloco_atan2_kernel's, with branches instead of selects
- *  (faster for one value at a time: 130 against 220 ns per whole-robot IK at -O2). */
+ *  inline it. The same kernel as parloco_atan2_lanes, so batch and single calls agree. */
 static inline double parloco_atan2(double y, double x)
 {
-    const double ax = fabs(x), ay = fabs(y);
-    const int swapped = ay > ax;
-    const double num = swapped ? ax : ay; /* 0 <= num <= den */
-    const double den = swapped ? ay : ax;
-    double t, s, poly, angle, offset = 0.0;
-    if (!(ax <= PARLOCO_ATAN2_LARGE && ay <= PARLOCO_ATAN2_LARGE) || !(den >= PARLOCO_ATAN2_SMALL)) {
-        return atan2(y, x);
-    }
-    if (num > PARLOCO_TAN_PI_8 * den) {
-        t = (num - den) / (num + den); /* atan(r) = pi/4 + atan((r - 1)/(r + 1)) */
-        offset = 0.25 * PARLOCO_PI;
-    } else {
-        t = num / den;
-    }
-    s = t * t;
-    /* P(s) by Estrin's scheme (short dependency chain; see derive/codegen/numeric.py) */
-    const double poly_1_0 = -0.3333333333333333 + 0.1999999999999552 * s;
-    const double poly_1_1 = -0.14285714284666542 + 0.11111111015256361 * s;
-    const double poly_1_2 = -0.09090904578123903 + 0.07692183190826087 * s;
-    const double poly_1_3 = -0.06664511447381948 + 0.0585814891280221 * s;
-    const double poly_1_4 = -0.0508544973794026 + 0.03923165829558719 * s;
-    const double s_pow2 = s * s;
-    const double poly_2_0 = poly_1_0 + poly_1_1 * s_pow2;
-    const double poly_2_1 = poly_1_2 + poly_1_3 * s_pow2;
-    const double poly_2_2 = poly_1_4 + -0.01917688711906226 * s_pow2;
-    const double s_pow4 = s_pow2 * s_pow2;
-    const double poly_3_0 = poly_2_0 + poly_2_1 * s_pow4;
-    const double s_pow8 = s_pow4 * s_pow4;
-    poly = poly_3_0 + poly_2_2 * s_pow8;
-    angle = offset + (t + t * s * poly);
-    if (swapped) {
-        angle = 0.5 * PARLOCO_PI - angle;
-    }
-    if (x < 0.0) {
-        angle = PARLOCO_PI - angle;
-    }
-    return copysign(angle, y);
+    return parloco_atan2_special(y, x) ? atan2(y, x) : parloco_atan2_kernel(y, x);
 }
 
 /* out[k] = parloco_atan2(y[k], x[k]) for k < n: the kernel over all items in one

@@ -750,33 +750,32 @@ PARLOCO_BATCH_KERNEL static void strider_ik_block(const double model[34], size_t
 {
     double pose[16 * PARLOCO_LANES], foot[3 * PARLOCO_LANES], hip[5 * PARLOCO_LANES];
     double y[9 * PARLOCO_LANES], x[9 * PARLOCO_LANES], angles[9 * PARLOCO_LANES];
+    const double *item_pose[PARLOCO_LANES], *item_feet[PARLOCO_LANES];
     int valid[PARLOCO_LANES], leg_status[3][PARLOCO_LANES], leg, lane, k;
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
         const size_t item = (size_t)lane < used ? (size_t)lane : used - 1;
-        const double *item_pose = o_T_b + item * pose_stride;
+        item_pose[lane] = o_T_b + item * pose_stride;
+        item_feet[lane] = o_p_feet + item * feet_stride;
         for (k = 0; k < 16; ++k) {
-            pose[k * PARLOCO_LANES + lane] = item_pose[k];
+            pose[k * PARLOCO_LANES + lane] = item_pose[lane][k];
         }
-        valid[lane] = parloco_check_rigid_transform(item_pose) == PARLOCO_OK
-                   && parloco_all_finite(o_p_feet + item * feet_stride, 9);
+        valid[lane] = parloco_check_rigid_transform(item_pose[lane]) == PARLOCO_OK
+                   && parloco_all_finite(item_feet[lane], 9);
     }
     for (leg = 0; leg < PARLOCO_STRIDER_LEGS; ++leg) {
         const double *leg_model = model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg;
         for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-            const size_t item = (size_t)lane < used ? (size_t)lane : used - 1;
             for (k = 0; k < 3; ++k) {
-                foot[k * PARLOCO_LANES + lane] = (o_p_feet + item * feet_stride)[3 * leg + k];
+                foot[k * PARLOCO_LANES + lane] = item_feet[lane][3 * leg + k];
             }
         }
         strider_leg_hip_point_lanes(leg_model, pose, foot, hip);
         for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-            const size_t item = (size_t)lane < used ? (size_t)lane : used - 1;
             double point[5];
             for (k = 0; k < 5; ++k) {
                 point[k] = hip[k * PARLOCO_LANES + lane];
             }
-            leg_status[leg][lane] = strider_leg_reach(leg_model, o_T_b + item * pose_stride,
-                                                      o_p_feet + item * feet_stride + 3 * leg, point);
+            leg_status[leg][lane] = strider_leg_reach(leg_model, item_pose[lane], item_feet[lane] + 3 * leg, point);
             hip[3 * PARLOCO_LANES + lane] = point[3]; /* D clamped */
         }
         strider_leg_ik_atan2_arguments_lanes(leg_model, hip, (double)knee[leg], (double)rotator[leg],

@@ -963,27 +963,25 @@ static double fk_side(const fk_context *c, int i, int j)
 static int fk_linear_trig_cs(double alpha, double beta, double gamma, double angles[2], double trig[4])
 {
     const double rho = sqrt(alpha * alpha + beta * beta);
-    double k, base, spread, cb, sb, ss;
+    double k, base, spread, ss;
     if (!(rho > 0.0)) {
         return 0;
     }
     k = -gamma / rho;
     base = parloco_atan2(beta, alpha);
-    cb = alpha / rho;
-    sb = beta / rho;
     if (!(k < 1.0)) {
         angles[0] = base;
-        if (trig != NULL) {
-            trig[0] = cb;
-            trig[1] = sb;
+        if (trig != NULL) { /* cos, sin of the base angle */
+            trig[0] = alpha / rho;
+            trig[1] = beta / rho;
         }
         return (k >= 1.0) ? 1 : 0; /* NaN gives none */
     }
     if (k <= -1.0) {
         angles[0] = base + PARLOCO_PI;
         if (trig != NULL) {
-            trig[0] = -cb;
-            trig[1] = -sb;
+            trig[0] = -alpha / rho;
+            trig[1] = -beta / rho;
         }
         return 1;
     }
@@ -991,6 +989,7 @@ static int fk_linear_trig_cs(double alpha, double beta, double gamma, double ang
     angles[0] = base - spread;
     angles[1] = base + spread;
     if (trig != NULL) {
+        const double cb = alpha / rho, sb = beta / rho; /* cos, sin of the base angle */
         ss = sqrt((1.0 - k) * (1.0 + k)); /* sin(spread) >= 0 */
         trig[0] = cb * k + sb * ss;
         trig[1] = sb * k - cb * ss;

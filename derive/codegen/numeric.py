@@ -42,30 +42,21 @@ def estrin_statements(coefficients: list[str], variable: str, result: str) -> li
     """
     terms = list(coefficients)
     lines: list[str] = []
-    power = variable
-    level = 0
-    while len(terms) > 1:
-        paired = []
-        for k in range(0, len(terms), 2):
-            if k + 1 < len(terms):
-                paired.append(f"({terms[k]} + {terms[k + 1]} * {power})")
-            else:
-                paired.append(terms[k])
+    power, level = variable, 0
+    while len(terms) > 2:
         level += 1
-        names = []
-        for k, expression in enumerate(paired):
-            if expression.startswith("(") and len(paired) > 1:
-                name = f"{result}_{level}_{k}"
-                lines.append(f"const double {name} = {expression[1:-1]};")
-                names.append(name)
-            else:
-                names.append(expression[1:-1] if expression.startswith("(") else expression)
-        terms = names
-        if len(terms) > 1:
-            square = f"{variable}_pow{2 ** level}"
-            lines.append(f"const double {square} = {power} * {power};")
-            power = square
-    lines.append(f"{result} = {terms[0]};")
+        paired = []
+        for k in range(0, len(terms) - 1, 2):
+            name = f"{result}_{level}_{k // 2}"
+            lines.append(f"const double {name} = {terms[k]} + {terms[k + 1]} * {power};")
+            paired.append(name)
+        if len(terms) % 2:
+            paired.append(terms[-1])  # an odd one out waits for the next level
+        square = f"{variable}_pow{2 ** level}"
+        lines.append(f"const double {square} = {power} * {power};")
+        power, terms = square, paired
+    lines.append(f"{result} = {terms[0]} + {terms[1]} * {power};" if len(terms) == 2
+                 else f"{result} = {terms[0]};")
     return lines
 
 

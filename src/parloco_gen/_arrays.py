@@ -91,17 +91,6 @@ class Batch:
 _FLOAT64 = np.dtype(np.float64)
 
 
-def fast_pointer(value, shape: tuple):
-    """cffi pointer to ``value``'s data when it already is a C-contiguous float64 ndarray of
-    exactly ``shape`` (the common single-call case), else None (use the general path)."""
-    if type(value) is np.ndarray and value.shape == shape and value.dtype is _FLOAT64:
-        try:
-            return ffi.from_buffer(_DOUBLES, value)
-        except ValueError:  # not C-contiguous
-            return None
-    return None
-
-
 def double_ptr(array: np.ndarray):
     """cffi pointer to a C-contiguous float64 array (no copy)."""
     return ffi.from_buffer(_DOUBLES, array)

@@ -391,6 +391,10 @@ def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> Se
     leg_geometry = (geometry or _DEFAULT_GEOMETRY).per_leg()[k]
     angle_tol = tol / float(leg_geometry[1] + leg_geometry[2] + leg_geometry[3] + leg_geometry[4])
 
+    distances = {(a, b): min((float(np.linalg.norm(x - y)) for x in foot_sets[a] for y in foot_sets[b]),
+                             default=math.inf)
+                 for a, b in itertools.combinations(sorted(foot_sets), 2)}
+
     def shares(a: int, b: int) -> bool:
         """Sets a and b have a common solution: feet within tol [m] of each other (the thesis's
         test). A continuum (SINGULAR: C_{i,j} lies on the locus) has no finite set to compare:
@@ -398,14 +402,11 @@ def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> Se
         Comparing feet, not readings on loci, matters: a foot of the faulty set lies within
         rounding of the locus of a good reading whenever the fault moves it along that locus."""
         if a not in continua and b not in continua:
-            return _share(foot_sets[a], foot_sets[b], tol)
+            return distances[a, b] <= tol
         return (any(_on_locus(model, k, p, b - 2, readings[k, b - 2], angle_tol) for p in foot_sets[a])
                 or any(_on_locus(model, k, p, a - 2, readings[k, a - 2], angle_tol) for p in foot_sets[b]))
 
     common = [(a, b) for a, b in itertools.combinations(sorted(foot_sets), 2) if shares(a, b)]
-    distances = {(a, b): min((float(np.linalg.norm(x - y)) for x in foot_sets[a] for y in foot_sets[b]),
-                             default=math.inf)
-                 for a, b in itertools.combinations(sorted(foot_sets), 2)}
     confirmation = _two_leg_check(model, readings, sides, i, j, k, tol)
     if len(common) == 1:
         faulty = ({2, 3, 4} - set(common[0])).pop()

@@ -23,10 +23,11 @@ from typing import Sequence, Union
 import numpy as np
 
 from ._arrays import (
+    _DOUBLES,
+    _FLOAT64,
     Batch,
     as_array,
     double_ptr,
-    fast_pointer,
     int_ptr,
     require_finite,
     require_rigid,
@@ -240,11 +241,6 @@ def feet_from_joints(joints, pose, geometry: Geometry | None = None):
     return feet, status_array
 
 
-_FLOAT64 = np.dtype(np.float64)
-_DOUBLES = ffi.typeof("double[]")
-_DEFAULT_KNEE, _DEFAULT_ROTATOR = _branches("down", "normal")
-
-
 def inverse_displacement(pose, feet, geometry: Geometry | None = None,
                          knee="down", rotator="normal"):
     """Joint angles (3, 3), row i = (theta2i, theta3i, theta4i), from body pose and feet.
@@ -262,33 +258,24 @@ def inverse_displacement(pose, feet, geometry: Geometry | None = None,
     status per item BAD_INPUT, else UNREACHABLE if any leg is out of reach, else SINGULAR if
     any leg is singular, else OK (NaN joints for BAD_INPUT and for the unreachable legs).
     """
-    # Fast path for one pose as float64 arrays with the default branches (a controller's call):
-    # the checks inlined, since each Python call here is ~10% of the time (make bench).
+    # Fast path for one pose as C-contiguous float64 arrays with branches seen before (a
+    # controller's call): the checks inlined, since each Python call here is ~10% of the time.
     if (type(pose) is np.ndarray and type(feet) is np.ndarray and pose.shape == (4, 4)
             and feet.shape == (3, 3) and pose.dtype is _FLOAT64 and feet.dtype is _FLOAT64
-            and type(knee) is str and type(rotator) is str and knee == "down" and rotator == "normal"
             and (geometry is None or type(geometry) is Geometry)):
         try:
+            knee_signs, rotator_signs = _BRANCH_CACHE[knee, rotator]
             pose_pointer, feet_pointer = ffi.from_buffer(_DOUBLES, pose), ffi.from_buffer(_DOUBLES, feet)
-        except ValueError:  # not C-contiguous: the general path below
+        except (KeyError, TypeError, ValueError):  # new or unhashable branches, not C-contiguous
             pass
         else:
             joints = np.empty((3, 3))
             if lib.parloco_strider_inverse_displacement(
                     (geometry or _DEFAULT_GEOMETRY)._model_ptr, pose_pointer, feet_pointer,  # type: ignore[attr-defined]
-                    _DEFAULT_KNEE, _DEFAULT_ROTATOR, ffi.from_buffer(_DOUBLES, joints), ffi.NULL) == 0:
+                    knee_signs, rotator_signs, ffi.from_buffer(_DOUBLES, joints), ffi.NULL) == 0:
                 return joints
     model = _model(geometry)
-    try:
-        knee_signs, rotator_signs = _BRANCH_CACHE[knee, rotator]
-    except (KeyError, TypeError):
-        knee_signs, rotator_signs = _branches(knee, rotator)
-    pose_pointer, feet_pointer = fast_pointer(pose, (4, 4)), fast_pointer(feet, (3, 3))
-    if pose_pointer is not None and feet_pointer is not None:  # fast path: no copies, no checks
-        joints = np.empty((3, 3))
-        if lib.parloco_strider_inverse_displacement(model, pose_pointer, feet_pointer, knee_signs,
-                                                    rotator_signs, double_ptr(joints), ffi.NULL) == 0:
-            return joints
+    knee_signs, rotator_signs = _branches(knee, rotator)
     pose_array = as_array(pose, "pose", (4, 4))
     feet_array = as_array(feet, "feet", (3, 3))
     if pose_array.ndim == 2 and feet_array.ndim == 2:
