@@ -945,6 +945,140 @@ int parloco_impass_inverse_kinematics_batch(size_t count, const double geometry[
                                             double *joints, double *o_T_b, double *tail_contact,
                                             int *flags, int *counts, int *status);
 
+/* ==== parloco_leg ==== */
+/* doubles of a product-of-exponentials leg model (w_1..3, q_1..3, p0) */
+#define PARLOCO_LEG_POE_SIZE 21
+/* doubles of an R-perp-R-par-R canonical model (parloco_gen.leg_structure) */
+#define PARLOCO_LEG_RPRR_MODEL_SIZE 23
+/* Newton steps at most on the exact model after a closed-form branch */
+#define PARLOCO_LEG_NEWTON_STEPS 3
+
+/* ---- Derived closed forms (SymPy, derive/robots/leg.py) ---- */
+
+/**
+ * Foot position of one leg in the base frame.
+ *
+ * Implements thesis Sec. 2.1 generalised: product of exponentials e^[S1]t1 e^[S2]t2 e^[S3]t3 p0.
+ * Total ops: 147.
+ *
+ * @param[in]  poe product-of-exponentials leg model at zero joint angles in the base frame: unit joint axes w_1, w_2, w_3 (9), a point q_1, q_2, q_3 on each axis (9) [m], the foot p0 (3) [m] (21 doubles)
+ * @param[in]  joints joint angles (theta_1, theta_2, theta_3), base to foot, of the description [rad] (3 doubles)
+ * @param[out] foot foot position in the base frame [m] (3 doubles)
+ */
+void parloco_leg_foot(const double poe[21], const double joints[3], double foot[3]);
+
+
+/**
+ * Foot Jacobian d(foot in base)/d(joints) of one leg.
+ *
+ * jacobian[3*r + c] = d foot_r / d theta_c (row-major 3x3) [m/rad].
+ *
+ * Implements thesis Ch. 4 generalised: the derivative of the product of exponentials.
+ * Total ops: 282.
+ *
+ * @param[in]  poe product-of-exponentials leg model at zero joint angles in the base frame: unit joint axes w_1, w_2, w_3 (9), a point q_1, q_2, q_3 on each axis (9) [m], the foot p0 (3) [m] (21 doubles)
+ * @param[in]  joints joint angles (theta_1, theta_2, theta_3), base to foot, of the description [rad] (3 doubles)
+ * @param[out] jacobian 3x3 row-major foot Jacobian [m/rad] (9 doubles)
+ */
+void parloco_leg_foot_jacobian(const double poe[21], const double joints[3], double jacobian[9]);
+
+
+/**
+ * Joint torques that balance a force at the foot: tau = J^T f.
+ *
+ * f is the force the foot exerts on the ground (or any contact) [N]; tau are the joint
+ * torques that produce it quasi-statically [N m] (virtual work).
+ *
+ * Implements thesis Ch. 4 statics (virtual work): tau = J^T f.
+ * Total ops: 297.
+ *
+ * @param[in]  poe product-of-exponentials leg model at zero joint angles in the base frame: unit joint axes w_1, w_2, w_3 (9), a point q_1, q_2, q_3 on each axis (9) [m], the foot p0 (3) [m] (21 doubles)
+ * @param[in]  joints joint angles (theta_1, theta_2, theta_3), base to foot, of the description [rad] (3 doubles)
+ * @param[in]  force foot force in the base frame [N] (3 doubles)
+ * @param[out] torques joint torques (tau_1, tau_2, tau_3) [N m] (3 doubles)
+ */
+void parloco_leg_joint_torques(const double poe[21], const double joints[3], const double force[3], double torques[3]);
+
+
+/* ---- Runtime entry points (templates/leg_api.h.jinja) ---- */
+
+/* Branch slots of parloco_leg_rprr_ik, in this order: slot = 2 * first + knee with
+ * first 0 = "home" (the first joint keeps the foot on the side of the axis-1/axis-2 plane it
+ * has at zero angles), 1 = "flipped" (the other side, the first joint about pi away);
+ * knee 0 = "knee+" (the knee angle above its straight-leg value, in the description's joint
+ * direction), 1 = "knee-". */
+#define PARLOCO_LEG_BRANCHES 4
+
+/**
+ * Every inverse-kinematics branch of one R-perp-R-par-R leg to a foot point.
+ *
+ * The closed form on the canonical model (derive/legs/rprr.py), then up to
+ * PARLOCO_LEG_NEWTON_STEPS Newton steps on the exact product of exponentials so that a leg
+ * whose axes are perpendicular/parallel only to the classification tolerance reproduces the
+ * foot to rounding. Angles are wrapped to (-pi, pi], or moved by 2 pi into the joint's limits
+ * when that puts them inside.
+ *
+ * @param[in]  poe           product-of-exponentials model (PARLOCO_LEG_POE_SIZE doubles)
+ * @param[in]  model         canonical model (PARLOCO_LEG_RPRR_MODEL_SIZE doubles)
+ * @param[in]  limits        (lower_1, upper_1, lower_2, upper_2, lower_3, upper_3) [rad];
+ *                           -inf/+inf for a joint without limits
+ * @param[in]  foot          target foot position in the base frame [m]
+ * @param[out] joints        4 x 3 joint angles, one row per branch slot (NaN when unreachable)
+ * @param[out] residual      per slot |foot(joints) - target| [m] (NaN when unreachable)
+ * @param[out] branch_status per slot: PARLOCO_OK, PARLOCO_SINGULAR (on a singularity: the
+ *                           slot coincides with another, or the Jacobian is rank-deficient),
+ *                           PARLOCO_UNREACHABLE
+ * @param[out] within_limits per slot 1 when all three angles are within the limits, else 0
+ * @return PARLOCO_OK when at least one slot is reachable, PARLOCO_UNREACHABLE when none is,
+ *         PARLOCO_BAD_INPUT for a NULL pointer or a non-finite foot (outputs NaN / 0)
+ */
+int parloco_leg_rprr_ik(const double poe[21], const double model[23],
+                        const double limits[6], const double foot[3], double joints[12],
+                        double residual[4], int branch_status[4], int within_limits[4]);
+
+/**
+ * parloco_leg_rprr_ik over n targets for one leg: foot + 3 k, joints + 12 k, residual + 4 k,
+ * branch_status + 4 k, within_limits + 4 k, and the call's return value in status[k].
+ */
+void parloco_leg_rprr_ik_batch(size_t n, const double poe[21], const double model[23],
+                               const double limits[6], const double *foot, double *joints,
+                               double *residual, int *branch_status, int *within_limits,
+                               int *status);
+
+/**
+ * Feet of n_legs legs in the world frame, for n items: item k has the base pose o_T_b +
+ * pose_stride k (4x4 row-major; pose_stride 0 shares one pose) and the joints
+ * joints + 3 n_legs k (leg-major); feet + 3 n_legs k receives o_T_b * foot_i(joints_i).
+ *
+ * @param[in]  poe    n_legs product-of-exponentials models, leg-major
+ * @param[out] status per item PARLOCO_OK, or PARLOCO_BAD_INPUT for non-finite joints or a
+ *                    pose that is not rigid (that item's feet NaN)
+ */
+void parloco_leg_feet_batch(size_t n, size_t n_legs, const double *poe, const double *o_T_b,
+                            size_t pose_stride, const double *joints, double *feet, int *status);
+
+/**
+ * Foot Jacobians of n_legs legs in the base frame for n items: jacobians + 9 (n_legs k + i)
+ * receives d foot_i / d joints_i (3x3 row-major) [m/rad]; status as parloco_leg_feet_batch.
+ */
+void parloco_leg_jacobians_batch(size_t n, size_t n_legs, const double *poe, const double *joints,
+                                 double *jacobians, int *status);
+
+/**
+ * Joint torques tau = J^T f of n_legs legs for n items (forces + 3 (n_legs k + i) in the base
+ * frame [N], torques likewise [N m]); status as parloco_leg_feet_batch.
+ */
+void parloco_leg_joint_torques_batch(size_t n, size_t n_legs, const double *poe, const double *joints,
+                                     const double *forces, double *torques, int *status);
+
+/**
+ * Foot forces from joint torques, f = J^-T tau, of n_legs legs for n items; an item whose
+ * Jacobian is singular (|det J| <= PARLOCO_LEG_SINGULAR_DET times the product of its column
+ * norms) gets PARLOCO_SINGULAR and NaN forces for that leg.
+ */
+void parloco_leg_foot_forces_batch(size_t n, size_t n_legs, const double *poe, const double *joints,
+                                   const double *torques, double *forces, int *status);
+
 /* ==== parloco_roots (templates/parloco_roots.h.jinja) ==== */
 #define PARLOCO_ROOTS_MAX_DEGREE 16
 int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], double roots_im[],

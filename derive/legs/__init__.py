@@ -1,0 +1,1 @@
+"""Leg classes: each module turns a leg model into closed forms (FunctionSpecs)."""

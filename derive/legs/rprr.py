@@ -1,0 +1,139 @@
+"""The R-perp-R-par-R leg class: closed-form inverse kinematics to a foot point.
+
+STriDER's legs (rotator perp. flexure par. knee, Eqs. 2.1-2.8) and every quadruped leg of
+example-robot-data (abduction perp. hip par. knee) have this structure, with any offsets. In
+the leg's canonical frame (built from the description by parloco_gen.leg_structure):
+
+- x is the first joint's axis w1 (through the frame's origin), y the second joint's axis
+  direction w2 at zero angles, z = x cross y;
+- joints 2 and 3 rotate about lines parallel to y, so they move the foot in the plane
+  y = d (d: the foot's constant y, the hip offset), where the planar 2R chain reads, with
+  e(beta) = (cos beta, -sin beta) in (x, z) and beta increasing with a rotation about +y:
+      (X, Z) = A + L1 e(beta1 + theta2) + L2 e(beta2 + theta2 + s3 theta3),
+  A = (ax, az) the second axis, L1 e(beta1) the third axis from it, L2 e(beta2) the foot from
+  the third, s3 = +-1 the knee axis along +-y (mirrored legs);
+- joint 1 turns that plane about x: (y, z) = Rx(theta1) (d, Z).
+
+Inverse kinematics (the generalisation of Eqs. 2.1-2.8), foot p in the base frame:
+  p_c = R_c (p - o_c) = (x, y, z);  y^2 + z^2 = d^2 + Z^2 gives Z = +-sqrt(y^2 + z^2 - d^2)
+  (the first-joint branch), theta1 = atan2(z, y) - atan2(Z, d) (Eq. 2.5's role);
+  D = (x, Z) - A, |D|^2 = L1^2 + L2^2 + 2 L1 L2 cos(gamma), gamma the knee's relative angle
+  (Eq. 2.7's role), two knee branches gamma = atan2(+-sqrt(disc), c) (Eq. 2.6);
+  theta2 from the direction of D (Eq. 2.8's role), theta3 = s3 (gamma + beta1 - beta2).
+Each angle is one atan2 of derived arguments (the angle-difference identity
+atan2(a, b) - atan2(c, e) = atan2(a e - b c, b e + a c)), so the runtime takes one atan2 per
+joint, as STriDER's inverse displacement does.
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+# Canonical model: R_c (rows x, y, z of the canonical frame in the base frame), o_c, the
+# hip offset d, the second axis A = (ax, az), link lengths L1, L2, cos/sin of beta1 and of
+# beta1 - beta2, the knee axis sign s3 and the side of the home foot (sign of Z at zero).
+FRAME = sp.symbols("R_c_0:9", real=True)
+ORIGIN = sp.symbols("o_c_0:3", real=True)
+d, ax, az = sp.symbols("d a_x a_z", real=True)
+L1, L2 = sp.symbols("L1 L2", positive=True)
+cos_b1, sin_b1, cos_b12, sin_b12 = sp.symbols("cos_beta1 sin_beta1 cos_beta12 sin_beta12", real=True)
+s3, home_side = sp.symbols("s3 home_side", real=True)
+RPRR_MODEL = (*FRAME, *ORIGIN, d, ax, az, L1, L2, cos_b1, sin_b1, cos_b12, sin_b12, s3, home_side)
+RPRR_MODEL_DOC = (
+    "R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the "
+    "base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 "
+    "[m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1)"
+)
+
+
+def canonical_foot(joints) -> sp.Matrix:
+    """The foot in the canonical frame from the joint angles (the model's forward map)."""
+    th1, th2, th3 = joints
+    beta1 = sp.atan2(sin_b1, cos_b1)
+    beta2 = beta1 - sp.atan2(sin_b12, cos_b12)
+    big_x = ax + L1 * sp.cos(beta1 + th2) + L2 * sp.cos(beta2 + th2 + s3 * th3)
+    big_z = az - L1 * sp.sin(beta1 + th2) - L2 * sp.sin(beta2 + th2 + s3 * th3)
+    return sp.Matrix([big_x, d * sp.cos(th1) - big_z * sp.sin(th1), d * sp.sin(th1) + big_z * sp.cos(th1)])
+
+
+def atan2_difference(a, b, c, e):
+    """(y, x) with atan2(y, x) = atan2(a, b) - atan2(c, e) (mod 2 pi)."""
+    return a * e - b * c, b * e + a * c
+
+
+def leg_frame_point(foot):
+    """p_c = R_c (p - o_c) and y^2 + z^2 - d^2 (the first joint's reach, >= 0 when reachable)."""
+    rotation = sp.Matrix(3, 3, FRAME)
+    x, y, z = rotation * (sp.Matrix(foot) - sp.Matrix(ORIGIN))
+    return x, y, z, y**2 + z**2 - d**2
+
+
+def knee_terms(x, big_z):
+    """D = (x, Z) - A, c = |D|^2 - L1^2 - L2^2 = 2 L1 L2 cos(gamma), disc = (2 L1 L2)^2 - c^2."""
+    dx, dz = x - ax, big_z - az
+    c = dx**2 + dz**2 - L1**2 - L2**2
+    return dx, dz, c, 4 * L1**2 * L2**2 - c**2
+
+
+def angle_arguments(y, z, big_z, dx, dz, c, root):
+    """(y, x) of theta1, theta2, theta3 = atan2(y, x); root = +-sqrt(disc) = 2 L1 L2 sin(gamma)."""
+    t1 = atan2_difference(z, y, big_z, d)
+    # theta2 + beta1 = angle of D - angle of (L1 e(0) + L2 e(gamma)) in the beta sense
+    y0, x0 = atan2_difference(-dz, dx, root, 2 * L1**2 + c)
+    t2 = (y0 * cos_b1 - x0 * sin_b1, x0 * cos_b1 + y0 * sin_b1)
+    # theta3 = s3 (gamma + beta1 - beta2)
+    t3 = (s3 * (root * cos_b12 + c * sin_b12), c * cos_b12 - root * sin_b12)
+    return t1, t2, t3
+
+
+def rprr_specs(prefix: str, substitute=None):
+    """The three derived steps of the inverse kinematics, for the runtime to chain.
+
+    ``substitute`` folds one leg's numbers into the model symbols (a robot's own folder).
+    """
+    from derive.codegen.spec import Arg, FunctionSpec, Output
+
+    model = () if substitute else (Arg.array_arg("model", RPRR_MODEL, RPRR_MODEL_DOC),)
+
+    def fold(exprs):
+        return tuple(sp.sympify(e).xreplace(substitute) if substitute else e for e in exprs)
+
+    foot = sp.symbols("foot_0:3", real=True)
+    x, y, z, big_z, dx, dz, c, root = sp.symbols("x y z Z D_x D_z c root", real=True)
+    t1, t2, t3 = angle_arguments(y, z, big_z, dx, dz, c, root)
+    return (
+        FunctionSpec(
+            name=f"{prefix}_leg_frame_point",
+            brief="The foot in the leg's canonical frame and the first joint's reach.",
+            equation="Eqs. 2.1-2.4 generalised: p_c = R_c (p - o_c); y^2 + z^2 - d^2",
+            inputs=(*model, Arg.array_arg("foot", foot, "foot target in the base frame [m]")),
+            outputs=(Output("point", "(x, y, z, y^2 + z^2 - d^2) [m, m^2]",
+                            fold(leg_frame_point(foot))),),
+            static=True,
+        ),
+        FunctionSpec(
+            name=f"{prefix}_knee_terms",
+            brief="The planar 2R reach of joints 2 and 3 for one first-joint branch.",
+            equation="Eq. 2.7 generalised: c = |D|^2 - L1^2 - L2^2, disc = (2 L1 L2)^2 - c^2",
+            inputs=(*model, Arg.scalar_arg(x, "x of the foot in the canonical frame [m]"),
+                    Arg.scalar_arg(big_z, "Z = +-sqrt(y^2 + z^2 - d^2) of the branch [m]")),
+            outputs=(Output("knee", "(D_x, D_z, c, disc) [m, m, m^2, m^4]",
+                            fold(knee_terms(x, big_z))),),
+            static=True,
+        ),
+        FunctionSpec(
+            name=f"{prefix}_atan2_arguments",
+            brief="Arguments of the one atan2 of each joint angle for one branch.",
+            equation="Eqs. 2.5, 2.6, 2.8 generalised (one atan2 per angle)",
+            inputs=(*model,
+                    Arg.scalar_arg(y, "y of the foot in the canonical frame [m]"),
+                    Arg.scalar_arg(z, "z of the foot in the canonical frame [m]"),
+                    Arg.scalar_arg(big_z, "Z of the first-joint branch [m]"),
+                    Arg.array_arg("knee", (dx, dz, c), "(D_x, D_z, c) of parloco knee terms"),
+                    Arg.scalar_arg(root, "+-sqrt(disc) = 2 L1 L2 sin(gamma) of the knee branch")),
+            outputs=(Output("atan2_y", "y of (theta1, theta2, theta3) = atan2(y, x)",
+                            fold((t1[0], t2[0], t3[0]))),
+                     Output("atan2_x", "x of (theta1, theta2, theta3) = atan2(y, x)",
+                            fold((t1[1], t2[1], t3[1])))),
+            static=True,
+        ),
+    )

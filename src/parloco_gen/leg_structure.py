@@ -1,0 +1,113 @@
+"""Leg classes: which closed form a leg of three revolute joints gets, and its model arrays.
+
+A leg's description (axes w_i, points q_i, home foot p0 in the base frame at zero angles) is
+classified from its axes:
+
+- ``"R⊥R∥R"``: w1 perpendicular to w2 and w2 parallel to w3, to ``tolerance`` (the sine of
+  the angle by which either fails, reported on the result). STriDER's legs and every quadruped
+  leg of example-robot-data. Closed-form inverse kinematics, up to four branches
+  (derive/legs/rprr.py), in the leg's canonical frame computed here.
+- ``"general 3R"``: any other axes. The positioning problem eliminated to a univariate
+  polynomial (derive/legs/general_3r.py), every real branch refined.
+
+Both classes share the product-of-exponentials model of derive/legs/poe.py for the foot, the
+foot Jacobian and the statics; that model is exact, so a leg classified R⊥R∥R within the
+tolerance is refined by Newton's method on it after the closed form.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+RPRR = "R⊥R∥R"
+GENERAL_3R = "general 3R"
+DEFAULT_TOLERANCE = 1e-9  # sine of the angle off perpendicular / parallel
+
+# derive/legs/rprr.py RPRR_MODEL, in order
+RPRR_MODEL_FIELDS = (
+    *(f"R_c_{k}" for k in range(9)), "o_c_0", "o_c_1", "o_c_2", "d", "a_x", "a_z", "L1", "L2",
+    "cos_beta1", "sin_beta1", "cos_beta12", "sin_beta12", "s3", "home_side",
+)
+
+
+@dataclass(frozen=True)
+class LegStructure:
+    """The class of one leg and the model arrays its C kernels take.
+
+    ``structure``: ``"R⊥R∥R"`` or ``"general 3R"``; ``perpendicularity``: |w1 . w2| (the sine
+    of the angle by which axes 1 and 2 miss being perpendicular); ``parallelism``:
+    |w2 x w3|; ``tolerance``: the bound both had to meet for ``"R⊥R∥R"``; ``poe``: the
+    product-of-exponentials model (21,); ``rprr_model``: the canonical model (23,) of an
+    R⊥R∥R leg, else None.
+    """
+
+    structure: str
+    perpendicularity: float
+    parallelism: float
+    tolerance: float
+    poe: np.ndarray = field(repr=False)
+    rprr_model: np.ndarray | None = field(repr=False, default=None)
+
+
+def poe_model(axes, points, foot) -> np.ndarray:
+    """(w_1, w_2, w_3, q_1, q_2, q_3, p0) flattened, the axes normalised: PARLOCO_LEG_POE_SIZE."""
+    axes = np.asarray(axes, dtype=np.float64).reshape(3, 3)
+    norms = np.linalg.norm(axes, axis=1)
+    if not np.all(norms > 0.0):
+        raise ValueError("a joint axis has zero length")
+    return np.concatenate([(axes / norms[:, None]).ravel(),
+                           np.asarray(points, dtype=np.float64).reshape(9),
+                           np.asarray(foot, dtype=np.float64).reshape(3)])
+
+
+def classify(axes, points, foot, tolerance: float = DEFAULT_TOLERANCE) -> LegStructure:
+    """The leg's class from its axes, and its model arrays (see the module docstring)."""
+    poe = poe_model(axes, points, foot)
+    w = poe[:9].reshape(3, 3)
+    perpendicularity = abs(float(w[0] @ w[1]))
+    parallelism = float(np.linalg.norm(np.cross(w[1], w[2])))
+    if perpendicularity <= tolerance and parallelism <= tolerance:
+        return LegStructure(RPRR, perpendicularity, parallelism, tolerance, poe,
+                            rprr_canonical_model(poe))
+    return LegStructure(GENERAL_3R, perpendicularity, parallelism, tolerance, poe)
+
+
+def rprr_canonical_model(poe: np.ndarray) -> np.ndarray:
+    """The canonical model of derive/legs/rprr.py from a product-of-exponentials model.
+
+    x = w1, y = w2 made exactly perpendicular to x, z = x cross y; the origin is the foot on
+    axis 1 of the common normal with axis 2 (so a_x = 0). Raises ValueError for a degenerate
+    leg (axes 2 and 3 on one line, the foot on axis 3).
+    """
+    w = poe[:9].reshape(3, 3)
+    q = poe[9:18].reshape(3, 3)
+    p0 = poe[18:21]
+    x = w[0] / np.linalg.norm(w[0])
+    y = w[1] - (w[1] @ x) * x
+    y /= np.linalg.norm(y)
+    z = np.cross(x, y)
+    frame = np.vstack([x, y, z])
+    origin = q[0] + ((q[1] - q[0]) @ x) * x
+    a = frame @ (q[1] - origin)
+    b = frame @ (q[2] - origin)
+    f = frame @ (p0 - origin)
+    size = max(1.0, float(np.max(np.abs(np.concatenate([a, b, f])))))
+    l1 = math.hypot(b[0] - a[0], b[2] - a[2])
+    l2 = math.hypot(f[0] - b[0], f[2] - b[2])
+    if l1 <= 1e-12 * size:
+        raise ValueError("joint axes 2 and 3 lie on one line")
+    if l2 <= 1e-12 * size:
+        raise ValueError("the foot lies on the last joint axis")
+    beta1 = math.atan2(-(b[2] - a[2]), b[0] - a[0])
+    beta2 = math.atan2(-(f[2] - b[2]), f[0] - b[0])
+    s3 = 1.0 if w[2] @ y > 0.0 else -1.0
+    home_side = -1.0 if f[2] < 0.0 else 1.0
+    return np.concatenate([frame.ravel(), origin, [f[1], a[0], a[2], l1, l2, math.cos(beta1),
+                           math.sin(beta1), math.cos(beta1 - beta2), math.sin(beta1 - beta2),
+                           s3, home_side]])
+
+
+# Branch slots of parloco_leg_rprr_ik (slot = 2 * first + knee).
+RPRR_BRANCH_LABELS = ("home/knee+", "home/knee-", "flipped/knee+", "flipped/knee-")

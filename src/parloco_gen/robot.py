@@ -1,0 +1,406 @@
+"""Any robot whose legs have three revolute joints and a point foot, from its description.
+
+``Robot.from_urdf(path)`` or ``Robot.from_description(path)`` (the project's TOML) reads the
+legs (see :mod:`parloco_gen.description`), classifies each (:mod:`parloco_gen.leg_structure`)
+and calls the compiled leg kernels of generated/parloco_leg.c (and parloco_leg_general_3r.c):
+closed forms derived by SymPy once for each leg class, with the leg's numbers as a runtime
+argument, so a new robot needs neither a compiler nor SymPy. ``parloco derive --urdf`` writes
+the same closed forms with one robot's numbers folded in, as a C folder for the robot itself.
+
+Frames and units: the base frame is the base link's frame (default: the URDF's root link);
+``pose`` arguments are the base's pose in the world frame, 4x4 homogeneous, metres. Joint
+angles are the description's (URDF joint positions; for a DH table, the DH joint variables),
+radians, one row per leg in ``robot.legs`` order, base to foot. Forces in newtons, torques in
+newton metres.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import NamedTuple, Sequence
+
+import numpy as np
+
+from . import leg_structure
+from ._arrays import double_ptr, int_ptr, require_rigid
+from ._core import ffi, lib
+from ._errors import SingularConfigurationWarning, Status, UnreachableError
+
+BRANCHES = lib.PARLOCO_LEG_BRANCHES
+
+
+class Branch(NamedTuple):
+    """One inverse-kinematics branch of one leg.
+
+    ``joints``: (3,) [rad], wrapped to (-pi, pi] or moved by 2 pi into the joint limits when
+    that puts them inside; ``residual``: |foot(joints) - target| [m]; ``within_limits``: every
+    angle inside the description's limits; ``branch``: the label (see
+    :attr:`Leg.branch_labels`); ``singular``: the branch lies on a singularity (it coincides
+    with another branch, or the foot Jacobian is rank-deficient there).
+    """
+
+    joints: np.ndarray
+    residual: float
+    within_limits: bool
+    branch: str
+    singular: bool
+
+
+@dataclass(frozen=True)
+class Leg:
+    """One leg of a :class:`Robot`.
+
+    ``name``: the foot link; ``joint_names``: the three joints, base to foot; ``structure``:
+    ``"R⊥R∥R"`` or ``"general 3R"``; ``limits``: (3, 2) lower/upper [rad] (-inf/+inf for a
+    joint without limits), or None when the description has none; ``branch_labels``: the
+    labels of the inverse-kinematics branch slots; ``classification``: the
+    :class:`parloco_gen.leg_structure.LegStructure` (axis tolerances, model arrays).
+    """
+
+    index: int
+    name: str
+    joint_names: tuple
+    structure: str
+    limits: np.ndarray | None
+    branch_labels: tuple
+    classification: leg_structure.LegStructure = field(repr=False)
+    description: object = field(repr=False)
+
+    def __post_init__(self):
+        c_limits = np.full(6, np.inf)
+        c_limits[0::2] = -np.inf
+        if self.limits is not None:
+            c_limits = np.asarray(self.limits, dtype=np.float64).reshape(6)
+        object.__setattr__(self, "_c_limits", np.ascontiguousarray(c_limits))
+        object.__setattr__(self, "_poe", np.ascontiguousarray(self.classification.poe))
+        if self.classification.rprr_model is not None:
+            object.__setattr__(self, "_rprr", np.ascontiguousarray(self.classification.rprr_model))
+
+
+class Robot:
+    """A legged robot: per-leg forward and inverse kinematics, foot Jacobians and statics.
+
+    Build one with :meth:`from_urdf` or :meth:`from_description`. ``legs``: the legs in order
+    (``feet`` as given, else sorted by foot name); ``name``; ``base``: the base link.
+    """
+
+    def __init__(self, description, tolerance: float = leg_structure.DEFAULT_TOLERANCE):
+        self.description = description
+        self.name = description.name
+        self.base = description.base
+        legs = []
+        for index, leg in enumerate(description.legs):
+            try:
+                structure = leg_structure.classify(leg.axes, leg.points, leg.foot, tolerance)
+            except ValueError as exc:
+                from .description import DescriptionError
+                raise DescriptionError(f"leg {leg.name!r}: {exc}", leg=leg.name, reason=str(exc)) from None
+            labels = (leg_structure.RPRR_BRANCH_LABELS if structure.structure == leg_structure.RPRR
+                      else _general_labels())
+            limits = None if leg.limits is None else np.asarray(leg.limits, dtype=np.float64).reshape(3, 2)
+            legs.append(Leg(index, leg.name, tuple(leg.joint_names), structure.structure, limits,
+                            labels, structure, leg))
+        self.legs: tuple[Leg, ...] = tuple(legs)
+        self._poe = np.ascontiguousarray(np.concatenate([leg._poe for leg in self.legs]))
+
+    # ---- construction -------------------------------------------------------------------
+
+    @classmethod
+    def from_urdf(cls, path, feet: Sequence[str] | None = None, base: str | None = None,
+                  name: str | None = None) -> "Robot":
+        """The robot of a URDF file: legs from ``base`` (default: the root link) to ``feet``
+        (default: every leaf link reached through exactly three revolute or continuous
+        joints, fixed joints merged). Raises parloco_gen.description.DescriptionError."""
+        from .description import load_urdf
+        return cls(load_urdf(path, feet=feet, base=base, name=name))
+
+    @classmethod
+    def from_description(cls, path) -> "Robot":
+        """The robot of a parloco TOML description (DH tables and hip placements; see
+        docs/robots.md). Raises parloco_gen.description.DescriptionError."""
+        from .description import load_description
+        return cls(load_description(path))
+
+    def __repr__(self) -> str:
+        legs = ", ".join(f"{leg.name} ({leg.structure})" for leg in self.legs)
+        return f"Robot({self.name!r}, base={self.base!r}, legs=[{legs}])"
+
+    @property
+    def n_legs(self) -> int:
+        return len(self.legs)
+
+    def leg(self, leg) -> Leg:
+        """A leg by index or foot name."""
+        if isinstance(leg, Leg):
+            return leg
+        if isinstance(leg, str):
+            for candidate in self.legs:
+                if candidate.name == leg:
+                    return candidate
+            raise ValueError(f"{self.name} has no leg {leg!r}; its legs: {[l.name for l in self.legs]}")
+        if isinstance(leg, (int, np.integer)) and not isinstance(leg, bool) and 0 <= leg < len(self.legs):
+            return self.legs[int(leg)]
+        raise ValueError(f"leg must be an index 0..{len(self.legs) - 1} or a foot name, got {leg!r}")
+
+    # ---- forward kinematics -------------------------------------------------------------
+
+    def _joints(self, joints, name="joints") -> np.ndarray:
+        array = _as_float(joints, name)
+        if array.shape[-2:] != (self.n_legs, 3):
+            raise ValueError(f"{name} must have shape ({self.n_legs}, 3) or (N, {self.n_legs}, 3): "
+                             f"one row of three angles per leg in robot.legs order, got {array.shape}")
+        return array
+
+    def feet_from_joints(self, joints, pose=None):
+        """Feet in the world frame, (n_legs, 3) [m], for ``joints`` (n_legs, 3) and the base's
+        pose (4, 4) (identity by default). With leading dimensions (N, n_legs, 3) (and poses
+        (4, 4) or (N, 4, 4)) the loop runs in C and returns (feet (N, n_legs, 3), status (N,))."""
+        q = self._joints(joints)
+        single = q.ndim == 2
+        q = q.reshape(-1, self.n_legs, 3)
+        n = q.shape[0]
+        if pose is None:
+            poses, stride = np.eye(4), 0
+        else:
+            poses = _as_float(pose, "pose")
+            if poses.shape[-2:] != (4, 4) or poses.ndim not in (2, 3) or \
+                    (poses.ndim == 3 and poses.shape[0] != n):
+                raise ValueError(f"pose must have shape (4, 4) or ({n}, 4, 4), got {poses.shape}")
+            stride = 0 if poses.ndim == 2 else 16
+            if single:
+                require_rigid(poses)
+        feet = np.empty((n, self.n_legs, 3))
+        status = np.empty(n, dtype=np.intc)
+        lib.parloco_leg_feet_batch(n, self.n_legs, double_ptr(self._poe), double_ptr(poses), stride,
+                                   double_ptr(q), double_ptr(feet), int_ptr(status))
+        if single:
+            if status[0] != Status.OK:
+                raise ValueError("joints must be finite angles (|angle| <= 1e6 rad) and pose rigid")
+            return feet[0]
+        return feet, status
+
+    def foot_jacobian(self, leg, joints):
+        """d(foot in base)/d(joints) of one leg, (3, 3) [m/rad], column j for joint j; joints
+        (3,) of that leg. With (N, 3): (jacobians (N, 3, 3), status (N,))."""
+        leg = self.leg(leg)
+        q = _as_float(joints, "joints")
+        if q.shape[-1:] != (3,):
+            raise ValueError(f"joints must have shape (3,) or (N, 3) for one leg, got {q.shape}")
+        single = q.ndim == 1
+        q = q.reshape(-1, 3)
+        out = np.empty((q.shape[0], 3, 3))
+        status = np.empty(q.shape[0], dtype=np.intc)
+        lib.parloco_leg_jacobians_batch(q.shape[0], 1, double_ptr(leg._poe), double_ptr(q),
+                                        double_ptr(out), int_ptr(status))
+        if single:
+            _raise_bad(status[0], "joints")
+            return out[0]
+        return out, status
+
+    def foot_jacobians(self, joints):
+        """Every leg's foot Jacobian, (n_legs, 3, 3), for joints (n_legs, 3); with (N, n_legs, 3):
+        (jacobians (N, n_legs, 3, 3), status (N,))."""
+        q = self._joints(joints)
+        single = q.ndim == 2
+        q = q.reshape(-1, self.n_legs, 3)
+        out = np.empty((q.shape[0], self.n_legs, 3, 3))
+        status = np.empty(q.shape[0], dtype=np.intc)
+        lib.parloco_leg_jacobians_batch(q.shape[0], self.n_legs, double_ptr(self._poe), double_ptr(q),
+                                        double_ptr(out), int_ptr(status))
+        if single:
+            _raise_bad(status[0], "joints")
+            return out[0]
+        return out, status
+
+    def joint_torques(self, joints, foot_forces):
+        """tau = J^T f per leg, (n_legs, 3) [N m]: the torques that make each foot exert the
+        force ``foot_forces`` (n_legs, 3) [N, base frame] on the ground, quasi-statically.
+        With leading dimensions: (torques (N, n_legs, 3), status (N,))."""
+        return self._statics(joints, foot_forces, "foot_forces", lib.parloco_leg_joint_torques_batch)
+
+    def foot_forces(self, joints, torques):
+        """f = J^-T tau per leg, (n_legs, 3) [N, base frame]: the force each foot exerts for the
+        joint torques (n_legs, 3) [N m]. A leg whose Jacobian is singular raises ValueError
+        (batched: that item's status is SINGULAR and its forces NaN)."""
+        return self._statics(joints, torques, "torques", lib.parloco_leg_foot_forces_batch)
+
+    def _statics(self, joints, values, name, function):
+        q = self._joints(joints)
+        v = _as_float(values, name)
+        if v.shape != q.shape:
+            raise ValueError(f"{name} must have the shape of joints {q.shape}, got {v.shape}")
+        single = q.ndim == 2
+        q, v = q.reshape(-1, self.n_legs, 3), v.reshape(-1, self.n_legs, 3)
+        out = np.empty_like(q)
+        status = np.empty(q.shape[0], dtype=np.intc)
+        function(q.shape[0], self.n_legs, double_ptr(self._poe), double_ptr(q), double_ptr(v),
+                 double_ptr(out), int_ptr(status))
+        if single:
+            if status[0] == Status.SINGULAR:
+                raise ValueError("a leg's foot Jacobian is singular: no unique foot force")
+            _raise_bad(status[0], f"joints and {name}")
+            return out[0]
+        return out, status
+
+    # ---- inverse kinematics -------------------------------------------------------------
+
+    def leg_inverse_kinematics(self, leg, foot):
+        """Every inverse-kinematics branch of one leg to ``foot`` (3,) in the base frame [m]:
+        a list of :class:`Branch` in the slot order of ``leg.branch_labels``, empty when the
+        foot is out of reach. With feet (N, 3): (joints (N, B, 3), status (N, B)) over the B
+        branch slots (status per slot: OK, SINGULAR, UNREACHABLE with NaN joints)."""
+        leg = self.leg(leg)
+        target = _as_float(foot, "foot")
+        if target.shape[-1:] != (3,):
+            raise ValueError(f"foot must have shape (3,) or (N, 3), got {target.shape}")
+        if target.ndim == 1:
+            if not np.all(np.isfinite(target)):
+                raise ValueError("foot contains NaN or inf")
+            joints, residual, status, within = self._leg_ik(leg, target.reshape(1, 3))
+            return [Branch(joints[0, k].copy(), float(residual[0, k]), bool(within[0, k]),
+                           leg.branch_labels[k], bool(status[0, k] == Status.SINGULAR))
+                    for k in range(len(leg.branch_labels)) if status[0, k] != Status.UNREACHABLE]
+        joints, _, status, _ = self._leg_ik(leg, target.reshape(-1, 3))
+        shape = target.shape[:-1]
+        return joints.reshape(*shape, -1, 3), status.reshape(*shape, -1)
+
+    def _leg_ik(self, leg: Leg, feet: np.ndarray):
+        n = feet.shape[0]
+        if leg.structure != leg_structure.RPRR:
+            return _general_3r_ik(leg, feet)
+        joints = np.empty((n, BRANCHES, 3))
+        residual = np.empty((n, BRANCHES))
+        branch_status = np.empty((n, BRANCHES), dtype=np.intc)
+        within = np.empty((n, BRANCHES), dtype=np.intc)
+        status = np.empty(n, dtype=np.intc)
+        lib.parloco_leg_rprr_ik_batch(n, double_ptr(leg._poe), double_ptr(leg._rprr),
+                                      double_ptr(leg._c_limits), double_ptr(feet), double_ptr(joints),
+                                      double_ptr(residual), int_ptr(branch_status), int_ptr(within),
+                                      int_ptr(status))
+        return joints, residual, branch_status, within.astype(bool)
+
+    def within_limits(self, leg, joints) -> np.ndarray:
+        """Whether joint angles (..., 3) of one leg are inside its limits (all True without)."""
+        leg = self.leg(leg)
+        q = _as_float(joints, "joints")
+        if leg.limits is None:
+            return np.ones(q.shape[:-1], dtype=bool)
+        return np.all((q >= leg.limits[:, 0]) & (q <= leg.limits[:, 1]), axis=-1)
+
+    def inverse_displacement(self, pose, feet, branch=None, reference=None):
+        """Joint angles (n_legs, 3) that put the feet (n_legs, 3) [m, world frame] under the
+        base pose (4, 4).
+
+        ``branch``: one label of ``leg.branch_labels`` for every leg, or one per leg; by default
+        each leg takes the branch within its limits nearest to ``reference`` (n_legs, 3) (default
+        zero angles), nearest in the wrapped angle differences. Raises
+        :class:`parloco_gen.UnreachableError` naming the leg that cannot reach its foot (or
+        reaches it only outside its limits, when no branch is given); warns
+        :class:`parloco_gen.SingularConfigurationWarning` for a branch on a singularity.
+        """
+        o_T_b = _as_float(pose, "pose")
+        if o_T_b.shape != (4, 4):
+            raise ValueError(f"pose must have shape (4, 4), got {o_T_b.shape}")
+        require_rigid(o_T_b)
+        targets = _as_float(feet, "feet")
+        if targets.shape != (self.n_legs, 3):
+            raise ValueError(f"feet must have shape ({self.n_legs}, 3), got {targets.shape}")
+        if not np.all(np.isfinite(targets)):
+            raise ValueError("feet contains NaN or inf")
+        if reference is None:
+            reference = np.zeros((self.n_legs, 3))
+        reference = _as_float(reference, "reference")
+        if reference.shape != (self.n_legs, 3) or not np.all(np.isfinite(reference)):
+            raise ValueError(f"reference must be finite with shape ({self.n_legs}, 3)")
+        branches = self._branch_choice(branch)
+        rotation, origin = o_T_b[:3, :3], o_T_b[:3, 3]
+        base_feet = (targets - origin) @ rotation  # R^T (p - o) for each row
+        out = np.empty((self.n_legs, 3))
+        for leg in self.legs:
+            found = self.leg_inverse_kinematics(leg, base_feet[leg.index])
+            if branches[leg.index] is not None:
+                found = [b for b in found if b.branch == branches[leg.index]]
+                if not found:
+                    raise UnreachableError(f"leg {leg.name!r} cannot reach its foot on branch "
+                                           f"{branches[leg.index]!r}", leg=leg.index + 1)
+            else:
+                if not found:
+                    raise UnreachableError(f"leg {leg.name!r} cannot reach its foot "
+                                           f"{targets[leg.index].tolist()}", leg=leg.index + 1)
+                inside = [b for b in found if b.within_limits]
+                if not inside:
+                    raise UnreachableError(
+                        f"leg {leg.name!r} reaches its foot only outside its joint limits "
+                        f"(branches {[b.branch for b in found]}); pass branch= to take one",
+                        leg=leg.index + 1)
+                found = [min(inside, key=lambda b: _angle_distance(b.joints, reference[leg.index]))]
+            chosen = found[0]
+            if chosen.singular:
+                import warnings
+                warnings.warn(f"leg {leg.name!r} is on a singularity (branch {chosen.branch})",
+                              SingularConfigurationWarning, stacklevel=2)
+            out[leg.index] = chosen.joints
+        return out
+
+    def _branch_choice(self, branch):
+        if branch is None:
+            return [None] * self.n_legs
+        if isinstance(branch, str):
+            choice = [branch] * self.n_legs
+        else:
+            choice = list(branch)
+            if len(choice) != self.n_legs:
+                raise ValueError(f"branch must be one label or {self.n_legs} labels, got {branch!r}")
+        for leg, label in zip(self.legs, choice):
+            if label is not None and label not in leg.branch_labels:
+                raise ValueError(f"branch {label!r} is not one of leg {leg.name!r}'s {leg.branch_labels}")
+        return choice
+
+    def info(self) -> str:
+        """A text report: the legs, their structure, joint order and limits."""
+        lines = [f"robot {self.name}: base link {self.base!r}, {self.n_legs} legs "
+                 "(joint angles in this order, radians)"]
+        for leg in self.legs:
+            c = leg.classification
+            lines.append(f"  leg {leg.index} {leg.name}: {leg.structure} "
+                         f"(|w1.w2| = {c.perpendicularity:.1e}, |w2 x w3| = {c.parallelism:.1e}, "
+                         f"tolerance {c.tolerance:.0e})")
+            for k, joint in enumerate(leg.joint_names):
+                limit = "no limits" if leg.limits is None else \
+                    f"[{leg.limits[k, 0]:+.4f}, {leg.limits[k, 1]:+.4f}] rad"
+                lines.append(f"    joint {k + 1} {joint}: {limit}")
+        return "\n".join(lines)
+
+
+def _angle_distance(joints, reference) -> float:
+    delta = np.asarray(joints) - reference
+    return float(np.linalg.norm(np.arctan2(np.sin(delta), np.cos(delta))))
+
+
+def _as_float(value, name) -> np.ndarray:
+    try:
+        return np.ascontiguousarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be numeric: {exc}") from None
+
+
+def _raise_bad(status, name):
+    if status == Status.BAD_INPUT:
+        raise ValueError(f"{name} must be finite (|angle| <= 1e6 rad)")
+
+
+def _general_labels():
+    try:
+        from ._leg_general_3r import BRANCH_LABELS
+    except ImportError:  # the general-3R kernel is not built in
+        return ()
+    return BRANCH_LABELS
+
+
+def _general_3r_ik(leg: Leg, feet: np.ndarray):
+    from ._leg_general_3r import general_3r_ik_batch
+    return general_3r_ik_batch(leg, feet)
+
+
+__all__ = ["Robot", "Leg", "Branch", "BRANCHES", "Path", "math"]
