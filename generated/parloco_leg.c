@@ -571,6 +571,26 @@ static int leg_fit_limit(double *angle, double lower, double upper)
     return 0;
 }
 
+static void leg_rprr_fail(double joints[12], double residual[4], int branch_status[4], int within_limits[4],
+                          int status)
+{
+    int slot;
+    if (joints != NULL) {
+        parloco_fill_nan(joints, 12);
+    }
+    if (residual != NULL) {
+        parloco_fill_nan(residual, 4);
+    }
+    for (slot = 0; slot < PARLOCO_LEG_BRANCHES; ++slot) {
+        if (branch_status != NULL) {
+            branch_status[slot] = status;
+        }
+        if (within_limits != NULL) {
+            within_limits[slot] = 0;
+        }
+    }
+}
+
 /* |foot(joints) - target| and the error vector target - foot(joints). */
 static double leg_error(const double poe[21], const double joints[3], const double target[3],
                         double error[3])
@@ -629,7 +649,7 @@ static double leg_refine(const double poe[21], const double target[3], double si
 }
 
 /* One leg, inputs validated. */
-static int leg_rprr_ik_checked(const double poe[21], const double model[23], const double limits[6],
+static int leg_ik_checked(const double poe[21], const double model[23], const double limits[6],
                                const double foot[3], double joints[12], double residual[4],
                                int branch_status[4], int within_limits[4])
 {
@@ -679,26 +699,6 @@ static int leg_rprr_ik_checked(const double poe[21], const double model[23], con
     return reachable > 0 ? PARLOCO_OK : PARLOCO_UNREACHABLE;
 }
 
-static void leg_rprr_fail(double joints[12], double residual[4], int branch_status[4], int within_limits[4],
-                          int status)
-{
-    int slot;
-    if (joints != NULL) {
-        parloco_fill_nan(joints, 12);
-    }
-    if (residual != NULL) {
-        parloco_fill_nan(residual, 4);
-    }
-    for (slot = 0; slot < PARLOCO_LEG_BRANCHES; ++slot) {
-        if (branch_status != NULL) {
-            branch_status[slot] = status;
-        }
-        if (within_limits != NULL) {
-            within_limits[slot] = 0;
-        }
-    }
-}
-
 int parloco_leg_rprr_ik(const double poe[21], const double model[23], const double limits[6],
                         const double foot[3], double joints[12], double residual[4],
                         int branch_status[4], int within_limits[4])
@@ -709,7 +709,7 @@ int parloco_leg_rprr_ik(const double poe[21], const double model[23], const doub
         leg_rprr_fail(joints, residual, branch_status, within_limits, PARLOCO_BAD_INPUT);
         return PARLOCO_BAD_INPUT;
     }
-    return leg_rprr_ik_checked(poe, model, limits, foot, joints, residual, branch_status, within_limits);
+    return leg_ik_checked(poe, model, limits, foot, joints, residual, branch_status, within_limits);
 }
 
 void parloco_leg_rprr_ik_batch(size_t n, const double poe[21], const double model[23],

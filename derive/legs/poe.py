@@ -74,7 +74,8 @@ def leg_specs(prefix: str, model_symbols=POE_MODEL, substitute=None, static=Fals
     from derive.codegen.spec import Arg, FunctionSpec, Output
 
     joints = Arg.array_arg("joints", JOINTS, JOINTS_DOC)
-    model = () if substitute else (Arg.array_arg("poe", model_symbols, POE_MODEL_DOC),)
+    # a folded robot keeps the parameter (unused) so that the runtime calls both alike
+    model = (Arg.array_arg("poe", model_symbols, POE_MODEL_DOC),)
 
     def fold(exprs):
         return tuple(sp.sympify(e).xreplace(substitute) if substitute else e for e in exprs)

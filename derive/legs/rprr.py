@@ -92,7 +92,8 @@ def rprr_specs(prefix: str, substitute=None):
     """
     from derive.codegen.spec import Arg, FunctionSpec, Output
 
-    model = () if substitute else (Arg.array_arg("model", RPRR_MODEL, RPRR_MODEL_DOC),)
+    # a folded robot keeps the parameter (unused) so that the runtime calls both alike
+    model = (Arg.array_arg("model", RPRR_MODEL, RPRR_MODEL_DOC),)
 
     def fold(exprs):
         return tuple(sp.sympify(e).xreplace(substitute) if substitute else e for e in exprs)
