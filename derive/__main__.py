@@ -55,9 +55,8 @@ def sp_float(value: float):
     return sympy.Float(value, 17)
 
 
-def render_all(log=print) -> dict[str, str]:
-    """Every generated file's name and text."""
-    from derive.codegen.render import environment
+def render_common(env) -> dict[str, str]:
+    """The shared runtime every folder carries: parloco_common.{h,c} and parloco_roots.{h,c}."""
     from derive.codegen.status import STATUSES
 
     from derive.codegen.cse import lower
@@ -65,8 +64,6 @@ def render_all(log=print) -> dict[str, str]:
     from derive.codegen.printer import ccode
     from derive.kinematics.frames import spec_rigidity_residuals
 
-    env = environment()
-    files: dict[str, str] = {}
     common = {"statuses": STATUSES, "cdef": False}
     common_source = dict(
         common,
@@ -74,10 +71,22 @@ def render_all(log=print) -> dict[str, str]:
         atan_polynomial=estrin_statements([ccode(sp_float(c)) for c in atan_coefficients()], "s", "poly"),
         tan_pi_8=ccode(sp_float(tan_pi_8())),
     )
-    files["parloco_common.h"] = env.get_template("parloco_common.h.jinja").render(common_source)
-    files["parloco_common.c"] = env.get_template("parloco_common.c.jinja").render(common_source)
-    files["parloco_roots.h"] = env.get_template("parloco_roots.h.jinja").render(common)
-    files["parloco_roots.c"] = env.get_template("parloco_roots.c.jinja").render(common)
+    return {
+        "parloco_common.h": env.get_template("parloco_common.h.jinja").render(common_source),
+        "parloco_common.c": env.get_template("parloco_common.c.jinja").render(common_source),
+        "parloco_roots.h": env.get_template("parloco_roots.h.jinja").render(common),
+        "parloco_roots.c": env.get_template("parloco_roots.c.jinja").render(common),
+    }
+
+
+def render_all(log=print) -> dict[str, str]:
+    """Every generated file's name and text."""
+    from derive.codegen.render import environment
+    from derive.codegen.status import STATUSES
+
+    env = environment()
+    common = {"statuses": STATUSES, "cdef": False}
+    files: dict[str, str] = render_common(env)
     entries = []
     for module in robot_modules():
         log(f"derive {module.name}:")

@@ -1,0 +1,134 @@
+"""A robot's own C folder: its legs' closed forms with the description's numbers folded in.
+
+``parloco derive --urdf go1.urdf --name go1 --out DIR`` (or ``--description robot.toml``)
+calls :func:`write_robot_folder`: each leg is classified (parloco_gen.leg_structure), the leg
+class's derivation (derive/legs/) is evaluated with that leg's constants substituted, so that
+zero offsets and unit axes vanish from the emitted code, and the runtime of
+templates/_leg_kernels.jinja is instantiated once per leg. The folder builds alone (header,
+source, parloco_common, Makefile, CMakeLists.txt, README listing legs, joint order, frames).
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import replace
+from pathlib import Path
+
+import sympy as sp
+
+from derive.codegen.spec import CModule, Macro
+from derive.legs import poe, rprr
+
+NAME = re.compile(r"^[a-z][a-z0-9_]{0,31}$")
+SNAP = 1e-15  # model numbers this close to 0 or +-1 are taken as exactly that
+
+
+def _number(value: float):
+    for exact in (0.0, 1.0, -1.0):
+        if abs(value - exact) <= SNAP:
+            return sp.Integer(int(exact))
+    return sp.Float(repr(float(value)), 17)
+
+
+def _c_number(value: float) -> str:
+    if math.isinf(value):
+        return "HUGE_VAL" if value > 0 else "-HUGE_VAL"
+    return repr(float(value))
+
+
+def _substitution(symbols, values):
+    return {symbol: _number(float(v)) for symbol, v in zip(symbols, values)}
+
+
+def robot_module(robot, name: str) -> CModule:
+    """The CModule of one robot (a parloco_gen.Robot) with its legs folded in."""
+    if not NAME.match(name):
+        raise ValueError(f"robot name {name!r} must be a C identifier: lower case letters, digits, "
+                         "underscores, starting with a letter (at most 32 characters)")
+    from parloco_gen.leg_structure import RPRR
+
+    functions = []
+    legs = []
+    for leg in robot.legs:
+        if leg.structure != RPRR:
+            raise ValueError(f"leg {leg.name!r} is {leg.structure}: robot folders support R⊥R∥R legs "
+                             "only so far (the Python Robot solves every class)")
+        prefix = f"{name}_leg{leg.index}"
+        poe_values = leg.classification.poe
+        model_values = leg.classification.rprr_model
+        poe_specs = [s for s in poe.leg_specs(prefix, substitute=_substitution(poe.POE_MODEL, poe_values),
+                                              static=True)
+                     if s.name.endswith(("_foot", "_foot_jacobian", "_joint_torques"))]
+        functions += poe_specs
+        functions += rprr.rprr_specs(f"{prefix}_rprr",
+                                     substitute=_substitution(rprr.RPRR_MODEL, model_values))
+        limits = leg._c_limits
+        legs.append({
+            "index": leg.index, "prefix": prefix, "name": leg.name,
+            "joint_names": list(leg.joint_names), "structure": leg.structure,
+            "poe": [_c_number(v) for v in poe_values],
+            "model": [_c_number(v) for v in model_values],
+            "limits": [_c_number(v) for v in limits],
+            "limits_text": "none" if leg.limits is None else ", ".join(
+                f"[{leg.limits[k, 0]:+.6g}, {leg.limits[k, 1]:+.6g}]" for k in range(3)),
+        })
+    # the 3x3 solves work on numbers and are shared by every leg
+    functions += [replace(s, name=s.name.replace(f"{name}_shared", "leg"), static=True)
+                  for s in poe.leg_specs(f"{name}_shared") if "solve" in s.name]
+    upper = name.upper()
+    return CModule(
+        name=name,
+        brief=f"Leg kinematics of the robot {robot.name!r} ({len(legs)} legs), its description folded in.",
+        functions=tuple(functions),
+        macros=(
+            Macro(f"PARLOCO_{upper}_LEGS", str(len(legs)), "legs, in the order of the README"),
+            Macro(f"PARLOCO_{upper}_BRANCHES", "4", "inverse-kinematics branch slots per leg"),
+            Macro(f"PARLOCO_{upper}_MAX_LENGTH", "1e6", "largest accepted foot coordinate [m]",
+                  integer=False),
+            Macro(f"PARLOCO_{upper}_MAX_ANGLE", "1e6", "largest accepted |joint angle| [rad]",
+                  integer=False),
+        ),
+        api_template="robot_api.h.jinja",
+        source_template="robot_runtime.c.jinja",
+        extra={"legs": legs, "robot_name": robot.name, "base": robot.base, "c_name": name},
+    )
+
+
+def render_robot_folder(robot, name: str) -> dict[str, str]:
+    """Every file of the robot's folder, by name."""
+    from derive.__main__ import lower_module, render_common
+    from derive.codegen.render import environment
+
+    env = environment()
+    module = robot_module(robot, name)
+    files = render_common(env)
+    files = {k: v for k, v in files.items() if k.startswith("parloco_common")}
+    entry = lower_module(module, lambda *_: None)
+    from derive.codegen.status import STATUSES
+
+    context = {"statuses": STATUSES, "cdef": False, **entry}
+    files[f"parloco_{name}.h"] = env.get_template("module.h.jinja").render(context)
+    files[f"parloco_{name}.c"] = env.get_template("module.c.jinja").render(context)
+    sources = sorted(n for n in files if n.endswith(".c"))
+    headers = sorted(n for n in files if n.endswith(".h"))
+    build = {"sources": sources, "headers": headers, "module": module,
+             "ops": {fn.spec.name: fn.total_ops for fn in entry["static_functions"]}}
+    files["Makefile"] = env.get_template("generated.Makefile.jinja").render(build)
+    files["CMakeLists.txt"] = env.get_template("generated.CMakeLists.txt.jinja").render(build)
+    files["README.md"] = env.get_template("robot.README.md.jinja").render(build)
+    return files
+
+
+def write_robot_folder(robot, name: str, out: Path) -> list[Path]:
+    """Render everything first, then write (nothing is written when a step fails)."""
+    files = render_robot_folder(robot, name)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for filename in sorted(files):
+        path = out / filename
+        data = files[filename].encode("utf-8")
+        if not path.exists() or path.read_bytes() != data:
+            path.write_bytes(data)
+        written.append(path)
+    return written
