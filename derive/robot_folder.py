@@ -132,3 +132,35 @@ def write_robot_folder(robot, name: str, out: Path) -> list[Path]:
             path.write_bytes(data)
         written.append(path)
     return written
+
+
+def main(argv=None) -> int:
+    """`python -m derive.robot_folder --urdf F | --description F --name N --out DIR`."""
+    import argparse
+    import sys
+
+    parser = argparse.ArgumentParser(prog="python -m derive.robot_folder", description=__doc__)
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument("--urdf")
+    source.add_argument("--description")
+    parser.add_argument("--name", required=True)
+    parser.add_argument("--out", required=True, type=Path)
+    parser.add_argument("--feet")
+    parser.add_argument("--base")
+    args = parser.parse_args(argv)
+    from parloco_gen.robot import Robot
+
+    try:
+        robot = (Robot.from_urdf(args.urdf, feet=args.feet.split(",") if args.feet else None,
+                                 base=args.base)
+                 if args.urdf else Robot.from_description(args.description))
+        written = write_robot_folder(robot, args.name, args.out)
+    except ValueError as exc:
+        print(f"parloco derive: {exc}", file=sys.stderr)
+        return 1
+    print(f"wrote {len(written)} files for {robot.name} ({robot.n_legs} legs) to {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -376,8 +376,18 @@ def cmd_derive(args: argparse.Namespace) -> int:
     except ImportError:
         print("parloco derive: needs the 'derive' extra: pip install -e '.[derive]'", file=sys.stderr)
         return 2
+    env = dict(os.environ, PYTHONPATH=str(root), PYTHONHASHSEED="0")
+    if args.urdf or args.description:
+        if not (args.name and args.out):
+            print("parloco derive: --urdf/--description need --name NAME and --out DIR", file=sys.stderr)
+            return 2
+        command = [sys.executable, "-m", "derive.robot_folder", "--name", args.name, "--out", args.out]
+        command += ["--urdf", args.urdf] if args.urdf else ["--description", args.description]
+        command += ["--feet", args.feet] if args.feet else []
+        command += ["--base", args.base] if args.base else []
+        return subprocess.call(command, cwd=root, env=env)
     command = [sys.executable, "-m", "derive"] + (["--out", args.out] if args.out else [])
-    return subprocess.call(command, cwd=root, env=dict(os.environ, PYTHONPATH=str(root)))
+    return subprocess.call(command, cwd=root, env=env)
 
 
 def main(argv=None) -> int:
@@ -392,19 +402,30 @@ def main(argv=None) -> int:
                           description="Compute every numeric example of the thesis with the "
                                       "compiled solvers and print it beside the printed values.")
     demo.set_defaults(func=cmd_demo)
-    from . import _cli_impass, _cli_strider
+    from . import _cli_impass, _cli_robot, _cli_strider
 
     _cli_strider.add_parser(sub)
     _cli_impass.add_parser(sub)
-    derive = sub.add_parser("derive", help="regenerate generated/ (needs the 'derive' extra)",
+    _cli_robot.add_parser(sub)
+    derive = sub.add_parser("derive", help="regenerate generated/, or write a robot's own C folder "
+                                           "(needs the 'derive' extra)",
                             description="Run every SymPy derivation and write generated/, printing each "
-                                        "derivation with its time and op count (python -m derive).",
-                            epilog="example: parloco derive --out /tmp/generated")
+                                        "derivation with its time and op count (python -m derive); with "
+                                        "--urdf or --description, write one robot's C folder instead.",
+                            epilog="examples:\n  parloco derive --out /tmp/generated\n"
+                                   "  parloco derive --urdf go1.urdf --name go1 --out go1_c",
+                            formatter_class=argparse.RawDescriptionHelpFormatter)
     derive.add_argument("--out", help="output folder (default: generated/ of the source tree)")
+    derive.add_argument("--urdf", help="a robot's URDF: write its own C folder to --out")
+    derive.add_argument("--description", help="a parloco TOML description: write its C folder to --out")
+    derive.add_argument("--name", help="the robot's C name (functions parloco_NAME_...)")
+    derive.add_argument("--feet", help="comma-separated foot links (URDF)")
+    derive.add_argument("--base", help="base link (URDF)")
     derive.set_defaults(func=cmd_derive)
     args = parser.parse_args(argv)
     command = " ".join(filter(None, ["parloco", args.command, getattr(args, "strider_command", None),
-                                     getattr(args, "impass_command", None)]))
+                                     getattr(args, "impass_command", None),
+                                     getattr(args, "robot_command", None)]))
     try:
         return args.func(args)
     except _cli_strider.InputError as exc:
