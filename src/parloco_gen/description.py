@@ -22,6 +22,7 @@ access; every problem with a file is one :class:`DescriptionError` naming the le
 from __future__ import annotations
 
 import hashlib
+import io
 import math
 import os
 from dataclasses import dataclass, field
@@ -147,8 +148,8 @@ class LegDescription:
             for i in range(3):
                 if not limits[i, 0] <= limits[i, 1]:
                     raise DescriptionError(
-                        f"joint {names[i]!r}: lower limit {limits[i, 0]!r} is above the upper "
-                        f"limit {limits[i, 1]!r}", leg)
+                        f"joint {names[i]!r}: lower limit {float(limits[i, 0])!r} is above the "
+                        f"upper limit {float(limits[i, 1])!r}", leg)
             object.__setattr__(self, "limits", limits)
         for attribute, shape in (("joint_frames", (3, 4, 4)), ("foot_frame", (4, 4))):
             value = getattr(self, attribute)
@@ -341,10 +342,11 @@ def _parse_urdf(data: bytes):
     if root.tag != "robot":
         raise DescriptionError(f"not a URDF: the root element is <{root.tag}>, not <robot>")
     try:
-        import io
-
-        return yourdfpy.URDF.load(io.BytesIO(data), load_meshes=False, build_scene_graph=False,
-                                  build_collision_scene_graph=False, load_collision_meshes=False)
+        # (NaN or inf in an rpy would make numpy warn; the origin's check reports it instead)
+        with np.errstate(invalid="ignore", over="ignore"):
+            return yourdfpy.URDF.load(io.BytesIO(data), load_meshes=False,
+                                      build_scene_graph=False, build_collision_scene_graph=False,
+                                      load_collision_meshes=False)
     except Exception as exc:  # yourdfpy reports a bad element with whatever Python raised
         raise DescriptionError(f"not a valid URDF: {type(exc).__name__}: {exc}") from None
 

@@ -1,0 +1,1 @@
+"""Robot files and helpers for the robot-description tests (tests/test_robot_description.py)."""
