@@ -574,3 +574,14 @@ def test_a_missing_oracle_fails_under_parloco_require_oracle(monkeypatch):
     monkeypatch.setenv("PARLOCO_REQUIRE_ORACLE", "0")
     with pytest.raises(pytest.skip.Exception):
         erd.import_oracle("no_such_oracle_module")
+
+
+def test_the_toml_example_of_docs_robots_md_loads(tmp_path, strider_toml):
+    import re
+
+    (block,) = re.findall(r"```toml\n(.*?)```", (ROOT / "docs" / "robots.md").read_text(), re.S)
+    path = tmp_path / "example.toml"
+    path.write_text(block)
+    leg = load_description(path).legs[0]
+    np.testing.assert_allclose(leg.limits[1], np.radians([-90.0, 90.0]))
+    np.testing.assert_allclose(leg.foot, strider_toml.legs[0].foot, rtol=0, atol=TOLERANCE)
