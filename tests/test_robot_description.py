@@ -424,6 +424,16 @@ URDF_ERRORS = {
     "missing-link": ([("</robot>", '<joint name="extra" type="fixed"><parent link="ghost"/>'
                                    '<child link="imu"/></joint></robot>')], {}, None,
                      "the link 'ghost', which the file does not have"),
+    "xyz-not-numbers": ([('xyz="0.2 0.1 0"', 'xyz="0.2 a 0"')], {}, None,
+                        "joint 'hip_joint': <origin xyz=\"0.2 a 0\"> is not three numbers"),
+    "xyz-two-numbers": ([('xyz="0 0.08 0"', 'xyz="0 0.08"')], {}, None,
+                        "joint 'thigh_joint': <origin xyz=\"0 0.08\"> is not three numbers"),
+    "limit-not-a-number": ([('upper="2"', 'upper="2 3"')], {}, None,
+                           "joint 'thigh_joint': <limit upper=\"2 3\"> is not a number"),
+    "joint-without-child": ([('<child link="hip"/>', '')], {}, None,
+                            "joint 'hip_joint' has no <child link="),
+    "joint-without-name": ([('<joint name="imu_fixed" type="fixed">', '<joint type="fixed">')],
+                           {}, None, "a <joint> has no name"),
     "two-roots": ([("</robot>", '<link name="orphan"/></robot>')], {}, None, "2 root links"),
 }
 
@@ -585,3 +595,27 @@ def test_the_toml_example_of_docs_robots_md_loads(tmp_path, strider_toml):
     leg = load_description(path).legs[0]
     np.testing.assert_allclose(leg.limits[1], np.radians([-90.0, 90.0]))
     np.testing.assert_allclose(leg.foot, strider_toml.legs[0].foot, rtol=0, atol=TOLERANCE)
+
+
+def test_descriptions_load_with_the_derivation_tools_blocked():
+    # parloco_gen.description is runtime code: no sympy, jinja2 or derive (as test_packaging).
+    import subprocess
+    import sys
+
+    script = f"""
+import sys
+class Block:
+    def find_spec(self, name, path=None, target=None):
+        if name.split('.')[0] in ('sympy', 'jinja2', 'mpmath', 'derive'):
+            raise ImportError('blocked: ' + name)
+sys.meta_path.insert(0, Block())
+from parloco_gen.description import load_description, load_urdf
+a = load_urdf({str(LOCAL_URDFS['strider'])!r})
+b = load_description({str(STRIDER_TOML)!r})
+assert a.digest == b.digest
+print('ok')
+"""
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                            cwd=TEST_ROBOTS)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "ok"

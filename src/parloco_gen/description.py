@@ -341,6 +341,7 @@ def _parse_urdf(data: bytes):
         raise DescriptionError(f"malformed XML: {exc}") from None
     if root.tag != "robot":
         raise DescriptionError(f"not a URDF: the root element is <{root.tag}>, not <robot>")
+    _check_urdf_elements(root)
     try:
         # (NaN or inf in an rpy would make numpy warn; the origin's check reports it instead)
         with np.errstate(invalid="ignore", over="ignore"):
@@ -349,6 +350,38 @@ def _parse_urdf(data: bytes):
                                       load_collision_meshes=False)
     except Exception as exc:  # yourdfpy reports a bad element with whatever Python raised
         raise DescriptionError(f"not a valid URDF: {type(exc).__name__}: {exc}") from None
+
+
+def _check_urdf_elements(root) -> None:
+    """What yourdfpy would fail on without saying where: names, parent/child, numbers."""
+    for link in root.findall("link"):
+        if not link.get("name"):
+            raise DescriptionError("a <link> has no name")
+    for joint in root.findall("joint"):
+        name = joint.get("name")
+        if not name:
+            raise DescriptionError("a <joint> has no name")
+        if not joint.get("type"):
+            raise DescriptionError(f"joint {name!r} has no type")
+        for tag in ("parent", "child"):
+            element = joint.find(tag)
+            if element is None or not element.get("link"):
+                raise DescriptionError(f"joint {name!r} has no <{tag} link=\"...\"/>")
+        for tag, attributes in (("origin", ("xyz", "rpy")), ("axis", ("xyz",)),
+                                ("limit", ("lower", "upper"))):
+            element = joint.find(tag)
+            for attribute in attributes if element is not None else ():
+                text = element.get(attribute)
+                if text is None:
+                    continue
+                count = 1 if tag == "limit" else 3
+                try:
+                    numbers = [float(part) for part in text.split()]
+                except ValueError:
+                    numbers = []
+                if len(numbers) != count:
+                    raise DescriptionError(f"joint {name!r}: <{tag} {attribute}=\"{text}\"> is not "
+                                           f"{'a number' if count == 1 else 'three numbers'}")
 
 
 def _robot_from_urdf(data, source, feet, base, name) -> RobotDescription:
