@@ -95,7 +95,8 @@ class Robot:
                 structure = leg_structure.classify(leg.axes, leg.points, leg.foot, tolerance)
             except ValueError as exc:
                 from .description import DescriptionError
-                raise DescriptionError(f"leg {leg.name!r}: {exc}", leg=leg.name, reason=str(exc)) from None
+                raise DescriptionError(str(exc), leg=leg.name,
+                                       source=getattr(description, "source", None)) from None
             labels = (leg_structure.RPRR_BRANCH_LABELS if structure.structure == leg_structure.RPRR
                       else _general_labels())
             limits = None if leg.limits is None else np.asarray(leg.limits, dtype=np.float64).reshape(3, 2)
