@@ -58,7 +58,8 @@ def robot_module(robot, name: str) -> CModule:
         model_values = leg.classification.rprr_model
         poe_specs = [s for s in poe.leg_specs(prefix, substitute=_substitution(poe.POE_MODEL, poe_values),
                                               static=True)
-                     if s.name.endswith(("_foot", "_foot_jacobian", "_joint_torques"))]
+                     if s.name.endswith(("_foot", "_foot_jacobian", "_foot_and_jacobian", "_foot_from_trig",
+                                             "_joint_torques"))]
         functions += poe_specs
         functions += rprr.rprr_specs(f"{prefix}_rprr",
                                      substitute=_substitution(rprr.RPRR_MODEL, model_values))

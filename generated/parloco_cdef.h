@@ -956,6 +956,20 @@ int parloco_impass_inverse_kinematics_batch(size_t count, const double geometry[
 /* ---- Derived closed forms (SymPy, derive/robots/leg.py) ---- */
 
 /**
+ * Foot position and foot Jacobian of one leg (one evaluation of the trigonometry).
+ *
+ * Implements thesis Sec. 2.1 and Ch. 4 generalised: the product of exponentials and its derivative.
+ * Total ops: 300.
+ *
+ * @param[in]  poe product-of-exponentials leg model at zero joint angles in the base frame: unit joint axes w_1, w_2, w_3 (9), a point q_1, q_2, q_3 on each axis (9) [m], the foot p0 (3) [m] (21 doubles)
+ * @param[in]  joints joint angles (theta_1, theta_2, theta_3), base to foot, of the description [rad] (3 doubles)
+ * @param[out] foot foot position in the base frame [m] (3 doubles)
+ * @param[out] jacobian 3x3 row-major foot Jacobian [m/rad] (9 doubles)
+ */
+void parloco_leg_foot_and_jacobian(const double poe[21], const double joints[3], double foot[3], double jacobian[9]);
+
+
+/**
  * Foot position of one leg in the base frame.
  *
  * Implements thesis Sec. 2.1 generalised: product of exponentials e^[S1]t1 e^[S2]t2 e^[S3]t3 p0.

@@ -14,6 +14,76 @@
 /* ---- Private derived helpers ---- */
 
 /**
+ * Foot position of one leg from the cosines and sines of its joint angles.
+ *
+ * Implements thesis Sec. 2.1 generalised: the product of exponentials with (cos, sin) inputs.
+ * Total ops: 153.
+ *
+ * @param[in]  poe product-of-exponentials leg model at zero joint angles in the base frame: unit joint axes w_1, w_2, w_3 (9), a point q_1, q_2, q_3 on each axis (9) [m], the foot p0 (3) [m] (21 doubles)
+ * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) (6 doubles)
+ * @param[out] foot foot position in the base frame [m] (3 doubles)
+ */
+static void leg_foot_from_trig(const double poe[21], const double cos_sin[6], double foot[3])
+{
+    /* Total ops: 153 */
+    const double w_0 = poe[0];
+    const double w_1 = poe[1];
+    const double w_2 = poe[2];
+    const double w_3 = poe[3];
+    const double w_4 = poe[4];
+    const double w_5 = poe[5];
+    const double w_6 = poe[6];
+    const double w_7 = poe[7];
+    const double w_8 = poe[8];
+    const double q_0 = poe[9];
+    const double q_1 = poe[10];
+    const double q_2 = poe[11];
+    const double q_3 = poe[12];
+    const double q_4 = poe[13];
+    const double q_5 = poe[14];
+    const double q_6 = poe[15];
+    const double q_7 = poe[16];
+    const double q_8 = poe[17];
+    const double p0_0 = poe[18];
+    const double p0_1 = poe[19];
+    const double p0_2 = poe[20];
+    const double c_0 = cos_sin[0];
+    const double s_0 = cos_sin[1];
+    const double c_1 = cos_sin[2];
+    const double s_1 = cos_sin[3];
+    const double c_2 = cos_sin[4];
+    const double s_2 = cos_sin[5];
+    const double _tmp0 = 1.0 - c_0;
+    const double _tmp1 = 1.0 - c_1;
+    const double _tmp2 = p0_0 - q_6;
+    const double _tmp3 = 1.0 - c_2;
+    const double _tmp4 = p0_2 - q_8;
+    const double _tmp5 = s_2*w_7;
+    const double _tmp6 = _tmp3*w_6;
+    const double _tmp7 = p0_1 - q_7;
+    const double _tmp8 = s_2*w_8;
+    const double _tmp9 = _tmp2*(_tmp3*(w_6*w_6) + c_2) + _tmp4*(_tmp5 + _tmp6*w_8) + _tmp7*(_tmp3*w_6*w_7 - _tmp8) - q_3 + q_6;
+    const double _tmp10 = s_1*w_4;
+    const double _tmp11 = _tmp1*w_3;
+    const double _tmp12 = s_2*w_6;
+    const double _tmp13 = _tmp2*(_tmp3*w_6*w_8 - _tmp5) + _tmp4*(_tmp3*(w_8*w_8) + c_2) + _tmp7*(_tmp12 + _tmp3*w_7*w_8) - q_5 + q_8;
+    const double _tmp14 = s_1*w_5;
+    const double _tmp15 = _tmp2*(_tmp6*w_7 + _tmp8) + _tmp4*(-_tmp12 + _tmp3*w_7*w_8) + _tmp7*(_tmp3*(w_7*w_7) + c_2) - q_4 + q_7;
+    const double _tmp16 = _tmp13*(_tmp10 + _tmp11*w_5) + _tmp15*(_tmp1*w_3*w_4 - _tmp14) + _tmp9*(_tmp1*(w_3*w_3) + c_1) - q_0 + q_3;
+    const double _tmp17 = s_0*w_1;
+    const double _tmp18 = _tmp0*w_0;
+    const double _tmp19 = s_1*w_3;
+    const double _tmp20 = _tmp13*(_tmp1*(w_5*w_5) + c_1) + _tmp15*(_tmp1*w_4*w_5 + _tmp19) + _tmp9*(_tmp1*w_3*w_5 - _tmp10) - q_2 + q_5;
+    const double _tmp21 = s_0*w_2;
+    const double _tmp22 = _tmp13*(_tmp1*w_4*w_5 - _tmp19) + _tmp15*(_tmp1*(w_4*w_4) + c_1) + _tmp9*(_tmp11*w_4 + _tmp14) - q_1 + q_4;
+    const double _tmp23 = s_0*w_0;
+    foot[0] = _tmp16*(_tmp0*(w_0*w_0) + c_0) + _tmp20*(_tmp17 + _tmp18*w_2) + _tmp22*(_tmp0*w_0*w_1 - _tmp21) + q_0;
+    foot[1] = _tmp16*(_tmp18*w_1 + _tmp21) + _tmp20*(_tmp0*w_1*w_2 - _tmp23) + _tmp22*(_tmp0*(w_1*w_1) + c_0) + q_1;
+    foot[2] = _tmp16*(_tmp0*w_0*w_2 - _tmp17) + _tmp20*(_tmp0*(w_2*w_2) + c_0) + _tmp22*(_tmp0*w_1*w_2 + _tmp23) + q_2;
+}
+
+
+/**
  * det J and adj(J) b: the solution of J x = b is adj(J) b / det J.
  *
  * Implements thesis Cramer's rule (Newton steps on the foot equations).
@@ -159,24 +229,40 @@ static void leg_rprr_knee_terms(const double model[23], double x, double Z, doub
 
 
 /**
- * Arguments of the one atan2 of each joint angle for one branch.
+ * Arguments of the atan2 of the first joint angle for one first-joint branch.
  *
- * Implements thesis Eqs. 2.5, 2.6, 2.8 generalised (one atan2 per angle).
- * Total ops: 29.
+ * Implements thesis Eq. 2.5 generalised (one atan2).
+ * Total ops: 6.
  *
  * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
  * @param[in]  y y of the foot in the canonical frame [m]
  * @param[in]  z z of the foot in the canonical frame [m]
  * @param[in]  Z Z of the first-joint branch [m]
- * @param[in]  knee (D_x, D_z, c) of parloco knee terms (3 doubles)
- * @param[in]  root +-sqrt(disc) = 2 L1 L2 sin(gamma) of the knee branch
- * @param[out] atan2_y y of (theta1, theta2, theta3) = atan2(y, x) (3 doubles)
- * @param[out] atan2_x x of (theta1, theta2, theta3) = atan2(y, x) (3 doubles)
+ * @param[out] arguments (y, x) with theta1 = atan2(y, x) (2 doubles)
  */
-static void leg_rprr_atan2_arguments(const double model[23], double y, double z, double Z, const double knee[3], double root, double atan2_y[3], double atan2_x[3])
+static void leg_rprr_first_joint_arguments(const double model[23], double y, double z, double Z, double arguments[2])
 {
-    /* Total ops: 29 */
+    /* Total ops: 6 */
     const double d = model[12];
+    arguments[0] = -Z*y + d*z;
+    arguments[1] = Z*z + d*y;
+}
+
+
+/**
+ * Arguments of the atan2 of the second and third joint angles for one knee branch.
+ *
+ * Implements thesis Eqs. 2.6, 2.8 generalised (one atan2 per angle).
+ * Total ops: 23.
+ *
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  knee (D_x, D_z, c) of the knee terms (3 doubles)
+ * @param[in]  root +-sqrt(disc) = 2 L1 L2 sin(gamma) of the knee branch
+ * @param[out] arguments (y2, x2, y3, x3) with theta_k = atan2(y_k, x_k) (4 doubles)
+ */
+static void leg_rprr_planar_arguments(const double model[23], const double knee[3], double root, double arguments[4])
+{
+    /* Total ops: 23 */
     const double L1 = model[15];
     const double cos_beta1 = model[17];
     const double sin_beta1 = model[18];
@@ -189,16 +275,147 @@ static void leg_rprr_atan2_arguments(const double model[23], double y, double z,
     const double _tmp0 = 2.0*(L1*L1) + c;
     const double _tmp1 = -D_x*root - D_z*_tmp0;
     const double _tmp2 = D_x*_tmp0 - D_z*root;
-    atan2_y[0] = -Z*y + d*z;
-    atan2_y[1] = _tmp1*cos_beta1 - _tmp2*sin_beta1;
-    atan2_y[2] = s3*(c*sin_beta12 + cos_beta12*root);
-    atan2_x[0] = Z*z + d*y;
-    atan2_x[1] = _tmp1*sin_beta1 + _tmp2*cos_beta1;
-    atan2_x[2] = c*cos_beta12 - root*sin_beta12;
+    arguments[0] = _tmp1*cos_beta1 - _tmp2*sin_beta1;
+    arguments[1] = _tmp1*sin_beta1 + _tmp2*cos_beta1;
+    arguments[2] = s3*(c*sin_beta12 + cos_beta12*root);
+    arguments[3] = c*cos_beta12 - root*sin_beta12;
 }
 
 
 /* ---- Public derived closed forms ---- */
+
+/* parloco_leg_foot_and_jacobian: thesis Sec. 2.1 and Ch. 4 generalised: the product of exponentials and its derivative (documented in the header). */
+void parloco_leg_foot_and_jacobian(const double poe[21], const double joints[3], double foot[3], double jacobian[9])
+{
+    /* Total ops: 300 */
+    const double w_0 = poe[0];
+    const double w_1 = poe[1];
+    const double w_2 = poe[2];
+    const double w_3 = poe[3];
+    const double w_4 = poe[4];
+    const double w_5 = poe[5];
+    const double w_6 = poe[6];
+    const double w_7 = poe[7];
+    const double w_8 = poe[8];
+    const double q_0 = poe[9];
+    const double q_1 = poe[10];
+    const double q_2 = poe[11];
+    const double q_3 = poe[12];
+    const double q_4 = poe[13];
+    const double q_5 = poe[14];
+    const double q_6 = poe[15];
+    const double q_7 = poe[16];
+    const double q_8 = poe[17];
+    const double p0_0 = poe[18];
+    const double p0_1 = poe[19];
+    const double p0_2 = poe[20];
+    const double theta_0 = joints[0];
+    const double theta_1 = joints[1];
+    const double theta_2 = joints[2];
+    const double _tmp0 = cos(theta_0);
+    const double _tmp1 = (w_0*w_0);
+    const double _tmp2 = 1.0 - _tmp0;
+    const double _tmp3 = _tmp0 + _tmp1*_tmp2;
+    const double _tmp4 = cos(theta_1);
+    const double _tmp5 = (w_3*w_3);
+    const double _tmp6 = 1.0 - _tmp4;
+    const double _tmp7 = _tmp4 + _tmp5*_tmp6;
+    const double _tmp8 = p0_0 - q_6;
+    const double _tmp9 = cos(theta_2);
+    const double _tmp10 = (w_6*w_6);
+    const double _tmp11 = 1.0 - _tmp9;
+    const double _tmp12 = p0_2 - q_8;
+    const double _tmp13 = sin(theta_2);
+    const double _tmp14 = _tmp13*w_7;
+    const double _tmp15 = _tmp11*w_6*w_8;
+    const double _tmp16 = p0_1 - q_7;
+    const double _tmp17 = _tmp13*w_8;
+    const double _tmp18 = _tmp11*w_7;
+    const double _tmp19 = _tmp18*w_6;
+    const double _tmp20 = _tmp12*(_tmp14 + _tmp15) + _tmp16*(-_tmp17 + _tmp19) + _tmp8*(_tmp10*_tmp11 + _tmp9) - q_3 + q_6;
+    const double _tmp21 = sin(theta_1);
+    const double _tmp22 = _tmp21*w_4;
+    const double _tmp23 = _tmp6*w_5;
+    const double _tmp24 = _tmp23*w_3;
+    const double _tmp25 = _tmp22 + _tmp24;
+    const double _tmp26 = (w_8*w_8);
+    const double _tmp27 = _tmp13*w_6;
+    const double _tmp28 = _tmp12*(_tmp11*_tmp26 + _tmp9) + _tmp16*(_tmp18*w_8 + _tmp27) + _tmp8*(-_tmp14 + _tmp15) - q_5 + q_8;
+    const double _tmp29 = _tmp21*w_5;
+    const double _tmp30 = _tmp6*w_3*w_4;
+    const double _tmp31 = -_tmp29 + _tmp30;
+    const double _tmp32 = (w_7*w_7);
+    const double _tmp33 = _tmp12*(_tmp11*w_7*w_8 - _tmp27) + _tmp16*(_tmp11*_tmp32 + _tmp9) + _tmp8*(_tmp17 + _tmp19) - q_4 + q_7;
+    const double _tmp34 = _tmp20*_tmp7 + _tmp25*_tmp28 + _tmp31*_tmp33 - q_0 + q_3;
+    const double _tmp35 = sin(theta_0);
+    const double _tmp36 = _tmp35*w_1;
+    const double _tmp37 = _tmp2*w_0;
+    const double _tmp38 = _tmp37*w_2;
+    const double _tmp39 = _tmp36 + _tmp38;
+    const double _tmp40 = (w_5*w_5);
+    const double _tmp41 = _tmp4 + _tmp40*_tmp6;
+    const double _tmp42 = _tmp21*w_3;
+    const double _tmp43 = _tmp23*w_4 + _tmp42;
+    const double _tmp44 = -_tmp22 + _tmp24;
+    const double _tmp45 = _tmp20*_tmp44 + _tmp28*_tmp41 + _tmp33*_tmp43 - q_2 + q_5;
+    const double _tmp46 = _tmp35*w_2;
+    const double _tmp47 = _tmp37*w_1;
+    const double _tmp48 = -_tmp46 + _tmp47;
+    const double _tmp49 = (w_4*w_4);
+    const double _tmp50 = _tmp4 + _tmp49*_tmp6;
+    const double _tmp51 = _tmp29 + _tmp30;
+    const double _tmp52 = -_tmp42 + _tmp6*w_4*w_5;
+    const double _tmp53 = _tmp20*_tmp51 + _tmp28*_tmp52 + _tmp33*_tmp50 - q_1 + q_4;
+    const double _tmp54 = (w_1*w_1);
+    const double _tmp55 = _tmp0 + _tmp2*_tmp54;
+    const double _tmp56 = _tmp46 + _tmp47;
+    const double _tmp57 = _tmp35*w_0;
+    const double _tmp58 = _tmp2*w_1*w_2 - _tmp57;
+    const double _tmp59 = (w_2*w_2);
+    const double _tmp60 = _tmp0 + _tmp2*_tmp59;
+    const double _tmp61 = _tmp2*w_1*w_2 + _tmp57;
+    const double _tmp62 = -_tmp36 + _tmp38;
+    const double _tmp63 = _tmp0*w_1;
+    const double _tmp64 = _tmp46*w_0;
+    const double _tmp65 = -_tmp35;
+    const double _tmp66 = _tmp0*w_2;
+    const double _tmp67 = _tmp36*w_0;
+    const double _tmp68 = _tmp4*w_4;
+    const double _tmp69 = _tmp42*w_5;
+    const double _tmp70 = -_tmp21;
+    const double _tmp71 = _tmp4*w_5;
+    const double _tmp72 = _tmp42*w_4;
+    const double _tmp73 = _tmp20*(_tmp21*_tmp5 + _tmp70) + _tmp28*(_tmp68 + _tmp69) + _tmp33*(-_tmp71 + _tmp72);
+    const double _tmp74 = _tmp4*w_3;
+    const double _tmp75 = _tmp20*(-_tmp68 + _tmp69) + _tmp28*(_tmp21*_tmp40 + _tmp70) + _tmp33*(_tmp22*w_5 + _tmp74);
+    const double _tmp76 = _tmp20*(_tmp71 + _tmp72) + _tmp28*(_tmp21*w_4*w_5 - _tmp74) + _tmp33*(_tmp21*_tmp49 + _tmp70);
+    const double _tmp77 = _tmp9*w_7;
+    const double _tmp78 = _tmp17*w_6;
+    const double _tmp79 = -_tmp13;
+    const double _tmp80 = _tmp9*w_8;
+    const double _tmp81 = _tmp27*w_7;
+    const double _tmp82 = _tmp12*(_tmp77 + _tmp78) + _tmp16*(-_tmp80 + _tmp81) + _tmp8*(_tmp10*_tmp13 + _tmp79);
+    const double _tmp83 = _tmp9*w_6;
+    const double _tmp84 = _tmp12*(_tmp13*_tmp26 + _tmp79) + _tmp16*(_tmp17*w_7 + _tmp83) + _tmp8*(-_tmp77 + _tmp78);
+    const double _tmp85 = _tmp12*(_tmp13*w_7*w_8 - _tmp83) + _tmp16*(_tmp13*_tmp32 + _tmp79) + _tmp8*(_tmp80 + _tmp81);
+    const double _tmp86 = _tmp25*_tmp84 + _tmp31*_tmp85 + _tmp7*_tmp82;
+    const double _tmp87 = _tmp41*_tmp84 + _tmp43*_tmp85 + _tmp44*_tmp82;
+    const double _tmp88 = _tmp50*_tmp85 + _tmp51*_tmp82 + _tmp52*_tmp84;
+    const double _tmp89 = _tmp0*w_0;
+    foot[0] = _tmp3*_tmp34 + _tmp39*_tmp45 + _tmp48*_tmp53 + q_0;
+    foot[1] = _tmp34*_tmp56 + _tmp45*_tmp58 + _tmp53*_tmp55 + q_1;
+    foot[2] = _tmp34*_tmp62 + _tmp45*_tmp60 + _tmp53*_tmp61 + q_2;
+    jacobian[0] = _tmp34*(_tmp1*_tmp35 + _tmp65) + _tmp45*(_tmp63 + _tmp64) + _tmp53*(-_tmp66 + _tmp67);
+    jacobian[1] = _tmp3*_tmp73 + _tmp39*_tmp75 + _tmp48*_tmp76;
+    jacobian[2] = _tmp3*_tmp86 + _tmp39*_tmp87 + _tmp48*_tmp88;
+    jacobian[3] = _tmp34*(_tmp66 + _tmp67) + _tmp45*(_tmp35*w_1*w_2 - _tmp89) + _tmp53*(_tmp35*_tmp54 + _tmp65);
+    jacobian[4] = _tmp55*_tmp76 + _tmp56*_tmp73 + _tmp58*_tmp75;
+    jacobian[5] = _tmp55*_tmp88 + _tmp56*_tmp86 + _tmp58*_tmp87;
+    jacobian[6] = _tmp34*(-_tmp63 + _tmp64) + _tmp45*(_tmp35*_tmp59 + _tmp65) + _tmp53*(_tmp36*w_2 + _tmp89);
+    jacobian[7] = _tmp60*_tmp75 + _tmp61*_tmp76 + _tmp62*_tmp73;
+    jacobian[8] = _tmp60*_tmp87 + _tmp61*_tmp88 + _tmp62*_tmp86;
+}
+
 
 /* parloco_leg_foot: thesis Sec. 2.1 generalised: product of exponentials e^[S1]t1 e^[S2]t2 e^[S3]t3 p0 (documented in the header). */
 void parloco_leg_foot(const double poe[21], const double joints[3], double foot[3])
@@ -529,6 +746,11 @@ void parloco_leg_joint_torques(const double poe[21], const double joints[3], con
 
 /* ---- Runtime (validation, branch selection, batch loops) ---- */
 
+/* Newton steps at most after a closed-form branch; |det J| <= LEG_SINGULAR_DET times the
+ * product of J's column norms is singular (the public header names both). */
+#define LEG_NEWTON_STEPS 3
+#define LEG_SINGULAR_DET 1e-10
+#define LEG_BRANCHES 4
 /* Model entries the runtime reads (derive/legs/rprr.py RPRR_MODEL order). */
 #define LEG_RPRR_L1 15
 #define LEG_RPRR_L2 16
@@ -539,6 +761,8 @@ void parloco_leg_joint_torques(const double poe[21], const double joints[3], con
 #define LEG_REACH_SLACK 1e-12
 /* A Newton step is taken while the residual exceeds this fraction of the leg's size. */
 #define LEG_NEWTON_TOLERANCE 1e-15
+/* A closed-form residual above this fraction of the leg's size is refined by Newton. */
+#define LEG_EXACT_TOLERANCE 1e-13
 
 static int leg_finite3(const double v[3])
 {
@@ -581,7 +805,7 @@ static void leg_rprr_fail(double joints[12], double residual[4], int branch_stat
     if (residual != NULL) {
         parloco_fill_nan(residual, 4);
     }
-    for (slot = 0; slot < PARLOCO_LEG_BRANCHES; ++slot) {
+    for (slot = 0; slot < LEG_BRANCHES; ++slot) {
         if (branch_status != NULL) {
             branch_status[slot] = status;
         }
@@ -593,7 +817,7 @@ static void leg_rprr_fail(double joints[12], double residual[4], int branch_stat
 
 /* |foot(joints) - target| and the error vector target - foot(joints). */
 static double leg_error(const double poe[21], const double joints[3], const double target[3],
-                        double error[3])
+                            double error[3])
 {
     double foot[3];
     parloco_leg_foot(poe, joints, foot);
@@ -604,30 +828,18 @@ static double leg_error(const double poe[21], const double joints[3], const doub
 }
 
 /* Newton's method on foot(theta) = target from a closed-form branch (at most
- * PARLOCO_LEG_NEWTON_STEPS steps, each kept only when it lowers the residual). Returns the
- * residual; *singular is set when det J vanishes against the column norms. */
-static double leg_refine(const double poe[21], const double target[3], double size, double joints[3],
-                         int *singular)
+ * LEG_NEWTON_STEPS steps, each kept only when it lowers the residual), for a leg whose axes
+ * are perpendicular/parallel only to the classification tolerance. Returns the residual. */
+static double leg_refine(const double poe[21], const double target[3], double size, double joints[3])
 {
     double error[3], terms[4], jacobian[9];
     double residual = leg_error(poe, joints, target, error);
     int step;
-    parloco_leg_foot_jacobian(poe, joints, jacobian);
-    {
-        const double c0 = sqrt(jacobian[0] * jacobian[0] + jacobian[3] * jacobian[3] + jacobian[6] * jacobian[6]);
-        const double c1 = sqrt(jacobian[1] * jacobian[1] + jacobian[4] * jacobian[4] + jacobian[7] * jacobian[7]);
-        const double c2 = sqrt(jacobian[2] * jacobian[2] + jacobian[5] * jacobian[5] + jacobian[8] * jacobian[8]);
-        leg_solve_terms(jacobian, error, terms);
-        *singular = !(fabs(terms[0]) > PARLOCO_LEG_SINGULAR_DET * c0 * c1 * c2);
-    }
-    for (step = 0; step < PARLOCO_LEG_NEWTON_STEPS && residual > LEG_NEWTON_TOLERANCE * size && !*singular;
-         ++step) {
+    for (step = 0; step < LEG_NEWTON_STEPS && residual > LEG_NEWTON_TOLERANCE * size; ++step) {
         double trial[3], trial_error[3], trial_residual;
-        if (step > 0) {
-            parloco_leg_foot_jacobian(poe, joints, jacobian);
-            leg_solve_terms(jacobian, error, terms);
-        }
-        if (!(terms[0] != 0.0)) {
+        parloco_leg_foot_jacobian(poe, joints, jacobian);
+        leg_solve_terms(jacobian, error, terms);
+        if (!(fabs(terms[0]) > 0.0)) {
             break;
         }
         trial[0] = joints[0] + terms[1] / terms[0];
@@ -648,51 +860,78 @@ static double leg_refine(const double poe[21], const double target[3], double si
     return residual;
 }
 
-/* One leg, inputs validated. */
+/* One leg, inputs validated: the four slots of the closed form (derive/legs/rprr.py). The
+ * residual comes from the exact model evaluated on the atan2 arguments' cos/sin (no trig);
+ * Newton steps follow only when it exceeds LEG_EXACT_TOLERANCE (a leg within the tolerance
+ * of the class but not exactly in it). Singular slots: Z = 0 (the two first-joint branches
+ * meet) or sin(gamma) = 0 (the knees meet): det J = -Z L1 L2 sin(gamma) for this class. */
 static int leg_ik_checked(const double poe[21], const double model[23], const double limits[6],
-                               const double foot[3], double joints[12], double residual[4],
-                               int branch_status[4], int within_limits[4])
+                              const double foot[3], double joints[12], double residual[4],
+                              int branch_status[4], int within_limits[4])
 {
     const double size = model[LEG_RPRR_L1] + model[LEG_RPRR_L2] + leg_norm3(foot);
+    const double scale2 = size * size, scale4 = scale2 * scale2;
     double point[4];
     int first, reachable = 0;
     leg_rprr_leg_frame_point(model, foot, point);
     for (first = 0; first < 2; ++first) {
         /* Z = +-sqrt(y^2 + z^2 - d^2), "home" on the home foot's side */
         const double side = (first == 0 ? 1.0 : -1.0) * model[LEG_RPRR_HOME_SIDE];
-        const int first_singular = fabs(point[3]) <= LEG_REACH_SLACK * size * size;
+        const int first_reachable = point[3] >= -LEG_REACH_SLACK * scale2;
+        const int first_singular = fabs(point[3]) <= LEG_REACH_SLACK * scale2;
         const double big_z = side * sqrt(point[3] > 0.0 ? point[3] : 0.0);
-        double knee[4];
+        double knee[4], first_args[2], theta1 = 0.0, c1 = 1.0, s1 = 0.0;
         int k;
         leg_rprr_knee_terms(model, point[0], big_z, knee);
+        if (first_reachable) {
+            leg_rprr_first_joint_arguments(model, point[1], point[2], big_z, first_args);
+            theta1 = parloco_atan2(first_args[0], first_args[1]);
+            {
+                const double r = sqrt(first_args[0] * first_args[0] + first_args[1] * first_args[1]);
+                c1 = r > 0.0 ? first_args[1] / r : 1.0;
+                s1 = r > 0.0 ? first_args[0] / r : 0.0;
+            }
+        }
         for (k = 0; k < 2; ++k) {
             const int slot = 2 * first + k;
-            const double scale4 = size * size * size * size;
             double *out = joints + 3 * slot;
-            int knee_singular, jacobian_singular = 0;
-            if (!(point[3] >= -LEG_REACH_SLACK * size * size) || !(knee[3] >= -LEG_REACH_SLACK * scale4)) {
+            double args[4], trig[6], reached[3], error[3];
+            if (!first_reachable || !(knee[3] >= -LEG_REACH_SLACK * scale4)) {
                 parloco_fill_nan(out, 3);
                 residual[slot] = NAN;
                 branch_status[slot] = PARLOCO_UNREACHABLE;
                 within_limits[slot] = 0;
                 continue;
             }
-            knee_singular = fabs(knee[3]) <= LEG_REACH_SLACK * scale4;
+            /* knee+ : s3 sin(gamma) > 0, i.e. root = s3 sqrt(disc) */
+            leg_rprr_planar_arguments(model, knee, (k == 0 ? 1.0 : -1.0) * model[LEG_RPRR_S3] * sqrt(knee[3] > 0.0 ? knee[3] : 0.0),
+                           args);
+            out[0] = theta1;
+            out[1] = parloco_atan2(args[0], args[1]);
+            out[2] = parloco_atan2(args[2], args[3]);
             {
-                /* knee+ : s3 sin(gamma) > 0, i.e. root = s3 sqrt(disc) */
-                const double root = (k == 0 ? 1.0 : -1.0) * model[LEG_RPRR_S3] * sqrt(knee[3] > 0.0 ? knee[3] : 0.0);
-                double y[3], x[3];
-                leg_rprr_atan2_arguments(model, point[1], point[2], big_z, knee, root, y, x);
-                out[0] = parloco_atan2(y[0], x[0]);
-                out[1] = parloco_atan2(y[1], x[1]);
-                out[2] = parloco_atan2(y[2], x[2]);
+                const double r2 = sqrt(args[0] * args[0] + args[1] * args[1]);
+                const double r3 = sqrt(args[2] * args[2] + args[3] * args[3]);
+                trig[0] = c1;
+                trig[1] = s1;
+                trig[2] = r2 > 0.0 ? args[1] / r2 : 1.0;
+                trig[3] = r2 > 0.0 ? args[0] / r2 : 0.0;
+                trig[4] = r3 > 0.0 ? args[3] / r3 : 1.0;
+                trig[5] = r3 > 0.0 ? args[2] / r3 : 0.0;
             }
-            residual[slot] = leg_refine(poe, foot, size, out, &jacobian_singular);
+            leg_foot_from_trig(poe, trig, reached);
+            error[0] = foot[0] - reached[0];
+            error[1] = foot[1] - reached[1];
+            error[2] = foot[2] - reached[2];
+            residual[slot] = leg_norm3(error);
+            if (residual[slot] > LEG_EXACT_TOLERANCE * size) {
+                residual[slot] = leg_refine(poe, foot, size, out);
+            }
             within_limits[slot] = leg_fit_limit(&out[0], limits[0], limits[1])
                                 & leg_fit_limit(&out[1], limits[2], limits[3])
                                 & leg_fit_limit(&out[2], limits[4], limits[5]);
-            branch_status[slot] = (first_singular || knee_singular || jacobian_singular) ? PARLOCO_SINGULAR
-                                                                                         : PARLOCO_OK;
+            branch_status[slot] = (first_singular || fabs(knee[3]) <= LEG_REACH_SLACK * scale4)
+                                ? PARLOCO_SINGULAR : PARLOCO_OK;
             ++reachable;
         }
     }
@@ -824,7 +1063,7 @@ void parloco_leg_foot_forces_batch(size_t n, size_t n_legs, const double *poe, c
             c1 = sqrt(jacobian[1] * jacobian[1] + jacobian[4] * jacobian[4] + jacobian[7] * jacobian[7]);
             c2 = sqrt(jacobian[2] * jacobian[2] + jacobian[5] * jacobian[5] + jacobian[8] * jacobian[8]);
             leg_solve_transposed_terms(jacobian, t + 3 * leg, terms);
-            if (!(fabs(terms[0]) > PARLOCO_LEG_SINGULAR_DET * c0 * c1 * c2)) {
+            if (!(fabs(terms[0]) > LEG_SINGULAR_DET * c0 * c1 * c2)) {
                 parloco_fill_nan(out + 3 * leg, 3);
                 status[k] = PARLOCO_SINGULAR;
                 continue;

@@ -14,7 +14,8 @@ from derive.legs import poe, rprr
 
 
 def _leg_functions():
-    public = ("parloco_leg_foot", "parloco_leg_foot_jacobian", "parloco_leg_joint_torques")
+    public = ("parloco_leg_foot", "parloco_leg_foot_jacobian", "parloco_leg_foot_and_jacobian",
+              "parloco_leg_joint_torques")
     specs = []
     for spec in poe.leg_specs("parloco_leg"):
         if spec.name not in public:

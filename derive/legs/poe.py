@@ -50,6 +50,16 @@ def foot_position(axes=AXES, points=POINTS, home_foot=HOME_FOOT, joints=JOINTS) 
     return foot
 
 
+def foot_position_from_trig(cos_sin, axes=AXES, points=POINTS, home_foot=HOME_FOOT) -> sp.Matrix:
+    """The same foot from (cos theta_i, sin theta_i) pairs: no trigonometry at run time, for an
+    inverse-kinematics step that has them algebraically (the atan2 arguments)."""
+    foot = sp.Matrix(home_foot)
+    for i in (2, 1, 0):
+        rotation = rodrigues(axes[i, :].T, cos_sin[2 * i], cos_sin[2 * i + 1])
+        foot = points[i, :].T + rotation * (foot - points[i, :].T)
+    return foot
+
+
 def foot_jacobian(axes=AXES, points=POINTS, home_foot=HOME_FOOT, joints=JOINTS) -> sp.Matrix:
     """d foot / d theta (3 x 3, column j = derivative by theta_j), by differentiation."""
     foot = foot_position(axes, points, home_foot, joints)
@@ -90,7 +100,27 @@ def leg_specs(prefix: str, model_symbols=POE_MODEL, substitute=None, static=Fals
     rhs = sp.Matrix(sp.symbols("b_0:3", real=True))
     jacobian_arg = Arg.array_arg("jacobian", tuple(j), "3x3 row-major foot Jacobian J [m/rad]")
     rhs_arg = Arg.array_arg("rhs", tuple(rhs), "right-hand side b")
+    cos_sin = sp.symbols("c_0 s_0 c_1 s_1 c_2 s_2", real=True)
     return (
+        FunctionSpec(
+            name=f"{prefix}_foot_from_trig",
+            brief="Foot position of one leg from the cosines and sines of its joint angles.",
+            equation="Sec. 2.1 generalised: the product of exponentials with (cos, sin) inputs",
+            inputs=(*model, Arg.array_arg("cos_sin", cos_sin,
+                                          "(cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3)")),
+            outputs=(Output("foot", "foot position in the base frame [m]",
+                            fold(foot_position_from_trig(cos_sin))),),
+            static=True,
+        ),
+        FunctionSpec(
+            name=f"{prefix}_foot_and_jacobian",
+            brief="Foot position and foot Jacobian of one leg (one evaluation of the trigonometry).",
+            equation="Sec. 2.1 and Ch. 4 generalised: the product of exponentials and its derivative",
+            inputs=(*model, joints),
+            outputs=(Output("foot", "foot position in the base frame [m]", fold(foot)),
+                     Output("jacobian", "3x3 row-major foot Jacobian [m/rad]", fold(_flatten(jacobian)))),
+            static=static,
+        ),
         FunctionSpec(
             name=f"{prefix}_foot",
             brief="Foot position of one leg in the base frame.",

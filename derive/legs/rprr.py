@@ -74,15 +74,26 @@ def knee_terms(x, big_z):
     return dx, dz, c, 4 * L1**2 * L2**2 - c**2
 
 
-def angle_arguments(y, z, big_z, dx, dz, c, root):
-    """(y, x) of theta1, theta2, theta3 = atan2(y, x); root = +-sqrt(disc) = 2 L1 L2 sin(gamma)."""
-    t1 = atan2_difference(z, y, big_z, d)
-    # theta2 + beta1 = angle of D - angle of (L1 e(0) + L2 e(gamma)) in the beta sense
+def first_joint_arguments(y, z, big_z):
+    """(y, x) of theta1 = atan2(z, y) - atan2(Z, d) for one first-joint branch (Eq. 2.5's role)."""
+    return atan2_difference(z, y, big_z, d)
+
+
+def planar_arguments(dx, dz, c, root):
+    """(y, x) of theta2 and of theta3 for one knee branch; root = +-sqrt(disc) = 2 L1 L2 sin(gamma).
+
+    theta2 + beta1 = angle of D - angle of (L1 e(0) + L2 e(gamma)) in the beta sense (Eq. 2.8's
+    role); theta3 = s3 (gamma + beta1 - beta2) (Eq. 2.6's role).
+    """
     y0, x0 = atan2_difference(-dz, dx, root, 2 * L1**2 + c)
     t2 = (y0 * cos_b1 - x0 * sin_b1, x0 * cos_b1 + y0 * sin_b1)
-    # theta3 = s3 (gamma + beta1 - beta2)
     t3 = (s3 * (root * cos_b12 + c * sin_b12), c * cos_b12 - root * sin_b12)
-    return t1, t2, t3
+    return t2, t3
+
+
+def angle_arguments(y, z, big_z, dx, dz, c, root):
+    """(y, x) of theta1, theta2, theta3 = atan2(y, x) for one branch."""
+    return (first_joint_arguments(y, z, big_z), *planar_arguments(dx, dz, c, root))
 
 
 def rprr_specs(prefix: str, substitute=None):
@@ -122,19 +133,25 @@ def rprr_specs(prefix: str, substitute=None):
             static=True,
         ),
         FunctionSpec(
-            name=f"{prefix}_atan2_arguments",
-            brief="Arguments of the one atan2 of each joint angle for one branch.",
-            equation="Eqs. 2.5, 2.6, 2.8 generalised (one atan2 per angle)",
+            name=f"{prefix}_first_joint_arguments",
+            brief="Arguments of the atan2 of the first joint angle for one first-joint branch.",
+            equation="Eq. 2.5 generalised (one atan2)",
             inputs=(*model,
                     Arg.scalar_arg(y, "y of the foot in the canonical frame [m]"),
                     Arg.scalar_arg(z, "z of the foot in the canonical frame [m]"),
-                    Arg.scalar_arg(big_z, "Z of the first-joint branch [m]"),
-                    Arg.array_arg("knee", (dx, dz, c), "(D_x, D_z, c) of parloco knee terms"),
+                    Arg.scalar_arg(big_z, "Z of the first-joint branch [m]")),
+            outputs=(Output("arguments", "(y, x) with theta1 = atan2(y, x)", fold(t1)),),
+            static=True,
+        ),
+        FunctionSpec(
+            name=f"{prefix}_planar_arguments",
+            brief="Arguments of the atan2 of the second and third joint angles for one knee branch.",
+            equation="Eqs. 2.6, 2.8 generalised (one atan2 per angle)",
+            inputs=(*model,
+                    Arg.array_arg("knee", (dx, dz, c), "(D_x, D_z, c) of the knee terms"),
                     Arg.scalar_arg(root, "+-sqrt(disc) = 2 L1 L2 sin(gamma) of the knee branch")),
-            outputs=(Output("atan2_y", "y of (theta1, theta2, theta3) = atan2(y, x)",
-                            fold((t1[0], t2[0], t3[0]))),
-                     Output("atan2_x", "x of (theta1, theta2, theta3) = atan2(y, x)",
-                            fold((t1[1], t2[1], t3[1])))),
+            outputs=(Output("arguments", "(y2, x2, y3, x3) with theta_k = atan2(y_k, x_k)",
+                            fold((*t2, *t3))),),
             static=True,
         ),
     )

@@ -1,0 +1,69 @@
+/* C-loop benchmark of one robot's own folder (derive/robot_folder.py): every branch of one
+ * leg's inverse kinematics, and the whole robot's feet and foot Jacobians. Built by
+ * bench/bench_robot.py with -DROBOT=name -DROBOT_UPPER=NAME -DROBOT_HEADER='"parloco_name.h"'.
+ * Reads "leg x y z" targets from standard input; prints ns per leg IK (all branches) and ns
+ * per whole-robot feet + Jacobians. */
+#define _POSIX_C_SOURCE 199309L
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include ROBOT_HEADER
+
+#define CAT2(a, b) a##b
+#define CAT(a, b) CAT2(a, b)
+#define CALL(suffix) CAT(CAT(parloco_, ROBOT), suffix)
+#define LEGS CAT(CAT(PARLOCO_, ROBOT_UPPER), _LEGS)
+
+enum { TARGETS = 4096 };
+
+static double now_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+int main(void)
+{
+    static double feet[TARGETS][3];
+    static int legs[TARGETS];
+    double joints[12], residual[4], checksum = 0.0, best_ik = 1e30, best_fk = 1e30;
+    double q[3 * LEGS], all_feet[3 * LEGS], jacobian[9];
+    const double identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    int branch_status[4], within[4], n = 0, k, trial, leg;
+    while (n < TARGETS && scanf("%d %lf %lf %lf", &legs[n], &feet[n][0], &feet[n][1], &feet[n][2]) == 4) {
+        ++n;
+    }
+    if (n == 0) {
+        return 1;
+    }
+    for (trial = 0; trial < 7; ++trial) {
+        double start = now_seconds(), elapsed;
+        int repeat;
+        for (repeat = 0; repeat < 50; ++repeat) {
+            for (k = 0; k < n; ++k) {
+                CALL(_leg_ik)(legs[k], feet[k], joints, residual, branch_status, within);
+                checksum += joints[3];
+            }
+        }
+        elapsed = (now_seconds() - start) / (50.0 * n);
+        best_ik = elapsed < best_ik ? elapsed : best_ik;
+        start = now_seconds();
+        for (k = 0; k < n; ++k) {
+            for (leg = 0; leg < 3 * LEGS; ++leg) {
+                q[leg] = 1e-4 * k + 0.1 * leg;
+            }
+            CALL(_feet_from_joints)(identity, q, all_feet);
+            checksum += all_feet[0];
+            for (leg = 0; leg < LEGS; ++leg) {
+                CALL(_foot_jacobian)(leg, q + 3 * leg, jacobian);
+                checksum += jacobian[4];
+            }
+        }
+        elapsed = (now_seconds() - start) / n;
+        best_fk = elapsed < best_fk ? elapsed : best_fk;
+    }
+    printf("%.2f %.2f %g\n", 1e9 * best_ik, 1e9 * best_fk, checksum);
+    return 0;
+}
