@@ -614,7 +614,7 @@ void parloco_impass_skew_constraint(double d1, double d2, double e, double axle_
  * wheel, whose spokes (lengths l1 to P1, l2 to P2) are 60 deg apart; the hub moves on a circle
  * of radius r = c/sqrt 3 about O, and phi (Fig. 7.12) is its angle about O measured from the
  * axis that runs from the midpoint of P1P2 through O: phi = 0 gives l1 = l2 = c, phi = -+120 deg
- * puts the hub on P1 / P2. Eq. 7.13 is used in its consistent form (THESIS_NOTES.md).
+ * puts the hub on P1 / P2. Eq. 7.13 is used in its consistent form (docs/errata.md).
  * "NaN/inf" below includes any scalar input beyond PARLOCO_IMPASS_TOPOLOGY_RANGE.
  */
 

@@ -365,7 +365,7 @@ static void impass_parallel_equal_virtual_pose(const double geometry[6], const d
 /**
  * Body pose of the skew virtual serial model.
  *
- * Implements thesis Eq. 9.14 (reconstructed, THESIS_NOTES.md).
+ * Implements thesis Eq. 9.14 (reconstructed, docs/conventions.md).
  * Total ops: 90.
  *
  * @param[in]  geometry geometry (l_a, C_a, C_b, C_c, R, L): axle length, tail sphere centre in the body frame, sphere radius, spoke length (Table 9.1) [length] (6 doubles)
@@ -455,7 +455,7 @@ static void impass_parallel_actual_from_virtual(const double geometry[6], double
 /**
  * Actual joints from the virtual joints (skew contact).
  *
- * Implements thesis Eq. 9.14 joint map (THESIS_NOTES.md), signed roots.
+ * Implements thesis Eq. 9.14 joint map (docs/conventions.md), signed roots.
  * Total ops: 20.
  *
  * @param[in]  geometry geometry (l_a, C_a, C_b, C_c, R, L): axle length, tail sphere centre in the body frame, sphere radius, spoke length (Table 9.1) [length] (6 doubles)
@@ -1131,7 +1131,7 @@ static void impass_parallel_solution(const double model[10], const double trig[6
 /**
  * Everything about one reduced-IK branch from its virtual cosines and sines.
  *
- * Implements thesis Eqs. 9.14, 9.17, 9.20 and the skew joint map (THESIS_NOTES.md).
+ * Implements thesis Eqs. 9.14, 9.17, 9.20 and the skew joint map (docs/conventions.md).
  * Total ops: 87.
  *
  * @param[in]  model skew model (l_a, C_a, C_b, C_c, R, L, e, c, r, a, cos alpha_tw, sin alpha_tw) from impass_skew_model (12 doubles)

@@ -201,7 +201,7 @@ static void impass_turning_ratio(double l, double heading_step, double w, double
 /**
  * The corrected bounds of Figs. 7.10-7.11 that classify the effective range of phi.
  *
- * Implements thesis Figs. 7.9-7.11 with the corrected bounds (THESIS_NOTES.md).
+ * Implements thesis Figs. 7.9-7.11 with the corrected bounds (docs/errata.md).
  * Total ops: 15.
  *
  * @param[in]  c distance c = |P1P2| between the two contacts of one wheel (Eq. 7.12), > 0 [length]

@@ -188,7 +188,7 @@ def _check_against_sampling(c, l_min, l_max):
 
 
 def _expected_kind(c, l_min, l_max):
-    """The corrected bounds (THESIS_NOTES.md) with the three-piece threshold on l_min."""
+    """The corrected bounds (docs/errata.md) with the three-piece threshold on l_min."""
     longest = 2 * c / SQRT3
     if l_max < c or l_min > c:
         return "empty"

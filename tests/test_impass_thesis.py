@@ -1,6 +1,6 @@
 """IMPASS (thesis Ch. 9): every printed number of Sec. 9.3 and Sec. 9.4.3, at the printed
 precision (half a unit of the third decimal). Where the printed number is wrong, the corrected
-value is asserted and the erratum cited (src/parloco_gen/thesis_examples.py, THESIS_NOTES.md).
+value is asserted and the erratum cited (src/parloco_gen/thesis_examples.py, docs/errata.md).
 
 Tables 9.2, 9.3 and Eqs. 9.29-9.32, 9.37-9.39 were computed by the thesis from the unrounded
 H: with the printed 3-decimal inputs those problems are ill-conditioned (checked below, so
@@ -99,7 +99,7 @@ def test_eq_9_33_skew_pose():
 
 def test_eq_9_33_needs_the_corrected_eq_9_2_star():
     """With the printed M(theta + pi/3) of Eq. 9.2* the skew pose misses Eq. 9.33 by far
-    (THESIS_NOTES.md: the second spoke is at theta - pi/3)."""
+    (docs/errata.md: the second spoke is at theta - pi/3)."""
     from parloco_gen._forward_model import _tangent_points, pose_from_contacts, spoke_tips
 
     theta, d1, d2 = ex.EQ_9_33_JOINTS

@@ -513,7 +513,7 @@ def test_property_non_coplanar_four_contacts_are_rigid(l, bump):
 
 
 def test_module_imports_without_sympy_scipy_or_the_derivation():
-    """The runtime module needs numpy and the compiled core only (DESIGN.md: the runtime is thin)."""
+    """The runtime module needs numpy and the compiled core only (docs/architecture.md: the runtime is thin)."""
     import subprocess
     import sys
     code = ("import sys\n"

@@ -1,6 +1,6 @@
 """Generated C of parloco_impass_topology against the thesis's equations at 30 digits (mpmath).
 
-The references are the printed equations (with the errata of THESIS_NOTES.md: the consistent
+The references are the printed equations (with the errata of docs/errata.md: the consistent
 Eq. 7.13, Eq. 7.14 with l2-dot, "jl^2" = j l^2 in Eq. 8.4), evaluated with mpmath, not the
 expressions the C was generated from, so each derivation (the hub's circle, the 3D skew and
 turning constructions, the asin / atan2 rewrites of the printed arccos) is checked too. A second

@@ -446,7 +446,7 @@ def test_two_two_range_pieces_and_geometry(l_min, l_max, kind, pieces, tmp_path)
 
 
 def test_two_two_range_the_thesis_bounds():
-    # THESIS_NOTES: continuous iff l_max >= 2c/sqrt3 (printed c/sqrt3), empty iff l_max < c or
+    # docs/errata.md: continuous iff l_max >= 2c/sqrt3 (printed c/sqrt3), empty iff l_max < c or
     # l_min > c; just below and above each bound.
     def kind(l_min, l_max):
         return plot.two_two_range(C, l_min, l_max).axes[1].get_title().splitlines()[0]

@@ -1,7 +1,7 @@
 """IMPASS (thesis Ch. 9): forward kinematics with the spherical tail, the virtual serial
 models, and the closed-form (reduced) inverse kinematics of the "1-1" contact cases.
 
-Conventions (see ../shared/THESIS_NOTES.md; they reproduce Eq. 9.12 and Eq. 9.33):
+Conventions (docs/conventions.md; they reproduce Eq. 9.12 and Eq. 9.33):
 - Eq. 9.3's matrix exactly as printed, M(theta) = [[1,0,0],[0,c,s],[0,-s,c]] (= R_x(-theta));
 - p1 = [+l_a/2, 0, -d1] (P1 on the +x_b wheel), p2 = [-l_a/2, 0, -d2];
 - skew contact: P2 = M(theta - pi/3) p2 (Eq. 9.2*; the printed theta + pi/3 is off);
@@ -14,7 +14,7 @@ Virtual serial models (Sec. 9.4.1), H_O^B = R_x(Theta1) H'(...):
   l_d = sqrt(l_a^2 + dd^2), dd = d1 - d2 (Eq. 9.4); gamma = theta, D2 = (d1 + d2)/2.
 - "1-1: parallel & equal" (dd = 0): R_x(Theta1) T_x(l_a/2) T_z(D2) R_x(gamma), Eq. 9.13**.
 - "1-1: skew": R_x(Theta1) T_x(e/2) R_z(alpha_tw) T_z(a) R_x(Theta2) T_z(r) R_x(gamma), the
-  Eq. 9.14 missing from the thesis copy (reconstructed in THESIS_NOTES.md), with
+  Eq. 9.14 missing from the thesis copy (reconstructed in docs/conventions.md), with
   c^2 = d1^2 - d1 d2 + d2^2 = e^2 - l_a^2 (Eq. 9.4*), r = c/sqrt(3), a = c/(2 sqrt(3)),
   alpha_tw = atan2(c, l_a); joints d1 = 2 r sin(pi/3 - Theta2/2), d2 = 2 r cos(pi/6 - Theta2/2),
   theta = gamma + Theta2/2 + pi/6 (the signed, smooth square roots of the notes' d1^2, d2^2).
@@ -95,7 +95,7 @@ def parallel_constants(spoke_difference=dd, axle=l_a):
 
 
 def skew_constants(contact_distance=e_dist, axle=l_a):
-    """c, r, a, alpha_tw of the skew model (Eq. 9.4*, THESIS_NOTES Eq. 9.14)."""
+    """c, r, a, alpha_tw of the skew model (Eq. 9.4*, Eq. 9.14 of docs/conventions.md)."""
     c = sp.sqrt(contact_distance**2 - axle**2)
     return c, c / SQRT3, c / (2 * SQRT3), sp.atan2(c, axle)
 
@@ -515,7 +515,7 @@ def spec_virtual_pose(which: str) -> FunctionSpec:
         virtual = (Theta1, Theta2, gamma)
         pose = virtual_pose_skew()
         extra = (Arg.scalar_arg(e_dist, "contact distance e = |P1 P2| > l_a (Eq. 9.4*) [length]"),)
-        doc, equation = VIRTUAL_SKEW_DOC, "Eq. 9.14 (reconstructed, THESIS_NOTES.md)"
+        doc, equation = VIRTUAL_SKEW_DOC, "Eq. 9.14 (reconstructed, docs/conventions.md)"
     pose = pose.applyfunc(lambda x: sp.expand_trig(sp.expand(x)))
     return FunctionSpec(
         name=f"impass_{which}_virtual_pose",
@@ -537,7 +537,7 @@ def spec_actual_from_virtual(contact: str) -> FunctionSpec:
         virtual = (Theta1, Theta2, gamma)
         joints = actual_from_virtual_skew(virtual)
         extra = Arg.scalar_arg(e_dist, "contact distance e > l_a [length]")
-        doc, equation = VIRTUAL_SKEW_DOC, "Eq. 9.14 joint map (THESIS_NOTES.md), signed roots"
+        doc, equation = VIRTUAL_SKEW_DOC, "Eq. 9.14 joint map (docs/conventions.md), signed roots"
     return FunctionSpec(
         name=f"impass_{contact}_actual_from_virtual",
         brief=f"Actual joints from the virtual joints ({contact} contact).",
@@ -673,7 +673,7 @@ def spec_solution(contact: str) -> FunctionSpec:
         trig = (cT1, sT1, cT2, sT2, cg, sg)
         model, model_doc = SKEW_MODEL, SKEW_MODEL_DOC
         trig_doc = "(cos Theta1, sin Theta1, cos Theta2, sin Theta2, cos gamma, sin gamma)"
-        equation = "Eqs. 9.14, 9.17, 9.20 and the skew joint map (THESIS_NOTES.md)"
+        equation = "Eqs. 9.14, 9.17, 9.20 and the skew joint map (docs/conventions.md)"
     return FunctionSpec(
         name=f"impass_{contact}_solution",
         brief="Everything about one reduced-IK branch from its virtual cosines and sines.",

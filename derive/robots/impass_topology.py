@@ -2,7 +2,7 @@
 
 Every closed form here is derived from a construction, not typed in from the thesis, and the
 tests compare each against the thesis's printed equation (with the errata of
-../shared/THESIS_NOTES.md) at 30 digits:
+docs/errata.md) at 30 digits:
 
 - "2-2: parallel & equal" (Sec. 7.2.2, Figs. 7.8 and 7.12). Lateral (wheel-plane) view of one
   wheel with two touching spokes beta = 60 deg apart and the contacts P1, P2 a chord c apart.
@@ -338,7 +338,7 @@ def spec_phi_range_bounds() -> FunctionSpec:
     return FunctionSpec(
         name="impass_phi_range_bounds",
         brief="The corrected bounds of Figs. 7.10-7.11 that classify the effective range of phi.",
-        equation="Figs. 7.9-7.11 with the corrected bounds (THESIS_NOTES.md)",
+        equation="Figs. 7.9-7.11 with the corrected bounds (docs/errata.md)",
         inputs=(_scalar(c, C_DOC),
                 _scalar(length, "l_max, with c <= l_max < 2c/sqrt 3 for the threshold [length]")),
         outputs=(Output("bounds", "(2c/sqrt 3, three-piece threshold on l_min) [length]",

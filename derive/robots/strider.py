@@ -1,6 +1,6 @@
 """STriDER (thesis Ch. 1-2): DH leg chains, body pose, foot positions, inverse displacement.
 
-Conventions (see ../shared/THESIS_NOTES.md, checked against Table 3.3):
+Conventions (docs/conventions.md, checked against Table 3.3):
 - standard DH, Rz(theta) Tz(d) Tx(a) Rx(alpha), Table 1.2 with alpha_2 = +90 deg
   (the printed 0 puts the feet 0.95 m off);
 - H_B^{0i} = Rz(psi_i) Tx(L0), psi = 0, 120, 240 deg for legs 1, 2, 3;

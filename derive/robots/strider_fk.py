@@ -4,7 +4,7 @@ The body is placed at the origin (Sec. 2.3.2); each leg's foot then lies on a lo
 its sensed joints (Sec. 2.3.3-2.3.5):
 
 - one unsensed joint: a circle P(theta) = Q + A cos(theta) + B sin(theta), A = r u, B = r v,
-  whose parameter is the unsensed joint angle itself (DH offset included; THESIS_NOTES.md);
+  whose parameter is the unsensed joint angle itself (DH offset included; docs/conventions.md);
 - theta2, theta3 unsensed: a sphere about the flexure joint (Fig. 2.3);
 - theta2, theta4 unsensed: a spindle torus about the rotator axis, major radius L3 |cos theta3|
   (Figs. 2.4-2.5; the thesis's "horn torus");

@@ -1,7 +1,7 @@
 """STriDER instantaneous kinematics (thesis Ch. 4) and the derived pieces of its singularity
 analysis (Ch. 5): joint screws, reciprocal screws, J_x and J_q, and the twist mapping.
 
-Conventions (see ../shared/THESIS_NOTES.md):
+Conventions (docs/conventions.md):
 
 - Ch. 4 renumbers the joints: $1, $2, $3 of leg i are the rotator, flexure and knee, i.e. the
   DH angles theta2i, theta3i, theta4i of Ch. 1-2; $4, $5, $6 are the passive foot joints, three

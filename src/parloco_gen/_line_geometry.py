@@ -79,7 +79,7 @@ def plane_intersection(plane_1, plane_2, printed_sign: bool = False) -> Line:
     """The line common to planes N1 . x = No1 and N2 . x = No2: [N1 x N2; No2 N1 - No1 N2].
 
     This is Case 4b's form. Cases 5a and 5b print the moment as No1 N2 - No2 N1, which is the
-    line mirrored through the origin (THESIS_NOTES.md erratum); ``printed_sign=True`` returns
+    line mirrored through the origin (an erratum, docs/errata.md); ``printed_sign=True`` returns
     that printed line, so that tests can show it misses the planes.
     """
     (n1, d1), (n2, d2) = plane_1, plane_2

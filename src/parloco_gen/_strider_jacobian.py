@@ -1,7 +1,7 @@
 """STriDER instantaneous kinematics and singularities (thesis Ch. 4-5), re-exported by
 :mod:`parloco_gen.strider`.
 
-Conventions (thesis Eqs. 4.3-4.11; signs and errata in ../shared/THESIS_NOTES.md):
+Conventions (thesis Eqs. 4.3-4.11; signs in docs/conventions.md, errata in docs/errata.md):
 
 - ``joints`` is (3, 3) as everywhere: row i = (theta2i, theta3i, theta4i), the DH angles of the
   rotator, flexure and knee of leg i. Joint rates use the same layout.

@@ -185,7 +185,7 @@ def _demo_singularity() -> bool:
 def _impass_check(title: str, source: str, entries) -> bool:
     """Print (name, computed, printed, erratum) rows; True when every entry is within the
     printed precision of the printed value, or of its corrected value where an erratum is
-    documented (thesis_examples.py, THESIS_NOTES.md)."""
+    documented (thesis_examples.py, docs/errata.md)."""
     from .thesis_examples import IMPASS_PRECISION
 
     print(title)

@@ -9,9 +9,9 @@ Units: any consistent length unit (the thesis uses inches) and radians. Frames (
   (z_o along x_o x (P2 - P3), Eq. 9.6); ``pose`` is o_T_b = H_O^B (Eq. 9.8), 4x4;
 - actual joints: theta, the wheels' phase (Eq. 9.3 as printed), and d1, d2, the contacting
   spokes' lengths from the wheel centres; contact "parallel" (both spokes at theta) or "skew"
-  (the second spoke at theta - pi/3, Eq. 9.2* as corrected in THESIS_NOTES.md);
+  (the second spoke at theta - pi/3, Eq. 9.2* as corrected in docs/errata.md);
 - virtual joints (Sec. 9.4.1): (Theta1, D2, gamma) for parallel contact (Eq. 9.13*, 9.13**)
-  and (Theta1, Theta2, gamma) for skew contact (Eq. 9.14 as reconstructed in THESIS_NOTES.md).
+  and (Theta1, Theta2, gamma) for skew contact (Eq. 9.14 as reconstructed in docs/conventions.md).
 
 Every configuration of a "1-1" contact case belongs to a topology with a constant: the spoke
 difference dd = d1 - d2 for parallel contact (Eq. 9.4; 0 for "parallel & equal") and the

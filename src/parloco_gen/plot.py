@@ -410,7 +410,7 @@ def two_two_range(c, l_min, l_max, samples=400):
     is continuous, in three pieces or empty, with the intervals in degrees. The numbers come
     from the compiled closed forms of the IMPASS topology (``phi_range``,
     ``lengths_from_phi``, ``axle_circle``: Eqs. 7.12-7.13, the bounds corrected as in
-    THESIS_NOTES.md).
+    docs/errata.md).
 
     gids: ``"ellipse"``, ``"effective"``, ``"square"``, ``"range{k}"`` (left),
     ``"hub_circle"``, ``"contacts"``, ``"arc{k}"`` (right), ``"C1"``, ``"C2"``, ``"C3"``.
@@ -517,7 +517,7 @@ def _impass_wheels(joints: np.ndarray, contact: str, geometry):
     half_axle, total = 0.5 * geometry.axle_length, geometry.spoke_length
     hubs = np.array([[half_axle, 0.0, 0.0], [-half_axle, 0.0, 0.0]])
     # wheel 1 (+x_b) touches at phase theta; wheel 2 at theta (parallel) or theta - pi/3 (skew,
-    # Eq. 9.2* as corrected in THESIS_NOTES.md)
+    # Eq. 9.2* as corrected in docs/errata.md)
     phases = (theta, theta if contact == "parallel" else theta - math.pi / 3.0)
     lengths = (d1, d2)
     tips, spokes = [], []

@@ -2,7 +2,7 @@
 
 Used by ``parloco demo`` and by the tests, which compare the compiled solvers against these
 values at the printed precision. Errata are recorded beside the value they concern (see
-../shared/THESIS_NOTES.md).
+docs/errata.md).
 """
 from __future__ import annotations
 
@@ -33,7 +33,7 @@ TABLE_3_3_PRECISION_DEG = 0.0005  # half a unit in the last printed digit
 
 # Table 3.4: 2-2-2 forward displacement with theta21, theta32, theta43 unsensed, degrees,
 # printed to 0.001. Columns: theta21, theta32, theta43 (the printed third header "theta33" is
-# a misprint). Errata (THESIS_NOTES.md): row 1's theta32 is -100.922 (the printed +100.922
+# a misprint). Errata (docs/errata.md): row 1's theta32 is -100.922 (the printed +100.922
 # leaves loop residuals of 7.8 and 3.8 m^2); row 2's 190.845 is -169.155 wrapped.
 TABLE_3_4_PRINTED_DEG = (
     (174.937, 100.922, 138.802),
@@ -55,7 +55,7 @@ TABLE_3_4_UNSENSED = ((0, 0), (1, 1), (2, 2))  # (leg, joint): theta21, theta32,
 TABLE_3_4_STABLE = (False, False, False, True, True, False)  # Sec. 3.2: solutions 4 and 5
 TABLE_3_4_POSE_ROW = 4  # solution 5 matches the pre-specified joint angles
 TABLE_3_4_TOTAL = 16
-TABLE_3_4_PRECISION_DEG = 0.001  # the issue's tolerance; THESIS_NOTES measured 0.0006
+TABLE_3_4_PRECISION_DEG = 0.001  # the issue's tolerance; 0.0006 measured (docs/conventions.md)
 
 
 # ======================================================================================
@@ -184,7 +184,7 @@ def corrected(table, errata):
 # One row per case: (name, contact_case options, n, g, sum f, v, m, continuous DOF, source).
 # n, g, sum f, v and m are as printed, with d = 6 and S^c empty throughout ("text" marks a value
 # implied by the text rather than printed). "continuous" is what the text says of the DOF.
-# Errata (THESIS_NOTES.md): Eq. 7.15 prints "+16+3" for v = 2 (the sum is then 1, not 0);
+# Errata (docs/errata.md): Eq. 7.15 prints "+16+3" for v = 2 (the sum is then 1, not 0);
 # S^c of 1-1: parallel & equal is one line, not empty (m is 3 either way). The Fig. 7.18 cases
 # are reconstructed (the figure is missing): 1-3, 2-3, 3-3 "parallel & unequal".
 CH7_MOBILITY_TABLE: tuple = (

@@ -1,7 +1,7 @@
 /* Fuzz checks of every public C entry point of the STriDER modules (parloco_strider*.h),
  * the shared helpers (parloco_common.h) and the root finder (parloco_roots.h).
  *
- * The contract checked, for every call (thesis-independent; DESIGN.md convention 4):
+ * The contract checked, for every call (thesis-independent; docs/architecture.md, convention 4):
  * - no crash, no sanitizer report, no hang (libFuzzer's -timeout catches those);
  * - the status is one of the documented ones for that function;
  * - a non-OK status leaves the outputs NaN or untouched, as each header documents;
