@@ -224,7 +224,7 @@ def _planted_repository(tmp_path: Path) -> Path:
 
 
 @pytest.mark.parametrize("name, text, expected", [
-    ("README.md", "See [the notes](" + "../" + "shared/NOTES.md).\n", "README.md:1:"),
+    ("README.md", "See [the notes](" + "../" + "outside/NOTES.md).\n", "README.md:1:"),
     ("README.md", "ok [guide](docs/guide.md)\n\nbad [x](docs/missing.md)\n", "README.md:3:"),
     ("README.md", "Read `docs/missing.md` first.\n", "README.md:1: docs/missing.md"),
     ("README.md", "An [absolute](/etc/hosts) link.\n", "README.md:1: /etc/hosts"),
