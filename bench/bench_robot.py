@@ -77,8 +77,7 @@ def python_batched_fk_ns(robot, joints):
     best = math.inf
     for _ in range(5):
         start = time.perf_counter()
-        robot.feet_from_joints(joints)
-        robot.foot_jacobians(joints)
+        robot.feet_and_jacobians(joints)
         best = min(best, (time.perf_counter() - start) / len(joints))
     return best * 1e9
 

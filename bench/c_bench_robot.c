@@ -29,8 +29,7 @@ int main(void)
     static double feet[TARGETS][3];
     static int legs[TARGETS];
     double joints[12], residual[4], checksum = 0.0, best_ik = 1e30, best_fk = 1e30;
-    double q[3 * LEGS], all_feet[3 * LEGS], jacobian[9];
-    const double identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    double q[3 * LEGS], all_feet[3 * LEGS], jacobians[9 * LEGS];
     int branch_status[4], within[4], n = 0, k, trial, leg;
     while (n < TARGETS && scanf("%d %lf %lf %lf", &legs[n], &feet[n][0], &feet[n][1], &feet[n][2]) == 4) {
         ++n;
@@ -54,12 +53,8 @@ int main(void)
             for (leg = 0; leg < 3 * LEGS; ++leg) {
                 q[leg] = 1e-4 * k + 0.1 * leg;
             }
-            CALL(_feet_from_joints)(identity, q, all_feet);
-            checksum += all_feet[0];
-            for (leg = 0; leg < LEGS; ++leg) {
-                CALL(_foot_jacobian)(leg, q + 3 * leg, jacobian);
-                checksum += jacobian[4];
-            }
+            CALL(_feet_and_jacobians)(q, all_feet, jacobians);
+            checksum += all_feet[0] + jacobians[4];
         }
         elapsed = (now_seconds() - start) / n;
         best_fk = elapsed < best_fk ? elapsed : best_fk;

@@ -91,7 +91,7 @@ def robot_module(robot, name: str) -> CModule:
         ),
         api_template="robot_api.h.jinja",
         source_template="robot_runtime.c.jinja",
-        extra={"legs": legs, "robot_name": robot.name, "base": robot.base, "c_name": name},
+        extra={"derivation": "parloco_gen's derive/legs/poe.py and derive/legs/rprr.py", "legs": legs, "robot_name": robot.name, "base": robot.base, "c_name": name},
     )
 
 

@@ -953,7 +953,7 @@ int parloco_impass_inverse_kinematics_batch(size_t count, const double geometry[
 /* Newton steps at most on the exact model after a closed-form branch */
 #define PARLOCO_LEG_NEWTON_STEPS 3
 
-/* ---- Derived closed forms (SymPy, derive/robots/leg.py) ---- */
+/* ---- Derived closed forms (SymPy, derive/legs/poe.py and derive/legs/rprr.py) ---- */
 
 /**
  * Foot position and foot Jacobian of one leg (one evaluation of the trigonometry).
@@ -1092,6 +1092,14 @@ void parloco_leg_joint_torques_batch(size_t n, size_t n_legs, const double *poe,
  */
 void parloco_leg_foot_forces_batch(size_t n, size_t n_legs, const double *poe, const double *joints,
                                    const double *torques, double *forces, int *status);
+
+/**
+ * Feet and foot Jacobians of n_legs legs in the base frame for n items, one evaluation of the
+ * trigonometry per leg: feet + 3 (n_legs k + i), jacobians + 9 (n_legs k + i); status as
+ * parloco_leg_jacobians_batch.
+ */
+void parloco_leg_feet_and_jacobians_batch(size_t n, size_t n_legs, const double *poe, const double *joints,
+                                          double *feet, double *jacobians, int *status);
 
 /* ==== parloco_roots (templates/parloco_roots.h.jinja) ==== */
 #define PARLOCO_ROOTS_MAX_DEGREE 16

@@ -1074,3 +1074,23 @@ void parloco_leg_foot_forces_batch(size_t n, size_t n_legs, const double *poe, c
         }
     }
 }
+
+void parloco_leg_feet_and_jacobians_batch(size_t n, size_t n_legs, const double *poe, const double *joints,
+                                          double *feet, double *jacobians, int *status)
+{
+    size_t k, leg;
+    for (k = 0; k < n; ++k) {
+        const double *q = joints + 3 * n_legs * k;
+        if (!leg_valid_joints(q, 3 * n_legs)) {
+            parloco_fill_nan(feet + 3 * n_legs * k, 3 * n_legs);
+            parloco_fill_nan(jacobians + 9 * n_legs * k, 9 * n_legs);
+            status[k] = PARLOCO_BAD_INPUT;
+            continue;
+        }
+        for (leg = 0; leg < n_legs; ++leg) {
+            parloco_leg_foot_and_jacobian(poe + PARLOCO_LEG_POE_SIZE * leg, q + 3 * leg,
+                                          feet + 3 * (n_legs * k + leg), jacobians + 9 * (n_legs * k + leg));
+        }
+        status[k] = PARLOCO_OK;
+    }
+}

@@ -29,7 +29,7 @@ extern "C" {
 /* largest accepted |joint angle| [rad] */
 #define PARLOCO_LEG_MAX_ANGLE 1e6
 
-/* ---- Derived closed forms (SymPy, derive/robots/leg.py) ---- */
+/* ---- Derived closed forms (SymPy, derive/legs/poe.py and derive/legs/rprr.py) ---- */
 
 /**
  * Foot position and foot Jacobian of one leg (one evaluation of the trigonometry).
@@ -168,6 +168,14 @@ void parloco_leg_joint_torques_batch(size_t n, size_t n_legs, const double *poe,
  */
 void parloco_leg_foot_forces_batch(size_t n, size_t n_legs, const double *poe, const double *joints,
                                    const double *torques, double *forces, int *status);
+
+/**
+ * Feet and foot Jacobians of n_legs legs in the base frame for n items, one evaluation of the
+ * trigonometry per leg: feet + 3 (n_legs k + i), jacobians + 9 (n_legs k + i); status as
+ * parloco_leg_jacobians_batch.
+ */
+void parloco_leg_feet_and_jacobians_batch(size_t n, size_t n_legs, const double *poe, const double *joints,
+                                          double *feet, double *jacobians, int *status);
 
 #ifdef __cplusplus
 }

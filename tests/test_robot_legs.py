@@ -262,3 +262,14 @@ def test_rprr_closed_form_against_sympy_at_30_digits():
                 assert wrapped_distance(c_joints[label], [float(a) for a in angles]) <= 1e-12
                 checked += 1
     assert checked >= 30
+
+
+def test_feet_and_jacobians_together_equal_the_separate_calls():
+    robot = _robot(13, 3)
+    q = np.random.default_rng(13).uniform(-np.pi, np.pi, (5, 3, 3))
+    feet, jacobians, status = robot.feet_and_jacobians(q)
+    assert np.all(status == Status.OK)
+    assert np.max(np.abs(feet - robot.feet_from_joints(q)[0])) <= 1e-15
+    assert np.max(np.abs(jacobians - robot.foot_jacobians(q)[0])) <= 1e-15
+    one_feet, one_jacobians = robot.feet_and_jacobians(q[0])
+    assert np.array_equal(one_feet, feet[0]) and np.array_equal(one_jacobians, jacobians[0])

@@ -46,4 +46,5 @@ def module() -> CModule:
         ),
         api_template="leg_api.h.jinja",
         source_template="leg_runtime.c.jinja",
+        extra={"derivation": "derive/legs/poe.py and derive/legs/rprr.py"},
     )

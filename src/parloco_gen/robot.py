@@ -214,6 +214,22 @@ class Robot:
             return out[0]
         return out, status
 
+    def feet_and_jacobians(self, joints):
+        """Every foot (n_legs, 3) and foot Jacobian (n_legs, 3, 3) in the base frame, one
+        evaluation of the trigonometry per leg; with (N, n_legs, 3): (feet, jacobians, status)."""
+        q = self._joints(joints)
+        single = q.ndim == 2
+        q = q.reshape(-1, self.n_legs, 3)
+        feet = np.empty((q.shape[0], self.n_legs, 3))
+        jacobians = np.empty((q.shape[0], self.n_legs, 3, 3))
+        status = np.empty(q.shape[0], dtype=np.intc)
+        lib.parloco_leg_feet_and_jacobians_batch(q.shape[0], self.n_legs, double_ptr(self._poe), double_ptr(q),
+                                                 double_ptr(feet), double_ptr(jacobians), int_ptr(status))
+        if single:
+            _raise_bad(status[0], "joints")
+            return feet[0], jacobians[0]
+        return feet, jacobians, status
+
     def joint_torques(self, joints, foot_forces):
         """tau = J^T f per leg, (n_legs, 3) [N m]: the torques that make each foot exert the
         force ``foot_forces`` (n_legs, 3) [N, base frame] on the ground, quasi-statically.
