@@ -273,3 +273,21 @@ def test_feet_and_jacobians_together_equal_the_separate_calls():
     assert np.max(np.abs(jacobians - robot.foot_jacobians(q)[0])) <= 1e-15
     one_feet, one_jacobians = robot.feet_and_jacobians(q[0])
     assert np.array_equal(one_feet, feet[0]) and np.array_equal(one_jacobians, jacobians[0])
+
+
+def test_batched_inverse_displacement_equals_single_calls_and_flags_items():
+    robot = Robot(go1_like_robot())
+    rng = np.random.default_rng(14)
+    n = 30
+    q = np.stack([np.column_stack([rng.uniform(-0.8, 0.8, 4), rng.uniform(-0.6, 2.5, 4),
+                                   rng.uniform(-2.7, -0.95, 4)]) for _ in range(n)])
+    poses = np.tile(np.eye(4), (n, 1, 1))
+    poses[:, :3, 3] = rng.normal(size=(n, 3)) * 0.1
+    feet = np.stack([robot.feet_from_joints(q[k], poses[k]) for k in range(n)])
+    feet[4, 2] = [5.0, 0.0, 0.0]
+    joints, status = robot.inverse_displacement(poses, feet, reference=q)
+    assert status[4, 2] == Status.UNREACHABLE and np.all(np.isnan(joints[4, 2]))
+    assert np.all(status[np.arange(n) != 4] == Status.OK)
+    for k in (0, 9, 29):
+        assert np.array_equal(joints[k], robot.inverse_displacement(poses[k], feet[k], reference=q[k]))
+    assert np.max(np.abs(joints[:4] - q[:4])) <= 1e-9

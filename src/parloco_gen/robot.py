@@ -15,9 +15,7 @@ newton metres.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import NamedTuple, Sequence
 
 import numpy as np
@@ -311,54 +309,74 @@ class Robot:
 
         ``branch``: one label of ``leg.branch_labels`` for every leg, or one per leg; by default
         each leg takes the branch within its limits nearest to ``reference`` (n_legs, 3) (default
-        zero angles), nearest in the wrapped angle differences. Raises
+        zero angles), nearest in the largest wrapped angle difference. Raises
         :class:`parloco_gen.UnreachableError` naming the leg that cannot reach its foot (or
         reaches it only outside its limits, when no branch is given); warns
         :class:`parloco_gen.SingularConfigurationWarning` for a branch on a singularity.
+
+        Batched: poses (4, 4) or (N, 4, 4) and feet (N, n_legs, 3) (reference (n_legs, 3) or
+        (N, n_legs, 3)) return (joints (N, n_legs, 3), status (N, n_legs)) without raising: per
+        leg OK, SINGULAR, or UNREACHABLE with NaN angles (also when only branches outside the
+        limits reach, if no branch is given).
         """
-        o_T_b = _as_float(pose, "pose")
-        if o_T_b.shape != (4, 4):
-            raise ValueError(f"pose must have shape (4, 4), got {o_T_b.shape}")
-        require_rigid(o_T_b)
         targets = _as_float(feet, "feet")
-        if targets.shape != (self.n_legs, 3):
-            raise ValueError(f"feet must have shape ({self.n_legs}, 3), got {targets.shape}")
-        if not np.all(np.isfinite(targets)):
+        if targets.shape[-2:] != (self.n_legs, 3) or targets.ndim not in (2, 3):
+            raise ValueError(f"feet must have shape ({self.n_legs}, 3) or (N, {self.n_legs}, 3), "
+                             f"got {targets.shape}")
+        single = targets.ndim == 2
+        targets = targets.reshape(-1, self.n_legs, 3)
+        n = targets.shape[0]
+        o_T_b = _as_float(pose, "pose")
+        if o_T_b.shape not in ((4, 4), (n, 4, 4)):
+            raise ValueError(f"pose must have shape (4, 4) or ({n}, 4, 4), got {o_T_b.shape}")
+        poses = np.broadcast_to(o_T_b, (n, 4, 4))
+        for k in range(1 if o_T_b.ndim == 2 else n):
+            require_rigid(poses[k])
+        if single and not np.all(np.isfinite(targets)):
             raise ValueError("feet contains NaN or inf")
-        if reference is None:
-            reference = np.zeros((self.n_legs, 3))
-        reference = _as_float(reference, "reference")
-        if reference.shape != (self.n_legs, 3) or not np.all(np.isfinite(reference)):
-            raise ValueError(f"reference must be finite with shape ({self.n_legs}, 3)")
+        reference = np.zeros((self.n_legs, 3)) if reference is None else _as_float(reference, "reference")
+        if reference.shape not in ((self.n_legs, 3), (n, self.n_legs, 3)) or not np.all(np.isfinite(reference)):
+            raise ValueError(f"reference must be finite with shape ({self.n_legs}, 3) or (N, {self.n_legs}, 3)")
+        reference = np.broadcast_to(reference, (n, self.n_legs, 3))
         branches = self._branch_choice(branch)
-        rotation, origin = o_T_b[:3, :3], o_T_b[:3, 3]
-        base_feet = (targets - origin) @ rotation  # R^T (p - o) for each row
-        out = np.empty((self.n_legs, 3))
+        # R^T (p - o) for each foot of each item
+        base_feet = np.ascontiguousarray(np.einsum("nji,nlj->nli", poses[:, :3, :3],
+                                                   targets - poses[:, None, :3, 3]))
+        out = np.full((n, self.n_legs, 3), np.nan)
+        status = np.full((n, self.n_legs), int(Status.UNREACHABLE), dtype=np.intc)
         for leg in self.legs:
-            found = self.leg_inverse_kinematics(leg, base_feet[leg.index])
+            joints, _, slot_status, within = self._leg_ik(leg, np.ascontiguousarray(base_feet[:, leg.index]))
+            reachable = slot_status != Status.UNREACHABLE
             if branches[leg.index] is not None:
-                found = [b for b in found if b.branch == branches[leg.index]]
-                if not found:
+                choice = np.full(n, leg.branch_labels.index(branches[leg.index]))
+                usable = reachable
+            else:
+                usable = reachable & within
+                delta = joints - reference[:, leg.index, None, :]
+                distance = np.max(np.abs(np.arctan2(np.sin(delta), np.cos(delta))), axis=-1)
+                choice = np.argmin(np.where(usable, distance, np.inf), axis=1)
+            rows = np.arange(n)
+            ok = usable[rows, choice]
+            out[ok, leg.index] = joints[rows, choice][ok]
+            status[ok, leg.index] = slot_status[rows, choice][ok]
+            if single and not ok[0]:
+                if branches[leg.index] is not None:
                     raise UnreachableError(f"leg {leg.name!r} cannot reach its foot on branch "
                                            f"{branches[leg.index]!r}", leg=leg.index + 1)
-            else:
-                if not found:
+                if not np.any(reachable[0]):
                     raise UnreachableError(f"leg {leg.name!r} cannot reach its foot "
-                                           f"{targets[leg.index].tolist()}", leg=leg.index + 1)
-                inside = [b for b in found if b.within_limits]
-                if not inside:
-                    raise UnreachableError(
-                        f"leg {leg.name!r} reaches its foot only outside its joint limits "
-                        f"(branches {[b.branch for b in found]}); pass branch= to take one",
-                        leg=leg.index + 1)
-                found = [min(inside, key=lambda b: _angle_distance(b.joints, reference[leg.index]))]
-            chosen = found[0]
-            if chosen.singular:
+                                           f"{targets[0, leg.index].tolist()}", leg=leg.index + 1)
+                labels = [leg.branch_labels[s] for s in np.flatnonzero(reachable[0])]
+                raise UnreachableError(f"leg {leg.name!r} reaches its foot only outside its joint limits "
+                                       f"(branches {labels}); pass branch= to take one", leg=leg.index + 1)
+        if single:
+            singular = [leg.name for leg in self.legs if status[0, leg.index] == Status.SINGULAR]
+            if singular:
                 import warnings
-                warnings.warn(f"leg {leg.name!r} is on a singularity (branch {chosen.branch})",
-                              SingularConfigurationWarning, stacklevel=2)
-            out[leg.index] = chosen.joints
-        return out
+                warnings.warn(f"legs {singular} are on a singularity", SingularConfigurationWarning,
+                              stacklevel=2)
+            return out[0]
+        return out, status
 
     def _branch_choice(self, branch):
         if branch is None:
@@ -390,11 +408,6 @@ class Robot:
         return "\n".join(lines)
 
 
-def _angle_distance(joints, reference) -> float:
-    delta = np.asarray(joints) - reference
-    return float(np.linalg.norm(np.arctan2(np.sin(delta), np.cos(delta))))
-
-
 def _as_float(value, name) -> np.ndarray:
     try:
         return np.ascontiguousarray(value, dtype=np.float64)
@@ -420,4 +433,4 @@ def _general_3r_ik(leg: Leg, feet: np.ndarray):
     return general_3r_ik_batch(leg, feet)
 
 
-__all__ = ["Robot", "Leg", "Branch", "BRANCHES", "Path", "math"]
+__all__ = ["Robot", "Leg", "Branch", "BRANCHES"]
