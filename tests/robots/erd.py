@@ -17,20 +17,9 @@ from pathlib import Path
 
 import pytest
 
-ROBOTS_SUBDIR = Path("share") / "example-robot-data" / "robots"
+from parloco_gen import example_robots
 
-# The quadrupeds of issue 12 and their URDFs inside the robots folder.
-URDFS = {
-    "a1": "a1_description/urdf/a1.urdf",
-    "go1": "go1_description/urdf/go1.urdf",
-    "go2": "go2_description/urdf/go2.urdf",
-    "b1": "b1_description/urdf/b1.urdf",
-    "laikago": "laikago_description/urdf/laikago.urdf",
-    "solo12": "solo_description/robots/solo12.urdf",
-    "anymal_b": "anymal_b_simple_description/robots/anymal.urdf",
-    "anymal_c": "anymal_c_simple_description/urdf/anymal.urdf",
-    "hyq": "hyq_description/robots/hyq_no_sensors.urdf",
-}
+URDFS = example_robots.URDFS
 
 
 def oracle_required() -> bool:
@@ -53,30 +42,18 @@ def import_oracle(module: str):
         missing(f"{module} is not installed ({exc})")
 
 
-@functools.lru_cache(maxsize=None)
 def robots_folder() -> Path:
-    """example-robot-data's robots folder, or skip/fail as :func:`missing`."""
-    try:
-        files = importlib.metadata.distribution("example-robot-data").files or []
-    except importlib.metadata.PackageNotFoundError:
-        files = []
-    marker = ROBOTS_SUBDIR.as_posix() + "/"
-    for entry in files:
-        if marker in Path(str(entry)).as_posix():
-            located = Path(str(entry.locate())).resolve().as_posix()
-            folder = Path(located[:located.rindex(marker) + len(marker)])
-            if folder.is_dir():
-                return folder
-    for entry in sys.path:
-        folder = Path(entry) / "cmeel.prefix" / ROBOTS_SUBDIR
-        if folder.is_dir():
-            return folder
-    missing("example-robot-data is not installed (its robots folder was not found)")
-    raise AssertionError("unreachable")
+    """example-robot-data's robots folder (parloco_gen.example_robots), or skip/fail as
+    :func:`missing`."""
+    folder = example_robots.robots_folder()
+    if folder is None:
+        missing("example-robot-data is not installed (its robots folder was not found)")
+    return folder
 
 
 def urdf_path(robot: str) -> Path:
-    path = robots_folder() / URDFS[robot]
-    if not path.is_file():
-        missing(f"example-robot-data has no {URDFS[robot]} (a different package version?)")
-    return path
+    try:
+        return example_robots.urdf_path(robot)
+    except FileNotFoundError as exc:
+        missing(str(exc))
+        raise
