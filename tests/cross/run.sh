@@ -20,6 +20,14 @@ OUT=build/cross
 STRICT="-std=c99 -Wall -Wextra -Werror -pedantic"
 mkdir -p "$OUT"
 "$PYTHON" tests/cross/vectors.py "$OUT/parloco_vectors.h" >/dev/null
+# A robot's own folder (issue 12): Go1's, written by parloco derive from example-robot-data's
+# URDF, built and reported on every target like generated/ (skipped when the URDF is missing).
+rm -rf "$OUT/robot_go1"
+if go1=$("$PYTHON" -c "from parloco_gen.example_robots import urdf_path; print(urdf_path('go1'))" 2>/dev/null); then
+    PYTHONHASHSEED=0 "$PYTHON" -m derive.robot_folder --urdf "$go1" --name go1 --out "$OUT/robot_go1" >/dev/null
+else
+    echo "cross: example-robot-data not installed: the Go1 folder is SKIPPED" | tee -a "$OUT/summary.txt"
+fi
 : >"$OUT/summary.txt"
 failed=0
 
@@ -57,6 +65,21 @@ run_target() { # name compiler size nm runner extra_fma_flags
         echo "  vectors ($variant): ${result##*test_vectors: }"
         eval "result_$variant=\"\${result##*worst deviation }\""
     done
+    if [ -d "$OUT/robot_go1" ]; then
+        rm -rf "$dir/robot_go1" && cp -r "$OUT/robot_go1" "$dir/robot_go1"
+        if ! make -s -C "$dir/robot_go1" CC="$cc" AR="${cc%gcc}ar" \
+                CFLAGS="$STRICT -O2 -fstack-usage -fcallgraph-info=su" >"$dir/robot_build.log" 2>&1; then
+            echo "cross: $name: the Go1 folder does not build warning-free:"; cat "$dir/robot_build.log"
+            failed=1
+        else
+            echo "  Go1 folder (parloco derive --urdf) built with $STRICT -O2: no warnings"
+            if ! "$PYTHON" tests/cross/report.py "$dir/robot_go1" "$size_tool" "$nm_tool" --json "$dir/robot_report.json"; then
+                failed=1
+            fi
+            stack=$("$PYTHON" -c "import json,sys; r=json.load(open(sys.argv[1])); s=r['stack']; k=max(s,key=s.get); print(f'{s[k]} B ({k})')" "$dir/robot_report.json")
+            echo "cross: $name: Go1 folder .text $("$PYTHON" -c "import json,sys; print(json.load(open(sys.argv[1]))['text'])" "$dir/robot_report.json") B, worst stack $stack" >>"$OUT/summary.txt"
+        fi
+    fi
     text=$("$PYTHON" -c "import json,sys; r=json.load(open(sys.argv[1])); print(r['text'])" "$dir/report.json")
     stack=$("$PYTHON" -c "import json,sys; r=json.load(open(sys.argv[1])); s=r['stack']; k=max(s,key=s.get); print(f'{s[k]} B ({k})')" "$dir/report.json")
     echo "cross: $name: .text $text B, worst stack $stack; vs x86-64: worst deviation ${result_plain}, with FMA contraction ${result_fma}" >>"$OUT/summary.txt"
