@@ -990,7 +990,7 @@ void parloco_leg_feet_batch(size_t n, size_t n_legs, const double *poe, const do
         }
         for (leg = 0; leg < n_legs; ++leg) {
             double b[3];
-            int r;
+            size_t r;
             parloco_leg_foot(poe + PARLOCO_LEG_POE_SIZE * leg, q + 3 * leg, b);
             for (r = 0; r < 3; ++r) {
                 out[3 * leg + r] = pose[4 * r] * b[0] + pose[4 * r + 1] * b[1] + pose[4 * r + 2] * b[2]

@@ -93,7 +93,6 @@ def leg_specs(prefix: str, model_symbols=POE_MODEL, substitute=None, static=Fals
     foot = foot_position()
     jacobian = foot_jacobian()
     forces = sp.symbols("f_0:3", real=True)
-    torques = sp.symbols("tau_0:3", real=True)
     tau = jacobian.T * sp.Matrix(forces)
     # 3x3 solves on a numeric Jacobian (the adjugate of the symbolic one would be huge)
     j = sp.Matrix(3, 3, sp.symbols("J_0:9", real=True))

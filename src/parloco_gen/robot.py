@@ -22,7 +22,7 @@ import numpy as np
 
 from . import leg_structure
 from ._arrays import double_ptr, int_ptr, require_rigid
-from ._core import ffi, lib
+from ._core import lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
 
 BRANCHES = lib.PARLOCO_LEG_BRANCHES
@@ -64,6 +64,10 @@ class Leg:
     branch_labels: tuple
     classification: leg_structure.LegStructure = field(repr=False)
     description: object = field(repr=False)
+    # the arrays the C kernels take, contiguous float64 (set in __post_init__)
+    _poe: np.ndarray = field(init=False, repr=False, compare=False)
+    _rprr: np.ndarray | None = field(init=False, repr=False, compare=False, default=None)
+    _c_limits: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         c_limits = np.full(6, np.inf)

@@ -8,11 +8,9 @@ instead of skipping it, so that CI can never pass without Pinocchio having check
 """
 from __future__ import annotations
 
-import functools
 import importlib
 import importlib.metadata
 import os
-import sys
 from pathlib import Path
 
 import pytest
