@@ -778,7 +778,9 @@ static double leg_norm3(const double v[3])
  * 1 when the returned angle is within the limits. */
 static int leg_fit_limit(double *angle, double lower, double upper)
 {
-    double wrapped = parloco_wrap_angle(*angle);
+    /* atan2 results are in [-pi, pi] already; only Newton steps can leave it */
+    const double wrapped = (*angle > PARLOCO_PI || *angle <= -PARLOCO_PI) ? parloco_wrap_angle(*angle)
+                         : (*angle == -PARLOCO_PI ? PARLOCO_PI : *angle);
     if (wrapped >= lower && wrapped <= upper) {
         *angle = wrapped;
         return 1;
