@@ -283,7 +283,7 @@ def _with_source(error: DescriptionError, source: str) -> DescriptionError:
     return DescriptionError(error.reason, error.leg, source)
 
 
-def _finite_limits(lower: float, upper: float) -> np.ndarray:
+def _limit_row(lower: float, upper: float) -> np.ndarray:
     return np.array([lower, upper], dtype=np.float64)
 
 
@@ -515,7 +515,7 @@ def _urdf_leg(foot: str, chain) -> LegDescription:
 
 def _urdf_limits(joint, foot: str) -> np.ndarray:
     if joint.type == "continuous":
-        return _finite_limits(-math.inf, math.inf)
+        return _limit_row(-math.inf, math.inf)
     if joint.limit is None:
         raise DescriptionError(f"revolute joint {joint.name!r} has no <limit> (URDF requires one; "
                                "an unlimited joint is type=\"continuous\")", foot)
@@ -525,7 +525,7 @@ def _urdf_limits(joint, foot: str) -> np.ndarray:
     if not (math.isfinite(lower) and math.isfinite(upper)):
         raise DescriptionError(f"joint {joint.name!r}: NaN or inf in its limit "
                                f"(lower={lower!r}, upper={upper!r})", foot)
-    return _finite_limits(lower, upper)
+    return _limit_row(lower, upper)
 
 
 # --- TOML (docs/robots.md) -------------------------------------------------------------------
@@ -678,11 +678,11 @@ def _toml_leg(leg: str, table: dict, to_radians: float) -> LegDescription:
                 if not isinstance(bounds, list) or len(bounds) != 2:
                     raise DescriptionError(f"{what} limits must be [lower, upper], got {bounds!r}",
                                            leg)
-                limits.append(_finite_limits(*(_number(b, f"{what} limits", leg) * to_radians
+                limits.append(_limit_row(*(_number(b, f"{what} limits", leg) * to_radians
                                                for b in bounds)))
                 types.append("revolute")
             else:
-                limits.append(_finite_limits(-math.inf, math.inf))
+                limits.append(_limit_row(-math.inf, math.inf))
                 types.append("continuous")
         else:
             _check_keys(row, _FIXED_ROW_KEYS, _FIXED_ROW_KEYS, what, leg)
