@@ -12,6 +12,18 @@ from cffi import FFI
 ROOT = Path(__file__).resolve().parents[2]
 GENERATED = ROOT / "generated"
 
+# -O3 vectorises the lane-major batch kernels (PARLOCO_LANES poses per loop); no errno and
+# no FP-exception semantics let it turn their selects into SIMD blends. Neither changes a
+# result: no code here reads errno or the FP exception flags (tests compare the batch and
+# single-call paths bit for bit). Measured with make bench: 135 -> 83 ns per batched IK.
+# (bench/bench_python_overhead.py builds its C timing loop with the same flags.)
+EXTRA_COMPILE_ARGS = ["-std=c99", "-O3", "-fno-math-errno", "-fno-trapping-math"]
+# GCC's target_clones builds the batch loops for AVX2 too, chosen at load time, so the
+# extension stays portable across x86-64 machines (parloco_common.h).
+DEFINE_MACROS = [("PARLOCO_TARGET_CLONES", "1")] if (
+    sys.platform.startswith("linux") and platform.machine() in ("x86_64", "AMD64")
+    and platform.libc_ver()[0] == "glibc") else []
+
 ffibuilder = FFI()
 ffibuilder.cdef((GENERATED / "parloco_cdef.h").read_text(encoding="utf-8"))
 _headers = sorted(p.name for p in GENERATED.glob("parloco_*.h") if p.name != "parloco_cdef.h")
@@ -21,16 +33,8 @@ ffibuilder.set_source(
     # Paths relative to the project root, as setuptools requires.
     sources=[f"generated/{p.name}" for p in sorted(GENERATED.glob("*.c"))],
     include_dirs=["generated"],
-    # -O3 vectorises the lane-major batch kernels (PARLOCO_LANES poses per loop); no errno and
-    # no FP-exception semantics let it turn their selects into SIMD blends. Neither changes a
-    # result: no code here reads errno or the FP exception flags (tests compare the batch and
-    # single-call paths bit for bit). Measured with make bench: 135 -> 83 ns per batched IK.
-    extra_compile_args=["-std=c99", "-O3", "-fno-math-errno", "-fno-trapping-math"],
-    # GCC's target_clones builds the batch loops for AVX2 too, chosen at load time, so the
-    # extension stays portable across x86-64 machines (parloco_common.h).
-    define_macros=[("PARLOCO_TARGET_CLONES", "1")]
-    if sys.platform.startswith("linux") and platform.machine() in ("x86_64", "AMD64")
-    and platform.libc_ver()[0] == "glibc" else [],
+    extra_compile_args=EXTRA_COMPILE_ARGS,
+    define_macros=DEFINE_MACROS,
     libraries=["m"],
 )
 

@@ -40,7 +40,7 @@ from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
-from ._arrays import as_array, double_ptr, int_ptr, require_finite
+from ._arrays import _DOUBLES, _INTS, as_array, double_ptr, int_ptr, require_finite
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
 
@@ -83,6 +83,11 @@ FLAGS = {
 _FEASIBLE = lib.PARLOCO_IMPASS_FEASIBLE
 _N = lib.PARLOCO_IMPASS_MAX_SOLUTIONS
 _METHODS = ("virtual_serial", "forward_model")
+#: Python scalar types taken as one value without numpy (the single-call fast paths).
+_SCALARS = (float, int)
+#: Results are frozen dataclasses; their single-call builders fill a bare instance's fields
+#: (the same attributes __init__ would set) instead of paying a frozen __setattr__ per field.
+_new = object.__new__
 
 
 @dataclass(frozen=True)
@@ -246,19 +251,11 @@ def forward_kinematics(theta, d1, d2, contact: str = "parallel",
     """
     geo = _geometry(geometry)
     code = _contact(contact)
+    if type(theta) in _SCALARS and type(d1) in _SCALARS and type(d2) in _SCALARS:
+        return _forward_single(geo, contact, code, float(theta), float(d1), float(d2))
     arrays = [np.asarray(v, dtype=np.float64) for v in (theta, d1, d2)]
     if all(a.ndim == 0 for a in arrays):
-        joints = np.array([float(a) for a in arrays])
-        pose, tail, virtual, tips = np.empty(32), np.empty(6), np.empty(6), np.empty(6)
-        status = lib.parloco_impass_forward_kinematics(
-            geo._ptr, code, double_ptr(joints), double_ptr(pose), double_ptr(tail),  # type: ignore[attr-defined]
-            double_ptr(virtual), double_ptr(tips))
-        if status != Status.OK:
-            _forward_error(status, joints, pose)
-        poses, tails, virtuals = pose.reshape(2, 4, 4), tail.reshape(2, 3), virtual.reshape(2, 3)
-        spoke_tips = tips.reshape(2, 3)
-        alternate = ForwardResult(joints, contact, poses[1], tails[1], virtuals[1], spoke_tips)
-        return ForwardResult(joints, contact, poses[0], tails[0], virtuals[0], spoke_tips, alternate)
+        return _forward_single(geo, contact, code, *(float(a) for a in arrays))
     shape = np.broadcast_shapes(*(a.shape for a in arrays))
     joints = np.ascontiguousarray(np.stack([np.broadcast_to(a, shape) for a in arrays], axis=-1))
     count = int(np.prod(shape, dtype=np.int64))
@@ -271,6 +268,29 @@ def forward_kinematics(theta, d1, d2, contact: str = "parallel",
         double_ptr(tail), double_ptr(virtual), int_ptr(status_array))
     return ForwardBatch(pose[..., 0, :, :], tail[..., 0, :], virtual[..., 0, :],
                         pose[..., 1, :, :], tail[..., 1, :], virtual[..., 1, :], status_array)
+
+
+def _forward_single(geo: Geometry, contact: str, code: int, theta: float, d1: float,
+                    d2: float) -> ForwardResult:
+    # One buffer and one cffi pointer for the inputs and all outputs: joints (3), both
+    # branches' poses (32), tail contacts (6), virtual joints (6), spoke tips (6).
+    buffer = np.empty(53)
+    buffer[0], buffer[1], buffer[2] = theta, d1, d2
+    pointer = ffi.from_buffer(_DOUBLES, buffer)
+    status = lib.parloco_impass_forward_kinematics(
+        geo._ptr, code, pointer, pointer + 3, pointer + 35, pointer + 41, pointer + 47)  # type: ignore[attr-defined]
+    joints, poses = buffer[:3], buffer[3:35].reshape(2, 4, 4)
+    if status != Status.OK:
+        _forward_error(status, joints, poses.reshape(32))
+    tails, virtuals = buffer[35:41].reshape(2, 3), buffer[41:47].reshape(2, 3)
+    spoke_tips = buffer[47:].reshape(2, 3)
+    alternate = _new(ForwardResult)
+    alternate.__dict__.update(joints=joints, contact=contact, pose=poses[1], tail_contact=tails[1],
+                              virtual_joints=virtuals[1], spoke_tips=spoke_tips, alternate=None)
+    result = _new(ForwardResult)  # the frozen dataclass's fields, without its __init__'s cost
+    result.__dict__.update(joints=joints, contact=contact, pose=poses[0], tail_contact=tails[0],
+                           virtual_joints=virtuals[0], spoke_tips=spoke_tips, alternate=alternate)
+    return result
 
 
 def _forward_error(status: int, joints: np.ndarray, pose: np.ndarray) -> None:
@@ -309,17 +329,15 @@ def virtual_serial_pose(virtual_joints, contact: str = "parallel",
     code = _contact(contact)
     topology = _topology(contact, geo, spoke_difference, contact_distance)
     virtual = as_array(virtual_joints, "virtual_joints", (3,))
-    require_finite(virtual, "virtual_joints")
-    if np.any(np.abs(virtual[..., 1]) > 1e6):  # PARLOCO_IMPASS_MAX_LENGTH (D2 is a length)
-        raise ValueError("virtual_joints: the second virtual joint must be at most 1e6 in "
-                         "magnitude (PARLOCO_IMPASS_MAX_LENGTH)")
-    if virtual.ndim == 1:
+    if virtual.ndim == 1:  # the C checks the joints; Python names the problem when it fails
         pose = np.empty((4, 4))
         status = lib.parloco_impass_virtual_serial_pose(geo._ptr, code, topology, double_ptr(virtual),  # type: ignore[attr-defined]
                                                         double_ptr(pose))
         if status != Status.OK:
+            _check_virtual(virtual)
             raise ValueError(f"virtual_serial_pose: invalid input ({Status(status).name})")
         return pose
+    _check_virtual(virtual)
     lead = virtual.shape[:-1]
     count = int(np.prod(lead, dtype=np.int64))
     pose = np.empty(lead + (4, 4))
@@ -341,16 +359,20 @@ def actual_joints(virtual_joints, contact: str = "parallel", geometry: Optional[
     virtual = as_array(virtual_joints, "virtual_joints", (3,))
     if virtual.ndim != 1:
         raise ValueError(f"virtual_joints must have shape (3,), got {virtual.shape}")
+    joints = np.empty(3)
+    status = lib.parloco_impass_actual_joints(geo._ptr, code, topology, double_ptr(virtual),  # type: ignore[attr-defined]
+                                              double_ptr(joints))
+    if status != Status.OK:  # the C checks the joints; Python names the problem
+        _check_virtual(virtual)
+        raise ValueError(f"actual_joints: invalid input ({Status(status).name})")
+    return joints
+
+
+def _check_virtual(virtual: np.ndarray) -> None:
     require_finite(virtual, "virtual_joints")
     if np.any(np.abs(virtual[..., 1]) > 1e6):  # PARLOCO_IMPASS_MAX_LENGTH (D2 is a length)
         raise ValueError("virtual_joints: the second virtual joint must be at most 1e6 in "
                          "magnitude (PARLOCO_IMPASS_MAX_LENGTH)")
-    joints = np.empty(3)
-    status = lib.parloco_impass_actual_joints(geo._ptr, code, topology, double_ptr(virtual),  # type: ignore[attr-defined]
-                                     double_ptr(joints))
-    if status != Status.OK:
-        raise ValueError(f"actual_joints: invalid input ({Status(status).name})")
-    return joints
 
 
 def joints_from_pose(pose, contact: str = "parallel", geometry: Optional[Geometry] = None,
@@ -438,7 +460,19 @@ _MIXED = ("targets {} mix B and y_b: the virtual serial method solves two entrie
           "h24, h34) or two of y_b (h12, h22, h32); use method='forward_model' for a mixed pair")
 
 
+#: Both spellings of every pair of target names, in TARGETS order (the dict fast path).
+_ORDERED = {(a, b): (a, b) for i, a in enumerate(TARGETS) for b in TARGETS[i + 1:]}
+_ORDERED.update({(b, a): (a, b) for (a, b) in list(_ORDERED)})
+
+
 def _target_pair(targets) -> tuple[tuple[str, str], list]:
+    if type(targets) is dict and len(targets) == 2:
+        try:
+            names = _ORDERED[tuple(targets)]
+        except KeyError:
+            pass  # unknown names: the checks below say which
+        else:
+            return names, [targets[names[0]], targets[names[1]]]
     if not isinstance(targets, Mapping):
         raise ValueError(f"targets must be a dict of two entries among {list(TARGETS)}, "
                          f"got {type(targets).__name__}")
@@ -489,8 +523,8 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
     if method not in _METHODS:
         raise ValueError(f"method must be one of {list(_METHODS)}, got {method!r}")
     topology = _topology(contact, geo, spoke_difference, contact_distance)
-    if method == "virtual_serial" and all(type(v) is float for v in values):  # fast path
-        if names not in _PAIRS:
+    if method == "virtual_serial" and type(values[0]) is float and type(values[1]) is float:
+        if names not in _PAIRS:  # the fast path: two Python floats
             raise ValueError(_MIXED.format(list(names)))
         for name, value in zip(names, values):
             if not math.isfinite(value):
@@ -538,15 +572,17 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
 
 
 def _reduced_single(geo, contact, code, topology, pair, names, targets) -> list:
-    buffer = np.empty(25 * _N)  # joints, virtual joints, tail contacts (3 N each), poses (16 N)
-    flags = np.empty(_N, dtype=np.intc)
-    count = ffi.new("int *")
-    joints, virtual = buffer[:3 * _N], buffer[3 * _N:6 * _N]
-    tail, pose = buffer[6 * _N:9 * _N], buffer[9 * _N:]
+    # One buffer and one cffi pointer for the targets and every output: joints, virtual joints,
+    # tail contacts (3 N each), poses (16 N); flags (N) and the count in one int array.
+    buffer = np.empty(2 + 25 * _N)
+    buffer[0], buffer[1] = targets
+    pointer = ffi.from_buffer(_DOUBLES, buffer)
+    ints = np.empty(_N + 1, dtype=np.intc)
+    int_pointer = ffi.from_buffer(_INTS, ints)
     status = lib.parloco_impass_inverse_kinematics(
-        geo._ptr, code, topology, pair, ffi.new("double[2]", targets), double_ptr(virtual),
-        double_ptr(joints), double_ptr(pose), double_ptr(tail), int_ptr(flags), count)
-    n = count[0]
+        geo._ptr, code, topology, pair, pointer, pointer + 2 + 3 * _N, pointer + 2,
+        pointer + 2 + 9 * _N, pointer + 2 + 6 * _N, int_pointer, int_pointer + _N)
+    n = int(ints[_N])
     if status == Status.BAD_INPUT:  # pragma: no cover - validated above
         raise ValueError("inverse_kinematics: invalid input (PARLOCO_BAD_INPUT)")
     if status == Status.SINGULAR:
@@ -560,12 +596,19 @@ def _reduced_single(geo, contact, code, topology, pair, names, targets) -> list:
             raise ValueError(message + ")")
         warnings.warn(message + "); only the determined branches are returned",
                       SingularConfigurationWarning, stacklevel=3)
-    joints, virtual, tail = joints.reshape(_N, 3), virtual.reshape(_N, 3), tail.reshape(_N, 3)
-    pose = pose.reshape(_N, 4, 4)
-    values = joints[:n].tolist()
-    return [Solution(q[0], q[1], q[2], virtual[i], pose[i], tail[i], int(flags[i]),
-                     "virtual_serial")
-            for i, q in enumerate(values)]
+    joints = buffer[2:2 + 3 * n].tolist()
+    virtual = buffer[2 + 3 * _N:2 + 6 * _N].reshape(_N, 3)
+    tail = buffer[2 + 6 * _N:2 + 9 * _N].reshape(_N, 3)
+    pose = buffer[2 + 9 * _N:].reshape(_N, 4, 4)
+    flags = ints.tolist()
+    solutions = []
+    for i in range(n):
+        solution = _new(Solution)  # the frozen dataclass's fields, without its __init__'s cost
+        solution.__dict__.update(theta=joints[3 * i], d1=joints[3 * i + 1], d2=joints[3 * i + 2],
+                                 virtual_joints=virtual[i], pose=pose[i], tail_contact=tail[i],
+                                 flags=flags[i], method="virtual_serial", residual=0.0)
+        solutions.append(solution)
+    return solutions
 
 
 def _label(geo: Geometry, code: int, joints: np.ndarray, pose: np.ndarray):

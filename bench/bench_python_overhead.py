@@ -1,0 +1,325 @@
+"""`make bench`: what the Python layer costs on top of the C it wraps, for every public
+function of parloco_gen.strider and parloco_gen.impass.
+
+For each function: us per call from Python and us per call of its C entry point, timed in a C
+loop (bench/c_bench_python_overhead.c, built with the extension's flags) on the same inputs
+(written by this script as raw float64 files), and the difference. Batched calls: ns per item
+from Python and in the C batch loop (the entry point the Python call makes, over the same
+items into outputs allocated once), and their ratio. Targets (issue 15, item 2): a single call
+at most its C call + 3 us, a batched call at most 1.5x its C loop per item. Functions with no C
+entry point of their own (pure Python/numpy, or composed of several C calls in Python) are
+listed with their Python time only. Python and C are timed alternately, best of three rounds
+of best-of-five each: the shared host's speed drifts. Nothing is asserted (speed is not a unit
+test).
+"""
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import tempfile
+import timeit
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Optional
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+
+from parloco_gen import SingularConfigurationWarning, impass, strider  # noqa: E402
+from parloco_gen import _build_ffi  # noqa: E402  (the extension's compile flags)
+from parloco_gen import thesis_examples as thesis  # noqa: E402
+
+SINGLE_BUDGET_US = 3.0  # Python may add at most this to a single C call
+BATCH_RATIO = 1.5  # a batched call may cost at most this times its C loop per item
+BATCH = 100_000  # items of a batched call (the forward displacement: FK_BATCH)
+FK_BATCH = 2_000  # 16 solution slots of 561 doubles per item: 9 MB of outputs
+ROUNDS = 3
+
+
+@dataclass
+class Case:
+    """One row: ``name`` (the C harness's case, "[batch]" for the batched form), the Python
+    call, and the C inputs in the layout of the harness's runner (None: no C entry point)."""
+
+    name: str
+    python: Callable[[], object]
+    c_inputs: Optional[np.ndarray] = None
+    items: int = 1
+    note: str = ""
+    c_case: str = ""  # the harness's case when it differs from ``name``
+
+
+def _flat(*parts) -> np.ndarray:
+    return np.concatenate([np.asarray(p, dtype=np.float64).ravel() for p in parts])
+
+
+def strider_cases(rng) -> list[Case]:
+    table_3_1 = thesis.TABLE_3_1
+    pose = strider.body_pose(table_3_1["roll"], table_3_1["pitch"], table_3_1["yaw"],
+                             table_3_1["position"])
+    feet = np.array(thesis.TABLE_3_2)
+    joints = strider.inverse_displacement(pose, feet)
+    sensed = np.ones((3, 3), dtype=bool)
+    for leg, joint in thesis.TABLE_3_4_UNSENSED:
+        sensed[leg, joint] = False
+    sides = np.array([np.linalg.norm(feet[i] - feet[(i + 1) % 3]) for i in range(3)])
+    unsensed = np.array([joint for _, joint in thesis.TABLE_3_4_UNSENSED], dtype=np.intc)
+    active = np.ones((3, 3), dtype=bool)
+    twist = np.array([0.01, -0.02, 0.03, 0.1, 0.05, -0.02])
+    rates = np.array([[0.1, -0.2, 0.3], [0.05, 0.1, -0.1], [-0.2, 0.15, 0.05]])
+
+    angles = rng.uniform(-0.2, 0.2, (BATCH, 3))
+    positions = np.column_stack([rng.uniform(-0.1, 0.1, (BATCH, 2)), rng.uniform(1.4, 1.7, BATCH)])
+    poses = strider.body_pose(angles[:, 0], angles[:, 1], angles[:, 2], positions)
+    many_joints = np.column_stack([rng.uniform(-0.5, 0.5, (BATCH, 3)), rng.uniform(0.3, 1.2, (BATCH, 3)),
+                                   -rng.uniform(0.4, 1.8, (BATCH, 3))]).reshape(BATCH, 3, 3)
+    reachable, status = strider.inverse_displacement(poses[:2 * FK_BATCH], feet)
+    fk_joints = reachable[status == 0][:FK_BATCH]  # real readings only (no BAD_INPUT items)
+    mask9 = sensed.astype(np.float64)
+    active9 = active.astype(np.float64)
+    sensors = np.where(sensed, joints, 0.0)
+    faulty = joints.copy()
+    faulty[2, 1] += 0.05  # one bad reading on leg 3 (Sec. 2.4.1)
+    return [
+        Case("strider.body_pose", lambda: strider.body_pose(0.1, 0.05, 0.0, (0.0, 0.0, 1.6)),
+             _flat(0.1, 0.05, 0.0, (0.0, 0.0, 1.6))),
+        Case("strider.body_pose[batch]",
+             lambda: strider.body_pose(angles[:, 0], angles[:, 1], angles[:, 2], positions),
+             _flat(angles, positions), BATCH),
+        Case("strider.feet_from_joints", lambda: strider.feet_from_joints(joints, pose),
+             _flat(pose, joints)),
+        Case("strider.feet_from_joints[batch]", lambda: strider.feet_from_joints(many_joints, pose),
+             _flat(pose, many_joints), BATCH),
+        Case("strider.inverse_displacement", lambda: strider.inverse_displacement(pose, feet),
+             _flat(pose, feet), note="Table 3.3"),
+        Case("strider.inverse_displacement[batch]",
+             lambda: strider.inverse_displacement(poses, feet), _flat(feet, poses), BATCH),
+        Case("strider.leg_frames", lambda: strider.leg_frames(joints), _flat(joints),
+             note="3 C calls"),
+        Case("strider.forward_displacement",
+             lambda: strider.forward_displacement(joints, sensed, base_sides=sides),
+             _flat(sensors, mask9, sides), note="Table 3.4"),
+        Case("strider.forward_displacement[batch]",
+             lambda: strider.forward_displacement(fk_joints, sensed, base_sides=sides),
+             _flat(mask9, sides, np.where(sensed, fk_joints, 0.0)), FK_BATCH),
+        Case("strider.fk_polynomial",
+             lambda: strider.fk_polynomial(joints, unsensed, base_sides=sides),
+             _flat(sensors, unsensed, sides)),
+        Case("strider.jacobians", lambda: strider.jacobians(joints), _flat(joints)),
+        Case("strider.jacobians[batch]", lambda: strider.jacobians(many_joints), _flat(many_joints),
+             BATCH),
+        Case("strider.conditioning", lambda: strider.conditioning(joints, active),
+             _flat(active9, joints)),
+        Case("strider.conditioning[batch]", lambda: strider.conditioning(many_joints, active),
+             _flat(active9, many_joints), BATCH),
+        Case("strider.joint_rates", lambda: strider.joint_rates(twist, joints), _flat(twist, joints)),
+        Case("strider.joint_rates[batch]", lambda: strider.joint_rates(twist, many_joints),
+             _flat(twist, many_joints), BATCH),
+        Case("strider.body_twist", lambda: strider.body_twist(rates, active, joints),
+             _flat(active9, rates, joints)),
+        Case("strider.body_twist[batch]", lambda: strider.body_twist(rates, active, many_joints),
+             _flat(active9, rates, many_joints), BATCH),
+        Case("strider.joint_screws", lambda: strider.joint_screws(joints), _flat(joints),
+             note="3 C calls"),
+        Case("strider.active_mask", lambda: strider.active_mask(active)),
+        Case("strider.case_name", lambda: strider.case_name(sensed)),
+        Case("strider.mobility", lambda: strider.mobility()),
+        Case("strider.detect_sensor_faults",
+             lambda: strider.detect_sensor_faults(faulty, base_sides=sides),
+             note="composed of C calls"),
+        Case("strider.singularity", lambda: strider.singularity(joints, active),
+             note="SVD and circuits in numpy"),
+    ]
+
+
+def impass_cases(rng) -> list[Case]:
+    parallel, skew = impass.CONTACTS["parallel"], impass.CONTACTS["skew"]
+    h14_h24 = impass._PAIRS["h14", "h24"]
+    fk = impass.forward_kinematics(0.5, 14.0, 10.0)
+    fk_skew = impass.forward_kinematics(0.3, 12.0, 8.0, "skew")
+    e = fk_skew.contact_distance
+    skew_targets = {"h14": float(fk_skew.pose[0, 3]), "h24": float(fk_skew.pose[1, 3])}
+    thetas = rng.uniform(-0.8, 0.8, BATCH)
+    batch_joints = np.column_stack([thetas, np.full(BATCH, 14.0), np.full(BATCH, 10.0)])
+    h14 = fk.pose[0, 3] + rng.uniform(-0.5, 0.5, BATCH)
+    h24 = fk.pose[1, 3] + rng.uniform(-0.5, 0.5, BATCH)
+    virtual = fk.virtual_joints
+    many_virtual = virtual + rng.uniform(-0.1, 0.1, (BATCH, 3))
+    phis = rng.uniform(-1.0, 1.0, BATCH)
+    lengths = np.column_stack(impass.lengths_from_phi(phis, 12.0))
+    case = impass.contact_case("2-2: parallel & equal")
+    points, directions = case.contact_points, case.spoke_directions
+    report = case.mobility()
+    motion = report.twist_array[0]  # the one continuous motion (rolling about the contacts)
+    return [
+        Case("impass.forward_kinematics", lambda: impass.forward_kinematics(0.5, 14.0, 10.0),
+             _flat(parallel, (0.5, 14.0, 10.0)), note="Eq. 9.12"),
+        Case("impass.forward_kinematics[batch]",
+             lambda: impass.forward_kinematics(thetas, 14.0, 10.0),
+             _flat(parallel, batch_joints), BATCH),
+        Case("impass.inverse_kinematics",
+             lambda: impass.inverse_kinematics({"h14": 5.336, "h24": 4.438}, contact="parallel",
+                                               spoke_difference=4.0),
+             _flat(parallel, 4.0, h14_h24, (5.336, 4.438)), note="parallel, 4 branches"),
+        Case("impass.inverse_kinematics(skew)",
+             lambda: impass.inverse_kinematics(skew_targets, "skew", contact_distance=e),
+             _flat(skew, e, h14_h24, (skew_targets["h14"], skew_targets["h24"])),
+             note="skew, h14,h24", c_case="impass.inverse_kinematics"),
+        Case("impass.inverse_kinematics[batch]",
+             lambda: impass.inverse_kinematics({"h14": h14, "h24": h24}, spoke_difference=4.0),
+             _flat(parallel, 4.0, h14_h24, np.column_stack([h14, h24])), BATCH),
+        Case("impass.virtual_serial_pose",
+             lambda: impass.virtual_serial_pose(virtual, spoke_difference=4.0),
+             _flat(parallel, 4.0, virtual)),
+        Case("impass.virtual_serial_pose[batch]",
+             lambda: impass.virtual_serial_pose(many_virtual, spoke_difference=4.0),
+             _flat(parallel, 4.0, many_virtual), BATCH),
+        Case("impass.actual_joints", lambda: impass.actual_joints(virtual, spoke_difference=4.0),
+             _flat(parallel, 4.0, virtual)),
+        Case("impass.joints_from_pose", lambda: impass.joints_from_pose(fk.pose, spoke_difference=4.0),
+             _flat(parallel, 4.0, fk.pose)),
+        Case("impass.two_spoke_constraint", lambda: impass.two_spoke_constraint(11.0, 13.0, 12.0),
+             _flat(11.0, 13.0, 12.0)),
+        Case("impass.lengths_from_phi", lambda: impass.lengths_from_phi(0.3, 12.0), _flat(12.0, 0.3)),
+        Case("impass.lengths_from_phi[batch]", lambda: impass.lengths_from_phi(phis, 12.0),
+             _flat(12.0, phis), BATCH),
+        Case("impass.phi_from_lengths",
+             lambda: impass.phi_from_lengths(lengths[0, 0], lengths[0, 1], 12.0),
+             _flat(12.0, lengths[0])),
+        Case("impass.phi_from_lengths[batch]",
+             lambda: impass.phi_from_lengths(lengths[:, 0], lengths[:, 1], 12.0),
+             _flat(12.0, lengths), BATCH),
+        Case("impass.phi_rate",
+             lambda: impass.phi_rate(lengths[0, 0], lengths[0, 1], 0.1, -0.2, 12.0),
+             _flat(lengths[0], 0.1, -0.2, 12.0)),
+        Case("impass.phi_range", lambda: impass.phi_range(12.0, 8.0, 13.0), _flat(12.0, 8.0, 13.0)),
+        Case("impass.phi_range_bounds", lambda: impass.phi_range_bounds(12.0, 13.0),
+             _flat(12.0, 13.0)),
+        Case("impass.axle_circle", lambda: impass.axle_circle(12.0, 0.3), _flat(12.0, 0.3)),
+        Case("impass.skew_constraint", lambda: impass.skew_constraint(12.0, 8.0, 20.0),
+             _flat(12.0, 8.0, 20.0, 16.0)),
+        Case("impass.skew_chord", lambda: impass.skew_chord(20.0), _flat(20.0, 16.0)),
+        Case("impass.turning_step", lambda: impass.turning_step(12.0, 1.5), _flat(12.0, 1.5, 16.0)),
+        Case("impass.turning_step(j)", lambda: impass.turning_step(12.0, 1.5, 1.2),
+             _flat(12.0, 1.5, 1.2, 16.0), c_case="impass.turning_step_general"),
+        Case("impass.turning_ratio", lambda: impass.turning_ratio(12.0, 0.3), _flat(12.0, 0.3, 16.0)),
+        Case("impass.spoke_direction", lambda: impass.spoke_direction(2, 0.3)),
+        Case("impass.reciprocal_product",
+             lambda: impass.reciprocal_product(np.arange(6.0), np.arange(6.0)[::-1])),
+        Case("impass.limb_joint_twists", lambda: impass.limb_joint_twists(points[0], directions[0])),
+        Case("impass.limb_constraint_wrenches",
+             lambda: impass.limb_constraint_wrenches(points[0], directions[0])),
+        Case("impass.spoke_extensions",
+             lambda: impass.spoke_extensions(points, directions, np.eye(3), np.zeros(3))),
+        Case("impass.contact_case", lambda: impass.contact_case("2-2: parallel & equal"),
+             note="classifies in numpy"),
+        Case("impass.mobility", lambda: impass.mobility(points, directions), note="SVDs in numpy"),
+        Case("impass.follow_motion",
+             lambda: impass.follow_motion(points, directions, motion, 1e-2, 5), note="5 steps"),
+        Case("impass.plan_turn", lambda: impass.plan_turn(math.radians(30.0))),
+    ]
+
+
+class CLoop:
+    """The C timing harness as a child process (one request per case, see its header)."""
+
+    def __init__(self, folder: Path):
+        exe = folder / "c_bench_python_overhead"
+        sources = sorted(str(p) for p in (ROOT / "generated").glob("*.c"))
+        macros = [f"-D{name}={value}" for name, value in _build_ffi.DEFINE_MACROS]
+        subprocess.run([os.environ.get("CC", "cc"), *_build_ffi.EXTRA_COMPILE_ARGS, *macros,
+                        "-I", str(ROOT / "generated"),
+                        str(ROOT / "bench" / "c_bench_python_overhead.c"), *sources, "-lm",
+                        "-o", str(exe)], check=True)
+        self.folder = folder
+        self.process = subprocess.Popen([str(exe)], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                        text=True)
+
+    def ns_per_item(self, case: Case, seconds: float) -> float:
+        """Best ns per item; ``seconds`` sizes the number of calls of each of the five runs."""
+        path = self.folder / "inputs.bin"
+        assert case.c_inputs is not None
+        case.c_inputs.tofile(path)
+        probe = self._request(case, 1, path) * 1e-9 * case.items
+        calls = max(1, int(seconds / max(probe, 1e-9)))
+        return self._request(case, calls, path)
+
+    def _request(self, case: Case, calls: int, path: Path) -> float:
+        assert self.process.stdin is not None and self.process.stdout is not None
+        c_case = case.c_case or case.name
+        self.process.stdin.write(f"{c_case} {calls} {case.items} {path}\n")
+        self.process.stdin.flush()
+        name, ns = self.process.stdout.readline().split()
+        assert name == c_case, (name, c_case)
+        return float(ns)
+
+    def close(self) -> None:
+        assert self.process.stdin is not None
+        self.process.stdin.close()
+        self.process.wait()
+
+
+def python_seconds(case: Case, seconds: float) -> float:
+    """Best seconds per call of the Python function (best of five runs)."""
+    once = min(timeit.repeat(case.python, number=1, repeat=3))
+    number = max(1, int(seconds / max(once, 1e-7)))
+    return min(timeit.repeat(case.python, number=number, repeat=5)) / number
+
+
+def main() -> int:
+    rng = np.random.default_rng(0)
+    warnings.simplefilter("error", SingularConfigurationWarning)  # the inputs are regular
+    cases = strider_cases(rng) + impass_cases(rng)
+    print("Python overhead over the C core, every public function of parloco_gen.strider and "
+          f"parloco_gen.impass (targets: single <= C + {SINGLE_BUDGET_US:g} us, batched <= "
+          f"{BATCH_RATIO:g}x the C loop per item; batches of {BATCH:,} items, the forward "
+          f"displacement {FK_BATCH:,})")
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        loop = CLoop(Path(tmp))
+        for case in cases:
+            batched = case.items > 1
+            seconds = 0.05 if batched else 0.01
+            py, c = math.inf, math.inf
+            for _ in range(ROUNDS if case.c_inputs is not None else 1):
+                py = min(py, python_seconds(case, seconds) / case.items)
+                if case.c_inputs is not None:
+                    c = min(c, loop.ns_per_item(case, seconds) * 1e-9)
+            rows.append((case, py, c if case.c_inputs is not None else None))
+        loop.close()
+
+    print(f"\n  {'single call':38s} {'Python us':>10s} {'C us':>9s} {'diff us':>8s}  verdict")
+    misses = 0
+    for case, py, c in rows:
+        if case.items > 1:
+            continue
+        if c is None:
+            print(f"  {case.name:38s} {py * 1e6:10.2f} {'-':>9s} {'-':>8s}  no C entry point "
+                  f"({case.note or 'pure Python/numpy'})")
+            continue
+        diff = (py - c) * 1e6
+        verdict = "PASS" if diff <= SINGLE_BUDGET_US else "MISS"
+        misses += verdict == "MISS"
+        note = f"  ({case.note})" if case.note else ""
+        print(f"  {case.name:38s} {py * 1e6:10.2f} {c * 1e6:9.2f} {diff:8.2f}  {verdict}{note}")
+    print(f"\n  {'batched call':38s} {'Python ns':>10s} {'C ns':>9s} {'ratio':>8s}  verdict "
+          "(per item)")
+    for case, py, c in rows:
+        if case.items == 1:
+            continue
+        assert c is not None
+        ratio = py / c
+        verdict = "PASS" if ratio <= BATCH_RATIO else "MISS"
+        misses += verdict == "MISS"
+        print(f"  {case.name:38s} {py * 1e9:10.1f} {c * 1e9:9.1f} {ratio:7.2f}x  {verdict}")
+    timed = sum(c is not None for _, _, c in rows)
+    print(f"\n  {timed - misses} of {timed} calls with a C entry point meet their target; "
+          f"{len(rows) - timed} functions have none")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
