@@ -1255,7 +1255,9 @@ def _float_array(value, name: str) -> np.ndarray:
 
 
 def _axle_length(geometry) -> float:
-    return _geometry_lengths(Geometry() if geometry is None else geometry)[0]
+    if geometry is None:  # the default, without building (and validating) a Geometry per call
+        return Geometry.axle_length
+    return _geometry_lengths(geometry)[0]
 
 
 def _doubles(n: int):
@@ -1301,6 +1303,11 @@ def lengths_from_phi(phi, c, *, derivatives: bool = False):
     the arc, NaN, or c <= 0.
     """
     chord = _positive(c, "c")
+    if type(phi) is float and math.isfinite(phi):  # one angle: the single C call
+        out = _doubles(4)
+        if lib.parloco_impass_lengths_from_phi(phi, chord, out) == Status.OK:
+            values = (out[0], out[1], out[2], out[3])
+            return values if derivatives else values[:2]
     angles = _float_array(phi, "phi")
     if not np.all(np.isfinite(angles)):
         raise ValueError("phi contains NaN or inf")
@@ -1328,6 +1335,10 @@ def phi_from_lengths(l1, l2, c, *, tolerance: float = 1e-9):
     """
     chord = _positive(c, "c")
     tol = _nonnegative(tolerance, "tolerance")
+    if type(l1) is float and type(l2) is float:  # two lengths: the single C call
+        phi = _doubles(1)
+        if lib.parloco_impass_phi_from_lengths(l1, l2, chord, tol, phi, ffi.NULL) == Status.OK:
+            return phi[0]
     try:
         a, b = np.broadcast_arrays(_float_array(l1, "l1"), _float_array(l2, "l2"))
     except ValueError as exc:

@@ -62,6 +62,11 @@ GEOMETRY_FACTOR = 1e3
 #: Joint numbers of ``(leg, joint)`` pairs (thesis theta_{joint, leg}) and their names.
 JOINT_NAMES = {2: "rotator", 3: "flexure", 4: "knee"}
 _FRAMES = ("body", "global")
+_LEG_MODEL = lib.PARLOCO_STRIDER_LEG_MODEL_SIZE
+_STATUS = {int(s): s for s in Status}
+#: Results are frozen dataclasses; single calls fill a bare instance's fields (the attributes
+#: __init__ would set) instead of paying a frozen __setattr__ per field.
+_new = object.__new__
 
 
 class SingularJacobianError(ValueError):
@@ -125,6 +130,37 @@ def active_mask(active, minimum: int = 6) -> np.ndarray:
     return np.ascontiguousarray(mask.astype(np.intc))
 
 
+_MASKS: dict = {}  # hashable spelling of ``active`` -> (read-only (9,) int mask, its pointer)
+_MASK_CACHE_SIZE = 1024
+
+
+def _active(active):
+    """(mask, cffi pointer) of :func:`active_mask`, cached for (3, 3) bool arrays and for
+    tuples/lists of pairs (the check and conversion cost more than most C calls)."""
+    if type(active) is np.ndarray:
+        key = (active.dtype.char, active.shape, active.tobytes()) \
+            if active.size <= 9 and active.dtype.kind in "biuf" else None
+    elif type(active) in (tuple, list):
+        key = tuple(tuple(p) if type(p) in (tuple, list) else p for p in active)
+    else:
+        key = None
+    try:
+        return _MASKS[key]
+    except (KeyError, TypeError):  # new, or unhashable (e.g. pairs as arrays)
+        pass
+    mask = active_mask(active)
+    mask.flags.writeable = False
+    entry = (mask, int_ptr(mask))
+    if key is not None:
+        try:
+            if len(_MASKS) >= _MASK_CACHE_SIZE:
+                _MASKS.clear()
+            _MASKS[key] = entry
+        except TypeError:
+            pass
+    return entry
+
+
 def _frame_pose(frame: str, pose):
     if frame not in _FRAMES:
         raise ValueError(f"frame must be 'body' or 'global', got {frame!r}")
@@ -170,9 +206,11 @@ def jacobians(joints, geometry: Geometry | None = None):
     model = _model(geometry)
     joints_array = as_array(joints, "joints", (3, 3))
     if joints_array.ndim == 2:
-        J_x, J_q = np.empty((9, 6)), np.empty(9)
-        status = lib.parloco_strider_jacobians(model, double_ptr(joints_array), double_ptr(J_x),
-                                               double_ptr(J_q))
+        buffer = np.empty(63)  # J_x (54), then J_q (9)
+        pointer = double_ptr(buffer)
+        status = lib.parloco_strider_jacobians(model, double_ptr(joints_array), pointer,
+                                               pointer + 54)
+        J_x, J_q = buffer[:54].reshape(9, 6), buffer[54:]
         if status != Status.OK:
             require_finite(joints_array, "joints")
             if status == Status.SINGULAR:
@@ -202,12 +240,14 @@ def joint_screws(joints, geometry: Geometry | None = None) -> np.ndarray:
     """
     model = _model(geometry)
     joints_array = _single_joints(joints)
-    require_finite(joints_array, "joints")
+    joints_pointer = double_ptr(joints_array)
+    if not lib.parloco_all_finite(joints_pointer, 9):
+        raise ValueError("joints contains NaN or inf")
     screws = np.empty((3, 6, 6))
+    screws_pointer = double_ptr(screws)
     for leg in range(3):
         lib.parloco_strider_jacobian_leg_joint_screws(
-            model + lib.PARLOCO_STRIDER_LEG_MODEL_SIZE * leg, double_ptr(joints_array[leg]),
-            double_ptr(screws[leg]))
+            model + _LEG_MODEL * leg, joints_pointer + 3 * leg, screws_pointer + 36 * leg)
     return screws
 
 
@@ -284,18 +324,19 @@ def body_twist(joint_rates, active, joints, geometry: Geometry | None = None,
     Batched (leading dims on joint_rates, joints or pose): ``(twist, residual, status)``.
     """
     model = _model(geometry)
-    mask = active_mask(active)
+    mask, mask_pointer = _active(active)
     pose_array = _frame_pose(frame, pose)
     rates_array = as_array(joint_rates, "joint_rates", (3, 3))
     joints_array = as_array(joints, "joints", (3, 3))
     single = rates_array.ndim == 2 and joints_array.ndim == 2 and (
         pose_array is None or pose_array.ndim == 2)
     if single:
-        twist = np.empty(6)
-        residual = ffi.new("double *")
+        buffer = np.empty(7)  # the twist (6), then the residual
+        pointer = double_ptr(buffer)
         status = lib.parloco_strider_body_twist(
-            model, double_ptr(joints_array), int_ptr(mask), double_ptr(rates_array),
-            ffi.NULL if pose_array is None else double_ptr(pose_array), double_ptr(twist), residual)
+            model, double_ptr(joints_array), mask_pointer, double_ptr(rates_array),
+            ffi.NULL if pose_array is None else double_ptr(pose_array), pointer, pointer + 6)
+        twist = buffer[:6]
         if status != Status.OK:
             require_finite(joints_array, "joints")
             require_finite(rates_array.ravel()[mask.astype(bool)], "joint_rates (active entries)")
@@ -308,14 +349,14 @@ def body_twist(joint_rates, active, joints, geometry: Geometry | None = None,
                     "which variety and which extra joints fix it)", "forward")
             raise ValueError(f"body_twist: invalid input ({Status(status).name}): the rates are finite "
                              "but the twist overflows double precision")
-        return twist, float(residual[0])
+        return twist, float(buffer[6])
     items = [(rates_array, 2), (joints_array, 2)] + ([] if pose_array is None else [(pose_array, 2)])
     batch = Batch(items)
     twist = np.empty(batch.shape + (6,))
     residual = np.empty(batch.shape)
     status_array = np.empty(batch.shape, dtype=np.intc)
     lib.parloco_strider_body_twist_batch(
-        batch.count, model, batch.pointer(1), batch.stride(1), int_ptr(mask), batch.pointer(0),
+        batch.count, model, batch.pointer(1), batch.stride(1), mask_pointer, batch.pointer(0),
         batch.stride(0), ffi.NULL if pose_array is None else batch.pointer(2),
         0 if pose_array is None else batch.stride(2), double_ptr(twist), double_ptr(residual),
         int_ptr(status_array))
@@ -347,26 +388,31 @@ def conditioning(joints, active, geometry: Geometry | None = None,
     clear of them would use a margin such as 1e-3. Batched over joints (N, 3, 3).
     """
     model = _model(geometry)
-    mask = active_mask(active)
+    mask, mask_pointer = _active(active)
     joints_array = as_array(joints, "joints", (3, 3))
-    if not (isinstance(tolerance, numbers.Real) and tolerance >= 0 and math.isfinite(tolerance)):
+    if not (type(tolerance) is float or isinstance(tolerance, numbers.Real)) \
+            or not (tolerance >= 0 and math.isfinite(tolerance)):
         raise ValueError(f"tolerance must be a finite number >= 0, got {tolerance!r}")
     if joints_array.ndim == 2:
         report = np.empty(4)
         status = lib.parloco_strider_jacobian_conditioning(
-            model, double_ptr(joints_array), int_ptr(mask), float(tolerance), double_ptr(report))
+            model, double_ptr(joints_array), mask_pointer, float(tolerance), double_ptr(report))
         if status == Status.BAD_INPUT:
             require_finite(joints_array, "joints")
             raise ValueError("conditioning: invalid input")
         if status != Status.OK and not np.all(np.isfinite(report)):
             jacobians(joints_array, geometry)  # raises the precise SingularJacobianError
-        return Conditioning(float(report[0]), float(report[1]), float(report[2]), float(report[3]),
-                            Status(status))
+        values = report.tolist()
+        result = _new(Conditioning)  # the frozen dataclass's fields, without its __init__'s cost
+        result.__dict__.update(sigma_min=values[0], sigma_max=values[1],
+                               inverse_condition=values[2], jq_min=values[3],
+                               status=_STATUS[status])
+        return result
     batch = Batch([(joints_array, 2)])
     report = np.empty(batch.shape + (4,))
     status_array = np.empty(batch.shape, dtype=np.intc)
     lib.parloco_strider_jacobian_conditioning_batch(
-        batch.count, model, batch.pointer(0), batch.stride(0), int_ptr(mask), float(tolerance),
+        batch.count, model, batch.pointer(0), batch.stride(0), mask_pointer, float(tolerance),
         double_ptr(report), int_ptr(status_array))
     return Conditioning(report[..., 0], report[..., 1], report[..., 2], report[..., 3],
                         status_array)

@@ -64,6 +64,9 @@ ROTATOR_BRANCHES = {
     "flipped": lib.PARLOCO_STRIDER_ROTATOR_FLIPPED,
 }
 _LEGS = lib.PARLOCO_STRIDER_LEGS
+_LEG_MODEL = lib.PARLOCO_STRIDER_LEG_MODEL_SIZE
+#: Python scalar types taken as one value without numpy (the single-call fast paths).
+_SCALARS = (float, int)
 #: Largest accepted link length [m] (PARLOCO_STRIDER_MAX_LENGTH in parloco_strider.h).
 MAX_LENGTH = 1e6
 
@@ -195,6 +198,18 @@ def body_pose(roll, pitch, yaw, position=(0.0, 0.0, 0.0)) -> np.ndarray:
     Angles in radians, position in metres. Arrays broadcast: angles of shape (N,) and/or
     position of shape (N, 3) give (N, 4, 4) (computed in C). Raises ValueError on NaN/inf.
     """
+    if (type(roll) in _SCALARS and type(pitch) in _SCALARS and type(yaw) in _SCALARS
+            and type(position) in (tuple, list) and len(position) == 3
+            and all(type(v) in _SCALARS for v in position)):  # one pose from Python numbers
+        if not (math.isfinite(roll) and math.isfinite(pitch) and math.isfinite(yaw)):
+            raise ValueError("roll/pitch/yaw contains NaN or inf")
+        if not all(math.isfinite(v) for v in position):
+            raise ValueError("position contains NaN or inf")
+        buffer = np.empty(19)  # o_T_b (16), then the position (3)
+        buffer[16], buffer[17], buffer[18] = position
+        pointer = ffi.from_buffer(_DOUBLES, buffer)
+        lib.parloco_strider_body_pose(roll, pitch, yaw, pointer + 16, pointer)
+        return buffer[:16].reshape(4, 4)
     angles = [np.asarray(a, dtype=np.float64) for a in (roll, pitch, yaw)]
     position_array = as_array(position, "position", (3,))
     lead = np.broadcast_shapes(*(a.shape for a in angles), position_array.shape[:-1])
@@ -324,11 +339,14 @@ def leg_frames(joints, geometry: Geometry | None = None) -> np.ndarray:
     joints_array = as_array(joints, "joints", (3, 3))
     if joints_array.ndim != 2:
         raise ValueError(f"joints must have shape (3, 3), got {joints_array.shape}")
-    require_finite(joints_array, "joints")
+    joints_pointer = double_ptr(joints_array)
+    if not lib.parloco_all_finite(joints_pointer, 9):
+        raise ValueError("joints contains NaN or inf")
     frames = np.empty((3, 5, 4, 4))
+    frames_pointer = double_ptr(frames)
     for leg in range(_LEGS):
-        lib.parloco_strider_leg_frames(model + lib.PARLOCO_STRIDER_LEG_MODEL_SIZE * leg,
-                                       double_ptr(joints_array[leg]), double_ptr(frames[leg]))
+        lib.parloco_strider_leg_frames(model + _LEG_MODEL * leg, joints_pointer + 3 * leg,
+                                       frames_pointer + 80 * leg)
     return frames
 
 
