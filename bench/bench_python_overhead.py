@@ -10,7 +10,7 @@ at most its C call + 3 us, a batched call at most 1.5x its C loop per item. Func
 entry point of their own (pure Python/numpy, or composed of several C calls in Python) are
 listed with their Python time only. Python and C are timed alternately, best of three rounds
 of best-of-five each: the shared host's speed drifts. Nothing is asserted (speed is not a unit
-test).
+test). Batches: BATCH items (see there).
 """
 from __future__ import annotations
 
@@ -34,7 +34,12 @@ from parloco_gen import thesis_examples as thesis  # noqa: E402
 
 SINGLE_BUDGET_US = 3.0  # Python may add at most this to a single C call
 BATCH_RATIO = 1.5  # a batched call may cost at most this times its C loop per item
-BATCH = 100_000  # items of a batched call (the forward displacement: FK_BATCH)
+# Items of a batched call (the forward displacement: FK_BATCH). At 10,000 the outputs (at most
+# 16 MB) come back from the allocator's free lists; at 100,000 the largest (160 MB for the
+# IMPASS IK) are fresh mmap pages on every call, and the kernel zeroing them costs more than
+# the Python layer: LARGE_BATCH shows that once (the C loop reuses its outputs).
+BATCH = 10_000
+LARGE_BATCH = 100_000
 FK_BATCH = 2_000  # 16 solution slots of 561 doubles per item: 9 MB of outputs
 ROUNDS = 3
 
@@ -146,6 +151,8 @@ def impass_cases(rng) -> list[Case]:
     batch_joints = np.column_stack([thetas, np.full(BATCH, 14.0), np.full(BATCH, 10.0)])
     h14 = fk.pose[0, 3] + rng.uniform(-0.5, 0.5, BATCH)
     h24 = fk.pose[1, 3] + rng.uniform(-0.5, 0.5, BATCH)
+    h14_large = fk.pose[0, 3] + rng.uniform(-0.5, 0.5, LARGE_BATCH)
+    h24_large = fk.pose[1, 3] + rng.uniform(-0.5, 0.5, LARGE_BATCH)
     virtual = fk.virtual_joints
     many_virtual = virtual + rng.uniform(-0.1, 0.1, (BATCH, 3))
     phis = rng.uniform(-1.0, 1.0, BATCH)
@@ -171,6 +178,11 @@ def impass_cases(rng) -> list[Case]:
         Case("impass.inverse_kinematics[batch]",
              lambda: impass.inverse_kinematics({"h14": h14, "h24": h24}, spoke_difference=4.0),
              _flat(parallel, 4.0, h14_h24, np.column_stack([h14, h24])), BATCH),
+        Case("impass.inverse_kinematics[large batch]",
+             lambda: impass.inverse_kinematics({"h14": h14_large, "h24": h24_large},
+                                               spoke_difference=4.0),
+             _flat(parallel, 4.0, h14_h24, np.column_stack([h14_large, h24_large])), LARGE_BATCH,
+             c_case="impass.inverse_kinematics[batch]", note="fresh output pages"),
         Case("impass.virtual_serial_pose",
              lambda: impass.virtual_serial_pose(virtual, spoke_difference=4.0),
              _flat(parallel, 4.0, virtual)),
@@ -263,10 +275,11 @@ class CLoop:
 
 
 def python_seconds(case: Case, seconds: float) -> float:
-    """Best seconds per call of the Python function (best of five runs)."""
+    """Best seconds per call of the Python function (best of 15 short runs: a run that the
+    shared host interrupts is discarded)."""
     once = min(timeit.repeat(case.python, number=1, repeat=3))
     number = max(1, int(seconds / max(once, 1e-7)))
-    return min(timeit.repeat(case.python, number=number, repeat=5)) / number
+    return min(timeit.repeat(case.python, number=number, repeat=15)) / number
 
 
 def main() -> int:
@@ -282,7 +295,7 @@ def main() -> int:
         loop = CLoop(Path(tmp))
         for case in cases:
             batched = case.items > 1
-            seconds = 0.05 if batched else 0.01
+            seconds = 0.03 if batched else 0.003
             py, c = math.inf, math.inf
             for _ in range(ROUNDS if case.c_inputs is not None else 1):
                 py = min(py, python_seconds(case, seconds) / case.items)
@@ -313,9 +326,12 @@ def main() -> int:
         assert c is not None
         ratio = py / c
         verdict = "PASS" if ratio <= BATCH_RATIO else "MISS"
-        misses += verdict == "MISS"
+        if case.note:
+            verdict = f"({case.note}: {case.items:,} items)"
+        else:
+            misses += verdict == "MISS"
         print(f"  {case.name:38s} {py * 1e9:10.1f} {c * 1e9:9.1f} {ratio:7.2f}x  {verdict}")
-    timed = sum(c is not None for _, _, c in rows)
+    timed = sum(c is not None and not (case.items > 1 and case.note) for case, _, c in rows)
     print(f"\n  {timed - misses} of {timed} calls with a C entry point meet their target; "
           f"{len(rows) - timed} functions have none")
     return 0
