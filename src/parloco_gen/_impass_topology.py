@@ -1254,6 +1254,9 @@ def _float_array(value, name: str) -> np.ndarray:
         raise ValueError(f"{name} must be numeric, got {value!r}") from None
 
 
+_FLOATS = (float, np.float64)  # scalars that take the single-call fast paths
+
+
 def _axle_length(geometry) -> float:
     if geometry is None:  # the default, without building (and validating) a Geometry per call
         return Geometry.axle_length
@@ -1303,7 +1306,7 @@ def lengths_from_phi(phi, c, *, derivatives: bool = False):
     the arc, NaN, or c <= 0.
     """
     chord = _positive(c, "c")
-    if type(phi) is float and math.isfinite(phi):  # one angle: the single C call
+    if type(phi) in _FLOATS and math.isfinite(phi):  # one angle: the single C call
         out = _doubles(4)
         if lib.parloco_impass_lengths_from_phi(phi, chord, out) == Status.OK:
             values = (out[0], out[1], out[2], out[3])
@@ -1335,7 +1338,7 @@ def phi_from_lengths(l1, l2, c, *, tolerance: float = 1e-9):
     """
     chord = _positive(c, "c")
     tol = _nonnegative(tolerance, "tolerance")
-    if type(l1) is float and type(l2) is float:  # two lengths: the single C call
+    if type(l1) in _FLOATS and type(l2) in _FLOATS:  # two lengths: the single C call
         phi = _doubles(1)
         if lib.parloco_impass_phi_from_lengths(l1, l2, chord, tol, phi, ffi.NULL) == Status.OK:
             return phi[0]
