@@ -56,8 +56,13 @@ def _float_array(value, name: str) -> np.ndarray:
         raise ValueError(f"{name} must be numeric, got {value!r}") from None
 
 
+_FLOATS = (float, np.float64)  # scalars that take the single-call fast paths
+
+
 def _axle_length(geometry) -> float:
-    return _geometry_lengths(Geometry() if geometry is None else geometry)[0]
+    if geometry is None:  # the default, without building (and validating) a Geometry per call
+        return Geometry.axle_length
+    return _geometry_lengths(geometry)[0]
 
 
 def _doubles(n: int):

@@ -28,7 +28,7 @@ import numpy as np
 from ._arrays import double_ptr, int_ptr
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status
-from ._impass_closed_form_inputs import (TOPOLOGY_RANGE, _axle_length, _bad, _doubles,
+from ._impass_closed_form_inputs import (_FLOATS, TOPOLOGY_RANGE, _axle_length, _bad, _doubles,
                                          _float_array, _nonnegative, _number, _positive)
 
 
@@ -75,6 +75,11 @@ def lengths_from_phi(phi, c, *, derivatives: bool = False):
     the arc, NaN, or c <= 0.
     """
     chord = _positive(c, "c")
+    if type(phi) in _FLOATS and math.isfinite(phi):  # one angle: the single C call
+        out = _doubles(4)
+        if lib.parloco_impass_lengths_from_phi(phi, chord, out) == Status.OK:
+            values = (out[0], out[1], out[2], out[3])
+            return values if derivatives else values[:2]
     angles = _float_array(phi, "phi")
     if not np.all(np.isfinite(angles)):
         raise ValueError("phi contains NaN or inf")
@@ -102,6 +107,10 @@ def phi_from_lengths(l1, l2, c, *, tolerance: float = 1e-9):
     """
     chord = _positive(c, "c")
     tol = _nonnegative(tolerance, "tolerance")
+    if type(l1) in _FLOATS and type(l2) in _FLOATS:  # two lengths: the single C call
+        phi = _doubles(1)
+        if lib.parloco_impass_phi_from_lengths(l1, l2, chord, tol, phi, ffi.NULL) == Status.OK:
+            return phi[0]
     try:
         a, b = np.broadcast_arrays(_float_array(l1, "l1"), _float_array(l2, "l2"))
     except ValueError as exc:
