@@ -145,6 +145,7 @@ bench: $(BUILT)
 	$(VPY) bench/bench_strider_jacobian.py
 	$(VPY) bench/bench_impass.py
 	$(VPY) bench/bench_python_overhead.py
+	$(VPY) bench/bench_robot.py
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info src/parloco_gen/_core*.so
