@@ -291,3 +291,34 @@ def test_batched_inverse_displacement_equals_single_calls_and_flags_items():
     for k in (0, 9, 29):
         assert np.array_equal(joints[k], robot.inverse_displacement(poses[k], feet[k], reference=q[k]))
     assert np.max(np.abs(joints[:4] - q[:4])) <= 1e-9
+
+
+def test_strider_from_its_description_reproduces_table_3_3():
+    """robots/strider.toml through the general leg machinery: Table 3.3 to its printed
+    precision on one branch label for all three legs, and every branch of the strider module
+    (knee up/down x rotator normal/flipped) is a branch of the general solver."""
+    from pathlib import Path
+
+    from parloco_gen import strider
+    from parloco_gen.thesis_examples import TABLE_3_1, TABLE_3_2, TABLE_3_3_DEG, TABLE_3_3_PRECISION_DEG
+
+    robot = Robot.from_description(Path(__file__).resolve().parents[1] / "robots" / "strider.toml")
+    assert [leg.structure for leg in robot.legs] == [RPRR] * 3
+    pose = strider.body_pose(TABLE_3_1["roll"], TABLE_3_1["pitch"], TABLE_3_1["yaw"], TABLE_3_1["position"])
+    printed = np.radians(TABLE_3_3_DEG)
+    labels = set()
+    for leg in robot.legs:
+        base_foot = np.linalg.solve(pose, [*TABLE_3_2[leg.index], 1.0])[:3]
+        branches = robot.leg_inverse_kinematics(leg.index, base_foot)
+        matching = [b for b in branches
+                    if np.max(np.abs(np.degrees(np.angle(np.exp(1j * (b.joints - printed[leg.index]))))))
+                    <= TABLE_3_3_PRECISION_DEG]
+        assert len(matching) == 1
+        labels.add(matching[0].branch)
+        for knee in ("down", "up"):
+            for rotator in ("normal", "flipped"):
+                theirs = strider.inverse_displacement(pose, TABLE_3_2, knee=knee, rotator=rotator)[leg.index]
+                assert min(wrapped_distance(b.joints, theirs) for b in branches) <= 1e-12
+    assert len(labels) == 1
+    joints = robot.inverse_displacement(pose, np.asarray(TABLE_3_2), branch=labels.pop())
+    assert np.max(np.abs(np.degrees(joints) - np.asarray(TABLE_3_3_DEG))) <= TABLE_3_3_PRECISION_DEG
