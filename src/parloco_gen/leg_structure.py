@@ -8,7 +8,7 @@ classified from its axes:
   leg of example-robot-data. Closed-form inverse kinematics, up to four branches
   (derive/legs/rprr.py), in the leg's canonical frame computed here.
 - ``"general 3R"``: any other axes. The positioning problem eliminated to a univariate
-  polynomial (derive/legs/general_3r.py), every real branch refined.
+  polynomial (derived in derive/legs/), every real branch refined.
 
 Both classes share the product-of-exponentials model of derive/legs/poe.py for the foot, the
 foot Jacobian and the statics; that model is exact, so a leg classified R⊥R∥R within the
