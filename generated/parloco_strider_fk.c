@@ -1004,6 +1004,37 @@ static int fk_linear_trig(double alpha, double beta, double gamma, double angles
     return fk_linear_trig_cs(alpha, beta, gamma, angles, NULL);
 }
 
+/* cos, sin of the (up to two) angles of alpha cos + beta sin + gamma = 0, as fk_linear_trig_cs
+ * gives them, without the angles (no atan2, no acos): the 2-2-2 back-substitution scores every
+ * branch from cos, sin and takes the angle of the winner only. */
+static int fk_linear_trig_unit(double alpha, double beta, double gamma, double trig[4])
+{
+    const double rho = sqrt(alpha * alpha + beta * beta);
+    double k, cb, sb, ss;
+    if (!(rho > 0.0)) {
+        return 0;
+    }
+    k = -gamma / rho;
+    cb = alpha / rho; /* cos, sin of the base angle atan2(beta, alpha) */
+    sb = beta / rho;
+    if (!(k < 1.0)) {
+        trig[0] = cb;
+        trig[1] = sb;
+        return (k >= 1.0) ? 1 : 0; /* NaN gives none */
+    }
+    if (k <= -1.0) {
+        trig[0] = -cb;
+        trig[1] = -sb;
+        return 1;
+    }
+    ss = sqrt((1.0 - k) * (1.0 + k)); /* sin(spread) >= 0 */
+    trig[0] = cb * k + sb * ss;
+    trig[1] = sb * k - cb * ss;
+    trig[2] = cb * k - sb * ss;
+    trig[3] = sb * k + cb * ss;
+    return 2;
+}
+
 /* True when alpha cos + beta sin + gamma vanishes for every phi (to `relative` of `scale`):
  * the circle lies on the locus and the intersection is a continuum (Sec. 2.3.4's
  * "infinity intersections", a singular configuration). */
@@ -1933,28 +1964,43 @@ static double fk_loop(const double q[9], double ci, double si, double cj, double
          + q[6] * cj + q[7] * sj + q[8];
 }
 
-/* max |E_k| of the three loop equations at theta, with the Jacobian when J is not NULL. */
-static double fk_loops_at(const double q[27], const double theta[3], double e[3], double J[3][3])
+/* max |E_k| of the three loop equations at angles given by their cos, sin (trig = c1, s1, c2,
+ * s2, c3, s3), with the Jacobian when J is not NULL. */
+static double fk_loops_at(const double q[27], const double trig[6], double e[3], double J[3][3])
 {
-    double c[3], s[3], size = 0.0;
+    double size = 0.0;
     int k, j;
     for (k = 0; k < 3; ++k) {
-        c[k] = cos(theta[k]);
-        s[k] = sin(theta[k]);
-    }
-    for (k = 0; k < 3; ++k) {
         const int next = (k + 1) % 3;
+        const double ck = trig[2 * k], sk = trig[2 * k + 1], cn = trig[2 * next], sn = trig[2 * next + 1];
         if (J != NULL) {
             for (j = 0; j < 3; ++j) {
                 J[k][j] = 0.0;
             }
-            e[k] = fk_loop(q + 9 * k, c[k], s[k], c[next], s[next], &J[k][k], &J[k][next]);
+            e[k] = fk_loop(q + 9 * k, ck, sk, cn, sn, &J[k][k], &J[k][next]);
         } else {
-            e[k] = fk_loop(q + 9 * k, c[k], s[k], c[next], s[next], NULL, NULL);
+            e[k] = fk_loop(q + 9 * k, ck, sk, cn, sn, NULL, NULL);
         }
         size = fabs(e[k]) > size ? fabs(e[k]) : size;
     }
     return size;
+}
+
+/* cos, sin of theta - delta from those of theta: the angle-difference formulas with cos, sin of
+ * the (Newton) step delta by their Taylor series when |delta| <= 1e-3 (truncation below 1e-21),
+ * the C library's cos, sin of the new angle otherwise. */
+static void fk_trig_after_step(double theta_new, double delta, const double cs[2], double out[2])
+{
+    if (fabs(delta) <= 1e-3) {
+        const double d2 = delta * delta;
+        const double cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0));
+        const double sd = delta * (1.0 - d2 * ((1.0 / 6.0) - d2 * (1.0 / 120.0)));
+        out[0] = cs[0] * cd + cs[1] * sd;
+        out[1] = cs[1] * cd - cs[0] * sd;
+    } else {
+        out[0] = cos(theta_new);
+        out[1] = sin(theta_new);
+    }
 }
 
 /* Solve the 3x3 system J x = e by Cramer's rule; 0 when J is (numerically) singular. */
@@ -1981,50 +2027,55 @@ static int fk_solve3(double J[3][3], const double e[3], double x[3])
     return 1;
 }
 
-/* Newton on E1(t1, t2), E2(t2, t3), E3(t3, t1); returns the final max |E_k|, keeping the best
- * iterate. Stops at rounding level (`floor`), when a step does not reduce the residual, or
- * after FK_NEWTON_STEPS (a near-double root converges linearly, halving per step). */
-static double fk_newton(const double q[27], double theta[3], double floor)
+/* Newton on E1(t1, t2), E2(t2, t3), E3(t3, t1) from theta with its cos, sin in trig (c1, s1, c2,
+ * s2, c3, s3, updated with the angles); returns the final max |E_k|, keeping the best iterate.
+ * Stops at rounding level (`floor`), when a step does not reduce the residual, or after
+ * FK_NEWTON_STEPS (a near-double root converges linearly, halving per step). */
+static double fk_newton(const double q[27], double theta[3], double trig[6], double floor)
 {
-    double e[3], J[3][3], delta[3], trial[3];
-    double best = fk_loops_at(q, theta, e, J);
+    double e[3], J[3][3], delta[3], trial[3], trial_trig[6];
+    double best = fk_loops_at(q, trig, e, J);
     int step, k;
     for (step = 0; step < FK_NEWTON_STEPS && best > floor && fk_solve3(J, e, delta); ++step) {
         double size;
         for (k = 0; k < 3; ++k) {
             trial[k] = theta[k] - delta[k];
+            fk_trig_after_step(trial[k], delta[k], trig + 2 * k, trial_trig + 2 * k);
         }
-        size = fk_loops_at(q, trial, e, J);
+        size = fk_loops_at(q, trial_trig, e, J);
         if (!(size < best)) {
             break;
         }
         best = size;
         for (k = 0; k < 3; ++k) {
             theta[k] = trial[k];
+            trig[2 * k] = trial_trig[2 * k];
+            trig[2 * k + 1] = trial_trig[2 * k + 1];
         }
     }
     return best;
 }
 
-/* theta3 for known theta1, theta2 (given with their cos, sin in `trig` = c1, s1, c2, s2): the
- * better of E2's and E3's roots (e^{i theta} form); returns the score |E2| + |E3| (HUGE_VAL
- * when neither has a root). */
-static double fk_third_angle(const double q[27], const double trig[4], double *t3)
+/* cos, sin of theta3 for known theta1, theta2 (given by their cos, sin in `trig` = c1, s1, c2,
+ * s2): the better of E2's and E3's roots (e^{i theta} form) into trig3; returns the score
+ * |E2| + |E3| (HUGE_VAL when neither has a root). */
+static double fk_third_angle(const double q[27], const double trig[4], double trig3[2])
 {
     const double c1 = trig[0], s1 = trig[1], c2 = trig[2], s2 = trig[3];
     const double *q2 = q + 9, *q3 = q + 18;
-    double candidates[4], candidate_trig[8], best = HUGE_VAL;
+    double candidate_trig[8], best = HUGE_VAL;
     int n, k;
-    n = fk_linear_trig_cs(q2[0] * c2 + q2[2] * s2 + q2[6], q2[1] * c2 + q2[3] * s2 + q2[7],
-                          q2[4] * c2 + q2[5] * s2 + q2[8], candidates, candidate_trig);
-    n += fk_linear_trig_cs(q3[0] * c1 + q3[1] * s1 + q3[4], q3[2] * c1 + q3[3] * s1 + q3[5],
-                           q3[6] * c1 + q3[7] * s1 + q3[8], candidates + n, candidate_trig + 2 * n);
+    n = fk_linear_trig_unit(q2[0] * c2 + q2[2] * s2 + q2[6], q2[1] * c2 + q2[3] * s2 + q2[7],
+                            q2[4] * c2 + q2[5] * s2 + q2[8], candidate_trig);
+    n += fk_linear_trig_unit(q3[0] * c1 + q3[1] * s1 + q3[4], q3[2] * c1 + q3[3] * s1 + q3[5],
+                             q3[6] * c1 + q3[7] * s1 + q3[8], candidate_trig + 2 * n);
     for (k = 0; k < n; ++k) {
         const double c3 = candidate_trig[2 * k], s3 = candidate_trig[2 * k + 1];
         const double score = fabs(fk_loop(q2, c2, s2, c3, s3, NULL, NULL)) + fabs(fk_loop(q3, c3, s3, c1, s1, NULL, NULL));
         if (score < best) {
             best = score;
-            *t3 = candidates[k];
+            trig3[0] = c3;
+            trig3[1] = s3;
         }
     }
     return best;
@@ -2073,29 +2124,46 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
     }
     *n_total = roots;
     for (k = 0; k < roots; ++k) {
-        double t2[2], t2_trig[4], trig[4], solved[3], work[9], best = HUGE_VAL;
+        /* trig: cos, sin of theta1, theta2, theta3; the angles of theta2, theta3 only for the
+           winning branch (atan2 of its cos, sin) */
+        double t2_trig[4], trig[6], solved[3], work[9], best = HUGE_VAL, t, u;
         int n2, j, i;
         if (!(fabs(im[k]) <= FK_REAL_ROOT_TOLERANCE * (1.0 + fabs(re[k])))) {
             continue;
         }
-        solved[0] = 2.0 * atan(re[k]);
-        trig[0] = cos(solved[0]);
-        trig[1] = sin(solved[0]);
-        n2 = fk_linear_trig_cs(q[0] * trig[0] + q[2] * trig[1] + q[6], q[1] * trig[0] + q[3] * trig[1] + q[7],
-                               q[4] * trig[0] + q[5] * trig[1] + q[8], t2, t2_trig);
+        t = re[k];
+        solved[0] = 2.0 * atan(t);
+        if (fabs(t) <= 1e8) { /* theta1 = 2 atan t: cos, sin rational in t */
+            u = 1.0 / (1.0 + t * t);
+            trig[0] = (1.0 - t * t) * u;
+            trig[1] = 2.0 * t * u;
+        } else {
+            trig[0] = cos(solved[0]);
+            trig[1] = sin(solved[0]);
+        }
+        n2 = fk_linear_trig_unit(q[0] * trig[0] + q[2] * trig[1] + q[6], q[1] * trig[0] + q[3] * trig[1] + q[7],
+                                 q[4] * trig[0] + q[5] * trig[1] + q[8], t2_trig);
         for (j = 0; j < n2; ++j) { /* the theta2 of E1 whose theta3 best closes E2 and E3 */
-            double t3 = 0.0, score;
-            trig[2] = t2_trig[2 * j];
-            trig[3] = t2_trig[2 * j + 1];
-            score = fk_third_angle(q, trig, &t3);
+            double branch[4], trig3[2] = {1.0, 0.0}, score;
+            branch[0] = trig[0];
+            branch[1] = trig[1];
+            branch[2] = t2_trig[2 * j];
+            branch[3] = t2_trig[2 * j + 1];
+            score = fk_third_angle(q, branch, trig3);
             if (score < best) {
                 best = score;
-                solved[1] = t2[j];
-                solved[2] = t3;
+                trig[2] = branch[2];
+                trig[3] = branch[3];
+                trig[4] = trig3[0];
+                trig[5] = trig3[1];
             }
         }
-        if (!(best < HUGE_VAL)
-            || !(fk_newton(q, solved, 4.0 * DBL_EPSILON * scale) <= FK_LOOP_TOLERANCE * (1.0 + scale))) {
+        if (!(best < HUGE_VAL)) {
+            continue;
+        }
+        solved[1] = parloco_atan2(trig[3], trig[2]);
+        solved[2] = parloco_atan2(trig[5], trig[4]);
+        if (!(fk_newton(q, solved, trig, 4.0 * DBL_EPSILON * scale) <= FK_LOOP_TOLERANCE * (1.0 + scale))) {
             continue; /* not a real solution (a complex pair near the real axis) */
         }
         for (i = 0; i < 9; ++i) {
