@@ -132,24 +132,50 @@ def loop_residuals(theta, joints, sides):
     return [np.linalg.norm(feet[i] - feet[(i + 1) % 3]) - sides[i] for i in range(3)]
 
 
-def c_loop_us(joints, sides):
+def trajectory_readings(steps=500):
+    """Readings along a motion sampled at 1 kHz (0.2 m/s, 0.2-0.3 rad/s): the body of Table 3.4
+    moving over fixed feet, each reading the unsensed-joint case of Table 3.4."""
+    feet = np.array([[0.716, 0, 0], [-0.358, 0.620, 0], [-0.358, -0.620, 0]])
+    readings = []
+    for k in range(steps):
+        s = k * 1e-3
+        pose = strider.body_pose(math.radians(10) + 0.3 * s, math.radians(5) - 0.2 * s, 0.25 * s,
+                                 [0.2 * s, 0.05 * s, 1.6 - 0.1 * s])
+        readings.append(strider.inverse_displacement(pose, feet))
+    return np.array(readings)
+
+
+def _c_bench(tmp):
+    exe = Path(tmp) / "c_bench_strider_fk"
+    sources = sorted(str(p) for p in (ROOT / "generated").glob("*.c"))
+    subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O2", "-I", str(ROOT / "generated"),
+                    str(ROOT / "bench" / "c_bench_strider_fk.c"), *sources, "-lm", "-o", str(exe)], check=True)
+    return exe
+
+
+def c_loop_us(joints, sides, trajectory):
+    """(cold us, real solutions) for one reading solved repeatedly, and (cold us, warm us, real
+    solutions cold, warm) over the trajectory; best of three runs (each the best of five
+    trials): the shared host's speed drifts."""
+    feed = f"{len(trajectory)}\n" + "\n".join(" ".join(map(repr, r.ravel().tolist())) for r in trajectory)
     with tempfile.TemporaryDirectory() as tmp:
-        exe = Path(tmp) / "c_bench_strider_fk"
-        sources = sorted(str(p) for p in (ROOT / "generated").glob("*.c"))
-        subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O2", "-I", str(ROOT / "generated"),
-                        str(ROOT / "bench" / "c_bench_strider_fk.c"), *sources, "-lm", "-o", str(exe)], check=True)
+        exe = _c_bench(tmp)
         args = [str(exe), "3000", *map(repr, joints.ravel().tolist()), *map(repr, sides.tolist())]
-        # best of three runs (each already the best of five trials): the shared host's speed drifts
-        runs = [subprocess.run(args, check=True, capture_output=True, text=True).stdout.split()
-                for _ in range(3)]
-    best = min(runs, key=lambda out: float(out[0]))
-    return float(best[0]), int(best[1])
+        single = [subprocess.run(args, check=True, capture_output=True, text=True).stdout.split()
+                  for _ in range(3)]
+        along = [subprocess.run(args + ["trajectory"], input=feed, check=True, capture_output=True,
+                                text=True).stdout.split() for _ in range(3)]
+    best = min(single, key=lambda out: float(out[0]))
+    cold = min(float(out[0]) for out in along)
+    warm = min(float(out[1]) for out in along)
+    return (float(best[0]), int(best[1])), (cold, warm, int(along[0][2]), int(along[0][3]))
 
 
 def main() -> int:
     joints, mask, sides = table_3_4_inputs()
     print("STriDER 2-2-2 forward displacement (Table 3.4: all 16 roots and every real pose)")
-    us_c, n_c = c_loop_us(joints, sides)
+    trajectory = trajectory_readings()
+    (us_c, n_c), (us_cold_path, us_warm_path, found_cold, found_warm) = c_loop_us(joints, sides, trajectory)
     calls = 2000
     us_python = min(timeit.repeat(lambda: strider.forward_displacement(joints, mask, base_sides=sides),
                                   number=calls, repeat=5)) / calls * 1e6
@@ -159,7 +185,9 @@ def main() -> int:
     us_batch = (time.perf_counter() - start) / len(batch) * 1e6
     found = numpy_pipeline(joints, sides)
     us_numpy = min(timeit.repeat(lambda: numpy_pipeline(joints, sides), number=20, repeat=3)) / 20 * 1e6
-    rows = [("C loop (generated C, -O2)", us_c, f"{n_c} real"),
+    rows = [("C loop, cold, Table 3.4 (-O2)", us_c, f"{n_c} real"),
+            (f"C loop, cold, {len(trajectory)}-step path", us_cold_path, f"{found_cold} real in all"),
+            ("C loop, warm-started, same path", us_warm_path, f"{found_warm} real in all"),
             ("Python, one call", us_python, ""),
             ("Python, batched over 2,000", us_batch, "")]
     try:
@@ -179,7 +207,10 @@ def main() -> int:
         print(f"  baseline (b) scipy.optimize.fsolve, one start: {us_fsolve:.0f} us, one solution of 16")
     else:
         print("  baseline (b) scipy not installed: `pip install scipy` to time fsolve")
-    print("  targets: C <= 10 us per complete solve; >= 300x faster than the numpy pipeline")
+    print("  cold: each call starts the root finder afresh (parloco_strider_forward_displacement);")
+    print("  warm: parloco_strider_forward_displacement_warm along the path, the root finder started")
+    print("  from the previous reading's roots (1 kHz readings of a moving body)")
+    print("  targets: C <= 5 us per complete solve; >= 1000x faster than the numpy pipeline")
     return 0
 
 

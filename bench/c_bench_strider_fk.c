@@ -1,5 +1,10 @@
 /* C-loop benchmark of the 2-2-2 forward displacement (all 16 roots and every real pose),
- * built by bench/bench_strider_fk.py. argv: repeats, then 9 joints and 3 base sides. */
+ * built by bench/bench_strider_fk.py. argv: repeats, then 9 joints and 3 base sides: one reading
+ * solved `repeats` times by cold calls (prints us per solve, real solutions, checksum).
+ * With a 15th argument "trajectory": stdin holds a count and that many readings (9 joints
+ * each) along a motion, solved in order by cold calls and by warm-started calls
+ * (parloco_strider_forward_displacement_warm); prints us per solve of both, best of five
+ * passes each, and the real solutions found by each. */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,6 +19,31 @@ static double now_seconds(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+static double trajectory[9 * 4096];
+
+/* One pass over the trajectory; warm == NULL: cold calls. Returns us per solve. */
+static double trajectory_pass(const double *model, long count, const double sides[3],
+                              parloco_strider_fk_warm_start *warm, long *found)
+{
+    static double poses[256], joints_out[144], feet_out[144];
+    double residuals[16], closest;
+    const int sensed[9] = {0, 1, 1, 1, 0, 1, 1, 1, 0};
+    int stable[16], n, total;
+    long r;
+    const double start = now_seconds();
+    *found = 0;
+    if (warm != NULL) {
+        warm->n_roots = 0; /* each pass starts cold */
+    }
+    for (r = 0; r < count; ++r) {
+        parloco_strider_forward_displacement_warm(model, trajectory + 9 * r, sensed, sides, 1e-6, poses,
+                                                  joints_out, feet_out, residuals, stable, &n, &total,
+                                                  &closest, warm);
+        *found += n;
+    }
+    return (now_seconds() - start) * 1e6 / (double)count;
+}
+
 int main(int argc, char **argv)
 {
     static double poses[256], joints_out[144], feet_out[144];
@@ -22,7 +52,7 @@ int main(int argc, char **argv)
     const int sensed[9] = {0, 1, 1, 1, 0, 1, 1, 1, 0};
     int stable[16], n, total, leg, k, trial;
     long r, repeats;
-    if (argc != 14) {
+    if (argc != 14 && argc != 15) {
         return 2;
     }
     repeats = atol(argv[1]);
@@ -39,6 +69,27 @@ int main(int argc, char **argv)
     }
     if (parloco_strider_model_init(geometry, model) != PARLOCO_OK) {
         return 1;
+    }
+    if (argc == 15) { /* trajectory: cold and warm passes, alternately */
+        parloco_strider_fk_warm_start warm;
+        double best_cold = 1e30, best_warm = 1e30;
+        long count, found_cold = 0, found_warm = 0;
+        if (scanf("%ld", &count) != 1 || count < 1 || count > 4096) {
+            return 2;
+        }
+        for (r = 0; r < 9 * count; ++r) {
+            if (scanf("%lf", &trajectory[r]) != 1) {
+                return 2;
+            }
+        }
+        for (trial = 0; trial < 5; ++trial) {
+            const double cold = trajectory_pass(model, count, sides, NULL, &found_cold);
+            const double hot = trajectory_pass(model, count, sides, &warm, &found_warm);
+            best_cold = cold < best_cold ? cold : best_cold;
+            best_warm = hot < best_warm ? hot : best_warm;
+        }
+        printf("%.4f %.4f %ld %ld\n", best_cold, best_warm, found_cold, found_warm);
+        return 0;
     }
     for (trial = 0; trial < 5; ++trial) {
         const double start = now_seconds();

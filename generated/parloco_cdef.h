@@ -298,6 +298,36 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
                                          int *n_total, double *closest);
 
 /**
+ * The 2-2-2 roots of the previous solve, kept by the caller between calls of
+ * parloco_strider_forward_displacement_warm (no state is kept inside the library). Zero it
+ * (or set n_roots = 0) before the first call; the library fills it. Its fields are the
+ * library's: read them, do not write them.
+ */
+typedef struct {
+    int n_roots;      /* 0: empty, the next solve starts cold */
+    int unsensed[3];  /* the unsensed joint of each leg the roots belong to */
+    double shift;     /* the parameter shift they belong to */
+    double re[16];    /* the roots in t1, as parloco_poly_roots returned them */
+    double im[16];
+} parloco_strider_fk_warm_start;
+
+/**
+ * parloco_strider_forward_displacement, for readings along a trajectory: in the 2-2-2 case
+ * the root finder starts from the roots of the previous call (kept in *warm, caller-owned)
+ * when they belong to the same unsensed joints, instead of its cold start; the roots are
+ * stored back. Same outputs, statuses and accuracy as the cold call (the root finder's
+ * stopping rules and safety net are unchanged; a start only changes how many sweeps it
+ * needs). Other sensing cases ignore *warm. warm may be NULL (then this is the cold call).
+ */
+int parloco_strider_forward_displacement_warm(const double model[34], const double joints[9],
+                                              const int sensed[9], const double base_sides[3],
+                                              double tolerance, double poses[256],
+                                              double solution_joints[144], double feet[144],
+                                              double residuals[16], int stable[16], int *n_solutions,
+                                              int *n_total, double *closest,
+                                              parloco_strider_fk_warm_start *warm);
+
+/**
  * The 17 coefficients (ascending in t1 = tan((theta_1 - offset)/2)) of the 2-2-2 polynomial,
  * for tests and for users who want their own root finder. unsensed[i] = 0, 1, 2 is leg i's
  * unsensed joint (theta2, theta3, theta4); offset shifts the first leg's parameter
@@ -951,3 +981,6 @@ int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], dou
                        int *n_roots);
 int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], double roots_im[],
                           int *n_roots, double root_error[], int converged[], int *iterations);
+int parloco_poly_roots_warm(int degree, const double coeffs[], int n_start, const double start_re[],
+                            const double start_im[], double roots_re[], double roots_im[],
+                            int *n_roots, double root_error[], int converged[], int *iterations);

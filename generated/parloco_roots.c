@@ -58,6 +58,10 @@
  *   - Safety net: the result is checked against two Vieta relations (sum of
  *     the roots and of their reciprocals); on failure the whole solve is
  *     redone with the plain unconstrained Aberth iteration from Bini's start.
+ *   - Warm start (parloco_poly_roots_warm): the roots of a nearby polynomial
+ *     (a trajectory's previous step) replace the Newton-polygon/Sturm start
+ *     as the symmetric phase's reals and pairs; everything after the start
+ *     (sweeps, stopping rules, fallback, safety net) is the same.
  *
  * Complex numbers are pairs of doubles.  Divisions use a conj(b)/|b|^2 fast
  * path when |b|^2 is safely representable and Smith's algorithm (R. L. Smith,
@@ -1251,51 +1255,51 @@ static int count_active(const approx_t *Z, int m)
     return a;
 }
 
-/* Full driver: symmetric phase, then (if needed) the unconstrained one.
- * On return Z holds all n approximations.  Returns the number of sweeps. */
-static int aberth(const poly_t *P, approx_t *Z)
+/* Driver from a conjugate-symmetric start (nr reals in X, nc upper-half-plane
+ * pair representatives in Y, nr + 2 nc = n): symmetric phase, then (if
+ * needed) the unconstrained one.  On return Z holds all n approximations.
+ * Returns the number of sweeps. */
+static int aberth_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc, approx_t *Z)
 {
     const int n = P->n;
-    approx_t X, Y;
-    int nr, nc, k, it = 0, act;
+    int k, it = 0, act;
 
-    symmetric_start(P, &X, &nr, &Y, &nc);
     for (k = 0; k < nr; ++k) {
-        X.conv[k] = 0;
-        X.cprev[k] = 0.0;
-        X.err[k] = 0.0;
+        X->conv[k] = 0;
+        X->cprev[k] = 0.0;
+        X->err[k] = 0.0;
     }
     for (k = 0; k < nc; ++k) {
-        Y.conv[k] = 0;
-        Y.cprev[k] = 0.0;
-        Y.err[k] = 0.0;
+        Y->conv[k] = 0;
+        Y->cprev[k] = 0.0;
+        Y->err[k] = 0.0;
     }
     for (;;) {
-        act = count_active(&X, nr) + 2 * count_active(&Y, nc);
+        act = count_active(X, nr) + 2 * count_active(Y, nc);
         if (act == 0 || it >= PARLOCO_ROOTS_MAX_ITER)
             break;
         if ((it >= SYM_SWEEPS_MIN && 4 * act <= n) || it >= SYM_SWEEPS_MAX)
             break;
-        symmetric_sweep(P, &X, nr, &Y, nc);
+        symmetric_sweep(P, X, nr, Y, nc);
         ++it;
     }
     /* expand to the full list: reals, then y, conj y */
     for (k = 0; k < nr; ++k) {
-        Z->re[k] = X.re[k];
+        Z->re[k] = X->re[k];
         Z->im[k] = 0.0;
-        Z->err[k] = X.err[k];
-        Z->cprev[k] = X.cprev[k];
-        Z->conv[k] = X.conv[k];
+        Z->err[k] = X->err[k];
+        Z->cprev[k] = X->cprev[k];
+        Z->conv[k] = X->conv[k];
         Z->sym[k] = 1;
     }
     for (k = 0; k < nc; ++k) {
         const int a = nr + 2 * k, b = a + 1;
-        Z->re[a] = Z->re[b] = Y.re[k];
-        Z->im[a] = Y.im[k];
-        Z->im[b] = -Y.im[k];
-        Z->err[a] = Z->err[b] = Y.err[k];
-        Z->cprev[a] = Z->cprev[b] = Y.cprev[k];
-        Z->conv[a] = Z->conv[b] = Y.conv[k];
+        Z->re[a] = Z->re[b] = Y->re[k];
+        Z->im[a] = Y->im[k];
+        Z->im[b] = -Y->im[k];
+        Z->err[a] = Z->err[b] = Y->err[k];
+        Z->cprev[a] = Z->cprev[b] = Y->cprev[k];
+        Z->conv[a] = Z->conv[b] = Y->conv[k];
         Z->sym[a] = Z->sym[b] = 1;
     }
     if (act > 0 && it < PARLOCO_ROOTS_MAX_ITER) {
@@ -1337,6 +1341,45 @@ static int aberth(const poly_t *P, approx_t *Z)
         }
     }
     return it;
+}
+
+/* Warm start from m given approximations (the roots of a nearby polynomial,
+ * e.g. the previous solve's) into X (the reals) and Y (the pairs, by their
+ * im > 0 members), the symmetric phase's layout.  Returns the number of reals
+ * when usable: m == n, all finite, conjugate-symmetric as this file's outputs
+ * are (reals with im == 0, as many im > 0 as im < 0); else -1 (start cold). */
+static int warm_start(const poly_t *P, int m, const double *sre, const double *sim, approx_t *X,
+                      approx_t *Y)
+{
+    int nr = 0, nc = 0, nlow = 0, k;
+    if (m != P->n)
+        return -1;
+    for (k = 0; k < m; ++k) {
+        if (!is_finite2(sre[k], sim[k]))
+            return -1;
+        if (sim[k] == 0.0) {
+            X->re[nr] = sre[k];
+            X->im[nr++] = 0.0;
+        } else if (sim[k] > 0.0) {
+            Y->re[nc] = sre[k];
+            Y->im[nc++] = sim[k];
+        } else {
+            ++nlow;
+        }
+    }
+    return (nlow == nc) ? nr : -1;
+}
+
+/* The solve: from the warm start when it is usable, else from the cold one
+ * (Newton polygon circles and the Sturm-guided real layout).  One call of
+ * aberth_from, so that it is inlined with a single X, Y (stack goal). */
+static int aberth(const poly_t *P, int m, const double *sre, const double *sim, approx_t *Z)
+{
+    approx_t X, Y;
+    int nr = (m > 0) ? warm_start(P, m, sre, sim, &X, &Y) : -1, nc = (P->n - nr) / 2;
+    if (nr < 0)
+        symmetric_start(P, &X, &nr, &Y, &nc);
+    return aberth_from(P, &X, nr, &Y, nc, Z);
 }
 
 /* Plain unconstrained iteration from the Bini start: the fallback when the
@@ -1575,8 +1618,9 @@ int parloco_root_is_real(double re, double im, double err, double rel_tol)
     return fabs(im) <= dmax(err, rel_tol * hypot(re, im));
 }
 
-int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], double roots_im[],
-                          int *n_roots, double root_error[], int converged[], int *iterations)
+int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const double start_re[],
+                            const double start_im[], double roots_re[], double roots_im[],
+                            int *n_roots, double root_error[], int converged[], int *iterations)
 {
     poly_t P;
     approx_t Z;
@@ -1588,6 +1632,8 @@ int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], 
     if (iterations != NULL)
         *iterations = 0;
     if (coeffs == NULL || roots_re == NULL || roots_im == NULL || n_roots == NULL)
+        return PARLOCO_BAD_INPUT;
+    if (m < 0 || (m > 0 && (start_re == NULL || start_im == NULL)))
         return PARLOCO_BAD_INPUT;
     if (degree < 1 || degree > NMAX)
         return PARLOCO_BAD_INPUT;
@@ -1644,7 +1690,7 @@ int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], 
         iters = aberth_general_only(&P, &Z);
         classify_and_pair(&P, &Z, n);
 #else
-        iters = aberth(&P, &Z);
+        iters = aberth(&P, m, start_re, start_im, &Z);
         classify_and_pair(&P, &Z, n);
         if (!vieta_ok(&P, &Z, n)) {
             /* safety net: redo with the unconstrained iteration from Bini's
@@ -1683,8 +1729,16 @@ int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], 
     return status;
 }
 
+int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], double roots_im[],
+                          int *n_roots, double root_error[], int converged[], int *iterations)
+{
+    return parloco_poly_roots_warm(degree, coeffs, 0, NULL, NULL, roots_re, roots_im, n_roots,
+                                   root_error, converged, iterations);
+}
+
 int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], double roots_im[],
                        int *n_roots)
 {
-    return parloco_poly_roots_ex(degree, coeffs, roots_re, roots_im, n_roots, NULL, NULL, NULL);
+    return parloco_poly_roots_warm(degree, coeffs, 0, NULL, NULL, roots_re, roots_im, n_roots, NULL,
+                                   NULL, NULL);
 }

@@ -64,6 +64,21 @@ int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], dou
 int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], double roots_im[],
                           int *n_roots, double root_error[], int converged[], int *iterations);
 
+/* Same as parloco_poly_roots_ex, the iteration started from n_start given
+ * approximations (start_re, start_im: e.g. the roots this function or
+ * parloco_poly_roots returned for a nearby polynomial of the same degree, as
+ * when solving along a trajectory).  The start is used when n_start equals the
+ * effective degree (exact zero roots removed), every value is finite and it is
+ * conjugate-symmetric as the outputs are (reals with im == 0.0 exactly, as many
+ * im > 0 as im < 0); otherwise the cold start is used.  Stopping rules, the
+ * Vieta safety net and the accuracy are those of the cold solve: a start only
+ * changes how many sweeps are needed (*iterations).  n_start = 0: the cold
+ * solve, exactly parloco_poly_roots_ex.  Returns as parloco_poly_roots_ex, and
+ * PARLOCO_BAD_INPUT for n_start < 0 or a NULL start with n_start > 0. */
+int parloco_poly_roots_warm(int degree, const double coeffs[], int n_start, const double start_re[],
+                            const double start_im[], double roots_re[], double roots_im[],
+                            int *n_roots, double root_error[], int converged[], int *iterations);
+
 /* Real-root test for a caller who wants a stricter or looser rule than the one
  * applied internally.  Returns 1 if |im| <= max(err, rel_tol * |re + i im|).
  * The internal rule, already applied to the outputs (a root classified real

@@ -933,6 +933,7 @@ typedef struct {
     int *stable;
     int count, overflow, degenerate, infinite;
     double closest;
+    parloco_strider_fk_warm_start *warm; /* 2-2-2 roots of the previous call, or NULL */
 } fk_context;
 
 /* ---- small numeric helpers (not derived) ---- */
@@ -2104,21 +2105,49 @@ static int fk_222_polynomial(const double circles[27], const double sides[3], do
     return PARLOCO_SINGULAR;
 }
 
-PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_total)
+/* The loops' q's and the polynomial of the three legs' circles. Not inlined: the circles and
+ * the a's are not needed during the root finding, and out of fk_222's frame they keep the
+ * deepest stack (fk_222 -> root finder) within its goal. */
+PARLOCO_NOINLINE static int fk_222_setup(const fk_context *c, const int unsensed[3], double q[27],
+                                         double coefficients[17], double *shift)
 {
-    double circles[27], q[27], a[27], coefficients[17], re[16], im[16], shift = 0.0, scale = 0.0;
-    int leg, k, roots = 0, status;
-    for (k = 0; k < 3; ++k) {
-        scale = c->sides[k] * c->sides[k] > scale ? c->sides[k] * c->sides[k] : scale;
-    }
+    double circles[27], a[27];
+    int leg;
     for (leg = 0; leg < 3; ++leg) {
         fk_leg_circle(c->model + FK_LEG_MODEL * leg, c->readings + 3 * leg, unsensed[leg], circles + 9 * leg);
     }
-    status = fk_222_polynomial(circles, c->sides, q, a, coefficients, &shift);
+    return fk_222_polynomial(circles, c->sides, q, a, coefficients, shift);
+}
+
+PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_total)
+{
+    double q[27], coefficients[17], re[16], im[16], shift = 0.0, scale = 0.0;
+    int k, roots = 0, status;
+    for (k = 0; k < 3; ++k) {
+        scale = c->sides[k] * c->sides[k] > scale ? c->sides[k] * c->sides[k] : scale;
+    }
+    status = fk_222_setup(c, unsensed, q, coefficients, &shift);
     if (status != PARLOCO_OK) {
         return status;
     }
-    status = parloco_poly_roots(16, coefficients, re, im, &roots);
+    if (c->warm != NULL && c->warm->n_roots > 0 && c->warm->shift == shift && c->warm->unsensed[0] == unsensed[0]
+        && c->warm->unsensed[1] == unsensed[1] && c->warm->unsensed[2] == unsensed[2]) {
+        status = parloco_poly_roots_warm(16, coefficients, c->warm->n_roots, c->warm->re, c->warm->im, re, im,
+                                         &roots, NULL, NULL, NULL);
+    } else { /* cold (one root-finder entry point for both: one frame less on the stack) */
+        status = parloco_poly_roots_warm(16, coefficients, 0, NULL, NULL, re, im, &roots, NULL, NULL, NULL);
+    }
+    if (c->warm != NULL) { /* the start of the next call: these roots, when they are sound */
+        c->warm->n_roots = (status == PARLOCO_OK) ? roots : 0;
+        c->warm->shift = shift;
+        for (k = 0; k < 3; ++k) {
+            c->warm->unsensed[k] = unsensed[k];
+        }
+        for (k = 0; k < 16; ++k) {
+            c->warm->re[k] = k < roots ? re[k] : 0.0;
+            c->warm->im[k] = k < roots ? im[k] : 0.0;
+        }
+    }
     if (status == PARLOCO_BAD_INPUT) {
         return PARLOCO_SINGULAR;
     }
@@ -2273,6 +2302,19 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
                                          double residuals[16], int stable[16], int *n_solutions,
                                          int *n_total, double *closest)
 {
+    return parloco_strider_forward_displacement_warm(model, joints, sensed, base_sides, tolerance, poses,
+                                                     solution_joints, feet, residuals, stable, n_solutions,
+                                                     n_total, closest, NULL);
+}
+
+int parloco_strider_forward_displacement_warm(const double model[34], const double joints[9],
+                                              const int sensed[9], const double base_sides[3],
+                                              double tolerance, double poses[256],
+                                              double solution_joints[144], double feet[144],
+                                              double residuals[16], int stable[16], int *n_solutions,
+                                              int *n_total, double *closest,
+                                              parloco_strider_fk_warm_start *warm)
+{
     fk_context c;
     int per_leg[3], order[3], k, status = PARLOCO_OK, total = 0;
     double work[9];
@@ -2305,6 +2347,7 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
     c.stable = stable;
     c.count = c.overflow = c.degenerate = c.infinite = 0;
     c.closest = HUGE_VAL;
+    c.warm = warm;
     for (k = 0; k < 9; ++k) {
         work[k] = sensed[k] ? joints[k] : 0.0;
     }

@@ -109,3 +109,91 @@ def test_hostile_scales_never_return_nan_with_ok():
         assert status in (OK, NO_CONVERGENCE)
         if status == OK:
             assert np.all(np.isfinite(roots.real)) and np.all(np.isfinite(roots.imag))
+
+
+def solve_warm(coefficients, start):
+    """parloco_poly_roots_warm from the start roots; (status, roots, sweeps)."""
+    c = ffi.new("double[]", [float(x) for x in coefficients])
+    start = list(start)
+    sre = ffi.new("double[]", [z.real for z in start] or [0.0])
+    sim = ffi.new("double[]", [z.imag for z in start] or [0.0])
+    re, im, n, it = ffi.new("double[16]"), ffi.new("double[16]"), ffi.new("int *"), ffi.new("int *")
+    status = lib.parloco_poly_roots_warm(len(coefficients) - 1, c, len(start), sre, sim, re, im, n, ffi.NULL,
+                                         ffi.NULL, it)
+    return status, np.array([complex(re[k], im[k]) for k in range(n[0])]), it[0]
+
+
+def sweeps(coefficients):
+    c = ffi.new("double[]", [float(x) for x in coefficients])
+    re, im, n, it = ffi.new("double[16]"), ffi.new("double[16]"), ffi.new("int *"), ffi.new("int *")
+    lib.parloco_poly_roots_ex(len(coefficients) - 1, c, re, im, n, ffi.NULL, ffi.NULL, it)
+    return it[0]
+
+
+def test_warm_start_from_a_nearby_polynomial_is_as_accurate_in_fewer_sweeps():
+    """Roots of a polynomial started from those of a nearby one (a trajectory's previous step):
+    the same condition-number bound against mpmath as the cold solve, in fewer sweeps."""
+    rng = np.random.default_rng(3)
+    warm_sweeps, cold_sweeps = [], []
+    for _ in range(12):
+        n_real = 2 * rng.integers(0, 5)
+        real = rng.uniform(-3, 3, n_real)
+        pairs = rng.uniform(-2, 2, (8 - n_real // 2, 2)) + [0, 0.3]
+        expected = list(real) + [complex(a, b) for a, b in pairs] + [complex(a, -b) for a, b in pairs]
+        previous = np.real(np.polynomial.polynomial.polyfromroots(expected))
+        coefficients = previous * (1.0 + 1e-5 * rng.normal(size=17))
+        status, start = solve(previous)
+        assert status == OK
+        status, roots, used = solve_warm(coefficients, start)
+        assert status == OK and len(roots) == 16
+        check_structure(roots)
+        with mpmath.workdps(50):
+            exact = [complex(z) for z in mpmath.polyroots([mpmath.mpf(c) for c in coefficients[::-1]],
+                                                          maxsteps=500, extraprec=500)]
+        for z, r in match(roots, exact):
+            assert abs(z - r) <= (64 * condition(coefficients, r) * U + 4 * U) * abs(r)
+        warm_sweeps.append(used)
+        cold_sweeps.append(sweeps(coefficients))
+    assert sum(warm_sweeps) < sum(cold_sweeps), (warm_sweeps, cold_sweeps)
+
+
+@pytest.mark.parametrize("now,before", [
+    ([1.2 + 0.01j, 1.2 - 0.01j], [1.21, 1.19]),  # two reals have met and left as a pair
+    ([1.21, 1.19], [1.2 + 0.01j, 1.2 - 0.01j]),  # a pair has met the axis and split
+])
+def test_warm_start_across_a_change_of_the_real_count(now, before):
+    """A trajectory through a double root: the start has another real count than the
+    polynomial. The symmetric phase cannot turn reals into a pair or back; the fallback must."""
+    common = [-1.5, -0.5, 0.25, 1.0, 2.0, 2.5]
+    coefficients = np.real(np.polynomial.polynomial.polyfromroots(common + now))
+    _, start = solve(np.real(np.polynomial.polynomial.polyfromroots(common + before)))
+    status, roots, _ = solve_warm(coefficients, start)
+    assert status == OK
+    check_structure(roots)
+    assert int(np.sum(roots.imag == 0.0)) == 6 + sum(1 for z in now if complex(z).imag == 0)
+    for z, r in match(roots, [complex(x) for x in common + now]):
+        assert abs(z - r) <= 1e-12 * max(1.0, abs(r))
+
+
+@pytest.mark.parametrize("start", [
+    [1.0, 2.0, 3.0],                           # wrong count
+    [1.0, 2.0, 3.0, 1 + 1j, 2 + 1j, 0.5],      # not conjugate-symmetric
+    [1.0, 2.0, math.nan, 1 + 1j, 1 - 1j, 0.5],  # not finite
+    [],                                        # none
+])
+def test_a_warm_start_that_does_not_fit_gives_the_cold_result(start):
+    coefficients = [1.0, -2.0, 0.5, 3.0, -1.0, 0.25, 1.0]
+    status, cold = solve(coefficients)
+    warm_status, warm, _ = solve_warm(coefficients, start)
+    assert warm_status == status == OK
+    assert np.array_equal(warm, cold)  # the cold path, bit for bit
+
+
+def test_warm_start_bad_input():
+    c = ffi.new("double[]", [1.0, 2.0, 1.0])
+    re, im, n = ffi.new("double[16]"), ffi.new("double[16]"), ffi.new("int *")
+    start = ffi.new("double[]", [1.0, 1.0])
+    assert lib.parloco_poly_roots_warm(2, c, -1, start, start, re, im, n, ffi.NULL, ffi.NULL, ffi.NULL) == BAD_INPUT
+    assert lib.parloco_poly_roots_warm(2, c, 2, ffi.NULL, start, re, im, n, ffi.NULL, ffi.NULL, ffi.NULL) == BAD_INPUT
+    assert lib.parloco_poly_roots_warm(2, ffi.NULL, 2, start, start, re, im, n, ffi.NULL, ffi.NULL, ffi.NULL) == BAD_INPUT
+    assert n[0] == 0

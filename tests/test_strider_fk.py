@@ -506,3 +506,49 @@ def test_sensed_mask_must_be_boolean():
     joints, _, sides = _table_3_4_inputs()
     with pytest.raises(ValueError, match="0/1"):
         strider.forward_displacement(joints, np.full((3, 3), 2), base_sides=sides)
+
+
+def _fk_c(joints, mask, sides, warm):
+    """parloco_strider_forward_displacement_warm (warm may be ffi.NULL: the cold call)."""
+    from parloco_gen.strider import _model
+
+    c_mask = ffi.new("int[9]", [int(x) for x in np.asarray(mask).ravel()])
+    values = np.ascontiguousarray(joints, dtype=float)
+    poses, out_joints, feet, residuals = np.empty(256), np.empty(144), np.empty(144), np.empty(16)
+    stable, n, total, closest = ffi.new("int[16]"), ffi.new("int *"), ffi.new("int *"), ffi.new("double *")
+    status = lib.parloco_strider_forward_displacement_warm(
+        _model(None), double_ptr(values), c_mask, double_ptr(np.asarray(sides, dtype=float)), 1e-6,
+        double_ptr(poses), double_ptr(out_joints), double_ptr(feet), double_ptr(residuals), stable, n, total,
+        closest, warm)
+    return status, total[0], out_joints[:9 * n[0]].reshape(-1, 9), poses[:16 * n[0]].reshape(-1, 16)
+
+
+def test_warm_start_along_a_trajectory_gives_the_cold_solutions():
+    """Readings of a moving body (1 kHz, 0.2 m/s) solved with the previous reading's roots as the
+    root finder's start: every step has the cold call's status, total and solutions; switching the
+    unsensed joints and a 3-2-2 reading in between (which ignores the state) do not disturb it."""
+    feet = np.array([[0.716, 0, 0], [-0.358, 0.620, 0], [-0.358, -0.620, 0]])
+    sides = _sides(feet)
+    first, second, redundant = np.ones((3, 3), bool), np.ones((3, 3), bool), np.ones((3, 3), bool)
+    first[[0, 1, 2], [0, 1, 2]] = False
+    second[[0, 1, 2], [2, 0, 1]] = False
+    redundant[[1, 2], [1, 2]] = False
+    warm = ffi.new("parloco_strider_fk_warm_start *")
+    found = 0
+    for k in range(120):
+        s = 1e-3 * k
+        pose = strider.body_pose(0.17 + 0.3 * s, 0.09 - 0.2 * s, 0.25 * s, [0.2 * s, 0.05 * s, 1.6 - 0.1 * s])
+        joints = strider.inverse_displacement(pose, feet)
+        mask = redundant if k == 60 else (first if k < 80 else second)
+        cold = _fk_c(joints, mask, sides, ffi.NULL)
+        hot = _fk_c(joints, mask, sides, warm)
+        assert hot[:2] == cold[:2] and hot[2].shape == cold[2].shape, (k, hot[:2], cold[:2])
+        order_hot, order_cold = np.lexsort(hot[2].T), np.lexsort(cold[2].T)
+        np.testing.assert_allclose(hot[2][order_hot], cold[2][order_cold], atol=1e-9)
+        np.testing.assert_allclose(hot[3][order_hot], cold[3][order_cold], atol=1e-9)
+        assert any(np.allclose(p.reshape(4, 4), pose, atol=1e-9) for p in hot[3]), k  # the true pose
+        found += len(hot[2])
+        if mask is not redundant:
+            assert warm.n_roots == 16 and list(warm.unsensed) == [int(np.flatnonzero(~mask[leg])[0])
+                                                                 for leg in range(3)]
+    assert found > 120
