@@ -213,6 +213,34 @@ static void fuzz_roots(fz_reader *r)
             FZ_CHECK(converged[k] == 1);
         }
     }
+    /* warm start from these roots, perturbed (or garbage: the start must only be a start) */
+    {
+        double sre[16], sim[16], wre[17], wim[17];
+        int wn = -1, witer = -1, m = n, wstatus;
+        for (k = 0; k < n; ++k) {
+            sre[k] = re[k] * (1.0 + fz_double(r, -1e-3, 1e-3));
+            sim[k] = im[k];
+        }
+        if (n > 0 && fz_int(r, 4) == 0) { /* hostile: any values, any count */
+            sre[fz_int(r, n)] = fz_int(r, 2) ? NAN : fz_double(r, -1e300, 1e300);
+            sim[fz_int(r, n)] = fz_double(r, -1.0, 1.0);
+            m = fz_int(r, n + 1);
+        }
+        fz_fill(wre, 17);
+        wstatus = parloco_poly_roots_warm(degree, coeffs, m, sre, sim, wre, wim, &wn, NULL, NULL, &witer);
+        FZ_CHECK(fz_status_in(wstatus, S(PARLOCO_OK) | S(PARLOCO_NO_CONVERGENCE)));
+        FZ_CHECK(wn == n && witer >= 0);
+        if (wstatus == PARLOCO_OK) {
+            FZ_CHECK(fz_finite(wre, (size_t)wn) && fz_finite(wim, (size_t)wn));
+        }
+        for (k = 0; k + 1 < wn; ++k) {
+            if (wim[k + 1] == 0.0) {
+                FZ_CHECK(wim[k] == 0.0 && wre[k] <= wre[k + 1]);
+            }
+        }
+        FZ_CHECK(parloco_poly_roots_warm(degree, coeffs, -1, sre, sim, wre, wim, &wn, NULL, NULL, NULL)
+                 == PARLOCO_BAD_INPUT && wn == 0);
+    }
 }
 
 /* ---- STriDER: model, IK, feet ---- */
@@ -651,6 +679,42 @@ static void fuzz_fk(fz_reader *r, const double model[34], const double geometry[
         FZ_CHECK(fz_same(b_closest, &closest, 1));
         FZ_CHECK(fz_status_in(b_status[1], S(PARLOCO_OK) | S(PARLOCO_NO_SOLUTION) | S(PARLOCO_BAD_INPUT)
                                                | S(PARLOCO_SINGULAR) | S(PARLOCO_NO_CONVERGENCE)));
+    }
+    /* the warm-started call: from an empty state it is the cold call bit for bit; then along a
+     * perturbed reading, or from a garbage state, a valid result */
+    if (status != PARLOCO_BAD_INPUT && fz_int(r, 4) == 0) {
+        static double w_poses[256], w_joints[144], w_feet[144];
+        parloco_strider_fk_warm_start warm;
+        double w_res[16], w_closest, in[9];
+        int w_stable[16], w_n, w_total, w_status, j;
+        warm.n_roots = 0;
+        w_status = parloco_strider_forward_displacement_warm(model, joints, sensed, base_sides, tolerance, w_poses,
+                                                             w_joints, w_feet, w_res, w_stable, &w_n, &w_total,
+                                                             &w_closest, &warm);
+        FZ_CHECK(w_status == status && w_n == n && w_total == total);
+        FZ_CHECK(fz_same(w_poses, poses, (size_t)(16 * n)) && fz_same(w_joints, solution_joints, (size_t)(9 * n)));
+        FZ_CHECK(warm.n_roots >= 0 && warm.n_roots <= 16);
+        for (k = 0; k < 9; ++k) {
+            in[k] = joints[k];
+        }
+        in[fz_int(r, 9)] += fz_double(r, -0.01, 0.01);
+        if (fz_int(r, 3) == 0) { /* a state the library did not write */
+            warm.n_roots = fz_int(r, 40) - 10;
+            warm.shift = fz_int(r, 2) ? 0.0 : fz_double(r, -4.0, 4.0);
+            for (j = 0; j < 16; ++j) {
+                warm.re[j] = fz_int(r, 8) == 0 ? NAN : fz_double(r, -1e6, 1e6);
+                warm.im[j] = fz_int(r, 2) ? 0.0 : fz_double(r, -1e3, 1e3);
+            }
+        }
+        w_status = parloco_strider_forward_displacement_warm(model, in, sensed, base_sides, tolerance, w_poses,
+                                                             w_joints, w_feet, w_res, w_stable, &w_n, &w_total,
+                                                             &w_closest, &warm);
+        FZ_CHECK(fz_status_in(w_status, S(PARLOCO_OK) | S(PARLOCO_NO_SOLUTION) | S(PARLOCO_BAD_INPUT)
+                                            | S(PARLOCO_SINGULAR) | S(PARLOCO_NO_CONVERGENCE)));
+        FZ_CHECK(w_n >= 0 && w_n <= PARLOCO_STRIDER_MAX_FK_SOLUTIONS);
+        for (j = 0; j < w_n; ++j) {
+            FZ_CHECK(fz_finite(w_poses + 16 * j, 16) && parloco_check_rigid_transform(w_poses + 16 * j) == PARLOCO_OK);
+        }
     }
     /* the 2-2-2 polynomial for any choice of unsensed joints */
     {
