@@ -20,7 +20,7 @@ int main(int argc, char **argv)
     double geometry[PARLOCO_STRIDER_GEOMETRY_SIZE], model[PARLOCO_STRIDER_MODEL_SIZE];
     double joints[9], sides[3], residuals[16], closest, best = 1e30, checksum = 0.0;
     const int sensed[9] = {0, 1, 1, 1, 0, 1, 1, 1, 0};
-    int stable[16], n, total, leg, k, trial;
+    int stable[16], pose_index[16], n, total, n_poses, consistent, leg, k, trial;
     long r, repeats;
     if (argc != 14) {
         return 2;
@@ -45,7 +45,7 @@ int main(int argc, char **argv)
         for (r = 0; r < repeats; ++r) {
             joints[1] += 1e-12; /* defeat any hoisting */
             parloco_strider_forward_displacement(model, joints, sensed, sides, 1e-6, poses, joints_out, feet_out, residuals,
-                                                 stable, &n, &total, &closest);
+                                                 stable, &n, &total, &closest, pose_index, &n_poses, &consistent);
             checksum += joints_out[1] + n;
         }
         {

@@ -86,11 +86,13 @@ int main(void)
     double solution_feet[9 * PARLOCO_STRIDER_MAX_FK_SOLUTIONS];
     double residuals[PARLOCO_STRIDER_MAX_FK_SOLUTIONS];
     int stable[PARLOCO_STRIDER_MAX_FK_SOLUTIONS];
-    int n_solutions = 0, n_total = 0;
+    int pose_index[PARLOCO_STRIDER_MAX_FK_SOLUTIONS];
+    int n_solutions = 0, n_total = 0, n_poses = 0, consistent = 0;
     double closest = 0.0;
     status = parloco_strider_forward_displacement(model, joints, sensed, base_sides, 1e-6, poses,
                                                   solution_joints, solution_feet, residuals,
-                                                  stable, &n_solutions, &n_total, &closest);
+                                                  stable, &n_solutions, &n_total, &closest, pose_index,
+                                                  &n_poses, &consistent);
     printf("forward displacement 2-2-2: %s, %d real of %d solutions\n",
            parloco_status_name(status), n_solutions, n_total);
     if (status != PARLOCO_OK) {

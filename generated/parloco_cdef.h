@@ -257,29 +257,55 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  * expressed in the base frame of Eqs. 2.9-2.11 (origin at the feet's centroid, X toward P1,
  * Z normal to the base).
  *
+ * Redundant sensing (seven or more sensed: 3-3-3, 3-3-2, 3-3-1, 3-2-2 in any leg order) and
+ * 3-2-1: noisy readings fit no configuration exactly (or, in 3-2-1, turn a near-tangent
+ * intersection into a near miss), so each closed-form candidate is refined by least squares
+ * (Levenberg-Marquardt on the sum of squared loop constraints |P_i - P_j| - d_ij of Sec. 2.3
+ * over the unsensed joints), copies converging to one fit are merged, and every best fit whose
+ * residual is within tolerance or within 10 times the smallest is returned, consistent or
+ * not: the tolerance decides only *consistent*. Consistent noise-free readings give the
+ * closed-form solutions unchanged. 3-3-3 has no unsensed joint: its one pose is that of Eqs.
+ * 2.9-2.11 from the sensed feet. 2-2-2 solves its (square) loop equations exactly, and the
+ * tolerance is its acceptance test.
+ *
  * @param[in]  model           from parloco_strider_model_init
  * @param[in]  joints          row i = (theta2i, theta3i, theta4i) [rad]; unsensed entries ignored
  * @param[in]  sensed          9 flags, row-major like joints: nonzero = sensed. At least six,
  *                             at least one per leg
  * @param[in]  base_sides      (d12, d23, d31) [m]; may be NULL only when all nine are sensed
- * @param[in]  tolerance       largest accepted base-side error [m] (e.g. 1e-6)
+ * @param[in]  tolerance       largest base-side error [m] of a consistent solution (e.g. 1e-6);
+ *                             for 2-2-2 also the acceptance test of a root
  * @param[out] poses           o_T_b of each solution, 16 doubles each (capacity
- *                             PARLOCO_STRIDER_MAX_FK_SOLUTIONS)
+ *                             PARLOCO_STRIDER_MAX_FK_SOLUTIONS). Slots beyond n_solutions are
+ *                             untouched or, where a refined candidate was dropped, NaN (in
+ *                             every output array; stable 0)
  * @param[out] solution_joints all nine joint angles of each solution, wrapped into (-pi, pi]
  * @param[out] feet            the feet P1, P2, P3 of each solution in the base frame, 9 doubles
  *                             each (z = 0 by construction) [m]
- * @param[out] residuals       largest base-side error of each solution [m]
+ * @param[out] residuals       largest base-side error of each solution [m] (but for 2-2-2,
+ *                             at the least-squares fit)
  * @param[out] stable          1 when the body is above the base plane and its projection lies
  *                             inside the base triangle (Sec. 3.2), else 0
- * @param[out] n_solutions     number of real solutions written
- * @param[out] n_total         number of solutions over the complex numbers: 16 for 2-2-2, 8
- *                             for 3-3-1 with a torus locus (4 with a sphere or ring: 2 points,
- *                             2 leg branches each), 2 for 3-3-2, 4 for 3-2-2, 16 or 8 for
- *                             3-2-1, 1 for 3-3-3; n_solutions <= n_total
+ * @param[out] n_solutions     number of real solutions (leg configurations: all nine joints)
+ *                             written
+ * @param[out] n_total         the case's bound on the number of leg configurations, counted
+ *                             over the complex numbers and with every leg branch: 16 for
+ *                             2-2-2, 8 for 3-3-1 with a torus locus (4 with a sphere or ring: 2
+ *                             points, 2 leg branches each), 2 for 3-3-2, 4 for 3-2-2, 16 or 8
+ *                             for 3-2-1, 1 for 3-3-3; n_solutions <= n_total
  * @param[out] closest         smallest base-side error over every candidate (accepted or not),
  *                             HUGE_VAL when there was no candidate: how far off the readings are
- * @return PARLOCO_OK (n_solutions >= 1); PARLOCO_NO_SOLUTION (consistent with no configuration;
- *         see closest); PARLOCO_BAD_INPUT (fewer than six sensed, a leg with none, NaN/inf
+ * @param[out] pose_index      for each solution, the index (0 .. n_poses - 1, in order of first
+ *                             appearance) of its distinct body pose; -1 beyond n_solutions
+ * @param[out] n_poses         number of distinct body poses (assembly modes) among the
+ *                             solutions: two leg branches reaching the same foot are two
+ *                             solutions of one pose
+ * @param[out] consistent      1 when some solution's residual is within tolerance (closest <=
+ *                             tolerance), else 0: the solutions written (all cases but 2-2-2)
+ *                             are then best fits to inconsistent readings (noise or a fault)
+ * @return PARLOCO_OK (n_solutions >= 1; see consistent); PARLOCO_NO_SOLUTION (no real root
+ *         within tolerance for 2-2-2, no candidate at all otherwise; see closest);
+ *         PARLOCO_BAD_INPUT (fewer than six sensed, a leg with none, NaN/inf
  *         or a sensed |angle| > PARLOCO_STRIDER_MAX_READING,
  *         base sides that are not a triangle, invalid model, NULL pointers);
  *         PARLOCO_SINGULAR (a continuum of solutions: a circle lies on the sphere, torus or
@@ -295,7 +321,8 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
                                          double tolerance, double poses[256],
                                          double solution_joints[144], double feet[144],
                                          double residuals[16], int stable[16], int *n_solutions,
-                                         int *n_total, double *closest);
+                                         int *n_total, double *closest, int pose_index[16], int *n_poses,
+                                         int *consistent);
 
 /**
  * The 17 coefficients (ascending in t1 = tan((theta_1 - offset)/2)) of the 2-2-2 polynomial,
@@ -312,7 +339,8 @@ int parloco_strider_fk_polynomial(const double model[34], const double joints[9]
 /**
  * Batched parloco_strider_forward_displacement over count readings with one sensing mask:
  * item k reads joints + 9 k and writes poses + 256 k, solution_joints + 144 k, feet + 144 k,
- * residuals + 16 k, stable + 16 k, n_solutions[k], n_total[k], closest[k], status[k].
+ * residuals + 16 k, stable + 16 k, n_solutions[k], n_total[k], closest[k], status[k],
+ * pose_index + 16 k, n_poses[k], consistent[k].
  * @return PARLOCO_BAD_INPUT for NULL pointers, an invalid mask, model or base; else PARLOCO_OK.
  */
 int parloco_strider_forward_displacement_batch(size_t count, const double model[34],
@@ -320,7 +348,8 @@ int parloco_strider_forward_displacement_batch(size_t count, const double model[
                                                const double base_sides[3], double tolerance,
                                                double *poses, double *solution_joints, double *feet,
                                                double *residuals, int *stable, int *n_solutions,
-                                               int *n_total, double *closest, int *status);
+                                               int *n_total, double *closest, int *status, int *pose_index,
+                                               int *n_poses, int *consistent);
 
 /**
  * The feet of leg `leg` (0-2) whose joint `unsensed` (0-2: theta2, theta3, theta4) is left

@@ -915,6 +915,20 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  * With 1e-6 a written pose is rigid to a few 1e-10 (the fuzzer found a 4e-13 m base side
  * giving R^T R - I = 1e-7 under the former 1e-9). */
 #define FK_DEGENERATE_BASE 1e-6
+/* Least-squares refinement (every case but 2-2-2): at most FK_FIT_STEPS Levenberg-Marquardt
+ * steps, stopping when a step is below FK_FIT_STEP [rad]; a candidate whose loop constraints
+ * already vanish to FK_FIT_FLOOR times the largest base side is not refined. */
+#define FK_FIT_STEPS 60
+#define FK_FIT_STEP 1e-13
+#define FK_FIT_FLOOR 1e-14
+/* Refined candidates kept: within the tolerance, or within this factor of the best fit's
+ * residual. With noisy readings each assembly mode's residual is of the order of the noise
+ * (all modes of 3-3-1 share the one fixed side d_AB), while a local minimum that is no
+ * assembly mode stays off by a length of the robot's size as the noise goes to zero. */
+#define FK_FIT_SPREAD 10.0
+/* Two solutions are one body pose (one assembly mode reached by two leg branches) when their
+ * rotations agree to this and their positions to this times (1 + the largest base side). */
+#define FK_SAME_POSE 1e-8
 /* Parameter shifts tried, in order, when theta = pi (t = infinity) is (nearly) a root. */
 #define FK_SHIFTS 4
 static const double FK_SHIFT[FK_SHIFTS] = {0.0, 0.5, 1.1, 2.3};
@@ -933,6 +947,11 @@ typedef struct {
     int *stable;
     int count, overflow, degenerate, infinite;
     double closest;
+    /* Every case but 2-2-2: each candidate is refined by least squares over the unsensed
+     * joints (unknown[k] = 3 * leg + joint, n_unknown of them) and kept whatever its residual
+     * (fk_keep_best_fits); the tolerance then only says whether the readings agree. */
+    int fit, n_unknown, unknown[3];
+    double scale; /* the largest base side [m] */
 } fk_context;
 
 /* ---- small numeric helpers (not derived) ---- */
@@ -1104,11 +1123,123 @@ static void fk_base_feet(const double pose[16], const double feet[9], double out
     }
 }
 
-/* A full set of nine joint angles: accept it when its base sides match (Eqs. 2.9-2.11). */
-static void fk_consider(fk_context *c, const double candidate[9])
+/* ---- least squares over the unsensed joints (every case but 2-2-2) ---- */
+
+static int fk_solve3(double J[3][3], const double e[3], double x[3]);
+
+/* The loop constraints of Sec. 2.3, |P_i - P_j| - d_ij for (d12, d23, d31) [m], at the joints
+ * q (body frame feet, Eq. 2.1), and (J not NULL) their derivatives in the unknown joints: the
+ * foot moves on the circle P(theta) = Q + A cos theta + B sin theta of that joint (the
+ * other two held), so dP/dtheta = -A sin theta + B cos theta. Returns the sum of squares. */
+static double fk_fit_residuals(const fk_context *c, const double q[9], double r[3], double J[3][3])
 {
-    double feet[9], pose[16], degeneracy[2], q[9], *base_feet, residual = 0.0;
-    int leg, k, s;
+    double feet[9], moves[3][3], cost = 0.0;
+    int leg, k, u;
+    for (leg = 0; leg < 3; ++leg) {
+        parloco_strider_leg_foot_in_body(c->model + FK_LEG_MODEL * leg, q + 3 * leg, feet + 3 * leg);
+    }
+    for (u = 0; J != NULL && u < c->n_unknown; ++u) {
+        double circle[9];
+        const int leg_u = c->unknown[u] / 3, joint = c->unknown[u] % 3;
+        const double angle = q[c->unknown[u]], co = cos(angle), si = sin(angle);
+        fk_leg_circle(c->model + FK_LEG_MODEL * leg_u, q + 3 * leg_u, joint, circle);
+        for (k = 0; k < 3; ++k) {
+            moves[u][k] = -circle[3 + k] * si + circle[6 + k] * co;
+        }
+    }
+    for (k = 0; k < 3; ++k) {
+        const int next = (k + 1) % 3;
+        const double d[3] = {feet[3 * k] - feet[3 * next], feet[3 * k + 1] - feet[3 * next + 1],
+                             feet[3 * k + 2] - feet[3 * next + 2]};
+        const double length = sqrt(fk_dot(d, d));
+        r[k] = length - c->sides[k];
+        cost += r[k] * r[k];
+        for (u = 0; J != NULL && u < c->n_unknown; ++u) {
+            const int leg_u = c->unknown[u] / 3;
+            const double sign = leg_u == k ? 1.0 : leg_u == next ? -1.0 : 0.0;
+            J[k][u] = length > 0.0 ? sign * fk_dot(d, moves[u]) / length : 0.0;
+        }
+    }
+    return cost;
+}
+
+/* Levenberg-Marquardt on the sum of squared loop constraints over the unknown joints of q,
+ * started from a closed-form candidate (it converges to the local best fit near it). Leaves q
+ * alone when its constraints already vanish to rounding (consistent, noise-free readings keep
+ * their closed-form solution bit for bit). */
+static void fk_fit(const fk_context *c, double q[9])
+{
+    double r[3], J[3][3], cost, lambda = 1e-3;
+    int step, k, u, v;
+    cost = fk_fit_residuals(c, q, r, J);
+    if (!(cost > FK_FIT_FLOOR * FK_FIT_FLOOR * c->scale * c->scale)) {
+        return; /* already exact (or NaN: left for the residual test) */
+    }
+    for (step = 0; step < FK_FIT_STEPS; ++step) {
+        double A[3][3] = { {0.0}, {0.0}, {0.0} }, g[3] = {0.0}, delta[3] = {0.0}, trial[9], rt[3], Jt[3][3], trial_cost, largest = 0.0;
+        for (u = 0; u < c->n_unknown; ++u) {
+            for (k = 0; k < 3; ++k) {
+                g[u] += J[k][u] * r[k];
+            }
+            for (v = 0; v < c->n_unknown; ++v) {
+                for (k = 0; k < 3; ++k) {
+                    A[u][v] += J[k][u] * J[k][v];
+                }
+            }
+        }
+        for (u = 0; u < 3; ++u) { /* damped normal equations; unused unknowns get identity rows */
+            if (u < c->n_unknown) {
+                A[u][u] += lambda * A[u][u] + 1e-300;
+            } else {
+                A[u][u] = 1.0;
+                g[u] = 0.0;
+            }
+        }
+        if (!fk_solve3(A, g, delta)) {
+            break;
+        }
+        for (k = 0; k < 9; ++k) {
+            trial[k] = q[k];
+        }
+        for (u = 0; u < c->n_unknown; ++u) {
+            trial[c->unknown[u]] -= delta[u];
+            largest = fabs(delta[u]) > largest ? fabs(delta[u]) : largest;
+        }
+        trial_cost = fk_fit_residuals(c, trial, rt, Jt);
+        if (trial_cost < cost) {
+            for (k = 0; k < 9; ++k) {
+                q[k] = trial[k];
+            }
+            for (k = 0; k < 3; ++k) {
+                r[k] = rt[k];
+                for (u = 0; u < 3; ++u) {
+                    J[k][u] = Jt[k][u];
+                }
+            }
+            cost = trial_cost;
+            lambda *= 0.1;
+            if (largest <= FK_FIT_STEP) {
+                break; /* converged to rounding */
+            }
+        } else if (largest <= FK_FIT_STEP || !((lambda *= 10.0) < 1e12)) {
+            break; /* at the minimum: no step reduces the cost */
+        }
+    }
+}
+
+/* A full set of nine joint angles: accept it when its base sides match (Eqs. 2.9-2.11). */
+static void fk_consider(fk_context *c, const double closed_form[9])
+{
+    double feet[9], pose[16], degeneracy[2], q[9], fitted[9], *base_feet, residual = 0.0;
+    const double *candidate = closed_form;
+    int leg, k, s, slot;
+    if (c->fit && c->n_unknown > 0) { /* the best fit near this candidate */
+        for (k = 0; k < 9; ++k) {
+            fitted[k] = closed_form[k];
+        }
+        fk_fit(c, fitted);
+        candidate = fitted;
+    }
     for (k = 0; k < 9; ++k) {
         q[k] = parloco_wrap_angle(candidate[k]);
     }
@@ -1134,8 +1265,8 @@ static void fk_consider(fk_context *c, const double candidate[9])
     if (residual < c->closest) {
         c->closest = residual;
     }
-    if (!(residual <= c->tolerance)) {
-        return;
+    if (!(residual <= c->tolerance) && !(c->fit && residual == residual)) {
+        return; /* 2-2-2: not a solution; the others: every finite best fit is kept */
     }
     parloco_strider_pose_from_feet(feet, pose, degeneracy);
     if (!(degeneracy[0] > 1e-12 && degeneracy[1] > FK_DEGENERATE_BASE * degeneracy[0])
@@ -1163,21 +1294,108 @@ static void fk_consider(fk_context *c, const double candidate[9])
             return;
         }
     }
-    if (c->count == FK_MAX) {
-        c->overflow = 1;
-        return;
+    slot = c->count;
+    if (slot == FK_MAX) {
+        /* full: a best fit replaces the worst stored one when that is off and this is better
+         * (those beyond the tolerance are dropped by fk_keep_best_fits anyway) */
+        int worst = 0;
+        for (s = 1; s < FK_MAX; ++s) {
+            worst = c->residuals[s] > c->residuals[worst] ? s : worst;
+        }
+        if (!(c->fit && c->residuals[worst] > c->tolerance && residual < c->residuals[worst])) {
+            c->overflow = c->overflow || residual <= c->tolerance;
+            return;
+        }
+        slot = worst;
+    } else {
+        c->count += 1;
     }
     for (k = 0; k < 9; ++k) {
-        c->joints[9 * c->count + k] = q[k];
+        c->joints[9 * slot + k] = q[k];
     }
     for (k = 0; k < 16; ++k) {
-        c->poses[16 * c->count + k] = pose[k];
+        c->poses[16 * slot + k] = pose[k];
     }
-    c->residuals[c->count] = residual;
-    base_feet = c->feet + 9 * c->count;
+    c->residuals[slot] = residual;
+    base_feet = c->feet + 9 * slot;
     fk_base_feet(pose, feet, base_feet);
-    c->stable[c->count] = pose[11] > 0.0 && fk_inside_triangle(base_feet, pose[3], pose[7]);
-    c->count += 1;
+    c->stable[slot] = pose[11] > 0.0 && fk_inside_triangle(base_feet, pose[3], pose[7]);
+}
+
+/* Least-squares cases: keep the refined candidates within the tolerance or within
+ * FK_FIT_SPREAD of the best fit (in their order); the slots they vacate are set to NaN. */
+static void fk_keep_best_fits(fk_context *c)
+{
+    double best = HUGE_VAL, limit;
+    int s, k, kept = 0;
+    for (s = 0; s < c->count; ++s) {
+        best = c->residuals[s] < best ? c->residuals[s] : best;
+    }
+    limit = FK_FIT_SPREAD * best > c->tolerance ? FK_FIT_SPREAD * best : c->tolerance;
+    for (s = 0; s < c->count; ++s) {
+        if (!(c->residuals[s] <= limit)) {
+            continue;
+        }
+        if (kept != s) {
+            for (k = 0; k < 16; ++k) {
+                c->poses[16 * kept + k] = c->poses[16 * s + k];
+            }
+            for (k = 0; k < 9; ++k) {
+                c->joints[9 * kept + k] = c->joints[9 * s + k];
+                c->feet[9 * kept + k] = c->feet[9 * s + k];
+            }
+            c->residuals[kept] = c->residuals[s];
+            c->stable[kept] = c->stable[s];
+        }
+        kept += 1;
+    }
+    for (s = kept; s < c->count; ++s) {
+        for (k = 0; k < 16; ++k) {
+            c->poses[16 * s + k] = PARLOCO_NAN;
+        }
+        for (k = 0; k < 9; ++k) {
+            c->joints[9 * s + k] = PARLOCO_NAN;
+            c->feet[9 * s + k] = PARLOCO_NAN;
+        }
+        c->residuals[s] = PARLOCO_NAN;
+        c->stable[s] = 0;
+    }
+    c->count = kept;
+}
+
+/* pose_index[s]: which distinct body pose (assembly mode) solution s has, numbered in order
+ * of first appearance; two leg branches reaching the same foot give one pose twice. Returns
+ * the number of distinct poses. */
+static int fk_index_poses(const fk_context *c, int pose_index[16])
+{
+    int first[FK_MAX], n_poses = 0, s, p, k;
+    for (s = 0; s < c->count; ++s) {
+        const double *pose = c->poses + 16 * s;
+        pose_index[s] = -1;
+        for (p = 0; p < n_poses && pose_index[s] < 0; ++p) {
+            const double *other = c->poses + 16 * first[p];
+            double rotation = 0.0, position = 0.0;
+            for (k = 0; k < 12; ++k) {
+                const double d = fabs(pose[k] - other[k]);
+                if (k % 4 == 3) {
+                    position = d > position ? d : position;
+                } else {
+                    rotation = d > rotation ? d : rotation;
+                }
+            }
+            if (rotation <= FK_SAME_POSE && position <= FK_SAME_POSE * (1.0 + c->scale)) {
+                pose_index[s] = p;
+            }
+        }
+        if (pose_index[s] < 0) {
+            first[n_poses] = s;
+            pose_index[s] = n_poses++;
+        }
+    }
+    for (s = c->count; s < FK_MAX; ++s) {
+        pose_index[s] = -1;
+    }
+    return n_poses;
 }
 
 /* ---- a leg with two unsensed joints on the circle C_{i,j} (Sec. 2.3.4) ---- */
@@ -1337,7 +1555,7 @@ static void fk_recover_leg(fk_context *c, int leg, const double point[3], int se
         fk_consider(c, work);
         matched = 1;
     }
-    if (!matched && nearest >= 0 && nearest_miss <= FK_SENSED_NEAR_MISS) {
+    if (!matched && nearest >= 0 && (nearest_miss <= FK_SENSED_NEAR_MISS || c->fit)) {
         for (k = 0; k < 3; ++k) {
             work[3 * leg + k] = (k == sensed_index) ? reading : branches[nearest][k];
         }
@@ -2203,18 +2421,22 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
                                          double tolerance, double poses[256],
                                          double solution_joints[144], double feet[144],
                                          double residuals[16], int stable[16], int *n_solutions,
-                                         int *n_total, double *closest)
+                                         int *n_total, double *closest, int pose_index[16], int *n_poses,
+                                         int *consistent)
 {
     fk_context c;
     int per_leg[3], order[3], k, status = PARLOCO_OK, total = 0;
     double work[9];
     if (poses == NULL || solution_joints == NULL || feet == NULL || residuals == NULL || stable == NULL
-        || n_solutions == NULL || n_total == NULL || closest == NULL) {
+        || n_solutions == NULL || n_total == NULL || closest == NULL || pose_index == NULL || n_poses == NULL
+        || consistent == NULL) {
         return PARLOCO_BAD_INPUT;
     }
     *n_solutions = 0;
     *n_total = 0;
     *closest = HUGE_VAL;
+    *n_poses = 0;
+    *consistent = 0;
     status = fk_validate(model, joints, sensed, base_sides, tolerance, per_leg);
     if (status != PARLOCO_OK) {
         return status;
@@ -2237,6 +2459,21 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
     c.stable = stable;
     c.count = c.overflow = c.degenerate = c.infinite = 0;
     c.closest = HUGE_VAL;
+    c.scale = 0.0;
+    for (k = 0; k < 3; ++k) {
+        c.scale = c.sides[k] > c.scale ? c.sides[k] : c.scale;
+    }
+    c.n_unknown = 0;
+    for (k = 0; k < 9; ++k) {
+        if (!sensed[k] && c.n_unknown < 3) {
+            c.unknown[c.n_unknown++] = k;
+        }
+    }
+    /* least squares for every case with closed-form candidates: more constraints than unknowns
+     * (3-3-3, 3-3-2, 3-3-1, 3-2-2), and 3-2-1, whose noisy readings can turn a near-tangent
+     * intersection into a near miss (its exact solutions have nothing to refine); 2-2-2 polishes
+     * its roots by Newton on the loop equations (fk_222) */
+    c.fit = c.have_sides && !(per_leg[0] == 2 && per_leg[1] == 2 && per_leg[2] == 2);
     for (k = 0; k < 9; ++k) {
         work[k] = sensed[k] ? joints[k] : 0.0;
     }
@@ -2307,9 +2544,14 @@ int parloco_strider_forward_displacement(const double model[34], const double jo
             return PARLOCO_BAD_INPUT; /* unreachable: validated above */
         }
     }
+    if (c.fit) {
+        fk_keep_best_fits(&c);
+    }
     *n_solutions = c.count;
     *n_total = total;
     *closest = c.closest;
+    *n_poses = fk_index_poses(&c, pose_index);
+    *consistent = c.count > 0 && c.closest <= tolerance;
     if (c.infinite || c.overflow) {
         /* a continuum of solutions, or more distinct candidates within the tolerance than the
          * arrays hold (a near-continuum for a loose tolerance): those written are a sample */
@@ -2331,14 +2573,16 @@ int parloco_strider_forward_displacement_batch(size_t count, const double model[
                                                const double base_sides[3], double tolerance,
                                                double *poses, double *solution_joints, double *feet,
                                                double *residuals, int *stable, int *n_solutions,
-                                               int *n_total, double *closest, int *status)
+                                               int *n_total, double *closest, int *status, int *pose_index,
+                                               int *n_poses, int *consistent)
 {
     const double probe[9] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     int per_leg[3];
     size_t item;
     if (joints == NULL || poses == NULL || solution_joints == NULL || feet == NULL || residuals == NULL
         || stable == NULL
-        || n_solutions == NULL || n_total == NULL || closest == NULL || status == NULL
+        || n_solutions == NULL || n_total == NULL || closest == NULL || status == NULL || pose_index == NULL
+        || n_poses == NULL || consistent == NULL
         || fk_validate(model, probe, sensed, base_sides, tolerance, per_leg) != PARLOCO_OK) {
         return PARLOCO_BAD_INPUT;
     }
@@ -2346,7 +2590,7 @@ int parloco_strider_forward_displacement_batch(size_t count, const double model[
         status[item] = parloco_strider_forward_displacement(
             model, joints + 9 * item, sensed, base_sides, tolerance, poses + 256 * item,
             solution_joints + 144 * item, feet + 144 * item, residuals + 16 * item, stable + 16 * item, n_solutions + item,
-            n_total + item, closest + item);
+            n_total + item, closest + item, pose_index + 16 * item, n_poses + item, consistent + item);
     }
     return PARLOCO_OK;
 }

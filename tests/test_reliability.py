@@ -377,9 +377,13 @@ def check_fk_result(result, joints, sides, tolerance):
         assert finite(solution.pose, solution.joints, solution.feet, solution.residual)
         R = solution.pose[:3, :3]
         assert np.allclose(R.T @ R, np.eye(3), atol=1e-9)
-        if sides is not None:
+        if sides is not None and result.case == "2-2-2":  # the one case without least squares
             assert solution.residual <= tolerance
+        assert solution.residual >= result.closest
         assert np.all(np.abs(wrapped(solution.joints[mask] - joints[mask])) <= 1e-6)
+        assert np.allclose(solution.pose, result.poses[solution.pose_index], atol=1e-7)
+    assert result.consistent == (bool(result.solutions) and result.closest <= tolerance)
+    assert sorted({s.pose_index for s in result.solutions}) == list(range(len(result.poses)))
 
 
 @given(fk_problems(), geometries())

@@ -382,14 +382,32 @@ def test_too_few_sensed_or_a_leg_without_sensors():
         strider.forward_displacement(bad, np.ones((3, 3), bool), base_sides=sides)
 
 
-def test_inconsistent_readings_give_no_solution_and_a_residual():
+def test_inconsistent_readings_give_their_best_fit_flagged_inconsistent():
+    """Redundant sensing returns the least-squares fit whatever the residual; the tolerance
+    only decides `consistent`. A base side 30% off is far beyond any tolerance."""
     joints, _, sides = _table_3_4_inputs()
     mask = np.ones((3, 3), dtype=bool)
     mask[2, 2] = False  # 3-3-2
     wrong = sides * [1.0, 1.3, 1.0]
     result = strider.forward_displacement(joints, mask, base_sides=wrong)
-    assert result.solutions == [] and result.status == Status.NO_SOLUTION
+    assert result.status == Status.OK and not result.consistent
     assert 0.01 < result.closest < 1.0
+    assert len(result.poses) >= 1
+    assert min(s.residual for s in result.solutions) == pytest.approx(result.closest, rel=1e-12)
+    loose = strider.forward_displacement(joints, mask, base_sides=wrong, tolerance=1.0)
+    assert loose.consistent and len(loose.poses) >= len(result.poses)
+    # consistent readings: flagged consistent, the one pose of Table 3.3
+    exact = strider.forward_displacement(joints, mask, base_sides=sides)
+    assert exact.consistent and len(exact.poses) == 1 and exact.solutions[0].residual < 1e-9
+
+
+def test_exact_sensing_keeps_its_tolerance_as_the_acceptance_test():
+    """2-2-2 base sides 30% off: no real solution closes all three loops (no least squares
+    there), so nothing comes back and closest says how far off the readings are."""
+    joints, mask, sides = _table_3_4_inputs()
+    result = strider.forward_displacement(joints, mask, base_sides=sides * [1.0, 1.3, 1.0])
+    assert all(s.residual <= 1e-6 for s in result.solutions)
+    assert result.consistent == bool(result.solutions)
 
 
 # ---- Sensor-fault detection (Sec. 2.4) ----
@@ -506,3 +524,52 @@ def test_sensed_mask_must_be_boolean():
     joints, _, sides = _table_3_4_inputs()
     with pytest.raises(ValueError, match="0/1"):
         strider.forward_displacement(joints, np.full((3, 3), 2), base_sides=sides)
+
+
+# ---- assembly modes: distinct body poses (issue 15, item 3) ----
+
+@pytest.mark.parametrize("sensed_joint", [0, 1, 2], ids=["ring", "torus", "sphere"])
+def test_each_assembly_mode_is_listed_once_in_poses(sensed_joint):
+    """3-3-1: each foot point on C_(1,2) is reached by two leg branches of leg 3 (the sphere
+    and ring loci), so there are more leg configurations than body poses. `poses` holds
+    each body pose once and every solution names its own."""
+    rng = np.random.default_rng(15)
+    for _ in range(5):
+        geometry, joints = _random_configuration(rng)
+        mask = np.ones((3, 3), dtype=bool)
+        mask[2] = False
+        mask[2, sensed_joint] = True
+        result = _check_round_trip(geometry, joints, mask)
+        assert 1 <= len(result.poses) <= len(result.solutions) <= result.total
+        for s in result.solutions:
+            np.testing.assert_allclose(s.pose, result.poses[s.pose_index], atol=1e-9)
+        for a, b in itertools.combinations(result.poses, 2):
+            assert np.max(np.abs(a - b)) > 1e-6, "two entries of poses are one body pose"
+        counts = np.bincount([s.pose_index for s in result.solutions])
+        if sensed_joint != 1:  # sphere, ring: two leg branches per foot point
+            assert np.all(counts == 2), counts
+
+
+def test_table_3_4_has_six_assembly_modes():
+    joints, mask, sides = _table_3_4_inputs()
+    result = strider.forward_displacement(joints, mask, base_sides=sides)
+    assert len(result.poses) == len(result.solutions) == 6
+    assert [s.pose_index for s in result.solutions] == list(range(6))
+    assert result.consistent
+
+
+def test_batch_reports_pose_indices_like_single_calls():
+    rng = np.random.default_rng(3)
+    geometry, joints = _random_configuration(rng)
+    mask = np.ones((3, 3), dtype=bool)
+    mask[2] = [False, False, True]  # 3-3-1 sphere: two leg configurations per pose
+    sides = _sides(strider.feet_from_joints(joints, np.eye(4), geometry))
+    readings = np.stack([joints, joints + 1e-4])
+    batch = strider.forward_displacement(readings, mask, geometry, sides)
+    for k in range(2):
+        single = strider.forward_displacement(readings[k], mask, geometry, sides)
+        n = batch.count[k]
+        assert batch.n_poses[k] == len(single.poses) and bool(batch.consistent[k]) == single.consistent
+        assert batch.pose_index[k, :n].tolist() == [s.pose_index for s in single.solutions]
+        assert np.all(batch.pose_index[k, n:] == -1)
+        assert batch.result(k).poses[0].tolist() == single.poses[0].tolist()

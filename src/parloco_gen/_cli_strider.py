@@ -188,16 +188,23 @@ def cmd_fk(args):
     except ValueError as exc:
         raise InputError(str(exc)) from None
     payload = {"case": result.case, "total": result.total, "status": result.status.name,
-               "closest": result.closest, "units": "deg" if degrees else "rad",
+               "closest": result.closest, "consistent": result.consistent,
+               "units": "deg" if degrees else "rad",
+               "poses": [pose.tolist() for pose in result.poses],
                "solutions": [{"pose": s.pose.tolist(),
                               "joints": (np.degrees(s.joints) if degrees else s.joints).tolist(),
-                              "feet": s.feet.tolist(), "residual": s.residual, "stable": s.stable}
+                              "feet": s.feet.tolist(), "residual": s.residual, "stable": s.stable,
+                              "pose_index": s.pose_index}
                              for s in result.solutions]}
-    lines = [f"STriDER forward displacement {result.case}: {len(result.solutions)} real of "
-             f"{result.total} ({result.status.name})"]
+    lines = [f"STriDER forward displacement {result.case}: {_modes(result)} "
+             f"(at most {result.total} leg configurations; {result.status.name})"]
+    if result.solutions and not result.consistent:
+        lines.append(f"  readings inconsistent to the tolerance {tolerance:g} m: least-squares best fits, "
+                     f"smallest base-side error {result.closest:.3g} m")
     for k, s in enumerate(result.solutions, start=1):
         position = s.pose[:3, 3]
-        lines.append(f" solution {k}: {'stable' if s.stable else 'unstable'}, residual {s.residual:.1e} m, "
+        lines.append(f" solution {k} (assembly mode {s.pose_index + 1}): "
+                     f"{'stable' if s.stable else 'unstable'}, residual {s.residual:.1e} m, "
                      f"body at ({position[0]:.4f}, {position[1]:.4f}, {position[2]:.4f}) m")
         lines.extend(_fmt_joints(s.joints, degrees))
     if not result.solutions:
@@ -205,6 +212,13 @@ def cmd_fk(args):
     _emit(args, payload, lines)
     _plot(args, lambda plot: plot.strider_solutions(result, geometry))
     return 0 if result.solutions else 1
+
+
+def _modes(result) -> str:
+    """"N assembly modes (M leg configurations)": distinct body poses and joint sets."""
+    modes, configurations = len(result.poses), len(result.solutions)
+    return (f"{modes} assembly mode{'' if modes == 1 else 's'} ({configurations} leg "
+            f"configuration{'' if configurations == 1 else 's'})")
 
 
 def cmd_jacobian(args):

@@ -6,12 +6,13 @@ from __future__ import annotations
 
 import itertools
 import math
+from itertools import repeat
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 
-from ._arrays import as_array, double_ptr, int_ptr
+from ._arrays import _DOUBLES, _FLOAT64, _INTS, as_array, double_ptr, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
 
@@ -21,12 +22,15 @@ MAX_READING = 1e6  # rad, PARLOCO_STRIDER_MAX_READING in parloco_strider_fk.h  #
 
 
 class FKSolution(NamedTuple):
-    """One real assembly mode.
+    """One real solution: a leg configuration (all nine joints) and its body pose.
 
     ``pose``: o_T_b (4, 4) in the base frame of Eqs. 2.9-2.11 (origin at the feet's centroid,
     X toward P1, Z up from the base); ``joints``: (3, 3), all nine angles [rad];
-    ``feet``: (3, 3), the feet in that frame [m]; ``residual``: largest base-side error [m];
-    ``stable``: the body is above the base plane and projects inside the base triangle.
+    ``feet``: (3, 3), the feet in that frame [m]; ``residual``: largest base-side error [m]
+    (but for 2-2-2, at the least-squares fit); ``stable``: the body is above the base
+    plane and projects inside the base triangle; ``pose_index``: which of
+    :attr:`FKResult.poses` (the distinct body poses, assembly modes) this solution has: two leg
+    branches reaching the same foot are two solutions of one pose.
     """
 
     pose: np.ndarray
@@ -34,18 +38,28 @@ class FKSolution(NamedTuple):
     feet: np.ndarray
     residual: float
     stable: bool
+    pose_index: int = 0
 
 
 @dataclass(frozen=True)
 class FKResult:
     """Every real solution of one forward displacement problem.
 
-    ``solutions``: list of :class:`FKSolution`, possibly empty (inconsistent readings);
-    ``total``: the number of solutions over the complex numbers of the case's algebraic
-    problem (16 for 2-2-2, 8 for a torus locus in 3-3-1, ...); ``case``: the sensing case in the
-    thesis's N1-N2-N3 form (sensed joints of legs 1, 2, 3, e.g. "2-2-2"); ``closest``: the
-    smallest base-side error over all candidates [m] (how far off inconsistent readings are);
-    ``status``: :class:`parloco_gen.Status` (OK, NO_SOLUTION, SINGULAR, NO_CONVERGENCE).
+    ``solutions``: list of :class:`FKSolution` (leg configurations), possibly empty;
+    ``poses``: tuple of the distinct body poses o_T_b (4, 4) among them, one per assembly
+    mode, in order of first appearance (``solutions[s].pose_index`` indexes it); ``total``: the
+    case's bound on the number of leg configurations, counted over the complex numbers and with
+    every leg branch (16 for 2-2-2; 8 for 3-3-1 with a torus locus and 4 with a sphere or ring,
+    2 points times 2 leg branches; 2 for 3-3-2, 4 for 3-2-2, 16 or 8 for 3-2-1, 1 for 3-3-3), so
+    ``len(solutions) <= total``; ``case``: the sensing case in the thesis's N1-N2-N3 form
+    (sensed joints of legs 1, 2, 3, e.g. "2-2-2"); ``closest``: the smallest base-side error
+    over all candidates [m] (how far off inconsistent readings are); ``consistent``: some
+    solution's residual is within the tolerance (``closest <= tolerance``); ``status``:
+    :class:`parloco_gen.Status` (OK, NO_SOLUTION, SINGULAR, NO_CONVERGENCE).
+
+    Every case but 2-2-2 (the redundant 3-3-3, 3-3-2, 3-3-1, 3-2-2, and 3-2-1) returns the
+    least-squares best fit of each assembly mode whether or not the readings are consistent;
+    noisy readings give ``consistent`` False, not an empty result.
     """
 
     solutions: list
@@ -54,13 +68,25 @@ class FKResult:
     closest: float
     status: Status
     sensed: np.ndarray = field(repr=False)
+    poses: tuple = ()
+    consistent: bool = False
 
 
 _MASKS: dict = {}  # validated masks by their bytes: (mask, C flags, case name)
+_RAW_MASKS: dict = {}  # the same entries by the caller's own array (dtype, shape, bytes)
+_SIDES: dict = {}  # validated base sides by their values: cffi double[3]
+_CACHE_LIMIT = 1024
 
 
 def _validated_mask(sensed):
     """(bool mask (3, 3), C int flags (9,), case name), validated once per distinct mask."""
+    if type(sensed) is np.ndarray:
+        raw_key = (sensed.dtype.char, sensed.shape, sensed.tobytes())
+        cached = _RAW_MASKS.get(raw_key)
+        if cached is not None:
+            return cached
+    else:
+        raw_key = None
     try:
         raw = np.asarray(sensed)
         mask = raw.astype(bool)
@@ -85,10 +111,12 @@ def _validated_mask(sensed):
                          "least six (the body has six DOF)")
     mask = mask.copy()
     mask.setflags(write=False)
-    entry = (mask, np.ascontiguousarray(mask.ravel(), dtype=np.intc),
-             "-".join(str(int(n)) for n in per_leg))
-    if len(_MASKS) < 1024:
+    c_mask = np.ascontiguousarray(mask.ravel(), dtype=np.intc)
+    entry = (mask, c_mask, "-".join(str(int(n)) for n in per_leg), ffi.from_buffer(_INTS, c_mask))
+    if len(_MASKS) < _CACHE_LIMIT:
         _MASKS[key] = entry
+        if raw_key is not None:
+            _RAW_MASKS[raw_key] = entry
     return entry
 
 
@@ -119,6 +147,25 @@ def _base_sides(base_sides, mask: np.ndarray):
     return np.array(d)
 
 
+def _sides_pointer(base_sides, mask: np.ndarray):
+    """base_sides validated (as _base_sides) and as a cffi double[3] (NULL for None), cached by
+    value: a robot's premeasured base is passed again and again."""
+    if base_sides is None:
+        _base_sides(None, mask)
+        return ffi.NULL
+    try:
+        key = base_sides.tobytes() if type(base_sides) is np.ndarray else tuple(base_sides)
+        cached = _SIDES.get(key)
+    except (TypeError, AttributeError):  # unhashable items: validated below, not cached
+        key, cached = None, None
+    if cached is not None:
+        return cached
+    pointer = ffi.new("double[3]", _base_sides(base_sides, mask).tolist())
+    if key is not None and len(_SIDES) < _CACHE_LIMIT:
+        _SIDES[key] = pointer
+    return pointer
+
+
 def _joints(joints, mask: np.ndarray) -> np.ndarray:
     array = as_array(joints, "joints", (3, 3))
     values = np.where(mask, array, 0.0)  # unsensed entries are ignored (NaN allowed)
@@ -134,34 +181,58 @@ def _joints(joints, mask: np.ndarray) -> np.ndarray:
 
 
 class _Buffers:
-    """Caller-allocated outputs of the C forward displacement for `count` items."""
+    """Caller-allocated outputs of the C batch forward displacement for `count` items."""
 
-    def __init__(self, count: int, padded: bool = True):
-        # padded: NaN beyond each item's `count` solutions (the C loop writes only those), for
-        # FKBatch's fixed-capacity arrays; a single call's FKResult keeps only its solutions.
-        allocate = (lambda shape: np.full(shape, np.nan)) if padded else np.empty
-        self.poses = allocate((count, MAX_SOLUTIONS, 4, 4))
-        self.joints = allocate((count, MAX_SOLUTIONS, 3, 3))
-        self.feet = allocate((count, MAX_SOLUTIONS, 3, 3))
-        self.residuals = allocate((count, MAX_SOLUTIONS))
+    def __init__(self, count: int):
+        # NaN beyond each item's `count` solutions (the C loop writes only those): FKBatch's
+        # fixed-capacity arrays.
+        self.poses = np.full((count, MAX_SOLUTIONS, 4, 4), np.nan)
+        self.joints = np.full((count, MAX_SOLUTIONS, 3, 3), np.nan)
+        self.feet = np.full((count, MAX_SOLUTIONS, 3, 3), np.nan)
+        self.residuals = np.full((count, MAX_SOLUTIONS), np.nan)
         self.stable = np.zeros((count, MAX_SOLUTIONS), dtype=np.intc)
+        self.pose_index = np.full((count, MAX_SOLUTIONS), -1, dtype=np.intc)
         self.count = np.zeros(count, dtype=np.intc)
         self.total = np.zeros(count, dtype=np.intc)
+        self.n_poses = np.zeros(count, dtype=np.intc)
+        self.consistent = np.zeros(count, dtype=np.intc)
         self.closest = np.zeros(count)
         self.status = np.zeros(count, dtype=np.intc)
 
 
 _STATUS = {int(s): s for s in Status}
+_new_tuple = tuple.__new__
+_new_object = object.__new__
+
+
+def _make_result(n, poses, joints, feet, residuals, stable, pose_index, n_poses, total, closest,
+                 consistent, status, mask, case) -> FKResult:
+    """FKResult from one item's C outputs: poses (>= n, 4, 4), joints and feet (>= n, 3, 3),
+    Python lists residuals, stable, pose_index (>= n each). Built without per-field Python
+    calls (the single call's cost is mostly this wrapping)."""
+    pose_list = list(poses[:n])
+    solutions = list(map(_new_tuple, repeat(FKSolution, n),
+                         zip(pose_list, list(joints[:n]), list(feet[:n]), residuals[:n],
+                             map(bool, stable[:n]), pose_index[:n])))
+    if n_poses == n:
+        distinct = tuple(pose_list)
+    else:
+        index = pose_index[:n]
+        distinct = tuple(pose_list[index.index(p)] for p in range(n_poses))
+    result = _new_object(FKResult)  # a frozen dataclass: fill its fields without __setattr__
+    result.__dict__.update(solutions=solutions, total=total, case=case, closest=closest,
+                           status=_STATUS[status], sensed=mask, poses=distinct,
+                           consistent=bool(consistent))
+    return result
 
 
 def _result(buffers: _Buffers, k: int, mask: np.ndarray, case: str) -> FKResult:
     n = int(buffers.count[k])
-    poses, joints, feet = buffers.poses[k, :n], buffers.joints[k, :n], buffers.feet[k, :n]
-    residuals, stable = buffers.residuals[k, :n].tolist(), buffers.stable[k, :n].tolist()
-    solutions = [FKSolution(poses[s], joints[s], feet[s], residuals[s], bool(stable[s])) for s in range(n)]
-    return FKResult(solutions=solutions, total=int(buffers.total[k]), case=case,
-                    closest=float(buffers.closest[k]), status=_STATUS[int(buffers.status[k])],
-                    sensed=mask)
+    return _make_result(n, buffers.poses[k], buffers.joints[k], buffers.feet[k],
+                        buffers.residuals[k, :n].tolist(), buffers.stable[k, :n].tolist(),
+                        buffers.pose_index[k, :n].tolist(), int(buffers.n_poses[k]),
+                        int(buffers.total[k]), float(buffers.closest[k]), bool(buffers.consistent[k]),
+                        int(buffers.status[k]), mask, case)
 
 
 @dataclass(frozen=True)
@@ -169,8 +240,9 @@ class FKBatch:
     """Forward displacement of N readings with one mask (arrays of fixed capacity 16).
 
     ``poses`` (N, 16, 4, 4), ``joints`` and ``feet`` (N, 16, 3, 3), ``residuals`` (N, 16), ``stable``
-    (N, 16): the first ``count[k]`` entries of item k are its solutions; ``total``,
-    ``closest``, ``status``: (N,) as in :class:`FKResult`. ``result(k)`` gives item k as an
+    (N, 16), ``pose_index`` (N, 16; -1 beyond the count): the first ``count[k]`` entries of item
+    k are its solutions; ``total``, ``closest``, ``status``, ``n_poses`` (distinct body poses),
+    ``consistent``: (N,) as in :class:`FKResult`. ``result(k)`` gives item k as an
     :class:`FKResult`.
     """
 
@@ -186,9 +258,54 @@ class FKBatch:
     sensed: np.ndarray = field(repr=False)
     _buffers: _Buffers = field(repr=False)
     _model: object = field(repr=False)
+    pose_index: np.ndarray = field(default=None)  # type: ignore[assignment]
+    n_poses: np.ndarray = field(default=None)  # type: ignore[assignment]
+    consistent: np.ndarray = field(default=None)  # type: ignore[assignment]
 
     def result(self, k: int) -> FKResult:
         return _result(self._buffers, k, self.sensed, "-".join(str(int(n)) for n in self.sensed.sum(axis=1)))
+
+
+# One call's outputs in two blocks (one allocation per type): doubles = poses (16 per
+# solution), joints (9), feet (9), residuals (1), then closest; ints = stable (16), n_solutions,
+# n_total, pose_index (16), n_poses, consistent.
+_JOINTS_AT, _FEET_AT, _RESIDUALS_AT = 16 * MAX_SOLUTIONS, 25 * MAX_SOLUTIONS, 34 * MAX_SOLUTIONS
+_CLOSEST_AT = 35 * MAX_SOLUTIONS
+_COUNT_AT, _INDEX_AT = MAX_SOLUTIONS, MAX_SOLUTIONS + 2
+_N_POSES_AT = 2 * MAX_SOLUTIONS + 2
+_empty = np.empty
+_from_buffer = ffi.from_buffer
+_strider_module = None
+
+
+def _strider():
+    """parloco_gen.strider (imported once; it imports this module at its end)."""
+    global _strider_module
+    if _strider_module is None:
+        from . import strider as module
+        _strider_module = module
+    return _strider_module
+
+
+def _forward_one(model, joints_pointer, mask_entry, sides_pointer, tolerance: float):
+    """One C forward displacement and its FKResult; None when C says BAD_INPUT."""
+    doubles = _empty(_CLOSEST_AT + 1)
+    ints = _empty(_N_POSES_AT + 2, dtype=np.intc)
+    d, i = _from_buffer(_DOUBLES, doubles), _from_buffer(_INTS, ints)
+    status = lib.parloco_strider_forward_displacement(
+        model, joints_pointer, mask_entry[3], sides_pointer, tolerance, d, d + _JOINTS_AT, d + _FEET_AT,
+        d + _RESIDUALS_AT, i, i + _COUNT_AT, i + _COUNT_AT + 1, d + _CLOSEST_AT, i + _INDEX_AT,
+        i + _N_POSES_AT, i + _N_POSES_AT + 1)
+    if status == 3:  # PARLOCO_BAD_INPUT: let the checks name the argument
+        return None
+    head = ints.tolist()
+    n = head[_COUNT_AT]
+    return _make_result(n, doubles[:16 * n].reshape(n, 4, 4),
+                        doubles[_JOINTS_AT:_JOINTS_AT + 9 * n].reshape(n, 3, 3),
+                        doubles[_FEET_AT:_FEET_AT + 9 * n].reshape(n, 3, 3),
+                        doubles[_RESIDUALS_AT:_RESIDUALS_AT + n].tolist(), head, head[_INDEX_AT:],
+                        head[_N_POSES_AT], head[_COUNT_AT + 1], float(doubles[_CLOSEST_AT]),
+                        head[_N_POSES_AT + 1], status, mask_entry[0], mask_entry[2])
 
 
 def forward_displacement(joints, sensed, geometry=None, base_sides=None, tolerance=1e-6):
@@ -197,45 +314,59 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
     ``joints``: (3, 3), row i = (theta2i, theta3i, theta4i) [rad]; entries that are not sensed
     are ignored (NaN is fine). ``sensed``: (3, 3) boolean mask, at least six sensed and at least
     one per leg (3-3-3, 3-3-2, 3-3-1, 3-2-2, 3-2-1 and 2-2-2 in any leg order). ``base_sides``:
-    (d12, d23, d31) [m], required unless all nine are sensed. ``tolerance``: largest accepted
-    base-side error [m]; redundant sensing with noisy readings may need it larger.
+    (d12, d23, d31) [m], required unless all nine are sensed. ``tolerance`` [m]: the largest
+    base-side error of readings called consistent (``FKResult.consistent``). It decides nothing
+    else but for 2-2-2: every other case refines its closed-form candidates by least squares
+    over the unsensed joints (Levenberg-Marquardt on the loop constraints of Sec. 2.3) and
+    returns each assembly mode's best fit, noisy or not (those within the tolerance or within
+    10x the best residual). 2-2-2 solves its square loop equations exactly, and the tolerance
+    is its acceptance test of a root.
 
-    Returns :class:`FKResult` (no exception for inconsistent readings: no solutions and
-    ``closest`` says how far off). Batched: joints (N, 3, 3) with one mask loops in C and
-    returns :class:`FKBatch` (entries beyond an item's ``count`` are NaN; an item with a NaN,
-    inf or too large sensed reading gets status BAD_INPUT and no solutions). Raises ValueError
-    for a bad mask, shapes, base sides that are not a triangle, and (single call) a NaN, inf or
-    too large sensed joint.
+    Returns :class:`FKResult` (no exception for inconsistent readings: ``consistent`` is False
+    and ``closest`` says how far off they are). Batched: joints (N, 3, 3) with one mask loops in
+    C and returns :class:`FKBatch` (entries beyond an item's ``count`` are NaN; an item with a
+    NaN, inf or too large sensed reading gets status BAD_INPUT and no solutions). Raises
+    ValueError for a bad mask, shapes, base sides that are not a triangle, and (single call) a
+    NaN, inf or too large sensed joint.
     """
-    from .strider import _model
-
-    model = _model(geometry)
-    mask, c_mask, case = _validated_mask(sensed)
-    sides = _base_sides(base_sides, mask)
-    if not (np.isfinite(tolerance) and tolerance >= 0):
+    strider = _strider_module or _strider()
+    if geometry is None:
+        model = strider._DEFAULT_GEOMETRY._model_ptr
+    else:
+        model = strider._model(geometry)
+    mask_entry = _validated_mask(sensed)
+    mask, c_mask = mask_entry[0], mask_entry[1]
+    sides_pointer = _sides_pointer(base_sides, mask)
+    try:
+        tolerance = float(tolerance)
+    except (TypeError, ValueError):
+        raise ValueError(f"tolerance must be a finite non-negative length, got {tolerance!r}") from None
+    if not 0.0 <= tolerance < math.inf:
         raise ValueError(f"tolerance must be a finite non-negative length, got {tolerance!r}")
-    values = _joints(joints, mask)
-    sides_ptr = ffi.NULL if sides is None else double_ptr(sides)
+    if type(joints) is np.ndarray and joints.shape == (3, 3) and joints.dtype is _FLOAT64:
+        try:  # one reading as a C-contiguous float64 array: C checks the sensed entries
+            pointer = _from_buffer(_DOUBLES, joints)
+        except (TypeError, ValueError):  # not C-contiguous
+            pass
+        else:
+            result = _forward_one(model, pointer, mask_entry, sides_pointer, tolerance)
+            if result is not None:
+                return result
+    values = _joints(joints, mask)  # raises for a bad sensed reading
     if values.ndim == 2:
-        out = _Buffers(1, padded=False)
-        n, total, closest = ffi.new("int *"), ffi.new("int *"), ffi.new("double *")
-        status = lib.parloco_strider_forward_displacement(
-            model, double_ptr(values), int_ptr(c_mask), sides_ptr, float(tolerance),
-            double_ptr(out.poses), double_ptr(out.joints), double_ptr(out.feet),
-            double_ptr(out.residuals), int_ptr(out.stable), n, total, closest)
-        if status == Status.BAD_INPUT:  # pragma: no cover - validated above
+        result = _forward_one(model, double_ptr(values), mask_entry, sides_pointer, tolerance)
+        if result is None:  # pragma: no cover - validated above
             raise ValueError("forward_displacement: invalid input (PARLOCO_BAD_INPUT)")
-        out.count[0], out.total[0], out.closest[0], out.status[0] = n[0], total[0], closest[0], status
-        return _result(out, 0, mask, case)
+        return result
     batch_shape = values.shape[:-2]
     flat = np.ascontiguousarray(values.reshape(-1, 3, 3))
     count = flat.shape[0]
     out = _Buffers(count)
     lib.parloco_strider_forward_displacement_batch(
-        count, model, double_ptr(flat), int_ptr(c_mask), sides_ptr, float(tolerance),
+        count, model, double_ptr(flat), int_ptr(c_mask), sides_pointer, tolerance,
         double_ptr(out.poses), double_ptr(out.joints), double_ptr(out.feet), double_ptr(out.residuals),
         int_ptr(out.stable), int_ptr(out.count), int_ptr(out.total), double_ptr(out.closest),
-        int_ptr(out.status))
+        int_ptr(out.status), int_ptr(out.pose_index), int_ptr(out.n_poses), int_ptr(out.consistent))
     shape = batch_shape
     return FKBatch(poses=out.poses.reshape(shape + (MAX_SOLUTIONS, 4, 4)),
                    joints=out.joints.reshape(shape + (MAX_SOLUTIONS, 3, 3)),
@@ -244,8 +375,9 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
                    stable=out.stable.reshape(shape + (MAX_SOLUTIONS,)).astype(bool),
                    count=out.count.reshape(shape), total=out.total.reshape(shape),
                    closest=out.closest.reshape(shape), status=out.status.reshape(shape),
-                   sensed=mask, _buffers=out, _model=model)
-
+                   sensed=mask, _buffers=out, _model=model,
+                   pose_index=out.pose_index.reshape(shape + (MAX_SOLUTIONS,)),
+                   n_poses=out.n_poses.reshape(shape), consistent=out.consistent.reshape(shape).astype(bool))
 
 def fk_polynomial(joints, unsensed, geometry=None, base_sides=None, offset=0.0) -> np.ndarray:
     """The 17 coefficients (ascending) of the 2-2-2 polynomial in t = tan((theta - offset)/2),
@@ -383,8 +515,8 @@ def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> Se
         result = forward_displacement(readings, mask, geometry, sides, tolerance=tol)
         if result.status == Status.SINGULAR:
             continua.append(keep + 2)
-        foot_sets[keep + 2] = np.array([_feet_in_body(s.joints, model)[k]
-                                        for s in result.solutions]).reshape(-1, 3)
+        foot_sets[keep + 2] = np.array([_feet_in_body(s.joints, model)[k]  # the consistent ones
+                                        for s in result.solutions if s.residual <= tol]).reshape(-1, 3)
 
     # A foot error of tol [m] is at least an angle error of tol / reach at a joint whose axis
     # lies within `reach` of the foot (the whole leg's length bounds that distance).

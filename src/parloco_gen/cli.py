@@ -50,7 +50,8 @@ def _demo_table_3_4() -> bool:
     print("  inputs: the Table 3.3 angles at full precision; base sides from the rounded Table 3.2 "
           f"feet: {', '.join(f'{d:.6f}' for d in sides)} m")
     print(f"  compiled: parloco_strider_forward_displacement; total {result.total} (printed "
-          f"{TABLE_3_4_TOTAL}), real {len(result.solutions)} (printed 6)")
+          f"{TABLE_3_4_TOTAL}), real: {len(result.poses)} assembly modes ({len(result.solutions)} leg "
+          "configurations; printed 6)")
     print(f"  {'row':>3} {'computed theta21 theta32 theta43 [deg]':>42} {'printed':>27} "
           f"{'max diff':>8} {'stable':>7}")
     ok = result.total == TABLE_3_4_TOTAL and len(result.solutions) == 6

@@ -134,7 +134,7 @@ static void test_table_3_4(void)
     const int sensed[9] = {0, 1, 1, 1, 0, 1, 1, 1, 0};
     static double poses[256], solutions[144], solution_feet[144];
     double model[PARLOCO_STRIDER_MODEL_SIZE], pose[16], joints[9], sides[3], residuals[16], closest;
-    int stable[16], n = 0, total = 0, k, n_stable = 0, found_pose = 0, status;
+    int stable[16], pose_index[16], n = 0, total = 0, n_poses = 0, consistent = 0, k, n_stable = 0, found_pose = 0, status;
     prototype_model(model);
     parloco_strider_body_pose(10.0 * DEG, 5.0 * DEG, 0.0, position, pose);
     parloco_strider_inverse_displacement(model, pose, feet, knee, rotator, joints, NULL);
@@ -143,7 +143,8 @@ static void test_table_3_4(void)
         sides[k] = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]));
     }
     status = parloco_strider_forward_displacement(model, joints, sensed, sides, 1e-6, poses, solutions,
-                                                  solution_feet, residuals, stable, &n, &total, &closest);
+                                                  solution_feet, residuals, stable, &n, &total, &closest,
+                                                  pose_index, &n_poses, &consistent);
     CHECK(status == PARLOCO_OK && n == 6 && total == 16, "Table 3.4: status %d, %d real of %d", status, n, total);
     for (k = 0; k < n; ++k) {
         int j;
@@ -164,16 +165,16 @@ static void test_table_3_4(void)
         const double bad_sides[3] = {1.0, 1.0, 3.0};
         CHECK(parloco_strider_forward_displacement(model, joints, five, sides, 1e-6, poses, solutions,
                                                    solution_feet, residuals, stable, &n, &total,
-                                                   &closest) == PARLOCO_BAD_INPUT, "five sensed accepted");
+                                                   &closest, pose_index, &n_poses, &consistent) == PARLOCO_BAD_INPUT, "five sensed accepted");
         CHECK(parloco_strider_forward_displacement(model, joints, none, sides, 1e-6, poses, solutions,
                                                    solution_feet, residuals, stable, &n, &total,
-                                                   &closest) == PARLOCO_BAD_INPUT, "a leg without sensors accepted");
+                                                   &closest, pose_index, &n_poses, &consistent) == PARLOCO_BAD_INPUT, "a leg without sensors accepted");
         CHECK(parloco_strider_forward_displacement(model, joints, sensed, NULL, 1e-6, poses, solutions,
                                                    solution_feet, residuals, stable, &n, &total,
-                                                   &closest) == PARLOCO_BAD_INPUT, "missing base accepted");
+                                                   &closest, pose_index, &n_poses, &consistent) == PARLOCO_BAD_INPUT, "missing base accepted");
         CHECK(parloco_strider_forward_displacement(model, joints, sensed, bad_sides, 1e-6, poses, solutions,
                                                    solution_feet, residuals, stable, &n, &total,
-                                                   &closest) == PARLOCO_BAD_INPUT, "non-triangle base accepted");
+                                                   &closest, pose_index, &n_poses, &consistent) == PARLOCO_BAD_INPUT, "non-triangle base accepted");
     }
 }
 

@@ -101,11 +101,11 @@ static void check_fk(void)
 {
     static double poses[256], solutions[144], feet[144];
     double residuals[16], closest;
-    int stable[16], n, total, k;
+    int stable[16], pose_index[16], n, total, n_poses, consistent, k;
     for (k = 0; k < PV_FK; ++k) {
         const int status = parloco_strider_forward_displacement(
             pv_model, pv_fk_joints + 9 * k, pv_fk_mask + 9 * k, pv_fk_sides + 3 * k, 1e-6, poses, solutions,
-            feet, residuals, stable, &n, &total, &closest);
+            feet, residuals, stable, &n, &total, &closest, pose_index, &n_poses, &consistent);
         int s;
         same_status("forward_displacement", k, status, pv_fk_status[k]);
         same_status("forward_displacement n", k, n, pv_fk_n[k]);

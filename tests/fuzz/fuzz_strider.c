@@ -536,14 +536,16 @@ static void fuzz_fk(fz_reader *r, const double model[34], const double geometry[
 {
     static double poses[256], solution_joints[144], feet[144]; /* static: only to keep the stack small */
     double joints[9], sides[3], truth_feet[9], residuals[16], closest = -1.0, tolerance;
-    int sensed[9], stable[16], n = -1, total = -1, status, k, s;
+    int sensed[9], stable[16], pose_index[16], n = -1, total = -1, n_poses = -1, consistent = -1, status, k, s;
+    int per_leg[3] = {0, 0, 0}, fitted;
     const unsigned bits = fz_mask_bits(r);
     const int side_mode = fz_int(r, 8);
-    const int null_arg = fz_byte(r) == 0x5a ? fz_int(r, 11) : -1;
+    const int null_arg = fz_byte(r) == 0x5a ? fz_int(r, 14) : -1;
     double *base_sides = sides;
     fz_joints(r, joints);
     for (k = 0; k < 9; ++k) {
         sensed[k] = (int)((bits >> k) & 1u);
+        per_leg[k / 3] += sensed[k];
         if (!sensed[k] && fz_int(r, 4) == 0) {
             joints[k] = NAN; /* unsensed entries are ignored: NaN is fine there */
         }
@@ -576,7 +578,10 @@ static void fuzz_fk(fz_reader *r, const double model[34], const double geometry[
         null_arg == 0 ? NULL : model, null_arg == 1 ? NULL : joints, null_arg == 2 ? NULL : sensed, base_sides,
         tolerance, null_arg == 3 ? NULL : poses, null_arg == 4 ? NULL : solution_joints, null_arg == 5 ? NULL : feet,
         null_arg == 6 ? NULL : residuals, null_arg == 7 ? NULL : stable, null_arg == 8 ? NULL : &n,
-        null_arg == 9 ? NULL : &total, null_arg == 10 ? NULL : &closest);
+        null_arg == 9 ? NULL : &total, null_arg == 10 ? NULL : &closest, null_arg == 11 ? NULL : pose_index,
+        null_arg == 12 ? NULL : &n_poses, null_arg == 13 ? NULL : &consistent);
+    /* every case but 2-2-2, with a base: best fits are returned, consistent or not */
+    fitted = base_sides != NULL && !(per_leg[0] == 2 && per_leg[1] == 2 && per_leg[2] == 2);
     FZ_CHECK(fz_status_in(status, S(PARLOCO_OK) | S(PARLOCO_NO_SOLUTION) | S(PARLOCO_BAD_INPUT)
                                       | S(PARLOCO_SINGULAR) | S(PARLOCO_NO_CONVERGENCE)));
     if (null_arg >= 0) {
@@ -600,17 +605,32 @@ static void fuzz_fk(fz_reader *r, const double model[34], const double geometry[
     } else {
         FZ_CHECK(!(closest < 0.0) && !isnan(closest));
         FZ_CHECK(total >= 0);
+        FZ_CHECK(consistent == (n > 0 && closest <= tolerance));
+        FZ_CHECK(n_poses >= (n > 0) && n_poses <= n);
+        for (s = 0; s < n; ++s) { /* pose indices numbered in order of first appearance */
+            int seen = -1, j;
+            for (j = 0; j < s; ++j) {
+                seen = pose_index[j] > seen ? pose_index[j] : seen;
+            }
+            FZ_CHECK(pose_index[s] >= 0 && pose_index[s] <= seen + 1 && pose_index[s] < n_poses);
+        }
+        for (s = n; s < PARLOCO_STRIDER_MAX_FK_SOLUTIONS; ++s) {
+            FZ_CHECK(pose_index[s] == -1);
+        }
     }
-    /* beyond n: untouched */
-    FZ_CHECK(fz_untouched(poses + 16 * n, (size_t)(256 - 16 * n)));
-    FZ_CHECK(fz_untouched(solution_joints + 9 * n, (size_t)(144 - 9 * n)));
+    /* beyond n: untouched, or NaN where a refined candidate was dropped (slot by slot) */
+    for (s = n; s < PARLOCO_STRIDER_MAX_FK_SOLUTIONS; ++s) {
+        FZ_CHECK(fz_untouched(poses + 16 * s, 16) || fz_all_nan(poses + 16 * s, 16));
+        FZ_CHECK(fz_untouched(solution_joints + 9 * s, 9) || fz_all_nan(solution_joints + 9 * s, 9));
+        FZ_CHECK(fz_untouched(feet + 9 * s, 9) || fz_all_nan(feet + 9 * s, 9));
+    }
     for (s = 0; s < n; ++s) {
         const double *q = solution_joints + 9 * s, *pose = poses + 16 * s, *f = feet + 9 * s;
         double body_feet[9], scale = 1.0 + fz_robot_size(geometry);
         FZ_CHECK(fz_finite(pose, 16) && fz_finite(q, 9) && fz_finite(f, 9) && isfinite(residuals[s]));
         FZ_CHECK(stable[s] == 0 || stable[s] == 1);
         FZ_CHECK(parloco_check_rigid_transform(pose) == PARLOCO_OK);
-        FZ_CHECK(residuals[s] >= 0.0 && (base_sides == NULL || residuals[s] <= tolerance));
+        FZ_CHECK(residuals[s] >= 0.0 && (base_sides == NULL || fitted || residuals[s] <= tolerance));
         for (k = 0; k < 9; ++k) {
             FZ_CHECK(fz_in_angle_range(q[k]));
             if (sensed[k]) { /* a solution reproduces every sensed reading */
@@ -629,7 +649,8 @@ static void fuzz_fk(fz_reader *r, const double model[34], const double geometry[
             }
             FZ_CHECK(fabs(f[3 * k + 2]) <= 1e-9 * scale); /* the base plane is z = 0 */
             if (base_sides != NULL) {
-                FZ_CHECK(fabs(fz_dist(f + 3 * k, f + 3 * ((k + 1) % 3)) - sides[k]) <= tolerance + 1e-9 * scale);
+                FZ_CHECK(fabs(fz_dist(f + 3 * k, f + 3 * ((k + 1) % 3)) - sides[k])
+                         <= (fitted ? residuals[s] : tolerance) + 1e-9 * scale);
             }
         }
     }
@@ -637,7 +658,7 @@ static void fuzz_fk(fz_reader *r, const double model[34], const double geometry[
     if (status != PARLOCO_BAD_INPUT && fz_int(r, 4) == 0) {
         static double b_poses[512], b_joints[288], b_feet[288];
         double in[18], b_res[32], b_closest[2];
-        int b_stable[32], b_n[2], b_total[2], b_status[2];
+        int b_stable[32], b_n[2], b_total[2], b_status[2], b_index[32], b_poses_n[2], b_consistent[2];
         for (k = 0; k < 9; ++k) {
             in[k] = joints[k];
             in[9 + k] = joints[k];
@@ -645,8 +666,13 @@ static void fuzz_fk(fz_reader *r, const double model[34], const double geometry[
         in[9 + fz_int(r, 9)] += fz_double(r, -0.1, 0.1);
         FZ_CHECK(parloco_strider_forward_displacement_batch(2, model, in, sensed, base_sides, tolerance, b_poses,
                                                             b_joints, b_feet, b_res, b_stable, b_n, b_total,
-                                                            b_closest, b_status) == PARLOCO_OK);
+                                                            b_closest, b_status, b_index, b_poses_n,
+                                                            b_consistent) == PARLOCO_OK);
         FZ_CHECK(b_status[0] == status && b_n[0] == n && b_total[0] == total);
+        FZ_CHECK(b_poses_n[0] == n_poses && b_consistent[0] == consistent);
+        for (k = 0; k < n; ++k) {
+            FZ_CHECK(b_index[k] == pose_index[k]);
+        }
         FZ_CHECK(fz_same(b_poses, poses, (size_t)(16 * n)) && fz_same(b_joints, solution_joints, (size_t)(9 * n)));
         FZ_CHECK(fz_same(b_closest, &closest, 1));
         FZ_CHECK(fz_status_in(b_status[1], S(PARLOCO_OK) | S(PARLOCO_NO_SOLUTION) | S(PARLOCO_BAD_INPUT)
