@@ -13,7 +13,6 @@ import math
 import os
 import subprocess
 import tempfile
-import time
 import timeit
 from pathlib import Path
 
@@ -153,14 +152,18 @@ def main() -> int:
     calls = 2000
     us_python = min(timeit.repeat(lambda: strider.forward_displacement(joints, mask, base_sides=sides),
                                   number=calls, repeat=5)) / calls * 1e6
+    # FKResult builds its solutions on first access: also time a caller reading every pose
+    us_read = min(timeit.repeat(
+        lambda: [s.pose for s in strider.forward_displacement(joints, mask, base_sides=sides).solutions],
+        number=calls, repeat=5)) / calls * 1e6
     batch = np.broadcast_to(joints, (2000, 3, 3)).copy()
-    start = time.perf_counter()
-    strider.forward_displacement(batch, mask, base_sides=sides)
-    us_batch = (time.perf_counter() - start) / len(batch) * 1e6
+    us_batch = min(timeit.repeat(lambda: strider.forward_displacement(batch, mask, base_sides=sides),
+                                 number=1, repeat=3)) / len(batch) * 1e6
     found = numpy_pipeline(joints, sides)
     us_numpy = min(timeit.repeat(lambda: numpy_pipeline(joints, sides), number=20, repeat=3)) / 20 * 1e6
     rows = [("C loop (generated C, -O2)", us_c, f"{n_c} real"),
             ("Python, one call", us_python, ""),
+            ("Python, one call + every pose read", us_read, ""),
             ("Python, batched over 2,000", us_batch, "")]
     try:
         from scipy.optimize import fsolve
@@ -179,6 +182,8 @@ def main() -> int:
         print(f"  baseline (b) scipy.optimize.fsolve, one start: {us_fsolve:.0f} us, one solution of 16")
     else:
         print("  baseline (b) scipy not installed: `pip install scipy` to time fsolve")
+    print(f"  Python over the C loop: one call +{us_python - us_c:.2f} us (target <= 3), reading every "
+          f"solution +{us_read - us_c:.2f} us; batch {us_batch / us_c:.2f}x the C loop per item (target <= 1.5)")
     print("  targets: C <= 10 us per complete solve; >= 300x faster than the numpy pipeline")
     return 0
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import threading
 from itertools import repeat
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -60,6 +61,10 @@ class FKResult:
     Every case but 2-2-2 (the redundant 3-3-3, 3-3-2, 3-3-1, 3-2-2, and 3-2-1) returns the
     least-squares best fit of each assembly mode whether or not the readings are consistent;
     noisy readings give ``consistent`` False, not an empty result.
+
+    ``solutions`` and ``poses`` of a result from :func:`forward_displacement` are built on
+    first access from the C outputs (wrapping up to 16 solutions into numpy views costs more
+    than the solve's Python call otherwise; a controller often reads one of them).
     """
 
     solutions: list
@@ -68,8 +73,18 @@ class FKResult:
     closest: float
     status: Status
     sensed: np.ndarray = field(repr=False)
-    poses: tuple = ()
-    consistent: bool = False
+    poses: tuple
+    consistent: bool
+
+    def __getattr__(self, name):
+        # Reached only for attributes missing from the instance: the lazily built fields.
+        if name in ("solutions", "poses"):
+            raw = self.__dict__.get("_raw")  # (builder, its arguments)
+            if raw is not None:
+                solutions, poses = raw[0](*raw[1])
+                self.__dict__.update(solutions=solutions, poses=poses)
+                return self.__dict__[name]
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
 
 _MASKS: dict = {}  # validated masks by their bytes: (mask, C flags, case name)
@@ -205,11 +220,9 @@ _new_tuple = tuple.__new__
 _new_object = object.__new__
 
 
-def _make_result(n, poses, joints, feet, residuals, stable, pose_index, n_poses, total, closest,
-                 consistent, status, mask, case) -> FKResult:
-    """FKResult from one item's C outputs: poses (>= n, 4, 4), joints and feet (>= n, 3, 3),
-    Python lists residuals, stable, pose_index (>= n each). Built without per-field Python
-    calls (the single call's cost is mostly this wrapping)."""
+def _build_solutions(n, poses, joints, feet, residuals, stable, pose_index, n_poses):
+    """(solutions, poses) from one item's C outputs: poses (>= n, 4, 4), joints and feet
+    (>= n, 3, 3), sequences residuals, stable, pose_index (>= n each)."""
     pose_list = list(poses[:n])
     solutions = list(map(_new_tuple, repeat(FKSolution, n),
                          zip(pose_list, list(joints[:n]), list(feet[:n]), residuals[:n],
@@ -217,22 +230,26 @@ def _make_result(n, poses, joints, feet, residuals, stable, pose_index, n_poses,
     if n_poses == n:
         distinct = tuple(pose_list)
     else:
-        index = pose_index[:n]
+        index = list(pose_index[:n])
         distinct = tuple(pose_list[index.index(p)] for p in range(n_poses))
+    return solutions, distinct
+
+
+def _make_result(total, closest, consistent, status, mask, case, builder, arguments) -> FKResult:
+    """FKResult of one item, its solutions and poses left to first access: builder(*arguments)
+    gives them (FKResult.__getattr__)."""
     result = _new_object(FKResult)  # a frozen dataclass: fill its fields without __setattr__
-    result.__dict__.update(solutions=solutions, total=total, case=case, closest=closest,
-                           status=_STATUS[status], sensed=mask, poses=distinct,
-                           consistent=bool(consistent))
+    result.__dict__.update(total=total, case=case, closest=closest, status=_STATUS[status], sensed=mask,
+                           consistent=bool(consistent), _raw=(builder, arguments))
     return result
 
 
 def _result(buffers: _Buffers, k: int, mask: np.ndarray, case: str) -> FKResult:
     n = int(buffers.count[k])
-    return _make_result(n, buffers.poses[k], buffers.joints[k], buffers.feet[k],
-                        buffers.residuals[k, :n].tolist(), buffers.stable[k, :n].tolist(),
-                        buffers.pose_index[k, :n].tolist(), int(buffers.n_poses[k]),
-                        int(buffers.total[k]), float(buffers.closest[k]), bool(buffers.consistent[k]),
-                        int(buffers.status[k]), mask, case)
+    arguments = (n, buffers.poses[k], buffers.joints[k], buffers.feet[k], buffers.residuals[k, :n].tolist(),
+                 buffers.stable[k, :n].tolist(), buffers.pose_index[k, :n].tolist(), int(buffers.n_poses[k]))
+    return _make_result(int(buffers.total[k]), float(buffers.closest[k]), bool(buffers.consistent[k]),
+                        int(buffers.status[k]), mask, case, _build_solutions, arguments)
 
 
 @dataclass(frozen=True)
@@ -266,15 +283,16 @@ class FKBatch:
         return _result(self._buffers, k, self.sensed, "-".join(str(int(n)) for n in self.sensed.sum(axis=1)))
 
 
-# One call's outputs in two blocks (one allocation per type): doubles = poses (16 per
-# solution), joints (9), feet (9), residuals (1), then closest; ints = stable (16), n_solutions,
-# n_total, pose_index (16), n_poses, consistent.
+# One call's outputs in two blocks: doubles = poses (16 per solution), joints (9), feet (9),
+# residuals (1), then closest; ints = stable (16), n_solutions, n_total, pose_index (16),
+# n_poses, consistent. Each thread solves into its own pair (cffi releases the GIL), and a
+# result keeps a copy of the doubles.
 _JOINTS_AT, _FEET_AT, _RESIDUALS_AT = 16 * MAX_SOLUTIONS, 25 * MAX_SOLUTIONS, 34 * MAX_SOLUTIONS
 _CLOSEST_AT = 35 * MAX_SOLUTIONS
 _COUNT_AT, _INDEX_AT = MAX_SOLUTIONS, MAX_SOLUTIONS + 2
 _N_POSES_AT = 2 * MAX_SOLUTIONS + 2
-_empty = np.empty
 _from_buffer = ffi.from_buffer
+_scratch = threading.local()
 _strider_module = None
 
 
@@ -287,25 +305,38 @@ def _strider():
     return _strider_module
 
 
+def _new_scratch():
+    doubles = np.empty(_CLOSEST_AT + 1)
+    ints = np.empty(_N_POSES_AT + 2, dtype=np.intc)
+    d, i = _from_buffer(_DOUBLES, doubles), _from_buffer(_INTS, ints)
+    _scratch.buffers = (doubles, ints, (d, d + _JOINTS_AT, d + _FEET_AT, d + _RESIDUALS_AT, i, i + _COUNT_AT,
+                                        i + _COUNT_AT + 1, d + _CLOSEST_AT, i + _INDEX_AT, i + _N_POSES_AT,
+                                        i + _N_POSES_AT + 1))
+    return _scratch.buffers
+
+
+def _single_solutions(n, doubles, head):
+    """_build_solutions of one call's blocks (see above)."""
+    return _build_solutions(n, doubles[:16 * n].reshape(n, 4, 4),
+                            doubles[_JOINTS_AT:_JOINTS_AT + 9 * n].reshape(n, 3, 3),
+                            doubles[_FEET_AT:_FEET_AT + 9 * n].reshape(n, 3, 3),
+                            doubles[_RESIDUALS_AT:_RESIDUALS_AT + n].tolist(), head, head[_INDEX_AT:],
+                            head[_N_POSES_AT])
+
+
 def _forward_one(model, joints_pointer, mask_entry, sides_pointer, tolerance: float):
     """One C forward displacement and its FKResult; None when C says BAD_INPUT."""
-    doubles = _empty(_CLOSEST_AT + 1)
-    ints = _empty(_N_POSES_AT + 2, dtype=np.intc)
-    d, i = _from_buffer(_DOUBLES, doubles), _from_buffer(_INTS, ints)
-    status = lib.parloco_strider_forward_displacement(
-        model, joints_pointer, mask_entry[3], sides_pointer, tolerance, d, d + _JOINTS_AT, d + _FEET_AT,
-        d + _RESIDUALS_AT, i, i + _COUNT_AT, i + _COUNT_AT + 1, d + _CLOSEST_AT, i + _INDEX_AT,
-        i + _N_POSES_AT, i + _N_POSES_AT + 1)
+    try:
+        doubles, ints, outputs = _scratch.buffers
+    except AttributeError:
+        doubles, ints, outputs = _new_scratch()
+    status = lib.parloco_strider_forward_displacement(model, joints_pointer, mask_entry[3], sides_pointer,
+                                                      tolerance, *outputs)
     if status == 3:  # PARLOCO_BAD_INPUT: let the checks name the argument
         return None
     head = ints.tolist()
-    n = head[_COUNT_AT]
-    return _make_result(n, doubles[:16 * n].reshape(n, 4, 4),
-                        doubles[_JOINTS_AT:_JOINTS_AT + 9 * n].reshape(n, 3, 3),
-                        doubles[_FEET_AT:_FEET_AT + 9 * n].reshape(n, 3, 3),
-                        doubles[_RESIDUALS_AT:_RESIDUALS_AT + n].tolist(), head, head[_INDEX_AT:],
-                        head[_N_POSES_AT], head[_COUNT_AT + 1], float(doubles[_CLOSEST_AT]),
-                        head[_N_POSES_AT + 1], status, mask_entry[0], mask_entry[2])
+    return _make_result(head[_COUNT_AT + 1], doubles.item(_CLOSEST_AT), head[_N_POSES_AT + 1], status,
+                        mask_entry[0], mask_entry[2], _single_solutions, (head[_COUNT_AT], doubles.copy(), head))
 
 
 def forward_displacement(joints, sensed, geometry=None, base_sides=None, tolerance=1e-6):
