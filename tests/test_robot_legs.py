@@ -322,3 +322,27 @@ def test_strider_from_its_description_reproduces_table_3_3():
     assert len(labels) == 1
     joints = robot.inverse_displacement(pose, np.asarray(TABLE_3_2), branch=labels.pop())
     assert np.max(np.abs(np.degrees(joints) - np.asarray(TABLE_3_3_DEG))) <= TABLE_3_3_PRECISION_DEG
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_adversarial_feet_get_a_status_never_a_silent_nan(seed):
+    """Huge, tiny, denormal, inf and NaN coordinates, the hip-offset cylinder, the axis: every
+    slot is UNREACHABLE (NaN angles) or has finite angles and residual; nothing else."""
+    robot = _robot(300 + seed, 1)
+    rng = np.random.default_rng(300 + seed)
+    specials = [0.0, 5e-324, 1e-300, 1e-8, 1.0, 1e6, 1e7, 1e300, np.inf, -np.inf, np.nan]
+    feet = np.array([[rng.choice(specials) * rng.choice([-1, 1]) for _ in range(3)] for _ in range(300)])
+    feet[:50] = rng.normal(size=(50, 3)) * 0.3
+    feet[50:60] = robot.legs[0].classification.poe[9:12]  # on the first axis
+    joints, status = robot.leg_inverse_kinematics(0, feet)
+    with np.errstate(over="ignore"):
+        size = np.linalg.norm(np.where(np.isfinite(feet), feet, 0.0), axis=1)
+    finite_input = np.all(np.isfinite(feet), axis=1) & (size <= 1e6)
+    for k in range(len(feet)):
+        for slot in range(4):
+            if status[k, slot] == Status.UNREACHABLE or status[k, slot] == Status.BAD_INPUT:
+                assert np.all(np.isnan(joints[k, slot]))
+            else:
+                assert finite_input[k] and np.all(np.isfinite(joints[k, slot]))
+        if not finite_input[k]:
+            assert np.all(status[k] == Status.BAD_INPUT)
