@@ -413,7 +413,7 @@ def main(argv=None) -> int:
                             description="Run every SymPy derivation and write generated/, printing each "
                                         "derivation with its time and op count (python -m derive); with "
                                         "--urdf or --description, write one robot's C folder instead.",
-                            epilog="examples:\n  parloco derive --out /tmp/generated\n"
+                            epilog="example:\n  parloco derive --out /tmp/generated\n"
                                    "  parloco derive --urdf go1.urdf --name go1 --out go1_c",
                             formatter_class=argparse.RawDescriptionHelpFormatter)
     derive.add_argument("--out", help="output folder (default: generated/ of the source tree)")

@@ -68,6 +68,7 @@ class Leg:
     _poe: np.ndarray = field(init=False, repr=False, compare=False)
     _rprr: np.ndarray | None = field(init=False, repr=False, compare=False, default=None)
     _c_limits: np.ndarray = field(init=False, repr=False, compare=False)
+    _general: np.ndarray | None = field(init=False, repr=False, compare=False, default=None)
 
     def __post_init__(self):
         c_limits = np.full(6, np.inf)
@@ -78,6 +79,10 @@ class Leg:
         object.__setattr__(self, "_poe", np.ascontiguousarray(self.classification.poe))
         if self.classification.rprr_model is not None:
             object.__setattr__(self, "_rprr", np.ascontiguousarray(self.classification.rprr_model))
+        else:
+            from ._leg_general_3r import general_3r_model
+            object.__setattr__(self, "_general", general_3r_model(self.description.axes, self.description.points,
+                                                                 self.description.foot))
 
 
 class Robot:
@@ -424,17 +429,43 @@ def _raise_bad(status, name):
         raise ValueError(f"{name} must be finite (|angle| <= 1e6 rad)")
 
 
+# General 3R legs: as many branches as the C solver finds (at most 4), in its order (sorted by
+# theta1, then theta2, then theta3), so a label names a position in that order, not a geometric
+# family as the R⊥R∥R labels do.
+GENERAL_3R_LABELS = ("branch 1", "branch 2", "branch 3", "branch 4")
+
+
 def _general_labels():
-    try:
-        from ._leg_general_3r import BRANCH_LABELS
-    except ImportError:  # the general-3R kernel is not built in
-        return ()
-    return BRANCH_LABELS
+    return GENERAL_3R_LABELS
+
+
+def _fit_limits(joints: np.ndarray, limits: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The rule of the C kernels (templates/_leg_kernels.jinja leg_fit_limit) in numpy: each
+    angle wrapped to (-pi, pi], or moved by +-2 pi into [lower, upper] when that puts it
+    inside; (angles, all three inside)."""
+    lower, upper = limits[0::2], limits[1::2]
+    wrapped = np.pi - np.mod(np.pi - joints, 2 * np.pi)
+    out = wrapped.copy()
+    inside = (wrapped >= lower) & (wrapped <= upper)
+    for shift in (2 * np.pi, -2 * np.pi):
+        moved = wrapped + shift
+        take = ~inside & (moved >= lower) & (moved <= upper)
+        out = np.where(take, moved, out)
+        inside |= take
+    return out, np.all(inside, axis=-1)
 
 
 def _general_3r_ik(leg: Leg, feet: np.ndarray):
     from ._leg_general_3r import general_3r_ik_batch
-    return general_3r_ik_batch(leg, feet)
+
+    joints, residual, n_branches, status = general_3r_ik_batch(leg._general, feet)
+    slots = np.arange(joints.shape[-2])
+    found = slots[None, :] < n_branches[:, None]
+    branch_status = np.where(found, np.where(status[:, None] == Status.SINGULAR, int(Status.SINGULAR),
+                                             int(Status.OK)), int(Status.UNREACHABLE)).astype(np.intc)
+    fitted, within = _fit_limits(joints, leg._c_limits)
+    joints = np.where(found[..., None], fitted, np.nan)
+    return joints, np.where(found, residual, np.nan), branch_status, within & found
 
 
 __all__ = ["Robot", "Leg", "Branch", "BRANCHES"]
