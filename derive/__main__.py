@@ -26,10 +26,11 @@ def _ensure_fixed_hash_seed() -> None:
 
 def robot_modules():
     """Every robot module, in a fixed order."""
+    from derive.legs import general_3r
     from derive.robots import impass, impass_topology, strider, strider_fk, strider_jacobian
 
     return [strider.module(), strider_fk.module(), strider_jacobian.module(),
-            impass_topology.module(), impass.module()]
+            impass_topology.module(), impass.module(), general_3r.module()]
 
 
 def lower_module(module, log):

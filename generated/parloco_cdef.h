@@ -945,6 +945,153 @@ int parloco_impass_inverse_kinematics_batch(size_t count, const double geometry[
                                             double *joints, double *o_T_b, double *tail_contact,
                                             int *flags, int *counts, int *status);
 
+/* ==== parloco_leg_general_3r ==== */
+/* doubles of a leg model (parloco_leg_general_3r_model_init) */
+#define PARLOCO_LEG_GENERAL_3R_MODEL_SIZE 47
+/* most inverse-kinematics branches */
+#define PARLOCO_LEG_GENERAL_3R_MAX_BRANCHES 4
+/* formulation: axes 1 and 2 skew (the quartic of Pieper's reduction) */
+#define PARLOCO_LEG_GENERAL_3R_GENERAL 0
+/* formulation: axes 1 and 2 intersect (a quadratic, two theta2 per theta3) */
+#define PARLOCO_LEG_GENERAL_3R_INTERSECTING 1
+/* formulation: axes 1 and 2 parallel, or meeting away from the leg (a quadratic, two theta2 per theta3) */
+#define PARLOCO_LEG_GENERAL_3R_COPLANAR 2
+
+/* ---- Derived closed forms (SymPy, derive/legs/general_3r.py) ---- */
+
+/* ---- Runtime entry points (templates/leg_general_3r_api.h.jinja) ---- */
+/*
+ * Conventions of every function below (derive/legs/general_3r.py):
+ * - a leg is three revolute joints with arbitrary axes and a point foot, described in the
+ *   base frame at zero joint angles (product of exponentials): unit axes w_i through points
+ *   q_i and the home foot p0; foot(theta) = e^{[S1] th1} e^{[S2] th2} e^{[S3] th3} p0 with
+ *   S_i = (w_i, -w_i x q_i) and a positive angle turning right-handedly about w_i [m, rad];
+ * - joints (theta1, theta2, theta3) from base to foot, each wrapped into (-pi, pi] [rad];
+ * - the leg scale L = |q3 - q2'| + |p0 - q3| + |q2' - q1'| sets every length tolerance: q3 is
+ *   the home foot's projection on axis 3, q2' the projection of q3 on axis 2, q1' that of q2'
+ *   on axis 1 (points near the leg).
+ */
+
+/**
+ * Validate a leg and precompute its model: the points c1, c2, the frame of axis 2, the circle swept by joint 3 in that frame, and the formulation of the inverse
+ * kinematics: PARLOCO_LEG_GENERAL_3R_INTERSECTING when a = |c2 - c1| <=
+ * PARLOCO_LEG_GENERAL_3R_SPECIAL_TOL L (axes 1 and 2 meet at c1), else
+ * PARLOCO_LEG_GENERAL_3R_COPLANAR when |w1_y| <= PARLOCO_LEG_GENERAL_3R_SPECIAL_TOL (axes 1
+ * and 2 parallel, or meeting away from the leg), else PARLOCO_LEG_GENERAL_3R_GENERAL (skew).
+ * c1, c2 are the feet of the common normal of axes 1 and 2 when those lie within 10 L of the
+ * leg, else c1 is the point near the leg above and c2 its projection on axis 2.
+ *
+ * @param[in]  axes   w1, w2, w3 (9 doubles), any nonzero length (normalised here)
+ * @param[in]  points a point of each axis, q1, q2, q3 (9 doubles) [m]
+ * @param[in]  foot   home foot p0, all joints at zero (3 doubles) [m]
+ * @param[out] model  PARLOCO_LEG_GENERAL_3R_MODEL_SIZE doubles; all NaN on failure
+ * @return PARLOCO_OK, or PARLOCO_BAD_INPUT for NULL pointers, NaN/inf, a zero axis, axes 1 and
+ *         2 (or 2 and 3) coincident (parallel to PARLOCO_LEG_GENERAL_3R_SPECIAL_TOL rad and
+ *         within PARLOCO_LEG_GENERAL_3R_SPECIAL_TOL L), a home foot on axis 3 (within
+ *         PARLOCO_LEG_GENERAL_3R_DEGENERATE_TOL L), a leg whose foot cannot move in three
+ *         directions anywhere (|det J| <= PARLOCO_LEG_GENERAL_3R_DEGENERATE_TOL L^3 at three
+ *         sample configurations: all axes parallel, all through one point, ...), or a
+ *         model that overflows.
+ */
+int parloco_leg_general_3r_model_init(const double axes[9], const double points[9], const double foot[3],
+                                      double model[47]);
+
+/** 1 when model was written by a successful parloco_leg_general_3r_model_init, else 0. */
+int parloco_leg_general_3r_model_valid(const double model[47]);
+
+/** The formulation chosen for the leg (PARLOCO_LEG_GENERAL_3R_GENERAL, _INTERSECTING,
+ *  _COPLANAR), or -1 for an invalid model. */
+int parloco_leg_general_3r_formulation(const double model[47]);
+
+/**
+ * Forward kinematics: the foot and the foot Jacobian at the joint angles.
+ *
+ * @param[in]  model    from parloco_leg_general_3r_model_init
+ * @param[in]  joints   (theta1, theta2, theta3) [rad]
+ * @param[out] foot     foot in the base frame [m]; NaN on PARLOCO_BAD_INPUT
+ * @param[out] jacobian NULL, or d foot / d theta, 3x3 row-major [m/rad]
+ * @return PARLOCO_OK, or PARLOCO_BAD_INPUT for NaN/inf joints, an invalid model or NULL.
+ */
+int parloco_leg_general_3r_fk(const double model[47], const double joints[3], double foot[3],
+                              double *jacobian);
+
+/**
+ * The univariate polynomial the inverse kinematics solves for a target: F(theta3) = 0 of the
+ * leg's formulation, in t = tan((theta3 - offset) / 2). Degree 4 (general: Pieper's quartic)
+ * or 2 (axes 1 and 2 intersecting or coplanar). The offset is the multiple of pi/4, minus
+ * pi, that makes the leading coefficient F(offset + pi) the largest of F's eight samples, so
+ * a root at theta3 = pi (or anywhere) never goes to infinity.
+ *
+ * @param[in]  model  from parloco_leg_general_3r_model_init
+ * @param[in]  foot   target in the base frame [m]
+ * @param[out] coeffs ascending coefficients (5 doubles; entries above the degree are 0) [m^k]
+ * @param[out] degree 4 or 2
+ * @param[out] offset the offset [rad]
+ * @return PARLOCO_OK, or PARLOCO_BAD_INPUT (NaN/inf target, invalid model, NULL).
+ */
+int parloco_leg_general_3r_theta3_polynomial(const double model[47], const double foot[3],
+                                             double coeffs[5], int *degree, double *offset);
+
+/**
+ * Back-substitution alone: the joint angles that reach the target for a given theta3 (a root
+ * of the polynomial), without the Newton refinement of parloco_leg_general_3r_ik. One
+ * (theta1, theta2) for the general formulation, two (the two signs of the square root of the
+ * equation left after theta3) for the intersecting and coplanar ones.
+ *
+ * @param[in]  model  from parloco_leg_general_3r_model_init
+ * @param[in]  foot   target in the base frame [m]
+ * @param[in]  theta3 joint 3 [rad]
+ * @param[out] joints row b = (theta1, theta2, theta3) of candidate b (6 doubles; NaN beyond *n)
+ * @param[out] n      number of candidates, 0..2
+ * @return PARLOCO_OK; PARLOCO_UNREACHABLE when no theta2 solves the equation left (its square
+ *         root is of a negative number; n = 0); PARLOCO_SINGULAR when theta1 or theta2 is free
+ *         (see parloco_leg_general_3r_ik; it is set to 0); PARLOCO_BAD_INPUT for NaN/inf, an
+ *         invalid model or NULL.
+ */
+int parloco_leg_general_3r_back_substitute(const double model[47], const double foot[3], double theta3,
+                                           double joints[6], int *n);
+
+/**
+ * Inverse kinematics of a point foot: every real branch (up to four).
+ *
+ * The leg's polynomial in theta3 (parloco_leg_general_3r_theta3_polynomial) is solved with
+ * parloco_poly_roots; each root with |Im t| <= 1e-6 (1 + |t|) is back-substituted
+ * (parloco_leg_general_3r_back_substitute) and refined by Newton's method on the three foot
+ * equations with the 3x3 foot Jacobian; a refined branch is kept when its residual is at
+ * most PARLOCO_LEG_GENERAL_3R_ACCEPT_TOL L (plus rounding of the coordinates), and branches
+ * within 1e-8 rad of each other in every joint are one branch (the one with the smaller
+ * residual). Branches are sorted by theta1, then theta2, then theta3 (ascending, after
+ * wrapping into (-pi, pi]).
+ *
+ * @param[in]  model      from parloco_leg_general_3r_model_init
+ * @param[in]  foot       target in the base frame [m]
+ * @param[out] joints     row b = (theta1, theta2, theta3) of branch b (12 doubles, NaN
+ *                        beyond n_branches) [rad]
+ * @param[out] residual   |foot(theta) - target| of branch b (4 doubles, NaN beyond) [m]
+ * @param[out] n_branches number of branches, 0..4
+ * @return PARLOCO_OK (n_branches >= 1); PARLOCO_UNREACHABLE when no real branch reaches the
+ *         target (n_branches = 0); PARLOCO_SINGULAR when the solutions are not isolated: the
+ *         target is within PARLOCO_LEG_GENERAL_3R_AXIS_TOL L of axis 1 (theta1 is free and
+ *         set to 0), or a branch's joint-3 point u(theta3) is within that of axis 2
+ *         (theta2 free, set to 0), or F(theta3) vanishes identically (theta3 free: no
+ *         branch is returned); PARLOCO_NO_CONVERGENCE when the root finder failed and no
+ *         branch was found; PARLOCO_BAD_INPUT for a NaN/inf target, an invalid model or NULL
+ *         pointers (n_branches = 0, outputs NaN).
+ */
+int parloco_leg_general_3r_ik(const double model[47], const double foot[3], double joints[4 * 3],
+                              double residual[4], int *n_branches);
+
+/**
+ * Batched parloco_leg_general_3r_ik: item k reads feet + k * feet_stride (0 broadcasts) and
+ * writes joints + 12 k, residual + 4 k, n_branches[k] and status[k] (the single call's
+ * return value), bit for bit the single call's results.
+ * @return PARLOCO_BAD_INPUT for NULL pointers or an invalid model (nothing written), else
+ *         PARLOCO_OK.
+ */
+int parloco_leg_general_3r_ik_batch(size_t count, const double model[47], const double *feet,
+                                    size_t feet_stride, double *joints, double *residual,
+                                    int *n_branches, int *status);
+
 /* ==== parloco_roots (templates/parloco_roots.h.jinja) ==== */
 #define PARLOCO_ROOTS_MAX_DEGREE 16
 int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], double roots_im[],

@@ -1,0 +1,1 @@
+"""Leg classes: one derivation module per structure of a three-revolute leg."""
