@@ -144,6 +144,7 @@ bench: $(BUILT)
 	$(VPY) bench/bench_strider_fk.py
 	$(VPY) bench/bench_strider_jacobian.py
 	$(VPY) bench/bench_impass.py
+	$(VPY) bench/bench_leg_general_3r.py
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info src/parloco_gen/_core*.so
