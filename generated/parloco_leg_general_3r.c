@@ -699,6 +699,8 @@ static void leg_general_3r_theta1(const double model[47], const double foot[3], 
  * convergence is linear, one bit per step. At most G3R_NEWTON_HALVINGS halvings per step. */
 #define G3R_NEWTON_MAX 60
 #define G3R_NEWTON_HALVINGS 12
+/* |det J| below this times the product of its column norms: a damped step instead. */
+#define G3R_SINGULAR_STEP 1e-10
 /* The feet of the common normal of axes 1 and 2 are used when within this times the leg
  * scale of the leg (derive/legs/general_3r.py). */
 #define G3R_NEAR 10.0
@@ -1205,6 +1207,43 @@ static double g3r_error(const double model[47], const double foot[3], const g3r_
     return g3r_norm(error);
 }
 
+/* A damped least-squares step (J^T J + mu I) step = J^T error, mu = 1e-12 trace(J^T J), where J
+ * is (nearly) singular: on a continuum of solutions (a free joint) or at a fold. */
+static int g3r_damped_step(const double J[9], const double error[3], double step[3])
+{
+    double A[9], b[3], c0[3], c1[3], c2[3], x01[3], x12[3], x20[3], det, trace;
+    int i, j, k;
+    for (i = 0; i < 3; ++i) {
+        b[i] = J[i] * error[0] + J[3 + i] * error[1] + J[6 + i] * error[2];
+        for (j = 0; j < 3; ++j) {
+            A[3 * i + j] = 0.0;
+            for (k = 0; k < 3; ++k) {
+                A[3 * i + j] += J[3 * k + i] * J[3 * k + j];
+            }
+        }
+    }
+    trace = A[0] + A[4] + A[8];
+    for (i = 0; i < 3; ++i) {
+        A[4 * i] += 1e-12 * trace;
+    }
+    for (i = 0; i < 3; ++i) { /* columns of the symmetric A */
+        c0[i] = A[3 * i];
+        c1[i] = A[3 * i + 1];
+        c2[i] = A[3 * i + 2];
+    }
+    g3r_cross(c1, c2, x12);
+    g3r_cross(c2, c0, x20);
+    g3r_cross(c0, c1, x01);
+    det = g3r_dot(c0, x12);
+    if (!(fabs(det) > 0.0)) {
+        return 0;
+    }
+    step[0] = g3r_dot(x12, b) / det;
+    step[1] = g3r_dot(x20, b) / det;
+    step[2] = g3r_dot(x01, b) / det;
+    return 1;
+}
+
 /* Newton's method on foot(theta) = target from a candidate, each step halved until the
  * residual decreases (near a fold of the workspace the full step overshoots along the
  * Jacobian's small singular direction, and convergence there is linear). Stops at the
@@ -1225,12 +1264,13 @@ static void g3r_refine(const double model[47], const double foot[3], double stop
         g3r_cross(col3, col1, c31);
         g3r_cross(col1, col2, c12);
         det = g3r_dot(col1, c23);
-        if (!(fabs(det) > 0.0)) {
+        if (fabs(det) > G3R_SINGULAR_STEP * g3r_norm(col1) * g3r_norm(col2) * g3r_norm(col3)) {
+            step[0] = g3r_dot(c23, error) / det;
+            step[1] = g3r_dot(c31, error) / det;
+            step[2] = g3r_dot(c12, error) / det;
+        } else if (!g3r_damped_step(J, error, step)) {
             break;
         }
-        step[0] = g3r_dot(c23, error) / det;
-        step[1] = g3r_dot(c31, error) / det;
-        step[2] = g3r_dot(c12, error) / det;
         for (halving = 0; halving < G3R_NEWTON_HALVINGS && !improved; ++halving, lambda *= 0.5) {
             g3r_branch trial = *branch;
             double trial_error[3], trial_J[9];
@@ -1294,6 +1334,15 @@ static void g3r_keep(g3r_branch kept[8], int *n_kept, const g3r_branch *branch)
     kept[(*n_kept)++] = *branch;
 }
 
+/* 1 when joint 3's point u(theta3) of a branch is on axis 2 (theta2 moves nothing). */
+static int g3r_theta2_free(const double model[47], const double foot[3], const g3r_branch *branch)
+{
+    const double tol = PARLOCO_LEG_GENERAL_3R_AXIS_TOL * model[G3R_SCALE];
+    double terms[4];
+    leg_general_3r_theta2_terms(model, foot, branch->trig + 4, terms);
+    return terms[0] * terms[0] + terms[1] * terms[1] <= tol * tol;
+}
+
 /* The inverse kinematics of one validated target. */
 static int g3r_ik_checked(const double model[47], const double foot[3], double joints[12],
                           double residual[4], int *n_branches)
@@ -1307,7 +1356,7 @@ static int g3r_ik_checked(const double model[47], const double foot[3], double j
     const double imag_tol = G3R_IMAG_TOL + G3R_NEAR_FOLD * sqrt(model[G3R_NEGLECTED]);
     double fourier[5], invariants[2], coeffs[5], roots_re[4], roots_im[4];
     g3r_branch kept[8];
-    int n_roots = 0, n_kept = 0, singular = 0, roots_status, axis1_free, best, j, k, b;
+    int n_roots = 0, n_kept = 0, singular = 0, unused = 0, roots_status, axis1_free, best, j, k, b;
     *n_branches = 0;
     parloco_fill_nan(joints, 12);
     parloco_fill_nan(residual, 4);
@@ -1336,10 +1385,12 @@ static int g3r_ik_checked(const double model[47], const double foot[3], double j
         cos3 = g3r_offsets[best][0] * cos_psi - g3r_offsets[best][1] * sin_psi;
         sin3 = g3r_offsets[best][1] * cos_psi + g3r_offsets[best][0] * sin_psi;
         count = g3r_back_substitute(model, formulation, foot, parloco_atan2(sin3, cos3), cos3, sin3,
-                                    axis1_free, candidates, &singular);
+                                    axis1_free, candidates, &unused);
         for (b = 0; b < count; ++b) {
             g3r_refine(model, foot, stop, &candidates[b]);
             if (candidates[b].residual <= accept) {
+                /* joint 3's point on axis 2: theta2 is free (the value found is one choice) */
+                singular |= g3r_theta2_free(model, foot, &candidates[b]);
                 for (j = 0; j < 3; ++j) {
                     candidates[b].theta[j] = parloco_wrap_angle(candidates[b].theta[j]);
                 }

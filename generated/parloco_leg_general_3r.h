@@ -34,8 +34,8 @@ extern "C" {
 #define PARLOCO_LEG_GENERAL_3R_SPECIAL_TOL 1e-6
 /* a refined branch is returned when |foot(theta) - target| <= this times the leg scale */
 #define PARLOCO_LEG_GENERAL_3R_ACCEPT_TOL 1e-9
-/* a target (or a joint-2 circle centre) within this times the leg scale of axis 1 (axis 2) is singular: that joint angle is free */
-#define PARLOCO_LEG_GENERAL_3R_AXIS_TOL 1e-9
+/* a target within this times the leg scale of axis 1, or a branch's joint-3 point within it of axis 2, is singular: theta1 (theta2) is free (about sqrt(eps): double roots are that accurate) */
+#define PARLOCO_LEG_GENERAL_3R_AXIS_TOL 1e-7
 
 /* ---- Derived closed forms (SymPy, derive/legs/general_3r.py) ---- */
 
@@ -125,7 +125,7 @@ int parloco_leg_general_3r_theta3_polynomial(const double model[47], const doubl
  * @param[out] n      number of candidates, 0..2
  * @return PARLOCO_OK; PARLOCO_UNREACHABLE when no theta2 solves the equation left (its square
  *         root is of a negative number; n = 0); PARLOCO_SINGULAR when theta1 or theta2 is free
- *         (see parloco_leg_general_3r_ik; it is set to 0); PARLOCO_BAD_INPUT for NaN/inf, an
+ *         (see parloco_leg_general_3r_ik; it is set to 0 here); PARLOCO_BAD_INPUT for NaN/inf, an
  *         invalid model or NULL.
  */
 int parloco_leg_general_3r_back_substitute(const double model[47], const double foot[3], double theta3,
@@ -151,10 +151,11 @@ int parloco_leg_general_3r_back_substitute(const double model[47], const double 
  * @param[out] n_branches number of branches, 0..4
  * @return PARLOCO_OK (n_branches >= 1); PARLOCO_UNREACHABLE when no real branch reaches the
  *         target (n_branches = 0); PARLOCO_SINGULAR when the solutions are not isolated: the
- *         target is within PARLOCO_LEG_GENERAL_3R_AXIS_TOL L of axis 1 (theta1 is free and
- *         set to 0), or a branch's joint-3 point u(theta3) is within that of axis 2
- *         (theta2 free, set to 0), or F(theta3) vanishes identically (theta3 free: no
- *         branch is returned); PARLOCO_NO_CONVERGENCE when the root finder failed and no
+ *         target is within PARLOCO_LEG_GENERAL_3R_AXIS_TOL L of axis 1 (theta1 is free:
+ *         Newton's method starts from 0), or a branch's joint-3 point u(theta3) is within
+ *         that of axis 2 (theta2 free); the branches returned are valid choices (several may
+ *         lie on one continuum); or F(theta3) vanishes identically (theta3 free: no branch
+ *         is returned); PARLOCO_NO_CONVERGENCE when the root finder failed and no
  *         branch was found; PARLOCO_BAD_INPUT for a NaN/inf target, an invalid model or NULL
  *         pointers (n_branches = 0, outputs NaN).
  */

@@ -266,28 +266,21 @@ def test_strider_legs_give_the_four_closed_form_branches():
                     assert np.min(wrapped_distance(branches, closed)) <= 1e-10
 
 
-def _multistart_solutions(axes, points, home, target, scale):
-    """Every solution found by Newton's method from a 6 x 6 x 6 grid of starts (numpy)."""
+def _multistart_solutions(model, target, scale):
+    """Every solution found by Newton's method from a 6 x 6 x 6 grid of starts, with the
+    forward kinematics and Jacobian of parloco_leg_general_3r_fk (checked against numpy and
+    finite differences above): independent of the elimination."""
     found = []
     grid = np.linspace(-np.pi, np.pi, 6, endpoint=False) + 0.1
     for start in np.array(np.meshgrid(grid, grid, grid)).reshape(3, -1).T:
         q = start.copy()
         for _ in range(60):
-            r = foot_of(axes, points, home, q) - target
+            foot, jacobian, _ = c_fk(model, q)
+            r = foot - target
             if np.linalg.norm(r) < 1e-13 * scale:
                 break
-            jacobian = np.empty((3, 3))
-            for j in range(3):
-                step = np.zeros(3)
-                step[j] = 1e-7
-                jacobian[:, j] = (foot_of(axes, points, home, q + step)
-                                  - foot_of(axes, points, home, q - step)) / 2e-7
-            try:
-                delta = np.linalg.lstsq(jacobian, r, rcond=None)[0]
-            except np.linalg.LinAlgError:
-                break
-            q = q - np.clip(delta, -0.5, 0.5)
-        if np.linalg.norm(foot_of(axes, points, home, q) - target) < 1e-11 * scale:
+            q = q - np.clip(np.linalg.lstsq(jacobian, r, rcond=None)[0], -0.5, 0.5)
+        if np.linalg.norm(c_fk(model, q)[0] - target) < 1e-11 * scale:
             if not found or np.min(wrapped_distance(np.array(found), q)) > 1e-6:
                 found.append(np.angle(np.exp(1j * q)))
     return np.array(found).reshape(-1, 3)
@@ -305,7 +298,7 @@ def test_branch_count_matches_a_multistart_newton_search():
             target = (foot_of(axes, points, home, rng.uniform(-np.pi, np.pi, 3))
                       if rng.uniform() < 0.7 else points[0] + rng.normal(size=3) * 0.6)
             branches, _, status = general_3r_ik(model, target)
-            independent = _multistart_solutions(axes, points, home, target, scale)
+            independent = _multistart_solutions(model, target, scale)
             assert len(branches) == len(independent), (kind, branches, independent)
             for q in independent:
                 assert np.min(wrapped_distance(branches, q)) <= 1e-8
@@ -335,25 +328,27 @@ def test_a_root_at_theta3_pi_is_found_with_the_offset_half_angle():
                 assert np.min(wrapped_distance(branches, joints)) <= ANGLE_TOL
 
 
-def test_target_on_axis_1_is_singular_with_theta1_set_to_zero():
+def test_target_on_axis_1_is_singular():
     rng = np.random.default_rng(71)
     seen = 0
-    while seen < 10:
+    for _ in range(200):
         axes, points, home = random_leg(rng, "rprr")
+        w2 = unit(axes[1])
+        home = home - np.dot(home - points[0], w2) * w2  # the foot's plane contains axis 1
         model = general_3r_model(axes, points, home)
         # STriDER-like legs reach points of their rotator axis (Eq. 5.1's singularity)
         target = points[0] + unit(axes[0]) * rng.uniform(-0.3, 0.3)
         branches, residual, status = general_3r_ik(model, target)
         if len(branches) == 0:
             continue
-        assert status == Status.SINGULAR
-        assert np.all(branches[:, 0] == 0.0)
+        assert status == Status.SINGULAR  # theta1 is free: any value found is valid
         for branch in branches:
             assert np.linalg.norm(foot_of(axes, points, home, branch) - target) <= FOOT_TOL
         seen += 1
+    assert seen >= 10
 
 
-def test_joint3_point_on_axis_2_is_singular_with_theta2_set_to_zero():
+def test_joint3_point_on_axis_2_is_singular():
     # axis 2 = z through 0; joint 3's circle (about x through (0, 0, 1), radius 0.5) meets
     # axis 2 at theta3 = +-pi/2; axis 1 = y through (0, 0, -0.3)
     axes = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
@@ -363,9 +358,9 @@ def test_joint3_point_on_axis_2_is_singular_with_theta2_set_to_zero():
     for theta1 in (-1.0, 0.4, 2.0):
         target = foot_of(axes, points, home, [theta1, 0.7, np.pi / 2])
         branches, _, status = general_3r_ik(model, target)
-        assert status == Status.SINGULAR
-        match = branches[np.argmin(wrapped_distance(branches, [theta1, 0.0, np.pi / 2]))]
-        assert np.max(wrapped_distance(match, [theta1, 0.0, np.pi / 2])) <= 1e-9
+        assert status == Status.SINGULAR  # theta2 is free: (theta1, theta3) are determined
+        assert np.min(np.abs(np.angle(np.exp(1j * (branches[:, [0, 2]] - [theta1, np.pi / 2]))))
+                      .max(axis=1)) <= 1e-7
         for branch in branches:
             assert np.linalg.norm(foot_of(axes, points, home, branch) - target) <= FOOT_TOL
 

@@ -464,9 +464,10 @@ def module() -> CModule:
             Macro("PARLOCO_LEG_GENERAL_3R_ACCEPT_TOL", "1e-9",
                   "a refined branch is returned when |foot(theta) - target| <= this times the "
                   "leg scale", integer=False),
-            Macro("PARLOCO_LEG_GENERAL_3R_AXIS_TOL", "1e-9",
-                  "a target (or a joint-2 circle centre) within this times the leg scale of "
-                  "axis 1 (axis 2) is singular: that joint angle is free", integer=False),
+            Macro("PARLOCO_LEG_GENERAL_3R_AXIS_TOL", "1e-7",
+                  "a target within this times the leg scale of axis 1, or a branch's joint-3 "
+                  "point within it of axis 2, is singular: theta1 (theta2) is free (about "
+                  "sqrt(eps): double roots are that accurate)", integer=False),
         ),
         api_template="leg_general_3r_api.h.jinja",
         source_template="leg_general_3r_runtime.c.jinja",
