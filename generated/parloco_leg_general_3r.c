@@ -1335,7 +1335,7 @@ static void g3r_keep(g3r_branch kept[8], int *n_kept, const g3r_branch *branch)
 }
 
 /* 1 when joint 3's point u(theta3) of a branch is on axis 2 (theta2 moves nothing). */
-static int g3r_theta2_is_free(const double model[47], const double foot[3], const g3r_branch *branch)
+static int g3r_theta2_unbound(const double model[47], const double foot[3], const g3r_branch *branch)
 {
     const double tol = PARLOCO_LEG_GENERAL_3R_AXIS_TOL * model[G3R_SCALE];
     double terms[4];
@@ -1390,7 +1390,7 @@ static int g3r_ik_checked(const double model[47], const double foot[3], double j
             g3r_refine(model, foot, stop, &candidates[b]);
             if (candidates[b].residual <= accept) {
                 /* joint 3's point on axis 2: theta2 is free (the value found is one choice) */
-                singular |= g3r_theta2_is_free(model, foot, &candidates[b]);
+                singular |= g3r_theta2_unbound(model, foot, &candidates[b]);
                 for (j = 0; j < 3; ++j) {
                     candidates[b].theta[j] = parloco_wrap_angle(candidates[b].theta[j]);
                 }
