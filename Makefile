@@ -146,6 +146,7 @@ bench: $(BUILT)
 	$(VPY) bench/bench_impass.py
 	$(VPY) bench/bench_python_overhead.py
 	$(VPY) bench/bench_robot.py
+	$(VPY) bench/bench_leg_general_3r.py
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info src/parloco_gen/_core*.so
