@@ -26,6 +26,10 @@ from ._core import lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
 
 BRANCHES = lib.PARLOCO_LEG_BRANCHES
+# General 3R legs: as many branches as the C solver finds (at most 4), in its order (sorted by
+# theta1, then theta2, then theta3), so a label names a position in that order, not a geometric
+# family as the R⊥R∥R labels do.
+GENERAL_3R_LABELS = ("branch 1", "branch 2", "branch 3", "branch 4")
 
 
 class Branch(NamedTuple):
@@ -98,17 +102,17 @@ class Robot:
         self.base = description.base
         legs = []
         for index, leg in enumerate(description.legs):
-            try:
+            limits = None if leg.limits is None else np.asarray(leg.limits, dtype=np.float64).reshape(3, 2)
+            try:  # a degenerate leg (e.g. axes 2 and 3 on one line) is the description's error
                 structure = leg_structure.classify(leg.axes, leg.points, leg.foot, tolerance)
+                labels = (leg_structure.RPRR_BRANCH_LABELS if structure.structure == leg_structure.RPRR
+                          else GENERAL_3R_LABELS)
+                legs.append(Leg(index, leg.name, tuple(leg.joint_names), structure.structure, limits,
+                                labels, structure, leg))
             except ValueError as exc:
                 from .description import DescriptionError
                 raise DescriptionError(str(exc), leg=leg.name,
                                        source=getattr(description, "source", None)) from None
-            labels = (leg_structure.RPRR_BRANCH_LABELS if structure.structure == leg_structure.RPRR
-                      else _general_labels())
-            limits = None if leg.limits is None else np.asarray(leg.limits, dtype=np.float64).reshape(3, 2)
-            legs.append(Leg(index, leg.name, tuple(leg.joint_names), structure.structure, limits,
-                            labels, structure, leg))
         self.legs: tuple[Leg, ...] = tuple(legs)
         self._poe = np.ascontiguousarray(np.concatenate([leg._poe for leg in self.legs]))
 
@@ -427,16 +431,6 @@ def _as_float(value, name) -> np.ndarray:
 def _raise_bad(status, name):
     if status == Status.BAD_INPUT:
         raise ValueError(f"{name} must be finite (|angle| <= 1e6 rad)")
-
-
-# General 3R legs: as many branches as the C solver finds (at most 4), in its order (sorted by
-# theta1, then theta2, then theta3), so a label names a position in that order, not a geometric
-# family as the R⊥R∥R labels do.
-GENERAL_3R_LABELS = ("branch 1", "branch 2", "branch 3", "branch 4")
-
-
-def _general_labels():
-    return GENERAL_3R_LABELS
 
 
 def _fit_limits(joints: np.ndarray, limits: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
