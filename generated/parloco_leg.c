@@ -900,7 +900,7 @@ static int leg_ik_checked(const double poe[21], const double model[23], const do
             double args[4], trig[6], reached[3], error[3];
             if (!first_reachable || !(knee[3] >= -LEG_REACH_SLACK * scale4)) {
                 parloco_fill_nan(out, 3);
-                residual[slot] = NAN;
+                residual[slot] = PARLOCO_NAN;
                 branch_status[slot] = PARLOCO_UNREACHABLE;
                 within_limits[slot] = 0;
                 continue;
