@@ -1,6 +1,6 @@
 """Code size, worst stack use per entry point and forbidden calls of a build of generated/.
 
-    python tests/cross/report.py OBJ_DIR SIZE_TOOL NM_TOOL [--json OUT]
+    python tests/cross/report.py OBJ_DIR SIZE_TOOL NM_TOOL [--json OUT] [--host]
 
 OBJ_DIR holds the objects of generated/*.c compiled with -fstack-usage -fcallgraph-info=su
 (GCC >= 10): each .ci file is the translation unit's call graph with every function's own
@@ -8,7 +8,9 @@ frame size. The worst stack of an entry point is its frame plus the worst of its
 (no recursion is allowed: a cycle is an error); calls into the C library (libm) are listed,
 their frames are not in these files. Exit status 1 when a goal is missed: a dynamic or
 unbounded frame, recursion, a call to an allocator or to I/O, stack > 8 KB per call,
-.text > 200 KB.
+.text > 200 KB. The .text goal is the embedded targets' (32- and 64-bit ARM): with --host (the
+x86-64 build, whose instructions are longer and whose loops the compiler vectorises) .text is
+reported, not held to it; every other goal holds there too.
 """
 from __future__ import annotations
 
@@ -103,7 +105,7 @@ def main(argv):
     worst_name = max(rows, key=lambda n: rows[n]["stack"])
     if rows[worst_name]["stack"] > STACK_GOAL:
         problems.append(f"{worst_name} needs {rows[worst_name]['stack']} bytes of stack (> {STACK_GOAL})")
-    if text > TEXT_GOAL:
+    if text > TEXT_GOAL and "--host" not in argv:
         problems.append(f".text is {text} bytes (> {TEXT_GOAL})")
     print(f"  .text {text} B ({text / 1024:.1f} KB), .rodata {rodata} B; external calls: "
           f"{', '.join(c for c in calls if not c.startswith('parloco_'))}")

@@ -33,6 +33,7 @@ failed=0
 
 run_target() { # name compiler size nm runner extra_fma_flags
     name=$1 cc=$2 size_tool=$3 nm_tool=$4 runner=$5 fma=$6
+    host=""; [ "$name" = x86_64-host ] && host="--host"  # the .text goal is the embedded targets
     dir="$OUT/$name"
     if ! command -v "$cc" >/dev/null 2>&1; then
         echo "cross: $cc not installed: $name SKIPPED (apt-get install gcc-$name)" | tee -a "$OUT/summary.txt"
@@ -51,7 +52,8 @@ run_target() { # name compiler size nm runner extra_fma_flags
         failed=1; return 0
     fi
     echo "  generated/ built unchanged with $STRICT -O2: no warnings"
-    if ! "$PYTHON" tests/cross/report.py "$dir/generated" "$size_tool" "$nm_tool" --json "$dir/report.json"; then
+    # shellcheck disable=SC2086
+    if ! "$PYTHON" tests/cross/report.py "$dir/generated" "$size_tool" "$nm_tool" --json "$dir/report.json" $host; then
         failed=1
     fi
     for variant in plain fma; do
