@@ -104,7 +104,7 @@ static void forward_displacement(const double *in, size_t items, Outputs out)
     ints_from(in + 9, sensed, 9);
     parloco_strider_forward_displacement(strider_model, in, sensed, in + 18, 1e-6, out.d,
                                          out.d + 256, out.d + 400, out.d + 544, out.n, out.n + 16,
-                                         out.n + 17, out.d + 560);
+                                         out.n + 17, out.d + 560, out.n + 18, out.n + 34, out.n + 35);
 }
 
 /* sensed[9], base_sides[3], joints[9 N] */
@@ -116,7 +116,8 @@ static void forward_displacement_batch(const double *in, size_t items, Outputs o
     ints_from(in, sensed, 9);
     parloco_strider_forward_displacement_batch(
         items, strider_model, in + 12, sensed, in + 9, 1e-6, d, d + 256 * items, d + 400 * items,
-        d + 544 * items, n, n + 16 * items, n + 17 * items, d + 560 * items, n + 18 * items);
+        d + 544 * items, n, n + 16 * items, n + 17 * items, d + 560 * items, n + 18 * items,
+        n + 19 * items, n + 35 * items, n + 36 * items);
 }
 
 /* joints[9], unsensed[3], base_sides[3]; offset 0 */
@@ -376,8 +377,8 @@ static const Case CASES[] = {
     {"strider.inverse_displacement", 9, 0, inverse_displacement},
     {"strider.inverse_displacement[batch]", 9, 1, inverse_displacement_batch},
     {"strider.leg_frames", 240, 0, leg_frames},
-    {"strider.forward_displacement", 561, 19, forward_displacement},
-    {"strider.forward_displacement[batch]", 561, 19, forward_displacement_batch},
+    {"strider.forward_displacement", 561, 37, forward_displacement},
+    {"strider.forward_displacement[batch]", 561, 37, forward_displacement_batch},
     {"strider.fk_polynomial", 17, 0, fk_polynomial},
     {"strider.jacobians", 63, 0, jacobians},
     {"strider.jacobians[batch]", 63, 1, jacobians_batch},
