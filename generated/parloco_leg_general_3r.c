@@ -1086,7 +1086,7 @@ static int g3r_target_on_axis1(const double model[47], const double foot[3], dou
 
 /* Back-substitution at one theta3 (its cos and sin): theta2 from E1 and E2 (one solution, or
  * two for the quadratic formulations), then theta1. Writes up to two candidates; *singular is
- * set when theta1 or theta2 is free (set to 0). Returns the count. */
+ * set when theta1 or theta2 is undetermined (set to 0). Returns the count. */
 static int g3r_back_substitute(const double model[47], int formulation, const double foot[3],
                                double theta3, double cos3, double sin3, int axis1_free,
                                g3r_branch out[2], int *singular)
@@ -1389,7 +1389,7 @@ static int g3r_ik_checked(const double model[47], const double foot[3], double j
         for (b = 0; b < count; ++b) {
             g3r_refine(model, foot, stop, &candidates[b]);
             if (candidates[b].residual <= accept) {
-                /* joint 3's point on axis 2: theta2 is free (the value found is one choice) */
+                /* joint 3's point on axis 2: theta2 is undetermined (the value found is one choice) */
                 singular |= g3r_theta2_unbound(model, foot, &candidates[b]);
                 for (j = 0; j < 3; ++j) {
                     candidates[b].theta[j] = parloco_wrap_angle(candidates[b].theta[j]);

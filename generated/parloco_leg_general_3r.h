@@ -34,7 +34,7 @@ extern "C" {
 #define PARLOCO_LEG_GENERAL_3R_SPECIAL_TOL 1e-6
 /* a refined branch is returned when |foot(theta) - target| <= this times the leg scale */
 #define PARLOCO_LEG_GENERAL_3R_ACCEPT_TOL 1e-9
-/* a target within this times the leg scale of axis 1, or a branch's joint-3 point within it of axis 2, is singular: theta1 (theta2) is free (about sqrt(eps): double roots are that accurate) */
+/* a target within this times the leg scale of axis 1, or a branch's joint-3 point within it of axis 2, is singular: theta1 (theta2) is undetermined (about sqrt(eps): double roots are that accurate) */
 #define PARLOCO_LEG_GENERAL_3R_AXIS_TOL 1e-7
 
 /* ---- Derived closed forms (SymPy, derive/legs/general_3r.py) ---- */

@@ -466,7 +466,7 @@ def module() -> CModule:
                   "leg scale", integer=False),
             Macro("PARLOCO_LEG_GENERAL_3R_AXIS_TOL", "1e-7",
                   "a target within this times the leg scale of axis 1, or a branch's joint-3 "
-                  "point within it of axis 2, is singular: theta1 (theta2) is free (about "
+                  "point within it of axis 2, is singular: theta1 (theta2) is undetermined (about "
                   "sqrt(eps): double roots are that accurate)", integer=False),
         ),
         api_template="leg_general_3r_api.h.jinja",
