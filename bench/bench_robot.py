@@ -90,7 +90,7 @@ def pinocchio_newton(pin, model, robot, joints, limits_of):
     for k in range(len(joints)):
         leg = robot.legs[k % robot.n_legs]
         frame = model.getFrameId(leg.name, pin.BODY)
-        q = _pin_q(pin, model, robot, joints[k])
+        q = erd.pin_configuration(pin, model, robot.legs, joints[k])
         pin.framesForwardKinematics(model, data, q)
         target = data.oMf[frame].translation.copy()
         start = time.perf_counter()
@@ -112,22 +112,10 @@ def pinocchio_newton(pin, model, robot, joints, limits_of):
     return elapsed / len(joints) * 1e6, solved / len(joints), outside / max(solved, 1)
 
 
-def _pin_q(pin, model, robot, joints):
-    q = pin.neutral(model)
-    for leg, angles in zip(robot.legs, joints):
-        for name, angle in zip(leg.joint_names, angles):
-            joint = model.joints[model.getJointId(name)]
-            if joint.nq == 2:
-                q[joint.idx_q:joint.idx_q + 2] = math.cos(angle), math.sin(angle)
-            else:
-                q[joint.idx_q] = angle
-    return q
-
-
 def pinocchio_fk_us(pin, model, robot, joints):
     data = model.createData()
     frames = [model.getFrameId(leg.name, pin.BODY) for leg in robot.legs]
-    qs = [_pin_q(pin, model, robot, j) for j in joints[:2000]]
+    qs = [erd.pin_configuration(pin, model, robot.legs, j) for j in joints[:2000]]
     best_fk = best_all = math.inf
     for _ in range(3):
         start = time.perf_counter()

@@ -797,6 +797,26 @@ static int leg_fit_limit(double *angle, double lower, double upper)
     return 0;
 }
 
+/* f = J^-T tau for one leg from its numeric foot Jacobian (Ch. 4 statics, Cramer's rule):
+ * 1 and the force, or 0 and NaN when |det J| is at most LEG_SINGULAR_DET times the product
+ * of J's column norms (a singular leg has no unique foot force). */
+static int leg_force_from_torques(const double jacobian[9], const double torques[3], double force[3])
+{
+    double terms[4];
+    const double c0 = sqrt(jacobian[0] * jacobian[0] + jacobian[3] * jacobian[3] + jacobian[6] * jacobian[6]);
+    const double c1 = sqrt(jacobian[1] * jacobian[1] + jacobian[4] * jacobian[4] + jacobian[7] * jacobian[7]);
+    const double c2 = sqrt(jacobian[2] * jacobian[2] + jacobian[5] * jacobian[5] + jacobian[8] * jacobian[8]);
+    leg_solve_transposed_terms(jacobian, torques, terms);
+    if (!(fabs(terms[0]) > LEG_SINGULAR_DET * c0 * c1 * c2)) {
+        parloco_fill_nan(force, 3);
+        return 0;
+    }
+    force[0] = terms[1] / terms[0];
+    force[1] = terms[2] / terms[0];
+    force[2] = terms[3] / terms[0];
+    return 1;
+}
+
 static void leg_rprr_fail(double joints[12], double residual[4], int branch_status[4], int within_limits[4],
                           int status)
 {
@@ -1057,22 +1077,11 @@ void parloco_leg_foot_forces_batch(size_t n, size_t n_legs, const double *poe, c
         }
         status[k] = PARLOCO_OK;
         for (leg = 0; leg < n_legs; ++leg) {
-            const double *model = poe + PARLOCO_LEG_POE_SIZE * leg;
-            double jacobian[9], terms[4];
-            double c0, c1, c2;
-            parloco_leg_foot_jacobian(model, q + 3 * leg, jacobian);
-            c0 = sqrt(jacobian[0] * jacobian[0] + jacobian[3] * jacobian[3] + jacobian[6] * jacobian[6]);
-            c1 = sqrt(jacobian[1] * jacobian[1] + jacobian[4] * jacobian[4] + jacobian[7] * jacobian[7]);
-            c2 = sqrt(jacobian[2] * jacobian[2] + jacobian[5] * jacobian[5] + jacobian[8] * jacobian[8]);
-            leg_solve_transposed_terms(jacobian, t + 3 * leg, terms);
-            if (!(fabs(terms[0]) > LEG_SINGULAR_DET * c0 * c1 * c2)) {
-                parloco_fill_nan(out + 3 * leg, 3);
+            double jacobian[9];
+            parloco_leg_foot_jacobian(poe + PARLOCO_LEG_POE_SIZE * leg, q + 3 * leg, jacobian);
+            if (!leg_force_from_torques(jacobian, t + 3 * leg, out + 3 * leg)) {
                 status[k] = PARLOCO_SINGULAR;
-                continue;
             }
-            out[3 * leg] = terms[1] / terms[0];
-            out[3 * leg + 1] = terms[2] / terms[0];
-            out[3 * leg + 2] = terms[3] / terms[0];
         }
     }
 }

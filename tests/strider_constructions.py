@@ -7,6 +7,7 @@ of ``strider.singularity`` with the geometry built here.
 """
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -252,3 +253,27 @@ def case_3b(t=0.7):
     row_1 = np.array([0.1, 0.7, -0.9])
     foot_1 = frames(np.array([row_1, np.zeros(3), np.zeros(3)]))[0, 4][:3, 3]
     return np.array([row_1, leg_ik(2, t * foot_1), GENERIC_LEG_3])
+
+
+def sensing_masks() -> list:
+    """Every sensing mask of Sec. 2.3 (at least six of the nine joints sensed, one or more per
+    leg), as (3, 3) bool arrays in a fixed order: the 127 cases and their unsensed choices."""
+    subsets = [s for n in (1, 2, 3) for s in itertools.combinations(range(3), n)]
+    masks = []
+    for choice in itertools.product(subsets, repeat=3):
+        if sum(len(c) for c in choice) >= 6:
+            mask = np.zeros((3, 3), dtype=bool)
+            for leg, joints in enumerate(choice):
+                mask[leg, list(joints)] = True
+            masks.append(mask)
+    return masks
+
+
+def random_configuration(rng):
+    """A random STriDER geometry and a feasible-looking stance (joints (3, 3), knee down)."""
+    geometry = strider.Geometry(L0=rng.uniform(0.05, 0.2), L2=rng.uniform(0.05, 0.2),
+                                L3=rng.uniform(0.4, 0.8), L4=rng.uniform(0.9, 1.5),
+                                theta1=tuple(rng.uniform(-0.3, 0.3, 3)))
+    joints = np.column_stack([rng.uniform(-0.6, 0.6, 3), rng.uniform(0.3, 1.2, 3),
+                              -rng.uniform(0.4, 1.6, 3)])
+    return geometry, joints

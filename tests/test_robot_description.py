@@ -85,21 +85,6 @@ def _pin_joint(model, name):
     return model.getJointId(name)
 
 
-def _pin_configuration(pin, model, legs, joints):
-    """Pinocchio's q for joint angles (n_legs, 3), placed by joint name (never by position);
-    a continuous joint is (cos, sin) in Pinocchio."""
-    q = pin.neutral(model)
-    for leg, angles in zip(legs, joints):
-        for name, angle in zip(leg.joint_names, angles):
-            joint = model.joints[_pin_joint(model, name)]
-            if joint.nq == 2:
-                q[joint.idx_q:joint.idx_q + 2] = math.cos(angle), math.sin(angle)
-            else:
-                assert joint.nq == 1, f"{name}: not a one-angle joint in Pinocchio"
-                q[joint.idx_q] = angle
-    return q
-
-
 # ---------------------------------------------------------------------------------------------
 # Every robot against Pinocchio
 # ---------------------------------------------------------------------------------------------
@@ -128,7 +113,7 @@ def test_foot_positions_match_pinocchio(oracle_robot, pin):
     ours = np.stack([leg.foot_position(joints[:, k]) for k, leg in enumerate(legs)], axis=1)
     worst = 0.0
     for sample in range(len(joints)):
-        pin.framesForwardKinematics(model, data, _pin_configuration(pin, model, legs, joints[sample]))
+        pin.framesForwardKinematics(model, data, erd.pin_configuration(pin, model, legs, joints[sample]))
         for k, leg in enumerate(legs):
             theirs = data.oMf[model.getFrameId(leg.name, pin.BODY)].translation
             worst = max(worst, float(np.max(np.abs(ours[sample, k] - theirs))))
@@ -140,7 +125,7 @@ def test_foot_positions_match_pinocchio(oracle_robot, pin):
 def test_screws_and_frames_at_zero_angles_match_pinocchio(oracle_robot, pin):
     _, description, model = oracle_robot
     data = model.createData()
-    q = _pin_configuration(pin, model, description.legs, np.zeros((len(description.legs), 3)))
+    q = erd.pin_configuration(pin, model, description.legs, np.zeros((len(description.legs), 3)))
     jacobian = pin.computeJointJacobians(model, data, q)  # world frame, (linear; angular)
     pin.updateFramePlacements(model, data)
     for leg in description.legs:

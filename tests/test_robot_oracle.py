@@ -37,19 +37,6 @@ def case(request, pin):
     return request.param, Robot.from_urdf(path), model, model.createData()
 
 
-def _configuration(pin, model, robot, joints):
-    """Pinocchio's q for (n_legs, 3) angles, placed by joint name; continuous = (cos, sin)."""
-    q = pin.neutral(model)
-    for leg, angles in zip(robot.legs, joints):
-        for name, angle in zip(leg.joint_names, angles):
-            joint = model.joints[model.getJointId(name)]
-            if joint.nq == 2:
-                q[joint.idx_q:joint.idx_q + 2] = math.cos(angle), math.sin(angle)
-            else:
-                q[joint.idx_q] = angle
-    return q
-
-
 def _random_joints(robot, rng):
     joints = rng.uniform(-math.pi, math.pi, (robot.n_legs, 3))
     for leg in robot.legs:
@@ -66,7 +53,7 @@ def test_feet_and_foot_jacobians_match_pinocchio(case, pin):
     worst_foot = worst_jacobian = 0.0
     for _ in range(SAMPLES):
         joints = rng.uniform(-math.pi, math.pi, (robot.n_legs, 3))
-        q = _configuration(pin, model, robot, joints)
+        q = erd.pin_configuration(pin, model, robot.legs, joints)
         pin.computeJointJacobians(model, data, q)
         pin.framesForwardKinematics(model, data, q)
         feet = robot.feet_from_joints(joints)
@@ -88,7 +75,7 @@ def test_every_branch_reproduces_the_foot_and_the_true_angles_are_among_them(cas
     rng = np.random.default_rng(1 + sum(map(ord, name)))
     for _ in range(SAMPLES):
         joints = _random_joints(robot, rng)
-        q = _configuration(pin, model, robot, joints)
+        q = erd.pin_configuration(pin, model, robot.legs, joints)
         pin.framesForwardKinematics(model, data, q)
         for leg in robot.legs:
             target = data.oMf[model.getFrameId(leg.name, pin.BODY)].translation.copy()
@@ -100,7 +87,7 @@ def test_every_branch_reproduces_the_foot_and_the_true_angles_are_among_them(cas
             for branch in branches:
                 every = joints.copy()
                 every[leg.index] = branch.joints
-                pin.framesForwardKinematics(model, data, _configuration(pin, model, robot, every))
+                pin.framesForwardKinematics(model, data, erd.pin_configuration(pin, model, robot.legs, every))
                 reached = data.oMf[model.getFrameId(leg.name, pin.BODY)].translation
                 assert np.linalg.norm(reached - target) <= 1e-10, (name, leg.name, branch.branch)
                 lower = [model.lowerPositionLimit[model.joints[model.getJointId(j)].idx_q] for j in leg.joint_names]

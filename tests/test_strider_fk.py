@@ -14,6 +14,8 @@ from derive.robots import strider_fk as derivation
 from parloco_gen import Status, strider
 from parloco_gen._arrays import double_ptr
 from parloco_gen._core import ffi, lib
+
+import strider_constructions as build
 from parloco_gen.thesis_examples import (
     TABLE_3_1,
     TABLE_3_2,
@@ -192,28 +194,8 @@ def test_eq_2_17_as_printed():
 
 # ---- Every sensing case: round trips ----
 
-def _all_masks():
-    subsets = [s for n in (1, 2, 3) for s in itertools.combinations(range(3), n)]
-    masks = []
-    for choice in itertools.product(subsets, repeat=3):
-        if sum(len(c) for c in choice) >= 6:
-            mask = np.zeros((3, 3), dtype=bool)
-            for leg, joints in enumerate(choice):
-                mask[leg, list(joints)] = True
-            masks.append(mask)
-    return masks
-
-
-MASKS = _all_masks()
-
-
-def _random_configuration(rng):
-    geometry = strider.Geometry(L0=rng.uniform(0.05, 0.2), L2=rng.uniform(0.05, 0.2),
-                                L3=rng.uniform(0.4, 0.8), L4=rng.uniform(0.9, 1.5),
-                                theta1=tuple(rng.uniform(-0.3, 0.3, 3)))
-    joints = np.column_stack([rng.uniform(-0.6, 0.6, 3), rng.uniform(0.3, 1.2, 3),
-                              -rng.uniform(0.4, 1.6, 3)])
-    return geometry, joints
+MASKS = build.sensing_masks()
+_random_configuration = build.random_configuration
 
 
 def _check_round_trip(geometry, joints, mask):

@@ -21,12 +21,13 @@ out one pose, and first order does not hold.
 """
 from __future__ import annotations
 
-import itertools
 
 import numpy as np
 import pytest
 
 from parloco_gen import Status, strider
+
+import strider_constructions as build
 
 SIGMAS = (1e-5, 1e-4, 1e-3)
 DRAWS = 4  # noisy readings per stance and sigma
@@ -37,27 +38,11 @@ AMBIGUOUS = 5.0  # ... or another fit with a residual within this times it
 LINEAR = 0.05  # ... or a first-order error at sigma = 1e-3 beyond this fraction of a leg [m] or [rad]
 
 
-def _masks():
-    subsets = [s for n in (1, 2, 3) for s in itertools.combinations(range(3), n)]
-    masks = []
-    for choice in itertools.product(subsets, repeat=3):
-        if sum(len(c) for c in choice) >= 6:
-            mask = np.zeros((3, 3), dtype=bool)
-            for leg, joints in enumerate(choice):
-                mask[leg, list(joints)] = True
-            masks.append(mask)
-    return masks
-
-
-MASKS = _masks()
+MASKS = build.sensing_masks()
 
 
 def _stance(rng):
-    geometry = strider.Geometry(L0=rng.uniform(0.05, 0.2), L2=rng.uniform(0.05, 0.2),
-                                L3=rng.uniform(0.4, 0.8), L4=rng.uniform(0.9, 1.5),
-                                theta1=tuple(rng.uniform(-0.3, 0.3, 3)))
-    joints = np.column_stack([rng.uniform(-0.6, 0.6, 3), rng.uniform(0.3, 1.2, 3),
-                              -rng.uniform(0.4, 1.6, 3)])
+    geometry, joints = build.random_configuration(rng)
     feet = strider.feet_from_joints(joints, np.eye(4), geometry)
     sides = np.array([np.linalg.norm(feet[i] - feet[(i + 1) % 3]) for i in range(3)])
     return geometry, joints, sides

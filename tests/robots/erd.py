@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.metadata
+import math
 import os
 from pathlib import Path
 
@@ -55,3 +56,19 @@ def urdf_path(robot: str) -> Path:
     except FileNotFoundError as exc:
         missing(str(exc))
         raise
+
+
+def pin_configuration(pin, model, legs, joints):
+    """Pinocchio's q for joint angles (n_legs, 3) of ``legs`` (anything with .joint_names),
+    placed by joint name, never by position; a continuous joint is (cos, sin) in Pinocchio."""
+    q = pin.neutral(model)
+    for leg, angles in zip(legs, joints):
+        for name, angle in zip(leg.joint_names, angles):
+            assert model.existJointName(name), f"Pinocchio has no joint {name!r}"
+            joint = model.joints[model.getJointId(name)]
+            if joint.nq == 2:
+                q[joint.idx_q:joint.idx_q + 2] = math.cos(angle), math.sin(angle)
+            else:
+                assert joint.nq == 1, f"{name}: not a one-angle joint in Pinocchio"
+                q[joint.idx_q] = angle
+    return q
