@@ -1277,14 +1277,16 @@ static void fk_consider(fk_context *c, const double closed_form[9])
     }
     for (leg = 0; leg < 3; ++leg) {
         /* sensed joints: the readings' sin/cos, computed once per solve */
+        /* the others: cos, sin of the reported (wrapped) angle, so that the reported feet are
+         * exactly those of the reported joints even for an angle far outside [-pi, pi) */
         const int j = 3 * leg, same[3] = {candidate[j] == c->readings[j], candidate[j + 1] == c->readings[j + 1],
                                           candidate[j + 2] == c->readings[j + 2]};
-        const double trig[6] = {same[0] ? c->reading_trig[2 * j] : cos(candidate[j]),
-                                same[0] ? c->reading_trig[2 * j + 1] : sin(candidate[j]),
-                                same[1] ? c->reading_trig[2 * j + 2] : cos(candidate[j + 1]),
-                                same[1] ? c->reading_trig[2 * j + 3] : sin(candidate[j + 1]),
-                                same[2] ? c->reading_trig[2 * j + 4] : cos(candidate[j + 2]),
-                                same[2] ? c->reading_trig[2 * j + 5] : sin(candidate[j + 2])};
+        const double trig[6] = {same[0] ? c->reading_trig[2 * j] : cos(q[j]),
+                                same[0] ? c->reading_trig[2 * j + 1] : sin(q[j]),
+                                same[1] ? c->reading_trig[2 * j + 2] : cos(q[j + 1]),
+                                same[1] ? c->reading_trig[2 * j + 3] : sin(q[j + 1]),
+                                same[2] ? c->reading_trig[2 * j + 4] : cos(q[j + 2]),
+                                same[2] ? c->reading_trig[2 * j + 5] : sin(q[j + 2])};
         strider_fk_foot_from_trig(c->model + FK_LEG_MODEL * leg, trig, feet + 3 * leg);
     }
     if (c->have_sides) {
@@ -2257,8 +2259,11 @@ static double fk_newton(const double q[27], double theta[3], double trig[6], dou
     int step, k;
     for (step = 0; step < FK_NEWTON_STEPS && best > floor && fk_solve3(J, e, delta); ++step) {
         double size;
+        if (!(fabs(delta[0]) <= PARLOCO_PI && fabs(delta[1]) <= PARLOCO_PI && fabs(delta[2]) <= PARLOCO_PI)) {
+            break; /* a nearly singular J: a step of more than half a turn is no local correction */
+        }
         for (k = 0; k < 3; ++k) {
-            trial[k] = theta[k] - delta[k];
+            trial[k] = parloco_wrap_angle(theta[k] - delta[k]);
             fk_trig_after_step(trial[k], delta[k], trig + 2 * k, trial_trig + 2 * k);
         }
         size = fk_loops_at(q, trial_trig, e, J);

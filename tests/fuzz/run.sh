@@ -4,7 +4,8 @@
 #   tests/fuzz/run.sh SECONDS RUNS
 #
 # 1. The standalone driver, built with $CC (any C99 compiler) under ASan/UBSan, runs RUNS
-#    pseudo-random inputs from a fixed seed: deterministic, so a failure reproduces exactly.
+#    pseudo-random inputs from a fixed seed: deterministic, so a failure reproduces exactly;
+#    then it replays tests/fuzz/regressions/ (inputs that once failed).
 # 2. The same driver without sanitizers under valgrind memcheck (RUNS / 10 inputs), if valgrind
 #    is installed.
 # 3. libFuzzer (clang -fsanitize=fuzzer,address,undefined), coverage-guided, for SECONDS, with
@@ -25,6 +26,10 @@ SANITIZE="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-rec
 # shellcheck disable=SC2086
 $CC $STRICT $SANITIZE -DPARLOCO_FUZZ_STANDALONE -Igenerated $SOURCES generated/*.c -lm -o "$OUT/standalone"
 "$OUT/standalone" "$RUNS" 1
+# inputs that once failed (a libFuzzer crash file each, named for the bug), replayed every run
+if ls tests/fuzz/regressions/*.bin >/dev/null 2>&1; then
+    "$OUT/standalone" tests/fuzz/regressions/*.bin
+fi
 
 if command -v valgrind >/dev/null 2>&1; then
     # shellcheck disable=SC2086
