@@ -932,10 +932,6 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
 /* Parameter shifts tried, in order, when theta = pi (t = infinity) is (nearly) a root. */
 #define FK_SHIFTS 4
 static const double FK_SHIFT[FK_SHIFTS] = {0.0, 0.5, 1.1, 2.3};
-/* The body-frame pose used to run the leg inverse displacement on body-frame feet. */
-static const double FK_IDENTITY[16] = {1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0,
-                                       0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0};
-
 typedef struct {
     const double *model;
     const double *readings; /* joints as given */
@@ -1092,23 +1088,18 @@ static void fk_shift_circle(const double circle[9], double shift, double out[9])
     }
 }
 
-static void fk_leg_circle(const double *leg_model, const double leg_joints[3], int unsensed, double circle[9])
-{
-    double sensed[2];
-    int j, n = 0;
-    for (j = 0; j < 3; ++j) {
-        if (j != unsensed) {
-            sensed[n++] = leg_joints[j];
-        }
-    }
-    if (unsensed == 0) {
-        strider_fk_circle_theta2(leg_model, sensed, circle);
-    } else if (unsensed == 1) {
-        strider_fk_circle_theta3(leg_model, sensed, circle);
-    } else {
-        strider_fk_circle_theta4(leg_model, sensed, circle);
-    }
-}
+/* ---- what each leg model provides (defined by the including template) ---- */
+
+/* Circle (Q, A, B) of leg `leg`'s foot over its joint `unsensed`, the other two at leg_joints. */
+static void fk_leg_circle(const double *model, int leg, const double leg_joints[3], int unsensed, double circle[9]);
+/* Foot of leg `leg` in the body frame at leg_joints. */
+static void fk_leg_foot(const double *model, int leg, const double leg_joints[3], double foot[3]);
+/* The same foot from (cos, sin) of the three joints. */
+static void fk_leg_foot_from_trig(const double *model, int leg, const double trig[6], double foot[3]);
+/* Leg `leg` with only joint `sensed_index` sensed, its foot on the base circle: every
+ * candidate (its joints completed in `work`) passed to fk_consider. */
+static void fk_leg_on_base_circle(fk_context *c, int leg, int sensed_index, const double circle[9], double work[9],
+                                  int *status);
 
 /* Angles of a circle's points at distance `radius` from `centre` (0, 1 or 2); *infinite
  * is set when the whole circle is at that distance. */
@@ -1168,13 +1159,13 @@ static double fk_fit_residuals(const fk_context *c, const double q[9], double r[
     double feet[9], moves[3][3], cost = 0.0;
     int leg, k, u;
     for (leg = 0; leg < 3; ++leg) {
-        parloco_strider_leg_foot_in_body(c->model + FK_LEG_MODEL * leg, q + 3 * leg, feet + 3 * leg);
+        fk_leg_foot(c->model, leg, q + 3 * leg, feet + 3 * leg);
     }
     for (u = 0; J != NULL && u < c->n_unknown; ++u) {
         double circle[9];
         const int leg_u = c->unknown[u] / 3, joint = c->unknown[u] % 3;
         const double angle = q[c->unknown[u]], co = cos(angle), si = sin(angle);
-        fk_leg_circle(c->model + FK_LEG_MODEL * leg_u, q + 3 * leg_u, joint, circle);
+        fk_leg_circle(c->model, leg_u, q + 3 * leg_u, joint, circle);
         for (k = 0; k < 3; ++k) {
             moves[u][k] = -circle[3 + k] * si + circle[6 + k] * co;
         }
@@ -1287,7 +1278,7 @@ static void fk_consider(fk_context *c, const double closed_form[9])
                                 same[1] ? c->reading_trig[2 * j + 3] : sin(q[j + 1]),
                                 same[2] ? c->reading_trig[2 * j + 4] : cos(q[j + 2]),
                                 same[2] ? c->reading_trig[2 * j + 5] : sin(q[j + 2])};
-        strider_fk_foot_from_trig(c->model + FK_LEG_MODEL * leg, trig, feet + 3 * leg);
+        fk_leg_foot_from_trig(c->model, leg, trig, feet + 3 * leg);
     }
     if (c->have_sides) {
         for (leg = 0; leg < 3; ++leg) {
@@ -1474,146 +1465,20 @@ static int fk_base_circle(const double p_i[3], const double p_j[3], double d_ik,
     }
     return 1;
 }
-
-/* Points of C_{i,j} on the locus of a leg whose only sensed joint is `sensed_index`: the
- * sphere (theta4 sensed), the torus (theta3 sensed) or the ring's plane (theta2 sensed). */
-PARLOCO_NOINLINE static int fk_surface_points(const double *leg_model, const double leg_joints[3], int sensed_index,
-                             const double circle[9], double points[24], int *status, int *infinite)
-{
-    double angles[8] = {0.0}; /* written up to n by fk_linear_trig; initialised for gcc -O3 -Wmaybe-uninitialized */
-    int n = 0, k;
-    if (sensed_index == 2) {
-        double sphere[4], trig[3];
-        strider_fk_sphere(leg_model, leg_joints[2], sphere);
-        strider_fk_circle_sphere(circle, sphere, sphere[3], trig);
-        if (fk_identically_zero(trig, fk_circle_scale(circle, sphere))) {
-            *infinite = 1;
-            return 0;
-        }
-        n = fk_linear_trig(trig[0], trig[1], trig[2], angles);
-    } else if (sensed_index == 0) {
-        double ring[8], trig[3];
-        strider_fk_ring(leg_model, leg_joints[0], ring);
-        strider_fk_circle_plane(circle, ring, ring + 3, trig);
-        if (fk_identically_zero(trig, sqrt(fk_circle_scale(circle, ring)))) {
-            *infinite = 1; /* the circle lies in the leg's plane */
-            return 0;
-        }
-        n = fk_linear_trig(trig[0], trig[1], trig[2], angles);
-    } else {
-        double torus[9], coefficients[9], re[8], im[8], shifted[9], m[3];
-        int attempt, roots = 0;
-        strider_fk_torus(leg_model, leg_joints[1], torus);
-        for (attempt = 0; attempt < FK_SHIFTS; ++attempt) {
-            double norm = 0.0;
-            fk_shift_circle(circle, FK_SHIFT[attempt], shifted);
-            for (k = 0; k < 3; ++k) {
-                m[k] = shifted[k] - torus[k];
-            }
-            strider_fk_torus_polynomial(m, shifted + 3, shifted + 6, torus + 3, torus[6], torus[7], torus[8],
-                                        coefficients);
-            for (k = 0; k < 9; ++k) {
-                norm = fabs(coefficients[k]) > norm ? fabs(coefficients[k]) : norm;
-            }
-            if (fabs(coefficients[8]) > FK_LEAD_TOLERANCE * norm) {
-                break;
-            }
-        }
-        if (attempt == FK_SHIFTS || parloco_poly_roots(8, coefficients, re, im, &roots) != PARLOCO_OK) {
-            *status = PARLOCO_SINGULAR; /* the circle lies on the torus, or no usable parameter */
-            return 0;
-        }
-        for (k = 0; k < roots; ++k) {
-            if (fabs(im[k]) <= FK_REAL_ROOT_TOLERANCE * (1.0 + fabs(re[k]))) {
-                angles[n++] = 2.0 * atan(re[k]);
-            }
-        }
-        for (k = 0; k < n; ++k) {
-            fk_circle_point(shifted, angles[k], points + 3 * k);
-        }
-        return n;
-    }
-    for (k = 0; k < n; ++k) {
-        fk_circle_point(circle, angles[k], points + 3 * k);
-    }
-    return n;
-}
-
-/* Every inverse-displacement branch of `leg` reaching `point` (body frame) that reproduces
- * the leg's sensed joint (to FK_SENSED_MATCH; failing that, the nearest one within
- * FK_SENSED_NEAR_MISS): its unsensed joints, with the reading, complete `work`, which is then
- * considered. */
-static void fk_recover_leg(fk_context *c, int leg, const double point[3], int sensed_index, double work[9])
-{
-    static const int knees[2] = {PARLOCO_STRIDER_KNEE_DOWN, PARLOCO_STRIDER_KNEE_UP};
-    static const int rotators[2] = {PARLOCO_STRIDER_ROTATOR_NORMAL, PARLOCO_STRIDER_ROTATOR_FLIPPED};
-    const double reading = c->readings[3 * leg + sensed_index];
-    double branches[4][3], misses[4], nearest_miss = HUGE_VAL;
-    int k, b, other, matched = 0, nearest = -1, usable[4];
-    for (b = 0; b < 4; ++b) {
-        const int status = parloco_strider_leg_inverse_displacement(c->model, leg, FK_IDENTITY, point,
-                                                                    knees[b / 2], rotators[b % 2], branches[b]);
-        usable[b] = status == PARLOCO_OK || status == PARLOCO_SINGULAR;
-        misses[b] = usable[b] ? fk_wrapped_difference(branches[b][sensed_index], reading) : HUGE_VAL;
-    }
-    for (b = 0; b < 4; ++b) {
-        int duplicate = 0;
-        if (!usable[b]) {
-            continue;
-        }
-        if (misses[b] > FK_SENSED_MATCH) {
-            if (misses[b] < nearest_miss) {
-                nearest_miss = misses[b];
-                nearest = b;
-            }
-            continue;
-        }
-        for (other = 0; other < 4 && !duplicate; ++other) { /* a coinciding branch nearer the reading */
-            double apart = 0.0;
-            if (other == b || !usable[other] || misses[other] > FK_SENSED_MATCH) {
-                continue;
-            }
-            for (k = 0; k < 3; ++k) {
-                const double d = fk_wrapped_difference(branches[b][k], branches[other][k]);
-                apart = d > apart ? d : apart;
-            }
-            duplicate = apart < FK_BRANCHES_COINCIDE
-                     && (misses[other] < misses[b] || (other < b && misses[other] == misses[b]));
-        }
-        if (duplicate) {
-            continue;
-        }
-        for (k = 0; k < 3; ++k) {
-            work[3 * leg + k] = (k == sensed_index) ? reading : branches[b][k];
-        }
-        fk_consider(c, work);
-        matched = 1;
-    }
-    if (!matched && nearest >= 0 && (nearest_miss <= FK_SENSED_NEAR_MISS || c->fit)) {
-        for (k = 0; k < 3; ++k) {
-            work[3 * leg + k] = (k == sensed_index) ? reading : branches[nearest][k];
-        }
-        fk_consider(c, work);
-    }
-}
-
-/* Leg `leg` (two unsensed) against the feet of legs i and j, already in `work`. */
+/* Leg `leg` (two unsensed) against the feet of legs i and j, already in `work`: the base
+ * circle C_{i,j} of the points at d_ik from P_i and d_jk from P_j, against the leg's surface
+ * (fk_leg_on_base_circle). */
 static void fk_third_leg_on_base_circle(fk_context *c, int i, int j, int leg, int sensed_index,
                                         double work[9], int *status)
 {
-    double feet_i[3], feet_j[3], circle[9], points[24];
-    int n, k;
-    parloco_strider_leg_foot_in_body(c->model + FK_LEG_MODEL * i, work + 3 * i, feet_i);
-    parloco_strider_leg_foot_in_body(c->model + FK_LEG_MODEL * j, work + 3 * j, feet_j);
+    double feet_i[3], feet_j[3], circle[9];
+    fk_leg_foot(c->model, i, work + 3 * i, feet_i);
+    fk_leg_foot(c->model, j, work + 3 * j, feet_j);
     if (!fk_base_circle(feet_i, feet_j, fk_side(c, i, leg), fk_side(c, j, leg), circle)) {
         c->degenerate = 1;
         return;
     }
-    n = fk_surface_points(c->model + FK_LEG_MODEL * leg, c->readings + 3 * leg, sensed_index, circle, points,
-                          status, &c->infinite);
-    for (k = 0; k < n; ++k) {
-        fk_recover_leg(c, leg, points + 3 * k, sensed_index, work);
-    }
+    fk_leg_on_base_circle(c, leg, sensed_index, circle, work, status);
 }
 
 /* Angles of leg `leg`'s unsensed joint putting its foot at distance d from a known foot. */
@@ -1621,7 +1486,7 @@ static int fk_circle_against_foot(fk_context *c, int leg, int unsensed, const do
                                   double angles[2])
 {
     double circle[9];
-    fk_leg_circle(c->model + FK_LEG_MODEL * leg, c->readings + 3 * leg, unsensed, circle);
+    fk_leg_circle(c->model, leg, c->readings + 3 * leg, unsensed, circle);
     return fk_circle_sphere_angles(circle, foot, d, angles, &c->infinite);
 }
 
@@ -2337,7 +2202,7 @@ PARLOCO_NOINLINE static int fk_222_setup(const fk_context *c, const int unsensed
     double circles[27], a[27];
     int leg;
     for (leg = 0; leg < 3; ++leg) {
-        fk_leg_circle(c->model + FK_LEG_MODEL * leg, c->readings + 3 * leg, unsensed[leg], circles + 9 * leg);
+        fk_leg_circle(c->model, leg, c->readings + 3 * leg, unsensed[leg], circles + 9 * leg);
     }
     return fk_222_polynomial(circles, c->sides, q, a, coefficients, shift);
 }
@@ -2428,39 +2293,6 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
     }
     return status;
 }
-
-int parloco_strider_fk_polynomial(const double model[34], const double joints[9],
-                                  const int unsensed[3], const double base_sides[3], double offset,
-                                  double coefficients[17])
-{
-    double circles[27], q[27], a[27], first[9];
-    int leg;
-    if (coefficients == NULL) {
-        return PARLOCO_BAD_INPUT;
-    }
-    if (model == NULL || joints == NULL || unsensed == NULL || base_sides == NULL
-        || !parloco_strider_model_valid(model) || !parloco_all_finite(joints, 9)
-        || !parloco_all_finite(base_sides, 3) || !isfinite(offset)) {
-        return PARLOCO_BAD_INPUT;
-    }
-    for (leg = 0; leg < 3; ++leg) {
-        if (unsensed[leg] < 0 || unsensed[leg] > 2) {
-            return PARLOCO_BAD_INPUT;
-        }
-        fk_leg_circle(model + FK_LEG_MODEL * leg, joints + 3 * leg, unsensed[leg], circles + 9 * leg);
-    }
-    fk_loops(circles, base_sides, offset, q, a, first);
-    fk_degree16(a, coefficients);
-    if (!parloco_all_finite(coefficients, 17)) { /* base sides so large that a product overflows */
-        int k;
-        for (k = 0; k < 17; ++k) {
-            coefficients[k] = PARLOCO_NAN;
-        }
-        return PARLOCO_BAD_INPUT;
-    }
-    return PARLOCO_OK;
-}
-
 /* ---- the dispatcher ---- */
 
 static int fk_validate(const double *model, const double joints[9], const int sensed[9],
@@ -2517,45 +2349,17 @@ static int fk_unsensed_index(const int sensed[9], int leg, int which)
     }
     return -1;
 }
-
-int parloco_strider_forward_displacement(const double model[34], const double joints[9],
-                                         const int sensed[9], const double base_sides[3],
-                                         double tolerance, double poses[256],
-                                         double solution_joints[144], double feet[144],
-                                         double residuals[16], int stable[16], int *n_solutions,
-                                         int *n_total, double *closest, int pose_index[16], int *n_poses,
-                                         int *consistent)
-{
-    return parloco_strider_forward_displacement_warm(model, joints, sensed, base_sides, tolerance, poses,
-                                                     solution_joints, feet, residuals, stable, n_solutions,
-                                                     n_total, closest, pose_index, n_poses, consistent, NULL);
-}
-
-int parloco_strider_forward_displacement_warm(const double model[34], const double joints[9],
-                                              const int sensed[9], const double base_sides[3],
-                                              double tolerance, double poses[256],
-                                              double solution_joints[144], double feet[144],
-                                              double residuals[16], int stable[16], int *n_solutions,
-                                              int *n_total, double *closest, int pose_index[16], int *n_poses,
-                                              int *consistent, parloco_strider_fk_warm_start *warm)
+/* The solve after validation (fk_validate): intersect the loci of the sensing case, keep the
+ * solutions, index the distinct poses. Outputs as parloco_..._forward_displacement. */
+static int fk_run(const double *model, const double joints[9], const int sensed[9], const double base_sides[3],
+                  double tolerance, double poses[256], double solution_joints[144], double feet[144],
+                  double residuals[16], int stable[16], int *n_solutions, int *n_total, double *closest,
+                  int pose_index[16], int *n_poses, int *consistent, parloco_strider_fk_warm_start *warm,
+                  const int per_leg[3])
 {
     fk_context c;
-    int per_leg[3], order[3], k, status = PARLOCO_OK, total = 0;
+    int order[3], k, status = PARLOCO_OK, total = 0;
     double work[9];
-    if (poses == NULL || solution_joints == NULL || feet == NULL || residuals == NULL || stable == NULL
-        || n_solutions == NULL || n_total == NULL || closest == NULL || pose_index == NULL || n_poses == NULL
-        || consistent == NULL) {
-        return PARLOCO_BAD_INPUT;
-    }
-    *n_solutions = 0;
-    *n_total = 0;
-    *closest = HUGE_VAL;
-    *n_poses = 0;
-    *consistent = 0;
-    status = fk_validate(model, joints, sensed, base_sides, tolerance, per_leg);
-    if (status != PARLOCO_OK) {
-        return status;
-    }
     c.model = model;
     c.readings = joints;
     for (k = 0; k < 9; ++k) {
@@ -2616,8 +2420,8 @@ int parloco_strider_forward_displacement_warm(const double model[34], const doub
         } else if (na == 3 && nb == 3 && nc == 2) { /* 3-3-2: circle C_3 against the feet */
             const int u = fk_unsensed_index(sensed, C, 0);
             total = 2;
-            parloco_strider_leg_foot_in_body(model + FK_LEG_MODEL * A, work + 3 * A, foot_a);
-            parloco_strider_leg_foot_in_body(model + FK_LEG_MODEL * B, work + 3 * B, foot_b);
+            fk_leg_foot(model, A, work + 3 * A, foot_a);
+            fk_leg_foot(model, B, work + 3 * B, foot_b);
             n_c = fk_circle_against_foot(&c, C, u, foot_a, fk_side(&c, A, C), angles_c);
             n_c += fk_circle_against_foot(&c, C, u, foot_b, fk_side(&c, B, C), angles_c + n_c);
             for (i = 0; i < n_c; ++i) {
@@ -2631,7 +2435,7 @@ int parloco_strider_forward_displacement_warm(const double model[34], const doub
         } else if (na == 3 && nb == 2 && nc == 2) { /* 3-2-2: two circles against P_A */
             const int ub = fk_unsensed_index(sensed, B, 0), uc = fk_unsensed_index(sensed, C, 0);
             total = 4;
-            parloco_strider_leg_foot_in_body(model + FK_LEG_MODEL * A, work + 3 * A, foot_a);
+            fk_leg_foot(model, A, work + 3 * A, foot_a);
             n_b = fk_circle_against_foot(&c, B, ub, foot_a, fk_side(&c, A, B), angles_b);
             n_c = fk_circle_against_foot(&c, C, uc, foot_a, fk_side(&c, A, C), angles_c);
             for (i = 0; i < n_b; ++i) {
@@ -2644,7 +2448,7 @@ int parloco_strider_forward_displacement_warm(const double model[34], const doub
         } else if (na == 3 && nb == 2 && nc == 1) { /* 3-2-1: circle against P_A, then 3-3-1 */
             const int ub = fk_unsensed_index(sensed, B, 0), s = fk_unsensed_index(sensed, C, -1);
             total = (s == 1) ? 16 : 8; /* 2 feet of B, each as in 3-3-1 */
-            parloco_strider_leg_foot_in_body(model + FK_LEG_MODEL * A, work + 3 * A, foot_a);
+            fk_leg_foot(model, A, work + 3 * A, foot_a);
             n_b = fk_circle_against_foot(&c, B, ub, foot_a, fk_side(&c, A, B), angles_b);
             for (i = 0; i < n_b; ++i) {
                 work[3 * B + ub] = angles_b[i];
@@ -2682,6 +2486,244 @@ int parloco_strider_forward_displacement_warm(const double model[34], const doub
         return c.degenerate ? PARLOCO_SINGULAR : PARLOCO_NO_SOLUTION;
     }
     return PARLOCO_OK;
+}
+
+/* ---- STriDER's legs (Table 1.2, Eqs. 2.1-2.8) ---- */
+
+/* The body-frame pose used to run the leg inverse displacement on body-frame feet. */
+static const double FK_IDENTITY[16] = {1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0,
+                                       0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0};
+static void fk_leg_circle(const double *model, int leg, const double leg_joints[3], int unsensed, double circle[9])
+{
+    const double *leg_model = model + FK_LEG_MODEL * leg;
+    double sensed[2];
+    int j, n = 0;
+    for (j = 0; j < 3; ++j) {
+        if (j != unsensed) {
+            sensed[n++] = leg_joints[j];
+        }
+    }
+    if (unsensed == 0) {
+        strider_fk_circle_theta2(leg_model, sensed, circle);
+    } else if (unsensed == 1) {
+        strider_fk_circle_theta3(leg_model, sensed, circle);
+    } else {
+        strider_fk_circle_theta4(leg_model, sensed, circle);
+    }
+}
+static void fk_leg_foot(const double *model, int leg, const double leg_joints[3], double foot[3])
+{
+    parloco_strider_leg_foot_in_body(model + FK_LEG_MODEL * leg, leg_joints, foot);
+}
+
+static void fk_leg_foot_from_trig(const double *model, int leg, const double trig[6], double foot[3])
+{
+    strider_fk_foot_from_trig(model + FK_LEG_MODEL * leg, trig, foot);
+}
+
+/* Points of C_{i,j} on the locus of a leg whose only sensed joint is `sensed_index`: the
+ * sphere (theta4 sensed), the torus (theta3 sensed) or the ring's plane (theta2 sensed). */
+PARLOCO_NOINLINE static int fk_surface_points(const double *leg_model, const double leg_joints[3], int sensed_index,
+                             const double circle[9], double points[24], int *status, int *infinite)
+{
+    double angles[8] = {0.0}; /* written up to n by fk_linear_trig; initialised for gcc -O3 -Wmaybe-uninitialized */
+    int n = 0, k;
+    if (sensed_index == 2) {
+        double sphere[4], trig[3];
+        strider_fk_sphere(leg_model, leg_joints[2], sphere);
+        strider_fk_circle_sphere(circle, sphere, sphere[3], trig);
+        if (fk_identically_zero(trig, fk_circle_scale(circle, sphere))) {
+            *infinite = 1;
+            return 0;
+        }
+        n = fk_linear_trig(trig[0], trig[1], trig[2], angles);
+    } else if (sensed_index == 0) {
+        double ring[8], trig[3];
+        strider_fk_ring(leg_model, leg_joints[0], ring);
+        strider_fk_circle_plane(circle, ring, ring + 3, trig);
+        if (fk_identically_zero(trig, sqrt(fk_circle_scale(circle, ring)))) {
+            *infinite = 1; /* the circle lies in the leg's plane */
+            return 0;
+        }
+        n = fk_linear_trig(trig[0], trig[1], trig[2], angles);
+    } else {
+        double torus[9], coefficients[9], re[8], im[8], shifted[9], m[3];
+        int attempt, roots = 0;
+        strider_fk_torus(leg_model, leg_joints[1], torus);
+        for (attempt = 0; attempt < FK_SHIFTS; ++attempt) {
+            double norm = 0.0;
+            fk_shift_circle(circle, FK_SHIFT[attempt], shifted);
+            for (k = 0; k < 3; ++k) {
+                m[k] = shifted[k] - torus[k];
+            }
+            strider_fk_torus_polynomial(m, shifted + 3, shifted + 6, torus + 3, torus[6], torus[7], torus[8],
+                                        coefficients);
+            for (k = 0; k < 9; ++k) {
+                norm = fabs(coefficients[k]) > norm ? fabs(coefficients[k]) : norm;
+            }
+            if (fabs(coefficients[8]) > FK_LEAD_TOLERANCE * norm) {
+                break;
+            }
+        }
+        if (attempt == FK_SHIFTS || parloco_poly_roots(8, coefficients, re, im, &roots) != PARLOCO_OK) {
+            *status = PARLOCO_SINGULAR; /* the circle lies on the torus, or no usable parameter */
+            return 0;
+        }
+        for (k = 0; k < roots; ++k) {
+            if (fabs(im[k]) <= FK_REAL_ROOT_TOLERANCE * (1.0 + fabs(re[k]))) {
+                angles[n++] = 2.0 * atan(re[k]);
+            }
+        }
+        for (k = 0; k < n; ++k) {
+            fk_circle_point(shifted, angles[k], points + 3 * k);
+        }
+        return n;
+    }
+    for (k = 0; k < n; ++k) {
+        fk_circle_point(circle, angles[k], points + 3 * k);
+    }
+    return n;
+}
+
+/* Every inverse-displacement branch of `leg` reaching `point` (body frame) that reproduces
+ * the leg's sensed joint (to FK_SENSED_MATCH; failing that, the nearest one within
+ * FK_SENSED_NEAR_MISS): its unsensed joints, with the reading, complete `work`, which is then
+ * considered. */
+static void fk_recover_leg(fk_context *c, int leg, const double point[3], int sensed_index, double work[9])
+{
+    static const int knees[2] = {PARLOCO_STRIDER_KNEE_DOWN, PARLOCO_STRIDER_KNEE_UP};
+    static const int rotators[2] = {PARLOCO_STRIDER_ROTATOR_NORMAL, PARLOCO_STRIDER_ROTATOR_FLIPPED};
+    const double reading = c->readings[3 * leg + sensed_index];
+    double branches[4][3], misses[4], nearest_miss = HUGE_VAL;
+    int k, b, other, matched = 0, nearest = -1, usable[4];
+    for (b = 0; b < 4; ++b) {
+        const int status = parloco_strider_leg_inverse_displacement(c->model, leg, FK_IDENTITY, point,
+                                                                    knees[b / 2], rotators[b % 2], branches[b]);
+        usable[b] = status == PARLOCO_OK || status == PARLOCO_SINGULAR;
+        misses[b] = usable[b] ? fk_wrapped_difference(branches[b][sensed_index], reading) : HUGE_VAL;
+    }
+    for (b = 0; b < 4; ++b) {
+        int duplicate = 0;
+        if (!usable[b]) {
+            continue;
+        }
+        if (misses[b] > FK_SENSED_MATCH) {
+            if (misses[b] < nearest_miss) {
+                nearest_miss = misses[b];
+                nearest = b;
+            }
+            continue;
+        }
+        for (other = 0; other < 4 && !duplicate; ++other) { /* a coinciding branch nearer the reading */
+            double apart = 0.0;
+            if (other == b || !usable[other] || misses[other] > FK_SENSED_MATCH) {
+                continue;
+            }
+            for (k = 0; k < 3; ++k) {
+                const double d = fk_wrapped_difference(branches[b][k], branches[other][k]);
+                apart = d > apart ? d : apart;
+            }
+            duplicate = apart < FK_BRANCHES_COINCIDE
+                     && (misses[other] < misses[b] || (other < b && misses[other] == misses[b]));
+        }
+        if (duplicate) {
+            continue;
+        }
+        for (k = 0; k < 3; ++k) {
+            work[3 * leg + k] = (k == sensed_index) ? reading : branches[b][k];
+        }
+        fk_consider(c, work);
+        matched = 1;
+    }
+    if (!matched && nearest >= 0 && (nearest_miss <= FK_SENSED_NEAR_MISS || c->fit)) {
+        for (k = 0; k < 3; ++k) {
+            work[3 * leg + k] = (k == sensed_index) ? reading : branches[nearest][k];
+        }
+        fk_consider(c, work);
+    }
+}
+/* STriDER's leg on the base circle: the points on its sphere, torus or ring (Sec. 2.3.4), each
+ * recovered by the leg's inverse displacement. */
+static void fk_leg_on_base_circle(fk_context *c, int leg, int sensed_index, const double circle[9], double work[9],
+                                  int *status)
+{
+    double points[24];
+    int n, k;
+    n = fk_surface_points(c->model + FK_LEG_MODEL * leg, c->readings + 3 * leg, sensed_index, circle, points,
+                          status, &c->infinite);
+    for (k = 0; k < n; ++k) {
+        fk_recover_leg(c, leg, points + 3 * k, sensed_index, work);
+    }
+}
+
+int parloco_strider_fk_polynomial(const double model[34], const double joints[9],
+                                  const int unsensed[3], const double base_sides[3], double offset,
+                                  double coefficients[17])
+{
+    double circles[27], q[27], a[27], first[9];
+    int leg;
+    if (coefficients == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    if (model == NULL || joints == NULL || unsensed == NULL || base_sides == NULL
+        || !parloco_strider_model_valid(model) || !parloco_all_finite(joints, 9)
+        || !parloco_all_finite(base_sides, 3) || !isfinite(offset)) {
+        return PARLOCO_BAD_INPUT;
+    }
+    for (leg = 0; leg < 3; ++leg) {
+        if (unsensed[leg] < 0 || unsensed[leg] > 2) {
+            return PARLOCO_BAD_INPUT;
+        }
+        fk_leg_circle(model, leg, joints + 3 * leg, unsensed[leg], circles + 9 * leg);
+    }
+    fk_loops(circles, base_sides, offset, q, a, first);
+    fk_degree16(a, coefficients);
+    if (!parloco_all_finite(coefficients, 17)) { /* base sides so large that a product overflows */
+        int k;
+        for (k = 0; k < 17; ++k) {
+            coefficients[k] = PARLOCO_NAN;
+        }
+        return PARLOCO_BAD_INPUT;
+    }
+    return PARLOCO_OK;
+}
+int parloco_strider_forward_displacement(const double model[34], const double joints[9],
+                                         const int sensed[9], const double base_sides[3],
+                                         double tolerance, double poses[256],
+                                         double solution_joints[144], double feet[144],
+                                         double residuals[16], int stable[16], int *n_solutions,
+                                         int *n_total, double *closest, int pose_index[16], int *n_poses,
+                                         int *consistent)
+{
+    return parloco_strider_forward_displacement_warm(model, joints, sensed, base_sides, tolerance, poses,
+                                                     solution_joints, feet, residuals, stable, n_solutions,
+                                                     n_total, closest, pose_index, n_poses, consistent, NULL);
+}
+int parloco_strider_forward_displacement_warm(const double model[34], const double joints[9],
+                                              const int sensed[9], const double base_sides[3],
+                                              double tolerance, double poses[256],
+                                              double solution_joints[144], double feet[144],
+                                              double residuals[16], int stable[16], int *n_solutions,
+                                              int *n_total, double *closest, int pose_index[16], int *n_poses,
+                                              int *consistent, parloco_strider_fk_warm_start *warm)
+{
+    int per_leg[3], status;
+    if (poses == NULL || solution_joints == NULL || feet == NULL || residuals == NULL || stable == NULL
+        || n_solutions == NULL || n_total == NULL || closest == NULL || pose_index == NULL || n_poses == NULL
+        || consistent == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    *n_solutions = 0;
+    *n_total = 0;
+    *closest = HUGE_VAL;
+    *n_poses = 0;
+    *consistent = 0;
+    status = fk_validate(model, joints, sensed, base_sides, tolerance, per_leg);
+    if (status != PARLOCO_OK) {
+        return status;
+    }
+    return fk_run(model, joints, sensed, base_sides, tolerance, poses, solution_joints, feet, residuals, stable,
+                  n_solutions, n_total, closest, pose_index, n_poses, consistent, warm, per_leg);
 }
 
 int parloco_strider_forward_displacement_batch(size_t count, const double model[34],
@@ -2728,7 +2770,7 @@ int parloco_strider_fk_circle_sphere_points(const double model[34], int leg,
         || !(radius > 0.0) || !isfinite(radius)) {
         return PARLOCO_BAD_INPUT;
     }
-    fk_leg_circle(model + FK_LEG_MODEL * leg, leg_joints, unsensed, circle);
+    fk_leg_circle(model, leg, leg_joints, unsensed, circle);
     strider_fk_circle_sphere(circle, centre, radius * radius, trig);
     n = fk_linear_trig(trig[0], trig[1], trig[2], angles);
     for (k = 0; k < n; ++k) {
