@@ -1308,6 +1308,107 @@ int parloco_leg_general_3r_ik_batch(size_t count, const double model[47], const 
                                     size_t feet_stride, double *joints, double *residual,
                                     int *n_branches, int *status);
 
+/* ==== parloco_stance ==== */
+/* capacity of the solution arrays: 16 for 2-2-2 */
+#define PARLOCO_STANCE_MAX_FK_SOLUTIONS 16
+
+/* ---- Derived closed forms (SymPy, derive/stance/fk.py) ---- */
+
+/* ---- Runtime entry points (templates/stance_api.h.jinja) ---- */
+/* Capacity of one solve's 2-2-2 warm start (the roots of the previous call). */
+typedef struct {
+    int n_roots;      /* 0: no start (cold) */
+    double shift;     /* the parameter shift the roots belong to */
+    int unsensed[3];  /* the unsensed joints they belong to */
+    double re[16];    /* the roots, as parloco_poly_roots returned them */
+    double im[16];
+} parloco_stance_fk_warm_start;
+
+/**
+ * Forward displacement of three legs of any robot in stance (Sec. 2.3 generalised): every
+ * body pose and joint set consistent with the sensed joint angles and the feet on the ground.
+ *
+ * Each leg is three revolute joints and a point foot, given by its product-of-exponentials
+ * model in the body (base link) frame (parloco_leg.h). The feet's loci are intersected
+ * (derive/stance/fk.py): one unsensed joint puts the foot on a circle, two on the surface they
+ * sweep (a quartic against the base circle, or a sphere or plane when the two axes meet or are
+ * parallel); 2-2-2 is the 16th-order polynomial of Eqs. 2.12-2.17 on the three circles. The
+ * redundant cases are refined by least squares as in parloco_strider_forward_displacement,
+ * with the same meaning of tolerance, closest and consistent.
+ *
+ * The feet on the ground are given one of two ways:
+ * - foot_distances (|P1 P2|, |P2 P3|, |P3 P1|) of the three stance feet, in the order of the
+ *   legs in poe: poses are then in the frame of Eqs. 2.9-2.11 (origin at the feet's centroid,
+ *   X toward P1, Z = X x (P2 - centroid) normalised: up when the feet are counter-clockwise
+ *   seen from above);
+ * - world_feet (3 x 3, the feet's world positions): poses are in the world frame, and stable
+ *   takes world +Z as up.
+ * Exactly one of them, or neither when all nine joints are sensed (3-3-3: the pose in the
+ * frame of Eqs. 2.9-2.11 of the sensed feet).
+ *
+ * @param[in]  poe             three legs' models, leg-major (3 x PARLOCO_LEG_POE_SIZE doubles)
+ * @param[in]  joints          row i = leg i's three angles [rad]; unsensed entries ignored
+ * @param[in]  sensed          9 flags, row-major like joints: nonzero = sensed. At least six,
+ *                             at least one per leg
+ * @param[in]  foot_distances  (d12, d23, d31) [m] or NULL
+ * @param[in]  world_feet      the feet's world positions (9 doubles) [m] or NULL
+ * @param[in]  tolerance       largest foot-distance error [m] of a consistent solution
+ * @param[out] poses           o_T_b of each solution, 16 doubles each (capacity
+ *                             PARLOCO_STANCE_MAX_FK_SOLUTIONS); slots beyond n_solutions are
+ *                             untouched or NaN, as parloco_strider_forward_displacement's
+ * @param[out] solution_joints all nine joint angles of each solution, wrapped into (-pi, pi]
+ * @param[out] feet            the three feet of each solution in the frame of the poses [m]
+ * @param[out] residuals       largest foot-distance error of each solution [m]
+ * @param[out] stable          1 when the body is above the feet's plane and its projection
+ *                             along the plane's normal lies inside the feet's triangle
+ * @param[out] n_solutions     number of real solutions (leg configurations) written
+ * @param[out] n_total         the case's bound on leg configurations: 16 for 2-2-2, 8 for
+ *                             3-2-1, 4 for 3-3-1 and 3-2-2, 2 for 3-3-2, 1 for 3-3-3
+ * @param[out] closest         smallest foot-distance error over every candidate [m]
+ * @param[out] pose_index      each solution's distinct body pose (assembly mode), -1 beyond
+ * @param[out] n_poses         number of distinct body poses
+ * @param[out] consistent      1 when some solution's residual is within tolerance
+ * @return PARLOCO_OK, PARLOCO_NO_SOLUTION, PARLOCO_SINGULAR (a continuum, a degenerate
+ *         triangle of feet, or a stage whose solutions may be incomplete),
+ *         PARLOCO_NO_CONVERGENCE, or PARLOCO_BAD_INPUT (NULL, NaN, a model whose axes are not
+ *         unit vectors, a sensing mask outside the cases, both or neither of foot_distances and
+ *         world_feet, distances that violate the triangle inequality, collinear world feet);
+ *         on PARLOCO_BAD_INPUT nothing but the counts (0) and closest (HUGE_VAL) is written.
+ */
+int parloco_stance_forward_displacement(const double poe[63], const double joints[9], const int sensed[9],
+                                        const double foot_distances[3], const double world_feet[9],
+                                        double tolerance, double poses[256], double solution_joints[144],
+                                        double feet[144], double residuals[16], int stable[16], int *n_solutions,
+                                        int *n_total, double *closest, int pose_index[16], int *n_poses,
+                                        int *consistent);
+
+/**
+ * parloco_stance_forward_displacement along a trajectory: the 2-2-2 root finder starts from
+ * the roots of the previous call kept in *warm (caller-owned, zero it before the first call);
+ * same outputs as the cold call. warm may be NULL.
+ */
+int parloco_stance_forward_displacement_warm(const double poe[63], const double joints[9],
+                                             const int sensed[9], const double foot_distances[3],
+                                             const double world_feet[9], double tolerance, double poses[256],
+                                             double solution_joints[144], double feet[144], double residuals[16],
+                                             int stable[16], int *n_solutions, int *n_total, double *closest,
+                                             int pose_index[16], int *n_poses, int *consistent,
+                                             parloco_stance_fk_warm_start *warm);
+
+/**
+ * parloco_stance_forward_displacement over count items sharing the legs and the mask: item k
+ * reads joints + 9 k and, when not NULL, foot_distances + 3 k or world_feet + 9 k, and writes
+ * poses + 256 k, solution_joints + 144 k, feet + 144 k, residuals + 16 k, stable + 16 k,
+ * pose_index + 16 k and one entry of each count array; status[k] is the item's return value.
+ * Returns PARLOCO_BAD_INPUT (nothing written) for a NULL output or an invalid model or mask.
+ */
+int parloco_stance_forward_displacement_batch(size_t count, const double poe[63], const double *joints,
+                                              const int sensed[9], const double *foot_distances,
+                                              const double *world_feet, double tolerance, double *poses,
+                                              double *solution_joints, double *feet, double *residuals,
+                                              int *stable, int *n_solutions, int *n_total, double *closest,
+                                              int *status, int *pose_index, int *n_poses, int *consistent);
+
 /* ==== parloco_roots (templates/parloco_roots.h.jinja) ==== */
 #define PARLOCO_ROOTS_MAX_DEGREE 16
 int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], double roots_im[],

@@ -391,6 +391,27 @@ class Robot:
             return out[0]
         return out, status
 
+    # ---- stance kinematics (issue: stance kinematics for any robot) ----------------------
+
+    def forward_displacement(self, joints, sensed, stance, foot_distances=None, feet=None,
+                             tolerance: float = 1e-6):
+        """The body pose from the joints of three legs in stance, every sensing case (Sec. 2.3).
+
+        ``joints`` (n_legs, 3) [rad] (rows of legs outside the stance and unsensed entries are
+        ignored); ``sensed`` (n_legs, 3) bool, at least one per stance leg and six in all;
+        ``stance``: three distinct legs (indices or foot names), in the order that defines the
+        feet P_i, P_j, P_k. The feet on the ground: ``feet`` (3, 3), their world positions
+        (poses then in the world frame), or ``foot_distances`` (|P_iP_j|, |P_jP_k|, |P_kP_i|)
+        [m] (poses in the frame of the feet of Eqs. 2.9-2.11); one of them unless all nine
+        joints are sensed. ``tolerance`` [m]: the largest foot-distance error of a consistent
+        solution. Returns a :class:`parloco_gen._stance_fk.StanceResult` (``.solutions``,
+        ``.poses`` one per assembly mode, ``.total``, ``.case``, ``.closest``,
+        ``.consistent``, ``.status``). Raises ValueError for a bad mask, stance or shape, NaN
+        readings, distances that violate the triangle inequality or collinear feet.
+        """
+        from ._stance_fk import forward_displacement
+        return forward_displacement(self, joints, sensed, stance, foot_distances, feet, tolerance)
+
     def _branch_choice(self, branch):
         if branch is None:
             return [None] * self.n_legs

@@ -1,0 +1,1 @@
+"""Stance kinematics of any robot whose legs are three revolute joints and a point foot."""
