@@ -911,6 +911,13 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  * FK_LOOP_TOLERANCE * (1 + d^2). A complex pair near the real axis polishes to nothing. */
 #define FK_NEWTON_STEPS 40
 #define FK_LOOP_TOLERANCE 1e-11
+/* 2-2-2 back-substitution: the second theta2 branch of a root is tried too when its loop
+ * equations (Eq. 2.16, in m^2) close to within this * (1 + d^2) before Newton: a double root
+ * carries two assembly modes (its root is only accurate to about sqrt(eps)). */
+#define FK_SECOND_BRANCH 1e-6
+/* A complex pair with |Im t| <= this * (1 + |t|) may be two close real roots moved off the
+ * real axis by the coefficients' rounding: both ends are tried as starts (2-2-2). */
+#define FK_NEAR_REAL 1e-2
 /* A base triangle whose third foot is closer than this times |P1 - Pc| to the line through
  * P1 and the centroid is degenerate (collinear or coincident feet): the frame of Eqs.
  * 2.9-2.11 is then undefined, and its rotation would be orthonormal only to eps / this.
@@ -929,8 +936,10 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  * assembly mode stays off by a length of the robot's size as the noise goes to zero. */
 #define FK_FIT_SPREAD 10.0
 /* Two solutions are one body pose (one assembly mode reached by two leg branches) when their
- * rotations agree to this and their positions to this times (1 + the largest base side). */
-#define FK_SAME_POSE 1e-8
+ * rotations agree to this and their positions to this times (1 + the largest base side).
+ * Near a singular configuration the two copies are computed only to about sqrt(eps) = 1.5e-8
+ * times the robot's size (2e-8 apart was seen on Solo12), hence not 1e-8. */
+#define FK_SAME_POSE 1e-7
 /* Parameter shifts tried, in order, when theta = pi (t = infinity) is (nearly) a root. */
 #define FK_SHIFTS 4
 static const double FK_SHIFT[FK_SHIFTS] = {0.0, 0.5, 1.1, 2.3};
@@ -2242,56 +2251,81 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
         return PARLOCO_SINGULAR;
     }
     *n_total = roots;
-    for (k = 0; k < roots; ++k) {
-        /* trig: cos, sin of theta1, theta2, theta3; the angles of theta2, theta3 only for the
-           winning branch (atan2 of its cos, sin) */
-        double t2_trig[4], trig[6], solved[3], work[9], best = HUGE_VAL, t, u;
-        int n2, j, i;
-        if (!(fabs(im[k]) <= FK_REAL_ROOT_TOLERANCE * (1.0 + fabs(re[k])))) {
+    for (k = 0; k < 2 * roots; ++k) {
+        /* branch: (cos, sin) of theta2 and theta3 of each theta2 branch of E1, with theta3 the
+           one that best closes E2 and E3; the angles (atan2) only for the branches tried */
+        double t2_trig[4], branch[2][4], score[2], trig1[2], t, u;
+        const int r = k / 2, second = k % 2;
+        int n2, j, b;
+        if (fabs(im[r]) <= FK_REAL_ROOT_TOLERANCE * (1.0 + fabs(re[r]))) {
+            if (second) {
+                continue; /* a real root: one start */
+            }
+            t = re[r];
+        } else if (im[r] > 0.0 && im[r] <= FK_NEAR_REAL * (1.0 + fabs(re[r]))) {
+            /* two close real roots that rounding turned into a complex pair: Newton from both
+               ends of the pair (re -+ im), the loop equations decide */
+            t = second ? re[r] + im[r] : re[r] - im[r];
+        } else {
             continue;
         }
-        t = re[k];
-        solved[0] = 2.0 * atan(t);
         if (fabs(t) <= 1e8) { /* theta1 = 2 atan t: cos, sin rational in t */
             u = 1.0 / (1.0 + t * t);
-            trig[0] = (1.0 - t * t) * u;
-            trig[1] = 2.0 * t * u;
+            trig1[0] = (1.0 - t * t) * u;
+            trig1[1] = 2.0 * t * u;
         } else {
-            trig[0] = cos(solved[0]);
-            trig[1] = sin(solved[0]);
+            trig1[0] = cos(2.0 * atan(t));
+            trig1[1] = sin(2.0 * atan(t));
         }
-        n2 = fk_linear_trig_unit(q[0] * trig[0] + q[2] * trig[1] + q[6], q[1] * trig[0] + q[3] * trig[1] + q[7],
-                                 q[4] * trig[0] + q[5] * trig[1] + q[8], t2_trig);
-        for (j = 0; j < n2; ++j) { /* the theta2 of E1 whose theta3 best closes E2 and E3 */
-            double branch[4], trig3[2] = {1.0, 0.0}, score;
-            branch[0] = trig[0];
-            branch[1] = trig[1];
-            branch[2] = t2_trig[2 * j];
-            branch[3] = t2_trig[2 * j + 1];
-            score = fk_third_angle(q, branch, trig3);
-            if (score < best) {
-                best = score;
-                trig[2] = branch[2];
-                trig[3] = branch[3];
-                trig[4] = trig3[0];
-                trig[5] = trig3[1];
+        n2 = fk_linear_trig_unit(q[0] * trig1[0] + q[2] * trig1[1] + q[6], q[1] * trig1[0] + q[3] * trig1[1] + q[7],
+                                 q[4] * trig1[0] + q[5] * trig1[1] + q[8], t2_trig);
+        for (j = 0; j < n2; ++j) {
+            const double both[4] = {trig1[0], trig1[1], t2_trig[2 * j], t2_trig[2 * j + 1]};
+            double trig3[2] = {1.0, 0.0};
+            score[j] = fk_third_angle(q, both, trig3);
+            branch[j][0] = both[2];
+            branch[j][1] = both[3];
+            branch[j][2] = trig3[0];
+            branch[j][3] = trig3[1];
+        }
+        if (n2 == 2 && score[1] < score[0]) { /* the better branch first */
+            double swap[4], s1 = score[0];
+            for (j = 0; j < 4; ++j) {
+                swap[j] = branch[0][j];
+                branch[0][j] = branch[1][j];
+                branch[1][j] = swap[j];
             }
+            score[0] = score[1];
+            score[1] = s1;
         }
-        if (!(best < HUGE_VAL)) {
-            continue;
+        for (b = 0; b < n2; ++b) {
+            /* the better branch always; the other too when it also nearly closes the loops: at a
+               double root of the polynomial (two assembly modes sharing theta1, e.g. legs whose
+               first axes are parallel) each theta2 branch is a solution */
+            double trig[6], solved[3], work[9];
+            int i;
+            if (!(score[b] < HUGE_VAL) || (b > 0 && !(score[b] <= FK_SECOND_BRANCH * (1.0 + scale)))) {
+                continue;
+            }
+            trig[0] = trig1[0];
+            trig[1] = trig1[1];
+            for (j = 0; j < 4; ++j) {
+                trig[2 + j] = branch[b][j];
+            }
+            solved[0] = 2.0 * atan(t);
+            solved[1] = parloco_atan2(trig[3], trig[2]);
+            solved[2] = parloco_atan2(trig[5], trig[4]);
+            if (!(fk_newton(q, solved, trig, 4.0 * DBL_EPSILON * scale) <= FK_LOOP_TOLERANCE * (1.0 + scale))) {
+                continue; /* not a real solution (a complex pair near the real axis) */
+            }
+            for (i = 0; i < 9; ++i) {
+                work[i] = c->readings[i];
+            }
+            work[unsensed[0]] = solved[0] + shift;
+            work[3 + unsensed[1]] = solved[1];
+            work[6 + unsensed[2]] = solved[2];
+            fk_consider(c, work);
         }
-        solved[1] = parloco_atan2(trig[3], trig[2]);
-        solved[2] = parloco_atan2(trig[5], trig[4]);
-        if (!(fk_newton(q, solved, trig, 4.0 * DBL_EPSILON * scale) <= FK_LOOP_TOLERANCE * (1.0 + scale))) {
-            continue; /* not a real solution (a complex pair near the real axis) */
-        }
-        for (i = 0; i < 9; ++i) {
-            work[i] = c->readings[i];
-        }
-        work[unsensed[0]] = solved[0] + shift;
-        work[3 + unsensed[1]] = solved[1];
-        work[6 + unsensed[2]] = solved[2];
-        fk_consider(c, work);
     }
     return status;
 }
