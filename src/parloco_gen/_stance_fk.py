@@ -177,7 +177,7 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
     n = int(counts[0])
     solutions = [StanceSolution(poses[s].copy(), solution_joints[s].copy(), solution_feet[s].copy(),
                                 float(residuals[s]), bool(stable[s]), int(pose_index[s])) for s in range(n)]
-    first = {}
+    first: dict[int, int] = {}
     for s in range(n):
         first.setdefault(int(pose_index[s]), s)
     distinct = tuple(poses[first[p]].copy() for p in sorted(first))
