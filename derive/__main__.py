@@ -28,10 +28,12 @@ def robot_modules():
     """Every robot module, in a fixed order."""
     from derive.legs import general_3r
     from derive.legs import module as leg
+    from derive.legs import stance_jacobian
     from derive.robots import impass, impass_topology, strider, strider_fk, strider_jacobian
 
     return [strider.module(), strider_fk.module(), strider_jacobian.module(),
-            impass_topology.module(), impass.module(), leg.module(), general_3r.module()]
+            impass_topology.module(), impass.module(), leg.module(), general_3r.module(),
+            stance_jacobian.module()]
 
 
 def lower_module(module, log):

@@ -1308,6 +1308,69 @@ int parloco_leg_general_3r_ik_batch(size_t count, const double model[47], const 
                                     size_t feet_stride, double *joints, double *residual,
                                     int *n_branches, int *status);
 
+/* ==== parloco_stance_jacobian ==== */
+/* legs in a stance */
+#define PARLOCO_STANCE_JACOBIAN_LEGS 3
+/* rows of J_x and entries of J_q: joints 1, 2, 3 of stance leg 1, 2, 3 */
+#define PARLOCO_STANCE_JACOBIAN_ROWS 9
+/* doubles per joint of stance_jacobian_reciprocal_terms */
+#define PARLOCO_STANCE_JACOBIAN_TERMS 9
+
+/* ---- Derived closed forms (SymPy, derive/legs/stance_jacobian.py) ---- */
+
+/**
+ * A leg's length scale: the sum of its home foot's distances to its three axes.
+ *
+ * scale = sum_i |w_i x (p0 - q_i)| [m]; a J_q entry counts as vanishing when |J_q| <=
+ * tolerance * scale (parloco_gen.Robot.singularity).
+ *
+ * Implements thesis Ch. 5 tolerances (the length that makes J_q and the foot-on-axis test relative).
+ * Total ops: 59.
+ *
+ * @param[in]  poe product-of-exponentials leg model at zero joint angles in the base frame: unit joint axes w_1, w_2, w_3 (9), a point q_1, q_2, q_3 on each axis (9) [m], the foot p0 (3) [m] (21 doubles)
+ * @param[out] scale the leg's length scale [m] (1 doubles)
+ */
+void parloco_stance_jacobian_leg_scale(const double poe[21], double scale[1]);
+
+
+/* ---- Runtime entry points (templates/stance_jacobian_api.h.jinja) ---- */
+
+/**
+ * The screw-based Jacobians of a stance of three legs (thesis Eq. 4.10 generalised to any leg
+ * of three revolute joints and a point foot): J_x, 9x6 row-major, row 3 m + j = [Sor; Sr] of
+ * the reciprocal screw of joint j (0, 1, 2, base to foot) of stance leg m, and the diagonal
+ * J_q[9], such that J_x $B = -J_q q' for the body twist $B = [w; v] relative to the ground in
+ * the base frame (v the velocity of the base origin) and the joint rates q'.
+ *
+ * The reciprocal screw of joint j is the line through the foot reciprocal to the leg's other
+ * two joints and to the foot's spherical joint: it meets both other axes (or runs parallel to
+ * them when they are parallel), unit Sr pointing from the more distal of the two toward the
+ * foot (along it when parallel to it), Sor = P x Sr about the base origin; J_q[3 m + j] is its
+ * reciprocal product with joint j's unit screw. On STriDER these are Eqs. 4.7-4.9.
+ *
+ * @param[in]  poe    the three stance legs' product-of-exponentials models, leg-major
+ *                    (3 x PARLOCO_LEG_POE_SIZE doubles, see parloco_leg.h)
+ * @param[in]  joints row m = the three joint angles of stance leg m [rad] (9 doubles)
+ * @param[out] J_x    9x6 row-major [m, -] (54 doubles)
+ * @param[out] J_q    9 diagonal entries [m]
+ * @return PARLOCO_OK; PARLOCO_SINGULAR when a reciprocal line is undefined (the foot within
+ *         PARLOCO_STANCE_JACOBIAN_FOOT_ON_AXIS times the leg scale of one of the other two
+ *         axes, or the two planes through the foot and those axes coinciding): that row and
+ *         J_q entry are NaN, the others valid; PARLOCO_BAD_INPUT for NULL pointers, a
+ *         non-finite model, or joints that are NaN, inf or above
+ *         PARLOCO_STANCE_JACOBIAN_MAX_ANGLE (all outputs NaN).
+ */
+int parloco_stance_jacobians(const double poe[63], const double joints[9], double J_x[54],
+                             double J_q[9]);
+
+/**
+ * Batched parloco_stance_jacobians for one stance: item k reads joints + k * joints_stride
+ * (0 broadcasts), writes J_x + 54 k, J_q + 9 k and status[k].
+ * @return PARLOCO_BAD_INPUT for NULL pointers or a non-finite model, else PARLOCO_OK.
+ */
+int parloco_stance_jacobians_batch(size_t count, const double poe[63], const double *joints,
+                                   size_t joints_stride, double *J_x, double *J_q, int *status);
+
 /* ==== parloco_roots (templates/parloco_roots.h.jinja) ==== */
 #define PARLOCO_ROOTS_MAX_DEGREE 16
 int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], double roots_im[],

@@ -420,6 +420,28 @@ class Robot:
                 lines.append(f"    joint {k + 1} {joint}: {limit}")
         return "\n".join(lines)
 
+    # ---- stance Jacobians and singularities (thesis Ch. 4-5; _stance_jacobian.py) ----------
+
+    def jacobians(self, joints, stance):
+        """Screw-based Jacobians of a three-leg stance (Eq. 4.10 generalised): ``(J_x (9, 6),
+        J_q (9,))`` for joints (n_legs, 3) and ``stance`` three legs (indices or foot names).
+
+        Row 3 m + j of J_x is the reciprocal screw [S_or; S_r] of joint j (0-2, base to foot) of
+        the m-th stance leg (moment about the base origin), and ``J_x @ twist == -J_q * rates``
+        for the base twist [w; v] relative to the ground (base frame) and the stance legs' joint
+        rates, the feet fixed on the ground. Batched: joints (N, n_legs, 3) give (J_x, J_q,
+        status). See :func:`parloco_gen._stance_jacobian.jacobians`."""
+        from ._stance_jacobian import jacobians
+        return jacobians(self, joints, stance)
+
+    def singularity(self, joints, active, stance, tolerance: float = 1e-9):
+        """Inverse and forward singularities of a three-leg stance and how to fix them (Ch. 5):
+        a :class:`parloco_gen._stance_jacobian.StanceSingularityReport` (``.inverse``,
+        ``.rank``, ``.variety``, ``.free_twists``, ``.fix``, ...). ``active``: an (n_legs, 3)
+        boolean mask like ``joints`` or (leg, joint) pairs, at least six stance joints."""
+        from ._stance_jacobian import singularity
+        return singularity(self, joints, active, stance, tolerance)
+
 
 def _as_float(value, name) -> np.ndarray:
     try:

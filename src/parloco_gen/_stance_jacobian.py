@@ -1,0 +1,320 @@
+"""Instantaneous kinematics and singularities of a three-leg stance of any :class:`Robot`
+(thesis Ch. 4-5 generalised from STriDER), called through ``Robot.jacobians`` and
+``Robot.singularity``.
+
+Conventions (the strider module's, see :mod:`parloco_gen._strider_jacobian`):
+
+- ``stance``: three distinct legs (indices into ``robot.legs`` or foot names), in the order
+  that numbers the rows: row ``3 m + j`` of J_x and entry ``3 m + j`` of J_q belong to joint j
+  (0, 1, 2, base to foot) of the m-th stance leg.
+- A twist is ``[w; v]``: the angular velocity of the base relative to the ground and the
+  velocity of the base origin, in base-frame components; ``J_x @ twist == -J_q * rates`` for
+  the stance legs' joint rates flattened leg-major, the feet fixed on the ground.
+- Row ``3 m + j`` is the reciprocal screw ``[S_or; S_r]`` of joint j: the line through the foot
+  reciprocal to the leg's other two joints and to the foot's spherical joint (it meets both
+  other axes, or runs along them when they are parallel), unit S_r oriented from the more
+  distal of the other two axes toward the foot (along that axis when parallel to it), moment
+  about the base origin; ``J_q[3 m + j]`` its reciprocal product with joint j's unit screw.
+  On STriDER's description these are exactly the strider module's rows (Eqs. 4.7-4.10).
+- ``active``: an (n_legs, 3) boolean mask laid out like ``joints`` (rows of legs outside the
+  stance ignored), or ``(leg, joint)`` pairs, leg an index or a foot name, joint 0-2.
+"""
+from __future__ import annotations
+
+import numbers
+from dataclasses import dataclass, field
+from itertools import combinations
+from typing import Optional
+
+import numpy as np
+
+from . import _line_geometry as lg
+from ._arrays import double_ptr, int_ptr
+from ._core import ffi, lib
+from ._errors import Status
+from ._strider_jacobian import (
+    GEOMETRY_FACTOR,
+    RANK_TOLERANCE,
+    ScrewAxis,
+    SingularJacobianError,
+    _normalised_twists,
+    _screw_axis,
+)
+
+__all__ = ["StanceSingularityReport", "jacobians", "singularity", "stance_legs", "active_rows"]
+
+_POE = lib.PARLOCO_LEG_POE_SIZE
+_ROWS = lib.PARLOCO_STANCE_JACOBIAN_ROWS
+#: PARLOCO_STANCE_JACOBIAN_FOOT_ON_AXIS of parloco_stance_jacobian.h: a foot within this times
+#: the leg scale of a joint axis is on it (tests/test_stance_jacobian.py checks the header).
+FOOT_ON_AXIS = 1e-6
+
+
+def stance_legs(robot, stance) -> tuple[int, int, int]:
+    """The stance as three distinct leg indices; ValueError naming the problem."""
+    if isinstance(stance, (str, bytes)) or not hasattr(stance, "__len__"):
+        raise ValueError(f"stance must be three legs (indices or foot names), got {stance!r}")
+    if len(stance) != 3:
+        raise ValueError(f"stance must name exactly three legs, got {len(stance)}: {list(stance)!r}")
+    legs = tuple(robot.leg(leg).index for leg in stance)
+    if len(set(legs)) != 3:
+        raise ValueError(f"stance legs must be distinct, got {list(stance)!r}")
+    return legs  # type: ignore[return-value]
+
+
+def _stance_poe(robot, legs) -> np.ndarray:
+    return np.ascontiguousarray(np.concatenate([robot.legs[leg]._poe for leg in legs]))
+
+
+def _stance_joints(robot, joints, legs) -> np.ndarray:
+    q = robot._joints(joints)
+    return np.ascontiguousarray(q[..., list(legs), :])
+
+
+def _undefined_rows(J_x: np.ndarray) -> list[int]:
+    return [k for k in range(_ROWS) if not np.all(np.isfinite(J_x[k]))]
+
+
+def jacobians(robot, joints, stance):
+    """``(J_x (9, 6), J_q (9,))`` of the stance for joints (n_legs, 3) [rad].
+
+    Batched: joints (N, n_legs, 3) give ``(J_x (N, 9, 6), J_q (N, 9), status (N,))`` (status
+    SINGULAR with NaN rows where a reciprocal line is undefined, BAD_INPUT with NaN outputs for
+    NaN/inf angles). A single call raises ValueError for bad input and
+    :class:`SingularJacobianError` (kind "inverse", ``.joints`` the (leg, joint) pairs) when a
+    reciprocal line is undefined: the foot on one of the other two joint axes, or the planes
+    through the foot and those axes coinciding.
+    """
+    legs = stance_legs(robot, stance)
+    poe = _stance_poe(robot, legs)
+    q = _stance_joints(robot, joints, legs)
+    if q.ndim == 2:
+        J_x, J_q = np.empty((9, 6)), np.empty(9)
+        status = lib.parloco_stance_jacobians(double_ptr(poe), double_ptr(q), double_ptr(J_x),
+                                              double_ptr(J_q))
+        if status == Status.BAD_INPUT:
+            raise ValueError("joints of the stance legs must be finite angles (|angle| <= 1e6 rad)")
+        if status == Status.SINGULAR:
+            pairs = [(legs[k // 3], k % 3) for k in _undefined_rows(J_x)]
+            raise SingularJacobianError(
+                f"the reciprocal screws of (leg, joint) {pairs} are undefined: the foot lies on "
+                "one of the other two joint axes, or the planes through the foot and those axes "
+                "coincide (the leg's foot Jacobian is singular); Robot.singularity reports it",
+                "inverse", pairs)
+        return J_x, J_q
+    shape = q.shape[:-2]
+    flat = np.ascontiguousarray(q.reshape(-1, 3, 3))
+    n = flat.shape[0]
+    J_x, J_q = np.empty((n, 9, 6)), np.empty((n, 9))
+    status_array = np.empty(n, dtype=np.intc)
+    lib.parloco_stance_jacobians_batch(n, double_ptr(poe), double_ptr(flat), 9, double_ptr(J_x),
+                                       double_ptr(J_q), int_ptr(status_array))
+    return J_x.reshape(shape + (9, 6)), J_q.reshape(shape + (9,)), status_array.reshape(shape)
+
+
+def leg_scale(robot, leg: int) -> float:
+    """The leg's length scale [m] (parloco_stance_jacobian_leg_scale): the sum of its home
+    foot's distances to its three axes."""
+    out = ffi.new("double[1]")
+    lib.parloco_stance_jacobian_leg_scale(double_ptr(robot.legs[leg]._poe), out)
+    return float(out[0])
+
+
+def active_rows(robot, active, legs, minimum: int = 6) -> np.ndarray:
+    """``active`` as a (9,) bool mask in the row order of the stance's J_x."""
+    if isinstance(active, str):
+        raise ValueError("active must be an (n_legs, 3) mask or (leg, joint) pairs, not a string")
+    try:
+        array = np.asarray(active, dtype=object)
+    except (TypeError, ValueError) as exc:  # pragma: no cover - ragged input
+        raise ValueError(f"active must be an (n_legs, 3) mask or (leg, joint) pairs: {exc}") from None
+    mask = np.zeros(_ROWS, dtype=bool)
+    if array.shape == (robot.n_legs, 3) and all(isinstance(x, (bool, np.bool_)) or x in (0, 1)
+                                                 for x in array.ravel()):
+        for m, leg in enumerate(legs):
+            mask[3 * m: 3 * m + 3] = np.asarray(array[leg], dtype=bool)
+    elif array.ndim == 2 and array.shape[1] == 2 or array.size == 0:
+        for pair in array.reshape(-1, 2):
+            leg_key, joint = pair
+            index = robot.leg(leg_key.item() if isinstance(leg_key, np.generic) else leg_key).index
+            if index not in legs:
+                raise ValueError(f"active pair {tuple(pair)}: leg {robot.legs[index].name!r} is not "
+                                 f"in the stance {[robot.legs[k].name for k in legs]}")
+            if isinstance(joint, bool) or not isinstance(joint, (int, np.integer)) or not 0 <= joint <= 2:
+                raise ValueError(f"active pair {tuple(pair)}: joint must be 0, 1 or 2 (base to foot)")
+            row = 3 * legs.index(index) + int(joint)
+            if mask[row]:
+                raise ValueError(f"active pair {tuple(pair)} is listed twice")
+            mask[row] = True
+    else:
+        raise ValueError(f"active must be an ({robot.n_legs}, 3) boolean mask laid out like joints or "
+                         f"a sequence of (leg, joint) pairs, got shape {array.shape}")
+    if int(mask.sum()) < minimum:
+        raise ValueError(f"at least {minimum} active joints of the stance are needed to determine the "
+                         f"body twist (6 DOF), got {int(mask.sum())}")
+    return mask
+
+
+@dataclass(frozen=True)
+class StanceSingularityReport:
+    """What :func:`singularity` finds, with the fields of the strider module's
+    SingularityReport (all geometry in the base frame; legs are indices into robot.legs,
+    joints 0-2 base to foot).
+
+    - ``stance``: the three legs; ``active``: the actuated joints as (leg, joint) pairs.
+    - ``inverse``: ``(leg, joint, kind)`` per joint whose J_q entry vanishes (``|J_q| <=
+      tolerance * leg scale``) or whose reciprocal line is undefined: kind ``"foot_on_axis"``
+      (the foot lies on one of the leg's joint axes) or ``"leg_singular"`` (the leg's foot
+      Jacobian is singular otherwise, e.g. a straight or folded knee); the evidence gives the
+      leg's condition (sigma_min / sigma_max of its foot Jacobian).
+    - ``rank``: rank of the active reciprocal screws that are defined (singular values >
+      tolerance * sigma_max); 6 means no forward singularity.
+    - ``variety``, ``circuit``, ``circuits``: Merlet's type of the smallest dependent subsets of
+      the active lines (thesis Sec. 5.3 Cases, :mod:`parloco_gen._line_geometry`), None at rank 6.
+    - ``free_twists``: (6 - rank, 6) orthonormal basis of the twists [w; v] the locked active
+      joints cannot resist; ``screw_axes`` their axes.
+    - ``fix``: the fewest extra stance joints (first in row order) whose actuation restores
+      rank 6; ``[]`` at rank 6, None when even all nine leave it below 6.
+    - ``singular_values`` (descending) of the defined active rows of J_x, ``J_x`` and ``J_q``
+      (NaN rows where undefined), and ``evidence`` as text.
+    """
+
+    stance: tuple[int, int, int]
+    active: tuple[tuple[int, int], ...]
+    inverse: list[tuple[int, int, str]]
+    rank: int
+    variety: Optional[str]
+    circuit: tuple[tuple[int, int], ...]
+    circuits: list[tuple[tuple[tuple[int, int], ...], str]]
+    free_twists: np.ndarray
+    screw_axes: list[ScrewAxis]
+    fix: Optional[list[tuple[int, int]]]
+    singular_values: np.ndarray
+    J_x: np.ndarray = field(repr=False)
+    J_q: np.ndarray = field(repr=False)
+    evidence: list[str] = field(default_factory=list)
+
+    @property
+    def singular(self) -> bool:
+        """True for an inverse or a forward singularity."""
+        return bool(self.inverse) or self.rank < 6
+
+    def __str__(self) -> str:
+        lines = [f"stance legs {list(self.stance)}, active joints {list(self.active)}: rank {self.rank} of 6"]
+        if self.inverse:
+            lines.append("inverse singular joints: " + ", ".join(
+                f"leg {leg} joint {joint} ({kind})" for leg, joint, kind in self.inverse))
+        if self.variety is not None:
+            lines.append(f"variety {self.variety} (Case {self.variety}), dependent screws {list(self.circuit)}")
+        for axis in self.screw_axes:
+            where = "at infinity" if axis.point is None else f"through {np.round(axis.point, 4).tolist()}"
+            lines.append(f"free twist: axis {np.round(axis.direction, 4).tolist()} {where}, "
+                         f"pitch {axis.pitch:.3g}")
+        if self.fix == []:
+            lines.append("no forward singularity")
+        elif self.fix is None:
+            lines.append("even actuating all nine stance joints does not restore rank 6")
+        else:
+            lines.append(f"actuate {self.fix} to restore rank 6")
+        lines.extend(self.evidence)
+        return "\n".join(lines)
+
+
+def _fix(J_x: np.ndarray, mask: np.ndarray, defined: np.ndarray, tolerance: float):
+    """Fewest extra defined rows (first in row order) that make the active rows rank 6."""
+    if lg.rank(J_x[mask & defined], tolerance) == 6:
+        return []
+    passive = [k for k in range(_ROWS) if not mask[k] and defined[k]]
+    for size in range(1, len(passive) + 1):
+        for extra in combinations(passive, size):
+            rows = mask & defined
+            rows[list(extra)] = True
+            if lg.rank(J_x[rows], tolerance) == 6:
+                return list(extra)
+    return None
+
+
+def _foot_on_axis(robot, leg: int, joints: np.ndarray, foot: np.ndarray, length: float):
+    """The joints (0-2) whose current axis passes within ``length`` of the foot."""
+    columns = robot.foot_jacobian(leg, joints).T  # c_j = w'_j x (P - q'_j): |c_j| = distance
+    return [j for j in range(3) if np.linalg.norm(columns[j]) <= length], columns
+
+
+def singularity(robot, joints, active, stance, tolerance: float = RANK_TOLERANCE):
+    """Inverse and forward singularities of a stance configuration (thesis Ch. 5).
+
+    ``joints`` (n_legs, 3); ``active`` as in the module doc (at least six stance joints);
+    ``tolerance`` relative: singular values of J_x[active] above ``tolerance * sigma_max``
+    count toward the rank, a J_q entry vanishes when ``|J_q| <= tolerance * leg scale`` (see
+    :func:`leg_scale`), and the geometric predicates use ``GEOMETRY_FACTOR * tolerance`` times
+    the robot's size. Undefined reciprocal lines (foot on an axis) are reported as inverse
+    singularities and left out of the forward analysis. Returns a
+    :class:`StanceSingularityReport`.
+    """
+    legs = stance_legs(robot, stance)
+    mask = active_rows(robot, active, legs)
+    if not (isinstance(tolerance, numbers.Real) and 0 < tolerance < 1):
+        raise ValueError(f"tolerance must be in (0, 1), got {tolerance!r}")
+    q = robot._joints(joints)
+    if q.ndim != 2:
+        raise ValueError(f"joints must have shape ({robot.n_legs}, 3) (one configuration), got {q.shape}")
+    J_x, J_q, status = jacobians(robot, q[None], legs)
+    J_x, J_q = J_x[0], J_q[0]
+    if status[0] == Status.BAD_INPUT:
+        raise ValueError("joints of the stance legs must be finite angles (|angle| <= 1e6 rad)")
+    feet = robot.feet_from_joints(q)[list(legs)]
+    scale = max(float(np.max(np.linalg.norm(feet, axis=1))), 1e-3)
+    geometric = GEOMETRY_FACTOR * tolerance
+    defined = np.array([np.all(np.isfinite(J_x[k])) for k in range(_ROWS)])
+    evidence: list[str] = []
+
+    inverse: list[tuple[int, int, str]] = []
+    for m, leg in enumerate(legs):
+        size = leg_scale(robot, leg)
+        rows = range(3 * m, 3 * m + 3)
+        vanishing = [k for k in rows if not defined[k] or not abs(J_q[k]) > tolerance * size]
+        if not vanishing:
+            continue
+        on_axis, columns = _foot_on_axis(robot, leg, q[leg], feet[m],
+                                         FOOT_ON_AXIS * size)
+        kind = "foot_on_axis" if on_axis else "leg_singular"
+        sigma = np.linalg.svd(columns, compute_uv=False)
+        name = robot.legs[leg].name
+        condition = f"foot Jacobian sigma_min / sigma_max = {sigma[-1] / sigma[0]:.1e}"
+        if on_axis:
+            evidence.append(f"leg {leg} ({name}): the foot is on the axis of joint(s) {on_axis}; {condition}")
+        else:
+            evidence.append(f"leg {leg} ({name}): {condition}")
+        for k in vanishing:
+            inverse.append((leg, k % 3, kind))
+            if not defined[k]:
+                evidence.append(f"leg {leg} joint {k % 3}: reciprocal line undefined, left out of the "
+                                "forward analysis")
+
+    pair_of = [(legs[k // 3], k % 3) for k in range(_ROWS)]
+    used = mask & defined
+    active_matrix = J_x[used]
+    sigma = np.linalg.svd(active_matrix, compute_uv=False)
+    rank_value = lg.rank(active_matrix, tolerance)
+    free = _normalised_twists(lg.null_space(active_matrix, tolerance)) if rank_value < 6 \
+        else np.zeros((0, 6))
+    axes = [_screw_axis(t, scale, geometric) for t in free]
+
+    variety: Optional[str] = None
+    circuit: tuple[tuple[int, int], ...] = ()
+    circuits: list = []
+    if rank_value < 6:
+        rows = [k for k in range(_ROWS) if used[k]]
+        lines = [lg.Line.from_row(J_x[k], feet[k // 3]) for k in rows]
+        for subset in lg.minimal_circuits(lines, tolerance):
+            members = [lines[i] for i in subset]
+            circuits.append((tuple(pair_of[rows[i]] for i in subset),
+                             lg.classify_circuit(members, geometric, scale)))
+        if circuits:
+            circuit, variety = circuits[0]
+    fix_rows = _fix(J_x, mask, defined, tolerance)
+    return StanceSingularityReport(
+        stance=legs, active=tuple(pair_of[k] for k in range(_ROWS) if mask[k]), inverse=inverse,
+        rank=rank_value, variety=variety, circuit=circuit, circuits=circuits, free_twists=free,
+        screw_axes=axes, fix=None if fix_rows is None else [pair_of[k] for k in fix_rows],
+        singular_values=sigma, J_x=J_x, J_q=J_q, evidence=evidence)
