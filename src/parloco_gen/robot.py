@@ -430,7 +430,9 @@ class Robot:
         the m-th stance leg (moment about the base origin), and ``J_x @ twist == -J_q * rates``
         for the base twist [w; v] relative to the ground (base frame) and the stance legs' joint
         rates, the feet fixed on the ground. Batched: joints (N, n_legs, 3) give (J_x, J_q,
-        status). See :func:`parloco_gen._stance_jacobian.jacobians`."""
+        status), status SINGULAR with NaN rows where a reciprocal line is undefined (the foot on
+        one of the other two axes). A single call raises ValueError for NaN/inf angles or a bad
+        stance and parloco_gen.strider.SingularJacobianError for an undefined line (docs/robots.md)."""
         from ._stance_jacobian import jacobians
         return jacobians(self, joints, stance)
 
