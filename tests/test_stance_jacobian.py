@@ -405,3 +405,39 @@ def test_python_constant_matches_the_header():
     header = (ROOT / "generated" / "parloco_stance_jacobian.h").read_text()
     value = re.search(r"#define PARLOCO_STANCE_JACOBIAN_FOOT_ON_AXIS (\S+)", header).group(1)
     assert float(value) == FOOT_ON_AXIS
+
+
+def test_c_entry_points_refuse_null_and_non_finite_models():
+    from parloco_gen._arrays import double_ptr, int_ptr
+    from parloco_gen._core import ffi, lib
+
+    robot = Robot(go1_like_robot())
+    poe = np.ascontiguousarray(np.concatenate([leg._poe for leg in robot.legs[:3]]))
+    joints = np.ascontiguousarray(np.tile([0.1, 0.7, -1.4], 3))
+    J_x, J_q = np.zeros(54), np.zeros(9)
+    assert lib.parloco_stance_jacobians(double_ptr(poe), double_ptr(joints), double_ptr(J_x),
+                                        double_ptr(J_q)) == Status.OK
+    assert lib.parloco_stance_jacobians(ffi.NULL, double_ptr(joints), double_ptr(J_x),
+                                        double_ptr(J_q)) == Status.BAD_INPUT
+    assert np.all(np.isnan(J_x)) and np.all(np.isnan(J_q))
+    assert lib.parloco_stance_jacobians(double_ptr(poe), ffi.NULL, double_ptr(J_x),
+                                        double_ptr(J_q)) == Status.BAD_INPUT
+    assert lib.parloco_stance_jacobians(double_ptr(poe), double_ptr(joints), ffi.NULL,
+                                        double_ptr(J_q)) == Status.BAD_INPUT
+    bad = poe.copy()
+    bad[30] = np.inf
+    assert lib.parloco_stance_jacobians(double_ptr(bad), double_ptr(joints), double_ptr(J_x),
+                                        double_ptr(J_q)) == Status.BAD_INPUT
+    status = np.zeros(1, dtype=np.intc)
+    assert lib.parloco_stance_jacobians_batch(1, double_ptr(bad), double_ptr(joints), 9, double_ptr(J_x),
+                                              double_ptr(J_q), int_ptr(status)) == Status.BAD_INPUT
+    assert lib.parloco_stance_jacobians_batch(1, double_ptr(poe), double_ptr(joints), 9, double_ptr(J_x),
+                                              double_ptr(J_q), ffi.NULL) == Status.BAD_INPUT
+    # NULL outputs are refused even for an empty batch; stride 0 broadcasts one configuration
+    assert lib.parloco_stance_jacobians_batch(0, double_ptr(poe), double_ptr(joints), 9, ffi.NULL,
+                                              ffi.NULL, ffi.NULL) == Status.BAD_INPUT
+    many_x, many_q, many_status = np.zeros((2, 54)), np.zeros((2, 9)), np.zeros(2, dtype=np.intc)
+    assert lib.parloco_stance_jacobians_batch(2, double_ptr(poe), double_ptr(joints), 0, double_ptr(many_x),
+                                              double_ptr(many_q), int_ptr(many_status)) == Status.OK
+    np.testing.assert_array_equal(many_x[0], many_x[1])
+    assert list(many_status) == [Status.OK, Status.OK]
