@@ -343,20 +343,20 @@ void parloco_stance_jacobian_leg_scale(const double poe[21], double scale[1])
 #define STANCE_JACOBIAN_D_DOT_AXIS 8
 
 /* One leg's three rows and J_q entries; returns PARLOCO_OK or PARLOCO_SINGULAR (undefined
- * rows NaN). Inputs validated. */
-static int stance_jacobian_leg(const double poe[21], const double joints[3], double J_x[18], double J_q[3])
+ * rows NaN). Inputs validated; scale from parloco_stance_jacobian_leg_scale. */
+static int stance_jacobian_leg(const double poe[21], double scale, const double joints[3], double J_x[18],
+                               double J_q[3])
 {
-    double foot[3], axes[9], columns[9], terms[3 * PARLOCO_STANCE_JACOBIAN_TERMS], scale[1];
+    double foot[3], axes[9], columns[9], terms[3 * PARLOCO_STANCE_JACOBIAN_TERMS];
     const double parallel = PARLOCO_STANCE_JACOBIAN_PARALLEL;
     const double undefined = PARLOCO_STANCE_JACOBIAN_FOOT_ON_AXIS;
     int j, status = PARLOCO_OK;
     stance_jacobian_leg_screws(poe, joints, foot, axes, columns);
     stance_jacobian_reciprocal_terms(axes, columns, terms);
-    parloco_stance_jacobian_leg_scale(poe, scale);
     for (j = 0; j < 3; ++j) {
         const double *t = terms + PARLOCO_STANCE_JACOBIAN_TERMS * j;
         const int k2 = j == 2 ? 1 : 2; /* the more distal of the other two joints */
-        const double near_axis = undefined * undefined * scale[0] * scale[0];
+        const double near_axis = undefined * undefined * scale * scale;
         double sign = 1.0;
         if (t[STANCE_JACOBIAN_PARALLEL_SQ] <= parallel * parallel) {
             /* axes k1 and k2 parallel: the line through the foot along them (Eq. 4.7) */
@@ -384,17 +384,16 @@ static int stance_jacobian_leg(const double poe[21], const double joints[3], dou
     return status;
 }
 
-/* 1 when the three models are finite with a positive leg scale. */
-static int stance_jacobian_models_valid(const double poe[63])
+/* 1 when the three models are finite with a positive leg scale (written to scales). */
+static int stance_jacobian_models_valid(const double poe[63], double scales[3])
 {
     int leg;
     if (poe == NULL || !parloco_all_finite(poe, 63)) {
         return 0;
     }
     for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS; ++leg) {
-        double scale[1];
-        parloco_stance_jacobian_leg_scale(poe + 21 * leg, scale);
-        if (!(scale[0] > 0.0) || !(scale[0] < DBL_MAX)) {
+        parloco_stance_jacobian_leg_scale(poe + 21 * leg, scales + leg);
+        if (!(scales[leg] > 0.0) || !(scales[leg] < DBL_MAX)) {
             return 0;
         }
     }
@@ -412,12 +411,12 @@ static int stance_jacobian_joints_valid(const double joints[9])
     return 1;
 }
 
-static int stance_jacobians_checked(const double poe[63], const double joints[9], double J_x[54],
-                                    double J_q[9])
+static int stance_jacobians_checked(const double poe[63], const double scales[3], const double joints[9],
+                                    double J_x[54], double J_q[9])
 {
     int leg, status = PARLOCO_OK;
     for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS; ++leg) {
-        if (stance_jacobian_leg(poe + 21 * leg, joints + 3 * leg, J_x + 18 * leg, J_q + 3 * leg)
+        if (stance_jacobian_leg(poe + 21 * leg, scales[leg], joints + 3 * leg, J_x + 18 * leg, J_q + 3 * leg)
             != PARLOCO_OK) {
             status = PARLOCO_SINGULAR;
         }
@@ -428,22 +427,24 @@ static int stance_jacobians_checked(const double poe[63], const double joints[9]
 int parloco_stance_jacobians(const double poe[63], const double joints[9], double J_x[54],
                              double J_q[9])
 {
+    double scales[3];
     if (J_x == NULL || J_q == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    if (!stance_jacobian_models_valid(poe) || joints == NULL || !stance_jacobian_joints_valid(joints)) {
+    if (!stance_jacobian_models_valid(poe, scales) || joints == NULL || !stance_jacobian_joints_valid(joints)) {
         parloco_fill_nan(J_x, 54);
         parloco_fill_nan(J_q, 9);
         return PARLOCO_BAD_INPUT;
     }
-    return stance_jacobians_checked(poe, joints, J_x, J_q);
+    return stance_jacobians_checked(poe, scales, joints, J_x, J_q);
 }
 
 int parloco_stance_jacobians_batch(size_t count, const double poe[63], const double *joints,
                                    size_t joints_stride, double *J_x, double *J_q, int *status)
 {
     size_t item;
-    if (!stance_jacobian_models_valid(poe) || joints == NULL || J_x == NULL || J_q == NULL
+    double scales[3];
+    if (!stance_jacobian_models_valid(poe, scales) || joints == NULL || J_x == NULL || J_q == NULL
         || status == NULL) {
         return PARLOCO_BAD_INPUT;
     }
@@ -455,7 +456,7 @@ int parloco_stance_jacobians_batch(size_t count, const double poe[63], const dou
             status[item] = PARLOCO_BAD_INPUT;
             continue;
         }
-        status[item] = stance_jacobians_checked(poe, q, J_x + 54 * item, J_q + 9 * item);
+        status[item] = stance_jacobians_checked(poe, scales, q, J_x + 54 * item, J_q + 9 * item);
     }
     return PARLOCO_OK;
 }
