@@ -29,9 +29,11 @@ def robot_modules():
     from derive.legs import general_3r
     from derive.legs import module as leg
     from derive.robots import impass, impass_topology, strider, strider_fk, strider_jacobian
+    from derive.stance import fit as stance_fit
 
     return [strider.module(), strider_fk.module(), strider_jacobian.module(),
-            impass_topology.module(), impass.module(), leg.module(), general_3r.module()]
+            impass_topology.module(), impass.module(), leg.module(), general_3r.module(),
+            stance_fit.module()]
 
 
 def lower_module(module, log):

@@ -1308,6 +1308,86 @@ int parloco_leg_general_3r_ik_batch(size_t count, const double model[47], const 
                                     size_t feet_stride, double *joints, double *residual,
                                     int *n_branches, int *status);
 
+/* ==== parloco_stance_fit ==== */
+/* most stance legs of one least-squares fit */
+#define PARLOCO_STANCE_MAX_LEGS 8
+/* cyclic Jacobi sweeps at most (6 rotations each) on Horn's 4x4 matrix; a 4x4 symmetric matrix converges (quadratically) in 3 to 6 */
+#define PARLOCO_STANCE_JACOBI_SWEEPS 10
+
+/* ---- Derived closed forms (SymPy, derive/stance/fit.py) ---- */
+
+/* ---- Runtime entry points (templates/stance_fit_api.h.jinja) ---- */
+
+/**
+ * The rigid motion that best takes body points to world points (absolute orientation).
+ *
+ * Minimises sum_i |R b_i + t - w_i|^2 over rotations R and translations t in closed form
+ * (Horn 1987): the unit quaternion is the eigenvector of the largest eigenvalue of Horn's
+ * symmetric 4x4 matrix, found by at most PARLOCO_STANCE_JACOBI_SWEEPS cyclic Jacobi sweeps
+ * (no LAPACK, no allocation, a fixed bound on the work).
+ *
+ * @param[in]  n_points     number of point pairs, 3 to PARLOCO_STANCE_MAX_LEGS
+ * @param[in]  body_points  n_points x 3 points b_i in the body frame [m]
+ * @param[in]  world_points n_points x 3 points w_i in the world frame [m]
+ * @param[out] pose         o_T_b, 4x4 row-major (NaN unless PARLOCO_OK)
+ * @param[out] residuals    per point |R b_i + t - w_i| [m] (NaN unless PARLOCO_OK)
+ * @return PARLOCO_OK; PARLOCO_BAD_INPUT for a NULL pointer, n_points outside 3 to
+ *         PARLOCO_STANCE_MAX_LEGS, or a coordinate that is not finite or exceeds
+ *         PARLOCO_LEG_MAX_LENGTH; PARLOCO_SINGULAR for collinear or coincident points (the
+ *         rotation is not determined, PARLOCO_STANCE_SINGULAR_GAP); PARLOCO_NO_CONVERGENCE if
+ *         the Jacobi sweeps did not converge
+ */
+int parloco_stance_fit_points(size_t n_points, const double *body_points, const double *world_points,
+                              double pose[16], double *residuals);
+
+/**
+ * The body pose of n_legs stance legs with every joint sensed, by least squares.
+ *
+ * Each leg's foot in the body frame from its joints (parloco_leg_foot), then
+ * parloco_stance_fit_points against the feet's world positions: o_T_b minimising
+ * sum_i |o_T_b foot_i(joints_i) - world_i|^2.
+ *
+ * @param[in]  n_legs        stance legs, 3 to PARLOCO_STANCE_MAX_LEGS
+ * @param[in]  poe           n_legs product-of-exponentials models (PARLOCO_LEG_POE_SIZE each), leg-major
+ * @param[in]  joints        n_legs x 3 joint angles [rad], base to foot
+ * @param[in]  world_feet    n_legs x 3 feet in the world frame [m]
+ * @param[out] pose          o_T_b, 4x4 row-major (NaN unless PARLOCO_OK)
+ * @param[out] leg_residuals per leg |o_T_b foot_i - world_i| [m] (NaN unless PARLOCO_OK)
+ * @return as parloco_stance_fit_points; PARLOCO_BAD_INPUT also for an angle that is not
+ *         finite or exceeds PARLOCO_LEG_MAX_ANGLE
+ */
+int parloco_stance_least_squares_pose(size_t n_legs, const double *poe, const double *joints,
+                                      const double *world_feet, double pose[16], double *leg_residuals);
+
+/**
+ * parloco_stance_least_squares_pose over n items sharing the legs' models: joints + 3 n_legs k,
+ * world_feet + 3 n_legs k, pose + 16 k, leg_residuals + n_legs k, status[k] the item's status.
+ */
+void parloco_stance_least_squares_pose_batch(size_t n, size_t n_legs, const double *poe, const double *joints,
+                                             const double *world_feet, double *pose, double *leg_residuals,
+                                             int *status);
+
+/**
+ * One joint of one leg re-solved: the angle that puts the foot nearest a target point.
+ *
+ * With the other two angles fixed the foot sweeps a circle about that joint's axis; the angle
+ * whose foot is nearest the target (its projection on the circle's plane) is atan2(B, A)
+ * (derive/stance/fit.py). Fault detection uses it with the target where the other legs'
+ * pose puts the foot.
+ *
+ * @param[in]  poe      the leg's product-of-exponentials model (PARLOCO_LEG_POE_SIZE doubles)
+ * @param[in]  joints   the leg's three angles [rad]; joints[joint] is not read
+ * @param[in]  joint    which joint to re-solve: 0, 1 or 2 (base to foot)
+ * @param[in]  target   the target foot position in the base frame [m]
+ * @param[out] angle    the re-solved angle in (-pi, pi] [rad] (NaN unless PARLOCO_OK)
+ * @param[out] distance |foot - target| at that angle [m] (NaN unless PARLOCO_OK)
+ * @return PARLOCO_OK; PARLOCO_BAD_INPUT for a NULL pointer, joint outside 0..2 or a value that
+ *         is not finite or too large; PARLOCO_SINGULAR when the foot is on the joint's axis or
+ *         the target on it (every angle equally near, PARLOCO_STANCE_CIRCLE_TOL)
+ */
+int parloco_stance_refit_joint(const double poe[21], const double joints[3], int joint,
+                               const double target[3], double *angle, double *distance);
+
 /* ==== parloco_roots (templates/parloco_roots.h.jinja) ==== */
 #define PARLOCO_ROOTS_MAX_DEGREE 16
 int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], double roots_im[],

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 HEADER_ORDER = ("parloco_common.h", "parloco_roots.h", "parloco_strider.h",
                 "parloco_strider_fk.h", "parloco_strider_jacobian.h",
                 "parloco_impass_topology.h", "parloco_impass.h", "parloco_leg.h",
-                "parloco_leg_general_3r.h")
+                "parloco_leg_general_3r.h", "parloco_stance_fit.h")
 
 _THESIS_REF = re.compile(
     r"\b(?:Eqs?\.|Secs?\.|Tables?|Figs?\.|Ch\.)\s*\d+(?:\.\d+)*\*?"

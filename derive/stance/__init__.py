@@ -1,0 +1,1 @@
+"""Stance kinematics for any robot: the body pose from the legs in contact."""
