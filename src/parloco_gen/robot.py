@@ -420,6 +420,51 @@ class Robot:
                 lines.append(f"    joint {k + 1} {joint}: {limit}")
         return "\n".join(lines)
 
+    # ---- stance: the body pose from three or more legs (parloco_gen._stance_fit) --------
+
+    def least_squares_pose(self, joints, stance, feet):
+        """The base pose that best puts the stance feet where they are in the world.
+
+        ``joints`` (n_legs, 3) [rad] in ``robot.legs`` order (rows outside the stance are not
+        read); ``stance``: three or more distinct legs (0-based indices of ``robot.legs``, or
+        foot names), at most PARLOCO_STANCE_MAX_LEGS (8); ``feet`` (len(stance), 3): the
+        stance feet's world positions [m] in ``stance`` order. Returns a
+        :class:`parloco_gen._stance_fit.StancePose`: ``.pose`` o_T_b (4, 4) minimising
+        sum_i |o_T_b foot_i(joints_i) - feet_i|^2 (Horn's closed-form absolute orientation, in
+        C), ``.leg_residuals`` (len(stance),) [m], ``.residual`` (the largest), ``.status``,
+        ``.stance``. Raises ValueError for bad shapes, NaN, a repeated leg, fewer than three
+        legs, or collinear/coincident feet (the rotation about their line is undetermined).
+
+        Batched: joints (N, n_legs, 3) and feet (len(stance), 3) or (N, len(stance), 3) loop
+        in C: ``.pose`` (N, 4, 4), ``.leg_residuals`` (N, k), ``.residual`` (N,), ``.status``
+        (N,) (OK, SINGULAR, BAD_INPUT; NaN outputs where not OK), nothing raised per item.
+        """
+        from ._stance_fit import least_squares_pose
+        return least_squares_pose(self, joints, stance, feet)
+
+    def detect_sensor_faults(self, joints, stance, feet=None, foot_distances=None, tol=1e-6):
+        """Which joint reading of a stance of FOUR or more legs is wrong (Sec. 2.4 generalised).
+
+        ``joints`` (n_legs, 3) [rad], every joint of the stance legs sensed; ``stance``: 4 to 8
+        legs (0-based indices of ``robot.legs`` or foot names); ``feet`` (len(stance), 3): their
+        world positions [m]; ``tol`` [m]. Method: fit all legs (:meth:`least_squares_pose`); if
+        every leg residual is <= tol, "ok"; else leave each leg out in turn: a single faulty leg
+        is the one whose removal makes all remaining residuals <= tol ("multiple_legs" if none
+        or more than one); then for each joint j of that leg re-solve that angle alone (the
+        foot on the circle joint j sweeps, nearest where the others' pose puts it): the faulty
+        joint is the unique j that brings the leg within tol ("sensor"), otherwise "leg".
+
+        Returns a :class:`parloco_gen._stance_fit.StanceFaultReport`: ``.status``; ``.leg``
+        (0-based index of robot.legs) and ``.leg_name``; ``.joint`` (0-based index into that
+        leg's ``joint_names``) and ``.joint_name``; ``.pose`` re-estimated without the faulty
+        reading; ``.joints`` (the readings with the faulty one re-solved, for "sensor"); the
+        evidence (``.leg_residuals``, ``.side_errors``, ``.leave_one_out``, ``.joint_refits``,
+        ``.evidence``). Three-leg stances and ``foot_distances`` raise ValueError: they need
+        the 3-leg sensing cases.
+        """
+        from ._stance_fit import detect_sensor_faults
+        return detect_sensor_faults(self, joints, stance, feet=feet, foot_distances=foot_distances, tol=tol)
+
 
 def _as_float(value, name) -> np.ndarray:
     try:
