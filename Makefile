@@ -147,6 +147,7 @@ bench: $(BUILT)
 	$(VPY) bench/bench_python_overhead.py
 	$(VPY) bench/bench_robot.py
 	$(VPY) bench/bench_leg_general_3r.py
+	$(VPY) bench/bench_stance_fit.py
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info src/parloco_gen/_core*.so

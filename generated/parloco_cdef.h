@@ -1311,8 +1311,8 @@ int parloco_leg_general_3r_ik_batch(size_t count, const double model[47], const 
 /* ==== parloco_stance_fit ==== */
 /* most stance legs of one least-squares fit */
 #define PARLOCO_STANCE_MAX_LEGS 8
-/* cyclic Jacobi sweeps at most (6 rotations each) on Horn's 4x4 matrix; a 4x4 symmetric matrix converges (quadratically) in 3 to 6 */
-#define PARLOCO_STANCE_JACOBI_SWEEPS 10
+/* Newton steps at most on Horn's quartic (and on the deflated cubic for the gap); from the upper bound they converge quadratically in 1 to 4 for a determined fit, linearly (a bit per step) only at a double root */
+#define PARLOCO_STANCE_NEWTON_STEPS 100
 
 /* ---- Derived closed forms (SymPy, derive/stance/fit.py) ---- */
 
@@ -1323,7 +1323,8 @@ int parloco_leg_general_3r_ik_batch(size_t count, const double model[47], const 
  *
  * Minimises sum_i |R b_i + t - w_i|^2 over rotations R and translations t in closed form
  * (Horn 1987): the unit quaternion is the eigenvector of the largest eigenvalue of Horn's
- * symmetric 4x4 matrix, found by at most PARLOCO_STANCE_JACOBI_SWEEPS cyclic Jacobi sweeps
+ * symmetric 4x4 matrix N: that eigenvalue by at most PARLOCO_STANCE_NEWTON_STEPS Newton steps
+ * on N's characteristic quartic, the eigenvector as the largest column of adj(N - lambda I)
  * (no LAPACK, no allocation, a fixed bound on the work).
  *
  * @param[in]  n_points     number of point pairs, 3 to PARLOCO_STANCE_MAX_LEGS
@@ -1335,7 +1336,7 @@ int parloco_leg_general_3r_ik_batch(size_t count, const double model[47], const 
  *         PARLOCO_STANCE_MAX_LEGS, or a coordinate that is not finite or exceeds
  *         PARLOCO_LEG_MAX_LENGTH; PARLOCO_SINGULAR for collinear or coincident points (the
  *         rotation is not determined, PARLOCO_STANCE_SINGULAR_GAP); PARLOCO_NO_CONVERGENCE if
- *         the Jacobi sweeps did not converge
+ *         Newton's method on the quartic did not converge
  */
 int parloco_stance_fit_points(size_t n_points, const double *body_points, const double *world_points,
                               double pose[16], double *residuals);

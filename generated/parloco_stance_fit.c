@@ -61,6 +61,116 @@ static void stance_horn_matrix(const double covariance[9], double horn[16])
 
 
 /**
+ * Horn's quartic: det(lambda I - N) = lambda^4 + c2 lambda^2 + c1 lambda + c0.
+ *
+ * Implements thesis Sec. 2.4 generalised (Horn 1987, Sec. 4.B: the quartic of the largest eigenvalue).
+ * Total ops: 172.
+ *
+ * @param[in]  covariance S = sum_i b_i w_i^T of the centred body and world feet, 3x3 row-major [m^2] (9 doubles)
+ * @param[out] coefficients (c2, c1, c0) [m^4, m^6, m^8] (3 doubles)
+ */
+static void stance_horn_characteristic(const double covariance[9], double coefficients[3])
+{
+    /* Total ops: 172 */
+    const double S_0 = covariance[0];
+    const double S_1 = covariance[1];
+    const double S_2 = covariance[2];
+    const double S_3 = covariance[3];
+    const double S_4 = covariance[4];
+    const double S_5 = covariance[5];
+    const double S_6 = covariance[6];
+    const double S_7 = covariance[7];
+    const double S_8 = covariance[8];
+    const double _tmp0 = 2.0*(S_0*S_0);
+    const double _tmp1 = (S_1*S_1);
+    const double _tmp2 = 2.0*_tmp1;
+    const double _tmp3 = (S_2*S_2);
+    const double _tmp4 = 2.0*_tmp3;
+    const double _tmp5 = (S_3*S_3);
+    const double _tmp6 = 2.0*_tmp5;
+    const double _tmp7 = (S_4*S_4);
+    const double _tmp8 = 2.0*_tmp7;
+    const double _tmp9 = (S_5*S_5);
+    const double _tmp10 = 2.0*_tmp9;
+    const double _tmp11 = (S_6*S_6);
+    const double _tmp12 = 2.0*_tmp11;
+    const double _tmp13 = (S_7*S_7);
+    const double _tmp14 = 2.0*_tmp13;
+    const double _tmp15 = (S_8*S_8);
+    const double _tmp16 = 8.0*S_0;
+    const double _tmp17 = S_4*_tmp16;
+    const double _tmp18 = 8.0*S_1;
+    const double _tmp19 = S_5*_tmp18;
+    const double _tmp20 = S_3*S_7;
+    const double _tmp21 = S_2*_tmp16;
+    const double _tmp22 = S_3*S_5;
+    const double _tmp23 = S_6*S_8;
+    coefficients[0] = -_tmp0 - _tmp10 - _tmp12 - _tmp14 - 2.0*_tmp15 - _tmp2 - _tmp4 - _tmp6 - _tmp8;
+    coefficients[1] = 8.0*S_0*S_5*S_7 + 8.0*S_1*S_3*S_8 + 8.0*S_2*S_4*S_6 - 8.0*S_2*_tmp20 - S_6*_tmp19 - S_8*_tmp17;
+    coefficients[2] = (S_0*S_0*S_0*S_0) + (S_1*S_1*S_1*S_1) + S_1*S_3*_tmp17 + S_1*S_6*S_7*_tmp16 + (S_2*S_2*S_2*S_2) + S_2*S_4*_tmp19 + S_2*S_7*S_8*_tmp18 + (S_3*S_3*S_3*S_3) + (S_4*S_4*S_4*S_4) + 8.0*S_4*S_5*S_7*S_8 + 8.0*S_4*S_6*_tmp20 + (S_5*S_5*S_5*S_5) + (S_6*S_6*S_6*S_6) + (S_7*S_7*S_7*S_7) + (S_8*S_8*S_8*S_8) + _tmp0*_tmp1 + _tmp0*_tmp11 - _tmp0*_tmp13 - _tmp0*_tmp15 + _tmp0*_tmp3 + _tmp0*_tmp5 - _tmp0*_tmp7 - _tmp0*_tmp9 - _tmp10*_tmp11 - _tmp10*_tmp13 + _tmp10*_tmp15 - _tmp11*_tmp2 - _tmp11*_tmp4 + _tmp11*_tmp6 - _tmp11*_tmp8 + _tmp12*_tmp13 + _tmp12*_tmp15 + _tmp13*_tmp2 - _tmp13*_tmp4 - _tmp13*_tmp6 + _tmp13*_tmp8 + _tmp14*_tmp15 - _tmp15*_tmp2 + _tmp15*_tmp4 - _tmp15*_tmp6 - _tmp15*_tmp8 + _tmp2*_tmp3 - _tmp2*_tmp5 + _tmp2*_tmp7 - _tmp2*_tmp9 + _tmp21*_tmp22 + _tmp21*_tmp23 + 8.0*_tmp22*_tmp23 - _tmp4*_tmp5 - _tmp4*_tmp7 + _tmp4*_tmp9 + _tmp6*_tmp7 + _tmp6*_tmp9 + _tmp8*_tmp9;
+}
+
+
+/**
+ * Adjugate of a symmetric 4x4 matrix (its upper triangle read).
+ *
+ * Implements thesis Sec. 2.4 generalised (adj(N - lambda_1 I) = prod_j (lambda_j - lambda_1) v v^T).
+ * Total ops: 142.
+ *
+ * @param[in]  matrix 4x4 row-major, symmetric (upper triangle read) (16 doubles)
+ * @param[out] adjugate adj(matrix), 4x4 row-major (16 doubles)
+ */
+static void stance_symmetric_adjugate(const double matrix[16], double adjugate[16])
+{
+    /* Total ops: 142 */
+    const double A_0 = matrix[0];
+    const double A_1 = matrix[1];
+    const double A_2 = matrix[2];
+    const double A_3 = matrix[3];
+    const double A_5 = matrix[5];
+    const double A_6 = matrix[6];
+    const double A_7 = matrix[7];
+    const double A_10 = matrix[10];
+    const double A_11 = matrix[11];
+    const double A_15 = matrix[15];
+    const double _tmp0 = (A_7*A_7);
+    const double _tmp1 = (A_11*A_11);
+    const double _tmp2 = (A_6*A_6);
+    const double _tmp3 = A_11*A_7;
+    const double _tmp4 = A_11*A_3;
+    const double _tmp5 = -A_1*A_10*A_15 + A_1*_tmp1 + A_10*A_3*A_7 + A_15*A_2*A_6 - A_2*_tmp3 - A_6*_tmp4;
+    const double _tmp6 = A_2*A_5;
+    const double _tmp7 = A_3*A_7;
+    const double _tmp8 = A_1*A_15*A_6 - A_1*_tmp3 + A_11*A_3*A_5 - A_15*_tmp6 + A_2*_tmp0 - A_6*_tmp7;
+    const double _tmp9 = A_2*A_6;
+    const double _tmp10 = A_1*A_10*A_7 - A_1*A_11*A_6 - A_10*A_3*A_5 + A_11*_tmp6 + A_3*_tmp2 - A_7*_tmp9;
+    const double _tmp11 = (A_3*A_3);
+    const double _tmp12 = (A_2*A_2);
+    const double _tmp13 = A_1*A_2;
+    const double _tmp14 = -A_0*A_15*A_6 + A_0*_tmp3 - A_1*_tmp4 + A_15*_tmp13 - A_2*_tmp7 + A_6*_tmp11;
+    const double _tmp15 = -A_0*A_10*A_7 + A_0*A_11*A_6 + A_1*A_10*A_3 - A_11*_tmp13 - A_3*_tmp9 + A_7*_tmp12;
+    const double _tmp16 = (A_1*A_1);
+    const double _tmp17 = -A_0*A_11*A_5 + A_0*A_6*A_7 - A_1*A_3*A_6 + A_11*_tmp16 + A_2*A_3*A_5 - A_7*_tmp13;
+    adjugate[0] = A_10*A_15*A_5 - A_10*_tmp0 + 2.0*A_11*A_6*A_7 - A_15*_tmp2 - A_5*_tmp1;
+    adjugate[1] = _tmp5;
+    adjugate[2] = _tmp8;
+    adjugate[3] = _tmp10;
+    adjugate[4] = _tmp5;
+    adjugate[5] = A_0*A_10*A_15 - A_0*_tmp1 - A_10*_tmp11 + 2.0*A_11*A_2*A_3 - A_15*_tmp12;
+    adjugate[6] = _tmp14;
+    adjugate[7] = _tmp15;
+    adjugate[8] = _tmp8;
+    adjugate[9] = _tmp14;
+    adjugate[10] = A_0*A_15*A_5 - A_0*_tmp0 + 2.0*A_1*A_3*A_7 - A_15*_tmp16 - A_5*_tmp11;
+    adjugate[11] = _tmp17;
+    adjugate[12] = _tmp10;
+    adjugate[13] = _tmp15;
+    adjugate[14] = _tmp17;
+    adjugate[15] = A_0*A_10*A_5 - A_0*_tmp2 + 2.0*A_1*A_2*A_6 - A_10*_tmp16 - A_5*_tmp12;
+}
+
+
+/**
  * Rotation matrix of a quaternion (any non-zero norm: R(q) / |q|^2).
  *
  * Implements thesis Sec. 2.4 generalised (Horn 1987, Eq. 4).
@@ -381,93 +491,103 @@ static void stance_fail(size_t n, double pose[16], double *residuals)
     }
 }
 
-/* One Jacobi rotation of the symmetric 4x4 a (row-major) in the plane (p, q), p < q: a <- J^T a J
- * with the rotation J that zeroes a[p][q], accumulated into v <- v J (eigenvectors in the
- * columns of v). Golub and Van Loan, Matrix Computations, Alg. 8.4.1 (the stable t, c, s). */
-static void stance_jacobi_rotate(double a[16], double v[16], int p, int q)
+/* The largest root of Horn's quartic P(l) = l^4 + c2 l^2 + c1 l + c0 by Newton's method from
+ * `upper` >= every root: P is real-rooted (N is symmetric), so the iterates decrease
+ * monotonically to the largest root, quadratically unless it is a multiple root, until a step
+ * is at the rounding level (or negative: rounding just past the root). At most
+ * PARLOCO_STANCE_NEWTON_STEPS steps; returns 0 if they did not converge. */
+static int stance_largest_root(const double c[3], double upper, double *root)
 {
-    const double apq = a[4 * p + q];
-    double theta, t, c, s;
+    double lambda = upper;
     int k;
-    if (apq == 0.0) {
-        return;
+    for (k = 0; k < PARLOCO_STANCE_NEWTON_STEPS; ++k) {
+        const double p = ((lambda * lambda + c[0]) * lambda + c[1]) * lambda + c[2];
+        const double slope = (4.0 * lambda * lambda + 2.0 * c[0]) * lambda + c[1];
+        double step;
+        if (!(slope > 0.0)) {  /* at a multiple root (or rounding just past it) */
+            break;
+        }
+        step = p / slope;
+        if (!(step > 4.0 * DBL_EPSILON * upper)) {  /* rounding level, or past the root by it */
+            *root = step > 0.0 ? lambda - step : lambda;
+            return 1;
+        }
+        lambda -= step;
     }
-    theta = (a[4 * q + q] - a[4 * p + p]) / (2.0 * apq);
-    /* |theta| huge (a[p][q] negligible): t -> 0, and a[p][q] is set to zero below */
-    t = (theta >= 0.0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
-    c = 1.0 / sqrt(t * t + 1.0);
-    s = t * c;
-    for (k = 0; k < 4; ++k) {
-        const double akp = a[4 * k + p], akq = a[4 * k + q];
-        a[4 * k + p] = c * akp - s * akq;
-        a[4 * k + q] = s * akp + c * akq;
-    }
-    for (k = 0; k < 4; ++k) {
-        const double apk = a[4 * p + k], aqk = a[4 * q + k];
-        a[4 * p + k] = c * apk - s * aqk;
-        a[4 * q + k] = s * apk + c * aqk;
-    }
-    a[4 * p + q] = 0.0;
-    a[4 * q + p] = 0.0;
-    for (k = 0; k < 4; ++k) {
-        const double vkp = v[4 * k + p], vkq = v[4 * k + q];
-        v[4 * k + p] = c * vkp - s * vkq;
-        v[4 * k + q] = s * vkp + c * vkq;
-    }
+    *root = lambda;
+    return k < PARLOCO_STANCE_NEWTON_STEPS;
 }
 
-/* Sum of the squares of the off-diagonal entries above the diagonal of a 4x4. */
-static double stance_off_diagonal(const double a[16])
+/* 1 when lambda_2, the largest root of the deflated cubic P(l) / (l - lambda_1), is more than
+ * `gap` below lambda_1. Newton's method from lambda_1 (above every root of the cubic): the
+ * iterates decrease monotonically to lambda_2, and each step covers at least a third of the
+ * distance, so the first iterate below lambda_1 - gap proves the gap. */
+static int stance_gap_exceeds(const double c[3], double lambda_1, double gap)
 {
-    return a[1] * a[1] + a[2] * a[2] + a[3] * a[3] + a[6] * a[6] + a[7] * a[7] + a[11] * a[11];
+    /* P(l) = (l - lambda_1)(l^3 + lambda_1 l^2 + d1 l + d0) when P(lambda_1) = 0 */
+    const double d1 = c[0] + lambda_1 * lambda_1, d0 = c[1] + lambda_1 * d1;
+    double lambda = lambda_1;
+    int k;
+    for (k = 0; k < PARLOCO_STANCE_NEWTON_STEPS; ++k) {
+        const double q = ((lambda + lambda_1) * lambda + d1) * lambda + d0;
+        const double slope = (3.0 * lambda + 2.0 * lambda_1) * lambda + d1;
+        if (!(q > 0.0 && slope > 0.0)) {
+            return 0;  /* at (or past, by rounding) lambda_2 while still within the gap */
+        }
+        lambda -= q / slope;
+        if (lambda_1 - lambda > gap) {
+            return 1;
+        }
+    }
+    return 0;
 }
 
-/* The eigenvector of the largest eigenvalue of the symmetric 4x4 a (destroyed) by cyclic
- * Jacobi, at most PARLOCO_STANCE_JACOBI_SWEEPS sweeps of six rotations, until the
- * off-diagonal part is below DBL_EPSILON / 2 of a's Frobenius norm (an invariant of the
- * rotations). Writes the unit eigenvector and the gap lambda_1 - lambda_2; returns 0 when the
- * sweeps did not converge. */
-static int stance_largest_eigenvector(double a[16], double vector[4], double *gap)
+/* The unit eigenvector of N for the eigenvalue lambda: the largest column of adj(N - lambda I),
+ * which is rank one along it when lambda is a simple eigenvalue. Returns 0 if the adjugate
+ * vanishes (a multiple eigenvalue). */
+static int stance_eigenvector(const double horn[16], double lambda, double vector[4])
 {
-    double v[16] = {1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0};
-    double frobenius = 0.0, tolerance, first, second;
-    int sweep, k, largest = 0, converged = 0;
+    double shifted[16], adjugate[16], refined[4], best = 0.0, norm;
+    int k, column = 0, r;
     for (k = 0; k < 16; ++k) {
-        frobenius += a[k] * a[k];
-    }
-    tolerance = 0.25 * DBL_EPSILON * DBL_EPSILON * frobenius;
-    for (sweep = 0; sweep <= PARLOCO_STANCE_JACOBI_SWEEPS; ++sweep) {
-        if (2.0 * stance_off_diagonal(a) <= tolerance) {
-            converged = 1;
-            break;
-        }
-        if (sweep == PARLOCO_STANCE_JACOBI_SWEEPS) {
-            break;
-        }
-        stance_jacobi_rotate(a, v, 0, 1);
-        stance_jacobi_rotate(a, v, 0, 2);
-        stance_jacobi_rotate(a, v, 0, 3);
-        stance_jacobi_rotate(a, v, 1, 2);
-        stance_jacobi_rotate(a, v, 1, 3);
-        stance_jacobi_rotate(a, v, 2, 3);
-    }
-    for (k = 1; k < 4; ++k) {
-        if (a[5 * k] > a[5 * largest]) {
-            largest = k;
-        }
-    }
-    first = a[5 * largest];
-    second = -DBL_MAX;
-    for (k = 0; k < 4; ++k) {
-        if (k != largest && a[5 * k] > second) {
-            second = a[5 * k];
-        }
+        shifted[k] = horn[k];
     }
     for (k = 0; k < 4; ++k) {
-        vector[k] = v[4 * k + largest];
+        shifted[5 * k] -= lambda;
     }
-    *gap = first - second;
-    return converged;
+    stance_symmetric_adjugate(shifted, adjugate);
+    for (k = 0; k < 4; ++k) {
+        const double size = adjugate[k] * adjugate[k] + adjugate[4 + k] * adjugate[4 + k]
+                          + adjugate[8 + k] * adjugate[8 + k] + adjugate[12 + k] * adjugate[12 + k];
+        if (size > best) {
+            best = size;
+            column = k;
+        }
+    }
+    if (!(best > 0.0) || !(best < DBL_MAX)) {
+        return 0;
+    }
+    norm = sqrt(best);
+    for (r = 0; r < 4; ++r) {
+        vector[r] = adjugate[4 * r + column] / norm;
+    }
+    /* One step of inverse iteration, adj(A) v = det(A) A^-1 v: lambda's own error leaves v a
+     * component (lambda_1 - lambda) / (lambda_j - lambda_1) along the other eigenvectors; the
+     * step multiplies it by that ratio again, down to the rounding of adj itself. */
+    best = 0.0;
+    for (r = 0; r < 4; ++r) {
+        refined[r] = adjugate[4 * r] * vector[0] + adjugate[4 * r + 1] * vector[1]
+                   + adjugate[4 * r + 2] * vector[2] + adjugate[4 * r + 3] * vector[3];
+        best += refined[r] * refined[r];
+    }
+    if (!(best > 0.0) || !(best < DBL_MAX)) {
+        return 0;
+    }
+    norm = sqrt(best);
+    for (r = 0; r < 4; ++r) {
+        vector[r] = refined[r] / norm;
+    }
+    return 1;
 }
 
 int parloco_stance_fit_points(size_t n_points, const double *body_points, const double *world_points,
@@ -476,7 +596,8 @@ int parloco_stance_fit_points(size_t n_points, const double *body_points, const 
     double body[3 * PARLOCO_STANCE_MAX_LEGS], world[3 * PARLOCO_STANCE_MAX_LEGS];
     double body_mean[3] = {0.0, 0.0, 0.0}, world_mean[3] = {0.0, 0.0, 0.0};
     double covariance[9] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    double horn[16], quaternion[4], rotation[9], gap, body_spread = 0.0, world_spread = 0.0;
+    double horn[16], quartic[3], quaternion[4], rotation[9], lambda, body_spread = 0.0, world_spread = 0.0;
+    int converged;
     size_t i, r, c;
     if (pose == NULL || residuals == NULL || body_points == NULL || world_points == NULL
         || n_points < 3 || n_points > PARLOCO_STANCE_MAX_LEGS
@@ -509,15 +630,23 @@ int parloco_stance_fit_points(size_t n_points, const double *body_points, const 
             }
         }
     }
-    stance_horn_matrix(covariance, horn);
-    if (!stance_largest_eigenvector(horn, quaternion, &gap)) {
-        stance_fail(n_points, pose, residuals);
-        return PARLOCO_NO_CONVERGENCE;
-    }
-    /* lambda_1 - lambda_2 = 2 (sigma_2 + sigma_3): zero for collinear or coincident feet */
-    if (!(gap > PARLOCO_STANCE_SINGULAR_GAP * sqrt(body_spread * world_spread))) {
+    if (!(body_spread > 0.0 && world_spread > 0.0)) {  /* coincident feet */
         stance_fail(n_points, pose, residuals);
         return PARLOCO_SINGULAR;
+    }
+    stance_horn_matrix(covariance, horn);
+    stance_horn_characteristic(covariance, quartic);
+    /* sum_i |R b_i - w_i|^2 = sum |b_i|^2 + sum |w_i|^2 - 2 lambda >= 0 bounds every eigenvalue */
+    converged = stance_largest_root(quartic, 0.5 * (body_spread + world_spread), &lambda);
+    /* lambda_1 - lambda_2 = 2 (sigma_2 + sigma_3): zero for collinear or coincident feet */
+    if (!stance_gap_exceeds(quartic, lambda, PARLOCO_STANCE_SINGULAR_GAP * sqrt(body_spread * world_spread))
+        || !stance_eigenvector(horn, lambda, quaternion)) {
+        stance_fail(n_points, pose, residuals);
+        return PARLOCO_SINGULAR;
+    }
+    if (!converged) {
+        stance_fail(n_points, pose, residuals);
+        return PARLOCO_NO_CONVERGENCE;
     }
     stance_quaternion_rotation(quaternion, rotation);
     for (r = 0; r < 3; ++r) {

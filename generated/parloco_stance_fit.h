@@ -19,10 +19,10 @@ extern "C" {
 
 /* most stance legs of one least-squares fit */
 #define PARLOCO_STANCE_MAX_LEGS 8
-/* cyclic Jacobi sweeps at most (6 rotations each) on Horn's 4x4 matrix; a 4x4 symmetric matrix converges (quadratically) in 3 to 6 */
-#define PARLOCO_STANCE_JACOBI_SWEEPS 10
-/* the rotation is undetermined (PARLOCO_SINGULAR) when Horn's two largest eigenvalues are within this times sqrt(sum |b_i|^2 sum |w_i|^2) (centred feet): collinear or coincident feet */
-#define PARLOCO_STANCE_SINGULAR_GAP 1e-9
+/* Newton steps at most on Horn's quartic (and on the deflated cubic for the gap); from the upper bound they converge quadratically in 1 to 4 for a determined fit, linearly (a bit per step) only at a double root */
+#define PARLOCO_STANCE_NEWTON_STEPS 100
+/* the rotation is undetermined (PARLOCO_SINGULAR) when Horn's two largest eigenvalues are within this times sqrt(sum |b_i|^2 sum |w_i|^2) (centred feet): collinear or coincident feet, or feet within about 3e-4 of their spread of one line (the gap scales with the square of that ratio; a double root is found to about sqrt(DBL_EPSILON) = 1.5e-8 of it, hence the margin) */
+#define PARLOCO_STANCE_SINGULAR_GAP 1e-7
 /* a joint re-solve is PARLOCO_SINGULAR (every angle equally near) when the circle's radius, or the target's distance from its axis, is within this times the leg's scale */
 #define PARLOCO_STANCE_CIRCLE_TOL 1e-12
 
@@ -35,7 +35,8 @@ extern "C" {
  *
  * Minimises sum_i |R b_i + t - w_i|^2 over rotations R and translations t in closed form
  * (Horn 1987): the unit quaternion is the eigenvector of the largest eigenvalue of Horn's
- * symmetric 4x4 matrix, found by at most PARLOCO_STANCE_JACOBI_SWEEPS cyclic Jacobi sweeps
+ * symmetric 4x4 matrix N: that eigenvalue by at most PARLOCO_STANCE_NEWTON_STEPS Newton steps
+ * on N's characteristic quartic, the eigenvector as the largest column of adj(N - lambda I)
  * (no LAPACK, no allocation, a fixed bound on the work).
  *
  * @param[in]  n_points     number of point pairs, 3 to PARLOCO_STANCE_MAX_LEGS
@@ -47,7 +48,7 @@ extern "C" {
  *         PARLOCO_STANCE_MAX_LEGS, or a coordinate that is not finite or exceeds
  *         PARLOCO_LEG_MAX_LENGTH; PARLOCO_SINGULAR for collinear or coincident points (the
  *         rotation is not determined, PARLOCO_STANCE_SINGULAR_GAP); PARLOCO_NO_CONVERGENCE if
- *         the Jacobi sweeps did not converge
+ *         Newton's method on the quartic did not converge
  */
 int parloco_stance_fit_points(size_t n_points, const double *body_points, const double *world_points,
                               double pose[16], double *residuals);

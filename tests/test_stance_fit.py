@@ -152,6 +152,29 @@ def test_the_c_fit_of_random_point_sets_is_kabsch():
             assert abs(np.linalg.det(rotation) - 1.0) <= 1e-14
 
 
+def test_thin_but_determined_feet_are_fitted_as_well_as_kabsch():
+    # feet within 1 cm of a 1 m line: determined (sigma_2 / sigma_1 ~ 1e-4), ill-conditioned
+    rng = np.random.default_rng(8)
+    worst = worst_kabsch = 0.0
+    for _ in range(300):
+        n = int(rng.integers(3, 9))
+        body = np.outer(rng.uniform(-0.5, 0.5, n), rng.normal(size=3)) + rng.normal(scale=1e-2, size=(n, 3))
+        truth = random_pose(rng)
+        world = body @ truth[:3, :3].T + truth[:3, 3]
+        pose, residuals = np.empty(16), np.empty(n)
+        status = lib.parloco_stance_fit_points(n, double_ptr(np.ascontiguousarray(body)), double_ptr(world),
+                                               double_ptr(pose), double_ptr(residuals))
+        assert status == Status.OK
+        worst = max(worst, np.max(np.abs(pose.reshape(4, 4) - truth)))
+        worst_kabsch = max(worst_kabsch, np.max(np.abs(kabsch(body, world) - truth)))
+    assert worst <= max(1e-11, 10 * worst_kabsch), (worst, worst_kabsch)
+    # within 1e-5 of the spread of a line: the gap is 1e-10 of the scale, SINGULAR
+    body = np.outer(np.linspace(-0.5, 0.5, 5), [0.6, 0.8, 0.0]) + rng.normal(scale=1e-5, size=(5, 3))
+    world = body @ truth[:3, :3].T
+    assert lib.parloco_stance_fit_points(5, double_ptr(np.ascontiguousarray(body)), double_ptr(world),
+                                         double_ptr(pose), double_ptr(residuals)) == Status.SINGULAR
+
+
 def test_batched_fit_equals_the_single_calls_and_flags_bad_items(pin):
     robot, model, data = robot_and_model("go1", pin)
     rng = np.random.default_rng(11)

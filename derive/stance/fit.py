@@ -9,10 +9,14 @@ points and the cross-covariance S = sum_i b_i w_i^T,
     sum_i w_i . R b_i = tr(R S) = q^T N q    for R = R(q), q a unit quaternion,
 
 so the rotation is the eigenvector of the largest eigenvalue of the symmetric 4x4 N (Horn's
-Sec. 4) and t = w_bar - R b_bar. N is derived here from the quadratic form, not typed in; the
-eigenvector comes from a bounded cyclic Jacobi iteration in templates/stance_fit_runtime.c.jinja.
-The rotation is undetermined when lambda_1 - lambda_2 = 2 (sigma_2 + sigma_3) (the singular
-values of S) vanishes: collinear or coincident feet.
+Sec. 4) and t = w_bar - R b_bar. N is derived here from the quadratic form, not typed in, and
+so are the coefficients of its characteristic polynomial (Horn's quartic; N is traceless:
+lambda^4 + c2 lambda^2 + c1 lambda + c0) and the adjugate of N - lambda I. At run time
+(templates/stance_fit_runtime.c.jinja) Newton's method finds the largest root of the quartic
+from the upper bound (sum |b_i|^2 + sum |w_i|^2) / 2 (monotone from above: every root is real),
+and the eigenvector is the adjugate's largest column (adj(N - lambda_1 I) is rank one, along
+the eigenvector). The rotation is undetermined when lambda_1 - lambda_2 = 2 (sigma_2 + sigma_3)
+(the singular values of S) vanishes: collinear or coincident feet.
 
 Fault detection (Sec. 2.4 generalised) re-solves one joint of one leg with the others' pose:
 the foot then lies on the circle that joint sweeps, and the angle whose foot is nearest a
@@ -54,6 +58,36 @@ def spec_horn_matrix() -> FunctionSpec:
         inputs=(Arg.array_arg("covariance", tuple(COVARIANCE),
                               "S = sum_i b_i w_i^T of the centred body and world feet, 3x3 row-major [m^2]"),),
         outputs=(Output("horn", "N, 4x4 row-major [m^2]", tuple(matrix)),),
+        static=True,
+    )
+
+
+def spec_horn_characteristic() -> FunctionSpec:
+    lam = sp.Symbol("lambda_", real=True)
+    coefficients = [sp.expand(c) for c in horn_matrix().charpoly(lam).all_coeffs()]
+    assert coefficients[0] == 1 and coefficients[1] == 0, "N is traceless: a depressed quartic"
+    return FunctionSpec(
+        name="stance_horn_characteristic",
+        brief="Horn's quartic: det(lambda I - N) = lambda^4 + c2 lambda^2 + c1 lambda + c0.",
+        equation="Sec. 2.4 generalised (Horn 1987, Sec. 4.B: the quartic of the largest eigenvalue)",
+        inputs=(Arg.array_arg("covariance", tuple(COVARIANCE),
+                              "S = sum_i b_i w_i^T of the centred body and world feet, 3x3 row-major [m^2]"),),
+        outputs=(Output("coefficients", "(c2, c1, c0) [m^4, m^6, m^8]",
+                        tuple(sp.expand(c) for c in coefficients[2:])),),
+        static=True,
+    )
+
+
+def spec_symmetric_adjugate() -> FunctionSpec:
+    entries = sp.symbols("A_0:16", real=True)
+    # the upper triangle defines the symmetric matrix; the entries below the diagonal are unused
+    matrix = sp.Matrix(4, 4, lambda r, c: entries[4 * min(r, c) + max(r, c)])
+    return FunctionSpec(
+        name="stance_symmetric_adjugate",
+        brief="Adjugate of a symmetric 4x4 matrix (its upper triangle read).",
+        equation="Sec. 2.4 generalised (adj(N - lambda_1 I) = prod_j (lambda_j - lambda_1) v v^T)",
+        inputs=(Arg.array_arg("matrix", entries, "4x4 row-major, symmetric (upper triangle read)"),),
+        outputs=(Output("adjugate", "adj(matrix), 4x4 row-major", tuple(matrix.adjugate())),),
         static=True,
     )
 
@@ -118,17 +152,21 @@ def module() -> CModule:
     return CModule(
         name="stance_fit",
         brief="Four or more legs in stance: the body pose by least squares (Horn), one joint re-solved.",
-        functions=(spec_horn_matrix(), spec_quaternion_rotation(),
+        functions=(spec_horn_matrix(), spec_horn_characteristic(), spec_symmetric_adjugate(),
+                   spec_quaternion_rotation(),
                    *(spec_joint_circle_arguments(j) for j in range(3))),
         macros=(
             Macro("PARLOCO_STANCE_MAX_LEGS", "8", "most stance legs of one least-squares fit"),
-            Macro("PARLOCO_STANCE_JACOBI_SWEEPS", "10",
-                  "cyclic Jacobi sweeps at most (6 rotations each) on Horn's 4x4 matrix; a 4x4 "
-                  "symmetric matrix converges (quadratically) in 3 to 6"),
-            Macro("PARLOCO_STANCE_SINGULAR_GAP", "1e-9",
+            Macro("PARLOCO_STANCE_NEWTON_STEPS", "100",
+                  "Newton steps at most on Horn's quartic (and on the deflated cubic for the "
+                  "gap); from the upper bound they converge quadratically in 1 to 4 for a "
+                  "determined fit, linearly (a bit per step) only at a double root"),
+            Macro("PARLOCO_STANCE_SINGULAR_GAP", "1e-7",
                   "the rotation is undetermined (PARLOCO_SINGULAR) when Horn's two largest "
                   "eigenvalues are within this times sqrt(sum |b_i|^2 sum |w_i|^2) (centred feet): "
-                  "collinear or coincident feet", integer=False),
+                  "collinear or coincident feet, or feet within about 3e-4 of their spread of one "
+                  "line (the gap scales with the square of that ratio; a double root is found to "
+                  "about sqrt(DBL_EPSILON) = 1.5e-8 of it, hence the margin)", integer=False),
             Macro("PARLOCO_STANCE_CIRCLE_TOL", "1e-12",
                   "a joint re-solve is PARLOCO_SINGULAR (every angle equally near) when the "
                   "circle's radius, or the target's distance from its axis, is within this times "
