@@ -310,8 +310,9 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  *         base sides that are not a triangle, invalid model, NULL pointers);
  *         PARLOCO_SINGULAR (a continuum of solutions: a circle lies on the sphere, torus or
  *         ring of Sec. 2.3.4, and the solutions written are only a sample; more distinct
- *         candidates within the tolerance than PARLOCO_STRIDER_MAX_FK_SOLUTIONS; or a
- *         degenerate base or locus);
+ *         candidates within the tolerance than PARLOCO_STRIDER_MAX_FK_SOLUTIONS; a
+ *         degenerate base or locus; or a 2-2-2 solution at a double root of the polynomial,
+ *         a forward singularity, where the loops close only to about sqrt(eps));
  *         PARLOCO_NO_CONVERGENCE (the root finder hit its cap; solutions may be missing).
  *         SINGULAR and NO_CONVERGENCE are returned even when solutions were found: those
  *         written are valid (each passed the base-side test), but the set may be incomplete.
@@ -1369,7 +1370,8 @@ typedef struct {
  * @param[out] n_poses         number of distinct body poses
  * @param[out] consistent      1 when some solution's residual is within tolerance
  * @return PARLOCO_OK, PARLOCO_NO_SOLUTION, PARLOCO_SINGULAR (a continuum, a degenerate
- *         triangle of feet, or a stage whose solutions may be incomplete),
+ *         triangle of feet, a stage whose solutions may be incomplete, or a 2-2-2 solution at a
+ *         double root of the polynomial: a forward singularity, solved to about sqrt(eps)),
  *         PARLOCO_NO_CONVERGENCE, or PARLOCO_BAD_INPUT (NULL, NaN, a model whose axes are not
  *         unit vectors, a sensing mask outside the cases, both or neither of foot_distances and
  *         world_feet, distances that violate the triangle inequality, collinear world feet);

@@ -81,7 +81,8 @@ typedef struct {
  * @param[out] n_poses         number of distinct body poses
  * @param[out] consistent      1 when some solution's residual is within tolerance
  * @return PARLOCO_OK, PARLOCO_NO_SOLUTION, PARLOCO_SINGULAR (a continuum, a degenerate
- *         triangle of feet, or a stage whose solutions may be incomplete),
+ *         triangle of feet, a stage whose solutions may be incomplete, or a 2-2-2 solution at a
+ *         double root of the polynomial: a forward singularity, solved to about sqrt(eps)),
  *         PARLOCO_NO_CONVERGENCE, or PARLOCO_BAD_INPUT (NULL, NaN, a model whose axes are not
  *         unit vectors, a sensing mask outside the cases, both or neither of foot_distances and
  *         world_feet, distances that violate the triangle inequality, collinear world feet);

@@ -918,6 +918,12 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
 /* A complex pair with |Im t| <= this * (1 + |t|) may be two close real roots moved off the
  * real axis by the coefficients' rounding: both ends are tried as starts (2-2-2). */
 #define FK_NEAR_REAL 1e-2
+/* At a double root of the 2-2-2 polynomial (two assembly modes merging: a forward singularity,
+ * e.g. a symmetric standing stance) Newton converges only linearly and may stop with the loop
+ * equations closed to little better than sqrt(eps). A root whose loops close to within this
+ * (times 1 + d^2) is still tried, the tolerance on the foot distances decides, and the status
+ * is then PARLOCO_SINGULAR. */
+#define FK_NEAR_DOUBLE 1e-6
 /* A base triangle whose third foot is closer than this times |P1 - Pc| to the line through
  * P1 and the centroid is degenerate (collinear or coincident feet): the frame of Eqs.
  * 2.9-2.11 is then undefined, and its rotation would be orthonormal only to eps / this.
@@ -959,6 +965,7 @@ typedef struct {
      * joints (unknown[k] = 3 * leg + joint, n_unknown of them) and kept whatever its residual
      * (fk_keep_best_fits); the tolerance then only says whether the readings agree. */
     int fit, n_unknown, unknown[3];
+    int near_double; /* 2-2-2: a solution kept at a near-double root (a forward singularity) */
     double scale; /* the largest base side [m] */
 } fk_context;
 
@@ -2302,8 +2309,8 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
             /* the better branch always; the other too when it also nearly closes the loops: at a
                double root of the polynomial (two assembly modes sharing theta1, e.g. legs whose
                first axes are parallel) each theta2 branch is a solution */
-            double trig[6], solved[3], work[9];
-            int i;
+            double trig[6], solved[3], work[9], closure;
+            int i, before;
             if (!(score[b] < HUGE_VAL) || (b > 0 && !(score[b] <= FK_SECOND_BRANCH * (1.0 + scale)))) {
                 continue;
             }
@@ -2315,7 +2322,8 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
             solved[0] = 2.0 * atan(t);
             solved[1] = parloco_atan2(trig[3], trig[2]);
             solved[2] = parloco_atan2(trig[5], trig[4]);
-            if (!(fk_newton(q, solved, trig, 4.0 * DBL_EPSILON * scale) <= FK_LOOP_TOLERANCE * (1.0 + scale))) {
+            closure = fk_newton(q, solved, trig, 4.0 * DBL_EPSILON * scale);
+            if (!(closure <= FK_NEAR_DOUBLE * (1.0 + scale))) {
                 continue; /* not a real solution (a complex pair near the real axis) */
             }
             for (i = 0; i < 9; ++i) {
@@ -2324,7 +2332,11 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
             work[unsensed[0]] = solved[0] + shift;
             work[3 + unsensed[1]] = solved[1];
             work[6 + unsensed[2]] = solved[2];
-            fk_consider(c, work);
+            before = c->count;
+            fk_consider(c, work); /* its foot distances against the tolerance decide */
+            if (c->count > before && !(closure <= FK_LOOP_TOLERANCE * (1.0 + scale))) {
+                c->near_double = 1;
+            }
         }
     }
     return status;
@@ -2412,7 +2424,7 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
     c.feet = feet;
     c.residuals = residuals;
     c.stable = stable;
-    c.count = c.overflow = c.degenerate = c.infinite = 0;
+    c.count = c.overflow = c.degenerate = c.infinite = c.near_double = 0;
     c.closest = HUGE_VAL;
     c.warm = warm;
     c.scale = 0.0;
@@ -2521,7 +2533,7 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
     if (c.count == 0) {
         return c.degenerate ? PARLOCO_SINGULAR : PARLOCO_NO_SOLUTION;
     }
-    return PARLOCO_OK;
+    return c.near_double ? PARLOCO_SINGULAR : PARLOCO_OK;
 }
 
 /* ---- STriDER's legs (Table 1.2, Eqs. 2.1-2.8) ---- */

@@ -282,18 +282,56 @@ def test_fault_evidence_is_consistent(pin):
     assert "leg 2" in report.evidence and robot.legs[2].joint_names[0] in report.evidence
 
 
-def test_three_leg_stances_and_foot_distances_are_not_handled_here(pin):
+def test_foot_distances_need_three_legs_and_feet_are_required(pin):
     robot, _, _ = robot_and_model("go1", pin)
     joints = np.zeros((4, 3))
     feet = robot.feet_from_joints(joints)
-    with pytest.raises(ValueError, match="3-leg sensing cases"):
-        robot.detect_sensor_faults(joints, (0, 1, 2), feet[:3])
-    with pytest.raises(ValueError, match="3-leg sensing cases"):
+    with pytest.raises(ValueError, match="world"):
         robot.detect_sensor_faults(joints, (0, 1, 2, 3), foot_distances=(0.3, 0.4, 0.5))
     with pytest.raises(ValueError, match="feet"):
         robot.detect_sensor_faults(joints, (0, 1, 2, 3))
+    with pytest.raises(ValueError, match="required"):
+        robot.detect_sensor_faults(joints, (0, 1, 2))
+    with pytest.raises(ValueError, match="not both"):
+        robot.detect_sensor_faults(joints, (0, 1, 2), feet[:3], foot_distances=(0.3, 0.4, 0.5))
     with pytest.raises(ValueError, match="tol"):
         robot.detect_sensor_faults(joints, (0, 1, 2, 3), feet, tol=-1.0)
+
+
+@pytest.mark.parametrize("name", ["go1", "anymal_c", "hexapod", "general3r"])
+def test_three_leg_stance_faults_are_isolated_as_sec_2_4(name, pin):
+    """Sec. 2.4.1 on any robot's three-leg stance: a 0.05 rad fault on each leg and joint is
+    found (Step 1: the two foot distances at its foot; Step 2: the 3-3-1 sets), from the feet
+    or from their distances, and the pose re-estimated without it is the true one."""
+    robot, _, _ = robot_and_model(name, pin)
+    rng = np.random.default_rng(sum(map(ord, name)) + 3)
+    stance = (0, 1, 2)
+    found = tried = 0
+    for trial in range(3):
+        joints = random_joints(robot, rng)
+        pose = random_pose(rng)
+        world = robot.feet_from_joints(joints, pose)[list(stance)]
+        distances = [np.linalg.norm(world[k] - world[(k + 1) % 3]) for k in range(3)]
+        clean = robot.detect_sensor_faults(joints, stance, world)
+        assert clean.status == "ok" and np.max(np.abs(clean.pose - pose)) <= 1e-9
+        for m, joint in itertools.product(range(3), range(3)):
+            faulty = joints.copy()
+            faulty[stance[m], joint] += 0.05
+            where = {"feet": world} if trial % 2 == 0 else {"foot_distances": distances}
+            report = robot.detect_sensor_faults(faulty, stance, **where)
+            tried += 1
+            if report.status == "sensor" and report.leg == stance[m] and report.joint == joint:
+                found += 1
+                if "feet" in where:
+                    assert np.max(np.abs(report.pose - pose)) <= 1e-9
+                assert np.max(np.abs(np.angle(np.exp(1j * (report.joints - joints))))) <= 1e-9
+            else:  # the thesis's method can only mark the leg when the fault moves the foot
+                assert report.status == "leg" and report.leg == stance[m], (m, joint, report.evidence)
+    assert found >= tried - 2, (name, found, tried)
+    two = joints.copy()
+    two[0, 1] += 0.05
+    two[2, 2] -= 0.05
+    assert robot.detect_sensor_faults(two, stance, world).status == "multiple_legs"
 
 
 # ---- bad input ---------------------------------------------------------------------------

@@ -264,3 +264,44 @@ def test_bad_input_gives_clear_errors():
     far = world * 10.0
     result = robot.forward_displacement(joints, some, (0, 1, 2), feet=far)
     assert result.status in (Status.OK, Status.NO_SOLUTION) and not result.consistent
+
+
+def test_the_batch_equals_the_single_calls_and_flags_bad_items():
+    robot = Robot.from_urdf(erd.urdf_path("anymal_c"))
+    rng = np.random.default_rng(13)
+    stance = (3, 1, 0)
+    sensed = np.ones((4, 3), dtype=bool)
+    sensed[3, 0] = sensed[1, 2] = sensed[0, 1] = False  # 2-2-2
+    joints = np.array([random_joints(robot, rng) for _ in range(6)])
+    world = np.array([robot.feet_from_joints(q, random_pose(rng))[list(stance)] for q in joints])
+    joints[4, 1, 1] = np.nan  # a bad item
+    batch = robot.forward_displacement(joints, sensed, stance, feet=world)
+    assert len(batch) == 6 and batch.status[4] == Status.BAD_INPUT and batch.n_solutions[4] == 0
+    for k in (0, 1, 2, 3, 5):
+        single = robot.forward_displacement(joints[k], sensed, stance, feet=world[k])
+        item = batch.result(k)
+        assert item.status == single.status and item.total == single.total and item.case == single.case
+        assert len(item.solutions) == len(single.solutions) and len(item.poses) == len(single.poses)
+        for a, b in zip(item.solutions, single.solutions):
+            assert np.array_equal(a.pose, b.pose) and np.array_equal(a.joints, b.joints) and a.residual == b.residual
+    shared = robot.forward_displacement(joints[:2], sensed, stance, feet=world[0])  # one set of feet for all
+    assert shared.result(0).solutions[0].residual == robot.forward_displacement(joints[0], sensed, stance,
+                                                                                 feet=world[0]).solutions[0].residual
+    with pytest.raises(ValueError, match="shape"):
+        robot.forward_displacement(joints, sensed, stance, feet=world[:2])
+
+
+def test_a_symmetric_standing_stance_is_a_forward_singularity_and_still_solved():
+    """Go1 standing with identical legs, one encoder lost per stance leg (2-2-2): the true pose
+    is a double root of the 16th-order polynomial (two assembly modes merge). The solve returns
+    it, to the accuracy a double root allows (sqrt(eps)), with status SINGULAR."""
+    robot = Robot.from_urdf(erd.urdf_path("go1"))
+    joints = np.tile([0.0, 0.8, -1.6], (4, 1))
+    pose = np.eye(4)
+    pose[2, 3] = 0.3
+    world = robot.feet_from_joints(joints, pose)[:3]
+    sensed = np.ones((4, 3), dtype=bool)
+    sensed[0, 1] = sensed[1, 2] = sensed[2, 0] = False
+    result = robot.forward_displacement(joints, sensed, (0, 1, 2), feet=world)
+    assert result.status == Status.SINGULAR
+    assert min(np.max(np.abs(s.pose - pose)) for s in result.solutions) <= 1e-6

@@ -24,9 +24,8 @@ from ._core import ffi, lib
 from ._errors import Status
 
 MAX_LEGS = lib.PARLOCO_STANCE_MAX_LEGS
-THREE_LEG_MESSAGE = ("fault detection for a 3-leg stance (or from foot_distances) needs the 3-leg "
-                     "sensing cases (issue 13, section 1), which another part of parloco_gen builds; "
-                     "give four or more stance legs with their world feet")
+FOUR_LEG_DISTANCES_MESSAGE = ("fault detection for four or more stance legs needs their feet's world "
+                              "positions (feet); foot_distances is for three-leg stances")
 # Alternations of (re-solve the faulty joint against the pose, re-fit the pose) at most; with
 # exact readings the first is exact, with noise they approach the joint least-squares optimum.
 REFIT_ITERATIONS = 50
@@ -217,11 +216,14 @@ def _in_base(pose: np.ndarray, point: np.ndarray) -> np.ndarray:
 def detect_sensor_faults(robot, joints, stance, feet=None, foot_distances=None, tol=1e-6) -> StanceFaultReport:
     """See :meth:`parloco_gen.Robot.detect_sensor_faults`."""
     legs = stance_legs(robot, stance)
-    if foot_distances is not None or len(legs) == 3:
-        raise ValueError(THREE_LEG_MESSAGE)
     if not (isinstance(tol, (int, float, np.floating)) and np.isfinite(tol) and tol > 0):
         raise ValueError(f"tol must be a positive length [m], got {tol!r}")
     tol = float(tol)
+    if len(legs) == 3:  # Sec. 2.4.1 itself, on the three-leg sensing cases
+        from ._stance_faults_three import detect_three_leg_faults
+        return detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, StanceFaultReport)
+    if foot_distances is not None:
+        raise ValueError(FOUR_LEG_DISTANCES_MESSAGE)
     q = robot._joints(joints)
     if q.ndim != 2:
         raise ValueError(f"joints must have shape ({robot.n_legs}, 3) (one stance at a time), got {q.shape}")

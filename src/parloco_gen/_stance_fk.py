@@ -131,14 +131,99 @@ def _world_feet(feet) -> np.ndarray:
     return w
 
 
+class StanceBatch:
+    """Batched :meth:`parloco_gen.Robot.forward_displacement`: the C outputs as arrays over N
+    items (solution slots beyond ``n_solutions[k]`` are NaN or unset) and ``result(k)``.
+
+    ``poses`` (N, 16, 4, 4), ``joints`` (N, 16, 3, 3), ``feet`` (N, 16, 3, 3), ``residuals``
+    (N, 16), ``stable`` (N, 16), ``pose_index`` (N, 16); per item ``n_solutions``, ``total``,
+    ``n_poses``, ``closest``, ``consistent`` and ``status`` (a bad item, e.g. NaN readings or
+    collinear feet, has status BAD_INPUT and no solutions; nothing is raised per item).
+    """
+
+    def __init__(self, arrays: dict, case: str, stance: tuple, mask: np.ndarray):
+        self.__dict__.update(arrays)
+        self.case, self.stance, self.sensed = case, stance, mask
+
+    def __len__(self) -> int:
+        return len(self.status)
+
+    def result(self, k: int) -> StanceResult:
+        n = int(self.n_solutions[k])
+        solutions = [StanceSolution(self.poses[k, s].copy(), self.joints[k, s].copy(), self.feet[k, s].copy(),
+                                    float(self.residuals[k, s]), bool(self.stable[k, s]), int(self.pose_index[k, s]))
+                     for s in range(n)]
+        return StanceResult(solutions, _distinct_poses(solutions), int(self.total[k]), self.case,
+                            float(self.closest[k]), bool(self.consistent[k]), _STATUS[int(self.status[k])],
+                            self.stance, self.sensed.copy())
+
+
+def _distinct_poses(solutions) -> tuple:
+    first: dict[int, np.ndarray] = {}
+    for s in solutions:
+        first.setdefault(s.pose_index, s.pose)
+    return tuple(first[p].copy() for p in sorted(first))
+
+
+def _batch(robot, q, mask, legs, distances, world, tolerance) -> StanceBatch:
+    n = q.shape[0]
+    readings = np.ascontiguousarray(q[:, list(legs)])
+    readings[:, ~mask] = 0.0  # ignored by the solve
+    d = w = None
+    if distances is not None:
+        d = np.ascontiguousarray(np.broadcast_to(np.asarray(distances, dtype=np.float64), (n, 3)))
+    if world is not None:
+        w = np.ascontiguousarray(np.broadcast_to(np.asarray(world, dtype=np.float64), (n, 3, 3)))
+    poe = np.ascontiguousarray(robot._poe.reshape(robot.n_legs, -1)[list(legs)].ravel())
+    out = {"poses": np.full((n, MAX_SOLUTIONS, 4, 4), np.nan), "joints": np.full((n, MAX_SOLUTIONS, 3, 3), np.nan),
+           "feet": np.full((n, MAX_SOLUTIONS, 3, 3), np.nan), "residuals": np.full((n, MAX_SOLUTIONS), np.nan),
+           "stable": np.zeros((n, MAX_SOLUTIONS), dtype=np.intc),
+           "pose_index": np.full((n, MAX_SOLUTIONS), -1, dtype=np.intc)}
+    for name in ("n_solutions", "total", "status", "n_poses", "consistent"):
+        out[name] = np.zeros(n, dtype=np.intc)
+    out["closest"] = np.empty(n)
+    c_mask = np.ascontiguousarray(mask.ravel(), dtype=np.intc)
+    status = lib.parloco_stance_forward_displacement_batch(
+        n, double_ptr(poe), double_ptr(readings), int_ptr(c_mask), ffi.NULL if d is None else double_ptr(d),
+        ffi.NULL if w is None else double_ptr(w), float(tolerance), double_ptr(out["poses"]),
+        double_ptr(out["joints"]), double_ptr(out["feet"]), double_ptr(out["residuals"]), int_ptr(out["stable"]),
+        int_ptr(out["n_solutions"]), int_ptr(out["total"]), double_ptr(out["closest"]), int_ptr(out["status"]),
+        int_ptr(out["pose_index"]), int_ptr(out["n_poses"]), int_ptr(out["consistent"]))
+    if status != Status.OK:
+        raise ValueError("forward_displacement: the batch was refused (a model out of range)")
+    out["stable"] = out["stable"].astype(bool)
+    out["consistent"] = out["consistent"].astype(bool)
+    return StanceBatch(out, "-".join(str(int(k)) for k in mask.sum(axis=1)), legs, mask)
+
+
+def _batch_feet(value, n: int, shape: tuple, name: str):
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be numeric") from None
+    if array.shape not in (shape, (n, *shape)):
+        raise ValueError(f"{name} must have shape {shape} or {(n, *shape)} for {n} items, got {array.shape}")
+    return array
+
+
 def forward_displacement(robot, joints, sensed, stance, foot_distances=None, feet=None,
-                         tolerance: float = 1e-6) -> StanceResult:
+                         tolerance: float = 1e-6):
     """See :meth:`parloco_gen.Robot.forward_displacement`."""
     legs = _stance(robot, stance)
     q = robot._joints(joints)
-    if q.ndim != 2:
-        raise ValueError(f"joints must have shape ({robot.n_legs}, 3), got {q.shape}")
     mask = _mask(robot, sensed, legs)
+    if q.ndim == 3:
+        if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance >= 0):
+            raise ValueError(f"tolerance must be a non-negative length [m], got {tolerance!r}")
+        if foot_distances is not None and feet is not None:
+            raise ValueError("give foot_distances or feet, not both")
+        if foot_distances is None and feet is None and not mask.all():
+            raise ValueError("foot_distances or feet is required when a stance joint is unsensed")
+        distances = None if foot_distances is None else _batch_feet(foot_distances, q.shape[0], (3,), "foot_distances")
+        world = None if feet is None else _batch_feet(feet, q.shape[0], (3, 3), "feet")
+        return _batch(robot, q, mask, legs, distances, world, tolerance)
+    if q.ndim != 2:
+        raise ValueError(f"joints must have shape ({robot.n_legs}, 3) or (N, {robot.n_legs}, 3), got {q.shape}")
     readings = np.ascontiguousarray(q[list(legs)])
     if not np.all(np.isfinite(readings[mask])) or not np.all(np.abs(readings[mask]) <= MAX_READING):
         raise ValueError("joints: the sensed readings of the stance legs must be finite (|angle| <= 1e6 rad)")
@@ -177,9 +262,5 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
     n = int(counts[0])
     solutions = [StanceSolution(poses[s].copy(), solution_joints[s].copy(), solution_feet[s].copy(),
                                 float(residuals[s]), bool(stable[s]), int(pose_index[s])) for s in range(n)]
-    first: dict[int, int] = {}
-    for s in range(n):
-        first.setdefault(int(pose_index[s]), s)
-    distinct = tuple(poses[first[p]].copy() for p in sorted(first))
-    return StanceResult(solutions, distinct, int(counts[1]), "-".join(str(int(k)) for k in mask.sum(axis=1)),
+    return StanceResult(solutions, _distinct_poses(solutions), int(counts[1]), "-".join(str(int(k)) for k in mask.sum(axis=1)),
                         float(closest[0]), bool(counts[3]), _STATUS[int(status)], legs, mask)

@@ -408,6 +408,11 @@ class Robot:
         ``.poses`` one per assembly mode, ``.total``, ``.case``, ``.closest``,
         ``.consistent``, ``.status``). Raises ValueError for a bad mask, stance or shape, NaN
         readings, distances that violate the triangle inequality or collinear feet.
+
+        Batched: ``joints`` (N, n_legs, 3) with one mask, and ``feet`` (3, 3) or (N, 3, 3) (or
+        ``foot_distances`` (3,) or (N, 3)), loops in C and returns a
+        :class:`parloco_gen._stance_fk.StanceBatch` (arrays over the items, ``.status`` per item,
+        ``.result(k)``); a bad item gets status BAD_INPUT instead of an exception.
         """
         from ._stance_fk import forward_displacement
         return forward_displacement(self, joints, sensed, stance, foot_distances, feet, tolerance)
@@ -488,11 +493,11 @@ class Robot:
         return least_squares_pose(self, joints, stance, feet)
 
     def detect_sensor_faults(self, joints, stance, feet=None, foot_distances=None, tol=1e-6):
-        """Which joint reading of a stance of FOUR or more legs is wrong (Sec. 2.4 generalised).
+        """Which joint reading of a stance is wrong (Sec. 2.4 generalised).
 
-        ``joints`` (n_legs, 3) [rad], every joint of the stance legs sensed; ``stance``: 4 to 8
+        ``joints`` (n_legs, 3) [rad], every joint of the stance legs sensed; ``stance``: 3 to 8
         legs (0-based indices of ``robot.legs`` or foot names); ``feet`` (len(stance), 3): their
-        world positions [m]; ``tol`` [m]. Method: fit all legs (:meth:`least_squares_pose`); if
+        world positions [m]; ``tol`` [m]. Four or more legs: fit all legs (:meth:`least_squares_pose`); if
         every leg residual is <= tol, "ok"; else leave each leg out in turn: a single faulty leg
         is the one whose removal makes all remaining residuals <= tol ("multiple_legs" if none
         or more than one); then for each joint j of that leg re-solve that angle alone (the
@@ -504,8 +509,13 @@ class Robot:
         leg's ``joint_names``) and ``.joint_name``; ``.pose`` re-estimated without the faulty
         reading; ``.joints`` (the readings with the faulty one re-solved, for "sensor"); the
         evidence (``.leg_residuals``, ``.side_errors``, ``.leave_one_out``, ``.joint_refits``,
-        ``.evidence``). Three-leg stances and ``foot_distances`` raise ValueError: they need
-        the 3-leg sensing cases.
+        ``.evidence``).
+
+        A stance of THREE legs uses the thesis's Sec. 2.4.1 itself (no leg to leave out): the
+        foot distances from the readings against ``feet`` or ``foot_distances``, then the leg at
+        the two bad distances re-solved with one reading at a time (3-3-1); the pose is
+        re-estimated with the faulty reading unsensed (3-3-2). ``foot_distances`` is for three
+        legs only.
         """
         from ._stance_fit import detect_sensor_faults
         return detect_sensor_faults(self, joints, stance, feet=feet, foot_distances=foot_distances, tol=tol)
