@@ -30,10 +30,11 @@ def robot_modules():
     from derive.legs import module as leg
     from derive.legs import stance_jacobian
     from derive.robots import impass, impass_topology, strider, strider_fk, strider_jacobian
+    from derive.stance import elimination
     from derive.stance import fit as stance_fit
     from derive.stance import fk as stance_fk
 
-    return [strider.module(), strider_fk.module(), strider_jacobian.module(),
+    return [elimination.module(), strider.module(), strider_fk.module(), strider_jacobian.module(),
             impass_topology.module(), impass.module(), leg.module(), general_3r.module(),
             stance_fk.module(), stance_jacobian.module(), stance_fit.module()]
 

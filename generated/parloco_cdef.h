@@ -29,6 +29,76 @@ int parloco_check_rigid_transform(const double transform[16]);
 /** atan2(y, x) in [-pi, pi] to within 2 ulp (parloco_common.h). */
 double parloco_atan2(double y, double x);
 
+/* ==== parloco_fk_elimination ==== */
+
+/* ---- Derived closed forms (SymPy, derive/robots/strider_fk.py) ---- */
+
+/**
+ * A circle against a sphere: the linear trigonometric equation of their intersection.
+ *
+ * Implements thesis Sec. 2.3.3-2.3.4 (circle C_3 and the sphere about a known foot; sphere S_3).
+ * Total ops: 40.
+ *
+ * @param[in]  circle (Q, A, B): X(phi) = Q + A cos(phi) + B sin(phi) [m] (9 doubles)
+ * @param[in]  centre sphere centre [m] (3 doubles)
+ * @param[in]  radius_sq sphere radius^2 [m^2]
+ * @param[out] trig (alpha, beta, gamma) (3 doubles)
+ */
+void parloco_fk_circle_sphere(const double circle[9], const double centre[3], double radius_sq, double trig[3]);
+
+
+/**
+ * The circle C_{i,j} on which the third foot lies when P_i, P_j and the base are known.
+ *
+ * Implements thesis Sec. 2.3.3, Fig. 2.2 (circle C_{1,2} about the line P_1 P_2, radius M P_3).
+ * Total ops: 29.
+ *
+ * @param[in]  p_i foot P_i [m] (3 doubles)
+ * @param[in]  p_j foot P_j [m] (3 doubles)
+ * @param[in]  d_ik base side |P_i P_k| [m]
+ * @param[in]  d_jk base side |P_j P_k| [m]
+ * @param[out] base_circle (centre M, axis P_j - P_i, radius^2, |P_j - P_i|^2) (8 doubles)
+ */
+void parloco_fk_base_circle(const double p_i[3], const double p_j[3], double d_ik, double d_jk, double base_circle[8]);
+
+
+/**
+ * Eqs. 2.16-2.17 for the loop P_i -> P_j: the q's and the a_jk of the biquadratic.
+ *
+ * Implements thesis Eqs. 2.16.1-2.16.9 and 2.17.1-2.17.9.
+ * Total ops: 169.
+ *
+ * @param[in]  circle_i (Q, A, B) of leg i [m] (9 doubles)
+ * @param[in]  circle_j (Q, A, B) of leg j [m] (9 doubles)
+ * @param[in]  d base side d_ij [m]
+ * @param[out] q q1..q9 of Eq. 2.16 (9 doubles)
+ * @param[out] a a[3*j + k] multiplies t_i^j t_j^k (Eq. 2.17) (9 doubles)
+ */
+void parloco_fk_loop_coefficients(const double circle_i[9], const double circle_j[9], double d, double q[9], double a[9]);
+
+
+/**
+ * R(t1, t2) = Res_{t3}(E2, E3) from 2x2 minors, degree 4 in t1 and in t2.
+ *
+ * Implements thesis Eq. 2.17 and Sylvester's dialytic elimination [7], first step.
+ * Total ops: 1229.
+ *
+ * @param[in]  a2 a_jk of loop 2 -> 3 (t2^j t3^k) (9 doubles)
+ * @param[in]  a3 a_jk of loop 3 -> 1 (t3^j t1^k) (9 doubles)
+ * @param[out] r r[5*n + m] multiplies t1^n t2^m (25 doubles)
+ */
+void parloco_fk_resultant(const double a2[9], const double a3[9], double r[25]);
+
+
+/* ---- Runtime entry points (templates/fk_elimination_api.h.jinja) ---- */
+/**
+ * The 17 coefficients (ascending in t1) of the 2-2-2 polynomial from the three loops' a_jk
+ * (a + 9 k: loop k of parloco_fk_loop_coefficients, P1 -> P2, P2 -> P3, P3 -> P1): the
+ * resultant of loops 2 and 3 in t3 (R(t1, t2)), then the 6x6 Sylvester determinant of loop 1
+ * and R in t2 (Eqs. 2.12-2.17, derive/kinematics/elimination.py).
+ */
+void parloco_fk_degree16(const double a[27], double coefficients[17]);
+
 /* ==== parloco_strider ==== */
 /* legs */
 #define PARLOCO_STRIDER_LEGS 3

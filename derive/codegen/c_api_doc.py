@@ -11,7 +11,7 @@ import re
 from dataclasses import dataclass, field
 
 # Header order of the reference: shared pieces first, then the robot modules.
-HEADER_ORDER = ("parloco_common.h", "parloco_roots.h", "parloco_strider.h",
+HEADER_ORDER = ("parloco_common.h", "parloco_roots.h", "parloco_fk_elimination.h", "parloco_strider.h",
                 "parloco_strider_fk.h", "parloco_strider_jacobian.h",
                 "parloco_impass_topology.h", "parloco_impass.h", "parloco_leg.h",
                 "parloco_leg_general_3r.h", "parloco_stance.h", "parloco_stance_jacobian.h",

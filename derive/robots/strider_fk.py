@@ -439,8 +439,7 @@ def module() -> CModule:
         functions=(
             spec_circle(0), spec_circle(1), spec_circle(2), spec_foot_from_trig(),
             spec_sphere(), spec_torus(), spec_ring(), spec_torus_polynomial(),
-            spec_circle_sphere(), spec_circle_plane(), spec_base_circle(),
-            spec_loop_coefficients(), spec_resultant(), spec_pose_from_feet(),
+            spec_circle_sphere(), spec_circle_plane(), spec_pose_from_feet(),
         ),
         macros=(
             Macro("PARLOCO_STRIDER_MAX_FK_SOLUTIONS", "16",
@@ -455,5 +454,5 @@ def module() -> CModule:
         api_template="strider_fk_api.h.jinja",
         source_template="strider_fk_runtime.c.jinja",
         extra={"poly_program": program, "model_size": leg.module().value("PARLOCO_STRIDER_MODEL_SIZE"),
-               "header_includes": ["parloco_strider.h"], "includes": ["parloco_roots.h"]},
+               "header_includes": ["parloco_strider.h"], "includes": ["parloco_roots.h", "parloco_fk_elimination.h"]},
     )

@@ -164,7 +164,6 @@ def _renamed(spec: FunctionSpec) -> FunctionSpec:
 
 
 def module() -> CModule:
-    program = strider_fk.degree16_program()
     foot_from_trig = next(s for s in poe.leg_specs("stance_leg") if s.name == "stance_leg_foot_from_trig")
     return CModule(
         name="stance",
@@ -172,9 +171,7 @@ def module() -> CModule:
         functions=(
             foot_from_trig, *(spec_leg_circle(j) for j in range(3)),
             *(spec_leg_surface(p) for p in UNSENSED_PAIRS), spec_surface_quartic(),
-            *(_renamed(s) for s in (strider_fk.spec_circle_sphere(), strider_fk.spec_base_circle(),
-                                    strider_fk.spec_loop_coefficients(), strider_fk.spec_resultant(),
-                                    strider_fk.spec_pose_from_feet())),
+            _renamed(strider_fk.spec_pose_from_feet()),
         ),
         macros=(
             Macro("PARLOCO_STANCE_MAX_FK_SOLUTIONS", "16",
@@ -187,6 +184,6 @@ def module() -> CModule:
         ),
         api_template="stance_api.h.jinja",
         source_template="stance_runtime.c.jinja",
-        extra={"poly_program": program, "derivation": "derive/stance/fk.py",
-               "header_includes": ["parloco_leg.h"], "includes": ["parloco_roots.h"]},
+        extra={"derivation": "derive/stance/fk.py", "header_includes": ["parloco_leg.h"],
+               "includes": ["parloco_roots.h", "parloco_fk_elimination.h"]},
     )
