@@ -24,3 +24,17 @@ def test_readme_robot_example_computes_what_it_prints():
     import numpy as np
     assert np.allclose(namespace["go1_joints"], namespace["stand"], atol=1e-9)
     assert namespace["go1_jacobian"].shape == (3, 3)
+
+
+def test_readme_stance_example_computes_what_it_prints():
+    blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
+    namespace: dict = {}
+    for block in blocks:
+        exec(compile(block, str(README), "exec"), namespace)
+    import numpy as np
+    odometry, base = namespace["odometry"], namespace["base"]
+    assert odometry.case == "2-2-2" and len(odometry.poses) == 6
+    assert min(np.max(np.abs(p - base)) for p in odometry.poses) <= 1e-12
+    assert np.max(np.abs(namespace["fit"].pose - base)) <= 1e-12
+    stuck = namespace["go1"].detect_sensor_faults(namespace["stuck"], (0, 1, 2, 3), namespace["touchdown"])
+    assert (stuck.status, stuck.joint_name) == ("sensor", "RL_thigh_joint")
