@@ -623,6 +623,10 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
 /* A complex pair with |Im t| <= this * (1 + |t|) may be two close real roots moved off the
  * real axis by the coefficients' rounding: both ends are tried as starts (2-2-2). */
 #define FK_NEAR_REAL 1e-2
+/* Roots within this * (1 + |t|) of one another form a cluster: 2-2-2 tries FK_STARTS_PER_ROOT
+ * starts per clustered root (the root, the ends of a near-real pair, +-1, 2, 4 spans). */
+#define FK_CLUSTER 1e-2
+#define FK_STARTS_PER_ROOT 8
 /* At a double root of the 2-2-2 polynomial (two assembly modes merging: a forward singularity,
  * e.g. a symmetric standing stance) Newton converges only linearly and may stop with the loop
  * equations closed to little better than sqrt(eps). A root whose loops close to within this
@@ -1427,23 +1431,43 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
         return PARLOCO_SINGULAR;
     }
     *n_total = roots;
-    for (k = 0; k < 2 * roots; ++k) {
+    for (k = 0; k < FK_STARTS_PER_ROOT * roots; ++k) {
         /* branch: (cos, sin) of theta2 and theta3 of each theta2 branch of E1, with theta3 the
            one that best closes E2 and E3; the angles (atan2) only for the branches tried */
         double t2_trig[4], branch[2][4], score[2], trig1[2], t, u;
-        const int r = k / 2, second = k % 2;
+        const int r = k / FK_STARTS_PER_ROOT, variant = k % FK_STARTS_PER_ROOT;
+        const int real = fabs(im[r]) <= FK_REAL_ROOT_TOLERANCE * (1.0 + fabs(re[r]));
         int n2, j, b;
-        if (fabs(im[r]) <= FK_REAL_ROOT_TOLERANCE * (1.0 + fabs(re[r]))) {
-            if (second) {
-                continue; /* a real root: one start */
-            }
-            t = re[r];
-        } else if (im[r] > 0.0 && im[r] <= FK_NEAR_REAL * (1.0 + fabs(re[r]))) {
+        if (!real && !(im[r] > 0.0 && im[r] <= FK_NEAR_REAL * (1.0 + fabs(re[r])))) {
+            continue; /* complex (and each near-real pair is started from its upper member) */
+        }
+        if (variant == 0) {
+            t = real ? re[r] : re[r] - im[r];
+        } else if (variant == 1) {
             /* two close real roots that rounding turned into a complex pair: Newton from both
                ends of the pair (re -+ im), the loop equations decide */
-            t = second ? re[r] + im[r] : re[r] - im[r];
+            if (real) {
+                continue;
+            }
+            t = re[r] + im[r];
         } else {
-            continue;
+            /* a cluster of roots (a near-cusp: the coefficients' rounding moves clustered roots
+               by far more than their spacing, and Newton from each may find the same solution):
+               starts spread over 1, 2 and 4 times the cluster's span on either side */
+            const double scale_t = 1.0 + fabs(re[r]), offsets[6] = {-1.0, 1.0, -2.0, 2.0, -4.0, 4.0};
+            double span = 0.0;
+            int other;
+            for (other = 0; other < roots; ++other) {
+                const double gap = fabs(re[other] - re[r]);
+                if (other != r && gap <= FK_CLUSTER * scale_t && fabs(im[other]) <= FK_NEAR_REAL * scale_t) {
+                    span = gap > span ? gap : span;
+                }
+            }
+            span = fabs(im[r]) > span ? fabs(im[r]) : span;
+            if (!(span > 0.0) || (real && span == fabs(im[r]))) {
+                continue; /* an isolated root */
+            }
+            t = re[r] + offsets[variant - 2] * span;
         }
         if (fabs(t) <= 1e8) { /* theta1 = 2 atan t: cos, sin rational in t */
             u = 1.0 / (1.0 + t * t);

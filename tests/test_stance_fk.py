@@ -137,10 +137,7 @@ def test_every_stance_and_sensing_case_recovers_the_true_pose(case):
             for a, b in itertools.combinations(result.poses, 2):  # each assembly mode once
                 assert np.max(np.abs(a - b)) > 1e-7
             solved += 1
-    # Known limit (docs/robots.md): two assembly modes a few 1e-4 rad apart give two roots of
-    # the 2-2-2 polynomial so close that the root finder returns one of them; seen once in the
-    # 5,800 solves here (Go1). Anything more frequent is a regression.
-    assert len(misses) <= solved // 400, f"{name}: the true pose missing in {len(misses)} of {solved}: {misses[:3]}"
+    assert not misses, f"{name}: the true pose missing in {len(misses)} of {solved}: {misses[:3]}"
     assert worst_closure <= 1e-9, (name, worst_closure)
 
 
