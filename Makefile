@@ -148,6 +148,7 @@ bench: $(BUILT)
 	$(VPY) bench/bench_robot.py
 	$(VPY) bench/bench_leg_general_3r.py
 	$(VPY) bench/bench_stance_fit.py
+	$(VPY) bench/bench_stance_fk.py
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info src/parloco_gen/_core*.so
