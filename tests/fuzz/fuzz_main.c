@@ -8,15 +8,18 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-/* The first byte picks the module family (one in four inputs goes to IMPASS, one in eight to
- * the stance fit: first bytes that were STriDER's before it, so the saved regressions keep
- * their family). */
+/* The first byte picks the module family: one in four inputs goes to IMPASS, one in eight to
+ * the stance fit and one in eight to the stance forward displacement, each family taking first
+ * bytes that were STriDER's before it, so that the saved regressions keep their family (none of
+ * those of tests/fuzz/regressions/ from before a family was added starts with its bytes). */
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (size > 0 && data[0] % 4 == 3) {
         parloco_fuzz_impass(data + 1, size - 1);
     } else if (size > 0 && data[0] % 8 == 6) {
         parloco_fuzz_stance(data + 1, size - 1);
+    } else if (size > 0 && data[0] % 8 == 2) {
+        parloco_fuzz_stance_fk(data + 1, size - 1);
     } else {
         parloco_fuzz_strider(data + (size > 0), size - (size > 0));
     }
