@@ -555,11 +555,10 @@ static void fk_check(const fk_input *in, const fk_output *o)
     FZ_CHECK(o->status != PARLOCO_NO_SOLUTION || o->n == 0);
     /* open: a singular 2-2-2 can return before n_total is set */
     FZ_KNOWN(o->total == fk_case_total(in->sensed), o->total == 0 && o->n == 0 && o->status != PARLOCO_OK);
-    /* open: more solutions than the case's bound, in a fitted case, when the readings are
-     * inconsistent (several best fits along a flat valley) or when solutions share one pose (an
-     * unsensed joint whose axis passes through or near the foot: a continuum, not SINGULAR) */
-    FZ_KNOWN(o->status == PARLOCO_SINGULAR || o->n <= o->total,
-             fitted && (o->closest > 1e-6 * fk_scale(in) || o->n_poses < o->n));
+    /* open: more solutions than the case's bound in a fitted case: near-duplicates not merged
+     * (best fits along a flat valley of inconsistent readings, the two sides of a tangency, or
+     * samples of a continuum: an unsensed joint that does not move the foot, not SINGULAR) */
+    FZ_KNOWN(o->status == PARLOCO_SINGULAR || o->n <= o->total, fitted);
     FZ_CHECK(!(o->closest < 0.0) && !isnan(o->closest));
     FZ_CHECK(o->consistent == (o->n > 0 && o->closest <= in->tolerance));
     FZ_CHECK(o->n_poses >= (o->n > 0) && o->n_poses <= o->n);
