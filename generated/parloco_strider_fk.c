@@ -650,6 +650,14 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  * (all modes of 3-3-1 share the one fixed side d_AB), while a local minimum that is no
  * assembly mode stays off by a length of the robot's size as the noise goes to zero. */
 #define FK_FIT_SPREAD 10.0
+/* A refined candidate is dropped for a better one whose joints agree with its own to within
+ * FK_FIT_SAME [rad] (one solution reached twice: at a tangency the copies are computed only to
+ * about sqrt(eps)), or to within FK_FIT_MERGE when it is itself outside the tolerance (copies
+ * of one best fit stopped along the flat valley of inconsistent readings: the fuzzer found
+ * three, 5e-3 apart, for a case bound of two). Two consistent solutions farther apart than
+ * FK_FIT_SAME are both kept. */
+#define FK_FIT_SAME 1e-5
+#define FK_FIT_MERGE 1e-2
 /* Two solutions are one body pose (one assembly mode reached by two leg branches) when their
  * rotations agree to this and their positions to this times (1 + the largest base side).
  * Near a singular configuration the two copies are computed only to about sqrt(eps) = 1.5e-8
@@ -835,7 +843,10 @@ static int fk_circle_sphere_angles(const double circle[9], const double centre[3
 {
     double trig[3];
     parloco_fk_circle_sphere(circle, centre, radius * radius, trig);
-    if (fk_identically_zero(trig, fk_circle_scale(circle, centre))) {
+    if (!(fk_dot(circle + 3, circle + 3) > 1e-18 * fk_dot(circle, circle) + 1e-300)
+        || fk_identically_zero(trig, fk_circle_scale(circle, centre))) {
+        /* the unsensed joint does not move the foot (it lies on the joint's axis), or the
+           whole circle is at that distance: a continuum of angles */
         *infinite = 1;
         return 0;
     }
@@ -843,6 +854,28 @@ static int fk_circle_sphere_angles(const double circle[9], const double centre[3
 }
 
 /* ---- accepting a candidate ---- */
+
+/* The triangle of three feet is not degenerate: twice its area above FK_DEGENERATE_BASE times
+ * its longest side squared (its smallest height above that fraction of its size). The test of
+ * the frame of Eqs. 2.9-2.11 alone, relative to |P1 - Pc|, passed a collinear triangle whose
+ * first foot lay 6.5e-6 m from the centroid, and its poses were orthonormal only to 1e-6. */
+static int fk_triangle_ok(const double feet[9])
+{
+    double e1[3], e2[3], e3[3], cross[3], longest = 0.0;
+    int k;
+    for (k = 0; k < 3; ++k) {
+        e1[k] = feet[3 + k] - feet[k];
+        e2[k] = feet[6 + k] - feet[k];
+        e3[k] = feet[6 + k] - feet[3 + k];
+    }
+    longest = fk_dot(e1, e1) > longest ? fk_dot(e1, e1) : longest;
+    longest = fk_dot(e2, e2) > longest ? fk_dot(e2, e2) : longest;
+    longest = fk_dot(e3, e3) > longest ? fk_dot(e3, e3) : longest;
+    cross[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    cross[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    cross[2] = e1[0] * e2[1] - e1[1] * e2[0];
+    return sqrt(fk_dot(cross, cross)) > FK_DEGENERATE_BASE * longest;
+}
 
 static double fk_wrapped_difference(double a, double b)
 {
@@ -1022,7 +1055,7 @@ static void fk_consider(fk_context *c, const double closed_form[9])
     }
     parloco_strider_pose_from_feet(feet, pose, degeneracy);
     if (!(degeneracy[0] > 1e-12 && degeneracy[1] > FK_DEGENERATE_BASE * degeneracy[0])
-        || !parloco_all_finite(pose, 16)) {
+        || !fk_triangle_ok(feet) || !parloco_all_finite(pose, 16)) {
         c->degenerate = 1;
         return;
     }
@@ -1075,17 +1108,35 @@ static void fk_consider(fk_context *c, const double closed_form[9])
 }
 
 /* Least-squares cases: keep the refined candidates within the tolerance or within
- * FK_FIT_SPREAD of the best fit (in their order); the slots they vacate are set to NaN. */
+ * FK_FIT_SPREAD of the best fit (in their order), near-copies merged (FK_FIT_SAME,
+ * FK_FIT_MERGE); the slots they vacate are set to NaN. */
 static void fk_keep_best_fits(fk_context *c)
 {
     double best = HUGE_VAL, limit;
-    int s, k, kept = 0;
+    int s, k, kept = 0, keep[FK_MAX];
     for (s = 0; s < c->count; ++s) {
         best = c->residuals[s] < best ? c->residuals[s] : best;
     }
     limit = FK_FIT_SPREAD * best > c->tolerance ? FK_FIT_SPREAD * best : c->tolerance;
+    for (s = 0; s < c->count; ++s) { /* kept: within the limit and no better fit of the same mode */
+        int other;
+        keep[s] = c->residuals[s] <= limit;
+        for (other = 0; other < c->count && keep[s]; ++other) {
+            double worst = 0.0;
+            if (other == s || !(c->residuals[other] <= limit)) {
+                continue;
+            }
+            for (k = 0; k < 9; ++k) {
+                const double d = fk_wrapped_difference(c->joints[9 * s + k], c->joints[9 * other + k]);
+                worst = d > worst ? d : worst;
+            }
+            keep[s] = !((worst <= FK_FIT_SAME || (worst <= FK_FIT_MERGE && !(c->residuals[s] <= c->tolerance)))
+                        && (c->residuals[other] < c->residuals[s]
+                            || (c->residuals[other] == c->residuals[s] && other < s)));
+        }
+    }
     for (s = 0; s < c->count; ++s) {
-        if (!(c->residuals[s] <= limit)) {
+        if (!keep[s]) {
             continue;
         }
         if (kept != s) {
@@ -1700,6 +1751,7 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
             for (k = 0; k < 3; ++k) {
                 unsensed[k] = fk_unsensed_index(sensed, k, 0);
             }
+            total = 16; /* the bound, also when the polynomial is singular */
             status = fk_222(&c, unsensed, &total);
         } else {
             return PARLOCO_BAD_INPUT; /* unreachable: validated above */

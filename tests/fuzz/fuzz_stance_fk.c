@@ -30,37 +30,6 @@
                      | S(PARLOCO_NO_CONVERGENCE))
 #define INT_CANARY (-77)
 
-/* Open failures of the solver, found by this target and described in
- * tests/fuzz/regressions/README.md (inputs saved there): a check that fails exactly under the
- * known condition is reported once per line on stderr and skipped, so that the run goes on to
- * find other failures; FZ_STRICT=1 makes it fail as any other check (the saved inputs fail
- * then, until the solver is fixed and FZ_KNOWN becomes FZ_CHECK). Outside the known condition
- * the check is strict. */
-static void fz_known(const char *file, int line, const char *what)
-{
-    static int reported[4096];
-    if (getenv("FZ_STRICT") != NULL) {
-        fz_fail(file, line, what);
-        return;
-    }
-    if (line >= 0 && line < 4096 && !reported[line]) {
-        reported[line] = 1;
-        fprintf(stderr, "FUZZ KNOWN ISSUE %s:%d: %s (open, see tests/fuzz/regressions/README.md)\n", file, line,
-                what);
-    }
-}
-
-#define FZ_KNOWN(cond, known)                          \
-    do {                                               \
-        if (!(cond)) {                                 \
-            if (known) {                               \
-                fz_known(__FILE__, __LINE__, #cond);   \
-            } else {                                   \
-                fz_fail(__FILE__, __LINE__, #cond);    \
-            }                                          \
-        }                                              \
-    } while (0)
-
 /* Leg models (parloco_leg.h layout: w_1..3, q_1..3, p0) of real robots, from
  * Robot.from_urdf / Robot.from_description (parloco_gen), printed to round-trip precision. */
 #define FZ_REAL_LEGS 14
@@ -404,29 +373,27 @@ static int fk_n_sensed(const int sensed[9])
  * distance of P2 - centroid from the X axis): 1 clearly, -1 clearly not, 0 near the threshold. */
 static int fk_world_class(const double world[9])
 {
-    double centroid[3], x[3], y[3], c[3], d0, d1;
-    int k;
+    /* the solver's rule (fk_triangle_ok): |(P2 - P1) x (P3 - P1)| > 1e-6 * longest side^2;
+       clearly valid above 1e-4, clearly degenerate below 1e-8, either in between */
+    double e1[3], e2[3], e3[3], c[3], longest, area;
     if (!fz_finite(world, 9)) {
         return -1;
     }
     if (fz_max_abs(world, 9) > PARLOCO_LEG_MAX_LENGTH) {
         return 0;
     }
-    for (k = 0; k < 3; ++k) {
-        centroid[k] = (world[k] + world[3 + k] + world[6 + k]) / 3.0;
-    }
-    fz_sub3(world, centroid, x);
-    fz_sub3(world + 3, centroid, y);
-    d0 = sqrt(fz_dot3(x, x));
-    if (d0 == 0.0) {
+    fz_sub3(world + 3, world, e1);
+    fz_sub3(world + 6, world, e2);
+    fz_sub3(world + 6, world + 3, e3);
+    longest = fz_dot3(e1, e1);
+    longest = fz_dot3(e2, e2) > longest ? fz_dot3(e2, e2) : longest;
+    longest = fz_dot3(e3, e3) > longest ? fz_dot3(e3, e3) : longest;
+    fz_cross3(e1, e2, c);
+    area = sqrt(fz_dot3(c, c));
+    if (!(longest > 0.0) || area <= 1e-8 * longest) {
         return -1;
     }
-    fz_cross3(x, y, c);
-    d1 = sqrt(fz_dot3(c, c)) / d0;
-    if (d0 > 1e-9 && d1 > 1e-4 * d0) {
-        return 1;
-    }
-    return d1 == 0.0 ? -1 : 0;
+    return area > 1e-4 * longest ? 1 : 0;
 }
 
 /* Expected status class of an input: 1 a valid input (not PARLOCO_BAD_INPUT), -1 a broken rule
@@ -553,12 +520,10 @@ static void fk_check(const fk_input *in, const fk_output *o)
     FZ_CHECK(o->n >= 0 && o->n <= FK_SOLUTIONS);
     FZ_CHECK(o->status != PARLOCO_OK || o->n >= 1);
     FZ_CHECK(o->status != PARLOCO_NO_SOLUTION || o->n == 0);
-    /* open: a singular 2-2-2 can return before n_total is set */
-    FZ_KNOWN(o->total == fk_case_total(in->sensed), o->total == 0 && o->n == 0 && o->status != PARLOCO_OK);
-    /* open: more solutions than the case's bound in a fitted case: near-duplicates not merged
-     * (best fits along a flat valley of inconsistent readings, the two sides of a tangency, or
-     * samples of a continuum: an unsensed joint that does not move the foot, not SINGULAR) */
-    FZ_KNOWN(o->status == PARLOCO_SINGULAR || o->n <= o->total, fitted);
+    FZ_CHECK(o->total == fk_case_total(in->sensed)); /* also for a singular 2-2-2 */
+    /* near-duplicate best fits merged; a continuum (an unsensed joint that does not move the
+       foot) is SINGULAR */
+    FZ_CHECK(o->status == PARLOCO_SINGULAR || o->n <= o->total);
     FZ_CHECK(!(o->closest < 0.0) && !isnan(o->closest));
     FZ_CHECK(o->consistent == (o->n > 0 && o->closest <= in->tolerance));
     FZ_CHECK(o->n_poses >= (o->n > 0) && o->n_poses <= o->n);
@@ -627,7 +592,7 @@ static void fk_check(const fk_input *in, const fk_output *o)
         FZ_CHECK(fz_finite(pose, 16) && fz_finite(q, 9) && fz_finite(f, 9) && isfinite(o->residuals[s]));
         /* open: collinear world feet whose first foot is near their centroid pass the solver's
          * degeneracy test and give a frame built from rounding */
-        FZ_KNOWN(parloco_check_rigid_transform(pose) == PARLOCO_OK, in->has_world && fk_world_class(in->world) != 1);
+        FZ_CHECK(parloco_check_rigid_transform(pose) == PARLOCO_OK);
         FZ_CHECK(o->stable[s] == 0 || o->stable[s] == 1);
         FZ_CHECK(o->residuals[s] >= 0.0 && (fitted || o->residuals[s] <= in->tolerance));
         for (k = 0; k < 9; ++k) {
