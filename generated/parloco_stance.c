@@ -2883,11 +2883,6 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
     return c.near_double ? PARLOCO_SINGULAR : PARLOCO_OK;
 }
 
-/* |Im t| <= this * (1 + |t|): in the least-squares cases a root of the surface quartic is
- * still tried (its real part as the start of the fit): noisy readings turn a near-tangent
- * intersection into a complex pair close to the real axis. */
-#define STANCE_NEAR_REAL 0.1
-
 /* ---- product-of-exponentials legs (derive/legs/poe.py, derive/stance/fk.py) ---- */
 
 /* Finite, unit axes (to 1e-9), coordinates within PARLOCO_LEG_MAX_LENGTH. */
@@ -2939,6 +2934,25 @@ static void fk_leg_foot_from_trig(const double *model, int leg, const double tri
 {
     stance_leg_foot_from_trig(model + FK_LEG_MODEL * leg, trig, foot);
 }
+
+/* The two-joint surface of leg `leg` whose only sensed joint is sensed_index (Sec. 2.3.4). */
+static void stance_leg_surface(const double *model, int leg, int sensed_index, const double trig[2],
+                               double surface[15])
+{
+    const double *poe = model + FK_LEG_MODEL * leg;
+    if (sensed_index == 2) {
+        stance_leg_surface_01(poe, trig, surface);
+    } else if (sensed_index == 1) {
+        stance_leg_surface_02(poe, trig, surface);
+    } else {
+        stance_leg_surface_12(poe, trig, surface);
+    }
+}
+
+/* |Im t| <= this * (1 + |t|): in the least-squares cases a root of the surface quartic is
+ * still tried (its real part as the start of the fit): noisy readings turn a near-tangent
+ * intersection into a complex pair close to the real axis. */
+#define STANCE_NEAR_REAL 0.1
 
 /* The leg's joints at the point X of the surface: theta_b from (cos, sin) = (c, s), theta_a
  * the rotation about joint a's axis (o, n) taking Q(theta_b) to X. */
@@ -3013,19 +3027,12 @@ static void stance_rank_one(fk_context *c, int leg, int a, int b, const double s
 static void fk_leg_on_base_circle(fk_context *c, int leg, int sensed_index, const double circle[9], double work[9],
                                   int *status)
 {
-    const double *poe = c->model + FK_LEG_MODEL * leg;
     const double reading = c->readings[3 * leg + sensed_index];
     const double trig[2] = {cos(reading), sin(reading)};
     const int a = sensed_index == 0 ? 1 : 0, b = sensed_index == 2 ? 1 : 2;
     double surface[15], terms[18], h_norm, rho_norm, radius, reach;
     int attempt, k;
-    if (sensed_index == 2) {
-        stance_leg_surface_01(poe, trig, surface);
-    } else if (sensed_index == 1) {
-        stance_leg_surface_02(poe, trig, surface);
-    } else {
-        stance_leg_surface_12(poe, trig, surface);
-    }
+    stance_leg_surface(c->model, leg, sensed_index, trig, surface);
     stance_surface_quartic(circle, surface, terms);
     h_norm = sqrt(terms[1] * terms[1] + terms[2] * terms[2]);
     rho_norm = sqrt(terms[4] * terms[4] + terms[5] * terms[5]);
@@ -3089,7 +3096,7 @@ static void fk_leg_on_base_circle(fk_context *c, int leg, int sensed_index, cons
     *status = PARLOCO_SINGULAR; /* no usable parameter */
 }
 
-/* ---- entry points ---- */
+/* ---- the feet's frame in the world ---- */
 
 /* world_T_f = (f_T_world)^-1 for the frame f of Eqs. 2.9-2.11 of the world feet; 0 when they
  * are collinear or coincident (the frame is undefined). */
@@ -3140,6 +3147,8 @@ static void stance_to_world(const double world_T_f[16], int n, double *poses, do
         }
     }
 }
+
+/* ---- entry points ---- */
 
 int parloco_stance_forward_displacement(const double poe[63], const double joints[9], const int sensed[9],
                                         const double foot_distances[3], const double world_feet[9],
