@@ -17,6 +17,7 @@ from pathlib import Path
 import sympy as sp
 
 from derive.codegen.spec import CModule, Macro
+from derive import robot_stance
 from derive.legs import poe, rprr
 
 NAME = re.compile(r"^[a-z][a-z0-9_]{0,31}$")
@@ -103,13 +104,22 @@ def render_robot_folder(robot, name: str) -> dict[str, str]:
     env = environment()
     module = robot_module(robot, name)
     files = render_common(env)
-    files = {k: v for k, v in files.items() if k.startswith("parloco_common")}
+    # the stance's root finder (2-2-2, the surface quartic) ships with the folder
+    files = {k: v for k, v in files.items() if k.startswith(("parloco_common", "parloco_roots"))}
     entry = lower_module(module, lambda *_: None)
     from derive.codegen.status import STATUSES
 
     context = {"statuses": STATUSES, "cdef": False, **entry}
     files[f"parloco_{name}.h"] = env.get_template("module.h.jinja").render(context)
     files[f"parloco_{name}.c"] = env.get_template("module.c.jinja").render(context)
+    if robot.n_legs >= 3:  # a stance needs three legs
+        stance = robot_stance.stance_module(name, module.extra["legs"], [
+            _substitution(poe.POE_MODEL, leg.classification.poe) for leg in robot.legs])
+        stance_entry = lower_module(stance, lambda *_: None)
+        stance_context = {"statuses": STATUSES, "cdef": False, **stance_entry}
+        files[f"parloco_{name}_stance.h"] = env.get_template("module.h.jinja").render(stance_context)
+        files[f"parloco_{name}_stance.c"] = env.get_template("module.c.jinja").render(stance_context)
+        entry["static_functions"] = entry["static_functions"] + stance_entry["static_functions"]
     sources = sorted(n for n in files if n.endswith(".c"))
     headers = sorted(n for n in files if n.endswith(".h"))
     build = {"sources": sources, "headers": headers, "module": module,

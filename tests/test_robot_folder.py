@@ -99,3 +99,206 @@ def test_rendering_is_byte_stable_and_names_are_checked(tmp_path):
     with pytest.raises(ValueError, match="C identifier"):
         _folder(robot, "Go1-robot", tmp_path / "c")
     assert not (tmp_path / "c").exists()
+
+
+# ---- stance kinematics in the folder (issue 13, section 4) ---------------------------------
+
+STANCE_ROBOTS = ["go1", "anymal_c", "hexapod"]
+HEXAPOD = ROOT / "tests" / "robots" / "hexapod.urdf"
+# (sensed joints of the three stance legs, how the feet are given): 2-2-2 and 3-2-1 twice
+STANCE_CASES = [
+    ([[1, 1, 1], [1, 1, 1], [1, 1, 1]], "none"),
+    ([[1, 1, 1], [1, 1, 1], [1, 0, 1]], "world"),
+    ([[1, 1, 1], [1, 1, 1], [0, 0, 1]], "distances"),
+    ([[1, 1, 1], [0, 1, 1], [1, 1, 0]], "world"),
+    ([[1, 1, 1], [1, 0, 1], [0, 1, 0]], "world"),
+    ([[1, 1, 1], [0, 1, 1], [1, 0, 0]], "distances"),
+    ([[1, 1, 0], [0, 1, 1], [1, 0, 1]], "world"),
+    ([[0, 1, 1], [1, 0, 1], [1, 1, 0]], "distances"),
+]
+
+
+def _stance_robot(name):
+    if name == "hexapod":
+        return Robot.from_urdf(HEXAPOD)
+    sys.path.insert(0, str(ROOT / "tests" / "robots"))
+    import erd
+    return Robot.from_urdf(erd.urdf_path(name))
+
+
+@pytest.fixture(scope="module", params=STANCE_ROBOTS)
+def stance_folder(request, tmp_path_factory):
+    """(robot, driver) of the robot's folder, built alone with the strict flags."""
+    robot = _stance_robot(request.param)
+    tmp = tmp_path_factory.mktemp(request.param)
+    folder = tmp / request.param
+    _folder(robot, request.param, folder)
+    subprocess.run(["make", "-s", "-C", str(folder), f"CC={CC}", f"CFLAGS={STRICT}"], check=True)
+    driver = tmp / "driver"
+    name = request.param
+    subprocess.run([CC, *STRICT.split(), f'-DROBOT_HEADER="parloco_{name}.h"',
+                    f'-DROBOT_STANCE_HEADER="parloco_{name}_stance.h"', f"-DROBOT={name}",
+                    f"-DROBOT_UPPER={name.upper()}", f"-I{folder}", str(ROOT / "tests/robot_folder/driver.c"),
+                    str(folder / "libparloco.a"), "-lm", "-o", str(driver)], check=True)
+    return robot, driver, folder
+
+
+def _numbers(values):
+    return " ".join(repr(float(v)) for v in np.ravel(values))
+
+
+def _random_state(robot, rng):
+    joints = rng.uniform(-1.5, 1.5, (robot.n_legs, 3))
+    for leg in robot.legs:
+        if leg.limits is not None:
+            joints[leg.index] = rng.uniform(np.maximum(leg.limits[:, 0], -1.5), np.minimum(leg.limits[:, 1], 1.5))
+    pose = np.eye(4)
+    axis = rng.normal(0.0, 0.3, 3)
+    angle = float(np.linalg.norm(axis))
+    k = axis / angle
+    cross = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    pose[:3, :3] = np.eye(3) + np.sin(angle) * cross + (1 - np.cos(angle)) * cross @ cross
+    pose[:3, 3] = rng.normal(0.0, 0.3, 3)
+    return joints, pose
+
+
+def _fd_line(robot, stance, joints, sensed, kind, given):
+    code = {"none": 0, "distances": 1, "world": 2}[kind]
+    line = f"fd {stance[0]} {stance[1]} {stance[2]} {code} {_numbers(joints)} " + " ".join(
+        str(int(v)) for v in np.ravel(sensed))
+    return line + ("" if given is None else " " + _numbers(given))
+
+
+def _parse_fd(row):
+    status, n, total, n_poses, consistent = (int(v) for v in row[:5])
+    closest, same = row[5], int(row[6])
+    solutions = [row[7 + 37 * s: 7 + 37 * (s + 1)] for s in range(n)]
+    return status, total, n_poses, consistent, closest, same, solutions
+
+
+def _stances(robot):
+    if robot.n_legs == 6:
+        return [(0, 2, 4), (1, 3, 5), (3, 4, 2)]
+    return [(0, 1, 2), (1, 3, 2), (3, 0, 1), (2, 3, 0)]
+
+
+def test_folder_forward_displacement_matches_the_robot(stance_folder):
+    robot, driver, _ = stance_folder
+    rng = np.random.default_rng(21)
+    calls, lines = [], []
+    for stance in _stances(robot):
+        for mask3, kind in STANCE_CASES:
+            joints, pose = _random_state(robot, rng)
+            sensed = np.zeros((robot.n_legs, 3), dtype=bool)
+            sensed[list(stance)] = np.array(mask3, dtype=bool)
+            world = robot.feet_from_joints(joints, pose)[list(stance)]
+            distances = np.array([np.linalg.norm(world[k] - world[(k + 1) % 3]) for k in range(3)])
+            given = {"none": None, "world": world, "distances": distances}[kind]
+            readings = np.where(sensed, joints, 0.0)
+            calls.append((stance, readings, sensed, kind, given))
+            lines.append(_fd_line(robot, stance, readings, sensed, kind, given))
+    cases = set()
+    for (stance, readings, sensed, kind, given), row in zip(calls, _run(driver, lines)):
+        result = robot.forward_displacement(readings, sensed, stance, foot_distances=given if kind == "distances"
+                                            else None, feet=given if kind == "world" else None)
+        status, total, n_poses, consistent, closest, same, solutions = _parse_fd(row)
+        cases.add(result.case)
+        assert same == 1, "the batched call wrote other numbers"
+        assert status == result.status
+        assert (total, n_poses, bool(consistent)) == (result.total, len(result.poses), result.consistent)
+        assert len(solutions) == len(result.solutions) and len(solutions) >= 1
+        assert abs(closest - result.closest) <= 1e-12
+        for reference in result.solutions:
+            flat = np.concatenate([reference.pose.ravel(), reference.joints.ravel(), reference.feet.ravel()])
+            errors = [np.max(np.abs(s[:34] - flat)) for s in solutions]
+            best = solutions[int(np.argmin(errors))]
+            assert min(errors) <= 1e-12, (result.case, stance, min(errors))
+            assert abs(best[34] - reference.residual) <= 1e-12 and bool(best[35]) == reference.stable
+    assert {"3-3-3", "3-3-2", "3-3-1", "3-2-2", "3-2-1", "2-2-2"} <= cases
+
+
+def test_folder_least_squares_and_jacobians_match_the_robot(stance_folder):
+    robot, driver, _ = stance_folder
+    rng = np.random.default_rng(22)
+    calls, lines = [], []
+    for k in range(3, robot.n_legs + 1):
+        for _ in range(4):
+            joints, pose = _random_state(robot, rng)
+            stance = tuple(int(i) for i in rng.permutation(robot.n_legs)[:k])
+            world = robot.feet_from_joints(joints, pose)[list(stance)] + rng.normal(0.0, 1e-3, (k, 3))
+            calls.append(("ls", stance, joints, world))
+            lines.append(f"ls {k} {' '.join(map(str, stance))} {_numbers(joints)} {_numbers(world)}")
+    for stance in _stances(robot):
+        for _ in range(4):
+            joints, _pose = _random_state(robot, rng)
+            calls.append(("jac", stance, joints, None))
+            lines.append(f"jac {stance[0]} {stance[1]} {stance[2]} {_numbers(joints)}")
+    for (kind, stance, joints, world), row in zip(calls, _run(driver, lines)):
+        assert row[0] == Status.OK and row[1] == 1
+        if kind == "ls":
+            fit = robot.least_squares_pose(joints, stance, world)
+            assert np.max(np.abs(row[2:18] - fit.pose.ravel())) <= 1e-12
+            assert np.max(np.abs(row[18:] - fit.leg_residuals)) <= 1e-12
+        else:
+            J_x, J_q = robot.jacobians(joints, stance)
+            assert np.max(np.abs(row[2:56] - J_x.ravel())) <= 1e-12
+            assert np.max(np.abs(row[56:65] - J_q)) <= 1e-12
+
+
+def test_folder_stance_refuses_bad_input(stance_folder):
+    robot, driver, _ = stance_folder
+    n = robot.n_legs
+    joints, pose = _random_state(robot, np.random.default_rng(23))
+    world = robot.feet_from_joints(joints, pose)
+    all_sensed = np.ones((n, 3), dtype=bool)
+    one_unsensed = all_sensed.copy()
+    one_unsensed[2, 0] = False
+    nan_joints = joints.copy()
+    nan_joints[1, 1] = np.nan
+    no_joint = all_sensed.copy()
+    no_joint[0] = False
+    bad = [
+        _fd_line(robot, (0, 0, 1), joints, all_sensed, "none", None),       # a repeated leg
+        _fd_line(robot, (0, 1, n), joints, all_sensed, "none", None),       # no such leg
+        _fd_line(robot, (0, 1, -1), joints, all_sensed, "none", None),
+        _fd_line(robot, (0, 1, 2), nan_joints, all_sensed, "none", None),   # a NaN reading
+        _fd_line(robot, (0, 1, 2), joints, no_joint, "world", world[:3]),   # a leg with no sensed joint
+        _fd_line(robot, (0, 1, 2), joints, one_unsensed, "none", None),     # neither feet nor distances
+        _fd_line(robot, (0, 1, 2), joints, one_unsensed, "distances", [1.0, 1.0, 3.0]),  # not a triangle
+        _fd_line(robot, (0, 1, 2), joints, one_unsensed, "world", np.zeros(9)),  # coincident feet
+    ]
+    for row in _run(driver, bad):
+        status, total, n_poses, consistent, closest, same, solutions = _parse_fd(row)
+        assert status == Status.BAD_INPUT and same == 1
+        assert (len(solutions), total, n_poses, consistent, closest) == (0, 0, 0, 0, np.inf)
+    # a NaN in an unsensed reading is never read
+    row = _run(driver, [_fd_line(robot, (0, 1, 2), np.where(one_unsensed, joints, np.nan), one_unsensed,
+                                 "world", world[:3])])[0]
+    assert row[0] != Status.BAD_INPUT and row[1] >= 1
+    least = [f"ls 2 0 1 {_numbers(joints)} {_numbers(world[:2])}",
+             f"ls 3 0 1 1 {_numbers(joints)} {_numbers(world[:3])}",
+             f"ls 3 0 1 {n} {_numbers(joints)} {_numbers(world[:3])}",
+             f"ls 3 0 1 2 {_numbers(nan_joints)} {_numbers(world[:3])}",
+             f"ls 3 0 1 2 {_numbers(joints)} {_numbers(np.full(9, np.inf))}"]
+    for row in _run(driver, least):
+        assert row[0] == Status.BAD_INPUT and np.all(np.isnan(row[2:18]))
+    collinear = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]])
+    row = _run(driver, [f"ls 3 0 1 2 {_numbers(joints)} {_numbers(collinear)}"])[0]
+    assert row[0] == Status.SINGULAR and np.all(np.isnan(row[2:18]))
+    for line in (f"jac 0 0 1 {_numbers(joints)}", f"jac 0 1 {n} {_numbers(joints)}",
+                 f"jac 0 1 2 {_numbers(nan_joints)}"):
+        row = _run(driver, [line])[0]
+        assert row[0] == Status.BAD_INPUT and row[1] == 1 and np.all(np.isnan(row[2:]))
+
+
+def test_folder_with_stance_is_warning_free_under_the_lint_flags(tmp_path):
+    """The Go1-like folder's own sources, stance included, at every -O with make lint's flags (gcc,
+    clang); parloco_common and parloco_roots are generated/'s, which make lint covers."""
+    folder = tmp_path / "go1_like"
+    _folder(Robot(go1_like_robot()), "go1_like", folder)
+    assert (folder / "parloco_go1_like_stance.c").exists() and (folder / "parloco_roots.c").exists()
+    flags = "-std=c99 -Wall -Wextra -Werror -pedantic -Wshadow -Wdouble-promotion -Wconversion".split()
+    for cc in filter(None, {shutil.which("gcc"), shutil.which("clang")}):
+        for opt in ("-O0", "-O1", "-O2", "-O3", "-Os"):
+            for source in sorted(folder.glob("parloco_go1_like*.c")):
+                subprocess.run([cc, *flags, opt, "-c", str(source), "-o", str(tmp_path / "x.o")], check=True)

@@ -4,16 +4,121 @@
  *   fk LEG q1 q2 q3         -> status foot(3) jacobian(9)
  *   ik LEG x y z            -> status joints(12) residual(4) branch_status(4) within(4)
  *   torques q(3L) f(3L)     -> status torques(3L)
+ * and, with -DROBOT_STANCE_HEADER='"parloco_NAME_stance.h"' (robots of three legs or more):
+ *   fd i j k feet_kind q(3L) sensed(3L) [d(3) | world(9)]
+ *                           -> status n_solutions n_total n_poses consistent closest same, then
+ *                              per solution pose(16) joints(9) feet(9) residual stable pose_index
+ *                              (feet_kind 0: neither, 1: foot distances, 2: world feet; same: 1
+ *                              when the batched call with one item wrote the same numbers)
+ *   ls k legs(k) q(3L) world(3k) -> status same pose(16) residuals(k)
+ *   jac i j k q(3L)         -> status same J_x(54) J_q(9)
  */
 #include <stdio.h>
 #include <string.h>
 
 #include ROBOT_HEADER
+#ifdef ROBOT_STANCE_HEADER
+#include ROBOT_STANCE_HEADER
+#endif
 
 #define CAT2(a, b) a##b
 #define CAT(a, b) CAT2(a, b)
 #define CALL(suffix) CAT(CAT(parloco_, ROBOT), suffix)
 #define LEGS CAT(CAT(PARLOCO_, ROBOT_UPPER), _LEGS)
+
+#ifdef ROBOT_STANCE_HEADER
+static int read_doubles(double *values, int n)
+{
+    int k;
+    for (k = 0; k < n; ++k) {
+        if (scanf("%lf", &values[k]) != 1) return 0;
+    }
+    return 1;
+}
+
+static void print_doubles(const double *values, int n)
+{
+    int k;
+    for (k = 0; k < n; ++k) printf(" %.17g", values[k]);
+}
+
+static int forward_displacement(void)
+{
+    int stance[3], kind, sensed[3 * LEGS], stable[16], pose_index[16], counts[4], k, s, status, batch_status;
+    int stable_b[16], pose_index_b[16], counts_b[4], same;
+    double q[3 * LEGS], given[9], poses[256], joints[144], feet[144], residuals[16], closest;
+    double poses_b[256], joints_b[144], feet_b[144], residuals_b[16], closest_b;
+    const double *distances = NULL, *world = NULL;
+    if (scanf("%d %d %d %d", &stance[0], &stance[1], &stance[2], &kind) != 4) return 0;
+    if (!read_doubles(q, 3 * LEGS)) return 0;
+    for (k = 0; k < 3 * LEGS; ++k) if (scanf("%d", &sensed[k]) != 1) return 0;
+    if (kind == 1 && read_doubles(given, 3)) distances = given;
+    if (kind == 2 && read_doubles(given, 9)) world = given;
+    status = CALL(_forward_displacement)(stance, q, sensed, distances, world, 1e-6, poses, joints, feet, residuals,
+                                         stable, &counts[0], &counts[1], &closest, pose_index, &counts[2],
+                                         &counts[3]);
+    same = CALL(_forward_displacement_batch)(1, stance, q, sensed, distances, world, 1e-6, poses_b, joints_b,
+                                             feet_b, residuals_b, stable_b, &counts_b[0], &counts_b[1], &closest_b,
+                                             &batch_status, pose_index_b, &counts_b[2], &counts_b[3]) == PARLOCO_OK
+        ? batch_status == status && memcmp(counts, counts_b, sizeof counts) == 0
+        : status == PARLOCO_BAD_INPUT;
+    for (s = 0; same && status != PARLOCO_BAD_INPUT && s < counts[0]; ++s) {
+        same = memcmp(poses + 16 * s, poses_b + 16 * s, 16 * sizeof(double)) == 0
+            && memcmp(joints + 9 * s, joints_b + 9 * s, 9 * sizeof(double)) == 0
+            && memcmp(feet + 9 * s, feet_b + 9 * s, 9 * sizeof(double)) == 0 && stable[s] == stable_b[s]
+            && pose_index[s] == pose_index_b[s];
+    }
+    printf("%d %d %d %d %d %.17g %d", status, counts[0], counts[1], counts[2], counts[3], closest, same);
+    for (s = 0; s < counts[0]; ++s) {
+        print_doubles(poses + 16 * s, 16);
+        print_doubles(joints + 9 * s, 9);
+        print_doubles(feet + 9 * s, 9);
+        printf(" %.17g %d %d", residuals[s], stable[s], pose_index[s]);
+    }
+    printf("\n");
+    return 1;
+}
+
+static int least_squares(void)
+{
+    int n, legs[LEGS], k, status, batch_status;
+    double q[3 * LEGS], world[3 * LEGS], pose[16], residuals[LEGS], pose_b[16], residuals_b[LEGS];
+    if (scanf("%d", &n) != 1 || n < 1 || n > LEGS) return 0;
+    for (k = 0; k < n; ++k) if (scanf("%d", &legs[k]) != 1) return 0;
+    if (!read_doubles(q, 3 * LEGS) || !read_doubles(world, 3 * n)) return 0;
+    status = CALL(_least_squares_pose)((size_t)n, legs, q, world, pose, residuals);
+    CALL(_least_squares_pose_batch)(1, (size_t)n, legs, q, world, pose_b, residuals_b, &batch_status);
+    printf("%d %d", status, batch_status == status && memcmp(pose, pose_b, sizeof pose) == 0
+                                && memcmp(residuals, residuals_b, (size_t)n * sizeof(double)) == 0);
+    print_doubles(pose, 16);
+    print_doubles(residuals, n);
+    printf("\n");
+    return 1;
+}
+
+static int jacobians(void)
+{
+    int stance[3], status, batch_status[2];
+    double q[3 * LEGS], J_x[54], J_q[9], J_x_b[108], J_q_b[18];
+    if (scanf("%d %d %d", &stance[0], &stance[1], &stance[2]) != 3 || !read_doubles(q, 3 * LEGS)) return 0;
+    status = CALL(_jacobians)(stance, q, J_x, J_q);
+    /* two items with stride 0: both the one configuration */
+    if (CALL(_jacobians_batch)(2, stance, q, 0, J_x_b, J_q_b, batch_status) != PARLOCO_OK) {
+        batch_status[0] = batch_status[1] = PARLOCO_BAD_INPUT;
+        memcpy(J_x_b, J_x, sizeof J_x);
+        memcpy(J_x_b + 54, J_x, sizeof J_x);
+        memcpy(J_q_b, J_q, sizeof J_q);
+        memcpy(J_q_b + 9, J_q, sizeof J_q);
+    }
+    printf("%d %d", status, batch_status[0] == status && batch_status[1] == status
+                                && memcmp(J_x_b, J_x, sizeof J_x) == 0 && memcmp(J_x_b + 54, J_x, sizeof J_x) == 0
+                                && memcmp(J_q_b, J_q, sizeof J_q) == 0 && memcmp(J_q_b + 9, J_q, sizeof J_q) == 0);
+    print_doubles(J_x, 54);
+    print_doubles(J_q, 9);
+    printf("\n");
+    return 1;
+}
+#endif
 
 int main(void)
 {
@@ -49,6 +154,14 @@ int main(void)
             printf("%d", status);
             for (k = 0; k < 3 * LEGS; ++k) printf(" %.17g", tau[k]);
             printf("\n");
+#ifdef ROBOT_STANCE_HEADER
+        } else if (strcmp(command, "fd") == 0) {
+            if (!forward_displacement()) return 1;
+        } else if (strcmp(command, "ls") == 0) {
+            if (!least_squares()) return 1;
+        } else if (strcmp(command, "jac") == 0) {
+            if (!jacobians()) return 1;
+#endif
         } else {
             return 1;
         }
