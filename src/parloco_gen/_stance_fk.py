@@ -141,6 +141,19 @@ class StanceBatch:
     collinear feet, has status BAD_INPUT and no solutions; nothing is raised per item).
     """
 
+    poses: np.ndarray
+    joints: np.ndarray
+    feet: np.ndarray
+    residuals: np.ndarray
+    stable: np.ndarray
+    pose_index: np.ndarray
+    n_solutions: np.ndarray
+    total: np.ndarray
+    n_poses: np.ndarray
+    closest: np.ndarray
+    consistent: np.ndarray
+    status: np.ndarray
+
     def __init__(self, arrays: dict, case: str, stance: tuple, mask: np.ndarray):
         self.__dict__.update(arrays)
         self.case, self.stance, self.sensed = case, stance, mask
