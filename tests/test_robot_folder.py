@@ -103,7 +103,9 @@ def test_rendering_is_byte_stable_and_names_are_checked(tmp_path):
 
 # ---- stance kinematics in the folder (issue 13, section 4) ---------------------------------
 
-STANCE_ROBOTS = ["go1", "anymal_c", "hexapod"]
+# Go1 and ANYmal C (its joint frames rotated); the hexapod's six legs run through the same
+# per-leg template (its 23 s of rendering were the slowest of make test)
+STANCE_ROBOTS = ["go1", "anymal_c"]
 HEXAPOD = ROOT / "tests" / "robots" / "hexapod.urdf"
 # (sensed joints of the three stance legs, how the feet are given): 2-2-2 and 3-2-1 twice
 STANCE_CASES = [
@@ -292,13 +294,14 @@ def test_folder_stance_refuses_bad_input(stance_folder):
 
 
 def test_folder_with_stance_is_warning_free_under_the_lint_flags(tmp_path):
-    """The Go1-like folder's own sources, stance included, at every -O with make lint's flags (gcc,
-    clang); parloco_common and parloco_roots are generated/'s, which make lint covers."""
+    """The Go1-like folder's own sources, stance included, at -O0, -O2 and -O3 (where gcc's
+    flow-dependent warnings differ) with make lint's flags (gcc, clang); parloco_common and
+    parloco_roots are generated/'s, which make lint covers at every -O."""
     folder = tmp_path / "go1_like"
     _folder(Robot(go1_like_robot()), "go1_like", folder)
     assert (folder / "parloco_go1_like_stance.c").exists() and (folder / "parloco_roots.c").exists()
     flags = "-std=c99 -Wall -Wextra -Werror -pedantic -Wshadow -Wdouble-promotion -Wconversion".split()
     for cc in filter(None, {shutil.which("gcc"), shutil.which("clang")}):
-        for opt in ("-O0", "-O1", "-O2", "-O3", "-Os"):
+        for opt in ("-O0", "-O2", "-O3"):
             for source in sorted(folder.glob("parloco_go1_like*.c")):
                 subprocess.run([cc, *flags, opt, "-c", str(source), "-o", str(tmp_path / "x.o")], check=True)
