@@ -1132,7 +1132,7 @@ static void fk_keep_best_fits(fk_context *c)
             }
             keep[s] = !((worst <= FK_FIT_SAME || (worst <= FK_FIT_MERGE && !(c->residuals[s] <= c->tolerance)))
                         && (c->residuals[other] < c->residuals[s]
-                            || (c->residuals[other] == c->residuals[s] && other < s)));
+                            || (other < s && c->residuals[other] == c->residuals[s])));
         }
     }
     for (s = 0; s < c->count; ++s) {
