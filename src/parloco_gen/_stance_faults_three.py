@@ -16,23 +16,21 @@ import itertools
 
 import numpy as np
 
+from ._stance_fk import _distances, _world_feet
+
 PAIRS = ((0, 1), (1, 2), (2, 0))  # stance feet (P_i P_j, P_j P_k, P_k P_i)
 
 
 def _feet_distances(feet, foot_distances) -> np.ndarray:
+    """(|P_iP_j|, |P_jP_k|, |P_kP_i|) from the feet or as given, validated as forward_displacement does."""
     if feet is not None and foot_distances is not None:
         raise ValueError("give feet or foot_distances, not both")
     if feet is not None:
-        world = np.asarray(feet, dtype=np.float64)
-        if world.shape != (3, 3) or not np.all(np.isfinite(world)):
-            raise ValueError(f"feet must be a finite (3, 3) array for a 3-leg stance, got shape {world.shape}")
+        world = _world_feet(feet)
         return np.array([np.linalg.norm(world[i] - world[j]) for i, j in PAIRS])
     if foot_distances is None:
         raise ValueError("feet or foot_distances (|P_iP_j|, |P_jP_k|, |P_kP_i|) is required")
-    d = np.asarray(foot_distances, dtype=np.float64)
-    if d.shape != (3,) or not np.all(np.isfinite(d)) or not np.all(d > 0):
-        raise ValueError(f"foot_distances must be three positive lengths, got {foot_distances!r}")
-    return d
+    return _distances(foot_distances)
 
 
 def detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, report_type):

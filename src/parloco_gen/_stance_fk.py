@@ -124,9 +124,9 @@ def _world_feet(feet) -> np.ndarray:
         raise ValueError("feet must be the stance feet's world positions, shape (3, 3)") from None
     if w.shape != (3, 3) or not np.all(np.isfinite(w)):
         raise ValueError(f"feet must be a finite (3, 3) array (row m = the m-th stance foot), got shape {w.shape}")
-    normal = np.cross(w[1] - w[0], w[2] - w[0])
-    size = max(float(np.max(np.abs(w - w.mean(axis=0)))), 1e-300)
-    if not np.linalg.norm(normal) > 1e-9 * size * size:
+    # the C solver's rule (fk_triangle_ok): twice the area above 1e-6 of the longest side squared
+    longest = max(float(np.dot(w[i] - w[j], w[i] - w[j])) for i, j in ((0, 1), (1, 2), (2, 0)))
+    if not np.linalg.norm(np.cross(w[1] - w[0], w[2] - w[0])) > 1e-6 * longest:
         raise ValueError("feet are collinear or coincident: they do not fix the body's pose")
     return w
 
