@@ -33,10 +33,11 @@ def robot_modules():
     from derive.stance import elimination
     from derive.stance import fit as stance_fit
     from derive.stance import fk as stance_fk
+    from derive.stance import tracker
 
     return [elimination.module(), strider.module(), strider_fk.module(), strider_jacobian.module(),
             impass_topology.module(), impass.module(), leg.module(), general_3r.module(),
-            stance_fk.module(), stance_jacobian.module(), stance_fit.module()]
+            stance_fk.module(), stance_jacobian.module(), stance_fit.module(), tracker.module()]
 
 
 def lower_module(module, log):

@@ -4,8 +4,8 @@ CC ?= cc
 AR ?= ar
 CFLAGS ?= -std=c99 -O2 -Wall -Wextra -Werror -pedantic
 
-SOURCES = parloco_common.c parloco_fk_elimination.c parloco_impass.c parloco_impass_topology.c parloco_leg.c parloco_leg_general_3r.c parloco_roots.c parloco_stance.c parloco_stance_fit.c parloco_stance_jacobian.c parloco_strider.c parloco_strider_fk.c parloco_strider_jacobian.c
-HEADERS = parloco_common.h parloco_fk_elimination.h parloco_impass.h parloco_impass_topology.h parloco_leg.h parloco_leg_general_3r.h parloco_roots.h parloco_stance.h parloco_stance_fit.h parloco_stance_jacobian.h parloco_strider.h parloco_strider_fk.h parloco_strider_jacobian.h
+SOURCES = parloco_common.c parloco_fk_elimination.c parloco_impass.c parloco_impass_topology.c parloco_leg.c parloco_leg_general_3r.c parloco_roots.c parloco_stance.c parloco_stance_fit.c parloco_stance_jacobian.c parloco_strider.c parloco_strider_fk.c parloco_strider_jacobian.c parloco_tracker.c
+HEADERS = parloco_common.h parloco_fk_elimination.h parloco_impass.h parloco_impass_topology.h parloco_leg.h parloco_leg_general_3r.h parloco_roots.h parloco_stance.h parloco_stance_fit.h parloco_stance_jacobian.h parloco_strider.h parloco_strider_fk.h parloco_strider_jacobian.h parloco_tracker.h
 OBJECTS = $(SOURCES:.c=.o)
 
 libparloco.a: $(OBJECTS)

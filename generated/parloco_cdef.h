@@ -1625,6 +1625,205 @@ void parloco_stance_least_squares_pose_batch(size_t n, size_t n_legs, const doub
 int parloco_stance_refit_joint(const double poe[21], const double joints[3], int joint,
                                const double target[3], double *angle, double *distance);
 
+/* ==== parloco_tracker ==== */
+/* legs of one robot a tracker follows */
+#define PARLOCO_TRACKER_MAX_LEGS 8
+/* Gauss-Newton steps at most per fit (from the previous cycle's estimate 2 or 3 reach the rounding floor) */
+#define PARLOCO_TRACKER_NEWTON_STEPS 8
+/* Gauss-Newton steps at most of each candidate fit of fault isolation */
+#define PARLOCO_TRACKER_ISOLATION_STEPS 4
+/* default cycles a reading found faulty must agree with the estimate before it is used again (0.2 s at 1 kHz) */
+#define PARLOCO_TRACKER_READMIT_CYCLES 200
+
+/* ---- Derived closed forms (SymPy, derive/stance/tracker.py) ---- */
+
+/* ---- Runtime entry points (templates/tracker_api.h.jinja) ---- */
+/** Tuning of a tracker (parloco_tracker_default_settings gives the documented defaults). */
+typedef struct {
+    double fault_tolerance;      /* [m] largest stance-foot misfit of the fitted loop equations
+                                    of consistent readings; above it a fault is detected */
+    double max_joint_step;       /* [rad] largest change of an estimated joint per step; more is
+                                    a jump to another assembly mode (complete solve instead) */
+    double max_rotation_step;    /* [rad] largest body rotation per step, likewise */
+    double max_translation_step; /* [m] largest body translation per step, likewise */
+    double condition_limit;      /* above it the sensing case is near a singularity (Ch. 5):
+                                    complete solve, the solution nearest the prediction, status
+                                    PARLOCO_SINGULAR */
+    double readmit_tolerance;    /* [rad] a reading found faulty agrees when within this of its
+                                    estimate */
+    int readmit_cycles;          /* consecutive agreeing steps before such a reading is used again */
+    double isolation_confidence; /* a fault is isolated when every other candidate's summed squared
+                                    misfit exceeds the best one's by this * noise^2 * (1 +
+                                    sqrt(cycles of the fault)) (docs/tracking.md) */
+} parloco_tracker_settings;
+
+/**
+ * What one step of a tracker estimates. Index conventions: legs 0..n_legs-1 in the order of the
+ * models given to parloco_tracker_init, joints base to foot; leg-major arrays (leg * 3 + joint).
+ */
+typedef struct {
+    double pose[16];        /* o_T_b, 4x4 row-major, in the frame of the feet given [m] */
+    double joints[24];      /* every joint angle [rad] (-pi, pi]: sensed ones fitted, unsensed
+                               and excluded ones estimated (stance legs); swing legs: the
+                               reading, or the last estimate when it is not used */
+    int status;             /* PARLOCO_OK; PARLOCO_SINGULAR near a singularity of the sensing
+                               case (condition > condition_limit: the branch nearest the
+                               prediction kept); PARLOCO_NO_SOLUTION when the readings are
+                               inconsistent and no single reading or leg explains it (the pose
+                               is their least-squares fit, not to be trusted);
+                               PARLOCO_NO_CONVERGENCE when no estimate was found (the previous
+                               one is repeated); PARLOCO_BAD_INPUT (nothing estimated) */
+    int n_stance;           /* stance legs this step */
+    int stance[8];          /* 1 when the leg's foot is on the ground */
+    int used[8];            /* readings of each stance leg used: the sensing case (3-3-2...) */
+    int excluded[24];    /* 1 for a reading not used: sensor_ok 0, not finite, or found faulty */
+    int faulty[24];      /* 1 for a reading found faulty and not yet readmitted */
+    int fault_detected;     /* 1 when this step's readings were inconsistent (misfit above
+                               fault_tolerance) before isolation */
+    int fault_verdict;      /* this step's isolation: 0 none, 1 one reading (fault_leg,
+                               fault_joint), 2 one leg (fault_leg; its readings excluded), 3 not
+                               isolated (nothing explains: more than one fault, or too little
+                               redundancy), 4 pending (candidates explain the readings, the best
+                               one's fit is the estimate, evidence still accumulating) */
+    int fault_leg;          /* the isolated leg, -1 */
+    int fault_joint;        /* the isolated joint 0..2, -1 */
+    int branch_changed;     /* 1 when the estimate left the previous step's assembly mode (the
+                               prediction's mode was lost, e.g. through a singularity) */
+    int complete_solve;     /* 1 when this step fell back to the complete solve */
+    int iterations;         /* Gauss-Newton steps of the accepted fit */
+    int redundancy;         /* loop equations minus unknowns: 0 leaves faults undetectable,
+                               1 detectable, 2 or more isolable */
+    double condition;       /* estimated condition number of the scaled loop Jacobian
+                               (distance to singularity: large = near) */
+    double residual;        /* largest stance-foot misfit of the accepted fit [m] */
+    double fault_misfit;    /* the misfit that raised fault_detected [m] (0 when none) */
+} parloco_tracker_estimate;
+
+/** A tracker: everything one robot's estimator carries from step to step. Opaque: set it up
+ * with parloco_tracker_init; one state per estimator (not shared between threads). */
+typedef struct {
+    int n_legs;
+    int initialized;
+    int has_initial_pose;
+    int reserved;
+    double poe[168];
+    double scale;
+    parloco_tracker_settings settings;
+    double initial_pose[16];
+    double nominal[24];
+    double pose[16];
+    double joints[24];
+    int stance[8];
+    double feet[24];
+    int faulty[24];
+    int agree[24];
+    int has_velocity;        /* previous_* make a velocity for the prediction */
+    int reserved3;
+    double previous_pose[16];
+    double previous_joints[24];
+    double pred_pose[16];    /* this step's prediction */
+    double pred_joints[24];
+    double noise2;           /* mean squared misfit of healthy cycles [m^2] */
+    double evidence[32];   /* per isolation candidate: summed squared misfits [m^2] */
+    int evidence_cycles;     /* consecutive cycles of the current fault */
+    int reserved2;
+    /* scratch of one step (keeps the C stack small; not state) */
+    double normal[576];
+    double fk_poe[63];
+    double fk_poses[256];
+    double fk_joints[144];
+    double fk_feet[144];
+    double fk_residuals[16];
+    int fk_stable[16];
+    int fk_pose_index[16];
+} parloco_tracker_state;
+
+/**
+ * Default settings for a robot: fault_tolerance 2e-3 of the legs' scale (the mean distance
+ * of the feet at zero angles from the base origin: about 1 mm on a Go1, 3.4 mm on STriDER),
+ * max_joint_step 0.2 rad, max_rotation_step 0.1 rad, max_translation_step 0.1 of the scale,
+ * condition_limit 1e4, readmit_tolerance 2e-3 rad, readmit_cycles
+ * PARLOCO_TRACKER_READMIT_CYCLES, isolation_confidence 9.
+ *
+ * @param[in]  n_legs   legs, 3 to PARLOCO_TRACKER_MAX_LEGS
+ * @param[in]  poe      n_legs product-of-exponentials models (PARLOCO_LEG_POE_SIZE each)
+ * @param[out] settings the defaults
+ * @return PARLOCO_OK; PARLOCO_BAD_INPUT for a NULL pointer, n_legs out of range or a model
+ *         that is not finite
+ */
+int parloco_tracker_default_settings(int n_legs, const double *poe, parloco_tracker_settings *settings);
+
+/**
+ * Set up a tracker for a robot of n_legs legs (each three revolute joints and a point foot).
+ *
+ * The first step finds the starting assembly mode by the complete solve of its sensing case:
+ * the solution nearest initial_pose when given (rotation angle + translation / scale), else
+ * among the stable ones (body above the feet's plane, inside their polygon, world +Z up) the
+ * one whose estimated joints are nearest nominal_joints.
+ *
+ * @param[out] state          the tracker
+ * @param[in]  n_legs         legs, 3 to PARLOCO_TRACKER_MAX_LEGS
+ * @param[in]  poe            n_legs product-of-exponentials models, leg-major
+ * @param[in]  settings       tuning, or NULL for parloco_tracker_default_settings
+ * @param[in]  initial_pose   o_T_b to start near (16 doubles), or NULL
+ * @param[in]  nominal_joints n_legs x 3 angles [rad] the default start is nearest, or NULL (zeros)
+ * @return PARLOCO_OK; PARLOCO_BAD_INPUT for a NULL state or model, n_legs out of range, values
+ *         that are not finite, settings out of range (tolerances not positive) or an
+ *         initial_pose that is not a rigid transform (the state is then not usable)
+ */
+int parloco_tracker_init(parloco_tracker_state *state, int n_legs, const double *poe,
+                         const parloco_tracker_settings *settings, const double *initial_pose,
+                         const double *nominal_joints);
+
+/**
+ * One control cycle: the body pose and every joint from this cycle's readings.
+ *
+ * Gauss-Newton from the previous estimate on the loop equations of the stance feet with the
+ * readings in use (derive/stance/tracker.py), verified (converged, no estimated joint or body
+ * step beyond the settings' bounds, condition below condition_limit); otherwise the complete
+ * solve of the sensing case (parloco_stance_forward_displacement on three stance legs, or
+ * parloco_stance_least_squares_pose with every reading of four or more), the solution nearest
+ * the prediction, refined on every stance foot. When redundancy >= 1 and the fitted misfit
+ * exceeds fault_tolerance, a fault is detected; with redundancy >= 2 each reading in use is
+ * freed in turn (and, with four or more stance legs, each leg's readings): the one whose
+ * exclusion alone brings the misfit within the tolerance is the fault (Sec. 2.4 generalised),
+ * excluded from then on and its joint estimated, so the sensing case steps down (3-3-3 ->
+ * 3-3-2 -> ...). A reading found faulty is used again after it agrees with its estimate within
+ * readmit_tolerance for readmit_cycles consecutive steps of its leg in stance.
+ *
+ * Work per step is bounded: one fit of at most PARLOCO_TRACKER_NEWTON_STEPS Gauss-Newton
+ * steps, at most one complete solve (refined like the fit), and on a detected fault at most
+ * 3 n_stance + n_stance candidate fits of at most PARLOCO_TRACKER_ISOLATION_STEPS steps.
+ *
+ * @param[in,out] state    the tracker (unchanged on PARLOCO_BAD_INPUT)
+ * @param[in]     joints   n_legs x 3 readings [rad]
+ * @param[in]     sensor_ok n_legs x 3 flags (nonzero = the reading is valid), or NULL for all
+ *                         valid; a reading that is not finite is treated as not valid
+ * @param[in]     stance   n_legs flags (nonzero = the foot is on the ground; at least three),
+ *                         or NULL to keep the stance of the previous step (required on the first)
+ * @param[in]     feet     n_legs x 3 world positions of the feet [m] (rows of swing legs
+ *                         ignored), or NULL: legs that stay in stance keep theirs, and a foot
+ *                         that touches down is placed where the estimate puts it
+ * @param[out]    estimate this step's estimate
+ * @return estimate->status
+ */
+int parloco_tracker_step(parloco_tracker_state *state, const double *joints, const int *sensor_ok,
+                         const int *stance, const double *feet, parloco_tracker_estimate *estimate);
+
+/**
+ * parloco_tracker_step over a recorded log of count cycles in one C loop. Cycle k's inputs:
+ * joints + 3 n_legs k, sensor_ok + 3 n_legs k, stance + n_legs k, feet + 3 n_legs k (each of
+ * the last three may be NULL, as in parloco_tracker_step). Its outputs (any may be NULL):
+ * pose + 16 k, estimated_joints + 3 n_legs k, status[k], used + n_legs k, excluded
+ * + 3 n_legs k, branch_changed[k], fault_detected[k], fault_verdict[k], fault_leg[k], fault_joint[k],
+ * condition[k], residual[k].
+ */
+void parloco_tracker_run(parloco_tracker_state *state, size_t count, const double *joints,
+                         const int *sensor_ok, const int *stance, const double *feet, double *pose,
+                         double *estimated_joints, int *status, int *used, int *excluded,
+                         int *branch_changed, int *fault_detected, int *fault_verdict,
+                         int *fault_leg, int *fault_joint, double *condition, double *residual);
+
 /* ==== parloco_roots (templates/parloco_roots.h.jinja) ==== */
 #define PARLOCO_ROOTS_MAX_DEGREE 16
 int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], double roots_im[],

@@ -15,7 +15,7 @@ HEADER_ORDER = ("parloco_common.h", "parloco_roots.h", "parloco_fk_elimination.h
                 "parloco_strider_fk.h", "parloco_strider_jacobian.h",
                 "parloco_impass_topology.h", "parloco_impass.h", "parloco_leg.h",
                 "parloco_leg_general_3r.h", "parloco_stance.h", "parloco_stance_jacobian.h",
-                "parloco_stance_fit.h")
+                "parloco_stance_fit.h", "parloco_tracker.h")
 
 _THESIS_REF = re.compile(
     r"\b(?:Eqs?\.|Secs?\.|Tables?|Figs?\.|Ch\.)\s*\d+(?:\.\d+)*\*?"

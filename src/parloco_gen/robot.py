@@ -417,6 +417,25 @@ class Robot:
         from ._stance_fk import forward_displacement
         return forward_displacement(self, joints, sensed, stance, foot_distances, feet, tolerance)
 
+    def tracker(self, stance, feet=None, foot_distances=None, initial_pose=None, nominal_joints=None,
+                settings=None):
+        """A fault-tolerant stance tracker (Sec. 2.4, Ch. 10): the body pose every control cycle.
+
+        ``stance``: three or more legs (indices or foot names) on the ground; ``feet``
+        (len(stance), 3): their world positions (poses then in the world frame), or
+        ``foot_distances`` (three legs: poses in the frame of Eqs. 2.9-2.11). The first step
+        starts in the assembly mode nearest ``initial_pose`` (4, 4) when given, else in the
+        stable one (body above the feet, world +Z up) whose estimated joints are nearest
+        ``nominal_joints`` (n_legs, 3) (default: zero angles). ``settings``: a
+        :class:`parloco_gen._tracker.TrackerSettings` (default: the C defaults for this robot).
+        Returns a :class:`parloco_gen._tracker.Tracker` with ``step(joints, sensor_ok=None)``,
+        ``run(joints_log, sensor_ok_log=None, stance_log=None, feet_log=None)`` and
+        ``set_stance(stance, feet=None)``; docs/tracking.md describes the method.
+        """
+        from ._tracker import Tracker
+        return Tracker(self, stance, feet=feet, foot_distances=foot_distances, initial_pose=initial_pose,
+                       nominal_joints=nominal_joints, settings=settings)
+
     def _branch_choice(self, branch):
         if branch is None:
             return [None] * self.n_legs

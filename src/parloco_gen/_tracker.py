@@ -1,0 +1,389 @@
+"""Fault-tolerant state estimation every control cycle: ``Robot.tracker`` and ``strider.Tracker``.
+
+A tracker follows the assembly mode the robot is in (thesis Sec. 2.4 and Ch. 10): each step is
+Gauss-Newton from the previous estimate on the loop equations of the stance feet with the
+readings in use, verified (converged, no jump, not near a singularity), with the complete solve
+of the sensing case (``Robot.forward_displacement``'s C) as the fallback; a fault is detected
+when the fitted feet miss the ground by more than ``fault_tolerance`` and isolated by freeing
+each reading in turn; the faulty reading is excluded (the sensing case steps down: 3-3-3 ->
+3-3-2 -> ...) until it agrees with its estimate again for ``readmit_cycles`` steps. The C is
+generated/parloco_tracker.c (derivation: derive/stance/tracker.py); docs/tracking.md explains
+the method, the settings and the measured scores.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple, Optional
+
+import numpy as np
+
+from ._arrays import double_ptr, int_ptr
+from ._core import ffi, lib
+from ._errors import Status
+
+MAX_LEGS = lib.PARLOCO_TRACKER_MAX_LEGS
+_STATUS = {int(s): s for s in Status}
+_VERDICTS = {1: "sensor", 2: "leg", 3: "multiple_legs"}
+_SETTINGS = ("fault_tolerance", "max_joint_step", "max_rotation_step", "max_translation_step",
+             "condition_limit", "readmit_tolerance", "readmit_cycles")
+
+
+@dataclass(frozen=True)
+class TrackerSettings:
+    """A tracker's tuning (defaults: ``parloco_tracker_default_settings``, docs/tracking.md).
+
+    ``fault_tolerance`` [m]: largest stance-foot misfit of consistent readings (default 2e-3 of
+    the legs' scale, the mean distance of the feet at zero angles from the base origin);
+    ``max_joint_step`` [rad], ``max_rotation_step`` [rad], ``max_translation_step`` [m]: the
+    largest change per step of an estimated joint and of the body (more: a jump, checked by
+    the complete solve); ``condition_limit``: above it the sensing case is near a singularity;
+    ``readmit_tolerance`` [rad] and ``readmit_cycles``: a reading found faulty is used again
+    after it agrees with its estimate within the tolerance for that many steps.
+    """
+
+    fault_tolerance: float
+    max_joint_step: float
+    max_rotation_step: float
+    max_translation_step: float
+    condition_limit: float
+    readmit_tolerance: float
+    readmit_cycles: int
+
+
+@dataclass(frozen=True)
+class TrackerFault:
+    """A tracker's fault verdict (the fields of the strider module's fault report).
+
+    ``status``: "sensor" (one reading: ``leg`` and ``joint``), "leg" (the readings of
+    ``leg``: freeing that leg's readings, and no single one, explains the misfit; four or more
+    stance legs) or "multiple_legs" (inconsistent readings that no single reading or leg
+    explains: more than one fault, or too little redundancy to isolate one: see
+    ``redundancy``). ``leg``/``joint``: in the convention of the tracker's module (Robot:
+    0-based index in ``robot.legs`` and in the leg's ``joint_names``; strider: leg 1-3 and
+    joint 2-4 as in theta_{joint,leg}); ``leg_name``/``joint_name`` where known. Evidence:
+    ``misfit`` [m], the largest stance-foot misfit with every reading in use, against
+    ``tolerance``; ``cycle``, the step (0-based, counted from the tracker's start) it was found.
+    """
+
+    status: str
+    leg: Optional[int]
+    joint: Optional[int]
+    misfit: float
+    tolerance: float
+    cycle: int
+    redundancy: int
+    leg_name: Optional[str] = None
+    joint_name: Optional[str] = None
+
+
+class TrackerEstimate(NamedTuple):
+    """One step's estimate.
+
+    ``pose`` (4, 4): o_T_b in the frame of the feet (world frame when feet were given, else the
+    frame of Eqs. 2.9-2.11); ``joints`` (n_legs, 3) [rad]: every joint (unsensed and excluded
+    ones estimated for stance legs; swing legs: the reading, or the last estimate);
+    ``status``: :class:`parloco_gen.Status` (OK; SINGULAR near a singularity of the sensing
+    case, the branch nearest the prediction kept; NO_SOLUTION: inconsistent readings not
+    isolated, the pose is their least-squares fit and not to be trusted; NO_CONVERGENCE: no
+    estimate, the previous one repeated); ``case``: the sensing case, readings in use per
+    stance leg in stance order (e.g. "3-3-2"); ``excluded`` (n_legs, 3) bool: readings not
+    used (``sensor_ok`` False, not finite, or found faulty); ``fault``: the last
+    :class:`TrackerFault` (or None); ``branch_changed``: the estimate left the previous step's
+    assembly mode; ``condition``: estimated condition number of the scaled loop Jacobian
+    (distance to singularity: large = near).
+
+    Also: ``residual`` [m] (largest stance-foot misfit of the fit), ``faulty`` (n_legs, 3) bool
+    (verdicts in force), ``fault_detected`` (this step's readings were inconsistent),
+    ``redundancy`` (loop equations minus unknowns: 0 undetectable, 1 detectable, >= 2
+    isolable), ``complete_solve`` (the step fell back to it), ``iterations``, ``stance``.
+    """
+
+    pose: np.ndarray
+    joints: np.ndarray
+    status: Status
+    case: str
+    excluded: np.ndarray
+    fault: Optional[TrackerFault]
+    branch_changed: bool
+    condition: float
+    residual: float
+    faulty: np.ndarray
+    fault_detected: bool
+    redundancy: int
+    complete_solve: bool
+    iterations: int
+    stance: tuple
+
+
+@dataclass(frozen=True)
+class TrackerRun:
+    """:meth:`Tracker.run` over T cycles: ``pose`` (T, 4, 4), ``joints`` (T, n_legs, 3),
+    ``status`` (T,) int (:class:`parloco_gen.Status` values), ``case`` (T,) str, ``excluded``
+    (T, n_legs, 3) bool, ``branch_changed`` (T,) bool, and ``fault_detected`` (T,) bool,
+    ``fault_verdict`` (T,) int (0 none, 1 sensor, 2 leg, 3 not isolated), ``condition`` (T,),
+    ``residual`` (T,) [m], ``used`` (T, n_legs) int (readings in use per leg, 0 for swing legs)."""
+
+    pose: np.ndarray
+    joints: np.ndarray
+    status: np.ndarray
+    case: np.ndarray
+    excluded: np.ndarray
+    branch_changed: np.ndarray
+    fault_detected: np.ndarray
+    fault_verdict: np.ndarray
+    condition: np.ndarray
+    residual: np.ndarray
+    used: np.ndarray
+
+
+def feet_from_distances(foot_distances) -> np.ndarray:
+    """Three feet (3, 3) in the frame of Eqs. 2.9-2.11 from their distances (d12, d23, d31):
+    origin at their centroid, X toward P1, Z = X x (P2 - centroid) normalised, feet in z = 0."""
+    d12, d23, d31 = (float(v) for v in foot_distances)
+    x3 = (d31 * d31 + d12 * d12 - d23 * d23) / (2.0 * d12)
+    triangle = np.array([[0.0, 0.0, 0.0], [d12, 0.0, 0.0], [x3, np.sqrt(max(d31 * d31 - x3 * x3, 0.0)), 0.0]])
+    triangle -= triangle.mean(axis=0)
+    x = triangle[0] / np.linalg.norm(triangle[0])
+    z = np.cross(x, triangle[1])
+    z /= np.linalg.norm(z)
+    frame = np.array([x, np.cross(z, x), z])
+    return np.ascontiguousarray(triangle @ frame.T)
+
+
+class Tracker:
+    """A stance tracker for one robot (build it with :meth:`parloco_gen.Robot.tracker` or
+    :class:`parloco_gen.strider.Tracker`). ``step`` per control cycle, ``run`` over a log,
+    ``set_stance`` when a foot lifts or touches down; ``settings``; ``cycle`` (steps so far)."""
+
+    def __init__(self, robot, stance, feet=None, foot_distances=None, initial_pose=None,
+                 nominal_joints=None, settings: Optional[TrackerSettings] = None,
+                 convention: str = "robot"):
+        self.robot = robot
+        self._n = robot.n_legs
+        if self._n > MAX_LEGS:
+            raise ValueError(f"a tracker follows at most {MAX_LEGS} legs; {robot.name} has {self._n}")
+        self._convention = convention
+        self._poe = np.ascontiguousarray(robot._poe, dtype=np.float64)
+        self._state = ffi.new("parloco_tracker_state *")
+        self._estimate = ffi.new("parloco_tracker_estimate *")
+        c_settings = ffi.new("parloco_tracker_settings *")
+        if lib.parloco_tracker_default_settings(self._n, double_ptr(self._poe), c_settings) != 0:
+            raise ValueError("the robot's leg models are not finite")
+        if settings is not None:
+            if not isinstance(settings, TrackerSettings):
+                raise TypeError("settings must be a TrackerSettings (see Tracker.default_settings)")
+            for name in _SETTINGS:
+                setattr(c_settings, name, getattr(settings, name))
+        pose_ptr = ffi.NULL
+        if initial_pose is not None:
+            pose = np.ascontiguousarray(initial_pose, dtype=np.float64)
+            if pose.shape != (4, 4) or not np.all(np.isfinite(pose)):
+                raise ValueError("initial_pose must be a finite (4, 4) rigid transform")
+            pose_ptr = double_ptr(pose)
+        nominal_ptr = ffi.NULL
+        if nominal_joints is not None:
+            nominal = np.ascontiguousarray(nominal_joints, dtype=np.float64)
+            if nominal.shape != (self._n, 3) or not np.all(np.isfinite(nominal)):
+                raise ValueError(f"nominal_joints must be a finite ({self._n}, 3) array")
+            nominal_ptr = double_ptr(nominal)
+        if lib.parloco_tracker_init(self._state, self._n, double_ptr(self._poe), c_settings, pose_ptr,
+                                    nominal_ptr) != 0:
+            raise ValueError("tracker settings out of range (tolerances must be positive) or "
+                             "initial_pose is not a rigid transform")
+        self.settings = TrackerSettings(*(getattr(self._state.settings, n) for n in _SETTINGS))
+        self.cycle = 0
+        self.fault: Optional[TrackerFault] = None
+        self._stance_flags = np.zeros(self._n, dtype=np.intc)
+        self._feet = np.zeros((self._n, 3))
+        self._stance_order: tuple = ()
+        self._pending_feet = True
+        self.set_stance(stance, feet, foot_distances)
+
+    # ---- stance ------------------------------------------------------------------------
+
+    def set_stance(self, stance, feet=None, foot_distances=None) -> None:
+        """The legs on the ground from the next step on: ``stance`` three or more legs (indices
+        or foot names). ``feet`` (len(stance), 3): their world positions in stance order; or
+        ``foot_distances`` (three legs only: |P_iP_j|, |P_jP_k|, |P_kP_i|, poses then in the
+        frame of Eqs. 2.9-2.11); or neither after the first step: legs that stay keep their
+        feet and a foot that touches down is placed where the estimate puts it."""
+        try:
+            legs = tuple(self.robot.leg(leg).index for leg in stance)
+        except TypeError:
+            raise ValueError(f"stance must be three or more legs (indices or foot names), got {stance!r}") from None
+        if len(legs) < 3 or len(set(legs)) != len(legs):
+            raise ValueError(f"stance must be three or more distinct legs, got {stance!r}")
+        if feet is not None and foot_distances is not None:
+            raise ValueError("give feet or foot_distances, not both")
+        world = None
+        if foot_distances is not None:
+            if len(legs) != 3:
+                raise ValueError("foot_distances fix three feet: the stance must be three legs")
+            from ._stance_fk import _distances
+            world = feet_from_distances(_distances(foot_distances))
+        elif feet is not None:
+            try:
+                world = np.asarray(feet, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise ValueError("feet must be a (len(stance), 3) array of world positions") from None
+            if world.shape != (len(legs), 3) or not np.all(np.isfinite(world)):
+                raise ValueError(f"feet must be a finite ({len(legs)}, 3) array (row m = the m-th "
+                                 f"stance foot), got shape {world.shape}")
+        elif self.cycle == 0:
+            raise ValueError("the first stance needs its feet: feet (world positions) or foot_distances")
+        flags = np.zeros(self._n, dtype=np.intc)
+        flags[list(legs)] = 1
+        if world is not None:
+            spread = world - world.mean(axis=0)
+            if np.linalg.matrix_rank(spread, tol=1e-6 * max(float(np.abs(spread).max()), 1e-300)) < 2:
+                raise ValueError("feet are collinear or coincident: they do not fix the body's pose")
+            self._feet = np.zeros((self._n, 3))
+            self._feet[list(legs)] = world
+            self._pending_feet = True
+        else:
+            self._pending_feet = False
+        self._stance_flags = flags
+        self._stance_order = legs
+
+    @property
+    def stance(self) -> tuple:
+        return self._stance_order
+
+    # ---- one step ----------------------------------------------------------------------
+
+    def _readings(self, joints, sensor_ok):
+        try:
+            q = np.ascontiguousarray(joints, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"joints must be a ({self._n}, 3) array of angles [rad]") from None
+        if q.shape != (self._n, 3):
+            raise ValueError(f"joints must have shape ({self._n}, 3), got {q.shape}")
+        ok = None
+        if sensor_ok is not None:
+            raw = np.asarray(sensor_ok)
+            if raw.shape != (self._n, 3):
+                raise ValueError(f"sensor_ok must have shape ({self._n}, 3), got {raw.shape}")
+            if raw.dtype != bool and not np.all((raw == 0) | (raw == 1)):
+                raise ValueError("sensor_ok must hold booleans or 0/1 only")
+            ok = np.ascontiguousarray(raw, dtype=np.intc)
+        return q, ok
+
+    def step(self, joints, sensor_ok=None) -> TrackerEstimate:
+        """One control cycle: ``joints`` (n_legs, 3) readings [rad], ``sensor_ok`` (n_legs, 3)
+        bool (default all True; a NaN reading counts as not ok). Returns a
+        :class:`TrackerEstimate`."""
+        q, ok = self._readings(joints, sensor_ok)
+        feet = double_ptr(self._feet) if self._pending_feet else ffi.NULL
+        status = lib.parloco_tracker_step(self._state, double_ptr(q), ffi.NULL if ok is None else int_ptr(ok),
+                                          int_ptr(self._stance_flags), feet, self._estimate)
+        if status == Status.BAD_INPUT:
+            raise ValueError("the tracker refused the step (stance or feet not valid)")
+        self._pending_feet = False
+        return self._collect()
+
+    def _collect(self) -> TrackerEstimate:
+        e = self._estimate
+        n = self._n
+        pose = np.frombuffer(ffi.buffer(e.pose), dtype=np.float64).reshape(4, 4).copy()
+        joints = np.frombuffer(ffi.buffer(e.joints), dtype=np.float64)[:3 * n].reshape(n, 3).copy()
+        excluded = np.frombuffer(ffi.buffer(e.excluded), dtype=np.intc)[:3 * n].reshape(n, 3).astype(bool)
+        faulty = np.frombuffer(ffi.buffer(e.faulty), dtype=np.intc)[:3 * n].reshape(n, 3).astype(bool)
+        used = np.frombuffer(ffi.buffer(e.used), dtype=np.intc)[:n]
+        if e.fault_verdict:
+            self.fault = self._fault(int(e.fault_verdict), int(e.fault_leg), int(e.fault_joint),
+                                     float(e.fault_misfit), int(e.redundancy), self.cycle)
+        estimate = TrackerEstimate(pose, joints, _STATUS[int(e.status)], self._case(used), excluded, self.fault,
+                                   bool(e.branch_changed), float(e.condition), float(e.residual), faulty,
+                                   bool(e.fault_detected), int(e.redundancy), bool(e.complete_solve),
+                                   int(e.iterations), self._stance_order)
+        self.cycle += 1
+        return estimate
+
+    def _case(self, used) -> str:
+        return "-".join(str(int(used[leg])) for leg in self._stance_order)
+
+    def _fault(self, verdict, leg, joint, misfit, redundancy, cycle) -> TrackerFault:
+        leg_index = None if leg < 0 else leg
+        joint_index = None if joint < 0 else joint
+        leg_name = None if leg_index is None else self.robot.legs[leg_index].name
+        joint_name = (None if leg_index is None or joint_index is None
+                      else self.robot.legs[leg_index].joint_names[joint_index])
+        if self._convention == "strider":  # theta_{joint,leg}: leg 1-3, joint 2-4
+            leg_index = None if leg_index is None else leg_index + 1
+            joint_index = None if joint_index is None else joint_index + 2
+        return TrackerFault(_VERDICTS[verdict], leg_index, joint_index, misfit, self.settings.fault_tolerance,
+                            cycle, redundancy, leg_name, joint_name)
+
+    # ---- a recorded log ------------------------------------------------------------------
+
+    def run(self, joints_log, sensor_ok_log=None, stance_log=None, feet_log=None) -> TrackerRun:
+        """``step`` over a log of T readings in one C loop: ``joints_log`` (T, n_legs, 3),
+        ``sensor_ok_log`` (T, n_legs, 3) bool or None; ``stance_log`` (T, n_legs) bool (the
+        feet on the ground per cycle; default: the current stance throughout) with
+        ``feet_log`` (T, n_legs, 3) world feet (default: kept, and a foot that touches down
+        placed where the estimate puts it). Returns a :class:`TrackerRun`; ``fault`` holds
+        the last verdict afterwards."""
+        try:
+            q = np.ascontiguousarray(joints_log, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"joints_log must be a (T, {self._n}, 3) array") from None
+        if q.ndim != 3 or q.shape[1:] != (self._n, 3) or q.shape[0] < 1:
+            raise ValueError(f"joints_log must have shape (T, {self._n}, 3) with T >= 1, got {q.shape}")
+        t = q.shape[0]
+        ok = None
+        if sensor_ok_log is not None:
+            raw = np.asarray(sensor_ok_log)
+            if raw.shape != q.shape:
+                raise ValueError(f"sensor_ok_log must have shape {q.shape}, got {raw.shape}")
+            ok = np.ascontiguousarray(raw, dtype=np.intc)
+        if stance_log is None:
+            stance = np.ascontiguousarray(np.broadcast_to(self._stance_flags, (t, self._n)), dtype=np.intc)
+        else:
+            stance = np.ascontiguousarray(stance_log, dtype=np.intc)
+            if stance.shape != (t, self._n):
+                raise ValueError(f"stance_log must have shape ({t}, {self._n}), got {stance.shape}")
+            if np.any(stance.sum(axis=1) < 3):
+                raise ValueError("stance_log: every cycle needs three or more feet on the ground")
+        feet = None
+        if feet_log is not None:
+            feet = np.ascontiguousarray(feet_log, dtype=np.float64)
+            if feet.shape != (t, self._n, 3):
+                raise ValueError(f"feet_log must have shape ({t}, {self._n}, 3), got {feet.shape}")
+        elif self._pending_feet:
+            feet = np.zeros((t, self._n, 3))
+            feet[:] = self._feet  # the first cycle's feet; later ones keep theirs per leg
+        out = TrackerRun(pose=np.empty((t, 4, 4)), joints=np.empty((t, self._n, 3)),
+                         status=np.empty(t, dtype=np.intc), case=np.empty(t, dtype=object),
+                         excluded=np.empty((t, self._n, 3), dtype=np.intc),
+                         branch_changed=np.empty(t, dtype=np.intc), fault_detected=np.empty(t, dtype=np.intc),
+                         fault_verdict=np.empty(t, dtype=np.intc), condition=np.empty(t), residual=np.empty(t),
+                         used=np.empty((t, self._n), dtype=np.intc))
+        fault_leg = np.empty(t, dtype=np.intc)
+        fault_joint = np.empty(t, dtype=np.intc)
+        lib.parloco_tracker_run(self._state, t, double_ptr(q), ffi.NULL if ok is None else int_ptr(ok),
+                                int_ptr(stance), ffi.NULL if feet is None else double_ptr(feet),
+                                double_ptr(out.pose), double_ptr(out.joints), int_ptr(out.status),
+                                int_ptr(out.used), int_ptr(out.excluded), int_ptr(out.branch_changed),
+                                int_ptr(out.fault_detected), int_ptr(out.fault_verdict), int_ptr(fault_leg),
+                                int_ptr(fault_joint), double_ptr(out.condition), double_ptr(out.residual))
+        self._pending_feet = False
+        self._stance_flags = np.ascontiguousarray(stance[-1])
+        cases: dict = {}
+        for k in range(t):
+            key = (stance[k].tobytes(), out.used[k].tobytes())
+            if key not in cases:
+                on_ground = set(int(leg) for leg in np.flatnonzero(stance[k]))
+                legs = [leg for leg in self._stance_order if leg in on_ground]
+                legs += sorted(on_ground - set(legs))
+                cases[key] = "-".join(str(int(out.used[k, leg])) for leg in legs)
+            out.case[k] = cases[key]
+        for k in np.flatnonzero(out.fault_verdict):
+            self.fault = self._fault(int(out.fault_verdict[k]), int(fault_leg[k]), int(fault_joint[k]),
+                                     float("nan"), -1, self.cycle + int(k))
+        order = tuple(int(k) for k in np.flatnonzero(stance[-1]))
+        if set(order) != set(self._stance_order):
+            self._stance_order = order
+        self.cycle += t
+        return TrackerRun(out.pose, out.joints, out.status, out.case, out.excluded.astype(bool),
+                          out.branch_changed.astype(bool), out.fault_detected.astype(bool), out.fault_verdict,
+                          out.condition, out.residual, out.used)
