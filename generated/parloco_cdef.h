@@ -188,6 +188,18 @@ void parloco_strider_leg_foot_in_body(const double leg_model[11], const double j
 void parloco_strider_leg_foot_in_world(const double leg_model[11], const double o_T_b[16], const double joints[3], double o_p_foot[3]);
 
 
+/**
+ * The leg as a product of exponentials: STriDER's legs for the any-robot stance machinery.
+ *
+ * Implements thesis Sec. 2.1, Table 1.2 chain at zero angles: axes z_{1i}, z_{2i}, z_{3i}, foot o_{4i}.
+ * Total ops: 27.
+ *
+ * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
+ * @param[out] poe product-of-exponentials leg model at zero joint angles in the base frame: unit joint axes w_1, w_2, w_3 (9), a point q_1, q_2, q_3 on each axis (9) [m], the foot p0 (3) [m] (PARLOCO_LEG_POE_SIZE doubles) (21 doubles)
+ */
+void parloco_strider_leg_poe(const double leg_model[11], double poe[21]);
+
+
 /* ---- Runtime entry points (templates/strider_api.h.jinja) ---- */
 /* Branch selectors of the inverse displacement (Eqs. 2.5-2.8). */
 enum parloco_strider_branch {
@@ -1823,6 +1835,26 @@ void parloco_tracker_run(parloco_tracker_state *state, size_t count, const doubl
                          double *estimated_joints, int *status, int *used, int *excluded,
                          int *branch_changed, int *fault_detected, int *fault_verdict,
                          int *fault_leg, int *fault_joint, double *condition, double *residual);
+
+/**
+ * A tracker for STriDER in triple stance: its three legs as products of exponentials
+ * (parloco_strider_leg_poe of the model's legs), then parloco_tracker_init. Joints are the
+ * strider module's (theta2i, theta3i, theta4i) per leg; everything else as parloco_tracker_init.
+ *
+ * @param[out] state          the tracker
+ * @param[in]  model          written by parloco_strider_model_init
+ * @param[in]  settings       tuning, or NULL for the defaults
+ * @param[in]  initial_pose   o_T_b to start near, or NULL
+ * @param[in]  nominal_joints 3 x 3 angles [rad] the default start is nearest, or NULL
+ * @return PARLOCO_OK; PARLOCO_BAD_INPUT for a NULL or invalid model, or as parloco_tracker_init
+ */
+int parloco_strider_tracker_init(parloco_tracker_state *state, const double model[34],
+                                 const parloco_tracker_settings *settings, const double *initial_pose,
+                                 const double *nominal_joints);
+
+/** One control cycle of a STriDER tracker: parloco_tracker_step with its (3 x 3) joints. */
+int parloco_strider_tracker_step(parloco_tracker_state *state, const double joints[9], const int *sensor_ok,
+                                 const int *stance, const double *feet, parloco_tracker_estimate *estimate);
 
 /* ==== parloco_roots (templates/parloco_roots.h.jinja) ==== */
 #define PARLOCO_ROOTS_MAX_DEGREE 16

@@ -542,6 +542,55 @@ void parloco_strider_leg_foot_in_world(const double leg_model[11], const double 
 }
 
 
+/* parloco_strider_leg_poe: thesis Sec. 2.1, Table 1.2 chain at zero angles: axes z_{1i}, z_{2i}, z_{3i}, foot o_{4i} (documented in the header). */
+void parloco_strider_leg_poe(const double leg_model[11], double poe[21])
+{
+    /* Total ops: 27 */
+    const double L0 = leg_model[0];
+    const double L1 = leg_model[1];
+    const double L2 = leg_model[2];
+    const double L3 = leg_model[3];
+    const double L4 = leg_model[4];
+    const double cos_theta1 = leg_model[5];
+    const double sin_theta1 = leg_model[6];
+    const double cos_psi = leg_model[7];
+    const double sin_psi = leg_model[8];
+    const double _tmp0 = cos_psi*cos_theta1;
+    const double _tmp1 = sin_psi*sin_theta1;
+    const double _tmp2 = _tmp0 - _tmp1;
+    const double _tmp3 = cos_psi*sin_theta1;
+    const double _tmp4 = cos_theta1*sin_psi;
+    const double _tmp5 = _tmp3 + _tmp4;
+    const double _tmp6 = -_tmp2;
+    const double _tmp7 = L1*_tmp3;
+    const double _tmp8 = L1*_tmp4;
+    const double _tmp9 = L0*sin_psi + L1*_tmp0 - L1*_tmp1;
+    const double _tmp10 = L0*cos_psi + L2*_tmp2 - _tmp7 - _tmp8;
+    const double _tmp11 = L2*_tmp5 + _tmp9;
+    poe[0] = _tmp2;
+    poe[1] = _tmp5;
+    poe[2] = 0.0;
+    poe[3] = _tmp5;
+    poe[4] = _tmp6;
+    poe[5] = 0.0;
+    poe[6] = _tmp5;
+    poe[7] = _tmp6;
+    poe[8] = 0.0;
+    poe[9] = L0*cos_psi - _tmp7 - _tmp8;
+    poe[10] = _tmp9;
+    poe[11] = 0.0;
+    poe[12] = _tmp10;
+    poe[13] = _tmp11;
+    poe[14] = 0.0;
+    poe[15] = _tmp10;
+    poe[16] = _tmp11;
+    poe[17] = -L3;
+    poe[18] = _tmp10;
+    poe[19] = _tmp11;
+    poe[20] = -L3 - L4;
+}
+
+
 /* ---- Runtime (validation, branch selection, batch loops) ---- */
 
 /* Slack on |D| <= 1 (Eq. 2.7) absorbed by clamping: a foot at full stretch computed in

@@ -108,6 +108,18 @@ void parloco_strider_leg_foot_in_body(const double leg_model[11], const double j
 void parloco_strider_leg_foot_in_world(const double leg_model[11], const double o_T_b[16], const double joints[3], double o_p_foot[3]);
 
 
+/**
+ * The leg as a product of exponentials: STriDER's legs for the any-robot stance machinery.
+ *
+ * Implements thesis Sec. 2.1, Table 1.2 chain at zero angles: axes z_{1i}, z_{2i}, z_{3i}, foot o_{4i}.
+ * Total ops: 27.
+ *
+ * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
+ * @param[out] poe product-of-exponentials leg model at zero joint angles in the base frame: unit joint axes w_1, w_2, w_3 (9), a point q_1, q_2, q_3 on each axis (9) [m], the foot p0 (3) [m] (PARLOCO_LEG_POE_SIZE doubles) (21 doubles)
+ */
+void parloco_strider_leg_poe(const double leg_model[11], double poe[21]);
+
+
 /* ---- Runtime entry points (templates/strider_api.h.jinja) ---- */
 /* Branch selectors of the inverse displacement (Eqs. 2.5-2.8). */
 enum parloco_strider_branch {

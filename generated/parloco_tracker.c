@@ -12,6 +12,7 @@
 #include "parloco_tracker.h"
 #include "parloco_stance.h"
 #include "parloco_stance_fit.h"
+#include "parloco_strider.h"
 
 /* ---- Private derived helpers ---- */
 
@@ -1214,4 +1215,28 @@ void parloco_tracker_run(parloco_tracker_state *state, size_t count, const doubl
             residual[k] = estimate.residual;
         }
     }
+}
+
+int parloco_strider_tracker_init(parloco_tracker_state *state, const double model[34],
+                                 const parloco_tracker_settings *settings, const double *initial_pose,
+                                 const double *nominal_joints)
+{
+    double poe[3 * PARLOCO_LEG_POE_SIZE];
+    int leg;
+    if (state == NULL || model == NULL || !parloco_strider_model_valid(model)) {
+        return PARLOCO_BAD_INPUT;
+    }
+    for (leg = 0; leg < 3; ++leg) {
+        parloco_strider_leg_poe(model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg, poe + PARLOCO_LEG_POE_SIZE * leg);
+    }
+    return parloco_tracker_init(state, 3, poe, settings, initial_pose, nominal_joints);
+}
+
+int parloco_strider_tracker_step(parloco_tracker_state *state, const double joints[9], const int *sensor_ok,
+                                 const int *stance, const double *feet, parloco_tracker_estimate *estimate)
+{
+    if (state != NULL && state->n_legs != 3) {
+        return tracker_fail(estimate);
+    }
+    return parloco_tracker_step(state, joints, sensor_ok, stance, feet, estimate);
 }

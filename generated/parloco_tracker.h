@@ -215,6 +215,26 @@ void parloco_tracker_run(parloco_tracker_state *state, size_t count, const doubl
                          int *branch_changed, int *fault_detected, int *fault_verdict,
                          int *fault_leg, int *fault_joint, double *condition, double *residual);
 
+/**
+ * A tracker for STriDER in triple stance: its three legs as products of exponentials
+ * (parloco_strider_leg_poe of the model's legs), then parloco_tracker_init. Joints are the
+ * strider module's (theta2i, theta3i, theta4i) per leg; everything else as parloco_tracker_init.
+ *
+ * @param[out] state          the tracker
+ * @param[in]  model          written by parloco_strider_model_init
+ * @param[in]  settings       tuning, or NULL for the defaults
+ * @param[in]  initial_pose   o_T_b to start near, or NULL
+ * @param[in]  nominal_joints 3 x 3 angles [rad] the default start is nearest, or NULL
+ * @return PARLOCO_OK; PARLOCO_BAD_INPUT for a NULL or invalid model, or as parloco_tracker_init
+ */
+int parloco_strider_tracker_init(parloco_tracker_state *state, const double model[34],
+                                 const parloco_tracker_settings *settings, const double *initial_pose,
+                                 const double *nominal_joints);
+
+/** One control cycle of a STriDER tracker: parloco_tracker_step with its (3 x 3) joints. */
+int parloco_strider_tracker_step(parloco_tracker_state *state, const double joints[9], const int *sensor_ok,
+                                 const int *stance, const double *feet, parloco_tracker_estimate *estimate);
+
 #ifdef __cplusplus
 }
 #endif

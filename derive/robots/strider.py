@@ -307,6 +307,29 @@ def spec_leg_ik_atan2_arguments() -> FunctionSpec:
     )
 
 
+def leg_poe() -> tuple[sp.Expr, ...]:
+    """The leg's product-of-exponentials model at zero joint angles in the body frame (the
+    model of derive/legs/poe.py): theta_k turns about z of frame {k-1} of Table 1.2's chain, so
+    the axes are z of the rotator base, flexure and knee frames, the points their origins, and
+    the foot the origin of frame {4i}."""
+    frames = leg_frames_in_body(LEG_GEOMETRY, (0, 0, 0))
+    axes = [frames[k][:3, 2] for k in (1, 2, 3)]
+    points = [frames[k][:3, 3] for k in (1, 2, 3)]
+    exprs = [e for vector in (*axes, *points, frames[4][:3, 3]) for e in vector]
+    return tuple(sp.simplify(in_model_terms(e)) for e in exprs)
+
+
+def spec_leg_poe() -> FunctionSpec:
+    from derive.legs.poe import POE_MODEL_DOC
+    return FunctionSpec(
+        name="parloco_strider_leg_poe",
+        brief="The leg as a product of exponentials: STriDER's legs for the any-robot stance machinery.",
+        equation="Sec. 2.1, Table 1.2 chain at zero angles: axes z_{1i}, z_{2i}, z_{3i}, foot o_{4i}",
+        inputs=(_leg_model_arg(),),
+        outputs=(Output("poe", POE_MODEL_DOC + " (PARLOCO_LEG_POE_SIZE doubles)", leg_poe()),),
+    )
+
+
 def module() -> CModule:
     return CModule(
         name="strider",
@@ -320,6 +343,7 @@ def module() -> CModule:
             spec_leg_foot_in_world(),
             spec_leg_hip_point(),
             spec_leg_ik_atan2_arguments(),
+            spec_leg_poe(),
             # the batch kernels: the same closed forms, PARLOCO_LANES poses per call
             spec_leg_hip_point().in_lanes(("o_T_b", "o_p_foot", "hip_point")),
             spec_leg_ik_atan2_arguments().in_lanes(("hip_point", "atan2_y", "atan2_x")),

@@ -106,5 +106,5 @@ def module() -> CModule:
         source_template="tracker_runtime.c.jinja",
         extra={"derivation": "derive/stance/tracker.py", "max_legs": MAX_LEGS,
                "header_includes": ["parloco_leg.h"],
-               "includes": ["parloco_stance.h", "parloco_stance_fit.h"]},
+               "includes": ["parloco_stance.h", "parloco_stance_fit.h", "parloco_strider.h"]},
     )

@@ -157,7 +157,7 @@ class Tracker:
 
     def __init__(self, robot, stance, feet=None, foot_distances=None, initial_pose=None,
                  nominal_joints=None, settings: Optional[TrackerSettings] = None,
-                 convention: str = "robot"):
+                 convention: str = "robot", strider_model=None):
         self.robot = robot
         self._n = robot.n_legs
         if self._n > MAX_LEGS:
@@ -186,8 +186,12 @@ class Tracker:
             if nominal.shape != (self._n, 3) or not np.all(np.isfinite(nominal)):
                 raise ValueError(f"nominal_joints must be a finite ({self._n}, 3) array")
             nominal_ptr = double_ptr(nominal)
-        if lib.parloco_tracker_init(self._state, self._n, double_ptr(self._poe), c_settings, pose_ptr,
-                                    nominal_ptr) != 0:
+        if strider_model is not None:  # STriDER's legs from its own model (parloco_strider_leg_poe)
+            status = lib.parloco_strider_tracker_init(self._state, strider_model, c_settings, pose_ptr, nominal_ptr)
+        else:
+            status = lib.parloco_tracker_init(self._state, self._n, double_ptr(self._poe), c_settings, pose_ptr,
+                                              nominal_ptr)
+        if status != 0:
             raise ValueError("tracker settings out of range (tolerances must be positive) or "
                              "initial_pose is not a rigid transform")
         self.settings = TrackerSettings(*(getattr(self._state.settings, n) for n in _SETTINGS))
@@ -387,3 +391,72 @@ class Tracker:
         return TrackerRun(out.pose, out.joints, out.status, out.case, out.excluded.astype(bool),
                           out.branch_changed.astype(bool), out.fault_detected.astype(bool), out.fault_verdict,
                           out.condition, out.residual, out.used)
+
+
+def _strider_robot(geometry):
+    """STriDER's legs as a Robot: the DH chain of robots/strider.toml with this geometry's numbers."""
+    from .description import _robot_from_toml
+    from .robot import Robot
+
+    lines = ['[robot]', 'name = "strider"', 'base = "body"', 'angle_unit = "radians"']
+    quarter = repr(float(np.pi / 2))
+    for i, row in enumerate(geometry.per_leg()):
+        l0, l1, l2, l3, l4, theta1, psi = (repr(float(v)) for v in row)
+        lines += ['[[legs]]', f'name = "foot{i + 1}"', f'placement = [{{ rz = {psi} }}, {{ tx = {l0} }}]', 'dh = [',
+                  f'  {{ theta = {float(row[5]) + np.pi / 2!r}, d = {l1}, a = 0.0, alpha = {quarter} }},',
+                  f'  {{ joint = "theta2{i + 1}", offset = {-np.pi / 2!r}, d = {l2}, a = 0.0, alpha = {quarter} }},',
+                  f'  {{ joint = "theta3{i + 1}", offset = 0.0, d = 0.0, a = {l3}, alpha = 0.0 }},',
+                  f'  {{ joint = "theta4{i + 1}", offset = 0.0, d = 0.0, a = {l4}, alpha = 0.0 }},', ']']
+        del theta1
+    return Robot(_robot_from_toml("\n".join(lines).encode(), "parloco_gen.strider.Geometry"))
+
+
+def strider_nominal_joints(geometry, feet) -> Optional[np.ndarray]:
+    """STriDER's nominal stance on these feet: the body level, centred above the feet at
+    0.6 (L3 + L4) of the mean leg, each leg on the default branches (knee down, rotator normal)
+    of strider.inverse_displacement; None when that pose is out of reach."""
+    from . import strider
+
+    table = geometry.per_leg()
+    pose = np.eye(4)
+    pose[:3, 3] = feet.mean(axis=0)
+    pose[2, 3] += 0.6 * float(np.mean(table[:, 3] + table[:, 4]))
+    try:
+        return np.asarray(strider.inverse_displacement(pose, feet, geometry), dtype=np.float64)
+    except ValueError:
+        return None
+
+
+class StriderTracker(Tracker):
+    """STriDER's tracker (``parloco_gen.strider.Tracker``): the feet fixed on the ground, as
+    ``base_sides`` (|P1P2|, |P2P3|, |P3P1|) [m] (poses then in the frame of Eqs. 2.9-2.11) or
+    ``feet`` (3, 3) world positions (poses in the world frame); ``initial_pose`` (4, 4) picks
+    the starting assembly mode. Default start: among the stable solutions of the first
+    reading (body above the feet, inside their triangle), the one nearest the nominal stance
+    (:func:`strider_nominal_joints`: the body level above the feet's centroid at 0.6 (L3 + L4),
+    knees down). ``step(joints (3, 3), sensor_ok=None)``, ``run(joints_log (T, 3, 3), ...)``;
+    fault verdicts name leg 1-3 and joint 2-4 as theta_{joint,leg}. ``settings``: a
+    :class:`TrackerSettings` (default: the C defaults)."""
+
+    def __init__(self, geometry=None, base_sides=None, feet=None, initial_pose=None,
+                 settings: Optional[TrackerSettings] = None):
+        from . import strider
+
+        if geometry is None:
+            geometry = strider.Geometry()
+        elif not isinstance(geometry, strider.Geometry):
+            raise ValueError(f"geometry must be a parloco_gen.strider.Geometry, got {type(geometry).__name__}")
+        if (base_sides is None) == (feet is None):
+            raise ValueError("give the feet on the ground as base_sides or as feet (world positions), one of them")
+        if base_sides is not None:
+            from ._stance_fk import _distances
+            world = feet_from_distances(_distances(base_sides))
+        else:
+            world = np.asarray(feet, dtype=np.float64)
+            if world.shape != (3, 3) or not np.all(np.isfinite(world)):
+                raise ValueError(f"feet must be a finite (3, 3) array (row i = P_i), got shape {world.shape}")
+        self.geometry = geometry
+        nominal = strider_nominal_joints(geometry, world) if initial_pose is None else None
+        super().__init__(_strider_robot(geometry), (0, 1, 2), feet=world, initial_pose=initial_pose,
+                         nominal_joints=nominal, settings=settings, convention="strider",
+                         strider_model=strider._model(geometry))

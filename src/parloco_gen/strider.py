@@ -45,6 +45,7 @@ __all__ = [
     "fk_polynomial",
     "case_name",
     "detect_sensor_faults",
+    "Tracker",
     "FKResult",
     "FKSolution",
     "FKBatch",
@@ -364,3 +365,7 @@ from . import _strider_jacobian  # noqa: E402
 from ._strider_jacobian import *  # noqa: E402,F401,F403  (Ch. 4-5: jacobians, singularity, ...)
 
 __all__ += _strider_jacobian.__all__
+
+
+# The fault-tolerant tracker (issue: state estimation every control cycle): src/parloco_gen/_tracker.py
+from ._tracker import StriderTracker as Tracker  # noqa: E402
