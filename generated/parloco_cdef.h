@@ -1717,7 +1717,7 @@ typedef struct {
     int n_legs;
     int initialized;
     int has_initial_pose;
-    int reserved;
+    int has_velocity;        /* previous_* make a velocity for the prediction */
     double poe[168];
     double scale;
     parloco_tracker_settings settings;
@@ -1729,8 +1729,6 @@ typedef struct {
     double feet[24];
     int faulty[24];
     int agree[24];
-    int has_velocity;        /* previous_* make a velocity for the prediction */
-    int reserved3;
     double previous_pose[16];
     double previous_joints[24];
     double pred_pose[16];    /* this step's prediction */
@@ -1741,7 +1739,7 @@ typedef struct {
     int reserved2;
     /* scratch of one step (keeps the C stack small; not state) */
     double normal[576];
-    double fk_poe[63];
+    double fk_poe[168];
     double fk_poses[256];
     double fk_joints[144];
     double fk_feet[144];

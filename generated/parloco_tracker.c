@@ -157,6 +157,65 @@ static void tracker_rotation_update(const double omega[3], const double rotation
 
 /* ---- Runtime (validation, branch selection, batch loops) ---- */
 
+#define TRACKER_MAX_ANGLE PARLOCO_LEG_MAX_ANGLE
+#define TRACKER_MAX_LENGTH PARLOCO_LEG_MAX_LENGTH
+
+/* ---- The legs: runtime product-of-exponentials models (parloco_leg.h) ---- */
+
+static void tracker_leg_foot_and_jacobian(const parloco_tracker_state *s, int leg, const double q[3],
+                                          double foot[3], double jacobian[9])
+{
+    parloco_leg_foot_and_jacobian(s->poe + PARLOCO_LEG_POE_SIZE * leg, q, foot, jacobian);
+}
+
+static void tracker_leg_foot(const parloco_tracker_state *s, int leg, const double q[3], double foot[3])
+{
+    parloco_leg_foot(s->poe + PARLOCO_LEG_POE_SIZE * leg, q, foot);
+}
+
+/* Horn's fit of every stance leg (parloco_stance_least_squares_pose on the stance's models). */
+static int tracker_least_squares(parloco_tracker_state *s, const double *joints, double pose[16])
+{
+    double stance_joints[24], world[24], residuals[8];
+    int leg, k, n = 0;
+    for (leg = 0; leg < s->n_legs; ++leg) {
+        if (!s->stance[leg]) {
+            continue;
+        }
+        for (k = 0; k < PARLOCO_LEG_POE_SIZE; ++k) {
+            s->fk_poe[PARLOCO_LEG_POE_SIZE * n + k] = s->poe[PARLOCO_LEG_POE_SIZE * leg + k];
+        }
+        for (k = 0; k < 3; ++k) {
+            stance_joints[3 * n + k] = joints[3 * leg + k];
+            world[3 * n + k] = s->feet[3 * leg + k];
+        }
+        ++n;
+    }
+    return parloco_stance_least_squares_pose((size_t)n, s->fk_poe, stance_joints, world, pose, residuals);
+}
+
+/* The complete solve of three stance legs (parloco_stance_forward_displacement, world feet). */
+static int tracker_solve_three(parloco_tracker_state *s, const int legs[3], const double *joints, const int *sensed,
+                               int *n_solutions)
+{
+    double readings[9], world[9], closest;
+    int mask[9], m, k, n_total, n_poses, consistent;
+    for (m = 0; m < 3; ++m) {
+        for (k = 0; k < PARLOCO_LEG_POE_SIZE; ++k) {
+            s->fk_poe[PARLOCO_LEG_POE_SIZE * m + k] = s->poe[PARLOCO_LEG_POE_SIZE * legs[m] + k];
+        }
+        for (k = 0; k < 3; ++k) {
+            readings[3 * m + k] = joints[3 * legs[m] + k];
+            mask[3 * m + k] = sensed[3 * legs[m] + k];
+            world[3 * m + k] = s->feet[3 * legs[m] + k];
+        }
+    }
+    return parloco_stance_forward_displacement(s->fk_poe, readings, mask, NULL, world, s->settings.fault_tolerance,
+                                               s->fk_poses, s->fk_joints, s->fk_feet, s->fk_residuals,
+                                               s->fk_stable, n_solutions, &n_total, &closest, s->fk_pose_index,
+                                               &n_poses, &consistent);
+}
+
 /* Unknowns of a fit: omega (3, rad), the translation divided by the legs' scale (3), then the
  * free joints in leg-major order (rad). Equations: each stance foot's loop residual divided by
  * the scale, so that every column is O(1) and the condition number is dimensionless. */
@@ -167,6 +226,17 @@ static void tracker_rotation_update(const double omega[3], const double rotation
 #define TRACKER_PIVOT_FLOOR 1e-13    /* a Cholesky pivot below this times the largest diagonal: singular */
 #define TRACKER_INVERSE_ITERATIONS 3 /* inverse-iteration steps of the smallest eigenvalue estimate */
 #define TRACKER_DEFAULT_FAULT_RATIO 2e-3
+
+static double tracker_legs_scale(int n_legs, const double *poe)
+{
+    double sum = 0.0;
+    int leg;
+    for (leg = 0; leg < n_legs; ++leg) {
+        const double *p0 = poe + PARLOCO_LEG_POE_SIZE * leg + 18;
+        sum += sqrt(p0[0] * p0[0] + p0[1] * p0[1] + p0[2] * p0[2]);
+    }
+    return sum / (double)n_legs;
+}
 
 typedef struct {
     int status;        /* PARLOCO_OK, PARLOCO_SINGULAR (rank-deficient), PARLOCO_NO_CONVERGENCE,
@@ -186,17 +256,6 @@ static int tracker_bounded(const double *values, size_t n, double limit)
         }
     }
     return 1;
-}
-
-static double tracker_legs_scale(int n_legs, const double *poe)
-{
-    double sum = 0.0;
-    int leg;
-    for (leg = 0; leg < n_legs; ++leg) {
-        const double *p0 = poe + PARLOCO_LEG_POE_SIZE * leg + 18;
-        sum += sqrt(p0[0] * p0[0] + p0[1] * p0[1] + p0[2] * p0[2]);
-    }
-    return sum / (double)n_legs;
 }
 
 /* Cholesky factor of the symmetric positive definite n x n matrix a (lower triangle, in place,
@@ -330,8 +389,7 @@ static void tracker_fit(parloco_tracker_state *s, const int *free_joint, int max
             if (!s->stance[leg]) {
                 continue;
             }
-            parloco_leg_foot_and_jacobian(s->poe + PARLOCO_LEG_POE_SIZE * leg, joints + 3 * leg,
-                                          body_foot, leg_jacobian);
+            tracker_leg_foot_and_jacobian(s, leg, joints + 3 * leg, body_foot, leg_jacobian);
             tracker_foot_rows(rotation, translation, body_foot, leg_jacobian, s->feet + 3 * leg,
                               residual, rows);
             norm2 = residual[0] * residual[0] + residual[1] * residual[1] + residual[2] * residual[2];
@@ -597,10 +655,7 @@ static void tracker_complete_solve(parloco_tracker_state *s, const int *free_joi
                                    double pose[16], double *joints, tracker_fit_info *info)
 {
     double best_pose[16], best_joints[24], candidate[24], best_distance = 0.0;
-    int legs[3], sensed[9], stance_count = 0, n_solutions = 0, n_total = 0;
-    int n_poses = 0, consistent = 0, leg, k, m, found = 0, status, all_used = 1, best_stable = 0;
-    double closest;
-    double world[9], body[24], stance_feet[24], leg_residuals[8];
+    int legs[3], sensed[24], n_solutions = 0, leg, k, m, found = 0, status, all_used = 1, best_stable = 0;
     info->status = PARLOCO_NO_SOLUTION;
     for (leg = 0; leg < s->n_legs; ++leg) {
         if (!s->stance[leg]) {
@@ -611,16 +666,7 @@ static void tracker_complete_solve(parloco_tracker_state *s, const int *free_joi
         }
     }
     if (all_used) { /* every reading of the stance legs: one least-squares pose (Horn) */
-        for (leg = 0; leg < s->n_legs; ++leg) {
-            if (s->stance[leg]) {
-                parloco_leg_foot(s->poe + PARLOCO_LEG_POE_SIZE * leg, joints + 3 * leg, body + 3 * stance_count);
-                for (k = 0; k < 3; ++k) {
-                    stance_feet[3 * stance_count + k] = s->feet[3 * leg + k];
-                }
-                ++stance_count;
-            }
-        }
-        if (parloco_stance_fit_points((size_t)stance_count, body, stance_feet, best_pose, leg_residuals) != PARLOCO_OK) {
+        if (tracker_least_squares(s, joints, best_pose) != PARLOCO_OK) {
             return;
         }
         for (k = 0; k < 3 * s->n_legs; ++k) {
@@ -631,21 +677,10 @@ static void tracker_complete_solve(parloco_tracker_state *s, const int *free_joi
         if (!tracker_pick_three(s, free_joint, legs)) {
             return;
         }
-        for (m = 0; m < 3; ++m) {
-            for (k = 0; k < PARLOCO_LEG_POE_SIZE; ++k) {
-                s->fk_poe[PARLOCO_LEG_POE_SIZE * m + k] = s->poe[PARLOCO_LEG_POE_SIZE * legs[m] + k];
-            }
-            for (k = 0; k < 3; ++k) {
-                sensed[3 * m + k] = !free_joint[3 * legs[m] + k];
-                candidate[3 * m + k] = joints[3 * legs[m] + k];
-                world[3 * m + k] = s->feet[3 * legs[m] + k];
-            }
+        for (k = 0; k < 3 * s->n_legs; ++k) {
+            sensed[k] = !free_joint[k];
         }
-        status = parloco_stance_forward_displacement(s->fk_poe, candidate, sensed, NULL, world,
-                                                     s->settings.fault_tolerance, s->fk_poses, s->fk_joints,
-                                                     s->fk_feet, s->fk_residuals, s->fk_stable, &n_solutions,
-                                                     &n_total, &closest, s->fk_pose_index, &n_poses,
-                                                     &consistent);
+        status = tracker_solve_three(s, legs, joints, sensed, &n_solutions);
         if ((status != PARLOCO_OK && status != PARLOCO_SINGULAR) || n_solutions < 1) {
             return;
         }
@@ -818,17 +853,9 @@ static void tracker_clear_evidence(parloco_tracker_state *s)
     s->evidence_cycles = 0;
 }
 
-int parloco_tracker_default_settings(int n_legs, const double *poe, parloco_tracker_settings *settings)
+/* The documented defaults for legs of this scale [m]. */
+static void tracker_defaults(double scale, parloco_tracker_settings *settings)
 {
-    double scale;
-    if (settings == NULL || poe == NULL || n_legs < 3 || n_legs > PARLOCO_TRACKER_MAX_LEGS
-        || !tracker_bounded(poe, (size_t)(PARLOCO_LEG_POE_SIZE * n_legs), PARLOCO_LEG_MAX_LENGTH)) {
-        return PARLOCO_BAD_INPUT;
-    }
-    scale = tracker_legs_scale(n_legs, poe);
-    if (!(scale > 0.0)) {
-        return PARLOCO_BAD_INPUT;
-    }
     settings->fault_tolerance = TRACKER_DEFAULT_FAULT_RATIO * scale;
     settings->max_joint_step = 0.2;
     settings->max_rotation_step = 0.1;
@@ -837,50 +864,50 @@ int parloco_tracker_default_settings(int n_legs, const double *poe, parloco_trac
     settings->readmit_tolerance = 2e-3;
     settings->readmit_cycles = PARLOCO_TRACKER_READMIT_CYCLES;
     settings->isolation_confidence = 9.0;
-    return PARLOCO_OK;
 }
 
-int parloco_tracker_init(parloco_tracker_state *state, int n_legs, const double *poe,
-                         const parloco_tracker_settings *settings, const double *initial_pose,
-                         const double *nominal_joints)
+/* Everything of init but the legs: validated settings (NULL: the defaults of this scale), the
+ * start (initial pose or nominal joints) and an empty history. */
+static int tracker_init_common(parloco_tracker_state *state, int n_legs, double scale, const parloco_tracker_settings *settings,
+                               const double *initial_pose, const double *nominal_joints)
 {
     parloco_tracker_settings chosen;
     int k;
-    if (state == NULL || parloco_tracker_default_settings(n_legs, poe, &chosen) != PARLOCO_OK) {
-        return PARLOCO_BAD_INPUT;
-    }
+    tracker_defaults(scale, &chosen);
     if (settings != NULL) {
         chosen = *settings;
         if (!(chosen.fault_tolerance > 0.0) || !(chosen.max_joint_step > 0.0)
             || !(chosen.max_rotation_step > 0.0) || !(chosen.max_translation_step > 0.0)
             || !(chosen.condition_limit > 1.0) || !(chosen.readmit_tolerance > 0.0)
             || chosen.readmit_cycles < 0 || !(chosen.isolation_confidence >= 0.0)
-            || !tracker_bounded(&chosen.isolation_confidence, 1, 1e300) || !tracker_bounded(&chosen.fault_tolerance, 1, 1e6)
-            || !tracker_bounded(&chosen.max_translation_step, 1, 1e6)
+            || !tracker_bounded(&chosen.isolation_confidence, 1, 1e300)
+            || !tracker_bounded(&chosen.fault_tolerance, 1, TRACKER_MAX_LENGTH)
+            || !tracker_bounded(&chosen.max_translation_step, 1, TRACKER_MAX_LENGTH)
             || !tracker_bounded(&chosen.condition_limit, 1, 1e300)) {
             return PARLOCO_BAD_INPUT;
         }
     }
     if ((initial_pose != NULL && parloco_check_rigid_transform(initial_pose) != PARLOCO_OK)
-        || (nominal_joints != NULL && !tracker_bounded(nominal_joints, (size_t)(3 * n_legs), PARLOCO_LEG_MAX_ANGLE))) {
+        || (nominal_joints != NULL && !tracker_bounded(nominal_joints, (size_t)(3 * n_legs), TRACKER_MAX_ANGLE))) {
         return PARLOCO_BAD_INPUT;
     }
     state->n_legs = n_legs;
     state->initialized = 0;
     state->has_initial_pose = initial_pose != NULL;
-    state->reserved = 0;
-    state->scale = tracker_legs_scale(n_legs, poe);
+    state->has_velocity = 0;
+    state->scale = scale;
     state->settings = chosen;
-    for (k = 0; k < 168; ++k) {
-        state->poe[k] = k < PARLOCO_LEG_POE_SIZE * n_legs ? poe[k] : 0.0;
-    }
     for (k = 0; k < 16; ++k) {
         state->initial_pose[k] = initial_pose != NULL ? initial_pose[k] : (k % 5 == 0 ? 1.0 : 0.0);
         state->pose[k] = state->initial_pose[k];
+        state->previous_pose[k] = state->pose[k];
+        state->pred_pose[k] = state->pose[k];
     }
     for (k = 0; k < 24; ++k) {
         state->nominal[k] = (nominal_joints != NULL && k < 3 * n_legs) ? nominal_joints[k] : 0.0;
         state->joints[k] = state->nominal[k];
+        state->previous_joints[k] = state->joints[k];
+        state->pred_joints[k] = state->joints[k];
         state->feet[k] = 0.0;
         state->faulty[k] = 0;
         state->agree[k] = 0;
@@ -889,15 +916,6 @@ int parloco_tracker_init(parloco_tracker_state *state, int n_legs, const double 
         state->stance[k] = 0;
     }
     /* the noise starts at a quarter of the tolerance and follows the healthy cycles */
-    state->has_velocity = 0;
-    for (k = 0; k < 16; ++k) {
-        state->previous_pose[k] = state->pose[k];
-        state->pred_pose[k] = state->pose[k];
-    }
-    for (k = 0; k < 24; ++k) {
-        state->previous_joints[k] = state->joints[k];
-        state->pred_joints[k] = state->joints[k];
-    }
     state->noise2 = 0.0625 * chosen.fault_tolerance * chosen.fault_tolerance;
     tracker_clear_evidence(state);
     return PARLOCO_OK;
@@ -957,7 +975,7 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
     }
     for (k = 0; k < 3 * s->n_legs; ++k) {
         readings[k] = joints[k];
-        free_joint[k] = (sensor_ok != NULL && !sensor_ok[k]) || !(fabs(joints[k]) <= PARLOCO_LEG_MAX_ANGLE);
+        free_joint[k] = (sensor_ok != NULL && !sensor_ok[k]) || !(fabs(joints[k]) <= TRACKER_MAX_ANGLE);
         if (free_joint[k]) {
             readings[k] = s->joints[k];
         }
@@ -970,7 +988,7 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
             w[0] = feet[3 * leg];
             w[1] = feet[3 * leg + 1];
             w[2] = feet[3 * leg + 2];
-            if (!tracker_bounded(w, 3, PARLOCO_LEG_MAX_LENGTH)) {
+            if (!tracker_bounded(w, 3, TRACKER_MAX_LENGTH)) {
                 return tracker_fail(estimate);
             }
         } else if (s->initialized && s->stance[leg]) {
@@ -982,7 +1000,7 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
             for (k = 0; k < 3; ++k) {
                 q[k] = (free_joint[3 * leg + k] || s->faulty[3 * leg + k]) ? s->joints[3 * leg + k] : readings[3 * leg + k];
             }
-            parloco_leg_foot(s->poe + PARLOCO_LEG_POE_SIZE * leg, q, b);
+            tracker_leg_foot(s, leg, q, b);
             for (k = 0; k < 3; ++k) {
                 w[k] = s->pose[4 * k] * b[0] + s->pose[4 * k + 1] * b[1] + s->pose[4 * k + 2] * b[2] + s->pose[4 * k + 3];
             }
@@ -1097,7 +1115,7 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
     /* 4. readmission of readings found faulty: agreement for readmit_cycles steps in stance */
     if (status == PARLOCO_OK || status == PARLOCO_SINGULAR) {
         for (k = 0; k < 3 * s->n_legs; ++k) {
-            int valid = !((sensor_ok != NULL && !sensor_ok[k]) || !(fabs(joints[k]) <= PARLOCO_LEG_MAX_ANGLE));
+            int valid = !((sensor_ok != NULL && !sensor_ok[k]) || !(fabs(joints[k]) <= TRACKER_MAX_ANGLE));
             if (!s->faulty[k] || !s->stance[k / 3] || !valid || (k / 3 == fault_leg && verdict != 0)) {
                 continue;
             }
@@ -1215,6 +1233,41 @@ void parloco_tracker_run(parloco_tracker_state *state, size_t count, const doubl
             residual[k] = estimate.residual;
         }
     }
+}
+
+
+int parloco_tracker_default_settings(int n_legs, const double *poe, parloco_tracker_settings *settings)
+{
+    double scale;
+    if (settings == NULL || poe == NULL || n_legs < 3 || n_legs > PARLOCO_TRACKER_MAX_LEGS
+        || !tracker_bounded(poe, (size_t)(PARLOCO_LEG_POE_SIZE * n_legs), PARLOCO_LEG_MAX_LENGTH)) {
+        return PARLOCO_BAD_INPUT;
+    }
+    scale = tracker_legs_scale(n_legs, poe);
+    if (!(scale > 0.0)) {
+        return PARLOCO_BAD_INPUT;
+    }
+    tracker_defaults(scale, settings);
+    return PARLOCO_OK;
+}
+
+int parloco_tracker_init(parloco_tracker_state *state, int n_legs, const double *poe,
+                         const parloco_tracker_settings *settings, const double *initial_pose,
+                         const double *nominal_joints)
+{
+    parloco_tracker_settings defaults;
+    int k;
+    if (state == NULL || parloco_tracker_default_settings(n_legs, poe, &defaults) != PARLOCO_OK) {
+        return PARLOCO_BAD_INPUT;
+    }
+    if (tracker_init_common(state, n_legs, tracker_legs_scale(n_legs, poe), settings, initial_pose,
+                            nominal_joints) != PARLOCO_OK) {
+        return PARLOCO_BAD_INPUT;
+    }
+    for (k = 0; k < 168; ++k) {
+        state->poe[k] = k < PARLOCO_LEG_POE_SIZE * n_legs ? poe[k] : 0.0;
+    }
+    return PARLOCO_OK;
 }
 
 int parloco_strider_tracker_init(parloco_tracker_state *state, const double model[34],
