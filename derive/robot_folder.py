@@ -126,6 +126,15 @@ def render_robot_folder(robot, name: str) -> dict[str, str]:
         files[f"parloco_{name}_stance.h"] = env.get_template("module.h.jinja").render(stance_context)
         files[f"parloco_{name}_stance.c"] = env.get_template("module.c.jinja").render(stance_context)
         entry["static_functions"] = entry["static_functions"] + stance_entry["static_functions"]
+        from derive import robot_tracker
+
+        tracker = robot_tracker.tracker_module(name, module.extra["legs"], [
+            _substitution(poe.POE_MODEL, leg.classification.poe) for leg in robot.legs],
+            [leg.classification.poe for leg in robot.legs])
+        tracker_entry = lower_module(tracker, lambda *_: None)
+        tracker_context = {"statuses": STATUSES, "cdef": False, **tracker_entry}
+        files[f"parloco_{name}_tracker.h"] = env.get_template("module.h.jinja").render(tracker_context)
+        files[f"parloco_{name}_tracker.c"] = env.get_template("module.c.jinja").render(tracker_context)
     sources = sorted(n for n in files if n.endswith(".c"))
     headers = sorted(n for n in files if n.endswith(".h"))
     build = {"sources": sources, "headers": headers, "module": module,

@@ -216,17 +216,6 @@ static int tracker_solve_three(parloco_tracker_state *s, const int legs[3], cons
                                                &n_poses, &consistent);
 }
 
-/* Unknowns of a fit: omega (3, rad), the translation divided by the legs' scale (3), then the
- * free joints in leg-major order (rad). Equations: each stance foot's loop residual divided by
- * the scale, so that every column is O(1) and the condition number is dimensionless. */
-#define TRACKER_MAX_UNKNOWNS 24
-#define TRACKER_STEP_TOLERANCE 1e-6  /* a scaled step below this: converged (the next error is
-                                        of its square: 1e-12 of the scale) */
-#define TRACKER_MAX_NEWTON_STEP 1.5  /* a scaled step above this: diverging */
-#define TRACKER_PIVOT_FLOOR 1e-13    /* a Cholesky pivot below this times the largest diagonal: singular */
-#define TRACKER_INVERSE_ITERATIONS 3 /* inverse-iteration steps of the smallest eigenvalue estimate */
-#define TRACKER_DEFAULT_FAULT_RATIO 2e-3
-
 static double tracker_legs_scale(int n_legs, const double *poe)
 {
     double sum = 0.0;
@@ -237,6 +226,17 @@ static double tracker_legs_scale(int n_legs, const double *poe)
     }
     return sum / (double)n_legs;
 }
+
+/* Unknowns of a fit: omega (3, rad), the translation divided by the legs' scale (3), then the
+ * free joints in leg-major order (rad). Equations: each stance foot's loop residual divided by
+ * the scale, so that every column is O(1) and the condition number is dimensionless. */
+#define TRACKER_MAX_UNKNOWNS 24
+#define TRACKER_STEP_TOLERANCE 1e-6  /* a scaled step below this: converged (the next error is
+                                        of its square: 1e-12 of the scale) */
+#define TRACKER_MAX_NEWTON_STEP 1.5  /* a scaled step above this: diverging */
+#define TRACKER_PIVOT_FLOOR 1e-13    /* a Cholesky pivot below this times the largest diagonal: singular */
+#define TRACKER_INVERSE_ITERATIONS 3 /* inverse-iteration steps of the smallest eigenvalue estimate */
+#define TRACKER_DEFAULT_FAULT_RATIO 2e-3
 
 typedef struct {
     int status;        /* PARLOCO_OK, PARLOCO_SINGULAR (rank-deficient), PARLOCO_NO_CONVERGENCE,

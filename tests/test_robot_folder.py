@@ -139,7 +139,8 @@ def stance_folder(request, tmp_path_factory):
     driver = tmp / "driver"
     name = request.param
     subprocess.run([CC, *STRICT.split(), f'-DROBOT_HEADER="parloco_{name}.h"',
-                    f'-DROBOT_STANCE_HEADER="parloco_{name}_stance.h"', f"-DROBOT={name}",
+                    f'-DROBOT_STANCE_HEADER="parloco_{name}_stance.h"',
+                    f'-DROBOT_TRACKER_HEADER="parloco_{name}_tracker.h"', f"-DROBOT={name}",
                     f"-DROBOT_UPPER={name.upper()}", f"-I{folder}", str(ROOT / "tests/robot_folder/driver.c"),
                     str(folder / "libparloco.a"), "-lm", "-o", str(driver)], check=True)
     return robot, driver, folder
@@ -305,3 +306,36 @@ def test_folder_with_stance_is_warning_free_under_the_lint_flags(tmp_path):
         for opt in ("-O0", "-O2", "-O3"):
             for source in sorted(folder.glob("parloco_go1_like*.c")):
                 subprocess.run([cc, *flags, opt, "-c", str(source), "-o", str(tmp_path / "x.o")], check=True)
+
+
+def test_folder_tracker_matches_the_robot_tracker(stance_folder):
+    """parloco_NAME_tracker (folded legs, the folder's complete solves) against Robot.tracker
+    (generated/parloco_tracker.c, runtime leg models) standing on four feet (the hexapod on
+    three) with a dropped reading and a bias fault: the same statuses, exclusions and
+    estimates (to rounding), and the fault isolated."""
+    robot, driver, _ = stance_folder
+    rng = np.random.default_rng(31)
+    stance = _stances(robot)[0] if robot.n_legs == 6 else (0, 1, 2, 3)
+    joints, pose = _random_state(robot, rng)
+    world = robot.feet_from_joints(joints, pose)
+    cycles = 60
+    readings = np.repeat(joints[None], cycles, axis=0)  # standing still
+    ok = np.ones_like(readings, dtype=bool)
+    ok[10:20, stance[0], 1] = False                      # a dropped reading
+    readings[30:, stance[1], 2] += 0.05                  # a bias step
+    flags = np.zeros(robot.n_legs, dtype=int)
+    flags[list(stance)] = 1
+    feet = np.zeros((robot.n_legs, 3))
+    feet[list(stance)] = world[list(stance)]
+    line = f"track {cycles} " + " ".join(str(v) for v in flags) + " " + _numbers(feet) + " " + " ".join(
+        _numbers(readings[t]) + " " + " ".join(str(int(v)) for v in ok[t].ravel()) for t in range(cycles))
+    rows = _run(driver, [line])
+    tracker = robot.tracker(stance, feet=world[list(stance)])
+    n = robot.n_legs
+    for t, row in enumerate(rows):
+        estimate = tracker.step(readings[t], ok[t])
+        assert int(row[0]) == int(estimate.status), t
+        np.testing.assert_allclose(row[4:20].reshape(4, 4), estimate.pose, atol=1e-9)
+        np.testing.assert_allclose(row[20:20 + 3 * n].reshape(n, 3), estimate.joints, atol=1e-8)
+        np.testing.assert_array_equal(row[20 + 3 * n:].reshape(n, 3).astype(bool), estimate.excluded)
+    assert estimate.excluded[stance[1], 2] and estimate.fault.status == "sensor"

@@ -293,7 +293,7 @@ class Tracker:
         excluded = np.frombuffer(ffi.buffer(e.excluded), dtype=np.intc)[:3 * n].reshape(n, 3).astype(bool)
         faulty = np.frombuffer(ffi.buffer(e.faulty), dtype=np.intc)[:3 * n].reshape(n, 3).astype(bool)
         used = np.frombuffer(ffi.buffer(e.used), dtype=np.intc)[:n]
-        if e.fault_verdict:
+        if e.fault_verdict in _VERDICTS:
             self.fault = self._fault(int(e.fault_verdict), int(e.fault_leg), int(e.fault_joint),
                                      float(e.fault_misfit), int(e.redundancy), self.cycle)
         estimate = TrackerEstimate(pose, joints, _STATUS[int(e.status)], self._case(used), excluded, self.fault,
@@ -381,7 +381,7 @@ class Tracker:
                 legs += sorted(on_ground - set(legs))
                 cases[key] = "-".join(str(int(out.used[k, leg])) for leg in legs)
             out.case[k] = cases[key]
-        for k in np.flatnonzero(out.fault_verdict):
+        for k in np.flatnonzero((out.fault_verdict >= 1) & (out.fault_verdict <= 3)):
             self.fault = self._fault(int(out.fault_verdict[k]), int(fault_leg[k]), int(fault_joint[k]),
                                      float("nan"), -1, self.cycle + int(k))
         order = tuple(int(k) for k in np.flatnonzero(stance[-1]))

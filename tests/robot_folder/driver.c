@@ -12,6 +12,10 @@
  *                              when the batched call with one item wrote the same numbers)
  *   ls k legs(k) q(3L) world(3k) -> status same pose(16) residuals(k)
  *   jac i j k q(3L)         -> status same J_x(54) J_q(9)
+ * and, with -DROBOT_TRACKER_HEADER='"parloco_NAME_tracker.h"':
+ *   track T stance(L) feet(3L) then T cycles of q(3L) ok(3L)
+ *                           -> one line per cycle: status verdict leg joint pose(16) joints(3L)
+ *                              excluded(3L) (the first cycle with the feet, then NULL feet)
  */
 #include <stdio.h>
 #include <string.h>
@@ -19,6 +23,9 @@
 #include ROBOT_HEADER
 #ifdef ROBOT_STANCE_HEADER
 #include ROBOT_STANCE_HEADER
+#endif
+#ifdef ROBOT_TRACKER_HEADER
+#include ROBOT_TRACKER_HEADER
 #endif
 
 #define CAT2(a, b) a##b
@@ -120,6 +127,32 @@ static int jacobians(void)
 }
 #endif
 
+#ifdef ROBOT_TRACKER_HEADER
+#define TRACKER(suffix) CAT(CAT(CAT(parloco_, ROBOT), _tracker), suffix)
+static int track(void)
+{
+    CAT(CAT(parloco_, ROBOT), _tracker_state) state;
+    CAT(CAT(parloco_, ROBOT), _tracker_estimate) estimate;
+    int cycles, stance[LEGS], ok[3 * LEGS], k, t;
+    double feet[3 * LEGS], q[3 * LEGS];
+    if (scanf("%d", &cycles) != 1) return 0;
+    for (k = 0; k < LEGS; ++k) if (scanf("%d", &stance[k]) != 1) return 0;
+    if (!read_doubles(feet, 3 * LEGS)) return 0;
+    if (TRACKER(_init)(&state, NULL, NULL, NULL) != PARLOCO_OK) return 0;
+    for (t = 0; t < cycles; ++t) {
+        if (!read_doubles(q, 3 * LEGS)) return 0;
+        for (k = 0; k < 3 * LEGS; ++k) if (scanf("%d", &ok[k]) != 1) return 0;
+        TRACKER(_step)(&state, q, ok, stance, t == 0 ? feet : NULL, &estimate);
+        printf("%d %d %d %d", estimate.status, estimate.fault_verdict, estimate.fault_leg, estimate.fault_joint);
+        print_doubles(estimate.pose, 16);
+        print_doubles(estimate.joints, 3 * LEGS);
+        for (k = 0; k < 3 * LEGS; ++k) printf(" %d", estimate.excluded[k]);
+        printf("\n");
+    }
+    return 1;
+}
+#endif
+
 int main(void)
 {
     char command[16];
@@ -161,6 +194,10 @@ int main(void)
             if (!least_squares()) return 1;
         } else if (strcmp(command, "jac") == 0) {
             if (!jacobians()) return 1;
+#endif
+#ifdef ROBOT_TRACKER_HEADER
+        } else if (strcmp(command, "track") == 0) {
+            if (!track()) return 1;
 #endif
         } else {
             return 1;
