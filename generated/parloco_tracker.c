@@ -237,6 +237,7 @@ static double tracker_legs_scale(int n_legs, const double *poe)
 #define TRACKER_PIVOT_FLOOR 1e-13    /* a Cholesky pivot below this times the largest diagonal: singular */
 #define TRACKER_INVERSE_ITERATIONS 3 /* inverse-iteration steps of the smallest eigenvalue estimate */
 #define TRACKER_DEFAULT_FAULT_RATIO 2e-3
+#define TRACKER_NOISE_WEIGHT 0.05 /* of each healthy cycle in the noise estimate (about 20 cycles) */
 
 typedef struct {
     int status;        /* PARLOCO_OK, PARLOCO_SINGULAR (rank-deficient), PARLOCO_NO_CONVERGENCE,
@@ -645,6 +646,27 @@ static int tracker_pick_three(const parloco_tracker_state *s, const int *free_jo
     return best >= 0;
 }
 
+/* The largest stance-foot misfit of a pose and joints [m]. */
+static double tracker_misfit(const parloco_tracker_state *s, const double pose[16], const double *joints)
+{
+    double misfit = 0.0;
+    int leg, k;
+    for (leg = 0; leg < s->n_legs; ++leg) {
+        double b[3], d2 = 0.0;
+        if (!s->stance[leg]) {
+            continue;
+        }
+        tracker_leg_foot(s, leg, joints + 3 * leg, b);
+        for (k = 0; k < 3; ++k) {
+            double d = pose[4 * k] * b[0] + pose[4 * k + 1] * b[1] + pose[4 * k + 2] * b[2] + pose[4 * k + 3]
+                       - s->feet[3 * leg + k];
+            d2 += d * d;
+        }
+        misfit = fmax(misfit, sqrt(d2));
+    }
+    return misfit;
+}
+
 /*
  * The complete solve of the current sensing case and the solution nearest the prediction
  * (or, on the first step, the initial pose or the stable solution nearest the nominal joints),
@@ -734,6 +756,23 @@ static void tracker_complete_solve(parloco_tracker_state *s, const int *free_joi
         joints[k] = best_joints[k];
     }
     tracker_fit(s, free_joint, PARLOCO_TRACKER_NEWTON_STEPS, pose, joints, info);
+    if (info->status != PARLOCO_OK && !(info->status == PARLOCO_NO_CONVERGENCE
+                                        && info->misfit <= s->settings.fault_tolerance)) {
+        /* at a singularity the refinement may not converge: the complete solve's own solution,
+           when it closes the loops, is the estimate (condition infinite: PARLOCO_SINGULAR) */
+        double misfit = tracker_misfit(s, best_pose, best_joints);
+        if (misfit <= s->settings.fault_tolerance) {
+            for (k = 0; k < 16; ++k) {
+                pose[k] = best_pose[k];
+            }
+            for (k = 0; k < 3 * s->n_legs; ++k) {
+                joints[k] = best_joints[k];
+            }
+            info->status = PARLOCO_OK;
+            info->misfit = misfit;
+            info->condition = HUGE_VAL;
+        }
+    }
 }
 
 /*
@@ -958,9 +997,13 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
 {
     parloco_tracker_state *s = state;
     int free_joint[24], new_stance[8], n_stance = 0, leg, k, first, verdict = 0;
-    int fault_leg = -1, fault_joint = -1, status, fell_back = 0, jumped = 0, stance_changed = 0;
+    int fault_leg = -1, fault_joint = -1, status, fell_back = 0, jumped = 0, stance_changed = 0, n_standing = 0;
+    int touching[8], used[8];
     double readings[24], new_feet[24], pose[16], fitted[24], misfit_before = 0.0;
     tracker_fit_info info;
+    for (leg = 0; leg < 8; ++leg) {
+        touching[leg] = 0;
+    }
     if (s == NULL || joints == NULL || estimate == NULL || s->n_legs < 3 || s->n_legs > PARLOCO_TRACKER_MAX_LEGS
         || (stance == NULL && !s->initialized)) {
         return tracker_fail(estimate);
@@ -995,22 +1038,22 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
             w[0] = s->feet[3 * leg];
             w[1] = s->feet[3 * leg + 1];
             w[2] = s->feet[3 * leg + 2];
-        } else if (s->initialized) { /* touching down: where the estimate puts the foot */
-            double q[3], b[3];
-            for (k = 0; k < 3; ++k) {
-                q[k] = (free_joint[3 * leg + k] || s->faulty[3 * leg + k]) ? s->joints[3 * leg + k] : readings[3 * leg + k];
-            }
-            tracker_leg_foot(s, leg, q, b);
-            for (k = 0; k < 3; ++k) {
-                w[k] = s->pose[4 * k] * b[0] + s->pose[4 * k + 1] * b[1] + s->pose[4 * k + 2] * b[2] + s->pose[4 * k + 3];
-            }
+        } else if (s->initialized) { /* touching down: placed after this step's estimate */
+            touching[leg] = 1;
+            w[0] = w[1] = w[2] = 0.0;
         } else {
             return tracker_fail(estimate); /* the first step needs the feet */
         }
     }
     for (leg = 0; leg < s->n_legs; ++leg) {
+        n_standing += new_stance[leg] && !touching[leg];
+    }
+    if (n_standing < 3) {
+        return tracker_fail(estimate); /* three feet already down, or their positions, needed */
+    }
+    for (leg = 0; leg < s->n_legs; ++leg) {
         stance_changed = stance_changed || s->stance[leg] != new_stance[leg];
-        s->stance[leg] = new_stance[leg];
+        s->stance[leg] = new_stance[leg] && !touching[leg];
         for (k = 0; k < 3; ++k) {
             s->feet[3 * leg + k] = new_feet[3 * leg + k];
             free_joint[3 * leg + k] = free_joint[3 * leg + k] || s->faulty[3 * leg + k];
@@ -1058,7 +1101,7 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
     if (!estimate->fault_detected) {
         tracker_clear_evidence(s);
         if (info.status == PARLOCO_OK && info.redundancy >= 1) { /* the noise of healthy cycles */
-            s->noise2 = 0.99 * s->noise2 + 0.01 * info.misfit * info.misfit;
+            s->noise2 = (1.0 - TRACKER_NOISE_WEIGHT) * s->noise2 + TRACKER_NOISE_WEIGHT * info.misfit * info.misfit;
         }
     }
     /* 3. verification: converged, no jump, not near a singularity; else the complete solve */
@@ -1129,7 +1172,23 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
             }
         }
     }
-    /* 5. the estimate, and the state for the next step */
+    /* 5. the readings used; a foot touching down placed where this estimate puts it */
+    for (leg = 0; leg < s->n_legs; ++leg) {
+        used[leg] = 0;
+        for (k = 0; k < 3; ++k) {
+            used[leg] += (s->stance[leg] && !free_joint[3 * leg + k]) ? 1 : 0;
+        }
+        if (touching[leg] && status != PARLOCO_NO_CONVERGENCE) {
+            double b[3];
+            tracker_leg_foot(s, leg, fitted + 3 * leg, b);
+            for (k = 0; k < 3; ++k) {
+                s->feet[3 * leg + k] = pose[4 * k] * b[0] + pose[4 * k + 1] * b[1] + pose[4 * k + 2] * b[2]
+                                       + pose[4 * k + 3];
+            }
+            s->stance[leg] = 1;
+        }
+    }
+    /* 6. the estimate, and the state for the next step */
     if (status != PARLOCO_NO_CONVERGENCE) {
         for (k = 0; k < 16; ++k) {
             s->previous_pose[k] = s->pose[k];
@@ -1149,14 +1208,14 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
     estimate->n_stance = n_stance;
     for (leg = 0; leg < 8; ++leg) {
         estimate->stance[leg] = leg < s->n_legs ? s->stance[leg] : 0;
-        estimate->used[leg] = 0;
+        estimate->used[leg] = leg < s->n_legs ? used[leg] : 0;
         for (k = 0; k < 3; ++k) {
             int index = 3 * leg + k;
             int in_range = leg < s->n_legs;
             estimate->joints[index] = in_range ? fitted[index] : PARLOCO_NAN;
             estimate->excluded[index] = in_range ? free_joint[index] : 1;
             estimate->faulty[index] = in_range ? s->faulty[index] : 0;
-            estimate->used[leg] += (in_range && s->stance[leg] && !free_joint[index]) ? 1 : 0;
+
         }
     }
     estimate->status = status;

@@ -192,7 +192,9 @@ int parloco_tracker_init(parloco_tracker_state *state, int n_legs, const double 
  *                         or NULL to keep the stance of the previous step (required on the first)
  * @param[in]     feet     n_legs x 3 world positions of the feet [m] (rows of swing legs
  *                         ignored), or NULL: legs that stay in stance keep theirs, and a foot
- *                         that touches down is placed where the estimate puts it
+ *                         that touches down is placed where this step's estimate from the feet
+ *                         already down puts it (it joins the fit on the next step; three feet
+ *                         already down are then needed)
  * @param[out]    estimate this step's estimate
  * @return estimate->status
  */

@@ -282,7 +282,7 @@ class Tracker:
                                           int_ptr(self._stance_flags), feet, self._estimate)
         if status == Status.BAD_INPUT:
             raise ValueError("the tracker refused the step (stance or feet not valid)")
-        self._pending_feet = False
+        self._pending_feet = not self._state.initialized  # the feet again until a first estimate
         return self._collect()
 
     def _collect(self) -> TrackerEstimate:
@@ -353,9 +353,6 @@ class Tracker:
             feet = np.ascontiguousarray(feet_log, dtype=np.float64)
             if feet.shape != (t, self._n, 3):
                 raise ValueError(f"feet_log must have shape ({t}, {self._n}, 3), got {feet.shape}")
-        elif self._pending_feet:
-            feet = np.zeros((t, self._n, 3))
-            feet[:] = self._feet  # the first cycle's feet; later ones keep theirs per leg
         out = TrackerRun(pose=np.empty((t, 4, 4)), joints=np.empty((t, self._n, 3)),
                          status=np.empty(t, dtype=np.intc), case=np.empty(t, dtype=object),
                          excluded=np.empty((t, self._n, 3), dtype=np.intc),
@@ -364,13 +361,28 @@ class Tracker:
                          used=np.empty((t, self._n), dtype=np.intc))
         fault_leg = np.empty(t, dtype=np.intc)
         fault_joint = np.empty(t, dtype=np.intc)
-        lib.parloco_tracker_run(self._state, t, double_ptr(q), ffi.NULL if ok is None else int_ptr(ok),
-                                int_ptr(stance), ffi.NULL if feet is None else double_ptr(feet),
-                                double_ptr(out.pose), double_ptr(out.joints), int_ptr(out.status),
-                                int_ptr(out.used), int_ptr(out.excluded), int_ptr(out.branch_changed),
-                                int_ptr(out.fault_detected), int_ptr(out.fault_verdict), int_ptr(fault_leg),
-                                int_ptr(fault_joint), double_ptr(out.condition), double_ptr(out.residual))
-        self._pending_feet = False
+        n3 = 3 * self._n
+
+        def c_run(start: int, count: int, feet_ptr) -> None:
+            lib.parloco_tracker_run(
+                self._state, count, double_ptr(q) + n3 * start,
+                ffi.NULL if ok is None else int_ptr(ok) + n3 * start, int_ptr(stance) + self._n * start, feet_ptr,
+                double_ptr(out.pose) + 16 * start, double_ptr(out.joints) + n3 * start,
+                int_ptr(out.status) + start, int_ptr(out.used) + self._n * start,
+                int_ptr(out.excluded) + n3 * start, int_ptr(out.branch_changed) + start,
+                int_ptr(out.fault_detected) + start, int_ptr(out.fault_verdict) + start, int_ptr(fault_leg) + start,
+                int_ptr(fault_joint) + start, double_ptr(out.condition) + start, double_ptr(out.residual) + start)
+
+        start = 0
+        if feet is not None:
+            c_run(0, t, double_ptr(feet))
+            start = t
+        while start < t and self._pending_feet and not self._state.initialized:
+            c_run(start, 1, double_ptr(self._feet))  # the first stance's feet until a first estimate
+            start += 1
+        if start < t:
+            c_run(start, t - start, ffi.NULL)
+        self._pending_feet = not self._state.initialized
         self._stance_flags = np.ascontiguousarray(stance[-1])
         cases: dict = {}
         for k in range(t):
@@ -403,7 +415,7 @@ def _strider_robot(geometry):
     for i, row in enumerate(geometry.per_leg()):
         l0, l1, l2, l3, l4, theta1, psi = (repr(float(v)) for v in row)
         lines += ['[[legs]]', f'name = "foot{i + 1}"', f'placement = [{{ rz = {psi} }}, {{ tx = {l0} }}]', 'dh = [',
-                  f'  {{ theta = {float(row[5]) + np.pi / 2!r}, d = {l1}, a = 0.0, alpha = {quarter} }},',
+                  f'  {{ theta = {float(row[5]) + np.pi / 2!r}, d = 0.0, a = {l1}, alpha = {quarter} }},',
                   f'  {{ joint = "theta2{i + 1}", offset = {-np.pi / 2!r}, d = {l2}, a = 0.0, alpha = {quarter} }},',
                   f'  {{ joint = "theta3{i + 1}", offset = 0.0, d = 0.0, a = {l3}, alpha = 0.0 }},',
                   f'  {{ joint = "theta4{i + 1}", offset = 0.0, d = 0.0, a = {l4}, alpha = 0.0 }},', ']']
