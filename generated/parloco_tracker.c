@@ -694,7 +694,6 @@ static void tracker_complete_solve(parloco_tracker_state *s, const int *free_joi
         for (k = 0; k < 3 * s->n_legs; ++k) {
             best_joints[k] = joints[k];
         }
-        found = 1;
     } else {
         if (!tracker_pick_three(s, free_joint, legs)) {
             return;

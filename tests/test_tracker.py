@@ -299,7 +299,7 @@ def test_noise_gives_no_false_alarm(go1, go1_log):
     rng = np.random.default_rng(9)
     for stance in [(0, 1, 2, 3), (0, 1, 2)]:
         tracker = go1.tracker(stance, feet=feet[list(stance)])
-        for repeat in range(5):
+        for _ in range(5):
             noisy = joints + rng.normal(0.0, 1e-4, joints.shape)
             run = tracker.run(noisy)
             assert not run.fault_detected.any() and not run.excluded.any()
