@@ -10,13 +10,15 @@ at most its C call + 3 us, a batched call at most 1.5x its C loop per item. Func
 entry point of their own (pure Python/numpy, or composed of several C calls in Python) are
 listed with their Python time only. Python and C are timed alternately, best of three rounds
 of best-of-five each: the shared host's speed drifts. Nothing is asserted (speed is not a unit
-test). Batches: BATCH items (see there).
+test). Batches: BATCH items (see there). Arguments: only the rows whose name contains one of
+them (e.g. ``bench/bench_python_overhead.py impass.phi``).
 """
 from __future__ import annotations
 
 import math
 import os
 import subprocess
+import sys
 import tempfile
 import timeit
 import warnings
@@ -286,6 +288,8 @@ def main() -> int:
     rng = np.random.default_rng(0)
     warnings.simplefilter("error", SingularConfigurationWarning)  # the inputs are regular
     cases = strider_cases(rng) + impass_cases(rng)
+    if sys.argv[1:]:  # only the rows whose name contains one of the arguments
+        cases = [c for c in cases if any(word in c.name for word in sys.argv[1:])]
     print("Python overhead over the C core, every public function of parloco_gen.strider and "
           f"parloco_gen.impass (targets: single <= C + {SINGLE_BUDGET_US:g} us, batched <= "
           f"{BATCH_RATIO:g}x the C loop per item; batches of {BATCH:,} items, the forward "

@@ -89,6 +89,19 @@ class Batch:
 
 
 _FLOAT64 = np.dtype(np.float64)
+_from_buffer = ffi.from_buffer
+
+
+def exact_pointer(value, shape: tuple[int, ...]):
+    """cffi pointer to ``value`` (no copy) when it already is a C-contiguous float64 ndarray of
+    exactly ``shape``, else None: the single-call fast paths, whose other inputs take the
+    general coercion and checks (as_array)."""
+    if type(value) is np.ndarray and value.shape == shape and value.dtype is _FLOAT64:
+        try:
+            return _from_buffer(_DOUBLES, value)
+        except ValueError:  # not C-contiguous
+            return None
+    return None
 
 
 def double_ptr(array: np.ndarray):

@@ -19,9 +19,12 @@ from ._impass_wheels import Geometry, _geometry_lengths
 
 #: Largest |input| of the Ch. 7-8 functions (PARLOCO_IMPASS_TOPOLOGY_RANGE in C).
 TOPOLOGY_RANGE = 1e6
+_FLOATS = (float, np.float64)  # scalars that take the single-call fast paths
 
 
 def _number(value, name: str) -> float:
+    if type(value) in _FLOATS and -TOPOLOGY_RANGE <= value <= TOPOLOGY_RANGE:  # (False for NaN)
+        return float(value)  # (np.float64 -> float)
     try:
         number = float(value)
     except (TypeError, ValueError):
@@ -35,6 +38,8 @@ def _number(value, name: str) -> float:
 
 
 def _positive(value, name: str) -> float:
+    if type(value) in _FLOATS and 0.0 < value <= TOPOLOGY_RANGE:  # the common case, one test
+        return float(value)
     number = _number(value, name)
     if not number > 0.0:
         raise ValueError(f"{name} must be > 0, got {value!r}")
@@ -42,6 +47,8 @@ def _positive(value, name: str) -> float:
 
 
 def _nonnegative(value, name: str) -> float:
+    if type(value) in _FLOATS and 0.0 <= value <= TOPOLOGY_RANGE:  # the common case, one test
+        return float(value)
     number = _number(value, name)
     if not number >= 0.0:
         raise ValueError(f"{name} must be >= 0, got {value!r}")
@@ -56,7 +63,6 @@ def _float_array(value, name: str) -> np.ndarray:
         raise ValueError(f"{name} must be numeric, got {value!r}") from None
 
 
-_FLOATS = (float, np.float64)  # scalars that take the single-call fast paths
 
 
 def _axle_length(geometry) -> float:
@@ -65,8 +71,15 @@ def _axle_length(geometry) -> float:
     return _geometry_lengths(geometry)[0]
 
 
+_DOUBLE_ARRAYS: dict = {}  # n -> the cffi type double[n] (ffi.new of a type skips the parse)
+
+
 def _doubles(n: int):
-    return ffi.new(f"double[{n}]")
+    try:
+        return ffi.new(_DOUBLE_ARRAYS[n])
+    except KeyError:
+        _DOUBLE_ARRAYS[n] = ffi.typeof(f"double[{n}]")
+        return ffi.new(_DOUBLE_ARRAYS[n])
 
 
 def _bad(status: int, function: str) -> None:  # pragma: no cover - every input is checked first

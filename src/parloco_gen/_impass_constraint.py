@@ -25,7 +25,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._arrays import double_ptr, int_ptr
+from ._arrays import _DOUBLES, double_ptr, int_ptr
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status
 from ._impass_closed_form_inputs import (_FLOATS, TOPOLOGY_RANGE, _axle_length, _bad, _doubles,
@@ -38,6 +38,9 @@ PHI_LIMIT = 2.0943951023931957  # the double nearest 2 pi / 3 (2 * math.pi / 3 i
 #: |C_i| / (2 r^2) at or below this is reported as the Eq. 7.14 singularity phi = +-60 deg
 #: (PARLOCO_IMPASS_SINGULAR_TOLERANCE).
 SINGULAR_TOLERANCE = 1e-9
+_from_buffer = ffi.from_buffer
+_INT_POINTER = ffi.typeof("int *")
+_new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
 
 
 class Constraint(NamedTuple):
@@ -57,9 +60,9 @@ def two_spoke_constraint(l1, l2, c) -> Constraint:
     """
     a, b = _nonnegative(l1, "l1"), _nonnegative(l2, "l2")
     chord = _positive(c, "c")
-    out = _doubles(3)
-    lib.parloco_impass_two_spoke_constraint(a, b, chord, out)
-    return Constraint(out[0], np.array([out[1], out[2]]))
+    out = np.empty(3)  # the residual, then the gradient
+    lib.parloco_impass_two_spoke_constraint(a, b, chord, _from_buffer(_DOUBLES, out))
+    return _new_tuple(Constraint, (out.item(0), out[1:]))
 
 
 def lengths_from_phi(phi, c, *, derivatives: bool = False):
@@ -112,22 +115,22 @@ def phi_from_lengths(l1, l2, c, *, tolerance: float = 1e-9):
         if lib.parloco_impass_phi_from_lengths(l1, l2, chord, tol, phi, ffi.NULL) == Status.OK:
             return phi[0]
     try:
-        a, b = np.broadcast_arrays(_float_array(l1, "l1"), _float_array(l2, "l2"))
+        a, b = np.broadcast_arrays(_as_floats(l1, "l1"), _as_floats(l2, "l2"))
     except ValueError as exc:
         if str(exc).startswith("l"):
             raise
         raise ValueError("l1 and l2 must broadcast to one shape") from None
-    for array, name in ((a, "l1"), (b, "l2")):
-        if not np.all(np.isfinite(array)):
-            raise ValueError(f"{name} contains NaN or inf")
-        if np.any(array < 0.0):
-            raise ValueError(f"{name} must be >= 0")
-    pairs = np.array(np.stack([a, b], axis=-1), order="C")
+    pairs = np.stack([a, b], axis=-1)  # a new C-contiguous array
     phi = np.empty(a.shape)
     status = np.empty(a.shape, dtype=np.intc)
     lib.parloco_impass_phi_from_lengths_batch(a.size, double_ptr(pairs), chord, tol,
                                               double_ptr(phi), int_ptr(status))
-    if np.any(status != Status.OK):
+    if status.any():  # C flags NaN/inf and negative lengths too: name them as before
+        for array, name in ((a, "l1"), (b, "l2")):
+            if not np.all(np.isfinite(array)):
+                raise ValueError(f"{name} contains NaN or inf")
+            if np.any(array < 0.0):
+                raise ValueError(f"{name} must be >= 0")
         bad = np.flatnonzero(status.ravel() != Status.OK)[0]
         x, y = pairs.reshape(-1, 2)[bad]
         if status.ravel()[bad] == Status.BAD_INPUT:
@@ -138,6 +141,14 @@ def phi_from_lengths(l1, l2, c, *, tolerance: float = 1e-9):
         raise ValueError(f"l1, l2 = {x!r}, {y!r} do not satisfy Eq. 7.12 for c = {chord!r}: "
                          f"(l1^2 + l2^2 - l1 l2 - c^2) / c^2 = {residual:.3g}, tolerance {tol:g}")
     return phi if a.ndim else float(phi)
+
+
+def _as_floats(value, name: str) -> np.ndarray:
+    """``value`` as a float64 array (no copy when it is one: the batch copies it into pairs)."""
+    try:
+        return np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be numeric, got {value!r}") from None
 
 
 class PhiRate(NamedTuple):
@@ -173,17 +184,19 @@ def phi_rate(l1, l2, l1_rate, l2_rate, c, *, tolerance: float = 1e-9) -> PhiRate
     tol = _nonnegative(tolerance, "tolerance")
     out = _doubles(5)
     status = lib.parloco_impass_phi_rate(a, b, a_rate, b_rate, chord, tol, out)
-    if status == Status.NO_SOLUTION:
-        phi_from_lengths(a, b, chord, tolerance=tol)  # raises with the residual
-    if status not in (Status.OK, Status.SINGULAR):
-        _bad(status, "phi_rate")
+    if status != 0:
+        if status == Status.NO_SOLUTION:
+            phi_from_lengths(a, b, chord, tolerance=tol)  # raises with the residual
+        if status != Status.SINGULAR:
+            _bad(status, "phi_rate")
     scale = 2.0 * chord * chord / 3.0  # 2 r^2
-    singular = status == Status.SINGULAR
+    singular = status == 2  # Status.SINGULAR
+    phi = out[0]
     if singular:
-        warnings.warn(f"phi = {math.degrees(out[0]):.6f} deg is the Eq. 7.14 singularity "
+        warnings.warn(f"phi = {math.degrees(phi):.6f} deg is the Eq. 7.14 singularity "
                       "(phi = +-60 deg): one spoke's rate does not determine phi-dot",
                       SingularConfigurationWarning, stacklevel=2)
-    return PhiRate(out[0], out[1], out[2] * scale, out[3] * scale, out[4], singular)
+    return _new_tuple(PhiRate, (phi, out[1], out[2] * scale, out[3] * scale, out[4], singular))
 
 
 class PhiRange(NamedTuple):
@@ -203,6 +216,7 @@ class PhiRange(NamedTuple):
 
 
 _RANGE_KINDS = {0: "empty", 1: "continuous", 3: "three pieces"}
+_MAX_BOUNDS = 2 * lib.PARLOCO_IMPASS_MAX_PHI_PIECES
 
 
 def phi_range(c, l_min, l_max) -> PhiRange:
@@ -220,14 +234,14 @@ def phi_range(c, l_min, l_max) -> PhiRange:
     high = _nonnegative(l_max, "l_max")
     if high < low:
         raise ValueError(f"l_max = {l_max!r} must be >= l_min = {l_min!r}")
-    intervals = _doubles(2 * lib.PARLOCO_IMPASS_MAX_PHI_PIECES)
-    count = ffi.new("int *")
+    intervals = _doubles(_MAX_BOUNDS)
+    count = ffi.new(_INT_POINTER)
     status = lib.parloco_impass_phi_range(chord, low, high, intervals, count)
-    if status != Status.OK:
+    if status != 0:
         _bad(status, "phi_range")
-    n = int(count[0])
-    return PhiRange(tuple((intervals[2 * i], intervals[2 * i + 1]) for i in range(n)),
-                    _RANGE_KINDS[n])
+    n = count[0]
+    bounds = ffi.unpack(intervals, 2 * n)
+    return _new_tuple(PhiRange, (tuple(zip(bounds[::2], bounds[1::2])), _RANGE_KINDS[n]))
 
 
 class PhiRangeBounds(NamedTuple):
@@ -245,9 +259,9 @@ def phi_range_bounds(c, l_max) -> PhiRangeBounds:
     chord, high = _positive(c, "c"), _nonnegative(l_max, "l_max")
     out = _doubles(3)
     status = lib.parloco_impass_phi_range_bounds(chord, high, out)
-    if status != Status.OK:
+    if status != 0:
         _bad(status, "phi_range_bounds")
-    return PhiRangeBounds(out[0], out[1], out[2])
+    return _new_tuple(PhiRangeBounds, ffi.unpack(out, 3))
 
 
 class AxleCircle(NamedTuple):
@@ -265,9 +279,9 @@ class AxleCircle(NamedTuple):
 def axle_circle(c, phi=0.0) -> AxleCircle:
     """The hub's circle of "2-2: parallel & equal" and the hub at phi (see :class:`AxleCircle`)."""
     chord, angle = _positive(c, "c"), _number(phi, "phi")
-    out = _doubles(6)
-    lib.parloco_impass_axle_circle(chord, angle, out)
-    return AxleCircle(out[0], out[1], np.array([out[2], out[3]]), np.array([out[4], out[5]]))
+    out = np.empty(6)  # radius, offset, centre (2), hub (2)
+    lib.parloco_impass_axle_circle(chord, angle, _from_buffer(_DOUBLES, out))
+    return _new_tuple(AxleCircle, (out.item(0), out.item(1), out[2:4], out[4:]))
 
 
 def skew_constraint(d1, d2, e, geometry=None) -> Constraint:
@@ -276,9 +290,10 @@ def skew_constraint(d1, d2, e, geometry=None) -> Constraint:
     (``geometry.axle_length``)."""
     a, b = _nonnegative(d1, "d1"), _nonnegative(d2, "d2")
     distance = _positive(e, "e")
-    out = _doubles(3)
-    lib.parloco_impass_skew_constraint(a, b, distance, _axle_length(geometry), out)
-    return Constraint(out[0], np.array([out[1], out[2]]))
+    out = np.empty(3)  # the residual, then the gradient
+    lib.parloco_impass_skew_constraint(a, b, distance, _axle_length(geometry),
+                                       _from_buffer(_DOUBLES, out))
+    return _new_tuple(Constraint, (out.item(0), out[1:]))
 
 
 def skew_chord(e, geometry=None) -> float:
@@ -287,6 +302,8 @@ def skew_chord(e, geometry=None) -> float:
     axle = _axle_length(geometry)
     out = _doubles(1)
     status = lib.parloco_impass_skew_chord(distance, axle, out)
+    if status == 0:
+        return out[0]
     if status == Status.NO_SOLUTION:
         raise ValueError(f"e = {e!r} is shorter than the axle ({axle!r}): the contacting spokes "
                          f"are normal to the axle, so their contacts are at least l_a apart")

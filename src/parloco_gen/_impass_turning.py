@@ -12,9 +12,12 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from ._core import lib
+from ._core import ffi, lib
 from ._errors import Status
 from ._impass_closed_form_inputs import _axle_length, _bad, _doubles, _number, _positive
+
+
+_new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
 
 
 class TurningStep(NamedTuple):
@@ -46,14 +49,15 @@ def turning_step(l, k, j=1.0, geometry=None) -> TurningStep:
     if next_ratio == 1.0:
         out = _doubles(3)
         status = lib.parloco_impass_turning_step(length, ratio, w, out)
-        values = (out[0], out[1], out[0], out[1], length, out[2])
+        e, g, heading_change = ffi.unpack(out, 3)
+        values = (e, g, e, g, length, heading_change)
     else:
         out = _doubles(6)
         status = lib.parloco_impass_turning_step_general(length, ratio, next_ratio, w, out)
-        values = tuple(out[i] for i in range(6))
-    if status != Status.OK:
+        values = tuple(ffi.unpack(out, 6))
+    if status != 0:
         _bad(status, "turning_step")
-    return TurningStep(*values)
+    return _new_tuple(TurningStep, values)
 
 
 def turning_ratio(l, heading_change, geometry=None) -> tuple:
@@ -62,6 +66,8 @@ def turning_ratio(l, heading_change, geometry=None) -> tuple:
     length, step = _positive(l, "l"), _positive(heading_change, "heading_change")
     out = _doubles(2)
     status = lib.parloco_impass_turning_ratio(length, step, _axle_length(geometry), out)
+    if status == 0:
+        return out[0], out[1]
     if status == Status.UNREACHABLE:
         raise ValueError(f"heading_change must be below 60 deg per step (the limit k -> inf), "
                          f"got {math.degrees(step):.6g} deg")

@@ -13,7 +13,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._arrays import _DOUBLES, _FLOAT64, _INTS, as_array, double_ptr, int_ptr
+from ._arrays import _DOUBLES, _FLOAT64, _INTS, as_array, double_ptr, exact_pointer, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
 
@@ -410,13 +410,41 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
                    pose_index=out.pose_index.reshape(shape + (MAX_SOLUTIONS,)),
                    n_poses=out.n_poses.reshape(shape), consistent=out.consistent.reshape(shape).astype(bool))
 
+_INTC = np.dtype(np.intc)
+
+
+def _c_triple(value, c_type, dtype):
+    """Three numbers as cffi takes them without a copy (a (3,) ``dtype`` ndarray as a pointer,
+    a tuple or list of three as itself), else None."""
+    if type(value) is np.ndarray:
+        if value.shape == (3,) and value.dtype == dtype:
+            try:
+                return _from_buffer(c_type, value)
+            except ValueError:  # not contiguous
+                return None
+        return None
+    if type(value) in (tuple, list) and len(value) == 3:
+        return value
+    return None
+
+
 def fk_polynomial(joints, unsensed, geometry=None, base_sides=None, offset=0.0) -> np.ndarray:
     """The 17 coefficients (ascending) of the 2-2-2 polynomial in t = tan((theta - offset)/2),
     theta leg 1's unsensed angle; ``unsensed[i]`` in {0, 1, 2} is leg i's unsensed joint
     (theta2, theta3, theta4). Eqs. 2.16-2.17 and the Sylvester elimination."""
-    from .strider import _model
-
-    model = _model(geometry)
+    model = (_strider_module or _strider())._model(geometry)
+    joints_pointer = exact_pointer(joints, (3, 3))
+    unsensed_c, sides_c = _c_triple(unsensed, _INTS, _INTC), _c_triple(base_sides, _DOUBLES, _FLOAT64)
+    if (joints_pointer is not None and unsensed_c is not None and sides_c is not None
+            and type(offset) is float):  # as C takes them: C checks them, and on failure the
+        coefficients = np.empty(17)      # general path below says what is wrong
+        try:
+            status = lib.parloco_strider_fk_polynomial(model, joints_pointer, unsensed_c, sides_c, offset,
+                                                       _from_buffer(_DOUBLES, coefficients))
+        except (TypeError, OverflowError):  # a list item cffi does not take as a C number
+            status = Status.BAD_INPUT
+        if status == 0:
+            return coefficients
     values = as_array(joints, "joints", (3, 3))
     choice = np.ascontiguousarray(unsensed, dtype=np.intc)
     sides = as_array(base_sides, "base_sides", (3,))

@@ -30,7 +30,16 @@ from typing import Optional, Sequence
 import numpy as np
 
 from . import _line_geometry as lg
-from ._arrays import Batch, as_array, double_ptr, int_ptr, require_finite, require_rigid
+from ._arrays import (
+    _DOUBLES,
+    Batch,
+    as_array,
+    double_ptr,
+    exact_pointer,
+    int_ptr,
+    require_finite,
+    require_rigid,
+)
 from ._core import ffi, lib
 from ._errors import Status
 from .strider import Geometry, _DEFAULT_GEOMETRY, _model, leg_frames
@@ -67,6 +76,7 @@ _STATUS = {int(s): s for s in Status}
 #: Results are frozen dataclasses; single calls fill a bare instance's fields (the attributes
 #: __init__ would set) instead of paying a frozen __setattr__ per field.
 _new = object.__new__
+_from_buffer = ffi.from_buffer
 
 
 class SingularJacobianError(ValueError):
@@ -204,6 +214,12 @@ def jacobians(joints, geometry: Geometry | None = None):
     sits on its flexure joint (L3 = L4, theta4 = pi), where Eq. 4.9's direction is undefined.
     """
     model = _model(geometry)
+    joints_pointer = exact_pointer(joints, (3, 3))
+    if joints_pointer is not None:  # one configuration as C takes it
+        J_x, J_q = np.empty((9, 6)), np.empty(9)
+        if lib.parloco_strider_jacobians(model, joints_pointer, _from_buffer(_DOUBLES, J_x),
+                                         _from_buffer(_DOUBLES, J_q)) == 0:
+            return J_x, J_q  # else: the general path below says what is wrong
     joints_array = as_array(joints, "joints", (3, 3))
     if joints_array.ndim == 2:
         buffer = np.empty(63)  # J_x (54), then J_q (9)
@@ -238,16 +254,18 @@ def joint_screws(joints, geometry: Geometry | None = None) -> np.ndarray:
     4.7-4.9 make each reciprocal screw reciprocal to every other joint screw of its leg) and
     J_q[3 leg + k] for j = k.
     """
-    model = _model(geometry)
-    joints_array = _single_joints(joints)
-    joints_pointer = double_ptr(joints_array)
+    _model(geometry)  # checks the type
+    joints_pointer = exact_pointer(joints, (3, 3))
+    if joints_pointer is None:
+        joints_pointer = double_ptr(_single_joints(joints))
     if not lib.parloco_all_finite(joints_pointer, 9):
         raise ValueError("joints contains NaN or inf")
     screws = np.empty((3, 6, 6))
-    screws_pointer = double_ptr(screws)
-    for leg in range(3):
-        lib.parloco_strider_jacobian_leg_joint_screws(
-            model + _LEG_MODEL * leg, joints_pointer + 3 * leg, screws_pointer + 36 * leg)
+    screws_pointer = _from_buffer(_DOUBLES, screws)
+    leg1, leg2, leg3 = (geometry or _DEFAULT_GEOMETRY)._leg_model_ptrs  # type: ignore[attr-defined]
+    lib.parloco_strider_jacobian_leg_joint_screws(leg1, joints_pointer, screws_pointer)
+    lib.parloco_strider_jacobian_leg_joint_screws(leg2, joints_pointer + 3, screws_pointer + 36)
+    lib.parloco_strider_jacobian_leg_joint_screws(leg3, joints_pointer + 6, screws_pointer + 72)
     return screws
 
 
@@ -268,6 +286,16 @@ def joint_rates(twist, joints, geometry: Geometry | None = None, frame: str = "b
     NaN for the rates of singular joints and status SINGULAR.
     """
     model = _model(geometry)
+    if frame == "body" and pose is None:  # one configuration as C takes it: no checks first
+        twist_pointer, joints_pointer = exact_pointer(twist, (6,)), exact_pointer(joints, (3, 3))
+        if twist_pointer is not None and joints_pointer is not None:
+            rates = np.empty((3, 3))
+            foot = np.empty((3, 3)) if passive else None
+            if lib.parloco_strider_joint_rates(
+                    model, joints_pointer, twist_pointer, ffi.NULL, _from_buffer(_DOUBLES, rates),
+                    ffi.NULL if foot is None else _from_buffer(_DOUBLES, foot)) == 0:
+                return (rates, foot) if passive else rates
+            # else: the general path below says what is wrong
     pose_array = _frame_pose(frame, pose)
     twist_array = as_array(twist, "twist", (6,))
     joints_array = as_array(joints, "joints", (3, 3))
@@ -325,6 +353,17 @@ def body_twist(joint_rates, active, joints, geometry: Geometry | None = None,
     """
     model = _model(geometry)
     mask, mask_pointer = _active(active)
+    if frame == "body" and pose is None:  # one configuration as C takes it: no checks first
+        rates_pointer = exact_pointer(joint_rates, (3, 3))
+        joints_pointer = exact_pointer(joints, (3, 3))
+        if rates_pointer is not None and joints_pointer is not None:
+            twist = np.empty(6)
+            residual = ffi.new("double *")
+            if lib.parloco_strider_body_twist(model, joints_pointer, mask_pointer, rates_pointer,
+                                              ffi.NULL, _from_buffer(_DOUBLES, twist),
+                                              residual) == 0:
+                return twist, residual[0]
+            # else: the general path below says what is wrong
     pose_array = _frame_pose(frame, pose)
     rates_array = as_array(joint_rates, "joint_rates", (3, 3))
     joints_array = as_array(joints, "joints", (3, 3))
@@ -389,14 +428,20 @@ def conditioning(joints, active, geometry: Geometry | None = None,
     """
     model = _model(geometry)
     mask, mask_pointer = _active(active)
-    joints_array = as_array(joints, "joints", (3, 3))
     if not (type(tolerance) is float or isinstance(tolerance, numbers.Real)) \
             or not (tolerance >= 0 and math.isfinite(tolerance)):
         raise ValueError(f"tolerance must be a finite number >= 0, got {tolerance!r}")
-    if joints_array.ndim == 2:
+    joints_pointer = exact_pointer(joints, (3, 3))
+    if joints_pointer is not None:
+        joints_array = joints
+    else:
+        joints_array = as_array(joints, "joints", (3, 3))
+        if joints_array.ndim == 2:
+            joints_pointer = double_ptr(joints_array)
+    if joints_pointer is not None:
         report = np.empty(4)
         status = lib.parloco_strider_jacobian_conditioning(
-            model, double_ptr(joints_array), mask_pointer, float(tolerance), double_ptr(report))
+            model, joints_pointer, mask_pointer, float(tolerance), double_ptr(report))
         if status == Status.BAD_INPUT:
             require_finite(joints_array, "joints")
             raise ValueError("conditioning: invalid input")

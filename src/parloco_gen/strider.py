@@ -28,6 +28,7 @@ from ._arrays import (
     Batch,
     as_array,
     double_ptr,
+    exact_pointer,
     int_ptr,
     require_finite,
     require_rigid,
@@ -65,6 +66,7 @@ ROTATOR_BRANCHES = {
 }
 _LEGS = lib.PARLOCO_STRIDER_LEGS
 _LEG_MODEL = lib.PARLOCO_STRIDER_LEG_MODEL_SIZE
+_from_buffer = ffi.from_buffer
 #: Python scalar types taken as one value without numpy (the single-call fast paths).
 _SCALARS = (float, int)
 #: Largest accepted link length [m] (PARLOCO_STRIDER_MAX_LENGTH in parloco_strider.h).
@@ -139,7 +141,10 @@ class Geometry:
             raise ValueError("Geometry: L3 and L4 are too small or too large for double precision "
                              f"(L3^2 + L4^2 and 1/(2 L3 L4) must be finite): {self!r}")
         object.__setattr__(self, "_model", model)
-        object.__setattr__(self, "_model_ptr", double_ptr(model))
+        pointer = double_ptr(model)
+        object.__setattr__(self, "_model_ptr", pointer)
+        object.__setattr__(self, "_leg_model_ptrs", tuple(pointer + _LEG_MODEL * leg
+                                                          for leg in range(_LEGS)))
 
     def per_leg(self) -> np.ndarray:
         """(3, 7) array, row i = (L0, L1, L2, L3, L4, theta1, psi) of leg i + 1."""
@@ -200,16 +205,18 @@ def body_pose(roll, pitch, yaw, position=(0.0, 0.0, 0.0)) -> np.ndarray:
     """
     if (type(roll) in _SCALARS and type(pitch) in _SCALARS and type(yaw) in _SCALARS
             and type(position) in (tuple, list) and len(position) == 3
-            and all(type(v) in _SCALARS for v in position)):  # one pose from Python numbers
-        if not (math.isfinite(roll) and math.isfinite(pitch) and math.isfinite(yaw)):
-            raise ValueError("roll/pitch/yaw contains NaN or inf")
-        if not all(math.isfinite(v) for v in position):
-            raise ValueError("position contains NaN or inf")
-        buffer = np.empty(19)  # o_T_b (16), then the position (3)
-        buffer[16], buffer[17], buffer[18] = position
-        pointer = ffi.from_buffer(_DOUBLES, buffer)
-        lib.parloco_strider_body_pose(roll, pitch, yaw, pointer + 16, pointer)
-        return buffer[:16].reshape(4, 4)
+            and type(position[0]) in _SCALARS and type(position[1]) in _SCALARS
+            and type(position[2]) in _SCALARS):  # one pose from Python numbers
+        # One finiteness test of the sums (finite terms can overflow one: then test each).
+        if not (math.isfinite(roll + pitch + yaw)
+                and math.isfinite(position[0] + position[1] + position[2])):
+            if not (math.isfinite(roll) and math.isfinite(pitch) and math.isfinite(yaw)):
+                raise ValueError("roll/pitch/yaw contains NaN or inf")
+            if not all(math.isfinite(v) for v in position):
+                raise ValueError("position contains NaN or inf")
+        o_T_b = np.empty((4, 4))  # cffi passes the position list/tuple as a double[3]
+        lib.parloco_strider_body_pose(roll, pitch, yaw, position, _from_buffer(_DOUBLES, o_T_b))
+        return o_T_b
     angles = [np.asarray(a, dtype=np.float64) for a in (roll, pitch, yaw)]
     position_array = as_array(position, "position", (3,))
     lead = np.broadcast_shapes(*(a.shape for a in angles), position_array.shape[:-1])
@@ -236,6 +243,12 @@ def feet_from_joints(joints, pose, geometry: Geometry | None = None):
     Batched: joints (N, 3, 3) and/or pose (N, 4, 4) give ``(feet (N, 3, 3), status (N,))``.
     """
     model = _model(geometry)
+    joints_pointer, pose_pointer = exact_pointer(joints, (3, 3)), exact_pointer(pose, (4, 4))
+    if joints_pointer is not None and pose_pointer is not None:  # one reading, as C takes it
+        feet = np.empty((3, 3))
+        if lib.parloco_strider_feet_from_joints(model, pose_pointer, joints_pointer,
+                                                _from_buffer(_DOUBLES, feet)) == 0:
+            return feet  # else: the checks below name the bad argument
     joints_array = as_array(joints, "joints", (3, 3))
     pose_array = as_array(pose, "pose", (4, 4))
     if joints_array.ndim == 2 and pose_array.ndim == 2:
@@ -335,18 +348,21 @@ def leg_frames(joints, geometry: Geometry | None = None) -> np.ndarray:
 
     In the body frame; Table 1.2's chain. ``joints`` is (3, 3) as everywhere.
     """
-    model = _model(geometry)
-    joints_array = as_array(joints, "joints", (3, 3))
-    if joints_array.ndim != 2:
-        raise ValueError(f"joints must have shape (3, 3), got {joints_array.shape}")
-    joints_pointer = double_ptr(joints_array)
+    _model(geometry)  # checks the type
+    joints_pointer = exact_pointer(joints, (3, 3))
+    if joints_pointer is None:
+        joints_array = as_array(joints, "joints", (3, 3))
+        if joints_array.ndim != 2:
+            raise ValueError(f"joints must have shape (3, 3), got {joints_array.shape}")
+        joints_pointer = double_ptr(joints_array)
     if not lib.parloco_all_finite(joints_pointer, 9):
         raise ValueError("joints contains NaN or inf")
     frames = np.empty((3, 5, 4, 4))
-    frames_pointer = double_ptr(frames)
-    for leg in range(_LEGS):
-        lib.parloco_strider_leg_frames(model + _LEG_MODEL * leg, joints_pointer + 3 * leg,
-                                       frames_pointer + 80 * leg)
+    frames_pointer = _from_buffer(_DOUBLES, frames)
+    leg1, leg2, leg3 = (geometry or _DEFAULT_GEOMETRY)._leg_model_ptrs  # type: ignore[attr-defined]
+    lib.parloco_strider_leg_frames(leg1, joints_pointer, frames_pointer)
+    lib.parloco_strider_leg_frames(leg2, joints_pointer + 3, frames_pointer + 80)
+    lib.parloco_strider_leg_frames(leg3, joints_pointer + 6, frames_pointer + 160)
     return frames
 
 
