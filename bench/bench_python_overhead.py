@@ -1,5 +1,5 @@
 """`make bench`: what the Python layer costs on top of the C it wraps, for every public
-function of parloco_gen.strider and parloco_gen.impass.
+function of parloco_gen.strider and parloco_gen.impass, and the Robot API.
 
 For each function: us per call from Python and us per call of its C entry point, timed in a C
 loop (bench/c_bench_python_overhead.c, built with the extension's flags) on the same inputs
@@ -30,7 +30,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from parloco_gen import SingularConfigurationWarning, impass, strider  # noqa: E402
+from parloco_gen import Robot, SingularConfigurationWarning, impass, strider  # noqa: E402
 from parloco_gen import _build_ffi  # noqa: E402  (the extension's compile flags)
 from parloco_gen import thesis_examples as thesis  # noqa: E402
 
@@ -237,6 +237,41 @@ def impass_cases(rng) -> list[Case]:
     ]
 
 
+def robot_cases(rng) -> list[Case]:
+    """parloco_gen.Robot on robots/strider.toml (STriDER as a description: three R⊥R∥R legs),
+    at Table 3.1's pose and Table 3.2's feet. Python times only: the C harness does not yet
+    run the leg and stance kernels (parloco_leg.h, parloco_stance*.h) these calls make."""
+    robot = Robot.from_description(ROOT / "robots" / "strider.toml")
+    table_3_1 = thesis.TABLE_3_1
+    pose = strider.body_pose(table_3_1["roll"], table_3_1["pitch"], table_3_1["yaw"],
+                             table_3_1["position"])
+    feet = np.array(thesis.TABLE_3_2)
+    joints = robot.inverse_displacement(pose, feet)
+    base_foot = robot.feet_from_joints(joints)[0]
+    sensed = np.ones((3, 3), dtype=bool)
+    for leg, joint in thesis.TABLE_3_4_UNSENSED:
+        sensed[leg, joint] = False
+    stance = (0, 1, 2)
+    many_joints = joints + rng.uniform(-0.05, 0.05, (BATCH, 3, 3))
+    note = "C kernels not in the harness yet"
+    return [
+        Case("Robot.feet_from_joints", lambda: robot.feet_from_joints(joints, pose), note=note),
+        Case("Robot.feet_from_joints[batch]", lambda: robot.feet_from_joints(many_joints), items=BATCH,
+             note=note),
+        Case("Robot.foot_jacobian", lambda: robot.foot_jacobian(0, joints[0]), note=note),
+        Case("Robot.leg_inverse_kinematics", lambda: robot.leg_inverse_kinematics(0, base_foot),
+             note=note + ", 4 branches"),
+        Case("Robot.inverse_displacement", lambda: robot.inverse_displacement(pose, feet), note=note),
+        Case("Robot.forward_displacement",
+             lambda: robot.forward_displacement(joints, sensed, stance, feet=feet), note=note + ", 2-2-2"),
+        Case("Robot.least_squares_pose", lambda: robot.least_squares_pose(joints, stance, feet),
+             note=note),
+        Case("Robot.jacobians", lambda: robot.jacobians(joints, stance), note=note),
+        Case("Robot.jacobians[batch]", lambda: robot.jacobians(many_joints, stance), items=BATCH,
+             note=note),
+    ]
+
+
 class CLoop:
     """The C timing harness as a child process (one request per case, see its header)."""
 
@@ -287,7 +322,7 @@ def python_seconds(case: Case, seconds: float) -> float:
 def main() -> int:
     rng = np.random.default_rng(0)
     warnings.simplefilter("error", SingularConfigurationWarning)  # the inputs are regular
-    cases = strider_cases(rng) + impass_cases(rng)
+    cases = strider_cases(rng) + impass_cases(rng) + robot_cases(rng)
     if sys.argv[1:]:  # only the rows whose name contains one of the arguments
         cases = [c for c in cases if any(word in c.name for word in sys.argv[1:])]
     print("Python overhead over the C core, every public function of parloco_gen.strider and "
@@ -327,7 +362,9 @@ def main() -> int:
     for case, py, c in rows:
         if case.items == 1:
             continue
-        assert c is not None
+        if c is None:
+            print(f"  {case.name:38s} {py * 1e9:10.1f} {'-':>9s} {'-':>8s}  ({case.note})")
+            continue
         ratio = py / c
         verdict = "PASS" if ratio <= BATCH_RATIO else "MISS"
         if case.note:
@@ -336,8 +373,9 @@ def main() -> int:
             misses += verdict == "MISS"
         print(f"  {case.name:38s} {py * 1e9:10.1f} {c * 1e9:9.1f} {ratio:7.2f}x  {verdict}")
     timed = sum(c is not None and not (case.items > 1 and case.note) for case, _, c in rows)
+    untimed_batches = sum(c is None and case.items > 1 for case, _, c in rows)
     print(f"\n  {timed - misses} of {timed} calls with a C entry point meet their target; "
-          f"{len(rows) - timed} functions have none")
+          f"{len(rows) - timed - untimed_batches} functions have none")
     return 0
 
 

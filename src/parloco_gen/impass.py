@@ -36,7 +36,9 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass, field
-from typing import Mapping, Optional, Sequence
+import threading
+from itertools import repeat
+from typing import Mapping, NamedTuple, Optional, Sequence
 
 import numpy as np
 
@@ -279,9 +281,10 @@ def _forward_single(geo: Geometry, contact: str, code: int, theta: float, d1: fl
     pointer = ffi.from_buffer(_DOUBLES, buffer)
     status = lib.parloco_impass_forward_kinematics(
         geo._ptr, code, pointer, pointer + 3, pointer + 35, pointer + 41, pointer + 47)  # type: ignore[attr-defined]
-    joints, poses = buffer[:3], buffer[3:35].reshape(2, 4, 4)
-    if status != Status.OK:
-        _forward_error(status, joints, poses.reshape(32))
+    joints = buffer[:3]
+    if status != 0:
+        _forward_error(status, joints, buffer[3:35])
+    poses = buffer[3:35].reshape(2, 4, 4)
     tails, virtuals = buffer[35:41].reshape(2, 3), buffer[41:47].reshape(2, 3)
     spoke_tips = buffer[47:].reshape(2, 3)
     alternate = _new(ForwardResult)
@@ -400,9 +403,8 @@ def joints_from_pose(pose, contact: str = "parallel", geometry: Optional[Geometr
 # Inverse kinematics
 # ---------------------------------------------------------------------------------------
 
-@dataclass(frozen=True)
-class Solution:
-    """One inverse kinematics branch.
+class Solution(NamedTuple):
+    """One inverse kinematics branch (immutable; fields compared as a tuple).
 
     theta [rad, (-pi, pi]], d1, d2: actual joints; virtual_joints (3,); pose: o_T_b (4, 4);
     tail_contact: P3 (3,) in the body frame; flags: the bits of :data:`FLAGS`; feasible: all
@@ -571,18 +573,29 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
     return SolutionBatch(joints, virtual, pose, tail, flags, counts, status)
 
 
+# One call's outputs, per thread (cffi releases the GIL): doubles = joints, virtual joints,
+# tail contacts (3 N each), poses (16 N); ints = flags (N), then the count. A call copies the
+# doubles out before anything else can run in its thread.
+_ik_scratch = threading.local()
+_new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
+
+
+def _new_ik_scratch():
+    doubles, ints = np.empty(25 * _N), np.empty(_N + 1, dtype=np.intc)
+    d, i = ffi.from_buffer(_DOUBLES, doubles), ffi.from_buffer(_INTS, ints)
+    _ik_scratch.buffers = (doubles, ints, (d + 3 * _N, d, d + 9 * _N, d + 6 * _N, i, i + _N))
+    return _ik_scratch.buffers
+
+
 def _reduced_single(geo, contact, code, topology, pair, names, targets) -> list:
-    # One buffer and one cffi pointer for the targets and every output: joints, virtual joints,
-    # tail contacts (3 N each), poses (16 N); flags (N) and the count in one int array.
-    buffer = np.empty(2 + 25 * _N)
-    buffer[0], buffer[1] = targets
-    pointer = ffi.from_buffer(_DOUBLES, buffer)
-    ints = np.empty(_N + 1, dtype=np.intc)
-    int_pointer = ffi.from_buffer(_INTS, ints)
-    status = lib.parloco_impass_inverse_kinematics(
-        geo._ptr, code, topology, pair, pointer, pointer + 2 + 3 * _N, pointer + 2,
-        pointer + 2 + 9 * _N, pointer + 2 + 6 * _N, int_pointer, int_pointer + _N)
-    n = int(ints[_N])
+    try:
+        doubles, ints, outputs = _ik_scratch.buffers
+    except AttributeError:
+        doubles, ints, outputs = _new_ik_scratch()
+    status = lib.parloco_impass_inverse_kinematics(geo._ptr, code, topology, pair, targets,  # type: ignore[attr-defined]
+                                                   *outputs)  # (cffi passes the list as double[2])
+    buffer, flags = doubles.copy(), ints.tolist()
+    n = flags[_N]
     if status == Status.BAD_INPUT:  # pragma: no cover - validated above
         raise ValueError("inverse_kinematics: invalid input (PARLOCO_BAD_INPUT)")
     if status == Status.SINGULAR:
@@ -596,19 +609,15 @@ def _reduced_single(geo, contact, code, topology, pair, names, targets) -> list:
             raise ValueError(message + ")")
         warnings.warn(message + "); only the determined branches are returned",
                       SingularConfigurationWarning, stacklevel=3)
-    joints = buffer[2:2 + 3 * n].tolist()
-    virtual = buffer[2 + 3 * _N:2 + 6 * _N].reshape(_N, 3)
-    tail = buffer[2 + 6 * _N:2 + 9 * _N].reshape(_N, 3)
-    pose = buffer[2 + 9 * _N:].reshape(_N, 4, 4)
-    flags = ints.tolist()
-    solutions = []
-    for i in range(n):
-        solution = _new(Solution)  # the frozen dataclass's fields, without its __init__'s cost
-        solution.__dict__.update(theta=joints[3 * i], d1=joints[3 * i + 1], d2=joints[3 * i + 2],
-                                 virtual_joints=virtual[i], pose=pose[i], tail_contact=tail[i],
-                                 flags=flags[i], method="virtual_serial", residual=0.0)
-        solutions.append(solution)
-    return solutions
+    if n == 0:
+        return []
+    joints = buffer[:3 * n].tolist()
+    virtual = buffer[3 * _N:3 * _N + 3 * n].reshape(n, 3)
+    tail = buffer[6 * _N:6 * _N + 3 * n].reshape(n, 3)
+    pose = buffer[9 * _N:9 * _N + 16 * n].reshape(n, 4, 4)
+    return list(map(_new_tuple, repeat(Solution, n),
+                    zip(joints[0::3], joints[1::3], joints[2::3], virtual, pose, tail, flags[:n],
+                        repeat("virtual_serial", n), repeat(0.0, n))))
 
 
 def _label(geo: Geometry, code: int, joints: np.ndarray, pose: np.ndarray):
