@@ -428,9 +428,6 @@ def conditioning(joints, active, geometry: Geometry | None = None,
     """
     model = _model(geometry)
     mask, mask_pointer = _active(active)
-    if not (type(tolerance) is float or isinstance(tolerance, numbers.Real)) \
-            or not (tolerance >= 0 and math.isfinite(tolerance)):
-        raise ValueError(f"tolerance must be a finite number >= 0, got {tolerance!r}")
     joints_pointer = exact_pointer(joints, (3, 3))
     if joints_pointer is not None:
         joints_array = joints
@@ -438,6 +435,9 @@ def conditioning(joints, active, geometry: Geometry | None = None,
         joints_array = as_array(joints, "joints", (3, 3))
         if joints_array.ndim == 2:
             joints_pointer = double_ptr(joints_array)
+    if not (type(tolerance) is float or isinstance(tolerance, numbers.Real)) \
+            or not (tolerance >= 0 and math.isfinite(tolerance)):
+        raise ValueError(f"tolerance must be a finite number >= 0, got {tolerance!r}")
     if joints_pointer is not None:
         report = np.empty(4)
         status = lib.parloco_strider_jacobian_conditioning(
