@@ -5,6 +5,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 
 BLOCKER = """
@@ -53,3 +55,35 @@ def test_generated_c_has_no_allocation_io_or_mutable_statics():
             stripped = line.strip()
             if stripped.startswith("static ") and "(" not in stripped:
                 assert stripped.startswith("static const"), f"{path.name}: mutable static: {line}"
+
+
+def test_shipped_robots_are_package_data_found_installed_and_in_the_source_tree(tmp_path):
+    """robots/ ships as parloco_gen/robots/ (pyproject's package-dir and package-data, the
+    sdist's MANIFEST.in); shipped_path finds a file there first (an installed package), else
+    in the source tree's robots/ (this checkout, an editable install)."""
+    import importlib.util
+    import tomllib
+
+    from parloco_gen import example_robots
+
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+    assert config["package-dir"]["parloco_gen.robots"] == "robots"
+    assert "parloco_gen.robots" in config["packages"]
+    patterns = config["package-data"]["parloco_gen.robots"]
+    manifest = (ROOT / "MANIFEST.in").read_text()
+    for name in example_robots.SHIPPED:
+        assert example_robots.shipped_path(name) == ROOT / "robots" / name
+        assert any(Path(name).match(p) for p in patterns) and f"robots/*{Path(name).suffix}" in manifest
+    # an installed layout: parloco_gen/example_robots.py beside parloco_gen/robots/
+    package = tmp_path / "parloco_gen"
+    (package / "robots").mkdir(parents=True)
+    (package / "robots" / "hexapod.urdf").write_text("<robot/>")
+    (package / "example_robots.py").write_bytes((ROOT / "src" / "parloco_gen" / "example_robots.py").read_bytes())
+    spec = importlib.util.spec_from_file_location("installed_example_robots", package / "example_robots.py")
+    installed = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(installed)
+    assert installed.shipped_path("hexapod.urdf") == package / "robots" / "hexapod.urdf"
+    with pytest.raises(FileNotFoundError, match="strider.toml"):
+        installed.shipped_path("strider.toml")
+    with pytest.raises(ValueError, match="ships"):
+        example_robots.shipped_path("anymal.urdf")

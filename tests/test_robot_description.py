@@ -2,8 +2,8 @@
 
 The oracle is independent of parloco_gen: Pinocchio parses the same URDF with urdfdom (not
 yourdfpy) and computes forward kinematics its own way. Robots: the quadrupeds of
-example-robot-data (no one here wrote them), a hexapod and a general-3R robot written for the
-tests (tests/robots/), and STriDER from robots/. Pinocchio and example-robot-data are test
+example-robot-data (no one here wrote them), a hexapod (robots/, shipped) and a general-3R
+robot written for the tests (tests/robots/), and STriDER from robots/. Pinocchio and example-robot-data are test
 extras: without them these tests skip, except under PARLOCO_REQUIRE_ORACLE=1 (CI), where they fail.
 """
 from __future__ import annotations
@@ -28,7 +28,7 @@ from robots import erd
 ROOT = Path(__file__).resolve().parents[1]
 TEST_ROBOTS = Path(__file__).resolve().parent / "robots"
 LOCAL_URDFS = {
-    "hexapod": TEST_ROBOTS / "hexapod.urdf",
+    "hexapod": ROOT / "robots" / "hexapod.urdf",
     "general3r": TEST_ROBOTS / "general3r.urdf",
     "strider": ROOT / "robots" / "strider.urdf",
 }

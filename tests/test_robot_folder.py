@@ -106,7 +106,7 @@ def test_rendering_is_byte_stable_and_names_are_checked(tmp_path):
 # Go1 and ANYmal C (its joint frames rotated); the hexapod's six legs run through the same
 # per-leg template (its 23 s of rendering were the slowest of make test)
 STANCE_ROBOTS = ["go1", "anymal_c"]
-HEXAPOD = ROOT / "tests" / "robots" / "hexapod.urdf"
+HEXAPOD = ROOT / "robots" / "hexapod.urdf"
 # (sensed joints of the three stance legs, how the feet are given): 2-2-2 and 3-2-1 twice
 STANCE_CASES = [
     ([[1, 1, 1], [1, 1, 1], [1, 1, 1]], "none"),

@@ -1,7 +1,7 @@
 """parloco_gen.Robot on robots no one here wrote, with Pinocchio as the independent oracle.
 
-For each quadruped of example-robot-data (and the test hexapod and general-3R robot of
-tests/robots/): feet and foot Jacobians from the compiled leg kernels against Pinocchio's
+For each quadruped of example-robot-data (and the hexapod of robots/ and the general-3R robot
+of tests/robots/): feet and foot Jacobians from the compiled leg kernels against Pinocchio's
 forward kinematics and frame Jacobians to 1e-12 at random joint angles; every
 inverse-kinematics branch reproduces the foot (Pinocchio's) to 1e-10 m, the angles that made
 the target are among the branches, and the limit flags agree with Pinocchio's limits.
@@ -20,7 +20,8 @@ from parloco_gen.robot import Robot
 sys.path.insert(0, str(Path(__file__).resolve().parent / "robots"))
 import erd  # noqa: E402
 
-LOCAL = {name: Path(__file__).resolve().parent / "robots" / f"{name}.urdf" for name in ("hexapod", "general3r")}
+LOCAL = {"hexapod": Path(__file__).resolve().parents[1] / "robots" / "hexapod.urdf",
+         "general3r": Path(__file__).resolve().parent / "robots" / "general3r.urdf"}
 ROBOTS = list(erd.URDFS) + list(LOCAL)
 SAMPLES = 40
 

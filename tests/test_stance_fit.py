@@ -1,7 +1,7 @@
 """Four or more legs in stance (issue 13, section 2): the least-squares body pose and fault detection.
 
-The robots are the quadrupeds of example-robot-data, the test hexapod and the general-3R robot
-(tests/robots/). World feet come from Pinocchio's forward kinematics (the oracle, no parloco
+The robots are the quadrupeds of example-robot-data, the hexapod (robots/) and the general-3R
+robot (tests/robots/). World feet come from Pinocchio's forward kinematics (the oracle, no parloco
 code) moved by a random body pose; the C fit is compared with a numpy SVD (Kabsch) fit, never
 with itself; the one-joint re-solve with a dense scan of the angle.
 """
@@ -23,7 +23,8 @@ from parloco_gen.robot import Robot
 sys.path.insert(0, str(Path(__file__).resolve().parent / "robots"))
 import erd  # noqa: E402
 
-LOCAL = {name: Path(__file__).resolve().parent / "robots" / f"{name}.urdf" for name in ("hexapod", "general3r")}
+LOCAL = {"hexapod": Path(__file__).resolve().parents[1] / "robots" / "hexapod.urdf",
+         "general3r": Path(__file__).resolve().parent / "robots" / "general3r.urdf"}
 QUADRUPEDS = list(erd.URDFS)
 FAULT = 0.05  # rad, the issue's injected sensor fault
 

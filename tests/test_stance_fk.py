@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent / "robots"))
 import erd  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-LOCAL = {"hexapod": ROOT / "tests" / "robots" / "hexapod.urdf",
+LOCAL = {"hexapod": ROOT / "robots" / "hexapod.urdf",
          "general3r": ROOT / "tests" / "robots" / "general3r.urdf",
          "strider": ROOT / "robots" / "strider.urdf"}
 ROBOTS = list(erd.URDFS) + list(LOCAL)

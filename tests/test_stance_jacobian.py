@@ -31,7 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent / "robots"))
 import erd  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-LOCAL = {name: ROOT / "tests" / "robots" / f"{name}.urdf" for name in ("hexapod", "general3r")}
+LOCAL = {"hexapod": ROOT / "robots" / "hexapod.urdf", "general3r": ROOT / "tests" / "robots" / "general3r.urdf"}
 STRIDER_TOML = ROOT / "robots" / "strider.toml"
 ROBOTS = list(erd.URDFS) + list(LOCAL) + ["go1_like", "synthetic"]
 

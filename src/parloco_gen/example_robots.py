@@ -1,4 +1,9 @@
-"""The URDFs of example-robot-data (Unitree, ANYmal, Solo, HyQ), when that package is installed.
+"""Example robots: the descriptions shipped with parloco_gen, and the URDFs of example-robot-data
+(Unitree, ANYmal, Solo, HyQ) when that package is installed.
+
+:func:`shipped_path` finds the descriptions of the repository's robots/ folder (the hexapod,
+STriDER's TOML and URDF): an installed package carries them as parloco_gen/robots/ (package
+data, pyproject.toml), a source tree or editable install reads robots/ itself.
 
 example-robot-data (``pip install example-robot-data``; part of the ``test`` extra, never a
 runtime dependency) installs its robots under ``<prefix>/cmeel.prefix/share/example-robot-data/
@@ -25,6 +30,23 @@ URDFS = {
     "anymal_c": "anymal_c_simple_description/urdf/anymal.urdf",
     "hyq": "hyq_description/robots/hyq_no_sensors.urdf",
 }
+
+
+#: The descriptions shipped with parloco_gen (robots/ in the source tree).
+SHIPPED = ("hexapod.urdf", "strider.toml", "strider.urdf")
+_PACKAGE = Path(__file__).resolve().parent
+
+
+def shipped_path(filename: str) -> Path:
+    """The path of a shipped description, e.g. ``shipped_path("hexapod.urdf")`` (one of
+    :data:`SHIPPED`); FileNotFoundError if the installation lacks it."""
+    if filename not in SHIPPED:
+        raise ValueError(f"parloco_gen ships {list(SHIPPED)}, not {filename!r}")
+    for folder in (_PACKAGE / "robots", _PACKAGE.parents[1] / "robots"):  # installed, source tree
+        if (folder / filename).is_file():
+            return folder / filename
+    raise FileNotFoundError(f"{filename} is missing from this installation of parloco_gen "
+                            "(expected in parloco_gen/robots/)")
 
 
 @functools.lru_cache(maxsize=None)

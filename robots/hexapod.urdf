@@ -162,14 +162,14 @@
     <child link="femur_R3"/>
     <origin xyz="0.05 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 -1"/>
-    <limit lower="-1.5" upper="1.2" effort="10" velocity="5"/>
+    <limit lower="-1.2" upper="1.5" effort="10" velocity="5"/>
   </joint>
   <joint name="tibia_R3" type="revolute">
     <parent link="femur_R3"/>
     <child link="tibia_R3"/>
     <origin xyz="0.1 0 0.012" rpy="0 0 -0.4"/>
     <axis xyz="0 0 -1"/>
-    <limit lower="-2.5" upper="0.3" effort="10" velocity="5"/>
+    <limit lower="-0.3" upper="2.5" effort="10" velocity="5"/>
   </joint>
   <joint name="foot_R3_fixed" type="fixed">
     <parent link="tibia_R3"/>
@@ -203,14 +203,14 @@
     <child link="femur_R2"/>
     <origin xyz="0.05 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 -1"/>
-    <limit lower="-1.5" upper="1.2" effort="10" velocity="5"/>
+    <limit lower="-1.2" upper="1.5" effort="10" velocity="5"/>
   </joint>
   <joint name="tibia_R2" type="revolute">
     <parent link="femur_R2"/>
     <child link="tibia_R2"/>
     <origin xyz="0.1 0 0.012" rpy="0 0 -0.4"/>
     <axis xyz="0 0 -1"/>
-    <limit lower="-2.5" upper="0.3" effort="10" velocity="5"/>
+    <limit lower="-0.3" upper="2.5" effort="10" velocity="5"/>
   </joint>
   <joint name="foot_R2_fixed" type="fixed">
     <parent link="tibia_R2"/>
@@ -245,14 +245,14 @@
     <child link="femur_R1"/>
     <origin xyz="0.05 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 -1"/>
-    <limit lower="-1.5" upper="1.2" effort="10" velocity="5"/>
+    <limit lower="-1.2" upper="1.5" effort="10" velocity="5"/>
   </joint>
   <joint name="tibia_R1" type="revolute">
     <parent link="femur_R1"/>
     <child link="tibia_R1"/>
     <origin xyz="0.1 0 0.012" rpy="0 0 -0.4"/>
     <axis xyz="0 0 -1"/>
-    <limit lower="-2.5" upper="0.3" effort="10" velocity="5"/>
+    <limit lower="-0.3" upper="2.5" effort="10" velocity="5"/>
   </joint>
   <joint name="foot_R1_fixed" type="fixed">
     <parent link="tibia_R1"/>
