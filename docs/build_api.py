@@ -37,7 +37,9 @@ unit (the thesis's inches) and radians; poses are 4x4 homogeneous transforms `o_
 
 Contents: [parloco_gen](#parloco_gen) · [parloco_gen.strider](#parloco_genstrider) ·
 [parloco_gen.impass](#parloco_genimpass) · [parloco_gen.robot](#parloco_genrobot) ·
-[parloco_gen.description](#parloco_gendescription) · [command line](#command-line-parloco)
+[parloco_gen.description](#parloco_gendescription) · [parloco_gen.gaits](#parloco_gengaits) ·
+[parloco_gen.faults](#parloco_genfaults) · [parloco_gen.tracking_scores](#parloco_gentracking_scores) ·
+[command line](#command-line-parloco)
 """
 
 
@@ -156,7 +158,7 @@ def _cli_section() -> list[str]:
 def render() -> str:
     os.environ["COLUMNS"] = "100"  # argparse wraps help to the terminal width
     import parloco_gen
-    from parloco_gen import description, impass, robot, strider
+    from parloco_gen import description, faults, gaits, impass, robot, strider, tracking_scores
 
     lines = [INTRO]
     top = [n for n in parloco_gen.__all__ if n not in ("impass", "strider", "description", "Robot")]
@@ -165,6 +167,8 @@ def render() -> str:
     lines += _module_section(impass, impass.__all__)
     lines += _module_section(robot, robot.__all__)
     lines += _module_section(description, description.__all__)
+    for module in (gaits, faults, tracking_scores):  # docs/tracking.md
+        lines += _module_section(module, module.__all__)
     lines += _cli_section()
     return "\n".join(lines).rstrip() + "\n"
 

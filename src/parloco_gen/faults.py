@@ -147,7 +147,8 @@ class InjectedReadings:
       a noise, and for a stuck encoder the first cycle its reading is >= ``onset_threshold``
       [rad] off the truth.
     - ``noise_sigma`` [rad]: the root sum of squares of the noises' sigmas (0 without noise);
-      ``seed``: the noise generator's seed.
+      ``seed``: the noise generator's seed; ``onset_threshold`` [rad]: the stuck encoders'
+      onset threshold used; ``truth``: the true joints given to :func:`inject`.
     """
 
     readings: np.ndarray
