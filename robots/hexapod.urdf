@@ -1,9 +1,9 @@
 <?xml version="1.0"?>
-<!-- A hexapod for the tests, written by hand: six legs coxa _|_ femur || tibia around an
+<!-- A hexapod shipped with parloco_gen (robots/; the tests' and parloco_gen.gaits'), written by hand: six legs coxa _|_ femur || tibia around an
      elliptical body. Each hip sits on a fixed mount (merged), the coxa axis is tilted 15 deg
      from the vertical in the leg's radial plane, the femur axis is horizontal and tangential,
      the tibia axis is parallel to it with an offset along it, and left and right legs mirror
-     their femur and tibia axes. The middle legs' coxa joints are continuous. An IMU link (no
+     their femur and tibia axes and limits. The middle legs' coxa joints are continuous. An IMU link (no
      moving joint) and a motor link on each femur (two joints) are leaves that are not feet.
      Metres, radians. -->
 <robot name="hexapod">

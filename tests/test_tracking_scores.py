@@ -186,3 +186,32 @@ def test_bad_inputs_raise_value_error(log):
         score(log.joints, injected, log.poses, ok)
     with pytest.raises(ValueError, match="jump"):
         score(log, injected, log.poses, ok, jump_mm=math.nan)
+
+
+def least_squares_estimate(robot, log, readings):
+    """Each cycle's pose by the stance least squares of the package (not a tracker): the
+    stance legs' readings against their feet where they touched down."""
+    pose = np.full((log.n_cycles, 4, 4), np.nan)
+    status = np.zeros(log.n_cycles, int)
+    for stance in {tuple(np.flatnonzero(row)) for row in log.stance}:
+        rows = np.flatnonzero(np.all(log.stance == np.isin(np.arange(log.n_legs), stance), axis=1))
+        fit = robot.least_squares_pose(readings[rows], stance, log.feet[rows][:, list(stance)])
+        pose[rows], status[rows] = fit.pose, fit.status
+    return pose, status
+
+
+def test_a_least_squares_estimate_of_a_crawl_scores_zero_clean_and_small_with_noise():
+    """End to end on a real estimate: exact readings give the truth back (to 1e-9 mm), encoder
+    noise of 1e-4 rad a pose error of hundredths of a millimetre, and neither a jump."""
+    robot = Robot.from_urdf(erd.urdf_path("go1"))
+    log = gaits.quadruped_crawl(robot, T)
+    clean = inject(log.joints, [])
+    pose, status = least_squares_estimate(robot, log, clean.readings)
+    scores = score(log, clean, pose, ~clean.sensor_ok, status=status)
+    assert scores.lost == 0 and scores.position_max_mm < 1e-9 and scores.orientation_max_deg < 1e-9
+    noisy = inject(log.joints, [WhiteNoise(1e-4)], seed=5)
+    pose, status = least_squares_estimate(robot, log, noisy.readings)
+    scores = score(log, noisy, pose, ~noisy.sensor_ok, status=status)
+    assert scores.lost == 0 and scores.pose_jumps == 0 and scores.false_alarms == 0
+    assert 0.005 < scores.position_median_mm < 0.1 and scores.position_max_mm < 0.5
+    assert 0.0005 < scores.orientation_median_deg < 0.05
