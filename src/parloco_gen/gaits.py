@@ -273,12 +273,12 @@ def _limit_margin(robot: Robot, joints: np.ndarray) -> float:
     return margin
 
 
-def _legged_gait(robot: Robot, name: str, n: int, dt: float, period: float, windows: np.ndarray,
+def _legged_gait(robot: Robot, name: str, n: int, dt: float, period: float, windows: tuple,
                  stride: float, lift: float, sway_y, attitude: float, base_feet) -> GaitLog:
     """The common part of the legged gaits.
 
-    ``windows`` (n_legs,): each leg's swing start within the period [s] (every swing lasts
-    ``windows.duration``); the body moves forward (+x) at stride / period, sideways by
+    ``windows``: (starts (n_legs,), swing): each leg's swing start within the period [s] and
+    the swing's duration [s]; the body moves forward (+x) at stride / period, sideways by
     ``sway_y(t)``, its height constant, rolling and pitching by ``attitude`` sinusoids. A
     leg's touchdown point is chosen so that its foot, seen from the body, sweeps symmetrically
     about its standing position while in stance.
