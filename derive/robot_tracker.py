@@ -40,7 +40,7 @@ def tracker_module(name: str, legs: list[dict], substitutions: list[dict], poe_v
         functions=tuple(functions),
         macros=(
             Macro(f"{upper}_NEWTON_STEPS", "8", "Gauss-Newton steps at most per fit"),
-            Macro(f"{upper}_ISOLATION_STEPS", "4", "Gauss-Newton steps at most of each candidate fit of fault isolation"),
+            Macro(f"{upper}_ISOLATION_STEPS", "6", "Gauss-Newton steps at most of each candidate fit of fault isolation"),
             Macro(f"{upper}_READMIT_CYCLES", "200",
                   "default cycles a reading found faulty must agree with the estimate before it is used again"),
         ),

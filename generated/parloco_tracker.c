@@ -587,7 +587,7 @@ static int tracker_no_jump(const parloco_tracker_state *s, const double pose[16]
         return 0;
     }
     for (k = 0; k < 3 * s->n_legs; ++k) {
-        if (s->stance[k / 3] && free_joint[k]
+        if (s->stance[k / 3] && !s->entered[k / 3] && free_joint[k]
             && !(fabs(parloco_wrap_angle(joints[k] - s->pred_joints[k])) <= s->settings.max_joint_step)) {
             return 0;
         }
@@ -836,6 +836,10 @@ static int tracker_isolate(parloco_tracker_state *s, const double *readings, con
                 trial_joints[k] = (s->stance[k / 3] && trial[k]) ? s->pred_joints[k] : readings[k];
             }
             tracker_fit(s, trial, PARLOCO_TRACKER_ISOLATION_STEPS, trial_pose, trial_joints, &trial_info);
+            if (trial_info.status == PARLOCO_OK || trial_info.status == PARLOCO_NO_CONVERGENCE) {
+                /* the evidence is the misfit at the fit itself (not before its last step) */
+                trial_info.misfit = tracker_misfit(s, trial_pose, trial_joints);
+            }
             if ((trial_info.status == PARLOCO_OK || trial_info.status == PARLOCO_NO_CONVERGENCE)
                 && trial_info.redundancy >= 1 && tracker_no_jump(s, trial_pose, trial_joints, trial)) {
                 s->evidence[slot] += trial_info.misfit * trial_info.misfit;
@@ -952,6 +956,7 @@ static int tracker_init_common(parloco_tracker_state *state, int n_legs, double 
     }
     for (k = 0; k < 8; ++k) {
         state->stance[k] = 0;
+        state->entered[k] = 0;
     }
     /* the noise starts at a quarter of the tolerance and follows the healthy cycles */
     state->noise2 = 0.0625 * chosen.fault_tolerance * chosen.fault_tolerance;
@@ -1051,6 +1056,8 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
         return tracker_fail(estimate); /* three feet already down, or their positions, needed */
     }
     for (leg = 0; leg < s->n_legs; ++leg) {
+        /* a leg back in stance: its excluded joints' last estimates are stale (not a jump) */
+        s->entered[leg] = new_stance[leg] && !s->stance[leg];
         stance_changed = stance_changed || s->stance[leg] != new_stance[leg];
         s->stance[leg] = new_stance[leg] && !touching[leg];
         for (k = 0; k < 3; ++k) {
@@ -1099,7 +1106,9 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
     }
     if (!estimate->fault_detected) {
         tracker_clear_evidence(s);
-        if (info.status == PARLOCO_OK && info.redundancy >= 1) { /* the noise of healthy cycles */
+        /* the noise of clearly healthy cycles (a fault creeping up below the tolerance, e.g. a
+           stuck encoder, must not inflate it): misfits within a quarter of the tolerance */
+        if (info.status == PARLOCO_OK && info.redundancy >= 1 && info.misfit <= 0.25 * s->settings.fault_tolerance) {
             s->noise2 = (1.0 - TRACKER_NOISE_WEIGHT) * s->noise2 + TRACKER_NOISE_WEIGHT * info.misfit * info.misfit;
         }
     }

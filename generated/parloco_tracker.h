@@ -22,7 +22,7 @@ extern "C" {
 /* Gauss-Newton steps at most per fit (from the previous cycle's estimate 2 or 3 reach the rounding floor) */
 #define PARLOCO_TRACKER_NEWTON_STEPS 8
 /* Gauss-Newton steps at most of each candidate fit of fault isolation */
-#define PARLOCO_TRACKER_ISOLATION_STEPS 4
+#define PARLOCO_TRACKER_ISOLATION_STEPS 6
 /* default cycles a reading found faulty must agree with the estimate before it is used again (0.2 s at 1 kHz) */
 #define PARLOCO_TRACKER_READMIT_CYCLES 200
 
@@ -105,6 +105,7 @@ typedef struct {
     double pose[16];
     double joints[24];
     int stance[8];
+    int entered[8];    /* this step: the leg came back into stance */
     double feet[24];
     int faulty[24];
     int agree[24];

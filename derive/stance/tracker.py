@@ -96,7 +96,7 @@ def module() -> CModule:
             Macro("PARLOCO_TRACKER_NEWTON_STEPS", "8",
                   "Gauss-Newton steps at most per fit (from the previous cycle's estimate 2 or 3 "
                   "reach the rounding floor)"),
-            Macro("PARLOCO_TRACKER_ISOLATION_STEPS", "4",
+            Macro("PARLOCO_TRACKER_ISOLATION_STEPS", "6",
                   "Gauss-Newton steps at most of each candidate fit of fault isolation"),
             Macro("PARLOCO_TRACKER_READMIT_CYCLES", "200",
                   "default cycles a reading found faulty must agree with the estimate before it "
