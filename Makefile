@@ -149,6 +149,7 @@ bench: $(BUILT)
 	$(VPY) bench/bench_leg_general_3r.py
 	$(VPY) bench/bench_stance_fit.py
 	$(VPY) bench/bench_stance_fk.py
+	$(VPY) bench/bench_tracker.py
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info src/parloco_gen/_core*.so

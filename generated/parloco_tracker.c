@@ -311,16 +311,24 @@ static void tracker_cholesky_solve(const double *l, int n, double *x)
 }
 
 /* Condition estimate of J from the factor of J^T J: sqrt(largest diagonal / smallest
- * eigenvalue), the eigenvalue by a few steps of inverse iteration from a fixed uneven start. */
-static double tracker_condition(const double *l, int n, double largest_diagonal)
+ * eigenvalue), the eigenvalue by inverse iteration: from the last estimate's vector when it
+ * has this size (one step: the vector follows the slowly changing configuration from cycle
+ * to cycle), else TRACKER_INVERSE_ITERATIONS steps from a fixed uneven start. */
+static double tracker_condition(parloco_tracker_state *s, const double *l, int n, double largest_diagonal)
 {
-    double v[TRACKER_MAX_UNKNOWNS], norm = 0.0, smallest = 0.0;
-    int i, step;
+    double *v = s->condition_vector, norm = 0.0, smallest = 0.0;
+    int i, step, steps = TRACKER_INVERSE_ITERATIONS;
+    if (s->condition_size == n) {
+        steps = 1;
+    } else {
+        for (i = 0; i < n; ++i) {
+            v[i] = 1.0 + 0.5 * (double)((i * 7) % 5) - 0.3 * (double)(i % 3);
+        }
+    }
     for (i = 0; i < n; ++i) {
-        v[i] = 1.0 + 0.5 * (double)((i * 7) % 5) - 0.3 * (double)(i % 3);
         norm += v[i] * v[i];
     }
-    for (step = 0; step < TRACKER_INVERSE_ITERATIONS; ++step) {
+    for (step = 0; step < steps; ++step) {
         double grown = 0.0;
         norm = sqrt(norm);
         for (i = 0; i < n; ++i) {
@@ -333,6 +341,11 @@ static double tracker_condition(const double *l, int n, double largest_diagonal)
         norm = grown;
         smallest = 1.0 / sqrt(grown); /* |A^-1 v| for a unit v: at most 1 / lambda_min */
     }
+    norm = sqrt(norm);
+    for (i = 0; i < n; ++i) {
+        v[i] /= norm;
+    }
+    s->condition_size = (norm > 0.0 && norm < HUGE_VAL) ? n : 0;
     return sqrt(largest_diagonal / smallest);
 }
 
@@ -386,7 +399,7 @@ static void tracker_fit(parloco_tracker_state *s, const int *free_joint, int max
         }
         for (leg = 0; leg < s->n_legs; ++leg) {
             double body_foot[3], leg_jacobian[9], residual[3], rows[27], norm2;
-            int index[9], r;
+            int r;
             if (!s->stance[leg]) {
                 continue;
             }
@@ -395,28 +408,42 @@ static void tracker_fit(parloco_tracker_state *s, const int *free_joint, int max
                               residual, rows);
             norm2 = residual[0] * residual[0] + residual[1] * residual[1] + residual[2] * residual[2];
             misfit = fmax(misfit, sqrt(norm2));
-            for (k = 0; k < 6; ++k) {
-                index[k] = k;
-            }
-            for (k = 0; k < 3; ++k) {
-                index[6 + k] = column[3 * leg + k];
-            }
-            for (r = 0; r < 3; ++r) {
-                double e = residual[r] / scale, row[9];
-                for (k = 0; k < 9; ++k) {
-                    /* omega and joint columns in m/rad -> divided by the scale; the translation
-                       unknown is t / scale: its column (identity) stays */
-                    row[k] = (k >= 3 && k < 6) ? rows[9 * r + k] : rows[9 * r + k] / scale;
-                }
-                for (i = 0; i < 9; ++i) {
-                    if (index[i] < 0 || row[i] == 0.0) {
-                        continue;
+            {
+                /* the leg's three scaled rows: omega and joint columns in m/rad divided by the
+                   scale; the translation unknown is t / scale, its identity column stays */
+                double row[3][9], e[3];
+                int free_column[3], free_index[3], n_free = 0, m, m2;
+                const double inverse = 1.0 / scale;
+                for (r = 0; r < 3; ++r) {
+                    e[r] = residual[r] * inverse;
+                    for (k = 0; k < 9; ++k) {
+                        row[r][k] = (k >= 3 && k < 6) ? rows[9 * r + k] : rows[9 * r + k] * inverse;
                     }
-                    gradient[index[i]] += row[i] * e;
-                    for (j = 0; j < 9; ++j) {
-                        if (index[j] >= 0 && index[j] <= index[i]) {
-                            a[index[i] * TRACKER_MAX_UNKNOWNS + index[j]] += row[i] * row[j];
-                        }
+                }
+                for (k = 0; k < 3; ++k) {
+                    if (column[3 * leg + k] >= 0) {
+                        free_column[n_free] = column[3 * leg + k];
+                        free_index[n_free++] = 6 + k;
+                    }
+                }
+                for (i = 0; i < 6; ++i) { /* the pose block: always there */
+                    gradient[i] += row[0][i] * e[0] + row[1][i] * e[1] + row[2][i] * e[2];
+                    for (j = 0; j <= i; ++j) {
+                        a[i * TRACKER_MAX_UNKNOWNS + j] += row[0][i] * row[0][j] + row[1][i] * row[1][j]
+                                                           + row[2][i] * row[2][j];
+                    }
+                }
+                for (m = 0; m < n_free; ++m) { /* this leg's free joints against the pose and each other */
+                    const int c = free_column[m], q = free_index[m];
+                    gradient[c] += row[0][q] * e[0] + row[1][q] * e[1] + row[2][q] * e[2];
+                    for (j = 0; j < 6; ++j) {
+                        a[c * TRACKER_MAX_UNKNOWNS + j] += row[0][q] * row[0][j] + row[1][q] * row[1][j]
+                                                           + row[2][q] * row[2][j];
+                    }
+                    for (m2 = 0; m2 <= m; ++m2) {
+                        const int q2 = free_index[m2];
+                        a[c * TRACKER_MAX_UNKNOWNS + free_column[m2]] += row[0][q] * row[0][q2] + row[1][q] * row[1][q2]
+                                                                         + row[2][q] * row[2][q2];
                     }
                 }
             }
@@ -431,7 +458,7 @@ static void tracker_fit(parloco_tracker_state *s, const int *free_joint, int max
             return;
         }
         if (step == max_steps) {
-            info->condition = tracker_condition(a, n_unknowns, largest_diagonal);
+            info->condition = tracker_condition(s, a, n_unknowns, largest_diagonal);
             info->status = PARLOCO_NO_CONVERGENCE;
             break;
         }
@@ -462,7 +489,7 @@ static void tracker_fit(parloco_tracker_state *s, const int *free_joint, int max
         if (largest_step < TRACKER_STEP_TOLERANCE) {
             /* converged: misfit and condition of the last evaluation, a step of at most
                TRACKER_STEP_TOLERANCE away (no evaluation more) */
-            info->condition = tracker_condition(a, n_unknowns, largest_diagonal);
+            info->condition = tracker_condition(s, a, n_unknowns, largest_diagonal);
             info->status = PARLOCO_OK;
             break;
         }
@@ -959,6 +986,7 @@ static int tracker_init_common(parloco_tracker_state *state, int n_legs, double 
         state->entered[k] = 0;
     }
     /* the noise starts at a quarter of the tolerance and follows the healthy cycles */
+    state->condition_size = 0;
     state->noise2 = 0.0625 * chosen.fault_tolerance * chosen.fault_tolerance;
     tracker_clear_evidence(state);
     return PARLOCO_OK;

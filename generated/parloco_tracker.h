@@ -114,6 +114,9 @@ typedef struct {
     double pred_pose[16];    /* this step's prediction */
     double pred_joints[24];
     double noise2;           /* mean squared misfit of healthy cycles [m^2] */
+    double condition_vector[24]; /* the last smallest-eigenvector estimate */
+    int condition_size;      /* its size (0: none) */
+    int reserved4;
     double evidence[32];   /* per isolation candidate: summed squared misfits [m^2] */
     int evidence_cycles;     /* consecutive cycles of the current fault */
     int reserved2;
