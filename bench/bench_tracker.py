@@ -51,17 +51,21 @@ def harness(tmp: Path) -> Path:
     return exe
 
 
-def c_step_times(exe: Path, tmp: Path, log, injected, poe) -> tuple:
-    n = log.n_legs
-    path = tmp / "log.bin"
+def write_log(path: Path, log, injected, poe) -> None:
+    """The harness's input file (see bench/c_bench_tracker.c)."""
     readings = np.where(injected.sensor_ok, injected.readings, 0.0)
     with open(path, "wb") as f:
-        np.array([n, log.n_cycles], dtype=np.int32).tofile(f)
+        np.array([log.n_legs, log.n_cycles], dtype=np.int32).tofile(f)
         np.ascontiguousarray(poe, dtype=np.float64).tofile(f)
         np.ascontiguousarray(readings, dtype=np.float64).tofile(f)
         np.ascontiguousarray(injected.sensor_ok, dtype=np.int32).tofile(f)
         np.ascontiguousarray(log.stance, dtype=np.int32).tofile(f)
         np.ascontiguousarray(log.feet, dtype=np.float64).tofile(f)
+
+
+def c_step_times(exe: Path, tmp: Path, log, injected, poe) -> tuple:
+    path = tmp / "log.bin"
+    write_log(path, log, injected, poe)
     out = subprocess.run([str(exe), str(path)], check=True, capture_output=True, text=True).stdout.split()
     return float(out[0]) / 1e3, float(out[1]) / 1e3, float(out[2]) / 1e3, float(out[3]) / 1e3, int(out[4])
 

@@ -5,7 +5,8 @@
  * with clock_gettime, and prints for the run with the smallest median: median, 99.9th
  * percentile and maximum ns per step, the largest over the steps that did the most work (a fault
  * detected or a complete solve: isolation's candidate fits), the number of steps that fell back
- * to the complete solve and a checksum of the poses (so that nothing is optimised away). */
+ * to the complete solve and a checksum of the poses (so that nothing is optimised away). With
+ * argv[2], the first run's ns per step are written there (float64, for examples/tracking.py). */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
@@ -75,6 +76,13 @@ int main(int argc, char **argv)
                 heavy = times[k] > heavy ? times[k] : heavy;
             }
             checksum += estimate.pose[3];
+        }
+        if (run == 0 && argc > 2) {
+            FILE *out = fopen(argv[2], "wb");
+            if (out == NULL || fwrite(times, sizeof(double), cycles, out) != cycles) {
+                return 1;
+            }
+            fclose(out);
         }
         qsort(times, cycles, sizeof(double), compare);
         if (times[cycles / 2] < best_median) {

@@ -36,7 +36,7 @@ import numpy as np
 from ._arrays import as_array, require_finite, require_rigid
 
 __all__ = ["strider", "strider_solutions", "singularity", "impass", "impass_solutions",
-           "two_two_range"]
+           "two_two_range", "tracking"]
 
 #: One colour per leg (legs 1, 2, 3), used for the links and their reciprocal screws.
 LEG_COLOURS = ("tab:blue", "tab:orange", "tab:purple")
@@ -773,3 +773,51 @@ def impass_solutions(ik_solutions, contact="parallel", geometry=None, ncols=None
     figure.subplots_adjust(left=0.02, right=0.95, bottom=0.04, top=0.88, wspace=0.12,
                            hspace=0.25)
     return figure
+
+
+# ---------------------------------------------------------------------------------------
+# The tracker over time (parloco_gen._tracker, parloco_gen.tracking_scenarios)
+# ---------------------------------------------------------------------------------------
+
+def tracking(scores, run, step_us=None, dt: float = 1e-3, title=None):
+    """Time series of one tracker run: pose error, sensing case, fault flags and step time.
+
+    ``scores``: the run's :class:`parloco_gen.tracking_scores.TrackingScores` (its per-cycle
+    ``position_error_mm`` and ``orientation_error_deg``); ``run``: the
+    :class:`parloco_gen._tracker.TrackerRun` (``used``, ``fault_detected``, ``excluded``);
+    ``step_us`` (T,) optional C time per step [us] (bench/c_bench_tracker.c); ``dt`` [s].
+    Returns the Figure (rows: ``"error"``, ``"case"``, ``"faults"`` and, with ``step_us``,
+    ``"time"``: each Axes' gid)."""
+    plt = _pyplot()
+    used = np.asarray(run.used)
+    t = np.arange(used.shape[0]) * dt
+    rows = 4 if step_us is not None else 3
+    fig, axes = plt.subplots(rows, 1, figsize=(8.0, 1.9 * rows), sharex=True)
+    error, case, faults = axes[0], axes[1], axes[2]
+    error.set_gid("error")
+    error.plot(t, scores.position_error_mm, color="tab:blue", lw=0.8, label="position [mm]")
+    twin = error.twinx()
+    twin.plot(t, scores.orientation_error_deg, color="tab:orange", lw=0.8, label="orientation [deg]")
+    error.set_ylabel("position\nerror [mm]", color="tab:blue")
+    twin.set_ylabel("orientation\nerror [deg]", color="tab:orange")
+    case.set_gid("case")
+    case.step(t, used.sum(axis=1), where="post", color="tab:green", lw=0.9)
+    case.set_ylabel("readings\nin use")
+    faults.set_gid("faults")
+    faults.step(t, np.asarray(run.fault_detected, dtype=float), where="post", color="tab:red", lw=0.8,
+                label="fault detected")
+    faults.step(t, np.asarray(run.excluded).reshape(len(t), -1).sum(axis=1) * 0.25, where="post",
+                color="0.3", lw=0.8, label="excluded readings / 4")
+    faults.set_ylabel("faults")
+    faults.legend(loc="upper left", fontsize=7, frameon=False)
+    if step_us is not None:
+        timing = axes[3]
+        timing.set_gid("time")
+        timing.plot(t, step_us, color="0.2", lw=0.5)
+        timing.set_yscale("log")
+        timing.set_ylabel("C step [us]")
+    axes[-1].set_xlabel("time [s]")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
