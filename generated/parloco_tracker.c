@@ -412,7 +412,7 @@ static void tracker_fit(parloco_tracker_state *s, const int *free_joint, int max
                 /* the leg's three scaled rows: omega and joint columns in m/rad divided by the
                    scale; the translation unknown is t / scale, its identity column stays */
                 double row[3][9], e[3];
-                int free_column[3], free_index[3], n_free = 0, m, m2;
+                int free_column[3] = {0, 0, 0}, free_index[3] = {0, 0, 0}, n_free = 0, m, m2;
                 const double inverse = 1.0 / scale;
                 for (r = 0; r < 3; ++r) {
                     e[r] = residual[r] * inverse;
