@@ -932,10 +932,10 @@ static int stance_model_valid(const double *model);
 /* A complex pair with |Im t| <= this * (1 + |t|) may be two close real roots moved off the
  * real axis by the coefficients' rounding: both ends are tried as starts (2-2-2). */
 #define FK_NEAR_REAL 1e-2
-/* Roots within this * (1 + |t|) of one another form a cluster: 2-2-2 tries FK_STARTS_PER_ROOT
- * starts per clustered root (the root, the ends of a near-real pair, +-1, 2, 4 spans). */
+/* Roots within this * (1 + |t|) of one another form a cluster: when the starts from the roots
+ * themselves (and the ends of near-real pairs) found fewer solutions in a cluster than it has
+ * roots, 2-2-2 tries six more starts per clustered root (+-1, 2, 4 spans). */
 #define FK_CLUSTER 1e-2
-#define FK_STARTS_PER_ROOT 8
 /* At a double root of the 2-2-2 polynomial (two assembly modes merging: a forward singularity,
  * e.g. a symmetric standing stance) Newton converges only linearly and may stop with the loop
  * equations closed to little better than sqrt(eps). A root whose loops close to within this
@@ -1758,10 +1758,132 @@ PARLOCO_NOINLINE static int fk_222_setup(const fk_context *c, const int unsensed
     return fk_222_polynomial(circles, c->sides, q, a, coefficients, shift);
 }
 
+/* One Newton start of the back-substitution at t = tan(theta1 / 2) (shifted parameter): each
+ * theta2 branch of E1 (Eq. 2.16), theta3 the one that best closes E2 and E3, Newton on the
+ * three loop equations, and fk_consider for each start that closes them. Not inlined: its
+ * locals stay out of fk_222's frame, which is on the deepest stack path (fk_222 -> root
+ * finder). */
+PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], const int unsensed[3], double shift,
+                                          double scale, double t)
+{
+    /* branch: (cos, sin) of theta2 and theta3 of each theta2 branch of E1, with theta3 the
+       one that best closes E2 and E3; the angles (atan2) only for the branches tried */
+    double t2_trig[4], branch[2][4], score[2], trig1[2], u;
+    int n2, j, b;
+    if (fabs(t) <= 1e8) { /* theta1 = 2 atan t: cos, sin rational in t */
+        u = 1.0 / (1.0 + t * t);
+        trig1[0] = (1.0 - t * t) * u;
+        trig1[1] = 2.0 * t * u;
+    } else {
+        trig1[0] = cos(2.0 * atan(t));
+        trig1[1] = sin(2.0 * atan(t));
+    }
+    n2 = fk_linear_trig_unit(q[0] * trig1[0] + q[2] * trig1[1] + q[6], q[1] * trig1[0] + q[3] * trig1[1] + q[7],
+                             q[4] * trig1[0] + q[5] * trig1[1] + q[8], t2_trig);
+    for (j = 0; j < n2; ++j) {
+        const double both[4] = {trig1[0], trig1[1], t2_trig[2 * j], t2_trig[2 * j + 1]};
+        double trig3[2] = {1.0, 0.0};
+        score[j] = fk_third_angle(q, both, trig3);
+        branch[j][0] = both[2];
+        branch[j][1] = both[3];
+        branch[j][2] = trig3[0];
+        branch[j][3] = trig3[1];
+    }
+    if (n2 == 2 && score[1] < score[0]) { /* the better branch first */
+        double swap[4], s1 = score[0];
+        for (j = 0; j < 4; ++j) {
+            swap[j] = branch[0][j];
+            branch[0][j] = branch[1][j];
+            branch[1][j] = swap[j];
+        }
+        score[0] = score[1];
+        score[1] = s1;
+    }
+    for (b = 0; b < n2; ++b) {
+        /* the better branch always; the other too when it also nearly closes the loops: at a
+           double root of the polynomial (two assembly modes sharing theta1, e.g. legs whose
+           first axes are parallel) each theta2 branch is a solution */
+        double trig[6], solved[3], work[9], closure;
+        int i, before;
+        if (!(score[b] < HUGE_VAL) || (b > 0 && !(score[b] <= FK_SECOND_BRANCH * (1.0 + scale)))) {
+            continue;
+        }
+        trig[0] = trig1[0];
+        trig[1] = trig1[1];
+        for (j = 0; j < 4; ++j) {
+            trig[2 + j] = branch[b][j];
+        }
+        solved[0] = 2.0 * atan(t);
+        solved[1] = parloco_atan2(trig[3], trig[2]);
+        solved[2] = parloco_atan2(trig[5], trig[4]);
+        closure = fk_newton(q, solved, trig, 4.0 * DBL_EPSILON * scale);
+        if (!(closure <= FK_NEAR_DOUBLE * (1.0 + scale))) {
+            continue; /* not a real solution (a complex pair near the real axis) */
+        }
+        for (i = 0; i < 9; ++i) {
+            work[i] = c->readings[i];
+        }
+        work[unsensed[0]] = solved[0] + shift;
+        work[3 + unsensed[1]] = solved[1];
+        work[6 + unsensed[2]] = solved[2];
+        before = c->count;
+        fk_consider(c, work); /* its foot distances against the tolerance decide */
+        if (c->count > before && !(closure <= FK_LOOP_TOLERANCE * (1.0 + scale))) {
+            c->near_double = 1;
+        }
+    }
+}
+
+/* Root r of the 2-2-2 polynomial is real, or the upper member of a pair near the real axis. */
+static int fk_222_real(const double re[16], const double im[16], int r)
+{
+    return fabs(im[r]) <= FK_REAL_ROOT_TOLERANCE * (1.0 + fabs(re[r]));
+}
+
+static int fk_222_near_real_upper(const double re[16], const double im[16], int r)
+{
+    return !fk_222_real(re, im, r) && im[r] > 0.0 && im[r] <= FK_NEAR_REAL * (1.0 + fabs(re[r]));
+}
+
+/* The span of root r's cluster: the largest gap to a (near-)real root within FK_CLUSTER of it,
+ * or its own |Im t| when larger; 0 for an isolated root (no spread starts then). */
+static double fk_222_cluster_span(const double re[16], const double im[16], int roots, int r)
+{
+    const double scale_t = 1.0 + fabs(re[r]);
+    double span = 0.0;
+    int other;
+    for (other = 0; other < roots; ++other) {
+        const double gap = fabs(re[other] - re[r]);
+        if (other != r && gap <= FK_CLUSTER * scale_t && fabs(im[other]) <= FK_NEAR_REAL * scale_t) {
+            span = gap > span ? gap : span;
+        }
+    }
+    span = fabs(im[r]) > span ? fabs(im[r]) : span;
+    return (span > 0.0 && !(fk_222_real(re, im, r) && span == fabs(im[r]))) ? span : 0.0;
+}
+
+/* True when the solutions found so far already account for every root of the cluster around
+ * re[r]: as many distinct solutions with tan(theta1 / 2) within `window` of re[r] as there are
+ * (near-)real roots there (each solution is a real root of the polynomial, so there are no
+ * more to find; a pair near the real axis counts as its two roots). */
+static int fk_222_cluster_found(const fk_context *c, const double re[16], const double im[16], int roots,
+                                int r, double window, int first_unsensed, double shift)
+{
+    const double scale_t = 1.0 + fabs(re[r]);
+    int members = 0, found = 0, k;
+    for (k = 0; k < roots; ++k) {
+        members += fabs(re[k] - re[r]) <= window && fabs(im[k]) <= FK_NEAR_REAL * scale_t;
+    }
+    for (k = 0; k < c->count; ++k) { /* joints are wrapped: tan(theta / 2) has period 2 pi */
+        found += fabs(tan(0.5 * (c->joints[9 * k + first_unsensed] - shift)) - re[r]) <= window;
+    }
+    return found >= members;
+}
+
 PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_total)
 {
     double q[27], coefficients[17], re[16], im[16], shift = 0.0, scale = 0.0;
-    int k, roots = 0, status;
+    int k, r, roots = 0, status;
     for (k = 0; k < 3; ++k) {
         scale = c->sides[k] * c->sides[k] > scale ? c->sides[k] * c->sides[k] : scale;
     }
@@ -1791,105 +1913,32 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
         return PARLOCO_SINGULAR;
     }
     *n_total = roots;
-    for (k = 0; k < FK_STARTS_PER_ROOT * roots; ++k) {
-        /* branch: (cos, sin) of theta2 and theta3 of each theta2 branch of E1, with theta3 the
-           one that best closes E2 and E3; the angles (atan2) only for the branches tried */
-        double t2_trig[4], branch[2][4], score[2], trig1[2], t, u;
-        const int r = k / FK_STARTS_PER_ROOT, variant = k % FK_STARTS_PER_ROOT;
-        const int real = fabs(im[r]) <= FK_REAL_ROOT_TOLERANCE * (1.0 + fabs(re[r]));
-        int n2, j, b;
-        if (!real && !(im[r] > 0.0 && im[r] <= FK_NEAR_REAL * (1.0 + fabs(re[r])))) {
+    /* first every real root, and both ends of each pair near the real axis (two close real roots
+       that rounding turned into a complex pair): Newton from each, the loop equations decide */
+    for (r = 0; r < roots; ++r) {
+        if (fk_222_real(re, im, r)) {
+            fk_222_start(c, q, unsensed, shift, scale, re[r]);
+        } else if (fk_222_near_real_upper(re, im, r)) {
+            fk_222_start(c, q, unsensed, shift, scale, re[r] - im[r]);
+            fk_222_start(c, q, unsensed, shift, scale, re[r] + im[r]);
+        }
+    }
+    /* then each cluster of roots not yet accounted for (a near-cusp: the coefficients' rounding
+       moves clustered roots by far more than their spacing, and Newton from each may find the
+       same solution): starts spread over 1, 2 and 4 times the cluster's span on either side */
+    for (r = 0; r < roots; ++r) {
+        const double offsets[6] = {-1.0, 1.0, -2.0, 2.0, -4.0, 4.0};
+        double span;
+        if (!fk_222_real(re, im, r) && !fk_222_near_real_upper(re, im, r)) {
             continue; /* complex (and each near-real pair is started from its upper member) */
         }
-        if (variant == 0) {
-            t = real ? re[r] : re[r] - im[r];
-        } else if (variant == 1) {
-            /* two close real roots that rounding turned into a complex pair: Newton from both
-               ends of the pair (re -+ im), the loop equations decide */
-            if (real) {
-                continue;
-            }
-            t = re[r] + im[r];
-        } else {
-            /* a cluster of roots (a near-cusp: the coefficients' rounding moves clustered roots
-               by far more than their spacing, and Newton from each may find the same solution):
-               starts spread over 1, 2 and 4 times the cluster's span on either side */
-            const double scale_t = 1.0 + fabs(re[r]), offsets[6] = {-1.0, 1.0, -2.0, 2.0, -4.0, 4.0};
-            double span = 0.0;
-            int other;
-            for (other = 0; other < roots; ++other) {
-                const double gap = fabs(re[other] - re[r]);
-                if (other != r && gap <= FK_CLUSTER * scale_t && fabs(im[other]) <= FK_NEAR_REAL * scale_t) {
-                    span = gap > span ? gap : span;
-                }
-            }
-            span = fabs(im[r]) > span ? fabs(im[r]) : span;
-            if (!(span > 0.0) || (real && span == fabs(im[r]))) {
-                continue; /* an isolated root */
-            }
-            t = re[r] + offsets[variant - 2] * span;
+        span = fk_222_cluster_span(re, im, roots, r);
+        if (!(span > 0.0)
+            || fk_222_cluster_found(c, re, im, roots, r, span * (1.0 + 1e-3), unsensed[0], shift)) {
+            continue; /* an isolated root, or a cluster whose solutions are all found */
         }
-        if (fabs(t) <= 1e8) { /* theta1 = 2 atan t: cos, sin rational in t */
-            u = 1.0 / (1.0 + t * t);
-            trig1[0] = (1.0 - t * t) * u;
-            trig1[1] = 2.0 * t * u;
-        } else {
-            trig1[0] = cos(2.0 * atan(t));
-            trig1[1] = sin(2.0 * atan(t));
-        }
-        n2 = fk_linear_trig_unit(q[0] * trig1[0] + q[2] * trig1[1] + q[6], q[1] * trig1[0] + q[3] * trig1[1] + q[7],
-                                 q[4] * trig1[0] + q[5] * trig1[1] + q[8], t2_trig);
-        for (j = 0; j < n2; ++j) {
-            const double both[4] = {trig1[0], trig1[1], t2_trig[2 * j], t2_trig[2 * j + 1]};
-            double trig3[2] = {1.0, 0.0};
-            score[j] = fk_third_angle(q, both, trig3);
-            branch[j][0] = both[2];
-            branch[j][1] = both[3];
-            branch[j][2] = trig3[0];
-            branch[j][3] = trig3[1];
-        }
-        if (n2 == 2 && score[1] < score[0]) { /* the better branch first */
-            double swap[4], s1 = score[0];
-            for (j = 0; j < 4; ++j) {
-                swap[j] = branch[0][j];
-                branch[0][j] = branch[1][j];
-                branch[1][j] = swap[j];
-            }
-            score[0] = score[1];
-            score[1] = s1;
-        }
-        for (b = 0; b < n2; ++b) {
-            /* the better branch always; the other too when it also nearly closes the loops: at a
-               double root of the polynomial (two assembly modes sharing theta1, e.g. legs whose
-               first axes are parallel) each theta2 branch is a solution */
-            double trig[6], solved[3], work[9], closure;
-            int i, before;
-            if (!(score[b] < HUGE_VAL) || (b > 0 && !(score[b] <= FK_SECOND_BRANCH * (1.0 + scale)))) {
-                continue;
-            }
-            trig[0] = trig1[0];
-            trig[1] = trig1[1];
-            for (j = 0; j < 4; ++j) {
-                trig[2 + j] = branch[b][j];
-            }
-            solved[0] = 2.0 * atan(t);
-            solved[1] = parloco_atan2(trig[3], trig[2]);
-            solved[2] = parloco_atan2(trig[5], trig[4]);
-            closure = fk_newton(q, solved, trig, 4.0 * DBL_EPSILON * scale);
-            if (!(closure <= FK_NEAR_DOUBLE * (1.0 + scale))) {
-                continue; /* not a real solution (a complex pair near the real axis) */
-            }
-            for (i = 0; i < 9; ++i) {
-                work[i] = c->readings[i];
-            }
-            work[unsensed[0]] = solved[0] + shift;
-            work[3 + unsensed[1]] = solved[1];
-            work[6 + unsensed[2]] = solved[2];
-            before = c->count;
-            fk_consider(c, work); /* its foot distances against the tolerance decide */
-            if (c->count > before && !(closure <= FK_LOOP_TOLERANCE * (1.0 + scale))) {
-                c->near_double = 1;
-            }
+        for (k = 0; k < 6; ++k) {
+            fk_222_start(c, q, unsensed, shift, scale, re[r] + offsets[k] * span);
         }
     }
     return status;
