@@ -627,23 +627,60 @@ static void sturm_build(const poly_t *P, sturm_t *T)
     }
 }
 
+/* Sign changes of the Sturm sequence at +b[e] and -b[e] for the boundaries
+ * e = idx[0..m-1] (b[e] > 0), into vp[e], vn[e].  Each polynomial is split
+ * into even and odd parts, f(+-t) = E(t^2) +- t O(t^2), so both signs cost
+ * one evaluation; for b > 1 the reversed polynomial at 1/b is used (sign f(x)
+ * = sign(x)^deg sign f_rev(1/x)): no overflow.  A value that is exactly 0
+ * counts as positive (this is only a guess). */
+static void sturm_signs(const sturm_t *T, const double *b, const int *idx, int m, int *vp, int *vn)
+{
+    int p, k, j;
+    for (p = 0; p < m; ++p) {
+        const int e = idx[p], rev = (b[e] > 1.0);
+        const double tt = rev ? 1.0 / b[e] : b[e], t2 = tt * tt;
+        int lp = 0, ln = 0, cp = 0, cn = 0;
+        for (k = 0; k < T->m; ++k) {
+            const double *c = T->c + T->off[k];
+            const int d = T->deg[k];
+            double E = 0.0, O = 0.0;
+            int sp, sn;
+            if (!rev) {
+                for (j = d & ~1; j >= 0; j -= 2)
+                    E = E * t2 + c[j];
+                for (j = (d & 1) ? d : d - 1; j >= 1; j -= 2)
+                    O = O * t2 + c[j];
+            } else { /* coefficient of t^j is c[d - j] */
+                for (j = d & ~1; j >= 0; j -= 2)
+                    E = E * t2 + c[d - j];
+                for (j = (d & 1) ? d : d - 1; j >= 1; j -= 2)
+                    O = O * t2 + c[d - j];
+            }
+            O *= tt;
+            sp = (E + O < 0.0);
+            sn = (E - O < 0.0) ^ (rev & d & 1);
+            if (k > 0) {
+                cp += sp ^ lp;
+                cn += sn ^ ln;
+            }
+            lp = sp;
+            ln = sn;
+        }
+        vp[e] = cp;
+        vn[e] = cn;
+    }
+}
+
 /* Sign changes of the Sturm sequence at +b[e] and -b[e], e = 0..nb-1
- * (b[e] > 0), into vp[e], vn[e]; also at 0 (*v0) and +-infinity.  Each
- * polynomial is split into even and odd parts, f(+-t) = E(t^2) +- t O(t^2),
- * so both signs cost one evaluation; for b > 1 the reversed polynomial at
- * 1/b is used (sign f(x) = sign(x)^deg sign f_rev(1/x)): no overflow.  A
- * value that is exactly 0 counts as positive (this is only a guess). */
+ * (ascending b[e] > 0), into vp[e], vn[e]; also at 0 (*v0) and +-infinity
+ * (from the coefficients' signs).  The boundaries are found by bisection: one
+ * between two known ones with the same counts on both sides (no real root
+ * between them) has those counts too (exact arithmetic: the counts are
+ * monotone), so only intervals that hold real roots are evaluated. */
 static void sturm_counts(const sturm_t *T, const double *b, int nb, int *vp, int *vn, int *v0,
                          int *vpinf, int *vninf)
 {
-    int lp[NMAX], ln[NMAX], rev[NMAX], l0, lpi, lni, k, e, j;
-    double tt[NMAX], t2[NMAX];
-    for (e = 0; e < nb; ++e) {
-        rev[e] = (b[e] > 1.0);
-        tt[e] = rev[e] ? 1.0 / b[e] : b[e];
-        t2[e] = tt[e] * tt[e];
-        vp[e] = vn[e] = 0;
-    }
+    int known[NMAX], idx[NMAX], l0, lpi, lni, k, e, m, lo, hi;
     *v0 = *vpinf = *vninf = 0;
     l0 = lpi = lni = -1; /* "no sign yet" */
     for (k = 0; k < T->m; ++k) {
@@ -659,33 +696,35 @@ static void sturm_counts(const sturm_t *T, const double *b, int nb, int *vp, int
         s = (c[0] < 0.0);
         *v0 += (l0 >= 0) & (s ^ l0);
         l0 = s;
-        for (e = 0; e < nb; ++e) {
-            double E = 0.0, O = 0.0;
-            int sp, sn;
-            if (!rev[e]) {
-                for (j = d & ~1; j >= 0; j -= 2)
-                    E = E * t2[e] + c[j];
-                for (j = (d & 1) ? d : d - 1; j >= 1; j -= 2)
-                    O = O * t2[e] + c[j];
-            } else { /* coefficient of t^j is c[d - j] */
-                for (j = d & ~1; j >= 0; j -= 2)
-                    E = E * t2[e] + c[d - j];
-                for (j = (d & 1) ? d : d - 1; j >= 1; j -= 2)
-                    O = O * t2[e] + c[d - j];
-            }
-            O *= tt[e];
-            sp = (E + O < 0.0);
-            sn = (E - O < 0.0) ^ (rev[e] & d & 1);
-            if (k == 0) {
-                lp[e] = sp;
-                ln[e] = sn;
-            }
-            vp[e] += sp ^ lp[e];
-            vn[e] += sn ^ ln[e];
-            lp[e] = sp;
-            ln[e] = sn;
-        }
     }
+    for (e = 0; e < nb; ++e)
+        known[e] = 0;
+    do {
+        /* each interval (lo, hi) between known boundaries (-1: zero, nb: infinity) */
+        m = 0;
+        lo = -1;
+        for (hi = 0; hi <= nb; ++hi) {
+            if (hi < nb && !known[hi])
+                continue;
+            if (hi - lo >= 2) {
+                const int plo = (lo < 0) ? *v0 : vp[lo], phi = (hi == nb) ? *vpinf : vp[hi];
+                const int nlo = (lo < 0) ? *v0 : vn[lo], nhi = (hi == nb) ? *vninf : vn[hi];
+                if (plo != phi || nlo != nhi) {
+                    idx[m++] = lo + (hi - lo) / 2;
+                } else {
+                    for (e = lo + 1; e < hi; ++e) {
+                        vp[e] = plo;
+                        vn[e] = nlo;
+                        known[e] = 1;
+                    }
+                }
+            }
+            lo = hi;
+        }
+        sturm_signs(T, b, idx, m, vp, vn);
+        for (e = 0; e < m; ++e)
+            known[idx[e]] = 1;
+    } while (m > 0);
 }
 
 /* ------------------------------------------------------------------------ */
