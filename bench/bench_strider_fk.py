@@ -214,6 +214,9 @@ def main() -> int:
     print("  warm: parloco_strider_forward_displacement_warm along the path, the root finder started")
     print("  from the previous reading's roots (1 kHz readings of a moving body)")
     print("  targets: C <= 5 us per complete solve; >= 1000x faster than the numpy pipeline")
+    print(f"  this run: cold {us_c:.2f} us ({us_numpy / us_c:.0f}x numpy), warm along the path "
+          f"{us_warm_path:.2f} us ({us_numpy / us_warm_path:.0f}x numpy), cold along the path "
+          f"{us_cold_path:.2f} us ({us_numpy / us_cold_path:.0f}x numpy)")
     print(f"  Python over the C loop: one call +{us_python - us_c:.2f} us (target <= 3), reading every "
           f"solution +{us_read - us_c:.2f} us; batch {us_batch / us_c:.2f}x the C loop per item (target <= 1.5)")
     return 0

@@ -294,6 +294,36 @@ def test_2_2_2_has_sixteen_solutions_in_total():
         assert result.total == 16 and len(result.solutions) % 2 == 0, len(result.solutions)
 
 
+def test_2_2_2_roots_in_a_cluster_each_give_their_solution():
+    """Real roots of the 16th-order polynomial closer than 1e-2 (1 + |t|) to one another (Table
+    3.4 has four such): the solver tries the spread starts only when the starts from the roots
+    themselves found fewer solutions in the cluster than it has roots. Each simple real root is
+    one solution, so the count must equal the number of real roots (numpy.roots on the same
+    coefficients); polynomials with a complex pair near the real axis are left out (there the
+    count of real roots is what the solver has to decide)."""
+    rng = np.random.default_rng(21)
+    clustered = 0
+    for _ in range(150):
+        joints = np.column_stack([rng.uniform(-0.6, 0.6, 3), rng.uniform(0.3, 1.2, 3), -rng.uniform(0.4, 1.6, 3)])
+        sides = _sides(strider.feet_from_joints(joints, np.eye(4)))
+        unsensed = rng.integers(0, 3, 3)
+        roots = np.roots(strider.fk_polynomial(joints, unsensed, None, sides)[::-1])
+        scale = 1.0 + np.abs(roots.real)
+        real = np.abs(roots.imag) <= 1e-7 * scale
+        if np.any(~real & (np.abs(roots.imag) <= 1e-2 * scale)):
+            continue
+        values = np.sort(roots.real[real])
+        if not np.any(np.diff(values) <= 1e-2 * (1.0 + np.abs(values[1:]))):
+            continue
+        clustered += 1
+        mask = np.ones((3, 3), dtype=bool)
+        mask[[0, 1, 2], unsensed] = False
+        result = strider.forward_displacement(joints, mask, base_sides=sides)
+        assert len(result.solutions) == int(real.sum()), (joints.tolist(), unsensed.tolist(), values)
+        assert any(np.max(np.abs(_wrapped(s.joints, joints))) <= 1e-8 for s in result.solutions)
+    assert clustered >= 10, clustered  # the sample holds clustered roots (22 with this seed)
+
+
 def test_batch_equals_single_calls():
     joints, mask, sides = _table_3_4_inputs()
     batch_joints = np.stack([joints, joints + 0.01, joints])
