@@ -680,7 +680,7 @@ static void sturm_signs(const sturm_t *T, const double *b, const int *idx, int m
 static void sturm_counts(const sturm_t *T, const double *b, int nb, int *vp, int *vn, int *v0,
                          int *vpinf, int *vninf)
 {
-    int known[NMAX], idx[NMAX], l0, lpi, lni, k, e, m, lo, hi;
+    int known[NMAX] = {0}, idx[NMAX], l0, lpi, lni, k, e, m, lo, hi; /* (initialised: cppcheck uninitvar) */
     *v0 = *vpinf = *vninf = 0;
     l0 = lpi = lni = -1; /* "no sign yet" */
     for (k = 0; k < T->m; ++k) {
@@ -697,8 +697,6 @@ static void sturm_counts(const sturm_t *T, const double *b, int nb, int *vp, int
         *v0 += (l0 >= 0) & (s ^ l0);
         l0 = s;
     }
-    for (e = 0; e < nb; ++e)
-        known[e] = 0;
     do {
         /* each interval (lo, hi) between known boundaries (-1: zero, nb: infinity) */
         m = 0;
