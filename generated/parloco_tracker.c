@@ -1232,7 +1232,7 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
         }
         for (k = 0; k < 3 * s->n_legs; ++k) {
             s->previous_joints[k] = s->joints[k];
-            s->joints[k] = fitted[k];
+            s->joints[k] = parloco_wrap_angle(fitted[k]);
         }
         /* a velocity for the next prediction only from two estimates of one mode and stance */
         s->has_velocity = !first && !fell_back && !jumped && !stance_changed;
@@ -1248,7 +1248,7 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
         for (k = 0; k < 3; ++k) {
             int index = 3 * leg + k;
             int in_range = leg < s->n_legs;
-            estimate->joints[index] = in_range ? fitted[index] : PARLOCO_NAN;
+            estimate->joints[index] = in_range ? parloco_wrap_angle(fitted[index]) : PARLOCO_NAN;
             estimate->excluded[index] = in_range ? free_joint[index] : 1;
             estimate->faulty[index] = in_range ? s->faulty[index] : 0;
 

@@ -9,7 +9,8 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 /* The first byte picks the module family: one in four inputs goes to IMPASS, one in eight to
- * the stance fit and one in eight to the stance forward displacement, each family taking first
+ * the stance fit, one in eight to the stance forward displacement and one in sixteen to the
+ * tracker (first byte 4 mod 16), each family taking first
  * bytes that were STriDER's before it, so that the saved regressions keep their family (none of
  * those of tests/fuzz/regressions/ from before a family was added starts with its bytes). */
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -20,6 +21,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         parloco_fuzz_stance(data + 1, size - 1);
     } else if (size > 0 && data[0] % 8 == 2) {
         parloco_fuzz_stance_fk(data + 1, size - 1);
+    } else if (size > 0 && data[0] % 16 == 4) {
+        parloco_fuzz_tracker(data + 1, size - 1);
     } else {
         parloco_fuzz_strider(data + (size > 0), size - (size > 0));
     }

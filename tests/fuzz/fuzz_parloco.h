@@ -12,5 +12,6 @@ void parloco_fuzz_strider(const uint8_t *data, size_t size);
 void parloco_fuzz_impass(const uint8_t *data, size_t size);
 void parloco_fuzz_stance(const uint8_t *data, size_t size);
 void parloco_fuzz_stance_fk(const uint8_t *data, size_t size);
+void parloco_fuzz_tracker(const uint8_t *data, size_t size);
 
 #endif /* PARLOCO_FUZZ_H */
