@@ -705,7 +705,11 @@ static void tracker_complete_solve(parloco_tracker_state *s, const int *free_joi
 {
     double best_pose[16], best_joints[24], candidate[24], best_distance = 0.0;
     int legs[3], sensed[24], n_solutions = 0, leg, k, m, found = 0, status, all_used = 1, best_stable = 0;
-    info->status = PARLOCO_NO_SOLUTION;
+    info->status = PARLOCO_NO_SOLUTION; /* until a solution is found: every field defined */
+    info->iterations = 0;
+    info->redundancy = 0;
+    info->misfit = PARLOCO_NAN;
+    info->condition = PARLOCO_NAN;
     for (leg = 0; leg < s->n_legs; ++leg) {
         if (!s->stance[leg]) {
             continue;
