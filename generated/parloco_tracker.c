@@ -198,8 +198,8 @@ static int tracker_least_squares(parloco_tracker_state *s, const double *joints,
 static int tracker_solve_three(parloco_tracker_state *s, const int legs[3], const double *joints, const int *sensed,
                                int *n_solutions)
 {
-    double readings[9], world[9], closest;
-    int mask[9], m, k, n_total, n_poses, consistent;
+    double *readings = s->fk_readings, *world = s->fk_world, closest;
+    int *mask = s->fk_mask, m, k, n_total, n_poses, consistent;
     for (m = 0; m < 3; ++m) {
         for (k = 0; k < PARLOCO_LEG_POE_SIZE; ++k) {
             s->fk_poe[PARLOCO_LEG_POE_SIZE * m + k] = s->poe[PARLOCO_LEG_POE_SIZE * legs[m] + k];
@@ -356,7 +356,7 @@ static double tracker_condition(parloco_tracker_state *s, const double *l, int n
  * PARLOCO_NO_CONVERGENCE are they meaningful). Converged when a step is below
  * TRACKER_STEP_TOLERANCE; info->misfit is that of the point before the last step.
  */
-static void tracker_fit(parloco_tracker_state *s, const int *free_joint, int max_steps,
+static PARLOCO_NOINLINE void tracker_fit(parloco_tracker_state *s, const int *free_joint, int max_steps,
                         double pose[16], double *joints, tracker_fit_info *info)
 {
     const double scale = s->scale;
@@ -624,7 +624,7 @@ static int tracker_no_jump(const parloco_tracker_state *s, const double pose[16]
 
 /* The stance legs' three with the most readings in use (then the largest feet triangle), for
  * the complete solve: leg indices in legs[3]; 0 when no three legs make a sensing case. */
-static int tracker_pick_three(const parloco_tracker_state *s, const int *free_joint, int legs[3])
+static PARLOCO_NOINLINE int tracker_pick_three(const parloco_tracker_state *s, const int *free_joint, int legs[3])
 {
     int stance_legs[8], n = 0, a, b, c, best = -1;
     double best_area = 0.0;
@@ -700,11 +700,13 @@ static double tracker_misfit(const parloco_tracker_state *s, const double pose[1
  * refined on every stance foot. pose and joints: the result (joints of free stance joints
  * estimated, the others as given on entry).
  */
-static void tracker_complete_solve(parloco_tracker_state *s, const int *free_joint, int first,
+static PARLOCO_NOINLINE void tracker_complete_solve(parloco_tracker_state *s, const int *free_joint, int first,
                                    double pose[16], double *joints, tracker_fit_info *info)
 {
-    double best_pose[16], best_joints[24], candidate[24], best_distance = 0.0;
-    int legs[3], sensed[24], n_solutions = 0, leg, k, m, found = 0, status, all_used = 1, best_stable = 0;
+    double *best_pose = s->solve_best_pose, *best_joints = s->solve_best_joints, *candidate = s->solve_candidate;
+    double best_distance = 0.0;
+    int legs[3], *sensed = s->solve_sensed, n_solutions = 0, leg, k, m, found = 0, status, all_used = 1;
+    int best_stable = 0;
     info->status = PARLOCO_NO_SOLUTION; /* until a solution is found: every field defined */
     info->iterations = 0;
     info->redundancy = 0;
@@ -819,7 +821,7 @@ static void tracker_complete_solve(parloco_tracker_state *s, const int *free_joi
  * Returns the verdict (1 reading, 2 leg, 3 nothing explains, 4 pending: explained but not yet
  * decided) and, for 1, 2 and 4, the best candidate's fit in pose/joints/info.
  */
-static int tracker_isolate(parloco_tracker_state *s, const double *readings, const int *free_joint,
+static PARLOCO_NOINLINE int tracker_isolate(parloco_tracker_state *s, const double *readings, const int *free_joint,
                            double pose[16], double *joints, tracker_fit_info *info, int *leg_out,
                            int *joint_out)
 {
@@ -1032,10 +1034,10 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
                          const int *stance, const double *feet, parloco_tracker_estimate *estimate)
 {
     parloco_tracker_state *s = state;
-    int free_joint[24], new_stance[8], n_stance = 0, leg, k, first, verdict = 0;
+    int *free_joint, new_stance[8], n_stance = 0, leg, k, first, verdict = 0;
     int fault_leg = -1, fault_joint = -1, status, fell_back = 0, jumped = 0, stance_changed = 0, n_standing = 0;
     int touching[8], used[8];
-    double readings[24], new_feet[24], pose[16], fitted[24], misfit_before = 0.0;
+    double *readings, *new_feet, *pose, *fitted, misfit_before = 0.0;
     tracker_fit_info info;
     for (leg = 0; leg < 8; ++leg) {
         touching[leg] = 0;
@@ -1044,6 +1046,11 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
         || (stance == NULL && !s->initialized)) {
         return tracker_fail(estimate);
     }
+    free_joint = s->step_free; /* the step's arrays live in the state's scratch */
+    readings = s->step_readings;
+    new_feet = s->step_feet;
+    pose = s->step_pose;
+    fitted = s->step_fitted;
     /* the stance and its feet (validated before anything of the state changes) */
     for (leg = 0; leg < s->n_legs; ++leg) {
         new_stance[leg] = stance != NULL ? stance[leg] != 0 : s->stance[leg];
@@ -1147,7 +1154,7 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
     /* 3. verification: converged, no jump, not near a singularity; else the complete solve */
     if (!first && (!tracker_fit_usable(s, &info, verdict) || !tracker_no_jump(s, pose, fitted, free_joint)
                    || !(info.condition <= s->settings.condition_limit))) {
-        double solved_pose[16], solved[24];
+        double *solved_pose = s->step_solved_pose, *solved = s->step_solved;
         tracker_fit_info solved_info;
         for (k = 0; k < 16; ++k) {
             solved_pose[k] = s->pred_pose[k];
@@ -1277,7 +1284,7 @@ void parloco_tracker_run(parloco_tracker_state *state, size_t count, const doubl
                          int *branch_changed, int *fault_detected, int *fault_verdict,
                          int *fault_leg, int *fault_joint, double *condition, double *residual)
 {
-    parloco_tracker_estimate estimate;
+    parloco_tracker_estimate *estimate;
     size_t k, n;
     int m;
     if (state == NULL || joints == NULL || state->n_legs < 3 || state->n_legs > PARLOCO_TRACKER_MAX_LEGS) {
@@ -1289,47 +1296,48 @@ void parloco_tracker_run(parloco_tracker_state *state, size_t count, const doubl
         return;
     }
     n = (size_t)state->n_legs;
+    estimate = &state->run_estimate;
     for (k = 0; k < count; ++k) {
         parloco_tracker_step(state, joints + 3 * n * k, sensor_ok != NULL ? sensor_ok + 3 * n * k : NULL,
                              stance != NULL ? stance + n * k : NULL, feet != NULL ? feet + 3 * n * k : NULL,
-                             &estimate);
+                             estimate);
         for (m = 0; m < 16 && pose != NULL; ++m) {
-            pose[16 * k + (size_t)m] = estimate.pose[m];
+            pose[16 * k + (size_t)m] = estimate->pose[m];
         }
         for (m = 0; m < 3 * state->n_legs; ++m) {
             if (estimated_joints != NULL) {
-                estimated_joints[3 * n * k + (size_t)m] = estimate.joints[m];
+                estimated_joints[3 * n * k + (size_t)m] = estimate->joints[m];
             }
             if (excluded != NULL) {
-                excluded[3 * n * k + (size_t)m] = estimate.excluded[m];
+                excluded[3 * n * k + (size_t)m] = estimate->excluded[m];
             }
         }
         for (m = 0; m < state->n_legs && used != NULL; ++m) {
-            used[n * k + (size_t)m] = estimate.used[m];
+            used[n * k + (size_t)m] = estimate->used[m];
         }
         if (status != NULL) {
-            status[k] = estimate.status;
+            status[k] = estimate->status;
         }
         if (branch_changed != NULL) {
-            branch_changed[k] = estimate.branch_changed;
+            branch_changed[k] = estimate->branch_changed;
         }
         if (fault_detected != NULL) {
-            fault_detected[k] = estimate.fault_detected;
+            fault_detected[k] = estimate->fault_detected;
         }
         if (fault_verdict != NULL) {
-            fault_verdict[k] = estimate.fault_verdict;
+            fault_verdict[k] = estimate->fault_verdict;
         }
         if (fault_leg != NULL) {
-            fault_leg[k] = estimate.fault_leg;
+            fault_leg[k] = estimate->fault_leg;
         }
         if (fault_joint != NULL) {
-            fault_joint[k] = estimate.fault_joint;
+            fault_joint[k] = estimate->fault_joint;
         }
         if (condition != NULL) {
-            condition[k] = estimate.condition;
+            condition[k] = estimate->condition;
         }
         if (residual != NULL) {
-            residual[k] = estimate.residual;
+            residual[k] = estimate->residual;
         }
     }
 }

@@ -120,7 +120,8 @@ typedef struct {
     double evidence[32];   /* per isolation candidate: summed squared misfits [m^2] */
     int evidence_cycles;     /* consecutive cycles of the current fault */
     int reserved2;
-    /* scratch of one step (keeps the C stack small; not state) */
+    /* scratch of one step, from here to the end (keeps the C stack small: the complete solve
+       nests parloco_..._forward_displacement under the step; its content is not state) */
     double normal[576];
     double fk_poe[168];
     double fk_poses[256];
@@ -129,6 +130,21 @@ typedef struct {
     double fk_residuals[16];
     int fk_stable[16];
     int fk_pose_index[16];
+    double step_readings[24];
+    double step_feet[24];
+    double step_fitted[24];
+    double step_pose[16];
+    double step_solved[24];
+    double step_solved_pose[16];
+    double solve_best_pose[16];
+    double solve_best_joints[24];
+    double solve_candidate[24];
+    double fk_readings[9];
+    double fk_world[9];
+    int fk_mask[9];
+    int step_free[24];
+    int solve_sensed[24];
+    parloco_tracker_estimate run_estimate;
 } parloco_tracker_state;
 
 /**
@@ -188,7 +204,7 @@ int parloco_tracker_init(parloco_tracker_state *state, int n_legs, const double 
  * steps, at most one complete solve (refined like the fit), and on a detected fault at most
  * 3 n_stance + n_stance candidate fits of at most PARLOCO_TRACKER_ISOLATION_STEPS steps.
  *
- * @param[in,out] state    the tracker (unchanged on PARLOCO_BAD_INPUT)
+ * @param[in,out] state    the tracker (unchanged on PARLOCO_BAD_INPUT but for its scratch)
  * @param[in]     joints   n_legs x 3 readings [rad]
  * @param[in]     sensor_ok n_legs x 3 flags (nonzero = the reading is valid), or NULL for all
  *                         valid; a reading that is not finite is treated as not valid

@@ -2,7 +2,8 @@
  * parloco_strider_tracker_*, with the contract of fuzz_strider.c:
  * - init: PARLOCO_BAD_INPUT exactly for a NULL state or model, n_legs out of 3..8, a model that
  *   is not finite, settings out of range, an initial pose that is not rigid;
- * - step: a documented status; on PARLOCO_BAD_INPUT the state is byte-for-byte unchanged;
+ * - step: a documented status; on PARLOCO_BAD_INPUT the state is byte-for-byte unchanged (up
+ *   to its scratch);
  *   otherwise a finite rigid pose, finite joints wrapped into [-pi, pi], every reading that
  *   sensor_ok drops or that is not finite excluded, used = the stance legs' readings in use,
  *   and when the status is OK with redundancy >= 1 and no fault verdict pending, every stance
@@ -230,7 +231,8 @@ void parloco_fuzz_tracker(const uint8_t *data, size_t size)
             FZ_FAIL("step's return differs from estimate.status");
         }
         if (step_status[t] == PARLOCO_BAD_INPUT) {
-            FZ_CHECK(memcmp(&before, &state, sizeof state) == 0);   /* the state unchanged */
+            /* the state unchanged up to its scratch (the arrays of one step, from normal on) */
+            FZ_CHECK(memcmp(&before, &state, offsetof(parloco_tracker_state, normal)) == 0);
             FZ_CHECK(fz_all_nan(estimate.pose, 16));                /* nothing estimated */
         } else {
             fz_check_estimate(&state, &estimate, readings[t], ok[t]);
