@@ -233,6 +233,9 @@ static double tracker_legs_scale(int n_legs, const double *poe)
 #define TRACKER_MAX_UNKNOWNS 24
 #define TRACKER_STEP_TOLERANCE 1e-6  /* a scaled step below this: converged (the next error is
                                         of its square: 1e-12 of the scale) */
+#define TRACKER_FIRST_STEP_TOLERANCE 3e-4 /* the main fit, from the prediction: one step this small
+                                        leaves an error of about its square (1e-7 of the scale:
+                                        0.04 um on a Go1), far below any encoder's noise */
 #define TRACKER_MAX_NEWTON_STEP 1.5  /* a scaled step above this: diverging */
 #define TRACKER_PIVOT_FLOOR 1e-13    /* a Cholesky pivot below this times the largest diagonal: singular */
 #define TRACKER_INVERSE_ITERATIONS 3 /* inverse-iteration steps of the smallest eigenvalue estimate */
@@ -354,10 +357,11 @@ static double tracker_condition(parloco_tracker_state *s, const double *l, int n
  * joints marked free are unknowns beside the pose, the others are fixed to joints' values.
  * pose and joints hold the start on entry and the fit on exit (only on PARLOCO_OK or
  * PARLOCO_NO_CONVERGENCE are they meaningful). Converged when a step is below
- * TRACKER_STEP_TOLERANCE; info->misfit is that of the point before the last step.
+ * TRACKER_STEP_TOLERANCE (the first one: below first_tolerance); info->misfit is that of the
+ * point before the last step.
  */
 static PARLOCO_NOINLINE void tracker_fit(parloco_tracker_state *s, const int *free_joint, int max_steps,
-                        double pose[16], double *joints, tracker_fit_info *info)
+                        double pose[16], double *joints, tracker_fit_info *info, double first_tolerance)
 {
     const double scale = s->scale;
     double *a = s->normal;
@@ -486,7 +490,7 @@ static PARLOCO_NOINLINE void tracker_fit(parloco_tracker_state *s, const int *fr
             }
         }
         info->iterations = step + 1;
-        if (largest_step < TRACKER_STEP_TOLERANCE) {
+        if (largest_step < (step == 0 ? first_tolerance : TRACKER_STEP_TOLERANCE)) {
             /* converged: misfit and condition of the last evaluation, a step of at most
                TRACKER_STEP_TOLERANCE away (no evaluation more) */
             info->condition = tracker_condition(s, a, n_unknowns, largest_diagonal);
@@ -787,7 +791,7 @@ static PARLOCO_NOINLINE void tracker_complete_solve(parloco_tracker_state *s, co
     for (k = 0; k < 3 * s->n_legs; ++k) {
         joints[k] = best_joints[k];
     }
-    tracker_fit(s, free_joint, PARLOCO_TRACKER_NEWTON_STEPS, pose, joints, info);
+    tracker_fit(s, free_joint, PARLOCO_TRACKER_NEWTON_STEPS, pose, joints, info, TRACKER_STEP_TOLERANCE);
     if (info->status != PARLOCO_OK && !(info->status == PARLOCO_NO_CONVERGENCE
                                         && info->misfit <= s->settings.fault_tolerance)) {
         /* at a singularity the refinement may not converge: the complete solve's own solution,
@@ -868,7 +872,8 @@ static PARLOCO_NOINLINE int tracker_isolate(parloco_tracker_state *s, const doub
             for (k = 0; k < 3 * s->n_legs; ++k) {
                 trial_joints[k] = (s->stance[k / 3] && trial[k]) ? s->pred_joints[k] : readings[k];
             }
-            tracker_fit(s, trial, PARLOCO_TRACKER_ISOLATION_STEPS, trial_pose, trial_joints, &trial_info);
+            tracker_fit(s, trial, PARLOCO_TRACKER_ISOLATION_STEPS, trial_pose, trial_joints, &trial_info,
+                        TRACKER_STEP_TOLERANCE);
             if (trial_info.status == PARLOCO_OK || trial_info.status == PARLOCO_NO_CONVERGENCE) {
                 /* the evidence is the misfit at the fit itself (not before its last step) */
                 trial_info.misfit = tracker_misfit(s, trial_pose, trial_joints);
@@ -1119,7 +1124,7 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
         tracker_complete_solve(s, free_joint, 1, pose, fitted, &info);
         fell_back = 1;
     } else {
-        tracker_fit(s, free_joint, PARLOCO_TRACKER_NEWTON_STEPS, pose, fitted, &info);
+        tracker_fit(s, free_joint, PARLOCO_TRACKER_NEWTON_STEPS, pose, fitted, &info, TRACKER_FIRST_STEP_TOLERANCE);
     }
     /* 2. fault detection and isolation on the fitted misfit */
     if ((info.status == PARLOCO_OK || info.status == PARLOCO_NO_CONVERGENCE) && info.redundancy >= 1
