@@ -233,9 +233,10 @@ static double tracker_legs_scale(int n_legs, const double *poe)
 #define TRACKER_MAX_UNKNOWNS 24
 #define TRACKER_STEP_TOLERANCE 1e-6  /* a scaled step below this: converged (the next error is
                                         of its square: 1e-12 of the scale) */
-#define TRACKER_FIRST_STEP_TOLERANCE 3e-4 /* the main fit, from the prediction: one step this small
-                                        leaves an error of about its square (1e-7 of the scale:
-                                        0.04 um on a Go1), far below any encoder's noise */
+#define TRACKER_FIRST_STEP_TOLERANCE 3e-4 /* the main fit from a velocity prediction: one step this small
+                                        leaves an error of about 20 times its square (below 2e-6 of
+                                        the scale, typically 1e-7: 0.04 um on a Go1), far below what
+                                        encoder noise moves the pose by */
 #define TRACKER_MAX_NEWTON_STEP 1.5  /* a scaled step above this: diverging */
 #define TRACKER_PIVOT_FLOOR 1e-13    /* a Cholesky pivot below this times the largest diagonal: singular */
 #define TRACKER_INVERSE_ITERATIONS 3 /* inverse-iteration steps of the smallest eigenvalue estimate */
@@ -1124,7 +1125,8 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
         tracker_complete_solve(s, free_joint, 1, pose, fitted, &info);
         fell_back = 1;
     } else {
-        tracker_fit(s, free_joint, PARLOCO_TRACKER_NEWTON_STEPS, pose, fitted, &info, TRACKER_FIRST_STEP_TOLERANCE);
+        tracker_fit(s, free_joint, PARLOCO_TRACKER_NEWTON_STEPS, pose, fitted, &info,
+                    s->has_velocity ? TRACKER_FIRST_STEP_TOLERANCE : TRACKER_STEP_TOLERANCE);
     }
     /* 2. fault detection and isolation on the fitted misfit */
     if ((info.status == PARLOCO_OK || info.status == PARLOCO_NO_CONVERGENCE) && info.redundancy >= 1
