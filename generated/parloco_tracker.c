@@ -828,14 +828,16 @@ static PARLOCO_NOINLINE void tracker_complete_solve(parloco_tracker_state *s, co
  */
 static PARLOCO_NOINLINE int tracker_isolate(parloco_tracker_state *s, const double *readings, const int *free_joint,
                            double pose[16], double *joints, tracker_fit_info *info, int *leg_out,
-                           int *joint_out)
+                           int *joint_out, int *ambiguous)
 {
+    double explained_pose[32][12]; /* each explaining candidate's rotation and translation */
     int trial[24], explains[32];
     double trial_pose[16], trial_joints[24], margin;
     int leg, k, j, n_stance = 0, pass, best = -1;
     tracker_fit_info trial_info;
     *leg_out = -1;
     *joint_out = -1;
+    *ambiguous = 0;
     for (leg = 0; leg < s->n_legs; ++leg) {
         n_stance += s->stance[leg];
     }
@@ -883,6 +885,9 @@ static PARLOCO_NOINLINE int tracker_isolate(parloco_tracker_state *s, const doub
                 && trial_info.redundancy >= 1 && tracker_no_jump(s, trial_pose, trial_joints, trial)) {
                 s->evidence[slot] += trial_info.misfit * trial_info.misfit;
                 explains[slot] = trial_info.misfit <= s->settings.fault_tolerance;
+                for (k = 0; k < 12; ++k) {
+                    explained_pose[slot][k] = trial_pose[k];
+                }
             } else {
                 s->evidence[slot] += s->settings.fault_tolerance * s->settings.fault_tolerance;
             }
@@ -909,7 +914,26 @@ static PARLOCO_NOINLINE int tracker_isolate(parloco_tracker_state *s, const doub
             }
         }
         if (second >= 0 && !(s->evidence[second] - s->evidence[best] >= margin)) {
-            return 4; /* explained, not yet decided */
+            /* explained, not yet decided: the estimate is the best candidate's fit, to be trusted
+               only if every candidate that also explains the readings puts the body there too */
+            for (c = 0; c < n_candidates; ++c) {
+                int slot = first + c, r;
+                double angle, dt2 = 0.0, candidate[16] = {0.0};
+                if (slot == best || !explains[slot]) {
+                    continue;
+                }
+                for (k = 0; k < 12; ++k) {
+                    candidate[k] = explained_pose[slot][k];
+                }
+                angle = tracker_rotation_angle(candidate, pose);
+                for (r = 0; r < 3; ++r) {
+                    dt2 += (candidate[4 * r + 3] - pose[4 * r + 3]) * (candidate[4 * r + 3] - pose[4 * r + 3]);
+                }
+                if (!(sqrt(dt2) <= s->settings.fault_tolerance && angle * s->scale <= s->settings.fault_tolerance)) {
+                    *ambiguous = 1;
+                }
+            }
+            return 4;
         }
     }
     if (best < 0) {
@@ -1042,7 +1066,7 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
     parloco_tracker_state *s = state;
     int *free_joint, new_stance[8], n_stance = 0, leg, k, first, verdict = 0;
     int fault_leg = -1, fault_joint = -1, status, fell_back = 0, jumped = 0, stance_changed = 0, n_standing = 0;
-    int touching[8], used[8];
+    int touching[8], used[8], ambiguous = 0;
     double *readings, *new_feet, *pose, *fitted, misfit_before = 0.0;
     tracker_fit_info info;
     for (leg = 0; leg < 8; ++leg) {
@@ -1136,7 +1160,8 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
         estimate->fault_misfit = misfit_before;
         verdict = 3;
         if (info.redundancy >= 2 && !first) {
-            verdict = tracker_isolate(s, readings, free_joint, pose, fitted, &info, &fault_leg, &fault_joint);
+            verdict = tracker_isolate(s, readings, free_joint, pose, fitted, &info, &fault_leg, &fault_joint,
+                                      &ambiguous);
         }
         if (verdict == 1 || verdict == 2) {
             tracker_clear_evidence(s);
@@ -1193,7 +1218,7 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
         for (k = 0; k < 3 * s->n_legs; ++k) {
             fitted[k] = s->joints[k];
         }
-    } else if (verdict == 3) {
+    } else if (verdict == 3 || (verdict == 4 && ambiguous)) {
         status = PARLOCO_NO_SOLUTION;
     } else if (!(info.condition <= s->settings.condition_limit)) {
         status = PARLOCO_SINGULAR;

@@ -61,7 +61,9 @@ typedef struct {
                                case (condition > condition_limit: the branch nearest the
                                prediction kept); PARLOCO_NO_SOLUTION when the readings are
                                inconsistent and no single reading or leg explains it (the pose
-                               is their least-squares fit, not to be trusted);
+                               is their least-squares fit, not to be trusted), or while a fault
+                               is pending and the candidates that explain it disagree on the
+                               pose (the best one's fit, not to be trusted);
                                PARLOCO_NO_CONVERGENCE when no estimate was found (the previous
                                one is repeated); PARLOCO_BAD_INPUT (nothing estimated) */
     int n_stance;           /* stance legs this step */

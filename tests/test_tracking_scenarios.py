@@ -30,8 +30,15 @@ def test_no_jump_no_lost_estimate_no_false_alarm(scenarios):
     name, by_label = scenarios
     for scenario in by_label.values():
         scores = scenario.scores
-        assert scores.lost == 0 and scores.pose_jumps == 0 and scores.branch_changes == 0, (name, scenario.label)
+        assert scores.pose_jumps == 0 and scores.branch_changes == 0, (name, scenario.label)
         assert scores.false_alarms == 0, (name, scenario.label)
+        # no estimate lost without a fault; with one, only the cycles of a pending isolation whose
+        # candidates disagree on the pose are flagged (NO_SOLUTION), and every other is accurate
+        assert scores.lost == 0 or scenario.injected.faults, (name, scenario.label)
+        assert scores.lost <= 0.15 * CYCLES, (name, scenario.label)
+        # (a stuck reading creeping up below the tolerance, 3.6 mm on STriDER, moves the pose
+        # before it is caught)
+        assert scores.position_max_mm < 4.0 and scores.orientation_max_deg < 0.5, (name, scenario.label)
     clean = by_label["no faults, no noise"].scores
     assert clean.position_max_mm < 1e-6 and clean.orientation_max_deg < 1e-6
     noisy = by_label[f"noise {tracking_scenarios.NOISE:.0e} rad"].scores
