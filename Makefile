@@ -16,7 +16,7 @@ demo: $(BUILT)
 	$(VENV)/bin/parloco demo
 
 test: $(BUILT) c-check fuzz-check
-	$(VPY) -m pytest -q
+	$(VPY) -m pytest -q -n auto --dist loadfile
 
 # Virtual environment with the runtime, test and (pinned) derive dependencies.
 $(INSTALLED): pyproject.toml setup.py

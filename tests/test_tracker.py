@@ -354,6 +354,24 @@ def test_condition_estimates_the_scaled_loop_jacobian(go1, go1_log):
     assert exact / 3 < estimate.condition < exact * 3
 
 
+def test_singular_sensing_case_says_so_and_names_the_variety():
+    """STriDER level and centred over its feet, one joint unsensed per leg (2-2-2): the
+    symmetric stance is a singularity of that sensing case (the complete solve's roots meet)."""
+    feet = strider.feet_from_joints(np.array([[0.0, 0.3, -1.0]] * 3), strider.body_pose(0, 0, 0, (0, 0, 1.2)))
+    feet[:, 2] = 0.0
+    pose = np.eye(4)
+    pose[2, 3] = 1.1
+    joints = strider.inverse_displacement(pose, feet)
+    sensed = np.array([[0, 1, 1], [1, 0, 1], [1, 1, 0]], dtype=bool)
+    estimate = strider.Tracker(feet=feet, initial_pose=pose).step(np.where(sensed, joints, 0.0), sensed)
+    assert estimate.status == Status.SINGULAR and estimate.condition > 1e4
+    np.testing.assert_allclose(estimate.pose, pose, atol=1e-6)  # a double root: to about sqrt(eps)
+    report = estimate.singularity
+    assert report is not None and report.rank < 6 and report.variety is not None
+    regular = strider.Tracker(feet=feet, initial_pose=pose).step(joints)  # 3-3-3 there: regular
+    assert regular.status == Status.OK and regular.singularity is None
+
+
 # ---- bad input -------------------------------------------------------------------------------
 
 def test_bad_input_is_refused_clearly(go1, go1_log):

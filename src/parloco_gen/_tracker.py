@@ -95,7 +95,11 @@ class TrackerEstimate(NamedTuple):
     Also: ``residual`` [m] (largest stance-foot misfit of the fit), ``faulty`` (n_legs, 3) bool
     (verdicts in force), ``fault_detected`` (this step's readings were inconsistent),
     ``redundancy`` (loop equations minus unknowns: 0 undetectable, 1 detectable, >= 2
-    isolable), ``complete_solve`` (the step fell back to it), ``iterations``, ``stance``.
+    isolable), ``complete_solve`` (the step fell back to it), ``iterations``, ``stance``, and
+    ``singularity``: when the status is SINGULAR on a three-leg stance, Ch. 5's report of the
+    sensing case (:meth:`parloco_gen.Robot.singularity` with the readings in use as the active
+    joints, relative tolerance 10 / condition_limit): ``.variety`` (Merlet's type of the
+    dependent lines), ``.rank``, ``.free_twists``, ``.fix``; None otherwise.
     """
 
     pose: np.ndarray
@@ -113,6 +117,7 @@ class TrackerEstimate(NamedTuple):
     complete_solve: bool
     iterations: int
     stance: tuple
+    singularity: Optional[object] = None
 
 
 @dataclass(frozen=True)
@@ -296,12 +301,27 @@ class Tracker:
         if e.fault_verdict in _VERDICTS:
             self.fault = self._fault(int(e.fault_verdict), int(e.fault_leg), int(e.fault_joint),
                                      float(e.fault_misfit), int(e.redundancy), self.cycle)
-        estimate = TrackerEstimate(pose, joints, _STATUS[int(e.status)], self._case(used), excluded, self.fault,
+        status = _STATUS[int(e.status)]
+        estimate = TrackerEstimate(pose, joints, status, self._case(used), excluded, self.fault,
                                    bool(e.branch_changed), float(e.condition), float(e.residual), faulty,
                                    bool(e.fault_detected), int(e.redundancy), bool(e.complete_solve),
-                                   int(e.iterations), self._stance_order)
+                                   int(e.iterations), self._stance_order,
+                                   self._singularity(joints, excluded) if status == Status.SINGULAR else None)
         self.cycle += 1
         return estimate
+
+    def _singularity(self, joints, excluded):
+        """Ch. 5's report of a three-leg sensing case near its singularity (None otherwise)."""
+        if len(self._stance_order) != 3:
+            return None
+        active = np.zeros((self._n, 3), dtype=bool)
+        legs = list(self._stance_order)
+        active[legs] = ~excluded[legs]
+        try:
+            return self.robot.singularity(joints, active, self._stance_order,
+                                          tolerance=10.0 / self.settings.condition_limit)
+        except ValueError:  # fewer than six readings in use: no report of that kind
+            return None
 
     def _case(self, used) -> str:
         return "-".join(str(int(used[leg])) for leg in self._stance_order)
