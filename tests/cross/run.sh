@@ -6,7 +6,7 @@
 #  1. generated/ is copied alone and built, unchanged, with its own Makefile under
 #     -std=c99 -Wall -Wextra -Werror -pedantic (plus -fstack-usage -fcallgraph-info=su);
 #  2. tests/cross/report.py reports .text, the worst stack per entry point and any call to an
-#     allocator or to I/O (goals: none, <= 8 KB, <= 200 KB);
+#     allocator or to I/O (goals: none, <= 8 KB, <= 240 KB);
 #  3. tests/cross/test_vectors.c, with the vectors the test suite computed on x86-64
 #     (build/cross/parloco_vectors.h, tests/cross/vectors.py), runs under qemu-user and must
 #     match to 1e-12; again with multiply-add contraction (-ffp-contract=fast), which a
