@@ -356,7 +356,7 @@ static double tracker_condition(parloco_tracker_state *s, const double *l, int n
 /*
  * Gauss-Newton on the loop equations of the stance feet (derive/stance/tracker.py): the
  * joints marked free are unknowns beside the pose, the others are fixed to joints' values.
- * pose and joints hold the start on entry and the fit on exit (only on PARLOCO_OK or
+ * pose and joints hold the start on entry and the fit on return (only on PARLOCO_OK or
  * PARLOCO_NO_CONVERGENCE are they meaningful). Converged when a step is below
  * TRACKER_STEP_TOLERANCE (the first one: below first_tolerance); info->misfit is that of the
  * point before the last step.
