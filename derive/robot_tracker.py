@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from derive.codegen.spec import CModule, FunctionSpec, Macro
+from derive.codegen.spec import CModule, FunctionSpec
 from derive.legs import poe
 from derive.robot_stance import _folded
 from derive.stance import tracker
@@ -38,12 +38,7 @@ def tracker_module(name: str, legs: list[dict], substitutions: list[dict], poe_v
         brief=f"Fault-tolerant stance state estimation of the robot folder {name!r}: the body pose every "
               "control cycle, each leg's numbers folded in.",
         functions=tuple(functions),
-        macros=(
-            Macro(f"{upper}_NEWTON_STEPS", "8", "Gauss-Newton steps at most per fit"),
-            Macro(f"{upper}_ISOLATION_STEPS", "6", "Gauss-Newton steps at most of each candidate fit of fault isolation"),
-            Macro(f"{upper}_READMIT_CYCLES", "200",
-                  "default cycles a reading found faulty must agree with the estimate before it is used again"),
-        ),
+        macros=tracker.tracker_macros(upper),
         api_template="robot_tracker_api.h.jinja",
         source_template="robot_tracker_runtime.c.jinja",
         extra={"derivation": "derive/robot_tracker.py (derive/stance/tracker.py, derive/legs/poe.py)",

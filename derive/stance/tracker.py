@@ -86,22 +86,27 @@ def spec_rotation_update() -> FunctionSpec:
     )
 
 
+def tracker_macros(prefix: str) -> tuple[Macro, ...]:
+    """The runtime's bounds, named PREFIX_...: generated/ and every robot folder share them."""
+    return (
+        Macro(f"{prefix}_NEWTON_STEPS", "8",
+              "Gauss-Newton steps at most per fit (from the previous cycle's estimate 2 or 3 "
+              "reach the rounding floor)"),
+        Macro(f"{prefix}_ISOLATION_STEPS", "6",
+              "Gauss-Newton steps at most of each candidate fit of fault isolation"),
+        Macro(f"{prefix}_READMIT_CYCLES", "200",
+              "default cycles a reading found faulty must agree with the estimate before it "
+              "is used again (0.2 s at 1 kHz)"),
+    )
+
+
 def module() -> CModule:
     return CModule(
         name="tracker",
         brief="Fault-tolerant stance state estimation: the body pose every control cycle (Sec. 2.4, Ch. 10).",
         functions=(spec_foot_rows(), spec_rotation_update()),
-        macros=(
-            Macro("PARLOCO_TRACKER_MAX_LEGS", str(MAX_LEGS), "legs of one robot a tracker follows"),
-            Macro("PARLOCO_TRACKER_NEWTON_STEPS", "8",
-                  "Gauss-Newton steps at most per fit (from the previous cycle's estimate 2 or 3 "
-                  "reach the rounding floor)"),
-            Macro("PARLOCO_TRACKER_ISOLATION_STEPS", "6",
-                  "Gauss-Newton steps at most of each candidate fit of fault isolation"),
-            Macro("PARLOCO_TRACKER_READMIT_CYCLES", "200",
-                  "default cycles a reading found faulty must agree with the estimate before it "
-                  "is used again (0.2 s at 1 kHz)"),
-        ),
+        macros=(Macro("PARLOCO_TRACKER_MAX_LEGS", str(MAX_LEGS), "legs of one robot a tracker follows"),
+                *tracker_macros("PARLOCO_TRACKER")),
         api_template="tracker_api.h.jinja",
         source_template="tracker_runtime.c.jinja",
         extra={"derivation": "derive/stance/tracker.py", "max_legs": MAX_LEGS,

@@ -62,7 +62,8 @@ class TrackerFault:
     0-based index in ``robot.legs`` and in the leg's ``joint_names``; strider: leg 1-3 and
     joint 2-4 as in theta_{joint,leg}); ``leg_name``/``joint_name`` where known. Evidence:
     ``misfit`` [m], the largest stance-foot misfit with every reading in use, against
-    ``tolerance``; ``cycle``, the step (0-based, counted from the tracker's start) it was found.
+    ``tolerance`` (NaN for a verdict found inside :meth:`Tracker.run`, which records no
+    per-cycle misfit); ``cycle``, the step (0-based, counted from the tracker's start) it was found.
     """
 
     status: str
@@ -143,16 +144,15 @@ class TrackerRun:
 
 def feet_from_distances(foot_distances) -> np.ndarray:
     """Three feet (3, 3) in the frame of Eqs. 2.9-2.11 from their distances (d12, d23, d31):
-    origin at their centroid, X toward P1, Z = X x (P2 - centroid) normalised, feet in z = 0."""
+    a triangle with those sides, placed in that frame by parloco_strider_pose_from_feet (the
+    SymPy-derived frame: origin at the feet's centroid, X toward P1, Z = X x (P2 - centroid))."""
     d12, d23, d31 = (float(v) for v in foot_distances)
-    x3 = (d31 * d31 + d12 * d12 - d23 * d23) / (2.0 * d12)
-    triangle = np.array([[0.0, 0.0, 0.0], [d12, 0.0, 0.0], [x3, np.sqrt(max(d31 * d31 - x3 * x3, 0.0)), 0.0]])
-    triangle -= triangle.mean(axis=0)
-    x = triangle[0] / np.linalg.norm(triangle[0])
-    z = np.cross(x, triangle[1])
-    z /= np.linalg.norm(z)
-    frame = np.array([x, np.cross(z, x), z])
-    return np.ascontiguousarray(triangle @ frame.T)
+    x3 = (d31 * d31 + d12 * d12 - d23 * d23) / (2.0 * d12)  # the law of cosines at P1
+    triangle = np.ascontiguousarray([[0.0, 0.0, 0.0], [d12, 0.0, 0.0],
+                                     [x3, np.sqrt(max(d31 * d31 - x3 * x3, 0.0)), 0.0]])
+    frame, degeneracy = np.empty((4, 4)), np.empty(2)
+    lib.parloco_strider_pose_from_feet(double_ptr(triangle), double_ptr(frame), double_ptr(degeneracy))
+    return np.ascontiguousarray(triangle @ frame[:3, :3].T + frame[:3, 3])
 
 
 class Tracker:
@@ -426,21 +426,22 @@ class Tracker:
 
 
 def _strider_robot(geometry):
-    """STriDER's legs as a Robot: the DH chain of robots/strider.toml with this geometry's numbers."""
-    from .description import _robot_from_toml
+    """STriDER's legs as a Robot: the DH chain of robots/strider.toml with this geometry's numbers,
+    through the description reader's own leg builder."""
+    from .description import RobotDescription, _toml_leg
     from .robot import Robot
 
-    lines = ['[robot]', 'name = "strider"', 'base = "body"', 'angle_unit = "radians"']
-    quarter = repr(float(np.pi / 2))
-    for i, row in enumerate(geometry.per_leg()):
-        l0, l1, l2, l3, l4, theta1, psi = (repr(float(v)) for v in row)
-        lines += ['[[legs]]', f'name = "foot{i + 1}"', f'placement = [{{ rz = {psi} }}, {{ tx = {l0} }}]', 'dh = [',
-                  f'  {{ theta = {float(row[5]) + np.pi / 2!r}, d = 0.0, a = {l1}, alpha = {quarter} }},',
-                  f'  {{ joint = "theta2{i + 1}", offset = {-np.pi / 2!r}, d = {l2}, a = 0.0, alpha = {quarter} }},',
-                  f'  {{ joint = "theta3{i + 1}", offset = 0.0, d = 0.0, a = {l3}, alpha = 0.0 }},',
-                  f'  {{ joint = "theta4{i + 1}", offset = 0.0, d = 0.0, a = {l4}, alpha = 0.0 }},', ']']
-        del theta1
-    return Robot(_robot_from_toml("\n".join(lines).encode(), "parloco_gen.strider.Geometry"))
+    quarter = np.pi / 2
+    legs = []
+    for i, (l0, l1, l2, l3, l4, theta1, psi) in enumerate(geometry.per_leg().tolist()):
+        table = {"placement": [{"rz": psi}, {"tx": l0}], "dh": [
+            {"theta": theta1 + quarter, "d": 0.0, "a": l1, "alpha": quarter},
+            {"joint": f"theta2{i + 1}", "offset": -quarter, "d": l2, "a": 0.0, "alpha": quarter},
+            {"joint": f"theta3{i + 1}", "offset": 0.0, "d": 0.0, "a": l3, "alpha": 0.0},
+            {"joint": f"theta4{i + 1}", "offset": 0.0, "d": 0.0, "a": l4, "alpha": 0.0}]}
+        legs.append(_toml_leg(f"foot{i + 1}", table, 1.0))
+    return Robot(RobotDescription(name="strider", base="body", legs=tuple(legs),
+                                  source="parloco_gen.strider.Geometry"))
 
 
 def strider_nominal_joints(geometry, feet) -> Optional[np.ndarray]:
