@@ -32,7 +32,7 @@ $(BUILT): $(INSTALLED) $(GENERATED_FILES) src/parloco_gen/_build_ffi.py
 
 build: $(BUILT)
 
-# Regenerate generated/ from derive/ and templates/ (SymPy + jinja2, pinned versions).
+# Regenerate generated/ from derive/, templates/ and runtime/ (SymPy + jinja2, pinned versions).
 derive: $(INSTALLED)
 	$(VPY) -m derive
 	$(MAKE) build

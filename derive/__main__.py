@@ -15,6 +15,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 GENERATED = ROOT / "generated"
+# Runtime C that no derivation produces (the root finder), copied verbatim into every folder.
+RUNTIME = ROOT / "runtime"
+RUNTIME_FILES = ("parloco_roots.h", "parloco_roots.c")
 DOCS = ROOT / "docs"
 
 
@@ -63,7 +66,8 @@ def sp_float(value: float):
 
 
 def render_common(env) -> dict[str, str]:
-    """The shared runtime every folder carries: parloco_common.{h,c} and parloco_roots.{h,c}."""
+    """The shared runtime every folder carries: parloco_common.{h,c} (rendered) and the plain C
+    files of runtime/ (parloco_roots.{h,c}, copied)."""
     from derive.codegen.status import STATUSES
 
     from derive.codegen.cse import lower
@@ -81,8 +85,7 @@ def render_common(env) -> dict[str, str]:
     return {
         "parloco_common.h": env.get_template("parloco_common.h.jinja").render(common_source),
         "parloco_common.c": env.get_template("parloco_common.c.jinja").render(common_source),
-        "parloco_roots.h": env.get_template("parloco_roots.h.jinja").render(common),
-        "parloco_roots.c": env.get_template("parloco_roots.c.jinja").render(common),
+        **{name: (RUNTIME / name).read_text(encoding="utf-8") for name in RUNTIME_FILES},
     }
 
 

@@ -1878,7 +1878,7 @@ int parloco_strider_tracker_init(parloco_tracker_state *state, const double mode
 int parloco_strider_tracker_step(parloco_tracker_state *state, const double joints[9], const int *sensor_ok,
                                  const int *stance, const double *feet, parloco_tracker_estimate *estimate);
 
-/* ==== parloco_roots (templates/parloco_roots.h.jinja) ==== */
+/* ==== parloco_roots (runtime/parloco_roots.h) ==== */
 #define PARLOCO_ROOTS_MAX_DEGREE 16
 int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], double roots_im[],
                        int *n_roots);

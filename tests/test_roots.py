@@ -1,4 +1,4 @@
-"""The C root finder (templates/parloco_roots.c.jinja) against mpmath and known roots."""
+"""The C root finder (runtime/parloco_roots.c) against mpmath and known roots."""
 import math
 
 import mpmath
@@ -197,3 +197,12 @@ def test_warm_start_bad_input():
     assert lib.parloco_poly_roots_warm(2, c, 2, ffi.NULL, start, re, im, n, ffi.NULL, ffi.NULL, ffi.NULL) == BAD_INPUT
     assert lib.parloco_poly_roots_warm(2, ffi.NULL, 2, start, start, re, im, n, ffi.NULL, ffi.NULL, ffi.NULL) == BAD_INPUT
     assert n[0] == 0
+
+
+def test_generated_copies_are_the_runtime_files_byte_for_byte():
+    """runtime/ is the only place the root finder is written; generated/ carries a copy."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    for name in ("parloco_roots.h", "parloco_roots.c"):
+        assert (root / "generated" / name).read_bytes() == (root / "runtime" / name).read_bytes()

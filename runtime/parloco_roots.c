@@ -1,6 +1,11 @@
-{% import "_macros.jinja" as m %}
-{{ m.file_banner("parloco_roots.c", "parloco_roots.c.jinja", "complex roots of real polynomials of degree <= 16 (Aberth-Ehrlich)") }}
-{% raw %}
+/*
+ * parloco_roots.c: complex roots of real polynomials of degree <= 16 (Aberth-Ehrlich)
+ *
+ * Runtime C that no derivation produces: `make derive` copies runtime/parloco_roots.c
+ * byte for byte into generated/ and into every robot folder: edit runtime/parloco_roots.c,
+ * never a copy (tests/test_roots.py checks that the copies match).
+ */
+
 /* parloco_roots.c -- complex roots of a real polynomial of degree <= 16.
  *
  * Method: simultaneous Aberth-Ehrlich iteration (L. W. Ehrlich, CACM 10,
@@ -1774,4 +1779,3 @@ int parloco_poly_roots(int degree, const double coeffs[], double roots_re[], dou
     return parloco_poly_roots_warm(degree, coeffs, 0, NULL, NULL, roots_re, roots_im, n_roots, NULL,
                                    NULL, NULL);
 }
-{% endraw %}

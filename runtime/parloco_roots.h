@@ -1,6 +1,11 @@
-{% import "_macros.jinja" as m %}
-{{ m.file_banner("parloco_roots.h", "parloco_roots.h.jinja", "complex roots of real polynomials of degree <= 16 (Aberth-Ehrlich)") }}
-{% raw %}
+/*
+ * parloco_roots.h: complex roots of real polynomials of degree <= 16 (Aberth-Ehrlich)
+ *
+ * Runtime C that no derivation produces: `make derive` copies runtime/parloco_roots.h
+ * byte for byte into generated/ and into every robot folder: edit runtime/parloco_roots.h,
+ * never a copy (tests/test_roots.py checks that the copies match).
+ */
+
 /* parloco_roots.h -- complex roots of real-coefficient polynomials, degree <= 16.
  *
  * Simultaneous Aberth-Ehrlich iteration (Ehrlich 1967, Aberth 1973) with
@@ -86,4 +91,3 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int n_start, cons
 int parloco_root_is_real(double re, double im, double err, double rel_tol);
 
 #endif /* PARLOCO_ROOTS_H */
-{% endraw %}
