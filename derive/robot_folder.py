@@ -47,36 +47,48 @@ def robot_module(robot, name: str) -> CModule:
         raise ValueError(f"robot name {name!r} must be a C identifier: lower case letters, digits, "
                          "underscores, starting with a letter (at most 32 characters)")
     from parloco_gen.leg_structure import RPRR
+    from parloco_gen._leg_general_3r import general_3r_formulation
 
     functions = []
     legs = []
     for leg in robot.legs:
-        if leg.structure != RPRR:
-            raise ValueError(f"leg {leg.name!r} is {leg.structure}: robot folders support R⊥R∥R legs "
-                             "only so far (the Python Robot solves every class)")
         prefix = f"{name}_leg{leg.index}"
         poe_values = leg.classification.poe
-        model_values = leg.classification.rprr_model
-        poe_specs = [s for s in poe.leg_specs(prefix, substitute=_substitution(poe.POE_MODEL, poe_values),
-                                              static=True)
-                     if s.name.endswith(("_foot", "_foot_jacobian", "_foot_and_jacobian", "_foot_from_trig",
-                                             "_joint_torques"))]
-        functions += poe_specs
-        functions += rprr.rprr_specs(f"{prefix}_rprr",
-                                     substitute=_substitution(rprr.RPRR_MODEL, model_values))
-        limits = leg._c_limits
-        legs.append({
+        general = leg.structure != RPRR
+        # the foot-from-trig form serves the R-perp-R-par-R closed form's exact residual only
+        wanted = ("_foot", "_foot_jacobian", "_foot_and_jacobian", "_joint_torques",
+                  *(() if general else ("_foot_from_trig",)))
+        functions += [s for s in poe.leg_specs(prefix, substitute=_substitution(poe.POE_MODEL, poe_values),
+                                               static=True)
+                      if s.name.endswith(wanted)]
+        entry = {
             "index": leg.index, "prefix": prefix, "name": leg.name,
             "joint_names": list(leg.joint_names), "structure": leg.structure,
             "poe": [_c_number(v) for v in poe_values],
-            "model": [_c_number(v) for v in model_values],
-            "limits": [_c_number(v) for v in limits],
+            "limits": [_c_number(v) for v in leg._c_limits],
             "limits_text": "none" if leg.limits is None else ", ".join(
                 f"[{leg.limits[k, 0]:+.6g}, {leg.limits[k, 1]:+.6g}]" for k in range(3)),
-        })
-    # the 3x3 solves work on numbers and are shared by every leg
+            "general_model": None,
+        }
+        if general:
+            # Pieper's reduction with a runtime model (generated/parloco_leg_general_3r.c, shipped
+            # with the folder): the model parloco_leg_general_3r_model_init computed for this leg,
+            # the same numbers parloco_gen.Robot passes, so both return the same branches
+            entry["general_model"] = [_c_number(v) for v in leg._general]
+            entry["formulation"] = general_3r_formulation(leg._general)
+        else:
+            model_values = leg.classification.rprr_model
+            functions += rprr.rprr_specs(f"{prefix}_rprr",
+                                         substitute=_substitution(rprr.RPRR_MODEL, model_values))
+            entry["model"] = [_c_number(v) for v in model_values]
+        legs.append(entry)
+    any_general = any(entry["general_model"] is not None for entry in legs)
+    any_rprr = any(entry["general_model"] is None for entry in legs)
+    # the 3x3 solves work on numbers and are shared by every leg: J^-T tau (statics) always,
+    # J^-1 e for the Newton refinement of an R-perp-R-par-R closed form
     functions += [replace(s, name=s.name.replace(f"{name}_shared", "leg"), static=True)
-                  for s in poe.leg_specs(f"{name}_shared") if "solve" in s.name]
+                  for s in poe.leg_specs(f"{name}_shared")
+                  if "solve" in s.name and (any_rprr or "transposed" in s.name)]
     upper = name.upper()
     return CModule(
         name=name,
@@ -92,7 +104,10 @@ def robot_module(robot, name: str) -> CModule:
         ),
         api_template="robot_api.h.jinja",
         source_template="robot_runtime.c.jinja",
-        extra={"derivation": "parloco_gen's derive/legs/poe.py and derive/legs/rprr.py", "legs": legs, "robot_name": robot.name, "base": robot.base, "c_name": name},
+        extra={"derivation": "parloco_gen's derive/legs/poe.py and derive/legs/rprr.py"
+                             + (" (general 3R legs: derive/legs/general_3r.py)" if any_general else ""),
+               "legs": legs, "robot_name": robot.name, "base": robot.base, "c_name": name,
+               "includes": ["parloco_leg_general_3r.h"] if any_general else []},
     )
 
 
@@ -110,6 +125,12 @@ def render_robot_folder(robot, name: str) -> dict[str, str]:
     from derive.codegen.status import STATUSES
     from derive.stance import elimination
 
+    if module.extra["includes"]:  # a general 3R leg's inverse kinematics, as generated/ has it
+        from derive.legs import general_3r
+
+        shared = {"statuses": STATUSES, "cdef": False, **lower_module(general_3r.module(), lambda *_: None)}
+        files["parloco_leg_general_3r.h"] = env.get_template("module.h.jinja").render(shared)
+        files["parloco_leg_general_3r.c"] = env.get_template("module.c.jinja").render(shared)
     if robot.n_legs >= 3:  # and the loop equations and 2-2-2 elimination, as generated/ has them
         shared = {"statuses": STATUSES, "cdef": False, **lower_module(elimination.module(), lambda *_: None)}
         files["parloco_fk_elimination.h"] = env.get_template("module.h.jinja").render(shared)

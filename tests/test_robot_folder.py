@@ -17,7 +17,7 @@ import pytest
 from parloco_gen import Status
 from parloco_gen.robot import Robot
 
-from leg_constructions import go1_like_robot, random_robot
+from leg_constructions import go1_like_robot, random_robot, wrapped_distance
 
 ROOT = Path(__file__).resolve().parents[1]
 STRICT = "-std=c99 -Wall -Wextra -Werror -pedantic -O2"
@@ -53,7 +53,12 @@ def _run(driver, lines):
 def test_folded_folder_builds_alone_and_matches_the_runtime_kernels(make, name, tmp_path):
     robot = Robot(make())
     _, driver = _build(robot, name, tmp_path)
-    rng = np.random.default_rng(12)
+    _check_legs(robot, driver, np.random.default_rng(12))
+
+
+def _check_legs(robot, driver, rng):
+    """Feet, foot Jacobians, every inverse-kinematics slot and the statics of the folder's C
+    against parloco_gen.Robot (generated/'s runtime kernels) over random joint angles."""
     q = rng.uniform(-np.pi, np.pi, (30, robot.n_legs, 3))
     feet = np.array([robot.feet_from_joints(qk) for qk in q])
     lines = [f"fk {i} " + " ".join(repr(float(v)) for v in q[k, i]) for k in range(30) for i in range(robot.n_legs)]
@@ -73,6 +78,10 @@ def test_folded_folder_builds_alone_and_matches_the_runtime_kernels(make, name, 
         ok = status[0] != Status.UNREACHABLE
         assert np.max(np.abs(row[1:13].reshape(4, 3)[ok] - joints[0][ok])) <= 1e-11
         assert np.all(row[13:17][ok] <= 1e-12)
+        within = robot.leg_inverse_kinematics(i, feet[k, i])
+        assert [bool(b.within_limits) for b in within] == [bool(v) for v in row[21:25][ok]]
+        # the angles that made the target are among the branches
+        assert min(wrapped_distance(row[1 + 3 * s: 4 + 3 * s], q[k, i]) for s in np.flatnonzero(ok)) <= 1e-8
     torques = robot.joint_torques(q[0], forces)
     assert np.max(np.abs(results[-1][1:] - torques.ravel())) <= 1e-12
 
@@ -103,9 +112,10 @@ def test_rendering_is_byte_stable_and_names_are_checked(tmp_path):
 
 # ---- stance kinematics in the folder (issue 13, section 4) ---------------------------------
 
-# Go1 and ANYmal C (its joint frames rotated); the hexapod's six legs run through the same
-# per-leg template (its 23 s of rendering were the slowest of make test)
-STANCE_ROBOTS = ["go1", "anymal_c"]
+# Go1, ANYmal C (its joint frames rotated) and three general 3R legs (tests/robots/general3r.urdf:
+# Pieper's reduction in the folder); the hexapod's six legs run through the same per-leg
+# template (its 23 s of rendering were the slowest of make test)
+STANCE_ROBOTS = ["go1", "anymal_c", "general3r"]
 HEXAPOD = ROOT / "robots" / "hexapod.urdf"
 # (sensed joints of the three stance legs, how the feet are given): 2-2-2 and 3-2-1 twice
 STANCE_CASES = [
@@ -123,6 +133,8 @@ STANCE_CASES = [
 def _stance_robot(name):
     if name == "hexapod":
         return Robot.from_urdf(HEXAPOD)
+    if name == "general3r":
+        return Robot.from_urdf(ROOT / "tests" / "robots" / "general3r.urdf")
     sys.path.insert(0, str(ROOT / "tests" / "robots"))
     import erd
     return Robot.from_urdf(erd.urdf_path(name))
@@ -182,6 +194,8 @@ def _parse_fd(row):
 def _stances(robot):
     if robot.n_legs == 6:
         return [(0, 2, 4), (1, 3, 5), (3, 4, 2)]
+    if robot.n_legs == 3:
+        return [(0, 1, 2), (2, 0, 1), (1, 2, 0)]
     return [(0, 1, 2), (1, 3, 2), (3, 0, 1), (2, 3, 0)]
 
 
@@ -218,6 +232,15 @@ def test_folder_forward_displacement_matches_the_robot(stance_folder):
             assert min(errors) <= 1e-12, (result.case, stance, min(errors))
             assert abs(best[34] - reference.residual) <= 1e-12 and bool(best[35]) == reference.stable
     assert {"3-3-3", "3-3-2", "3-3-1", "3-2-2", "3-2-1", "2-2-2"} <= cases
+
+
+def test_folder_legs_match_the_robot(stance_folder):
+    """Real robots' legs (Go1, ANYmal C's rotated joint frames) and general 3R legs (Pieper's
+    reduction, shipped as parloco_leg_general_3r.c with the leg models folded in)."""
+    robot, driver, folder = stance_folder
+    _check_legs(robot, driver, np.random.default_rng(20))
+    general = any(leg.structure != "R⊥R∥R" for leg in robot.legs)
+    assert (folder / "parloco_leg_general_3r.c").exists() == general
 
 
 def test_folder_least_squares_and_jacobians_match_the_robot(stance_folder):
@@ -310,12 +333,12 @@ def test_folder_with_stance_is_warning_free_under_the_lint_flags(tmp_path):
 
 def test_folder_tracker_matches_the_robot_tracker(stance_folder):
     """parloco_NAME_tracker (folded legs, the folder's complete solves) against Robot.tracker
-    (generated/parloco_tracker.c, runtime leg models) standing on four feet (the hexapod on
-    three) with a dropped reading and a bias fault: the same statuses, exclusions and
+    (generated/parloco_tracker.c, runtime leg models) standing on four feet (a robot of three
+    or six legs on three) with a dropped reading and a bias fault: the same statuses, exclusions and
     estimates (to rounding), and the fault isolated."""
     robot, driver, _ = stance_folder
     rng = np.random.default_rng(31)
-    stance = _stances(robot)[0] if robot.n_legs == 6 else (0, 1, 2, 3)
+    stance = _stances(robot)[0] if robot.n_legs in (3, 6) else (0, 1, 2, 3)
     joints, pose = _random_state(robot, rng)
     world = robot.feet_from_joints(joints, pose)
     cycles = 60
