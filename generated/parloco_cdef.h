@@ -1222,7 +1222,8 @@ void parloco_leg_jacobians_batch(size_t n, size_t n_legs, const double *poe, con
 
 /**
  * Joint torques tau = J^T f of n_legs legs for n items (forces + 3 (n_legs k + i) in the base
- * frame [N], torques likewise [N m]); status as parloco_leg_feet_batch.
+ * frame [N], torques likewise [N m]); status as parloco_leg_feet_batch, and PARLOCO_BAD_INPUT
+ * (the item all NaN) when a torque overflows a double (forces near DBL_MAX).
  */
 void parloco_leg_joint_torques_batch(size_t n, size_t n_legs, const double *poe, const double *joints,
                                      const double *forces, double *torques, int *status);
@@ -1230,7 +1231,8 @@ void parloco_leg_joint_torques_batch(size_t n, size_t n_legs, const double *poe,
 /**
  * Foot forces from joint torques, f = J^-T tau, of n_legs legs for n items; an item whose
  * Jacobian is singular (|det J| <= PARLOCO_LEG_SINGULAR_DET times the product of its column
- * norms) gets PARLOCO_SINGULAR and NaN forces for that leg.
+ * norms) gets PARLOCO_SINGULAR and NaN forces for that leg; PARLOCO_BAD_INPUT (the item all
+ * NaN) for NaN/inf inputs or a force that overflows a double (torques near DBL_MAX).
  */
 void parloco_leg_foot_forces_batch(size_t n, size_t n_legs, const double *poe, const double *joints,
                                    const double *torques, double *forces, int *status);

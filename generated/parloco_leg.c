@@ -798,8 +798,9 @@ static int leg_fit_limit(double *angle, double lower, double upper)
 }
 
 /* f = J^-T tau for one leg from its numeric foot Jacobian (Ch. 4 statics, Cramer's rule):
- * 1 and the force, or 0 and NaN when |det J| is at most LEG_SINGULAR_DET times the product
- * of J's column norms (a singular leg has no unique foot force). */
+ * PARLOCO_OK and the force; PARLOCO_SINGULAR and NaN when |det J| is at most LEG_SINGULAR_DET
+ * times the product of J's column norms (a singular leg has no unique foot force);
+ * PARLOCO_BAD_INPUT and NaN when the force overflows a double (torques near DBL_MAX). */
 static int leg_force_from_torques(const double jacobian[9], const double torques[3], double force[3])
 {
     double terms[4];
@@ -809,12 +810,16 @@ static int leg_force_from_torques(const double jacobian[9], const double torques
     leg_solve_transposed_terms(jacobian, torques, terms);
     if (!(fabs(terms[0]) > LEG_SINGULAR_DET * c0 * c1 * c2)) {
         parloco_fill_nan(force, 3);
-        return 0;
+        return PARLOCO_SINGULAR;
     }
     force[0] = terms[1] / terms[0];
     force[1] = terms[2] / terms[0];
     force[2] = terms[3] / terms[0];
-    return 1;
+    if (!leg_finite3(force)) {
+        parloco_fill_nan(force, 3);
+        return PARLOCO_BAD_INPUT;
+    }
+    return PARLOCO_OK;
 }
 
 static void leg_rprr_fail(double joints[12], double residual[4], int branch_status[4], int within_limits[4],
@@ -1059,6 +1064,10 @@ void parloco_leg_joint_torques_batch(size_t n, size_t n_legs, const double *poe,
             parloco_leg_joint_torques(poe + PARLOCO_LEG_POE_SIZE * leg, q + 3 * leg, f + 3 * leg, out + 3 * leg);
         }
         status[k] = PARLOCO_OK;
+        if (!parloco_all_finite(out, 3 * n_legs)) { /* forces near DBL_MAX: the torques overflow */
+            parloco_fill_nan(out, 3 * n_legs);
+            status[k] = PARLOCO_BAD_INPUT;
+        }
     }
 }
 
@@ -1078,10 +1087,15 @@ void parloco_leg_foot_forces_batch(size_t n, size_t n_legs, const double *poe, c
         status[k] = PARLOCO_OK;
         for (leg = 0; leg < n_legs; ++leg) {
             double jacobian[9];
+            int leg_status;
             parloco_leg_foot_jacobian(poe + PARLOCO_LEG_POE_SIZE * leg, q + 3 * leg, jacobian);
-            if (!leg_force_from_torques(jacobian, t + 3 * leg, out + 3 * leg)) {
-                status[k] = PARLOCO_SINGULAR;
+            leg_status = leg_force_from_torques(jacobian, t + 3 * leg, out + 3 * leg);
+            if (leg_status == PARLOCO_BAD_INPUT || status[k] == PARLOCO_OK) {
+                status[k] = status[k] == PARLOCO_BAD_INPUT ? status[k] : leg_status;
             }
+        }
+        if (status[k] == PARLOCO_BAD_INPUT) { /* nothing half-written */
+            parloco_fill_nan(out, 3 * n_legs);
         }
     }
 }

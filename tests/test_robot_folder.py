@@ -362,3 +362,26 @@ def test_folder_tracker_matches_the_robot_tracker(stance_folder):
         np.testing.assert_allclose(row[20:20 + 3 * n].reshape(n, 3), estimate.joints, atol=1e-8)
         np.testing.assert_array_equal(row[20 + 3 * n:].reshape(n, 3).astype(bool), estimate.excluded)
     assert estimate.excluded[stance[1], 2] and estimate.fault.status == "sensor"
+
+
+FUZZ_RUNS = 20000
+
+
+def test_folder_survives_the_fuzzer(stance_folder, tmp_path):
+    """tests/fuzz/folder/fuzz_folder.c on the folder's sources under ASan/UBSan: every leg,
+    body, stance and tracker entry point with adversarial and realistic inputs (documented
+    statuses, NaN on failure, verified outputs on success, batches equal to single calls),
+    FUZZ_RUNS seeded inputs (reproducible: `fuzz_folder N SEED`)."""
+    robot, _, folder = stance_folder
+    name = folder.name
+    binary = tmp_path / "fuzz_folder"
+    sanitize = "-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all".split()
+    subprocess.run([CC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-g", "-O1", *sanitize,
+                    "-DPARLOCO_FUZZ_STANDALONE", f"-DROBOT={name}", f"-DROBOT_UPPER={name.upper()}",
+                    f'-DROBOT_HEADER="parloco_{name}.h"', f'-DROBOT_STANCE_HEADER="parloco_{name}_stance.h"',
+                    f'-DROBOT_TRACKER_HEADER="parloco_{name}_tracker.h"', f"-I{folder}",
+                    f"-I{ROOT / 'tests' / 'fuzz'}", str(ROOT / "tests/fuzz/folder/fuzz_folder.c"),
+                    *sorted(str(p) for p in folder.glob("*.c")), "-lm", "-o", str(binary)], check=True)
+    run = subprocess.run([str(binary), str(FUZZ_RUNS), str(robot.n_legs)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert f"{FUZZ_RUNS} random inputs, all checks passed" in run.stdout

@@ -182,6 +182,20 @@ def test_statics_round_trip_and_singular_legs():
     assert list(status) == [Status.OK, Status.SINGULAR]
     assert np.all(np.isfinite(values[0]))
 
+    # values whose result overflows a double: BAD_INPUT and all NaN, never inf (found by the
+    # folder fuzzer: forces at DBL_MAX gave inf foot forces with status OK)
+    huge = np.full((4, 3), 1.7e308)
+    with pytest.raises(ValueError, match="overflows"):
+        robot.foot_forces(q, huge)
+    for scale in (1.0, -1.0):  # J^T f: finite, or refused when it overflows
+        try:
+            assert np.all(np.isfinite(robot.joint_torques(q, scale * np.full((4, 3), np.finfo(float).max))))
+        except ValueError as error:
+            assert "overflows" in str(error)
+    values, status = robot.foot_forces(np.stack([q, q]), np.stack([torques, huge]))
+    assert list(status) == [Status.OK, Status.BAD_INPUT]
+    assert np.all(np.isfinite(values[0])) and np.all(np.isnan(values[1]))
+
 
 def test_batches_equal_single_calls_bit_for_bit_and_flag_bad_items():
     robot = _robot(8, 3)

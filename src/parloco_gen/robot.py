@@ -267,6 +267,8 @@ class Robot:
         if single:
             if status[0] == Status.SINGULAR:
                 raise ValueError("a leg's foot Jacobian is singular: no unique foot force")
+            if status[0] == Status.BAD_INPUT and np.all(np.isfinite(v)) and np.all(np.abs(q) <= 1e6):
+                raise ValueError(f"{name} too large: the result overflows a double")
             _raise_bad(status[0], f"joints and {name}")
             return out[0]
         return out, status
