@@ -57,7 +57,7 @@ def robot_module(robot, name: str) -> CModule:
         general = leg.structure != RPRR
         # the foot-from-trig form serves the R-perp-R-par-R closed form's exact residual only
         wanted = ("_foot", "_foot_jacobian", "_foot_and_jacobian", "_joint_torques",
-                  *(() if general else ("_foot_from_trig",)))
+                  *(() if general else ("_foot_from_trig", "_foot_and_jacobian_from_trig")))
         functions += [s for s in poe.leg_specs(prefix, substitute=_substitution(poe.POE_MODEL, poe_values),
                                                static=True)
                       if s.name.endswith(wanted)]

@@ -84,6 +84,146 @@ static void leg_foot_from_trig(const double poe[21], const double cos_sin[6], do
 
 
 /**
+ * Foot position and foot Jacobian of one leg from the cosines and sines of its angles.
+ *
+ * Implements thesis Sec. 2.1 and Ch. 4 generalised, with (cos, sin) inputs (Newton steps without trigonometry).
+ * Total ops: 354.
+ *
+ * @param[in]  poe product-of-exponentials leg model at zero joint angles in the base frame: unit joint axes w_1, w_2, w_3 (9), a point q_1, q_2, q_3 on each axis (9) [m], the foot p0 (3) [m] (21 doubles)
+ * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) (6 doubles)
+ * @param[out] foot foot position in the base frame [m] (3 doubles)
+ * @param[out] jacobian 3x3 row-major foot Jacobian [m/rad] (9 doubles)
+ */
+static void leg_foot_and_jacobian_from_trig(const double poe[21], const double cos_sin[6], double foot[3], double jacobian[9])
+{
+    /* Total ops: 354 */
+    const double w_0 = poe[0];
+    const double w_1 = poe[1];
+    const double w_2 = poe[2];
+    const double w_3 = poe[3];
+    const double w_4 = poe[4];
+    const double w_5 = poe[5];
+    const double w_6 = poe[6];
+    const double w_7 = poe[7];
+    const double w_8 = poe[8];
+    const double q_0 = poe[9];
+    const double q_1 = poe[10];
+    const double q_2 = poe[11];
+    const double q_3 = poe[12];
+    const double q_4 = poe[13];
+    const double q_5 = poe[14];
+    const double q_6 = poe[15];
+    const double q_7 = poe[16];
+    const double q_8 = poe[17];
+    const double p0_0 = poe[18];
+    const double p0_1 = poe[19];
+    const double p0_2 = poe[20];
+    const double c_0 = cos_sin[0];
+    const double s_0 = cos_sin[1];
+    const double c_1 = cos_sin[2];
+    const double s_1 = cos_sin[3];
+    const double c_2 = cos_sin[4];
+    const double s_2 = cos_sin[5];
+    const double _tmp0 = (w_0*w_0);
+    const double _tmp1 = 1.0 - c_0;
+    const double _tmp2 = _tmp0*_tmp1 + c_0;
+    const double _tmp3 = (w_3*w_3);
+    const double _tmp4 = 1.0 - c_1;
+    const double _tmp5 = _tmp3*_tmp4 + c_1;
+    const double _tmp6 = p0_0 - q_6;
+    const double _tmp7 = (w_6*w_6);
+    const double _tmp8 = 1.0 - c_2;
+    const double _tmp9 = p0_2 - q_8;
+    const double _tmp10 = s_2*w_7;
+    const double _tmp11 = _tmp8*w_6;
+    const double _tmp12 = p0_1 - q_7;
+    const double _tmp13 = s_2*w_8;
+    const double _tmp14 = _tmp12*(-_tmp13 + _tmp8*w_6*w_7) + _tmp6*(_tmp7*_tmp8 + c_2) + _tmp9*(_tmp10 + _tmp11*w_8) - q_3 + q_6;
+    const double _tmp15 = s_1*w_4;
+    const double _tmp16 = _tmp4*w_3;
+    const double _tmp17 = _tmp15 + _tmp16*w_5;
+    const double _tmp18 = (w_8*w_8);
+    const double _tmp19 = s_2*w_6;
+    const double _tmp20 = _tmp12*(_tmp19 + _tmp8*w_7*w_8) + _tmp6*(-_tmp10 + _tmp8*w_6*w_8) + _tmp9*(_tmp18*_tmp8 + c_2) - q_5 + q_8;
+    const double _tmp21 = s_1*w_5;
+    const double _tmp22 = -_tmp21 + _tmp4*w_3*w_4;
+    const double _tmp23 = (w_7*w_7);
+    const double _tmp24 = _tmp12*(_tmp23*_tmp8 + c_2) + _tmp6*(_tmp11*w_7 + _tmp13) + _tmp9*(-_tmp19 + _tmp8*w_7*w_8) - q_4 + q_7;
+    const double _tmp25 = _tmp14*_tmp5 + _tmp17*_tmp20 + _tmp22*_tmp24 - q_0 + q_3;
+    const double _tmp26 = s_0*w_1;
+    const double _tmp27 = _tmp1*w_0;
+    const double _tmp28 = _tmp26 + _tmp27*w_2;
+    const double _tmp29 = (w_5*w_5);
+    const double _tmp30 = _tmp29*_tmp4 + c_1;
+    const double _tmp31 = s_1*w_3;
+    const double _tmp32 = _tmp31 + _tmp4*w_4*w_5;
+    const double _tmp33 = -_tmp15 + _tmp4*w_3*w_5;
+    const double _tmp34 = _tmp14*_tmp33 + _tmp20*_tmp30 + _tmp24*_tmp32 - q_2 + q_5;
+    const double _tmp35 = s_0*w_2;
+    const double _tmp36 = _tmp1*w_0*w_1 - _tmp35;
+    const double _tmp37 = (w_4*w_4);
+    const double _tmp38 = _tmp37*_tmp4 + c_1;
+    const double _tmp39 = _tmp16*w_4 + _tmp21;
+    const double _tmp40 = -_tmp31 + _tmp4*w_4*w_5;
+    const double _tmp41 = _tmp14*_tmp39 + _tmp20*_tmp40 + _tmp24*_tmp38 - q_1 + q_4;
+    const double _tmp42 = (w_1*w_1);
+    const double _tmp43 = _tmp1*_tmp42 + c_0;
+    const double _tmp44 = _tmp27*w_1 + _tmp35;
+    const double _tmp45 = s_0*w_0;
+    const double _tmp46 = _tmp1*w_1*w_2 - _tmp45;
+    const double _tmp47 = (w_2*w_2);
+    const double _tmp48 = _tmp1*_tmp47 + c_0;
+    const double _tmp49 = _tmp1*w_1*w_2 + _tmp45;
+    const double _tmp50 = _tmp1*w_0*w_2 - _tmp26;
+    const double _tmp51 = _tmp34*w_1;
+    const double _tmp52 = _tmp41*w_2;
+    const double _tmp53 = _tmp41*w_0;
+    const double _tmp54 = _tmp34*w_0;
+    const double _tmp55 = _tmp20*w_4;
+    const double _tmp56 = _tmp24*w_5;
+    const double _tmp57 = _tmp55 - _tmp56;
+    const double _tmp58 = _tmp24*w_3;
+    const double _tmp59 = _tmp14*w_4;
+    const double _tmp60 = _tmp58 - _tmp59;
+    const double _tmp61 = _tmp20*w_3;
+    const double _tmp62 = _tmp14*w_5 - _tmp61;
+    const double _tmp63 = _tmp14*(1.0 - _tmp3) - _tmp58*w_4 - _tmp61*w_5;
+    const double _tmp64 = -_tmp14*w_3*w_5 + _tmp20*(1.0 - _tmp29) - _tmp56*w_4;
+    const double _tmp65 = _tmp24*(1.0 - _tmp37) - _tmp55*w_5 - _tmp59*w_3;
+    const double _tmp66 = _tmp9*w_7;
+    const double _tmp67 = _tmp12*w_8;
+    const double _tmp68 = _tmp66 - _tmp67;
+    const double _tmp69 = _tmp12*w_6;
+    const double _tmp70 = _tmp6*w_7;
+    const double _tmp71 = _tmp69 - _tmp70;
+    const double _tmp72 = _tmp9*w_6;
+    const double _tmp73 = _tmp6*w_8 - _tmp72;
+    const double _tmp74 = _tmp17*_tmp71 + _tmp22*_tmp73 + _tmp5*_tmp68;
+    const double _tmp75 = _tmp30*_tmp71 + _tmp32*_tmp73 + _tmp33*_tmp68;
+    const double _tmp76 = _tmp38*_tmp73 + _tmp39*_tmp68 + _tmp40*_tmp71;
+    const double _tmp77 = _tmp6*(1.0 - _tmp7) - _tmp69*w_7 - _tmp72*w_8;
+    const double _tmp78 = -_tmp6*w_6*w_8 - _tmp67*w_7 + _tmp9*(1.0 - _tmp18);
+    const double _tmp79 = _tmp12*(1.0 - _tmp23) - _tmp66*w_8 - _tmp70*w_6;
+    const double _tmp80 = _tmp17*_tmp78 + _tmp22*_tmp79 + _tmp5*_tmp77;
+    const double _tmp81 = _tmp30*_tmp78 + _tmp32*_tmp79 + _tmp33*_tmp77;
+    const double _tmp82 = _tmp38*_tmp79 + _tmp39*_tmp77 + _tmp40*_tmp78;
+    const double _tmp83 = _tmp25*w_1;
+    foot[0] = _tmp2*_tmp25 + _tmp28*_tmp34 + _tmp36*_tmp41 + q_0;
+    foot[1] = _tmp25*_tmp44 + _tmp34*_tmp46 + _tmp41*_tmp43 + q_1;
+    foot[2] = _tmp25*_tmp50 + _tmp34*_tmp48 + _tmp41*_tmp49 + q_2;
+    jacobian[0] = c_0*(_tmp51 - _tmp52) - s_0*(_tmp25*(1.0 - _tmp0) - _tmp53*w_1 - _tmp54*w_2);
+    jacobian[1] = c_1*(_tmp2*_tmp57 + _tmp28*_tmp60 + _tmp36*_tmp62) - s_1*(_tmp2*_tmp63 + _tmp28*_tmp64 + _tmp36*_tmp65);
+    jacobian[2] = c_2*(_tmp2*_tmp74 + _tmp28*_tmp75 + _tmp36*_tmp76) - s_2*(_tmp2*_tmp80 + _tmp28*_tmp81 + _tmp36*_tmp82);
+    jacobian[3] = c_0*(_tmp25*w_2 - _tmp54) - s_0*(_tmp41*(1.0 - _tmp42) - _tmp51*w_2 - _tmp83*w_0);
+    jacobian[4] = c_1*(_tmp43*_tmp62 + _tmp44*_tmp57 + _tmp46*_tmp60) - s_1*(_tmp43*_tmp65 + _tmp44*_tmp63 + _tmp46*_tmp64);
+    jacobian[5] = c_2*(_tmp43*_tmp76 + _tmp44*_tmp74 + _tmp46*_tmp75) - s_2*(_tmp43*_tmp82 + _tmp44*_tmp80 + _tmp46*_tmp81);
+    jacobian[6] = c_0*(_tmp53 - _tmp83) - s_0*(-_tmp25*w_0*w_2 + _tmp34*(1.0 - _tmp47) - _tmp52*w_1);
+    jacobian[7] = c_1*(_tmp48*_tmp60 + _tmp49*_tmp62 + _tmp50*_tmp57) - s_1*(_tmp48*_tmp64 + _tmp49*_tmp65 + _tmp50*_tmp63);
+    jacobian[8] = c_2*(_tmp48*_tmp75 + _tmp49*_tmp76 + _tmp50*_tmp74) - s_2*(_tmp48*_tmp81 + _tmp49*_tmp82 + _tmp50*_tmp80);
+}
+
+
+/**
  * det J and adj(J) b: the solution of J x = b is adj(J) b / det J.
  *
  * Implements thesis Cramer's rule (Newton steps on the foot equations).
@@ -756,6 +896,10 @@ void parloco_leg_joint_torques(const double poe[21], const double joints[3], con
 #define LEG_RPRR_L2 16
 #define LEG_RPRR_S3 21
 #define LEG_RPRR_HOME_SIDE 22
+/* A Newton step in (cos, sin) rotates each pair by its angle step, with cos and sin of the
+ * step by their Taylor series: exact to rounding for |step| <= LEG_TRIG_STEP (the next terms
+ * are below 1e-20); a larger step goes to the refinement with trigonometry. */
+#define LEG_TRIG_STEP 1e-3
 /* Slack on the two reach tests (relative to the leg's size squared / to the fourth): a
  * foot at full stretch computed in floating point lands a few ulps outside. */
 #define LEG_REACH_SLACK 1e-12
@@ -887,6 +1031,60 @@ static double leg_refine(const double poe[21], const double target[3], double si
     return residual;
 }
 
+/* Newton's method on foot(theta) = target from a closed-form branch, carried on the branch's
+ * cos/sin (foot and Jacobian from trig, each step's rotation by its small angle's Taylor
+ * series), so a leg within the classification tolerance of its class (axes perpendicular or
+ * parallel to about 1e-9, as ANYmal's and HyQ's rotated URDF frames give) pays no libm
+ * sin/cos. At most LEG_NEWTON_STEPS steps, each kept only when it lowers the residual; stops
+ * (leaving the rest to _refine) at a step above LEG_TRIG_STEP. Updates joints, trig and the
+ * residual; returns 1 when it ended below LEG_EXACT_TOLERANCE times the size. */
+static int leg_refine_trig(const double poe[21], const double target[3], double size, double joints[3],
+                               double trig[6], double *residual)
+{
+    int step;
+    for (step = 0; step < LEG_NEWTON_STEPS && *residual > LEG_NEWTON_TOLERANCE * size; ++step) {
+        double foot[3], jacobian[9], error[3], terms[4], delta[3], trial[6], reached[3], trial_residual;
+        int k;
+        leg_foot_and_jacobian_from_trig(poe, trig, foot, jacobian);
+        error[0] = target[0] - foot[0];
+        error[1] = target[1] - foot[1];
+        error[2] = target[2] - foot[2];
+        leg_solve_terms(jacobian, error, terms);
+        if (!(fabs(terms[0]) > 0.0)) {
+            break;
+        }
+        for (k = 0; k < 3; ++k) {
+            delta[k] = terms[k + 1] / terms[0];
+        }
+        if (!(fabs(delta[0]) <= LEG_TRIG_STEP && fabs(delta[1]) <= LEG_TRIG_STEP && fabs(delta[2]) <= LEG_TRIG_STEP)) {
+            break;
+        }
+        for (k = 0; k < 3; ++k) {
+            const double d2 = delta[k] * delta[k];
+            const double c = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0);
+            const double s = delta[k] * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0));
+            trial[2 * k] = trig[2 * k] * c - trig[2 * k + 1] * s;
+            trial[2 * k + 1] = trig[2 * k + 1] * c + trig[2 * k] * s;
+        }
+        leg_foot_from_trig(poe, trial, reached);
+        error[0] = target[0] - reached[0];
+        error[1] = target[1] - reached[1];
+        error[2] = target[2] - reached[2];
+        trial_residual = leg_norm3(error);
+        if (!(trial_residual < *residual)) {
+            break;
+        }
+        for (k = 0; k < 3; ++k) {
+            joints[k] += delta[k];
+        }
+        for (k = 0; k < 6; ++k) {
+            trig[k] = trial[k];
+        }
+        *residual = trial_residual;
+    }
+    return *residual <= LEG_EXACT_TOLERANCE * size;
+}
+
 /* One leg, inputs validated: the four slots of the closed form (derive/legs/rprr.py). The
  * residual comes from the exact model evaluated on the atan2 arguments' cos/sin (no trig);
  * Newton steps follow only when it exceeds LEG_EXACT_TOLERANCE (a leg within the tolerance
@@ -951,7 +1149,8 @@ static int leg_ik_checked(const double poe[21], const double model[23], const do
             error[1] = foot[1] - reached[1];
             error[2] = foot[2] - reached[2];
             residual[slot] = leg_norm3(error);
-            if (residual[slot] > LEG_EXACT_TOLERANCE * size) {
+            if (residual[slot] > LEG_EXACT_TOLERANCE * size
+                && !leg_refine_trig(poe, foot, size, out, trig, &residual[slot])) {
                 residual[slot] = leg_refine(poe, foot, size, out);
             }
             within_limits[slot] = leg_fit_limit(&out[0], limits[0], limits[1])

@@ -60,6 +60,16 @@ def foot_position_from_trig(cos_sin, axes=AXES, points=POINTS, home_foot=HOME_FO
     return foot
 
 
+def foot_jacobian_from_trig(cos_sin, axes=AXES, points=POINTS, home_foot=HOME_FOOT) -> sp.Matrix:
+    """d foot / d theta from (cos theta_i, sin theta_i): column i is
+    -sin theta_i d foot / d cos theta_i + cos theta_i d foot / d sin theta_i (the chain rule
+    through c = cos theta, s = sin theta), so a Newton step needs no trigonometry."""
+    foot = foot_position_from_trig(cos_sin, axes, points, home_foot)
+    columns = [-cos_sin[2 * i + 1] * foot.diff(cos_sin[2 * i]) + cos_sin[2 * i] * foot.diff(cos_sin[2 * i + 1])
+               for i in range(3)]
+    return sp.Matrix.hstack(*columns)
+
+
 def foot_jacobian(axes=AXES, points=POINTS, home_foot=HOME_FOOT, joints=JOINTS) -> sp.Matrix:
     """d foot / d theta (3 x 3, column j = derivative by theta_j), by differentiation."""
     foot = foot_position(axes, points, home_foot, joints)
@@ -109,6 +119,18 @@ def leg_specs(prefix: str, model_symbols=POE_MODEL, substitute=None, static=Fals
                                           "(cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3)")),
             outputs=(Output("foot", "foot position in the base frame [m]",
                             fold(foot_position_from_trig(cos_sin))),),
+            static=True,
+        ),
+        FunctionSpec(
+            name=f"{prefix}_foot_and_jacobian_from_trig",
+            brief="Foot position and foot Jacobian of one leg from the cosines and sines of its angles.",
+            equation="Sec. 2.1 and Ch. 4 generalised, with (cos, sin) inputs (Newton steps without trigonometry)",
+            inputs=(*model, Arg.array_arg("cos_sin", cos_sin,
+                                          "(cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3)")),
+            outputs=(Output("foot", "foot position in the base frame [m]",
+                            fold(foot_position_from_trig(cos_sin))),
+                     Output("jacobian", "3x3 row-major foot Jacobian [m/rad]",
+                            fold(_flatten(foot_jacobian_from_trig(cos_sin))))),
             static=True,
         ),
         FunctionSpec(
