@@ -239,8 +239,8 @@ def impass_cases(rng) -> list[Case]:
 
 def robot_cases(rng) -> list[Case]:
     """parloco_gen.Robot on robots/strider.toml (STriDER as a description: three R⊥R∥R legs),
-    at Table 3.1's pose and Table 3.2's feet. Python times only: the C harness does not yet
-    run the leg and stance kernels (parloco_leg.h, parloco_stance*.h) these calls make."""
+    at Table 3.1's pose and Table 3.2's feet. The C rows run the leg and stance kernels the
+    Robot calls (parloco_leg.h, parloco_stance*.h, parloco_tracker.h) on the legs' models."""
     robot = Robot.from_description(ROOT / "robots" / "strider.toml")
     table_3_1 = thesis.TABLE_3_1
     pose = strider.body_pose(table_3_1["roll"], table_3_1["pitch"], table_3_1["yaw"],
@@ -248,27 +248,52 @@ def robot_cases(rng) -> list[Case]:
     feet = np.array(thesis.TABLE_3_2)
     joints = robot.inverse_displacement(pose, feet)
     base_foot = robot.feet_from_joints(joints)[0]
+    base_feet = base_foot + rng.uniform(-0.02, 0.02, (BATCH, 3))
     sensed = np.ones((3, 3), dtype=bool)
     for leg, joint in thesis.TABLE_3_4_UNSENSED:
         sensed[leg, joint] = False
     stance = (0, 1, 2)
     many_joints = joints + rng.uniform(-0.05, 0.05, (BATCH, 3, 3))
-    note = "C kernels not in the harness yet"
+    forces = np.array([[0.0, 0.0, 30.0], [1.0, 0.0, 25.0], [0.0, -1.0, 28.0]])
+    faulty = joints.copy()
+    faulty[2, 1] += 0.05  # one bad reading on leg 3 (Sec. 2.4.1)
+    poe = robot._poe
+    leg0 = robot.legs[0]
+    leg_models = [_flat(leg._poe, leg._rprr, leg._c_limits) for leg in robot.legs]
+    tracker = robot.tracker(stance, feet=feet)
+    tracker.step(joints)  # the first step's complete solve; then a controller's steady state
     return [
-        Case("Robot.feet_from_joints", lambda: robot.feet_from_joints(joints, pose), note=note),
-        Case("Robot.feet_from_joints[batch]", lambda: robot.feet_from_joints(many_joints), items=BATCH,
-             note=note),
-        Case("Robot.foot_jacobian", lambda: robot.foot_jacobian(0, joints[0]), note=note),
+        Case("Robot.feet_from_joints", lambda: robot.feet_from_joints(joints, pose),
+             _flat(poe, pose, joints)),
+        Case("Robot.feet_from_joints[batch]", lambda: robot.feet_from_joints(many_joints),
+             _flat(poe, np.eye(4), many_joints), BATCH),
+        Case("Robot.foot_jacobian", lambda: robot.foot_jacobian(0, joints[0]),
+             _flat(leg0._poe, joints[0])),
+        Case("Robot.joint_torques", lambda: robot.joint_torques(joints, forces),
+             _flat(poe, joints, forces)),
         Case("Robot.leg_inverse_kinematics", lambda: robot.leg_inverse_kinematics(0, base_foot),
-             note=note + ", 4 branches"),
-        Case("Robot.inverse_displacement", lambda: robot.inverse_displacement(pose, feet), note=note),
+             _flat(leg_models[0], base_foot), note="4 branches"),
+        Case("Robot.leg_inverse_kinematics[batch]",
+             lambda: robot.leg_inverse_kinematics(0, base_feet), _flat(leg_models[0], base_feet),
+             BATCH),
+        Case("Robot.inverse_displacement", lambda: robot.inverse_displacement(pose, feet),
+             _flat(pose, feet, *leg_models), note="3 C calls"),
         Case("Robot.forward_displacement",
-             lambda: robot.forward_displacement(joints, sensed, stance, feet=feet), note=note + ", 2-2-2"),
+             lambda: robot.forward_displacement(joints, sensed, stance, feet=feet),
+             _flat(poe, np.where(sensed, joints, 0.0), sensed.astype(np.float64), feet),
+             note="2-2-2"),
         Case("Robot.least_squares_pose", lambda: robot.least_squares_pose(joints, stance, feet),
-             note=note),
-        Case("Robot.jacobians", lambda: robot.jacobians(joints, stance), note=note),
-        Case("Robot.jacobians[batch]", lambda: robot.jacobians(many_joints, stance), items=BATCH,
-             note=note),
+             _flat(poe, joints, feet)),
+        Case("Robot.jacobians", lambda: robot.jacobians(joints, stance), _flat(poe, joints)),
+        Case("Robot.jacobians[batch]", lambda: robot.jacobians(many_joints, stance),
+             _flat(poe, many_joints), BATCH),
+        Case("Robot.tracker.step", lambda: tracker.step(joints), _flat(poe, feet, joints),
+             note="steady state"),
+        Case("Robot.detect_sensor_faults",
+             lambda: robot.detect_sensor_faults(faulty, stance, feet=feet),
+             note="composed of C calls"),
+        Case("Robot.singularity", lambda: robot.singularity(joints, sensed, stance),
+             note="SVD and circuits in numpy"),
     ]
 
 
@@ -325,8 +350,8 @@ def main() -> int:
     cases = strider_cases(rng) + impass_cases(rng) + robot_cases(rng)
     if sys.argv[1:]:  # only the rows whose name contains one of the arguments
         cases = [c for c in cases if any(word in c.name for word in sys.argv[1:])]
-    print("Python overhead over the C core, every public function of parloco_gen.strider and "
-          f"parloco_gen.impass (targets: single <= C + {SINGLE_BUDGET_US:g} us, batched <= "
+    print("Python overhead over the C core, every public function of parloco_gen.strider, "
+          f"parloco_gen.impass and parloco_gen.Robot (targets: single <= C + {SINGLE_BUDGET_US:g} us, batched <= "
           f"{BATCH_RATIO:g}x the C loop per item; batches of {BATCH:,} items, the forward "
           f"displacement {FK_BATCH:,})")
     rows = []

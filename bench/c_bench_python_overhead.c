@@ -1,6 +1,8 @@
 /* C side of bench/bench_python_overhead.py: times each C entry point behind a public Python
- * function of parloco_gen.strider / parloco_gen.impass in a C loop, on the inputs the Python
- * side measured with (written by it as raw float64 files).
+ * function of parloco_gen.strider / parloco_gen.impass / parloco_gen.Robot in a C loop, on the
+ * inputs the Python side measured with (written by it as raw float64 files; the Robot rows
+ * also get the legs' models the Robot passes to C: product of exponentials, canonical model,
+ * limits).
  *
  * Protocol, one request per line on stdin: "<case> <calls> <items> <path>"; the reply on stdout
  * is "<case> <ns per item>" (best of five runs of <calls> calls; a batched case's call covers
@@ -15,9 +17,14 @@
 
 #include "parloco_impass.h"
 #include "parloco_impass_topology.h"
+#include "parloco_leg.h"
+#include "parloco_stance.h"
+#include "parloco_stance_fit.h"
+#include "parloco_stance_jacobian.h"
 #include "parloco_strider.h"
 #include "parloco_strider_fk.h"
 #include "parloco_strider_jacobian.h"
+#include "parloco_tracker.h"
 
 static double strider_model[PARLOCO_STRIDER_MODEL_SIZE];
 static const double IMPASS[PARLOCO_IMPASS_GEOMETRY_SIZE] = {16.0, 0.0, -35.0, 14.0, 21.0, 23.5};
@@ -363,6 +370,120 @@ static void turning_ratio(const double *in, size_t items, Outputs out)
     parloco_impass_turning_ratio(in[0], in[1], in[2], out.d);
 }
 
+/* ---- parloco_gen.Robot on three legs (robots/strider.toml): the calls robot.py makes ---- */
+
+enum { POE = PARLOCO_LEG_POE_SIZE, RPRR = PARLOCO_LEG_RPRR_MODEL_SIZE, LEG_IK = POE + RPRR + 6 };
+
+/* poe[63], pose[16], joints[9] */
+static void robot_feet(const double *in, size_t items, Outputs out)
+{
+    parloco_leg_feet_batch(items, 3, in, in + 63, 0, in + 79, out.d, out.n);
+}
+
+/* poe[21], joints[3] */
+static void robot_foot_jacobian(const double *in, size_t items, Outputs out)
+{
+    parloco_leg_jacobians_batch(items, 1, in, in + POE, out.d, out.n);
+}
+
+/* poe[63], joints[9], forces[9] */
+static void robot_joint_torques(const double *in, size_t items, Outputs out)
+{
+    parloco_leg_joint_torques_batch(items, 3, in, in + 63, in + 72, out.d, out.n);
+}
+
+/* poe[21], model[23], limits[6], feet[3 N] (the base frame) */
+static void robot_leg_ik(const double *in, size_t items, Outputs out)
+{
+    double *d = out.d;
+    int *n = out.n;
+    parloco_leg_rprr_ik_batch(items, in, in + POE, in + POE + RPRR, in + LEG_IK, d, d + 12 * items,
+                              n, n + 4 * items, n + 8 * items);
+}
+
+/* pose[16], feet[9] (world), then per leg poe[21], model[23], limits[6]: the pose's rigidity
+ * check, each foot into the base frame (R^T (p - o)) and each leg's branches. Not in C: the
+ * Python method's choice of the branch nearest the reference (numpy on the 3 x 4 slots). */
+static void robot_inverse_displacement(const double *in, size_t items, Outputs out)
+{
+    const double *T = in;
+    int leg;
+    (void)items;
+    if (parloco_check_rigid_transform(T) != PARLOCO_OK) {
+        return;
+    }
+    for (leg = 0; leg < 3; ++leg) {
+        const double *p = in + 16 + 3 * leg, *m = in + 25 + LEG_IK * leg;
+        double d[3], foot[3];
+        int r;
+        for (r = 0; r < 3; ++r) {
+            d[r] = p[r] - T[4 * r + 3];
+        }
+        for (r = 0; r < 3; ++r) {
+            foot[r] = T[r] * d[0] + T[4 + r] * d[1] + T[8 + r] * d[2];
+        }
+        parloco_leg_rprr_ik_batch(1, m, m + POE, m + POE + RPRR, foot, out.d + 16 * leg,
+                                  out.d + 16 * leg + 12, out.n + 9 * leg, out.n + 9 * leg + 4,
+                                  out.n + 9 * leg + 8);
+    }
+}
+
+/* poe[63], readings[9] (unsensed 0), sensed[9] (0/1), world feet[9]; tolerance 1e-6 */
+static void robot_forward_displacement(const double *in, size_t items, Outputs out)
+{
+    int sensed[9];
+    double *d = out.d;
+    int *n = out.n;
+    (void)items;
+    ints_from(in + 72, sensed, 9);
+    parloco_stance_forward_displacement(in, in + 63, sensed, NULL, in + 81, 1e-6, d, d + 256, d + 400,
+                                        d + 544, n, n + 16, n + 17, d + 560, n + 18, n + 34, n + 35);
+}
+
+/* poe[63], joints[9], world feet[9] */
+static void robot_least_squares_pose(const double *in, size_t items, Outputs out)
+{
+    (void)items;
+    parloco_stance_least_squares_pose_batch(1, 3, in, in + 63, in + 72, out.d, out.d + 16, out.n);
+}
+
+/* poe[63], joints[9] */
+static void robot_jacobians(const double *in, size_t items, Outputs out)
+{
+    (void)items;
+    parloco_stance_jacobians(in, in + 63, out.d, out.d + 54);
+}
+
+/* poe[63], joints[9 N] */
+static void robot_jacobians_batch(const double *in, size_t items, Outputs out)
+{
+    parloco_stance_jacobians_batch(items, in, in + 63, 9, out.d, out.d + 54 * items, out.n);
+}
+
+/* poe[63], world feet[9], joints[9]: one step of a tracker of the three legs in stance (its
+ * state lives in the outputs; the harness's warm-up call sets it up and takes the first step,
+ * the complete solve, so the timed steps are a controller's steady state, as in Python). */
+typedef struct {
+    parloco_tracker_state state;
+    parloco_tracker_estimate estimate;
+} TrackerBench;
+
+static void robot_tracker_step(const double *in, size_t items, Outputs out)
+{
+    static const int STANCE[3] = {1, 1, 1};
+    TrackerBench *t = (TrackerBench *)(void *)out.d;
+    (void)items;
+    if (out.n[0] != 1) {
+        out.n[0] = 1;
+        if (parloco_tracker_init(&t->state, 3, in, NULL, NULL, NULL) != PARLOCO_OK) {
+            return;
+        }
+        parloco_tracker_step(&t->state, in + 72, NULL, STANCE, in + 63, &t->estimate);
+        return;
+    }
+    parloco_tracker_step(&t->state, in + 72, NULL, STANCE, NULL, &t->estimate);
+}
+
 typedef struct {
     const char *name;
     size_t doubles_per_item, ints_per_item;
@@ -411,6 +532,18 @@ static const Case CASES[] = {
     {"impass.turning_step", 3, 0, turning_step},
     {"impass.turning_step_general", 6, 0, turning_step_general},
     {"impass.turning_ratio", 2, 0, turning_ratio},
+    {"Robot.feet_from_joints", 9, 1, robot_feet},
+    {"Robot.feet_from_joints[batch]", 9, 1, robot_feet},
+    {"Robot.foot_jacobian", 9, 1, robot_foot_jacobian},
+    {"Robot.joint_torques", 9, 1, robot_joint_torques},
+    {"Robot.leg_inverse_kinematics", 16, 9, robot_leg_ik},
+    {"Robot.leg_inverse_kinematics[batch]", 16, 9, robot_leg_ik},
+    {"Robot.inverse_displacement", 48, 27, robot_inverse_displacement},
+    {"Robot.forward_displacement", 561, 36, robot_forward_displacement},
+    {"Robot.least_squares_pose", 19, 1, robot_least_squares_pose},
+    {"Robot.jacobians", 63, 0, robot_jacobians},
+    {"Robot.jacobians[batch]", 63, 1, robot_jacobians_batch},
+    {"Robot.tracker.step", sizeof(TrackerBench) / sizeof(double) + 1, 1, robot_tracker_step},
 };
 
 static double now_seconds(void)
@@ -470,7 +603,7 @@ int main(void)
         Outputs out;
         int trial;
         out.d = malloc(sizeof(double) * (c ? c->doubles_per_item : 1) * items + sizeof(double));
-        out.n = malloc(sizeof(int) * (c ? c->ints_per_item : 1) * items + sizeof(int));
+        out.n = calloc((c ? c->ints_per_item : 1) * items + 1, sizeof(int)); /* zero: see the tracker */
         if (c == NULL || in == NULL || out.d == NULL || out.n == NULL || calls < 1) {
             fprintf(stderr, "bad request: %s %s\n", name, path);
             return 2;
