@@ -19,11 +19,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._arrays import double_ptr, int_ptr
+from ._arrays import _DOUBLES, double_ptr, exact_pointer, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
 
 MAX_LEGS = lib.PARLOCO_STANCE_MAX_LEGS
+_OK = int(Status.OK)
 FOUR_LEG_DISTANCES_MESSAGE = ("fault detection for four or more stance legs needs their feet's world "
                               "positions (feet); foot_distances is for three-leg stances")
 # Alternations of (re-solve the faulty joint against the pose, re-fit the pose) at most; with
@@ -116,7 +117,15 @@ def stance_legs(robot, stance) -> tuple:
 
 
 def _stance_models(robot, legs: tuple) -> np.ndarray:
-    return np.ascontiguousarray(np.concatenate([robot.legs[i]._poe for i in legs]))
+    return robot._stance_poe(legs)
+
+
+def _stance_rows(robot, joints: np.ndarray, legs: tuple) -> np.ndarray:
+    """The rows of ``legs`` of one (n_legs, 3) reading, contiguous (no copy when the stance is
+    every leg in order)."""
+    if legs == robot._all_legs:
+        return joints
+    return np.ascontiguousarray(joints[list(legs)])
 
 
 def _as_float(value, name) -> np.ndarray:
@@ -157,6 +166,16 @@ def _raise_for(status: int, what: str) -> None:
 def least_squares_pose(robot, joints, stance, feet) -> StancePose:
     """See :meth:`parloco_gen.Robot.least_squares_pose`."""
     legs = stance_legs(robot, stance)
+    k = len(legs)
+    if exact_pointer(joints, (robot.n_legs, 3)) is not None and exact_pointer(feet, (k, 3)) is not None:
+        # one stance reading as C takes it; a refused one takes the checks below (they name it)
+        pose, leg_residuals = np.empty((4, 4)), np.empty(k)
+        code = ffi.new("int *")
+        lib.parloco_stance_least_squares_pose_batch(
+            1, k, double_ptr(_stance_models(robot, legs)), double_ptr(_stance_rows(robot, joints, legs)),
+            ffi.from_buffer(_DOUBLES, feet), double_ptr(pose), double_ptr(leg_residuals), code)
+        if code[0] == _OK:
+            return StancePose(pose, leg_residuals, max(leg_residuals.tolist()), Status.OK, legs)
     q = robot._joints(joints)
     if q.ndim not in (2, 3):
         raise ValueError(f"joints must have shape ({robot.n_legs}, 3) or (N, {robot.n_legs}, 3), got {q.shape}")

@@ -22,6 +22,14 @@ from ._errors import Status
 MAX_SOLUTIONS = lib.PARLOCO_STANCE_MAX_FK_SOLUTIONS
 MAX_READING = 1e6  # rad, PARLOCO_STANCE_MAX_READING in parloco_stance.h (a float macro: not in the cdef)
 _STATUS = {int(s): s for s in Status}
+# offsets in the single call's output buffer of doubles, and its sizes (see forward_displacement)
+_JOINTS_AT = MAX_SOLUTIONS * 16
+_FEET_AT = _JOINTS_AT + MAX_SOLUTIONS * 9
+_RESIDUALS_AT = _FEET_AT + MAX_SOLUTIONS * 9
+_CLOSEST_AT = _RESIDUALS_AT + MAX_SOLUTIONS
+_DOUBLES_OUT = _CLOSEST_AT + 1
+_INTS_OUT = 2 * MAX_SOLUTIONS + 4
+_C_DOUBLES, _C_INTS = ffi.typeof("double[]"), ffi.typeof("int[]")
 
 
 class StanceSolution(NamedTuple):
@@ -84,24 +92,32 @@ def _stance(robot, stance) -> tuple[int, int, int]:
 
 
 def _mask(robot, sensed, legs) -> np.ndarray:
-    try:
-        raw = np.asarray(sensed)
-        mask = raw.astype(bool)
-    except (TypeError, ValueError):
-        raise ValueError(f"sensed must be a ({robot.n_legs}, 3) boolean mask") from None
-    if raw.dtype != bool and not np.all((raw == 0) | (raw == 1)):
-        raise ValueError("sensed must hold booleans or 0/1 only")
-    if mask.shape != (robot.n_legs, 3):
-        raise ValueError(f"sensed must have shape ({robot.n_legs}, 3) (row i = leg i), got {mask.shape}")
-    mask = np.ascontiguousarray(mask[list(legs)])
-    per_leg = mask.sum(axis=1)
-    if np.any(per_leg == 0):
-        names = [robot.legs[legs[m]].name for m in np.flatnonzero(per_leg == 0)]
+    if type(sensed) is np.ndarray and sensed.dtype == np.bool_ and sensed.shape == (robot.n_legs, 3):
+        mask = sensed[list(legs)]  # a bool mask as given (a copy: the result keeps it)
+    else:
+        try:
+            raw = np.asarray(sensed)
+            mask = raw.astype(bool)
+        except (TypeError, ValueError):
+            raise ValueError(f"sensed must be a ({robot.n_legs}, 3) boolean mask") from None
+        if raw.dtype != bool and not np.all((raw == 0) | (raw == 1)):
+            raise ValueError("sensed must hold booleans or 0/1 only")
+        if mask.shape != (robot.n_legs, 3):
+            raise ValueError(f"sensed must have shape ({robot.n_legs}, 3) (row i = leg i), got {mask.shape}")
+        mask = np.ascontiguousarray(mask[list(legs)])
+    per_leg = [sum(row) for row in mask.tolist()]  # 3 x 3 flags: Python sums cost less than numpy's
+    if 0 in per_leg:
+        names = [robot.legs[legs[m]].name for m, count in enumerate(per_leg) if count == 0]
         raise ValueError(f"sensed: stance leg(s) {names} have no sensed joint; each needs at least one")
-    if mask.sum() < 6:
-        raise ValueError(f"sensed: {int(mask.sum())} joints of the stance legs sensed; the body's "
+    if sum(per_leg) < 6:
+        raise ValueError(f"sensed: {sum(per_leg)} joints of the stance legs sensed; the body's "
                          "six degrees of freedom need at least six")
     return mask
+
+
+def _case(mask: np.ndarray) -> str:
+    """The sensing case of a (3, 3) stance mask, e.g. "3-2-2"."""
+    return "-".join(str(sum(row)) for row in mask.tolist())
 
 
 def _distances(foot_distances) -> np.ndarray:
@@ -125,8 +141,14 @@ def _world_feet(feet) -> np.ndarray:
     if w.shape != (3, 3) or not np.all(np.isfinite(w)):
         raise ValueError(f"feet must be a finite (3, 3) array (row m = the m-th stance foot), got shape {w.shape}")
     # the C solver's rule (fk_triangle_ok): twice the area above 1e-6 of the longest side squared
-    longest = max(float(np.dot(w[i] - w[j], w[i] - w[j])) for i, j in ((0, 1), (1, 2), (2, 0)))
-    if not np.linalg.norm(np.cross(w[1] - w[0], w[2] - w[0])) > 1e-6 * longest:
+    # (in Python floats: numpy's cross and norm of 3-vectors cost several us each)
+    p0, p1, p2 = w.tolist()
+    longest = max(sum((a - b) * (a - b) for a, b in zip(p, q)) for p, q in ((p0, p1), (p1, p2), (p2, p0)))
+    u = [b - a for a, b in zip(p0, p1)]
+    v = [b - a for a, b in zip(p0, p2)]
+    area2 = math.sqrt((u[1] * v[2] - u[2] * v[1]) ** 2 + (u[2] * v[0] - u[0] * v[2]) ** 2
+                      + (u[0] * v[1] - u[1] * v[0]) ** 2)
+    if not area2 > 1e-6 * longest:
         raise ValueError("feet are collinear or coincident: they do not fix the body's pose")
     return w
 
@@ -187,7 +209,7 @@ def _batch(robot, q, mask, legs, distances, world, tolerance) -> StanceBatch:
         d = np.ascontiguousarray(np.broadcast_to(np.asarray(distances, dtype=np.float64), (n, 3)))
     if world is not None:
         w = np.ascontiguousarray(np.broadcast_to(np.asarray(world, dtype=np.float64), (n, 3, 3)))
-    poe = np.ascontiguousarray(robot._poe.reshape(robot.n_legs, -1)[list(legs)].ravel())
+    poe = robot._stance_poe(legs)
     out = {"poses": np.full((n, MAX_SOLUTIONS, 4, 4), np.nan), "joints": np.full((n, MAX_SOLUTIONS, 3, 3), np.nan),
            "feet": np.full((n, MAX_SOLUTIONS, 3, 3), np.nan), "residuals": np.full((n, MAX_SOLUTIONS), np.nan),
            "stable": np.zeros((n, MAX_SOLUTIONS), dtype=np.intc),
@@ -206,7 +228,7 @@ def _batch(robot, q, mask, legs, distances, world, tolerance) -> StanceBatch:
         raise ValueError("forward_displacement: the batch was refused (a model out of range)")
     out["stable"] = out["stable"].astype(bool)
     out["consistent"] = out["consistent"].astype(bool)
-    return StanceBatch(out, "-".join(str(int(k)) for k in mask.sum(axis=1)), legs, mask)
+    return StanceBatch(out, _case(mask), legs, mask)
 
 
 def _batch_feet(value, n: int, shape: tuple, name: str):
@@ -237,10 +259,10 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
         return _batch(robot, q, mask, legs, distances, world, tolerance)
     if q.ndim != 2:
         raise ValueError(f"joints must have shape ({robot.n_legs}, 3) or (N, {robot.n_legs}, 3), got {q.shape}")
-    readings = np.ascontiguousarray(q[list(legs)])
-    if not np.all(np.isfinite(readings[mask])) or not np.all(np.abs(readings[mask]) <= MAX_READING):
+    readings = np.where(mask, q if legs == robot._all_legs else q[list(legs)], 0.0)  # unsensed: ignored
+    values = readings.ravel().tolist()
+    if not all(math.isfinite(value) and abs(value) <= MAX_READING for value in values):
         raise ValueError("joints: the sensed readings of the stance legs must be finite (|angle| <= 1e6 rad)")
-    readings[~mask] = 0.0  # ignored by the solve
     if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance >= 0):
         raise ValueError(f"tolerance must be a non-negative length [m], got {tolerance!r}")
     distances = world = None
@@ -253,27 +275,28 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
     elif not mask.all():
         raise ValueError("foot_distances or feet is required when a stance joint is unsensed: the feet "
                          "on the ground are what constrain the unsensed joints")
-    poe = np.ascontiguousarray(robot._poe.reshape(robot.n_legs, -1)[list(legs)].ravel())
-    poses = np.empty((MAX_SOLUTIONS, 4, 4))
-    solution_joints = np.empty((MAX_SOLUTIONS, 3, 3))
-    solution_feet = np.empty((MAX_SOLUTIONS, 3, 3))
-    residuals = np.empty(MAX_SOLUTIONS)
-    stable = np.zeros(MAX_SOLUTIONS, dtype=np.intc)
-    pose_index = np.empty(MAX_SOLUTIONS, dtype=np.intc)
-    counts = np.zeros(4, dtype=np.intc)  # n_solutions, n_total, n_poses, consistent
-    closest = np.empty(1)
-    c_mask = np.ascontiguousarray(mask.ravel(), dtype=np.intc)
+    # the outputs in two buffers: poses (16, 4, 4), joints (16, 3, 3), feet (16, 3, 3),
+    # residuals (16,), closest; stable (16,), pose_index (16,), the four counts
+    doubles = np.empty(_DOUBLES_OUT)
+    ints = np.zeros(_INTS_OUT, dtype=np.intc)
+    d, n_ = ffi.from_buffer(_C_DOUBLES, doubles), ffi.from_buffer(_C_INTS, ints)
     status = lib.parloco_stance_forward_displacement(
-        double_ptr(poe), double_ptr(readings), int_ptr(c_mask),
+        double_ptr(robot._stance_poe(legs)), double_ptr(readings), int_ptr(np.ascontiguousarray(mask, dtype=np.intc)),
         ffi.NULL if distances is None else double_ptr(distances),
-        ffi.NULL if world is None else double_ptr(world), float(tolerance), double_ptr(poses),
-        double_ptr(solution_joints), double_ptr(solution_feet), double_ptr(residuals), int_ptr(stable),
-        int_ptr(counts[0:]), int_ptr(counts[1:]), double_ptr(closest), int_ptr(pose_index),
-        int_ptr(counts[2:]), int_ptr(counts[3:]))
+        ffi.NULL if world is None else double_ptr(world), float(tolerance), d, d + _JOINTS_AT, d + _FEET_AT,
+        d + _RESIDUALS_AT, n_, n_ + 2 * MAX_SOLUTIONS, n_ + 2 * MAX_SOLUTIONS + 1, d + _CLOSEST_AT,
+        n_ + MAX_SOLUTIONS, n_ + 2 * MAX_SOLUTIONS + 2, n_ + 2 * MAX_SOLUTIONS + 3)
     if status == Status.BAD_INPUT:
         raise ValueError("forward_displacement: the solver refused the input (a model or reading out of range)")
-    n = int(counts[0])
-    solutions = [StanceSolution(poses[s].copy(), solution_joints[s].copy(), solution_feet[s].copy(),
-                                float(residuals[s]), bool(stable[s]), int(pose_index[s])) for s in range(n)]
-    return StanceResult(solutions, _distinct_poses(solutions), int(counts[1]), "-".join(str(int(k)) for k in mask.sum(axis=1)),
-                        float(closest[0]), bool(counts[3]), _STATUS[int(status)], legs, mask)
+    flags = ints.tolist()
+    n = flags[2 * MAX_SOLUTIONS]
+    residuals = doubles[_RESIDUALS_AT:_RESIDUALS_AT + n].tolist()
+    # each solution's arrays are its own slices of the output buffers (no copies)
+    poses = doubles[:_JOINTS_AT].reshape(MAX_SOLUTIONS, 4, 4)
+    solution_joints = doubles[_JOINTS_AT:_FEET_AT].reshape(MAX_SOLUTIONS, 3, 3)
+    solution_feet = doubles[_FEET_AT:_RESIDUALS_AT].reshape(MAX_SOLUTIONS, 3, 3)
+    solutions = [StanceSolution(poses[s], solution_joints[s], solution_feet[s], residuals[s], flags[s] != 0,
+                                flags[MAX_SOLUTIONS + s]) for s in range(n)]
+    return StanceResult(solutions, _distinct_poses(solutions), flags[2 * MAX_SOLUTIONS + 1], _case(mask),
+                        float(doubles[_CLOSEST_AT]), flags[2 * MAX_SOLUTIONS + 3] != 0, _STATUS[status], legs,
+                        mask)

@@ -63,11 +63,13 @@ def stance_legs(robot, stance) -> tuple[int, int, int]:
 
 
 def _stance_poe(robot, legs) -> np.ndarray:
-    return np.ascontiguousarray(np.concatenate([robot.legs[leg]._poe for leg in legs]))
+    return robot._stance_poe(legs)
 
 
 def _stance_joints(robot, joints, legs) -> np.ndarray:
     q = robot._joints(joints)
+    if legs == robot._all_legs:  # every leg in order: the reading as it is
+        return q
     return np.ascontiguousarray(q[..., list(legs), :])
 
 

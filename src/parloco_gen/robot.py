@@ -21,11 +21,19 @@ from typing import NamedTuple, Sequence
 import numpy as np
 
 from . import leg_structure
-from ._arrays import double_ptr, int_ptr, require_rigid
-from ._core import lib
+from ._arrays import _DOUBLES, _INTS, double_ptr, exact_pointer, int_ptr, require_rigid
+from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
 
 BRANCHES = lib.PARLOCO_LEG_BRANCHES
+# Status codes as plain ints: comparing a numpy integer with an IntEnum member costs about
+# 1 us (numpy probes the enum class for its array protocols); these are the same values.
+_OK, _UNREACHABLE, _SINGULAR, _BAD_INPUT = (int(Status.OK), int(Status.UNREACHABLE),
+                                            int(Status.SINGULAR), int(Status.BAD_INPUT))
+_IDENTITY = np.eye(4)
+_IDENTITY.flags.writeable = False
+_IDENTITY_PTR = double_ptr(_IDENTITY)
+_from_buffer = ffi.from_buffer
 # General 3R legs: as many branches as the C solver finds (at most 4), in its order (sorted by
 # theta1, then theta2, then theta3), so a label names a position in that order, not a geometric
 # family as the R⊥R∥R labels do.
@@ -73,6 +81,10 @@ class Leg:
     _rprr: np.ndarray | None = field(init=False, repr=False, compare=False, default=None)
     _c_limits: np.ndarray = field(init=False, repr=False, compare=False)
     _general: np.ndarray | None = field(init=False, repr=False, compare=False, default=None)
+    # cffi pointers to the arrays above (the single-call paths pass them without a lookup)
+    _poe_ptr: object = field(init=False, repr=False, compare=False, default=None)
+    _rprr_ptr: object = field(init=False, repr=False, compare=False, default=None)
+    _limits_ptr: object = field(init=False, repr=False, compare=False, default=None)
 
     def __post_init__(self):
         c_limits = np.full(6, np.inf)
@@ -87,6 +99,10 @@ class Leg:
             from ._leg_general_3r import general_3r_model
             object.__setattr__(self, "_general", general_3r_model(self.description.axes, self.description.points,
                                                                  self.description.foot))
+        object.__setattr__(self, "_poe_ptr", double_ptr(self._poe))
+        object.__setattr__(self, "_limits_ptr", double_ptr(self._c_limits))
+        if self._rprr is not None:
+            object.__setattr__(self, "_rprr_ptr", double_ptr(self._rprr))
 
 
 class Robot:
@@ -115,6 +131,22 @@ class Robot:
                                        source=getattr(description, "source", None)) from None
         self.legs: tuple[Leg, ...] = tuple(legs)
         self._poe = np.ascontiguousarray(np.concatenate([leg._poe for leg in self.legs]))
+        self._poe_ptr = double_ptr(self._poe)
+        self._leg_rows = np.arange(len(self.legs))
+        self._all_rprr = all(leg._rprr is not None for leg in self.legs)
+        self._all_legs = tuple(range(len(self.legs)))
+        self._stance_poe_cache: dict[tuple, np.ndarray] = {}
+
+    def _stance_poe(self, legs: tuple) -> np.ndarray:
+        """The product-of-exponentials models of ``legs`` (indices), leg-major, contiguous
+        (built once per stance: the stance calls pass it to C every time)."""
+        try:
+            return self._stance_poe_cache[legs]
+        except KeyError:
+            poe = np.ascontiguousarray(np.concatenate([self.legs[leg]._poe for leg in legs]))
+            poe.flags.writeable = False
+            self._stance_poe_cache[legs] = poe
+            return poe
 
     # ---- construction -------------------------------------------------------------------
 
@@ -144,6 +176,8 @@ class Robot:
 
     def leg(self, leg) -> Leg:
         """A leg by index or foot name."""
+        if type(leg) is int and 0 <= leg < len(self.legs):
+            return self.legs[leg]
         if isinstance(leg, Leg):
             return leg
         if isinstance(leg, str):
@@ -168,12 +202,21 @@ class Robot:
         """Feet in the world frame, (n_legs, 3) [m], for ``joints`` (n_legs, 3) and the base's
         pose (4, 4) (identity by default). With leading dimensions (N, n_legs, 3) (and poses
         (4, 4) or (N, 4, 4)) the loop runs in C and returns (feet (N, n_legs, 3), status (N,))."""
+        joints_ptr = exact_pointer(joints, (self.n_legs, 3))
+        pose_ptr = _IDENTITY_PTR if pose is None else exact_pointer(pose, (4, 4))
+        if joints_ptr is not None and pose_ptr is not None:  # one reading, as C takes it
+            feet = np.empty((self.n_legs, 3))
+            status = ffi.new("int *")
+            lib.parloco_leg_feet_batch(1, self.n_legs, self._poe_ptr, pose_ptr, 0, joints_ptr,
+                                       _from_buffer(_DOUBLES, feet), status)
+            if status[0] == _OK:
+                return feet  # else: the checks below name the bad argument
         q = self._joints(joints)
         single = q.ndim == 2
         q = q.reshape(-1, self.n_legs, 3)
         n = q.shape[0]
         if pose is None:
-            poses, stride = np.eye(4), 0
+            poses, stride = _IDENTITY, 0
         else:
             poses = _as_float(pose, "pose")
             if poses.shape[-2:] != (4, 4) or poses.ndim not in (2, 3) or \
@@ -187,7 +230,7 @@ class Robot:
         lib.parloco_leg_feet_batch(n, self.n_legs, double_ptr(self._poe), double_ptr(poses), stride,
                                    double_ptr(q), double_ptr(feet), int_ptr(status))
         if single:
-            if status[0] != Status.OK:
+            if status[0] != _OK:
                 raise ValueError("joints must be finite angles (|angle| <= 1e6 rad) and pose rigid")
             return feet[0]
         return feet, status
@@ -196,6 +239,14 @@ class Robot:
         """d(foot in base)/d(joints) of one leg, (3, 3) [m/rad], column j for joint j; joints
         (3,) of that leg. With (N, 3): (jacobians (N, 3, 3), status (N,))."""
         leg = self.leg(leg)
+        joints_ptr = exact_pointer(joints, (3,))
+        if joints_ptr is not None:  # one leg's reading, as C takes it
+            jacobian = np.empty((3, 3))
+            status = ffi.new("int *")
+            lib.parloco_leg_jacobians_batch(1, 1, leg._poe_ptr, joints_ptr, _from_buffer(_DOUBLES, jacobian),
+                                            status)
+            if status[0] == _OK:
+                return jacobian
         q = _as_float(joints, "joints")
         if q.shape[-1:] != (3,):
             raise ValueError(f"joints must have shape (3,) or (N, 3) for one leg, got {q.shape}")
@@ -254,6 +305,14 @@ class Robot:
         return self._statics(joints, torques, "torques", lib.parloco_leg_foot_forces_batch)
 
     def _statics(self, joints, values, name, function):
+        joints_ptr = exact_pointer(joints, (self.n_legs, 3))
+        values_ptr = exact_pointer(values, (self.n_legs, 3))
+        if joints_ptr is not None and values_ptr is not None:  # one reading, as C takes it
+            result = np.empty((self.n_legs, 3))
+            status = ffi.new("int *")
+            function(1, self.n_legs, self._poe_ptr, joints_ptr, values_ptr, _from_buffer(_DOUBLES, result), status)
+            if status[0] == _OK:
+                return result
         q = self._joints(joints)
         v = _as_float(values, name)
         if v.shape != q.shape:
@@ -265,7 +324,7 @@ class Robot:
         function(q.shape[0], self.n_legs, double_ptr(self._poe), double_ptr(q), double_ptr(v),
                  double_ptr(out), int_ptr(status))
         if single:
-            if status[0] == Status.SINGULAR:
+            if status[0] == _SINGULAR:
                 raise ValueError("a leg's foot Jacobian is singular: no unique foot force")
             _raise_bad(status[0], f"joints and {name}")
             return out[0]
@@ -279,6 +338,18 @@ class Robot:
         foot is out of reach. With feet (N, 3): (joints (N, B, 3), status (N, B)) over the B
         branch slots (status per slot: OK, SINGULAR, UNREACHABLE with NaN joints)."""
         leg = self.leg(leg)
+        foot_ptr = exact_pointer(foot, (3,))
+        if foot_ptr is not None and leg._rprr_ptr is not None:  # one target, as C takes it
+            values = np.empty(BRANCHES * 4)  # joints (B, 3), then residuals (B,)
+            flags = np.empty(2 * BRANCHES, dtype=np.intc)  # branch status (B,), within limits (B,)
+            values_ptr, flags_ptr = _from_buffer(_DOUBLES, values), _from_buffer(_INTS, flags)
+            if lib.parloco_leg_rprr_ik(leg._poe_ptr, leg._rprr_ptr, leg._limits_ptr, foot_ptr, values_ptr,
+                                       values_ptr + 3 * BRANCHES, flags_ptr, flags_ptr + BRANCHES) != _BAD_INPUT:
+                rows = values[:3 * BRANCHES].reshape(BRANCHES, 3)  # each branch's joints: a row of it
+                residuals, codes = values[3 * BRANCHES:].tolist(), flags.tolist()
+                labels = leg.branch_labels
+                return [Branch(rows[k], residuals[k], codes[BRANCHES + k] != 0, labels[k], codes[k] == _SINGULAR)
+                        for k in range(BRANCHES) if codes[k] != _UNREACHABLE]
         target = _as_float(foot, "foot")
         if target.shape[-1:] != (3,):
             raise ValueError(f"foot must have shape (3,) or (N, 3), got {target.shape}")
@@ -287,8 +358,8 @@ class Robot:
                 raise ValueError("foot contains NaN or inf")
             joints, residual, status, within = self._leg_ik(leg, target.reshape(1, 3))
             return [Branch(joints[0, k].copy(), float(residual[0, k]), bool(within[0, k]),
-                           leg.branch_labels[k], bool(status[0, k] == Status.SINGULAR))
-                    for k in range(len(leg.branch_labels)) if status[0, k] != Status.UNREACHABLE]
+                           leg.branch_labels[k], bool(status[0, k] == _SINGULAR))
+                    for k in range(len(leg.branch_labels)) if status[0, k] != _UNREACHABLE]
         joints, _, status, _ = self._leg_ik(leg, target.reshape(-1, 3))
         shape = target.shape[:-1]
         return joints.reshape(*shape, -1, 3), status.reshape(*shape, -1)
@@ -332,6 +403,10 @@ class Robot:
         leg OK, SINGULAR, or UNREACHABLE with NaN angles (also when only branches outside the
         limits reach, if no branch is given).
         """
+        if branch is None and self._all_rprr:
+            joints = self._inverse_displacement_one(pose, feet, reference)
+            if joints is not None:
+                return joints
         targets = _as_float(feet, "feet")
         if targets.shape[-2:] != (self.n_legs, 3) or targets.ndim not in (2, 3):
             raise ValueError(f"feet must have shape ({self.n_legs}, 3) or (N, {self.n_legs}, 3), "
@@ -352,22 +427,18 @@ class Robot:
             raise ValueError(f"reference must be finite with shape ({self.n_legs}, 3) or (N, {self.n_legs}, 3)")
         reference = np.broadcast_to(reference, (n, self.n_legs, 3))
         branches = self._branch_choice(branch)
-        # R^T (p - o) for each foot of each item
-        base_feet = np.ascontiguousarray(np.einsum("nji,nlj->nli", poses[:, :3, :3],
-                                                   targets - poses[:, None, :3, 3]))
+        base_feet = _in_base_frame(poses, targets)
         out = np.full((n, self.n_legs, 3), np.nan)
-        status = np.full((n, self.n_legs), int(Status.UNREACHABLE), dtype=np.intc)
+        status = np.full((n, self.n_legs), _UNREACHABLE, dtype=np.intc)
         for leg in self.legs:
             joints, _, slot_status, within = self._leg_ik(leg, np.ascontiguousarray(base_feet[:, leg.index]))
-            reachable = slot_status != Status.UNREACHABLE
+            reachable = slot_status != _UNREACHABLE
             if branches[leg.index] is not None:
                 choice = np.full(n, leg.branch_labels.index(branches[leg.index]))
                 usable = reachable
             else:
                 usable = reachable & within
-                delta = joints - reference[:, leg.index, None, :]
-                distance = np.max(np.abs(np.arctan2(np.sin(delta), np.cos(delta))), axis=-1)
-                choice = np.argmin(np.where(usable, distance, np.inf), axis=1)
+                choice = _nearest_slot(joints, reference[:, leg.index, None, :], usable)
             rows = np.arange(n)
             ok = usable[rows, choice]
             out[ok, leg.index] = joints[rows, choice][ok]
@@ -383,13 +454,57 @@ class Robot:
                 raise UnreachableError(f"leg {leg.name!r} reaches its foot only outside its joint limits "
                                        f"(branches {labels}); pass branch= to take one", leg=leg.index + 1)
         if single:
-            singular = [leg.name for leg in self.legs if status[0, leg.index] == Status.SINGULAR]
+            singular = [leg.name for leg in self.legs if status[0, leg.index] == _SINGULAR]
             if singular:
                 import warnings
                 warnings.warn(f"legs {singular} are on a singularity", SingularConfigurationWarning,
                               stacklevel=2)
             return out[0]
         return out, status
+
+    def _inverse_displacement_one(self, pose, feet, reference):
+        """inverse_displacement for one pose and feet given as float64 arrays, every leg
+        R⊥R∥R and no branch named: the same slots and choice as the general path, without its
+        broadcasting. None when the inputs are not in that form or any leg cannot take its
+        nearest branch cleanly (unreachable, outside its limits, singular): the general path
+        then raises or warns as documented."""
+        n_legs = self.n_legs
+        pose_ptr, feet_ptr = exact_pointer(pose, (4, 4)), exact_pointer(feet, (n_legs, 3))
+        if pose_ptr is None or feet_ptr is None:
+            return None
+        if reference is not None:
+            reference_ptr = exact_pointer(reference, (n_legs, 3))
+            if reference_ptr is None or not lib.parloco_all_finite(reference_ptr, 3 * n_legs):
+                return None
+        if lib.parloco_check_rigid_transform(pose_ptr) != _OK or not lib.parloco_all_finite(feet_ptr, 3 * n_legs):
+            return None
+        base_feet = _in_base_frame(pose[None], feet[None])[0]
+        joints = np.empty((n_legs, BRANCHES, 3))
+        residuals = np.empty((n_legs, BRANCHES))
+        flags = np.empty((n_legs, 2, BRANCHES), dtype=np.intc)  # per leg: slot status, within limits
+        base_ptr, joints_ptr = _from_buffer(_DOUBLES, base_feet), _from_buffer(_DOUBLES, joints)
+        residuals_ptr, flags_ptr = _from_buffer(_DOUBLES, residuals), _from_buffer(_INTS, flags)
+        for k, leg in enumerate(self.legs):
+            lib.parloco_leg_rprr_ik(leg._poe_ptr, leg._rprr_ptr, leg._limits_ptr, base_ptr + 3 * k,
+                                    joints_ptr + 3 * BRANCHES * k, residuals_ptr + BRANCHES * k,
+                                    flags_ptr + 2 * BRANCHES * k, flags_ptr + 2 * BRANCHES * k + BRANCHES)
+        # _nearest_slot's choice, its distances in numpy, the slot picked in Python (a few
+        # ufuncs on 3 x 4 x 3 angles cost less than the masks and fancy indexing would)
+        delta = joints if reference is None else joints - reference[:, None, :]
+        distances = np.abs(np.arctan2(np.sin(delta), np.cos(delta))).max(axis=-1).tolist()
+        codes = flags.tolist()
+        out = np.empty((n_legs, 3))
+        for k in range(n_legs):
+            status, within = codes[k]
+            best = -1
+            for slot in range(BRANCHES):  # the first usable slot at the smallest distance (argmin)
+                if status[slot] != _UNREACHABLE and within[slot] and \
+                        (best < 0 or distances[k][slot] < distances[k][best]):
+                    best = slot
+            if best < 0 or status[best] == _SINGULAR:
+                return None
+            out[k] = joints[k, best]
+        return out
 
     # ---- stance kinematics (issue: stance kinematics for any robot) ----------------------
 
@@ -547,8 +662,21 @@ def _as_float(value, name) -> np.ndarray:
         raise ValueError(f"{name} must be numeric: {exc}") from None
 
 
+def _in_base_frame(poses: np.ndarray, targets: np.ndarray) -> np.ndarray:
+    """R^T (p - o) for each foot p (N, n_legs, 3) of each base pose (N, 4, 4) (R, o)."""
+    return np.matmul(targets - poses[:, None, :3, 3], poses[:, :3, :3])
+
+
+def _nearest_slot(joints: np.ndarray, reference, usable: np.ndarray) -> np.ndarray:
+    """Per row, the usable branch slot of ``joints`` (..., B, 3) nearest ``reference`` in the
+    largest wrapped angle difference (inverse_displacement's default choice)."""
+    delta = joints - reference
+    distance = np.max(np.abs(np.arctan2(np.sin(delta), np.cos(delta))), axis=-1)
+    return np.argmin(np.where(usable, distance, np.inf), axis=-1)
+
+
 def _raise_bad(status, name):
-    if status == Status.BAD_INPUT:
+    if status == _BAD_INPUT:
         raise ValueError(f"{name} must be finite (|angle| <= 1e6 rad)")
 
 
