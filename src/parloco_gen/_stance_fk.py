@@ -93,7 +93,8 @@ def _stance(robot, stance) -> tuple[int, int, int]:
 
 def _mask(robot, sensed, legs) -> np.ndarray:
     if type(sensed) is np.ndarray and sensed.dtype == np.bool_ and sensed.shape == (robot.n_legs, 3):
-        mask = sensed[list(legs)]  # a bool mask as given (a copy: the result keeps it)
+        # a bool mask as given (a copy: the result keeps it)
+        mask = sensed.copy() if legs == robot._all_legs else sensed[list(legs)]
     else:
         try:
             raw = np.asarray(sensed)
@@ -138,16 +139,15 @@ def _world_feet(feet) -> np.ndarray:
         w = np.ascontiguousarray(feet, dtype=np.float64)
     except (TypeError, ValueError):
         raise ValueError("feet must be the stance feet's world positions, shape (3, 3)") from None
-    if w.shape != (3, 3) or not np.all(np.isfinite(w)):
+    if w.shape != (3, 3) or not lib.parloco_all_finite(ffi.from_buffer(_C_DOUBLES, w), 9):
         raise ValueError(f"feet must be a finite (3, 3) array (row m = the m-th stance foot), got shape {w.shape}")
     # the C solver's rule (fk_triangle_ok): twice the area above 1e-6 of the longest side squared
     # (in Python floats: numpy's cross and norm of 3-vectors cost several us each)
-    p0, p1, p2 = w.tolist()
-    longest = max(sum((a - b) * (a - b) for a, b in zip(p, q)) for p, q in ((p0, p1), (p1, p2), (p2, p0)))
-    u = [b - a for a, b in zip(p0, p1)]
-    v = [b - a for a, b in zip(p0, p2)]
-    area2 = math.sqrt((u[1] * v[2] - u[2] * v[1]) ** 2 + (u[2] * v[0] - u[0] * v[2]) ** 2
-                      + (u[0] * v[1] - u[1] * v[0]) ** 2)
+    (x0, y0, z0), (x1, y1, z1), (x2, y2, z2) = w.tolist()
+    longest = max((x0 - x1) ** 2 + (y0 - y1) ** 2 + (z0 - z1) ** 2, (x1 - x2) ** 2 + (y1 - y2) ** 2 + (z1 - z2) ** 2,
+                  (x2 - x0) ** 2 + (y2 - y0) ** 2 + (z2 - z0) ** 2)
+    ux, uy, uz, vx, vy, vz = x1 - x0, y1 - y0, z1 - z0, x2 - x0, y2 - y0, z2 - z0
+    area2 = math.sqrt((uy * vz - uz * vy) ** 2 + (uz * vx - ux * vz) ** 2 + (ux * vy - uy * vx) ** 2)
     if not area2 > 1e-6 * longest:
         raise ValueError("feet are collinear or coincident: they do not fix the body's pose")
     return w
@@ -295,8 +295,10 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
     poses = doubles[:_JOINTS_AT].reshape(MAX_SOLUTIONS, 4, 4)
     solution_joints = doubles[_JOINTS_AT:_FEET_AT].reshape(MAX_SOLUTIONS, 3, 3)
     solution_feet = doubles[_FEET_AT:_RESIDUALS_AT].reshape(MAX_SOLUTIONS, 3, 3)
-    solutions = [StanceSolution(poses[s], solution_joints[s], solution_feet[s], residuals[s], flags[s] != 0,
-                                flags[MAX_SOLUTIONS + s]) for s in range(n)]
+    solutions = [StanceSolution(pose, joints, feet, residual, stable != 0, index)
+                 for pose, joints, feet, residual, stable, index in zip(
+                     poses[:n], solution_joints[:n], solution_feet[:n], residuals, flags[:n],
+                     flags[MAX_SOLUTIONS:MAX_SOLUTIONS + n])]
     return StanceResult(solutions, _distinct_poses(solutions), flags[2 * MAX_SOLUTIONS + 1], _case(mask),
                         float(doubles[_CLOSEST_AT]), flags[2 * MAX_SOLUTIONS + 3] != 0, _STATUS[status], legs,
                         mask)
