@@ -30,6 +30,8 @@ _CLOSEST_AT = _RESIDUALS_AT + MAX_SOLUTIONS
 _DOUBLES_OUT = _CLOSEST_AT + 1
 _INTS_OUT = 2 * MAX_SOLUTIONS + 4
 _C_DOUBLES, _C_INTS = ffi.typeof("double[]"), ffi.typeof("int[]")
+_new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
+_new_object = object.__new__
 
 
 class StanceSolution(NamedTuple):
@@ -295,10 +297,13 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
     poses = doubles[:_JOINTS_AT].reshape(MAX_SOLUTIONS, 4, 4)
     solution_joints = doubles[_JOINTS_AT:_FEET_AT].reshape(MAX_SOLUTIONS, 3, 3)
     solution_feet = doubles[_FEET_AT:_RESIDUALS_AT].reshape(MAX_SOLUTIONS, 3, 3)
-    solutions = [StanceSolution(pose, joints, feet, residual, stable != 0, index)
+    solutions = [_new_tuple(StanceSolution, (pose, joints, feet, residual, stable != 0, index))
                  for pose, joints, feet, residual, stable, index in zip(
                      poses[:n], solution_joints[:n], solution_feet[:n], residuals, flags[:n],
                      flags[MAX_SOLUTIONS:MAX_SOLUTIONS + n])]
-    return StanceResult(solutions, _distinct_poses(solutions), flags[2 * MAX_SOLUTIONS + 1], _case(mask),
-                        float(doubles[_CLOSEST_AT]), flags[2 * MAX_SOLUTIONS + 3] != 0, _STATUS[status], legs,
-                        mask)
+    result = _new_object(StanceResult)  # the frozen dataclass's fields, without its __init__'s cost
+    result.__dict__.update(solutions=solutions, poses=_distinct_poses(solutions), total=flags[2 * MAX_SOLUTIONS + 1],
+                           case=_case(mask), closest=float(doubles[_CLOSEST_AT]),
+                           consistent=flags[2 * MAX_SOLUTIONS + 3] != 0, status=_STATUS[status], stance=legs,
+                           sensed=mask)
+    return result

@@ -578,6 +578,8 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
 # doubles out before anything else can run in its thread.
 _ik_scratch = threading.local()
 _new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
+# plain ints: reading an IntEnum member costs ~0.2 us on CPython 3.11, twice per call here
+_BAD_INPUT, _SINGULAR = int(Status.BAD_INPUT), int(Status.SINGULAR)
 
 
 def _new_ik_scratch():
@@ -596,9 +598,9 @@ def _reduced_single(geo, contact, code, topology, pair, names, targets) -> list:
                                                    *outputs)  # (cffi passes the list as double[2])
     buffer, flags = doubles.copy(), ints.tolist()
     n = flags[_N]
-    if status == Status.BAD_INPUT:  # pragma: no cover - validated above
+    if status == _BAD_INPUT:  # pragma: no cover - validated above
         raise ValueError("inverse_kinematics: invalid input (PARLOCO_BAD_INPUT)")
-    if status == Status.SINGULAR:
+    if status == _SINGULAR:
         message = (f"targets {dict(zip(names, targets))} do not determine the "
                    f"{contact} configuration (a step of the reduced system holds for every "
                    "value of its variable")
