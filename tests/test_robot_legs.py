@@ -346,3 +346,20 @@ def test_adversarial_feet_get_a_status_never_a_silent_nan(seed):
                 assert finite_input[k] and np.all(np.isfinite(joints[k, slot]))
         if not finite_input[k]:
             assert np.all(status[k] == Status.BAD_INPUT)
+
+
+def test_robot_copies_and_pickles_and_a_copy_computes_the_same():
+    """A Robot (and its legs) deep-copies, pickles and converts with dataclasses.asdict as a
+    plain object: the single-call fast paths keep no cffi pointers on it."""
+    import copy
+    import dataclasses
+    import pickle
+
+    robot = _robot(seed=3)
+    q = np.random.default_rng(3).uniform(-1.0, 1.0, (robot.n_legs, 3))
+    for clone in (copy.deepcopy(robot), pickle.loads(pickle.dumps(robot))):
+        np.testing.assert_array_equal(clone.feet_from_joints(q), robot.feet_from_joints(q))
+        foot = robot.feet_from_joints(q)[1]
+        assert [b.branch for b in clone.leg_inverse_kinematics(1, foot)] == \
+            [b.branch for b in robot.leg_inverse_kinematics(1, foot)]
+    assert dataclasses.asdict(robot.legs[0])["name"] == robot.legs[0].name

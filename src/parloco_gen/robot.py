@@ -32,7 +32,6 @@ _OK, _UNREACHABLE, _SINGULAR, _BAD_INPUT = (int(Status.OK), int(Status.UNREACHAB
                                             int(Status.SINGULAR), int(Status.BAD_INPUT))
 _IDENTITY = np.eye(4)
 _IDENTITY.flags.writeable = False
-_IDENTITY_PTR = double_ptr(_IDENTITY)
 _from_buffer = ffi.from_buffer
 # General 3R legs: as many branches as the C solver finds (at most 4), in its order (sorted by
 # theta1, then theta2, then theta3), so a label names a position in that order, not a geometric
@@ -81,10 +80,6 @@ class Leg:
     _rprr: np.ndarray | None = field(init=False, repr=False, compare=False, default=None)
     _c_limits: np.ndarray = field(init=False, repr=False, compare=False)
     _general: np.ndarray | None = field(init=False, repr=False, compare=False, default=None)
-    # cffi pointers to the arrays above (the single-call paths pass them without a lookup)
-    _poe_ptr: object = field(init=False, repr=False, compare=False, default=None)
-    _rprr_ptr: object = field(init=False, repr=False, compare=False, default=None)
-    _limits_ptr: object = field(init=False, repr=False, compare=False, default=None)
 
     def __post_init__(self):
         c_limits = np.full(6, np.inf)
@@ -99,10 +94,6 @@ class Leg:
             from ._leg_general_3r import general_3r_model
             object.__setattr__(self, "_general", general_3r_model(self.description.axes, self.description.points,
                                                                  self.description.foot))
-        object.__setattr__(self, "_poe_ptr", double_ptr(self._poe))
-        object.__setattr__(self, "_limits_ptr", double_ptr(self._c_limits))
-        if self._rprr is not None:
-            object.__setattr__(self, "_rprr_ptr", double_ptr(self._rprr))
 
 
 class Robot:
@@ -131,7 +122,6 @@ class Robot:
                                        source=getattr(description, "source", None)) from None
         self.legs: tuple[Leg, ...] = tuple(legs)
         self._poe = np.ascontiguousarray(np.concatenate([leg._poe for leg in self.legs]))
-        self._poe_ptr = double_ptr(self._poe)
         self._leg_rows = np.arange(len(self.legs))
         self._all_rprr = all(leg._rprr is not None for leg in self.legs)
         self._all_legs = tuple(range(len(self.legs)))
@@ -203,11 +193,11 @@ class Robot:
         pose (4, 4) (identity by default). With leading dimensions (N, n_legs, 3) (and poses
         (4, 4) or (N, 4, 4)) the loop runs in C and returns (feet (N, n_legs, 3), status (N,))."""
         joints_ptr = exact_pointer(joints, (self.n_legs, 3))
-        pose_ptr = _IDENTITY_PTR if pose is None else exact_pointer(pose, (4, 4))
+        pose_ptr = exact_pointer(_IDENTITY if pose is None else pose, (4, 4))
         if joints_ptr is not None and pose_ptr is not None:  # one reading, as C takes it
             feet = np.empty((self.n_legs, 3))
             status = ffi.new("int *")
-            lib.parloco_leg_feet_batch(1, self.n_legs, self._poe_ptr, pose_ptr, 0, joints_ptr,
+            lib.parloco_leg_feet_batch(1, self.n_legs, _from_buffer(_DOUBLES, self._poe), pose_ptr, 0, joints_ptr,
                                        _from_buffer(_DOUBLES, feet), status)
             if status[0] == _OK:
                 return feet  # else: the checks below name the bad argument
@@ -243,8 +233,8 @@ class Robot:
         if joints_ptr is not None:  # one leg's reading, as C takes it
             jacobian = np.empty((3, 3))
             status = ffi.new("int *")
-            lib.parloco_leg_jacobians_batch(1, 1, leg._poe_ptr, joints_ptr, _from_buffer(_DOUBLES, jacobian),
-                                            status)
+            lib.parloco_leg_jacobians_batch(1, 1, _from_buffer(_DOUBLES, leg._poe), joints_ptr,
+                                            _from_buffer(_DOUBLES, jacobian), status)
             if status[0] == _OK:
                 return jacobian
         q = _as_float(joints, "joints")
@@ -310,7 +300,8 @@ class Robot:
         if joints_ptr is not None and values_ptr is not None:  # one reading, as C takes it
             result = np.empty((self.n_legs, 3))
             status = ffi.new("int *")
-            function(1, self.n_legs, self._poe_ptr, joints_ptr, values_ptr, _from_buffer(_DOUBLES, result), status)
+            function(1, self.n_legs, _from_buffer(_DOUBLES, self._poe), joints_ptr, values_ptr,
+                     _from_buffer(_DOUBLES, result), status)
             if status[0] == _OK:
                 return result
         q = self._joints(joints)
@@ -339,11 +330,12 @@ class Robot:
         branch slots (status per slot: OK, SINGULAR, UNREACHABLE with NaN joints)."""
         leg = self.leg(leg)
         foot_ptr = exact_pointer(foot, (3,))
-        if foot_ptr is not None and leg._rprr_ptr is not None:  # one target, as C takes it
+        if foot_ptr is not None and leg._rprr is not None:  # one target, as C takes it
             values = np.empty(BRANCHES * 4)  # joints (B, 3), then residuals (B,)
             flags = np.empty(2 * BRANCHES, dtype=np.intc)  # branch status (B,), within limits (B,)
             values_ptr, flags_ptr = _from_buffer(_DOUBLES, values), _from_buffer(_INTS, flags)
-            if lib.parloco_leg_rprr_ik(leg._poe_ptr, leg._rprr_ptr, leg._limits_ptr, foot_ptr, values_ptr,
+            if lib.parloco_leg_rprr_ik(_from_buffer(_DOUBLES, leg._poe), _from_buffer(_DOUBLES, leg._rprr),
+                                       _from_buffer(_DOUBLES, leg._c_limits), foot_ptr, values_ptr,
                                        values_ptr + 3 * BRANCHES, flags_ptr, flags_ptr + BRANCHES) != _BAD_INPUT:
                 rows = values[:3 * BRANCHES].reshape(BRANCHES, 3)  # each branch's joints: a row of it
                 residuals, codes = values[3 * BRANCHES:].tolist(), flags.tolist()
@@ -485,7 +477,8 @@ class Robot:
         base_ptr, joints_ptr = _from_buffer(_DOUBLES, base_feet), _from_buffer(_DOUBLES, joints)
         residuals_ptr, flags_ptr = _from_buffer(_DOUBLES, residuals), _from_buffer(_INTS, flags)
         for k, leg in enumerate(self.legs):
-            lib.parloco_leg_rprr_ik(leg._poe_ptr, leg._rprr_ptr, leg._limits_ptr, base_ptr + 3 * k,
+            lib.parloco_leg_rprr_ik(_from_buffer(_DOUBLES, leg._poe), _from_buffer(_DOUBLES, leg._rprr),
+                                    _from_buffer(_DOUBLES, leg._c_limits), base_ptr + 3 * k,
                                     joints_ptr + 3 * BRANCHES * k, residuals_ptr + BRANCHES * k,
                                     flags_ptr + 2 * BRANCHES * k, flags_ptr + 2 * BRANCHES * k + BRANCHES)
         # _nearest_slot's choice, its distances in numpy, the slot picked in Python (a few
