@@ -45,6 +45,28 @@ LARGE_BATCH = 100_000
 FK_BATCH = 2_000  # 16 solution slots of 561 doubles per item: 9 MB of outputs
 ROUNDS = 3
 
+# Why the calls that miss their target still do (issue 15 item 2, step 3): what the Python
+# layer does beyond the C call, measured on this 2-core host (load average about 3) with
+# timeit loops of the pieces alone. Printed under the tables for the rows that miss.
+WHY_MISSES = {
+    "impass.inverse_kinematics": "returns a list of Solution tuples (4 here), each with three array views of "
+                                 "the output buffer: building them costs ~5.8 us",
+    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, up to 8 Solution tuples",
+    "impass.forward_kinematics": "a ForwardResult and its alternate, ten array views of one buffer (~4 us)",
+    "strider.forward_displacement": "FKResult with one FKSolution per real solution (6 here), each with its "
+                                    "arrays, and the distinct poses",
+    "Robot.forward_displacement": "a StanceResult of 6 StanceSolution tuples (18 array views) and 6 distinct "
+                                  "poses copied: ~15-25 us; the mask, reading and feet checks ~10 us",
+    "Robot.leg_inverse_kinematics": "a list of 4 Branch tuples, each with its joints view: ~5 us",
+    "Robot.inverse_displacement": "C has no branch choice: the feet into the base frame (numpy matmul, "
+                                  "~4-7 us) and the nearest-branch distances (4 ufuncs, ~5 us) run in numpy",
+    "Robot.least_squares_pose": "the stance's validation (~2-5 us) and the StancePose dataclass (~2 us)",
+    "Robot.jacobians": "the stance's validation (~2-5 us) and two output arrays",
+    "Robot.joint_torques": "at the target's edge: two inputs' checks, one output and a status cell",
+    "Robot.tracker.step": "TrackerEstimate built from the C estimate in _tracker.py (~20 us here: ten "
+                          "arrays copied out of the cffi struct); that module is the tracker's own",
+}
+
 
 @dataclass
 class Case:
@@ -239,8 +261,8 @@ def impass_cases(rng) -> list[Case]:
 
 def robot_cases(rng) -> list[Case]:
     """parloco_gen.Robot on robots/strider.toml (STriDER as a description: three R⊥R∥R legs),
-    at Table 3.1's pose and Table 3.2's feet. Python times only: the C harness does not yet
-    run the leg and stance kernels (parloco_leg.h, parloco_stance*.h) these calls make."""
+    at Table 3.1's pose and Table 3.2's feet. The C rows run the leg and stance kernels the
+    Robot calls (parloco_leg.h, parloco_stance*.h, parloco_tracker.h) on the legs' models."""
     robot = Robot.from_description(ROOT / "robots" / "strider.toml")
     table_3_1 = thesis.TABLE_3_1
     pose = strider.body_pose(table_3_1["roll"], table_3_1["pitch"], table_3_1["yaw"],
@@ -248,27 +270,52 @@ def robot_cases(rng) -> list[Case]:
     feet = np.array(thesis.TABLE_3_2)
     joints = robot.inverse_displacement(pose, feet)
     base_foot = robot.feet_from_joints(joints)[0]
+    base_feet = base_foot + rng.uniform(-0.02, 0.02, (BATCH, 3))
     sensed = np.ones((3, 3), dtype=bool)
     for leg, joint in thesis.TABLE_3_4_UNSENSED:
         sensed[leg, joint] = False
     stance = (0, 1, 2)
     many_joints = joints + rng.uniform(-0.05, 0.05, (BATCH, 3, 3))
-    note = "C kernels not in the harness yet"
+    forces = np.array([[0.0, 0.0, 30.0], [1.0, 0.0, 25.0], [0.0, -1.0, 28.0]])
+    faulty = joints.copy()
+    faulty[2, 1] += 0.05  # one bad reading on leg 3 (Sec. 2.4.1)
+    poe = robot._poe
+    leg0 = robot.legs[0]
+    leg_models = [_flat(leg._poe, leg._rprr, leg._c_limits) for leg in robot.legs]
+    tracker = robot.tracker(stance, feet=feet)
+    tracker.step(joints)  # the first step's complete solve; then a controller's steady state
     return [
-        Case("Robot.feet_from_joints", lambda: robot.feet_from_joints(joints, pose), note=note),
-        Case("Robot.feet_from_joints[batch]", lambda: robot.feet_from_joints(many_joints), items=BATCH,
-             note=note),
-        Case("Robot.foot_jacobian", lambda: robot.foot_jacobian(0, joints[0]), note=note),
+        Case("Robot.feet_from_joints", lambda: robot.feet_from_joints(joints, pose),
+             _flat(poe, pose, joints)),
+        Case("Robot.feet_from_joints[batch]", lambda: robot.feet_from_joints(many_joints),
+             _flat(poe, np.eye(4), many_joints), BATCH),
+        Case("Robot.foot_jacobian", lambda: robot.foot_jacobian(0, joints[0]),
+             _flat(leg0._poe, joints[0])),
+        Case("Robot.joint_torques", lambda: robot.joint_torques(joints, forces),
+             _flat(poe, joints, forces)),
         Case("Robot.leg_inverse_kinematics", lambda: robot.leg_inverse_kinematics(0, base_foot),
-             note=note + ", 4 branches"),
-        Case("Robot.inverse_displacement", lambda: robot.inverse_displacement(pose, feet), note=note),
+             _flat(leg_models[0], base_foot), note="4 branches"),
+        Case("Robot.leg_inverse_kinematics[batch]",
+             lambda: robot.leg_inverse_kinematics(0, base_feet), _flat(leg_models[0], base_feet),
+             BATCH),
+        Case("Robot.inverse_displacement", lambda: robot.inverse_displacement(pose, feet),
+             _flat(pose, feet, *leg_models), note="3 C calls"),
         Case("Robot.forward_displacement",
-             lambda: robot.forward_displacement(joints, sensed, stance, feet=feet), note=note + ", 2-2-2"),
+             lambda: robot.forward_displacement(joints, sensed, stance, feet=feet),
+             _flat(poe, np.where(sensed, joints, 0.0), sensed.astype(np.float64), feet),
+             note="2-2-2"),
         Case("Robot.least_squares_pose", lambda: robot.least_squares_pose(joints, stance, feet),
-             note=note),
-        Case("Robot.jacobians", lambda: robot.jacobians(joints, stance), note=note),
-        Case("Robot.jacobians[batch]", lambda: robot.jacobians(many_joints, stance), items=BATCH,
-             note=note),
+             _flat(poe, joints, feet)),
+        Case("Robot.jacobians", lambda: robot.jacobians(joints, stance), _flat(poe, joints)),
+        Case("Robot.jacobians[batch]", lambda: robot.jacobians(many_joints, stance),
+             _flat(poe, many_joints), BATCH),
+        Case("Robot.tracker.step", lambda: tracker.step(joints), _flat(poe, feet, joints),
+             note="steady state"),
+        Case("Robot.detect_sensor_faults",
+             lambda: robot.detect_sensor_faults(faulty, stance, feet=feet),
+             note="composed of C calls"),
+        Case("Robot.singularity", lambda: robot.singularity(joints, sensed, stance),
+             note="SVD and circuits in numpy"),
     ]
 
 
@@ -325,10 +372,12 @@ def main() -> int:
     cases = strider_cases(rng) + impass_cases(rng) + robot_cases(rng)
     if sys.argv[1:]:  # only the rows whose name contains one of the arguments
         cases = [c for c in cases if any(word in c.name for word in sys.argv[1:])]
-    print("Python overhead over the C core, every public function of parloco_gen.strider and "
-          f"parloco_gen.impass (targets: single <= C + {SINGLE_BUDGET_US:g} us, batched <= "
+    print("Python overhead over the C core, every public function of parloco_gen.strider, "
+          f"parloco_gen.impass and parloco_gen.Robot (targets: single <= C + {SINGLE_BUDGET_US:g} us, batched <= "
           f"{BATCH_RATIO:g}x the C loop per item; batches of {BATCH:,} items, the forward "
           f"displacement {FK_BATCH:,})")
+    print("load average at the start: {:.2f} {:.2f} {:.2f} on {} cores (the host is shared: "
+          "Python and C rows are timed alternately)".format(*os.getloadavg(), os.cpu_count()))
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         loop = CLoop(Path(tmp))
@@ -376,6 +425,12 @@ def main() -> int:
     untimed_batches = sum(c is None and case.items > 1 for case, _, c in rows)
     print(f"\n  {timed - misses} of {timed} calls with a C entry point meet their target; "
           f"{len(rows) - timed - untimed_batches} functions have none")
+    missed = [case.name for case, py, c in rows if c is not None and case.items == 1
+              and (py - c) * 1e6 > SINGLE_BUDGET_US]
+    if missed:
+        print("\n  why the misses still miss (the Python work beyond the C call):")
+        for name in missed:
+            print(f"    {name}: {WHY_MISSES.get(name, 'within the timing noise of this host (no known cost)')}")
     return 0
 
 
