@@ -1061,7 +1061,7 @@ static void fk_consider(fk_context *c, const double closed_form[9])
     }
     for (s = 0; s < c->count; ++s) {
         double worst = 0.0;
-        for (k = 0; k < 9; ++k) {
+        for (k = 0; k < 9 && worst < FK_DUPLICATE; ++k) { /* (stops once a joint differs) */
             const double d = fk_wrapped_difference(q[k], c->joints[9 * s + k]);
             worst = d > worst ? d : worst;
         }
@@ -1178,7 +1178,8 @@ static int fk_index_poses(const fk_context *c, int pose_index[16])
         for (p = 0; p < n_poses && pose_index[s] < 0; ++p) {
             const double *other = c->poses + 16 * first[p];
             double rotation = 0.0, position = 0.0;
-            for (k = 0; k < 12; ++k) {
+            const double position_limit = FK_SAME_POSE * (1.0 + c->scale);
+            for (k = 0; k < 12 && rotation <= FK_SAME_POSE && position <= position_limit; ++k) {
                 const double d = fabs(pose[k] - other[k]);
                 if (k % 4 == 3) {
                     position = d > position ? d : position;
@@ -1186,7 +1187,7 @@ static int fk_index_poses(const fk_context *c, int pose_index[16])
                     rotation = d > rotation ? d : rotation;
                 }
             }
-            if (rotation <= FK_SAME_POSE && position <= FK_SAME_POSE * (1.0 + c->scale)) {
+            if (rotation <= FK_SAME_POSE && position <= position_limit) {
                 pose_index[s] = p;
             }
         }
@@ -1565,7 +1566,7 @@ static int fk_222_cluster_found(const fk_context *c, const double re[16], const 
     for (k = 0; k < roots; ++k) {
         members += fabs(re[k] - re[r]) <= window && fabs(im[k]) <= FK_NEAR_REAL * scale_t;
     }
-    for (k = 0; k < c->count; ++k) { /* joints are wrapped: tan(theta / 2) has period 2 pi */
+    for (k = 0; k < c->count && found < members; ++k) { /* joints are wrapped: tan(theta / 2) has period 2 pi */
         found += fabs(tan(0.5 * (c->joints[9 * k + first_unsensed] - shift)) - re[r]) <= window;
     }
     return found >= members;

@@ -635,26 +635,39 @@ static void sturm_build(const poly_t *P, sturm_t *T)
  * counts as positive (this is only a guess). */
 static void sturm_signs(const sturm_t *T, const double *b, const int *idx, int m, int *vp, int *vn)
 {
-    int p, k, j;
+    int p, k, i;
     for (p = 0; p < m; ++p) {
         const int e = idx[p], rev = (b[e] > 1.0);
         const double tt = rev ? 1.0 / b[e] : b[e], t2 = tt * tt;
         int lp = 0, ln = 0, cp = 0, cn = 0;
         for (k = 0; k < T->m; ++k) {
             const double *c = T->c + T->off[k];
-            const int d = T->deg[k];
+            const int d = T->deg[k], h = d >> 1;
             double E = 0.0, O = 0.0;
             int sp, sn;
+            /* E and O side by side (two independent Horner chains), each
+               with the operations of its own loop: the term of t^j is c[j],
+               reversed c[d - j]; for even d, E's first step comes alone */
             if (!rev) {
-                for (j = d & ~1; j >= 0; j -= 2)
-                    E = E * t2 + c[j];
-                for (j = (d & 1) ? d : d - 1; j >= 1; j -= 2)
-                    O = O * t2 + c[j];
-            } else { /* coefficient of t^j is c[d - j] */
-                for (j = d & ~1; j >= 0; j -= 2)
-                    E = E * t2 + c[d - j];
-                for (j = (d & 1) ? d : d - 1; j >= 1; j -= 2)
-                    O = O * t2 + c[d - j];
+                i = h;
+                if (!(d & 1)) {
+                    E = E * t2 + c[2 * i];
+                    --i;
+                }
+                for (; i >= 0; --i) {
+                    E = E * t2 + c[2 * i];
+                    O = O * t2 + c[2 * i + 1];
+                }
+            } else {
+                i = h;
+                if (!(d & 1)) {
+                    E = E * t2 + c[d - 2 * i];
+                    --i;
+                }
+                for (; i >= 0; --i) {
+                    E = E * t2 + c[d - 2 * i];
+                    O = O * t2 + c[d - 2 * i - 1];
+                }
             }
             O *= tt;
             sp = (E + O < 0.0);
