@@ -1675,7 +1675,7 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
     poly_t P;
     approx_t Z;
     double norm = 0.0, gam;
-    int k, d, nz, n, e, iters = 0, status = PARLOCO_OK;
+    int k, d, nz, n, e, iters = 0, status = PARLOCO_OK, consistent;
 
     if (n_roots != NULL)
         *n_roots = 0;
@@ -1739,20 +1739,23 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
 #ifdef PARLOCO_ROOTS_NO_SYMMETRY
         iters = aberth_general_only(&P, &Z);
         classify_and_pair(&P, &Z, n);
+        consistent = vieta_ok(&P, &Z, n);
 #else
         iters = aberth(&P, m, start_re, start_im, &Z);
         classify_and_pair(&P, &Z, n);
-        if (!vieta_ok(&P, &Z, n)) {
+        consistent = vieta_ok(&P, &Z, n);
+        if (!consistent) {
             /* safety net: redo with the unconstrained iteration from Bini's
                start (rare; counted in the sweeps) */
             iters += aberth_general_only(&P, &Z);
             classify_and_pair(&P, &Z, n);
+            consistent = vieta_ok(&P, &Z, n);
         }
 #endif
         for (k = 0; k < n; ++k)
             if (!Z.conv[k])
                 status = PARLOCO_NO_CONVERGENCE;
-        if (!vieta_ok(&P, &Z, n))
+        if (!consistent) /* (the check of the roots returned, computed once) */
             status = PARLOCO_NO_CONVERGENCE;
         for (k = 0; k < n; ++k)
             if (!is_finite2(Z.re[k], Z.im[k]))
