@@ -26,6 +26,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 CYCLES = int(os.environ.get("PARLOCO_BENCH_TRACKER_CYCLES", "100000"))
+REPEATS = int(os.environ.get("PARLOCO_BENCH_TRACKER_REPEATS", "5"))  # runs of each step for its minimum
 
 
 def robots():
@@ -63,11 +64,27 @@ def write_log(path: Path, log, injected, poe) -> None:
         np.ascontiguousarray(log.feet, dtype=np.float64).tofile(f)
 
 
+KINDS = ("isolation", "complete solve", "detection", "readmission", "stance change")  # c_bench_tracker.c's bits
+
+
+def kind_names(bits: int) -> str:
+    return "+".join(name for m, name in enumerate(KINDS) if (bits >> m) & 1) or "plain"
+
+
 def c_step_times(exe: Path, tmp: Path, log, injected, poe) -> tuple:
+    """(raw, minima, work, per_kind) from the harness: raw (median, 99.9%, max, fault/solve max) us
+    and the complete solves; minima (median, 99.9%, max) us of the per-step minima over REPEATS
+    runs from the same state, the worst one's kind and cycle; the most work of any step (fits,
+    Newton iterations, loop evaluations, candidates, complete solves); the worst per-step minimum
+    of each kind [us]."""
     path = tmp / "log.bin"
     write_log(path, log, injected, poe)
-    out = subprocess.run([str(exe), str(path)], check=True, capture_output=True, text=True).stdout.split()
-    return float(out[0]) / 1e3, float(out[1]) / 1e3, float(out[2]) / 1e3, float(out[3]) / 1e3, int(out[4])
+    lines = subprocess.run([str(exe), str(path), "-", str(REPEATS)], check=True, capture_output=True,
+                           text=True).stdout.splitlines()
+    raw, minima, work, per_kind = (line.split() for line in lines[:4])
+    return ((*(float(v) / 1e3 for v in raw[:4]), int(raw[4])),
+            (*(float(v) / 1e3 for v in minima[:3]), kind_names(int(minima[3])), int(minima[4])),
+            tuple(int(v) for v in work), tuple(float(v) / 1e3 for v in per_kind))
 
 
 def complete_solve_us(robot_like, log, injected) -> float:
@@ -93,7 +110,7 @@ def main() -> int:
     from parloco_gen._tracker import _strider_robot
 
     print(f"Tracker (issue 14): {CYCLES} cycles at 1 kHz per scenario; C step times best of 3 runs")
-    rows = []
+    rows, minimum_rows = [], []
     with tempfile.TemporaryDirectory() as name:
         tmp = Path(name)
         exe = harness(tmp)
@@ -108,8 +125,9 @@ def main() -> int:
                 print(scenario.scores.table())
             for scenario in scenarios:
                 if scenario.label.startswith(("noise", "bias, then")):
-                    rows.append((label, scenario.label, *c_step_times(exe, tmp, log, scenario.injected,
-                                                                     robot_like._poe)))
+                    raw, minima, work, per_kind = c_step_times(exe, tmp, log, scenario.injected, robot_like._poe)
+                    rows.append((label, scenario.label, *raw))
+                    minimum_rows.append((label, scenario.label, minima, work, per_kind))
             baseline = complete_solve_us(robot_like, log, tracking_scenarios.evaluate(
                 log, robot, labels=[scenarios[1].label])[0].injected)
             rows.append((label, "baseline: complete 3-3-3 solve per cycle", baseline, float("nan"),
@@ -123,6 +141,19 @@ def main() -> int:
     for label, scenario, median, p999, worst, heavy, fallbacks in rows:
         extra = "" if fallbacks < 0 else str(fallbacks)
         print(f"{label:9s} {scenario:42s} {median:8.2f} {p999:8.2f} {worst:8.2f} {heavy:16.2f} {extra:>16s}")
+    print(f"\nThe algorithm's time per step [us], apart from OS interruptions: each step run {REPEATS} times")
+    print("from a copy of the state before it, the fastest kept; median, 99.9% and max of those minima,")
+    print("the worst step's kind and cycle, and the most work of any step (fits / Newton iterations /")
+    print("loop evaluations / isolation candidates / complete solves: parloco_tracker_work).")
+    print(f"{'robot':9s} {'scenario':34s} {'median':>7s} {'99.9%':>7s} {'max':>7s}  {'worst step (cycle)':34s} "
+          f"{'most work':>16s}")
+    for label, scenario, (median, p999, worst, kind, cycle), work, _ in minimum_rows:
+        print(f"{label:9s} {scenario:34s} {median:7.2f} {p999:7.2f} {worst:7.2f}  {f'{kind} ({cycle})':34s} "
+              f"{'/'.join(str(v) for v in work):>16s}")
+    print("\nWorst per-step minimum of each kind of step [us] (-: none in the log).")
+    print(f"{'robot':9s} {'scenario':34s} " + " ".join(f"{name:>14s}" for name in KINDS))
+    for label, scenario, _, _, per_kind in minimum_rows:
+        print(f"{label:9s} {scenario:34s} " + " ".join(f"{v:14.2f}" if v > 0 else f"{'-':>14s}" for v in per_kind))
     return 0
 
 

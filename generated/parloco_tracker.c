@@ -381,6 +381,7 @@ static PARLOCO_NOINLINE void tracker_fit(parloco_tracker_state *s, const int *fr
     info->status = PARLOCO_OK;
     info->iterations = 0;
     info->redundancy = n_equations - n_unknowns;
+    s->step_work.fits += 1;
     info->misfit = PARLOCO_NAN;
     info->condition = PARLOCO_NAN;
     if (n_unknowns > n_equations) {
@@ -396,6 +397,7 @@ static PARLOCO_NOINLINE void tracker_fit(parloco_tracker_state *s, const int *fr
     for (step = 0;; ++step) {
         double largest_diagonal = 0.0, misfit = 0.0, largest_step = 0.0;
         int i, j, status;
+        s->step_work.newton_iterations += 1;
         for (i = 0; i < n_unknowns; ++i) {
             gradient[i] = 0.0;
             for (j = 0; j <= i; ++j) {
@@ -679,10 +681,11 @@ static PARLOCO_NOINLINE int tracker_pick_three(const parloco_tracker_state *s, c
 }
 
 /* The largest stance-foot misfit of a pose and joints [m]. */
-static double tracker_misfit(const parloco_tracker_state *s, const double pose[16], const double *joints)
+static double tracker_misfit(parloco_tracker_state *s, const double pose[16], const double *joints)
 {
     double misfit = 0.0;
     int leg, k;
+    s->step_work.loop_evaluations += 1;
     for (leg = 0; leg < s->n_legs; ++leg) {
         double b[3], d2 = 0.0;
         if (!s->stance[leg]) {
@@ -712,6 +715,7 @@ static PARLOCO_NOINLINE void tracker_complete_solve(parloco_tracker_state *s, co
     double best_distance = 0.0;
     int legs[3], *sensed = s->solve_sensed, n_solutions = 0, leg, k, m, found = 0, status, all_used = 1;
     int best_stable = 0;
+    s->step_work.complete_solves += 1;
     info->status = PARLOCO_NO_SOLUTION; /* until a solution is found: every field defined */
     info->iterations = 0;
     info->redundancy = 0;
@@ -875,6 +879,7 @@ static PARLOCO_NOINLINE int tracker_isolate(parloco_tracker_state *s, const doub
             for (k = 0; k < 3 * s->n_legs; ++k) {
                 trial_joints[k] = (s->stance[k / 3] && trial[k]) ? s->pred_joints[k] : readings[k];
             }
+            s->step_work.candidates += 1;
             tracker_fit(s, trial, PARLOCO_TRACKER_ISOLATION_STEPS, trial_pose, trial_joints, &trial_info,
                         TRACKER_STEP_TOLERANCE);
             if (trial_info.status == PARLOCO_OK || trial_info.status == PARLOCO_NO_CONVERGENCE) {
@@ -1028,6 +1033,15 @@ static int tracker_init_common(parloco_tracker_state *state, int n_legs, double 
     return PARLOCO_OK;
 }
 
+static void tracker_clear_work(parloco_tracker_work *work)
+{
+    work->fits = 0;
+    work->newton_iterations = 0;
+    work->loop_evaluations = 0;
+    work->candidates = 0;
+    work->complete_solves = 0;
+}
+
 static int tracker_fail(parloco_tracker_estimate *estimate)
 {
     int k;
@@ -1057,6 +1071,7 @@ static int tracker_fail(parloco_tracker_estimate *estimate)
     estimate->condition = PARLOCO_NAN;
     estimate->residual = PARLOCO_NAN;
     estimate->fault_misfit = 0.0;
+    tracker_clear_work(&estimate->work);
     return PARLOCO_BAD_INPUT;
 }
 
@@ -1076,6 +1091,7 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
         || (stance == NULL && !s->initialized)) {
         return tracker_fail(estimate);
     }
+    tracker_clear_work(&s->step_work);
     free_joint = s->step_free; /* the step's arrays live in the state's scratch */
     readings = s->step_readings;
     new_feet = s->step_feet;
@@ -1307,6 +1323,7 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
     estimate->redundancy = info.redundancy;
     estimate->condition = info.condition;
     estimate->residual = info.misfit;
+    estimate->work = s->step_work;
     return status;
 }
 

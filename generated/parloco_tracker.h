@@ -48,6 +48,18 @@ typedef struct {
                                     sqrt(cycles of the fault)) (docs/tracking.md) */
 } parloco_tracker_settings;
 
+/** The work one step did (docs/tracking.md, "Work per step"): the bound is stated in these. */
+typedef struct {
+    int fits;               /* Gauss-Newton fits started (the main fit, isolation candidates, the
+                               complete solve's refinement) */
+    int newton_iterations;  /* linearisations: every stance foot's loop residual and Jacobian, the
+                               normal equations and their Cholesky factor (one per Gauss-Newton
+                               step, and the last one of a fit at its step cap) */
+    int loop_evaluations;   /* every stance foot's loop residual alone (a candidate's misfit) */
+    int candidates;         /* isolation candidates fitted */
+    int complete_solves;    /* complete solves of a sensing case (three-leg or Horn) */
+} parloco_tracker_work;
+
 /**
  * What one step of a tracker estimates. Index conventions: legs 0..n_legs-1 in the order of the
  * models given to parloco_tracker_init, joints base to foot; leg-major arrays (leg * 3 + joint).
@@ -90,6 +102,7 @@ typedef struct {
                                (distance to singularity: large = near) */
     double residual;        /* largest stance-foot misfit of the accepted fit [m] */
     double fault_misfit;    /* the misfit that raised fault_detected [m] (0 when none) */
+    parloco_tracker_work work;      /* what this step did (bounded: docs/tracking.md) */
 } parloco_tracker_estimate;
 
 /** A tracker: everything one robot's estimator carries from step to step. Opaque: set it up
@@ -144,6 +157,7 @@ typedef struct {
     double fk_readings[9];
     double fk_world[9];
     int fk_mask[9];
+    parloco_tracker_work step_work;  /* this step's work so far */
     int step_free[24];
     int solve_sensed[24];
     parloco_tracker_estimate run_estimate;

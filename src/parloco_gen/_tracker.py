@@ -77,6 +77,19 @@ class TrackerFault:
     joint_name: Optional[str] = None
 
 
+class TrackerWork(NamedTuple):
+    """The work one step did (C ``parloco_tracker_work``; its bound: docs/tracking.md, "Work per
+    step"): ``fits`` (Gauss-Newton fits started), ``newton_iterations`` (linearisations of every
+    stance foot's loop equations, each with its normal equations factored), ``loop_evaluations``
+    (loop residuals alone), ``candidates`` (isolation candidates fitted), ``complete_solves``."""
+
+    fits: int
+    newton_iterations: int
+    loop_evaluations: int
+    candidates: int
+    complete_solves: int
+
+
 class TrackerEstimate(NamedTuple):
     """One step's estimate.
 
@@ -100,7 +113,8 @@ class TrackerEstimate(NamedTuple):
     ``singularity``: when the status is SINGULAR on a three-leg stance, Ch. 5's report of the
     sensing case (:meth:`parloco_gen.Robot.singularity` with the readings in use as the active
     joints, relative tolerance 10 / condition_limit): ``.variety`` (Merlet's type of the
-    dependent lines), ``.rank``, ``.free_twists``, ``.fix``; None otherwise.
+    dependent lines), ``.rank``, ``.free_twists``, ``.fix``; None otherwise. ``work``: the
+    step's :class:`TrackerWork`.
     """
 
     pose: np.ndarray
@@ -119,6 +133,7 @@ class TrackerEstimate(NamedTuple):
     iterations: int
     stance: tuple
     singularity: Optional[object] = None
+    work: Optional[TrackerWork] = None
 
 
 @dataclass(frozen=True)
@@ -306,7 +321,10 @@ class Tracker:
                                    bool(e.branch_changed), float(e.condition), float(e.residual), faulty,
                                    bool(e.fault_detected), int(e.redundancy), bool(e.complete_solve),
                                    int(e.iterations), self._stance_order,
-                                   self._singularity(joints, excluded) if status == Status.SINGULAR else None)
+                                   self._singularity(joints, excluded) if status == Status.SINGULAR else None,
+                                   TrackerWork(int(e.work.fits), int(e.work.newton_iterations),
+                                               int(e.work.loop_evaluations), int(e.work.candidates),
+                                               int(e.work.complete_solves)))
         self.cycle += 1
         return estimate
 
