@@ -1644,6 +1644,10 @@ int parloco_stance_refit_joint(const double poe[21], const double joints[3], int
 #define PARLOCO_TRACKER_NEWTON_STEPS 8
 /* Gauss-Newton steps at most of each candidate fit of fault isolation */
 #define PARLOCO_TRACKER_ISOLATION_STEPS 6
+/* single-reading isolation candidates fitted per step at most: those whose freeing explains the most of the misfit, linearised at the main fit */
+#define PARLOCO_TRACKER_ISOLATION_READINGS 3
+/* whole-leg isolation candidates fitted per step at most (four or more stance legs, when no single reading explains), chosen likewise */
+#define PARLOCO_TRACKER_ISOLATION_LEGS 2
 /* default cycles a reading found faulty must agree with the estimate before it is used again (0.2 s at 1 kHz) */
 #define PARLOCO_TRACKER_READMIT_CYCLES 200
 
@@ -1759,6 +1763,10 @@ typedef struct {
     /* scratch of one step, from here to the end (keeps the C stack small: the complete solve
        nests parloco_..._forward_displacement under the step; its content is not state) */
     double normal[576];
+    double fit_rows[216];     /* the last fit's last linearisation: scaled rows per leg */
+    double fit_residual[24];  /* and the scaled loop residuals */
+    double screen_solved[72]; /* the pre-screen's (J^T J)^-1 H, three columns */
+    double screen_explained[32]; /* per isolation candidate: the misfit it explains */
     double fk_poe[168];
     double fk_poses[256];
     double fk_joints[144];
@@ -1772,6 +1780,7 @@ typedef struct {
     double step_pose[16];
     double step_solved[24];
     double step_solved_pose[16];
+    double step_screen_step[24];
     double solve_best_pose[16];
     double solve_best_joints[24];
     double solve_candidate[24];

@@ -239,6 +239,8 @@ static double tracker_legs_scale(int n_legs, const double *poe)
                                         encoder noise moves the pose by */
 #define TRACKER_MAX_NEWTON_STEP 1.5  /* a scaled step above this: diverging */
 #define TRACKER_PIVOT_FLOOR 1e-13    /* a Cholesky pivot below this times the largest diagonal: singular */
+#define TRACKER_SCREEN_PIVOT_FLOOR 1e-10 /* a freed column's projected norm^2 below this of its norm^2:
+                                            not identifiable (the pre-screen's Schur complement) */
 #define TRACKER_INVERSE_ITERATIONS 3 /* inverse-iteration steps of the smallest eigenvalue estimate */
 #define TRACKER_DEFAULT_FAULT_RATIO 2e-3
 #define TRACKER_NOISE_WEIGHT 0.05 /* of each healthy cycle in the noise estimate (about 20 cycles) */
@@ -359,7 +361,10 @@ static double tracker_condition(parloco_tracker_state *s, const double *l, int n
  * pose and joints hold the start on entry and the fit on return (only on PARLOCO_OK or
  * PARLOCO_NO_CONVERGENCE are they meaningful). Converged when a step is below
  * TRACKER_STEP_TOLERANCE (the first one: below first_tolerance); info->misfit is that of the
- * point before the last step.
+ * point before the last step. The last linearisation stays in the state's scratch for
+ * tracker_explained: the scaled rows and residuals of each stance leg (s->fit_rows,
+ * s->fit_residual) and, unless the status is PARLOCO_SINGULAR, the Cholesky factor of its normal
+ * matrix (s->normal).
  */
 static PARLOCO_NOINLINE void tracker_fit(parloco_tracker_state *s, const int *free_joint, int max_steps,
                         double pose[16], double *joints, tracker_fit_info *info, double first_tolerance)
@@ -423,8 +428,10 @@ static PARLOCO_NOINLINE void tracker_fit(parloco_tracker_state *s, const int *fr
                 const double inverse = 1.0 / scale;
                 for (r = 0; r < 3; ++r) {
                     e[r] = residual[r] * inverse;
+                    s->fit_residual[3 * leg + r] = e[r];
                     for (k = 0; k < 9; ++k) {
                         row[r][k] = (k >= 3 && k < 6) ? rows[9 * r + k] : rows[9 * r + k] * inverse;
+                        s->fit_rows[27 * leg + 9 * r + k] = row[r][k]; /* kept for the pre-screen */
                     }
                 }
                 for (k = 0; k < 3; ++k) {
@@ -817,6 +824,176 @@ static PARLOCO_NOINLINE void tracker_complete_solve(parloco_tracker_state *s, co
 }
 
 /*
+ * The isolation pre-screen (Sec. 2.4's test, linearised): how much of the squared scaled misfit
+ * freeing a candidate's readings explains, at the main fit's last linearisation (J: the scaled
+ * rows s->fit_rows, r: the scaled residuals s->fit_residual, L L^T = J^T J in s->normal, d =
+ * (J^T J)^-1 J^T r). Freeing the readings adds the columns G of their joints (nonzero in their
+ * leg's three rows only); the linearised least-squares misfit then falls by b^T S^-1 b, with
+ * H = J^T G, b = G^T r - H^T d and S = G^T G - H^T (J^T J)^-1 H (the Schur complement of the
+ * new columns). -1 when S is singular (the freed joints not identifiable: their fit would be
+ * singular too). column: the main fit's unknown of each joint (-1: fixed).
+ */
+static double tracker_explained(parloco_tracker_state *s, const int *column, int n_unknowns, const double *d, int leg,
+                                const int freed[3])
+{
+    const double *row = s->fit_rows + 27 * leg, *e = s->fit_residual + 3 * leg;
+    double h[3][9], b[3], schur[3][3], reduction = 0.0;
+    int g[3], n_g = 0, i, j, k, r;
+    for (k = 0; k < 3; ++k) {
+        if (freed[k]) {
+            g[n_g++] = 6 + k;
+        }
+    }
+    for (j = 0; j < n_g; ++j) {
+        /* H's nonzero entries: the pose unknowns (0-5) and the leg's free joints (6 + k) */
+        double *y = s->screen_solved + TRACKER_MAX_UNKNOWNS * j;
+        b[j] = 0.0;
+        for (r = 0; r < 3; ++r) {
+            b[j] += row[9 * r + g[j]] * e[r];
+        }
+        for (i = 0; i < 9; ++i) {
+            const int unknown = i < 6 ? i : column[3 * leg + i - 6];
+            h[j][i] = 0.0;
+            if (unknown < 0) {
+                continue;
+            }
+            for (r = 0; r < 3; ++r) {
+                h[j][i] += row[9 * r + i] * row[9 * r + g[j]];
+            }
+            b[j] -= h[j][i] * d[unknown];
+        }
+        for (i = 0; i < n_unknowns; ++i) {
+            y[i] = 0.0;
+        }
+        for (i = 0; i < 9; ++i) {
+            const int unknown = i < 6 ? i : column[3 * leg + i - 6];
+            if (unknown >= 0) {
+                y[unknown] = h[j][i];
+            }
+        }
+        tracker_cholesky_solve(s->normal, n_unknowns, y);
+    }
+    for (j = 0; j < n_g; ++j) {
+        for (k = 0; k <= j; ++k) {
+            const double *y = s->screen_solved + TRACKER_MAX_UNKNOWNS * k;
+            schur[j][k] = 0.0;
+            for (r = 0; r < 3; ++r) {
+                schur[j][k] += row[9 * r + g[j]] * row[9 * r + g[k]];
+            }
+            for (i = 0; i < 9; ++i) {
+                const int unknown = i < 6 ? i : column[3 * leg + i - 6];
+                if (unknown >= 0) {
+                    schur[j][k] -= h[j][i] * y[unknown];
+                }
+            }
+        }
+    }
+    for (j = 0; j < n_g; ++j) { /* b^T S^-1 b by the Cholesky factor of S (at most 3 x 3) */
+        double pivot = schur[j][j], gg = 0.0;
+        for (r = 0; r < 3; ++r) {
+            gg += row[9 * r + g[j]] * row[9 * r + g[j]];
+        }
+        for (k = 0; k < j; ++k) {
+            pivot -= schur[j][k] * schur[j][k];
+        }
+        if (!(pivot > TRACKER_SCREEN_PIVOT_FLOOR * gg)) {
+            return -1.0;
+        }
+        pivot = sqrt(pivot);
+        schur[j][j] = pivot;
+        for (i = j + 1; i < n_g; ++i) {
+            for (k = 0; k < j; ++k) {
+                schur[i][j] -= schur[i][k] * schur[j][k];
+            }
+            schur[i][j] /= pivot;
+        }
+        for (k = 0; k < j; ++k) {
+            b[j] -= schur[j][k] * b[k];
+        }
+        b[j] /= pivot;
+        reduction += b[j] * b[j];
+    }
+    return reduction;
+}
+
+/* The pre-screen of every isolation candidate (tracker_isolate's slots) into
+ * s->screen_explained: the misfit it explains (tracker_explained), -HUGE_VAL when it frees
+ * nothing (a swing leg, readings already excluded). */
+static PARLOCO_NOINLINE void tracker_screen(parloco_tracker_state *s, const int *free_joint, int n_stance)
+{
+    int column[24], n_unknowns = 6, leg, k, r, slot;
+    double *d = s->step_screen_step;
+    for (k = 0; k < 3 * s->n_legs; ++k) {
+        column[k] = (s->stance[k / 3] && free_joint[k]) ? n_unknowns++ : -1;
+    }
+    for (k = 0; k < n_unknowns; ++k) {
+        d[k] = 0.0;
+    }
+    for (leg = 0; leg < s->n_legs; ++leg) { /* J^T r, then d = (J^T J)^-1 J^T r */
+        const double *row = s->fit_rows + 27 * leg, *e = s->fit_residual + 3 * leg;
+        if (!s->stance[leg]) {
+            continue;
+        }
+        for (r = 0; r < 3; ++r) {
+            for (k = 0; k < 6; ++k) {
+                d[k] += row[9 * r + k] * e[r];
+            }
+            for (k = 0; k < 3; ++k) {
+                if (column[3 * leg + k] >= 0) {
+                    d[column[3 * leg + k]] += row[9 * r + 6 + k] * e[r];
+                }
+            }
+        }
+    }
+    tracker_cholesky_solve(s->normal, n_unknowns, d);
+    for (slot = 0; slot < 32; ++slot) {
+        s->screen_explained[slot] = -HUGE_VAL;
+    }
+    for (leg = 0; leg < s->n_legs; ++leg) {
+        int freed[3], any = 0;
+        if (!s->stance[leg]) {
+            continue;
+        }
+        for (k = 0; k < 3; ++k) {
+            int one[3] = {0, 0, 0};
+            freed[k] = !free_joint[3 * leg + k];
+            any = any || freed[k];
+            if (freed[k]) {
+                one[k] = 1;
+                s->screen_explained[3 * leg + k] = tracker_explained(s, column, n_unknowns, d, leg, one);
+            }
+        }
+        if (any && n_stance >= 4) {
+            s->screen_explained[3 * PARLOCO_TRACKER_MAX_LEGS + leg] = tracker_explained(s, column, n_unknowns, d, leg, freed);
+        }
+    }
+}
+
+/* The isolation candidates of one pass to fit: the at most count slots of [first, first + n)
+ * that explain the most (tracker_screen), flagged in chosen (ties: the lower slot). */
+static void tracker_choose(const parloco_tracker_state *s, int first, int n, int count, int *chosen)
+{
+    int c, pick;
+    for (c = 0; c < n; ++c) {
+        chosen[first + c] = 0;
+    }
+    for (pick = 0; pick < count; ++pick) {
+        int best = -1;
+        for (c = 0; c < n; ++c) {
+            const int slot = first + c;
+            if (!chosen[slot] && s->screen_explained[slot] > -HUGE_VAL
+                && (best < 0 || s->screen_explained[slot] > s->screen_explained[best])) {
+                best = slot;
+            }
+        }
+        if (best < 0) {
+            return;
+        }
+        chosen[best] = 1;
+    }
+}
+
+/*
  * Fault isolation (Sec. 2.4 generalised). Each candidate frees readings in use: one reading
  * (candidate 3 leg + joint), or with four or more stance legs all of one leg's (candidate
  * 3 PARLOCO_TRACKER_MAX_LEGS + leg), and is fitted from the prediction. A candidate explains
@@ -835,7 +1012,7 @@ static PARLOCO_NOINLINE int tracker_isolate(parloco_tracker_state *s, const doub
                            int *joint_out, int *ambiguous)
 {
     double explained_pose[32][12]; /* each explaining candidate's rotation and translation */
-    int trial[24], explains[32];
+    int trial[24], explains[32], chosen[32];
     double trial_pose[16], trial_joints[24], margin;
     int leg, k, j, n_stance = 0, pass, best = -1;
     tracker_fit_info trial_info;
@@ -849,10 +1026,13 @@ static PARLOCO_NOINLINE int tracker_isolate(parloco_tracker_state *s, const doub
     margin = s->settings.isolation_confidence * s->noise2 * (1.0 + sqrt((double)s->evidence_cycles));
     /* a floor: candidates that explain equally to rounding stay undecided */
     margin = fmax(margin, 1e-8 * s->settings.fault_tolerance * s->settings.fault_tolerance);
+    tracker_screen(s, free_joint, n_stance); /* before any candidate fit overwrites the linearisation */
     for (pass = 0; pass < 2 && best < 0; ++pass) {
         int first = pass == 0 ? 0 : 3 * PARLOCO_TRACKER_MAX_LEGS;
         int n_candidates = pass == 0 ? 3 * s->n_legs : (n_stance >= 4 ? s->n_legs : 0);
         int c, second = -1;
+        tracker_choose(s, first, n_candidates, pass == 0 ? PARLOCO_TRACKER_ISOLATION_READINGS : PARLOCO_TRACKER_ISOLATION_LEGS,
+                       chosen);
         for (c = 0; c < n_candidates; ++c) {
             int any = 0, slot = first + c;
             explains[slot] = 0;
@@ -871,6 +1051,10 @@ static PARLOCO_NOINLINE int tracker_isolate(parloco_tracker_state *s, const doub
                 }
             }
             if (!any) {
+                continue;
+            }
+            if (!chosen[slot]) { /* explains less than those fitted: counted as not explaining */
+                s->evidence[slot] += s->settings.fault_tolerance * s->settings.fault_tolerance;
                 continue;
             }
             for (k = 0; k < 16; ++k) {

@@ -94,6 +94,12 @@ def tracker_macros(prefix: str) -> tuple[Macro, ...]:
               "reach the rounding floor)"),
         Macro(f"{prefix}_ISOLATION_STEPS", "6",
               "Gauss-Newton steps at most of each candidate fit of fault isolation"),
+        Macro(f"{prefix}_ISOLATION_READINGS", "3",
+              "single-reading isolation candidates fitted per step at most: those whose freeing "
+              "explains the most of the misfit, linearised at the main fit"),
+        Macro(f"{prefix}_ISOLATION_LEGS", "2",
+              "whole-leg isolation candidates fitted per step at most (four or more stance legs, "
+              "when no single reading explains), chosen likewise"),
         Macro(f"{prefix}_READMIT_CYCLES", "200",
               "default cycles a reading found faulty must agree with the estimate before it "
               "is used again (0.2 s at 1 kHz)"),
