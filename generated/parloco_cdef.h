@@ -1650,6 +1650,14 @@ int parloco_stance_refit_joint(const double poe[21], const double joints[3], int
 #define PARLOCO_TRACKER_ISOLATION_LEGS 2
 /* default cycles a reading found faulty must agree with the estimate before it is used again (0.2 s at 1 kHz) */
 #define PARLOCO_TRACKER_READMIT_CYCLES 200
+/* Gauss-Newton fits per step at most (work.fits): 2 + ISOLATION_READINGS + ISOLATION_LEGS */
+#define PARLOCO_TRACKER_MAX_STEP_FITS 7
+/* linearisations per step at most (work.newton_iterations): 2 (NEWTON_STEPS + 1) + (ISOLATION_READINGS + ISOLATION_LEGS) (ISOLATION_STEPS + 1) */
+#define PARLOCO_TRACKER_MAX_STEP_NEWTON_ITERATIONS 53
+/* loop residual evaluations per step at most (work.loop_evaluations): one per candidate and one for the complete solve */
+#define PARLOCO_TRACKER_MAX_STEP_LOOP_EVALUATIONS 6
+/* complete solves of a sensing case per step at most (work.complete_solves) */
+#define PARLOCO_TRACKER_MAX_STEP_COMPLETE_SOLVES 1
 
 /* ---- Derived closed forms (SymPy, derive/stance/tracker.py) ---- */
 
@@ -1839,16 +1847,22 @@ int parloco_tracker_init(parloco_tracker_state *state, int n_legs, const double 
  * solve of the sensing case (parloco_stance_forward_displacement on three stance legs, or
  * parloco_stance_least_squares_pose with every reading of four or more), the solution nearest
  * the prediction, refined on every stance foot. When redundancy >= 1 and the fitted misfit
- * exceeds fault_tolerance, a fault is detected; with redundancy >= 2 each reading in use is
- * freed in turn (and, with four or more stance legs, each leg's readings): the one whose
+ * exceeds fault_tolerance, a fault is detected; with redundancy >= 2 each reading in use (and,
+ * with four or more stance legs, each leg's readings) is ranked by how much of the misfit
+ * freeing it explains, linearised at the fit, and the best PARLOCO_TRACKER_ISOLATION_READINGS
+ * readings (then PARLOCO_TRACKER_ISOLATION_LEGS legs) are freed and fitted: the one whose
  * exclusion alone brings the misfit within the tolerance is the fault (Sec. 2.4 generalised),
  * excluded from then on and its joint estimated, so the sensing case steps down (3-3-3 ->
  * 3-3-2 -> ...). A reading found faulty is used again after it agrees with its estimate within
  * readmit_tolerance for readmit_cycles consecutive steps of its leg in stance.
  *
- * Work per step is bounded: one fit of at most PARLOCO_TRACKER_NEWTON_STEPS Gauss-Newton
- * steps, at most one complete solve (refined like the fit), and on a detected fault at most
- * 3 n_stance + n_stance candidate fits of at most PARLOCO_TRACKER_ISOLATION_STEPS steps.
+ * Work per step is bounded (estimate->work counts it; docs/tracking.md): one fit of at most
+ * PARLOCO_TRACKER_NEWTON_STEPS Gauss-Newton steps, on a detected fault at most
+ * PARLOCO_TRACKER_ISOLATION_READINGS + PARLOCO_TRACKER_ISOLATION_LEGS candidate fits of at most
+ * PARLOCO_TRACKER_ISOLATION_STEPS steps, at most one complete solve (refined like the fit): at
+ * most PARLOCO_TRACKER_MAX_STEP_NEWTON_ITERATIONS linearisations of the stance feet's loop
+ * equations, PARLOCO_TRACKER_MAX_STEP_LOOP_EVALUATIONS loop residual evaluations and
+ * PARLOCO_TRACKER_MAX_STEP_COMPLETE_SOLVES complete solve. No allocation: the state's scratch.
  *
  * @param[in,out] state    the tracker (unchanged on PARLOCO_BAD_INPUT but for its scratch)
  * @param[in]     joints   n_legs x 3 readings [rad]

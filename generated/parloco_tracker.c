@@ -996,7 +996,10 @@ static void tracker_choose(const parloco_tracker_state *s, int first, int n, int
 /*
  * Fault isolation (Sec. 2.4 generalised). Each candidate frees readings in use: one reading
  * (candidate 3 leg + joint), or with four or more stance legs all of one leg's (candidate
- * 3 PARLOCO_TRACKER_MAX_LEGS + leg), and is fitted from the prediction. A candidate explains
+ * 3 PARLOCO_TRACKER_MAX_LEGS + leg). The work is bounded: the linearised pre-screen (tracker_screen)
+ * ranks every candidate by the misfit it explains, and only the best PARLOCO_TRACKER_ISOLATION_READINGS
+ * readings (and PARLOCO_TRACKER_ISOLATION_LEGS legs) are fitted from the prediction; the others count as
+ * not explaining this cycle (fault_tolerance^2 of evidence). A candidate explains
  * the cycle when its fit is within fault_tolerance without a jump. Because a wrong candidate
  * can explain a cycle almost as well as the right one (e.g. a hip and a knee of one leg under
  * noise), the evidence is accumulated over the consecutive cycles of a fault: each

@@ -432,3 +432,50 @@ def test_c_entry_points_refuse_null_and_bad_values():
     feet = ffi.new("double[9]", [1.0, 0, 0, -0.5, 0.8, 0, -0.5, -0.8, float("nan")])
     assert lib.parloco_tracker_step(state, q, ffi.NULL, stance, feet, estimate) == Status.BAD_INPUT
     assert np.isnan(estimate.pose[0]) and state.initialized == 0
+
+
+def _step_bound():
+    """The documented most work of one step, as the C macros state it (and their formula)."""
+    candidates = lib.PARLOCO_TRACKER_ISOLATION_READINGS + lib.PARLOCO_TRACKER_ISOLATION_LEGS
+    assert lib.PARLOCO_TRACKER_MAX_STEP_NEWTON_ITERATIONS == 2 * (lib.PARLOCO_TRACKER_NEWTON_STEPS + 1) \
+        + candidates * (lib.PARLOCO_TRACKER_ISOLATION_STEPS + 1)
+    assert lib.PARLOCO_TRACKER_MAX_STEP_FITS == 2 + candidates
+    assert lib.PARLOCO_TRACKER_MAX_STEP_LOOP_EVALUATIONS == candidates + 1
+    return {"fits": lib.PARLOCO_TRACKER_MAX_STEP_FITS,
+            "newton_iterations": lib.PARLOCO_TRACKER_MAX_STEP_NEWTON_ITERATIONS,
+            "loop_evaluations": lib.PARLOCO_TRACKER_MAX_STEP_LOOP_EVALUATIONS,
+            "candidates": candidates, "complete_solves": lib.PARLOCO_TRACKER_MAX_STEP_COMPLETE_SOLVES}
+
+
+def test_work_per_step_stays_within_its_documented_bound(go1, go1_log):
+    """Isolation fits only the candidates the linearised pre-screen ranks best: with four feet
+    (12 readings and 4 legs to free) a single bias is still isolated to its reading, two biases
+    on one leg to that leg, and no step does more work than the macros state."""
+    poses, joints, feet = go1_log
+    bound = _step_bound()
+    for faults, verdict in [([(2, 1, 0.05)], 1), ([(1, 1, 0.05), (1, 2, -0.06)], 2)]:
+        readings = joints.copy()
+        for leg, joint, bias in faults:
+            readings[150:, leg, joint] += bias
+        tracker = go1.tracker((0, 1, 2, 3), feet=feet)
+        most = dict.fromkeys(bound, 0)
+        verdicts = []
+        for k in range(CYCLES):
+            estimate = tracker.step(readings[k])
+            for name in bound:
+                most[name] = max(most[name], getattr(estimate.work, name))
+            if estimate.fault_detected:
+                verdicts.append(tracker.fault.status)
+            assert estimate.work.complete_solves == (1 if estimate.complete_solve else 0)
+        assert all(most[name] <= bound[name] for name in bound), (most, bound)
+        # the cap is what bounded it: all 12 readings (and 4 legs) would otherwise have been fitted
+        assert most["candidates"] == (lib.PARLOCO_TRACKER_ISOLATION_READINGS if verdict == 1 else bound["candidates"])
+        assert verdicts and verdicts[-1] == ("sensor" if verdict == 1 else "leg"), verdicts
+        # in the end only the faulty readings are excluded (a leg verdict's healthy hip is taken
+        # back after readmit_cycles of agreement)
+        expected = np.zeros((4, 3), bool)
+        for leg, joint, _ in faults:
+            expected[leg, joint] = True
+        assert np.array_equal(estimate.excluded, expected), estimate.excluded
+        position, angle = _errors(np.array([estimate.pose]), poses[-1:])
+        assert position.max() < 1e-6 and angle.max() < 1e-6

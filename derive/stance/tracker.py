@@ -86,23 +86,56 @@ def spec_rotation_update() -> FunctionSpec:
     )
 
 
+NEWTON_STEPS = 8           # per fit (the main fit, the complete solve's refinement)
+ISOLATION_STEPS = 6        # per isolation candidate fit
+ISOLATION_READINGS = 3     # single-reading candidates fitted per step
+ISOLATION_LEGS = 2         # whole-leg candidates fitted per step
+
+
+def step_bound() -> dict:
+    """The most work one tracker step can do (templates/_tracker_core.jinja, the step's order):
+    the main fit, on a fault the isolation candidates chosen by the pre-screen (each fit, then
+    its misfit evaluated), then at most one complete solve (the three-leg or Horn solve, its
+    refinement fit and, if that does not converge, one misfit of the solve's own solution).
+    A fit of at most s steps linearises at most s + 1 times (the last one at the step cap)."""
+    candidates = ISOLATION_READINGS + ISOLATION_LEGS
+    return {
+        "FITS": 2 + candidates,
+        "NEWTON_ITERATIONS": 2 * (NEWTON_STEPS + 1) + candidates * (ISOLATION_STEPS + 1),
+        "LOOP_EVALUATIONS": candidates + 1,
+        "CANDIDATES": candidates,
+        "COMPLETE_SOLVES": 1,
+    }
+
+
 def tracker_macros(prefix: str) -> tuple[Macro, ...]:
     """The runtime's bounds, named PREFIX_...: generated/ and every robot folder share them."""
+    bound = step_bound()
     return (
-        Macro(f"{prefix}_NEWTON_STEPS", "8",
+        Macro(f"{prefix}_NEWTON_STEPS", str(NEWTON_STEPS),
               "Gauss-Newton steps at most per fit (from the previous cycle's estimate 2 or 3 "
               "reach the rounding floor)"),
-        Macro(f"{prefix}_ISOLATION_STEPS", "6",
+        Macro(f"{prefix}_ISOLATION_STEPS", str(ISOLATION_STEPS),
               "Gauss-Newton steps at most of each candidate fit of fault isolation"),
-        Macro(f"{prefix}_ISOLATION_READINGS", "3",
+        Macro(f"{prefix}_ISOLATION_READINGS", str(ISOLATION_READINGS),
               "single-reading isolation candidates fitted per step at most: those whose freeing "
               "explains the most of the misfit, linearised at the main fit"),
-        Macro(f"{prefix}_ISOLATION_LEGS", "2",
+        Macro(f"{prefix}_ISOLATION_LEGS", str(ISOLATION_LEGS),
               "whole-leg isolation candidates fitted per step at most (four or more stance legs, "
               "when no single reading explains), chosen likewise"),
         Macro(f"{prefix}_READMIT_CYCLES", "200",
               "default cycles a reading found faulty must agree with the estimate before it "
               "is used again (0.2 s at 1 kHz)"),
+        Macro(f"{prefix}_MAX_STEP_FITS", str(bound["FITS"]),
+              "Gauss-Newton fits per step at most (work.fits): 2 + ISOLATION_READINGS + ISOLATION_LEGS"),
+        Macro(f"{prefix}_MAX_STEP_NEWTON_ITERATIONS", str(bound["NEWTON_ITERATIONS"]),
+              "linearisations per step at most (work.newton_iterations): 2 (NEWTON_STEPS + 1) + "
+              "(ISOLATION_READINGS + ISOLATION_LEGS) (ISOLATION_STEPS + 1)"),
+        Macro(f"{prefix}_MAX_STEP_LOOP_EVALUATIONS", str(bound["LOOP_EVALUATIONS"]),
+              "loop residual evaluations per step at most (work.loop_evaluations): one per "
+              "candidate and one for the complete solve"),
+        Macro(f"{prefix}_MAX_STEP_COMPLETE_SOLVES", str(bound["COMPLETE_SOLVES"]),
+              "complete solves of a sensing case per step at most (work.complete_solves)"),
     )
 
 
