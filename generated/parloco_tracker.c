@@ -838,7 +838,7 @@ static double tracker_explained(parloco_tracker_state *s, const int *column, int
 {
     const double *row = s->fit_rows + 27 * leg, *e = s->fit_residual + 3 * leg;
     double h[3][9], b[3], schur[3][3], reduction = 0.0;
-    int g[3], n_g = 0, i, j, k, r;
+    int g[3] = {6, 7, 8}, n_g = 0, i, j, k, r;
     for (k = 0; k < 3; ++k) {
         if (freed[k]) {
             g[n_g++] = 6 + k;
