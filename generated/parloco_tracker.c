@@ -922,7 +922,7 @@ static double tracker_explained(parloco_tracker_state *s, const int *column, int
 static PARLOCO_NOINLINE void tracker_screen(parloco_tracker_state *s, const int *free_joint, int n_stance)
 {
     int column[24], n_unknowns = 6, leg, k, r, slot;
-    double *d = s->step_screen_step;
+    double *d = s->screen_step;
     for (k = 0; k < 3 * s->n_legs; ++k) {
         column[k] = (s->stance[k / 3] && free_joint[k]) ? n_unknowns++ : -1;
     }

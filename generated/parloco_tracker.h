@@ -150,10 +150,6 @@ typedef struct {
     /* scratch of one step, from here to the end (keeps the C stack small: the complete solve
        nests parloco_..._forward_displacement under the step; its content is not state) */
     double normal[576];
-    double fit_rows[216];     /* the last fit's last linearisation: scaled rows per leg */
-    double fit_residual[24];  /* and the scaled loop residuals */
-    double screen_solved[72]; /* the pre-screen's (J^T J)^-1 H, three columns */
-    double screen_explained[32]; /* per isolation candidate: the misfit it explains */
     double fk_poe[168];
     double fk_poses[256];
     double fk_joints[144];
@@ -167,7 +163,6 @@ typedef struct {
     double step_pose[16];
     double step_solved[24];
     double step_solved_pose[16];
-    double step_screen_step[24];
     double solve_best_pose[16];
     double solve_best_joints[24];
     double solve_candidate[24];
@@ -178,6 +173,12 @@ typedef struct {
     int step_free[24];
     int solve_sensed[24];
     parloco_tracker_estimate run_estimate;
+    /* the isolation pre-screen's (last: the step's other fields keep their offsets) */
+    double fit_rows[216];     /* the last fit's last linearisation: scaled rows per leg */
+    double fit_residual[24];  /* and the scaled loop residuals */
+    double screen_solved[72]; /* the pre-screen's (J^T J)^-1 H, three columns */
+    double screen_explained[32]; /* per isolation candidate: the misfit it explains */
+    double screen_step[24];   /* (J^T J)^-1 J^T r */
 } parloco_tracker_state;
 
 /**
