@@ -23,8 +23,20 @@ extern "C" {
 #define PARLOCO_TRACKER_NEWTON_STEPS 8
 /* Gauss-Newton steps at most of each candidate fit of fault isolation */
 #define PARLOCO_TRACKER_ISOLATION_STEPS 6
+/* single-reading isolation candidates fitted per step at most: those whose freeing explains the most of the misfit, linearised at the main fit */
+#define PARLOCO_TRACKER_ISOLATION_READINGS 3
+/* whole-leg isolation candidates fitted per step at most (four or more stance legs, when no single reading explains), chosen likewise */
+#define PARLOCO_TRACKER_ISOLATION_LEGS 2
 /* default cycles a reading found faulty must agree with the estimate before it is used again (0.2 s at 1 kHz) */
 #define PARLOCO_TRACKER_READMIT_CYCLES 200
+/* Gauss-Newton fits per step at most (work.fits): 2 + ISOLATION_READINGS + ISOLATION_LEGS */
+#define PARLOCO_TRACKER_MAX_STEP_FITS 7
+/* linearisations per step at most (work.newton_iterations): 2 (NEWTON_STEPS + 1) + (ISOLATION_READINGS + ISOLATION_LEGS) (ISOLATION_STEPS + 1) */
+#define PARLOCO_TRACKER_MAX_STEP_NEWTON_ITERATIONS 53
+/* loop residual evaluations per step at most (work.loop_evaluations): one per candidate and one for the complete solve */
+#define PARLOCO_TRACKER_MAX_STEP_LOOP_EVALUATIONS 6
+/* complete solves of a sensing case per step at most (work.complete_solves) */
+#define PARLOCO_TRACKER_MAX_STEP_COMPLETE_SOLVES 1
 
 /* ---- Derived closed forms (SymPy, derive/stance/tracker.py) ---- */
 
@@ -47,6 +59,18 @@ typedef struct {
                                     misfit exceeds the best one's by this * noise^2 * (1 +
                                     sqrt(cycles of the fault)) (docs/tracking.md) */
 } parloco_tracker_settings;
+
+/** The work one step did (docs/tracking.md, "Work per step"): the bound is stated in these. */
+typedef struct {
+    int fits;               /* Gauss-Newton fits started (the main fit, isolation candidates, the
+                               complete solve's refinement) */
+    int newton_iterations;  /* linearisations: every stance foot's loop residual and Jacobian, the
+                               normal equations and their Cholesky factor (one per Gauss-Newton
+                               step, and the last one of a fit at its step cap) */
+    int loop_evaluations;   /* every stance foot's loop residual alone (a candidate's misfit) */
+    int candidates;         /* isolation candidates fitted */
+    int complete_solves;    /* complete solves of a sensing case (three-leg or Horn) */
+} parloco_tracker_work;
 
 /**
  * What one step of a tracker estimates. Index conventions: legs 0..n_legs-1 in the order of the
@@ -90,6 +114,7 @@ typedef struct {
                                (distance to singularity: large = near) */
     double residual;        /* largest stance-foot misfit of the accepted fit [m] */
     double fault_misfit;    /* the misfit that raised fault_detected [m] (0 when none) */
+    parloco_tracker_work work;      /* what this step did (bounded: docs/tracking.md) */
 } parloco_tracker_estimate;
 
 /** A tracker: everything one robot's estimator carries from step to step. Opaque: set it up
@@ -144,9 +169,16 @@ typedef struct {
     double fk_readings[9];
     double fk_world[9];
     int fk_mask[9];
+    parloco_tracker_work step_work;  /* this step's work so far */
     int step_free[24];
     int solve_sensed[24];
     parloco_tracker_estimate run_estimate;
+    /* the isolation pre-screen's (last: the step's other fields keep their offsets) */
+    double fit_rows[216];     /* the last fit's last linearisation: scaled rows per leg */
+    double fit_residual[24];  /* and the scaled loop residuals */
+    double screen_solved[72]; /* the pre-screen's (J^T J)^-1 H, three columns */
+    double screen_explained[32]; /* per isolation candidate: the misfit it explains */
+    double screen_step[24];   /* (J^T J)^-1 J^T r */
 } parloco_tracker_state;
 
 /**
@@ -195,16 +227,22 @@ int parloco_tracker_init(parloco_tracker_state *state, int n_legs, const double 
  * solve of the sensing case (parloco_stance_forward_displacement on three stance legs, or
  * parloco_stance_least_squares_pose with every reading of four or more), the solution nearest
  * the prediction, refined on every stance foot. When redundancy >= 1 and the fitted misfit
- * exceeds fault_tolerance, a fault is detected; with redundancy >= 2 each reading in use is
- * freed in turn (and, with four or more stance legs, each leg's readings): the one whose
+ * exceeds fault_tolerance, a fault is detected; with redundancy >= 2 each reading in use (and,
+ * with four or more stance legs, each leg's readings) is ranked by how much of the misfit
+ * freeing it explains, linearised at the fit, and the best PARLOCO_TRACKER_ISOLATION_READINGS
+ * readings (then PARLOCO_TRACKER_ISOLATION_LEGS legs) are freed and fitted: the one whose
  * exclusion alone brings the misfit within the tolerance is the fault (Sec. 2.4 generalised),
  * excluded from then on and its joint estimated, so the sensing case steps down (3-3-3 ->
  * 3-3-2 -> ...). A reading found faulty is used again after it agrees with its estimate within
  * readmit_tolerance for readmit_cycles consecutive steps of its leg in stance.
  *
- * Work per step is bounded: one fit of at most PARLOCO_TRACKER_NEWTON_STEPS Gauss-Newton
- * steps, at most one complete solve (refined like the fit), and on a detected fault at most
- * 3 n_stance + n_stance candidate fits of at most PARLOCO_TRACKER_ISOLATION_STEPS steps.
+ * Work per step is bounded (estimate->work counts it; docs/tracking.md): one fit of at most
+ * PARLOCO_TRACKER_NEWTON_STEPS Gauss-Newton steps, on a detected fault at most
+ * PARLOCO_TRACKER_ISOLATION_READINGS + PARLOCO_TRACKER_ISOLATION_LEGS candidate fits of at most
+ * PARLOCO_TRACKER_ISOLATION_STEPS steps, at most one complete solve (refined like the fit): at
+ * most PARLOCO_TRACKER_MAX_STEP_NEWTON_ITERATIONS linearisations of the stance feet's loop
+ * equations, PARLOCO_TRACKER_MAX_STEP_LOOP_EVALUATIONS loop residual evaluations and
+ * PARLOCO_TRACKER_MAX_STEP_COMPLETE_SOLVES complete solve. No allocation: the state's scratch.
  *
  * @param[in,out] state    the tracker (unchanged on PARLOCO_BAD_INPUT but for its scratch)
  * @param[in]     joints   n_legs x 3 readings [rad]
