@@ -186,6 +186,8 @@ class Tracker:
         self._poe = np.ascontiguousarray(robot._poe, dtype=np.float64)
         self._state = ffi.new("parloco_tracker_state *")
         self._estimate = ffi.new("parloco_tracker_estimate *")
+        self._views = self._estimate_views()
+        self._cases: dict = {}
         c_settings = ffi.new("parloco_tracker_settings *")
         if lib.parloco_tracker_default_settings(self._n, double_ptr(self._poe), c_settings) != 0:
             raise ValueError("the robot's leg models are not finite")
@@ -305,14 +307,23 @@ class Tracker:
         self._pending_feet = not self._state.initialized  # the feet again until a first estimate
         return self._collect()
 
+    def _estimate_views(self):
+        """numpy views of the C estimate's arrays (made once: each step copies out of them)."""
+        e, n = self._estimate, self._n
+        return (np.frombuffer(ffi.buffer(e.pose), dtype=np.float64).reshape(4, 4),
+                np.frombuffer(ffi.buffer(e.joints), dtype=np.float64)[:3 * n].reshape(n, 3),
+                np.frombuffer(ffi.buffer(e.excluded), dtype=np.intc)[:3 * n].reshape(n, 3),
+                np.frombuffer(ffi.buffer(e.faulty), dtype=np.intc)[:3 * n].reshape(n, 3),
+                np.frombuffer(ffi.buffer(e.used), dtype=np.intc)[:n])
+
     def _collect(self) -> TrackerEstimate:
         e = self._estimate
-        n = self._n
-        pose = np.frombuffer(ffi.buffer(e.pose), dtype=np.float64).reshape(4, 4).copy()
-        joints = np.frombuffer(ffi.buffer(e.joints), dtype=np.float64)[:3 * n].reshape(n, 3).copy()
-        excluded = np.frombuffer(ffi.buffer(e.excluded), dtype=np.intc)[:3 * n].reshape(n, 3).astype(bool)
-        faulty = np.frombuffer(ffi.buffer(e.faulty), dtype=np.intc)[:3 * n].reshape(n, 3).astype(bool)
-        used = np.frombuffer(ffi.buffer(e.used), dtype=np.intc)[:n]
+        pose_view, joints_view, excluded_view, faulty_view, used_view = self._views
+        pose = pose_view.copy()
+        joints = joints_view.copy()
+        excluded = excluded_view != 0
+        faulty = faulty_view != 0
+        used = used_view.tobytes()
         if e.fault_verdict in _VERDICTS:
             self.fault = self._fault(int(e.fault_verdict), int(e.fault_leg), int(e.fault_joint),
                                      float(e.fault_misfit), int(e.redundancy), self.cycle)
@@ -341,8 +352,15 @@ class Tracker:
         except ValueError:  # fewer than six readings in use: no report of that kind
             return None
 
-    def _case(self, used) -> str:
-        return "-".join(str(int(used[leg])) for leg in self._stance_order)
+    def _case(self, used: bytes) -> str:
+        """The sensing case from the C estimate's per-leg reading counts (their bytes: the
+        cache key, as few distinct cases occur in a run)."""
+        case = self._cases.get((used, self._stance_order))
+        if case is None:
+            counts = np.frombuffer(used, dtype=np.intc)
+            case = "-".join(str(int(counts[leg])) for leg in self._stance_order)
+            self._cases[(used, self._stance_order)] = case
+        return case
 
     def _fault(self, verdict, leg, joint, misfit, redundancy, cycle) -> TrackerFault:
         leg_index = None if leg < 0 else leg
