@@ -31,9 +31,22 @@ def _folder(robot, name, out):
     return write_robot_folder(robot, name, out)
 
 
-def _build(robot, name, tmp_path):
+@pytest.fixture(scope="module")
+def go1_like_folder(tmp_path_factory):
+    """(robot, folder, {file: bytes}) of the Go1-like robot, rendered once for the tests below."""
+    robot = Robot(go1_like_robot())
+    folder = tmp_path_factory.mktemp("go1_like") / "go1_like"
+    rendered = {p.name: p.read_bytes() for p in _folder(robot, "go1_like", folder)}
+    return robot, folder, rendered
+
+
+def _build(robot, name, tmp_path, rendered=None):
+    """Render (or copy the already rendered folder), build with its Makefile, link the driver."""
     folder = tmp_path / name
-    _folder(robot, name, folder)
+    if rendered is None:
+        _folder(robot, name, folder)
+    else:
+        shutil.copytree(rendered, folder)
     subprocess.run(["make", "-s", "-C", str(folder), f"CC={CC}", f"CFLAGS={STRICT}"], check=True)
     driver = tmp_path / f"{name}_driver"
     subprocess.run([CC, *STRICT.split(), f'-DROBOT_HEADER="parloco_{name}.h"', f"-DROBOT={name}",
@@ -48,11 +61,14 @@ def _run(driver, lines):
     return [np.array(line.split(), dtype=float) for line in out if line]
 
 
-@pytest.mark.parametrize("make, name", [(go1_like_robot, "go1_like"),
-                                        (lambda: random_robot(np.random.default_rng(11), 3), "tri")])
-def test_folded_folder_builds_alone_and_matches_the_runtime_kernels(make, name, tmp_path):
-    robot = Robot(make())
-    _, driver = _build(robot, name, tmp_path)
+@pytest.mark.parametrize("name", ["go1_like", "tri"])
+def test_folded_folder_builds_alone_and_matches_the_runtime_kernels(name, go1_like_folder, tmp_path):
+    if name == "go1_like":
+        robot, rendered, _ = go1_like_folder
+        _, driver = _build(robot, name, tmp_path, rendered)
+    else:
+        robot = Robot(random_robot(np.random.default_rng(11), 3))
+        _, driver = _build(robot, name, tmp_path)
     _check_legs(robot, driver, np.random.default_rng(12))
 
 
@@ -98,9 +114,8 @@ def test_folding_removes_the_zero_offsets():
     assert folded["go1_like_leg0_foot_jacobian"] < generic["parloco_leg_foot_jacobian"] / 4
 
 
-def test_rendering_is_byte_stable_and_names_are_checked(tmp_path):
-    robot = Robot(go1_like_robot())
-    first = {p.name: p.read_bytes() for p in _folder(robot, "go1_like", tmp_path / "a")}
+def test_rendering_is_byte_stable_and_names_are_checked(go1_like_folder, tmp_path):
+    robot, _, first = go1_like_folder
     second = {p.name: p.read_bytes() for p in _folder(robot, "go1_like", tmp_path / "b")}
     assert first == second and "README.md" in first
     readme = first["README.md"].decode()
@@ -317,12 +332,11 @@ def test_folder_stance_refuses_bad_input(stance_folder):
         assert row[0] == Status.BAD_INPUT and row[1] == 1 and np.all(np.isnan(row[2:]))
 
 
-def test_folder_with_stance_is_warning_free_under_the_lint_flags(tmp_path):
+def test_folder_with_stance_is_warning_free_under_the_lint_flags(go1_like_folder, tmp_path):
     """The Go1-like folder's own sources, stance included, at -O0, -O2 and -O3 (where gcc's
     flow-dependent warnings differ) with make lint's flags (gcc, clang); parloco_common and
     parloco_roots are generated/'s, which make lint covers at every -O."""
-    folder = tmp_path / "go1_like"
-    _folder(Robot(go1_like_robot()), "go1_like", folder)
+    _, folder, _ = go1_like_folder
     assert (folder / "parloco_go1_like_stance.c").exists() and (folder / "parloco_roots.c").exists()
     flags = "-std=c99 -Wall -Wextra -Werror -pedantic -Wshadow -Wdouble-promotion -Wconversion".split()
     for cc in filter(None, {shutil.which("gcc"), shutil.which("clang")}):
