@@ -110,17 +110,22 @@ static PARLOCO_KERNEL_INLINE int parloco_atan2_special(double y, double x)
  * selected), so that compilers vectorise parloco_atan2_lanes; parloco_atan2 calls it too, so
  * batch and single calls agree to the last bit (tested) as long as the compiler does not fuse
  * multiply-adds differently in the two (ISO -std=c99 turns FP contraction off in GCC;
- * -std=gnu99 with FMA hardware does not). Selects cost the scalar path nothing measurable
- * (130-135 ns per whole-robot IK either way at -O2). */
+ * -std=gnu99 with FMA hardware does not). */
 static PARLOCO_KERNEL_INLINE double parloco_atan2_kernel(double y, double x)
 {
     const double ax = fabs(x), ay = fabs(y);
     const double num = ay > ax ? ax : ay; /* 0 <= num <= den */
     const double den = ay > ax ? ay : ax;
-    const double difference = num - den, sum = num + den;
     /* atan(r) = pi/4 + atan((r - 1)/(r + 1)) above tan(pi/8) */
-    const double t = (num > PARLOCO_TAN_PI_8 * den ? difference : num)
-                   / (num > PARLOCO_TAN_PI_8 * den ? sum : den);
+    /* The selects are exact arithmetic on 0/1 factors from copysign, with no comparison:
+     * GCC (-O2, default -ftrapping-math) compiles a ternary between computed doubles as a
+     * branch, mispredicted half the time on random inputs. big = [num > tan(pi/8) den],
+     * steep = [ay > ax], left = [x < 0] (1 for x = -0 too, which gives the same result);
+     * a - 1 b, a + 0, 1 a and a + (-1) b round as a - b, a, a and a - b, so the result
+     * is bit for bit that of the ternaries. */
+    const double big = 0.5 - copysign(0.5, PARLOCO_TAN_PI_8 * den - num);
+    const double steep = 0.5 - copysign(0.5, ax - ay), left = 0.5 - copysign(0.5, x);
+    const double t = (num - big * den) / (den + big * num);
     const double s = t * t;
     double poly;
     /* P(s) by Estrin's scheme (short dependency chain; see derive/codegen/numeric.py) */
@@ -138,11 +143,10 @@ static PARLOCO_KERNEL_INLINE double parloco_atan2_kernel(double y, double x)
     const double s_pow8 = s_pow4 * s_pow4;
     poly = poly_3_0 + poly_2_2 * s_pow8;
     {
-        const double octant = (num > PARLOCO_TAN_PI_8 * den ? 0.25 * PARLOCO_PI : 0.0) + (t + t * s * poly);
-        const double complement = 0.5 * PARLOCO_PI - octant;
-        const double first_quadrant = ay > ax ? complement : octant;
-        const double reflected = PARLOCO_PI - first_quadrant;
-        return copysign(x < 0.0 ? reflected : first_quadrant, y);
+        const double octant = big * (0.25 * PARLOCO_PI) + (t + t * s * poly);
+        /* pi/2 - octant when steep; pi - first_quadrant when left */
+        const double first_quadrant = steep * (0.5 * PARLOCO_PI) + (1.0 - 2.0 * steep) * octant;
+        return copysign(left * PARLOCO_PI + (1.0 - 2.0 * left) * first_quadrant, y);
     }
 }
 

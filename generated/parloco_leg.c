@@ -390,6 +390,53 @@ static void leg_rprr_first_joint_arguments(const double model[23], double y, dou
 
 
 /**
+ * Squared norm of the first joint's atan2 arguments (both first-joint branches).
+ *
+ * Implements thesis Eq. 2.5 generalised: |(y1, x1)|^2 = (y^2 + z^2)(Z^2 + d^2), for cos/sin of theta1.
+ * Total ops: 6.
+ *
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  y y of the foot in the canonical frame [m]
+ * @param[in]  z z of the foot in the canonical frame [m]
+ * @param[in]  Z2 Z^2 = max(y^2 + z^2 - d^2, 0) [m^2]
+ * @param[out] norm |(y1, x1)|^2 [m^4] (1 doubles)
+ */
+static void leg_rprr_first_joint_norm(const double model[23], double y, double z, double Z2, double norm[1])
+{
+    /* Total ops: 6 */
+    const double d = model[12];
+    norm[0] = (Z2 + (d*d))*((y*y) + (z*z));
+}
+
+
+/**
+ * Squared norms of the atan2 arguments of theta2 and theta3 (both knee branches).
+ *
+ * Implements thesis Eqs. 2.6, 2.8 generalised: the norms of planar_arguments, for cos/sin of theta2, theta3.
+ * Total ops: 19.
+ *
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  knee (D_x, D_z, c) of the knee terms (3 doubles)
+ * @param[in]  root2 root^2 = max(disc, 0) of the first-joint branch [m^4]
+ * @param[out] norms (|(y2, x2)|^2, |(y3, x3)|^2) (2 doubles)
+ */
+static void leg_rprr_planar_norms(const double model[23], const double knee[3], double root2, double norms[2])
+{
+    /* Total ops: 19 */
+    const double L1 = model[15];
+    const double cos_beta1 = model[17];
+    const double sin_beta1 = model[18];
+    const double cos_beta12 = model[19];
+    const double sin_beta12 = model[20];
+    const double D_x = knee[0];
+    const double D_z = knee[1];
+    const double c = knee[2];
+    norms[0] = ((D_x*D_x) + (D_z*D_z))*((cos_beta1*cos_beta1) + (sin_beta1*sin_beta1))*(root2 + ((2.0*(L1*L1) + c)*(2.0*(L1*L1) + c)));
+    norms[1] = ((c*c) + root2)*((cos_beta12*cos_beta12) + (sin_beta12*sin_beta12));
+}
+
+
+/**
  * Arguments of the atan2 of the second and third joint angles for one knee branch.
  *
  * Implements thesis Eqs. 2.6, 2.8 generalised (one atan2 per angle).
@@ -920,11 +967,10 @@ static double leg_norm3(const double v[3])
 
 /* An angle in (-pi, pi], or moved by +-2 pi into [lower, upper] when that puts it inside;
  * 1 when the returned angle is within the limits. */
-static int leg_fit_limit(double *angle, double lower, double upper)
+static int leg_fit_limit_wrapped(double *angle, double lower, double upper)
 {
     /* atan2 results are in [-pi, pi] already; only Newton steps can leave it */
-    const double wrapped = (*angle > PARLOCO_PI || *angle <= -PARLOCO_PI) ? parloco_wrap_angle(*angle)
-                         : (*angle == -PARLOCO_PI ? PARLOCO_PI : *angle);
+    const double wrapped = (*angle > PARLOCO_PI || *angle <= -PARLOCO_PI) ? parloco_wrap_angle(*angle) : *angle;
     if (wrapped >= lower && wrapped <= upper) {
         *angle = wrapped;
         return 1;
@@ -939,6 +985,17 @@ static int leg_fit_limit(double *angle, double lower, double upper)
     }
     *angle = wrapped;
     return 0;
+}
+
+/* leg_fit_limit_wrapped with its common case inline: an angle in (-pi, pi] already within
+ * [lower, upper] (always so for infinite limits) stays as it is. */
+static inline int leg_fit_limit(double *angle, double lower, double upper)
+{
+    const double a = *angle;
+    if (a > -PARLOCO_PI && a <= PARLOCO_PI && a >= lower && a <= upper) {
+        return 1;
+    }
+    return leg_fit_limit_wrapped(angle, lower, upper);
 }
 
 /* f = J^-T tau for one leg from its numeric foot Jacobian (Ch. 4 statics, Cramer's rule):
@@ -1085,81 +1142,96 @@ static int leg_refine_trig(const double poe[21], const double target[3], double 
     return *residual <= LEG_EXACT_TOLERANCE * size;
 }
 
-/* One leg, inputs validated: the four slots of the closed form (derive/legs/rprr.py). The
- * residual comes from the exact model evaluated on the atan2 arguments' cos/sin (no trig);
- * Newton steps follow only when it exceeds LEG_EXACT_TOLERANCE (a leg within the tolerance
- * of the class but not exactly in it). Singular slots: Z = 0 (the two first-joint branches
- * meet) or sin(gamma) = 0 (the knees meet): det J = -Z L1 L2 sin(gamma) for this class. */
+/* One leg, inputs validated: the four slots of the closed form (derive/legs/rprr.py), slot
+ * 2 * first + knee. All ten atan2 (theta2, theta3 of each slot, theta1 of each first-joint
+ * branch) go through one parloco_atan2_lanes call. Their cos/sin come from the atan2
+ * arguments scaled by 1/sqrt of the arguments' squared norms, derived in closed form (one
+ * for theta1, two per first-joint branch: shared by the knees). The residual comes from the
+ * exact model evaluated on those cos/sin (no trig); Newton steps follow only when it exceeds
+ * LEG_EXACT_TOLERANCE (a leg within the tolerance of the class but not exactly in it).
+ * Singular slots: Z = 0 (the two first-joint branches meet) or sin(gamma) = 0 (the knees
+ * meet): det J = -Z L1 L2 sin(gamma) for this class. */
 static int leg_ik_checked(const double poe[21], const double model[23], const double limits[6],
                               const double foot[3], double joints[12], double residual[4],
                               int branch_status[4], int within_limits[4])
 {
     const double size = model[LEG_RPRR_L1] + model[LEG_RPRR_L2] + leg_norm3(foot);
     const double scale2 = size * size, scale4 = scale2 * scale2;
-    double point[4];
-    int first, reachable = 0;
+    /* atan2 lanes: theta2 of slots 0-3, theta3 of slots 0-3, theta1 of first-joint branches 0, 1 */
+    double lane_y[10], lane_x[10], angle[10], cos_sin[4][6], point[4], disc[2], first_norm, big_z2, inv1;
+    int first, slot, first_singular, reachable = 0;
     leg_rprr_leg_frame_point(model, foot, point);
+    if (!(point[3] >= -LEG_REACH_SLACK * scale2)) {
+        /* y^2 + z^2 < d^2: no first-joint branch reaches (the reach test is the same for both) */
+        leg_rprr_fail(joints, residual, branch_status, within_limits, PARLOCO_UNREACHABLE);
+        return PARLOCO_UNREACHABLE;
+    }
+    first_singular = fabs(point[3]) <= LEG_REACH_SLACK * scale2;
+    big_z2 = point[3] > 0.0 ? point[3] : 0.0;
+    leg_rprr_first_joint_norm(model, point[1], point[2], big_z2, &first_norm);
+    inv1 = first_norm > 0.0 ? 1.0 / sqrt(first_norm) : 0.0;
     for (first = 0; first < 2; ++first) {
         /* Z = +-sqrt(y^2 + z^2 - d^2), "home" on the home foot's side */
         const double side = (first == 0 ? 1.0 : -1.0) * model[LEG_RPRR_HOME_SIDE];
-        const int first_reachable = point[3] >= -LEG_REACH_SLACK * scale2;
-        const int first_singular = fabs(point[3]) <= LEG_REACH_SLACK * scale2;
-        const double big_z = side * sqrt(point[3] > 0.0 ? point[3] : 0.0);
-        double knee[4], first_args[2], theta1 = 0.0, c1 = 1.0, s1 = 0.0;
+        const double big_z = side * sqrt(big_z2);
+        double knee[4], first_args[2], norms[2], root2, root, inv2, inv3;
         int k;
         leg_rprr_knee_terms(model, point[0], big_z, knee);
-        if (first_reachable) {
-            leg_rprr_first_joint_arguments(model, point[1], point[2], big_z, first_args);
-            theta1 = parloco_atan2(first_args[0], first_args[1]);
-            {
-                const double r = sqrt(first_args[0] * first_args[0] + first_args[1] * first_args[1]);
-                c1 = r > 0.0 ? first_args[1] / r : 1.0;
-                s1 = r > 0.0 ? first_args[0] / r : 0.0;
-            }
-        }
+        leg_rprr_first_joint_arguments(model, point[1], point[2], big_z, first_args);
+        disc[first] = knee[3];
+        root2 = knee[3] > 0.0 ? knee[3] : 0.0;
+        /* knee+ : s3 sin(gamma) > 0, i.e. root = s3 sqrt(disc) */
+        root = model[LEG_RPRR_S3] * sqrt(root2);
+        leg_rprr_planar_norms(model, knee, root2, norms);
+        inv2 = norms[0] > 0.0 ? 1.0 / sqrt(norms[0]) : 0.0;
+        inv3 = norms[1] > 0.0 ? 1.0 / sqrt(norms[1]) : 0.0;
+        lane_y[8 + first] = first_args[0];
+        lane_x[8 + first] = first_args[1];
         for (k = 0; k < 2; ++k) {
-            const int slot = 2 * first + k;
-            double *out = joints + 3 * slot;
-            double args[4], trig[6], reached[3], error[3];
-            if (!first_reachable || !(knee[3] >= -LEG_REACH_SLACK * scale4)) {
-                parloco_fill_nan(out, 3);
-                residual[slot] = PARLOCO_NAN;
-                branch_status[slot] = PARLOCO_UNREACHABLE;
-                within_limits[slot] = 0;
-                continue;
-            }
-            /* knee+ : s3 sin(gamma) > 0, i.e. root = s3 sqrt(disc) */
-            leg_rprr_planar_arguments(model, knee, (k == 0 ? 1.0 : -1.0) * model[LEG_RPRR_S3] * sqrt(knee[3] > 0.0 ? knee[3] : 0.0),
-                           args);
-            out[0] = theta1;
-            out[1] = parloco_atan2(args[0], args[1]);
-            out[2] = parloco_atan2(args[2], args[3]);
-            {
-                const double r2 = sqrt(args[0] * args[0] + args[1] * args[1]);
-                const double r3 = sqrt(args[2] * args[2] + args[3] * args[3]);
-                trig[0] = c1;
-                trig[1] = s1;
-                trig[2] = r2 > 0.0 ? args[1] / r2 : 1.0;
-                trig[3] = r2 > 0.0 ? args[0] / r2 : 0.0;
-                trig[4] = r3 > 0.0 ? args[3] / r3 : 1.0;
-                trig[5] = r3 > 0.0 ? args[2] / r3 : 0.0;
-            }
-            leg_foot_from_trig(poe, trig, reached);
-            error[0] = foot[0] - reached[0];
-            error[1] = foot[1] - reached[1];
-            error[2] = foot[2] - reached[2];
-            residual[slot] = leg_norm3(error);
-            if (residual[slot] > LEG_EXACT_TOLERANCE * size
-                && !leg_refine_trig(poe, foot, size, out, trig, &residual[slot])) {
-                residual[slot] = leg_refine(poe, foot, size, out);
-            }
-            within_limits[slot] = leg_fit_limit(&out[0], limits[0], limits[1])
-                                & leg_fit_limit(&out[1], limits[2], limits[3])
-                                & leg_fit_limit(&out[2], limits[4], limits[5]);
-            branch_status[slot] = (first_singular || fabs(knee[3]) <= LEG_REACH_SLACK * scale4)
-                                ? PARLOCO_SINGULAR : PARLOCO_OK;
-            ++reachable;
+            double args[4];
+            double *trig = cos_sin[2 * first + k];
+            leg_rprr_planar_arguments(model, knee, k == 0 ? root : -root, args);
+            lane_y[2 * first + k] = args[0];
+            lane_x[2 * first + k] = args[1];
+            lane_y[4 + 2 * first + k] = args[2];
+            lane_x[4 + 2 * first + k] = args[3];
+            trig[0] = inv1 > 0.0 ? first_args[1] * inv1 : 1.0;
+            trig[1] = first_args[0] * inv1;
+            trig[2] = inv2 > 0.0 ? args[1] * inv2 : 1.0;
+            trig[3] = args[0] * inv2;
+            trig[4] = inv3 > 0.0 ? args[3] * inv3 : 1.0;
+            trig[5] = args[2] * inv3;
         }
+    }
+    parloco_atan2_lanes(10, lane_y, lane_x, angle);
+    for (slot = 0; slot < LEG_BRANCHES; ++slot) {
+        double *out = joints + 3 * slot;
+        double reached[3], error[3];
+        if (!(disc[slot / 2] >= -LEG_REACH_SLACK * scale4)) {
+            parloco_fill_nan(out, 3);
+            residual[slot] = PARLOCO_NAN;
+            branch_status[slot] = PARLOCO_UNREACHABLE;
+            within_limits[slot] = 0;
+            continue;
+        }
+        out[0] = angle[8 + slot / 2];
+        out[1] = angle[slot];
+        out[2] = angle[4 + slot];
+        leg_foot_from_trig(poe, cos_sin[slot], reached);
+        error[0] = foot[0] - reached[0];
+        error[1] = foot[1] - reached[1];
+        error[2] = foot[2] - reached[2];
+        residual[slot] = leg_norm3(error);
+        if (residual[slot] > LEG_EXACT_TOLERANCE * size
+            && !leg_refine_trig(poe, foot, size, out, cos_sin[slot], &residual[slot])) {
+            residual[slot] = leg_refine(poe, foot, size, out);
+        }
+        within_limits[slot] = leg_fit_limit(&out[0], limits[0], limits[1])
+                            & leg_fit_limit(&out[1], limits[2], limits[3])
+                            & leg_fit_limit(&out[2], limits[4], limits[5]);
+        branch_status[slot] = (first_singular || fabs(disc[slot / 2]) <= LEG_REACH_SLACK * scale4)
+                            ? PARLOCO_SINGULAR : PARLOCO_OK;
+        ++reachable;
     }
     return reachable > 0 ? PARLOCO_OK : PARLOCO_UNREACHABLE;
 }

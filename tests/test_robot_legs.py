@@ -278,6 +278,19 @@ def test_rprr_closed_form_against_sympy_at_30_digits():
     assert checked >= 30
 
 
+def test_rprr_argument_norms_are_the_squared_norms_of_the_atan2_arguments():
+    """The runtime forms cos/sin of each angle as its atan2 arguments over sqrt of a derived
+    squared norm (derive/legs/rprr.py first_joint_norm, planar_norms): each norm is the
+    arguments' squared norm identically, for any model (s3 = +-1) and either branch sign."""
+    from derive.legs import rprr
+
+    y, z, big_z, dx, dz, c, root = sp.symbols("y z Z D_x D_z c root", real=True)
+    t1, t2, t3 = rprr.angle_arguments(y, z, big_z, dx, dz, c, root)
+    norm2, norm3 = rprr.planar_norms(dx, dz, c, root**2)
+    for args, norm in ((t1, rprr.first_joint_norm(y, z, big_z**2)), (t2, norm2), (t3, norm3)):
+        assert sp.expand((args[0] ** 2 + args[1] ** 2 - norm).subs(rprr.s3**2, 1)) == 0
+
+
 def test_feet_and_jacobians_together_equal_the_separate_calls():
     robot = _robot(13, 3)
     q = np.random.default_rng(13).uniform(-np.pi, np.pi, (5, 3, 3))

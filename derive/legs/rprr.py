@@ -91,6 +91,21 @@ def planar_arguments(dx, dz, c, root):
     return t2, t3
 
 
+def first_joint_norm(y, z, big_z2):
+    """|(y1, x1)|^2 of theta1's atan2 arguments, both first-joint branches, from Z^2 (no sqrt):
+    |(a e - b c, b e + a c)|^2 = (a^2 + b^2)(c^2 + e^2) = (y^2 + z^2)(Z^2 + d^2)."""
+    return (y**2 + z**2) * (big_z2 + d**2)
+
+
+def planar_norms(dx, dz, c, root2):
+    """|(y2, x2)|^2 and |(y3, x3)|^2 of one first-joint branch, both knees, from root^2 = disc:
+    the difference identity as in first_joint_norm, each rotation by beta1 (beta1 - beta2)
+    keeping its factor cos^2 + sin^2 (1 to rounding). The runtime forms cos/sin of theta2 and
+    theta3 from these with one sqrt per norm, shared by the two knee branches."""
+    return ((dx**2 + dz**2) * (root2 + (2 * L1**2 + c) ** 2) * (cos_b1**2 + sin_b1**2),
+            (root2 + c**2) * (cos_b12**2 + sin_b12**2))
+
+
 def angle_arguments(y, z, big_z, dx, dz, c, root):
     """(y, x) of theta1, theta2, theta3 = atan2(y, x) for one branch."""
     return (first_joint_arguments(y, z, big_z), *planar_arguments(dx, dz, c, root))
@@ -111,6 +126,7 @@ def rprr_specs(prefix: str, substitute=None):
 
     foot = sp.symbols("foot_0:3", real=True)
     x, y, z, big_z, dx, dz, c, root = sp.symbols("x y z Z D_x D_z c root", real=True)
+    big_z2, root2 = sp.symbols("Z2 root2", nonnegative=True)
     t1, t2, t3 = angle_arguments(y, z, big_z, dx, dz, c, root)
     return (
         FunctionSpec(
@@ -141,6 +157,28 @@ def rprr_specs(prefix: str, substitute=None):
                     Arg.scalar_arg(z, "z of the foot in the canonical frame [m]"),
                     Arg.scalar_arg(big_z, "Z of the first-joint branch [m]")),
             outputs=(Output("arguments", "(y, x) with theta1 = atan2(y, x)", fold(t1)),),
+            static=True,
+        ),
+        FunctionSpec(
+            name=f"{prefix}_first_joint_norm",
+            brief="Squared norm of the first joint's atan2 arguments (both first-joint branches).",
+            equation="Eq. 2.5 generalised: |(y1, x1)|^2 = (y^2 + z^2)(Z^2 + d^2), for cos/sin of theta1",
+            inputs=(*model,
+                    Arg.scalar_arg(y, "y of the foot in the canonical frame [m]"),
+                    Arg.scalar_arg(z, "z of the foot in the canonical frame [m]"),
+                    Arg.scalar_arg(big_z2, "Z^2 = max(y^2 + z^2 - d^2, 0) [m^2]")),
+            outputs=(Output("norm", "|(y1, x1)|^2 [m^4]", fold((first_joint_norm(y, z, big_z2),))),),
+            static=True,
+        ),
+        FunctionSpec(
+            name=f"{prefix}_planar_norms",
+            brief="Squared norms of the atan2 arguments of theta2 and theta3 (both knee branches).",
+            equation="Eqs. 2.6, 2.8 generalised: the norms of planar_arguments, for cos/sin of theta2, theta3",
+            inputs=(*model,
+                    Arg.array_arg("knee", (dx, dz, c), "(D_x, D_z, c) of the knee terms"),
+                    Arg.scalar_arg(root2, "root^2 = max(disc, 0) of the first-joint branch [m^4]")),
+            outputs=(Output("norms", "(|(y2, x2)|^2, |(y3, x3)|^2)",
+                            fold(planar_norms(dx, dz, c, root2))),),
             static=True,
         ),
         FunctionSpec(
