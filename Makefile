@@ -60,7 +60,8 @@ check-generated-clean:
 
 # generated/ copied alone (as onto a robot computer), built with its own Makefile under
 # strict flags with gcc and clang (when installed), docs/example_embed.c linked against its
-# libparloco.a and run, then the C test programs under ASan/UBSan.
+# libparloco.a and run, then the C test programs under ASan/UBSan and valgrind (generated/
+# compiled once per instrumentation, each test linked against those objects).
 c-check:
 	@tmp=$$(mktemp -d) && cp generated/* $$tmp/ && \
 	  $(MAKE) -s -C $$tmp CC=$(CC) CFLAGS="$(STRICT_CFLAGS)" && \
@@ -77,15 +78,24 @@ c-check:
 	        || { rm -rf $$tmp; exit 1; }; \
 	    done && echo "c-check: every public header compiles as C++17 ($(CXX))"; \
 	  else echo "c-check: no C++ compiler, header check skipped"; fi && \
+	  mkdir $$tmp/asan $$tmp/plain && \
+	  for source in $$tmp/*.c; do \
+	    $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp -c $$source -o $$tmp/asan/$$(basename $$source .c).o \
+	      || { rm -rf $$tmp; exit 1; }; \
+	  done && \
 	  for test in tests/c/test_c_*.c; do \
 	    name=$$(basename $$test .c); \
-	    $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp -Itests/c $$test $$tmp/*.c -lm -o $$tmp/$$name && \
+	    $(CC) $(STRICT_CFLAGS) -g $(SANITIZE) -I$$tmp -Itests/c $$test $$tmp/asan/*.o -lm -o $$tmp/$$name && \
 	    $$tmp/$$name || { rm -rf $$tmp; exit 1; }; \
 	  done && \
 	  if command -v valgrind >/dev/null 2>&1; then \
+	    for source in $$tmp/*.c; do \
+	      $(CC) $(STRICT_CFLAGS) -g -I$$tmp -c $$source -o $$tmp/plain/$$(basename $$source .c).o \
+	        || { rm -rf $$tmp; exit 1; }; \
+	    done && \
 	    for test in tests/c/test_c_*.c; do \
 	      name=$$(basename $$test .c); \
-	      $(CC) $(STRICT_CFLAGS) -g -I$$tmp -Itests/c $$test $$tmp/*.c -lm -o $$tmp/$${name}_plain && \
+	      $(CC) $(STRICT_CFLAGS) -g -I$$tmp -Itests/c $$test $$tmp/plain/*.o -lm -o $$tmp/$${name}_plain && \
 	      valgrind -q --error-exitcode=1 --leak-check=full $$tmp/$${name}_plain >/dev/null || { rm -rf $$tmp; exit 1; }; \
 	    done && echo "c-check: valgrind memcheck clean"; \
 	  else echo "c-check: valgrind not installed, skipped"; fi; \
