@@ -1407,6 +1407,14 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
                 fitted[k] = solved[k];
             }
             info = solved_info;
+            if (!estimate->fault_detected && info.redundancy >= 1 && info.misfit > s->settings.fault_tolerance) {
+                /* the readings disagree in the complete solve too, where the Gauss-Newton fit
+                   before it had failed and so showed nothing to detection: detected, not
+                   isolated this step (NO_SOLUTION; the next step's fit isolates) */
+                estimate->fault_detected = 1;
+                estimate->fault_misfit = info.misfit;
+                verdict = 3;
+            }
         } else if (!tracker_fit_usable(s, &info, verdict)) {
             info.status = PARLOCO_SINGULAR; /* neither: lost */
         }
