@@ -29,48 +29,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     return 0;
 }
 
-#ifdef PARLOCO_FUZZ_STANDALONE
-static uint64_t splitmix64(uint64_t *state)
-{
-    uint64_t z = (*state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-}
-
-int main(int argc, char **argv)
-{
-    static uint8_t buffer[1 << 16];
-    if (argc >= 2 && argv[1][0] >= '0' && argv[1][0] <= '9') {
-        const long count = strtol(argv[1], NULL, 10);
-        uint64_t state = argc >= 3 ? (uint64_t)strtoull(argv[2], NULL, 10) : 1u;
-        long run;
-        for (run = 0; run < count; ++run) {
-            const size_t size = (size_t)(splitmix64(&state) % 600u);
-            size_t k;
-            for (k = 0; k < size; ++k) {
-                buffer[k] = (uint8_t)(splitmix64(&state) >> 56);
-            }
-            LLVMFuzzerTestOneInput(buffer, size);
-        }
-        printf("fuzz_parloco: %ld random inputs, all checks passed\n", count);
-        return 0;
-    }
-    {
-        int k;
-        for (k = 1; k < argc; ++k) {
-            FILE *f = fopen(argv[k], "rb");
-            size_t size;
-            if (f == NULL) {
-                fprintf(stderr, "cannot open %s\n", argv[k]);
-                return 2;
-            }
-            size = fread(buffer, 1, sizeof buffer, f);
-            fclose(f);
-            LLVMFuzzerTestOneInput(buffer, size);
-        }
-        printf("fuzz_parloco: %d file input(s), all checks passed\n", argc - 1);
-    }
-    return 0;
-}
-#endif
+#define FZ_STANDALONE_NAME "fuzz_parloco"
+#define FZ_STANDALONE_BUFFER (1 << 16)
+#define FZ_STANDALONE_MAX_SIZE 600u
+#include "fuzz_standalone.h"
