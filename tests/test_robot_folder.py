@@ -345,6 +345,19 @@ def test_folder_with_stance_is_warning_free_under_the_lint_flags(go1_like_folder
                 subprocess.run([cc, *flags, opt, "-c", str(source), "-o", str(tmp_path / "x.o")], check=True)
 
 
+def test_every_stance_folder_is_warning_free_at_every_optimisation_level(stance_folder, tmp_path):
+    """Each stance robot's own sources (Go1, ANYmal C, the general-3R robot: every leg class)
+    with make lint's flags at -O1 too, where gcc's -Wmaybe-uninitialized sees other paths than at
+    -O2 (the fixture's build): every folder's tracker once failed there through the per-leg
+    switch's default case."""
+    robot, _, folder = stance_folder
+    flags = "-std=c99 -Wall -Wextra -Werror -pedantic -Wshadow -Wdouble-promotion -Wconversion".split()
+    sources = sorted(folder.glob("parloco_*.c"))
+    assert any(p.name.endswith("_tracker.c") for p in sources)
+    for source in sources:
+        subprocess.run([CC, *flags, "-O1", "-c", str(source), "-o", str(tmp_path / "x.o")], check=True)
+
+
 def test_folder_tracker_matches_the_robot_tracker(stance_folder):
     """parloco_NAME_tracker (folded legs, the folder's complete solves) against Robot.tracker
     (generated/parloco_tracker.c, runtime leg models) standing on four feet (a robot of three
