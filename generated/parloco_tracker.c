@@ -366,6 +366,36 @@ static double tracker_condition(parloco_tracker_state *s, const double *l, int n
  * s->fit_residual) and, unless the status is PARLOCO_SINGULAR, the Cholesky factor of its normal
  * matrix (s->normal).
  */
+/* A leg's foot and foot Jacobian in the body frame at q: from the step's cache when the leg's
+ * joints are those of its last evaluation (a leg whose joints are all readings is evaluated once
+ * per step, however many iterations and isolation fits re-linearise it), else evaluated. */
+static void tracker_cached_leg(parloco_tracker_state *s, int leg, const double q[3], double foot[3], double jacobian[9])
+{
+    double *cached = s->leg_cache_joints + 3 * leg;
+    int k;
+    if (!(s->leg_cache_valid[leg] && cached[0] == q[0] && cached[1] == q[1] && cached[2] == q[2])) {
+        tracker_leg_foot_and_jacobian(s, leg, q, s->leg_cache_foot + 3 * leg, s->leg_cache_jacobian + 9 * leg);
+        cached[0] = q[0];
+        cached[1] = q[1];
+        cached[2] = q[2];
+        s->leg_cache_valid[leg] = 1;
+    }
+    for (k = 0; k < 3; ++k) {
+        foot[k] = s->leg_cache_foot[3 * leg + k];
+    }
+    for (k = 0; k < 9; ++k) {
+        jacobian[k] = s->leg_cache_jacobian[9 * leg + k];
+    }
+}
+
+static void tracker_clear_leg_cache(parloco_tracker_state *s)
+{
+    int leg;
+    for (leg = 0; leg < 8; ++leg) {
+        s->leg_cache_valid[leg] = 0;
+    }
+}
+
 static PARLOCO_NOINLINE void tracker_fit(parloco_tracker_state *s, const int *free_joint, int max_steps,
                         double pose[16], double *joints, tracker_fit_info *info, double first_tolerance)
 {
@@ -415,7 +445,7 @@ static PARLOCO_NOINLINE void tracker_fit(parloco_tracker_state *s, const int *fr
             if (!s->stance[leg]) {
                 continue;
             }
-            tracker_leg_foot_and_jacobian(s, leg, joints + 3 * leg, body_foot, leg_jacobian);
+            tracker_cached_leg(s, leg, joints + 3 * leg, body_foot, leg_jacobian);
             tracker_foot_rows(rotation, translation, body_foot, leg_jacobian, s->feet + 3 * leg,
                               residual, rows);
             norm2 = residual[0] * residual[0] + residual[1] * residual[1] + residual[2] * residual[2];
@@ -429,8 +459,12 @@ static PARLOCO_NOINLINE void tracker_fit(parloco_tracker_state *s, const int *fr
                 for (r = 0; r < 3; ++r) {
                     e[r] = residual[r] * inverse;
                     s->fit_residual[3 * leg + r] = e[r];
+                    for (k = 0; k < 3; ++k) { /* omega, t / scale, joint columns */
+                        row[r][k] = rows[9 * r + k] * inverse;
+                        row[r][3 + k] = rows[9 * r + 3 + k];
+                        row[r][6 + k] = rows[9 * r + 6 + k] * inverse;
+                    }
                     for (k = 0; k < 9; ++k) {
-                        row[r][k] = (k >= 3 && k < 6) ? rows[9 * r + k] : rows[9 * r + k] * inverse;
                         s->fit_rows[27 * leg + 9 * r + k] = row[r][k]; /* kept for the pre-screen */
                     }
                 }
@@ -440,12 +474,34 @@ static PARLOCO_NOINLINE void tracker_fit(parloco_tracker_state *s, const int *fr
                         free_index[n_free++] = 6 + k;
                     }
                 }
-                for (i = 0; i < 6; ++i) { /* the pose block: always there */
-                    gradient[i] += row[0][i] * e[0] + row[1][i] * e[1] + row[2][i] * e[2];
-                    for (j = 0; j <= i; ++j) {
-                        a[i * TRACKER_MAX_UNKNOWNS + j] += row[0][i] * row[0][j] + row[1][i] * row[1][j]
-                                                           + row[2][i] * row[2][j];
+                { /* the pose block, always there, in closed form: tracker_foot_rows's omega
+                     columns are [p]x^T (p = R b / scale, the rotated foot) and its translation
+                     columns the identity, so J^T J's block is [|p|^2 I - p p^T, [p]x; [p]x^T, I]
+                     and J^T e is ([p]x e, e) (the same sums without their zero terms) */
+                    const double x = row[1][2], y = row[2][0], z = row[0][1];
+                    double *a0 = a, *a1 = a + TRACKER_MAX_UNKNOWNS, *a2 = a + 2 * TRACKER_MAX_UNKNOWNS;
+                    double *a3 = a + 3 * TRACKER_MAX_UNKNOWNS, *a4 = a + 4 * TRACKER_MAX_UNKNOWNS;
+                    double *a5 = a + 5 * TRACKER_MAX_UNKNOWNS;
+                    gradient[0] += row[1][0] * e[1] + row[2][0] * e[2];
+                    gradient[1] += row[0][1] * e[0] + row[2][1] * e[2];
+                    gradient[2] += row[0][2] * e[0] + row[1][2] * e[1];
+                    gradient[3] += e[0];
+                    gradient[4] += e[1];
+                    gradient[5] += e[2];
+                    a0[0] += z * z + y * y;
+                    a1[0] += -x * y;
+                    a1[1] += z * z + x * x;
+                    a2[0] += -x * z;
+                    a2[1] += -y * z;
+                    a2[2] += y * y + x * x;
+                    for (j = 0; j < 3; ++j) {
+                        a3[j] += row[0][j];
+                        a4[j] += row[1][j];
+                        a5[j] += row[2][j];
                     }
+                    a3[3] += 1.0;
+                    a4[4] += 1.0;
+                    a5[5] += 1.0;
                 }
                 for (m = 0; m < n_free; ++m) { /* this leg's free joints against the pose and each other */
                     const int c = free_column[m], q = free_index[m];
@@ -1217,6 +1273,7 @@ static int tracker_init_common(parloco_tracker_state *state, int n_legs, double 
     state->condition_size = 0;
     state->noise2 = 0.0625 * chosen.fault_tolerance * chosen.fault_tolerance;
     tracker_clear_evidence(state);
+    tracker_clear_leg_cache(state);
     return PARLOCO_OK;
 }
 
@@ -1279,6 +1336,7 @@ int parloco_tracker_step(parloco_tracker_state *state, const double *joints, con
         return tracker_fail(estimate);
     }
     tracker_clear_work(&s->step_work);
+    tracker_clear_leg_cache(s); /* a step's own: the models or the state may have changed since */
     free_joint = s->step_free; /* the step's arrays live in the state's scratch */
     readings = s->step_readings;
     new_feet = s->step_feet;

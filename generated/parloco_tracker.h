@@ -179,6 +179,12 @@ typedef struct {
     double screen_solved[72]; /* the pre-screen's (J^T J)^-1 H, three columns */
     double screen_explained[32]; /* per isolation candidate: the misfit it explains */
     double screen_step[24];   /* (J^T J)^-1 J^T r */
+    /* each leg's last foot and Jacobian in the body frame, at leg_cache_joints: valid within
+       one step (the fits of a step re-linearise at the same sensed joints) */
+    double leg_cache_joints[24];
+    double leg_cache_foot[24];
+    double leg_cache_jacobian[72];
+    int leg_cache_valid[8];
 } parloco_tracker_state;
 
 /**
