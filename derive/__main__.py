@@ -71,7 +71,8 @@ def render_common(env) -> dict[str, str]:
     from derive.codegen.status import STATUSES
 
     from derive.codegen.cse import lower
-    from derive.codegen.numeric import atan_coefficients, estrin_statements, tan_pi_8
+    from derive.codegen.numeric import (atan_coefficients, cos_coefficients, estrin_statements, half_pi_split,
+                                        sin_coefficients, tan_pi_8)
     from derive.codegen.printer import ccode
     from derive.kinematics.frames import spec_rigidity_residuals
 
@@ -81,6 +82,9 @@ def render_common(env) -> dict[str, str]:
         common_functions=[lower(spec_rigidity_residuals())],
         atan_polynomial=estrin_statements([ccode(sp_float(c)) for c in atan_coefficients()], "s", "poly"),
         tan_pi_8=ccode(sp_float(tan_pi_8())),
+        sin_polynomial=estrin_statements([ccode(sp_float(c)) for c in sin_coefficients()], "s", "sin_poly"),
+        cos_polynomial=estrin_statements([ccode(sp_float(c)) for c in cos_coefficients()], "s", "cos_poly"),
+        half_pi=[ccode(sp_float(c)) for c in half_pi_split()],
     )
     return {
         "parloco_common.h": env.get_template("parloco_common.h.jinja").render(common_source),

@@ -298,6 +298,188 @@ static void leg_solve_transposed_terms(const double jacobian[9], const double rh
 
 
 /**
+ * Foot position of one leg from its chain model and the cosines and sines of its angles.
+ *
+ * Implements thesis Sec. 2.1 generalised: A0 Rz(t1) A1 Rz(t2) A2 Rz(t3) a3, the product of exponentials.
+ * Total ops: 72.
+ *
+ * @param[in]  chain chain leg model (parloco_leg_chain_from_poe): A0, A1, A2 as 3x4 row-major [R | t] (36) and the foot in the last joint's frame a3 (3) [m] (39 doubles)
+ * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) (6 doubles)
+ * @param[out] foot foot position in the base frame [m] (3 doubles)
+ */
+static void leg_chain_foot_from_trig(const double chain[39], const double cos_sin[6], double foot[3])
+{
+    /* Total ops: 72 */
+    const double A0_0 = chain[0];
+    const double A0_1 = chain[1];
+    const double A0_2 = chain[2];
+    const double A0_3 = chain[3];
+    const double A0_4 = chain[4];
+    const double A0_5 = chain[5];
+    const double A0_6 = chain[6];
+    const double A0_7 = chain[7];
+    const double A0_8 = chain[8];
+    const double A0_9 = chain[9];
+    const double A0_10 = chain[10];
+    const double A0_11 = chain[11];
+    const double A1_0 = chain[12];
+    const double A1_1 = chain[13];
+    const double A1_2 = chain[14];
+    const double A1_3 = chain[15];
+    const double A1_4 = chain[16];
+    const double A1_5 = chain[17];
+    const double A1_6 = chain[18];
+    const double A1_7 = chain[19];
+    const double A1_8 = chain[20];
+    const double A1_9 = chain[21];
+    const double A1_10 = chain[22];
+    const double A1_11 = chain[23];
+    const double A2_0 = chain[24];
+    const double A2_1 = chain[25];
+    const double A2_2 = chain[26];
+    const double A2_3 = chain[27];
+    const double A2_4 = chain[28];
+    const double A2_5 = chain[29];
+    const double A2_6 = chain[30];
+    const double A2_7 = chain[31];
+    const double A2_8 = chain[32];
+    const double A2_9 = chain[33];
+    const double A2_10 = chain[34];
+    const double A2_11 = chain[35];
+    const double a3_0 = chain[36];
+    const double a3_1 = chain[37];
+    const double a3_2 = chain[38];
+    const double c_0 = cos_sin[0];
+    const double s_0 = cos_sin[1];
+    const double c_1 = cos_sin[2];
+    const double s_1 = cos_sin[3];
+    const double c_2 = cos_sin[4];
+    const double s_2 = cos_sin[5];
+    const double _tmp0 = a3_0*s_2 + a3_1*c_2;
+    const double _tmp1 = a3_0*c_2 - a3_1*s_2;
+    const double _tmp2 = A2_10*a3_2 + A2_11 + A2_8*_tmp1 + A2_9*_tmp0;
+    const double _tmp3 = A2_4*_tmp1 + A2_5*_tmp0 + A2_6*a3_2 + A2_7;
+    const double _tmp4 = A2_0*_tmp1 + A2_1*_tmp0 + A2_2*a3_2 + A2_3;
+    const double _tmp5 = _tmp3*c_1 + _tmp4*s_1;
+    const double _tmp6 = -_tmp3*s_1 + _tmp4*c_1;
+    const double _tmp7 = A1_10*_tmp2 + A1_11 + A1_8*_tmp6 + A1_9*_tmp5;
+    const double _tmp8 = A1_4*_tmp6 + A1_5*_tmp5 + A1_6*_tmp2 + A1_7;
+    const double _tmp9 = A1_0*_tmp6 + A1_1*_tmp5 + A1_2*_tmp2 + A1_3;
+    const double _tmp10 = _tmp8*c_0 + _tmp9*s_0;
+    const double _tmp11 = -_tmp8*s_0 + _tmp9*c_0;
+    foot[0] = A0_0*_tmp11 + A0_1*_tmp10 + A0_2*_tmp7 + A0_3;
+    foot[1] = A0_4*_tmp11 + A0_5*_tmp10 + A0_6*_tmp7 + A0_7;
+    foot[2] = A0_10*_tmp7 + A0_11 + A0_8*_tmp11 + A0_9*_tmp10;
+}
+
+
+/**
+ * Foot position and foot Jacobian of one leg from its chain model and (cos, sin).
+ *
+ * jacobian[3*r + c] = d foot_r / d theta_c (row-major 3x3) [m/rad].
+ *
+ * Implements thesis Sec. 2.1 and Ch. 4 generalised: the chain and d/dt Rz(t) v = e_z x Rz(t) v.
+ * Total ops: 165.
+ *
+ * @param[in]  chain chain leg model (parloco_leg_chain_from_poe): A0, A1, A2 as 3x4 row-major [R | t] (36) and the foot in the last joint's frame a3 (3) [m] (39 doubles)
+ * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) (6 doubles)
+ * @param[out] foot foot position in the base frame [m] (3 doubles)
+ * @param[out] jacobian 3x3 row-major foot Jacobian [m/rad] (9 doubles)
+ */
+static void leg_chain_foot_and_jacobian_from_trig(const double chain[39], const double cos_sin[6], double foot[3], double jacobian[9])
+{
+    /* Total ops: 165 */
+    const double A0_0 = chain[0];
+    const double A0_1 = chain[1];
+    const double A0_2 = chain[2];
+    const double A0_3 = chain[3];
+    const double A0_4 = chain[4];
+    const double A0_5 = chain[5];
+    const double A0_6 = chain[6];
+    const double A0_7 = chain[7];
+    const double A0_8 = chain[8];
+    const double A0_9 = chain[9];
+    const double A0_10 = chain[10];
+    const double A0_11 = chain[11];
+    const double A1_0 = chain[12];
+    const double A1_1 = chain[13];
+    const double A1_2 = chain[14];
+    const double A1_3 = chain[15];
+    const double A1_4 = chain[16];
+    const double A1_5 = chain[17];
+    const double A1_6 = chain[18];
+    const double A1_7 = chain[19];
+    const double A1_8 = chain[20];
+    const double A1_9 = chain[21];
+    const double A1_10 = chain[22];
+    const double A1_11 = chain[23];
+    const double A2_0 = chain[24];
+    const double A2_1 = chain[25];
+    const double A2_2 = chain[26];
+    const double A2_3 = chain[27];
+    const double A2_4 = chain[28];
+    const double A2_5 = chain[29];
+    const double A2_6 = chain[30];
+    const double A2_7 = chain[31];
+    const double A2_8 = chain[32];
+    const double A2_9 = chain[33];
+    const double A2_10 = chain[34];
+    const double A2_11 = chain[35];
+    const double a3_0 = chain[36];
+    const double a3_1 = chain[37];
+    const double a3_2 = chain[38];
+    const double c_0 = cos_sin[0];
+    const double s_0 = cos_sin[1];
+    const double c_1 = cos_sin[2];
+    const double s_1 = cos_sin[3];
+    const double c_2 = cos_sin[4];
+    const double s_2 = cos_sin[5];
+    const double _tmp0 = a3_0*s_2 + a3_1*c_2;
+    const double _tmp1 = a3_0*c_2 - a3_1*s_2;
+    const double _tmp2 = A2_10*a3_2 + A2_11 + A2_8*_tmp1 + A2_9*_tmp0;
+    const double _tmp3 = A2_4*_tmp1 + A2_5*_tmp0 + A2_6*a3_2 + A2_7;
+    const double _tmp4 = A2_0*_tmp1 + A2_1*_tmp0 + A2_2*a3_2 + A2_3;
+    const double _tmp5 = _tmp3*c_1 + _tmp4*s_1;
+    const double _tmp6 = -_tmp3*s_1 + _tmp4*c_1;
+    const double _tmp7 = A1_10*_tmp2 + A1_11 + A1_8*_tmp6 + A1_9*_tmp5;
+    const double _tmp8 = A1_4*_tmp6 + A1_5*_tmp5 + A1_6*_tmp2 + A1_7;
+    const double _tmp9 = A1_0*_tmp6 + A1_1*_tmp5 + A1_2*_tmp2 + A1_3;
+    const double _tmp10 = _tmp8*c_0 + _tmp9*s_0;
+    const double _tmp11 = -_tmp8*s_0 + _tmp9*c_0;
+    const double _tmp12 = -_tmp10;
+    const double _tmp13 = -_tmp5;
+    const double _tmp14 = A1_8*_tmp13 + A1_9*_tmp6;
+    const double _tmp15 = A1_4*_tmp13 + A1_5*_tmp6;
+    const double _tmp16 = A1_0*_tmp13 + A1_1*_tmp6;
+    const double _tmp17 = _tmp15*c_0 + _tmp16*s_0;
+    const double _tmp18 = -_tmp15*s_0 + _tmp16*c_0;
+    const double _tmp19 = -_tmp0;
+    const double _tmp20 = A2_8*_tmp19 + A2_9*_tmp1;
+    const double _tmp21 = A2_4*_tmp19 + A2_5*_tmp1;
+    const double _tmp22 = A2_0*_tmp19 + A2_1*_tmp1;
+    const double _tmp23 = _tmp21*c_1 + _tmp22*s_1;
+    const double _tmp24 = -_tmp21*s_1 + _tmp22*c_1;
+    const double _tmp25 = A1_10*_tmp20 + A1_8*_tmp24 + A1_9*_tmp23;
+    const double _tmp26 = A1_4*_tmp24 + A1_5*_tmp23 + A1_6*_tmp20;
+    const double _tmp27 = A1_0*_tmp24 + A1_1*_tmp23 + A1_2*_tmp20;
+    const double _tmp28 = _tmp26*c_0 + _tmp27*s_0;
+    const double _tmp29 = -_tmp26*s_0 + _tmp27*c_0;
+    foot[0] = A0_0*_tmp11 + A0_1*_tmp10 + A0_2*_tmp7 + A0_3;
+    foot[1] = A0_4*_tmp11 + A0_5*_tmp10 + A0_6*_tmp7 + A0_7;
+    foot[2] = A0_10*_tmp7 + A0_11 + A0_8*_tmp11 + A0_9*_tmp10;
+    jacobian[0] = A0_0*_tmp12 + A0_1*_tmp11;
+    jacobian[1] = A0_0*_tmp18 + A0_1*_tmp17 + A0_2*_tmp14;
+    jacobian[2] = A0_0*_tmp29 + A0_1*_tmp28 + A0_2*_tmp25;
+    jacobian[3] = A0_4*_tmp12 + A0_5*_tmp11;
+    jacobian[4] = A0_4*_tmp18 + A0_5*_tmp17 + A0_6*_tmp14;
+    jacobian[5] = A0_4*_tmp29 + A0_5*_tmp28 + A0_6*_tmp25;
+    jacobian[6] = A0_8*_tmp12 + A0_9*_tmp11;
+    jacobian[7] = A0_10*_tmp14 + A0_8*_tmp18 + A0_9*_tmp17;
+    jacobian[8] = A0_10*_tmp25 + A0_8*_tmp29 + A0_9*_tmp28;
+}
+
+
+/**
  * The foot in the leg's canonical frame and the first joint's reach.
  *
  * Implements thesis Eqs. 2.1-2.4 generalised: p_c = R_c (p - o_c); y^2 + z^2 - d^2.
@@ -1262,6 +1444,109 @@ void parloco_leg_rprr_ik_batch(size_t n, const double poe[21], const double mode
 }
 
 /* 1 when n_legs * 3 joint angles are finite and within PARLOCO_LEG_MAX_ANGLE. */
+/* F = [x y z | q] for a unit axis z through q: x the unit vector along the coordinate axis
+ * least aligned with z, made perpendicular (Gram-Schmidt), y = z x x. */
+static void leg_axis_frame(const double *w, const double *q, double frame[12])
+{
+    double x[3] = {0.0, 0.0, 0.0}, y[3], d, norm;
+    int k, least = 0;
+    for (k = 1; k < 3; ++k) {
+        least = fabs(w[k]) < fabs(w[least]) ? k : least;
+    }
+    x[least] = 1.0;
+    d = w[least];
+    for (k = 0; k < 3; ++k) {
+        x[k] -= d * w[k];
+    }
+    norm = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    for (k = 0; k < 3; ++k) {
+        x[k] /= norm;
+    }
+    y[0] = w[1] * x[2] - w[2] * x[1];
+    y[1] = w[2] * x[0] - w[0] * x[2];
+    y[2] = w[0] * x[1] - w[1] * x[0];
+    for (k = 0; k < 3; ++k) { /* columns x, y, z; the origin q */
+        frame[4 * k] = x[k];
+        frame[4 * k + 1] = y[k];
+        frame[4 * k + 2] = w[k];
+        frame[4 * k + 3] = q[k];
+    }
+}
+
+/* out = a^-1 b for rigid 3x4 transforms: R_a^T R_b and R_a^T (t_b - t_a). */
+static void leg_relative_frame(const double a[12], const double b[12], double out[12])
+{
+    int r, c, k;
+    for (r = 0; r < 3; ++r) {
+        for (c = 0; c < 4; ++c) {
+            double sum = 0.0;
+            for (k = 0; k < 3; ++k) {
+                sum += a[4 * k + r] * (c < 3 ? b[4 * k + c] : b[4 * k + 3] - a[4 * k + 3]);
+            }
+            out[4 * r + c] = sum;
+        }
+    }
+}
+
+int parloco_leg_chain_from_poe(const double poe[21], double chain[39])
+{
+    double frames[3][12];
+    int i, k;
+    if (chain == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    if (poe == NULL) {
+        parloco_fill_nan(chain, 39);
+        return PARLOCO_BAD_INPUT;
+    }
+    for (k = 0; k < 21; ++k) {
+        if (!(fabs(poe[k]) <= PARLOCO_LEG_MAX_LENGTH)) {
+            parloco_fill_nan(chain, 39);
+            return PARLOCO_BAD_INPUT;
+        }
+    }
+    for (i = 0; i < 3; ++i) {
+        const double *w = poe + 3 * i;
+        if (!(fabs(w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - 1.0) <= 1e-6)) {
+            parloco_fill_nan(chain, 39);
+            return PARLOCO_BAD_INPUT;
+        }
+        leg_axis_frame(w, poe + 9 + 3 * i, frames[i]);
+    }
+    for (k = 0; k < 12; ++k) {
+        chain[k] = frames[0][k];
+    }
+    leg_relative_frame(frames[0], frames[1], chain + 12);
+    leg_relative_frame(frames[1], frames[2], chain + 24);
+    for (k = 0; k < 3; ++k) { /* a3 = R_3^T (p0 - q_3) */
+        chain[36 + k] = frames[2][k] * (poe[18] - frames[2][3]) + frames[2][4 + k] * (poe[19] - frames[2][7])
+                        + frames[2][8 + k] * (poe[20] - frames[2][11]);
+    }
+    return PARLOCO_OK;
+}
+
+static void leg_chain_trig(const double joints[3], double cos_sin[6])
+{
+    parloco_sincos(joints[0], cos_sin + 1, cos_sin);
+    parloco_sincos(joints[1], cos_sin + 3, cos_sin + 2);
+    parloco_sincos(joints[2], cos_sin + 5, cos_sin + 4);
+}
+
+void parloco_leg_chain_foot(const double chain[39], const double joints[3], double foot[3])
+{
+    double cos_sin[6];
+    leg_chain_trig(joints, cos_sin);
+    leg_chain_foot_from_trig(chain, cos_sin, foot);
+}
+
+void parloco_leg_chain_foot_and_jacobian(const double chain[39], const double joints[3], double foot[3],
+                                         double jacobian[9])
+{
+    double cos_sin[6];
+    leg_chain_trig(joints, cos_sin);
+    leg_chain_foot_and_jacobian_from_trig(chain, cos_sin, foot, jacobian);
+}
+
 static int leg_valid_joints(const double *joints, size_t count)
 {
     size_t k;
@@ -1376,17 +1661,26 @@ void parloco_leg_feet_and_jacobians_batch(size_t n, size_t n_legs, const double 
 {
     size_t k, leg;
     for (k = 0; k < n; ++k) {
-        const double *q = joints + 3 * n_legs * k;
-        if (!leg_valid_joints(q, 3 * n_legs)) {
+        status[k] = leg_valid_joints(joints + 3 * n_legs * k, 3 * n_legs) ? PARLOCO_OK : PARLOCO_BAD_INPUT;
+        if (status[k] != PARLOCO_OK) {
             parloco_fill_nan(feet + 3 * n_legs * k, 3 * n_legs);
             parloco_fill_nan(jacobians + 9 * n_legs * k, 9 * n_legs);
-            status[k] = PARLOCO_BAD_INPUT;
-            continue;
         }
-        for (leg = 0; leg < n_legs; ++leg) {
-            parloco_leg_foot_and_jacobian(poe + PARLOCO_LEG_POE_SIZE * leg, q + 3 * leg,
-                                          feet + 3 * (n_legs * k + leg), jacobians + 9 * (n_legs * k + leg));
+    }
+    for (leg = 0; leg < n_legs; ++leg) { /* one chain model per leg, then every item */
+        double chain[PARLOCO_LEG_CHAIN_SIZE];
+        const int chained = parloco_leg_chain_from_poe(poe + PARLOCO_LEG_POE_SIZE * leg, chain) == PARLOCO_OK;
+        for (k = 0; k < n; ++k) {
+            const size_t item = n_legs * k + leg;
+            if (status[k] != PARLOCO_OK) {
+                continue;
+            }
+            if (chained) {
+                parloco_leg_chain_foot_and_jacobian(chain, joints + 3 * item, feet + 3 * item, jacobians + 9 * item);
+            } else { /* a model the chain refuses (axes not of unit length): as given */
+                parloco_leg_foot_and_jacobian(poe + PARLOCO_LEG_POE_SIZE * leg, joints + 3 * item, feet + 3 * item,
+                                              jacobians + 9 * item);
+            }
         }
-        status[k] = PARLOCO_OK;
     }
 }

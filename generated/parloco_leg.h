@@ -18,6 +18,8 @@ extern "C" {
 
 /* doubles of a product-of-exponentials leg model (w_1..3, q_1..3, p0) */
 #define PARLOCO_LEG_POE_SIZE 21
+/* doubles of a chain leg model (parloco_leg_chain_from_poe: A0, A1, A2, a3) */
+#define PARLOCO_LEG_CHAIN_SIZE 39
 /* doubles of an R-perp-R-par-R canonical model (parloco_gen.leg_structure) */
 #define PARLOCO_LEG_RPRR_MODEL_SIZE 23
 /* Newton steps at most on the exact model after a closed-form branch */
@@ -29,7 +31,7 @@ extern "C" {
 /* largest accepted |joint angle| [rad] */
 #define PARLOCO_LEG_MAX_ANGLE 1e6
 
-/* ---- Derived closed forms (SymPy, derive/legs/poe.py and derive/legs/rprr.py) ---- */
+/* ---- Derived closed forms (SymPy, derive/legs/poe.py, derive/legs/chain.py and derive/legs/rprr.py) ---- */
 
 /**
  * Foot position and foot Jacobian of one leg (one evaluation of the trigonometry).
@@ -134,6 +136,44 @@ void parloco_leg_rprr_ik_batch(size_t n, const double poe[21], const double mode
                                const double limits[6], const double *foot, double *joints,
                                double *residual, int *branch_status, int *within_limits,
                                int *status);
+
+/**
+ * The chain model of a product-of-exponentials leg model (derive/legs/chain.py): frames F_i
+ * with z along w_i and origin at q_i, A0 = F1, A1 = F1^-1 F2, A2 = F2^-1 F3, a3 = F3^-1 p0, so
+ * that foot(theta) = A0 Rz(theta1) A1 Rz(theta2) A2 Rz(theta3) a3 exactly as the product of
+ * exponentials. The chain kernels (parloco_leg_chain_foot, parloco_leg_chain_foot_and_jacobian)
+ * then cost about half the POE kernels; the batch functions below and the tracker use them.
+ *
+ * @param[in]  poe   product-of-exponentials model (PARLOCO_LEG_POE_SIZE doubles; axes of unit
+ *                   length, as parloco_gen.Robot writes them)
+ * @param[out] chain PARLOCO_LEG_CHAIN_SIZE doubles (NaN on failure)
+ * @return PARLOCO_OK, or PARLOCO_BAD_INPUT for a NULL pointer, a non-finite entry or an axis
+ *         whose length is not 1 to 1e-6
+ */
+int parloco_leg_chain_from_poe(const double poe[21], double chain[39]);
+
+/**
+ * Foot position of one leg in the base frame from its chain model (parloco_leg_chain_from_poe):
+ * the product of exponentials as A0 Rz(theta1) A1 Rz(theta2) A2 Rz(theta3) a3, derive/legs/chain.py;
+ * the same foot as parloco_leg_foot to rounding, its trigonometry by parloco_sincos.
+ *
+ * @param[in]  chain  chain model (PARLOCO_LEG_CHAIN_SIZE doubles)
+ * @param[in]  joints joint angles (theta_1, theta_2, theta_3), base to foot [rad]
+ * @param[out] foot   foot position in the base frame [m]
+ */
+void parloco_leg_chain_foot(const double chain[39], const double joints[3], double foot[3]);
+
+/**
+ * Foot position and foot Jacobian (3x3 row-major, d foot_r / d theta_c [m/rad]) of one leg
+ * from its chain model: as parloco_leg_foot_and_jacobian to rounding, at about half its cost.
+ *
+ * @param[in]  chain    chain model (PARLOCO_LEG_CHAIN_SIZE doubles)
+ * @param[in]  joints   joint angles (theta_1, theta_2, theta_3), base to foot [rad]
+ * @param[out] foot     foot position in the base frame [m]
+ * @param[out] jacobian foot Jacobian in the base frame [m/rad] (9 doubles)
+ */
+void parloco_leg_chain_foot_and_jacobian(const double chain[39], const double joints[3], double foot[3],
+                                         double jacobian[9]);
 
 /**
  * Feet of n_legs legs in the world frame, for n items: item k has the base pose o_T_b +

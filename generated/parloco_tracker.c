@@ -165,12 +165,20 @@ static void tracker_rotation_update(const double omega[3], const double rotation
 static void tracker_leg_foot_and_jacobian(const parloco_tracker_state *s, int leg, const double q[3],
                                           double foot[3], double jacobian[9])
 {
-    parloco_leg_foot_and_jacobian(s->poe + PARLOCO_LEG_POE_SIZE * leg, q, foot, jacobian);
+    if (s->chain_ok[leg]) {
+        parloco_leg_chain_foot_and_jacobian(s->chain + PARLOCO_LEG_CHAIN_SIZE * leg, q, foot, jacobian);
+    } else {
+        parloco_leg_foot_and_jacobian(s->poe + PARLOCO_LEG_POE_SIZE * leg, q, foot, jacobian);
+    }
 }
 
 static void tracker_leg_foot(const parloco_tracker_state *s, int leg, const double q[3], double foot[3])
 {
-    parloco_leg_foot(s->poe + PARLOCO_LEG_POE_SIZE * leg, q, foot);
+    if (s->chain_ok[leg]) {
+        parloco_leg_chain_foot(s->chain + PARLOCO_LEG_CHAIN_SIZE * leg, q, foot);
+    } else {
+        parloco_leg_foot(s->poe + PARLOCO_LEG_POE_SIZE * leg, q, foot);
+    }
 }
 
 /* Horn's fit of every stance leg (parloco_stance_least_squares_pose on the stance's models). */
@@ -1675,6 +1683,11 @@ int parloco_tracker_init(parloco_tracker_state *state, int n_legs, const double 
     }
     for (k = 0; k < 168; ++k) {
         state->poe[k] = k < PARLOCO_LEG_POE_SIZE * n_legs ? poe[k] : 0.0;
+    }
+    for (k = 0; k < 8; ++k) {
+        state->chain_ok[k] = k < n_legs && parloco_leg_chain_from_poe(state->poe + PARLOCO_LEG_POE_SIZE * k,
+                                                                      state->chain + PARLOCO_LEG_CHAIN_SIZE * k)
+                                               == PARLOCO_OK;
     }
     return PARLOCO_OK;
 }

@@ -125,6 +125,8 @@ typedef struct {
     int has_initial_pose;
     int has_velocity;        /* previous_* make a velocity for the prediction */
     double poe[168];
+    double chain[312]; /* each leg's chain model (parloco_leg_chain_from_poe), what the fits evaluate */
+    int chain_ok[8];      /* 0: the POE kernel instead (an axis not of unit length) */
     double scale;
     parloco_tracker_settings settings;
     double initial_pose[16];

@@ -1,7 +1,8 @@
 """generated/parloco_leg: the leg kernels with the model as a runtime argument.
 
 What ``parloco_gen.Robot`` calls for any robot it reads: the product-of-exponentials foot,
-Jacobian and statics of any 3R leg (derive/legs/poe.py) and the closed-form inverse
+Jacobian and statics of any 3R leg (derive/legs/poe.py; derive/legs/chain.py for the batch
+and tracker kernels) and the closed-form inverse
 kinematics of the R-perp-R-par-R class (derive/legs/rprr.py). A robot's own C folder
 (``parloco derive --urdf``) renders the same closed forms with its numbers folded in.
 """
@@ -10,7 +11,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from derive.codegen.spec import CModule, Macro
-from derive.legs import poe, rprr
+from derive.legs import chain, poe, rprr
 
 
 def _leg_functions():
@@ -21,7 +22,7 @@ def _leg_functions():
         if spec.name not in public:
             spec = replace(spec, name=spec.name.replace("parloco_leg_", "leg_"), static=True)
         specs.append(spec)
-    return (*specs, *rprr.rprr_specs("leg_rprr"))
+    return (*specs, *chain.leg_chain_specs("leg"), *rprr.rprr_specs("leg_rprr"))
 
 
 def module() -> CModule:
@@ -32,6 +33,8 @@ def module() -> CModule:
         macros=(
             Macro("PARLOCO_LEG_POE_SIZE", str(len(poe.POE_MODEL)),
                   "doubles of a product-of-exponentials leg model (w_1..3, q_1..3, p0)"),
+            Macro("PARLOCO_LEG_CHAIN_SIZE", str(len(chain.CHAIN_MODEL)),
+                  "doubles of a chain leg model (parloco_leg_chain_from_poe: A0, A1, A2, a3)"),
             Macro("PARLOCO_LEG_RPRR_MODEL_SIZE", str(len(rprr.RPRR_MODEL)),
                   "doubles of an R-perp-R-par-R canonical model (parloco_gen.leg_structure)"),
             Macro("PARLOCO_LEG_NEWTON_STEPS", "3",
@@ -46,5 +49,5 @@ def module() -> CModule:
         ),
         api_template="leg_api.h.jinja",
         source_template="leg_runtime.c.jinja",
-        extra={"derivation": "derive/legs/poe.py and derive/legs/rprr.py"},
+        extra={"derivation": "derive/legs/poe.py, derive/legs/chain.py and derive/legs/rprr.py"},
     )
