@@ -87,8 +87,7 @@ def half_pi_split() -> tuple[float, float, float]:
             part = mpmath.floor(rest / quantum) * quantum
             parts.append(float(part))
             rest -= part
-        parts.append(float(rest))
-        return tuple(parts)
+        return parts[0], parts[1], float(rest)
 
 
 def estrin_statements(coefficients: list[str], variable: str, result: str) -> list[str]:
