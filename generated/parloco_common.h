@@ -54,6 +54,7 @@ int parloco_check_rigid_transform(const double transform[16]);
 #define PARLOCO_NOINLINE
 #endif
 
+#include <float.h>
 #include <math.h>
 
 /* A quiet NaN as a double: C99's NAN is a float constant, and assigning it to a double is a
@@ -177,54 +178,97 @@ static PARLOCO_KERNEL_INLINE void parloco_atan2_lanes(size_t n, const double *PA
     }
 }
 
-/* (sin x, cos x) for |x| <= 1e6 (beyond, and for NaN: the C library's) to within about 2 ulp,
- * without a library call: n = round(2x / pi), r = x - n pi/2 by Cody and Waite's three-part
- * reduction (pi/2 = P1 + P2 + P3, n P1 and n P2 exact), sin r = r + r^3 P(r^2) and
- * cos r = 1 - r^2/2 + r^4 Q(r^2) on |r| <= pi/4 (derive/codegen/numeric.py), and the quadrant
- * n mod 4 applied by exact 0/1 and +-1 factors, without a branch. Inline, so that the three
- * joints of a leg overlap. */
-static PARLOCO_KERNEL_INLINE void parloco_sincos(double x, double *sine, double *cosine)
+/* Round to the nearest integer (ties to even) for |y| < 2^51 by the 1.5 * 2^52 shift: double
+ * arithmetic only, so that lane loops vectorise (a conversion to a 64-bit integer does not with
+ * SSE2). Needs double evaluation of double expressions (FLT_EVAL_METHOD 0, every SSE2, NEON or
+ * VFP target); elsewhere parloco_sincos defers to the C library. */
+#define PARLOCO_ROUND_SHIFT 6755399441055744.0
+#if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD != 0
+#define PARLOCO_SINCOS_KERNEL 0
+#else
+#define PARLOCO_SINCOS_KERNEL 1
+#endif
+
+/* True when parloco_sincos_kernel does not apply: NaN, inf, |x| > 1e6. */
+static PARLOCO_KERNEL_INLINE int parloco_sincos_special(double x)
 {
-    if (!(fabs(x) <= 1e6)) {
-        *sine = sin(x);
-        *cosine = cos(x);
-        return;
+    return !PARLOCO_SINCOS_KERNEL || !(fabs(x) <= 1e6);
+}
+
+/* (sin x, cos x) for |x| <= 1e6 to within 2 ulp: n = round(2x / pi), r = x - n pi/2 by Cody and
+ * Waite's three-part reduction (pi/2 = P1 + P2 + P3, n P1 and n P2 exact), sin r = r + r^3 P(r^2)
+ * and cos r = 1 - r^2/2 + r^4 Q(r^2) on |r| <= pi/4 (derive/codegen/numeric.py), and the
+ * quadrant q = n mod 4 applied by exact 0/1 and +-1 factors, without a branch or an integer. */
+static PARLOCO_KERNEL_INLINE void parloco_sincos_kernel(double x, double *sine, double *cosine)
+{
+    const double n = (x * (2.0 / PARLOCO_PI) + PARLOCO_ROUND_SHIFT) - PARLOCO_ROUND_SHIFT;
+    const double r = ((x - n * 1.5707963267341256) - n * 6.077100506303966e-11) - n * 2.0222662487959506e-21;
+    const double s = r * r;
+    /* q = n - 4 floor(n / 4) (floor of a quarter-integer y is round(y - 3/8)); high = [q >= 2],
+     * odd = [q odd]: sin x = (1 - 2 high) (odd ? cos r : sin r), cos x = (1 - 2 [odd != high])
+     * (odd ? sin r : cos r) */
+    const double q = n - 4.0 * (((n * 0.25 - 0.375) + PARLOCO_ROUND_SHIFT) - PARLOCO_ROUND_SHIFT);
+    const double high = ((q * 0.5 - 0.25) + PARLOCO_ROUND_SHIFT) - PARLOCO_ROUND_SHIFT;
+    const double odd = q - 2.0 * high;
+    const double cosine_negative = odd + high - 2.0 * odd * high;
+    double sin_poly, cos_poly;
+    { /* P(s), Q(s) by Estrin's scheme */
+        const double sin_poly_1_0 = -0.16666666666666666 + 0.008333333333333333 * s;
+        const double sin_poly_1_1 = -0.00019841269841269839 + 2.7557319223981094e-06 * s;
+        const double sin_poly_1_2 = -2.5052108382387597e-08 + 1.6059042780453551e-10 * s;
+        const double sin_poly_1_3 = -7.646961271317784e-13 + 2.7912402146334e-15 * s;
+        const double s_pow2 = s * s;
+        const double sin_poly_2_0 = sin_poly_1_0 + sin_poly_1_1 * s_pow2;
+        const double sin_poly_2_1 = sin_poly_1_2 + sin_poly_1_3 * s_pow2;
+        const double s_pow4 = s_pow2 * s_pow2;
+        sin_poly = sin_poly_2_0 + sin_poly_2_1 * s_pow4;
     }
     {
-        const long k = (long)(x * (2.0 / PARLOCO_PI) + copysign(0.5, x));
-        const double n = (double)k;
-        const double r = ((x - n * 1.5707963267341256) - n * 6.077100506303966e-11) - n * 2.0222662487959506e-21;
-        const double s = r * r;
-        const unsigned long quadrant = (unsigned long)k & 3u; /* k mod 4, k < 0 too (C99 6.3.1.3) */
-        const double swap = (double)(quadrant & 1u), sine_sign = 1.0 - (double)(quadrant & 2u);
-        const double cosine_sign = 1.0 - (double)((quadrant + 1u) & 2u);
-        double sin_poly, cos_poly;
-        { /* P(s), Q(s) by Estrin's scheme */
-            const double sin_poly_1_0 = -0.16666666666666666 + 0.008333333333333333 * s;
-            const double sin_poly_1_1 = -0.00019841269841269839 + 2.7557319223981094e-06 * s;
-            const double sin_poly_1_2 = -2.5052108382387597e-08 + 1.6059042780453551e-10 * s;
-            const double sin_poly_1_3 = -7.646961271317784e-13 + 2.7912402146334e-15 * s;
-            const double s_pow2 = s * s;
-            const double sin_poly_2_0 = sin_poly_1_0 + sin_poly_1_1 * s_pow2;
-            const double sin_poly_2_1 = sin_poly_1_2 + sin_poly_1_3 * s_pow2;
-            const double s_pow4 = s_pow2 * s_pow2;
-            sin_poly = sin_poly_2_0 + sin_poly_2_1 * s_pow4;
-        }
-        {
-            const double cos_poly_1_0 = 0.041666666666666664 + -0.001388888888888889 * s;
-            const double cos_poly_1_1 = 2.4801587301587298e-05 + -2.755731922398349e-07 * s;
-            const double cos_poly_1_2 = 2.0876756986340273e-09 + -1.1470745069296543e-11 * s;
-            const double cos_poly_1_3 = 4.779376059499752e-14 + -1.551808972930861e-16 * s;
-            const double s_pow2 = s * s;
-            const double cos_poly_2_0 = cos_poly_1_0 + cos_poly_1_1 * s_pow2;
-            const double cos_poly_2_1 = cos_poly_1_2 + cos_poly_1_3 * s_pow2;
-            const double s_pow4 = s_pow2 * s_pow2;
-            cos_poly = cos_poly_2_0 + cos_poly_2_1 * s_pow4;
-        }
-        {
-            const double sin_r = r + r * s * sin_poly, cos_r = 1.0 - 0.5 * s + s * s * cos_poly;
-            *sine = sine_sign * (swap * cos_r + (1.0 - swap) * sin_r);
-            *cosine = cosine_sign * (swap * sin_r + (1.0 - swap) * cos_r);
+        const double cos_poly_1_0 = 0.041666666666666664 + -0.001388888888888889 * s;
+        const double cos_poly_1_1 = 2.4801587301587298e-05 + -2.755731922398349e-07 * s;
+        const double cos_poly_1_2 = 2.0876756986340273e-09 + -1.1470745069296543e-11 * s;
+        const double cos_poly_1_3 = 4.779376059499752e-14 + -1.551808972930861e-16 * s;
+        const double s_pow2 = s * s;
+        const double cos_poly_2_0 = cos_poly_1_0 + cos_poly_1_1 * s_pow2;
+        const double cos_poly_2_1 = cos_poly_1_2 + cos_poly_1_3 * s_pow2;
+        const double s_pow4 = s_pow2 * s_pow2;
+        cos_poly = cos_poly_2_0 + cos_poly_2_1 * s_pow4;
+    }
+    {
+        const double sin_r = r + r * s * sin_poly, cos_r = 1.0 - 0.5 * s + s * s * cos_poly;
+        *sine = (1.0 - 2.0 * high) * (odd * cos_r + (1.0 - odd) * sin_r);
+        *cosine = (1.0 - 2.0 * cosine_negative) * (odd * sin_r + (1.0 - odd) * cos_r);
+    }
+}
+
+/** (sin x, cos x) to within 2 ulp without a library call for |x| <= 1e6 (the C library's
+ *  beyond, and for NaN and inf). The same kernel as parloco_sincos_lanes, so batch and single
+ *  calls agree. */
+static PARLOCO_KERNEL_INLINE void parloco_sincos(double x, double *sine, double *cosine)
+{
+    if (parloco_sincos_special(x)) {
+        *sine = sin(x);
+        *cosine = cos(x);
+    } else {
+        parloco_sincos_kernel(x, sine, cosine);
+    }
+}
+
+/* parloco_sincos of x[k] into sine[k], cosine[k] for k < n: the kernel over every item in one
+ * branch-free loop (SIMD when the compiler vectorises it), then the rare special items redone
+ * by the C library. */
+static PARLOCO_KERNEL_INLINE void parloco_sincos_lanes(size_t n, const double *PARLOCO_RESTRICT x,
+                                                        double *PARLOCO_RESTRICT sine,
+                                                        double *PARLOCO_RESTRICT cosine)
+{
+    size_t k;
+    for (k = 0; k < n; ++k) {
+        parloco_sincos_kernel(x[k], sine + k, cosine + k);
+    }
+    for (k = 0; k < n; ++k) {
+        if (parloco_sincos_special(x[k])) {
+            sine[k] = sin(x[k]);
+            cosine[k] = cos(x[k]);
         }
     }
 }

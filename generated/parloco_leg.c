@@ -298,82 +298,6 @@ static void leg_solve_transposed_terms(const double jacobian[9], const double rh
 
 
 /**
- * Foot position of one leg from its chain model and the cosines and sines of its angles.
- *
- * Implements thesis Sec. 2.1 generalised: A0 Rz(t1) A1 Rz(t2) A2 Rz(t3) a3, the product of exponentials.
- * Total ops: 72.
- *
- * @param[in]  chain chain leg model (parloco_leg_chain_from_poe): A0, A1, A2 as 3x4 row-major [R | t] (36) and the foot in the last joint's frame a3 (3) [m] (39 doubles)
- * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) (6 doubles)
- * @param[out] foot foot position in the base frame [m] (3 doubles)
- */
-static void leg_chain_foot_from_trig(const double chain[39], const double cos_sin[6], double foot[3])
-{
-    /* Total ops: 72 */
-    const double A0_0 = chain[0];
-    const double A0_1 = chain[1];
-    const double A0_2 = chain[2];
-    const double A0_3 = chain[3];
-    const double A0_4 = chain[4];
-    const double A0_5 = chain[5];
-    const double A0_6 = chain[6];
-    const double A0_7 = chain[7];
-    const double A0_8 = chain[8];
-    const double A0_9 = chain[9];
-    const double A0_10 = chain[10];
-    const double A0_11 = chain[11];
-    const double A1_0 = chain[12];
-    const double A1_1 = chain[13];
-    const double A1_2 = chain[14];
-    const double A1_3 = chain[15];
-    const double A1_4 = chain[16];
-    const double A1_5 = chain[17];
-    const double A1_6 = chain[18];
-    const double A1_7 = chain[19];
-    const double A1_8 = chain[20];
-    const double A1_9 = chain[21];
-    const double A1_10 = chain[22];
-    const double A1_11 = chain[23];
-    const double A2_0 = chain[24];
-    const double A2_1 = chain[25];
-    const double A2_2 = chain[26];
-    const double A2_3 = chain[27];
-    const double A2_4 = chain[28];
-    const double A2_5 = chain[29];
-    const double A2_6 = chain[30];
-    const double A2_7 = chain[31];
-    const double A2_8 = chain[32];
-    const double A2_9 = chain[33];
-    const double A2_10 = chain[34];
-    const double A2_11 = chain[35];
-    const double a3_0 = chain[36];
-    const double a3_1 = chain[37];
-    const double a3_2 = chain[38];
-    const double c_0 = cos_sin[0];
-    const double s_0 = cos_sin[1];
-    const double c_1 = cos_sin[2];
-    const double s_1 = cos_sin[3];
-    const double c_2 = cos_sin[4];
-    const double s_2 = cos_sin[5];
-    const double _tmp0 = a3_0*s_2 + a3_1*c_2;
-    const double _tmp1 = a3_0*c_2 - a3_1*s_2;
-    const double _tmp2 = A2_10*a3_2 + A2_11 + A2_8*_tmp1 + A2_9*_tmp0;
-    const double _tmp3 = A2_4*_tmp1 + A2_5*_tmp0 + A2_6*a3_2 + A2_7;
-    const double _tmp4 = A2_0*_tmp1 + A2_1*_tmp0 + A2_2*a3_2 + A2_3;
-    const double _tmp5 = _tmp3*c_1 + _tmp4*s_1;
-    const double _tmp6 = -_tmp3*s_1 + _tmp4*c_1;
-    const double _tmp7 = A1_10*_tmp2 + A1_11 + A1_8*_tmp6 + A1_9*_tmp5;
-    const double _tmp8 = A1_4*_tmp6 + A1_5*_tmp5 + A1_6*_tmp2 + A1_7;
-    const double _tmp9 = A1_0*_tmp6 + A1_1*_tmp5 + A1_2*_tmp2 + A1_3;
-    const double _tmp10 = _tmp8*c_0 + _tmp9*s_0;
-    const double _tmp11 = -_tmp8*s_0 + _tmp9*c_0;
-    foot[0] = A0_0*_tmp11 + A0_1*_tmp10 + A0_2*_tmp7 + A0_3;
-    foot[1] = A0_4*_tmp11 + A0_5*_tmp10 + A0_6*_tmp7 + A0_7;
-    foot[2] = A0_10*_tmp7 + A0_11 + A0_8*_tmp11 + A0_9*_tmp10;
-}
-
-
-/**
  * Foot position and foot Jacobian of one leg from its chain model and (cos, sin).
  *
  * jacobian[3*r + c] = d foot_r / d theta_c (row-major 3x3) [m/rad].
@@ -476,6 +400,191 @@ static void leg_chain_foot_and_jacobian_from_trig(const double chain[39], const 
     jacobian[6] = A0_8*_tmp12 + A0_9*_tmp11;
     jacobian[7] = A0_10*_tmp14 + A0_8*_tmp18 + A0_9*_tmp17;
     jacobian[8] = A0_10*_tmp25 + A0_8*_tmp29 + A0_9*_tmp28;
+}
+
+
+/**
+ * Foot position and foot Jacobian of one leg from its chain model and (cos, sin). PARLOCO_LANES items at once (lane-major arrays).
+ *
+ * jacobian[3*r + c] = d foot_r / d theta_c (row-major 3x3) [m/rad].
+ *
+ * Implements thesis Sec. 2.1 and Ch. 4 generalised: the chain and d/dt Rz(t) v = e_z x Rz(t) v.
+ * Total ops: 165.
+ *
+ * @param[in]  chain chain leg model (parloco_leg_chain_from_poe): A0, A1, A2 as 3x4 row-major [R | t] (36) and the foot in the last joint's frame a3 (3) [m] (39 doubles)
+ * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) (6 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] foot foot position in the base frame [m] (3 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] jacobian 3x3 row-major foot Jacobian [m/rad] (9 x PARLOCO_LANES doubles, lane-major)
+ */
+static PARLOCO_KERNEL_INLINE void leg_chain_foot_and_jacobian_from_trig_lanes(const double chain[39], const double *restrict cos_sin, double *restrict foot, double *restrict jacobian)
+{
+    /* Total ops: 165 per lane */
+    int lane;
+    const double A0_0 = chain[0];
+    const double A0_1 = chain[1];
+    const double A0_2 = chain[2];
+    const double A0_3 = chain[3];
+    const double A0_4 = chain[4];
+    const double A0_5 = chain[5];
+    const double A0_6 = chain[6];
+    const double A0_7 = chain[7];
+    const double A0_8 = chain[8];
+    const double A0_9 = chain[9];
+    const double A0_10 = chain[10];
+    const double A0_11 = chain[11];
+    const double A1_0 = chain[12];
+    const double A1_1 = chain[13];
+    const double A1_2 = chain[14];
+    const double A1_3 = chain[15];
+    const double A1_4 = chain[16];
+    const double A1_5 = chain[17];
+    const double A1_6 = chain[18];
+    const double A1_7 = chain[19];
+    const double A1_8 = chain[20];
+    const double A1_9 = chain[21];
+    const double A1_10 = chain[22];
+    const double A1_11 = chain[23];
+    const double A2_0 = chain[24];
+    const double A2_1 = chain[25];
+    const double A2_2 = chain[26];
+    const double A2_3 = chain[27];
+    const double A2_4 = chain[28];
+    const double A2_5 = chain[29];
+    const double A2_6 = chain[30];
+    const double A2_7 = chain[31];
+    const double A2_8 = chain[32];
+    const double A2_9 = chain[33];
+    const double A2_10 = chain[34];
+    const double A2_11 = chain[35];
+    const double a3_0 = chain[36];
+    const double a3_1 = chain[37];
+    const double a3_2 = chain[38];
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double c_0 = cos_sin[0 * PARLOCO_LANES + lane];
+        const double s_0 = cos_sin[1 * PARLOCO_LANES + lane];
+        const double c_1 = cos_sin[2 * PARLOCO_LANES + lane];
+        const double s_1 = cos_sin[3 * PARLOCO_LANES + lane];
+        const double c_2 = cos_sin[4 * PARLOCO_LANES + lane];
+        const double s_2 = cos_sin[5 * PARLOCO_LANES + lane];
+        const double _tmp0 = a3_0*s_2 + a3_1*c_2;
+        const double _tmp1 = a3_0*c_2 - a3_1*s_2;
+        const double _tmp2 = A2_10*a3_2 + A2_11 + A2_8*_tmp1 + A2_9*_tmp0;
+        const double _tmp3 = A2_4*_tmp1 + A2_5*_tmp0 + A2_6*a3_2 + A2_7;
+        const double _tmp4 = A2_0*_tmp1 + A2_1*_tmp0 + A2_2*a3_2 + A2_3;
+        const double _tmp5 = _tmp3*c_1 + _tmp4*s_1;
+        const double _tmp6 = -_tmp3*s_1 + _tmp4*c_1;
+        const double _tmp7 = A1_10*_tmp2 + A1_11 + A1_8*_tmp6 + A1_9*_tmp5;
+        const double _tmp8 = A1_4*_tmp6 + A1_5*_tmp5 + A1_6*_tmp2 + A1_7;
+        const double _tmp9 = A1_0*_tmp6 + A1_1*_tmp5 + A1_2*_tmp2 + A1_3;
+        const double _tmp10 = _tmp8*c_0 + _tmp9*s_0;
+        const double _tmp11 = -_tmp8*s_0 + _tmp9*c_0;
+        const double _tmp12 = -_tmp10;
+        const double _tmp13 = -_tmp5;
+        const double _tmp14 = A1_8*_tmp13 + A1_9*_tmp6;
+        const double _tmp15 = A1_4*_tmp13 + A1_5*_tmp6;
+        const double _tmp16 = A1_0*_tmp13 + A1_1*_tmp6;
+        const double _tmp17 = _tmp15*c_0 + _tmp16*s_0;
+        const double _tmp18 = -_tmp15*s_0 + _tmp16*c_0;
+        const double _tmp19 = -_tmp0;
+        const double _tmp20 = A2_8*_tmp19 + A2_9*_tmp1;
+        const double _tmp21 = A2_4*_tmp19 + A2_5*_tmp1;
+        const double _tmp22 = A2_0*_tmp19 + A2_1*_tmp1;
+        const double _tmp23 = _tmp21*c_1 + _tmp22*s_1;
+        const double _tmp24 = -_tmp21*s_1 + _tmp22*c_1;
+        const double _tmp25 = A1_10*_tmp20 + A1_8*_tmp24 + A1_9*_tmp23;
+        const double _tmp26 = A1_4*_tmp24 + A1_5*_tmp23 + A1_6*_tmp20;
+        const double _tmp27 = A1_0*_tmp24 + A1_1*_tmp23 + A1_2*_tmp20;
+        const double _tmp28 = _tmp26*c_0 + _tmp27*s_0;
+        const double _tmp29 = -_tmp26*s_0 + _tmp27*c_0;
+        foot[0 * PARLOCO_LANES + lane] = A0_0*_tmp11 + A0_1*_tmp10 + A0_2*_tmp7 + A0_3;
+        foot[1 * PARLOCO_LANES + lane] = A0_4*_tmp11 + A0_5*_tmp10 + A0_6*_tmp7 + A0_7;
+        foot[2 * PARLOCO_LANES + lane] = A0_10*_tmp7 + A0_11 + A0_8*_tmp11 + A0_9*_tmp10;
+        jacobian[0 * PARLOCO_LANES + lane] = A0_0*_tmp12 + A0_1*_tmp11;
+        jacobian[1 * PARLOCO_LANES + lane] = A0_0*_tmp18 + A0_1*_tmp17 + A0_2*_tmp14;
+        jacobian[2 * PARLOCO_LANES + lane] = A0_0*_tmp29 + A0_1*_tmp28 + A0_2*_tmp25;
+        jacobian[3 * PARLOCO_LANES + lane] = A0_4*_tmp12 + A0_5*_tmp11;
+        jacobian[4 * PARLOCO_LANES + lane] = A0_4*_tmp18 + A0_5*_tmp17 + A0_6*_tmp14;
+        jacobian[5 * PARLOCO_LANES + lane] = A0_4*_tmp29 + A0_5*_tmp28 + A0_6*_tmp25;
+        jacobian[6 * PARLOCO_LANES + lane] = A0_8*_tmp12 + A0_9*_tmp11;
+        jacobian[7 * PARLOCO_LANES + lane] = A0_10*_tmp14 + A0_8*_tmp18 + A0_9*_tmp17;
+        jacobian[8 * PARLOCO_LANES + lane] = A0_10*_tmp25 + A0_8*_tmp29 + A0_9*_tmp28;
+    }
+}
+
+
+/**
+ * Foot position of one leg from its chain model and the cosines and sines of its angles.
+ *
+ * Implements thesis Sec. 2.1 generalised: A0 Rz(t1) A1 Rz(t2) A2 Rz(t3) a3, the product of exponentials.
+ * Total ops: 72.
+ *
+ * @param[in]  chain chain leg model (parloco_leg_chain_from_poe): A0, A1, A2 as 3x4 row-major [R | t] (36) and the foot in the last joint's frame a3 (3) [m] (39 doubles)
+ * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) (6 doubles)
+ * @param[out] foot foot position in the base frame [m] (3 doubles)
+ */
+static void leg_chain_foot_from_trig(const double chain[39], const double cos_sin[6], double foot[3])
+{
+    /* Total ops: 72 */
+    const double A0_0 = chain[0];
+    const double A0_1 = chain[1];
+    const double A0_2 = chain[2];
+    const double A0_3 = chain[3];
+    const double A0_4 = chain[4];
+    const double A0_5 = chain[5];
+    const double A0_6 = chain[6];
+    const double A0_7 = chain[7];
+    const double A0_8 = chain[8];
+    const double A0_9 = chain[9];
+    const double A0_10 = chain[10];
+    const double A0_11 = chain[11];
+    const double A1_0 = chain[12];
+    const double A1_1 = chain[13];
+    const double A1_2 = chain[14];
+    const double A1_3 = chain[15];
+    const double A1_4 = chain[16];
+    const double A1_5 = chain[17];
+    const double A1_6 = chain[18];
+    const double A1_7 = chain[19];
+    const double A1_8 = chain[20];
+    const double A1_9 = chain[21];
+    const double A1_10 = chain[22];
+    const double A1_11 = chain[23];
+    const double A2_0 = chain[24];
+    const double A2_1 = chain[25];
+    const double A2_2 = chain[26];
+    const double A2_3 = chain[27];
+    const double A2_4 = chain[28];
+    const double A2_5 = chain[29];
+    const double A2_6 = chain[30];
+    const double A2_7 = chain[31];
+    const double A2_8 = chain[32];
+    const double A2_9 = chain[33];
+    const double A2_10 = chain[34];
+    const double A2_11 = chain[35];
+    const double a3_0 = chain[36];
+    const double a3_1 = chain[37];
+    const double a3_2 = chain[38];
+    const double c_0 = cos_sin[0];
+    const double s_0 = cos_sin[1];
+    const double c_1 = cos_sin[2];
+    const double s_1 = cos_sin[3];
+    const double c_2 = cos_sin[4];
+    const double s_2 = cos_sin[5];
+    const double _tmp0 = a3_0*s_2 + a3_1*c_2;
+    const double _tmp1 = a3_0*c_2 - a3_1*s_2;
+    const double _tmp2 = A2_10*a3_2 + A2_11 + A2_8*_tmp1 + A2_9*_tmp0;
+    const double _tmp3 = A2_4*_tmp1 + A2_5*_tmp0 + A2_6*a3_2 + A2_7;
+    const double _tmp4 = A2_0*_tmp1 + A2_1*_tmp0 + A2_2*a3_2 + A2_3;
+    const double _tmp5 = _tmp3*c_1 + _tmp4*s_1;
+    const double _tmp6 = -_tmp3*s_1 + _tmp4*c_1;
+    const double _tmp7 = A1_10*_tmp2 + A1_11 + A1_8*_tmp6 + A1_9*_tmp5;
+    const double _tmp8 = A1_4*_tmp6 + A1_5*_tmp5 + A1_6*_tmp2 + A1_7;
+    const double _tmp9 = A1_0*_tmp6 + A1_1*_tmp5 + A1_2*_tmp2 + A1_3;
+    const double _tmp10 = _tmp8*c_0 + _tmp9*s_0;
+    const double _tmp11 = -_tmp8*s_0 + _tmp9*c_0;
+    foot[0] = A0_0*_tmp11 + A0_1*_tmp10 + A0_2*_tmp7 + A0_3;
+    foot[1] = A0_4*_tmp11 + A0_5*_tmp10 + A0_6*_tmp7 + A0_7;
+    foot[2] = A0_10*_tmp7 + A0_11 + A0_8*_tmp11 + A0_9*_tmp10;
 }
 
 
@@ -1667,19 +1776,51 @@ void parloco_leg_feet_and_jacobians_batch(size_t n, size_t n_legs, const double 
             parloco_fill_nan(jacobians + 9 * n_legs * k, 9 * n_legs);
         }
     }
-    for (leg = 0; leg < n_legs; ++leg) { /* one chain model per leg, then every item */
+    for (leg = 0; leg < n_legs; ++leg) { /* one chain model per leg, then the items in lanes */
         double chain[PARLOCO_LEG_CHAIN_SIZE];
-        const int chained = parloco_leg_chain_from_poe(poe + PARLOCO_LEG_POE_SIZE * leg, chain) == PARLOCO_OK;
-        for (k = 0; k < n; ++k) {
-            const size_t item = n_legs * k + leg;
-            if (status[k] != PARLOCO_OK) {
-                continue;
+        size_t first;
+        if (parloco_leg_chain_from_poe(poe + PARLOCO_LEG_POE_SIZE * leg, chain) != PARLOCO_OK) {
+            for (k = 0; k < n; ++k) { /* a model the chain refuses (axes not of unit length): as given */
+                const size_t item = n_legs * k + leg;
+                if (status[k] == PARLOCO_OK) {
+                    parloco_leg_foot_and_jacobian(poe + PARLOCO_LEG_POE_SIZE * leg, joints + 3 * item,
+                                                  feet + 3 * item, jacobians + 9 * item);
+                }
             }
-            if (chained) {
-                parloco_leg_chain_foot_and_jacobian(chain, joints + 3 * item, feet + 3 * item, jacobians + 9 * item);
-            } else { /* a model the chain refuses (axes not of unit length): as given */
-                parloco_leg_foot_and_jacobian(poe + PARLOCO_LEG_POE_SIZE * leg, joints + 3 * item, feet + 3 * item,
-                                              jacobians + 9 * item);
+            continue;
+        }
+        for (first = 0; first < n; first += PARLOCO_LANES) {
+            /* lane-major: element j of lane l at [j * PARLOCO_LANES + l]; lanes past n or of a
+               refused item compute on zero angles and are not written */
+            double angles[3 * PARLOCO_LANES], sines[3 * PARLOCO_LANES], cosines[3 * PARLOCO_LANES];
+            double cos_sin[6 * PARLOCO_LANES], foot[3 * PARLOCO_LANES], jacobian[9 * PARLOCO_LANES];
+            size_t lane, j;
+            for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+                const size_t item = n_legs * (first + lane) + leg;
+                const int used = first + lane < n && status[first + lane] == PARLOCO_OK;
+                for (j = 0; j < 3; ++j) {
+                    angles[j * PARLOCO_LANES + lane] = used ? joints[3 * item + j] : 0.0;
+                }
+            }
+            parloco_sincos_lanes(3 * PARLOCO_LANES, angles, sines, cosines);
+            for (j = 0; j < 3; ++j) {
+                for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+                    cos_sin[2 * j * PARLOCO_LANES + lane] = cosines[j * PARLOCO_LANES + lane];
+                    cos_sin[(2 * j + 1) * PARLOCO_LANES + lane] = sines[j * PARLOCO_LANES + lane];
+                }
+            }
+            leg_chain_foot_and_jacobian_from_trig_lanes(chain, cos_sin, foot, jacobian);
+            for (lane = 0; lane < PARLOCO_LANES && first + lane < n; ++lane) {
+                const size_t item = n_legs * (first + lane) + leg;
+                if (status[first + lane] != PARLOCO_OK) {
+                    continue;
+                }
+                for (j = 0; j < 3; ++j) {
+                    feet[3 * item + j] = foot[j * PARLOCO_LANES + lane];
+                }
+                for (j = 0; j < 9; ++j) {
+                    jacobians[9 * item + j] = jacobian[j * PARLOCO_LANES + lane];
+                }
             }
         }
     }

@@ -105,3 +105,28 @@ def test_chain_from_a_bad_model_is_refused_and_nan():
         assert lib.parloco_leg_chain_from_poe(_ptr(poe), _ptr(chain)) == lib.PARLOCO_BAD_INPUT
         assert np.all(np.isnan(chain))
     assert lib.parloco_leg_chain_from_poe(ffi.NULL, _ptr(chain)) == lib.PARLOCO_BAD_INPUT
+
+
+def test_batched_feet_and_jacobians_in_lanes_equal_the_single_legs():
+    """parloco_leg_feet_and_jacobians_batch (chain models, PARLOCO_LANES = 4 items per SIMD
+    kernel call): n not a multiple of the lanes, refused items among them (NaN, an angle beyond
+    PARLOCO_LEG_MAX_ANGLE: their outputs NaN, the other lanes unaffected)."""
+    rng = np.random.default_rng(17)
+    n_legs, n = 3, 2 * 4 + 3
+    poe = np.concatenate([_random_poe(rng, aligned=leg == 0) for leg in range(n_legs)])
+    joints = rng.uniform(-4.0, 4.0, (n, n_legs, 3))
+    joints[4, 1, 2] = math.nan
+    joints[6, 2, 0] = 3e6
+    feet, jacobians = np.empty((n, n_legs, 3)), np.empty((n, n_legs, 3, 3))
+    status = np.empty(n, dtype=np.intc)
+    lib.parloco_leg_feet_and_jacobians_batch(n, n_legs, _ptr(poe), _ptr(joints), _ptr(feet), _ptr(jacobians),
+                                             ffi.from_buffer("int[]", status))
+    assert list(np.flatnonzero(status != lib.PARLOCO_OK)) == [4, 6]
+    assert np.all(np.isnan(feet[[4, 6]])) and np.all(np.isnan(jacobians[[4, 6]]))
+    for k in set(range(n)) - {4, 6}:
+        for leg in range(n_legs):
+            f, j = np.empty(3), np.empty(9)
+            lib.parloco_leg_foot_and_jacobian(_ptr(np.ascontiguousarray(poe[21 * leg:21 * leg + 21])),
+                                              _ptr(np.ascontiguousarray(joints[k, leg])), _ptr(f), _ptr(j))
+            assert np.allclose(feet[k, leg], f, rtol=0, atol=1e-14)
+            assert np.allclose(jacobians[k, leg].ravel(), j, rtol=0, atol=1e-14)

@@ -75,24 +75,25 @@ def leg_chain_specs(prefix: str):
     chain = Arg.array_arg("chain", CHAIN_MODEL, CHAIN_MODEL_DOC)
     cos_sin = Arg.array_arg("cos_sin", COS_SIN, "(cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3)")
     foot, jacobian = foot_and_jacobian()
+    with_jacobian = FunctionSpec(
+        name=f"{prefix}_chain_foot_and_jacobian_from_trig",
+        brief="Foot position and foot Jacobian of one leg from its chain model and (cos, sin).",
+        equation="Sec. 2.1 and Ch. 4 generalised: the chain and d/dt Rz(t) v = e_z x Rz(t) v",
+        details="jacobian[3*r + c] = d foot_r / d theta_c (row-major 3x3) [m/rad].",
+        inputs=(chain, cos_sin),
+        outputs=(Output("foot", "foot position in the base frame [m]", tuple(foot)),
+                 Output("jacobian", "3x3 row-major foot Jacobian [m/rad]", tuple(jacobian.reshape(9, 1)))),
+        static=True,
+    )
     return (
+        with_jacobian,
+        with_jacobian.in_lanes(("cos_sin", "foot", "jacobian")),  # the batch's SIMD kernel
         FunctionSpec(
             name=f"{prefix}_chain_foot_from_trig",
             brief="Foot position of one leg from its chain model and the cosines and sines of its angles.",
             equation="Sec. 2.1 generalised: A0 Rz(t1) A1 Rz(t2) A2 Rz(t3) a3, the product of exponentials",
             inputs=(chain, cos_sin),
             outputs=(Output("foot", "foot position in the base frame [m]", tuple(foot)),),
-            static=True,
-        ),
-        FunctionSpec(
-            name=f"{prefix}_chain_foot_and_jacobian_from_trig",
-            brief="Foot position and foot Jacobian of one leg from its chain model and (cos, sin).",
-            equation="Sec. 2.1 and Ch. 4 generalised: the chain and d/dt Rz(t) v = e_z x Rz(t) v",
-            details="jacobian[3*r + c] = d foot_r / d theta_c (row-major 3x3) [m/rad].",
-            inputs=(chain, cos_sin),
-            outputs=(Output("foot", "foot position in the base frame [m]", tuple(foot)),
-                     Output("jacobian", "3x3 row-major foot Jacobian [m/rad]",
-                            tuple(jacobian.reshape(9, 1)))),
             static=True,
         ),
     )
