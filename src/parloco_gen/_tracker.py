@@ -12,17 +12,20 @@ the method, the settings and the measured scores.
 """
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass
 from typing import NamedTuple, Optional
 
 import numpy as np
 
-from ._arrays import double_ptr, int_ptr
+from ._arrays import double_ptr, exact_pointer, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
+from ._lazy_record import LazyRecord, _new, _set
 
 MAX_LEGS = lib.PARLOCO_TRACKER_MAX_LEGS
 _STATUS = {int(s): s for s in Status}
+_SINGULAR, _BAD_INPUT = int(Status.SINGULAR), int(Status.BAD_INPUT)  # plain ints: cheaper to compare
 _VERDICTS = {1: "sensor", 2: "leg", 3: "multiple_legs"}
 _SETTINGS = ("fault_tolerance", "max_joint_step", "max_rotation_step", "max_translation_step",
              "condition_limit", "readmit_tolerance", "readmit_cycles")
@@ -90,7 +93,34 @@ class TrackerWork(NamedTuple):
     complete_solves: int
 
 
-class TrackerEstimate(NamedTuple):
+_ESTIMATE = "parloco_tracker_estimate"
+_SCALARS = (("status", "i"), ("branch_changed", "i"), ("condition", "d"), ("residual", "d"),
+            ("fault_detected", "i"), ("redundancy", "i"), ("complete_solve", "i"), ("iterations", "i"))
+
+
+def _unpacker(c_type: str, fields) -> tuple[struct.Struct, tuple, int]:
+    """One ``struct`` unpack for the named scalar fields (name, struct code) of a C struct:
+    their types at their offsets (alignment gaps as pad bytes); returns the Struct, the field
+    names in its order, and the offset where it starts."""
+    ordered = sorted(fields, key=lambda item: ffi.offsetof(c_type, item[0]))
+    start = ffi.offsetof(c_type, ordered[0][0])
+    fmt, at = "=", start
+    for name, code in ordered:
+        offset = ffi.offsetof(c_type, name)
+        fmt += f"{offset - at}x{code}" if offset > at else code
+        at = offset + struct.calcsize("=" + code)
+    return struct.Struct(fmt), tuple(name for name, _ in ordered), start
+
+
+_SCALAR_STRUCT, _SCALAR_ORDER, _SCALAR_AT = _unpacker(_ESTIMATE, _SCALARS)
+_WORK_STRUCT, _WORK_ORDER, _WORK_START = _unpacker("parloco_tracker_work", [(name, "i") for name in TrackerWork._fields])
+_WORK_AT = ffi.offsetof(_ESTIMATE, "work") + _WORK_START
+_POSE_AT, _JOINTS_AT = ffi.offsetof(_ESTIMATE, "pose"), ffi.offsetof(_ESTIMATE, "joints")
+_USED_AT, _EXCLUDED_AT = ffi.offsetof(_ESTIMATE, "used"), ffi.offsetof(_ESTIMATE, "excluded")
+_FAULTY_AT = ffi.offsetof(_ESTIMATE, "faulty")
+
+
+class TrackerEstimate(LazyRecord):
     """One step's estimate.
 
     ``pose`` (4, 4): o_T_b in the frame of the feet (world frame when feet were given, else the
@@ -115,7 +145,18 @@ class TrackerEstimate(NamedTuple):
     joints, relative tolerance 10 / condition_limit): ``.variety`` (Merlet's type of the
     dependent lines), ``.rank``, ``.free_twists``, ``.fix``; None otherwise. ``work``: the
     step's :class:`TrackerWork`.
+
+    Made from one copy of the C estimate, each field decoded when first read (a
+    :class:`parloco_gen._lazy_record.LazyRecord`: read-only, iterable and indexable in field
+    order as the NamedTuple it was, picklable); it stays valid after the tracker's next step.
     """
+
+    _fields = ("pose", "joints", "status", "case", "excluded", "fault", "branch_changed", "condition",
+               "residual", "faulty", "fault_detected", "redundancy", "complete_solve", "iterations", "stance",
+               "singularity", "work")
+    _field_defaults = {"singularity": None, "work": None}
+    _groups = {name: "scalars" for name, _ in _SCALARS}
+    __slots__ = _fields + ("_raw", "_tracker")
 
     pose: np.ndarray
     joints: np.ndarray
@@ -132,8 +173,45 @@ class TrackerEstimate(NamedTuple):
     complete_solve: bool
     iterations: int
     stance: tuple
-    singularity: Optional[object] = None
-    work: Optional[TrackerWork] = None
+    singularity: Optional[object]
+    work: Optional[TrackerWork]
+
+    # ---- decoded from _raw (a bytearray copy of the C estimate: the arrays are views of it,
+    # owned by this estimate and writable as the copies they replace were)
+
+    def _decode_pose(self) -> np.ndarray:
+        return np.frombuffer(self._raw, np.float64, 16, _POSE_AT).reshape(4, 4)
+
+    def _decode_joints(self) -> np.ndarray:
+        n = self._tracker._n
+        return np.frombuffer(self._raw, np.float64, 3 * n, _JOINTS_AT).reshape(n, 3)
+
+    def _decode_excluded(self) -> np.ndarray:
+        n = self._tracker._n
+        return np.frombuffer(self._raw, np.intc, 3 * n, _EXCLUDED_AT).reshape(n, 3) != 0
+
+    def _decode_faulty(self) -> np.ndarray:
+        n = self._tracker._n
+        return np.frombuffer(self._raw, np.intc, 3 * n, _FAULTY_AT).reshape(n, 3) != 0
+
+    def _decode_case(self) -> str:
+        used = bytes(self._raw[_USED_AT:_USED_AT + 4 * self._tracker._n])
+        return self._tracker._case(used, self.stance)
+
+    def _decode_scalars(self) -> None:
+        values = dict(zip(_SCALAR_ORDER, _SCALAR_STRUCT.unpack_from(self._raw, _SCALAR_AT)))
+        for name in ("branch_changed", "fault_detected", "complete_solve"):
+            values[name] = values[name] != 0
+        values["status"] = _STATUS[values["status"]]
+        for name, value in values.items():
+            _set(self, name, value)
+
+    def _decode_singularity(self) -> None:
+        return None  # set when the estimate is made, for a SINGULAR step
+
+    def _decode_work(self) -> TrackerWork:
+        values = dict(zip(_WORK_ORDER, _WORK_STRUCT.unpack_from(self._raw, _WORK_AT)))
+        return TrackerWork(**values)
 
 
 @dataclass(frozen=True)
@@ -186,7 +264,7 @@ class Tracker:
         self._poe = np.ascontiguousarray(robot._poe, dtype=np.float64)
         self._state = ffi.new("parloco_tracker_state *")
         self._estimate = ffi.new("parloco_tracker_estimate *")
-        self._views = self._estimate_views()
+        self._estimate_bytes = ffi.buffer(self._estimate)
         self._cases: dict = {}
         c_settings = ffi.new("parloco_tracker_settings *")
         if lib.parloco_tracker_default_settings(self._n, double_ptr(self._poe), c_settings) != 0:
@@ -298,44 +376,32 @@ class Tracker:
         """One control cycle: ``joints`` (n_legs, 3) readings [rad], ``sensor_ok`` (n_legs, 3)
         bool (default all True; a NaN reading counts as not ok). Returns a
         :class:`TrackerEstimate`."""
-        q, ok = self._readings(joints, sensor_ok)
+        joints_ptr = exact_pointer(joints, (self._n, 3)) if sensor_ok is None else None
+        ok_ptr = ffi.NULL
+        if joints_ptr is None:  # not a C-contiguous float64 (n_legs, 3) array, or a mask given
+            q, ok = self._readings(joints, sensor_ok)
+            joints_ptr, ok_ptr = double_ptr(q), (ffi.NULL if ok is None else int_ptr(ok))
         feet = double_ptr(self._feet) if self._pending_feet else ffi.NULL
-        status = lib.parloco_tracker_step(self._state, double_ptr(q), ffi.NULL if ok is None else int_ptr(ok),
-                                          int_ptr(self._stance_flags), feet, self._estimate)
-        if status == Status.BAD_INPUT:
+        status = lib.parloco_tracker_step(self._state, joints_ptr, ok_ptr, int_ptr(self._stance_flags), feet,
+                                          self._estimate)
+        if status == _BAD_INPUT:
             raise ValueError("the tracker refused the step (stance or feet not valid)")
         self._pending_feet = not self._state.initialized  # the feet again until a first estimate
         return self._collect()
 
-    def _estimate_views(self):
-        """numpy views of the C estimate's arrays (made once: each step copies out of them)."""
-        e, n = self._estimate, self._n
-        return (np.frombuffer(ffi.buffer(e.pose), dtype=np.float64).reshape(4, 4),
-                np.frombuffer(ffi.buffer(e.joints), dtype=np.float64)[:3 * n].reshape(n, 3),
-                np.frombuffer(ffi.buffer(e.excluded), dtype=np.intc)[:3 * n].reshape(n, 3),
-                np.frombuffer(ffi.buffer(e.faulty), dtype=np.intc)[:3 * n].reshape(n, 3),
-                np.frombuffer(ffi.buffer(e.used), dtype=np.intc)[:n])
-
     def _collect(self) -> TrackerEstimate:
+        """The step's estimate: a copy of the C estimate, its fields decoded when read."""
         e = self._estimate
-        pose_view, joints_view, excluded_view, faulty_view, used_view = self._views
-        pose = pose_view.copy()
-        joints = joints_view.copy()
-        excluded = excluded_view != 0
-        faulty = faulty_view != 0
-        used = used_view.tobytes()
         if e.fault_verdict in _VERDICTS:
             self.fault = self._fault(int(e.fault_verdict), int(e.fault_leg), int(e.fault_joint),
                                      float(e.fault_misfit), int(e.redundancy), self.cycle)
-        status = _STATUS[int(e.status)]
-        estimate = TrackerEstimate(pose, joints, status, self._case(used), excluded, self.fault,
-                                   bool(e.branch_changed), float(e.condition), float(e.residual), faulty,
-                                   bool(e.fault_detected), int(e.redundancy), bool(e.complete_solve),
-                                   int(e.iterations), self._stance_order,
-                                   self._singularity(joints, excluded) if status == Status.SINGULAR else None,
-                                   TrackerWork(int(e.work.fits), int(e.work.newton_iterations),
-                                               int(e.work.loop_evaluations), int(e.work.candidates),
-                                               int(e.work.complete_solves)))
+        estimate = _new(TrackerEstimate)
+        _set(estimate, "_raw", bytearray(self._estimate_bytes))
+        _set(estimate, "_tracker", self)
+        _set(estimate, "stance", self._stance_order)
+        _set(estimate, "fault", self.fault)
+        if e.status == _SINGULAR:
+            _set(estimate, "singularity", self._singularity(estimate.joints, estimate.excluded))
         self.cycle += 1
         return estimate
 
@@ -352,14 +418,14 @@ class Tracker:
         except ValueError:  # fewer than six readings in use: no report of that kind
             return None
 
-    def _case(self, used: bytes) -> str:
+    def _case(self, used: bytes, stance: tuple) -> str:
         """The sensing case from the C estimate's per-leg reading counts (their bytes: the
-        cache key, as few distinct cases occur in a run)."""
-        case = self._cases.get((used, self._stance_order))
+        cache key with the stance, as few distinct cases occur in a run)."""
+        case = self._cases.get((used, stance))
         if case is None:
             counts = np.frombuffer(used, dtype=np.intc)
-            case = "-".join(str(int(counts[leg])) for leg in self._stance_order)
-            self._cases[(used, self._stance_order)] = case
+            case = "-".join(str(int(counts[leg])) for leg in stance)
+            self._cases[(used, stance)] = case
         return case
 
     def _fault(self, verdict, leg, joint, misfit, redundancy, cycle) -> TrackerFault:

@@ -1,0 +1,137 @@
+"""Single-call results that decode their fields from one copy of the C outputs on first read
+(parloco_gen._lazy_record, issue 15 item 2): every field is there with its documented type and
+shape, the record is read-only, a kept result does not change when the next call runs, and it
+survives pickle and deepcopy with the same fields.
+"""
+from __future__ import annotations
+
+import copy
+import pickle
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from parloco_gen import Robot, Status, strider
+from parloco_gen import thesis_examples as thesis
+from parloco_gen._tracker import TrackerEstimate, TrackerWork
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def assert_same(a, b, path="result"):
+    """Field by field (arrays bitwise, NaN equal to NaN; records, tuples and lists recursively)."""
+    if hasattr(a, "_fields"):
+        assert type(a) is type(b), path
+        for name in a._fields:
+            assert_same(getattr(a, name), getattr(b, name), f"{path}.{name}")
+    elif isinstance(a, np.ndarray):
+        assert isinstance(b, np.ndarray) and a.dtype == b.dtype and a.shape == b.shape, path
+        np.testing.assert_array_equal(a, b, err_msg=path)
+    elif isinstance(a, (list, tuple)):
+        assert type(a) is type(b) and len(a) == len(b), path
+        for k, (x, y) in enumerate(zip(a, b)):
+            assert_same(x, y, f"{path}[{k}]")
+    elif isinstance(a, float) and a != a:
+        assert isinstance(b, float) and b != b, path
+    else:
+        assert type(a) is type(b) and a == b, f"{path}: {a!r} != {b!r}"
+
+
+def snapshot(record):
+    """Every field decoded now and deep-copied (what the record must still hold later)."""
+    return copy.deepcopy(record._asdict())
+
+
+def assert_record_contract(record, fields):
+    """The NamedTuple behaviour the record replaces: fields in order, read-only, indexable,
+    iterable, a NamedTuple-style repr, pickle and deepcopy with the same fields."""
+    assert record._fields == fields
+    assert len(record) == len(fields)
+    for k, name in enumerate(fields):
+        assert record[k] is getattr(record, name)
+    assert [id(v) for v in record] == [id(getattr(record, name)) for name in fields]
+    assert repr(record).startswith(f"{type(record).__name__}({fields[0]}=")
+    for name in fields + ("anything",):
+        with pytest.raises(AttributeError):
+            setattr(record, name, None)
+    with pytest.raises(AttributeError):
+        delattr(record, fields[0])
+    with pytest.raises(AttributeError):
+        record.no_such_field  # noqa: B018
+    for clone in (pickle.loads(pickle.dumps(record)), copy.deepcopy(record), copy.copy(record)):
+        assert_same(clone, record)
+    replaced = record._replace(**{fields[-1]: "changed"})
+    assert getattr(replaced, fields[-1]) == "changed"
+    assert_same(type(record)._make(tuple(record)), record)
+
+
+# ---- the tracker's estimate --------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def strider_robot():
+    return Robot.from_description(ROOT / "robots" / "strider.toml")
+
+
+def _table_stance(robot):
+    t = thesis.TABLE_3_1
+    pose = strider.body_pose(t["roll"], t["pitch"], t["yaw"], t["position"])
+    feet = np.array(thesis.TABLE_3_2)
+    return pose, feet, robot.inverse_displacement(pose, feet)
+
+
+def _log(robot, pose, feet, cycles):
+    poses = np.repeat(pose[None], cycles, axis=0)
+    poses[:, 0, 3] += 0.002 * np.sin(np.arange(cycles) * 0.3)
+    poses[:, 2, 3] += 0.003 * np.cos(np.arange(cycles) * 0.2)
+    joints = np.array([robot.inverse_displacement(p, feet) for p in poses])
+    sensor_ok = np.ones((cycles, 3, 3), dtype=bool)
+    sensor_ok[cycles // 2:, 2, 1] = False  # one reading lost midway: 3-3-3, then 3-3-2
+    return joints, sensor_ok
+
+
+def test_tracker_estimates_kept_in_a_list_do_not_change_on_later_steps(strider_robot):
+    pose, feet, _ = _table_stance(strider_robot)
+    joints, sensor_ok = _log(strider_robot, pose, feet, 24)
+    tracker = strider_robot.tracker((0, 1, 2), feet=feet)
+    kept, at_the_time = [], []
+    for k, reading in enumerate(joints):
+        estimate = tracker.step(reading, None if sensor_ok[k].all() else sensor_ok[k])
+        kept.append(estimate)
+        # half of them decoded at once, the other half only after every later step ran
+        at_the_time.append(snapshot(estimate) if k % 2 == 0 else None)
+    log = strider_robot.tracker((0, 1, 2), feet=feet).run(joints, sensor_ok)
+    for k, estimate in enumerate(kept):
+        if at_the_time[k] is not None:
+            for name, value in at_the_time[k].items():
+                assert_same(getattr(estimate, name), value, f"step {k}: {name}")
+        np.testing.assert_array_equal(estimate.pose, log.pose[k])
+        np.testing.assert_array_equal(estimate.joints, log.joints[k])
+        np.testing.assert_array_equal(estimate.excluded, log.excluded[k])
+        assert (int(estimate.status), estimate.case, estimate.branch_changed) == \
+            (int(log.status[k]), log.case[k], bool(log.branch_changed[k])), k
+    assert [e.case for e in kept] == ["3-3-3"] * 12 + ["3-3-2"] * 12
+    assert not kept[0].excluded.any() and kept[-1].excluded[2, 1] and kept[-1].excluded.sum() == 1
+    assert kept[0].work.complete_solves == 1 and kept[1].work.complete_solves == 0  # each its own
+
+
+def test_tracker_estimate_fields_types_and_record_contract(strider_robot):
+    _, feet, joints = _table_stance(strider_robot)
+    tracker = strider_robot.tracker((0, 1, 2), feet=feet)
+    estimate = tracker.step(joints)
+    assert isinstance(estimate, TrackerEstimate)
+    assert estimate.pose.shape == (4, 4) and estimate.pose.dtype == np.float64
+    assert estimate.joints.shape == (3, 3) and estimate.excluded.dtype == bool and estimate.faulty.shape == (3, 3)
+    assert estimate.status is Status.OK and estimate.case == "3-3-3" and estimate.stance == (0, 1, 2)
+    for name in ("branch_changed", "fault_detected", "complete_solve"):
+        assert type(getattr(estimate, name)) is bool
+    for name in ("condition", "residual"):
+        assert type(getattr(estimate, name)) is float
+    assert type(estimate.redundancy) is int and type(estimate.iterations) is int
+    assert estimate.fault is None and estimate.singularity is None
+    assert isinstance(estimate.work, TrackerWork) and estimate.work.fits >= 1
+    assert_record_contract(tracker.step(joints), TrackerEstimate._fields)
+    built = TrackerEstimate(*tuple(estimate))  # the NamedTuple's constructor still works
+    assert_same(built, estimate)
+    with pytest.raises(TypeError):
+        TrackerEstimate(estimate.pose)  # fields without defaults are required
