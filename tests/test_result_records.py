@@ -135,3 +135,78 @@ def test_tracker_estimate_fields_types_and_record_contract(strider_robot):
     assert_same(built, estimate)
     with pytest.raises(TypeError):
         TrackerEstimate(estimate.pose)  # fields without defaults are required
+
+
+# ---- Robot.forward_displacement ----------------------------------------------------------
+
+def test_stance_result_kept_does_not_change_on_the_next_call_and_keeps_its_contract(strider_robot):
+    import dataclasses
+
+    from parloco_gen._stance_fk import StanceResult, StanceSolution
+
+    pose, feet, joints = _table_stance(strider_robot)
+    sensed = np.ones((3, 3), dtype=bool)
+    for leg, joint in thesis.TABLE_3_4_UNSENSED:
+        sensed[leg, joint] = False
+    first = strider_robot.forward_displacement(joints, sensed, (0, 1, 2), feet=feet)
+    early = strider_robot.forward_displacement(joints, sensed, (0, 1, 2), feet=feet)
+    early_fields = copy.deepcopy(dataclasses.asdict(early))  # decoded at once
+    # other calls in between: another case (3-3-3, one solution) and another stance order
+    other = strider_robot.forward_displacement(joints + 0.01, np.ones((3, 3), bool), (1, 2, 0), feet=feet[[1, 2, 0]])
+    assert other.case == "3-3-3" and len(other.solutions) == 1 and other.stance == (1, 2, 0)
+    assert isinstance(first, StanceResult) and dataclasses.is_dataclass(first)
+    assert first.case == "2-2-2" and first.total == 16 and first.status is Status.OK and first.stance == (0, 1, 2)
+    assert type(first.closest) is float and type(first.consistent) is bool and first.consistent
+    assert len(first.solutions) == 6 and len(first.poses) == 6  # Table 3.4: six real solutions
+    assert all(isinstance(s, StanceSolution) and s.pose.shape == (4, 4) and s.joints.shape == (3, 3)
+               and s.feet.shape == (3, 3) and type(s.residual) is float and type(s.stable) is bool
+               for s in first.solutions)
+    assert [s.pose_index for s in first.solutions] == list(range(6))
+    assert any(np.allclose(p, pose, atol=1e-9) for p in first.poses)  # the pose of Table 3.1 is among them
+    np.testing.assert_array_equal(first.sensed, sensed)
+    for name, value in early_fields.items():
+        assert_same(getattr(early, name), value, name)
+    for a, b in zip(first.solutions, early.solutions):
+        assert_same(a, b)
+    assert first.solutions[0].pose.base is not early.solutions[0].pose.base  # each owns its outputs
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        first.case = "3-3-3"  # type: ignore[misc]
+    for clone in (pickle.loads(pickle.dumps(first)), copy.deepcopy(first)):
+        for f in dataclasses.fields(StanceResult):
+            assert_same(getattr(clone, f.name), getattr(first, f.name), f.name)
+    assert "solutions=[StanceSolution(pose=array(" in repr(first) and "sensed" not in repr(first)
+    # a mask kept by the result is its own: changing it changes neither the next call nor the cache
+    first.sensed[:] = True
+    assert strider_robot.forward_displacement(joints, sensed, (0, 1, 2), feet=feet).case == "2-2-2"
+    assert first.sensed.all() and not early.sensed.all()
+
+
+def test_stance_fast_path_keeps_every_input_check(strider_robot):
+    pose, feet, joints = _table_stance(strider_robot)
+    sensed = np.ones((3, 3), dtype=bool)
+    sensed[0, 2] = sensed[1, 2] = sensed[2, 2] = False
+    fd = strider_robot.forward_displacement
+    bad = joints.copy()
+    bad[0, 0] = np.nan
+    with pytest.raises(ValueError, match="sensed readings of the stance legs must be finite"):
+        fd(bad, sensed, (0, 1, 2), feet=feet)
+    bad[0, 0], bad[0, 2] = 0.0, np.nan  # an unsensed reading is ignored
+    assert fd(bad, sensed, (0, 1, 2), feet=feet).case == "2-2-2"
+    with pytest.raises(ValueError, match="collinear"):
+        fd(joints, sensed, (0, 1, 2), feet=np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0]]))
+    with pytest.raises(ValueError, match="finite"):
+        fd(joints, sensed, (0, 1, 2), feet=np.full((3, 3), np.nan))
+    with pytest.raises(ValueError, match="feet is required"):
+        fd(joints, sensed, (0, 1, 2))
+    for tolerance in (-1.0, float("nan"), float("inf"), "1e-6"):
+        with pytest.raises(ValueError, match="tolerance"):
+            fd(joints, sensed, (0, 1, 2), feet=feet, tolerance=tolerance)
+    with pytest.raises(ValueError, match="distinct"):
+        fd(joints, sensed, (0, 1, 1), feet=feet)
+    with pytest.raises(ValueError):
+        fd(joints, sensed, (0, 1, 3), feet=feet)
+    two_legs = sensed.copy()
+    two_legs[2] = False
+    with pytest.raises(ValueError, match="no sensed joint"):
+        fd(joints, two_legs, (0, 1, 2), feet=feet)
+    assert fd(joints, sensed, (0, 1, 2), feet=feet, tolerance=0).case == "2-2-2"  # an int tolerance

@@ -18,6 +18,9 @@ A subclass lists ``_fields`` (each one also a slot), optional ``_field_defaults`
 private slots holding the raw outputs; for each field that it does not set when it is made,
 a method ``_decode_<field>(self)`` returns the value, or ``_decode_<group>`` set through
 ``_groups`` (field -> group name) sets several fields at once and returns nothing.
+:class:`LazyFields` is the decoding alone, for a frozen ``dataclass(slots=True)`` result
+(which keeps ``dataclasses.fields``/``asdict``, its repr, equality and pickling: each reads
+the fields through ``getattr``, so decodes them).
 """
 from __future__ import annotations
 
@@ -27,13 +30,33 @@ _set = object.__setattr__
 _new = object.__new__
 
 
-class LazyRecord:
-    """Base of the decode-on-read result records (see the module docstring)."""
+class LazyFields:
+    """A field slot not set yet is decoded on first read by ``_decode_<field>`` (or by
+    ``_decode_<group>`` for the fields that ``_groups`` maps to a group) and kept."""
+
+    __slots__ = ()
+    _groups: ClassVar[dict[str, str]] = {}
+
+    def __getattr__(self, name: str):
+        # Only reached when normal lookup fails: a field not decoded yet (or no such name).
+        cls = type(self)
+        if name in cls._groups:
+            getattr(cls, "_decode_" + cls._groups[name])(self)
+            return object.__getattribute__(self, name)  # (no second __getattr__ if unset)
+        decode = getattr(cls, "_decode_" + name, None) if not name.startswith("_") else None
+        if decode is None:
+            raise AttributeError(f"{cls.__name__!r} object has no attribute {name!r}")
+        value = decode(self)
+        _set(self, name, value)
+        return value
+
+
+class LazyRecord(LazyFields):
+    """Base of the decode-on-read records that replace NamedTuples (see the module docstring)."""
 
     __slots__ = ()
     _fields: ClassVar[tuple[str, ...]] = ()
     _field_defaults: ClassVar[dict[str, Any]] = {}
-    _groups: ClassVar[dict[str, str]] = {}
 
     def __new__(cls, *args, **kwargs):
         """A record from its field values, as the NamedTuple's constructor."""
@@ -59,19 +82,6 @@ class LazyRecord:
     @classmethod
     def _make(cls, iterable):
         return cls(*iterable)
-
-    def __getattr__(self, name: str):
-        # Only reached when normal lookup fails: a field not decoded yet (or no such name).
-        cls = type(self)
-        if name in cls._groups:
-            getattr(cls, "_decode_" + cls._groups[name])(self)
-            return object.__getattribute__(self, name)  # (no second __getattr__ if unset)
-        decode = getattr(cls, "_decode_" + name, None) if name in cls._fields else None
-        if decode is None:
-            raise AttributeError(f"{cls.__name__!r} object has no attribute {name!r}")
-        value = decode(self)
-        _set(self, name, value)
-        return value
 
     def __setattr__(self, name: str, value) -> None:
         raise AttributeError(f"{type(self).__name__} is immutable: cannot set {name!r}")

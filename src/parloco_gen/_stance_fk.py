@@ -10,14 +10,16 @@ derive/stance/fk.py in place of STriDER's sphere, torus and ring.
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 
-from ._arrays import double_ptr, int_ptr
+from ._arrays import double_ptr, exact_pointer, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
+from ._lazy_record import LazyFields, _new, _set
 
 MAX_SOLUTIONS = lib.PARLOCO_STANCE_MAX_FK_SOLUTIONS
 MAX_READING = 1e6  # rad, PARLOCO_STANCE_MAX_READING in parloco_stance.h (a float macro: not in the cdef)
@@ -31,7 +33,7 @@ _DOUBLES_OUT = _CLOSEST_AT + 1
 _INTS_OUT = 2 * MAX_SOLUTIONS + 4
 _C_DOUBLES, _C_INTS = ffi.typeof("double[]"), ffi.typeof("int[]")
 _new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
-_new_object = object.__new__
+_BAD_INPUT = int(Status.BAD_INPUT)  # a plain int: cheaper to compare than the IntEnum member
 
 
 class StanceSolution(NamedTuple):
@@ -55,8 +57,47 @@ class StanceSolution(NamedTuple):
     pose_index: int = 0
 
 
-@dataclass(frozen=True)
-class StanceResult:
+class _StanceOutputs(LazyFields):
+    """What one single call wrote, owned by its result: ``_doubles`` (the output buffer of
+    doubles, see forward_displacement), ``_ints`` (the int outputs), ``_entry`` (the mask's
+    :class:`_MaskEntry`). The result's fields are decoded from them when first read."""
+
+    __slots__ = ("_doubles", "_ints", "_entry")
+
+    def _decode_solutions(self) -> list:
+        doubles, flags = self._doubles, self._ints.tolist()
+        n = flags[2 * MAX_SOLUTIONS]
+        residuals = doubles[_RESIDUALS_AT:_RESIDUALS_AT + n].tolist()
+        # each solution's arrays are its own slices of the call's output buffer (no copies)
+        poses = doubles[:_JOINTS_AT].reshape(MAX_SOLUTIONS, 4, 4)
+        solution_joints = doubles[_JOINTS_AT:_FEET_AT].reshape(MAX_SOLUTIONS, 3, 3)
+        solution_feet = doubles[_FEET_AT:_RESIDUALS_AT].reshape(MAX_SOLUTIONS, 3, 3)
+        return [_new_tuple(StanceSolution, (pose, joints, feet, residual, stable != 0, index))
+                for pose, joints, feet, residual, stable, index in zip(
+                    poses[:n], solution_joints[:n], solution_feet[:n], residuals, flags[:n],
+                    flags[MAX_SOLUTIONS:MAX_SOLUTIONS + n])]
+
+    def _decode_poses(self) -> tuple:
+        return _distinct_poses(self.solutions)  # type: ignore[attr-defined]
+
+    def _decode_total(self) -> int:
+        return int(self._ints[2 * MAX_SOLUTIONS + 1])
+
+    def _decode_case(self) -> str:
+        return self._entry.case
+
+    def _decode_closest(self) -> float:
+        return float(self._doubles[_CLOSEST_AT])
+
+    def _decode_consistent(self) -> bool:
+        return bool(self._ints[2 * MAX_SOLUTIONS + 3] != 0)
+
+    def _decode_sensed(self) -> np.ndarray:
+        return self._entry.mask.copy()
+
+
+@dataclass(frozen=True, slots=True)
+class StanceResult(_StanceOutputs):
     """Every real solution of one stance forward displacement (fields as strider's FKResult).
 
     ``solutions``: list of :class:`StanceSolution` (leg configurations); ``poses``: the
@@ -70,6 +111,9 @@ class StanceResult:
     The redundant cases (seven or more joints sensed) and 3-2-1 return each assembly mode's
     least-squares best fit whether or not the readings are consistent (noise gives
     ``consistent`` False, not an empty result); 2-2-2 accepts roots within the tolerance.
+
+    A single call's result keeps the C outputs and builds each field when first read (so the
+    call costs little more than its C solve); it is read-only and owns its arrays.
     """
 
     solutions: list
@@ -81,6 +125,46 @@ class StanceResult:
     status: Status
     stance: tuple
     sensed: np.ndarray = field(repr=False)
+
+
+class _MaskEntry(NamedTuple):
+    """A validated sensing mask of three stance legs: ``mask`` (3, 3) bool (read-only),
+    ``c_mask`` its int copy for C (and ``c_mask_pointer`` to it), ``case`` ("3-2-2"), ``index``: for each of the nine stance
+    readings, its index in the flat joints row-list with a 0.0 appended (unsensed: the 0.0)."""
+
+    mask: np.ndarray
+    c_mask: np.ndarray
+    case: str
+    index: tuple
+    c_mask_pointer: object
+
+
+# Validated masks by (mask bytes, n_legs, stance legs): few distinct ones occur in a program
+_MASKS: dict = {}
+_MASKS_KEPT = 4096
+
+
+def _mask_entry(robot, sensed, legs) -> _MaskEntry:
+    """The validated mask of ``sensed`` for ``legs`` (cached: the checks run once per mask)."""
+    key = None
+    n_legs = len(robot.legs)
+    if type(sensed) is np.ndarray and sensed.dtype == np.bool_ and sensed.shape == (n_legs, 3):
+        key = (sensed.tobytes(), n_legs, legs)
+        entry = _MASKS.get(key)
+        if entry is not None:
+            return entry
+    mask = np.array(_mask(robot, sensed, legs), dtype=bool)
+    mask.flags.writeable = False
+    rows = mask.tolist()
+    flat_zero = 3 * robot.n_legs
+    index = tuple(3 * leg + j if rows[m][j] else flat_zero for m, leg in enumerate(legs) for j in range(3))
+    c_mask = np.ascontiguousarray(mask, dtype=np.intc)
+    entry = _MaskEntry(mask, c_mask, _case(mask), index, int_ptr(c_mask))
+    if key is not None:
+        if len(_MASKS) >= _MASKS_KEPT:
+            _MASKS.clear()
+        _MASKS[key] = entry
+    return entry
 
 
 def _stance(robot, stance) -> tuple[int, int, int]:
@@ -243,13 +327,62 @@ def _batch_feet(value, n: int, shape: tuple, name: str):
     return array
 
 
+# One single call's outputs, per thread (cffi releases the GIL during the solve), with their
+# cffi pointers made once: doubles = poses (16, 4, 4), joints (16, 3, 3), feet (16, 3, 3),
+# residuals (16,), closest; ints = stable (16,), pose_index (16,), the four counts. A call
+# copies them into its result before anything else can run in its thread.
+_scratch = threading.local()
+
+
+def _new_scratch():
+    doubles, ints = np.empty(_DOUBLES_OUT), np.zeros(_INTS_OUT, dtype=np.intc)
+    d, n = ffi.from_buffer(_C_DOUBLES, doubles), ffi.from_buffer(_C_INTS, ints)
+    m = MAX_SOLUTIONS
+    _scratch.buffers = (doubles, ints, (d, d + _JOINTS_AT, d + _FEET_AT, d + _RESIDUALS_AT, n, n + 2 * m,
+                                        n + 2 * m + 1, d + _CLOSEST_AT, n + m, n + 2 * m + 2, n + 2 * m + 3))
+    return _scratch.buffers
+
+
+def _stance_legs(robot, stance) -> tuple:
+    """``stance`` as leg indices: three distinct in-range ints as given, else :func:`_stance`."""
+    if type(stance) is tuple and len(stance) == 3:
+        i, j, k = stance
+        n = len(robot.legs)
+        if type(i) is int and type(j) is int and type(k) is int and 0 <= i < n and 0 <= j < n and 0 <= k < n \
+                and i != j and j != k and i != k:
+            return stance
+    return _stance(robot, stance)
+
+
+def _check_single(robot, readings: list, tolerance, foot_distances, feet, mask) -> None:
+    """The single call's input checks, in order, each with its own message (run when the C
+    solve refused the input, or before it for an input the fast path does not take)."""
+    if not all(math.isfinite(value) and abs(value) <= MAX_READING for value in readings):
+        raise ValueError("joints: the sensed readings of the stance legs must be finite (|angle| <= 1e6 rad)")
+    if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance >= 0):
+        raise ValueError(f"tolerance must be a non-negative length [m], got {tolerance!r}")
+    if foot_distances is not None and feet is not None:
+        raise ValueError("give foot_distances or feet, not both")
+    if foot_distances is not None:
+        _distances(foot_distances)
+    elif feet is not None:
+        _world_feet(feet)
+    elif not mask.all():
+        raise ValueError("foot_distances or feet is required when a stance joint is unsensed: the feet "
+                         "on the ground are what constrain the unsensed joints")
+
+
 def forward_displacement(robot, joints, sensed, stance, foot_distances=None, feet=None,
                          tolerance: float = 1e-6):
     """See :meth:`parloco_gen.Robot.forward_displacement`."""
-    legs = _stance(robot, stance)
-    q = robot._joints(joints)
-    mask = _mask(robot, sensed, legs)
+    legs = _stance_legs(robot, stance)
+    if type(joints) is np.ndarray and joints.shape == (len(robot.legs), 3) and joints.dtype == np.float64:
+        q = joints
+    else:
+        q = robot._joints(joints)
+    entry = _mask_entry(robot, sensed, legs)
     if q.ndim == 3:
+        mask = np.array(entry.mask)
         if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance >= 0):
             raise ValueError(f"tolerance must be a non-negative length [m], got {tolerance!r}")
         if foot_distances is not None and feet is not None:
@@ -261,49 +394,35 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
         return _batch(robot, q, mask, legs, distances, world, tolerance)
     if q.ndim != 2:
         raise ValueError(f"joints must have shape ({robot.n_legs}, 3) or (N, {robot.n_legs}, 3), got {q.shape}")
-    readings = np.where(mask, q if legs == robot._all_legs else q[list(legs)], 0.0)  # unsensed: ignored
-    values = readings.ravel().tolist()
-    if not all(math.isfinite(value) and abs(value) <= MAX_READING for value in values):
-        raise ValueError("joints: the sensed readings of the stance legs must be finite (|angle| <= 1e6 rad)")
-    if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance >= 0):
-        raise ValueError(f"tolerance must be a non-negative length [m], got {tolerance!r}")
-    distances = world = None
-    if foot_distances is not None and feet is not None:
-        raise ValueError("give foot_distances or feet, not both")
-    if foot_distances is not None:
-        distances = _distances(foot_distances)
-    elif feet is not None:
-        world = _world_feet(feet)
-    elif not mask.all():
-        raise ValueError("foot_distances or feet is required when a stance joint is unsensed: the feet "
-                         "on the ground are what constrain the unsensed joints")
-    # the outputs in two buffers: poses (16, 4, 4), joints (16, 3, 3), feet (16, 3, 3),
-    # residuals (16,), closest; stable (16,), pose_index (16,), the four counts
-    doubles = np.empty(_DOUBLES_OUT)
-    ints = np.zeros(_INTS_OUT, dtype=np.intc)
-    d, n_ = ffi.from_buffer(_C_DOUBLES, doubles), ffi.from_buffer(_C_INTS, ints)
-    status = lib.parloco_stance_forward_displacement(
-        double_ptr(robot._stance_poe(legs)), double_ptr(readings), int_ptr(np.ascontiguousarray(mask, dtype=np.intc)),
-        ffi.NULL if distances is None else double_ptr(distances),
-        ffi.NULL if world is None else double_ptr(world), float(tolerance), d, d + _JOINTS_AT, d + _FEET_AT,
-        d + _RESIDUALS_AT, n_, n_ + 2 * MAX_SOLUTIONS, n_ + 2 * MAX_SOLUTIONS + 1, d + _CLOSEST_AT,
-        n_ + MAX_SOLUTIONS, n_ + 2 * MAX_SOLUTIONS + 2, n_ + 2 * MAX_SOLUTIONS + 3)
-    if status == Status.BAD_INPUT:
+    flat = q.ravel().tolist()
+    flat.append(0.0)
+    readings = list(map(flat.__getitem__, entry.index))  # the stance legs' rows, unsensed: 0 (ignored)
+    # The C solve checks every input (readings, tolerance, feet, mask counts) and refuses a bad
+    # one; the Python checks run first only where the fast path needs a conversion, else after
+    # a refusal, to name what is wrong.
+    distances_ptr = world_ptr = ffi.NULL
+    if type(tolerance) is not float or not 0.0 <= tolerance < math.inf or foot_distances is not None:
+        _check_single(robot, readings, tolerance, foot_distances, feet, entry.mask)
+        if foot_distances is not None:
+            distances_ptr = double_ptr(_distances(foot_distances))
+    if feet is not None:
+        world_ptr = exact_pointer(feet, (3, 3))
+        if world_ptr is None:
+            world_ptr = double_ptr(_world_feet(feet))
+    try:
+        doubles, ints, outputs = _scratch.buffers
+    except AttributeError:
+        doubles, ints, outputs = _new_scratch()
+    status = lib.parloco_stance_forward_displacement(robot._stance_poe_pointer(legs), readings,
+                                                     entry.c_mask_pointer, distances_ptr, world_ptr,
+                                                     float(tolerance), *outputs)
+    if status == _BAD_INPUT:
+        _check_single(robot, readings, tolerance, foot_distances, feet, entry.mask)
         raise ValueError("forward_displacement: the solver refused the input (a model or reading out of range)")
-    flags = ints.tolist()
-    n = flags[2 * MAX_SOLUTIONS]
-    residuals = doubles[_RESIDUALS_AT:_RESIDUALS_AT + n].tolist()
-    # each solution's arrays are its own slices of the output buffers (no copies)
-    poses = doubles[:_JOINTS_AT].reshape(MAX_SOLUTIONS, 4, 4)
-    solution_joints = doubles[_JOINTS_AT:_FEET_AT].reshape(MAX_SOLUTIONS, 3, 3)
-    solution_feet = doubles[_FEET_AT:_RESIDUALS_AT].reshape(MAX_SOLUTIONS, 3, 3)
-    solutions = [_new_tuple(StanceSolution, (pose, joints, feet, residual, stable != 0, index))
-                 for pose, joints, feet, residual, stable, index in zip(
-                     poses[:n], solution_joints[:n], solution_feet[:n], residuals, flags[:n],
-                     flags[MAX_SOLUTIONS:MAX_SOLUTIONS + n])]
-    result = _new_object(StanceResult)  # the frozen dataclass's fields, without its __init__'s cost
-    result.__dict__.update(solutions=solutions, poses=_distinct_poses(solutions), total=flags[2 * MAX_SOLUTIONS + 1],
-                           case=_case(mask), closest=float(doubles[_CLOSEST_AT]),
-                           consistent=flags[2 * MAX_SOLUTIONS + 3] != 0, status=_STATUS[status], stance=legs,
-                           sensed=mask)
+    result = _new(StanceResult)  # the frozen dataclass: its fields decoded from the outputs when read
+    _set(result, "_doubles", doubles.copy())  # the result's own copy (the next call reuses the scratch)
+    _set(result, "_ints", ints.copy())
+    _set(result, "_entry", entry)
+    _set(result, "status", _STATUS[status])
+    _set(result, "stance", legs)
     return result

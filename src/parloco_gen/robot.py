@@ -20,7 +20,7 @@ from typing import NamedTuple, Sequence
 
 import numpy as np
 
-from . import leg_structure
+from . import _stance_fk, leg_structure
 from ._arrays import _DOUBLES, _INTS, double_ptr, exact_pointer, int_ptr, require_rigid
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
@@ -126,6 +126,20 @@ class Robot:
         self._all_rprr = all(leg._rprr is not None for leg in self.legs)
         self._all_legs = tuple(range(len(self.legs)))
         self._stance_poe_cache: dict[tuple, np.ndarray] = {}
+        self._pointers: dict = {}  # cffi pointers to the models, made once (not pickled)
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        state["_pointers"] = {}  # cffi pointers do not pickle; a copy makes its own
+        return state
+
+    def _stance_poe_pointer(self, legs: tuple):
+        """A cffi pointer to :meth:`_stance_poe` of ``legs`` (made once per stance)."""
+        try:
+            return self._pointers[legs]
+        except KeyError:
+            pointer = self._pointers[legs] = _from_buffer(_DOUBLES, self._stance_poe(legs))
+            return pointer
 
     def _stance_poe(self, legs: tuple) -> np.ndarray:
         """The product-of-exponentials models of ``legs`` (indices), leg-major, contiguous
@@ -524,8 +538,7 @@ class Robot:
         :class:`parloco_gen._stance_fk.StanceBatch` (arrays over the items, ``.status`` per item,
         ``.result(k)``); a bad item gets status BAD_INPUT instead of an exception.
         """
-        from ._stance_fk import forward_displacement
-        return forward_displacement(self, joints, sensed, stance, foot_distances, feet, tolerance)
+        return _stance_fk.forward_displacement(self, joints, sensed, stance, foot_distances, feet, tolerance)
 
     def tracker(self, stance, feet=None, foot_distances=None, initial_pose=None, nominal_joints=None,
                 settings=None):
