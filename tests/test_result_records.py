@@ -210,3 +210,28 @@ def test_stance_fast_path_keeps_every_input_check(strider_robot):
     with pytest.raises(ValueError, match="no sensed joint"):
         fd(joints, two_legs, (0, 1, 2), feet=feet)
     assert fd(joints, sensed, (0, 1, 2), feet=feet, tolerance=0).case == "2-2-2"  # an int tolerance
+
+
+# ---- Robot.leg_inverse_kinematics ----------------------------------------------------------
+
+def test_leg_branches_kept_do_not_change_on_the_next_call(strider_robot):
+    from parloco_gen.robot import Branch
+
+    _, _, joints = _table_stance(strider_robot)
+    feet = strider_robot.feet_from_joints(joints)
+    first = strider_robot.leg_inverse_kinematics(0, feet[0])
+    at_the_time = [copy.deepcopy(tuple(b)) for b in first]
+    second = strider_robot.leg_inverse_kinematics(0, feet[0] + [0.05, -0.03, 0.02])  # other joints
+    far = strider_robot.leg_inverse_kinematics(0, np.array([50.0, 0.0, 0.0]))  # out of reach: none
+    assert len(first) == len(second) == 4 and far == []
+    for branch, kept in zip(first, at_the_time):
+        assert type(branch) is Branch and isinstance(branch, tuple)
+        assert_same(tuple(branch), kept)
+        assert branch.joints.shape == (3,) and branch.joints.flags.writeable
+        assert type(branch.residual) is float and branch.residual < 1e-12
+        assert type(branch.within_limits) is bool and type(branch.singular) is bool and not branch.singular
+    assert not np.allclose(first[0].joints, second[0].joints)
+    assert [b.branch for b in first] == list(strider_robot.legs[0].branch_labels)
+    assert any(np.allclose(b.joints, joints[0], atol=1e-9) for b in first)
+    first[0].joints[:] = 0.0  # a branch's joints are its own: the next call is not affected
+    assert_same(strider_robot.leg_inverse_kinematics(0, feet[0])[1], first[1])

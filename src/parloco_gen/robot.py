@@ -15,6 +15,7 @@ newton metres.
 """
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass, field
 from typing import NamedTuple, Sequence
 
@@ -37,6 +38,23 @@ _from_buffer = ffi.from_buffer
 # theta1, then theta2, then theta3), so a label names a position in that order, not a geometric
 # family as the R⊥R∥R labels do.
 GENERAL_3R_LABELS = ("branch 1", "branch 2", "branch 3", "branch 4")
+
+
+# One single leg IK's outputs, per thread (cffi releases the GIL during the call): values =
+# joints (B, 3), then residuals (B,); flags = branch status (B,), then within limits (B,); with
+# views of the joints' rows and the cffi pointers made once. A call copies what it returns out
+# of them before anything else can run in its thread.
+_ik_scratch = threading.local()
+_new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
+_copy = np.ndarray.copy
+
+
+def _new_ik_scratch():
+    values, flags = np.empty(BRANCHES * 4), np.empty(2 * BRANCHES, dtype=np.intc)
+    v, f = _from_buffer(_DOUBLES, values), _from_buffer(_INTS, flags)
+    rows = tuple(values[:3 * BRANCHES].reshape(BRANCHES, 3))
+    _ik_scratch.buffers = (values, flags, rows, (v, v + 3 * BRANCHES, f, f + BRANCHES))
+    return _ik_scratch.buffers
 
 
 class Branch(NamedTuple):
@@ -132,6 +150,17 @@ class Robot:
         state = self.__dict__.copy()
         state["_pointers"] = {}  # cffi pointers do not pickle; a copy makes its own
         return state
+
+    def _leg_pointers(self, leg: Leg) -> tuple:
+        """cffi pointers to an R⊥R∥R leg's model, its R⊥R∥R constants and its limits (made once
+        per leg; kept with the leg they point into)."""
+        kept = self._pointers.get(leg.index)
+        if kept is not None and kept[0] is leg:
+            return kept[1]
+        pointers = (_from_buffer(_DOUBLES, leg._poe), _from_buffer(_DOUBLES, leg._rprr),
+                    _from_buffer(_DOUBLES, leg._c_limits))
+        self._pointers[leg.index] = (leg, pointers)
+        return pointers
 
     def _stance_poe_pointer(self, legs: tuple):
         """A cffi pointer to :meth:`_stance_poe` of ``legs`` (made once per stance)."""
@@ -347,17 +376,21 @@ class Robot:
         leg = self.leg(leg)
         foot_ptr = exact_pointer(foot, (3,))
         if foot_ptr is not None and leg._rprr is not None:  # one target, as C takes it
-            values = np.empty(BRANCHES * 4)  # joints (B, 3), then residuals (B,)
-            flags = np.empty(2 * BRANCHES, dtype=np.intc)  # branch status (B,), within limits (B,)
-            values_ptr, flags_ptr = _from_buffer(_DOUBLES, values), _from_buffer(_INTS, flags)
-            if lib.parloco_leg_rprr_ik(_from_buffer(_DOUBLES, leg._poe), _from_buffer(_DOUBLES, leg._rprr),
-                                       _from_buffer(_DOUBLES, leg._c_limits), foot_ptr, values_ptr,
-                                       values_ptr + 3 * BRANCHES, flags_ptr, flags_ptr + BRANCHES) != _BAD_INPUT:
-                rows = values[:3 * BRANCHES].reshape(BRANCHES, 3)  # each branch's joints: a row of it
+            try:
+                values, flags, rows, outputs = _ik_scratch.buffers
+            except AttributeError:
+                values, flags, rows, outputs = _new_ik_scratch()
+            if lib.parloco_leg_rprr_ik(*self._leg_pointers(leg), foot_ptr, *outputs) != _BAD_INPUT:
                 residuals, codes = values[3 * BRANCHES:].tolist(), flags.tolist()
+                status, within = codes[:BRANCHES], codes[BRANCHES:]
+                if _UNREACHABLE not in status:  # every slot a branch: built in C-level loops, each
+                    # branch's joints its own copy of its row (the next call reuses the scratch)
+                    return list(map(_new_tuple, _BRANCH_TYPES, zip(map(_copy, rows), residuals, map(bool, within),
+                                                                   leg.branch_labels, map(_SINGULAR.__eq__, status))))
                 labels = leg.branch_labels
-                return [Branch(rows[k], residuals[k], codes[BRANCHES + k] != 0, labels[k], codes[k] == _SINGULAR)
-                        for k in range(BRANCHES) if codes[k] != _UNREACHABLE]
+                return [_new_tuple(Branch, (rows[k].copy(), residuals[k], within[k] != 0, labels[k],
+                                            status[k] == _SINGULAR))
+                        for k in range(BRANCHES) if status[k] != _UNREACHABLE]
         target = _as_float(foot, "foot")
         if target.shape[-1:] != (3,):
             raise ValueError(f"foot must have shape (3,) or (N, 3), got {target.shape}")
@@ -716,5 +749,7 @@ def _general_3r_ik(leg: Leg, feet: np.ndarray):
     joints = np.where(found[..., None], fitted, np.nan)
     return joints, np.where(found, residual, np.nan), branch_status, within & found
 
+
+_BRANCH_TYPES = (Branch,) * BRANCHES  # zip's first column for _new_tuple
 
 __all__ = ["Robot", "Leg", "Branch", "BRANCHES"]
