@@ -235,3 +235,63 @@ def test_leg_branches_kept_do_not_change_on_the_next_call(strider_robot):
     assert any(np.allclose(b.joints, joints[0], atol=1e-9) for b in first)
     first[0].joints[:] = 0.0  # a branch's joints are its own: the next call is not affected
     assert_same(strider_robot.leg_inverse_kinematics(0, feet[0])[1], first[1])
+
+
+# ---- IMPASS ----------------------------------------------------------------------------------
+
+def test_impass_solutions_kept_do_not_change_and_keep_the_namedtuple_contract():
+    from parloco_gen import impass
+
+    targets = {"h14": 5.336, "h24": 4.438}
+    first = impass.inverse_kinematics(targets, contact="parallel", spoke_difference=4.0)
+    early = impass.inverse_kinematics(targets, contact="parallel", spoke_difference=4.0)
+    early_fields = [snapshot(s) for s in early]  # decoded at once
+    other = impass.inverse_kinematics({"h14": 5.0, "h24": 4.0}, contact="parallel", spoke_difference=4.0)
+    assert len(first) == 4 and len(other) >= 1
+    for solution, kept, fields in zip(first, early, early_fields):
+        assert isinstance(solution, impass.Solution)
+        for name, value in fields.items():
+            assert_same(getattr(kept, name), value, name)
+        assert_same(solution, kept)
+        assert type(solution.theta) is float and type(solution.d1) is float and type(solution.flags) is int
+        assert solution.pose.shape == (4, 4) and solution.virtual_joints.shape == (3,)
+        assert solution.tail_contact.shape == (3,) and solution.method == "virtual_serial"
+        assert solution.residual == 0.0
+        np.testing.assert_allclose(solution.pose[:2, 3], [5.336, 4.438], atol=1e-9)
+        np.testing.assert_array_equal(solution.joints, [solution.theta, solution.d1, solution.d2])
+        assert solution.feasible == all(solution.checks.values())
+        theta, d1, d2, *_ = solution  # unpacks as the NamedTuple did
+        assert (theta, d1, d2) == (solution.theta, solution.d1, solution.d2)
+        assert solution == solution and solution != 1  # (two with equal arrays: ambiguous, as tuples)
+    assert not np.allclose(other[0].pose, first[0].pose)
+    assert_record_contract(first[0], impass.Solution._fields)
+    made = impass.Solution(first[0].theta, first[0].d1, first[0].d2, first[0].virtual_joints, first[0].pose,
+                           first[0].tail_contact, first[0].flags, "forward_model")
+    assert made.residual == 0.0 and made.method == "forward_model" and made.feasible == first[0].feasible
+
+
+def test_impass_forward_result_kept_does_not_change_on_the_next_call():
+    import dataclasses
+
+    from parloco_gen import impass
+
+    first = impass.forward_kinematics(0.5, 14.0, 10.0)
+    early = impass.forward_kinematics(0.5, 14.0, 10.0)
+    early_fields = copy.deepcopy(dataclasses.asdict(early))
+    impass.forward_kinematics(-0.3, 12.0, 9.0)
+    for name, value in early_fields.items():
+        if name != "alternate":
+            assert_same(getattr(early, name), value, name)
+    for name in ("pose", "tail_contact", "virtual_joints", "spoke_tips"):
+        assert_same(getattr(first.alternate, name), early_fields["alternate"][name], f"alternate.{name}")
+    assert first.alternate.alternate is None and first.contact == first.alternate.contact == "parallel"
+    assert first.pose.shape == (4, 4) and first.spoke_tips.shape == (2, 3)
+    np.testing.assert_array_equal(first.joints, [0.5, 14.0, 10.0])
+    assert first.spoke_difference == 4.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        first.contact = "skew"  # type: ignore[misc]
+    for clone in (pickle.loads(pickle.dumps(first)), copy.deepcopy(first)):
+        for f in dataclasses.fields(first):
+            if f.name != "alternate":
+                assert_same(getattr(clone, f.name), getattr(first, f.name), f.name)
+        np.testing.assert_array_equal(clone.alternate.pose, first.alternate.pose)

@@ -37,14 +37,14 @@ import math
 import warnings
 from dataclasses import dataclass, field
 import threading
-from itertools import repeat
-from typing import Mapping, NamedTuple, Optional, Sequence
+from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
 from ._arrays import _DOUBLES, _INTS, as_array, double_ptr, int_ptr, require_finite
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
+from ._lazy_record import LazyFields, LazyRecord, _set
 
 __all__ = [
     "Geometry",
@@ -195,15 +195,52 @@ def _topology(contact: str, geometry: Geometry, spoke_difference, contact_distan
 # Forward kinematics
 # ---------------------------------------------------------------------------------------
 
-@dataclass(frozen=True)
-class ForwardResult:
+class _ForwardOutputs(LazyFields):
+    """One single forward kinematics call's outputs, owned by its result: ``_buffer`` (53
+    doubles: joints (3), both branches' poses (32), tail contacts (6), virtual joints (6),
+    spoke tips (6)) and ``_branch`` (0: the result, 1: its alternate). The arrays are decoded
+    (views of the buffer) when first read."""
+
+    __slots__ = ("_buffer", "_branch")
+
+    def _decode_joints(self) -> np.ndarray:
+        return self._buffer[:3]
+
+    def _decode_pose(self) -> np.ndarray:
+        at = 3 + 16 * self._branch
+        return self._buffer[at:at + 16].reshape(4, 4)
+
+    def _decode_tail_contact(self) -> np.ndarray:
+        at = 35 + 3 * self._branch
+        return self._buffer[at:at + 3]
+
+    def _decode_virtual_joints(self) -> np.ndarray:
+        at = 41 + 3 * self._branch
+        return self._buffer[at:at + 3]
+
+    def _decode_spoke_tips(self) -> np.ndarray:
+        return self._buffer[47:].reshape(2, 3)
+
+    def _decode_alternate(self) -> Optional["ForwardResult"]:
+        if self._branch == 1:
+            return None
+        alternate = _new(ForwardResult)
+        _set(alternate, "_buffer", self._buffer)
+        _set(alternate, "_branch", 1)
+        _set(alternate, "contact", self.contact)  # type: ignore[attr-defined]
+        return alternate
+
+
+@dataclass(frozen=True, slots=True)
+class ForwardResult(_ForwardOutputs):
     """One forward kinematics solution (Eqs. 9.1-9.8).
 
     pose: o_T_b (4, 4); tail_contact: P3 (3,) in the body frame; virtual_joints (3,);
     spoke_tips: (2, 3), P1 and P2 in the body frame; alternate: the same for the other
     tangent plane through P1P2 (the upper part of the sphere, sphere centre below its ground
     frame; None on the alternate itself); spoke_difference = d1 - d2 and contact_distance
-    = |P1 P2| are the topology constants inverse_kinematics takes.
+    = |P1 P2| are the topology constants inverse_kinematics takes. (A single call's result
+    keeps the call's outputs and builds each field when first read.)
     """
 
     joints: np.ndarray
@@ -272,27 +309,34 @@ def forward_kinematics(theta, d1, d2, contact: str = "parallel",
                         pose[..., 1, :, :], tail[..., 1, :], virtual[..., 1, :], status_array)
 
 
+# One single forward kinematics call's buffer, per thread (cffi releases the GIL): the
+# inputs and outputs of ForwardResult's _buffer, with the cffi pointers made once; a call
+# copies it into its result before anything else can run in its thread.
+_fk_scratch = threading.local()
+
+
+def _new_fk_scratch():
+    buffer = np.empty(53)
+    p = ffi.from_buffer(_DOUBLES, buffer)
+    _fk_scratch.buffers = (buffer, p, (p + 3, p + 35, p + 41, p + 47))
+    return _fk_scratch.buffers
+
+
 def _forward_single(geo: Geometry, contact: str, code: int, theta: float, d1: float,
                     d2: float) -> ForwardResult:
-    # One buffer and one cffi pointer for the inputs and all outputs: joints (3), both
-    # branches' poses (32), tail contacts (6), virtual joints (6), spoke tips (6).
-    buffer = np.empty(53)
-    buffer[0], buffer[1], buffer[2] = theta, d1, d2
-    pointer = ffi.from_buffer(_DOUBLES, buffer)
-    status = lib.parloco_impass_forward_kinematics(
-        geo._ptr, code, pointer, pointer + 3, pointer + 35, pointer + 41, pointer + 47)  # type: ignore[attr-defined]
-    joints = buffer[:3]
+    try:
+        scratch, pointer, outputs = _fk_scratch.buffers
+    except AttributeError:
+        scratch, pointer, outputs = _new_fk_scratch()
+    scratch[0], scratch[1], scratch[2] = theta, d1, d2
+    status = lib.parloco_impass_forward_kinematics(geo._ptr, code, pointer, *outputs)  # type: ignore[attr-defined]
+    buffer = scratch.copy()  # the result's own (the next call reuses the scratch)
     if status != 0:
-        _forward_error(status, joints, buffer[3:35])
-    poses = buffer[3:35].reshape(2, 4, 4)
-    tails, virtuals = buffer[35:41].reshape(2, 3), buffer[41:47].reshape(2, 3)
-    spoke_tips = buffer[47:].reshape(2, 3)
-    alternate = _new(ForwardResult)
-    alternate.__dict__.update(joints=joints, contact=contact, pose=poses[1], tail_contact=tails[1],
-                              virtual_joints=virtuals[1], spoke_tips=spoke_tips, alternate=None)
-    result = _new(ForwardResult)  # the frozen dataclass's fields, without its __init__'s cost
-    result.__dict__.update(joints=joints, contact=contact, pose=poses[0], tail_contact=tails[0],
-                           virtual_joints=virtuals[0], spoke_tips=spoke_tips, alternate=alternate)
+        _forward_error(status, buffer[:3], buffer[3:35])
+    result = _new(ForwardResult)  # the frozen dataclass: its arrays decoded from the buffer when read
+    _set(result, "_buffer", buffer)
+    _set(result, "_branch", 0)
+    _set(result, "contact", contact)
     return result
 
 
@@ -403,14 +447,23 @@ def joints_from_pose(pose, contact: str = "parallel", geometry: Optional[Geometr
 # Inverse kinematics
 # ---------------------------------------------------------------------------------------
 
-class Solution(NamedTuple):
+class Solution(LazyRecord):
     """One inverse kinematics branch (immutable; fields compared as a tuple).
 
     theta [rad, (-pi, pi]], d1, d2: actual joints; virtual_joints (3,); pose: o_T_b (4, 4);
     tail_contact: P3 (3,) in the body frame; flags: the bits of :data:`FLAGS`; feasible: all
     four labels hold; method: "virtual_serial" or "forward_model"; residual: the largest
     residual of the six equations of Sec. 9.2 (0 for the closed form, which has none).
+
+    A record with the NamedTuple's behaviour (fields in order, iteration, indexing,
+    ``_fields``, ``_asdict``, ``_replace``; see :class:`parloco_gen._lazy_record.LazyRecord`);
+    a closed-form branch keeps its call's outputs and decodes each field when first read.
     """
+
+    _fields = ("theta", "d1", "d2", "virtual_joints", "pose", "tail_contact", "flags", "method", "residual")
+    _field_defaults = {"residual": 0.0}
+    _groups = {"theta": "joints", "d1": "joints", "d2": "joints"}
+    __slots__ = _fields + ("_outputs", "_k")
 
     theta: float
     d1: float
@@ -420,7 +473,37 @@ class Solution(NamedTuple):
     tail_contact: np.ndarray
     flags: int
     method: str
-    residual: float = 0.0
+    residual: float
+
+    # a closed-form branch k of one call: _outputs = (its own copy of the doubles, the ints as a
+    # list), laid out as the scratch of _reduced_single
+
+    def _decode_joints(self) -> None:
+        at = 3 * self._k
+        _set(self, "theta", float(self._outputs[0][at]))
+        _set(self, "d1", float(self._outputs[0][at + 1]))
+        _set(self, "d2", float(self._outputs[0][at + 2]))
+
+    def _decode_virtual_joints(self) -> np.ndarray:
+        at = 3 * _N + 3 * self._k
+        return self._outputs[0][at:at + 3]
+
+    def _decode_tail_contact(self) -> np.ndarray:
+        at = 6 * _N + 3 * self._k
+        return self._outputs[0][at:at + 3]
+
+    def _decode_pose(self) -> np.ndarray:
+        at = 9 * _N + 16 * self._k
+        return self._outputs[0][at:at + 16].reshape(4, 4)
+
+    def _decode_flags(self) -> int:
+        return self._outputs[1][self._k]
+
+    def _decode_method(self) -> str:
+        return "virtual_serial"
+
+    def _decode_residual(self) -> float:
+        return 0.0
 
     @property
     def feasible(self) -> bool:
@@ -577,9 +660,9 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
 # tail contacts (3 N each), poses (16 N); ints = flags (N), then the count. A call copies the
 # doubles out before anything else can run in its thread.
 _ik_scratch = threading.local()
-_new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
 # plain ints: reading an IntEnum member costs ~0.2 us on CPython 3.11, twice per call here
 _BAD_INPUT, _SINGULAR = int(Status.BAD_INPUT), int(Status.SINGULAR)
+_set_outputs, _set_k = (getattr(Solution, name).__set__ for name in ("_outputs", "_k"))  # the private slots, set directly
 
 
 def _new_ik_scratch():
@@ -613,13 +696,14 @@ def _reduced_single(geo, contact, code, topology, pair, names, targets) -> list:
                       SingularConfigurationWarning, stacklevel=3)
     if n == 0:
         return []
-    joints = buffer[:3 * n].tolist()
-    virtual = buffer[3 * _N:3 * _N + 3 * n].reshape(n, 3)
-    tail = buffer[6 * _N:6 * _N + 3 * n].reshape(n, 3)
-    pose = buffer[9 * _N:9 * _N + 16 * n].reshape(n, 4, 4)
-    return list(map(_new_tuple, repeat(Solution, n),
-                    zip(joints[0::3], joints[1::3], joints[2::3], virtual, pose, tail, flags[:n],
-                        repeat("virtual_serial", n), repeat(0.0, n))))
+    outputs = (buffer, flags)
+    solutions = []
+    for k in range(n):  # each branch keeps the call's outputs and its index: fields decoded when read
+        solution = _new(Solution)
+        _set_outputs(solution, outputs)
+        _set_k(solution, k)
+        solutions.append(solution)
+    return solutions
 
 
 def _label(geo: Geometry, code: int, joints: np.ndarray, pose: np.ndarray):
