@@ -15,7 +15,9 @@ them (e.g. ``bench/bench_python_overhead.py impass.phi``).
 """
 from __future__ import annotations
 
+import dataclasses
 import math
+import operator
 import os
 import subprocess
 import sys
@@ -33,6 +35,8 @@ ROOT = Path(__file__).resolve().parents[1]
 from parloco_gen import Robot, SingularConfigurationWarning, impass, strider  # noqa: E402
 from parloco_gen import _build_ffi  # noqa: E402  (the extension's compile flags)
 from parloco_gen import thesis_examples as thesis  # noqa: E402
+from parloco_gen._stance_fk import StanceResult  # noqa: E402
+from parloco_gen._tracker import TrackerEstimate  # noqa: E402
 
 SINGLE_BUDGET_US = 3.0  # Python may add at most this to a single C call
 BATCH_RATIO = 1.5  # a batched call may cost at most this times its C loop per item
@@ -49,22 +53,26 @@ ROUNDS = 3
 # layer does beyond the C call, measured on this 2-core host (load average about 3) with
 # timeit loops of the pieces alone. Printed under the tables for the rows that miss.
 WHY_MISSES = {
-    "impass.inverse_kinematics": "returns a list of Solution tuples (4 here), each with three array views of "
-                                 "the output buffer: building them costs ~5.8 us",
-    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, up to 8 Solution tuples",
-    "impass.forward_kinematics": "a ForwardResult and its alternate, ten array views of one buffer (~4 us)",
+    "impass.inverse_kinematics": "the targets' checks (~0.7 us), the cffi call with its 9 arguments (~0.6 us more "
+                                 "than the C), one copy of the outputs and a list of 4 Solution records (each "
+                                 "decodes its fields when read: ~0.3 us to make one)",
+    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, with up to 8 Solution records",
+    "impass.forward_kinematics": "the cffi call and one copy of the 53 outputs; the fields are decoded when read",
     "strider.forward_displacement": "FKResult with one FKSolution per real solution (6 here), each with its "
                                     "arrays, and the distinct poses",
-    "Robot.forward_displacement": "a StanceResult of 6 StanceSolution tuples (18 array views) and 6 distinct "
-                                  "poses copied: ~15-25 us; the mask, reading and feet checks ~10 us",
-    "Robot.leg_inverse_kinematics": "a list of 4 Branch tuples, each with its joints view: ~5 us",
+    "Robot.forward_displacement": "the solve's outputs copied into the result (the fields are decoded when read); "
+                                  "the stance, joints, cached-mask and feet checks (~2-3 us), the 17-argument "
+                                  "cffi call (~1 us), and the C solve itself runs slower between Python's work "
+                                  "than in the C loop (cold caches)",
+    "Robot.leg_inverse_kinematics": "4 Branch tuples (kept NamedTuples), each with its own joints array: ~0.4 us "
+                                    "per branch, and the foot's and scratch pointers (~1 us)",
     "Robot.inverse_displacement": "C has no branch choice: the feet into the base frame (numpy matmul, "
                                   "~4-7 us) and the nearest-branch distances (4 ufuncs, ~5 us) run in numpy",
     "Robot.least_squares_pose": "the stance's validation (~2-5 us) and the StancePose dataclass (~2 us)",
     "Robot.jacobians": "the stance's validation (~2-5 us) and two output arrays",
     "Robot.joint_torques": "at the target's edge: two inputs' checks, one output and a status cell",
-    "Robot.tracker.step": "TrackerEstimate built from the C estimate in _tracker.py (~20 us here: ten "
-                          "arrays copied out of the cffi struct); that module is the tracker's own",
+    "Robot.tracker.step": "one bytearray copy of the C estimate and a TrackerEstimate that decodes its fields "
+                          "when read (~1 us); the reading's pointer and the cffi call (~1 us)",
 }
 
 
@@ -319,6 +327,54 @@ def robot_cases(rng) -> list[Case]:
     ]
 
 
+def read_cases() -> list[tuple[str, Callable[[], object], Callable[[], object]]]:
+    """The results whose fields are decoded when first read: the call alone, and the call with
+    every field read once (what a user who reads everything pays)."""
+    robot = Robot.from_description(ROOT / "robots" / "strider.toml")
+    table_3_1 = thesis.TABLE_3_1
+    pose = strider.body_pose(table_3_1["roll"], table_3_1["pitch"], table_3_1["yaw"],
+                             table_3_1["position"])
+    feet = np.array(thesis.TABLE_3_2)
+    joints = robot.inverse_displacement(pose, feet)
+    sensed = np.ones((3, 3), dtype=bool)
+    for leg, joint in thesis.TABLE_3_4_UNSENSED:
+        sensed[leg, joint] = False
+    tracker = robot.tracker((0, 1, 2), feet=feet)
+    tracker.step(joints)
+    targets = {"h14": 5.336, "h24": 4.438}
+
+    def forward():
+        return robot.forward_displacement(joints, sensed, (0, 1, 2), feet=feet)
+
+    def step():
+        return tracker.step(joints)
+
+    def ik():
+        return impass.inverse_kinematics(targets, contact="parallel", spoke_difference=4.0)
+
+    def fk():
+        return impass.forward_kinematics(0.5, 14.0, 10.0)
+
+    # every field read once, as a user's code reads them (attribute by attribute)
+    estimate_fields = operator.attrgetter(*TrackerEstimate._fields)
+    stance_fields = operator.attrgetter(*(f.name for f in dataclasses.fields(StanceResult)))
+    solution_fields = operator.attrgetter(*impass.Solution._fields)
+    forward_fields = operator.attrgetter(*(f.name for f in dataclasses.fields(impass.ForwardResult)))
+
+    def forward_read():
+        result = forward()
+        return stance_fields(result), [tuple(s) for s in result.solutions]
+
+    def fk_read():
+        result = fk()
+        return forward_fields(result), forward_fields(result.alternate)
+
+    return [("Robot.tracker.step", step, lambda: estimate_fields(step())),
+            ("Robot.forward_displacement", forward, forward_read),
+            ("impass.inverse_kinematics", ik, lambda: [solution_fields(s) for s in ik()]),
+            ("impass.forward_kinematics", fk, fk_read)]
+
+
 class CLoop:
     """The C timing harness as a child process (one request per case, see its header)."""
 
@@ -425,6 +481,13 @@ def main() -> int:
     untimed_batches = sum(c is None and case.items > 1 for case, _, c in rows)
     print(f"\n  {timed - misses} of {timed} calls with a C entry point meet their target; "
           f"{len(rows) - timed - untimed_batches} functions have none")
+    read = [(name, python_seconds(Case(name, call), 0.003), python_seconds(Case(name, everything), 0.003))
+            for name, call, everything in read_cases() if not sys.argv[1:] or any(w in name for w in sys.argv[1:])]
+    if read:
+        print(f"\n  {'fields decoded when first read':38s} {'call us':>10s} {'+ read all':>10s}  (the call, and the call "
+              "with every field read once)")
+        for name, call_s, everything_s in read:
+            print(f"  {name:38s} {call_s * 1e6:10.2f} {everything_s * 1e6:10.2f}")
     missed = [case.name for case, py, c in rows if c is not None and case.items == 1
               and (py - c) * 1e6 > SINGLE_BUDGET_US]
     if missed:

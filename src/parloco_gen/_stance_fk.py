@@ -64,33 +64,30 @@ class _StanceOutputs(LazyFields):
 
     __slots__ = ("_doubles", "_ints", "_entry")
 
-    def _decode_solutions(self) -> list:
+    _groups = {"solutions": "solutions", "poses": "solutions", "total": "counts", "case": "counts",
+               "closest": "counts", "consistent": "counts"}
+
+    def _decode_solutions(self) -> None:
         doubles, flags = self._doubles, self._ints.tolist()
         n = flags[2 * MAX_SOLUTIONS]
         residuals = doubles[_RESIDUALS_AT:_RESIDUALS_AT + n].tolist()
-        # each solution's arrays are its own slices of the call's output buffer (no copies)
+        # each solution's arrays are its own slices of the result's output buffer (no copies)
         poses = doubles[:_JOINTS_AT].reshape(MAX_SOLUTIONS, 4, 4)
         solution_joints = doubles[_JOINTS_AT:_FEET_AT].reshape(MAX_SOLUTIONS, 3, 3)
         solution_feet = doubles[_FEET_AT:_RESIDUALS_AT].reshape(MAX_SOLUTIONS, 3, 3)
-        return [_new_tuple(StanceSolution, (pose, joints, feet, residual, stable != 0, index))
-                for pose, joints, feet, residual, stable, index in zip(
-                    poses[:n], solution_joints[:n], solution_feet[:n], residuals, flags[:n],
-                    flags[MAX_SOLUTIONS:MAX_SOLUTIONS + n])]
+        solutions = [_new_tuple(StanceSolution, (pose, joints, feet, residual, stable != 0, index))
+                     for pose, joints, feet, residual, stable, index in zip(
+                         poses[:n], solution_joints[:n], solution_feet[:n], residuals, flags[:n],
+                         flags[MAX_SOLUTIONS:MAX_SOLUTIONS + n])]
+        _set(self, "solutions", solutions)
+        _set(self, "poses", _distinct_poses(solutions))
 
-    def _decode_poses(self) -> tuple:
-        return _distinct_poses(self.solutions)  # type: ignore[attr-defined]
-
-    def _decode_total(self) -> int:
-        return int(self._ints[2 * MAX_SOLUTIONS + 1])
-
-    def _decode_case(self) -> str:
-        return self._entry.case
-
-    def _decode_closest(self) -> float:
-        return float(self._doubles[_CLOSEST_AT])
-
-    def _decode_consistent(self) -> bool:
-        return bool(self._ints[2 * MAX_SOLUTIONS + 3] != 0)
+    def _decode_counts(self) -> None:
+        counts = self._ints[2 * MAX_SOLUTIONS:].tolist()  # n, total, n_poses, consistent
+        _set(self, "total", counts[1])
+        _set(self, "consistent", counts[3] != 0)
+        _set(self, "closest", float(self._doubles[_CLOSEST_AT]))
+        _set(self, "case", self._entry.case)
 
     def _decode_sensed(self) -> np.ndarray:
         return self._entry.mask.copy()

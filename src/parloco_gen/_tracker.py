@@ -12,7 +12,6 @@ the method, the settings and the measured scores.
 """
 from __future__ import annotations
 
-import struct
 from dataclasses import dataclass
 from typing import NamedTuple, Optional
 
@@ -22,6 +21,8 @@ from ._arrays import double_ptr, exact_pointer, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
 from ._lazy_record import LazyRecord, _new, _set
+
+_new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
 
 MAX_LEGS = lib.PARLOCO_TRACKER_MAX_LEGS
 _STATUS = {int(s): s for s in Status}
@@ -94,27 +95,9 @@ class TrackerWork(NamedTuple):
 
 
 _ESTIMATE = "parloco_tracker_estimate"
-_SCALARS = (("status", "i"), ("branch_changed", "i"), ("condition", "d"), ("residual", "d"),
-            ("fault_detected", "i"), ("redundancy", "i"), ("complete_solve", "i"), ("iterations", "i"))
-
-
-def _unpacker(c_type: str, fields) -> tuple[struct.Struct, tuple, int]:
-    """One ``struct`` unpack for the named scalar fields (name, struct code) of a C struct:
-    their types at their offsets (alignment gaps as pad bytes); returns the Struct, the field
-    names in its order, and the offset where it starts."""
-    ordered = sorted(fields, key=lambda item: ffi.offsetof(c_type, item[0]))
-    start = ffi.offsetof(c_type, ordered[0][0])
-    fmt, at = "=", start
-    for name, code in ordered:
-        offset = ffi.offsetof(c_type, name)
-        fmt += f"{offset - at}x{code}" if offset > at else code
-        at = offset + struct.calcsize("=" + code)
-    return struct.Struct(fmt), tuple(name for name, _ in ordered), start
-
-
-_SCALAR_STRUCT, _SCALAR_ORDER, _SCALAR_AT = _unpacker(_ESTIMATE, _SCALARS)
-_WORK_STRUCT, _WORK_ORDER, _WORK_START = _unpacker("parloco_tracker_work", [(name, "i") for name in TrackerWork._fields])
-_WORK_AT = ffi.offsetof(_ESTIMATE, "work") + _WORK_START
+_SCALARS = ("status", "branch_changed", "condition", "residual", "fault_detected", "redundancy", "complete_solve",
+            "iterations", "case", "work")
+_F8, _I4 = np.dtype(np.float64), np.dtype(np.intc)
 _POSE_AT, _JOINTS_AT = ffi.offsetof(_ESTIMATE, "pose"), ffi.offsetof(_ESTIMATE, "joints")
 _USED_AT, _EXCLUDED_AT = ffi.offsetof(_ESTIMATE, "used"), ffi.offsetof(_ESTIMATE, "excluded")
 _FAULTY_AT = ffi.offsetof(_ESTIMATE, "faulty")
@@ -155,7 +138,9 @@ class TrackerEstimate(LazyRecord):
                "residual", "faulty", "fault_detected", "redundancy", "complete_solve", "iterations", "stance",
                "singularity", "work")
     _field_defaults = {"singularity": None, "work": None}
-    _groups = {name: "scalars" for name, _ in _SCALARS}
+    # decoded in two groups (one trip through __getattr__ each): the arrays, and the rest
+    _groups = {**{name: "arrays" for name in ("pose", "joints", "excluded", "faulty")},
+               **{name: "scalars" for name in _SCALARS}}
     __slots__ = _fields + ("_raw", "_tracker")
 
     pose: np.ndarray
@@ -179,39 +164,31 @@ class TrackerEstimate(LazyRecord):
     # ---- decoded from _raw (a bytearray copy of the C estimate: the arrays are views of it,
     # owned by this estimate and writable as the copies they replace were)
 
-    def _decode_pose(self) -> np.ndarray:
-        return np.frombuffer(self._raw, np.float64, 16, _POSE_AT).reshape(4, 4)
-
-    def _decode_joints(self) -> np.ndarray:
-        n = self._tracker._n
-        return np.frombuffer(self._raw, np.float64, 3 * n, _JOINTS_AT).reshape(n, 3)
-
-    def _decode_excluded(self) -> np.ndarray:
-        n = self._tracker._n
-        return np.frombuffer(self._raw, np.intc, 3 * n, _EXCLUDED_AT).reshape(n, 3) != 0
-
-    def _decode_faulty(self) -> np.ndarray:
-        n = self._tracker._n
-        return np.frombuffer(self._raw, np.intc, 3 * n, _FAULTY_AT).reshape(n, 3) != 0
-
-    def _decode_case(self) -> str:
-        used = bytes(self._raw[_USED_AT:_USED_AT + 4 * self._tracker._n])
-        return self._tracker._case(used, self.stance)
+    def _decode_arrays(self) -> None:
+        raw, n = self._raw, self._tracker._n
+        _set(self, "pose", np.frombuffer(raw, _F8, 16, _POSE_AT).reshape(4, 4))
+        _set(self, "joints", np.frombuffer(raw, _F8, 3 * n, _JOINTS_AT).reshape(n, 3))
+        _set(self, "excluded", np.frombuffer(raw, _I4, 3 * n, _EXCLUDED_AT).reshape(n, 3).astype(np.bool_))
+        _set(self, "faulty", np.frombuffer(raw, _I4, 3 * n, _FAULTY_AT).reshape(n, 3).astype(np.bool_))
 
     def _decode_scalars(self) -> None:
-        values = dict(zip(_SCALAR_ORDER, _SCALAR_STRUCT.unpack_from(self._raw, _SCALAR_AT)))
-        for name in ("branch_changed", "fault_detected", "complete_solve"):
-            values[name] = values[name] != 0
-        values["status"] = _STATUS[values["status"]]
-        for name, value in values.items():
-            _set(self, name, value)
+        c = ffi.from_buffer("parloco_tracker_estimate *", self._raw)  # the copy, read as the C struct
+        _set(self, "status", _STATUS[c.status])
+        _set(self, "branch_changed", c.branch_changed != 0)
+        _set(self, "condition", c.condition)
+        _set(self, "residual", c.residual)
+        _set(self, "fault_detected", c.fault_detected != 0)
+        _set(self, "redundancy", c.redundancy)
+        _set(self, "complete_solve", c.complete_solve != 0)
+        _set(self, "iterations", c.iterations)
+        n = self._tracker._n
+        _set(self, "case", self._tracker._case(bytes(self._raw[_USED_AT:_USED_AT + 4 * n]), self.stance))
+        w = c.work
+        _set(self, "work", _new_tuple(TrackerWork, (w.fits, w.newton_iterations, w.loop_evaluations, w.candidates,
+                                                    w.complete_solves)))
 
     def _decode_singularity(self) -> None:
         return None  # set when the estimate is made, for a SINGULAR step
-
-    def _decode_work(self) -> TrackerWork:
-        values = dict(zip(_WORK_ORDER, _WORK_STRUCT.unpack_from(self._raw, _WORK_AT)))
-        return TrackerWork(**values)
 
 
 @dataclass(frozen=True)
@@ -402,6 +379,7 @@ class Tracker:
         _set(estimate, "fault", self.fault)
         if e.status == _SINGULAR:
             _set(estimate, "singularity", self._singularity(estimate.joints, estimate.excluded))
+        # (any other step: singularity is None, decoded when read)
         self.cycle += 1
         return estimate
 

@@ -203,32 +203,23 @@ class _ForwardOutputs(LazyFields):
 
     __slots__ = ("_buffer", "_branch")
 
-    def _decode_joints(self) -> np.ndarray:
-        return self._buffer[:3]
+    _groups = {name: "arrays" for name in ("joints", "pose", "tail_contact", "virtual_joints", "spoke_tips",
+                                           "alternate")}
 
-    def _decode_pose(self) -> np.ndarray:
-        at = 3 + 16 * self._branch
-        return self._buffer[at:at + 16].reshape(4, 4)
-
-    def _decode_tail_contact(self) -> np.ndarray:
-        at = 35 + 3 * self._branch
-        return self._buffer[at:at + 3]
-
-    def _decode_virtual_joints(self) -> np.ndarray:
-        at = 41 + 3 * self._branch
-        return self._buffer[at:at + 3]
-
-    def _decode_spoke_tips(self) -> np.ndarray:
-        return self._buffer[47:].reshape(2, 3)
-
-    def _decode_alternate(self) -> Optional["ForwardResult"]:
-        if self._branch == 1:
-            return None
-        alternate = _new(ForwardResult)
-        _set(alternate, "_buffer", self._buffer)
-        _set(alternate, "_branch", 1)
-        _set(alternate, "contact", self.contact)  # type: ignore[attr-defined]
-        return alternate
+    def _decode_arrays(self) -> None:  # every field at the first read (one trip through __getattr__)
+        buffer, branch = self._buffer, self._branch
+        _set(self, "joints", buffer[:3])
+        _set(self, "pose", buffer[3 + 16 * branch:19 + 16 * branch].reshape(4, 4))
+        _set(self, "tail_contact", buffer[35 + 3 * branch:38 + 3 * branch])
+        _set(self, "virtual_joints", buffer[41 + 3 * branch:44 + 3 * branch])
+        _set(self, "spoke_tips", buffer[47:].reshape(2, 3))
+        alternate = None
+        if branch == 0:
+            alternate = _new(ForwardResult)
+            _set(alternate, "_buffer", buffer)
+            _set(alternate, "_branch", 1)
+            _set(alternate, "contact", self.contact)  # type: ignore[attr-defined]
+        _set(self, "alternate", alternate)
 
 
 @dataclass(frozen=True, slots=True)
@@ -462,7 +453,7 @@ class Solution(LazyRecord):
 
     _fields = ("theta", "d1", "d2", "virtual_joints", "pose", "tail_contact", "flags", "method", "residual")
     _field_defaults = {"residual": 0.0}
-    _groups = {"theta": "joints", "d1": "joints", "d2": "joints"}
+    _groups = {name: "all" for name in _fields}
     __slots__ = _fields + ("_outputs", "_k")
 
     theta: float
@@ -476,34 +467,19 @@ class Solution(LazyRecord):
     residual: float
 
     # a closed-form branch k of one call: _outputs = (its own copy of the doubles, the ints as a
-    # list), laid out as the scratch of _reduced_single
+    # list), laid out as the scratch of _reduced_single; every field decoded at the first read
 
-    def _decode_joints(self) -> None:
-        at = 3 * self._k
-        _set(self, "theta", float(self._outputs[0][at]))
-        _set(self, "d1", float(self._outputs[0][at + 1]))
-        _set(self, "d2", float(self._outputs[0][at + 2]))
-
-    def _decode_virtual_joints(self) -> np.ndarray:
-        at = 3 * _N + 3 * self._k
-        return self._outputs[0][at:at + 3]
-
-    def _decode_tail_contact(self) -> np.ndarray:
-        at = 6 * _N + 3 * self._k
-        return self._outputs[0][at:at + 3]
-
-    def _decode_pose(self) -> np.ndarray:
-        at = 9 * _N + 16 * self._k
-        return self._outputs[0][at:at + 16].reshape(4, 4)
-
-    def _decode_flags(self) -> int:
-        return self._outputs[1][self._k]
-
-    def _decode_method(self) -> str:
-        return "virtual_serial"
-
-    def _decode_residual(self) -> float:
-        return 0.0
+    def _decode_all(self) -> None:
+        buffer, k = self._outputs[0], self._k
+        _set(self, "theta", float(buffer[3 * k]))
+        _set(self, "d1", float(buffer[3 * k + 1]))
+        _set(self, "d2", float(buffer[3 * k + 2]))
+        _set(self, "virtual_joints", buffer[3 * _N + 3 * k:3 * _N + 3 * k + 3])
+        _set(self, "tail_contact", buffer[6 * _N + 3 * k:6 * _N + 3 * k + 3])
+        _set(self, "pose", buffer[9 * _N + 16 * k:9 * _N + 16 * k + 16].reshape(4, 4))
+        _set(self, "flags", self._outputs[1][k])
+        _set(self, "method", "virtual_serial")
+        _set(self, "residual", 0.0)
 
     @property
     def feasible(self) -> bool:
