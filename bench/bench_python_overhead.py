@@ -53,10 +53,11 @@ ROUNDS = 3
 # layer does beyond the C call, measured on this 2-core host (load average about 3) with
 # timeit loops of the pieces alone. Printed under the tables for the rows that miss.
 WHY_MISSES = {
-    "impass.inverse_kinematics": "the targets' checks (~0.7 us), the cffi call with its 9 arguments (~0.6 us more "
-                                 "than the C), one copy of the outputs and a list of 4 Solution records (each "
-                                 "decodes its fields when read: ~0.3 us to make one)",
-    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, with up to 8 Solution records",
+    "impass.inverse_kinematics": "a list of 4 Solution NamedTuples, each with three array views of one copy of "
+                                 "the outputs (~2.7 us), the targets' checks (~0.7 us) and the 9-argument cffi call; "
+                                 "kept eager: Solutions that decode their fields when read made the call ~4.5 us "
+                                 "over C (still a miss) and reading all four ~21 us against ~8 us",
+    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, up to 8 Solution tuples",
     "impass.forward_kinematics": "the cffi call and one copy of the 53 outputs; the fields are decoded when read",
     "strider.forward_displacement": "FKResult with one FKSolution per real solution (6 here), each with its "
                                     "arrays, and the distinct poses",
@@ -341,7 +342,6 @@ def read_cases() -> list[tuple[str, Callable[[], object], Callable[[], object]]]
         sensed[leg, joint] = False
     tracker = robot.tracker((0, 1, 2), feet=feet)
     tracker.step(joints)
-    targets = {"h14": 5.336, "h24": 4.438}
 
     def forward():
         return robot.forward_displacement(joints, sensed, (0, 1, 2), feet=feet)
@@ -349,16 +349,12 @@ def read_cases() -> list[tuple[str, Callable[[], object], Callable[[], object]]]
     def step():
         return tracker.step(joints)
 
-    def ik():
-        return impass.inverse_kinematics(targets, contact="parallel", spoke_difference=4.0)
-
     def fk():
         return impass.forward_kinematics(0.5, 14.0, 10.0)
 
     # every field read once, as a user's code reads them (attribute by attribute)
     estimate_fields = operator.attrgetter(*TrackerEstimate._fields)
     stance_fields = operator.attrgetter(*(f.name for f in dataclasses.fields(StanceResult)))
-    solution_fields = operator.attrgetter(*impass.Solution._fields)
     forward_fields = operator.attrgetter(*(f.name for f in dataclasses.fields(impass.ForwardResult)))
 
     def forward_read():
@@ -369,10 +365,18 @@ def read_cases() -> list[tuple[str, Callable[[], object], Callable[[], object]]]
         result = fk()
         return forward_fields(result), forward_fields(result.alternate)
 
+    def step_pose_status():
+        estimate = step()
+        return estimate.pose, estimate.status
+
+    def fk_pose():
+        return fk().pose
+
     return [("Robot.tracker.step", step, lambda: estimate_fields(step())),
+            ("Robot.tracker.step (pose, status)", step, step_pose_status),
             ("Robot.forward_displacement", forward, forward_read),
-            ("impass.inverse_kinematics", ik, lambda: [solution_fields(s) for s in ik()]),
-            ("impass.forward_kinematics", fk, fk_read)]
+            ("impass.forward_kinematics", fk, fk_read),
+            ("impass.forward_kinematics (pose)", fk, fk_pose)]
 
 
 class CLoop:
@@ -484,8 +488,8 @@ def main() -> int:
     read = [(name, python_seconds(Case(name, call), 0.003), python_seconds(Case(name, everything), 0.003))
             for name, call, everything in read_cases() if not sys.argv[1:] or any(w in name for w in sys.argv[1:])]
     if read:
-        print(f"\n  {'fields decoded when first read':38s} {'call us':>10s} {'+ read all':>10s}  (the call, and the call "
-              "with every field read once)")
+        print(f"\n  {'fields decoded when first read':38s} {'call us':>10s} {'+ reads us':>10s}  (the call alone, and "
+              "with every field read once, or the fields named)")
         for name, call_s, everything_s in read:
             print(f"  {name:38s} {call_s * 1e6:10.2f} {everything_s * 1e6:10.2f}")
     missed = [case.name for case, py, c in rows if c is not None and case.items == 1

@@ -12,6 +12,7 @@ the method, the settings and the measured scores.
 """
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass
 from typing import NamedTuple, Optional
 
@@ -95,9 +96,9 @@ class TrackerWork(NamedTuple):
 
 
 _ESTIMATE = "parloco_tracker_estimate"
-_SCALARS = ("status", "branch_changed", "condition", "residual", "fault_detected", "redundancy", "complete_solve",
-            "iterations", "case", "work")
 _F8, _I4 = np.dtype(np.float64), np.dtype(np.intc)
+_INT = struct.Struct("=i")  # a C int (the estimate's status)
+_STATUS_AT = ffi.offsetof(_ESTIMATE, "status")
 _POSE_AT, _JOINTS_AT = ffi.offsetof(_ESTIMATE, "pose"), ffi.offsetof(_ESTIMATE, "joints")
 _USED_AT, _EXCLUDED_AT = ffi.offsetof(_ESTIMATE, "used"), ffi.offsetof(_ESTIMATE, "excluded")
 _FAULTY_AT = ffi.offsetof(_ESTIMATE, "faulty")
@@ -138,9 +139,11 @@ class TrackerEstimate(LazyRecord):
                "residual", "faulty", "fault_detected", "redundancy", "complete_solve", "iterations", "stance",
                "singularity", "work")
     _field_defaults = {"singularity": None, "work": None}
-    # decoded in two groups (one trip through __getattr__ each): the arrays, and the rest
-    _groups = {**{name: "arrays" for name in ("pose", "joints", "excluded", "faulty")},
-               **{name: "scalars" for name in _SCALARS}}
+    # decoded when first read: pose, joints, status and case each alone (what a controller
+    # reads every cycle), the two masks together, and the other scalars together
+    _groups = {"excluded": "masks", "faulty": "masks",
+               **{name: "details" for name in ("branch_changed", "condition", "residual", "fault_detected",
+                                               "redundancy", "complete_solve", "iterations", "work")}}
     __slots__ = _fields + ("_raw", "_tracker")
 
     pose: np.ndarray
@@ -164,16 +167,27 @@ class TrackerEstimate(LazyRecord):
     # ---- decoded from _raw (a bytearray copy of the C estimate: the arrays are views of it,
     # owned by this estimate and writable as the copies they replace were)
 
-    def _decode_arrays(self) -> None:
+    def _decode_pose(self) -> np.ndarray:
+        return np.frombuffer(self._raw, _F8, 16, _POSE_AT).reshape(4, 4)
+
+    def _decode_joints(self) -> np.ndarray:
+        n = self._tracker._n
+        return np.frombuffer(self._raw, _F8, 3 * n, _JOINTS_AT).reshape(n, 3)
+
+    def _decode_status(self) -> Status:
+        return _STATUS[_INT.unpack_from(self._raw, _STATUS_AT)[0]]
+
+    def _decode_case(self) -> str:
+        n = self._tracker._n
+        return self._tracker._case(bytes(self._raw[_USED_AT:_USED_AT + 4 * n]), self.stance)
+
+    def _decode_masks(self) -> None:
         raw, n = self._raw, self._tracker._n
-        _set(self, "pose", np.frombuffer(raw, _F8, 16, _POSE_AT).reshape(4, 4))
-        _set(self, "joints", np.frombuffer(raw, _F8, 3 * n, _JOINTS_AT).reshape(n, 3))
         _set(self, "excluded", np.frombuffer(raw, _I4, 3 * n, _EXCLUDED_AT).reshape(n, 3).astype(np.bool_))
         _set(self, "faulty", np.frombuffer(raw, _I4, 3 * n, _FAULTY_AT).reshape(n, 3).astype(np.bool_))
 
-    def _decode_scalars(self) -> None:
+    def _decode_details(self) -> None:
         c = ffi.from_buffer("parloco_tracker_estimate *", self._raw)  # the copy, read as the C struct
-        _set(self, "status", _STATUS[c.status])
         _set(self, "branch_changed", c.branch_changed != 0)
         _set(self, "condition", c.condition)
         _set(self, "residual", c.residual)
@@ -181,8 +195,6 @@ class TrackerEstimate(LazyRecord):
         _set(self, "redundancy", c.redundancy)
         _set(self, "complete_solve", c.complete_solve != 0)
         _set(self, "iterations", c.iterations)
-        n = self._tracker._n
-        _set(self, "case", self._tracker._case(bytes(self._raw[_USED_AT:_USED_AT + 4 * n]), self.stance))
         w = c.work
         _set(self, "work", _new_tuple(TrackerWork, (w.fits, w.newton_iterations, w.loop_evaluations, w.candidates,
                                                     w.complete_solves)))

@@ -37,14 +37,15 @@ import math
 import warnings
 from dataclasses import dataclass, field
 import threading
-from typing import Mapping, Optional, Sequence
+from itertools import repeat
+from typing import Mapping, NamedTuple, Optional, Sequence
 
 import numpy as np
 
 from ._arrays import _DOUBLES, _INTS, as_array, double_ptr, int_ptr, require_finite
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
-from ._lazy_record import LazyFields, LazyRecord, _set
+from ._lazy_record import LazyFields, _set
 
 __all__ = [
     "Geometry",
@@ -203,23 +204,28 @@ class _ForwardOutputs(LazyFields):
 
     __slots__ = ("_buffer", "_branch")
 
-    _groups = {name: "arrays" for name in ("joints", "pose", "tail_contact", "virtual_joints", "spoke_tips",
-                                           "alternate")}
+    # the pose and the alternate alone (what is read most), the other arrays together
+    _groups = {"joints": "points", "tail_contact": "points", "virtual_joints": "points", "spoke_tips": "points"}
 
-    def _decode_arrays(self) -> None:  # every field at the first read (one trip through __getattr__)
+    def _decode_pose(self) -> np.ndarray:
+        at = 3 + 16 * self._branch
+        return self._buffer[at:at + 16].reshape(4, 4)
+
+    def _decode_points(self) -> None:
         buffer, branch = self._buffer, self._branch
         _set(self, "joints", buffer[:3])
-        _set(self, "pose", buffer[3 + 16 * branch:19 + 16 * branch].reshape(4, 4))
         _set(self, "tail_contact", buffer[35 + 3 * branch:38 + 3 * branch])
         _set(self, "virtual_joints", buffer[41 + 3 * branch:44 + 3 * branch])
         _set(self, "spoke_tips", buffer[47:].reshape(2, 3))
-        alternate = None
-        if branch == 0:
-            alternate = _new(ForwardResult)
-            _set(alternate, "_buffer", buffer)
-            _set(alternate, "_branch", 1)
-            _set(alternate, "contact", self.contact)  # type: ignore[attr-defined]
-        _set(self, "alternate", alternate)
+
+    def _decode_alternate(self) -> Optional["ForwardResult"]:
+        if self._branch == 1:
+            return None
+        alternate = _new(ForwardResult)
+        _set(alternate, "_buffer", self._buffer)
+        _set(alternate, "_branch", 1)
+        _set(alternate, "contact", self.contact)  # type: ignore[attr-defined]
+        return alternate
 
 
 @dataclass(frozen=True, slots=True)
@@ -438,23 +444,14 @@ def joints_from_pose(pose, contact: str = "parallel", geometry: Optional[Geometr
 # Inverse kinematics
 # ---------------------------------------------------------------------------------------
 
-class Solution(LazyRecord):
+class Solution(NamedTuple):
     """One inverse kinematics branch (immutable; fields compared as a tuple).
 
     theta [rad, (-pi, pi]], d1, d2: actual joints; virtual_joints (3,); pose: o_T_b (4, 4);
     tail_contact: P3 (3,) in the body frame; flags: the bits of :data:`FLAGS`; feasible: all
     four labels hold; method: "virtual_serial" or "forward_model"; residual: the largest
     residual of the six equations of Sec. 9.2 (0 for the closed form, which has none).
-
-    A record with the NamedTuple's behaviour (fields in order, iteration, indexing,
-    ``_fields``, ``_asdict``, ``_replace``; see :class:`parloco_gen._lazy_record.LazyRecord`);
-    a closed-form branch keeps its call's outputs and decodes each field when first read.
     """
-
-    _fields = ("theta", "d1", "d2", "virtual_joints", "pose", "tail_contact", "flags", "method", "residual")
-    _field_defaults = {"residual": 0.0}
-    _groups = {name: "all" for name in _fields}
-    __slots__ = _fields + ("_outputs", "_k")
 
     theta: float
     d1: float
@@ -464,22 +461,7 @@ class Solution(LazyRecord):
     tail_contact: np.ndarray
     flags: int
     method: str
-    residual: float
-
-    # a closed-form branch k of one call: _outputs = (its own copy of the doubles, the ints as a
-    # list), laid out as the scratch of _reduced_single; every field decoded at the first read
-
-    def _decode_all(self) -> None:
-        buffer, k = self._outputs[0], self._k
-        _set(self, "theta", float(buffer[3 * k]))
-        _set(self, "d1", float(buffer[3 * k + 1]))
-        _set(self, "d2", float(buffer[3 * k + 2]))
-        _set(self, "virtual_joints", buffer[3 * _N + 3 * k:3 * _N + 3 * k + 3])
-        _set(self, "tail_contact", buffer[6 * _N + 3 * k:6 * _N + 3 * k + 3])
-        _set(self, "pose", buffer[9 * _N + 16 * k:9 * _N + 16 * k + 16].reshape(4, 4))
-        _set(self, "flags", self._outputs[1][k])
-        _set(self, "method", "virtual_serial")
-        _set(self, "residual", 0.0)
+    residual: float = 0.0
 
     @property
     def feasible(self) -> bool:
@@ -636,9 +618,9 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
 # tail contacts (3 N each), poses (16 N); ints = flags (N), then the count. A call copies the
 # doubles out before anything else can run in its thread.
 _ik_scratch = threading.local()
+_new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
 # plain ints: reading an IntEnum member costs ~0.2 us on CPython 3.11, twice per call here
 _BAD_INPUT, _SINGULAR = int(Status.BAD_INPUT), int(Status.SINGULAR)
-_set_outputs, _set_k = (getattr(Solution, name).__set__ for name in ("_outputs", "_k"))  # the private slots, set directly
 
 
 def _new_ik_scratch():
@@ -672,14 +654,13 @@ def _reduced_single(geo, contact, code, topology, pair, names, targets) -> list:
                       SingularConfigurationWarning, stacklevel=3)
     if n == 0:
         return []
-    outputs = (buffer, flags)
-    solutions = []
-    for k in range(n):  # each branch keeps the call's outputs and its index: fields decoded when read
-        solution = _new(Solution)
-        _set_outputs(solution, outputs)
-        _set_k(solution, k)
-        solutions.append(solution)
-    return solutions
+    joints = buffer[:3 * n].tolist()
+    virtual = buffer[3 * _N:3 * _N + 3 * n].reshape(n, 3)
+    tail = buffer[6 * _N:6 * _N + 3 * n].reshape(n, 3)
+    pose = buffer[9 * _N:9 * _N + 16 * n].reshape(n, 4, 4)
+    return list(map(_new_tuple, repeat(Solution, n),
+                    zip(joints[0::3], joints[1::3], joints[2::3], virtual, pose, tail, flags[:n],
+                        repeat("virtual_serial", n), repeat(0.0, n))))
 
 
 def _label(geo: Geometry, code: int, joints: np.ndarray, pose: np.ndarray):
