@@ -24,7 +24,7 @@ the fields through ``getattr``, so decodes them).
 """
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import Any, Callable, ClassVar
 
 _set = object.__setattr__
 _new = object.__new__
@@ -36,16 +36,29 @@ class LazyFields:
 
     __slots__ = ()
     _groups: ClassVar[dict[str, str]] = {}
+    # field -> (decoder, whether it decodes a group), built once per class
+    _decoders: ClassVar[dict[str, tuple[Callable, bool]]] = {}
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        decoders = {}
+        for attribute in dir(cls):
+            if attribute.startswith("_decode_"):
+                name = attribute[len("_decode_"):]
+                members = [field for field, group in cls._groups.items() if group == name]
+                for field in members or [name]:
+                    decoders[field] = (getattr(cls, attribute), bool(members))
+        cls._decoders = decoders
 
     def __getattr__(self, name: str):
         # Only reached when normal lookup fails: a field not decoded yet (or no such name).
-        cls = type(self)
-        if name in cls._groups:
-            getattr(cls, "_decode_" + cls._groups[name])(self)
+        try:
+            decode, group = type(self)._decoders[name]
+        except KeyError:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}") from None
+        if group:
+            decode(self)
             return object.__getattribute__(self, name)  # (no second __getattr__ if unset)
-        decode = getattr(cls, "_decode_" + name, None) if not name.startswith("_") else None
-        if decode is None:
-            raise AttributeError(f"{cls.__name__!r} object has no attribute {name!r}")
         value = decode(self)
         _set(self, name, value)
         return value
