@@ -295,3 +295,19 @@ def test_impass_forward_result_kept_does_not_change_on_the_next_call():
             if f.name != "alternate":
                 assert_same(getattr(clone, f.name), getattr(first, f.name), f.name)
         np.testing.assert_array_equal(clone.alternate.pose, first.alternate.pose)
+
+
+def test_stance_checks_name_the_first_bad_input_whatever_the_feet_type(strider_robot):
+    """Readings are checked before feet, whether the feet come as an array (checked after the
+    C solve refused them) or as a list (checked before it), as before the fast path."""
+    _, feet, joints = _table_stance(strider_robot)
+    bad = joints.copy()
+    bad[1, 1] = np.inf
+    collinear = [[0.0, 0, 0], [1, 0, 0], [2, 0, 0]]
+    for given in (collinear, np.array(collinear)):
+        with pytest.raises(ValueError, match="readings of the stance legs must be finite"):
+            strider_robot.forward_displacement(bad, np.ones((3, 3), bool), (0, 1, 2), feet=given)
+        with pytest.raises(ValueError, match="collinear"):
+            strider_robot.forward_displacement(joints, np.ones((3, 3), bool), (0, 1, 2), feet=given)
+    listed = strider_robot.forward_displacement(joints, np.ones((3, 3), bool), (0, 1, 2), feet=feet.tolist())
+    assert listed.case == "3-3-3" and len(listed.solutions) == 1

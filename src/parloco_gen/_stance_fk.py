@@ -351,7 +351,7 @@ def _stance_legs(robot, stance) -> tuple:
     return _stance(robot, stance)
 
 
-def _check_single(robot, readings: list, tolerance, foot_distances, feet, mask) -> None:
+def _check_single(readings: list, tolerance, foot_distances, feet, mask) -> None:
     """The single call's input checks, in order, each with its own message (run when the C
     solve refused the input, or before it for an input the fast path does not take)."""
     if not all(math.isfinite(value) and abs(value) <= MAX_READING for value in readings):
@@ -399,12 +399,13 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
     # a refusal, to name what is wrong.
     distances_ptr = world_ptr = ffi.NULL
     if type(tolerance) is not float or not 0.0 <= tolerance < math.inf or foot_distances is not None:
-        _check_single(robot, readings, tolerance, foot_distances, feet, entry.mask)
+        _check_single(readings, tolerance, foot_distances, feet, entry.mask)
         if foot_distances is not None:
             distances_ptr = double_ptr(_distances(foot_distances))
     if feet is not None:
         world_ptr = exact_pointer(feet, (3, 3))
-        if world_ptr is None:
+        if world_ptr is None:  # not a float64 (3, 3) array: checked (in order) and converted first
+            _check_single(readings, tolerance, foot_distances, feet, entry.mask)
             world_ptr = double_ptr(_world_feet(feet))
     try:
         doubles, ints, outputs = _scratch.buffers
@@ -414,7 +415,7 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
                                                      entry.c_mask_pointer, distances_ptr, world_ptr,
                                                      float(tolerance), *outputs)
     if status == _BAD_INPUT:
-        _check_single(robot, readings, tolerance, foot_distances, feet, entry.mask)
+        _check_single(readings, tolerance, foot_distances, feet, entry.mask)
         raise ValueError("forward_displacement: the solver refused the input (a model or reading out of range)")
     result = _new(StanceResult)  # the frozen dataclass: its fields decoded from the outputs when read
     _set(result, "_doubles", doubles.copy())  # the result's own copy (the next call reuses the scratch)
