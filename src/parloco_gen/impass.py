@@ -45,6 +45,7 @@ import numpy as np
 from ._arrays import _DOUBLES, _INTS, as_array, double_ptr, int_ptr, require_finite
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
+from ._lazy_record import LazyFields, _set
 
 __all__ = [
     "Geometry",
@@ -195,15 +196,48 @@ def _topology(contact: str, geometry: Geometry, spoke_difference, contact_distan
 # Forward kinematics
 # ---------------------------------------------------------------------------------------
 
-@dataclass(frozen=True)
-class ForwardResult:
+class _ForwardOutputs(LazyFields):
+    """One single forward kinematics call's outputs, owned by its result: ``_buffer`` (53
+    doubles: joints (3), both branches' poses (32), tail contacts (6), virtual joints (6),
+    spoke tips (6)) and ``_branch`` (0: the result, 1: its alternate). The arrays are decoded
+    (views of the buffer) when first read."""
+
+    __slots__ = ("_buffer", "_branch")
+
+    # the pose and the alternate alone (what is read most), the other arrays together
+    _groups = {"joints": "points", "tail_contact": "points", "virtual_joints": "points", "spoke_tips": "points"}
+
+    def _decode_pose(self) -> np.ndarray:
+        at = 3 + 16 * self._branch
+        return self._buffer[at:at + 16].reshape(4, 4)
+
+    def _decode_points(self) -> None:
+        buffer, branch = self._buffer, self._branch
+        _set(self, "joints", buffer[:3])
+        _set(self, "tail_contact", buffer[35 + 3 * branch:38 + 3 * branch])
+        _set(self, "virtual_joints", buffer[41 + 3 * branch:44 + 3 * branch])
+        _set(self, "spoke_tips", buffer[47:].reshape(2, 3))
+
+    def _decode_alternate(self) -> Optional["ForwardResult"]:
+        if self._branch == 1:
+            return None
+        alternate = _new(ForwardResult)
+        _set(alternate, "_buffer", self._buffer)
+        _set(alternate, "_branch", 1)
+        _set(alternate, "contact", self.contact)  # type: ignore[attr-defined]
+        return alternate
+
+
+@dataclass(frozen=True, slots=True)
+class ForwardResult(_ForwardOutputs):
     """One forward kinematics solution (Eqs. 9.1-9.8).
 
     pose: o_T_b (4, 4); tail_contact: P3 (3,) in the body frame; virtual_joints (3,);
     spoke_tips: (2, 3), P1 and P2 in the body frame; alternate: the same for the other
     tangent plane through P1P2 (the upper part of the sphere, sphere centre below its ground
     frame; None on the alternate itself); spoke_difference = d1 - d2 and contact_distance
-    = |P1 P2| are the topology constants inverse_kinematics takes.
+    = |P1 P2| are the topology constants inverse_kinematics takes. (A single call's result
+    keeps the call's outputs and builds each field when first read.)
     """
 
     joints: np.ndarray
@@ -272,27 +306,34 @@ def forward_kinematics(theta, d1, d2, contact: str = "parallel",
                         pose[..., 1, :, :], tail[..., 1, :], virtual[..., 1, :], status_array)
 
 
+# One single forward kinematics call's buffer, per thread (cffi releases the GIL): the
+# inputs and outputs of ForwardResult's _buffer, with the cffi pointers made once; a call
+# copies it into its result before anything else can run in its thread.
+_fk_scratch = threading.local()
+
+
+def _new_fk_scratch():
+    buffer = np.empty(53)
+    p = ffi.from_buffer(_DOUBLES, buffer)
+    _fk_scratch.buffers = (buffer, p, (p + 3, p + 35, p + 41, p + 47))
+    return _fk_scratch.buffers
+
+
 def _forward_single(geo: Geometry, contact: str, code: int, theta: float, d1: float,
                     d2: float) -> ForwardResult:
-    # One buffer and one cffi pointer for the inputs and all outputs: joints (3), both
-    # branches' poses (32), tail contacts (6), virtual joints (6), spoke tips (6).
-    buffer = np.empty(53)
-    buffer[0], buffer[1], buffer[2] = theta, d1, d2
-    pointer = ffi.from_buffer(_DOUBLES, buffer)
-    status = lib.parloco_impass_forward_kinematics(
-        geo._ptr, code, pointer, pointer + 3, pointer + 35, pointer + 41, pointer + 47)  # type: ignore[attr-defined]
-    joints = buffer[:3]
+    try:
+        scratch, pointer, outputs = _fk_scratch.buffers
+    except AttributeError:
+        scratch, pointer, outputs = _new_fk_scratch()
+    scratch[0], scratch[1], scratch[2] = theta, d1, d2
+    status = lib.parloco_impass_forward_kinematics(geo._ptr, code, pointer, *outputs)  # type: ignore[attr-defined]
+    buffer = scratch.copy()  # the result's own (the next call reuses the scratch)
     if status != 0:
-        _forward_error(status, joints, buffer[3:35])
-    poses = buffer[3:35].reshape(2, 4, 4)
-    tails, virtuals = buffer[35:41].reshape(2, 3), buffer[41:47].reshape(2, 3)
-    spoke_tips = buffer[47:].reshape(2, 3)
-    alternate = _new(ForwardResult)
-    alternate.__dict__.update(joints=joints, contact=contact, pose=poses[1], tail_contact=tails[1],
-                              virtual_joints=virtuals[1], spoke_tips=spoke_tips, alternate=None)
-    result = _new(ForwardResult)  # the frozen dataclass's fields, without its __init__'s cost
-    result.__dict__.update(joints=joints, contact=contact, pose=poses[0], tail_contact=tails[0],
-                           virtual_joints=virtuals[0], spoke_tips=spoke_tips, alternate=alternate)
+        _forward_error(status, buffer[:3], buffer[3:35])
+    result = _new(ForwardResult)  # the frozen dataclass: its arrays decoded from the buffer when read
+    _set(result, "_buffer", buffer)
+    _set(result, "_branch", 0)
+    _set(result, "contact", contact)
     return result
 
 

@@ -1,0 +1,313 @@
+"""Single-call results that decode their fields from one copy of the C outputs on first read
+(parloco_gen._lazy_record, issue 15 item 2): every field is there with its documented type and
+shape, the record is read-only, a kept result does not change when the next call runs, and it
+survives pickle and deepcopy with the same fields.
+"""
+from __future__ import annotations
+
+import copy
+import pickle
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from parloco_gen import Robot, Status, strider
+from parloco_gen import thesis_examples as thesis
+from parloco_gen._tracker import TrackerEstimate, TrackerWork
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def assert_same(a, b, path="result"):
+    """Field by field (arrays bitwise, NaN equal to NaN; records, tuples and lists recursively)."""
+    if hasattr(a, "_fields"):
+        assert type(a) is type(b), path
+        for name in a._fields:
+            assert_same(getattr(a, name), getattr(b, name), f"{path}.{name}")
+    elif isinstance(a, np.ndarray):
+        assert isinstance(b, np.ndarray) and a.dtype == b.dtype and a.shape == b.shape, path
+        np.testing.assert_array_equal(a, b, err_msg=path)
+    elif isinstance(a, (list, tuple)):
+        assert type(a) is type(b) and len(a) == len(b), path
+        for k, (x, y) in enumerate(zip(a, b)):
+            assert_same(x, y, f"{path}[{k}]")
+    elif isinstance(a, float) and a != a:
+        assert isinstance(b, float) and b != b, path
+    else:
+        assert type(a) is type(b) and a == b, f"{path}: {a!r} != {b!r}"
+
+
+def snapshot(record):
+    """Every field decoded now and deep-copied (what the record must still hold later)."""
+    return copy.deepcopy(record._asdict())
+
+
+def assert_record_contract(record, fields):
+    """The NamedTuple behaviour the record replaces: fields in order, read-only, indexable,
+    iterable, a NamedTuple-style repr, pickle and deepcopy with the same fields."""
+    assert record._fields == fields
+    assert len(record) == len(fields)
+    for k, name in enumerate(fields):
+        assert record[k] is getattr(record, name)
+    assert [id(v) for v in record] == [id(getattr(record, name)) for name in fields]
+    assert repr(record).startswith(f"{type(record).__name__}({fields[0]}=")
+    for name in fields + ("anything",):
+        with pytest.raises(AttributeError):
+            setattr(record, name, None)
+    with pytest.raises(AttributeError):
+        delattr(record, fields[0])
+    with pytest.raises(AttributeError):
+        record.no_such_field  # noqa: B018
+    for clone in (pickle.loads(pickle.dumps(record)), copy.deepcopy(record), copy.copy(record)):
+        assert_same(clone, record)
+    replaced = record._replace(**{fields[-1]: "changed"})
+    assert getattr(replaced, fields[-1]) == "changed"
+    assert_same(type(record)._make(tuple(record)), record)
+
+
+# ---- the tracker's estimate --------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def strider_robot():
+    return Robot.from_description(ROOT / "robots" / "strider.toml")
+
+
+def _table_stance(robot):
+    t = thesis.TABLE_3_1
+    pose = strider.body_pose(t["roll"], t["pitch"], t["yaw"], t["position"])
+    feet = np.array(thesis.TABLE_3_2)
+    return pose, feet, robot.inverse_displacement(pose, feet)
+
+
+def _log(robot, pose, feet, cycles):
+    poses = np.repeat(pose[None], cycles, axis=0)
+    poses[:, 0, 3] += 0.002 * np.sin(np.arange(cycles) * 0.3)
+    poses[:, 2, 3] += 0.003 * np.cos(np.arange(cycles) * 0.2)
+    joints = np.array([robot.inverse_displacement(p, feet) for p in poses])
+    sensor_ok = np.ones((cycles, 3, 3), dtype=bool)
+    sensor_ok[cycles // 2:, 2, 1] = False  # one reading lost midway: 3-3-3, then 3-3-2
+    return joints, sensor_ok
+
+
+def test_tracker_estimates_kept_in_a_list_do_not_change_on_later_steps(strider_robot):
+    pose, feet, _ = _table_stance(strider_robot)
+    joints, sensor_ok = _log(strider_robot, pose, feet, 24)
+    tracker = strider_robot.tracker((0, 1, 2), feet=feet)
+    kept, at_the_time = [], []
+    for k, reading in enumerate(joints):
+        estimate = tracker.step(reading, None if sensor_ok[k].all() else sensor_ok[k])
+        kept.append(estimate)
+        # half of them decoded at once, the other half only after every later step ran
+        at_the_time.append(snapshot(estimate) if k % 2 == 0 else None)
+    log = strider_robot.tracker((0, 1, 2), feet=feet).run(joints, sensor_ok)
+    for k, estimate in enumerate(kept):
+        if at_the_time[k] is not None:
+            for name, value in at_the_time[k].items():
+                assert_same(getattr(estimate, name), value, f"step {k}: {name}")
+        np.testing.assert_array_equal(estimate.pose, log.pose[k])
+        np.testing.assert_array_equal(estimate.joints, log.joints[k])
+        np.testing.assert_array_equal(estimate.excluded, log.excluded[k])
+        assert (int(estimate.status), estimate.case, estimate.branch_changed) == \
+            (int(log.status[k]), log.case[k], bool(log.branch_changed[k])), k
+    assert [e.case for e in kept] == ["3-3-3"] * 12 + ["3-3-2"] * 12
+    assert not kept[0].excluded.any() and kept[-1].excluded[2, 1] and kept[-1].excluded.sum() == 1
+    assert kept[0].work.complete_solves == 1 and kept[1].work.complete_solves == 0  # each its own
+
+
+def test_tracker_estimate_fields_types_and_record_contract(strider_robot):
+    _, feet, joints = _table_stance(strider_robot)
+    tracker = strider_robot.tracker((0, 1, 2), feet=feet)
+    estimate = tracker.step(joints)
+    assert isinstance(estimate, TrackerEstimate)
+    assert estimate.pose.shape == (4, 4) and estimate.pose.dtype == np.float64
+    assert estimate.joints.shape == (3, 3) and estimate.excluded.dtype == bool and estimate.faulty.shape == (3, 3)
+    assert estimate.status is Status.OK and estimate.case == "3-3-3" and estimate.stance == (0, 1, 2)
+    for name in ("branch_changed", "fault_detected", "complete_solve"):
+        assert type(getattr(estimate, name)) is bool
+    for name in ("condition", "residual"):
+        assert type(getattr(estimate, name)) is float
+    assert type(estimate.redundancy) is int and type(estimate.iterations) is int
+    assert estimate.fault is None and estimate.singularity is None
+    assert isinstance(estimate.work, TrackerWork) and estimate.work.fits >= 1
+    assert_record_contract(tracker.step(joints), TrackerEstimate._fields)
+    built = TrackerEstimate(*tuple(estimate))  # the NamedTuple's constructor still works
+    assert_same(built, estimate)
+    with pytest.raises(TypeError):
+        TrackerEstimate(estimate.pose)  # fields without defaults are required
+
+
+# ---- Robot.forward_displacement ----------------------------------------------------------
+
+def test_stance_result_kept_does_not_change_on_the_next_call_and_keeps_its_contract(strider_robot):
+    import dataclasses
+
+    from parloco_gen._stance_fk import StanceResult, StanceSolution
+
+    pose, feet, joints = _table_stance(strider_robot)
+    sensed = np.ones((3, 3), dtype=bool)
+    for leg, joint in thesis.TABLE_3_4_UNSENSED:
+        sensed[leg, joint] = False
+    first = strider_robot.forward_displacement(joints, sensed, (0, 1, 2), feet=feet)
+    early = strider_robot.forward_displacement(joints, sensed, (0, 1, 2), feet=feet)
+    early_fields = copy.deepcopy(dataclasses.asdict(early))  # decoded at once
+    # other calls in between: another case (3-3-3, one solution) and another stance order
+    other = strider_robot.forward_displacement(joints + 0.01, np.ones((3, 3), bool), (1, 2, 0), feet=feet[[1, 2, 0]])
+    assert other.case == "3-3-3" and len(other.solutions) == 1 and other.stance == (1, 2, 0)
+    assert isinstance(first, StanceResult) and dataclasses.is_dataclass(first)
+    assert first.case == "2-2-2" and first.total == 16 and first.status is Status.OK and first.stance == (0, 1, 2)
+    assert type(first.closest) is float and type(first.consistent) is bool and first.consistent
+    assert len(first.solutions) == 6 and len(first.poses) == 6  # Table 3.4: six real solutions
+    assert all(isinstance(s, StanceSolution) and s.pose.shape == (4, 4) and s.joints.shape == (3, 3)
+               and s.feet.shape == (3, 3) and type(s.residual) is float and type(s.stable) is bool
+               for s in first.solutions)
+    assert [s.pose_index for s in first.solutions] == list(range(6))
+    assert any(np.allclose(p, pose, atol=1e-9) for p in first.poses)  # the pose of Table 3.1 is among them
+    np.testing.assert_array_equal(first.sensed, sensed)
+    for name, value in early_fields.items():
+        assert_same(getattr(early, name), value, name)
+    for a, b in zip(first.solutions, early.solutions):
+        assert_same(a, b)
+    assert first.solutions[0].pose.base is not early.solutions[0].pose.base  # each owns its outputs
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        first.case = "3-3-3"  # type: ignore[misc]
+    for clone in (pickle.loads(pickle.dumps(first)), copy.deepcopy(first)):
+        for f in dataclasses.fields(StanceResult):
+            assert_same(getattr(clone, f.name), getattr(first, f.name), f.name)
+    assert "solutions=[StanceSolution(pose=array(" in repr(first) and "sensed" not in repr(first)
+    # a mask kept by the result is its own: changing it changes neither the next call nor the cache
+    first.sensed[:] = True
+    assert strider_robot.forward_displacement(joints, sensed, (0, 1, 2), feet=feet).case == "2-2-2"
+    assert first.sensed.all() and not early.sensed.all()
+
+
+def test_stance_fast_path_keeps_every_input_check(strider_robot):
+    pose, feet, joints = _table_stance(strider_robot)
+    sensed = np.ones((3, 3), dtype=bool)
+    sensed[0, 2] = sensed[1, 2] = sensed[2, 2] = False
+    fd = strider_robot.forward_displacement
+    bad = joints.copy()
+    bad[0, 0] = np.nan
+    with pytest.raises(ValueError, match="sensed readings of the stance legs must be finite"):
+        fd(bad, sensed, (0, 1, 2), feet=feet)
+    bad[0, 0], bad[0, 2] = 0.0, np.nan  # an unsensed reading is ignored
+    assert fd(bad, sensed, (0, 1, 2), feet=feet).case == "2-2-2"
+    with pytest.raises(ValueError, match="collinear"):
+        fd(joints, sensed, (0, 1, 2), feet=np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0]]))
+    with pytest.raises(ValueError, match="finite"):
+        fd(joints, sensed, (0, 1, 2), feet=np.full((3, 3), np.nan))
+    with pytest.raises(ValueError, match="feet is required"):
+        fd(joints, sensed, (0, 1, 2))
+    for tolerance in (-1.0, float("nan"), float("inf"), "1e-6"):
+        with pytest.raises(ValueError, match="tolerance"):
+            fd(joints, sensed, (0, 1, 2), feet=feet, tolerance=tolerance)
+    with pytest.raises(ValueError, match="distinct"):
+        fd(joints, sensed, (0, 1, 1), feet=feet)
+    with pytest.raises(ValueError):
+        fd(joints, sensed, (0, 1, 3), feet=feet)
+    two_legs = sensed.copy()
+    two_legs[2] = False
+    with pytest.raises(ValueError, match="no sensed joint"):
+        fd(joints, two_legs, (0, 1, 2), feet=feet)
+    assert fd(joints, sensed, (0, 1, 2), feet=feet, tolerance=0).case == "2-2-2"  # an int tolerance
+
+
+# ---- Robot.leg_inverse_kinematics ----------------------------------------------------------
+
+def test_leg_branches_kept_do_not_change_on_the_next_call(strider_robot):
+    from parloco_gen.robot import Branch
+
+    _, _, joints = _table_stance(strider_robot)
+    feet = strider_robot.feet_from_joints(joints)
+    first = strider_robot.leg_inverse_kinematics(0, feet[0])
+    at_the_time = [copy.deepcopy(tuple(b)) for b in first]
+    second = strider_robot.leg_inverse_kinematics(0, feet[0] + [0.05, -0.03, 0.02])  # other joints
+    far = strider_robot.leg_inverse_kinematics(0, np.array([50.0, 0.0, 0.0]))  # out of reach: none
+    assert len(first) == len(second) == 4 and far == []
+    for branch, kept in zip(first, at_the_time):
+        assert type(branch) is Branch and isinstance(branch, tuple)
+        assert_same(tuple(branch), kept)
+        assert branch.joints.shape == (3,) and branch.joints.flags.writeable
+        assert type(branch.residual) is float and branch.residual < 1e-12
+        assert type(branch.within_limits) is bool and type(branch.singular) is bool and not branch.singular
+    assert not np.allclose(first[0].joints, second[0].joints)
+    assert [b.branch for b in first] == list(strider_robot.legs[0].branch_labels)
+    assert any(np.allclose(b.joints, joints[0], atol=1e-9) for b in first)
+    first[0].joints[:] = 0.0  # a branch's joints are its own: the next call is not affected
+    assert_same(strider_robot.leg_inverse_kinematics(0, feet[0])[1], first[1])
+
+
+# ---- IMPASS ----------------------------------------------------------------------------------
+
+def test_impass_solutions_kept_do_not_change_and_keep_the_namedtuple_contract():
+    from parloco_gen import impass
+
+    targets = {"h14": 5.336, "h24": 4.438}
+    first = impass.inverse_kinematics(targets, contact="parallel", spoke_difference=4.0)
+    early = impass.inverse_kinematics(targets, contact="parallel", spoke_difference=4.0)
+    early_fields = [snapshot(s) for s in early]  # decoded at once
+    other = impass.inverse_kinematics({"h14": 5.0, "h24": 4.0}, contact="parallel", spoke_difference=4.0)
+    assert len(first) == 4 and len(other) >= 1
+    for solution, kept, fields in zip(first, early, early_fields):
+        assert isinstance(solution, impass.Solution)
+        for name, value in fields.items():
+            assert_same(getattr(kept, name), value, name)
+        assert_same(solution, kept)
+        assert type(solution.theta) is float and type(solution.d1) is float and type(solution.flags) is int
+        assert solution.pose.shape == (4, 4) and solution.virtual_joints.shape == (3,)
+        assert solution.tail_contact.shape == (3,) and solution.method == "virtual_serial"
+        assert solution.residual == 0.0
+        np.testing.assert_allclose(solution.pose[:2, 3], [5.336, 4.438], atol=1e-9)
+        np.testing.assert_array_equal(solution.joints, [solution.theta, solution.d1, solution.d2])
+        assert solution.feasible == all(solution.checks.values())
+        theta, d1, d2, *_ = solution  # unpacks as the NamedTuple did
+        assert (theta, d1, d2) == (solution.theta, solution.d1, solution.d2)
+        assert solution == solution and solution != 1  # (two with equal arrays: ambiguous, as tuples)
+    assert not np.allclose(other[0].pose, first[0].pose)
+    assert_record_contract(first[0], impass.Solution._fields)
+    made = impass.Solution(first[0].theta, first[0].d1, first[0].d2, first[0].virtual_joints, first[0].pose,
+                           first[0].tail_contact, first[0].flags, "forward_model")
+    assert made.residual == 0.0 and made.method == "forward_model" and made.feasible == first[0].feasible
+
+
+def test_impass_forward_result_kept_does_not_change_on_the_next_call():
+    import dataclasses
+
+    from parloco_gen import impass
+
+    first = impass.forward_kinematics(0.5, 14.0, 10.0)
+    early = impass.forward_kinematics(0.5, 14.0, 10.0)
+    early_fields = copy.deepcopy(dataclasses.asdict(early))
+    impass.forward_kinematics(-0.3, 12.0, 9.0)
+    for name, value in early_fields.items():
+        if name != "alternate":
+            assert_same(getattr(early, name), value, name)
+    for name in ("pose", "tail_contact", "virtual_joints", "spoke_tips"):
+        assert_same(getattr(first.alternate, name), early_fields["alternate"][name], f"alternate.{name}")
+    assert first.alternate.alternate is None and first.contact == first.alternate.contact == "parallel"
+    assert first.pose.shape == (4, 4) and first.spoke_tips.shape == (2, 3)
+    np.testing.assert_array_equal(first.joints, [0.5, 14.0, 10.0])
+    assert first.spoke_difference == 4.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        first.contact = "skew"  # type: ignore[misc]
+    for clone in (pickle.loads(pickle.dumps(first)), copy.deepcopy(first)):
+        for f in dataclasses.fields(first):
+            if f.name != "alternate":
+                assert_same(getattr(clone, f.name), getattr(first, f.name), f.name)
+        np.testing.assert_array_equal(clone.alternate.pose, first.alternate.pose)
+
+
+def test_stance_checks_name_the_first_bad_input_whatever_the_feet_type(strider_robot):
+    """Readings are checked before feet, whether the feet come as an array (checked after the
+    C solve refused them) or as a list (checked before it), as before the fast path."""
+    _, feet, joints = _table_stance(strider_robot)
+    bad = joints.copy()
+    bad[1, 1] = np.inf
+    collinear = [[0.0, 0, 0], [1, 0, 0], [2, 0, 0]]
+    for given in (collinear, np.array(collinear)):
+        with pytest.raises(ValueError, match="readings of the stance legs must be finite"):
+            strider_robot.forward_displacement(bad, np.ones((3, 3), bool), (0, 1, 2), feet=given)
+        with pytest.raises(ValueError, match="collinear"):
+            strider_robot.forward_displacement(joints, np.ones((3, 3), bool), (0, 1, 2), feet=given)
+    listed = strider_robot.forward_displacement(joints, np.ones((3, 3), bool), (0, 1, 2), feet=feet.tolist())
+    assert listed.case == "3-3-3" and len(listed.solutions) == 1
