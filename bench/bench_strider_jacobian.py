@@ -28,7 +28,7 @@ from parloco_gen import strider  # noqa: E402
 BATCH = 100_000
 
 
-def c_loop_ns() -> tuple[float, float]:
+def c_loop_ns() -> tuple[float, float, float]:
     with tempfile.TemporaryDirectory() as tmp:
         exe = Path(tmp) / "c_bench_strider_jacobian"
         sources = sorted(str(p) for p in (ROOT / "generated").glob("*.c"))
@@ -36,8 +36,8 @@ def c_loop_ns() -> tuple[float, float]:
                         str(ROOT / "bench" / "c_bench_strider_jacobian.c"), *sources, "-lm", "-o",
                         str(exe)], check=True)
         out = subprocess.run([str(exe), "300"], check=True, capture_output=True, text=True).stdout
-    jacobians_ns, conditioning_ns, _ = out.split()
-    return float(jacobians_ns), float(conditioning_ns)
+    thesis_ns, general_ns, conditioning_ns, _ = out.split()
+    return float(thesis_ns), float(general_ns), float(conditioning_ns)
 
 
 def lambdified_whole_robot():
@@ -60,7 +60,7 @@ def main() -> int:
     joints = np.column_stack([rng.uniform(-0.5, 0.5, (BATCH, 3)), rng.uniform(0.3, 1.2, (BATCH, 3)),
                               -rng.uniform(0.4, 1.8, (BATCH, 3))]).reshape(BATCH, 3, 3)
     print("STriDER whole-robot Jacobians (J_x 9x6 and J_q, Eqs. 4.5-4.10)")
-    ns_c, ns_conditioning = c_loop_ns()
+    ns_thesis_c, ns_c, ns_conditioning = c_loop_ns()
 
     one = joints[0]
     calls = 20000
@@ -92,7 +92,8 @@ def main() -> int:
                                          repeat=5)) / 2000 * 1e9
 
     rows = [
-        ("C loop (generated C, -O2)", ns_c, None, "target <= 300 ns"),
+        ("C loop, strider_jacobians (thesis)", ns_thesis_c, None, "target <= 300 ns"),
+        ("C loop, stance_jacobians (general)", ns_c, None, "what strider.jacobians calls"),
         ("Python, one call", ns_call, ns_baseline_call, ""),
         (f"Python, batched over {BATCH:,} configs", ns_batch, ns_baseline_batch, ""),
     ]

@@ -27,6 +27,9 @@
 #include "parloco_tracker.h"
 
 static double strider_model[PARLOCO_STRIDER_MODEL_SIZE];
+/* STriDER's three legs as the general stance kernels take them (strider.jacobians calls
+ * parloco_stance_jacobians on its robot: src/parloco_gen/_strider_robot.py) */
+static double strider_poe[3 * PARLOCO_LEG_POE_SIZE];
 static const double IMPASS[PARLOCO_IMPASS_GEOMETRY_SIZE] = {16.0, 0.0, -35.0, 14.0, 21.0, 23.5};
 static const int KNEE[3] = {PARLOCO_STRIDER_KNEE_DOWN, PARLOCO_STRIDER_KNEE_DOWN,
                             PARLOCO_STRIDER_KNEE_DOWN};
@@ -136,17 +139,17 @@ static void fk_polynomial(const double *in, size_t items, Outputs out)
     parloco_strider_fk_polynomial(strider_model, in, unsensed, in + 12, 0.0, out.d);
 }
 
-/* joints[9] */
+/* joints[9]: the general kernel on STriDER's legs, the entry point strider.jacobians calls */
 static void jacobians(const double *in, size_t items, Outputs out)
 {
     (void)items;
-    parloco_strider_jacobians(strider_model, in, out.d, out.d + 54);
+    parloco_stance_jacobians(strider_poe, in, out.d, out.d + 54);
 }
 
 /* joints[9 N] */
 static void jacobians_batch(const double *in, size_t items, Outputs out)
 {
-    parloco_strider_jacobians_batch(items, strider_model, in, 9, out.d, out.d + 54 * items, out.n);
+    parloco_stance_jacobians_batch(items, strider_poe, in, 9, out.d, out.d + 54 * items, out.n);
 }
 
 /* active[9] (0/1), joints[9]; tolerance 1e-9 */
@@ -596,6 +599,10 @@ int main(void)
     }
     if (parloco_strider_model_init(geometry, strider_model) != PARLOCO_OK) {
         return 1;
+    }
+    for (leg = 0; leg < 3; ++leg) {
+        parloco_strider_leg_poe(strider_model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg,
+                                strider_poe + PARLOCO_LEG_POE_SIZE * leg);
     }
     while (scanf("%127s %ld %lu %4095s", name, &calls, &items, path) == 4) {
         const Case *c = find(name);

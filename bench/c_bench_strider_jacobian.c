@@ -1,11 +1,15 @@
-/* C-loop benchmark of the whole-robot Jacobians (parloco_strider_jacobians: 3 legs, J_x 9x6
- * and J_q) and of the conditioning check, built by bench/bench_strider_jacobian.py against
- * generated/. Prints ns per jacobians() call, ns per conditioning call, and a checksum. */
+/* C-loop benchmark of the whole-robot Jacobians (3 legs, J_x 9x6 and J_q): the thesis kernel
+ * parloco_strider_jacobians and the general stance kernel parloco_stance_jacobians on STriDER's
+ * legs (what strider.jacobians calls), and of the conditioning check, built by
+ * bench/bench_strider_jacobian.py against generated/. Prints ns per call of each kernel, ns per
+ * conditioning call, and a checksum. */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
+#include "parloco_leg.h"
+#include "parloco_stance_jacobian.h"
 #include "parloco_strider.h"
 #include "parloco_strider_jacobian.h"
 
@@ -24,7 +28,9 @@ int main(int argc, char **argv)
     static const int active[9] = {1, 1, 1, 1, 1, 1, 1, 1, 1};
     const long repeats = argc > 1 ? atol(argv[1]) : 300;
     double geometry[PARLOCO_STRIDER_GEOMETRY_SIZE], model[PARLOCO_STRIDER_MODEL_SIZE];
-    double J_x[54], J_q[9], report[4], checksum = 0.0, best = 1e30, best_conditioning = 1e30;
+    double poe[3 * PARLOCO_LEG_POE_SIZE];
+    double J_x[54], J_q[9], report[4], checksum = 0.0, best = 1e30, best_general = 1e30,
+           best_conditioning = 1e30;
     int leg, k, j, trial;
     for (leg = 0; leg < 3; ++leg) {
         double *g = geometry + 7 * leg;
@@ -33,6 +39,9 @@ int main(int argc, char **argv)
     }
     if (parloco_strider_model_init(geometry, model) != PARLOCO_OK) {
         return 1;
+    }
+    for (leg = 0; leg < 3; ++leg) {
+        parloco_strider_leg_poe(model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg, poe + PARLOCO_LEG_POE_SIZE * leg);
     }
     for (k = 0; k < CONFIGURATIONS; ++k) {
         for (j = 0; j < 9; ++j) {
@@ -51,6 +60,15 @@ int main(int argc, char **argv)
         ns = (now_seconds() - start) * 1e9 / ((double)repeats * CONFIGURATIONS);
         best = ns < best ? ns : best;
         start = now_seconds();
+        for (r = 0; r < repeats; ++r) {
+            for (k = 0; k < CONFIGURATIONS; ++k) {
+                parloco_stance_jacobians(poe, joints[k], J_x, J_q);
+                checksum += J_x[31] + J_q[4];
+            }
+        }
+        ns = (now_seconds() - start) * 1e9 / ((double)repeats * CONFIGURATIONS);
+        best_general = ns < best_general ? ns : best_general;
+        start = now_seconds();
         for (r = 0; r < repeats / 10 + 1; ++r) {
             for (k = 0; k < CONFIGURATIONS; ++k) {
                 parloco_strider_jacobian_conditioning(model, joints[k], active, 1e-9, report);
@@ -60,6 +78,6 @@ int main(int argc, char **argv)
         ns = (now_seconds() - start) * 1e9 / ((double)(repeats / 10 + 1) * CONFIGURATIONS);
         best_conditioning = ns < best_conditioning ? ns : best_conditioning;
     }
-    printf("%.3f %.3f %.6g\n", best, best_conditioning, checksum);
+    printf("%.3f %.3f %.3f %.6g\n", best, best_general, best_conditioning, checksum);
     return 0;
 }

@@ -24,7 +24,7 @@ from __future__ import annotations
 import numbers
 from dataclasses import dataclass, field
 from itertools import combinations
-from typing import Optional
+from typing import NamedTuple, Optional, Sequence
 
 import numpy as np
 
@@ -32,22 +32,49 @@ from . import _line_geometry as lg
 from ._arrays import double_ptr, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
-from ._strider_jacobian import (
-    GEOMETRY_FACTOR,
-    RANK_TOLERANCE,
-    ScrewAxis,
-    SingularJacobianError,
-    _normalised_twists,
-    _screw_axis,
-)
 
-__all__ = ["StanceSingularityReport", "jacobians", "singularity", "stance_legs", "active_rows"]
+__all__ = ["StanceSingularityReport", "jacobians", "singularity", "stance_legs", "active_rows",
+           "forward_analysis", "ForwardAnalysis", "ScrewAxis", "SingularJacobianError"]
+
+#: Default relative tolerance, PARLOCO_STRIDER_RANK_TOLERANCE in parloco_strider_jacobian.h:
+#: a singular value counts as zero when sigma <= RANK_TOLERANCE * sigma_max, a J_q entry when
+#: |J_q| <= RANK_TOLERANCE * (the leg's length scale).
+RANK_TOLERANCE = 1e-9
+#: Geometric predicates (a point on a line or plane, two lines meeting) of the variety
+#: classification compare lengths with GEOMETRY_FACTOR * tolerance * (robot size).
+GEOMETRY_FACTOR = 1e3
 
 _POE = lib.PARLOCO_LEG_POE_SIZE
 _ROWS = lib.PARLOCO_STANCE_JACOBIAN_ROWS
 #: PARLOCO_STANCE_JACOBIAN_FOOT_ON_AXIS of parloco_stance_jacobian.h: a foot within this times
 #: the leg scale of a joint axis is on it (tests/test_stance_jacobian.py checks the header).
 FOOT_ON_AXIS = 1e-6
+
+
+class SingularJacobianError(ValueError):
+    """The configuration is singular for the requested instantaneous kinematics.
+
+    ``.kind`` is ``"inverse"`` (a J_q entry vanishes or a reciprocal line is undefined, Eqs.
+    5.1-5.2: ``.joints`` lists the (leg, joint) pairs, in the calling module's numbering, whose
+    rates are undetermined) or ``"forward"`` (the active rows of J_x have rank < 6: the twist is
+    not determined; see the singularity report).
+    """
+
+    def __init__(self, message: str, kind: str, joints: Sequence[tuple[int, int]] = ()):
+        super().__init__(message)
+        self.kind = kind
+        self.joints = list(joints)
+
+
+@dataclass(frozen=True)
+class ScrewAxis:
+    """The axis of a free twist [w; v] (base frame; STriDER's body frame): a point on it
+    closest to the base origin [m] (None for a pure translation), the unit direction, and the
+    pitch |v_par| / |w| [m/rad] (0 for a pure rotation, inf for a translation)."""
+
+    point: Optional[np.ndarray]
+    direction: np.ndarray
+    pitch: float
 
 
 def stance_legs(robot, stance) -> tuple[int, int, int]:
@@ -222,18 +249,77 @@ class StanceSingularityReport:
         return "\n".join(lines)
 
 
-def _fix(J_x: np.ndarray, mask: np.ndarray, defined: np.ndarray, tolerance: float):
-    """Fewest extra defined rows (first in row order) that make the active rows rank 6."""
-    if lg.rank(J_x[mask & defined], tolerance) == 6:
+def _normalised_twists(basis: np.ndarray) -> np.ndarray:
+    """Unit twists, each signed so that its largest component is positive."""
+    out = []
+    for twist in basis:
+        twist = twist / np.linalg.norm(twist)
+        biggest = int(np.argmax(np.abs(twist)))
+        out.append(twist if twist[biggest] > 0 else -twist)
+    return np.array(out).reshape(-1, 6)
+
+
+def _screw_axis(twist: np.ndarray, scale: float, tolerance: float) -> ScrewAxis:
+    omega, velocity = twist[:3], twist[3:]
+    pitch = lg.twist_pitch(twist, scale, tolerance)
+    if not np.isfinite(pitch):
+        return ScrewAxis(None, velocity / np.linalg.norm(velocity), np.inf)
+    return ScrewAxis(np.cross(omega, velocity) / (omega @ omega), omega / np.linalg.norm(omega),
+                     pitch)
+
+
+def _fix(J_x: np.ndarray, used: np.ndarray, candidates: np.ndarray, tolerance: float):
+    """Fewest extra ``candidates`` rows (first in row order) that make the ``used`` rows rank 6."""
+    if lg.rank(J_x[used], tolerance) == 6:
         return []
-    passive = [k for k in range(_ROWS) if not mask[k] and defined[k]]
+    passive = [k for k in range(_ROWS) if candidates[k] and not used[k]]
     for size in range(1, len(passive) + 1):
         for extra in combinations(passive, size):
-            rows = mask & defined
+            rows = used.copy()
             rows[list(extra)] = True
             if lg.rank(J_x[rows], tolerance) == 6:
                 return list(extra)
     return None
+
+
+class ForwardAnalysis(NamedTuple):
+    """The forward-singularity part of a report, rows numbered as J_x's (0-8): see
+    :func:`forward_analysis`."""
+
+    rank: int
+    singular_values: np.ndarray
+    free_twists: np.ndarray
+    screw_axes: list
+    circuits: list  # (rows of one smallest dependent subset, Merlet type), first = ``circuit``
+    fix: Optional[list]  # extra rows, [] at rank 6, None when no candidates restore rank 6
+    scale: float  # the robot's size [m]: the largest foot distance from the base origin
+
+
+def forward_analysis(J_x: np.ndarray, used: np.ndarray, candidates: np.ndarray, feet: np.ndarray,
+                     tolerance: float) -> ForwardAnalysis:
+    """Rank, free twists, line varieties and the fix of the reciprocal screws ``J_x[used]``
+    (thesis Ch. 5, Sec. 5.3's Cases by :mod:`parloco_gen._line_geometry`).
+
+    ``used``/``candidates`` (9,) bool: the rows analysed, and the rows a fix may add; row
+    ``3 m + j`` is a line through ``feet[m]`` (3, 3) [m, base frame]. ``tolerance`` relative, as
+    :func:`singularity`'s. Every robot's report (Robot.singularity, strider.singularity) is this.
+    """
+    scale = max(float(np.max(np.linalg.norm(feet, axis=1))), 1e-3)
+    geometric = GEOMETRY_FACTOR * tolerance
+    active_matrix = J_x[used]
+    sigma = np.linalg.svd(active_matrix, compute_uv=False)
+    rank_value = lg.rank(active_matrix, tolerance)
+    free = _normalised_twists(lg.null_space(active_matrix, tolerance)) if rank_value < 6 \
+        else np.zeros((0, 6))
+    axes = [_screw_axis(t, scale, geometric) for t in free]
+    circuits: list = []
+    if rank_value < 6:
+        rows = [k for k in range(_ROWS) if used[k]]
+        lines = [lg.Line.from_row(J_x[k], feet[k // 3]) for k in rows]
+        for subset in lg.minimal_circuits(lines, tolerance):
+            members = [lines[i] for i in subset]
+            circuits.append((tuple(rows[i] for i in subset), lg.classify_circuit(members, geometric, scale)))
+    return ForwardAnalysis(rank_value, sigma, free, axes, circuits, _fix(J_x, used, candidates, tolerance), scale)
 
 
 def _foot_on_axis(robot, leg: int, joints: np.ndarray, foot: np.ndarray, length: float):
@@ -265,8 +351,6 @@ def singularity(robot, joints, active, stance, tolerance: float = RANK_TOLERANCE
     if status[0] == Status.BAD_INPUT:
         raise ValueError("joints of the stance legs must be finite angles (|angle| <= 1e6 rad)")
     feet = robot.feet_from_joints(q)[list(legs)]
-    scale = max(float(np.max(np.linalg.norm(feet, axis=1))), 1e-3)
-    geometric = GEOMETRY_FACTOR * tolerance
     defined = np.array([np.all(np.isfinite(J_x[k])) for k in range(_ROWS)])
     evidence: list[str] = []
 
@@ -294,29 +378,12 @@ def singularity(robot, joints, active, stance, tolerance: float = RANK_TOLERANCE
                                 "forward analysis")
 
     pair_of = [(legs[k // 3], k % 3) for k in range(_ROWS)]
-    used = mask & defined
-    active_matrix = J_x[used]
-    sigma = np.linalg.svd(active_matrix, compute_uv=False)
-    rank_value = lg.rank(active_matrix, tolerance)
-    free = _normalised_twists(lg.null_space(active_matrix, tolerance)) if rank_value < 6 \
-        else np.zeros((0, 6))
-    axes = [_screw_axis(t, scale, geometric) for t in free]
-
-    variety: Optional[str] = None
-    circuit: tuple[tuple[int, int], ...] = ()
-    circuits: list = []
-    if rank_value < 6:
-        rows = [k for k in range(_ROWS) if used[k]]
-        lines = [lg.Line.from_row(J_x[k], feet[k // 3]) for k in rows]
-        for subset in lg.minimal_circuits(lines, tolerance):
-            members = [lines[i] for i in subset]
-            circuits.append((tuple(pair_of[rows[i]] for i in subset),
-                             lg.classify_circuit(members, geometric, scale)))
-        if circuits:
-            circuit, variety = circuits[0]
-    fix_rows = _fix(J_x, mask, defined, tolerance)
+    forward = forward_analysis(J_x, mask & defined, defined, feet, tolerance)
+    circuits = [(tuple(pair_of[k] for k in rows), kind) for rows, kind in forward.circuits]
+    circuit, variety = circuits[0] if circuits else ((), None)
     return StanceSingularityReport(
         stance=legs, active=tuple(pair_of[k] for k in range(_ROWS) if mask[k]), inverse=inverse,
-        rank=rank_value, variety=variety, circuit=circuit, circuits=circuits, free_twists=free,
-        screw_axes=axes, fix=None if fix_rows is None else [pair_of[k] for k in fix_rows],
-        singular_values=sigma, J_x=J_x, J_q=J_q, evidence=evidence)
+        rank=forward.rank, variety=variety, circuit=circuit, circuits=circuits,
+        free_twists=forward.free_twists, screw_axes=forward.screw_axes,
+        fix=None if forward.fix is None else [pair_of[k] for k in forward.fix],
+        singular_values=forward.singular_values, J_x=J_x, J_q=J_q, evidence=evidence)

@@ -24,7 +24,6 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass, field
-from itertools import combinations
 from typing import Optional, Sequence
 
 import numpy as np
@@ -42,6 +41,14 @@ from ._arrays import (
 )
 from ._core import ffi, lib
 from ._errors import Status
+from ._stance_jacobian import (  # the general machinery; re-exported names keep their strider spelling
+    GEOMETRY_FACTOR,
+    RANK_TOLERANCE,
+    ScrewAxis,
+    SingularJacobianError,
+    forward_analysis,
+)
+from ._strider_robot import stance_poe_pointer
 from .strider import Geometry, _DEFAULT_GEOMETRY, _model, leg_frames
 
 __all__ = [
@@ -61,36 +68,19 @@ __all__ = [
     "singularity",
 ]
 
-#: Default relative tolerance, PARLOCO_STRIDER_RANK_TOLERANCE in parloco_strider_jacobian.h:
-#: a singular value counts as zero when sigma <= RANK_TOLERANCE * sigma_max, a J_q entry when
-#: |J_q| <= RANK_TOLERANCE * (L3 + L4).
-RANK_TOLERANCE = 1e-9
-#: Geometric predicates (a point on a line or plane, two lines meeting) of the variety
-#: classification compare lengths with GEOMETRY_FACTOR * tolerance * (robot size).
-GEOMETRY_FACTOR = 1e3
 #: Joint numbers of ``(leg, joint)`` pairs (thesis theta_{joint, leg}) and their names.
 JOINT_NAMES = {2: "rotator", 3: "flexure", 4: "knee"}
+#: PARLOCO_STRIDER_FOOT_AT_FLEXURE of parloco_strider_jacobian.h: a foot within this times
+#: L3 + L4 of its flexure joint leaves Eq. 4.9's direction undefined.
+FOOT_AT_FLEXURE = 1e-6
 _FRAMES = ("body", "global")
 _LEG_MODEL = lib.PARLOCO_STRIDER_LEG_MODEL_SIZE
 _STATUS = {int(s): s for s in Status}
+_OK, _SINGULAR = int(Status.OK), int(Status.SINGULAR)
 #: Results are frozen dataclasses; single calls fill a bare instance's fields (the attributes
 #: __init__ would set) instead of paying a frozen __setattr__ per field.
 _new = object.__new__
 _from_buffer = ffi.from_buffer
-
-
-class SingularJacobianError(ValueError):
-    """The configuration is singular for the requested instantaneous kinematics.
-
-    ``.kind`` is ``"inverse"`` (a J_q entry vanishes, Eqs. 5.1-5.2: ``.joints`` lists the
-    ``(leg, joint)`` pairs whose rates are undetermined) or ``"forward"`` (the active rows of
-    J_x have rank < 6: the twist is not determined; see :func:`singularity`).
-    """
-
-    def __init__(self, message: str, kind: str, joints: Sequence[tuple[int, int]] = ()):
-        super().__init__(message)
-        self.kind = kind
-        self.joints = list(joints)
 
 
 # ---------------------------------------------------------------------------------------
@@ -213,20 +203,24 @@ def jacobians(joints, geometry: Geometry | None = None):
     Raises ValueError for NaN/inf or a wrong shape, :class:`SingularJacobianError` when a foot
     sits on its flexure joint (L3 = L4, theta4 = pi), where Eq. 4.9's direction is undefined.
     """
-    model = _model(geometry)
+    # The general stance kernel (Robot.jacobians, parloco_stance_jacobians) on STriDER's robot:
+    # its rows are Eqs. 4.7-4.9 wherever the reciprocal line is unique.
+    geometry = _geometry(geometry)
+    poe = stance_poe_pointer(geometry)
     joints_pointer = exact_pointer(joints, (3, 3))
     if joints_pointer is not None:  # one configuration as C takes it
         J_x, J_q = np.empty((9, 6)), np.empty(9)
-        if lib.parloco_strider_jacobians(model, joints_pointer, _from_buffer(_DOUBLES, J_x),
-                                         _from_buffer(_DOUBLES, J_q)) == 0:
+        if lib.parloco_stance_jacobians(poe, joints_pointer, _from_buffer(_DOUBLES, J_x),
+                                        _from_buffer(_DOUBLES, J_q)) == 0:
             return J_x, J_q  # else: the general path below says what is wrong
     joints_array = as_array(joints, "joints", (3, 3))
     if joints_array.ndim == 2:
         buffer = np.empty(63)  # J_x (54), then J_q (9)
         pointer = double_ptr(buffer)
-        status = lib.parloco_strider_jacobians(model, double_ptr(joints_array), pointer,
-                                               pointer + 54)
+        status = lib.parloco_stance_jacobians(poe, double_ptr(joints_array), pointer, pointer + 54)
         J_x, J_q = buffer[:54].reshape(9, 6), buffer[54:]
+        if status == _SINGULAR:
+            status = _thesis_rows(joints_array, geometry, J_x, J_q)
         if status != Status.OK:
             require_finite(joints_array, "joints")
             if status == Status.SINGULAR:
@@ -235,15 +229,62 @@ def jacobians(joints, geometry: Geometry | None = None):
                     f"leg(s) {sorted(set(legs))}: the foot is at the flexure joint (L3 = L4, "
                     "theta4 = pi); the knee's reciprocal screw (Eq. 4.9) is undefined",
                     "inverse", [(leg, 4) for leg in sorted(set(legs))])
-            raise ValueError(f"jacobians: invalid input ({Status(status).name})")
+            raise ValueError(f"jacobians: invalid input ({Status(status).name}): joint angles must be "
+                             "finite, |angle| <= 1e6 rad")
         return J_x, J_q
     batch = Batch([(joints_array, 2)])
     J_x = np.empty(batch.shape + (9, 6))
     J_q = np.empty(batch.shape + (9,))
     status_array = np.empty(batch.shape, dtype=np.intc)
-    lib.parloco_strider_jacobians_batch(batch.count, model, batch.pointer(0), batch.stride(0),
-                                        double_ptr(J_x), double_ptr(J_q), int_ptr(status_array))
+    lib.parloco_stance_jacobians_batch(batch.count, poe, batch.pointer(0), batch.stride(0),
+                                       double_ptr(J_x), double_ptr(J_q), int_ptr(status_array))
+    singular = np.flatnonzero(status_array.reshape(-1) == _SINGULAR)
+    if singular.size:  # Eq. 5.1 and the like: a measure-zero set, completed item by item
+        flat_joints = joints_array.reshape(-1, 3, 3) if joints_array.shape[:-2] == batch.shape \
+            else np.broadcast_to(joints_array, batch.shape + (3, 3)).reshape(-1, 3, 3)
+        flat_x, flat_q, flat_status = J_x.reshape(-1, 9, 6), J_q.reshape(-1, 9), status_array.reshape(-1)
+        for item in singular.tolist():
+            flat_status[item] = _thesis_rows(flat_joints[item], geometry, flat_x[item], flat_q[item])
     return J_x, J_q, status_array
+
+
+def _geometry(geometry: Geometry | None) -> Geometry:
+    _model(geometry)  # checks the type
+    return geometry or _DEFAULT_GEOMETRY
+
+
+def _thesis_rows(joints: np.ndarray, geometry: Geometry, J_x: np.ndarray, J_q: np.ndarray) -> int:
+    """Complete, in place, the rows the general kernel leaves undefined (NaN) on STriDER's legs.
+
+    The general rule (a line through the foot meeting the other two joint axes) has a whole
+    pencil of solutions when the foot lies on one of those axes, e.g. on the rotator axis
+    (Eq. 5.1): every line through the foot meets it. Eqs. 4.8-4.9 still name one member: the
+    flexure row along r4 - r3 (foot to knee joint), the knee row along r4 - r2 (flexure joint
+    to foot), both in the leg plane, which contains the rotator axis. Only the knee row with
+    the foot at the flexure joint (|r4 - r2| <= FOOT_AT_FLEXURE (L3 + L4)) stays undefined.
+    Returns the status: OK, SINGULAR (rows still NaN) or BAD_INPUT.
+    """
+    if not np.all(np.isfinite(joints)):
+        return int(Status.BAD_INPUT)
+    undefined = ~np.isfinite(J_x).all(axis=1) | ~np.isfinite(J_q)
+    frames = leg_frames(joints, geometry)
+    screws = joint_screws(joints, geometry)
+    table = geometry.per_leg()
+    status = _OK
+    for k in np.flatnonzero(undefined).tolist():
+        leg, joint = divmod(k, 3)
+        foot = frames[leg, 4, :3, 3]
+        # Eq. 4.8: the knee joint r3 (frame 3); Eq. 4.9: the flexure joint r2 (frame 2)
+        through = {1: frames[leg, 3, :3, 3], 2: frames[leg, 2, :3, 3]}.get(joint)
+        reach = None if through is None else foot - through
+        if reach is None or not np.linalg.norm(reach) > FOOT_AT_FLEXURE * (table[leg, 3] + table[leg, 4]):
+            J_x[k], J_q[k] = np.nan, np.nan
+            status = _SINGULAR
+            continue
+        direction = reach / np.linalg.norm(reach)
+        J_x[k, :3], J_x[k, 3:] = np.cross(foot, direction), direction  # [Sor; Sr]
+        J_q[k] = J_x[k] @ screws[leg, joint]  # the reciprocal product with $_joint (Eqs. 4.5-4.6)
+    return status
 
 
 def joint_screws(joints, geometry: Geometry | None = None) -> np.ndarray:
@@ -479,17 +520,6 @@ def mobility(legs: int = 3) -> int:
 # ---------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class ScrewAxis:
-    """The axis of a free twist [w; v] (body frame): a point on it closest to the body origin
-    [m] (None for a pure translation), the unit direction, and the pitch |v_par| / |w| [m/rad]
-    (0 for a pure rotation, inf for a translation)."""
-
-    point: Optional[np.ndarray]
-    direction: np.ndarray
-    pitch: float
-
-
-@dataclass(frozen=True)
 class SingularityReport:
     """What :func:`singularity` finds (all geometry in the body frame).
 
@@ -548,37 +578,6 @@ class SingularityReport:
         return "\n".join(lines)
 
 
-def _normalised_twists(basis: np.ndarray) -> np.ndarray:
-    out = []
-    for twist in basis:
-        twist = twist / np.linalg.norm(twist)
-        biggest = int(np.argmax(np.abs(twist)))
-        out.append(twist if twist[biggest] > 0 else -twist)
-    return np.array(out).reshape(-1, 6)
-
-
-def _screw_axis(twist: np.ndarray, scale: float, tolerance: float) -> ScrewAxis:
-    omega, velocity = twist[:3], twist[3:]
-    pitch = lg.twist_pitch(twist, scale, tolerance)
-    if not math.isfinite(pitch):
-        return ScrewAxis(None, velocity / np.linalg.norm(velocity), math.inf)
-    return ScrewAxis(np.cross(omega, velocity) / (omega @ omega), omega / np.linalg.norm(omega),
-                     pitch)
-
-
-def _fix(J_x: np.ndarray, mask: np.ndarray, tolerance: float):
-    if lg.rank(J_x[mask.astype(bool)], tolerance) == 6:
-        return []
-    passive = [k for k in range(9) if not mask[k]]
-    for size in range(1, len(passive) + 1):
-        for extra in combinations(passive, size):
-            rows = mask.astype(bool).copy()
-            rows[list(extra)] = True
-            if lg.rank(J_x[rows], tolerance) == 6:
-                return [(k // 3 + 1, k % 3 + 2) for k in extra]
-    return None
-
-
 def singularity(joints, active, geometry: Geometry | None = None,
                 tolerance: float = RANK_TOLERANCE) -> SingularityReport:
     """Inverse and forward singularities of a configuration and how to eliminate them (Ch. 5).
@@ -590,16 +589,16 @@ def singularity(joints, active, geometry: Geometry | None = None,
     :class:`SingularityReport`; a single (3, 3) configuration only.
     """
     geometry = geometry or _DEFAULT_GEOMETRY
-    mask = active_mask(active)
+    mask = active_mask(active).astype(bool)
     joints_array = _single_joints(joints)
     require_finite(joints_array, "joints")
     if not (isinstance(tolerance, numbers.Real) and 0 < tolerance < 1):
         raise ValueError(f"tolerance must be in (0, 1), got {tolerance!r}")
     J_x, J_q = jacobians(joints_array, geometry)
     feet = leg_frames(joints_array, geometry)[:, 4, :3, 3]
-    scale = max(float(np.max(np.linalg.norm(feet, axis=1))), 1e-3)
-    geometric = GEOMETRY_FACTOR * tolerance
-
+    # The general analysis (Robot.singularity's) of the thesis's rows; the strider layer adds
+    # only the thesis's names: the inverse kinds of Eqs. 5.1-5.2 and Sec. 5.3's conditions.
+    forward = forward_analysis(J_x, mask, np.ones(9, dtype=bool), feet, tolerance)
     inverse = []
     for leg, joint in _inverse_singular(J_q, geometry, tolerance):
         if joint == 2:
@@ -608,33 +607,20 @@ def singularity(joints, active, geometry: Geometry | None = None,
             kind = "knee_straight" if math.cos(joints_array[leg - 1, 2]) > 0 else "knee_folded"
         if (leg, kind) not in inverse:
             inverse.append((leg, kind))
-
-    active_rows = J_x[mask.astype(bool)]
-    sigma = np.linalg.svd(active_rows, compute_uv=False)
-    rank_value = lg.rank(active_rows, tolerance)
-    free = _normalised_twists(lg.null_space(active_rows, tolerance)) if rank_value < 6 \
-        else np.zeros((0, 6))
-    axes = [_screw_axis(t, scale, geometric) for t in free]
-    pairs = tuple(_pairs_from_mask(mask))
-
-    variety: Optional[str] = None
-    circuit: tuple[tuple[int, int], ...] = ()
-    circuits: list = []
-    evidence: list[str] = []
-    if rank_value < 6:
-        lines = [lg.Line.from_row(J_x[3 * (leg - 1) + joint - 2], feet[leg - 1])
-                 for leg, joint in pairs]
-        for subset in lg.minimal_circuits(lines, tolerance):
-            members = [lines[k] for k in subset]
-            circuits.append((tuple(pairs[k] for k in subset),
-                             lg.classify_circuit(members, geometric, scale)))
-        if circuits:
-            circuit, variety = circuits[0]
-            evidence = _thesis_conditions(variety, circuit, J_x, feet, geometric * scale)
+    circuits = [(tuple(_pair(k) for k in rows), kind) for rows, kind in forward.circuits]
+    circuit, variety = circuits[0] if circuits else ((), None)
+    evidence = [] if variety is None else \
+        _thesis_conditions(variety, circuit, J_x, feet, GEOMETRY_FACTOR * tolerance * forward.scale)
     return SingularityReport(
-        active=pairs, inverse=inverse, rank=rank_value, variety=variety, circuit=circuit,
-        circuits=circuits, free_twists=free, screw_axes=axes,
-        fix=_fix(J_x, mask, tolerance), singular_values=sigma, evidence=evidence)
+        active=tuple(_pairs_from_mask(mask)), inverse=inverse, rank=forward.rank, variety=variety,
+        circuit=circuit, circuits=circuits, free_twists=forward.free_twists,
+        screw_axes=forward.screw_axes, fix=None if forward.fix is None else [_pair(k) for k in forward.fix],
+        singular_values=forward.singular_values, evidence=evidence)
+
+
+def _pair(row: int) -> tuple[int, int]:
+    """Row k of J_x as the thesis's (leg 1-3, joint 2-4)."""
+    return (row // 3 + 1, row % 3 + 2)
 
 
 # ---------------------------------------------------------------------------------------
