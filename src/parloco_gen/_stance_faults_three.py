@@ -6,8 +6,10 @@ exactly the two distances that meet at its foot. Step 2 re-solves that leg k wit
 readings at a time kept (the 3-3-1 case of :meth:`parloco_gen.Robot.forward_displacement`,
 the foot on the surface its other two joints sweep, against the circle the other two feet
 allow) and looks for the readings whose solution sets share a foot: the two good readings
-share one, the faulty reading's set does not. The pose is then re-estimated with the faulty
-reading unsensed (3-3-2). With four or more legs, :mod:`parloco_gen._stance_fit` uses the
+share one, the faulty reading's set does not. A 3-3-1 case whose circle lies on the surface
+(a continuum of solutions, status SINGULAR) has no finite set to compare: it shares with
+another set when a foot of that set lies on its locus (the leg reaches it with the kept
+reading). The pose is then re-estimated with the faulty reading unsensed (3-3-2). With four or more legs, :mod:`parloco_gen._stance_fit` uses the
 extra legs' redundancy instead.
 """
 from __future__ import annotations
@@ -16,6 +18,7 @@ import itertools
 
 import numpy as np
 
+from ._errors import Status
 from ._stance_fk import _distances, _world_feet
 
 PAIRS = ((0, 1), (1, 2), (2, 0))  # stance feet (P_i P_j, P_j P_k, P_k P_i)
@@ -61,12 +64,14 @@ def detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, repo
     m = 3 - PAIRS[good][0] - PAIRS[good][1]  # the suspect's place in the stance
     leg = robot.legs[legs[m]]
     # Step 2: leg k with one reading kept at a time (3-3-1); its foot (base frame) per solution
-    foot_sets, refits = {}, {}
+    foot_sets, refits, continua = {}, {}, []
     for keep in range(3):
         sensed = np.ones((robot.n_legs, 3), dtype=bool)
         sensed[legs[m]] = False
         sensed[legs[m], keep] = True
         result = robot.forward_displacement(q, sensed, legs, tolerance=tol, **where)
+        if result.status == Status.SINGULAR:
+            continua.append(keep)
         feet_k = []
         for s in result.solutions:
             if s.residual <= tol:
@@ -78,15 +83,35 @@ def detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, repo
     distances = {(a, b): min((float(np.linalg.norm(x - y)) for x in foot_sets[a] for y in foot_sets[b]),
                              default=float("inf"))
                  for a, b in itertools.combinations(range(3), 2)}
-    common = [pair for pair, d in distances.items() if d <= tol]
+    # A foot error of tol [m] is at least an angle error of tol / reach at a joint whose axis lies
+    # within `reach` of the foot (the leg's length bounds that distance).
+    angle_tol = tol / _leg_length(leg.description)
+
+    def shares(a: int, b: int) -> bool:
+        """Sets a and b share a foot to tol [m]. A continuum has no finite set to compare: then a
+        foot of the other set must lie on its locus. Comparing feet, not readings on loci, matters
+        otherwise: a foot of the faulty set lies within rounding of the locus of a good reading
+        whenever the fault moves it along that locus."""
+        if a not in continua and b not in continua:
+            return distances[a, b] <= tol
+        return (any(_on_locus(robot, leg.index, p, b, q[leg.index, b], angle_tol) for p in foot_sets[a])
+                or any(_on_locus(robot, leg.index, p, a, q[leg.index, a], angle_tol) for p in foot_sets[b]))
+
+    common = [pair for pair in distances if shares(*pair)]
     report = report_type("leg", leg.index, None, tol, nan_pose, float("nan"), leg_name=leg.name,
-                         side_errors=side_errors, joint_refits={j: refits[j] for j in range(3)})
+                         side_errors=side_errors, joint_refits={j: refits[j] for j in range(3)},
+                         foot_sets=foot_sets, pair_distances=distances, common=common)
     if len(common) != 1:
         (a, b), closest = min(distances.items(), key=lambda item: item[1])
-        report.evidence = (f"Step 1: the distances at leg {leg.index}'s foot are off; Step 2: "
-                           + ("no two of its 3-3-1 solution sets share a foot, so two or more of its "
-                              f"readings are off (closest: keeping joints {a} and {b}, {closest:.2g} m)"
-                              if not common else f"ambiguous, {len(common)} pairs of readings agree {common}"))
+        if not common:
+            why = ("no two of its 3-3-1 solution sets share a foot, so two or more of its readings are off "
+                   f"(closest: keeping joints {a} and {b}, {closest:.2g} m apart)")
+        elif continua:
+            why = (f"ambiguous: keeping joint(s) {continua} gives a continuum of solutions (the circle lies "
+                   "on its locus, a singular configuration), consistent with either of the others")
+        else:
+            why = f"ambiguous, {len(common)} pairs of readings agree {common}"
+        report.evidence = f"Step 1: the distances at leg {leg.index}'s foot are off; Step 2: {why}"
         return report
     joint = ({0, 1, 2} - set(common[0])).pop()
     sensed = np.ones((robot.n_legs, 3), dtype=bool)
@@ -101,12 +126,27 @@ def detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, repo
         full[list(legs)] = solution.joints
         return robot.feet_from_joints(full)[legs[m]]
 
-    best = min(result.solutions, key=lambda s: np.linalg.norm(foot_of(s) - target))
-    joints_fixed = q.copy()
-    joints_fixed[list(legs)] = best.joints
     report.status, report.joint, report.joint_name = "sensor", joint, leg.joint_names[joint]
-    report.pose, report.residual, report.joints = best.pose, best.residual, joints_fixed
+    if result.solutions:  # else (not seen): the verdict stands, the pose stays NaN
+        best = min(result.solutions, key=lambda s: np.linalg.norm(foot_of(s) - target))
+        joints_fixed = q.copy()
+        joints_fixed[list(legs)] = best.joints
+        report.pose, report.residual, report.joints = best.pose, best.residual, joints_fixed
     report.evidence = (f"Step 1: the distances at leg {leg.index}'s foot are off; Step 2: the 3-3-1 "
                        f"solutions keeping joints {a} and {b} share a foot, the one keeping joint {joint} "
                        "does not; the pose is re-estimated with that reading unsensed (3-3-2)")
     return report
+
+
+def _leg_length(leg_description) -> float:
+    """|q_2 - q_1| + |q_3 - q_2| + |foot - q_3| at zero angles [m] (the joint points of the
+    description): bounds the foot's distance to each of the leg's axes."""
+    points = np.vstack([leg_description.points, leg_description.foot])
+    return float(np.sum(np.linalg.norm(np.diff(points, axis=0), axis=1)))
+
+
+def _on_locus(robot, leg: int, point: np.ndarray, joint: int, reading: float, angle_tol: float) -> bool:
+    """Whether the leg reaches ``point`` (base frame) with ``joint`` at ``reading`` to ``angle_tol``
+    [rad] on one of its inverse-kinematics branches."""
+    return any(abs((branch.joints[joint] - reading + np.pi) % (2 * np.pi) - np.pi) <= angle_tol
+               for branch in robot.leg_inverse_kinematics(leg, point))

@@ -83,7 +83,12 @@ class StanceFaultReport:
     the joints against the world's); ``leave_one_out`` {leg: :class:`LegOutFit`};
     ``joint_refits`` {joint: (angle [rad], distance [m])} of the suspect leg: the angle of
     that joint alone that puts its foot nearest where the others' pose puts it, and how far
-    the foot still is; ``evidence`` in words.
+    the foot still is; ``evidence`` in words. A three-leg stance (Sec. 2.4.1 Step 2) has
+    instead ``joint_refits`` {joint: (consistent solutions, status)} of the suspect leg's 3-3-1
+    re-solves keeping that joint's reading, ``foot_sets`` {joint: (n, 3) feet of the suspect
+    leg over those solutions [m, base frame]}, ``pair_distances`` {(a, b): distance of the
+    closest feet of sets a and b [m] (inf when one is empty or a continuum)} and ``common``:
+    the pairs whose sets share a foot.
     """
 
     status: str
@@ -100,6 +105,9 @@ class StanceFaultReport:
     leave_one_out: dict = field(default_factory=dict)
     joint_refits: dict = field(default_factory=dict)
     evidence: str = ""
+    foot_sets: dict = field(default_factory=dict)
+    pair_distances: dict = field(default_factory=dict)
+    common: list = field(default_factory=list)
 
 
 def stance_legs(robot, stance) -> tuple:

@@ -508,22 +508,6 @@ def _sphere_circle_points(model, joints, leg, unsensed, centre, radius):
     return points.reshape(2, 3)[: max(n[0], 0)]
 
 
-def _on_locus(model, leg: int, point: np.ndarray, joint: int, reading: float, angle_tol: float) -> bool:
-    """Whether leg `leg` reaches `point` (body frame) with joint `joint` at `reading` to
-    `angle_tol` [rad]."""
-    branch = np.empty(3)
-    pose = np.eye(4)
-    target = np.ascontiguousarray(point, dtype=float)
-    for knee in (lib.PARLOCO_STRIDER_KNEE_DOWN, lib.PARLOCO_STRIDER_KNEE_UP):
-        for rotator in (lib.PARLOCO_STRIDER_ROTATOR_NORMAL, lib.PARLOCO_STRIDER_ROTATOR_FLIPPED):
-            status = lib.parloco_strider_leg_inverse_displacement(
-                model, leg, double_ptr(pose), double_ptr(target), knee, rotator, double_ptr(branch))
-            if status in (Status.OK, Status.SINGULAR) and abs(
-                    (branch[joint] - reading + np.pi) % (2 * np.pi) - np.pi) <= angle_tol:
-                return True
-    return False
-
-
 def _share(a: np.ndarray, b: np.ndarray, tol: float) -> bool:
     return any(np.linalg.norm(x - y) <= tol for x in a for y in b)
 
@@ -537,6 +521,7 @@ def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> Se
     suspect leg k with one of its readings at a time (3-3-1, a sphere, torus or ring against
     C_{i,j}) and looks for common solutions; the two-leg method (SP_ji against C_lj) confirms.
     """
+    from ._strider_robot import strider_robot
     from .strider import _DEFAULT_GEOMETRY, _model
 
     model = _model(geometry)
@@ -550,57 +535,28 @@ def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> Se
     sides = _base_sides(base_sides, np.zeros((3, 3), dtype=bool))
     if not (np.isfinite(tol) and tol > 0):
         raise ValueError(f"tol must be a positive length, got {tol!r}")
-    feet = _feet_in_body(readings, model)
-    pairs = ((0, 1), (1, 2), (2, 0))
-    errors = np.array([np.linalg.norm(feet[i] - feet[j]) - sides[n] for n, (i, j) in enumerate(pairs)])
-    bad = np.abs(errors) > tol
-    if not bad.any():
+    # Sec. 2.4.1 as every robot's three-leg stance runs it (Robot.detect_sensor_faults on
+    # STriDER's robot); this layer renames: legs 1-3, joints theta2-theta4, the base sides.
+    general = strider_robot(geometry or _DEFAULT_GEOMETRY).detect_sensor_faults(
+        readings, (0, 1, 2), foot_distances=sides, tol=float(tol))
+    errors = np.array(list(general.side_errors.values()))  # (d12, d23, d31): the stance's pairs
+    if general.status == "ok":
         return SensorFaultReport("ok", None, None, errors, tol,
                                  evidence="Step 1: all three base sides match")
-    if bad.sum() != 2:
+    if general.status == "multiple_legs":
         return SensorFaultReport(
             "multiple_legs", None, None, errors, tol,
-            evidence=f"Step 1: {int(bad.sum())} base side(s) off; a single faulty leg changes "
-                     "exactly the two sides that meet at its foot")
-    good_side = int(np.flatnonzero(~bad)[0])
-    i, j = pairs[good_side]
-    k = 3 - i - j
-    # Step 2: leg k with one reading sensed at a time (3-3-1).
-    foot_sets, continua = {}, []
-    for keep in range(3):
-        mask = np.ones((3, 3), dtype=bool)
-        mask[k] = False
-        mask[k, keep] = True
-        result = forward_displacement(readings, mask, geometry, sides, tolerance=tol)
-        if result.status == Status.SINGULAR:
-            continua.append(keep + 2)
-        foot_sets[keep + 2] = np.array([_feet_in_body(s.joints, model)[k]  # the consistent ones
-                                        for s in result.solutions if s.residual <= tol]).reshape(-1, 3)
-
-    # A foot error of tol [m] is at least an angle error of tol / reach at a joint whose axis
-    # lies within `reach` of the foot (the whole leg's length bounds that distance).
-    leg_geometry = (geometry or _DEFAULT_GEOMETRY).per_leg()[k]
-    angle_tol = tol / float(leg_geometry[1] + leg_geometry[2] + leg_geometry[3] + leg_geometry[4])
-
-    distances = {(a, b): min((float(np.linalg.norm(x - y)) for x in foot_sets[a] for y in foot_sets[b]),
-                             default=math.inf)
-                 for a, b in itertools.combinations(sorted(foot_sets), 2)}
-
-    def shares(a: int, b: int) -> bool:
-        """Sets a and b have a common solution: feet within tol [m] of each other (the thesis's
-        test). A continuum (SINGULAR: C_{i,j} lies on the locus) has no finite set to compare:
-        then a foot of the other set must lie on its locus (leg k reaches it with that reading).
-        Comparing feet, not readings on loci, matters: a foot of the faulty set lies within
-        rounding of the locus of a good reading whenever the fault moves it along that locus."""
-        if a not in continua and b not in continua:
-            return distances[a, b] <= tol
-        return (any(_on_locus(model, k, p, b - 2, readings[k, b - 2], angle_tol) for p in foot_sets[a])
-                or any(_on_locus(model, k, p, a - 2, readings[k, a - 2], angle_tol) for p in foot_sets[b]))
-
-    common = [(a, b) for a, b in itertools.combinations(sorted(foot_sets), 2) if shares(a, b)]
+            evidence=f"Step 1: {int(np.sum(np.abs(errors) > tol))} base side(s) off; a single faulty "
+                     "leg changes exactly the two sides that meet at its foot")
+    k = general.leg
+    i, j = ((0, 1), (1, 2), (2, 0))[(k + 1) % 3]  # the base side that does not meet P_k (d12, d23, d31)
+    foot_sets = {joint + 2: feet for joint, feet in general.foot_sets.items()}
+    distances = {(a + 2, b + 2): d for (a, b), d in general.pair_distances.items()}
+    common = [(a + 2, b + 2) for a, b in general.common]
+    continua = [joint + 2 for joint, (_, status) in general.joint_refits.items() if status == "SINGULAR"]
     confirmation = _two_leg_check(model, readings, sides, i, j, k, tol)
-    if len(common) == 1:
-        faulty = ({2, 3, 4} - set(common[0])).pop()
+    if general.status == "sensor":
+        faulty = general.joint + 2
         return SensorFaultReport(
             "sensor", k + 1, faulty, errors, tol, foot_sets, common, confirmation, pair_distances=distances,
             evidence=f"Step 1: the sides at leg {k + 1}'s foot are off; Step 2: the 3-3-1 solutions "
