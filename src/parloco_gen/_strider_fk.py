@@ -1,6 +1,8 @@
 """STriDER forward displacement (thesis Sec. 2.3) and joint-sensor fault detection (Sec. 2.4).
 
-Re-exported by :mod:`parloco_gen.strider`; see that module for frames and units.
+Re-exported by :mod:`parloco_gen.strider`; see that module for frames and units. Fault
+detection is Robot.detect_sensor_faults (:mod:`._stance_faults_three`) on STriDER's Robot,
+renamed here (legs 1-3, joints theta2-theta4), with the thesis's two-leg confirmation added.
 """
 from __future__ import annotations
 

@@ -1,6 +1,13 @@
 """STriDER instantaneous kinematics and singularities (thesis Ch. 4-5), re-exported by
 :mod:`parloco_gen.strider`.
 
+``jacobians`` and ``singularity`` are the general stance machinery (:mod:`._stance_jacobian`,
+Robot.jacobians / Robot.singularity) on STriDER's Robot (:mod:`._strider_robot`); this module
+converts the conventions and adds the thesis's own: Eqs. 4.8-4.9 where the general line is a
+pencil (the foot on the rotator axis, Eq. 5.1), the inverse kinds of Eqs. 5.1-5.2 and the vector
+conditions of Sec. 5.3. ``joint_rates``, ``body_twist``, ``conditioning`` and ``joint_screws``
+call the thesis's C kernels (parloco_strider_jacobian.h), which have no general counterpart yet.
+
 Conventions (thesis Eqs. 4.3-4.11; signs in docs/conventions.md, errata in docs/errata.md):
 
 - ``joints`` is (3, 3) as everywhere: row i = (theta2i, theta3i, theta4i), the DH angles of the
