@@ -36,8 +36,10 @@ def _feet_distances(feet, foot_distances) -> np.ndarray:
     return _distances(foot_distances)
 
 
-def detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, report_type):
-    """The report (``report_type``: parloco_gen._stance_fit.StanceFaultReport) for a 3-leg stance."""
+def detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, report_type, estimate_pose=True):
+    """The report (``report_type``: parloco_gen._stance_fit.StanceFaultReport) for a 3-leg stance.
+    ``estimate_pose=False``: the verdict and its evidence only, without the FK solve that
+    re-estimates the pose ("ok": 3-3-3, "sensor": 3-3-2); ``.pose`` and ``.residual`` stay NaN."""
     q = robot._joints(joints)
     if q.ndim != 2:
         raise ValueError(f"joints must have shape ({robot.n_legs}, 3) (one stance at a time), got {q.shape}")
@@ -51,10 +53,13 @@ def detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, repo
     nan_pose = np.full((4, 4), np.nan)
     bad = np.abs(errors) > tol
     if not bad.any():
-        all_sensed = np.ones((robot.n_legs, 3), dtype=bool)
-        fit = robot.forward_displacement(q, all_sensed, legs, tolerance=tol, **where)
-        best = min(fit.solutions, key=lambda s: s.residual)
-        return report_type("ok", None, None, tol, best.pose, best.residual, side_errors=side_errors,
+        pose, residual = nan_pose, float("nan")
+        if estimate_pose:
+            all_sensed = np.ones((robot.n_legs, 3), dtype=bool)
+            fit = robot.forward_displacement(q, all_sensed, legs, tolerance=tol, **where)
+            best = min(fit.solutions, key=lambda s: s.residual)
+            pose, residual = best.pose, best.residual
+        return report_type("ok", None, None, tol, pose, residual, side_errors=side_errors,
                            evidence="Step 1: the three foot distances match")
     if bad.sum() != 2:
         return report_type("multiple_legs", None, None, tol, nan_pose, float("nan"), side_errors=side_errors,
@@ -114,11 +119,24 @@ def detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, repo
         report.evidence = f"Step 1: the distances at leg {leg.index}'s foot are off; Step 2: {why}"
         return report
     joint = ({0, 1, 2} - set(common[0])).pop()
+    a, b = common[0]
+    report.status, report.joint, report.joint_name = "sensor", joint, leg.joint_names[joint]
+    if estimate_pose:
+        _reestimate_without(robot, q, legs, m, joint, foot_sets[a], foot_sets[b], tol, where, report)
+    report.evidence = (f"Step 1: the distances at leg {leg.index}'s foot are off; Step 2: the 3-3-1 "
+                       f"solutions keeping joints {a} and {b} share a foot, the one keeping joint {joint} "
+                       "does not" + ("; the pose is re-estimated with that reading unsensed (3-3-2)"
+                                     if estimate_pose else ""))
+    return report
+
+
+def _reestimate_without(robot, q, legs, m, joint, set_a, set_b, tol, where, report) -> None:
+    """The pose and joints of ``report`` from the 3-3-2 case without the faulty reading (joint
+    of the m-th stance leg): the solution whose foot is nearest the two good sets' shared one."""
     sensed = np.ones((robot.n_legs, 3), dtype=bool)
     sensed[legs[m], joint] = False  # 3-3-2 without the faulty reading
     result = robot.forward_displacement(q, sensed, legs, tolerance=tol, **where)
-    a, b = common[0]
-    shared = min(((x, y) for x in foot_sets[a] for y in foot_sets[b]), key=lambda p: np.linalg.norm(p[0] - p[1]))
+    shared = min(((x, y) for x in set_a for y in set_b), key=lambda p: np.linalg.norm(p[0] - p[1]))
     target = 0.5 * (shared[0] + shared[1])
 
     def foot_of(solution):
@@ -126,16 +144,11 @@ def detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, repo
         full[list(legs)] = solution.joints
         return robot.feet_from_joints(full)[legs[m]]
 
-    report.status, report.joint, report.joint_name = "sensor", joint, leg.joint_names[joint]
     if result.solutions:  # else (not seen): the verdict stands, the pose stays NaN
         best = min(result.solutions, key=lambda s: np.linalg.norm(foot_of(s) - target))
         joints_fixed = q.copy()
         joints_fixed[list(legs)] = best.joints
         report.pose, report.residual, report.joints = best.pose, best.residual, joints_fixed
-    report.evidence = (f"Step 1: the distances at leg {leg.index}'s foot are off; Step 2: the 3-3-1 "
-                       f"solutions keeping joints {a} and {b} share a foot, the one keeping joint {joint} "
-                       "does not; the pose is re-estimated with that reading unsensed (3-3-2)")
-    return report
 
 
 def _leg_length(leg_description) -> float:

@@ -240,15 +240,18 @@ def _in_base(pose: np.ndarray, point: np.ndarray) -> np.ndarray:
     return pose[:3, :3].T @ (point - pose[:3, 3])
 
 
-def detect_sensor_faults(robot, joints, stance, feet=None, foot_distances=None, tol=1e-6) -> StanceFaultReport:
-    """See :meth:`parloco_gen.Robot.detect_sensor_faults`."""
+def detect_sensor_faults(robot, joints, stance, feet=None, foot_distances=None, tol=1e-6,
+                         estimate_pose: bool = True) -> StanceFaultReport:
+    """See :meth:`parloco_gen.Robot.detect_sensor_faults`. ``estimate_pose=False`` (three legs
+    only): the verdict and its evidence without the FK solve that re-estimates the pose."""
     legs = stance_legs(robot, stance)
     if not (isinstance(tol, (int, float, np.floating)) and np.isfinite(tol) and tol > 0):
         raise ValueError(f"tol must be a positive length [m], got {tol!r}")
     tol = float(tol)
     if len(legs) == 3:  # Sec. 2.4.1 itself, on the three-leg sensing cases
         from ._stance_faults_three import detect_three_leg_faults
-        return detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, StanceFaultReport)
+        return detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, StanceFaultReport,
+                                       estimate_pose)
     if foot_distances is not None:
         raise ValueError(FOUR_LEG_DISTANCES_MESSAGE)
     q = robot._joints(joints)

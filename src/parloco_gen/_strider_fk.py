@@ -523,6 +523,7 @@ def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> Se
     suspect leg k with one of its readings at a time (3-3-1, a sphere, torus or ring against
     C_{i,j}) and looks for common solutions; the two-leg method (SP_ji against C_lj) confirms.
     """
+    from ._stance_fit import detect_sensor_faults as detect_on_robot
     from ._strider_robot import strider_robot
     from .strider import _DEFAULT_GEOMETRY, _model
 
@@ -538,9 +539,10 @@ def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> Se
     if not (np.isfinite(tol) and tol > 0):
         raise ValueError(f"tol must be a positive length, got {tol!r}")
     # Sec. 2.4.1 as every robot's three-leg stance runs it (Robot.detect_sensor_faults on
-    # STriDER's robot); this layer renames: legs 1-3, joints theta2-theta4, the base sides.
-    general = strider_robot(geometry or _DEFAULT_GEOMETRY).detect_sensor_faults(
-        readings, (0, 1, 2), foot_distances=sides, tol=float(tol))
+    # STriDER's robot; this report has no pose, so none is re-estimated); this layer renames:
+    # legs 1-3, joints theta2-theta4, the base sides.
+    general = detect_on_robot(strider_robot(geometry or _DEFAULT_GEOMETRY), readings, (0, 1, 2),
+                              foot_distances=sides, tol=float(tol), estimate_pose=False)
     errors = np.array(list(general.side_errors.values()))  # (d12, d23, d31): the stance's pairs
     if general.status == "ok":
         return SensorFaultReport("ok", None, None, errors, tol,
@@ -550,7 +552,7 @@ def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> Se
             "multiple_legs", None, None, errors, tol,
             evidence=f"Step 1: {int(np.sum(np.abs(errors) > tol))} base side(s) off; a single faulty "
                      "leg changes exactly the two sides that meet at its foot")
-    k = general.leg
+    k = int(general.leg)  # type: ignore[arg-type]  # "sensor" and "leg" name their leg
     i, j = ((0, 1), (1, 2), (2, 0))[(k + 1) % 3]  # the base side that does not meet P_k (d12, d23, d31)
     foot_sets = {joint + 2: feet for joint, feet in general.foot_sets.items()}
     distances = {(a + 2, b + 2): d for (a, b), d in general.pair_distances.items()}
@@ -558,7 +560,7 @@ def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> Se
     continua = [joint + 2 for joint, (_, status) in general.joint_refits.items() if status == "SINGULAR"]
     confirmation = _two_leg_check(model, readings, sides, i, j, k, tol)
     if general.status == "sensor":
-        faulty = general.joint + 2
+        faulty = int(general.joint) + 2  # type: ignore[arg-type]  # "sensor" names its joint
         return SensorFaultReport(
             "sensor", k + 1, faulty, errors, tol, foot_sets, common, confirmation, pair_distances=distances,
             evidence=f"Step 1: the sides at leg {k + 1}'s foot are off; Step 2: the 3-3-1 solutions "
