@@ -48,8 +48,8 @@ def detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, repo
     sides = _feet_distances(feet, foot_distances)
     where = {"feet": feet} if feet is not None else {"foot_distances": sides}
     body = robot.feet_from_joints(q)[list(legs)]
-    errors = np.array([np.linalg.norm(body[i] - body[j]) - sides[n] for n, (i, j) in enumerate(PAIRS)])
-    side_errors = {(legs[i], legs[j]): float(errors[n]) for n, (i, j) in enumerate(PAIRS)}
+    errors = np.linalg.norm(body - body[[1, 2, 0]], axis=1) - sides  # the PAIRS' distances
+    side_errors = {(legs[i], legs[j]): error for (i, j), error in zip(PAIRS, errors.tolist())}
     nan_pose = np.full((4, 4), np.nan)
     bad = np.abs(errors) > tol
     if not bad.any():
