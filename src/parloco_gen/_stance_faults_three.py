@@ -77,17 +77,10 @@ def detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, repo
         result = robot.forward_displacement(q, sensed, legs, tolerance=tol, **where)
         if result.status == Status.SINGULAR:
             continua.append(keep)
-        feet_k = []
-        for s in result.solutions:
-            if s.residual <= tol:
-                full = q.copy()
-                full[list(legs)] = s.joints
-                feet_k.append(robot.feet_from_joints(full)[legs[m]])
-        foot_sets[keep] = np.array(feet_k).reshape(-1, 3)
-        refits[keep] = (len(feet_k), str(result.status.name))
-    distances = {(a, b): min((float(np.linalg.norm(x - y)) for x in foot_sets[a] for y in foot_sets[b]),
-                             default=float("inf"))
-                 for a, b in itertools.combinations(range(3), 2)}
+        consistent = [s.joints for s in result.solutions if s.residual <= tol]
+        foot_sets[keep] = _leg_feet(robot, q, legs, m, consistent)
+        refits[keep] = (len(consistent), str(result.status.name))
+    distances = {(a, b): _closest(foot_sets[a], foot_sets[b]) for a, b in itertools.combinations(range(3), 2)}
     # A foot error of tol [m] is at least an angle error of tol / reach at a joint whose axis lies
     # within `reach` of the foot (the leg's length bounds that distance).
     angle_tol = tol / _leg_length(leg.description)
@@ -149,6 +142,24 @@ def _reestimate_without(robot, q, legs, m, joint, set_a, set_b, tol, where, repo
         joints_fixed = q.copy()
         joints_fixed[list(legs)] = best.joints
         report.pose, report.residual, report.joints = best.pose, best.residual, joints_fixed
+
+
+def _leg_feet(robot, q: np.ndarray, legs, m: int, stance_joints: list) -> np.ndarray:
+    """(n, 3): the m-th stance leg's foot [m, base frame] for each (3, 3) of ``stance_joints``
+    (the stance legs' angles of one solution), the other legs' readings as in ``q``."""
+    if not stance_joints:
+        return np.zeros((0, 3))
+    full = np.repeat(q[None], len(stance_joints), axis=0)
+    full[:, list(legs)] = np.asarray(stance_joints)
+    feet, _ = robot.feet_from_joints(full)  # one C loop; finite solutions' angles: status OK
+    return np.ascontiguousarray(feet[:, legs[m]])
+
+
+def _closest(a: np.ndarray, b: np.ndarray) -> float:
+    """The distance [m] of the closest points of sets a (n, 3) and b (k, 3); inf if one is empty."""
+    if not len(a) or not len(b):
+        return float("inf")
+    return float(np.min(np.linalg.norm(a[:, None, :] - b[None, :, :], axis=-1)))
 
 
 def _leg_length(leg_description) -> float:
