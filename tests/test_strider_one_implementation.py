@@ -198,3 +198,21 @@ def test_fault_detection_is_the_robots(prototype, tmp_path):
             np.testing.assert_allclose(ours.solution_sets[joint + 2], feet_k, rtol=0, atol=1e-12)
         assert ours.common == [(a + 2, b + 2) for a, b in theirs.common]
     assert {"ok", "sensor", "multiple_legs"} <= verdicts, verdicts
+
+
+def test_a_new_geometry_used_from_many_threads_at_once():
+    """The Robot of a geometry is built on first use and kept on the geometry; threads that
+    race to build it all get the same numbers (the robot is immutable, either copy is kept)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    rng = np.random.default_rng(31)
+    joints = _random_joints(rng)
+    geometries = [_random_geometry(rng) for _ in range(8)]
+    expected = [strider.jacobians(joints, strider.Geometry(**{n: getattr(g, n) for n in
+                                                              ("L0", "L1", "L2", "L3", "L4", "theta1", "leg_angles")}))
+                for g in geometries]
+    with ThreadPoolExecutor(8) as pool:
+        results = list(pool.map(lambda k: strider.jacobians(joints, geometries[k % 8]), range(64)))
+    for k, (J_x, J_q) in enumerate(results):
+        np.testing.assert_array_equal(J_x, expected[k % 8][0])
+        np.testing.assert_array_equal(J_q, expected[k % 8][1])

@@ -41,11 +41,11 @@ def strider_robot(geometry) -> Robot:
     """The STriDER Robot of ``geometry`` (a validated strider.Geometry), built once per geometry
     object and kept on it (a Geometry is immutable)."""
     robot = geometry.__dict__.get("_robot")
-    if robot is None:
+    if robot is None:  # two threads may both build it: the same robot, either one is kept
         robot = Robot(_description(geometry))
-        poe = robot._stance_poe(STANCE)
+        # the pointer first: whoever sees the robot sees its pointer (stance_poe_pointer)
+        object.__setattr__(geometry, "_stance_poe_ptr", double_ptr(robot._stance_poe(STANCE)))
         object.__setattr__(geometry, "_robot", robot)
-        object.__setattr__(geometry, "_stance_poe_ptr", double_ptr(poe))
     return robot
 
 
@@ -55,7 +55,7 @@ def stance_poe_pointer(geometry):
     pointer = geometry.__dict__.get("_stance_poe_ptr")
     if pointer is None:
         strider_robot(geometry)
-        pointer = geometry.__dict__["_stance_poe_ptr"]
+        pointer = geometry.__dict__["_stance_poe_ptr"]  # set before (or with) the robot
     return pointer
 
 
