@@ -127,3 +127,42 @@ def test_twist_mappings_eq_4_11():
         _close(out, to_global(pose, t), f"twist_to_global case {case}")
         lib.parloco_strider_twist_to_body(double_ptr(pose), double_ptr(t), double_ptr(out))
         _close(out, to_body(pose, t), f"twist_to_body case {case}")
+
+
+def test_python_jacobians_against_the_printed_equations():
+    """strider.jacobians, the general stance kernel on STriDER's robot (thesis rows completed
+    where the general line is a pencil), against Eqs. 4.7-4.9 at 30 digits: random per-leg
+    geometries and configurations to TOLERANCE, and configurations near Eq. 5.1 (the foot at
+    d = |J_q rotator| from the rotator axis, 1e-6..1e-3 of L3 + L4), where the general
+    construction (the planes through the foot and the other two axes) loses digits as 1 / d:
+    error <= 1e-15 (L3 + L4) / d, measured 4.3e-12 at d = 1.1e-5 m on the prototype."""
+    from parloco_gen import strider
+
+    rng = np.random.default_rng(23)
+    rows_exact = mp_function([displacement.LEG_GEOMETRY, displacement.JOINTS],
+                             [e for row in derivation.thesis_jx_rows() for e in row])
+    jq_exact = mp_function([displacement.LEG_GEOMETRY, displacement.JOINTS], derivation.thesis_jq_diagonal())
+    for case in range(60):
+        table = np.array([_random_leg_geometry(rng) for _ in range(3)])
+        geometry = strider.Geometry(*(table[:, k] for k in range(7)))
+        joints = rng.uniform(-math.pi, math.pi, (3, 3))
+        near = case % 2 == 1
+        if near:  # every leg near Eq. 5.1: L3 cos th3 + L4 cos(th3 + th4) = 0, th3 moved by ~d
+            for leg in range(3):
+                L3, L4, th4 = table[leg, 3], table[leg, 4], joints[leg, 2]
+                offset = 10.0 ** rng.uniform(-6, -3) * (L3 + L4) / math.hypot(L3 + L4 * math.cos(th4),
+                                                                            L4 * math.sin(th4))
+                joints[leg, 1] = math.atan2(L3 + L4 * math.cos(th4), L4 * math.sin(th4)) + offset
+        if np.any(np.abs(np.sin(joints[:, 2])) < 1e-3):  # keep clear of the foot-at-hip 0/0
+            continue
+        J_x, J_q = strider.jacobians(joints, geometry)
+        for leg in range(3):
+            exact_rows = rows_exact(table[leg], joints[leg])
+            exact_jq = jq_exact(table[leg], joints[leg])
+            size = table[leg, 3] + table[leg, 4]
+            bound = TOLERANCE * max(1.0, float(np.max(np.abs(exact_rows))))
+            if near:
+                bound = max(bound, 1e-15 * size / abs(exact_jq[0]))
+            error = float(np.max(np.abs(J_x[3 * leg: 3 * leg + 3].ravel() - exact_rows)))
+            assert error <= bound, f"case {case} leg {leg + 1}: J_x error {error:.3g} > {bound:.3g}"
+            assert float(np.max(np.abs(J_q[3 * leg: 3 * leg + 3] - exact_jq))) <= bound, f"case {case} J_q"
