@@ -83,7 +83,12 @@ class StanceFaultReport:
     the joints against the world's); ``leave_one_out`` {leg: :class:`LegOutFit`};
     ``joint_refits`` {joint: (angle [rad], distance [m])} of the suspect leg: the angle of
     that joint alone that puts its foot nearest where the others' pose puts it, and how far
-    the foot still is; ``evidence`` in words.
+    the foot still is; ``evidence`` in words. A three-leg stance (Sec. 2.4.1 Step 2) has
+    instead ``joint_refits`` {joint: (consistent solutions, status)} of the suspect leg's 3-3-1
+    re-solves keeping that joint's reading, ``foot_sets`` {joint: (n, 3) feet of the suspect
+    leg over those solutions [m, base frame]}, ``pair_distances`` {(a, b): distance of the
+    closest feet of sets a and b [m] (inf when one is empty or a continuum)} and ``common``:
+    the pairs whose sets share a foot.
     """
 
     status: str
@@ -100,6 +105,9 @@ class StanceFaultReport:
     leave_one_out: dict = field(default_factory=dict)
     joint_refits: dict = field(default_factory=dict)
     evidence: str = ""
+    foot_sets: dict = field(default_factory=dict)
+    pair_distances: dict = field(default_factory=dict)
+    common: list = field(default_factory=list)
 
 
 def stance_legs(robot, stance) -> tuple:
@@ -232,15 +240,18 @@ def _in_base(pose: np.ndarray, point: np.ndarray) -> np.ndarray:
     return pose[:3, :3].T @ (point - pose[:3, 3])
 
 
-def detect_sensor_faults(robot, joints, stance, feet=None, foot_distances=None, tol=1e-6) -> StanceFaultReport:
-    """See :meth:`parloco_gen.Robot.detect_sensor_faults`."""
+def detect_sensor_faults(robot, joints, stance, feet=None, foot_distances=None, tol=1e-6,
+                         estimate_pose: bool = True) -> StanceFaultReport:
+    """See :meth:`parloco_gen.Robot.detect_sensor_faults`. ``estimate_pose=False`` (three legs
+    only): the verdict and its evidence without the FK solve that re-estimates the pose."""
     legs = stance_legs(robot, stance)
     if not (isinstance(tol, (int, float, np.floating)) and np.isfinite(tol) and tol > 0):
         raise ValueError(f"tol must be a positive length [m], got {tol!r}")
     tol = float(tol)
     if len(legs) == 3:  # Sec. 2.4.1 itself, on the three-leg sensing cases
         from ._stance_faults_three import detect_three_leg_faults
-        return detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, StanceFaultReport)
+        return detect_three_leg_faults(robot, joints, legs, feet, foot_distances, tol, StanceFaultReport,
+                                       estimate_pose)
     if foot_distances is not None:
         raise ValueError(FOUR_LEG_DISTANCES_MESSAGE)
     q = robot._joints(joints)
