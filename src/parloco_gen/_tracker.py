@@ -518,22 +518,11 @@ class Tracker:
 
 
 def _strider_robot(geometry):
-    """STriDER's legs as a Robot: the DH chain of robots/strider.toml with this geometry's numbers,
-    through the description reader's own leg builder."""
-    from .description import RobotDescription, _toml_leg
-    from .robot import Robot
+    """STriDER's legs as a Robot (robots/strider.toml's DH chain with this geometry's numbers):
+    the one the strider module's Jacobians and fault detection use, built once per geometry."""
+    from ._strider_robot import strider_robot
 
-    quarter = np.pi / 2
-    legs = []
-    for i, (l0, l1, l2, l3, l4, theta1, psi) in enumerate(geometry.per_leg().tolist()):
-        table = {"placement": [{"rz": psi}, {"tx": l0}], "dh": [
-            {"theta": theta1 + quarter, "d": 0.0, "a": l1, "alpha": quarter},
-            {"joint": f"theta2{i + 1}", "offset": -quarter, "d": l2, "a": 0.0, "alpha": quarter},
-            {"joint": f"theta3{i + 1}", "offset": 0.0, "d": 0.0, "a": l3, "alpha": 0.0},
-            {"joint": f"theta4{i + 1}", "offset": 0.0, "d": 0.0, "a": l4, "alpha": 0.0}]}
-        legs.append(_toml_leg(f"foot{i + 1}", table, 1.0))
-    return Robot(RobotDescription(name="strider", base="body", legs=tuple(legs),
-                                  source="parloco_gen.strider.Geometry"))
+    return strider_robot(geometry)
 
 
 def strider_nominal_joints(geometry, feet) -> Optional[np.ndarray]:
