@@ -13,7 +13,8 @@
  * (Bini 1996, "Numerical computation of polynomial zeros by means of Aberth's
  * method", Numer. Algorithms 13), run first on a conjugate-symmetric set of
  * approximations (real ones + upper-half-plane pair representatives, layout
- * guessed with a Sturm sequence), then unconstrained if that stalls.
+ * guessed from the signs of p on the real axis), then unconstrained if that
+ * stalls.
  * No malloc, no static mutable state, no I/O: reentrant.  All work arrays
  * live on the stack (about 5.5 KB in total at -O2, gcc -fstack-usage).
  *

@@ -21,11 +21,14 @@
  * stays a pair.  So the iteration is run on r real approximations and c
  * upper-half-plane representatives (r + 2c = n): a pair costs one complex
  * evaluation instead of two, a real approximation one real (cheap) one.
- * r and the placement of the real starting points come from a floating-point
- * Sturm sequence evaluated at the boundaries of the Newton-polygon annuli
- * (number of positive/negative real roots per annulus); it is only a guess.
- * If the guess is wrong, or a real approximation and a pair have ended up in
- * each other's place, some approximations stall.  After SYM_SWEEPS_MIN
+ * r and the real starting points come from the signs of p on a geometric grid
+ * on either side of 0 (one real in each grid interval where p changes sign:
+ * sample_reals), a lower bound of the real count with its parity; a pair that
+ * falls onto the real axis where p proves two real roots is split into two
+ * reals (split_fallen_pairs).  This replaced a floating-point Sturm sequence
+ * at the Newton-polygon annulus boundaries, which cost a third of a degree-16
+ * solve.  It is only a guess: if it is wrong, or a real approximation and a
+ * pair have ended up in each other's place, some approximations stall.  After SYM_SWEEPS_MIN
  * sweeps with at most n/4 approximations left (or SYM_SWEEPS_MAX sweeps in
  * any case) the symmetric constraint is dropped: the unconverged
  * approximations are perturbed off the symmetric configuration and the
@@ -34,7 +37,7 @@
  * Details
  *   - Initial approximations: Newton polygon (upper convex hull of
  *     (k, log|a_k|)) gives circle radii u = (|a_k1|/|a_k2|)^(1/(k2-k1)) with
- *     k2-k1 roots each (Bini 1996).  Reals are spread inside their annulus;
+ *     k2-k1 roots each (Bini 1996).  Reals at the sign changes of p (above);
  *     pairs are put on their circle as the upper half of an equally spaced
  *     pattern whose real points sit where the annulus has real roots, rotated
  *     by 0.02 rad (see symmetric_start).
@@ -59,7 +62,7 @@
  *     the roots and of their reciprocals); on failure the whole solve is
  *     redone with the plain unconstrained Aberth iteration from Bini's start.
  *   - Warm start (parloco_poly_roots_warm): the roots of a nearby polynomial
- *     (a trajectory's previous step) replace the Newton-polygon/Sturm start
+ *     (a trajectory's previous step) replace the Newton-polygon/sign start
  *     as the symmetric phase's reals and pairs; everything after the start
  *     (sweeps, stopping rules, fallback, safety net) is the same.
  *
@@ -490,6 +493,7 @@ static int aberth_update(const poly_t *P, approx_t *Z, int i, const eval_t *E, d
         Z->cprev[i] = cm;
     }
     if (upper && !(xi > 0.0)) {
+        Z->sym[i] = 1; /* fell onto or across the real axis (split_fallen_pairs) */
         xi = -xi;
         if (xi == 0.0)
             xi = DBL_EPSILON * fabs(xr) + DBL_MIN;
@@ -546,197 +550,6 @@ static int real_update(const poly_t *P, approx_t *X, int i, const eval_t *E, dou
     return cv;
 }
 
-/* ------------------------------------------------------------------------ */
-/* Sturm sequence (floating point; used only to guess the real-root layout) */
-
-#define STURM_SIZE ((NMAX + 1) * (NMAX + 2) / 2)
-
-typedef struct {
-    int m;                /* number of polynomials */
-    int deg[NMAX + 1];    /* their degrees */
-    int off[NMAX + 1];    /* offsets into c */
-    double c[STURM_SIZE]; /* ascending coefficients, leading one = +-1 */
-} sturm_t;
-
-/* p_0 = p, p_1 = p', p_{k+1} = -rem(p_{k-1}, p_k), each scaled so that its
- * leading coefficient is +-1 (then no division is needed in the next
- * remainder).  Stops when a remainder is negligible (|r| <= 1e-14 |p_{k-1}|,
- * i.e. a numerical gcd / multiple root) or not finite. */
-static void sturm_build(const poly_t *P, sturm_t *T)
-{
-    const int n = P->n;
-    double r[NMAX + 1], umax[NMAX + 1], t, mx;
-    int k, j, pos;
-
-    t = 1.0 / fabs(P->a[n]);
-    mx = 0.0;
-    for (k = 0; k <= n; ++k) {
-        T->c[k] = P->a[k] * t;
-        mx = dmax(mx, fabs(T->c[k]));
-    }
-    umax[0] = mx;
-    T->deg[0] = n;
-    T->off[0] = 0;
-    t /= (double)n;
-    pos = n + 1;
-    mx = 0.0;
-    for (k = 1; k <= n; ++k) {
-        T->c[pos + k - 1] = (double)k * P->a[k] * t;
-        mx = dmax(mx, fabs(T->c[pos + k - 1]));
-    }
-    umax[1] = mx;
-    T->deg[1] = n - 1;
-    T->off[1] = pos;
-    pos += n;
-    T->m = 2;
-    while (T->m <= n && T->deg[T->m - 1] > 0) {
-        const double *u = T->c + T->off[T->m - 2], *v = T->c + T->off[T->m - 1];
-        const int du = T->deg[T->m - 2], dv = T->deg[T->m - 1];
-        const double lv = v[dv]; /* +-1 */
-        int dr;
-        for (k = 0; k <= du; ++k)
-            r[k] = u[k];
-        for (k = du - dv; k >= 0; --k) {
-            const double q = r[k + dv] * lv;
-            for (j = 0; j < dv; ++j)
-                r[k + j] -= q * v[j];
-        }
-        {   /* max |r_k| with two independent chains */
-            double m0 = 0.0, m1 = 0.0;
-            for (k = 0; k + 1 < dv; k += 2) {
-                m0 = dmax(m0, fabs(r[k]));
-                m1 = dmax(m1, fabs(r[k + 1]));
-            }
-            if (k < dv)
-                m0 = dmax(m0, fabs(r[k]));
-            mx = dmax(m0, m1);
-        }
-        if (!(mx > 1e-14 * umax[T->m - 2]) || !(mx < HUGE_VAL))
-            break;
-        dr = dv - 1;
-        while (dr > 0 && fabs(r[dr]) <= 1e-13 * mx)
-            --dr;
-        t = -1.0 / fabs(r[dr]);
-        for (k = 0; k <= dr; ++k)
-            T->c[pos + k] = r[k] * t;
-        umax[T->m] = mx * (-t);
-        T->deg[T->m] = dr;
-        T->off[T->m] = pos;
-        pos += dr + 1;
-        T->m++;
-    }
-}
-
-/* Sign changes of the Sturm sequence at +b[e] and -b[e] for the boundaries
- * e = idx[0..m-1] (b[e] > 0), into vp[e], vn[e].  Each polynomial is split
- * into even and odd parts, f(+-t) = E(t^2) +- t O(t^2), so both signs cost
- * one evaluation; for b > 1 the reversed polynomial at 1/b is used (sign f(x)
- * = sign(x)^deg sign f_rev(1/x)): no overflow.  A value that is exactly 0
- * counts as positive (this is only a guess). */
-static void sturm_signs(const sturm_t *T, const double *b, const int *idx, int m, int *vp, int *vn)
-{
-    int p, k, i;
-    for (p = 0; p < m; ++p) {
-        const int e = idx[p], rev = (b[e] > 1.0);
-        const double tt = rev ? 1.0 / b[e] : b[e], t2 = tt * tt;
-        int lp = 0, ln = 0, cp = 0, cn = 0;
-        for (k = 0; k < T->m; ++k) {
-            const double *c = T->c + T->off[k];
-            const int d = T->deg[k], h = d >> 1;
-            double E = 0.0, O = 0.0;
-            int sp, sn;
-            /* E and O side by side (two independent Horner chains), each
-               with the operations of its own loop: the term of t^j is c[j],
-               reversed c[d - j]; for even d, E's first step comes alone */
-            if (!rev) {
-                i = h;
-                if (!(d & 1)) {
-                    E = E * t2 + c[2 * i];
-                    --i;
-                }
-                for (; i >= 0; --i) {
-                    E = E * t2 + c[2 * i];
-                    O = O * t2 + c[2 * i + 1];
-                }
-            } else {
-                i = h;
-                if (!(d & 1)) {
-                    E = E * t2 + c[d - 2 * i];
-                    --i;
-                }
-                for (; i >= 0; --i) {
-                    E = E * t2 + c[d - 2 * i];
-                    O = O * t2 + c[d - 2 * i - 1];
-                }
-            }
-            O *= tt;
-            sp = (E + O < 0.0);
-            sn = (E - O < 0.0) ^ (rev & d & 1);
-            if (k > 0) {
-                cp += sp ^ lp;
-                cn += sn ^ ln;
-            }
-            lp = sp;
-            ln = sn;
-        }
-        vp[e] = cp;
-        vn[e] = cn;
-    }
-}
-
-/* Sign changes of the Sturm sequence at +b[e] and -b[e], e = 0..nb-1
- * (ascending b[e] > 0), into vp[e], vn[e]; also at 0 (*v0) and +-infinity
- * (from the coefficients' signs).  The boundaries are found by bisection: one
- * between two known ones with the same counts on both sides (no real root
- * between them) has those counts too (exact arithmetic: the counts are
- * monotone), so only intervals that hold real roots are evaluated. */
-static void sturm_counts(const sturm_t *T, const double *b, int nb, int *vp, int *vn, int *v0,
-                         int *vpinf, int *vninf)
-{
-    int known[NMAX] = {0}, idx[NMAX], l0, lpi, lni, k, e, m, lo, hi; /* (initialised: cppcheck uninitvar) */
-    *v0 = *vpinf = *vninf = 0;
-    l0 = lpi = lni = -1; /* "no sign yet" */
-    for (k = 0; k < T->m; ++k) {
-        const double *c = T->c + T->off[k];
-        const int d = T->deg[k];
-        int s;
-        s = (c[d] < 0.0);
-        *vpinf += (lpi >= 0) & (s ^ lpi);
-        lpi = s;
-        s ^= (d & 1);
-        *vninf += (lni >= 0) & (s ^ lni);
-        lni = s;
-        s = (c[0] < 0.0);
-        *v0 += (l0 >= 0) & (s ^ l0);
-        l0 = s;
-    }
-    do {
-        /* each interval (lo, hi) between known boundaries (-1: zero, nb: infinity) */
-        m = 0;
-        lo = -1;
-        for (hi = 0; hi <= nb; ++hi) {
-            if (hi < nb && !known[hi])
-                continue;
-            if (hi - lo >= 2) {
-                const int plo = (lo < 0) ? *v0 : vp[lo], phi = (hi == nb) ? *vpinf : vp[hi];
-                const int nlo = (lo < 0) ? *v0 : vn[lo], nhi = (hi == nb) ? *vninf : vn[hi];
-                if (plo != phi || nlo != nhi) {
-                    idx[m++] = lo + (hi - lo) / 2;
-                } else {
-                    for (e = lo + 1; e < hi; ++e) {
-                        vp[e] = plo;
-                        vn[e] = nlo;
-                        known[e] = 1;
-                    }
-                }
-            }
-            lo = hi;
-        }
-        sturm_signs(T, b, idx, m, vp, vn);
-        for (e = 0; e < m; ++e)
-            known[idx[e]] = 1;
-    } while (m > 0);
-}
 
 /* ------------------------------------------------------------------------ */
 /* initial approximations                                                   */
@@ -810,107 +623,97 @@ static void general_start(const poly_t *P, approx_t *Z)
     }
 }
 
+/* Signs of p(+x) and p(-x), x > 0 (1: negative, an exact 0 counts as positive), from the even
+ * and odd parts, p(+-x) = E(x^2) +- x O(x^2); for x > 1 the reversed polynomial at 1/x
+ * (sign p(x) = sign(x)^n sign q(1/x)): no overflow. */
+static void real_signs(const poly_t *P, double x, int *sp, int *sn)
+{
+    const int n = P->n, rev = (x > 1.0);
+    const double t = rev ? 1.0 / x : x, t2 = t * t;
+    const double *c = rev ? P->ad : P->a; /* ascending in t */
+    double E = 0.0, O = 0.0;
+    int j;
+    for (j = n - (n & 1); j >= 0; j -= 2)
+        E = E * t2 + c[j];
+    for (j = n - 1 + (n & 1); j >= 1; j -= 2)
+        O = O * t2 + c[j];
+    O *= t;
+    *sp = (E + O < 0.0);
+    *sn = (E - O < 0.0) ^ (rev & n & 1);
+}
+
+#ifndef SPLIT_TRIES
+#define SPLIT_TRIES 8
+#endif
+#ifndef SAMPLE_POINTS
+#define SAMPLE_POINTS 32
+#endif
+
+/* Real starting points from the signs of p on a geometric grid of SAMPLE_POINTS radii from
+ * lo to hi on either side of 0 (and at 0, +-infinity): one real approximation in each grid
+ * interval where p changes sign, at its geometric middle (positive ones first in X).  Every
+ * such interval holds an odd number of real roots, so this is a lower bound of the real
+ * count with its parity; two real roots closer than the grid step look like none, and the
+ * symmetric phase splits a pair that falls onto the real axis there (split_fallen_pairs).
+ * One Horner evaluation per radius for both signs.  Returns the number of reals. */
+static int sample_reals(const poly_t *P, double lo, double hi, approx_t *X)
+{
+    const int n = P->n;
+    const double f = pow(hi / lo, 1.0 / (double)(SAMPLE_POINTS - 1));
+    double prev = 0.0, x = lo, xn[NMAX];
+    int lp = (P->a[0] < 0.0), ln = lp, sp, sn, k, np = 0, nn = 0;
+    for (k = 0; k <= SAMPLE_POINTS; ++k) {
+        double mid;
+        if (k < SAMPLE_POINTS) {
+            real_signs(P, x, &sp, &sn);
+            mid = (k == 0) ? 0.5 * x : sqrt(prev * x);
+        } else { /* +-infinity: the leading coefficient */
+            sp = (P->a[n] < 0.0);
+            sn = sp ^ (n & 1);
+            mid = 2.0 * prev;
+        }
+        if ((sp ^ lp) && np + nn < n)
+            X->re[np++] = mid;
+        if ((sn ^ ln) && np + nn < n)
+            xn[nn++] = -mid;
+        lp = sp;
+        ln = sn;
+        prev = x;
+        x *= f;
+    }
+    for (k = 0; k < nn; ++k)
+        X->re[np + k] = xn[k];
+    for (k = 0; k < np + nn; ++k)
+        X->im[k] = 0.0;
+    return np + nn;
+}
+
 /* Conjugate-symmetric start: *nr real approximations in X, *nc pairs in Y. */
 static void symmetric_start(const poly_t *P, approx_t *X, int *nr, approx_t *Y, int *ncp)
 {
     const int n = P->n;
-    int k1s[NMAX], ms[NMAX], pos[NMAX], neg[NMAX], cnt[NMAX], nc, e, j, r0, c0, vprev, v;
+    int k1s[NMAX], ms[NMAX], pos[NMAX], neg[NMAX], cnt[NMAX], nc, e, j, r0, c0;
     double us[NMAX], b[NMAX + 1];
-    sturm_t T;
 
     nc = newton_polygon(P, k1s, ms, us);
-    sturm_build(P, &T);
     /* annulus boundaries b[0] = 0 < b[1] < ... < b[nc] = inf */
     b[0] = 0.0;
     for (e = 1; e < nc; ++e)
         b[e] = sqrt(us[e - 1] * us[e]);
     b[nc] = HUGE_VAL;
-    /* real roots per annulus: positive side, then negative side */
-    {
-        int vp[NMAX], vn[NMAX], v0, vpi, vni;
-        sturm_counts(&T, b + 1, nc - 1, vp, vn, &v0, &vpi, &vni);
-        vp[nc - 1] = vpi;
-        vn[nc - 1] = vni;
-        vprev = v0;
-        for (e = 0; e < nc; ++e) {
-            v = vp[e];
-            pos[e] = (vprev > v) ? vprev - v : 0;
-            vprev = v;
-        }
-        vprev = v0;
-        for (e = 0; e < nc; ++e) {
-            v = vn[e];
-            neg[e] = (v > vprev) ? v - vprev : 0;
-            vprev = v;
-        }
-    }
-    r0 = 0;
+    /* the reals from the signs of p (sample_reals), binned into the annuli for the pairs */
+    *nr = sample_reals(P, 0.5 * us[0], 2.0 * us[nc - 1], X);
+    r0 = *nr;
     for (e = 0; e < nc; ++e)
-        r0 += pos[e] + neg[e];
-    /* consistency: r0 <= n and n - r0 even */
-    while (r0 > n || ((n - r0) & 1)) {
-        if (r0 > 0) { /* drop one from the most populated side/annulus */
-            int best = 0, bneg = 0, bc = -1;
-            for (e = 0; e < nc; ++e) {
-                if (pos[e] > bc) {
-                    bc = pos[e];
-                    best = e;
-                    bneg = 0;
-                }
-                if (neg[e] > bc) {
-                    bc = neg[e];
-                    best = e;
-                    bneg = 1;
-                }
-            }
-            if (bneg)
-                neg[best]--;
-            else
-                pos[best]--;
-            --r0;
-        } else {
-            pos[nc - 1]++;
-            ++r0;
-        }
-    }
-    /* place the reals geometrically inside their annulus */
-    *nr = 0;
-    for (e = 0; e < nc; ++e) {
-        double lo, hi;
-        int sgn;
-        if (pos[e] + neg[e] == 0)
-            continue;
-        if (nc == 1) {
-            lo = us[0] / 3.0;
-            hi = us[0] * 3.0;
-        } else if (e == 0) {
-            hi = b[1];
-            lo = us[0] * us[0] / hi;
-        } else if (e == nc - 1) {
-            lo = b[e];
-            hi = us[e] * us[e] / lo;
-        } else {
-            lo = b[e];
-            hi = b[e + 1];
-        }
-        for (sgn = 0; sgn < 2; ++sgn) {
-            const int k = sgn ? neg[e] : pos[e];
-            double x, f;
-            if (k == 0)
-                continue;
-            if (k == 1) {
-                f = 1.0;
-                x = sqrt(lo * hi);
-            } else {
-                f = pow(hi / lo, 1.0 / (double)(k + 1));
-                x = lo * f;
-            }
-            for (j = 0; j < k; ++j, ++*nr) {
-                X->re[*nr] = sgn ? -x : x;
-                X->im[*nr] = 0.0;
-                x *= f;
-            }
-        }
+        pos[e] = neg[e] = 0;
+    for (j = 0; j < r0; ++j) {
+        const double x = fabs(X->re[j]);
+        for (e = 0; e + 1 < nc && x > b[e + 1]; ++e)
+            ;
+        if (X->re[j] > 0.0)
+            pos[e]++;
+        else
+            neg[e]++;
     }
     /* distribute the c0 pairs over the circles by their free slots */
     c0 = (n - r0) / 2;
@@ -1305,6 +1108,69 @@ static int count_active(const approx_t *Z, int m)
     return a;
 }
 
+/* Sign of p(x) at real x: -1, 0 or 1 (reversed polynomial for |x| > 1: no overflow). */
+static int real_sign(const poly_t *P, double x)
+{
+    const int n = P->n, rev = (fabs(x) > 1.0);
+    const double *c = rev ? P->a : P->ad, t = rev ? 1.0 / x : x; /* descending in t */
+    double v = c[0];
+    int k;
+    for (k = 1; k <= n; ++k)
+        v = v * t + c[k];
+    if (rev && x < 0.0 && (n & 1))
+        v = -v;
+    return (v > 0.0) - (v < 0.0);
+}
+
+/* A pair representative y whose update fell onto or across the real axis (marked in Y->sym
+ * by aberth_update) may stand for two real roots that the parity start did not count (two
+ * real roots in one annulus look like none to a sign test).  It becomes two reals at
+ * Re y -+ d when p proves two real roots there: p(Re y) of the opposite sign to p(Re y - d)
+ * and p(Re y + d) (a root on either side), tried for d = 2^k Im y, k < SPLIT_TRIES, with no real
+ * approximation already inside.  A pair left as it is (no proof) just goes on; should it
+ * stall, the symmetric constraint is dropped as for any wrong layout. */
+static void split_fallen_pairs(const poly_t *P, approx_t *X, int *nr, approx_t *Y, int *nc)
+{
+    int k = 0, j, split;
+    while (k < *nc) {
+        const double c = Y->re[k];
+        double d = dmax(Y->im[k], 1e-8 * fabs(c) + 1e-300);
+        split = 0;
+        if (Y->sym[k] && !Y->conv[k]) {
+            const int s0 = real_sign(P, c);
+            int tries;
+            for (tries = 0; tries < SPLIT_TRIES && !split && s0 != 0; ++tries, d *= 2.0) {
+                split = (real_sign(P, c - d) == -s0) && (real_sign(P, c + d) == -s0);
+                for (j = 0; j < *nr && split; ++j)
+                    split = !(fabs(X->re[j] - c) < d);
+            }
+            d *= 0.5;
+        }
+        Y->sym[k] = 0;
+        if (!split) {
+            ++k;
+            continue;
+        }
+        for (j = 0; j < 2; ++j) {
+            X->re[*nr + j] = j ? c + d : c - d;
+            X->im[*nr + j] = 0.0;
+            X->err[*nr + j] = 0.0;
+            X->cprev[*nr + j] = 0.0;
+            X->conv[*nr + j] = 0;
+        }
+        *nr += 2;
+        for (j = k + 1; j < *nc; ++j) {
+            Y->re[j - 1] = Y->re[j];
+            Y->im[j - 1] = Y->im[j];
+            Y->err[j - 1] = Y->err[j];
+            Y->cprev[j - 1] = Y->cprev[j];
+            Y->conv[j - 1] = Y->conv[j];
+            Y->sym[j - 1] = Y->sym[j];
+        }
+        --*nc;
+    }
+}
+
 /* Driver from a conjugate-symmetric start (nr reals in X, nc upper-half-plane
  * pair representatives in Y, nr + 2 nc = n): symmetric phase, then (if
  * needed) the unconstrained one.  On return Z holds all n approximations.
@@ -1323,6 +1189,7 @@ static int aberth_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc
         Y->conv[k] = 0;
         Y->cprev[k] = 0.0;
         Y->err[k] = 0.0;
+        Y->sym[k] = 0;
     }
     for (;;) {
         act = count_active(X, nr) + 2 * count_active(Y, nc);
@@ -1331,6 +1198,7 @@ static int aberth_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc
         if ((it >= SYM_SWEEPS_MIN && 4 * act <= n) || it >= SYM_SWEEPS_MAX)
             break;
         symmetric_sweep(P, X, nr, Y, nc);
+        split_fallen_pairs(P, X, &nr, Y, &nc);
         ++it;
     }
     /* expand to the full list: reals, then y, conj y */
@@ -1421,7 +1289,7 @@ static int warm_start(const poly_t *P, int m, const double *sre, const double *s
 }
 
 /* The solve: from the warm start when it is usable, else from the cold one
- * (Newton polygon circles and the Sturm-guided real layout).  One call of
+ * (Newton polygon circles and the reals at sign changes).  One call of
  * aberth_from, so that it is inlined with a single X, Y (stack goal). */
 static int aberth(const poly_t *P, int m, const double *sre, const double *sim, approx_t *Z)
 {
