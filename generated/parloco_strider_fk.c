@@ -1010,8 +1010,11 @@ static void fk_fit(const fk_context *c, double q[9])
     }
 }
 
-/* A full set of nine joint angles: accept it when its base sides match (Eqs. 2.9-2.11). */
-static void fk_consider(fk_context *c, const double closed_form[9])
+/* A full set of nine joint angles: accept it when its base sides match (Eqs. 2.9-2.11).
+ * known_trig (cos, sin of each of the nine angles, or NULL): the caller has them already, as
+ * the 2-2-2 Newton iteration does (its angles' cos, sin, kept up to date with each step), so
+ * that the feet need no cos, sin here; with NULL they are computed from the angles. */
+static void fk_consider_known(fk_context *c, const double closed_form[9], const double known_trig[18])
 {
     double feet[9], pose[16], degeneracy[2], q[9], fitted[9], *base_feet, residual = 0.0;
     const double *candidate = closed_form;
@@ -1026,7 +1029,10 @@ static void fk_consider(fk_context *c, const double closed_form[9])
     for (k = 0; k < 9; ++k) {
         q[k] = parloco_wrap_angle(candidate[k]);
     }
-    for (leg = 0; leg < 3; ++leg) {
+    for (leg = 0; known_trig != NULL && candidate == closed_form && leg < 3; ++leg) {
+        fk_leg_foot_from_trig(c->model, leg, known_trig + 6 * leg, feet + 3 * leg);
+    }
+    for (leg = 0; !(known_trig != NULL && candidate == closed_form) && leg < 3; ++leg) {
         /* sensed joints: the readings' sin/cos, computed once per solve */
         /* the others: cos, sin of the reported (wrapped) angle, so that the reported feet are
          * exactly those of the reported joints even for an angle far outside [-pi, pi) */
@@ -1105,6 +1111,11 @@ static void fk_consider(fk_context *c, const double closed_form[9])
     base_feet = c->feet + 9 * slot;
     fk_base_feet(pose, feet, base_feet);
     c->stable[slot] = pose[11] > 0.0 && fk_inside_triangle(base_feet, pose[3], pose[7]);
+}
+
+static void fk_consider(fk_context *c, const double closed_form[9])
+{
+    fk_consider_known(c, closed_form, NULL);
 }
 
 /* Least-squares cases: keep the refined candidates within the tolerance or within
@@ -1356,6 +1367,22 @@ static int fk_solve3(double J[3][3], const double e[3], double x[3])
     return 1;
 }
 
+/* J x = e for the loop equations' Jacobian, whose row k has only J[k][k] and J[k][k + 1 mod 3]
+ * (E_k depends on theta_k and theta_{k+1}): det J = J00 J11 J22 + J01 J12 J20, Cramer's rule
+ * on the six entries; 0 when J is (numerically) singular. */
+static int fk_solve_loops(double J[3][3], const double e[3], double x[3])
+{
+    const double a0 = J[0][0], a1 = J[1][1], a2 = J[2][2], b0 = J[0][1], b1 = J[1][2], b2 = J[2][0];
+    const double det = a0 * a1 * a2 + b0 * b1 * b2, m = e[1] * a2 - b1 * e[2];
+    if (!(fabs(det) > 1e-300)) {
+        return 0;
+    }
+    x[0] = (e[0] * a1 * a2 - b0 * m) / det;
+    x[1] = (a0 * m + e[0] * b1 * b2) / det;
+    x[2] = (a0 * a1 * e[2] + b0 * b2 * e[1] - e[0] * a1 * b2) / det;
+    return 1;
+}
+
 /* Newton on E1(t1, t2), E2(t2, t3), E3(t3, t1) from theta with its cos, sin in trig (c1, s1, c2,
  * s2, c3, s3, updated with the angles); returns the final max |E_k|, keeping the best iterate.
  * Stops at rounding level (`floor`), when a step does not reduce the residual, or after
@@ -1365,7 +1392,7 @@ static double fk_newton(const double q[27], double theta[3], double trig[6], dou
     double e[3], J[3][3], delta[3], trial[3], trial_trig[6];
     double best = fk_loops_at(q, trig, e, J);
     int step, k;
-    for (step = 0; step < FK_NEWTON_STEPS && best > floor && fk_solve3(J, e, delta); ++step) {
+    for (step = 0; step < FK_NEWTON_STEPS && best > floor && fk_solve_loops(J, e, delta); ++step) {
         double size;
         if (!(fabs(delta[0]) <= PARLOCO_PI && fabs(delta[1]) <= PARLOCO_PI && fabs(delta[2]) <= PARLOCO_PI)) {
             break; /* a nearly singular J: a step of more than half a turn is no local correction */
@@ -1395,15 +1422,19 @@ static double fk_third_angle(const double q[27], const double trig[4], double tr
 {
     const double c1 = trig[0], s1 = trig[1], c2 = trig[2], s2 = trig[3];
     const double *q2 = q + 9, *q3 = q + 18;
+    /* E2 = alpha2 c3 + beta2 s3 + gamma2 and E3 = alpha3 c3 + beta3 s3 + gamma3 (Eq. 2.16 with
+       theta1, theta2 known): each candidate is scored from these six numbers */
+    const double alpha2 = q2[0] * c2 + q2[2] * s2 + q2[6], beta2 = q2[1] * c2 + q2[3] * s2 + q2[7];
+    const double gamma2 = q2[4] * c2 + q2[5] * s2 + q2[8];
+    const double alpha3 = q3[0] * c1 + q3[1] * s1 + q3[4], beta3 = q3[2] * c1 + q3[3] * s1 + q3[5];
+    const double gamma3 = q3[6] * c1 + q3[7] * s1 + q3[8];
     double candidate_trig[8], best = HUGE_VAL;
     int n, k;
-    n = fk_linear_trig_unit(q2[0] * c2 + q2[2] * s2 + q2[6], q2[1] * c2 + q2[3] * s2 + q2[7],
-                            q2[4] * c2 + q2[5] * s2 + q2[8], candidate_trig);
-    n += fk_linear_trig_unit(q3[0] * c1 + q3[1] * s1 + q3[4], q3[2] * c1 + q3[3] * s1 + q3[5],
-                             q3[6] * c1 + q3[7] * s1 + q3[8], candidate_trig + 2 * n);
+    n = fk_linear_trig_unit(alpha2, beta2, gamma2, candidate_trig);
+    n += fk_linear_trig_unit(alpha3, beta3, gamma3, candidate_trig + 2 * n);
     for (k = 0; k < n; ++k) {
         const double c3 = candidate_trig[2 * k], s3 = candidate_trig[2 * k + 1];
-        const double score = fabs(fk_loop(q2, c2, s2, c3, s3, NULL, NULL)) + fabs(fk_loop(q3, c3, s3, c1, s1, NULL, NULL));
+        const double score = fabs(alpha2 * c3 + beta2 * s3 + gamma2) + fabs(alpha3 * c3 + beta3 * s3 + gamma3);
         if (score < best) {
             best = score;
             trig3[0] = c3;
@@ -1495,7 +1526,7 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
         /* the better branch always; the other too when it also nearly closes the loops: at a
            double root of the polynomial (two assembly modes sharing theta1, e.g. legs whose
            first axes are parallel) each theta2 branch is a solution */
-        double trig[6], solved[3], work[9], closure;
+        double trig[6], solved[3], work[9], known[18], closure;
         int i, before;
         if (!(score[b] < HUGE_VAL) || (b > 0 && !(score[b] <= FK_SECOND_BRANCH * (1.0 + scale)))) {
             continue;
@@ -1514,12 +1545,27 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
         }
         for (i = 0; i < 9; ++i) {
             work[i] = c->readings[i];
+            known[2 * i] = c->reading_trig[2 * i];
+            known[2 * i + 1] = c->reading_trig[2 * i + 1];
         }
         work[unsensed[0]] = solved[0] + shift;
         work[3 + unsensed[1]] = solved[1];
         work[6 + unsensed[2]] = solved[2];
+        /* the unsensed joints' cos, sin from Newton's (theta1 = its parameter + shift) */
+        if (shift == 0.0) {
+            known[2 * unsensed[0]] = trig[0];
+            known[2 * unsensed[0] + 1] = trig[1];
+        } else {
+            const double cs = cos(shift), ss = sin(shift);
+            known[2 * unsensed[0]] = trig[0] * cs - trig[1] * ss;
+            known[2 * unsensed[0] + 1] = trig[1] * cs + trig[0] * ss;
+        }
+        known[6 + 2 * unsensed[1]] = trig[2];
+        known[6 + 2 * unsensed[1] + 1] = trig[3];
+        known[12 + 2 * unsensed[2]] = trig[4];
+        known[12 + 2 * unsensed[2] + 1] = trig[5];
         before = c->count;
-        fk_consider(c, work); /* its foot distances against the tolerance decide */
+        fk_consider_known(c, work, known); /* its foot distances against the tolerance decide */
         if (c->count > before && !(closure <= FK_LOOP_TOLERANCE * (1.0 + scale))) {
             c->near_double = 1;
         }
