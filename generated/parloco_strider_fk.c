@@ -814,7 +814,7 @@ static void fk_circle_point(const double circle[9], double phi, double point[3])
 /* (Q, A, B) -> (Q, A cos d + B sin d, -A sin d + B cos d): parameter phi = theta - d. */
 static void fk_shift_circle(const double circle[9], double shift, double out[9])
 {
-    const double c = cos(shift), s = sin(shift);
+    const double c = (shift == 0.0) ? 1.0 : cos(shift), s = (shift == 0.0) ? 0.0 : sin(shift);
     int k;
     for (k = 0; k < 3; ++k) {
         out[k] = circle[k];
@@ -1401,7 +1401,7 @@ static double fk_newton(const double q[27], double theta[3], double trig[6], dou
             trial[k] = parloco_wrap_angle(theta[k] - delta[k]);
             fk_trig_after_step(trial[k], delta[k], trig + 2 * k, trial_trig + 2 * k);
         }
-        size = fk_loops_at(q, trial_trig, e, J);
+        size = fk_loops_at(q, trial_trig, e, NULL); /* the Jacobian only if another step follows */
         if (!(size < best)) {
             break;
         }
@@ -1410,6 +1410,9 @@ static double fk_newton(const double q[27], double theta[3], double trig[6], dou
             theta[k] = trial[k];
             trig[2 * k] = trial_trig[2 * k];
             trig[2 * k + 1] = trial_trig[2 * k + 1];
+        }
+        if (best > floor) {
+            (void)fk_loops_at(q, trig, e, J);
         }
     }
     return best;
