@@ -660,7 +660,7 @@ static int sample_reals(const poly_t *P, double lo, double hi, approx_t *X)
 {
     const int n = P->n;
     const double f = pow(hi / lo, 1.0 / (double)(SAMPLE_POINTS - 1));
-    double prev = 0.0, x = lo, xn[NMAX];
+    double prev = 0.0, x = lo, xn[NMAX] = {0.0}; /* (initialised: cppcheck uninitvar) */
     int lp = (P->a[0] < 0.0), ln = lp, sp, sn, k, np = 0, nn = 0;
     for (k = 0; k <= SAMPLE_POINTS; ++k) {
         double mid;
