@@ -83,6 +83,33 @@ def test_known_roots_real_and_complex_pairs():
             assert abs(z - r) <= (64 * condition(coefficients, r) * U + 4 * U) * abs(r)
 
 
+@pytest.mark.parametrize("reals", [
+    [0.95, 1.0, -2.0, -2.08, 0.3, 4.0],
+    [0.95, 1.0, -2.0, -2.06, 0.3, 4.0, 4.1, -0.5],
+    [0.1, 0.104, 0.5, 0.52, 3.0, 3.1],
+])
+def test_real_roots_closer_than_the_sign_grid_are_all_real(reals):
+    """Pairs of real roots closer than the cold start's sign grid (ratio 1.27 between radii:
+    no sign change between them, so the start counts none there) still come back as real
+    roots, each to the condition-number bound of the rounded coefficients' exact roots: the
+    pair approximations that fall onto the real axis are split, or the unconstrained phase
+    finishes them."""
+    rng = np.random.default_rng(len(reals))
+    n_pairs = (16 - len(reals)) // 2
+    pairs = list(rng.uniform(-2, 2, n_pairs) + 1j * rng.uniform(0.4, 2, n_pairs))
+    coefficients = np.real(np.polynomial.polynomial.polyfromroots(reals + pairs + [z.conjugate() for z in pairs]))
+    status, roots = solve(coefficients)
+    assert status == OK and len(roots) == 16
+    check_structure(roots)
+    assert int(np.sum(roots.imag == 0.0)) == len(reals)
+    with mpmath.workdps(50):
+        exact = [complex(z) for z in mpmath.polyroots([mpmath.mpf(c) for c in coefficients[::-1]],
+                                                      maxsteps=500, extraprec=500)]
+    for z, r in match(roots, exact):
+        tolerance = 64 * condition(coefficients, r) * U + 4 * U
+        assert abs(z - r) <= tolerance * abs(r), (z, r)
+
+
 def test_degree_reduction_and_zero_roots():
     status, roots = solve([0.0, 0.0, 2.0, -3.0, 1.0])  # t^2 (t - 1)(t - 2)
     assert status == OK and sorted(roots.real.tolist()) == pytest.approx([0, 0, 1, 2], abs=1e-15)
