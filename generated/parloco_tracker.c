@@ -274,7 +274,9 @@ static int tracker_bounded(const double *values, size_t n, double limit)
 }
 
 /* Cholesky factor of the symmetric positive definite n x n matrix a (lower triangle, in place,
- * row stride TRACKER_MAX_UNKNOWNS). PARLOCO_SINGULAR when a pivot falls below the floor. */
+ * row stride TRACKER_MAX_UNKNOWNS), its diagonal stored as reciprocals 1 / L_jj: one division
+ * per column, and none on the substitutions' dependency chains (tracker_cholesky_solve).
+ * PARLOCO_SINGULAR when a pivot falls below the floor. */
 static int tracker_cholesky(double *a, int n)
 {
     int i, j, k;
@@ -293,20 +295,20 @@ static int tracker_cholesky(double *a, int n)
         if (!(pivot > TRACKER_PIVOT_FLOOR * largest)) {
             return PARLOCO_SINGULAR;
         }
-        pivot = sqrt(pivot);
+        pivot = 1.0 / sqrt(pivot);
         a[j * TRACKER_MAX_UNKNOWNS + j] = pivot;
         for (i = j + 1; i < n; ++i) {
             double sum = a[i * TRACKER_MAX_UNKNOWNS + j];
             for (k = 0; k < j; ++k) {
                 sum -= a[i * TRACKER_MAX_UNKNOWNS + k] * a[j * TRACKER_MAX_UNKNOWNS + k];
             }
-            a[i * TRACKER_MAX_UNKNOWNS + j] = sum / pivot;
+            a[i * TRACKER_MAX_UNKNOWNS + j] = sum * pivot;
         }
     }
     return PARLOCO_OK;
 }
 
-/* x <- (L L^T)^-1 x for the factor of tracker_cholesky. */
+/* x <- (L L^T)^-1 x for the factor of tracker_cholesky (reciprocal diagonal). */
 static void tracker_cholesky_solve(const double *l, int n, double *x)
 {
     int i, k;
@@ -314,13 +316,13 @@ static void tracker_cholesky_solve(const double *l, int n, double *x)
         for (k = 0; k < i; ++k) {
             x[i] -= l[i * TRACKER_MAX_UNKNOWNS + k] * x[k];
         }
-        x[i] /= l[i * TRACKER_MAX_UNKNOWNS + i];
+        x[i] *= l[i * TRACKER_MAX_UNKNOWNS + i];
     }
     for (i = n - 1; i >= 0; --i) {
         for (k = i + 1; k < n; ++k) {
             x[i] -= l[k * TRACKER_MAX_UNKNOWNS + i] * x[k];
         }
-        x[i] /= l[i * TRACKER_MAX_UNKNOWNS + i];
+        x[i] *= l[i * TRACKER_MAX_UNKNOWNS + i];
     }
 }
 
@@ -344,9 +346,9 @@ static double tracker_condition(parloco_tracker_state *s, const double *l, int n
     }
     for (step = 0; step < steps; ++step) {
         double grown = 0.0;
-        norm = sqrt(norm);
+        const double inverse = 1.0 / sqrt(norm);
         for (i = 0; i < n; ++i) {
-            v[i] /= norm;
+            v[i] *= inverse;
         }
         tracker_cholesky_solve(l, n, v);
         for (i = 0; i < n; ++i) {
