@@ -193,3 +193,82 @@ def rprr_specs(prefix: str, substitute=None):
             static=True,
         ),
     )
+
+
+# ---------------------------------------------------------------------------------------
+# The canonical model in closed form: a leg whose description is symbolic in its geometry
+# (STriDER's Table 1.2 with runtime link lengths) goes through the same canonical-frame code
+# as a described leg's numbers (parloco_gen.leg_structure.canonical_model_entries), here in
+# SymPy arithmetic, so its inverse kinematics is this module's, not a second derivation.
+# ---------------------------------------------------------------------------------------
+
+class SymbolicOps:
+    """The arithmetic of canonical_model_entries on SymPy expressions: every intermediate
+    vector simplified (so that atan2 of a frame-aligned offset evaluates to a multiple of
+    pi/2), sign decisions taken from the symbols' assumptions or refused."""
+
+    @staticmethod
+    def exact(vector):
+        import numpy as np
+
+        return np.array([sp.simplify(e) for e in vector], dtype=object)
+
+    @staticmethod
+    def norm(vector):
+        return sp.sqrt(sp.simplify(sum(e**2 for e in vector)))
+
+    @staticmethod
+    def hypot(a, b):
+        return sp.sqrt(sp.simplify(a**2 + b**2))
+
+    @staticmethod
+    def atan2(y, x):
+        return sp.atan2(sp.simplify(y), sp.simplify(x))
+
+    cos = staticmethod(sp.cos)
+    sin = staticmethod(sp.sin)
+
+    @staticmethod
+    def positive(value) -> bool:
+        decided = sp.simplify(value).is_positive
+        if decided is None:
+            raise ValueError(f"the sign of {value} is not decided by the symbols' assumptions")
+        return bool(decided)
+
+    @staticmethod
+    def check_lengths(l1, l2, a, b, f) -> None:
+        if sp.simplify(l1) == 0:
+            raise ValueError("joint axes 2 and 3 lie on one line")
+        if sp.simplify(l2) == 0:
+            raise ValueError("the foot lies on the last joint axis")
+
+
+def symbolic_canonical_model(axes: sp.Matrix, points: sp.Matrix, home_foot: sp.Matrix) -> dict:
+    """{RPRR_MODEL symbol: closed form} for a leg given symbolically (rows of ``axes`` and
+    ``points`` are w_i, q_i at zero angles, as derive/legs/poe.py's model). The leg must be
+    R-perp-R-par-R exactly (w1 . w2 and w2 x w3 simplify to zero): ValueError otherwise."""
+    import numpy as np
+
+    from parloco_gen.leg_structure import canonical_model_entries
+
+    w = np.array(axes.tolist(), dtype=object)
+    q = np.array(points.tolist(), dtype=object)
+    p0 = np.array(list(home_foot), dtype=object)
+    if sp.simplify(w[0] @ w[1]) != 0 or any(sp.simplify(e) != 0 for e in np.cross(w[1], w[2])):
+        raise ValueError("the leg is not R-perp-R-par-R exactly: no closed-form canonical model")
+    entries = canonical_model_entries(w, q, p0, SymbolicOps)
+    return {symbol: sp.Integer(int(value)) if isinstance(value, float) else sp.simplify(value)
+            for symbol, value in zip(RPRR_MODEL, entries)}
+
+
+def knee_from_cosine(cos_gamma, knee):
+    """c and root of one knee branch from the knee's cosine (Eqs. 2.6-2.7 generalised):
+    c = 2 L1 L2 cos(gamma), root = 2 L1 L2 sin(gamma) with s3 sin(gamma) of the sign of
+    ``knee`` (+1: the knee+ slot of parloco_leg_rprr_ik), |cos(gamma)| <= 1 (clamped)."""
+    return 2 * L1 * L2 * cos_gamma, knee * s3 * 2 * L1 * L2 * sp.sqrt(1 - cos_gamma**2)
+
+
+def branch_first_joint_z(rho, first):
+    """Z of a first-joint branch: first = +1 the home slot (Z on the home foot's side), -1 the
+    flipped one; rho = sqrt(y^2 + z^2 - d^2) (the slots of parloco_leg_rprr_ik)."""
+    return first * home_side * rho

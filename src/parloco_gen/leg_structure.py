@@ -74,39 +74,65 @@ def classify(axes, points, foot, tolerance: float = DEFAULT_TOLERANCE) -> LegStr
     return LegStructure(GENERAL_3R, perpendicularity, parallelism, tolerance, poe)
 
 
-def rprr_canonical_model(poe: np.ndarray) -> np.ndarray:
-    """The canonical model of derive/legs/rprr.py from a product-of-exponentials model.
+class NumericOps:
+    """The arithmetic :func:`canonical_model_entries` needs, on floats (a described leg)."""
+
+    norm = staticmethod(lambda v: float(np.linalg.norm(v)))
+    hypot = staticmethod(math.hypot)
+    atan2 = staticmethod(math.atan2)
+    cos = staticmethod(math.cos)
+    sin = staticmethod(math.sin)
+    exact = staticmethod(lambda v: v)  # numbers are what they are
+
+    @staticmethod
+    def positive(value) -> bool:
+        return bool(value > 0.0)
+
+    @staticmethod
+    def check_lengths(l1, l2, a, b, f) -> None:
+        size = max(1.0, float(np.max(np.abs(np.concatenate([a, b, f])))))
+        if l1 <= 1e-12 * size:
+            raise ValueError("joint axes 2 and 3 lie on one line")
+        if l2 <= 1e-12 * size:
+            raise ValueError("the foot lies on the last joint axis")
+
+
+def canonical_model_entries(w, q, p0, ops=NumericOps) -> list:
+    """The canonical model of derive/legs/rprr.py (RPRR_MODEL order) from the axes w (3, 3),
+    points q (3, 3) and home foot p0 (3,), in the arithmetic of ``ops``: floats here, SymPy
+    expressions of a leg's geometry for derive/legs/rprr.py (STriDER's legs, in closed form).
 
     x = w1, y = w2 made exactly perpendicular to x, z = x cross y; the origin is the foot on
-    axis 1 of the common normal with axis 2 (so a_x = 0). Raises ValueError for a degenerate
-    leg (axes 2 and 3 on one line, the foot on axis 3).
+    axis 1 of the common normal with axis 2 (so a_x = 0).
+    """
+    x = ops.exact(w[0] / ops.norm(w[0]))
+    y = w[1] - (w[1] @ x) * x
+    y = ops.exact(y / ops.norm(y))
+    z = ops.exact(np.cross(x, y))
+    frame = np.vstack([x, y, z])
+    origin = ops.exact(q[0] + ((q[1] - q[0]) @ x) * x)
+    a = ops.exact(frame @ (q[1] - origin))
+    b = ops.exact(frame @ (q[2] - origin))
+    f = ops.exact(frame @ (p0 - origin))
+    l1 = ops.hypot(b[0] - a[0], b[2] - a[2])
+    l2 = ops.hypot(f[0] - b[0], f[2] - b[2])
+    ops.check_lengths(l1, l2, a, b, f)
+    beta1 = ops.atan2(-(b[2] - a[2]), b[0] - a[0])
+    beta2 = ops.atan2(-(f[2] - b[2]), f[0] - b[0])
+    s3 = 1.0 if ops.positive(w[2] @ y) else -1.0
+    home_side = -1.0 if ops.positive(-f[2]) else 1.0
+    return [*frame.ravel(), *origin, f[1], a[0], a[2], l1, l2, ops.cos(beta1), ops.sin(beta1),
+            ops.cos(beta1 - beta2), ops.sin(beta1 - beta2), s3, home_side]
+
+
+def rprr_canonical_model(poe: np.ndarray) -> np.ndarray:
+    """The canonical model of derive/legs/rprr.py from a product-of-exponentials model
+    (:func:`canonical_model_entries` on its numbers). Raises ValueError for a degenerate leg
+    (axes 2 and 3 on one line, the foot on axis 3).
     """
     w = poe[:9].reshape(3, 3)
     q = poe[9:18].reshape(3, 3)
-    p0 = poe[18:21]
-    x = w[0] / np.linalg.norm(w[0])
-    y = w[1] - (w[1] @ x) * x
-    y /= np.linalg.norm(y)
-    z = np.cross(x, y)
-    frame = np.vstack([x, y, z])
-    origin = q[0] + ((q[1] - q[0]) @ x) * x
-    a = frame @ (q[1] - origin)
-    b = frame @ (q[2] - origin)
-    f = frame @ (p0 - origin)
-    size = max(1.0, float(np.max(np.abs(np.concatenate([a, b, f])))))
-    l1 = math.hypot(b[0] - a[0], b[2] - a[2])
-    l2 = math.hypot(f[0] - b[0], f[2] - b[2])
-    if l1 <= 1e-12 * size:
-        raise ValueError("joint axes 2 and 3 lie on one line")
-    if l2 <= 1e-12 * size:
-        raise ValueError("the foot lies on the last joint axis")
-    beta1 = math.atan2(-(b[2] - a[2]), b[0] - a[0])
-    beta2 = math.atan2(-(f[2] - b[2]), f[0] - b[0])
-    s3 = 1.0 if w[2] @ y > 0.0 else -1.0
-    home_side = -1.0 if f[2] < 0.0 else 1.0
-    return np.concatenate([frame.ravel(), origin, [f[1], a[0], a[2], l1, l2, math.cos(beta1),
-                           math.sin(beta1), math.cos(beta1 - beta2), math.sin(beta1 - beta2),
-                           s3, home_side]])
+    return np.array(canonical_model_entries(w, q, poe[18:21]), dtype=np.float64)
 
 
 # Branch slots of parloco_leg_rprr_ik (slot = 2 * first + knee).
