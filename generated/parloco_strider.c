@@ -47,19 +47,19 @@ static void strider_leg_model(const double leg_geometry[7], double leg_model[11]
 
 
 /**
- * Foot in the rotator base frame {1i}, the knee cosine D and the radial distance.
+ * Foot in the leg's canonical frame (R-perp-R-par-R class), the knee cosine D and rho.
  *
- * Implements thesis Eqs. 2.1-2.4 (foot in frame {1i}) and Eq. 2.7 (D).
- * Total ops: 67.
+ * Implements thesis Eqs. 2.1-2.4 and 2.7 by derive/legs/rprr.py: p_c = R_c (o_T_b^-1 p - o_c), D = c / (2 L3 L4).
+ * Total ops: 66.
  *
  * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
  * @param[in]  o_T_b o_T_b, the body pose in the global frame, 4x4 row-major (last row 0 0 0 1) [m] (16 doubles)
  * @param[in]  o_p_foot foot P_i in the global frame [m] (3 doubles)
- * @param[out] hip_point (x_P, y_P, z_P, D, rho), rho = sqrt(x_P^2 + y_P^2) (5 doubles)
+ * @param[out] frame_point (x, y, z, D, rho), rho = sqrt(y^2 + z^2) (x along the rotator axis) (5 doubles)
  */
-static void strider_leg_hip_point(const double leg_model[11], const double o_T_b[16], const double o_p_foot[3], double hip_point[5])
+static void strider_leg_frame_point(const double leg_model[11], const double o_T_b[16], const double o_p_foot[3], double frame_point[5])
 {
-    /* Total ops: 67 */
+    /* Total ops: 66 */
     const double L0 = leg_model[0];
     const double L1 = leg_model[1];
     const double L2 = leg_model[2];
@@ -84,74 +84,73 @@ static void strider_leg_hip_point(const double leg_model[11], const double o_T_b
     const double o_p_foot_0 = o_p_foot[0];
     const double o_p_foot_1 = o_p_foot[1];
     const double o_p_foot_2 = o_p_foot[2];
-    const double _tmp0 = -o_T_b_1*o_T_b_3 + o_T_b_1*o_p_foot_0 - o_T_b_11*o_T_b_9 - o_T_b_5*o_T_b_7 + o_T_b_5*o_p_foot_1 + o_T_b_9*o_p_foot_2;
-    const double _tmp1 = -o_T_b_0*o_T_b_3 + o_T_b_0*o_p_foot_0 - o_T_b_11*o_T_b_8 - o_T_b_4*o_T_b_7 + o_T_b_4*o_p_foot_1 + o_T_b_8*o_p_foot_2;
-    const double _tmp2 = _tmp0*cos_psi - _tmp1*sin_psi;
-    const double _tmp3 = -L0*(cos_psi*cos_psi) - L0*(sin_psi*sin_psi) + _tmp0*sin_psi + _tmp1*cos_psi;
-    const double _tmp4 = -L1*(cos_theta1*cos_theta1) - L1*(sin_theta1*sin_theta1) + _tmp2*cos_theta1 - _tmp3*sin_theta1;
-    const double _tmp5 = -o_T_b_10*o_T_b_11 + o_T_b_10*o_p_foot_2 - o_T_b_2*o_T_b_3 + o_T_b_2*o_p_foot_0 - o_T_b_6*o_T_b_7 + o_T_b_6*o_p_foot_1;
-    const double _tmp6 = _tmp2*sin_theta1 + _tmp3*cos_theta1;
-    const double _tmp7 = (_tmp4*_tmp4) + (_tmp5*_tmp5);
-    hip_point[0] = _tmp4;
-    hip_point[1] = _tmp5;
-    hip_point[2] = _tmp6;
-    hip_point[3] = knee_inverse*(_tmp7 - knee_sum + ((-L2 + _tmp6)*(-L2 + _tmp6)));
-    hip_point[4] = sqrt(_tmp7);
+    const double _tmp0 = cos_psi*cos_theta1 - sin_psi*sin_theta1;
+    const double _tmp1 = cos_psi*sin_theta1 + cos_theta1*sin_psi;
+    const double _tmp2 = -L0*cos_psi + L1*_tmp1 - L2*_tmp0 - o_T_b_0*o_T_b_3 + o_T_b_0*o_p_foot_0 - o_T_b_11*o_T_b_8 - o_T_b_4*o_T_b_7 + o_T_b_4*o_p_foot_1 + o_T_b_8*o_p_foot_2;
+    const double _tmp3 = -L0*sin_psi - L1*_tmp0 - L2*_tmp1 - o_T_b_1*o_T_b_3 + o_T_b_1*o_p_foot_0 - o_T_b_11*o_T_b_9 - o_T_b_5*o_T_b_7 + o_T_b_5*o_p_foot_1 + o_T_b_9*o_p_foot_2;
+    const double _tmp4 = _tmp0*_tmp2 + _tmp1*_tmp3;
+    const double _tmp5 = -_tmp0*_tmp3 + _tmp1*_tmp2;
+    const double _tmp6 = o_T_b_10*o_T_b_11 - o_T_b_10*o_p_foot_2 + o_T_b_2*o_T_b_3 - o_T_b_2*o_p_foot_0 + o_T_b_6*o_T_b_7 - o_T_b_6*o_p_foot_1;
+    const double _tmp7 = (_tmp5*_tmp5) + (_tmp6*_tmp6);
+    frame_point[0] = _tmp4;
+    frame_point[1] = _tmp5;
+    frame_point[2] = _tmp6;
+    frame_point[3] = knee_inverse*((_tmp4*_tmp4) + _tmp7 - knee_sum);
+    frame_point[4] = sqrt(_tmp7);
 }
 
 
 /**
- * Arguments of the atan2 of each joint angle of one leg, from its hip point.
+ * Arguments of the atan2 of each joint angle of one leg, from its frame point.
  *
- * Implements thesis Eqs. 2.5, 2.6, 2.8 (one atan2 per angle; with the rotator branch theta2 + pi).
- * Total ops: 19.
+ * Implements thesis Eqs. 2.5, 2.6, 2.8 by derive/legs/rprr.py angle_arguments (one atan2 per angle).
+ * Total ops: 22.
  *
  * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
- * @param[in]  hip_point (x_P, y_P, z_P, D, rho) with D clamped to [-1, 1] (5 doubles)
+ * @param[in]  frame_point (x, y, z, D, rho) of strider_leg_frame_point with D clamped to [-1, 1] (5 doubles)
  * @param[in]  knee_sign -1: knee down (theta4 < 0), +1: knee up
  * @param[in]  rotator_sign +1: rotator normal, -1: flipped (theta2 + pi)
  * @param[out] atan2_y y of (theta2, theta3, theta4) = atan2(y, x) (3 doubles)
  * @param[out] atan2_x x of (theta2, theta3, theta4) = atan2(y, x) (3 doubles)
  */
-static void strider_leg_ik_atan2_arguments(const double leg_model[11], const double hip_point[5], double knee_sign, double rotator_sign, double atan2_y[3], double atan2_x[3])
+static void strider_leg_ik_atan2_arguments(const double leg_model[11], const double frame_point[5], double knee_sign, double rotator_sign, double atan2_y[3], double atan2_x[3])
 {
-    /* Total ops: 19 */
-    const double L2 = leg_model[2];
+    /* Total ops: 22 */
     const double L3 = leg_model[3];
     const double L4 = leg_model[4];
-    const double x_P = hip_point[0];
-    const double y_P = hip_point[1];
-    const double z_P = hip_point[2];
-    const double D = hip_point[3];
-    const double rho = hip_point[4];
-    const double _tmp0 = -L2 + z_P;
-    const double _tmp1 = D*L4 + L3;
-    const double _tmp2 = rho*rotator_sign;
-    const double _tmp3 = knee_sign*sqrt(1.0 - (D*D));
-    const double _tmp4 = L4*_tmp3;
-    atan2_y[0] = rotator_sign*x_P;
-    atan2_y[1] = _tmp0*_tmp1 - _tmp2*_tmp4;
-    atan2_y[2] = _tmp3;
-    atan2_x[0] = -rotator_sign*y_P;
-    atan2_x[1] = _tmp0*_tmp4 + _tmp1*_tmp2;
-    atan2_x[2] = D;
+    const double x = frame_point[0];
+    const double y = frame_point[1];
+    const double z = frame_point[2];
+    const double D = frame_point[3];
+    const double rho = frame_point[4];
+    const double _tmp0 = rho*rotator_sign;
+    const double _tmp1 = 2.0*L3*L4;
+    const double _tmp2 = D*_tmp1;
+    const double _tmp3 = 2.0*(L3*L3) + _tmp2;
+    const double _tmp4 = _tmp1*knee_sign*sqrt(1.0 - (D*D));
+    atan2_y[0] = -_tmp0*y;
+    atan2_y[1] = -_tmp0*_tmp4 + _tmp3*x;
+    atan2_y[2] = _tmp4;
+    atan2_x[0] = _tmp0*z;
+    atan2_x[1] = _tmp0*_tmp3 + _tmp4*x;
+    atan2_x[2] = _tmp2;
 }
 
 
 /**
- * Foot in the rotator base frame {1i}, the knee cosine D and the radial distance. PARLOCO_LANES items at once (lane-major arrays).
+ * Foot in the leg's canonical frame (R-perp-R-par-R class), the knee cosine D and rho. PARLOCO_LANES items at once (lane-major arrays).
  *
- * Implements thesis Eqs. 2.1-2.4 (foot in frame {1i}) and Eq. 2.7 (D).
- * Total ops: 67.
+ * Implements thesis Eqs. 2.1-2.4 and 2.7 by derive/legs/rprr.py: p_c = R_c (o_T_b^-1 p - o_c), D = c / (2 L3 L4).
+ * Total ops: 66.
  *
  * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
  * @param[in]  o_T_b o_T_b, the body pose in the global frame, 4x4 row-major (last row 0 0 0 1) [m] (16 x PARLOCO_LANES doubles, lane-major)
  * @param[in]  o_p_foot foot P_i in the global frame [m] (3 x PARLOCO_LANES doubles, lane-major)
- * @param[out] hip_point (x_P, y_P, z_P, D, rho), rho = sqrt(x_P^2 + y_P^2) (5 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] frame_point (x, y, z, D, rho), rho = sqrt(y^2 + z^2) (x along the rotator axis) (5 x PARLOCO_LANES doubles, lane-major)
  */
-static PARLOCO_KERNEL_INLINE void strider_leg_hip_point_lanes(const double leg_model[11], const double *restrict o_T_b, const double *restrict o_p_foot, double *restrict hip_point)
+static PARLOCO_KERNEL_INLINE void strider_leg_frame_point_lanes(const double leg_model[11], const double *restrict o_T_b, const double *restrict o_p_foot, double *restrict frame_point)
 {
-    /* Total ops: 67 per lane */
+    /* Total ops: 66 per lane */
     int lane;
     const double L0 = leg_model[0];
     const double L1 = leg_model[1];
@@ -178,60 +177,59 @@ static PARLOCO_KERNEL_INLINE void strider_leg_hip_point_lanes(const double leg_m
         const double o_p_foot_0 = o_p_foot[0 * PARLOCO_LANES + lane];
         const double o_p_foot_1 = o_p_foot[1 * PARLOCO_LANES + lane];
         const double o_p_foot_2 = o_p_foot[2 * PARLOCO_LANES + lane];
-        const double _tmp0 = -o_T_b_1*o_T_b_3 + o_T_b_1*o_p_foot_0 - o_T_b_11*o_T_b_9 - o_T_b_5*o_T_b_7 + o_T_b_5*o_p_foot_1 + o_T_b_9*o_p_foot_2;
-        const double _tmp1 = -o_T_b_0*o_T_b_3 + o_T_b_0*o_p_foot_0 - o_T_b_11*o_T_b_8 - o_T_b_4*o_T_b_7 + o_T_b_4*o_p_foot_1 + o_T_b_8*o_p_foot_2;
-        const double _tmp2 = _tmp0*cos_psi - _tmp1*sin_psi;
-        const double _tmp3 = -L0*(cos_psi*cos_psi) - L0*(sin_psi*sin_psi) + _tmp0*sin_psi + _tmp1*cos_psi;
-        const double _tmp4 = -L1*(cos_theta1*cos_theta1) - L1*(sin_theta1*sin_theta1) + _tmp2*cos_theta1 - _tmp3*sin_theta1;
-        const double _tmp5 = -o_T_b_10*o_T_b_11 + o_T_b_10*o_p_foot_2 - o_T_b_2*o_T_b_3 + o_T_b_2*o_p_foot_0 - o_T_b_6*o_T_b_7 + o_T_b_6*o_p_foot_1;
-        const double _tmp6 = _tmp2*sin_theta1 + _tmp3*cos_theta1;
-        const double _tmp7 = (_tmp4*_tmp4) + (_tmp5*_tmp5);
-        hip_point[0 * PARLOCO_LANES + lane] = _tmp4;
-        hip_point[1 * PARLOCO_LANES + lane] = _tmp5;
-        hip_point[2 * PARLOCO_LANES + lane] = _tmp6;
-        hip_point[3 * PARLOCO_LANES + lane] = knee_inverse*(_tmp7 - knee_sum + ((-L2 + _tmp6)*(-L2 + _tmp6)));
-        hip_point[4 * PARLOCO_LANES + lane] = sqrt(_tmp7);
+        const double _tmp0 = cos_psi*cos_theta1 - sin_psi*sin_theta1;
+        const double _tmp1 = cos_psi*sin_theta1 + cos_theta1*sin_psi;
+        const double _tmp2 = -L0*cos_psi + L1*_tmp1 - L2*_tmp0 - o_T_b_0*o_T_b_3 + o_T_b_0*o_p_foot_0 - o_T_b_11*o_T_b_8 - o_T_b_4*o_T_b_7 + o_T_b_4*o_p_foot_1 + o_T_b_8*o_p_foot_2;
+        const double _tmp3 = -L0*sin_psi - L1*_tmp0 - L2*_tmp1 - o_T_b_1*o_T_b_3 + o_T_b_1*o_p_foot_0 - o_T_b_11*o_T_b_9 - o_T_b_5*o_T_b_7 + o_T_b_5*o_p_foot_1 + o_T_b_9*o_p_foot_2;
+        const double _tmp4 = _tmp0*_tmp2 + _tmp1*_tmp3;
+        const double _tmp5 = -_tmp0*_tmp3 + _tmp1*_tmp2;
+        const double _tmp6 = o_T_b_10*o_T_b_11 - o_T_b_10*o_p_foot_2 + o_T_b_2*o_T_b_3 - o_T_b_2*o_p_foot_0 + o_T_b_6*o_T_b_7 - o_T_b_6*o_p_foot_1;
+        const double _tmp7 = (_tmp5*_tmp5) + (_tmp6*_tmp6);
+        frame_point[0 * PARLOCO_LANES + lane] = _tmp4;
+        frame_point[1 * PARLOCO_LANES + lane] = _tmp5;
+        frame_point[2 * PARLOCO_LANES + lane] = _tmp6;
+        frame_point[3 * PARLOCO_LANES + lane] = knee_inverse*((_tmp4*_tmp4) + _tmp7 - knee_sum);
+        frame_point[4 * PARLOCO_LANES + lane] = sqrt(_tmp7);
     }
 }
 
 
 /**
- * Arguments of the atan2 of each joint angle of one leg, from its hip point. PARLOCO_LANES items at once (lane-major arrays).
+ * Arguments of the atan2 of each joint angle of one leg, from its frame point. PARLOCO_LANES items at once (lane-major arrays).
  *
- * Implements thesis Eqs. 2.5, 2.6, 2.8 (one atan2 per angle; with the rotator branch theta2 + pi).
- * Total ops: 19.
+ * Implements thesis Eqs. 2.5, 2.6, 2.8 by derive/legs/rprr.py angle_arguments (one atan2 per angle).
+ * Total ops: 22.
  *
  * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
- * @param[in]  hip_point (x_P, y_P, z_P, D, rho) with D clamped to [-1, 1] (5 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  frame_point (x, y, z, D, rho) of strider_leg_frame_point with D clamped to [-1, 1] (5 x PARLOCO_LANES doubles, lane-major)
  * @param[in]  knee_sign -1: knee down (theta4 < 0), +1: knee up
  * @param[in]  rotator_sign +1: rotator normal, -1: flipped (theta2 + pi)
  * @param[out] atan2_y y of (theta2, theta3, theta4) = atan2(y, x) (3 x PARLOCO_LANES doubles, lane-major)
  * @param[out] atan2_x x of (theta2, theta3, theta4) = atan2(y, x) (3 x PARLOCO_LANES doubles, lane-major)
  */
-static PARLOCO_KERNEL_INLINE void strider_leg_ik_atan2_arguments_lanes(const double leg_model[11], const double *restrict hip_point, double knee_sign, double rotator_sign, double *restrict atan2_y, double *restrict atan2_x)
+static PARLOCO_KERNEL_INLINE void strider_leg_ik_atan2_arguments_lanes(const double leg_model[11], const double *restrict frame_point, double knee_sign, double rotator_sign, double *restrict atan2_y, double *restrict atan2_x)
 {
-    /* Total ops: 19 per lane */
+    /* Total ops: 22 per lane */
     int lane;
-    const double L2 = leg_model[2];
     const double L3 = leg_model[3];
     const double L4 = leg_model[4];
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-        const double x_P = hip_point[0 * PARLOCO_LANES + lane];
-        const double y_P = hip_point[1 * PARLOCO_LANES + lane];
-        const double z_P = hip_point[2 * PARLOCO_LANES + lane];
-        const double D = hip_point[3 * PARLOCO_LANES + lane];
-        const double rho = hip_point[4 * PARLOCO_LANES + lane];
-        const double _tmp0 = -L2 + z_P;
-        const double _tmp1 = D*L4 + L3;
-        const double _tmp2 = rho*rotator_sign;
-        const double _tmp3 = knee_sign*sqrt(1.0 - (D*D));
-        const double _tmp4 = L4*_tmp3;
-        atan2_y[0 * PARLOCO_LANES + lane] = rotator_sign*x_P;
-        atan2_y[1 * PARLOCO_LANES + lane] = _tmp0*_tmp1 - _tmp2*_tmp4;
-        atan2_y[2 * PARLOCO_LANES + lane] = _tmp3;
-        atan2_x[0 * PARLOCO_LANES + lane] = -rotator_sign*y_P;
-        atan2_x[1 * PARLOCO_LANES + lane] = _tmp0*_tmp4 + _tmp1*_tmp2;
-        atan2_x[2 * PARLOCO_LANES + lane] = D;
+        const double x = frame_point[0 * PARLOCO_LANES + lane];
+        const double y = frame_point[1 * PARLOCO_LANES + lane];
+        const double z = frame_point[2 * PARLOCO_LANES + lane];
+        const double D = frame_point[3 * PARLOCO_LANES + lane];
+        const double rho = frame_point[4 * PARLOCO_LANES + lane];
+        const double _tmp0 = rho*rotator_sign;
+        const double _tmp1 = 2.0*L3*L4;
+        const double _tmp2 = D*_tmp1;
+        const double _tmp3 = 2.0*(L3*L3) + _tmp2;
+        const double _tmp4 = _tmp1*knee_sign*sqrt(1.0 - (D*D));
+        atan2_y[0 * PARLOCO_LANES + lane] = -_tmp0*y;
+        atan2_y[1 * PARLOCO_LANES + lane] = -_tmp0*_tmp4 + _tmp3*x;
+        atan2_y[2 * PARLOCO_LANES + lane] = _tmp4;
+        atan2_x[0 * PARLOCO_LANES + lane] = _tmp0*z;
+        atan2_x[1 * PARLOCO_LANES + lane] = _tmp0*_tmp3 + _tmp4*x;
+        atan2_x[2 * PARLOCO_LANES + lane] = _tmp2;
     }
 }
 
@@ -596,7 +594,8 @@ void parloco_strider_leg_poe(const double leg_model[11], double poe[21])
 /* Slack on |D| <= 1 (Eq. 2.7) absorbed by clamping: a foot at full stretch computed in
  * floating point lands a few ulps outside the workspace. Dimensionless: a floor, plus the
  * rounding of coordinates of size M (|o_T_b translation| + |foot|) carried into D, about
- * eps M (L3 + L4) / (L3 L4) (a body kilometres from the origin loses digits in x_P, y_P, z_P). */
+ * eps M (L3 + L4) / (L3 L4) (a body kilometres from the origin loses digits in the foot's
+ * frame point x, y, z). */
 #define STRIDER_REACH_SLACK 1e-12
 #define STRIDER_REACH_ROUNDING (16.0 * DBL_EPSILON)
 /* rho below this fraction of (L3 + L4) is the rotator-axis singularity of Eq. 5.1. */
@@ -677,31 +676,31 @@ int parloco_strider_model_init(const double geometry[21], double model[34])
     return PARLOCO_OK;
 }
 
-/* Eq. 2.7's reach test on a hip point (x_P, y_P, z_P, D, rho) of the foot o_p_foot seen from
+/* Eq. 2.7's reach test on a frame point (x, y, z, D, rho) of the foot o_p_foot seen from
  * the body pose o_T_b: PARLOCO_UNREACHABLE, or D clamped into [-1, 1] and PARLOCO_OK or
  * PARLOCO_SINGULAR (foot on the rotator axis, Eq. 5.1). Shared by the single and batch paths. */
 static PARLOCO_KERNEL_INLINE int strider_leg_reach(const double leg_model[11], const double o_T_b[16],
-                             const double o_p_foot[3], double hip_point[5])
+                             const double o_p_foot[3], double point[5])
 {
     const double size = fabs(o_T_b[3]) + fabs(o_T_b[7]) + fabs(o_T_b[11])
                       + fabs(o_p_foot[0]) + fabs(o_p_foot[1]) + fabs(o_p_foot[2]);
     const double slack = STRIDER_REACH_SLACK
                        + STRIDER_REACH_ROUNDING * size * (leg_model[3] + leg_model[4]) * leg_model[10] * 2.0;
     /* A foot near DBL_MAX makes the slack (which grows with the coordinates) pass any D while
-     * x_P, y_P, z_P overflow: non-finite coordinates are out of reach too, not NaN angles.
-     * Checked inline: passing hip_point to parloco_all_finite (another translation unit) kept
+     * x, y, z overflow: non-finite coordinates are out of reach too, not NaN angles.
+     * Checked inline: passing the point to parloco_all_finite (another translation unit) kept
      * it out of registers and made the whole-robot IK 180 ns instead of 135 (make bench). */
-    if (!(isfinite(hip_point[0]) && isfinite(hip_point[1]) && isfinite(hip_point[2])
-          && isfinite(hip_point[3]) && isfinite(hip_point[4]))
-        || !(fabs(hip_point[3]) <= 1.0 + slack)) {
+    if (!(isfinite(point[0]) && isfinite(point[1]) && isfinite(point[2])
+          && isfinite(point[3]) && isfinite(point[4]))
+        || !(fabs(point[3]) <= 1.0 + slack)) {
         return PARLOCO_UNREACHABLE;
     }
-    if (hip_point[3] > 1.0) {
-        hip_point[3] = 1.0;
-    } else if (hip_point[3] < -1.0) {
-        hip_point[3] = -1.0;
+    if (point[3] > 1.0) {
+        point[3] = 1.0;
+    } else if (point[3] < -1.0) {
+        point[3] = -1.0;
     }
-    return hip_point[4] <= STRIDER_AXIS_TOLERANCE * (leg_model[3] + leg_model[4]) ? PARLOCO_SINGULAR
+    return point[4] <= STRIDER_AXIS_TOLERANCE * (leg_model[3] + leg_model[4]) ? PARLOCO_SINGULAR
                                                                                  : PARLOCO_OK;
 }
 
@@ -712,19 +711,20 @@ static int strider_combined_status(int so_far, int leg_status)
     return (so_far == PARLOCO_OK || leg_status == PARLOCO_UNREACHABLE) ? leg_status : so_far;
 }
 
-/* Eqs. 2.1-2.8 for one leg, inputs already validated. */
+/* Eqs. 2.1-2.8 for one leg by the R-perp-R-par-R leg class's closed forms (derive/legs/rprr.py),
+ * inputs already validated. */
 static int strider_leg_ik_checked(const double leg_model[11], const double o_T_b[16],
                                   const double o_p_foot[3], int knee, int rotator, double joints[3])
 {
-    double hip_point[5], y[3], x[3]; /* x_P, y_P, z_P, D, rho; atan2 arguments */
+    double point[5], y[3], x[3]; /* x, y, z (canonical frame), D, rho; atan2 arguments */
     int status;
-    strider_leg_hip_point(leg_model, o_T_b, o_p_foot, hip_point);
-    status = strider_leg_reach(leg_model, o_T_b, o_p_foot, hip_point);
+    strider_leg_frame_point(leg_model, o_T_b, o_p_foot, point);
+    status = strider_leg_reach(leg_model, o_T_b, o_p_foot, point);
     if (status == PARLOCO_UNREACHABLE) {
         parloco_fill_nan(joints, 3);
         return status;
     }
-    strider_leg_ik_atan2_arguments(leg_model, hip_point, (double)knee, (double)rotator, y, x);
+    strider_leg_ik_atan2_arguments(leg_model, point, (double)knee, (double)rotator, y, x);
     joints[0] = strider_half_open(parloco_atan2(y[0], x[0]));
     joints[1] = strider_half_open(parloco_atan2(y[1], x[1]));
     joints[2] = strider_half_open(parloco_atan2(y[2], x[2]));
@@ -787,7 +787,7 @@ int parloco_strider_inverse_displacement(const double model[34], const double o_
 }
 
 /* Up to PARLOCO_LANES poses of a batch through the lane kernels: poses and feet transposed
- * into lane-major blocks, hip points and atan2 arguments by the derived *_lanes closed forms,
+ * into lane-major blocks, frame points and atan2 arguments by the derived *_lanes closed forms,
  * the nine atan2 per pose by parloco_atan2_lanes; validation, the reach test and statuses per
  * item as in the single call (the same operations, so the same bits under ISO C99's FP
  * contraction rules). A partial block repeats its last item in the unused lanes. */
@@ -818,7 +818,7 @@ PARLOCO_BATCH_KERNEL static void strider_ik_block(const double model[34], size_t
                 foot[k * PARLOCO_LANES + lane] = item_feet[lane][3 * leg + k];
             }
         }
-        strider_leg_hip_point_lanes(leg_model, pose, foot, hip);
+        strider_leg_frame_point_lanes(leg_model, pose, foot, hip);
         for (lane = 0; lane < PARLOCO_LANES; ++lane) {
             double point[5];
             for (k = 0; k < 5; ++k) {

@@ -10,13 +10,24 @@ Conventions (docs/conventions.md, checked against Table 3.3):
 Per-leg geometry is a runtime argument, ``leg_geometry[7] = (L0, L1, L2, L3, L4, theta1, psi)``,
 turned once into a leg model (its sin/cos and knee constants precomputed, Pinocchio's
 model/data split) by ``parloco_strider_model_init``; every per-call function takes the model.
+
+The inverse displacement is not derived here: the leg (Table 1.2's chain at zero angles, a
+product-of-exponentials model) goes through the R-perp-R-par-R leg class of derive/legs/rprr.py,
+the path every described robot takes, with its canonical model in closed form in the geometry
+(``canonical_model``), and the class's atan2 arguments are emitted with the thesis's branch
+labels (rotator normal = the class's home slot, knee up = knee+). ``hip_point``,
+``knee_cosine`` and ``leg_ik_angles`` keep Eqs. 2.1-2.8 as printed: the reference that
+tests/test_strider_vs_sympy.py and bench/bench_strider.py evaluate; no C comes from them.
 """
 from __future__ import annotations
+
+from functools import cache
 
 import sympy as sp
 
 from derive.codegen.spec import Arg, CModule, FunctionSpec, Macro, Output
 from derive.kinematics.dh import dh_transform
+from derive.legs import rprr
 from derive.kinematics.frames import (
     rigid_inverse,
     rot_x,
@@ -77,6 +88,11 @@ def body_rotation(roll, pitch, yaw) -> sp.Matrix:
     """R = Rz(yaw) Ry(pitch) Rx(roll) (the order that reproduces Table 3.3)."""
     return (rot_z(yaw) * rot_y(pitch) * rot_x(roll))[:3, :3]
 
+
+# ---------------------------------------------------------------------------------------
+# Eqs. 2.1-2.8 as printed: the independent reference of the tests and the benchmark baseline
+# (the generated C takes the leg class's closed forms, below).
+# ---------------------------------------------------------------------------------------
 
 def hip_point(geometry, o_T_b: sp.Matrix, o_p_foot: sp.Matrix) -> sp.Matrix:
     """Eqs. 2.1-2.4: the foot in the rotator base frame {1i}, d_{1i}^{Pi} = (x_P, y_P, z_P).
@@ -140,25 +156,81 @@ def in_model_terms(expr: sp.Expr) -> sp.Expr:
     return out
 
 
-def knee_cosine_model(x, y, z) -> sp.Expr:
-    """Eq. 2.7 with the model's constants: D = (x^2 + y^2 + (z - L2)^2 - (L3^2 + L4^2)) / (2 L3 L4)."""
-    return (x**2 + y**2 + (z - L2) ** 2 - knee_sum) * knee_inverse
+# ---------------------------------------------------------------------------------------
+# The leg as the R-perp-R-par-R class (derive/legs/rprr.py): its canonical model in closed
+# form, through the canonical-frame code every described leg's numbers go through.
+# ---------------------------------------------------------------------------------------
+
+# The lengths with the signs parloco_strider_model_init accepts (L0, L1, L2 >= 0; L3, L4 > 0),
+# so that the canonical frame's sign decisions (knee axis, home side) are decided.
+_VALID_LENGTHS = {L0: sp.Symbol("L0", nonnegative=True), L1: sp.Symbol("L1", nonnegative=True),
+                  L2: sp.Symbol("L2", nonnegative=True), L3: sp.Symbol("L3", positive=True),
+                  L4: sp.Symbol("L4", positive=True)}
 
 
-def leg_ik_angles_one_atan2_each(x, y, z, d_cos, rho, knee_sign, rotator_sign):
-    """Eqs. 2.5, 2.6, 2.8 rewritten with one atan2 per angle (same angles modulo 2 pi).
+def leg_poe_in_geometry() -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
+    """The leg's product-of-exponentials model (derive/legs/poe.py) in the geometry symbols:
+    theta_k turns about z of frame {k-1} of Table 1.2's chain at zero angles, so the axes
+    (rows) are z of the rotator base, flexure and knee frames, the points their origins, and
+    the home foot the origin of frame {4i}."""
+    frames = leg_frames_in_body(LEG_GEOMETRY, (0, 0, 0))
+    axes = sp.Matrix.vstack(*(frames[k][:3, 2].T for k in (1, 2, 3)))
+    points = sp.Matrix.vstack(*(frames[k][:3, 3].T for k in (1, 2, 3)))
+    return axes, points, frames[4][:3, 3]
 
-    Eq. 2.5: atan2(y, x) + pi/2 = atan2(x, -y).  Eq. 2.8: atan2(a, b) - atan2(c, d) =
-    atan2(a d - b c, b d + a c) for a = z - L2, b = rho, c = L4 sin theta4, d = L3 + L4 D.
-    The results lie in [-pi, pi] already; tests check them against the printed forms.
-    """
-    sin4 = knee_sign * sp.sqrt(1 - d_cos**2)
-    a, b = z - L2, rotator_sign * rho
-    c, d = L4 * sin4, L3 + L4 * d_cos
-    th2 = sp.atan2(rotator_sign * x, -rotator_sign * y)
-    th3 = sp.atan2(a * d - b * c, b * d + a * c)
-    th4 = sp.atan2(sin4, d_cos)
-    return th2, th3, th4
+
+@cache
+def canonical_model() -> dict:
+    """{RPRR_MODEL symbol: closed form in the leg-model symbols}: the leg's canonical model
+    (rprr.symbolic_canonical_model on leg_poe_in_geometry), the numbers
+    parloco_gen.leg_structure computes for robots/strider.toml at any geometry."""
+    axes, points, foot = (m.xreplace(_VALID_LENGTHS) for m in leg_poe_in_geometry())
+    back = {v: k for k, v in _VALID_LENGTHS.items()}
+    model = rprr.symbolic_canonical_model(axes, points, foot)
+    return {k: in_model_terms(sp.expand_trig(v.xreplace(back))) for k, v in model.items()}
+
+
+def in_leg_class_terms(expr) -> sp.Expr:
+    """An expression of derive/legs/rprr.py's model symbols in STriDER's leg model."""
+    return sp.sympify(expr).xreplace(canonical_model())
+
+
+def _no_hip_offset() -> None:
+    """The thesis's leg has no hip offset (d = 0) and its knee plane contains the rotator axis
+    (a_z = 0): Eq. 2.7's D, formed once per leg and clamped, then serves both rotator branches."""
+    model = canonical_model()
+    if model[rprr.d] != 0 or model[rprr.az] != 0:
+        raise ValueError(f"STriDER's canonical model has d = {model[rprr.d]}, a_z = {model[rprr.az]}")
+
+
+def leg_frame_point(o_T_b: sp.Matrix, o_p_foot: sp.Matrix) -> tuple[sp.Expr, ...]:
+    """Eqs. 2.1-2.4 and 2.7 by the leg class: (x, y, z, D, rho) with (x, y, z) the foot in the
+    leg's canonical frame (rprr.leg_frame_point on the foot in the body frame, o_T_b^-1 applied
+    to the point), rho = sqrt(y^2 + z^2 - d^2) (|Z| of rprr, rho of Eq. 2.5) and
+    D = c / (2 L1 L2) the knee's cosine of Eq. 2.7 (c of rprr.knee_terms), written with the
+    model's L3^2 + L4^2 and 1/(2 L3 L4)."""
+    _no_hip_offset()
+    b_p_foot = (rigid_inverse(o_T_b) * sp.Matrix([*o_p_foot, 1]))[:3, 0]
+    x, y, z, reach = (in_leg_class_terms(e) for e in rprr.leg_frame_point(b_p_foot))
+    xs, rhos = sp.symbols("x rho", real=True)
+    c = in_leg_class_terms(rprr.knee_terms(xs, rprr.branch_first_joint_z(rhos, 1))[2])
+    d_cos = c.subs(L3**2 + L4**2, knee_sum) * knee_inverse
+    if sp.simplify(d_cos.subs({knee_sum: L3**2 + L4**2, knee_inverse: 1 / (2 * L3 * L4)}) * 2 * L3 * L4 - c) != 0:
+        raise ValueError(f"D = {d_cos} is not c / (2 L1 L2)")
+    rho = sp.sqrt(reach)
+    return x, y, z, d_cos.xreplace({xs: x, rhos: rho}), rho
+
+
+def leg_ik_atan2_arguments(x, y, z, d_cos, rho, knee_sign, rotator_sign):
+    """Eqs. 2.5, 2.6, 2.8 by the leg class: the (y, x) of one atan2 per joint angle
+    (rprr.angle_arguments) for the thesis's branch, rotator_sign = +1 (normal) the class's home
+    first-joint slot (Z = +rho on the home foot's side), -1 (flipped, theta2 + pi) the other,
+    and knee_sign = +1 (knee up, theta4 > 0) its knee+ slot (s3 sin(gamma) > 0); D clamped."""
+    big_z = rprr.branch_first_joint_z(rho, rotator_sign)
+    dx, dz, _, _ = rprr.knee_terms(x, big_z)
+    c, root = rprr.knee_from_cosine(d_cos, knee_sign)
+    angles = rprr.angle_arguments(y, z, big_z, dx, dz, c, root)
+    return tuple(tuple(in_leg_class_terms(e) for e in pair) for pair in angles)
 
 
 # ---------------------------------------------------------------------------------------
@@ -267,18 +339,17 @@ def spec_leg_foot_in_world() -> FunctionSpec:
     )
 
 
-def spec_leg_hip_point() -> FunctionSpec:
+def spec_leg_frame_point() -> FunctionSpec:
     o_T_b, pose_symbols = symbolic_transform("o_T_b")
     o_p_foot = sp.symbols("o_p_foot_0:3", real=True)
-    x, y, z = _model_terms(hip_point(LEG_GEOMETRY, o_T_b, sp.Matrix(o_p_foot)))
     return FunctionSpec(
-        name="strider_leg_hip_point",
-        brief="Foot in the rotator base frame {1i}, the knee cosine D and the radial distance.",
-        equation="Eqs. 2.1-2.4 (foot in frame {1i}) and Eq. 2.7 (D)",
+        name="strider_leg_frame_point",
+        brief="Foot in the leg's canonical frame (R-perp-R-par-R class), the knee cosine D and rho.",
+        equation="Eqs. 2.1-2.4 and 2.7 by derive/legs/rprr.py: p_c = R_c (o_T_b^-1 p - o_c), D = c / (2 L3 L4)",
         inputs=(_leg_model_arg(), Arg.array_arg("o_T_b", pose_symbols, POSE_DOC),
                 Arg.array_arg("o_p_foot", o_p_foot, "foot P_i in the global frame [m]")),
-        outputs=(Output("hip_point", "(x_P, y_P, z_P, D, rho), rho = sqrt(x_P^2 + y_P^2)",
-                        (x, y, z, knee_cosine_model(x, y, z), sp.sqrt(x**2 + y**2))),),
+        outputs=(Output("frame_point", "(x, y, z, D, rho), rho = sqrt(y^2 + z^2) (x along the rotator axis)",
+                        leg_frame_point(o_T_b, sp.Matrix(o_p_foot))),),
         static=True,
     )
 
@@ -286,36 +357,31 @@ def spec_leg_hip_point() -> FunctionSpec:
 def spec_leg_ik_atan2_arguments() -> FunctionSpec:
     """The (y, x) of the one atan2 per angle of Eqs. 2.5, 2.6, 2.8; the runtime applies
     parloco_atan2 (scalar) or parloco_atan2_lanes (batch), so both paths share these terms."""
-    x, y, z, d_cos, rho = sp.symbols("x_P y_P z_P D rho", real=True)
+    x, y, z, d_cos, rho = sp.symbols("x y z D rho", real=True)
     knee_sign, rotator_sign = sp.symbols("knee_sign rotator_sign", real=True)
-    angles = leg_ik_angles_one_atan2_each(x, y, z, d_cos, rho, knee_sign, rotator_sign)
-    assert all(isinstance(angle, sp.atan2) for angle in angles)
+    angles = leg_ik_atan2_arguments(x, y, z, d_cos, rho, knee_sign, rotator_sign)
     return FunctionSpec(
         name="strider_leg_ik_atan2_arguments",
-        brief="Arguments of the atan2 of each joint angle of one leg, from its hip point.",
-        equation="Eqs. 2.5, 2.6, 2.8 (one atan2 per angle; with the rotator branch theta2 + pi)",
+        brief="Arguments of the atan2 of each joint angle of one leg, from its frame point.",
+        equation="Eqs. 2.5, 2.6, 2.8 by derive/legs/rprr.py angle_arguments (one atan2 per angle)",
         inputs=(_leg_model_arg(),
-                Arg.array_arg("hip_point", (x, y, z, d_cos, rho),
-                              "(x_P, y_P, z_P, D, rho) with D clamped to [-1, 1]"),
+                Arg.array_arg("frame_point", (x, y, z, d_cos, rho),
+                              "(x, y, z, D, rho) of strider_leg_frame_point with D clamped to [-1, 1]"),
                 Arg.scalar_arg(knee_sign, "-1: knee down (theta4 < 0), +1: knee up"),
                 Arg.scalar_arg(rotator_sign, "+1: rotator normal, -1: flipped (theta2 + pi)")),
         outputs=(Output("atan2_y", "y of (theta2, theta3, theta4) = atan2(y, x)",
-                        tuple(angle.args[0] for angle in angles)),
+                        tuple(pair[0] for pair in angles)),
                  Output("atan2_x", "x of (theta2, theta3, theta4) = atan2(y, x)",
-                        tuple(angle.args[1] for angle in angles))),
+                        tuple(pair[1] for pair in angles))),
         static=True,
     )
 
 
 def leg_poe() -> tuple[sp.Expr, ...]:
-    """The leg's product-of-exponentials model at zero joint angles in the body frame (the
-    model of derive/legs/poe.py): theta_k turns about z of frame {k-1} of Table 1.2's chain, so
-    the axes are z of the rotator base, flexure and knee frames, the points their origins, and
-    the foot the origin of frame {4i}."""
-    frames = leg_frames_in_body(LEG_GEOMETRY, (0, 0, 0))
-    axes = [frames[k][:3, 2] for k in (1, 2, 3)]
-    points = [frames[k][:3, 3] for k in (1, 2, 3)]
-    exprs = [e for vector in (*axes, *points, frames[4][:3, 3]) for e in vector]
+    """The leg's product-of-exponentials model (leg_poe_in_geometry) in the leg-model symbols,
+    flattened as derive/legs/poe.py's POE_MODEL (w_1..3, q_1..3, p0)."""
+    axes, points, foot = leg_poe_in_geometry()
+    exprs = [*axes, *points, *foot]
     return tuple(sp.simplify(in_model_terms(e)) for e in exprs)
 
 
@@ -341,12 +407,12 @@ def module() -> CModule:
             spec_leg_frames(),
             spec_leg_foot_in_body(),
             spec_leg_foot_in_world(),
-            spec_leg_hip_point(),
+            spec_leg_frame_point(),
             spec_leg_ik_atan2_arguments(),
             spec_leg_poe(),
             # the batch kernels: the same closed forms, PARLOCO_LANES poses per call
-            spec_leg_hip_point().in_lanes(("o_T_b", "o_p_foot", "hip_point")),
-            spec_leg_ik_atan2_arguments().in_lanes(("hip_point", "atan2_y", "atan2_x")),
+            spec_leg_frame_point().in_lanes(("o_T_b", "o_p_foot", "frame_point")),
+            spec_leg_ik_atan2_arguments().in_lanes(("frame_point", "atan2_y", "atan2_x")),
         ),
         macros=(
             Macro("PARLOCO_STRIDER_LEGS", "3", "legs"),
