@@ -50,7 +50,7 @@ static void strider_leg_model(const double leg_geometry[7], double leg_model[11]
  * Foot in the leg's canonical frame (R-perp-R-par-R class), the knee cosine D and rho.
  *
  * Implements thesis Eqs. 2.1-2.4 and 2.7 by derive/legs/rprr.py: p_c = R_c (o_T_b^-1 p - o_c), D = c / (2 L3 L4).
- * Total ops: 66.
+ * Total ops: 60.
  *
  * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
  * @param[in]  o_T_b o_T_b, the body pose in the global frame, 4x4 row-major (last row 0 0 0 1) [m] (16 doubles)
@@ -59,7 +59,7 @@ static void strider_leg_model(const double leg_geometry[7], double leg_model[11]
  */
 static void strider_leg_frame_point(const double leg_model[11], const double o_T_b[16], const double o_p_foot[3], double frame_point[5])
 {
-    /* Total ops: 66 */
+    /* Total ops: 60 */
     const double L0 = leg_model[0];
     const double L1 = leg_model[1];
     const double L2 = leg_model[2];
@@ -84,12 +84,12 @@ static void strider_leg_frame_point(const double leg_model[11], const double o_T
     const double o_p_foot_0 = o_p_foot[0];
     const double o_p_foot_1 = o_p_foot[1];
     const double o_p_foot_2 = o_p_foot[2];
-    const double _tmp0 = cos_psi*cos_theta1 - sin_psi*sin_theta1;
-    const double _tmp1 = cos_psi*sin_theta1 + cos_theta1*sin_psi;
-    const double _tmp2 = -L0*cos_psi + L1*_tmp1 - L2*_tmp0 - o_T_b_0*o_T_b_3 + o_T_b_0*o_p_foot_0 - o_T_b_11*o_T_b_8 - o_T_b_4*o_T_b_7 + o_T_b_4*o_p_foot_1 + o_T_b_8*o_p_foot_2;
-    const double _tmp3 = -L0*sin_psi - L1*_tmp0 - L2*_tmp1 - o_T_b_1*o_T_b_3 + o_T_b_1*o_p_foot_0 - o_T_b_11*o_T_b_9 - o_T_b_5*o_T_b_7 + o_T_b_5*o_p_foot_1 + o_T_b_9*o_p_foot_2;
-    const double _tmp4 = _tmp0*_tmp2 + _tmp1*_tmp3;
-    const double _tmp5 = -_tmp0*_tmp3 + _tmp1*_tmp2;
+    const double _tmp0 = cos_psi*sin_theta1 + cos_theta1*sin_psi;
+    const double _tmp1 = -o_T_b_1*o_T_b_3 + o_T_b_1*o_p_foot_0 - o_T_b_11*o_T_b_9 - o_T_b_5*o_T_b_7 + o_T_b_5*o_p_foot_1 + o_T_b_9*o_p_foot_2;
+    const double _tmp2 = cos_psi*cos_theta1 - sin_psi*sin_theta1;
+    const double _tmp3 = -o_T_b_0*o_T_b_3 + o_T_b_0*o_p_foot_0 - o_T_b_11*o_T_b_8 - o_T_b_4*o_T_b_7 + o_T_b_4*o_p_foot_1 + o_T_b_8*o_p_foot_2;
+    const double _tmp4 = -L0*cos_theta1 - L2 + _tmp0*_tmp1 + _tmp2*_tmp3;
+    const double _tmp5 = -L0*sin_theta1 + L1 + _tmp0*_tmp3 - _tmp1*_tmp2;
     const double _tmp6 = o_T_b_10*o_T_b_11 - o_T_b_10*o_p_foot_2 + o_T_b_2*o_T_b_3 - o_T_b_2*o_p_foot_0 + o_T_b_6*o_T_b_7 - o_T_b_6*o_p_foot_1;
     const double _tmp7 = (_tmp5*_tmp5) + (_tmp6*_tmp6);
     frame_point[0] = _tmp4;
@@ -141,7 +141,7 @@ static void strider_leg_ik_atan2_arguments(const double leg_model[11], const dou
  * Foot in the leg's canonical frame (R-perp-R-par-R class), the knee cosine D and rho. PARLOCO_LANES items at once (lane-major arrays).
  *
  * Implements thesis Eqs. 2.1-2.4 and 2.7 by derive/legs/rprr.py: p_c = R_c (o_T_b^-1 p - o_c), D = c / (2 L3 L4).
- * Total ops: 66.
+ * Total ops: 60.
  *
  * @param[in]  leg_model per-leg model (L0, L1, L2, L3, L4, cos theta1, sin theta1, cos psi, sin psi, L3^2 + L4^2, 1/(2 L3 L4)), leg i's block of the model written by parloco_strider_model_init (11 doubles)
  * @param[in]  o_T_b o_T_b, the body pose in the global frame, 4x4 row-major (last row 0 0 0 1) [m] (16 x PARLOCO_LANES doubles, lane-major)
@@ -150,7 +150,7 @@ static void strider_leg_ik_atan2_arguments(const double leg_model[11], const dou
  */
 static PARLOCO_KERNEL_INLINE void strider_leg_frame_point_lanes(const double leg_model[11], const double *restrict o_T_b, const double *restrict o_p_foot, double *restrict frame_point)
 {
-    /* Total ops: 66 per lane */
+    /* Total ops: 60 per lane */
     int lane;
     const double L0 = leg_model[0];
     const double L1 = leg_model[1];
@@ -177,12 +177,12 @@ static PARLOCO_KERNEL_INLINE void strider_leg_frame_point_lanes(const double leg
         const double o_p_foot_0 = o_p_foot[0 * PARLOCO_LANES + lane];
         const double o_p_foot_1 = o_p_foot[1 * PARLOCO_LANES + lane];
         const double o_p_foot_2 = o_p_foot[2 * PARLOCO_LANES + lane];
-        const double _tmp0 = cos_psi*cos_theta1 - sin_psi*sin_theta1;
-        const double _tmp1 = cos_psi*sin_theta1 + cos_theta1*sin_psi;
-        const double _tmp2 = -L0*cos_psi + L1*_tmp1 - L2*_tmp0 - o_T_b_0*o_T_b_3 + o_T_b_0*o_p_foot_0 - o_T_b_11*o_T_b_8 - o_T_b_4*o_T_b_7 + o_T_b_4*o_p_foot_1 + o_T_b_8*o_p_foot_2;
-        const double _tmp3 = -L0*sin_psi - L1*_tmp0 - L2*_tmp1 - o_T_b_1*o_T_b_3 + o_T_b_1*o_p_foot_0 - o_T_b_11*o_T_b_9 - o_T_b_5*o_T_b_7 + o_T_b_5*o_p_foot_1 + o_T_b_9*o_p_foot_2;
-        const double _tmp4 = _tmp0*_tmp2 + _tmp1*_tmp3;
-        const double _tmp5 = -_tmp0*_tmp3 + _tmp1*_tmp2;
+        const double _tmp0 = cos_psi*sin_theta1 + cos_theta1*sin_psi;
+        const double _tmp1 = -o_T_b_1*o_T_b_3 + o_T_b_1*o_p_foot_0 - o_T_b_11*o_T_b_9 - o_T_b_5*o_T_b_7 + o_T_b_5*o_p_foot_1 + o_T_b_9*o_p_foot_2;
+        const double _tmp2 = cos_psi*cos_theta1 - sin_psi*sin_theta1;
+        const double _tmp3 = -o_T_b_0*o_T_b_3 + o_T_b_0*o_p_foot_0 - o_T_b_11*o_T_b_8 - o_T_b_4*o_T_b_7 + o_T_b_4*o_p_foot_1 + o_T_b_8*o_p_foot_2;
+        const double _tmp4 = -L0*cos_theta1 - L2 + _tmp0*_tmp1 + _tmp2*_tmp3;
+        const double _tmp5 = -L0*sin_theta1 + L1 + _tmp0*_tmp3 - _tmp1*_tmp2;
         const double _tmp6 = o_T_b_10*o_T_b_11 - o_T_b_10*o_p_foot_2 + o_T_b_2*o_T_b_3 - o_T_b_2*o_p_foot_0 + o_T_b_6*o_T_b_7 - o_T_b_6*o_p_foot_1;
         const double _tmp7 = (_tmp5*_tmp5) + (_tmp6*_tmp6);
         frame_point[0 * PARLOCO_LANES + lane] = _tmp4;

@@ -7,8 +7,9 @@ when a second derivation comes back or the mapping of the thesis's branch labels
 
 - the canonical model in closed form equals, at random geometries, the numbers the robot
   folders' path computes for a TOML description of STriDER with those dimensions;
-- the emitted expressions are the leg class's functions composed here from rprr itself
-  (structural equality, so an equivalent hand-written form fails too);
+- the emitted frame point is the class's (to 30 digits) and the emitted atan2 arguments are
+  the class's functions composed here from rprr itself (structural equality, so an
+  equivalent hand-written form fails too);
 - the compiled strider IK (every knee x rotator branch) equals the general leg IK of
   Robot.from_description on the labelled slot, at random geometries, poses and targets.
 """
@@ -17,6 +18,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import mpmath
 import numpy as np
 import pytest
 import sympy as sp
@@ -104,20 +106,32 @@ def _leg_class(expr):
 
 
 def test_emitted_frame_point_is_the_leg_class_frame_point():
-    """strider_leg_frame_point's (x, y, z, rho) are rprr.leg_frame_point on the body-frame foot
-    and D is rprr.knee_terms' c / (2 L1 L2) (the model's 1/(2 L3 L4) and L3^2 + L4^2)."""
+    """strider_leg_frame_point against rprr.leg_frame_point on the body-frame foot with the
+    canonical model substituted as it is (no constant folded), and D against rprr.knee_terms'
+    c / (2 L1 L2), evaluated with 30 digits at random geometries, poses and feet: 1e-25."""
     spec = _spec("strider_leg_frame_point")
-    o_T_b, _ = symbolic_transform("o_T_b")
-    foot = sp.Matrix(spec.inputs[2].symbols)
+    o_T_b, pose_symbols = symbolic_transform("o_T_b")
+    foot = spec.inputs[2].symbols
+    assert tuple(spec.inputs[1].symbols) == tuple(pose_symbols)
     b_p_foot = (rigid_inverse(o_T_b) * sp.Matrix([*foot, 1]))[:3, 0]
     x, y, z, reach = (_leg_class(e) for e in rprr.leg_frame_point(b_p_foot))
-    emitted = spec.outputs[0].exprs
-    assert emitted[0] == x and emitted[1] == y and emitted[2] == z
-    assert emitted[4] == sp.sqrt(reach)
     c = _leg_class(rprr.knee_terms(x, sp.sqrt(reach))[2])
-    in_lengths = {derivation.knee_sum: derivation.L3**2 + derivation.L4**2,
-                  derivation.knee_inverse: 1 / (2 * derivation.L3 * derivation.L4)}
-    assert sp.simplify(emitted[3].xreplace(in_lengths) - c / (2 * derivation.L3 * derivation.L4)) == 0
+    reference = (x, y, z, c / (2 * derivation.L3 * derivation.L4), sp.sqrt(reach))
+    arguments = [derivation.LEG_MODEL, pose_symbols, foot]
+    emitted = sp.lambdify(arguments, list(spec.outputs[0].exprs), modules="mpmath")
+    expected = sp.lambdify(arguments, list(reference), modules="mpmath")
+    model = sp.lambdify(derivation.LEG_GEOMETRY, list(derivation.LEG_MODEL_DEFINITION), modules="mpmath")
+    rng = np.random.default_rng(7)
+    with mpmath.workdps(30):
+        for case in range(50):
+            values = [mpmath.mpf(float(v)) for v in _random_geometry(rng)[0]]
+            pose = strider.body_pose(*rng.uniform(-math.pi, math.pi, 3), rng.uniform(-2.0, 2.0, 3))
+            point = [[mpmath.mpf(float(v)) for v in group]
+                     for group in (pose.ravel(), rng.uniform(-2.0, 2.0, 3))]
+            ours, theirs = emitted(model(*values), *point), expected(model(*values), *point)
+            for k, (a, b) in enumerate(zip(ours, theirs)):
+                assert abs(a - b) <= mpmath.mpf("1e-25") * max(1, abs(b)), (
+                    f"case {case} entry {k}: emitted {a} vs leg class {b}")
 
 
 def test_emitted_atan2_arguments_are_the_leg_class_angle_arguments():

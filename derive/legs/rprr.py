@@ -61,11 +61,21 @@ def atan2_difference(a, b, c, e):
     return a * e - b * c, b * e + a * c
 
 
+def canonical_point(foot):
+    """p_c = R_c (p - o_c): the foot in the canonical frame."""
+    rotation = sp.Matrix(3, 3, FRAME)
+    return tuple(rotation * (sp.Matrix(foot) - sp.Matrix(ORIGIN)))
+
+
+def first_joint_reach(y, z):
+    """y^2 + z^2 - d^2: the first joint's reach (>= 0 when reachable), Z^2 of its branches."""
+    return y**2 + z**2 - d**2
+
+
 def leg_frame_point(foot):
     """p_c = R_c (p - o_c) and y^2 + z^2 - d^2 (the first joint's reach, >= 0 when reachable)."""
-    rotation = sp.Matrix(3, 3, FRAME)
-    x, y, z = rotation * (sp.Matrix(foot) - sp.Matrix(ORIGIN))
-    return x, y, z, y**2 + z**2 - d**2
+    x, y, z = canonical_point(foot)
+    return x, y, z, first_joint_reach(y, z)
 
 
 def knee_terms(x, big_z):

@@ -203,15 +203,35 @@ def _no_hip_offset() -> None:
         raise ValueError(f"STriDER's canonical model has d = {model[rprr.d]}, a_z = {model[rprr.az]}")
 
 
+_GEOMETRY_TRIG = {v: k for k, v in _TRIG_TO_MODEL.items()}
+
+
+def _constant_folded(expr: sp.Expr, variables) -> sp.Expr:
+    """``expr``, linear in ``variables``, with its constant part simplified in the geometry
+    (the trigonometric identities the independent model symbols cannot see), as a robot folder
+    folds its numbers: for the canonical point, -R_c o_c = -(L0 cos theta1 + L2,
+    L0 sin theta1 - L1, 0) instead of R_c applied to o_c at every call."""
+    constant = expr.xreplace({v: 0 for v in variables})
+    linear = sum((expr.diff(v) * v for v in variables), sp.Integer(0))
+    if sp.expand(linear + constant - expr) != 0:
+        raise ValueError(f"{expr} is not linear in {variables}")
+    folded = sp.trigsimp(sp.expand(constant.xreplace(_GEOMETRY_TRIG)))
+    return linear + in_model_terms(sp.expand_trig(folded))
+
+
 def leg_frame_point(o_T_b: sp.Matrix, o_p_foot: sp.Matrix) -> tuple[sp.Expr, ...]:
     """Eqs. 2.1-2.4 and 2.7 by the leg class: (x, y, z, D, rho) with (x, y, z) the foot in the
-    leg's canonical frame (rprr.leg_frame_point on the foot in the body frame, o_T_b^-1 applied
-    to the point), rho = sqrt(y^2 + z^2 - d^2) (|Z| of rprr, rho of Eq. 2.5) and
-    D = c / (2 L1 L2) the knee's cosine of Eq. 2.7 (c of rprr.knee_terms), written with the
-    model's L3^2 + L4^2 and 1/(2 L3 L4)."""
+    leg's canonical frame (rprr.canonical_point on the foot in the body frame, o_T_b^-1 applied
+    to the point, its constant offset folded in closed form), rho = sqrt(y^2 + z^2 - d^2)
+    (rprr.first_joint_reach: |Z| of the class, rho of Eq. 2.5) and D = c / (2 L1 L2) the
+    knee's cosine of Eq. 2.7 (c of rprr.knee_terms), with the model's L3^2 + L4^2 and
+    1/(2 L3 L4)."""
     _no_hip_offset()
+    b_p = sp.symbols("b_p_foot_0:3", real=True)  # the foot in the body frame
+    x, y, z = (_constant_folded(in_leg_class_terms(e), b_p) for e in rprr.canonical_point(b_p))
+    reach = in_leg_class_terms(rprr.first_joint_reach(y, z))
     b_p_foot = (rigid_inverse(o_T_b) * sp.Matrix([*o_p_foot, 1]))[:3, 0]
-    x, y, z, reach = (in_leg_class_terms(e) for e in rprr.leg_frame_point(b_p_foot))
+    x, y, z, reach = (e.xreplace(dict(zip(b_p, b_p_foot))) for e in (x, y, z, reach))
     xs, rhos = sp.symbols("x rho", real=True)
     c = in_leg_class_terms(rprr.knee_terms(xs, rprr.branch_first_joint_z(rhos, 1))[2])
     d_cos = c.subs(L3**2 + L4**2, knee_sum) * knee_inverse
