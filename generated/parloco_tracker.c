@@ -241,10 +241,11 @@ static double tracker_legs_scale(int n_legs, const double *poe)
 #define TRACKER_MAX_UNKNOWNS 24
 #define TRACKER_STEP_TOLERANCE 1e-6  /* a scaled step below this: converged (the next error is
                                         of its square: 1e-12 of the scale) */
-#define TRACKER_FIRST_STEP_TOLERANCE 3e-4 /* the main fit from a velocity prediction: one step this small
-                                        leaves an error of about 20 times its square (below 2e-6 of
-                                        the scale, typically 1e-7: 0.04 um on a Go1), far below what
-                                        encoder noise moves the pose by */
+#define TRACKER_FIRST_STEP_TOLERANCE 5e-4 /* the main fit from a velocity prediction: one step this small
+                                        leaves an error of about 20 times its square (below 5e-6 of
+                                        the scale, typically 1e-6), far below what encoder noise of
+                                        1e-4 rad moves the pose by (2e-5 to 1e-4 of the scale); the
+                                        misfit is then the linearised one after the step */
 #define TRACKER_MAX_NEWTON_STEP 1.5  /* a scaled step above this: diverging */
 #define TRACKER_PIVOT_FLOOR 1e-13    /* a Cholesky pivot below this times the largest diagonal: singular */
 #define TRACKER_SCREEN_PIVOT_FLOOR 1e-10 /* a freed column's projected norm^2 below this of its norm^2:
@@ -370,8 +371,9 @@ static double tracker_condition(parloco_tracker_state *s, const double *l, int n
  * joints marked free are unknowns beside the pose, the others are fixed to joints' values.
  * pose and joints hold the start on entry and the fit on return (only on PARLOCO_OK or
  * PARLOCO_NO_CONVERGENCE are they meaningful). Converged when a step is below
- * TRACKER_STEP_TOLERANCE (the first one: below first_tolerance); info->misfit is that of the
- * point before the last step. The last linearisation stays in the state's scratch for
+ * TRACKER_STEP_TOLERANCE (the first one: below first_tolerance); info->misfit is the largest
+ * foot misfit after the last step to first order when converged, else that of the point before
+ * the last step. The last linearisation stays in the state's scratch for
  * tracker_explained: the scaled rows and residuals of each stance leg (s->fit_rows,
  * s->fit_residual) and, unless the status is PARLOCO_SINGULAR, the Cholesky factor of its normal
  * matrix (s->normal).
@@ -567,8 +569,33 @@ static PARLOCO_NOINLINE void tracker_fit(parloco_tracker_state *s, const int *fr
         }
         info->iterations = step + 1;
         if (largest_step < (step == 0 ? first_tolerance : TRACKER_STEP_TOLERANCE)) {
-            /* converged: misfit and condition of the last evaluation, a step of at most
-               TRACKER_STEP_TOLERANCE away (no evaluation more) */
+            /* converged: the condition of the last evaluation, and the misfit after the step to
+               first order (r + J delta per foot, from the rows kept for the pre-screen): the
+               least-squares residual itself, not the prediction's error before the step */
+            double after = 0.0;
+            for (leg = 0; leg < s->n_legs; ++leg) {
+                const double *rows_kept = s->fit_rows + 27 * leg;
+                double norm2 = 0.0, d[9];
+                int r;
+                if (!s->stance[leg]) {
+                    continue;
+                }
+                for (k = 0; k < 6; ++k) {
+                    d[k] = gradient[k];
+                }
+                for (k = 0; k < 3; ++k) {
+                    d[6 + k] = column[3 * leg + k] >= 0 ? gradient[column[3 * leg + k]] : 0.0;
+                }
+                for (r = 0; r < 3; ++r) {
+                    double e = s->fit_residual[3 * leg + r];
+                    for (k = 0; k < 9; ++k) {
+                        e += rows_kept[9 * r + k] * d[k];
+                    }
+                    norm2 += e * e;
+                }
+                after = fmax(after, norm2);
+            }
+            info->misfit = sqrt(after) * scale;
             info->condition = tracker_condition(s, a, n_unknowns, largest_diagonal);
             info->status = PARLOCO_OK;
             break;
