@@ -30,16 +30,12 @@ def _atan_kernel(s):
 def atan_coefficients(degree: int = ATAN_DEGREE) -> tuple[float, ...]:
     """Coefficients c_0..c_degree of P(s) = sum c_j s^j, rounded to double."""
     with mpmath.workdps(50):
-        s_max = mpmath.tan(mpmath.pi / 8) ** 2
-        nodes = [s_max / 2 * (1 + mpmath.cos(mpmath.pi * (k + mpmath.mpf(1) / 2) / (degree + 1)))
-                 for k in range(degree + 1)]
-        vandermonde = mpmath.matrix([[x**j for j in range(degree + 1)] for x in nodes])
-        values = mpmath.matrix([_atan_kernel(x) for x in nodes])
-        coefficients = mpmath.lu_solve(vandermonde, values)
-        return tuple(float(c) for c in coefficients)
+        return _chebyshev_fit(_atan_kernel, mpmath.tan(mpmath.pi / 8) ** 2, degree)
 
 
 def _chebyshev_fit(kernel, s_max, degree: int) -> tuple[float, ...]:
+    """The degree-``degree`` polynomial through ``kernel`` at the Chebyshev nodes of [0, s_max]
+    (in the caller's mpmath precision), its coefficients lowest first, rounded to double."""
     nodes = [s_max / 2 * (1 + mpmath.cos(mpmath.pi * (k + mpmath.mpf(1) / 2) / (degree + 1)))
              for k in range(degree + 1)]
     vandermonde = mpmath.matrix([[x**j for j in range(degree + 1)] for x in nodes])
