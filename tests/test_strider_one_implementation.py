@@ -27,6 +27,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).parent))
 
 import strider_constructions as build  # noqa: E402
+from strider_description import strider_robot_from_toml  # noqa: E402
 
 STANCE = (0, 1, 2)
 
@@ -39,23 +40,9 @@ def _random_geometry(rng) -> strider.Geometry:
 
 
 def _toml_robot(geometry: strider.Geometry, path: Path) -> Robot:
-    """The STriDER Robot of ``geometry`` through a TOML file in the format of robots/strider.toml
-    (radians), read by Robot.from_description: independent of the strider module's builder."""
-    lines = ['[robot]\nname = "strider"\nbase = "body"\nangle_unit = "radians"\n']
-    for i, (l0, l1, l2, l3, l4, theta1, psi) in enumerate(geometry.per_leg().tolist()):
-        q = math.pi / 2
-        lines.append(f'''[[legs]]
-name = "foot{i + 1}"
-placement = [{{ rz = {psi!r} }}, {{ tx = {l0!r} }}]
-dh = [
-    {{ theta = {theta1 + q!r}, d = 0.0, a = {l1!r}, alpha = {q!r} }},
-    {{ joint = "theta2{i + 1}", offset = {-q!r}, d = {l2!r}, a = 0.0, alpha = {q!r} }},
-    {{ joint = "theta3{i + 1}", offset = 0.0, d = 0.0, a = {l3!r}, alpha = 0.0 }},
-    {{ joint = "theta4{i + 1}", offset = 0.0, d = 0.0, a = {l4!r}, alpha = 0.0 }},
-]
-''')
-    path.write_text("\n".join(lines))
-    return Robot.from_description(path)
+    """The STriDER Robot of ``geometry`` through a TOML file in the format of robots/strider.toml,
+    read by Robot.from_description: independent of the strider module's builder."""
+    return strider_robot_from_toml(geometry.per_leg(), path)
 
 
 def _random_joints(rng, n=None):

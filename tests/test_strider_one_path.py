@@ -16,6 +16,7 @@ when a second derivation comes back or the mapping of the thesis's branch labels
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 import mpmath
@@ -29,28 +30,15 @@ from derive.robots import strider as derivation
 from parloco_gen import Robot, strider
 from parloco_gen.leg_structure import RPRR
 
+sys.path.insert(0, str(Path(__file__).parent))
+from strider_description import strider_robot_from_toml  # noqa: E402
+
 # the thesis's branch labels -> the leg class's slot labels (parloco_leg_rprr_ik)
 SLOT_OF_BRANCH = {("up", "normal"): "home/knee+", ("down", "normal"): "home/knee-",
                   ("up", "flipped"): "flipped/knee+", ("down", "flipped"): "flipped/knee-"}
 # worst |strider - Robot| seen: 9e-15 rad in 6900 comparisons; both are closed forms of the same
 # arguments composed in another order (world -> body -> canonical frame vs base -> canonical)
 AGREEMENT = 1e-13
-
-
-def _toml(geometry_rows) -> str:
-    """robots/strider.toml's layout with the given per-leg (L0, L1, L2, L3, L4, theta1, psi)."""
-    lines = ['[robot]', 'name = "strider"', 'base = "body"', 'angle_unit = "radians"', '']
-    for leg, row in enumerate(geometry_rows):
-        l0, l1, l2, l3, l4, theta1, psi = (float(v) for v in row)
-        lines += ['[[legs]]', f'name = "foot{leg + 1}"',
-                  f'placement = [{{ rz = {psi!r} }}, {{ tx = {l0!r} }}]', 'dh = [',
-                  f'    {{ theta = {theta1 + math.pi / 2!r}, d = 0.0, a = {l1!r}, alpha = {math.pi / 2!r} }},',
-                  f'    {{ joint = "theta2{leg + 1}", offset = {-math.pi / 2!r}, d = {l2!r}, a = 0.0, '
-                  f'alpha = {math.pi / 2!r} }},',
-                  f'    {{ joint = "theta3{leg + 1}", offset = 0.0, d = 0.0, a = {l3!r}, alpha = 0.0 }},',
-                  f'    {{ joint = "theta4{leg + 1}", offset = 0.0, d = 0.0, a = {l4!r}, alpha = 0.0 }},',
-                  ']', '']
-    return "\n".join(lines)
 
 
 def _random_geometry(rng) -> np.ndarray:
@@ -61,9 +49,7 @@ def _random_geometry(rng) -> np.ndarray:
 
 
 def _robot(tmp_path, rows) -> Robot:
-    path = tmp_path / "strider_random.toml"
-    path.write_text(_toml(rows), encoding="utf-8")
-    return Robot.from_description(path)
+    return strider_robot_from_toml(rows, tmp_path / "strider_random.toml")
 
 
 def _model_values(row) -> dict:
