@@ -94,15 +94,20 @@ def _flat(*parts) -> np.ndarray:
     return np.concatenate([np.asarray(p, dtype=np.float64).ravel() for p in parts])
 
 
-def strider_cases(rng) -> list[Case]:
+def _table_3_4_inputs():
+    """(pose, feet, sensed) of Table 3.4's 2-2-2 example: Table 3.1's pose on Table 3.2's feet."""
     table_3_1 = thesis.TABLE_3_1
     pose = strider.body_pose(table_3_1["roll"], table_3_1["pitch"], table_3_1["yaw"],
                              table_3_1["position"])
-    feet = np.array(thesis.TABLE_3_2)
-    joints = strider.inverse_displacement(pose, feet)
     sensed = np.ones((3, 3), dtype=bool)
     for leg, joint in thesis.TABLE_3_4_UNSENSED:
         sensed[leg, joint] = False
+    return pose, np.array(thesis.TABLE_3_2), sensed
+
+
+def strider_cases(rng) -> list[Case]:
+    pose, feet, sensed = _table_3_4_inputs()
+    joints = strider.inverse_displacement(pose, feet)
     sides = np.array([np.linalg.norm(feet[i] - feet[(i + 1) % 3]) for i in range(3)])
     unsensed = np.array([joint for _, joint in thesis.TABLE_3_4_UNSENSED], dtype=np.intc)
     active = np.ones((3, 3), dtype=bool)
@@ -332,14 +337,8 @@ def read_cases() -> list[tuple[str, Callable[[], object], Callable[[], object]]]
     """The results whose fields are decoded when first read: the call alone, and the call with
     every field read once (what a user who reads everything pays)."""
     robot = Robot.from_description(ROOT / "robots" / "strider.toml")
-    table_3_1 = thesis.TABLE_3_1
-    pose = strider.body_pose(table_3_1["roll"], table_3_1["pitch"], table_3_1["yaw"],
-                             table_3_1["position"])
-    feet = np.array(thesis.TABLE_3_2)
+    pose, feet, sensed = _table_3_4_inputs()
     joints = robot.inverse_displacement(pose, feet)
-    sensed = np.ones((3, 3), dtype=bool)
-    for leg, joint in thesis.TABLE_3_4_UNSENSED:
-        sensed[leg, joint] = False
     tracker = robot.tracker((0, 1, 2), feet=feet)
     tracker.step(joints)
 
