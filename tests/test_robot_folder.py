@@ -345,7 +345,7 @@ def test_folder_with_stance_is_warning_free_under_the_lint_flags(go1_like_folder
                 subprocess.run([cc, *flags, opt, "-c", str(source), "-o", str(tmp_path / "x.o")], check=True)
 
 
-def test_every_stance_folder_is_warning_free_at_every_optimisation_level(stance_folder, tmp_path):
+def test_every_stance_folder_is_warning_free_at_O1_too(stance_folder, tmp_path):
     """Each stance robot's own sources (Go1, ANYmal C, the general-3R robot: every leg class)
     with make lint's flags at -O1 too, where gcc's -Wmaybe-uninitialized sees other paths than at
     -O2 (the fixture's build): every folder's tracker once failed there through the per-leg
