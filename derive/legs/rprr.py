@@ -254,14 +254,32 @@ class SymbolicOps:
             raise ValueError("the foot lies on the last joint axis")
 
 
+def _runtime_leg_structure():
+    """The runtime's src/parloco_gen/leg_structure.py (numpy and the standard library only),
+    loaded from its file: the derivation runs from a bare checkout with the derive extras
+    alone, where importing the parloco_gen package (its compiled core, yourdfpy) would fail,
+    and the canonical frame must still be the one implementation the runtime uses."""
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    name = "_parloco_derive_leg_structure"
+    if name not in sys.modules:
+        path = Path(__file__).resolve().parents[2] / "src" / "parloco_gen" / "leg_structure.py"
+        spec = importlib.util.spec_from_file_location(name, path)
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module  # dataclasses look their module up while the class is built
+        spec.loader.exec_module(module)
+    return sys.modules[name]
+
+
 def symbolic_canonical_model(axes: sp.Matrix, points: sp.Matrix, home_foot: sp.Matrix) -> dict:
     """{RPRR_MODEL symbol: closed form} for a leg given symbolically (rows of ``axes`` and
     ``points`` are w_i, q_i at zero angles, as derive/legs/poe.py's model). The leg must be
     R-perp-R-par-R exactly (w1 . w2 and w2 x w3 simplify to zero): ValueError otherwise."""
     import numpy as np
 
-    from parloco_gen.leg_structure import canonical_model_entries
-
+    canonical_model_entries = _runtime_leg_structure().canonical_model_entries
     w = np.array(axes.tolist(), dtype=object)
     q = np.array(points.tolist(), dtype=object)
     p0 = np.array(list(home_foot), dtype=object)
