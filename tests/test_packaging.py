@@ -35,9 +35,24 @@ def test_runtime_imports_with_sympy_and_jinja2_blocked():
     assert result.stdout.strip() == "ok"
 
 
-def test_derive_reproduces_generated_byte_for_byte(tmp_path):
-    env = dict(os.environ, PYTHONHASHSEED="12345")  # derive pins its own hash seed
-    subprocess.run([sys.executable, "-m", "derive", "--quiet", "--out", str(tmp_path)],
+# `make derive` runs from a bare checkout with the derive extras alone (make check-generated-clean):
+# the installed runtime package and its compiled core must not be needed.
+DERIVE_WITHOUT_RUNTIME = """
+import runpy, sys
+class Block:
+    def find_spec(self, name, path=None, target=None):
+        if name.split('.')[0] in ('parloco_gen', 'cffi', 'yourdfpy'):
+            raise ImportError('blocked: ' + name)
+sys.meta_path.insert(0, Block())
+sys.argv = ['derive'] + sys.argv[1:]
+runpy.run_module('derive', run_name='__main__')
+"""
+
+
+def test_derive_reproduces_generated_byte_for_byte_without_the_runtime_package(tmp_path):
+    # derive re-executes itself unless the hash seed is its own (0), which would drop the blocker
+    env = dict(os.environ, PYTHONHASHSEED="0")
+    subprocess.run([sys.executable, "-c", DERIVE_WITHOUT_RUNTIME, "--quiet", "--out", str(tmp_path)],
                    cwd=ROOT, env=env, check=True)
     committed = sorted(p.name for p in (ROOT / "generated").iterdir() if p.is_file()
                        and not p.name.endswith((".o", ".a")))
