@@ -153,9 +153,10 @@ def _c_bench(tmp):
 
 
 def c_loop_us(joints, sides, trajectory):
-    """(cold us, real solutions) for one reading solved repeatedly, and (cold us, warm us, real
-    solutions cold, warm) over the trajectory; best of three runs (each the best of five
-    trials): the shared host's speed drifts."""
+    """(cold us, real solutions) for one reading solved repeatedly, (cold us, warm us, real
+    solutions cold, warm) over the trajectory, and (polynomial us, root finder us, solve us) for
+    the solve's first two stages alone and the whole solve timed in the same trials; best of
+    three runs (each the best of five trials): the shared host's speed drifts."""
     feed = f"{len(trajectory)}\n" + "\n".join(" ".join(map(repr, r.ravel().tolist())) for r in trajectory)
     with tempfile.TemporaryDirectory() as tmp:
         exe = _c_bench(tmp)
@@ -164,17 +165,22 @@ def c_loop_us(joints, sides, trajectory):
                   for _ in range(3)]
         along = [subprocess.run(args + ["trajectory"], input=feed, check=True, capture_output=True,
                                 text=True).stdout.split() for _ in range(3)]
+        stages = [subprocess.run(args + ["stages"], check=True, capture_output=True, text=True).stdout.split()
+                  for _ in range(3)]
     best = min(single, key=lambda out: float(out[0]))
     cold = min(float(out[0]) for out in along)
     warm = min(float(out[1]) for out in along)
-    return (float(best[0]), int(best[1])), (cold, warm, int(along[0][2]), int(along[0][3]))
+    split = min(stages, key=lambda out: float(out[2]))
+    return ((float(best[0]), int(best[1])), (cold, warm, int(along[0][2]), int(along[0][3])),
+            (float(split[0]), float(split[1]), float(split[2])))
 
 
 def main() -> int:
     joints, mask, sides = table_3_4_inputs()
     print("STriDER 2-2-2 forward displacement (Table 3.4: all 16 roots and every real pose)")
     trajectory = trajectory_readings()
-    (us_c, n_c), (us_cold_path, us_warm_path, found_cold, found_warm) = c_loop_us(joints, sides, trajectory)
+    (us_c, n_c), (us_cold_path, us_warm_path, found_cold, found_warm), split = c_loop_us(joints, sides, trajectory)
+    us_polynomial, us_roots, us_solve = split
     calls = 2000
     us_python = min(timeit.repeat(lambda: strider.forward_displacement(joints, mask, base_sides=sides),
                                   number=calls, repeat=5)) / calls * 1e6
@@ -205,6 +211,10 @@ def main() -> int:
     for name, us, note in rows:
         fsolve_ratio = f"{us_fsolve / us:8.1f}x" if us_fsolve else "        -"
         print(f"  {name:32s} {us:10.2f} {us_numpy / us:8.0f}x {fsolve_ratio} {note}")
+    print(f"  where a cold Table 3.4 solve's time goes (each stage alone, in the same trials as a "
+          f"{us_solve:.2f} us solve): the degree-16 polynomial (Eqs. 2.12-2.17) {us_polynomial:.2f} us, its 16 roots "
+          f"(parloco_poly_roots) {us_roots:.2f} us, back-substitution and the rest (the difference) "
+          f"{us_solve - us_polynomial - us_roots:.2f} us")
     print(f"  baseline (a) numpy pipeline: {us_numpy:.0f} us, {len(found)} real solutions")
     if us_fsolve:
         print(f"  baseline (b) scipy.optimize.fsolve, one start: {us_fsolve:.0f} us, one solution of 16")

@@ -4,12 +4,19 @@
  * With a 15th argument "trajectory": stdin holds a count and that many readings (9 joints
  * each) along a motion, solved in order by cold calls and by warm-started calls
  * (parloco_strider_forward_displacement_warm); prints us per solve of both, best of five
- * passes each, and the real solutions found by each. */
+ * passes each, and the real solutions found by each.
+ * With a 15th argument "stages": the solve's first two stages alone, `repeats` times each, best
+ * of five, each trial also timing the whole cold solve (so that the three come from the same
+ * moments of a shared host): the degree-16 polynomial (parloco_strider_fk_polynomial, Eqs.
+ * 2.12-2.17), its 16 roots (parloco_poly_roots, the call the solve makes) and the solve;
+ * prints us per call of each. */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
+#include "parloco_roots.h"
 #include "parloco_strider_fk.h"
 
 static double now_seconds(void)
@@ -69,6 +76,41 @@ int main(int argc, char **argv)
     }
     if (parloco_strider_model_init(geometry, model) != PARLOCO_OK) {
         return 1;
+    }
+    if (argc == 15 && strcmp(argv[14], "stages") == 0) { /* the polynomial, then its roots */
+        const int unsensed[3] = {0, 1, 2};
+        double coefficients[17], re[16], im[16], best_polynomial = 1e30, best_roots = 1e30, best_solve = 1e30;
+        int n_roots;
+        for (trial = 0; trial < 5; ++trial) {
+            double start = now_seconds(), us;
+            for (r = 0; r < repeats; ++r) {
+                joints[1] += 1e-12; /* defeat any hoisting */
+                parloco_strider_fk_polynomial(model, joints, unsensed, sides, 0.0, coefficients);
+                checksum += coefficients[8];
+            }
+            us = (now_seconds() - start) * 1e6 / (double)repeats;
+            best_polynomial = us < best_polynomial ? us : best_polynomial;
+            start = now_seconds();
+            for (r = 0; r < repeats; ++r) {
+                coefficients[0] *= 1.0 + 1e-15;
+                parloco_poly_roots(16, coefficients, re, im, &n_roots);
+                checksum += re[0] + n_roots;
+            }
+            us = (now_seconds() - start) * 1e6 / (double)repeats;
+            best_roots = us < best_roots ? us : best_roots;
+            start = now_seconds();
+            for (r = 0; r < repeats; ++r) {
+                joints[1] += 1e-12;
+                parloco_strider_forward_displacement(model, joints, sensed, sides, 1e-6, poses, joints_out, feet_out,
+                                                     residuals, stable, &n, &total, &closest, pose_index, &n_poses,
+                                                     &consistent);
+                checksum += joints_out[1] + n;
+            }
+            us = (now_seconds() - start) * 1e6 / (double)repeats;
+            best_solve = us < best_solve ? us : best_solve;
+        }
+        printf("%.4f %.4f %.4f %.6g\n", best_polynomial, best_roots, best_solve, checksum);
+        return 0;
     }
     if (argc == 15) { /* trajectory: cold and warm passes, alternately */
         parloco_strider_fk_warm_start warm;
