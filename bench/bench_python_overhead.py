@@ -35,6 +35,7 @@ ROOT = Path(__file__).resolve().parents[1]
 from parloco_gen import Robot, SingularConfigurationWarning, impass, strider  # noqa: E402
 from parloco_gen import _build_ffi  # noqa: E402  (the extension's compile flags)
 from parloco_gen import thesis_examples as thesis  # noqa: E402
+from parloco_gen._stance_jacobian import jacobian_model as jacobian_model_of  # noqa: E402
 from parloco_gen._stance_fk import StanceResult  # noqa: E402
 from parloco_gen._tracker import TrackerEstimate  # noqa: E402
 
@@ -294,6 +295,7 @@ def robot_cases(rng) -> list[Case]:
     faulty = joints.copy()
     faulty[2, 1] += 0.05  # one bad reading on leg 3 (Sec. 2.4.1)
     poe = robot._poe
+    jacobian_model = jacobian_model_of(robot, stance)[0]  # what Robot.jacobians passes to C
     leg0 = robot.legs[0]
     leg_models = [_flat(leg._poe, leg._rprr, leg._c_limits) for leg in robot.legs]
     tracker = robot.tracker(stance, feet=feet)
@@ -320,9 +322,9 @@ def robot_cases(rng) -> list[Case]:
              note="2-2-2"),
         Case("Robot.least_squares_pose", lambda: robot.least_squares_pose(joints, stance, feet),
              _flat(poe, joints, feet)),
-        Case("Robot.jacobians", lambda: robot.jacobians(joints, stance), _flat(poe, joints)),
+        Case("Robot.jacobians", lambda: robot.jacobians(joints, stance), _flat(jacobian_model, joints)),
         Case("Robot.jacobians[batch]", lambda: robot.jacobians(many_joints, stance),
-             _flat(poe, many_joints), BATCH),
+             _flat(jacobian_model, many_joints), BATCH),
         Case("Robot.tracker.step", lambda: tracker.step(joints), _flat(poe, feet, joints),
              note="steady state"),
         Case("Robot.detect_sensor_faults",

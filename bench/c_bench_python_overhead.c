@@ -27,9 +27,11 @@
 #include "parloco_tracker.h"
 
 static double strider_model[PARLOCO_STRIDER_MODEL_SIZE];
-/* STriDER's three legs as the general stance kernels take them (strider.jacobians calls
- * parloco_stance_jacobians on its robot: src/parloco_gen/_strider_robot.py) */
+/* STriDER's three legs as the general stance kernels take them (strider.jacobians, .joint_rates,
+ * .body_twist, .conditioning call parloco_stance_* on its robot's stance model, scales L3 + L4:
+ * src/parloco_gen/_strider_robot.py) */
 static double strider_poe[3 * PARLOCO_LEG_POE_SIZE];
+static double strider_stance[PARLOCO_STANCE_JACOBIAN_MODEL_SIZE];
 static const double IMPASS[PARLOCO_IMPASS_GEOMETRY_SIZE] = {16.0, 0.0, -35.0, 14.0, 21.0, 23.5};
 static const int KNEE[3] = {PARLOCO_STRIDER_KNEE_DOWN, PARLOCO_STRIDER_KNEE_DOWN,
                             PARLOCO_STRIDER_KNEE_DOWN};
@@ -143,13 +145,13 @@ static void fk_polynomial(const double *in, size_t items, Outputs out)
 static void jacobians(const double *in, size_t items, Outputs out)
 {
     (void)items;
-    parloco_stance_jacobians(strider_poe, in, out.d, out.d + 54);
+    parloco_stance_jacobians(strider_stance, in, out.d, out.d + 54);
 }
 
 /* joints[9 N] */
 static void jacobians_batch(const double *in, size_t items, Outputs out)
 {
-    parloco_stance_jacobians_batch(items, strider_poe, in, 9, out.d, out.d + 54 * items, out.n);
+    parloco_stance_jacobians_batch(items, strider_stance, in, 9, out.d, out.d + 54 * items, out.n);
 }
 
 /* active[9] (0/1), joints[9]; tolerance 1e-9 */
@@ -158,7 +160,7 @@ static void conditioning(const double *in, size_t items, Outputs out)
     int active[9];
     (void)items;
     ints_from(in, active, 9);
-    parloco_strider_jacobian_conditioning(strider_model, in + 9, active, 1e-9, out.d);
+    parloco_stance_conditioning(strider_stance, in + 9, active, 1e-9, out.d);
 }
 
 /* active[9], joints[9 N] */
@@ -166,22 +168,20 @@ static void conditioning_batch(const double *in, size_t items, Outputs out)
 {
     int active[9];
     ints_from(in, active, 9);
-    parloco_strider_jacobian_conditioning_batch(items, strider_model, in + 9, 9, active, 1e-9,
-                                                out.d, out.n);
+    parloco_stance_conditioning_batch(items, strider_stance, in + 9, 9, active, 1e-9, out.d, out.n);
 }
 
 /* twist[6], joints[9]; body frame, no foot rates */
 static void joint_rates(const double *in, size_t items, Outputs out)
 {
     (void)items;
-    parloco_strider_joint_rates(strider_model, in + 6, in, NULL, out.d, NULL);
+    parloco_stance_joint_rates(strider_stance, in + 6, in, NULL, out.d, NULL);
 }
 
 /* twist[6] (broadcast), joints[9 N] */
 static void joint_rates_batch(const double *in, size_t items, Outputs out)
 {
-    parloco_strider_joint_rates_batch(items, strider_model, in + 6, 9, in, 0, NULL, 0, out.d, NULL,
-                                      out.n);
+    parloco_stance_joint_rates_batch(items, strider_stance, in + 6, 9, in, 0, NULL, 0, out.d, NULL, out.n);
 }
 
 /* active[9], rates[9], joints[9]; body frame */
@@ -190,7 +190,7 @@ static void body_twist(const double *in, size_t items, Outputs out)
     int active[9];
     (void)items;
     ints_from(in, active, 9);
-    parloco_strider_body_twist(strider_model, in + 18, active, in + 9, NULL, out.d, out.d + 6);
+    parloco_stance_body_twist(strider_stance, in + 18, active, in + 9, NULL, out.d, out.d + 6);
 }
 
 /* active[9], rates[9] (broadcast), joints[9 N] */
@@ -198,19 +198,15 @@ static void body_twist_batch(const double *in, size_t items, Outputs out)
 {
     int active[9];
     ints_from(in, active, 9);
-    parloco_strider_body_twist_batch(items, strider_model, in + 18, 9, active, in + 9, 0, NULL, 0,
-                                     out.d, out.d + 6 * items, out.n);
+    parloco_stance_body_twist_batch(items, strider_stance, in + 18, 9, active, in + 9, 0, NULL, 0,
+                                    out.d, out.d + 6 * items, out.n);
 }
 
 /* joints[9] */
 static void joint_screws(const double *in, size_t items, Outputs out)
 {
-    int leg;
     (void)items;
-    for (leg = 0; leg < 3; ++leg) {
-        parloco_strider_jacobian_leg_joint_screws(
-            strider_model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg, in + 3 * leg, out.d + 36 * leg);
-    }
+    parloco_stance_joint_screws(strider_stance, in, out.d);
 }
 
 /* ---- IMPASS, Ch. 9 ---- */
@@ -450,17 +446,18 @@ static void robot_least_squares_pose(const double *in, size_t items, Outputs out
     parloco_stance_least_squares_pose_batch(1, 3, in, in + 63, in + 72, out.d, out.d + 16, out.n);
 }
 
-/* poe[63], joints[9] */
+/* stance Jacobian model[120], joints[9] */
 static void robot_jacobians(const double *in, size_t items, Outputs out)
 {
     (void)items;
-    parloco_stance_jacobians(in, in + 63, out.d, out.d + 54);
+    parloco_stance_jacobians(in, in + PARLOCO_STANCE_JACOBIAN_MODEL_SIZE, out.d, out.d + 54);
 }
 
-/* poe[63], joints[9 N] */
+/* stance Jacobian model[120], joints[9 N] */
 static void robot_jacobians_batch(const double *in, size_t items, Outputs out)
 {
-    parloco_stance_jacobians_batch(items, in, in + 63, 9, out.d, out.d + 54 * items, out.n);
+    parloco_stance_jacobians_batch(items, in, in + PARLOCO_STANCE_JACOBIAN_MODEL_SIZE, 9, out.d, out.d + 54 * items,
+                                   out.n);
 }
 
 /* poe[63], world feet[9], joints[9]: one step of a tracker of the three legs in stance (its
@@ -603,6 +600,12 @@ int main(void)
     for (leg = 0; leg < 3; ++leg) {
         parloco_strider_leg_poe(strider_model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg,
                                 strider_poe + PARLOCO_LEG_POE_SIZE * leg);
+    }
+    {
+        const double thesis_scales[3] = {1.8, 1.8, 1.8}; /* L3 + L4 */
+        if (parloco_stance_jacobian_model(strider_poe, thesis_scales, strider_stance) != PARLOCO_OK) {
+            return 1;
+        }
     }
     while (scanf("%127s %ld %lu %4095s", name, &calls, &items, path) == 4) {
         const Case *c = find(name);

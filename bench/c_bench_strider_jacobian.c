@@ -28,7 +28,8 @@ int main(int argc, char **argv)
     static const int active[9] = {1, 1, 1, 1, 1, 1, 1, 1, 1};
     const long repeats = argc > 1 ? atol(argv[1]) : 300;
     double geometry[PARLOCO_STRIDER_GEOMETRY_SIZE], model[PARLOCO_STRIDER_MODEL_SIZE];
-    double poe[3 * PARLOCO_LEG_POE_SIZE];
+    double poe[3 * PARLOCO_LEG_POE_SIZE], stance[PARLOCO_STANCE_JACOBIAN_MODEL_SIZE];
+    const double thesis_scales[3] = {1.8, 1.8, 1.8}; /* L3 + L4, as the strider module's model */
     double J_x[54], J_q[9], report[4], checksum = 0.0, best = 1e30, best_general = 1e30,
            best_conditioning = 1e30;
     int leg, k, j, trial;
@@ -42,6 +43,9 @@ int main(int argc, char **argv)
     }
     for (leg = 0; leg < 3; ++leg) {
         parloco_strider_leg_poe(model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg, poe + PARLOCO_LEG_POE_SIZE * leg);
+    }
+    if (parloco_stance_jacobian_model(poe, thesis_scales, stance) != PARLOCO_OK) {
+        return 1;
     }
     for (k = 0; k < CONFIGURATIONS; ++k) {
         for (j = 0; j < 9; ++j) {
@@ -62,7 +66,7 @@ int main(int argc, char **argv)
         start = now_seconds();
         for (r = 0; r < repeats; ++r) {
             for (k = 0; k < CONFIGURATIONS; ++k) {
-                parloco_stance_jacobians(poe, joints[k], J_x, J_q);
+                parloco_stance_jacobians(stance, joints[k], J_x, J_q);
                 checksum += J_x[31] + J_q[4];
             }
         }

@@ -10,165 +10,133 @@
 #include <stddef.h>
 
 #include "parloco_stance_jacobian.h"
+#include "parloco_leg.h"
 
 /* ---- Private derived helpers ---- */
 
 /**
- * Foot, current joint axes and foot-velocity columns of one leg.
+ * Foot, current joint axes and foot-velocity columns of one leg from its chain model.
  *
- * axes[3*j ..] = w'_j, the unit axis of joint j at theta; columns[3*j ..] = c_j = w'_j x (P
- * - q'_j), d P / d theta_j (the foot Jacobian's column j).
+ * axes[3*j ..] = w'_j = R(A0) Rz(t1) .. R(A_j) e_z; columns[3*j ..] = c_j = d P / d theta_j
+ * (derive/legs/chain.py), exactly stance_jacobian_leg_screws on the POE model.
  *
- * Implements thesis Eqs. 4.5-4.6 generalised: the joint screws at theta by the product of exponentials.
- * Total ops: 315.
+ * Implements thesis Eqs. 4.5-4.6 generalised: the joint screws at theta along the chain of z rotations.
+ * Total ops: 228.
  *
- * @param[in]  poe product-of-exponentials leg model at zero joint angles in the base frame: unit joint axes w_1, w_2, w_3 (9), a point q_1, q_2, q_3 on each axis (9) [m], the foot p0 (3) [m] (21 doubles)
- * @param[in]  joints joint angles (theta_1, theta_2, theta_3), base to foot, of the description [rad] (3 doubles)
+ * @param[in]  chain chain leg model (parloco_leg_chain_from_poe): A0, A1, A2 as 3x4 row-major [R | t] (36) and the foot in the last joint's frame a3 (3) [m] (39 doubles)
+ * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) (6 doubles)
  * @param[out] foot foot P in the base frame [m] (3 doubles)
  * @param[out] axes current unit joint axes w'_1, w'_2, w'_3 (9 doubles)
  * @param[out] columns c_1, c_2, c_3 [m/rad] (9 doubles)
  */
-static void stance_jacobian_leg_screws(const double poe[21], const double joints[3], double foot[3], double axes[9], double columns[9])
+static void stance_jacobian_chain_screws(const double chain[39], const double cos_sin[6], double foot[3], double axes[9], double columns[9])
 {
-    /* Total ops: 315 */
-    const double w_0 = poe[0];
-    const double w_1 = poe[1];
-    const double w_2 = poe[2];
-    const double w_3 = poe[3];
-    const double w_4 = poe[4];
-    const double w_5 = poe[5];
-    const double w_6 = poe[6];
-    const double w_7 = poe[7];
-    const double w_8 = poe[8];
-    const double q_0 = poe[9];
-    const double q_1 = poe[10];
-    const double q_2 = poe[11];
-    const double q_3 = poe[12];
-    const double q_4 = poe[13];
-    const double q_5 = poe[14];
-    const double q_6 = poe[15];
-    const double q_7 = poe[16];
-    const double q_8 = poe[17];
-    const double p0_0 = poe[18];
-    const double p0_1 = poe[19];
-    const double p0_2 = poe[20];
-    const double theta_0 = joints[0];
-    const double theta_1 = joints[1];
-    const double theta_2 = joints[2];
-    const double _tmp0 = cos(theta_0);
-    const double _tmp1 = 1.0 - _tmp0;
-    const double _tmp2 = _tmp0 + _tmp1*(w_0*w_0);
-    const double _tmp3 = sin(theta_1);
-    const double _tmp4 = _tmp3*w_4;
-    const double _tmp5 = cos(theta_1);
-    const double _tmp6 = 1.0 - _tmp5;
-    const double _tmp7 = _tmp6*w_5;
-    const double _tmp8 = _tmp7*w_3;
-    const double _tmp9 = _tmp4 + _tmp8;
-    const double _tmp10 = -q_5;
-    const double _tmp11 = -q_8;
-    const double _tmp12 = _tmp11 + p0_2;
-    const double _tmp13 = cos(theta_2);
-    const double _tmp14 = 1.0 - _tmp13;
-    const double _tmp15 = -q_7;
-    const double _tmp16 = _tmp15 + p0_1;
-    const double _tmp17 = sin(theta_2);
-    const double _tmp18 = _tmp17*w_6;
-    const double _tmp19 = _tmp14*w_7;
-    const double _tmp20 = -q_6;
-    const double _tmp21 = _tmp20 + p0_0;
-    const double _tmp22 = _tmp17*w_7;
-    const double _tmp23 = _tmp14*w_6*w_8;
-    const double _tmp24 = _tmp10 + _tmp12*(_tmp13 + _tmp14*(w_8*w_8)) + _tmp16*(_tmp18 + _tmp19*w_8) + _tmp21*(-_tmp22 + _tmp23) + q_8;
-    const double _tmp25 = _tmp5 + _tmp6*(w_3*w_3);
-    const double _tmp26 = -q_3;
-    const double _tmp27 = _tmp17*w_8;
-    const double _tmp28 = _tmp19*w_6;
-    const double _tmp29 = _tmp12*(_tmp22 + _tmp23) + _tmp16*(-_tmp27 + _tmp28) + _tmp21*(_tmp13 + _tmp14*(w_6*w_6)) + _tmp26 + q_6;
-    const double _tmp30 = _tmp3*w_5;
-    const double _tmp31 = _tmp6*w_3*w_4;
-    const double _tmp32 = -_tmp30 + _tmp31;
-    const double _tmp33 = -q_4;
-    const double _tmp34 = _tmp12*(_tmp14*w_7*w_8 - _tmp18) + _tmp16*(_tmp13 + _tmp14*(w_7*w_7)) + _tmp21*(_tmp27 + _tmp28) + _tmp33 + q_7;
-    const double _tmp35 = -q_0 + q_3;
-    const double _tmp36 = _tmp24*_tmp9 + _tmp25*_tmp29 + _tmp32*_tmp34 + _tmp35;
-    const double _tmp37 = sin(theta_0);
-    const double _tmp38 = _tmp37*w_1;
-    const double _tmp39 = _tmp1*w_0;
-    const double _tmp40 = _tmp39*w_2;
-    const double _tmp41 = _tmp38 + _tmp40;
-    const double _tmp42 = _tmp3*w_3;
-    const double _tmp43 = _tmp42 + _tmp7*w_4;
-    const double _tmp44 = _tmp5 + _tmp6*(w_5*w_5);
-    const double _tmp45 = -_tmp4 + _tmp8;
-    const double _tmp46 = -q_2 + q_5;
-    const double _tmp47 = _tmp24*_tmp44 + _tmp29*_tmp45 + _tmp34*_tmp43 + _tmp46;
-    const double _tmp48 = _tmp37*w_2;
-    const double _tmp49 = _tmp39*w_1;
-    const double _tmp50 = -_tmp48 + _tmp49;
-    const double _tmp51 = _tmp30 + _tmp31;
-    const double _tmp52 = _tmp5 + _tmp6*(w_4*w_4);
-    const double _tmp53 = -_tmp42 + _tmp6*w_4*w_5;
-    const double _tmp54 = -q_1 + q_4;
-    const double _tmp55 = _tmp24*_tmp53 + _tmp29*_tmp51 + _tmp34*_tmp52 + _tmp54;
-    const double _tmp56 = _tmp2*_tmp36 + _tmp41*_tmp47 + _tmp50*_tmp55;
-    const double _tmp57 = _tmp0 + _tmp1*(w_1*w_1);
-    const double _tmp58 = _tmp48 + _tmp49;
-    const double _tmp59 = _tmp37*w_0;
-    const double _tmp60 = _tmp1*w_1*w_2 - _tmp59;
-    const double _tmp61 = _tmp36*_tmp58 + _tmp47*_tmp60 + _tmp55*_tmp57;
-    const double _tmp62 = _tmp0 + _tmp1*(w_2*w_2);
-    const double _tmp63 = _tmp1*w_1*w_2 + _tmp59;
-    const double _tmp64 = -_tmp38 + _tmp40;
-    const double _tmp65 = _tmp36*_tmp64 + _tmp47*_tmp62 + _tmp55*_tmp63;
-    const double _tmp66 = _tmp2*w_3 + _tmp41*w_5 + _tmp50*w_4;
-    const double _tmp67 = _tmp57*w_4 + _tmp58*w_3 + _tmp60*w_5;
-    const double _tmp68 = _tmp62*w_5 + _tmp63*w_4 + _tmp64*w_3;
-    const double _tmp69 = _tmp25*w_6 + _tmp32*w_7 + _tmp9*w_8;
-    const double _tmp70 = _tmp43*w_7 + _tmp44*w_8 + _tmp45*w_6;
-    const double _tmp71 = _tmp51*w_6 + _tmp52*w_7 + _tmp53*w_8;
-    const double _tmp72 = _tmp2*_tmp69 + _tmp41*_tmp70 + _tmp50*_tmp71;
-    const double _tmp73 = _tmp57*_tmp71 + _tmp58*_tmp69 + _tmp60*_tmp70;
-    const double _tmp74 = _tmp62*_tmp70 + _tmp63*_tmp71 + _tmp64*_tmp69;
-    const double _tmp75 = -_tmp26 - q_0;
-    const double _tmp76 = -_tmp33 - q_1;
-    const double _tmp77 = -_tmp10 - q_2;
-    const double _tmp78 = -_tmp36*_tmp64 - _tmp47*_tmp62 - _tmp55*_tmp63;
-    const double _tmp79 = -_tmp62*_tmp77 - _tmp63*_tmp76 - _tmp64*_tmp75 - _tmp78;
-    const double _tmp80 = -_tmp36*_tmp58 - _tmp47*_tmp60 - _tmp55*_tmp57;
-    const double _tmp81 = -_tmp57*_tmp76 - _tmp58*_tmp75 - _tmp60*_tmp77 - _tmp80;
-    const double _tmp82 = -_tmp2*_tmp36 - _tmp41*_tmp47 - _tmp50*_tmp55;
-    const double _tmp83 = -_tmp2*_tmp75 - _tmp41*_tmp77 - _tmp50*_tmp76 - _tmp82;
-    const double _tmp84 = -_tmp20 - q_3;
-    const double _tmp85 = -_tmp15 - q_4;
-    const double _tmp86 = -_tmp11 - q_5;
-    const double _tmp87 = _tmp51*_tmp84 + _tmp52*_tmp85 + _tmp53*_tmp86 + _tmp54;
-    const double _tmp88 = _tmp43*_tmp85 + _tmp44*_tmp86 + _tmp45*_tmp84 + _tmp46;
-    const double _tmp89 = _tmp25*_tmp84 + _tmp32*_tmp85 + _tmp35 + _tmp86*_tmp9;
-    const double _tmp90 = -_tmp62*_tmp88 - _tmp63*_tmp87 - _tmp64*_tmp89 - _tmp78;
-    const double _tmp91 = -_tmp57*_tmp87 - _tmp58*_tmp89 - _tmp60*_tmp88 - _tmp80;
-    const double _tmp92 = -_tmp2*_tmp89 - _tmp41*_tmp88 - _tmp50*_tmp87 - _tmp82;
-    foot[0] = _tmp56 + q_0;
-    foot[1] = _tmp61 + q_1;
-    foot[2] = _tmp65 + q_2;
-    axes[0] = w_0;
-    axes[1] = w_1;
-    axes[2] = w_2;
-    axes[3] = _tmp66;
-    axes[4] = _tmp67;
-    axes[5] = _tmp68;
-    axes[6] = _tmp72;
-    axes[7] = _tmp73;
-    axes[8] = _tmp74;
-    columns[0] = -_tmp61*w_2 + _tmp65*w_1;
-    columns[1] = _tmp56*w_2 - _tmp65*w_0;
-    columns[2] = -_tmp56*w_1 + _tmp61*w_0;
-    columns[3] = _tmp67*_tmp79 - _tmp68*_tmp81;
-    columns[4] = -_tmp66*_tmp79 + _tmp68*_tmp83;
-    columns[5] = _tmp66*_tmp81 - _tmp67*_tmp83;
-    columns[6] = _tmp73*_tmp90 - _tmp74*_tmp91;
-    columns[7] = -_tmp72*_tmp90 + _tmp74*_tmp92;
-    columns[8] = _tmp72*_tmp91 - _tmp73*_tmp92;
+    /* Total ops: 228 */
+    const double A0_0 = chain[0];
+    const double A0_1 = chain[1];
+    const double A0_2 = chain[2];
+    const double A0_3 = chain[3];
+    const double A0_4 = chain[4];
+    const double A0_5 = chain[5];
+    const double A0_6 = chain[6];
+    const double A0_7 = chain[7];
+    const double A0_8 = chain[8];
+    const double A0_9 = chain[9];
+    const double A0_10 = chain[10];
+    const double A0_11 = chain[11];
+    const double A1_0 = chain[12];
+    const double A1_1 = chain[13];
+    const double A1_2 = chain[14];
+    const double A1_3 = chain[15];
+    const double A1_4 = chain[16];
+    const double A1_5 = chain[17];
+    const double A1_6 = chain[18];
+    const double A1_7 = chain[19];
+    const double A1_8 = chain[20];
+    const double A1_9 = chain[21];
+    const double A1_10 = chain[22];
+    const double A1_11 = chain[23];
+    const double A2_0 = chain[24];
+    const double A2_1 = chain[25];
+    const double A2_2 = chain[26];
+    const double A2_3 = chain[27];
+    const double A2_4 = chain[28];
+    const double A2_5 = chain[29];
+    const double A2_6 = chain[30];
+    const double A2_7 = chain[31];
+    const double A2_8 = chain[32];
+    const double A2_9 = chain[33];
+    const double A2_10 = chain[34];
+    const double A2_11 = chain[35];
+    const double a3_0 = chain[36];
+    const double a3_1 = chain[37];
+    const double a3_2 = chain[38];
+    const double c_0 = cos_sin[0];
+    const double s_0 = cos_sin[1];
+    const double c_1 = cos_sin[2];
+    const double s_1 = cos_sin[3];
+    const double c_2 = cos_sin[4];
+    const double s_2 = cos_sin[5];
+    const double _tmp0 = a3_0*s_2 + a3_1*c_2;
+    const double _tmp1 = a3_0*c_2 - a3_1*s_2;
+    const double _tmp2 = A2_10*a3_2 + A2_11 + A2_8*_tmp1 + A2_9*_tmp0;
+    const double _tmp3 = A2_4*_tmp1 + A2_5*_tmp0 + A2_6*a3_2 + A2_7;
+    const double _tmp4 = A2_0*_tmp1 + A2_1*_tmp0 + A2_2*a3_2 + A2_3;
+    const double _tmp5 = _tmp3*c_1 + _tmp4*s_1;
+    const double _tmp6 = -_tmp3*s_1 + _tmp4*c_1;
+    const double _tmp7 = A1_10*_tmp2 + A1_11 + A1_8*_tmp6 + A1_9*_tmp5;
+    const double _tmp8 = A1_4*_tmp6 + A1_5*_tmp5 + A1_6*_tmp2 + A1_7;
+    const double _tmp9 = A1_0*_tmp6 + A1_1*_tmp5 + A1_2*_tmp2 + A1_3;
+    const double _tmp10 = _tmp8*c_0 + _tmp9*s_0;
+    const double _tmp11 = -_tmp8*s_0 + _tmp9*c_0;
+    const double _tmp12 = A1_2*s_0 + A1_6*c_0;
+    const double _tmp13 = A1_2*c_0 - A1_6*s_0;
+    const double _tmp14 = A2_2*s_1 + A2_6*c_1;
+    const double _tmp15 = A2_2*c_1 - A2_6*s_1;
+    const double _tmp16 = A1_10*A2_10 + A1_8*_tmp15 + A1_9*_tmp14;
+    const double _tmp17 = A1_4*_tmp15 + A1_5*_tmp14 + A1_6*A2_10;
+    const double _tmp18 = A1_0*_tmp15 + A1_1*_tmp14 + A1_2*A2_10;
+    const double _tmp19 = _tmp17*c_0 + _tmp18*s_0;
+    const double _tmp20 = -_tmp17*s_0 + _tmp18*c_0;
+    const double _tmp21 = -_tmp10;
+    const double _tmp22 = -_tmp5;
+    const double _tmp23 = A1_8*_tmp22 + A1_9*_tmp6;
+    const double _tmp24 = A1_4*_tmp22 + A1_5*_tmp6;
+    const double _tmp25 = A1_0*_tmp22 + A1_1*_tmp6;
+    const double _tmp26 = _tmp24*c_0 + _tmp25*s_0;
+    const double _tmp27 = -_tmp24*s_0 + _tmp25*c_0;
+    const double _tmp28 = -_tmp0;
+    const double _tmp29 = A2_8*_tmp28 + A2_9*_tmp1;
+    const double _tmp30 = A2_4*_tmp28 + A2_5*_tmp1;
+    const double _tmp31 = A2_0*_tmp28 + A2_1*_tmp1;
+    const double _tmp32 = _tmp30*c_1 + _tmp31*s_1;
+    const double _tmp33 = -_tmp30*s_1 + _tmp31*c_1;
+    const double _tmp34 = A1_10*_tmp29 + A1_8*_tmp33 + A1_9*_tmp32;
+    const double _tmp35 = A1_4*_tmp33 + A1_5*_tmp32 + A1_6*_tmp29;
+    const double _tmp36 = A1_0*_tmp33 + A1_1*_tmp32 + A1_2*_tmp29;
+    const double _tmp37 = _tmp35*c_0 + _tmp36*s_0;
+    const double _tmp38 = -_tmp35*s_0 + _tmp36*c_0;
+    foot[0] = A0_0*_tmp11 + A0_1*_tmp10 + A0_2*_tmp7 + A0_3;
+    foot[1] = A0_4*_tmp11 + A0_5*_tmp10 + A0_6*_tmp7 + A0_7;
+    foot[2] = A0_10*_tmp7 + A0_11 + A0_8*_tmp11 + A0_9*_tmp10;
+    axes[0] = A0_2;
+    axes[1] = A0_6;
+    axes[2] = A0_10;
+    axes[3] = A0_0*_tmp13 + A0_1*_tmp12 + A0_2*A1_10;
+    axes[4] = A0_4*_tmp13 + A0_5*_tmp12 + A0_6*A1_10;
+    axes[5] = A0_10*A1_10 + A0_8*_tmp13 + A0_9*_tmp12;
+    axes[6] = A0_0*_tmp20 + A0_1*_tmp19 + A0_2*_tmp16;
+    axes[7] = A0_4*_tmp20 + A0_5*_tmp19 + A0_6*_tmp16;
+    axes[8] = A0_10*_tmp16 + A0_8*_tmp20 + A0_9*_tmp19;
+    columns[0] = A0_0*_tmp21 + A0_1*_tmp11;
+    columns[1] = A0_4*_tmp21 + A0_5*_tmp11;
+    columns[2] = A0_8*_tmp21 + A0_9*_tmp11;
+    columns[3] = A0_0*_tmp27 + A0_1*_tmp26 + A0_2*_tmp23;
+    columns[4] = A0_4*_tmp27 + A0_5*_tmp26 + A0_6*_tmp23;
+    columns[5] = A0_10*_tmp23 + A0_8*_tmp27 + A0_9*_tmp26;
+    columns[6] = A0_0*_tmp38 + A0_1*_tmp37 + A0_2*_tmp34;
+    columns[7] = A0_4*_tmp38 + A0_5*_tmp37 + A0_6*_tmp34;
+    columns[8] = A0_10*_tmp34 + A0_8*_tmp38 + A0_9*_tmp37;
 }
 
 
@@ -292,6 +260,120 @@ static void stance_jacobian_line(const double foot[3], const double direction[3]
 }
 
 
+/**
+ * The six joint screws of one leg in the base frame.
+ *
+ * screws[6*j ..] = [S; So] = [w'_j; q'_j x w'_j] for j = 0, 1, 2 (q'_j x w'_j = P x w'_j +
+ * c_j), then [e_k; P x e_k] for the base axes e_x, e_y, e_z through the foot.
+ *
+ * Implements thesis Eqs. 4.5-4.6 generalised ($1-$3 the leg's joints, $4-$6 the passive foot joints).
+ * Total ops: 39.
+ *
+ * @param[in]  foot foot P [m] (3 doubles)
+ * @param[in]  axes w'_1, w'_2, w'_3 (9 doubles)
+ * @param[in]  columns c_1, c_2, c_3 [m/rad] (9 doubles)
+ * @param[out] screws six unit screws [S; So] [-, m] (36 doubles)
+ */
+static void stance_jacobian_joint_screws(const double foot[3], const double axes[9], const double columns[9], double screws[36])
+{
+    /* Total ops: 39 */
+    const double foot_0 = foot[0];
+    const double foot_1 = foot[1];
+    const double foot_2 = foot[2];
+    const double axis_0 = axes[0];
+    const double axis_1 = axes[1];
+    const double axis_2 = axes[2];
+    const double axis_3 = axes[3];
+    const double axis_4 = axes[4];
+    const double axis_5 = axes[5];
+    const double axis_6 = axes[6];
+    const double axis_7 = axes[7];
+    const double axis_8 = axes[8];
+    const double column_0 = columns[0];
+    const double column_1 = columns[1];
+    const double column_2 = columns[2];
+    const double column_3 = columns[3];
+    const double column_4 = columns[4];
+    const double column_5 = columns[5];
+    const double column_6 = columns[6];
+    const double column_7 = columns[7];
+    const double column_8 = columns[8];
+    screws[0] = axis_0;
+    screws[1] = axis_1;
+    screws[2] = axis_2;
+    screws[3] = -axis_1*foot_2 + axis_2*foot_1 + column_0;
+    screws[4] = axis_0*foot_2 - axis_2*foot_0 + column_1;
+    screws[5] = -axis_0*foot_1 + axis_1*foot_0 + column_2;
+    screws[6] = axis_3;
+    screws[7] = axis_4;
+    screws[8] = axis_5;
+    screws[9] = -axis_4*foot_2 + axis_5*foot_1 + column_3;
+    screws[10] = axis_3*foot_2 - axis_5*foot_0 + column_4;
+    screws[11] = -axis_3*foot_1 + axis_4*foot_0 + column_5;
+    screws[12] = axis_6;
+    screws[13] = axis_7;
+    screws[14] = axis_8;
+    screws[15] = -axis_7*foot_2 + axis_8*foot_1 + column_6;
+    screws[16] = axis_6*foot_2 - axis_8*foot_0 + column_7;
+    screws[17] = -axis_6*foot_1 + axis_7*foot_0 + column_8;
+    screws[18] = 1.0;
+    screws[19] = 0.0;
+    screws[20] = 0.0;
+    screws[21] = 0.0;
+    screws[22] = foot_2;
+    screws[23] = -foot_1;
+    screws[24] = 0.0;
+    screws[25] = 1.0;
+    screws[26] = 0.0;
+    screws[27] = -foot_2;
+    screws[28] = 0.0;
+    screws[29] = foot_0;
+    screws[30] = 0.0;
+    screws[31] = 0.0;
+    screws[32] = 1.0;
+    screws[33] = foot_1;
+    screws[34] = -foot_0;
+    screws[35] = 0.0;
+}
+
+
+/**
+ * Passive foot joint rates: the shank's angular velocity relative to the ground.
+ *
+ * w_shank = w_B + q'_1 w'_1 + q'_2 w'_2 + q'_3 w'_3.
+ *
+ * Implements thesis Eq. 4.3 for the passive screws $4, $5, $6 (base axes through the foot).
+ * Total ops: 18.
+ *
+ * @param[in]  axes w'_1, w'_2, w'_3 (9 doubles)
+ * @param[in]  rate the leg's joint rates [rad/s] (3 doubles)
+ * @param[in]  omega body angular velocity w_B [rad/s] (3 doubles)
+ * @param[out] foot_rates shank angular velocity relative to the ground [rad/s] (3 doubles)
+ */
+static void stance_jacobian_foot_rates(const double axes[9], const double rate[3], const double omega[3], double foot_rates[3])
+{
+    /* Total ops: 18 */
+    const double axis_0 = axes[0];
+    const double axis_1 = axes[1];
+    const double axis_2 = axes[2];
+    const double axis_3 = axes[3];
+    const double axis_4 = axes[4];
+    const double axis_5 = axes[5];
+    const double axis_6 = axes[6];
+    const double axis_7 = axes[7];
+    const double axis_8 = axes[8];
+    const double rate_0 = rate[0];
+    const double rate_1 = rate[1];
+    const double rate_2 = rate[2];
+    const double omega_0 = omega[0];
+    const double omega_1 = omega[1];
+    const double omega_2 = omega[2];
+    foot_rates[0] = axis_0*rate_0 + axis_3*rate_1 + axis_6*rate_2 + omega_0;
+    foot_rates[1] = axis_1*rate_0 + axis_4*rate_1 + axis_7*rate_2 + omega_1;
+    foot_rates[2] = axis_2*rate_0 + axis_5*rate_1 + axis_8*rate_2 + omega_2;
+}
+
+
 /* ---- Public derived closed forms ---- */
 
 /* parloco_stance_jacobian_leg_scale: thesis Ch. 5 tolerances (the length that makes J_q and the foot-on-axis test relative) (documented in the header). */
@@ -332,7 +414,76 @@ void parloco_stance_jacobian_leg_scale(const double poe[21], double scale[1])
 }
 
 
+/* parloco_stance_twist_to_world: thesis Eq. 4.11 with B_p_n = 0 (the base origin is the instantaneous reference point) (documented in the header). */
+void parloco_stance_twist_to_world(const double o_T_b[16], const double twist[6], double world_twist[6])
+{
+    /* Total ops: 30 */
+    const double o_T_b_0 = o_T_b[0];
+    const double o_T_b_1 = o_T_b[1];
+    const double o_T_b_2 = o_T_b[2];
+    const double o_T_b_4 = o_T_b[4];
+    const double o_T_b_5 = o_T_b[5];
+    const double o_T_b_6 = o_T_b[6];
+    const double o_T_b_8 = o_T_b[8];
+    const double o_T_b_9 = o_T_b[9];
+    const double o_T_b_10 = o_T_b[10];
+    const double twist_0 = twist[0];
+    const double twist_1 = twist[1];
+    const double twist_2 = twist[2];
+    const double twist_3 = twist[3];
+    const double twist_4 = twist[4];
+    const double twist_5 = twist[5];
+    world_twist[0] = o_T_b_0*twist_0 + o_T_b_1*twist_1 + o_T_b_2*twist_2;
+    world_twist[1] = o_T_b_4*twist_0 + o_T_b_5*twist_1 + o_T_b_6*twist_2;
+    world_twist[2] = o_T_b_10*twist_2 + o_T_b_8*twist_0 + o_T_b_9*twist_1;
+    world_twist[3] = o_T_b_0*twist_3 + o_T_b_1*twist_4 + o_T_b_2*twist_5;
+    world_twist[4] = o_T_b_4*twist_3 + o_T_b_5*twist_4 + o_T_b_6*twist_5;
+    world_twist[5] = o_T_b_10*twist_5 + o_T_b_8*twist_3 + o_T_b_9*twist_4;
+}
+
+
+/* parloco_stance_twist_to_base: thesis Eq. 4.11 with B_p_n = 0 (the base origin is the instantaneous reference point) (documented in the header). */
+void parloco_stance_twist_to_base(const double o_T_b[16], const double twist[6], double base_twist[6])
+{
+    /* Total ops: 30 */
+    const double o_T_b_0 = o_T_b[0];
+    const double o_T_b_1 = o_T_b[1];
+    const double o_T_b_2 = o_T_b[2];
+    const double o_T_b_4 = o_T_b[4];
+    const double o_T_b_5 = o_T_b[5];
+    const double o_T_b_6 = o_T_b[6];
+    const double o_T_b_8 = o_T_b[8];
+    const double o_T_b_9 = o_T_b[9];
+    const double o_T_b_10 = o_T_b[10];
+    const double twist_0 = twist[0];
+    const double twist_1 = twist[1];
+    const double twist_2 = twist[2];
+    const double twist_3 = twist[3];
+    const double twist_4 = twist[4];
+    const double twist_5 = twist[5];
+    base_twist[0] = o_T_b_0*twist_0 + o_T_b_4*twist_1 + o_T_b_8*twist_2;
+    base_twist[1] = o_T_b_1*twist_0 + o_T_b_5*twist_1 + o_T_b_9*twist_2;
+    base_twist[2] = o_T_b_10*twist_2 + o_T_b_2*twist_0 + o_T_b_6*twist_1;
+    base_twist[3] = o_T_b_0*twist_3 + o_T_b_4*twist_4 + o_T_b_8*twist_5;
+    base_twist[4] = o_T_b_1*twist_3 + o_T_b_5*twist_4 + o_T_b_9*twist_5;
+    base_twist[5] = o_T_b_10*twist_5 + o_T_b_2*twist_3 + o_T_b_6*twist_4;
+}
+
+
 /* ---- Runtime (validation, branch selection, batch loops) ---- */
+
+/* The trigonometry of the nine angles in one lane loop (parloco_sincos_lanes), as the chain
+ * kernels take it: cos_sin[6 m ..] = (cos, sin) of leg m's three angles. */
+static void stance_jacobian_cos_sin(const double joints[9], double cos_sin[18])
+{
+    double sines[9], cosines[9];
+    int k;
+    parloco_sincos_lanes(9, joints, sines, cosines);
+    for (k = 0; k < 9; ++k) {
+        cos_sin[2 * k] = cosines[k];
+        cos_sin[2 * k + 1] = sines[k];
+    }
+}
 
 /* Offsets in the per-joint block of stance_jacobian_reciprocal_terms. */
 #define STANCE_JACOBIAN_D_SQ 3
@@ -342,16 +493,17 @@ void parloco_stance_jacobian_leg_scale(const double poe[21], double scale[1])
 #define STANCE_JACOBIAN_BETA 7
 #define STANCE_JACOBIAN_D_DOT_AXIS 8
 
-/* One leg's three rows and J_q entries; returns PARLOCO_OK or PARLOCO_SINGULAR (undefined
- * rows NaN). Inputs validated; scale from parloco_stance_jacobian_leg_scale. */
-static int stance_jacobian_leg(const double poe[21], double scale, const double joints[3], double J_x[18],
-                               double J_q[3])
+/* One leg's three rows and J_q entries (and its current joint axes); returns PARLOCO_OK or
+ * PARLOCO_SINGULAR (undefined rows NaN). Inputs validated; scale from
+ * parloco_stance_jacobian_leg_scale. */
+static int stance_jacobian_leg(const double leg_model[40], double scale, const double cos_sin[6], double J_x[18],
+                               double J_q[3], double axes[9])
 {
-    double foot[3], axes[9], columns[9], terms[3 * PARLOCO_STANCE_JACOBIAN_TERMS];
+    double foot[3], columns[9], terms[3 * PARLOCO_STANCE_JACOBIAN_TERMS];
     const double parallel = PARLOCO_STANCE_JACOBIAN_PARALLEL;
     const double undefined = PARLOCO_STANCE_JACOBIAN_FOOT_ON_AXIS;
     int j, status = PARLOCO_OK;
-    stance_jacobian_leg_screws(poe, joints, foot, axes, columns);
+    stance_jacobian_chain_screws(leg_model, cos_sin, foot, axes, columns);
     stance_jacobian_reciprocal_terms(axes, columns, terms);
     for (j = 0; j < 3; ++j) {
         const double *t = terms + PARLOCO_STANCE_JACOBIAN_TERMS * j;
@@ -384,16 +536,297 @@ static int stance_jacobian_leg(const double poe[21], double scale, const double 
     return status;
 }
 
-/* 1 when the three models are finite with a positive leg scale (written to scales). */
-static int stance_jacobian_models_valid(const double poe[63], double scales[3])
+/* One-sided Jacobi: a column pair counts as orthogonal when |a_p . a_q| <= this times
+ * |a_p| |a_q|; sweeps are capped (6x6 converges in fewer than 10). */
+#define STANCE_RATES_ORTHOGONALITY 1e-15
+#define STANCE_RATES_MAX_SWEEPS 60
+
+/* Number of active joints, or -1 when the mask is NULL or has entries other than 0 and 1. */
+static int stance_rates_count_active(const int active[9])
+{
+    int k, count = 0;
+    if (active == NULL) {
+        return -1;
+    }
+    for (k = 0; k < 9; ++k) {
+        if (active[k] != 0 && active[k] != 1) {
+            return -1;
+        }
+        count += active[k];
+    }
+    return count;
+}
+
+/* 1 when every active rate is finite (inactive entries are not read). */
+static int stance_rates_active_finite(const int active[9], const double joint_rates[9])
+{
+    int k;
+    for (k = 0; k < 9; ++k) {
+        if (active[k] && !isfinite(joint_rates[k])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/*
+ * One-sided Jacobi SVD (Hestenes) of the rows x 6 row-major matrix a (rows <= 9). On return
+ * column k of a holds sigma_k u_k, sigma[k] = |column k| and v (6x6 row-major) holds the right
+ * singular vectors as columns, so that a_in = (a_out / sigma) v^T. Unsorted. Accurate to a
+ * few ulps relative to sigma_max, including the small singular values that decide the rank.
+ */
+static void stance_rates_svd(int rows, double a[54], double sigma[6], double v[36])
+{
+    int sweep, p, q, i, rotated = 1;
+    for (i = 0; i < 36; ++i) {
+        v[i] = i % 7 == 0 ? 1.0 : 0.0;
+    }
+    for (sweep = 0; sweep < STANCE_RATES_MAX_SWEEPS && rotated; ++sweep) {
+        rotated = 0;
+        for (p = 0; p < 5; ++p) {
+            for (q = p + 1; q < 6; ++q) {
+                double alpha = 0.0, beta = 0.0, gamma = 0.0, zeta, t, c, s;
+                for (i = 0; i < rows; ++i) {
+                    const double x = a[6 * i + p], y = a[6 * i + q];
+                    alpha += x * x;
+                    beta += y * y;
+                    gamma += x * y;
+                }
+                if (!(fabs(gamma) > STANCE_RATES_ORTHOGONALITY * sqrt(alpha * beta))) {
+                    continue; /* already orthogonal (or a zero column) */
+                }
+                rotated = 1;
+                zeta = (beta - alpha) / (2.0 * gamma);
+                t = (zeta >= 0.0 ? 1.0 : -1.0) / (fabs(zeta) + sqrt(1.0 + zeta * zeta));
+                c = 1.0 / sqrt(1.0 + t * t);
+                s = c * t;
+                for (i = 0; i < rows; ++i) {
+                    const double x = a[6 * i + p], y = a[6 * i + q];
+                    a[6 * i + p] = c * x - s * y;
+                    a[6 * i + q] = s * x + c * y;
+                }
+                for (i = 0; i < 6; ++i) {
+                    const double x = v[6 * i + p], y = v[6 * i + q];
+                    v[6 * i + p] = c * x - s * y;
+                    v[6 * i + q] = s * x + c * y;
+                }
+            }
+        }
+    }
+    for (p = 0; p < 6; ++p) {
+        double norm = 0.0;
+        for (i = 0; i < rows; ++i) {
+            norm += a[6 * i + p] * a[6 * i + p];
+        }
+        sigma[p] = sqrt(norm);
+    }
+}
+
+/* Copy the active rows of J_x into a (row-major, 6 columns); returns their number, or -1 when
+ * an active row is undefined (NaN: its reciprocal line does not exist). */
+static int stance_rates_active_rows(const double J_x[54], const int active[9], double a[54])
+{
+    int k, j, rows = 0;
+    for (k = 0; k < 9; ++k) {
+        if (active[k]) {
+            if (!parloco_all_finite(J_x + 6 * k, 6)) {
+                return -1;
+            }
+            for (j = 0; j < 6; ++j) {
+                a[6 * rows + j] = J_x[6 * k + j];
+            }
+            ++rows;
+        }
+    }
+    return rows;
+}
+
+static void stance_rates_extremes(const double sigma[6], double *sigma_min, double *sigma_max)
+{
+    int k;
+    *sigma_min = sigma[0];
+    *sigma_max = sigma[0];
+    for (k = 1; k < 6; ++k) {
+        *sigma_min = sigma[k] < *sigma_min ? sigma[k] : *sigma_min;
+        *sigma_max = sigma[k] > *sigma_max ? sigma[k] : *sigma_max;
+    }
+}
+
+/* Conditioning (sigma_min, sigma_max, ratio, min |J_q| / scale) of the active rows; any
+ * undefined row or J_q entry makes the report NaN and the status PARLOCO_SINGULAR. */
+static int stance_rates_conditioning(const double J_x[54], const double J_q[9], const double scales[3],
+                                     const int active[9], double tolerance, double report[4])
+{
+    double a[54], sigma[6], v[36], sigma_min, sigma_max, smallest = HUGE_VAL;
+    int k, rows;
+    if (!parloco_all_finite(J_x, 54) || !parloco_all_finite(J_q, 9)) {
+        parloco_fill_nan(report, 4);
+        return PARLOCO_SINGULAR;
+    }
+    rows = stance_rates_active_rows(J_x, active, a);
+    stance_rates_svd(rows, a, sigma, v);
+    stance_rates_extremes(sigma, &sigma_min, &sigma_max);
+    for (k = 0; k < 9; ++k) { /* all nine: a vanishing one is a singular leg (Eqs. 5.1-5.2) */
+        const double relative = fabs(J_q[k]) / scales[k / 3];
+        smallest = relative < smallest ? relative : smallest;
+    }
+    report[0] = sigma_min;
+    report[1] = sigma_max;
+    report[2] = sigma_min / sigma_max; /* sigma_max >= 1: the rows have unit directions */
+    report[3] = smallest;
+    return report[2] <= tolerance || report[3] <= tolerance ? PARLOCO_SINGULAR : PARLOCO_OK;
+}
+
+/* Body twist (base frame) from the active rates: J_x[A] $B = -J_q[A] q'[A] by least squares
+ * (SVD), and the residual |J_x[A] $B + J_q[A] q'[A]|; PARLOCO_SINGULAR at rank < 6 or an
+ * undefined active row, PARLOCO_BAD_INPUT when the result overflows (twist NaN). */
+static int stance_rates_body_twist(const double J_x[54], const double J_q[9], const int active[9],
+                                   const double joint_rates[9], double twist[6], double *residual)
+{
+    double a[54], b[9], sigma[6], v[36], sigma_min, sigma_max, squares = 0.0;
+    int rows, k, j, i;
+    rows = stance_rates_active_rows(J_x, active, a);
+    if (rows < 0) {
+        return PARLOCO_SINGULAR;
+    }
+    for (k = 0, i = 0; k < 9; ++k) {
+        if (active[k]) {
+            b[i++] = -J_q[k] * joint_rates[k]; /* J_x[A] $B = -J_q[A] q'[A] */
+        }
+    }
+    if (!parloco_all_finite(b, (size_t)rows)) {
+        return PARLOCO_SINGULAR; /* an undefined J_q entry */
+    }
+    stance_rates_svd(rows, a, sigma, v);
+    stance_rates_extremes(sigma, &sigma_min, &sigma_max);
+    if (sigma_min <= PARLOCO_STANCE_JACOBIAN_RANK_TOLERANCE * sigma_max) {
+        return PARLOCO_SINGULAR;
+    }
+    /* $B = V Sigma^-1 U^T b = sum_k v_k (a_k . b) / sigma_k^2 with a_k = sigma_k u_k. */
+    for (j = 0; j < 6; ++j) {
+        twist[j] = 0.0;
+    }
+    for (k = 0; k < 6; ++k) {
+        double projection = 0.0;
+        for (i = 0; i < rows; ++i) {
+            projection += a[6 * i + k] * b[i];
+        }
+        projection /= sigma[k] * sigma[k];
+        for (j = 0; j < 6; ++j) {
+            twist[j] += v[6 * j + k] * projection;
+        }
+    }
+    for (k = 0, i = 0; k < 9; ++k) {
+        if (active[k]) {
+            double r = -b[i++];
+            for (j = 0; j < 6; ++j) {
+                r += J_x[6 * k + j] * twist[j];
+            }
+            squares += r * r;
+        }
+    }
+    if (!parloco_all_finite(twist, 6) || !isfinite(squares)) {
+        parloco_fill_nan(twist, 6); /* overflow: the rates are out of range */
+        return PARLOCO_BAD_INPUT;
+    }
+    if (residual != NULL) {
+        *residual = sqrt(squares);
+    }
+    return PARLOCO_OK;
+}
+
+/* Joint rates q'_k = -(J_x[k] . $B) / J_q[k] for the base-frame twist, NaN (status
+ * PARLOCO_SINGULAR, singular[k] = 1) where |J_q[k]| <= PARLOCO_STANCE_JACOBIAN_RANK_TOLERANCE
+ * times the leg scale or the row is undefined; with axes (27) and foot_rates not NULL, each
+ * leg's shank angular velocity (NaN for a leg with a singular joint). PARLOCO_BAD_INPUT (all
+ * NaN) when a rate that is not singular overflows. */
+static int stance_rates_joint_rates(const double J_x[54], const double J_q[9], const double scales[3],
+                                    const double *axes, const double body_twist[6], double rates[9],
+                                    double *foot_rates)
+{
+    int leg, j, k, singular[9], status = PARLOCO_OK, overflow = 0;
+    for (leg = 0; leg < 3; ++leg) {
+        int leg_ok = 1;
+        for (j = 0; j < 3; ++j) {
+            const double *row = J_x + 6 * (3 * leg + j);
+            const double work = row[0] * body_twist[0] + row[1] * body_twist[1] + row[2] * body_twist[2]
+                              + row[3] * body_twist[3] + row[4] * body_twist[4] + row[5] * body_twist[5];
+            k = 3 * leg + j;
+            if (!(fabs(J_q[k]) > PARLOCO_STANCE_JACOBIAN_RANK_TOLERANCE * scales[leg])) { /* NaN too */
+                rates[k] = PARLOCO_NAN; /* Eqs. 5.1-5.2: the rate is undetermined or unbounded */
+                leg_ok = 0;
+                singular[k] = 1;
+                status = PARLOCO_SINGULAR;
+            } else {
+                rates[k] = -work / J_q[k];
+                singular[k] = 0;
+            }
+        }
+        if (foot_rates != NULL) {
+            if (leg_ok) {
+                stance_jacobian_foot_rates(axes + 9 * leg, rates + 3 * leg, body_twist, foot_rates + 3 * leg);
+            } else {
+                parloco_fill_nan(foot_rates + 3 * leg, 3);
+            }
+        }
+    }
+    /* a twist so large that J_x $B or the division by J_q overflowed */
+    for (k = 0; k < 9; ++k) {
+        const int leg_singular = singular[k - k % 3] || singular[k - k % 3 + 1] || singular[k - k % 3 + 2];
+        overflow |= (!singular[k] && !isfinite(rates[k]))
+                    || (foot_rates != NULL && !leg_singular && !isfinite(foot_rates[k]));
+    }
+    if (overflow) {
+        parloco_fill_nan(rates, 9);
+        if (foot_rates != NULL) {
+            parloco_fill_nan(foot_rates, 9);
+        }
+        return PARLOCO_BAD_INPUT;
+    }
+    return status;
+}
+
+int parloco_stance_jacobian_model(const double poe[63], const double *scales, double model[121])
 {
     int leg;
+    if (model == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    parloco_fill_nan(model, 121);
     if (poe == NULL || !parloco_all_finite(poe, 63)) {
+        return PARLOCO_BAD_INPUT;
+    }
+    for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS; ++leg) {
+        double *leg_model = model + 40 * leg;
+        if (parloco_leg_chain_from_poe(poe + 21 * leg, leg_model) != PARLOCO_OK) {
+            parloco_fill_nan(model, 121);
+            return PARLOCO_BAD_INPUT;
+        }
+        if (scales == NULL) {
+            parloco_stance_jacobian_leg_scale(poe + 21 * leg, leg_model + 39);
+        } else {
+            leg_model[39] = scales[leg];
+        }
+        if (!(leg_model[39] > 0.0) || !(leg_model[39] < DBL_MAX)) {
+            parloco_fill_nan(model, 121);
+            return PARLOCO_BAD_INPUT;
+        }
+    }
+    model[120] = PARLOCO_STANCE_JACOBIAN_MODEL_TAG; /* every entry checked: the kernels trust the tag */
+    return PARLOCO_OK;
+}
+
+/* 1 when the model comes from parloco_stance_jacobian_model (its tag) with positive leg scales
+ * (written to scales). */
+static int stance_jacobian_model_valid(const double model[121], double scales[3])
+{
+    int leg;
+    if (model == NULL || model[120] != PARLOCO_STANCE_JACOBIAN_MODEL_TAG) {
         return 0;
     }
     for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS; ++leg) {
-        parloco_stance_jacobian_leg_scale(poe + 21 * leg, scales + leg);
-        if (!(scales[leg] > 0.0) || !(scales[leg] < DBL_MAX)) {
+        scales[leg] = model[40 * leg + 39];
+        if (!(scales[leg] > 0.0)) {
             return 0;
         }
     }
@@ -411,40 +844,42 @@ static int stance_jacobian_joints_valid(const double joints[9])
     return 1;
 }
 
-static int stance_jacobians_checked(const double poe[63], const double scales[3], const double joints[9],
-                                    double J_x[54], double J_q[9])
+/* J_x, J_q (and each joint's current axis, 27 doubles) of validated inputs. */
+static int stance_jacobians_checked(const double model[121], const double scales[3], const double joints[9],
+                                    double J_x[54], double J_q[9], double axes[27])
 {
+    double cos_sin[18];
     int leg, status = PARLOCO_OK;
+    stance_jacobian_cos_sin(joints, cos_sin);
     for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS; ++leg) {
-        if (stance_jacobian_leg(poe + 21 * leg, scales[leg], joints + 3 * leg, J_x + 18 * leg, J_q + 3 * leg)
-            != PARLOCO_OK) {
+        if (stance_jacobian_leg(model + 40 * leg, scales[leg], cos_sin + 6 * leg, J_x + 18 * leg, J_q + 3 * leg,
+                                axes + 9 * leg) != PARLOCO_OK) {
             status = PARLOCO_SINGULAR;
         }
     }
     return status;
 }
 
-int parloco_stance_jacobians(const double poe[63], const double joints[9], double J_x[54],
-                             double J_q[9])
+int parloco_stance_jacobians(const double model[121], const double joints[9], double J_x[54], double J_q[9])
 {
-    double scales[3];
+    double scales[3], axes[27];
     if (J_x == NULL || J_q == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    if (!stance_jacobian_models_valid(poe, scales) || joints == NULL || !stance_jacobian_joints_valid(joints)) {
+    if (!stance_jacobian_model_valid(model, scales) || joints == NULL || !stance_jacobian_joints_valid(joints)) {
         parloco_fill_nan(J_x, 54);
         parloco_fill_nan(J_q, 9);
         return PARLOCO_BAD_INPUT;
     }
-    return stance_jacobians_checked(poe, scales, joints, J_x, J_q);
+    return stance_jacobians_checked(model, scales, joints, J_x, J_q, axes);
 }
 
-int parloco_stance_jacobians_batch(size_t count, const double poe[63], const double *joints,
+int parloco_stance_jacobians_batch(size_t count, const double model[121], const double *joints,
                                    size_t joints_stride, double *J_x, double *J_q, int *status)
 {
     size_t item;
-    double scales[3];
-    if (!stance_jacobian_models_valid(poe, scales) || joints == NULL || J_x == NULL || J_q == NULL
+    double scales[3], axes[27];
+    if (!stance_jacobian_model_valid(model, scales) || joints == NULL || J_x == NULL || J_q == NULL
         || status == NULL) {
         return PARLOCO_BAD_INPUT;
     }
@@ -456,7 +891,262 @@ int parloco_stance_jacobians_batch(size_t count, const double poe[63], const dou
             status[item] = PARLOCO_BAD_INPUT;
             continue;
         }
-        status[item] = stance_jacobians_checked(poe, scales, q, J_x + 54 * item, J_q + 9 * item);
+        status[item] = stance_jacobians_checked(model, scales, q, J_x + 54 * item, J_q + 9 * item, axes);
+    }
+    return PARLOCO_OK;
+}
+
+int parloco_stance_joint_screws(const double model[121], const double joints[9], double screws[108])
+{
+    double scales[3], cos_sin[18], foot[3], axes[9], columns[9];
+    int leg;
+    if (screws == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    if (!stance_jacobian_model_valid(model, scales) || joints == NULL || !stance_jacobian_joints_valid(joints)) {
+        parloco_fill_nan(screws, 108);
+        return PARLOCO_BAD_INPUT;
+    }
+    stance_jacobian_cos_sin(joints, cos_sin);
+    for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS; ++leg) {
+        stance_jacobian_chain_screws(model + 40 * leg, cos_sin + 6 * leg, foot, axes, columns);
+        stance_jacobian_joint_screws(foot, axes, columns, screws + 36 * leg);
+    }
+    return PARLOCO_OK;
+}
+
+/* ---- Joint rates, body twist and conditioning (Ch. 4) ---- */
+
+/* Joint rates from J_x, J_q (and axes for the foot rates), the twist in base-frame components
+ * or, with o_T_b, in world-frame components (the foot rates then in world components too). */
+static int stance_joint_rates_of(const double J_x[54], const double J_q[9], const double scales[3],
+                                 const double *axes, const double twist[6], const double *o_T_b, double rates[9],
+                                 double *foot_rates)
+{
+    double body_twist[6];
+    int status, leg;
+    if (o_T_b == NULL) {
+        return stance_rates_joint_rates(J_x, J_q, scales, axes, twist, rates, foot_rates);
+    }
+    parloco_stance_twist_to_base(o_T_b, twist, body_twist);
+    status = stance_rates_joint_rates(J_x, J_q, scales, axes, body_twist, rates, foot_rates);
+    for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS && foot_rates != NULL; ++leg) {
+        /* An angular velocity changes components like the w part of a twist (Eq. 4.11). */
+        const double base_part[6] = {foot_rates[3 * leg], foot_rates[3 * leg + 1], foot_rates[3 * leg + 2],
+                                     0.0, 0.0, 0.0};
+        double world_part[6];
+        parloco_stance_twist_to_world(o_T_b, base_part, world_part);
+        foot_rates[3 * leg] = world_part[0];
+        foot_rates[3 * leg + 1] = world_part[1];
+        foot_rates[3 * leg + 2] = world_part[2];
+    }
+    return status;
+}
+
+static void stance_joint_rates_nan(double rates[9], double *foot_rates)
+{
+    parloco_fill_nan(rates, 9);
+    if (foot_rates != NULL) {
+        parloco_fill_nan(foot_rates, 9);
+    }
+}
+
+int parloco_stance_joint_rates(const double model[121], const double joints[9], const double twist[6],
+                               const double *o_T_b, double rates[9], double *foot_rates)
+{
+    double scales[3], J_x[54], J_q[9], axes[27];
+    if (rates == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    if (!stance_jacobian_model_valid(model, scales) || joints == NULL || twist == NULL
+        || !stance_jacobian_joints_valid(joints) || !parloco_all_finite(twist, 6)
+        || (o_T_b != NULL && parloco_check_rigid_transform(o_T_b) != PARLOCO_OK)) {
+        stance_joint_rates_nan(rates, foot_rates);
+        return PARLOCO_BAD_INPUT;
+    }
+    stance_jacobians_checked(model, scales, joints, J_x, J_q, axes);
+    return stance_joint_rates_of(J_x, J_q, scales, axes, twist, o_T_b, rates, foot_rates);
+}
+
+int parloco_stance_joint_rates_from_jacobians(const double J_x[54], const double J_q[9], const double scales[3],
+                                              const double *axes, const double twist[6], const double *o_T_b,
+                                              double rates[9], double *foot_rates)
+{
+    int leg;
+    if (rates == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    if (J_x == NULL || J_q == NULL || scales == NULL || twist == NULL || (foot_rates != NULL && axes == NULL)
+        || !parloco_all_finite(twist, 6) || (axes != NULL && !parloco_all_finite(axes, 27))
+        || (o_T_b != NULL && parloco_check_rigid_transform(o_T_b) != PARLOCO_OK)) {
+        stance_joint_rates_nan(rates, foot_rates);
+        return PARLOCO_BAD_INPUT;
+    }
+    for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS; ++leg) {
+        if (!(scales[leg] > 0.0) || !(scales[leg] < DBL_MAX)) {
+            stance_joint_rates_nan(rates, foot_rates);
+            return PARLOCO_BAD_INPUT;
+        }
+    }
+    return stance_joint_rates_of(J_x, J_q, scales, axes, twist, o_T_b, rates, foot_rates);
+}
+
+int parloco_stance_joint_rates_batch(size_t count, const double model[121], const double *joints,
+                                     size_t joints_stride, const double *twist, size_t twist_stride,
+                                     const double *o_T_b, size_t pose_stride, double *rates, double *foot_rates,
+                                     int *status)
+{
+    size_t item;
+    double scales[3];
+    if (!stance_jacobian_model_valid(model, scales) || joints == NULL || twist == NULL || rates == NULL
+        || status == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    for (item = 0; item < count; ++item) {
+        status[item] = parloco_stance_joint_rates(
+            model, joints + item * joints_stride, twist + item * twist_stride,
+            o_T_b == NULL ? NULL : o_T_b + item * pose_stride, rates + 9 * item,
+            foot_rates == NULL ? NULL : foot_rates + 9 * item);
+    }
+    return PARLOCO_OK;
+}
+
+/* Body twist of J_x, J_q for validated rates: base frame, or world components with o_T_b. */
+static int stance_body_twist_of(const double J_x[54], const double J_q[9], const int active[9],
+                                const double joint_rates[9], const double *o_T_b, double twist[6], double *residual)
+{
+    double body[6];
+    int j, status = stance_rates_body_twist(J_x, J_q, active, joint_rates, body, residual);
+    if (status != PARLOCO_OK) {
+        if (residual != NULL) {
+            *residual = PARLOCO_NAN;
+        }
+        return status;
+    }
+    if (o_T_b == NULL) {
+        for (j = 0; j < 6; ++j) {
+            twist[j] = body[j];
+        }
+    } else {
+        parloco_stance_twist_to_world(o_T_b, body, twist);
+    }
+    return PARLOCO_OK;
+}
+
+/* 1 when the rates, mask and pose of a body-twist call are valid. */
+static int stance_body_twist_inputs_valid(const int active[9], const double *joint_rates, const double *o_T_b)
+{
+    return joint_rates != NULL && stance_rates_count_active(active) >= 6
+           && stance_rates_active_finite(active, joint_rates)
+           && (o_T_b == NULL || parloco_check_rigid_transform(o_T_b) == PARLOCO_OK);
+}
+
+int parloco_stance_body_twist(const double model[121], const double joints[9], const int active[9],
+                              const double joint_rates[9], const double *o_T_b, double twist[6], double *residual)
+{
+    double scales[3], J_x[54], J_q[9], axes[27];
+    if (twist == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    parloco_fill_nan(twist, 6);
+    if (residual != NULL) {
+        *residual = PARLOCO_NAN;
+    }
+    if (!stance_jacobian_model_valid(model, scales) || joints == NULL || !stance_jacobian_joints_valid(joints)
+        || !stance_body_twist_inputs_valid(active, joint_rates, o_T_b)) {
+        return PARLOCO_BAD_INPUT;
+    }
+    stance_jacobians_checked(model, scales, joints, J_x, J_q, axes);
+    return stance_body_twist_of(J_x, J_q, active, joint_rates, o_T_b, twist, residual);
+}
+
+int parloco_stance_body_twist_from_jacobians(const double J_x[54], const double J_q[9], const int active[9],
+                                             const double joint_rates[9], const double *o_T_b, double twist[6],
+                                             double *residual)
+{
+    if (twist == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    parloco_fill_nan(twist, 6);
+    if (residual != NULL) {
+        *residual = PARLOCO_NAN;
+    }
+    if (J_x == NULL || J_q == NULL || !stance_body_twist_inputs_valid(active, joint_rates, o_T_b)) {
+        return PARLOCO_BAD_INPUT;
+    }
+    return stance_body_twist_of(J_x, J_q, active, joint_rates, o_T_b, twist, residual);
+}
+
+int parloco_stance_body_twist_batch(size_t count, const double model[121], const double *joints,
+                                    size_t joints_stride, const int active[9], const double *joint_rates,
+                                    size_t rates_stride, const double *o_T_b, size_t pose_stride, double *twist,
+                                    double *residual, int *status)
+{
+    size_t item;
+    double scales[3];
+    if (!stance_jacobian_model_valid(model, scales) || joints == NULL || joint_rates == NULL || twist == NULL
+        || status == NULL || stance_rates_count_active(active) < 6) {
+        return PARLOCO_BAD_INPUT;
+    }
+    for (item = 0; item < count; ++item) {
+        status[item] = parloco_stance_body_twist(
+            model, joints + item * joints_stride, active, joint_rates + item * rates_stride,
+            o_T_b == NULL ? NULL : o_T_b + item * pose_stride, twist + 6 * item,
+            residual == NULL ? NULL : residual + item);
+    }
+    return PARLOCO_OK;
+}
+
+int parloco_stance_conditioning(const double model[121], const double joints[9], const int active[9],
+                                double tolerance, double report[4])
+{
+    double scales[3], J_x[54], J_q[9], axes[27];
+    if (report == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    if (!stance_jacobian_model_valid(model, scales) || joints == NULL || !stance_jacobian_joints_valid(joints)
+        || stance_rates_count_active(active) < 6 || !(tolerance >= 0.0)) {
+        parloco_fill_nan(report, 4);
+        return PARLOCO_BAD_INPUT;
+    }
+    stance_jacobians_checked(model, scales, joints, J_x, J_q, axes);
+    return stance_rates_conditioning(J_x, J_q, scales, active, tolerance, report);
+}
+
+int parloco_stance_conditioning_from_jacobians(const double J_x[54], const double J_q[9], const double scales[3],
+                                               const int active[9], double tolerance, double report[4])
+{
+    int leg;
+    if (report == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    if (J_x == NULL || J_q == NULL || scales == NULL || stance_rates_count_active(active) < 6
+        || !(tolerance >= 0.0)) {
+        parloco_fill_nan(report, 4);
+        return PARLOCO_BAD_INPUT;
+    }
+    for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS; ++leg) {
+        if (!(scales[leg] > 0.0) || !(scales[leg] < DBL_MAX)) {
+            parloco_fill_nan(report, 4);
+            return PARLOCO_BAD_INPUT;
+        }
+    }
+    return stance_rates_conditioning(J_x, J_q, scales, active, tolerance, report);
+}
+
+int parloco_stance_conditioning_batch(size_t count, const double model[121], const double *joints,
+                                      size_t joints_stride, const int active[9], double tolerance, double *report,
+                                      int *status)
+{
+    size_t item;
+    double scales[3];
+    if (!stance_jacobian_model_valid(model, scales) || joints == NULL || report == NULL || status == NULL
+        || stance_rates_count_active(active) < 6 || !(tolerance >= 0.0)) {
+        return PARLOCO_BAD_INPUT;
+    }
+    for (item = 0; item < count; ++item) {
+        status[item] = parloco_stance_conditioning(model, joints + item * joints_stride, active, tolerance,
+                                                   report + 4 * item);
     }
     return PARLOCO_OK;
 }

@@ -28,6 +28,16 @@ extern "C" {
 #define PARLOCO_STANCE_JACOBIAN_FOOT_ON_AXIS 1e-6
 /* largest accepted |joint angle| [rad] */
 #define PARLOCO_STANCE_JACOBIAN_MAX_ANGLE 1e6
+/* doubles per leg of a stance Jacobian model: the chain model (PARLOCO_LEG_CHAIN_SIZE), then the leg scale [m] */
+#define PARLOCO_STANCE_JACOBIAN_LEG_MODEL_SIZE 40
+/* doubles of a stance Jacobian model (parloco_stance_jacobian_model): three legs, then a tag */
+#define PARLOCO_STANCE_JACOBIAN_MODEL_SIZE 121
+/* last entry of a model written by parloco_stance_jacobian_model, which checked every other entry: the kernels check the tag (and the scales), not the 120 doubles */
+#define PARLOCO_STANCE_JACOBIAN_MODEL_TAG 20100318.25
+/* default relative tolerance: a J_q entry vanishes when |J_q| <= this times its leg scale (joint rates), a singular value when sigma <= this times sigma_max (body twist) */
+#define PARLOCO_STANCE_JACOBIAN_RANK_TOLERANCE 1e-9
+/* doubles of a conditioning report: sigma_min, sigma_max, their ratio, min |J_q| / scale */
+#define PARLOCO_STANCE_CONDITIONING_SIZE 4
 
 /* ---- Derived closed forms (SymPy, derive/legs/stance_jacobian.py) ---- */
 
@@ -46,7 +56,67 @@ extern "C" {
 void parloco_stance_jacobian_leg_scale(const double poe[21], double scale[1]);
 
 
+/**
+ * A twist in base-frame components to world-frame components.
+ *
+ * G_w = R B_w, G_v = R B_v with R = o_T_b[:3, :3]: the same angular velocity and the same
+ * velocity of the base origin, in the other frame's components.
+ *
+ * Implements thesis Eq. 4.11 with B_p_n = 0 (the base origin is the instantaneous reference point).
+ * Total ops: 30.
+ *
+ * @param[in]  o_T_b o_T_b, the base pose in the world frame, 4x4 row-major (last row 0 0 0 1) [m] (16 doubles)
+ * @param[in]  twist base-frame twist [w; v]: angular velocity [rad/s] and velocity of the base origin [m/s] (6 doubles)
+ * @param[out] world_twist world-frame twist [w; v]: angular velocity [rad/s] and velocity of the base origin [m/s] (6 doubles)
+ */
+void parloco_stance_twist_to_world(const double o_T_b[16], const double twist[6], double world_twist[6]);
+
+
+/**
+ * A twist in world-frame components to base-frame components.
+ *
+ * B_w = R^T G_w, B_v = R^T G_v with R = o_T_b[:3, :3] (the inverse of Eq. 4.11).
+ *
+ * Implements thesis Eq. 4.11 with B_p_n = 0 (the base origin is the instantaneous reference point).
+ * Total ops: 30.
+ *
+ * @param[in]  o_T_b o_T_b, the base pose in the world frame, 4x4 row-major (last row 0 0 0 1) [m] (16 doubles)
+ * @param[in]  twist world-frame twist [w; v]: angular velocity [rad/s] and velocity of the base origin [m/s] (6 doubles)
+ * @param[out] base_twist base-frame twist [w; v]: angular velocity [rad/s] and velocity of the base origin [m/s] (6 doubles)
+ */
+void parloco_stance_twist_to_base(const double o_T_b[16], const double twist[6], double base_twist[6]);
+
+
 /* ---- Runtime entry points (templates/stance_jacobian_api.h.jinja) ---- */
+
+/*
+ * Conventions of every function below (thesis Ch. 4-5 generalised; the strider module's):
+ * - model: a stance Jacobian model from parloco_stance_jacobian_model (built once per stance).
+ * - joints[9]: row m = the three joint angles of stance leg m, base to foot [rad]; the rows of
+ *   J_x, the entries of J_q, the joint rates and active[] follow the same order.
+ * - a twist is [w; v]: the angular velocity of the base (body) relative to the ground [rad/s]
+ *   and the velocity of the base origin [m/s], in base-frame components ($B), or in world-frame
+ *   components when a pose o_T_b is passed (Eq. 4.11 with B_p_n = 0).
+ * - sign: J_x $B = -J_q q' for the joint rates q', the feet fixed on the ground.
+ * - active[9]: 1 for an actuated joint (rate known), 0 for a passive one.
+ */
+
+/**
+ * A stance Jacobian model: per leg its chain model (parloco_leg_chain_from_poe) and its length
+ * scale, computed once so that the kernels below need neither per call.
+ *
+ * @param[in]  poe    the three stance legs' product-of-exponentials models, leg-major
+ *                    (3 x PARLOCO_LEG_POE_SIZE doubles, see parloco_leg.h)
+ * @param[in]  scales NULL for each leg's own scale (parloco_stance_jacobian_leg_scale), or three
+ *                    lengths [m] > 0 that make J_q and the foot-on-axis test relative (the
+ *                    strider module passes the thesis's L3 + L4)
+ * @param[out] model  PARLOCO_STANCE_JACOBIAN_MODEL_SIZE doubles: leg m's chain model and scale
+ *                    at model + PARLOCO_STANCE_JACOBIAN_LEG_MODEL_SIZE m, then the tag
+ *                    PARLOCO_STANCE_JACOBIAN_MODEL_TAG that the kernels check (NaN on failure)
+ * @return PARLOCO_OK, or PARLOCO_BAD_INPUT for NULL, a non-finite or non-unit-axis model, or a
+ *         scale that is not finite and positive.
+ */
+int parloco_stance_jacobian_model(const double poe[63], const double *scales, double model[121]);
 
 /**
  * The screw-based Jacobians of a stance of three legs (thesis Eq. 4.10 generalised to any leg
@@ -61,28 +131,144 @@ void parloco_stance_jacobian_leg_scale(const double poe[21], double scale[1]);
  * foot (along it when parallel to it), Sor = P x Sr about the base origin; J_q[3 m + j] is its
  * reciprocal product with joint j's unit screw. On STriDER these are Eqs. 4.7-4.9.
  *
- * @param[in]  poe    the three stance legs' product-of-exponentials models, leg-major
- *                    (3 x PARLOCO_LEG_POE_SIZE doubles, see parloco_leg.h)
+ * @param[in]  model  from parloco_stance_jacobian_model
  * @param[in]  joints row m = the three joint angles of stance leg m [rad] (9 doubles)
  * @param[out] J_x    9x6 row-major [m, -] (54 doubles)
  * @param[out] J_q    9 diagonal entries [m]
  * @return PARLOCO_OK; PARLOCO_SINGULAR when a reciprocal line is undefined (the foot within
- *         PARLOCO_STANCE_JACOBIAN_FOOT_ON_AXIS times the leg scale of one of the other two
+ *         PARLOCO_STANCE_JACOBIAN_FOOT_ON_AXIS times the model's leg scale of one of the other two
  *         axes, or the two planes through the foot and those axes coinciding): that row and
  *         J_q entry are NaN, the others valid; PARLOCO_BAD_INPUT for NULL pointers, a
- *         non-finite model, or joints that are NaN, inf or above
+ *         non-finite model or a non-positive scale, or joints that are NaN, inf or above
  *         PARLOCO_STANCE_JACOBIAN_MAX_ANGLE (all outputs NaN).
  */
-int parloco_stance_jacobians(const double poe[63], const double joints[9], double J_x[54],
+int parloco_stance_jacobians(const double model[121], const double joints[9], double J_x[54],
                              double J_q[9]);
 
 /**
  * Batched parloco_stance_jacobians for one stance: item k reads joints + k * joints_stride
  * (0 broadcasts), writes J_x + 54 k, J_q + 9 k and status[k].
- * @return PARLOCO_BAD_INPUT for NULL pointers or a non-finite model, else PARLOCO_OK.
+ * @return PARLOCO_BAD_INPUT for NULL pointers or an invalid model, else PARLOCO_OK.
  */
-int parloco_stance_jacobians_batch(size_t count, const double poe[63], const double *joints,
+int parloco_stance_jacobians_batch(size_t count, const double model[121], const double *joints,
                                    size_t joints_stride, double *J_x, double *J_q, int *status);
+
+/**
+ * The joint screws of the stance legs (Eqs. 4.5-4.6 generalised): screws[36 m + 6 j ..] =
+ * [S; So] of joint j of stance leg m, j = 0, 1, 2 the leg's joints (unit axis w'_j, So = q'_j x
+ * w'_j about the base origin), j = 3, 4, 5 the passive foot joints (base axes x, y, z through
+ * the foot). Row 3 m + k of J_x is reciprocal to every screw of leg m but its own joint k.
+ *
+ * @param[in]  model  from parloco_stance_jacobian_model
+ * @param[in]  joints (9 doubles) [rad]
+ * @param[out] screws 3 x 6 x 6 doubles [-, m] (NaN on PARLOCO_BAD_INPUT)
+ * @return PARLOCO_OK, or PARLOCO_BAD_INPUT as parloco_stance_jacobians.
+ */
+int parloco_stance_joint_screws(const double model[121], const double joints[9], double screws[108]);
+
+/**
+ * Inverse instantaneous kinematics: the nine joint rates that produce a body twist,
+ * q'_k = -(J_x[k] . $B) / J_q[k], and optionally the passive foot rates.
+ *
+ * @param[in]  model      from parloco_stance_jacobian_model
+ * @param[in]  joints     (9 doubles) [rad]
+ * @param[in]  twist      [w; v] (6 doubles): base-frame $B when o_T_b is NULL, else world
+ * @param[in]  o_T_b      NULL, or the base pose (4x4 row-major, rigid) to read the twist in
+ *                        world-frame components (Eq. 4.11)
+ * @param[out] rates      (9 doubles) [rad/s]
+ * @param[out] foot_rates NULL, or row m = the angular velocity of stance leg m's last link
+ *                        relative to the ground [rad/s] (the rates of its passive foot screws),
+ *                        in the frame of the twist (9 doubles)
+ * @return PARLOCO_OK; PARLOCO_SINGULAR when |J_q[k]| <= PARLOCO_STANCE_JACOBIAN_RANK_TOLERANCE
+ *         times the leg scale or row k is undefined (inverse singularity: that rate and that
+ *         leg's foot rates NaN, the others valid); PARLOCO_BAD_INPUT for NULL, NaN/inf or
+ *         out-of-range inputs, a non-rigid pose, an invalid model, or a twist so large that a
+ *         rate overflows (all outputs NaN then).
+ */
+int parloco_stance_joint_rates(const double model[121], const double joints[9], const double twist[6],
+                               const double *o_T_b, double rates[9], double *foot_rates);
+
+/**
+ * parloco_stance_joint_rates from Jacobians the caller has (e.g. rows completed by a robot's own
+ * rule where the general line is a pencil): scales[3] the legs' lengths [m] > 0, axes NULL or
+ * the 27 current unit joint axes (needed for foot_rates). Same outputs and statuses.
+ */
+int parloco_stance_joint_rates_from_jacobians(const double J_x[54], const double J_q[9], const double scales[3],
+                                              const double *axes, const double twist[6], const double *o_T_b,
+                                              double rates[9], double *foot_rates);
+
+/** Batched parloco_stance_joint_rates: item k reads joints + k * joints_stride, twist + k *
+ *  twist_stride and (when o_T_b is not NULL) o_T_b + k * pose_stride; writes rates + 9 k,
+ *  foot_rates + 9 k (when not NULL) and status[k].
+ *  @return PARLOCO_BAD_INPUT for NULL pointers or an invalid model, else PARLOCO_OK. */
+int parloco_stance_joint_rates_batch(size_t count, const double model[121], const double *joints,
+                                     size_t joints_stride, const double *twist, size_t twist_stride,
+                                     const double *o_T_b, size_t pose_stride, double *rates, double *foot_rates,
+                                     int *status);
+
+/**
+ * Forward instantaneous kinematics: the body twist from at least six active joint rates,
+ * J_x[A] $B = -J_q[A] q'[A], solved by least squares (one-sided Jacobi SVD) when more than six
+ * are active.
+ *
+ * @param[in]  model       from parloco_stance_jacobian_model
+ * @param[in]  joints      (9 doubles) [rad]
+ * @param[in]  active      1 = rate known (actuated), 0 = ignored (9 ints)
+ * @param[in]  joint_rates (9 doubles) [rad/s]; entries of inactive joints are not read
+ * @param[in]  o_T_b       NULL for the base-frame twist, or the base pose for world components
+ * @param[out] twist       [w; v] (6 doubles); NaN unless PARLOCO_OK
+ * @param[out] residual    NULL, or |J_x[A] $B + J_q[A] q'[A]|_2 [m/s]: 0 up to rounding for six
+ *                         rates, the disagreement of redundant ones
+ * @return PARLOCO_OK; PARLOCO_SINGULAR when the active rows have rank < 6 (sigma_min <=
+ *         PARLOCO_STANCE_JACOBIAN_RANK_TOLERANCE sigma_max) or an active row is undefined;
+ *         PARLOCO_BAD_INPUT for fewer than 6 active joints, a mask entry other than 0/1,
+ *         NaN/inf, a non-rigid pose, an invalid model, or an overflowing result.
+ */
+int parloco_stance_body_twist(const double model[121], const double joints[9], const int active[9],
+                              const double joint_rates[9], const double *o_T_b, double twist[6], double *residual);
+
+/** parloco_stance_body_twist from Jacobians the caller has (J_x 54, J_q 9); same outputs. */
+int parloco_stance_body_twist_from_jacobians(const double J_x[54], const double J_q[9], const int active[9],
+                                             const double joint_rates[9], const double *o_T_b, double twist[6],
+                                             double *residual);
+
+/** Batched parloco_stance_body_twist (strides as in parloco_stance_joint_rates_batch, the rates
+ *  read at joint_rates + k * rates_stride); writes twist + 6 k, residual[k] (when not NULL) and
+ *  status[k]. @return PARLOCO_BAD_INPUT for NULL pointers, an invalid model or mask, else
+ *  PARLOCO_OK. */
+int parloco_stance_body_twist_batch(size_t count, const double model[121], const double *joints,
+                                    size_t joints_stride, const int active[9], const double *joint_rates,
+                                    size_t rates_stride, const double *o_T_b, size_t pose_stride, double *twist,
+                                    double *residual, int *status);
+
+/**
+ * Per-configuration conditioning check for a controller: the singular values of the active
+ * rows of J_x (one-sided Jacobi SVD, to a few ulps) and the smallest |J_q| relative to its leg
+ * scale, over all nine joints (a vanishing one is an inverse singularity, Eqs. 5.1-5.2).
+ *
+ * @param[in]  model     from parloco_stance_jacobian_model
+ * @param[in]  joints    (9 doubles) [rad]
+ * @param[in]  active    1 = actuated, 0 = passive (9 ints); at least 6 active
+ * @param[in]  tolerance relative threshold >= 0, e.g. PARLOCO_STANCE_JACOBIAN_RANK_TOLERANCE
+ * @param[out] report    (sigma_min, sigma_max, sigma_min / sigma_max, min_k |J_q[k]| / scale)
+ *                       (PARLOCO_STANCE_CONDITIONING_SIZE doubles); NaN when a row is undefined
+ * @return PARLOCO_OK; PARLOCO_SINGULAR when the ratio or the J_q term is <= tolerance, or a
+ *         row is undefined; PARLOCO_BAD_INPUT for fewer than 6 active joints, mask entries
+ *         other than 0/1, a negative or NaN tolerance, bad joints, an invalid model or NULL.
+ */
+int parloco_stance_conditioning(const double model[121], const double joints[9], const int active[9],
+                                double tolerance, double report[4]);
+
+/** parloco_stance_conditioning from Jacobians the caller has and the legs' scales [m]. */
+int parloco_stance_conditioning_from_jacobians(const double J_x[54], const double J_q[9], const double scales[3],
+                                               const int active[9], double tolerance, double report[4]);
+
+/** Batched conditioning check: item k reads joints + k * joints_stride, writes report + 4 k and
+ *  status[k]. @return PARLOCO_BAD_INPUT for NULL pointers, an invalid model, mask or tolerance,
+ *  else PARLOCO_OK. */
+int parloco_stance_conditioning_batch(size_t count, const double model[121], const double *joints,
+                                      size_t joints_stride, const int active[9], double tolerance, double *report,
+                                      int *status);
 
 #ifdef __cplusplus
 }

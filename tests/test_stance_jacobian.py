@@ -413,31 +413,39 @@ def test_c_entry_points_refuse_null_and_non_finite_models():
 
     robot = Robot(go1_like_robot())
     poe = np.ascontiguousarray(np.concatenate([leg._poe for leg in robot.legs[:3]]))
+    model = np.empty(lib.PARLOCO_STANCE_JACOBIAN_MODEL_SIZE)
+    assert lib.parloco_stance_jacobian_model(double_ptr(poe), ffi.NULL, double_ptr(model)) == Status.OK
+    bad_poe = poe.copy()
+    bad_poe[30] = np.inf
+    assert lib.parloco_stance_jacobian_model(double_ptr(bad_poe), ffi.NULL, double_ptr(np.empty_like(model))) \
+        == Status.BAD_INPUT
+    assert lib.parloco_stance_jacobian_model(double_ptr(poe), double_ptr(np.array([1.0, 0.0, 1.0])),
+                                             double_ptr(np.empty_like(model))) == Status.BAD_INPUT
     joints = np.ascontiguousarray(np.tile([0.1, 0.7, -1.4], 3))
     J_x, J_q = np.zeros(54), np.zeros(9)
-    assert lib.parloco_stance_jacobians(double_ptr(poe), double_ptr(joints), double_ptr(J_x),
+    assert lib.parloco_stance_jacobians(double_ptr(model), double_ptr(joints), double_ptr(J_x),
                                         double_ptr(J_q)) == Status.OK
     assert lib.parloco_stance_jacobians(ffi.NULL, double_ptr(joints), double_ptr(J_x),
                                         double_ptr(J_q)) == Status.BAD_INPUT
     assert np.all(np.isnan(J_x)) and np.all(np.isnan(J_q))
-    assert lib.parloco_stance_jacobians(double_ptr(poe), ffi.NULL, double_ptr(J_x),
+    assert lib.parloco_stance_jacobians(double_ptr(model), ffi.NULL, double_ptr(J_x),
                                         double_ptr(J_q)) == Status.BAD_INPUT
-    assert lib.parloco_stance_jacobians(double_ptr(poe), double_ptr(joints), ffi.NULL,
+    assert lib.parloco_stance_jacobians(double_ptr(model), double_ptr(joints), ffi.NULL,
                                         double_ptr(J_q)) == Status.BAD_INPUT
-    bad = poe.copy()
-    bad[30] = np.inf
+    bad = model.copy()
+    bad[-1] = 0.0  # not a model written by parloco_stance_jacobian_model (its tag)
     assert lib.parloco_stance_jacobians(double_ptr(bad), double_ptr(joints), double_ptr(J_x),
                                         double_ptr(J_q)) == Status.BAD_INPUT
     status = np.zeros(1, dtype=np.intc)
     assert lib.parloco_stance_jacobians_batch(1, double_ptr(bad), double_ptr(joints), 9, double_ptr(J_x),
                                               double_ptr(J_q), int_ptr(status)) == Status.BAD_INPUT
-    assert lib.parloco_stance_jacobians_batch(1, double_ptr(poe), double_ptr(joints), 9, double_ptr(J_x),
+    assert lib.parloco_stance_jacobians_batch(1, double_ptr(model), double_ptr(joints), 9, double_ptr(J_x),
                                               double_ptr(J_q), ffi.NULL) == Status.BAD_INPUT
     # NULL outputs are refused even for an empty batch; stride 0 broadcasts one configuration
-    assert lib.parloco_stance_jacobians_batch(0, double_ptr(poe), double_ptr(joints), 9, ffi.NULL,
+    assert lib.parloco_stance_jacobians_batch(0, double_ptr(model), double_ptr(joints), 9, ffi.NULL,
                                               ffi.NULL, ffi.NULL) == Status.BAD_INPUT
     many_x, many_q, many_status = np.zeros((2, 54)), np.zeros((2, 9)), np.zeros(2, dtype=np.intc)
-    assert lib.parloco_stance_jacobians_batch(2, double_ptr(poe), double_ptr(joints), 0, double_ptr(many_x),
+    assert lib.parloco_stance_jacobians_batch(2, double_ptr(model), double_ptr(joints), 0, double_ptr(many_x),
                                               double_ptr(many_q), int_ptr(many_status)) == Status.OK
     np.testing.assert_array_equal(many_x[0], many_x[1])
     assert list(many_status) == [Status.OK, Status.OK]

@@ -1,6 +1,7 @@
 """The strider module is a thin layer over the general stance machinery (issue 13, section 4).
 
-strider.jacobians, strider.singularity and strider.detect_sensor_faults are compared with the
+strider.jacobians, strider.singularity, strider.joint_rates, strider.body_twist,
+strider.conditioning, strider.joint_screws and strider.detect_sensor_faults are compared with the
 Robot's own calls on a STriDER Robot read independently from a TOML description (for random
 geometries: a file written here from the geometry's numbers; for the prototype:
 robots/strider.toml), at random configurations; only the conventions differ (legs 1-3 and
@@ -102,6 +103,57 @@ def test_jacobians_are_the_robots(prototype, tmp_path):
         np.testing.assert_allclose(J_q, R_q, rtol=0, atol=1e-13)
 
 
+def test_instantaneous_kinematics_are_the_robots(prototype, tmp_path):
+    """joint_rates (with foot rates, body and global frames), body_twist, conditioning and
+    joint_screws against the Robot from TOML, single and batched. The conditioning's J_q term
+    is relative to L3 + L4 in the strider module and to the leg scale in the Robot's."""
+    rng = np.random.default_rng(41)
+    for trial in range(5):
+        geometry = strider.Geometry() if trial == 0 else _random_geometry(rng)
+        robot = prototype if trial == 0 else _toml_robot(geometry, tmp_path / f"strider{trial}.toml")
+        table = geometry.per_leg()
+        thesis_scale = np.repeat(table[:, 3] + table[:, 4], 3)
+        robot_scale = np.repeat([_stance_jacobian.leg_scale(robot, leg) for leg in STANCE], 3)
+        for _ in range(10):
+            joints = _random_joints(rng)
+            twist = rng.normal(size=6)
+            pose = strider.body_pose(*rng.uniform(-0.5, 0.5, 3), rng.normal(size=3))
+            rates, foot = strider.joint_rates(twist, joints, geometry, passive=True)
+            robot_rates, robot_foot = robot.joint_rates(joints, STANCE, twist, passive=True)
+            np.testing.assert_allclose(rates, robot_rates, rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(foot, robot_foot, rtol=1e-12, atol=1e-12)
+            world = strider.joint_rates(twist, joints, geometry, frame="global", pose=pose, passive=True)
+            robot_world = robot.joint_rates(joints, STANCE, twist, pose=pose, passive=True)
+            np.testing.assert_allclose(world[0], robot_world[0], rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(world[1], robot_world[1], rtol=1e-12, atol=1e-12)
+            pairs = [p for p in build.ALL_JOINTS if rng.random() < 0.8]
+            if len(pairs) < 6:
+                pairs = build.FLEXURE_AND_KNEE
+            found, residual = strider.body_twist(rates, pairs, joints, geometry)
+            robot_found, robot_residual = robot.body_twist(joints, STANCE, rates, _robot_pairs(pairs))
+            np.testing.assert_allclose(found, robot_found, rtol=0, atol=1e-12)
+            assert residual == pytest.approx(robot_residual, abs=1e-12)
+            ours = strider.conditioning(joints, pairs, geometry)
+            theirs = robot.conditioning(joints, STANCE, _robot_pairs(pairs))
+            np.testing.assert_allclose([ours.sigma_min, ours.sigma_max, ours.inverse_condition],
+                                       [theirs.sigma_min, theirs.sigma_max, theirs.inverse_condition],
+                                       rtol=1e-12, atol=1e-14)
+            J_q = strider.jacobians(joints, geometry)[1]
+            assert ours.jq_min == pytest.approx(np.min(np.abs(J_q) / thesis_scale), rel=1e-12)
+            assert theirs.jq_min == pytest.approx(np.min(np.abs(J_q) / robot_scale), rel=1e-12)
+            np.testing.assert_allclose(strider.joint_screws(joints, geometry), robot.joint_screws(joints, STANCE),
+                                       rtol=0, atol=1e-13)
+        many, twists = _random_joints(rng, 20), rng.normal(size=(20, 6))
+        rates, status = strider.joint_rates(twists, many, geometry)
+        robot_rates, robot_status = robot.joint_rates(many, STANCE, twists)
+        np.testing.assert_array_equal(status, robot_status)
+        np.testing.assert_allclose(rates, robot_rates, rtol=1e-12, atol=1e-12)
+        found, _, status = strider.body_twist(rates, build.ALL_JOINTS, many, geometry)
+        robot_found, _, robot_status = robot.body_twist(many, STANCE, rates, np.ones((3, 3), bool))
+        np.testing.assert_array_equal(status, robot_status)
+        np.testing.assert_allclose(found, robot_found, rtol=0, atol=1e-10)
+
+
 def test_singularity_reports_are_the_robots(prototype, tmp_path):
     """Random configurations and random actuation (6 to 9 joints), and the Ch. 5 constructions
     (singular, with their varieties): rank, circuits, varieties, fix, free twists agree."""
@@ -155,6 +207,22 @@ def test_the_thesis_rows_where_the_general_line_is_a_pencil(prototype):
     assert abs(J_q[0]) < 1e-12  # Eq. 5.1: the rotator's entry vanishes
     _, _, batch_status = strider.jacobians(np.stack([joints, joints]))
     assert list(batch_status) == [Status.OK, Status.OK]
+    # the rates, twist and conditioning use those rows too: the flexure and knee rates of leg 1
+    # are defined (only the rotator's vanishes), the general Robot leaves them undetermined
+    twist = np.array([0.01, -0.02, 0.03, 0.1, 0.05, -0.02])
+    rates, status = strider.joint_rates(twist, joints[None])
+    assert status[0] == Status.SINGULAR and np.isnan(rates[0, 0, 0]) and np.all(np.isfinite(rates[0, 0, 1:]))
+    np.testing.assert_allclose(rates[0, 0, 1:], -(J_x[1:3] @ twist) / J_q[1:3], rtol=1e-12)
+    with pytest.raises(strider.SingularJacobianError) as info:
+        prototype.joint_rates(joints, STANCE, twist)
+    assert info.value.joints == [(0, 0), (0, 1), (0, 2)]
+    flexure_and_knee = build.FLEXURE_AND_KNEE
+    found, residual = strider.body_twist(np.nan_to_num(rates[0]), flexure_and_knee, joints)
+    np.testing.assert_allclose(J_x[[1, 2, 4, 5, 7, 8]] @ found, -(J_q * np.nan_to_num(rates[0]).ravel())[[1, 2, 4, 5, 7, 8]],
+                               atol=1e-12)
+    report = strider.conditioning(joints, flexure_and_knee)
+    sigma = np.linalg.svd(J_x[[1, 2, 4, 5, 7, 8]], compute_uv=False)
+    assert report.sigma_min == pytest.approx(sigma[-1], rel=1e-10) and report.status == Status.SINGULAR
 
 
 def test_fault_detection_is_the_robots(prototype, tmp_path):

@@ -27,6 +27,20 @@ spherical joint:
 The line is undefined (row NaN, PARLOCO_SINGULAR) when the foot lies on axis k1 or k2 (c_k = 0)
 or the two planes through the foot coincide (c_k1 parallel to c_k2); then the leg's own foot
 Jacobian is singular too.
+
+The runtime kernels take a *stance Jacobian model* built once per stance
+(parloco_stance_jacobian_model): per leg the chain model of derive/legs/chain.py (foot =
+A0 Rz(t1) A1 Rz(t2) A2 Rz(t3) a3) and the leg's length scale, so that a call evaluates the
+current screws by z rotations with parloco_sincos instead of Rodrigues' formula with the C
+library's trigonometry, and no scale is recomputed per call. On the chain, joint j's current axis
+is w'_j = R(A0) Rz(t1) ... R(A_j) e_z and c_j is the chain's foot-Jacobian column j.
+
+Instantaneous kinematics on top of J_x, J_q (the strider module's, Ch. 4): joint rates
+q'_k = -(J_x[k] . $B) / J_q[k]; the body twist from at least six active rates by least
+squares; the conditioning of the active rows; the joint screws [w'_j; q'_j x w'_j] with
+q'_j x w'_j = P x w'_j + c_j (Eqs. 4.5-4.6), then the passive foot screws along the base axes
+through the foot; the shank's angular velocity relative to the ground w_B + sum_j q'_j w'_j
+(the rates of the passive foot screws, Eq. 4.3); and Eq. 4.11's change of twist components.
 """
 from __future__ import annotations
 
@@ -34,7 +48,8 @@ import sympy as sp
 
 from derive.codegen.spec import Arg, CModule, FunctionSpec, Macro, Output
 from derive.kinematics.screws import cross, dot
-from derive.legs import poe
+from derive.kinematics.frames import symbolic_transform
+from derive.legs import chain, poe
 
 # Layout of the per-joint terms of stance_jacobian_reciprocal_terms (9 doubles per joint).
 TERMS = ("d_0", "d_1", "d_2", "d_sq", "c_k1_sq", "c_k2_sq", "parallel_sq", "beta", "d_dot_axis")
@@ -66,6 +81,21 @@ def current_screws(axes=poe.AXES, points=poe.POINTS, home_foot=poe.HOME_FOOT, jo
     return foot, current_axes, columns
 
 
+def chain_screws(cos_sin=chain.COS_SIN, transforms=chain.TRANSFORMS, foot_in_last=chain.FOOT_IN_LAST):
+    """Foot P, current axes w'_j and columns c_j of one leg from its chain model (as
+    :func:`current_screws` on the POE model it comes from), built in the chain's factored order."""
+    foot, jacobian = chain.foot_and_jacobian(cos_sin, transforms, foot_in_last)
+    c, s = cos_sin[0::2], cos_sin[1::2]
+    axes = []
+    for i in range(3):
+        axis = transforms[i][:, 2]  # R(A_i) e_z, then carried to the base through joints i-1..1
+        for j in range(i - 1, -1, -1):
+            axis = transforms[j][:, :3] * sp.Matrix([c[j] * axis[0] - s[j] * axis[1],
+                                                      s[j] * axis[0] + c[j] * axis[1], axis[2]])
+        axes.append(axis)
+    return foot, axes, [jacobian[:, i] for i in range(3)]
+
+
 def _vectors(prefix: str, count: int) -> list[sp.Matrix]:
     symbols = sp.symbols(f"{prefix}_0:{3 * count}", real=True)
     return [sp.Matrix(symbols[3 * k: 3 * k + 3]) for k in range(count)]
@@ -88,6 +118,30 @@ def reciprocal_terms(axes=AXES_NOW, columns=COLUMNS) -> list[sp.Expr]:
                   dot(columns[k2], columns[k2]), dot(parallel, parallel),
                   dot(direction, toward_foot), dot(direction, axes[k2])]
     return terms
+
+
+def joint_screws(foot=FOOT, axes=AXES_NOW, columns=COLUMNS) -> list[sp.Expr]:
+    """The six unit screws [S; So] of one leg (Eqs. 4.5-4.6): joints 1-3 [w'_j; P x w'_j + c_j]
+    (So = q'_j x w'_j), then the passive foot joints along the base axes x, y, z through P."""
+    screws: list[sp.Expr] = []
+    for axis, column in zip(axes, columns):
+        screws += [*axis, *(cross(foot, axis) + column)]
+    for k in range(3):
+        unit = sp.Matrix([1 if i == k else 0 for i in range(3)])
+        screws += [*unit, *cross(foot, unit)]
+    return screws
+
+
+RATES = sp.Matrix(sp.symbols("rate_0:3", real=True))
+OMEGA = sp.Matrix(sp.symbols("omega_0:3", real=True))
+
+
+def foot_rates(axes=AXES_NOW, rates=RATES, omega=OMEGA) -> list[sp.Expr]:
+    """The shank's angular velocity relative to the ground: w_B + sum_j q'_j w'_j (Eq. 4.3)."""
+    total = sp.Matrix(omega)
+    for axis, rate in zip(axes, rates):
+        total += rate * axis
+    return list(total)
 
 
 def line_row(foot=FOOT, direction=None, sign=None, column=None):
@@ -119,6 +173,79 @@ def spec_leg_screws() -> FunctionSpec:
                  Output("axes", "current unit joint axes w'_1, w'_2, w'_3", tuple(e for a in axes for e in a)),
                  Output("columns", "c_1, c_2, c_3 [m/rad]", tuple(e for c in columns for e in c))),
         static=True,
+    )
+
+
+def spec_chain_screws() -> FunctionSpec:
+    foot, axes, columns = chain_screws()
+    return FunctionSpec(
+        name="stance_jacobian_chain_screws",
+        brief="Foot, current joint axes and foot-velocity columns of one leg from its chain model.",
+        equation="Eqs. 4.5-4.6 generalised: the joint screws at theta along the chain of z rotations",
+        details=("axes[3*j ..] = w'_j = R(A0) Rz(t1) .. R(A_j) e_z; columns[3*j ..] = c_j = d P / d "
+                 "theta_j (derive/legs/chain.py), exactly stance_jacobian_leg_screws on the POE model."),
+        inputs=(Arg.array_arg("chain", chain.CHAIN_MODEL, chain.CHAIN_MODEL_DOC),
+                Arg.array_arg("cos_sin", chain.COS_SIN,
+                              "(cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3)")),
+        outputs=(Output("foot", "foot P in the base frame [m]", tuple(foot)),
+                 Output("axes", "current unit joint axes w'_1, w'_2, w'_3", tuple(e for a in axes for e in a)),
+                 Output("columns", "c_1, c_2, c_3 [m/rad]", tuple(e for c in columns for e in c))),
+        static=True,
+    )
+
+
+def spec_joint_screws() -> FunctionSpec:
+    return FunctionSpec(
+        name="stance_jacobian_joint_screws",
+        brief="The six joint screws of one leg in the base frame.",
+        equation="Eqs. 4.5-4.6 generalised ($1-$3 the leg's joints, $4-$6 the passive foot joints)",
+        details=("screws[6*j ..] = [S; So] = [w'_j; q'_j x w'_j] for j = 0, 1, 2 (q'_j x w'_j = "
+                 "P x w'_j + c_j), then [e_k; P x e_k] for the base axes e_x, e_y, e_z through the foot."),
+        inputs=(Arg.array_arg("foot", tuple(FOOT), "foot P [m]"),
+                Arg.array_arg("axes", tuple(e for a in AXES_NOW for e in a), "w'_1, w'_2, w'_3"),
+                Arg.array_arg("columns", tuple(e for c in COLUMNS for e in c), "c_1, c_2, c_3 [m/rad]")),
+        outputs=(Output("screws", "six unit screws [S; So] [-, m]", tuple(joint_screws())),),
+        static=True,
+    )
+
+
+def spec_foot_rates() -> FunctionSpec:
+    return FunctionSpec(
+        name="stance_jacobian_foot_rates",
+        brief="Passive foot joint rates: the shank's angular velocity relative to the ground.",
+        equation="Eq. 4.3 for the passive screws $4, $5, $6 (base axes through the foot)",
+        details="w_shank = w_B + q'_1 w'_1 + q'_2 w'_2 + q'_3 w'_3.",
+        inputs=(Arg.array_arg("axes", tuple(e for a in AXES_NOW for e in a), "w'_1, w'_2, w'_3"),
+                Arg.array_arg("rate", tuple(RATES), "the leg's joint rates [rad/s]"),
+                Arg.array_arg("omega", tuple(OMEGA), "body angular velocity w_B [rad/s]")),
+        outputs=(Output("foot_rates", "shank angular velocity relative to the ground [rad/s]",
+                        tuple(foot_rates())),),
+        static=True,
+    )
+
+
+TWIST_DOC = "twist [w; v]: angular velocity [rad/s] and velocity of the base origin [m/s]"
+POSE_DOC = "o_T_b, the base pose in the world frame, 4x4 row-major (last row 0 0 0 1) [m]"
+
+
+def spec_twist_mapping(name: str, to_global: bool) -> FunctionSpec:
+    """Eq. 4.11 with B_p_n = 0: the same twist in the other frame's components."""
+    o_T_b, pose_symbols = symbolic_transform("o_T_b")
+    twist = sp.symbols("twist_0:6", real=True)
+    rotation = o_T_b[:3, :3] if to_global else o_T_b[:3, :3].T
+    omega, velocity = sp.Matrix(twist[:3]), sp.Matrix(twist[3:])
+    out = (*(rotation * omega), *(rotation * velocity))
+    source, target = ("base", "world") if to_global else ("world", "base")
+    return FunctionSpec(
+        name=name,
+        brief=f"A twist in {source}-frame components to {target}-frame components.",
+        equation="Eq. 4.11 with B_p_n = 0 (the base origin is the instantaneous reference point)",
+        details=("G_w = R B_w, G_v = R B_v with R = o_T_b[:3, :3]: the same angular velocity and the "
+                 "same velocity of the base origin, in the other frame's components." if to_global else
+                 "B_w = R^T G_w, B_v = R^T G_v with R = o_T_b[:3, :3] (the inverse of Eq. 4.11)."),
+        inputs=(Arg.array_arg("o_T_b", pose_symbols, POSE_DOC),
+                Arg.array_arg("twist", twist, f"{source}-frame {TWIST_DOC}")),
+        outputs=(Output(f"{target}_twist", f"{target}-frame {TWIST_DOC}", out),),
     )
 
 
@@ -172,7 +299,10 @@ def module() -> CModule:
     return CModule(
         name="stance_jacobian",
         brief="Screw-based Jacobians J_x, J_q of any three-leg stance of 3R point-foot legs.",
-        functions=(spec_leg_screws(), spec_reciprocal_terms(), spec_line(), spec_leg_scale()),
+        functions=(spec_chain_screws(), spec_reciprocal_terms(), spec_line(), spec_joint_screws(),
+                   spec_foot_rates(), spec_leg_scale(),
+                   spec_twist_mapping("parloco_stance_twist_to_world", True),
+                   spec_twist_mapping("parloco_stance_twist_to_base", False)),
         macros=(
             Macro("PARLOCO_STANCE_JACOBIAN_LEGS", "3", "legs in a stance"),
             Macro("PARLOCO_STANCE_JACOBIAN_ROWS", "9",
@@ -189,8 +319,25 @@ def module() -> CModule:
                   "undefined: its row is NaN and the status PARLOCO_SINGULAR", integer=False),
             Macro("PARLOCO_STANCE_JACOBIAN_MAX_ANGLE", "1e6", "largest accepted |joint angle| [rad]",
                   integer=False),
+            Macro("PARLOCO_STANCE_JACOBIAN_LEG_MODEL_SIZE", str(len(chain.CHAIN_MODEL) + 1),
+                  "doubles per leg of a stance Jacobian model: the chain model (PARLOCO_LEG_CHAIN_SIZE), "
+                  "then the leg scale [m]"),
+            Macro("PARLOCO_STANCE_JACOBIAN_MODEL_SIZE", str(3 * (len(chain.CHAIN_MODEL) + 1) + 1),
+                  "doubles of a stance Jacobian model (parloco_stance_jacobian_model): three legs, then a tag"),
+            Macro("PARLOCO_STANCE_JACOBIAN_MODEL_TAG", "20100318.25",
+                  "last entry of a model written by parloco_stance_jacobian_model, which checked every "
+                  "other entry: the kernels check the tag (and the scales), not the 120 doubles",
+                  integer=False),
+            Macro("PARLOCO_STANCE_JACOBIAN_RANK_TOLERANCE", "1e-9",
+                  "default relative tolerance: a J_q entry vanishes when |J_q| <= this times its leg "
+                  "scale (joint rates), a singular value when sigma <= this times sigma_max (body twist)",
+                  integer=False),
+            Macro("PARLOCO_STANCE_CONDITIONING_SIZE", "4",
+                  "doubles of a conditioning report: sigma_min, sigma_max, their ratio, min |J_q| / scale"),
         ),
         api_template="stance_jacobian_api.h.jinja",
         source_template="stance_jacobian_runtime.c.jinja",
-        extra={"derivation": "derive/legs/stance_jacobian.py", "poe_size": len(poe.POE_MODEL)},
+        extra={"derivation": "derive/legs/stance_jacobian.py", "poe_size": len(poe.POE_MODEL),
+               "leg_model_size": len(chain.CHAIN_MODEL) + 1, "chain_size": len(chain.CHAIN_MODEL),
+               "includes": ["parloco_leg.h"]},
     )

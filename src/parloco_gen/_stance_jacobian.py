@@ -18,6 +18,14 @@ Conventions (the strider module's, see :mod:`parloco_gen._strider_jacobian`):
   On STriDER's description these are exactly the strider module's rows (Eqs. 4.7-4.10).
 - ``active``: an (n_legs, 3) boolean mask laid out like ``joints`` (rows of legs outside the
   stance ignored), or ``(leg, joint)`` pairs, leg an index or a foot name, joint 0-2.
+- Joint rates are laid out like ``joints``, (n_legs, 3) [rad/s]: :func:`joint_rates` returns
+  NaN rows for the legs outside the stance (their rates do not follow from the twist) and
+  :func:`body_twist` does not read them. With ``pose`` (o_T_b), twists (and foot rates) are in
+  world-frame components (Eq. 4.11 with B_p_n = 0), else in base-frame components.
+
+The C kernels (generated/parloco_stance_jacobian.h) take a stance Jacobian model (each leg's
+chain model and length scale, parloco_stance_jacobian_model) built once per stance and kept on
+the robot.
 """
 from __future__ import annotations
 
@@ -29,12 +37,13 @@ from typing import NamedTuple, Optional, Sequence
 import numpy as np
 
 from . import _line_geometry as lg
-from ._arrays import double_ptr, int_ptr
+from ._arrays import Batch, as_array, double_ptr, int_ptr, require_finite, require_rigid
 from ._core import ffi, lib
 from ._errors import Status
 
-__all__ = ["StanceSingularityReport", "jacobians", "singularity", "stance_legs", "active_rows",
-           "forward_analysis", "ForwardAnalysis", "ScrewAxis", "SingularJacobianError"]
+__all__ = ["StanceSingularityReport", "StanceConditioning", "jacobians", "singularity", "stance_legs",
+           "active_rows", "forward_analysis", "ForwardAnalysis", "ScrewAxis", "SingularJacobianError",
+           "joint_rates", "body_twist", "conditioning", "joint_screws", "jacobian_model"]
 
 #: Default relative tolerance, PARLOCO_STRIDER_RANK_TOLERANCE in parloco_strider_jacobian.h:
 #: a singular value counts as zero when sigma <= RANK_TOLERANCE * sigma_max, a J_q entry when
@@ -89,12 +98,25 @@ def stance_legs(robot, stance) -> tuple[int, int, int]:
     return legs  # type: ignore[return-value]
 
 
-def _stance_poe(robot, legs) -> np.ndarray:
-    return robot._stance_poe(legs)
+def jacobian_model(robot, legs: tuple):
+    """(model, cffi pointer) of parloco_stance_jacobian_model for the stance ``legs`` (each
+    leg's chain model and own length scale), built once per stance and kept on the robot."""
+    key = ("stance_jacobian_model", legs)
+    try:
+        return robot._pointers[key]
+    except KeyError:
+        pass
+    model = np.empty(lib.PARLOCO_STANCE_JACOBIAN_MODEL_SIZE)
+    status = lib.parloco_stance_jacobian_model(double_ptr(robot._stance_poe(legs)), ffi.NULL, double_ptr(model))
+    if status != Status.OK:  # pragma: no cover - a Robot's legs always give a valid model
+        raise ValueError(f"the legs {list(legs)} give no valid stance Jacobian model ({Status(status).name})")
+    model.flags.writeable = False
+    entry = robot._pointers[key] = (model, ffi.from_buffer("double[]", model))
+    return entry
 
 
-def _stance_joints(robot, joints, legs) -> np.ndarray:
-    q = robot._joints(joints)
+def _stance_joints(robot, joints, legs, name: str = "joints") -> np.ndarray:
+    q = robot._joints(joints, name)
     if legs == robot._all_legs:  # every leg in order: the reading as it is
         return q
     return np.ascontiguousarray(q[..., list(legs), :])
@@ -115,12 +137,11 @@ def jacobians(robot, joints, stance):
     through the foot and those axes coinciding.
     """
     legs = stance_legs(robot, stance)
-    poe = _stance_poe(robot, legs)
+    model = jacobian_model(robot, legs)[1]
     q = _stance_joints(robot, joints, legs)
     if q.ndim == 2:
         J_x, J_q = np.empty((9, 6)), np.empty(9)
-        status = lib.parloco_stance_jacobians(double_ptr(poe), double_ptr(q), double_ptr(J_x),
-                                              double_ptr(J_q))
+        status = lib.parloco_stance_jacobians(model, double_ptr(q), double_ptr(J_x), double_ptr(J_q))
         if status == Status.BAD_INPUT:
             raise ValueError("joints of the stance legs must be finite angles (|angle| <= 1e6 rad)")
         if status == Status.SINGULAR:
@@ -136,7 +157,7 @@ def jacobians(robot, joints, stance):
     n = flat.shape[0]
     J_x, J_q = np.empty((n, 9, 6)), np.empty((n, 9))
     status_array = np.empty(n, dtype=np.intc)
-    lib.parloco_stance_jacobians_batch(n, double_ptr(poe), double_ptr(flat), 9, double_ptr(J_x),
+    lib.parloco_stance_jacobians_batch(n, model, double_ptr(flat), 9, double_ptr(J_x),
                                        double_ptr(J_q), int_ptr(status_array))
     return J_x.reshape(shape + (9, 6)), J_q.reshape(shape + (9,)), status_array.reshape(shape)
 
@@ -387,3 +408,200 @@ def singularity(robot, joints, active, stance, tolerance: float = RANK_TOLERANCE
         free_twists=forward.free_twists, screw_axes=forward.screw_axes,
         fix=None if forward.fix is None else [pair_of[k] for k in forward.fix],
         singular_values=forward.singular_values, J_x=J_x, J_q=J_q, evidence=evidence)
+
+
+# ---------------------------------------------------------------------------------------
+# Instantaneous kinematics: joint rates, body twist, conditioning, joint screws (Ch. 4)
+# ---------------------------------------------------------------------------------------
+
+_OK, _SINGULAR = int(Status.OK), int(Status.SINGULAR)
+
+
+def _optional_pose(pose):
+    return None if pose is None else as_array(pose, "pose", (4, 4))
+
+
+def _spread(robot, legs, stance_values: np.ndarray) -> np.ndarray:
+    """(..., 3, 3) rows of the stance legs as (..., n_legs, 3), NaN rows outside the stance."""
+    if legs == robot._all_legs:
+        return stance_values
+    out = np.full(stance_values.shape[:-2] + (robot.n_legs, 3), np.nan)
+    out[..., list(legs), :] = stance_values
+    return out
+
+
+def _mask(robot, active, legs):
+    mask = np.ascontiguousarray(active_rows(robot, active, legs).astype(np.intc))
+    return mask, int_ptr(mask)
+
+
+def _inverse_error(legs, rates: np.ndarray) -> SingularJacobianError:
+    pairs = [(legs[k // 3], k % 3) for k in range(_ROWS) if np.isnan(rates.reshape(-1)[k])]
+    return SingularJacobianError(
+        f"inverse singularity: J_q vanishes (or the reciprocal line is undefined) for (leg, joint) "
+        f"{pairs}; their rates are undetermined or unbounded (Robot.singularity tells why)",
+        "inverse", pairs)
+
+
+def joint_rates(robot, joints, stance, twist, pose=None, passive: bool = False):
+    """Inverse instantaneous kinematics of a stance: the joint rates (n_legs, 3) [rad/s] that
+    move the base with ``twist`` [w; v] relative to the ground, the feet fixed.
+
+    ``twist`` in base-frame components, or world-frame ones with ``pose`` (o_T_b, Eq. 4.11).
+    Each stance rate is ``-(J_x[k] @ twist) / J_q[k]``; rows of legs outside the stance are NaN.
+    ``passive=True`` also returns the foot rates (n_legs, 3): each stance leg's last-link angular
+    velocity relative to the ground (the passive foot screws' rates), in the twist's frame.
+    A single call raises :class:`SingularJacobianError` (kind "inverse") when a J_q entry
+    vanishes (``|J_q| <= RANK_TOLERANCE * leg scale``); batched (leading dims on joints,
+    twist or pose): ``(rates, [foot_rates,] status)`` with NaN for singular joints.
+    """
+    legs = stance_legs(robot, stance)
+    model = jacobian_model(robot, legs)[1]
+    q = _stance_joints(robot, joints, legs)
+    twist_array = as_array(twist, "twist", (6,))
+    pose_array = _optional_pose(pose)
+    if q.ndim == 2 and twist_array.ndim == 1 and (pose_array is None or pose_array.ndim == 2):
+        rates = np.empty((3, 3))
+        foot = np.empty((3, 3)) if passive else None
+        status = lib.parloco_stance_joint_rates(
+            model, double_ptr(q), double_ptr(twist_array),
+            ffi.NULL if pose_array is None else double_ptr(pose_array), double_ptr(rates),
+            ffi.NULL if foot is None else double_ptr(foot))
+        if status != _OK:
+            require_finite(q, "joints")
+            require_finite(twist_array, "twist")
+            if pose_array is not None:
+                require_rigid(pose_array, "pose")
+            if status == _SINGULAR:
+                raise _inverse_error(legs, rates)
+            raise ValueError("joint_rates: invalid input: joint angles must be finite (|angle| <= 1e6 "
+                             "rad) and the rates must not overflow double precision")
+        if passive:
+            return _spread(robot, legs, rates), _spread(robot, legs, foot)
+        return _spread(robot, legs, rates)
+    items = [(twist_array, 1), (q, 2)] + ([] if pose_array is None else [(pose_array, 2)])
+    batch = Batch(items)
+    rates = np.empty(batch.shape + (3, 3))
+    foot = np.empty(batch.shape + (3, 3)) if passive else None
+    status_array = np.empty(batch.shape, dtype=np.intc)
+    lib.parloco_stance_joint_rates_batch(
+        batch.count, model, batch.pointer(1), batch.stride(1), batch.pointer(0), batch.stride(0),
+        ffi.NULL if pose_array is None else batch.pointer(2), 0 if pose_array is None else batch.stride(2),
+        double_ptr(rates), ffi.NULL if foot is None else double_ptr(foot), int_ptr(status_array))
+    if passive:
+        return _spread(robot, legs, rates), _spread(robot, legs, foot), status_array
+    return _spread(robot, legs, rates), status_array
+
+
+def body_twist(robot, joints, stance, joint_rates, active, pose=None):
+    """Forward instantaneous kinematics of a stance: ``(twist (6,), residual)`` from the rates
+    of at least six ``active`` stance joints.
+
+    ``joint_rates`` (n_legs, 3) like ``joints`` [rad/s], only the active entries read. Solves
+    ``J_x[A] twist = -J_q[A] rates[A]`` (exactly for six, by least squares for seven to nine)
+    for the base twist [w; v] relative to the ground (world components with ``pose``), and
+    the residual ``|J_x[A] twist + J_q[A] rates[A]|`` [m/s]. Raises ValueError for bad input
+    and :class:`SingularJacobianError` (kind "forward") at rank < 6 of the active rows;
+    batched (leading dims on joints, joint_rates or pose): ``(twist, residual, status)``.
+    """
+    legs = stance_legs(robot, stance)
+    model = jacobian_model(robot, legs)[1]
+    mask, mask_pointer = _mask(robot, active, legs)
+    q = _stance_joints(robot, joints, legs)
+    rates = _stance_joints(robot, joint_rates, legs, "joint_rates")
+    pose_array = _optional_pose(pose)
+    if q.ndim == 2 and rates.ndim == 2 and (pose_array is None or pose_array.ndim == 2):
+        buffer = np.empty(7)  # the twist, then the residual
+        pointer = double_ptr(buffer)
+        status = lib.parloco_stance_body_twist(model, double_ptr(q), mask_pointer, double_ptr(rates),
+                                               ffi.NULL if pose_array is None else double_ptr(pose_array),
+                                               pointer, pointer + 6)
+        if status != _OK:
+            require_finite(q, "joints")
+            require_finite(rates.reshape(-1)[mask.astype(bool)], "joint_rates (active entries)")
+            if pose_array is not None:
+                require_rigid(pose_array, "pose")
+            if status == _SINGULAR:
+                raise SingularJacobianError(
+                    "forward singularity: the active joints leave the base twist undetermined (rank of "
+                    "J_x[active] < 6, or an active reciprocal line is undefined; Robot.singularity tells "
+                    "which variety and which extra joints fix it)", "forward")
+            raise ValueError("body_twist: invalid input: joint angles must be finite (|angle| <= 1e6 rad) "
+                             "and the twist must not overflow double precision")
+        return buffer[:6], float(buffer[6])
+    items = [(rates, 2), (q, 2)] + ([] if pose_array is None else [(pose_array, 2)])
+    batch = Batch(items)
+    twist = np.empty(batch.shape + (6,))
+    residual = np.empty(batch.shape)
+    status_array = np.empty(batch.shape, dtype=np.intc)
+    lib.parloco_stance_body_twist_batch(
+        batch.count, model, batch.pointer(1), batch.stride(1), mask_pointer, batch.pointer(0), batch.stride(0),
+        ffi.NULL if pose_array is None else batch.pointer(2), 0 if pose_array is None else batch.stride(2),
+        double_ptr(twist), double_ptr(residual), int_ptr(status_array))
+    return twist, residual, status_array
+
+
+@dataclass(frozen=True)
+class StanceConditioning:
+    """Result of :func:`conditioning` (arrays with the batch shape when batched): sigma_min,
+    sigma_max (extreme singular values of the active rows of J_x, moments in m about the base
+    origin), inverse_condition = sigma_min / sigma_max, jq_min = the smallest |J_q| / leg scale
+    over all nine stance joints, status: OK, or SINGULAR when inverse_condition or jq_min <= the
+    tolerance or a reciprocal line is undefined (then NaN values)."""
+
+    sigma_min: float | np.ndarray
+    sigma_max: float | np.ndarray
+    inverse_condition: float | np.ndarray
+    jq_min: float | np.ndarray
+    status: Status | np.ndarray
+
+
+def _tolerance(tolerance) -> float:
+    value = float(tolerance) if isinstance(tolerance, numbers.Real) and not isinstance(tolerance, bool) \
+        else float("nan")
+    if not (value >= 0 and np.isfinite(value)):
+        raise ValueError(f"tolerance must be a finite number >= 0, got {tolerance!r}")
+    return value
+
+
+def conditioning(robot, joints, stance, active, tolerance: float = RANK_TOLERANCE):
+    """A controller's per-configuration check of a stance (parloco_stance_conditioning): a
+    :class:`StanceConditioning`. ``tolerance`` relative (RANK_TOLERANCE flags exact
+    singularities; a controller keeping clear of them would use e.g. 1e-3). Batched over
+    joints (N, n_legs, 3)."""
+    legs = stance_legs(robot, stance)
+    model = jacobian_model(robot, legs)[1]
+    mask, mask_pointer = _mask(robot, active, legs)
+    q = _stance_joints(robot, joints, legs)
+    value = _tolerance(tolerance)
+    if q.ndim == 2:
+        report = np.empty(4)
+        status = lib.parloco_stance_conditioning(model, double_ptr(q), mask_pointer, value, double_ptr(report))
+        if status == Status.BAD_INPUT:
+            raise ValueError("conditioning: joint angles must be finite (|angle| <= 1e6 rad)")
+        values = report.tolist()
+        return StanceConditioning(values[0], values[1], values[2], values[3], Status(status))
+    flat = np.ascontiguousarray(q.reshape(-1, 3, 3))
+    report = np.empty((flat.shape[0], 4))
+    status_array = np.empty(flat.shape[0], dtype=np.intc)
+    lib.parloco_stance_conditioning_batch(flat.shape[0], model, double_ptr(flat), 9, mask_pointer, value,
+                                          double_ptr(report), int_ptr(status_array))
+    report = report.reshape(q.shape[:-2] + (4,))
+    return StanceConditioning(report[..., 0], report[..., 1], report[..., 2], report[..., 3],
+                              status_array.reshape(q.shape[:-2]))
+
+
+def joint_screws(robot, joints, stance) -> np.ndarray:
+    """The joint screws of the stance legs (Eqs. 4.5-4.6): (3, 6, 6), [m, j] = [S; So] of joint
+    j of the m-th stance leg in the base frame (j = 0-2 its joints, So = q x S about the base
+    origin; 3-5 the passive foot joints along the base axes x, y, z through the foot).
+    ``J_x[3 m + k] @ screws[m, j]`` is 0 for j != k and J_q[3 m + k] for j = k."""
+    legs = stance_legs(robot, stance)
+    model = jacobian_model(robot, legs)[1]
+    q = _stance_joints(robot, joints, legs)
+    if q.ndim != 2:
+        raise ValueError(f"joints must have shape ({robot.n_legs}, 3) (one configuration), got {q.shape}")
+    screws = np.empty((3, 6, 6))
+    if lib.parloco_stance_joint_screws(model, double_ptr(q), double_ptr(screws)) != _OK:
+        raise ValueError("joint_screws: joint angles must be finite (|angle| <= 1e6 rad)")
+    return screws

@@ -6,7 +6,9 @@ Robot.jacobians / Robot.singularity) on STriDER's Robot (:mod:`._strider_robot`)
 converts the conventions and adds the thesis's own: Eqs. 4.8-4.9 where the general line is a
 pencil (the foot on the rotator axis, Eq. 5.1), the inverse kinds of Eqs. 5.1-5.2 and the vector
 conditions of Sec. 5.3. ``joint_rates``, ``body_twist``, ``conditioning`` and ``joint_screws``
-call the thesis's C kernels (parloco_strider_jacobian.h), which have no general counterpart yet.
+are Robot.joint_rates, Robot.body_twist, Robot.conditioning and Robot.joint_screws's kernels
+(parloco_stance_*), with J_q relative to the thesis's L3 + L4 and, on the measure-zero set where a
+general row is undefined, the thesis's rows passed to the kernels' *_from_jacobians forms.
 
 Conventions (thesis Eqs. 4.3-4.11; signs in docs/conventions.md, errata in docs/errata.md):
 
@@ -55,7 +57,7 @@ from ._stance_jacobian import (  # the general machinery; re-exported names keep
     SingularJacobianError,
     forward_analysis,
 )
-from ._strider_robot import stance_poe_pointer
+from ._strider_robot import stance_model, stance_model_pointer
 from .strider import Geometry, _DEFAULT_GEOMETRY, _model, leg_frames
 
 __all__ = [
@@ -81,7 +83,6 @@ JOINT_NAMES = {2: "rotator", 3: "flexure", 4: "knee"}
 #: L3 + L4 of its flexure joint leaves Eq. 4.9's direction undefined.
 FOOT_AT_FLEXURE = 1e-6
 _FRAMES = ("body", "global")
-_LEG_MODEL = lib.PARLOCO_STRIDER_LEG_MODEL_SIZE
 _STATUS = {int(s): s for s in Status}
 _OK, _SINGULAR = int(Status.OK), int(Status.SINGULAR)
 #: Results are frozen dataclasses; single calls fill a bare instance's fields (the attributes
@@ -213,7 +214,7 @@ def jacobians(joints, geometry: Geometry | None = None):
     # The general stance kernel (Robot.jacobians, parloco_stance_jacobians) on STriDER's robot:
     # its rows are Eqs. 4.7-4.9 wherever the reciprocal line is unique.
     geometry = _geometry(geometry)
-    poe = stance_poe_pointer(geometry)
+    poe = stance_model_pointer(geometry)
     joints_pointer = exact_pointer(joints, (3, 3))
     if joints_pointer is not None:  # one configuration as C takes it
         J_x, J_q = np.empty((9, 6)), np.empty(9)
@@ -302,19 +303,33 @@ def joint_screws(joints, geometry: Geometry | None = None) -> np.ndarray:
     4.7-4.9 make each reciprocal screw reciprocal to every other joint screw of its leg) and
     J_q[3 leg + k] for j = k.
     """
-    _model(geometry)  # checks the type
+    model = stance_model(_geometry(geometry))[1]  # parloco_stance_joint_screws (Robot.joint_screws)
     joints_pointer = exact_pointer(joints, (3, 3))
     if joints_pointer is None:
         joints_pointer = double_ptr(_single_joints(joints))
-    if not lib.parloco_all_finite(joints_pointer, 9):
-        raise ValueError("joints contains NaN or inf")
     screws = np.empty((3, 6, 6))
-    screws_pointer = _from_buffer(_DOUBLES, screws)
-    leg1, leg2, leg3 = (geometry or _DEFAULT_GEOMETRY)._leg_model_ptrs  # type: ignore[attr-defined]
-    lib.parloco_strider_jacobian_leg_joint_screws(leg1, joints_pointer, screws_pointer)
-    lib.parloco_strider_jacobian_leg_joint_screws(leg2, joints_pointer + 3, screws_pointer + 36)
-    lib.parloco_strider_jacobian_leg_joint_screws(leg3, joints_pointer + 6, screws_pointer + 72)
+    if lib.parloco_stance_joint_screws(model, joints_pointer, _from_buffer(_DOUBLES, screws)) != _OK:
+        raise ValueError("joints contains NaN or inf (or an angle above 1e6 rad)")
     return screws
+
+
+def _completed(joints: np.ndarray, geometry: Geometry):
+    """(J_x, J_q, axes (27,)) of one configuration with the thesis's rows where the general line
+    is a pencil (:func:`_thesis_rows`): what the *_from_jacobians kernels take on the measure-zero
+    set where the general kernels return PARLOCO_SINGULAR for an undefined row."""
+    buffer = np.empty(63)
+    pointer = double_ptr(buffer)
+    status = lib.parloco_stance_jacobians(stance_model(geometry)[1], double_ptr(joints), pointer, pointer + 54)
+    J_x, J_q = buffer[:54].reshape(9, 6), buffer[54:]
+    if status == _SINGULAR:
+        _thesis_rows(joints, geometry, J_x, J_q)
+    axes = np.ascontiguousarray(joint_screws(joints, geometry)[:, :3, :3])
+    return J_x, J_q, axes
+
+
+def _items(array: np.ndarray, shape: tuple, trailing: tuple) -> np.ndarray:
+    """``array`` broadcast to the batch ``shape`` and flattened to (count, *trailing)."""
+    return np.broadcast_to(array, shape + trailing).reshape((-1,) + trailing)
 
 
 def joint_rates(twist, joints, geometry: Geometry | None = None, frame: str = "body", pose=None,
@@ -333,13 +348,16 @@ def joint_rates(twist, joints, geometry: Geometry | None = None, frame: str = "b
     Batched (leading dims on twist, joints or pose): ``(rates, [foot_rates,] status)`` with
     NaN for the rates of singular joints and status SINGULAR.
     """
-    model = _model(geometry)
+    # Robot.joint_rates's kernel (parloco_stance_joint_rates) on STriDER's robot, J_q relative
+    # to L3 + L4; where a general row is undefined (Eq. 5.1) the thesis's rows are used.
+    geometry = _geometry(geometry)
+    model = stance_model(geometry)[1]
     if frame == "body" and pose is None:  # one configuration as C takes it: no checks first
         twist_pointer, joints_pointer = exact_pointer(twist, (6,)), exact_pointer(joints, (3, 3))
         if twist_pointer is not None and joints_pointer is not None:
             rates = np.empty((3, 3))
             foot = np.empty((3, 3)) if passive else None
-            if lib.parloco_strider_joint_rates(
+            if lib.parloco_stance_joint_rates(
                     model, joints_pointer, twist_pointer, ffi.NULL, _from_buffer(_DOUBLES, rates),
                     ffi.NULL if foot is None else _from_buffer(_DOUBLES, foot)) == 0:
                 return (rates, foot) if passive else rates
@@ -352,10 +370,15 @@ def joint_rates(twist, joints, geometry: Geometry | None = None, frame: str = "b
     if single:
         rates = np.empty((3, 3))
         foot = np.empty((3, 3)) if passive else None
-        status = lib.parloco_strider_joint_rates(
-            model, double_ptr(joints_array), double_ptr(twist_array),
-            ffi.NULL if pose_array is None else double_ptr(pose_array), double_ptr(rates),
-            ffi.NULL if foot is None else double_ptr(foot))
+        pose_pointer = ffi.NULL if pose_array is None else double_ptr(pose_array)
+        foot_pointer = ffi.NULL if foot is None else double_ptr(foot)
+        status = lib.parloco_stance_joint_rates(model, double_ptr(joints_array), double_ptr(twist_array),
+                                                pose_pointer, double_ptr(rates), foot_pointer)
+        if status == _SINGULAR:
+            J_x, J_q, axes = _completed(joints_array, geometry)
+            status = lib.parloco_stance_joint_rates_from_jacobians(
+                double_ptr(J_x), double_ptr(J_q), double_ptr(stance_model(geometry)[2]), double_ptr(axes),
+                double_ptr(twist_array), pose_pointer, double_ptr(rates), foot_pointer)
         if status != Status.OK:
             require_finite(twist_array, "twist")
             require_finite(joints_array, "joints")
@@ -376,11 +399,26 @@ def joint_rates(twist, joints, geometry: Geometry | None = None, frame: str = "b
     rates = np.empty(batch.shape + (3, 3))
     foot = np.empty(batch.shape + (3, 3)) if passive else None
     status_array = np.empty(batch.shape, dtype=np.intc)
-    lib.parloco_strider_joint_rates_batch(
+    lib.parloco_stance_joint_rates_batch(
         batch.count, model, batch.pointer(1), batch.stride(1), batch.pointer(0), batch.stride(0),
         ffi.NULL if pose_array is None else batch.pointer(2),
         0 if pose_array is None else batch.stride(2), double_ptr(rates),
         ffi.NULL if foot is None else double_ptr(foot), int_ptr(status_array))
+    completed = np.flatnonzero(status_array.reshape(-1) == _SINGULAR)
+    if completed.size:  # Eq. 5.1 and the like: a measure-zero set, completed item by item
+        flat_joints = _items(joints_array, batch.shape, (3, 3))
+        flat_twists = _items(twist_array, batch.shape, (6,))
+        flat_poses = None if pose_array is None else _items(pose_array, batch.shape, (4, 4))
+        flat_rates, flat_status = rates.reshape(-1, 3, 3), status_array.reshape(-1)
+        flat_foot = None if foot is None else foot.reshape(-1, 3, 3)
+        scales = double_ptr(stance_model(geometry)[2])
+        for item in completed.tolist():
+            J_x, J_q, axes = _completed(np.ascontiguousarray(flat_joints[item]), geometry)
+            flat_status[item] = lib.parloco_stance_joint_rates_from_jacobians(
+                double_ptr(J_x), double_ptr(J_q), scales, double_ptr(axes),
+                double_ptr(np.ascontiguousarray(flat_twists[item])),
+                ffi.NULL if flat_poses is None else double_ptr(np.ascontiguousarray(flat_poses[item])),
+                double_ptr(flat_rates[item]), ffi.NULL if flat_foot is None else double_ptr(flat_foot[item]))
     return (rates, foot, status_array) if passive else (rates, status_array)
 
 
@@ -399,7 +437,10 @@ def body_twist(joint_rates, active, joints, geometry: Geometry | None = None,
     :class:`SingularJacobianError` (kind "forward") when the active rows of J_x have rank < 6.
     Batched (leading dims on joint_rates, joints or pose): ``(twist, residual, status)``.
     """
-    model = _model(geometry)
+    # Robot.body_twist's kernel (parloco_stance_body_twist) on STriDER's robot; the thesis's
+    # rows where a general row is undefined (Eq. 5.1).
+    geometry = _geometry(geometry)
+    model = stance_model(geometry)[1]
     mask, mask_pointer = _active(active)
     if frame == "body" and pose is None:  # one configuration as C takes it: no checks first
         rates_pointer = exact_pointer(joint_rates, (3, 3))
@@ -407,9 +448,8 @@ def body_twist(joint_rates, active, joints, geometry: Geometry | None = None,
         if rates_pointer is not None and joints_pointer is not None:
             twist = np.empty(6)
             residual = ffi.new("double *")
-            if lib.parloco_strider_body_twist(model, joints_pointer, mask_pointer, rates_pointer,
-                                              ffi.NULL, _from_buffer(_DOUBLES, twist),
-                                              residual) == 0:
+            if lib.parloco_stance_body_twist(model, joints_pointer, mask_pointer, rates_pointer,
+                                             ffi.NULL, _from_buffer(_DOUBLES, twist), residual) == 0:
                 return twist, residual[0]
             # else: the general path below says what is wrong
     pose_array = _frame_pose(frame, pose)
@@ -420,9 +460,14 @@ def body_twist(joint_rates, active, joints, geometry: Geometry | None = None,
     if single:
         buffer = np.empty(7)  # the twist (6), then the residual
         pointer = double_ptr(buffer)
-        status = lib.parloco_strider_body_twist(
-            model, double_ptr(joints_array), mask_pointer, double_ptr(rates_array),
-            ffi.NULL if pose_array is None else double_ptr(pose_array), pointer, pointer + 6)
+        pose_pointer = ffi.NULL if pose_array is None else double_ptr(pose_array)
+        status = lib.parloco_stance_body_twist(model, double_ptr(joints_array), mask_pointer,
+                                               double_ptr(rates_array), pose_pointer, pointer, pointer + 6)
+        if status == _SINGULAR:
+            J_x, J_q, _ = _completed(joints_array, geometry)
+            status = lib.parloco_stance_body_twist_from_jacobians(
+                double_ptr(J_x), double_ptr(J_q), mask_pointer, double_ptr(rates_array), pose_pointer,
+                pointer, pointer + 6)
         twist = buffer[:6]
         if status != Status.OK:
             require_finite(joints_array, "joints")
@@ -442,11 +487,23 @@ def body_twist(joint_rates, active, joints, geometry: Geometry | None = None,
     twist = np.empty(batch.shape + (6,))
     residual = np.empty(batch.shape)
     status_array = np.empty(batch.shape, dtype=np.intc)
-    lib.parloco_strider_body_twist_batch(
+    lib.parloco_stance_body_twist_batch(
         batch.count, model, batch.pointer(1), batch.stride(1), mask_pointer, batch.pointer(0),
         batch.stride(0), ffi.NULL if pose_array is None else batch.pointer(2),
         0 if pose_array is None else batch.stride(2), double_ptr(twist), double_ptr(residual),
         int_ptr(status_array))
+    singular = np.flatnonzero(status_array.reshape(-1) == _SINGULAR)
+    if singular.size:  # a rank deficiency stays SINGULAR; an undefined row gets the thesis's
+        flat_joints = _items(joints_array, batch.shape, (3, 3))
+        flat_rates = _items(rates_array, batch.shape, (3, 3))
+        flat_poses = None if pose_array is None else _items(pose_array, batch.shape, (4, 4))
+        flat_twist, flat_residual, flat_status = twist.reshape(-1, 6), residual.reshape(-1), status_array.reshape(-1)
+        for item in singular.tolist():
+            J_x, J_q, _ = _completed(np.ascontiguousarray(flat_joints[item]), geometry)
+            flat_status[item] = lib.parloco_stance_body_twist_from_jacobians(
+                double_ptr(J_x), double_ptr(J_q), mask_pointer, double_ptr(np.ascontiguousarray(flat_rates[item])),
+                ffi.NULL if flat_poses is None else double_ptr(np.ascontiguousarray(flat_poses[item])),
+                double_ptr(flat_twist[item]), double_ptr(flat_residual[item:item + 1]))
     return twist, residual, status_array
 
 
@@ -469,12 +526,14 @@ class Conditioning:
 
 def conditioning(joints, active, geometry: Geometry | None = None,
                  tolerance: float = RANK_TOLERANCE) -> Conditioning:
-    """The controller's per-configuration check (parloco_strider_jacobian_conditioning in C).
+    """The controller's per-configuration check (parloco_stance_conditioning in C, on STriDER's
+    robot with J_q relative to L3 + L4).
 
     ``tolerance`` is relative: RANK_TOLERANCE flags exact singularities; a controller keeping
     clear of them would use a margin such as 1e-3. Batched over joints (N, 3, 3).
     """
-    model = _model(geometry)
+    geometry = _geometry(geometry)
+    model, scales = stance_model(geometry)[1], stance_model(geometry)[2]
     mask, mask_pointer = _active(active)
     joints_pointer = exact_pointer(joints, (3, 3))
     if joints_pointer is not None:
@@ -488,13 +547,18 @@ def conditioning(joints, active, geometry: Geometry | None = None,
         raise ValueError(f"tolerance must be a finite number >= 0, got {tolerance!r}")
     if joints_pointer is not None:
         report = np.empty(4)
-        status = lib.parloco_strider_jacobian_conditioning(
-            model, joints_pointer, mask_pointer, float(tolerance), double_ptr(report))
+        status = lib.parloco_stance_conditioning(model, joints_pointer, mask_pointer, float(tolerance),
+                                                 double_ptr(report))
         if status == Status.BAD_INPUT:
             require_finite(joints_array, "joints")
             raise ValueError("conditioning: invalid input")
         if status != Status.OK and not np.all(np.isfinite(report)):
-            jacobians(joints_array, geometry)  # raises the precise SingularJacobianError
+            J_x, J_q, _ = _completed(np.ascontiguousarray(joints_array), geometry)  # Eq. 5.1's rows
+            status = lib.parloco_stance_conditioning_from_jacobians(
+                double_ptr(J_x), double_ptr(J_q), double_ptr(scales), mask_pointer, float(tolerance),
+                double_ptr(report))
+            if not np.all(np.isfinite(report)):
+                jacobians(joints_array, geometry)  # raises the precise SingularJacobianError
         values = report.tolist()
         result = _new(Conditioning)  # the frozen dataclass's fields, without its __init__'s cost
         result.__dict__.update(sigma_min=values[0], sigma_max=values[1],
@@ -504,9 +568,18 @@ def conditioning(joints, active, geometry: Geometry | None = None,
     batch = Batch([(joints_array, 2)])
     report = np.empty(batch.shape + (4,))
     status_array = np.empty(batch.shape, dtype=np.intc)
-    lib.parloco_strider_jacobian_conditioning_batch(
+    lib.parloco_stance_conditioning_batch(
         batch.count, model, batch.pointer(0), batch.stride(0), mask_pointer, float(tolerance),
         double_ptr(report), int_ptr(status_array))
+    flat_report, flat_status = report.reshape(-1, 4), status_array.reshape(-1)
+    undefined = np.flatnonzero((flat_status == _SINGULAR) & np.isnan(flat_report[:, 0]))
+    if undefined.size:  # Eq. 5.1: the thesis's rows, item by item
+        flat_joints = _items(joints_array, batch.shape, (3, 3))
+        for item in undefined.tolist():
+            J_x, J_q, _ = _completed(np.ascontiguousarray(flat_joints[item]), geometry)
+            flat_status[item] = lib.parloco_stance_conditioning_from_jacobians(
+                double_ptr(J_x), double_ptr(J_q), double_ptr(scales), mask_pointer, float(tolerance),
+                double_ptr(flat_report[item]))
     return Conditioning(report[..., 0], report[..., 1], report[..., 2], report[..., 3],
                         status_array)
 

@@ -14,7 +14,10 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ._arrays import double_ptr
+from ._core import ffi, lib
 from .description import RobotDescription, _toml_leg
 from .robot import Robot
 
@@ -43,20 +46,42 @@ def strider_robot(geometry) -> Robot:
     robot = geometry.__dict__.get("_robot")
     if robot is None:  # two threads may both build it: the same robot, either one is kept
         robot = Robot(_description(geometry))
-        # the pointer first: whoever sees the robot sees its pointer (stance_poe_pointer)
-        object.__setattr__(geometry, "_stance_poe_ptr", double_ptr(robot._stance_poe(STANCE)))
+        # the model first: whoever sees the robot sees its model (stance_model_pointer)
+        object.__setattr__(geometry, "_stance_model", _stance_model(robot, geometry))
         object.__setattr__(geometry, "_robot", robot)
     return robot
 
 
-def stance_poe_pointer(geometry):
-    """cffi pointer to the three legs' product-of-exponentials models (63 doubles), what the
-    general stance kernels (parloco_stance_jacobians) take."""
-    pointer = geometry.__dict__.get("_stance_poe_ptr")
-    if pointer is None:
+def _stance_model(robot: Robot, geometry):
+    """(the stance Jacobian model of legs 1-3, its cffi pointer, the legs' L3 + L4): the general
+    kernels' model (parloco_stance_jacobian_model) with the thesis's length L3 + L4 as each leg's
+    scale, so that J_q entries vanish (Eqs. 5.1-5.2) and a foot sits on its flexure joint
+    relative to L3 + L4 as in Ch. 5."""
+    table = geometry.per_leg()
+    scales = np.ascontiguousarray(table[:, 3] + table[:, 4])
+    model = np.empty(lib.PARLOCO_STANCE_JACOBIAN_MODEL_SIZE)
+    status = lib.parloco_stance_jacobian_model(double_ptr(robot._stance_poe(STANCE)), double_ptr(scales),
+                                               double_ptr(model))
+    if status != 0:  # pragma: no cover - a validated Geometry always gives a valid model
+        raise ValueError(f"STriDER geometry gives no valid stance model (status {status})")
+    model.flags.writeable = False
+    scales.flags.writeable = False
+    return model, ffi.from_buffer("double[]", model), scales
+
+
+def stance_model(geometry):
+    """(model, cffi pointer, scales (3,)) of :func:`_stance_model` for ``geometry``: what the
+    general stance kernels (parloco_stance_jacobians, parloco_stance_joint_rates, ...) take."""
+    entry = geometry.__dict__.get("_stance_model")
+    if entry is None:
         strider_robot(geometry)
-        pointer = geometry.__dict__["_stance_poe_ptr"]  # set before (or with) the robot
-    return pointer
+        entry = geometry.__dict__["_stance_model"]  # set before (or with) the robot
+    return entry
+
+
+def stance_model_pointer(geometry):
+    """cffi pointer to :func:`stance_model`'s model."""
+    return stance_model(geometry)[1]
 
 
 def robot_pair(pair: tuple[int, int]) -> tuple[int, int]:

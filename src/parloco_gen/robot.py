@@ -645,6 +645,37 @@ class Robot:
         from ._stance_jacobian import singularity
         return singularity(self, joints, active, stance, tolerance)
 
+    def joint_rates(self, joints, stance, twist, pose=None, passive: bool = False):
+        """Inverse instantaneous kinematics (Ch. 4): the joint rates (n_legs, 3) [rad/s] that move
+        the base with ``twist`` [w; v] (relative to the ground; base-frame components, or world
+        components with ``pose`` o_T_b), the stance feet fixed: ``-(J_x[k] @ twist) / J_q[k]``,
+        NaN rows for legs outside the stance. ``passive=True`` adds each stance leg's last-link
+        angular velocity relative to the ground. Raises SingularJacobianError (kind "inverse")
+        where J_q vanishes; batched: (rates, [foot_rates,] status). See _stance_jacobian.joint_rates."""
+        from ._stance_jacobian import joint_rates
+        return joint_rates(self, joints, stance, twist, pose, passive)
+
+    def body_twist(self, joints, stance, joint_rates, active, pose=None):
+        """Forward instantaneous kinematics (Ch. 4): ``(twist (6,), residual)`` of the base from
+        the rates (n_legs, 3) of at least six ``active`` stance joints (least squares beyond six;
+        world components with ``pose``). Raises SingularJacobianError (kind "forward") at rank < 6;
+        batched: (twist, residual, status). See _stance_jacobian.body_twist."""
+        from ._stance_jacobian import body_twist
+        return body_twist(self, joints, stance, joint_rates, active, pose)
+
+    def conditioning(self, joints, stance, active, tolerance: float = 1e-9):
+        """The controller's per-configuration check of a stance: singular values of the active
+        rows of J_x and the smallest |J_q| / leg scale (a _stance_jacobian.StanceConditioning);
+        batched over joints (N, n_legs, 3)."""
+        from ._stance_jacobian import conditioning
+        return conditioning(self, joints, stance, active, tolerance)
+
+    def joint_screws(self, joints, stance):
+        """The stance legs' joint screws (Eqs. 4.5-4.6), (3, 6, 6) [S; So] in the base frame: each
+        leg's three joints, then its passive foot joints (base axes through the foot)."""
+        from ._stance_jacobian import joint_screws
+        return joint_screws(self, joints, stance)
+
     # ---- stance: the body pose from three or more legs (parloco_gen._stance_fit) --------
 
     def least_squares_pose(self, joints, stance, feet):
