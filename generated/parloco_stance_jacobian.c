@@ -15,7 +15,7 @@
 /* ---- Private derived helpers ---- */
 
 /**
- * Foot, current joint axes and foot-velocity columns of one leg from its chain model.
+ * Foot, current joint axes and foot-velocity columns of one leg from its chain model. PARLOCO_LANES items at once (lane-major arrays).
  *
  * axes[3*j ..] = w'_j = R(A0) Rz(t1) .. R(A_j) e_z; columns[3*j ..] = c_j = d P / d theta_j
  * (derive/legs/chain.py), exactly stance_jacobian_leg_screws on the POE model.
@@ -23,125 +23,128 @@
  * Implements thesis Eqs. 4.5-4.6 generalised: the joint screws at theta along the chain of z rotations.
  * Total ops: 228.
  *
- * @param[in]  chain chain leg model (parloco_leg_chain_from_poe): A0, A1, A2 as 3x4 row-major [R | t] (36) and the foot in the last joint's frame a3 (3) [m] (39 doubles)
- * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) (6 doubles)
- * @param[out] foot foot P in the base frame [m] (3 doubles)
- * @param[out] axes current unit joint axes w'_1, w'_2, w'_3 (9 doubles)
- * @param[out] columns c_1, c_2, c_3 [m/rad] (9 doubles)
+ * @param[in]  chain chain leg model (parloco_leg_chain_from_poe): A0, A1, A2 as 3x4 row-major [R | t] (36) and the foot in the last joint's frame a3 (3) [m] (39 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) (6 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] foot foot P in the base frame [m] (3 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] axes current unit joint axes w'_1, w'_2, w'_3 (9 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] columns c_1, c_2, c_3 [m/rad] (9 x PARLOCO_LANES doubles, lane-major)
  */
-static void stance_jacobian_chain_screws(const double chain[39], const double cos_sin[6], double foot[3], double axes[9], double columns[9])
+static PARLOCO_KERNEL_INLINE void stance_jacobian_chain_screws_lanes(const double *restrict chain, const double *restrict cos_sin, double *restrict foot, double *restrict axes, double *restrict columns)
 {
-    /* Total ops: 228 */
-    const double A0_0 = chain[0];
-    const double A0_1 = chain[1];
-    const double A0_2 = chain[2];
-    const double A0_3 = chain[3];
-    const double A0_4 = chain[4];
-    const double A0_5 = chain[5];
-    const double A0_6 = chain[6];
-    const double A0_7 = chain[7];
-    const double A0_8 = chain[8];
-    const double A0_9 = chain[9];
-    const double A0_10 = chain[10];
-    const double A0_11 = chain[11];
-    const double A1_0 = chain[12];
-    const double A1_1 = chain[13];
-    const double A1_2 = chain[14];
-    const double A1_3 = chain[15];
-    const double A1_4 = chain[16];
-    const double A1_5 = chain[17];
-    const double A1_6 = chain[18];
-    const double A1_7 = chain[19];
-    const double A1_8 = chain[20];
-    const double A1_9 = chain[21];
-    const double A1_10 = chain[22];
-    const double A1_11 = chain[23];
-    const double A2_0 = chain[24];
-    const double A2_1 = chain[25];
-    const double A2_2 = chain[26];
-    const double A2_3 = chain[27];
-    const double A2_4 = chain[28];
-    const double A2_5 = chain[29];
-    const double A2_6 = chain[30];
-    const double A2_7 = chain[31];
-    const double A2_8 = chain[32];
-    const double A2_9 = chain[33];
-    const double A2_10 = chain[34];
-    const double A2_11 = chain[35];
-    const double a3_0 = chain[36];
-    const double a3_1 = chain[37];
-    const double a3_2 = chain[38];
-    const double c_0 = cos_sin[0];
-    const double s_0 = cos_sin[1];
-    const double c_1 = cos_sin[2];
-    const double s_1 = cos_sin[3];
-    const double c_2 = cos_sin[4];
-    const double s_2 = cos_sin[5];
-    const double _tmp0 = a3_0*s_2 + a3_1*c_2;
-    const double _tmp1 = a3_0*c_2 - a3_1*s_2;
-    const double _tmp2 = A2_10*a3_2 + A2_11 + A2_8*_tmp1 + A2_9*_tmp0;
-    const double _tmp3 = A2_4*_tmp1 + A2_5*_tmp0 + A2_6*a3_2 + A2_7;
-    const double _tmp4 = A2_0*_tmp1 + A2_1*_tmp0 + A2_2*a3_2 + A2_3;
-    const double _tmp5 = _tmp3*c_1 + _tmp4*s_1;
-    const double _tmp6 = -_tmp3*s_1 + _tmp4*c_1;
-    const double _tmp7 = A1_10*_tmp2 + A1_11 + A1_8*_tmp6 + A1_9*_tmp5;
-    const double _tmp8 = A1_4*_tmp6 + A1_5*_tmp5 + A1_6*_tmp2 + A1_7;
-    const double _tmp9 = A1_0*_tmp6 + A1_1*_tmp5 + A1_2*_tmp2 + A1_3;
-    const double _tmp10 = _tmp8*c_0 + _tmp9*s_0;
-    const double _tmp11 = -_tmp8*s_0 + _tmp9*c_0;
-    const double _tmp12 = A1_2*s_0 + A1_6*c_0;
-    const double _tmp13 = A1_2*c_0 - A1_6*s_0;
-    const double _tmp14 = A2_2*s_1 + A2_6*c_1;
-    const double _tmp15 = A2_2*c_1 - A2_6*s_1;
-    const double _tmp16 = A1_10*A2_10 + A1_8*_tmp15 + A1_9*_tmp14;
-    const double _tmp17 = A1_4*_tmp15 + A1_5*_tmp14 + A1_6*A2_10;
-    const double _tmp18 = A1_0*_tmp15 + A1_1*_tmp14 + A1_2*A2_10;
-    const double _tmp19 = _tmp17*c_0 + _tmp18*s_0;
-    const double _tmp20 = -_tmp17*s_0 + _tmp18*c_0;
-    const double _tmp21 = -_tmp10;
-    const double _tmp22 = -_tmp5;
-    const double _tmp23 = A1_8*_tmp22 + A1_9*_tmp6;
-    const double _tmp24 = A1_4*_tmp22 + A1_5*_tmp6;
-    const double _tmp25 = A1_0*_tmp22 + A1_1*_tmp6;
-    const double _tmp26 = _tmp24*c_0 + _tmp25*s_0;
-    const double _tmp27 = -_tmp24*s_0 + _tmp25*c_0;
-    const double _tmp28 = -_tmp0;
-    const double _tmp29 = A2_8*_tmp28 + A2_9*_tmp1;
-    const double _tmp30 = A2_4*_tmp28 + A2_5*_tmp1;
-    const double _tmp31 = A2_0*_tmp28 + A2_1*_tmp1;
-    const double _tmp32 = _tmp30*c_1 + _tmp31*s_1;
-    const double _tmp33 = -_tmp30*s_1 + _tmp31*c_1;
-    const double _tmp34 = A1_10*_tmp29 + A1_8*_tmp33 + A1_9*_tmp32;
-    const double _tmp35 = A1_4*_tmp33 + A1_5*_tmp32 + A1_6*_tmp29;
-    const double _tmp36 = A1_0*_tmp33 + A1_1*_tmp32 + A1_2*_tmp29;
-    const double _tmp37 = _tmp35*c_0 + _tmp36*s_0;
-    const double _tmp38 = -_tmp35*s_0 + _tmp36*c_0;
-    foot[0] = A0_0*_tmp11 + A0_1*_tmp10 + A0_2*_tmp7 + A0_3;
-    foot[1] = A0_4*_tmp11 + A0_5*_tmp10 + A0_6*_tmp7 + A0_7;
-    foot[2] = A0_10*_tmp7 + A0_11 + A0_8*_tmp11 + A0_9*_tmp10;
-    axes[0] = A0_2;
-    axes[1] = A0_6;
-    axes[2] = A0_10;
-    axes[3] = A0_0*_tmp13 + A0_1*_tmp12 + A0_2*A1_10;
-    axes[4] = A0_4*_tmp13 + A0_5*_tmp12 + A0_6*A1_10;
-    axes[5] = A0_10*A1_10 + A0_8*_tmp13 + A0_9*_tmp12;
-    axes[6] = A0_0*_tmp20 + A0_1*_tmp19 + A0_2*_tmp16;
-    axes[7] = A0_4*_tmp20 + A0_5*_tmp19 + A0_6*_tmp16;
-    axes[8] = A0_10*_tmp16 + A0_8*_tmp20 + A0_9*_tmp19;
-    columns[0] = A0_0*_tmp21 + A0_1*_tmp11;
-    columns[1] = A0_4*_tmp21 + A0_5*_tmp11;
-    columns[2] = A0_8*_tmp21 + A0_9*_tmp11;
-    columns[3] = A0_0*_tmp27 + A0_1*_tmp26 + A0_2*_tmp23;
-    columns[4] = A0_4*_tmp27 + A0_5*_tmp26 + A0_6*_tmp23;
-    columns[5] = A0_10*_tmp23 + A0_8*_tmp27 + A0_9*_tmp26;
-    columns[6] = A0_0*_tmp38 + A0_1*_tmp37 + A0_2*_tmp34;
-    columns[7] = A0_4*_tmp38 + A0_5*_tmp37 + A0_6*_tmp34;
-    columns[8] = A0_10*_tmp34 + A0_8*_tmp38 + A0_9*_tmp37;
+    /* Total ops: 228 per lane */
+    int lane;
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double A0_0 = chain[0 * PARLOCO_LANES + lane];
+        const double A0_1 = chain[1 * PARLOCO_LANES + lane];
+        const double A0_2 = chain[2 * PARLOCO_LANES + lane];
+        const double A0_3 = chain[3 * PARLOCO_LANES + lane];
+        const double A0_4 = chain[4 * PARLOCO_LANES + lane];
+        const double A0_5 = chain[5 * PARLOCO_LANES + lane];
+        const double A0_6 = chain[6 * PARLOCO_LANES + lane];
+        const double A0_7 = chain[7 * PARLOCO_LANES + lane];
+        const double A0_8 = chain[8 * PARLOCO_LANES + lane];
+        const double A0_9 = chain[9 * PARLOCO_LANES + lane];
+        const double A0_10 = chain[10 * PARLOCO_LANES + lane];
+        const double A0_11 = chain[11 * PARLOCO_LANES + lane];
+        const double A1_0 = chain[12 * PARLOCO_LANES + lane];
+        const double A1_1 = chain[13 * PARLOCO_LANES + lane];
+        const double A1_2 = chain[14 * PARLOCO_LANES + lane];
+        const double A1_3 = chain[15 * PARLOCO_LANES + lane];
+        const double A1_4 = chain[16 * PARLOCO_LANES + lane];
+        const double A1_5 = chain[17 * PARLOCO_LANES + lane];
+        const double A1_6 = chain[18 * PARLOCO_LANES + lane];
+        const double A1_7 = chain[19 * PARLOCO_LANES + lane];
+        const double A1_8 = chain[20 * PARLOCO_LANES + lane];
+        const double A1_9 = chain[21 * PARLOCO_LANES + lane];
+        const double A1_10 = chain[22 * PARLOCO_LANES + lane];
+        const double A1_11 = chain[23 * PARLOCO_LANES + lane];
+        const double A2_0 = chain[24 * PARLOCO_LANES + lane];
+        const double A2_1 = chain[25 * PARLOCO_LANES + lane];
+        const double A2_2 = chain[26 * PARLOCO_LANES + lane];
+        const double A2_3 = chain[27 * PARLOCO_LANES + lane];
+        const double A2_4 = chain[28 * PARLOCO_LANES + lane];
+        const double A2_5 = chain[29 * PARLOCO_LANES + lane];
+        const double A2_6 = chain[30 * PARLOCO_LANES + lane];
+        const double A2_7 = chain[31 * PARLOCO_LANES + lane];
+        const double A2_8 = chain[32 * PARLOCO_LANES + lane];
+        const double A2_9 = chain[33 * PARLOCO_LANES + lane];
+        const double A2_10 = chain[34 * PARLOCO_LANES + lane];
+        const double A2_11 = chain[35 * PARLOCO_LANES + lane];
+        const double a3_0 = chain[36 * PARLOCO_LANES + lane];
+        const double a3_1 = chain[37 * PARLOCO_LANES + lane];
+        const double a3_2 = chain[38 * PARLOCO_LANES + lane];
+        const double c_0 = cos_sin[0 * PARLOCO_LANES + lane];
+        const double s_0 = cos_sin[1 * PARLOCO_LANES + lane];
+        const double c_1 = cos_sin[2 * PARLOCO_LANES + lane];
+        const double s_1 = cos_sin[3 * PARLOCO_LANES + lane];
+        const double c_2 = cos_sin[4 * PARLOCO_LANES + lane];
+        const double s_2 = cos_sin[5 * PARLOCO_LANES + lane];
+        const double _tmp0 = a3_0*s_2 + a3_1*c_2;
+        const double _tmp1 = a3_0*c_2 - a3_1*s_2;
+        const double _tmp2 = A2_10*a3_2 + A2_11 + A2_8*_tmp1 + A2_9*_tmp0;
+        const double _tmp3 = A2_4*_tmp1 + A2_5*_tmp0 + A2_6*a3_2 + A2_7;
+        const double _tmp4 = A2_0*_tmp1 + A2_1*_tmp0 + A2_2*a3_2 + A2_3;
+        const double _tmp5 = _tmp3*c_1 + _tmp4*s_1;
+        const double _tmp6 = -_tmp3*s_1 + _tmp4*c_1;
+        const double _tmp7 = A1_10*_tmp2 + A1_11 + A1_8*_tmp6 + A1_9*_tmp5;
+        const double _tmp8 = A1_4*_tmp6 + A1_5*_tmp5 + A1_6*_tmp2 + A1_7;
+        const double _tmp9 = A1_0*_tmp6 + A1_1*_tmp5 + A1_2*_tmp2 + A1_3;
+        const double _tmp10 = _tmp8*c_0 + _tmp9*s_0;
+        const double _tmp11 = -_tmp8*s_0 + _tmp9*c_0;
+        const double _tmp12 = A1_2*s_0 + A1_6*c_0;
+        const double _tmp13 = A1_2*c_0 - A1_6*s_0;
+        const double _tmp14 = A2_2*s_1 + A2_6*c_1;
+        const double _tmp15 = A2_2*c_1 - A2_6*s_1;
+        const double _tmp16 = A1_10*A2_10 + A1_8*_tmp15 + A1_9*_tmp14;
+        const double _tmp17 = A1_4*_tmp15 + A1_5*_tmp14 + A1_6*A2_10;
+        const double _tmp18 = A1_0*_tmp15 + A1_1*_tmp14 + A1_2*A2_10;
+        const double _tmp19 = _tmp17*c_0 + _tmp18*s_0;
+        const double _tmp20 = -_tmp17*s_0 + _tmp18*c_0;
+        const double _tmp21 = -_tmp10;
+        const double _tmp22 = -_tmp5;
+        const double _tmp23 = A1_8*_tmp22 + A1_9*_tmp6;
+        const double _tmp24 = A1_4*_tmp22 + A1_5*_tmp6;
+        const double _tmp25 = A1_0*_tmp22 + A1_1*_tmp6;
+        const double _tmp26 = _tmp24*c_0 + _tmp25*s_0;
+        const double _tmp27 = -_tmp24*s_0 + _tmp25*c_0;
+        const double _tmp28 = -_tmp0;
+        const double _tmp29 = A2_8*_tmp28 + A2_9*_tmp1;
+        const double _tmp30 = A2_4*_tmp28 + A2_5*_tmp1;
+        const double _tmp31 = A2_0*_tmp28 + A2_1*_tmp1;
+        const double _tmp32 = _tmp30*c_1 + _tmp31*s_1;
+        const double _tmp33 = -_tmp30*s_1 + _tmp31*c_1;
+        const double _tmp34 = A1_10*_tmp29 + A1_8*_tmp33 + A1_9*_tmp32;
+        const double _tmp35 = A1_4*_tmp33 + A1_5*_tmp32 + A1_6*_tmp29;
+        const double _tmp36 = A1_0*_tmp33 + A1_1*_tmp32 + A1_2*_tmp29;
+        const double _tmp37 = _tmp35*c_0 + _tmp36*s_0;
+        const double _tmp38 = -_tmp35*s_0 + _tmp36*c_0;
+        foot[0 * PARLOCO_LANES + lane] = A0_0*_tmp11 + A0_1*_tmp10 + A0_2*_tmp7 + A0_3;
+        foot[1 * PARLOCO_LANES + lane] = A0_4*_tmp11 + A0_5*_tmp10 + A0_6*_tmp7 + A0_7;
+        foot[2 * PARLOCO_LANES + lane] = A0_10*_tmp7 + A0_11 + A0_8*_tmp11 + A0_9*_tmp10;
+        axes[0 * PARLOCO_LANES + lane] = A0_2;
+        axes[1 * PARLOCO_LANES + lane] = A0_6;
+        axes[2 * PARLOCO_LANES + lane] = A0_10;
+        axes[3 * PARLOCO_LANES + lane] = A0_0*_tmp13 + A0_1*_tmp12 + A0_2*A1_10;
+        axes[4 * PARLOCO_LANES + lane] = A0_4*_tmp13 + A0_5*_tmp12 + A0_6*A1_10;
+        axes[5 * PARLOCO_LANES + lane] = A0_10*A1_10 + A0_8*_tmp13 + A0_9*_tmp12;
+        axes[6 * PARLOCO_LANES + lane] = A0_0*_tmp20 + A0_1*_tmp19 + A0_2*_tmp16;
+        axes[7 * PARLOCO_LANES + lane] = A0_4*_tmp20 + A0_5*_tmp19 + A0_6*_tmp16;
+        axes[8 * PARLOCO_LANES + lane] = A0_10*_tmp16 + A0_8*_tmp20 + A0_9*_tmp19;
+        columns[0 * PARLOCO_LANES + lane] = A0_0*_tmp21 + A0_1*_tmp11;
+        columns[1 * PARLOCO_LANES + lane] = A0_4*_tmp21 + A0_5*_tmp11;
+        columns[2 * PARLOCO_LANES + lane] = A0_8*_tmp21 + A0_9*_tmp11;
+        columns[3 * PARLOCO_LANES + lane] = A0_0*_tmp27 + A0_1*_tmp26 + A0_2*_tmp23;
+        columns[4 * PARLOCO_LANES + lane] = A0_4*_tmp27 + A0_5*_tmp26 + A0_6*_tmp23;
+        columns[5 * PARLOCO_LANES + lane] = A0_10*_tmp23 + A0_8*_tmp27 + A0_9*_tmp26;
+        columns[6 * PARLOCO_LANES + lane] = A0_0*_tmp38 + A0_1*_tmp37 + A0_2*_tmp34;
+        columns[7 * PARLOCO_LANES + lane] = A0_4*_tmp38 + A0_5*_tmp37 + A0_6*_tmp34;
+        columns[8 * PARLOCO_LANES + lane] = A0_10*_tmp34 + A0_8*_tmp38 + A0_9*_tmp37;
+    }
 }
 
 
 /**
- * Per joint, the candidate direction of its reciprocal line and the tests on it.
+ * Per joint, the candidate direction of its reciprocal line and the tests on it. PARLOCO_LANES items at once (lane-major arrays).
  *
  * terms[9*j ..] for joint j with the other joints k1 < k2: d = c_k1 x c_k2 (3), |d|^2,
  * |c_k1|^2, |c_k2|^2, |w'_k1 x w'_k2|^2 (axes k1, k2 parallel), d . (c_k2 x w'_k2)
@@ -150,73 +153,76 @@ static void stance_jacobian_chain_screws(const double chain[39], const double co
  * Implements thesis Eqs. 4.7-4.9 generalised: the line through the foot meeting the other two axes.
  * Total ops: 147.
  *
- * @param[in]  axes w'_1, w'_2, w'_3 (9 doubles)
- * @param[in]  columns c_1, c_2, c_3 [m/rad] (9 doubles)
- * @param[out] terms 9 terms per joint, see above (27 doubles)
+ * @param[in]  axes w'_1, w'_2, w'_3 (9 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  columns c_1, c_2, c_3 [m/rad] (9 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] terms 9 terms per joint, see above (27 x PARLOCO_LANES doubles, lane-major)
  */
-static void stance_jacobian_reciprocal_terms(const double axes[9], const double columns[9], double terms[27])
+static PARLOCO_KERNEL_INLINE void stance_jacobian_reciprocal_terms_lanes(const double *restrict axes, const double *restrict columns, double *restrict terms)
 {
-    /* Total ops: 147 */
-    const double axis_0 = axes[0];
-    const double axis_1 = axes[1];
-    const double axis_2 = axes[2];
-    const double axis_3 = axes[3];
-    const double axis_4 = axes[4];
-    const double axis_5 = axes[5];
-    const double axis_6 = axes[6];
-    const double axis_7 = axes[7];
-    const double axis_8 = axes[8];
-    const double column_0 = columns[0];
-    const double column_1 = columns[1];
-    const double column_2 = columns[2];
-    const double column_3 = columns[3];
-    const double column_4 = columns[4];
-    const double column_5 = columns[5];
-    const double column_6 = columns[6];
-    const double column_7 = columns[7];
-    const double column_8 = columns[8];
-    const double _tmp0 = column_4*column_8 - column_5*column_7;
-    const double _tmp1 = -column_3*column_8 + column_5*column_6;
-    const double _tmp2 = column_3*column_7 - column_4*column_6;
-    const double _tmp3 = (column_3*column_3) + (column_4*column_4) + (column_5*column_5);
-    const double _tmp4 = (column_6*column_6) + (column_7*column_7) + (column_8*column_8);
-    const double _tmp5 = -axis_6*column_7 + axis_7*column_6;
-    const double _tmp6 = axis_6*column_8 - axis_8*column_6;
-    const double _tmp7 = -axis_7*column_8 + axis_8*column_7;
-    const double _tmp8 = column_1*column_8 - column_2*column_7;
-    const double _tmp9 = -column_0*column_8 + column_2*column_6;
-    const double _tmp10 = column_0*column_7 - column_1*column_6;
-    const double _tmp11 = (column_0*column_0) + (column_1*column_1) + (column_2*column_2);
-    const double _tmp12 = column_1*column_5 - column_2*column_4;
-    const double _tmp13 = -column_0*column_5 + column_2*column_3;
-    const double _tmp14 = column_0*column_4 - column_1*column_3;
-    terms[0] = _tmp0;
-    terms[1] = _tmp1;
-    terms[2] = _tmp2;
-    terms[3] = (_tmp0*_tmp0) + (_tmp1*_tmp1) + (_tmp2*_tmp2);
-    terms[4] = _tmp3;
-    terms[5] = _tmp4;
-    terms[6] = ((axis_3*axis_7 - axis_4*axis_6)*(axis_3*axis_7 - axis_4*axis_6)) + ((-axis_3*axis_8 + axis_5*axis_6)*(-axis_3*axis_8 + axis_5*axis_6)) + ((axis_4*axis_8 - axis_5*axis_7)*(axis_4*axis_8 - axis_5*axis_7));
-    terms[7] = _tmp0*_tmp7 + _tmp1*_tmp6 + _tmp2*_tmp5;
-    terms[8] = _tmp0*axis_6 + _tmp1*axis_7 + _tmp2*axis_8;
-    terms[9] = _tmp8;
-    terms[10] = _tmp9;
-    terms[11] = _tmp10;
-    terms[12] = (_tmp10*_tmp10) + (_tmp8*_tmp8) + (_tmp9*_tmp9);
-    terms[13] = _tmp11;
-    terms[14] = _tmp4;
-    terms[15] = ((axis_0*axis_7 - axis_1*axis_6)*(axis_0*axis_7 - axis_1*axis_6)) + ((-axis_0*axis_8 + axis_2*axis_6)*(-axis_0*axis_8 + axis_2*axis_6)) + ((axis_1*axis_8 - axis_2*axis_7)*(axis_1*axis_8 - axis_2*axis_7));
-    terms[16] = _tmp10*_tmp5 + _tmp6*_tmp9 + _tmp7*_tmp8;
-    terms[17] = _tmp10*axis_8 + _tmp8*axis_6 + _tmp9*axis_7;
-    terms[18] = _tmp12;
-    terms[19] = _tmp13;
-    terms[20] = _tmp14;
-    terms[21] = (_tmp12*_tmp12) + (_tmp13*_tmp13) + (_tmp14*_tmp14);
-    terms[22] = _tmp11;
-    terms[23] = _tmp3;
-    terms[24] = ((axis_0*axis_4 - axis_1*axis_3)*(axis_0*axis_4 - axis_1*axis_3)) + ((-axis_0*axis_5 + axis_2*axis_3)*(-axis_0*axis_5 + axis_2*axis_3)) + ((axis_1*axis_5 - axis_2*axis_4)*(axis_1*axis_5 - axis_2*axis_4));
-    terms[25] = _tmp12*(-axis_4*column_5 + axis_5*column_4) + _tmp13*(axis_3*column_5 - axis_5*column_3) + _tmp14*(-axis_3*column_4 + axis_4*column_3);
-    terms[26] = _tmp12*axis_3 + _tmp13*axis_4 + _tmp14*axis_5;
+    /* Total ops: 147 per lane */
+    int lane;
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double axis_0 = axes[0 * PARLOCO_LANES + lane];
+        const double axis_1 = axes[1 * PARLOCO_LANES + lane];
+        const double axis_2 = axes[2 * PARLOCO_LANES + lane];
+        const double axis_3 = axes[3 * PARLOCO_LANES + lane];
+        const double axis_4 = axes[4 * PARLOCO_LANES + lane];
+        const double axis_5 = axes[5 * PARLOCO_LANES + lane];
+        const double axis_6 = axes[6 * PARLOCO_LANES + lane];
+        const double axis_7 = axes[7 * PARLOCO_LANES + lane];
+        const double axis_8 = axes[8 * PARLOCO_LANES + lane];
+        const double column_0 = columns[0 * PARLOCO_LANES + lane];
+        const double column_1 = columns[1 * PARLOCO_LANES + lane];
+        const double column_2 = columns[2 * PARLOCO_LANES + lane];
+        const double column_3 = columns[3 * PARLOCO_LANES + lane];
+        const double column_4 = columns[4 * PARLOCO_LANES + lane];
+        const double column_5 = columns[5 * PARLOCO_LANES + lane];
+        const double column_6 = columns[6 * PARLOCO_LANES + lane];
+        const double column_7 = columns[7 * PARLOCO_LANES + lane];
+        const double column_8 = columns[8 * PARLOCO_LANES + lane];
+        const double _tmp0 = column_4*column_8 - column_5*column_7;
+        const double _tmp1 = -column_3*column_8 + column_5*column_6;
+        const double _tmp2 = column_3*column_7 - column_4*column_6;
+        const double _tmp3 = (column_3*column_3) + (column_4*column_4) + (column_5*column_5);
+        const double _tmp4 = (column_6*column_6) + (column_7*column_7) + (column_8*column_8);
+        const double _tmp5 = -axis_6*column_7 + axis_7*column_6;
+        const double _tmp6 = axis_6*column_8 - axis_8*column_6;
+        const double _tmp7 = -axis_7*column_8 + axis_8*column_7;
+        const double _tmp8 = column_1*column_8 - column_2*column_7;
+        const double _tmp9 = -column_0*column_8 + column_2*column_6;
+        const double _tmp10 = column_0*column_7 - column_1*column_6;
+        const double _tmp11 = (column_0*column_0) + (column_1*column_1) + (column_2*column_2);
+        const double _tmp12 = column_1*column_5 - column_2*column_4;
+        const double _tmp13 = -column_0*column_5 + column_2*column_3;
+        const double _tmp14 = column_0*column_4 - column_1*column_3;
+        terms[0 * PARLOCO_LANES + lane] = _tmp0;
+        terms[1 * PARLOCO_LANES + lane] = _tmp1;
+        terms[2 * PARLOCO_LANES + lane] = _tmp2;
+        terms[3 * PARLOCO_LANES + lane] = (_tmp0*_tmp0) + (_tmp1*_tmp1) + (_tmp2*_tmp2);
+        terms[4 * PARLOCO_LANES + lane] = _tmp3;
+        terms[5 * PARLOCO_LANES + lane] = _tmp4;
+        terms[6 * PARLOCO_LANES + lane] = ((axis_3*axis_7 - axis_4*axis_6)*(axis_3*axis_7 - axis_4*axis_6)) + ((-axis_3*axis_8 + axis_5*axis_6)*(-axis_3*axis_8 + axis_5*axis_6)) + ((axis_4*axis_8 - axis_5*axis_7)*(axis_4*axis_8 - axis_5*axis_7));
+        terms[7 * PARLOCO_LANES + lane] = _tmp0*_tmp7 + _tmp1*_tmp6 + _tmp2*_tmp5;
+        terms[8 * PARLOCO_LANES + lane] = _tmp0*axis_6 + _tmp1*axis_7 + _tmp2*axis_8;
+        terms[9 * PARLOCO_LANES + lane] = _tmp8;
+        terms[10 * PARLOCO_LANES + lane] = _tmp9;
+        terms[11 * PARLOCO_LANES + lane] = _tmp10;
+        terms[12 * PARLOCO_LANES + lane] = (_tmp10*_tmp10) + (_tmp8*_tmp8) + (_tmp9*_tmp9);
+        terms[13 * PARLOCO_LANES + lane] = _tmp11;
+        terms[14 * PARLOCO_LANES + lane] = _tmp4;
+        terms[15 * PARLOCO_LANES + lane] = ((axis_0*axis_7 - axis_1*axis_6)*(axis_0*axis_7 - axis_1*axis_6)) + ((-axis_0*axis_8 + axis_2*axis_6)*(-axis_0*axis_8 + axis_2*axis_6)) + ((axis_1*axis_8 - axis_2*axis_7)*(axis_1*axis_8 - axis_2*axis_7));
+        terms[16 * PARLOCO_LANES + lane] = _tmp10*_tmp5 + _tmp6*_tmp9 + _tmp7*_tmp8;
+        terms[17 * PARLOCO_LANES + lane] = _tmp10*axis_8 + _tmp8*axis_6 + _tmp9*axis_7;
+        terms[18 * PARLOCO_LANES + lane] = _tmp12;
+        terms[19 * PARLOCO_LANES + lane] = _tmp13;
+        terms[20 * PARLOCO_LANES + lane] = _tmp14;
+        terms[21 * PARLOCO_LANES + lane] = (_tmp12*_tmp12) + (_tmp13*_tmp13) + (_tmp14*_tmp14);
+        terms[22 * PARLOCO_LANES + lane] = _tmp11;
+        terms[23 * PARLOCO_LANES + lane] = _tmp3;
+        terms[24 * PARLOCO_LANES + lane] = ((axis_0*axis_4 - axis_1*axis_3)*(axis_0*axis_4 - axis_1*axis_3)) + ((-axis_0*axis_5 + axis_2*axis_3)*(-axis_0*axis_5 + axis_2*axis_3)) + ((axis_1*axis_5 - axis_2*axis_4)*(axis_1*axis_5 - axis_2*axis_4));
+        terms[25 * PARLOCO_LANES + lane] = _tmp12*(-axis_4*column_5 + axis_5*column_4) + _tmp13*(axis_3*column_5 - axis_5*column_3) + _tmp14*(-axis_3*column_4 + axis_4*column_3);
+        terms[26 * PARLOCO_LANES + lane] = _tmp12*axis_3 + _tmp13*axis_4 + _tmp14*axis_5;
+    }
 }
 
 
@@ -472,18 +478,8 @@ void parloco_stance_twist_to_base(const double o_T_b[16], const double twist[6],
 
 /* ---- Runtime (validation, branch selection, batch loops) ---- */
 
-/* The trigonometry of the nine angles in one lane loop (parloco_sincos_lanes), as the chain
- * kernels take it: cos_sin[6 m ..] = (cos, sin) of leg m's three angles. */
-static void stance_jacobian_cos_sin(const double joints[9], double cos_sin[18])
-{
-    double sines[9], cosines[9];
-    int k;
-    parloco_sincos_lanes(9, joints, sines, cosines);
-    for (k = 0; k < 9; ++k) {
-        cos_sin[2 * k] = cosines[k];
-        cos_sin[2 * k + 1] = sines[k];
-    }
-}
+/* The model's lane-major layout is for PARLOCO_LANES lanes. */
+typedef char stance_jacobian_lanes_match[PARLOCO_LANES == 4 ? 1 : -1];
 
 /* Offsets in the per-joint block of stance_jacobian_reciprocal_terms. */
 #define STANCE_JACOBIAN_D_SQ 3
@@ -493,22 +489,19 @@ static void stance_jacobian_cos_sin(const double joints[9], double cos_sin[18])
 #define STANCE_JACOBIAN_BETA 7
 #define STANCE_JACOBIAN_D_DOT_AXIS 8
 
-/* One leg's three rows and J_q entries (and its current joint axes); returns PARLOCO_OK or
- * PARLOCO_SINGULAR (undefined rows NaN). Inputs validated; scale from
- * parloco_stance_jacobian_leg_scale. */
-static int stance_jacobian_leg(const double leg_model[40], double scale, const double cos_sin[6], double J_x[18],
-                               double J_q[3], double axes[9])
+/* One leg's three rows and J_q entries from its foot, current axes, foot-velocity columns and
+ * reciprocal terms; returns PARLOCO_OK or PARLOCO_SINGULAR (undefined rows NaN). Inputs
+ * validated; scale from parloco_stance_jacobian_leg_scale (or the caller's). */
+static int stance_jacobian_leg_rows(double scale, const double foot[3], const double axes[9], const double columns[9],
+                                    const double terms[3 * PARLOCO_STANCE_JACOBIAN_TERMS], double J_x[18], double J_q[3])
 {
-    double foot[3], columns[9], terms[3 * PARLOCO_STANCE_JACOBIAN_TERMS];
     const double parallel = PARLOCO_STANCE_JACOBIAN_PARALLEL;
     const double undefined = PARLOCO_STANCE_JACOBIAN_FOOT_ON_AXIS;
+    const double near_axis = undefined * undefined * scale * scale;
     int j, status = PARLOCO_OK;
-    stance_jacobian_chain_screws(leg_model, cos_sin, foot, axes, columns);
-    stance_jacobian_reciprocal_terms(axes, columns, terms);
     for (j = 0; j < 3; ++j) {
         const double *t = terms + PARLOCO_STANCE_JACOBIAN_TERMS * j;
         const int k2 = j == 2 ? 1 : 2; /* the more distal of the other two joints */
-        const double near_axis = undefined * undefined * scale * scale;
         double sign = 1.0;
         if (t[STANCE_JACOBIAN_PARALLEL_SQ] <= parallel * parallel) {
             /* axes k1 and k2 parallel: the line through the foot along them (Eq. 4.7) */
@@ -786,46 +779,93 @@ static int stance_rates_joint_rates(const double J_x[54], const double J_q[9], c
     return status;
 }
 
-int parloco_stance_jacobian_model(const double poe[63], const double *scales, double model[121])
+int parloco_stance_jacobian_model(const double poe[63], const double *scales, double model[160])
 {
-    int leg;
+    double chain[39];
+    int leg, lane, k;
     if (model == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    parloco_fill_nan(model, 121);
+    parloco_fill_nan(model, 160);
     if (poe == NULL || !parloco_all_finite(poe, 63)) {
         return PARLOCO_BAD_INPUT;
     }
-    for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS; ++leg) {
-        double *leg_model = model + 40 * leg;
-        if (parloco_leg_chain_from_poe(poe + 21 * leg, leg_model) != PARLOCO_OK) {
-            parloco_fill_nan(model, 121);
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        leg = lane < PARLOCO_STANCE_JACOBIAN_LEGS ? lane : PARLOCO_STANCE_JACOBIAN_LEGS - 1;
+        if (parloco_leg_chain_from_poe(poe + 21 * leg, chain) != PARLOCO_OK) {
+            parloco_fill_nan(model, 160);
             return PARLOCO_BAD_INPUT;
         }
-        if (scales == NULL) {
-            parloco_stance_jacobian_leg_scale(poe + 21 * leg, leg_model + 39);
-        } else {
-            leg_model[39] = scales[leg];
+        for (k = 0; k < 39; ++k) {
+            model[k * PARLOCO_LANES + lane] = chain[k];
         }
-        if (!(leg_model[39] > 0.0) || !(leg_model[39] < DBL_MAX)) {
-            parloco_fill_nan(model, 121);
+    }
+    for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS; ++leg) {
+        double *scale = model + 156 + leg;
+        if (scales == NULL) {
+            parloco_stance_jacobian_leg_scale(poe + 21 * leg, scale);
+        } else {
+            *scale = scales[leg];
+        }
+        if (!(*scale > 0.0) || !(*scale < DBL_MAX)) {
+            parloco_fill_nan(model, 160);
             return PARLOCO_BAD_INPUT;
         }
     }
-    model[120] = PARLOCO_STANCE_JACOBIAN_MODEL_TAG; /* every entry checked: the kernels trust the tag */
+    model[159] = PARLOCO_STANCE_JACOBIAN_MODEL_TAG; /* every entry checked: the kernels trust the tag */
     return PARLOCO_OK;
+}
+
+/* The three legs' foot, current axes, columns and reciprocal terms in one pass of the lane
+ * kernels (lane m = leg m), from the nine angles' trigonometry (parloco_sincos_lanes). */
+typedef struct {
+    double foot[3 * PARLOCO_LANES], axes[9 * PARLOCO_LANES], columns[9 * PARLOCO_LANES];
+    double terms[3 * PARLOCO_STANCE_JACOBIAN_TERMS * PARLOCO_LANES];
+} stance_jacobian_screws;
+
+static PARLOCO_KERNEL_INLINE void stance_jacobian_legs(const double model[160], const double joints[9],
+                                                        int with_terms, stance_jacobian_screws *s)
+{
+    double angles[3 * PARLOCO_LANES], sines[3 * PARLOCO_LANES], cosines[3 * PARLOCO_LANES];
+    double cos_sin[6 * PARLOCO_LANES];
+    int j, lane;
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        for (j = 0; j < 3; ++j) { /* the spare lane repeats leg 3 */
+            angles[j * PARLOCO_LANES + lane] = joints[3 * (lane < 3 ? lane : 2) + j];
+        }
+    }
+    parloco_sincos_lanes(3 * PARLOCO_LANES, angles, sines, cosines);
+    for (j = 0; j < 3; ++j) {
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+            cos_sin[2 * j * PARLOCO_LANES + lane] = cosines[j * PARLOCO_LANES + lane];
+            cos_sin[(2 * j + 1) * PARLOCO_LANES + lane] = sines[j * PARLOCO_LANES + lane];
+        }
+    }
+    stance_jacobian_chain_screws_lanes(model, cos_sin, s->foot, s->axes, s->columns);
+    if (with_terms) {
+        stance_jacobian_reciprocal_terms_lanes(s->axes, s->columns, s->terms);
+    }
+}
+
+/* Leg m's n values of a lane-major array, contiguous. */
+static PARLOCO_KERNEL_INLINE void stance_jacobian_gather(const double *lanes, int leg, int n, double *out)
+{
+    int k;
+    for (k = 0; k < n; ++k) {
+        out[k] = lanes[k * PARLOCO_LANES + leg];
+    }
 }
 
 /* 1 when the model comes from parloco_stance_jacobian_model (its tag) with positive leg scales
  * (written to scales). */
-static int stance_jacobian_model_valid(const double model[121], double scales[3])
+static int stance_jacobian_model_valid(const double model[160], double scales[3])
 {
     int leg;
-    if (model == NULL || model[120] != PARLOCO_STANCE_JACOBIAN_MODEL_TAG) {
+    if (model == NULL || model[159] != PARLOCO_STANCE_JACOBIAN_MODEL_TAG) {
         return 0;
     }
     for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS; ++leg) {
-        scales[leg] = model[40 * leg + 39];
+        scales[leg] = model[156 + leg];
         if (!(scales[leg] > 0.0)) {
             return 0;
         }
@@ -844,23 +884,29 @@ static int stance_jacobian_joints_valid(const double joints[9])
     return 1;
 }
 
-/* J_x, J_q (and each joint's current axis, 27 doubles) of validated inputs. */
-static int stance_jacobians_checked(const double model[121], const double scales[3], const double joints[9],
+/* J_x, J_q (and each joint's current axis, 27 doubles) of validated inputs; built for AVX2 too
+ * (the lane kernels then evaluate the three legs in one pass). */
+PARLOCO_BATCH_KERNEL static int stance_jacobians_checked(const double model[160], const double scales[3], const double joints[9],
                                     double J_x[54], double J_q[9], double axes[27])
 {
-    double cos_sin[18];
+    stance_jacobian_screws s;
     int leg, status = PARLOCO_OK;
-    stance_jacobian_cos_sin(joints, cos_sin);
+    stance_jacobian_legs(model, joints, 1, &s);
     for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS; ++leg) {
-        if (stance_jacobian_leg(model + 40 * leg, scales[leg], cos_sin + 6 * leg, J_x + 18 * leg, J_q + 3 * leg,
-                                axes + 9 * leg) != PARLOCO_OK) {
+        double foot[3], columns[9], terms[3 * PARLOCO_STANCE_JACOBIAN_TERMS];
+        stance_jacobian_gather(s.foot, leg, 3, foot);
+        stance_jacobian_gather(s.axes, leg, 9, axes + 9 * leg);
+        stance_jacobian_gather(s.columns, leg, 9, columns);
+        stance_jacobian_gather(s.terms, leg, 3 * PARLOCO_STANCE_JACOBIAN_TERMS, terms);
+        if (stance_jacobian_leg_rows(scales[leg], foot, axes + 9 * leg, columns, terms, J_x + 18 * leg, J_q + 3 * leg)
+            != PARLOCO_OK) {
             status = PARLOCO_SINGULAR;
         }
     }
     return status;
 }
 
-int parloco_stance_jacobians(const double model[121], const double joints[9], double J_x[54], double J_q[9])
+int parloco_stance_jacobians(const double model[160], const double joints[9], double J_x[54], double J_q[9])
 {
     double scales[3], axes[27];
     if (J_x == NULL || J_q == NULL) {
@@ -874,7 +920,7 @@ int parloco_stance_jacobians(const double model[121], const double joints[9], do
     return stance_jacobians_checked(model, scales, joints, J_x, J_q, axes);
 }
 
-int parloco_stance_jacobians_batch(size_t count, const double model[121], const double *joints,
+int parloco_stance_jacobians_batch(size_t count, const double model[160], const double *joints,
                                    size_t joints_stride, double *J_x, double *J_q, int *status)
 {
     size_t item;
@@ -896,9 +942,10 @@ int parloco_stance_jacobians_batch(size_t count, const double model[121], const 
     return PARLOCO_OK;
 }
 
-int parloco_stance_joint_screws(const double model[121], const double joints[9], double screws[108])
+int parloco_stance_joint_screws(const double model[160], const double joints[9], double screws[108])
 {
-    double scales[3], cos_sin[18], foot[3], axes[9], columns[9];
+    stance_jacobian_screws s;
+    double scales[3], foot[3], axes[9], columns[9];
     int leg;
     if (screws == NULL) {
         return PARLOCO_BAD_INPUT;
@@ -907,9 +954,11 @@ int parloco_stance_joint_screws(const double model[121], const double joints[9],
         parloco_fill_nan(screws, 108);
         return PARLOCO_BAD_INPUT;
     }
-    stance_jacobian_cos_sin(joints, cos_sin);
+    stance_jacobian_legs(model, joints, 0, &s);
     for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS; ++leg) {
-        stance_jacobian_chain_screws(model + 40 * leg, cos_sin + 6 * leg, foot, axes, columns);
+        stance_jacobian_gather(s.foot, leg, 3, foot);
+        stance_jacobian_gather(s.axes, leg, 9, axes);
+        stance_jacobian_gather(s.columns, leg, 9, columns);
         stance_jacobian_joint_screws(foot, axes, columns, screws + 36 * leg);
     }
     return PARLOCO_OK;
@@ -951,7 +1000,7 @@ static void stance_joint_rates_nan(double rates[9], double *foot_rates)
     }
 }
 
-int parloco_stance_joint_rates(const double model[121], const double joints[9], const double twist[6],
+int parloco_stance_joint_rates(const double model[160], const double joints[9], const double twist[6],
                                const double *o_T_b, double rates[9], double *foot_rates)
 {
     double scales[3], J_x[54], J_q[9], axes[27];
@@ -991,7 +1040,7 @@ int parloco_stance_joint_rates_from_jacobians(const double J_x[54], const double
     return stance_joint_rates_of(J_x, J_q, scales, axes, twist, o_T_b, rates, foot_rates);
 }
 
-int parloco_stance_joint_rates_batch(size_t count, const double model[121], const double *joints,
+int parloco_stance_joint_rates_batch(size_t count, const double model[160], const double *joints,
                                      size_t joints_stride, const double *twist, size_t twist_stride,
                                      const double *o_T_b, size_t pose_stride, double *rates, double *foot_rates,
                                      int *status)
@@ -1041,7 +1090,7 @@ static int stance_body_twist_inputs_valid(const int active[9], const double *joi
            && (o_T_b == NULL || parloco_check_rigid_transform(o_T_b) == PARLOCO_OK);
 }
 
-int parloco_stance_body_twist(const double model[121], const double joints[9], const int active[9],
+int parloco_stance_body_twist(const double model[160], const double joints[9], const int active[9],
                               const double joint_rates[9], const double *o_T_b, double twist[6], double *residual)
 {
     double scales[3], J_x[54], J_q[9], axes[27];
@@ -1077,7 +1126,7 @@ int parloco_stance_body_twist_from_jacobians(const double J_x[54], const double 
     return stance_body_twist_of(J_x, J_q, active, joint_rates, o_T_b, twist, residual);
 }
 
-int parloco_stance_body_twist_batch(size_t count, const double model[121], const double *joints,
+int parloco_stance_body_twist_batch(size_t count, const double model[160], const double *joints,
                                     size_t joints_stride, const int active[9], const double *joint_rates,
                                     size_t rates_stride, const double *o_T_b, size_t pose_stride, double *twist,
                                     double *residual, int *status)
@@ -1097,7 +1146,7 @@ int parloco_stance_body_twist_batch(size_t count, const double model[121], const
     return PARLOCO_OK;
 }
 
-int parloco_stance_conditioning(const double model[121], const double joints[9], const int active[9],
+int parloco_stance_conditioning(const double model[160], const double joints[9], const int active[9],
                                 double tolerance, double report[4])
 {
     double scales[3], J_x[54], J_q[9], axes[27];
@@ -1134,7 +1183,7 @@ int parloco_stance_conditioning_from_jacobians(const double J_x[54], const doubl
     return stance_rates_conditioning(J_x, J_q, scales, active, tolerance, report);
 }
 
-int parloco_stance_conditioning_batch(size_t count, const double model[121], const double *joints,
+int parloco_stance_conditioning_batch(size_t count, const double model[160], const double *joints,
                                       size_t joints_stride, const int active[9], double tolerance, double *report,
                                       int *status)
 {

@@ -28,10 +28,8 @@ extern "C" {
 #define PARLOCO_STANCE_JACOBIAN_FOOT_ON_AXIS 1e-6
 /* largest accepted |joint angle| [rad] */
 #define PARLOCO_STANCE_JACOBIAN_MAX_ANGLE 1e6
-/* doubles per leg of a stance Jacobian model: the chain model (PARLOCO_LEG_CHAIN_SIZE), then the leg scale [m] */
-#define PARLOCO_STANCE_JACOBIAN_LEG_MODEL_SIZE 40
-/* doubles of a stance Jacobian model (parloco_stance_jacobian_model): three legs, then a tag */
-#define PARLOCO_STANCE_JACOBIAN_MODEL_SIZE 121
+/* doubles of a stance Jacobian model (parloco_stance_jacobian_model): the three legs' chain models lane-major (PARLOCO_LEG_CHAIN_SIZE x PARLOCO_LANES), their scales, a tag */
+#define PARLOCO_STANCE_JACOBIAN_MODEL_SIZE 160
 /* last entry of a model written by parloco_stance_jacobian_model, which checked every other entry: the kernels check the tag (and the scales), not the 120 doubles */
 #define PARLOCO_STANCE_JACOBIAN_MODEL_TAG 20100318.25
 /* default relative tolerance: a J_q entry vanishes when |J_q| <= this times its leg scale (joint rates), a singular value when sigma <= this times sigma_max (body twist) */
@@ -110,13 +108,15 @@ void parloco_stance_twist_to_base(const double o_T_b[16], const double twist[6],
  * @param[in]  scales NULL for each leg's own scale (parloco_stance_jacobian_leg_scale), or three
  *                    lengths [m] > 0 that make J_q and the foot-on-axis test relative (the
  *                    strider module passes the thesis's L3 + L4)
- * @param[out] model  PARLOCO_STANCE_JACOBIAN_MODEL_SIZE doubles: leg m's chain model and scale
- *                    at model + PARLOCO_STANCE_JACOBIAN_LEG_MODEL_SIZE m, then the tag
- *                    PARLOCO_STANCE_JACOBIAN_MODEL_TAG that the kernels check (NaN on failure)
+ * @param[out] model  PARLOCO_STANCE_JACOBIAN_MODEL_SIZE doubles: the legs' chain models
+ *                    lane-major (entry k of leg m at model[k * PARLOCO_LANES + m], the last lane
+ *                    repeating leg 3, so that one lane kernel evaluates the three legs), the
+ *                    three scales, then the tag PARLOCO_STANCE_JACOBIAN_MODEL_TAG that the
+ *                    kernels check (NaN on failure)
  * @return PARLOCO_OK, or PARLOCO_BAD_INPUT for NULL, a non-finite or non-unit-axis model, or a
  *         scale that is not finite and positive.
  */
-int parloco_stance_jacobian_model(const double poe[63], const double *scales, double model[121]);
+int parloco_stance_jacobian_model(const double poe[63], const double *scales, double model[160]);
 
 /**
  * The screw-based Jacobians of a stance of three legs (thesis Eq. 4.10 generalised to any leg
@@ -142,7 +142,7 @@ int parloco_stance_jacobian_model(const double poe[63], const double *scales, do
  *         non-finite model or a non-positive scale, or joints that are NaN, inf or above
  *         PARLOCO_STANCE_JACOBIAN_MAX_ANGLE (all outputs NaN).
  */
-int parloco_stance_jacobians(const double model[121], const double joints[9], double J_x[54],
+int parloco_stance_jacobians(const double model[160], const double joints[9], double J_x[54],
                              double J_q[9]);
 
 /**
@@ -150,7 +150,7 @@ int parloco_stance_jacobians(const double model[121], const double joints[9], do
  * (0 broadcasts), writes J_x + 54 k, J_q + 9 k and status[k].
  * @return PARLOCO_BAD_INPUT for NULL pointers or an invalid model, else PARLOCO_OK.
  */
-int parloco_stance_jacobians_batch(size_t count, const double model[121], const double *joints,
+int parloco_stance_jacobians_batch(size_t count, const double model[160], const double *joints,
                                    size_t joints_stride, double *J_x, double *J_q, int *status);
 
 /**
@@ -164,7 +164,7 @@ int parloco_stance_jacobians_batch(size_t count, const double model[121], const 
  * @param[out] screws 3 x 6 x 6 doubles [-, m] (NaN on PARLOCO_BAD_INPUT)
  * @return PARLOCO_OK, or PARLOCO_BAD_INPUT as parloco_stance_jacobians.
  */
-int parloco_stance_joint_screws(const double model[121], const double joints[9], double screws[108]);
+int parloco_stance_joint_screws(const double model[160], const double joints[9], double screws[108]);
 
 /**
  * Inverse instantaneous kinematics: the nine joint rates that produce a body twist,
@@ -185,7 +185,7 @@ int parloco_stance_joint_screws(const double model[121], const double joints[9],
  *         out-of-range inputs, a non-rigid pose, an invalid model, or a twist so large that a
  *         rate overflows (all outputs NaN then).
  */
-int parloco_stance_joint_rates(const double model[121], const double joints[9], const double twist[6],
+int parloco_stance_joint_rates(const double model[160], const double joints[9], const double twist[6],
                                const double *o_T_b, double rates[9], double *foot_rates);
 
 /**
@@ -201,7 +201,7 @@ int parloco_stance_joint_rates_from_jacobians(const double J_x[54], const double
  *  twist_stride and (when o_T_b is not NULL) o_T_b + k * pose_stride; writes rates + 9 k,
  *  foot_rates + 9 k (when not NULL) and status[k].
  *  @return PARLOCO_BAD_INPUT for NULL pointers or an invalid model, else PARLOCO_OK. */
-int parloco_stance_joint_rates_batch(size_t count, const double model[121], const double *joints,
+int parloco_stance_joint_rates_batch(size_t count, const double model[160], const double *joints,
                                      size_t joints_stride, const double *twist, size_t twist_stride,
                                      const double *o_T_b, size_t pose_stride, double *rates, double *foot_rates,
                                      int *status);
@@ -224,7 +224,7 @@ int parloco_stance_joint_rates_batch(size_t count, const double model[121], cons
  *         PARLOCO_BAD_INPUT for fewer than 6 active joints, a mask entry other than 0/1,
  *         NaN/inf, a non-rigid pose, an invalid model, or an overflowing result.
  */
-int parloco_stance_body_twist(const double model[121], const double joints[9], const int active[9],
+int parloco_stance_body_twist(const double model[160], const double joints[9], const int active[9],
                               const double joint_rates[9], const double *o_T_b, double twist[6], double *residual);
 
 /** parloco_stance_body_twist from Jacobians the caller has (J_x 54, J_q 9); same outputs. */
@@ -236,7 +236,7 @@ int parloco_stance_body_twist_from_jacobians(const double J_x[54], const double 
  *  read at joint_rates + k * rates_stride); writes twist + 6 k, residual[k] (when not NULL) and
  *  status[k]. @return PARLOCO_BAD_INPUT for NULL pointers, an invalid model or mask, else
  *  PARLOCO_OK. */
-int parloco_stance_body_twist_batch(size_t count, const double model[121], const double *joints,
+int parloco_stance_body_twist_batch(size_t count, const double model[160], const double *joints,
                                     size_t joints_stride, const int active[9], const double *joint_rates,
                                     size_t rates_stride, const double *o_T_b, size_t pose_stride, double *twist,
                                     double *residual, int *status);
@@ -256,7 +256,7 @@ int parloco_stance_body_twist_batch(size_t count, const double model[121], const
  *         row is undefined; PARLOCO_BAD_INPUT for fewer than 6 active joints, mask entries
  *         other than 0/1, a negative or NaN tolerance, bad joints, an invalid model or NULL.
  */
-int parloco_stance_conditioning(const double model[121], const double joints[9], const int active[9],
+int parloco_stance_conditioning(const double model[160], const double joints[9], const int active[9],
                                 double tolerance, double report[4]);
 
 /** parloco_stance_conditioning from Jacobians the caller has and the legs' scales [m]. */
@@ -266,7 +266,7 @@ int parloco_stance_conditioning_from_jacobians(const double J_x[54], const doubl
 /** Batched conditioning check: item k reads joints + k * joints_stride, writes report + 4 k and
  *  status[k]. @return PARLOCO_BAD_INPUT for NULL pointers, an invalid model, mask or tolerance,
  *  else PARLOCO_OK. */
-int parloco_stance_conditioning_batch(size_t count, const double model[121], const double *joints,
+int parloco_stance_conditioning_batch(size_t count, const double model[160], const double *joints,
                                       size_t joints_stride, const int active[9], double tolerance, double *report,
                                       int *status);
 

@@ -51,6 +51,13 @@ from derive.kinematics.screws import cross, dot
 from derive.kinematics.frames import symbolic_transform
 from derive.legs import chain, poe
 
+# The stance Jacobian model holds the three legs' chain models lane-major (element k of leg m at
+# k * LANES + m; a fourth lane repeats leg 3), so that one lane kernel evaluates the three legs'
+# screws at once (PARLOCO_LANES of parloco_common.h, which the runtime checks), then the scales
+# and a tag.
+LANES = 4
+MODEL_SIZE = LANES * len(chain.CHAIN_MODEL) + 3 + 1
+
 # Layout of the per-joint terms of stance_jacobian_reciprocal_terms (9 doubles per joint).
 TERMS = ("d_0", "d_1", "d_2", "d_sq", "c_k1_sq", "c_k2_sq", "parallel_sq", "beta", "d_dot_axis")
 TERMS_PER_JOINT = len(TERMS)
@@ -299,7 +306,8 @@ def module() -> CModule:
     return CModule(
         name="stance_jacobian",
         brief="Screw-based Jacobians J_x, J_q of any three-leg stance of 3R point-foot legs.",
-        functions=(spec_chain_screws(), spec_reciprocal_terms(), spec_line(), spec_joint_screws(),
+        functions=(spec_chain_screws().in_lanes(("chain", "cos_sin", "foot", "axes", "columns")),
+                   spec_reciprocal_terms().in_lanes(("axes", "columns", "terms")), spec_line(), spec_joint_screws(),
                    spec_foot_rates(), spec_leg_scale(),
                    spec_twist_mapping("parloco_stance_twist_to_world", True),
                    spec_twist_mapping("parloco_stance_twist_to_base", False)),
@@ -319,11 +327,9 @@ def module() -> CModule:
                   "undefined: its row is NaN and the status PARLOCO_SINGULAR", integer=False),
             Macro("PARLOCO_STANCE_JACOBIAN_MAX_ANGLE", "1e6", "largest accepted |joint angle| [rad]",
                   integer=False),
-            Macro("PARLOCO_STANCE_JACOBIAN_LEG_MODEL_SIZE", str(len(chain.CHAIN_MODEL) + 1),
-                  "doubles per leg of a stance Jacobian model: the chain model (PARLOCO_LEG_CHAIN_SIZE), "
-                  "then the leg scale [m]"),
-            Macro("PARLOCO_STANCE_JACOBIAN_MODEL_SIZE", str(3 * (len(chain.CHAIN_MODEL) + 1) + 1),
-                  "doubles of a stance Jacobian model (parloco_stance_jacobian_model): three legs, then a tag"),
+            Macro("PARLOCO_STANCE_JACOBIAN_MODEL_SIZE", str(MODEL_SIZE),
+                  "doubles of a stance Jacobian model (parloco_stance_jacobian_model): the three legs' "
+                  "chain models lane-major (PARLOCO_LEG_CHAIN_SIZE x PARLOCO_LANES), their scales, a tag"),
             Macro("PARLOCO_STANCE_JACOBIAN_MODEL_TAG", "20100318.25",
                   "last entry of a model written by parloco_stance_jacobian_model, which checked every "
                   "other entry: the kernels check the tag (and the scales), not the 120 doubles",
@@ -338,6 +344,6 @@ def module() -> CModule:
         api_template="stance_jacobian_api.h.jinja",
         source_template="stance_jacobian_runtime.c.jinja",
         extra={"derivation": "derive/legs/stance_jacobian.py", "poe_size": len(poe.POE_MODEL),
-               "leg_model_size": len(chain.CHAIN_MODEL) + 1, "chain_size": len(chain.CHAIN_MODEL),
+               "model_size": MODEL_SIZE, "lanes": LANES, "chain_size": len(chain.CHAIN_MODEL),
                "includes": ["parloco_leg.h"]},
     )
