@@ -23,7 +23,7 @@ sys.path.insert(0, str(ROOT))
 
 from derive.robots import strider as displacement  # noqa: E402
 from derive.robots import strider_jacobian as derivation  # noqa: E402
-from parloco_gen import strider  # noqa: E402
+from parloco_gen import _build_ffi, strider  # noqa: E402  (the extension's compile flags)
 
 BATCH = 100_000
 
@@ -32,7 +32,9 @@ def c_loop_ns() -> tuple[float, float, float]:
     with tempfile.TemporaryDirectory() as tmp:
         exe = Path(tmp) / "c_bench_strider_jacobian"
         sources = sorted(str(p) for p in (ROOT / "generated").glob("*.c"))
-        subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O2", "-I", str(ROOT / "generated"),
+        # the extension's flags (-O3, AVX2 target clones where available): the code Python calls
+        macros = [f"-D{name}={value}" for name, value in _build_ffi.DEFINE_MACROS]
+        subprocess.run([os.environ.get("CC", "cc"), *_build_ffi.EXTRA_COMPILE_ARGS, *macros, "-I", str(ROOT / "generated"),
                         str(ROOT / "bench" / "c_bench_strider_jacobian.c"), *sources, "-lm", "-o",
                         str(exe)], check=True)
         out = subprocess.run([str(exe), "300"], check=True, capture_output=True, text=True).stdout
@@ -93,7 +95,7 @@ def main() -> int:
 
     rows = [
         ("C loop, strider_jacobians (thesis)", ns_thesis_c, None, "target <= 300 ns"),
-        ("C loop, stance_jacobians (general)", ns_c, None, "what strider.jacobians calls"),
+        ("C loop, stance_jacobians (general)", ns_c, None, "what strider.jacobians calls, <= thesis"),
         ("Python, one call", ns_call, ns_baseline_call, ""),
         (f"Python, batched over {BATCH:,} configs", ns_batch, ns_baseline_batch, ""),
     ]

@@ -1,8 +1,9 @@
 /* C-loop benchmark of the whole-robot Jacobians (3 legs, J_x 9x6 and J_q): the thesis kernel
  * parloco_strider_jacobians and the general stance kernel parloco_stance_jacobians on STriDER's
- * legs (what strider.jacobians calls), and of the conditioning check, built by
- * bench/bench_strider_jacobian.py against generated/. Prints ns per call of each kernel, ns per
- * conditioning call, and a checksum. */
+ * stance model (what strider.jacobians calls), and of the general conditioning check (what
+ * strider.conditioning calls), built by bench/bench_strider_jacobian.py against generated/ with
+ * the extension's compile flags. Prints ns per call of each kernel, ns per conditioning call,
+ * and a checksum. */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
@@ -75,7 +76,7 @@ int main(int argc, char **argv)
         start = now_seconds();
         for (r = 0; r < repeats / 10 + 1; ++r) {
             for (k = 0; k < CONFIGURATIONS; ++k) {
-                parloco_strider_jacobian_conditioning(model, joints[k], active, 1e-9, report);
+                parloco_stance_conditioning(stance, joints[k], active, 1e-9, report);
                 checksum += report[0];
             }
         }
