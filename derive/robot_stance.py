@@ -10,7 +10,9 @@ numbers are substituted into the same derivations, so that zero offsets and unit
 - least squares (Horn, derive/stance/fit.py): the folded feet, then Horn's fit on the points
   (templates/_horn_fit.jinja); the fit has no model in it, so nothing is left to fold;
 - Jacobians (Ch. 4, derive/legs/stance_jacobian.py): per leg the current screws, folded, and
-  its length scale evaluated at derive time; the rows are templates/_stance_jacobian_leg.jinja.
+  its length scale evaluated at derive time; the rows are templates/_stance_jacobian_leg.jinja,
+  the joint rates, body twist and conditioning on top of them templates/_stance_rates.jinja
+  (as generated/parloco_stance_jacobian.c's).
 
 The robot-independent closed forms (the 2-2-2 elimination, the base circle, Horn's matrix, the
 reciprocal line) are emitted once, unchanged.
@@ -63,8 +65,11 @@ def shared_specs() -> list[FunctionSpec]:
                for s in (strider_fk.spec_pose_from_feet(),)]  # the loop equations: parloco_fk_elimination
     horn = [replace(s, static=True) for s in (fit.spec_horn_matrix(), fit.spec_horn_characteristic(),
                                               fit.spec_symmetric_adjugate(), fit.spec_quaternion_rotation())]
+    rates = [stance_jacobian.spec_foot_rates(), stance_jacobian.spec_joint_screws(),
+             replace(stance_jacobian.spec_twist_mapping("stance_twist_to_world", True), static=True),
+             replace(stance_jacobian.spec_twist_mapping("stance_twist_to_base", False), static=True)]
     return [fk.spec_surface_quartic(), *renamed, *horn,
-            stance_jacobian.spec_reciprocal_terms(), stance_jacobian.spec_line()]
+            stance_jacobian.spec_reciprocal_terms(), stance_jacobian.spec_line(), *rates]
 
 
 def stance_module(name: str, legs: list[dict], substitutions: list[dict]) -> CModule:
@@ -97,6 +102,10 @@ def stance_module(name: str, legs: list[dict], substitutions: list[dict]) -> CMo
             Macro(f"PARLOCO_{upper}_JACOBIAN_PARALLEL", "1e-9",
                   "two axes are parallel when the sine of their angle is at or below this "
                   "(as PARLOCO_STANCE_JACOBIAN_PARALLEL)", integer=False),
+            Macro(f"PARLOCO_{upper}_JACOBIAN_RANK_TOLERANCE", "1e-9",
+                  "a J_q entry vanishes when |J_q| <= this times its leg scale (joint rates), a singular "
+                  "value when sigma <= this times sigma_max (body twist), as "
+                  "PARLOCO_STANCE_JACOBIAN_RANK_TOLERANCE", integer=False),
             Macro(f"PARLOCO_{upper}_JACOBIAN_FOOT_ON_AXIS", "1e-6",
                   "a foot within this times the leg scale of one of the other two axes leaves the "
                   "reciprocal line undefined (as PARLOCO_STANCE_JACOBIAN_FOOT_ON_AXIS)", integer=False),

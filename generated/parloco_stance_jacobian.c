@@ -779,6 +779,70 @@ static int stance_rates_joint_rates(const double J_x[54], const double J_q[9], c
     return status;
 }
 
+/* Joint rates from J_x, J_q (and axes for the foot rates), the twist in base-frame components
+ * or, with o_T_b, in world-frame components (the foot rates then in world components too). */
+static int stance_joint_rates_of(const double J_x[54], const double J_q[9], const double scales[3],
+                                 const double *axes, const double twist[6], const double *o_T_b, double rates[9],
+                                 double *foot_rates)
+{
+    double body_twist[6];
+    int status, leg;
+    if (o_T_b == NULL) {
+        return stance_rates_joint_rates(J_x, J_q, scales, axes, twist, rates, foot_rates);
+    }
+    parloco_stance_twist_to_base(o_T_b, twist, body_twist);
+    status = stance_rates_joint_rates(J_x, J_q, scales, axes, body_twist, rates, foot_rates);
+    for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS && foot_rates != NULL; ++leg) {
+        /* An angular velocity changes components like the w part of a twist (Eq. 4.11). */
+        const double base_part[6] = {foot_rates[3 * leg], foot_rates[3 * leg + 1], foot_rates[3 * leg + 2],
+                                     0.0, 0.0, 0.0};
+        double world_part[6];
+        parloco_stance_twist_to_world(o_T_b, base_part, world_part);
+        foot_rates[3 * leg] = world_part[0];
+        foot_rates[3 * leg + 1] = world_part[1];
+        foot_rates[3 * leg + 2] = world_part[2];
+    }
+    return status;
+}
+
+static void stance_joint_rates_nan(double rates[9], double *foot_rates)
+{
+    parloco_fill_nan(rates, 9);
+    if (foot_rates != NULL) {
+        parloco_fill_nan(foot_rates, 9);
+    }
+}
+
+/* Body twist of J_x, J_q for validated rates: base frame, or world components with o_T_b. */
+static int stance_body_twist_of(const double J_x[54], const double J_q[9], const int active[9],
+                                const double joint_rates[9], const double *o_T_b, double twist[6], double *residual)
+{
+    double body[6];
+    int j, status = stance_rates_body_twist(J_x, J_q, active, joint_rates, body, residual);
+    if (status != PARLOCO_OK) {
+        if (residual != NULL) {
+            *residual = PARLOCO_NAN;
+        }
+        return status;
+    }
+    if (o_T_b == NULL) {
+        for (j = 0; j < 6; ++j) {
+            twist[j] = body[j];
+        }
+    } else {
+        parloco_stance_twist_to_world(o_T_b, body, twist);
+    }
+    return PARLOCO_OK;
+}
+
+/* 1 when the rates, mask and pose of a body-twist call are valid. */
+static int stance_body_twist_inputs_valid(const int active[9], const double *joint_rates, const double *o_T_b)
+{
+    return joint_rates != NULL && stance_rates_count_active(active) >= 6
+           && stance_rates_active_finite(active, joint_rates)
+           && (o_T_b == NULL || parloco_check_rigid_transform(o_T_b) == PARLOCO_OK);
+}
+
 int parloco_stance_jacobian_model(const double poe[63], const double *scales, double model[160])
 {
     double chain[39];
@@ -966,40 +1030,6 @@ int parloco_stance_joint_screws(const double model[160], const double joints[9],
 
 /* ---- Joint rates, body twist and conditioning (Ch. 4) ---- */
 
-/* Joint rates from J_x, J_q (and axes for the foot rates), the twist in base-frame components
- * or, with o_T_b, in world-frame components (the foot rates then in world components too). */
-static int stance_joint_rates_of(const double J_x[54], const double J_q[9], const double scales[3],
-                                 const double *axes, const double twist[6], const double *o_T_b, double rates[9],
-                                 double *foot_rates)
-{
-    double body_twist[6];
-    int status, leg;
-    if (o_T_b == NULL) {
-        return stance_rates_joint_rates(J_x, J_q, scales, axes, twist, rates, foot_rates);
-    }
-    parloco_stance_twist_to_base(o_T_b, twist, body_twist);
-    status = stance_rates_joint_rates(J_x, J_q, scales, axes, body_twist, rates, foot_rates);
-    for (leg = 0; leg < PARLOCO_STANCE_JACOBIAN_LEGS && foot_rates != NULL; ++leg) {
-        /* An angular velocity changes components like the w part of a twist (Eq. 4.11). */
-        const double base_part[6] = {foot_rates[3 * leg], foot_rates[3 * leg + 1], foot_rates[3 * leg + 2],
-                                     0.0, 0.0, 0.0};
-        double world_part[6];
-        parloco_stance_twist_to_world(o_T_b, base_part, world_part);
-        foot_rates[3 * leg] = world_part[0];
-        foot_rates[3 * leg + 1] = world_part[1];
-        foot_rates[3 * leg + 2] = world_part[2];
-    }
-    return status;
-}
-
-static void stance_joint_rates_nan(double rates[9], double *foot_rates)
-{
-    parloco_fill_nan(rates, 9);
-    if (foot_rates != NULL) {
-        parloco_fill_nan(foot_rates, 9);
-    }
-}
-
 int parloco_stance_joint_rates(const double model[160], const double joints[9], const double twist[6],
                                const double *o_T_b, double rates[9], double *foot_rates)
 {
@@ -1058,36 +1088,6 @@ int parloco_stance_joint_rates_batch(size_t count, const double model[160], cons
             foot_rates == NULL ? NULL : foot_rates + 9 * item);
     }
     return PARLOCO_OK;
-}
-
-/* Body twist of J_x, J_q for validated rates: base frame, or world components with o_T_b. */
-static int stance_body_twist_of(const double J_x[54], const double J_q[9], const int active[9],
-                                const double joint_rates[9], const double *o_T_b, double twist[6], double *residual)
-{
-    double body[6];
-    int j, status = stance_rates_body_twist(J_x, J_q, active, joint_rates, body, residual);
-    if (status != PARLOCO_OK) {
-        if (residual != NULL) {
-            *residual = PARLOCO_NAN;
-        }
-        return status;
-    }
-    if (o_T_b == NULL) {
-        for (j = 0; j < 6; ++j) {
-            twist[j] = body[j];
-        }
-    } else {
-        parloco_stance_twist_to_world(o_T_b, body, twist);
-    }
-    return PARLOCO_OK;
-}
-
-/* 1 when the rates, mask and pose of a body-twist call are valid. */
-static int stance_body_twist_inputs_valid(const int active[9], const double *joint_rates, const double *o_T_b)
-{
-    return joint_rates != NULL && stance_rates_count_active(active) >= 6
-           && stance_rates_active_finite(active, joint_rates)
-           && (o_T_b == NULL || parloco_check_rigid_transform(o_T_b) == PARLOCO_OK);
 }
 
 int parloco_stance_body_twist(const double model[160], const double joints[9], const int active[9],

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from parloco_gen import Status
+from parloco_gen._stance_jacobian import SingularJacobianError
 from parloco_gen.robot import Robot
 
 from leg_constructions import go1_like_robot, random_robot, wrapped_distance
@@ -284,6 +285,53 @@ def test_folder_least_squares_and_jacobians_match_the_robot(stance_folder):
             J_x, J_q = robot.jacobians(joints, stance)
             assert np.max(np.abs(row[2:56] - J_x.ravel())) <= 1e-12
             assert np.max(np.abs(row[56:65] - J_q)) <= 1e-12
+
+
+def test_folder_instantaneous_kinematics_match_the_robot(stance_folder):
+    """parloco_NAME_joint_rates / _body_twist / _conditioning / _joint_screws (and their batch
+    forms) against Robot.joint_rates / .body_twist / .conditioning / .joint_screws."""
+    robot, driver, _ = stance_folder
+    rng = np.random.default_rng(24)
+    calls, lines = [], []
+    for stance in _stances(robot):
+        for _ in range(3):
+            joints, pose = _random_state(robot, rng)
+            twist, rates = rng.normal(size=6), rng.normal(size=9)
+            calls.append((stance, joints, twist, pose, rates))
+            lines.append(f"rates {stance[0]} {stance[1]} {stance[2]} {_numbers(joints)} {_numbers(twist)} "
+                         f"{_numbers(pose)} {_numbers(rates)}")
+    everything = np.ones((robot.n_legs, 3), dtype=bool)
+    checked = 0
+    for (stance, joints, twist, pose, rates), row in zip(calls, _run(driver, lines)):
+        assert row[5] == 1  # the batch forms give the single calls' numbers
+        legs = list(stance)
+        try:
+            expected, foot = robot.joint_rates(joints, stance, twist, passive=True)
+        except SingularJacobianError:
+            assert row[0] == Status.SINGULAR
+            continue
+        checked += 1
+        assert row[0] == row[1] == row[4] == Status.OK
+        np.testing.assert_allclose(row[6:15], expected[legs].ravel(), rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(row[15:24], foot[legs].ravel(), rtol=1e-12, atol=1e-12)
+        world, world_foot = robot.joint_rates(joints, stance, twist, pose=pose, passive=True)
+        np.testing.assert_allclose(row[24:33], world[legs].ravel(), rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(row[33:42], world_foot[legs].ravel(), rtol=1e-12, atol=1e-12)
+        spread = np.zeros((robot.n_legs, 3))
+        spread[legs] = rates.reshape(3, 3)
+        try:
+            found, residual = robot.body_twist(joints, stance, spread, everything)
+            assert row[2] == Status.OK
+            np.testing.assert_allclose(row[42:48], found, rtol=1e-10, atol=1e-10)
+            assert row[48] == pytest.approx(residual, rel=1e-10, abs=1e-12)
+        except SingularJacobianError:
+            assert row[2] == Status.SINGULAR
+        report = robot.conditioning(joints, stance, everything)
+        assert row[3] == report.status
+        np.testing.assert_allclose(row[49:53], [report.sigma_min, report.sigma_max, report.inverse_condition,
+                                                report.jq_min], rtol=1e-10, atol=1e-14)
+        np.testing.assert_allclose(row[53:161], robot.joint_screws(joints, stance).ravel(), rtol=0, atol=1e-12)
+    assert checked >= len(calls) // 2
 
 
 def test_folder_stance_refuses_bad_input(stance_folder):

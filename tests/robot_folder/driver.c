@@ -125,6 +125,41 @@ static int jacobians(void)
     printf("\n");
     return 1;
 }
+
+/* stance, joints, a base-frame twist, the pose o_T_b and nine rates: the joint rates (base
+ * and world frames, with foot rates), the body twist of the rates (all nine active), the
+ * conditioning and the joint screws; the batch forms checked against the single calls. */
+static int rates(void)
+{
+    static const int all[9] = {1, 1, 1, 1, 1, 1, 1, 1, 1};
+    int stance[3], s_rates, s_world, s_twist, s_cond, s_screws, same = 1, batch_status[2];
+    double q[3 * LEGS], twist[6], pose[16], in[9], out[9], foot[9], world[9], world_foot[9], found[6], residual;
+    double report[4], screws[108], b_rates[18], b_twist[12], b_residual[2], b_report[8];
+    if (scanf("%d %d %d", &stance[0], &stance[1], &stance[2]) != 3 || !read_doubles(q, 3 * LEGS)
+        || !read_doubles(twist, 6) || !read_doubles(pose, 16) || !read_doubles(in, 9)) return 0;
+    s_rates = CALL(_joint_rates)(stance, q, twist, NULL, out, foot);
+    s_world = CALL(_joint_rates)(stance, q, twist, pose, world, world_foot);
+    s_twist = CALL(_body_twist)(stance, q, all, in, NULL, found, &residual);
+    s_cond = CALL(_conditioning)(stance, q, all, 1e-9, report);
+    s_screws = CALL(_joint_screws)(stance, q, screws);
+    same &= CALL(_joint_rates_batch)(2, stance, q, 0, twist, 0, NULL, 0, b_rates, NULL, batch_status) == PARLOCO_OK
+            && batch_status[0] == s_rates && memcmp(b_rates + 9, out, sizeof out) == 0;
+    same &= CALL(_body_twist_batch)(2, stance, q, 0, all, in, 0, NULL, 0, b_twist, b_residual, batch_status)
+                == PARLOCO_OK && batch_status[1] == s_twist && memcmp(b_twist + 6, found, sizeof found) == 0;
+    same &= CALL(_conditioning_batch)(2, stance, q, 0, all, 1e-9, b_report, batch_status) == PARLOCO_OK
+            && batch_status[1] == s_cond && memcmp(b_report + 4, report, sizeof report) == 0;
+    printf("%d %d %d %d %d %d", s_rates, s_world, s_twist, s_cond, s_screws, same);
+    print_doubles(out, 9);
+    print_doubles(foot, 9);
+    print_doubles(world, 9);
+    print_doubles(world_foot, 9);
+    print_doubles(found, 6);
+    print_doubles(&residual, 1);
+    print_doubles(report, 4);
+    print_doubles(screws, 108);
+    printf("\n");
+    return 1;
+}
 #endif
 
 #ifdef ROBOT_TRACKER_HEADER
@@ -194,6 +229,8 @@ int main(void)
             if (!least_squares()) return 1;
         } else if (strcmp(command, "jac") == 0) {
             if (!jacobians()) return 1;
+        } else if (strcmp(command, "rates") == 0) {
+            if (!rates()) return 1;
 #endif
 #ifdef ROBOT_TRACKER_HEADER
         } else if (strcmp(command, "track") == 0) {
