@@ -101,6 +101,10 @@ void parloco_strider_twist_to_body(const double o_T_b[16], const double twist[6]
 
 /* ---- Runtime entry points (templates/strider_jacobian_api.h.jinja) ---- */
 /*
+ * The thesis's own formulation of Ch. 4 (Eqs. 4.7-4.9 row by row in each leg's plane), kept as
+ * the independent reference of the general stance kernels (parloco_stance_jacobian.h), which
+ * parloco_gen.strider calls (derive/robots/strider_jacobian.py says why it stays).
+ *
  * Conventions of every function below (thesis Ch. 4-5; see parloco_strider.h for the model):
  * - joints[9]: row i = (theta2i, theta3i, theta4i), the DH angles of leg i (rotator, flexure,
  *   knee) [rad]; the rows of J_x and the entries of J_q, q' and active[] follow the same order.

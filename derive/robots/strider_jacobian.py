@@ -19,6 +19,16 @@ Two forms of every quantity live here: the *thesis form* (Eqs. 4.5-4.9 built lit
 Table 1.2 chain, in the geometry symbols; the reference the tests evaluate with mpmath and the
 benchmark lambdifies), and the *emitted form* (the same vectors composed in the leg plane,
 in the leg-model symbols, with unit directions exact rather than normalised by a square root).
+
+Why this module (generated/parloco_strider_jacobian.c) stays now that the strider module runs on
+the general stance kernels (parloco_stance_jacobian.h, derive/legs/stance_jacobian.py): it is the
+thesis's own formulation, Eqs. 4.7-4.9 row by row in the leg plane, which the general rule does
+not reproduce where its line is a pencil (the foot on the rotator axis, Eq. 5.1: the strider
+module completes those rows from Eqs. 4.8-4.9 itself). parloco_gen calls none of it at runtime;
+it is the independent reference the general kernels are measured against: the thesis-form
+tests (tests/test_strider_jacobian_vs_sympy.py against the printed equations,
+tests/test_strider_jacobian.py's C entry points, tests/c/test_c_jacobian.c, the fuzz and
+cross-compiled vectors) and bench/bench_strider_jacobian.py's thesis row and lambdify baseline.
 """
 from __future__ import annotations
 

@@ -164,7 +164,7 @@ def _demo_singularity() -> bool:
     report = strider.singularity(joints, active)
     print("Fig. 5.23  level body 1.6 m above an equilateral foot triangle, flexure and knee "
           "actuated (2-2-2)")
-    print("  compiled: parloco_strider_jacobians (Eqs. 4.5-4.10); line geometry of Sec. 5.3")
+    print("  compiled: parloco_stance_jacobians (Eqs. 4.5-4.10 generalised); line geometry of Sec. 5.3")
     print(f"  rank of the six reciprocal screws: {report.rank}, variety {report.variety} "
           "(thesis: Case 5b, the three wrench planes share a line)")
     axis = report.screw_axes[0] if report.screw_axes else None
