@@ -15,6 +15,7 @@ extra legs' redundancy instead.
 from __future__ import annotations
 
 import itertools
+import math
 
 import numpy as np
 
@@ -159,14 +160,16 @@ def _closest(a: np.ndarray, b: np.ndarray) -> float:
     """The distance [m] of the closest points of sets a (n, 3) and b (k, 3); inf if one is empty."""
     if not len(a) or not len(b):
         return float("inf")
-    return float(np.min(np.linalg.norm(a[:, None, :] - b[None, :, :], axis=-1)))
+    others = b.tolist()  # a few points each: Python floats beat numpy's broadcasting here
+    return min(math.dist(x, y) for x in a.tolist() for y in others)
 
 
 def _leg_length(leg_description) -> float:
     """|q_2 - q_1| + |q_3 - q_2| + |foot - q_3| at zero angles [m] (the joint points of the
     description): bounds the foot's distance to each of the leg's axes."""
-    points = np.vstack([leg_description.points, leg_description.foot])
-    return float(np.sum(np.linalg.norm(np.diff(points, axis=0), axis=1)))
+    points = [*np.asarray(leg_description.points, dtype=float).tolist(),
+              np.asarray(leg_description.foot, dtype=float).tolist()]
+    return sum(math.dist(points[k], points[k + 1]) for k in range(3))
 
 
 def _on_locus(robot, leg: int, point: np.ndarray, joint: int, reading: float, angle_tol: float) -> bool:

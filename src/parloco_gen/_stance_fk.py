@@ -205,15 +205,21 @@ def _case(mask: np.ndarray) -> str:
 
 
 def _distances(foot_distances) -> np.ndarray:
-    try:
-        d = np.asarray(foot_distances, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError("foot_distances must be three lengths (|P_iP_j|, |P_jP_k|, |P_kP_i|)") from None
-    if d.shape != (3,) or not np.all(np.isfinite(d)) or not np.all(d > 0):
+    if type(foot_distances) is np.ndarray and foot_distances.dtype == np.float64 \
+            and foot_distances.shape == (3,) and foot_distances.flags.c_contiguous:
+        d = foot_distances  # as C takes it (fault detection passes its sides to every solve)
+    else:
+        try:
+            d = np.ascontiguousarray(foot_distances, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError("foot_distances must be three lengths (|P_iP_j|, |P_jP_k|, |P_kP_i|)") from None
+    if d.shape != (3,):
         raise ValueError(f"foot_distances must be three positive lengths, got {foot_distances!r}")
-    for k in range(3):
-        if not d[k] < d[(k + 1) % 3] + d[(k + 2) % 3]:
-            raise ValueError(f"foot_distances {d.tolist()} violate the triangle inequality")
+    a, b, c = d.tolist()  # Python floats: numpy's reductions over 3 values cost microseconds each
+    if not (0.0 < a < math.inf and 0.0 < b < math.inf and 0.0 < c < math.inf):
+        raise ValueError(f"foot_distances must be three positive lengths, got {foot_distances!r}")
+    if not (a < b + c and b < c + a and c < a + b):
+        raise ValueError(f"foot_distances {[a, b, c]} violate the triangle inequality")
     return d
 
 

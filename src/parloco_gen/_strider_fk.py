@@ -511,7 +511,8 @@ def _sphere_circle_points(model, joints, leg, unsensed, centre, radius):
 
 
 def _share(a: np.ndarray, b: np.ndarray, tol: float) -> bool:
-    return any(np.linalg.norm(x - y) <= tol for x in a for y in b)
+    others = b.tolist()  # at most two points each: Python floats, not numpy's per-call overhead
+    return any(math.dist(x, y) <= tol for x in a.tolist() for y in others)
 
 
 def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> SensorFaultReport:
