@@ -533,7 +533,7 @@ def conditioning(joints, active, geometry: Geometry | None = None,
     clear of them would use a margin such as 1e-3. Batched over joints (N, 3, 3).
     """
     geometry = _geometry(geometry)
-    model, scales = stance_model(geometry)[1], stance_model(geometry)[2]
+    _, model, scales = stance_model(geometry)
     mask, mask_pointer = _active(active)
     joints_pointer = exact_pointer(joints, (3, 3))
     if joints_pointer is not None:
