@@ -1,8 +1,9 @@
 /* C-loop benchmark of the whole-robot Jacobians (3 legs, J_x 9x6 and J_q): the thesis kernel
  * parloco_strider_jacobians and the general stance kernel parloco_stance_jacobians on STriDER's
- * legs (what strider.jacobians calls), and of the conditioning check, built by
- * bench/bench_strider_jacobian.py against generated/. Prints ns per call of each kernel, ns per
- * conditioning call, and a checksum. */
+ * stance model (what strider.jacobians calls), and of the general conditioning check (what
+ * strider.conditioning calls), built by bench/bench_strider_jacobian.py against generated/ with
+ * the extension's compile flags. Prints ns per call of each kernel, ns per conditioning call,
+ * and a checksum. */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,7 +29,8 @@ int main(int argc, char **argv)
     static const int active[9] = {1, 1, 1, 1, 1, 1, 1, 1, 1};
     const long repeats = argc > 1 ? atol(argv[1]) : 300;
     double geometry[PARLOCO_STRIDER_GEOMETRY_SIZE], model[PARLOCO_STRIDER_MODEL_SIZE];
-    double poe[3 * PARLOCO_LEG_POE_SIZE];
+    double poe[3 * PARLOCO_LEG_POE_SIZE], stance[PARLOCO_STANCE_JACOBIAN_MODEL_SIZE];
+    const double thesis_scales[3] = {1.8, 1.8, 1.8}; /* L3 + L4, as the strider module's model */
     double J_x[54], J_q[9], report[4], checksum = 0.0, best = 1e30, best_general = 1e30,
            best_conditioning = 1e30;
     int leg, k, j, trial;
@@ -42,6 +44,9 @@ int main(int argc, char **argv)
     }
     for (leg = 0; leg < 3; ++leg) {
         parloco_strider_leg_poe(model + PARLOCO_STRIDER_LEG_MODEL_SIZE * leg, poe + PARLOCO_LEG_POE_SIZE * leg);
+    }
+    if (parloco_stance_jacobian_model(poe, thesis_scales, stance) != PARLOCO_OK) {
+        return 1;
     }
     for (k = 0; k < CONFIGURATIONS; ++k) {
         for (j = 0; j < 9; ++j) {
@@ -62,7 +67,7 @@ int main(int argc, char **argv)
         start = now_seconds();
         for (r = 0; r < repeats; ++r) {
             for (k = 0; k < CONFIGURATIONS; ++k) {
-                parloco_stance_jacobians(poe, joints[k], J_x, J_q);
+                parloco_stance_jacobians(stance, joints[k], J_x, J_q);
                 checksum += J_x[31] + J_q[4];
             }
         }
@@ -71,7 +76,7 @@ int main(int argc, char **argv)
         start = now_seconds();
         for (r = 0; r < repeats / 10 + 1; ++r) {
             for (k = 0; k < CONFIGURATIONS; ++k) {
-                parloco_strider_jacobian_conditioning(model, joints[k], active, 1e-9, report);
+                parloco_stance_conditioning(stance, joints[k], active, 1e-9, report);
                 checksum += report[0];
             }
         }
