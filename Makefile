@@ -26,7 +26,8 @@ $(INSTALLED): pyproject.toml setup.py
 	touch $@
 
 # The compiled core: rebuilt whenever generated/ or the cffi build script changes.
-$(BUILT): $(INSTALLED) $(GENERATED_FILES) src/parloco_gen/_build_ffi.py
+$(BUILT): $(INSTALLED) $(GENERATED_FILES) src/parloco_gen/_build_ffi.py src/parloco_gen/_python_calls.c \
+  src/parloco_gen/_python_calls.h
 	$(VPY) -m pip install -q --no-build-isolation --no-deps -e .
 	touch $@
 
@@ -138,13 +139,16 @@ lint: $(INSTALLED)
 	$(VPY) -m mypy src/parloco_gen derive
 	@tmp=$$(mktemp -d) && for cc in gcc clang; do \
 	  if ! command -v $$cc >/dev/null 2>&1; then echo "lint: $$cc not installed, skipped"; continue; fi; \
-	  for opt in -O0 -O1 -O2 -O3 -Os; do for src in generated/*.c; do \
-	    $$cc $(LINT_CFLAGS) $$opt -c $$src -o $$tmp/x.o || { rm -rf $$tmp; exit 1; }; \
-	  done; done; echo "lint: generated/ warning-free with $$cc at -O0 -O1 -O2 -O3 -Os: $(LINT_CFLAGS)"; \
+	  for opt in -O0 -O1 -O2 -O3 -Os; do for src in generated/*.c src/parloco_gen/_python_calls.c; do \
+	    $$cc $(LINT_CFLAGS) $$opt -Igenerated -c $$src -o $$tmp/x.o || { rm -rf $$tmp; exit 1; }; \
+	  done; done; echo "lint: generated/ and _python_calls.c warning-free with $$cc at -O0 -O1 -O2 -O3 -Os: $(LINT_CFLAGS)"; \
 	done; rm -rf $$tmp
 	@if command -v cppcheck >/dev/null 2>&1; then \
 	  cppcheck --std=c99 --enable=warning,style,performance,portability --suppress=variableScope \
-	    --error-exitcode=1 -q generated/ && echo "lint: cppcheck clean on generated/"; \
+	    --error-exitcode=1 -q generated/ && echo "lint: cppcheck clean on generated/" && \
+	  cppcheck --std=c99 --enable=warning,style,performance,portability --suppress=variableScope \
+	    --error-exitcode=1 -q -Igenerated src/parloco_gen/_python_calls.c \
+	    && echo "lint: cppcheck clean on src/parloco_gen/_python_calls.c"; \
 	else echo "lint: cppcheck not installed, skipped"; fi
 
 # Benchmarks print ratios against the baselines a user would otherwise write (scipy for fsolve).

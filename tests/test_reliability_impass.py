@@ -42,7 +42,7 @@ def no_silent_nan(value, path="result"):
         for f in dataclasses.fields(value):
             if f.name not in skip:
                 no_silent_nan(getattr(value, f.name), f"{path}.{f.name}")
-    elif isinstance(value, tuple) and hasattr(value, "_fields"):  # a NamedTuple
+    elif hasattr(value, "_fields") and not isinstance(value, type):  # a NamedTuple or a LazyRecord
         for name in value._fields:
             if name not in skip:
                 no_silent_nan(getattr(value, name), f"{path}.{name}")

@@ -1,7 +1,10 @@
 """cffi out-of-line API build of the generated C core (used by setup.py's cffi_modules).
 
 The declarations come from generated/parloco_cdef.h, written by `make derive` from the same
-templates as the headers, so the Python binding cannot drift from the C.
+templates as the headers, so the Python binding cannot drift from the C. The Python layer's
+single-call entry points (_python_calls.c: the same kernels with their outputs packed into two
+buffers, so a call converts fewer cffi arguments) are declared by _python_calls.h, which is
+both the cdef and the header the extension includes.
 """
 import platform
 import sys
@@ -11,6 +14,7 @@ from cffi import FFI
 
 ROOT = Path(__file__).resolve().parents[2]
 GENERATED = ROOT / "generated"
+PYTHON_CALLS = Path(__file__).resolve().parent / "_python_calls.h"  # and _python_calls.c beside it
 
 # -O3 vectorises the lane-major batch kernels (PARLOCO_LANES poses per loop); no errno and
 # no FP-exception semantics let it turn their selects into SIMD blends. Neither changes a
@@ -26,13 +30,14 @@ DEFINE_MACROS = [("PARLOCO_TARGET_CLONES", "1")] if (
 
 ffibuilder = FFI()
 ffibuilder.cdef((GENERATED / "parloco_cdef.h").read_text(encoding="utf-8"))
+ffibuilder.cdef(PYTHON_CALLS.read_text(encoding="utf-8"))
 _headers = sorted(p.name for p in GENERATED.glob("parloco_*.h") if p.name != "parloco_cdef.h")
 ffibuilder.set_source(
     "parloco_gen._core",
-    "".join(f'#include "{name}"\n' for name in _headers),
+    "".join(f'#include "{name}"\n' for name in [*_headers, PYTHON_CALLS.name]),
     # Paths relative to the project root, as setuptools requires.
-    sources=[f"generated/{p.name}" for p in sorted(GENERATED.glob("*.c"))],
-    include_dirs=["generated"],
+    sources=[f"generated/{p.name}" for p in sorted(GENERATED.glob("*.c"))] + ["src/parloco_gen/_python_calls.c"],
+    include_dirs=["generated", "src/parloco_gen"],
     extra_compile_args=EXTRA_COMPILE_ARGS,
     define_macros=DEFINE_MACROS,
     libraries=["m"],

@@ -37,15 +37,14 @@ import math
 import warnings
 from dataclasses import dataclass, field
 import threading
-from itertools import repeat
-from typing import Mapping, NamedTuple, Optional, Sequence
+from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
 from ._arrays import _DOUBLES, _INTS, as_array, double_ptr, int_ptr, require_finite
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
-from ._lazy_record import LazyFields, _set
+from ._lazy_record import LazyFields, LazyRecord, _set
 
 __all__ = [
     "Geometry",
@@ -444,14 +443,25 @@ def joints_from_pose(pose, contact: str = "parallel", geometry: Optional[Geometr
 # Inverse kinematics
 # ---------------------------------------------------------------------------------------
 
-class Solution(NamedTuple):
+class Solution(LazyRecord):
     """One inverse kinematics branch (immutable; fields compared as a tuple).
 
     theta [rad, (-pi, pi]], d1, d2: actual joints; virtual_joints (3,); pose: o_T_b (4, 4);
     tail_contact: P3 (3,) in the body frame; flags: the bits of :data:`FLAGS`; feasible: all
     four labels hold; method: "virtual_serial" or "forward_model"; residual: the largest
     residual of the six equations of Sec. 9.2 (0 for the closed form, which has none).
+
+    A record with the NamedTuple's behaviour (fields in order, iteration, unpacking, indexing,
+    ``_fields``, ``_asdict``, ``_replace``, ``_make``, pickling; see
+    :class:`parloco_gen._lazy_record.LazyRecord`), not a ``tuple`` subclass. A closed-form
+    branch keeps its call's outputs (one copy shared by the call's branches) and decodes its
+    fields when one is first read: the call costs about its C solve, not twelve numpy arrays.
     """
+
+    _fields = ("theta", "d1", "d2", "virtual_joints", "pose", "tail_contact", "flags", "method", "residual")
+    _field_defaults = {"residual": 0.0}
+    _groups = {name: "all" for name in _fields}
+    __slots__ = _fields + ("_at",)
 
     theta: float
     d1: float
@@ -461,7 +471,24 @@ class Solution(NamedTuple):
     tail_contact: np.ndarray
     flags: int
     method: str
-    residual: float = 0.0
+    residual: float
+
+    def _decode_all(self) -> None:
+        """``_at`` = (outputs, k): branch k of a closed-form call, whose ``outputs`` = [its own
+        copy of the doubles (laid out as the scratch of :func:`_new_ik_scratch`), its ints as a
+        list, its columns or None] its branches share (see :func:`_ik_columns`)."""
+        outputs, k = self._at
+        joints, virtual, tail, pose = outputs[2] or _ik_columns(outputs)
+        theta, d1, d2, virtual_joints, pose_, tail_contact, flags, method, residual = _SOLUTION_SLOTS
+        theta(self, joints[3 * k])
+        d1(self, joints[3 * k + 1])
+        d2(self, joints[3 * k + 2])
+        virtual_joints(self, virtual[k])  # views of the shared copy, as the eager tuples held
+        pose_(self, pose[k])
+        tail_contact(self, tail[k])
+        flags(self, outputs[1][k])
+        method(self, "virtual_serial")
+        residual(self, 0.0)
 
     @property
     def feasible(self) -> bool:
@@ -506,6 +533,10 @@ _MIXED = ("targets {} mix B and y_b: the virtual serial method solves two entrie
 #: Both spellings of every pair of target names, in TARGETS order (the dict fast path).
 _ORDERED = {(a, b): (a, b) for i, a in enumerate(TARGETS) for b in TARGETS[i + 1:]}
 _ORDERED.update({(b, a): (a, b) for (a, b) in list(_ORDERED)})
+#: inverse_kinematics' fast path: a dict's keys as given -> (the pair's C code, the names in
+#: TARGETS order), for the pairs solved in closed form.
+_CLOSED_FORM_PAIRS = {given: (_PAIRS[names], *names) for given, names in _ORDERED.items() if names in _PAIRS}
+_PARALLEL = CONTACTS["parallel"]
 
 
 def _target_pair(targets) -> tuple[tuple[str, str], list]:
@@ -560,6 +591,28 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
     computed in one C loop; items with NaN/inf targets get Status.BAD_INPUT, unreachable ones
     Status.UNREACHABLE and count 0, undetermined ones Status.SINGULAR.
     """
+    closed_form = _CLOSED_FORM_PAIRS.get(tuple(targets)) if type(targets) is dict else None
+    if closed_form is not None and geometry is None and type(contact) is str and method == "virtual_serial":
+        # The common single call (two float targets of a closed-form pair, the default
+        # geometry, a float topology constant) goes straight to C, which checks every input;
+        # a refused or undetermined one takes the path below, whose checks name the problem.
+        pair, first, second = closed_form
+        first, second = targets[first], targets[second]
+        if contact == "parallel":
+            code, topology, misplaced = _PARALLEL, spoke_difference, contact_distance
+        else:
+            code, topology, misplaced = CONTACTS.get(contact), contact_distance, spoke_difference
+        if type(first) is float and type(second) is float and type(topology) is float and misplaced is None \
+                and code is not None:
+            try:
+                doubles, ints, outputs = _ik_scratch.buffers
+            except AttributeError:
+                doubles, ints, outputs = _new_ik_scratch()
+            status = _py_inverse_kinematics(_DEFAULT_GEOMETRY._ptr, code, topology, pair, first, second,  # type: ignore[attr-defined]
+                                            outputs[1], outputs[4])
+            if status != _BAD_INPUT and status != _SINGULAR:
+                flags = ints.tolist()
+                return _lazy_solutions([doubles.copy(), flags, None], flags[_N])
     geo = _geometry(geometry)
     code = _contact(contact)
     names, values = _target_pair(targets)
@@ -618,7 +671,9 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
 # tail contacts (3 N each), poses (16 N); ints = flags (N), then the count. A call copies the
 # doubles out before anything else can run in its thread.
 _ik_scratch = threading.local()
-_new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
+# the single call's entry point (src/parloco_gen/_python_calls.c): outputs in the scratch's
+# two buffers, the targets by value
+_py_inverse_kinematics = lib.parloco_py_impass_inverse_kinematics
 # plain ints: reading an IntEnum member costs ~0.2 us on CPython 3.11, twice per call here
 _BAD_INPUT, _SINGULAR = int(Status.BAD_INPUT), int(Status.SINGULAR)
 
@@ -654,13 +709,33 @@ def _reduced_single(geo, contact, code, topology, pair, names, targets) -> list:
                       SingularConfigurationWarning, stacklevel=3)
     if n == 0:
         return []
-    joints = buffer[:3 * n].tolist()
-    virtual = buffer[3 * _N:3 * _N + 3 * n].reshape(n, 3)
-    tail = buffer[6 * _N:6 * _N + 3 * n].reshape(n, 3)
-    pose = buffer[9 * _N:9 * _N + 16 * n].reshape(n, 4, 4)
-    return list(map(_new_tuple, repeat(Solution, n),
-                    zip(joints[0::3], joints[1::3], joints[2::3], virtual, pose, tail, flags[:n],
-                        repeat("virtual_serial", n), repeat(0.0, n))))
+    return _lazy_solutions([buffer, flags, None], n)
+
+
+def _ik_columns(outputs: list) -> tuple:
+    """The closed-form outputs decoded once for every branch of the call (the first branch
+    read sets ``outputs[2]``): the joints as floats, and the virtual joints (N, 3), tail
+    contacts (N, 3) and poses (N, 4, 4) as views of the call's copy."""
+    doubles = outputs[0]
+    columns = outputs[2] = (doubles[:3 * _N].tolist(), doubles[3 * _N:6 * _N].reshape(_N, 3),
+                            doubles[6 * _N:9 * _N].reshape(_N, 3), doubles[9 * _N:].reshape(_N, 4, 4))
+    return columns
+
+
+# the slots' setters, called directly (cheaper than object.__setattr__ by name)
+_SOLUTION_SLOTS = tuple(getattr(Solution, name).__set__ for name in Solution._fields)
+_set_at = Solution._at.__set__  # type: ignore[attr-defined]
+
+
+def _lazy_solutions(outputs: list, n: int) -> list:
+    """The ``n`` branches of one closed-form call, each holding ``outputs`` (the call's own
+    copy of the doubles, its ints as a list, None) and its index: fields decoded when read."""
+    solutions = []
+    for k in range(n):
+        solution = _new(Solution)
+        _set_at(solution, (outputs, k))
+        solutions.append(solution)
+    return solutions
 
 
 def _label(geo: Geometry, code: int, joints: np.ndarray, pose: np.ndarray):
