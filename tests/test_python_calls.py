@@ -60,11 +60,10 @@ def test_leg_ik_entry_point_equals_the_kernel(strider_robot):
             expected = lib.parloco_leg_rprr_ik(_doubles(leg._poe), _doubles(leg._rprr), _doubles(leg._c_limits),
                                                _doubles(foot), _doubles(joints), _doubles(residual),
                                                _ints(status_out), _ints(within))
-            doubles, ints = np.full(4 * b, -7.0), np.full(2 * b, -7, np.intc)
-            got = lib.parloco_py_leg_rprr_ik(_doubles(model), *foot.tolist(), _doubles(doubles), _ints(ints))
+            out = np.full(6 * b, -7.0)
+            got = lib.parloco_py_leg_rprr_ik(_doubles(model), *foot.tolist(), _doubles(out))
             assert got == expected
-            np.testing.assert_array_equal(doubles, np.concatenate([joints.ravel(), residual]))
-            np.testing.assert_array_equal(ints, np.concatenate([status_out, within]))
+            np.testing.assert_array_equal(out, np.concatenate([joints.ravel(), residual, status_out, within]))
 
 
 def test_impass_ik_entry_point_equals_the_kernel():
@@ -105,19 +104,18 @@ def test_stance_fk_entry_point_equals_the_kernel_on_the_stance_rows(strider_robo
             for m_row, leg in enumerate(stance):
                 marked[leg][~sensed[m_row]] = np.nan  # unsensed readings must not reach the solve
             outputs = {"poses": np.full(16 * m, -7.0), "joints": np.full(9 * m, -7.0), "feet": np.full(9 * m, -7.0),
-                       "residuals": np.full(m, -7.0), "closest": np.full(1, -7.0), "stable": np.full(m, -7, np.intc),
-                       "pose_index": np.full(m, -7, np.intc), "counts": np.full(4, -7, np.intc)}
+                       "residuals": np.full(m, -7.0), "closest": np.full(1, -7.0), "stable": np.zeros(m, np.intc),
+                       "pose_index": np.zeros(m, np.intc), "counts": np.full(4, -7, np.intc)}  # (ints: the entry point starts from 0)
             o, c = outputs, outputs["counts"]
             expected = lib.parloco_stance_forward_displacement(
                 _doubles(poe), _doubles(readings), _ints(c_mask), ffi.NULL, _doubles(world), 1e-6,
                 _doubles(o["poses"]), _doubles(o["joints"]), _doubles(o["feet"]), _doubles(o["residuals"]),
                 _ints(o["stable"]), _ints(c[0:]), _ints(c[1:]), _doubles(o["closest"]), _ints(o["pose_index"]),
                 _ints(c[2:]), _ints(c[3:]))
-            doubles, ints = np.full(35 * m + 1, -7.0), np.full(2 * m + 4, -7, np.intc)
+            out = np.full(37 * m + 5, -7.0)
             got = lib.parloco_py_stance_forward_displacement(
                 _doubles(poe), _doubles(marked), *stance, _ints(c_mask), ffi.NULL, _doubles(world), 1e-6,
-                _doubles(doubles), _ints(ints))
+                _doubles(out))
             assert got == expected == 0
-            np.testing.assert_array_equal(doubles, np.concatenate([o["poses"], o["joints"], o["feet"],
-                                                                   o["residuals"], o["closest"]]))
-            np.testing.assert_array_equal(ints, np.concatenate([o["stable"], o["pose_index"], c]))
+            np.testing.assert_array_equal(out, np.concatenate([o["poses"], o["joints"], o["feet"], o["residuals"],
+                                                               o["closest"], o["stable"], o["pose_index"], c]))

@@ -8,18 +8,24 @@
 #include "_python_calls.h"
 
 /* parloco_leg_rprr_ik. leg_model: the leg's PoE model (21), its R⊥R∥R constants (23) and
- * its limits (6), contiguous; (x, y, z): the foot. doubles: joints (4 x 3), then residuals
- * (4); ints: branch status (4), then within limits (4). */
-int parloco_py_leg_rprr_ik(const double *leg_model, double x, double y, double z, double *doubles,
-                           int *ints)
+ * its limits (6), contiguous; (x, y, z): the foot. out: joints (4 x 3), residuals (4), then
+ * each slot's status and within-limits flag (4 each) as doubles (exact small integers), so that
+ * Python reads the whole result with one conversion. */
+int parloco_py_leg_rprr_ik(const double *leg_model, double x, double y, double z, double *out)
 {
     const double foot[3] = {x, y, z};
-    if (leg_model == NULL || doubles == NULL || ints == NULL) {
+    int flags[2 * PARLOCO_LEG_BRANCHES] = {0};
+    int status, k;
+    if (leg_model == NULL || out == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    return parloco_leg_rprr_ik(leg_model, leg_model + 21, leg_model + 44, foot, doubles,
-                               doubles + 3 * PARLOCO_LEG_BRANCHES, ints,
-                               ints + PARLOCO_LEG_BRANCHES);
+    status = parloco_leg_rprr_ik(leg_model, leg_model + 21, leg_model + 44, foot, out,
+                                 out + 3 * PARLOCO_LEG_BRANCHES, flags,
+                                 flags + PARLOCO_LEG_BRANCHES);
+    for (k = 0; k < 2 * PARLOCO_LEG_BRANCHES; ++k) {
+        out[4 * PARLOCO_LEG_BRANCHES + k] = (double)flags[k];
+    }
+    return status;
 }
 
 /* parloco_impass_inverse_kinematics with targets (first, second). With N =
@@ -41,21 +47,20 @@ int parloco_py_impass_inverse_kinematics(const double *geometry, int contact, do
 
 /* parloco_stance_forward_displacement on the rows leg_i, leg_j, leg_k of joints (one row of
  * three angles per leg), the unsensed readings passed as 0 (the solve ignores them). With
- * M = PARLOCO_STANCE_MAX_FK_SOLUTIONS, doubles: poses (16 M), solution joints (9 M), feet
- * (9 M), residuals (M), closest; ints: stable (M), pose index (M), then n_solutions,
- * n_total, n_poses, consistent. */
+ * M = PARLOCO_STANCE_MAX_FK_SOLUTIONS, out: poses (16 M), solution joints (9 M), feet (9 M),
+ * residuals (M), closest, then as doubles (exact small integers) stable (M), pose index (M),
+ * n_solutions, n_total, n_poses, consistent: the whole result in one buffer. */
 int parloco_py_stance_forward_displacement(const double *poe, const double *joints, int leg_i,
                                            int leg_j, int leg_k, const int *sensed,
                                            const double *foot_distances,
-                                           const double *world_feet, double tolerance,
-                                           double *doubles, int *ints)
+                                           const double *world_feet, double tolerance, double *out)
 {
-    const int m = PARLOCO_STANCE_MAX_FK_SOLUTIONS;
+    enum { M = PARLOCO_STANCE_MAX_FK_SOLUTIONS, FLAGS = 2 * M + 4 };
     const int legs[3] = {leg_i, leg_j, leg_k};
     double readings[9];
-    int row, joint;
-    if (joints == NULL || sensed == NULL || doubles == NULL || ints == NULL || leg_i < 0
-        || leg_j < 0 || leg_k < 0) {
+    int flags[FLAGS] = {0};
+    int row, joint, k, status;
+    if (joints == NULL || sensed == NULL || out == NULL || leg_i < 0 || leg_j < 0 || leg_k < 0) {
         return PARLOCO_BAD_INPUT;
     }
     for (row = 0; row < 3; ++row) {
@@ -64,8 +69,12 @@ int parloco_py_stance_forward_displacement(const double *poe, const double *join
                 sensed[3 * row + joint] ? joints[3 * legs[row] + joint] : 0.0;
         }
     }
-    return parloco_stance_forward_displacement(
-        poe, readings, sensed, foot_distances, world_feet, tolerance, doubles, doubles + 16 * m,
-        doubles + 25 * m, doubles + 34 * m, ints, ints + 2 * m, ints + 2 * m + 1, doubles + 35 * m,
-        ints + m, ints + 2 * m + 2, ints + 2 * m + 3);
+    status = parloco_stance_forward_displacement(
+        poe, readings, sensed, foot_distances, world_feet, tolerance, out, out + 16 * M,
+        out + 25 * M, out + 34 * M, flags, flags + 2 * M, flags + 2 * M + 1, out + 35 * M,
+        flags + M, flags + 2 * M + 2, flags + 2 * M + 3);
+    for (k = 0; k < FLAGS; ++k) {
+        out[35 * M + 1 + k] = (double)flags[k];
+    }
+    return status;
 }

@@ -29,8 +29,9 @@ _JOINTS_AT = MAX_SOLUTIONS * 16
 _FEET_AT = _JOINTS_AT + MAX_SOLUTIONS * 9
 _RESIDUALS_AT = _FEET_AT + MAX_SOLUTIONS * 9
 _CLOSEST_AT = _RESIDUALS_AT + MAX_SOLUTIONS
-_DOUBLES_OUT = _CLOSEST_AT + 1
-_INTS_OUT = 2 * MAX_SOLUTIONS + 4
+_FLAGS_AT = _CLOSEST_AT + 1  # then stable (16,), pose_index (16,) and the four counts, as doubles
+_COUNTS_AT = _FLAGS_AT + 2 * MAX_SOLUTIONS  # n_solutions, total, n_poses, consistent
+_OUT = _COUNTS_AT + 4
 _C_DOUBLES, _C_INTS = ffi.typeof("double[]"), ffi.typeof("int[]")
 _new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
 _BAD_INPUT = int(Status.BAD_INPUT)  # a plain int: cheaper to compare than the IntEnum member
@@ -58,35 +59,36 @@ class StanceSolution(NamedTuple):
 
 
 class _StanceOutputs(LazyFields):
-    """What one single call wrote, owned by its result: ``_doubles`` (the output buffer of
-    doubles, see forward_displacement), ``_ints`` (the int outputs), ``_entry`` (the mask's
-    :class:`_MaskEntry`). The result's fields are decoded from them when first read."""
+    """What one single call wrote, owned by its result: ``_out`` (its copy of the output buffer
+    of parloco_py_stance_forward_displacement, see forward_displacement), ``_entry`` (the
+    mask's :class:`_MaskEntry`). The result's fields are decoded from them when first read."""
 
-    __slots__ = ("_doubles", "_ints", "_entry")
+    __slots__ = ("_out", "_entry")
 
     _groups = {"solutions": "solutions", "poses": "solutions", "total": "counts", "case": "counts",
                "closest": "counts", "consistent": "counts"}
 
     def _decode_solutions(self) -> None:
-        doubles, flags = self._doubles, self._ints.tolist()
-        n = flags[2 * MAX_SOLUTIONS]
-        residuals = doubles[_RESIDUALS_AT:_RESIDUALS_AT + n].tolist()
+        out = self._out
+        n = int(out[_COUNTS_AT])
+        residuals = out[_RESIDUALS_AT:_RESIDUALS_AT + n].tolist()
+        stable = out[_FLAGS_AT:_FLAGS_AT + n].tolist()
+        pose_index = [int(index) for index in out[_FLAGS_AT + MAX_SOLUTIONS:_FLAGS_AT + MAX_SOLUTIONS + n].tolist()]
         # each solution's arrays are its own slices of the result's output buffer (no copies)
-        poses = doubles[:_JOINTS_AT].reshape(MAX_SOLUTIONS, 4, 4)
-        solution_joints = doubles[_JOINTS_AT:_FEET_AT].reshape(MAX_SOLUTIONS, 3, 3)
-        solution_feet = doubles[_FEET_AT:_RESIDUALS_AT].reshape(MAX_SOLUTIONS, 3, 3)
-        solutions = [_new_tuple(StanceSolution, (pose, joints, feet, residual, stable != 0, index))
-                     for pose, joints, feet, residual, stable, index in zip(
-                         poses[:n], solution_joints[:n], solution_feet[:n], residuals, flags[:n],
-                         flags[MAX_SOLUTIONS:MAX_SOLUTIONS + n])]
+        poses = out[:_JOINTS_AT].reshape(MAX_SOLUTIONS, 4, 4)
+        solution_joints = out[_JOINTS_AT:_FEET_AT].reshape(MAX_SOLUTIONS, 3, 3)
+        solution_feet = out[_FEET_AT:_RESIDUALS_AT].reshape(MAX_SOLUTIONS, 3, 3)
+        solutions = [_new_tuple(StanceSolution, (pose, joints, feet, residual, flag != 0.0, index))
+                     for pose, joints, feet, residual, flag, index in zip(
+                         poses[:n], solution_joints[:n], solution_feet[:n], residuals, stable, pose_index)]
         _set(self, "solutions", solutions)
         _set(self, "poses", _distinct_poses(solutions))
 
     def _decode_counts(self) -> None:
-        counts = self._ints[2 * MAX_SOLUTIONS:].tolist()  # n, total, n_poses, consistent
-        _set(self, "total", counts[1])
-        _set(self, "consistent", counts[3] != 0)
-        _set(self, "closest", float(self._doubles[_CLOSEST_AT]))
+        _, total, _, consistent = self._out[_COUNTS_AT:].tolist()
+        _set(self, "total", int(total))
+        _set(self, "consistent", consistent != 0.0)
+        _set(self, "closest", float(self._out[_CLOSEST_AT]))
         _set(self, "case", self._entry.case)
 
     def _decode_sensed(self) -> np.ndarray:
@@ -136,7 +138,8 @@ class _MaskEntry(NamedTuple):
     c_mask_pointer: object
 
 
-# Validated masks by (mask bytes, n_legs, stance legs): few distinct ones occur in a program
+# Validated masks by (mask bytes, stance legs): few distinct ones occur in a program
+_BOOL = np.dtype(np.bool_)
 _MASKS: dict = {}
 _MASKS_KEPT = 4096
 
@@ -144,9 +147,8 @@ _MASKS_KEPT = 4096
 def _mask_entry(robot, sensed, legs) -> _MaskEntry:
     """The validated mask of ``sensed`` for ``legs`` (cached: the checks run once per mask)."""
     key = None
-    n_legs = len(robot.legs)
-    if type(sensed) is np.ndarray and sensed.dtype == np.bool_ and sensed.shape == (n_legs, 3):
-        key = (sensed.tobytes(), n_legs, legs)
+    if type(sensed) is np.ndarray and sensed.dtype is _BOOL and sensed.shape == (len(robot.legs), 3):
+        key = (sensed.tobytes(), legs)  # (the bytes' length says n_legs)
         entry = _MASKS.get(key)
         if entry is not None:
             return entry
@@ -324,19 +326,19 @@ def _batch_feet(value, n: int, shape: tuple, name: str):
     return array
 
 
-# One single call's outputs, per thread (cffi releases the GIL during the solve), with their
-# cffi pointers made once: doubles = poses (16, 4, 4), joints (16, 3, 3), feet (16, 3, 3),
-# residuals (16,), closest; ints = stable (16,), pose_index (16,), the four counts. A call
-# copies them into its result before anything else can run in its thread.
+# One single call's output buffer, per thread (cffi releases the GIL during the solve), as
+# parloco_py_stance_forward_displacement (src/parloco_gen/_python_calls.c) writes it: poses
+# (16, 4, 4), joints (16, 3, 3), feet (16, 3, 3), residuals (16,), closest, then as doubles
+# stable (16,), pose_index (16,) and the four counts; with its cffi pointer made once. A call
+# copies it into its result before anything else can run in its thread.
 _scratch = threading.local()
+_py_forward_displacement = lib.parloco_py_stance_forward_displacement
+_FLOAT64 = np.dtype(np.float64)
 
 
 def _new_scratch():
-    doubles, ints = np.empty(_DOUBLES_OUT), np.zeros(_INTS_OUT, dtype=np.intc)
-    d, n = ffi.from_buffer(_C_DOUBLES, doubles), ffi.from_buffer(_C_INTS, ints)
-    m = MAX_SOLUTIONS
-    _scratch.buffers = (doubles, ints, (d, d + _JOINTS_AT, d + _FEET_AT, d + _RESIDUALS_AT, n, n + 2 * m,
-                                        n + 2 * m + 1, d + _CLOSEST_AT, n + m, n + 2 * m + 2, n + 2 * m + 3))
+    out = np.empty(_OUT)
+    _scratch.buffers = (out, ffi.from_buffer(_C_DOUBLES, out))
     return _scratch.buffers
 
 
@@ -369,11 +371,19 @@ def _check_single(readings: list, tolerance, foot_distances, feet, mask) -> None
                          "on the ground are what constrain the unsensed joints")
 
 
+def _readings(q: np.ndarray, entry: _MaskEntry) -> list:
+    """The stance legs' nine readings of joints ``q`` (n_legs, 3), unsensed ones 0 (for the
+    checks of :func:`_check_single`)."""
+    flat = q.ravel().tolist()
+    flat.append(0.0)
+    return list(map(flat.__getitem__, entry.index))
+
+
 def forward_displacement(robot, joints, sensed, stance, foot_distances=None, feet=None,
                          tolerance: float = 1e-6):
     """See :meth:`parloco_gen.Robot.forward_displacement`."""
     legs = _stance_legs(robot, stance)
-    if type(joints) is np.ndarray and joints.shape == (len(robot.legs), 3) and joints.dtype == np.float64:
+    if type(joints) is np.ndarray and joints.dtype is _FLOAT64 and joints.shape == (len(robot.legs), 3):
         q = joints
     else:
         q = robot._joints(joints)
@@ -391,36 +401,41 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
         return _batch(robot, q, mask, legs, distances, world, tolerance)
     if q.ndim != 2:
         raise ValueError(f"joints must have shape ({robot.n_legs}, 3) or (N, {robot.n_legs}, 3), got {q.shape}")
-    flat = q.ravel().tolist()
-    flat.append(0.0)
-    readings = list(map(flat.__getitem__, entry.index))  # the stance legs' rows, unsensed: 0 (ignored)
+    joints_ptr = exact_pointer(q, q.shape)
+    if joints_ptr is None:  # float64 but not C-contiguous
+        q = np.ascontiguousarray(q)
+        joints_ptr = double_ptr(q)
     # The C solve checks every input (readings, tolerance, feet, mask counts) and refuses a bad
     # one; the Python checks run first only where the fast path needs a conversion, else after
-    # a refusal, to name what is wrong.
+    # a refusal, to name what is wrong. C gathers the stance legs' readings from q's rows.
     distances_ptr = world_ptr = ffi.NULL
     if type(tolerance) is not float or not 0.0 <= tolerance < math.inf or foot_distances is not None:
-        _check_single(readings, tolerance, foot_distances, feet, entry.mask)
+        _check_single(_readings(q, entry), tolerance, foot_distances, feet, entry.mask)
         if foot_distances is not None:
             distances_ptr = double_ptr(_distances(foot_distances))
     if feet is not None:
         world_ptr = exact_pointer(feet, (3, 3))
         if world_ptr is None:  # not a float64 (3, 3) array: checked (in order) and converted first
-            _check_single(readings, tolerance, foot_distances, feet, entry.mask)
+            _check_single(_readings(q, entry), tolerance, foot_distances, feet, entry.mask)
             world_ptr = double_ptr(_world_feet(feet))
     try:
-        doubles, ints, outputs = _scratch.buffers
+        out, out_ptr = _scratch.buffers
     except AttributeError:
-        doubles, ints, outputs = _new_scratch()
-    status = lib.parloco_stance_forward_displacement(robot._stance_poe_pointer(legs), readings,
-                                                     entry.c_mask_pointer, distances_ptr, world_ptr,
-                                                     float(tolerance), *outputs)
+        out, out_ptr = _new_scratch()
+    i, j, k = legs
+    status = _py_forward_displacement(robot._stance_poe_pointer(legs), joints_ptr, i, j, k, entry.c_mask_pointer,
+                                      distances_ptr, world_ptr, float(tolerance), out_ptr)
     if status == _BAD_INPUT:
-        _check_single(readings, tolerance, foot_distances, feet, entry.mask)
+        _check_single(_readings(q, entry), tolerance, foot_distances, feet, entry.mask)
         raise ValueError("forward_displacement: the solver refused the input (a model or reading out of range)")
     result = _new(StanceResult)  # the frozen dataclass: its fields decoded from the outputs when read
-    _set(result, "_doubles", doubles.copy())  # the result's own copy (the next call reuses the scratch)
-    _set(result, "_ints", ints.copy())
-    _set(result, "_entry", entry)
-    _set(result, "status", _STATUS[status])
-    _set(result, "stance", legs)
+    _set_out(result, out.copy())  # the result's own copy (the next call reuses the scratch)
+    _set_entry(result, entry)
+    _set_status(result, _STATUS[status])
+    _set_stance(result, legs)
     return result
+
+
+# the result's slots, set directly (cheaper than object.__setattr__ by name)
+_set_out, _set_entry, _set_status, _set_stance = (getattr(StanceResult, name).__set__
+                                                  for name in ("_out", "_entry", "status", "stance"))

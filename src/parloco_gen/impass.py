@@ -605,11 +605,11 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
         if type(first) is float and type(second) is float and type(topology) is float and misplaced is None \
                 and code is not None:
             try:
-                doubles, ints, outputs = _ik_scratch.buffers
+                doubles, ints, doubles_ptr, ints_ptr = _py_ik_scratch.buffers
             except AttributeError:
-                doubles, ints, outputs = _new_ik_scratch()
-            status = _py_inverse_kinematics(_DEFAULT_GEOMETRY._ptr, code, topology, pair, first, second,  # type: ignore[attr-defined]
-                                            outputs[1], outputs[4])
+                doubles, ints, doubles_ptr, ints_ptr = _new_py_ik_scratch()
+            status = _py_inverse_kinematics(_DEFAULT_GEOMETRY_PTR, code, topology, pair, first, second,
+                                            doubles_ptr, ints_ptr)
             if status != _BAD_INPUT and status != _SINGULAR:
                 flags = ints.tolist()
                 return _lazy_solutions([doubles.copy(), flags, None], flags[_N])
@@ -671,9 +671,19 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
 # tail contacts (3 N each), poses (16 N); ints = flags (N), then the count. A call copies the
 # doubles out before anything else can run in its thread.
 _ik_scratch = threading.local()
-# the single call's entry point (src/parloco_gen/_python_calls.c): outputs in the scratch's
-# two buffers, the targets by value
+# The fast path's entry point (src/parloco_gen/_python_calls.c: the targets by value, the
+# outputs in the two buffers of the scratch above) and its per-thread buffers with pointers.
 _py_inverse_kinematics = lib.parloco_py_impass_inverse_kinematics
+_py_ik_scratch = threading.local()
+_DEFAULT_GEOMETRY_PTR = _DEFAULT_GEOMETRY._ptr  # type: ignore[attr-defined]
+
+
+def _new_py_ik_scratch():
+    doubles, ints = np.empty(25 * _N), np.empty(_N + 1, dtype=np.intc)
+    _py_ik_scratch.buffers = (doubles, ints, ffi.from_buffer(_DOUBLES, doubles), ffi.from_buffer(_INTS, ints))
+    return _py_ik_scratch.buffers
+
+
 # plain ints: reading an IntEnum member costs ~0.2 us on CPython 3.11, twice per call here
 _BAD_INPUT, _SINGULAR = int(Status.BAD_INPUT), int(Status.SINGULAR)
 

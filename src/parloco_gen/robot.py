@@ -27,6 +27,8 @@ from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
 
 BRANCHES = lib.PARLOCO_LEG_BRANCHES
+if BRANCHES != 4:  # an R⊥R∥R leg has four IK branches; leg_inverse_kinematics unpacks four slots
+    raise ImportError(f"parloco_gen._core has PARLOCO_LEG_BRANCHES = {BRANCHES}, expected 4: rebuild it (make build)")
 # Status codes as plain ints: comparing a numpy integer with an IntEnum member costs about
 # 1 us (numpy probes the enum class for its array protocols); these are the same values.
 _OK, _UNREACHABLE, _SINGULAR, _BAD_INPUT = (int(Status.OK), int(Status.UNREACHABLE),
@@ -40,20 +42,22 @@ _from_buffer = ffi.from_buffer
 GENERAL_3R_LABELS = ("branch 1", "branch 2", "branch 3", "branch 4")
 
 
-# One single leg IK's outputs, per thread (cffi releases the GIL during the call): values =
-# joints (B, 3), then residuals (B,); flags = branch status (B,), then within limits (B,); with
-# views of the joints' rows and the cffi pointers made once. A call copies what it returns out
-# of them before anything else can run in its thread.
+# One single leg IK's outputs, per thread (cffi releases the GIL during the call), as
+# parloco_py_leg_rprr_ik writes them: joints (B, 3), residuals (B,), then each slot's status
+# and within-limits flag (B each) as doubles; with views of the joints' rows and the cffi
+# pointer made once. A call copies what it returns out of it before anything else can run in
+# its thread.
 _ik_scratch = threading.local()
 _new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
-_copy = np.ndarray.copy
+_FLOAT64 = np.dtype(np.float64)
+_leg_ik = lib.parloco_py_leg_rprr_ik  # (src/parloco_gen/_python_calls.c: the foot by value)
+_UNREACHABLE_F, _SINGULAR_F = float(_UNREACHABLE), float(_SINGULAR)  # the slot codes as written there
 
 
 def _new_ik_scratch():
-    values, flags = np.empty(BRANCHES * 4), np.empty(2 * BRANCHES, dtype=np.intc)
-    v, f = _from_buffer(_DOUBLES, values), _from_buffer(_INTS, flags)
+    values = np.empty(BRANCHES * 6)
     rows = tuple(values[:3 * BRANCHES].reshape(BRANCHES, 3))
-    _ik_scratch.buffers = (values, flags, rows, (v, v + 3 * BRANCHES, f, f + BRANCHES))
+    _ik_scratch.buffers = (values, rows, _from_buffer(_DOUBLES, values))
     return _ik_scratch.buffers
 
 
@@ -161,6 +165,18 @@ class Robot:
                     _from_buffer(_DOUBLES, leg._c_limits))
         self._pointers[leg.index] = (leg, pointers)
         return pointers
+
+    def _leg_ik_models(self) -> tuple:
+        """Per leg, a cffi pointer to its model, R⊥R∥R constants and limits, contiguous, as
+        parloco_py_leg_rprr_ik takes them (None for a general 3R leg); made once, kept with
+        the legs they are copied from."""
+        kept = self._pointers.get("leg ik")
+        if kept is None or kept[0] is not self.legs:
+            models = [None if leg._rprr is None else np.concatenate([leg._poe, leg._rprr, leg._c_limits])
+                      for leg in self.legs]
+            pointers = tuple(None if model is None else _from_buffer(_DOUBLES, model) for model in models)
+            kept = self._pointers["leg ik"] = (self.legs, pointers, models)
+        return kept[1]
 
     def _stance_poe_pointer(self, legs: tuple):
         """A cffi pointer to :meth:`_stance_poe` of ``legs`` (made once per stance)."""
@@ -373,24 +389,33 @@ class Robot:
         a list of :class:`Branch` in the slot order of ``leg.branch_labels``, empty when the
         foot is out of reach. With feet (N, 3): (joints (N, B, 3), status (N, B)) over the B
         branch slots (status per slot: OK, SINGULAR, UNREACHABLE with NaN joints)."""
-        leg = self.leg(leg)
-        foot_ptr = exact_pointer(foot, (3,))
-        if foot_ptr is not None and leg._rprr is not None:  # one target, as C takes it
+        legs = self.legs
+        leg = legs[leg] if type(leg) is int and 0 <= leg < len(legs) else self.leg(leg)
+        if type(foot) is np.ndarray and foot.shape == (3,) and foot.dtype is _FLOAT64 and leg._rprr is not None:
+            # one float64 target, every slot a branch (the common case): the foot by value to
+            # C, which checks it; the branches built without loops (the general code below
+            # takes what this does not)
             try:
-                values, flags, rows, outputs = _ik_scratch.buffers
+                values, rows, values_ptr = _ik_scratch.buffers
             except AttributeError:
-                values, flags, rows, outputs = _new_ik_scratch()
-            if lib.parloco_leg_rprr_ik(*self._leg_pointers(leg), foot_ptr, *outputs) != _BAD_INPUT:
-                residuals, codes = values[3 * BRANCHES:].tolist(), flags.tolist()
-                status, within = codes[:BRANCHES], codes[BRANCHES:]
-                if _UNREACHABLE not in status:  # every slot a branch: built in C-level loops, each
-                    # branch's joints its own copy of its row (the next call reuses the scratch)
-                    return list(map(_new_tuple, _BRANCH_TYPES, zip(map(_copy, rows), residuals, map(bool, within),
-                                                                   leg.branch_labels, map(_SINGULAR.__eq__, status))))
+                values, rows, values_ptr = _new_ik_scratch()
+            x, y, z = foot.tolist()
+            kept = self._pointers.get("leg ik")
+            model = kept[1][leg.index] if kept is not None and kept[0] is legs else self._leg_ik_models()[leg.index]
+            if _leg_ik(model, x, y, z, values_ptr) != _BAD_INPUT:
+                e0, e1, e2, e3, s0, s1, s2, s3, w0, w1, w2, w3 = values.tolist()[3 * BRANCHES:]
+                if _UNREACHABLE_F != s0 and _UNREACHABLE_F != s1 and _UNREACHABLE_F != s2 and _UNREACHABLE_F != s3:
+                    r0, r1, r2, r3 = rows  # each branch's joints its own copy (the next call reuses the scratch)
+                    l0, l1, l2, l3 = leg.branch_labels
+                    return [_new_tuple(Branch, (r0.copy(), e0, w0 != 0.0, l0, s0 == _SINGULAR_F)),
+                            _new_tuple(Branch, (r1.copy(), e1, w1 != 0.0, l1, s1 == _SINGULAR_F)),
+                            _new_tuple(Branch, (r2.copy(), e2, w2 != 0.0, l2, s2 == _SINGULAR_F)),
+                            _new_tuple(Branch, (r3.copy(), e3, w3 != 0.0, l3, s3 == _SINGULAR_F))]
+                status, within, errors = (s0, s1, s2, s3), (w0, w1, w2, w3), (e0, e1, e2, e3)
                 labels = leg.branch_labels
-                return [_new_tuple(Branch, (rows[k].copy(), residuals[k], within[k] != 0, labels[k],
-                                            status[k] == _SINGULAR))
-                        for k in range(BRANCHES) if status[k] != _UNREACHABLE]
+                return [_new_tuple(Branch, (rows[k].copy(), errors[k], within[k] != 0.0, labels[k],
+                                            status[k] == _SINGULAR_F))
+                        for k in range(BRANCHES) if status[k] != _UNREACHABLE_F]
         target = _as_float(foot, "foot")
         if target.shape[-1:] != (3,):
             raise ValueError(f"foot must have shape (3,) or (N, 3), got {target.shape}")
@@ -749,7 +774,5 @@ def _general_3r_ik(leg: Leg, feet: np.ndarray):
     joints = np.where(found[..., None], fitted, np.nan)
     return joints, np.where(found, residual, np.nan), branch_status, within & found
 
-
-_BRANCH_TYPES = (Branch,) * BRANCHES  # zip's first column for _new_tuple
 
 __all__ = ["Robot", "Leg", "Branch", "BRANCHES"]
