@@ -351,10 +351,14 @@ def read_cases() -> list[tuple[str, Callable[[], object], Callable[[], object]]]
     def fk():
         return impass.forward_kinematics(0.5, 14.0, 10.0)
 
+    def ik():
+        return impass.inverse_kinematics({"h14": 5.336, "h24": 4.438}, contact="parallel", spoke_difference=4.0)
+
     # every field read once, as a user's code reads them (attribute by attribute)
     estimate_fields = operator.attrgetter(*TrackerEstimate._fields)
     stance_fields = operator.attrgetter(*(f.name for f in dataclasses.fields(StanceResult)))
     forward_fields = operator.attrgetter(*(f.name for f in dataclasses.fields(impass.ForwardResult)))
+    solution_fields = operator.attrgetter(*impass.Solution._fields)
 
     def forward_read():
         result = forward()
@@ -371,11 +375,19 @@ def read_cases() -> list[tuple[str, Callable[[], object], Callable[[], object]]]
     def fk_pose():
         return fk().pose
 
+    def ik_read():
+        return [solution_fields(s) for s in ik()]
+
+    def ik_feasible_poses():
+        return [s.pose for s in ik() if s.feasible]
+
     return [("Robot.tracker.step", step, lambda: estimate_fields(step())),
             ("Robot.tracker.step (pose, status)", step, step_pose_status),
             ("Robot.forward_displacement", forward, forward_read),
             ("impass.forward_kinematics", fk, fk_read),
-            ("impass.forward_kinematics (pose)", fk, fk_pose)]
+            ("impass.forward_kinematics (pose)", fk, fk_pose),
+            ("impass.inverse_kinematics", ik, ik_read),
+            ("impass.inverse_kinematics (feasible: pose)", ik, ik_feasible_poses)]
 
 
 class CLoop:
@@ -435,8 +447,9 @@ def main() -> int:
           f"parloco_gen.impass and parloco_gen.Robot (targets: single <= C + {SINGLE_BUDGET_US:g} us, batched <= "
           f"{BATCH_RATIO:g}x the C loop per item; batches of {BATCH:,} items, the forward "
           f"displacement {FK_BATCH:,})")
-    print("load average at the start: {:.2f} {:.2f} {:.2f} on {} cores (the host is shared: "
-          "Python and C rows are timed alternately)".format(*os.getloadavg(), os.cpu_count()))
+    one, five, fifteen = os.getloadavg()
+    print(f"load average at the start: {one:.2f} {five:.2f} {fifteen:.2f} on {os.cpu_count() or '?'} cores (the "
+          "host is shared: Python and C rows are timed alternately)")
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         loop = CLoop(Path(tmp))

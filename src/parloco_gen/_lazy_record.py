@@ -64,8 +64,10 @@ class LazyFields:
         return value
 
 
-class LazyRecord(LazyFields):
-    """Base of the decode-on-read records that replace NamedTuples (see the module docstring)."""
+class Record:
+    """The NamedTuple's protocol for a record whose fields are attributes (see the module
+    docstring), without the decoding: a subclass that decodes through descriptors of its own
+    (no ``__getattr__``, whose presence slows every attribute read) derives from this."""
 
     __slots__ = ()
     _fields: ClassVar[tuple[str, ...]] = ()
@@ -141,6 +143,12 @@ class LazyRecord(LazyFields):
 
     def __reduce__(self):
         return (_rebuild, (type(self), tuple(self)))
+
+
+class LazyRecord(LazyFields, Record):
+    """Base of the decode-on-read records that replace NamedTuples (see the module docstring)."""
+
+    __slots__ = ()
 
 
 def _rebuild(cls, values):

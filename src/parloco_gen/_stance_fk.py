@@ -74,13 +74,15 @@ class _StanceOutputs(LazyFields):
         residuals = out[_RESIDUALS_AT:_RESIDUALS_AT + n].tolist()
         stable = out[_FLAGS_AT:_FLAGS_AT + n].tolist()
         pose_index = [int(index) for index in out[_FLAGS_AT + MAX_SOLUTIONS:_FLAGS_AT + MAX_SOLUTIONS + n].tolist()]
-        # each solution's arrays are its own slices of the result's output buffer (no copies)
+        # each solution's arrays are its own slices of the result's output buffer (no copies);
+        # zip takes the lists first: it stops at the first exhausted one, before numpy's row
+        # iterators, which end on a formatted IndexError that costs as much as a row
         poses = out[:_JOINTS_AT].reshape(MAX_SOLUTIONS, 4, 4)
         solution_joints = out[_JOINTS_AT:_FEET_AT].reshape(MAX_SOLUTIONS, 3, 3)
         solution_feet = out[_FEET_AT:_RESIDUALS_AT].reshape(MAX_SOLUTIONS, 3, 3)
         solutions = [_new_tuple(StanceSolution, (pose, joints, feet, residual, flag != 0.0, index))
-                     for pose, joints, feet, residual, flag, index in zip(
-                         poses[:n], solution_joints[:n], solution_feet[:n], residuals, stable, pose_index)]
+                     for residual, flag, index, pose, joints, feet in zip(
+                         residuals, stable, pose_index, poses, solution_joints, solution_feet)]
         _set(self, "solutions", solutions)
         _set(self, "poses", _distinct_poses(solutions))
 

@@ -44,7 +44,7 @@ import numpy as np
 from ._arrays import _DOUBLES, _INTS, as_array, double_ptr, int_ptr, require_finite
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
-from ._lazy_record import LazyFields, LazyRecord, _set
+from ._lazy_record import LazyFields, Record, _set
 
 __all__ = [
     "Geometry",
@@ -443,7 +443,24 @@ def joints_from_pose(pose, contact: str = "parallel", geometry: Optional[Geometr
 # Inverse kinematics
 # ---------------------------------------------------------------------------------------
 
-class Solution(LazyRecord):
+class _DecodedField:
+    """A field of a closed-form :class:`Solution`: its first read decodes every field of the
+    branch into the instance's ``__dict__`` (where later reads find them first, at the speed
+    of a plain attribute: this descriptor has no ``__set__``)."""
+
+    __slots__ = ("name",)
+
+    def __set_name__(self, owner, name: str) -> None:
+        self.name = name
+
+    def __get__(self, solution, owner=None):
+        if solution is None:
+            return self
+        solution._decode()
+        return solution.__dict__[self.name]
+
+
+class Solution(Record):
     """One inverse kinematics branch (immutable; fields compared as a tuple).
 
     theta [rad, (-pi, pi]], d1, d2: actual joints; virtual_joints (3,); pose: o_T_b (4, 4);
@@ -453,42 +470,34 @@ class Solution(LazyRecord):
 
     A record with the NamedTuple's behaviour (fields in order, iteration, unpacking, indexing,
     ``_fields``, ``_asdict``, ``_replace``, ``_make``, pickling; see
-    :class:`parloco_gen._lazy_record.LazyRecord`), not a ``tuple`` subclass. A closed-form
+    :class:`parloco_gen._lazy_record.Record`), not a ``tuple`` subclass. A closed-form
     branch keeps its call's outputs (one copy shared by the call's branches) and decodes its
     fields when one is first read: the call costs about its C solve, not twelve numpy arrays.
     """
 
     _fields = ("theta", "d1", "d2", "virtual_joints", "pose", "tail_contact", "flags", "method", "residual")
     _field_defaults = {"residual": 0.0}
-    _groups = {name: "all" for name in _fields}
-    __slots__ = _fields + ("_at",)
+    __slots__ = ("_at", "__dict__")  # the fields live in __dict__ (set when made or decoded)
+    _at: tuple  # a closed-form branch's (outputs, k), see _decode
 
-    theta: float
-    d1: float
-    d2: float
-    virtual_joints: np.ndarray
-    pose: np.ndarray
-    tail_contact: np.ndarray
-    flags: int
-    method: str
-    residual: float
+    theta: float = _DecodedField()  # type: ignore[assignment]
+    d1: float = _DecodedField()  # type: ignore[assignment]
+    d2: float = _DecodedField()  # type: ignore[assignment]
+    virtual_joints: np.ndarray = _DecodedField()  # type: ignore[assignment]
+    pose: np.ndarray = _DecodedField()  # type: ignore[assignment]
+    tail_contact: np.ndarray = _DecodedField()  # type: ignore[assignment]
+    flags: int = _DecodedField()  # type: ignore[assignment]
+    method: str = _DecodedField()  # type: ignore[assignment]
+    residual: float = _DecodedField()  # type: ignore[assignment]
 
-    def _decode_all(self) -> None:
+    def _decode(self) -> None:
         """``_at`` = (outputs, k): branch k of a closed-form call, whose ``outputs`` = [its own
         copy of the doubles (laid out as the scratch of :func:`_new_ik_scratch`), its ints as a
         list, its columns or None] its branches share (see :func:`_ik_columns`)."""
         outputs, k = self._at
-        joints, virtual, tail, pose = outputs[2] or _ik_columns(outputs)
-        theta, d1, d2, virtual_joints, pose_, tail_contact, flags, method, residual = _SOLUTION_SLOTS
-        theta(self, joints[3 * k])
-        d1(self, joints[3 * k + 1])
-        d2(self, joints[3 * k + 2])
-        virtual_joints(self, virtual[k])  # views of the shared copy, as the eager tuples held
-        pose_(self, pose[k])
-        tail_contact(self, tail[k])
-        flags(self, outputs[1][k])
-        method(self, "virtual_serial")
-        residual(self, 0.0)
+        theta, d1, d2, flags, virtual_joints, pose, tail_contact = (outputs[2] or _ik_columns(outputs))[k]
+        self.__dict__.update(theta=theta, d1=d1, d2=d2, virtual_joints=virtual_joints, pose=pose,
+                             tail_contact=tail_contact, flags=flags, method="virtual_serial", residual=0.0)
 
     @property
     def feasible(self) -> bool:
@@ -722,18 +731,22 @@ def _reduced_single(geo, contact, code, topology, pair, names, targets) -> list:
     return _lazy_solutions([buffer, flags, None], n)
 
 
-def _ik_columns(outputs: list) -> tuple:
+def _ik_columns(outputs: list) -> list:
     """The closed-form outputs decoded once for every branch of the call (the first branch
-    read sets ``outputs[2]``): the joints as floats, and the virtual joints (N, 3), tail
-    contacts (N, 3) and poses (N, 4, 4) as views of the call's copy."""
-    doubles = outputs[0]
-    columns = outputs[2] = (doubles[:3 * _N].tolist(), doubles[3 * _N:6 * _N].reshape(_N, 3),
-                            doubles[6 * _N:9 * _N].reshape(_N, 3), doubles[9 * _N:].reshape(_N, 4, 4))
+    read sets ``outputs[2]``): per branch (theta, d1, d2, virtual joints (3,), pose (4, 4),
+    tail contact (3,), flags), the arrays views of the call's copy. (zip takes the lists
+    first: it stops at the first exhausted one, before numpy's row iterators, which end on a
+    formatted IndexError that costs as much as a row.)"""
+    doubles, flags = outputs[0], outputs[1]
+    n = flags[_N]
+    joints = doubles[:3 * n].tolist()
+    columns = outputs[2] = list(zip(joints[0::3], joints[1::3], joints[2::3], flags[:n],
+                                    doubles[3 * _N:3 * _N + 3 * n].reshape(n, 3),
+                                    doubles[9 * _N:9 * _N + 16 * n].reshape(n, 4, 4),
+                                    doubles[6 * _N:6 * _N + 3 * n].reshape(n, 3)))
     return columns
 
 
-# the slots' setters, called directly (cheaper than object.__setattr__ by name)
-_SOLUTION_SLOTS = tuple(getattr(Solution, name).__set__ for name in Solution._fields)
 _set_at = Solution._at.__set__  # type: ignore[attr-defined]
 
 
