@@ -53,20 +53,20 @@ ROUNDS = 3
 # layer does beyond the C call, measured on this 2-core host (load average about 3) with
 # timeit loops of the pieces alone. Printed under the tables for the rows that miss.
 WHY_MISSES = {
-    "impass.inverse_kinematics": "a list of 4 Solution NamedTuples, each with three array views of one copy of "
-                                 "the outputs (~2.7 us), the targets' checks (~0.7 us) and the 9-argument cffi call; "
-                                 "kept eager: Solutions that decode their fields when read made the call ~4.5 us "
-                                 "over C (still a miss) and reading all four ~21 us against ~8 us",
-    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, up to 8 Solution tuples",
+    "impass.inverse_kinematics": "one Solution record per branch (~0.25 us each: the fields are decoded when "
+                                 "first read, from columns built once per call), the copy of the outputs and "
+                                 "the 8-argument cffi call (~0.3 us over C)",
+    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, with 8 Solution records (~2 us)",
     "impass.forward_kinematics": "the cffi call and one copy of the 53 outputs; the fields are decoded when read",
     "strider.forward_displacement": "FKResult with one FKSolution per real solution (6 here), each with its "
                                     "arrays, and the distinct poses",
-    "Robot.forward_displacement": "the solve's outputs copied into the result (the fields are decoded when read); "
-                                  "the stance, joints, cached-mask and feet checks (~2-3 us), the 17-argument "
-                                  "cffi call (~1 us), and the C solve itself runs slower between Python's work "
-                                  "than in the C loop (cold caches)",
-    "Robot.leg_inverse_kinematics": "4 Branch tuples (kept NamedTuples), each with its own joints array: ~0.4 us "
-                                    "per branch, and the foot's and scratch pointers (~1 us)",
+    "Robot.forward_displacement": "the joints' and feet's cffi pointers (~0.4 us each), the stance and cached-mask "
+                                  "checks (~0.8 us), the result with one copy of the outputs (~0.9 us; its fields "
+                                  "are decoded when read), and the C solve runs ~1 us slower between Python's "
+                                  "work than in the C loop (cold caches)",
+    "Robot.leg_inverse_kinematics": "4 Branch NamedTuples, each with its own joints array: ~0.45 us per branch "
+                                    "(a numpy array and a tuple subclass each), and the foot's checks and "
+                                    "the packed cffi call (~0.5 us)",
     "Robot.inverse_displacement": "C has no branch choice: the feet into the base frame (numpy matmul, "
                                   "~4-7 us) and the nearest-branch distances (4 ufuncs, ~5 us) run in numpy",
     "Robot.least_squares_pose": "the stance's validation (~2-5 us) and the StancePose dataclass (~2 us)",

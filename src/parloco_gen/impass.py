@@ -444,20 +444,25 @@ def joints_from_pose(pose, contact: str = "parallel", geometry: Optional[Geometr
 # ---------------------------------------------------------------------------------------
 
 class _DecodedField:
-    """A field of a closed-form :class:`Solution`: its first read decodes every field of the
-    branch into the instance's ``__dict__`` (where later reads find them first, at the speed
-    of a plain attribute: this descriptor has no ``__set__``)."""
+    """A field of a closed-form :class:`Solution`: its first read decodes the branch's scalar
+    fields (theta, d1, d2, flags, method, residual: what ``feasible`` and a filter read) or
+    its arrays into the instance's ``__dict__``, where later reads find them first, at the
+    speed of a plain attribute (this descriptor has no ``__set__``)."""
 
-    __slots__ = ("name",)
+    __slots__ = ("name", "decode")
 
     def __set_name__(self, owner, name: str) -> None:
         self.name = name
+        self.decode = owner._decode_arrays if name in _ARRAY_FIELDS else owner._decode_scalars
 
     def __get__(self, solution, owner=None):
         if solution is None:
             return self
-        solution._decode()
+        self.decode(solution)
         return solution.__dict__[self.name]
+
+
+_ARRAY_FIELDS = ("virtual_joints", "pose", "tail_contact")
 
 
 class Solution(Record):
@@ -478,7 +483,7 @@ class Solution(Record):
     _fields = ("theta", "d1", "d2", "virtual_joints", "pose", "tail_contact", "flags", "method", "residual")
     _field_defaults = {"residual": 0.0}
     __slots__ = ("_at", "__dict__")  # the fields live in __dict__ (set when made or decoded)
-    _at: tuple  # a closed-form branch's (outputs, k), see _decode
+    _at: tuple  # a closed-form branch's (outputs, k), see _decode_scalars
 
     theta: float = _DecodedField()  # type: ignore[assignment]
     d1: float = _DecodedField()  # type: ignore[assignment]
@@ -490,14 +495,27 @@ class Solution(Record):
     method: str = _DecodedField()  # type: ignore[assignment]
     residual: float = _DecodedField()  # type: ignore[assignment]
 
-    def _decode(self) -> None:
-        """``_at`` = (outputs, k): branch k of a closed-form call, whose ``outputs`` = [its own
-        copy of the doubles (laid out as the scratch of :func:`_new_ik_scratch`), its ints as a
-        list, its columns or None] its branches share (see :func:`_ik_columns`)."""
+    # A closed-form branch: _at = (outputs, k), branch k of a call whose outputs = [its own copy
+    # of the doubles (laid out as the scratch of _new_ik_scratch), its ints as a list, its
+    # joints as floats or None, its array blocks or None], shared by the call's branches.
+
+    def _decode_scalars(self) -> None:
         outputs, k = self._at
-        theta, d1, d2, flags, virtual_joints, pose, tail_contact = (outputs[2] or _ik_columns(outputs))[k]
-        self.__dict__.update(theta=theta, d1=d1, d2=d2, virtual_joints=virtual_joints, pose=pose,
-                             tail_contact=tail_contact, flags=flags, method="virtual_serial", residual=0.0)
+        joints = outputs[2]
+        if joints is None:
+            joints = outputs[2] = outputs[0][:3 * outputs[1][_N]].tolist()
+        self.__dict__.update(theta=joints[3 * k], d1=joints[3 * k + 1], d2=joints[3 * k + 2], flags=outputs[1][k],
+                             method="virtual_serial", residual=0.0)
+
+    def _decode_arrays(self) -> None:
+        outputs, k = self._at
+        blocks = outputs[3]
+        if blocks is None:  # (an integer index makes a view more cheaply than a slice)
+            doubles = outputs[0]
+            blocks = outputs[3] = (doubles[3 * _N:6 * _N].reshape(_N, 3), doubles[6 * _N:9 * _N].reshape(_N, 3),
+                                   doubles[9 * _N:].reshape(_N, 4, 4))
+        virtual, tail, pose = blocks  # views of the shared copy, as the eager tuples held
+        self.__dict__.update(virtual_joints=virtual[k], tail_contact=tail[k], pose=pose[k])
 
     @property
     def feasible(self) -> bool:
@@ -621,7 +639,7 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
                                             doubles_ptr, ints_ptr)
             if status != _BAD_INPUT and status != _SINGULAR:
                 flags = ints.tolist()
-                return _lazy_solutions([doubles.copy(), flags, None], flags[_N])
+                return _lazy_solutions([doubles.copy(), flags, None, None], flags[_N])
     geo = _geometry(geometry)
     code = _contact(contact)
     names, values = _target_pair(targets)
@@ -728,23 +746,7 @@ def _reduced_single(geo, contact, code, topology, pair, names, targets) -> list:
                       SingularConfigurationWarning, stacklevel=3)
     if n == 0:
         return []
-    return _lazy_solutions([buffer, flags, None], n)
-
-
-def _ik_columns(outputs: list) -> list:
-    """The closed-form outputs decoded once for every branch of the call (the first branch
-    read sets ``outputs[2]``): per branch (theta, d1, d2, virtual joints (3,), pose (4, 4),
-    tail contact (3,), flags), the arrays views of the call's copy. (zip takes the lists
-    first: it stops at the first exhausted one, before numpy's row iterators, which end on a
-    formatted IndexError that costs as much as a row.)"""
-    doubles, flags = outputs[0], outputs[1]
-    n = flags[_N]
-    joints = doubles[:3 * n].tolist()
-    columns = outputs[2] = list(zip(joints[0::3], joints[1::3], joints[2::3], flags[:n],
-                                    doubles[3 * _N:3 * _N + 3 * n].reshape(n, 3),
-                                    doubles[9 * _N:9 * _N + 16 * n].reshape(n, 4, 4),
-                                    doubles[6 * _N:6 * _N + 3 * n].reshape(n, 3)))
-    return columns
+    return _lazy_solutions([buffer, flags, None, None], n)
 
 
 _set_at = Solution._at.__set__  # type: ignore[attr-defined]
@@ -752,7 +754,8 @@ _set_at = Solution._at.__set__  # type: ignore[attr-defined]
 
 def _lazy_solutions(outputs: list, n: int) -> list:
     """The ``n`` branches of one closed-form call, each holding ``outputs`` (the call's own
-    copy of the doubles, its ints as a list, None) and its index: fields decoded when read."""
+    copy of the doubles, its ints as a list, None, None) and its index: fields decoded when
+    read (see Solution._decode_scalars)."""
     solutions = []
     for k in range(n):
         solution = _new(Solution)
