@@ -37,15 +37,14 @@ import math
 import warnings
 from dataclasses import dataclass, field
 import threading
-from itertools import repeat
-from typing import Mapping, NamedTuple, Optional, Sequence
+from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
 from ._arrays import _DOUBLES, _INTS, as_array, double_ptr, int_ptr, require_finite
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
-from ._lazy_record import LazyFields, _set
+from ._lazy_record import LazyFields, Record, _set
 
 __all__ = [
     "Geometry",
@@ -444,24 +443,79 @@ def joints_from_pose(pose, contact: str = "parallel", geometry: Optional[Geometr
 # Inverse kinematics
 # ---------------------------------------------------------------------------------------
 
-class Solution(NamedTuple):
+class _DecodedField:
+    """A field of a closed-form :class:`Solution`: its first read decodes the branch's scalar
+    fields (theta, d1, d2, flags, method, residual: what ``feasible`` and a filter read) or
+    its arrays into the instance's ``__dict__``, where later reads find them first, at the
+    speed of a plain attribute (this descriptor has no ``__set__``)."""
+
+    __slots__ = ("name", "decode")
+
+    def __set_name__(self, owner, name: str) -> None:
+        self.name = name
+        self.decode = owner._decode_arrays if name in _ARRAY_FIELDS else owner._decode_scalars
+
+    def __get__(self, solution, owner=None):
+        if solution is None:
+            return self
+        self.decode(solution)
+        return solution.__dict__[self.name]
+
+
+_ARRAY_FIELDS = ("virtual_joints", "pose", "tail_contact")
+
+
+class Solution(Record):
     """One inverse kinematics branch (immutable; fields compared as a tuple).
 
     theta [rad, (-pi, pi]], d1, d2: actual joints; virtual_joints (3,); pose: o_T_b (4, 4);
     tail_contact: P3 (3,) in the body frame; flags: the bits of :data:`FLAGS`; feasible: all
     four labels hold; method: "virtual_serial" or "forward_model"; residual: the largest
     residual of the six equations of Sec. 9.2 (0 for the closed form, which has none).
+
+    A record with the NamedTuple's behaviour (fields in order, iteration, unpacking, indexing,
+    ``_fields``, ``_asdict``, ``_replace``, ``_make``, pickling; see
+    :class:`parloco_gen._lazy_record.Record`), not a ``tuple`` subclass. A closed-form
+    branch keeps its call's outputs (one copy shared by the call's branches) and decodes its
+    fields when one is first read: the call costs about its C solve, not twelve numpy arrays.
     """
 
-    theta: float
-    d1: float
-    d2: float
-    virtual_joints: np.ndarray
-    pose: np.ndarray
-    tail_contact: np.ndarray
-    flags: int
-    method: str
-    residual: float = 0.0
+    _fields = ("theta", "d1", "d2", "virtual_joints", "pose", "tail_contact", "flags", "method", "residual")
+    _field_defaults = {"residual": 0.0}
+    __slots__ = ("_at", "__dict__")  # the fields live in __dict__ (set when made or decoded)
+    _at: tuple  # a closed-form branch's (outputs, k), see _decode_scalars
+
+    theta: float = _DecodedField()  # type: ignore[assignment]
+    d1: float = _DecodedField()  # type: ignore[assignment]
+    d2: float = _DecodedField()  # type: ignore[assignment]
+    virtual_joints: np.ndarray = _DecodedField()  # type: ignore[assignment]
+    pose: np.ndarray = _DecodedField()  # type: ignore[assignment]
+    tail_contact: np.ndarray = _DecodedField()  # type: ignore[assignment]
+    flags: int = _DecodedField()  # type: ignore[assignment]
+    method: str = _DecodedField()  # type: ignore[assignment]
+    residual: float = _DecodedField()  # type: ignore[assignment]
+
+    # A closed-form branch: _at = (outputs, k), branch k of a call whose outputs = [its own copy
+    # of the doubles (laid out as the scratch of _new_ik_scratch), its ints as a list, its
+    # joints as floats or None, its array blocks or None], shared by the call's branches.
+
+    def _decode_scalars(self) -> None:
+        outputs, k = self._at
+        joints = outputs[2]
+        if joints is None:
+            joints = outputs[2] = outputs[0][:3 * outputs[1][_N]].tolist()
+        self.__dict__.update(theta=joints[3 * k], d1=joints[3 * k + 1], d2=joints[3 * k + 2], flags=outputs[1][k],
+                             method="virtual_serial", residual=0.0)
+
+    def _decode_arrays(self) -> None:
+        outputs, k = self._at
+        blocks = outputs[3]
+        if blocks is None:  # (an integer index makes a view more cheaply than a slice)
+            doubles = outputs[0]
+            blocks = outputs[3] = (doubles[3 * _N:6 * _N].reshape(_N, 3), doubles[6 * _N:9 * _N].reshape(_N, 3),
+                                   doubles[9 * _N:].reshape(_N, 4, 4))
+        virtual, tail, pose = blocks  # views of the shared copy, as the eager tuples held
+        self.__dict__.update(virtual_joints=virtual[k], tail_contact=tail[k], pose=pose[k])
 
     @property
     def feasible(self) -> bool:
@@ -506,6 +560,10 @@ _MIXED = ("targets {} mix B and y_b: the virtual serial method solves two entrie
 #: Both spellings of every pair of target names, in TARGETS order (the dict fast path).
 _ORDERED = {(a, b): (a, b) for i, a in enumerate(TARGETS) for b in TARGETS[i + 1:]}
 _ORDERED.update({(b, a): (a, b) for (a, b) in list(_ORDERED)})
+#: inverse_kinematics' fast path: a dict's keys as given -> (the pair's C code, the names in
+#: TARGETS order), for the pairs solved in closed form.
+_CLOSED_FORM_PAIRS = {given: (_PAIRS[names], *names) for given, names in _ORDERED.items() if names in _PAIRS}
+_PARALLEL = CONTACTS["parallel"]
 
 
 def _target_pair(targets) -> tuple[tuple[str, str], list]:
@@ -560,6 +618,28 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
     computed in one C loop; items with NaN/inf targets get Status.BAD_INPUT, unreachable ones
     Status.UNREACHABLE and count 0, undetermined ones Status.SINGULAR.
     """
+    closed_form = _CLOSED_FORM_PAIRS.get(tuple(targets)) if type(targets) is dict else None
+    if closed_form is not None and geometry is None and type(contact) is str and method == "virtual_serial":
+        # The common single call (two float targets of a closed-form pair, the default
+        # geometry, a float topology constant) goes straight to C, which checks every input;
+        # a refused or undetermined one takes the path below, whose checks name the problem.
+        pair, first, second = closed_form
+        first, second = targets[first], targets[second]
+        if contact == "parallel":
+            code, topology, misplaced = _PARALLEL, spoke_difference, contact_distance
+        else:
+            code, topology, misplaced = CONTACTS.get(contact), contact_distance, spoke_difference
+        if type(first) is float and type(second) is float and type(topology) is float and misplaced is None \
+                and code is not None:
+            try:
+                doubles, ints, doubles_ptr, ints_ptr = _py_ik_scratch.buffers
+            except AttributeError:
+                doubles, ints, doubles_ptr, ints_ptr = _new_py_ik_scratch()
+            status = _py_inverse_kinematics(_DEFAULT_GEOMETRY_PTR, code, topology, pair, first, second,
+                                            doubles_ptr, ints_ptr)
+            if status != _BAD_INPUT and status != _SINGULAR:
+                flags = ints.tolist()
+                return _lazy_solutions([doubles.copy(), flags, None, None], flags[_N])
     geo = _geometry(geometry)
     code = _contact(contact)
     names, values = _target_pair(targets)
@@ -618,7 +698,19 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
 # tail contacts (3 N each), poses (16 N); ints = flags (N), then the count. A call copies the
 # doubles out before anything else can run in its thread.
 _ik_scratch = threading.local()
-_new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
+# The fast path's entry point (src/parloco_gen/_python_calls.c: the targets by value, the
+# outputs in the two buffers of the scratch above) and its per-thread buffers with pointers.
+_py_inverse_kinematics = lib.parloco_py_impass_inverse_kinematics
+_py_ik_scratch = threading.local()
+_DEFAULT_GEOMETRY_PTR = _DEFAULT_GEOMETRY._ptr  # type: ignore[attr-defined]
+
+
+def _new_py_ik_scratch():
+    doubles, ints = np.empty(25 * _N), np.empty(_N + 1, dtype=np.intc)
+    _py_ik_scratch.buffers = (doubles, ints, ffi.from_buffer(_DOUBLES, doubles), ffi.from_buffer(_INTS, ints))
+    return _py_ik_scratch.buffers
+
+
 # plain ints: reading an IntEnum member costs ~0.2 us on CPython 3.11, twice per call here
 _BAD_INPUT, _SINGULAR = int(Status.BAD_INPUT), int(Status.SINGULAR)
 
@@ -654,13 +746,22 @@ def _reduced_single(geo, contact, code, topology, pair, names, targets) -> list:
                       SingularConfigurationWarning, stacklevel=3)
     if n == 0:
         return []
-    joints = buffer[:3 * n].tolist()
-    virtual = buffer[3 * _N:3 * _N + 3 * n].reshape(n, 3)
-    tail = buffer[6 * _N:6 * _N + 3 * n].reshape(n, 3)
-    pose = buffer[9 * _N:9 * _N + 16 * n].reshape(n, 4, 4)
-    return list(map(_new_tuple, repeat(Solution, n),
-                    zip(joints[0::3], joints[1::3], joints[2::3], virtual, pose, tail, flags[:n],
-                        repeat("virtual_serial", n), repeat(0.0, n))))
+    return _lazy_solutions([buffer, flags, None, None], n)
+
+
+_set_at = Solution._at.__set__  # type: ignore[attr-defined]
+
+
+def _lazy_solutions(outputs: list, n: int) -> list:
+    """The ``n`` branches of one closed-form call, each holding ``outputs`` (the call's own
+    copy of the doubles, its ints as a list, None, None) and its index: fields decoded when
+    read (see Solution._decode_scalars)."""
+    solutions = []
+    for k in range(n):
+        solution = _new(Solution)
+        _set_at(solution, (outputs, k))
+        solutions.append(solution)
+    return solutions
 
 
 def _label(geo: Geometry, code: int, joints: np.ndarray, pose: np.ndarray):
