@@ -58,9 +58,12 @@ def robot_module(robot, name: str) -> CModule:
         # the foot-from-trig form serves the R-perp-R-par-R closed form's exact residual only
         wanted = ("_foot", "_foot_jacobian", "_foot_and_jacobian", "_joint_torques",
                   *(() if general else ("_foot_from_trig", "_foot_and_jacobian_from_trig")))
-        functions += [s for s in poe.leg_specs(prefix, substitute=_substitution(poe.POE_MODEL, poe_values),
-                                               static=True)
-                      if s.name.endswith(wanted)]
+        leg_functions = [s for s in poe.leg_specs(prefix, substitute=_substitution(poe.POE_MODEL, poe_values),
+                                                  static=True)
+                         if s.name.endswith(wanted)]
+        functions += leg_functions
+        if not general:  # the batched inverse kinematics' residual and Newton steps, in lanes
+            functions += poe.newton_lane_specs(leg_functions)
         entry = {
             "index": leg.index, "prefix": prefix, "name": leg.name,
             "joint_names": list(leg.joint_names), "structure": leg.structure,
@@ -78,17 +81,19 @@ def robot_module(robot, name: str) -> CModule:
             entry["formulation"] = general_3r_formulation(leg._general)
         else:
             model_values = leg.classification.rprr_model
-            functions += rprr.rprr_specs(f"{prefix}_rprr",
-                                         substitute=_substitution(rprr.RPRR_MODEL, model_values))
+            substitute = _substitution(rprr.RPRR_MODEL, model_values)
+            functions += rprr.rprr_specs(f"{prefix}_rprr", substitute=substitute)
+            functions += rprr.rprr_lane_specs(f"{prefix}_rprr", substitute=substitute)
             entry["model"] = [_c_number(v) for v in model_values]
         legs.append(entry)
     any_general = any(entry["general_model"] is not None for entry in legs)
     any_rprr = any(entry["general_model"] is None for entry in legs)
     # the 3x3 solves work on numbers and are shared by every leg: J^-T tau (statics) always,
     # J^-1 e for the Newton refinement of an R-perp-R-par-R closed form
-    functions += [replace(s, name=s.name.replace(f"{name}_shared", "leg"), static=True)
-                  for s in poe.leg_specs(f"{name}_shared")
-                  if "solve" in s.name and (any_rprr or "transposed" in s.name)]
+    solves = [replace(s, name=s.name.replace(f"{name}_shared", "leg"), static=True)
+              for s in poe.leg_specs(f"{name}_shared")
+              if "solve" in s.name and (any_rprr or "transposed" in s.name)]
+    functions += solves + list(poe.newton_lane_specs(solves) if any_rprr else ())
     upper = name.upper()
     return CModule(
         name=name,

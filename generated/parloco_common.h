@@ -103,7 +103,8 @@ int parloco_check_rigid_transform(const double transform[16]);
 static PARLOCO_KERNEL_INLINE int parloco_atan2_special(double y, double x)
 {
     const double ax = fabs(x), ay = fabs(y), den = ay > ax ? ay : ax;
-    return !(ax <= PARLOCO_ATAN2_LARGE && ay <= PARLOCO_ATAN2_LARGE) || !(den >= PARLOCO_ATAN2_SMALL);
+    /* | not ||: no branch, so that the lanes' test vectorises */
+    return !(ax <= PARLOCO_ATAN2_LARGE) | !(ay <= PARLOCO_ATAN2_LARGE) | !(den >= PARLOCO_ATAN2_SMALL);
 }
 
 /* atan2(y, x) for finite (y, x) not both tiny: octant reduction to |t| <= tan(pi/8), then
@@ -161,17 +162,21 @@ static inline double parloco_atan2(double y, double x)
 }
 
 /* out[k] = parloco_atan2(y[k], x[k]) for k < n: the kernel over all items in one
- * branch-free loop (SIMD when the compiler vectorises it), then the rare special items
- * redone by the C library. */
+ * branch-free loop (SIMD when the compiler vectorises it), then, when the branch-free test
+ * finds any, the rare special items redone by the C library. */
 static PARLOCO_KERNEL_INLINE void parloco_atan2_lanes(size_t n, const double *PARLOCO_RESTRICT y,
                                                        const double *PARLOCO_RESTRICT x,
                                                        double *PARLOCO_RESTRICT out)
 {
     size_t k;
+    int special = 0;
     for (k = 0; k < n; ++k) {
         out[k] = parloco_atan2_kernel(y[k], x[k]);
     }
     for (k = 0; k < n; ++k) {
+        special |= parloco_atan2_special(y[k], x[k]);
+    }
+    for (k = 0; k < n && special; ++k) {
         if (parloco_atan2_special(y[k], x[k])) {
             out[k] = atan2(y[k], x[k]);
         }

@@ -760,6 +760,462 @@ static void leg_rprr_planar_arguments(const double model[23], const double knee[
 }
 
 
+/**
+ * Foot position of one leg from the cosines and sines of its joint angles. PARLOCO_LANES items at once (lane-major arrays).
+ *
+ * Implements thesis Sec. 2.1 generalised: the product of exponentials with (cos, sin) inputs.
+ * Total ops: 153.
+ *
+ * @param[in]  poe product-of-exponentials leg model at zero joint angles in the base frame: unit joint axes w_1, w_2, w_3 (9), a point q_1, q_2, q_3 on each axis (9) [m], the foot p0 (3) [m] (21 doubles)
+ * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) (6 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] foot foot position in the base frame [m] (3 x PARLOCO_LANES doubles, lane-major)
+ */
+static PARLOCO_KERNEL_INLINE void leg_foot_from_trig_lanes(const double poe[21], const double *restrict cos_sin, double *restrict foot)
+{
+    /* Total ops: 153 per lane */
+    int lane;
+    const double w_0 = poe[0];
+    const double w_1 = poe[1];
+    const double w_2 = poe[2];
+    const double w_3 = poe[3];
+    const double w_4 = poe[4];
+    const double w_5 = poe[5];
+    const double w_6 = poe[6];
+    const double w_7 = poe[7];
+    const double w_8 = poe[8];
+    const double q_0 = poe[9];
+    const double q_1 = poe[10];
+    const double q_2 = poe[11];
+    const double q_3 = poe[12];
+    const double q_4 = poe[13];
+    const double q_5 = poe[14];
+    const double q_6 = poe[15];
+    const double q_7 = poe[16];
+    const double q_8 = poe[17];
+    const double p0_0 = poe[18];
+    const double p0_1 = poe[19];
+    const double p0_2 = poe[20];
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double c_0 = cos_sin[0 * PARLOCO_LANES + lane];
+        const double s_0 = cos_sin[1 * PARLOCO_LANES + lane];
+        const double c_1 = cos_sin[2 * PARLOCO_LANES + lane];
+        const double s_1 = cos_sin[3 * PARLOCO_LANES + lane];
+        const double c_2 = cos_sin[4 * PARLOCO_LANES + lane];
+        const double s_2 = cos_sin[5 * PARLOCO_LANES + lane];
+        const double _tmp0 = 1.0 - c_0;
+        const double _tmp1 = 1.0 - c_1;
+        const double _tmp2 = p0_0 - q_6;
+        const double _tmp3 = 1.0 - c_2;
+        const double _tmp4 = p0_2 - q_8;
+        const double _tmp5 = s_2*w_7;
+        const double _tmp6 = _tmp3*w_6;
+        const double _tmp7 = p0_1 - q_7;
+        const double _tmp8 = s_2*w_8;
+        const double _tmp9 = _tmp2*(_tmp3*(w_6*w_6) + c_2) + _tmp4*(_tmp5 + _tmp6*w_8) + _tmp7*(_tmp3*w_6*w_7 - _tmp8) - q_3 + q_6;
+        const double _tmp10 = s_1*w_4;
+        const double _tmp11 = _tmp1*w_3;
+        const double _tmp12 = s_2*w_6;
+        const double _tmp13 = _tmp2*(_tmp3*w_6*w_8 - _tmp5) + _tmp4*(_tmp3*(w_8*w_8) + c_2) + _tmp7*(_tmp12 + _tmp3*w_7*w_8) - q_5 + q_8;
+        const double _tmp14 = s_1*w_5;
+        const double _tmp15 = _tmp2*(_tmp6*w_7 + _tmp8) + _tmp4*(-_tmp12 + _tmp3*w_7*w_8) + _tmp7*(_tmp3*(w_7*w_7) + c_2) - q_4 + q_7;
+        const double _tmp16 = _tmp13*(_tmp10 + _tmp11*w_5) + _tmp15*(_tmp1*w_3*w_4 - _tmp14) + _tmp9*(_tmp1*(w_3*w_3) + c_1) - q_0 + q_3;
+        const double _tmp17 = s_0*w_1;
+        const double _tmp18 = _tmp0*w_0;
+        const double _tmp19 = s_1*w_3;
+        const double _tmp20 = _tmp13*(_tmp1*(w_5*w_5) + c_1) + _tmp15*(_tmp1*w_4*w_5 + _tmp19) + _tmp9*(_tmp1*w_3*w_5 - _tmp10) - q_2 + q_5;
+        const double _tmp21 = s_0*w_2;
+        const double _tmp22 = _tmp13*(_tmp1*w_4*w_5 - _tmp19) + _tmp15*(_tmp1*(w_4*w_4) + c_1) + _tmp9*(_tmp11*w_4 + _tmp14) - q_1 + q_4;
+        const double _tmp23 = s_0*w_0;
+        foot[0 * PARLOCO_LANES + lane] = _tmp16*(_tmp0*(w_0*w_0) + c_0) + _tmp20*(_tmp17 + _tmp18*w_2) + _tmp22*(_tmp0*w_0*w_1 - _tmp21) + q_0;
+        foot[1 * PARLOCO_LANES + lane] = _tmp16*(_tmp18*w_1 + _tmp21) + _tmp20*(_tmp0*w_1*w_2 - _tmp23) + _tmp22*(_tmp0*(w_1*w_1) + c_0) + q_1;
+        foot[2 * PARLOCO_LANES + lane] = _tmp16*(_tmp0*w_0*w_2 - _tmp17) + _tmp20*(_tmp0*(w_2*w_2) + c_0) + _tmp22*(_tmp0*w_1*w_2 + _tmp23) + q_2;
+    }
+}
+
+
+/**
+ * Foot position and foot Jacobian of one leg from the cosines and sines of its angles. PARLOCO_LANES items at once (lane-major arrays).
+ *
+ * Implements thesis Sec. 2.1 and Ch. 4 generalised, with (cos, sin) inputs (Newton steps without trigonometry).
+ * Total ops: 354.
+ *
+ * @param[in]  poe product-of-exponentials leg model at zero joint angles in the base frame: unit joint axes w_1, w_2, w_3 (9), a point q_1, q_2, q_3 on each axis (9) [m], the foot p0 (3) [m] (21 doubles)
+ * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) (6 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] foot foot position in the base frame [m] (3 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] jacobian 3x3 row-major foot Jacobian [m/rad] (9 x PARLOCO_LANES doubles, lane-major)
+ */
+static PARLOCO_KERNEL_INLINE void leg_foot_and_jacobian_from_trig_lanes(const double poe[21], const double *restrict cos_sin, double *restrict foot, double *restrict jacobian)
+{
+    /* Total ops: 354 per lane */
+    int lane;
+    const double w_0 = poe[0];
+    const double w_1 = poe[1];
+    const double w_2 = poe[2];
+    const double w_3 = poe[3];
+    const double w_4 = poe[4];
+    const double w_5 = poe[5];
+    const double w_6 = poe[6];
+    const double w_7 = poe[7];
+    const double w_8 = poe[8];
+    const double q_0 = poe[9];
+    const double q_1 = poe[10];
+    const double q_2 = poe[11];
+    const double q_3 = poe[12];
+    const double q_4 = poe[13];
+    const double q_5 = poe[14];
+    const double q_6 = poe[15];
+    const double q_7 = poe[16];
+    const double q_8 = poe[17];
+    const double p0_0 = poe[18];
+    const double p0_1 = poe[19];
+    const double p0_2 = poe[20];
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double c_0 = cos_sin[0 * PARLOCO_LANES + lane];
+        const double s_0 = cos_sin[1 * PARLOCO_LANES + lane];
+        const double c_1 = cos_sin[2 * PARLOCO_LANES + lane];
+        const double s_1 = cos_sin[3 * PARLOCO_LANES + lane];
+        const double c_2 = cos_sin[4 * PARLOCO_LANES + lane];
+        const double s_2 = cos_sin[5 * PARLOCO_LANES + lane];
+        const double _tmp0 = (w_0*w_0);
+        const double _tmp1 = 1.0 - c_0;
+        const double _tmp2 = _tmp0*_tmp1 + c_0;
+        const double _tmp3 = (w_3*w_3);
+        const double _tmp4 = 1.0 - c_1;
+        const double _tmp5 = _tmp3*_tmp4 + c_1;
+        const double _tmp6 = p0_0 - q_6;
+        const double _tmp7 = (w_6*w_6);
+        const double _tmp8 = 1.0 - c_2;
+        const double _tmp9 = p0_2 - q_8;
+        const double _tmp10 = s_2*w_7;
+        const double _tmp11 = _tmp8*w_6;
+        const double _tmp12 = p0_1 - q_7;
+        const double _tmp13 = s_2*w_8;
+        const double _tmp14 = _tmp12*(-_tmp13 + _tmp8*w_6*w_7) + _tmp6*(_tmp7*_tmp8 + c_2) + _tmp9*(_tmp10 + _tmp11*w_8) - q_3 + q_6;
+        const double _tmp15 = s_1*w_4;
+        const double _tmp16 = _tmp4*w_3;
+        const double _tmp17 = _tmp15 + _tmp16*w_5;
+        const double _tmp18 = (w_8*w_8);
+        const double _tmp19 = s_2*w_6;
+        const double _tmp20 = _tmp12*(_tmp19 + _tmp8*w_7*w_8) + _tmp6*(-_tmp10 + _tmp8*w_6*w_8) + _tmp9*(_tmp18*_tmp8 + c_2) - q_5 + q_8;
+        const double _tmp21 = s_1*w_5;
+        const double _tmp22 = -_tmp21 + _tmp4*w_3*w_4;
+        const double _tmp23 = (w_7*w_7);
+        const double _tmp24 = _tmp12*(_tmp23*_tmp8 + c_2) + _tmp6*(_tmp11*w_7 + _tmp13) + _tmp9*(-_tmp19 + _tmp8*w_7*w_8) - q_4 + q_7;
+        const double _tmp25 = _tmp14*_tmp5 + _tmp17*_tmp20 + _tmp22*_tmp24 - q_0 + q_3;
+        const double _tmp26 = s_0*w_1;
+        const double _tmp27 = _tmp1*w_0;
+        const double _tmp28 = _tmp26 + _tmp27*w_2;
+        const double _tmp29 = (w_5*w_5);
+        const double _tmp30 = _tmp29*_tmp4 + c_1;
+        const double _tmp31 = s_1*w_3;
+        const double _tmp32 = _tmp31 + _tmp4*w_4*w_5;
+        const double _tmp33 = -_tmp15 + _tmp4*w_3*w_5;
+        const double _tmp34 = _tmp14*_tmp33 + _tmp20*_tmp30 + _tmp24*_tmp32 - q_2 + q_5;
+        const double _tmp35 = s_0*w_2;
+        const double _tmp36 = _tmp1*w_0*w_1 - _tmp35;
+        const double _tmp37 = (w_4*w_4);
+        const double _tmp38 = _tmp37*_tmp4 + c_1;
+        const double _tmp39 = _tmp16*w_4 + _tmp21;
+        const double _tmp40 = -_tmp31 + _tmp4*w_4*w_5;
+        const double _tmp41 = _tmp14*_tmp39 + _tmp20*_tmp40 + _tmp24*_tmp38 - q_1 + q_4;
+        const double _tmp42 = (w_1*w_1);
+        const double _tmp43 = _tmp1*_tmp42 + c_0;
+        const double _tmp44 = _tmp27*w_1 + _tmp35;
+        const double _tmp45 = s_0*w_0;
+        const double _tmp46 = _tmp1*w_1*w_2 - _tmp45;
+        const double _tmp47 = (w_2*w_2);
+        const double _tmp48 = _tmp1*_tmp47 + c_0;
+        const double _tmp49 = _tmp1*w_1*w_2 + _tmp45;
+        const double _tmp50 = _tmp1*w_0*w_2 - _tmp26;
+        const double _tmp51 = _tmp34*w_1;
+        const double _tmp52 = _tmp41*w_2;
+        const double _tmp53 = _tmp41*w_0;
+        const double _tmp54 = _tmp34*w_0;
+        const double _tmp55 = _tmp20*w_4;
+        const double _tmp56 = _tmp24*w_5;
+        const double _tmp57 = _tmp55 - _tmp56;
+        const double _tmp58 = _tmp24*w_3;
+        const double _tmp59 = _tmp14*w_4;
+        const double _tmp60 = _tmp58 - _tmp59;
+        const double _tmp61 = _tmp20*w_3;
+        const double _tmp62 = _tmp14*w_5 - _tmp61;
+        const double _tmp63 = _tmp14*(1.0 - _tmp3) - _tmp58*w_4 - _tmp61*w_5;
+        const double _tmp64 = -_tmp14*w_3*w_5 + _tmp20*(1.0 - _tmp29) - _tmp56*w_4;
+        const double _tmp65 = _tmp24*(1.0 - _tmp37) - _tmp55*w_5 - _tmp59*w_3;
+        const double _tmp66 = _tmp9*w_7;
+        const double _tmp67 = _tmp12*w_8;
+        const double _tmp68 = _tmp66 - _tmp67;
+        const double _tmp69 = _tmp12*w_6;
+        const double _tmp70 = _tmp6*w_7;
+        const double _tmp71 = _tmp69 - _tmp70;
+        const double _tmp72 = _tmp9*w_6;
+        const double _tmp73 = _tmp6*w_8 - _tmp72;
+        const double _tmp74 = _tmp17*_tmp71 + _tmp22*_tmp73 + _tmp5*_tmp68;
+        const double _tmp75 = _tmp30*_tmp71 + _tmp32*_tmp73 + _tmp33*_tmp68;
+        const double _tmp76 = _tmp38*_tmp73 + _tmp39*_tmp68 + _tmp40*_tmp71;
+        const double _tmp77 = _tmp6*(1.0 - _tmp7) - _tmp69*w_7 - _tmp72*w_8;
+        const double _tmp78 = -_tmp6*w_6*w_8 - _tmp67*w_7 + _tmp9*(1.0 - _tmp18);
+        const double _tmp79 = _tmp12*(1.0 - _tmp23) - _tmp66*w_8 - _tmp70*w_6;
+        const double _tmp80 = _tmp17*_tmp78 + _tmp22*_tmp79 + _tmp5*_tmp77;
+        const double _tmp81 = _tmp30*_tmp78 + _tmp32*_tmp79 + _tmp33*_tmp77;
+        const double _tmp82 = _tmp38*_tmp79 + _tmp39*_tmp77 + _tmp40*_tmp78;
+        const double _tmp83 = _tmp25*w_1;
+        foot[0 * PARLOCO_LANES + lane] = _tmp2*_tmp25 + _tmp28*_tmp34 + _tmp36*_tmp41 + q_0;
+        foot[1 * PARLOCO_LANES + lane] = _tmp25*_tmp44 + _tmp34*_tmp46 + _tmp41*_tmp43 + q_1;
+        foot[2 * PARLOCO_LANES + lane] = _tmp25*_tmp50 + _tmp34*_tmp48 + _tmp41*_tmp49 + q_2;
+        jacobian[0 * PARLOCO_LANES + lane] = c_0*(_tmp51 - _tmp52) - s_0*(_tmp25*(1.0 - _tmp0) - _tmp53*w_1 - _tmp54*w_2);
+        jacobian[1 * PARLOCO_LANES + lane] = c_1*(_tmp2*_tmp57 + _tmp28*_tmp60 + _tmp36*_tmp62) - s_1*(_tmp2*_tmp63 + _tmp28*_tmp64 + _tmp36*_tmp65);
+        jacobian[2 * PARLOCO_LANES + lane] = c_2*(_tmp2*_tmp74 + _tmp28*_tmp75 + _tmp36*_tmp76) - s_2*(_tmp2*_tmp80 + _tmp28*_tmp81 + _tmp36*_tmp82);
+        jacobian[3 * PARLOCO_LANES + lane] = c_0*(_tmp25*w_2 - _tmp54) - s_0*(_tmp41*(1.0 - _tmp42) - _tmp51*w_2 - _tmp83*w_0);
+        jacobian[4 * PARLOCO_LANES + lane] = c_1*(_tmp43*_tmp62 + _tmp44*_tmp57 + _tmp46*_tmp60) - s_1*(_tmp43*_tmp65 + _tmp44*_tmp63 + _tmp46*_tmp64);
+        jacobian[5 * PARLOCO_LANES + lane] = c_2*(_tmp43*_tmp76 + _tmp44*_tmp74 + _tmp46*_tmp75) - s_2*(_tmp43*_tmp82 + _tmp44*_tmp80 + _tmp46*_tmp81);
+        jacobian[6 * PARLOCO_LANES + lane] = c_0*(_tmp53 - _tmp83) - s_0*(-_tmp25*w_0*w_2 + _tmp34*(1.0 - _tmp47) - _tmp52*w_1);
+        jacobian[7 * PARLOCO_LANES + lane] = c_1*(_tmp48*_tmp60 + _tmp49*_tmp62 + _tmp50*_tmp57) - s_1*(_tmp48*_tmp64 + _tmp49*_tmp65 + _tmp50*_tmp63);
+        jacobian[8 * PARLOCO_LANES + lane] = c_2*(_tmp48*_tmp75 + _tmp49*_tmp76 + _tmp50*_tmp74) - s_2*(_tmp48*_tmp81 + _tmp49*_tmp82 + _tmp50*_tmp80);
+    }
+}
+
+
+/**
+ * det J and adj(J) b: the solution of J x = b is adj(J) b / det J. PARLOCO_LANES items at once (lane-major arrays).
+ *
+ * Implements thesis Cramer's rule (Newton steps on the foot equations).
+ * Total ops: 54.
+ *
+ * @param[in]  jacobian 3x3 row-major foot Jacobian J [m/rad] (9 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  rhs right-hand side b (3 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] terms (det J, then adj(J) b (3)) (4 x PARLOCO_LANES doubles, lane-major)
+ */
+static PARLOCO_KERNEL_INLINE void leg_solve_terms_lanes(const double *restrict jacobian, const double *restrict rhs, double *restrict terms)
+{
+    /* Total ops: 54 per lane */
+    int lane;
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double J_0 = jacobian[0 * PARLOCO_LANES + lane];
+        const double J_1 = jacobian[1 * PARLOCO_LANES + lane];
+        const double J_2 = jacobian[2 * PARLOCO_LANES + lane];
+        const double J_3 = jacobian[3 * PARLOCO_LANES + lane];
+        const double J_4 = jacobian[4 * PARLOCO_LANES + lane];
+        const double J_5 = jacobian[5 * PARLOCO_LANES + lane];
+        const double J_6 = jacobian[6 * PARLOCO_LANES + lane];
+        const double J_7 = jacobian[7 * PARLOCO_LANES + lane];
+        const double J_8 = jacobian[8 * PARLOCO_LANES + lane];
+        const double b_0 = rhs[0 * PARLOCO_LANES + lane];
+        const double b_1 = rhs[1 * PARLOCO_LANES + lane];
+        const double b_2 = rhs[2 * PARLOCO_LANES + lane];
+        const double _tmp0 = J_4*J_8;
+        const double _tmp1 = J_1*J_5;
+        const double _tmp2 = J_5*J_7;
+        const double _tmp3 = J_1*J_8;
+        const double _tmp4 = J_2*J_4;
+        terms[0 * PARLOCO_LANES + lane] = J_0*_tmp0 - J_0*_tmp2 + J_2*J_3*J_7 - J_3*_tmp3 + J_6*_tmp1 - J_6*_tmp4;
+        terms[1 * PARLOCO_LANES + lane] = b_0*(_tmp0 - _tmp2) + b_1*(J_2*J_7 - _tmp3) + b_2*(_tmp1 - _tmp4);
+        terms[2 * PARLOCO_LANES + lane] = b_0*(-J_3*J_8 + J_5*J_6) + b_1*(J_0*J_8 - J_2*J_6) + b_2*(-J_0*J_5 + J_2*J_3);
+        terms[3 * PARLOCO_LANES + lane] = b_0*(J_3*J_7 - J_4*J_6) + b_1*(-J_0*J_7 + J_1*J_6) + b_2*(J_0*J_4 - J_1*J_3);
+    }
+}
+
+
+/**
+ * The foot in the leg's canonical frame and the first joint's reach. PARLOCO_LANES items at once (lane-major arrays).
+ *
+ * Implements thesis Eqs. 2.1-2.4 generalised: p_c = R_c (p - o_c); y^2 + z^2 - d^2.
+ * Total ops: 23.
+ *
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  foot foot target in the base frame [m] (3 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] point (x, y, z, y^2 + z^2 - d^2) [m, m^2] (4 x PARLOCO_LANES doubles, lane-major)
+ */
+static PARLOCO_KERNEL_INLINE void leg_rprr_leg_frame_point_lanes(const double model[23], const double *restrict foot, double *restrict point)
+{
+    /* Total ops: 23 per lane */
+    int lane;
+    const double R_c_0 = model[0];
+    const double R_c_1 = model[1];
+    const double R_c_2 = model[2];
+    const double R_c_3 = model[3];
+    const double R_c_4 = model[4];
+    const double R_c_5 = model[5];
+    const double R_c_6 = model[6];
+    const double R_c_7 = model[7];
+    const double R_c_8 = model[8];
+    const double o_c_0 = model[9];
+    const double o_c_1 = model[10];
+    const double o_c_2 = model[11];
+    const double d = model[12];
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double foot_0 = foot[0 * PARLOCO_LANES + lane];
+        const double foot_1 = foot[1 * PARLOCO_LANES + lane];
+        const double foot_2 = foot[2 * PARLOCO_LANES + lane];
+        const double _tmp0 = foot_0 - o_c_0;
+        const double _tmp1 = foot_1 - o_c_1;
+        const double _tmp2 = foot_2 - o_c_2;
+        const double _tmp3 = R_c_3*_tmp0 + R_c_4*_tmp1 + R_c_5*_tmp2;
+        const double _tmp4 = R_c_6*_tmp0 + R_c_7*_tmp1 + R_c_8*_tmp2;
+        point[0 * PARLOCO_LANES + lane] = R_c_0*_tmp0 + R_c_1*_tmp1 + R_c_2*_tmp2;
+        point[1 * PARLOCO_LANES + lane] = _tmp3;
+        point[2 * PARLOCO_LANES + lane] = _tmp4;
+        point[3 * PARLOCO_LANES + lane] = (_tmp3*_tmp3) + (_tmp4*_tmp4) - (d*d);
+    }
+}
+
+
+/**
+ * The planar 2R reach of joints 2 and 3 for one first-joint branch. PARLOCO_LANES items at once (lane-major arrays).
+ *
+ * Implements thesis Eq. 2.7 generalised: c = |D|^2 - L1^2 - L2^2, disc = (2 L1 L2)^2 - c^2.
+ * Total ops: 13.
+ *
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  xs x of the foot in the canonical frame [m] (1 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  Zs Z = +-sqrt(y^2 + z^2 - d^2) of the branch [m] (1 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] knee (D_x, D_z, c, disc) [m, m, m^2, m^4] (4 x PARLOCO_LANES doubles, lane-major)
+ */
+static PARLOCO_KERNEL_INLINE void leg_rprr_knee_terms_lanes(const double model[23], const double *restrict xs, const double *restrict Zs, double *restrict knee)
+{
+    /* Total ops: 13 per lane */
+    int lane;
+    const double a_x = model[13];
+    const double a_z = model[14];
+    const double L1 = model[15];
+    const double L2 = model[16];
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double x = xs[0 * PARLOCO_LANES + lane];
+        const double Z = Zs[0 * PARLOCO_LANES + lane];
+        const double _tmp0 = -a_x + x;
+        const double _tmp1 = Z - a_z;
+        const double _tmp2 = (L1*L1);
+        const double _tmp3 = (L2*L2);
+        const double _tmp4 = (_tmp0*_tmp0) + (_tmp1*_tmp1) - _tmp2 - _tmp3;
+        knee[0 * PARLOCO_LANES + lane] = _tmp0;
+        knee[1 * PARLOCO_LANES + lane] = _tmp1;
+        knee[2 * PARLOCO_LANES + lane] = _tmp4;
+        knee[3 * PARLOCO_LANES + lane] = 4.0*_tmp2*_tmp3 - (_tmp4*_tmp4);
+    }
+}
+
+
+/**
+ * Arguments of the atan2 of the first joint angle for one first-joint branch. PARLOCO_LANES items at once (lane-major arrays).
+ *
+ * Implements thesis Eq. 2.5 generalised (one atan2).
+ * Total ops: 6.
+ *
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  ys y of the foot in the canonical frame [m] (1 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  zs z of the foot in the canonical frame [m] (1 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  Zs Z of the first-joint branch [m] (1 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] arguments (y, x) with theta1 = atan2(y, x) (2 x PARLOCO_LANES doubles, lane-major)
+ */
+static PARLOCO_KERNEL_INLINE void leg_rprr_first_joint_arguments_lanes(const double model[23], const double *restrict ys, const double *restrict zs, const double *restrict Zs, double *restrict arguments)
+{
+    /* Total ops: 6 per lane */
+    int lane;
+    const double d = model[12];
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double y = ys[0 * PARLOCO_LANES + lane];
+        const double z = zs[0 * PARLOCO_LANES + lane];
+        const double Z = Zs[0 * PARLOCO_LANES + lane];
+        arguments[0 * PARLOCO_LANES + lane] = -Z*y + d*z;
+        arguments[1 * PARLOCO_LANES + lane] = Z*z + d*y;
+    }
+}
+
+
+/**
+ * Squared norm of the first joint's atan2 arguments (both first-joint branches). PARLOCO_LANES items at once (lane-major arrays).
+ *
+ * Implements thesis Eq. 2.5 generalised: |(y1, x1)|^2 = (y^2 + z^2)(Z^2 + d^2), for cos/sin of theta1.
+ * Total ops: 6.
+ *
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  ys y of the foot in the canonical frame [m] (1 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  zs z of the foot in the canonical frame [m] (1 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  Z2s Z^2 = max(y^2 + z^2 - d^2, 0) [m^2] (1 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] norm |(y1, x1)|^2 [m^4] (1 x PARLOCO_LANES doubles, lane-major)
+ */
+static PARLOCO_KERNEL_INLINE void leg_rprr_first_joint_norm_lanes(const double model[23], const double *restrict ys, const double *restrict zs, const double *restrict Z2s, double *restrict norm)
+{
+    /* Total ops: 6 per lane */
+    int lane;
+    const double d = model[12];
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double y = ys[0 * PARLOCO_LANES + lane];
+        const double z = zs[0 * PARLOCO_LANES + lane];
+        const double Z2 = Z2s[0 * PARLOCO_LANES + lane];
+        norm[0 * PARLOCO_LANES + lane] = (Z2 + (d*d))*((y*y) + (z*z));
+    }
+}
+
+
+/**
+ * Squared norms of the atan2 arguments of theta2 and theta3 (both knee branches). PARLOCO_LANES items at once (lane-major arrays).
+ *
+ * Implements thesis Eqs. 2.6, 2.8 generalised: the norms of planar_arguments, for cos/sin of theta2, theta3.
+ * Total ops: 19.
+ *
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  knee (D_x, D_z, c) of the knee terms (3 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  root2s root^2 = max(disc, 0) of the first-joint branch [m^4] (1 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] norms (|(y2, x2)|^2, |(y3, x3)|^2) (2 x PARLOCO_LANES doubles, lane-major)
+ */
+static PARLOCO_KERNEL_INLINE void leg_rprr_planar_norms_lanes(const double model[23], const double *restrict knee, const double *restrict root2s, double *restrict norms)
+{
+    /* Total ops: 19 per lane */
+    int lane;
+    const double L1 = model[15];
+    const double cos_beta1 = model[17];
+    const double sin_beta1 = model[18];
+    const double cos_beta12 = model[19];
+    const double sin_beta12 = model[20];
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double D_x = knee[0 * PARLOCO_LANES + lane];
+        const double D_z = knee[1 * PARLOCO_LANES + lane];
+        const double c = knee[2 * PARLOCO_LANES + lane];
+        const double root2 = root2s[0 * PARLOCO_LANES + lane];
+        norms[0 * PARLOCO_LANES + lane] = ((D_x*D_x) + (D_z*D_z))*((cos_beta1*cos_beta1) + (sin_beta1*sin_beta1))*(root2 + ((2.0*(L1*L1) + c)*(2.0*(L1*L1) + c)));
+        norms[1 * PARLOCO_LANES + lane] = ((c*c) + root2)*((cos_beta12*cos_beta12) + (sin_beta12*sin_beta12));
+    }
+}
+
+
+/**
+ * Arguments of the atan2 of the second and third joint angles for one knee branch. PARLOCO_LANES items at once (lane-major arrays).
+ *
+ * Implements thesis Eqs. 2.6, 2.8 generalised (one atan2 per angle).
+ * Total ops: 23.
+ *
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  knee (D_x, D_z, c) of the knee terms (3 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  roots +-sqrt(disc) = 2 L1 L2 sin(gamma) of the knee branch (1 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] arguments (y2, x2, y3, x3) with theta_k = atan2(y_k, x_k) (4 x PARLOCO_LANES doubles, lane-major)
+ */
+static PARLOCO_KERNEL_INLINE void leg_rprr_planar_arguments_lanes(const double model[23], const double *restrict knee, const double *restrict roots, double *restrict arguments)
+{
+    /* Total ops: 23 per lane */
+    int lane;
+    const double L1 = model[15];
+    const double cos_beta1 = model[17];
+    const double sin_beta1 = model[18];
+    const double cos_beta12 = model[19];
+    const double sin_beta12 = model[20];
+    const double s3 = model[21];
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double D_x = knee[0 * PARLOCO_LANES + lane];
+        const double D_z = knee[1 * PARLOCO_LANES + lane];
+        const double c = knee[2 * PARLOCO_LANES + lane];
+        const double root = roots[0 * PARLOCO_LANES + lane];
+        const double _tmp0 = 2.0*(L1*L1) + c;
+        const double _tmp1 = -D_x*root - D_z*_tmp0;
+        const double _tmp2 = D_x*_tmp0 - D_z*root;
+        arguments[0 * PARLOCO_LANES + lane] = _tmp1*cos_beta1 - _tmp2*sin_beta1;
+        arguments[1 * PARLOCO_LANES + lane] = _tmp1*sin_beta1 + _tmp2*cos_beta1;
+        arguments[2 * PARLOCO_LANES + lane] = s3*(c*sin_beta12 + cos_beta12*root);
+        arguments[3 * PARLOCO_LANES + lane] = c*cos_beta12 - root*sin_beta12;
+    }
+}
+
+
 /* ---- Public derived closed forms ---- */
 
 /* parloco_leg_foot_and_jacobian: thesis Sec. 2.1 and Ch. 4 generalised: the product of exponentials and its derivative (documented in the header). */
@@ -1289,6 +1745,34 @@ static inline int leg_fit_limit(double *angle, double lower, double upper)
     return leg_fit_limit_wrapped(angle, lower, upper);
 }
 
+/* leg_fit_limit on n angles with their limits (lower[k], upper[k]), inside[k] 1.0 or 0.0: an
+ * angle in (-pi, pi] (every atan2 result, and most after Newton) that is within its limits,
+ * or that +-2 pi does not move into them, is tested in one loop of selects (SIMD when the
+ * compiler vectorises it); the others (moved by +-2 pi, outside (-pi, pi], NaN) go through
+ * leg_fit_limit one by one. The same angles and flags as leg_fit_limit on each. */
+static PARLOCO_KERNEL_INLINE void leg_fit_limit_lanes(size_t n, double *PARLOCO_RESTRICT angle,
+                                                      const double *PARLOCO_RESTRICT lower,
+                                                      const double *PARLOCO_RESTRICT upper,
+                                                      double *PARLOCO_RESTRICT inside)
+{
+    size_t k;
+    int odd = 0;
+    for (k = 0; k < n; ++k) {
+        const double a = angle[k], up = a + 2.0 * PARLOCO_PI, down = a - 2.0 * PARLOCO_PI;
+        const int as_is = a >= lower[k] && a <= upper[k];
+        const int moves = (up >= lower[k] && up <= upper[k]) || (down >= lower[k] && down <= upper[k]);
+        inside[k] = as_is ? 1.0 : 0.0;
+        odd |= !(a > -PARLOCO_PI && a <= PARLOCO_PI) || (!as_is && moves);
+    }
+    for (k = 0; k < n && odd; ++k) {
+        const double a = angle[k], up = a + 2.0 * PARLOCO_PI, down = a - 2.0 * PARLOCO_PI;
+        if (!(a > -PARLOCO_PI && a <= PARLOCO_PI) || (!(a >= lower[k] && a <= upper[k])
+            && ((up >= lower[k] && up <= upper[k]) || (down >= lower[k] && down <= upper[k])))) {
+            inside[k] = leg_fit_limit(&angle[k], lower[k], upper[k]) ? 1.0 : 0.0;
+        }
+    }
+}
+
 /* f = J^-T tau for one leg from its numeric foot Jacobian (Ch. 4 statics, Cramer's rule):
  * PARLOCO_OK and the force; PARLOCO_SINGULAR and NaN when |det J| is at most LEG_SINGULAR_DET
  * times the product of J's column norms (a singular leg has no unique foot force);
@@ -1527,6 +2011,251 @@ static int leg_ik_checked(const double poe[21], const double model[23], const do
     return reachable > 0 ? PARLOCO_OK : PARLOCO_UNREACHABLE;
 }
 
+/* leg_refine_trig on PARLOCO_LANES targets of one slot (lane-major joints, trig, residual,
+ * target, size): the lanes marked in active take the scalar function's steps, operation for
+ * operation, the foot, Jacobian and solve evaluated for every lane by the lane kernels; a lane
+ * leaves (active = 0) where the scalar loop would stop. */
+static PARLOCO_KERNEL_INLINE void leg_refine_trig_lanes(const double poe[21], const double *target,
+                                                          const double *size, int *active, double *joints,
+                                                          double *trig, double *residual)
+{
+    int step, lane, k;
+    for (step = 0; step < LEG_NEWTON_STEPS; ++step) {
+        double foot[3 * PARLOCO_LANES], jacobian[9 * PARLOCO_LANES], error[3 * PARLOCO_LANES];
+        double terms[4 * PARLOCO_LANES], delta[3 * PARLOCO_LANES], trial[6 * PARLOCO_LANES];
+        double reached[3 * PARLOCO_LANES];
+        int any = 0;
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+            active[lane] = active[lane] && residual[lane] > LEG_NEWTON_TOLERANCE * size[lane];
+            any |= active[lane];
+        }
+        if (!any) {
+            return;
+        }
+        leg_foot_and_jacobian_from_trig_lanes(poe, trig, foot, jacobian);
+        for (k = 0; k < 3 * PARLOCO_LANES; ++k) {
+            error[k] = target[k] - foot[k];
+        }
+        leg_solve_terms_lanes(jacobian, error, terms);
+        for (k = 0; k < 3; ++k) {
+            for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+                const double d = terms[(k + 1) * PARLOCO_LANES + lane] / terms[lane];
+                const double d2 = d * d;
+                const double c = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0);
+                const double s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0));
+                const double cos_k = trig[2 * k * PARLOCO_LANES + lane], sin_k = trig[(2 * k + 1) * PARLOCO_LANES + lane];
+                delta[k * PARLOCO_LANES + lane] = d;
+                trial[2 * k * PARLOCO_LANES + lane] = cos_k * c - sin_k * s;
+                trial[(2 * k + 1) * PARLOCO_LANES + lane] = sin_k * c + cos_k * s;
+            }
+        }
+        leg_foot_from_trig_lanes(poe, trial, reached);
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+            double e[3], trial_residual;
+            for (k = 0; k < 3; ++k) {
+                e[k] = target[k * PARLOCO_LANES + lane] - reached[k * PARLOCO_LANES + lane];
+            }
+            trial_residual = leg_norm3(e);
+            if (!active[lane] || !(fabs(terms[lane]) > 0.0)
+                || !(fabs(delta[lane]) <= LEG_TRIG_STEP && fabs(delta[PARLOCO_LANES + lane]) <= LEG_TRIG_STEP
+                     && fabs(delta[2 * PARLOCO_LANES + lane]) <= LEG_TRIG_STEP)
+                || !(trial_residual < residual[lane])) {
+                active[lane] = 0;
+                continue;
+            }
+            for (k = 0; k < 3; ++k) {
+                joints[k * PARLOCO_LANES + lane] += delta[k * PARLOCO_LANES + lane];
+            }
+            for (k = 0; k < 6; ++k) {
+                trig[k * PARLOCO_LANES + lane] = trial[k * PARLOCO_LANES + lane];
+            }
+            residual[lane] = trial_residual;
+        }
+    }
+}
+
+/* leg_ik_checked on up to PARLOCO_LANES targets of one leg (foot + 3 k, joints + 12 k, ...
+ * for k < used; status[k] the single call's return value), in phases over the lanes: the
+ * canonical point and first-joint terms, the knee terms and atan2 arguments of every slot,
+ * one parloco_atan2_lanes call for the ten angles of every lane, cos/sin from the closed-form
+ * norms, the residual on the exact model and Newton steps in lanes for the slots above
+ * LEG_EXACT_TOLERANCE (the trigonometric refinement, rare, per item). Each lane does the
+ * single call's operations in its order, so every item gets its bits (ISO C99 fuses no
+ * multiply-adds). A target that is not finite or beyond max_length is PARLOCO_BAD_INPUT; it
+ * and the unused lanes of a partial block compute on the home foot and are not written. */
+PARLOCO_BATCH_KERNEL static void leg_ik_block(const double poe[21], const double model[23],
+                                                 const double *lower, const double *upper, double max_length,
+                                                 size_t used,
+                                                 const double *foot, double *joints, double *residual,
+                                                 int *branch_status, int *within_limits, int *status)
+{
+    /* lane-major: element j of lane l at [j * PARLOCO_LANES + l] */
+    double target[3 * PARLOCO_LANES], point[4 * PARLOCO_LANES], size[PARLOCO_LANES];
+    double big_z2[PARLOCO_LANES], first_norm[PARLOCO_LANES], inv1[PARLOCO_LANES], big_z[PARLOCO_LANES];
+    double knee[2][4 * PARLOCO_LANES], first_args[2 * PARLOCO_LANES], root2[PARLOCO_LANES];
+    double root[2][PARLOCO_LANES], norms[2 * PARLOCO_LANES], args[4 * PARLOCO_LANES];
+    /* atan2 lanes: theta2 of slots 0-3, theta3 of slots 0-3, theta1 of first-joint branches 0, 1 */
+    double lane_y[10 * PARLOCO_LANES], lane_x[10 * PARLOCO_LANES], angle[10 * PARLOCO_LANES];
+    double cos_sin[4][6 * PARLOCO_LANES], angles[4][3 * PARLOCO_LANES], slot_residual[4][PARLOCO_LANES];
+    double reached[3 * PARLOCO_LANES];
+    int valid[PARLOCO_LANES], reach[PARLOCO_LANES], first_singular[PARLOCO_LANES];
+    double inside[4][3 * PARLOCO_LANES];
+    int lane, first, slot, k;
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double *item = foot + 3 * ((size_t)lane < used ? (size_t)lane : 0);
+        valid[lane] = (size_t)lane < used && leg_finite3(item) && leg_norm3(item) <= max_length;
+        for (k = 0; k < 3; ++k) {
+            target[k * PARLOCO_LANES + lane] = valid[lane] ? item[k] : poe[18 + k];
+        }
+    }
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double t0 = target[lane], t1 = target[PARLOCO_LANES + lane], t2 = target[2 * PARLOCO_LANES + lane];
+        size[lane] = model[LEG_RPRR_L1] + model[LEG_RPRR_L2] + sqrt(t0 * t0 + t1 * t1 + t2 * t2);
+    }
+    leg_rprr_leg_frame_point_lanes(model, target, point);
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double scale2 = size[lane] * size[lane], reach2 = point[3 * PARLOCO_LANES + lane];
+        reach[lane] = reach2 >= -LEG_REACH_SLACK * scale2;
+        first_singular[lane] = fabs(reach2) <= LEG_REACH_SLACK * scale2;
+        big_z2[lane] = reach2 > 0.0 ? reach2 : 0.0;
+    }
+    leg_rprr_first_joint_norm_lanes(model, point + PARLOCO_LANES, point + 2 * PARLOCO_LANES, big_z2, first_norm);
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        inv1[lane] = first_norm[lane] > 0.0 ? 1.0 / sqrt(first_norm[lane]) : 0.0;
+    }
+    for (first = 0; first < 2; ++first) {
+        /* Z = +-sqrt(y^2 + z^2 - d^2), "home" on the home foot's side */
+        const double side = (first == 0 ? 1.0 : -1.0) * model[LEG_RPRR_HOME_SIDE];
+        int knee_branch;
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+            big_z[lane] = side * sqrt(big_z2[lane]);
+        }
+        leg_rprr_knee_terms_lanes(model, point, big_z, knee[first]);
+        leg_rprr_first_joint_arguments_lanes(model, point + PARLOCO_LANES, point + 2 * PARLOCO_LANES, big_z, first_args);
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+            const double disc = knee[first][3 * PARLOCO_LANES + lane];
+            root2[lane] = disc > 0.0 ? disc : 0.0;
+            /* knee+ : s3 sin(gamma) > 0, i.e. root = s3 sqrt(disc) */
+            root[0][lane] = model[LEG_RPRR_S3] * sqrt(root2[lane]);
+            root[1][lane] = -root[0][lane];
+            lane_y[(8 + first) * PARLOCO_LANES + lane] = first_args[lane];
+            lane_x[(8 + first) * PARLOCO_LANES + lane] = first_args[PARLOCO_LANES + lane];
+        }
+        leg_rprr_planar_norms_lanes(model, knee[first], root2, norms);
+        for (knee_branch = 0; knee_branch < 2; ++knee_branch) {
+            double *trig = cos_sin[2 * first + knee_branch];
+            const int t2 = 2 * first + knee_branch, t3 = 4 + 2 * first + knee_branch;
+            leg_rprr_planar_arguments_lanes(model, knee[first], root[knee_branch], args);
+            for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+                const double inv2 = norms[lane] > 0.0 ? 1.0 / sqrt(norms[lane]) : 0.0;
+                const double inv3 = norms[PARLOCO_LANES + lane] > 0.0 ? 1.0 / sqrt(norms[PARLOCO_LANES + lane]) : 0.0;
+                lane_y[t2 * PARLOCO_LANES + lane] = args[lane];
+                lane_x[t2 * PARLOCO_LANES + lane] = args[PARLOCO_LANES + lane];
+                lane_y[t3 * PARLOCO_LANES + lane] = args[2 * PARLOCO_LANES + lane];
+                lane_x[t3 * PARLOCO_LANES + lane] = args[3 * PARLOCO_LANES + lane];
+                trig[lane] = inv1[lane] > 0.0 ? first_args[PARLOCO_LANES + lane] * inv1[lane] : 1.0;
+                trig[PARLOCO_LANES + lane] = first_args[lane] * inv1[lane];
+                trig[2 * PARLOCO_LANES + lane] = inv2 > 0.0 ? args[PARLOCO_LANES + lane] * inv2 : 1.0;
+                trig[3 * PARLOCO_LANES + lane] = args[lane] * inv2;
+                trig[4 * PARLOCO_LANES + lane] = inv3 > 0.0 ? args[3 * PARLOCO_LANES + lane] * inv3 : 1.0;
+                trig[5 * PARLOCO_LANES + lane] = args[2 * PARLOCO_LANES + lane] * inv3;
+            }
+        }
+    }
+    parloco_atan2_lanes(10 * PARLOCO_LANES, lane_y, lane_x, angle);
+    for (slot = 0; slot < LEG_BRANCHES; ++slot) {
+        const double *disc = knee[slot / 2] + 3 * PARLOCO_LANES;
+        int active[PARLOCO_LANES], refine[PARLOCO_LANES], any = 0;
+        leg_foot_from_trig_lanes(poe, cos_sin[slot], reached);
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+            const double scale2 = size[lane] * size[lane];
+            double error[3];
+            angles[slot][lane] = angle[(8 + slot / 2) * PARLOCO_LANES + lane];
+            angles[slot][PARLOCO_LANES + lane] = angle[slot * PARLOCO_LANES + lane];
+            angles[slot][2 * PARLOCO_LANES + lane] = angle[(4 + slot) * PARLOCO_LANES + lane];
+            for (k = 0; k < 3; ++k) {
+                error[k] = target[k * PARLOCO_LANES + lane] - reached[k * PARLOCO_LANES + lane];
+            }
+            slot_residual[slot][lane] = leg_norm3(error);
+            active[lane] = valid[lane] & reach[lane] & (disc[lane] >= -LEG_REACH_SLACK * (scale2 * scale2))
+                         & (slot_residual[slot][lane] > LEG_EXACT_TOLERANCE * size[lane]);
+            refine[lane] = active[lane];
+            any |= active[lane];
+        }
+        if (any) {
+            leg_refine_trig_lanes(poe, target, size, active, angles[slot], cos_sin[slot], slot_residual[slot]);
+            for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+                double q[3];
+                if (!(refine[lane] && !(slot_residual[slot][lane] <= LEG_EXACT_TOLERANCE * size[lane]))) {
+                    continue;
+                }
+                /* beyond the trigonometric steps: Newton with the C library's sin/cos */
+                for (k = 0; k < 3; ++k) {
+                    q[k] = angles[slot][k * PARLOCO_LANES + lane];
+                }
+                slot_residual[slot][lane] = leg_refine(poe, foot + 3 * lane, size[lane], q);
+                for (k = 0; k < 3; ++k) {
+                    angles[slot][k * PARLOCO_LANES + lane] = q[k];
+                }
+            }
+        }
+    }
+    leg_fit_limit_lanes(12 * PARLOCO_LANES, angles[0], lower, upper, inside[0]);
+    for (lane = 0; (size_t)lane < used; ++lane) {
+        const double scale2 = size[lane] * size[lane], scale4 = scale2 * scale2;
+        double *item_joints = joints + 12 * lane, *item_residual = residual + 4 * lane;
+        int *item_status = branch_status + 4 * lane, *item_within = within_limits + 4 * lane;
+        int reachable = 0;
+        if (!valid[lane] || !reach[lane]) {
+            status[lane] = valid[lane] ? PARLOCO_UNREACHABLE : PARLOCO_BAD_INPUT;
+            leg_rprr_fail(item_joints, item_residual, item_status, item_within, status[lane]);
+            continue;
+        }
+        for (slot = 0; slot < LEG_BRANCHES; ++slot) {
+            const double disc = knee[slot / 2][3 * PARLOCO_LANES + lane];
+            double *out = item_joints + 3 * slot;
+            if (!(disc >= -LEG_REACH_SLACK * scale4)) {
+                parloco_fill_nan(out, 3);
+                item_residual[slot] = PARLOCO_NAN;
+                item_status[slot] = PARLOCO_UNREACHABLE;
+                item_within[slot] = 0;
+                continue;
+            }
+            for (k = 0; k < 3; ++k) {
+                out[k] = angles[slot][k * PARLOCO_LANES + lane];
+            }
+            item_residual[slot] = slot_residual[slot][lane];
+            item_within[slot] = inside[slot][lane] * inside[slot][PARLOCO_LANES + lane]
+                                * inside[slot][2 * PARLOCO_LANES + lane] > 0.0;
+            item_status[slot] = (first_singular[lane] || fabs(disc) <= LEG_REACH_SLACK * scale4)
+                              ? PARLOCO_SINGULAR : PARLOCO_OK;
+            ++reachable;
+        }
+        status[lane] = reachable > 0 ? PARLOCO_OK : PARLOCO_UNREACHABLE;
+    }
+}
+
+/* leg_ik_checked over count targets (foot + 3 k, joints + 12 k, residual + 4 k, ...,
+ * status[k]) in blocks of PARLOCO_LANES: the batch's bits are the single call's. */
+static void leg_ik_batch(const double poe[21], const double model[23], const double limits[6],
+                             double max_length, size_t count, const double *foot, double *joints,
+                             double *residual, int *branch_status, int *within_limits, int *status)
+{
+    /* the limits of every angle of a block, in its lane-major order (slot, joint, lane) */
+    double lower[12 * PARLOCO_LANES], upper[12 * PARLOCO_LANES];
+    size_t first;
+    int k;
+    for (k = 0; k < 12 * PARLOCO_LANES; ++k) {
+        lower[k] = limits[2 * ((k / PARLOCO_LANES) % 3)];
+        upper[k] = limits[2 * ((k / PARLOCO_LANES) % 3) + 1];
+    }
+    for (first = 0; first < count; first += PARLOCO_LANES) {
+        const size_t used = count - first < PARLOCO_LANES ? count - first : PARLOCO_LANES;
+        leg_ik_block(poe, model, lower, upper, max_length, used, foot + 3 * first, joints + 12 * first,
+                         residual + 4 * first, branch_status + 4 * first, within_limits + 4 * first, status + first);
+    }
+}
+
 int parloco_leg_rprr_ik(const double poe[21], const double model[23], const double limits[6],
                         const double foot[3], double joints[12], double residual[4],
                         int branch_status[4], int within_limits[4])
@@ -1546,10 +2275,21 @@ void parloco_leg_rprr_ik_batch(size_t n, const double poe[21], const double mode
                                int *status)
 {
     size_t k;
-    for (k = 0; k < n; ++k) {
-        status[k] = parloco_leg_rprr_ik(poe, model, limits, foot + 3 * k, joints + 12 * k, residual + 4 * k,
-                                        branch_status + 4 * k, within_limits + 4 * k);
+    if (status == NULL) {
+        return;
     }
+    if (poe == NULL || model == NULL || limits == NULL || foot == NULL || joints == NULL || residual == NULL
+        || branch_status == NULL || within_limits == NULL) {
+        for (k = 0; k < n; ++k) {
+            leg_rprr_fail(joints == NULL ? NULL : joints + 12 * k, residual == NULL ? NULL : residual + 4 * k,
+                          branch_status == NULL ? NULL : branch_status + 4 * k,
+                          within_limits == NULL ? NULL : within_limits + 4 * k, PARLOCO_BAD_INPUT);
+            status[k] = PARLOCO_BAD_INPUT;
+        }
+        return;
+    }
+    leg_ik_batch(poe, model, limits, PARLOCO_LEG_MAX_LENGTH, n, foot, joints, residual, branch_status,
+                 within_limits, status);
 }
 
 /* 1 when n_legs * 3 joint angles are finite and within PARLOCO_LEG_MAX_ANGLE. */

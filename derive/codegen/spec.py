@@ -100,8 +100,16 @@ class FunctionSpec:
                     )
 
     def in_lanes(self, lane_args: Sequence[str]) -> "FunctionSpec":
-        """The same closed form as a lane kernel named ``<name>_lanes`` (see ``lane_args``)."""
-        return replace(self, name=f"{self.name}_lanes", static=True, lane_args=tuple(lane_args),
+        """The same closed form as a lane kernel named ``<name>_lanes`` (see ``lane_args``).
+
+        A scalar input named in ``lane_args`` becomes an array of one element per lane named
+        ``<name>s`` (x -> xs); the expressions stay the same, so each lane computes what the
+        scalar function computes, operation for operation."""
+        plural = {a.name: f"{a.name}s" for a in self.inputs if a.scalar and a.name in lane_args}
+        inputs = tuple(Arg.array_arg(plural[a.name], a.symbols, a.doc) if a.name in plural else a
+                       for a in self.inputs)
+        return replace(self, name=f"{self.name}_lanes", static=True, inputs=inputs,
+                       lane_args=tuple(plural.get(n, n) for n in lane_args),
                        brief=f"{self.brief} PARLOCO_LANES items at once (lane-major arrays).")
 
 

@@ -22,7 +22,9 @@ def _leg_functions():
         if spec.name not in public:
             spec = replace(spec, name=spec.name.replace("parloco_leg_", "leg_"), static=True)
         specs.append(spec)
-    return (*specs, *chain.leg_chain_specs("leg"), *rprr.rprr_specs("leg_rprr"))
+    # the lane kernels serve parloco_leg_rprr_ik_batch
+    return (*specs, *chain.leg_chain_specs("leg"), *rprr.rprr_specs("leg_rprr"),
+            *poe.newton_lane_specs(specs), *rprr.rprr_lane_specs("leg_rprr"))
 
 
 def module() -> CModule:

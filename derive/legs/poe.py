@@ -187,3 +187,14 @@ def leg_specs(prefix: str, model_symbols=POE_MODEL, substitute=None, static=Fals
             static=True,
         ),
     )
+
+
+def newton_lane_specs(specs):
+    """The foot-from-trig, foot-and-Jacobian-from-trig and 3x3 solve kernels among ``specs``
+    (leg_specs' output) as lane kernels (``<name>_lanes``, the model shared): the residual
+    check and Newton steps of the batched R-perp-R-par-R inverse kinematics, PARLOCO_LANES
+    targets at once, each lane the scalar kernel's operations (so the single call's bits)."""
+    wanted = ("_foot_from_trig", "_foot_and_jacobian_from_trig", "_solve_terms")
+    return tuple(spec.in_lanes(tuple(a.name for a in spec.inputs if a.name != "poe")
+                               + tuple(o.name for o in spec.outputs))
+                 for spec in specs if spec.name.endswith(wanted))

@@ -206,6 +206,15 @@ def rprr_specs(prefix: str, substitute=None):
     )
 
 
+def rprr_lane_specs(prefix: str, substitute=None):
+    """rprr_specs as lane kernels (``<name>_lanes``) for the batched inverse kinematics:
+    PARLOCO_LANES targets of one leg per call, every input but the model per lane. The
+    expressions are rprr_specs', so a batch item gets the single call's bits."""
+    return tuple(spec.in_lanes(tuple(a.name for a in spec.inputs if a.name != "model")
+                               + tuple(o.name for o in spec.outputs))
+                 for spec in rprr_specs(prefix, substitute))
+
+
 # ---------------------------------------------------------------------------------------
 # The canonical model in closed form: a leg whose description is symbolic in its geometry
 # (STriDER's Table 1.2 with runtime link lengths) goes through the same canonical-frame code

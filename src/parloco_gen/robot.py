@@ -403,7 +403,7 @@ class Robot:
                     for k in range(len(leg.branch_labels)) if status[0, k] != _UNREACHABLE]
         joints, _, status, _ = self._leg_ik(leg, target.reshape(-1, 3))
         shape = target.shape[:-1]
-        return joints.reshape(*shape, -1, 3), status.reshape(*shape, -1)
+        return joints.reshape(*shape, *joints.shape[1:]), status.reshape(*shape, status.shape[1])  # N may be 0
 
     def _leg_ik(self, leg: Leg, feet: np.ndarray):
         n = feet.shape[0]

@@ -149,6 +149,27 @@ static void fuzz_legs(fz_reader *r)
     CALL(_leg_ik_batch)(leg, 1, target, b_joints, b_residual, b_branch, b_within, &b_status);
     FZ_CHECK(b_status == status && fz_same(b_joints, joints, 12) && fz_same(b_residual, residual, 4));
     FZ_CHECK(memcmp(b_branch, branch_status, sizeof b_branch) == 0 && memcmp(b_within, within, sizeof b_within) == 0);
+    { /* a batch of up to 9 targets (the lane blocks' every position, a partial last block): this
+         one at a fuzzed position, the others fuzzed (NaN, inf, huge, plain); each item as its
+         single call, bit for bit */
+        double m_feet[27], m_joints[108], m_residual[36];
+        int m_branch[36], m_within[36], m_status[9], item, k;
+        const int m = 1 + fz_int(r, 9), at = fz_int(r, m);
+        for (item = 0; item < m; ++item) {
+            for (k = 0; k < 3; ++k) {
+                m_feet[3 * item + k] = item == at ? target[k]
+                                     : fz_int(r, 8) == 0 ? fz_double(r, -3.0, 3.0) : fz_plain(r, -1.0, 1.0);
+            }
+        }
+        CALL(_leg_ik_batch)(leg, (size_t)m, m_feet, m_joints, m_residual, m_branch, m_within, m_status);
+        for (item = 0; item < m; ++item) {
+            b_status = CALL(_leg_ik)(leg, m_feet + 3 * item, b_joints, b_residual, b_branch, b_within);
+            FZ_CHECK(m_status[item] == b_status && fz_same(m_joints + 12 * item, b_joints, 12)
+                     && fz_same(m_residual + 4 * item, b_residual, 4));
+            FZ_CHECK(memcmp(m_branch + 4 * item, b_branch, sizeof b_branch) == 0
+                     && memcmp(m_within + 4 * item, b_within, sizeof b_within) == 0);
+        }
+    }
 }
 
 static void fuzz_body(fz_reader *r)

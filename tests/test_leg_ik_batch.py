@@ -1,0 +1,149 @@
+"""The batched leg inverse kinematics against the single call, item by item.
+
+parloco_leg_rprr_ik_batch (what ``Robot.leg_inverse_kinematics(leg, feet (N, 3))`` calls for
+an R⊥R∥R leg) runs PARLOCO_LANES targets per block through lane kernels, phase by phase; the
+single call parloco_leg_rprr_ik runs one target through scalar code. Each lane does the single
+call's operations in its order, so every output must agree bit for bit: angles, residuals,
+slot statuses, limit flags and the item's status, in every position of a block and of a
+partial last block, next to unreachable, NaN, inf and oversized items. Robots: every
+quadruped of example-robot-data (ANYmal's and HyQ's legs take the Newton steps in lanes) and
+the hexapod and general-3R robots of the oracle tests (general 3R legs through the public API).
+"""
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from parloco_gen import Status
+from parloco_gen._core import ffi, lib
+from parloco_gen.leg_structure import RPRR
+from parloco_gen.robot import Robot
+
+from leg_constructions import go1_like_robot
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "robots"))
+import erd  # noqa: E402
+
+LOCAL = {"hexapod": Path(__file__).resolve().parents[1] / "robots" / "hexapod.urdf",
+         "general3r": Path(__file__).resolve().parent / "robots" / "general3r.urdf"}
+ROBOTS = list(erd.URDFS) + list(LOCAL)
+COUNT = 4 * 6 + 3  # not a multiple of PARLOCO_LANES: a partial last block
+
+
+def _robot(name):
+    return Robot.from_urdf(LOCAL[name] if name in LOCAL else erd.urdf_path(name))
+
+
+def _targets(robot, leg, rng, count=COUNT):
+    """Feet of random joint angles (within the limits), with bad items in the middle: out of
+    reach, NaN, +-inf, beyond PARLOCO_LEG_MAX_LENGTH, the first joint's axis."""
+    q = rng.uniform(-math.pi, math.pi, (count, robot.n_legs, 3))
+    if leg.limits is not None:
+        q[:, leg.index] = rng.uniform(np.maximum(leg.limits[:, 0], -math.pi),
+                                      np.minimum(leg.limits[:, 1], math.pi), (count, 3))
+    feet = robot.feet_from_joints(q)[0][:, leg.index].copy()
+    feet[5] *= 50.0                                    # out of reach
+    feet[6] = [np.nan, 0.1, 0.2]
+    feet[9] = [0.1, np.inf, 0.2]
+    feet[13] = [-np.inf, 0.0, 0.0]
+    feet[14] = [2e6, 0.0, 0.0]                         # beyond the largest accepted length
+    feet[17] = leg.classification.poe[9:12]            # on the first joint's axis
+    return feet
+
+
+def _single(leg, foot):
+    joints, residual = np.empty(12), np.empty(4)
+    flags = np.empty(8, dtype=np.intc)
+    pointer = ffi.cast("double *", foot.ctypes.data)
+    status = lib.parloco_leg_rprr_ik(
+        ffi.cast("double *", leg._poe.ctypes.data), ffi.cast("double *", leg._rprr.ctypes.data),
+        ffi.cast("double *", leg._c_limits.ctypes.data), pointer, ffi.cast("double *", joints.ctypes.data),
+        ffi.cast("double *", residual.ctypes.data), ffi.cast("int *", flags.ctypes.data),
+        ffi.cast("int *", flags.ctypes.data) + 4)
+    return joints, residual, flags[:4], flags[4:], np.intc(status)
+
+
+def _batch(leg, feet):
+    n = len(feet)
+    joints, residual = np.empty((n, 12)), np.empty((n, 4))
+    branch_status, within = np.empty((n, 4), dtype=np.intc), np.empty((n, 4), dtype=np.intc)
+    status = np.empty(n, dtype=np.intc)
+    feet = np.ascontiguousarray(feet)
+    lib.parloco_leg_rprr_ik_batch(
+        n, ffi.cast("double *", leg._poe.ctypes.data), ffi.cast("double *", leg._rprr.ctypes.data),
+        ffi.cast("double *", leg._c_limits.ctypes.data), ffi.cast("double *", feet.ctypes.data),
+        ffi.cast("double *", joints.ctypes.data), ffi.cast("double *", residual.ctypes.data),
+        ffi.cast("int *", branch_status.ctypes.data), ffi.cast("int *", within.ctypes.data),
+        ffi.cast("int *", status.ctypes.data))
+    return joints, residual, branch_status, within, status
+
+
+def _assert_rprr_batch_is_single_calls(leg, feet):
+    batch = _batch(leg, feet)
+    for k in range(len(feet)):
+        single = _single(leg, np.ascontiguousarray(feet[k]))
+        for name, b, s in zip(("joints", "residual", "branch_status", "within", "status"),
+                              (batch[0][k], batch[1][k], batch[2][k], batch[3][k], batch[4][k]), single):
+            assert np.asarray(b).tobytes() == np.asarray(s).tobytes(), (k, name, b, s)
+    return batch
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_batch_equals_single_calls_bit_for_bit_on_every_leg(name):
+    robot = _robot(name)
+    rng = np.random.default_rng(sum(map(ord, name)))
+    for leg in robot.legs:
+        feet = _targets(robot, leg, rng)
+        bad = ~np.all(np.isfinite(feet), axis=1) | (np.linalg.norm(np.nan_to_num(feet, posinf=1e9,
+                                                                                 neginf=1e9), axis=1) > 1e6)
+        if leg.structure == RPRR:
+            joints, residual, branch_status, within, status = _assert_rprr_batch_is_single_calls(leg, feet)
+            assert np.all(status[bad] == Status.BAD_INPUT) and np.all(branch_status[bad] == Status.BAD_INPUT)
+            assert np.all(np.isnan(joints[bad])) and np.all(np.isnan(residual[bad])) and not np.any(within[bad])
+            assert status[5] == Status.UNREACHABLE and np.all(np.isnan(joints[5]))
+            good = ~bad
+            good[[5, 17]] = False  # out of reach; the first axis (in reach only with no hip offset)
+            assert np.all(status[good] == Status.OK)
+        # the public batched call: the slots and angles of the single call's branches
+        joints, slot_status = robot.leg_inverse_kinematics(leg.index, feet)
+        assert joints.shape == (COUNT, 4, 3) and slot_status.shape == (COUNT, 4)
+        assert np.all(np.isnan(joints[bad])) and not np.any(slot_status[bad] == Status.OK)
+        for k in np.flatnonzero(~bad):
+            branches = robot.leg_inverse_kinematics(leg.index, feet[k])
+            found = [s for s in range(4) if slot_status[k, s] != Status.UNREACHABLE]
+            assert [leg.branch_labels[s] for s in found] == [b.branch for b in branches]
+            for s, branch in zip(found, branches):
+                assert np.array_equal(joints[k, s], branch.joints)
+
+
+@pytest.mark.parametrize("count", [1, 2, 3, 4, 5, 7, 8, 9, 13])
+def test_every_position_of_a_block_and_of_a_partial_block(count):
+    """A NaN item, an unreachable item and a good one in each position of blocks of every
+    fill: the neighbours of a bad lane keep their single-call bits."""
+    robot = Robot(go1_like_robot())
+    leg = robot.legs[2]
+    rng = np.random.default_rng(count)
+    for position in range(count):
+        feet = _targets(robot, leg, rng, count=max(count, 18))[:count]
+        feet[position] = [np.nan, np.nan, np.nan] if position % 2 == 0 else [5.0, 5.0, 5.0]
+        status = _assert_rprr_batch_is_single_calls(leg, feet)[4]
+        assert status[position] == (Status.BAD_INPUT if position % 2 == 0 else Status.UNREACHABLE)
+
+
+def test_batch_with_null_outputs_or_no_items_writes_no_garbage():
+    robot = Robot(go1_like_robot())
+    leg = robot.legs[0]
+    status = np.full(3, 99, dtype=np.intc)
+    feet = np.zeros((3, 3))
+    lib.parloco_leg_rprr_ik_batch(3, ffi.cast("double *", leg._poe.ctypes.data),
+                                  ffi.cast("double *", leg._rprr.ctypes.data),
+                                  ffi.cast("double *", leg._c_limits.ctypes.data),
+                                  ffi.cast("double *", feet.ctypes.data), ffi.NULL, ffi.NULL, ffi.NULL,
+                                  ffi.NULL, ffi.cast("int *", status.ctypes.data))
+    assert list(status) == [Status.BAD_INPUT] * 3
+    joints, status = robot.leg_inverse_kinematics(0, np.empty((0, 3)))
+    assert joints.shape == (0, 4, 3) and status.shape == (0, 4)
