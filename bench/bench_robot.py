@@ -1,11 +1,14 @@
 """`make bench`: legs of real robots (example-robot-data URDFs) against what a user would write.
 
 Per robot, in one run:
-- leg inverse kinematics, every branch: ns per leg in a C loop over the robot's own folder
-  (parloco derive --urdf, its numbers folded in), and batched from Python (the runtime kernels
-  of parloco_gen.Robot), beside Pinocchio's damped-least-squares Newton from Python started at
-  the neutral posture (one branch per solve; its success rate and how many of its answers lie
-  outside the joint limits);
+- leg inverse kinematics, every branch: ns per leg in C over the robot's own folder (parloco
+  derive --urdf, its numbers folded in), by a loop of single calls (parloco_NAME_leg_ik) and by
+  the batched call (parloco_NAME_leg_ik_batch: PARLOCO_LANES targets per lane block), each
+  built twice: with the folder Makefile's -O2 and with the Python extension's flags (-O3
+  -fno-math-errno -fno-trapping-math, AVX2 target clones: the lane blocks in SIMD); and
+  batched from Python (the runtime kernels of parloco_gen.Robot), beside Pinocchio's
+  damped-least-squares Newton from Python started at the neutral posture (one branch per
+  solve; its success rate and how many of its answers lie outside the joint limits);
 - feet plus foot Jacobians of the whole robot: batched from Python (and in the C loop) beside
   Pinocchio's per-call forward kinematics with the feet read out and the feet's frame
   Jacobians.
@@ -46,21 +49,30 @@ def _random_joints(robot, rng, n):
     return joints
 
 
+# The folder Makefile's optimisation, and the Python extension's (src/parloco_gen/_build_ffi.py)
+BUILDS = {"O2": ["-O2"], "ext": ["-O3", "-fno-math-errno", "-fno-trapping-math", "-DPARLOCO_TARGET_CLONES"]}
+
+
 def c_loop(robot, name, base_feet):
-    """(ns per leg IK with all branches, ns per whole-robot feet + Jacobians) in C."""
+    """{build: (ns per leg IK with all branches by single calls, ns per whole-robot feet +
+    Jacobians, ns per leg IK by the batched call)} in C, for each of BUILDS."""
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp) / name
         write_robot_folder(robot, name, folder)
-        exe = Path(tmp) / "bench"
         cc = os.environ.get("CC", "cc")
-        subprocess.run([cc, "-std=c99", "-O2", f'-DROBOT_HEADER="parloco_{name}.h"', f"-DROBOT={name}",
-                        f"-DROBOT_UPPER={name.upper()}", "-I", str(folder), str(ROOT / "bench" / "c_bench_robot.c"),
-                        *sorted(str(p) for p in folder.glob("*.c")), "-lm", "-o", str(exe)], check=True)
         lines = "\n".join(f"{k % robot.n_legs} " + " ".join(repr(float(v)) for v in base_feet[k, k % robot.n_legs])
                           for k in range(min(4096, len(base_feet))))
-        runs = [subprocess.run([str(exe)], input=lines, capture_output=True, text=True, check=True).stdout.split()
-                for _ in range(3)]
-        return min(float(r[0]) for r in runs), min(float(r[1]) for r in runs)
+        result = {}
+        for build, flags in BUILDS.items():
+            exe = Path(tmp) / f"bench_{build}"
+            subprocess.run([cc, "-std=c99", *flags, f'-DROBOT_HEADER="parloco_{name}.h"', f"-DROBOT={name}",
+                            f"-DROBOT_UPPER={name.upper()}", "-I", str(folder),
+                            str(ROOT / "bench" / "c_bench_robot.c"),
+                            *sorted(str(p) for p in folder.glob("*.c")), "-lm", "-o", str(exe)], check=True)
+            runs = [subprocess.run([str(exe)], input=lines, capture_output=True, text=True,
+                                   check=True).stdout.split() for _ in range(3)]
+            result[build] = tuple(min(float(r[k]) for r in runs) for k in range(3))
+        return result
 
 
 def python_batched_ik_ns(robot, base_feet):
@@ -136,9 +148,14 @@ def pinocchio_fk_us(pin, model, robot, joints):
 def main() -> int:
     pin = erd.import_oracle("pinocchio")
     print("Robot legs (issue 12): every IK branch per leg, and feet + foot Jacobians per robot")
-    print(f"{'robot':10s} {'C leg IK':>9s} {'Py batch':>9s} {'pin DLS':>9s} {'ratio':>8s} {'DLS ok':>7s} "
-          f"{'out-lim':>7s} | {'C feet+J':>9s} {'Py batch':>9s} {'pin FK':>8s} {'pin FK+J':>9s} {'ratio':>7s}")
-    print(f"{'':10s} {'[ns/leg]':>9s} {'[ns/leg]':>9s} {'[us]':>9s} {'>=1000x':>8s} {'':>7s} {'':>7s} | "
+    print(f"load average at start: {os.getloadavg()[0]:.2f}")
+    print("leg IK [ns/leg]: C single = a loop of parloco_NAME_leg_ik, C batch = parloco_NAME_leg_ik_batch, "
+          "each built -O2 (the folder Makefile) and with the extension's flags (ext: -O3, SIMD)")
+    print(f"{'robot':10s} {'single O2':>9s} {'batch O2':>9s} {'single ext':>10s} {'batch ext':>9s} "
+          f"{'Py batch':>9s} {'pin DLS':>9s} {'ratio':>8s} {'DLS ok':>7s} {'out-lim':>7s} | "
+          f"{'C feet+J':>9s} {'Py batch':>9s} {'pin FK':>8s} {'pin FK+J':>9s} {'ratio':>7s}")
+    print(f"{'':10s} {'[ns/leg]':>9s} {'[ns/leg]':>9s} {'[ns/leg]':>10s} {'[ns/leg]':>9s} {'[ns/leg]':>9s} "
+          f"{'[us]':>9s} {'>=1000x':>8s} {'':>7s} {'':>7s} | "
           f"{'[ns]':>9s} {'[ns]':>9s} {'[us]':>8s} {'[us]':>9s} {'>=50x':>7s}")
     rng = np.random.default_rng(0)
     for name in ROBOTS:
@@ -147,7 +164,7 @@ def main() -> int:
         model = pin.buildModelFromUrdf(str(path))
         joints = _random_joints(robot, rng, BATCH)
         base_feet = robot.feet_from_joints(joints)[0]
-        c_ik, c_fk = c_loop(robot, name, base_feet)
+        c = c_loop(robot, name, base_feet)
         py_ik = python_batched_ik_ns(robot, base_feet)
         py_fk = python_batched_fk_ns(robot, joints)
 
@@ -158,8 +175,10 @@ def main() -> int:
         pin_fk, pin_all = pinocchio_fk_us(pin, model, robot, joints)
         ratio_ik = newton_us * 1e3 / py_ik
         ratio_fk = pin_all * 1e3 / py_fk
-        print(f"{name:10s} {c_ik:9.1f} {py_ik:9.1f} {newton_us:9.1f} {ratio_ik:7.0f}x {success:7.1%} "
-              f"{outside:7.1%} | {c_fk:9.1f} {py_fk:9.1f} {pin_fk:8.2f} {pin_all:9.2f} {ratio_fk:6.0f}x")
+        print(f"{name:10s} {c['O2'][0]:9.1f} {c['O2'][2]:9.1f} {c['ext'][0]:10.1f} {c['ext'][2]:9.1f} "
+              f"{py_ik:9.1f} {newton_us:9.1f} {ratio_ik:7.0f}x {success:7.1%} {outside:7.1%} | "
+              f"{c['O2'][1]:9.1f} {py_fk:9.1f} {pin_fk:8.2f} {pin_all:9.2f} {ratio_fk:6.0f}x")
+    print(f"load average at end: {os.getloadavg()[0]:.2f}")
     print("targets: C leg IK <= 60 ns per leg (all branches); Python batched >= 1000x the DLS Newton; "
           "feet + Jacobians batched >= 50x Pinocchio's per-call FK + Jacobians; ours solve 100% of "
           "reachable targets (tests/test_robot_oracle.py)")

@@ -1745,31 +1745,41 @@ static inline int leg_fit_limit(double *angle, double lower, double upper)
     return leg_fit_limit_wrapped(angle, lower, upper);
 }
 
-/* leg_fit_limit on n angles with their limits (lower[k], upper[k]), inside[k] 1.0 or 0.0: an
- * angle in (-pi, pi] (every atan2 result, and most after Newton) that is within its limits,
- * or that +-2 pi does not move into them, is tested in one loop of selects (SIMD when the
- * compiler vectorises it); the others (moved by +-2 pi, outside (-pi, pi], NaN) go through
- * leg_fit_limit one by one. The same angles and flags as leg_fit_limit on each. */
+/* leg_fit_limit on n angles with their limits (lower[k], upper[k]), inside[k] 1.0 or 0.0: for
+ * an angle in (-pi, pi] (every atan2 result, and most after Newton) one loop of 0/1 selects
+ * and exact arithmetic (SIMD when the compiler vectorises it) gives leg_fit_limit's angle and
+ * flag: a - m with m = 0 (as it is), -2 pi (raised) or 2 pi (lowered), the same roundings as
+ * its a + 2 pi and a - 2 pi, and a - (+0) = a for a signed zero too. The others (outside
+ * (-pi, pi], NaN) go through leg_fit_limit one by one. */
 static PARLOCO_KERNEL_INLINE void leg_fit_limit_lanes(size_t n, double *PARLOCO_RESTRICT angle,
                                                       const double *PARLOCO_RESTRICT lower,
                                                       const double *PARLOCO_RESTRICT upper,
                                                       double *PARLOCO_RESTRICT inside)
 {
+    double fitted[12 * PARLOCO_LANES], outside[12 * PARLOCO_LANES], wide = 0.0;
     size_t k;
-    int odd = 0;
     for (k = 0; k < n; ++k) {
         const double a = angle[k], up = a + 2.0 * PARLOCO_PI, down = a - 2.0 * PARLOCO_PI;
-        const int as_is = a >= lower[k] && a <= upper[k];
-        const int moves = (up >= lower[k] && up <= upper[k]) || (down >= lower[k] && down <= upper[k]);
-        inside[k] = as_is ? 1.0 : 0.0;
-        odd |= !(a > -PARLOCO_PI && a <= PARLOCO_PI) || (!as_is && moves);
+        const double as_is = (a >= lower[k] ? 1.0 : 0.0) * (a <= upper[k] ? 1.0 : 0.0);
+        const double raised = (up >= lower[k] ? 1.0 : 0.0) * (up <= upper[k] ? 1.0 : 0.0);
+        const double lowered = (down >= lower[k] ? 1.0 : 0.0) * (down <= upper[k] ? 1.0 : 0.0);
+        const double other = 1.0 - as_is, not_raised = 1.0 - raised;
+        const double m = other * (raised * (-2.0 * PARLOCO_PI) + not_raised * lowered * (2.0 * PARLOCO_PI)) + 0.0;
+        fitted[k] = a - m;
+        inside[k] = as_is + other * (raised + not_raised * lowered);
+        outside[k] = (a > -PARLOCO_PI ? 0.0 : 1.0) + (a <= PARLOCO_PI ? 0.0 : 1.0);
     }
-    for (k = 0; k < n && odd; ++k) {
-        const double a = angle[k], up = a + 2.0 * PARLOCO_PI, down = a - 2.0 * PARLOCO_PI;
-        if (!(a > -PARLOCO_PI && a <= PARLOCO_PI) || (!(a >= lower[k] && a <= upper[k])
-            && ((up >= lower[k] && up <= upper[k]) || (down >= lower[k] && down <= upper[k])))) {
+    for (k = 0; k < n; ++k) { /* a sum in order (no reassociation): after the SIMD loop */
+        wide += outside[k];
+    }
+    for (k = 0; k < n && wide > 0.0; ++k) {
+        if (!(angle[k] > -PARLOCO_PI && angle[k] <= PARLOCO_PI)) {
             inside[k] = leg_fit_limit(&angle[k], lower[k], upper[k]) ? 1.0 : 0.0;
+            fitted[k] = angle[k];
         }
+    }
+    for (k = 0; k < n; ++k) {
+        angle[k] = fitted[k];
     }
 }
 
