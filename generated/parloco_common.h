@@ -75,8 +75,21 @@ int parloco_check_rigid_transform(const double transform[16]);
 #if defined(PARLOCO_TARGET_CLONES) && defined(__GNUC__) && __GNUC__ >= 6 && !defined(__clang__) \
     && defined(__x86_64__) && defined(__ELF__) && defined(__GLIBC__)
 #define PARLOCO_BATCH_KERNEL __attribute__((target_clones("avx2", "default")))
+#define PARLOCO_AVX_CLONES 1
 #else
 #define PARLOCO_BATCH_KERNEL
+#define PARLOCO_AVX_CLONES 0
+#endif
+
+/* 1 when batch kernels run in 4-wide SIMD (AVX, or its target clones), for the batches whose
+ * lane blocks cost more than the single calls they replace without it (the leg IK batch); a
+ * build may set it (the tests set 1 to run the lane blocks everywhere). */
+#ifndef PARLOCO_WIDE_LANES
+#if PARLOCO_AVX_CLONES || defined(__AVX__)
+#define PARLOCO_WIDE_LANES 1
+#else
+#define PARLOCO_WIDE_LANES 0
+#endif
 #endif
 
 /* The helpers of a batch loop (lane kernels, the reach test) are inlined into it, so that
@@ -104,7 +117,7 @@ static PARLOCO_KERNEL_INLINE int parloco_atan2_special(double y, double x)
 {
     const double ax = fabs(x), ay = fabs(y), den = ay > ax ? ay : ax;
     /* | not ||: no branch, so that the lanes' test vectorises */
-    return !(ax <= PARLOCO_ATAN2_LARGE) | !(ay <= PARLOCO_ATAN2_LARGE) | !(den >= PARLOCO_ATAN2_SMALL);
+    return (!(ax <= PARLOCO_ATAN2_LARGE)) | (!(ay <= PARLOCO_ATAN2_LARGE)) | (!(den >= PARLOCO_ATAN2_SMALL));
 }
 
 /* atan2(y, x) for finite (y, x) not both tiny: octant reduction to |t| <= tan(pi/8), then

@@ -2245,11 +2245,10 @@ PARLOCO_BATCH_KERNEL static void leg_ik_block(const double poe[21], const double
     }
 }
 
-/* leg_ik_checked over count targets (foot + 3 k, joints + 12 k, residual + 4 k, ...,
- * status[k]) in blocks of PARLOCO_LANES: the batch's bits are the single call's. */
-static void leg_ik_batch(const double poe[21], const double model[23], const double limits[6],
-                             double max_length, size_t count, const double *foot, double *joints,
-                             double *residual, int *branch_status, int *within_limits, int *status)
+/* The lane blocks of leg_ik_batch. */
+static void leg_ik_blocks(const double poe[21], const double model[23], const double limits[6],
+                              double max_length, size_t count, const double *foot, double *joints,
+                              double *residual, int *branch_status, int *within_limits, int *status)
 {
     /* the limits of every angle of a block, in its lane-major order (slot, joint, lane) */
     double lower[12 * PARLOCO_LANES], upper[12 * PARLOCO_LANES];
@@ -2264,6 +2263,34 @@ static void leg_ik_batch(const double poe[21], const double model[23], const dou
         leg_ik_block(poe, model, lower, upper, max_length, used, foot + 3 * first, joints + 12 * first,
                          residual + 4 * first, branch_status + 4 * first, within_limits + 4 * first, status + first);
     }
+}
+
+/* leg_ik_checked over count targets (foot + 3 k, joints + 12 k, residual + 4 k, ...,
+ * status[k]; BAD_INPUT for a target that is not finite or beyond max_length): in blocks of
+ * PARLOCO_LANES with 4-wide SIMD (PARLOCO_WIDE_LANES), else target by target (without it the
+ * lane blocks cost more than the single calls: bench/bench_robot.py). The single call's bits
+ * either way. */
+static void leg_ik_batch(const double poe[21], const double model[23], const double limits[6],
+                             double max_length, size_t count, const double *foot, double *joints,
+                             double *residual, int *branch_status, int *within_limits, int *status)
+{
+    if (!PARLOCO_WIDE_LANES) {
+        size_t item;
+        for (item = 0; item < count; ++item) {
+            const double *target = foot + 3 * item;
+            if (!leg_finite3(target) || !(leg_norm3(target) <= max_length)) {
+                status[item] = PARLOCO_BAD_INPUT;
+                leg_rprr_fail(joints + 12 * item, residual + 4 * item, branch_status + 4 * item,
+                              within_limits + 4 * item, PARLOCO_BAD_INPUT);
+            } else {
+                status[item] = leg_ik_checked(poe, model, limits, target, joints + 12 * item, residual + 4 * item,
+                                                  branch_status + 4 * item, within_limits + 4 * item);
+            }
+        }
+        return;
+    }
+    leg_ik_blocks(poe, model, limits, max_length, count, foot, joints, residual, branch_status, within_limits,
+                      status);
 }
 
 int parloco_leg_rprr_ik(const double poe[21], const double model[23], const double limits[6],

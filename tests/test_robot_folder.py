@@ -404,7 +404,8 @@ def test_folder_survives_the_fuzzer(stance_folder, tmp_path):
     binary = tmp_path / "fuzz_folder"
     sanitize = "-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all".split()
     subprocess.run([CC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-g", "-O1", *sanitize,
-                    "-DPARLOCO_FUZZ_STANDALONE", f"-DROBOT={name}", f"-DROBOT_UPPER={name.upper()}",
+                    "-DPARLOCO_FUZZ_STANDALONE", "-DPARLOCO_WIDE_LANES=1",  # the leg IK batch in lane blocks
+                    f"-DROBOT={name}", f"-DROBOT_UPPER={name.upper()}",
                     f'-DROBOT_HEADER="parloco_{name}.h"', f'-DROBOT_STANCE_HEADER="parloco_{name}_stance.h"',
                     f'-DROBOT_TRACKER_HEADER="parloco_{name}_tracker.h"', f"-I{folder}",
                     f"-I{ROOT / 'tests' / 'fuzz'}", str(ROOT / "tests/fuzz/folder/fuzz_folder.c"),
