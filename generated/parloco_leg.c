@@ -1745,41 +1745,34 @@ static inline int leg_fit_limit(double *angle, double lower, double upper)
     return leg_fit_limit_wrapped(angle, lower, upper);
 }
 
-/* leg_fit_limit on n angles with their limits (lower[k], upper[k]), inside[k] 1.0 or 0.0: for
+/* leg_fit_limit on n angles of one joint (limits lower, upper), inside[k] 1.0 or 0.0: for
  * an angle in (-pi, pi] (every atan2 result, and most after Newton) one loop of 0/1 selects
  * and exact arithmetic (SIMD when the compiler vectorises it) gives leg_fit_limit's angle and
  * flag: a - m with m = 0 (as it is), -2 pi (raised) or 2 pi (lowered), the same roundings as
  * its a + 2 pi and a - 2 pi, and a - (+0) = a for a signed zero too. The others (outside
- * (-pi, pi], NaN) go through leg_fit_limit one by one. */
-static PARLOCO_KERNEL_INLINE void leg_fit_limit_lanes(size_t n, double *PARLOCO_RESTRICT angle,
-                                                      const double *PARLOCO_RESTRICT lower,
-                                                      const double *PARLOCO_RESTRICT upper,
-                                                      double *PARLOCO_RESTRICT inside)
+ * (-pi, pi], NaN: m = 0, marked by inside[k] >= 2) go through leg_fit_limit one by one. */
+static PARLOCO_KERNEL_INLINE void leg_fit_limit_lanes(size_t n, double *PARLOCO_RESTRICT angle, double lower,
+                                                      double upper, double *PARLOCO_RESTRICT inside)
 {
-    double fitted[12 * PARLOCO_LANES], outside[12 * PARLOCO_LANES], wide = 0.0;
+    double wide = 0.0;
     size_t k;
     for (k = 0; k < n; ++k) {
         const double a = angle[k], up = a + 2.0 * PARLOCO_PI, down = a - 2.0 * PARLOCO_PI;
-        const double as_is = (a >= lower[k] ? 1.0 : 0.0) * (a <= upper[k] ? 1.0 : 0.0);
-        const double raised = (up >= lower[k] ? 1.0 : 0.0) * (up <= upper[k] ? 1.0 : 0.0);
-        const double lowered = (down >= lower[k] ? 1.0 : 0.0) * (down <= upper[k] ? 1.0 : 0.0);
-        const double other = 1.0 - as_is, not_raised = 1.0 - raised;
-        const double m = other * (raised * (-2.0 * PARLOCO_PI) + not_raised * lowered * (2.0 * PARLOCO_PI)) + 0.0;
-        fitted[k] = a - m;
-        inside[k] = as_is + other * (raised + not_raised * lowered);
-        outside[k] = (a > -PARLOCO_PI ? 0.0 : 1.0) + (a <= PARLOCO_PI ? 0.0 : 1.0);
+        const double as_is = (a >= lower ? 1.0 : 0.0) * (a <= upper ? 1.0 : 0.0);
+        const double raised = (up >= lower ? 1.0 : 0.0) * (up <= upper ? 1.0 : 0.0);
+        const double lowered = (down >= lower ? 1.0 : 0.0) * (down <= upper ? 1.0 : 0.0);
+        const double outside = (a > -PARLOCO_PI ? 0.0 : 1.0) + (a <= PARLOCO_PI ? 0.0 : 1.0);
+        const double other = (1.0 - as_is) * (outside > 0.0 ? 0.0 : 1.0), not_raised = 1.0 - raised;
+        angle[k] = a - (other * (raised * (-2.0 * PARLOCO_PI) + not_raised * lowered * (2.0 * PARLOCO_PI)) + 0.0);
+        inside[k] = as_is + other * (raised + not_raised * lowered) + 2.0 * outside;
     }
     for (k = 0; k < n; ++k) { /* a sum in order (no reassociation): after the SIMD loop */
-        wide += outside[k];
+        wide += inside[k] >= 2.0 ? 1.0 : 0.0;
     }
     for (k = 0; k < n && wide > 0.0; ++k) {
-        if (!(angle[k] > -PARLOCO_PI && angle[k] <= PARLOCO_PI)) {
-            inside[k] = leg_fit_limit(&angle[k], lower[k], upper[k]) ? 1.0 : 0.0;
-            fitted[k] = angle[k];
+        if (inside[k] >= 2.0) {
+            inside[k] = leg_fit_limit(&angle[k], lower, upper) ? 1.0 : 0.0;
         }
-    }
-    for (k = 0; k < n; ++k) {
-        angle[k] = fitted[k];
     }
 }
 
@@ -2021,13 +2014,14 @@ static int leg_ik_checked(const double poe[21], const double model[23], const do
     return reachable > 0 ? PARLOCO_OK : PARLOCO_UNREACHABLE;
 }
 
-/* leg_refine_trig on PARLOCO_LANES targets of one slot (lane-major joints, trig, residual,
- * target, size): the lanes marked in active take the scalar function's steps, operation for
+/* leg_refine_trig on PARLOCO_LANES targets of one slot (joint k of lane l at
+ * joints[k * stride + l]; trig, residual, target, size lane-major): the lanes marked in active take the scalar function's steps, operation for
  * operation, the foot, Jacobian and solve evaluated for every lane by the lane kernels; a lane
- * leaves (active = 0) where the scalar loop would stop. */
-static PARLOCO_KERNEL_INLINE void leg_refine_trig_lanes(const double poe[21], const double *target,
+ * leaves (active = 0) where the scalar loop would stop. Out of line (its own target clones):
+ * its frame does not add to the block's. */
+PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_refine_trig_lanes(const double poe[21], const double *target,
                                                           const double *size, int *active, double *joints,
-                                                          double *trig, double *residual)
+                                                          int stride, double *trig, double *residual)
 {
     int step, lane, k;
     for (step = 0; step < LEG_NEWTON_STEPS; ++step) {
@@ -2074,7 +2068,7 @@ static PARLOCO_KERNEL_INLINE void leg_refine_trig_lanes(const double poe[21], co
                 continue;
             }
             for (k = 0; k < 3; ++k) {
-                joints[k * PARLOCO_LANES + lane] += delta[k * PARLOCO_LANES + lane];
+                joints[k * stride + lane] += delta[k * PARLOCO_LANES + lane];
             }
             for (k = 0; k < 6; ++k) {
                 trig[k * PARLOCO_LANES + lane] = trial[k * PARLOCO_LANES + lane];
@@ -2093,9 +2087,8 @@ static PARLOCO_KERNEL_INLINE void leg_refine_trig_lanes(const double poe[21], co
  * single call's operations in its order, so every item gets its bits (ISO C99 fuses no
  * multiply-adds). A target that is not finite or beyond max_length is PARLOCO_BAD_INPUT; it
  * and the unused lanes of a partial block compute on the home foot and are not written. */
-PARLOCO_BATCH_KERNEL static void leg_ik_block(const double poe[21], const double model[23],
-                                                 const double *lower, const double *upper, double max_length,
-                                                 size_t used,
+PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[21], const double model[23],
+                                                 const double limits[6], double max_length, size_t used,
                                                  const double *foot, double *joints, double *residual,
                                                  int *branch_status, int *within_limits, int *status)
 {
@@ -2106,10 +2099,11 @@ PARLOCO_BATCH_KERNEL static void leg_ik_block(const double poe[21], const double
     double root[2][PARLOCO_LANES], norms[2 * PARLOCO_LANES], args[4 * PARLOCO_LANES];
     /* atan2 lanes: theta2 of slots 0-3, theta3 of slots 0-3, theta1 of first-joint branches 0, 1 */
     double lane_y[10 * PARLOCO_LANES], lane_x[10 * PARLOCO_LANES], angle[10 * PARLOCO_LANES];
-    double cos_sin[4][6 * PARLOCO_LANES], angles[4][3 * PARLOCO_LANES], slot_residual[4][PARLOCO_LANES];
+    double cos_sin[4][6 * PARLOCO_LANES], slot_residual[4][PARLOCO_LANES];
+    /* the angles by joint, then slot, then lane: one limit per row (joint) for the fit */
+    double angles[3][4 * PARLOCO_LANES], inside[3][4 * PARLOCO_LANES];
     double reached[3 * PARLOCO_LANES];
     int valid[PARLOCO_LANES], reach[PARLOCO_LANES], first_singular[PARLOCO_LANES];
-    double inside[4][3 * PARLOCO_LANES];
     int lane, first, slot, k;
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
         const double *item = foot + 3 * ((size_t)lane < used ? (size_t)lane : 0);
@@ -2180,9 +2174,9 @@ PARLOCO_BATCH_KERNEL static void leg_ik_block(const double poe[21], const double
         for (lane = 0; lane < PARLOCO_LANES; ++lane) {
             const double scale2 = size[lane] * size[lane];
             double error[3];
-            angles[slot][lane] = angle[(8 + slot / 2) * PARLOCO_LANES + lane];
-            angles[slot][PARLOCO_LANES + lane] = angle[slot * PARLOCO_LANES + lane];
-            angles[slot][2 * PARLOCO_LANES + lane] = angle[(4 + slot) * PARLOCO_LANES + lane];
+            angles[0][slot * PARLOCO_LANES + lane] = angle[(8 + slot / 2) * PARLOCO_LANES + lane];
+            angles[1][slot * PARLOCO_LANES + lane] = angle[slot * PARLOCO_LANES + lane];
+            angles[2][slot * PARLOCO_LANES + lane] = angle[(4 + slot) * PARLOCO_LANES + lane];
             for (k = 0; k < 3; ++k) {
                 error[k] = target[k * PARLOCO_LANES + lane] - reached[k * PARLOCO_LANES + lane];
             }
@@ -2193,7 +2187,8 @@ PARLOCO_BATCH_KERNEL static void leg_ik_block(const double poe[21], const double
             any |= active[lane];
         }
         if (any) {
-            leg_refine_trig_lanes(poe, target, size, active, angles[slot], cos_sin[slot], slot_residual[slot]);
+            leg_refine_trig_lanes(poe, target, size, active, angles[0] + slot * PARLOCO_LANES, 4 * PARLOCO_LANES,
+                                       cos_sin[slot], slot_residual[slot]);
             for (lane = 0; lane < PARLOCO_LANES; ++lane) {
                 double q[3];
                 if (!(refine[lane] && !(slot_residual[slot][lane] <= LEG_EXACT_TOLERANCE * size[lane]))) {
@@ -2201,16 +2196,18 @@ PARLOCO_BATCH_KERNEL static void leg_ik_block(const double poe[21], const double
                 }
                 /* beyond the trigonometric steps: Newton with the C library's sin/cos */
                 for (k = 0; k < 3; ++k) {
-                    q[k] = angles[slot][k * PARLOCO_LANES + lane];
+                    q[k] = angles[k][slot * PARLOCO_LANES + lane];
                 }
                 slot_residual[slot][lane] = leg_refine(poe, foot + 3 * lane, size[lane], q);
                 for (k = 0; k < 3; ++k) {
-                    angles[slot][k * PARLOCO_LANES + lane] = q[k];
+                    angles[k][slot * PARLOCO_LANES + lane] = q[k];
                 }
             }
         }
     }
-    leg_fit_limit_lanes(12 * PARLOCO_LANES, angles[0], lower, upper, inside[0]);
+    for (k = 0; k < 3; ++k) {
+        leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[k], limits[2 * k], limits[2 * k + 1], inside[k]);
+    }
     for (lane = 0; (size_t)lane < used; ++lane) {
         const double scale2 = size[lane] * size[lane], scale4 = scale2 * scale2;
         double *item_joints = joints + 12 * lane, *item_residual = residual + 4 * lane;
@@ -2232,11 +2229,11 @@ PARLOCO_BATCH_KERNEL static void leg_ik_block(const double poe[21], const double
                 continue;
             }
             for (k = 0; k < 3; ++k) {
-                out[k] = angles[slot][k * PARLOCO_LANES + lane];
+                out[k] = angles[k][slot * PARLOCO_LANES + lane];
             }
             item_residual[slot] = slot_residual[slot][lane];
-            item_within[slot] = inside[slot][lane] * inside[slot][PARLOCO_LANES + lane]
-                                * inside[slot][2 * PARLOCO_LANES + lane] > 0.0;
+            item_within[slot] = inside[0][slot * PARLOCO_LANES + lane] * inside[1][slot * PARLOCO_LANES + lane]
+                                * inside[2][slot * PARLOCO_LANES + lane] > 0.0;
             item_status[slot] = (first_singular[lane] || fabs(disc) <= LEG_REACH_SLACK * scale4)
                               ? PARLOCO_SINGULAR : PARLOCO_OK;
             ++reachable;
@@ -2250,17 +2247,10 @@ static void leg_ik_blocks(const double poe[21], const double model[23], const do
                               double max_length, size_t count, const double *foot, double *joints,
                               double *residual, int *branch_status, int *within_limits, int *status)
 {
-    /* the limits of every angle of a block, in its lane-major order (slot, joint, lane) */
-    double lower[12 * PARLOCO_LANES], upper[12 * PARLOCO_LANES];
     size_t first;
-    int k;
-    for (k = 0; k < 12 * PARLOCO_LANES; ++k) {
-        lower[k] = limits[2 * ((k / PARLOCO_LANES) % 3)];
-        upper[k] = limits[2 * ((k / PARLOCO_LANES) % 3) + 1];
-    }
     for (first = 0; first < count; first += PARLOCO_LANES) {
         const size_t used = count - first < PARLOCO_LANES ? count - first : PARLOCO_LANES;
-        leg_ik_block(poe, model, lower, upper, max_length, used, foot + 3 * first, joints + 12 * first,
+        leg_ik_block(poe, model, limits, max_length, used, foot + 3 * first, joints + 12 * first,
                          residual + 4 * first, branch_status + 4 * first, within_limits + 4 * first, status + first);
     }
 }
