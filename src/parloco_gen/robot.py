@@ -155,17 +155,6 @@ class Robot:
         state["_pointers"] = {}  # cffi pointers do not pickle; a copy makes its own
         return state
 
-    def _leg_pointers(self, leg: Leg) -> tuple:
-        """cffi pointers to an R⊥R∥R leg's model, its R⊥R∥R constants and its limits (made once
-        per leg; kept with the leg they point into)."""
-        kept = self._pointers.get(leg.index)
-        if kept is not None and kept[0] is leg:
-            return kept[1]
-        pointers = (_from_buffer(_DOUBLES, leg._poe), _from_buffer(_DOUBLES, leg._rprr),
-                    _from_buffer(_DOUBLES, leg._c_limits))
-        self._pointers[leg.index] = (leg, pointers)
-        return pointers
-
     def _leg_ik_models(self) -> tuple:
         """Per leg, a cffi pointer to its model, R⊥R∥R constants and limits, contiguous, as
         parloco_py_leg_rprr_ik takes them (None for a general 3R leg); made once, kept with
