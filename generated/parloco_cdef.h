@@ -1203,8 +1203,8 @@ int parloco_leg_rprr_ik(const double poe[21], const double model[23],
 /**
  * parloco_leg_rprr_ik over n targets for one leg: foot + 3 k, joints + 12 k, residual + 4 k,
  * branch_status + 4 k, within_limits + 4 k, and the call's return value in status[k]. Runs
- * PARLOCO_LANES targets at a time through lane kernels (SIMD), with the single call's bits
- * for every item; a bad item (NaN, inf, beyond PARLOCO_LEG_MAX_LENGTH) is PARLOCO_BAD_INPUT
+ * PARLOCO_LANES targets at a time through lane kernels when PARLOCO_WIDE_LANES is 1 (4-wide
+ * SIMD), else target by target; the single call's bits for every item either way; a bad item (NaN, inf, beyond PARLOCO_LEG_MAX_LENGTH) is PARLOCO_BAD_INPUT
  * on its own. Nothing is written when status is NULL.
  */
 void parloco_leg_rprr_ik_batch(size_t n, const double poe[21], const double model[23],

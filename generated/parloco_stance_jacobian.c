@@ -665,9 +665,11 @@ static int stance_rates_conditioning(const double J_x[54], const double J_q[9], 
     }
     report[0] = sigma_min;
     report[1] = sigma_max;
-    report[2] = sigma_min / sigma_max; /* sigma_max >= 1: the rows have unit directions */
+    /* sigma_max >= 1 for the model's rows (unit directions); J_x given by the caller may be all
+     * zero: then the ratio is NaN, and NaN is singular, not OK */
+    report[2] = sigma_max > 0.0 ? sigma_min / sigma_max : PARLOCO_NAN;
     report[3] = smallest;
-    return report[2] <= tolerance || report[3] <= tolerance ? PARLOCO_SINGULAR : PARLOCO_OK;
+    return !(report[2] > tolerance) || !(report[3] > tolerance) ? PARLOCO_SINGULAR : PARLOCO_OK;
 }
 
 /* Body twist (base frame) from the active rates: J_x[A] $B = -J_q[A] q'[A] by least squares
@@ -745,7 +747,8 @@ static int stance_rates_joint_rates(const double J_x[54], const double J_q[9], c
             const double work = row[0] * body_twist[0] + row[1] * body_twist[1] + row[2] * body_twist[2]
                               + row[3] * body_twist[3] + row[4] * body_twist[4] + row[5] * body_twist[5];
             k = 3 * leg + j;
-            if (!(fabs(J_q[k]) > PARLOCO_STANCE_JACOBIAN_RANK_TOLERANCE * scales[leg])) { /* NaN too */
+            if (!(fabs(J_q[k]) > PARLOCO_STANCE_JACOBIAN_RANK_TOLERANCE * scales[leg])
+                || !parloco_all_finite(row, 6)) { /* NaN too: an undefined row (given J_x) */
                 rates[k] = PARLOCO_NAN; /* Eqs. 5.1-5.2: the rate is undetermined or unbounded */
                 leg_ok = 0;
                 singular[k] = 1;

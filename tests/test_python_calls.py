@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from parloco_gen import Robot, impass, strider
+from parloco_gen import Robot, Status, impass, strider
 from parloco_gen import thesis_examples as thesis
 from parloco_gen._core import ffi, lib
 
@@ -114,8 +114,14 @@ def test_stance_fk_entry_point_equals_the_kernel_on_the_stance_rows(strider_robo
                 _ints(c[2:]), _ints(c[3:]))
             out = np.full(37 * m + 5, -7.0)
             got = lib.parloco_py_stance_forward_displacement(
-                _doubles(poe), _doubles(marked), *stance, _ints(c_mask), ffi.NULL, _doubles(world), 1e-6,
-                _doubles(out))
+                _doubles(poe), _doubles(marked), len(marked), *stance, _ints(c_mask), ffi.NULL, _doubles(world),
+                1e-6, _doubles(out))
             assert got == expected == 0
             np.testing.assert_array_equal(out, np.concatenate([o["poses"], o["joints"], o["feet"], o["residuals"],
                                                                o["closest"], o["stable"], o["pose_index"], c]))
+    out = np.full(37 * m + 5, -7.0)
+    for bad in [(0, 1, 3), (0, 1, -1), (0, 1, 1)]:  # a leg beyond the joints' rows, negative, repeated
+        assert lib.parloco_py_stance_forward_displacement(
+            _doubles(poe), _doubles(marked), len(marked), *bad, _ints(c_mask), ffi.NULL, _doubles(world), 1e-6,
+            _doubles(out)) == Status.BAD_INPUT
+        assert np.all(out == -7.0)  # nothing written

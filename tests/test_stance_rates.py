@@ -190,3 +190,30 @@ def test_singular_and_bad_input_are_errors_with_a_cause():
         robot.conditioning(joints, (0, 1, 2), np.ones((robot.n_legs, 3), bool), tolerance=-1.0)
     with pytest.raises(ValueError, match="overflow"):
         robot.joint_rates(joints, (0, 1, 2), np.full(6, 1e308))
+
+
+def test_from_jacobians_forms_call_degenerate_given_jacobians_singular_not_ok():
+    """The *_from_jacobians forms take the caller's J_x: an all-zero J_x (rank 0) must not come
+    back OK with a NaN ratio, and a NaN row gives that rate NaN with PARLOCO_SINGULAR."""
+    from parloco_gen import Status
+    from parloco_gen._core import ffi, lib
+
+    def doubles(a):
+        return ffi.from_buffer("double[]", a)
+
+    J_x, J_q, scales = np.zeros((9, 6)), np.ones(9), np.ones(3)
+    active, report = np.ones(9, dtype=np.intc), np.full(4, -7.0)
+    status = lib.parloco_stance_conditioning_from_jacobians(doubles(J_x), doubles(J_q), doubles(scales),
+                                                           ffi.from_buffer("int[]", active), 1e-9, doubles(report))
+    assert status == Status.SINGULAR
+    assert report[0] == 0.0 and np.isnan(report[2])
+
+    rng = np.random.default_rng(5)
+    J_x = rng.normal(size=(9, 6))
+    J_x[4] = np.nan
+    twist, rates = rng.normal(size=6), np.full(9, -7.0)
+    status = lib.parloco_stance_joint_rates_from_jacobians(doubles(J_x), doubles(J_q), doubles(scales), ffi.NULL,
+                                                          doubles(twist), ffi.NULL, doubles(rates), ffi.NULL)
+    assert status == Status.SINGULAR
+    assert np.isnan(rates[4]) and np.all(np.isfinite(np.delete(rates, 4)))
+    np.testing.assert_allclose(np.delete(rates, 4), np.delete(-(J_x @ twist) / J_q, 4), rtol=1e-15)

@@ -45,13 +45,14 @@ int parloco_py_impass_inverse_kinematics(const double *geometry, int contact, do
                                              doubles + 6 * n, ints, ints + n);
 }
 
-/* parloco_stance_forward_displacement on the rows leg_i, leg_j, leg_k of joints (one row of
- * three angles per leg), the unsensed readings passed as 0 (the solve ignores them). With
+/* parloco_stance_forward_displacement on the rows leg_i, leg_j, leg_k (distinct, each below
+ * n_legs) of joints (n_legs rows of three angles), the unsensed readings passed as 0 (the solve
+ * ignores them); PARLOCO_BAD_INPUT, nothing written, for a leg out of range or repeated. With
  * M = PARLOCO_STANCE_MAX_FK_SOLUTIONS, out: poses (16 M), solution joints (9 M), feet (9 M),
  * residuals (M), closest, then as doubles (exact small integers) stable (M), pose index (M),
  * n_solutions, n_total, n_poses, consistent: the whole result in one buffer. */
-int parloco_py_stance_forward_displacement(const double *poe, const double *joints, int leg_i,
-                                           int leg_j, int leg_k, const int *sensed,
+int parloco_py_stance_forward_displacement(const double *poe, const double *joints, int n_legs,
+                                           int leg_i, int leg_j, int leg_k, const int *sensed,
                                            const double *foot_distances,
                                            const double *world_feet, double tolerance, double *out)
 {
@@ -60,7 +61,9 @@ int parloco_py_stance_forward_displacement(const double *poe, const double *join
     double readings[9];
     int flags[FLAGS] = {0};
     int row, joint, k, status;
-    if (joints == NULL || sensed == NULL || out == NULL || leg_i < 0 || leg_j < 0 || leg_k < 0) {
+    if (joints == NULL || sensed == NULL || out == NULL || leg_i < 0 || leg_j < 0 || leg_k < 0
+        || leg_i >= n_legs || leg_j >= n_legs || leg_k >= n_legs || leg_i == leg_j || leg_j == leg_k
+        || leg_i == leg_k) {
         return PARLOCO_BAD_INPUT;
     }
     for (row = 0; row < 3; ++row) {

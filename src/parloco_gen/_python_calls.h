@@ -10,7 +10,7 @@ int parloco_py_impass_inverse_kinematics(const double *geometry, int contact, do
                                          int pair, double first, double second, double *doubles,
                                          int *ints);
 
-int parloco_py_stance_forward_displacement(const double *poe, const double *joints, int leg_i,
-                                           int leg_j, int leg_k, const int *sensed,
+int parloco_py_stance_forward_displacement(const double *poe, const double *joints, int n_legs,
+                                           int leg_i, int leg_j, int leg_k, const int *sensed,
                                            const double *foot_distances,
                                            const double *world_feet, double tolerance, double *out);

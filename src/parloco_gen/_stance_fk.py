@@ -431,7 +431,8 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
     except AttributeError:
         out, out_ptr = _new_scratch()
     i, j, k = legs
-    status = _py_forward_displacement(robot._stance_poe_pointer(legs), joints_ptr, i, j, k, entry.c_mask_pointer,
+    status = _py_forward_displacement(robot._stance_poe_pointer(legs), joints_ptr, robot.n_legs, i, j, k,
+                                      entry.c_mask_pointer,
                                       distances_ptr, world_ptr, float(tolerance), out_ptr)
     if status == _BAD_INPUT:
         _check_single(_readings(q, entry), tolerance, foot_distances, feet, entry.mask)

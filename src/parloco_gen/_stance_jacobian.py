@@ -37,9 +37,11 @@ from typing import NamedTuple, Optional, Sequence
 import numpy as np
 
 from . import _line_geometry as lg
-from ._arrays import Batch, as_array, double_ptr, int_ptr, require_finite, require_rigid
+from ._arrays import Batch, as_array, double_ptr, exact_pointer, int_ptr, require_finite, require_rigid
 from ._core import ffi, lib
 from ._errors import Status
+
+_OK = int(Status.OK)
 
 __all__ = ["StanceSingularityReport", "StanceConditioning", "jacobians", "singularity", "stance_legs",
            "active_rows", "forward_analysis", "ForwardAnalysis", "ScrewAxis", "SingularJacobianError",
@@ -122,6 +124,14 @@ def _stance_joints(robot, joints, legs, name: str = "joints") -> np.ndarray:
     return np.ascontiguousarray(q[..., list(legs), :])
 
 
+def _batch_done(name: str, status: int) -> None:
+    """A batch's own return: anything but OK means C wrote nothing (a model, mask or tolerance
+    that the checks before the call should have refused), so the outputs must not be returned."""
+    if status != _OK:  # pragma: no cover - the Python checks refuse such input first
+        raise ValueError(f"{name}: the batch was refused ({Status(status).name}): the stance model, "
+                         "active mask or tolerance is invalid")
+
+
 def _undefined_rows(J_x: np.ndarray) -> list[int]:
     return [k for k in range(_ROWS) if not np.all(np.isfinite(J_x[k]))]
 
@@ -138,6 +148,13 @@ def jacobians(robot, joints, stance):
     """
     legs = stance_legs(robot, stance)
     model = jacobian_model(robot, legs)[1]
+    first = legs[0]
+    if legs == (first, first + 1, first + 2):  # consecutive legs: their rows are 9 doubles in a row
+        rows = exact_pointer(joints, (robot.n_legs, 3))
+        if rows is not None:
+            J_x, J_q = np.empty((9, 6)), np.empty(9)
+            if lib.parloco_stance_jacobians(model, rows + 3 * first, double_ptr(J_x), double_ptr(J_q)) == _OK:
+                return J_x, J_q  # else the call below names the problem
     q = _stance_joints(robot, joints, legs)
     if q.ndim == 2:
         J_x, J_q = np.empty((9, 6)), np.empty(9)
@@ -157,8 +174,8 @@ def jacobians(robot, joints, stance):
     n = flat.shape[0]
     J_x, J_q = np.empty((n, 9, 6)), np.empty((n, 9))
     status_array = np.empty(n, dtype=np.intc)
-    lib.parloco_stance_jacobians_batch(n, model, double_ptr(flat), 9, double_ptr(J_x),
-                                       double_ptr(J_q), int_ptr(status_array))
+    _batch_done("jacobians", lib.parloco_stance_jacobians_batch(
+        n, model, double_ptr(flat), 9, double_ptr(J_x), double_ptr(J_q), int_ptr(status_array)))
     return J_x.reshape(shape + (9, 6)), J_q.reshape(shape + (9,)), status_array.reshape(shape)
 
 
@@ -484,10 +501,10 @@ def joint_rates(robot, joints, stance, twist, pose=None, passive: bool = False):
     rates = np.empty(batch.shape + (3, 3))
     foot = np.empty(batch.shape + (3, 3)) if passive else None
     status_array = np.empty(batch.shape, dtype=np.intc)
-    lib.parloco_stance_joint_rates_batch(
+    _batch_done("joint_rates", lib.parloco_stance_joint_rates_batch(
         batch.count, model, batch.pointer(1), batch.stride(1), batch.pointer(0), batch.stride(0),
         ffi.NULL if pose_array is None else batch.pointer(2), 0 if pose_array is None else batch.stride(2),
-        double_ptr(rates), ffi.NULL if foot is None else double_ptr(foot), int_ptr(status_array))
+        double_ptr(rates), ffi.NULL if foot is None else double_ptr(foot), int_ptr(status_array)))
     if passive:
         return _spread(robot, legs, rates), _spread(robot, legs, foot), status_array
     return _spread(robot, legs, rates), status_array
@@ -534,10 +551,10 @@ def body_twist(robot, joints, stance, joint_rates, active, pose=None):
     twist = np.empty(batch.shape + (6,))
     residual = np.empty(batch.shape)
     status_array = np.empty(batch.shape, dtype=np.intc)
-    lib.parloco_stance_body_twist_batch(
+    _batch_done("body_twist", lib.parloco_stance_body_twist_batch(
         batch.count, model, batch.pointer(1), batch.stride(1), mask_pointer, batch.pointer(0), batch.stride(0),
         ffi.NULL if pose_array is None else batch.pointer(2), 0 if pose_array is None else batch.stride(2),
-        double_ptr(twist), double_ptr(residual), int_ptr(status_array))
+        double_ptr(twist), double_ptr(residual), int_ptr(status_array)))
     return twist, residual, status_array
 
 
@@ -584,8 +601,8 @@ def conditioning(robot, joints, stance, active, tolerance: float = RANK_TOLERANC
     flat = np.ascontiguousarray(q.reshape(-1, 3, 3))
     report = np.empty((flat.shape[0], 4))
     status_array = np.empty(flat.shape[0], dtype=np.intc)
-    lib.parloco_stance_conditioning_batch(flat.shape[0], model, double_ptr(flat), 9, mask_pointer, value,
-                                          double_ptr(report), int_ptr(status_array))
+    _batch_done("conditioning", lib.parloco_stance_conditioning_batch(
+        flat.shape[0], model, double_ptr(flat), 9, mask_pointer, value, double_ptr(report), int_ptr(status_array)))
     report = report.reshape(q.shape[:-2] + (4,))
     return StanceConditioning(report[..., 0], report[..., 1], report[..., 2], report[..., 3],
                               status_array.reshape(q.shape[:-2]))

@@ -51,6 +51,7 @@ from ._arrays import (
 from ._core import ffi, lib
 from ._errors import Status
 from ._stance_jacobian import (  # the general machinery; re-exported names keep their strider spelling
+    _batch_done,
     GEOMETRY_FACTOR,
     RANK_TOLERANCE,
     ScrewAxis,
@@ -244,8 +245,8 @@ def jacobians(joints, geometry: Geometry | None = None):
     J_x = np.empty(batch.shape + (9, 6))
     J_q = np.empty(batch.shape + (9,))
     status_array = np.empty(batch.shape, dtype=np.intc)
-    lib.parloco_stance_jacobians_batch(batch.count, poe, batch.pointer(0), batch.stride(0),
-                                       double_ptr(J_x), double_ptr(J_q), int_ptr(status_array))
+    _batch_done("jacobians", lib.parloco_stance_jacobians_batch(
+        batch.count, poe, batch.pointer(0), batch.stride(0), double_ptr(J_x), double_ptr(J_q), int_ptr(status_array)))
     singular = np.flatnonzero(status_array.reshape(-1) == _SINGULAR)
     if singular.size:  # Eq. 5.1 and the like: a measure-zero set, completed item by item
         flat_joints = joints_array.reshape(-1, 3, 3) if joints_array.shape[:-2] == batch.shape \
@@ -399,11 +400,11 @@ def joint_rates(twist, joints, geometry: Geometry | None = None, frame: str = "b
     rates = np.empty(batch.shape + (3, 3))
     foot = np.empty(batch.shape + (3, 3)) if passive else None
     status_array = np.empty(batch.shape, dtype=np.intc)
-    lib.parloco_stance_joint_rates_batch(
+    _batch_done("joint_rates", lib.parloco_stance_joint_rates_batch(
         batch.count, model, batch.pointer(1), batch.stride(1), batch.pointer(0), batch.stride(0),
         ffi.NULL if pose_array is None else batch.pointer(2),
         0 if pose_array is None else batch.stride(2), double_ptr(rates),
-        ffi.NULL if foot is None else double_ptr(foot), int_ptr(status_array))
+        ffi.NULL if foot is None else double_ptr(foot), int_ptr(status_array)))
     completed = np.flatnonzero(status_array.reshape(-1) == _SINGULAR)
     if completed.size:  # Eq. 5.1 and the like: a measure-zero set, completed item by item
         flat_joints = _items(joints_array, batch.shape, (3, 3))
@@ -487,11 +488,11 @@ def body_twist(joint_rates, active, joints, geometry: Geometry | None = None,
     twist = np.empty(batch.shape + (6,))
     residual = np.empty(batch.shape)
     status_array = np.empty(batch.shape, dtype=np.intc)
-    lib.parloco_stance_body_twist_batch(
+    _batch_done("body_twist", lib.parloco_stance_body_twist_batch(
         batch.count, model, batch.pointer(1), batch.stride(1), mask_pointer, batch.pointer(0),
         batch.stride(0), ffi.NULL if pose_array is None else batch.pointer(2),
         0 if pose_array is None else batch.stride(2), double_ptr(twist), double_ptr(residual),
-        int_ptr(status_array))
+        int_ptr(status_array)))
     singular = np.flatnonzero(status_array.reshape(-1) == _SINGULAR)
     if singular.size:  # a rank deficiency stays SINGULAR; an undefined row gets the thesis's
         flat_joints = _items(joints_array, batch.shape, (3, 3))
@@ -568,9 +569,9 @@ def conditioning(joints, active, geometry: Geometry | None = None,
     batch = Batch([(joints_array, 2)])
     report = np.empty(batch.shape + (4,))
     status_array = np.empty(batch.shape, dtype=np.intc)
-    lib.parloco_stance_conditioning_batch(
+    _batch_done("conditioning", lib.parloco_stance_conditioning_batch(
         batch.count, model, batch.pointer(0), batch.stride(0), mask_pointer, float(tolerance),
-        double_ptr(report), int_ptr(status_array))
+        double_ptr(report), int_ptr(status_array)))
     flat_report, flat_status = report.reshape(-1, 4), status_array.reshape(-1)
     undefined = np.flatnonzero((flat_status == _SINGULAR) & np.isnan(flat_report[:, 0]))
     if undefined.size:  # Eq. 5.1: the thesis's rows, item by item
