@@ -529,11 +529,6 @@ static int stance_jacobian_leg_rows(double scale, const double foot[3], const do
     return status;
 }
 
-/* One-sided Jacobi: a column pair counts as orthogonal when |a_p . a_q| <= this times
- * |a_p| |a_q|; sweeps are capped (6x6 converges in fewer than 10). */
-#define STANCE_RATES_ORTHOGONALITY 1e-15
-#define STANCE_RATES_MAX_SWEEPS 60
-
 /* Number of active joints, or -1 when the mask is NULL or has entries other than 0 and 1. */
 static int stance_rates_count_active(const int active[9])
 {
@@ -562,19 +557,24 @@ static int stance_rates_active_finite(const int active[9], const double joint_ra
     return 1;
 }
 
+/* One-sided Jacobi: a column pair counts as orthogonal when |a_p . a_q| <= this times
+ * |a_p| |a_q|; sweeps are capped (6x6 converges in fewer than 10). */
+#define JACOBI_ORTHOGONALITY 1e-15
+#define JACOBI_MAX_SWEEPS 60
+
 /*
  * One-sided Jacobi SVD (Hestenes) of the rows x 6 row-major matrix a (rows <= 9). On return
  * column k of a holds sigma_k u_k, sigma[k] = |column k| and v (6x6 row-major) holds the right
  * singular vectors as columns, so that a_in = (a_out / sigma) v^T. Unsorted. Accurate to a
  * few ulps relative to sigma_max, including the small singular values that decide the rank.
  */
-static void stance_rates_svd(int rows, double a[54], double sigma[6], double v[36])
+static void jacobi_svd(int rows, double a[54], double sigma[6], double v[36])
 {
     int sweep, p, q, i, rotated = 1;
     for (i = 0; i < 36; ++i) {
         v[i] = i % 7 == 0 ? 1.0 : 0.0;
     }
-    for (sweep = 0; sweep < STANCE_RATES_MAX_SWEEPS && rotated; ++sweep) {
+    for (sweep = 0; sweep < JACOBI_MAX_SWEEPS && rotated; ++sweep) {
         rotated = 0;
         for (p = 0; p < 5; ++p) {
             for (q = p + 1; q < 6; ++q) {
@@ -585,7 +585,7 @@ static void stance_rates_svd(int rows, double a[54], double sigma[6], double v[3
                     beta += y * y;
                     gamma += x * y;
                 }
-                if (!(fabs(gamma) > STANCE_RATES_ORTHOGONALITY * sqrt(alpha * beta))) {
+                if (!(fabs(gamma) > JACOBI_ORTHOGONALITY * sqrt(alpha * beta))) {
                     continue; /* already orthogonal (or a zero column) */
                 }
                 rotated = 1;
@@ -615,6 +615,17 @@ static void stance_rates_svd(int rows, double a[54], double sigma[6], double v[3
     }
 }
 
+static void jacobi_extremes(const double sigma[6], double *sigma_min, double *sigma_max)
+{
+    int k;
+    *sigma_min = sigma[0];
+    *sigma_max = sigma[0];
+    for (k = 1; k < 6; ++k) {
+        *sigma_min = sigma[k] < *sigma_min ? sigma[k] : *sigma_min;
+        *sigma_max = sigma[k] > *sigma_max ? sigma[k] : *sigma_max;
+    }
+}
+
 /* Copy the active rows of J_x into a (row-major, 6 columns); returns their number, or -1 when
  * an active row is undefined (NaN: its reciprocal line does not exist). */
 static int stance_rates_active_rows(const double J_x[54], const int active[9], double a[54])
@@ -634,17 +645,6 @@ static int stance_rates_active_rows(const double J_x[54], const int active[9], d
     return rows;
 }
 
-static void stance_rates_extremes(const double sigma[6], double *sigma_min, double *sigma_max)
-{
-    int k;
-    *sigma_min = sigma[0];
-    *sigma_max = sigma[0];
-    for (k = 1; k < 6; ++k) {
-        *sigma_min = sigma[k] < *sigma_min ? sigma[k] : *sigma_min;
-        *sigma_max = sigma[k] > *sigma_max ? sigma[k] : *sigma_max;
-    }
-}
-
 /* Conditioning (sigma_min, sigma_max, ratio, min |J_q| / scale) of the active rows; any
  * undefined row or J_q entry makes the report NaN and the status PARLOCO_SINGULAR. */
 static int stance_rates_conditioning(const double J_x[54], const double J_q[9], const double scales[3],
@@ -657,8 +657,8 @@ static int stance_rates_conditioning(const double J_x[54], const double J_q[9], 
         return PARLOCO_SINGULAR;
     }
     rows = stance_rates_active_rows(J_x, active, a);
-    stance_rates_svd(rows, a, sigma, v);
-    stance_rates_extremes(sigma, &sigma_min, &sigma_max);
+    jacobi_svd(rows, a, sigma, v);
+    jacobi_extremes(sigma, &sigma_min, &sigma_max);
     for (k = 0; k < 9; ++k) { /* all nine: a vanishing one is a singular leg (Eqs. 5.1-5.2) */
         const double relative = fabs(J_q[k]) / scales[k / 3];
         smallest = relative < smallest ? relative : smallest;
@@ -692,8 +692,8 @@ static int stance_rates_body_twist(const double J_x[54], const double J_q[9], co
     if (!parloco_all_finite(b, (size_t)rows)) {
         return PARLOCO_SINGULAR; /* an undefined J_q entry */
     }
-    stance_rates_svd(rows, a, sigma, v);
-    stance_rates_extremes(sigma, &sigma_min, &sigma_max);
+    jacobi_svd(rows, a, sigma, v);
+    jacobi_extremes(sigma, &sigma_min, &sigma_max);
     if (sigma_min <= PARLOCO_STANCE_JACOBIAN_RANK_TOLERANCE * sigma_max) {
         return PARLOCO_SINGULAR;
     }

@@ -278,10 +278,6 @@ void parloco_strider_twist_to_body(const double o_T_b[16], const double twist[6]
  * Indices of L3 and L4 in a leg's model block: */
 #define STRIDER_JACOBIAN_L3 3
 #define STRIDER_JACOBIAN_L4 4
-/* One-sided Jacobi: a column pair counts as orthogonal when |a_p . a_q| <= this times
- * |a_p| |a_q|; sweeps are capped (6x6 converges in fewer than 10). */
-#define STRIDER_JACOBIAN_ORTHOGONALITY 1e-15
-#define STRIDER_JACOBIAN_MAX_SWEEPS 60
 
 /* Number of active joints, or -1 when the mask is NULL or has entries other than 0 and 1. */
 static int strider_jacobian_count_active(const int active[9])
@@ -371,19 +367,24 @@ int parloco_strider_jacobians_batch(size_t count, const double model[34], const 
     return PARLOCO_OK;
 }
 
+/* One-sided Jacobi: a column pair counts as orthogonal when |a_p . a_q| <= this times
+ * |a_p| |a_q|; sweeps are capped (6x6 converges in fewer than 10). */
+#define JACOBI_ORTHOGONALITY 1e-15
+#define JACOBI_MAX_SWEEPS 60
+
 /*
  * One-sided Jacobi SVD (Hestenes) of the rows x 6 row-major matrix a (rows <= 9). On return
  * column k of a holds sigma_k u_k, sigma[k] = |column k| and v (6x6 row-major) holds the right
  * singular vectors as columns, so that a_in = (a_out / sigma) v^T. Unsorted. Accurate to a
  * few ulps relative to sigma_max, including the small singular values that decide the rank.
  */
-static void strider_jacobian_svd(int rows, double a[54], double sigma[6], double v[36])
+static void jacobi_svd(int rows, double a[54], double sigma[6], double v[36])
 {
     int sweep, p, q, i, rotated = 1;
     for (i = 0; i < 36; ++i) {
         v[i] = i % 7 == 0 ? 1.0 : 0.0;
     }
-    for (sweep = 0; sweep < STRIDER_JACOBIAN_MAX_SWEEPS && rotated; ++sweep) {
+    for (sweep = 0; sweep < JACOBI_MAX_SWEEPS && rotated; ++sweep) {
         rotated = 0;
         for (p = 0; p < 5; ++p) {
             for (q = p + 1; q < 6; ++q) {
@@ -394,7 +395,7 @@ static void strider_jacobian_svd(int rows, double a[54], double sigma[6], double
                     beta += y * y;
                     gamma += x * y;
                 }
-                if (!(fabs(gamma) > STRIDER_JACOBIAN_ORTHOGONALITY * sqrt(alpha * beta))) {
+                if (!(fabs(gamma) > JACOBI_ORTHOGONALITY * sqrt(alpha * beta))) {
                     continue; /* already orthogonal (or a zero column) */
                 }
                 rotated = 1;
@@ -424,6 +425,17 @@ static void strider_jacobian_svd(int rows, double a[54], double sigma[6], double
     }
 }
 
+static void jacobi_extremes(const double sigma[6], double *sigma_min, double *sigma_max)
+{
+    int k;
+    *sigma_min = sigma[0];
+    *sigma_max = sigma[0];
+    for (k = 1; k < 6; ++k) {
+        *sigma_min = sigma[k] < *sigma_min ? sigma[k] : *sigma_min;
+        *sigma_max = sigma[k] > *sigma_max ? sigma[k] : *sigma_max;
+    }
+}
+
 /* Copy the active rows of J_x into a (row-major, 6 columns); returns their number. */
 static int strider_jacobian_active_rows(const double J_x[54], const int active[9], double a[54])
 {
@@ -437,17 +449,6 @@ static int strider_jacobian_active_rows(const double J_x[54], const int active[9
         }
     }
     return rows;
-}
-
-static void strider_jacobian_extremes(const double sigma[6], double *sigma_min, double *sigma_max)
-{
-    int k;
-    *sigma_min = sigma[0];
-    *sigma_max = sigma[0];
-    for (k = 1; k < 6; ++k) {
-        *sigma_min = sigma[k] < *sigma_min ? sigma[k] : *sigma_min;
-        *sigma_max = sigma[k] > *sigma_max ? sigma[k] : *sigma_max;
-    }
 }
 
 /* min_k |J_q[k]| / (L3 + L4) over all nine joints. */
@@ -474,8 +475,8 @@ static int strider_jacobian_conditioning_checked(const double model[34], const d
         return PARLOCO_SINGULAR;
     }
     rows = strider_jacobian_active_rows(J_x, active, a);
-    strider_jacobian_svd(rows, a, sigma, v);
-    strider_jacobian_extremes(sigma, &sigma_min, &sigma_max);
+    jacobi_svd(rows, a, sigma, v);
+    jacobi_extremes(sigma, &sigma_min, &sigma_max);
     report[0] = sigma_min;
     report[1] = sigma_max;
     report[2] = sigma_min / sigma_max; /* sigma_max >= 1: the rows have unit directions */
@@ -643,8 +644,8 @@ static int strider_body_twist_checked(const double model[34], const double joint
             b[i++] = -J_q[k] * joint_rates[k]; /* J_x[A] $B = -J_q[A] q'[A] */
         }
     }
-    strider_jacobian_svd(rows, a, sigma, v);
-    strider_jacobian_extremes(sigma, &sigma_min, &sigma_max);
+    jacobi_svd(rows, a, sigma, v);
+    jacobi_extremes(sigma, &sigma_min, &sigma_max);
     if (sigma_min <= PARLOCO_STRIDER_RANK_TOLERANCE * sigma_max) {
         return PARLOCO_SINGULAR;
     }
