@@ -235,24 +235,29 @@ TWIST_DOC = "twist [w; v]: angular velocity [rad/s] and velocity of the base ori
 POSE_DOC = "o_T_b, the base pose in the world frame, 4x4 row-major (last row 0 0 0 1) [m]"
 
 
-def spec_twist_mapping(name: str, to_global: bool) -> FunctionSpec:
-    """Eq. 4.11 with B_p_n = 0: the same twist in the other frame's components."""
+def spec_twist_mapping(name: str, to_global: bool, frames: tuple[str, str] = ("base", "world"),
+                       subject: str = "A twist", twist_doc: str = TWIST_DOC,
+                       pose_doc: str = POSE_DOC) -> FunctionSpec:
+    """Eq. 4.11 with B_p_n = 0: the same twist in the other frame's components. ``frames``:
+    the moving frame (whose origin is the reference point) and the fixed one, as the docs name
+    them (STriDER's module says body and global)."""
+    moving, fixed = frames
     o_T_b, pose_symbols = symbolic_transform("o_T_b")
     twist = sp.symbols("twist_0:6", real=True)
     rotation = o_T_b[:3, :3] if to_global else o_T_b[:3, :3].T
     omega, velocity = sp.Matrix(twist[:3]), sp.Matrix(twist[3:])
     out = (*(rotation * omega), *(rotation * velocity))
-    source, target = ("base", "world") if to_global else ("world", "base")
+    source, target = (moving, fixed) if to_global else (fixed, moving)
     return FunctionSpec(
         name=name,
-        brief=f"A twist in {source}-frame components to {target}-frame components.",
-        equation="Eq. 4.11 with B_p_n = 0 (the base origin is the instantaneous reference point)",
+        brief=f"{subject} in {source}-frame components to {target}-frame components.",
+        equation=f"Eq. 4.11 with B_p_n = 0 (the {moving} origin is the instantaneous reference point)",
         details=("G_w = R B_w, G_v = R B_v with R = o_T_b[:3, :3]: the same angular velocity and the "
-                 "same velocity of the base origin, in the other frame's components." if to_global else
+                 f"same velocity of the {moving} origin, in the other frame's components." if to_global else
                  "B_w = R^T G_w, B_v = R^T G_v with R = o_T_b[:3, :3] (the inverse of Eq. 4.11)."),
-        inputs=(Arg.array_arg("o_T_b", pose_symbols, POSE_DOC),
-                Arg.array_arg("twist", twist, f"{source}-frame {TWIST_DOC}")),
-        outputs=(Output(f"{target}_twist", f"{target}-frame {TWIST_DOC}", out),),
+        inputs=(Arg.array_arg("o_T_b", pose_symbols, pose_doc),
+                Arg.array_arg("twist", twist, f"{source}-frame {twist_doc}")),
+        outputs=(Output(f"{target}_twist", f"{target}-frame {twist_doc}", out),),
     )
 
 

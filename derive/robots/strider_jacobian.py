@@ -35,8 +35,8 @@ from __future__ import annotations
 import sympy as sp
 
 from derive.codegen.spec import Arg, CModule, FunctionSpec, Macro, Output
-from derive.kinematics.frames import symbolic_transform
 from derive.kinematics.screws import cross, dot, line, reciprocal_product, screw_transpose
+from derive.legs import stance_jacobian
 from derive.robots import strider
 from derive.robots.strider import (
     JOINTS,
@@ -241,26 +241,8 @@ def spec_leg_shank_rate(plane: LegPlane) -> FunctionSpec:
 
 
 def _twist_mapping(name: str, to_global: bool) -> FunctionSpec:
-    o_T_b, pose_symbols = symbolic_transform("o_T_b")
-    twist = sp.symbols("twist_0:6", real=True)
-    rotation = o_T_b[:3, :3] if to_global else o_T_b[:3, :3].T
-    omega, velocity = sp.Matrix(twist[:3]), sp.Matrix(twist[3:])
-    out = (*(rotation * omega), *(rotation * velocity))
-    source, target = ("body", "global") if to_global else ("global", "body")
-    return FunctionSpec(
-        name=name,
-        brief=f"Body twist in {source}-frame components to {target}-frame components.",
-        equation="Eq. 4.11 with B_p_n = 0 (the body origin is the instantaneous reference point)",
-        details=(
-            "G_w = R B_w, G_v = R B_v with R = o_T_b[:3, :3]: the same angular velocity and the "
-            "same velocity of the body origin, in the other frame's components."
-            if to_global else
-            "B_w = R^T G_w, B_v = R^T G_v with R = o_T_b[:3, :3] (the inverse of Eq. 4.11)."
-        ),
-        inputs=(Arg.array_arg("o_T_b", pose_symbols, POSE_DOC),
-                Arg.array_arg("twist", twist, f"{source}-frame {TWIST_DOC}")),
-        outputs=(Output(f"{target}_twist", f"{target}-frame {TWIST_DOC}", out),),
-    )
+    """The general stance's Eq. 4.11 map, in the thesis's frame names (body, global)."""
+    return stance_jacobian.spec_twist_mapping(name, to_global, ("body", "global"), "Body twist", TWIST_DOC, POSE_DOC)
 
 
 def module() -> CModule:
