@@ -1070,13 +1070,14 @@ static int fk_linear_trig(double alpha, double beta, double gamma, double angles
 static int fk_linear_trig_unit(double alpha, double beta, double gamma, double trig[4])
 {
     const double rho = sqrt(alpha * alpha + beta * beta);
-    double k, cb, sb, ss;
+    double inverse, k, cb, sb, ss;
     if (!(rho > 0.0)) {
         return 0;
     }
-    k = -gamma / rho;
-    cb = alpha / rho; /* cos, sin of the base angle atan2(beta, alpha) */
-    sb = beta / rho;
+    inverse = 1.0 / rho; /* one division for the three quotients (Newton polishes after) */
+    k = -gamma * inverse;
+    cb = alpha * inverse; /* cos, sin of the base angle atan2(beta, alpha) */
+    sb = beta * inverse;
     if (!(k < 1.0)) {
         trig[0] = cb;
         trig[1] = sb;
@@ -1683,12 +1684,14 @@ static int fk_solve_loops(double J[3][3], const double e[3], double x[3])
 {
     const double a0 = J[0][0], a1 = J[1][1], a2 = J[2][2], b0 = J[0][1], b1 = J[1][2], b2 = J[2][0];
     const double det = a0 * a1 * a2 + b0 * b1 * b2, m = e[1] * a2 - b1 * e[2];
+    double inverse;
     if (!(fabs(det) > 1e-300)) {
         return 0;
     }
-    x[0] = (e[0] * a1 * a2 - b0 * m) / det;
-    x[1] = (a0 * m + e[0] * b1 * b2) / det;
-    x[2] = (a0 * a1 * e[2] + b0 * b2 * e[1] - e[0] * a1 * b2) / det;
+    inverse = 1.0 / det;
+    x[0] = (e[0] * a1 * a2 - b0 * m) * inverse;
+    x[1] = (a0 * m + e[0] * b1 * b2) * inverse;
+    x[2] = (a0 * a1 * e[2] + b0 * b2 * e[1] - e[0] * a1 * b2) * inverse;
     return 1;
 }
 
@@ -1727,9 +1730,17 @@ static double fk_newton(const double q[27], double theta[3], double trig[6], dou
     return best;
 }
 
+/* E2 = 0 and E3 = 0 (lines in the (cos theta3, sin theta3) plane) meet at an angle whose sine is
+ * above this: their crossing, by Cramer's rule, is well conditioned (rounding amplified by at
+ * most 1 / this) and is theta3's (cos, sin) up to the unit length. */
+#define FK_THIRD_ANGLE_CROSSING 1e-3
+
 /* cos, sin of theta3 for known theta1, theta2 (given by their cos, sin in `trig` = c1, s1, c2,
- * s2): the better of E2's and E3's roots (e^{i theta} form) into trig3; returns the score
- * |E2| + |E3| (HUGE_VAL when neither has a root). */
+ * s2) into trig3; returns the score |E2| + |E3| there (HUGE_VAL when there is none). Where the
+ * lines E2 = 0 and E3 = 0 cross at an angle (FK_THIRD_ANGLE_CROSSING), theta3 is their crossing
+ * put onto the unit circle: at a real solution the crossing lies on it (score at rounding
+ * level), for a wrong theta2 branch it does not (score of the size of the miss); one division
+ * and one square root. Otherwise the better of E2's and E3's roots (e^{i theta} form). */
 static double fk_third_angle(const double q[27], const double trig[4], double trig3[2])
 {
     const double c1 = trig[0], s1 = trig[1], c2 = trig[2], s2 = trig[3];
@@ -1740,8 +1751,24 @@ static double fk_third_angle(const double q[27], const double trig[4], double tr
     const double gamma2 = q2[4] * c2 + q2[5] * s2 + q2[8];
     const double alpha3 = q3[0] * c1 + q3[1] * s1 + q3[4], beta3 = q3[2] * c1 + q3[3] * s1 + q3[5];
     const double gamma3 = q3[6] * c1 + q3[7] * s1 + q3[8];
+    const double crossing = alpha2 * beta3 - alpha3 * beta2;
     double candidate_trig[8], best = HUGE_VAL;
     int n, k;
+    if (crossing * crossing
+        > FK_THIRD_ANGLE_CROSSING * FK_THIRD_ANGLE_CROSSING * (alpha2 * alpha2 + beta2 * beta2)
+              * (alpha3 * alpha3 + beta3 * beta3)) {
+        const double inverse = 1.0 / crossing;
+        const double c3 = (beta2 * gamma3 - beta3 * gamma2) * inverse;
+        const double s3 = (alpha3 * gamma2 - alpha2 * gamma3) * inverse;
+        const double length = sqrt(c3 * c3 + s3 * s3);
+        if (length > 0.0 && length < HUGE_VAL) {
+            const double unit = 1.0 / length;
+            trig3[0] = c3 * unit;
+            trig3[1] = s3 * unit;
+            return fabs(alpha2 * trig3[0] + beta2 * trig3[1] + gamma2)
+                 + fabs(alpha3 * trig3[0] + beta3 * trig3[1] + gamma3);
+        }
+    }
     n = fk_linear_trig_unit(alpha2, beta2, gamma2, candidate_trig);
     n += fk_linear_trig_unit(alpha3, beta3, gamma3, candidate_trig + 2 * n);
     for (k = 0; k < n; ++k) {
@@ -1915,25 +1942,32 @@ static double fk_222_cluster_span(const double re[16], const double im[16], int 
 /* True when the solutions found so far already account for every root of the cluster around
  * re[r]: as many distinct solutions with tan(theta1 / 2) within `window` of re[r] as there are
  * (near-)real roots there (each solution is a real root of the polynomial, so there are no
- * more to find; a pair near the real axis counts as its two roots). */
+ * more to find; a pair near the real axis counts as its two roots). solution_t[0..*n_t - 1]
+ * holds the parameter of the first solutions, extended here to all c->count of them (each
+ * solution's tan once per solve; a better copy that replaces a stored solution agrees with it
+ * to FK_DUPLICATE). */
 static int fk_222_cluster_found(const fk_context *c, const double re[16], const double im[16], int roots,
-                                int r, double window, int first_unsensed, double shift)
+                                int r, double window, int first_unsensed, double shift, double solution_t[],
+                                int *n_t)
 {
     const double scale_t = 1.0 + fabs(re[r]);
     int members = 0, found = 0, k;
     for (k = 0; k < roots; ++k) {
         members += fabs(re[k] - re[r]) <= window && fabs(im[k]) <= FK_NEAR_REAL * scale_t;
     }
-    for (k = 0; k < c->count && found < members; ++k) { /* joints are wrapped: tan(theta / 2) has period 2 pi */
-        found += fabs(tan(0.5 * (c->joints[9 * k + first_unsensed] - shift)) - re[r]) <= window;
+    for (; *n_t < c->count; ++*n_t) { /* joints are wrapped: tan(theta / 2) has period 2 pi */
+        solution_t[*n_t] = tan(0.5 * (c->joints[9 * *n_t + first_unsensed] - shift));
+    }
+    for (k = 0; k < c->count && found < members; ++k) {
+        found += fabs(solution_t[k] - re[r]) <= window;
     }
     return found >= members;
 }
 
 PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_total)
 {
-    double q[27], coefficients[17], re[16], im[16], shift = 0.0, scale = 0.0;
-    int k, r, roots = 0, status;
+    double q[27], coefficients[17], re[16], im[16], solution_t[FK_MAX], shift = 0.0, scale = 0.0;
+    int k, r, roots = 0, status, n_t = 0;
     for (k = 0; k < 3; ++k) {
         scale = c->sides[k] * c->sides[k] > scale ? c->sides[k] * c->sides[k] : scale;
     }
@@ -1984,7 +2018,8 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
         }
         span = fk_222_cluster_span(re, im, roots, r);
         if (!(span > 0.0)
-            || fk_222_cluster_found(c, re, im, roots, r, span * (1.0 + 1e-3), unsensed[0], shift)) {
+            || fk_222_cluster_found(c, re, im, roots, r, span * (1.0 + 1e-3), unsensed[0], shift, solution_t,
+                                    &n_t)) {
             continue; /* an isolated root, or a cluster whose solutions are all found */
         }
         for (k = 0; k < 6; ++k) {
