@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-from parloco_gen import strider  # noqa: E402
+from parloco_gen import _build_ffi, strider  # noqa: E402  (the extension's compile flags)
 
 UNSENSED = (0, 1, 2)  # theta21, theta32, theta43 (Table 3.4)
 
@@ -144,43 +144,65 @@ def trajectory_readings(steps=500):
     return np.array(readings)
 
 
-def _c_bench(tmp):
-    exe = Path(tmp) / "c_bench_strider_fk"
+# The C loop built two ways: -O2 (the standalone generated/ folder's level) and with the Python
+# extension's flags (-O3, no errno, no FP traps, AVX2 target clones where available: the code
+# Python runs, src/parloco_gen/_build_ffi.py).
+BUILDS = {"-O2": ["-std=c99", "-O2"],
+          "extension flags": [*_build_ffi.EXTRA_COMPILE_ARGS,
+                              *(f"-D{name}={value}" for name, value in _build_ffi.DEFINE_MACROS)]}
+
+
+def _c_bench(tmp, name, flags):
+    exe = Path(tmp) / f"c_bench_strider_fk_{len(name)}"
     sources = sorted(str(p) for p in (ROOT / "generated").glob("*.c"))
-    subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O2", "-I", str(ROOT / "generated"),
+    subprocess.run([os.environ.get("CC", "cc"), *flags, "-I", str(ROOT / "generated"),
                     str(ROOT / "bench" / "c_bench_strider_fk.c"), *sources, "-lm", "-o", str(exe)], check=True)
     return exe
 
 
 def c_loop_us(joints, sides, trajectory):
-    """(cold us, real solutions) for one reading solved repeatedly, (cold us, warm us, real
-    solutions cold, warm) over the trajectory, and (polynomial us, root finder us, solve us) for
-    the solve's first two stages alone and the whole solve timed in the same trials; best of
-    three runs (each the best of five trials): the shared host's speed drifts."""
+    """Per build (BUILDS): (cold us, real solutions) for one reading solved repeatedly, (cold us,
+    warm us, real solutions cold, warm) over the trajectory, and (polynomial us, root finder us,
+    solve us) for the solve's first two stages alone and the whole solve timed in the same trials;
+    best of three runs (each the best of five trials), the builds' runs alternating: the shared
+    host's speed drifts."""
     feed = f"{len(trajectory)}\n" + "\n".join(" ".join(map(repr, r.ravel().tolist())) for r in trajectory)
+    runs = {name: {"single": [], "along": [], "stages": []} for name in BUILDS}
     with tempfile.TemporaryDirectory() as tmp:
-        exe = _c_bench(tmp)
-        args = [str(exe), "3000", *map(repr, joints.ravel().tolist()), *map(repr, sides.tolist())]
-        single = [subprocess.run(args, check=True, capture_output=True, text=True).stdout.split()
-                  for _ in range(3)]
-        along = [subprocess.run(args + ["trajectory"], input=feed, check=True, capture_output=True,
-                                text=True).stdout.split() for _ in range(3)]
-        stages = [subprocess.run(args + ["stages"], check=True, capture_output=True, text=True).stdout.split()
-                  for _ in range(3)]
-    best = min(single, key=lambda out: float(out[0]))
-    cold = min(float(out[0]) for out in along)
-    warm = min(float(out[1]) for out in along)
-    split = min(stages, key=lambda out: float(out[2]))
-    return ((float(best[0]), int(best[1])), (cold, warm, int(along[0][2]), int(along[0][3])),
-            (float(split[0]), float(split[1]), float(split[2])))
+        exes = {name: _c_bench(tmp, name, flags) for name, flags in BUILDS.items()}
+        for _ in range(3):
+            for name, exe in exes.items():
+                args = [str(exe), "3000", *map(repr, joints.ravel().tolist()), *map(repr, sides.tolist())]
+                out = runs[name]
+                out["single"].append(subprocess.run(args, check=True, capture_output=True, text=True).stdout.split())
+                out["along"].append(subprocess.run(args + ["trajectory"], input=feed, check=True, capture_output=True,
+                                                   text=True).stdout.split())
+                out["stages"].append(subprocess.run(args + ["stages"], check=True, capture_output=True,
+                                                    text=True).stdout.split())
+    result = {}
+    for name, out in runs.items():
+        best = min(out["single"], key=lambda o: float(o[0]))
+        cold = min(float(o[0]) for o in out["along"])
+        warm = min(float(o[1]) for o in out["along"])
+        split = min(out["stages"], key=lambda o: float(o[2]))
+        result[name] = ((float(best[0]), int(best[1])), (cold, warm, int(out["along"][0][2]), int(out["along"][0][3])),
+                        (float(split[0]), float(split[1]), float(split[2])))
+    return result
+
+
+def _load_average():
+    try:
+        return f"{os.getloadavg()[0]:.1f} on {os.cpu_count() or '?'} cores"
+    except OSError:
+        return "unknown"
 
 
 def main() -> int:
     joints, mask, sides = table_3_4_inputs()
     print("STriDER 2-2-2 forward displacement (Table 3.4: all 16 roots and every real pose)")
+    print(f"  load average at the start: {_load_average()}")
     trajectory = trajectory_readings()
-    (us_c, n_c), (us_cold_path, us_warm_path, found_cold, found_warm), split = c_loop_us(joints, sides, trajectory)
-    us_polynomial, us_roots, us_solve = split
+    loops = c_loop_us(joints, sides, trajectory)
     calls = 2000
     us_python = min(timeit.repeat(lambda: strider.forward_displacement(joints, mask, base_sides=sides),
                                   number=calls, repeat=5)) / calls * 1e6
@@ -193,12 +215,14 @@ def main() -> int:
                                  number=1, repeat=3)) / len(batch) * 1e6
     found = numpy_pipeline(joints, sides)
     us_numpy = min(timeit.repeat(lambda: numpy_pipeline(joints, sides), number=20, repeat=3)) / 20 * 1e6
-    rows = [("C loop, cold, Table 3.4 (-O2)", us_c, f"{n_c} real"),
-            (f"C loop, cold, {len(trajectory)}-step path", us_cold_path, f"{found_cold} real in all"),
-            ("C loop, warm-started, same path", us_warm_path, f"{found_warm} real in all"),
-            ("Python, one call", us_python, ""),
-            ("Python, one call + every pose read", us_read, ""),
-            ("Python, batched over 2,000", us_batch, "")]
+    rows = []
+    for name, ((us_c, n_c), (us_cold_path, us_warm_path, found_cold, found_warm), _) in loops.items():
+        rows += [(f"C loop, cold, Table 3.4 ({name})", us_c, f"{n_c} real"),
+                 (f"C loop, cold, {len(trajectory)}-step path ({name})", us_cold_path, f"{found_cold} real in all"),
+                 (f"C loop, warm-started, same path ({name})", us_warm_path, f"{found_warm} real in all")]
+    rows += [("Python, one call", us_python, ""),
+             ("Python, one call + every pose read", us_read, ""),
+             ("Python, batched over 2,000", us_batch, "")]
     try:
         from scipy.optimize import fsolve
 
@@ -207,14 +231,15 @@ def main() -> int:
                                       number=50, repeat=3)) / 50 * 1e6
     except ImportError:
         us_fsolve = None
-    print(f"  {'':32s} {'us/solve':>10s} {'numpy x':>9s} {'fsolve x':>9s}")
+    print(f"  {'':52s} {'us/solve':>10s} {'numpy x':>9s} {'fsolve x':>9s}")
     for name, us, note in rows:
         fsolve_ratio = f"{us_fsolve / us:8.1f}x" if us_fsolve else "        -"
-        print(f"  {name:32s} {us:10.2f} {us_numpy / us:8.0f}x {fsolve_ratio} {note}")
-    print(f"  where a cold Table 3.4 solve's time goes (each stage alone, in the same trials as a "
-          f"{us_solve:.2f} us solve): the degree-16 polynomial (Eqs. 2.12-2.17) {us_polynomial:.2f} us, its 16 roots "
-          f"(parloco_poly_roots) {us_roots:.2f} us, back-substitution and the rest (the difference) "
-          f"{us_solve - us_polynomial - us_roots:.2f} us")
+        print(f"  {name:52s} {us:10.2f} {us_numpy / us:8.0f}x {fsolve_ratio} {note}")
+    for name, (_, _, (us_polynomial, us_roots, us_solve)) in loops.items():
+        print(f"  where a cold Table 3.4 solve's time goes ({name}; each stage alone, in the same trials as a "
+              f"{us_solve:.2f} us solve): the degree-16 polynomial (Eqs. 2.12-2.17) {us_polynomial:.2f} us, its 16 "
+              f"roots (parloco_poly_roots) {us_roots:.2f} us, back-substitution and the rest (the difference) "
+              f"{us_solve - us_polynomial - us_roots:.2f} us")
     print(f"  baseline (a) numpy pipeline: {us_numpy:.0f} us, {len(found)} real solutions")
     if us_fsolve:
         print(f"  baseline (b) scipy.optimize.fsolve, one start: {us_fsolve:.0f} us, one solution of 16")
@@ -224,11 +249,14 @@ def main() -> int:
     print("  warm: parloco_strider_forward_displacement_warm along the path, the root finder started")
     print("  from the previous reading's roots (1 kHz readings of a moving body)")
     print("  targets: C <= 5 us per complete solve; >= 1000x faster than the numpy pipeline")
-    print(f"  this run: cold {us_c:.2f} us ({us_numpy / us_c:.0f}x numpy), warm along the path "
-          f"{us_warm_path:.2f} us ({us_numpy / us_warm_path:.0f}x numpy), cold along the path "
-          f"{us_cold_path:.2f} us ({us_numpy / us_cold_path:.0f}x numpy)")
-    print(f"  Python over the C loop: one call +{us_python - us_c:.2f} us (target <= 3), reading every "
-          f"solution +{us_read - us_c:.2f} us; batch {us_batch / us_c:.2f}x the C loop per item (target <= 1.5)")
+    for name, ((us_c, _), (us_cold_path, us_warm_path, _, _), _) in loops.items():
+        print(f"  this run ({name}): cold {us_c:.2f} us ({us_numpy / us_c:.0f}x numpy), warm along the path "
+              f"{us_warm_path:.2f} us ({us_numpy / us_warm_path:.0f}x numpy), cold along the path "
+              f"{us_cold_path:.2f} us ({us_numpy / us_cold_path:.0f}x numpy)")
+    us_c = loops["extension flags"][0][0]
+    print(f"  Python over the C loop built as Python's: one call +{us_python - us_c:.2f} us (target <= 3), reading "
+          f"every solution +{us_read - us_c:.2f} us; batch {us_batch / us_c:.2f}x the C loop per item (target <= 1.5)")
+    print(f"  load average at the end: {_load_average()}")
     return 0
 
 

@@ -88,6 +88,20 @@
  *     per element in scalar C).
  * The last two give no complex roots, which the 2-2-2 solve uses (a pair near
  * the real axis as two Newton starts, the cluster test, the warm start).
+ * Measured next (same polynomial, 8 sweeps; -O2 and the Python extension's flags, -O3 with
+ * AVX2 target clones, where this file takes 49k and 55k instructions), none of them faster:
+ *   - a sweep's Horner evaluations first, four points at a time in lanes (p(z_i) depends on
+ *     z_i alone: bit for bit this file's roots, checked on 20,000 random polynomials in both
+ *     builds): 57k at -O2 (padding, the split by direction, the copies; SSE2 already packs
+ *     horner2's two lanes), 52k with the clones, and no faster in wall time either (the
+ *     evaluations' latency chains no longer overlap the sums' divisions);
+ *   - horner2 as two explicit scalar chains (gcc -O3 leaves its two-lane loop scalar: 13k
+ *     instructions against 8k at -O2): -O3 unchanged, -O2 as slow as -O3 (the two lanes'
+ *     coefficients come from two arrays, so the loads are not packed);
+ *   - the sums of a sweep from the positions at its start (Jacobi order, which lanes over the
+ *     approximations need): 9 sweeps instead of 8, and 6% more on random polynomials;
+ *   - the real roots exact from the start (an oracle, the bound of any better real start):
+ *     6 sweeps instead of 8; the pairs' start on the Newton-polygon circles sets the count.
  */
 #include "parloco_roots.h"
 #include "parloco_common.h"
