@@ -101,7 +101,10 @@
  *   - the sums of a sweep from the positions at its start (Jacobi order, which lanes over the
  *     approximations need): 9 sweeps instead of 8, and 6% more on random polynomials;
  *   - the real roots exact from the start (an oracle, the bound of any better real start):
- *     6 sweeps instead of 8; the pairs' start on the Newton-polygon circles sets the count.
+ *     6 sweeps instead of 8; the pairs' start on the Newton-polygon circles sets the count;
+ *   - the circles from the Newton polygon of the Graeffe-squared polynomial (G = 1..4 root
+ *     squarings, radii closer to the root moduli): 8, 13, 18, 9 sweeps for G = 1..4, since
+ *     its circles hold one root each and the pair placement above wants circles of several.
  */
 #include "parloco_roots.h"
 #include "parloco_common.h"
