@@ -68,7 +68,7 @@ def shared_specs() -> list[FunctionSpec]:
     rates = [stance_jacobian.spec_foot_rates(), stance_jacobian.spec_joint_screws(),
              replace(stance_jacobian.spec_twist_mapping("stance_twist_to_world", True), static=True),
              replace(stance_jacobian.spec_twist_mapping("stance_twist_to_base", False), static=True)]
-    return [fk.spec_surface_quartic(), *renamed, *horn,
+    return [fk.spec_surface_quartic(), fk.spec_torus_polynomial(), *renamed, *horn,
             stance_jacobian.spec_reciprocal_terms(), stance_jacobian.spec_line(), *rates]
 
 
@@ -116,6 +116,9 @@ def stance_module(name: str, legs: list[dict], substitutions: list[dict]) -> CMo
                              "derive/legs/stance_jacobian.py)",
                "poly_program": strider_fk.degree16_program(), "legs": legs, "c_name": name,
                "scales": scales, "header_includes": [f"parloco_{name}.h"],
+               "rprr_legs": [int(fk.rprr_leg(leg["structure"])) for leg in legs],
+               "torus_legs": [int(fk.torus_leg(leg["structure"], [float(v) for v in substitute.values()]))
+                              for leg, substitute in zip(legs, substitutions)],
                "includes": ["parloco_roots.h", "parloco_fk_elimination.h"],
                "terms_per_joint": stance_jacobian.TERMS_PER_JOINT},
     )

@@ -806,6 +806,104 @@ static void stance_surface_quartic(const double base_circle[9], const double sur
 
 
 /**
+ * Degree-8 polynomial in tan(phi/2) for the circle M + a cos(phi) + b sin(phi) on a torus.
+ *
+ * Implements thesis Sec. 2.3.4 (torus T_3 and circle C_{1,2}), half-angle substitution.
+ * Total ops: 199.
+ *
+ * @param[in]  m circle centre minus the torus axis point O [m] (3 doubles)
+ * @param[in]  a circle axis r e1 [m] (3 doubles)
+ * @param[in]  b circle axis r e2 [m] (3 doubles)
+ * @param[in]  n unit torus axis (3 doubles)
+ * @param[in]  z0 axial offset [m]
+ * @param[in]  R_sq major radius^2 [m^2]
+ * @param[in]  L4_sq tube radius^2 [m^2]
+ * @param[out] coefficients ascending coefficients of t^0..t^8 (9 doubles)
+ */
+static void stance_torus_polynomial(const double m[3], const double a[3], const double b[3], const double n[3], double z0, double R_sq, double L4_sq, double coefficients[9])
+{
+    /* Total ops: 199 */
+    const double m_0 = m[0];
+    const double m_1 = m[1];
+    const double m_2 = m[2];
+    const double a_0 = a[0];
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    const double b_0 = b[0];
+    const double b_1 = b[1];
+    const double b_2 = b[2];
+    const double n_0 = n[0];
+    const double n_1 = n[1];
+    const double n_2 = n[2];
+    const double _tmp0 = a_0 + m_0;
+    const double _tmp1 = a_1 + m_1;
+    const double _tmp2 = a_2 + m_2;
+    const double _tmp3 = _tmp0*n_0 + _tmp1*n_1 + _tmp2*n_2;
+    const double _tmp4 = (_tmp3*_tmp3);
+    const double _tmp5 = (_tmp0*_tmp0);
+    const double _tmp6 = (_tmp1*_tmp1);
+    const double _tmp7 = (_tmp2*_tmp2);
+    const double _tmp8 = _tmp5 + _tmp6 + _tmp7;
+    const double _tmp9 = -_tmp4 + _tmp8;
+    const double _tmp10 = 4.0*R_sq;
+    const double _tmp11 = 2.0*_tmp3;
+    const double _tmp12 = (z0*z0);
+    const double _tmp13 = -L4_sq + R_sq + _tmp12;
+    const double _tmp14 = -_tmp11*z0 + _tmp13 + _tmp8;
+    const double _tmp15 = 2.0*b_0*n_0 + 2.0*b_1*n_1 + 2.0*b_2*n_2;
+    const double _tmp16 = 4.0*b_0;
+    const double _tmp17 = 4.0*b_1;
+    const double _tmp18 = 4.0*b_2;
+    const double _tmp19 = _tmp0*_tmp16 + _tmp1*_tmp17 + _tmp18*_tmp2;
+    const double _tmp20 = -_tmp11*_tmp15 + _tmp19;
+    const double _tmp21 = 2.0*z0;
+    const double _tmp22 = -_tmp15*_tmp21;
+    const double _tmp23 = _tmp19 + _tmp22;
+    const double _tmp24 = -a_0 + m_0;
+    const double _tmp25 = -a_1 + m_1;
+    const double _tmp26 = -a_2 + m_2;
+    const double _tmp27 = _tmp24*n_0 + _tmp25*n_1 + _tmp26*n_2;
+    const double _tmp28 = (b_0*b_0);
+    const double _tmp29 = (b_1*b_1);
+    const double _tmp30 = (b_2*b_2);
+    const double _tmp31 = _tmp0*_tmp24;
+    const double _tmp32 = _tmp1*_tmp25;
+    const double _tmp33 = _tmp2*_tmp26;
+    const double _tmp34 = 4.0*_tmp28 + 4.0*_tmp29 + 4.0*_tmp30 + 2.0*_tmp31 + 2.0*_tmp32 + 2.0*_tmp33;
+    const double _tmp35 = -2.0*L4_sq + 2.0*R_sq + 2.0*_tmp12 - _tmp21*(_tmp27 + _tmp3) + _tmp34;
+    const double _tmp36 = 2.0*_tmp14;
+    const double _tmp37 = (_tmp15*_tmp15);
+    const double _tmp38 = -_tmp11*_tmp27 + _tmp34 - _tmp37;
+    const double _tmp39 = _tmp16*_tmp24 + _tmp17*_tmp25 + _tmp18*_tmp26;
+    const double _tmp40 = _tmp22 + _tmp39;
+    const double _tmp41 = 4.0*_tmp3;
+    const double _tmp42 = 8.0*b_0;
+    const double _tmp43 = 8.0*b_1;
+    const double _tmp44 = 8.0*b_2;
+    const double _tmp45 = _tmp15*_tmp27;
+    const double _tmp46 = _tmp39 - 2.0*_tmp45;
+    const double _tmp47 = 2.0*_tmp23;
+    const double _tmp48 = (_tmp24*_tmp24);
+    const double _tmp49 = (_tmp25*_tmp25);
+    const double _tmp50 = (_tmp26*_tmp26);
+    const double _tmp51 = _tmp48 + _tmp49 + _tmp50;
+    const double _tmp52 = _tmp13 - _tmp21*_tmp27 + _tmp51;
+    const double _tmp53 = (_tmp27*_tmp27);
+    const double _tmp54 = _tmp51 - _tmp53;
+    const double _tmp55 = 2.0*_tmp35;
+    coefficients[0] = -_tmp10*_tmp9 + (_tmp14*_tmp14);
+    coefficients[1] = -_tmp10*_tmp20 + 2.0*_tmp14*_tmp23;
+    coefficients[2] = -_tmp10*(_tmp38 - 2.0*_tmp4 + 2.0*_tmp5 + 2.0*_tmp6 + 2.0*_tmp7) + (_tmp23*_tmp23) + _tmp35*_tmp36;
+    coefficients[3] = -_tmp10*(_tmp0*_tmp42 + _tmp1*_tmp43 - _tmp15*_tmp41 + _tmp2*_tmp44 + _tmp46) + _tmp35*_tmp47 + _tmp36*_tmp40;
+    coefficients[4] = -_tmp10*(-_tmp27*_tmp41 + 8.0*_tmp28 + 8.0*_tmp29 + 8.0*_tmp30 + 4.0*_tmp31 + 4.0*_tmp32 + 4.0*_tmp33 - 2.0*_tmp37 + _tmp54 + _tmp9) + (_tmp35*_tmp35) + _tmp36*_tmp52 + _tmp40*_tmp47;
+    coefficients[5] = -_tmp10*(_tmp20 + _tmp24*_tmp42 + _tmp25*_tmp43 + _tmp26*_tmp44 - 4.0*_tmp45) + _tmp40*_tmp55 + _tmp47*_tmp52;
+    coefficients[6] = -_tmp10*(_tmp38 + 2.0*_tmp48 + 2.0*_tmp49 + 2.0*_tmp50 - 2.0*_tmp53) + (_tmp40*_tmp40) + _tmp52*_tmp55;
+    coefficients[7] = -_tmp10*_tmp46 + 2.0*_tmp40*_tmp52;
+    coefficients[8] = -_tmp10*_tmp54 + (_tmp52*_tmp52);
+}
+
+
+/**
  * Body pose in the base frame from the three feet in the body frame.
  *
  * The global frame has its origin at the feet's centroid, X toward P1 and Z = u_x x (P2 -
@@ -896,9 +994,13 @@ static void stance_fk_pose_from_feet(const double b_p_feet[9], double o_T_b[16],
 #define FK_MAX PARLOCO_STANCE_MAX_FK_SOLUTIONS
 #define FK_LEG_MODEL PARLOCO_LEG_POE_SIZE
 /* 3-3-1: the base circle meets the two-joint surface in the roots of a quartic (or in 2 points
- * with 2 branches of theta_b each when the surface has rank 1) */
-#define FK_TOTAL_331(sensed) 4
+ * with 2 branches of theta_b each when the surface has rank 1: Sec. 2.3.4's sphere and ring),
+ * or, for the torus of an R-perp-R-par-R leg (stance_leg_torus), of the thesis's degree-8
+ * polynomial */
+#define FK_TOTAL_331(model, leg, sensed) ((sensed) == 1 && stance_leg_torus(model, leg) ? 8 : 4)
 static int stance_model_valid(const double *model);
+static int stance_leg_rprr(const double *model, int leg);
+static int stance_leg_torus(const double *model, int leg);
 /* |Im t| <= this * (1 + |t|): a root is tried as real; the loop residual then decides. */
 #define FK_REAL_ROOT_TOLERANCE 1e-6
 /* |leading coefficient| below this fraction of the coefficient norm: re-shift the parameter. */
@@ -2130,7 +2232,7 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
             }
         } else if (na == 3 && nb == 3 && nc == 1) { /* 3-3-1: C_{1,2} against sphere/torus/ring */
             const int s = fk_unsensed_index(sensed, C, -1);
-            total = FK_TOTAL_331(s); /* the leg model's bound for its surface */
+            total = FK_TOTAL_331(model, C, s); /* the leg model's bound for its surface */
             fk_third_leg_on_base_circle(&c, A, B, C, s, work, &status);
         } else if (na == 3 && nb == 2 && nc == 2) { /* 3-2-2: two circles against P_A */
             const int ub = fk_unsensed_index(sensed, B, 0), uc = fk_unsensed_index(sensed, C, 0);
@@ -2147,7 +2249,7 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
             }
         } else if (na == 3 && nb == 2 && nc == 1) { /* 3-2-1: circle against P_A, then 3-3-1 */
             const int ub = fk_unsensed_index(sensed, B, 0), s = fk_unsensed_index(sensed, C, -1);
-            total = 2 * FK_TOTAL_331(s); /* 2 feet of B, each as in 3-3-1 */
+            total = 2 * FK_TOTAL_331(model, C, s); /* 2 feet of B, each as in 3-3-1 */
             fk_leg_foot(model, A, work + 3 * A, foot_a);
             n_b = fk_circle_against_foot(&c, B, ub, foot_a, fk_side(&c, A, B), angles_b);
             for (i = 0; i < n_b; ++i) {
@@ -2209,6 +2311,32 @@ static int stance_model_valid(const double *model)
         }
     }
     return 1;
+}
+
+/* The leg-class hooks of templates/_stance_loci.jinja (derive/stance/fk.py). An R-perp-R-par-R
+ * leg: |w1.w2| and |w2 x w3| at most PARLOCO_STANCE_TORUS_TOLERANCE, as parloco_gen.leg_structure
+ * classifies a leg at its default tolerance. */
+static int stance_leg_rprr(const double *model, int leg)
+{
+    const double *poe = model + FK_LEG_MODEL * leg, *w1 = poe, *w2 = poe + 3, *w3 = poe + 6;
+    const double cross[3] = {w2[1] * w3[2] - w2[2] * w3[1], w2[2] * w3[0] - w2[0] * w3[2],
+                             w2[0] * w3[1] - w2[1] * w3[0]};
+    return fabs(fk_dot(w1, w2)) <= PARLOCO_STANCE_TORUS_TOLERANCE
+        && sqrt(fk_dot(cross, cross)) <= PARLOCO_STANCE_TORUS_TOLERANCE;
+}
+
+/* An R-perp-R-par-R leg whose plane contains axis 1 (|w2.(p0 - q1)| at most the tolerance times
+ * |p0 - q1|; torus_leg): its surface over joints 1 and 3 is Sec. 2.3.4's torus. */
+static int stance_leg_torus(const double *model, int leg)
+{
+    const double *poe = model + FK_LEG_MODEL * leg;
+    double offset[3];
+    int k;
+    for (k = 0; k < 3; ++k) {
+        offset[k] = poe[18 + k] - poe[9 + k];
+    }
+    return stance_leg_rprr(model, leg)
+        && fabs(fk_dot(poe + 3, offset)) <= PARLOCO_STANCE_TORUS_TOLERANCE * sqrt(fk_dot(offset, offset));
 }
 
 static void fk_leg_circle(const double *model, int leg, const double leg_joints[3], int unsensed, double circle[9])
@@ -2293,14 +2421,25 @@ static double stance_row(const double f[3], double phi)
     return f[0] + f[1] * cos(phi) + f[2] * sin(phi);
 }
 
+/* Sec. 2.3.4 drops a point of the sphere or ring that an R-perp-R-par-R leg does not reach (the
+ * theta_b equation alpha cos + beta sin + gamma = 0 has no real root: |gamma| beyond |(alpha,
+ * beta)| by more than rounding, the reach slack of STriDER's inverse displacement); for other
+ * legs the nearest theta_b is still a start of the least-squares fit. */
+#define STANCE_REACH_SLACK 1e-12
+static int stance_beyond_reach(double alpha, double beta, double gamma)
+{
+    return !(fabs(gamma) <= (1.0 + STANCE_REACH_SLACK) * sqrt(alpha * alpha + beta * beta));
+}
+
 /* Rank 1 (Sec. 2.3.4's sphere and ring, for any leg): the base circle's points on the surface
  * from one linear trigonometric equation in phi, then theta_b with its two branches. */
 static void stance_rank_one(fk_context *c, int leg, int a, int b, const double surface[15], const double circle[9],
                             const double terms[13], int plane, double work[9])
 {
     const double *h = terms, *rho = terms + 3, *u = terms + 6, *v = terms + 9;
+    const int rprr = stance_leg_rprr(c->model, leg);
     double g[3], phis[2], thetas[2], point[3];
-    int n_phi, k, j;
+    int n_phi, k, j, missed;
     if (plane) { /* parallel axes: n.(X - o) = h0 on the whole surface */
         g[0] = u[0];
         g[1] = u[1];
@@ -2316,16 +2455,88 @@ static void stance_rank_one(fk_context *c, int leg, int a, int b, const double s
         return;
     }
     n_phi = fk_linear_trig(g[1], g[2], g[0], phis);
+    /* the base circle misses the sphere or plane (inconsistent readings): for an R-perp-R-par-R
+     * leg its closest point is tried once, with the leg's first branch, as Sec. 2.3.4 does */
+    missed = rprr && stance_beyond_reach(g[1], g[2], g[0]);
     for (k = 0; k < n_phi; ++k) {
+        const double gamma = plane ? -stance_row(v, phis[k]) : -stance_row(u, phis[k]);
         int n_theta;
+        if (rprr && (plane ? stance_beyond_reach(rho[1], rho[2], gamma) : stance_beyond_reach(h[1], h[2], gamma))) {
+            continue;
+        }
         fk_circle_point(circle, phis[k], point);
         if (plane) {
-            n_theta = fk_linear_trig(rho[1], rho[2], -stance_row(v, phis[k]), thetas); /* |X - o|^2 */
+            n_theta = fk_linear_trig(rho[1], rho[2], gamma, thetas); /* |X - o|^2 */
+            if (n_theta == 2 && parloco_wrap_angle(thetas[0]) > parloco_wrap_angle(thetas[1])) {
+                const double swap = thetas[0]; /* the ring's knee branches as Sec. 2.3.4 lists them: */
+                thetas[0] = thetas[1];         /* the negative one (STriDER's knee down) first */
+                thetas[1] = swap;
+            }
         } else {
-            n_theta = fk_linear_trig(h[1], h[2], -stance_row(u, phis[k]), thetas);
+            n_theta = fk_linear_trig(h[1], h[2], gamma, thetas);
         }
-        for (j = 0; j < n_theta; ++j) {
+        for (j = 0; j < (missed && n_theta > 1 ? 1 : n_theta); ++j) {
             stance_complete_leg(c, leg, a, b, surface, point, thetas[j], work);
+        }
+    }
+}
+
+/* theta_b of the point of the surface at phi on the (shifted) base circle whose rows and
+ * quartic are terms (stance_surface_quartic): Cramer's rule, cos = alpha / det, sin = beta / det. */
+static double stance_surface_angle(const double terms[18], double phi)
+{
+    double alpha = terms[5] * stance_row(terms + 6, phi) - terms[2] * stance_row(terms + 9, phi);
+    double beta = terms[1] * stance_row(terms + 9, phi) - terms[4] * stance_row(terms + 6, phi);
+    if (terms[12] < 0.0) {
+        alpha = -alpha;
+        beta = -beta;
+    }
+    return parloco_atan2(beta, alpha);
+}
+
+/* An R-perp-R-par-R leg with joint 2 sensed whose plane contains axis 1 (stance_leg_torus):
+ * its foot sweeps the torus about axis (o, n) of Sec. 2.3.4 (Figs. 2.4-2.5; a spindle torus
+ * when the tube radius exceeds the major radius), the tube the circle Q(theta_3). The base
+ * circle meets it in the real roots of the thesis's degree-8 polynomial in tan(phi / 2)
+ * (FK_TOTAL_331: 8 over the complex numbers); each point has its one theta_3 (Cramer's rule
+ * of stance_surface_angle: the surface's det does not vanish off the rank-1 cases) and theta_1. */
+static void stance_torus_points(fk_context *c, int leg, const double surface[15], const double circle[9],
+                                double work[9], int *status)
+{
+    const double *o = surface, *n = surface + 3, *q = surface + 6;
+    double to_tube[3], z0, major_sq, tube_sq, coefficients[9], re[8], im[8], shifted[9], m[3], terms[18];
+    int attempt, roots = 0, k;
+    for (k = 0; k < 3; ++k) {
+        to_tube[k] = q[k] - o[k];
+    }
+    z0 = fk_dot(n, to_tube); /* axial offset of the tube's centre circle */
+    major_sq = fk_dot(to_tube, to_tube) - z0 * z0;
+    tube_sq = 0.5 * (fk_dot(q + 3, q + 3) + fk_dot(q + 6, q + 6));
+    for (attempt = 0; attempt < FK_SHIFTS; ++attempt) {
+        double norm = 0.0;
+        fk_shift_circle(circle, FK_SHIFT[attempt], shifted);
+        for (k = 0; k < 3; ++k) {
+            m[k] = shifted[k] - o[k];
+        }
+        stance_torus_polynomial(m, shifted + 3, shifted + 6, n, z0, major_sq, tube_sq, coefficients);
+        for (k = 0; k < 9; ++k) {
+            norm = fabs(coefficients[k]) > norm ? fabs(coefficients[k]) : norm;
+        }
+        if (fabs(coefficients[8]) > FK_LEAD_TOLERANCE * norm) {
+            break;
+        }
+    }
+    if (attempt == FK_SHIFTS || parloco_poly_roots(8, coefficients, re, im, &roots) != PARLOCO_OK) {
+        *status = PARLOCO_SINGULAR; /* the circle lies on the torus, or no usable parameter */
+        return;
+    }
+    stance_surface_quartic(shifted, surface, terms);
+    for (k = 0; k < roots; ++k) {
+        if (fabs(im[k]) <= FK_REAL_ROOT_TOLERANCE * (1.0 + fabs(re[k]))) {
+            const double phi = 2.0 * atan(re[k]);
+            double point[3];
+            fk_circle_point(shifted, phi, point);
+            stance_complete_leg(c, leg, 0, 2, surface, point, stance_surface_angle(terms, phi), work);
         }
     }
 }
@@ -2356,6 +2567,10 @@ static void fk_leg_on_base_circle(fk_context *c, int leg, int sensed_index, cons
         stance_rank_one(c, leg, a, b, surface, circle, terms, 0, work);
         return;
     }
+    if (sensed_index == 1 && stance_leg_torus(c->model, leg)) {
+        stance_torus_points(c, leg, surface, circle, work, status);
+        return;
+    }
     for (attempt = 0; attempt < FK_SHIFTS; ++attempt) {
         double shifted[9], re[4], im[4], norm = 0.0, size = terms[12] * terms[12];
         int roots = 0;
@@ -2380,7 +2595,7 @@ static void fk_leg_on_base_circle(fk_context *c, int leg, int sensed_index, cons
         }
         for (k = 0; k < roots; ++k) {
             const double limit = c->fit ? STANCE_NEAR_REAL : FK_REAL_ROOT_TOLERANCE;
-            double phi, point[3], alpha, beta;
+            double phi, point[3];
             if (!(fabs(im[k]) <= limit * (1.0 + fabs(re[k])))) {
                 continue;
             }
@@ -2389,13 +2604,7 @@ static void fk_leg_on_base_circle(fk_context *c, int leg, int sensed_index, cons
             }
             phi = 2.0 * atan(re[k]);
             fk_circle_point(shifted, phi, point);
-            alpha = terms[5] * stance_row(terms + 6, phi) - terms[2] * stance_row(terms + 9, phi);
-            beta = terms[1] * stance_row(terms + 9, phi) - terms[4] * stance_row(terms + 6, phi);
-            if (terms[12] < 0.0) {
-                alpha = -alpha;
-                beta = -beta;
-            }
-            stance_complete_leg(c, leg, a, b, surface, point, parloco_atan2(beta, alpha), work);
+            stance_complete_leg(c, leg, a, b, surface, point, stance_surface_angle(terms, phi), work);
         }
         return;
     }

@@ -23,6 +23,8 @@ extern "C" {
 #define PARLOCO_STANCE_MAX_READING 1e6
 /* a two-joint surface is of rank 1 (the axes meet or are parallel) when |det| is at most this times |h| |rho| (derive/stance/fk.py) */
 #define PARLOCO_STANCE_RANK_TOLERANCE 1e-9
+/* an R-perp-R-par-R leg (|w1.w2| and |w2 x w3| at most this too) whose plane misses its first axis by at most this (|w2.(p0 - q1)| / |p0 - q1|) sweeps Sec. 2.3.4's torus over joints 1 and 3: 3-3-1 on it has 8 solutions over the complex numbers */
+#define PARLOCO_STANCE_TORUS_TOLERANCE 1e-09
 
 /* ---- Derived closed forms (SymPy, derive/stance/fk.py) ---- */
 

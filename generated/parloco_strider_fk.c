@@ -589,7 +589,7 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
 #define FK_MAX PARLOCO_STRIDER_MAX_FK_SOLUTIONS
 #define FK_LEG_MODEL PARLOCO_STRIDER_LEG_MODEL_SIZE
 /* 3-3-1: the torus (theta3 sensed) 8 points; the sphere, ring 2 points x 2 leg branches */
-#define FK_TOTAL_331(sensed) ((sensed) == 1 ? 8 : 4)
+#define FK_TOTAL_331(model, leg, sensed) ((sensed) == 1 ? 8 : 4)
 /* |Im t| <= this * (1 + |t|): a root is tried as real; the loop residual then decides. */
 #define FK_REAL_ROOT_TOLERANCE 1e-6
 /* |leading coefficient| below this fraction of the coefficient norm: re-shift the parameter. */
@@ -1821,7 +1821,7 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
             }
         } else if (na == 3 && nb == 3 && nc == 1) { /* 3-3-1: C_{1,2} against sphere/torus/ring */
             const int s = fk_unsensed_index(sensed, C, -1);
-            total = FK_TOTAL_331(s); /* the leg model's bound for its surface */
+            total = FK_TOTAL_331(model, C, s); /* the leg model's bound for its surface */
             fk_third_leg_on_base_circle(&c, A, B, C, s, work, &status);
         } else if (na == 3 && nb == 2 && nc == 2) { /* 3-2-2: two circles against P_A */
             const int ub = fk_unsensed_index(sensed, B, 0), uc = fk_unsensed_index(sensed, C, 0);
@@ -1838,7 +1838,7 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
             }
         } else if (na == 3 && nb == 2 && nc == 1) { /* 3-2-1: circle against P_A, then 3-3-1 */
             const int ub = fk_unsensed_index(sensed, B, 0), s = fk_unsensed_index(sensed, C, -1);
-            total = 2 * FK_TOTAL_331(s); /* 2 feet of B, each as in 3-3-1 */
+            total = 2 * FK_TOTAL_331(model, C, s); /* 2 feet of B, each as in 3-3-1 */
             fk_leg_foot(model, A, work + 3 * A, foot_a);
             n_b = fk_circle_against_foot(&c, B, ub, foot_a, fk_side(&c, A, B), angles_b);
             for (i = 0; i < n_b; ++i) {

@@ -30,6 +30,7 @@ foot, and both exist for any leg of three revolute joints (derive/legs/poe.py):
 """
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import sympy as sp
@@ -38,7 +39,10 @@ from derive.codegen.spec import Arg, CModule, FunctionSpec, Macro, Output
 from derive.legs import poe
 from derive.robots import strider_fk
 
-UNSENSED_PAIRS = ((0, 1), (0, 2), (1, 2))  # the two unsensed joints of 3-3-1, by sensed joint 2, 1, 0
+UNSENSED_PAIRS = ((0, 1), (0, 2), (1, 2))
+# sine of the angle by which an R-perp-R-par-R leg's plane misses its first axis, at most, for
+# its surface over joints 1 and 3 to be Sec. 2.3.4's torus (PARLOCO_STANCE_TORUS_TOLERANCE)
+TORUS_TOLERANCE = 1e-9  # the two unsensed joints of 3-3-1, by sensed joint 2, 1, 0
 
 
 def _dot(a, b):
@@ -158,6 +162,32 @@ def spec_surface_quartic() -> FunctionSpec:
     )
 
 
+def spec_torus_polynomial() -> FunctionSpec:
+    """Sec. 2.3.4's degree-8 polynomial of a circle on a torus (the R-perp-R-par-R hook of
+    templates/_stance_loci.jinja: the leg's two-joint surface recognised as a torus)."""
+    return replace(strider_fk.spec_torus_polynomial(), name="stance_torus_polynomial", static=True)
+
+
+def rprr_leg(structure: str) -> bool:
+    """Whether a leg's class (parloco_gen.leg_structure) is R-perp-R-par-R: its sphere and ring
+    (the rank-1 surfaces) are then intersected as Sec. 2.3.4 does, on the points the leg
+    reaches only (stance_leg_rprr of templates/stance_runtime.c.jinja on a runtime model)."""
+    from parloco_gen.leg_structure import RPRR
+
+    return structure == RPRR
+
+
+def torus_leg(structure: str, poe_values) -> bool:
+    """Whether a leg's surface over joints 1 and 3 (joint 2 sensed) is a torus about axis 1:
+    an R-perp-R-par-R leg (parloco_gen.leg_structure) whose plane, through the foot and
+    normal to axes 2 and 3, contains axis 1, i.e. no hip offset along axis 2:
+    |w2 . (p0 - q1)| <= TORUS_TOLERANCE |p0 - q1| (STriDER's legs, Figs. 2.4-2.5). The rule
+    stance_leg_torus of templates/stance_runtime.c.jinja applies to a runtime model."""
+    w2, q1, p0 = (tuple(float(v) for v in poe_values[k:k + 3]) for k in (3, 9, 18))
+    offset = [p0[k] - q1[k] for k in range(3)]
+    return rprr_leg(structure) and abs(_dot(w2, offset)) <= TORUS_TOLERANCE * math.sqrt(_dot(offset, offset))
+
+
 def _renamed(spec: FunctionSpec) -> FunctionSpec:
     name = spec.name.replace("parloco_strider_", "stance_fk_").replace("strider_fk_", "stance_fk_")
     return replace(spec, name=name, static=True)
@@ -170,7 +200,7 @@ def module() -> CModule:
         brief="Forward displacement of any three legs in stance, every sensing case (Sec. 2.3 generalised).",
         functions=(
             foot_from_trig, *(spec_leg_circle(j) for j in range(3)),
-            *(spec_leg_surface(p) for p in UNSENSED_PAIRS), spec_surface_quartic(),
+            *(spec_leg_surface(p) for p in UNSENSED_PAIRS), spec_surface_quartic(), spec_torus_polynomial(),
             _renamed(strider_fk.spec_pose_from_feet()),
         ),
         macros=(
@@ -181,6 +211,11 @@ def module() -> CModule:
             Macro("PARLOCO_STANCE_RANK_TOLERANCE", "1e-9",
                   "a two-joint surface is of rank 1 (the axes meet or are parallel) when |det| is "
                   "at most this times |h| |rho| (derive/stance/fk.py)", integer=False),
+            Macro("PARLOCO_STANCE_TORUS_TOLERANCE", repr(TORUS_TOLERANCE),
+                  "an R-perp-R-par-R leg (|w1.w2| and |w2 x w3| at most this too) whose plane misses "
+                  "its first axis by at most this (|w2.(p0 - q1)| / |p0 - q1|) sweeps Sec. 2.3.4's torus "
+                  "over joints 1 and 3: 3-3-1 on it has 8 solutions over the complex numbers",
+                  integer=False),
         ),
         api_template="stance_api.h.jinja",
         source_template="stance_runtime.c.jinja",
