@@ -2751,3 +2751,60 @@ int parloco_stance_forward_displacement_batch(size_t count, const double poe[63]
     }
     return PARLOCO_OK;
 }
+
+int parloco_stance_fk_polynomial(const double poe[63], const double joints[9], const int unsensed[3],
+                                 const double foot_distances[3], double offset, double coefficients[17])
+{
+    double circles[27], q[27], a[27], first[9];
+    int leg;
+    if (coefficients == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    if (poe == NULL || joints == NULL || unsensed == NULL || foot_distances == NULL || !stance_model_valid(poe)
+        || !parloco_all_finite(joints, 9) || !parloco_all_finite(foot_distances, 3) || !isfinite(offset)) {
+        return PARLOCO_BAD_INPUT;
+    }
+    for (leg = 0; leg < 3; ++leg) {
+        if (unsensed[leg] < 0 || unsensed[leg] > 2) {
+            return PARLOCO_BAD_INPUT;
+        }
+        fk_leg_circle(poe, leg, joints + 3 * leg, unsensed[leg], circles + 9 * leg);
+    }
+    fk_loops(circles, foot_distances, offset, q, a, first);
+    parloco_fk_degree16(a, coefficients);
+    if (!parloco_all_finite(coefficients, 17)) { /* distances so large that a product overflows */
+        parloco_fill_nan(coefficients, 17);
+        return PARLOCO_BAD_INPUT;
+    }
+    return PARLOCO_OK;
+}
+
+int parloco_stance_fk_circle_sphere_points(const double poe[63], int leg, const double leg_joints[3],
+                                           int unsensed, const double centre[3], double radius, double points[6],
+                                           double angles[2], int *n_points)
+{
+    double circle[9], trig[3];
+    int n, k;
+    if (n_points == NULL) {
+        return PARLOCO_BAD_INPUT;
+    }
+    *n_points = 0;
+    if (poe == NULL || leg_joints == NULL || centre == NULL || points == NULL || angles == NULL
+        || !stance_model_valid(poe) || leg < 0 || leg > 2 || unsensed < 0 || unsensed > 2
+        || !parloco_all_finite(leg_joints, 3) || !parloco_all_finite(centre, 3) || !(radius > 0.0)
+        || !isfinite(radius)) {
+        return PARLOCO_BAD_INPUT;
+    }
+    fk_leg_circle(poe, leg, leg_joints, unsensed, circle);
+    parloco_fk_circle_sphere(circle, centre, radius * radius, trig);
+    n = fk_linear_trig(trig[0], trig[1], trig[2], angles);
+    for (k = 0; k < n; ++k) {
+        fk_circle_point(circle, angles[k], points + 3 * k);
+    }
+    {
+        const double rho = sqrt(trig[0] * trig[0] + trig[1] * trig[1]);
+        *n_points = (n == 1 && rho > 0.0 && fabs(trig[2]) > rho) ? -1 : n;
+    }
+    return PARLOCO_OK;
+}
+

@@ -46,9 +46,13 @@ typedef struct {
  * model in the body (base link) frame (parloco_leg.h). The feet's loci are intersected
  * (derive/stance/fk.py): one unsensed joint puts the foot on a circle, two on the surface they
  * sweep (a quartic against the base circle, or a sphere or plane when the two axes meet or are
- * parallel); 2-2-2 is the 16th-order polynomial of Eqs. 2.12-2.17 on the three circles. The
- * redundant cases are refined by least squares as in parloco_strider_forward_displacement,
- * with the same meaning of tolerance, closest and consistent.
+ * parallel; for an R-perp-R-par-R leg whose plane contains its first axis, STriDER's, the torus
+ * of Sec. 2.3.4 over joints 1 and 3, intersected by the thesis's degree-8 polynomial); 2-2-2 is
+ * the 16th-order polynomial of Eqs. 2.12-2.17 on the three circles. The redundant cases and
+ * 3-2-1 are refined by least squares over the unsensed joints (each assembly mode's best fit is
+ * returned, noisy or not; tolerance only decides consistent); 2-2-2 accepts the roots whose
+ * foot distances match to within tolerance. This is the solve of parloco_gen.strider's
+ * forward_displacement on STriDER's legs.
  *
  * The feet on the ground are given one of two ways:
  * - foot_distances (|P1 P2|, |P2 P3|, |P3 P1|) of the three stance feet, in the order of the
@@ -69,15 +73,18 @@ typedef struct {
  * @param[in]  tolerance       largest foot-distance error [m] of a consistent solution
  * @param[out] poses           o_T_b of each solution, 16 doubles each (capacity
  *                             PARLOCO_STANCE_MAX_FK_SOLUTIONS); slots beyond n_solutions are
- *                             untouched or NaN, as parloco_strider_forward_displacement's
+ *                             untouched or NaN
  * @param[out] solution_joints all nine joint angles of each solution, wrapped into (-pi, pi]
  * @param[out] feet            the three feet of each solution in the frame of the poses [m]
  * @param[out] residuals       largest foot-distance error of each solution [m]
  * @param[out] stable          1 when the body is above the feet's plane and its projection
  *                             along the plane's normal lies inside the feet's triangle
  * @param[out] n_solutions     number of real solutions (leg configurations) written
- * @param[out] n_total         the case's bound on leg configurations: 16 for 2-2-2, 8 for
- *                             3-2-1, 4 for 3-3-1 and 3-2-2, 2 for 3-3-2, 1 for 3-3-3
+ * @param[out] n_total         the case's bound on leg configurations over the complex numbers,
+ *                             every leg branch counted: 16 for 2-2-2; 4 for 3-3-1 (2 points x 2
+ *                             branches of a sphere or ring, or the surface quartic's 4 roots),
+ *                             8 on a torus; twice that for 3-2-1; 4 for 3-2-2, 2 for 3-3-2, 1 for
+ *                             3-3-3
  * @param[out] closest         smallest foot-distance error over every candidate [m]
  * @param[out] pose_index      each solution's distinct body pose (assembly mode), -1 beyond
  * @param[out] n_poses         number of distinct body poses
@@ -123,6 +130,46 @@ int parloco_stance_forward_displacement_batch(size_t count, const double poe[63]
                                               double *solution_joints, double *feet, double *residuals,
                                               int *stable, int *n_solutions, int *n_total, double *closest,
                                               int *status, int *pose_index, int *n_poses, int *consistent);
+
+/**
+ * The 17 coefficients (ascending) of the 2-2-2 polynomial in t = tan((theta - offset) / 2), theta
+ * leg 1's unsensed angle (Eqs. 2.12-2.17 and the Sylvester elimination), on the circles of the
+ * three legs' feet over their unsensed joints.
+ *
+ * @param[in]  poe           three legs' models, leg-major (3 x PARLOCO_LEG_POE_SIZE doubles)
+ * @param[in]  joints        row i = leg i's three angles [rad] (the unsensed one ignored)
+ * @param[in]  unsensed      each leg's unsensed joint, 0..2
+ * @param[in]  foot_distances (d12, d23, d31) [m]
+ * @param[in]  offset        the parameter shift [rad]
+ * @param[out] coefficients  17 coefficients, ascending in t (NaN on PARLOCO_BAD_INPUT once written)
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NULL, non-finite input, an invalid model, an unsensed
+ *         index out of range, distances so large that a product overflows)
+ */
+int parloco_stance_fk_polynomial(const double poe[63], const double joints[9], const int unsensed[3],
+                                 const double foot_distances[3], double offset, double coefficients[17]);
+
+/**
+ * Where the circle of leg `leg`'s foot over its joint `unsensed` (the other two at leg_joints)
+ * meets the sphere of radius `radius` about `centre` (Sec. 2.4.1's two-leg check: SP_ji against
+ * C_lj), in the frame of the models.
+ *
+ * @param[in]  poe         three legs' models, leg-major (3 x PARLOCO_LEG_POE_SIZE doubles)
+ * @param[in]  leg         0..2
+ * @param[in]  leg_joints  the leg's three angles [rad] (the unsensed one ignored)
+ * @param[in]  unsensed    0..2
+ * @param[in]  centre      the sphere's centre [m]
+ * @param[in]  radius      its radius [m], positive
+ * @param[out] points      up to two points (3 doubles each) [m]
+ * @param[out] angles      their values of the unsensed joint [rad]
+ * @param[out] n_points    0, 1 or 2 points written; -1 when the circle misses the sphere (the
+ *                         closest point is written as the one point)
+ * @return PARLOCO_OK or PARLOCO_BAD_INPUT (NULL, non-finite input, an invalid model, an index out
+ *         of range, a radius not positive)
+ */
+int parloco_stance_fk_circle_sphere_points(const double poe[63], int leg, const double leg_joints[3],
+                                           int unsensed, const double centre[3], double radius, double points[6],
+                                           double angles[2], int *n_points);
+
 
 #ifdef __cplusplus
 }

@@ -152,7 +152,9 @@ def test_polynomial_coefficients_and_roots_against_exact_arithmetic(unsensed):
     scale = exact / np.linalg.norm(exact) * np.linalg.norm(computed)  # same polynomial up to a factor
     if np.dot(scale, computed) < 0:
         scale = -scale
-    assert np.linalg.norm(computed - scale) <= 1e-13 * np.linalg.norm(scale), (computed, scale)
+    # the solve's circles come from the legs' product-of-exponentials model (parloco_stance):
+    # worst case (2, 0, 1) 1.5e-13, where the thesis-form closed-form circles gave 8.2e-14
+    assert np.linalg.norm(computed - scale) <= 3e-13 * np.linalg.norm(scale), (computed, scale)
     # roots of the computed polynomial within 1e-6 of the exact polynomial's roots
     with mpmath.workdps(50):
         exact_roots = mpmath.polyroots([mpmath.mpf(float(c)) for c in exact[::-1]], maxsteps=400, extraprec=400)

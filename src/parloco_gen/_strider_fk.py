@@ -1,8 +1,13 @@
 """STriDER forward displacement (thesis Sec. 2.3) and joint-sensor fault detection (Sec. 2.4).
 
-Re-exported by :mod:`parloco_gen.strider`; see that module for frames and units. Fault
-detection is Robot.detect_sensor_faults (:mod:`._stance_faults_three`) on STriDER's Robot,
-renamed here (legs 1-3, joints theta2-theta4), with the thesis's two-leg confirmation added.
+Re-exported by :mod:`parloco_gen.strider`; see that module for frames and units. Both run on
+the general stance machinery through STriDER's Robot (:mod:`._strider_robot`), one
+implementation: forward displacement is parloco_stance_forward_displacement (generated/
+parloco_stance.c, as Robot.forward_displacement) on legs 1-3, whose R-perp-R-par-R hook
+intersects the sphere, torus and ring of Sec. 2.3.4 (templates/_stance_loci.jinja), with the
+base sides as the foot distances; fault detection is Robot.detect_sensor_faults
+(:mod:`._stance_faults_three`), renamed here (legs 1-3, joints theta2-theta4), with the thesis's
+two-leg confirmation added.
 """
 from __future__ import annotations
 
@@ -18,10 +23,11 @@ import numpy as np
 from ._arrays import _DOUBLES, _FLOAT64, _INTS, as_array, double_ptr, exact_pointer, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
+from ._strider_robot import stance_poe_pointer
 
-MAX_SOLUTIONS = lib.PARLOCO_STRIDER_MAX_FK_SOLUTIONS
-JOINT_LABELS = ("theta2", "theta3", "theta4")
-MAX_READING = 1e6  # rad, PARLOCO_STRIDER_MAX_READING in parloco_strider_fk.h  # rotator, flexure, knee (Table 1.2)
+MAX_SOLUTIONS = lib.PARLOCO_STANCE_MAX_FK_SOLUTIONS
+JOINT_LABELS = ("theta2", "theta3", "theta4")  # rotator, flexure, knee (Table 1.2)
+MAX_READING = 1e6  # rad, PARLOCO_STANCE_MAX_READING in parloco_stance.h
 
 
 class FKSolution(NamedTuple):
@@ -192,7 +198,7 @@ def _joints(joints, mask: np.ndarray) -> np.ndarray:
         raise ValueError("joints: a sensed joint angle is NaN or inf")
     if np.any(np.abs(values) > MAX_READING):
         raise ValueError(f"joints: a sensed joint angle exceeds {MAX_READING:g} rad in magnitude "
-                         "(PARLOCO_STRIDER_MAX_READING: beyond it wrapping it into (-pi, pi] loses "
+                         "(PARLOCO_STANCE_MAX_READING: beyond it wrapping it into (-pi, pi] loses "
                          "the angle)")
     return values
 
@@ -326,14 +332,19 @@ def _single_solutions(n, doubles, head):
                             head[_N_POSES_AT])
 
 
+_solve = lib.parloco_stance_forward_displacement
+_solve_batch = lib.parloco_stance_forward_displacement_batch
+_NULL = ffi.NULL
+
+
 def _forward_one(model, joints_pointer, mask_entry, sides_pointer, tolerance: float):
-    """One C forward displacement and its FKResult; None when C says BAD_INPUT."""
+    """One C forward displacement (``model``: legs 1-3 of STriDER's Robot) and its FKResult;
+    None when C says BAD_INPUT."""
     try:
         doubles, ints, outputs = _scratch.buffers
     except AttributeError:
         doubles, ints, outputs = _new_scratch()
-    status = lib.parloco_strider_forward_displacement(model, joints_pointer, mask_entry[3], sides_pointer,
-                                                      tolerance, *outputs)
+    status = _solve(model, joints_pointer, mask_entry[3], sides_pointer, _NULL, tolerance, *outputs)
     if status == 3:  # PARLOCO_BAD_INPUT: let the checks name the argument
         return None
     head = ints.tolist()
@@ -364,9 +375,10 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
     """
     strider = _strider_module or _strider()
     if geometry is None:
-        model = strider._DEFAULT_GEOMETRY._model_ptr
-    else:
-        model = strider._model(geometry)
+        geometry = strider._DEFAULT_GEOMETRY
+    elif not isinstance(geometry, strider.Geometry):
+        strider._model(geometry)  # raises the strider module's error for a wrong type
+    model = geometry.__dict__.get("_stance_poe_pointer") or stance_poe_pointer(geometry)
     mask_entry = _validated_mask(sensed)
     mask, c_mask = mask_entry[0], mask_entry[1]
     sides_pointer = _sides_pointer(base_sides, mask)
@@ -395,11 +407,17 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
     flat = np.ascontiguousarray(values.reshape(-1, 3, 3))
     count = flat.shape[0]
     out = _Buffers(count)
-    lib.parloco_strider_forward_displacement_batch(
-        count, model, double_ptr(flat), int_ptr(c_mask), sides_pointer, tolerance,
+    sides = _NULL  # the batch takes each item's foot distances: the base sides for every item
+    if sides_pointer != _NULL:
+        sides_array = np.tile(np.frombuffer(ffi.buffer(sides_pointer, 24)), count)
+        sides = double_ptr(sides_array)
+    status = _solve_batch(
+        count, model, double_ptr(flat), int_ptr(c_mask), sides, _NULL, tolerance,
         double_ptr(out.poses), double_ptr(out.joints), double_ptr(out.feet), double_ptr(out.residuals),
         int_ptr(out.stable), int_ptr(out.count), int_ptr(out.total), double_ptr(out.closest),
         int_ptr(out.status), int_ptr(out.pose_index), int_ptr(out.n_poses), int_ptr(out.consistent))
+    if status != Status.OK:  # pragma: no cover - mask, sides and tolerance validated above
+        raise ValueError("forward_displacement: the batch was refused (PARLOCO_BAD_INPUT)")
     shape = batch_shape
     return FKBatch(poses=out.poses.reshape(shape + (MAX_SOLUTIONS, 4, 4)),
                    joints=out.joints.reshape(shape + (MAX_SOLUTIONS, 3, 3)),
@@ -433,16 +451,19 @@ def _c_triple(value, c_type, dtype):
 def fk_polynomial(joints, unsensed, geometry=None, base_sides=None, offset=0.0) -> np.ndarray:
     """The 17 coefficients (ascending) of the 2-2-2 polynomial in t = tan((theta - offset)/2),
     theta leg 1's unsensed angle; ``unsensed[i]`` in {0, 1, 2} is leg i's unsensed joint
-    (theta2, theta3, theta4). Eqs. 2.16-2.17 and the Sylvester elimination."""
-    model = (_strider_module or _strider())._model(geometry)
+    (theta2, theta3, theta4). Eqs. 2.16-2.17 and the Sylvester elimination
+    (parloco_stance_fk_polynomial on STriDER's legs, the polynomial the 2-2-2 solve roots)."""
+    strider = _strider_module or _strider()
+    strider._model(geometry)  # raises for a geometry of the wrong type
+    model = stance_poe_pointer(geometry or strider._DEFAULT_GEOMETRY)
     joints_pointer = exact_pointer(joints, (3, 3))
     unsensed_c, sides_c = _c_triple(unsensed, _INTS, _INTC), _c_triple(base_sides, _DOUBLES, _FLOAT64)
     if (joints_pointer is not None and unsensed_c is not None and sides_c is not None
             and type(offset) is float):  # as C takes them: C checks them, and on failure the
         coefficients = np.empty(17)      # general path below says what is wrong
         try:
-            status = lib.parloco_strider_fk_polynomial(model, joints_pointer, unsensed_c, sides_c, offset,
-                                                       _from_buffer(_DOUBLES, coefficients))
+            status = lib.parloco_stance_fk_polynomial(model, joints_pointer, unsensed_c, sides_c, offset,
+                                                      _from_buffer(_DOUBLES, coefficients))
         except (TypeError, OverflowError):  # a list item cffi does not take as a C number
             status = Status.BAD_INPUT
         if status == 0:
@@ -453,8 +474,8 @@ def fk_polynomial(joints, unsensed, geometry=None, base_sides=None, offset=0.0) 
     if choice.shape != (3,) or np.any((choice < 0) | (choice > 2)):
         raise ValueError(f"unsensed must be three joint indices in 0..2, got {unsensed!r}")
     coefficients = np.empty(17)
-    if lib.parloco_strider_fk_polynomial(model, double_ptr(values), int_ptr(choice), double_ptr(sides),
-                                         float(offset), double_ptr(coefficients)) != Status.OK:
+    if lib.parloco_stance_fk_polynomial(model, double_ptr(values), int_ptr(choice), double_ptr(sides),
+                                        float(offset), double_ptr(coefficients)) != Status.OK:
         raise ValueError("fk_polynomial: joints, base_sides and offset must be finite")
     return coefficients
 
@@ -501,12 +522,13 @@ def _feet_in_body(joints: np.ndarray, model) -> np.ndarray:
     return feet
 
 
-def _sphere_circle_points(model, joints, leg, unsensed, centre, radius):
+def _sphere_circle_points(poe, joints, leg, unsensed, centre, radius):
+    """C_lj (leg ``leg``'s foot over joint ``unsensed``) against the sphere about ``centre``."""
     points, angles = np.empty(6), np.empty(2)
     n = ffi.new("int *")
-    lib.parloco_strider_fk_circle_sphere_points(model, leg, double_ptr(np.ascontiguousarray(joints[leg])),
-                                                unsensed, double_ptr(np.ascontiguousarray(centre)),
-                                                float(radius), double_ptr(points), double_ptr(angles), n)
+    lib.parloco_stance_fk_circle_sphere_points(poe, leg, double_ptr(np.ascontiguousarray(joints[leg])),
+                                               unsensed, double_ptr(np.ascontiguousarray(centre)),
+                                               float(radius), double_ptr(points), double_ptr(angles), n)
     return points.reshape(2, 3)[: max(n[0], 0)]
 
 
@@ -559,7 +581,8 @@ def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> Se
     distances = {(a + 2, b + 2): d for (a, b), d in general.pair_distances.items()}
     common = [(a + 2, b + 2) for a, b in general.common]
     continua = [joint + 2 for joint, (_, status) in general.joint_refits.items() if status == "SINGULAR"]
-    confirmation = _two_leg_check(model, readings, sides, i, j, k, tol)
+    confirmation = _two_leg_check(model, stance_poe_pointer(geometry or _DEFAULT_GEOMETRY), readings, sides,
+                                  i, j, k, tol)
     if general.status == "sensor":
         faulty = int(general.joint) + 2  # type: ignore[arg-type]  # "sensor" names its joint
         return SensorFaultReport(
@@ -583,8 +606,9 @@ def detect_sensor_faults(joints, geometry=None, base_sides=None, tol=1e-6) -> Se
                  "the leg is marked, not a sensor")
 
 
-def _two_leg_check(model, readings, sides, i, j, k, tol) -> dict:
-    """Sec. 2.4.1's second method: SP_ji (sphere about P_i) against C_lj, l = 2, 3, 4."""
+def _two_leg_check(model, poe, readings, sides, i, j, k, tol) -> dict:
+    """Sec. 2.4.1's second method: SP_ji (sphere about P_i) against C_lj, l = 2, 3, 4 (``model``:
+    the strider leg model of the feet, ``poe``: legs 1-3 of STriDER's Robot for the circles)."""
     feet = _feet_in_body(readings, model)
     side = {(0, 1): sides[0], (1, 2): sides[1], (0, 2): sides[2]}
 
@@ -592,7 +616,7 @@ def _two_leg_check(model, readings, sides, i, j, k, tol) -> dict:
         return side[(min(a, b), max(a, b))]
 
     def sets(anchor, leg):
-        return {l + 2: _sphere_circle_points(model, readings, leg, l, feet[anchor], d(anchor, leg))
+        return {l + 2: _sphere_circle_points(poe, readings, leg, l, feet[anchor], d(anchor, leg))
                 for l in range(3)}
 
     def common_point(groups):

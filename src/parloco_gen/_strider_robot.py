@@ -84,6 +84,17 @@ def stance_model_pointer(geometry):
     return stance_model(geometry)[1]
 
 
+def stance_poe_pointer(geometry):
+    """cffi pointer to the product-of-exponentials models of legs 1-3 of STriDER's Robot
+    (what the general forward displacement, parloco_stance_forward_displacement, takes), kept
+    on the geometry."""
+    pointer = geometry.__dict__.get("_stance_poe_pointer")
+    if pointer is None:
+        pointer = strider_robot(geometry)._stance_poe_pointer(STANCE)
+        object.__setattr__(geometry, "_stance_poe_pointer", pointer)
+    return pointer
+
+
 def robot_pair(pair: tuple[int, int]) -> tuple[int, int]:
     """A thesis (leg 1-3, joint 2-4) pair as the Robot's (leg 0-2, joint 0-2)."""
     return (pair[0] - 1, pair[1] - 2)

@@ -49,7 +49,7 @@ def _demo_table_3_4() -> bool:
     print("Table 3.4  STriDER forward displacement, 2-2-2 (theta21, theta32, theta43 unsensed)")
     print("  inputs: the Table 3.3 angles at full precision; base sides from the rounded Table 3.2 "
           f"feet: {', '.join(f'{d:.6f}' for d in sides)} m")
-    print(f"  compiled: parloco_strider_forward_displacement; total {result.total} (printed "
+    print(f"  compiled: parloco_stance_forward_displacement on STriDER's legs; total {result.total} (printed "
           f"{TABLE_3_4_TOTAL}), real: {len(result.poses)} assembly modes ({len(result.solutions)} leg "
           "configurations; printed 6)")
     print(f"  {'row':>3} {'computed theta21 theta32 theta43 [deg]':>42} {'printed':>27} "
