@@ -20,6 +20,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 from parloco_gen import strider  # noqa: E402
+from parloco_gen._strider_robot import STANCE, strider_robot  # noqa: E402
 
 UNSENSED = (0, 1, 2)  # theta21, theta32, theta43 (Table 3.4)
 
@@ -160,7 +161,9 @@ def c_loop_us(joints, sides, trajectory):
     feed = f"{len(trajectory)}\n" + "\n".join(" ".join(map(repr, r.ravel().tolist())) for r in trajectory)
     with tempfile.TemporaryDirectory() as tmp:
         exe = _c_bench(tmp)
-        args = [str(exe), "3000", *map(repr, joints.ravel().tolist()), *map(repr, sides.tolist())]
+        poe = strider_robot(strider.Geometry())._stance_poe(STANCE)  # what strider.forward_displacement solves on
+        args = [str(exe), "3000", *map(repr, joints.ravel().tolist()), *map(repr, sides.tolist()),
+                *map(repr, poe.tolist())]
         single = [subprocess.run(args, check=True, capture_output=True, text=True).stdout.split()
                   for _ in range(3)]
         along = [subprocess.run(args + ["trajectory"], input=feed, check=True, capture_output=True,
@@ -220,8 +223,9 @@ def main() -> int:
         print(f"  baseline (b) scipy.optimize.fsolve, one start: {us_fsolve:.0f} us, one solution of 16")
     else:
         print("  baseline (b) scipy not installed: `pip install scipy` to time fsolve")
-    print("  cold: each call starts the root finder afresh (parloco_strider_forward_displacement);")
-    print("  warm: parloco_strider_forward_displacement_warm along the path, the root finder started")
+    print("  cold: each call starts the root finder afresh (parloco_stance_forward_displacement on STriDER's")
+    print("  legs, what strider.forward_displacement calls); warm: parloco_stance_forward_displacement_warm")
+    print("  along the path, the root finder started")
     print("  from the previous reading's roots (1 kHz readings of a moving body)")
     print("  targets: C <= 5 us per complete solve; >= 1000x faster than the numpy pipeline")
     print(f"  this run: cold {us_c:.2f} us ({us_numpy / us_c:.0f}x numpy), warm along the path "

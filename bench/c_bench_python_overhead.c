@@ -22,7 +22,6 @@
 #include "parloco_stance_fit.h"
 #include "parloco_stance_jacobian.h"
 #include "parloco_strider.h"
-#include "parloco_strider_fk.h"
 #include "parloco_strider_jacobian.h"
 #include "parloco_tracker.h"
 
@@ -108,28 +107,38 @@ static void leg_frames(const double *in, size_t items, Outputs out)
     }
 }
 
-/* joints[9], sensed[9] (0/1), base_sides[3]; tolerance 1e-6 */
+/* joints[9], sensed[9] (0/1), base_sides[3]; tolerance 1e-6: the general solve on STriDER's
+ * legs, the entry point strider.forward_displacement calls */
 static void forward_displacement(const double *in, size_t items, Outputs out)
 {
     int sensed[9];
     (void)items;
     ints_from(in + 9, sensed, 9);
-    parloco_strider_forward_displacement(strider_model, in, sensed, in + 18, 1e-6, out.d,
-                                         out.d + 256, out.d + 400, out.d + 544, out.n, out.n + 16,
-                                         out.n + 17, out.d + 560, out.n + 18, out.n + 34, out.n + 35);
+    parloco_stance_forward_displacement(strider_poe, in, sensed, in + 18, NULL, 1e-6, out.d,
+                                        out.d + 256, out.d + 400, out.d + 544, out.n, out.n + 16,
+                                        out.n + 17, out.d + 560, out.n + 18, out.n + 34, out.n + 35);
 }
 
-/* sensed[9], base_sides[3], joints[9 N] */
+/* sensed[9], base_sides[3], joints[9 N]: the general batch takes each item's base sides (the
+ * Python layer tiles them, as here) */
 static void forward_displacement_batch(const double *in, size_t items, Outputs out)
 {
     int sensed[9];
-    double *d = out.d;
+    double *d = out.d, *sides = malloc(sizeof(double) * 3 * items + sizeof(double));
     int *n = out.n;
+    size_t item;
     ints_from(in, sensed, 9);
-    parloco_strider_forward_displacement_batch(
-        items, strider_model, in + 12, sensed, in + 9, 1e-6, d, d + 256 * items, d + 400 * items,
+    if (sides == NULL) {
+        return;
+    }
+    for (item = 0; item < 3 * items; ++item) {
+        sides[item] = in[9 + item % 3];
+    }
+    parloco_stance_forward_displacement_batch(
+        items, strider_poe, in + 12, sensed, sides, NULL, 1e-6, d, d + 256 * items, d + 400 * items,
         d + 544 * items, n, n + 16 * items, n + 17 * items, d + 560 * items, n + 18 * items,
         n + 19 * items, n + 35 * items, n + 36 * items);
+    free(sides);
 }
 
 /* joints[9], unsensed[3], base_sides[3]; offset 0 */
@@ -138,7 +147,7 @@ static void fk_polynomial(const double *in, size_t items, Outputs out)
     int unsensed[3];
     (void)items;
     ints_from(in + 9, unsensed, 3);
-    parloco_strider_fk_polynomial(strider_model, in, unsensed, in + 12, 0.0, out.d);
+    parloco_stance_fk_polynomial(strider_poe, in, unsensed, in + 12, 0.0, out.d);
 }
 
 /* joints[9]: the general kernel on STriDER's legs, the entry point strider.jacobians calls */

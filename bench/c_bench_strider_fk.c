@@ -1,13 +1,15 @@
-/* C-loop benchmark of the 2-2-2 forward displacement (all 16 roots and every real pose),
- * built by bench/bench_strider_fk.py. argv: repeats, then 9 joints and 3 base sides: one reading
+/* C-loop benchmark of STriDER's 2-2-2 forward displacement (all 16 roots and every real pose)
+ * as parloco_gen.strider.forward_displacement runs it: parloco_stance_forward_displacement on
+ * legs 1-3 of STriDER's Robot. Built by bench/bench_strider_fk.py. argv: repeats, then 9
+ * joints, 3 base sides and the legs' 63 product-of-exponentials numbers: one reading
  * solved `repeats` times by cold calls (prints us per solve, real solutions, checksum).
- * With a 15th argument "trajectory": stdin holds a count and that many readings (9 joints
+ * With a last argument "trajectory": stdin holds a count and that many readings (9 joints
  * each) along a motion, solved in order by cold calls and by warm-started calls
- * (parloco_strider_forward_displacement_warm); prints us per solve of both, best of five
+ * (parloco_stance_forward_displacement_warm); prints us per solve of both, best of five
  * passes each, and the real solutions found by each.
- * With a 15th argument "stages": the solve's first two stages alone, `repeats` times each, best
+ * With a last argument "stages": the solve's first two stages alone, `repeats` times each, best
  * of five, each trial also timing the whole cold solve (so that the three come from the same
- * moments of a shared host): the degree-16 polynomial (parloco_strider_fk_polynomial, Eqs.
+ * moments of a shared host): the degree-16 polynomial (parloco_stance_fk_polynomial, Eqs.
  * 2.12-2.17), its 16 roots (parloco_poly_roots, the call the solve makes) and the solve;
  * prints us per call of each. */
 #define _POSIX_C_SOURCE 199309L
@@ -17,7 +19,7 @@
 #include <time.h>
 
 #include "parloco_roots.h"
-#include "parloco_strider_fk.h"
+#include "parloco_stance.h"
 
 static double now_seconds(void)
 {
@@ -30,7 +32,7 @@ static double trajectory[9 * 4096];
 
 /* One pass over the trajectory; warm == NULL: cold calls. Returns us per solve. */
 static double trajectory_pass(const double *model, long count, const double sides[3],
-                              parloco_strider_fk_warm_start *warm, long *found)
+                              parloco_stance_fk_warm_start *warm, long *found)
 {
     static double poses[256], joints_out[144], feet_out[144];
     double residuals[16], closest;
@@ -43,9 +45,9 @@ static double trajectory_pass(const double *model, long count, const double side
         warm->n_roots = 0; /* each pass starts cold */
     }
     for (r = 0; r < count; ++r) {
-        parloco_strider_forward_displacement_warm(model, trajectory + 9 * r, sensed, sides, 1e-6, poses,
-                                                  joints_out, feet_out, residuals, stable, &n, &total,
-                                                  &closest, pose_index, &n_poses, &consistent, warm);
+        parloco_stance_forward_displacement_warm(model, trajectory + 9 * r, sensed, sides, NULL, 1e-6, poses,
+                                                 joints_out, feet_out, residuals, stable, &n, &total,
+                                                 &closest, pose_index, &n_poses, &consistent, warm);
         *found += n;
     }
     return (now_seconds() - start) * 1e6 / (double)count;
@@ -54,12 +56,12 @@ static double trajectory_pass(const double *model, long count, const double side
 int main(int argc, char **argv)
 {
     static double poses[256], joints_out[144], feet_out[144];
-    double geometry[PARLOCO_STRIDER_GEOMETRY_SIZE], model[PARLOCO_STRIDER_MODEL_SIZE];
+    double model[3 * PARLOCO_LEG_POE_SIZE];
     double joints[9], sides[3], residuals[16], closest, best = 1e30, checksum = 0.0;
     const int sensed[9] = {0, 1, 1, 1, 0, 1, 1, 1, 0};
-    int stable[16], pose_index[16], n, total, n_poses, consistent, leg, k, trial;
+    int stable[16], pose_index[16], n, total, n_poses, consistent, k, trial;
     long r, repeats;
-    if (argc != 14 && argc != 15) {
+    if (argc != 77 && argc != 78) {
         return 2;
     }
     repeats = atol(argv[1]);
@@ -69,15 +71,10 @@ int main(int argc, char **argv)
     for (k = 0; k < 3; ++k) {
         sides[k] = atof(argv[11 + k]);
     }
-    for (leg = 0; leg < 3; ++leg) {
-        double *g = geometry + 7 * leg;
-        g[0] = 0.0935; g[1] = 0.0; g[2] = 0.0935; g[3] = 0.5; g[4] = 1.3; g[5] = 0.0;
-        g[6] = 2.0 * PARLOCO_PI / 3.0 * leg;
+    for (k = 0; k < 3 * PARLOCO_LEG_POE_SIZE; ++k) {
+        model[k] = atof(argv[14 + k]);
     }
-    if (parloco_strider_model_init(geometry, model) != PARLOCO_OK) {
-        return 1;
-    }
-    if (argc == 15 && strcmp(argv[14], "stages") == 0) { /* the polynomial, then its roots */
+    if (argc == 78 && strcmp(argv[77], "stages") == 0) { /* the polynomial, then its roots */
         const int unsensed[3] = {0, 1, 2};
         double coefficients[17], re[16], im[16], best_polynomial = 1e30, best_roots = 1e30, best_solve = 1e30;
         int n_roots;
@@ -85,7 +82,7 @@ int main(int argc, char **argv)
             double start = now_seconds(), us;
             for (r = 0; r < repeats; ++r) {
                 joints[1] += 1e-12; /* defeat any hoisting */
-                parloco_strider_fk_polynomial(model, joints, unsensed, sides, 0.0, coefficients);
+                parloco_stance_fk_polynomial(model, joints, unsensed, sides, 0.0, coefficients);
                 checksum += coefficients[8];
             }
             us = (now_seconds() - start) * 1e6 / (double)repeats;
@@ -101,9 +98,9 @@ int main(int argc, char **argv)
             start = now_seconds();
             for (r = 0; r < repeats; ++r) {
                 joints[1] += 1e-12;
-                parloco_strider_forward_displacement(model, joints, sensed, sides, 1e-6, poses, joints_out, feet_out,
-                                                     residuals, stable, &n, &total, &closest, pose_index, &n_poses,
-                                                     &consistent);
+                parloco_stance_forward_displacement(model, joints, sensed, sides, NULL, 1e-6, poses, joints_out,
+                                                    feet_out, residuals, stable, &n, &total, &closest, pose_index,
+                                                    &n_poses, &consistent);
                 checksum += joints_out[1] + n;
             }
             us = (now_seconds() - start) * 1e6 / (double)repeats;
@@ -112,8 +109,8 @@ int main(int argc, char **argv)
         printf("%.4f %.4f %.4f %.6g\n", best_polynomial, best_roots, best_solve, checksum);
         return 0;
     }
-    if (argc == 15) { /* trajectory: cold and warm passes, alternately */
-        parloco_strider_fk_warm_start warm;
+    if (argc == 78) { /* trajectory: cold and warm passes, alternately */
+        parloco_stance_fk_warm_start warm;
         double best_cold = 1e30, best_warm = 1e30;
         long count, found_cold = 0, found_warm = 0;
         if (scanf("%ld", &count) != 1 || count < 1 || count > 4096) {
@@ -137,8 +134,9 @@ int main(int argc, char **argv)
         const double start = now_seconds();
         for (r = 0; r < repeats; ++r) {
             joints[1] += 1e-12; /* defeat any hoisting */
-            parloco_strider_forward_displacement(model, joints, sensed, sides, 1e-6, poses, joints_out, feet_out, residuals,
-                                                 stable, &n, &total, &closest, pose_index, &n_poses, &consistent);
+            parloco_stance_forward_displacement(model, joints, sensed, sides, NULL, 1e-6, poses, joints_out, feet_out,
+                                                residuals, stable, &n, &total, &closest, pose_index, &n_poses,
+                                                &consistent);
             checksum += joints_out[1] + n;
         }
         {
