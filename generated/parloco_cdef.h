@@ -330,6 +330,13 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
 
 
 /* ---- Runtime entry points (templates/strider_fk_api.h.jinja) ---- */
+/*
+ * The thesis's own formulation of Sec. 2.3 on STriDER's leg model (the sphere, torus and ring
+ * of Sec. 2.3.4, each point recovered by the leg's inverse displacement of Eqs. 2.1-2.8), kept
+ * as the independent reference of the general solver (parloco_stance.h), which
+ * parloco_gen.strider calls (derive/robots/strider_fk.py says why it stays).
+ */
+
 /**
  * Forward displacement of STriDER in triple stance for any sensing case (Sec. 2.3): every
  * body pose and joint set consistent with the sensed joint angles and the base triangle.

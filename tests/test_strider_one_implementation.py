@@ -271,3 +271,70 @@ def test_a_new_geometry_used_from_many_threads_at_once():
     for k, (J_x, J_q) in enumerate(results):
         np.testing.assert_array_equal(J_x, expected[k % 8][0])
         np.testing.assert_array_equal(J_q, expected[k % 8][1])
+
+
+def _all_masks():
+    import itertools
+
+    masks = []
+    for bits in itertools.product((False, True), repeat=9):
+        mask = np.array(bits).reshape(3, 3)
+        if mask.sum() >= 6 and mask.sum(axis=1).min() >= 1:
+            masks.append(mask)
+    return masks
+
+
+def _thesis_form_reference(geometry, joints, mask, sides, tolerance=1e-6):
+    """parloco_strider_forward_displacement (generated/parloco_strider_fk.c: STriDER's own sphere,
+    torus and ring, each point recovered by the leg's inverse displacement): status, total,
+    closest, consistent and the solutions' joints (n, 3, 3), pose indices and n_poses."""
+    from parloco_gen._arrays import double_ptr
+    from parloco_gen._core import ffi, lib
+
+    poses, out_joints, feet, residuals = np.empty(256), np.empty(144), np.empty(144), np.empty(16)
+    stable, pose_index = ffi.new("int[16]"), ffi.new("int[16]")
+    n, total, n_poses, consistent, closest = (ffi.new("int *"), ffi.new("int *"), ffi.new("int *"),
+                                              ffi.new("int *"), ffi.new("double *"))
+    status = lib.parloco_strider_forward_displacement(
+        geometry._model_ptr, double_ptr(np.ascontiguousarray(joints, dtype=float)),
+        ffi.new("int[9]", [int(x) for x in mask.ravel()]), double_ptr(np.asarray(sides, dtype=float)), tolerance,
+        double_ptr(poses), double_ptr(out_joints), double_ptr(feet), double_ptr(residuals), stable, n, total, closest,
+        pose_index, n_poses, consistent)
+    return (status, total[0], closest[0], bool(consistent[0]), out_joints[:9 * n[0]].reshape(-1, 3, 3),
+            list(pose_index[0:n[0]]), n_poses[0])
+
+
+def test_forward_displacement_equals_the_thesis_form_reference():
+    """strider.forward_displacement runs the general solver (parloco_stance on STriDER's Robot,
+    its R-perp-R-par-R hook for the sphere, torus and ring). Against the thesis-form reference
+    C, for every sensing mask at random exact readings of the prototype and random geometries:
+    the same status, total (8 for the torus), closest, consistency, assembly modes and solution
+    set, and the same solution order but where the least-squares starts of a sphere or ring
+    (3-3-1, 3-2-1 with theta2 or theta4 sensed on the one-sensor leg) may converge to the same
+    solutions in another order."""
+    rng = np.random.default_rng(2024)
+    reordered = compared = 0
+    for trial in range(4):
+        geometry = strider.Geometry() if trial == 0 else _random_geometry(rng)
+        joints = _random_joints(rng)
+        feet = strider.feet_from_joints(joints, np.eye(4), geometry)
+        sides = [float(np.linalg.norm(feet[k] - feet[(k + 1) % 3])) for k in range(3)]
+        for mask in _all_masks():
+            ours = strider.forward_displacement(joints, mask, geometry, base_sides=sides)
+            status, total, closest, consistent, joints_ref, pose_index, n_poses = _thesis_form_reference(
+                geometry, joints, mask, sides)
+            case = mask.astype(int).tolist()
+            assert (int(ours.status), ours.total, ours.consistent) == (status, total, consistent), case
+            assert ours.closest == pytest.approx(closest, abs=1e-12), case
+            assert len(ours.solutions) == len(joints_ref) and len(ours.poses) == n_poses, case
+            mine = np.array([s.joints for s in ours.solutions]).reshape(-1, 3, 3)
+            for q in joints_ref:  # the same set (near a tangency both are accurate to about sqrt(eps))
+                assert min(np.max(np.abs(q - m)) for m in mine) <= 1e-6, case
+            compared += 1
+            if len(mine) and np.max(np.abs(mine - joints_ref)) > 1e-6:
+                one_sensor = [row for row in mask if row.sum() == 1]
+                assert one_sensor and not one_sensor[0][1], (case, "only a sphere or ring start may reorder")
+                reordered += 1
+            else:
+                assert [s.pose_index for s in ours.solutions] == pose_index, case
+    assert reordered <= compared // 50, (reordered, compared)

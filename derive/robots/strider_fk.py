@@ -17,6 +17,22 @@ in t2) and R (degree 4 in t2) is the 16th-order polynomial in t1. Its 17 coeffic
 *not* expanded symbolically (about 1.9 million terms, 24 M operations, measured by the issue's
 author): the generated C runs a polynomial program (derive/kinematics/elimination.py) that
 follows the determinant's 22-term expansion with fixed-size convolutions.
+
+Why this module's C (generated/parloco_strider_fk.c) stays now that parloco_gen.strider's
+forward displacement, fk_polynomial and fault detection run on the general solver
+(generated/parloco_stance.c on STriDER's Robot, whose R-perp-R-par-R hook of
+templates/_stance_loci.jinja intersects the same sphere, torus and ring): it is the thesis's
+own formulation on the leg model of Table 1.2 (the loci above in the geometry symbols, each
+point recovered by STriDER's inverse displacement, Eqs. 2.1-2.8), which the general solver
+(loci from the product-of-exponentials model, legs completed by a rotation about an axis) does
+not share a line of code with past the shared solver. parloco_gen calls none of it at runtime;
+it is the independent reference the general solver is measured against:
+tests/test_strider_one_implementation.py (every sensing mask, the same statuses, totals,
+solutions and order), the C-level tests (tests/test_strider_fk.py's warm start,
+tests/c/test_c_core.c, the fuzz and cross-compiled vectors), docs/example_embed.c and
+bench/bench_stance_fk.py's reference row. Its shared closed forms (the loop equations, the
+degree-16 program, the base circle, the pose from the feet, the torus polynomial) are those of
+generated/parloco_fk_elimination.c and parloco_stance.c.
 """
 from __future__ import annotations
 
@@ -435,7 +451,8 @@ def module() -> CModule:
     program = degree16_program()
     return CModule(
         name="strider_fk",
-        brief="STriDER forward displacement for every sensing case (Sec. 2.3) and fault detection (Sec. 2.4).",
+        brief="STriDER forward displacement for every sensing case (Sec. 2.3) in the thesis's form: the "
+              "reference of the general solver (parloco_stance.h), which parloco_gen.strider calls.",
         functions=(
             spec_circle(0), spec_circle(1), spec_circle(2), spec_foot_from_trig(),
             spec_sphere(), spec_torus(), spec_ring(), spec_torus_polynomial(),
