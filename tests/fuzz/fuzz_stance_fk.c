@@ -338,13 +338,50 @@ static double fk_scale(const fk_input *in)
 }
 
 /* The sensing case's bound on leg configurations (parloco_stance.h: n_total). */
-static int fk_case_total(const int sensed[9])
+/* 1 for the 2-2-2 case (no least-squares fit: the loop equations are square). */
+static int fk_is_222(const int sensed[9])
 {
-    int per_leg[3], leg, k, t;
+    int leg, k;
+    for (leg = 0; leg < 3; ++leg) {
+        int n = 0;
+        for (k = 0; k < 3; ++k) {
+            n += sensed[3 * leg + k] != 0;
+        }
+        if (n != 2) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* An R-perp-R-par-R leg whose plane contains its first axis (derive/stance/fk.py torus_leg,
+ * PARLOCO_STANCE_TORUS_TOLERANCE): its surface over joints 1 and 3 is Sec. 2.3.4's torus. */
+static int fk_torus_leg(const double *poe)
+{
+    const double *w1 = poe, *w2 = poe + 3, *w3 = poe + 6, *q1 = poe + 9, *p0 = poe + 18;
+    const double cross[3] = {w2[1] * w3[2] - w2[2] * w3[1], w2[2] * w3[0] - w2[0] * w3[2],
+                             w2[0] * w3[1] - w2[1] * w3[0]};
+    const double offset[3] = {p0[0] - q1[0], p0[1] - q1[1], p0[2] - q1[2]};
+    const double tolerance = PARLOCO_STANCE_TORUS_TOLERANCE;
+    return fabs(fz_dot3(w1, w2)) <= tolerance && sqrt(fz_dot3(cross, cross)) <= tolerance
+        && fabs(fz_dot3(w2, offset)) <= tolerance * sqrt(fz_dot3(offset, offset));
+}
+
+/* The case's bound on leg configurations (parloco_stance.h n_total): 3-3-1 and 3-2-1 count 8
+ * and 16 when the one-sensor leg senses its joint 2 and sweeps a torus. */
+static int fk_case_total(const fk_input *in)
+{
+    const int *sensed = in->sensed;
+    int per_leg[3], leg, k, t, torus = 0;
     for (leg = 0; leg < 3; ++leg) {
         per_leg[leg] = 0;
         for (k = 0; k < 3; ++k) {
             per_leg[leg] += sensed[3 * leg + k] != 0;
+        }
+    }
+    for (leg = 0; leg < 3; ++leg) {
+        if (per_leg[leg] == 1 && sensed[3 * leg + 1] && fk_torus_leg(in->poe + PARLOCO_LEG_POE_SIZE * leg)) {
+            torus = 1;
         }
     }
     for (leg = 0; leg < 2; ++leg) { /* descending */
@@ -357,7 +394,8 @@ static int fk_case_total(const int sensed[9])
         }
     }
     t = 100 * per_leg[0] + 10 * per_leg[1] + per_leg[2];
-    return t == 333 ? 1 : t == 332 ? 2 : (t == 331 || t == 322) ? 4 : t == 321 ? 8 : t == 222 ? 16 : -1;
+    return t == 333 ? 1 : t == 332 ? 2 : t == 331 ? (torus ? 8 : 4) : t == 322 ? 4 : t == 321 ? (torus ? 16 : 8)
+         : t == 222 ? 16 : -1;
 }
 
 static int fk_n_sensed(const int sensed[9])
@@ -508,7 +546,7 @@ static int fk_expected_stable(const double f[9], const double p[3], const double
 
 static void fk_check(const fk_input *in, const fk_output *o)
 {
-    const int fitted = (in->has_distances || in->has_world) && fk_case_total(in->sensed) != 16;
+    const int fitted = (in->has_distances || in->has_world) && !fk_is_222(in->sensed);
     const double scale = fk_scale(in), same = 1e-7; /* FK_SAME_POSE of the solver */
     double sides[3], normal[3] = {0.0, 0.0, 1.0}, up[3] = {0.0, 0.0, 1.0};
     int s, k, leg;
@@ -520,7 +558,7 @@ static void fk_check(const fk_input *in, const fk_output *o)
     FZ_CHECK(o->n >= 0 && o->n <= FK_SOLUTIONS);
     FZ_CHECK(o->status != PARLOCO_OK || o->n >= 1);
     FZ_CHECK(o->status != PARLOCO_NO_SOLUTION || o->n == 0);
-    FZ_CHECK(o->total == fk_case_total(in->sensed)); /* also for a singular 2-2-2 */
+    FZ_CHECK(o->total == fk_case_total(in)); /* also for a singular 2-2-2 */
     /* near-duplicate best fits merged; a continuum (an unsensed joint that does not move the
        foot) is SINGULAR */
     FZ_CHECK(o->status == PARLOCO_SINGULAR || o->n <= o->total);
