@@ -10,7 +10,7 @@
 #include "parloco_impass.h"
 #include "parloco_roots.h"
 #include "parloco_strider.h"
-#include "parloco_strider_fk.h"
+#include "parloco_stance.h"
 #include "parloco_strider_jacobian.h"
 #include "parloco_vectors.h"
 
@@ -103,9 +103,9 @@ static void check_fk(void)
     double residuals[16], closest;
     int stable[16], pose_index[16], n, total, n_poses, consistent, k;
     for (k = 0; k < PV_FK; ++k) {
-        const int status = parloco_strider_forward_displacement(
-            pv_model, pv_fk_joints + 9 * k, pv_fk_mask + 9 * k, pv_fk_sides + 3 * k, 1e-6, poses, solutions,
-            feet, residuals, stable, &n, &total, &closest, pose_index, &n_poses, &consistent);
+        const int status = parloco_stance_forward_displacement(
+            pv_fk_poe, pv_fk_joints + 9 * k, pv_fk_mask + 9 * k, pv_fk_sides + 3 * k, NULL, 1e-6, poses,
+            solutions, feet, residuals, stable, &n, &total, &closest, pose_index, &n_poses, &consistent);
         int s;
         same_status("forward_displacement", k, status, pv_fk_status[k]);
         same_status("forward_displacement n", k, n, pv_fk_n[k]);
@@ -126,8 +126,8 @@ static void check_fk(void)
         const int unsensed[3] = {0, 1, 2};
         double coefficients[17], scale = 0.0, scaled[17], want[17];
         same_status("fk_polynomial", 0,
-                    parloco_strider_fk_polynomial(pv_model, pv_poly_joints, unsensed, pv_poly_sides, 0.3,
-                                                  coefficients),
+                    parloco_stance_fk_polynomial(pv_fk_poe, pv_poly_joints, unsensed, pv_poly_sides, 0.3,
+                                                 coefficients),
                     PARLOCO_OK);
         for (k = 0; k < 17; ++k) {
             scale = fabs(pv_poly[k]) > scale ? fabs(pv_poly[k]) : scale;

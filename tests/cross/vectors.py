@@ -19,6 +19,7 @@ import numpy as np
 from parloco_gen import strider
 from parloco_gen._arrays import double_ptr, int_ptr
 from parloco_gen._core import ffi, lib
+from parloco_gen._strider_robot import STANCE, strider_robot
 
 GEOMETRIES = [
     strider.Geometry(),
@@ -150,6 +151,9 @@ def build_vectors(seed: int = 8) -> dict[str, tuple[str, np.ndarray]]:
                            if n else np.zeros((16, 3, 3)))
             fk_res.append([s.residual for s in result.solutions] + [0.0] * pad)
             fk_stable.append([int(s.stable) for s in result.solutions] + [0] * pad)
+    # what strider.forward_displacement and fk_polynomial solve on: parloco_stance_* on legs 1-3
+    # of STriDER's Robot (the default geometry)
+    put("pv_fk_poe", strider_robot(strider.Geometry())._stance_poe(STANCE))
     put("pv_fk_joints", fk_joints)
     put("pv_fk_sides", fk_sides)
     put("pv_fk_mask", fk_mask, "int")
