@@ -761,6 +761,74 @@ static void leg_rprr_planar_arguments(const double model[23], const double knee[
 
 
 /**
+ * A Newton step on the exact model's error with the ideal leg's Jacobian (Cramer terms).
+ *
+ * Implements thesis Eqs. 2.1-2.8 generalised, differentiated: delta = adj(M) u / det M, J = R_c^T Rx(theta1) M.
+ * Total ops: 79.
+ *
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) of the branch (6 doubles)
+ * @param[in]  error target - foot(theta) on the exact model [m] (3 doubles)
+ * @param[out] terms (det M, then adj(M) u (3)): delta = terms[1..3] / terms[0] [rad] (4 doubles)
+ */
+static void leg_rprr_ideal_step_terms(const double model[23], const double cos_sin[6], const double error[3], double terms[4])
+{
+    /* Total ops: 79 */
+    const double R_c_0 = model[0];
+    const double R_c_1 = model[1];
+    const double R_c_2 = model[2];
+    const double R_c_3 = model[3];
+    const double R_c_4 = model[4];
+    const double R_c_5 = model[5];
+    const double R_c_6 = model[6];
+    const double R_c_7 = model[7];
+    const double R_c_8 = model[8];
+    const double d = model[12];
+    const double a_z = model[14];
+    const double L1 = model[15];
+    const double L2 = model[16];
+    const double cos_beta1 = model[17];
+    const double sin_beta1 = model[18];
+    const double cos_beta12 = model[19];
+    const double sin_beta12 = model[20];
+    const double s3 = model[21];
+    const double c_0 = cos_sin[0];
+    const double s_0 = cos_sin[1];
+    const double c_1 = cos_sin[2];
+    const double s_1 = cos_sin[3];
+    const double c_2 = cos_sin[4];
+    const double s_2 = cos_sin[5];
+    const double e_0 = error[0];
+    const double e_1 = error[1];
+    const double e_2 = error[2];
+    const double _tmp0 = c_1*cos_beta1 - s_1*sin_beta1;
+    const double _tmp1 = c_1*sin_beta1 + cos_beta1*s_1;
+    const double _tmp2 = _tmp0*cos_beta12 + _tmp1*sin_beta12;
+    const double _tmp3 = -_tmp0*sin_beta12 + _tmp1*cos_beta12;
+    const double _tmp4 = s3*s_2;
+    const double _tmp5 = _tmp2*c_2 - _tmp3*_tmp4;
+    const double _tmp6 = L2*_tmp5;
+    const double _tmp7 = -L1*_tmp0 - _tmp6;
+    const double _tmp8 = L2*(_tmp2*_tmp4 + _tmp3*c_2);
+    const double _tmp9 = L1*_tmp1 + _tmp8;
+    const double _tmp10 = _tmp9 - a_z;
+    const double _tmp11 = _tmp10*_tmp7;
+    const double _tmp12 = _tmp8*s3;
+    const double _tmp13 = -_tmp9;
+    const double _tmp14 = R_c_3*e_0 + R_c_4*e_1 + R_c_5*e_2;
+    const double _tmp15 = R_c_6*e_0 + R_c_7*e_1 + R_c_8*e_2;
+    const double _tmp16 = _tmp14*c_0 + _tmp15*s_0;
+    const double _tmp17 = _tmp12*_tmp16;
+    const double _tmp18 = R_c_0*e_0 + R_c_1*e_1 + R_c_2*e_2;
+    const double _tmp19 = -_tmp14*s_0 + _tmp15*c_0;
+    terms[0] = L2*_tmp10*_tmp13*_tmp5*s3 - _tmp11*_tmp12;
+    terms[1] = L2*_tmp13*_tmp16*_tmp5*s3 - _tmp17*_tmp7;
+    terms[2] = -_tmp10*_tmp12*_tmp19 + _tmp10*_tmp18*_tmp6*s3 + _tmp17*d;
+    terms[3] = -_tmp10*_tmp13*_tmp19 + _tmp11*_tmp18 + _tmp13*_tmp16*d;
+}
+
+
+/**
  * Foot position of one leg from the cosines and sines of its joint angles. PARLOCO_LANES items at once (lane-major arrays).
  *
  * Implements thesis Sec. 2.1 generalised: the product of exponentials with (cos, sin) inputs.
@@ -1212,6 +1280,77 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_planar_arguments_lanes(const double m
         arguments[1 * PARLOCO_LANES + lane] = _tmp1*sin_beta1 + _tmp2*cos_beta1;
         arguments[2 * PARLOCO_LANES + lane] = s3*(c*sin_beta12 + cos_beta12*root);
         arguments[3 * PARLOCO_LANES + lane] = c*cos_beta12 - root*sin_beta12;
+    }
+}
+
+
+/**
+ * A Newton step on the exact model's error with the ideal leg's Jacobian (Cramer terms). PARLOCO_LANES items at once (lane-major arrays).
+ *
+ * Implements thesis Eqs. 2.1-2.8 generalised, differentiated: delta = adj(M) u / det M, J = R_c^T Rx(theta1) M.
+ * Total ops: 79.
+ *
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) of the branch (6 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  error target - foot(theta) on the exact model [m] (3 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] terms (det M, then adj(M) u (3)): delta = terms[1..3] / terms[0] [rad] (4 x PARLOCO_LANES doubles, lane-major)
+ */
+static PARLOCO_KERNEL_INLINE void leg_rprr_ideal_step_terms_lanes(const double model[23], const double *restrict cos_sin, const double *restrict error, double *restrict terms)
+{
+    /* Total ops: 79 per lane */
+    int lane;
+    const double R_c_0 = model[0];
+    const double R_c_1 = model[1];
+    const double R_c_2 = model[2];
+    const double R_c_3 = model[3];
+    const double R_c_4 = model[4];
+    const double R_c_5 = model[5];
+    const double R_c_6 = model[6];
+    const double R_c_7 = model[7];
+    const double R_c_8 = model[8];
+    const double d = model[12];
+    const double a_z = model[14];
+    const double L1 = model[15];
+    const double L2 = model[16];
+    const double cos_beta1 = model[17];
+    const double sin_beta1 = model[18];
+    const double cos_beta12 = model[19];
+    const double sin_beta12 = model[20];
+    const double s3 = model[21];
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double c_0 = cos_sin[0 * PARLOCO_LANES + lane];
+        const double s_0 = cos_sin[1 * PARLOCO_LANES + lane];
+        const double c_1 = cos_sin[2 * PARLOCO_LANES + lane];
+        const double s_1 = cos_sin[3 * PARLOCO_LANES + lane];
+        const double c_2 = cos_sin[4 * PARLOCO_LANES + lane];
+        const double s_2 = cos_sin[5 * PARLOCO_LANES + lane];
+        const double e_0 = error[0 * PARLOCO_LANES + lane];
+        const double e_1 = error[1 * PARLOCO_LANES + lane];
+        const double e_2 = error[2 * PARLOCO_LANES + lane];
+        const double _tmp0 = c_1*cos_beta1 - s_1*sin_beta1;
+        const double _tmp1 = c_1*sin_beta1 + cos_beta1*s_1;
+        const double _tmp2 = _tmp0*cos_beta12 + _tmp1*sin_beta12;
+        const double _tmp3 = -_tmp0*sin_beta12 + _tmp1*cos_beta12;
+        const double _tmp4 = s3*s_2;
+        const double _tmp5 = _tmp2*c_2 - _tmp3*_tmp4;
+        const double _tmp6 = L2*_tmp5;
+        const double _tmp7 = -L1*_tmp0 - _tmp6;
+        const double _tmp8 = L2*(_tmp2*_tmp4 + _tmp3*c_2);
+        const double _tmp9 = L1*_tmp1 + _tmp8;
+        const double _tmp10 = _tmp9 - a_z;
+        const double _tmp11 = _tmp10*_tmp7;
+        const double _tmp12 = _tmp8*s3;
+        const double _tmp13 = -_tmp9;
+        const double _tmp14 = R_c_3*e_0 + R_c_4*e_1 + R_c_5*e_2;
+        const double _tmp15 = R_c_6*e_0 + R_c_7*e_1 + R_c_8*e_2;
+        const double _tmp16 = _tmp14*c_0 + _tmp15*s_0;
+        const double _tmp17 = _tmp12*_tmp16;
+        const double _tmp18 = R_c_0*e_0 + R_c_1*e_1 + R_c_2*e_2;
+        const double _tmp19 = -_tmp14*s_0 + _tmp15*c_0;
+        terms[0 * PARLOCO_LANES + lane] = L2*_tmp10*_tmp13*_tmp5*s3 - _tmp11*_tmp12;
+        terms[1 * PARLOCO_LANES + lane] = L2*_tmp13*_tmp16*_tmp5*s3 - _tmp17*_tmp7;
+        terms[2 * PARLOCO_LANES + lane] = -_tmp10*_tmp12*_tmp19 + _tmp10*_tmp18*_tmp6*s3 + _tmp17*d;
+        terms[3 * PARLOCO_LANES + lane] = -_tmp10*_tmp13*_tmp19 + _tmp11*_tmp18 + _tmp13*_tmp16*d;
     }
 }
 
@@ -1749,27 +1888,39 @@ static inline int leg_fit_limit(double *angle, double lower, double upper)
  * an angle in (-pi, pi] (every atan2 result, and most after Newton) one loop of 0/1 selects
  * and exact arithmetic (SIMD when the compiler vectorises it) gives leg_fit_limit's angle and
  * flag: a - m with m = 0 (as it is), -2 pi (raised) or 2 pi (lowered), the same roundings as
- * its a + 2 pi and a - 2 pi, and a - (+0) = a for a signed zero too. The others (outside
- * (-pi, pi], NaN: m = 0, marked by inside[k] >= 2) go through leg_fit_limit one by one. */
+ * its a + 2 pi and a - 2 pi, and a - (+0) = a for a signed zero too. When no shift by 2 pi
+ * can change the answer (limits inside (-pi, pi): a + 2 pi > pi > upper and a - 2 pi < -pi <
+ * lower; or limits around [-pi, pi]: every such angle fits as it is) the loop is the
+ * as-is test alone, for every joint of most robots. The others (outside (-pi, pi], NaN: m =
+ * 0, marked by inside[k] >= 2) go through leg_fit_limit one by one. */
 static PARLOCO_KERNEL_INLINE void leg_fit_limit_lanes(size_t n, double *PARLOCO_RESTRICT angle, double lower,
                                                       double upper, double *PARLOCO_RESTRICT inside)
 {
-    double wide = 0.0;
+    int wide = 0;
     size_t k;
-    for (k = 0; k < n; ++k) {
-        const double a = angle[k], up = a + 2.0 * PARLOCO_PI, down = a - 2.0 * PARLOCO_PI;
-        const double as_is = (a >= lower ? 1.0 : 0.0) * (a <= upper ? 1.0 : 0.0);
-        const double raised = (up >= lower ? 1.0 : 0.0) * (up <= upper ? 1.0 : 0.0);
-        const double lowered = (down >= lower ? 1.0 : 0.0) * (down <= upper ? 1.0 : 0.0);
-        const double outside = (a > -PARLOCO_PI ? 0.0 : 1.0) + (a <= PARLOCO_PI ? 0.0 : 1.0);
-        const double other = (1.0 - as_is) * (outside > 0.0 ? 0.0 : 1.0), not_raised = 1.0 - raised;
-        angle[k] = a - (other * (raised * (-2.0 * PARLOCO_PI) + not_raised * lowered * (2.0 * PARLOCO_PI)) + 0.0);
-        inside[k] = as_is + other * (raised + not_raised * lowered) + 2.0 * outside;
+    if ((upper < PARLOCO_PI && lower > -PARLOCO_PI) || (upper >= PARLOCO_PI && lower <= -PARLOCO_PI)) {
+        for (k = 0; k < n; ++k) {
+            const double a = angle[k];
+            const double as_is = (a >= lower ? 1.0 : 0.0) * (a <= upper ? 1.0 : 0.0);
+            const double outside = (a > -PARLOCO_PI ? 0.0 : 1.0) + (a <= PARLOCO_PI ? 0.0 : 1.0);
+            inside[k] = as_is + 2.0 * outside;
+        }
+    } else {
+        for (k = 0; k < n; ++k) {
+            const double a = angle[k], up = a + 2.0 * PARLOCO_PI, down = a - 2.0 * PARLOCO_PI;
+            const double as_is = (a >= lower ? 1.0 : 0.0) * (a <= upper ? 1.0 : 0.0);
+            const double raised = (up >= lower ? 1.0 : 0.0) * (up <= upper ? 1.0 : 0.0);
+            const double lowered = (down >= lower ? 1.0 : 0.0) * (down <= upper ? 1.0 : 0.0);
+            const double outside = (a > -PARLOCO_PI ? 0.0 : 1.0) + (a <= PARLOCO_PI ? 0.0 : 1.0);
+            const double other = (1.0 - as_is) * (outside > 0.0 ? 0.0 : 1.0), not_raised = 1.0 - raised;
+            angle[k] = a - (other * (raised * (-2.0 * PARLOCO_PI) + not_raised * lowered * (2.0 * PARLOCO_PI)) + 0.0);
+            inside[k] = as_is + other * (raised + not_raised * lowered) + 2.0 * outside;
+        }
     }
-    for (k = 0; k < n; ++k) { /* a sum in order (no reassociation): after the SIMD loop */
-        wide += inside[k] >= 2.0 ? 1.0 : 0.0;
+    for (k = 0; k < n; ++k) { /* an integer or: vectorises, no rounding */
+        wide |= inside[k] >= 2.0;
     }
-    for (k = 0; k < n && wide > 0.0; ++k) {
+    for (k = 0; k < n && wide; ++k) {
         if (inside[k] >= 2.0) {
             inside[k] = leg_fit_limit(&angle[k], lower, upper) ? 1.0 : 0.0;
         }
@@ -1920,13 +2071,62 @@ static int leg_refine_trig(const double poe[21], const double target[3], double 
     return *residual <= LEG_EXACT_TOLERANCE * size;
 }
 
+/* One Newton step from a closed-form branch of a leg within the classification tolerance of
+ * its class, on the exact model's error (target - foot on trig, error) with the ideal leg's
+ * Jacobian in closed form (leg_rprr_ideal_step_terms, derive/legs/rprr.py: a skew of 1e-9 leaves
+ * the skew times the error), the step's cos/sin by LEG_TRIG_STEP's Taylor series; kept
+ * (joints, trig, residual updated) when it lowers the residual, the foot of the result on
+ * the exact model. Returns 1 when the residual ended below LEG_EXACT_TOLERANCE times the
+ * size, else 0 (then Newton on the exact model follows, leg_refine_trig). */
+static int leg_ideal_step(const double poe[21], const double model[23], const double target[3],
+                              const double error[3], double size, double joints[3], double trig[6],
+                              double *residual)
+{
+    double terms[4], delta[3], trial[6], reached[3], trial_error[3], trial_residual;
+    int k;
+    leg_rprr_ideal_step_terms(model, trig, error, terms);
+    if (!(fabs(terms[0]) > 0.0)) {
+        return 0;
+    }
+    for (k = 0; k < 3; ++k) {
+        delta[k] = terms[k + 1] / terms[0];
+    }
+    if (!(fabs(delta[0]) <= LEG_TRIG_STEP && fabs(delta[1]) <= LEG_TRIG_STEP && fabs(delta[2]) <= LEG_TRIG_STEP)) {
+        return 0;
+    }
+    for (k = 0; k < 3; ++k) {
+        const double d2 = delta[k] * delta[k];
+        const double c = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0);
+        const double s = delta[k] * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0));
+        trial[2 * k] = trig[2 * k] * c - trig[2 * k + 1] * s;
+        trial[2 * k + 1] = trig[2 * k + 1] * c + trig[2 * k] * s;
+    }
+    leg_foot_from_trig(poe, trial, reached);
+    for (k = 0; k < 3; ++k) {
+        trial_error[k] = target[k] - reached[k];
+    }
+    trial_residual = leg_norm3(trial_error);
+    if (!(trial_residual < *residual)) {
+        return 0;
+    }
+    for (k = 0; k < 3; ++k) {
+        joints[k] += delta[k];
+    }
+    for (k = 0; k < 6; ++k) {
+        trig[k] = trial[k];
+    }
+    *residual = trial_residual;
+    return *residual <= LEG_EXACT_TOLERANCE * size;
+}
+
 /* One leg, inputs validated: the four slots of the closed form (derive/legs/rprr.py), slot
  * 2 * first + knee. All ten atan2 (theta2, theta3 of each slot, theta1 of each first-joint
  * branch) go through one parloco_atan2_lanes call. Their cos/sin come from the atan2
  * arguments scaled by 1/sqrt of the arguments' squared norms, derived in closed form (one
  * for theta1, two per first-joint branch: shared by the knees). The residual comes from the
- * exact model evaluated on those cos/sin (no trig); Newton steps follow only when it exceeds
- * LEG_EXACT_TOLERANCE (a leg within the tolerance of the class but not exactly in it).
+ * exact model evaluated on those cos/sin (no trig); when it exceeds LEG_EXACT_TOLERANCE (a
+ * leg within the tolerance of the class but not exactly in it) one step with the ideal leg's
+ * Jacobian follows, and Newton on the exact model only if that step does not get there.
  * Singular slots: Z = 0 (the two first-joint branches meet) or sin(gamma) = 0 (the knees
  * meet): det J = -Z L1 L2 sin(gamma) for this class. */
 static int leg_ik_checked(const double poe[21], const double model[23], const double limits[6],
@@ -2001,6 +2201,7 @@ static int leg_ik_checked(const double poe[21], const double model[23], const do
         error[2] = foot[2] - reached[2];
         residual[slot] = leg_norm3(error);
         if (residual[slot] > LEG_EXACT_TOLERANCE * size
+            && !leg_ideal_step(poe, model, foot, error, size, out, cos_sin[slot], &residual[slot])
             && !leg_refine_trig(poe, foot, size, out, cos_sin[slot], &residual[slot])) {
             residual[slot] = leg_refine(poe, foot, size, out);
         }
@@ -2078,6 +2279,55 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_refine_trig_lanes(const do
     }
 }
 
+/* leg_ideal_step on PARLOCO_LANES targets of one slot (joints as in
+ * leg_refine_trig_lanes; error, trig, residual, target, size lane-major): the lanes
+ * marked in active take the scalar function's step, operation for operation; active[l] ends
+ * 1 where the scalar function would return 0 (Newton on the exact model follows). */
+PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ideal_step_lanes(const double poe[21], const double model[23],
+                                                         const double *target, const double *error,
+                                                         const double *size, int *active, double *joints,
+                                                         int stride, double *trig, double *residual)
+{
+    double terms[4 * PARLOCO_LANES], delta[3 * PARLOCO_LANES], trial[6 * PARLOCO_LANES];
+    double reached[3 * PARLOCO_LANES];
+    int lane, k;
+    leg_rprr_ideal_step_terms_lanes(model, trig, error, terms);
+    for (k = 0; k < 3; ++k) {
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+            const double d = terms[(k + 1) * PARLOCO_LANES + lane] / terms[lane];
+            const double d2 = d * d;
+            const double c = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0);
+            const double s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0));
+            const double cos_k = trig[2 * k * PARLOCO_LANES + lane], sin_k = trig[(2 * k + 1) * PARLOCO_LANES + lane];
+            delta[k * PARLOCO_LANES + lane] = d;
+            trial[2 * k * PARLOCO_LANES + lane] = cos_k * c - sin_k * s;
+            trial[(2 * k + 1) * PARLOCO_LANES + lane] = sin_k * c + cos_k * s;
+        }
+    }
+    leg_foot_from_trig_lanes(poe, trial, reached);
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        double e[3], trial_residual;
+        for (k = 0; k < 3; ++k) {
+            e[k] = target[k * PARLOCO_LANES + lane] - reached[k * PARLOCO_LANES + lane];
+        }
+        trial_residual = leg_norm3(e);
+        if (!active[lane] || !(fabs(terms[lane]) > 0.0)
+            || !(fabs(delta[lane]) <= LEG_TRIG_STEP && fabs(delta[PARLOCO_LANES + lane]) <= LEG_TRIG_STEP
+                 && fabs(delta[2 * PARLOCO_LANES + lane]) <= LEG_TRIG_STEP)
+            || !(trial_residual < residual[lane])) {
+            continue;
+        }
+        for (k = 0; k < 3; ++k) {
+            joints[k * stride + lane] += delta[k * PARLOCO_LANES + lane];
+        }
+        for (k = 0; k < 6; ++k) {
+            trig[k * PARLOCO_LANES + lane] = trial[k * PARLOCO_LANES + lane];
+        }
+        residual[lane] = trial_residual;
+        active[lane] = !(residual[lane] <= LEG_EXACT_TOLERANCE * size[lane]);
+    }
+}
+
 /* leg_ik_checked on up to PARLOCO_LANES targets of one leg (foot + 3 k, joints + 12 k, ...
  * for k < used; status[k] the single call's return value), in phases over the lanes: the
  * canonical point and first-joint terms, the knee terms and atan2 arguments of every slot,
@@ -2102,7 +2352,7 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
     double cos_sin[4][6 * PARLOCO_LANES], slot_residual[4][PARLOCO_LANES];
     /* the angles by joint, then slot, then lane: one limit per row (joint) for the fit */
     double angles[3][4 * PARLOCO_LANES], inside[3][4 * PARLOCO_LANES];
-    double reached[3 * PARLOCO_LANES];
+    double reached[3 * PARLOCO_LANES], error[3 * PARLOCO_LANES];
     int valid[PARLOCO_LANES], reach[PARLOCO_LANES], first_singular[PARLOCO_LANES];
     int lane, first, slot, k;
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
@@ -2173,20 +2423,23 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
         leg_foot_from_trig_lanes(poe, cos_sin[slot], reached);
         for (lane = 0; lane < PARLOCO_LANES; ++lane) {
             const double scale2 = size[lane] * size[lane];
-            double error[3];
+            double e[3];
             angles[0][slot * PARLOCO_LANES + lane] = angle[(8 + slot / 2) * PARLOCO_LANES + lane];
             angles[1][slot * PARLOCO_LANES + lane] = angle[slot * PARLOCO_LANES + lane];
             angles[2][slot * PARLOCO_LANES + lane] = angle[(4 + slot) * PARLOCO_LANES + lane];
             for (k = 0; k < 3; ++k) {
-                error[k] = target[k * PARLOCO_LANES + lane] - reached[k * PARLOCO_LANES + lane];
+                e[k] = target[k * PARLOCO_LANES + lane] - reached[k * PARLOCO_LANES + lane];
+                error[k * PARLOCO_LANES + lane] = e[k];
             }
-            slot_residual[slot][lane] = leg_norm3(error);
+            slot_residual[slot][lane] = leg_norm3(e);
             active[lane] = valid[lane] & reach[lane] & (disc[lane] >= -LEG_REACH_SLACK * (scale2 * scale2))
                          & (slot_residual[slot][lane] > LEG_EXACT_TOLERANCE * size[lane]);
             refine[lane] = active[lane];
             any |= active[lane];
         }
         if (any) {
+            leg_ideal_step_lanes(poe, model, target, error, size, active, angles[0] + slot * PARLOCO_LANES,
+                                     4 * PARLOCO_LANES, cos_sin[slot], slot_residual[slot]);
             leg_refine_trig_lanes(poe, target, size, active, angles[0] + slot * PARLOCO_LANES, 4 * PARLOCO_LANES,
                                        cos_sin[slot], slot_residual[slot]);
             for (lane = 0; lane < PARLOCO_LANES; ++lane) {

@@ -122,6 +122,41 @@ def angle_arguments(y, z, big_z, dx, dz, c, root):
     return (first_joint_arguments(y, z, big_z), *planar_arguments(dx, dz, c, root))
 
 
+def ideal_step_terms(cos_sin, error):
+    """(det M, adj(M) u): a Newton step delta = adj(M) u / det M on foot(theta) = target for a
+    leg within the classification tolerance of the class (axes perpendicular/parallel to about
+    1e-9, ANYmal's and HyQ's rotated URDF frames), from a closed-form branch's (cos, sin) and
+    the exact model's error target - foot: the Jacobian is the ideal leg's, in closed form
+    (the model's canonical_foot differentiated, Eqs. 2.1-2.8 generalised), so the step costs a
+    3x3 of mostly zeros instead of the exact model's Jacobian; its error relative to the exact
+    one is the axes' skew, so the step's residual is the skew times the closed form's (1e-9
+    times 1e-9 and less), or what Newton on the exact model gives (the runtime's fallback).
+
+    In the plane of joints 2 and 3 (canonical frame turned back by theta1), with D = (D_x,
+    D_z) the foot from the second axis and F = (F_x, F_z) = L2 e(beta2 + theta2 + s3 theta3)
+    the foot from the third, Z = a_z + D_z:
+        d foot / d theta1 = Rx(theta1) (0, -Z, d), d / d theta2 = Rx(theta1) (D_z, 0, -D_x),
+        d / d theta3 = s3 Rx(theta1) (F_z, 0, -F_x),
+    so J = R_c^T Rx(theta1) M and J delta = e is M delta = u, u = Rx(-theta1) R_c e."""
+    c1, s1, c2, s2, c3, s3_ = cos_sin
+    # (cos, sin) of beta1 + theta2, then of beta2 + theta2 + s3 theta3 (angle sums)
+    ca, sa = cos_b1 * c2 - sin_b1 * s2, sin_b1 * c2 + cos_b1 * s2
+    cb, sb = ca * cos_b12 + sa * sin_b12, sa * cos_b12 - ca * sin_b12
+    ce, se = cb * c3 - sb * s3 * s3_, sb * c3 + cb * s3 * s3_
+    f_x, f_z = L2 * ce, -L2 * se
+    d_x, d_z = L1 * ca + f_x, -L1 * sa + f_z
+    big_z = az + d_z
+    # Cramer's rule on placeholders (M's zeros kept), then the closed forms put in
+    m = sp.symbols("m_0:5", real=True)
+    u = sp.symbols("u_0:3", real=True)
+    matrix = sp.Matrix([[0, m[0], m[1]], [m[2], 0, 0], [d, m[3], m[4]]])
+    terms = (matrix.det(method="berkowitz"), *(matrix.adjugate() * sp.Matrix(u)))
+    v = sp.Matrix(3, 3, FRAME) * sp.Matrix(error)
+    values = dict(zip(m, (d_z, s3 * f_z, -big_z, -d_x, -s3 * f_x)))
+    values.update(zip(u, (v[0], c1 * v[1] + s1 * v[2], c1 * v[2] - s1 * v[1])))
+    return tuple(sp.expand(t).xreplace(values) for t in terms)
+
+
 def rprr_specs(prefix: str, substitute=None):
     """The three derived steps of the inverse kinematics, for the runtime to chain.
 
@@ -139,6 +174,8 @@ def rprr_specs(prefix: str, substitute=None):
     x, y, z, big_z, dx, dz, c, root = sp.symbols("x y z Z D_x D_z c root", real=True)
     big_z2, root2 = sp.symbols("Z2 root2", nonnegative=True)
     t1, t2, t3 = angle_arguments(y, z, big_z, dx, dz, c, root)
+    cos_sin = sp.symbols("c_0 s_0 c_1 s_1 c_2 s_2", real=True)
+    error = sp.symbols("e_0:3", real=True)
     return (
         FunctionSpec(
             name=f"{prefix}_leg_frame_point",
@@ -201,6 +238,18 @@ def rprr_specs(prefix: str, substitute=None):
                     Arg.scalar_arg(root, "+-sqrt(disc) = 2 L1 L2 sin(gamma) of the knee branch")),
             outputs=(Output("arguments", "(y2, x2, y3, x3) with theta_k = atan2(y_k, x_k)",
                             fold((*t2, *t3))),),
+            static=True,
+        ),
+        FunctionSpec(
+            name=f"{prefix}_ideal_step_terms",
+            brief="A Newton step on the exact model's error with the ideal leg's Jacobian (Cramer terms).",
+            equation="Eqs. 2.1-2.8 generalised, differentiated: delta = adj(M) u / det M, J = R_c^T Rx(theta1) M",
+            inputs=(*model,
+                    Arg.array_arg("cos_sin", cos_sin,
+                                  "(cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) of the branch"),
+                    Arg.array_arg("error", error, "target - foot(theta) on the exact model [m]")),
+            outputs=(Output("terms", "(det M, then adj(M) u (3)): delta = terms[1..3] / terms[0] [rad]",
+                            fold(ideal_step_terms(cos_sin, error))),),
             static=True,
         ),
     )
