@@ -761,6 +761,25 @@ static void leg_rprr_planar_arguments(const double model[23], const double knee[
 
 
 /**
+ * theta3 of knee+ plus theta3 of knee-, the same for every target of the leg.
+ *
+ * Implements thesis Eq. 2.6 generalised: theta3 = s3 (gamma + beta1 - beta2), gamma -> -gamma.
+ * Total ops: 3.
+ *
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[out] sum 2 s3 (beta1 - beta2) [rad] (1 doubles)
+ */
+static void leg_rprr_knee_mirror_sum(const double model[23], double sum[1])
+{
+    /* Total ops: 3 */
+    const double cos_beta12 = model[19];
+    const double sin_beta12 = model[20];
+    const double s3 = model[21];
+    sum[0] = 2.0*s3*parloco_atan2(sin_beta12, cos_beta12);
+}
+
+
+/**
  * A Newton step on the exact model's error with the ideal leg's Jacobian (Cramer terms).
  *
  * Implements thesis Eqs. 2.1-2.8 generalised, differentiated: delta = adj(M) u / det M, J = R_c^T Rx(theta1) M.
@@ -1927,6 +1946,17 @@ static PARLOCO_KERNEL_INLINE void leg_fit_limit_lanes(size_t n, double *PARLOCO_
     }
 }
 
+/* theta3 of knee- from theta3 of knee+ and their sum (the leg's knee_mirror_sum, derive/legs/
+ * rprr.py: the knees are symmetric about the line from the second axis to the foot), moved by
+ * 2 pi towards (-pi, pi] by 0/1 factors (no branch; an angle still outside is wrapped by the
+ * limit fit). One atan2 per first-joint branch for both knees. */
+static PARLOCO_KERNEL_INLINE double leg_mirror_knee(double sum, double theta3)
+{
+    const double angle = sum - theta3;
+    return angle - (angle > PARLOCO_PI ? 1.0 : 0.0) * (2.0 * PARLOCO_PI)
+         + (angle <= -PARLOCO_PI ? 1.0 : 0.0) * (2.0 * PARLOCO_PI);
+}
+
 /* f = J^-T tau for one leg from its numeric foot Jacobian (Ch. 4 statics, Cramer's rule):
  * PARLOCO_OK and the force; PARLOCO_SINGULAR and NaN when |det J| is at most LEG_SINGULAR_DET
  * times the product of J's column norms (a singular leg has no unique foot force);
@@ -2120,8 +2150,9 @@ static int leg_ideal_step(const double poe[21], const double model[23], const do
 }
 
 /* One leg, inputs validated: the four slots of the closed form (derive/legs/rprr.py), slot
- * 2 * first + knee. All ten atan2 (theta2, theta3 of each slot, theta1 of each first-joint
- * branch) go through one parloco_atan2_lanes call. Their cos/sin come from the atan2
+ * 2 * first + knee. All eight atan2 (theta2 of each slot, theta3 of knee+ and theta1 of each
+ * first-joint branch) go through one parloco_atan2_lanes call; knee-'s theta3 is knee+'s
+ * mirrored (leg_mirror_knee). Their cos/sin come from the atan2
  * arguments scaled by 1/sqrt of the arguments' squared norms, derived in closed form (one
  * for theta1, two per first-joint branch: shared by the knees). The residual comes from the
  * exact model evaluated on those cos/sin (no trig); when it exceeds LEG_EXACT_TOLERANCE (a
@@ -2135,8 +2166,8 @@ static int leg_ik_checked(const double poe[21], const double model[23], const do
 {
     const double size = model[LEG_RPRR_L1] + model[LEG_RPRR_L2] + leg_norm3(foot);
     const double scale2 = size * size, scale4 = scale2 * scale2;
-    /* atan2 lanes: theta2 of slots 0-3, theta3 of slots 0-3, theta1 of first-joint branches 0, 1 */
-    double lane_y[10], lane_x[10], angle[10], cos_sin[4][6], point[4], disc[2], first_norm, big_z2, inv1;
+    /* atan2 lanes: theta2 of slots 0-3, theta3 of knee+ and theta1 of first-joint branches 0, 1 */
+    double lane_y[8], lane_x[8], angle[8], cos_sin[4][6], point[4], disc[2], first_norm, big_z2, inv1, mirror_sum;
     int first, slot, first_singular, reachable = 0;
     leg_rprr_leg_frame_point(model, foot, point);
     if (!(point[3] >= -LEG_REACH_SLACK * scale2)) {
@@ -2163,16 +2194,18 @@ static int leg_ik_checked(const double poe[21], const double model[23], const do
         leg_rprr_planar_norms(model, knee, root2, norms);
         inv2 = norms[0] > 0.0 ? 1.0 / sqrt(norms[0]) : 0.0;
         inv3 = norms[1] > 0.0 ? 1.0 / sqrt(norms[1]) : 0.0;
-        lane_y[8 + first] = first_args[0];
-        lane_x[8 + first] = first_args[1];
+        lane_y[6 + first] = first_args[0];
+        lane_x[6 + first] = first_args[1];
         for (k = 0; k < 2; ++k) {
             double args[4];
             double *trig = cos_sin[2 * first + k];
             leg_rprr_planar_arguments(model, knee, k == 0 ? root : -root, args);
             lane_y[2 * first + k] = args[0];
             lane_x[2 * first + k] = args[1];
-            lane_y[4 + 2 * first + k] = args[2];
-            lane_x[4 + 2 * first + k] = args[3];
+            if (k == 0) { /* knee-'s theta3 by leg_mirror_knee */
+                lane_y[4 + first] = args[2];
+                lane_x[4 + first] = args[3];
+            }
             trig[0] = inv1 > 0.0 ? first_args[1] * inv1 : 1.0;
             trig[1] = first_args[0] * inv1;
             trig[2] = inv2 > 0.0 ? args[1] * inv2 : 1.0;
@@ -2181,7 +2214,8 @@ static int leg_ik_checked(const double poe[21], const double model[23], const do
             trig[5] = args[2] * inv3;
         }
     }
-    parloco_atan2_lanes(10, lane_y, lane_x, angle);
+    parloco_atan2_lanes(8, lane_y, lane_x, angle);
+    leg_rprr_knee_mirror_sum(model, &mirror_sum);
     for (slot = 0; slot < LEG_BRANCHES; ++slot) {
         double *out = joints + 3 * slot;
         double reached[3], error[3];
@@ -2192,9 +2226,9 @@ static int leg_ik_checked(const double poe[21], const double model[23], const do
             within_limits[slot] = 0;
             continue;
         }
-        out[0] = angle[8 + slot / 2];
+        out[0] = angle[6 + slot / 2];
         out[1] = angle[slot];
-        out[2] = angle[4 + slot];
+        out[2] = slot % 2 == 0 ? angle[4 + slot / 2] : leg_mirror_knee(mirror_sum, angle[4 + slot / 2]);
         leg_foot_from_trig(poe, cos_sin[slot], reached);
         error[0] = foot[0] - reached[0];
         error[1] = foot[1] - reached[1];
@@ -2331,7 +2365,7 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ideal_step_lanes(const dou
 /* leg_ik_checked on up to PARLOCO_LANES targets of one leg (foot + 3 k, joints + 12 k, ...
  * for k < used; status[k] the single call's return value), in phases over the lanes: the
  * canonical point and first-joint terms, the knee terms and atan2 arguments of every slot,
- * one parloco_atan2_lanes call for the ten angles of every lane, cos/sin from the closed-form
+ * one parloco_atan2_lanes call for the eight angles of every lane (knee-'s theta3 mirrored), cos/sin from the closed-form
  * norms, the residual on the exact model and Newton steps in lanes for the slots above
  * LEG_EXACT_TOLERANCE (the trigonometric refinement, rare, per item). Each lane does the
  * single call's operations in its order, so every item gets its bits (ISO C99 fuses no
@@ -2347,8 +2381,8 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
     double big_z2[PARLOCO_LANES], first_norm[PARLOCO_LANES], inv1[PARLOCO_LANES], big_z[PARLOCO_LANES];
     double knee[2][4 * PARLOCO_LANES], first_args[2 * PARLOCO_LANES], root2[PARLOCO_LANES];
     double root[2][PARLOCO_LANES], norms[2 * PARLOCO_LANES], args[4 * PARLOCO_LANES];
-    /* atan2 lanes: theta2 of slots 0-3, theta3 of slots 0-3, theta1 of first-joint branches 0, 1 */
-    double lane_y[10 * PARLOCO_LANES], lane_x[10 * PARLOCO_LANES], angle[10 * PARLOCO_LANES];
+    /* atan2 lanes: theta2 of slots 0-3, theta1 and theta3 of knee+ of first-joint branches 0, 1 */
+    double lane_y[10 * PARLOCO_LANES], lane_x[10 * PARLOCO_LANES], angle[8 * PARLOCO_LANES], mirror_sum;
     double cos_sin[4][6 * PARLOCO_LANES], slot_residual[4][PARLOCO_LANES];
     /* the angles by joint, then slot, then lane: one limit per row (joint) for the fit */
     double angles[3][4 * PARLOCO_LANES], inside[3][4 * PARLOCO_LANES];
@@ -2392,13 +2426,14 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
             /* knee+ : s3 sin(gamma) > 0, i.e. root = s3 sqrt(disc) */
             root[0][lane] = model[LEG_RPRR_S3] * sqrt(root2[lane]);
             root[1][lane] = -root[0][lane];
-            lane_y[(8 + first) * PARLOCO_LANES + lane] = first_args[lane];
-            lane_x[(8 + first) * PARLOCO_LANES + lane] = first_args[PARLOCO_LANES + lane];
+            lane_y[(4 + first) * PARLOCO_LANES + lane] = first_args[lane];
+            lane_x[(4 + first) * PARLOCO_LANES + lane] = first_args[PARLOCO_LANES + lane];
         }
         leg_rprr_planar_norms_lanes(model, knee[first], root2, norms);
         for (knee_branch = 0; knee_branch < 2; ++knee_branch) {
             double *trig = cos_sin[2 * first + knee_branch];
-            const int t2 = 2 * first + knee_branch, t3 = 4 + 2 * first + knee_branch;
+            /* knee-'s theta3 arguments go to rows 8, 9, past the atan2 (its angle is mirrored) */
+            const int t2 = 2 * first + knee_branch, t3 = 6 + first + 2 * knee_branch;
             leg_rprr_planar_arguments_lanes(model, knee[first], root[knee_branch], args);
             for (lane = 0; lane < PARLOCO_LANES; ++lane) {
                 const double inv2 = norms[lane] > 0.0 ? 1.0 / sqrt(norms[lane]) : 0.0;
@@ -2416,17 +2451,21 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
             }
         }
     }
-    parloco_atan2_lanes(10 * PARLOCO_LANES, lane_y, lane_x, angle);
+    parloco_atan2_lanes(8 * PARLOCO_LANES, lane_y, lane_x, angle);
+    leg_rprr_knee_mirror_sum(model, &mirror_sum);
     for (slot = 0; slot < LEG_BRANCHES; ++slot) {
         const double *disc = knee[slot / 2] + 3 * PARLOCO_LANES;
         int active[PARLOCO_LANES], refine[PARLOCO_LANES], any = 0;
         leg_foot_from_trig_lanes(poe, cos_sin[slot], reached);
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) { /* knee-'s theta3 mirrored from knee+'s */
+            const double theta3 = angle[(6 + slot / 2) * PARLOCO_LANES + lane];
+            angles[2][slot * PARLOCO_LANES + lane] = slot % 2 == 0 ? theta3 : leg_mirror_knee(mirror_sum, theta3);
+        }
         for (lane = 0; lane < PARLOCO_LANES; ++lane) {
             const double scale2 = size[lane] * size[lane];
             double e[3];
-            angles[0][slot * PARLOCO_LANES + lane] = angle[(8 + slot / 2) * PARLOCO_LANES + lane];
+            angles[0][slot * PARLOCO_LANES + lane] = angle[(4 + slot / 2) * PARLOCO_LANES + lane];
             angles[1][slot * PARLOCO_LANES + lane] = angle[slot * PARLOCO_LANES + lane];
-            angles[2][slot * PARLOCO_LANES + lane] = angle[(4 + slot) * PARLOCO_LANES + lane];
             for (k = 0; k < 3; ++k) {
                 e[k] = target[k * PARLOCO_LANES + lane] - reached[k * PARLOCO_LANES + lane];
                 error[k * PARLOCO_LANES + lane] = e[k];

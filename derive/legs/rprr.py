@@ -102,6 +102,14 @@ def planar_arguments(dx, dz, c, root):
     return t2, t3
 
 
+def knee_mirror_sum():
+    """theta3(knee+) + theta3(knee-) = 2 s3 (beta1 - beta2): gamma -> -gamma between the two knee
+    branches (planar_arguments: theta3 = s3 (gamma + beta1 - beta2), Eq. 2.6's role), the two
+    knees symmetric about the line from the second axis to the foot; so one atan2 per
+    first-joint branch gives both knees' theta3."""
+    return 2 * s3 * sp.atan2(sin_b12, cos_b12)
+
+
 def first_joint_norm(y, z, big_z2):
     """|(y1, x1)|^2 of theta1's atan2 arguments, both first-joint branches, from Z^2 (no sqrt):
     |(a e - b c, b e + a c)|^2 = (a^2 + b^2)(c^2 + e^2) = (y^2 + z^2)(Z^2 + d^2)."""
@@ -241,6 +249,14 @@ def rprr_specs(prefix: str, substitute=None):
             static=True,
         ),
         FunctionSpec(
+            name=f"{prefix}_knee_mirror_sum",
+            brief="theta3 of knee+ plus theta3 of knee-, the same for every target of the leg.",
+            equation="Eq. 2.6 generalised: theta3 = s3 (gamma + beta1 - beta2), gamma -> -gamma",
+            inputs=model,
+            outputs=(Output("sum", "2 s3 (beta1 - beta2) [rad]", fold((knee_mirror_sum(),))),),
+            static=True,
+        ),
+        FunctionSpec(
             name=f"{prefix}_ideal_step_terms",
             brief="A Newton step on the exact model's error with the ideal leg's Jacobian (Cramer terms).",
             equation="Eqs. 2.1-2.8 generalised, differentiated: delta = adj(M) u / det M, J = R_c^T Rx(theta1) M",
@@ -261,7 +277,8 @@ def rprr_lane_specs(prefix: str, substitute=None):
     expressions are rprr_specs', so a batch item gets the single call's bits."""
     return tuple(spec.in_lanes(tuple(a.name for a in spec.inputs if a.name != "model")
                                + tuple(o.name for o in spec.outputs))
-                 for spec in rprr_specs(prefix, substitute))
+                 for spec in rprr_specs(prefix, substitute)
+                 if not spec.name.endswith("_knee_mirror_sum"))  # one number per leg, not per lane
 
 
 # ---------------------------------------------------------------------------------------
