@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import sys
+import types
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +24,7 @@ from parloco_gen._core import ffi, lib
 from parloco_gen.leg_structure import RPRR
 from parloco_gen.robot import Robot
 
-from leg_constructions import go1_like_robot
+from leg_constructions import go1_like_robot, random_rprr_leg, reference_foot
 
 sys.path.insert(0, str(Path(__file__).resolve().parent / "robots"))
 import erd  # noqa: E402
@@ -147,3 +148,31 @@ def test_batch_with_null_outputs_or_no_items_writes_no_garbage():
     assert list(status) == [Status.BAD_INPUT] * 3
     joints, status = robot.leg_inverse_kinematics(0, np.empty((0, 3)))
     assert joints.shape == (0, 4, 3) and status.shape == (0, 4)
+
+
+@pytest.mark.parametrize("tilt", [4.9e-12, 3e-10])
+def test_a_skewed_leg_reaches_the_exact_tolerance_with_true_residuals_in_lanes(tilt):
+    """A leg within the classification tolerance (knee axis tilted by ``tilt``: ANYmal's and
+    HyQ's 4.9e-12, and more) takes the ideal-Jacobian step after the closed form, in lanes and
+    in the single call alike: every branch, knee- (whose theta3 is knee+'s mirrored) included,
+    ends within 1e-12 m (LEG_EXACT_TOLERANCE, 1e-13, times the leg's size), and its reported
+    residual is |foot(joints) - target| recomputed here from the returned angles by the exact
+    forward map (numpy, not the kernel's trig)."""
+    rng = np.random.default_rng(int(1e12 * tilt))
+    leg = random_rprr_leg(rng)
+    axis = np.cross(leg.axes[2], rng.normal(size=3))
+    leg.axes = leg.axes.copy()
+    leg.axes[2] = leg.axes[2] + tilt * axis / np.linalg.norm(axis)
+    robot = Robot(types.SimpleNamespace(name="tilted", base="base", legs=[leg]))
+    model = robot.legs[0]
+    assert model.structure == RPRR and model.classification.parallelism > 0.5 * tilt
+    q = rng.uniform(-math.pi, math.pi, (4 * 10 + 1, 3))
+    feet = robot.feet_from_joints(q[:, None, :])[0].reshape(-1, 3)
+    joints, residual, branch_status, _, status = _assert_rprr_batch_is_single_calls(model, feet)
+    assert np.all(status == Status.OK)
+    for k, target in enumerate(feet):
+        for slot in np.flatnonzero(branch_status[k] != Status.UNREACHABLE):
+            angles = joints[k, 3 * slot:3 * slot + 3]
+            true = np.linalg.norm(reference_foot(leg.axes, leg.points, leg.foot, angles) - target)
+            assert residual[k, slot] <= 1e-12 and true <= 1e-12, (k, slot, residual[k, slot], true)
+            assert abs(residual[k, slot] - true) <= 1e-14, (k, slot, residual[k, slot], true)

@@ -22,7 +22,9 @@ Inverse kinematics (the generalisation of Eqs. 2.1-2.8), foot p in the base fram
   theta2 from the direction of D (Eq. 2.8's role), theta3 = s3 (gamma + beta1 - beta2).
 Each angle is one atan2 of derived arguments (the angle-difference identity
 atan2(a, b) - atan2(c, e) = atan2(a e - b c, b e + a c)), so the runtime takes one atan2 per
-joint. STriDER's inverse displacement (generated/parloco_strider.c) is these closed forms on
+joint, and knee-'s theta3 is knee+'s mirrored (knee_mirror_sum). A leg only within the
+classification tolerance of the class (ANYmal's, HyQ's) gets one Newton step on the exact
+model's error with this ideal leg's Jacobian in closed form (ideal_step_terms). STriDER's inverse displacement (generated/parloco_strider.c) is these closed forms on
 its canonical model in closed form (symbolic_canonical_model, derive/robots/strider.py).
 """
 from __future__ import annotations
