@@ -22,7 +22,9 @@ Inverse kinematics (the generalisation of Eqs. 2.1-2.8), foot p in the base fram
   theta2 from the direction of D (Eq. 2.8's role), theta3 = s3 (gamma + beta1 - beta2).
 Each angle is one atan2 of derived arguments (the angle-difference identity
 atan2(a, b) - atan2(c, e) = atan2(a e - b c, b e + a c)), so the runtime takes one atan2 per
-joint. STriDER's inverse displacement (generated/parloco_strider.c) is these closed forms on
+joint, and knee-'s theta3 is knee+'s mirrored (knee_mirror_sum). A leg only within the
+classification tolerance of the class (ANYmal's, HyQ's) gets one Newton step on the exact
+model's error with this ideal leg's Jacobian in closed form (ideal_step_terms). STriDER's inverse displacement (generated/parloco_strider.c) is these closed forms on
 its canonical model in closed form (symbolic_canonical_model, derive/robots/strider.py).
 """
 from __future__ import annotations
@@ -102,6 +104,14 @@ def planar_arguments(dx, dz, c, root):
     return t2, t3
 
 
+def knee_mirror_sum():
+    """theta3(knee+) + theta3(knee-) = 2 s3 (beta1 - beta2): gamma -> -gamma between the two knee
+    branches (planar_arguments: theta3 = s3 (gamma + beta1 - beta2), Eq. 2.6's role), the two
+    knees symmetric about the line from the second axis to the foot; so one atan2 per
+    first-joint branch gives both knees' theta3."""
+    return 2 * s3 * sp.atan2(sin_b12, cos_b12)
+
+
 def first_joint_norm(y, z, big_z2):
     """|(y1, x1)|^2 of theta1's atan2 arguments, both first-joint branches, from Z^2 (no sqrt):
     |(a e - b c, b e + a c)|^2 = (a^2 + b^2)(c^2 + e^2) = (y^2 + z^2)(Z^2 + d^2)."""
@@ -122,6 +132,41 @@ def angle_arguments(y, z, big_z, dx, dz, c, root):
     return (first_joint_arguments(y, z, big_z), *planar_arguments(dx, dz, c, root))
 
 
+def ideal_step_terms(cos_sin, error):
+    """(det M, adj(M) u): a Newton step delta = adj(M) u / det M on foot(theta) = target for a
+    leg within the classification tolerance of the class (axes perpendicular/parallel to about
+    1e-9, ANYmal's and HyQ's rotated URDF frames), from a closed-form branch's (cos, sin) and
+    the exact model's error target - foot: the Jacobian is the ideal leg's, in closed form
+    (the model's canonical_foot differentiated, Eqs. 2.1-2.8 generalised), so the step costs a
+    3x3 of mostly zeros instead of the exact model's Jacobian; its error relative to the exact
+    one is the axes' skew, so the step's residual is the skew times the closed form's (1e-9
+    times 1e-9 and less), or what Newton on the exact model gives (the runtime's fallback).
+
+    In the plane of joints 2 and 3 (canonical frame turned back by theta1), with D = (D_x,
+    D_z) the foot from the second axis and F = (F_x, F_z) = L2 e(beta2 + theta2 + s3 theta3)
+    the foot from the third, Z = a_z + D_z:
+        d foot / d theta1 = Rx(theta1) (0, -Z, d), d / d theta2 = Rx(theta1) (D_z, 0, -D_x),
+        d / d theta3 = s3 Rx(theta1) (F_z, 0, -F_x),
+    so J = R_c^T Rx(theta1) M and J delta = e is M delta = u, u = Rx(-theta1) R_c e."""
+    c1, s1, c2, s2, c3, s3_ = cos_sin
+    # (cos, sin) of beta1 + theta2, then of beta2 + theta2 + s3 theta3 (angle sums)
+    ca, sa = cos_b1 * c2 - sin_b1 * s2, sin_b1 * c2 + cos_b1 * s2
+    cb, sb = ca * cos_b12 + sa * sin_b12, sa * cos_b12 - ca * sin_b12
+    ce, se = cb * c3 - sb * s3 * s3_, sb * c3 + cb * s3 * s3_
+    f_x, f_z = L2 * ce, -L2 * se
+    d_x, d_z = L1 * ca + f_x, -L1 * sa + f_z
+    big_z = az + d_z
+    # Cramer's rule on placeholders (M's zeros kept), then the closed forms put in
+    m = sp.symbols("m_0:5", real=True)
+    u = sp.symbols("u_0:3", real=True)
+    matrix = sp.Matrix([[0, m[0], m[1]], [m[2], 0, 0], [d, m[3], m[4]]])
+    terms = (matrix.det(method="berkowitz"), *(matrix.adjugate() * sp.Matrix(u)))
+    v = sp.Matrix(3, 3, FRAME) * sp.Matrix(error)
+    values = dict(zip(m, (d_z, s3 * f_z, -big_z, -d_x, -s3 * f_x)))
+    values.update(zip(u, (v[0], c1 * v[1] + s1 * v[2], c1 * v[2] - s1 * v[1])))
+    return tuple(sp.expand(t).xreplace(values) for t in terms)
+
+
 def rprr_specs(prefix: str, substitute=None):
     """The three derived steps of the inverse kinematics, for the runtime to chain.
 
@@ -139,6 +184,8 @@ def rprr_specs(prefix: str, substitute=None):
     x, y, z, big_z, dx, dz, c, root = sp.symbols("x y z Z D_x D_z c root", real=True)
     big_z2, root2 = sp.symbols("Z2 root2", nonnegative=True)
     t1, t2, t3 = angle_arguments(y, z, big_z, dx, dz, c, root)
+    cos_sin = sp.symbols("c_0 s_0 c_1 s_1 c_2 s_2", real=True)
+    error = sp.symbols("e_0:3", real=True)
     return (
         FunctionSpec(
             name=f"{prefix}_leg_frame_point",
@@ -203,6 +250,26 @@ def rprr_specs(prefix: str, substitute=None):
                             fold((*t2, *t3))),),
             static=True,
         ),
+        FunctionSpec(
+            name=f"{prefix}_knee_mirror_sum",
+            brief="theta3 of knee+ plus theta3 of knee-, the same for every target of the leg.",
+            equation="Eq. 2.6 generalised: theta3 = s3 (gamma + beta1 - beta2), gamma -> -gamma",
+            inputs=model,
+            outputs=(Output("sum", "2 s3 (beta1 - beta2) [rad]", fold((knee_mirror_sum(),))),),
+            static=True,
+        ),
+        FunctionSpec(
+            name=f"{prefix}_ideal_step_terms",
+            brief="A Newton step on the exact model's error with the ideal leg's Jacobian (Cramer terms).",
+            equation="Eqs. 2.1-2.8 generalised, differentiated: delta = adj(M) u / det M, J = R_c^T Rx(theta1) M",
+            inputs=(*model,
+                    Arg.array_arg("cos_sin", cos_sin,
+                                  "(cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) of the branch"),
+                    Arg.array_arg("error", error, "target - foot(theta) on the exact model [m]")),
+            outputs=(Output("terms", "(det M, then adj(M) u (3)): delta = terms[1..3] / terms[0] [rad]",
+                            fold(ideal_step_terms(cos_sin, error))),),
+            static=True,
+        ),
     )
 
 
@@ -212,7 +279,8 @@ def rprr_lane_specs(prefix: str, substitute=None):
     expressions are rprr_specs', so a batch item gets the single call's bits."""
     return tuple(spec.in_lanes(tuple(a.name for a in spec.inputs if a.name != "model")
                                + tuple(o.name for o in spec.outputs))
-                 for spec in rprr_specs(prefix, substitute))
+                 for spec in rprr_specs(prefix, substitute)
+                 if not spec.name.endswith("_knee_mirror_sum"))  # one number per leg, not per lane
 
 
 # ---------------------------------------------------------------------------------------
