@@ -125,3 +125,181 @@ def test_stance_fk_entry_point_equals_the_kernel_on_the_stance_rows(strider_robo
             _doubles(poe), _doubles(marked), len(marked), *bad, _ints(c_mask), ffi.NULL, _doubles(world), 1e-6,
             _doubles(out)) == Status.BAD_INPUT
         assert np.all(out == -7.0)  # nothing written
+
+
+def _table_pose_and_joints(robot):
+    table_3_1 = thesis.TABLE_3_1
+    pose = strider.body_pose(table_3_1["roll"], table_3_1["pitch"], table_3_1["yaw"], table_3_1["position"])
+    feet = np.array(thesis.TABLE_3_2)
+    return pose, feet, robot.inverse_displacement(pose, feet)
+
+
+def test_feet_in_base_entry_point_is_the_inverse_rigid_map(strider_robot):
+    rng = np.random.default_rng(5)
+    pose, feet, _ = _table_pose_and_joints(strider_robot)
+    poses = np.stack([pose, np.eye(4), strider.body_pose(0.3, -0.2, 1.0, (0.1, -0.2, 1.3))])
+    many = rng.uniform(-1.0, 1.0, (3, 4, 3))
+    out = np.full((3, 4, 3), -7.0)
+    lib.parloco_py_feet_in_base(3, 4, _doubles(poses), 16, _doubles(many), _doubles(out))
+    expected = np.einsum("kri,kjr->kji", poses[:, :3, :3], many - poses[:, None, :3, 3])
+    np.testing.assert_allclose(out, expected, rtol=0, atol=1e-15)
+    one = np.full((3, 4, 3), -7.0)  # a shared pose (stride 0) is pose 0 for every item
+    lib.parloco_py_feet_in_base(3, 4, _doubles(poses), 0, _doubles(many), _doubles(one))
+    for k in range(3):
+        single = np.full((4, 3), -7.0)
+        lib.parloco_py_feet_in_base(1, 4, _doubles(poses[0]), 0, _doubles(many[k]), _doubles(single))
+        np.testing.assert_array_equal(one[k], single)
+
+
+def _nearest_joints(robot, pose, feet, reference):
+    """Robot.inverse_displacement's choice from the leg IK kernel itself (numpy choice)."""
+    base = np.full((robot.n_legs, 3), -7.0)
+    lib.parloco_py_feet_in_base(1, robot.n_legs, _doubles(pose), 0, _doubles(feet), _doubles(base))
+    b = lib.PARLOCO_LEG_BRANCHES
+    chosen = []
+    for k, leg in enumerate(robot.legs):
+        joints, residual = np.empty((b, 3)), np.empty(b)
+        status, within = np.empty(b, np.intc), np.empty(b, np.intc)
+        lib.parloco_leg_rprr_ik(_doubles(leg._poe), _doubles(leg._rprr), _doubles(leg._c_limits),
+                                _doubles(np.ascontiguousarray(base[k])), _doubles(joints), _doubles(residual),
+                                _ints(status), _ints(within))
+        delta = joints - reference[k]
+        distance = np.max(np.abs(np.arctan2(np.sin(delta), np.cos(delta))), axis=-1)
+        usable = (status != Status.UNREACHABLE) & (within != 0)
+        if not usable.any():
+            return None, Status.UNREACHABLE
+        best = int(np.argmin(np.where(usable, distance, np.inf)))
+        if status[best] == Status.SINGULAR:
+            return None, Status.SINGULAR
+        chosen.append(joints[best])
+    return np.array(chosen), Status.OK
+
+
+def test_robot_inverse_displacement_entry_point_equals_the_leg_kernels_and_their_nearest_branch(strider_robot):
+    robot = strider_robot
+    models = robot._leg_ik_models_all()
+    rng = np.random.default_rng(8)
+    pose, feet, joints = _table_pose_and_joints(robot)
+    for reference in [None, joints, joints + rng.uniform(-0.5, 0.5, (3, 3)), rng.uniform(-3.0, 3.0, (3, 3))]:
+        for target in [feet, feet + rng.uniform(-0.05, 0.05, (3, 3)), feet + [[9.0, 0.0, 0.0], [0, 0, 0], [0, 0, 0]]]:
+            target = np.ascontiguousarray(target)
+            expected, expected_status = _nearest_joints(robot, pose, target,
+                                                        np.zeros((3, 3)) if reference is None else reference)
+            out = np.full((3, 3), -7.0)
+            got = lib.parloco_py_robot_inverse_displacement(
+                models, 3, _doubles(pose), _doubles(target), ffi.NULL if reference is None else _doubles(reference),
+                _doubles(out))
+            assert got == expected_status
+            if got == Status.OK:
+                np.testing.assert_array_equal(out, expected)
+                np.testing.assert_array_equal(robot.inverse_displacement(pose, target, reference=reference), out)
+    not_rigid, nan_feet, nan_reference = pose.copy(), feet.copy(), joints.copy()
+    not_rigid[0, 0] += 1e-3
+    nan_feet[1, 2] = np.nan
+    nan_reference[2, 0] = np.inf
+    for bad_pose, bad_feet, bad_reference in [(not_rigid, feet, joints), (pose, nan_feet, joints),
+                                              (pose, feet, nan_reference)]:
+        out = np.full((3, 3), -7.0)
+        assert lib.parloco_py_robot_inverse_displacement(
+            models, 3, _doubles(bad_pose), _doubles(bad_feet), _doubles(bad_reference), _doubles(out)) == Status.BAD_INPUT
+        assert np.all(out == -7.0)  # nothing written
+
+
+def test_stance_jacobians_entry_point_equals_the_kernel_on_the_stance_rows(strider_robot):
+    from parloco_gen._stance_jacobian import jacobian_model
+
+    _, _, joints = _table_pose_and_joints(strider_robot)
+    for stance in [(0, 1, 2), (2, 0, 1), (1, 2, 0)]:
+        model = jacobian_model(strider_robot, stance)[1]
+        for reading in (joints, np.where(np.arange(9).reshape(3, 3) == 4, np.nan, joints)):
+            reading = np.ascontiguousarray(reading)
+            J_x, J_q = np.full(54, -7.0), np.full(9, -7.0)
+            expected = lib.parloco_stance_jacobians(model, _doubles(np.ascontiguousarray(reading[list(stance)])),
+                                                    _doubles(J_x), _doubles(J_q))
+            got_x, got_q = np.full(54, -7.0), np.full(9, -7.0)
+            got = lib.parloco_py_stance_jacobians(model, _doubles(reading), 3, *stance, _doubles(got_x), _doubles(got_q))
+            assert got == expected
+            np.testing.assert_array_equal(got_x, J_x)
+            np.testing.assert_array_equal(got_q, J_q)
+    model = jacobian_model(strider_robot, (0, 1, 2))[1]
+    for bad in [(0, 1, 3), (0, 1, -1), (0, 1, 1)]:
+        got_x, got_q = np.full(54, -7.0), np.full(9, -7.0)
+        assert lib.parloco_py_stance_jacobians(model, _doubles(joints), 3, *bad, _doubles(got_x),
+                                               _doubles(got_q)) == Status.BAD_INPUT
+        assert np.all(got_x == -7.0) and np.all(got_q == -7.0)
+
+
+def test_least_squares_pose_entry_point_equals_the_kernel_with_the_largest_residual(strider_robot):
+    pose, feet, joints = _table_pose_and_joints(strider_robot)
+    rng = np.random.default_rng(2)
+    for stance in [(0, 1, 2), (2, 0, 1)]:
+        poe = np.ascontiguousarray(np.concatenate([strider_robot.legs[k]._poe for k in stance]))
+        for reading, world in [(joints, feet), (joints + rng.normal(0.0, 1e-3, (3, 3)), feet),
+                               (joints, np.zeros((3, 3))), (np.where(np.eye(3) > 0, np.nan, joints), feet)]:
+            reading, world = np.ascontiguousarray(reading), np.ascontiguousarray(world[list(stance)])
+            fitted, residuals = np.full(16, -7.0), np.full(3, -7.0)
+            expected = lib.parloco_stance_least_squares_pose(
+                3, _doubles(poe), _doubles(np.ascontiguousarray(reading[list(stance)])), _doubles(world),
+                _doubles(fitted), _doubles(residuals))
+            out = np.full(20, -7.0)
+            got = lib.parloco_py_stance_least_squares_pose(_doubles(poe), _doubles(reading), 3,
+                                                           ffi.new("int[]", list(stance)), 3, _doubles(world),
+                                                           _doubles(out))
+            assert got == expected
+            np.testing.assert_array_equal(out[:19], np.concatenate([fitted, residuals]))
+            if got == Status.OK:
+                assert out[19] == max(residuals.tolist())
+    for legs, k in [((0, 1, 3), 3), ((0, 1, -1), 3), ((0, 1, 1), 3), ((0, 1), 2), ((0, 1, 2), 9)]:
+        out = np.full(20, -7.0)
+        assert lib.parloco_py_stance_least_squares_pose(_doubles(poe), _doubles(joints), 3,
+                                                        ffi.new("int[]", list(legs)), k, _doubles(feet),
+                                                        _doubles(out)) == Status.BAD_INPUT
+        assert np.all(out == -7.0)
+
+
+def test_conditioning_and_body_twist_entry_points_equal_the_kernels_with_a_bool_mask():
+    from parloco_gen._strider_robot import stance_model
+
+    model = stance_model(strider._DEFAULT_GEOMETRY)[1]
+    _, _, joints = _table_pose_and_joints(Robot.from_description(ROOT / "robots" / "strider.toml"))
+    rates = np.array([[0.1, -0.2, 0.3], [0.05, 0.1, -0.1], [-0.2, 0.15, 0.05]])
+    masks = [np.ones((3, 3), dtype=bool), np.array([[1, 1, 0], [1, 1, 0], [1, 1, 1]], dtype=bool),
+             np.array([[1, 0, 0], [1, 1, 0], [1, 1, 1]], dtype=bool)]  # 9, 7 and 5 active
+    for mask in masks:
+        c_mask = np.ascontiguousarray(mask, dtype=np.intc)
+        for reading in (joints, np.where(np.eye(3) > 0, np.nan, joints)):
+            reading = np.ascontiguousarray(reading)
+            report, got_report = np.full(4, -7.0), np.full(4, -7.0)
+            expected = lib.parloco_stance_conditioning(model, _doubles(reading), _ints(c_mask), 1e-9, _doubles(report))
+            got = lib.parloco_py_stance_conditioning(model, _doubles(reading), ffi.from_buffer("unsigned char[]", mask),
+                                                     1e-9, _doubles(got_report))
+            twist, residual, out = np.full(6, -7.0), np.full(1, -7.0), np.full(7, -7.0)
+            expected_twist = lib.parloco_stance_body_twist(model, _doubles(reading), _ints(c_mask), _doubles(rates),
+                                                           ffi.NULL, _doubles(twist), _doubles(residual))
+            got_twist = lib.parloco_py_stance_body_twist(model, _doubles(reading),
+                                                         ffi.from_buffer("unsigned char[]", mask), _doubles(rates),
+                                                         _doubles(out))
+            if mask.sum() < 6:  # refused before the kernel: nothing written
+                assert got == got_twist == Status.BAD_INPUT
+                assert np.all(got_report == -7.0) and np.all(out == -7.0)
+                continue
+            assert got == expected and got_twist == expected_twist
+            np.testing.assert_array_equal(got_report, report)
+            np.testing.assert_array_equal(out, np.concatenate([twist, residual]))
+
+
+def test_statics_entry_points_equal_the_batch_kernels_of_one_item(strider_robot):
+    _, _, joints = _table_pose_and_joints(strider_robot)
+    poe = strider_robot._poe
+    forces = np.array([[0.0, 0.0, 30.0], [1.0, 0.0, 25.0], [0.0, -1.0, 28.0]])
+    singular = joints.copy()
+    singular[0, 2] = 0.0  # a straight knee: that leg's foot Jacobian is singular
+    for reading, values in [(joints, forces), (singular, forces), (joints, np.full((3, 3), np.nan)),
+                            (np.full((3, 3), 1e7), forces)]:
+        for batch, single in [(lib.parloco_leg_joint_torques_batch, lib.parloco_py_leg_joint_torques),
+                              (lib.parloco_leg_foot_forces_batch, lib.parloco_py_leg_foot_forces)]:
+            expected, status = np.full((3, 3), -7.0), np.full(1, -7, np.intc)
+            batch(1, 3, _doubles(poe), _doubles(reading), _doubles(values), _doubles(expected), _ints(status))
+            out = np.full((3, 3), -7.0)
+            assert single(_doubles(poe), 3, _doubles(reading), _doubles(values), _doubles(out)) == status[0]
+            np.testing.assert_array_equal(out, expected)

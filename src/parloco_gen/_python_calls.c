@@ -1,9 +1,13 @@
 /* Single-call entry points for the Python layer: see _python_calls.h. Each one forwards to a
  * kernel of generated/ with the same checks and results; only the argument packing differs.
  * No allocation, no state, no I/O (as generated/). */
+#include <math.h>
+
 #include "parloco_impass.h"
 #include "parloco_leg.h"
 #include "parloco_stance.h"
+#include "parloco_stance_fit.h"
+#include "parloco_stance_jacobian.h"
 
 #include "_python_calls.h"
 
@@ -79,5 +83,192 @@ int parloco_py_stance_forward_displacement(const double *poe, const double *join
     for (k = 0; k < FLAGS; ++k) {
         out[35 * M + 1 + k] = (double)flags[k];
     }
+    return status;
+}
+
+/* R^T (p - o) of each of the n_legs feet p (3 each, world frame) under the base pose (R, o):
+ * the feet in the base frame, for Robot.inverse_displacement (single and batched alike, so
+ * both paths solve the same targets bit for bit). n items, pose k at poses + pose_stride k. */
+void parloco_py_feet_in_base(size_t n, size_t n_legs, const double *poses, size_t pose_stride,
+                             const double *feet, double *base_feet)
+{
+    size_t item, leg;
+    int r;
+    for (item = 0; item < n; ++item) {
+        const double *T = poses + pose_stride * item;
+        for (leg = 0; leg < n_legs; ++leg) {
+            const double *p = feet + 3 * (n_legs * item + leg);
+            double *out = base_feet + 3 * (n_legs * item + leg);
+            const double d0 = p[0] - T[3], d1 = p[1] - T[7], d2 = p[2] - T[11];
+            for (r = 0; r < 3; ++r) {
+                out[r] = T[r] * d0 + T[4 + r] * d1 + T[8 + r] * d2;
+            }
+        }
+    }
+}
+
+/* Robot.inverse_displacement of one pose with no branch named, every leg R⊥R∥R:
+ * leg_models holds n_legs packed leg models (as parloco_py_leg_rprr_ik takes them, 50 doubles
+ * each); each foot into the base frame (parloco_py_feet_in_base), parloco_leg_rprr_ik, then
+ * the slot within limits nearest reference (n_legs x 3, NULL: zero angles) in the largest
+ * wrapped angle difference |atan2(sin d, cos d)|, the first at the smallest. joints: n_legs x 3.
+ * PARLOCO_BAD_INPUT for a pose that is not rigid or a NaN/inf foot or reference;
+ * PARLOCO_UNREACHABLE when a leg has no usable slot, PARLOCO_SINGULAR when the slot taken is
+ * singular: then joints is incomplete and the Python layer's general path raises or warns. */
+int parloco_py_robot_inverse_displacement(const double *leg_models, int n_legs, const double *pose,
+                                          const double *feet, const double *reference,
+                                          double *joints)
+{
+    enum { B = PARLOCO_LEG_BRANCHES, MODEL = PARLOCO_LEG_POE_SIZE + PARLOCO_LEG_RPRR_MODEL_SIZE + 6 };
+    int leg, slot, best, r;
+    if (leg_models == NULL || pose == NULL || feet == NULL || joints == NULL || n_legs < 1
+        || parloco_check_rigid_transform(pose) != PARLOCO_OK
+        || !parloco_all_finite(feet, 3 * (size_t)n_legs)
+        || (reference != NULL && !parloco_all_finite(reference, 3 * (size_t)n_legs))) {
+        return PARLOCO_BAD_INPUT;
+    }
+    for (leg = 0; leg < n_legs; ++leg) {
+        const double *model = leg_models + MODEL * leg;
+        double foot[3], slots[3 * B], residual[B], distance[B];
+        int status[B], within[B];
+        parloco_py_feet_in_base(1, 1, pose, 0, feet + 3 * leg, foot);
+        parloco_leg_rprr_ik(model, model + PARLOCO_LEG_POE_SIZE,
+                            model + PARLOCO_LEG_POE_SIZE + PARLOCO_LEG_RPRR_MODEL_SIZE, foot, slots,
+                            residual, status, within);
+        best = -1;
+        for (slot = 0; slot < B; ++slot) {
+            distance[slot] = 0.0;
+            for (r = 0; r < 3; ++r) {
+                const double d = slots[3 * slot + r] - (reference == NULL ? 0.0 : reference[3 * leg + r]);
+                const double wrapped = fabs(atan2(sin(d), cos(d)));
+                distance[slot] = wrapped > distance[slot] ? wrapped : distance[slot];
+            }
+            if (status[slot] != PARLOCO_UNREACHABLE && within[slot]
+                && (best < 0 || distance[slot] < distance[best])) {
+                best = slot;
+            }
+        }
+        if (best < 0) {
+            return PARLOCO_UNREACHABLE;
+        }
+        if (status[best] == PARLOCO_SINGULAR) {
+            return PARLOCO_SINGULAR;
+        }
+        for (r = 0; r < 3; ++r) {
+            joints[3 * leg + r] = slots[3 * best + r];
+        }
+    }
+    return PARLOCO_OK;
+}
+
+/* parloco_stance_jacobians on the rows leg_i, leg_j, leg_k (distinct, each below n_legs) of
+ * joints (n_legs rows of three angles); PARLOCO_BAD_INPUT, nothing written, for a leg out of
+ * range or repeated. */
+int parloco_py_stance_jacobians(const double *model, const double *joints, int n_legs, int leg_i,
+                                int leg_j, int leg_k, double *J_x, double *J_q)
+{
+    const int legs[3] = {leg_i, leg_j, leg_k};
+    double rows[9];
+    int row, joint;
+    if (joints == NULL || leg_i < 0 || leg_j < 0 || leg_k < 0 || leg_i >= n_legs || leg_j >= n_legs
+        || leg_k >= n_legs || leg_i == leg_j || leg_j == leg_k || leg_i == leg_k) {
+        return PARLOCO_BAD_INPUT;
+    }
+    for (row = 0; row < 3; ++row) {
+        for (joint = 0; joint < 3; ++joint) {
+            rows[3 * row + joint] = joints[3 * legs[row] + joint];
+        }
+    }
+    return parloco_stance_jacobians(model, rows, J_x, J_q);
+}
+
+/* parloco_stance_least_squares_pose on the rows legs[0..k-1] (distinct, each below n_legs; 3 <=
+ * k <= PARLOCO_STANCE_MAX_LEGS) of joints (n_legs rows of three angles), poe the stance legs'
+ * models in that order, world_feet k x 3. out: the pose (16), the leg residuals (k), then the
+ * largest of them. PARLOCO_BAD_INPUT, nothing written, for a bad leg list. */
+int parloco_py_stance_least_squares_pose(const double *poe, const double *joints, int n_legs,
+                                         const int *legs, int k, const double *world_feet,
+                                         double *out)
+{
+    double rows[3 * PARLOCO_STANCE_MAX_LEGS];
+    int m, other, joint, status;
+    if (poe == NULL || joints == NULL || legs == NULL || world_feet == NULL || out == NULL || k < 3
+        || k > PARLOCO_STANCE_MAX_LEGS) {
+        return PARLOCO_BAD_INPUT;
+    }
+    for (m = 0; m < k; ++m) {
+        if (legs[m] < 0 || legs[m] >= n_legs) {
+            return PARLOCO_BAD_INPUT;
+        }
+        for (other = 0; other < m; ++other) {
+            if (legs[other] == legs[m]) {
+                return PARLOCO_BAD_INPUT;
+            }
+        }
+        for (joint = 0; joint < 3; ++joint) {
+            rows[3 * m + joint] = joints[3 * legs[m] + joint];
+        }
+    }
+    status = parloco_stance_least_squares_pose((size_t)k, poe, rows, world_feet, out, out + 16);
+    out[16 + k] = out[16];
+    for (m = 1; m < k; ++m) {
+        out[16 + k] = out[16 + m] > out[16 + k] ? out[16 + m] : out[16 + k];
+    }
+    return status;
+}
+
+/* active (9 bytes, nonzero: active, a numpy bool mask's layout) as the int mask the stance
+ * kernels take; the number of active joints. */
+int parloco_py_active_mask(const unsigned char *active, int *mask)
+{
+    int k, count = 0;
+    for (k = 0; k < 9; ++k) {
+        mask[k] = active[k] != 0;
+        count += mask[k];
+    }
+    return count;
+}
+
+/* parloco_stance_conditioning with the active mask as 9 bytes (a numpy (3, 3) bool array);
+ * PARLOCO_BAD_INPUT, nothing written, for fewer than six active joints. */
+int parloco_py_stance_conditioning(const double *model, const double *joints,
+                                   const unsigned char *active, double tolerance, double *report)
+{
+    int mask[9];
+    if (active == NULL || parloco_py_active_mask(active, mask) < 6) {
+        return PARLOCO_BAD_INPUT;
+    }
+    return parloco_stance_conditioning(model, joints, mask, tolerance, report);
+}
+
+/* parloco_stance_body_twist (base-frame twist) with the active mask as 9 bytes (a numpy (3, 3)
+ * bool array); out: the twist (6), then the residual. PARLOCO_BAD_INPUT, nothing written, for
+ * fewer than six active joints. */
+int parloco_py_stance_body_twist(const double *model, const double *joints,
+                                 const unsigned char *active, const double *joint_rates,
+                                 double *out)
+{
+    int mask[9];
+    if (active == NULL || out == NULL || parloco_py_active_mask(active, mask) < 6) {
+        return PARLOCO_BAD_INPUT;
+    }
+    return parloco_stance_body_twist(model, joints, mask, joint_rates, NULL, out, out + 6);
+}
+
+/* parloco_leg_joint_torques_batch of one item, its status returned (no status cell to make). */
+int parloco_py_leg_joint_torques(const double *poe, size_t n_legs, const double *joints,
+                                 const double *forces, double *torques)
+{
+    int status = PARLOCO_BAD_INPUT;
+    parloco_leg_joint_torques_batch(1, n_legs, poe, joints, forces, torques, &status);
+    return status;
+}
+
+/* parloco_leg_foot_forces_batch of one item, its status returned. */
+int parloco_py_leg_foot_forces(const double *poe, size_t n_legs, const double *joints,
+                               const double *torques, double *forces)
+{
+    int status = PARLOCO_BAD_INPUT;
+    parloco_leg_foot_forces_batch(1, n_legs, poe, joints, torques, forces, &status);
     return status;
 }

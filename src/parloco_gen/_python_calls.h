@@ -14,3 +14,32 @@ int parloco_py_stance_forward_displacement(const double *poe, const double *join
                                            int leg_i, int leg_j, int leg_k, const int *sensed,
                                            const double *foot_distances,
                                            const double *world_feet, double tolerance, double *out);
+
+void parloco_py_feet_in_base(size_t n, size_t n_legs, const double *poses, size_t pose_stride,
+                             const double *feet, double *base_feet);
+
+int parloco_py_robot_inverse_displacement(const double *leg_models, int n_legs, const double *pose,
+                                          const double *feet, const double *reference,
+                                          double *joints);
+
+int parloco_py_stance_jacobians(const double *model, const double *joints, int n_legs, int leg_i,
+                                int leg_j, int leg_k, double *J_x, double *J_q);
+
+int parloco_py_stance_least_squares_pose(const double *poe, const double *joints, int n_legs,
+                                         const int *legs, int k, const double *world_feet,
+                                         double *out);
+
+int parloco_py_active_mask(const unsigned char *active, int *mask);
+
+int parloco_py_stance_conditioning(const double *model, const double *joints,
+                                   const unsigned char *active, double tolerance, double *report);
+
+int parloco_py_stance_body_twist(const double *model, const double *joints,
+                                 const unsigned char *active, const double *joint_rates,
+                                 double *out);
+
+int parloco_py_leg_joint_torques(const double *poe, size_t n_legs, const double *joints,
+                                 const double *forces, double *torques);
+
+int parloco_py_leg_foot_forces(const double *poe, size_t n_legs, const double *joints,
+                               const double *torques, double *forces);

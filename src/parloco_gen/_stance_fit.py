@@ -15,6 +15,7 @@ into ``leg.joint_names`` (base to foot); angles in radians, lengths in metres.
 from __future__ import annotations
 
 import itertools
+import threading
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -113,6 +114,14 @@ class StanceFaultReport:
 def stance_legs(robot, stance) -> tuple:
     """``stance`` as a tuple of distinct 0-based leg indices (indices or foot names), 3 to
     PARLOCO_STANCE_MAX_LEGS of them."""
+    if type(stance) is tuple and 3 <= len(stance) <= MAX_LEGS:  # distinct int indices: the stance itself
+        n = len(robot.legs)
+        for leg in stance:
+            if type(leg) is not int or not 0 <= leg < n:
+                break
+        else:
+            if len(set(stance)) == len(stance):
+                return stance
     if isinstance(stance, (str, bytes)) or not hasattr(stance, "__iter__"):
         raise ValueError(f"stance must be a sequence of leg indices or foot names, got {stance!r}")
     legs = tuple(robot.leg(leg).index for leg in stance)
@@ -171,19 +180,51 @@ def _raise_for(status: int, what: str) -> None:
         raise ValueError(f"{what}: {ffi.string(lib.parloco_status_name(status)).decode()}")
 
 
+# One single call's outputs, per thread (cffi releases the GIL during the call), as
+# parloco_py_stance_least_squares_pose writes them: the pose (16), the leg residuals (k), their
+# largest; with views of the pose and of the first k residuals and the cffi pointer, made once.
+# A call copies what it returns out of it before anything else runs in its thread.
+_fit_scratch = threading.local()
+_py_fit = lib.parloco_py_stance_least_squares_pose  # (src/parloco_gen/_python_calls.c: rows by leg index)
+_new = object.__new__
+
+
+def _new_fit_scratch():
+    out = np.empty(16 + MAX_LEGS + 1)
+    residuals = {k: out[16:16 + k] for k in range(3, MAX_LEGS + 1)}
+    _fit_scratch.buffers = (out, out[:16].reshape(4, 4), residuals, ffi.from_buffer(_DOUBLES, out))
+    return _fit_scratch.buffers
+
+
+def _fit_legs(robot, legs: tuple):
+    """(cffi pointer to the stance legs' models, the legs as a C int array), made once per stance."""
+    key = ("least squares legs", legs)
+    try:
+        return robot._pointers[key]
+    except KeyError:
+        entry = robot._pointers[key] = (robot._stance_poe_pointer(legs), ffi.new("int[]", list(legs)))
+        return entry
+
+
 def least_squares_pose(robot, joints, stance, feet) -> StancePose:
     """See :meth:`parloco_gen.Robot.least_squares_pose`."""
     legs = stance_legs(robot, stance)
     k = len(legs)
-    if exact_pointer(joints, (robot.n_legs, 3)) is not None and exact_pointer(feet, (k, 3)) is not None:
-        # one stance reading as C takes it; a refused one takes the checks below (they name it)
-        pose, leg_residuals = np.empty((4, 4)), np.empty(k)
-        code = ffi.new("int *")
-        lib.parloco_stance_least_squares_pose_batch(
-            1, k, double_ptr(_stance_models(robot, legs)), double_ptr(_stance_rows(robot, joints, legs)),
-            ffi.from_buffer(_DOUBLES, feet), double_ptr(pose), double_ptr(leg_residuals), code)
-        if code[0] == _OK:
-            return StancePose(pose, leg_residuals, max(leg_residuals.tolist()), Status.OK, legs)
+    joints_pointer = exact_pointer(joints, (robot.n_legs, 3))
+    feet_pointer = exact_pointer(feet, (k, 3))
+    if joints_pointer is not None and feet_pointer is not None:
+        # one stance reading as C takes it (the stance rows read in C); a refused one takes the
+        # checks below (they name it)
+        try:
+            out, pose, residuals, out_pointer = _fit_scratch.buffers
+        except AttributeError:
+            out, pose, residuals, out_pointer = _new_fit_scratch()
+        poe_pointer, legs_pointer = _fit_legs(robot, legs)
+        if _py_fit(poe_pointer, joints_pointer, robot.n_legs, legs_pointer, k, feet_pointer, out_pointer) == _OK:
+            result = _new(StancePose)  # the frozen dataclass's fields, without its __init__'s cost
+            result.__dict__.update(pose=pose.copy(), leg_residuals=residuals[k].copy(), residual=out.item(16 + k),
+                                   status=Status.OK, stance=legs)
+            return result
     q = robot._joints(joints)
     if q.ndim not in (2, 3):
         raise ValueError(f"joints must have shape ({robot.n_legs}, 3) or (N, {robot.n_legs}, 3), got {q.shape}")

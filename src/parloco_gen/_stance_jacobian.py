@@ -30,6 +30,7 @@ the robot.
 from __future__ import annotations
 
 import numbers
+import threading
 from dataclasses import dataclass, field
 from itertools import combinations
 from typing import NamedTuple, Optional, Sequence
@@ -90,6 +91,12 @@ class ScrewAxis:
 
 def stance_legs(robot, stance) -> tuple[int, int, int]:
     """The stance as three distinct leg indices; ValueError naming the problem."""
+    if type(stance) is tuple and len(stance) == 3:  # three distinct int indices: the stance itself
+        i, j, k = stance
+        n = len(robot.legs)
+        if type(i) is int and type(j) is int and type(k) is int and 0 <= i < n and 0 <= j < n \
+                and 0 <= k < n and i != j and j != k and i != k:
+            return stance
     if isinstance(stance, (str, bytes)) or not hasattr(stance, "__len__"):
         raise ValueError(f"stance must be three legs (indices or foot names), got {stance!r}")
     if len(stance) != 3:
@@ -136,6 +143,18 @@ def _undefined_rows(J_x: np.ndarray) -> list[int]:
     return [k for k in range(_ROWS) if not np.all(np.isfinite(J_x[k]))]
 
 
+# One single call's J_x (9, 6) and J_q (9,), per thread (cffi releases the GIL during the call),
+# with their cffi pointers; a call copies them out before anything else runs in its thread.
+_jacobians_scratch = threading.local()
+_py_jacobians = lib.parloco_py_stance_jacobians  # (src/parloco_gen/_python_calls.c: rows by leg index)
+
+
+def _new_jacobians_scratch():
+    J_x, J_q = np.empty((9, 6)), np.empty(9)
+    _jacobians_scratch.buffers = (J_x, J_q, ffi.from_buffer("double[]", J_x), ffi.from_buffer("double[]", J_q))
+    return _jacobians_scratch.buffers
+
+
 def jacobians(robot, joints, stance):
     """``(J_x (9, 6), J_q (9,))`` of the stance for joints (n_legs, 3) [rad].
 
@@ -148,13 +167,14 @@ def jacobians(robot, joints, stance):
     """
     legs = stance_legs(robot, stance)
     model = jacobian_model(robot, legs)[1]
-    first = legs[0]
-    if legs == (first, first + 1, first + 2):  # consecutive legs: their rows are 9 doubles in a row
-        rows = exact_pointer(joints, (robot.n_legs, 3))
-        if rows is not None:
-            J_x, J_q = np.empty((9, 6)), np.empty(9)
-            if lib.parloco_stance_jacobians(model, rows + 3 * first, double_ptr(J_x), double_ptr(J_q)) == _OK:
-                return J_x, J_q  # else the call below names the problem
+    rows = exact_pointer(joints, (robot.n_legs, 3))
+    if rows is not None:  # one reading as C takes it: the stance rows read in C, the outputs copied
+        try:  # out of this thread's scratch (cheaper than two arrays and their pointers)
+            J_x, J_q, x_pointer, q_pointer = _jacobians_scratch.buffers
+        except AttributeError:
+            J_x, J_q, x_pointer, q_pointer = _new_jacobians_scratch()
+        if _py_jacobians(model, rows, robot.n_legs, legs[0], legs[1], legs[2], x_pointer, q_pointer) == _OK:
+            return J_x.copy(), J_q.copy()  # else the call below names the problem
     q = _stance_joints(robot, joints, legs)
     if q.ndim == 2:
         J_x, J_q = np.empty((9, 6)), np.empty(9)

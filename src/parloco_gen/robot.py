@@ -21,8 +21,8 @@ from typing import NamedTuple, Sequence
 
 import numpy as np
 
-from . import _stance_fk, leg_structure
-from ._arrays import _DOUBLES, _INTS, double_ptr, exact_pointer, int_ptr, require_rigid
+from . import _stance_fit, _stance_fk, _stance_jacobian, leg_structure
+from ._arrays import _DOUBLES, double_ptr, exact_pointer, int_ptr, require_rigid
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
 
@@ -51,6 +51,7 @@ _ik_scratch = threading.local()
 _new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
 _FLOAT64 = np.dtype(np.float64)
 _leg_ik = lib.parloco_py_leg_rprr_ik  # (src/parloco_gen/_python_calls.c: the foot by value)
+_py_inverse_displacement = lib.parloco_py_robot_inverse_displacement  # (every leg's IK and choice)
 _UNREACHABLE_F, _SINGULAR_F = float(_UNREACHABLE), float(_SINGULAR)  # the slot codes as written there
 
 
@@ -159,13 +160,23 @@ class Robot:
         """Per leg, a cffi pointer to its model, R⊥R∥R constants and limits, contiguous, as
         parloco_py_leg_rprr_ik takes them (None for a general 3R leg); made once, kept with
         the legs they are copied from."""
+        return self._leg_ik_kept()[1]
+
+    def _leg_ik_models_all(self):
+        """A cffi pointer to every leg's :meth:`_leg_ik_models` model, leg after leg (as
+        parloco_py_robot_inverse_displacement takes them), None unless every leg is R⊥R∥R."""
+        return self._leg_ik_kept()[3]
+
+    def _leg_ik_kept(self) -> tuple:
         kept = self._pointers.get("leg ik")
         if kept is None or kept[0] is not self.legs:
             models = [None if leg._rprr is None else np.concatenate([leg._poe, leg._rprr, leg._c_limits])
                       for leg in self.legs]
             pointers = tuple(None if model is None else _from_buffer(_DOUBLES, model) for model in models)
-            kept = self._pointers["leg ik"] = (self.legs, pointers, models)
-        return kept[1]
+            every: np.ndarray | None = np.concatenate(models) if all(model is not None for model in models) else None
+            kept = self._pointers["leg ik"] = (self.legs, pointers, (models, every),
+                                               None if every is None else _from_buffer(_DOUBLES, every))
+        return kept
 
     def _stance_poe_pointer(self, legs: tuple):
         """A cffi pointer to :meth:`_stance_poe` of ``legs`` (made once per stance)."""
@@ -482,7 +493,7 @@ class Robot:
             raise ValueError(f"reference must be finite with shape ({self.n_legs}, 3) or (N, {self.n_legs}, 3)")
         reference = np.broadcast_to(reference, (n, self.n_legs, 3))
         branches = self._branch_choice(branch)
-        base_feet = _in_base_frame(poses, targets)
+        base_feet = _in_base_frame(o_T_b, targets)
         out = np.full((n, self.n_legs, 3), np.nan)
         status = np.full((n, self.n_legs), _UNREACHABLE, dtype=np.intc)
         for leg in self.legs:
@@ -519,48 +530,24 @@ class Robot:
 
     def _inverse_displacement_one(self, pose, feet, reference):
         """inverse_displacement for one pose and feet given as float64 arrays, every leg
-        R⊥R∥R and no branch named: the same slots and choice as the general path, without its
-        broadcasting. None when the inputs are not in that form or any leg cannot take its
-        nearest branch cleanly (unreachable, outside its limits, singular): the general path
-        then raises or warns as documented."""
+        R⊥R∥R and no branch named: the same slots and choice as the general path, in one C call
+        (parloco_py_robot_inverse_displacement). None when the inputs are not in that form or
+        any leg cannot take its nearest branch cleanly (unreachable, outside its limits,
+        singular): the general path then raises or warns as documented."""
         n_legs = self.n_legs
         pose_ptr, feet_ptr = exact_pointer(pose, (4, 4)), exact_pointer(feet, (n_legs, 3))
         if pose_ptr is None or feet_ptr is None:
             return None
-        if reference is not None:
-            reference_ptr = exact_pointer(reference, (n_legs, 3))
-            if reference_ptr is None or not lib.parloco_all_finite(reference_ptr, 3 * n_legs):
-                return None
-        if lib.parloco_check_rigid_transform(pose_ptr) != _OK or not lib.parloco_all_finite(feet_ptr, 3 * n_legs):
+        reference_ptr = ffi.NULL if reference is None else exact_pointer(reference, (n_legs, 3))
+        if reference_ptr is None:
             return None
-        base_feet = _in_base_frame(pose[None], feet[None])[0]
-        joints = np.empty((n_legs, BRANCHES, 3))
-        residuals = np.empty((n_legs, BRANCHES))
-        flags = np.empty((n_legs, 2, BRANCHES), dtype=np.intc)  # per leg: slot status, within limits
-        base_ptr, joints_ptr = _from_buffer(_DOUBLES, base_feet), _from_buffer(_DOUBLES, joints)
-        residuals_ptr, flags_ptr = _from_buffer(_DOUBLES, residuals), _from_buffer(_INTS, flags)
-        for k, leg in enumerate(self.legs):
-            lib.parloco_leg_rprr_ik(_from_buffer(_DOUBLES, leg._poe), _from_buffer(_DOUBLES, leg._rprr),
-                                    _from_buffer(_DOUBLES, leg._c_limits), base_ptr + 3 * k,
-                                    joints_ptr + 3 * BRANCHES * k, residuals_ptr + BRANCHES * k,
-                                    flags_ptr + 2 * BRANCHES * k, flags_ptr + 2 * BRANCHES * k + BRANCHES)
-        # _nearest_slot's choice, its distances in numpy, the slot picked in Python (a few
-        # ufuncs on 3 x 4 x 3 angles cost less than the masks and fancy indexing would)
-        delta = joints if reference is None else joints - reference[:, None, :]
-        distances = np.abs(np.arctan2(np.sin(delta), np.cos(delta))).max(axis=-1).tolist()
-        codes = flags.tolist()
-        out = np.empty((n_legs, 3))
-        for k in range(n_legs):
-            status, within = codes[k]
-            best = -1
-            for slot in range(BRANCHES):  # the first usable slot at the smallest distance (argmin)
-                if status[slot] != _UNREACHABLE and within[slot] and \
-                        (best < 0 or distances[k][slot] < distances[k][best]):
-                    best = slot
-            if best < 0 or status[best] == _SINGULAR:
-                return None
-            out[k] = joints[k, best]
-        return out
+        kept = self._pointers.get("leg ik")
+        models = kept[3] if kept is not None and kept[0] is self.legs else self._leg_ik_models_all()
+        joints = np.empty((n_legs, 3))
+        if _py_inverse_displacement(models, n_legs, pose_ptr, feet_ptr, reference_ptr,
+                                    _from_buffer(_DOUBLES, joints)) != _OK:
+            return None
+        return joints
 
     # ---- stance kinematics (issue: stance kinematics for any robot) ----------------------
 
@@ -648,16 +635,14 @@ class Robot:
         status), status SINGULAR with NaN rows where a reciprocal line is undefined (the foot on
         one of the other two axes). A single call raises ValueError for NaN/inf angles or a bad
         stance and parloco_gen.strider.SingularJacobianError for an undefined line (docs/robots.md)."""
-        from ._stance_jacobian import jacobians
-        return jacobians(self, joints, stance)
+        return _stance_jacobian.jacobians(self, joints, stance)
 
     def singularity(self, joints, active, stance, tolerance: float = 1e-9):
         """Inverse and forward singularities of a three-leg stance and how to fix them (Ch. 5):
         a :class:`parloco_gen._stance_jacobian.StanceSingularityReport` (``.inverse``,
         ``.rank``, ``.variety``, ``.free_twists``, ``.fix``, ...). ``active``: an (n_legs, 3)
         boolean mask like ``joints`` or (leg, joint) pairs, at least six stance joints."""
-        from ._stance_jacobian import singularity
-        return singularity(self, joints, active, stance, tolerance)
+        return _stance_jacobian.singularity(self, joints, active, stance, tolerance)
 
     def joint_rates(self, joints, stance, twist, pose=None, passive: bool = False):
         """Inverse instantaneous kinematics (Ch. 4): the joint rates (n_legs, 3) [rad/s] that move
@@ -666,29 +651,25 @@ class Robot:
         NaN rows for legs outside the stance. ``passive=True`` adds each stance leg's last-link
         angular velocity relative to the ground. Raises SingularJacobianError (kind "inverse")
         where J_q vanishes; batched: (rates, [foot_rates,] status). See _stance_jacobian.joint_rates."""
-        from ._stance_jacobian import joint_rates
-        return joint_rates(self, joints, stance, twist, pose, passive)
+        return _stance_jacobian.joint_rates(self, joints, stance, twist, pose, passive)
 
     def body_twist(self, joints, stance, joint_rates, active, pose=None):
         """Forward instantaneous kinematics (Ch. 4): ``(twist (6,), residual)`` of the base from
         the rates (n_legs, 3) of at least six ``active`` stance joints (least squares beyond six;
         world components with ``pose``). Raises SingularJacobianError (kind "forward") at rank < 6;
         batched: (twist, residual, status). See _stance_jacobian.body_twist."""
-        from ._stance_jacobian import body_twist
-        return body_twist(self, joints, stance, joint_rates, active, pose)
+        return _stance_jacobian.body_twist(self, joints, stance, joint_rates, active, pose)
 
     def conditioning(self, joints, stance, active, tolerance: float = 1e-9):
         """The controller's per-configuration check of a stance: singular values of the active
         rows of J_x and the smallest |J_q| / leg scale (a _stance_jacobian.StanceConditioning);
         batched over joints (N, n_legs, 3)."""
-        from ._stance_jacobian import conditioning
-        return conditioning(self, joints, stance, active, tolerance)
+        return _stance_jacobian.conditioning(self, joints, stance, active, tolerance)
 
     def joint_screws(self, joints, stance):
         """The stance legs' joint screws (Eqs. 4.5-4.6), (3, 6, 6) [S; So] in the base frame: each
         leg's three joints, then its passive foot joints (base axes through the foot)."""
-        from ._stance_jacobian import joint_screws
-        return joint_screws(self, joints, stance)
+        return _stance_jacobian.joint_screws(self, joints, stance)
 
     # ---- stance: the body pose from three or more legs (parloco_gen._stance_fit) --------
 
@@ -709,8 +690,7 @@ class Robot:
         in C: ``.pose`` (N, 4, 4), ``.leg_residuals`` (N, k), ``.residual`` (N,), ``.status``
         (N,) (OK, SINGULAR, BAD_INPUT; NaN outputs where not OK), nothing raised per item.
         """
-        from ._stance_fit import least_squares_pose
-        return least_squares_pose(self, joints, stance, feet)
+        return _stance_fit.least_squares_pose(self, joints, stance, feet)
 
     def detect_sensor_faults(self, joints, stance, feet=None, foot_distances=None, tol=1e-6):
         """Which joint reading of a stance is wrong (Sec. 2.4 generalised).
@@ -737,8 +717,7 @@ class Robot:
         re-estimated with the faulty reading unsensed (3-3-2). ``foot_distances`` is for three
         legs only.
         """
-        from ._stance_fit import detect_sensor_faults
-        return detect_sensor_faults(self, joints, stance, feet=feet, foot_distances=foot_distances, tol=tol)
+        return _stance_fit.detect_sensor_faults(self, joints, stance, feet=feet, foot_distances=foot_distances, tol=tol)
 
 
 def _as_float(value, name) -> np.ndarray:
@@ -748,9 +727,14 @@ def _as_float(value, name) -> np.ndarray:
         raise ValueError(f"{name} must be numeric: {exc}") from None
 
 
-def _in_base_frame(poses: np.ndarray, targets: np.ndarray) -> np.ndarray:
-    """R^T (p - o) for each foot p (N, n_legs, 3) of each base pose (N, 4, 4) (R, o)."""
-    return np.matmul(targets - poses[:, None, :3, 3], poses[:, :3, :3])
+def _in_base_frame(o_T_b: np.ndarray, targets: np.ndarray) -> np.ndarray:
+    """R^T (p - o) for each foot p (N, n_legs, 3) of each base pose (R, o), o_T_b (4, 4) or
+    (N, 4, 4) contiguous, in C (parloco_py_feet_in_base: the arithmetic of the single call)."""
+    n, n_legs = targets.shape[:2]
+    out = np.empty((n, n_legs, 3))
+    lib.parloco_py_feet_in_base(n, n_legs, double_ptr(o_T_b), 0 if o_T_b.ndim == 2 else 16,
+                                double_ptr(np.ascontiguousarray(targets)), double_ptr(out))
+    return out
 
 
 def _nearest_slot(joints: np.ndarray, reference, usable: np.ndarray) -> np.ndarray:
