@@ -187,6 +187,8 @@ def _raise_for(status: int, what: str) -> None:
 _fit_scratch = threading.local()
 _py_fit = lib.parloco_py_stance_least_squares_pose  # (src/parloco_gen/_python_calls.c: rows by leg index)
 _new = object.__new__
+_set = object.__setattr__
+_STATUS_OK = Status.OK
 
 
 def _new_fit_scratch():
@@ -196,35 +198,44 @@ def _new_fit_scratch():
     return _fit_scratch.buffers
 
 
-def _fit_legs(robot, legs: tuple):
-    """(cffi pointer to the stance legs' models, the legs as a C int array), made once per stance."""
-    key = ("least squares legs", legs)
+def _fit_legs(robot, stance):
+    """(the stance legs, a cffi pointer to their models, the legs as a C int array) of a stance
+    given as a tuple of ints, made once per stance (stance_legs checks it the first time), or
+    None for any other spelling of a stance (the general path takes it)."""
+    if type(stance) is not tuple:
+        return None
+    for leg in stance:
+        if type(leg) is not int:  # (no float or bool may match an int stance's entry)
+            return None
+    key = ("least squares legs", stance)
     try:
         return robot._pointers[key]
     except KeyError:
-        entry = robot._pointers[key] = (robot._stance_poe_pointer(legs), ffi.new("int[]", list(legs)))
+        legs = stance_legs(robot, stance)
+        entry = robot._pointers[key] = (legs, robot._stance_poe_pointer(legs), ffi.new("int[]", list(legs)))
         return entry
 
 
 def least_squares_pose(robot, joints, stance, feet) -> StancePose:
     """See :meth:`parloco_gen.Robot.least_squares_pose`."""
-    legs = stance_legs(robot, stance)
-    k = len(legs)
-    joints_pointer = exact_pointer(joints, (robot.n_legs, 3))
-    feet_pointer = exact_pointer(feet, (k, 3))
-    if joints_pointer is not None and feet_pointer is not None:
+    entry = _fit_legs(robot, stance)
+    if entry is not None:
         # one stance reading as C takes it (the stance rows read in C); a refused one takes the
         # checks below (they name it)
-        try:
-            out, pose, residuals, out_pointer = _fit_scratch.buffers
-        except AttributeError:
-            out, pose, residuals, out_pointer = _new_fit_scratch()
-        poe_pointer, legs_pointer = _fit_legs(robot, legs)
-        if _py_fit(poe_pointer, joints_pointer, robot.n_legs, legs_pointer, k, feet_pointer, out_pointer) == _OK:
-            result = _new(StancePose)  # the frozen dataclass's fields, without its __init__'s cost
-            result.__dict__.update(pose=pose.copy(), leg_residuals=residuals[k].copy(), residual=out.item(16 + k),
-                                   status=Status.OK, stance=legs)
-            return result
+        legs, poe_pointer, legs_pointer = entry
+        k, n_legs = len(legs), len(robot.legs)
+        joints_pointer, feet_pointer = exact_pointer(joints, (n_legs, 3)), exact_pointer(feet, (k, 3))
+        if joints_pointer is not None and feet_pointer is not None:
+            try:
+                out, pose, residuals, out_pointer = _fit_scratch.buffers
+            except AttributeError:
+                out, pose, residuals, out_pointer = _new_fit_scratch()
+            if _py_fit(poe_pointer, joints_pointer, n_legs, legs_pointer, k, feet_pointer, out_pointer) == _OK:
+                result = _new(StancePose)  # the frozen dataclass's fields, without its __init__'s cost
+                _set(result, "__dict__", {"pose": pose.copy(), "leg_residuals": residuals[k].copy(),
+                                          "residual": out.item(16 + k), "status": _STATUS_OK, "stance": legs})
+                return result
+    legs = stance_legs(robot, stance)
     q = robot._joints(joints)
     if q.ndim not in (2, 3):
         raise ValueError(f"joints must have shape ({robot.n_legs}, 3) or (N, {robot.n_legs}, 3), got {q.shape}")

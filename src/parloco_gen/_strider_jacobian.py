@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import threading
 from dataclasses import dataclass, field
 from typing import Optional
 
@@ -90,6 +91,32 @@ _OK, _SINGULAR = int(Status.OK), int(Status.SINGULAR)
 #: __init__ would set) instead of paying a frozen __setattr__ per field.
 _new = object.__new__
 _from_buffer = ffi.from_buffer
+_BOOL = np.dtype(bool)
+_BYTES = ffi.typeof("unsigned char[]")
+# The common single calls (default geometry, a (3, 3) bool mask, float64 readings) go straight
+# to C, which counts the active joints (src/parloco_gen/_python_calls.c); their outputs land in a
+# per-thread scratch (cffi releases the GIL during the call) that each call reads or copies out
+# of before anything else runs in its thread: conditioning's report (4), body_twist's twist (6)
+# and residual.
+_py_conditioning = lib.parloco_py_stance_conditioning
+_py_body_twist = lib.parloco_py_stance_body_twist
+_scratch = threading.local()
+
+
+def _new_scratch():
+    out = np.empty(7)
+    _scratch.buffers = (out, out[:6], _from_buffer(_DOUBLES, out))
+    return _scratch.buffers
+
+
+def _bool_mask_pointer(active):
+    """cffi pointer to the bytes of a C-contiguous (3, 3) bool array, else None."""
+    if type(active) is np.ndarray and active.dtype is _BOOL and active.shape == (3, 3):
+        try:
+            return _from_buffer(_BYTES, active)
+        except ValueError:  # not C-contiguous
+            return None
+    return None
 
 
 # ---------------------------------------------------------------------------------------
@@ -440,6 +467,19 @@ def body_twist(joint_rates, active, joints, geometry: Geometry | None = None,
     """
     # Robot.body_twist's kernel (parloco_stance_body_twist) on STriDER's robot; the thesis's
     # rows where a general row is undefined (Eq. 5.1).
+    if geometry is None and frame == "body" and pose is None:  # the common call, no checks first
+        active_pointer = _bool_mask_pointer(active)
+        rates_pointer = exact_pointer(joint_rates, (3, 3))
+        joints_pointer = exact_pointer(joints, (3, 3))
+        if active_pointer is not None and rates_pointer is not None and joints_pointer is not None:
+            try:
+                out, twist, out_pointer = _scratch.buffers
+            except AttributeError:
+                out, twist, out_pointer = _new_scratch()
+            if _py_body_twist(stance_model(_DEFAULT_GEOMETRY)[1], joints_pointer, active_pointer, rates_pointer,
+                              out_pointer) == _OK:
+                return twist.copy(), out.item(6)
+            # else: the general path below says what is wrong
     geometry = _geometry(geometry)
     model = stance_model(geometry)[1]
     mask, mask_pointer = _active(active)
@@ -533,6 +573,25 @@ def conditioning(joints, active, geometry: Geometry | None = None,
     ``tolerance`` is relative: RANK_TOLERANCE flags exact singularities; a controller keeping
     clear of them would use a margin such as 1e-3. Batched over joints (N, 3, 3).
     """
+    if geometry is None and type(tolerance) is float and 0.0 <= tolerance < math.inf:
+        # the common call straight to C (a (3, 3) bool mask, one float64 reading); the path
+        # below takes a refused one (it names the problem) and an undefined row (Eq. 5.1)
+        active_pointer = _bool_mask_pointer(active)
+        joints_pointer = exact_pointer(joints, (3, 3))
+        if active_pointer is not None and joints_pointer is not None:
+            try:
+                out, _, out_pointer = _scratch.buffers
+            except AttributeError:
+                out, _, out_pointer = _new_scratch()
+            status = _py_conditioning(stance_model(_DEFAULT_GEOMETRY)[1], joints_pointer, active_pointer, tolerance,
+                                      out_pointer)
+            sigma_min, sigma_max, inverse_condition, jq_min = out.tolist()[:4]
+            if status == _OK or (status == _SINGULAR and math.isfinite(sigma_min) and math.isfinite(sigma_max)
+                                 and math.isfinite(inverse_condition) and math.isfinite(jq_min)):
+                result = _new(Conditioning)  # the frozen dataclass's fields, without its __init__'s cost
+                result.__dict__.update(sigma_min=sigma_min, sigma_max=sigma_max, inverse_condition=inverse_condition,
+                                       jq_min=jq_min, status=_STATUS[status])
+                return result
     geometry = _geometry(geometry)
     _, model, scales = stance_model(geometry)
     mask, mask_pointer = _active(active)

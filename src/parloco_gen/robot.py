@@ -52,13 +52,14 @@ _new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-le
 _FLOAT64 = np.dtype(np.float64)
 _leg_ik = lib.parloco_py_leg_rprr_ik  # (src/parloco_gen/_python_calls.c: the foot by value)
 _py_inverse_displacement = lib.parloco_py_robot_inverse_displacement  # (every leg's IK and choice)
+_py_joint_torques, _py_foot_forces = lib.parloco_py_leg_joint_torques, lib.parloco_py_leg_foot_forces  # (the status returned)
 _UNREACHABLE_F, _SINGULAR_F = float(_UNREACHABLE), float(_SINGULAR)  # the slot codes as written there
 
 
 def _new_ik_scratch():
     values = np.empty(BRANCHES * 6)
-    rows = tuple(values[:3 * BRANCHES].reshape(BRANCHES, 3))
-    _ik_scratch.buffers = (values, rows, _from_buffer(_DOUBLES, values))
+    _ik_scratch.buffers = (values, tuple(values[:3 * BRANCHES].reshape(BRANCHES, 3)), values[3 * BRANCHES:],
+                           _from_buffer(_DOUBLES, values))
     return _ik_scratch.buffers
 
 
@@ -345,23 +346,29 @@ class Robot:
         """tau = J^T f per leg, (n_legs, 3) [N m]: the torques that make each foot exert the
         force ``foot_forces`` (n_legs, 3) [N, base frame] on the ground, quasi-statically.
         With leading dimensions: (torques (N, n_legs, 3), status (N,))."""
-        return self._statics(joints, foot_forces, "foot_forces", lib.parloco_leg_joint_torques_batch)
+        return self._statics(joints, foot_forces, "foot_forces", _py_joint_torques, lib.parloco_leg_joint_torques_batch)
 
     def foot_forces(self, joints, torques):
         """f = J^-T tau per leg, (n_legs, 3) [N, base frame]: the force each foot exerts for the
         joint torques (n_legs, 3) [N m]. A leg whose Jacobian is singular raises ValueError
         (batched: that item's status is SINGULAR and its forces NaN)."""
-        return self._statics(joints, torques, "torques", lib.parloco_leg_foot_forces_batch)
+        return self._statics(joints, torques, "torques", _py_foot_forces, lib.parloco_leg_foot_forces_batch)
 
-    def _statics(self, joints, values, name, function):
-        joints_ptr = exact_pointer(joints, (self.n_legs, 3))
-        values_ptr = exact_pointer(values, (self.n_legs, 3))
+    def _poe_pointer(self):
+        """A cffi pointer to every leg's product-of-exponentials model (made once)."""
+        try:
+            return self._pointers["poe"]
+        except KeyError:
+            pointer = self._pointers["poe"] = _from_buffer(_DOUBLES, self._poe)
+            return pointer
+
+    def _statics(self, joints, values, name, single, function):
+        n_legs = len(self.legs)
+        joints_ptr = exact_pointer(joints, (n_legs, 3))
+        values_ptr = exact_pointer(values, (n_legs, 3))
         if joints_ptr is not None and values_ptr is not None:  # one reading, as C takes it
-            result = np.empty((self.n_legs, 3))
-            status = ffi.new("int *")
-            function(1, self.n_legs, _from_buffer(_DOUBLES, self._poe), joints_ptr, values_ptr,
-                     _from_buffer(_DOUBLES, result), status)
-            if status[0] == _OK:
+            result = np.empty((n_legs, 3))
+            if single(self._poe_pointer(), n_legs, joints_ptr, values_ptr, _from_buffer(_DOUBLES, result)) == _OK:
                 return result
         q = self._joints(joints)
         v = _as_float(values, name)
@@ -396,14 +403,14 @@ class Robot:
             # C, which checks it; the branches built without loops (the general code below
             # takes what this does not)
             try:
-                values, rows, values_ptr = _ik_scratch.buffers
+                values, rows, tail, values_ptr = _ik_scratch.buffers
             except AttributeError:
-                values, rows, values_ptr = _new_ik_scratch()
+                values, rows, tail, values_ptr = _new_ik_scratch()
             x, y, z = foot.tolist()
             kept = self._pointers.get("leg ik")
             model = kept[1][leg.index] if kept is not None and kept[0] is legs else self._leg_ik_models()[leg.index]
             if _leg_ik(model, x, y, z, values_ptr) != _BAD_INPUT:
-                e0, e1, e2, e3, s0, s1, s2, s3, w0, w1, w2, w3 = values.tolist()[3 * BRANCHES:]
+                e0, e1, e2, e3, s0, s1, s2, s3, w0, w1, w2, w3 = tail.tolist()
                 if _UNREACHABLE_F != s0 and _UNREACHABLE_F != s1 and _UNREACHABLE_F != s2 and _UNREACHABLE_F != s3:
                     r0, r1, r2, r3 = rows  # each branch's joints its own copy (the next call reuses the scratch)
                     l0, l1, l2, l3 = leg.branch_labels
