@@ -65,14 +65,15 @@ WHY_MISSES = {
                                   "checks (~0.8 us), the result with one copy of the outputs (~0.9 us; its fields "
                                   "are decoded when read), and the C solve runs ~1 us slower between Python's "
                                   "work than in the C loop (cold caches)",
-    "Robot.leg_inverse_kinematics": "4 Branch NamedTuples, each with its own joints array: ~0.45 us per branch "
-                                    "(a numpy array and a tuple subclass each), and the foot's checks and "
-                                    "the packed cffi call (~0.5 us)",
-    "Robot.inverse_displacement": "C has no branch choice: the feet into the base frame (numpy matmul, "
-                                  "~4-7 us) and the nearest-branch distances (4 ufuncs, ~5 us) run in numpy",
-    "Robot.least_squares_pose": "the stance's validation (~2-5 us) and the StancePose dataclass (~2 us)",
-    "Robot.jacobians": "the stance's validation (~2-5 us) and two output arrays",
-    "Robot.joint_torques": "at the target's edge: two inputs' checks, one output and a status cell",
+    "Robot.leg_inverse_kinematics": "4 Branch NamedTuples, each with its own joints array: ~0.4 us per branch "
+                                    "(a numpy array, ~1.7k instructions, and a tuple subclass each), and the "
+                                    "foot's checks and the packed cffi call (~0.5 us)",
+    "Robot.inverse_displacement": "one C call does every leg's IK and the branch choice; the rest is the pose's, "
+                                  "feet's and output's cffi pointers (~0.3 us each)",
+    "Robot.least_squares_pose": "two inputs' cffi pointers, the per-stance cache lookup, the 7-argument call and "
+                                "two copies out of the scratch (pose, residuals) into a StancePose",
+    "Robot.jacobians": "the stance check, the joints' pointer and the 8-argument call, two copies out of the scratch",
+    "Robot.joint_torques": "two inputs' pointers, one output array and its pointer",
     "Robot.tracker.step": "one bytearray copy of the C estimate and a TrackerEstimate that decodes its fields "
                           "when read (~1 us); the reading's pointer and the cffi call (~1 us)",
 }
@@ -314,7 +315,7 @@ def robot_cases(rng) -> list[Case]:
              lambda: robot.leg_inverse_kinematics(0, base_feet), _flat(leg_models[0], base_feet),
              BATCH),
         Case("Robot.inverse_displacement", lambda: robot.inverse_displacement(pose, feet),
-             _flat(pose, feet, *leg_models), note="3 C calls"),
+             _flat(pose, feet, *leg_models), note="one C call: 3 legs' IK and the branch choice"),
         Case("Robot.forward_displacement",
              lambda: robot.forward_displacement(joints, sensed, stance, feet=feet),
              _flat(poe, np.where(sensed, joints, 0.0), sensed.astype(np.float64), feet),
@@ -396,10 +397,10 @@ class CLoop:
 
     def __init__(self, folder: Path):
         exe = folder / "c_bench_python_overhead"
-        sources = sorted(str(p) for p in (ROOT / "generated").glob("*.c"))
+        sources = sorted(str(p) for p in (ROOT / "generated").glob("*.c")) + [str(_build_ffi.PYTHON_CALLS.with_suffix(".c"))]
         macros = [f"-D{name}={value}" for name, value in _build_ffi.DEFINE_MACROS]
         subprocess.run([os.environ.get("CC", "cc"), *_build_ffi.EXTRA_COMPILE_ARGS, *macros,
-                        "-I", str(ROOT / "generated"),
+                        "-I", str(ROOT / "generated"), "-I", str(_build_ffi.PYTHON_CALLS.parent),
                         str(ROOT / "bench" / "c_bench_python_overhead.c"), *sources, "-lm",
                         "-o", str(exe)], check=True)
         self.folder = folder

@@ -26,6 +26,8 @@
 #include "parloco_strider_jacobian.h"
 #include "parloco_tracker.h"
 
+#include "_python_calls.h" /* src/parloco_gen: the Python layer's own entry points */
+
 static double strider_model[PARLOCO_STRIDER_MODEL_SIZE];
 /* STriDER's three legs as the general stance kernels take them (strider.jacobians, .joint_rates,
  * .body_twist, .conditioning call parloco_stance_* on its robot's stance model, scales L3 + L4:
@@ -400,31 +402,14 @@ static void robot_leg_ik(const double *in, size_t items, Outputs out)
                               n, n + 4 * items, n + 8 * items);
 }
 
-/* pose[16], feet[9] (world), then per leg poe[21], model[23], limits[6]: the pose's rigidity
- * check, each foot into the base frame (R^T (p - o)) and each leg's branches. Not in C: the
- * Python method's choice of the branch nearest the reference (numpy on the 3 x 4 slots). */
+/* pose[16], feet[9] (world), then per leg poe[21], model[23], limits[6] (the packed leg models,
+ * leg after leg): the entry point Robot.inverse_displacement calls (src/parloco_gen/
+ * _python_calls.c): the pose's rigidity check, each foot into the base frame, each leg's
+ * branches and the one nearest zero angles. */
 static void robot_inverse_displacement(const double *in, size_t items, Outputs out)
 {
-    const double *T = in;
-    int leg;
     (void)items;
-    if (parloco_check_rigid_transform(T) != PARLOCO_OK) {
-        return;
-    }
-    for (leg = 0; leg < 3; ++leg) {
-        const double *p = in + 16 + 3 * leg, *m = in + 25 + LEG_IK * leg;
-        double d[3], foot[3];
-        int r;
-        for (r = 0; r < 3; ++r) {
-            d[r] = p[r] - T[4 * r + 3];
-        }
-        for (r = 0; r < 3; ++r) {
-            foot[r] = T[r] * d[0] + T[4 + r] * d[1] + T[8 + r] * d[2];
-        }
-        parloco_leg_rprr_ik_batch(1, m, m + POE, m + POE + RPRR, foot, out.d + 16 * leg,
-                                  out.d + 16 * leg + 12, out.n + 9 * leg, out.n + 9 * leg + 4,
-                                  out.n + 9 * leg + 8);
-    }
+    parloco_py_robot_inverse_displacement(in + 25, 3, in, in + 16, NULL, out.d);
 }
 
 /* poe[63], readings[9] (unsensed 0), sensed[9] (0/1), world feet[9]; tolerance 1e-6 */

@@ -303,3 +303,28 @@ def test_statics_entry_points_equal_the_batch_kernels_of_one_item(strider_robot)
             out = np.full((3, 3), -7.0)
             assert single(_doubles(poe), 3, _doubles(reading), _doubles(values), _doubles(out)) == status[0]
             np.testing.assert_array_equal(out, expected)
+
+
+def test_impass_ik_count_entry_point_equals_the_kernel_and_returns_the_count():
+    n = impass._N
+    geometry = impass._DEFAULT_GEOMETRY._ptr
+    seen = set()
+    for contact, topology, targets in [("parallel", 4.0, (5.336, 4.438)), ("parallel", 0.0, (8.0, 5.0)),
+                                       ("skew", 20.0, (3.0, 2.0)), ("parallel", 4.0, (np.nan, 1.0)),
+                                       ("parallel", 4.0, (500.0, 400.0))]:
+        for pair in impass._PAIRS.values():
+            virtual, joints, tail = (np.full(3 * n, -7.0) for _ in range(3))
+            pose, flags, count = np.full(16 * n, -7.0), np.zeros(n, np.intc), np.full(1, -7, np.intc)  # (ints: the entry point starts from 0)
+            status = lib.parloco_impass_inverse_kinematics(
+                geometry, impass.CONTACTS[contact], topology, pair, list(targets), _doubles(virtual),
+                _doubles(joints), _doubles(pose), _doubles(tail), _ints(flags), _ints(count))
+            out = np.full(26 * n, -7.0)
+            got = lib.parloco_py_impass_inverse_kinematics_count(geometry, impass.CONTACTS[contact], topology,
+                                                                 pair, *targets, _doubles(out))
+            seen.add(int(status))
+            if status in (Status.BAD_INPUT, Status.SINGULAR):
+                assert got == -status
+            else:
+                assert got == count[0] >= 0
+            np.testing.assert_array_equal(out, np.concatenate([joints, virtual, tail, pose, flags]))
+    assert {int(Status.OK), int(Status.BAD_INPUT)} <= seen

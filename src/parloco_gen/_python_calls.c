@@ -272,3 +272,29 @@ int parloco_py_leg_foot_forces(const double *poe, size_t n_legs, const double *j
     parloco_leg_foot_forces_batch(1, n_legs, poe, joints, torques, forces, &status);
     return status;
 }
+
+/* parloco_impass_inverse_kinematics with targets (first, second), every output in one buffer:
+ * with N = PARLOCO_IMPASS_MAX_SOLUTIONS, out holds joints, virtual joints, tail contacts (3 N
+ * each), poses (16 N), then the flags (N) as doubles (exact small integers). Returns the
+ * count of solutions, or minus the status when it is PARLOCO_BAD_INPUT or PARLOCO_SINGULAR
+ * (the Python layer's general path then names the problem or warns). */
+int parloco_py_impass_inverse_kinematics_count(const double *geometry, int contact,
+                                               double topology, int pair, double first,
+                                               double second, double *out)
+{
+    enum { N = PARLOCO_IMPASS_MAX_SOLUTIONS };
+    int ints[N + 1] = {0};
+    int status, k;
+    if (out == NULL) {
+        return -PARLOCO_BAD_INPUT;
+    }
+    status = parloco_py_impass_inverse_kinematics(geometry, contact, topology, pair, first, second,
+                                                  out, ints);
+    for (k = 0; k < N; ++k) {
+        out[25 * N + k] = (double)ints[k];
+    }
+    if (status == PARLOCO_BAD_INPUT || status == PARLOCO_SINGULAR) {
+        return -status;
+    }
+    return ints[N];
+}

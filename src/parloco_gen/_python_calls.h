@@ -43,3 +43,7 @@ int parloco_py_leg_joint_torques(const double *poe, size_t n_legs, const double 
 
 int parloco_py_leg_foot_forces(const double *poe, size_t n_legs, const double *joints,
                                const double *torques, double *forces);
+
+int parloco_py_impass_inverse_kinematics_count(const double *geometry, int contact,
+                                               double topology, int pair, double first,
+                                               double second, double *out);

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._arrays import _DOUBLES, double_ptr, exact_pointer, int_ptr
+from ._arrays import _DOUBLES, double_ptr, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
 
@@ -189,6 +189,8 @@ _py_fit = lib.parloco_py_stance_least_squares_pose  # (src/parloco_gen/_python_c
 _new = object.__new__
 _set = object.__setattr__
 _STATUS_OK = Status.OK
+_FLOAT64 = np.dtype(np.float64)
+_from_buffer = ffi.from_buffer
 
 
 def _new_fit_scratch():
@@ -198,15 +200,9 @@ def _new_fit_scratch():
     return _fit_scratch.buffers
 
 
-def _fit_legs(robot, stance):
+def _fit_legs(robot, stance: tuple):
     """(the stance legs, a cffi pointer to their models, the legs as a C int array) of a stance
-    given as a tuple of ints, made once per stance (stance_legs checks it the first time), or
-    None for any other spelling of a stance (the general path takes it)."""
-    if type(stance) is not tuple:
-        return None
-    for leg in stance:
-        if type(leg) is not int:  # (no float or bool may match an int stance's entry)
-            return None
+    given as a tuple of ints, made once per stance (stance_legs checks it the first time)."""
     key = ("least squares legs", stance)
     try:
         return robot._pointers[key]
@@ -218,23 +214,33 @@ def _fit_legs(robot, stance):
 
 def least_squares_pose(robot, joints, stance, feet) -> StancePose:
     """See :meth:`parloco_gen.Robot.least_squares_pose`."""
-    entry = _fit_legs(robot, stance)
-    if entry is not None:
-        # one stance reading as C takes it (the stance rows read in C); a refused one takes the
-        # checks below (they name it)
-        legs, poe_pointer, legs_pointer = entry
-        k, n_legs = len(legs), len(robot.legs)
-        joints_pointer, feet_pointer = exact_pointer(joints, (n_legs, 3)), exact_pointer(feet, (k, 3))
-        if joints_pointer is not None and feet_pointer is not None:
-            try:
-                out, pose, residuals, out_pointer = _fit_scratch.buffers
-            except AttributeError:
-                out, pose, residuals, out_pointer = _new_fit_scratch()
-            if _py_fit(poe_pointer, joints_pointer, n_legs, legs_pointer, k, feet_pointer, out_pointer) == _OK:
-                result = _new(StancePose)  # the frozen dataclass's fields, without its __init__'s cost
-                _set(result, "__dict__", {"pose": pose.copy(), "leg_residuals": residuals[k].copy(),
-                                          "residual": out.item(16 + k), "status": _STATUS_OK, "stance": legs})
-                return result
+    # One stance reading as C takes it (an int tuple stance, float64 arrays of the exact
+    # shapes; the stance rows are read in C), written out inline: each helper call costs about
+    # a tenth of the C solve. Anything else, or a reading C refuses, takes the checks below
+    # (they name the problem).
+    if type(stance) is tuple and type(joints) is np.ndarray and type(feet) is np.ndarray:
+        for leg in stance:
+            if type(leg) is not int:  # (no float or bool may match an int stance's entry)
+                break
+        else:
+            legs, poe_pointer, legs_pointer = robot._pointers.get(("least squares legs", stance)) \
+                or _fit_legs(robot, stance)
+            k, n_legs = len(legs), len(robot.legs)
+            if joints.shape == (n_legs, 3) and feet.shape == (k, 3) and joints.dtype is _FLOAT64 \
+                    and feet.dtype is _FLOAT64:
+                try:
+                    joints_pointer, feet_pointer = _from_buffer(_DOUBLES, joints), _from_buffer(_DOUBLES, feet)
+                    out, pose, residuals, out_pointer = _fit_scratch.buffers
+                except ValueError:  # not C-contiguous
+                    joints_pointer = None
+                except AttributeError:  # this thread's first call
+                    out, pose, residuals, out_pointer = _new_fit_scratch()
+                if joints_pointer is not None and \
+                        _py_fit(poe_pointer, joints_pointer, n_legs, legs_pointer, k, feet_pointer, out_pointer) == _OK:
+                    result = _new(StancePose)  # the frozen dataclass's fields, without its __init__'s cost
+                    _set(result, "__dict__", {"pose": pose.copy(), "leg_residuals": residuals[k].copy(),
+                                              "residual": out.item(16 + k), "status": _STATUS_OK, "stance": legs})
+                    return result
     legs = stance_legs(robot, stance)
     q = robot._joints(joints)
     if q.ndim not in (2, 3):

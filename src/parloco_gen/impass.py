@@ -496,14 +496,19 @@ class Solution(Record):
     residual: float = _DecodedField()  # type: ignore[assignment]
 
     # A closed-form branch: _at = (outputs, k), branch k of a call whose outputs = [its own copy
-    # of the doubles (laid out as the scratch of _new_ik_scratch), its ints as a list, its
+    # of the doubles (laid out as the scratch of _new_ik_scratch, or of _new_py_ik_scratch with
+    # the flags after the poses), its ints as a list (None until decoded from those flags), its
     # joints as floats or None, its array blocks or None], shared by the call's branches.
 
     def _decode_scalars(self) -> None:
         outputs, k = self._at
         joints = outputs[2]
         if joints is None:
-            joints = outputs[2] = outputs[0][:3 * outputs[1][_N]].tolist()
+            if outputs[1] is None:  # the fast path's copy: the flags as doubles after the poses
+                outputs[1] = [int(flag) for flag in outputs[0][25 * _N:].tolist()]
+                joints = outputs[2] = outputs[0][:3 * _N].tolist()
+            else:
+                joints = outputs[2] = outputs[0][:3 * outputs[1][_N]].tolist()
         self.__dict__.update(theta=joints[3 * k], d1=joints[3 * k + 1], d2=joints[3 * k + 2], flags=outputs[1][k],
                              method="virtual_serial", residual=0.0)
 
@@ -513,7 +518,7 @@ class Solution(Record):
         if blocks is None:  # (an integer index makes a view more cheaply than a slice)
             doubles = outputs[0]
             blocks = outputs[3] = (doubles[3 * _N:6 * _N].reshape(_N, 3), doubles[6 * _N:9 * _N].reshape(_N, 3),
-                                   doubles[9 * _N:].reshape(_N, 4, 4))
+                                   doubles[9 * _N:25 * _N].reshape(_N, 4, 4))
         virtual, tail, pose = blocks  # views of the shared copy, as the eager tuples held
         self.__dict__.update(virtual_joints=virtual[k], tail_contact=tail[k], pose=pose[k])
 
@@ -632,14 +637,12 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
         if type(first) is float and type(second) is float and type(topology) is float and misplaced is None \
                 and code is not None:
             try:
-                doubles, ints, doubles_ptr, ints_ptr = _py_ik_scratch.buffers
+                doubles, doubles_ptr = _py_ik_scratch.buffers
             except AttributeError:
-                doubles, ints, doubles_ptr, ints_ptr = _new_py_ik_scratch()
-            status = _py_inverse_kinematics(_DEFAULT_GEOMETRY_PTR, code, topology, pair, first, second,
-                                            doubles_ptr, ints_ptr)
-            if status != _BAD_INPUT and status != _SINGULAR:
-                flags = ints.tolist()
-                return _lazy_solutions([doubles.copy(), flags, None, None], flags[_N])
+                doubles, doubles_ptr = _new_py_ik_scratch()
+            n = _py_inverse_kinematics(_DEFAULT_GEOMETRY_PTR, code, topology, pair, first, second, doubles_ptr)
+            if n >= 0:  # (else minus BAD_INPUT or SINGULAR)
+                return _lazy_solutions([doubles.copy(), None, None, None], n)
     geo = _geometry(geometry)
     code = _contact(contact)
     names, values = _target_pair(targets)
@@ -698,16 +701,17 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
 # tail contacts (3 N each), poses (16 N); ints = flags (N), then the count. A call copies the
 # doubles out before anything else can run in its thread.
 _ik_scratch = threading.local()
-# The fast path's entry point (src/parloco_gen/_python_calls.c: the targets by value, the
-# outputs in the two buffers of the scratch above) and its per-thread buffers with pointers.
-_py_inverse_kinematics = lib.parloco_py_impass_inverse_kinematics
+# The fast path's entry point (src/parloco_gen/_python_calls.c: the targets by value, every
+# output in one buffer, the flags as doubles after the poses, the count returned) and its
+# per-thread buffer with its pointer.
+_py_inverse_kinematics = lib.parloco_py_impass_inverse_kinematics_count
 _py_ik_scratch = threading.local()
 _DEFAULT_GEOMETRY_PTR = _DEFAULT_GEOMETRY._ptr  # type: ignore[attr-defined]
 
 
 def _new_py_ik_scratch():
-    doubles, ints = np.empty(25 * _N), np.empty(_N + 1, dtype=np.intc)
-    _py_ik_scratch.buffers = (doubles, ints, ffi.from_buffer(_DOUBLES, doubles), ffi.from_buffer(_INTS, ints))
+    doubles = np.empty(26 * _N)
+    _py_ik_scratch.buffers = (doubles, ffi.from_buffer(_DOUBLES, doubles))
     return _py_ik_scratch.buffers
 
 
