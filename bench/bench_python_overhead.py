@@ -54,10 +54,11 @@ ROUNDS = 3
 # layer does beyond the C call, measured on this 2-core host (load average about 3) with
 # timeit loops of the pieces alone. Printed under the tables for the rows that miss.
 WHY_MISSES = {
-    "impass.inverse_kinematics": "one Solution record per branch (~0.25 us each: the fields are decoded when "
-                                 "first read, from columns built once per call), the copy of the outputs and "
-                                 "the 8-argument cffi call (~0.3 us over C)",
-    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, with 8 Solution records (~2 us)",
+    "impass.inverse_kinematics": "one Solution record per branch (~0.3 us each, ~2.6k instructions under callgrind: "
+                                 "its allocation and its (outputs, k) slot; the fields are decoded when first read), "
+                                 "one copy of the outputs (~0.3 us), the dict's pair lookup and the 7-argument cffi "
+                                 "call (~0.3 us over C)",
+    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, with 8 Solution records (~2.4 us)",
     "impass.forward_kinematics": "the cffi call and one copy of the 53 outputs; the fields are decoded when read",
     "strider.forward_displacement": "FKResult with one FKSolution per real solution (6 here), each with its "
                                     "arrays, and the distinct poses",
@@ -65,9 +66,10 @@ WHY_MISSES = {
                                   "checks (~0.8 us), the result with one copy of the outputs (~0.9 us; its fields "
                                   "are decoded when read), and the C solve runs ~1 us slower between Python's "
                                   "work than in the C loop (cold caches)",
-    "Robot.leg_inverse_kinematics": "4 Branch NamedTuples, each with its own joints array: ~0.4 us per branch "
-                                    "(a numpy array, ~1.7k instructions, and a tuple subclass each), and the "
-                                    "foot's checks and the packed cffi call (~0.5 us)",
+    "Robot.leg_inverse_kinematics": "4 Branch NamedTuples (~0.35 us each: tuple.__new__ of a tuple subclass, "
+                                    "~2.7k instructions under callgrind), each with its own joints array (~0.2 us "
+                                    "each, a numpy copy), the 12 slot flags as floats, the foot's checks and the "
+                                    "packed cffi call (~0.5 us)",
     "Robot.inverse_displacement": "one C call does every leg's IK and the branch choice; the rest is the pose's, "
                                   "feet's and output's cffi pointers (~0.3 us each)",
     "Robot.least_squares_pose": "two inputs' cffi pointers, the per-stance cache lookup, the 7-argument call and "

@@ -257,7 +257,7 @@ class Robot:
         if joints_ptr is not None and pose_ptr is not None:  # one reading, as C takes it
             feet = np.empty((self.n_legs, 3))
             status = ffi.new("int *")
-            lib.parloco_leg_feet_batch(1, self.n_legs, _from_buffer(_DOUBLES, self._poe), pose_ptr, 0, joints_ptr,
+            lib.parloco_leg_feet_batch(1, self.n_legs, self._poe_pointer(), pose_ptr, 0, joints_ptr,
                                        _from_buffer(_DOUBLES, feet), status)
             if status[0] == _OK:
                 return feet  # else: the checks below name the bad argument
