@@ -212,6 +212,27 @@ def test_stance_by_foot_names_and_ignored_rows(pin):
     assert fit.stance == stance and np.max(np.abs(fit.pose - pose)) <= 1e-12
 
 
+def test_the_single_call_fast_path_takes_only_int_stances_and_equals_the_general_path(pin):
+    """A stance seen once is kept by its int tuple: a float or bool spelling that compares
+    equal to it must still be refused, and a list or foot names give the same fit."""
+    robot, _, _ = robot_and_model("hexapod", pin)
+    rng = np.random.default_rng(6)
+    joints, pose = random_joints(robot, rng), random_pose(rng)
+    stance = (4, 1, 2)
+    feet = robot.feet_from_joints(joints, pose)[list(stance)]
+    fast = robot.least_squares_pose(joints, stance, feet)
+    for spelling in ([4, 1, 2], tuple(robot.legs[i].name for i in stance), tuple(np.array(stance))):
+        other = robot.least_squares_pose(joints, spelling, feet)
+        assert other.stance == fast.stance == stance
+        assert np.array_equal(other.pose, fast.pose) and np.array_equal(other.leg_residuals, fast.leg_residuals)
+        assert other.residual == fast.residual == max(fast.leg_residuals.tolist())
+    for bad in [(4.0, 1, 2), (4, True, 2), (4, 1, 1), (4, 1, 99)]:
+        with pytest.raises(ValueError):
+            robot.least_squares_pose(joints, bad, feet)
+        with pytest.raises(ValueError):
+            robot.jacobians(joints, bad[:3])
+
+
 # ---- fault detection -------------------------------------------------------------------
 
 @pytest.mark.parametrize("name", QUADRUPEDS + ["hexapod"])
