@@ -201,14 +201,17 @@ def _new_fit_scratch():
 
 
 def _fit_legs(robot, stance: tuple):
-    """(the stance legs, a cffi pointer to their models, the legs as a C int array) of a stance
-    given as a tuple of ints, made once per stance (stance_legs checks it the first time)."""
+    """(the stance legs, a cffi pointer to their models, the legs as a C int array, k, n_legs,
+    the shapes (n_legs, 3) and (k, 3) of the joints and feet) of a stance given as a tuple of
+    ints, made once per stance (stance_legs checks it the first time)."""
     key = ("least squares legs", stance)
     try:
         return robot._pointers[key]
     except KeyError:
         legs = stance_legs(robot, stance)
-        entry = robot._pointers[key] = (legs, robot._stance_poe_pointer(legs), ffi.new("int[]", list(legs)))
+        k, n_legs = len(legs), len(robot.legs)
+        entry = robot._pointers[key] = (legs, robot._stance_poe_pointer(legs), ffi.new("int[]", list(legs)), k,
+                                        n_legs, (n_legs, 3), (k, 3))
         return entry
 
 
@@ -223,10 +226,9 @@ def least_squares_pose(robot, joints, stance, feet) -> StancePose:
             if type(leg) is not int:  # (no float or bool may match an int stance's entry)
                 break
         else:
-            legs, poe_pointer, legs_pointer = robot._pointers.get(("least squares legs", stance)) \
-                or _fit_legs(robot, stance)
-            k, n_legs = len(legs), len(robot.legs)
-            if joints.shape == (n_legs, 3) and feet.shape == (k, 3) and joints.dtype is _FLOAT64 \
+            legs, poe_pointer, legs_pointer, k, n_legs, joints_shape, feet_shape = \
+                robot._pointers.get(("least squares legs", stance)) or _fit_legs(robot, stance)
+            if joints.shape == joints_shape and feet.shape == feet_shape and joints.dtype is _FLOAT64 \
                     and feet.dtype is _FLOAT64:
                 try:
                     joints_pointer, feet_pointer = _from_buffer(_DOUBLES, joints), _from_buffer(_DOUBLES, feet)
