@@ -15,11 +15,12 @@ into ``leg.joint_names`` (base to foot); angles in radians, lengths in metres.
 from __future__ import annotations
 
 import itertools
+import threading
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._arrays import _DOUBLES, double_ptr, exact_pointer, int_ptr
+from ._arrays import _DOUBLES, double_ptr, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
 
@@ -113,6 +114,14 @@ class StanceFaultReport:
 def stance_legs(robot, stance) -> tuple:
     """``stance`` as a tuple of distinct 0-based leg indices (indices or foot names), 3 to
     PARLOCO_STANCE_MAX_LEGS of them."""
+    if type(stance) is tuple and 3 <= len(stance) <= MAX_LEGS:  # distinct int indices: the stance itself
+        n = len(robot.legs)
+        for leg in stance:
+            if type(leg) is not int or not 0 <= leg < n:
+                break
+        else:
+            if len(set(stance)) == len(stance):
+                return stance
     if isinstance(stance, (str, bytes)) or not hasattr(stance, "__iter__"):
         raise ValueError(f"stance must be a sequence of leg indices or foot names, got {stance!r}")
     legs = tuple(robot.leg(leg).index for leg in stance)
@@ -171,19 +180,70 @@ def _raise_for(status: int, what: str) -> None:
         raise ValueError(f"{what}: {ffi.string(lib.parloco_status_name(status)).decode()}")
 
 
+# One single call's outputs, per thread (cffi releases the GIL during the call), as
+# parloco_py_stance_least_squares_pose writes them: the pose (16), the leg residuals (k), their
+# largest; with views of the pose and of the first k residuals and the cffi pointer, made once.
+# A call copies what it returns out of it before anything else runs in its thread.
+_fit_scratch = threading.local()
+_py_fit = lib.parloco_py_stance_least_squares_pose  # (src/parloco_gen/_python_calls.c: rows by leg index)
+_new = object.__new__
+_set = object.__setattr__
+_STATUS_OK = Status.OK
+_FLOAT64 = np.dtype(np.float64)
+_from_buffer = ffi.from_buffer
+
+
+def _new_fit_scratch():
+    out = np.empty(16 + MAX_LEGS + 1)
+    residuals = {k: out[16:16 + k] for k in range(3, MAX_LEGS + 1)}
+    _fit_scratch.buffers = (out, out[:16].reshape(4, 4), residuals, ffi.from_buffer(_DOUBLES, out))
+    return _fit_scratch.buffers
+
+
+def _fit_legs(robot, stance: tuple):
+    """(the stance legs, a cffi pointer to their models, the legs as a C int array, k, n_legs,
+    the shapes (n_legs, 3) and (k, 3) of the joints and feet) of a stance given as a tuple of
+    ints, made once per stance (stance_legs checks it the first time)."""
+    key = ("least squares legs", stance)
+    try:
+        return robot._pointers[key]
+    except KeyError:
+        legs = stance_legs(robot, stance)
+        k, n_legs = len(legs), len(robot.legs)
+        entry = robot._pointers[key] = (legs, robot._stance_poe_pointer(legs), ffi.new("int[]", list(legs)), k,
+                                        n_legs, (n_legs, 3), (k, 3))
+        return entry
+
+
 def least_squares_pose(robot, joints, stance, feet) -> StancePose:
     """See :meth:`parloco_gen.Robot.least_squares_pose`."""
+    # One stance reading as C takes it (an int tuple stance, float64 arrays of the exact
+    # shapes; the stance rows are read in C), written out inline: each helper call costs about
+    # a tenth of the C solve. Anything else, or a reading C refuses, takes the checks below
+    # (they name the problem).
+    if type(stance) is tuple and type(joints) is np.ndarray and type(feet) is np.ndarray:
+        for leg in stance:
+            if type(leg) is not int:  # (no float or bool may match an int stance's entry)
+                break
+        else:
+            legs, poe_pointer, legs_pointer, k, n_legs, joints_shape, feet_shape = \
+                robot._pointers.get(("least squares legs", stance)) or _fit_legs(robot, stance)
+            if joints.shape == joints_shape and feet.shape == feet_shape and joints.dtype is _FLOAT64 \
+                    and feet.dtype is _FLOAT64:
+                try:
+                    joints_pointer, feet_pointer = _from_buffer(_DOUBLES, joints), _from_buffer(_DOUBLES, feet)
+                    out, pose, residuals, out_pointer = _fit_scratch.buffers
+                except ValueError:  # not C-contiguous
+                    joints_pointer = None
+                except AttributeError:  # this thread's first call
+                    out, pose, residuals, out_pointer = _new_fit_scratch()
+                if joints_pointer is not None and \
+                        _py_fit(poe_pointer, joints_pointer, n_legs, legs_pointer, k, feet_pointer, out_pointer) == _OK:
+                    result = _new(StancePose)  # the frozen dataclass's fields, without its __init__'s cost
+                    _set(result, "__dict__", {"pose": pose.copy(), "leg_residuals": residuals[k].copy(),
+                                              "residual": out.item(16 + k), "status": _STATUS_OK, "stance": legs})
+                    return result
     legs = stance_legs(robot, stance)
-    k = len(legs)
-    if exact_pointer(joints, (robot.n_legs, 3)) is not None and exact_pointer(feet, (k, 3)) is not None:
-        # one stance reading as C takes it; a refused one takes the checks below (they name it)
-        pose, leg_residuals = np.empty((4, 4)), np.empty(k)
-        code = ffi.new("int *")
-        lib.parloco_stance_least_squares_pose_batch(
-            1, k, double_ptr(_stance_models(robot, legs)), double_ptr(_stance_rows(robot, joints, legs)),
-            ffi.from_buffer(_DOUBLES, feet), double_ptr(pose), double_ptr(leg_residuals), code)
-        if code[0] == _OK:
-            return StancePose(pose, leg_residuals, max(leg_residuals.tolist()), Status.OK, legs)
     q = robot._joints(joints)
     if q.ndim not in (2, 3):
         raise ValueError(f"joints must have shape ({robot.n_legs}, 3) or (N, {robot.n_legs}, 3), got {q.shape}")
