@@ -3,7 +3,7 @@
 1. us per complete 2-2-2 solve in C (all 16 roots, every real pose; feet given by their three
    distances, as STriDER's base sides) for a quadruped's three-leg stance (Go1, ANYmal C:
    random feasible configurations, random stance and random unsensed joints; median and
-   spread), side by side with STriDER's parloco_strider_forward_displacement on Table 3.4's
+   spread), side by side with the thesis-form reference parloco_strider_forward_displacement on Table 3.4's
    readings, and with the same readings through the general solver (robots/strider.toml).
    Target: the quadruped's median no slower than STriDER's.
 2. us per 3-3-3 solve in C (every joint sensed; the pose in the frame of Eqs. 2.9-2.11) and
@@ -241,7 +241,7 @@ def main() -> int:
         rows.append((name, "4-leg fit", slice(start, len(jobs))))
     joints, mask, sides = table_3_4_inputs()
     jobs.append(strider_job(joints, mask, sides))
-    rows.append(("strider", "2-2-2 Table 3.4, parloco_strider_forward_displacement", slice(len(jobs) - 1, len(jobs))))
+    rows.append(("strider", "2-2-2 Table 3.4, thesis-form reference parloco_strider_forward_displacement", slice(len(jobs) - 1, len(jobs))))
     strider_robot = Robot.from_description(ROOT / "robots" / "strider.toml")
     jobs.append(stance_job(strider_robot._poe, joints, mask, sides))
     rows.append(("strider", "2-2-2 Table 3.4, general solver (robots/strider.toml)",
@@ -263,9 +263,9 @@ def main() -> int:
               f"{np.median(n_real):10.0f}  {','.join(map(str, statuses))}")
     for name in QUADRUPEDS:
         print(f"  {name}: 2-2-2 {found[name]} (through Robot.forward_displacement, same inputs)")
-    reference = medians[("strider", "2-2-2 Table 3.4, parloco_strider_forward_displacement")]
+    reference = medians[("strider", "2-2-2 Table 3.4, thesis-form reference parloco_strider_forward_displacement")]
     general = medians[("strider", "2-2-2 Table 3.4, general solver (robots/strider.toml)")]
-    print("  ratios (STriDER's parloco_strider_forward_displacement over the case, > 1: faster than "
+    print("  ratios (the thesis-form reference parloco_strider_forward_displacement over the case, > 1: faster than "
           "STriDER's; target >= 1):")
     for name in QUADRUPEDS:
         print(f"    {name} 2-2-2 median: {reference / medians[(name, '2-2-2')]:.2f}x")

@@ -116,9 +116,8 @@ def stance_module(name: str, legs: list[dict], substitutions: list[dict]) -> CMo
                              "derive/legs/stance_jacobian.py)",
                "poly_program": strider_fk.degree16_program(), "legs": legs, "c_name": name,
                "scales": scales, "header_includes": [f"parloco_{name}.h"],
-               "rprr_legs": [int(fk.rprr_leg(leg["structure"])) for leg in legs],
-               "torus_legs": [int(fk.torus_leg(leg["structure"], [float(v) for v in substitute.values()]))
-                              for leg, substitute in zip(legs, substitutions)],
+               "torus_legs": [int(fk.torus_leg([float(v) for v in substitute.values()]))
+                              for substitute in substitutions],
                "includes": ["parloco_roots.h", "parloco_fk_elimination.h"],
                "terms_per_joint": stance_jacobian.TERMS_PER_JOINT},
     )

@@ -89,6 +89,9 @@ int main(void)
     int pose_index[PARLOCO_STRIDER_MAX_FK_SOLUTIONS];
     int n_solutions = 0, n_total = 0, n_poses = 0, consistent = 0;
     double closest = 0.0;
+    /* The thesis-form solver (Sec. 2.3 on the Table 1.2 model). strider.forward_displacement runs
+     * the general parloco_stance_forward_displacement on STriDER's product-of-exponentials legs,
+     * which the tests hold equal to this one; either builds from this folder. */
     status = parloco_strider_forward_displacement(model, joints, sensed, base_sides, 1e-6, poses,
                                                   solution_joints, solution_feet, residuals,
                                                   stable, &n_solutions, &n_total, &closest, pose_index,

@@ -1508,11 +1508,12 @@ typedef struct {
  * @param[out] stable          1 when the body is above the feet's plane and its projection
  *                             along the plane's normal lies inside the feet's triangle
  * @param[out] n_solutions     number of real solutions (leg configurations) written
- * @param[out] n_total         the case's bound on leg configurations over the complex numbers,
+ * @param[out] n_total         the degree of the case's elimination, the count the thesis gives,
  *                             every leg branch counted: 16 for 2-2-2; 4 for 3-3-1 (2 points x 2
  *                             branches of a sphere or ring, or the surface quartic's 4 roots),
- *                             8 on a torus; twice that for 3-2-1; 4 for 3-2-2, 2 for 3-3-2, 1 for
- *                             3-3-3
+ *                             8 on a torus (the degree of Sec. 2.3.4's polynomial, 4 of whose
+ *                             roots are always t = +-i: at most 4 finite points, docs/errata.md);
+ *                             twice that for 3-2-1; 4 for 3-2-2, 2 for 3-3-2, 1 for 3-3-3
  * @param[out] closest         smallest foot-distance error over every candidate [m]
  * @param[out] pose_index      each solution's distinct body pose (assembly mode), -1 beyond
  * @param[out] n_poses         number of distinct body poses

@@ -2422,6 +2422,10 @@ static void stance_leg_surface(const double *model, int leg, int sensed_index, c
  * still tried (its real part as the start of the fit): noisy readings turn a near-tangent
  * intersection into a complex pair close to the real axis. */
 #define STANCE_NEAR_REAL 0.1
+/* A surface within this (relative) of rank 1 but beyond the rank tolerance: its quartic's
+ * Cramer determinant is about that small, so its roots may be far off; in the least-squares
+ * cases the rank-1 points start fits as well as the quartic's roots. */
+#define STANCE_NEAR_RANK_ONE 1e-6
 
 /* The leg's joints at the point X of the surface: theta_b from (cos, sin) = (c, s), theta_a
  * the rotation about joint a's axis (o, n) taking Q(theta_b) to X. */
@@ -2467,12 +2471,17 @@ static int stance_beyond_reach(double alpha, double beta, double gamma)
 }
 
 /* Rank 1 (Sec. 2.3.4's sphere and ring, for any leg): the base circle's points on the surface
- * from one linear trigonometric equation in phi, then theta_b with its two branches. */
+ * from one linear trigonometric equation in phi, then theta_b with its two branches. For a leg
+ * of STriDER's kind (stance_leg_torus) Sec. 2.3.4's rules: only points the leg reaches, the
+ * ring's knee-negative branch first, a missed surface's closest point once. Every other leg
+ * tries every point as a start (in the least-squares cases noisy readings move the points off
+ * the surface). starts_only: a surface near rank 1 (STANCE_NEAR_RANK_ONE), whose points only
+ * start fits beside the quartic's roots: a base circle on it is not reported infinite. */
 static void stance_rank_one(fk_context *c, int leg, int a, int b, const double surface[15], const double circle[9],
-                            const double terms[13], int plane, double work[9])
+                            const double terms[13], int plane, int starts_only, double work[9])
 {
     const double *h = terms, *rho = terms + 3, *u = terms + 6, *v = terms + 9;
-    const int rprr = stance_leg_rprr(c->model, leg);
+    const int thesis = stance_leg_torus(c->model, leg);
     double g[3], phis[2], thetas[2], point[3];
     int n_phi, k, j, missed;
     if (plane) { /* parallel axes: n.(X - o) = h0 on the whole surface */
@@ -2486,23 +2495,24 @@ static void stance_rank_one(fk_context *c, int leg, int a, int b, const double s
         }
     }
     if (fk_identically_zero(g, fk_dot(circle + 3, circle + 3) + fabs(g[0]))) {
-        c->infinite = 1; /* the base circle lies on the sphere or in the plane */
+        c->infinite = !starts_only; /* the base circle lies on the sphere or in the plane */
         return;
     }
     n_phi = fk_linear_trig(g[1], g[2], g[0], phis);
-    /* the base circle misses the sphere or plane (inconsistent readings): for an R-perp-R-par-R
-     * leg its closest point is tried once, with the leg's first branch, as Sec. 2.3.4 does */
-    missed = rprr && stance_beyond_reach(g[1], g[2], g[0]);
+    /* the base circle misses the sphere or plane (inconsistent readings): for a leg of
+     * STriDER's kind its closest point is tried once, with the leg's first branch, as Sec. 2.3.4
+     * does */
+    missed = thesis && stance_beyond_reach(g[1], g[2], g[0]);
     for (k = 0; k < n_phi; ++k) {
         const double gamma = plane ? -stance_row(v, phis[k]) : -stance_row(u, phis[k]);
         int n_theta;
-        if (rprr && (plane ? stance_beyond_reach(rho[1], rho[2], gamma) : stance_beyond_reach(h[1], h[2], gamma))) {
+        if (thesis && (plane ? stance_beyond_reach(rho[1], rho[2], gamma) : stance_beyond_reach(h[1], h[2], gamma))) {
             continue;
         }
         fk_circle_point(circle, phis[k], point);
         if (plane) {
             n_theta = fk_linear_trig(rho[1], rho[2], gamma, thetas); /* |X - o|^2 */
-            if (n_theta == 2 && parloco_wrap_angle(thetas[0]) > parloco_wrap_angle(thetas[1])) {
+            if (thesis && n_theta == 2 && parloco_wrap_angle(thetas[0]) > parloco_wrap_angle(thetas[1])) {
                 const double swap = thetas[0]; /* the ring's knee branches as Sec. 2.3.4 lists them: */
                 thetas[0] = thetas[1];         /* the negative one (STriDER's knee down) first */
                 thetas[1] = swap;
@@ -2533,7 +2543,7 @@ static double stance_surface_angle(const double terms[18], double phi)
  * its foot sweeps the torus about axis (o, n) of Sec. 2.3.4 (Figs. 2.4-2.5; a spindle torus
  * when the tube radius exceeds the major radius), the tube the circle Q(theta_3). The base
  * circle meets it in the real roots of the thesis's degree-8 polynomial in tan(phi / 2)
- * (FK_TOTAL_331: 8 over the complex numbers); each point has its one theta_3 (Cramer's rule
+ * (FK_TOTAL_331: its degree 8, of which t = +-i are always double roots: at most 4 points); each point has its one theta_3 (Cramer's rule
  * of stance_surface_angle: the surface's det does not vanish off the rank-1 cases) and theta_1. */
 static void stance_torus_points(fk_context *c, int leg, const double surface[15], const double circle[9],
                                 double work[9], int *status)
@@ -2567,7 +2577,9 @@ static void stance_torus_points(fk_context *c, int leg, const double surface[15]
     }
     stance_surface_quartic(shifted, surface, terms);
     for (k = 0; k < roots; ++k) {
-        if (fabs(im[k]) <= FK_REAL_ROOT_TOLERANCE * (1.0 + fabs(re[k]))) {
+        const double limit = c->fit ? STANCE_NEAR_REAL : FK_REAL_ROOT_TOLERANCE; /* as the quartic's */
+        if (fabs(im[k]) <= limit * (1.0 + fabs(re[k]))
+            && !(k > 0 && re[k] == re[k - 1] && im[k] == -im[k - 1])) { /* a conjugate already tried */
             const double phi = 2.0 * atan(re[k]);
             double point[3];
             fk_circle_point(shifted, phi, point);
@@ -2595,12 +2607,17 @@ static void fk_leg_on_base_circle(fk_context *c, int leg, int sensed_index, cons
         return;
     }
     if (h_norm <= PARLOCO_STANCE_RANK_TOLERANCE * radius) {
-        stance_rank_one(c, leg, a, b, surface, circle, terms, 1, work);
+        stance_rank_one(c, leg, a, b, surface, circle, terms, 1, 0, work);
         return;
     }
     if (fabs(terms[12]) <= PARLOCO_STANCE_RANK_TOLERANCE * h_norm * (rho_norm + radius * reach)) {
-        stance_rank_one(c, leg, a, b, surface, circle, terms, 0, work);
+        stance_rank_one(c, leg, a, b, surface, circle, terms, 0, 0, work);
         return;
+    }
+    if (c->fit && h_norm <= STANCE_NEAR_RANK_ONE * radius) {
+        stance_rank_one(c, leg, a, b, surface, circle, terms, 1, 1, work);
+    } else if (c->fit && fabs(terms[12]) <= STANCE_NEAR_RANK_ONE * h_norm * (rho_norm + radius * reach)) {
+        stance_rank_one(c, leg, a, b, surface, circle, terms, 0, 1, work);
     }
     if (sensed_index == 1 && stance_leg_torus(c->model, leg)) {
         stance_torus_points(c, leg, surface, circle, work, status);

@@ -23,7 +23,7 @@ extern "C" {
 #define PARLOCO_STANCE_MAX_READING 1e6
 /* a two-joint surface is of rank 1 (the axes meet or are parallel) when |det| is at most this times |h| |rho| (derive/stance/fk.py) */
 #define PARLOCO_STANCE_RANK_TOLERANCE 1e-9
-/* an R-perp-R-par-R leg (|w1.w2| and |w2 x w3| at most this too) whose plane misses its first axis by at most this (|w2.(p0 - q1)| / |p0 - q1|) sweeps Sec. 2.3.4's torus over joints 1 and 3: 3-3-1 on it has 8 solutions over the complex numbers */
+/* an R-perp-R-par-R leg (|w1.w2| and |w2 x w3| at most this too) whose plane misses its first axis by at most this (|w2.(p0 - q1)| / |p0 - q1|) sweeps Sec. 2.3.4's torus over joints 1 and 3: 3-3-1 on it counts 8, the degree of the thesis's polynomial (4 of its roots are always t = +-i; a circle meets a torus in at most 4 points) */
 #define PARLOCO_STANCE_TORUS_TOLERANCE 1e-09
 
 /* ---- Derived closed forms (SymPy, derive/stance/fk.py) ---- */
@@ -80,11 +80,12 @@ typedef struct {
  * @param[out] stable          1 when the body is above the feet's plane and its projection
  *                             along the plane's normal lies inside the feet's triangle
  * @param[out] n_solutions     number of real solutions (leg configurations) written
- * @param[out] n_total         the case's bound on leg configurations over the complex numbers,
+ * @param[out] n_total         the degree of the case's elimination, the count the thesis gives,
  *                             every leg branch counted: 16 for 2-2-2; 4 for 3-3-1 (2 points x 2
  *                             branches of a sphere or ring, or the surface quartic's 4 roots),
- *                             8 on a torus; twice that for 3-2-1; 4 for 3-2-2, 2 for 3-3-2, 1 for
- *                             3-3-3
+ *                             8 on a torus (the degree of Sec. 2.3.4's polynomial, 4 of whose
+ *                             roots are always t = +-i: at most 4 finite points, docs/errata.md);
+ *                             twice that for 3-2-1; 4 for 3-2-2, 2 for 3-3-2, 1 for 3-3-3
  * @param[out] closest         smallest foot-distance error over every candidate [m]
  * @param[out] pose_index      each solution's distinct body pose (assembly mode), -1 beyond
  * @param[out] n_poses         number of distinct body poses

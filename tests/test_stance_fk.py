@@ -302,3 +302,59 @@ def test_a_symmetric_standing_stance_is_a_forward_singularity_and_still_solved()
     result = robot.forward_displacement(joints, sensed, (0, 1, 2), feet=world)
     assert result.status == Status.SINGULAR
     assert min(np.max(np.abs(s.pose - pose)) for s in result.solutions) <= 1e-6
+
+
+def _one_sensor_masks():
+    """3-3-1 (the one-sensor leg's surface a ring, torus or sphere by its sensed joint) and
+    3-2-1 (the ring, with one more joint unsensed), on stance (0, 1, 2) of a 4-leg robot."""
+    masks = []
+    for sensed_joint in (0, 1, 2):
+        mask = np.ones((4, 3), dtype=bool)
+        mask[2] = False
+        mask[2, sensed_joint] = True
+        masks.append(mask)
+    mask = masks[0].copy()
+    mask[1, 2] = False
+    return masks + [mask]
+
+
+@pytest.mark.parametrize("tilt", [3e-9, 1e-8, 3e-8])
+def test_a_leg_nearly_of_the_rprr_class_keeps_every_assembly_mode(tilt):
+    """Axis 2 tilted just beyond the rank tolerance (1e-9): the surface is nearly of rank 1 and
+    its quartic ill-conditioned; the rank-1 points start fits too, so the true pose is found."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    from leg_constructions import go1_like_robot
+
+    description = go1_like_robot()
+    for leg in description.legs:
+        leg.axes = leg.axes.copy()
+        leg.axes[1] = [0.0, math.cos(tilt), math.sin(tilt)]
+    robot = Robot(description)
+    rng = np.random.default_rng(23)
+    for mask in _one_sensor_masks():
+        for _ in range(25):
+            joints = rng.uniform(-1.2, 1.2, (4, 3))
+            pose = random_pose(rng)
+            world = robot.feet_from_joints(joints, pose)[:3]
+            result = robot.forward_displacement(joints, mask, (0, 1, 2), feet=world)
+            assert result.consistent, mask.astype(int).tolist()
+            error = min(np.max(np.abs(p - pose)) for p in result.poses)
+            assert error <= 1e-6, (tilt, mask.astype(int).tolist())
+
+
+def test_noisy_one_sensor_legs_still_give_the_true_assembly_mode():
+    """Go1 (hip offsets: the general rules, every sphere and ring point a start) with 1e-3 rad of
+    encoder noise: the best fits include the true pose in nearly every trial (a near-tangent
+    intersection can still be lost to noise)."""
+    robot = Robot.from_urdf(erd.urdf_path("go1"))
+    rng = np.random.default_rng(29)
+    for mask in _one_sensor_masks():
+        found = 0
+        for _ in range(30):
+            joints, pose = random_joints(robot, rng), random_pose(rng)
+            world = robot.feet_from_joints(joints, pose)[:3]
+            noisy = joints + rng.normal(0.0, 1e-3, joints.shape)
+            result = robot.forward_displacement(noisy, mask, (0, 1, 2), feet=world)
+            errors = [np.max(np.abs(p[:3, 3] - pose[:3, 3])) for p in result.poses]
+            found += bool(errors) and min(errors) <= 1e-2
+        assert found >= 27, (mask.astype(int).tolist(), found)

@@ -39,10 +39,10 @@ from derive.codegen.spec import Arg, CModule, FunctionSpec, Macro, Output
 from derive.legs import poe
 from derive.robots import strider_fk
 
-UNSENSED_PAIRS = ((0, 1), (0, 2), (1, 2))
+UNSENSED_PAIRS = ((0, 1), (0, 2), (1, 2))  # the two unsensed joints of 3-3-1, by sensed joint 2, 1, 0
 # sine of the angle by which an R-perp-R-par-R leg's plane misses its first axis, at most, for
 # its surface over joints 1 and 3 to be Sec. 2.3.4's torus (PARLOCO_STANCE_TORUS_TOLERANCE)
-TORUS_TOLERANCE = 1e-9  # the two unsensed joints of 3-3-1, by sensed joint 2, 1, 0
+TORUS_TOLERANCE = 1e-9
 
 
 def _dot(a, b):
@@ -168,24 +168,27 @@ def spec_torus_polynomial() -> FunctionSpec:
     return replace(strider_fk.spec_torus_polynomial(), name="stance_torus_polynomial", static=True)
 
 
-def rprr_leg(structure: str) -> bool:
-    """Whether a leg's class (parloco_gen.leg_structure) is R-perp-R-par-R: its sphere and ring
-    (the rank-1 surfaces) are then intersected as Sec. 2.3.4 does, on the points the leg
-    reaches only (stance_leg_rprr of templates/stance_runtime.c.jinja on a runtime model)."""
-    from parloco_gen.leg_structure import RPRR
+def rprr_leg(poe_values) -> bool:
+    """Whether a leg is R-perp-R-par-R by its product-of-exponentials axes (w1, w2, w3 first in
+    poe_values): |w1.w2| and |w2 x w3| at most TORUS_TOLERANCE, the rule stance_leg_rprr of
+    templates/stance_runtime.c.jinja applies to a runtime model. Decided from the numbers, not
+    from the Robot's class, so that a robot folder and parloco_stance agree on every leg
+    whatever tolerance the Robot was classified with."""
+    w1, w2, w3 = (tuple(float(v) for v in poe_values[k:k + 3]) for k in (0, 3, 6))
+    cross = (w2[1] * w3[2] - w2[2] * w3[1], w2[2] * w3[0] - w2[0] * w3[2], w2[0] * w3[1] - w2[1] * w3[0])
+    return abs(_dot(w1, w2)) <= TORUS_TOLERANCE and math.sqrt(_dot(cross, cross)) <= TORUS_TOLERANCE
 
-    return structure == RPRR
 
-
-def torus_leg(structure: str, poe_values) -> bool:
+def torus_leg(poe_values) -> bool:
     """Whether a leg's surface over joints 1 and 3 (joint 2 sensed) is a torus about axis 1:
-    an R-perp-R-par-R leg (parloco_gen.leg_structure) whose plane, through the foot and
-    normal to axes 2 and 3, contains axis 1, i.e. no hip offset along axis 2:
-    |w2 . (p0 - q1)| <= TORUS_TOLERANCE |p0 - q1| (STriDER's legs, Figs. 2.4-2.5). The rule
-    stance_leg_torus of templates/stance_runtime.c.jinja applies to a runtime model."""
+    an R-perp-R-par-R leg (rprr_leg) whose plane, through the foot and normal to axes 2 and 3,
+    contains axis 1, i.e. no hip offset along axis 2: |w2 . (p0 - q1)| <= TORUS_TOLERANCE
+    |p0 - q1| (STriDER's legs, Figs. 2.4-2.5). Such a leg also gets Sec. 2.3.4's sphere and ring
+    rules (templates/_stance_loci.jinja). The rule stance_leg_torus of
+    templates/stance_runtime.c.jinja applies to a runtime model."""
     w2, q1, p0 = (tuple(float(v) for v in poe_values[k:k + 3]) for k in (3, 9, 18))
     offset = [p0[k] - q1[k] for k in range(3)]
-    return rprr_leg(structure) and abs(_dot(w2, offset)) <= TORUS_TOLERANCE * math.sqrt(_dot(offset, offset))
+    return rprr_leg(poe_values) and abs(_dot(w2, offset)) <= TORUS_TOLERANCE * math.sqrt(_dot(offset, offset))
 
 
 def _renamed(spec: FunctionSpec) -> FunctionSpec:
@@ -214,7 +217,8 @@ def module() -> CModule:
             Macro("PARLOCO_STANCE_TORUS_TOLERANCE", repr(TORUS_TOLERANCE),
                   "an R-perp-R-par-R leg (|w1.w2| and |w2 x w3| at most this too) whose plane misses "
                   "its first axis by at most this (|w2.(p0 - q1)| / |p0 - q1|) sweeps Sec. 2.3.4's torus "
-                  "over joints 1 and 3: 3-3-1 on it has 8 solutions over the complex numbers",
+                  "over joints 1 and 3: 3-3-1 on it counts 8, the degree of the thesis's polynomial "
+                  "(4 of its roots are always t = +-i; a circle meets a torus in at most 4 points)",
                   integer=False),
         ),
         api_template="stance_api.h.jinja",
