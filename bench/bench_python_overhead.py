@@ -8,9 +8,11 @@ from Python and in the C batch loop (the entry point the Python call makes, over
 items into outputs allocated once), and their ratio. Targets (issue 15, item 2): a single call
 at most its C call + 3 us, a batched call at most 1.5x its C loop per item. Functions with no C
 entry point of their own (pure Python/numpy, or composed of several C calls in Python) are
-listed with their Python time only. Python and C are timed alternately, best of three rounds
-of best-of-five each: the shared host's speed drifts. Nothing is asserted (speed is not a unit
-test). Batches: BATCH items (see there). Arguments: only the rows whose name contains one of
+listed with their Python time only. The shared host's speed swings 1.5-2x between minutes, so
+every row is timed in ROUNDS rounds, each round going once through all rows (Python, then its C
+loop), and each row keeps its best Python and its best C time; every round starts with a fixed
+reference loop (pure Python) whose time is printed, so a reader sees how fast the host was in
+each round. Nothing is asserted (speed is not a unit test). Batches: BATCH items (see there). Arguments: only the rows whose name contains one of
 them (e.g. ``bench/bench_python_overhead.py impass.phi``).
 """
 from __future__ import annotations
@@ -48,7 +50,7 @@ BATCH_RATIO = 1.5  # a batched call may cost at most this times its C loop per i
 BATCH = 10_000
 LARGE_BATCH = 100_000
 FK_BATCH = 2_000  # 16 solution slots of 561 doubles per item: 9 MB of outputs
-ROUNDS = 3
+ROUNDS = 5  # rounds over all rows (each row keeps its best round)
 
 # Why the calls that miss their target still do (issue 15 item 2, step 3): what the Python
 # layer does beyond the C call, measured on this 2-core host (load average about 3) with
@@ -433,12 +435,44 @@ class CLoop:
         self.process.wait()
 
 
-def python_seconds(case: Case, seconds: float) -> float:
-    """Best seconds per call of the Python function (best of 15 short runs: a run that the
-    shared host interrupts is discarded)."""
+def python_seconds(case: Case, seconds: float, repeat: int = 15) -> float:
+    """Best seconds per call of the Python function (best of ``repeat`` short runs: a run that
+    the shared host interrupts is discarded)."""
     once = min(timeit.repeat(case.python, number=1, repeat=3))
     number = max(1, int(seconds / max(once, 1e-7)))
-    return min(timeit.repeat(case.python, number=number, repeat=15)) / number
+    return min(timeit.repeat(case.python, number=number, repeat=repeat)) / number
+
+
+def _reference_work() -> int:
+    """The fixed reference loop: pure interpreter work (no numpy, no C of this project)."""
+    total = 0
+    for k in range(1000):
+        total += k * k
+    return total
+
+
+def reference_us() -> float:
+    """The host's speed now: best us of the reference loop over 20 runs."""
+    return min(timeit.repeat(_reference_work, number=20, repeat=20)) / 20 * 1e6
+
+
+def time_rows(cases: list[Case], loop: "CLoop", rounds: int) -> tuple[list[tuple], list[float]]:
+    """(case, best Python s/item, best C s/item or None) per row, and the reference loop's us at
+    the start of each round. Rows are interleaved: each round times every row once (Python
+    then C), so a slow minute slows one round of every row, not every round of some rows."""
+    best_py = [math.inf] * len(cases)
+    best_c = [math.inf] * len(cases)
+    references = []
+    for _ in range(rounds):
+        references.append(reference_us())
+        for index, case in enumerate(cases):
+            seconds = 0.03 if case.items > 1 else 0.003
+            best_py[index] = min(best_py[index], python_seconds(case, seconds, repeat=5) / case.items)
+            if case.c_inputs is not None:
+                best_c[index] = min(best_c[index], loop.ns_per_item(case, seconds) * 1e-9)
+    rows = [(case, py, c if case.c_inputs is not None else None)
+            for case, py, c in zip(cases, best_py, best_c)]
+    return rows, references
 
 
 def main() -> int:
@@ -453,20 +487,16 @@ def main() -> int:
           f"displacement {FK_BATCH:,})")
     one, five, fifteen = os.getloadavg()
     print(f"load average at the start: {one:.2f} {five:.2f} {fifteen:.2f} on {os.cpu_count() or '?'} cores (the "
-          "host is shared: Python and C rows are timed alternately)")
-    rows = []
+          f"host is shared: {ROUNDS} rounds over all rows, each row's best kept)")
     with tempfile.TemporaryDirectory() as tmp:
         loop = CLoop(Path(tmp))
-        for case in cases:
-            batched = case.items > 1
-            seconds = 0.03 if batched else 0.003
-            py, c = math.inf, math.inf
-            for _ in range(ROUNDS if case.c_inputs is not None else 1):
-                py = min(py, python_seconds(case, seconds) / case.items)
-                if case.c_inputs is not None:
-                    c = min(c, loop.ns_per_item(case, seconds) * 1e-9)
-            rows.append((case, py, c if case.c_inputs is not None else None))
+        rows, references = time_rows(cases, loop, ROUNDS)
         loop.close()
+    fastest = min(references)
+    print("host speed per round (reference loop, us; its fastest round = 1.00x): "
+          + ", ".join(f"{us:.1f} ({us / fastest:.2f}x)" for us in references))
+    one, five, fifteen = os.getloadavg()
+    print(f"load average at the end: {one:.2f} {five:.2f} {fifteen:.2f}")
 
     print(f"\n  {'single call':38s} {'Python us':>10s} {'C us':>9s} {'diff us':>8s}  verdict")
     misses = 0
