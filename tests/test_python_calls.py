@@ -328,3 +328,39 @@ def test_impass_ik_count_entry_point_equals_the_kernel_and_returns_the_count():
                 assert got == count[0] >= 0
             np.testing.assert_array_equal(out, np.concatenate([joints, virtual, tail, pose, flags]))
     assert {int(Status.OK), int(Status.BAD_INPUT)} <= seen
+
+
+def test_robot_jacobians_seen_stance_path_equals_the_general_path_and_keeps_every_refusal(strider_robot):
+    """Robot.jacobians keeps the stance tuples it has checked (the inline single-call path):
+    a later call with that tuple gives the general path's result bit for bit, unaliased, and a
+    float, bool or list spelling equal to it, a NaN reading, a non-contiguous reading or a
+    pickled robot still take the checks (the same errors as before the stance was seen)."""
+    import pickle
+
+    from parloco_gen import _stance_jacobian
+
+    _, _, joints = _table_pose_and_joints(strider_robot)
+    robot = Robot.from_description(ROOT / "robots" / "strider.toml")
+    stance = (2, 0, 1)
+    first = robot.jacobians(joints, stance)  # checked, then kept
+    assert robot._jacobian_stances[stance][0] is stance
+    second = robot.jacobians(joints, stance)
+    third = robot.jacobians(joints + 0.01, stance)
+    general = _stance_jacobian.jacobians(robot, joints, stance)
+    for got in (first, second):
+        np.testing.assert_array_equal(got[0], general[0])
+        np.testing.assert_array_equal(got[1], general[1])
+    assert not np.array_equal(third[0], first[0])  # the next call does not overwrite a kept result
+    assert not np.shares_memory(second[0], third[0]) and not np.shares_memory(second[1], third[1])
+    for spelling in [(2.0, 0, 1), (2, False, 1)]:
+        with pytest.raises(ValueError):
+            robot.jacobians(joints, spelling)
+    np.testing.assert_array_equal(robot.jacobians(joints, [2, 0, 1])[0], general[0])
+    bad = joints.copy()
+    bad[0, 1] = np.nan
+    with pytest.raises(ValueError, match="finite"):
+        robot.jacobians(bad, stance)
+    np.testing.assert_array_equal(robot.jacobians(np.asfortranarray(joints), stance)[0], general[0])
+    copy = pickle.loads(pickle.dumps(robot))
+    assert copy._jacobian_stances == {}
+    np.testing.assert_array_equal(copy.jacobians(joints, stance)[0], general[0])

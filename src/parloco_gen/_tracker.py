@@ -18,12 +18,16 @@ from typing import NamedTuple, Optional
 
 import numpy as np
 
-from ._arrays import double_ptr, exact_pointer, int_ptr
+from ._arrays import double_ptr, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
 from ._lazy_record import LazyRecord, _new, _set
 
 _new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
+_FLOAT64 = np.dtype(np.float64)
+_DOUBLES = ffi.typeof("double[]")
+_from_buffer = ffi.from_buffer
+_tracker_step = lib.parloco_tracker_step
 
 MAX_LEGS = lib.PARLOCO_TRACKER_MAX_LEGS
 _STATUS = {int(s): s for s in Status}
@@ -237,6 +241,11 @@ def feet_from_distances(foot_distances) -> np.ndarray:
     return np.ascontiguousarray(triangle @ frame[:3, :3].T + frame[:3, 3])
 
 
+# the slots a step sets, set directly (cheaper than object.__setattr__ by name)
+_set_raw, _set_tracker, _set_stance, _set_fault = (getattr(TrackerEstimate, name).__set__
+                                                   for name in ("_raw", "_tracker", "stance", "fault"))
+
+
 class Tracker:
     """A stance tracker for one robot (build it with :meth:`parloco_gen.Robot.tracker` or
     :class:`parloco_gen.strider.Tracker`). ``step`` per control cycle, ``run`` over a log,
@@ -287,6 +296,7 @@ class Tracker:
         self.cycle = 0
         self.fault: Optional[TrackerFault] = None
         self._stance_flags = np.zeros(self._n, dtype=np.intc)
+        self._flags_pointed, self._flags_pointer = None, ffi.NULL  # _stance_flags' cffi pointer, and of which array
         self._feet = np.zeros((self._n, 3))
         self._stance_order: tuple = ()
         self._pending_feet = True
@@ -365,30 +375,35 @@ class Tracker:
         """One control cycle: ``joints`` (n_legs, 3) readings [rad], ``sensor_ok`` (n_legs, 3)
         bool (default all True; a NaN reading counts as not ok). Returns a
         :class:`TrackerEstimate`."""
-        joints_ptr = exact_pointer(joints, (self._n, 3)) if sensor_ok is None else None
+        joints_ptr = None
+        if sensor_ok is None and type(joints) is np.ndarray and joints.dtype is _FLOAT64 \
+                and joints.shape == (self._n, 3):  # the readings as C takes them (inline: a call costs)
+            try:
+                joints_ptr = _from_buffer(_DOUBLES, joints)
+            except ValueError:  # not C-contiguous
+                pass
         ok_ptr = ffi.NULL
         if joints_ptr is None:  # not a C-contiguous float64 (n_legs, 3) array, or a mask given
             q, ok = self._readings(joints, sensor_ok)
             joints_ptr, ok_ptr = double_ptr(q), (ffi.NULL if ok is None else int_ptr(ok))
         feet = double_ptr(self._feet) if self._pending_feet else ffi.NULL
-        status = lib.parloco_tracker_step(self._state, joints_ptr, ok_ptr, int_ptr(self._stance_flags), feet,
-                                          self._estimate)
+        flags = self._stance_flags
+        if flags is not self._flags_pointed:  # the stance's pointer, made once per stance array
+            self._flags_pointer, self._flags_pointed = int_ptr(flags), flags
+        status = _tracker_step(self._state, joints_ptr, ok_ptr, self._flags_pointer, feet, self._estimate)
         if status == _BAD_INPUT:
             raise ValueError("the tracker refused the step (stance or feet not valid)")
         self._pending_feet = not self._state.initialized  # the feet again until a first estimate
-        return self._collect()
-
-    def _collect(self) -> TrackerEstimate:
-        """The step's estimate: a copy of the C estimate, its fields decoded when read."""
+        # the step's estimate: a copy of the C estimate, its fields decoded when read
         e = self._estimate
         if e.fault_verdict in _VERDICTS:
             self.fault = self._fault(int(e.fault_verdict), int(e.fault_leg), int(e.fault_joint),
                                      float(e.fault_misfit), int(e.redundancy), self.cycle)
         estimate = _new(TrackerEstimate)
-        _set(estimate, "_raw", bytearray(self._estimate_bytes))
-        _set(estimate, "_tracker", self)
-        _set(estimate, "stance", self._stance_order)
-        _set(estimate, "fault", self.fault)
+        _set_raw(estimate, bytearray(self._estimate_bytes))
+        _set_tracker(estimate, self)
+        _set_stance(estimate, self._stance_order)
+        _set_fault(estimate, self.fault)
         if e.status == _SINGULAR:
             _set(estimate, "singularity", self._singularity(estimate.joints, estimate.excluded))
         # (any other step: singularity is None, decoded when read)

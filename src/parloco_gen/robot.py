@@ -52,6 +52,7 @@ _new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-le
 _FLOAT64 = np.dtype(np.float64)
 _leg_ik = lib.parloco_py_leg_rprr_ik  # (src/parloco_gen/_python_calls.c: the foot by value)
 _py_inverse_displacement = lib.parloco_py_robot_inverse_displacement  # (every leg's IK and choice)
+_py_jacobians = lib.parloco_py_stance_jacobians  # (the stance rows read in C)
 _py_joint_torques, _py_foot_forces = lib.parloco_py_leg_joint_torques, lib.parloco_py_leg_foot_forces  # (the status returned)
 _UNREACHABLE_F, _SINGULAR_F = float(_UNREACHABLE), float(_SINGULAR)  # the slot codes as written there
 
@@ -151,10 +152,15 @@ class Robot:
         self._all_legs = tuple(range(len(self.legs)))
         self._stance_poe_cache: dict[tuple, np.ndarray] = {}
         self._pointers: dict = {}  # cffi pointers to the models, made once (not pickled)
+        # Robot.jacobians' stances seen: stance tuple -> (that tuple, its Jacobian model's
+        # pointer, joints shape); an entry is used only for the very tuple object it was made
+        # from (a float or bool spelling equal to an int stance takes the checks)
+        self._jacobian_stances: dict = {}
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
         state["_pointers"] = {}  # cffi pointers do not pickle; a copy makes its own
+        state["_jacobian_stances"] = {}
         return state
 
     def _leg_ik_models(self) -> tuple:
@@ -642,7 +648,27 @@ class Robot:
         status), status SINGULAR with NaN rows where a reciprocal line is undefined (the foot on
         one of the other two axes). A single call raises ValueError for NaN/inf angles or a bad
         stance and parloco_gen.strider.SingularJacobianError for an undefined line (docs/robots.md)."""
-        return _stance_jacobian.jacobians(self, joints, stance)
+        # One reading of a stance seen before, as C takes it, written out inline (each helper
+        # call costs about a tenth of the C call); anything else, or a reading that C refuses,
+        # takes _stance_jacobian.jacobians, which checks and names the problem.
+        entry = self._jacobian_stances.get(stance) if type(stance) is tuple else None
+        if entry is not None and entry[0] is stance and type(joints) is np.ndarray \
+                and joints.dtype is _FLOAT64 and joints.shape == entry[2]:
+            try:
+                rows = _from_buffer(_DOUBLES, joints)
+                J_x, J_q, x_pointer, q_pointer = _stance_jacobian._jacobians_scratch.buffers
+            except ValueError:  # not C-contiguous
+                rows = None
+            except AttributeError:  # this thread's first call
+                J_x, J_q, x_pointer, q_pointer = _stance_jacobian._new_jacobians_scratch()
+            if rows is not None and _py_jacobians(entry[1], rows, entry[3], stance[0], stance[1], stance[2],
+                                                  x_pointer, q_pointer) == _OK:
+                return J_x.copy(), J_q.copy()  # (copied out of this thread's scratch)
+        result = _stance_jacobian.jacobians(self, joints, stance)
+        if entry is None and type(stance) is tuple and _stance_jacobian.stance_legs(self, stance) is stance:
+            self._jacobian_stances[stance] = (stance, _stance_jacobian.jacobian_model(self, stance)[1],
+                                              (len(self.legs), 3), len(self.legs))
+        return result
 
     def singularity(self, joints, active, stance, tolerance: float = 1e-9):
         """Inverse and forward singularities of a three-leg stance and how to fix them (Ch. 5):
