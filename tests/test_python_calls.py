@@ -364,3 +364,37 @@ def test_robot_jacobians_seen_stance_path_equals_the_general_path_and_keeps_ever
     copy = pickle.loads(pickle.dumps(robot))
     assert copy._jacobian_stances == {}
     np.testing.assert_array_equal(copy.jacobians(joints, stance)[0], general[0])
+
+
+def test_robot_least_squares_pose_seen_stance_path_equals_the_general_path(strider_robot):
+    """Robot.least_squares_pose keeps the int stance tuples it has fitted: a later call with the
+    tuple gives the general path's StancePose bit for bit, its arrays its own, and a float or
+    bool spelling, NaN feet or a pickled robot still take the checks."""
+    import pickle
+
+    from parloco_gen import _stance_fit
+
+    pose, feet, joints = _table_pose_and_joints(strider_robot)
+    robot = Robot.from_description(ROOT / "robots" / "strider.toml")
+    stance = (1, 2, 0)
+    world = np.ascontiguousarray(feet[list(stance)])
+    first = robot.least_squares_pose(joints, stance, world)
+    assert robot._fit_stances[stance][0] is stance
+    second = robot.least_squares_pose(joints, stance, world)
+    general = _stance_fit.least_squares_pose(robot, joints, stance, world)
+    for got in (first, second):
+        np.testing.assert_array_equal(got.pose, general.pose)
+        np.testing.assert_array_equal(got.leg_residuals, general.leg_residuals)
+        assert got.residual == general.residual and got.status == general.status and got.stance == general.stance
+    moved = robot.least_squares_pose(joints + 0.01, stance, world)
+    assert not np.array_equal(moved.pose, second.pose) and not np.shares_memory(moved.pose, second.pose)
+    for spelling in [(1.0, 2, 0), (True, 2, 0)]:
+        with pytest.raises(ValueError):
+            robot.least_squares_pose(joints, spelling, world)
+    bad = world.copy()
+    bad[1, 2] = np.nan
+    with pytest.raises(ValueError):
+        robot.least_squares_pose(joints, stance, bad)
+    copy = pickle.loads(pickle.dumps(robot))
+    assert copy._fit_stances == {}
+    np.testing.assert_array_equal(copy.least_squares_pose(joints, stance, world).pose, general.pose)

@@ -53,6 +53,9 @@ _FLOAT64 = np.dtype(np.float64)
 _leg_ik = lib.parloco_py_leg_rprr_ik  # (src/parloco_gen/_python_calls.c: the foot by value)
 _py_inverse_displacement = lib.parloco_py_robot_inverse_displacement  # (every leg's IK and choice)
 _py_jacobians = lib.parloco_py_stance_jacobians  # (the stance rows read in C)
+_py_fit = lib.parloco_py_stance_least_squares_pose  # (the stance rows read in C)
+_new_object, _set_object = object.__new__, object.__setattr__
+_STATUS_OK = Status.OK
 _py_joint_torques, _py_foot_forces = lib.parloco_py_leg_joint_torques, lib.parloco_py_leg_foot_forces  # (the status returned)
 _UNREACHABLE_F, _SINGULAR_F = float(_UNREACHABLE), float(_SINGULAR)  # the slot codes as written there
 
@@ -156,11 +159,13 @@ class Robot:
         # pointer, joints shape); an entry is used only for the very tuple object it was made
         # from (a float or bool spelling equal to an int stance takes the checks)
         self._jacobian_stances: dict = {}
+        self._fit_stances: dict = {}  # Robot.least_squares_pose's, alike: (tuple, *_stance_fit._fit_legs)
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
         state["_pointers"] = {}  # cffi pointers do not pickle; a copy makes its own
         state["_jacobian_stances"] = {}
+        state["_fit_stances"] = {}
         return state
 
     def _leg_ik_models(self) -> tuple:
@@ -723,7 +728,30 @@ class Robot:
         in C: ``.pose`` (N, 4, 4), ``.leg_residuals`` (N, k), ``.residual`` (N,), ``.status``
         (N,) (OK, SINGULAR, BAD_INPUT; NaN outputs where not OK), nothing raised per item.
         """
-        return _stance_fit.least_squares_pose(self, joints, stance, feet)
+        # One reading of a stance seen before, as C takes it, written out inline (as jacobians)
+        entry = self._fit_stances.get(stance) if type(stance) is tuple else None
+        if entry is not None and entry[0] is stance and type(joints) is np.ndarray and type(feet) is np.ndarray \
+                and joints.shape == entry[6] and feet.shape == entry[7] and joints.dtype is _FLOAT64 \
+                and feet.dtype is _FLOAT64:
+            try:
+                joints_pointer, feet_pointer = _from_buffer(_DOUBLES, joints), _from_buffer(_DOUBLES, feet)
+                out, pose, residuals, out_pointer = _stance_fit._fit_scratch.buffers
+            except ValueError:  # not C-contiguous
+                joints_pointer = None
+            except AttributeError:  # this thread's first call
+                out, pose, residuals, out_pointer = _stance_fit._new_fit_scratch()
+            k = entry[4]
+            if joints_pointer is not None and \
+                    _py_fit(entry[2], joints_pointer, entry[5], entry[3], k, feet_pointer, out_pointer) == _OK:
+                result = _new_object(_stance_fit.StancePose)  # the frozen dataclass, without its __init__
+                _set_object(result, "__dict__", {"pose": pose.copy(), "leg_residuals": residuals[k].copy(),
+                                                 "residual": out.item(16 + k), "status": _STATUS_OK,
+                                                 "stance": entry[1]})
+                return result
+        result = _stance_fit.least_squares_pose(self, joints, stance, feet)
+        if entry is None and type(stance) is tuple and all(type(leg) is int for leg in stance):
+            self._fit_stances[stance] = (stance, *_stance_fit._fit_legs(self, stance))
+        return result
 
     def detect_sensor_faults(self, joints, stance, feet=None, foot_distances=None, tol=1e-6):
         """Which joint reading of a stance is wrong (Sec. 2.4 generalised).
