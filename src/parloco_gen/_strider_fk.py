@@ -433,6 +433,9 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
 _INTC = np.dtype(np.intc)
 
 
+_fk_polynomial = lib.parloco_stance_fk_polynomial
+
+
 def _c_triple(value, c_type, dtype):
     """Three numbers as cffi takes them without a copy (a (3,) ``dtype`` ndarray as a pointer,
     a tuple or list of three as itself), else None."""
@@ -454,8 +457,24 @@ def fk_polynomial(joints, unsensed, geometry=None, base_sides=None, offset=0.0) 
     (theta2, theta3, theta4). Eqs. 2.16-2.17 and the Sylvester elimination
     (parloco_stance_fk_polynomial on STriDER's legs, the polynomial the 2-2-2 solve roots)."""
     strider = _strider_module or _strider()
-    strider._model(geometry)  # raises for a geometry of the wrong type
-    model = stance_poe_pointer(geometry or strider._DEFAULT_GEOMETRY)
+    if geometry is None:
+        geometry = strider._DEFAULT_GEOMETRY
+    elif not isinstance(geometry, strider.Geometry):
+        strider._model(geometry)  # raises the strider module's error for a wrong type
+    model = geometry.__dict__.get("_stance_poe_pointer") or stance_poe_pointer(geometry)
+    if type(joints) is np.ndarray and type(unsensed) is np.ndarray and type(base_sides) is np.ndarray \
+            and type(offset) is float and joints.shape == (3, 3) and joints.dtype is _FLOAT64 \
+            and unsensed.shape == (3,) and unsensed.dtype == _INTC and base_sides.shape == (3,) \
+            and base_sides.dtype is _FLOAT64:  # every input an array as C takes it (inline: a call costs)
+        try:
+            joints_c, unsensed_c, sides_c = (_from_buffer(_DOUBLES, joints), _from_buffer(_INTS, unsensed),
+                                             _from_buffer(_DOUBLES, base_sides))
+        except ValueError:  # not contiguous: the general path below
+            joints_c = None
+        if joints_c is not None:
+            coefficients = np.empty(17)
+            if _fk_polynomial(model, joints_c, unsensed_c, sides_c, offset, _from_buffer(_DOUBLES, coefficients)) == 0:
+                return coefficients  # else the general path below says what is wrong
     joints_pointer = exact_pointer(joints, (3, 3))
     unsensed_c, sides_c = _c_triple(unsensed, _INTS, _INTC), _c_triple(base_sides, _DOUBLES, _FLOAT64)
     if (joints_pointer is not None and unsensed_c is not None and sides_c is not None
