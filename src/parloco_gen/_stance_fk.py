@@ -16,7 +16,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._arrays import double_ptr, exact_pointer, int_ptr
+from ._arrays import _DOUBLES, double_ptr, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
 from ._lazy_record import LazyFields, _new, _set
@@ -342,23 +342,13 @@ def _batch_feet(value, n: int, shape: tuple, name: str):
 _scratch = threading.local()
 _py_forward_displacement = lib.parloco_py_stance_forward_displacement
 _FLOAT64 = np.dtype(np.float64)
+_from_buffer = ffi.from_buffer
 
 
 def _new_scratch():
     out = np.empty(_OUT)
     _scratch.buffers = (out, ffi.from_buffer(_C_DOUBLES, out))
     return _scratch.buffers
-
-
-def _stance_legs(robot, stance) -> tuple:
-    """``stance`` as leg indices: three distinct in-range ints as given, else :func:`_stance`."""
-    if type(stance) is tuple and len(stance) == 3:
-        i, j, k = stance
-        n = len(robot.legs)
-        if type(i) is int and type(j) is int and type(k) is int and 0 <= i < n and 0 <= j < n and 0 <= k < n \
-                and i != j and j != k and i != k:
-            return stance
-    return _stance(robot, stance)
 
 
 def _check_single(readings: list, tolerance, foot_distances, feet, mask) -> None:
@@ -390,12 +380,25 @@ def _readings(q: np.ndarray, entry: _MaskEntry) -> list:
 def forward_displacement(robot, joints, sensed, stance, foot_distances=None, feet=None,
                          tolerance: float = 1e-6):
     """See :meth:`parloco_gen.Robot.forward_displacement`."""
-    legs = _stance_legs(robot, stance)
-    if type(joints) is np.ndarray and joints.dtype is _FLOAT64 and joints.shape == (len(robot.legs), 3):
+    # (the common single call's checks written out inline: each helper call costs ~0.1 us)
+    n_legs = len(robot.legs)
+    legs = None
+    if type(stance) is tuple and len(stance) == 3:  # three distinct in-range ints: the stance itself
+        i, j, k = stance
+        if type(i) is int and type(j) is int and type(k) is int and 0 <= i < n_legs and 0 <= j < n_legs \
+                and 0 <= k < n_legs and i != j and j != k and i != k:
+            legs = stance
+    if legs is None:
+        legs = _stance(robot, stance)
+    if type(joints) is np.ndarray and joints.dtype is _FLOAT64 and joints.shape == (n_legs, 3):
         q = joints
     else:
         q = robot._joints(joints)
-    entry = _mask_entry(robot, sensed, legs)
+    entry = None
+    if type(sensed) is np.ndarray and sensed.dtype is _BOOL and sensed.shape == (n_legs, 3):
+        entry = _MASKS.get((sensed.tobytes(), legs))  # a mask validated before
+    if entry is None:
+        entry = _mask_entry(robot, sensed, legs)
     if q.ndim == 3:
         mask = np.array(entry.mask)
         if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance >= 0):
@@ -409,8 +412,9 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
         return _batch(robot, q, mask, legs, distances, world, tolerance)
     if q.ndim != 2:
         raise ValueError(f"joints must have shape ({robot.n_legs}, 3) or (N, {robot.n_legs}, 3), got {q.shape}")
-    joints_ptr = exact_pointer(q, q.shape)
-    if joints_ptr is None:  # float64 but not C-contiguous
+    try:
+        joints_ptr = _from_buffer(_DOUBLES, q)
+    except ValueError:  # float64 but not C-contiguous
         q = np.ascontiguousarray(q)
         joints_ptr = double_ptr(q)
     # The C solve checks every input (readings, tolerance, feet, mask counts) and refuses a bad
@@ -422,7 +426,12 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
         if foot_distances is not None:
             distances_ptr = double_ptr(_distances(foot_distances))
     if feet is not None:
-        world_ptr = exact_pointer(feet, (3, 3))
+        world_ptr = None
+        if type(feet) is np.ndarray and feet.shape == (3, 3) and feet.dtype is _FLOAT64:
+            try:
+                world_ptr = _from_buffer(_DOUBLES, feet)
+            except ValueError:  # not C-contiguous
+                pass
         if world_ptr is None:  # not a float64 (3, 3) array: checked (in order) and converted first
             _check_single(_readings(q, entry), tolerance, foot_distances, feet, entry.mask)
             world_ptr = double_ptr(_world_feet(feet))
@@ -431,7 +440,8 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
     except AttributeError:
         out, out_ptr = _new_scratch()
     i, j, k = legs
-    status = _py_forward_displacement(robot._stance_poe_pointer(legs), joints_ptr, robot.n_legs, i, j, k,
+    status = _py_forward_displacement(robot._pointers.get(legs) or robot._stance_poe_pointer(legs), joints_ptr,
+                                      n_legs, i, j, k,
                                       entry.c_mask_pointer,
                                       distances_ptr, world_ptr, float(tolerance), out_ptr)
     if status == _BAD_INPUT:
