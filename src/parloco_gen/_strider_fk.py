@@ -225,7 +225,7 @@ class _Buffers:
 
 _STATUS = {int(s): s for s in Status}
 _new_tuple = tuple.__new__
-_new_object = object.__new__
+_new_object, _set_object = object.__new__, object.__setattr__
 
 
 def _build_solutions(n, poses, joints, feet, residuals, stable, pose_index, n_poses):
@@ -246,9 +246,9 @@ def _build_solutions(n, poses, joints, feet, residuals, stable, pose_index, n_po
 def _make_result(total, closest, consistent, status, mask, case, builder, arguments) -> FKResult:
     """FKResult of one item, its solutions and poses left to first access: builder(*arguments)
     gives them (FKResult.__getattr__)."""
-    result = _new_object(FKResult)  # a frozen dataclass: fill its fields without __setattr__
-    result.__dict__.update(total=total, case=case, closest=closest, status=_STATUS[status], sensed=mask,
-                           consistent=bool(consistent), _raw=(builder, arguments))
+    result = _new_object(FKResult)  # a frozen dataclass: its fields set without __setattr__
+    _set_object(result, "__dict__", {"total": total, "case": case, "closest": closest, "status": _STATUS[status],
+                                     "sensed": mask, "consistent": bool(consistent), "_raw": (builder, arguments)})
     return result
 
 
@@ -379,24 +379,36 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
     elif not isinstance(geometry, strider.Geometry):
         strider._model(geometry)  # raises the strider module's error for a wrong type
     model = geometry.__dict__.get("_stance_poe_pointer") or stance_poe_pointer(geometry)
-    mask_entry = _validated_mask(sensed)
+    # (the caches' lookups and the common single call written out inline: a call costs ~0.1 us)
+    mask_entry = _RAW_MASKS.get((sensed.dtype.char, sensed.shape, sensed.tobytes())) \
+        if type(sensed) is np.ndarray else None
+    if mask_entry is None:
+        mask_entry = _validated_mask(sensed)
     mask, c_mask = mask_entry[0], mask_entry[1]
-    sides_pointer = _sides_pointer(base_sides, mask)
-    try:
-        tolerance = float(tolerance)
-    except (TypeError, ValueError):
-        raise ValueError(f"tolerance must be a finite non-negative length, got {tolerance!r}") from None
+    sides_pointer = _SIDES.get(base_sides.tobytes()) if type(base_sides) is np.ndarray else None
+    if sides_pointer is None:
+        sides_pointer = _sides_pointer(base_sides, mask)
+    if type(tolerance) is not float:
+        try:
+            tolerance = float(tolerance)
+        except (TypeError, ValueError):
+            raise ValueError(f"tolerance must be a finite non-negative length, got {tolerance!r}") from None
     if not 0.0 <= tolerance < math.inf:
         raise ValueError(f"tolerance must be a finite non-negative length, got {tolerance!r}")
     if type(joints) is np.ndarray and joints.shape == (3, 3) and joints.dtype is _FLOAT64:
         try:  # one reading as a C-contiguous float64 array: C checks the sensed entries
             pointer = _from_buffer(_DOUBLES, joints)
+            doubles, ints, outputs = _scratch.buffers
         except (TypeError, ValueError):  # not C-contiguous
-            pass
-        else:
-            result = _forward_one(model, pointer, mask_entry, sides_pointer, tolerance)
-            if result is not None:
-                return result
+            pointer = None
+        except AttributeError:  # this thread's first call
+            doubles, ints, outputs = _new_scratch()
+        if pointer is not None:  # (as _forward_one)
+            status = _solve(model, pointer, mask_entry[3], sides_pointer, _NULL, tolerance, *outputs)
+            if status != 3:  # PARLOCO_BAD_INPUT: the checks below name the argument
+                head = ints.tolist()
+                return _make_result(head[_COUNT_AT + 1], doubles.item(_CLOSEST_AT), head[_N_POSES_AT + 1], status,
+                                    mask, mask_entry[2], _single_solutions, (head[_COUNT_AT], doubles.copy(), head))
     values = _joints(joints, mask)  # raises for a bad sensed reading
     if values.ndim == 2:
         result = _forward_one(model, double_ptr(values), mask_entry, sides_pointer, tolerance)
