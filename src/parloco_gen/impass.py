@@ -158,6 +158,29 @@ def _contact(contact) -> int:
         raise ValueError(f"contact must be one of {sorted(CONTACTS)}, got {contact!r}") from None
 
 
+def _setup(contact, geometry: Optional[Geometry], spoke_difference, contact_distance) -> tuple:
+    """(geometry, contact code, topology constant) of a call, validated: the common one (default
+    geometry, parallel contact, a float spoke difference within PARLOCO_IMPASS_MAX_LENGTH) read
+    off directly, any other through _geometry, _contact and _topology (in that order)."""
+    if geometry is None and type(contact) is str and contact == "parallel" and contact_distance is None \
+            and type(spoke_difference) is float and -1e6 <= spoke_difference <= 1e6:
+        return _DEFAULT_GEOMETRY, _PARALLEL, spoke_difference
+    geo = _geometry(geometry)
+    code = _contact(contact)
+    return geo, code, _topology(contact, geo, spoke_difference, contact_distance)
+
+
+def _fresh_pointer(value, shape: tuple):
+    """(value, its cffi pointer) when ``value`` is a C-contiguous float64 ndarray of ``shape``
+    (no copy), else (None, None)."""
+    if type(value) is np.ndarray and value.shape == shape and value.dtype is _FLOAT64:
+        try:
+            return value, _from_buffer(_DOUBLES, value)
+        except ValueError:  # not C-contiguous
+            pass
+    return None, None
+
+
 def _topology(contact: str, geometry: Geometry, spoke_difference, contact_distance) -> float:
     """The topology constant passed to C: dd (parallel) or e (skew), validated."""
     if contact == "parallel":
@@ -368,14 +391,15 @@ def virtual_serial_pose(virtual_joints, contact: str = "parallel",
     ``virtual_joints``: (Theta1, D2, gamma) or (Theta1, Theta2, gamma); (N, 3) gives (N, 4, 4)
     computed in one C loop.
     """
-    geo = _geometry(geometry)
-    code = _contact(contact)
-    topology = _topology(contact, geo, spoke_difference, contact_distance)
-    virtual = as_array(virtual_joints, "virtual_joints", (3,))
+    geo, code, topology = _setup(contact, geometry, spoke_difference, contact_distance)
+    virtual, virtual_ptr = _fresh_pointer(virtual_joints, (3,))
+    if virtual is None:
+        virtual = as_array(virtual_joints, "virtual_joints", (3,))
+        virtual_ptr = double_ptr(virtual) if virtual.ndim == 1 else None
     if virtual.ndim == 1:  # the C checks the joints; Python names the problem when it fails
         pose = np.empty((4, 4))
-        status = lib.parloco_impass_virtual_serial_pose(geo._ptr, code, topology, double_ptr(virtual),  # type: ignore[attr-defined]
-                                                        double_ptr(pose))
+        status = lib.parloco_impass_virtual_serial_pose(geo._ptr, code, topology, virtual_ptr,  # type: ignore[attr-defined]
+                                                        _from_buffer(_DOUBLES, pose))
         if status != Status.OK:
             _check_virtual(virtual)
             raise ValueError(f"virtual_serial_pose: invalid input ({Status(status).name})")
@@ -396,15 +420,16 @@ def actual_joints(virtual_joints, contact: str = "parallel", geometry: Optional[
     """(theta, d1, d2) from the virtual joints: theta = gamma, d1,2 = D2 +- dd/2 (parallel);
     theta = gamma + Theta2/2 + pi/6, d1 = 2r sin(pi/3 - Theta2/2), d2 = 2r cos(pi/6 - Theta2/2)
     (skew, r = sqrt(e^2 - l_a^2)/sqrt(3)). theta in (-pi, pi]."""
-    geo = _geometry(geometry)
-    code = _contact(contact)
-    topology = _topology(contact, geo, spoke_difference, contact_distance)
-    virtual = as_array(virtual_joints, "virtual_joints", (3,))
-    if virtual.ndim != 1:
-        raise ValueError(f"virtual_joints must have shape (3,), got {virtual.shape}")
+    geo, code, topology = _setup(contact, geometry, spoke_difference, contact_distance)
+    virtual, virtual_ptr = _fresh_pointer(virtual_joints, (3,))
+    if virtual is None:
+        virtual = as_array(virtual_joints, "virtual_joints", (3,))
+        if virtual.ndim != 1:
+            raise ValueError(f"virtual_joints must have shape (3,), got {virtual.shape}")
+        virtual_ptr = double_ptr(virtual)
     joints = np.empty(3)
-    status = lib.parloco_impass_actual_joints(geo._ptr, code, topology, double_ptr(virtual),  # type: ignore[attr-defined]
-                                              double_ptr(joints))
+    status = lib.parloco_impass_actual_joints(geo._ptr, code, topology, virtual_ptr,  # type: ignore[attr-defined]
+                                              _from_buffer(_DOUBLES, joints))
     if status != Status.OK:  # the C checks the joints; Python names the problem
         _check_virtual(virtual)
         raise ValueError(f"actual_joints: invalid input ({Status(status).name})")
@@ -422,15 +447,16 @@ def joints_from_pose(pose, contact: str = "parallel", geometry: Optional[Geometr
                      spoke_difference=None, contact_distance=None) -> np.ndarray:
     """Eq. 9.26: (theta, d1, d2) read off a pose of the virtual model, the spokes running hub
     to tip (d1 = |H1 P1| >= 0, d2 signed along its spoke). ValueError for a non-rigid pose."""
-    geo = _geometry(geometry)
-    code = _contact(contact)
-    topology = _topology(contact, geo, spoke_difference, contact_distance)
-    pose_array = as_array(pose, "pose", (4, 4))
-    if pose_array.ndim != 2:
-        raise ValueError(f"pose must have shape (4, 4), got {pose_array.shape}")
+    geo, code, topology = _setup(contact, geometry, spoke_difference, contact_distance)
+    pose_array, pose_ptr = _fresh_pointer(pose, (4, 4))
+    if pose_array is None:
+        pose_array = as_array(pose, "pose", (4, 4))
+        if pose_array.ndim != 2:
+            raise ValueError(f"pose must have shape (4, 4), got {pose_array.shape}")
+        pose_ptr = double_ptr(pose_array)
     joints = np.empty(3)
     status = lib.parloco_impass_joints_from_pose(geo._ptr, code, topology,  # type: ignore[attr-defined]
-                                                 double_ptr(pose_array), double_ptr(joints))
+                                                 pose_ptr, _from_buffer(_DOUBLES, joints))
     if status != Status.OK:
         from ._arrays import require_rigid
 
@@ -569,6 +595,8 @@ _ORDERED.update({(b, a): (a, b) for (a, b) in list(_ORDERED)})
 #: TARGETS order), for the pairs solved in closed form.
 _CLOSED_FORM_PAIRS = {given: (_PAIRS[names], *names) for given, names in _ORDERED.items() if names in _PAIRS}
 _PARALLEL = CONTACTS["parallel"]
+_FLOAT64 = np.dtype(np.float64)
+_from_buffer = ffi.from_buffer
 
 
 def _target_pair(targets) -> tuple[tuple[str, str], list]:
