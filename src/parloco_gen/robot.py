@@ -35,6 +35,18 @@ _OK, _UNREACHABLE, _SINGULAR, _BAD_INPUT = (int(Status.OK), int(Status.UNREACHAB
                                             int(Status.SINGULAR), int(Status.BAD_INPUT))
 _IDENTITY = np.eye(4)
 _IDENTITY.flags.writeable = False
+_IDENTITY_POINTER = ffi.from_buffer("double[]", _IDENTITY)  # (read-only: C only reads it)
+# A single call's status word, per thread (cffi releases the GIL during the call); read right
+# after the call that writes it
+_status_local = threading.local()
+
+
+def _status_scratch():
+    try:
+        return _status_local.word
+    except AttributeError:
+        _status_local.word = ffi.new("int *")
+        return _status_local.word
 _from_buffer = ffi.from_buffer
 # General 3R legs: as many branches as the C solver finds (at most 4), in its order (sorted by
 # theta1, then theta2, then theta3), so a label names a position in that order, not a geometric
@@ -263,13 +275,17 @@ class Robot:
         """Feet in the world frame, (n_legs, 3) [m], for ``joints`` (n_legs, 3) and the base's
         pose (4, 4) (identity by default). With leading dimensions (N, n_legs, 3) (and poses
         (4, 4) or (N, 4, 4)) the loop runs in C and returns (feet (N, n_legs, 3), status (N,))."""
-        joints_ptr = exact_pointer(joints, (self.n_legs, 3))
-        pose_ptr = exact_pointer(_IDENTITY if pose is None else pose, (4, 4))
+        n_legs = len(self.legs)
+        joints_ptr = exact_pointer(joints, (n_legs, 3))
+        pose_ptr = _IDENTITY_POINTER if pose is None else exact_pointer(pose, (4, 4))
         if joints_ptr is not None and pose_ptr is not None:  # one reading, as C takes it
-            feet = np.empty((self.n_legs, 3))
-            status = ffi.new("int *")
-            lib.parloco_leg_feet_batch(1, self.n_legs, self._poe_pointer(), pose_ptr, 0, joints_ptr,
-                                       _from_buffer(_DOUBLES, feet), status)
+            feet = np.empty((n_legs, 3))
+            try:
+                status = _status_local.word
+            except AttributeError:  # this thread's first call
+                status = _status_scratch()
+            lib.parloco_leg_feet_batch(1, n_legs, self._pointers.get("poe") or self._poe_pointer(), pose_ptr, 0,
+                                       joints_ptr, _from_buffer(_DOUBLES, feet), status)
             if status[0] == _OK:
                 return feet  # else: the checks below name the bad argument
         q = self._joints(joints)
@@ -299,13 +315,20 @@ class Robot:
     def foot_jacobian(self, leg, joints):
         """d(foot in base)/d(joints) of one leg, (3, 3) [m/rad], column j for joint j; joints
         (3,) of that leg. With (N, 3): (jacobians (N, 3, 3), status (N,))."""
-        leg = self.leg(leg)
+        legs = self.legs
+        leg = legs[leg] if type(leg) is int and 0 <= leg < len(legs) else self.leg(leg)
         joints_ptr = exact_pointer(joints, (3,))
         if joints_ptr is not None:  # one leg's reading, as C takes it
             jacobian = np.empty((3, 3))
-            status = ffi.new("int *")
-            lib.parloco_leg_jacobians_batch(1, 1, _from_buffer(_DOUBLES, leg._poe), joints_ptr,
-                                            _from_buffer(_DOUBLES, jacobian), status)
+            try:
+                status = _status_local.word
+            except AttributeError:  # this thread's first call
+                status = _status_scratch()
+            kept = self._pointers.get("leg poe")
+            if kept is None or kept[0] is not legs:  # each leg's model pointer, made once
+                kept = self._pointers["leg poe"] = (legs, tuple(_from_buffer(_DOUBLES, l._poe) for l in legs))
+            lib.parloco_leg_jacobians_batch(1, 1, kept[1][leg.index], joints_ptr, _from_buffer(_DOUBLES, jacobian),
+                                            status)
             if status[0] == _OK:
                 return jacobian
         q = _as_float(joints, "joints")
@@ -379,7 +402,8 @@ class Robot:
         values_ptr = exact_pointer(values, (n_legs, 3))
         if joints_ptr is not None and values_ptr is not None:  # one reading, as C takes it
             result = np.empty((n_legs, 3))
-            if single(self._poe_pointer(), n_legs, joints_ptr, values_ptr, _from_buffer(_DOUBLES, result)) == _OK:
+            if single(self._pointers.get("poe") or self._poe_pointer(), n_legs, joints_ptr, values_ptr,
+                      _from_buffer(_DOUBLES, result)) == _OK:
                 return result
         q = self._joints(joints)
         v = _as_float(values, name)
