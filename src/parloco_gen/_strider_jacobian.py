@@ -41,6 +41,7 @@ import numpy as np
 from . import _line_geometry as lg
 from ._arrays import (
     _DOUBLES,
+    _FLOAT64,
     Batch,
     as_array,
     double_ptr,
@@ -226,6 +227,9 @@ def _inverse_singular(J_q: np.ndarray, geometry: Geometry | None, tolerance: flo
 # Jacobians, joint rates, body twist, conditioning
 # ---------------------------------------------------------------------------------------
 
+_DEFAULT_MODEL_POINTER: list = []  # the default geometry's stance model pointer, once made
+
+
 def jacobians(joints, geometry: Geometry | None = None):
     """Screw-based Jacobians (Eq. 4.10): ``(J_x (9, 6), J_q (9,))`` in the body frame.
 
@@ -241,9 +245,19 @@ def jacobians(joints, geometry: Geometry | None = None):
     """
     # The general stance kernel (Robot.jacobians, parloco_stance_jacobians) on STriDER's robot:
     # its rows are Eqs. 4.7-4.9 wherever the reciprocal line is unique.
-    geometry = _geometry(geometry)
-    poe = stance_model_pointer(geometry)
-    joints_pointer = exact_pointer(joints, (3, 3))
+    if geometry is None and _DEFAULT_MODEL_POINTER:  # (the default geometry's, kept: no helper calls)
+        geometry, poe = _DEFAULT_GEOMETRY, _DEFAULT_MODEL_POINTER[0]
+    else:
+        geometry = _geometry(geometry)
+        poe = stance_model_pointer(geometry)
+        if geometry is _DEFAULT_GEOMETRY and not _DEFAULT_MODEL_POINTER:
+            _DEFAULT_MODEL_POINTER.append(poe)
+    joints_pointer = None
+    if type(joints) is np.ndarray and joints.shape == (3, 3) and joints.dtype is _FLOAT64:
+        try:
+            joints_pointer = _from_buffer(_DOUBLES, joints)
+        except ValueError:  # not C-contiguous
+            pass
     if joints_pointer is not None:  # one configuration as C takes it
         J_x, J_q = np.empty((9, 6)), np.empty(9)
         if lib.parloco_stance_jacobians(poe, joints_pointer, _from_buffer(_DOUBLES, J_x),
