@@ -64,10 +64,11 @@ WHY_MISSES = {
     "impass.forward_kinematics": "the cffi call and one copy of the 53 outputs; the fields are decoded when read",
     "strider.forward_displacement": "FKResult with one FKSolution per real solution (6 here), each with its "
                                     "arrays, and the distinct poses",
-    "Robot.forward_displacement": "the joints' and feet's cffi pointers (~0.4 us each), the stance and cached-mask "
-                                  "checks (~0.8 us), the result with one copy of the outputs (~0.9 us; its fields "
-                                  "are decoded when read), and the C solve runs ~1 us slower between Python's "
-                                  "work than in the C loop (cold caches)",
+    "Robot.forward_displacement": "Python's own work is ~25k instructions (~3 us: the joints' and feet's cffi "
+                                  "pointers, the inline stance and cached-mask checks, the 11-argument call, one copy "
+                                  "of the outputs into the result, whose fields are decoded when read); the C solve "
+                                  "(121k instructions, the same count in both) runs slower between Python's work than "
+                                  "in the C loop, which repeats one input (cold caches, branch predictors)",
     "Robot.leg_inverse_kinematics": "4 Branch NamedTuples (~0.35 us each: tuple.__new__ of a tuple subclass, "
                                     "~2.7k instructions under callgrind), each with its own joints array (~0.2 us "
                                     "each, a numpy copy), the 12 slot flags as floats, the foot's checks and the "
