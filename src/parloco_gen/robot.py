@@ -35,6 +35,18 @@ _OK, _UNREACHABLE, _SINGULAR, _BAD_INPUT = (int(Status.OK), int(Status.UNREACHAB
                                             int(Status.SINGULAR), int(Status.BAD_INPUT))
 _IDENTITY = np.eye(4)
 _IDENTITY.flags.writeable = False
+_IDENTITY_POINTER = ffi.from_buffer("double[]", _IDENTITY)  # (read-only: C only reads it)
+# A single call's status word, per thread (cffi releases the GIL during the call); read right
+# after the call that writes it
+_status_local = threading.local()
+
+
+def _status_scratch():
+    try:
+        return _status_local.word
+    except AttributeError:
+        _status_local.word = ffi.new("int *")
+        return _status_local.word
 _from_buffer = ffi.from_buffer
 # General 3R legs: as many branches as the C solver finds (at most 4), in its order (sorted by
 # theta1, then theta2, then theta3), so a label names a position in that order, not a geometric
@@ -52,6 +64,10 @@ _new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-le
 _FLOAT64 = np.dtype(np.float64)
 _leg_ik = lib.parloco_py_leg_rprr_ik  # (src/parloco_gen/_python_calls.c: the foot by value)
 _py_inverse_displacement = lib.parloco_py_robot_inverse_displacement  # (every leg's IK and choice)
+_py_jacobians = lib.parloco_py_stance_jacobians  # (the stance rows read in C)
+_py_fit = lib.parloco_py_stance_least_squares_pose  # (the stance rows read in C)
+_new_object, _set_object = object.__new__, object.__setattr__
+_STATUS_OK = Status.OK
 _py_joint_torques, _py_foot_forces = lib.parloco_py_leg_joint_torques, lib.parloco_py_leg_foot_forces  # (the status returned)
 _UNREACHABLE_F, _SINGULAR_F = float(_UNREACHABLE), float(_SINGULAR)  # the slot codes as written there
 
@@ -151,10 +167,17 @@ class Robot:
         self._all_legs = tuple(range(len(self.legs)))
         self._stance_poe_cache: dict[tuple, np.ndarray] = {}
         self._pointers: dict = {}  # cffi pointers to the models, made once (not pickled)
+        # Robot.jacobians' stances seen: stance tuple -> (that tuple, its Jacobian model's
+        # pointer, joints shape); an entry is used only for the very tuple object it was made
+        # from (a float or bool spelling equal to an int stance takes the checks)
+        self._jacobian_stances: dict = {}
+        self._fit_stances: dict = {}  # Robot.least_squares_pose's, alike: (tuple, *_stance_fit._fit_legs)
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
         state["_pointers"] = {}  # cffi pointers do not pickle; a copy makes its own
+        state["_jacobian_stances"] = {}
+        state["_fit_stances"] = {}
         return state
 
     def _leg_ik_models(self) -> tuple:
@@ -252,13 +275,17 @@ class Robot:
         """Feet in the world frame, (n_legs, 3) [m], for ``joints`` (n_legs, 3) and the base's
         pose (4, 4) (identity by default). With leading dimensions (N, n_legs, 3) (and poses
         (4, 4) or (N, 4, 4)) the loop runs in C and returns (feet (N, n_legs, 3), status (N,))."""
-        joints_ptr = exact_pointer(joints, (self.n_legs, 3))
-        pose_ptr = exact_pointer(_IDENTITY if pose is None else pose, (4, 4))
+        n_legs = len(self.legs)
+        joints_ptr = exact_pointer(joints, (n_legs, 3))
+        pose_ptr = _IDENTITY_POINTER if pose is None else exact_pointer(pose, (4, 4))
         if joints_ptr is not None and pose_ptr is not None:  # one reading, as C takes it
-            feet = np.empty((self.n_legs, 3))
-            status = ffi.new("int *")
-            lib.parloco_leg_feet_batch(1, self.n_legs, self._poe_pointer(), pose_ptr, 0, joints_ptr,
-                                       _from_buffer(_DOUBLES, feet), status)
+            feet = np.empty((n_legs, 3))
+            try:
+                status = _status_local.word
+            except AttributeError:  # this thread's first call
+                status = _status_scratch()
+            lib.parloco_leg_feet_batch(1, n_legs, self._pointers.get("poe") or self._poe_pointer(), pose_ptr, 0,
+                                       joints_ptr, _from_buffer(_DOUBLES, feet), status)
             if status[0] == _OK:
                 return feet  # else: the checks below name the bad argument
         q = self._joints(joints)
@@ -288,13 +315,20 @@ class Robot:
     def foot_jacobian(self, leg, joints):
         """d(foot in base)/d(joints) of one leg, (3, 3) [m/rad], column j for joint j; joints
         (3,) of that leg. With (N, 3): (jacobians (N, 3, 3), status (N,))."""
-        leg = self.leg(leg)
+        legs = self.legs
+        leg = legs[leg] if type(leg) is int and 0 <= leg < len(legs) else self.leg(leg)
         joints_ptr = exact_pointer(joints, (3,))
         if joints_ptr is not None:  # one leg's reading, as C takes it
             jacobian = np.empty((3, 3))
-            status = ffi.new("int *")
-            lib.parloco_leg_jacobians_batch(1, 1, _from_buffer(_DOUBLES, leg._poe), joints_ptr,
-                                            _from_buffer(_DOUBLES, jacobian), status)
+            try:
+                status = _status_local.word
+            except AttributeError:  # this thread's first call
+                status = _status_scratch()
+            kept = self._pointers.get("leg poe")
+            if kept is None or kept[0] is not legs:  # each leg's model pointer, made once
+                kept = self._pointers["leg poe"] = (legs, tuple(_from_buffer(_DOUBLES, l._poe) for l in legs))
+            lib.parloco_leg_jacobians_batch(1, 1, kept[1][leg.index], joints_ptr, _from_buffer(_DOUBLES, jacobian),
+                                            status)
             if status[0] == _OK:
                 return jacobian
         q = _as_float(joints, "joints")
@@ -368,7 +402,8 @@ class Robot:
         values_ptr = exact_pointer(values, (n_legs, 3))
         if joints_ptr is not None and values_ptr is not None:  # one reading, as C takes it
             result = np.empty((n_legs, 3))
-            if single(self._poe_pointer(), n_legs, joints_ptr, values_ptr, _from_buffer(_DOUBLES, result)) == _OK:
+            if single(self._pointers.get("poe") or self._poe_pointer(), n_legs, joints_ptr, values_ptr,
+                      _from_buffer(_DOUBLES, result)) == _OK:
                 return result
         q = self._joints(joints)
         v = _as_float(values, name)
@@ -642,7 +677,27 @@ class Robot:
         status), status SINGULAR with NaN rows where a reciprocal line is undefined (the foot on
         one of the other two axes). A single call raises ValueError for NaN/inf angles or a bad
         stance and parloco_gen.strider.SingularJacobianError for an undefined line (docs/robots.md)."""
-        return _stance_jacobian.jacobians(self, joints, stance)
+        # One reading of a stance seen before, as C takes it, written out inline (each helper
+        # call costs about a tenth of the C call); anything else, or a reading that C refuses,
+        # takes _stance_jacobian.jacobians, which checks and names the problem.
+        entry = self._jacobian_stances.get(stance) if type(stance) is tuple else None
+        if entry is not None and entry[0] is stance and type(joints) is np.ndarray \
+                and joints.dtype is _FLOAT64 and joints.shape == entry[2]:
+            try:
+                rows = _from_buffer(_DOUBLES, joints)
+                J_x, J_q, x_pointer, q_pointer = _stance_jacobian._jacobians_scratch.buffers
+            except ValueError:  # not C-contiguous
+                rows = None
+            except AttributeError:  # this thread's first call
+                J_x, J_q, x_pointer, q_pointer = _stance_jacobian._new_jacobians_scratch()
+            if rows is not None and _py_jacobians(entry[1], rows, entry[3], stance[0], stance[1], stance[2],
+                                                  x_pointer, q_pointer) == _OK:
+                return J_x.copy(), J_q.copy()  # (copied out of this thread's scratch)
+        result = _stance_jacobian.jacobians(self, joints, stance)
+        if entry is None and type(stance) is tuple and _stance_jacobian.stance_legs(self, stance) is stance:
+            self._jacobian_stances[stance] = (stance, _stance_jacobian.jacobian_model(self, stance)[1],
+                                              (len(self.legs), 3), len(self.legs))
+        return result
 
     def singularity(self, joints, active, stance, tolerance: float = 1e-9):
         """Inverse and forward singularities of a three-leg stance and how to fix them (Ch. 5):
@@ -697,7 +752,30 @@ class Robot:
         in C: ``.pose`` (N, 4, 4), ``.leg_residuals`` (N, k), ``.residual`` (N,), ``.status``
         (N,) (OK, SINGULAR, BAD_INPUT; NaN outputs where not OK), nothing raised per item.
         """
-        return _stance_fit.least_squares_pose(self, joints, stance, feet)
+        # One reading of a stance seen before, as C takes it, written out inline (as jacobians)
+        entry = self._fit_stances.get(stance) if type(stance) is tuple else None
+        if entry is not None and entry[0] is stance and type(joints) is np.ndarray and type(feet) is np.ndarray \
+                and joints.shape == entry[6] and feet.shape == entry[7] and joints.dtype is _FLOAT64 \
+                and feet.dtype is _FLOAT64:
+            try:
+                joints_pointer, feet_pointer = _from_buffer(_DOUBLES, joints), _from_buffer(_DOUBLES, feet)
+                out, pose, residuals, out_pointer = _stance_fit._fit_scratch.buffers
+            except ValueError:  # not C-contiguous
+                joints_pointer = None
+            except AttributeError:  # this thread's first call
+                out, pose, residuals, out_pointer = _stance_fit._new_fit_scratch()
+            k = entry[4]
+            if joints_pointer is not None and \
+                    _py_fit(entry[2], joints_pointer, entry[5], entry[3], k, feet_pointer, out_pointer) == _OK:
+                result = _new_object(_stance_fit.StancePose)  # the frozen dataclass, without its __init__
+                _set_object(result, "__dict__", {"pose": pose.copy(), "leg_residuals": residuals[k].copy(),
+                                                 "residual": out.item(16 + k), "status": _STATUS_OK,
+                                                 "stance": entry[1]})
+                return result
+        result = _stance_fit.least_squares_pose(self, joints, stance, feet)
+        if entry is None and type(stance) is tuple and all(type(leg) is int for leg in stance):
+            self._fit_stances[stance] = (stance, *_stance_fit._fit_legs(self, stance))
+        return result
 
     def detect_sensor_faults(self, joints, stance, feet=None, foot_distances=None, tol=1e-6):
         """Which joint reading of a stance is wrong (Sec. 2.4 generalised).
