@@ -390,3 +390,21 @@ def test_robot_copies_and_pickles_and_a_copy_computes_the_same():
         assert [b.branch for b in clone.leg_inverse_kinematics(1, foot)] == \
             [b.branch for b in robot.leg_inverse_kinematics(1, foot)]
     assert dataclasses.asdict(robot.legs[0])["name"] == robot.legs[0].name
+
+
+def test_robot_state_without_the_newer_caches_unpickles_and_computes():
+    """A Robot's pickled state from before a per-stance cache existed (no such key) restores to
+    a Robot whose calls work: __setstate__ starts the missing caches empty."""
+    import pickle
+
+    robot = _robot(seed=4)
+    state = robot.__getstate__()
+    for cache in ("_pointers", "_jacobian_stances", "_fit_stances"):
+        del state[cache]
+    clone = pickle.loads(pickle.dumps(robot))
+    clone.__setstate__(state)
+    q = np.random.default_rng(4).uniform(-1.0, 1.0, (robot.n_legs, 3))
+    np.testing.assert_array_equal(clone.feet_from_joints(q), robot.feet_from_joints(q))
+    stance = (0, 1, 2)
+    for a, b in zip(clone.jacobians(q, stance), robot.jacobians(q, stance)):
+        np.testing.assert_array_equal(a, b)

@@ -180,6 +180,12 @@ class Robot:
         state["_fit_stances"] = {}
         return state
 
+    def __setstate__(self, state: dict) -> None:
+        # a Robot pickled by an older parloco_gen lacks the newer caches: they start empty
+        for cache in ("_pointers", "_jacobian_stances", "_fit_stances"):
+            state.setdefault(cache, {})
+        self.__dict__.update(state)
+
     def _leg_ik_models(self) -> tuple:
         """Per leg, a cffi pointer to its model, R⊥R∥R constants and limits, contiguous, as
         parloco_py_leg_rprr_ik takes them (None for a general 3R leg); made once, kept with
