@@ -98,8 +98,12 @@ def determinant_program(p_symbols, p_degree: int, r_symbols, r_degree: int,
                         determinant: sp.Expr, prefix: str = "poly") -> PolyProgram:
     """A polynomial program for ``determinant`` (homogeneous in the p's and in the r's).
 
-    Grouped as sum over r-monomials of (r-monomial) * (its coefficient, a combination of
-    p-monomials): every p-monomial and r-monomial is built once by convolutions of pairs.
+    Grouped as a sum over r-monomials of (r-monomial) * (its coefficient, a combination of
+    p-monomials), nested by the r-monomials' last factor (Horner-like):
+    sum_j r_j * (sum_{m'} m' * c_{m' r_j}) over the r-monomials m' r_j whose highest r is r_j,
+    so that each combination is multiplied by an input r (degree r_degree) instead of by a
+    built r-monomial (its full degree): for the degree-16 polynomial 3056 flops instead of
+    4236. Every p-monomial (and r-monomial left) is built once by convolutions of pairs.
     """
     degrees = {str(s): p_degree for s in p_symbols}
     degrees.update({str(s): r_degree for s in r_symbols})
@@ -130,13 +134,22 @@ def determinant_program(p_symbols, p_degree: int, r_symbols, r_degree: int,
     by_r: dict[tuple, list] = {}
     for exponents, coefficient in sorted(poly.terms()):
         by_r.setdefault(exponents[n_p:], []).append((exponents[:n_p], coefficient))
-    final_terms = []
+    by_top: dict[int, list] = {}
     for k, (r_exp, p_terms) in enumerate(sorted(by_r.items())):
         combo_terms = tuple((int(c), monomial(tuple(p_symbols), p_exp), None) for p_exp, c in p_terms)
         combo = f"{prefix}_c{k}"
         degrees[combo] = max(degrees[t[1]] for t in combo_terms)
         ops.append(PolyOp(combo, combo_terms))
-        final_terms.append((1, monomial(tuple(r_symbols), r_exp), combo))
+        top = max(i for i, e in enumerate(r_exp) if e > 0)
+        rest = tuple(e - (i == top) for i, e in enumerate(r_exp))
+        by_top.setdefault(top, []).append(
+            (1, monomial(tuple(r_symbols), rest), combo) if any(rest) else (1, combo, None))
+    final_terms = []
+    for top, terms in sorted(by_top.items()):
+        nested = f"{prefix}_w{top}"
+        degrees[nested] = max(degrees[a] + (degrees[b] if b is not None else 0) for _, a, b in terms)
+        ops.append(PolyOp(nested, tuple(terms)))
+        final_terms.append((1, str(r_symbols[top]), nested))
     degrees[f"{prefix}_det"] = max(degrees[a] + degrees[b] for _, a, b in final_terms)
     ops.append(PolyOp(f"{prefix}_det", tuple(final_terms)))
     inputs = tuple((str(s), p_degree) for s in p_symbols) + tuple((str(s), r_degree) for s in r_symbols)
