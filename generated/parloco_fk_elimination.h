@@ -67,7 +67,7 @@ void parloco_fk_loop_coefficients(const double circle_i[9], const double circle_
  * R(t1, t2) = Res_{t3}(E2, E3) from 2x2 minors, degree 4 in t1 and in t2.
  *
  * Implements thesis Eq. 2.17 and Sylvester's dialytic elimination [7], first step.
- * Total ops: 1229.
+ * Total ops: 344.
  *
  * @param[in]  a2 a_jk of loop 2 -> 3 (t2^j t3^k) (9 doubles)
  * @param[in]  a3 a_jk of loop 3 -> 1 (t3^j t1^k) (9 doubles)

@@ -181,6 +181,18 @@ def test_the_generated_program_equals_the_symbolic_determinant():
     assert [sp.nsimplify(x) for x in got] == list(expected) + [0] * (len(got) - len(expected))
 
 
+def test_the_factored_resultant_grid_equals_the_expanded_resultant():
+    """R(t1, t2) as convolutions of the 2x2 minors is Res_{t3}(E2, E3) expanded, coefficient by
+    coefficient (symbolically)."""
+    a2 = sp.symbols("a2_0:9", real=True)
+    a3 = sp.symbols("a3_0:9", real=True)
+    factored = derivation.resultant_grid(a2, a3)
+    expanded = derivation.resultant_grid_expanded(a2, a3)
+    assert len(factored) == len(expanded) == 25
+    for k, (f, e) in enumerate(zip(factored, expanded)):
+        assert sp.expand(f - e) == 0, k
+
+
 def test_eq_2_17_as_printed():
     """The a_jk the derivation produces are Eqs. 2.17.1-9."""
     q = sp.symbols("q1:10")

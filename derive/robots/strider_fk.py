@@ -189,7 +189,28 @@ def resultant_grid(a2, a3):
     """R(t1, t2) = Res_{t3}(E2(t2, t3), E3(t3, t1)) as r[5*n + m], coefficient of t1^n t2^m.
 
     E2 = sum a2[3j+k] t2^j t3^k (loop 2 -> 3), E3 = sum a3[3j+k] t3^j t1^k (loop 3 -> 1).
+    Left factored as quadratic_resultant's 2x2 minors, M1^2 - M2 M3 with each minor
+    alpha_k beta_j - alpha_j beta_k a 3x3 grid in (t1, t2) of two-term differences: the
+    grid's 25 coefficients as convolutions of the minors' (CSE keeps each minor once), about a
+    third of the operations of the expanded coefficients (tests compare with the expansion).
     """
+    def minor(k, j):  # alpha_k beta_j - alpha_j beta_k, [n][m]: t1^n t2^m
+        return [[a2[3 * m + k] * a3[3 * j + n] - a2[3 * m + j] * a3[3 * k + n] for m in range(3)]
+                for n in range(3)]
+
+    m1, m2, m3 = minor(2, 0), minor(2, 1), minor(1, 0)
+    grid = [[sp.S(0)] * 5 for _ in range(5)]
+    for n1 in range(3):
+        for m1_ in range(3):
+            for n2 in range(3):
+                for m2_ in range(3):
+                    grid[n1 + n2][m1_ + m2_] += m1[n1][m1_] * m1[n2][m2_] - m2[n1][m1_] * m3[n2][m2_]
+    return tuple(grid[n][m] for n in range(5) for m in range(5))
+
+
+def resultant_grid_expanded(a2, a3):
+    """resultant_grid expanded from quadratic_resultant (the reference the factored form is tested
+    against)."""
     t1, t2 = sp.symbols("t1 t2", real=True)
     alpha = tuple(sum(a2[3 * j + k] * t2**j for j in range(3)) for k in range(3))
     beta = tuple(sum(a3[3 * j + k] * t1**k for k in range(3)) for j in range(3))
