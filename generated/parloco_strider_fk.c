@@ -621,7 +621,11 @@ void parloco_strider_pose_from_feet(const double b_p_feet[9], double o_T_b[16], 
  * carries two assembly modes (its root is only accurate to about sqrt(eps)). */
 #define FK_SECOND_BRANCH 1e-6
 /* A complex pair with |Im t| <= this * (1 + |t|) may be two close real roots moved off the
- * real axis by the coefficients' rounding: both ends are tried as starts (2-2-2). */
+ * real axis by the coefficients' rounding: both ends are tried as starts (2-2-2). Wide, but
+ * not where the time goes (counted with callgrind for issue 15): Table 3.4 back-substitutes
+ * 6 starts for 6 poses, bench/bench_strider_fk.py's 500-step path 7.02 starts per solve for
+ * as many poses (35,120 of each over 5,000 solves): no pair falls inside on those inputs, so a
+ * narrower window would save no back-substitution there. */
 #define FK_NEAR_REAL 1e-2
 /* Roots within this * (1 + |t|) of one another form a cluster: when the starts from the roots
  * themselves (and the ends of near-real pairs) found fewer solutions in a cluster than it has

@@ -105,6 +105,24 @@
  *   - the circles from the Newton polygon of the Graeffe-squared polynomial (G = 1..4 root
  *     squarings, radii closer to the root moduli): 8, 13, 18, 9 sweeps for G = 1..4, since
  *     its circles hold one root each and the pair placement above wants circles of several.
+ * Measured after that, in wall time (bench/c_bench_strider_fk.c's "stages", best of many
+ * alternated runs, this file alone 4.60 us at -O2 and 4.82 us with the extension's flags; the
+ * start finds 4 of the 6 reals, the cluster's other two come from a pair that falls onto the
+ * axis in sweep 5, sweeps 0-3 move all 10 approximations), none of them faster:
+ *   - the build: -O3 with the AVX2 target clones costs 55k instructions against 49k, yet the
+ *     same wall time as -O2 when the two run alternately (the 1.5-1.7x gaps seen between bench
+ *     runs are the shared host's drift); all of parloco_gen built with -mavx2 is no faster
+ *     either (4.8-5.0 against 4.6-4.8 us): the sweeps are bound by dependency chains, not width;
+ *   - two sum terms over one division in ysum2 ((a1 D2 + a2 D1) / (D1 D2)): 58k instructions,
+ *     5.26 us: the divisions do not bound a sweep;
+ *   - second-order Horner (p = E(z^2) + z O(z^2), two chains of half the length per point):
+ *     56k instructions, 5.00 us (the two points of horner2 are no longer packed);
+ *   - the sums from the positions at the sweep's start (Jacobi order, as lanes over the
+ *     approximations need), scalar: 53k instructions, 4.75 us; so removing the Gauss-Seidel
+ *     chain between updates gains nothing to pay for lanes with;
+ *   - a looser correction-based stop (PARLOCO_ROOTS_CSTOP 1e3, 1e6, 1e9 for 0.5, since the
+ *     2-2-2 solve polishes by Newton anyway): 47.8k, 47.5k, 46.7k instructions (-2 to -5%),
+ *     at the price of less accurate roots for every caller: not taken.
  */
 #include "parloco_roots.h"
 #include "parloco_common.h"
