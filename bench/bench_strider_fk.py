@@ -161,20 +161,26 @@ def _c_bench(tmp, name, flags):
     return exe
 
 
+ROUNDS, REPEATS = 6, 1500  # alternated runs per build, solves per trial (five trials per run)
+
+
 def c_loop_us(joints, sides, trajectory):
     """Per build (BUILDS): (cold us, real solutions) for one reading solved repeatedly, (cold us,
     warm us, real solutions cold, warm) over the trajectory, and (polynomial us, root finder us,
-    solve us) for the solve's first two stages alone and the whole solve timed in the same trials;
-    best of three runs (each the best of five trials), the builds' runs alternating: the shared
-    host's speed drifts."""
+    solve us) for the solve's first two stages alone and the whole solve, each the best over the runs;
+    best of ROUNDS runs (each the best of five trials), the builds' runs alternating: the shared
+    host's speed drifts by 1.5-2x within seconds, and with three rounds of 3000 solves one
+    build's rows could all land in slow spells (a morning's run put the extension's build 1.7x
+    behind -O2; alternated A/B runs and callgrind, 90k against 87k instructions per solve, show
+    the two builds equally fast)."""
     feed = f"{len(trajectory)}\n" + "\n".join(" ".join(map(repr, r.ravel().tolist())) for r in trajectory)
     runs = {name: {"single": [], "along": [], "stages": []} for name in BUILDS}
     with tempfile.TemporaryDirectory() as tmp:
         exes = {name: _c_bench(tmp, name, flags) for name, flags in BUILDS.items()}
         poe = strider_robot(strider.Geometry())._stance_poe(STANCE)  # what strider.forward_displacement solves on
-        for _ in range(3):
+        for _ in range(ROUNDS):
             for name, exe in exes.items():
-                args = [str(exe), "3000", *map(repr, joints.ravel().tolist()), *map(repr, sides.tolist()),
+                args = [str(exe), str(REPEATS), *map(repr, joints.ravel().tolist()), *map(repr, sides.tolist()),
                         *map(repr, poe.tolist())]
                 out = runs[name]
                 out["single"].append(subprocess.run(args, check=True, capture_output=True, text=True).stdout.split())
@@ -187,9 +193,11 @@ def c_loop_us(joints, sides, trajectory):
         best = min(out["single"], key=lambda o: float(o[0]))
         cold = min(float(o[0]) for o in out["along"])
         warm = min(float(o[1]) for o in out["along"])
-        split = min(out["stages"], key=lambda o: float(o[2]))
+        # each stage's best over the runs (the best run of the solve alone could hold a slow spell
+        # of one stage: a split so taken came out negative)
+        split = [min(float(o[k]) for o in out["stages"]) for k in range(3)]
         result[name] = ((float(best[0]), int(best[1])), (cold, warm, int(out["along"][0][2]), int(out["along"][0][3])),
-                        (float(split[0]), float(split[1]), float(split[2])))
+                        (split[0], split[1], split[2]))
     return result
 
 
@@ -239,7 +247,7 @@ def main() -> int:
         fsolve_ratio = f"{us_fsolve / us:8.1f}x" if us_fsolve else "        -"
         print(f"  {name:52s} {us:10.2f} {us_numpy / us:8.0f}x {fsolve_ratio} {note}")
     for name, (_, _, (us_polynomial, us_roots, us_solve)) in loops.items():
-        print(f"  where a cold Table 3.4 solve's time goes ({name}; each stage alone, in the same trials as a "
+        print(f"  where a cold Table 3.4 solve's time goes ({name}; each stage alone, best of its runs, beside a "
               f"{us_solve:.2f} us solve): the degree-16 polynomial (Eqs. 2.12-2.17) {us_polynomial:.2f} us, its 16 "
               f"roots (parloco_poly_roots) {us_roots:.2f} us, back-substitution and the rest (the difference) "
               f"{us_solve - us_polynomial - us_roots:.2f} us")
