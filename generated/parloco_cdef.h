@@ -308,7 +308,7 @@ int parloco_strider_body_pose_batch(size_t count, const double *angles, const do
 /* capacity of the solution arrays: 16 for 2-2-2 (and for 3-2-1 with a torus) */
 #define PARLOCO_STRIDER_MAX_FK_SOLUTIONS 16
 /* floating-point operations of the degree-16 coefficient program */
-#define PARLOCO_STRIDER_FK_POLY_FLOPS 3056
+#define PARLOCO_STRIDER_FK_POLY_FLOPS 2033
 
 /* ---- Derived closed forms (SymPy, derive/robots/strider_fk.py) ---- */
 

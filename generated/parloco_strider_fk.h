@@ -20,7 +20,7 @@ extern "C" {
 /* capacity of the solution arrays: 16 for 2-2-2 (and for 3-2-1 with a torus) */
 #define PARLOCO_STRIDER_MAX_FK_SOLUTIONS 16
 /* floating-point operations of the degree-16 coefficient program */
-#define PARLOCO_STRIDER_FK_POLY_FLOPS 3056
+#define PARLOCO_STRIDER_FK_POLY_FLOPS 2033
 /* largest accepted |sensed joint angle| [rad]: beyond it the wrap into (-pi, pi] (fmod by a rounded 2 pi) no longer matches the angle that sin and cos see */
 #define PARLOCO_STRIDER_MAX_READING 1e6
 

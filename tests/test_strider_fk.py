@@ -166,10 +166,11 @@ def test_polynomial_coefficients_and_roots_against_exact_arithmetic(unsensed):
 
 
 def test_the_generated_program_equals_the_symbolic_determinant():
-    """The Sylvester program evaluates the expanded 6x6 determinant exactly (rationals)."""
+    """The degree-16 program (the resultant from E1's roots, Newton's identities) and the
+    determinant's grouped expansion both evaluate the expanded 6x6 determinant exactly
+    (rationals)."""
     from derive.kinematics.elimination import evaluate_program
 
-    program = derivation.degree16_program()
     p, r, det = derivation.sylvester_determinant()
     rng = np.random.default_rng(5)
     values = {str(s): [sp.Rational(int(v), 7) for v in rng.integers(-20, 20, 3)] for s in p}
@@ -177,8 +178,10 @@ def test_the_generated_program_equals_the_symbolic_determinant():
     t = sp.Symbol("t")
     as_poly = {name: sum(c * t**k for k, c in enumerate(cs)) for name, cs in values.items()}
     expected = sp.Poly(sp.expand(det.subs({s: as_poly[str(s)] for s in (*p, *r)})), t).all_coeffs()[::-1]
-    got = evaluate_program(program, values)
-    assert [sp.nsimplify(x) for x in got] == list(expected) + [0] * (len(got) - len(expected))
+    for program in (derivation.degree16_program(), derivation.degree16_determinant_program()):
+        got = evaluate_program(program, values)
+        assert [sp.nsimplify(x) for x in got] == list(expected) + [0] * (len(got) - len(expected))
+    assert derivation.degree16_program().flops() < derivation.degree16_determinant_program().flops()
 
 
 def test_the_factored_resultant_grid_equals_the_expanded_resultant():

@@ -156,6 +156,54 @@ def determinant_program(p_symbols, p_degree: int, r_symbols, r_degree: int,
     return PolyProgram(inputs=inputs, ops=ops, degrees=degrees, output=f"{prefix}_det")
 
 
+def quadratic_resultant_program(p_symbols, p_degree: int, r_symbols, r_degree: int,
+                                prefix: str = "poly") -> PolyProgram:
+    """A polynomial program for Res_x(p, r), p = p0 + p1 x + p2 x^2 and r = sum r_j x^j (degree n),
+    from the roots a, b of p instead of the Sylvester determinant's expansion:
+
+        Res = p2^n r(a) r(b) = sum_j p2^(n - j) r_j (u_j + sum_{i < j} u_i s_{j - i}),
+        u_i = r_i p0^i,  s_k = p2^k (a^k + b^k),
+
+    since r(a) r(b) = sum_i r_i^2 (ab)^i + sum_{i < j} r_i r_j (ab)^i (a^(j-i) + b^(j-i)) and
+    ab = p0 / p2. The s_k follow Newton's identities, s_0 = 2, s_1 = -p1,
+    s_k = -p1 s_(k-1) - p0 p2 s_(k-2), and the sum over j is Horner's rule in p2. For the
+    degree-16 polynomial (n = 4): 2033 flops, against 3056 for determinant_program's grouping of
+    the 6x6 determinant (tests check the program against the expanded determinant exactly).
+    """
+    p0, p1, p2 = (str(s) for s in p_symbols)
+    r = [str(s) for s in r_symbols]
+    n = len(r) - 1
+    degrees = {name: p_degree for name in (p0, p1, p2)}
+    degrees.update({name: r_degree for name in r})
+    ops: list[PolyOp] = []
+
+    def op(name: str, terms: tuple) -> str:
+        degrees[name] = max(degrees[a] + (degrees[b] if b is not None else 0) for _, a, b in terms)
+        ops.append(PolyOp(name, terms))
+        return name
+
+    power = {1: p0}  # p0^i
+    for i in range(2, n + 1):
+        power[i] = op(f"{prefix}_p0_{i}", ((1, power[i // 2], power[i - i // 2]),))
+    u = [r[0]] + [op(f"{prefix}_u{i}", ((1, r[i], power[i]),)) for i in range(1, n + 1)]
+    s = {1: op(f"{prefix}_s1", ((-1, p1, None),))}
+    if n >= 2:
+        q = op(f"{prefix}_q", ((1, p0, p2),))
+        s[2] = op(f"{prefix}_s2", ((-1, p1, s[1]), (-2, q, None)))
+        for k in range(3, n + 1):
+            s[k] = op(f"{prefix}_s{k}", ((-1, p1, s[k - 1]), (-1, q, s[k - 2])))
+    total: str | None = None
+    for j in range(n + 1):
+        inner = op(f"{prefix}_in{j}", ((1, u[j], None), *((1, u[i], s[j - i]) for i in range(j))))
+        term = op(f"{prefix}_v{j}", ((1, r[j], inner),))
+        total = term if total is None else op(f"{prefix}_h{j}", ((1, p2, total), (1, term, None)))
+    last = ops.pop()  # the final sum, renamed as the program's output
+    ops.append(PolyOp(f"{prefix}_det", last.terms))
+    degrees[f"{prefix}_det"] = degrees.pop(last.out)
+    inputs = tuple((str(x), p_degree) for x in p_symbols) + tuple((str(x), r_degree) for x in r_symbols)
+    return PolyProgram(inputs=inputs, ops=ops, degrees=degrees, output=f"{prefix}_det")
+
+
 def evaluate_program(program: PolyProgram, values: dict) -> list:
     """Run a polynomial program on coefficient lists (for tests): returns the output's coefficients."""
     env = {name: list(values[name]) for name, _ in program.inputs}
@@ -180,5 +228,6 @@ __all__ = [
     "PolyOp",
     "PolyProgram",
     "determinant_program",
+    "quadratic_resultant_program",
     "evaluate_program",
 ]

@@ -15,8 +15,9 @@ t_i = tan(theta_i / 2). The resultant in t3 of E2(t2, t3) and E3(t3, t1) is a 2x
 formula (R(t1, t2), degree 4 in each); the 6x6 Sylvester determinant of E1(t1, t2) (degree 2
 in t2) and R (degree 4 in t2) is the 16th-order polynomial in t1. Its 17 coefficients are
 *not* expanded symbolically (about 1.9 million terms, 24 M operations, measured by the issue's
-author): the generated C runs a polynomial program (derive/kinematics/elimination.py) that
-follows the determinant's 22-term expansion with fixed-size convolutions.
+author): the generated C runs a polynomial program (derive/kinematics/elimination.py) with
+fixed-size convolutions, p2^4 R(a) R(b) over the roots a, b of E1 in t2 by Newton's identities
+(exactly the determinant; its 22-term expansion grouped by R's coefficients took 1.5x the flops).
 
 Why this module's C (generated/parloco_strider_fk.c) stays now that parloco_gen.strider's
 forward displacement, fk_polynomial and fault detection run on the general solver
@@ -43,6 +44,7 @@ from derive.kinematics.elimination import (
     determinant_program,
     half_angle_polynomial,
     quadratic_resultant,
+    quadratic_resultant_program,
     sylvester_matrix,
 )
 from derive.robots import strider as leg
@@ -226,6 +228,17 @@ def sylvester_determinant():
 
 
 def degree16_program():
+    """The program the generated C runs: Res_{t2}(E1, R) from the roots of E1 (quadratic in t2)
+    and Newton's identities, exactly the Sylvester determinant (tests) in about half the
+    operations of its expansion."""
+    p = sp.symbols("p0:3", real=True)
+    r = sp.symbols("r0:5", real=True)
+    return quadratic_resultant_program(p, 2, r, 4, prefix="poly")
+
+
+def degree16_determinant_program():
+    """The same determinant grouped by its expansion's r-monomials (determinant_program): the
+    former program, kept as the tests' second reference."""
     p, r, det = sylvester_determinant()
     return determinant_program(p, 2, r, 4, det, prefix="poly")
 
