@@ -98,8 +98,12 @@ def determinant_program(p_symbols, p_degree: int, r_symbols, r_degree: int,
                         determinant: sp.Expr, prefix: str = "poly") -> PolyProgram:
     """A polynomial program for ``determinant`` (homogeneous in the p's and in the r's).
 
-    Grouped as sum over r-monomials of (r-monomial) * (its coefficient, a combination of
-    p-monomials): every p-monomial and r-monomial is built once by convolutions of pairs.
+    Grouped as a sum over r-monomials of (r-monomial) * (its coefficient, a combination of
+    p-monomials), nested by the r-monomials' last factor (Horner-like):
+    sum_j r_j * (sum_{m'} m' * c_{m' r_j}) over the r-monomials m' r_j whose highest r is r_j,
+    so that each combination is multiplied by an input r (degree r_degree) instead of by a
+    built r-monomial (its full degree): for the degree-16 polynomial 3056 flops instead of
+    4236. Every p-monomial (and r-monomial left) is built once by convolutions of pairs.
     """
     degrees = {str(s): p_degree for s in p_symbols}
     degrees.update({str(s): r_degree for s in r_symbols})
@@ -130,16 +134,73 @@ def determinant_program(p_symbols, p_degree: int, r_symbols, r_degree: int,
     by_r: dict[tuple, list] = {}
     for exponents, coefficient in sorted(poly.terms()):
         by_r.setdefault(exponents[n_p:], []).append((exponents[:n_p], coefficient))
-    final_terms = []
+    by_top: dict[int, list] = {}
     for k, (r_exp, p_terms) in enumerate(sorted(by_r.items())):
         combo_terms = tuple((int(c), monomial(tuple(p_symbols), p_exp), None) for p_exp, c in p_terms)
         combo = f"{prefix}_c{k}"
         degrees[combo] = max(degrees[t[1]] for t in combo_terms)
         ops.append(PolyOp(combo, combo_terms))
-        final_terms.append((1, monomial(tuple(r_symbols), r_exp), combo))
+        top = max(i for i, e in enumerate(r_exp) if e > 0)
+        rest = tuple(e - (i == top) for i, e in enumerate(r_exp))
+        by_top.setdefault(top, []).append(
+            (1, monomial(tuple(r_symbols), rest), combo) if any(rest) else (1, combo, None))
+    final_terms = []
+    for top, terms in sorted(by_top.items()):
+        nested = f"{prefix}_w{top}"
+        degrees[nested] = max(degrees[a] + (degrees[b] if b is not None else 0) for _, a, b in terms)
+        ops.append(PolyOp(nested, tuple(terms)))
+        final_terms.append((1, str(r_symbols[top]), nested))
     degrees[f"{prefix}_det"] = max(degrees[a] + degrees[b] for _, a, b in final_terms)
     ops.append(PolyOp(f"{prefix}_det", tuple(final_terms)))
     inputs = tuple((str(s), p_degree) for s in p_symbols) + tuple((str(s), r_degree) for s in r_symbols)
+    return PolyProgram(inputs=inputs, ops=ops, degrees=degrees, output=f"{prefix}_det")
+
+
+def quadratic_resultant_program(p_symbols, p_degree: int, r_symbols, r_degree: int,
+                                prefix: str = "poly") -> PolyProgram:
+    """A polynomial program for Res_x(p, r), p = p0 + p1 x + p2 x^2 and r = sum r_j x^j (degree n),
+    from the roots a, b of p instead of the Sylvester determinant's expansion:
+
+        Res = p2^n r(a) r(b) = sum_j p2^(n - j) r_j (u_j + sum_{i < j} u_i s_{j - i}),
+        u_i = r_i p0^i,  s_k = p2^k (a^k + b^k),
+
+    since r(a) r(b) = sum_i r_i^2 (ab)^i + sum_{i < j} r_i r_j (ab)^i (a^(j-i) + b^(j-i)) and
+    ab = p0 / p2. The s_k follow Newton's identities, s_0 = 2, s_1 = -p1,
+    s_k = -p1 s_(k-1) - p0 p2 s_(k-2), and the sum over j is Horner's rule in p2. For the
+    degree-16 polynomial (n = 4): 2033 flops, against 3056 for determinant_program's grouping of
+    the 6x6 determinant (tests check the program against the expanded determinant exactly).
+    """
+    p0, p1, p2 = (str(s) for s in p_symbols)
+    r = [str(s) for s in r_symbols]
+    n = len(r) - 1
+    degrees = {name: p_degree for name in (p0, p1, p2)}
+    degrees.update({name: r_degree for name in r})
+    ops: list[PolyOp] = []
+
+    def op(name: str, terms: tuple) -> str:
+        degrees[name] = max(degrees[a] + (degrees[b] if b is not None else 0) for _, a, b in terms)
+        ops.append(PolyOp(name, terms))
+        return name
+
+    power = {1: p0}  # p0^i
+    for i in range(2, n + 1):
+        power[i] = op(f"{prefix}_p0_{i}", ((1, power[i // 2], power[i - i // 2]),))
+    u = [r[0]] + [op(f"{prefix}_u{i}", ((1, r[i], power[i]),)) for i in range(1, n + 1)]
+    s = {1: op(f"{prefix}_s1", ((-1, p1, None),))}
+    if n >= 2:
+        q = op(f"{prefix}_q", ((1, p0, p2),))
+        s[2] = op(f"{prefix}_s2", ((-1, p1, s[1]), (-2, q, None)))
+        for k in range(3, n + 1):
+            s[k] = op(f"{prefix}_s{k}", ((-1, p1, s[k - 1]), (-1, q, s[k - 2])))
+    total: str | None = None
+    for j in range(n + 1):
+        inner = op(f"{prefix}_in{j}", ((1, u[j], None), *((1, u[i], s[j - i]) for i in range(j))))
+        term = op(f"{prefix}_v{j}", ((1, r[j], inner),))
+        total = term if total is None else op(f"{prefix}_h{j}", ((1, p2, total), (1, term, None)))
+    last = ops.pop()  # the final sum, renamed as the program's output
+    ops.append(PolyOp(f"{prefix}_det", last.terms))
+    degrees[f"{prefix}_det"] = degrees.pop(last.out)
+    inputs = tuple((str(x), p_degree) for x in p_symbols) + tuple((str(x), r_degree) for x in r_symbols)
     return PolyProgram(inputs=inputs, ops=ops, degrees=degrees, output=f"{prefix}_det")
 
 
@@ -167,5 +228,6 @@ __all__ = [
     "PolyOp",
     "PolyProgram",
     "determinant_program",
+    "quadratic_resultant_program",
     "evaluate_program",
 ]

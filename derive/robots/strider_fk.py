@@ -15,8 +15,9 @@ t_i = tan(theta_i / 2). The resultant in t3 of E2(t2, t3) and E3(t3, t1) is a 2x
 formula (R(t1, t2), degree 4 in each); the 6x6 Sylvester determinant of E1(t1, t2) (degree 2
 in t2) and R (degree 4 in t2) is the 16th-order polynomial in t1. Its 17 coefficients are
 *not* expanded symbolically (about 1.9 million terms, 24 M operations, measured by the issue's
-author): the generated C runs a polynomial program (derive/kinematics/elimination.py) that
-follows the determinant's 22-term expansion with fixed-size convolutions.
+author): the generated C runs a polynomial program (derive/kinematics/elimination.py) with
+fixed-size convolutions, p2^4 R(a) R(b) over the roots a, b of E1 in t2 by Newton's identities
+(exactly the determinant; its 22-term expansion grouped by R's coefficients took 1.5x the flops).
 
 Why this module's C (generated/parloco_strider_fk.c) stays now that parloco_gen.strider's
 forward displacement, fk_polynomial and fault detection run on the general solver
@@ -43,6 +44,7 @@ from derive.kinematics.elimination import (
     determinant_program,
     half_angle_polynomial,
     quadratic_resultant,
+    quadratic_resultant_program,
     sylvester_matrix,
 )
 from derive.robots import strider as leg
@@ -189,7 +191,28 @@ def resultant_grid(a2, a3):
     """R(t1, t2) = Res_{t3}(E2(t2, t3), E3(t3, t1)) as r[5*n + m], coefficient of t1^n t2^m.
 
     E2 = sum a2[3j+k] t2^j t3^k (loop 2 -> 3), E3 = sum a3[3j+k] t3^j t1^k (loop 3 -> 1).
+    Left factored as quadratic_resultant's 2x2 minors, M1^2 - M2 M3 with each minor
+    alpha_k beta_j - alpha_j beta_k a 3x3 grid in (t1, t2) of two-term differences: the
+    grid's 25 coefficients as convolutions of the minors' (CSE keeps each minor once), about a
+    third of the operations of the expanded coefficients (tests compare with the expansion).
     """
+    def minor(k, j):  # alpha_k beta_j - alpha_j beta_k, [n][m]: t1^n t2^m
+        return [[a2[3 * m + k] * a3[3 * j + n] - a2[3 * m + j] * a3[3 * k + n] for m in range(3)]
+                for n in range(3)]
+
+    m1, m2, m3 = minor(2, 0), minor(2, 1), minor(1, 0)
+    grid = [[sp.S(0)] * 5 for _ in range(5)]
+    for n1 in range(3):
+        for m1_ in range(3):
+            for n2 in range(3):
+                for m2_ in range(3):
+                    grid[n1 + n2][m1_ + m2_] += m1[n1][m1_] * m1[n2][m2_] - m2[n1][m1_] * m3[n2][m2_]
+    return tuple(grid[n][m] for n in range(5) for m in range(5))
+
+
+def resultant_grid_expanded(a2, a3):
+    """resultant_grid expanded from quadratic_resultant (the reference the factored form is tested
+    against)."""
     t1, t2 = sp.symbols("t1 t2", real=True)
     alpha = tuple(sum(a2[3 * j + k] * t2**j for j in range(3)) for k in range(3))
     beta = tuple(sum(a3[3 * j + k] * t1**k for k in range(3)) for j in range(3))
@@ -205,6 +228,17 @@ def sylvester_determinant():
 
 
 def degree16_program():
+    """The program the generated C runs: Res_{t2}(E1, R) from the roots of E1 (quadratic in t2)
+    and Newton's identities, exactly the Sylvester determinant (tests) in about half the
+    operations of its expansion."""
+    p = sp.symbols("p0:3", real=True)
+    r = sp.symbols("r0:5", real=True)
+    return quadratic_resultant_program(p, 2, r, 4, prefix="poly")
+
+
+def degree16_determinant_program():
+    """The same determinant grouped by its expansion's r-monomials (determinant_program): the
+    former program, kept as the tests' second reference."""
     p, r, det = sylvester_determinant()
     return determinant_program(p, 2, r, 4, det, prefix="poly")
 
