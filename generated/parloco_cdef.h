@@ -1106,7 +1106,7 @@ int parloco_impass_inverse_kinematics_batch(size_t count, const double geometry[
 /* doubles of a chain leg model (parloco_leg_chain_from_poe: A0, A1, A2, a3) */
 #define PARLOCO_LEG_CHAIN_SIZE 39
 /* doubles of an R-perp-R-par-R canonical model (parloco_gen.leg_structure) */
-#define PARLOCO_LEG_RPRR_MODEL_SIZE 23
+#define PARLOCO_LEG_RPRR_MODEL_SIZE 25
 /* Newton steps at most on the exact model after a closed-form branch */
 #define PARLOCO_LEG_NEWTON_STEPS 3
 
@@ -1203,7 +1203,7 @@ void parloco_leg_joint_torques(const double poe[21], const double joints[3], con
  * @return PARLOCO_OK when at least one slot is reachable, PARLOCO_UNREACHABLE when none is,
  *         PARLOCO_BAD_INPUT for a NULL pointer or a non-finite foot (outputs NaN / 0)
  */
-int parloco_leg_rprr_ik(const double poe[21], const double model[23],
+int parloco_leg_rprr_ik(const double poe[21], const double model[25],
                         const double limits[6], const double foot[3], double joints[12],
                         double residual[4], int branch_status[4], int within_limits[4]);
 
@@ -1214,7 +1214,7 @@ int parloco_leg_rprr_ik(const double poe[21], const double model[23],
  * SIMD), else target by target; the single call's bits for every item either way; a bad item (NaN, inf, beyond PARLOCO_LEG_MAX_LENGTH) is PARLOCO_BAD_INPUT
  * on its own. Nothing is written when status is NULL.
  */
-void parloco_leg_rprr_ik_batch(size_t n, const double poe[21], const double model[23],
+void parloco_leg_rprr_ik_batch(size_t n, const double poe[21], const double model[25],
                                const double limits[6], const double *foot, double *joints,
                                double *residual, int *branch_status, int *within_limits,
                                int *status);

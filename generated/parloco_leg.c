@@ -591,16 +591,16 @@ static void leg_chain_foot_from_trig(const double chain[39], const double cos_si
 /**
  * The foot in the leg's canonical frame and the first joint's reach.
  *
- * Implements thesis Eqs. 2.1-2.4 generalised: p_c = R_c (p - o_c); y^2 + z^2 - d^2.
- * Total ops: 23.
+ * Implements thesis Eqs. 2.1-2.4 generalised: p_c = R_c (p - o_c); y^2 + z^2 - d'^2.
+ * Total ops: 27.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
  * @param[in]  foot foot target in the base frame [m] (3 doubles)
- * @param[out] point (x, y, z, y^2 + z^2 - d^2) [m, m^2] (4 doubles)
+ * @param[out] point (x, y, z, y^2 + z^2 - d'^2) [m, m^2] (4 doubles)
  */
-static void leg_rprr_leg_frame_point(const double model[23], const double foot[3], double point[4])
+static void leg_rprr_leg_frame_point(const double model[25], const double foot[3], double point[4])
 {
-    /* Total ops: 23 */
+    /* Total ops: 27 */
     const double R_c_0 = model[0];
     const double R_c_1 = model[1];
     const double R_c_2 = model[2];
@@ -614,40 +614,46 @@ static void leg_rprr_leg_frame_point(const double model[23], const double foot[3
     const double o_c_1 = model[10];
     const double o_c_2 = model[11];
     const double d = model[12];
+    const double sin_skew = model[23];
+    const double cos_skew = model[24];
     const double foot_0 = foot[0];
     const double foot_1 = foot[1];
     const double foot_2 = foot[2];
     const double _tmp0 = foot_0 - o_c_0;
     const double _tmp1 = foot_1 - o_c_1;
     const double _tmp2 = foot_2 - o_c_2;
-    const double _tmp3 = R_c_3*_tmp0 + R_c_4*_tmp1 + R_c_5*_tmp2;
-    const double _tmp4 = R_c_6*_tmp0 + R_c_7*_tmp1 + R_c_8*_tmp2;
-    point[0] = R_c_0*_tmp0 + R_c_1*_tmp1 + R_c_2*_tmp2;
-    point[1] = _tmp3;
-    point[2] = _tmp4;
-    point[3] = (_tmp3*_tmp3) + (_tmp4*_tmp4) - (d*d);
+    const double _tmp3 = R_c_0*_tmp0 + R_c_1*_tmp1 + R_c_2*_tmp2;
+    const double _tmp4 = R_c_3*_tmp0 + R_c_4*_tmp1 + R_c_5*_tmp2;
+    const double _tmp5 = R_c_6*_tmp0 + R_c_7*_tmp1 + R_c_8*_tmp2;
+    point[0] = _tmp3;
+    point[1] = _tmp4;
+    point[2] = _tmp5;
+    point[3] = (_tmp4*_tmp4) + (_tmp5*_tmp5) - ((-_tmp3*sin_skew + d)*(-_tmp3*sin_skew + d))/(cos_skew*cos_skew);
 }
 
 
 /**
  * The planar 2R reach of joints 2 and 3 for one first-joint branch.
  *
- * Implements thesis Eq. 2.7 generalised: c = |D|^2 - L1^2 - L2^2, disc = (2 L1 L2)^2 - c^2.
- * Total ops: 13.
+ * Implements thesis Eq. 2.7 generalised: D = (X, Z) - A, c = |D|^2 - L1^2 - L2^2, disc = (2 L1 L2)^2 - c^2.
+ * Total ops: 16.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
  * @param[in]  x x of the foot in the canonical frame [m]
- * @param[in]  Z Z = +-sqrt(y^2 + z^2 - d^2) of the branch [m]
+ * @param[in]  Z Z = +-sqrt(y^2 + z^2 - d'^2) of the branch [m]
  * @param[out] knee (D_x, D_z, c, disc) [m, m, m^2, m^4] (4 doubles)
  */
-static void leg_rprr_knee_terms(const double model[23], double x, double Z, double knee[4])
+static void leg_rprr_knee_terms(const double model[25], double x, double Z, double knee[4])
 {
-    /* Total ops: 13 */
+    /* Total ops: 16 */
+    const double d = model[12];
     const double a_x = model[13];
     const double a_z = model[14];
     const double L1 = model[15];
     const double L2 = model[16];
-    const double _tmp0 = -a_x + x;
+    const double sin_skew = model[23];
+    const double cos_skew = model[24];
+    const double _tmp0 = -a_x + (-d*sin_skew + x)/cos_skew;
     const double _tmp1 = Z - a_z;
     const double _tmp2 = (L1*L1);
     const double _tmp3 = (L2*L2);
@@ -662,41 +668,49 @@ static void leg_rprr_knee_terms(const double model[23], double x, double Z, doub
 /**
  * Arguments of the atan2 of the first joint angle for one first-joint branch.
  *
- * Implements thesis Eq. 2.5 generalised (one atan2).
- * Total ops: 6.
+ * Implements thesis Eq. 2.5 generalised (one atan2): d' = (d - s_w x) / c_w.
+ * Total ops: 11.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
+ * @param[in]  x x of the foot in the canonical frame [m]
  * @param[in]  y y of the foot in the canonical frame [m]
  * @param[in]  z z of the foot in the canonical frame [m]
  * @param[in]  Z Z of the first-joint branch [m]
  * @param[out] arguments (y, x) with theta1 = atan2(y, x) (2 doubles)
  */
-static void leg_rprr_first_joint_arguments(const double model[23], double y, double z, double Z, double arguments[2])
+static void leg_rprr_first_joint_arguments(const double model[25], double x, double y, double z, double Z, double arguments[2])
 {
-    /* Total ops: 6 */
+    /* Total ops: 11 */
     const double d = model[12];
-    arguments[0] = -Z*y + d*z;
-    arguments[1] = Z*z + d*y;
+    const double sin_skew = model[23];
+    const double cos_skew = model[24];
+    const double _tmp0 = (1.0/cos_skew);
+    const double _tmp1 = d - sin_skew*x;
+    arguments[0] = -Z*y + _tmp0*_tmp1*z;
+    arguments[1] = Z*z + _tmp0*_tmp1*y;
 }
 
 
 /**
  * Squared norm of the first joint's atan2 arguments (both first-joint branches).
  *
- * Implements thesis Eq. 2.5 generalised: |(y1, x1)|^2 = (y^2 + z^2)(Z^2 + d^2), for cos/sin of theta1.
- * Total ops: 6.
+ * Implements thesis Eq. 2.5 generalised: |(y1, x1)|^2 = (y^2 + z^2)(Z^2 + d'^2), for cos/sin of theta1.
+ * Total ops: 10.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
+ * @param[in]  x x of the foot in the canonical frame [m]
  * @param[in]  y y of the foot in the canonical frame [m]
  * @param[in]  z z of the foot in the canonical frame [m]
- * @param[in]  Z2 Z^2 = max(y^2 + z^2 - d^2, 0) [m^2]
+ * @param[in]  Z2 Z^2 = max(y^2 + z^2 - d'^2, 0) [m^2]
  * @param[out] norm |(y1, x1)|^2 [m^4] (1 doubles)
  */
-static void leg_rprr_first_joint_norm(const double model[23], double y, double z, double Z2, double norm[1])
+static void leg_rprr_first_joint_norm(const double model[25], double x, double y, double z, double Z2, double norm[1])
 {
-    /* Total ops: 6 */
+    /* Total ops: 10 */
     const double d = model[12];
-    norm[0] = (Z2 + (d*d))*((y*y) + (z*z));
+    const double sin_skew = model[23];
+    const double cos_skew = model[24];
+    norm[0] = (Z2 + ((d - sin_skew*x)*(d - sin_skew*x))/(cos_skew*cos_skew))*((y*y) + (z*z));
 }
 
 
@@ -706,12 +720,12 @@ static void leg_rprr_first_joint_norm(const double model[23], double y, double z
  * Implements thesis Eqs. 2.6, 2.8 generalised: the norms of planar_arguments, for cos/sin of theta2, theta3.
  * Total ops: 19.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
  * @param[in]  knee (D_x, D_z, c) of the knee terms (3 doubles)
  * @param[in]  root2 root^2 = max(disc, 0) of the first-joint branch [m^4]
  * @param[out] norms (|(y2, x2)|^2, |(y3, x3)|^2) (2 doubles)
  */
-static void leg_rprr_planar_norms(const double model[23], const double knee[3], double root2, double norms[2])
+static void leg_rprr_planar_norms(const double model[25], const double knee[3], double root2, double norms[2])
 {
     /* Total ops: 19 */
     const double L1 = model[15];
@@ -733,12 +747,12 @@ static void leg_rprr_planar_norms(const double model[23], const double knee[3], 
  * Implements thesis Eqs. 2.6, 2.8 generalised (one atan2 per angle).
  * Total ops: 23.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
  * @param[in]  knee (D_x, D_z, c) of the knee terms (3 doubles)
  * @param[in]  root +-sqrt(disc) = 2 L1 L2 sin(gamma) of the knee branch
  * @param[out] arguments (y2, x2, y3, x3) with theta_k = atan2(y_k, x_k) (4 doubles)
  */
-static void leg_rprr_planar_arguments(const double model[23], const double knee[3], double root, double arguments[4])
+static void leg_rprr_planar_arguments(const double model[25], const double knee[3], double root, double arguments[4])
 {
     /* Total ops: 23 */
     const double L1 = model[15];
@@ -766,10 +780,10 @@ static void leg_rprr_planar_arguments(const double model[23], const double knee[
  * Implements thesis Eq. 2.6 generalised: theta3 = s3 (gamma + beta1 - beta2), gamma -> -gamma.
  * Total ops: 3.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
  * @param[out] sum 2 s3 (beta1 - beta2) [rad] (1 doubles)
  */
-static void leg_rprr_knee_mirror_sum(const double model[23], double sum[1])
+static void leg_rprr_knee_mirror_sum(const double model[25], double sum[1])
 {
     /* Total ops: 3 */
     const double cos_beta12 = model[19];
@@ -780,19 +794,19 @@ static void leg_rprr_knee_mirror_sum(const double model[23], double sum[1])
 
 
 /**
- * A Newton step on the exact model's error with the ideal leg's Jacobian (Cramer terms).
+ * A Newton step on the exact model's error with the parallel-axes leg's Jacobian (Cramer terms).
  *
  * Implements thesis Eqs. 2.1-2.8 generalised, differentiated: delta = adj(M) u / det M, J = R_c^T Rx(theta1) M.
- * Total ops: 79.
+ * Total ops: 100.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
  * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) of the branch (6 doubles)
  * @param[in]  error target - foot(theta) on the exact model [m] (3 doubles)
  * @param[out] terms (det M, then adj(M) u (3)): delta = terms[1..3] / terms[0] [rad] (4 doubles)
  */
-static void leg_rprr_ideal_step_terms(const double model[23], const double cos_sin[6], const double error[3], double terms[4])
+static void leg_rprr_ideal_step_terms(const double model[25], const double cos_sin[6], const double error[3], double terms[4])
 {
-    /* Total ops: 79 */
+    /* Total ops: 100 */
     const double R_c_0 = model[0];
     const double R_c_1 = model[1];
     const double R_c_2 = model[2];
@@ -803,6 +817,7 @@ static void leg_rprr_ideal_step_terms(const double model[23], const double cos_s
     const double R_c_7 = model[7];
     const double R_c_8 = model[8];
     const double d = model[12];
+    const double a_x = model[13];
     const double a_z = model[14];
     const double L1 = model[15];
     const double L2 = model[16];
@@ -811,6 +826,8 @@ static void leg_rprr_ideal_step_terms(const double model[23], const double cos_s
     const double cos_beta12 = model[19];
     const double sin_beta12 = model[20];
     const double s3 = model[21];
+    const double sin_skew = model[23];
+    const double cos_skew = model[24];
     const double c_0 = cos_sin[0];
     const double s_0 = cos_sin[1];
     const double c_1 = cos_sin[2];
@@ -820,30 +837,37 @@ static void leg_rprr_ideal_step_terms(const double model[23], const double cos_s
     const double e_0 = error[0];
     const double e_1 = error[1];
     const double e_2 = error[2];
-    const double _tmp0 = c_1*cos_beta1 - s_1*sin_beta1;
-    const double _tmp1 = c_1*sin_beta1 + cos_beta1*s_1;
-    const double _tmp2 = _tmp0*cos_beta12 + _tmp1*sin_beta12;
-    const double _tmp3 = -_tmp0*sin_beta12 + _tmp1*cos_beta12;
+    const double _tmp0 = c_1*sin_beta1 + cos_beta1*s_1;
+    const double _tmp1 = c_1*cos_beta1 - s_1*sin_beta1;
+    const double _tmp2 = _tmp0*cos_beta12 - _tmp1*sin_beta12;
+    const double _tmp3 = _tmp0*sin_beta12 + _tmp1*cos_beta12;
     const double _tmp4 = s3*s_2;
-    const double _tmp5 = _tmp2*c_2 - _tmp3*_tmp4;
-    const double _tmp6 = L2*_tmp5;
-    const double _tmp7 = -L1*_tmp0 - _tmp6;
-    const double _tmp8 = L2*(_tmp2*_tmp4 + _tmp3*c_2);
-    const double _tmp9 = L1*_tmp1 + _tmp8;
-    const double _tmp10 = _tmp9 - a_z;
-    const double _tmp11 = _tmp10*_tmp7;
-    const double _tmp12 = _tmp8*s3;
-    const double _tmp13 = -_tmp9;
-    const double _tmp14 = R_c_3*e_0 + R_c_4*e_1 + R_c_5*e_2;
-    const double _tmp15 = R_c_6*e_0 + R_c_7*e_1 + R_c_8*e_2;
-    const double _tmp16 = _tmp14*c_0 + _tmp15*s_0;
-    const double _tmp17 = _tmp12*_tmp16;
-    const double _tmp18 = R_c_0*e_0 + R_c_1*e_1 + R_c_2*e_2;
-    const double _tmp19 = -_tmp14*s_0 + _tmp15*c_0;
-    terms[0] = L2*_tmp10*_tmp13*_tmp5*s3 - _tmp11*_tmp12;
-    terms[1] = L2*_tmp13*_tmp16*_tmp5*s3 - _tmp17*_tmp7;
-    terms[2] = -_tmp10*_tmp12*_tmp19 + _tmp10*_tmp18*_tmp6*s3 + _tmp17*d;
-    terms[3] = -_tmp10*_tmp13*_tmp19 + _tmp11*_tmp18 + _tmp13*_tmp16*d;
+    const double _tmp5 = L2*(_tmp2*c_2 + _tmp3*_tmp4);
+    const double _tmp6 = L1*_tmp0 + _tmp5;
+    const double _tmp7 = _tmp6 - a_z;
+    const double _tmp8 = _tmp7*cos_skew;
+    const double _tmp9 = -_tmp2*_tmp4 + _tmp3*c_2;
+    const double _tmp10 = L2*_tmp9;
+    const double _tmp11 = L1*_tmp1 + _tmp10;
+    const double _tmp12 = -_tmp11;
+    const double _tmp13 = _tmp5*s3;
+    const double _tmp14 = _tmp12*_tmp13;
+    const double _tmp15 = -_tmp6;
+    const double _tmp16 = R_c_0*e_0 + R_c_1*e_1 + R_c_2*e_2;
+    const double _tmp17 = _tmp16*sin_skew;
+    const double _tmp18 = R_c_3*e_0 + R_c_4*e_1 + R_c_5*e_2;
+    const double _tmp19 = R_c_6*e_0 + R_c_7*e_1 + R_c_8*e_2;
+    const double _tmp20 = _tmp18*c_0 + _tmp19*s_0;
+    const double _tmp21 = _tmp20*cos_skew;
+    const double _tmp22 = _tmp16*_tmp7;
+    const double _tmp23 = cos_skew*d - sin_skew*(_tmp11 + a_x);
+    const double _tmp24 = _tmp13*_tmp23;
+    const double _tmp25 = -_tmp18*s_0 + _tmp19*c_0;
+    const double _tmp26 = _tmp15*_tmp23;
+    terms[0] = L2*_tmp15*_tmp7*_tmp9*cos_skew*s3 - _tmp14*_tmp8;
+    terms[1] = L2*_tmp15*_tmp16*_tmp9*s3*sin_skew + L2*_tmp15*_tmp20*_tmp9*cos_skew*s3 - _tmp14*_tmp17 - _tmp14*_tmp21;
+    terms[2] = _tmp10*_tmp22*s3 - _tmp13*_tmp25*_tmp8 + _tmp17*_tmp24 + _tmp21*_tmp24;
+    terms[3] = _tmp12*_tmp22 - _tmp15*_tmp25*_tmp8 + _tmp17*_tmp26 + _tmp21*_tmp26;
 }
 
 
@@ -1106,16 +1130,16 @@ static PARLOCO_KERNEL_INLINE void leg_solve_terms_lanes(const double *restrict j
 /**
  * The foot in the leg's canonical frame and the first joint's reach. PARLOCO_LANES items at once (lane-major arrays).
  *
- * Implements thesis Eqs. 2.1-2.4 generalised: p_c = R_c (p - o_c); y^2 + z^2 - d^2.
- * Total ops: 23.
+ * Implements thesis Eqs. 2.1-2.4 generalised: p_c = R_c (p - o_c); y^2 + z^2 - d'^2.
+ * Total ops: 27.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
  * @param[in]  foot foot target in the base frame [m] (3 x PARLOCO_LANES doubles, lane-major)
- * @param[out] point (x, y, z, y^2 + z^2 - d^2) [m, m^2] (4 x PARLOCO_LANES doubles, lane-major)
+ * @param[out] point (x, y, z, y^2 + z^2 - d'^2) [m, m^2] (4 x PARLOCO_LANES doubles, lane-major)
  */
-static PARLOCO_KERNEL_INLINE void leg_rprr_leg_frame_point_lanes(const double model[23], const double *restrict foot, double *restrict point)
+static PARLOCO_KERNEL_INLINE void leg_rprr_leg_frame_point_lanes(const double model[25], const double *restrict foot, double *restrict point)
 {
-    /* Total ops: 23 per lane */
+    /* Total ops: 27 per lane */
     int lane;
     const double R_c_0 = model[0];
     const double R_c_1 = model[1];
@@ -1130,6 +1154,8 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_leg_frame_point_lanes(const double mo
     const double o_c_1 = model[10];
     const double o_c_2 = model[11];
     const double d = model[12];
+    const double sin_skew = model[23];
+    const double cos_skew = model[24];
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
         const double foot_0 = foot[0 * PARLOCO_LANES + lane];
         const double foot_1 = foot[1 * PARLOCO_LANES + lane];
@@ -1137,12 +1163,13 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_leg_frame_point_lanes(const double mo
         const double _tmp0 = foot_0 - o_c_0;
         const double _tmp1 = foot_1 - o_c_1;
         const double _tmp2 = foot_2 - o_c_2;
-        const double _tmp3 = R_c_3*_tmp0 + R_c_4*_tmp1 + R_c_5*_tmp2;
-        const double _tmp4 = R_c_6*_tmp0 + R_c_7*_tmp1 + R_c_8*_tmp2;
-        point[0 * PARLOCO_LANES + lane] = R_c_0*_tmp0 + R_c_1*_tmp1 + R_c_2*_tmp2;
-        point[1 * PARLOCO_LANES + lane] = _tmp3;
-        point[2 * PARLOCO_LANES + lane] = _tmp4;
-        point[3 * PARLOCO_LANES + lane] = (_tmp3*_tmp3) + (_tmp4*_tmp4) - (d*d);
+        const double _tmp3 = R_c_0*_tmp0 + R_c_1*_tmp1 + R_c_2*_tmp2;
+        const double _tmp4 = R_c_3*_tmp0 + R_c_4*_tmp1 + R_c_5*_tmp2;
+        const double _tmp5 = R_c_6*_tmp0 + R_c_7*_tmp1 + R_c_8*_tmp2;
+        point[0 * PARLOCO_LANES + lane] = _tmp3;
+        point[1 * PARLOCO_LANES + lane] = _tmp4;
+        point[2 * PARLOCO_LANES + lane] = _tmp5;
+        point[3 * PARLOCO_LANES + lane] = (_tmp4*_tmp4) + (_tmp5*_tmp5) - ((-_tmp3*sin_skew + d)*(-_tmp3*sin_skew + d))/(cos_skew*cos_skew);
     }
 }
 
@@ -1150,26 +1177,29 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_leg_frame_point_lanes(const double mo
 /**
  * The planar 2R reach of joints 2 and 3 for one first-joint branch. PARLOCO_LANES items at once (lane-major arrays).
  *
- * Implements thesis Eq. 2.7 generalised: c = |D|^2 - L1^2 - L2^2, disc = (2 L1 L2)^2 - c^2.
- * Total ops: 13.
+ * Implements thesis Eq. 2.7 generalised: D = (X, Z) - A, c = |D|^2 - L1^2 - L2^2, disc = (2 L1 L2)^2 - c^2.
+ * Total ops: 16.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
  * @param[in]  xs x of the foot in the canonical frame [m] (1 x PARLOCO_LANES doubles, lane-major)
- * @param[in]  Zs Z = +-sqrt(y^2 + z^2 - d^2) of the branch [m] (1 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  Zs Z = +-sqrt(y^2 + z^2 - d'^2) of the branch [m] (1 x PARLOCO_LANES doubles, lane-major)
  * @param[out] knee (D_x, D_z, c, disc) [m, m, m^2, m^4] (4 x PARLOCO_LANES doubles, lane-major)
  */
-static PARLOCO_KERNEL_INLINE void leg_rprr_knee_terms_lanes(const double model[23], const double *restrict xs, const double *restrict Zs, double *restrict knee)
+static PARLOCO_KERNEL_INLINE void leg_rprr_knee_terms_lanes(const double model[25], const double *restrict xs, const double *restrict Zs, double *restrict knee)
 {
-    /* Total ops: 13 per lane */
+    /* Total ops: 16 per lane */
     int lane;
+    const double d = model[12];
     const double a_x = model[13];
     const double a_z = model[14];
     const double L1 = model[15];
     const double L2 = model[16];
+    const double sin_skew = model[23];
+    const double cos_skew = model[24];
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
         const double x = xs[0 * PARLOCO_LANES + lane];
         const double Z = Zs[0 * PARLOCO_LANES + lane];
-        const double _tmp0 = -a_x + x;
+        const double _tmp0 = -a_x + (-d*sin_skew + x)/cos_skew;
         const double _tmp1 = Z - a_z;
         const double _tmp2 = (L1*L1);
         const double _tmp3 = (L2*L2);
@@ -1185,26 +1215,32 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_knee_terms_lanes(const double model[2
 /**
  * Arguments of the atan2 of the first joint angle for one first-joint branch. PARLOCO_LANES items at once (lane-major arrays).
  *
- * Implements thesis Eq. 2.5 generalised (one atan2).
- * Total ops: 6.
+ * Implements thesis Eq. 2.5 generalised (one atan2): d' = (d - s_w x) / c_w.
+ * Total ops: 11.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
+ * @param[in]  xs x of the foot in the canonical frame [m] (1 x PARLOCO_LANES doubles, lane-major)
  * @param[in]  ys y of the foot in the canonical frame [m] (1 x PARLOCO_LANES doubles, lane-major)
  * @param[in]  zs z of the foot in the canonical frame [m] (1 x PARLOCO_LANES doubles, lane-major)
  * @param[in]  Zs Z of the first-joint branch [m] (1 x PARLOCO_LANES doubles, lane-major)
  * @param[out] arguments (y, x) with theta1 = atan2(y, x) (2 x PARLOCO_LANES doubles, lane-major)
  */
-static PARLOCO_KERNEL_INLINE void leg_rprr_first_joint_arguments_lanes(const double model[23], const double *restrict ys, const double *restrict zs, const double *restrict Zs, double *restrict arguments)
+static PARLOCO_KERNEL_INLINE void leg_rprr_first_joint_arguments_lanes(const double model[25], const double *restrict xs, const double *restrict ys, const double *restrict zs, const double *restrict Zs, double *restrict arguments)
 {
-    /* Total ops: 6 per lane */
+    /* Total ops: 11 per lane */
     int lane;
     const double d = model[12];
+    const double sin_skew = model[23];
+    const double cos_skew = model[24];
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double x = xs[0 * PARLOCO_LANES + lane];
         const double y = ys[0 * PARLOCO_LANES + lane];
         const double z = zs[0 * PARLOCO_LANES + lane];
         const double Z = Zs[0 * PARLOCO_LANES + lane];
-        arguments[0 * PARLOCO_LANES + lane] = -Z*y + d*z;
-        arguments[1 * PARLOCO_LANES + lane] = Z*z + d*y;
+        const double _tmp0 = (1.0/cos_skew);
+        const double _tmp1 = d - sin_skew*x;
+        arguments[0 * PARLOCO_LANES + lane] = -Z*y + _tmp0*_tmp1*z;
+        arguments[1 * PARLOCO_LANES + lane] = Z*z + _tmp0*_tmp1*y;
     }
 }
 
@@ -1212,25 +1248,29 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_first_joint_arguments_lanes(const dou
 /**
  * Squared norm of the first joint's atan2 arguments (both first-joint branches). PARLOCO_LANES items at once (lane-major arrays).
  *
- * Implements thesis Eq. 2.5 generalised: |(y1, x1)|^2 = (y^2 + z^2)(Z^2 + d^2), for cos/sin of theta1.
- * Total ops: 6.
+ * Implements thesis Eq. 2.5 generalised: |(y1, x1)|^2 = (y^2 + z^2)(Z^2 + d'^2), for cos/sin of theta1.
+ * Total ops: 10.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
+ * @param[in]  xs x of the foot in the canonical frame [m] (1 x PARLOCO_LANES doubles, lane-major)
  * @param[in]  ys y of the foot in the canonical frame [m] (1 x PARLOCO_LANES doubles, lane-major)
  * @param[in]  zs z of the foot in the canonical frame [m] (1 x PARLOCO_LANES doubles, lane-major)
- * @param[in]  Z2s Z^2 = max(y^2 + z^2 - d^2, 0) [m^2] (1 x PARLOCO_LANES doubles, lane-major)
+ * @param[in]  Z2s Z^2 = max(y^2 + z^2 - d'^2, 0) [m^2] (1 x PARLOCO_LANES doubles, lane-major)
  * @param[out] norm |(y1, x1)|^2 [m^4] (1 x PARLOCO_LANES doubles, lane-major)
  */
-static PARLOCO_KERNEL_INLINE void leg_rprr_first_joint_norm_lanes(const double model[23], const double *restrict ys, const double *restrict zs, const double *restrict Z2s, double *restrict norm)
+static PARLOCO_KERNEL_INLINE void leg_rprr_first_joint_norm_lanes(const double model[25], const double *restrict xs, const double *restrict ys, const double *restrict zs, const double *restrict Z2s, double *restrict norm)
 {
-    /* Total ops: 6 per lane */
+    /* Total ops: 10 per lane */
     int lane;
     const double d = model[12];
+    const double sin_skew = model[23];
+    const double cos_skew = model[24];
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double x = xs[0 * PARLOCO_LANES + lane];
         const double y = ys[0 * PARLOCO_LANES + lane];
         const double z = zs[0 * PARLOCO_LANES + lane];
         const double Z2 = Z2s[0 * PARLOCO_LANES + lane];
-        norm[0 * PARLOCO_LANES + lane] = (Z2 + (d*d))*((y*y) + (z*z));
+        norm[0 * PARLOCO_LANES + lane] = (Z2 + ((d - sin_skew*x)*(d - sin_skew*x))/(cos_skew*cos_skew))*((y*y) + (z*z));
     }
 }
 
@@ -1241,12 +1281,12 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_first_joint_norm_lanes(const double m
  * Implements thesis Eqs. 2.6, 2.8 generalised: the norms of planar_arguments, for cos/sin of theta2, theta3.
  * Total ops: 19.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
  * @param[in]  knee (D_x, D_z, c) of the knee terms (3 x PARLOCO_LANES doubles, lane-major)
  * @param[in]  root2s root^2 = max(disc, 0) of the first-joint branch [m^4] (1 x PARLOCO_LANES doubles, lane-major)
  * @param[out] norms (|(y2, x2)|^2, |(y3, x3)|^2) (2 x PARLOCO_LANES doubles, lane-major)
  */
-static PARLOCO_KERNEL_INLINE void leg_rprr_planar_norms_lanes(const double model[23], const double *restrict knee, const double *restrict root2s, double *restrict norms)
+static PARLOCO_KERNEL_INLINE void leg_rprr_planar_norms_lanes(const double model[25], const double *restrict knee, const double *restrict root2s, double *restrict norms)
 {
     /* Total ops: 19 per lane */
     int lane;
@@ -1272,12 +1312,12 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_planar_norms_lanes(const double model
  * Implements thesis Eqs. 2.6, 2.8 generalised (one atan2 per angle).
  * Total ops: 23.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
  * @param[in]  knee (D_x, D_z, c) of the knee terms (3 x PARLOCO_LANES doubles, lane-major)
  * @param[in]  roots +-sqrt(disc) = 2 L1 L2 sin(gamma) of the knee branch (1 x PARLOCO_LANES doubles, lane-major)
  * @param[out] arguments (y2, x2, y3, x3) with theta_k = atan2(y_k, x_k) (4 x PARLOCO_LANES doubles, lane-major)
  */
-static PARLOCO_KERNEL_INLINE void leg_rprr_planar_arguments_lanes(const double model[23], const double *restrict knee, const double *restrict roots, double *restrict arguments)
+static PARLOCO_KERNEL_INLINE void leg_rprr_planar_arguments_lanes(const double model[25], const double *restrict knee, const double *restrict roots, double *restrict arguments)
 {
     /* Total ops: 23 per lane */
     int lane;
@@ -1304,19 +1344,19 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_planar_arguments_lanes(const double m
 
 
 /**
- * A Newton step on the exact model's error with the ideal leg's Jacobian (Cramer terms). PARLOCO_LANES items at once (lane-major arrays).
+ * A Newton step on the exact model's error with the parallel-axes leg's Jacobian (Cramer terms). PARLOCO_LANES items at once (lane-major arrays).
  *
  * Implements thesis Eqs. 2.1-2.8 generalised, differentiated: delta = adj(M) u / det M, J = R_c^T Rx(theta1) M.
- * Total ops: 79.
+ * Total ops: 100.
  *
- * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1) (23 doubles)
+ * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
  * @param[in]  cos_sin (cos theta_1, sin theta_1, ..., cos theta_3, sin theta_3) of the branch (6 x PARLOCO_LANES doubles, lane-major)
  * @param[in]  error target - foot(theta) on the exact model [m] (3 x PARLOCO_LANES doubles, lane-major)
  * @param[out] terms (det M, then adj(M) u (3)): delta = terms[1..3] / terms[0] [rad] (4 x PARLOCO_LANES doubles, lane-major)
  */
-static PARLOCO_KERNEL_INLINE void leg_rprr_ideal_step_terms_lanes(const double model[23], const double *restrict cos_sin, const double *restrict error, double *restrict terms)
+static PARLOCO_KERNEL_INLINE void leg_rprr_ideal_step_terms_lanes(const double model[25], const double *restrict cos_sin, const double *restrict error, double *restrict terms)
 {
-    /* Total ops: 79 per lane */
+    /* Total ops: 100 per lane */
     int lane;
     const double R_c_0 = model[0];
     const double R_c_1 = model[1];
@@ -1328,6 +1368,7 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_ideal_step_terms_lanes(const double m
     const double R_c_7 = model[7];
     const double R_c_8 = model[8];
     const double d = model[12];
+    const double a_x = model[13];
     const double a_z = model[14];
     const double L1 = model[15];
     const double L2 = model[16];
@@ -1336,6 +1377,8 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_ideal_step_terms_lanes(const double m
     const double cos_beta12 = model[19];
     const double sin_beta12 = model[20];
     const double s3 = model[21];
+    const double sin_skew = model[23];
+    const double cos_skew = model[24];
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
         const double c_0 = cos_sin[0 * PARLOCO_LANES + lane];
         const double s_0 = cos_sin[1 * PARLOCO_LANES + lane];
@@ -1346,30 +1389,37 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_ideal_step_terms_lanes(const double m
         const double e_0 = error[0 * PARLOCO_LANES + lane];
         const double e_1 = error[1 * PARLOCO_LANES + lane];
         const double e_2 = error[2 * PARLOCO_LANES + lane];
-        const double _tmp0 = c_1*cos_beta1 - s_1*sin_beta1;
-        const double _tmp1 = c_1*sin_beta1 + cos_beta1*s_1;
-        const double _tmp2 = _tmp0*cos_beta12 + _tmp1*sin_beta12;
-        const double _tmp3 = -_tmp0*sin_beta12 + _tmp1*cos_beta12;
+        const double _tmp0 = c_1*sin_beta1 + cos_beta1*s_1;
+        const double _tmp1 = c_1*cos_beta1 - s_1*sin_beta1;
+        const double _tmp2 = _tmp0*cos_beta12 - _tmp1*sin_beta12;
+        const double _tmp3 = _tmp0*sin_beta12 + _tmp1*cos_beta12;
         const double _tmp4 = s3*s_2;
-        const double _tmp5 = _tmp2*c_2 - _tmp3*_tmp4;
-        const double _tmp6 = L2*_tmp5;
-        const double _tmp7 = -L1*_tmp0 - _tmp6;
-        const double _tmp8 = L2*(_tmp2*_tmp4 + _tmp3*c_2);
-        const double _tmp9 = L1*_tmp1 + _tmp8;
-        const double _tmp10 = _tmp9 - a_z;
-        const double _tmp11 = _tmp10*_tmp7;
-        const double _tmp12 = _tmp8*s3;
-        const double _tmp13 = -_tmp9;
-        const double _tmp14 = R_c_3*e_0 + R_c_4*e_1 + R_c_5*e_2;
-        const double _tmp15 = R_c_6*e_0 + R_c_7*e_1 + R_c_8*e_2;
-        const double _tmp16 = _tmp14*c_0 + _tmp15*s_0;
-        const double _tmp17 = _tmp12*_tmp16;
-        const double _tmp18 = R_c_0*e_0 + R_c_1*e_1 + R_c_2*e_2;
-        const double _tmp19 = -_tmp14*s_0 + _tmp15*c_0;
-        terms[0 * PARLOCO_LANES + lane] = L2*_tmp10*_tmp13*_tmp5*s3 - _tmp11*_tmp12;
-        terms[1 * PARLOCO_LANES + lane] = L2*_tmp13*_tmp16*_tmp5*s3 - _tmp17*_tmp7;
-        terms[2 * PARLOCO_LANES + lane] = -_tmp10*_tmp12*_tmp19 + _tmp10*_tmp18*_tmp6*s3 + _tmp17*d;
-        terms[3 * PARLOCO_LANES + lane] = -_tmp10*_tmp13*_tmp19 + _tmp11*_tmp18 + _tmp13*_tmp16*d;
+        const double _tmp5 = L2*(_tmp2*c_2 + _tmp3*_tmp4);
+        const double _tmp6 = L1*_tmp0 + _tmp5;
+        const double _tmp7 = _tmp6 - a_z;
+        const double _tmp8 = _tmp7*cos_skew;
+        const double _tmp9 = -_tmp2*_tmp4 + _tmp3*c_2;
+        const double _tmp10 = L2*_tmp9;
+        const double _tmp11 = L1*_tmp1 + _tmp10;
+        const double _tmp12 = -_tmp11;
+        const double _tmp13 = _tmp5*s3;
+        const double _tmp14 = _tmp12*_tmp13;
+        const double _tmp15 = -_tmp6;
+        const double _tmp16 = R_c_0*e_0 + R_c_1*e_1 + R_c_2*e_2;
+        const double _tmp17 = _tmp16*sin_skew;
+        const double _tmp18 = R_c_3*e_0 + R_c_4*e_1 + R_c_5*e_2;
+        const double _tmp19 = R_c_6*e_0 + R_c_7*e_1 + R_c_8*e_2;
+        const double _tmp20 = _tmp18*c_0 + _tmp19*s_0;
+        const double _tmp21 = _tmp20*cos_skew;
+        const double _tmp22 = _tmp16*_tmp7;
+        const double _tmp23 = cos_skew*d - sin_skew*(_tmp11 + a_x);
+        const double _tmp24 = _tmp13*_tmp23;
+        const double _tmp25 = -_tmp18*s_0 + _tmp19*c_0;
+        const double _tmp26 = _tmp15*_tmp23;
+        terms[0 * PARLOCO_LANES + lane] = L2*_tmp15*_tmp7*_tmp9*cos_skew*s3 - _tmp14*_tmp8;
+        terms[1 * PARLOCO_LANES + lane] = L2*_tmp15*_tmp16*_tmp9*s3*sin_skew + L2*_tmp15*_tmp20*_tmp9*cos_skew*s3 - _tmp14*_tmp17 - _tmp14*_tmp21;
+        terms[2 * PARLOCO_LANES + lane] = _tmp10*_tmp22*s3 - _tmp13*_tmp25*_tmp8 + _tmp17*_tmp24 + _tmp21*_tmp24;
+        terms[3 * PARLOCO_LANES + lane] = _tmp12*_tmp22 - _tmp15*_tmp25*_tmp8 + _tmp17*_tmp26 + _tmp21*_tmp26;
     }
 }
 
@@ -2108,7 +2158,7 @@ static int leg_refine_trig(const double poe[21], const double target[3], double 
  * (joints, trig, residual updated) when it lowers the residual, the foot of the result on
  * the exact model. Returns 1 when the residual ended below LEG_EXACT_TOLERANCE times the
  * size, else 0 (then Newton on the exact model follows, leg_refine_trig). */
-static int leg_ideal_step(const double poe[21], const double model[23], const double target[3],
+static int leg_ideal_step(const double poe[21], const double model[25], const double target[3],
                               const double error[3], double size, double joints[3], double trig[6],
                               double *residual)
 {
@@ -2160,7 +2210,7 @@ static int leg_ideal_step(const double poe[21], const double model[23], const do
  * Jacobian follows, and Newton on the exact model only if that step does not get there.
  * Singular slots: Z = 0 (the two first-joint branches meet) or sin(gamma) = 0 (the knees
  * meet): det J = -Z L1 L2 sin(gamma) for this class. */
-static int leg_ik_checked(const double poe[21], const double model[23], const double limits[6],
+static int leg_ik_checked(const double poe[21], const double model[25], const double limits[6],
                               const double foot[3], double joints[12], double residual[4],
                               int branch_status[4], int within_limits[4])
 {
@@ -2177,7 +2227,7 @@ static int leg_ik_checked(const double poe[21], const double model[23], const do
     }
     first_singular = fabs(point[3]) <= LEG_REACH_SLACK * scale2;
     big_z2 = point[3] > 0.0 ? point[3] : 0.0;
-    leg_rprr_first_joint_norm(model, point[1], point[2], big_z2, &first_norm);
+    leg_rprr_first_joint_norm(model, point[0], point[1], point[2], big_z2, &first_norm);
     inv1 = first_norm > 0.0 ? 1.0 / sqrt(first_norm) : 0.0;
     for (first = 0; first < 2; ++first) {
         /* Z = +-sqrt(y^2 + z^2 - d^2), "home" on the home foot's side */
@@ -2186,7 +2236,7 @@ static int leg_ik_checked(const double poe[21], const double model[23], const do
         double knee[4], first_args[2], norms[2], root2, root, inv2, inv3;
         int k;
         leg_rprr_knee_terms(model, point[0], big_z, knee);
-        leg_rprr_first_joint_arguments(model, point[1], point[2], big_z, first_args);
+        leg_rprr_first_joint_arguments(model, point[0], point[1], point[2], big_z, first_args);
         disc[first] = knee[3];
         root2 = knee[3] > 0.0 ? knee[3] : 0.0;
         /* knee+ : s3 sin(gamma) > 0, i.e. root = s3 sqrt(disc) */
@@ -2317,7 +2367,7 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_refine_trig_lanes(const do
  * leg_refine_trig_lanes; error, trig, residual, target, size lane-major): the lanes
  * marked in active take the scalar function's step, operation for operation; active[l] ends
  * 1 where the scalar function would return 0 (Newton on the exact model follows). */
-PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ideal_step_lanes(const double poe[21], const double model[23],
+PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ideal_step_lanes(const double poe[21], const double model[25],
                                                          const double *target, const double *error,
                                                          const double *size, int *active, double *joints,
                                                          int stride, double *trig, double *residual)
@@ -2371,7 +2421,7 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ideal_step_lanes(const dou
  * single call's operations in its order, so every item gets its bits (ISO C99 fuses no
  * multiply-adds). A target that is not finite or beyond max_length is PARLOCO_BAD_INPUT; it
  * and the unused lanes of a partial block compute on the home foot and are not written. */
-PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[21], const double model[23],
+PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[21], const double model[25],
                                                  const double limits[6], double max_length, size_t used,
                                                  const double *foot, double *joints, double *residual,
                                                  int *branch_status, int *within_limits, int *status)
@@ -2407,7 +2457,7 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
         first_singular[lane] = fabs(reach2) <= LEG_REACH_SLACK * scale2;
         big_z2[lane] = reach2 > 0.0 ? reach2 : 0.0;
     }
-    leg_rprr_first_joint_norm_lanes(model, point + PARLOCO_LANES, point + 2 * PARLOCO_LANES, big_z2, first_norm);
+    leg_rprr_first_joint_norm_lanes(model, point, point + PARLOCO_LANES, point + 2 * PARLOCO_LANES, big_z2, first_norm);
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
         inv1[lane] = first_norm[lane] > 0.0 ? 1.0 / sqrt(first_norm[lane]) : 0.0;
     }
@@ -2419,7 +2469,7 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
             big_z[lane] = side * sqrt(big_z2[lane]);
         }
         leg_rprr_knee_terms_lanes(model, point, big_z, knee[first]);
-        leg_rprr_first_joint_arguments_lanes(model, point + PARLOCO_LANES, point + 2 * PARLOCO_LANES, big_z, first_args);
+        leg_rprr_first_joint_arguments_lanes(model, point, point + PARLOCO_LANES, point + 2 * PARLOCO_LANES, big_z, first_args);
         for (lane = 0; lane < PARLOCO_LANES; ++lane) {
             const double disc = knee[first][3 * PARLOCO_LANES + lane];
             root2[lane] = disc > 0.0 ? disc : 0.0;
@@ -2535,7 +2585,7 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
 }
 
 /* The lane blocks of leg_ik_batch. */
-static void leg_ik_blocks(const double poe[21], const double model[23], const double limits[6],
+static void leg_ik_blocks(const double poe[21], const double model[25], const double limits[6],
                               double max_length, size_t count, const double *foot, double *joints,
                               double *residual, int *branch_status, int *within_limits, int *status)
 {
@@ -2552,7 +2602,7 @@ static void leg_ik_blocks(const double poe[21], const double model[23], const do
  * PARLOCO_LANES with 4-wide SIMD (PARLOCO_WIDE_LANES), else target by target (without it the
  * lane blocks cost more than the single calls: bench/bench_robot.py). The single call's bits
  * either way. */
-static void leg_ik_batch(const double poe[21], const double model[23], const double limits[6],
+static void leg_ik_batch(const double poe[21], const double model[25], const double limits[6],
                              double max_length, size_t count, const double *foot, double *joints,
                              double *residual, int *branch_status, int *within_limits, int *status)
 {
@@ -2575,7 +2625,7 @@ static void leg_ik_batch(const double poe[21], const double model[23], const dou
                       status);
 }
 
-int parloco_leg_rprr_ik(const double poe[21], const double model[23], const double limits[6],
+int parloco_leg_rprr_ik(const double poe[21], const double model[25], const double limits[6],
                         const double foot[3], double joints[12], double residual[4],
                         int branch_status[4], int within_limits[4])
 {
@@ -2588,7 +2638,7 @@ int parloco_leg_rprr_ik(const double poe[21], const double model[23], const doub
     return leg_ik_checked(poe, model, limits, foot, joints, residual, branch_status, within_limits);
 }
 
-void parloco_leg_rprr_ik_batch(size_t n, const double poe[21], const double model[23],
+void parloco_leg_rprr_ik_batch(size_t n, const double poe[21], const double model[25],
                                const double limits[6], const double *foot, double *joints,
                                double *residual, int *branch_status, int *within_limits,
                                int *status)

@@ -247,8 +247,8 @@ def test_rprr_closed_form_against_sympy_at_30_digits():
     x, y, z, big_z, dx, dz, c, root = sp.symbols("x y z Z D_x D_z c root", real=True)
     frame = sp.lambdify((*rprr.RPRR_MODEL, *foot_symbols), rprr.leg_frame_point(foot_symbols), "mpmath")
     knee = sp.lambdify((*rprr.RPRR_MODEL, x, big_z), rprr.knee_terms(x, big_z), "mpmath")
-    args = sp.lambdify((*rprr.RPRR_MODEL, y, z, big_z, dx, dz, c, root),
-                       rprr.angle_arguments(y, z, big_z, dx, dz, c, root), "mpmath")
+    args = sp.lambdify((*rprr.RPRR_MODEL, x, y, z, big_z, dx, dz, c, root),
+                       rprr.angle_arguments(x, y, z, big_z, dx, dz, c, root), "mpmath")
     thetas = sp.symbols("t0:3", real=True)
     forward = sp.lambdify((*rprr.RPRR_MODEL, *thetas), rprr.canonical_foot(thetas), "mpmath")
     rng = np.random.default_rng(10)
@@ -257,6 +257,7 @@ def test_rprr_closed_form_against_sympy_at_30_digits():
         robot = _robot(200 + trial, 1)
         leg = robot.legs[0]
         model = [mpmath.mpf(float(v)) for v in leg.classification.rprr_model]
+        model[24] = mpmath.sqrt(1 - model[23] ** 2)  # the skew's cosine to 30 digits
         q = rng.uniform(-np.pi, np.pi, 3)
         target = robot.feet_from_joints(q[None])[0]
         point = frame(*model, *[mpmath.mpf(float(v)) for v in target])
@@ -269,7 +270,7 @@ def test_rprr_closed_form_against_sympy_at_30_digits():
                 continue
             for k, sign in ((0, 1), (1, -1)):
                 r = sign * model[21] * mpmath.sqrt(kn[3])
-                angles = [mpmath.atan2(a, b) for a, b in args(*model, point[1], point[2], big, kn[0], kn[1], kn[2], r)]
+                angles = [mpmath.atan2(a, b) for a, b in args(*model, point[0], point[1], point[2], big, kn[0], kn[1], kn[2], r)]
                 back = forward(*model, *angles)
                 assert max(abs(back[i] - point[i]) for i in range(3)) < mpmath.mpf("1e-25")
                 label = leg.branch_labels[2 * first + k]
@@ -284,10 +285,10 @@ def test_rprr_argument_norms_are_the_squared_norms_of_the_atan2_arguments():
     arguments' squared norm identically, for any model (s3 = +-1) and either branch sign."""
     from derive.legs import rprr
 
-    y, z, big_z, dx, dz, c, root = sp.symbols("y z Z D_x D_z c root", real=True)
-    t1, t2, t3 = rprr.angle_arguments(y, z, big_z, dx, dz, c, root)
+    x, y, z, big_z, dx, dz, c, root = sp.symbols("x y z Z D_x D_z c root", real=True)
+    t1, t2, t3 = rprr.angle_arguments(x, y, z, big_z, dx, dz, c, root)
     norm2, norm3 = rprr.planar_norms(dx, dz, c, root**2)
-    for args, norm in ((t1, rprr.first_joint_norm(y, z, big_z**2)), (t2, norm2), (t3, norm3)):
+    for args, norm in ((t1, rprr.first_joint_norm(x, y, z, big_z**2)), (t2, norm2), (t3, norm3)):
         assert sp.expand((args[0] ** 2 + args[1] ** 2 - norm).subs(rprr.s3**2, 1)) == 0
 
 

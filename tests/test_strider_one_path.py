@@ -130,7 +130,7 @@ def test_emitted_atan2_arguments_are_the_leg_class_angle_arguments():
     dx, dz = x - rprr.ax, big_z - rprr.az
     c = 2 * rprr.L1 * rprr.L2 * d_cos
     root = knee_sign * rprr.s3 * 2 * rprr.L1 * rprr.L2 * sp.sqrt(1 - d_cos**2)
-    pairs = rprr.angle_arguments(y, z, big_z, dx, dz, c, root)
+    pairs = rprr.angle_arguments(x, y, z, big_z, dx, dz, c, root)
     assert tuple(spec.outputs[0].exprs) == tuple(_leg_class(p[0]) for p in pairs)
     assert tuple(spec.outputs[1].exprs) == tuple(_leg_class(p[1]) for p in pairs)
 

@@ -5,26 +5,34 @@ example-robot-data (abduction perp. hip par. knee) have this structure, with any
 the leg's canonical frame (built from the description by parloco_gen.leg_structure):
 
 - x is the first joint's axis w1 (through the frame's origin), y the second joint's axis
-  direction w2 at zero angles, z = x cross y;
-- joints 2 and 3 rotate about lines parallel to y, so they move the foot in the plane
-  y = d (d: the foot's constant y, the hip offset), where the planar 2R chain reads, with
-  e(beta) = (cos beta, -sin beta) in (x, z) and beta increasing with a rotation about +y:
+  direction w2 at zero angles made perpendicular to x, z = x cross y, so that
+  w2 = (s_w, c_w, 0) with s_w = w1 . w2 the sine of the skew between axes 1 and 2 (0 for a
+  leg exactly of the class, 4.9e-12 for ANYmal's and HyQ's rotated URDF frames);
+- joints 2 and 3 rotate about lines parallel to w2 (exactly, for the closed form to be
+  exact), so they move the foot in a plane normal to w2 at the constant w2-component d
+  (the hip offset), in-plane coordinates (X, Z) along u = (c_w, -s_w, 0) and z, where the
+  planar 2R chain reads, with e(beta) = (cos beta, -sin beta) in (X, Z) and beta increasing
+  with a rotation about +w2:
       (X, Z) = A + L1 e(beta1 + theta2) + L2 e(beta2 + theta2 + s3 theta3),
   A = (ax, az) the second axis, L1 e(beta1) the third axis from it, L2 e(beta2) the foot from
-  the third, s3 = +-1 the knee axis along +-y (mirrored legs);
-- joint 1 turns that plane about x: (y, z) = Rx(theta1) (d, Z).
+  the third, s3 = +-1 the knee axis along +-w2 (mirrored legs);
+- joint 1 turns that plane about x: p = Rx(theta1) (c_w X + s_w d, c_w d - s_w X, Z).
 
 Inverse kinematics (the generalisation of Eqs. 2.1-2.8), foot p in the base frame:
-  p_c = R_c (p - o_c) = (x, y, z);  y^2 + z^2 = d^2 + Z^2 gives Z = +-sqrt(y^2 + z^2 - d^2)
-  (the first-joint branch), theta1 = atan2(z, y) - atan2(Z, d) (Eq. 2.5's role);
-  D = (x, Z) - A, |D|^2 = L1^2 + L2^2 + 2 L1 L2 cos(gamma), gamma the knee's relative angle
+  p_c = R_c (p - o_c) = (x, y, z); the foot's component along Rx(theta1) w2 is d, i.e.
+  y cos theta1 + z sin theta1 = d' = (d - s_w x) / c_w (Eq. 2.5's equation, d' for d), so
+  Z = +-sqrt(y^2 + z^2 - d'^2) (the first-joint branch), theta1 = atan2(z, y) - atan2(Z, d')
+  (Eq. 2.5's role), X = (x - s_w d) / c_w; with s_w = 0 these are d' = d and X = x;
+  D = (X, Z) - A, |D|^2 = L1^2 + L2^2 + 2 L1 L2 cos(gamma), gamma the knee's relative angle
   (Eq. 2.7's role), two knee branches gamma = atan2(+-sqrt(disc), c) (Eq. 2.6);
   theta2 from the direction of D (Eq. 2.8's role), theta3 = s3 (gamma + beta1 - beta2).
 Each angle is one atan2 of derived arguments (the angle-difference identity
 atan2(a, b) - atan2(c, e) = atan2(a e - b c, b e + a c)), so the runtime takes one atan2 per
-joint, and knee-'s theta3 is knee+'s mirrored (knee_mirror_sum). A leg only within the
-classification tolerance of the class (ANYmal's, HyQ's) gets one Newton step on the exact
-model's error with this ideal leg's Jacobian in closed form (ideal_step_terms). STriDER's inverse displacement (generated/parloco_strider.c) is these closed forms on
+joint, and knee-'s theta3 is knee+'s mirrored (knee_mirror_sum). The closed form is exact for
+any skew s_w between axes 1 and 2 (ANYmal's and HyQ's legs: their axes 2 and 3 are exactly
+parallel); a leg whose axes 2 and 3 are parallel only within the classification tolerance
+gets one Newton step on the exact model's error with this leg's Jacobian in closed form
+(ideal_step_terms). STriDER's inverse displacement (generated/parloco_strider.c) is these closed forms on
 its canonical model in closed form (symbolic_canonical_model, derive/robots/strider.py).
 """
 from __future__ import annotations
@@ -33,18 +41,22 @@ import sympy as sp
 
 # Canonical model: R_c (rows x, y, z of the canonical frame in the base frame), o_c, the
 # hip offset d, the second axis A = (ax, az), link lengths L1, L2, cos/sin of beta1 and of
-# beta1 - beta2, the knee axis sign s3 and the side of the home foot (sign of Z at zero).
+# beta1 - beta2, the knee axis sign s3, the side of the home foot (sign of Z at zero) and the
+# sine/cosine of the skew between axes 1 and 2 (w2 = (s_w, c_w, 0); 0 and 1 for most legs).
 FRAME = sp.symbols("R_c_0:9", real=True)
 ORIGIN = sp.symbols("o_c_0:3", real=True)
 d, ax, az = sp.symbols("d a_x a_z", real=True)
 L1, L2 = sp.symbols("L1 L2", positive=True)
 cos_b1, sin_b1, cos_b12, sin_b12 = sp.symbols("cos_beta1 sin_beta1 cos_beta12 sin_beta12", real=True)
 s3, home_side = sp.symbols("s3 home_side", real=True)
-RPRR_MODEL = (*FRAME, *ORIGIN, d, ax, az, L1, L2, cos_b1, sin_b1, cos_b12, sin_b12, s3, home_side)
+sin_skew, cos_skew = sp.symbols("sin_skew cos_skew", real=True)
+RPRR_MODEL = (*FRAME, *ORIGIN, d, ax, az, L1, L2, cos_b1, sin_b1, cos_b12, sin_b12, s3, home_side,
+              sin_skew, cos_skew)
 RPRR_MODEL_DOC = (
     "R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the "
     "base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 "
-    "[m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1)"
+    "[m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), "
+    "sine/cosine of the skew between axes 1 and 2"
 )
 
 
@@ -55,7 +67,9 @@ def canonical_foot(joints) -> sp.Matrix:
     beta2 = beta1 - sp.atan2(sin_b12, cos_b12)
     big_x = ax + L1 * sp.cos(beta1 + th2) + L2 * sp.cos(beta2 + th2 + s3 * th3)
     big_z = az - L1 * sp.sin(beta1 + th2) - L2 * sp.sin(beta2 + th2 + s3 * th3)
-    return sp.Matrix([big_x, d * sp.cos(th1) - big_z * sp.sin(th1), d * sp.sin(th1) + big_z * sp.cos(th1)])
+    along = cos_skew * d - sin_skew * big_x  # d' of the foot (module docstring)
+    return sp.Matrix([cos_skew * big_x + sin_skew * d, along * sp.cos(th1) - big_z * sp.sin(th1),
+                      along * sp.sin(th1) + big_z * sp.cos(th1)])
 
 
 def atan2_difference(a, b, c, e):
@@ -69,27 +83,39 @@ def canonical_point(foot):
     return tuple(rotation * (sp.Matrix(foot) - sp.Matrix(ORIGIN)))
 
 
-def first_joint_reach(y, z):
-    """y^2 + z^2 - d^2: the first joint's reach (>= 0 when reachable), Z^2 of its branches."""
-    return y**2 + z**2 - d**2
+def hip_offset(x):
+    """d' = (d - s_w x) / c_w: y cos theta1 + z sin theta1 = d' is the foot's component d
+    along the turned second axis Rx(theta1) w2 (Eq. 2.5's equation; d' = d without skew)."""
+    return (d - sin_skew * x) / cos_skew
+
+
+def plane_x(x):
+    """X = (x - s_w d) / c_w: the foot's in-plane coordinate along u = (c_w, -s_w, 0) (x
+    without skew), from x = c_w X + s_w d (canonical_foot)."""
+    return (x - sin_skew * d) / cos_skew
+
+
+def first_joint_reach(x, y, z):
+    """y^2 + z^2 - d'^2: the first joint's reach (>= 0 when reachable), Z^2 of its branches."""
+    return y**2 + z**2 - hip_offset(x) ** 2
 
 
 def leg_frame_point(foot):
-    """p_c = R_c (p - o_c) and y^2 + z^2 - d^2 (the first joint's reach, >= 0 when reachable)."""
+    """p_c = R_c (p - o_c) and y^2 + z^2 - d'^2 (the first joint's reach, >= 0 when reachable)."""
     x, y, z = canonical_point(foot)
-    return x, y, z, first_joint_reach(y, z)
+    return x, y, z, first_joint_reach(x, y, z)
 
 
 def knee_terms(x, big_z):
-    """D = (x, Z) - A, c = |D|^2 - L1^2 - L2^2 = 2 L1 L2 cos(gamma), disc = (2 L1 L2)^2 - c^2."""
-    dx, dz = x - ax, big_z - az
+    """D = (X, Z) - A, c = |D|^2 - L1^2 - L2^2 = 2 L1 L2 cos(gamma), disc = (2 L1 L2)^2 - c^2."""
+    dx, dz = plane_x(x) - ax, big_z - az
     c = dx**2 + dz**2 - L1**2 - L2**2
     return dx, dz, c, 4 * L1**2 * L2**2 - c**2
 
 
-def first_joint_arguments(y, z, big_z):
-    """(y, x) of theta1 = atan2(z, y) - atan2(Z, d) for one first-joint branch (Eq. 2.5's role)."""
-    return atan2_difference(z, y, big_z, d)
+def first_joint_arguments(x, y, z, big_z):
+    """(y, x) of theta1 = atan2(z, y) - atan2(Z, d') for one first-joint branch (Eq. 2.5's role)."""
+    return atan2_difference(z, y, big_z, hip_offset(x))
 
 
 def planar_arguments(dx, dz, c, root):
@@ -112,10 +138,10 @@ def knee_mirror_sum():
     return 2 * s3 * sp.atan2(sin_b12, cos_b12)
 
 
-def first_joint_norm(y, z, big_z2):
+def first_joint_norm(x, y, z, big_z2):
     """|(y1, x1)|^2 of theta1's atan2 arguments, both first-joint branches, from Z^2 (no sqrt):
-    |(a e - b c, b e + a c)|^2 = (a^2 + b^2)(c^2 + e^2) = (y^2 + z^2)(Z^2 + d^2)."""
-    return (y**2 + z**2) * (big_z2 + d**2)
+    |(a e - b c, b e + a c)|^2 = (a^2 + b^2)(c^2 + e^2) = (y^2 + z^2)(Z^2 + d'^2)."""
+    return (y**2 + z**2) * (big_z2 + hip_offset(x) ** 2)
 
 
 def planar_norms(dx, dz, c, root2):
@@ -127,26 +153,27 @@ def planar_norms(dx, dz, c, root2):
             (root2 + c**2) * (cos_b12**2 + sin_b12**2))
 
 
-def angle_arguments(y, z, big_z, dx, dz, c, root):
+def angle_arguments(x, y, z, big_z, dx, dz, c, root):
     """(y, x) of theta1, theta2, theta3 = atan2(y, x) for one branch."""
-    return (first_joint_arguments(y, z, big_z), *planar_arguments(dx, dz, c, root))
+    return (first_joint_arguments(x, y, z, big_z), *planar_arguments(dx, dz, c, root))
 
 
 def ideal_step_terms(cos_sin, error):
     """(det M, adj(M) u): a Newton step delta = adj(M) u / det M on foot(theta) = target for a
-    leg within the classification tolerance of the class (axes perpendicular/parallel to about
-    1e-9, ANYmal's and HyQ's rotated URDF frames), from a closed-form branch's (cos, sin) and
-    the exact model's error target - foot: the Jacobian is the ideal leg's, in closed form
-    (the model's canonical_foot differentiated, Eqs. 2.1-2.8 generalised), so the step costs a
-    3x3 of mostly zeros instead of the exact model's Jacobian; its error relative to the exact
-    one is the axes' skew, so the step's residual is the skew times the closed form's (1e-9
-    times 1e-9 and less), or what Newton on the exact model gives (the runtime's fallback).
+    leg whose axes 2 and 3 are parallel only within the classification tolerance (about
+    1e-9), from a closed-form branch's (cos, sin) and the exact model's error target - foot:
+    the Jacobian is that of the leg with exactly parallel axes 2, 3 (the model's canonical_foot
+    differentiated, Eqs. 2.1-2.8 generalised), so the step costs a 3x3 of mostly zeros instead
+    of the exact model's Jacobian; its error relative to the exact one is the axes' skew, so
+    the step's residual is the skew times the closed form's (1e-9 times 1e-9 and less), or
+    what Newton on the exact model gives (the runtime's fallback).
 
     In the plane of joints 2 and 3 (canonical frame turned back by theta1), with D = (D_x,
     D_z) the foot from the second axis and F = (F_x, F_z) = L2 e(beta2 + theta2 + s3 theta3)
-    the foot from the third, Z = a_z + D_z:
-        d foot / d theta1 = Rx(theta1) (0, -Z, d), d / d theta2 = Rx(theta1) (D_z, 0, -D_x),
-        d / d theta3 = s3 Rx(theta1) (F_z, 0, -F_x),
+    the foot from the third (in-plane coordinates along u = (c_w, -s_w, 0) and z), Z = a_z +
+    D_z, d' = c_w d - s_w (a_x + D_x):
+        d foot / d theta1 = Rx(theta1) (0, -Z, d'), d / d theta2 = Rx(theta1) (c_w D_z, -s_w D_z, -D_x),
+        d / d theta3 = s3 Rx(theta1) (c_w F_z, -s_w F_z, -F_x)   (w2 x u = -z, w2 x z = u),
     so J = R_c^T Rx(theta1) M and J delta = e is M delta = u, u = Rx(-theta1) R_c e."""
     c1, s1, c2, s2, c3, s3_ = cos_sin
     # (cos, sin) of beta1 + theta2, then of beta2 + theta2 + s3 theta3 (angle sums)
@@ -156,13 +183,15 @@ def ideal_step_terms(cos_sin, error):
     f_x, f_z = L2 * ce, -L2 * se
     d_x, d_z = L1 * ca + f_x, -L1 * sa + f_z
     big_z = az + d_z
+    along = cos_skew * d - sin_skew * (ax + d_x)
     # Cramer's rule on placeholders (M's zeros kept), then the closed forms put in
-    m = sp.symbols("m_0:5", real=True)
+    m = sp.symbols("m_0:8", real=True)
     u = sp.symbols("u_0:3", real=True)
-    matrix = sp.Matrix([[0, m[0], m[1]], [m[2], 0, 0], [d, m[3], m[4]]])
+    matrix = sp.Matrix([[0, m[0], m[1]], [m[2], m[5], m[6]], [m[7], m[3], m[4]]])
     terms = (matrix.det(method="berkowitz"), *(matrix.adjugate() * sp.Matrix(u)))
     v = sp.Matrix(3, 3, FRAME) * sp.Matrix(error)
-    values = dict(zip(m, (d_z, s3 * f_z, -big_z, -d_x, -s3 * f_x)))
+    values = dict(zip(m, (cos_skew * d_z, cos_skew * s3 * f_z, -big_z, -d_x, -s3 * f_x,
+                          -sin_skew * d_z, -sin_skew * s3 * f_z, along)))
     values.update(zip(u, (v[0], c1 * v[1] + s1 * v[2], c1 * v[2] - s1 * v[1])))
     return tuple(sp.expand(t).xreplace(values) for t in terms)
 
@@ -183,25 +212,25 @@ def rprr_specs(prefix: str, substitute=None):
     foot = sp.symbols("foot_0:3", real=True)
     x, y, z, big_z, dx, dz, c, root = sp.symbols("x y z Z D_x D_z c root", real=True)
     big_z2, root2 = sp.symbols("Z2 root2", nonnegative=True)
-    t1, t2, t3 = angle_arguments(y, z, big_z, dx, dz, c, root)
+    t1, t2, t3 = angle_arguments(x, y, z, big_z, dx, dz, c, root)
     cos_sin = sp.symbols("c_0 s_0 c_1 s_1 c_2 s_2", real=True)
     error = sp.symbols("e_0:3", real=True)
     return (
         FunctionSpec(
             name=f"{prefix}_leg_frame_point",
             brief="The foot in the leg's canonical frame and the first joint's reach.",
-            equation="Eqs. 2.1-2.4 generalised: p_c = R_c (p - o_c); y^2 + z^2 - d^2",
+            equation="Eqs. 2.1-2.4 generalised: p_c = R_c (p - o_c); y^2 + z^2 - d'^2",
             inputs=(*model, Arg.array_arg("foot", foot, "foot target in the base frame [m]")),
-            outputs=(Output("point", "(x, y, z, y^2 + z^2 - d^2) [m, m^2]",
+            outputs=(Output("point", "(x, y, z, y^2 + z^2 - d'^2) [m, m^2]",
                             fold(leg_frame_point(foot))),),
             static=True,
         ),
         FunctionSpec(
             name=f"{prefix}_knee_terms",
             brief="The planar 2R reach of joints 2 and 3 for one first-joint branch.",
-            equation="Eq. 2.7 generalised: c = |D|^2 - L1^2 - L2^2, disc = (2 L1 L2)^2 - c^2",
+            equation="Eq. 2.7 generalised: D = (X, Z) - A, c = |D|^2 - L1^2 - L2^2, disc = (2 L1 L2)^2 - c^2",
             inputs=(*model, Arg.scalar_arg(x, "x of the foot in the canonical frame [m]"),
-                    Arg.scalar_arg(big_z, "Z = +-sqrt(y^2 + z^2 - d^2) of the branch [m]")),
+                    Arg.scalar_arg(big_z, "Z = +-sqrt(y^2 + z^2 - d'^2) of the branch [m]")),
             outputs=(Output("knee", "(D_x, D_z, c, disc) [m, m, m^2, m^4]",
                             fold(knee_terms(x, big_z))),),
             static=True,
@@ -209,8 +238,9 @@ def rprr_specs(prefix: str, substitute=None):
         FunctionSpec(
             name=f"{prefix}_first_joint_arguments",
             brief="Arguments of the atan2 of the first joint angle for one first-joint branch.",
-            equation="Eq. 2.5 generalised (one atan2)",
+            equation="Eq. 2.5 generalised (one atan2): d' = (d - s_w x) / c_w",
             inputs=(*model,
+                    Arg.scalar_arg(x, "x of the foot in the canonical frame [m]"),
                     Arg.scalar_arg(y, "y of the foot in the canonical frame [m]"),
                     Arg.scalar_arg(z, "z of the foot in the canonical frame [m]"),
                     Arg.scalar_arg(big_z, "Z of the first-joint branch [m]")),
@@ -220,12 +250,13 @@ def rprr_specs(prefix: str, substitute=None):
         FunctionSpec(
             name=f"{prefix}_first_joint_norm",
             brief="Squared norm of the first joint's atan2 arguments (both first-joint branches).",
-            equation="Eq. 2.5 generalised: |(y1, x1)|^2 = (y^2 + z^2)(Z^2 + d^2), for cos/sin of theta1",
+            equation="Eq. 2.5 generalised: |(y1, x1)|^2 = (y^2 + z^2)(Z^2 + d'^2), for cos/sin of theta1",
             inputs=(*model,
+                    Arg.scalar_arg(x, "x of the foot in the canonical frame [m]"),
                     Arg.scalar_arg(y, "y of the foot in the canonical frame [m]"),
                     Arg.scalar_arg(z, "z of the foot in the canonical frame [m]"),
-                    Arg.scalar_arg(big_z2, "Z^2 = max(y^2 + z^2 - d^2, 0) [m^2]")),
-            outputs=(Output("norm", "|(y1, x1)|^2 [m^4]", fold((first_joint_norm(y, z, big_z2),))),),
+                    Arg.scalar_arg(big_z2, "Z^2 = max(y^2 + z^2 - d'^2, 0) [m^2]")),
+            outputs=(Output("norm", "|(y1, x1)|^2 [m^4]", fold((first_joint_norm(x, y, z, big_z2),))),),
             static=True,
         ),
         FunctionSpec(
@@ -260,7 +291,7 @@ def rprr_specs(prefix: str, substitute=None):
         ),
         FunctionSpec(
             name=f"{prefix}_ideal_step_terms",
-            brief="A Newton step on the exact model's error with the ideal leg's Jacobian (Cramer terms).",
+            brief="A Newton step on the exact model's error with the parallel-axes leg's Jacobian (Cramer terms).",
             equation="Eqs. 2.1-2.8 generalised, differentiated: delta = adj(M) u / det M, J = R_c^T Rx(theta1) M",
             inputs=(*model,
                     Arg.array_arg("cos_sin", cos_sin,
@@ -308,6 +339,10 @@ class SymbolicOps:
     @staticmethod
     def hypot(a, b):
         return sp.sqrt(sp.simplify(a**2 + b**2))
+
+    @staticmethod
+    def sqrt(value):
+        return sp.sqrt(sp.simplify(value))
 
     @staticmethod
     def atan2(y, x):

@@ -222,14 +222,14 @@ def _constant_folded(expr: sp.Expr, variables) -> sp.Expr:
 def leg_frame_point(o_T_b: sp.Matrix, o_p_foot: sp.Matrix) -> tuple[sp.Expr, ...]:
     """Eqs. 2.1-2.4 and 2.7 by the leg class: (x, y, z, D, rho) with (x, y, z) the foot in the
     leg's canonical frame (rprr.canonical_point on the foot in the body frame, o_T_b^-1 applied
-    to the point, its constant offset folded in closed form), rho = sqrt(y^2 + z^2 - d^2)
+    to the point, its constant offset folded in closed form), rho = sqrt(y^2 + z^2 - d'^2)
     (rprr.first_joint_reach: |Z| of the class, rho of Eq. 2.5) and D = c / (2 L1 L2) the
     knee's cosine of Eq. 2.7 (c of rprr.knee_terms), with the model's L3^2 + L4^2 and
     1/(2 L3 L4)."""
     _no_hip_offset()
     b_p = sp.symbols("b_p_foot_0:3", real=True)  # the foot in the body frame
     x, y, z = (_constant_folded(in_leg_class_terms(e), b_p) for e in rprr.canonical_point(b_p))
-    reach = in_leg_class_terms(rprr.first_joint_reach(y, z))
+    reach = in_leg_class_terms(rprr.first_joint_reach(x, y, z))
     b_p_foot = (rigid_inverse(o_T_b) * sp.Matrix([*o_p_foot, 1]))[:3, 0]
     x, y, z, reach = (e.xreplace(dict(zip(b_p, b_p_foot))) for e in (x, y, z, reach))
     xs, rhos = sp.symbols("x rho", real=True)
@@ -249,7 +249,7 @@ def leg_ik_atan2_arguments(x, y, z, d_cos, rho, knee_sign, rotator_sign):
     big_z = rprr.branch_first_joint_z(rho, rotator_sign)
     dx, dz, _, _ = rprr.knee_terms(x, big_z)
     c, root = rprr.knee_from_cosine(d_cos, knee_sign)
-    angles = rprr.angle_arguments(y, z, big_z, dx, dz, c, root)
+    angles = rprr.angle_arguments(x, y, z, big_z, dx, dz, c, root)
     return tuple(tuple(in_leg_class_terms(e) for e in pair) for pair in angles)
 
 

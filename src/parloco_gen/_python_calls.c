@@ -11,7 +11,7 @@
 
 #include "_python_calls.h"
 
-/* parloco_leg_rprr_ik. leg_model: the leg's PoE model (21), its R⊥R∥R constants (23) and
+/* parloco_leg_rprr_ik. leg_model: the leg's PoE model (21), its R⊥R∥R constants (25) and
  * its limits (6), contiguous; (x, y, z): the foot. out: joints (4 x 3), residuals (4), then
  * each slot's status and within-limits flag (4 each) as doubles (exact small integers), so that
  * Python reads the whole result with one conversion. */
@@ -23,7 +23,8 @@ int parloco_py_leg_rprr_ik(const double *leg_model, double x, double y, double z
     if (leg_model == NULL || out == NULL) {
         return PARLOCO_BAD_INPUT;
     }
-    status = parloco_leg_rprr_ik(leg_model, leg_model + 21, leg_model + 44, foot, out,
+    status = parloco_leg_rprr_ik(leg_model, leg_model + PARLOCO_LEG_POE_SIZE,
+                                 leg_model + PARLOCO_LEG_POE_SIZE + PARLOCO_LEG_RPRR_MODEL_SIZE, foot, out,
                                  out + 3 * PARLOCO_LEG_BRANCHES, flags,
                                  flags + PARLOCO_LEG_BRANCHES);
     for (k = 0; k < 2 * PARLOCO_LEG_BRANCHES; ++k) {

@@ -28,7 +28,7 @@ DEFAULT_TOLERANCE = 1e-9  # sine of the angle off perpendicular / parallel
 # derive/legs/rprr.py RPRR_MODEL, in order
 RPRR_MODEL_FIELDS = (
     *(f"R_c_{k}" for k in range(9)), "o_c_0", "o_c_1", "o_c_2", "d", "a_x", "a_z", "L1", "L2",
-    "cos_beta1", "sin_beta1", "cos_beta12", "sin_beta12", "s3", "home_side",
+    "cos_beta1", "sin_beta1", "cos_beta12", "sin_beta12", "s3", "home_side", "sin_skew", "cos_skew",
 )
 
 
@@ -39,7 +39,7 @@ class LegStructure:
     ``structure``: ``"R⊥R∥R"`` or ``"general 3R"``; ``perpendicularity``: |w1 . w2| (the sine
     of the angle by which axes 1 and 2 miss being perpendicular); ``parallelism``:
     |w2 x w3|; ``tolerance``: the bound both had to meet for ``"R⊥R∥R"``; ``poe``: the
-    product-of-exponentials model (21,); ``rprr_model``: the canonical model (23,) of an
+    product-of-exponentials model (21,); ``rprr_model``: the canonical model (25,) of an
     R⊥R∥R leg, else None.
     """
 
@@ -79,6 +79,7 @@ class NumericOps:
 
     norm = staticmethod(lambda v: float(np.linalg.norm(v)))
     hypot = staticmethod(math.hypot)
+    sqrt = staticmethod(math.sqrt)
     atan2 = staticmethod(math.atan2)
     cos = staticmethod(math.cos)
     sin = staticmethod(math.sin)
@@ -102,27 +103,34 @@ def canonical_model_entries(w, q, p0, ops=NumericOps) -> list:
     points q (3, 3) and home foot p0 (3,), in the arithmetic of ``ops``: floats here, SymPy
     expressions of a leg's geometry for derive/legs/rprr.py (STriDER's legs, in closed form).
 
-    x = w1, y = w2 made exactly perpendicular to x, z = x cross y; the origin is the foot on
-    axis 1 of the common normal with axis 2 (so a_x = 0).
+    x = w1, y = w2 made exactly perpendicular to x, z = x cross y, so w2 = (s_w, c_w, 0) with
+    s_w = w1 . w2 (the skew's sine, 0 for a leg exactly of the class); the origin is the foot
+    on axis 1 of the perpendicular from the second joint's point. Joints 2 and 3 turn about
+    lines parallel to w2: a point v (canonical frame) has the in-plane coordinates
+    (c_w v_x - s_w v_y, v_z) along u = (c_w, -s_w, 0) and z, where a_x, a_z, L1, L2, beta1,
+    beta2 are measured, and the component s_w v_x + c_w v_y along w2 (the hip offset d for
+    the home foot).
     """
     x = ops.exact(w[0] / ops.norm(w[0]))
-    y = w[1] - (w[1] @ x) * x
+    w2 = ops.exact(w[1] / ops.norm(w[1]))
+    sin_skew = w2 @ x
+    cos_skew = ops.sqrt(1 - sin_skew * sin_skew)  # exactly 1 for |s_w| < 1e-8
+    y = w2 - sin_skew * x
     y = ops.exact(y / ops.norm(y))
     z = ops.exact(np.cross(x, y))
     frame = np.vstack([x, y, z])
     origin = ops.exact(q[0] + ((q[1] - q[0]) @ x) * x)
-    a = ops.exact(frame @ (q[1] - origin))
-    b = ops.exact(frame @ (q[2] - origin))
-    f = ops.exact(frame @ (p0 - origin))
-    l1 = ops.hypot(b[0] - a[0], b[2] - a[2])
-    l2 = ops.hypot(f[0] - b[0], f[2] - b[2])
+    a, b, f = (ops.exact(frame @ (v - origin)) for v in (q[1], q[2], p0))
+    a_u, b_u, f_u = (cos_skew * v[0] - sin_skew * v[1] for v in (a, b, f))  # in-plane X
+    l1 = ops.hypot(b_u - a_u, b[2] - a[2])
+    l2 = ops.hypot(f_u - b_u, f[2] - b[2])
     ops.check_lengths(l1, l2, a, b, f)
-    beta1 = ops.atan2(-(b[2] - a[2]), b[0] - a[0])
-    beta2 = ops.atan2(-(f[2] - b[2]), f[0] - b[0])
-    s3 = 1.0 if ops.positive(w[2] @ y) else -1.0
+    beta1 = ops.atan2(-(b[2] - a[2]), b_u - a_u)
+    beta2 = ops.atan2(-(f[2] - b[2]), f_u - b_u)
+    s3 = 1.0 if ops.positive(w[2] @ w2) else -1.0
     home_side = -1.0 if ops.positive(-f[2]) else 1.0
-    return [*frame.ravel(), *origin, f[1], a[0], a[2], l1, l2, ops.cos(beta1), ops.sin(beta1),
-            ops.cos(beta1 - beta2), ops.sin(beta1 - beta2), s3, home_side]
+    return [*frame.ravel(), *origin, sin_skew * f[0] + cos_skew * f[1], a_u, a[2], l1, l2, ops.cos(beta1),
+            ops.sin(beta1), ops.cos(beta1 - beta2), ops.sin(beta1 - beta2), s3, home_side, sin_skew, cos_skew]
 
 
 def rprr_canonical_model(poe: np.ndarray) -> np.ndarray:
