@@ -2437,7 +2437,8 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
     /* the angles by joint, then slot, then lane: one limit per row (joint) for the fit */
     double angles[3][4 * PARLOCO_LANES], inside[3][4 * PARLOCO_LANES];
     double reached[3 * PARLOCO_LANES], error[3 * PARLOCO_LANES];
-    int valid[PARLOCO_LANES], reach[PARLOCO_LANES], first_singular[PARLOCO_LANES];
+    int valid[PARLOCO_LANES], reach[PARLOCO_LANES], first_singular[PARLOCO_LANES], within[4 * PARLOCO_LANES];
+    int knee_reach[2][PARLOCO_LANES]; /* per first-joint branch: a valid target within reach of both joints */
     int lane, first, slot, k;
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
         const double *item = foot + 3 * ((size_t)lane < used ? (size_t)lane : 0);
@@ -2471,7 +2472,8 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
         leg_rprr_knee_terms_lanes(model, point, big_z, knee[first]);
         leg_rprr_first_joint_arguments_lanes(model, point, point + PARLOCO_LANES, point + 2 * PARLOCO_LANES, big_z, first_args);
         for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-            const double disc = knee[first][3 * PARLOCO_LANES + lane];
+            const double disc = knee[first][3 * PARLOCO_LANES + lane], scale2 = size[lane] * size[lane];
+            knee_reach[first][lane] = valid[lane] & reach[lane] & (disc >= -LEG_REACH_SLACK * (scale2 * scale2));
             root2[lane] = disc > 0.0 ? disc : 0.0;
             /* knee+ : s3 sin(gamma) > 0, i.e. root = s3 sqrt(disc) */
             root[0][lane] = model[LEG_RPRR_S3] * sqrt(root2[lane]);
@@ -2504,7 +2506,6 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
     parloco_atan2_lanes(8 * PARLOCO_LANES, lane_y, lane_x, angle);
     leg_rprr_knee_mirror_sum(model, &mirror_sum);
     for (slot = 0; slot < LEG_BRANCHES; ++slot) {
-        const double *disc = knee[slot / 2] + 3 * PARLOCO_LANES;
         int active[PARLOCO_LANES], refine[PARLOCO_LANES], any = 0;
         leg_foot_from_trig_lanes(poe, cos_sin[slot], reached);
         for (lane = 0; lane < PARLOCO_LANES; ++lane) { /* knee-'s theta3 mirrored from knee+'s */
@@ -2512,7 +2513,6 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
             angles[2][slot * PARLOCO_LANES + lane] = slot % 2 == 0 ? theta3 : leg_mirror_knee(mirror_sum, theta3);
         }
         for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-            const double scale2 = size[lane] * size[lane];
             double e[3];
             angles[0][slot * PARLOCO_LANES + lane] = angle[(4 + slot / 2) * PARLOCO_LANES + lane];
             angles[1][slot * PARLOCO_LANES + lane] = angle[slot * PARLOCO_LANES + lane];
@@ -2521,8 +2521,7 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
                 error[k * PARLOCO_LANES + lane] = e[k];
             }
             slot_residual[slot][lane] = leg_norm3(e);
-            active[lane] = valid[lane] & reach[lane] & (disc[lane] >= -LEG_REACH_SLACK * (scale2 * scale2))
-                         & (slot_residual[slot][lane] > LEG_EXACT_TOLERANCE * size[lane]);
+            active[lane] = knee_reach[slot / 2][lane] & (slot_residual[slot][lane] > LEG_EXACT_TOLERANCE * size[lane]);
             refine[lane] = active[lane];
             any |= active[lane];
         }
@@ -2550,6 +2549,9 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
     for (k = 0; k < 3; ++k) {
         leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[k], limits[2 * k], limits[2 * k + 1], inside[k]);
     }
+    for (k = 0; k < 4 * PARLOCO_LANES; ++k) { /* every slot's flag at once (SIMD), written below */
+        within[k] = inside[0][k] * inside[1][k] * inside[2][k] > 0.0;
+    }
     for (lane = 0; (size_t)lane < used; ++lane) {
         const double scale2 = size[lane] * size[lane], scale4 = scale2 * scale2;
         double *item_joints = joints + 12 * lane, *item_residual = residual + 4 * lane;
@@ -2574,8 +2576,7 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
                 out[k] = angles[k][slot * PARLOCO_LANES + lane];
             }
             item_residual[slot] = slot_residual[slot][lane];
-            item_within[slot] = inside[0][slot * PARLOCO_LANES + lane] * inside[1][slot * PARLOCO_LANES + lane]
-                                * inside[2][slot * PARLOCO_LANES + lane] > 0.0;
+            item_within[slot] = within[slot * PARLOCO_LANES + lane];
             item_status[slot] = (first_singular[lane] || fabs(disc) <= LEG_REACH_SLACK * scale4)
                               ? PARLOCO_SINGULAR : PARLOCO_OK;
             ++reachable;
