@@ -398,3 +398,23 @@ def test_robot_least_squares_pose_seen_stance_path_equals_the_general_path(strid
     copy = pickle.loads(pickle.dumps(robot))
     assert copy._fit_stances == {}
     np.testing.assert_array_equal(copy.least_squares_pose(joints, stance, world).pose, general.pose)
+
+
+def test_strider_fk_base_sides_cache_is_keyed_by_value_not_by_bytes_alone():
+    """strider.forward_displacement keeps validated base sides by a float64 (3,) array's bytes: an
+    array of another dtype with the same bytes (an int64 view: other lengths) is validated and
+    used as its own values, not given the cached float lengths."""
+    table_3_1 = thesis.TABLE_3_1
+    pose = strider.body_pose(table_3_1["roll"], table_3_1["pitch"], table_3_1["yaw"], table_3_1["position"])
+    feet = np.array(thesis.TABLE_3_2)
+    joints = strider.inverse_displacement(pose, feet)
+    sensed = np.ones((3, 3), dtype=bool)
+    for leg, joint in thesis.TABLE_3_4_UNSENSED:
+        sensed[leg, joint] = False
+    sides = np.array([np.linalg.norm(feet[k] - feet[(k + 1) % 3]) for k in range(3)])
+    assert len(strider.forward_displacement(joints, sensed, base_sides=sides).solutions) == 6  # cached now
+    same_bytes = sides.view(np.int64)  # lengths of about 4.6e18 m
+    got = strider.forward_displacement(joints, sensed, base_sides=same_bytes)
+    expected = strider.forward_displacement(joints, sensed, base_sides=same_bytes.astype(float))
+    assert (got.status, got.total, len(got.solutions)) == (expected.status, expected.total, len(expected.solutions))
+    assert len(got.solutions) == 0

@@ -177,7 +177,10 @@ def _sides_pointer(base_sides, mask: np.ndarray):
         _base_sides(None, mask)
         return ffi.NULL
     try:
-        key = base_sides.tobytes() if type(base_sides) is np.ndarray else tuple(base_sides)
+        if type(base_sides) is np.ndarray:  # by value only as a float64 (3,): equal bytes, equal lengths
+            key = base_sides.tobytes() if base_sides.dtype is _FLOAT64 and base_sides.shape == (3,) else None
+        else:
+            key = tuple(base_sides)
         cached = _SIDES.get(key)
     except (TypeError, AttributeError):  # unhashable items: validated below, not cached
         key, cached = None, None
@@ -385,7 +388,8 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
     if mask_entry is None:
         mask_entry = _validated_mask(sensed)
     mask, c_mask = mask_entry[0], mask_entry[1]
-    sides_pointer = _SIDES.get(base_sides.tobytes()) if type(base_sides) is np.ndarray else None
+    sides_pointer = _SIDES.get(base_sides.tobytes()) if type(base_sides) is np.ndarray \
+        and base_sides.dtype is _FLOAT64 and base_sides.shape == (3,) else None
     if sides_pointer is None:
         sides_pointer = _sides_pointer(base_sides, mask)
     if type(tolerance) is not float:
