@@ -215,6 +215,7 @@ def rprr_specs(prefix: str, substitute=None):
     t1, t2, t3 = angle_arguments(x, y, z, big_z, dx, dz, c, root)
     cos_sin = sp.symbols("c_0 s_0 c_1 s_1 c_2 s_2", real=True)
     error = sp.symbols("e_0:3", real=True)
+    canonical_xyz = tuple(Arg.scalar_arg(v, f"{v} of the foot in the canonical frame [m]") for v in (x, y, z))
     return (
         FunctionSpec(
             name=f"{prefix}_leg_frame_point",
@@ -240,9 +241,7 @@ def rprr_specs(prefix: str, substitute=None):
             brief="Arguments of the atan2 of the first joint angle for one first-joint branch.",
             equation="Eq. 2.5 generalised (one atan2): d' = (d - s_w x) / c_w",
             inputs=(*model,
-                    Arg.scalar_arg(x, "x of the foot in the canonical frame [m]"),
-                    Arg.scalar_arg(y, "y of the foot in the canonical frame [m]"),
-                    Arg.scalar_arg(z, "z of the foot in the canonical frame [m]"),
+                    *canonical_xyz,
                     Arg.scalar_arg(big_z, "Z of the first-joint branch [m]")),
             outputs=(Output("arguments", "(y, x) with theta1 = atan2(y, x)", fold(t1)),),
             static=True,
@@ -252,9 +251,7 @@ def rprr_specs(prefix: str, substitute=None):
             brief="Squared norm of the first joint's atan2 arguments (both first-joint branches).",
             equation="Eq. 2.5 generalised: |(y1, x1)|^2 = (y^2 + z^2)(Z^2 + d'^2), for cos/sin of theta1",
             inputs=(*model,
-                    Arg.scalar_arg(x, "x of the foot in the canonical frame [m]"),
-                    Arg.scalar_arg(y, "y of the foot in the canonical frame [m]"),
-                    Arg.scalar_arg(z, "z of the foot in the canonical frame [m]"),
+                    *canonical_xyz,
                     Arg.scalar_arg(big_z2, "Z^2 = max(y^2 + z^2 - d'^2, 0) [m^2]")),
             outputs=(Output("norm", "|(y1, x1)|^2 [m^4]", fold((first_joint_norm(x, y, z, big_z2),))),),
             static=True,

@@ -16,7 +16,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._arrays import _DOUBLES, double_ptr, int_ptr
+from ._arrays import _DOUBLES, double_ptr, exact_pointer, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
 from ._lazy_record import LazyFields, _new, _set
@@ -426,12 +426,7 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
         if foot_distances is not None:
             distances_ptr = double_ptr(_distances(foot_distances))
     if feet is not None:
-        world_ptr = None
-        if type(feet) is np.ndarray and feet.shape == (3, 3) and feet.dtype is _FLOAT64:
-            try:
-                world_ptr = _from_buffer(_DOUBLES, feet)
-            except ValueError:  # not C-contiguous
-                pass
+        world_ptr = exact_pointer(feet, (3, 3))
         if world_ptr is None:  # not a float64 (3, 3) array: checked (in order) and converted first
             _check_single(_readings(q, entry), tolerance, foot_distances, feet, entry.mask)
             world_ptr = double_ptr(_world_feet(feet))

@@ -41,7 +41,6 @@ import numpy as np
 from . import _line_geometry as lg
 from ._arrays import (
     _DOUBLES,
-    _FLOAT64,
     Batch,
     as_array,
     double_ptr,
@@ -252,12 +251,7 @@ def jacobians(joints, geometry: Geometry | None = None):
         poe = stance_model_pointer(geometry)
         if geometry is _DEFAULT_GEOMETRY and not _DEFAULT_MODEL_POINTER:
             _DEFAULT_MODEL_POINTER.append(poe)
-    joints_pointer = None
-    if type(joints) is np.ndarray and joints.shape == (3, 3) and joints.dtype is _FLOAT64:
-        try:
-            joints_pointer = _from_buffer(_DOUBLES, joints)
-        except ValueError:  # not C-contiguous
-            pass
+    joints_pointer = exact_pointer(joints, (3, 3))
     if joints_pointer is not None:  # one configuration as C takes it
         J_x, J_q = np.empty((9, 6)), np.empty(9)
         if lib.parloco_stance_jacobians(poe, joints_pointer, _from_buffer(_DOUBLES, J_x),
