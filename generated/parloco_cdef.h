@@ -428,13 +428,16 @@ typedef struct {
     double shift;     /* the parameter shift they belong to */
     double re[16];    /* the roots in t1, as parloco_poly_roots returned them */
     double im[16];
+    int n_before;     /* the call before's roots (0: none): with re, im they give the next */
+    double before_re[16]; /* start by extrapolation (parloco_poly_roots_predict) */
+    double before_im[16];
 } parloco_strider_fk_warm_start;
 
 /**
  * parloco_strider_forward_displacement, for readings along a trajectory: in the 2-2-2 case
  * the root finder starts from the roots of the previous call (kept in *warm, caller-owned)
- * when they belong to the same unsensed joints, instead of its cold start; the roots are
- * stored back. Same outputs, statuses and accuracy as the cold call (the root finder's
+ * when they belong to the same unsensed joints, instead of its cold start, extrapolated with
+ * those of the call before when it had the same joints too; the roots are stored back. Same outputs, statuses and accuracy as the cold call (the root finder's
  * stopping rules and safety net are unchanged; a start only changes how many sweeps it
  * needs). Other sensing cases ignore *warm. warm may be NULL (then this is the cold call).
  */
@@ -1464,6 +1467,9 @@ typedef struct {
     int unsensed[3];  /* the unsensed joints they belong to */
     double re[16];    /* the roots, as parloco_poly_roots returned them */
     double im[16];
+    int n_before;     /* the call before's roots (0: none): with re, im they give the next */
+    double before_re[16]; /* start by extrapolation (parloco_poly_roots_predict) */
+    double before_im[16];
 } parloco_stance_fk_warm_start;
 
 /**
@@ -1535,8 +1541,8 @@ int parloco_stance_forward_displacement(const double poe[63], const double joint
 
 /**
  * parloco_stance_forward_displacement along a trajectory: the 2-2-2 root finder starts from
- * the roots of the previous call kept in *warm (caller-owned, zero it before the first call);
- * same outputs as the cold call. warm may be NULL.
+ * the roots of the previous call kept in *warm (caller-owned, zero it before the first call),
+ * extrapolated with those of the call before; same outputs as the cold call. warm may be NULL.
  */
 int parloco_stance_forward_displacement_warm(const double poe[63], const double joints[9],
                                              const int sensed[9], const double foot_distances[3],
@@ -2222,3 +2228,6 @@ int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], 
 int parloco_poly_roots_warm(int degree, const double coeffs[], int n_start, const double start_re[],
                             const double start_im[], double roots_re[], double roots_im[],
                             int *n_roots, double root_error[], int converged[], int *iterations);
+int parloco_poly_roots_predict(int n, const double re[], const double im[], int n_before,
+                               const double before_re[], const double before_im[], double out_re[],
+                               double out_im[]);

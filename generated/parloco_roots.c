@@ -1342,16 +1342,188 @@ static int warm_start(const poly_t *P, int m, const double *sre, const double *s
     return (nlow == nc) ? nr : -1;
 }
 
+/* ------------------------------------------------------------------------ */
+/* warm start: Newton alone, certified                                      */
+
+/* One sweep of plain Newton (the Aberth update without the sums: each approximation on its
+ * own) over the active reals of X and pair representatives of Y, two at a time (independent
+ * evaluations, interleaved).  The stopping rules and error estimates are those of the Aberth
+ * updates.  Returns 0 when a pair representative fell onto or across the real axis (the
+ * real count may have changed: only Aberth's iteration can settle that), else 1. */
+static int newton_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc)
+{
+    const int n = P->n;
+    int i = 0, j;
+    for (;;) {
+        eval_t A, B;
+        while (i < nr && X->conv[i])
+            ++i;
+        if (i >= nr)
+            break;
+        j = i + 1;
+        while (j < nr && X->conv[j])
+            ++j;
+        eval_prep(P, X->re[i], 0.0, &A);
+        if (j >= nr) {
+            rhorner1(n, &A);
+            (void)real_update(P, X, i, &A, 0.0);
+            break;
+        }
+        eval_prep(P, X->re[j], 0.0, &B);
+        rhorner2(n, &A, &B);
+        (void)real_update(P, X, i, &A, 0.0);
+        (void)real_update(P, X, j, &B, 0.0);
+        i = j + 1;
+    }
+    i = 0;
+    for (;;) {
+        eval_t A, B;
+        while (i < nc && Y->conv[i])
+            ++i;
+        if (i >= nc)
+            break;
+        j = i + 1;
+        while (j < nc && Y->conv[j])
+            ++j;
+        eval_prep(P, Y->re[i], Y->im[i], &A);
+        if (j >= nc) {
+            horner1(n, &A);
+            (void)aberth_update(P, Y, i, &A, 0.0, 0.0, 1);
+            return !Y->sym[i];
+        }
+        eval_prep(P, Y->re[j], Y->im[j], &B);
+        horner2(n, &A, &B);
+        (void)aberth_update(P, Y, i, &A, 0.0, 0.0, 1);
+        (void)aberth_update(P, Y, j, &B, 0.0, 0.0, 1);
+        if (Y->sym[i] || Y->sym[j])
+            return 0;
+        i = j + 1;
+    }
+    return 1;
+}
+
+/* Inclusion radius of a converged approximation, in units of its error estimate err:
+ * err >= |p(z0)/p'(z0)| at the point z0 of the stopping sweep (|p| plus its rounding
+ * bound), a disc of radius n |p(z0)/p'(z0)| around z0 holds a root (the Newton inclusion
+ * theorem), and the final step moved z0 by |p/p'| <= err: a disc of (n + 1) err around
+ * the returned point holds a root.  Doubled for the rounding of p'. */
+#define WARM_INCLUSION(n) (2.0 * (double)((n) + 1))
+
+/* The Newton phase's result is the set of all n roots: every approximation converged and
+ * the n inclusion discs (WARM_INCLUSION err around each real, each pair representative and
+ * its conjugate) are pairwise disjoint, so each holds exactly one of the n roots.  (Two
+ * approximations that converged to one root, the failure Aberth's repulsion prevents, have
+ * overlapping discs.)  Squared distances against squared radii: no square roots. */
+static int newton_certified(const poly_t *P, const approx_t *X, int nr, const approx_t *Y, int nc)
+{
+    const double f = WARM_INCLUSION(P->n);
+    double rx[NMAX], ry[NMAX];
+    int i, j;
+    for (i = 0; i < nr; ++i) {
+        if (!X->conv[i])
+            return 0;
+        rx[i] = f * X->err[i];
+    }
+    for (i = 0; i < nc; ++i) {
+        ry[i] = f * Y->err[i];
+        if (!Y->conv[i] || !(Y->im[i] > ry[i])) /* apart from its conjugate: 2 Im y > 2 r */
+            return 0;
+    }
+    for (i = 0; i < nr; ++i) {
+        for (j = i + 1; j < nr; ++j) {
+            const double r = rx[i] + rx[j];
+            if (!(fabs(X->re[i] - X->re[j]) > r))
+                return 0;
+        }
+        for (j = 0; j < nc; ++j) { /* the same distance to y and to conj y */
+            const double u = X->re[i] - Y->re[j], r = rx[i] + ry[j];
+            if (!(u * u + Y->im[j] * Y->im[j] > r * r))
+                return 0;
+        }
+    }
+    for (i = 0; i < nc; ++i) {
+        for (j = i + 1; j < nc; ++j) { /* y_i against y_j and conj y_j (the nearer: y_j) */
+            const double u = Y->re[i] - Y->re[j], v = Y->im[i] - Y->im[j], r = ry[i] + ry[j];
+            if (!(u * u + v * v > r * r))
+                return 0;
+        }
+    }
+    return 1;
+}
+
+/* Plain Newton from a warm start (nr reals in X, nc upper-half-plane representatives in
+ * Y), at most WARM_NEWTON_SWEEPS sweeps; 1 and all n approximations in Z (reals, then
+ * y, conj y, as aberth_from leaves them) when newton_certified, else 0 (X, Y changed).
+ * *sweeps: the sweeps run. */
+#ifndef WARM_NEWTON_SWEEPS
+#define WARM_NEWTON_SWEEPS 6
+#endif
+static int newton_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc, approx_t *Z, int *sweeps)
+{
+    int k, it = 0;
+    for (k = 0; k < nr; ++k) {
+        X->conv[k] = 0;
+        X->cprev[k] = 0.0;
+        X->err[k] = 0.0;
+    }
+    for (k = 0; k < nc; ++k) {
+        Y->conv[k] = 0;
+        Y->cprev[k] = 0.0;
+        Y->err[k] = 0.0;
+        Y->sym[k] = 0;
+    }
+    while (it < WARM_NEWTON_SWEEPS && count_active(X, nr) + count_active(Y, nc) > 0) {
+        ++it;
+        if (!newton_sweep(P, X, nr, Y, nc)) {
+            *sweeps = it;
+            return 0;
+        }
+    }
+    *sweeps = it;
+    if (!newton_certified(P, X, nr, Y, nc))
+        return 0;
+    for (k = 0; k < nr; ++k) {
+        Z->re[k] = X->re[k];
+        Z->im[k] = 0.0;
+        Z->err[k] = X->err[k];
+        Z->cprev[k] = X->cprev[k];
+        Z->conv[k] = 1;
+        Z->sym[k] = 1;
+    }
+    for (k = 0; k < nc; ++k) {
+        const int a = nr + 2 * k, b = a + 1;
+        Z->re[a] = Z->re[b] = Y->re[k];
+        Z->im[a] = Y->im[k];
+        Z->im[b] = -Y->im[k];
+        Z->err[a] = Z->err[b] = Y->err[k];
+        Z->cprev[a] = Z->cprev[b] = Y->cprev[k];
+        Z->conv[a] = Z->conv[b] = 1;
+        Z->sym[a] = Z->sym[b] = 1;
+    }
+    return 1;
+}
+
 /* The solve: from the warm start when it is usable, else from the cold one
- * (Newton polygon circles and the reals at sign changes).  One call of
- * aberth_from, so that it is inlined with a single X, Y (stack goal). */
-static int aberth(const poly_t *P, int m, const double *sre, const double *sim, approx_t *Z)
+ * (Newton polygon circles and the reals at sign changes).  A warm start is first tried by
+ * plain Newton (newton_from; *newton = 1 when it is the result), with newton = NULL or on
+ * any doubt by the Aberth iteration from the same start.  One call of aberth_from, so that
+ * it is inlined with a single X, Y (stack goal). */
+static int aberth(const poly_t *P, int m, const double *sre, const double *sim, approx_t *Z, int *newton)
 {
     approx_t X, Y;
-    int nr = (m > 0) ? warm_start(P, m, sre, sim, &X, &Y) : -1, nc = (P->n - nr) / 2;
+    int nr = (m > 0) ? warm_start(P, m, sre, sim, &X, &Y) : -1, nc = (P->n - nr) / 2, it = 0;
+    if (newton != NULL)
+        *newton = 0;
+    if (nr >= 0 && newton != NULL) {
+        if (newton_from(P, &X, nr, &Y, nc, Z, &it)) {
+            *newton = 1;
+            return it;
+        }
+        (void)warm_start(P, m, sre, sim, &X, &Y); /* the start again, for Aberth */
+    }
     if (nr < 0)
         symmetric_start(P, &X, &nr, &Y, &nc);
-    return aberth_from(P, &X, nr, &Y, nc, Z);
+    return it + aberth_from(P, &X, nr, &Y, nc, Z);
 }
 
 /* Plain unconstrained iteration from the Bini start: the fallback when the
@@ -1597,7 +1769,7 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
     poly_t P;
     approx_t Z;
     double norm = 0.0, gam;
-    int k, d, nz, n, e, iters = 0, status = PARLOCO_OK, consistent;
+    int k, d, nz, n, e, iters = 0, status = PARLOCO_OK, consistent, newton = 0;
 
     if (n_roots != NULL)
         *n_roots = 0;
@@ -1659,13 +1831,20 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
 
     if (n >= 1) {
 #ifdef PARLOCO_ROOTS_NO_SYMMETRY
+        (void)newton;
         iters = aberth_general_only(&P, &Z);
         classify_and_pair(&P, &Z, n);
         consistent = vieta_ok(&P, &Z, n);
 #else
-        iters = aberth(&P, m, start_re, start_im, &Z);
+        iters = aberth(&P, m, start_re, start_im, &Z, &newton);
         classify_and_pair(&P, &Z, n);
         consistent = vieta_ok(&P, &Z, n);
+        if (!consistent && newton) {
+            /* the certified Newton result failed the check: Aberth from the same start */
+            iters += aberth(&P, m, start_re, start_im, &Z, NULL);
+            classify_and_pair(&P, &Z, n);
+            consistent = vieta_ok(&P, &Z, n);
+        }
         if (!consistent) {
             /* safety net: redo with the unconstrained iteration from Bini's
                start (rare; counted in the sweeps) */
@@ -1702,6 +1881,54 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
     if (iterations != NULL)
         *iterations = iters;
     return status;
+}
+
+/* Linear extrapolation of a root at z, zb the step before: z + (z - zb) when |z| <= 1,
+ * else in w = 1/t, 1/(2/z - 1/zb) = z zb / (2 zb - z). */
+static void extrapolate(double zr, double zi, double br, double bi, double *pr, double *pi)
+{
+    if (zr * zr + zi * zi <= 1.0) {
+        *pr = 2.0 * zr - br;
+        *pi = 2.0 * zi - bi;
+    } else if (zi == 0.0 && bi == 0.0) {
+        *pr = zr * br / (2.0 * br - zr);
+        *pi = 0.0;
+    } else {
+        cdiv(zr * br - zi * bi, zr * bi + zi * br, 2.0 * br - zr, 2.0 * bi - zi, pr, pi);
+    }
+}
+
+int parloco_poly_roots_predict(int n, const double re[], const double im[], int n_before,
+                               const double before_re[], const double before_im[], double out_re[],
+                               double out_im[])
+{
+    double finite = 0.0;
+    int k, moved = 0;
+    if (re == NULL || im == NULL || out_re == NULL || out_im == NULL || n < 1 || n > NMAX)
+        return 0;
+    for (k = 0; k < n; ++k) {
+        out_re[k] = re[k];
+        out_im[k] = im[k];
+    }
+    if (n_before != n || before_re == NULL || before_im == NULL)
+        return 0;
+    for (k = 0; k < n; ++k) /* NaN for an inf or NaN anywhere */
+        finite += re[k] * 0.0 + im[k] * 0.0 + before_re[k] * 0.0 + before_im[k] * 0.0;
+    if (finite != 0.0)
+        return 0;
+    /* root k with root k the step before (this file's order), when both are of one kind */
+    for (k = 0; k < n; ++k) {
+        double pr, pi;
+        if ((im[k] == 0.0) != (before_im[k] == 0.0) || (im[k] > 0.0) != (before_im[k] > 0.0))
+            continue;
+        extrapolate(re[k], im[k], before_re[k], before_im[k], &pr, &pi);
+        if (!is_finite2(pr, pi) || (im[k] > 0.0) != (pi > 0.0) || (im[k] < 0.0) != (pi < 0.0))
+            continue; /* the prediction would change the root's kind */
+        out_re[k] = pr;
+        out_im[k] = pi;
+        ++moved;
+    }
+    return moved;
 }
 
 int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], double roots_im[],

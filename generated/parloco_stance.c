@@ -1085,6 +1085,7 @@ typedef struct {
     const double *model;
     const double *readings; /* joints as given */
     double reading_trig[18]; /* cos, sin of each reading */
+    double readings_wrapped[9]; /* each reading wrapped into (-pi, pi] */
     double sides[3];        /* d12, d23, d31 */
     int have_sides;
     double tolerance;
@@ -1293,9 +1294,14 @@ static int fk_triangle_ok(const double feet[9])
     return sqrt(fk_dot(cross, cross)) > FK_DEGENERATE_BASE * longest;
 }
 
+/* |a - b| wrapped into [0, pi]; for a, b wrapped already (|a - b| <= 2 pi) without fmod. */
 static double fk_wrapped_difference(double a, double b)
 {
-    return fabs(parloco_wrap_angle(a - b));
+    const double d = fabs(a - b);
+    if (d <= PARLOCO_PI) {
+        return d;
+    }
+    return d <= 2.0 * PARLOCO_PI ? 2.0 * PARLOCO_PI - d : fabs(parloco_wrap_angle(a - b));
 }
 
 static int fk_inside_triangle(const double feet[9], double x, double y)
@@ -1427,10 +1433,11 @@ static void fk_fit(const fk_context *c, double q[9])
 }
 
 /* A full set of nine joint angles: accept it when its base sides match (Eqs. 2.9-2.11).
- * known_trig (cos, sin of each of the nine angles, or NULL): the caller has them already, as
- * the 2-2-2 Newton iteration does (its angles' cos, sin, kept up to date with each step), so
- * that the feet need no cos, sin here; with NULL they are computed from the angles. */
-static void fk_consider_known(fk_context *c, const double closed_form[9], const double known_trig[18])
+ * known_feet (or NULL): the body-frame feet at those angles, which the caller has already, as
+ * the 2-2-2 back-substitution does (each foot on its leg's circle, Eq. 2.12, at the cos, sin
+ * Newton keeps up to date), the angles then wrapped already; with NULL the angles are wrapped
+ * and the feet computed from them (leg by leg, Eq. 2.1). */
+static void fk_consider_known(fk_context *c, const double closed_form[9], const double known_feet[9])
 {
     double feet[9], pose[16], degeneracy[2], q[9], fitted[9], *base_feet, residual = 0.0;
     const double *candidate = closed_form;
@@ -1442,13 +1449,14 @@ static void fk_consider_known(fk_context *c, const double closed_form[9], const 
         fk_fit(c, fitted);
         candidate = fitted;
     }
-    for (k = 0; k < 9; ++k) {
+    for (k = 0; known_feet != NULL && candidate == closed_form && k < 9; ++k) {
+        q[k] = candidate[k];
+        feet[k] = known_feet[k];
+    }
+    for (k = 0; !(known_feet != NULL && candidate == closed_form) && k < 9; ++k) {
         q[k] = parloco_wrap_angle(candidate[k]);
     }
-    for (leg = 0; known_trig != NULL && candidate == closed_form && leg < 3; ++leg) {
-        fk_leg_foot_from_trig(c->model, leg, known_trig + 6 * leg, feet + 3 * leg);
-    }
-    for (leg = 0; !(known_trig != NULL && candidate == closed_form) && leg < 3; ++leg) {
+    for (leg = 0; !(known_feet != NULL && candidate == closed_form) && leg < 3; ++leg) {
         /* sensed joints: the readings' sin/cos, computed once per solve */
         /* the others: cos, sin of the reported (wrapped) angle, so that the reported feet are
          * exactly those of the reported joints even for an angle far outside [-pi, pi) */
@@ -1889,8 +1897,9 @@ static double fk_third_angle(const double q[27], const double trig[4], double tr
     return best;
 }
 
-/* Polynomial coefficients for a shift, trying the next shift while theta = pi is a root. */
-static int fk_222_polynomial(const double circles[27], const double sides[3], double q[27], double a[27],
+/* Polynomial coefficients for a shift, trying the next shift while theta = pi is a root. On
+ * success the first circle is replaced by the shifted one (parameter theta1 - shift). */
+static int fk_222_polynomial(double circles[27], const double sides[3], double q[27], double a[27],
                              double coefficients[17], double *shift)
 {
     int attempt, k;
@@ -1906,19 +1915,22 @@ static int fk_222_polynomial(const double circles[27], const double sides[3], do
         }
         if (fabs(coefficients[16]) > FK_LEAD_TOLERANCE * norm) {
             *shift = FK_SHIFT[attempt];
+            for (k = 0; k < 9; ++k) {
+                circles[k] = first[k];
+            }
             return PARLOCO_OK;
         }
     }
     return PARLOCO_SINGULAR;
 }
 
-/* The loops' q's and the polynomial of the three legs' circles. Not inlined: the circles and
- * the a's are not needed during the root finding, and out of fk_222's frame they keep the
- * deepest stack (fk_222 -> root finder) within its goal. */
-PARLOCO_NOINLINE static int fk_222_setup(const fk_context *c, const int unsensed[3], double q[27],
-                                         double coefficients[17], double *shift)
+/* The three legs' circles (Eq. 2.12; the first shifted, parameter theta1 - shift), the loops'
+ * q's and the polynomial. Not inlined: the a's are not needed during the root finding, and out
+ * of fk_222's frame they keep the deepest stack (fk_222 -> root finder) within its goal. */
+PARLOCO_NOINLINE static int fk_222_setup(const fk_context *c, const int unsensed[3], double circles[27],
+                                         double q[27], double coefficients[17], double *shift)
 {
-    double circles[27], a[27];
+    double a[27];
     int leg;
     for (leg = 0; leg < 3; ++leg) {
         fk_leg_circle(c->model, leg, c->readings + 3 * leg, unsensed[leg], circles + 9 * leg);
@@ -1931,8 +1943,8 @@ PARLOCO_NOINLINE static int fk_222_setup(const fk_context *c, const int unsensed
  * three loop equations, and fk_consider for each start that closes them. Not inlined: its
  * locals stay out of fk_222's frame, which is on the deepest stack path (fk_222 -> root
  * finder). */
-PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], const int unsensed[3], double shift,
-                                          double scale, double t)
+PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], const double circles[27],
+                                          const int unsensed[3], double shift, double scale, double t)
 {
     /* branch: (cos, sin) of theta2 and theta3 of each theta2 branch of E1, with theta3 the
        one that best closes E2 and E3; the angles (atan2) only for the branches tried */
@@ -1971,8 +1983,8 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
         /* the better branch always; the other too when it also nearly closes the loops: at a
            double root of the polynomial (two assembly modes sharing theta1, e.g. legs whose
            first axes are parallel) each theta2 branch is a solution */
-        double trig[6], solved[3], work[9], known[18], closure;
-        int i, before;
+        double trig[6], solved[3], work[9], feet[9], closure;
+        int i, leg, before;
         if (!(score[b] < HUGE_VAL) || (b > 0 && !(score[b] <= FK_SECOND_BRANCH * (1.0 + scale)))) {
             continue;
         }
@@ -1989,28 +2001,19 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
             continue; /* not a real solution (a complex pair near the real axis) */
         }
         for (i = 0; i < 9; ++i) {
-            work[i] = c->readings[i];
-            known[2 * i] = c->reading_trig[2 * i];
-            known[2 * i + 1] = c->reading_trig[2 * i + 1];
+            work[i] = c->readings_wrapped[i];
         }
-        work[unsensed[0]] = solved[0] + shift;
+        work[unsensed[0]] = (shift == 0.0) ? solved[0] : parloco_wrap_angle(solved[0] + shift);
         work[3 + unsensed[1]] = solved[1];
         work[6 + unsensed[2]] = solved[2];
-        /* the unsensed joints' cos, sin from Newton's (theta1 = its parameter + shift) */
-        if (shift == 0.0) {
-            known[2 * unsensed[0]] = trig[0];
-            known[2 * unsensed[0] + 1] = trig[1];
-        } else {
-            const double cs = cos(shift), ss = sin(shift);
-            known[2 * unsensed[0]] = trig[0] * cs - trig[1] * ss;
-            known[2 * unsensed[0] + 1] = trig[1] * cs + trig[0] * ss;
+        for (leg = 0; leg < 3; ++leg) { /* each foot on its circle (Eq. 2.12) at Newton's cos, sin */
+            const double *circle = circles + 9 * leg, co = trig[2 * leg], si = trig[2 * leg + 1];
+            for (i = 0; i < 3; ++i) {
+                feet[3 * leg + i] = circle[i] + circle[3 + i] * co + circle[6 + i] * si;
+            }
         }
-        known[6 + 2 * unsensed[1]] = trig[2];
-        known[6 + 2 * unsensed[1] + 1] = trig[3];
-        known[12 + 2 * unsensed[2]] = trig[4];
-        known[12 + 2 * unsensed[2] + 1] = trig[5];
         before = c->count;
-        fk_consider_known(c, work, known); /* its foot distances against the tolerance decide */
+        fk_consider_known(c, work, feet); /* its foot distances against the tolerance decide */
         if (c->count > before && !(closure <= FK_LOOP_TOLERANCE * (1.0 + scale))) {
             c->near_double = 1;
         }
@@ -2072,29 +2075,38 @@ static int fk_222_cluster_found(const fk_context *c, const double re[16], const 
 
 PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_total)
 {
-    double q[27], coefficients[17], re[16], im[16], solution_t[FK_MAX], shift = 0.0, scale = 0.0;
-    int k, r, roots = 0, status, n_t = 0;
+    double q[27], circles[27], coefficients[17], re[16], im[16], start_re[16], start_im[16], solution_t[FK_MAX],
+           shift = 0.0, scale = 0.0;
+    int k, r, roots = 0, status, n_t = 0, warm;
     for (k = 0; k < 3; ++k) {
         scale = c->sides[k] * c->sides[k] > scale ? c->sides[k] * c->sides[k] : scale;
     }
-    status = fk_222_setup(c, unsensed, q, coefficients, &shift);
+    status = fk_222_setup(c, unsensed, circles, q, coefficients, &shift);
     if (status != PARLOCO_OK) {
         return status;
     }
-    if (c->warm != NULL && c->warm->n_roots > 0 && c->warm->shift == shift && c->warm->unsensed[0] == unsensed[0]
-        && c->warm->unsensed[1] == unsensed[1] && c->warm->unsensed[2] == unsensed[2]) {
-        status = parloco_poly_roots_warm(16, coefficients, c->warm->n_roots, c->warm->re, c->warm->im, re, im,
-                                         &roots, NULL, NULL, NULL);
+    warm = c->warm != NULL && c->warm->n_roots > 0 && c->warm->n_roots <= 16 && c->warm->shift == shift
+        && c->warm->unsensed[0] == unsensed[0] && c->warm->unsensed[1] == unsensed[1]
+        && c->warm->unsensed[2] == unsensed[2];
+    if (warm) { /* from the last two calls' roots extrapolated (a trajectory moves smoothly) */
+        (void)parloco_poly_roots_predict(c->warm->n_roots, c->warm->re, c->warm->im, c->warm->n_before,
+                                         c->warm->before_re, c->warm->before_im, start_re, start_im);
+        status = parloco_poly_roots_warm(16, coefficients, c->warm->n_roots, start_re, start_im, re, im, &roots,
+                                         NULL, NULL, NULL);
     } else { /* cold (one root-finder entry point for both: one frame less on the stack) */
         status = parloco_poly_roots_warm(16, coefficients, 0, NULL, NULL, re, im, &roots, NULL, NULL, NULL);
     }
-    if (c->warm != NULL) { /* the start of the next call: these roots, when they are sound */
+    if (c->warm != NULL) { /* the start of the next call: these roots, when they are sound, and the
+                              last call's, when they belong to the same joints */
+        c->warm->n_before = warm ? c->warm->n_roots : 0;
         c->warm->n_roots = (status == PARLOCO_OK) ? roots : 0;
         c->warm->shift = shift;
         for (k = 0; k < 3; ++k) {
             c->warm->unsensed[k] = unsensed[k];
         }
         for (k = 0; k < 16; ++k) {
+            c->warm->before_re[k] = warm ? c->warm->re[k] : 0.0;
+            c->warm->before_im[k] = warm ? c->warm->im[k] : 0.0;
             c->warm->re[k] = k < roots ? re[k] : 0.0;
             c->warm->im[k] = k < roots ? im[k] : 0.0;
         }
@@ -2107,10 +2119,10 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
        that rounding turned into a complex pair): Newton from each, the loop equations decide */
     for (r = 0; r < roots; ++r) {
         if (fk_222_real(re, im, r)) {
-            fk_222_start(c, q, unsensed, shift, scale, re[r]);
+            fk_222_start(c, q, circles, unsensed, shift, scale, re[r]);
         } else if (fk_222_near_real_upper(re, im, r)) {
-            fk_222_start(c, q, unsensed, shift, scale, re[r] - im[r]);
-            fk_222_start(c, q, unsensed, shift, scale, re[r] + im[r]);
+            fk_222_start(c, q, circles, unsensed, shift, scale, re[r] - im[r]);
+            fk_222_start(c, q, circles, unsensed, shift, scale, re[r] + im[r]);
         }
     }
     /* then each cluster of roots not yet accounted for (a near-cusp: the coefficients' rounding
@@ -2129,7 +2141,7 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
             continue; /* an isolated root, or a cluster whose solutions are all found */
         }
         for (k = 0; k < 6; ++k) {
-            fk_222_start(c, q, unsensed, shift, scale, re[r] + offsets[k] * span);
+            fk_222_start(c, q, circles, unsensed, shift, scale, re[r] + offsets[k] * span);
         }
     }
     return status;
@@ -2206,6 +2218,7 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
     for (k = 0; k < 9; ++k) {
         c.reading_trig[2 * k] = cos(joints[k]);
         c.reading_trig[2 * k + 1] = sin(joints[k]);
+        c.readings_wrapped[k] = parloco_wrap_angle(joints[k]);
     }
     c.have_sides = base_sides != NULL;
     for (k = 0; k < 3; ++k) {

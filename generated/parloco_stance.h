@@ -36,6 +36,9 @@ typedef struct {
     int unsensed[3];  /* the unsensed joints they belong to */
     double re[16];    /* the roots, as parloco_poly_roots returned them */
     double im[16];
+    int n_before;     /* the call before's roots (0: none): with re, im they give the next */
+    double before_re[16]; /* start by extrapolation (parloco_poly_roots_predict) */
+    double before_im[16];
 } parloco_stance_fk_warm_start;
 
 /**
@@ -107,8 +110,8 @@ int parloco_stance_forward_displacement(const double poe[63], const double joint
 
 /**
  * parloco_stance_forward_displacement along a trajectory: the 2-2-2 root finder starts from
- * the roots of the previous call kept in *warm (caller-owned, zero it before the first call);
- * same outputs as the cold call. warm may be NULL.
+ * the roots of the previous call kept in *warm (caller-owned, zero it before the first call),
+ * extrapolated with those of the call before; same outputs as the cold call. warm may be NULL.
  */
 int parloco_stance_forward_displacement_warm(const double poe[63], const double joints[9],
                                              const int sensed[9], const double foot_distances[3],

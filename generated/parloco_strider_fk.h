@@ -142,13 +142,16 @@ typedef struct {
     double shift;     /* the parameter shift they belong to */
     double re[16];    /* the roots in t1, as parloco_poly_roots returned them */
     double im[16];
+    int n_before;     /* the call before's roots (0: none): with re, im they give the next */
+    double before_re[16]; /* start by extrapolation (parloco_poly_roots_predict) */
+    double before_im[16];
 } parloco_strider_fk_warm_start;
 
 /**
  * parloco_strider_forward_displacement, for readings along a trajectory: in the 2-2-2 case
  * the root finder starts from the roots of the previous call (kept in *warm, caller-owned)
- * when they belong to the same unsensed joints, instead of its cold start; the roots are
- * stored back. Same outputs, statuses and accuracy as the cold call (the root finder's
+ * when they belong to the same unsensed joints, instead of its cold start, extrapolated with
+ * those of the call before when it had the same joints too; the roots are stored back. Same outputs, statuses and accuracy as the cold call (the root finder's
  * stopping rules and safety net are unchanged; a start only changes how many sweeps it
  * needs). Other sensing cases ignore *warm. warm may be NULL (then this is the cold call).
  */
