@@ -166,8 +166,10 @@ ROUNDS, REPEATS = 6, 1500  # alternated runs per build, solves per trial (five t
 
 def c_loop_us(joints, sides, trajectory):
     """Per build (BUILDS): (cold us, real solutions) for one reading solved repeatedly, (cold us,
-    warm us, real solutions cold, warm) over the trajectory, and (polynomial us, root finder us,
-    solve us) for the solve's first two stages alone and the whole solve, each the best over the runs;
+    warm us, real solutions cold, warm, polynomial us, warm root finder us) over the trajectory (the
+    last two: the warm solve's first two stages alone along it), and (polynomial us, root finder
+    us, solve us) for the cold solve's first two stages alone and the whole solve, each the best
+    over the runs;
     best of ROUNDS runs (each the best of five trials), the builds' runs alternating: the shared
     host's speed drifts by 1.5-2x within seconds, and with three rounds of 3000 solves one
     build's rows could all land in slow spells (a morning's run put the extension's build 1.7x
@@ -193,10 +195,13 @@ def c_loop_us(joints, sides, trajectory):
         best = min(out["single"], key=lambda o: float(o[0]))
         cold = min(float(o[0]) for o in out["along"])
         warm = min(float(o[1]) for o in out["along"])
+        warm_polynomial = min(float(o[4]) for o in out["along"])
+        warm_roots = min(float(o[5]) for o in out["along"])
         # each stage's best over the runs (the best run of the solve alone could hold a slow spell
         # of one stage: a split so taken came out negative)
         split = [min(float(o[k]) for o in out["stages"]) for k in range(3)]
-        result[name] = ((float(best[0]), int(best[1])), (cold, warm, int(out["along"][0][2]), int(out["along"][0][3])),
+        result[name] = ((float(best[0]), int(best[1])),
+                        (cold, warm, int(out["along"][0][2]), int(out["along"][0][3]), warm_polynomial, warm_roots),
                         (split[0], split[1], split[2]))
     return result
 
@@ -227,7 +232,7 @@ def main() -> int:
     found = numpy_pipeline(joints, sides)
     us_numpy = min(timeit.repeat(lambda: numpy_pipeline(joints, sides), number=20, repeat=3)) / 20 * 1e6
     rows = []
-    for name, ((us_c, n_c), (us_cold_path, us_warm_path, found_cold, found_warm), _) in loops.items():
+    for name, ((us_c, n_c), (us_cold_path, us_warm_path, found_cold, found_warm, _, _), _) in loops.items():
         rows += [(f"C loop, cold, Table 3.4 ({name})", us_c, f"{n_c} real"),
                  (f"C loop, cold, {len(trajectory)}-step path ({name})", us_cold_path, f"{found_cold} real in all"),
                  (f"C loop, warm-started, same path ({name})", us_warm_path, f"{found_warm} real in all")]
@@ -251,6 +256,11 @@ def main() -> int:
               f"{us_solve:.2f} us solve): the degree-16 polynomial (Eqs. 2.12-2.17) {us_polynomial:.2f} us, its 16 "
               f"roots (parloco_poly_roots) {us_roots:.2f} us, back-substitution and the rest (the difference) "
               f"{us_solve - us_polynomial - us_roots:.2f} us")
+    for name, (_, (_, us_warm_path, _, _, us_polynomial, us_roots), _) in loops.items():
+        print(f"  where a warm-started solve's time goes along the path ({name}; each stage alone, best of its runs, "
+              f"beside a {us_warm_path:.2f} us solve): the polynomial {us_polynomial:.2f} us, its 16 roots from the "
+              f"last two steps' (parloco_poly_roots_predict + parloco_poly_roots_warm) {us_roots:.2f} us, "
+              f"back-substitution and the rest (the difference) {us_warm_path - us_polynomial - us_roots:.2f} us")
     print(f"  baseline (a) numpy pipeline: {us_numpy:.0f} us, {len(found)} real solutions")
     if us_fsolve:
         print(f"  baseline (b) scipy.optimize.fsolve, one start: {us_fsolve:.0f} us, one solution of 16")
@@ -258,10 +268,10 @@ def main() -> int:
         print("  baseline (b) scipy not installed: `pip install scipy` to time fsolve")
     print("  cold: each call starts the root finder afresh (parloco_stance_forward_displacement on STriDER's")
     print("  legs, what strider.forward_displacement calls); warm: parloco_stance_forward_displacement_warm")
-    print("  along the path, the root finder started")
-    print("  from the previous reading's roots (1 kHz readings of a moving body)")
+    print("  along the path, the root finder started from the last two readings' roots extrapolated, by Newton,")
+    print("  certified, Aberth where it is not (1 kHz readings of a moving body)")
     print("  targets: C <= 5 us per complete solve; >= 1000x faster than the numpy pipeline")
-    for name, ((us_c, _), (us_cold_path, us_warm_path, _, _), _) in loops.items():
+    for name, ((us_c, _), (us_cold_path, us_warm_path, _, _, _, _), _) in loops.items():
         print(f"  this run ({name}): cold {us_c:.2f} us ({us_numpy / us_c:.0f}x numpy), warm along the path "
               f"{us_warm_path:.2f} us ({us_numpy / us_warm_path:.0f}x numpy), cold along the path "
               f"{us_cold_path:.2f} us ({us_numpy / us_cold_path:.0f}x numpy)")

@@ -6,7 +6,10 @@
  * With a last argument "trajectory": stdin holds a count and that many readings (9 joints
  * each) along a motion, solved in order by cold calls and by warm-started calls
  * (parloco_stance_forward_displacement_warm); prints us per solve of both, best of five
- * passes each, and the real solutions found by each.
+ * passes each, the real solutions found by each, and the warm solve's first two stages alone
+ * along the path (us per step, best of five passes, alternated with the others): the degree-16
+ * polynomial (parloco_stance_fk_polynomial) and its roots as the warm solve finds them (the
+ * last two steps' roots extrapolated, parloco_poly_roots_predict, and parloco_poly_roots_warm).
  * With a last argument "stages": the solve's first two stages alone, `repeats` times each, best
  * of five, each trial also timing the whole cold solve (so that the three come from the same
  * moments of a shared host): the degree-16 polynomial (parloco_stance_fk_polynomial, Eqs.
@@ -29,6 +32,7 @@ static double now_seconds(void)
 }
 
 static double trajectory[9 * 4096];
+static double trajectory_polynomials[17 * 4096];
 
 /* One pass over the trajectory; warm == NULL: cold calls. Returns us per solve. */
 static double trajectory_pass(const double *model, long count, const double sides[3],
@@ -51,6 +55,39 @@ static double trajectory_pass(const double *model, long count, const double side
         *found += n;
     }
     return (now_seconds() - start) * 1e6 / (double)count;
+}
+
+/* The warm solve's stages alone along the trajectory: its polynomials (stored for the roots
+ * pass), then their roots started as fk_222 starts them. us per step of each. */
+static void trajectory_stages(const double *model, long count, const double sides[3], double *us_polynomial,
+                              double *us_roots, double *checksum)
+{
+    const int unsensed[3] = {0, 1, 2};
+    double re[2][16], im[2][16], start_re[16], start_im[16], start;
+    int n_roots[2] = {0, 0}, last = 0;
+    long r;
+    start = now_seconds();
+    for (r = 0; r < count; ++r) {
+        parloco_stance_fk_polynomial(model, trajectory + 9 * r, unsensed, sides, 0.0, trajectory_polynomials + 17 * r);
+    }
+    *us_polynomial = (now_seconds() - start) * 1e6 / (double)count;
+    start = now_seconds();
+    for (r = 0; r < count; ++r) { /* re[last]: the last step's roots, re[!last] the step before's */
+        const int next = !last;
+        int status;
+        if (n_roots[last] > 0) {
+            (void)parloco_poly_roots_predict(n_roots[last], re[last], im[last], n_roots[next], re[next], im[next],
+                                             start_re, start_im);
+        }
+        status = parloco_poly_roots_warm(16, trajectory_polynomials + 17 * r, n_roots[last], start_re, start_im,
+                                         re[next], im[next], &n_roots[next], NULL, NULL, NULL);
+        if (status != 0) {
+            n_roots[next] = 0;
+        }
+        *checksum += re[next][0];
+        last = next;
+    }
+    *us_roots = (now_seconds() - start) * 1e6 / (double)count;
 }
 
 int main(int argc, char **argv)
@@ -111,7 +148,7 @@ int main(int argc, char **argv)
     }
     if (argc == 78) { /* trajectory: cold and warm passes, alternately */
         parloco_stance_fk_warm_start warm;
-        double best_cold = 1e30, best_warm = 1e30;
+        double best_cold = 1e30, best_warm = 1e30, best_polynomial = 1e30, best_roots = 1e30;
         long count, found_cold = 0, found_warm = 0;
         if (scanf("%ld", &count) != 1 || count < 1 || count > 4096) {
             return 2;
@@ -124,10 +161,15 @@ int main(int argc, char **argv)
         for (trial = 0; trial < 5; ++trial) {
             const double cold = trajectory_pass(model, count, sides, NULL, &found_cold);
             const double hot = trajectory_pass(model, count, sides, &warm, &found_warm);
+            double polynomial, roots;
+            trajectory_stages(model, count, sides, &polynomial, &roots, &checksum);
             best_cold = cold < best_cold ? cold : best_cold;
             best_warm = hot < best_warm ? hot : best_warm;
+            best_polynomial = polynomial < best_polynomial ? polynomial : best_polynomial;
+            best_roots = roots < best_roots ? roots : best_roots;
         }
-        printf("%.4f %.4f %ld %ld\n", best_cold, best_warm, found_cold, found_warm);
+        printf("%.4f %.4f %ld %ld %.4f %.4f %.6g\n", best_cold, best_warm, found_cold, found_warm, best_polynomial,
+               best_roots, checksum);
         return 0;
     }
     for (trial = 0; trial < 5; ++trial) {

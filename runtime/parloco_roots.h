@@ -82,16 +82,17 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int n_start, cons
 
 /* Starting points for the next step of a trajectory from the roots of its last two steps
  * (re, im: the last, n of them; before_re, before_im: the step before, n_before of them;
- * both as this file's functions return roots): each root is matched with the nearest root
- * of the same kind (real, or im > 0) of the step before on the Riemann sphere (chordal
- * distance), and extrapolated linearly, in t when |t| <= 1, in 1/t otherwise (a root
- * passing through infinity, theta = pi, moves smoothly in 1/t).  A root keeps its last
- * value when its match is ambiguous (the nearest not 4 times nearer than the second), is
- * claimed twice, or its prediction would change its kind or be non-finite; members with
- * im < 0 get the conjugate of their partner's prediction, so the output is
- * conjugate-symmetric when the input is.  Writes n values to out_re, out_im (the last roots
- * when nothing can be predicted); returns the number of real roots and im > 0 members
- * extrapolated (0 when n_before != n, n is outside 1..16 or a value is not finite). */
+ * both in this file's output order): root k is extrapolated linearly from root k of the step
+ * before, in t when |t| <= 1, in 1/t otherwise (a root passing through infinity, theta = pi,
+ * moves smoothly in 1/t), when both are of one kind (real, im > 0 or im < 0) and the
+ * prediction is finite and of that kind too; otherwise it keeps its last value.  Index k
+ * follows a root as long as the order of the roots does not change between the two steps
+ * (where it does, e.g. a real root through infinity, the predictions of that step are poor
+ * and parloco_poly_roots_warm falls back to its Aberth iteration).  The output is
+ * conjugate-symmetric when the inputs are (a pair's members are extrapolated by mirrored
+ * operations).  Writes n values to out_re, out_im (the last roots where nothing is
+ * predicted); returns the number of roots extrapolated (0 when n_before != n, n is outside
+ * 1..16 or a value is not finite). */
 int parloco_poly_roots_predict(int n, const double re[], const double im[], int n_before,
                                const double before_re[], const double before_im[], double out_re[],
                                double out_im[]);

@@ -184,6 +184,97 @@ def test_warm_start_from_a_nearby_polynomial_is_as_accurate_in_fewer_sweeps():
     assert sum(warm_sweeps) < sum(cold_sweeps), (warm_sweeps, cold_sweeps)
 
 
+def predict(last, before):
+    """parloco_poly_roots_predict: (number extrapolated, the starts)."""
+    n = len(last)
+    re, im = ffi.new("double[]", [z.real for z in last] or [0.0]), ffi.new("double[]", [z.imag for z in last] or [0.0])
+    bre = ffi.new("double[]", [z.real for z in before] or [0.0])
+    bim = ffi.new("double[]", [z.imag for z in before] or [0.0])
+    out_re, out_im = ffi.new("double[16]"), ffi.new("double[16]")
+    moved = lib.parloco_poly_roots_predict(n, re, im, len(before), bre, bim, out_re, out_im)
+    return moved, np.array([complex(out_re[k], out_im[k]) for k in range(n)])
+
+
+def _path_roots(s):
+    """Roots along a smooth path: reals tan(theta / 2) of angles, one of them passing theta = pi
+    (its t through infinity, back from the other side), and pairs drifting."""
+    angles = [0.4 + 2.0 * s, -1.1 - 0.5 * s, 3.1 + 3.0 * s, 0.2 - s, 2.0 + 0.7 * s, -2.5 + 0.3 * s]
+    reals = [math.tan(a / 2) for a in angles]
+    pairs = [complex(0.3 + s, 0.8 - 0.3 * s), complex(-1.2 + 0.2 * s, 0.5 + s), complex(2.0 - s, 1.5),
+             complex(-0.4, 2.5 + 0.5 * s), complex(0.9 * s, 0.35)]
+    return reals + pairs + [z.conjugate() for z in pairs]
+
+
+def test_predicted_starts_are_nearer_than_the_last_roots_through_infinity():
+    """Along a smooth path the two last steps' roots extrapolated (in 1/t past |t| = 1) are far
+    nearer the next roots than the last ones, also for the real root that passes through
+    infinity (theta = pi), and keep the layout; the warm solve from them takes at most four
+    (Newton) sweeps. Only at the step after the crossing, where the order of the reals has
+    changed between the last two steps, are the predictions poor; the roots are right at
+    every step."""
+    h = 2e-3
+    poor = 0
+    for step in range(40):
+        s = 0.005 + step * h  # the third real crosses theta = pi near s = 0.0139
+        polys = [np.real(np.polynomial.polynomial.polyfromroots(_path_roots(s + k * h))) for k in range(3)]
+        (_, before), (_, last), (_, now) = solve(polys[0]), solve(polys[1]), solve(polys[2])
+        moved, start = predict(last, before)
+        assert np.sum(start.imag == 0.0) == 6
+        for k in range(6, 16, 2):
+            assert start[k] == np.conj(start[k + 1])
+        chord = [abs(z - r) / math.sqrt((1 + abs(z) ** 2) * (1 + abs(r) ** 2)) for z, r in match(start, now)]
+        chord_last = [abs(z - r) / math.sqrt((1 + abs(z) ** 2) * (1 + abs(r) ** 2)) for z, r in match(last, now)]
+        status, roots, sweeps = solve_warm(polys[2], start)
+        assert status == OK
+        for z, r in match(roots, now):
+            assert abs(z - r) <= 1e-9 * max(1.0, abs(r))
+        if moved == 16 and max(chord) <= 0.05 * max(chord_last):
+            assert sweeps <= 4, (step, sweeps)  # Newton from the prediction, certified
+        else:
+            poor += 1
+    assert poor <= 1
+
+
+@pytest.mark.parametrize("before", [
+    [1.0, 2.0],                               # another count
+    [1.0, math.nan, 3.0, 1 + 1j, 1 - 1j, 4.0],  # not finite
+    [],                                       # none
+])
+def test_prediction_keeps_the_last_roots_when_it_cannot_extrapolate(before):
+    last = [0.5, 1.5, 2.5, 1 - 2j, 1 + 2j, 3.5]
+    moved, start = predict(last, before)
+    assert moved == 0 and np.array_equal(start, np.array(last, dtype=complex))
+
+
+def test_prediction_does_not_change_a_roots_kind():
+    """A pair whose imaginary parts would cross the axis, and reals matched with pair members,
+    keep their last values (only Aberth can change the real count)."""
+    last = [-1.0, 2.0, 0.5 - 0.01j, 0.5 + 0.01j]
+    before = [-1.1, 1.9 - 0.2j, 0.5 - 0.03j, 0.5 + 0.03j]  # the pair moves toward the axis by 0.02
+    moved, start = predict(last, before)
+    assert moved == 1  # the first real only
+    assert abs(start[0] + 0.9) < 1e-15 and start[1] == 2.0 and start[2] == last[2] and start[3] == last[3]
+    moved, start = predict(last, [-1.1, 1.9, 0.5 - 0.009j, 0.5 + 0.009j])  # the pair away from the axis
+    assert moved == 4 and start[2] == np.conj(start[3]) and abs(start[3] - (0.5 + 0.011j)) < 1e-15
+
+
+def test_warm_start_with_one_root_twice_still_gives_every_root():
+    """Two starting points at one root: plain Newton from each converges to that root twice and
+    misses another, so the warm solve must not take Newton's result (overlapping inclusion
+    discs) and finds all 16 roots by Aberth from the same start."""
+    reals = [-2.0, -0.7, 0.3, 0.9, 1.6, 3.0]
+    pairs = [complex(-1.0, 0.6), complex(0.2, 1.1), complex(1.4, 0.4), complex(-0.3, 2.0), complex(2.2, 1.3)]
+    expected = reals + pairs + [z.conjugate() for z in pairs]
+    coefficients = np.real(np.polynomial.polynomial.polyfromroots(expected))
+    start = [z * (1 + 1e-7) for z in [-2.0, -0.7, 0.3, 0.3, 1.6, 3.0]] + pairs + [z.conjugate() for z in pairs]
+    status, roots, sweeps = solve_warm(coefficients, start)
+    assert status == OK and len(roots) == 16
+    check_structure(roots)
+    for z, r in match(roots, expected):
+        assert abs(z - r) <= 1e-12 * max(1.0, abs(r))
+    assert sweeps > 2  # the Newton sweeps, then Aberth's
+
+
 @pytest.mark.parametrize("now,before", [
     ([1.2 + 0.01j, 1.2 - 0.01j], [1.21, 1.19]),  # two reals have met and left as a pair
     ([1.21, 1.19], [1.2 + 0.01j, 1.2 - 0.01j]),  # a pair has met the axis and split
