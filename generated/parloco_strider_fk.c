@@ -673,7 +673,7 @@ static const double FK_SHIFT[FK_SHIFTS] = {0.0, 0.5, 1.1, 2.3};
 typedef struct {
     const double *model;
     const double *readings; /* joints as given */
-    double reading_trig[18]; /* cos, sin of each reading */
+    double reading_trig[18]; /* cos, sin of each reading (every case but 2-2-2) */
     double readings_wrapped[9]; /* each reading wrapped into (-pi, pi] */
     double sides[3];        /* d12, d23, d31 */
     int have_sides;
@@ -883,6 +883,18 @@ static int fk_triangle_ok(const double feet[9])
     return sqrt(fk_dot(cross, cross)) > FK_DEGENERATE_BASE * longest;
 }
 
+/* Every entry of a pose finite: 0 * x is 0 for finite x and NaN for an infinity or NaN, so one
+ * sum tests all 12 entries (the last row is 0 0 0 1 by construction). */
+static int fk_pose_finite(const double pose[16])
+{
+    double sum = 0.0;
+    int k;
+    for (k = 0; k < 12; ++k) {
+        sum += pose[k] * 0.0;
+    }
+    return sum == 0.0;
+}
+
 /* |a - b| wrapped into [0, pi]; for a, b wrapped already (|a - b| <= 2 pi) without fmod. */
 static double fk_wrapped_difference(double a, double b)
 {
@@ -1074,7 +1086,7 @@ static void fk_consider_known(fk_context *c, const double closed_form[9], const 
     }
     parloco_strider_pose_from_feet(feet, pose, degeneracy);
     if (!(degeneracy[0] > 1e-12 && degeneracy[1] > FK_DEGENERATE_BASE * degeneracy[0])
-        || !fk_triangle_ok(feet) || !parloco_all_finite(pose, 16)) {
+        || !fk_triangle_ok(feet) || !fk_pose_finite(pose)) {
         c->degenerate = 1;
         return;
     }
@@ -1321,22 +1333,21 @@ static double fk_loop(const double q[9], double ci, double si, double cj, double
  * s2, c3, s3), with the Jacobian when J is not NULL. */
 static double fk_loops_at(const double q[27], const double trig[6], double e[3], double J[3][3])
 {
-    double size = 0.0;
-    int k, j;
-    for (k = 0; k < 3; ++k) {
-        const int next = (k + 1) % 3;
-        const double ck = trig[2 * k], sk = trig[2 * k + 1], cn = trig[2 * next], sn = trig[2 * next + 1];
-        if (J != NULL) {
-            for (j = 0; j < 3; ++j) {
-                J[k][j] = 0.0;
-            }
-            e[k] = fk_loop(q + 9 * k, ck, sk, cn, sn, &J[k][k], &J[k][next]);
-        } else {
-            e[k] = fk_loop(q + 9 * k, ck, sk, cn, sn, NULL, NULL);
-        }
-        size = fabs(e[k]) > size ? fabs(e[k]) : size;
+    const double c1 = trig[0], s1 = trig[1], c2 = trig[2], s2 = trig[3], c3 = trig[4], s3 = trig[5];
+    double size;
+    if (J != NULL) { /* (written out: E_k and its two partials, no loop bookkeeping) */
+        J[0][2] = J[1][0] = J[2][1] = 0.0;
+        e[0] = fk_loop(q, c1, s1, c2, s2, &J[0][0], &J[0][1]);
+        e[1] = fk_loop(q + 9, c2, s2, c3, s3, &J[1][1], &J[1][2]);
+        e[2] = fk_loop(q + 18, c3, s3, c1, s1, &J[2][2], &J[2][0]);
+    } else {
+        e[0] = fk_loop(q, c1, s1, c2, s2, NULL, NULL);
+        e[1] = fk_loop(q + 9, c2, s2, c3, s3, NULL, NULL);
+        e[2] = fk_loop(q + 18, c3, s3, c1, s1, NULL, NULL);
     }
-    return size;
+    size = fabs(e[0]);
+    size = fabs(e[1]) > size ? fabs(e[1]) : size;
+    return fabs(e[2]) > size ? fabs(e[2]) : size;
 }
 
 /* cos, sin of theta - delta from those of theta: the angle-difference formulas with cos, sin of
@@ -1529,7 +1540,10 @@ PARLOCO_NOINLINE static int fk_222_setup(const fk_context *c, const int unsensed
 
 /* One Newton start of the back-substitution at t = tan(theta1 / 2) (shifted parameter): each
  * theta2 branch of E1 (Eq. 2.16), theta3 the one that best closes E2 and E3, Newton on the
- * three loop equations, and fk_consider for each start that closes them. Not inlined: its
+ * three loop equations, and fk_consider_known for each start that closes them, with the feet
+ * on the circles at Newton's cos, sin (callgrind on bench/bench_strider_fk.py's path: 2,085
+ * instructions per candidate in fk_consider_known with the feet from each leg's chain, 950
+ * with them from the circles; 3,736 per start in all before, 2,560 now). Not inlined: its
  * locals stay out of fk_222's frame, which is on the deepest stack path (fk_222 -> root
  * finder). */
 PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], const double circles[27],
@@ -1597,9 +1611,9 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
         work[6 + unsensed[2]] = solved[2];
         for (leg = 0; leg < 3; ++leg) { /* each foot on its circle (Eq. 2.12) at Newton's cos, sin */
             const double *circle = circles + 9 * leg, co = trig[2 * leg], si = trig[2 * leg + 1];
-            for (i = 0; i < 3; ++i) {
-                feet[3 * leg + i] = circle[i] + circle[3 + i] * co + circle[6 + i] * si;
-            }
+            feet[3 * leg] = circle[0] + circle[3] * co + circle[6] * si;
+            feet[3 * leg + 1] = circle[1] + circle[4] * co + circle[7] * si;
+            feet[3 * leg + 2] = circle[2] + circle[5] * co + circle[8] * si;
         }
         before = c->count;
         fk_consider_known(c, work, feet); /* its foot distances against the tolerance decide */
@@ -1800,13 +1814,14 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
                   const int per_leg[3])
 {
     fk_context c;
+    const int two_two_two = per_leg[0] == 2 && per_leg[1] == 2 && per_leg[2] == 2;
     int order[3], k, status = PARLOCO_OK, total = 0;
     double work[9];
     c.model = model;
     c.readings = joints;
-    for (k = 0; k < 9; ++k) {
-        c.reading_trig[2 * k] = cos(joints[k]);
-        c.reading_trig[2 * k + 1] = sin(joints[k]);
+    for (k = 0; k < 9; ++k) { /* (2-2-2 takes its feet from the circles: no reading's cos, sin) */
+        c.reading_trig[2 * k] = two_two_two ? 0.0 : cos(joints[k]);
+        c.reading_trig[2 * k + 1] = two_two_two ? 0.0 : sin(joints[k]);
         c.readings_wrapped[k] = parloco_wrap_angle(joints[k]);
     }
     c.have_sides = base_sides != NULL;
@@ -1836,7 +1851,7 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
      * (3-3-3, 3-3-2, 3-3-1, 3-2-2), and 3-2-1, whose noisy readings can turn a near-tangent
      * intersection into a near miss (its exact solutions have nothing to refine); 2-2-2 polishes
      * its roots by Newton on the loop equations (fk_222) */
-    c.fit = c.have_sides && !(per_leg[0] == 2 && per_leg[1] == 2 && per_leg[2] == 2);
+    c.fit = c.have_sides && !two_two_two;
     for (k = 0; k < 9; ++k) {
         work[k] = sensed[k] ? joints[k] : 0.0;
     }

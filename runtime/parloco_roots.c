@@ -79,8 +79,8 @@
  *     a real root through t = infinity, which reorders the roots, and a pair
  *     event near step 244), 0 of 78 and 1 of 38 on
  *     test_warm_start_along_a_trajectory_gives_the_cold_solutions' two legs;
- *     the root finder went from 19.0k to 14.6k instructions per warm solve
- *     (plus 1.6k for the prediction).
+ *     the root finder went from 19.0k to 14.8k instructions per warm solve
+ *     (plus 1.5k for the prediction; callgrind, gcc -O2).
  * Warm-start variants measured on that path, not taken:
  *   - plain Newton from the previous step's roots (no extrapolation): 4-6 sweeps (the roots move
  *     by up to 5e-3 relative per step: 18.38 -> 18.47), Newton's result taken at 409 of 499 steps;
@@ -1441,34 +1441,28 @@ static int newton_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, int n
 static int newton_certified(const poly_t *P, const approx_t *X, int nr, const approx_t *Y, int nc)
 {
     const double f = WARM_INCLUSION(P->n);
-    double rx[NMAX], ry[NMAX];
     int i, j;
     for (i = 0; i < nr; ++i) {
         if (!X->conv[i])
             return 0;
-        rx[i] = f * X->err[i];
-    }
-    for (i = 0; i < nc; ++i) {
-        ry[i] = f * Y->err[i];
-        /* apart from its conjugate (2 Im y > 2 r), and non-real for classify_and_pair's rule */
-        if (!Y->conv[i] || !(Y->im[i] > ry[i]) || !(Y->im[i] > 8.0 * DBL_EPSILON * (fabs(Y->re[i]) + Y->im[i])))
-            return 0;
-    }
-    for (i = 0; i < nr; ++i) {
         for (j = i + 1; j < nr; ++j) {
-            const double r = rx[i] + rx[j];
+            const double r = f * (X->err[i] + X->err[j]);
             if (!(fabs(X->re[i] - X->re[j]) > r))
                 return 0;
         }
         for (j = 0; j < nc; ++j) { /* the same distance to y and to conj y */
-            const double u = X->re[i] - Y->re[j], r = rx[i] + ry[j];
+            const double u = X->re[i] - Y->re[j], r = f * (X->err[i] + Y->err[j]);
             if (!(u * u + Y->im[j] * Y->im[j] > r * r))
                 return 0;
         }
     }
     for (i = 0; i < nc; ++i) {
+        /* apart from its conjugate (2 Im y > 2 r), and non-real for classify_and_pair's rule */
+        if (!Y->conv[i] || !(Y->im[i] > f * Y->err[i])
+            || !(Y->im[i] > 8.0 * DBL_EPSILON * (fabs(Y->re[i]) + Y->im[i])))
+            return 0;
         for (j = i + 1; j < nc; ++j) { /* y_i against y_j and conj y_j (the nearer: y_j) */
-            const double u = Y->re[i] - Y->re[j], v = Y->im[i] - Y->im[j], r = ry[i] + ry[j];
+            const double u = Y->re[i] - Y->re[j], v = Y->im[i] - Y->im[j], r = f * (Y->err[i] + Y->err[j]);
             if (!(u * u + v * v > r * r))
                 return 0;
         }
@@ -1479,11 +1473,12 @@ static int newton_certified(const poly_t *P, const approx_t *X, int nr, const ap
 /* Plain Newton from a warm start (nr reals in X, nc upper-half-plane representatives in
  * Y), at most WARM_NEWTON_SWEEPS sweeps; 1 and all n approximations in Z (reals, then
  * y, conj y, as aberth_from leaves them) when newton_certified, else 0 (X, Y changed).
- * *sweeps: the sweeps run. */
+ * *sweeps: the sweeps run.  Not inlined: its frame stays off aberth_from's deeper path. */
 #ifndef WARM_NEWTON_SWEEPS
 #define WARM_NEWTON_SWEEPS 6
 #endif
-static int newton_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc, approx_t *Z, int *sweeps)
+PARLOCO_NOINLINE static int newton_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc, approx_t *Z,
+                                        int *sweeps)
 {
     int k, it = 0;
     for (k = 0; k < nr; ++k) {
@@ -1528,19 +1523,21 @@ static int newton_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc
     return 1;
 }
 
+static int vieta_ok(const poly_t *P, const approx_t *Z, int n);
+
 /* The solve: from the warm start when it is usable, else from the cold one
  * (Newton polygon circles and the reals at sign changes).  A warm start is first tried by
- * plain Newton (newton_from; *newton = 1 when it is the result), with newton = NULL or on
- * any doubt by the Aberth iteration from the same start.  One call of aberth_from, so that
- * it is inlined with a single X, Y (stack goal). */
+ * plain Newton (newton_from); its result is taken (*newton = 1, the Vieta check passed)
+ * when certified, else the Aberth iteration runs from the same start.  One call of
+ * aberth_from, and one call of this function, so that it is inlined with a single X, Y
+ * (stack goal). */
 static int aberth(const poly_t *P, int m, const double *sre, const double *sim, approx_t *Z, int *newton)
 {
     approx_t X, Y;
     int nr = (m > 0) ? warm_start(P, m, sre, sim, &X, &Y) : -1, nc = (P->n - nr) / 2, it = 0;
-    if (newton != NULL)
-        *newton = 0;
-    if (nr >= 0 && newton != NULL) {
-        if (newton_from(P, &X, nr, &Y, nc, Z, &it)) {
+    *newton = 0;
+    if (nr >= 0) {
+        if (newton_from(P, &X, nr, &Y, nc, Z, &it) && vieta_ok(P, Z, P->n)) {
             *newton = 1;
             return it;
         }
@@ -1862,15 +1859,10 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
         consistent = vieta_ok(&P, &Z, n);
 #else
         iters = aberth(&P, m, start_re, start_im, &Z, &newton);
-        if (!newton) /* (a certified Newton result is exact reals and pairs, classified already) */
+        /* (a certified Newton result is exact reals and pairs, classified and checked already) */
+        if (!newton)
             classify_and_pair(&P, &Z, n);
-        consistent = vieta_ok(&P, &Z, n);
-        if (!consistent && newton) {
-            /* the certified Newton result failed the check: Aberth from the same start */
-            iters += aberth(&P, m, start_re, start_im, &Z, NULL);
-            classify_and_pair(&P, &Z, n);
-            consistent = vieta_ok(&P, &Z, n);
-        }
+        consistent = newton || vieta_ok(&P, &Z, n);
         if (!consistent) {
             /* safety net: redo with the unconstrained iteration from Bini's
                start (rare; counted in the sweeps) */

@@ -599,6 +599,33 @@ def test_warm_start_along_a_trajectory_gives_the_cold_solutions():
             assert warm.n_roots == 16 and list(warm.unsensed) == [int(np.flatnonzero(~mask[leg])[0])
                                                                  for leg in range(3)]
     assert found > 120
+def test_warm_start_through_theta_pi_gives_the_cold_solutions():
+    """The root finder's warm start extrapolates the last two calls' roots, in 1/t past |t| = 1:
+    along bench/bench_strider_fk.py's motion a real root of the 2-2-2 polynomial passes
+    t = infinity (theta21 through pi) near step 409 and roots meet near step 244, where the
+    roots' order changes and the prediction is poor for a step. Every call there still has the
+    cold call's status, total and solutions."""
+    feet = np.array([[0.716, 0, 0], [-0.358, 0.620, 0], [-0.358, -0.620, 0]])
+    sides = _sides(feet)
+    mask = np.ones((3, 3), bool)
+    mask[[0, 1, 2], [0, 1, 2]] = False
+    for steps in (range(236, 256), range(400, 420)):
+        warm = ffi.new("parloco_strider_fk_warm_start *")
+        for k in steps:
+            s = 1e-3 * k
+            pose = strider.body_pose(math.radians(10) + 0.3 * s, math.radians(5) - 0.2 * s, 0.25 * s,
+                                     [0.2 * s, 0.05 * s, 1.6 - 0.1 * s])
+            joints = strider.inverse_displacement(pose, feet)
+            cold = _fk_c(joints, mask, sides, ffi.NULL)
+            hot = _fk_c(joints, mask, sides, warm)
+            assert hot[:2] == cold[:2] and hot[2].shape == cold[2].shape, (k, hot[:2], cold[:2])
+            order_hot, order_cold = np.lexsort(hot[2].T), np.lexsort(cold[2].T)
+            np.testing.assert_allclose(hot[2][order_hot], cold[2][order_cold], atol=1e-9)
+            np.testing.assert_allclose(hot[3][order_hot], cold[3][order_cold], atol=1e-9)
+            assert any(np.allclose(p.reshape(4, 4), pose, atol=1e-9) for p in hot[3]), k
+            assert warm.n_roots == 16 and warm.n_before == (16 if k > steps[0] else 0)
+
+
 # ---- assembly modes: distinct body poses (issue 15, item 3) ----
 
 @pytest.mark.parametrize("sensed_joint", [0, 1, 2], ids=["ring", "torus", "sphere"])
