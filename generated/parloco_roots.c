@@ -88,7 +88,13 @@
  *   - extrapolation with each root matched to the nearest of the step before on the Riemann sphere
  *     (chordal distance, 4 times nearer than the second, claimed once): 4.2k instructions per
  *     prediction, Newton's result taken at 477 of 499 (the cluster of reals 0.011 apart is
- *     ambiguous, so unextrapolated); matching by index in this file's order: 1.6k, 488 of 499.
+ *     ambiguous, so unextrapolated); matching by index in this file's order: 1.6k, 488 of 499;
+ *   - quadratic extrapolation from the last three steps (index-wise, in 1/t past |t| = 1): 2 sweeps
+ *     at 415 of 499 steps (linear: 3 sweeps, the third for one or two approximations, at 449), but
+ *     Newton's result taken at 485 and the root finder only 5% cheaper over the path (7.10M against
+ *     7.46M instructions): not worth a third stored set of roots in the callers' warm state;
+ *   - the prediction's pairs extrapolated once and mirrored (instead of both members): no cheaper
+ *     (the test for an exact pair costs what the second extrapolation saves).
  *
  * Complex numbers are pairs of doubles.  Divisions use a conj(b)/|b|^2 fast
  * path when |b|^2 is safely representable and Smith's algorithm (R. L. Smith,
