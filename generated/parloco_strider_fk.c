@@ -1606,9 +1606,10 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
         for (i = 0; i < 9; ++i) {
             work[i] = c->readings_wrapped[i];
         }
-        work[unsensed[0]] = (shift == 0.0) ? solved[0] : parloco_wrap_angle(solved[0] + shift);
-        work[3 + unsensed[1]] = solved[1];
-        work[6 + unsensed[2]] = solved[2];
+        /* wrapped into (-pi, pi] (atan2 may give -pi, and Newton may not have stepped) */
+        work[unsensed[0]] = parloco_wrap_angle(solved[0] + shift);
+        work[3 + unsensed[1]] = parloco_wrap_angle(solved[1]);
+        work[6 + unsensed[2]] = parloco_wrap_angle(solved[2]);
         for (leg = 0; leg < 3; ++leg) { /* each foot on its circle (Eq. 2.12) at Newton's cos, sin */
             const double *circle = circles + 9 * leg, co = trig[2 * leg], si = trig[2 * leg + 1];
             feet[3 * leg] = circle[0] + circle[3] * co + circle[6] * si;
