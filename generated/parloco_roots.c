@@ -62,9 +62,39 @@
  *     the roots and of their reciprocals); on failure the whole solve is
  *     redone with the plain unconstrained Aberth iteration from Bini's start.
  *   - Warm start (parloco_poly_roots_warm): the roots of a nearby polynomial
- *     (a trajectory's previous step) replace the Newton-polygon/sign start
- *     as the symmetric phase's reals and pairs; everything after the start
- *     (sweeps, stopping rules, fallback, safety net) is the same.
+ *     (a trajectory's previous step, or parloco_poly_roots_predict's
+ *     extrapolation of its last two) are first polished by plain Newton, each
+ *     on its own (reals in real arithmetic, one member per pair), with the
+ *     Aberth updates' stopping rules, at most WARM_NEWTON_SWEEPS sweeps.  What
+ *     Aberth's repulsion gives for free is then certified (newton_certified):
+ *     every approximation converged, none fell onto the real axis, and the
+ *     n Newton inclusion discs (2 (n + 1) err around each) pairwise disjoint,
+ *     so that each holds exactly one of the n roots; then the Vieta check as
+ *     always.  On any doubt the start goes to the symmetric Aberth phase as
+ *     the cold start does, and everything after it (sweeps, stopping rules,
+ *     fallback, safety net) is the same.  A Newton sweep costs one evaluation
+ *     per approximation and no sums: on bench/bench_strider_fk.py's 500-step
+ *     path (1 kHz) from the extrapolated starts 2.4 sweeps per pair and 2.6
+ *     per real, Newton's result taken at 488 of 499 warm steps (the 11 others:
+ *     a real root through t = infinity, which reorders the roots, and a pair
+ *     event near step 244), 0 of 78 and 1 of 38 on
+ *     test_warm_start_along_a_trajectory_gives_the_cold_solutions' two legs;
+ *     the root finder went from 19.0k to 14.8k instructions per warm solve
+ *     (plus 1.5k for the prediction; callgrind, gcc -O2).
+ * Warm-start variants measured on that path, not taken:
+ *   - plain Newton from the previous step's roots (no extrapolation): 4-6 sweeps (the roots move
+ *     by up to 5e-3 relative per step: 18.38 -> 18.47), Newton's result taken at 409 of 499 steps;
+ *     no faster than the warm Aberth iteration's 3 sweeps (Aberth converges cubically);
+ *   - extrapolation with each root matched to the nearest of the step before on the Riemann sphere
+ *     (chordal distance, 4 times nearer than the second, claimed once): 4.2k instructions per
+ *     prediction, Newton's result taken at 477 of 499 (the cluster of reals 0.011 apart is
+ *     ambiguous, so unextrapolated); matching by index in this file's order: 1.6k, 488 of 499;
+ *   - quadratic extrapolation from the last three steps (index-wise, in 1/t past |t| = 1): 2 sweeps
+ *     at 415 of 499 steps (linear: 3 sweeps, the third for one or two approximations, at 449), but
+ *     Newton's result taken at 485 and the root finder only 5% cheaper over the path (7.10M against
+ *     7.46M instructions): not worth a third stored set of roots in the callers' warm state;
+ *   - the prediction's pairs extrapolated once and mirrored (instead of both members): no cheaper
+ *     (the test for an exact pair costs what the second extrapolation saves).
  *
  * Complex numbers are pairs of doubles.  Divisions use a conj(b)/|b|^2 fast
  * path when |b|^2 is safely representable and Smith's algorithm (R. L. Smith,
@@ -1342,16 +1372,186 @@ static int warm_start(const poly_t *P, int m, const double *sre, const double *s
     return (nlow == nc) ? nr : -1;
 }
 
+/* ------------------------------------------------------------------------ */
+/* warm start: Newton alone, certified                                      */
+
+/* One sweep of plain Newton (the Aberth update without the sums: each approximation on its
+ * own) over the active reals of X and pair representatives of Y, two at a time (independent
+ * evaluations, interleaved).  The stopping rules and error estimates are those of the Aberth
+ * updates.  Returns 0 when a pair representative fell onto or across the real axis (the
+ * real count may have changed: only Aberth's iteration can settle that), else 1. */
+static int newton_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc)
+{
+    const int n = P->n;
+    int i = 0, j;
+    for (;;) {
+        eval_t A, B;
+        while (i < nr && X->conv[i])
+            ++i;
+        if (i >= nr)
+            break;
+        j = i + 1;
+        while (j < nr && X->conv[j])
+            ++j;
+        eval_prep(P, X->re[i], 0.0, &A);
+        if (j >= nr) {
+            rhorner1(n, &A);
+            (void)real_update(P, X, i, &A, 0.0);
+            break;
+        }
+        eval_prep(P, X->re[j], 0.0, &B);
+        rhorner2(n, &A, &B);
+        (void)real_update(P, X, i, &A, 0.0);
+        (void)real_update(P, X, j, &B, 0.0);
+        i = j + 1;
+    }
+    i = 0;
+    for (;;) {
+        eval_t A, B;
+        while (i < nc && Y->conv[i])
+            ++i;
+        if (i >= nc)
+            break;
+        j = i + 1;
+        while (j < nc && Y->conv[j])
+            ++j;
+        eval_prep(P, Y->re[i], Y->im[i], &A);
+        if (j >= nc) {
+            horner1(n, &A);
+            (void)aberth_update(P, Y, i, &A, 0.0, 0.0, 1);
+            return !Y->sym[i];
+        }
+        eval_prep(P, Y->re[j], Y->im[j], &B);
+        horner2(n, &A, &B);
+        (void)aberth_update(P, Y, i, &A, 0.0, 0.0, 1);
+        (void)aberth_update(P, Y, j, &B, 0.0, 0.0, 1);
+        if (Y->sym[i] || Y->sym[j])
+            return 0;
+        i = j + 1;
+    }
+    return 1;
+}
+
+/* Inclusion radius of a converged approximation, in units of its error estimate err:
+ * err >= |p(z0)/p'(z0)| at the point z0 of the stopping sweep (|p| plus its rounding
+ * bound), a disc of radius n |p(z0)/p'(z0)| around z0 holds a root (the Newton inclusion
+ * theorem), and the final step moved z0 by |p/p'| <= err: a disc of (n + 1) err around
+ * the returned point holds a root.  Doubled for the rounding of p'. */
+#define WARM_INCLUSION(n) (2.0 * (double)((n) + 1))
+
+/* The Newton phase's result is the set of all n roots: every approximation converged and
+ * the n inclusion discs (WARM_INCLUSION err around each real, each pair representative and
+ * its conjugate) are pairwise disjoint, so each holds exactly one of the n roots.  (Two
+ * approximations that converged to one root, the failure Aberth's repulsion prevents, have
+ * overlapping discs.)  Squared distances against squared radii: no square roots. */
+static int newton_certified(const poly_t *P, const approx_t *X, int nr, const approx_t *Y, int nc)
+{
+    const double f = WARM_INCLUSION(P->n);
+    int i, j;
+    for (i = 0; i < nr; ++i) {
+        if (!X->conv[i])
+            return 0;
+        for (j = i + 1; j < nr; ++j) {
+            const double r = f * (X->err[i] + X->err[j]);
+            if (!(fabs(X->re[i] - X->re[j]) > r))
+                return 0;
+        }
+        for (j = 0; j < nc; ++j) { /* the same distance to y and to conj y */
+            const double u = X->re[i] - Y->re[j], r = f * (X->err[i] + Y->err[j]);
+            if (!(u * u + Y->im[j] * Y->im[j] > r * r))
+                return 0;
+        }
+    }
+    for (i = 0; i < nc; ++i) {
+        /* apart from its conjugate (2 Im y > 2 r), and non-real for classify_and_pair's rule */
+        if (!Y->conv[i] || !(Y->im[i] > f * Y->err[i])
+            || !(Y->im[i] > 8.0 * DBL_EPSILON * (fabs(Y->re[i]) + Y->im[i])))
+            return 0;
+        for (j = i + 1; j < nc; ++j) { /* y_i against y_j and conj y_j (the nearer: y_j) */
+            const double u = Y->re[i] - Y->re[j], v = Y->im[i] - Y->im[j], r = f * (Y->err[i] + Y->err[j]);
+            if (!(u * u + v * v > r * r))
+                return 0;
+        }
+    }
+    return 1;
+}
+
+/* Plain Newton from a warm start (nr reals in X, nc upper-half-plane representatives in
+ * Y), at most WARM_NEWTON_SWEEPS sweeps; 1 and all n approximations in Z (reals, then
+ * y, conj y, as aberth_from leaves them) when newton_certified, else 0 (X, Y changed).
+ * *sweeps: the sweeps run.  Not inlined: its frame stays off aberth_from's deeper path. */
+#ifndef WARM_NEWTON_SWEEPS
+#define WARM_NEWTON_SWEEPS 6
+#endif
+PARLOCO_NOINLINE static int newton_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc, approx_t *Z,
+                                        int *sweeps)
+{
+    int k, it = 0;
+    for (k = 0; k < nr; ++k) {
+        X->conv[k] = 0;
+        X->cprev[k] = 0.0;
+        X->err[k] = 0.0;
+    }
+    for (k = 0; k < nc; ++k) {
+        Y->conv[k] = 0;
+        Y->cprev[k] = 0.0;
+        Y->err[k] = 0.0;
+        Y->sym[k] = 0;
+    }
+    while (it < WARM_NEWTON_SWEEPS && count_active(X, nr) + count_active(Y, nc) > 0) {
+        ++it;
+        if (!newton_sweep(P, X, nr, Y, nc)) {
+            *sweeps = it;
+            return 0;
+        }
+    }
+    *sweeps = it;
+    if (!newton_certified(P, X, nr, Y, nc))
+        return 0;
+    for (k = 0; k < nr; ++k) {
+        Z->re[k] = X->re[k];
+        Z->im[k] = 0.0;
+        Z->err[k] = X->err[k];
+        Z->cprev[k] = X->cprev[k];
+        Z->conv[k] = 1;
+        Z->sym[k] = 1;
+    }
+    for (k = 0; k < nc; ++k) {
+        const int a = nr + 2 * k, b = a + 1;
+        Z->re[a] = Z->re[b] = Y->re[k];
+        Z->im[a] = Y->im[k];
+        Z->im[b] = -Y->im[k];
+        Z->err[a] = Z->err[b] = Y->err[k];
+        Z->cprev[a] = Z->cprev[b] = Y->cprev[k];
+        Z->conv[a] = Z->conv[b] = 1;
+        Z->sym[a] = Z->sym[b] = 1;
+    }
+    return 1;
+}
+
+static int vieta_ok(const poly_t *P, const approx_t *Z, int n);
+
 /* The solve: from the warm start when it is usable, else from the cold one
- * (Newton polygon circles and the reals at sign changes).  One call of
- * aberth_from, so that it is inlined with a single X, Y (stack goal). */
-static int aberth(const poly_t *P, int m, const double *sre, const double *sim, approx_t *Z)
+ * (Newton polygon circles and the reals at sign changes).  A warm start is first tried by
+ * plain Newton (newton_from); its result is taken (*newton = 1, the Vieta check passed)
+ * when certified, else the Aberth iteration runs from the same start.  One call of
+ * aberth_from, and one call of this function, so that it is inlined with a single X, Y
+ * (stack goal). */
+static int aberth(const poly_t *P, int m, const double *sre, const double *sim, approx_t *Z, int *newton)
 {
     approx_t X, Y;
-    int nr = (m > 0) ? warm_start(P, m, sre, sim, &X, &Y) : -1, nc = (P->n - nr) / 2;
+    int nr = (m > 0) ? warm_start(P, m, sre, sim, &X, &Y) : -1, nc = (P->n - nr) / 2, it = 0;
+    *newton = 0;
+    if (nr >= 0) {
+        if (newton_from(P, &X, nr, &Y, nc, Z, &it) && vieta_ok(P, Z, P->n)) {
+            *newton = 1;
+            return it;
+        }
+        (void)warm_start(P, m, sre, sim, &X, &Y); /* the start again, for Aberth */
+    }
     if (nr < 0)
         symmetric_start(P, &X, &nr, &Y, &nc);
-    return aberth_from(P, &X, nr, &Y, nc, Z);
+    return it + aberth_from(P, &X, nr, &Y, nc, Z);
 }
 
 /* Plain unconstrained iteration from the Bini start: the fallback when the
@@ -1597,7 +1797,7 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
     poly_t P;
     approx_t Z;
     double norm = 0.0, gam;
-    int k, d, nz, n, e, iters = 0, status = PARLOCO_OK, consistent;
+    int k, d, nz, n, e, iters = 0, status = PARLOCO_OK, consistent, newton = 0;
 
     if (n_roots != NULL)
         *n_roots = 0;
@@ -1659,13 +1859,16 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
 
     if (n >= 1) {
 #ifdef PARLOCO_ROOTS_NO_SYMMETRY
+        (void)newton;
         iters = aberth_general_only(&P, &Z);
         classify_and_pair(&P, &Z, n);
         consistent = vieta_ok(&P, &Z, n);
 #else
-        iters = aberth(&P, m, start_re, start_im, &Z);
-        classify_and_pair(&P, &Z, n);
-        consistent = vieta_ok(&P, &Z, n);
+        iters = aberth(&P, m, start_re, start_im, &Z, &newton);
+        /* (a certified Newton result is exact reals and pairs, classified and checked already) */
+        if (!newton)
+            classify_and_pair(&P, &Z, n);
+        consistent = newton || vieta_ok(&P, &Z, n);
         if (!consistent) {
             /* safety net: redo with the unconstrained iteration from Bini's
                start (rare; counted in the sweeps) */
@@ -1702,6 +1905,55 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
     if (iterations != NULL)
         *iterations = iters;
     return status;
+}
+
+/* Linear extrapolation of a root at z, zb the step before: z + (z - zb) when |z| <= 1,
+ * else in w = 1/t, 1/(2/z - 1/zb) = z zb / (2 zb - z). */
+static void extrapolate(double zr, double zi, double br, double bi, double *pr, double *pi)
+{
+    if (zr * zr + zi * zi <= 1.0) {
+        *pr = 2.0 * zr - br;
+        *pi = 2.0 * zi - bi;
+    } else if (zi == 0.0 && bi == 0.0) {
+        *pr = zr * br / (2.0 * br - zr);
+        *pi = 0.0;
+    } else {
+        cdiv(zr * br - zi * bi, zr * bi + zi * br, 2.0 * br - zr, 2.0 * bi - zi, pr, pi);
+    }
+}
+
+int parloco_poly_roots_predict(int n, const double re[], const double im[], int n_before,
+                               const double before_re[], const double before_im[], double out_re[],
+                               double out_im[])
+{
+    double finite = 0.0;
+    int k, moved = 0;
+    if (re == NULL || im == NULL || out_re == NULL || out_im == NULL || n < 1 || n > NMAX)
+        return 0;
+    for (k = 0; k < n; ++k) {
+        out_re[k] = re[k];
+        out_im[k] = im[k];
+    }
+    if (n_before != n || before_re == NULL || before_im == NULL)
+        return 0;
+    for (k = 0; k < n; ++k) /* NaN for an inf or NaN anywhere */
+        finite += re[k] * 0.0 + im[k] * 0.0 + before_re[k] * 0.0 + before_im[k] * 0.0;
+    if (finite != 0.0)
+        return 0;
+    /* root k with root k the step before (this file's order), when both are of one kind */
+    for (k = 0; k < n; ++k) {
+        const int kind = (im[k] > 0.0) - (im[k] < 0.0); /* 0: real, +-1: a pair's member */
+        double pr, pi;
+        if (kind != (before_im[k] > 0.0) - (before_im[k] < 0.0))
+            continue;
+        extrapolate(re[k], im[k], before_re[k], before_im[k], &pr, &pi);
+        if (!(pr * 0.0 + pi * 0.0 == 0.0) || kind != (pi > 0.0) - (pi < 0.0))
+            continue; /* not finite, or the prediction would change the root's kind */
+        out_re[k] = pr;
+        out_im[k] = pi;
+        ++moved;
+    }
+    return moved;
 }
 
 int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], double roots_im[],

@@ -673,7 +673,8 @@ static const double FK_SHIFT[FK_SHIFTS] = {0.0, 0.5, 1.1, 2.3};
 typedef struct {
     const double *model;
     const double *readings; /* joints as given */
-    double reading_trig[18]; /* cos, sin of each reading */
+    double reading_trig[18]; /* cos, sin of each reading (every case but 2-2-2) */
+    double readings_wrapped[9]; /* each reading wrapped into (-pi, pi] */
     double sides[3];        /* d12, d23, d31 */
     int have_sides;
     double tolerance;
@@ -882,9 +883,26 @@ static int fk_triangle_ok(const double feet[9])
     return sqrt(fk_dot(cross, cross)) > FK_DEGENERATE_BASE * longest;
 }
 
+/* Every entry of a pose finite: 0 * x is 0 for finite x and NaN for an infinity or NaN, so one
+ * sum tests all 12 entries (the last row is 0 0 0 1 by construction). */
+static int fk_pose_finite(const double pose[16])
+{
+    double sum = 0.0;
+    int k;
+    for (k = 0; k < 12; ++k) {
+        sum += pose[k] * 0.0;
+    }
+    return sum == 0.0;
+}
+
+/* |a - b| wrapped into [0, pi]; for a, b wrapped already (|a - b| <= 2 pi) without fmod. */
 static double fk_wrapped_difference(double a, double b)
 {
-    return fabs(parloco_wrap_angle(a - b));
+    const double d = fabs(a - b);
+    if (d <= PARLOCO_PI) {
+        return d;
+    }
+    return d <= 2.0 * PARLOCO_PI ? 2.0 * PARLOCO_PI - d : fabs(parloco_wrap_angle(a - b));
 }
 
 static int fk_inside_triangle(const double feet[9], double x, double y)
@@ -1016,10 +1034,11 @@ static void fk_fit(const fk_context *c, double q[9])
 }
 
 /* A full set of nine joint angles: accept it when its base sides match (Eqs. 2.9-2.11).
- * known_trig (cos, sin of each of the nine angles, or NULL): the caller has them already, as
- * the 2-2-2 Newton iteration does (its angles' cos, sin, kept up to date with each step), so
- * that the feet need no cos, sin here; with NULL they are computed from the angles. */
-static void fk_consider_known(fk_context *c, const double closed_form[9], const double known_trig[18])
+ * known_feet (or NULL): the body-frame feet at those angles, which the caller has already, as
+ * the 2-2-2 back-substitution does (each foot on its leg's circle, Eq. 2.12, at the cos, sin
+ * Newton keeps up to date), the angles then wrapped already; with NULL the angles are wrapped
+ * and the feet computed from them (leg by leg, Eq. 2.1). */
+static void fk_consider_known(fk_context *c, const double closed_form[9], const double known_feet[9])
 {
     double feet[9], pose[16], degeneracy[2], q[9], fitted[9], *base_feet, residual = 0.0;
     const double *candidate = closed_form;
@@ -1031,13 +1050,14 @@ static void fk_consider_known(fk_context *c, const double closed_form[9], const 
         fk_fit(c, fitted);
         candidate = fitted;
     }
-    for (k = 0; k < 9; ++k) {
+    for (k = 0; known_feet != NULL && candidate == closed_form && k < 9; ++k) {
+        q[k] = candidate[k];
+        feet[k] = known_feet[k];
+    }
+    for (k = 0; !(known_feet != NULL && candidate == closed_form) && k < 9; ++k) {
         q[k] = parloco_wrap_angle(candidate[k]);
     }
-    for (leg = 0; known_trig != NULL && candidate == closed_form && leg < 3; ++leg) {
-        fk_leg_foot_from_trig(c->model, leg, known_trig + 6 * leg, feet + 3 * leg);
-    }
-    for (leg = 0; !(known_trig != NULL && candidate == closed_form) && leg < 3; ++leg) {
+    for (leg = 0; !(known_feet != NULL && candidate == closed_form) && leg < 3; ++leg) {
         /* sensed joints: the readings' sin/cos, computed once per solve */
         /* the others: cos, sin of the reported (wrapped) angle, so that the reported feet are
          * exactly those of the reported joints even for an angle far outside [-pi, pi) */
@@ -1066,7 +1086,7 @@ static void fk_consider_known(fk_context *c, const double closed_form[9], const 
     }
     parloco_strider_pose_from_feet(feet, pose, degeneracy);
     if (!(degeneracy[0] > 1e-12 && degeneracy[1] > FK_DEGENERATE_BASE * degeneracy[0])
-        || !fk_triangle_ok(feet) || !parloco_all_finite(pose, 16)) {
+        || !fk_triangle_ok(feet) || !fk_pose_finite(pose)) {
         c->degenerate = 1;
         return;
     }
@@ -1313,22 +1333,21 @@ static double fk_loop(const double q[9], double ci, double si, double cj, double
  * s2, c3, s3), with the Jacobian when J is not NULL. */
 static double fk_loops_at(const double q[27], const double trig[6], double e[3], double J[3][3])
 {
-    double size = 0.0;
-    int k, j;
-    for (k = 0; k < 3; ++k) {
-        const int next = (k + 1) % 3;
-        const double ck = trig[2 * k], sk = trig[2 * k + 1], cn = trig[2 * next], sn = trig[2 * next + 1];
-        if (J != NULL) {
-            for (j = 0; j < 3; ++j) {
-                J[k][j] = 0.0;
-            }
-            e[k] = fk_loop(q + 9 * k, ck, sk, cn, sn, &J[k][k], &J[k][next]);
-        } else {
-            e[k] = fk_loop(q + 9 * k, ck, sk, cn, sn, NULL, NULL);
-        }
-        size = fabs(e[k]) > size ? fabs(e[k]) : size;
+    const double c1 = trig[0], s1 = trig[1], c2 = trig[2], s2 = trig[3], c3 = trig[4], s3 = trig[5];
+    double size;
+    if (J != NULL) { /* (written out: E_k and its two partials, no loop bookkeeping) */
+        J[0][2] = J[1][0] = J[2][1] = 0.0;
+        e[0] = fk_loop(q, c1, s1, c2, s2, &J[0][0], &J[0][1]);
+        e[1] = fk_loop(q + 9, c2, s2, c3, s3, &J[1][1], &J[1][2]);
+        e[2] = fk_loop(q + 18, c3, s3, c1, s1, &J[2][2], &J[2][0]);
+    } else {
+        e[0] = fk_loop(q, c1, s1, c2, s2, NULL, NULL);
+        e[1] = fk_loop(q + 9, c2, s2, c3, s3, NULL, NULL);
+        e[2] = fk_loop(q + 18, c3, s3, c1, s1, NULL, NULL);
     }
-    return size;
+    size = fabs(e[0]);
+    size = fabs(e[1]) > size ? fabs(e[1]) : size;
+    return fabs(e[2]) > size ? fabs(e[2]) : size;
 }
 
 /* cos, sin of theta - delta from those of theta: the angle-difference formulas with cos, sin of
@@ -1478,8 +1497,9 @@ static double fk_third_angle(const double q[27], const double trig[4], double tr
     return best;
 }
 
-/* Polynomial coefficients for a shift, trying the next shift while theta = pi is a root. */
-static int fk_222_polynomial(const double circles[27], const double sides[3], double q[27], double a[27],
+/* Polynomial coefficients for a shift, trying the next shift while theta = pi is a root. On
+ * success the first circle is replaced by the shifted one (parameter theta1 - shift). */
+static int fk_222_polynomial(double circles[27], const double sides[3], double q[27], double a[27],
                              double coefficients[17], double *shift)
 {
     int attempt, k;
@@ -1495,19 +1515,22 @@ static int fk_222_polynomial(const double circles[27], const double sides[3], do
         }
         if (fabs(coefficients[16]) > FK_LEAD_TOLERANCE * norm) {
             *shift = FK_SHIFT[attempt];
+            for (k = 0; k < 9; ++k) {
+                circles[k] = first[k];
+            }
             return PARLOCO_OK;
         }
     }
     return PARLOCO_SINGULAR;
 }
 
-/* The loops' q's and the polynomial of the three legs' circles. Not inlined: the circles and
- * the a's are not needed during the root finding, and out of fk_222's frame they keep the
- * deepest stack (fk_222 -> root finder) within its goal. */
-PARLOCO_NOINLINE static int fk_222_setup(const fk_context *c, const int unsensed[3], double q[27],
-                                         double coefficients[17], double *shift)
+/* The three legs' circles (Eq. 2.12; the first shifted, parameter theta1 - shift), the loops'
+ * q's and the polynomial. Not inlined: the a's are not needed during the root finding, and out
+ * of fk_222's frame they keep the deepest stack (fk_222 -> root finder) within its goal. */
+PARLOCO_NOINLINE static int fk_222_setup(const fk_context *c, const int unsensed[3], double circles[27],
+                                         double q[27], double coefficients[17], double *shift)
 {
-    double circles[27], a[27];
+    double a[27];
     int leg;
     for (leg = 0; leg < 3; ++leg) {
         fk_leg_circle(c->model, leg, c->readings + 3 * leg, unsensed[leg], circles + 9 * leg);
@@ -1517,11 +1540,14 @@ PARLOCO_NOINLINE static int fk_222_setup(const fk_context *c, const int unsensed
 
 /* One Newton start of the back-substitution at t = tan(theta1 / 2) (shifted parameter): each
  * theta2 branch of E1 (Eq. 2.16), theta3 the one that best closes E2 and E3, Newton on the
- * three loop equations, and fk_consider for each start that closes them. Not inlined: its
+ * three loop equations, and fk_consider_known for each start that closes them, with the feet
+ * on the circles at Newton's cos, sin (callgrind on bench/bench_strider_fk.py's path: 2,085
+ * instructions per candidate in fk_consider_known with the feet from each leg's chain, 950
+ * with them from the circles; 3,736 per start in all before, 2,560 now). Not inlined: its
  * locals stay out of fk_222's frame, which is on the deepest stack path (fk_222 -> root
  * finder). */
-PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], const int unsensed[3], double shift,
-                                          double scale, double t)
+PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], const double circles[27],
+                                          const int unsensed[3], double shift, double scale, double t)
 {
     /* branch: (cos, sin) of theta2 and theta3 of each theta2 branch of E1, with theta3 the
        one that best closes E2 and E3; the angles (atan2) only for the branches tried */
@@ -1560,8 +1586,8 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
         /* the better branch always; the other too when it also nearly closes the loops: at a
            double root of the polynomial (two assembly modes sharing theta1, e.g. legs whose
            first axes are parallel) each theta2 branch is a solution */
-        double trig[6], solved[3], work[9], known[18], closure;
-        int i, before;
+        double trig[6], solved[3], work[9], feet[9], closure;
+        int i, leg, before;
         if (!(score[b] < HUGE_VAL) || (b > 0 && !(score[b] <= FK_SECOND_BRANCH * (1.0 + scale)))) {
             continue;
         }
@@ -1578,28 +1604,20 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
             continue; /* not a real solution (a complex pair near the real axis) */
         }
         for (i = 0; i < 9; ++i) {
-            work[i] = c->readings[i];
-            known[2 * i] = c->reading_trig[2 * i];
-            known[2 * i + 1] = c->reading_trig[2 * i + 1];
+            work[i] = c->readings_wrapped[i];
         }
-        work[unsensed[0]] = solved[0] + shift;
-        work[3 + unsensed[1]] = solved[1];
-        work[6 + unsensed[2]] = solved[2];
-        /* the unsensed joints' cos, sin from Newton's (theta1 = its parameter + shift) */
-        if (shift == 0.0) {
-            known[2 * unsensed[0]] = trig[0];
-            known[2 * unsensed[0] + 1] = trig[1];
-        } else {
-            const double cs = cos(shift), ss = sin(shift);
-            known[2 * unsensed[0]] = trig[0] * cs - trig[1] * ss;
-            known[2 * unsensed[0] + 1] = trig[1] * cs + trig[0] * ss;
+        /* wrapped into (-pi, pi] (atan2 may give -pi, and Newton may not have stepped) */
+        work[unsensed[0]] = parloco_wrap_angle(solved[0] + shift);
+        work[3 + unsensed[1]] = parloco_wrap_angle(solved[1]);
+        work[6 + unsensed[2]] = parloco_wrap_angle(solved[2]);
+        for (leg = 0; leg < 3; ++leg) { /* each foot on its circle (Eq. 2.12) at Newton's cos, sin */
+            const double *circle = circles + 9 * leg, co = trig[2 * leg], si = trig[2 * leg + 1];
+            feet[3 * leg] = circle[0] + circle[3] * co + circle[6] * si;
+            feet[3 * leg + 1] = circle[1] + circle[4] * co + circle[7] * si;
+            feet[3 * leg + 2] = circle[2] + circle[5] * co + circle[8] * si;
         }
-        known[6 + 2 * unsensed[1]] = trig[2];
-        known[6 + 2 * unsensed[1] + 1] = trig[3];
-        known[12 + 2 * unsensed[2]] = trig[4];
-        known[12 + 2 * unsensed[2] + 1] = trig[5];
         before = c->count;
-        fk_consider_known(c, work, known); /* its foot distances against the tolerance decide */
+        fk_consider_known(c, work, feet); /* its foot distances against the tolerance decide */
         if (c->count > before && !(closure <= FK_LOOP_TOLERANCE * (1.0 + scale))) {
             c->near_double = 1;
         }
@@ -1661,29 +1679,38 @@ static int fk_222_cluster_found(const fk_context *c, const double re[16], const 
 
 PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_total)
 {
-    double q[27], coefficients[17], re[16], im[16], solution_t[FK_MAX], shift = 0.0, scale = 0.0;
-    int k, r, roots = 0, status, n_t = 0;
+    double q[27], circles[27], coefficients[17], re[16], im[16], start_re[16], start_im[16], solution_t[FK_MAX],
+           shift = 0.0, scale = 0.0;
+    int k, r, roots = 0, status, n_t = 0, warm;
     for (k = 0; k < 3; ++k) {
         scale = c->sides[k] * c->sides[k] > scale ? c->sides[k] * c->sides[k] : scale;
     }
-    status = fk_222_setup(c, unsensed, q, coefficients, &shift);
+    status = fk_222_setup(c, unsensed, circles, q, coefficients, &shift);
     if (status != PARLOCO_OK) {
         return status;
     }
-    if (c->warm != NULL && c->warm->n_roots > 0 && c->warm->shift == shift && c->warm->unsensed[0] == unsensed[0]
-        && c->warm->unsensed[1] == unsensed[1] && c->warm->unsensed[2] == unsensed[2]) {
-        status = parloco_poly_roots_warm(16, coefficients, c->warm->n_roots, c->warm->re, c->warm->im, re, im,
-                                         &roots, NULL, NULL, NULL);
+    warm = c->warm != NULL && c->warm->n_roots > 0 && c->warm->n_roots <= 16 && c->warm->shift == shift
+        && c->warm->unsensed[0] == unsensed[0] && c->warm->unsensed[1] == unsensed[1]
+        && c->warm->unsensed[2] == unsensed[2];
+    if (warm) { /* from the last two calls' roots extrapolated (a trajectory moves smoothly) */
+        (void)parloco_poly_roots_predict(c->warm->n_roots, c->warm->re, c->warm->im, c->warm->n_before,
+                                         c->warm->before_re, c->warm->before_im, start_re, start_im);
+        status = parloco_poly_roots_warm(16, coefficients, c->warm->n_roots, start_re, start_im, re, im, &roots,
+                                         NULL, NULL, NULL);
     } else { /* cold (one root-finder entry point for both: one frame less on the stack) */
         status = parloco_poly_roots_warm(16, coefficients, 0, NULL, NULL, re, im, &roots, NULL, NULL, NULL);
     }
-    if (c->warm != NULL) { /* the start of the next call: these roots, when they are sound */
+    if (c->warm != NULL) { /* the start of the next call: these roots, when they are sound, and the
+                              last call's, when they belong to the same joints */
+        c->warm->n_before = warm ? c->warm->n_roots : 0;
         c->warm->n_roots = (status == PARLOCO_OK) ? roots : 0;
         c->warm->shift = shift;
         for (k = 0; k < 3; ++k) {
             c->warm->unsensed[k] = unsensed[k];
         }
         for (k = 0; k < 16; ++k) {
+            c->warm->before_re[k] = warm ? c->warm->re[k] : 0.0;
+            c->warm->before_im[k] = warm ? c->warm->im[k] : 0.0;
             c->warm->re[k] = k < roots ? re[k] : 0.0;
             c->warm->im[k] = k < roots ? im[k] : 0.0;
         }
@@ -1696,10 +1723,10 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
        that rounding turned into a complex pair): Newton from each, the loop equations decide */
     for (r = 0; r < roots; ++r) {
         if (fk_222_real(re, im, r)) {
-            fk_222_start(c, q, unsensed, shift, scale, re[r]);
+            fk_222_start(c, q, circles, unsensed, shift, scale, re[r]);
         } else if (fk_222_near_real_upper(re, im, r)) {
-            fk_222_start(c, q, unsensed, shift, scale, re[r] - im[r]);
-            fk_222_start(c, q, unsensed, shift, scale, re[r] + im[r]);
+            fk_222_start(c, q, circles, unsensed, shift, scale, re[r] - im[r]);
+            fk_222_start(c, q, circles, unsensed, shift, scale, re[r] + im[r]);
         }
     }
     /* then each cluster of roots not yet accounted for (a near-cusp: the coefficients' rounding
@@ -1718,7 +1745,7 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
             continue; /* an isolated root, or a cluster whose solutions are all found */
         }
         for (k = 0; k < 6; ++k) {
-            fk_222_start(c, q, unsensed, shift, scale, re[r] + offsets[k] * span);
+            fk_222_start(c, q, circles, unsensed, shift, scale, re[r] + offsets[k] * span);
         }
     }
     return status;
@@ -1788,13 +1815,15 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
                   const int per_leg[3])
 {
     fk_context c;
+    const int two_two_two = per_leg[0] == 2 && per_leg[1] == 2 && per_leg[2] == 2;
     int order[3], k, status = PARLOCO_OK, total = 0;
     double work[9];
     c.model = model;
     c.readings = joints;
-    for (k = 0; k < 9; ++k) {
-        c.reading_trig[2 * k] = cos(joints[k]);
-        c.reading_trig[2 * k + 1] = sin(joints[k]);
+    for (k = 0; k < 9; ++k) { /* (2-2-2 takes its feet from the circles: no reading's cos, sin) */
+        c.reading_trig[2 * k] = two_two_two ? 0.0 : cos(joints[k]);
+        c.reading_trig[2 * k + 1] = two_two_two ? 0.0 : sin(joints[k]);
+        c.readings_wrapped[k] = parloco_wrap_angle(joints[k]);
     }
     c.have_sides = base_sides != NULL;
     for (k = 0; k < 3; ++k) {
@@ -1823,7 +1852,7 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
      * (3-3-3, 3-3-2, 3-3-1, 3-2-2), and 3-2-1, whose noisy readings can turn a near-tangent
      * intersection into a near miss (its exact solutions have nothing to refine); 2-2-2 polishes
      * its roots by Newton on the loop equations (fk_222) */
-    c.fit = c.have_sides && !(per_leg[0] == 2 && per_leg[1] == 2 && per_leg[2] == 2);
+    c.fit = c.have_sides && !two_two_two;
     for (k = 0; k < 9; ++k) {
         work[k] = sensed[k] ? joints[k] : 0.0;
     }
