@@ -1961,11 +1961,10 @@ static inline int leg_fit_limit(double *angle, double lower, double upper)
  * can change the answer (limits inside (-pi, pi): a + 2 pi > pi > upper and a - 2 pi < -pi <
  * lower; or limits around [-pi, pi]: every such angle fits as it is) the loop is the
  * as-is test alone, for every joint of most robots. The others (outside (-pi, pi], NaN: m =
- * 0, marked by inside[k] >= 2) go through leg_fit_limit one by one. */
+ * 0) are marked by inside[k] >= 2, for leg_fit_limit_marked. */
 static PARLOCO_KERNEL_INLINE void leg_fit_limit_lanes(size_t n, double *PARLOCO_RESTRICT angle, double lower,
                                                       double upper, double *PARLOCO_RESTRICT inside)
 {
-    int wide = 0;
     size_t k;
     if ((upper < PARLOCO_PI && lower > -PARLOCO_PI) || (upper >= PARLOCO_PI && lower <= -PARLOCO_PI)) {
         for (k = 0; k < n; ++k) {
@@ -1986,14 +1985,36 @@ static PARLOCO_KERNEL_INLINE void leg_fit_limit_lanes(size_t n, double *PARLOCO_
             inside[k] = as_is + other * (raised + not_raised * lowered) + 2.0 * outside;
         }
     }
-    for (k = 0; k < n; ++k) { /* an integer or: vectorises, no rounding */
-        wide |= inside[k] >= 2.0;
-    }
-    for (k = 0; k < n && wide; ++k) {
+}
+
+/* The angles leg_fit_limit_lanes marked (inside[k] >= 2: outside (-pi, pi] or NaN) through
+ * leg_fit_limit one by one (rare: only Newton steps leave (-pi, pi]). */
+static inline void leg_fit_limit_marked(size_t n, double *angle, double lower, double upper, double *inside)
+{
+    size_t k;
+    for (k = 0; k < n; ++k) {
         if (inside[k] >= 2.0) {
             inside[k] = leg_fit_limit(&angle[k], lower, upper) ? 1.0 : 0.0;
         }
     }
+}
+
+/* 1 when any of the 4 PARLOCO_LANES flags (>= 0.0, by slot then lane) is above 0.0: halved
+ * in SIMD adds (flags of 0.0/1.0 and small counts add exactly), the last PARLOCO_LANES summed. */
+static PARLOCO_KERNEL_INLINE int leg_any_slot_lane(const double *PARLOCO_RESTRICT flags)
+{
+    double half[2 * PARLOCO_LANES], quarter[PARLOCO_LANES], sum = 0.0;
+    int k;
+    for (k = 0; k < 2 * PARLOCO_LANES; ++k) {
+        half[k] = flags[k] + flags[2 * PARLOCO_LANES + k];
+    }
+    for (k = 0; k < PARLOCO_LANES; ++k) {
+        quarter[k] = half[k] + half[PARLOCO_LANES + k];
+    }
+    for (k = 0; k < PARLOCO_LANES; ++k) {
+        sum += quarter[k];
+    }
+    return sum > 0.0;
 }
 
 /* theta3 of knee- from theta3 of knee+ and their sum (the leg's knee_mirror_sum, derive/legs/
@@ -2412,40 +2433,229 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ideal_step_lanes(const dou
     }
 }
 
+/* One knee branch of leg_block_first in every lane: the atan2 arguments of theta2 and
+ * theta3 (args, from the planar arguments) into their rows, and cos/sin of theta2, theta3 of
+ * the slot from the branch's 1/sqrt norms (inv2, inv3), as leg_ik_checked forms them. */
+static PARLOCO_KERNEL_INLINE void leg_block_knee(const double *PARLOCO_RESTRICT args,
+                                                     const double *PARLOCO_RESTRICT inv2,
+                                                     const double *PARLOCO_RESTRICT inv3,
+                                                     double *PARLOCO_RESTRICT theta2_y, double *PARLOCO_RESTRICT theta2_x,
+                                                     double *PARLOCO_RESTRICT theta3_y, double *PARLOCO_RESTRICT theta3_x,
+                                                     double *PARLOCO_RESTRICT cos_sin)
+{
+    int lane;
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        theta2_y[lane] = args[lane];
+        theta2_x[lane] = args[PARLOCO_LANES + lane];
+        theta3_y[lane] = args[2 * PARLOCO_LANES + lane];
+        theta3_x[lane] = args[3 * PARLOCO_LANES + lane];
+        cos_sin[2 * PARLOCO_LANES + lane] = inv2[lane] > 0.0 ? args[PARLOCO_LANES + lane] * inv2[lane] : 1.0;
+        cos_sin[3 * PARLOCO_LANES + lane] = args[lane] * inv2[lane];
+        cos_sin[4 * PARLOCO_LANES + lane] = inv3[lane] > 0.0 ? args[3 * PARLOCO_LANES + lane] * inv3[lane] : 1.0;
+        cos_sin[5 * PARLOCO_LANES + lane] = args[2 * PARLOCO_LANES + lane] * inv3[lane];
+    }
+}
+
+/* The first-joint branch `first` (0: Z on the home foot's side) of leg_ik_block in every
+ * lane, leg_ik_checked's operations in its order: the knee terms, the reach of joints 2 and 3
+ * (knee_reach: 1.0 for a lane that reaches, else 0.0), the slots' status as the single call
+ * sets it (as a double), the atan2 arguments of theta1 (row 4 + first), theta2 of both knees
+ * (rows 2 first + knee) and theta3 (rows 6 + first + 2 knee; knee-'s rows 8, 9 are not
+ * taken: its theta3 is mirrored) and cos/sin of slots 2 first and 2 first + 1. Called once per
+ * branch, not in a loop: GCC fully unrolls a lane loop nested in another loop before its loop
+ * vectoriser runs, and the unrolled code came out mostly scalar (issue 12 sec. 6). */
+static PARLOCO_KERNEL_INLINE void leg_block_first(const double model[25], int first,
+                                                      const double *PARLOCO_RESTRICT point,
+                                                      const double *PARLOCO_RESTRICT big_z2,
+                                                      const double *PARLOCO_RESTRICT valid,
+                                                      const double *PARLOCO_RESTRICT lane_ok,
+                                                      const double *PARLOCO_RESTRICT first_singular,
+                                                      const double *PARLOCO_RESTRICT scale4,
+                                                      const double *PARLOCO_RESTRICT inv1,
+                                                      double *PARLOCO_RESTRICT knee, double *PARLOCO_RESTRICT knee_reach,
+                                                      double *PARLOCO_RESTRICT slot_status,
+                                                      double *PARLOCO_RESTRICT lane_y, double *PARLOCO_RESTRICT lane_x,
+                                                      double *PARLOCO_RESTRICT cos_sin_plus,
+                                                      double *PARLOCO_RESTRICT cos_sin_minus)
+{
+    /* Z = +-sqrt(y^2 + z^2 - d^2), "home" on the home foot's side */
+    const double side = (first == 0 ? 1.0 : -1.0) * model[LEG_RPRR_HOME_SIDE];
+    double big_z[PARLOCO_LANES], first_args[2 * PARLOCO_LANES], root2[PARLOCO_LANES], norms[2 * PARLOCO_LANES];
+    double root[2][PARLOCO_LANES], inv2[PARLOCO_LANES], inv3[PARLOCO_LANES], args[2][4 * PARLOCO_LANES];
+    int lane;
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        big_z[lane] = side * sqrt(big_z2[lane]);
+    }
+    leg_rprr_knee_terms_lanes(model, point, big_z, knee);
+    leg_rprr_first_joint_arguments_lanes(model, point, point + PARLOCO_LANES, point + 2 * PARLOCO_LANES, big_z, first_args);
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double disc = knee[3 * PARLOCO_LANES + lane];
+        const double singular = first_singular[lane] + (fabs(disc) <= LEG_REACH_SLACK * scale4[lane] ? 1.0 : 0.0);
+        knee_reach[lane] = lane_ok[lane] * (disc >= -LEG_REACH_SLACK * scale4[lane] ? 1.0 : 0.0);
+        /* PARLOCO_BAD_INPUT for a target the block did not take, else as leg_ik_checked */
+        slot_status[lane] = knee_reach[lane] > 0.0 ? (singular > 0.0 ? (double)PARLOCO_SINGULAR : (double)PARLOCO_OK)
+                          : (valid[lane] > 0.0 ? (double)PARLOCO_UNREACHABLE : (double)PARLOCO_BAD_INPUT);
+        root2[lane] = disc > 0.0 ? disc : 0.0;
+        /* knee+ : s3 sin(gamma) > 0, i.e. root = s3 sqrt(disc) */
+        root[0][lane] = model[LEG_RPRR_S3] * sqrt(root2[lane]);
+        root[1][lane] = -root[0][lane];
+        lane_y[(4 + first) * PARLOCO_LANES + lane] = first_args[lane];
+        lane_x[(4 + first) * PARLOCO_LANES + lane] = first_args[PARLOCO_LANES + lane];
+        cos_sin_plus[lane] = inv1[lane] > 0.0 ? first_args[PARLOCO_LANES + lane] * inv1[lane] : 1.0;
+        cos_sin_plus[PARLOCO_LANES + lane] = first_args[lane] * inv1[lane];
+        cos_sin_minus[lane] = cos_sin_plus[lane];
+        cos_sin_minus[PARLOCO_LANES + lane] = cos_sin_plus[PARLOCO_LANES + lane];
+    }
+    leg_rprr_planar_norms_lanes(model, knee, root2, norms);
+    leg_rprr_planar_arguments_lanes(model, knee, root[0], args[0]);
+    leg_rprr_planar_arguments_lanes(model, knee, root[1], args[1]);
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        inv2[lane] = norms[lane] > 0.0 ? 1.0 / sqrt(norms[lane]) : 0.0;
+        inv3[lane] = norms[PARLOCO_LANES + lane] > 0.0 ? 1.0 / sqrt(norms[PARLOCO_LANES + lane]) : 0.0;
+    }
+    leg_block_knee(args[0], inv2, inv3, lane_y + 2 * first * PARLOCO_LANES, lane_x + 2 * first * PARLOCO_LANES,
+                       lane_y + (6 + first) * PARLOCO_LANES, lane_x + (6 + first) * PARLOCO_LANES, cos_sin_plus);
+    leg_block_knee(args[1], inv2, inv3, lane_y + (2 * first + 1) * PARLOCO_LANES,
+                       lane_x + (2 * first + 1) * PARLOCO_LANES, lane_y + (8 + first) * PARLOCO_LANES,
+                       lane_x + (8 + first) * PARLOCO_LANES, cos_sin_minus);
+}
+
+/* Slot `slot` (2 first + knee) of leg_ik_block in every lane: its angles from the atan2
+ * results (knee-'s theta3 mirrored) into angles[joint][slot][lane], the foot on the exact
+ * model from the slot's cos/sin, the error target - foot and the residual |error|, and
+ * refine = 1.0 where the lane reaches and the residual is above LEG_EXACT_TOLERANCE (then the
+ * Newton steps of leg_block_refine follow), as leg_ik_checked; the slot's reach mask
+ * and status from its first-joint branch's. Called once per slot. */
+static PARLOCO_KERNEL_INLINE void leg_block_slot(const double poe[21], int slot, double mirror_sum,
+                                                     const double *PARLOCO_RESTRICT target,
+                                                     const double *PARLOCO_RESTRICT size,
+                                                     const double *PARLOCO_RESTRICT angle,
+                                                     const double *PARLOCO_RESTRICT knee_reach,
+                                                     const double *PARLOCO_RESTRICT first_status,
+                                                     const double *PARLOCO_RESTRICT cos_sin,
+                                                     double angles[3][4 * PARLOCO_LANES],
+                                                     double *PARLOCO_RESTRICT error,
+                                                     double *PARLOCO_RESTRICT residual,
+                                                     double *PARLOCO_RESTRICT refine,
+                                                     double *PARLOCO_RESTRICT reaches,
+                                                     double *PARLOCO_RESTRICT slot_status)
+{
+    double reached[3 * PARLOCO_LANES];
+    int lane;
+    leg_foot_from_trig_lanes(poe, cos_sin, reached);
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double theta3 = angle[(6 + slot / 2) * PARLOCO_LANES + lane];
+        const double e0 = target[lane] - reached[lane];
+        const double e1 = target[PARLOCO_LANES + lane] - reached[PARLOCO_LANES + lane];
+        const double e2 = target[2 * PARLOCO_LANES + lane] - reached[2 * PARLOCO_LANES + lane];
+        const double r = sqrt(e0 * e0 + e1 * e1 + e2 * e2); /* leg_norm3 */
+        angles[0][slot * PARLOCO_LANES + lane] = angle[(4 + slot / 2) * PARLOCO_LANES + lane];
+        angles[1][slot * PARLOCO_LANES + lane] = angle[slot * PARLOCO_LANES + lane];
+        angles[2][slot * PARLOCO_LANES + lane] = slot % 2 == 0 ? theta3 : leg_mirror_knee(mirror_sum, theta3);
+        error[lane] = e0;
+        error[PARLOCO_LANES + lane] = e1;
+        error[2 * PARLOCO_LANES + lane] = e2;
+        residual[lane] = r;
+        refine[lane] = knee_reach[lane] * (r > LEG_EXACT_TOLERANCE * size[lane] ? 1.0 : 0.0);
+        reaches[lane] = knee_reach[lane];
+        slot_status[lane] = first_status[lane];
+    }
+}
+
+/* The Newton steps of leg_ik_block for the slots and lanes marked in refine (rare: a leg
+ * within the classification tolerance of its class but not exactly in it): one step with the
+ * ideal leg's Jacobian and the trigonometric steps in lanes, then Newton with the C library's
+ * sin/cos per item, as leg_ik_checked takes them. Out of the block: its frame and code
+ * stay apart. */
+static PARLOCO_NOINLINE void leg_block_refine(const double poe[21], const double model[25], const double *foot,
+                                                  const double *target, const double *size,
+                                                  const double refine[4 * PARLOCO_LANES],
+                                                  double error[4][3 * PARLOCO_LANES],
+                                                  double angles[3][4 * PARLOCO_LANES],
+                                                  double cos_sin[4][6 * PARLOCO_LANES],
+                                                  double slot_residual[4 * PARLOCO_LANES])
+{
+    int slot, lane, k;
+    for (slot = 0; slot < LEG_BRANCHES; ++slot) {
+        double *residual = slot_residual + slot * PARLOCO_LANES;
+        int active[PARLOCO_LANES], any = 0;
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+            active[lane] = refine[slot * PARLOCO_LANES + lane] > 0.0;
+            any |= active[lane];
+        }
+        if (!any) {
+            continue;
+        }
+        leg_ideal_step_lanes(poe, model, target, error[slot], size, active, angles[0] + slot * PARLOCO_LANES,
+                                 4 * PARLOCO_LANES, cos_sin[slot], residual);
+        leg_refine_trig_lanes(poe, target, size, active, angles[0] + slot * PARLOCO_LANES, 4 * PARLOCO_LANES,
+                                   cos_sin[slot], residual);
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+            double q[3];
+            if (!(refine[slot * PARLOCO_LANES + lane] > 0.0 && !(residual[lane] <= LEG_EXACT_TOLERANCE * size[lane]))) {
+                continue;
+            }
+            /* beyond the trigonometric steps: Newton with the C library's sin/cos */
+            for (k = 0; k < 3; ++k) {
+                q[k] = angles[k][slot * PARLOCO_LANES + lane];
+            }
+            residual[lane] = leg_refine(poe, foot + 3 * lane, size[lane], q);
+            for (k = 0; k < 3; ++k) {
+                angles[k][slot * PARLOCO_LANES + lane] = q[k];
+            }
+        }
+    }
+}
+
 /* leg_ik_checked on up to PARLOCO_LANES targets of one leg (foot + 3 k, joints + 12 k, ...
- * for k < used; status[k] the single call's return value), in phases over the lanes: the
- * canonical point and first-joint terms, the knee terms and atan2 arguments of every slot,
- * one parloco_atan2_lanes call for the eight angles of every lane (knee-'s theta3 mirrored), cos/sin from the closed-form
- * norms, the residual on the exact model and Newton steps in lanes for the slots above
- * LEG_EXACT_TOLERANCE (the trigonometric refinement, rare, per item). Each lane does the
- * single call's operations in its order, so every item gets its bits (ISO C99 fuses no
- * multiply-adds). A target that is not finite or beyond max_length is PARLOCO_BAD_INPUT; it
- * and the unused lanes of a partial block compute on the home foot and are not written. */
+ * for k < used; status[k] the single call's return value), in phases over the lanes, each a
+ * loop of doubles only (masks as 0.0/1.0, statuses as doubles until the stores) so that it
+ * runs in SIMD: the canonical point and first-joint terms, each first-joint branch's knee
+ * terms, atan2 arguments and cos/sin (leg_block_first), one parloco_atan2_lanes call for
+ * the eight angles of every lane (knee-'s theta3 mirrored), each slot's residual on the exact
+ * model (leg_block_slot), the Newton steps where one is above LEG_EXACT_TOLERANCE (rare,
+ * leg_block_refine), the limit fit, and the outputs with NaN where a slot does not reach,
+ * stored item by item. Each lane does the single call's operations in its order, so every
+ * item gets its bits (ISO C99 fuses no multiply-adds). A target that is not finite or beyond
+ * max_length is PARLOCO_BAD_INPUT; it and the unused lanes of a partial block compute on the
+ * home foot and are not written. */
 PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[21], const double model[25],
                                                  const double limits[6], double max_length, size_t used,
                                                  const double *foot, double *joints, double *residual,
                                                  int *branch_status, int *within_limits, int *status)
 {
-    /* lane-major: element j of lane l at [j * PARLOCO_LANES + l] */
-    double target[3 * PARLOCO_LANES], point[4 * PARLOCO_LANES], size[PARLOCO_LANES];
-    double big_z2[PARLOCO_LANES], first_norm[PARLOCO_LANES], inv1[PARLOCO_LANES], big_z[PARLOCO_LANES];
-    double knee[2][4 * PARLOCO_LANES], first_args[2 * PARLOCO_LANES], root2[PARLOCO_LANES];
-    double root[2][PARLOCO_LANES], norms[2 * PARLOCO_LANES], args[4 * PARLOCO_LANES];
+    /* lane-major: element j of lane l at [j * PARLOCO_LANES + l]; masks 1.0 (true) or 0.0 */
+    double item[3 * PARLOCO_LANES], in_use[PARLOCO_LANES], valid[PARLOCO_LANES], target[3 * PARLOCO_LANES];
+    double size[PARLOCO_LANES], point[4 * PARLOCO_LANES], scale4[PARLOCO_LANES], lane_ok[PARLOCO_LANES];
+    double first_singular[PARLOCO_LANES], big_z2[PARLOCO_LANES], first_norm[PARLOCO_LANES], inv1[PARLOCO_LANES];
+    /* per first-joint branch: the knee terms, a valid target within reach of both joints, the slots' status */
+    double knee[2][4 * PARLOCO_LANES], knee_reach[2][PARLOCO_LANES], first_status[2][PARLOCO_LANES];
     /* atan2 lanes: theta2 of slots 0-3, theta1 and theta3 of knee+ of first-joint branches 0, 1 */
     double lane_y[10 * PARLOCO_LANES], lane_x[10 * PARLOCO_LANES], angle[8 * PARLOCO_LANES], mirror_sum;
-    double cos_sin[4][6 * PARLOCO_LANES], slot_residual[4][PARLOCO_LANES];
-    /* the angles by joint, then slot, then lane: one limit per row (joint) for the fit */
+    double cos_sin[4][6 * PARLOCO_LANES], error[4][3 * PARLOCO_LANES];
+    /* by joint, then slot, then lane: one limit per row (joint) for the fit */
     double angles[3][4 * PARLOCO_LANES], inside[3][4 * PARLOCO_LANES];
-    double reached[3 * PARLOCO_LANES], error[3 * PARLOCO_LANES];
-    int valid[PARLOCO_LANES], reach[PARLOCO_LANES], first_singular[PARLOCO_LANES], within[4 * PARLOCO_LANES];
-    int knee_reach[2][PARLOCO_LANES]; /* per first-joint branch: a valid target within reach of both joints */
-    int lane, first, slot, k;
+    /* by slot, then lane */
+    double slot_residual[4 * PARLOCO_LANES], refine[4 * PARLOCO_LANES], reaches[4 * PARLOCO_LANES];
+    double marked[4 * PARLOCO_LANES];
+    double out_joints[3][4 * PARLOCO_LANES], out_residual[4 * PARLOCO_LANES], out_status[4 * PARLOCO_LANES];
+    double out_within[4 * PARLOCO_LANES], item_status[PARLOCO_LANES];
+    int lane, slot, k;
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) { /* the unused lanes of a partial block read item 0 */
+        const double *from = foot + 3 * ((size_t)lane < used ? (size_t)lane : 0);
+        in_use[lane] = (size_t)lane < used ? 1.0 : 0.0;
+        item[lane] = from[0];
+        item[PARLOCO_LANES + lane] = from[1];
+        item[2 * PARLOCO_LANES + lane] = from[2];
+    }
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-        const double *item = foot + 3 * ((size_t)lane < used ? (size_t)lane : 0);
-        valid[lane] = (size_t)lane < used && leg_finite3(item) && leg_norm3(item) <= max_length;
-        for (k = 0; k < 3; ++k) {
-            target[k * PARLOCO_LANES + lane] = valid[lane] ? item[k] : poe[18 + k];
-        }
+        /* leg_finite3 and leg_norm3 <= max_length in one test: the norm of an item with a NaN or
+         * an infinity is NaN or infinite, and max_length is finite */
+        const double i0 = item[lane], i1 = item[PARLOCO_LANES + lane], i2 = item[2 * PARLOCO_LANES + lane];
+        valid[lane] = in_use[lane] * (sqrt(i0 * i0 + i1 * i1 + i2 * i2) <= max_length ? 1.0 : 0.0);
+        target[lane] = valid[lane] > 0.0 ? i0 : poe[18];
+        target[PARLOCO_LANES + lane] = valid[lane] > 0.0 ? i1 : poe[19];
+        target[2 * PARLOCO_LANES + lane] = valid[lane] > 0.0 ? i2 : poe[20];
     }
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
         const double t0 = target[lane], t1 = target[PARLOCO_LANES + lane], t2 = target[2 * PARLOCO_LANES + lane];
@@ -2454,134 +2664,72 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
     leg_rprr_leg_frame_point_lanes(model, target, point);
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
         const double scale2 = size[lane] * size[lane], reach2 = point[3 * PARLOCO_LANES + lane];
-        reach[lane] = reach2 >= -LEG_REACH_SLACK * scale2;
-        first_singular[lane] = fabs(reach2) <= LEG_REACH_SLACK * scale2;
+        scale4[lane] = scale2 * scale2;
+        lane_ok[lane] = valid[lane] * (reach2 >= -LEG_REACH_SLACK * scale2 ? 1.0 : 0.0);
+        first_singular[lane] = fabs(reach2) <= LEG_REACH_SLACK * scale2 ? 1.0 : 0.0;
         big_z2[lane] = reach2 > 0.0 ? reach2 : 0.0;
     }
     leg_rprr_first_joint_norm_lanes(model, point, point + PARLOCO_LANES, point + 2 * PARLOCO_LANES, big_z2, first_norm);
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
         inv1[lane] = first_norm[lane] > 0.0 ? 1.0 / sqrt(first_norm[lane]) : 0.0;
     }
-    for (first = 0; first < 2; ++first) {
-        /* Z = +-sqrt(y^2 + z^2 - d^2), "home" on the home foot's side */
-        const double side = (first == 0 ? 1.0 : -1.0) * model[LEG_RPRR_HOME_SIDE];
-        int knee_branch;
-        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-            big_z[lane] = side * sqrt(big_z2[lane]);
-        }
-        leg_rprr_knee_terms_lanes(model, point, big_z, knee[first]);
-        leg_rprr_first_joint_arguments_lanes(model, point, point + PARLOCO_LANES, point + 2 * PARLOCO_LANES, big_z, first_args);
-        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-            const double disc = knee[first][3 * PARLOCO_LANES + lane], scale2 = size[lane] * size[lane];
-            knee_reach[first][lane] = valid[lane] & reach[lane] & (disc >= -LEG_REACH_SLACK * (scale2 * scale2));
-            root2[lane] = disc > 0.0 ? disc : 0.0;
-            /* knee+ : s3 sin(gamma) > 0, i.e. root = s3 sqrt(disc) */
-            root[0][lane] = model[LEG_RPRR_S3] * sqrt(root2[lane]);
-            root[1][lane] = -root[0][lane];
-            lane_y[(4 + first) * PARLOCO_LANES + lane] = first_args[lane];
-            lane_x[(4 + first) * PARLOCO_LANES + lane] = first_args[PARLOCO_LANES + lane];
-        }
-        leg_rprr_planar_norms_lanes(model, knee[first], root2, norms);
-        for (knee_branch = 0; knee_branch < 2; ++knee_branch) {
-            double *trig = cos_sin[2 * first + knee_branch];
-            /* knee-'s theta3 arguments go to rows 8, 9, past the atan2 (its angle is mirrored) */
-            const int t2 = 2 * first + knee_branch, t3 = 6 + first + 2 * knee_branch;
-            leg_rprr_planar_arguments_lanes(model, knee[first], root[knee_branch], args);
-            for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-                const double inv2 = norms[lane] > 0.0 ? 1.0 / sqrt(norms[lane]) : 0.0;
-                const double inv3 = norms[PARLOCO_LANES + lane] > 0.0 ? 1.0 / sqrt(norms[PARLOCO_LANES + lane]) : 0.0;
-                lane_y[t2 * PARLOCO_LANES + lane] = args[lane];
-                lane_x[t2 * PARLOCO_LANES + lane] = args[PARLOCO_LANES + lane];
-                lane_y[t3 * PARLOCO_LANES + lane] = args[2 * PARLOCO_LANES + lane];
-                lane_x[t3 * PARLOCO_LANES + lane] = args[3 * PARLOCO_LANES + lane];
-                trig[lane] = inv1[lane] > 0.0 ? first_args[PARLOCO_LANES + lane] * inv1[lane] : 1.0;
-                trig[PARLOCO_LANES + lane] = first_args[lane] * inv1[lane];
-                trig[2 * PARLOCO_LANES + lane] = inv2 > 0.0 ? args[PARLOCO_LANES + lane] * inv2 : 1.0;
-                trig[3 * PARLOCO_LANES + lane] = args[lane] * inv2;
-                trig[4 * PARLOCO_LANES + lane] = inv3 > 0.0 ? args[3 * PARLOCO_LANES + lane] * inv3 : 1.0;
-                trig[5 * PARLOCO_LANES + lane] = args[2 * PARLOCO_LANES + lane] * inv3;
-            }
-        }
-    }
+    leg_block_first(model, 0, point, big_z2, valid, lane_ok, first_singular, scale4, inv1, knee[0], knee_reach[0],
+                        first_status[0], lane_y, lane_x, cos_sin[0], cos_sin[1]);
+    leg_block_first(model, 1, point, big_z2, valid, lane_ok, first_singular, scale4, inv1, knee[1], knee_reach[1],
+                        first_status[1], lane_y, lane_x, cos_sin[2], cos_sin[3]);
     parloco_atan2_lanes(8 * PARLOCO_LANES, lane_y, lane_x, angle);
     leg_rprr_knee_mirror_sum(model, &mirror_sum);
-    for (slot = 0; slot < LEG_BRANCHES; ++slot) {
-        int active[PARLOCO_LANES], refine[PARLOCO_LANES], any = 0;
-        leg_foot_from_trig_lanes(poe, cos_sin[slot], reached);
-        for (lane = 0; lane < PARLOCO_LANES; ++lane) { /* knee-'s theta3 mirrored from knee+'s */
-            const double theta3 = angle[(6 + slot / 2) * PARLOCO_LANES + lane];
-            angles[2][slot * PARLOCO_LANES + lane] = slot % 2 == 0 ? theta3 : leg_mirror_knee(mirror_sum, theta3);
-        }
-        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-            double e[3];
-            angles[0][slot * PARLOCO_LANES + lane] = angle[(4 + slot / 2) * PARLOCO_LANES + lane];
-            angles[1][slot * PARLOCO_LANES + lane] = angle[slot * PARLOCO_LANES + lane];
-            for (k = 0; k < 3; ++k) {
-                e[k] = target[k * PARLOCO_LANES + lane] - reached[k * PARLOCO_LANES + lane];
-                error[k * PARLOCO_LANES + lane] = e[k];
-            }
-            slot_residual[slot][lane] = leg_norm3(e);
-            active[lane] = knee_reach[slot / 2][lane] & (slot_residual[slot][lane] > LEG_EXACT_TOLERANCE * size[lane]);
-            refine[lane] = active[lane];
-            any |= active[lane];
-        }
-        if (any) {
-            leg_ideal_step_lanes(poe, model, target, error, size, active, angles[0] + slot * PARLOCO_LANES,
-                                     4 * PARLOCO_LANES, cos_sin[slot], slot_residual[slot]);
-            leg_refine_trig_lanes(poe, target, size, active, angles[0] + slot * PARLOCO_LANES, 4 * PARLOCO_LANES,
-                                       cos_sin[slot], slot_residual[slot]);
-            for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-                double q[3];
-                if (!(refine[lane] && !(slot_residual[slot][lane] <= LEG_EXACT_TOLERANCE * size[lane]))) {
-                    continue;
-                }
-                /* beyond the trigonometric steps: Newton with the C library's sin/cos */
-                for (k = 0; k < 3; ++k) {
-                    q[k] = angles[k][slot * PARLOCO_LANES + lane];
-                }
-                slot_residual[slot][lane] = leg_refine(poe, foot + 3 * lane, size[lane], q);
-                for (k = 0; k < 3; ++k) {
-                    angles[k][slot * PARLOCO_LANES + lane] = q[k];
-                }
-            }
-        }
+    leg_block_slot(poe, 0, mirror_sum, target, size, angle, knee_reach[0], first_status[0], cos_sin[0],
+                       angles, error[0], slot_residual, refine, reaches,
+                       out_status);
+    leg_block_slot(poe, 1, mirror_sum, target, size, angle, knee_reach[0], first_status[0], cos_sin[1],
+                       angles, error[1], slot_residual + PARLOCO_LANES, refine + PARLOCO_LANES, reaches + PARLOCO_LANES,
+                       out_status + PARLOCO_LANES);
+    leg_block_slot(poe, 2, mirror_sum, target, size, angle, knee_reach[1], first_status[1], cos_sin[2],
+                       angles, error[2], slot_residual + 2 * PARLOCO_LANES, refine + 2 * PARLOCO_LANES, reaches + 2 * PARLOCO_LANES,
+                       out_status + 2 * PARLOCO_LANES);
+    leg_block_slot(poe, 3, mirror_sum, target, size, angle, knee_reach[1], first_status[1], cos_sin[3],
+                       angles, error[3], slot_residual + 3 * PARLOCO_LANES, refine + 3 * PARLOCO_LANES, reaches + 3 * PARLOCO_LANES,
+                       out_status + 3 * PARLOCO_LANES);
+    if (leg_any_slot_lane(refine)) {
+        leg_block_refine(poe, model, foot, target, size, refine, error, angles, cos_sin, slot_residual);
     }
-    for (k = 0; k < 3; ++k) {
-        leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[k], limits[2 * k], limits[2 * k + 1], inside[k]);
+    leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[0], limits[0], limits[1], inside[0]);
+    leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[1], limits[2], limits[3], inside[1]);
+    leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[2], limits[4], limits[5], inside[2]);
+    for (k = 0; k < 4 * PARLOCO_LANES; ++k) { /* outside (-pi, pi] or NaN: inside >= 2 */
+        marked[k] = (inside[0][k] >= 2.0 ? 1.0 : 0.0) + (inside[1][k] >= 2.0 ? 1.0 : 0.0)
+                  + (inside[2][k] >= 2.0 ? 1.0 : 0.0);
     }
-    for (k = 0; k < 4 * PARLOCO_LANES; ++k) { /* every slot's flag at once (SIMD), written below */
-        within[k] = inside[0][k] * inside[1][k] * inside[2][k] > 0.0;
+    if (leg_any_slot_lane(marked)) {
+        leg_fit_limit_marked(4 * PARLOCO_LANES, angles[0], limits[0], limits[1], inside[0]);
+        leg_fit_limit_marked(4 * PARLOCO_LANES, angles[1], limits[2], limits[3], inside[1]);
+        leg_fit_limit_marked(4 * PARLOCO_LANES, angles[2], limits[4], limits[5], inside[2]);
+    }
+    for (k = 0; k < 4 * PARLOCO_LANES; ++k) { /* NaN and 0 where the slot does not reach */
+        const double reach = reaches[k];
+        out_joints[0][k] = reach > 0.0 ? angles[0][k] : PARLOCO_NAN;
+        out_joints[1][k] = reach > 0.0 ? angles[1][k] : PARLOCO_NAN;
+        out_joints[2][k] = reach > 0.0 ? angles[2][k] : PARLOCO_NAN;
+        out_residual[k] = reach > 0.0 ? slot_residual[k] : PARLOCO_NAN;
+        out_within[k] = reach * (inside[0][k] * inside[1][k] * inside[2][k] > 0.0 ? 1.0 : 0.0);
+    }
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        item_status[lane] = knee_reach[0][lane] + knee_reach[1][lane] > 0.0 ? (double)PARLOCO_OK
+                          : (valid[lane] > 0.0 ? (double)PARLOCO_UNREACHABLE : (double)PARLOCO_BAD_INPUT);
     }
     for (lane = 0; (size_t)lane < used; ++lane) {
-        const double scale2 = size[lane] * size[lane], scale4 = scale2 * scale2;
         double *item_joints = joints + 12 * lane, *item_residual = residual + 4 * lane;
-        int *item_status = branch_status + 4 * lane, *item_within = within_limits + 4 * lane;
-        int reachable = 0;
-        if (!valid[lane] || !reach[lane]) {
-            status[lane] = valid[lane] ? PARLOCO_UNREACHABLE : PARLOCO_BAD_INPUT;
-            leg_rprr_fail(item_joints, item_residual, item_status, item_within, status[lane]);
-            continue;
-        }
+        int *item_branch_status = branch_status + 4 * lane, *item_within = within_limits + 4 * lane;
         for (slot = 0; slot < LEG_BRANCHES; ++slot) {
-            const double disc = knee[slot / 2][3 * PARLOCO_LANES + lane];
-            double *out = item_joints + 3 * slot;
-            if (!(disc >= -LEG_REACH_SLACK * scale4)) {
-                parloco_fill_nan(out, 3);
-                item_residual[slot] = PARLOCO_NAN;
-                item_status[slot] = PARLOCO_UNREACHABLE;
-                item_within[slot] = 0;
-                continue;
-            }
             for (k = 0; k < 3; ++k) {
-                out[k] = angles[k][slot * PARLOCO_LANES + lane];
+                item_joints[3 * slot + k] = out_joints[k][slot * PARLOCO_LANES + lane];
             }
-            item_residual[slot] = slot_residual[slot][lane];
-            item_within[slot] = within[slot * PARLOCO_LANES + lane];
-            item_status[slot] = (first_singular[lane] || fabs(disc) <= LEG_REACH_SLACK * scale4)
-                              ? PARLOCO_SINGULAR : PARLOCO_OK;
-            ++reachable;
+            item_residual[slot] = out_residual[slot * PARLOCO_LANES + lane];
+            item_branch_status[slot] = (int)out_status[slot * PARLOCO_LANES + lane];
+            item_within[slot] = (int)out_within[slot * PARLOCO_LANES + lane];
         }
-        status[lane] = reachable > 0 ? PARLOCO_OK : PARLOCO_UNREACHABLE;
+        status[lane] = (int)item_status[lane];
     }
 }
 
