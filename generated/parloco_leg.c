@@ -775,21 +775,26 @@ static void leg_rprr_planar_arguments(const double model[25], const double knee[
 
 
 /**
- * theta3 of knee+ plus theta3 of knee-, the same for every target of the leg.
+ * The sums of mirrored angles between branches, the same for every target of the leg.
  *
- * Implements thesis Eq. 2.6 generalised: theta3 = s3 (gamma + beta1 - beta2), gamma -> -gamma.
- * Total ops: 3.
+ * Implements thesis Eqs. 2.6, 2.8 generalised: theta3 = s3 (gamma + beta1 - beta2), gamma -> -gamma; theta2 + beta1 -> -(theta2 + beta1) between first-joint branches when a_z = 0.
+ * Total ops: 6.
  *
  * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
- * @param[out] sum 2 s3 (beta1 - beta2) [rad] (1 doubles)
+ * @param[out] sums (theta3 of knee+ plus knee-: 2 s3 (beta1 - beta2) [rad], theta2 of first-joint branch 1 plus branch 0's with the other knee when a_z = 0: -2 beta1 [rad], a_z [m]: the branches mirror when it is 0) (3 doubles)
  */
-static void leg_rprr_knee_mirror_sum(const double model[25], double sum[1])
+static void leg_rprr_mirror_sums(const double model[25], double sums[3])
 {
-    /* Total ops: 3 */
+    /* Total ops: 6 */
+    const double a_z = model[14];
+    const double cos_beta1 = model[17];
+    const double sin_beta1 = model[18];
     const double cos_beta12 = model[19];
     const double sin_beta12 = model[20];
     const double s3 = model[21];
-    sum[0] = 2.0*s3*parloco_atan2(sin_beta12, cos_beta12);
+    sums[0] = 2.0*s3*parloco_atan2(sin_beta12, cos_beta12);
+    sums[1] = -2.0*parloco_atan2(sin_beta1, cos_beta1);
+    sums[2] = a_z;
 }
 
 
@@ -2028,6 +2033,37 @@ static PARLOCO_KERNEL_INLINE double leg_mirror_knee(double sum, double theta3)
          + (angle <= -PARLOCO_PI ? 1.0 : 0.0) * (2.0 * PARLOCO_PI);
 }
 
+/* Rows of the atan2 lanes, single call and lane block alike: the first LEG_ROWS_MIRRORED
+ * rows are every atan2 a leg with a_z = 0 takes (theta2 of first-joint branch 0's two knees,
+ * theta3 of its knee+, theta1 of both branches), rows 5-7 the others a leg with a_z != 0
+ * takes too (theta2 of branch 1's knees, theta3 of its knee+); rows 8, 9 hold knee-'s theta3
+ * arguments, never taken (its angle is mirrored). */
+#define LEG_ROW_THETA1(first) (3 + (first))
+#define LEG_ROW_THETA2(slot) ((slot) < 2 ? (slot) : (slot) + 3)
+#define LEG_ROW_THETA3(first) ((first) == 0 ? 2 : 7)
+#define LEG_ROW_THETA3_MINUS(first) (8 + (first))
+#define LEG_ROWS_MIRRORED 5
+#define LEG_ROWS 8
+
+/* theta2 of slot `slot` (2 first + knee) from the atan2 rows (row r at angle[r * stride]):
+ * with mirrored (a_z = 0, the leg's mirror_sums) branch 1's from branch 0's with the other
+ * knee, mirrored by branch_sum = -2 beta1 (derive/legs/rprr.py branch_mirror_sum). */
+static PARLOCO_KERNEL_INLINE double leg_slot_theta2(int slot, int mirrored, double branch_sum, const double *angle,
+                                                    int stride)
+{
+    return slot >= 2 && mirrored ? leg_mirror_knee(branch_sum, angle[LEG_ROW_THETA2(3 - slot) * stride])
+                                 : angle[LEG_ROW_THETA2(slot) * stride];
+}
+
+/* theta3 of slot `slot`: knee+'s from its row (branch 0's for both branches when mirrored:
+ * one c and root), knee-'s mirrored from it by knee_sum = 2 s3 (beta1 - beta2). */
+static PARLOCO_KERNEL_INLINE double leg_slot_theta3(int slot, int mirrored, double knee_sum, const double *angle,
+                                                    int stride)
+{
+    const double plus = angle[LEG_ROW_THETA3(slot >= 2 && !mirrored ? 1 : 0) * stride];
+    return slot % 2 == 0 ? plus : leg_mirror_knee(knee_sum, plus);
+}
+
 /* f = J^-T tau for one leg from its numeric foot Jacobian (Ch. 4 statics, Cramer's rule):
  * PARLOCO_OK and the force; PARLOCO_SINGULAR and NaN when |det J| is at most LEG_SINGULAR_DET
  * times the product of J's column norms (a singular leg has no unique foot force);
@@ -2221,8 +2257,9 @@ static int leg_ideal_step(const double poe[21], const double model[25], const do
 }
 
 /* One leg, inputs validated: the four slots of the closed form (derive/legs/rprr.py), slot
- * 2 * first + knee. All eight atan2 (theta2 of each slot, theta3 of knee+ and theta1 of each
- * first-joint branch) go through one parloco_atan2_lanes call; knee-'s theta3 is knee+'s
+ * 2 * first + knee. The atan2 (theta2 of each slot, theta3 of knee+ and theta1 of each
+ * first-joint branch: eight, or five when a_z = 0 and branch 1's theta2, theta3 mirror branch
+ * 0's, leg_slot_theta2) go through one parloco_atan2_lanes call; knee-'s theta3 is knee+'s
  * mirrored (leg_mirror_knee). Their cos/sin come from the atan2
  * arguments scaled by 1/sqrt of the arguments' squared norms, derived in closed form (one
  * for theta1, two per first-joint branch: shared by the knees). The residual comes from the
@@ -2238,8 +2275,9 @@ static int leg_ik_checked(const double poe[21], const double model[25], const do
     const double size = model[LEG_RPRR_L1] + model[LEG_RPRR_L2] + leg_norm3(foot);
     const double scale2 = size * size, scale4 = scale2 * scale2;
     /* atan2 lanes: theta2 of slots 0-3, theta3 of knee+ and theta1 of first-joint branches 0, 1 */
-    double lane_y[8], lane_x[8], angle[8], cos_sin[4][6], point[4], disc[2], first_norm, big_z2, inv1, mirror_sum;
-    int first, slot, first_singular, reachable = 0;
+    double lane_y[10], lane_x[10], angle[LEG_ROWS], cos_sin[4][6], point[4], disc[2], first_norm, big_z2, inv1;
+    double sums[3];
+    int first, slot, first_singular, mirrored, reachable = 0;
     leg_rprr_leg_frame_point(model, foot, point);
     if (!(point[3] >= -LEG_REACH_SLACK * scale2)) {
         /* y^2 + z^2 < d^2: no first-joint branch reaches (the reach test is the same for both) */
@@ -2265,18 +2303,18 @@ static int leg_ik_checked(const double poe[21], const double model[25], const do
         leg_rprr_planar_norms(model, knee, root2, norms);
         inv2 = norms[0] > 0.0 ? 1.0 / sqrt(norms[0]) : 0.0;
         inv3 = norms[1] > 0.0 ? 1.0 / sqrt(norms[1]) : 0.0;
-        lane_y[6 + first] = first_args[0];
-        lane_x[6 + first] = first_args[1];
+        lane_y[LEG_ROW_THETA1(first)] = first_args[0];
+        lane_x[LEG_ROW_THETA1(first)] = first_args[1];
         for (k = 0; k < 2; ++k) {
             double args[4];
             double *trig = cos_sin[2 * first + k];
+            /* knee-'s theta3 arguments to a row not taken: leg_mirror_knee */
+            const int theta3_row = k == 0 ? LEG_ROW_THETA3(first) : LEG_ROW_THETA3_MINUS(first);
             leg_rprr_planar_arguments(model, knee, k == 0 ? root : -root, args);
-            lane_y[2 * first + k] = args[0];
-            lane_x[2 * first + k] = args[1];
-            if (k == 0) { /* knee-'s theta3 by leg_mirror_knee */
-                lane_y[4 + first] = args[2];
-                lane_x[4 + first] = args[3];
-            }
+            lane_y[LEG_ROW_THETA2(2 * first + k)] = args[0];
+            lane_x[LEG_ROW_THETA2(2 * first + k)] = args[1];
+            lane_y[theta3_row] = args[2];
+            lane_x[theta3_row] = args[3];
             trig[0] = inv1 > 0.0 ? first_args[1] * inv1 : 1.0;
             trig[1] = first_args[0] * inv1;
             trig[2] = inv2 > 0.0 ? args[1] * inv2 : 1.0;
@@ -2285,8 +2323,9 @@ static int leg_ik_checked(const double poe[21], const double model[25], const do
             trig[5] = args[2] * inv3;
         }
     }
-    parloco_atan2_lanes(8, lane_y, lane_x, angle);
-    leg_rprr_knee_mirror_sum(model, &mirror_sum);
+    leg_rprr_mirror_sums(model, sums);
+    mirrored = sums[2] == 0.0;
+    parloco_atan2_lanes(mirrored ? LEG_ROWS_MIRRORED : LEG_ROWS, lane_y, lane_x, angle);
     for (slot = 0; slot < LEG_BRANCHES; ++slot) {
         double *out = joints + 3 * slot;
         double reached[3], error[3];
@@ -2297,9 +2336,9 @@ static int leg_ik_checked(const double poe[21], const double model[25], const do
             within_limits[slot] = 0;
             continue;
         }
-        out[0] = angle[6 + slot / 2];
-        out[1] = angle[slot];
-        out[2] = slot % 2 == 0 ? angle[4 + slot / 2] : leg_mirror_knee(mirror_sum, angle[4 + slot / 2]);
+        out[0] = angle[LEG_ROW_THETA1(slot / 2)];
+        out[1] = leg_slot_theta2(slot, mirrored, sums[1], angle, 1);
+        out[2] = leg_slot_theta3(slot, mirrored, sums[0], angle, 1);
         leg_foot_from_trig(poe, cos_sin[slot], reached);
         error[0] = foot[0] - reached[0];
         error[1] = foot[1] - reached[1];
@@ -2459,9 +2498,8 @@ static PARLOCO_KERNEL_INLINE void leg_block_knee(const double *PARLOCO_RESTRICT 
 /* The first-joint branch `first` (0: Z on the home foot's side) of leg_ik_block in every
  * lane, leg_ik_checked's operations in its order: the knee terms, the reach of joints 2 and 3
  * (knee_reach: 1.0 for a lane that reaches, else 0.0), the slots' status as the single call
- * sets it (as a double), the atan2 arguments of theta1 (row 4 + first), theta2 of both knees
- * (rows 2 first + knee) and theta3 (rows 6 + first + 2 knee; knee-'s rows 8, 9 are not
- * taken: its theta3 is mirrored) and cos/sin of slots 2 first and 2 first + 1. Called once per
+ * sets it (as a double), the atan2 arguments of theta1, theta2 of both knees and theta3 into
+ * their rows (LEG_ROW_THETA1 etc.) and cos/sin of slots 2 first and 2 first + 1. Called once per
  * branch, not in a loop: GCC fully unrolls a lane loop nested in another loop before its loop
  * vectoriser runs, and the unrolled code came out mostly scalar (issue 12 sec. 6). */
 static PARLOCO_KERNEL_INLINE void leg_block_first(const double model[25], int first,
@@ -2499,8 +2537,8 @@ static PARLOCO_KERNEL_INLINE void leg_block_first(const double model[25], int fi
         /* knee+ : s3 sin(gamma) > 0, i.e. root = s3 sqrt(disc) */
         root[0][lane] = model[LEG_RPRR_S3] * sqrt(root2[lane]);
         root[1][lane] = -root[0][lane];
-        lane_y[(4 + first) * PARLOCO_LANES + lane] = first_args[lane];
-        lane_x[(4 + first) * PARLOCO_LANES + lane] = first_args[PARLOCO_LANES + lane];
+        lane_y[LEG_ROW_THETA1(first) * PARLOCO_LANES + lane] = first_args[lane];
+        lane_x[LEG_ROW_THETA1(first) * PARLOCO_LANES + lane] = first_args[PARLOCO_LANES + lane];
         cos_sin_plus[lane] = inv1[lane] > 0.0 ? first_args[PARLOCO_LANES + lane] * inv1[lane] : 1.0;
         cos_sin_plus[PARLOCO_LANES + lane] = first_args[lane] * inv1[lane];
         cos_sin_minus[lane] = cos_sin_plus[lane];
@@ -2513,20 +2551,23 @@ static PARLOCO_KERNEL_INLINE void leg_block_first(const double model[25], int fi
         inv2[lane] = norms[lane] > 0.0 ? 1.0 / sqrt(norms[lane]) : 0.0;
         inv3[lane] = norms[PARLOCO_LANES + lane] > 0.0 ? 1.0 / sqrt(norms[PARLOCO_LANES + lane]) : 0.0;
     }
-    leg_block_knee(args[0], inv2, inv3, lane_y + 2 * first * PARLOCO_LANES, lane_x + 2 * first * PARLOCO_LANES,
-                       lane_y + (6 + first) * PARLOCO_LANES, lane_x + (6 + first) * PARLOCO_LANES, cos_sin_plus);
-    leg_block_knee(args[1], inv2, inv3, lane_y + (2 * first + 1) * PARLOCO_LANES,
-                       lane_x + (2 * first + 1) * PARLOCO_LANES, lane_y + (8 + first) * PARLOCO_LANES,
-                       lane_x + (8 + first) * PARLOCO_LANES, cos_sin_minus);
+    leg_block_knee(args[0], inv2, inv3, lane_y + LEG_ROW_THETA2(2 * first) * PARLOCO_LANES,
+                       lane_x + LEG_ROW_THETA2(2 * first) * PARLOCO_LANES, lane_y + LEG_ROW_THETA3(first) * PARLOCO_LANES,
+                       lane_x + LEG_ROW_THETA3(first) * PARLOCO_LANES, cos_sin_plus);
+    leg_block_knee(args[1], inv2, inv3, lane_y + LEG_ROW_THETA2(2 * first + 1) * PARLOCO_LANES,
+                       lane_x + LEG_ROW_THETA2(2 * first + 1) * PARLOCO_LANES,
+                       lane_y + LEG_ROW_THETA3_MINUS(first) * PARLOCO_LANES,
+                       lane_x + LEG_ROW_THETA3_MINUS(first) * PARLOCO_LANES, cos_sin_minus);
 }
 
 /* Slot `slot` (2 first + knee) of leg_ik_block in every lane: its angles from the atan2
- * results (knee-'s theta3 mirrored) into angles[joint][slot][lane], the foot on the exact
+ * results (leg_slot_theta2, leg_slot_theta3) into angles[joint][slot][lane], the foot on the exact
  * model from the slot's cos/sin, the error target - foot and the residual |error|, and
  * refine = 1.0 where the lane reaches and the residual is above LEG_EXACT_TOLERANCE (then the
  * Newton steps of leg_block_refine follow), as leg_ik_checked; the slot's reach mask
  * and status from its first-joint branch's. Called once per slot. */
-static PARLOCO_KERNEL_INLINE void leg_block_slot(const double poe[21], int slot, double mirror_sum,
+static PARLOCO_KERNEL_INLINE void leg_block_slot(const double poe[21], int slot, int mirrored,
+                                                     const double sums[3],
                                                      const double *PARLOCO_RESTRICT target,
                                                      const double *PARLOCO_RESTRICT size,
                                                      const double *PARLOCO_RESTRICT angle,
@@ -2544,14 +2585,13 @@ static PARLOCO_KERNEL_INLINE void leg_block_slot(const double poe[21], int slot,
     int lane;
     leg_foot_from_trig_lanes(poe, cos_sin, reached);
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-        const double theta3 = angle[(6 + slot / 2) * PARLOCO_LANES + lane];
         const double e0 = target[lane] - reached[lane];
         const double e1 = target[PARLOCO_LANES + lane] - reached[PARLOCO_LANES + lane];
         const double e2 = target[2 * PARLOCO_LANES + lane] - reached[2 * PARLOCO_LANES + lane];
         const double r = sqrt(e0 * e0 + e1 * e1 + e2 * e2); /* leg_norm3 */
-        angles[0][slot * PARLOCO_LANES + lane] = angle[(4 + slot / 2) * PARLOCO_LANES + lane];
-        angles[1][slot * PARLOCO_LANES + lane] = angle[slot * PARLOCO_LANES + lane];
-        angles[2][slot * PARLOCO_LANES + lane] = slot % 2 == 0 ? theta3 : leg_mirror_knee(mirror_sum, theta3);
+        angles[0][slot * PARLOCO_LANES + lane] = angle[LEG_ROW_THETA1(slot / 2) * PARLOCO_LANES + lane];
+        angles[1][slot * PARLOCO_LANES + lane] = leg_slot_theta2(slot, mirrored, sums[1], angle + lane, PARLOCO_LANES);
+        angles[2][slot * PARLOCO_LANES + lane] = leg_slot_theta3(slot, mirrored, sums[0], angle + lane, PARLOCO_LANES);
         error[lane] = e0;
         error[PARLOCO_LANES + lane] = e1;
         error[2 * PARLOCO_LANES + lane] = e2;
@@ -2612,7 +2652,7 @@ static PARLOCO_NOINLINE void leg_block_refine(const double poe[21], const double
  * loop of doubles only (masks as 0.0/1.0, statuses as doubles until the stores) so that it
  * runs in SIMD: the canonical point and first-joint terms, each first-joint branch's knee
  * terms, atan2 arguments and cos/sin (leg_block_first), one parloco_atan2_lanes call for
- * the eight angles of every lane (knee-'s theta3 mirrored), each slot's residual on the exact
+ * the eight (five when a_z = 0) angles of every lane, each slot's residual on the exact
  * model (leg_block_slot), the Newton steps where one is above LEG_EXACT_TOLERANCE (rare,
  * leg_block_refine), the limit fit, and the outputs with NaN where a slot does not reach,
  * stored item by item. Each lane does the single call's operations in its order, so every
@@ -2630,8 +2670,8 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
     double first_singular[PARLOCO_LANES], big_z2[PARLOCO_LANES], first_norm[PARLOCO_LANES], inv1[PARLOCO_LANES];
     /* per first-joint branch: the knee terms, a valid target within reach of both joints, the slots' status */
     double knee[2][4 * PARLOCO_LANES], knee_reach[2][PARLOCO_LANES], first_status[2][PARLOCO_LANES];
-    /* atan2 lanes: theta2 of slots 0-3, theta1 and theta3 of knee+ of first-joint branches 0, 1 */
-    double lane_y[10 * PARLOCO_LANES], lane_x[10 * PARLOCO_LANES], angle[8 * PARLOCO_LANES], mirror_sum;
+    /* atan2 lanes by row (LEG_ROW_THETA1 etc.), then lane */
+    double lane_y[10 * PARLOCO_LANES], lane_x[10 * PARLOCO_LANES], angle[LEG_ROWS * PARLOCO_LANES], sums[3];
     double cos_sin[4][6 * PARLOCO_LANES], error[4][3 * PARLOCO_LANES];
     /* by joint, then slot, then lane: one limit per row (joint) for the fit */
     double angles[3][4 * PARLOCO_LANES], inside[3][4 * PARLOCO_LANES];
@@ -2640,7 +2680,7 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
     double marked[4 * PARLOCO_LANES];
     double out_joints[3][4 * PARLOCO_LANES], out_residual[4 * PARLOCO_LANES], out_status[4 * PARLOCO_LANES];
     double out_within[4 * PARLOCO_LANES], item_status[PARLOCO_LANES];
-    int lane, slot, k;
+    int lane, slot, k, mirrored;
     for (lane = 0; lane < PARLOCO_LANES; ++lane) { /* the unused lanes of a partial block read item 0 */
         const double *from = foot + 3 * ((size_t)lane < used ? (size_t)lane : 0);
         in_use[lane] = (size_t)lane < used ? 1.0 : 0.0;
@@ -2677,18 +2717,19 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
                         first_status[0], lane_y, lane_x, cos_sin[0], cos_sin[1]);
     leg_block_first(model, 1, point, big_z2, valid, lane_ok, first_singular, scale4, inv1, knee[1], knee_reach[1],
                         first_status[1], lane_y, lane_x, cos_sin[2], cos_sin[3]);
-    parloco_atan2_lanes(8 * PARLOCO_LANES, lane_y, lane_x, angle);
-    leg_rprr_knee_mirror_sum(model, &mirror_sum);
-    leg_block_slot(poe, 0, mirror_sum, target, size, angle, knee_reach[0], first_status[0], cos_sin[0],
+    leg_rprr_mirror_sums(model, sums);
+    mirrored = sums[2] == 0.0;
+    parloco_atan2_lanes((mirrored ? LEG_ROWS_MIRRORED : LEG_ROWS) * PARLOCO_LANES, lane_y, lane_x, angle);
+    leg_block_slot(poe, 0, mirrored, sums, target, size, angle, knee_reach[0], first_status[0], cos_sin[0],
                        angles, error[0], slot_residual, refine, reaches,
                        out_status);
-    leg_block_slot(poe, 1, mirror_sum, target, size, angle, knee_reach[0], first_status[0], cos_sin[1],
+    leg_block_slot(poe, 1, mirrored, sums, target, size, angle, knee_reach[0], first_status[0], cos_sin[1],
                        angles, error[1], slot_residual + PARLOCO_LANES, refine + PARLOCO_LANES, reaches + PARLOCO_LANES,
                        out_status + PARLOCO_LANES);
-    leg_block_slot(poe, 2, mirror_sum, target, size, angle, knee_reach[1], first_status[1], cos_sin[2],
+    leg_block_slot(poe, 2, mirrored, sums, target, size, angle, knee_reach[1], first_status[1], cos_sin[2],
                        angles, error[2], slot_residual + 2 * PARLOCO_LANES, refine + 2 * PARLOCO_LANES, reaches + 2 * PARLOCO_LANES,
                        out_status + 2 * PARLOCO_LANES);
-    leg_block_slot(poe, 3, mirror_sum, target, size, angle, knee_reach[1], first_status[1], cos_sin[3],
+    leg_block_slot(poe, 3, mirrored, sums, target, size, angle, knee_reach[1], first_status[1], cos_sin[3],
                        angles, error[3], slot_residual + 3 * PARLOCO_LANES, refine + 3 * PARLOCO_LANES, reaches + 3 * PARLOCO_LANES,
                        out_status + 3 * PARLOCO_LANES);
     if (leg_any_slot_lane(refine)) {

@@ -28,7 +28,8 @@ Inverse kinematics (the generalisation of Eqs. 2.1-2.8), foot p in the base fram
   theta2 from the direction of D (Eq. 2.8's role), theta3 = s3 (gamma + beta1 - beta2).
 Each angle is one atan2 of derived arguments (the angle-difference identity
 atan2(a, b) - atan2(c, e) = atan2(a e - b c, b e + a c)), so the runtime takes one atan2 per
-joint, and knee-'s theta3 is knee+'s mirrored (knee_mirror_sum). The closed form is exact for
+joint, and knee-'s theta3 is knee+'s mirrored (knee_mirror_sum); with a_z = 0 the first-joint
+branches mirror too (branch_mirror_sum): five atan2 per target instead of eight. The closed form is exact for
 any skew s_w between axes 1 and 2 (ANYmal's and HyQ's legs: their axes 2 and 3 are exactly
 parallel); a leg whose axes 2 and 3 are parallel only within the classification tolerance
 gets one Newton step on the exact model's error with this leg's Jacobian in closed form
@@ -136,6 +137,18 @@ def knee_mirror_sum():
     knees symmetric about the line from the second axis to the foot; so one atan2 per
     first-joint branch gives both knees' theta3."""
     return 2 * s3 * sp.atan2(sin_b12, cos_b12)
+
+
+def branch_mirror_sum():
+    """theta2 of first-joint branch 1 plus theta2 of branch 0 with the other knee, -2 beta1, for
+    a leg whose second axis lies in the first joint's plane (a_z = 0): then the branches' Z =
+    +-sqrt(y^2 + z^2 - d'^2) give D_z = +-Z with one |D|^2, so c, disc and root are the same
+    for both (and so theta3), the direction of D mirrors (atan2(-D_z, D_x) changes sign) and
+    the knee triangle's angle atan2(root, 2 L1^2 + c) changes sign with the knee: theta2(1, k) +
+    beta1 = -(theta2(0, -k) + beta1) (planar_arguments, Eq. 2.8's role). So with a_z = 0 the
+    runtime takes five atan2 per target (theta2 of branch 0's knees, theta3 of its knee+, theta1
+    of both branches) instead of eight, the others mirrored (mod 2 pi)."""
+    return -2 * sp.atan2(sin_b1, cos_b1)
 
 
 def first_joint_norm(x, y, z, big_z2):
@@ -279,11 +292,15 @@ def rprr_specs(prefix: str, substitute=None):
             static=True,
         ),
         FunctionSpec(
-            name=f"{prefix}_knee_mirror_sum",
-            brief="theta3 of knee+ plus theta3 of knee-, the same for every target of the leg.",
-            equation="Eq. 2.6 generalised: theta3 = s3 (gamma + beta1 - beta2), gamma -> -gamma",
+            name=f"{prefix}_mirror_sums",
+            brief="The sums of mirrored angles between branches, the same for every target of the leg.",
+            equation="Eqs. 2.6, 2.8 generalised: theta3 = s3 (gamma + beta1 - beta2), gamma -> -gamma; "
+                     "theta2 + beta1 -> -(theta2 + beta1) between first-joint branches when a_z = 0",
             inputs=model,
-            outputs=(Output("sum", "2 s3 (beta1 - beta2) [rad]", fold((knee_mirror_sum(),))),),
+            outputs=(Output("sums", "(theta3 of knee+ plus knee-: 2 s3 (beta1 - beta2) [rad], theta2 of "
+                                    "first-joint branch 1 plus branch 0's with the other knee when a_z = 0: "
+                                    "-2 beta1 [rad], a_z [m]: the branches mirror when it is 0)",
+                            fold((knee_mirror_sum(), branch_mirror_sum(), az))),),
             static=True,
         ),
         FunctionSpec(
@@ -308,7 +325,7 @@ def rprr_lane_specs(prefix: str, substitute=None):
     return tuple(spec.in_lanes(tuple(a.name for a in spec.inputs if a.name != "model")
                                + tuple(o.name for o in spec.outputs))
                  for spec in rprr_specs(prefix, substitute)
-                 if not spec.name.endswith("_knee_mirror_sum"))  # one number per leg, not per lane
+                 if not spec.name.endswith("_mirror_sums"))  # numbers per leg, not per lane
 
 
 # ---------------------------------------------------------------------------------------
