@@ -1958,15 +1958,13 @@ static inline int leg_fit_limit(double *angle, double lower, double upper)
     return leg_fit_limit_wrapped(angle, lower, upper);
 }
 
-/* leg_fit_limit on n angles of one joint (limits lower, upper), inside[k] 1.0 or 0.0: for
- * an angle in (-pi, pi] (every atan2 result, and most after Newton) one loop of 0/1 selects
- * and exact arithmetic (SIMD when the compiler vectorises it) gives leg_fit_limit's angle and
- * flag: a - m with m = 0 (as it is), -2 pi (raised) or 2 pi (lowered), the same roundings as
- * its a + 2 pi and a - 2 pi, and a - (+0) = a for a signed zero too. When no shift by 2 pi
- * can change the answer (limits inside (-pi, pi): a + 2 pi > pi > upper and a - 2 pi < -pi <
- * lower; or limits around [-pi, pi]: every such angle fits as it is) the loop is the
- * as-is test alone, for every joint of most robots. The others (outside (-pi, pi], NaN: m =
- * 0) are marked by inside[k] >= 2, for leg_fit_limit_marked. */
+/* leg_fit_limit on n angles of one joint (limits lower, upper), each in (-pi, pi) (the caller
+ * checked: leg_outside_lanes), inside[k] 1.0 or 0.0, in one loop of selects (SIMD when the
+ * compiler vectorises it): the angle as it is, else a + 2 pi or a - 2 pi where that fits
+ * (leg_fit_limit's roundings). When no shift by 2 pi can change the answer (limits inside
+ * (-pi, pi): a + 2 pi > pi > upper and a - 2 pi < -pi < lower; or limits around [-pi, pi]:
+ * every such angle fits as it is) the loop is the as-is test alone, for every joint of most
+ * robots. */
 static PARLOCO_KERNEL_INLINE void leg_fit_limit_lanes(size_t n, double *PARLOCO_RESTRICT angle, double lower,
                                                       double upper, double *PARLOCO_RESTRICT inside)
 {
@@ -1974,9 +1972,7 @@ static PARLOCO_KERNEL_INLINE void leg_fit_limit_lanes(size_t n, double *PARLOCO_
     if ((upper < PARLOCO_PI && lower > -PARLOCO_PI) || (upper >= PARLOCO_PI && lower <= -PARLOCO_PI)) {
         for (k = 0; k < n; ++k) {
             const double a = angle[k];
-            const double as_is = (a >= lower ? 1.0 : 0.0) * (a <= upper ? 1.0 : 0.0);
-            const double outside = (a > -PARLOCO_PI ? 0.0 : 1.0) + (a <= PARLOCO_PI ? 0.0 : 1.0);
-            inside[k] = as_is + 2.0 * outside;
+            inside[k] = (a >= lower ? 1.0 : 0.0) * (a <= upper ? 1.0 : 0.0);
         }
     } else {
         for (k = 0; k < n; ++k) {
@@ -1984,23 +1980,33 @@ static PARLOCO_KERNEL_INLINE void leg_fit_limit_lanes(size_t n, double *PARLOCO_
             const double as_is = (a >= lower ? 1.0 : 0.0) * (a <= upper ? 1.0 : 0.0);
             const double raised = (up >= lower ? 1.0 : 0.0) * (up <= upper ? 1.0 : 0.0);
             const double lowered = (down >= lower ? 1.0 : 0.0) * (down <= upper ? 1.0 : 0.0);
-            const double outside = (a > -PARLOCO_PI ? 0.0 : 1.0) + (a <= PARLOCO_PI ? 0.0 : 1.0);
-            const double other = (1.0 - as_is) * (outside > 0.0 ? 0.0 : 1.0), not_raised = 1.0 - raised;
-            angle[k] = a - (other * (raised * (-2.0 * PARLOCO_PI) + not_raised * lowered * (2.0 * PARLOCO_PI)) + 0.0);
-            inside[k] = as_is + other * (raised + not_raised * lowered) + 2.0 * outside;
+            angle[k] = as_is > 0.0 ? a : (raised > 0.0 ? up : (lowered > 0.0 ? down : a));
+            inside[k] = as_is > 0.0 ? 1.0 : (raised > 0.0 ? 1.0 : lowered);
         }
     }
 }
 
-/* The angles leg_fit_limit_lanes marked (inside[k] >= 2: outside (-pi, pi] or NaN) through
- * leg_fit_limit one by one (rare: only Newton steps leave (-pi, pi]). */
-static inline void leg_fit_limit_marked(size_t n, double *angle, double lower, double upper, double *inside)
+/* flags[k] > 0.0 where one of the three joints' angles (rows of n) is not in (-pi, pi) or is
+ * NaN (pi itself counted too: it only takes the exact path): then leg_fit_limit takes them. */
+static PARLOCO_KERNEL_INLINE void leg_outside_lanes(size_t n, const double *PARLOCO_RESTRICT angle0,
+                                                    const double *PARLOCO_RESTRICT angle1,
+                                                    const double *PARLOCO_RESTRICT angle2,
+                                                    double *PARLOCO_RESTRICT flags)
 {
     size_t k;
     for (k = 0; k < n; ++k) {
-        if (inside[k] >= 2.0) {
-            inside[k] = leg_fit_limit(&angle[k], lower, upper) ? 1.0 : 0.0;
-        }
+        flags[k] = (fabs(angle0[k]) < PARLOCO_PI ? 0.0 : 1.0) + (fabs(angle1[k]) < PARLOCO_PI ? 0.0 : 1.0)
+                 + (fabs(angle2[k]) < PARLOCO_PI ? 0.0 : 1.0);
+    }
+}
+
+/* leg_fit_limit on n angles one by one, inside[k] 1.0 or 0.0 (rare: a block with an angle
+ * that leg_outside_lanes flags, from Newton steps or at +-pi). */
+static inline void leg_fit_limit_each(size_t n, double *angle, double lower, double upper, double *inside)
+{
+    size_t k;
+    for (k = 0; k < n; ++k) {
+        inside[k] = leg_fit_limit(&angle[k], lower, upper) ? 1.0 : 0.0;
     }
 }
 
@@ -2735,17 +2741,15 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
     if (leg_any_slot_lane(refine)) {
         leg_block_refine(poe, model, foot, target, size, refine, error, angles, cos_sin, slot_residual);
     }
-    leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[0], limits[0], limits[1], inside[0]);
-    leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[1], limits[2], limits[3], inside[1]);
-    leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[2], limits[4], limits[5], inside[2]);
-    for (k = 0; k < 4 * PARLOCO_LANES; ++k) { /* outside (-pi, pi] or NaN: inside >= 2 */
-        marked[k] = (inside[0][k] >= 2.0 ? 1.0 : 0.0) + (inside[1][k] >= 2.0 ? 1.0 : 0.0)
-                  + (inside[2][k] >= 2.0 ? 1.0 : 0.0);
-    }
+    leg_outside_lanes(4 * PARLOCO_LANES, angles[0], angles[1], angles[2], marked);
     if (leg_any_slot_lane(marked)) {
-        leg_fit_limit_marked(4 * PARLOCO_LANES, angles[0], limits[0], limits[1], inside[0]);
-        leg_fit_limit_marked(4 * PARLOCO_LANES, angles[1], limits[2], limits[3], inside[1]);
-        leg_fit_limit_marked(4 * PARLOCO_LANES, angles[2], limits[4], limits[5], inside[2]);
+        leg_fit_limit_each(4 * PARLOCO_LANES, angles[0], limits[0], limits[1], inside[0]);
+        leg_fit_limit_each(4 * PARLOCO_LANES, angles[1], limits[2], limits[3], inside[1]);
+        leg_fit_limit_each(4 * PARLOCO_LANES, angles[2], limits[4], limits[5], inside[2]);
+    } else {
+        leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[0], limits[0], limits[1], inside[0]);
+        leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[1], limits[2], limits[3], inside[1]);
+        leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[2], limits[4], limits[5], inside[2]);
     }
     for (k = 0; k < 4 * PARLOCO_LANES; ++k) { /* NaN and 0 where the slot does not reach */
         const double reach = reaches[k];
