@@ -140,7 +140,22 @@ def rprr_canonical_model(poe: np.ndarray) -> np.ndarray:
     """
     w = poe[:9].reshape(3, 3)
     q = poe[9:18].reshape(3, 3)
-    return np.array(canonical_model_entries(w, q, poe[18:21]), dtype=np.float64)
+    model = np.array(canonical_model_entries(w, q, poe[18:21]), dtype=np.float64)
+    if abs(model[_A_Z]) <= AXIS_PLANE_SNAP * (model[_L1] + model[_L2]):
+        model[_A_Z] = 0.0
+    return model
+
+
+# The second axis this close to the first joint's plane (|a_z| at most this times L1 + L2) is
+# taken in it (a_z = 0): the first-joint branches then mirror and the inverse kinematics takes
+# five atan2 instead of eight (derive/legs/rprr.py branch_mirror_sum). ANYmal C's rotated URDF
+# frames leave a_z = 6.2e-15 m on two legs (and 1.9e-34 on the others); the closed form then
+# solves a leg that far from the described one, and the residual, on the exact product of
+# exponentials, shows it (~1e-14 m; above LEG_EXACT_TOLERANCE times the size the Newton steps
+# follow). Snapped here, not only in a robot's folder, so that parloco_gen.Robot and the
+# folder take the same closed form (the folder alone came out 1.3e-11 rad apart from it).
+AXIS_PLANE_SNAP = 1e-12
+_A_Z, _L1, _L2 = (RPRR_MODEL_FIELDS.index(name) for name in ("a_z", "L1", "L2"))
 
 
 # Branch slots of parloco_leg_rprr_ik (slot = 2 * first + knee).
