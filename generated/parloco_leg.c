@@ -2544,8 +2544,10 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ideal_step_lanes(const dou
 static PARLOCO_KERNEL_INLINE void leg_block_knee(const double *PARLOCO_RESTRICT args,
                                                      const double *PARLOCO_RESTRICT inv2,
                                                      const double *PARLOCO_RESTRICT inv3,
-                                                     double *PARLOCO_RESTRICT theta2_y, double *PARLOCO_RESTRICT theta2_x,
-                                                     double *PARLOCO_RESTRICT theta3_y, double *PARLOCO_RESTRICT theta3_x,
+                                                     double *PARLOCO_RESTRICT theta2_y,
+                                                     double *PARLOCO_RESTRICT theta2_x,
+                                                     double *PARLOCO_RESTRICT theta3_y,
+                                                     double *PARLOCO_RESTRICT theta3_x,
                                                      double *PARLOCO_RESTRICT cos_sin)
 {
     int lane;
@@ -2576,7 +2578,8 @@ static PARLOCO_KERNEL_INLINE void leg_block_first(const double model[25], int fi
                                                       const double *PARLOCO_RESTRICT first_singular,
                                                       const double *PARLOCO_RESTRICT scale4,
                                                       const double *PARLOCO_RESTRICT inv1,
-                                                      double *PARLOCO_RESTRICT knee, double *PARLOCO_RESTRICT knee_reach,
+                                                      double *PARLOCO_RESTRICT knee,
+                                                      double *PARLOCO_RESTRICT knee_reach,
                                                       double *PARLOCO_RESTRICT slot_status,
                                                       double *PARLOCO_RESTRICT lane_y, double *PARLOCO_RESTRICT lane_x,
                                                       double *PARLOCO_RESTRICT cos_sin_plus,
@@ -2618,7 +2621,8 @@ static PARLOCO_KERNEL_INLINE void leg_block_first(const double model[25], int fi
         inv3[lane] = norms[PARLOCO_LANES + lane] > 0.0 ? 1.0 / sqrt(norms[PARLOCO_LANES + lane]) : 0.0;
     }
     leg_block_knee(args[0], inv2, inv3, lane_y + LEG_ROW_THETA2(2 * first) * PARLOCO_LANES,
-                       lane_x + LEG_ROW_THETA2(2 * first) * PARLOCO_LANES, lane_y + LEG_ROW_THETA3(first) * PARLOCO_LANES,
+                       lane_x + LEG_ROW_THETA2(2 * first) * PARLOCO_LANES,
+                       lane_y + LEG_ROW_THETA3(first) * PARLOCO_LANES,
                        lane_x + LEG_ROW_THETA3(first) * PARLOCO_LANES, cos_sin_plus);
     leg_block_knee(args[1], inv2, inv3, lane_y + LEG_ROW_THETA2(2 * first + 1) * PARLOCO_LANES,
                        lane_x + LEG_ROW_THETA2(2 * first + 1) * PARLOCO_LANES,
@@ -2724,7 +2728,15 @@ static PARLOCO_NOINLINE void leg_block_refine(const double poe[21], const double
  * stored item by item. Each lane does the single call's operations in its order, so every
  * item gets its bits (ISO C99 fuses no multiply-adds). A target that is not finite or beyond
  * max_length is PARLOCO_BAD_INPUT; it and the unused lanes of a partial block compute on the
- * home foot and are not written. */
+ * home foot and are not written.
+ * Measured (issue 12 sec. 6; callgrind, the extension's flags, Go1's leg 0, instructions per
+ * leg): 855 with the branch and slot loops around the lane loops -> 559 with them unrolled
+ * into calls -> 509 with five atan2 -> 461 with the leg's folded numbers -> 432 with the limit
+ * fit as selects -> 401 with the transposed stores. Dead ends: this block inlined into its
+ * loop over blocks (one clone for the whole batch): 461 -> 934, its lane loops nest in that
+ * loop again; the stores in plain C from item-ordered rows by a slot x lane loop nest:
+ * 461 -> 533 (scalar again); a_z snapped in a robot's folder only: the folder's angles
+ * 1.3e-11 rad from parloco_gen.Robot's (the leg model snaps it now, leg_structure.py). */
 PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[21], const double model[25],
                                                  const double limits[6], double max_length, size_t used,
                                                  const double *foot, double *joints, double *residual,
@@ -2793,10 +2805,12 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
                        angles, error[1], slot_residual + PARLOCO_LANES, refine + PARLOCO_LANES, reaches + PARLOCO_LANES,
                        out_status + PARLOCO_LANES);
     leg_block_slot(poe, 2, mirrored, sums, target, size, angle, knee_reach[1], first_status[1], cos_sin[2],
-                       angles, error[2], slot_residual + 2 * PARLOCO_LANES, refine + 2 * PARLOCO_LANES, reaches + 2 * PARLOCO_LANES,
+                       angles, error[2], slot_residual + 2 * PARLOCO_LANES, refine + 2 * PARLOCO_LANES,
+                       reaches + 2 * PARLOCO_LANES,
                        out_status + 2 * PARLOCO_LANES);
     leg_block_slot(poe, 3, mirrored, sums, target, size, angle, knee_reach[1], first_status[1], cos_sin[3],
-                       angles, error[3], slot_residual + 3 * PARLOCO_LANES, refine + 3 * PARLOCO_LANES, reaches + 3 * PARLOCO_LANES,
+                       angles, error[3], slot_residual + 3 * PARLOCO_LANES, refine + 3 * PARLOCO_LANES,
+                       reaches + 3 * PARLOCO_LANES,
                        out_status + 3 * PARLOCO_LANES);
     if (leg_any_slot_lane(refine)) {
         leg_block_refine(poe, model, foot, target, size, refine, error, angles, cos_sin, slot_residual);
