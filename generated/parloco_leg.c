@@ -775,21 +775,26 @@ static void leg_rprr_planar_arguments(const double model[25], const double knee[
 
 
 /**
- * theta3 of knee+ plus theta3 of knee-, the same for every target of the leg.
+ * The sums of mirrored angles between branches, the same for every target of the leg.
  *
- * Implements thesis Eq. 2.6 generalised: theta3 = s3 (gamma + beta1 - beta2), gamma -> -gamma.
- * Total ops: 3.
+ * Implements thesis Eqs. 2.6, 2.8 generalised: theta3 = s3 (gamma + beta1 - beta2), gamma -> -gamma; theta2 + beta1 -> -(theta2 + beta1) between first-joint branches when a_z = 0.
+ * Total ops: 6.
  *
  * @param[in]  model R-perp-R-par-R leg model (parloco_gen.leg_structure): canonical frame R_c (9, rows in the base frame), origin o_c (3) [m], hip offset d, second axis (a_x, a_z), link lengths L1, L2 [m], cos/sin beta1, cos/sin (beta1 - beta2), knee axis sign s3, home-foot side (+-1), sine/cosine of the skew between axes 1 and 2 (25 doubles)
- * @param[out] sum 2 s3 (beta1 - beta2) [rad] (1 doubles)
+ * @param[out] sums (theta3 of knee+ plus knee-: 2 s3 (beta1 - beta2) [rad], theta2 of first-joint branch 1 plus branch 0's with the other knee when a_z = 0: -2 beta1 [rad], a_z [m]: the branches mirror when it is 0) (3 doubles)
  */
-static void leg_rprr_knee_mirror_sum(const double model[25], double sum[1])
+static void leg_rprr_mirror_sums(const double model[25], double sums[3])
 {
-    /* Total ops: 3 */
+    /* Total ops: 6 */
+    const double a_z = model[14];
+    const double cos_beta1 = model[17];
+    const double sin_beta1 = model[18];
     const double cos_beta12 = model[19];
     const double sin_beta12 = model[20];
     const double s3 = model[21];
-    sum[0] = 2.0*s3*parloco_atan2(sin_beta12, cos_beta12);
+    sums[0] = 2.0*s3*parloco_atan2(sin_beta12, cos_beta12);
+    sums[1] = -2.0*parloco_atan2(sin_beta1, cos_beta1);
+    sums[2] = a_z;
 }
 
 
@@ -1953,26 +1958,21 @@ static inline int leg_fit_limit(double *angle, double lower, double upper)
     return leg_fit_limit_wrapped(angle, lower, upper);
 }
 
-/* leg_fit_limit on n angles of one joint (limits lower, upper), inside[k] 1.0 or 0.0: for
- * an angle in (-pi, pi] (every atan2 result, and most after Newton) one loop of 0/1 selects
- * and exact arithmetic (SIMD when the compiler vectorises it) gives leg_fit_limit's angle and
- * flag: a - m with m = 0 (as it is), -2 pi (raised) or 2 pi (lowered), the same roundings as
- * its a + 2 pi and a - 2 pi, and a - (+0) = a for a signed zero too. When no shift by 2 pi
- * can change the answer (limits inside (-pi, pi): a + 2 pi > pi > upper and a - 2 pi < -pi <
- * lower; or limits around [-pi, pi]: every such angle fits as it is) the loop is the
- * as-is test alone, for every joint of most robots. The others (outside (-pi, pi], NaN: m =
- * 0, marked by inside[k] >= 2) go through leg_fit_limit one by one. */
+/* leg_fit_limit on n angles of one joint (limits lower, upper), each in (-pi, pi) (the caller
+ * checked: leg_outside_lanes), inside[k] 1.0 or 0.0, in one loop of selects (SIMD when the
+ * compiler vectorises it): the angle as it is, else a + 2 pi or a - 2 pi where that fits
+ * (leg_fit_limit's roundings). When no shift by 2 pi can change the answer (limits inside
+ * (-pi, pi): a + 2 pi > pi > upper and a - 2 pi < -pi < lower; or limits around [-pi, pi]:
+ * every such angle fits as it is) the loop is the as-is test alone, for every joint of most
+ * robots. */
 static PARLOCO_KERNEL_INLINE void leg_fit_limit_lanes(size_t n, double *PARLOCO_RESTRICT angle, double lower,
                                                       double upper, double *PARLOCO_RESTRICT inside)
 {
-    int wide = 0;
     size_t k;
     if ((upper < PARLOCO_PI && lower > -PARLOCO_PI) || (upper >= PARLOCO_PI && lower <= -PARLOCO_PI)) {
         for (k = 0; k < n; ++k) {
             const double a = angle[k];
-            const double as_is = (a >= lower ? 1.0 : 0.0) * (a <= upper ? 1.0 : 0.0);
-            const double outside = (a > -PARLOCO_PI ? 0.0 : 1.0) + (a <= PARLOCO_PI ? 0.0 : 1.0);
-            inside[k] = as_is + 2.0 * outside;
+            inside[k] = (a >= lower ? 1.0 : 0.0) * (a <= upper ? 1.0 : 0.0);
         }
     } else {
         for (k = 0; k < n; ++k) {
@@ -1980,20 +1980,112 @@ static PARLOCO_KERNEL_INLINE void leg_fit_limit_lanes(size_t n, double *PARLOCO_
             const double as_is = (a >= lower ? 1.0 : 0.0) * (a <= upper ? 1.0 : 0.0);
             const double raised = (up >= lower ? 1.0 : 0.0) * (up <= upper ? 1.0 : 0.0);
             const double lowered = (down >= lower ? 1.0 : 0.0) * (down <= upper ? 1.0 : 0.0);
-            const double outside = (a > -PARLOCO_PI ? 0.0 : 1.0) + (a <= PARLOCO_PI ? 0.0 : 1.0);
-            const double other = (1.0 - as_is) * (outside > 0.0 ? 0.0 : 1.0), not_raised = 1.0 - raised;
-            angle[k] = a - (other * (raised * (-2.0 * PARLOCO_PI) + not_raised * lowered * (2.0 * PARLOCO_PI)) + 0.0);
-            inside[k] = as_is + other * (raised + not_raised * lowered) + 2.0 * outside;
+            angle[k] = as_is > 0.0 ? a : (raised > 0.0 ? up : (lowered > 0.0 ? down : a));
+            inside[k] = as_is > 0.0 ? 1.0 : (raised > 0.0 ? 1.0 : lowered);
         }
     }
-    for (k = 0; k < n; ++k) { /* an integer or: vectorises, no rounding */
-        wide |= inside[k] >= 2.0;
+}
+
+/* flags[k] > 0.0 where one of the three joints' angles (rows of n) is not in (-pi, pi) or is
+ * NaN (pi itself counted too: it only takes the exact path): then leg_fit_limit takes them. */
+static PARLOCO_KERNEL_INLINE void leg_outside_lanes(size_t n, const double *PARLOCO_RESTRICT angle0,
+                                                    const double *PARLOCO_RESTRICT angle1,
+                                                    const double *PARLOCO_RESTRICT angle2,
+                                                    double *PARLOCO_RESTRICT flags)
+{
+    size_t k;
+    for (k = 0; k < n; ++k) {
+        flags[k] = (fabs(angle0[k]) < PARLOCO_PI ? 0.0 : 1.0) + (fabs(angle1[k]) < PARLOCO_PI ? 0.0 : 1.0)
+                 + (fabs(angle2[k]) < PARLOCO_PI ? 0.0 : 1.0);
     }
-    for (k = 0; k < n && wide; ++k) {
-        if (inside[k] >= 2.0) {
-            inside[k] = leg_fit_limit(&angle[k], lower, upper) ? 1.0 : 0.0;
-        }
+}
+
+/* leg_fit_limit on n angles one by one, inside[k] 1.0 or 0.0 (rare: a block with an angle
+ * that leg_outside_lanes flags, from Newton steps or at +-pi). */
+static inline void leg_fit_limit_each(size_t n, double *angle, double lower, double upper, double *inside)
+{
+    size_t k;
+    for (k = 0; k < n; ++k) {
+        inside[k] = leg_fit_limit(&angle[k], lower, upper) ? 1.0 : 0.0;
     }
+}
+
+/* The lane block's stores as 4x4 transposes (rows by lane -> items) in GCC's vector
+ * extensions: two shuffles per element instead of a load and a store each (callgrind: the
+ * stores 240 -> ~60 instructions per block). Other compilers, and a partial block, store item
+ * by item. */
+#if defined(__GNUC__) && !defined(__clang__) && PARLOCO_LANES == 4
+#define LEG_TRANSPOSED_STORES 1
+typedef double leg_v4df __attribute__((vector_size(32)));
+typedef long long leg_v4di __attribute__((vector_size(32)));
+typedef int leg_v4si __attribute__((vector_size(16)));
+
+/* out[stride l + j] = row_j[l] for rows j, lanes l < 4 */
+static PARLOCO_KERNEL_INLINE void leg_store_transposed(const double *row0, const double *row1, const double *row2,
+                                                       const double *row3, double *out, size_t stride)
+{
+    const leg_v4di even = {0, 4, 2, 6}, odd = {1, 5, 3, 7}, low = {0, 1, 4, 5}, high = {2, 3, 6, 7};
+    leg_v4df r0, r1, r2, r3, t0, t1, t2, t3, column;
+    __builtin_memcpy(&r0, row0, sizeof r0);
+    __builtin_memcpy(&r1, row1, sizeof r1);
+    __builtin_memcpy(&r2, row2, sizeof r2);
+    __builtin_memcpy(&r3, row3, sizeof r3);
+    t0 = __builtin_shuffle(r0, r1, even);
+    t1 = __builtin_shuffle(r0, r1, odd);
+    t2 = __builtin_shuffle(r2, r3, even);
+    t3 = __builtin_shuffle(r2, r3, odd);
+    column = __builtin_shuffle(t0, t2, low);
+    __builtin_memcpy(out, &column, sizeof column);
+    column = __builtin_shuffle(t1, t3, low);
+    __builtin_memcpy(out + stride, &column, sizeof column);
+    column = __builtin_shuffle(t0, t2, high);
+    __builtin_memcpy(out + 2 * stride, &column, sizeof column);
+    column = __builtin_shuffle(t1, t3, high);
+    __builtin_memcpy(out + 3 * stride, &column, sizeof column);
+}
+
+/* leg_store_transposed for ints: out[4 l + j] = rows[4 j + l] */
+static PARLOCO_KERNEL_INLINE void leg_store_transposed_int(const int *rows, int *out)
+{
+    const leg_v4si even = {0, 4, 2, 6}, odd = {1, 5, 3, 7}, low = {0, 1, 4, 5}, high = {2, 3, 6, 7};
+    leg_v4si r0, r1, r2, r3, t0, t1, t2, t3, column;
+    __builtin_memcpy(&r0, rows, sizeof r0);
+    __builtin_memcpy(&r1, rows + 4, sizeof r1);
+    __builtin_memcpy(&r2, rows + 8, sizeof r2);
+    __builtin_memcpy(&r3, rows + 12, sizeof r3);
+    t0 = __builtin_shuffle(r0, r1, even);
+    t1 = __builtin_shuffle(r0, r1, odd);
+    t2 = __builtin_shuffle(r2, r3, even);
+    t3 = __builtin_shuffle(r2, r3, odd);
+    column = __builtin_shuffle(t0, t2, low);
+    __builtin_memcpy(out, &column, sizeof column);
+    column = __builtin_shuffle(t1, t3, low);
+    __builtin_memcpy(out + 4, &column, sizeof column);
+    column = __builtin_shuffle(t0, t2, high);
+    __builtin_memcpy(out + 8, &column, sizeof column);
+    column = __builtin_shuffle(t1, t3, high);
+    __builtin_memcpy(out + 12, &column, sizeof column);
+}
+#else
+#define LEG_TRANSPOSED_STORES 0
+#endif
+
+/* 1 when any of the 4 PARLOCO_LANES flags (>= 0.0, by slot then lane) is above 0.0: halved
+ * in SIMD adds (flags of 0.0/1.0 and small counts add exactly), the last PARLOCO_LANES summed. */
+static PARLOCO_KERNEL_INLINE int leg_any_slot_lane(const double *PARLOCO_RESTRICT flags)
+{
+    double half[2 * PARLOCO_LANES], quarter[PARLOCO_LANES], sum = 0.0;
+    int k;
+    for (k = 0; k < 2 * PARLOCO_LANES; ++k) {
+        half[k] = flags[k] + flags[2 * PARLOCO_LANES + k];
+    }
+    for (k = 0; k < PARLOCO_LANES; ++k) {
+        quarter[k] = half[k] + half[PARLOCO_LANES + k];
+    }
+    for (k = 0; k < PARLOCO_LANES; ++k) {
+        sum += quarter[k];
+    }
+    return sum > 0.0;
 }
 
 /* theta3 of knee- from theta3 of knee+ and their sum (the leg's knee_mirror_sum, derive/legs/
@@ -2005,6 +2097,37 @@ static PARLOCO_KERNEL_INLINE double leg_mirror_knee(double sum, double theta3)
     const double angle = sum - theta3;
     return angle - (angle > PARLOCO_PI ? 1.0 : 0.0) * (2.0 * PARLOCO_PI)
          + (angle <= -PARLOCO_PI ? 1.0 : 0.0) * (2.0 * PARLOCO_PI);
+}
+
+/* Rows of the atan2 lanes, single call and lane block alike: the first LEG_ROWS_MIRRORED
+ * rows are every atan2 a leg with a_z = 0 takes (theta2 of first-joint branch 0's two knees,
+ * theta3 of its knee+, theta1 of both branches), rows 5-7 the others a leg with a_z != 0
+ * takes too (theta2 of branch 1's knees, theta3 of its knee+); rows 8, 9 hold knee-'s theta3
+ * arguments, never taken (its angle is mirrored). */
+#define LEG_ROW_THETA1(first) (3 + (first))
+#define LEG_ROW_THETA2(slot) ((slot) < 2 ? (slot) : (slot) + 3)
+#define LEG_ROW_THETA3(first) ((first) == 0 ? 2 : 7)
+#define LEG_ROW_THETA3_MINUS(first) (8 + (first))
+#define LEG_ROWS_MIRRORED 5
+#define LEG_ROWS 8
+
+/* theta2 of slot `slot` (2 first + knee) from the atan2 rows (row r at angle[r * stride]):
+ * with mirrored (a_z = 0, the leg's mirror_sums) branch 1's from branch 0's with the other
+ * knee, mirrored by branch_sum = -2 beta1 (derive/legs/rprr.py branch_mirror_sum). */
+static PARLOCO_KERNEL_INLINE double leg_slot_theta2(int slot, int mirrored, double branch_sum, const double *angle,
+                                                    int stride)
+{
+    return slot >= 2 && mirrored ? leg_mirror_knee(branch_sum, angle[LEG_ROW_THETA2(3 - slot) * stride])
+                                 : angle[LEG_ROW_THETA2(slot) * stride];
+}
+
+/* theta3 of slot `slot`: knee+'s from its row (branch 0's for both branches when mirrored:
+ * one c and root), knee-'s mirrored from it by knee_sum = 2 s3 (beta1 - beta2). */
+static PARLOCO_KERNEL_INLINE double leg_slot_theta3(int slot, int mirrored, double knee_sum, const double *angle,
+                                                    int stride)
+{
+    const double plus = angle[LEG_ROW_THETA3(slot >= 2 && !mirrored ? 1 : 0) * stride];
+    return slot % 2 == 0 ? plus : leg_mirror_knee(knee_sum, plus);
 }
 
 /* f = J^-T tau for one leg from its numeric foot Jacobian (Ch. 4 statics, Cramer's rule):
@@ -2200,8 +2323,9 @@ static int leg_ideal_step(const double poe[21], const double model[25], const do
 }
 
 /* One leg, inputs validated: the four slots of the closed form (derive/legs/rprr.py), slot
- * 2 * first + knee. All eight atan2 (theta2 of each slot, theta3 of knee+ and theta1 of each
- * first-joint branch) go through one parloco_atan2_lanes call; knee-'s theta3 is knee+'s
+ * 2 * first + knee. The atan2 (theta2 of each slot, theta3 of knee+ and theta1 of each
+ * first-joint branch: eight, or five when a_z = 0 and branch 1's theta2, theta3 mirror branch
+ * 0's, leg_slot_theta2) go through one parloco_atan2_lanes call; knee-'s theta3 is knee+'s
  * mirrored (leg_mirror_knee). Their cos/sin come from the atan2
  * arguments scaled by 1/sqrt of the arguments' squared norms, derived in closed form (one
  * for theta1, two per first-joint branch: shared by the knees). The residual comes from the
@@ -2217,8 +2341,9 @@ static int leg_ik_checked(const double poe[21], const double model[25], const do
     const double size = model[LEG_RPRR_L1] + model[LEG_RPRR_L2] + leg_norm3(foot);
     const double scale2 = size * size, scale4 = scale2 * scale2;
     /* atan2 lanes: theta2 of slots 0-3, theta3 of knee+ and theta1 of first-joint branches 0, 1 */
-    double lane_y[8], lane_x[8], angle[8], cos_sin[4][6], point[4], disc[2], first_norm, big_z2, inv1, mirror_sum;
-    int first, slot, first_singular, reachable = 0;
+    double lane_y[10], lane_x[10], angle[LEG_ROWS], cos_sin[4][6], point[4], disc[2], first_norm, big_z2, inv1;
+    double sums[3];
+    int first, slot, first_singular, mirrored, reachable = 0;
     leg_rprr_leg_frame_point(model, foot, point);
     if (!(point[3] >= -LEG_REACH_SLACK * scale2)) {
         /* y^2 + z^2 < d^2: no first-joint branch reaches (the reach test is the same for both) */
@@ -2244,18 +2369,18 @@ static int leg_ik_checked(const double poe[21], const double model[25], const do
         leg_rprr_planar_norms(model, knee, root2, norms);
         inv2 = norms[0] > 0.0 ? 1.0 / sqrt(norms[0]) : 0.0;
         inv3 = norms[1] > 0.0 ? 1.0 / sqrt(norms[1]) : 0.0;
-        lane_y[6 + first] = first_args[0];
-        lane_x[6 + first] = first_args[1];
+        lane_y[LEG_ROW_THETA1(first)] = first_args[0];
+        lane_x[LEG_ROW_THETA1(first)] = first_args[1];
         for (k = 0; k < 2; ++k) {
             double args[4];
             double *trig = cos_sin[2 * first + k];
+            /* knee-'s theta3 arguments to a row not taken: leg_mirror_knee */
+            const int theta3_row = k == 0 ? LEG_ROW_THETA3(first) : LEG_ROW_THETA3_MINUS(first);
             leg_rprr_planar_arguments(model, knee, k == 0 ? root : -root, args);
-            lane_y[2 * first + k] = args[0];
-            lane_x[2 * first + k] = args[1];
-            if (k == 0) { /* knee-'s theta3 by leg_mirror_knee */
-                lane_y[4 + first] = args[2];
-                lane_x[4 + first] = args[3];
-            }
+            lane_y[LEG_ROW_THETA2(2 * first + k)] = args[0];
+            lane_x[LEG_ROW_THETA2(2 * first + k)] = args[1];
+            lane_y[theta3_row] = args[2];
+            lane_x[theta3_row] = args[3];
             trig[0] = inv1 > 0.0 ? first_args[1] * inv1 : 1.0;
             trig[1] = first_args[0] * inv1;
             trig[2] = inv2 > 0.0 ? args[1] * inv2 : 1.0;
@@ -2264,8 +2389,9 @@ static int leg_ik_checked(const double poe[21], const double model[25], const do
             trig[5] = args[2] * inv3;
         }
     }
-    parloco_atan2_lanes(8, lane_y, lane_x, angle);
-    leg_rprr_knee_mirror_sum(model, &mirror_sum);
+    leg_rprr_mirror_sums(model, sums);
+    mirrored = sums[2] == 0.0;
+    parloco_atan2_lanes(mirrored ? LEG_ROWS_MIRRORED : LEG_ROWS, lane_y, lane_x, angle);
     for (slot = 0; slot < LEG_BRANCHES; ++slot) {
         double *out = joints + 3 * slot;
         double reached[3], error[3];
@@ -2276,9 +2402,9 @@ static int leg_ik_checked(const double poe[21], const double model[25], const do
             within_limits[slot] = 0;
             continue;
         }
-        out[0] = angle[6 + slot / 2];
-        out[1] = angle[slot];
-        out[2] = slot % 2 == 0 ? angle[4 + slot / 2] : leg_mirror_knee(mirror_sum, angle[4 + slot / 2]);
+        out[0] = angle[LEG_ROW_THETA1(slot / 2)];
+        out[1] = leg_slot_theta2(slot, mirrored, sums[1], angle, 1);
+        out[2] = leg_slot_theta3(slot, mirrored, sums[0], angle, 1);
         leg_foot_from_trig(poe, cos_sin[slot], reached);
         error[0] = foot[0] - reached[0];
         error[1] = foot[1] - reached[1];
@@ -2412,40 +2538,242 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ideal_step_lanes(const dou
     }
 }
 
+/* One knee branch of leg_block_first in every lane: the atan2 arguments of theta2 and
+ * theta3 (args, from the planar arguments) into their rows, and cos/sin of theta2, theta3 of
+ * the slot from the branch's 1/sqrt norms (inv2, inv3), as leg_ik_checked forms them. */
+static PARLOCO_KERNEL_INLINE void leg_block_knee(const double *PARLOCO_RESTRICT args,
+                                                     const double *PARLOCO_RESTRICT inv2,
+                                                     const double *PARLOCO_RESTRICT inv3,
+                                                     double *PARLOCO_RESTRICT theta2_y,
+                                                     double *PARLOCO_RESTRICT theta2_x,
+                                                     double *PARLOCO_RESTRICT theta3_y,
+                                                     double *PARLOCO_RESTRICT theta3_x,
+                                                     double *PARLOCO_RESTRICT cos_sin)
+{
+    int lane;
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        theta2_y[lane] = args[lane];
+        theta2_x[lane] = args[PARLOCO_LANES + lane];
+        theta3_y[lane] = args[2 * PARLOCO_LANES + lane];
+        theta3_x[lane] = args[3 * PARLOCO_LANES + lane];
+        cos_sin[2 * PARLOCO_LANES + lane] = inv2[lane] > 0.0 ? args[PARLOCO_LANES + lane] * inv2[lane] : 1.0;
+        cos_sin[3 * PARLOCO_LANES + lane] = args[lane] * inv2[lane];
+        cos_sin[4 * PARLOCO_LANES + lane] = inv3[lane] > 0.0 ? args[3 * PARLOCO_LANES + lane] * inv3[lane] : 1.0;
+        cos_sin[5 * PARLOCO_LANES + lane] = args[2 * PARLOCO_LANES + lane] * inv3[lane];
+    }
+}
+
+/* The first-joint branch `first` (0: Z on the home foot's side) of leg_ik_block in every
+ * lane, leg_ik_checked's operations in its order: the knee terms, the reach of joints 2 and 3
+ * (knee_reach: 1.0 for a lane that reaches, else 0.0), the slots' status as the single call
+ * sets it (as a double), the atan2 arguments of theta1, theta2 of both knees and theta3 into
+ * their rows (LEG_ROW_THETA1 etc.) and cos/sin of slots 2 first and 2 first + 1. Called once per
+ * branch, not in a loop: GCC fully unrolls a lane loop nested in another loop before its loop
+ * vectoriser runs, and the unrolled code came out mostly scalar (issue 12 sec. 6). */
+static PARLOCO_KERNEL_INLINE void leg_block_first(const double model[25], int first,
+                                                      const double *PARLOCO_RESTRICT point,
+                                                      const double *PARLOCO_RESTRICT big_z2,
+                                                      const double *PARLOCO_RESTRICT valid,
+                                                      const double *PARLOCO_RESTRICT lane_ok,
+                                                      const double *PARLOCO_RESTRICT first_singular,
+                                                      const double *PARLOCO_RESTRICT scale4,
+                                                      const double *PARLOCO_RESTRICT inv1,
+                                                      double *PARLOCO_RESTRICT knee,
+                                                      double *PARLOCO_RESTRICT knee_reach,
+                                                      double *PARLOCO_RESTRICT slot_status,
+                                                      double *PARLOCO_RESTRICT lane_y, double *PARLOCO_RESTRICT lane_x,
+                                                      double *PARLOCO_RESTRICT cos_sin_plus,
+                                                      double *PARLOCO_RESTRICT cos_sin_minus)
+{
+    /* Z = +-sqrt(y^2 + z^2 - d^2), "home" on the home foot's side */
+    const double side = (first == 0 ? 1.0 : -1.0) * model[LEG_RPRR_HOME_SIDE];
+    double big_z[PARLOCO_LANES], first_args[2 * PARLOCO_LANES], root2[PARLOCO_LANES], norms[2 * PARLOCO_LANES];
+    double root[2][PARLOCO_LANES], inv2[PARLOCO_LANES], inv3[PARLOCO_LANES], args[2][4 * PARLOCO_LANES];
+    int lane;
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        big_z[lane] = side * sqrt(big_z2[lane]);
+    }
+    leg_rprr_knee_terms_lanes(model, point, big_z, knee);
+    leg_rprr_first_joint_arguments_lanes(model, point, point + PARLOCO_LANES, point + 2 * PARLOCO_LANES, big_z, first_args);
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double disc = knee[3 * PARLOCO_LANES + lane];
+        const double singular = first_singular[lane] + (fabs(disc) <= LEG_REACH_SLACK * scale4[lane] ? 1.0 : 0.0);
+        knee_reach[lane] = lane_ok[lane] * (disc >= -LEG_REACH_SLACK * scale4[lane] ? 1.0 : 0.0);
+        /* PARLOCO_BAD_INPUT for a target the block did not take, else as leg_ik_checked */
+        slot_status[lane] = knee_reach[lane] > 0.0 ? (singular > 0.0 ? (double)PARLOCO_SINGULAR : (double)PARLOCO_OK)
+                          : (valid[lane] > 0.0 ? (double)PARLOCO_UNREACHABLE : (double)PARLOCO_BAD_INPUT);
+        root2[lane] = disc > 0.0 ? disc : 0.0;
+        /* knee+ : s3 sin(gamma) > 0, i.e. root = s3 sqrt(disc) */
+        root[0][lane] = model[LEG_RPRR_S3] * sqrt(root2[lane]);
+        root[1][lane] = -root[0][lane];
+        lane_y[LEG_ROW_THETA1(first) * PARLOCO_LANES + lane] = first_args[lane];
+        lane_x[LEG_ROW_THETA1(first) * PARLOCO_LANES + lane] = first_args[PARLOCO_LANES + lane];
+        cos_sin_plus[lane] = inv1[lane] > 0.0 ? first_args[PARLOCO_LANES + lane] * inv1[lane] : 1.0;
+        cos_sin_plus[PARLOCO_LANES + lane] = first_args[lane] * inv1[lane];
+        cos_sin_minus[lane] = cos_sin_plus[lane];
+        cos_sin_minus[PARLOCO_LANES + lane] = cos_sin_plus[PARLOCO_LANES + lane];
+    }
+    leg_rprr_planar_norms_lanes(model, knee, root2, norms);
+    leg_rprr_planar_arguments_lanes(model, knee, root[0], args[0]);
+    leg_rprr_planar_arguments_lanes(model, knee, root[1], args[1]);
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        inv2[lane] = norms[lane] > 0.0 ? 1.0 / sqrt(norms[lane]) : 0.0;
+        inv3[lane] = norms[PARLOCO_LANES + lane] > 0.0 ? 1.0 / sqrt(norms[PARLOCO_LANES + lane]) : 0.0;
+    }
+    leg_block_knee(args[0], inv2, inv3, lane_y + LEG_ROW_THETA2(2 * first) * PARLOCO_LANES,
+                       lane_x + LEG_ROW_THETA2(2 * first) * PARLOCO_LANES,
+                       lane_y + LEG_ROW_THETA3(first) * PARLOCO_LANES,
+                       lane_x + LEG_ROW_THETA3(first) * PARLOCO_LANES, cos_sin_plus);
+    leg_block_knee(args[1], inv2, inv3, lane_y + LEG_ROW_THETA2(2 * first + 1) * PARLOCO_LANES,
+                       lane_x + LEG_ROW_THETA2(2 * first + 1) * PARLOCO_LANES,
+                       lane_y + LEG_ROW_THETA3_MINUS(first) * PARLOCO_LANES,
+                       lane_x + LEG_ROW_THETA3_MINUS(first) * PARLOCO_LANES, cos_sin_minus);
+}
+
+/* Slot `slot` (2 first + knee) of leg_ik_block in every lane: its angles from the atan2
+ * results (leg_slot_theta2, leg_slot_theta3) into angles[joint][slot][lane], the foot on the exact
+ * model from the slot's cos/sin, the error target - foot and the residual |error|, and
+ * refine = 1.0 where the lane reaches and the residual is above LEG_EXACT_TOLERANCE (then the
+ * Newton steps of leg_block_refine follow), as leg_ik_checked; the slot's reach mask
+ * and status from its first-joint branch's. Called once per slot. */
+static PARLOCO_KERNEL_INLINE void leg_block_slot(const double poe[21], int slot, int mirrored,
+                                                     const double sums[3],
+                                                     const double *PARLOCO_RESTRICT target,
+                                                     const double *PARLOCO_RESTRICT size,
+                                                     const double *PARLOCO_RESTRICT angle,
+                                                     const double *PARLOCO_RESTRICT knee_reach,
+                                                     const double *PARLOCO_RESTRICT first_status,
+                                                     const double *PARLOCO_RESTRICT cos_sin,
+                                                     double angles[3][4 * PARLOCO_LANES],
+                                                     double *PARLOCO_RESTRICT error,
+                                                     double *PARLOCO_RESTRICT residual,
+                                                     double *PARLOCO_RESTRICT refine,
+                                                     double *PARLOCO_RESTRICT reaches,
+                                                     double *PARLOCO_RESTRICT slot_status)
+{
+    double reached[3 * PARLOCO_LANES];
+    int lane;
+    leg_foot_from_trig_lanes(poe, cos_sin, reached);
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        const double e0 = target[lane] - reached[lane];
+        const double e1 = target[PARLOCO_LANES + lane] - reached[PARLOCO_LANES + lane];
+        const double e2 = target[2 * PARLOCO_LANES + lane] - reached[2 * PARLOCO_LANES + lane];
+        const double r = sqrt(e0 * e0 + e1 * e1 + e2 * e2); /* leg_norm3 */
+        angles[0][slot * PARLOCO_LANES + lane] = angle[LEG_ROW_THETA1(slot / 2) * PARLOCO_LANES + lane];
+        angles[1][slot * PARLOCO_LANES + lane] = leg_slot_theta2(slot, mirrored, sums[1], angle + lane, PARLOCO_LANES);
+        angles[2][slot * PARLOCO_LANES + lane] = leg_slot_theta3(slot, mirrored, sums[0], angle + lane, PARLOCO_LANES);
+        error[lane] = e0;
+        error[PARLOCO_LANES + lane] = e1;
+        error[2 * PARLOCO_LANES + lane] = e2;
+        residual[lane] = r;
+        refine[lane] = knee_reach[lane] * (r > LEG_EXACT_TOLERANCE * size[lane] ? 1.0 : 0.0);
+        reaches[lane] = knee_reach[lane];
+        slot_status[lane] = first_status[lane];
+    }
+}
+
+/* The Newton steps of leg_ik_block for the slots and lanes marked in refine (rare: a leg
+ * within the classification tolerance of its class but not exactly in it): one step with the
+ * ideal leg's Jacobian and the trigonometric steps in lanes, then Newton with the C library's
+ * sin/cos per item, as leg_ik_checked takes them. Out of the block: its frame and code
+ * stay apart. */
+static PARLOCO_NOINLINE void leg_block_refine(const double poe[21], const double model[25], const double *foot,
+                                                  const double *target, const double *size,
+                                                  const double refine[4 * PARLOCO_LANES],
+                                                  double error[4][3 * PARLOCO_LANES],
+                                                  double angles[3][4 * PARLOCO_LANES],
+                                                  double cos_sin[4][6 * PARLOCO_LANES],
+                                                  double slot_residual[4 * PARLOCO_LANES])
+{
+    int slot, lane, k;
+    for (slot = 0; slot < LEG_BRANCHES; ++slot) {
+        double *residual = slot_residual + slot * PARLOCO_LANES;
+        int active[PARLOCO_LANES], any = 0;
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+            active[lane] = refine[slot * PARLOCO_LANES + lane] > 0.0;
+            any |= active[lane];
+        }
+        if (!any) {
+            continue;
+        }
+        leg_ideal_step_lanes(poe, model, target, error[slot], size, active, angles[0] + slot * PARLOCO_LANES,
+                                 4 * PARLOCO_LANES, cos_sin[slot], residual);
+        leg_refine_trig_lanes(poe, target, size, active, angles[0] + slot * PARLOCO_LANES, 4 * PARLOCO_LANES,
+                                   cos_sin[slot], residual);
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+            double q[3];
+            if (!(refine[slot * PARLOCO_LANES + lane] > 0.0 && !(residual[lane] <= LEG_EXACT_TOLERANCE * size[lane]))) {
+                continue;
+            }
+            /* beyond the trigonometric steps: Newton with the C library's sin/cos */
+            for (k = 0; k < 3; ++k) {
+                q[k] = angles[k][slot * PARLOCO_LANES + lane];
+            }
+            residual[lane] = leg_refine(poe, foot + 3 * lane, size[lane], q);
+            for (k = 0; k < 3; ++k) {
+                angles[k][slot * PARLOCO_LANES + lane] = q[k];
+            }
+        }
+    }
+}
+
 /* leg_ik_checked on up to PARLOCO_LANES targets of one leg (foot + 3 k, joints + 12 k, ...
- * for k < used; status[k] the single call's return value), in phases over the lanes: the
- * canonical point and first-joint terms, the knee terms and atan2 arguments of every slot,
- * one parloco_atan2_lanes call for the eight angles of every lane (knee-'s theta3 mirrored), cos/sin from the closed-form
- * norms, the residual on the exact model and Newton steps in lanes for the slots above
- * LEG_EXACT_TOLERANCE (the trigonometric refinement, rare, per item). Each lane does the
- * single call's operations in its order, so every item gets its bits (ISO C99 fuses no
- * multiply-adds). A target that is not finite or beyond max_length is PARLOCO_BAD_INPUT; it
- * and the unused lanes of a partial block compute on the home foot and are not written. */
+ * for k < used; status[k] the single call's return value), in phases over the lanes, each a
+ * loop of doubles only (masks as 0.0/1.0, statuses as doubles until the stores) so that it
+ * runs in SIMD: the canonical point and first-joint terms, each first-joint branch's knee
+ * terms, atan2 arguments and cos/sin (leg_block_first), one parloco_atan2_lanes call for
+ * the eight (five when a_z = 0) angles of every lane, each slot's residual on the exact
+ * model (leg_block_slot), the Newton steps where one is above LEG_EXACT_TOLERANCE (rare,
+ * leg_block_refine), the limit fit, and the outputs with NaN where a slot does not reach,
+ * stored item by item. Each lane does the single call's operations in its order, so every
+ * item gets its bits (ISO C99 fuses no multiply-adds). A target that is not finite or beyond
+ * max_length is PARLOCO_BAD_INPUT; it and the unused lanes of a partial block compute on the
+ * home foot and are not written.
+ * Measured (issue 12 sec. 6; callgrind, the extension's flags, Go1's leg 0, instructions per
+ * leg): 855 with the branch and slot loops around the lane loops -> 559 with them unrolled
+ * into calls -> 509 with five atan2 -> 461 with the leg's folded numbers -> 432 with the limit
+ * fit as selects -> 401 with the transposed stores. Dead ends: this block inlined into its
+ * loop over blocks (one clone for the whole batch): 461 -> 934, its lane loops nest in that
+ * loop again; the stores in plain C from item-ordered rows by a slot x lane loop nest:
+ * 461 -> 533 (scalar again); a_z snapped in a robot's folder only: the folder's angles
+ * 1.3e-11 rad from parloco_gen.Robot's (the leg model snaps it now, leg_structure.py). */
 PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[21], const double model[25],
                                                  const double limits[6], double max_length, size_t used,
                                                  const double *foot, double *joints, double *residual,
                                                  int *branch_status, int *within_limits, int *status)
 {
-    /* lane-major: element j of lane l at [j * PARLOCO_LANES + l] */
-    double target[3 * PARLOCO_LANES], point[4 * PARLOCO_LANES], size[PARLOCO_LANES];
-    double big_z2[PARLOCO_LANES], first_norm[PARLOCO_LANES], inv1[PARLOCO_LANES], big_z[PARLOCO_LANES];
-    double knee[2][4 * PARLOCO_LANES], first_args[2 * PARLOCO_LANES], root2[PARLOCO_LANES];
-    double root[2][PARLOCO_LANES], norms[2 * PARLOCO_LANES], args[4 * PARLOCO_LANES];
-    /* atan2 lanes: theta2 of slots 0-3, theta1 and theta3 of knee+ of first-joint branches 0, 1 */
-    double lane_y[10 * PARLOCO_LANES], lane_x[10 * PARLOCO_LANES], angle[8 * PARLOCO_LANES], mirror_sum;
-    double cos_sin[4][6 * PARLOCO_LANES], slot_residual[4][PARLOCO_LANES];
-    /* the angles by joint, then slot, then lane: one limit per row (joint) for the fit */
+    /* lane-major: element j of lane l at [j * PARLOCO_LANES + l]; masks 1.0 (true) or 0.0 */
+    double item[3 * PARLOCO_LANES], in_use[PARLOCO_LANES], valid[PARLOCO_LANES], target[3 * PARLOCO_LANES];
+    double size[PARLOCO_LANES], point[4 * PARLOCO_LANES], scale4[PARLOCO_LANES], lane_ok[PARLOCO_LANES];
+    double first_singular[PARLOCO_LANES], big_z2[PARLOCO_LANES], first_norm[PARLOCO_LANES], inv1[PARLOCO_LANES];
+    /* per first-joint branch: the knee terms, a valid target within reach of both joints, the slots' status */
+    double knee[2][4 * PARLOCO_LANES], knee_reach[2][PARLOCO_LANES], first_status[2][PARLOCO_LANES];
+    /* atan2 lanes by row (LEG_ROW_THETA1 etc.), then lane */
+    double lane_y[10 * PARLOCO_LANES], lane_x[10 * PARLOCO_LANES], angle[LEG_ROWS * PARLOCO_LANES], sums[3];
+    double cos_sin[4][6 * PARLOCO_LANES], error[4][3 * PARLOCO_LANES];
+    /* by joint, then slot, then lane: one limit per row (joint) for the fit */
     double angles[3][4 * PARLOCO_LANES], inside[3][4 * PARLOCO_LANES];
-    double reached[3 * PARLOCO_LANES], error[3 * PARLOCO_LANES];
-    int valid[PARLOCO_LANES], reach[PARLOCO_LANES], first_singular[PARLOCO_LANES], within[4 * PARLOCO_LANES];
-    int knee_reach[2][PARLOCO_LANES]; /* per first-joint branch: a valid target within reach of both joints */
-    int lane, first, slot, k;
+    /* by slot, then lane */
+    double slot_residual[4 * PARLOCO_LANES], refine[4 * PARLOCO_LANES], reaches[4 * PARLOCO_LANES];
+    double marked[4 * PARLOCO_LANES];
+    double out_joints[3][4 * PARLOCO_LANES], out_residual[4 * PARLOCO_LANES], out_status[4 * PARLOCO_LANES];
+    double out_within[4 * PARLOCO_LANES], item_status[PARLOCO_LANES];
+    int lane, slot, k, mirrored;
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) { /* the unused lanes of a partial block read item 0 */
+        const double *from = foot + 3 * ((size_t)lane < used ? (size_t)lane : 0);
+        in_use[lane] = (size_t)lane < used ? 1.0 : 0.0;
+        item[lane] = from[0];
+        item[PARLOCO_LANES + lane] = from[1];
+        item[2 * PARLOCO_LANES + lane] = from[2];
+    }
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-        const double *item = foot + 3 * ((size_t)lane < used ? (size_t)lane : 0);
-        valid[lane] = (size_t)lane < used && leg_finite3(item) && leg_norm3(item) <= max_length;
-        for (k = 0; k < 3; ++k) {
-            target[k * PARLOCO_LANES + lane] = valid[lane] ? item[k] : poe[18 + k];
-        }
+        /* leg_finite3 and leg_norm3 <= max_length in one test: the norm of an item with a NaN or
+         * an infinity is NaN or infinite, and max_length is finite */
+        const double i0 = item[lane], i1 = item[PARLOCO_LANES + lane], i2 = item[2 * PARLOCO_LANES + lane];
+        valid[lane] = in_use[lane] * (sqrt(i0 * i0 + i1 * i1 + i2 * i2) <= max_length ? 1.0 : 0.0);
+        target[lane] = valid[lane] > 0.0 ? i0 : poe[18];
+        target[PARLOCO_LANES + lane] = valid[lane] > 0.0 ? i1 : poe[19];
+        target[2 * PARLOCO_LANES + lane] = valid[lane] > 0.0 ? i2 : poe[20];
     }
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
         const double t0 = target[lane], t1 = target[PARLOCO_LANES + lane], t2 = target[2 * PARLOCO_LANES + lane];
@@ -2454,134 +2782,96 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
     leg_rprr_leg_frame_point_lanes(model, target, point);
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
         const double scale2 = size[lane] * size[lane], reach2 = point[3 * PARLOCO_LANES + lane];
-        reach[lane] = reach2 >= -LEG_REACH_SLACK * scale2;
-        first_singular[lane] = fabs(reach2) <= LEG_REACH_SLACK * scale2;
+        scale4[lane] = scale2 * scale2;
+        lane_ok[lane] = valid[lane] * (reach2 >= -LEG_REACH_SLACK * scale2 ? 1.0 : 0.0);
+        first_singular[lane] = fabs(reach2) <= LEG_REACH_SLACK * scale2 ? 1.0 : 0.0;
         big_z2[lane] = reach2 > 0.0 ? reach2 : 0.0;
     }
     leg_rprr_first_joint_norm_lanes(model, point, point + PARLOCO_LANES, point + 2 * PARLOCO_LANES, big_z2, first_norm);
     for (lane = 0; lane < PARLOCO_LANES; ++lane) {
         inv1[lane] = first_norm[lane] > 0.0 ? 1.0 / sqrt(first_norm[lane]) : 0.0;
     }
-    for (first = 0; first < 2; ++first) {
-        /* Z = +-sqrt(y^2 + z^2 - d^2), "home" on the home foot's side */
-        const double side = (first == 0 ? 1.0 : -1.0) * model[LEG_RPRR_HOME_SIDE];
-        int knee_branch;
+    leg_block_first(model, 0, point, big_z2, valid, lane_ok, first_singular, scale4, inv1, knee[0], knee_reach[0],
+                        first_status[0], lane_y, lane_x, cos_sin[0], cos_sin[1]);
+    leg_block_first(model, 1, point, big_z2, valid, lane_ok, first_singular, scale4, inv1, knee[1], knee_reach[1],
+                        first_status[1], lane_y, lane_x, cos_sin[2], cos_sin[3]);
+    leg_rprr_mirror_sums(model, sums);
+    mirrored = sums[2] == 0.0;
+    parloco_atan2_lanes((mirrored ? LEG_ROWS_MIRRORED : LEG_ROWS) * PARLOCO_LANES, lane_y, lane_x, angle);
+    leg_block_slot(poe, 0, mirrored, sums, target, size, angle, knee_reach[0], first_status[0], cos_sin[0],
+                       angles, error[0], slot_residual, refine, reaches,
+                       out_status);
+    leg_block_slot(poe, 1, mirrored, sums, target, size, angle, knee_reach[0], first_status[0], cos_sin[1],
+                       angles, error[1], slot_residual + PARLOCO_LANES, refine + PARLOCO_LANES, reaches + PARLOCO_LANES,
+                       out_status + PARLOCO_LANES);
+    leg_block_slot(poe, 2, mirrored, sums, target, size, angle, knee_reach[1], first_status[1], cos_sin[2],
+                       angles, error[2], slot_residual + 2 * PARLOCO_LANES, refine + 2 * PARLOCO_LANES,
+                       reaches + 2 * PARLOCO_LANES,
+                       out_status + 2 * PARLOCO_LANES);
+    leg_block_slot(poe, 3, mirrored, sums, target, size, angle, knee_reach[1], first_status[1], cos_sin[3],
+                       angles, error[3], slot_residual + 3 * PARLOCO_LANES, refine + 3 * PARLOCO_LANES,
+                       reaches + 3 * PARLOCO_LANES,
+                       out_status + 3 * PARLOCO_LANES);
+    if (leg_any_slot_lane(refine)) {
+        leg_block_refine(poe, model, foot, target, size, refine, error, angles, cos_sin, slot_residual);
+    }
+    leg_outside_lanes(4 * PARLOCO_LANES, angles[0], angles[1], angles[2], marked);
+    if (leg_any_slot_lane(marked)) {
+        leg_fit_limit_each(4 * PARLOCO_LANES, angles[0], limits[0], limits[1], inside[0]);
+        leg_fit_limit_each(4 * PARLOCO_LANES, angles[1], limits[2], limits[3], inside[1]);
+        leg_fit_limit_each(4 * PARLOCO_LANES, angles[2], limits[4], limits[5], inside[2]);
+    } else {
+        leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[0], limits[0], limits[1], inside[0]);
+        leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[1], limits[2], limits[3], inside[1]);
+        leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[2], limits[4], limits[5], inside[2]);
+    }
+    for (k = 0; k < 4 * PARLOCO_LANES; ++k) { /* NaN and 0 where the slot does not reach */
+        const double reach = reaches[k];
+        out_joints[0][k] = reach > 0.0 ? angles[0][k] : PARLOCO_NAN;
+        out_joints[1][k] = reach > 0.0 ? angles[1][k] : PARLOCO_NAN;
+        out_joints[2][k] = reach > 0.0 ? angles[2][k] : PARLOCO_NAN;
+        out_residual[k] = reach > 0.0 ? slot_residual[k] : PARLOCO_NAN;
+        out_within[k] = reach * (inside[0][k] * inside[1][k] * inside[2][k] > 0.0 ? 1.0 : 0.0);
+    }
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        item_status[lane] = knee_reach[0][lane] + knee_reach[1][lane] > 0.0 ? (double)PARLOCO_OK
+                          : (valid[lane] > 0.0 ? (double)PARLOCO_UNREACHABLE : (double)PARLOCO_BAD_INPUT);
+    }
+#if LEG_TRANSPOSED_STORES
+    if (used == PARLOCO_LANES) {
+        int status_rows[4 * PARLOCO_LANES], within_rows[4 * PARLOCO_LANES];
+        for (k = 0; k < 4 * PARLOCO_LANES; ++k) {
+            status_rows[k] = (int)out_status[k];
+            within_rows[k] = (int)out_within[k];
+        }
+        for (k = 0; k < 12; k += 4) { /* item joints k..k + 3: joint j of slot s is item joint 3 s + j */
+            leg_store_transposed(out_joints[k % 3] + k / 3 * PARLOCO_LANES,
+                                 out_joints[(k + 1) % 3] + (k + 1) / 3 * PARLOCO_LANES,
+                                 out_joints[(k + 2) % 3] + (k + 2) / 3 * PARLOCO_LANES,
+                                 out_joints[(k + 3) % 3] + (k + 3) / 3 * PARLOCO_LANES, joints + k, 12);
+        }
+        leg_store_transposed(out_residual, out_residual + PARLOCO_LANES, out_residual + 2 * PARLOCO_LANES,
+                             out_residual + 3 * PARLOCO_LANES, residual, 4);
+        leg_store_transposed_int(status_rows, branch_status);
+        leg_store_transposed_int(within_rows, within_limits);
         for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-            big_z[lane] = side * sqrt(big_z2[lane]);
+            status[lane] = (int)item_status[lane];
         }
-        leg_rprr_knee_terms_lanes(model, point, big_z, knee[first]);
-        leg_rprr_first_joint_arguments_lanes(model, point, point + PARLOCO_LANES, point + 2 * PARLOCO_LANES, big_z, first_args);
-        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-            const double disc = knee[first][3 * PARLOCO_LANES + lane], scale2 = size[lane] * size[lane];
-            knee_reach[first][lane] = valid[lane] & reach[lane] & (disc >= -LEG_REACH_SLACK * (scale2 * scale2));
-            root2[lane] = disc > 0.0 ? disc : 0.0;
-            /* knee+ : s3 sin(gamma) > 0, i.e. root = s3 sqrt(disc) */
-            root[0][lane] = model[LEG_RPRR_S3] * sqrt(root2[lane]);
-            root[1][lane] = -root[0][lane];
-            lane_y[(4 + first) * PARLOCO_LANES + lane] = first_args[lane];
-            lane_x[(4 + first) * PARLOCO_LANES + lane] = first_args[PARLOCO_LANES + lane];
-        }
-        leg_rprr_planar_norms_lanes(model, knee[first], root2, norms);
-        for (knee_branch = 0; knee_branch < 2; ++knee_branch) {
-            double *trig = cos_sin[2 * first + knee_branch];
-            /* knee-'s theta3 arguments go to rows 8, 9, past the atan2 (its angle is mirrored) */
-            const int t2 = 2 * first + knee_branch, t3 = 6 + first + 2 * knee_branch;
-            leg_rprr_planar_arguments_lanes(model, knee[first], root[knee_branch], args);
-            for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-                const double inv2 = norms[lane] > 0.0 ? 1.0 / sqrt(norms[lane]) : 0.0;
-                const double inv3 = norms[PARLOCO_LANES + lane] > 0.0 ? 1.0 / sqrt(norms[PARLOCO_LANES + lane]) : 0.0;
-                lane_y[t2 * PARLOCO_LANES + lane] = args[lane];
-                lane_x[t2 * PARLOCO_LANES + lane] = args[PARLOCO_LANES + lane];
-                lane_y[t3 * PARLOCO_LANES + lane] = args[2 * PARLOCO_LANES + lane];
-                lane_x[t3 * PARLOCO_LANES + lane] = args[3 * PARLOCO_LANES + lane];
-                trig[lane] = inv1[lane] > 0.0 ? first_args[PARLOCO_LANES + lane] * inv1[lane] : 1.0;
-                trig[PARLOCO_LANES + lane] = first_args[lane] * inv1[lane];
-                trig[2 * PARLOCO_LANES + lane] = inv2 > 0.0 ? args[PARLOCO_LANES + lane] * inv2 : 1.0;
-                trig[3 * PARLOCO_LANES + lane] = args[lane] * inv2;
-                trig[4 * PARLOCO_LANES + lane] = inv3 > 0.0 ? args[3 * PARLOCO_LANES + lane] * inv3 : 1.0;
-                trig[5 * PARLOCO_LANES + lane] = args[2 * PARLOCO_LANES + lane] * inv3;
-            }
-        }
+        return;
     }
-    parloco_atan2_lanes(8 * PARLOCO_LANES, lane_y, lane_x, angle);
-    leg_rprr_knee_mirror_sum(model, &mirror_sum);
-    for (slot = 0; slot < LEG_BRANCHES; ++slot) {
-        int active[PARLOCO_LANES], refine[PARLOCO_LANES], any = 0;
-        leg_foot_from_trig_lanes(poe, cos_sin[slot], reached);
-        for (lane = 0; lane < PARLOCO_LANES; ++lane) { /* knee-'s theta3 mirrored from knee+'s */
-            const double theta3 = angle[(6 + slot / 2) * PARLOCO_LANES + lane];
-            angles[2][slot * PARLOCO_LANES + lane] = slot % 2 == 0 ? theta3 : leg_mirror_knee(mirror_sum, theta3);
-        }
-        for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-            double e[3];
-            angles[0][slot * PARLOCO_LANES + lane] = angle[(4 + slot / 2) * PARLOCO_LANES + lane];
-            angles[1][slot * PARLOCO_LANES + lane] = angle[slot * PARLOCO_LANES + lane];
-            for (k = 0; k < 3; ++k) {
-                e[k] = target[k * PARLOCO_LANES + lane] - reached[k * PARLOCO_LANES + lane];
-                error[k * PARLOCO_LANES + lane] = e[k];
-            }
-            slot_residual[slot][lane] = leg_norm3(e);
-            active[lane] = knee_reach[slot / 2][lane] & (slot_residual[slot][lane] > LEG_EXACT_TOLERANCE * size[lane]);
-            refine[lane] = active[lane];
-            any |= active[lane];
-        }
-        if (any) {
-            leg_ideal_step_lanes(poe, model, target, error, size, active, angles[0] + slot * PARLOCO_LANES,
-                                     4 * PARLOCO_LANES, cos_sin[slot], slot_residual[slot]);
-            leg_refine_trig_lanes(poe, target, size, active, angles[0] + slot * PARLOCO_LANES, 4 * PARLOCO_LANES,
-                                       cos_sin[slot], slot_residual[slot]);
-            for (lane = 0; lane < PARLOCO_LANES; ++lane) {
-                double q[3];
-                if (!(refine[lane] && !(slot_residual[slot][lane] <= LEG_EXACT_TOLERANCE * size[lane]))) {
-                    continue;
-                }
-                /* beyond the trigonometric steps: Newton with the C library's sin/cos */
-                for (k = 0; k < 3; ++k) {
-                    q[k] = angles[k][slot * PARLOCO_LANES + lane];
-                }
-                slot_residual[slot][lane] = leg_refine(poe, foot + 3 * lane, size[lane], q);
-                for (k = 0; k < 3; ++k) {
-                    angles[k][slot * PARLOCO_LANES + lane] = q[k];
-                }
-            }
-        }
-    }
-    for (k = 0; k < 3; ++k) {
-        leg_fit_limit_lanes(4 * PARLOCO_LANES, angles[k], limits[2 * k], limits[2 * k + 1], inside[k]);
-    }
-    for (k = 0; k < 4 * PARLOCO_LANES; ++k) { /* every slot's flag at once (SIMD), written below */
-        within[k] = inside[0][k] * inside[1][k] * inside[2][k] > 0.0;
-    }
+#endif
     for (lane = 0; (size_t)lane < used; ++lane) {
-        const double scale2 = size[lane] * size[lane], scale4 = scale2 * scale2;
         double *item_joints = joints + 12 * lane, *item_residual = residual + 4 * lane;
-        int *item_status = branch_status + 4 * lane, *item_within = within_limits + 4 * lane;
-        int reachable = 0;
-        if (!valid[lane] || !reach[lane]) {
-            status[lane] = valid[lane] ? PARLOCO_UNREACHABLE : PARLOCO_BAD_INPUT;
-            leg_rprr_fail(item_joints, item_residual, item_status, item_within, status[lane]);
-            continue;
-        }
+        int *item_branch_status = branch_status + 4 * lane, *item_within = within_limits + 4 * lane;
         for (slot = 0; slot < LEG_BRANCHES; ++slot) {
-            const double disc = knee[slot / 2][3 * PARLOCO_LANES + lane];
-            double *out = item_joints + 3 * slot;
-            if (!(disc >= -LEG_REACH_SLACK * scale4)) {
-                parloco_fill_nan(out, 3);
-                item_residual[slot] = PARLOCO_NAN;
-                item_status[slot] = PARLOCO_UNREACHABLE;
-                item_within[slot] = 0;
-                continue;
-            }
             for (k = 0; k < 3; ++k) {
-                out[k] = angles[k][slot * PARLOCO_LANES + lane];
+                item_joints[3 * slot + k] = out_joints[k][slot * PARLOCO_LANES + lane];
             }
-            item_residual[slot] = slot_residual[slot][lane];
-            item_within[slot] = within[slot * PARLOCO_LANES + lane];
-            item_status[slot] = (first_singular[lane] || fabs(disc) <= LEG_REACH_SLACK * scale4)
-                              ? PARLOCO_SINGULAR : PARLOCO_OK;
-            ++reachable;
+            item_residual[slot] = out_residual[slot * PARLOCO_LANES + lane];
+            item_branch_status[slot] = (int)out_status[slot * PARLOCO_LANES + lane];
+            item_within[slot] = (int)out_within[slot * PARLOCO_LANES + lane];
         }
-        status[lane] = reachable > 0 ? PARLOCO_OK : PARLOCO_UNREACHABLE;
+        status[lane] = (int)item_status[lane];
     }
 }
 
