@@ -311,3 +311,56 @@ def test_stance_checks_name_the_first_bad_input_whatever_the_feet_type(strider_r
             strider_robot.forward_displacement(joints, np.ones((3, 3), bool), (0, 1, 2), feet=given)
     listed = strider_robot.forward_displacement(joints, np.ones((3, 3), bool), (0, 1, 2), feet=feet.tolist())
     assert listed.case == "3-3-3" and len(listed.solutions) == 1
+
+
+# ---- Robot.least_squares_pose ----------------------------------------------------------------
+
+@pytest.mark.parametrize("path", ["robot", "module"])
+def test_least_squares_pose_kept_does_not_change_and_decodes_its_arrays_on_first_read(strider_robot, path):
+    """A single fit keeps one copy of the C outputs and makes pose and leg_residuals from it on
+    first read: both fast paths (Robot's seen-stance one and _stance_fit's) give the general
+    fit's fields with their types, a kept result (read before or after) does not change on the
+    next call, and pickle, deepcopy, repr, equality and asdict read the same fields."""
+    import dataclasses
+
+    from parloco_gen import _stance_fit
+
+    _, feet, joints = _table_stance(strider_robot)
+    stance = (2, 0, 1)
+    world = np.ascontiguousarray(feet[list(stance)])
+    if path == "robot":
+        strider_robot.least_squares_pose(joints, stance, world)  # the stance seen once: the fast path next
+
+        def fit(reading):
+            return strider_robot.least_squares_pose(reading, stance, world)
+    else:
+        def fit(reading):
+            return _stance_fit.least_squares_pose(strider_robot, reading, stance, world)
+    first, unread = fit(joints), fit(joints)
+    early = dataclasses.asdict(fit(joints))  # decoded at once
+    reference = _stance_fit.least_squares_pose(strider_robot, joints.tolist(), list(stance), world.tolist())
+    moved = fit(joints + 0.02)  # another reading in between
+    for result in (first, unread):
+        assert isinstance(result, _stance_fit.StancePose)
+        assert result.pose.shape == (4, 4) and result.pose.dtype == np.float64 and result.pose.flags.writeable
+        assert result.leg_residuals.shape == (3,) and result.leg_residuals.dtype == np.float64
+        assert type(result.residual) is float and result.residual == result.leg_residuals.max()
+        assert result.status is Status.OK and result.stance == stance
+        np.testing.assert_array_equal(result.pose, reference.pose)
+        np.testing.assert_array_equal(result.leg_residuals, reference.leg_residuals)
+        assert result.residual == reference.residual
+        for name, value in early.items():
+            assert_same(getattr(result, name), value, name)
+    assert not np.array_equal(moved.pose, first.pose) and not np.shares_memory(moved.pose, first.pose)
+    assert not np.shares_memory(first.pose, unread.pose)
+    for clone in (pickle.loads(pickle.dumps(fit(joints))), copy.deepcopy(fit(joints)), copy.copy(fit(joints))):
+        for name, value in early.items():
+            assert_same(getattr(clone, name), value, name)
+    assert repr(fit(joints)) == repr(reference)
+    assert dataclasses.asdict(fit(joints)).keys() == early.keys()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        first.residual = 0.0  # type: ignore[misc]
+    with pytest.raises(AttributeError):
+        fit(joints).no_such_field  # noqa: B018
+    first.pose[:] = 0.0  # a result's arrays are its own
+    np.testing.assert_array_equal(fit(joints).pose, reference.pose)

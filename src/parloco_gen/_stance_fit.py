@@ -44,6 +44,9 @@ class StancePose:
     otherwise); ``stance``: the 0-based leg indices. Batched: ``pose`` (N, 4, 4),
     ``leg_residuals`` (N, k), ``residual`` (N,), ``status`` (N,) int (OK, SINGULAR for
     collinear or coincident feet, BAD_INPUT; NaN outputs unless OK).
+
+    A single call's ``pose`` and ``leg_residuals`` are views of its own copy of the C outputs,
+    made on first read (:func:`_single_pose`).
     """
 
     pose: np.ndarray
@@ -51,6 +54,26 @@ class StancePose:
     residual: float | np.ndarray
     status: int | np.ndarray
     stance: tuple
+
+    def __getattr__(self, name):
+        # Reached only for attributes missing from the instance: a single call's array fields.
+        if name == "pose" or name == "leg_residuals":
+            raw = self.__dict__.get("_raw")  # (the call's copy of the outputs, k)
+            if raw is not None:
+                out, k = raw
+                self.__dict__.update(pose=out[:16].reshape(4, 4), leg_residuals=out[16:16 + k])
+                return self.__dict__[name]
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+
+def _single_pose(out: np.ndarray, k: int, stance: tuple) -> StancePose:
+    """A single call's StancePose from the fit's outputs ``out`` (the pose's 16 entries, the
+    ``k`` leg residuals, at 16 + k the largest, as parloco_py_stance_least_squares_pose writes
+    them): one copy of them, the arrays made on first read (StancePose.__getattr__)."""
+    result = _new(StancePose)  # the frozen dataclass's fields, without its __init__'s cost
+    _set(result, "__dict__", {"residual": out.item(16 + k), "status": _STATUS_OK, "stance": stance,
+                              "_raw": (out.copy(), k)})
+    return result
 
 
 @dataclass(frozen=True)
@@ -239,10 +262,7 @@ def least_squares_pose(robot, joints, stance, feet) -> StancePose:
                     out, pose, residuals, out_pointer = _new_fit_scratch()
                 if joints_pointer is not None and \
                         _py_fit(poe_pointer, joints_pointer, n_legs, legs_pointer, k, feet_pointer, out_pointer) == _OK:
-                    result = _new(StancePose)  # the frozen dataclass's fields, without its __init__'s cost
-                    _set(result, "__dict__", {"pose": pose.copy(), "leg_residuals": residuals[k].copy(),
-                                              "residual": out.item(16 + k), "status": _STATUS_OK, "stance": legs})
-                    return result
+                    return _single_pose(out, k, legs)
     legs = stance_legs(robot, stance)
     q = robot._joints(joints)
     if q.ndim not in (2, 3):

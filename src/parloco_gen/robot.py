@@ -70,11 +70,12 @@ _new_object, _set_object = object.__new__, object.__setattr__
 _STATUS_OK = Status.OK
 _py_joint_torques, _py_foot_forces = lib.parloco_py_leg_joint_torques, lib.parloco_py_leg_foot_forces  # (the status returned)
 _UNREACHABLE_F, _SINGULAR_F = float(_UNREACHABLE), float(_SINGULAR)  # the slot codes as written there
+_StancePose, _fit_scratch = _stance_fit.StancePose, _stance_fit._fit_scratch  # (least_squares_pose's fast path)
 
 
 def _new_ik_scratch():
     values = np.empty(BRANCHES * 6)
-    _ik_scratch.buffers = (values, tuple(values[:3 * BRANCHES].reshape(BRANCHES, 3)), values[3 * BRANCHES:],
+    _ik_scratch.buffers = (values, values[:3 * BRANCHES].reshape(BRANCHES, 3), values[3 * BRANCHES:],
                            _from_buffer(_DOUBLES, values))
     return _ik_scratch.buffers
 
@@ -444,24 +445,26 @@ class Robot:
             # C, which checks it; the branches built without loops (the general code below
             # takes what this does not)
             try:
-                values, rows, tail, values_ptr = _ik_scratch.buffers
+                values, block, tail, values_ptr = _ik_scratch.buffers
             except AttributeError:
-                values, rows, tail, values_ptr = _new_ik_scratch()
+                values, block, tail, values_ptr = _new_ik_scratch()
             x, y, z = foot.tolist()
             kept = self._pointers.get("leg ik")
             model = kept[1][leg.index] if kept is not None and kept[0] is legs else self._leg_ik_models()[leg.index]
             if _leg_ik(model, x, y, z, values_ptr) != _BAD_INPUT:
                 e0, e1, e2, e3, s0, s1, s2, s3, w0, w1, w2, w3 = tail.tolist()
                 if _UNREACHABLE_F != s0 and _UNREACHABLE_F != s1 and _UNREACHABLE_F != s2 and _UNREACHABLE_F != s3:
-                    r0, r1, r2, r3 = rows  # each branch's joints its own copy (the next call reuses the scratch)
+                    # the call's own copy of the four rows (the next call reuses the scratch), each
+                    # branch's joints a row of it (one copy and four views cost less than four copies)
+                    rows = block.copy()
                     l0, l1, l2, l3 = leg.branch_labels
-                    return [_new_tuple(Branch, (r0.copy(), e0, w0 != 0.0, l0, s0 == _SINGULAR_F)),
-                            _new_tuple(Branch, (r1.copy(), e1, w1 != 0.0, l1, s1 == _SINGULAR_F)),
-                            _new_tuple(Branch, (r2.copy(), e2, w2 != 0.0, l2, s2 == _SINGULAR_F)),
-                            _new_tuple(Branch, (r3.copy(), e3, w3 != 0.0, l3, s3 == _SINGULAR_F))]
+                    return [_new_tuple(Branch, (rows[0], e0, w0 != 0.0, l0, s0 == _SINGULAR_F)),
+                            _new_tuple(Branch, (rows[1], e1, w1 != 0.0, l1, s1 == _SINGULAR_F)),
+                            _new_tuple(Branch, (rows[2], e2, w2 != 0.0, l2, s2 == _SINGULAR_F)),
+                            _new_tuple(Branch, (rows[3], e3, w3 != 0.0, l3, s3 == _SINGULAR_F))]
                 status, within, errors = (s0, s1, s2, s3), (w0, w1, w2, w3), (e0, e1, e2, e3)
-                labels = leg.branch_labels
-                return [_new_tuple(Branch, (rows[k].copy(), errors[k], within[k] != 0.0, labels[k],
+                labels, rows = leg.branch_labels, block.copy()
+                return [_new_tuple(Branch, (rows[k], errors[k], within[k] != 0.0, labels[k],
                                             status[k] == _SINGULAR_F))
                         for k in range(BRANCHES) if status[k] != _UNREACHABLE_F]
         target = _as_float(foot, "foot")
@@ -765,18 +768,17 @@ class Robot:
                 and feet.dtype is _FLOAT64:
             try:
                 joints_pointer, feet_pointer = _from_buffer(_DOUBLES, joints), _from_buffer(_DOUBLES, feet)
-                out, pose, residuals, out_pointer = _stance_fit._fit_scratch.buffers
+                out, _, _, out_pointer = _fit_scratch.buffers
             except ValueError:  # not C-contiguous
                 joints_pointer = None
             except AttributeError:  # this thread's first call
-                out, pose, residuals, out_pointer = _stance_fit._new_fit_scratch()
+                out, _, _, out_pointer = _stance_fit._new_fit_scratch()
             k = entry[4]
             if joints_pointer is not None and \
                     _py_fit(entry[2], joints_pointer, entry[5], entry[3], k, feet_pointer, out_pointer) == _OK:
-                result = _new_object(_stance_fit.StancePose)  # the frozen dataclass, without its __init__
-                _set_object(result, "__dict__", {"pose": pose.copy(), "leg_residuals": residuals[k].copy(),
-                                                 "residual": out.item(16 + k), "status": _STATUS_OK,
-                                                 "stance": entry[1]})
+                result = _new_object(_StancePose)  # as _stance_fit._single_pose, written out inline
+                _set_object(result, "__dict__", {"residual": out.item(16 + k), "status": _STATUS_OK,
+                                                 "stance": entry[1], "_raw": (out.copy(), k)})
                 return result
         result = _stance_fit.least_squares_pose(self, joints, stance, feet)
         if entry is None and type(stance) is tuple and all(type(leg) is int for leg in stance):
