@@ -86,13 +86,17 @@ class FKResult:
 
     def __getattr__(self, name):
         # Reached only for attributes missing from the instance: the lazily built fields.
-        if name in ("solutions", "poses"):
-            raw = self.__dict__.get("_raw")  # (builder, its arguments)
+        if name in _LAZY_FIELDS:
+            raw = self.__dict__.get("_raw")  # (builder, its arguments): builder(*arguments) -> {field: value}
             if raw is not None:
-                solutions, poses = raw[0](*raw[1])
-                self.__dict__.update(solutions=solutions, poses=poses)
+                self.__dict__.update(raw[0](*raw[1]))
                 return self.__dict__[name]
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+
+# FKResult's fields a result may leave to its builder (a single call: every field read off the
+# C outputs; an item of a batch: solutions and poses)
+_LAZY_FIELDS = frozenset(("solutions", "poses", "total", "closest", "consistent"))
 
 
 _MASKS: dict = {}  # validated masks by their bytes: (mask, C flags, case name)
@@ -246,21 +250,23 @@ def _build_solutions(n, poses, joints, feet, residuals, stable, pose_index, n_po
     return solutions, distinct
 
 
-def _make_result(total, closest, consistent, status, mask, case, builder, arguments) -> FKResult:
-    """FKResult of one item, its solutions and poses left to first access: builder(*arguments)
-    gives them (FKResult.__getattr__)."""
-    result = _new_object(FKResult)  # a frozen dataclass: its fields set without __setattr__
-    _set_object(result, "__dict__", {"total": total, "case": case, "closest": closest, "status": _STATUS[status],
-                                     "sensed": mask, "consistent": bool(consistent), "_raw": (builder, arguments)})
-    return result
+def _solution_fields(*arguments) -> dict:
+    """FKResult's solutions and poses from _build_solutions(*arguments)."""
+    solutions, poses = _build_solutions(*arguments)
+    return {"solutions": solutions, "poses": poses}
 
 
 def _result(buffers: _Buffers, k: int, mask: np.ndarray, case: str) -> FKResult:
+    """FKResult of item k of a batch, its solutions and poses built on first access."""
     n = int(buffers.count[k])
     arguments = (n, buffers.poses[k], buffers.joints[k], buffers.feet[k], buffers.residuals[k, :n].tolist(),
                  buffers.stable[k, :n].tolist(), buffers.pose_index[k, :n].tolist(), int(buffers.n_poses[k]))
-    return _make_result(int(buffers.total[k]), float(buffers.closest[k]), bool(buffers.consistent[k]),
-                        int(buffers.status[k]), mask, case, _build_solutions, arguments)
+    result = _new_object(FKResult)  # a frozen dataclass: its fields set without __setattr__
+    _set_object(result, "__dict__", {"total": int(buffers.total[k]), "case": case,
+                                     "closest": float(buffers.closest[k]), "status": _STATUS[int(buffers.status[k])],
+                                     "sensed": mask, "consistent": bool(buffers.consistent[k]),
+                                     "_raw": (_solution_fields, arguments)})
+    return result
 
 
 @dataclass(frozen=True)
@@ -294,14 +300,15 @@ class FKBatch:
         return _result(self._buffers, k, self.sensed, "-".join(str(int(n)) for n in self.sensed.sum(axis=1)))
 
 
-# One call's outputs in two blocks: doubles = poses (16 per solution), joints (9), feet (9),
-# residuals (1), then closest; ints = stable (16), n_solutions, n_total, pose_index (16),
-# n_poses, consistent. Each thread solves into its own pair (cffi releases the GIL), and a
-# result keeps a copy of the doubles.
+# One call's outputs in one block (parloco_py_stance_forward_displacement, src/parloco_gen/
+# _python_calls.c, on legs 0, 1, 2 of STriDER's three): poses (16 per solution slot), joints (9),
+# feet (9), residuals (1), closest, then as doubles stable (one per slot), pose_index (one per
+# slot), n_solutions, n_total, n_poses, consistent. Each thread solves into its own block (cffi
+# releases the GIL), and a result keeps its own copy of it.
 _JOINTS_AT, _FEET_AT, _RESIDUALS_AT = 16 * MAX_SOLUTIONS, 25 * MAX_SOLUTIONS, 34 * MAX_SOLUTIONS
 _CLOSEST_AT = 35 * MAX_SOLUTIONS
-_COUNT_AT, _INDEX_AT = MAX_SOLUTIONS, MAX_SOLUTIONS + 2
-_N_POSES_AT = 2 * MAX_SOLUTIONS + 2
+_FLAGS_AT = _CLOSEST_AT + 1
+_BLOCK = _FLAGS_AT + 2 * MAX_SOLUTIONS + 4
 _from_buffer = ffi.from_buffer
 _scratch = threading.local()
 _strider_module = None
@@ -317,42 +324,45 @@ def _strider():
 
 
 def _new_scratch():
-    doubles = np.empty(_CLOSEST_AT + 1)
-    ints = np.empty(_N_POSES_AT + 2, dtype=np.intc)
-    d, i = _from_buffer(_DOUBLES, doubles), _from_buffer(_INTS, ints)
-    _scratch.buffers = (doubles, ints, (d, d + _JOINTS_AT, d + _FEET_AT, d + _RESIDUALS_AT, i, i + _COUNT_AT,
-                                        i + _COUNT_AT + 1, d + _CLOSEST_AT, i + _INDEX_AT, i + _N_POSES_AT,
-                                        i + _N_POSES_AT + 1))
+    block = np.empty(_BLOCK)
+    _scratch.buffers = (block, _from_buffer(_DOUBLES, block))
     return _scratch.buffers
 
 
-def _single_solutions(n, doubles, head):
-    """_build_solutions of one call's blocks (see above)."""
-    return _build_solutions(n, doubles[:16 * n].reshape(n, 4, 4),
-                            doubles[_JOINTS_AT:_JOINTS_AT + 9 * n].reshape(n, 3, 3),
-                            doubles[_FEET_AT:_FEET_AT + 9 * n].reshape(n, 3, 3),
-                            doubles[_RESIDUALS_AT:_RESIDUALS_AT + n].tolist(), head, head[_INDEX_AT:],
-                            head[_N_POSES_AT])
+def _single_fields(out: np.ndarray) -> dict:
+    """Every field of a single call's FKResult but case, status and sensed, read off its copy
+    ``out`` of the C block (see above) in one pass."""
+    flags = out[_FLAGS_AT:].tolist()
+    n, m = int(flags[2 * MAX_SOLUTIONS]), MAX_SOLUTIONS
+    solutions, poses = _build_solutions(n, out[:16 * n].reshape(n, 4, 4),
+                                        out[_JOINTS_AT:_JOINTS_AT + 9 * n].reshape(n, 3, 3),
+                                        out[_FEET_AT:_FEET_AT + 9 * n].reshape(n, 3, 3),
+                                        out[_RESIDUALS_AT:_RESIDUALS_AT + n].tolist(), flags,
+                                        [int(index) for index in flags[m:m + n]], int(flags[2 * m + 2]))
+    return {"solutions": solutions, "poses": poses, "total": int(flags[2 * m + 1]), "closest": out.item(_CLOSEST_AT),
+            "consistent": flags[2 * m + 3] != 0.0}
 
 
-_solve = lib.parloco_stance_forward_displacement
+_solve = lib.parloco_py_stance_forward_displacement
 _solve_batch = lib.parloco_stance_forward_displacement_batch
 _NULL = ffi.NULL
 
 
 def _forward_one(model, joints_pointer, mask_entry, sides_pointer, tolerance: float):
-    """One C forward displacement (``model``: legs 1-3 of STriDER's Robot) and its FKResult;
-    None when C says BAD_INPUT."""
+    """One C forward displacement (``model``: legs 1-3 of STriDER's Robot) and its FKResult
+    (every field but case, status and sensed read off the C block on first access); None when C
+    says BAD_INPUT."""
     try:
-        doubles, ints, outputs = _scratch.buffers
+        block, block_pointer = _scratch.buffers
     except AttributeError:
-        doubles, ints, outputs = _new_scratch()
-    status = _solve(model, joints_pointer, mask_entry[3], sides_pointer, _NULL, tolerance, *outputs)
+        block, block_pointer = _new_scratch()
+    status = _solve(model, joints_pointer, 3, 0, 1, 2, mask_entry[3], sides_pointer, _NULL, tolerance, block_pointer)
     if status == 3:  # PARLOCO_BAD_INPUT: let the checks name the argument
         return None
-    head = ints.tolist()
-    return _make_result(head[_COUNT_AT + 1], doubles.item(_CLOSEST_AT), head[_N_POSES_AT + 1], status,
-                        mask_entry[0], mask_entry[2], _single_solutions, (head[_COUNT_AT], doubles.copy(), head))
+    result = _new_object(FKResult)  # a frozen dataclass: its fields set without __setattr__
+    _set_object(result, "__dict__", {"case": mask_entry[2], "status": _STATUS[status], "sensed": mask_entry[0],
+                                     "_raw": (_single_fields, (block.copy(),))})
+    return result
 
 
 def forward_displacement(joints, sensed, geometry=None, base_sides=None, tolerance=1e-6):
@@ -402,17 +412,18 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
     if type(joints) is np.ndarray and joints.shape == (3, 3) and joints.dtype is _FLOAT64:
         try:  # one reading as a C-contiguous float64 array: C checks the sensed entries
             pointer = _from_buffer(_DOUBLES, joints)
-            doubles, ints, outputs = _scratch.buffers
+            block, block_pointer = _scratch.buffers
         except (TypeError, ValueError):  # not C-contiguous
             pointer = None
         except AttributeError:  # this thread's first call
-            doubles, ints, outputs = _new_scratch()
-        if pointer is not None:  # (as _forward_one)
-            status = _solve(model, pointer, mask_entry[3], sides_pointer, _NULL, tolerance, *outputs)
+            block, block_pointer = _new_scratch()
+        if pointer is not None:  # (as _forward_one, written out inline)
+            status = _solve(model, pointer, 3, 0, 1, 2, mask_entry[3], sides_pointer, _NULL, tolerance, block_pointer)
             if status != 3:  # PARLOCO_BAD_INPUT: the checks below name the argument
-                head = ints.tolist()
-                return _make_result(head[_COUNT_AT + 1], doubles.item(_CLOSEST_AT), head[_N_POSES_AT + 1], status,
-                                    mask, mask_entry[2], _single_solutions, (head[_COUNT_AT], doubles.copy(), head))
+                result = _new_object(FKResult)
+                _set_object(result, "__dict__", {"case": mask_entry[2], "status": _STATUS[status], "sensed": mask,
+                                                 "_raw": (_single_fields, (block.copy(),))})
+                return result
     values = _joints(joints, mask)  # raises for a bad sensed reading
     if values.ndim == 2:
         result = _forward_one(model, double_ptr(values), mask_entry, sides_pointer, tolerance)

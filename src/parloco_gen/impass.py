@@ -669,8 +669,14 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
             except AttributeError:
                 doubles, doubles_ptr = _new_py_ik_scratch()
             n = _py_inverse_kinematics(_DEFAULT_GEOMETRY_PTR, code, topology, pair, first, second, doubles_ptr)
-            if n >= 0:  # (else minus BAD_INPUT or SINGULAR)
-                return _lazy_solutions([doubles.copy(), None, None, None], n)
+            if n >= 0:  # (else minus BAD_INPUT or SINGULAR): the branches as _lazy_solutions makes them, inline
+                outputs = [doubles.copy(), None, None, None]
+                solutions = []
+                for k in range(n):
+                    solution = _new(Solution)
+                    _set_at(solution, (outputs, k))
+                    solutions.append(solution)
+                return solutions
     geo = _geometry(geometry)
     code = _contact(contact)
     names, values = _target_pair(targets)
