@@ -364,3 +364,56 @@ def test_least_squares_pose_kept_does_not_change_and_decodes_its_arrays_on_first
         fit(joints).no_such_field  # noqa: B018
     first.pose[:] = 0.0  # a result's arrays are its own
     np.testing.assert_array_equal(fit(joints).pose, reference.pose)
+
+
+# ---- strider.forward_displacement ------------------------------------------------------------
+
+def test_strider_fk_result_read_off_its_own_copy_equals_the_batch_item_and_keeps_its_contract():
+    """A single call's FKResult reads total, closest, consistent, solutions and poses off its
+    own copy of the C block on first access: each field with its type, equal to the batch's
+    item (whose fields are set at once), unchanged by later calls, and the same after pickle,
+    deepcopy and asdict, read or not."""
+    import dataclasses
+
+    from parloco_gen._strider_fk import FKResult, FKSolution
+
+    pose = strider.body_pose(thesis.TABLE_3_1["roll"], thesis.TABLE_3_1["pitch"], thesis.TABLE_3_1["yaw"],
+                             thesis.TABLE_3_1["position"])
+    feet = np.array(thesis.TABLE_3_2)
+    joints = strider.inverse_displacement(pose, feet)
+    sides = np.array([np.linalg.norm(feet[i] - feet[(i + 1) % 3]) for i in range(3)])
+    sensed = np.ones((3, 3), dtype=bool)
+    for leg, joint in thesis.TABLE_3_4_UNSENSED:
+        sensed[leg, joint] = False
+
+    def solve(reading):
+        return strider.forward_displacement(reading, sensed, base_sides=sides)
+
+    first, unread = solve(joints), solve(joints)
+    early = dataclasses.asdict(solve(joints))
+    later = solve(joints + 0.01)  # another reading in between
+    item = strider.forward_displacement(np.stack([joints, joints + 0.01]), sensed, base_sides=sides).result(0)
+    # the other single path: a reading that is not a float64 C-contiguous array
+    for result in (first, unread, solve(np.asfortranarray(joints)), solve(joints.tolist())):
+        assert isinstance(result, FKResult) and result.case == "2-2-2" and result.status is Status.OK
+        assert type(result.total) is int and result.total == 16 and type(result.closest) is float
+        assert type(result.consistent) is bool and result.consistent
+        assert len(result.solutions) == 6 and len(result.poses) == 6
+        assert all(type(s) is FKSolution and type(s.residual) is float and type(s.stable) is bool
+                   and type(s.pose_index) is int and s.pose.shape == (4, 4) for s in result.solutions)
+        for name, value in early.items():
+            assert_same(getattr(result, name), value, name)
+        for name in ("total", "closest", "consistent", "case", "status"):
+            assert getattr(result, name) == getattr(item, name), name
+        assert_same(result.solutions, item.solutions)
+        assert_same(result.poses, item.poses)
+    assert not np.shares_memory(first.solutions[0].pose, unread.solutions[0].pose)
+    assert not np.array_equal(later.solutions[0].joints, first.solutions[0].joints)
+    for clone in (pickle.loads(pickle.dumps(solve(joints))), copy.deepcopy(solve(joints))):
+        for name, value in early.items():
+            assert_same(getattr(clone, name), value, name)
+    assert repr(solve(joints)) == repr(first)
+    with pytest.raises(AttributeError):
+        solve(joints).no_such_field  # noqa: B018
+    first.solutions[0].pose[:] = 0.0  # a result's arrays are its own
+    assert_same(solve(joints).solutions[0].pose, unread.solutions[0].pose)
