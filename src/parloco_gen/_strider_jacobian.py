@@ -92,6 +92,7 @@ _OK, _SINGULAR = int(Status.OK), int(Status.SINGULAR)
 _new = object.__new__
 _from_buffer = ffi.from_buffer
 _BOOL = np.dtype(bool)
+_FLOAT64 = np.dtype(np.float64)
 _BYTES = ffi.typeof("unsigned char[]")
 # The common single calls (default geometry, a (3, 3) bool mask, float64 readings) go straight
 # to C, which counts the active joints (src/parloco_gen/_python_calls.c); their outputs land in a
@@ -584,16 +585,22 @@ def conditioning(joints, active, geometry: Geometry | None = None,
     if geometry is None and type(tolerance) is float and 0.0 <= tolerance < math.inf:
         # the common call straight to C (a (3, 3) bool mask, one float64 reading); the path
         # below takes a refused one (it names the problem) and an undefined row (Eq. 5.1)
-        active_pointer = _bool_mask_pointer(active)
-        joints_pointer = exact_pointer(joints, (3, 3))
-        if active_pointer is not None and joints_pointer is not None:
+        # (_bool_mask_pointer, exact_pointer and the kept model pointer written out inline: each
+        # helper call costs ~0.1 us)
+        joints_pointer = None
+        if type(active) is np.ndarray and type(joints) is np.ndarray and active.dtype is _BOOL \
+                and joints.dtype is _FLOAT64 and active.shape == (3, 3) and joints.shape == (3, 3):
             try:
+                active_pointer, joints_pointer = _from_buffer(_BYTES, active), _from_buffer(_DOUBLES, joints)
                 out, _, out_pointer = _scratch.buffers
-            except AttributeError:
+            except ValueError:  # not C-contiguous: the general path below
+                joints_pointer = None
+            except AttributeError:  # this thread's first call
                 out, _, out_pointer = _new_scratch()
-            status = _py_conditioning(stance_model(_DEFAULT_GEOMETRY)[1], joints_pointer, active_pointer, tolerance,
-                                      out_pointer)
-            sigma_min, sigma_max, inverse_condition, jq_min = out.tolist()[:4]
+        if joints_pointer is not None:
+            model = _DEFAULT_MODEL_POINTER[0] if _DEFAULT_MODEL_POINTER else stance_model(_DEFAULT_GEOMETRY)[1]
+            status = _py_conditioning(model, joints_pointer, active_pointer, tolerance, out_pointer)
+            sigma_min, sigma_max, inverse_condition, jq_min, _, _, _ = out.tolist()
             if status == _OK or (status == _SINGULAR and math.isfinite(sigma_min) and math.isfinite(sigma_max)
                                  and math.isfinite(inverse_condition) and math.isfinite(jq_min)):
                 result = _new(Conditioning)  # the frozen dataclass's fields, without its __init__'s cost
