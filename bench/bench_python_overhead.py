@@ -62,21 +62,30 @@ WHY_MISSES = {
                                  "call (~0.3 us over C)",
     "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, with 8 Solution records (~2.4 us)",
     "impass.forward_kinematics": "the cffi call and one copy of the 53 outputs; the fields are decoded when read",
-    "strider.forward_displacement": "FKResult with one FKSolution per real solution (6 here), each with its "
-                                    "arrays, and the distinct poses",
+    "strider.forward_displacement": "Python's own work is ~22k instructions under callgrind (~3 us: the mask's and "
+                                    "base sides' cache lookups, the reading's cffi pointer, the 11-argument call "
+                                    "into one block, one copy of it into the result, whose fields but case, status "
+                                    "and sensed are read off it on first access); the C solve (88k instructions, "
+                                    "the same count in both) runs slower between Python's work than in the C loop, "
+                                    "which repeats one input: callgrind's cache simulation gives it ~210 L1d misses "
+                                    "per call from Python against <1 in the loop, and ~150 more mispredicted "
+                                    "branches (the loop's I1 misses, ~1.25k per call, are the same)",
     "Robot.forward_displacement": "Python's own work is ~25k instructions (~3 us: the joints' and feet's cffi "
                                   "pointers, the inline stance and cached-mask checks, the 11-argument call, one copy "
                                   "of the outputs into the result, whose fields are decoded when read); the C solve "
-                                  "(121k instructions, the same count in both) runs slower between Python's work than "
-                                  "in the C loop, which repeats one input (cold caches, branch predictors)",
-    "Robot.leg_inverse_kinematics": "4 Branch NamedTuples (~0.35 us each: tuple.__new__ of a tuple subclass, "
-                                    "~2.7k instructions under callgrind), each with its own joints array (~0.2 us "
-                                    "each, a numpy copy), the 12 slot flags as floats, the foot's checks and the "
-                                    "packed cffi call (~0.5 us)",
+                                  "(115k instructions, the same count in both) runs slower between Python's work than "
+                                  "in the C loop, which repeats one input (~215 L1d misses and ~140 mispredicted branches "
+                                  "more per call from Python, callgrind's simulation; as "
+                                  "strider.forward_displacement)",
+    "Robot.leg_inverse_kinematics": "4 Branch NamedTuples (~0.3 us each: the 5-tuple and tuple.__new__ of a tuple "
+                                    "subclass, ~2k instructions under callgrind with its teardown), each with its "
+                                    "joints a row of one copy of the four (~0.2 us each: one copy, four views), the "
+                                    "12 slot outputs as floats, the foot's checks and the packed cffi call (~0.5 us)",
     "Robot.inverse_displacement": "one C call does every leg's IK and the branch choice; the rest is the pose's, "
                                   "feet's and output's cffi pointers (~0.3 us each)",
     "Robot.least_squares_pose": "two inputs' cffi pointers, the per-stance cache lookup, the 7-argument call and "
-                                "two copies out of the scratch (pose, residuals) into a StancePose",
+                                "one copy of the outputs into a StancePose (pose and leg_residuals made from it on "
+                                "first read)",
     "Robot.jacobians": "the stance check, the joints' pointer and the 8-argument call, two copies out of the scratch",
     "Robot.joint_torques": "two inputs' pointers, one output array and its pointer",
     "Robot.tracker.step": "one bytearray copy of the C estimate and a TrackerEstimate that decodes its fields "
