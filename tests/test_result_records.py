@@ -311,3 +311,109 @@ def test_stance_checks_name_the_first_bad_input_whatever_the_feet_type(strider_r
             strider_robot.forward_displacement(joints, np.ones((3, 3), bool), (0, 1, 2), feet=given)
     listed = strider_robot.forward_displacement(joints, np.ones((3, 3), bool), (0, 1, 2), feet=feet.tolist())
     assert listed.case == "3-3-3" and len(listed.solutions) == 1
+
+
+# ---- Robot.least_squares_pose ----------------------------------------------------------------
+
+@pytest.mark.parametrize("path", ["robot", "module"])
+def test_least_squares_pose_kept_does_not_change_and_decodes_its_arrays_on_first_read(strider_robot, path):
+    """A single fit keeps one copy of the C outputs and makes pose and leg_residuals from it on
+    first read: both fast paths (Robot's seen-stance one and _stance_fit's) give the general
+    fit's fields with their types, a kept result (read before or after) does not change on the
+    next call, and pickle, deepcopy, repr, equality and asdict read the same fields."""
+    import dataclasses
+
+    from parloco_gen import _stance_fit
+
+    _, feet, joints = _table_stance(strider_robot)
+    stance = (2, 0, 1)
+    world = np.ascontiguousarray(feet[list(stance)])
+    if path == "robot":
+        strider_robot.least_squares_pose(joints, stance, world)  # the stance seen once: the fast path next
+
+        def fit(reading):
+            return strider_robot.least_squares_pose(reading, stance, world)
+    else:
+        def fit(reading):
+            return _stance_fit.least_squares_pose(strider_robot, reading, stance, world)
+    first, unread = fit(joints), fit(joints)
+    early = dataclasses.asdict(fit(joints))  # decoded at once
+    reference = _stance_fit.least_squares_pose(strider_robot, joints.tolist(), list(stance), world.tolist())
+    moved = fit(joints + 0.02)  # another reading in between
+    for result in (first, unread):
+        assert isinstance(result, _stance_fit.StancePose)
+        assert result.pose.shape == (4, 4) and result.pose.dtype == np.float64 and result.pose.flags.writeable
+        assert result.leg_residuals.shape == (3,) and result.leg_residuals.dtype == np.float64
+        assert type(result.residual) is float and result.residual == result.leg_residuals.max()
+        assert result.status is Status.OK and result.stance == stance
+        np.testing.assert_array_equal(result.pose, reference.pose)
+        np.testing.assert_array_equal(result.leg_residuals, reference.leg_residuals)
+        assert result.residual == reference.residual
+        for name, value in early.items():
+            assert_same(getattr(result, name), value, name)
+    assert not np.array_equal(moved.pose, first.pose) and not np.shares_memory(moved.pose, first.pose)
+    assert not np.shares_memory(first.pose, unread.pose)
+    for clone in (pickle.loads(pickle.dumps(fit(joints))), copy.deepcopy(fit(joints)), copy.copy(fit(joints))):
+        for name, value in early.items():
+            assert_same(getattr(clone, name), value, name)
+    assert repr(fit(joints)) == repr(reference)
+    assert dataclasses.asdict(fit(joints)).keys() == early.keys()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        first.residual = 0.0  # type: ignore[misc]
+    with pytest.raises(AttributeError):
+        fit(joints).no_such_field  # noqa: B018
+    first.pose[:] = 0.0  # a result's arrays are its own
+    np.testing.assert_array_equal(fit(joints).pose, reference.pose)
+
+
+# ---- strider.forward_displacement ------------------------------------------------------------
+
+def test_strider_fk_result_read_off_its_own_copy_equals_the_batch_item_and_keeps_its_contract():
+    """A single call's FKResult reads total, closest, consistent, solutions and poses off its
+    own copy of the C block on first access: each field with its type, equal to the batch's
+    item (whose fields are set at once), unchanged by later calls, and the same after pickle,
+    deepcopy and asdict, read or not."""
+    import dataclasses
+
+    from parloco_gen._strider_fk import FKResult, FKSolution
+
+    pose = strider.body_pose(thesis.TABLE_3_1["roll"], thesis.TABLE_3_1["pitch"], thesis.TABLE_3_1["yaw"],
+                             thesis.TABLE_3_1["position"])
+    feet = np.array(thesis.TABLE_3_2)
+    joints = strider.inverse_displacement(pose, feet)
+    sides = np.array([np.linalg.norm(feet[i] - feet[(i + 1) % 3]) for i in range(3)])
+    sensed = np.ones((3, 3), dtype=bool)
+    for leg, joint in thesis.TABLE_3_4_UNSENSED:
+        sensed[leg, joint] = False
+
+    def solve(reading):
+        return strider.forward_displacement(reading, sensed, base_sides=sides)
+
+    first, unread = solve(joints), solve(joints)
+    early = dataclasses.asdict(solve(joints))
+    later = solve(joints + 0.01)  # another reading in between
+    item = strider.forward_displacement(np.stack([joints, joints + 0.01]), sensed, base_sides=sides).result(0)
+    # the other single path: a reading that is not a float64 C-contiguous array
+    for result in (first, unread, solve(np.asfortranarray(joints)), solve(joints.tolist())):
+        assert isinstance(result, FKResult) and result.case == "2-2-2" and result.status is Status.OK
+        assert type(result.total) is int and result.total == 16 and type(result.closest) is float
+        assert type(result.consistent) is bool and result.consistent
+        assert len(result.solutions) == 6 and len(result.poses) == 6
+        assert all(type(s) is FKSolution and type(s.residual) is float and type(s.stable) is bool
+                   and type(s.pose_index) is int and s.pose.shape == (4, 4) for s in result.solutions)
+        for name, value in early.items():
+            assert_same(getattr(result, name), value, name)
+        for name in ("total", "closest", "consistent", "case", "status"):
+            assert getattr(result, name) == getattr(item, name), name
+        assert_same(result.solutions, item.solutions)
+        assert_same(result.poses, item.poses)
+    assert not np.shares_memory(first.solutions[0].pose, unread.solutions[0].pose)
+    assert not np.array_equal(later.solutions[0].joints, first.solutions[0].joints)
+    for clone in (pickle.loads(pickle.dumps(solve(joints))), copy.deepcopy(solve(joints))):
+        for name, value in early.items():
+            assert_same(getattr(clone, name), value, name)
+    assert repr(solve(joints)) == repr(first)
+    with pytest.raises(AttributeError):
+        solve(joints).no_such_field  # noqa: B018
+    first.solutions[0].pose[:] = 0.0  # a result's arrays are its own
+    assert_same(solve(joints).solutions[0].pose, unread.solutions[0].pose)
