@@ -174,20 +174,21 @@ static inline double parloco_atan2(double y, double x)
     return parloco_atan2_special(y, x) ? atan2(y, x) : parloco_atan2_kernel(y, x);
 }
 
-/* out[k] = parloco_atan2(y[k], x[k]) for k < n: the kernel over all items in one
- * branch-free loop (SIMD when the compiler vectorises it), then, when the branch-free test
- * finds any, the rare special items redone by the C library. */
+/* out[k] = parloco_atan2(y[k], x[k]) for k < n: the kernel and the branch-free special test
+ * over all items in one loop (SIMD when the compiler vectorises it; the test's |x|, |y| are
+ * the kernel's, and one loop instead of two took the leg IK lane block from 1,725 to 1,686
+ * instructions, ANYmal C), then, when the test finds any, the rare special items redone by
+ * the C library. The accumulator is a long, 64-bit lanes beside the doubles: an int one
+ * vectorised worse than the two loops did (1,825). */
 static PARLOCO_KERNEL_INLINE void parloco_atan2_lanes(size_t n, const double *PARLOCO_RESTRICT y,
                                                        const double *PARLOCO_RESTRICT x,
                                                        double *PARLOCO_RESTRICT out)
 {
     size_t k;
-    int special = 0;
+    long special = 0;
     for (k = 0; k < n; ++k) {
         out[k] = parloco_atan2_kernel(y[k], x[k]);
-    }
-    for (k = 0; k < n; ++k) {
-        special |= parloco_atan2_special(y[k], x[k]);
+        special |= (long)parloco_atan2_special(y[k], x[k]);
     }
     for (k = 0; k < n && special; ++k) {
         if (parloco_atan2_special(y[k], x[k])) {
