@@ -197,6 +197,123 @@ static PARLOCO_KERNEL_INLINE void parloco_atan2_lanes(size_t n, const double *PA
     }
 }
 
+/* GCC's vector extensions, 4 doubles (one AVX register, two SSE2 or NEON ones), for batch
+ * kernels written as straight-line code on whole lanes, whose values the compiler keeps in
+ * registers (the same kernels as lane loops over arrays spill every phase to the stack: the
+ * leg IK lane block, templates/_leg_kernels.jinja). Element-wise IEEE operations in the
+ * source's order, so the lanes get the scalar code's bits. GCC 9 or later (for
+ * __builtin_convertvector) on x86-64 or AArch64 (SIMD registers for doubles), optimising (at
+ * -O0 nothing is kept in registers anyway); clang, the Intel compiler and other targets take
+ * the plain C99 lane loops, and so does a build that sets PARLOCO_VECTOR4 0
+ * (tests/test_leg_ik_batch.py does, to check that both give the same bits). */
+#ifndef PARLOCO_VECTOR4
+#if defined(__GNUC__) && __GNUC__ >= 9 && !defined(__clang__) && !defined(__INTEL_COMPILER) && !defined(__cplusplus) \
+    && (defined(__x86_64__) || defined(__aarch64__)) && defined(__OPTIMIZE__)
+#define PARLOCO_VECTOR4 1
+#else
+#define PARLOCO_VECTOR4 0
+#endif
+#endif
+#if PARLOCO_VECTOR4
+/* Vectors by value between always-inlined functions only: the AVX ABI does not apply (its
+ * warning off; built with target clones, GCC still notes once that the ABI of 32-byte
+ * aligned arguments changed in GCC 4.6). */
+#pragma GCC diagnostic ignored "-Wpsabi"
+typedef double parloco_v4df __attribute__((vector_size(32)));
+typedef long long parloco_v4di __attribute__((vector_size(32)));
+typedef int parloco_v4si __attribute__((vector_size(16)));
+/* The sign bit of each lane's double, as a 64-bit integer */
+#define PARLOCO_V4_SIGN_BIT (-0x7fffffffffffffffLL - 1)
+/* PARLOCO_V4_SIGN_BIT in every lane */
+#define PARLOCO_V4_SIGN ((parloco_v4di){PARLOCO_V4_SIGN_BIT, PARLOCO_V4_SIGN_BIT, PARLOCO_V4_SIGN_BIT, PARLOCO_V4_SIGN_BIT})
+/* x + -0.0 is x for every double (-0.0 too): makes a double a vector, leaves a vector as it is */
+#define PARLOCO_V4_MINUS_ZERO ((parloco_v4df){-0.0, -0.0, -0.0, -0.0})
+
+static PARLOCO_KERNEL_INLINE parloco_v4df parloco_v4_fabs(parloco_v4df v)
+{
+    return (parloco_v4df)((parloco_v4di)v & ~PARLOCO_V4_SIGN);
+}
+
+/* copysign(magnitude, sign) for magnitude >= 0 */
+static PARLOCO_KERNEL_INLINE parloco_v4df parloco_v4_copysign(double magnitude, parloco_v4df sign)
+{
+    const parloco_v4df m = magnitude + PARLOCO_V4_MINUS_ZERO;
+    return (parloco_v4df)((parloco_v4di)m | ((parloco_v4di)sign & PARLOCO_V4_SIGN));
+}
+
+/* mask ? a : b lane by lane (mask lanes all ones or zero, as vector comparisons give) */
+static PARLOCO_KERNEL_INLINE parloco_v4df parloco_v4_select(parloco_v4di mask, parloco_v4df a, parloco_v4df b)
+{
+    return (parloco_v4df)(((parloco_v4di)a & mask) | ((parloco_v4di)b & ~mask));
+}
+
+/* sqrt lane by lane (one vsqrtpd where the compiler vectorises it) */
+static PARLOCO_KERNEL_INLINE parloco_v4df parloco_v4_sqrt(parloco_v4df v)
+{
+    const parloco_v4df root = {sqrt(v[0]), sqrt(v[1]), sqrt(v[2]), sqrt(v[3])};
+    return root;
+}
+
+/* 1 when a mask has a lane set */
+static PARLOCO_KERNEL_INLINE int parloco_v4_any(parloco_v4di mask)
+{
+    return (mask[0] | mask[1] | mask[2] | mask[3]) != 0;
+}
+
+/* parloco_atan2_kernel on four lanes, its results bit for bit, and *special |= the lanes
+ * where parloco_atan2_special holds (the caller redoes those by the C library). Its 0/1
+ * factors as masks from comparisons, each product and sum they enter a select of the same
+ * rounded terms: big = [tan(pi/8) den < num] (a difference of doubles is negative exactly when
+ * the first is less), steep = [ax < ay] (ax - ay is never -0), left = x's sign bit; num - 0 den
+ * = num, den + 0 num = den, 0 pi/2 + 1 octant = octant and 1 pi/2 + (-1) octant = pi/2 -
+ * octant (alike for left), a zero's sign set by the last copysign. Measured (callgrind, Go1's
+ * leg IK lane block, five rows): 1,199 instructions per block with parloco_atan2_kernel's 0/1
+ * factor arithmetic on vectors, 1,122 with the masks. */
+static PARLOCO_KERNEL_INLINE parloco_v4df parloco_atan2_v4(parloco_v4df y, parloco_v4df x, parloco_v4di *special)
+{
+    const parloco_v4df ax = parloco_v4_fabs(x), ay = parloco_v4_fabs(y), zero = {0.0, 0.0, 0.0, 0.0};
+    const parloco_v4di steep = ax < ay, left = (parloco_v4di)x < 0;
+    const parloco_v4df num = parloco_v4_select(steep, ax, ay), den = parloco_v4_select(steep, ay, ax);
+    const parloco_v4di big = PARLOCO_TAN_PI_8 * den < num;
+    const parloco_v4df t = parloco_v4_select(big, num - den, num) / parloco_v4_select(big, den + num, den);
+    const parloco_v4df s = t * t;
+    parloco_v4df poly;
+    *special |= ~((ax <= PARLOCO_ATAN2_LARGE) & (ay <= PARLOCO_ATAN2_LARGE) & (den >= PARLOCO_ATAN2_SMALL));
+    const parloco_v4df poly_1_0 = -0.3333333333333333 + 0.1999999999999552 * s;
+    const parloco_v4df poly_1_1 = -0.14285714284666542 + 0.11111111015256361 * s;
+    const parloco_v4df poly_1_2 = -0.09090904578123903 + 0.07692183190826087 * s;
+    const parloco_v4df poly_1_3 = -0.06664511447381948 + 0.0585814891280221 * s;
+    const parloco_v4df poly_1_4 = -0.0508544973794026 + 0.03923165829558719 * s;
+    const parloco_v4df s_pow2 = s * s;
+    const parloco_v4df poly_2_0 = poly_1_0 + poly_1_1 * s_pow2;
+    const parloco_v4df poly_2_1 = poly_1_2 + poly_1_3 * s_pow2;
+    const parloco_v4df poly_2_2 = poly_1_4 + -0.01917688711906226 * s_pow2;
+    const parloco_v4df s_pow4 = s_pow2 * s_pow2;
+    const parloco_v4df poly_3_0 = poly_2_0 + poly_2_1 * s_pow4;
+    const parloco_v4df s_pow8 = s_pow4 * s_pow4;
+    poly = poly_3_0 + poly_2_2 * s_pow8;
+    {
+        const parloco_v4df octant = parloco_v4_select(big, zero + 0.25 * PARLOCO_PI, zero) + (t + t * s * poly);
+        const parloco_v4df first_quadrant = parloco_v4_select(steep, 0.5 * PARLOCO_PI - octant, octant);
+        const parloco_v4df angle = parloco_v4_select(left, PARLOCO_PI - first_quadrant, first_quadrant);
+        return (parloco_v4df)(((parloco_v4di)angle & ~PARLOCO_V4_SIGN) | ((parloco_v4di)y & PARLOCO_V4_SIGN));
+    }
+}
+
+/* angle with its lanes where parloco_atan2_special holds redone by the C library (after
+ * parloco_atan2_v4 marked some). */
+static PARLOCO_KERNEL_INLINE parloco_v4df parloco_atan2_v4_redo(parloco_v4df y, parloco_v4df x, parloco_v4df angle)
+{
+    int lane;
+    for (lane = 0; lane < 4; ++lane) {
+        if (parloco_atan2_special(y[lane], x[lane])) {
+            angle[lane] = atan2(y[lane], x[lane]);
+        }
+    }
+    return angle;
+}
+#endif
+
 /* Round to the nearest integer (ties to even) for |y| < 2^51 by the 1.5 * 2^52 shift: double
  * arithmetic only, so that lane loops vectorise (a conversion to a 64-bit integer does not with
  * SSE2). Needs double evaluation of double expressions (FLT_EVAL_METHOD 0, every SSE2, NEON or

@@ -949,6 +949,68 @@ static PARLOCO_KERNEL_INLINE void leg_foot_from_trig_lanes(const double poe[21],
 }
 
 
+#if PARLOCO_VECTOR4
+/* leg_foot_from_trig_lanes on PARLOCO_VECTOR4 vectors (element k of a lane argument in name[k]). */
+static PARLOCO_KERNEL_INLINE void leg_foot_from_trig_v4(const double poe[21], const parloco_v4df *restrict cos_sin, parloco_v4df *restrict foot)
+{
+    const double w_0 = poe[0];
+    const double w_1 = poe[1];
+    const double w_2 = poe[2];
+    const double w_3 = poe[3];
+    const double w_4 = poe[4];
+    const double w_5 = poe[5];
+    const double w_6 = poe[6];
+    const double w_7 = poe[7];
+    const double w_8 = poe[8];
+    const double q_0 = poe[9];
+    const double q_1 = poe[10];
+    const double q_2 = poe[11];
+    const double q_3 = poe[12];
+    const double q_4 = poe[13];
+    const double q_5 = poe[14];
+    const double q_6 = poe[15];
+    const double q_7 = poe[16];
+    const double q_8 = poe[17];
+    const double p0_0 = poe[18];
+    const double p0_1 = poe[19];
+    const double p0_2 = poe[20];
+    const parloco_v4df c_0 = cos_sin[0];
+    const parloco_v4df s_0 = cos_sin[1];
+    const parloco_v4df c_1 = cos_sin[2];
+    const parloco_v4df s_1 = cos_sin[3];
+    const parloco_v4df c_2 = cos_sin[4];
+    const parloco_v4df s_2 = cos_sin[5];
+    const __typeof__(1.0 - c_0) _tmp0 = 1.0 - c_0;
+    const __typeof__(1.0 - c_1) _tmp1 = 1.0 - c_1;
+    const __typeof__(p0_0 - q_6) _tmp2 = p0_0 - q_6;
+    const __typeof__(1.0 - c_2) _tmp3 = 1.0 - c_2;
+    const __typeof__(p0_2 - q_8) _tmp4 = p0_2 - q_8;
+    const __typeof__(s_2*w_7) _tmp5 = s_2*w_7;
+    const __typeof__(_tmp3*w_6) _tmp6 = _tmp3*w_6;
+    const __typeof__(p0_1 - q_7) _tmp7 = p0_1 - q_7;
+    const __typeof__(s_2*w_8) _tmp8 = s_2*w_8;
+    const __typeof__(_tmp2*(_tmp3*(w_6*w_6) + c_2) + _tmp4*(_tmp5 + _tmp6*w_8) + _tmp7*(_tmp3*w_6*w_7 - _tmp8) - q_3 + q_6) _tmp9 = _tmp2*(_tmp3*(w_6*w_6) + c_2) + _tmp4*(_tmp5 + _tmp6*w_8) + _tmp7*(_tmp3*w_6*w_7 - _tmp8) - q_3 + q_6;
+    const __typeof__(s_1*w_4) _tmp10 = s_1*w_4;
+    const __typeof__(_tmp1*w_3) _tmp11 = _tmp1*w_3;
+    const __typeof__(s_2*w_6) _tmp12 = s_2*w_6;
+    const __typeof__(_tmp2*(_tmp3*w_6*w_8 - _tmp5) + _tmp4*(_tmp3*(w_8*w_8) + c_2) + _tmp7*(_tmp12 + _tmp3*w_7*w_8) - q_5 + q_8) _tmp13 = _tmp2*(_tmp3*w_6*w_8 - _tmp5) + _tmp4*(_tmp3*(w_8*w_8) + c_2) + _tmp7*(_tmp12 + _tmp3*w_7*w_8) - q_5 + q_8;
+    const __typeof__(s_1*w_5) _tmp14 = s_1*w_5;
+    const __typeof__(_tmp2*(_tmp6*w_7 + _tmp8) + _tmp4*(-_tmp12 + _tmp3*w_7*w_8) + _tmp7*(_tmp3*(w_7*w_7) + c_2) - q_4 + q_7) _tmp15 = _tmp2*(_tmp6*w_7 + _tmp8) + _tmp4*(-_tmp12 + _tmp3*w_7*w_8) + _tmp7*(_tmp3*(w_7*w_7) + c_2) - q_4 + q_7;
+    const __typeof__(_tmp13*(_tmp10 + _tmp11*w_5) + _tmp15*(_tmp1*w_3*w_4 - _tmp14) + _tmp9*(_tmp1*(w_3*w_3) + c_1) - q_0 + q_3) _tmp16 = _tmp13*(_tmp10 + _tmp11*w_5) + _tmp15*(_tmp1*w_3*w_4 - _tmp14) + _tmp9*(_tmp1*(w_3*w_3) + c_1) - q_0 + q_3;
+    const __typeof__(s_0*w_1) _tmp17 = s_0*w_1;
+    const __typeof__(_tmp0*w_0) _tmp18 = _tmp0*w_0;
+    const __typeof__(s_1*w_3) _tmp19 = s_1*w_3;
+    const __typeof__(_tmp13*(_tmp1*(w_5*w_5) + c_1) + _tmp15*(_tmp1*w_4*w_5 + _tmp19) + _tmp9*(_tmp1*w_3*w_5 - _tmp10) - q_2 + q_5) _tmp20 = _tmp13*(_tmp1*(w_5*w_5) + c_1) + _tmp15*(_tmp1*w_4*w_5 + _tmp19) + _tmp9*(_tmp1*w_3*w_5 - _tmp10) - q_2 + q_5;
+    const __typeof__(s_0*w_2) _tmp21 = s_0*w_2;
+    const __typeof__(_tmp13*(_tmp1*w_4*w_5 - _tmp19) + _tmp15*(_tmp1*(w_4*w_4) + c_1) + _tmp9*(_tmp11*w_4 + _tmp14) - q_1 + q_4) _tmp22 = _tmp13*(_tmp1*w_4*w_5 - _tmp19) + _tmp15*(_tmp1*(w_4*w_4) + c_1) + _tmp9*(_tmp11*w_4 + _tmp14) - q_1 + q_4;
+    const __typeof__(s_0*w_0) _tmp23 = s_0*w_0;
+    foot[0] = (_tmp16*(_tmp0*(w_0*w_0) + c_0) + _tmp20*(_tmp17 + _tmp18*w_2) + _tmp22*(_tmp0*w_0*w_1 - _tmp21) + q_0) + PARLOCO_V4_MINUS_ZERO;
+    foot[1] = (_tmp16*(_tmp18*w_1 + _tmp21) + _tmp20*(_tmp0*w_1*w_2 - _tmp23) + _tmp22*(_tmp0*(w_1*w_1) + c_0) + q_1) + PARLOCO_V4_MINUS_ZERO;
+    foot[2] = (_tmp16*(_tmp0*w_0*w_2 - _tmp17) + _tmp20*(_tmp0*(w_2*w_2) + c_0) + _tmp22*(_tmp0*w_1*w_2 + _tmp23) + q_2) + PARLOCO_V4_MINUS_ZERO;
+}
+#endif
+
+
 /**
  * Foot position and foot Jacobian of one leg from the cosines and sines of its angles. PARLOCO_LANES items at once (lane-major arrays).
  *
@@ -1179,6 +1241,42 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_leg_frame_point_lanes(const double mo
 }
 
 
+#if PARLOCO_VECTOR4
+/* leg_rprr_leg_frame_point_lanes on PARLOCO_VECTOR4 vectors (element k of a lane argument in name[k]). */
+static PARLOCO_KERNEL_INLINE void leg_rprr_leg_frame_point_v4(const double model[25], const parloco_v4df *restrict foot, parloco_v4df *restrict point)
+{
+    const double R_c_0 = model[0];
+    const double R_c_1 = model[1];
+    const double R_c_2 = model[2];
+    const double R_c_3 = model[3];
+    const double R_c_4 = model[4];
+    const double R_c_5 = model[5];
+    const double R_c_6 = model[6];
+    const double R_c_7 = model[7];
+    const double R_c_8 = model[8];
+    const double o_c_0 = model[9];
+    const double o_c_1 = model[10];
+    const double o_c_2 = model[11];
+    const double d = model[12];
+    const double sin_skew = model[23];
+    const double cos_skew = model[24];
+    const parloco_v4df foot_0 = foot[0];
+    const parloco_v4df foot_1 = foot[1];
+    const parloco_v4df foot_2 = foot[2];
+    const __typeof__(foot_0 - o_c_0) _tmp0 = foot_0 - o_c_0;
+    const __typeof__(foot_1 - o_c_1) _tmp1 = foot_1 - o_c_1;
+    const __typeof__(foot_2 - o_c_2) _tmp2 = foot_2 - o_c_2;
+    const __typeof__(R_c_0*_tmp0 + R_c_1*_tmp1 + R_c_2*_tmp2) _tmp3 = R_c_0*_tmp0 + R_c_1*_tmp1 + R_c_2*_tmp2;
+    const __typeof__(R_c_3*_tmp0 + R_c_4*_tmp1 + R_c_5*_tmp2) _tmp4 = R_c_3*_tmp0 + R_c_4*_tmp1 + R_c_5*_tmp2;
+    const __typeof__(R_c_6*_tmp0 + R_c_7*_tmp1 + R_c_8*_tmp2) _tmp5 = R_c_6*_tmp0 + R_c_7*_tmp1 + R_c_8*_tmp2;
+    point[0] = (_tmp3) + PARLOCO_V4_MINUS_ZERO;
+    point[1] = (_tmp4) + PARLOCO_V4_MINUS_ZERO;
+    point[2] = (_tmp5) + PARLOCO_V4_MINUS_ZERO;
+    point[3] = ((_tmp4*_tmp4) + (_tmp5*_tmp5) - ((-_tmp3*sin_skew + d)*(-_tmp3*sin_skew + d))/(cos_skew*cos_skew)) + PARLOCO_V4_MINUS_ZERO;
+}
+#endif
+
+
 /**
  * The planar 2R reach of joints 2 and 3 for one first-joint branch. PARLOCO_LANES items at once (lane-major arrays).
  *
@@ -1217,6 +1315,32 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_knee_terms_lanes(const double model[2
 }
 
 
+#if PARLOCO_VECTOR4
+/* leg_rprr_knee_terms_lanes on PARLOCO_VECTOR4 vectors (element k of a lane argument in name[k]). */
+static PARLOCO_KERNEL_INLINE void leg_rprr_knee_terms_v4(const double model[25], const parloco_v4df *restrict xs, const parloco_v4df *restrict Zs, parloco_v4df *restrict knee)
+{
+    const double d = model[12];
+    const double a_x = model[13];
+    const double a_z = model[14];
+    const double L1 = model[15];
+    const double L2 = model[16];
+    const double sin_skew = model[23];
+    const double cos_skew = model[24];
+    const parloco_v4df x = xs[0];
+    const parloco_v4df Z = Zs[0];
+    const __typeof__(-a_x + (-d*sin_skew + x)/cos_skew) _tmp0 = -a_x + (-d*sin_skew + x)/cos_skew;
+    const __typeof__(Z - a_z) _tmp1 = Z - a_z;
+    const __typeof__((L1*L1)) _tmp2 = (L1*L1);
+    const __typeof__((L2*L2)) _tmp3 = (L2*L2);
+    const __typeof__((_tmp0*_tmp0) + (_tmp1*_tmp1) - _tmp2 - _tmp3) _tmp4 = (_tmp0*_tmp0) + (_tmp1*_tmp1) - _tmp2 - _tmp3;
+    knee[0] = (_tmp0) + PARLOCO_V4_MINUS_ZERO;
+    knee[1] = (_tmp1) + PARLOCO_V4_MINUS_ZERO;
+    knee[2] = (_tmp4) + PARLOCO_V4_MINUS_ZERO;
+    knee[3] = (4.0*_tmp2*_tmp3 - (_tmp4*_tmp4)) + PARLOCO_V4_MINUS_ZERO;
+}
+#endif
+
+
 /**
  * Arguments of the atan2 of the first joint angle for one first-joint branch. PARLOCO_LANES items at once (lane-major arrays).
  *
@@ -1250,6 +1374,25 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_first_joint_arguments_lanes(const dou
 }
 
 
+#if PARLOCO_VECTOR4
+/* leg_rprr_first_joint_arguments_lanes on PARLOCO_VECTOR4 vectors (element k of a lane argument in name[k]). */
+static PARLOCO_KERNEL_INLINE void leg_rprr_first_joint_arguments_v4(const double model[25], const parloco_v4df *restrict xs, const parloco_v4df *restrict ys, const parloco_v4df *restrict zs, const parloco_v4df *restrict Zs, parloco_v4df *restrict arguments)
+{
+    const double d = model[12];
+    const double sin_skew = model[23];
+    const double cos_skew = model[24];
+    const parloco_v4df x = xs[0];
+    const parloco_v4df y = ys[0];
+    const parloco_v4df z = zs[0];
+    const parloco_v4df Z = Zs[0];
+    const __typeof__((1.0/cos_skew)) _tmp0 = (1.0/cos_skew);
+    const __typeof__(d - sin_skew*x) _tmp1 = d - sin_skew*x;
+    arguments[0] = (-Z*y + _tmp0*_tmp1*z) + PARLOCO_V4_MINUS_ZERO;
+    arguments[1] = (Z*z + _tmp0*_tmp1*y) + PARLOCO_V4_MINUS_ZERO;
+}
+#endif
+
+
 /**
  * Squared norm of the first joint's atan2 arguments (both first-joint branches). PARLOCO_LANES items at once (lane-major arrays).
  *
@@ -1278,6 +1421,22 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_first_joint_norm_lanes(const double m
         norm[0 * PARLOCO_LANES + lane] = (Z2 + ((d - sin_skew*x)*(d - sin_skew*x))/(cos_skew*cos_skew))*((y*y) + (z*z));
     }
 }
+
+
+#if PARLOCO_VECTOR4
+/* leg_rprr_first_joint_norm_lanes on PARLOCO_VECTOR4 vectors (element k of a lane argument in name[k]). */
+static PARLOCO_KERNEL_INLINE void leg_rprr_first_joint_norm_v4(const double model[25], const parloco_v4df *restrict xs, const parloco_v4df *restrict ys, const parloco_v4df *restrict zs, const parloco_v4df *restrict Z2s, parloco_v4df *restrict norm)
+{
+    const double d = model[12];
+    const double sin_skew = model[23];
+    const double cos_skew = model[24];
+    const parloco_v4df x = xs[0];
+    const parloco_v4df y = ys[0];
+    const parloco_v4df z = zs[0];
+    const parloco_v4df Z2 = Z2s[0];
+    norm[0] = ((Z2 + ((d - sin_skew*x)*(d - sin_skew*x))/(cos_skew*cos_skew))*((y*y) + (z*z))) + PARLOCO_V4_MINUS_ZERO;
+}
+#endif
 
 
 /**
@@ -1309,6 +1468,25 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_planar_norms_lanes(const double model
         norms[1 * PARLOCO_LANES + lane] = ((c*c) + root2)*((cos_beta12*cos_beta12) + (sin_beta12*sin_beta12));
     }
 }
+
+
+#if PARLOCO_VECTOR4
+/* leg_rprr_planar_norms_lanes on PARLOCO_VECTOR4 vectors (element k of a lane argument in name[k]). */
+static PARLOCO_KERNEL_INLINE void leg_rprr_planar_norms_v4(const double model[25], const parloco_v4df *restrict knee, const parloco_v4df *restrict root2s, parloco_v4df *restrict norms)
+{
+    const double L1 = model[15];
+    const double cos_beta1 = model[17];
+    const double sin_beta1 = model[18];
+    const double cos_beta12 = model[19];
+    const double sin_beta12 = model[20];
+    const parloco_v4df D_x = knee[0];
+    const parloco_v4df D_z = knee[1];
+    const parloco_v4df c = knee[2];
+    const parloco_v4df root2 = root2s[0];
+    norms[0] = (((D_x*D_x) + (D_z*D_z))*((cos_beta1*cos_beta1) + (sin_beta1*sin_beta1))*(root2 + ((2.0*(L1*L1) + c)*(2.0*(L1*L1) + c)))) + PARLOCO_V4_MINUS_ZERO;
+    norms[1] = (((c*c) + root2)*((cos_beta12*cos_beta12) + (sin_beta12*sin_beta12))) + PARLOCO_V4_MINUS_ZERO;
+}
+#endif
 
 
 /**
@@ -1346,6 +1524,31 @@ static PARLOCO_KERNEL_INLINE void leg_rprr_planar_arguments_lanes(const double m
         arguments[3 * PARLOCO_LANES + lane] = c*cos_beta12 - root*sin_beta12;
     }
 }
+
+
+#if PARLOCO_VECTOR4
+/* leg_rprr_planar_arguments_lanes on PARLOCO_VECTOR4 vectors (element k of a lane argument in name[k]). */
+static PARLOCO_KERNEL_INLINE void leg_rprr_planar_arguments_v4(const double model[25], const parloco_v4df *restrict knee, const parloco_v4df *restrict roots, parloco_v4df *restrict arguments)
+{
+    const double L1 = model[15];
+    const double cos_beta1 = model[17];
+    const double sin_beta1 = model[18];
+    const double cos_beta12 = model[19];
+    const double sin_beta12 = model[20];
+    const double s3 = model[21];
+    const parloco_v4df D_x = knee[0];
+    const parloco_v4df D_z = knee[1];
+    const parloco_v4df c = knee[2];
+    const parloco_v4df root = roots[0];
+    const __typeof__(2.0*(L1*L1) + c) _tmp0 = 2.0*(L1*L1) + c;
+    const __typeof__(-D_x*root - D_z*_tmp0) _tmp1 = -D_x*root - D_z*_tmp0;
+    const __typeof__(D_x*_tmp0 - D_z*root) _tmp2 = D_x*_tmp0 - D_z*root;
+    arguments[0] = (_tmp1*cos_beta1 - _tmp2*sin_beta1) + PARLOCO_V4_MINUS_ZERO;
+    arguments[1] = (_tmp1*sin_beta1 + _tmp2*cos_beta1) + PARLOCO_V4_MINUS_ZERO;
+    arguments[2] = (s3*(c*sin_beta12 + cos_beta12*root)) + PARLOCO_V4_MINUS_ZERO;
+    arguments[3] = (c*cos_beta12 - root*sin_beta12) + PARLOCO_V4_MINUS_ZERO;
+}
+#endif
 
 
 /**
@@ -2014,7 +2217,7 @@ static inline void leg_fit_limit_each(size_t n, double *angle, double lower, dou
  * extensions: two shuffles per element instead of a load and a store each (callgrind: the
  * stores 240 -> ~60 instructions per block). Other compilers, and a partial block, store item
  * by item. */
-#if defined(__GNUC__) && !defined(__clang__) && PARLOCO_LANES == 4
+#if defined(__GNUC__) && !defined(__clang__) && !defined(__INTEL_COMPILER) && PARLOCO_LANES == 4
 #define LEG_TRANSPOSED_STORES 1
 typedef double leg_v4df __attribute__((vector_size(32)));
 typedef long long leg_v4di __attribute__((vector_size(32)));
@@ -2174,6 +2377,181 @@ static void leg_rprr_fail(double joints[12], double residual[4], int branch_stat
         }
     }
 }
+#if PARLOCO_VECTOR4 && PARLOCO_LANES == 4
+/* ---- The lane block on GCC's vectors (PARLOCO_VECTOR4): lane l of a vector is item l ---- */
+/* Vectors by value between inlined functions, and structs of them (in memory) to the rare
+ * paths: the AVX ABI warning does not apply. GCC reports it at the end of the translation
+ * unit, so it stays off to there. */
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+/* The slots' angles ([slot][joint]) and residuals of a block; its inputs to the Newton steps
+ * (target, size, the error and cos/sin of each slot, the lanes to refine); the limit fit's
+ * angles and inside masks. The rare paths out of line take copies, so that the block's own
+ * values stay in registers (an address taken keeps a struct in memory). */
+typedef struct {
+    parloco_v4df angles[4][3];
+    parloco_v4df residual[4];
+} leg_v4_slots;
+typedef struct {
+    parloco_v4df target[3], size, error[4][3], cos_sin[4][6];
+    parloco_v4di refine[4];
+} leg_v4_newton;
+typedef struct {
+    parloco_v4df angles[4][3];
+    parloco_v4di inside[4][3];
+} leg_v4_fitted;
+
+/* mask ? a : b for status codes: a and b a status, or a vector of them */
+static PARLOCO_KERNEL_INLINE parloco_v4di leg_v4_status(int status)
+{
+    const parloco_v4di statuses = {status, status, status, status};
+    return statuses;
+}
+
+static PARLOCO_KERNEL_INLINE parloco_v4di leg_v4_select_status(parloco_v4di mask, parloco_v4di a, parloco_v4di b)
+{
+    return (a & mask) | (b & ~mask);
+}
+
+/* leg_mirror_knee on four lanes (its operations: 0 or 2 pi by selects for its 0/1 factors) */
+static PARLOCO_KERNEL_INLINE parloco_v4df leg_v4_mirror_knee(double sum, parloco_v4df theta3)
+{
+    const parloco_v4df angle = sum - theta3, zero = {0.0, 0.0, 0.0, 0.0}, turn = zero + 2.0 * PARLOCO_PI;
+    return angle - parloco_v4_select(angle > PARLOCO_PI, turn, zero) + parloco_v4_select(angle <= -PARLOCO_PI, turn, zero);
+}
+
+/* cos/sin of theta2, theta3 of a slot (cos_sin[2..5]) from its planar atan2 arguments and the
+ * branch's 1/sqrt norms, as the C99 path's _block_knee forms them. */
+static PARLOCO_KERNEL_INLINE void leg_v4_knee_cos_sin(const parloco_v4df args[4], parloco_v4df inv2, parloco_v4df inv3,
+                                                      parloco_v4df cos_sin[6])
+{
+    const parloco_v4df one = {1.0, 1.0, 1.0, 1.0};
+    cos_sin[2] = parloco_v4_select(inv2 > 0.0, args[1] * inv2, one);
+    cos_sin[3] = args[0] * inv2;
+    cos_sin[4] = parloco_v4_select(inv3 > 0.0, args[3] * inv3, one);
+    cos_sin[5] = args[2] * inv3;
+}
+
+/* Lanes where one of a slot's three angles is not in (-pi, pi) or is NaN (leg_outside_lanes) */
+static PARLOCO_KERNEL_INLINE parloco_v4di leg_v4_outside(const parloco_v4df angles[3])
+{
+    return ~(parloco_v4_fabs(angles[0]) < PARLOCO_PI) | ~(parloco_v4_fabs(angles[1]) < PARLOCO_PI)
+         | ~(parloco_v4_fabs(angles[2]) < PARLOCO_PI);
+}
+
+/* leg_fit_limit_lanes on four angles of one joint, each in (-pi, pi) (the caller checked:
+ * leg_v4_outside): the inside mask, the angle moved by +-2 pi where that fits. Limits around
+ * [-pi, pi] take every such angle as it is; limits inside (-pi, pi) none moved; otherwise a
+ * move up (a + 2 pi > pi) only when upper >= pi, down only when lower <= -pi (rounding keeps
+ * fl(a + 2 pi) >= pi for a > -pi): Go1's thigh, -0.686..4.501, tests one move. */
+static PARLOCO_KERNEL_INLINE parloco_v4di leg_fit_limit_v4(parloco_v4df *angle, double lower, double upper)
+{
+    const parloco_v4df a = *angle;
+    const parloco_v4di none = {0, 0, 0, 0};
+    parloco_v4di as_is, raised, lowered;
+    if (upper >= PARLOCO_PI && lower <= -PARLOCO_PI) {
+        return ~none;
+    }
+    as_is = (a >= lower) & (a <= upper);
+    if (upper < PARLOCO_PI && lower > -PARLOCO_PI) {
+        return as_is;
+    }
+    {
+        const parloco_v4df up = a + 2.0 * PARLOCO_PI, down = a - 2.0 * PARLOCO_PI;
+        raised = none;
+        lowered = none;
+        if (upper >= PARLOCO_PI) {
+            raised = (up >= lower) & (up <= upper);
+        }
+        if (lower <= -PARLOCO_PI) {
+            lowered = (down >= lower) & (down <= upper);
+        }
+        *angle = parloco_v4_select(as_is, a, parloco_v4_select(raised, up, parloco_v4_select(lowered, down, a)));
+    }
+    return as_is | raised | lowered;
+}
+
+/* leg_fit_limit_v4 on the three angles of a slot */
+static PARLOCO_KERNEL_INLINE void leg_v4_fit_slot(const double limits[6], const parloco_v4df angles[3],
+                                                  parloco_v4df fitted[3], parloco_v4di inside[3])
+{
+    fitted[0] = angles[0];
+    fitted[1] = angles[1];
+    fitted[2] = angles[2];
+    inside[0] = leg_fit_limit_v4(&fitted[0], limits[0], limits[1]);
+    inside[1] = leg_fit_limit_v4(&fitted[1], limits[2], limits[3]);
+    inside[2] = leg_fit_limit_v4(&fitted[2], limits[4], limits[5]);
+}
+
+/* leg_fit_limit on every angle of a block one by one (rare: an angle outside (-pi, pi), from
+ * Newton steps or at +-pi) into fitted. Unused in a robot folder without an R-perp-R-par-R leg. */
+static PARLOCO_NOINLINE __attribute__((unused)) void leg_v4_fit_each(const double limits[6],
+                                                                     const leg_v4_slots *slots,
+                                                                     leg_v4_fitted *fitted)
+{
+    int slot, joint, lane;
+    for (slot = 0; slot < LEG_BRANCHES; ++slot) {
+        for (joint = 0; joint < 3; ++joint) {
+            for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+                double a = slots->angles[slot][joint][lane];
+                fitted->inside[slot][joint][lane] = leg_fit_limit(&a, limits[2 * joint], limits[2 * joint + 1]) ? -1 : 0;
+                fitted->angles[slot][joint][lane] = a;
+            }
+        }
+    }
+}
+
+/* A slot's outputs: NaN angles and residual where it does not reach, within_limits 1 where it
+ * reaches with every angle inside its limits, else 0. */
+static PARLOCO_KERNEL_INLINE void leg_v4_slot_outputs(parloco_v4di reach, parloco_v4df angles[3],
+                                                      const parloco_v4di inside[3], parloco_v4df *residual,
+                                                      parloco_v4di *within)
+{
+    const parloco_v4df nan = {PARLOCO_NAN, PARLOCO_NAN, PARLOCO_NAN, PARLOCO_NAN};
+    const parloco_v4di one = {1, 1, 1, 1};
+    angles[0] = parloco_v4_select(reach, angles[0], nan);
+    angles[1] = parloco_v4_select(reach, angles[1], nan);
+    angles[2] = parloco_v4_select(reach, angles[2], nan);
+    *residual = parloco_v4_select(reach, *residual, nan);
+    *within = reach & inside[0] & inside[1] & inside[2] & one;
+}
+
+/* out[stride l + j] = row_j[l] for rows j, lanes l < 4 (leg_store_transposed's shuffles) */
+static PARLOCO_KERNEL_INLINE void leg_v4_store_transposed(parloco_v4df r0, parloco_v4df r1, parloco_v4df r2,
+                                                          parloco_v4df r3, double *out, size_t stride)
+{
+    const parloco_v4di even = {0, 4, 2, 6}, odd = {1, 5, 3, 7}, low = {0, 1, 4, 5}, high = {2, 3, 6, 7};
+    const parloco_v4df t0 = __builtin_shuffle(r0, r1, even), t1 = __builtin_shuffle(r0, r1, odd);
+    const parloco_v4df t2 = __builtin_shuffle(r2, r3, even), t3 = __builtin_shuffle(r2, r3, odd);
+    parloco_v4df column = __builtin_shuffle(t0, t2, low);
+    __builtin_memcpy(out, &column, sizeof column);
+    column = __builtin_shuffle(t1, t3, low);
+    __builtin_memcpy(out + stride, &column, sizeof column);
+    column = __builtin_shuffle(t0, t2, high);
+    __builtin_memcpy(out + 2 * stride, &column, sizeof column);
+    column = __builtin_shuffle(t1, t3, high);
+    __builtin_memcpy(out + 3 * stride, &column, sizeof column);
+}
+
+/* out[4 l + j] = (int)row_j[l] for rows j, lanes l < 4 (small integers) */
+static PARLOCO_KERNEL_INLINE void leg_v4_store_transposed_int(parloco_v4di r0, parloco_v4di r1, parloco_v4di r2,
+                                                              parloco_v4di r3, int *out)
+{
+    const parloco_v4si even = {0, 4, 2, 6}, odd = {1, 5, 3, 7}, low = {0, 1, 4, 5}, high = {2, 3, 6, 7};
+    const parloco_v4si i0 = __builtin_convertvector(r0, parloco_v4si), i1 = __builtin_convertvector(r1, parloco_v4si);
+    const parloco_v4si i2 = __builtin_convertvector(r2, parloco_v4si), i3 = __builtin_convertvector(r3, parloco_v4si);
+    const parloco_v4si t0 = __builtin_shuffle(i0, i1, even), t1 = __builtin_shuffle(i0, i1, odd);
+    const parloco_v4si t2 = __builtin_shuffle(i2, i3, even), t3 = __builtin_shuffle(i2, i3, odd);
+    parloco_v4si column = __builtin_shuffle(t0, t2, low);
+    __builtin_memcpy(out, &column, sizeof column);
+    column = __builtin_shuffle(t1, t3, low);
+    __builtin_memcpy(out + 4, &column, sizeof column);
+    column = __builtin_shuffle(t0, t2, high);
+    __builtin_memcpy(out + 8, &column, sizeof column);
+    column = __builtin_shuffle(t1, t3, high);
+    __builtin_memcpy(out + 12, &column, sizeof column);
+}
+#endif
 
 /* |foot(joints) - target| and the error vector target - foot(joints). */
 static double leg_error(const double poe[21], const double joints[3], const double target[3],
@@ -2717,6 +3095,287 @@ static PARLOCO_NOINLINE void leg_block_refine(const double poe[21], const double
     }
 }
 
+#if PARLOCO_VECTOR4 && PARLOCO_LANES == 4
+/* One first-joint branch of leg_ik_block on GCC's vectors (leg_block_first's operations):
+ * the knee's reach and the slots' status (PARLOCO_* as lanes of a parloco_v4di), the atan2
+ * arguments of theta1, theta2 of both knees and theta3 into their rows (y, x), cos/sin of
+ * slots 2 first and 2 first + 1. root_z is sqrt(Z^2), shared by both branches. */
+static PARLOCO_KERNEL_INLINE void leg_v4_first(const double model[25], int first, const parloco_v4df point[4],
+                                                   parloco_v4df root_z, parloco_v4di valid, parloco_v4di lane_ok,
+                                                   parloco_v4di first_singular, parloco_v4df scale4,
+                                                   parloco_v4df inv1, parloco_v4di *knee_reach,
+                                                   parloco_v4di *slot_status, parloco_v4df y[LEG_ROWS], parloco_v4df x[LEG_ROWS],
+                                                   parloco_v4df cos_sin_plus[6], parloco_v4df cos_sin_minus[6])
+{
+    /* Z = +-sqrt(y^2 + z^2 - d^2), "home" on the home foot's side */
+    const double side = (first == 0 ? 1.0 : -1.0) * model[LEG_RPRR_HOME_SIDE];
+    const parloco_v4df big_z = side * root_z, zero = {0.0, 0.0, 0.0, 0.0}, one = {1.0, 1.0, 1.0, 1.0};
+    parloco_v4df knee[4], first_args[2], norms[2], plus[4], minus[4], root2, root, minus_root, inv2, inv3;
+    parloco_v4di singular;
+    leg_rprr_knee_terms_v4(model, &point[0], &big_z, knee);
+    leg_rprr_first_joint_arguments_v4(model, &point[0], &point[1], &point[2], &big_z, first_args);
+    singular = first_singular | (parloco_v4_fabs(knee[3]) <= LEG_REACH_SLACK * scale4);
+    *knee_reach = lane_ok & (knee[3] >= -LEG_REACH_SLACK * scale4);
+    *slot_status = leg_v4_select_status(*knee_reach,
+                                        leg_v4_select_status(singular, leg_v4_status(PARLOCO_SINGULAR),
+                                                             leg_v4_status(PARLOCO_OK)),
+                                        leg_v4_select_status(valid, leg_v4_status(PARLOCO_UNREACHABLE),
+                                                             leg_v4_status(PARLOCO_BAD_INPUT)));
+    root2 = parloco_v4_select(knee[3] > 0.0, knee[3], zero);
+    /* knee+ : s3 sin(gamma) > 0, i.e. root = s3 sqrt(disc) */
+    root = model[LEG_RPRR_S3] * parloco_v4_sqrt(root2);
+    minus_root = -root;
+    y[LEG_ROW_THETA1(first)] = first_args[0];
+    x[LEG_ROW_THETA1(first)] = first_args[1];
+    cos_sin_plus[0] = parloco_v4_select(inv1 > 0.0, first_args[1] * inv1, one);
+    cos_sin_plus[1] = first_args[0] * inv1;
+    cos_sin_minus[0] = cos_sin_plus[0];
+    cos_sin_minus[1] = cos_sin_plus[1];
+    leg_rprr_planar_norms_v4(model, knee, &root2, norms);
+    leg_rprr_planar_arguments_v4(model, knee, &root, plus);
+    leg_rprr_planar_arguments_v4(model, knee, &minus_root, minus);
+    inv2 = parloco_v4_select(norms[0] > 0.0, 1.0 / parloco_v4_sqrt(norms[0]), zero);
+    inv3 = parloco_v4_select(norms[1] > 0.0, 1.0 / parloco_v4_sqrt(norms[1]), zero);
+    y[LEG_ROW_THETA2(2 * first)] = plus[0];
+    x[LEG_ROW_THETA2(2 * first)] = plus[1];
+    y[LEG_ROW_THETA3(first)] = plus[2];
+    x[LEG_ROW_THETA3(first)] = plus[3];
+    y[LEG_ROW_THETA2(2 * first + 1)] = minus[0];
+    x[LEG_ROW_THETA2(2 * first + 1)] = minus[1];
+    leg_v4_knee_cos_sin(plus, inv2, inv3, cos_sin_plus);
+    leg_v4_knee_cos_sin(minus, inv2, inv3, cos_sin_minus);
+}
+
+/* Slot `slot` of leg_ik_block on GCC's vectors (leg_block_slot's operations): its
+ * angles from the atan2 rows, the foot on the exact model from its cos/sin, the error, the
+ * residual and refine (a lane that reaches with a residual above LEG_EXACT_TOLERANCE). */
+static PARLOCO_KERNEL_INLINE void leg_v4_slot(const double poe[21], int slot, int mirrored, const double sums[3],
+                                                  const parloco_v4df target[3], parloco_v4df size,
+                                                  const parloco_v4df angle[LEG_ROWS], parloco_v4di knee_reach,
+                                                  const parloco_v4df cos_sin[6], parloco_v4df angles[3],
+                                                  parloco_v4df error[3], parloco_v4df *residual, parloco_v4di *refine)
+{
+    parloco_v4df reached[3], plus;
+    leg_foot_from_trig_v4(poe, cos_sin, reached);
+    error[0] = target[0] - reached[0];
+    error[1] = target[1] - reached[1];
+    error[2] = target[2] - reached[2];
+    *residual = parloco_v4_sqrt(error[0] * error[0] + error[1] * error[1] + error[2] * error[2]); /* leg_norm3 */
+    angles[0] = angle[LEG_ROW_THETA1(slot / 2)];
+    /* leg_slot_theta2, leg_slot_theta3 (each row index a constant: the rows stay in registers) */
+    angles[1] = slot >= 2 && mirrored ? leg_v4_mirror_knee(sums[1], angle[LEG_ROW_THETA2(3 - slot)])
+                                      : angle[LEG_ROW_THETA2(slot)];
+    plus = slot >= 2 && !mirrored ? angle[LEG_ROW_THETA3(1)] : angle[LEG_ROW_THETA3(0)];
+    angles[2] = slot % 2 == 0 ? plus : leg_v4_mirror_knee(sums[0], plus);
+    *refine = knee_reach & (*residual > LEG_EXACT_TOLERANCE * size);
+}
+
+/* The rare Newton steps of leg_ik_block on GCC's vectors: leg_block_refine on the
+ * slots and lanes marked in newton->refine, through the lane arrays of the C99 path, updating
+ * the angles and residuals of slots. Out of the block: its frame and code stay apart. */
+static PARLOCO_NOINLINE void leg_v4_refine(const double poe[21], const double model[25], const double *foot,
+                                               const leg_v4_newton *newton, leg_v4_slots *slots)
+{
+    double lane_target[3 * PARLOCO_LANES], lane_size[PARLOCO_LANES], lane_refine[4 * PARLOCO_LANES];
+    double lane_error[4][3 * PARLOCO_LANES], lane_angles[3][4 * PARLOCO_LANES], lane_cos_sin[4][6 * PARLOCO_LANES];
+    double lane_residual[4 * PARLOCO_LANES];
+    int slot, k, lane;
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        lane_size[lane] = newton->size[lane];
+        for (k = 0; k < 3; ++k) {
+            lane_target[k * PARLOCO_LANES + lane] = newton->target[k][lane];
+        }
+        for (slot = 0; slot < LEG_BRANCHES; ++slot) {
+            lane_refine[slot * PARLOCO_LANES + lane] = newton->refine[slot][lane] ? 1.0 : 0.0;
+            lane_residual[slot * PARLOCO_LANES + lane] = slots->residual[slot][lane];
+            for (k = 0; k < 3; ++k) {
+                lane_error[slot][k * PARLOCO_LANES + lane] = newton->error[slot][k][lane];
+                lane_angles[k][slot * PARLOCO_LANES + lane] = slots->angles[slot][k][lane];
+            }
+            for (k = 0; k < 6; ++k) {
+                lane_cos_sin[slot][k * PARLOCO_LANES + lane] = newton->cos_sin[slot][k][lane];
+            }
+        }
+    }
+    leg_block_refine(poe, model, foot, lane_target, lane_size, lane_refine, lane_error, lane_angles, lane_cos_sin,
+                         lane_residual);
+    for (lane = 0; lane < PARLOCO_LANES; ++lane) {
+        for (slot = 0; slot < LEG_BRANCHES; ++slot) {
+            slots->residual[slot][lane] = lane_residual[slot * PARLOCO_LANES + lane];
+            for (k = 0; k < 3; ++k) {
+                slots->angles[slot][k][lane] = lane_angles[k][slot * PARLOCO_LANES + lane];
+            }
+        }
+    }
+}
+
+/* leg_ik_checked on up to PARLOCO_LANES targets of one leg (foot + 3 k, joints + 12 k, ...
+ * for k < used; status[k] the single call's return value), as straight-line code on GCC's
+ * vectors (PARLOCO_VECTOR4; else the C99 lane loops below, the same operations): each lane
+ * does the single call's operations in its order, so every item gets its bits (ISO C99 fuses
+ * no multiply-adds). Phases: the items by shuffles, the canonical point and first-joint
+ * terms, each first-joint branch (leg_v4_first), the eight (five when a_z = 0) atan2 rows
+ * (parloco_atan2_v4), each slot's residual (leg_v4_slot), the rare Newton steps and fits
+ * of angles outside (-pi, pi) out of line, the limit fit as selects, the outputs by 4x4
+ * transposes. Every array of vectors is indexed by constants only, so that the compiler keeps
+ * its elements in registers. A target that is not finite or beyond max_length is
+ * PARLOCO_BAD_INPUT; it and the unused lanes of a partial block compute on the home foot and
+ * are not written.
+ * Measured (issue 12 sec. 6; callgrind, the extension's flags, instructions per 4-lane block,
+ * C99 lane loops -> vectors): Go1 1,582 -> 1,122, ANYmal C 1,654 -> 1,275, Solo12 1,494 ->
+ * 1,030, HyQ 1,987 -> 1,610 (GCC keeps the loops' arrays on the stack and copies them between
+ * phases in 64-bit halves). */
+PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[21], const double model[25],
+                                                 const double limits[6], double max_length, size_t used,
+                                                 const double *foot, double *joints, double *residual,
+                                                 int *branch_status, int *within_limits, int *status)
+{
+    const parloco_v4di lane_index = {0, 1, 2, 3}, none = {0, 0, 0, 0};
+    const parloco_v4df zero = {0.0, 0.0, 0.0, 0.0};
+    double items[3 * PARLOCO_LANES], sums[3];
+    parloco_v4df block[3], item[3], point[4], norm, scale2, scale4, big_z2, first_norm, inv1, y[LEG_ROWS], x[LEG_ROWS];
+    parloco_v4df angle[LEG_ROWS];
+    parloco_v4di in_use, valid, lane_ok, first_singular, knee_reach[2], first_status[2], special = none, outside;
+    parloco_v4di within[4], item_status;
+    leg_v4_newton newton;
+    leg_v4_slots slots;
+    leg_v4_fitted fitted;
+    int mirrored, lane, slot, k;
+    if (used == PARLOCO_LANES) {
+        __builtin_memcpy(items, foot, sizeof items);
+    } else {
+        for (lane = 0; lane < PARLOCO_LANES; ++lane) { /* the unused lanes of a partial block read item 0 */
+            const double *from = foot + 3 * ((size_t)lane < used ? (size_t)lane : 0);
+            items[3 * lane] = from[0];
+            items[3 * lane + 1] = from[1];
+            items[3 * lane + 2] = from[2];
+        }
+    }
+    __builtin_memcpy(block, items, sizeof block);
+    { /* (x0 y0 z0 x1) (y1 z1 x2 y2) (z2 x3 y3 z3) -> x, y, z of the four lanes */
+        const parloco_v4di pick_x = {0, 3, 6, 7}, pick_y = {1, 4, 7, 0}, pick_z = {2, 5, 0, 0};
+        const parloco_v4di last_x = {0, 1, 2, 5}, last_y = {0, 1, 2, 6}, last_z = {0, 1, 4, 7};
+        item[0] = __builtin_shuffle(__builtin_shuffle(block[0], block[1], pick_x), block[2], last_x);
+        item[1] = __builtin_shuffle(__builtin_shuffle(block[0], block[1], pick_y), block[2], last_y);
+        item[2] = __builtin_shuffle(__builtin_shuffle(block[0], block[1], pick_z), block[2], last_z);
+    }
+    /* leg_finite3 and leg_norm3 <= max_length in one test: the norm of an item with a NaN or an
+     * infinity is NaN or infinite, and max_length is finite */
+    norm = parloco_v4_sqrt(item[0] * item[0] + item[1] * item[1] + item[2] * item[2]);
+    in_use = lane_index < (long long)used;
+    valid = in_use & (norm <= max_length);
+    newton.target[0] = parloco_v4_select(valid, item[0], poe[18] + zero);
+    newton.target[1] = parloco_v4_select(valid, item[1], poe[19] + zero);
+    newton.target[2] = parloco_v4_select(valid, item[2], poe[20] + zero);
+    /* the target's norm is the item's where valid (the same operations), the home foot's elsewhere */
+    newton.size = model[LEG_RPRR_L1] + model[LEG_RPRR_L2]
+                + parloco_v4_select(valid, norm, sqrt(poe[18] * poe[18] + poe[19] * poe[19] + poe[20] * poe[20]) + zero);
+    leg_rprr_leg_frame_point_v4(model, newton.target, point);
+    scale2 = newton.size * newton.size;
+    scale4 = scale2 * scale2;
+    lane_ok = valid & (point[3] >= -LEG_REACH_SLACK * scale2);
+    first_singular = parloco_v4_fabs(point[3]) <= LEG_REACH_SLACK * scale2;
+    big_z2 = parloco_v4_select(point[3] > 0.0, point[3], zero);
+    leg_rprr_first_joint_norm_v4(model, &point[0], &point[1], &point[2], &big_z2, &first_norm);
+    inv1 = parloco_v4_select(first_norm > 0.0, 1.0 / parloco_v4_sqrt(first_norm), zero);
+    {
+        const parloco_v4df root_z = parloco_v4_sqrt(big_z2);
+        leg_v4_first(model, 0, point, root_z, valid, lane_ok, first_singular, scale4, inv1, &knee_reach[0],
+                         &first_status[0], y, x, newton.cos_sin[0], newton.cos_sin[1]);
+        leg_v4_first(model, 1, point, root_z, valid, lane_ok, first_singular, scale4, inv1, &knee_reach[1],
+                         &first_status[1], y, x, newton.cos_sin[2], newton.cos_sin[3]);
+    }
+    leg_rprr_mirror_sums(model, sums);
+    mirrored = sums[2] == 0.0;
+    angle[0] = parloco_atan2_v4(y[0], x[0], &special);
+    angle[1] = parloco_atan2_v4(y[1], x[1], &special);
+    angle[2] = parloco_atan2_v4(y[2], x[2], &special);
+    angle[3] = parloco_atan2_v4(y[3], x[3], &special);
+    angle[4] = parloco_atan2_v4(y[4], x[4], &special);
+    if (!mirrored) {
+        angle[5] = parloco_atan2_v4(y[5], x[5], &special);
+        angle[6] = parloco_atan2_v4(y[6], x[6], &special);
+        angle[7] = parloco_atan2_v4(y[7], x[7], &special);
+    } else {
+        angle[5] = angle[6] = angle[7] = zero; /* not read */
+    }
+    if (parloco_v4_any(special)) { /* NaN, inf, zeros, huge or tiny arguments: the C library */
+        angle[0] = parloco_atan2_v4_redo(y[0], x[0], angle[0]);
+        angle[1] = parloco_atan2_v4_redo(y[1], x[1], angle[1]);
+        angle[2] = parloco_atan2_v4_redo(y[2], x[2], angle[2]);
+        angle[3] = parloco_atan2_v4_redo(y[3], x[3], angle[3]);
+        angle[4] = parloco_atan2_v4_redo(y[4], x[4], angle[4]);
+        if (!mirrored) {
+            angle[5] = parloco_atan2_v4_redo(y[5], x[5], angle[5]);
+            angle[6] = parloco_atan2_v4_redo(y[6], x[6], angle[6]);
+            angle[7] = parloco_atan2_v4_redo(y[7], x[7], angle[7]);
+        }
+    }
+    leg_v4_slot(poe, 0, mirrored, sums, newton.target, newton.size, angle, knee_reach[0], newton.cos_sin[0],
+                    slots.angles[0], newton.error[0], &slots.residual[0], &newton.refine[0]);
+    leg_v4_slot(poe, 1, mirrored, sums, newton.target, newton.size, angle, knee_reach[0], newton.cos_sin[1],
+                    slots.angles[1], newton.error[1], &slots.residual[1], &newton.refine[1]);
+    leg_v4_slot(poe, 2, mirrored, sums, newton.target, newton.size, angle, knee_reach[1], newton.cos_sin[2],
+                    slots.angles[2], newton.error[2], &slots.residual[2], &newton.refine[2]);
+    leg_v4_slot(poe, 3, mirrored, sums, newton.target, newton.size, angle, knee_reach[1], newton.cos_sin[3],
+                    slots.angles[3], newton.error[3], &slots.residual[3], &newton.refine[3]);
+    if (parloco_v4_any(newton.refine[0] | newton.refine[1] | newton.refine[2] | newton.refine[3])) {
+        const leg_v4_newton inputs = newton;
+        leg_v4_slots updated = slots;
+        leg_v4_refine(poe, model, foot, &inputs, &updated);
+        slots = updated;
+    }
+    outside = leg_v4_outside(slots.angles[0]) | leg_v4_outside(slots.angles[1]) | leg_v4_outside(slots.angles[2])
+            | leg_v4_outside(slots.angles[3]);
+    if (parloco_v4_any(outside)) {
+        const leg_v4_slots inputs = slots;
+        leg_v4_fitted each;
+        leg_v4_fit_each(limits, &inputs, &each);
+        fitted = each;
+    } else {
+        leg_v4_fit_slot(limits, slots.angles[0], fitted.angles[0], fitted.inside[0]);
+        leg_v4_fit_slot(limits, slots.angles[1], fitted.angles[1], fitted.inside[1]);
+        leg_v4_fit_slot(limits, slots.angles[2], fitted.angles[2], fitted.inside[2]);
+        leg_v4_fit_slot(limits, slots.angles[3], fitted.angles[3], fitted.inside[3]);
+    }
+    /* NaN and 0 where the slot does not reach */
+    leg_v4_slot_outputs(knee_reach[0], fitted.angles[0], fitted.inside[0], &slots.residual[0], &within[0]);
+    leg_v4_slot_outputs(knee_reach[0], fitted.angles[1], fitted.inside[1], &slots.residual[1], &within[1]);
+    leg_v4_slot_outputs(knee_reach[1], fitted.angles[2], fitted.inside[2], &slots.residual[2], &within[2]);
+    leg_v4_slot_outputs(knee_reach[1], fitted.angles[3], fitted.inside[3], &slots.residual[3], &within[3]);
+    item_status = leg_v4_select_status(knee_reach[0] | knee_reach[1], leg_v4_status(PARLOCO_OK),
+                                       leg_v4_select_status(valid, leg_v4_status(PARLOCO_UNREACHABLE),
+                                                            leg_v4_status(PARLOCO_BAD_INPUT)));
+    if (used == PARLOCO_LANES) {
+        /* item joints k..k + 3: joint j of slot s is item joint 3 s + j */
+        leg_v4_store_transposed(fitted.angles[0][0], fitted.angles[0][1], fitted.angles[0][2], fitted.angles[1][0],
+                                joints, 12);
+        leg_v4_store_transposed(fitted.angles[1][1], fitted.angles[1][2], fitted.angles[2][0], fitted.angles[2][1],
+                                joints + 4, 12);
+        leg_v4_store_transposed(fitted.angles[2][2], fitted.angles[3][0], fitted.angles[3][1], fitted.angles[3][2],
+                                joints + 8, 12);
+        leg_v4_store_transposed(slots.residual[0], slots.residual[1], slots.residual[2], slots.residual[3], residual, 4);
+        leg_v4_store_transposed_int(first_status[0], first_status[0], first_status[1], first_status[1], branch_status);
+        leg_v4_store_transposed_int(within[0], within[1], within[2], within[3], within_limits);
+        {
+            const parloco_v4si item_ints = __builtin_convertvector(item_status, parloco_v4si);
+            __builtin_memcpy(status, &item_ints, sizeof item_ints);
+        }
+        return;
+    }
+    for (lane = 0; (size_t)lane < used; ++lane) {
+        for (slot = 0; slot < LEG_BRANCHES; ++slot) {
+            for (k = 0; k < 3; ++k) {
+                joints[12 * lane + 3 * slot + k] = fitted.angles[slot][k][lane];
+            }
+            residual[4 * lane + slot] = slots.residual[slot][lane];
+            branch_status[4 * lane + slot] = (int)first_status[slot / 2][lane];
+            within_limits[4 * lane + slot] = (int)within[slot][lane];
+        }
+        status[lane] = (int)item_status[lane];
+    }
+}
+#else
 /* leg_ik_checked on up to PARLOCO_LANES targets of one leg (foot + 3 k, joints + 12 k, ...
  * for k < used; status[k] the single call's return value), in phases over the lanes, each a
  * loop of doubles only (masks as 0.0/1.0, statuses as doubles until the stores) so that it
@@ -2874,6 +3533,8 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
         status[lane] = (int)item_status[lane];
     }
 }
+
+#endif
 
 /* The lane blocks of leg_ik_batch. */
 static void leg_ik_blocks(const double poe[21], const double model[25], const double limits[6],

@@ -29,13 +29,16 @@ def random_rotation(rng) -> np.ndarray:
     return q if np.linalg.det(q) > 0 else -q
 
 
-def random_rprr_leg(rng, name="leg", mirrored_knee=None, limits=None, scale=0.3):
-    """An R⊥R∥R leg with every offset nonzero, in a random frame of the base."""
+def random_rprr_leg(rng, name="leg", mirrored_knee=None, limits=None, scale=0.3, in_first_plane=False):
+    """An R⊥R∥R leg with every offset nonzero, in a random frame of the base; with
+    in_first_plane, the second axis in the first joint's plane (a_z = 0, the mirrored branches)."""
     rotation = random_rotation(rng)  # canonical -> base
     origin = rng.normal(size=3) * scale
     knee_sign = (1 if rng.random() < 0.5 else -1) if mirrored_knee is None else (-1 if mirrored_knee else 1)
     canonical_axes = np.array([[1.0, 0, 0], [0, 1.0, 0], [0, knee_sign * 1.0, 0]])
     a = np.array([0.0, rng.normal() * scale, rng.normal() * 0.3 * scale])  # axis 2 (a_z offset)
+    if in_first_plane:
+        a[2] = 0.0
     b = a + np.array([rng.uniform(0.5, 1.0) * scale, rng.normal() * scale, rng.normal() * scale])
     f = b + np.array([rng.normal() * 0.3 * scale, rng.normal() * scale, -rng.uniform(0.5, 1.0) * scale])
     # points anywhere along their axes

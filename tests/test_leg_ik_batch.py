@@ -12,6 +12,8 @@ the hexapod and general-3R robots of the oracle tests (general 3R legs through t
 from __future__ import annotations
 
 import math
+import shutil
+import subprocess
 import sys
 import types
 from pathlib import Path
@@ -176,3 +178,51 @@ def test_a_skewed_leg_reaches_the_exact_tolerance_with_true_residuals_in_lanes(t
             true = np.linalg.norm(reference_foot(leg.axes, leg.points, leg.foot, angles) - target)
             assert residual[k, slot] <= 1e-12 and true <= 1e-12, (k, slot, residual[k, slot], true)
             assert abs(residual[k, slot] - true) <= 1e-14, (k, slot, residual[k, slot], true)
+
+
+CC = shutil.which("cc") or shutil.which("gcc")
+GENERATED = Path(__file__).resolve().parents[1] / "generated"
+# the Python extension's flags (src/parloco_gen/_build_ffi.py), the lane blocks everywhere
+EXTENSION_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O3", "-fno-math-errno",
+                   "-fno-trapping-math", "-DPARLOCO_TARGET_CLONES", "-DPARLOCO_WIDE_LANES=1"]
+
+
+@pytest.fixture(scope="module")
+def dump_drivers(tmp_path_factory):
+    """tests/c/leg_ik_batch_dump.c against generated/ built twice: the lane block on GCC's
+    vectors (PARLOCO_VECTOR4 1, where the compiler is GCC 9 or later) and in the C99 lane loops
+    (PARLOCO_VECTOR4 0, what clang and other compilers build)."""
+    if CC is None:
+        pytest.skip("no C compiler")
+    tmp = tmp_path_factory.mktemp("leg_dump")
+    sources = [str(GENERATED / "parloco_leg.c"), str(GENERATED / "parloco_common.c"),
+               str(GENERATED / "parloco_roots.c"), str(Path(__file__).resolve().parent / "c" / "leg_ik_batch_dump.c")]
+    drivers = {}
+    for vectors in (1, 0):
+        drivers[vectors] = tmp / f"dump_{vectors}"
+        subprocess.run([CC, *EXTENSION_FLAGS, f"-DPARLOCO_VECTOR4={vectors}", f"-I{GENERATED}", *sources, "-lm",
+                        "-o", str(drivers[vectors])], check=True)
+    return drivers
+
+
+@pytest.mark.parametrize("name", list(erd.URDFS))
+def test_vector_and_c99_lane_blocks_agree_bit_for_bit(name, dump_drivers):
+    """The lane block on GCC's vectors and its C99 fallback (the same operations) give the same
+    bits, each equal to its single calls, on every leg of every quadruped of example-robot-data
+    (Go1, ANYmal C and Solo12 mirror the first-joint branches, HyQ takes eight atan2; ANYmal's
+    and HyQ's legs take the Newton steps), with the bad items of _targets and a partial block."""
+    robot = _robot(name)
+    rng = np.random.default_rng(sum(map(ord, name)) + 1)
+    for leg in robot.legs:
+        if leg.structure != RPRR:
+            continue
+        feet = _targets(robot, leg, rng, count=4 * 40 + 3)
+        numbers = np.concatenate([leg._poe, leg._rprr, leg._c_limits])
+        text = " ".join(repr(float(v)) for v in numbers) + f"\n{len(feet)}\n" + "\n".join(
+            " ".join(repr(float(v)) for v in foot) for foot in feet) + "\n"
+        outputs = {vectors: subprocess.run([str(driver)], input=text, capture_output=True, text=True,
+                                           check=True).stdout.splitlines()
+                   for vectors, driver in dump_drivers.items()}
+        assert len(outputs[1]) == 2 * len(feet)
+        assert outputs[1] == outputs[0], (name, leg.index)
+        assert outputs[1][:len(feet)] == outputs[1][len(feet):], (name, leg.index)  # batch == single calls

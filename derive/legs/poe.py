@@ -15,6 +15,8 @@ Python Robot calls) and with one robot's numbers folded in (a robot's own C fold
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import sympy as sp
 
 # The model: axes w_i, points q_i (rows i = 1, 2, 3), the foot's home position p0.
@@ -195,6 +197,9 @@ def newton_lane_specs(specs):
     check and Newton steps of the batched R-perp-R-par-R inverse kinematics, PARLOCO_LANES
     targets at once, each lane the scalar kernel's operations (so the single call's bits)."""
     wanted = ("_foot_from_trig", "_foot_and_jacobian_from_trig", "_solve_terms")
-    return tuple(spec.in_lanes(tuple(a.name for a in spec.inputs if a.name != "poe")
-                               + tuple(o.name for o in spec.outputs))
-                 for spec in specs if spec.name.endswith(wanted))
+    lanes = (spec.in_lanes(tuple(a.name for a in spec.inputs if a.name != "poe")
+                           + tuple(o.name for o in spec.outputs))
+             for spec in specs if spec.name.endswith(wanted))
+    # the lane block's residual also on GCC's vectors (_v4, templates/_macros.jinja)
+    return tuple(replace(spec, tags=spec.tags + ("vector4",)) if spec.name.endswith("_foot_from_trig_lanes") else spec
+                 for spec in lanes)

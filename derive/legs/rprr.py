@@ -38,6 +38,8 @@ its canonical model in closed form (symbolic_canonical_model, derive/robots/stri
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import sympy as sp
 
 # Canonical model: R_c (rows x, y, z of the canonical frame in the base frame), o_c, the
@@ -322,10 +324,13 @@ def rprr_lane_specs(prefix: str, substitute=None):
     """rprr_specs as lane kernels (``<name>_lanes``) for the batched inverse kinematics:
     PARLOCO_LANES targets of one leg per call, every input but the model per lane. The
     expressions are rprr_specs', so a batch item gets the single call's bits."""
-    return tuple(spec.in_lanes(tuple(a.name for a in spec.inputs if a.name != "model")
-                               + tuple(o.name for o in spec.outputs))
-                 for spec in rprr_specs(prefix, substitute)
-                 if not spec.name.endswith("_mirror_sums"))  # numbers per leg, not per lane
+    lanes = (spec.in_lanes(tuple(a.name for a in spec.inputs if a.name != "model")
+                           + tuple(o.name for o in spec.outputs))
+             for spec in rprr_specs(prefix, substitute)
+             if not spec.name.endswith("_mirror_sums"))  # numbers per leg, not per lane
+    # the lane block's kernels also on GCC's vectors (_v4, templates/_macros.jinja), not the Newton step's
+    return tuple(spec if spec.name.endswith("_ideal_step_terms_lanes") else replace(spec, tags=spec.tags + ("vector4",))
+                 for spec in lanes)
 
 
 # ---------------------------------------------------------------------------------------
