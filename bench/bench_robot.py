@@ -50,7 +50,7 @@ def _random_joints(robot, rng, n):
 
 
 # The folder Makefile's optimisation, and the Python extension's (src/parloco_gen/_build_ffi.py)
-BUILDS = {"O2": ["-O2"], "ext": ["-O3", "-fno-math-errno", "-fno-trapping-math", "-DPARLOCO_TARGET_CLONES"]}
+BUILDS = {"O2": ["-O2"], "ext": ["-O3", "-fno-math-errno", "-fno-trapping-math", "-Wno-psabi", "-DPARLOCO_TARGET_CLONES"]}
 
 
 def c_loop(robot, name, base_feet):

@@ -205,7 +205,11 @@ static PARLOCO_KERNEL_INLINE void parloco_atan2_lanes(size_t n, const double *PA
  * __builtin_convertvector) on x86-64 or AArch64 (SIMD registers for doubles), optimising (at
  * -O0 nothing is kept in registers anyway); clang, the Intel compiler and other targets take
  * the plain C99 lane loops, and so does a build that sets PARLOCO_VECTOR4 0
- * (tests/test_leg_ik_batch.py does, to check that both give the same bits). */
+ * (tests/test_leg_ik_batch.py does, to check that both give the same bits). Stack: the leg IK
+ * block's AVX2 clone takes 6.4 KB (GCC 12, -O3); the Python extension's baseline (SSE2) clone,
+ * which splits every vector into two registers, spills to 13.5 KB. That clone runs only on
+ * x86-64 CPUs without AVX2, inside Python; a robot folder built without target clones runs the
+ * lane block only where AVX is on (PARLOCO_WIDE_LANES), as the AVX2 clone does. */
 #ifndef PARLOCO_VECTOR4
 #if defined(__GNUC__) && __GNUC__ >= 9 && !defined(__clang__) && !defined(__INTEL_COMPILER) && !defined(__cplusplus) \
     && (defined(__x86_64__) || defined(__aarch64__)) && defined(__OPTIMIZE__)

@@ -21,7 +21,11 @@ PYTHON_CALLS = Path(__file__).resolve().parent / "_python_calls.h"  # and _pytho
 # result: no code here reads errno or the FP exception flags (tests compare the batch and
 # single-call paths bit for bit). Measured with make bench: 135 -> 83 ns per batched IK.
 # (bench/bench_python_overhead.py builds its C timing loop with the same flags.)
-EXTRA_COMPILE_ARGS = ["-std=c99", "-O3", "-fno-math-errno", "-fno-trapping-math"]
+# -Wno-psabi: GCC notes once per file that "the ABI for passing parameters with 32-byte
+# alignment has changed in GCC 4.6" when a target clone uses 4-double vectors; they pass only
+# between inlined functions (parloco_common.h, PARLOCO_VECTOR4), so the note is noise in a
+# user's build log. No warning is silenced by it: it is a note, and -Werror passes without it.
+EXTRA_COMPILE_ARGS = ["-std=c99", "-O3", "-fno-math-errno", "-fno-trapping-math", "-Wno-psabi"]
 # GCC's target_clones builds the batch loops for AVX2 too, chosen at load time, so the
 # extension stays portable across x86-64 machines (parloco_common.h).
 DEFINE_MACROS = [("PARLOCO_TARGET_CLONES", "1")] if (
