@@ -1120,14 +1120,21 @@ static void general_sweep(const poly_t *P, approx_t *Z, int n)
     }
 }
 
-/* One sweep of the conjugate-symmetric iteration: reals, then pairs. */
-static void symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc)
+/* One sweep of the conjugate-symmetric iteration over the active reals of X, then the active
+ * pair representatives of Y, two at a time (their evaluations independent and interleaved;
+ * x_i is updated before S_j uses it: Gauss-Seidel).  sums != 0: Aberth's update with the sums
+ * S_i; sums == 0: plain Newton (the warm start's phase, newton_from), each approximation on
+ * its own: the same update with S = 0, whose z - N/(1 - N S) divides by exactly 1, and the
+ * same stopping rules and error estimates.  Returns 0 when, in Newton mode, a pair
+ * representative fell onto or across the real axis (the real count may have changed: only
+ * Aberth's iteration can settle that; the sweep stops there), else 1. */
+static int symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc, int sums)
 {
     const int n = P->n;
     int i = 0, j;
     for (;;) {
         eval_t A, B;
-        double s, d, S2[2];
+        double d, S2[2] = {0.0, 0.0};
         while (i < nr && X->conv[i])
             ++i;
         if (i >= nr)
@@ -1138,27 +1145,30 @@ static void symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, i
         eval_prep(P, X->re[i], 0.0, &A);
         if (j >= nr) {
             rhorner1(n, &A);
-            s = xsum(X, nr, Y, nc, i, -1);
-            (void)real_update(P, X, i, &A, s);
+            (void)real_update(P, X, i, &A, sums ? xsum(X, nr, Y, nc, i, -1) : 0.0);
             break;
         }
         eval_prep(P, X->re[j], 0.0, &B);
         rhorner2(n, &A, &B);
-        xsum2(X, nr, Y, nc, i, j, S2);
-        d = X->re[i] - X->re[j];
-        if (fabs(d) > 1e-300)
-            S2[0] += 1.0 / d;
+        if (sums) {
+            xsum2(X, nr, Y, nc, i, j, S2);
+            d = X->re[i] - X->re[j];
+            if (fabs(d) > 1e-300)
+                S2[0] += 1.0 / d;
+        }
         (void)real_update(P, X, i, &A, S2[0]);
-        d = X->re[j] - X->re[i];
-        if (fabs(d) > 1e-300)
-            S2[1] += 1.0 / d;
+        if (sums) {
+            d = X->re[j] - X->re[i];
+            if (fabs(d) > 1e-300)
+                S2[1] += 1.0 / d;
+        }
         (void)real_update(P, X, j, &B, S2[1]);
         i = j + 1;
     }
     i = 0;
     for (;;) {
         eval_t A, B;
-        double Sr, Si, S4[4];
+        double Sr = 0.0, Si = 0.0, S4[4] = {0.0, 0.0, 0.0, 0.0};
         while (i < nc && Y->conv[i])
             ++i;
         if (i >= nc)
@@ -1169,19 +1179,26 @@ static void symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, i
         eval_prep(P, Y->re[i], Y->im[i], &A);
         if (j >= nc) {
             horner1(n, &A);
-            ysum(X, nr, Y, nc, i, -1, &Sr, &Si);
+            if (sums)
+                ysum(X, nr, Y, nc, i, -1, &Sr, &Si);
             (void)aberth_update(P, Y, i, &A, Sr, Si, 1);
-            break;
+            return sums || !Y->sym[i];
         }
         eval_prep(P, Y->re[j], Y->im[j], &B);
         horner2(n, &A, &B);
-        ysum2(X, nr, Y, nc, i, j, S4);
-        ysum_cross(Y, i, j, &S4[0], &S4[1]);
+        if (sums) {
+            ysum2(X, nr, Y, nc, i, j, S4);
+            ysum_cross(Y, i, j, &S4[0], &S4[1]);
+        }
         (void)aberth_update(P, Y, i, &A, S4[0], S4[1], 1);
-        ysum_cross(Y, j, i, &S4[2], &S4[3]);
+        if (sums)
+            ysum_cross(Y, j, i, &S4[2], &S4[3]);
         (void)aberth_update(P, Y, j, &B, S4[2], S4[3], 1);
+        if (!sums && (Y->sym[i] || Y->sym[j]))
+            return 0;
         i = j + 1;
     }
+    return 1;
 }
 
 static int count_active(const approx_t *Z, int m)
@@ -1281,7 +1298,7 @@ static int aberth_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc
             break;
         if ((it >= SYM_SWEEPS_MIN && 4 * act <= n) || it >= SYM_SWEEPS_MAX)
             break;
-        symmetric_sweep(P, X, nr, Y, nc);
+        (void)symmetric_sweep(P, X, nr, Y, nc, 1);
         split_fallen_pairs(P, X, &nr, Y, &nc);
         ++it;
     }
@@ -1375,63 +1392,6 @@ static int warm_start(const poly_t *P, int m, const double *sre, const double *s
 /* ------------------------------------------------------------------------ */
 /* warm start: Newton alone, certified                                      */
 
-/* One sweep of plain Newton (the Aberth update without the sums: each approximation on its
- * own) over the active reals of X and pair representatives of Y, two at a time (independent
- * evaluations, interleaved).  The stopping rules and error estimates are those of the Aberth
- * updates.  Returns 0 when a pair representative fell onto or across the real axis (the
- * real count may have changed: only Aberth's iteration can settle that), else 1. */
-static int newton_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc)
-{
-    const int n = P->n;
-    int i = 0, j;
-    for (;;) {
-        eval_t A, B;
-        while (i < nr && X->conv[i])
-            ++i;
-        if (i >= nr)
-            break;
-        j = i + 1;
-        while (j < nr && X->conv[j])
-            ++j;
-        eval_prep(P, X->re[i], 0.0, &A);
-        if (j >= nr) {
-            rhorner1(n, &A);
-            (void)real_update(P, X, i, &A, 0.0);
-            break;
-        }
-        eval_prep(P, X->re[j], 0.0, &B);
-        rhorner2(n, &A, &B);
-        (void)real_update(P, X, i, &A, 0.0);
-        (void)real_update(P, X, j, &B, 0.0);
-        i = j + 1;
-    }
-    i = 0;
-    for (;;) {
-        eval_t A, B;
-        while (i < nc && Y->conv[i])
-            ++i;
-        if (i >= nc)
-            break;
-        j = i + 1;
-        while (j < nc && Y->conv[j])
-            ++j;
-        eval_prep(P, Y->re[i], Y->im[i], &A);
-        if (j >= nc) {
-            horner1(n, &A);
-            (void)aberth_update(P, Y, i, &A, 0.0, 0.0, 1);
-            return !Y->sym[i];
-        }
-        eval_prep(P, Y->re[j], Y->im[j], &B);
-        horner2(n, &A, &B);
-        (void)aberth_update(P, Y, i, &A, 0.0, 0.0, 1);
-        (void)aberth_update(P, Y, j, &B, 0.0, 0.0, 1);
-        if (Y->sym[i] || Y->sym[j])
-            return 0;
-        i = j + 1;
-    }
-    return 1;
-}
-
 /* Inclusion radius of a converged approximation, in units of its error estimate err:
  * err >= |p(z0)/p'(z0)| at the point z0 of the stopping sweep (|p| plus its rounding
  * bound), a disc of radius n |p(z0)/p'(z0)| around z0 holds a root (the Newton inclusion
@@ -1500,7 +1460,7 @@ PARLOCO_NOINLINE static int newton_from(const poly_t *P, approx_t *X, int nr, ap
     }
     while (it < WARM_NEWTON_SWEEPS && count_active(X, nr) + count_active(Y, nc) > 0) {
         ++it;
-        if (!newton_sweep(P, X, nr, Y, nc)) {
+        if (!symmetric_sweep(P, X, nr, Y, nc, 0)) { /* plain Newton */
             *sweeps = it;
             return 0;
         }
