@@ -1485,7 +1485,7 @@ static void fk_consider_known(fk_context *c, const double closed_form[9], const 
     if (c->have_sides) {
         for (leg = 0; leg < 3; ++leg) {
             const int next = (leg + 1) % 3;
-            const double error = fabs(fk_distance(feet + 3 * leg, feet + 3 * next) - fk_side(c, leg, next));
+            const double error = fabs(fk_distance(feet + 3 * leg, feet + 3 * next) - c->sides[leg]); /* d12, d23, d31 */
             residual = (error > residual || error != error) ? error : residual;
         }
     }
@@ -1728,16 +1728,23 @@ static void fk_loops(const double circles[27], const double sides[3], double shi
     parloco_fk_loop_coefficients(circles + 18, first, sides[2], q + 18, a + 18);
 }
 
-/* One loop equation (Eq. 2.16) at (cos, sin) of theta_i and theta_j, and (when d_i is not
- * NULL) its partial derivatives in theta_i and theta_j. */
-static double fk_loop(const double q[9], double ci, double si, double cj, double sj, double *d_i, double *d_j)
+/* One loop equation (Eq. 2.16) at (cos, sin) of theta_i and theta_j. */
+static inline double fk_loop(const double q[9], double ci, double si, double cj, double sj)
 {
-    if (d_i != NULL) {
-        *d_i = -si * (q[0] * cj + q[1] * sj + q[4]) + ci * (q[2] * cj + q[3] * sj + q[5]);
-        *d_j = ci * (-q[0] * sj + q[1] * cj) + si * (-q[2] * sj + q[3] * cj) - q[6] * sj + q[7] * cj;
-    }
     return q[0] * ci * cj + q[1] * ci * sj + q[2] * si * cj + q[3] * si * sj + q[4] * ci + q[5] * si
          + q[6] * cj + q[7] * sj + q[8];
+}
+
+/* The same with its partial derivatives in theta_i and theta_j. Two small functions, not one
+ * with optional outputs, and inline: gcc -O2 then inlines them (callgrind on
+ * bench/bench_strider_fk.py's path: fk_loops_at 3.03k -> 2.49k instructions per warm solve),
+ * the same arithmetic bit for bit. */
+static inline double fk_loop_partials(const double q[9], double ci, double si, double cj, double sj, double *d_i,
+                                      double *d_j)
+{
+    *d_i = -si * (q[0] * cj + q[1] * sj + q[4]) + ci * (q[2] * cj + q[3] * sj + q[5]);
+    *d_j = ci * (-q[0] * sj + q[1] * cj) + si * (-q[2] * sj + q[3] * cj) - q[6] * sj + q[7] * cj;
+    return fk_loop(q, ci, si, cj, sj);
 }
 
 /* max |E_k| of the three loop equations at angles given by their cos, sin (trig = c1, s1, c2,
@@ -1748,13 +1755,13 @@ static double fk_loops_at(const double q[27], const double trig[6], double e[3],
     double size;
     if (J != NULL) { /* (written out: E_k and its two partials, no loop bookkeeping) */
         J[0][2] = J[1][0] = J[2][1] = 0.0;
-        e[0] = fk_loop(q, c1, s1, c2, s2, &J[0][0], &J[0][1]);
-        e[1] = fk_loop(q + 9, c2, s2, c3, s3, &J[1][1], &J[1][2]);
-        e[2] = fk_loop(q + 18, c3, s3, c1, s1, &J[2][2], &J[2][0]);
+        e[0] = fk_loop_partials(q, c1, s1, c2, s2, &J[0][0], &J[0][1]);
+        e[1] = fk_loop_partials(q + 9, c2, s2, c3, s3, &J[1][1], &J[1][2]);
+        e[2] = fk_loop_partials(q + 18, c3, s3, c1, s1, &J[2][2], &J[2][0]);
     } else {
-        e[0] = fk_loop(q, c1, s1, c2, s2, NULL, NULL);
-        e[1] = fk_loop(q + 9, c2, s2, c3, s3, NULL, NULL);
-        e[2] = fk_loop(q + 18, c3, s3, c1, s1, NULL, NULL);
+        e[0] = fk_loop(q, c1, s1, c2, s2);
+        e[1] = fk_loop(q + 9, c2, s2, c3, s3);
+        e[2] = fk_loop(q + 18, c3, s3, c1, s1);
     }
     size = fabs(e[0]);
     size = fabs(e[1]) > size ? fabs(e[1]) : size;
@@ -2046,14 +2053,32 @@ static int fk_222_near_real_upper(const double re[16], const double im[16], int 
     return !fk_222_real(re, im, r) && im[r] > 0.0 && im[r] <= FK_NEAR_REAL * (1.0 + fabs(re[r]));
 }
 
+/* The roots that the cluster tests below can count: |Im t| <= 2 FK_NEAR_REAL (1 + |Re t|), a
+ * superset of those within FK_CLUSTER (or a window no wider) of a (near-)real root r and within
+ * FK_NEAR_REAL (1 + |Re t_r|) of the real axis (1 + |Re t_r| <= (1 + |Re t|) / (1 - FK_CLUSTER)):
+ * the tests run over these near[0..n_near - 1] (in index order) instead of all 16 roots, with
+ * the same outcome (callgrind on bench/bench_strider_fk.py's path: 7 of the 16 roots, fk_222's own
+ * instructions 2.82k -> 1.91k per warm solve). */
+static int fk_222_near_axis(const double re[16], const double im[16], int roots, int near[16])
+{
+    int r, n_near = 0;
+    for (r = 0; r < roots; ++r) {
+        if (fabs(im[r]) <= 2.0 * FK_NEAR_REAL * (1.0 + fabs(re[r]))) {
+            near[n_near++] = r;
+        }
+    }
+    return n_near;
+}
+
 /* The span of root r's cluster: the largest gap to a (near-)real root within FK_CLUSTER of it,
  * or its own |Im t| when larger; 0 for an isolated root (no spread starts then). */
-static double fk_222_cluster_span(const double re[16], const double im[16], int roots, int r)
+static double fk_222_cluster_span(const double re[16], const double im[16], const int near[16], int n_near, int r)
 {
     const double scale_t = 1.0 + fabs(re[r]);
     double span = 0.0;
-    int other;
-    for (other = 0; other < roots; ++other) {
+    int i;
+    for (i = 0; i < n_near; ++i) {
+        const int other = near[i];
         const double gap = fabs(re[other] - re[r]);
         if (other != r && gap <= FK_CLUSTER * scale_t && fabs(im[other]) <= FK_NEAR_REAL * scale_t) {
             span = gap > span ? gap : span;
@@ -2070,14 +2095,14 @@ static double fk_222_cluster_span(const double re[16], const double im[16], int 
  * holds the parameter of the first solutions, extended here to all c->count of them (each
  * solution's tan once per solve; a better copy that replaces a stored solution agrees with it
  * to FK_DUPLICATE). */
-static int fk_222_cluster_found(const fk_context *c, const double re[16], const double im[16], int roots,
-                                int r, double window, int first_unsensed, double shift, double solution_t[],
-                                int *n_t)
+static int fk_222_cluster_found(const fk_context *c, const double re[16], const double im[16], const int near[16],
+                                int n_near, int r, double window, int first_unsensed, double shift,
+                                double solution_t[], int *n_t)
 {
     const double scale_t = 1.0 + fabs(re[r]);
     int members = 0, found = 0, k;
-    for (k = 0; k < roots; ++k) {
-        members += fabs(re[k] - re[r]) <= window && fabs(im[k]) <= FK_NEAR_REAL * scale_t;
+    for (k = 0; k < n_near; ++k) {
+        members += fabs(re[near[k]] - re[r]) <= window && fabs(im[near[k]]) <= FK_NEAR_REAL * scale_t;
     }
     for (; *n_t < c->count; ++*n_t) { /* joints are wrapped: tan(theta / 2) has period 2 pi */
         solution_t[*n_t] = tan(0.5 * (c->joints[9 * *n_t + first_unsensed] - shift));
@@ -2092,7 +2117,7 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
 {
     double q[27], circles[27], coefficients[17], re[16], im[16], start_re[16], start_im[16], solution_t[FK_MAX],
            shift = 0.0, scale = 0.0;
-    int k, r, roots = 0, status, n_t = 0, warm;
+    int near[16], k, i, r, roots = 0, n_near, status, n_t = 0, warm;
     for (k = 0; k < 3; ++k) {
         scale = c->sides[k] * c->sides[k] > scale ? c->sides[k] * c->sides[k] : scale;
     }
@@ -2130,9 +2155,11 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
         return PARLOCO_SINGULAR;
     }
     *n_total = roots;
+    n_near = fk_222_near_axis(re, im, roots, near); /* (every real and near-real root among them) */
     /* first every real root, and both ends of each pair near the real axis (two close real roots
        that rounding turned into a complex pair): Newton from each, the loop equations decide */
-    for (r = 0; r < roots; ++r) {
+    for (i = 0; i < n_near; ++i) {
+        r = near[i];
         if (fk_222_real(re, im, r)) {
             fk_222_start(c, q, circles, unsensed, shift, scale, re[r]);
         } else if (fk_222_near_real_upper(re, im, r)) {
@@ -2143,16 +2170,17 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
     /* then each cluster of roots not yet accounted for (a near-cusp: the coefficients' rounding
        moves clustered roots by far more than their spacing, and Newton from each may find the
        same solution): starts spread over 1, 2 and 4 times the cluster's span on either side */
-    for (r = 0; r < roots; ++r) {
+    for (i = 0; i < n_near; ++i) {
         const double offsets[6] = {-1.0, 1.0, -2.0, 2.0, -4.0, 4.0};
         double span;
+        r = near[i];
         if (!fk_222_real(re, im, r) && !fk_222_near_real_upper(re, im, r)) {
             continue; /* complex (and each near-real pair is started from its upper member) */
         }
-        span = fk_222_cluster_span(re, im, roots, r);
+        span = fk_222_cluster_span(re, im, near, n_near, r);
         if (!(span > 0.0)
-            || fk_222_cluster_found(c, re, im, roots, r, span * (1.0 + 1e-3), unsensed[0], shift, solution_t,
-                                    &n_t)) {
+            || fk_222_cluster_found(c, re, im, near, n_near, r, span * (1.0 + 1e-3), unsensed[0], shift,
+                                    solution_t, &n_t)) {
             continue; /* an isolated root, or a cluster whose solutions are all found */
         }
         for (k = 0; k < 6; ++k) {
