@@ -1796,10 +1796,12 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
     }
     /* dynamic range beyond double precision: the scaled coefficients (max in
        [0.5, 1)) are subnormal, the rounding-error bounds underflow and the
-       stopping rule is meaningless.  Still solved, but reported. */
-    for (k = 0; k <= d; ++k)
-        if (P.a[k] != 0.0 && fabs(P.a[k]) < DBL_MIN / DBL_EPSILON)
-            status = PARLOCO_NO_CONVERGENCE;
+       stopping rule is meaningless.  Still solved, but reported.  (Counted
+       without a branch per coefficient, as the checks below.) */
+    for (k = 0, nz = 0; k <= d; ++k)
+        nz += P.a[k] != 0.0 && fabs(P.a[k]) < DBL_MIN / DBL_EPSILON;
+    if (nz > 0)
+        status = PARLOCO_NO_CONVERGENCE;
     for (k = d + 1; k <= NMAX; ++k) /* (defined everywhere: gcc -O1 -Wmaybe-uninitialized) */
         P.a[k] = 0.0;
     /* exact zero roots are deflated (P.a[d] != 0 ends the loop) */
@@ -1808,7 +1810,7 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
         ++nz;
     n = d - nz;
     P.n = n;
-    for (k = 0; k <= n; ++k)
+    for (k = 0; nz > 0 && k <= n; ++k)
         P.a[k] = P.a[k + nz];
     gam = 2.0 * (double)(n > 0 ? n : 1) * DBL_EPSILON; /* 4 n u */
     for (k = 0; k <= n; ++k) {
@@ -1837,14 +1839,16 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
             consistent = vieta_ok(&P, &Z, n);
         }
 #endif
-        for (k = 0; k < n; ++k)
-            if (!Z.conv[k])
+        {
+            int unsound = !consistent; /* (the check of the roots returned, computed once) */
+            double finite = 0.0;
+            for (k = 0; k < n; ++k) {
+                unsound += !Z.conv[k];
+                finite += Z.re[k] * 0.0 + Z.im[k] * 0.0; /* NaN for an inf or NaN */
+            }
+            if (unsound > 0 || finite != 0.0)
                 status = PARLOCO_NO_CONVERGENCE;
-        if (!consistent) /* (the check of the roots returned, computed once) */
-            status = PARLOCO_NO_CONVERGENCE;
-        for (k = 0; k < n; ++k)
-            if (!is_finite2(Z.re[k], Z.im[k]))
-                status = PARLOCO_NO_CONVERGENCE;
+        }
     }
     for (k = n; k < d; ++k) {
         Z.re[k] = 0.0;
@@ -1856,11 +1860,11 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
     for (k = 0; k < d; ++k) {
         roots_re[k] = Z.re[k];
         roots_im[k] = Z.im[k];
-        if (root_error != NULL)
-            root_error[k] = Z.err[k];
-        if (converged != NULL)
-            converged[k] = Z.conv[k];
     }
+    for (k = 0; root_error != NULL && k < d; ++k)
+        root_error[k] = Z.err[k];
+    for (k = 0; converged != NULL && k < d; ++k)
+        converged[k] = Z.conv[k];
     *n_roots = d;
     if (iterations != NULL)
         *iterations = iters;
