@@ -1127,8 +1127,11 @@ static void general_sweep(const poly_t *P, approx_t *Z, int n)
  * its own: the same update with S = 0, whose z - N/(1 - N S) divides by exactly 1, and the
  * same stopping rules and error estimates.  Returns 0 when, in Newton mode, a pair
  * representative fell onto or across the real axis (the real count may have changed: only
- * Aberth's iteration can settle that; the sweep stops there), else 1. */
-static int symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc, int sums)
+ * Aberth's iteration can settle that; the sweep stops there), else 1.  Always inlined, so that
+ * each of its two callers gets it with `sums` a constant (as a shared function the flag cost the
+ * cold Table 3.4 solve 0.45k and the warm one 0.26k instructions, callgrind -O2; worst stack
+ * unchanged, make cross). */
+static PARLOCO_KERNEL_INLINE int symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc, int sums)
 {
     const int n = P->n;
     int i = 0, j;
