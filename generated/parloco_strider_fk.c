@@ -1604,8 +1604,12 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
             trig[2 + j] = branch[b][j];
         }
         solved[0] = 2.0 * atan(t);
-        solved[1] = parloco_atan2(trig[3], trig[2]);
-        solved[2] = parloco_atan2(trig[5], trig[4]);
+        { /* theta2, theta3 in the two lanes of one kernel pass, parloco_atan2 bit for bit (the
+             extension's -O3 vectorises it: 0.3k instructions fewer per warm solve, callgrind;
+             -O2 does not, and counts the same as two calls) */
+            const double lane_y[2] = {trig[3], trig[5]}, lane_x[2] = {trig[2], trig[4]};
+            parloco_atan2_lanes(2, lane_y, lane_x, solved + 1);
+        }
         closure = fk_newton(q, solved, trig, 4.0 * DBL_EPSILON * scale);
         if (!(closure <= FK_NEAR_DOUBLE * (1.0 + scale))) {
             continue; /* not a real solution (a complex pair near the real axis) */
