@@ -1550,9 +1550,9 @@ PARLOCO_NOINLINE static int fk_222_setup(const fk_context *c, const int unsensed
  * three loop equations, and fk_consider_known for each start that closes them, with the feet
  * on the circles at Newton's cos, sin (callgrind on bench/bench_strider_fk.py's path: 2,085
  * instructions per candidate in fk_consider_known with the feet from each leg's chain, 950
- * with them from the circles; 3,736 per start in all before, 2,560 now). Not inlined: its
- * locals stay out of fk_222's frame, which is on the deepest stack path (fk_222 -> root
- * finder). */
+ * with them from the circles; 3,736 per start in all before, 2,560 then, 2,480 with the loop
+ * equations inlined; gcc -O2). Not inlined: its locals stay out of fk_222's frame, which is on
+ * the deepest stack path (fk_222 -> root finder). */
 PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], const double circles[27],
                                           const int unsensed[3], double shift, double scale, double t)
 {

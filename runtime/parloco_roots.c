@@ -79,8 +79,9 @@
  *     a real root through t = infinity, which reorders the roots, and a pair
  *     event near step 244), 0 of 78 and 1 of 38 on
  *     test_warm_start_along_a_trajectory_gives_the_cold_solutions' two legs;
- *     the root finder went from 19.0k to 14.8k instructions per warm solve
- *     (plus 1.5k for the prediction; callgrind, gcc -O2).
+ *     the root finder went from 19.0k to 14.8k instructions per warm solve,
+ *     14.4k since its status checks count without a branch per item (plus
+ *     1.6k for the prediction; callgrind, gcc -O2).
  * Warm-start variants measured on that path, not taken:
  *   - plain Newton from the previous step's roots (no extrapolation): 4-6 sweeps (the roots move
  *     by up to 5e-3 relative per step: 18.38 -> 18.47), Newton's result taken at 409 of 499 steps;
