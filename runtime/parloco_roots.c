@@ -95,7 +95,11 @@
  *     Newton's result taken at 485 and the root finder only 5% cheaper over the path (7.10M against
  *     7.46M instructions): not worth a third stored set of roots in the callers' warm state;
  *   - the prediction's pairs extrapolated once and mirrored (instead of both members): no cheaper
- *     (the test for an exact pair costs what the second extrapolation saves).
+ *     (the test for an exact pair costs what the second extrapolation saves);
+ *   - the Newton sweep's evaluations four at a time (the sweep has no sums, so nothing orders
+ *     them): a four-lane complex Horner took 390-440 ns against 280-325 ns for two horner2
+ *     calls (gcc -O2 and the extension's flags, degree 16, alternated loops; the lanes spill),
+ *     and a four-lane real one 355 ns against 145 ns at -O2 (110 against 155 with the flags).
  *
  * Complex numbers are pairs of doubles.  Divisions use a conj(b)/|b|^2 fast
  * path when |b|^2 is safely representable and Smith's algorithm (R. L. Smith,
