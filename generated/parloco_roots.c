@@ -79,8 +79,9 @@
  *     a real root through t = infinity, which reorders the roots, and a pair
  *     event near step 244), 0 of 78 and 1 of 38 on
  *     test_warm_start_along_a_trajectory_gives_the_cold_solutions' two legs;
- *     the root finder went from 19.0k to 14.8k instructions per warm solve
- *     (plus 1.5k for the prediction; callgrind, gcc -O2).
+ *     the root finder went from 19.0k to 14.8k instructions per warm solve,
+ *     14.4k since its status checks count without a branch per item (plus
+ *     1.6k for the prediction; callgrind, gcc -O2).
  * Warm-start variants measured on that path, not taken:
  *   - plain Newton from the previous step's roots (no extrapolation): 4-6 sweeps (the roots move
  *     by up to 5e-3 relative per step: 18.38 -> 18.47), Newton's result taken at 409 of 499 steps;
@@ -94,7 +95,11 @@
  *     Newton's result taken at 485 and the root finder only 5% cheaper over the path (7.10M against
  *     7.46M instructions): not worth a third stored set of roots in the callers' warm state;
  *   - the prediction's pairs extrapolated once and mirrored (instead of both members): no cheaper
- *     (the test for an exact pair costs what the second extrapolation saves).
+ *     (the test for an exact pair costs what the second extrapolation saves);
+ *   - the Newton sweep's evaluations four at a time (the sweep has no sums, so nothing orders
+ *     them): a four-lane complex Horner took 390-440 ns against 280-325 ns for two horner2
+ *     calls (gcc -O2 and the extension's flags, degree 16, alternated loops; the lanes spill),
+ *     and a four-lane real one 355 ns against 145 ns at -O2 (110 against 155 with the flags).
  *
  * Complex numbers are pairs of doubles.  Divisions use a conj(b)/|b|^2 fast
  * path when |b|^2 is safely representable and Smith's algorithm (R. L. Smith,
@@ -1120,14 +1125,24 @@ static void general_sweep(const poly_t *P, approx_t *Z, int n)
     }
 }
 
-/* One sweep of the conjugate-symmetric iteration: reals, then pairs. */
-static void symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc)
+/* One sweep of the conjugate-symmetric iteration over the active reals of X, then the active
+ * pair representatives of Y, two at a time (their evaluations independent and interleaved;
+ * x_i is updated before S_j uses it: Gauss-Seidel).  sums != 0: Aberth's update with the sums
+ * S_i; sums == 0: plain Newton (the warm start's phase, newton_from), each approximation on
+ * its own: the same update with S = 0, whose z - N/(1 - N S) divides by exactly 1, and the
+ * same stopping rules and error estimates.  Returns 0 when, in Newton mode, a pair
+ * representative fell onto or across the real axis (the real count may have changed: only
+ * Aberth's iteration can settle that; the sweep stops there), else 1.  Always inlined, so that
+ * each of its two callers gets it with `sums` a constant (as a shared function the flag cost the
+ * cold Table 3.4 solve 0.45k and the warm one 0.26k instructions, callgrind -O2; worst stack
+ * unchanged, make cross). */
+static PARLOCO_KERNEL_INLINE int symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc, int sums)
 {
     const int n = P->n;
     int i = 0, j;
     for (;;) {
         eval_t A, B;
-        double s, d, S2[2];
+        double d, S2[2] = {0.0, 0.0};
         while (i < nr && X->conv[i])
             ++i;
         if (i >= nr)
@@ -1138,27 +1153,30 @@ static void symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, i
         eval_prep(P, X->re[i], 0.0, &A);
         if (j >= nr) {
             rhorner1(n, &A);
-            s = xsum(X, nr, Y, nc, i, -1);
-            (void)real_update(P, X, i, &A, s);
+            (void)real_update(P, X, i, &A, sums ? xsum(X, nr, Y, nc, i, -1) : 0.0);
             break;
         }
         eval_prep(P, X->re[j], 0.0, &B);
         rhorner2(n, &A, &B);
-        xsum2(X, nr, Y, nc, i, j, S2);
-        d = X->re[i] - X->re[j];
-        if (fabs(d) > 1e-300)
-            S2[0] += 1.0 / d;
+        if (sums) {
+            xsum2(X, nr, Y, nc, i, j, S2);
+            d = X->re[i] - X->re[j];
+            if (fabs(d) > 1e-300)
+                S2[0] += 1.0 / d;
+        }
         (void)real_update(P, X, i, &A, S2[0]);
-        d = X->re[j] - X->re[i];
-        if (fabs(d) > 1e-300)
-            S2[1] += 1.0 / d;
+        if (sums) {
+            d = X->re[j] - X->re[i];
+            if (fabs(d) > 1e-300)
+                S2[1] += 1.0 / d;
+        }
         (void)real_update(P, X, j, &B, S2[1]);
         i = j + 1;
     }
     i = 0;
     for (;;) {
         eval_t A, B;
-        double Sr, Si, S4[4];
+        double Sr = 0.0, Si = 0.0, S4[4] = {0.0, 0.0, 0.0, 0.0};
         while (i < nc && Y->conv[i])
             ++i;
         if (i >= nc)
@@ -1169,19 +1187,26 @@ static void symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, i
         eval_prep(P, Y->re[i], Y->im[i], &A);
         if (j >= nc) {
             horner1(n, &A);
-            ysum(X, nr, Y, nc, i, -1, &Sr, &Si);
+            if (sums)
+                ysum(X, nr, Y, nc, i, -1, &Sr, &Si);
             (void)aberth_update(P, Y, i, &A, Sr, Si, 1);
-            break;
+            return sums || !Y->sym[i];
         }
         eval_prep(P, Y->re[j], Y->im[j], &B);
         horner2(n, &A, &B);
-        ysum2(X, nr, Y, nc, i, j, S4);
-        ysum_cross(Y, i, j, &S4[0], &S4[1]);
+        if (sums) {
+            ysum2(X, nr, Y, nc, i, j, S4);
+            ysum_cross(Y, i, j, &S4[0], &S4[1]);
+        }
         (void)aberth_update(P, Y, i, &A, S4[0], S4[1], 1);
-        ysum_cross(Y, j, i, &S4[2], &S4[3]);
+        if (sums)
+            ysum_cross(Y, j, i, &S4[2], &S4[3]);
         (void)aberth_update(P, Y, j, &B, S4[2], S4[3], 1);
+        if (!sums && (Y->sym[i] || Y->sym[j]))
+            return 0;
         i = j + 1;
     }
+    return 1;
 }
 
 static int count_active(const approx_t *Z, int m)
@@ -1281,7 +1306,7 @@ static int aberth_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc
             break;
         if ((it >= SYM_SWEEPS_MIN && 4 * act <= n) || it >= SYM_SWEEPS_MAX)
             break;
-        symmetric_sweep(P, X, nr, Y, nc);
+        (void)symmetric_sweep(P, X, nr, Y, nc, 1);
         split_fallen_pairs(P, X, &nr, Y, &nc);
         ++it;
     }
@@ -1375,63 +1400,6 @@ static int warm_start(const poly_t *P, int m, const double *sre, const double *s
 /* ------------------------------------------------------------------------ */
 /* warm start: Newton alone, certified                                      */
 
-/* One sweep of plain Newton (the Aberth update without the sums: each approximation on its
- * own) over the active reals of X and pair representatives of Y, two at a time (independent
- * evaluations, interleaved).  The stopping rules and error estimates are those of the Aberth
- * updates.  Returns 0 when a pair representative fell onto or across the real axis (the
- * real count may have changed: only Aberth's iteration can settle that), else 1. */
-static int newton_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc)
-{
-    const int n = P->n;
-    int i = 0, j;
-    for (;;) {
-        eval_t A, B;
-        while (i < nr && X->conv[i])
-            ++i;
-        if (i >= nr)
-            break;
-        j = i + 1;
-        while (j < nr && X->conv[j])
-            ++j;
-        eval_prep(P, X->re[i], 0.0, &A);
-        if (j >= nr) {
-            rhorner1(n, &A);
-            (void)real_update(P, X, i, &A, 0.0);
-            break;
-        }
-        eval_prep(P, X->re[j], 0.0, &B);
-        rhorner2(n, &A, &B);
-        (void)real_update(P, X, i, &A, 0.0);
-        (void)real_update(P, X, j, &B, 0.0);
-        i = j + 1;
-    }
-    i = 0;
-    for (;;) {
-        eval_t A, B;
-        while (i < nc && Y->conv[i])
-            ++i;
-        if (i >= nc)
-            break;
-        j = i + 1;
-        while (j < nc && Y->conv[j])
-            ++j;
-        eval_prep(P, Y->re[i], Y->im[i], &A);
-        if (j >= nc) {
-            horner1(n, &A);
-            (void)aberth_update(P, Y, i, &A, 0.0, 0.0, 1);
-            return !Y->sym[i];
-        }
-        eval_prep(P, Y->re[j], Y->im[j], &B);
-        horner2(n, &A, &B);
-        (void)aberth_update(P, Y, i, &A, 0.0, 0.0, 1);
-        (void)aberth_update(P, Y, j, &B, 0.0, 0.0, 1);
-        if (Y->sym[i] || Y->sym[j])
-            return 0;
-        i = j + 1;
-    }
-    return 1;
-}
-
 /* Inclusion radius of a converged approximation, in units of its error estimate err:
  * err >= |p(z0)/p'(z0)| at the point z0 of the stopping sweep (|p| plus its rounding
  * bound), a disc of radius n |p(z0)/p'(z0)| around z0 holds a root (the Newton inclusion
@@ -1500,7 +1468,7 @@ PARLOCO_NOINLINE static int newton_from(const poly_t *P, approx_t *X, int nr, ap
     }
     while (it < WARM_NEWTON_SWEEPS && count_active(X, nr) + count_active(Y, nc) > 0) {
         ++it;
-        if (!newton_sweep(P, X, nr, Y, nc)) {
+        if (!symmetric_sweep(P, X, nr, Y, nc, 0)) { /* plain Newton */
             *sweeps = it;
             return 0;
         }
@@ -1836,10 +1804,12 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
     }
     /* dynamic range beyond double precision: the scaled coefficients (max in
        [0.5, 1)) are subnormal, the rounding-error bounds underflow and the
-       stopping rule is meaningless.  Still solved, but reported. */
-    for (k = 0; k <= d; ++k)
-        if (P.a[k] != 0.0 && fabs(P.a[k]) < DBL_MIN / DBL_EPSILON)
-            status = PARLOCO_NO_CONVERGENCE;
+       stopping rule is meaningless.  Still solved, but reported.  (Counted
+       without a branch per coefficient, as the checks below.) */
+    for (k = 0, nz = 0; k <= d; ++k)
+        nz += P.a[k] != 0.0 && fabs(P.a[k]) < DBL_MIN / DBL_EPSILON;
+    if (nz > 0)
+        status = PARLOCO_NO_CONVERGENCE;
     for (k = d + 1; k <= NMAX; ++k) /* (defined everywhere: gcc -O1 -Wmaybe-uninitialized) */
         P.a[k] = 0.0;
     /* exact zero roots are deflated (P.a[d] != 0 ends the loop) */
@@ -1848,7 +1818,7 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
         ++nz;
     n = d - nz;
     P.n = n;
-    for (k = 0; k <= n; ++k)
+    for (k = 0; nz > 0 && k <= n; ++k)
         P.a[k] = P.a[k + nz];
     gam = 2.0 * (double)(n > 0 ? n : 1) * DBL_EPSILON; /* 4 n u */
     for (k = 0; k <= n; ++k) {
@@ -1877,14 +1847,16 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
             consistent = vieta_ok(&P, &Z, n);
         }
 #endif
-        for (k = 0; k < n; ++k)
-            if (!Z.conv[k])
+        {
+            int unsound = !consistent; /* (the check of the roots returned, computed once) */
+            double finite = 0.0;
+            for (k = 0; k < n; ++k) {
+                unsound += !Z.conv[k];
+                finite += Z.re[k] * 0.0 + Z.im[k] * 0.0; /* NaN for an inf or NaN */
+            }
+            if (unsound > 0 || finite != 0.0)
                 status = PARLOCO_NO_CONVERGENCE;
-        if (!consistent) /* (the check of the roots returned, computed once) */
-            status = PARLOCO_NO_CONVERGENCE;
-        for (k = 0; k < n; ++k)
-            if (!is_finite2(Z.re[k], Z.im[k]))
-                status = PARLOCO_NO_CONVERGENCE;
+        }
     }
     for (k = n; k < d; ++k) {
         Z.re[k] = 0.0;
@@ -1896,11 +1868,11 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
     for (k = 0; k < d; ++k) {
         roots_re[k] = Z.re[k];
         roots_im[k] = Z.im[k];
-        if (root_error != NULL)
-            root_error[k] = Z.err[k];
-        if (converged != NULL)
-            converged[k] = Z.conv[k];
     }
+    for (k = 0; root_error != NULL && k < d; ++k)
+        root_error[k] = Z.err[k];
+    for (k = 0; converged != NULL && k < d; ++k)
+        converged[k] = Z.conv[k];
     *n_roots = d;
     if (iterations != NULL)
         *iterations = iters;
