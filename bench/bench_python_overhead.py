@@ -12,8 +12,11 @@ listed with their Python time only. The shared host's speed swings 1.5-2x betwee
 every row is timed in ROUNDS rounds, each round going once through all rows (Python, then its C
 loop), and each row keeps its best Python and its best C time; every round starts with a fixed
 reference loop (pure Python) whose time is printed, so a reader sees how fast the host was in
-each round. Nothing is asserted (speed is not a unit test). Batches: BATCH items (see there). Arguments: only the rows whose name contains one of
-them (e.g. ``bench/bench_python_overhead.py impass.phi``).
+each round. Results whose fields are decoded when first read also get rows timing the call
+with every field read ("+ read all", and the fields a controller reads), against the same C
+entry point and budget: what a user who reads the result pays. Nothing is asserted (speed is
+not a unit test). Batches: BATCH items (see there). Arguments: only the rows whose name
+contains one of them (e.g. ``bench/bench_python_overhead.py impass.phi``).
 """
 from __future__ import annotations
 
@@ -60,9 +63,26 @@ WHY_MISSES = {
                                  "its allocation and its (outputs, k) slot; the fields are decoded when first read), "
                                  "one copy of the outputs (~0.3 us), the dict's pair lookup and the 7-argument cffi "
                                  "call (~0.3 us over C)",
-    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, with 8 Solution records (~2.4 us)",
+    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, with 8 Solution records (~2.4 us); building "
+                                       "them with map in C (list(map(object.__new__, ...)), map(_at.__set__, ...)) "
+                                       "instead of the Python loop measured 2.0k more instructions per call under "
+                                       "callgrind (24.6k -> 26.6k of Python/cffi work), so the loop stays",
     "impass.forward_kinematics": "the cffi call and one copy of the 53 outputs; the fields are decoded when read",
-    "strider.forward_displacement": "Python's own work is ~22k instructions under callgrind (~3 us: the mask's and "
+    "strider.forward_displacement + read all": "every FKResult field and every solution's: the decode of the block "
+                                               "(src/parloco_gen/_fk_block.py) costs ~70k instructions under "
+                                               "callgrind for Table 3.4's six solutions, of which the 18 numpy "
+                                               "views (one per pose, joints and feet field: ~1.1k instructions "
+                                               "each with its teardown, the fewest while each field is its own "
+                                               "(4, 4) or (3, 3) ndarray) and the 6 NamedTuples (tuple.__new__ of a "
+                                               "subclass, ~1k each) are most; a pool of views reused once the user "
+                                               "drops them was not built (a user may keep, reshape in place or "
+                                               "freeze a view: refcounts cannot tell it safely)",
+    "Robot.forward_displacement + read all": "as strider.forward_displacement + read all, and one copy of the "
+                                             "distinct poses (the result's poses are arrays of their own, apart "
+                                             "from its solutions')",
+    "strider.forward_displacement": "Python's own work is ~24k instructions under callgrind (25.8k before the default "
+                                    "geometry's cached model and the bool mask's bytes-only key; 5,000 calls, "
+                                    "PYTHONHASHSEED=0) (~3 us: the mask's and "
                                     "base sides' cache lookups, the reading's cffi pointer, the 11-argument call "
                                     "into one block, one copy of it into the result, whose fields but case, status "
                                     "and sensed are read off it on first access); the C solve (88k instructions, "
@@ -70,14 +90,19 @@ WHY_MISSES = {
                                     "which repeats one input: callgrind's cache simulation gives it ~210 L1d misses "
                                     "per call from Python against <1 in the loop, and ~150 more mispredicted "
                                     "branches (the loop's I1 misses, ~1.25k per call, are the same)",
-    "Robot.forward_displacement": "Python's own work is ~25k instructions (~3 us: the joints' and feet's cffi "
+    "Robot.forward_displacement": "Python's own work is ~30k instructions (31.4k before the feet's pointer inline "
+                                  "and the single call's shape known once; 5,000 calls, PYTHONHASHSEED=0) (~3 us: "
+                                  "the joints' and feet's cffi "
                                   "pointers, the inline stance and cached-mask checks, the 11-argument call, one copy "
                                   "of the outputs into the result, whose fields are decoded when read); the C solve "
                                   "(115k instructions, the same count in both) runs slower between Python's work than "
                                   "in the C loop, which repeats one input (~215 L1d misses and ~140 mispredicted branches "
                                   "more per call from Python, callgrind's simulation; as "
                                   "strider.forward_displacement)",
-    "Robot.leg_inverse_kinematics": "4 Branch NamedTuples (~0.3 us each: the 5-tuple and tuple.__new__ of a tuple "
+    "Robot.leg_inverse_kinematics": "~26k instructions of Python/cffi work per call under callgrind (28.1k before "
+                                    "the general path moved out of the fast one, whose comprehensions made cells of "
+                                    "its locals on every call); 4 Branch NamedTuples (~0.3 us each: the 5-tuple and "
+                                    "tuple.__new__ of a tuple "
                                     "subclass, ~2k instructions under callgrind with its teardown), each with its "
                                     "joints a row of one copy of the four (~0.2 us each: one copy, four views), the "
                                     "12 slot outputs as floats, the foot's checks and the packed cffi call (~0.5 us)",
@@ -349,17 +374,23 @@ def robot_cases(rng) -> list[Case]:
     ]
 
 
-def read_cases() -> list[tuple[str, Callable[[], object], Callable[[], object]]]:
-    """The results whose fields are decoded when first read: the call alone, and the call with
-    every field read once (what a user who reads everything pays)."""
+def read_cases() -> list[tuple[str, str, Callable[[], object]]]:
+    """The results whose fields are decoded when first read: (the row timing the call alone,
+    what is read, the call with those fields read once). Timed as rows of the single-call
+    table against the same C entry point and budget: what a user who reads the result pays."""
     robot = Robot.from_description(ROOT / "robots" / "strider.toml")
     pose, feet, sensed = _table_3_4_inputs()
     joints = robot.inverse_displacement(pose, feet)
+    strider_joints = strider.inverse_displacement(pose, feet)
+    sides = np.array([np.linalg.norm(feet[i] - feet[(i + 1) % 3]) for i in range(3)])
     tracker = robot.tracker((0, 1, 2), feet=feet)
     tracker.step(joints)
 
     def forward():
         return robot.forward_displacement(joints, sensed, (0, 1, 2), feet=feet)
+
+    def strider_forward():
+        return strider.forward_displacement(strider_joints, sensed, base_sides=sides)
 
     def step():
         return tracker.step(joints)
@@ -370,15 +401,21 @@ def read_cases() -> list[tuple[str, Callable[[], object], Callable[[], object]]]
     def ik():
         return impass.inverse_kinematics({"h14": 5.336, "h24": 4.438}, contact="parallel", spoke_difference=4.0)
 
-    # every field read once, as a user's code reads them (attribute by attribute)
+    # every field read once, as a user's code reads them (attribute by attribute; a solution
+    # NamedTuple's fields by unpacking it)
     estimate_fields = operator.attrgetter(*TrackerEstimate._fields)
     stance_fields = operator.attrgetter(*(f.name for f in dataclasses.fields(StanceResult)))
+    strider_fields = operator.attrgetter(*(f.name for f in dataclasses.fields(strider.FKResult)))
     forward_fields = operator.attrgetter(*(f.name for f in dataclasses.fields(impass.ForwardResult)))
     solution_fields = operator.attrgetter(*impass.Solution._fields)
 
     def forward_read():
         result = forward()
         return stance_fields(result), [tuple(s) for s in result.solutions]
+
+    def strider_forward_read():
+        result = strider_forward()
+        return strider_fields(result), [tuple(s) for s in result.solutions]
 
     def fk_read():
         result = fk()
@@ -397,13 +434,25 @@ def read_cases() -> list[tuple[str, Callable[[], object], Callable[[], object]]]
     def ik_feasible_poses():
         return [s.pose for s in ik() if s.feasible]
 
-    return [("Robot.tracker.step", step, lambda: estimate_fields(step())),
-            ("Robot.tracker.step (pose, status)", step, step_pose_status),
-            ("Robot.forward_displacement", forward, forward_read),
-            ("impass.forward_kinematics", fk, fk_read),
-            ("impass.forward_kinematics (pose)", fk, fk_pose),
-            ("impass.inverse_kinematics", ik, ik_read),
-            ("impass.inverse_kinematics (feasible: pose)", ik, ik_feasible_poses)]
+    everything = "+ read all"
+    return [("Robot.tracker.step", everything, lambda: estimate_fields(step())),
+            ("Robot.tracker.step", "+ read pose, status", step_pose_status),
+            ("strider.forward_displacement", everything, strider_forward_read),
+            ("Robot.forward_displacement", everything, forward_read),
+            ("impass.forward_kinematics", everything, fk_read),
+            ("impass.forward_kinematics", "+ read pose", fk_pose),
+            ("impass.inverse_kinematics", everything, ik_read),
+            ("impass.inverse_kinematics", "+ read feasible poses", ik_feasible_poses)]
+
+
+def read_rows(cases: list[Case]) -> list[Case]:
+    """The rows of :func:`read_cases`, each timed against its call's C entry point."""
+    timed = {case.name: case for case in cases}
+    rows = []
+    for name, what, call in read_cases():
+        case = timed[name]
+        rows.append(Case(f"{name} {what}", call, case.c_inputs, note=case.note, c_case=case.c_case or case.name))
+    return rows
 
 
 class CLoop:
@@ -489,6 +538,7 @@ def main() -> int:
     rng = np.random.default_rng(0)
     warnings.simplefilter("error", SingularConfigurationWarning)  # the inputs are regular
     cases = strider_cases(rng) + impass_cases(rng) + robot_cases(rng)
+    cases += read_rows(cases)
     if sys.argv[1:]:  # only the rows whose name contains one of the arguments
         cases = [c for c in cases if any(word in c.name for word in sys.argv[1:])]
     print("Python overhead over the C core, every public function of parloco_gen.strider, "
@@ -508,27 +558,27 @@ def main() -> int:
     one, five, fifteen = os.getloadavg()
     print(f"load average at the end: {one:.2f} {five:.2f} {fifteen:.2f}")
 
-    print(f"\n  {'single call':38s} {'Python us':>10s} {'C us':>9s} {'diff us':>8s}  verdict")
+    print(f"\n  {'single call':50s} {'Python us':>10s} {'C us':>9s} {'diff us':>8s}  verdict")
     misses = 0
     for case, py, c in rows:
         if case.items > 1:
             continue
         if c is None:
-            print(f"  {case.name:38s} {py * 1e6:10.2f} {'-':>9s} {'-':>8s}  no C entry point "
+            print(f"  {case.name:50s} {py * 1e6:10.2f} {'-':>9s} {'-':>8s}  no C entry point "
                   f"({case.note or 'pure Python/numpy'})")
             continue
         diff = (py - c) * 1e6
         verdict = "PASS" if diff <= SINGLE_BUDGET_US else "MISS"
         misses += verdict == "MISS"
         note = f"  ({case.note})" if case.note else ""
-        print(f"  {case.name:38s} {py * 1e6:10.2f} {c * 1e6:9.2f} {diff:8.2f}  {verdict}{note}")
-    print(f"\n  {'batched call':38s} {'Python ns':>10s} {'C ns':>9s} {'ratio':>8s}  verdict "
+        print(f"  {case.name:50s} {py * 1e6:10.2f} {c * 1e6:9.2f} {diff:8.2f}  {verdict}{note}")
+    print(f"\n  {'batched call':50s} {'Python ns':>10s} {'C ns':>9s} {'ratio':>8s}  verdict "
           "(per item)")
     for case, py, c in rows:
         if case.items == 1:
             continue
         if c is None:
-            print(f"  {case.name:38s} {py * 1e9:10.1f} {'-':>9s} {'-':>8s}  ({case.note})")
+            print(f"  {case.name:50s} {py * 1e9:10.1f} {'-':>9s} {'-':>8s}  ({case.note})")
             continue
         ratio = py / c
         verdict = "PASS" if ratio <= BATCH_RATIO else "MISS"
@@ -536,18 +586,11 @@ def main() -> int:
             verdict = f"({case.note}: {case.items:,} items)"
         else:
             misses += verdict == "MISS"
-        print(f"  {case.name:38s} {py * 1e9:10.1f} {c * 1e9:9.1f} {ratio:7.2f}x  {verdict}")
+        print(f"  {case.name:50s} {py * 1e9:10.1f} {c * 1e9:9.1f} {ratio:7.2f}x  {verdict}")
     timed = sum(c is not None and not (case.items > 1 and case.note) for case, _, c in rows)
     untimed_batches = sum(c is None and case.items > 1 for case, _, c in rows)
     print(f"\n  {timed - misses} of {timed} calls with a C entry point meet their target; "
           f"{len(rows) - timed - untimed_batches} functions have none")
-    read = [(name, python_seconds(Case(name, call), 0.003), python_seconds(Case(name, everything), 0.003))
-            for name, call, everything in read_cases() if not sys.argv[1:] or any(w in name for w in sys.argv[1:])]
-    if read:
-        print(f"\n  {'fields decoded when first read':38s} {'call us':>10s} {'+ reads us':>10s}  (the call alone, and "
-              "with every field read once, or the fields named)")
-        for name, call_s, everything_s in read:
-            print(f"  {name:38s} {call_s * 1e6:10.2f} {everything_s * 1e6:10.2f}")
     missed = [case.name for case, py, c in rows if c is not None and case.items == 1
               and (py - c) * 1e6 > SINGLE_BUDGET_US]
     if missed:

@@ -417,3 +417,56 @@ def test_strider_fk_result_read_off_its_own_copy_equals_the_batch_item_and_keeps
         solve(joints).no_such_field  # noqa: B018
     first.solutions[0].pose[:] = 0.0  # a result's arrays are its own
     assert_same(solve(joints).solutions[0].pose, unread.solutions[0].pose)
+
+
+# ---- the forward displacements' block decoding (parloco_gen._fk_block) ----------------------
+
+def _table_pose_feet():
+    t = thesis.TABLE_3_1
+    return strider.body_pose(t["roll"], t["pitch"], t["yaw"], t["position"]), np.array(thesis.TABLE_3_2)
+
+
+# (sensed mask, base-side scale, solutions, distinct poses): Table 3.4's 2-2-2 (six solutions,
+# six poses), 1-2-3 (leg branches sharing a pose: eight solutions of four poses), 2-2-2 on a base
+# three times too large (no solution), 3-3-3 (one)
+_TABLE_3_4_MASK = tuple(tuple(not any((leg, joint) == u for u in thesis.TABLE_3_4_UNSENSED) for joint in range(3))
+                        for leg in range(3))
+_BLOCK_CASES = [(_TABLE_3_4_MASK, 1.0, 6, 6), (((0, 0, 1), (0, 1, 1), (1, 1, 1)), 1.0, 8, 4),
+                (_TABLE_3_4_MASK, 3.0, 0, 0), (((1, 1, 1),) * 3, 1.0, 1, 1)]
+
+
+@pytest.mark.parametrize("mask, scale, n, n_poses", _BLOCK_CASES)
+def test_single_forward_displacements_decode_their_block_as_the_batch_item(strider_robot, mask, scale, n, n_poses):
+    """strider.forward_displacement and Robot.forward_displacement decode a single call's block
+    in a few numpy operations (_fk_block): every solution and distinct pose equal to the batch
+    item's (built field by field), with its types, for a full count, leg branches sharing a
+    pose, no solution and one; the stance result's poses are arrays of their own, apart from its
+    solutions' (as the batch item's), strider's the solutions' own pose arrays."""
+    from parloco_gen._stance_fk import StanceSolution
+    from parloco_gen._strider_fk import FKSolution
+
+    sensed = np.array(mask, dtype=bool)
+    pose, feet = _table_pose_feet()
+    joints = strider.inverse_displacement(pose, feet)
+    sides = np.array([np.linalg.norm(feet[i] - feet[(i + 1) % 3]) for i in range(3)])
+    single = strider.forward_displacement(joints, sensed, base_sides=sides * scale)
+    item = strider.forward_displacement(np.stack([joints, joints]), sensed, base_sides=sides * scale).result(1)
+    assert len(single.solutions) == n and len(single.poses) == n_poses
+    assert_same(single.solutions, item.solutions)
+    assert_same(single.poses, item.poses)
+    assert all(type(s) is FKSolution for s in single.solutions)
+    for k, pose in enumerate(single.poses):  # the first solution of each pose holds that array
+        first = next(s for s in single.solutions if s.pose_index == k)
+        assert first.pose is pose
+
+    robot_joints = strider_robot.inverse_displacement(pose, feet)
+    legs = (0, 1, 2)
+    distances = sides * scale
+    result = strider_robot.forward_displacement(robot_joints, sensed, legs, foot_distances=distances)
+    batch = strider_robot.forward_displacement(np.stack([robot_joints, robot_joints]), sensed, legs,
+                                               foot_distances=distances).result(0)
+    assert len(result.solutions) == n and len(result.poses) == n_poses
+    assert_same(result.solutions, batch.solutions)
+    assert_same(result.poses, batch.poses)
+    assert all(type(s) is StanceSolution for s in result.solutions)
+    assert not any(np.shares_memory(p, s.pose) for p in result.poses for s in result.solutions)

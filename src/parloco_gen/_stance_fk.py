@@ -16,24 +16,18 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._arrays import _DOUBLES, double_ptr, exact_pointer, int_ptr
+from ._arrays import _DOUBLES, double_ptr, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
+from . import _fk_block
 from ._lazy_record import LazyFields, _new, _set
 
 MAX_SOLUTIONS = lib.PARLOCO_STANCE_MAX_FK_SOLUTIONS
 MAX_READING = 1e6  # rad, PARLOCO_STANCE_MAX_READING in parloco_stance.h (a float macro: not in the cdef)
 _STATUS = {int(s): s for s in Status}
-# offsets in the single call's output buffer of doubles, and its sizes (see forward_displacement)
-_JOINTS_AT = MAX_SOLUTIONS * 16
-_FEET_AT = _JOINTS_AT + MAX_SOLUTIONS * 9
-_RESIDUALS_AT = _FEET_AT + MAX_SOLUTIONS * 9
-_CLOSEST_AT = _RESIDUALS_AT + MAX_SOLUTIONS
-_FLAGS_AT = _CLOSEST_AT + 1  # then stable (16,), pose_index (16,) and the four counts, as doubles
-_COUNTS_AT = _FLAGS_AT + 2 * MAX_SOLUTIONS  # n_solutions, total, n_poses, consistent
-_OUT = _COUNTS_AT + 4
+# the single call's output block (see _fk_block): its size, the offsets its counts read
+_CLOSEST_AT, _COUNTS_AT, _OUT = _fk_block.CLOSEST_AT, _fk_block.COUNTS_AT, _fk_block.SIZE
 _C_DOUBLES, _C_INTS = ffi.typeof("double[]"), ffi.typeof("int[]")
-_new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
 _BAD_INPUT = int(Status.BAD_INPUT)  # a plain int: cheaper to compare than the IntEnum member
 
 
@@ -69,28 +63,15 @@ class _StanceOutputs(LazyFields):
                "closest": "counts", "consistent": "counts"}
 
     def _decode_solutions(self) -> None:
-        out = self._out
-        n = int(out[_COUNTS_AT])
-        residuals = out[_RESIDUALS_AT:_RESIDUALS_AT + n].tolist()
-        stable = out[_FLAGS_AT:_FLAGS_AT + n].tolist()
-        pose_index = [int(index) for index in out[_FLAGS_AT + MAX_SOLUTIONS:_FLAGS_AT + MAX_SOLUTIONS + n].tolist()]
-        # each solution's arrays are its own slices of the result's output buffer (no copies);
-        # zip takes the lists first: it stops at the first exhausted one, before numpy's row
-        # iterators, which end on a formatted IndexError that costs as much as a row
-        poses = out[:_JOINTS_AT].reshape(MAX_SOLUTIONS, 4, 4)
-        solution_joints = out[_JOINTS_AT:_FEET_AT].reshape(MAX_SOLUTIONS, 3, 3)
-        solution_feet = out[_FEET_AT:_RESIDUALS_AT].reshape(MAX_SOLUTIONS, 3, 3)
-        solutions = [_new_tuple(StanceSolution, (pose, joints, feet, residual, flag != 0.0, index))
-                     for residual, flag, index, pose, joints, feet in zip(
-                         residuals, stable, pose_index, poses, solution_joints, solution_feet)]
+        solutions, poses = _fk_block.decode(self._out, StanceSolution, copy_poses=True)[:2]
         _set(self, "solutions", solutions)
-        _set(self, "poses", _distinct_poses(solutions))
+        _set(self, "poses", poses)
 
     def _decode_counts(self) -> None:
         _, total, _, consistent = self._out[_COUNTS_AT:].tolist()
         _set(self, "total", int(total))
         _set(self, "consistent", consistent != 0.0)
-        _set(self, "closest", float(self._out[_CLOSEST_AT]))
+        _set(self, "closest", self._out.item(_CLOSEST_AT))
         _set(self, "case", self._entry.case)
 
     def _decode_sensed(self) -> np.ndarray:
@@ -343,6 +324,7 @@ _scratch = threading.local()
 _py_forward_displacement = lib.parloco_py_stance_forward_displacement
 _FLOAT64 = np.dtype(np.float64)
 _from_buffer = ffi.from_buffer
+_NULL = ffi.NULL
 
 
 def _new_scratch():
@@ -390,16 +372,19 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
             legs = stance
     if legs is None:
         legs = _stance(robot, stance)
+        i, j, k = legs
     if type(joints) is np.ndarray and joints.dtype is _FLOAT64 and joints.shape == (n_legs, 3):
         q = joints
+        single = True
     else:
         q = robot._joints(joints)
+        single = q.ndim == 2
     entry = None
     if type(sensed) is np.ndarray and sensed.dtype is _BOOL and sensed.shape == (n_legs, 3):
         entry = _MASKS.get((sensed.tobytes(), legs))  # a mask validated before
     if entry is None:
         entry = _mask_entry(robot, sensed, legs)
-    if q.ndim == 3:
+    if not single and q.ndim == 3:
         mask = np.array(entry.mask)
         if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance >= 0):
             raise ValueError(f"tolerance must be a non-negative length [m], got {tolerance!r}")
@@ -410,7 +395,7 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
         distances = None if foot_distances is None else _batch_feet(foot_distances, q.shape[0], (3,), "foot_distances")
         world = None if feet is None else _batch_feet(feet, q.shape[0], (3, 3), "feet")
         return _batch(robot, q, mask, legs, distances, world, tolerance)
-    if q.ndim != 2:
+    if not single:
         raise ValueError(f"joints must have shape ({robot.n_legs}, 3) or (N, {robot.n_legs}, 3), got {q.shape}")
     try:
         joints_ptr = _from_buffer(_DOUBLES, q)
@@ -420,13 +405,20 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
     # The C solve checks every input (readings, tolerance, feet, mask counts) and refuses a bad
     # one; the Python checks run first only where the fast path needs a conversion, else after
     # a refusal, to name what is wrong. C gathers the stance legs' readings from q's rows.
-    distances_ptr = world_ptr = ffi.NULL
+    distances_ptr = world_ptr = _NULL
     if type(tolerance) is not float or not 0.0 <= tolerance < math.inf or foot_distances is not None:
         _check_single(_readings(q, entry), tolerance, foot_distances, feet, entry.mask)
+        tolerance = float(tolerance)
         if foot_distances is not None:
             distances_ptr = double_ptr(_distances(foot_distances))
     if feet is not None:
-        world_ptr = exact_pointer(feet, (3, 3))
+        if type(feet) is np.ndarray and feet.dtype is _FLOAT64 and feet.shape == (3, 3):  # (exact_pointer, inline)
+            try:
+                world_ptr = _from_buffer(_DOUBLES, feet)
+            except ValueError:  # not C-contiguous
+                world_ptr = None
+        else:
+            world_ptr = None
         if world_ptr is None:  # not a float64 (3, 3) array: checked (in order) and converted first
             _check_single(_readings(q, entry), tolerance, foot_distances, feet, entry.mask)
             world_ptr = double_ptr(_world_feet(feet))
@@ -434,11 +426,9 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
         out, out_ptr = _scratch.buffers
     except AttributeError:
         out, out_ptr = _new_scratch()
-    i, j, k = legs
     status = _py_forward_displacement(robot._pointers.get(legs) or robot._stance_poe_pointer(legs), joints_ptr,
-                                      n_legs, i, j, k,
-                                      entry.c_mask_pointer,
-                                      distances_ptr, world_ptr, float(tolerance), out_ptr)
+                                      n_legs, i, j, k, entry.c_mask_pointer, distances_ptr, world_ptr, tolerance,
+                                      out_ptr)
     if status == _BAD_INPUT:
         _check_single(_readings(q, entry), tolerance, foot_distances, feet, entry.mask)
         raise ValueError("forward_displacement: the solver refused the input (a model or reading out of range)")

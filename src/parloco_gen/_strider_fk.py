@@ -20,6 +20,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import _fk_block
 from ._arrays import _DOUBLES, _FLOAT64, _INTS, as_array, double_ptr, exact_pointer, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
@@ -87,10 +88,15 @@ class FKResult:
     def __getattr__(self, name):
         # Reached only for attributes missing from the instance: the lazily built fields.
         if name in _LAZY_FIELDS:
-            raw = self.__dict__.get("_raw")  # (builder, its arguments): builder(*arguments) -> {field: value}
+            fields = self.__dict__
+            out = fields.get("_out")  # a single call's copy of the C block
+            if out is not None:
+                fields.update(_single_fields(out))
+                return fields[name]
+            raw = fields.get("_raw")  # a batch item's (builder, its arguments): builder(*arguments) -> {field: value}
             if raw is not None:
-                self.__dict__.update(raw[0](*raw[1]))
-                return self.__dict__[name]
+                fields.update(raw[0](*raw[1]))
+                return fields[name]
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
 
@@ -100,6 +106,8 @@ _LAZY_FIELDS = frozenset(("solutions", "poses", "total", "closest", "consistent"
 
 
 _MASKS: dict = {}  # validated masks by their bytes: (mask, C flags, case name)
+_BOOL_MASKS: dict = {}  # the same entries by a bool (3, 3) array's bytes (the common mask)
+_BOOL = np.dtype(np.bool_)
 _RAW_MASKS: dict = {}  # the same entries by the caller's own array (dtype, shape, bytes)
 _SIDES: dict = {}  # validated base sides by their values: cffi double[3]
 _CACHE_LIMIT = 1024
@@ -124,6 +132,7 @@ def _validated_mask(sensed):
     key = (mask.shape, mask.tobytes())
     cached = _MASKS.get(key)
     if cached is not None:
+        _remember_raw(sensed, raw_key, cached)
         return cached
     if mask.shape == (9,):
         mask = mask.reshape(3, 3)
@@ -142,9 +151,17 @@ def _validated_mask(sensed):
     entry = (mask, c_mask, "-".join(str(int(n)) for n in per_leg), ffi.from_buffer(_INTS, c_mask))
     if len(_MASKS) < _CACHE_LIMIT:
         _MASKS[key] = entry
-        if raw_key is not None:
-            _RAW_MASKS[raw_key] = entry
+        _remember_raw(sensed, raw_key, entry)
     return entry
+
+
+def _remember_raw(sensed, raw_key, entry) -> None:
+    """Keeps ``entry`` by the caller's own array (its dtype, shape and bytes), and a bool (3, 3)
+    array's by its bytes alone (the key forward_displacement looks up first)."""
+    if raw_key is not None and len(_RAW_MASKS) < _CACHE_LIMIT:
+        _RAW_MASKS[raw_key] = entry
+        if sensed.dtype is _BOOL and sensed.shape == (3, 3):
+            _BOOL_MASKS[raw_key[2]] = entry
 
 
 def _mask(sensed) -> np.ndarray:
@@ -300,18 +317,21 @@ class FKBatch:
         return _result(self._buffers, k, self.sensed, "-".join(str(int(n)) for n in self.sensed.sum(axis=1)))
 
 
-# One call's outputs in one block (parloco_py_stance_forward_displacement, src/parloco_gen/
-# _python_calls.c, on legs 0, 1, 2 of STriDER's three): poses (16 per solution slot), joints (9),
-# feet (9), residuals (1), closest, then as doubles stable (one per slot), pose_index (one per
-# slot), n_solutions, n_total, n_poses, consistent. Each thread solves into its own block (cffi
-# releases the GIL), and a result keeps its own copy of it.
-_JOINTS_AT, _FEET_AT, _RESIDUALS_AT = 16 * MAX_SOLUTIONS, 25 * MAX_SOLUTIONS, 34 * MAX_SOLUTIONS
-_CLOSEST_AT = 35 * MAX_SOLUTIONS
-_FLAGS_AT = _CLOSEST_AT + 1
-_BLOCK = _FLAGS_AT + 2 * MAX_SOLUTIONS + 4
+# One call's outputs in one block (see _fk_block); each thread solves into its own block
+# (cffi releases the GIL), and a result keeps its own copy of it.
+_BLOCK = _fk_block.SIZE
 _from_buffer = ffi.from_buffer
 _scratch = threading.local()
 _strider_module = None
+
+
+_default_model = None  # legs 1-3 of the default geometry's Robot, as C takes them
+
+
+def _default_model_pointer():
+    global _default_model
+    _default_model = stance_poe_pointer((_strider_module or _strider())._DEFAULT_GEOMETRY)
+    return _default_model
 
 
 def _strider():
@@ -331,16 +351,9 @@ def _new_scratch():
 
 def _single_fields(out: np.ndarray) -> dict:
     """Every field of a single call's FKResult but case, status and sensed, read off its copy
-    ``out`` of the C block (see above) in one pass."""
-    flags = out[_FLAGS_AT:].tolist()
-    n, m = int(flags[2 * MAX_SOLUTIONS]), MAX_SOLUTIONS
-    solutions, poses = _build_solutions(n, out[:16 * n].reshape(n, 4, 4),
-                                        out[_JOINTS_AT:_JOINTS_AT + 9 * n].reshape(n, 3, 3),
-                                        out[_FEET_AT:_FEET_AT + 9 * n].reshape(n, 3, 3),
-                                        out[_RESIDUALS_AT:_RESIDUALS_AT + n].tolist(), flags,
-                                        [int(index) for index in flags[m:m + n]], int(flags[2 * m + 2]))
-    return {"solutions": solutions, "poses": poses, "total": int(flags[2 * m + 1]), "closest": out.item(_CLOSEST_AT),
-            "consistent": flags[2 * m + 3] != 0.0}
+    ``out`` of the C block (see _fk_block) in one pass."""
+    solutions, poses, total, closest, consistent = _fk_block.decode(out, FKSolution, copy_poses=False)
+    return {"solutions": solutions, "poses": poses, "total": total, "closest": closest, "consistent": consistent}
 
 
 _solve = lib.parloco_py_stance_forward_displacement
@@ -361,7 +374,7 @@ def _forward_one(model, joints_pointer, mask_entry, sides_pointer, tolerance: fl
         return None
     result = _new_object(FKResult)  # a frozen dataclass: its fields set without __setattr__
     _set_object(result, "__dict__", {"case": mask_entry[2], "status": _STATUS[status], "sensed": mask_entry[0],
-                                     "_raw": (_single_fields, (block.copy(),))})
+                                     "_out": block.copy()})
     return result
 
 
@@ -386,15 +399,19 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
     ValueError for a bad mask, shapes, base sides that are not a triangle, and (single call) a
     NaN, inf or too large sensed joint.
     """
-    strider = _strider_module or _strider()
     if geometry is None:
-        geometry = strider._DEFAULT_GEOMETRY
-    elif not isinstance(geometry, strider.Geometry):
-        strider._model(geometry)  # raises the strider module's error for a wrong type
-    model = geometry.__dict__.get("_stance_poe_pointer") or stance_poe_pointer(geometry)
+        model = _default_model or _default_model_pointer()
+    else:
+        strider = _strider_module or _strider()
+        if not isinstance(geometry, strider.Geometry):
+            strider._model(geometry)  # raises the strider module's error for a wrong type
+        model = geometry.__dict__.get("_stance_poe_pointer") or stance_poe_pointer(geometry)
     # (the caches' lookups and the common single call written out inline: a call costs ~0.1 us)
-    mask_entry = _RAW_MASKS.get((sensed.dtype.char, sensed.shape, sensed.tobytes())) \
-        if type(sensed) is np.ndarray else None
+    if type(sensed) is np.ndarray:
+        mask_entry = _BOOL_MASKS.get(sensed.tobytes()) if sensed.dtype is _BOOL and sensed.shape == (3, 3) \
+            else _RAW_MASKS.get((sensed.dtype.char, sensed.shape, sensed.tobytes()))
+    else:
+        mask_entry = None
     if mask_entry is None:
         mask_entry = _validated_mask(sensed)
     mask, c_mask = mask_entry[0], mask_entry[1]
@@ -422,7 +439,7 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
             if status != 3:  # PARLOCO_BAD_INPUT: the checks below name the argument
                 result = _new_object(FKResult)
                 _set_object(result, "__dict__", {"case": mask_entry[2], "status": _STATUS[status], "sensed": mask,
-                                                 "_raw": (_single_fields, (block.copy(),))})
+                                                 "_out": block.copy()})
                 return result
     values = _joints(joints, mask)  # raises for a bad sensed reading
     if values.ndim == 2:

@@ -462,11 +462,14 @@ class Robot:
                             _new_tuple(Branch, (rows[1], e1, w1 != 0.0, l1, s1 == _SINGULAR_F)),
                             _new_tuple(Branch, (rows[2], e2, w2 != 0.0, l2, s2 == _SINGULAR_F)),
                             _new_tuple(Branch, (rows[3], e3, w3 != 0.0, l3, s3 == _SINGULAR_F))]
-                status, within, errors = (s0, s1, s2, s3), (w0, w1, w2, w3), (e0, e1, e2, e3)
-                labels, rows = leg.branch_labels, block.copy()
-                return [_new_tuple(Branch, (rows[k], errors[k], within[k] != 0.0, labels[k],
-                                            status[k] == _SINGULAR_F))
-                        for k in range(BRANCHES) if status[k] != _UNREACHABLE_F]
+                return _reachable_branches(block.copy(), leg.branch_labels, (s0, s1, s2, s3), (w0, w1, w2, w3),
+                                           (e0, e1, e2, e3))
+        return self._leg_ik_general(leg, foot)
+
+    def _leg_ik_general(self, leg: Leg, foot):
+        """leg_inverse_kinematics for the feet its fast path does not take (kept apart: the
+        comprehensions' variables would make cells of the fast path's locals, created on
+        every call)."""
         target = _as_float(foot, "foot")
         if target.shape[-1:] != (3,):
             raise ValueError(f"foot must have shape (3,) or (N, 3), got {target.shape}")
@@ -857,6 +860,12 @@ def _fit_limits(joints: np.ndarray, limits: np.ndarray) -> tuple[np.ndarray, np.
         out = np.where(take, moved, out)
         inside |= take
     return out, np.all(inside, axis=-1)
+
+
+def _reachable_branches(rows, labels, status, within, errors) -> list:
+    """The Branch records of the reachable slots of one fast-path leg IK call."""
+    return [_new_tuple(Branch, (rows[k], errors[k], within[k] != 0.0, labels[k], status[k] == _SINGULAR_F))
+            for k in range(BRANCHES) if status[k] != _UNREACHABLE_F]
 
 
 def _general_3r_ik(leg: Leg, feet: np.ndarray):
