@@ -202,26 +202,37 @@ static PARLOCO_KERNEL_INLINE void parloco_atan2_lanes(size_t n, const double *PA
  * registers (the same kernels as lane loops over arrays spill every phase to the stack: the
  * leg IK lane block, templates/_leg_kernels.jinja). Element-wise IEEE operations in the
  * source's order, so the lanes get the scalar code's bits. GCC 9 or later (for
- * __builtin_convertvector) on x86-64 or AArch64 (SIMD registers for doubles), optimising (at
- * -O0 nothing is kept in registers anyway); clang, the Intel compiler and other targets take
- * the plain C99 lane loops, and so does a build that sets PARLOCO_VECTOR4 0
+ * __builtin_convertvector) on x86-64, optimising (at -O0 nothing is kept in registers anyway),
+ * where the lane blocks run at all (PARLOCO_WIDE_LANES); clang, the Intel compiler and other
+ * targets (AArch64 among them, where this path is untested) take the plain C99 lane loops, and
+ * so does a build that sets PARLOCO_VECTOR4 0
  * (tests/test_leg_ik_batch.py does, to check that both give the same bits). Stack: the leg IK
  * block's AVX2 clone takes 6.4 KB (GCC 12, -O3); the Python extension's baseline (SSE2) clone,
  * which splits every vector into two registers, spills to 13.5 KB. That clone runs only on
  * x86-64 CPUs without AVX2, inside Python; a robot folder built without target clones runs the
  * lane block only where AVX is on (PARLOCO_WIDE_LANES), as the AVX2 clone does. */
+#if defined(__GNUC__) && __GNUC__ >= 9 && !defined(__clang__) && !defined(__INTEL_COMPILER) && !defined(__cplusplus)
+#define PARLOCO_GCC_VECTORS 1
+#else
+#define PARLOCO_GCC_VECTORS 0
+#endif
 #ifndef PARLOCO_VECTOR4
-#if defined(__GNUC__) && __GNUC__ >= 9 && !defined(__clang__) && !defined(__INTEL_COMPILER) && !defined(__cplusplus) \
-    && (defined(__x86_64__) || defined(__aarch64__)) && defined(__OPTIMIZE__)
+#if PARLOCO_GCC_VECTORS && PARLOCO_WIDE_LANES && defined(__x86_64__) && defined(__OPTIMIZE__)
 #define PARLOCO_VECTOR4 1
 #else
 #define PARLOCO_VECTOR4 0
 #endif
 #endif
+#if PARLOCO_VECTOR4 && !PARLOCO_GCC_VECTORS
+#error "PARLOCO_VECTOR4 1 needs GCC 9 or later (vector extensions, __builtin_shuffle, __builtin_convertvector)"
+#endif
 #if PARLOCO_VECTOR4
-/* Vectors by value between always-inlined functions only: the AVX ABI does not apply (its
- * warning off; built with target clones, GCC still notes once that the ABI of 32-byte
- * aligned arguments changed in GCC 4.6). */
+/* Vectors pass by value between always-inlined functions only, so the AVX calling convention
+ * never applies: GCC's psabi warning (an AVX vector returned where a target clone or file has
+ * no AVX) is off for these definitions only, and back on for the code that includes this
+ * header. A build with target clones still gets GCC's one-off note that the ABI of 32-byte
+ * aligned arguments changed in GCC 4.6 (the Python extension passes -Wno-psabi). */
+#pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 typedef double parloco_v4df __attribute__((vector_size(32)));
 typedef long long parloco_v4di __attribute__((vector_size(32)));
@@ -256,6 +267,16 @@ static PARLOCO_KERNEL_INLINE parloco_v4df parloco_v4_sqrt(parloco_v4df v)
 {
     const parloco_v4df root = {sqrt(v[0]), sqrt(v[1]), sqrt(v[2]), sqrt(v[3])};
     return root;
+}
+
+/* 1 / sqrt(v) where v > 0, else 0, lane by lane. The square root is taken of 1 in the other
+ * lanes, so that no lane raises a floating-point exception (division by zero, sqrt of a negative
+ * number or NaN) that the scalar code's branches never would. */
+static PARLOCO_KERNEL_INLINE parloco_v4df parloco_v4_inverse_sqrt_positive(parloco_v4df v)
+{
+    const parloco_v4df zero = {0.0, 0.0, 0.0, 0.0}, one = {1.0, 1.0, 1.0, 1.0};
+    const parloco_v4di positive = v > 0.0;
+    return parloco_v4_select(positive, 1.0 / parloco_v4_sqrt(parloco_v4_select(positive, v, one)), zero);
 }
 
 /* 1 when a mask has a lane set */
@@ -316,6 +337,7 @@ static PARLOCO_KERNEL_INLINE parloco_v4df parloco_atan2_v4_redo(parloco_v4df y, 
     }
     return angle;
 }
+#pragma GCC diagnostic pop
 #endif
 
 /* Round to the nearest integer (ties to even) for |y| < 2^51 by the 1.5 * 2^52 shift: double

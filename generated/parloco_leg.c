@@ -3134,8 +3134,8 @@ static PARLOCO_KERNEL_INLINE void leg_v4_first(const double model[25], int first
     leg_rprr_planar_norms_v4(model, knee, &root2, norms);
     leg_rprr_planar_arguments_v4(model, knee, &root, plus);
     leg_rprr_planar_arguments_v4(model, knee, &minus_root, minus);
-    inv2 = parloco_v4_select(norms[0] > 0.0, 1.0 / parloco_v4_sqrt(norms[0]), zero);
-    inv3 = parloco_v4_select(norms[1] > 0.0, 1.0 / parloco_v4_sqrt(norms[1]), zero);
+    inv2 = parloco_v4_inverse_sqrt_positive(norms[0]);
+    inv3 = parloco_v4_inverse_sqrt_positive(norms[1]);
     y[LEG_ROW_THETA2(2 * first)] = plus[0];
     x[LEG_ROW_THETA2(2 * first)] = plus[1];
     y[LEG_ROW_THETA3(first)] = plus[2];
@@ -3277,7 +3277,7 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
     first_singular = parloco_v4_fabs(point[3]) <= LEG_REACH_SLACK * scale2;
     big_z2 = parloco_v4_select(point[3] > 0.0, point[3], zero);
     leg_rprr_first_joint_norm_v4(model, &point[0], &point[1], &point[2], &big_z2, &first_norm);
-    inv1 = parloco_v4_select(first_norm > 0.0, 1.0 / parloco_v4_sqrt(first_norm), zero);
+    inv1 = parloco_v4_inverse_sqrt_positive(first_norm);
     {
         const parloco_v4df root_z = parloco_v4_sqrt(big_z2);
         leg_v4_first(model, 0, point, root_z, valid, lane_ok, first_singular, scale4, inv1, &knee_reach[0],

@@ -455,9 +455,9 @@ def test_single_forward_displacements_decode_their_block_as_the_batch_item(strid
     assert_same(single.solutions, item.solutions)
     assert_same(single.poses, item.poses)
     assert all(type(s) is FKSolution for s in single.solutions)
-    for k, pose in enumerate(single.poses):  # the first solution of each pose holds that array
+    for k, pose_k in enumerate(single.poses):  # the first solution of each pose holds that array
         first = next(s for s in single.solutions if s.pose_index == k)
-        assert first.pose is pose
+        assert first.pose is pose_k
 
     robot_joints = strider_robot.inverse_displacement(pose, feet)
     legs = (0, 1, 2)

@@ -24,7 +24,8 @@ PYTHON_CALLS = Path(__file__).resolve().parent / "_python_calls.h"  # and _pytho
 # -Wno-psabi: GCC notes once per file that "the ABI for passing parameters with 32-byte
 # alignment has changed in GCC 4.6" when a target clone uses 4-double vectors; they pass only
 # between inlined functions (parloco_common.h, PARLOCO_VECTOR4), so the note is noise in a
-# user's build log. No warning is silenced by it: it is a note, and -Werror passes without it.
+# user's build log. The flag turns off GCC's whole psabi group (notes of calling-convention
+# changes); no code here passes a vector or a struct by value across a library boundary.
 EXTRA_COMPILE_ARGS = ["-std=c99", "-O3", "-fno-math-errno", "-fno-trapping-math", "-Wno-psabi"]
 # GCC's target_clones builds the batch loops for AVX2 too, chosen at load time, so the
 # extension stays portable across x86-64 machines (parloco_common.h).
