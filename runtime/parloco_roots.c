@@ -1073,9 +1073,10 @@ static double xsum(const approx_t *X, int nr, const approx_t *Y, int nc, int i, 
     double s = 0.0;
     int k;
     for (k = 0; k < nr; ++k) {
-        const double d = x - X->re[k];
+        double d;
         if (k == i || k == skip)
             continue;
+        d = x - X->re[k];
         if (fabs(d) > 1e-300)
             s += 1.0 / d;
     }
