@@ -26,6 +26,7 @@ from parloco_gen._core import ffi, lib
 from parloco_gen.leg_structure import RPRR
 from parloco_gen.robot import Robot
 
+from leg_batch_call import rprr_ik_batch
 from leg_constructions import go1_like_robot, random_rprr_leg, reference_foot
 
 sys.path.insert(0, str(Path(__file__).resolve().parent / "robots"))
@@ -70,23 +71,8 @@ def _single(leg, foot):
     return joints, residual, flags[:4], flags[4:], np.intc(status)
 
 
-def _batch(leg, feet):
-    n = len(feet)
-    joints, residual = np.empty((n, 12)), np.empty((n, 4))
-    branch_status, within = np.empty((n, 4), dtype=np.intc), np.empty((n, 4), dtype=np.intc)
-    status = np.empty(n, dtype=np.intc)
-    feet = np.ascontiguousarray(feet)
-    lib.parloco_leg_rprr_ik_batch(
-        n, ffi.cast("double *", leg._poe.ctypes.data), ffi.cast("double *", leg._rprr.ctypes.data),
-        ffi.cast("double *", leg._c_limits.ctypes.data), ffi.cast("double *", feet.ctypes.data),
-        ffi.cast("double *", joints.ctypes.data), ffi.cast("double *", residual.ctypes.data),
-        ffi.cast("int *", branch_status.ctypes.data), ffi.cast("int *", within.ctypes.data),
-        ffi.cast("int *", status.ctypes.data))
-    return joints, residual, branch_status, within, status
-
-
 def _assert_rprr_batch_is_single_calls(leg, feet):
-    batch = _batch(leg, feet)
+    batch = rprr_ik_batch(leg, feet)
     for k in range(len(feet)):
         single = _single(leg, np.ascontiguousarray(feet[k]))
         for name, b, s in zip(("joints", "residual", "branch_status", "within", "status"),

@@ -16,10 +16,10 @@ import numpy as np
 import pytest
 
 from parloco_gen import Status
-from parloco_gen._core import ffi, lib
 from parloco_gen.leg_structure import RPRR_MODEL_FIELDS
 from parloco_gen.robot import Robot
 
+from leg_batch_call import rprr_ik_batch
 from leg_constructions import random_rprr_leg
 
 sys.path.insert(0, str(Path(__file__).resolve().parent / "robots"))
@@ -51,20 +51,9 @@ def test_mirrored_branches_report_their_true_residuals(name):
 
 
 def _batch(leg, feet):
-    """parloco_leg_rprr_ik_batch over feet (N, 3): joints (N, 4, 3), residuals (N, 4), slot
-    statuses (N, 4), within-limits flags (N, 4), item statuses (N,)."""
-    n = len(feet)
-    joints, residual = np.empty((n, 12)), np.empty((n, 4))
-    branch_status, within = np.empty((n, 4), dtype=np.intc), np.empty((n, 4), dtype=np.intc)
-    status = np.empty(n, dtype=np.intc)
-    feet = np.ascontiguousarray(feet, dtype=float)
-    lib.parloco_leg_rprr_ik_batch(
-        n, ffi.cast("double *", leg._poe.ctypes.data), ffi.cast("double *", leg._rprr.ctypes.data),
-        ffi.cast("double *", leg._c_limits.ctypes.data), ffi.cast("double *", feet.ctypes.data),
-        ffi.cast("double *", joints.ctypes.data), ffi.cast("double *", residual.ctypes.data),
-        ffi.cast("int *", branch_status.ctypes.data), ffi.cast("int *", within.ctypes.data),
-        ffi.cast("int *", status.ctypes.data))
-    return joints.reshape(n, 4, 3), residual, branch_status, within, status
+    """The batched call with the joints as (N, 4, 3)."""
+    joints, *rest = rprr_ik_batch(leg, feet)
+    return (joints.reshape(len(joints), 4, 3), *rest)
 
 
 def test_random_legs_in_the_first_plane_mirror_in_single_and_batched_calls():
