@@ -249,13 +249,6 @@ static PARLOCO_KERNEL_INLINE parloco_v4df parloco_v4_fabs(parloco_v4df v)
     return (parloco_v4df)((parloco_v4di)v & ~PARLOCO_V4_SIGN);
 }
 
-/* copysign(magnitude, sign) for magnitude >= 0 */
-static PARLOCO_KERNEL_INLINE parloco_v4df parloco_v4_copysign(double magnitude, parloco_v4df sign)
-{
-    const parloco_v4df m = magnitude + PARLOCO_V4_MINUS_ZERO;
-    return (parloco_v4df)((parloco_v4di)m | ((parloco_v4di)sign & PARLOCO_V4_SIGN));
-}
-
 /* mask ? a : b lane by lane (mask lanes all ones or zero, as vector comparisons give) */
 static PARLOCO_KERNEL_INLINE parloco_v4df parloco_v4_select(parloco_v4di mask, parloco_v4df a, parloco_v4df b)
 {

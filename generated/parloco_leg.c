@@ -2223,21 +2223,14 @@ typedef double leg_v4df __attribute__((vector_size(32)));
 typedef long long leg_v4di __attribute__((vector_size(32)));
 typedef int leg_v4si __attribute__((vector_size(16)));
 
-/* out[stride l + j] = row_j[l] for rows j, lanes l < 4 */
-static PARLOCO_KERNEL_INLINE void leg_store_transposed(const double *row0, const double *row1, const double *row2,
-                                                       const double *row3, double *out, size_t stride)
+/* out[stride l + j] = r_j[l] for rows j, lanes l < 4 */
+static PARLOCO_KERNEL_INLINE void leg_store_transposed_vectors(leg_v4df r0, leg_v4df r1, leg_v4df r2, leg_v4df r3,
+                                                               double *out, size_t stride)
 {
     const leg_v4di even = {0, 4, 2, 6}, odd = {1, 5, 3, 7}, low = {0, 1, 4, 5}, high = {2, 3, 6, 7};
-    leg_v4df r0, r1, r2, r3, t0, t1, t2, t3, column;
-    __builtin_memcpy(&r0, row0, sizeof r0);
-    __builtin_memcpy(&r1, row1, sizeof r1);
-    __builtin_memcpy(&r2, row2, sizeof r2);
-    __builtin_memcpy(&r3, row3, sizeof r3);
-    t0 = __builtin_shuffle(r0, r1, even);
-    t1 = __builtin_shuffle(r0, r1, odd);
-    t2 = __builtin_shuffle(r2, r3, even);
-    t3 = __builtin_shuffle(r2, r3, odd);
-    column = __builtin_shuffle(t0, t2, low);
+    const leg_v4df t0 = __builtin_shuffle(r0, r1, even), t1 = __builtin_shuffle(r0, r1, odd);
+    const leg_v4df t2 = __builtin_shuffle(r2, r3, even), t3 = __builtin_shuffle(r2, r3, odd);
+    leg_v4df column = __builtin_shuffle(t0, t2, low);
     __builtin_memcpy(out, &column, sizeof column);
     column = __builtin_shuffle(t1, t3, low);
     __builtin_memcpy(out + stride, &column, sizeof column);
@@ -2247,20 +2240,14 @@ static PARLOCO_KERNEL_INLINE void leg_store_transposed(const double *row0, const
     __builtin_memcpy(out + 3 * stride, &column, sizeof column);
 }
 
-/* leg_store_transposed for ints: out[4 l + j] = rows[4 j + l] */
-static PARLOCO_KERNEL_INLINE void leg_store_transposed_int(const int *rows, int *out)
+/* out[4 l + j] = r_j[l] for rows j, lanes l < 4 */
+static PARLOCO_KERNEL_INLINE void leg_store_transposed_int_vectors(leg_v4si r0, leg_v4si r1, leg_v4si r2, leg_v4si r3,
+                                                                   int *out)
 {
     const leg_v4si even = {0, 4, 2, 6}, odd = {1, 5, 3, 7}, low = {0, 1, 4, 5}, high = {2, 3, 6, 7};
-    leg_v4si r0, r1, r2, r3, t0, t1, t2, t3, column;
-    __builtin_memcpy(&r0, rows, sizeof r0);
-    __builtin_memcpy(&r1, rows + 4, sizeof r1);
-    __builtin_memcpy(&r2, rows + 8, sizeof r2);
-    __builtin_memcpy(&r3, rows + 12, sizeof r3);
-    t0 = __builtin_shuffle(r0, r1, even);
-    t1 = __builtin_shuffle(r0, r1, odd);
-    t2 = __builtin_shuffle(r2, r3, even);
-    t3 = __builtin_shuffle(r2, r3, odd);
-    column = __builtin_shuffle(t0, t2, low);
+    const leg_v4si t0 = __builtin_shuffle(r0, r1, even), t1 = __builtin_shuffle(r0, r1, odd);
+    const leg_v4si t2 = __builtin_shuffle(r2, r3, even), t3 = __builtin_shuffle(r2, r3, odd);
+    leg_v4si column = __builtin_shuffle(t0, t2, low);
     __builtin_memcpy(out, &column, sizeof column);
     column = __builtin_shuffle(t1, t3, low);
     __builtin_memcpy(out + 4, &column, sizeof column);
@@ -2268,6 +2255,29 @@ static PARLOCO_KERNEL_INLINE void leg_store_transposed_int(const int *rows, int 
     __builtin_memcpy(out + 8, &column, sizeof column);
     column = __builtin_shuffle(t1, t3, high);
     __builtin_memcpy(out + 12, &column, sizeof column);
+}
+
+/* out[stride l + j] = row_j[l] for rows j (arrays of 4), lanes l < 4 */
+static PARLOCO_KERNEL_INLINE void leg_store_transposed(const double *row0, const double *row1, const double *row2,
+                                                       const double *row3, double *out, size_t stride)
+{
+    leg_v4df r0, r1, r2, r3;
+    __builtin_memcpy(&r0, row0, sizeof r0);
+    __builtin_memcpy(&r1, row1, sizeof r1);
+    __builtin_memcpy(&r2, row2, sizeof r2);
+    __builtin_memcpy(&r3, row3, sizeof r3);
+    leg_store_transposed_vectors(r0, r1, r2, r3, out, stride);
+}
+
+/* leg_store_transposed for ints: out[4 l + j] = rows[4 j + l] */
+static PARLOCO_KERNEL_INLINE void leg_store_transposed_int(const int *rows, int *out)
+{
+    leg_v4si r0, r1, r2, r3;
+    __builtin_memcpy(&r0, rows, sizeof r0);
+    __builtin_memcpy(&r1, rows + 4, sizeof r1);
+    __builtin_memcpy(&r2, rows + 8, sizeof r2);
+    __builtin_memcpy(&r3, rows + 12, sizeof r3);
+    leg_store_transposed_int_vectors(r0, r1, r2, r3, out);
 }
 #else
 #define LEG_TRANSPOSED_STORES 0
@@ -2516,40 +2526,14 @@ static PARLOCO_KERNEL_INLINE void leg_v4_slot_outputs(parloco_v4di reach, parloc
     *within = reach & inside[0] & inside[1] & inside[2] & one;
 }
 
-/* out[stride l + j] = row_j[l] for rows j, lanes l < 4 (leg_store_transposed's shuffles) */
-static PARLOCO_KERNEL_INLINE void leg_v4_store_transposed(parloco_v4df r0, parloco_v4df r1, parloco_v4df r2,
-                                                          parloco_v4df r3, double *out, size_t stride)
-{
-    const parloco_v4di even = {0, 4, 2, 6}, odd = {1, 5, 3, 7}, low = {0, 1, 4, 5}, high = {2, 3, 6, 7};
-    const parloco_v4df t0 = __builtin_shuffle(r0, r1, even), t1 = __builtin_shuffle(r0, r1, odd);
-    const parloco_v4df t2 = __builtin_shuffle(r2, r3, even), t3 = __builtin_shuffle(r2, r3, odd);
-    parloco_v4df column = __builtin_shuffle(t0, t2, low);
-    __builtin_memcpy(out, &column, sizeof column);
-    column = __builtin_shuffle(t1, t3, low);
-    __builtin_memcpy(out + stride, &column, sizeof column);
-    column = __builtin_shuffle(t0, t2, high);
-    __builtin_memcpy(out + 2 * stride, &column, sizeof column);
-    column = __builtin_shuffle(t1, t3, high);
-    __builtin_memcpy(out + 3 * stride, &column, sizeof column);
-}
-
-/* out[4 l + j] = (int)row_j[l] for rows j, lanes l < 4 (small integers) */
+/* out[4 l + j] = (int)row_j[l] for rows j, lanes l < 4 (small integers; the vector block
+ * implies LEG_TRANSPOSED_STORES: GCC 9 or later, 4 lanes) */
 static PARLOCO_KERNEL_INLINE void leg_v4_store_transposed_int(parloco_v4di r0, parloco_v4di r1, parloco_v4di r2,
                                                               parloco_v4di r3, int *out)
 {
-    const parloco_v4si even = {0, 4, 2, 6}, odd = {1, 5, 3, 7}, low = {0, 1, 4, 5}, high = {2, 3, 6, 7};
-    const parloco_v4si i0 = __builtin_convertvector(r0, parloco_v4si), i1 = __builtin_convertvector(r1, parloco_v4si);
-    const parloco_v4si i2 = __builtin_convertvector(r2, parloco_v4si), i3 = __builtin_convertvector(r3, parloco_v4si);
-    const parloco_v4si t0 = __builtin_shuffle(i0, i1, even), t1 = __builtin_shuffle(i0, i1, odd);
-    const parloco_v4si t2 = __builtin_shuffle(i2, i3, even), t3 = __builtin_shuffle(i2, i3, odd);
-    parloco_v4si column = __builtin_shuffle(t0, t2, low);
-    __builtin_memcpy(out, &column, sizeof column);
-    column = __builtin_shuffle(t1, t3, low);
-    __builtin_memcpy(out + 4, &column, sizeof column);
-    column = __builtin_shuffle(t0, t2, high);
-    __builtin_memcpy(out + 8, &column, sizeof column);
-    column = __builtin_shuffle(t1, t3, high);
-    __builtin_memcpy(out + 12, &column, sizeof column);
+    leg_store_transposed_int_vectors(__builtin_convertvector(r0, leg_v4si), __builtin_convertvector(r1, leg_v4si),
+                                     __builtin_convertvector(r2, leg_v4si), __builtin_convertvector(r3, leg_v4si),
+                                     out);
 }
 #endif
 
@@ -3348,13 +3332,13 @@ PARLOCO_BATCH_KERNEL PARLOCO_NOINLINE static void leg_ik_block(const double poe[
                                                             leg_v4_status(PARLOCO_BAD_INPUT)));
     if (used == PARLOCO_LANES) {
         /* item joints k..k + 3: joint j of slot s is item joint 3 s + j */
-        leg_v4_store_transposed(fitted.angles[0][0], fitted.angles[0][1], fitted.angles[0][2], fitted.angles[1][0],
+        leg_store_transposed_vectors(fitted.angles[0][0], fitted.angles[0][1], fitted.angles[0][2], fitted.angles[1][0],
                                 joints, 12);
-        leg_v4_store_transposed(fitted.angles[1][1], fitted.angles[1][2], fitted.angles[2][0], fitted.angles[2][1],
+        leg_store_transposed_vectors(fitted.angles[1][1], fitted.angles[1][2], fitted.angles[2][0], fitted.angles[2][1],
                                 joints + 4, 12);
-        leg_v4_store_transposed(fitted.angles[2][2], fitted.angles[3][0], fitted.angles[3][1], fitted.angles[3][2],
+        leg_store_transposed_vectors(fitted.angles[2][2], fitted.angles[3][0], fitted.angles[3][1], fitted.angles[3][2],
                                 joints + 8, 12);
-        leg_v4_store_transposed(slots.residual[0], slots.residual[1], slots.residual[2], slots.residual[3], residual, 4);
+        leg_store_transposed_vectors(slots.residual[0], slots.residual[1], slots.residual[2], slots.residual[3], residual, 4);
         leg_v4_store_transposed_int(first_status[0], first_status[0], first_status[1], first_status[1], branch_status);
         leg_v4_store_transposed_int(within[0], within[1], within[2], within[3], within_limits);
         {

@@ -1281,15 +1281,10 @@ static void split_fallen_pairs(const poly_t *P, approx_t *X, int *nr, approx_t *
     }
 }
 
-/* Driver from a conjugate-symmetric start (nr reals in X, nc upper-half-plane
- * pair representatives in Y, nr + 2 nc = n): symmetric phase, then (if
- * needed) the unconstrained one.  On return Z holds all n approximations.
- * Returns the number of sweeps. */
-static int aberth_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc, approx_t *Z)
+/* Every approximation unconverged, with no correction or error yet (before a phase's sweeps). */
+static void start_iteration(approx_t *X, int nr, approx_t *Y, int nc)
 {
-    const int n = P->n;
-    int k, it = 0, act;
-
+    int k;
     for (k = 0; k < nr; ++k) {
         X->conv[k] = 0;
         X->cprev[k] = 0.0;
@@ -1301,6 +1296,18 @@ static int aberth_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc
         Y->err[k] = 0.0;
         Y->sym[k] = 0;
     }
+}
+
+/* Driver from a conjugate-symmetric start (nr reals in X, nc upper-half-plane
+ * pair representatives in Y, nr + 2 nc = n): symmetric phase, then (if
+ * needed) the unconstrained one.  On return Z holds all n approximations.
+ * Returns the number of sweeps. */
+static int aberth_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc, approx_t *Z)
+{
+    const int n = P->n;
+    int k, it = 0, act;
+
+    start_iteration(X, nr, Y, nc);
     for (;;) {
         act = count_active(X, nr) + 2 * count_active(Y, nc);
         if (act == 0 || it >= PARLOCO_ROOTS_MAX_ITER)
@@ -1456,17 +1463,7 @@ PARLOCO_NOINLINE static int newton_from(const poly_t *P, approx_t *X, int nr, ap
                                         int *sweeps)
 {
     int k, it = 0;
-    for (k = 0; k < nr; ++k) {
-        X->conv[k] = 0;
-        X->cprev[k] = 0.0;
-        X->err[k] = 0.0;
-    }
-    for (k = 0; k < nc; ++k) {
-        Y->conv[k] = 0;
-        Y->cprev[k] = 0.0;
-        Y->err[k] = 0.0;
-        Y->sym[k] = 0;
-    }
+    start_iteration(X, nr, Y, nc);
     while (it < WARM_NEWTON_SWEEPS && count_active(X, nr) + count_active(Y, nc) > 0) {
         ++it;
         if (!symmetric_sweep(P, X, nr, Y, nc, 0)) { /* plain Newton */
