@@ -197,25 +197,27 @@ static PARLOCO_KERNEL_INLINE void parloco_atan2_lanes(size_t n, const double *PA
     }
 }
 
-/* GCC's vector extensions, 4 doubles (one AVX register, two SSE2 or NEON ones), for batch
- * kernels written as straight-line code on whole lanes, whose values the compiler keeps in
- * registers (the same kernels as lane loops over arrays spill every phase to the stack: the
- * leg IK lane block, templates/_leg_kernels.jinja). Element-wise IEEE operations in the
- * source's order, so the lanes get the scalar code's bits. GCC 9 or later (for
- * __builtin_convertvector) on x86-64, optimising (at -O0 nothing is kept in registers anyway),
- * where the lane blocks run at all (PARLOCO_WIDE_LANES); clang, the Intel compiler and other
- * targets (AArch64 among them, where this path is untested) take the plain C99 lane loops, and
- * so does a build that sets PARLOCO_VECTOR4 0
- * (tests/test_leg_ik_batch.py does, to check that both give the same bits). Stack: the leg IK
- * block's AVX2 clone takes 6.4 KB (GCC 12, -O3); the Python extension's baseline (SSE2) clone,
- * which splits every vector into two registers, spills to 13.5 KB. That clone runs only on
- * x86-64 CPUs without AVX2, inside Python; a robot folder built without target clones runs the
- * lane block only where AVX is on (PARLOCO_WIDE_LANES), as the AVX2 clone does. */
+/* 1 where the compiler has GCC's vector extensions as the vector kernels use them: GCC 9 or
+ * later (for __builtin_convertvector), not clang, the Intel compiler or C++. */
 #if defined(__GNUC__) && __GNUC__ >= 9 && !defined(__clang__) && !defined(__INTEL_COMPILER) && !defined(__cplusplus)
 #define PARLOCO_GCC_VECTORS 1
 #else
 #define PARLOCO_GCC_VECTORS 0
 #endif
+/* 1: batch kernels written as straight-line code on GCC's 4-double vectors (one AVX register,
+ * two SSE2 or NEON ones), whose values the compiler keeps in registers (the same kernels as
+ * lane loops over arrays spill every phase to the stack: the leg IK lane block,
+ * templates/_leg_kernels.jinja). Element-wise IEEE operations in the source's order, so the
+ * lanes get the scalar code's bits. On by default with PARLOCO_GCC_VECTORS on x86-64,
+ * optimising (at -O0 nothing is kept in registers anyway), where the lane blocks run at all
+ * (PARLOCO_WIDE_LANES); clang, the Intel compiler and other targets (AArch64 among them, where
+ * this path is untested) take the plain C99 lane loops, and so does a build that sets
+ * PARLOCO_VECTOR4 0 (tests/test_leg_ik_batch.py does, to check that both give the same bits).
+ * Stack: the leg IK block's AVX2 clone takes 6.4 KB (GCC 12, -O3); the Python extension's
+ * baseline (SSE2) clone, which splits every vector into two registers, spills to 13.5 KB. That
+ * clone runs only on x86-64 CPUs without AVX2, inside Python; a robot folder built without
+ * target clones runs the lane block only where AVX is on (PARLOCO_WIDE_LANES), as the AVX2
+ * clone does. */
 #ifndef PARLOCO_VECTOR4
 #if PARLOCO_GCC_VECTORS && PARLOCO_WIDE_LANES && defined(__x86_64__) && defined(__OPTIMIZE__)
 #define PARLOCO_VECTOR4 1
@@ -338,6 +340,8 @@ static PARLOCO_KERNEL_INLINE parloco_v4df parloco_atan2_v4_redo(parloco_v4df y, 
  * SSE2). Needs double evaluation of double expressions (FLT_EVAL_METHOD 0, every SSE2, NEON or
  * VFP target); elsewhere parloco_sincos defers to the C library. */
 #define PARLOCO_ROUND_SHIFT 6755399441055744.0
+/* 1 where parloco_sincos runs its own kernel (double evaluation, FLT_EVAL_METHOD 0); 0 where
+ * it calls the C library's sin and cos. */
 #if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD != 0
 #define PARLOCO_SINCOS_KERNEL 0
 #else

@@ -29,6 +29,8 @@
 #ifndef PARLOCO_ROOTS_H
 #define PARLOCO_ROOTS_H
 
+/* The highest degree the root finders take (the 2-2-2 forward displacement's, Sec. 2.3.5):
+ * the size of their work arrays. */
 #define PARLOCO_ROOTS_MAX_DEGREE 16
 
 /* Relative size below which a leading coefficient is treated as zero:

@@ -40,6 +40,25 @@ def test_c_api_md_documents_every_public_c_function():
             assert f"#### `{fn}`" in text, f"{fn} ({name.name}) missing from docs/c_api.md"
 
 
+def test_c_api_md_gives_every_macro_one_row_with_its_meaning():
+    # a macro chosen by #if/#else is one row with each branch's value, documented by the comment
+    # above its #if (a row per branch with an empty meaning was what the parser gave before)
+    sys.path.insert(0, str(ROOT))
+    from derive.codegen.c_api_doc import HEADER_ORDER, parse_header
+
+    for name in HEADER_ORDER:
+        macros = parse_header(name, (ROOT / "generated" / name).read_text()).macros
+        names = [macro.name for macro in macros]
+        assert len(names) == len(set(names)), f"{name}: a macro listed twice"
+        undocumented = [macro.name for macro in macros if not macro.doc]
+        assert not undocumented, f"{name}: macros without a comment: {undocumented}"
+    common = parse_header("parloco_common.h", (ROOT / "generated" / "parloco_common.h").read_text())
+    by_name = {macro.name: macro for macro in common.macros}
+    assert by_name["PARLOCO_VECTOR4"].values == ["1", "0"]
+    assert by_name["PARLOCO_NOINLINE"].values == ["__attribute__((noinline))", ""]
+    assert "4-double vectors" in by_name["PARLOCO_VECTOR4"].doc
+
+
 def test_every_example_exists():
     assert all(p.is_file() for p in EXAMPLES)
 

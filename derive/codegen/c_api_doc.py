@@ -23,7 +23,10 @@ _THESIS_REF = re.compile(
 _FUNCTION_START = re.compile(
     r"^(static inline |static )?((?:const )?(?:int|void|double|char|size_t)\s*\**)\s*"
     r"(parloco_\w+)\(")
-_DEFINE = re.compile(r"^#define\s+(PARLOCO_\w+)\s+(.+?)\s*$")
+_DEFINE = re.compile(r"^#define\s+(PARLOCO_\w+)(?:\s+(.+?))?\s*$")
+_CONDITIONAL_OPEN = re.compile(r"^#\s*if(?:n?def)?\b")
+_CONDITIONAL_CLOSE = re.compile(r"^#\s*endif\b")
+_INCLUDE_GUARD = re.compile(r"^#\s*ifndef\s+PARLOCO_\w+_H\s*$")
 _TAG = re.compile(r"^@(param\[(in|out|in,out)\]|return|returns)\s*(.*)$")
 
 
@@ -47,8 +50,10 @@ class Function:
 
 @dataclass
 class Macro:
+    """A public macro; ``values``: each definition's value, in the header's order (a macro
+    chosen by #if/#else has one per branch)."""
     name: str
-    value: str
+    values: list[str]
     doc: str
 
 
@@ -154,6 +159,8 @@ def parse_header(name: str, text: str) -> Header:
         brief = banner.group(1).strip()
     header = Header(name, brief)
     pending: list[str] | None = None
+    conditional_docs: list[str] = []  # the doc of each enclosing #if block, innermost last
+    run_doc = ""  # the doc of the #define just above, for the next one in its run
     i = 0
     while i < len(lines):
         line = lines[i]
@@ -171,13 +178,35 @@ def parse_header(name: str, text: str) -> Header:
                 pending = None  # a plain comment followed by a blank line is free prose
             i += 1
             continue
-        define = _DEFINE.match(stripped)
-        if define and not define.group(1).endswith("_H"):
-            doc = _comment_text(pending) if pending else ""
-            header.macros.append(Macro(define.group(1), define.group(2), " ".join(doc.split())))
+        if _CONDITIONAL_OPEN.match(stripped):
+            # a comment just above #if documents every macro the block defines (not the
+            # include guard's #ifndef: a header's banner is no macro's doc)
+            if _INCLUDE_GUARD.match(stripped):
+                conditional_docs.append("")
+            else:
+                conditional_docs.append(_comment_text(pending) if pending else
+                                        (conditional_docs[-1] if conditional_docs else ""))
             pending = None
+            run_doc = ""
             i += 1
             continue
+        if _CONDITIONAL_CLOSE.match(stripped):
+            if conditional_docs:
+                conditional_docs.pop()
+            pending = None
+            run_doc = ""
+            i += 1
+            continue
+        define = _DEFINE.match(stripped)
+        if define and not define.group(1).endswith("_H"):
+            # a comment above a run of #defines (no blank line between) documents the run
+            doc = _comment_text(pending) if pending else (run_doc or (conditional_docs[-1] if conditional_docs else ""))
+            _add_macro(header, define.group(1), define.group(2) or "", " ".join(doc.split()))
+            pending = None
+            run_doc = doc
+            i += 1
+            continue
+        run_doc = ""
         if stripped.startswith("enum ") and stripped.endswith("{"):
             block = [line]
             while not lines[i].strip().startswith("};"):
@@ -220,6 +249,17 @@ def parse_header(name: str, text: str) -> Header:
             pending = None
         i += 1
     return header
+
+
+def _add_macro(header: Header, name: str, value: str, doc: str) -> None:
+    """One row per macro: a macro defined in several #if branches gets each branch's value."""
+    for macro in header.macros:
+        if macro.name == name:
+            if value not in macro.values:
+                macro.values.append(value)
+            macro.doc = macro.doc or doc
+            return
+    header.macros.append(Macro(name, [value], doc))
 
 
 def c_api_markdown(headers: dict[str, str]) -> str:
