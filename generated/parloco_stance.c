@@ -1306,6 +1306,13 @@ static int fk_pose_finite(const double pose[16])
     return sum == 0.0;
 }
 
+/* parloco_wrap_angle with its common case inlined: an angle already in (-pi, pi] (the same
+ * bits; the 2-2-2 back-substitution wraps six angles per candidate). */
+static double fk_wrap(double angle)
+{
+    return (angle > -PARLOCO_PI && angle <= PARLOCO_PI) ? angle : parloco_wrap_angle(angle);
+}
+
 /* |a - b| wrapped into [0, pi]; for a, b wrapped already (|a - b| <= 2 pi) without fmod. */
 static double fk_wrapped_difference(double a, double b)
 {
@@ -1331,12 +1338,12 @@ static int fk_inside_triangle(const double feet[9], double x, double y)
 /* Body-frame feet mapped by o_T_b into the base frame (z = 0 there by construction). */
 static void fk_base_feet(const double pose[16], const double feet[9], double out[9])
 {
-    int leg, k;
-    for (leg = 0; leg < 3; ++leg) {
-        for (k = 0; k < 3; ++k) {
-            out[3 * leg + k] = pose[4 * k] * feet[3 * leg] + pose[4 * k + 1] * feet[3 * leg + 1]
-                             + pose[4 * k + 2] * feet[3 * leg + 2] + pose[4 * k + 3];
-        }
+    int leg;
+    for (leg = 0; leg < 3; ++leg) { /* (rows written out: 150 -> 102 instructions per call, callgrind, gcc -O2) */
+        const double x = feet[3 * leg], y = feet[3 * leg + 1], z = feet[3 * leg + 2];
+        out[3 * leg] = pose[0] * x + pose[1] * y + pose[2] * z + pose[3];
+        out[3 * leg + 1] = pose[4] * x + pose[5] * y + pose[6] * z + pose[7];
+        out[3 * leg + 2] = pose[8] * x + pose[9] * y + pose[10] * z + pose[11];
     }
 }
 
@@ -1842,7 +1849,7 @@ static double fk_newton(const double q[27], double theta[3], double trig[6], dou
             break; /* a nearly singular J: a step of more than half a turn is no local correction */
         }
         for (k = 0; k < 3; ++k) {
-            trial[k] = parloco_wrap_angle(theta[k] - delta[k]);
+            trial[k] = fk_wrap(theta[k] - delta[k]);
             fk_trig_after_step(trial[k], delta[k], trig + 2 * k, trial_trig + 2 * k);
         }
         size = fk_loops_at(q, trial_trig, e, NULL); /* the Jacobian only if another step follows */
@@ -1963,7 +1970,18 @@ PARLOCO_NOINLINE static int fk_222_setup(const fk_context *c, const int unsensed
  * instructions per candidate in fk_consider_known with the feet from each leg's chain, 950
  * with them from the circles; 3,736 per start in all before, 2,560 then, 2,480 with the loop
  * equations inlined; gcc -O2). Not inlined: its locals stay out of fk_222's frame, which is on
- * the deepest stack path (fk_222 -> root finder). */
+ * the deepest stack path (fk_222 -> root finder).
+ * Where a warm solve's back-substitution goes (bench/bench_strider_fk.py's path, the C loop,
+ * best of alternated runs with a stage removed; 7 starts per solve, 5.3 us -O2): 2.65 us in all,
+ * Newton 0.55 us, fk_consider_known 0.93 us (0.40 of it the pose, base-frame feet, triangle and
+ * stability). Measured and not kept (issue 15, item 5): the starts in lane blocks of four,
+ * phase by phase (branches, then Newton in lockstep, then the checks, then the records in
+ * order; the same bits), so that their latency chains overlap: 48.1k instructions per warm
+ * solve against 45.6k, 5.25 against 5.30 us (-O2) and 4.90 against 5.02 us (extension flags),
+ * within the host's drift; the same with Newton on lane-major arrays that GCC vectorises
+ * (restrict, branch-free selects): 48.8k, 5.34 against 5.33 us and 5.01 against 5.02 us, its
+ * Newton as dear as this one's (0.59 us removed). The time is spread over data-dependent
+ * branches (Newton's 1 or 2 steps, the branch scores), not over latency chains. */
 PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], const double circles[27],
                                           const int unsensed[3], double shift, double scale, double t)
 {
@@ -2029,9 +2047,9 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
             work[i] = c->readings_wrapped[i];
         }
         /* wrapped into (-pi, pi] (atan2 may give -pi, and Newton may not have stepped) */
-        work[unsensed[0]] = parloco_wrap_angle(solved[0] + shift);
-        work[3 + unsensed[1]] = parloco_wrap_angle(solved[1]);
-        work[6 + unsensed[2]] = parloco_wrap_angle(solved[2]);
+        work[unsensed[0]] = fk_wrap(solved[0] + shift);
+        work[3 + unsensed[1]] = fk_wrap(solved[1]);
+        work[6 + unsensed[2]] = fk_wrap(solved[2]);
         for (leg = 0; leg < 3; ++leg) { /* each foot on its circle (Eq. 2.12) at Newton's cos, sin */
             const double *circle = circles + 9 * leg, co = trig[2 * leg], si = trig[2 * leg + 1];
             feet[3 * leg] = circle[0] + circle[3] * co + circle[6] * si;
