@@ -905,23 +905,21 @@ static double fk_wrap(double angle)
 /* |a - b| wrapped into [0, pi]; for a, b wrapped already (|a - b| <= 2 pi) without fmod. */
 static double fk_wrapped_difference(double a, double b)
 {
-    const double d = fabs(a - b);
-    if (d <= PARLOCO_PI) {
-        return d;
+    const double d = fabs(a - b), folded = 2.0 * PARLOCO_PI - d;
+    if (!(d <= 2.0 * PARLOCO_PI)) {
+        return fabs(parloco_wrap_angle(a - b));
     }
-    return d <= 2.0 * PARLOCO_PI ? 2.0 * PARLOCO_PI - d : fabs(parloco_wrap_angle(a - b));
+    return folded < d ? folded : d; /* d up to pi, else 2 pi - d (a minimum: no branch on the data) */
 }
 
 static int fk_inside_triangle(const double feet[9], double x, double y)
 {
-    int k;
-    for (k = 0; k < 3; ++k) {
+    int k, inside = 1;
+    for (k = 0; k < 3; ++k) { /* (all three sides, & not an early return: no branch on the data) */
         const double *p = feet + 3 * k, *q = feet + 3 * ((k + 1) % 3);
-        if ((q[0] - p[0]) * (y - p[1]) - (q[1] - p[1]) * (x - p[0]) < 0.0) {
-            return 0;
-        }
+        inside &= !((q[0] - p[0]) * (y - p[1]) - (q[1] - p[1]) * (x - p[0]) < 0.0);
     }
-    return 1;
+    return inside;
 }
 
 /* Body-frame feet mapped by o_T_b into the base frame (z = 0 there by construction). */
@@ -1049,7 +1047,7 @@ static void fk_consider_known(fk_context *c, const double closed_form[9], const 
 {
     double feet[9], pose[16], degeneracy[2], q[9], fitted[9], *base_feet, residual = 0.0;
     const double *candidate = closed_form;
-    int leg, k, s, slot;
+    int leg, k, s, slot, not_a_number = 0;
     if (c->fit && c->n_unknown > 0) { /* the best fit near this candidate */
         for (k = 0; k < 9; ++k) {
             fitted[k] = closed_form[k];
@@ -1082,12 +1080,12 @@ static void fk_consider_known(fk_context *c, const double closed_form[9], const 
         for (leg = 0; leg < 3; ++leg) {
             const int next = (leg + 1) % 3;
             const double error = fabs(fk_distance(feet + 3 * leg, feet + 3 * next) - c->sides[leg]); /* d12, d23, d31 */
-            residual = (error > residual || error != error) ? error : residual;
+            residual = error > residual ? error : residual; /* (a maximum and a NaN flag: no branch on the data) */
+            not_a_number |= error != error;
         }
+        residual = not_a_number ? PARLOCO_NAN : residual;
     }
-    if (residual < c->closest) {
-        c->closest = residual;
-    }
+    c->closest = residual < c->closest ? residual : c->closest;
     if (!(residual <= c->tolerance) && !(c->fit && residual == residual)) {
         return; /* 2-2-2: not a solution; the others: every finite best fit is kept */
     }
@@ -1142,7 +1140,7 @@ static void fk_consider_known(fk_context *c, const double closed_form[9], const 
     c->residuals[slot] = residual;
     base_feet = c->feet + 9 * slot;
     fk_base_feet(pose, feet, base_feet);
-    c->stable[slot] = pose[11] > 0.0 && fk_inside_triangle(base_feet, pose[3], pose[7]);
+    c->stable[slot] = (pose[11] > 0.0) & fk_inside_triangle(base_feet, pose[3], pose[7]);
 }
 
 static void fk_consider(fk_context *c, const double closed_form[9])
@@ -1222,6 +1220,8 @@ static int fk_index_poses(const fk_context *c, int pose_index[16])
             const double *other = c->poses + 16 * first[p];
             double rotation = 0.0, position = 0.0;
             const double position_limit = FK_SAME_POSE * (1.0 + c->scale);
+            /* (all 12 entries without the early exit, branch-free: 0.7k instructions more per warm
+               solve and no faster, bench/bench_strider_fk.py's path) */
             for (k = 0; k < 12 && rotation <= FK_SAME_POSE && position <= position_limit; ++k) {
                 const double d = fabs(pose[k] - other[k]);
                 if (k % 4 == 3) {
@@ -1576,8 +1576,8 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
 {
     /* branch: (cos, sin) of theta2 and theta3 of each theta2 branch of E1, with theta3 the
        one that best closes E2 and E3; the angles (atan2) only for the branches tried */
-    double t2_trig[4], branch[2][4], score[2], trig1[2], u;
-    int n2, j, b;
+    double t2_trig[4], branch[2][4], score[2] = {HUGE_VAL, HUGE_VAL}, trig1[2], u;
+    int n2, j, b, first;
     if (fabs(t) <= 1e8) { /* theta1 = 2 atan t: cos, sin rational in t */
         u = 1.0 / (1.0 + t * t);
         trig1[0] = (1.0 - t * t) * u;
@@ -1597,29 +1597,23 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
         branch[j][2] = trig3[0];
         branch[j][3] = trig3[1];
     }
-    if (n2 == 2 && score[1] < score[0]) { /* the better branch first */
-        double swap[4], s1 = score[0];
-        for (j = 0; j < 4; ++j) {
-            swap[j] = branch[0][j];
-            branch[0][j] = branch[1][j];
-            branch[1][j] = swap[j];
-        }
-        score[0] = score[1];
-        score[1] = s1;
-    }
+    /* the better branch first: an index, not a swap (a branch taken at 57% of the starts on
+       bench/bench_strider_fk.py's path, mispredicted about half the time) */
+    first = score[1] < score[0];
     for (b = 0; b < n2; ++b) {
         /* the better branch always; the other too when it also nearly closes the loops: at a
            double root of the polynomial (two assembly modes sharing theta1, e.g. legs whose
            first axes are parallel) each theta2 branch is a solution */
         double trig[6], solved[3], work[9], feet[9], closure;
+        const int taken = b ^ first;
         int i, leg, before;
-        if (!(score[b] < HUGE_VAL) || (b > 0 && !(score[b] <= FK_SECOND_BRANCH * (1.0 + scale)))) {
+        if (!(score[taken] < HUGE_VAL) || (b > 0 && !(score[taken] <= FK_SECOND_BRANCH * (1.0 + scale)))) {
             continue;
         }
         trig[0] = trig1[0];
         trig[1] = trig1[1];
         for (j = 0; j < 4; ++j) {
-            trig[2 + j] = branch[b][j];
+            trig[2 + j] = branch[taken][j];
         }
         solved[0] = 2.0 * atan(t);
         { /* theta2, theta3 in the two lanes of one kernel pass, parloco_atan2 bit for bit (the
@@ -1691,6 +1685,7 @@ static double fk_222_cluster_span(const double re[16], const double im[16], cons
     for (i = 0; i < n_near; ++i) {
         const int other = near[i];
         const double gap = fabs(re[other] - re[r]);
+        /* (gap times a 0/1 factor, branch-free: 0.7k instructions more per warm solve, no faster) */
         if (other != r && gap <= FK_CLUSTER * scale_t && fabs(im[other]) <= FK_NEAR_REAL * scale_t) {
             span = gap > span ? gap : span;
         }
