@@ -311,6 +311,46 @@ def test_2_2_2_has_sixteen_solutions_in_total():
         assert result.total == 16 and len(result.solutions) % 2 == 0, len(result.solutions)
 
 
+def _side_errors(solution, geometry, sides):
+    body_feet = strider.feet_from_joints(solution.joints, np.eye(4), geometry)
+    return [abs(np.linalg.norm(body_feet[k] - body_feet[(k + 1) % 3]) - sides[k]) for k in range(3)]
+
+
+def test_residuals_and_stability_follow_from_each_solution():
+    """Each solution's residual (the largest base-side error) and stability (the body above the
+    base plane, projecting inside the base triangle) recomputed in numpy from its joints, pose and
+    feet. The solver takes both without branches on the data (a maximum with a NaN flag; all
+    three side tests combined): a wrong maximum or side test shows here. Stability on random
+    2-2-2 stances and unsensed joints (solutions within 1e-9 m of a triangle side or of the base
+    plane left out: their stability is a matter of rounding); the residual also on noisy fully
+    sensed readings (3-3-3), whose best fits miss the sides by up to millimetres (2-2-2 closes
+    them to rounding level)."""
+    rng = np.random.default_rng(29)
+    checked = stable = 0
+    for _ in range(40):
+        geometry, joints = _random_configuration(rng)
+        sides = _sides(strider.feet_from_joints(joints, np.eye(4), geometry))
+        mask = np.ones((3, 3), dtype=bool)
+        mask[[0, 1, 2], rng.integers(0, 3, 3)] = False
+        for s in strider.forward_displacement(joints, mask, geometry, sides).solutions:
+            assert abs(s.residual - max(_side_errors(s, geometry, sides))) <= 1e-12
+            x, y, z = s.pose[:3, 3]
+            turns = [(s.feet[(k + 1) % 3, 0] - s.feet[k, 0]) * (y - s.feet[k, 1])
+                     - (s.feet[(k + 1) % 3, 1] - s.feet[k, 1]) * (x - s.feet[k, 0]) for k in range(3)]
+            sizes = [np.linalg.norm(s.feet[(k + 1) % 3, :2] - s.feet[k, :2]) for k in range(3)]
+            if abs(z) <= 1e-9 or min(abs(t) / d for t, d in zip(turns, sizes)) <= 1e-9:
+                continue
+            checked += 1
+            stable += s.stable
+            assert s.stable == (z > 0.0 and min(turns) > 0.0), (s.pose.tolist(), s.feet.tolist())
+        noisy = joints + rng.uniform(-1e-3, 1e-3, (3, 3))
+        for s in strider.forward_displacement(noisy, np.ones((3, 3), dtype=bool), geometry, sides,
+                                              tolerance=1.0).solutions:
+            errors = _side_errors(s, geometry, sides)
+            assert max(errors) > 1e-6 and abs(s.residual - max(errors)) <= 1e-12, (s.residual, errors)
+    assert checked >= 100 and 0 < stable < checked, (checked, stable)  # (186 and 19 with this seed)
+
+
 def test_2_2_2_roots_in_a_cluster_each_give_their_solution():
     """Real roots of the 16th-order polynomial closer than 1e-2 (1 + |t|) to one another (Table
     3.4 has four such): the solver tries the spread starts only when the starts from the roots
