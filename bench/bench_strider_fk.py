@@ -175,9 +175,11 @@ def c_loop_us(joints, sides, trajectory):
     build's rows could all land in slow spells (a morning's run put the extension's build 1.7x
     behind -O2; alternated A/B runs and callgrind, 90k against 87k instructions per solve, show
     the two builds equally fast). Callgrind now (gcc 12, bench/c_bench_strider_fk.c's solves): a
-    cold Table 3.4 solve 75.0k instructions at -O2, 79.3k with the extension's flags (its root
+    cold Table 3.4 solve 74.8k instructions at -O2, 78.9k with the extension's flags (its root
     finder 49.3k, 55.9k: -O3 leaves horner2 unpacked, no slower in wall time); a warm solve along
-    the path 45.6k and 43.1k."""
+    the path 45.6k and 42.6k (the back-substitution's data-dependent branches made branch-free
+    took 0.2 us off it at the same count: its time goes to mispredictions as much as to
+    instructions)."""
     feed = f"{len(trajectory)}\n" + "\n".join(" ".join(map(repr, r.ravel().tolist())) for r in trajectory)
     runs = {name: {"single": [], "along": [], "stages": []} for name in BUILDS}
     with tempfile.TemporaryDirectory() as tmp:
