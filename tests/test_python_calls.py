@@ -418,3 +418,55 @@ def test_strider_fk_base_sides_cache_is_keyed_by_value_not_by_bytes_alone():
     expected = strider.forward_displacement(joints, sensed, base_sides=same_bytes.astype(float))
     assert (got.status, got.total, len(got.solutions)) == (expected.status, expected.total, len(expected.solutions))
     assert len(got.solutions) == 0
+
+
+def test_stance_fk_setup_entry_point_equals_the_stance_rows_entry_point_with_a_compact_tail(strider_robot):
+    """parloco_py_stance_fk (the fixed inputs in one parloco_py_fk_setup, the readings and feet
+    as bytes) writes the poses, joints and feet of parloco_py_stance_forward_displacement bit for
+    bit, then its tail compacted (counts, status, closest, the n residuals, stable flags and pose
+    indices, zeros); a bad stance or a NULL input is refused with nothing written."""
+    m = lib.PARLOCO_STANCE_MAX_FK_SOLUTIONS
+    _, feet, joints = _table_pose_and_joints(strider_robot)
+    two_two_two = np.ones((3, 3), dtype=bool)
+    for leg, joint in thesis.TABLE_3_4_UNSENSED:
+        two_two_two[leg, joint] = False
+    sides = np.array([np.linalg.norm(feet[k] - feet[(k + 1) % 3]) for k in range(3)])
+    for stance in [(0, 1, 2), (2, 0, 1)]:
+        poe = np.ascontiguousarray(np.concatenate([strider_robot.legs[k]._poe for k in stance]))
+        world = np.ascontiguousarray(feet[list(stance)])
+        for sensed, distances, world_feet in [(two_two_two, None, world), (two_two_two, sides, None),
+                                              (np.ones((3, 3), dtype=bool), None, None),
+                                              (two_two_two, sides * 3.0, None)]:  # no solution
+            c_mask = np.ascontiguousarray(sensed, dtype=np.intc)
+            setup = ffi.new("parloco_py_fk_setup *")
+            setup.n_legs, setup.legs, setup.sensed, setup.tolerance = 3, list(stance), c_mask.ravel().tolist(), 1e-6
+            if distances is not None:
+                setup.has_foot_distances, setup.foot_distances = 1, distances.tolist()
+            expected = np.full(37 * m + 5, -7.0)
+            expected_status = lib.parloco_py_stance_forward_displacement(
+                _doubles(poe), _doubles(joints), 3, *stance, _ints(c_mask),
+                ffi.NULL if distances is None else _doubles(distances),
+                ffi.NULL if world_feet is None else _doubles(world_feet), 1e-6, _doubles(expected))
+            out = np.full(37 * m + 6, -7.0)
+            status = lib.parloco_py_stance_fk(_doubles(poe), setup, joints.tobytes(),
+                                              ffi.NULL if world_feet is None else world_feet.tobytes(), _doubles(out))
+            assert status == expected_status != Status.BAD_INPUT
+            tail = expected[34 * m:]
+            n = int(tail[3 * m + 1])
+            np.testing.assert_array_equal(out[:16 * m].reshape(m, 16)[:n], expected[:16 * m].reshape(m, 16)[:n])
+            np.testing.assert_array_equal(out[16 * m:34 * m].reshape(2, m, 9)[:, :n],
+                                          expected[16 * m:34 * m].reshape(2, m, 9)[:, :n])
+            compact = np.concatenate([tail[3 * m + 1:], [status, tail[m]], tail[:n], tail[m + 1:m + 1 + n],
+                                      tail[2 * m + 1:2 * m + 1 + n], np.zeros(3 * (m - n))])
+            np.testing.assert_array_equal(out[34 * m:], compact)
+    for legs, n_legs in [((0, 1, 3), 3), ((0, 1, -1), 3), ((0, 1, 1), 3), ((0, 1, 2), 2)]:
+        setup = ffi.new("parloco_py_fk_setup *")
+        setup.n_legs, setup.legs, setup.sensed, setup.tolerance = n_legs, list(legs), [1] * 9, 1e-6
+        out = np.full(37 * m + 6, -7.0)
+        assert lib.parloco_py_stance_fk(_doubles(poe), setup, joints.tobytes(), ffi.NULL,
+                                        _doubles(out)) == Status.BAD_INPUT
+        assert np.all(out == -7.0)  # nothing written
+    assert lib.parloco_py_stance_fk(_doubles(poe), ffi.NULL, joints.tobytes(), ffi.NULL,
+                                    _doubles(out)) == Status.BAD_INPUT
+    assert lib.parloco_py_stance_fk(_doubles(poe), setup, ffi.NULL, ffi.NULL, _doubles(out)) == Status.BAD_INPUT
+    assert np.all(out == -7.0)

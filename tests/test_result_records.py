@@ -470,3 +470,87 @@ def test_single_forward_displacements_decode_their_block_as_the_batch_item(strid
     assert_same(result.poses, batch.poses)
     assert all(type(s) is StanceSolution for s in result.solutions)
     assert not any(np.shares_memory(p, s.pose) for p in result.poses for s in result.solutions)
+
+
+# ---- the single forward displacements' kept setups (parloco_py_stance_fk) -------------------
+
+def _fields(result):
+    import dataclasses
+
+    return [getattr(result, f.name) for f in dataclasses.fields(result)]
+
+
+def test_forward_displacements_on_seen_inputs_equal_the_checked_path_and_keep_every_refusal(strider_robot):
+    """strider.forward_displacement and Robot.forward_displacement keep a call's validated mask,
+    stance, base sides and tolerance (one parloco_py_fk_setup) and take it for the next call with
+    the same ones: the results equal the first (checked) call's bit for bit, for a contiguous, a
+    Fortran-ordered and a strided reading and in a second thread, and every bad input still gets
+    its own error after the setup is kept (NaN reading, wrong shapes, bad mask, bad sides,
+    negative or NaN tolerance)."""
+    import threading
+
+    from parloco_gen import _strider_fk
+
+    pose, feet, joints = _table_stance(strider_robot)
+    sides = np.array([np.linalg.norm(feet[k] - feet[(k + 1) % 3]) for k in range(3)])
+    sensed = np.ones((3, 3), dtype=bool)
+    for leg, joint in thesis.TABLE_3_4_UNSENSED:
+        sensed[leg, joint] = False
+    strider_joints = strider.inverse_displacement(pose, feet)
+    stance = (0, 1, 2)
+    _strider_fk._SETUPS.clear()
+    strider_robot._pointers.clear()
+
+    def calls():
+        strided = np.zeros((3, 6))
+        strided[:, ::2] = strider_joints
+        robot_strided = np.zeros((3, 6))
+        robot_strided[:, ::2] = joints
+        return [strider.forward_displacement(reading, sensed, base_sides=sides)
+                for reading in (strider_joints, np.asfortranarray(strider_joints), strided[:, ::2])] + \
+               [strider_robot.forward_displacement(reading, sensed, stance, feet=world)
+                for reading in (joints, np.asfortranarray(joints), robot_strided[:, ::2])
+                for world in (feet, np.asfortranarray(feet))]
+
+    checked = calls()  # the first calls validate and keep the setups
+    assert len(_strider_fk._SETUPS) == 1 and any(type(key) is tuple and len(key) == 3 and type(key[0]) is bytes
+                                                 for key in strider_robot._pointers)
+    threaded: list = []
+    thread = threading.Thread(target=lambda: threaded.append(calls()))
+    thread.start()
+    thread.join()
+    for results in (calls(), threaded[0]):
+        for got, expected in zip(results, checked):
+            assert type(got) is type(expected)
+            assert_same(_fields(got), _fields(expected))
+    for result in checked[:3]:
+        assert result.case == "2-2-2" and result.status is Status.OK and len(result.solutions) == 6
+    fd, rfd = strider.forward_displacement, strider_robot.forward_displacement
+    sensed_entry = tuple(np.argwhere(sensed)[0])
+    bad = strider_joints.copy()
+    bad[sensed_entry] = np.nan
+    with pytest.raises(ValueError, match="NaN or inf"):
+        fd(bad, sensed, base_sides=sides)
+    with pytest.raises(ValueError, match="shape"):
+        fd(np.zeros((3, 4)), sensed, base_sides=sides)
+    with pytest.raises(ValueError, match="no sensed joint"):
+        fd(strider_joints, np.array([[1, 1, 1], [1, 1, 1], [0, 0, 0]], dtype=bool), base_sides=sides)
+    with pytest.raises(ValueError, match="triangle"):
+        fd(strider_joints, sensed, base_sides=np.array([1.0, 1.0, 3.0]))
+    for tolerance in (-1.0, float("nan")):
+        with pytest.raises(ValueError, match="tolerance"):
+            fd(strider_joints, sensed, base_sides=sides, tolerance=tolerance)
+        with pytest.raises(ValueError, match="tolerance"):
+            rfd(joints, sensed, stance, feet=feet, tolerance=tolerance)
+    bad = joints.copy()
+    bad[sensed_entry] = np.inf
+    with pytest.raises(ValueError, match="must be finite"):
+        rfd(bad, sensed, stance, feet=feet)
+    with pytest.raises(ValueError, match="shape"):
+        rfd(np.zeros((3, 4)), sensed, stance, feet=feet)
+    with pytest.raises(ValueError, match="shape"):
+        rfd(joints, sensed.ravel(), stance, feet=feet)  # the same bytes, another shape
+    with pytest.raises(ValueError, match="finite"):
+        rfd(joints, sensed, stance, feet=np.full((3, 3), np.nan))
+    with pytest.raises(ValueError):
+        rfd(joints, sensed, stance, feet=np.zeros((3, 2)))

@@ -1,38 +1,64 @@
-"""The output block of one forward displacement call, decoded into its solution records.
+"""The output block of one forward displacement call, and the solution records of a call.
 
-parloco_py_stance_forward_displacement (src/parloco_gen/_python_calls.c) writes a single
-call's whole result into one buffer of doubles: poses (16 per solution slot), solution joints
-(9), feet (9), residuals (1), closest, then as doubles (exact small integers) stable (one per
-slot), pose index (one per slot), n_solutions, n_total, n_poses, consistent. Both
-strider.forward_displacement and Robot.forward_displacement keep their own copy of it and build
-their records from it when a field is first read, here.
+parloco_py_stance_fk (src/parloco_gen/_python_calls.c) writes a single call's whole result
+into one block of doubles: poses (16 per solution slot), solution joints (9), feet (9), then a
+compact tail: n_solutions, n_total, n_poses, consistent, status, closest, and the first
+n_solutions residuals, stable flags and pose indices (as doubles: exact small integers), zeros
+to its end. Both strider.forward_displacement and Robot.forward_displacement solve into a
+block of their result's own (:func:`new_block`, no copy) and build their records from it when
+a field is first read (:func:`decode`); an item of a batch builds its records from the batch's
+arrays with the same :func:`solutions` and :func:`distinct_poses`.
 
 Reading every field of the six solutions of Table 3.4's 2-2-2 call cost 16-18 us from Python
 (issue 15 item 2) when each solution was built field by field (a slice, a reshape and a row
 iterator per array, a list per scalar column). Here the call's arrays come from three reshapes
 of the block and an ``operator.itemgetter`` of the first n rows (one C call makes the n views;
 a row iterator costs ~0.19 us a view on this host, indexing ~0.1 us), the scalars from one
-``tolist`` of the block's tail, and the records from one ``map`` over them (no Python loop).
+``ffi.unpack`` of the compact tail, and the records from one ``map`` over them (no Python
+loop).
 """
 from __future__ import annotations
 
 import operator
 from itertools import repeat
 
-from ._core import lib
+import numpy as np
+
+from ._core import ffi, lib
 
 MAX_SOLUTIONS = lib.PARLOCO_STANCE_MAX_FK_SOLUTIONS
 _M = MAX_SOLUTIONS
 JOINTS_AT = 16 * _M  # offsets in the block of doubles
 FEET_AT = JOINTS_AT + 9 * _M
-RESIDUALS_AT = FEET_AT + 9 * _M
-CLOSEST_AT = RESIDUALS_AT + _M
-FLAGS_AT = CLOSEST_AT + 1  # stable (M), then pose index (M)
-COUNTS_AT = FLAGS_AT + 2 * _M  # n_solutions, n_total, n_poses, consistent
-SIZE = COUNTS_AT + 4
-# offsets in the block's tail (from RESIDUALS_AT on), read as one list of Python floats
-_CLOSEST, _STABLE, _INDEX, _COUNTS = _M, _M + 1, 2 * _M + 1, 3 * _M + 1
+TAIL_AT = FEET_AT + 9 * _M  # the compact tail: the six scalars, then 3 n_solutions values
+TAIL_SIZE = 3 * _M + 6
+SIZE = TAIL_AT + TAIL_SIZE
+_STATUS_AT = TAIL_AT + 4
+
+# A result's own block: one uncleared cffi allocation (~0.18 us on this host, against ~0.36 us
+# for a numpy copy of a reused scratch block and ~0.45 us for a fresh array and its cffi
+# pointer); C writes every value that is read (poses, joints and feet of the first
+# n_solutions slots, the whole tail).
+_BLOCK = ffi.typeof(f"double[{SIZE}]")
+_allocate = ffi.new_allocator(should_clear_after_alloc=False)
+_unpack, _buffer, _float64 = ffi.unpack, ffi.buffer, np.dtype(np.float64)
 _new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
+
+
+def new_block():
+    """A block for one call (see the module docstring), the result's own."""
+    return _allocate(_BLOCK)
+
+
+def counts(block) -> list:
+    """n_solutions, n_total, n_poses, consistent, status (floats: exact small integers) and
+    closest of a call's block."""
+    return _unpack(block + TAIL_AT, 6)
+
+
+def status_of(block) -> int:
+    """The status a call wrote into its block (not written for PARLOCO_BAD_INPUT)."""
+    return int(block[_STATUS_AT])
 
 
 def _first_rows(n: int):
@@ -47,26 +73,38 @@ def _first_rows(n: int):
 _ROWS = [_first_rows(n) for n in range(_M + 1)]
 
 
-def decode(out, record: type, copy_poses: bool):
-    """(solutions, distinct poses, total, closest, consistent) of a block copy ``out``.
-
-    ``solutions``: a list of ``record`` (a NamedTuple of pose, joints, feet, residual, stable,
-    pose_index), its arrays views of ``out``; the distinct poses (one per assembly mode, in
-    order of first appearance) are those views, or with ``copy_poses`` rows of one copy of them
-    (a result whose poses are arrays of their own)."""
-    tail = out[RESIDUALS_AT:].tolist()
-    n, total, n_poses, consistent = (int(value) for value in tail[_COUNTS:])
+def solutions(record: type, n: int, poses, joints, feet, residuals, stable, pose_index) -> list:
+    """The ``n`` records (a NamedTuple of pose, joints, feet, residual, stable, pose_index) of
+    one call: its arrays rows (views) of ``poses`` (>= n, 4, 4), ``joints`` and ``feet`` (>= n,
+    3, 3), its scalars from the sequences ``residuals``, ``stable`` and ``pose_index`` (n each)."""
     rows = _ROWS[n]
-    poses = rows(out[:JOINTS_AT].reshape(_M, 4, 4))
-    joints_and_feet = out[JOINTS_AT:RESIDUALS_AT].reshape(2, _M, 3, 3)
-    solutions: list = list(map(_new_tuple, repeat(record, n),
-                               zip(poses, rows(joints_and_feet[0]), rows(joints_and_feet[1]), tail[:n],
-                                   map(bool, tail[_STABLE:_STABLE + n]), map(int, tail[_INDEX:_INDEX + n]))))
+    return list(map(_new_tuple, repeat(record, n),
+                    zip(rows(poses), rows(joints), rows(feet), residuals, map(bool, stable), map(int, pose_index))))
+
+
+def distinct_poses(records: list, n_poses: int, poses, copy_poses: bool) -> tuple:
+    """The distinct poses of ``records`` (one per assembly mode, in order of first appearance):
+    the records' pose views, or with ``copy_poses`` rows of one copy of them (a result whose
+    poses are arrays of their own); ``poses`` is the array the records' poses are rows of."""
+    n = len(records)
     if n_poses == n:  # every solution its own assembly mode (pose indices 0, 1, ..., n - 1)
-        distinct = _ROWS[n](out[:16 * n].reshape(n, 4, 4).copy()) if copy_poses else poses
-    else:
-        first: dict = {}
-        for solution in solutions:
-            first.setdefault(solution.pose_index, solution.pose)
-        distinct = tuple(first[index].copy() if copy_poses else first[index] for index in sorted(first))
-    return solutions, distinct, total, tail[_CLOSEST], consistent != 0
+        if not copy_poses:
+            return tuple(record.pose for record in records)
+        return _ROWS[n](poses[:n].copy())
+    first: dict = {}
+    for record in records:
+        first.setdefault(record.pose_index, record.pose)
+    return tuple(first[index].copy() if copy_poses else first[index] for index in sorted(first))
+
+
+def decode(block, record: type, copy_poses: bool):
+    """(solutions, distinct poses, total, closest, consistent) of a call's block: the records'
+    arrays are views of it (see :func:`solutions` and :func:`distinct_poses`)."""
+    tail = _unpack(block + TAIL_AT, TAIL_SIZE)
+    n = int(tail[0])
+    out = np.frombuffer(_buffer(block, 8 * TAIL_AT), _float64)
+    poses = out[:JOINTS_AT].reshape(_M, 4, 4)
+    joints_and_feet = out[JOINTS_AT:].reshape(2, _M, 3, 3)
+    records = solutions(record, n, poses, joints_and_feet[0], joints_and_feet[1], tail[6:6 + n],
+                        tail[6 + n:6 + 2 * n], tail[6 + 2 * n:6 + 3 * n])
+    return records, distinct_poses(records, int(tail[2]), poses, copy_poses), int(tail[1]), tail[5], tail[3] != 0.0

@@ -2,6 +2,7 @@
  * kernel of generated/ with the same checks and results; only the argument packing differs.
  * No allocation, no state, no I/O (as generated/). */
 #include <math.h>
+#include <string.h>
 
 #include "parloco_impass.h"
 #include "parloco_leg.h"
@@ -83,6 +84,60 @@ int parloco_py_stance_forward_displacement(const double *poe, const double *join
         flags + M, flags + 2 * M + 2, flags + 2 * M + 3);
     for (k = 0; k < FLAGS; ++k) {
         out[35 * M + 1 + k] = (double)flags[k];
+    }
+    return status;
+}
+
+/* parloco_py_stance_forward_displacement with the fixed inputs in setup (legs, mask, foot
+ * distances when has_foot_distances, tolerance) and the readings as raw bytes: joints, the
+ * n_legs x 3 doubles of every leg (a numpy array's tobytes(): cffi passes a bytes object
+ * without a copy, which costs less than a pointer to the array's buffer; copied here, so any
+ * alignment), world_feet 9 doubles or NULL. out (37 M + 6 doubles): poses (16 M), solution
+ * joints (9 M), feet (9 M) as parloco_py_stance_forward_displacement writes them, then its
+ * tail rewritten (3 M + 6 doubles; not for PARLOCO_BAD_INPUT) as n_solutions, n_total,
+ * n_poses, consistent, status, closest, the first n_solutions residuals, stable flags and
+ * pose indices, and zeros to its end: a single call's scalars in one short read.
+ * PARLOCO_BAD_INPUT, nothing written, for a leg out of range or repeated or a NULL setup,
+ * joints or out. */
+int parloco_py_stance_fk(const double *poe, const parloco_py_fk_setup *setup,
+                         const unsigned char *joints, const unsigned char *world_feet, double *out)
+{
+    enum { M = PARLOCO_STANCE_MAX_FK_SOLUTIONS };
+    double readings[9], feet[9], old_tail[3 * M + 5];
+    int row, k, status;
+    if (setup == NULL || joints == NULL || out == NULL || setup->legs[0] == setup->legs[1]
+        || setup->legs[1] == setup->legs[2] || setup->legs[0] == setup->legs[2]) {
+        return PARLOCO_BAD_INPUT;
+    }
+    for (row = 0; row < 3; ++row) {
+        if (setup->legs[row] < 0 || setup->legs[row] >= setup->n_legs) {
+            return PARLOCO_BAD_INPUT;
+        }
+        memcpy(readings + 3 * row, joints + 3 * sizeof(double) * (size_t)setup->legs[row],
+               3 * sizeof(double));
+    }
+    if (world_feet != NULL) {
+        memcpy(feet, world_feet, sizeof feet);
+    }
+    status = parloco_py_stance_forward_displacement(
+        poe, readings, 3, 0, 1, 2, setup->sensed,
+        setup->has_foot_distances ? setup->foot_distances : NULL, world_feet != NULL ? feet : NULL,
+        setup->tolerance, out);
+    if (status != PARLOCO_BAD_INPUT) {
+        double *tail = out + 34 * M;
+        const int n = (int)tail[3 * M + 1];
+        memcpy(old_tail, tail, sizeof old_tail);
+        memcpy(tail, old_tail + 3 * M + 1, 4 * sizeof(double));
+        tail[4] = (double)status;
+        tail[5] = old_tail[M];
+        for (k = 0; k < n && k < M; ++k) {
+            tail[6 + k] = old_tail[k];
+            tail[6 + n + k] = old_tail[M + 1 + k];
+            tail[6 + 2 * n + k] = old_tail[2 * M + 1 + k];
+        }
+        for (k = 6 + 3 * n; k < 3 * M + 6; ++k) {
+            tail[k] = 0.0;
+        }
     }
     return status;
 }

@@ -15,6 +15,21 @@ int parloco_py_stance_forward_displacement(const double *poe, const double *join
                                            const double *foot_distances,
                                            const double *world_feet, double tolerance, double *out);
 
+/* The inputs of a stance forward displacement that a program passes again and again, validated
+ * once by the Python layer and kept (one per distinct mask, stance, foot distances and
+ * tolerance), so that a call passes four arguments: see parloco_py_stance_fk. */
+typedef struct {
+    int n_legs;
+    int legs[3];
+    int sensed[9];
+    int has_foot_distances;
+    double foot_distances[3];
+    double tolerance;
+} parloco_py_fk_setup;
+
+int parloco_py_stance_fk(const double *poe, const parloco_py_fk_setup *setup,
+                         const unsigned char *joints, const unsigned char *world_feet, double *out);
+
 void parloco_py_feet_in_base(size_t n, size_t n_legs, const double *poses, size_t pose_stride,
                              const double *feet, double *base_feet);
 

@@ -10,13 +10,12 @@ derive/stance/fk.py in place of STriDER's sphere, torus and ring.
 from __future__ import annotations
 
 import math
-import threading
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 
-from ._arrays import _DOUBLES, double_ptr, int_ptr
+from ._arrays import double_ptr, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
 from . import _fk_block
@@ -25,9 +24,7 @@ from ._lazy_record import LazyFields, _new, _set
 MAX_SOLUTIONS = lib.PARLOCO_STANCE_MAX_FK_SOLUTIONS
 MAX_READING = 1e6  # rad, PARLOCO_STANCE_MAX_READING in parloco_stance.h (a float macro: not in the cdef)
 _STATUS = {int(s): s for s in Status}
-# the single call's output block (see _fk_block): its size, the offsets its counts read
-_CLOSEST_AT, _COUNTS_AT, _OUT = _fk_block.CLOSEST_AT, _fk_block.COUNTS_AT, _fk_block.SIZE
-_C_DOUBLES, _C_INTS = ffi.typeof("double[]"), ffi.typeof("int[]")
+_C_DOUBLES = ffi.typeof("double[]")
 _BAD_INPUT = int(Status.BAD_INPUT)  # a plain int: cheaper to compare than the IntEnum member
 
 
@@ -53,29 +50,37 @@ class StanceSolution(NamedTuple):
 
 
 class _StanceOutputs(LazyFields):
-    """What one single call wrote, owned by its result: ``_out`` (its copy of the output buffer
-    of parloco_py_stance_forward_displacement, see forward_displacement), ``_entry`` (the
-    mask's :class:`_MaskEntry`). The result's fields are decoded from them when first read."""
+    """What one single call wrote, owned by its result: ``_out`` (the block C solved into, see
+    _fk_block), ``_entry`` (the call's :class:`_Setup`). The result's fields are decoded from
+    them when first read."""
 
     __slots__ = ("_out", "_entry")
 
-    _groups = {"solutions": "solutions", "poses": "solutions", "total": "counts", "case": "counts",
-               "closest": "counts", "consistent": "counts"}
+    _groups = {"solutions": "solutions", "poses": "solutions", "total": "counts", "closest": "counts",
+               "consistent": "counts"}
 
     def _decode_solutions(self) -> None:
-        solutions, poses = _fk_block.decode(self._out, StanceSolution, copy_poses=True)[:2]
+        solutions, poses, _, _, _ = _fk_block.decode(self._out, StanceSolution, copy_poses=True)
         _set(self, "solutions", solutions)
         _set(self, "poses", poses)
 
     def _decode_counts(self) -> None:
-        _, total, _, consistent = self._out[_COUNTS_AT:].tolist()
+        _, total, _, consistent, _, closest = _fk_block.counts(self._out)
         _set(self, "total", int(total))
         _set(self, "consistent", consistent != 0.0)
-        _set(self, "closest", self._out.item(_CLOSEST_AT))
-        _set(self, "case", self._entry.case)
+        _set(self, "closest", closest)
+
+    def _decode_status(self) -> Status:
+        return _STATUS[_fk_block.status_of(self._out)]
+
+    def _decode_case(self) -> str:
+        return self._entry.mask_entry.case
+
+    def _decode_stance(self) -> tuple:
+        return self._entry.legs
 
     def _decode_sensed(self) -> np.ndarray:
-        return self._entry.mask.copy()
+        return self._entry.mask_entry.mask.copy()
 
 
 @dataclass(frozen=True, slots=True)
@@ -119,6 +124,19 @@ class _MaskEntry(NamedTuple):
     case: str
     index: tuple
     c_mask_pointer: object
+
+
+class _Setup(NamedTuple):
+    """A single call's fixed inputs, validated: ``setup`` (parloco_py_fk_setup, see
+    src/parloco_gen/_python_calls.h), ``mask_entry``, ``legs`` (the stance's indices),
+    ``shape`` (n_legs, 3) of the joints and mask it takes, ``poe`` (the stance legs' models'
+    pointer). A robot keeps the ones it has seen (see forward_displacement)."""
+
+    setup: object
+    mask_entry: _MaskEntry
+    legs: tuple
+    shape: tuple
+    poe: object
 
 
 # Validated masks by (mask bytes, stance legs): few distinct ones occur in a program
@@ -315,22 +333,34 @@ def _batch_feet(value, n: int, shape: tuple, name: str):
     return array
 
 
-# One single call's output buffer, per thread (cffi releases the GIL during the solve), as
-# parloco_py_stance_forward_displacement (src/parloco_gen/_python_calls.c) writes it: poses
-# (16, 4, 4), joints (16, 3, 3), feet (16, 3, 3), residuals (16,), closest, then as doubles
-# stable (16,), pose_index (16,) and the four counts; with its cffi pointer made once. A call
-# copies it into its result before anything else can run in its thread.
-_scratch = threading.local()
-_py_forward_displacement = lib.parloco_py_stance_forward_displacement
+# A single call solves into a block of its result's own (see _fk_block: no scratch to copy,
+# nothing shared between threads, whose calls cffi runs without the GIL), through
+# parloco_py_stance_fk (src/parloco_gen/_python_calls.c) with the call's _Setup.
+_solve = lib.parloco_py_stance_fk
+_new_block = _fk_block.new_block
 _FLOAT64 = np.dtype(np.float64)
-_from_buffer = ffi.from_buffer
 _NULL = ffi.NULL
+_SETUPS_KEPT = 1024  # per robot
 
 
-def _new_scratch():
-    out = np.empty(_OUT)
-    _scratch.buffers = (out, ffi.from_buffer(_C_DOUBLES, out))
-    return _scratch.buffers
+def _new_setup(robot, entry: _MaskEntry, legs: tuple, distances, tolerance: float) -> _Setup:
+    """The _Setup of validated inputs (``distances``: a float64 (3,) array or None)."""
+    setup = ffi.new("parloco_py_fk_setup *")
+    setup.n_legs = robot.n_legs
+    setup.legs = list(legs)
+    setup.sensed = entry.c_mask.ravel().tolist()
+    if distances is not None:
+        setup.has_foot_distances = 1
+        setup.foot_distances = distances.tolist()
+    setup.tolerance = tolerance
+    return _Setup(setup, entry, legs, (robot.n_legs, 3), robot._pointers.get(legs) or robot._stance_poe_pointer(legs))
+
+
+def _result(block, setup: _Setup) -> "StanceResult":
+    result = _new(StanceResult)  # the frozen dataclass: its fields decoded from the block when read
+    _set_out(result, block)
+    _set_entry(result, setup)
+    return result
 
 
 def _check_single(readings: list, tolerance, foot_distances, feet, mask) -> None:
@@ -362,7 +392,36 @@ def _readings(q: np.ndarray, entry: _MaskEntry) -> list:
 def forward_displacement(robot, joints, sensed, stance, foot_distances=None, feet=None,
                          tolerance: float = 1e-6):
     """See :meth:`parloco_gen.Robot.forward_displacement`."""
-    # (the common single call's checks written out inline: each helper call costs ~0.1 us)
+    # The common single call, inline (a Python call costs ~0.1 us): float64 joints, a bool mask,
+    # the stance and a float tolerance seen before with this robot (its _Setup kept in
+    # robot._pointers by (the mask's bytes, the stance as given, the tolerance): its cffi
+    # objects are not pickled), float64 (3, 3) feet or none. C checks the readings and feet;
+    # a refused call takes the path below, whose checks name the problem.
+    if foot_distances is None and type(tolerance) is float and type(joints) is np.ndarray \
+            and type(sensed) is np.ndarray and joints.dtype is _FLOAT64 and sensed.dtype is _BOOL:
+        try:
+            cached = robot._pointers.get((sensed.tobytes(), stance, tolerance))
+        except TypeError:  # an unhashable stance
+            cached = None
+        if cached is not None and joints.shape == cached.shape and sensed.shape == cached.shape:
+            if feet is None:
+                block = _new_block()
+                status = _solve(cached.poe, cached.setup, joints.tobytes(), _NULL, block)
+            elif type(feet) is np.ndarray and feet.dtype is _FLOAT64 and feet.shape == (3, 3):
+                block = _new_block()
+                status = _solve(cached.poe, cached.setup, joints.tobytes(), feet.tobytes(), block)
+            else:
+                status = _BAD_INPUT  # feet to convert: the path below
+            if status != _BAD_INPUT:
+                result = _new(StanceResult)  # (as _result, written out inline)
+                _set_out(result, block)
+                _set_entry(result, cached)
+                return result
+    return _forward_checked(robot, joints, sensed, stance, foot_distances, feet, tolerance)
+
+
+def _forward_checked(robot, joints, sensed, stance, foot_distances, feet, tolerance):
+    """forward_displacement with every input checked (and its _Setup kept when it can be)."""
     n_legs = len(robot.legs)
     legs = None
     if type(stance) is tuple and len(stance) == 3:  # three distinct in-range ints: the stance itself
@@ -372,7 +431,6 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
             legs = stance
     if legs is None:
         legs = _stance(robot, stance)
-        i, j, k = legs
     if type(joints) is np.ndarray and joints.dtype is _FLOAT64 and joints.shape == (n_legs, 3):
         q = joints
         single = True
@@ -397,49 +455,26 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
         return _batch(robot, q, mask, legs, distances, world, tolerance)
     if not single:
         raise ValueError(f"joints must have shape ({robot.n_legs}, 3) or (N, {robot.n_legs}, 3), got {q.shape}")
-    try:
-        joints_ptr = _from_buffer(_DOUBLES, q)
-    except ValueError:  # float64 but not C-contiguous
-        q = np.ascontiguousarray(q)
-        joints_ptr = double_ptr(q)
-    # The C solve checks every input (readings, tolerance, feet, mask counts) and refuses a bad
-    # one; the Python checks run first only where the fast path needs a conversion, else after
-    # a refusal, to name what is wrong. C gathers the stance legs' readings from q's rows.
-    distances_ptr = world_ptr = _NULL
-    if type(tolerance) is not float or not 0.0 <= tolerance < math.inf or foot_distances is not None:
-        _check_single(_readings(q, entry), tolerance, foot_distances, feet, entry.mask)
-        tolerance = float(tolerance)
-        if foot_distances is not None:
-            distances_ptr = double_ptr(_distances(foot_distances))
-    if feet is not None:
-        if type(feet) is np.ndarray and feet.dtype is _FLOAT64 and feet.shape == (3, 3):  # (exact_pointer, inline)
-            try:
-                world_ptr = _from_buffer(_DOUBLES, feet)
-            except ValueError:  # not C-contiguous
-                world_ptr = None
-        else:
-            world_ptr = None
-        if world_ptr is None:  # not a float64 (3, 3) array: checked (in order) and converted first
-            _check_single(_readings(q, entry), tolerance, foot_distances, feet, entry.mask)
-            world_ptr = double_ptr(_world_feet(feet))
-    try:
-        out, out_ptr = _scratch.buffers
-    except AttributeError:
-        out, out_ptr = _new_scratch()
-    status = _py_forward_displacement(robot._pointers.get(legs) or robot._stance_poe_pointer(legs), joints_ptr,
-                                      n_legs, i, j, k, entry.c_mask_pointer, distances_ptr, world_ptr, tolerance,
-                                      out_ptr)
+    # Every check in order, each with its own message (C checks the readings, feet and mask
+    # counts too, and refuses what it cannot solve: then the checks name what is wrong).
+    readings = _readings(q, entry)
+    _check_single(readings, tolerance, foot_distances, feet, entry.mask)
+    tolerance = float(tolerance)
+    distances = None if foot_distances is None else _distances(foot_distances)
+    world = None if feet is None else _world_feet(feet)
+    setup = _new_setup(robot, entry, legs, distances, tolerance)
+    block = _new_block()
+    status = _solve(setup.poe, setup.setup, q.tobytes(), _NULL if world is None else world.tobytes(), block)
     if status == _BAD_INPUT:
-        _check_single(_readings(q, entry), tolerance, foot_distances, feet, entry.mask)
         raise ValueError("forward_displacement: the solver refused the input (a model or reading out of range)")
-    result = _new(StanceResult)  # the frozen dataclass: its fields decoded from the outputs when read
-    _set_out(result, out.copy())  # the result's own copy (the next call reuses the scratch)
-    _set_entry(result, entry)
-    _set_status(result, _STATUS[status])
-    _set_stance(result, legs)
-    return result
+    if foot_distances is None and type(sensed) is np.ndarray and sensed.dtype is _BOOL \
+            and type(joints) is np.ndarray and joints.dtype is _FLOAT64 and len(robot._pointers) < _SETUPS_KEPT:
+        try:  # the fast path's key (see forward_displacement)
+            robot._pointers[sensed.tobytes(), stance, tolerance] = setup
+        except TypeError:  # an unhashable stance
+            pass
+    return _result(block, setup)
 
 
 # the result's slots, set directly (cheaper than object.__setattr__ by name)
-_set_out, _set_entry, _set_status, _set_stance = (getattr(StanceResult, name).__set__
-                                                  for name in ("_out", "_entry", "status", "stance"))
+_set_out, _set_entry = StanceResult._out.__set__, StanceResult._entry.__set__  # type: ignore[attr-defined]

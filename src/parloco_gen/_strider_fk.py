@@ -13,8 +13,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import threading
-from itertools import repeat
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -24,6 +22,7 @@ from . import _fk_block
 from ._arrays import _DOUBLES, _FLOAT64, _INTS, as_array, double_ptr, exact_pointer, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
+from ._lazy_record import LazyFields
 from ._strider_robot import stance_poe_pointer
 
 MAX_SOLUTIONS = lib.PARLOCO_STANCE_MAX_FK_SOLUTIONS
@@ -51,8 +50,44 @@ class FKSolution(NamedTuple):
     pose_index: int = 0
 
 
-@dataclass(frozen=True)
-class FKResult:
+class _FKOutputs(LazyFields):
+    """What a call wrote, owned by its FKResult: ``_raw`` (a single call's block, see
+    _fk_block, or a batch item's (buffers, k)), ``_entry`` (a single call's validated mask:
+    (mask, C flags, case name, their pointer)). The fields left unset are decoded from them
+    when first read."""
+
+    __slots__ = ("_raw", "_entry")
+
+    _groups = {"solutions": "solutions", "poses": "solutions", "total": "counts", "closest": "counts",
+               "consistent": "counts"}
+
+    def _decode_solutions(self) -> None:
+        raw = self._raw
+        if type(raw) is tuple:  # an item of a batch
+            solutions, poses = _batch_solutions(*raw)
+        else:
+            solutions, poses, _, _, _ = _fk_block.decode(raw, FKSolution, copy_poses=False)
+        _set_object(self, "solutions", solutions)
+        _set_object(self, "poses", poses)
+
+    def _decode_counts(self) -> None:
+        _, total, _, consistent, _, closest = _fk_block.counts(self._raw)
+        _set_object(self, "total", int(total))
+        _set_object(self, "closest", closest)
+        _set_object(self, "consistent", consistent != 0.0)
+
+    def _decode_status(self) -> Status:
+        return _STATUS[_fk_block.status_of(self._raw)]
+
+    def _decode_case(self) -> str:
+        return self._entry[2]
+
+    def _decode_sensed(self) -> np.ndarray:
+        return self._entry[0]
+
+
+@dataclass(frozen=True, slots=True)
+class FKResult(_FKOutputs):
     """Every real solution of one forward displacement problem.
 
     ``solutions``: list of :class:`FKSolution` (leg configurations), possibly empty;
@@ -71,9 +106,11 @@ class FKResult:
     least-squares best fit of each assembly mode whether or not the readings are consistent;
     noisy readings give ``consistent`` False, not an empty result.
 
-    ``solutions`` and ``poses`` of a result from :func:`forward_displacement` are built on
-    first access from the C outputs (wrapping up to 16 solutions into numpy views costs more
-    than the solve's Python call otherwise; a controller often reads one of them).
+    A result from :func:`forward_displacement` keeps the block C solved into (its own) and
+    builds each field but ``sensed`` on first access from it (wrapping up to 16 solutions into
+    numpy views costs more than the solve's Python call otherwise; a controller often reads
+    one of them); an item of :class:`FKBatch` builds ``solutions`` and ``poses`` on first
+    access. Read-only; its arrays are views of the result's own block or batch.
     """
 
     solutions: list
@@ -84,25 +121,6 @@ class FKResult:
     sensed: np.ndarray = field(repr=False)
     poses: tuple
     consistent: bool
-
-    def __getattr__(self, name):
-        # Reached only for attributes missing from the instance: the lazily built fields.
-        if name in _LAZY_FIELDS:
-            fields = self.__dict__
-            out = fields.get("_out")  # a single call's copy of the C block
-            if out is not None:
-                fields.update(_single_fields(out))
-                return fields[name]
-            raw = fields.get("_raw")  # a batch item's (builder, its arguments): builder(*arguments) -> {field: value}
-            if raw is not None:
-                fields.update(raw[0](*raw[1]))
-                return fields[name]
-        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-
-
-# FKResult's fields a result may leave to its builder (a single call: every field read off the
-# C outputs; an item of a batch: solutions and poses)
-_LAZY_FIELDS = frozenset(("solutions", "poses", "total", "closest", "consistent"))
 
 
 _MASKS: dict = {}  # validated masks by their bytes: (mask, C flags, case name)
@@ -252,37 +270,25 @@ _new_tuple = tuple.__new__
 _new_object, _set_object = object.__new__, object.__setattr__
 
 
-def _build_solutions(n, poses, joints, feet, residuals, stable, pose_index, n_poses):
-    """(solutions, poses) from one item's C outputs: poses (>= n, 4, 4), joints and feet
-    (>= n, 3, 3), sequences residuals, stable, pose_index (>= n each)."""
-    pose_list = list(poses[:n])
-    solutions = list(map(_new_tuple, repeat(FKSolution, n),
-                         zip(pose_list, list(joints[:n]), list(feet[:n]), residuals[:n],
-                             map(bool, stable[:n]), pose_index[:n])))
-    if n_poses == n:
-        distinct = tuple(pose_list)
-    else:
-        index = list(pose_index[:n])
-        distinct = tuple(pose_list[index.index(p)] for p in range(n_poses))
-    return solutions, distinct
-
-
-def _solution_fields(*arguments) -> dict:
-    """FKResult's solutions and poses from _build_solutions(*arguments)."""
-    solutions, poses = _build_solutions(*arguments)
-    return {"solutions": solutions, "poses": poses}
+def _batch_solutions(n, poses, joints, feet, residuals, stable, pose_index, n_poses):
+    """(solutions, poses) of one item of a batch: poses (>= n, 4, 4), joints and feet
+    (>= n, 3, 3), the lists residuals, stable, pose_index (n each); as a single call's
+    (the same _fk_block decoder)."""
+    solutions = _fk_block.solutions(FKSolution, n, poses, joints, feet, residuals, stable, pose_index)
+    return solutions, _fk_block.distinct_poses(solutions, n_poses, poses, copy_poses=False)
 
 
 def _result(buffers: _Buffers, k: int, mask: np.ndarray, case: str) -> FKResult:
     """FKResult of item k of a batch, its solutions and poses built on first access."""
     n = int(buffers.count[k])
-    arguments = (n, buffers.poses[k], buffers.joints[k], buffers.feet[k], buffers.residuals[k, :n].tolist(),
-                 buffers.stable[k, :n].tolist(), buffers.pose_index[k, :n].tolist(), int(buffers.n_poses[k]))
     result = _new_object(FKResult)  # a frozen dataclass: its fields set without __setattr__
-    _set_object(result, "__dict__", {"total": int(buffers.total[k]), "case": case,
-                                     "closest": float(buffers.closest[k]), "status": _STATUS[int(buffers.status[k])],
-                                     "sensed": mask, "consistent": bool(buffers.consistent[k]),
-                                     "_raw": (_solution_fields, arguments)})
+    for name, value in (("total", int(buffers.total[k])), ("case", case), ("closest", float(buffers.closest[k])),
+                        ("status", _STATUS[int(buffers.status[k])]), ("sensed", mask),
+                        ("consistent", bool(buffers.consistent[k])),
+                        ("_raw", (n, buffers.poses[k], buffers.joints[k], buffers.feet[k],
+                                  buffers.residuals[k, :n].tolist(), buffers.stable[k, :n].tolist(),
+                                  buffers.pose_index[k, :n].tolist(), int(buffers.n_poses[k])))):
+        _set_object(result, name, value)
     return result
 
 
@@ -317,11 +323,10 @@ class FKBatch:
         return _result(self._buffers, k, self.sensed, "-".join(str(int(n)) for n in self.sensed.sum(axis=1)))
 
 
-# One call's outputs in one block (see _fk_block); each thread solves into its own block
-# (cffi releases the GIL), and a result keeps its own copy of it.
-_BLOCK = _fk_block.SIZE
+# A single call solves into a block of its result's own (see _fk_block: no scratch to copy,
+# nothing shared between threads, whose calls cffi runs without the GIL).
+_new_block = _fk_block.new_block
 _from_buffer = ffi.from_buffer
-_scratch = threading.local()
 _strider_module = None
 
 
@@ -343,38 +348,42 @@ def _strider():
     return _strider_module
 
 
-def _new_scratch():
-    block = np.empty(_BLOCK)
-    _scratch.buffers = (block, _from_buffer(_DOUBLES, block))
-    return _scratch.buffers
-
-
-def _single_fields(out: np.ndarray) -> dict:
-    """Every field of a single call's FKResult but case, status and sensed, read off its copy
-    ``out`` of the C block (see _fk_block) in one pass."""
-    solutions, poses, total, closest, consistent = _fk_block.decode(out, FKSolution, copy_poses=False)
-    return {"solutions": solutions, "poses": poses, "total": total, "closest": closest, "consistent": consistent}
-
-
-_solve = lib.parloco_py_stance_forward_displacement
+_solve = lib.parloco_py_stance_fk
 _solve_batch = lib.parloco_stance_forward_displacement_batch
 _NULL = ffi.NULL
+_set_raw, _set_entry = _FKOutputs._raw.__set__, _FKOutputs._entry.__set__  # type: ignore[attr-defined]
+# The single call's fixed inputs as parloco_py_fk_setup (src/parloco_gen/_python_calls.h) and
+# its mask entry (see _validated_mask), validated once, by (the bool (3, 3) mask's bytes, the
+# float64 (3,) base sides' bytes or None, the float tolerance): a robot's program passes the
+# same ones again and again, and the call then passes C four arguments (against eleven, and
+# three lookups and a pointer to the reading, before: ~0.5 us less per call on this host).
+_SETUPS: dict = {}
 
 
-def _forward_one(model, joints_pointer, mask_entry, sides_pointer, tolerance: float):
-    """One C forward displacement (``model``: legs 1-3 of STriDER's Robot) and its FKResult
-    (every field but case, status and sensed read off the C block on first access); None when C
-    says BAD_INPUT."""
-    try:
-        block, block_pointer = _scratch.buffers
-    except AttributeError:
-        block, block_pointer = _new_scratch()
-    status = _solve(model, joints_pointer, 3, 0, 1, 2, mask_entry[3], sides_pointer, _NULL, tolerance, block_pointer)
-    if status == 3:  # PARLOCO_BAD_INPUT: let the checks name the argument
+def _new_setup(mask_entry, sides_pointer, tolerance: float):
+    """parloco_py_fk_setup of a validated mask entry, base sides (a cffi double[3] or NULL)
+    and tolerance: legs 1-3 of three."""
+    setup = ffi.new("parloco_py_fk_setup *")
+    setup.n_legs = 3
+    setup.legs = [0, 1, 2]
+    setup.sensed = mask_entry[1].tolist()
+    if sides_pointer != _NULL:
+        setup.has_foot_distances = 1
+        setup.foot_distances = list(sides_pointer[0:3])
+    setup.tolerance = tolerance
+    return setup
+
+
+def _forward_one(model, reading: bytes, setup, mask_entry):
+    """One C forward displacement (``model``: legs 1-3 of STriDER's Robot, ``reading``: the nine
+    angles' bytes) and its FKResult (every field but sensed read off its block on first
+    access); None when C says BAD_INPUT."""
+    block = _new_block()
+    if _solve(model, setup, reading, _NULL, block) == 3:  # PARLOCO_BAD_INPUT: let the checks name the argument
         return None
-    result = _new_object(FKResult)  # a frozen dataclass: its fields set without __setattr__
-    _set_object(result, "__dict__", {"case": mask_entry[2], "status": _STATUS[status], "sensed": mask_entry[0],
-                                     "_out": block.copy()})
+    result = _new_object(FKResult)  # a frozen dataclass: its fields decoded from the block when read
+    _set_raw(result, block)
+    _set_entry(result, mask_entry)
     return result
 
 
@@ -406,7 +415,25 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
         if not isinstance(geometry, strider.Geometry):
             strider._model(geometry)  # raises the strider module's error for a wrong type
         model = geometry.__dict__.get("_stance_poe_pointer") or stance_poe_pointer(geometry)
-    # (the caches' lookups and the common single call written out inline: a call costs ~0.1 us)
+    # The common single call, inline (a Python call costs ~0.1 us): a float64 (3, 3) reading, a
+    # bool (3, 3) mask, float64 (3,) base sides or None and a float tolerance seen before. C
+    # checks the reading; a refused one takes the path below, whose checks name the problem.
+    if type(joints) is np.ndarray and type(sensed) is np.ndarray and type(tolerance) is float \
+            and joints.dtype is _FLOAT64 and joints.shape == (3, 3) and sensed.dtype is _BOOL \
+            and sensed.shape == (3, 3):
+        if base_sides is None:
+            cached = _SETUPS.get((sensed.tobytes(), None, tolerance))
+        elif type(base_sides) is np.ndarray and base_sides.dtype is _FLOAT64 and base_sides.shape == (3,):
+            cached = _SETUPS.get((sensed.tobytes(), base_sides.tobytes(), tolerance))
+        else:
+            cached = None
+        if cached is not None:  # (as _forward_one, written out inline)
+            block = _new_block()
+            if _solve(model, cached[0], joints.tobytes(), _NULL, block) != 3:  # PARLOCO_BAD_INPUT
+                result = _new_object(FKResult)
+                _set_raw(result, block)
+                _set_entry(result, cached[1])
+                return result
     if type(sensed) is np.ndarray:
         mask_entry = _BOOL_MASKS.get(sensed.tobytes()) if sensed.dtype is _BOOL and sensed.shape == (3, 3) \
             else _RAW_MASKS.get((sensed.dtype.char, sensed.shape, sensed.tobytes()))
@@ -415,10 +442,7 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
     if mask_entry is None:
         mask_entry = _validated_mask(sensed)
     mask, c_mask = mask_entry[0], mask_entry[1]
-    sides_pointer = _SIDES.get(base_sides.tobytes()) if type(base_sides) is np.ndarray \
-        and base_sides.dtype is _FLOAT64 and base_sides.shape == (3,) else None
-    if sides_pointer is None:
-        sides_pointer = _sides_pointer(base_sides, mask)
+    sides_pointer = _sides_pointer(base_sides, mask)
     if type(tolerance) is not float:
         try:
             tolerance = float(tolerance)
@@ -426,24 +450,16 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
             raise ValueError(f"tolerance must be a finite non-negative length, got {tolerance!r}") from None
     if not 0.0 <= tolerance < math.inf:
         raise ValueError(f"tolerance must be a finite non-negative length, got {tolerance!r}")
-    if type(joints) is np.ndarray and joints.shape == (3, 3) and joints.dtype is _FLOAT64:
-        try:  # one reading as a C-contiguous float64 array: C checks the sensed entries
-            pointer = _from_buffer(_DOUBLES, joints)
-            block, block_pointer = _scratch.buffers
-        except (TypeError, ValueError):  # not C-contiguous
-            pointer = None
-        except AttributeError:  # this thread's first call
-            block, block_pointer = _new_scratch()
-        if pointer is not None:  # (as _forward_one, written out inline)
-            status = _solve(model, pointer, 3, 0, 1, 2, mask_entry[3], sides_pointer, _NULL, tolerance, block_pointer)
-            if status != 3:  # PARLOCO_BAD_INPUT: the checks below name the argument
-                result = _new_object(FKResult)
-                _set_object(result, "__dict__", {"case": mask_entry[2], "status": _STATUS[status], "sensed": mask,
-                                                 "_out": block.copy()})
-                return result
     values = _joints(joints, mask)  # raises for a bad sensed reading
     if values.ndim == 2:
-        result = _forward_one(model, double_ptr(values), mask_entry, sides_pointer, tolerance)
+        setup = _new_setup(mask_entry, sides_pointer, tolerance)
+        if type(sensed) is np.ndarray and sensed.dtype is _BOOL and sensed.shape == (3, 3) \
+                and len(_SETUPS) < _CACHE_LIMIT:  # the fast path's key (see _SETUPS)
+            if base_sides is None:
+                _SETUPS[sensed.tobytes(), None, tolerance] = (setup, mask_entry)
+            elif type(base_sides) is np.ndarray and base_sides.dtype is _FLOAT64 and base_sides.shape == (3,):
+                _SETUPS[sensed.tobytes(), base_sides.tobytes(), tolerance] = (setup, mask_entry)
+        result = _forward_one(model, values.tobytes(), setup, mask_entry)
         if result is None:  # pragma: no cover - validated above
             raise ValueError("forward_displacement: invalid input (PARLOCO_BAD_INPUT)")
         return result
