@@ -5,7 +5,7 @@ into one block of doubles: poses (16 per solution slot), solution joints (9), fe
 compact tail: n_solutions, n_total, n_poses, consistent, status, closest, and the first
 n_solutions residuals, stable flags and pose indices (as doubles: exact small integers), zeros
 to its end. Both strider.forward_displacement and Robot.forward_displacement solve into a
-block of their result's own (:func:`new_block`, no copy) and build their records from it when
+block of their result's own (``allocate(BLOCK)``, no copy) and build their records from it when
 a field is first read (:func:`decode`); an item of a batch builds its records from the batch's
 arrays with the same :func:`solutions` and :func:`distinct_poses`.
 
@@ -39,15 +39,11 @@ _STATUS_AT = TAIL_AT + 4
 # for a numpy copy of a reused scratch block and ~0.45 us for a fresh array and its cffi
 # pointer); C writes every value that is read (poses, joints and feet of the first
 # n_solutions slots, the whole tail).
-_BLOCK = ffi.typeof(f"double[{SIZE}]")
-_allocate = ffi.new_allocator(should_clear_after_alloc=False)
+# (callers write ``allocate(BLOCK)`` inline: a Python function around it costs ~0.06 us more)
+BLOCK = ffi.typeof(f"double[{SIZE}]")
+allocate = ffi.new_allocator(should_clear_after_alloc=False)
 _unpack, _buffer, _float64 = ffi.unpack, ffi.buffer, np.dtype(np.float64)
 _new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
-
-
-def new_block():
-    """A block for one call (see the module docstring), the result's own."""
-    return _allocate(_BLOCK)
 
 
 def counts(block) -> list:

@@ -337,7 +337,7 @@ def _batch_feet(value, n: int, shape: tuple, name: str):
 # nothing shared between threads, whose calls cffi runs without the GIL), through
 # parloco_py_stance_fk (src/parloco_gen/_python_calls.c) with the call's _Setup.
 _solve = lib.parloco_py_stance_fk
-_new_block = _fk_block.new_block
+_allocate, _BLOCK = _fk_block.allocate, _fk_block.BLOCK
 _FLOAT64 = np.dtype(np.float64)
 _NULL = ffi.NULL
 _SETUPS_KEPT = 1024  # per robot
@@ -405,10 +405,10 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
             cached = None
         if cached is not None and joints.shape == cached.shape and sensed.shape == cached.shape:
             if feet is None:
-                block = _new_block()
+                block = _allocate(_BLOCK)
                 status = _solve(cached.poe, cached.setup, joints.tobytes(), _NULL, block)
             elif type(feet) is np.ndarray and feet.dtype is _FLOAT64 and feet.shape == (3, 3):
-                block = _new_block()
+                block = _allocate(_BLOCK)
                 status = _solve(cached.poe, cached.setup, joints.tobytes(), feet.tobytes(), block)
             else:
                 status = _BAD_INPUT  # feet to convert: the path below
@@ -463,7 +463,7 @@ def _forward_checked(robot, joints, sensed, stance, foot_distances, feet, tolera
     distances = None if foot_distances is None else _distances(foot_distances)
     world = None if feet is None else _world_feet(feet)
     setup = _new_setup(robot, entry, legs, distances, tolerance)
-    block = _new_block()
+    block = _allocate(_BLOCK)
     status = _solve(setup.poe, setup.setup, q.tobytes(), _NULL if world is None else world.tobytes(), block)
     if status == _BAD_INPUT:
         raise ValueError("forward_displacement: the solver refused the input (a model or reading out of range)")

@@ -325,7 +325,7 @@ class FKBatch:
 
 # A single call solves into a block of its result's own (see _fk_block: no scratch to copy,
 # nothing shared between threads, whose calls cffi runs without the GIL).
-_new_block = _fk_block.new_block
+_allocate, _BLOCK = _fk_block.allocate, _fk_block.BLOCK
 _from_buffer = ffi.from_buffer
 _strider_module = None
 
@@ -378,7 +378,7 @@ def _forward_one(model, reading: bytes, setup, mask_entry):
     """One C forward displacement (``model``: legs 1-3 of STriDER's Robot, ``reading``: the nine
     angles' bytes) and its FKResult (every field but sensed read off its block on first
     access); None when C says BAD_INPUT."""
-    block = _new_block()
+    block = _allocate(_BLOCK)
     if _solve(model, setup, reading, _NULL, block) == 3:  # PARLOCO_BAD_INPUT: let the checks name the argument
         return None
     result = _new_object(FKResult)  # a frozen dataclass: its fields decoded from the block when read
@@ -428,7 +428,7 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
         else:
             cached = None
         if cached is not None:  # (as _forward_one, written out inline)
-            block = _new_block()
+            block = _allocate(_BLOCK)
             if _solve(model, cached[0], joints.tobytes(), _NULL, block) != 3:  # PARLOCO_BAD_INPUT
                 result = _new_object(FKResult)
                 _set_raw(result, block)

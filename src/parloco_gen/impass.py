@@ -522,17 +522,20 @@ class Solution(Record):
     residual: float = _DecodedField()  # type: ignore[assignment]
 
     # A closed-form branch: _at = (outputs, k), branch k of a call whose outputs = [its own copy
-    # of the doubles (laid out as the scratch of _new_ik_scratch, or of _new_py_ik_scratch with
-    # the flags after the poses), its ints as a list (None until decoded from those flags), its
-    # joints as floats or None, its array blocks or None], shared by the call's branches.
+    # of the doubles (a numpy copy of the scratch of _new_ik_scratch, or the fast path's cffi
+    # block, laid out as _PY_IK_BLOCK with the flags after the poses), its ints as a list (the
+    # fast path: its count until decoded from those flags), its joints as floats or None, its
+    # array blocks or None], shared by the call's branches. (C writes the first count rows of
+    # each output: the decoders read no other.)
 
     def _decode_scalars(self) -> None:
         outputs, k = self._at
         joints = outputs[2]
         if joints is None:
-            if outputs[1] is None:  # the fast path's copy: the flags as doubles after the poses
-                outputs[1] = [int(flag) for flag in outputs[0][25 * _N:].tolist()]
-                joints = outputs[2] = outputs[0][:3 * _N].tolist()
+            if type(outputs[1]) is int:  # the fast path's block (cffi) and count: the flags as doubles after the poses
+                block, n = outputs[0], outputs[1]
+                outputs[1] = [int(flag) for flag in _unpack(block + 25 * _N, n)]
+                joints = outputs[2] = _unpack(block, 3 * n)
             else:
                 joints = outputs[2] = outputs[0][:3 * outputs[1][_N]].tolist()
         self.__dict__.update(theta=joints[3 * k], d1=joints[3 * k + 1], d2=joints[3 * k + 2], flags=outputs[1][k],
@@ -543,6 +546,8 @@ class Solution(Record):
         blocks = outputs[3]
         if blocks is None:  # (an integer index makes a view more cheaply than a slice)
             doubles = outputs[0]
+            if type(doubles) is not np.ndarray:  # the fast path's block (cffi)
+                doubles = np.frombuffer(ffi.buffer(doubles), np.float64)
             blocks = outputs[3] = (doubles[3 * _N:6 * _N].reshape(_N, 3), doubles[6 * _N:9 * _N].reshape(_N, 3),
                                    doubles[9 * _N:25 * _N].reshape(_N, 4, 4))
         virtual, tail, pose = blocks  # views of the shared copy, as the eager tuples held
@@ -664,13 +669,10 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
             code, topology, misplaced = CONTACTS.get(contact), contact_distance, spoke_difference
         if type(first) is float and type(second) is float and type(topology) is float and misplaced is None \
                 and code is not None:
-            try:
-                doubles, doubles_ptr = _py_ik_scratch.buffers
-            except AttributeError:
-                doubles, doubles_ptr = _new_py_ik_scratch()
-            n = _py_inverse_kinematics(_DEFAULT_GEOMETRY_PTR, code, topology, pair, first, second, doubles_ptr)
+            block = _allocate(_PY_IK_BLOCK)
+            n = _py_inverse_kinematics(_DEFAULT_GEOMETRY_PTR, code, topology, pair, first, second, block)
             if n >= 0:  # (else minus BAD_INPUT or SINGULAR): the branches as _lazy_solutions makes them, inline
-                outputs = [doubles.copy(), None, None, None]
+                outputs = [block, n, None, None]
                 solutions = []
                 for k in range(n):
                     solution = _new(Solution)
@@ -736,17 +738,15 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
 # doubles out before anything else can run in its thread.
 _ik_scratch = threading.local()
 # The fast path's entry point (src/parloco_gen/_python_calls.c: the targets by value, every
-# output in one buffer, the flags as doubles after the poses, the count returned) and its
-# per-thread buffer with its pointer.
+# output in one buffer, the flags as doubles after the poses, the count returned), solving into
+# a block of the call's own: one uncleared cffi allocation (~0.15 us on this host, against
+# ~0.25 us for a numpy copy of a reused scratch; C writes every value that is read: the first
+# count rows of each output and all the flags).
 _py_inverse_kinematics = lib.parloco_py_impass_inverse_kinematics_count
-_py_ik_scratch = threading.local()
+_PY_IK_BLOCK = ffi.typeof(f"double[{26 * _N}]")
+_allocate = ffi.new_allocator(should_clear_after_alloc=False)
+_unpack = ffi.unpack
 _DEFAULT_GEOMETRY_PTR = _DEFAULT_GEOMETRY._ptr  # type: ignore[attr-defined]
-
-
-def _new_py_ik_scratch():
-    doubles = np.empty(26 * _N)
-    _py_ik_scratch.buffers = (doubles, ffi.from_buffer(_DOUBLES, doubles))
-    return _py_ik_scratch.buffers
 
 
 # plain ints: reading an IntEnum member costs ~0.2 us on CPython 3.11, twice per call here
