@@ -33,7 +33,6 @@ FEET_AT = JOINTS_AT + 9 * _M
 TAIL_AT = FEET_AT + 9 * _M  # the compact tail: the six scalars, then 3 n_solutions values
 TAIL_SIZE = 3 * _M + 6
 SIZE = TAIL_AT + TAIL_SIZE
-_STATUS_AT = TAIL_AT + 4
 
 # A result's own block: one uncleared cffi allocation (~0.18 us on this host, against ~0.36 us
 # for a numpy copy of a reused scratch block and ~0.45 us for a fresh array and its cffi
@@ -42,7 +41,7 @@ _STATUS_AT = TAIL_AT + 4
 # (callers write ``allocate(BLOCK)`` inline: a Python function around it costs ~0.06 us more)
 BLOCK = ffi.typeof(f"double[{SIZE}]")
 allocate = ffi.new_allocator(should_clear_after_alloc=False)
-_unpack, _buffer, _float64 = ffi.unpack, ffi.buffer, np.dtype(np.float64)
+_unpack, _buffer, _float64, _ndarray = ffi.unpack, ffi.buffer, np.dtype(np.float64), np.ndarray
 _new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
 
 
@@ -50,11 +49,6 @@ def counts(block) -> list:
     """n_solutions, n_total, n_poses, consistent, status (floats: exact small integers) and
     closest of a call's block."""
     return _unpack(block + TAIL_AT, 6)
-
-
-def status_of(block) -> int:
-    """The status a call wrote into its block (not written for PARLOCO_BAD_INPUT)."""
-    return int(block[_STATUS_AT])
 
 
 def _first_rows(n: int):
@@ -69,24 +63,27 @@ def _first_rows(n: int):
 _ROWS = [_first_rows(n) for n in range(_M + 1)]
 
 
-def solutions(record: type, n: int, poses, joints, feet, residuals, stable, pose_index) -> list:
+def solutions(record: type, n: int, poses: tuple, joints: tuple, feet: tuple, residuals, stable, pose_index) -> list:
     """The ``n`` records (a NamedTuple of pose, joints, feet, residual, stable, pose_index) of
-    one call: its arrays rows (views) of ``poses`` (>= n, 4, 4), ``joints`` and ``feet`` (>= n,
-    3, 3), its scalars from the sequences ``residuals``, ``stable`` and ``pose_index`` (n each)."""
-    rows = _ROWS[n]
+    one call: its arrays the views ``poses``, ``joints`` and ``feet`` (n each, see
+    :func:`rows`), its scalars from the sequences ``residuals``, ``stable`` and ``pose_index``
+    (n each)."""
     return list(map(_new_tuple, repeat(record, n),
-                    zip(rows(poses), rows(joints), rows(feet), residuals, map(bool, stable), map(int, pose_index))))
+                    zip(poses, joints, feet, residuals, map(bool, stable), map(int, pose_index))))
 
 
-def distinct_poses(records: list, n_poses: int, poses, copy_poses: bool) -> tuple:
+def rows(array, n: int) -> tuple:
+    """The first ``n`` rows of ``array`` as a tuple of views (one C call)."""
+    return _ROWS[n](array)
+
+
+def distinct_poses(records: list, n_poses: int, pose_rows: tuple, poses, copy_poses: bool) -> tuple:
     """The distinct poses of ``records`` (one per assembly mode, in order of first appearance):
-    the records' pose views, or with ``copy_poses`` rows of one copy of them (a result whose
-    poses are arrays of their own); ``poses`` is the array the records' poses are rows of."""
+    the records' pose views ``pose_rows``, or with ``copy_poses`` rows of one copy of them (a
+    result whose poses are arrays of their own); ``poses`` is the array they are rows of."""
     n = len(records)
     if n_poses == n:  # every solution its own assembly mode (pose indices 0, 1, ..., n - 1)
-        if not copy_poses:
-            return tuple(record.pose for record in records)
-        return _ROWS[n](poses[:n].copy())
+        return _ROWS[n](poses[:n].copy()) if copy_poses else pose_rows
     first: dict = {}
     for record in records:
         first.setdefault(record.pose_index, record.pose)
@@ -94,13 +91,14 @@ def distinct_poses(records: list, n_poses: int, poses, copy_poses: bool) -> tupl
 
 
 def decode(block, record: type, copy_poses: bool):
-    """(solutions, distinct poses, total, closest, consistent) of a call's block: the records'
-    arrays are views of it (see :func:`solutions` and :func:`distinct_poses`)."""
-    tail = _unpack(block + TAIL_AT, TAIL_SIZE)
-    n = int(tail[0])
-    out = np.frombuffer(_buffer(block, 8 * TAIL_AT), _float64)
-    poses = out[:JOINTS_AT].reshape(_M, 4, 4)
-    joints_and_feet = out[JOINTS_AT:].reshape(2, _M, 3, 3)
-    records = solutions(record, n, poses, joints_and_feet[0], joints_and_feet[1], tail[6:6 + n],
-                        tail[6 + n:6 + 2 * n], tail[6 + 2 * n:6 + 3 * n])
-    return records, distinct_poses(records, int(tail[2]), poses, copy_poses), int(tail[1]), tail[5], tail[3] != 0.0
+    """(solutions, distinct poses) of a call's block: the records' arrays are views of it (see
+    :func:`solutions` and :func:`distinct_poses`)."""
+    n = int(block[TAIL_AT])
+    tail = _unpack(block + TAIL_AT + 6, 3 * n)
+    buffer = _buffer(block, 8 * TAIL_AT)  # (one array object per output, made with its shape)
+    poses = _ndarray((n, 4, 4), _float64, buffer)
+    pose_rows = _ROWS[n](poses)
+    records = solutions(record, n, pose_rows, _ROWS[n](_ndarray((n, 3, 3), _float64, buffer, 8 * JOINTS_AT)),
+                        _ROWS[n](_ndarray((n, 3, 3), _float64, buffer, 8 * FEET_AT)), tail[:n], tail[n:2 * n],
+                        tail[2 * n:])
+    return records, distinct_poses(records, int(block[TAIL_AT + 2]), pose_rows, poses, copy_poses)

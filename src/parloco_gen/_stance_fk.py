@@ -56,31 +56,27 @@ class _StanceOutputs(LazyFields):
 
     __slots__ = ("_out", "_entry")
 
-    _groups = {"solutions": "solutions", "poses": "solutions", "total": "counts", "closest": "counts",
-               "consistent": "counts"}
+    # the scalars in one group (one short read of the block, one __getattr__ for them all), the
+    # records in another (the costly part, for a caller who reads them)
+    _groups = {"solutions": "solutions", "poses": "solutions", "total": "scalars", "closest": "scalars",
+               "consistent": "scalars", "status": "scalars", "case": "scalars", "stance": "scalars",
+               "sensed": "scalars"}
 
     def _decode_solutions(self) -> None:
-        solutions, poses, _, _, _ = _fk_block.decode(self._out, StanceSolution, copy_poses=True)
+        solutions, poses = _fk_block.decode(self._out, StanceSolution, copy_poses=True)
         _set(self, "solutions", solutions)
         _set(self, "poses", poses)
 
-    def _decode_counts(self) -> None:
-        _, total, _, consistent, _, closest = _fk_block.counts(self._out)
+    def _decode_scalars(self) -> None:
+        _, total, _, consistent, status, closest = _fk_block.counts(self._out)
+        entry = self._entry
         _set(self, "total", int(total))
         _set(self, "consistent", consistent != 0.0)
         _set(self, "closest", closest)
-
-    def _decode_status(self) -> Status:
-        return _STATUS[_fk_block.status_of(self._out)]
-
-    def _decode_case(self) -> str:
-        return self._entry.mask_entry.case
-
-    def _decode_stance(self) -> tuple:
-        return self._entry.legs
-
-    def _decode_sensed(self) -> np.ndarray:
-        return self._entry.mask_entry.mask.copy()
+        _set(self, "status", _STATUS[int(status)])
+        _set(self, "case", entry.mask_entry.case)
+        _set(self, "stance", entry.legs)
+        _set(self, "sensed", entry.mask_entry.mask.copy())
 
 
 @dataclass(frozen=True, slots=True)

@@ -58,32 +58,28 @@ class _FKOutputs(LazyFields):
 
     __slots__ = ("_raw", "_entry")
 
-    _groups = {"solutions": "solutions", "poses": "solutions", "total": "counts", "closest": "counts",
-               "consistent": "counts"}
+    # a single call's scalars in one group (one short read of the block, one __getattr__ for
+    # them all), its records in another (the costly part, for a caller who reads them)
+    _groups = {"solutions": "solutions", "poses": "solutions", "total": "scalars", "closest": "scalars",
+               "consistent": "scalars", "status": "scalars", "case": "scalars", "sensed": "scalars"}
 
     def _decode_solutions(self) -> None:
         raw = self._raw
         if type(raw) is tuple:  # an item of a batch
             solutions, poses = _batch_solutions(*raw)
         else:
-            solutions, poses, _, _, _ = _fk_block.decode(raw, FKSolution, copy_poses=False)
+            solutions, poses = _fk_block.decode(raw, FKSolution, copy_poses=False)
         _set_object(self, "solutions", solutions)
         _set_object(self, "poses", poses)
 
-    def _decode_counts(self) -> None:
-        _, total, _, consistent, _, closest = _fk_block.counts(self._raw)
+    def _decode_scalars(self) -> None:  # (a single call's: a batch item's are set when it is made)
+        _, total, _, consistent, status, closest = _fk_block.counts(self._raw)
         _set_object(self, "total", int(total))
         _set_object(self, "closest", closest)
         _set_object(self, "consistent", consistent != 0.0)
-
-    def _decode_status(self) -> Status:
-        return _STATUS[_fk_block.status_of(self._raw)]
-
-    def _decode_case(self) -> str:
-        return self._entry[2]
-
-    def _decode_sensed(self) -> np.ndarray:
-        return self._entry[0]
+        _set_object(self, "status", _STATUS[int(status)])
+        _set_object(self, "case", self._entry[2])
+        _set_object(self, "sensed", self._entry[0])
 
 
 @dataclass(frozen=True, slots=True)
@@ -274,8 +270,10 @@ def _batch_solutions(n, poses, joints, feet, residuals, stable, pose_index, n_po
     """(solutions, poses) of one item of a batch: poses (>= n, 4, 4), joints and feet
     (>= n, 3, 3), the lists residuals, stable, pose_index (n each); as a single call's
     (the same _fk_block decoder)."""
-    solutions = _fk_block.solutions(FKSolution, n, poses, joints, feet, residuals, stable, pose_index)
-    return solutions, _fk_block.distinct_poses(solutions, n_poses, poses, copy_poses=False)
+    pose_rows = _fk_block.rows(poses, n)
+    solutions = _fk_block.solutions(FKSolution, n, pose_rows, _fk_block.rows(joints, n), _fk_block.rows(feet, n),
+                                    residuals, stable, pose_index)
+    return solutions, _fk_block.distinct_poses(solutions, n_poses, pose_rows, poses, copy_poses=False)
 
 
 def _result(buffers: _Buffers, k: int, mask: np.ndarray, case: str) -> FKResult:
