@@ -129,6 +129,8 @@ class Case:
     items: int = 1
     note: str = ""
     c_case: str = ""  # the harness's case when it differs from ``name``
+    read_of: str = ""  # a read row (see read_rows): the row of the call it reads the result of
+    floor_of: str = ""  # a read row's floor (see floor_case): that read row's name
 
 
 def _flat(*parts) -> np.ndarray:
@@ -446,13 +448,59 @@ def read_cases() -> list[tuple[str, str, Callable[[], object]]]:
 
 
 def read_rows(cases: list[Case]) -> list[Case]:
-    """The rows of :func:`read_cases`, each timed against its call's C entry point."""
+    """The rows of :func:`read_cases`, each after its call's row (``read_of``), and each read
+    row's floor (:func:`floor_case`)."""
     timed = {case.name: case for case in cases}
     rows = []
     for name, what, call in read_cases():
         case = timed[name]
-        rows.append(Case(f"{name} {what}", call, case.c_inputs, note=case.note, c_case=case.c_case or case.name))
+        read = Case(f"{name} {what}", call, note=case.note, read_of=name)
+        rows += [read, floor_case(read)]
     return rows
+
+
+def _objects_read(value, arrays: dict, records: dict) -> None:
+    """The distinct ndarrays and records (NamedTuples, records of parloco_gen._lazy_record,
+    dataclass instances) in ``value``, by id, recursing into lists, tuples, dicts and records."""
+    if isinstance(value, np.ndarray):
+        arrays[id(value)] = value
+        return
+    if hasattr(value, "_fields") or dataclasses.is_dataclass(value) and not isinstance(value, type):
+        if id(value) in records:
+            return
+        records[id(value)] = value
+        names = value._fields if hasattr(value, "_fields") else [f.name for f in dataclasses.fields(value)]
+        for name in names:
+            _objects_read(getattr(value, name), arrays, records)
+        return
+    if isinstance(value, dict):
+        value = list(value.values())
+    if isinstance(value, (list, tuple)):
+        for item in value:
+            _objects_read(item, arrays, records)
+
+
+def floor_case(read: Case) -> Case:
+    """The floor of a read row: the cheapest numpy construction of as many arrays and records as
+    the read gives (the distinct ndarrays and records in what it returns, see _objects_read),
+    from one buffer: the arrays as (4, 4) views from one reshape and one ``operator.itemgetter``
+    (one C call makes them all), the records as tuples of six views from one ``zip``. No scalars
+    (a field read as a float or an int costs ~0.05 us more). What a reader of one buffer cannot
+    go below while each field is its own ndarray and each record its own object."""
+    arrays: dict = {}
+    records: dict = {}
+    _objects_read(read.python(), arrays, records)
+    n_arrays, n_records = len(arrays), len(records)
+    buffer = np.zeros(16 * max(n_arrays, 2))
+    views = operator.itemgetter(*range(max(n_arrays, 2)))
+
+    def floor():
+        made = views(buffer.reshape(-1, 4, 4))[:n_arrays]
+        source = made if n_arrays >= n_records else (None,) * n_records
+        return made, list(zip(*(source[:n_records],) * 6))
+
+    return Case(f"floor of {read.name}", floor, note=f"{n_arrays} arrays, {n_records} records",
+                floor_of=read.name)
 
 
 class CLoop:
@@ -534,13 +582,34 @@ def time_rows(cases: list[Case], loop: "CLoop", rounds: int) -> tuple[list[tuple
     return rows, references
 
 
+def print_reads(rows: list[tuple]) -> None:
+    """The read rows: what reading the result costs (call + read minus the call, both from
+    Python, best rounds) beside its floor (see floor_case), and their ratio. The C + 3 us target
+    is the call's (issue 15 item 2): a read of n fields makes n numpy arrays and records,
+    ~0.1-0.2 us each at the very least, on top of the call."""
+    python = {case.name: py for case, py, _ in rows}
+    reads = [(case, py) for case, py, _ in rows if case.read_of]
+    if not reads:
+        return
+    print(f"\n  {'reading a result (call + read - call)':50s} {'call+read':>10s} {'read us':>9s} {'floor us':>9s}"
+          f" {'ratio':>7s}  (floor: as many arrays and records from one buffer)")
+    for case, py in reads:
+        read = (py - python[case.read_of]) if case.read_of in python else math.nan
+        floor = python.get(f"floor of {case.name}", math.nan)
+        note = next((c.note for c, _, _ in rows if c.floor_of == case.name), "")
+        print(f"  {case.name:50s} {py * 1e6:10.2f} {read * 1e6:9.2f} {floor * 1e6:9.2f} {read / floor:6.1f}x  ({note})")
+
+
 def main() -> int:
     rng = np.random.default_rng(0)
     warnings.simplefilter("error", SingularConfigurationWarning)  # the inputs are regular
     cases = strider_cases(rng) + impass_cases(rng) + robot_cases(rng)
     cases += read_rows(cases)
-    if sys.argv[1:]:  # only the rows whose name contains one of the arguments
-        cases = [c for c in cases if any(word in c.name for word in sys.argv[1:])]
+    if sys.argv[1:]:  # only the rows whose name contains one of the arguments (a read row with its call's)
+        chosen = {c.name for c in cases if any(word in c.name for word in sys.argv[1:])}
+        chosen |= {c.read_of for c in cases if c.name in chosen and c.read_of}
+        chosen |= {c.name for c in cases if c.floor_of in chosen}
+        cases = [c for c in cases if c.name in chosen]
     print("Python overhead over the C core, every public function of parloco_gen.strider, "
           f"parloco_gen.impass and parloco_gen.Robot (targets: single <= C + {SINGLE_BUDGET_US:g} us, batched <= "
           f"{BATCH_RATIO:g}x the C loop per item; batches of {BATCH:,} items, the forward "
@@ -561,7 +630,7 @@ def main() -> int:
     print(f"\n  {'single call':50s} {'Python us':>10s} {'C us':>9s} {'diff us':>8s}  verdict")
     misses = 0
     for case, py, c in rows:
-        if case.items > 1:
+        if case.items > 1 or case.read_of or case.floor_of:
             continue
         if c is None:
             print(f"  {case.name:50s} {py * 1e6:10.2f} {'-':>9s} {'-':>8s}  no C entry point "
@@ -589,9 +658,11 @@ def main() -> int:
         print(f"  {case.name:50s} {py * 1e9:10.1f} {c * 1e9:9.1f} {ratio:7.2f}x  {verdict}")
     timed = sum(c is not None and not (case.items > 1 and case.note) for case, _, c in rows)
     untimed_batches = sum(c is None and case.items > 1 for case, _, c in rows)
+    reads = sum(bool(case.read_of or case.floor_of) for case, _, _ in rows)
     print(f"\n  {timed - misses} of {timed} calls with a C entry point meet their target; "
-          f"{len(rows) - timed - untimed_batches} functions have none")
-    missed = [case.name for case, py, c in rows if c is not None and case.items == 1
+          f"{len(rows) - timed - untimed_batches - reads} functions have none")
+    print_reads(rows)
+    missed = [case.name for case, py, c in rows if c is not None and case.items == 1 and not case.read_of
               and (py - c) * 1e6 > SINGLE_BUDGET_US]
     if missed:
         print("\n  why the misses still miss (the Python work beyond the C call):")

@@ -101,6 +101,7 @@ class TrackerWork(NamedTuple):
 
 _ESTIMATE = "parloco_tracker_estimate"
 _F8, _I4 = np.dtype(np.float64), np.dtype(np.intc)
+_ndarray = np.ndarray
 _INT = struct.Struct("=i")  # a C int (the estimate's status)
 _STATUS_AT = ffi.offsetof(_ESTIMATE, "status")
 _POSE_AT, _JOINTS_AT = ffi.offsetof(_ESTIMATE, "pose"), ffi.offsetof(_ESTIMATE, "joints")
@@ -171,12 +172,14 @@ class TrackerEstimate(LazyRecord):
     # ---- decoded from _raw (a bytearray copy of the C estimate: the arrays are views of it,
     # owned by this estimate and writable as the copies they replace were)
 
+    # (each array made with its shape by one np.ndarray call: a frombuffer and a reshape made
+    # two arrays, ~0.3 us more per field on this host)
+
     def _decode_pose(self) -> np.ndarray:
-        return np.frombuffer(self._raw, _F8, 16, _POSE_AT).reshape(4, 4)
+        return _ndarray((4, 4), _F8, self._raw, _POSE_AT)
 
     def _decode_joints(self) -> np.ndarray:
-        n = self._tracker._n
-        return np.frombuffer(self._raw, _F8, 3 * n, _JOINTS_AT).reshape(n, 3)
+        return _ndarray((self._tracker._n, 3), _F8, self._raw, _JOINTS_AT)
 
     def _decode_status(self) -> Status:
         return _STATUS[_INT.unpack_from(self._raw, _STATUS_AT)[0]]
@@ -186,9 +189,9 @@ class TrackerEstimate(LazyRecord):
         return self._tracker._case(bytes(self._raw[_USED_AT:_USED_AT + 4 * n]), self.stance)
 
     def _decode_masks(self) -> None:
-        raw, n = self._raw, self._tracker._n
-        _set(self, "excluded", np.frombuffer(raw, _I4, 3 * n, _EXCLUDED_AT).reshape(n, 3).astype(np.bool_))
-        _set(self, "faulty", np.frombuffer(raw, _I4, 3 * n, _FAULTY_AT).reshape(n, 3).astype(np.bool_))
+        raw, shape = self._raw, (self._tracker._n, 3)
+        _set(self, "excluded", _ndarray(shape, _I4, raw, _EXCLUDED_AT).astype(np.bool_))
+        _set(self, "faulty", _ndarray(shape, _I4, raw, _FAULTY_AT).astype(np.bool_))
 
     def _decode_details(self) -> None:
         c = ffi.from_buffer("parloco_tracker_estimate *", self._raw)  # the copy, read as the C struct
