@@ -95,8 +95,10 @@ class StanceResult(_StanceOutputs):
     least-squares best fit whether or not the readings are consistent (noise gives
     ``consistent`` False, not an empty result); 2-2-2 accepts roots within the tolerance.
 
-    A single call's result keeps the C outputs and builds each field when first read (so the
-    call costs little more than its C solve); it is read-only and owns its arrays.
+    A single call's result keeps the block C solved into and builds each field when first
+    read (so the call costs little more than its C solve); it is read-only and owns its arrays:
+    the solutions' are views of that block, ``poses`` rows of one copy of the distinct poses
+    (see :meth:`parloco_gen.Robot.forward_displacement`).
     """
 
     solutions: list
@@ -272,20 +274,18 @@ class StanceBatch:
         return len(self.status)
 
     def result(self, k: int) -> StanceResult:
+        """Item k as a :class:`StanceResult`: its records made by the single call's decoder
+        (parloco_gen._fk_block), their arrays rows of one copy of the item's outputs (apart from
+        this batch's arrays), its distinct poses arrays of their own."""
         n = int(self.n_solutions[k])
-        solutions = [StanceSolution(self.poses[k, s].copy(), self.joints[k, s].copy(), self.feet[k, s].copy(),
-                                    float(self.residuals[k, s]), bool(self.stable[k, s]), int(self.pose_index[k, s]))
-                     for s in range(n)]
-        return StanceResult(solutions, _distinct_poses(solutions), int(self.total[k]), self.case,
-                            float(self.closest[k]), bool(self.consistent[k]), _STATUS[int(self.status[k])],
-                            self.stance, self.sensed.copy())
-
-
-def _distinct_poses(solutions) -> tuple:
-    first: dict[int, np.ndarray] = {}
-    for s in solutions:
-        first.setdefault(s.pose_index, s.pose)
-    return tuple(first[p].copy() for p in sorted(first))
+        poses = self.poses[k, :n].copy()
+        pose_rows = _fk_block.rows(poses, n)
+        solutions = _fk_block.solutions(StanceSolution, n, pose_rows, _fk_block.rows(self.joints[k, :n].copy(), n),
+                                        _fk_block.rows(self.feet[k, :n].copy(), n), self.residuals[k, :n].tolist(),
+                                        self.stable[k, :n].tolist(), self.pose_index[k, :n].tolist())
+        return StanceResult(solutions, _fk_block.distinct_poses(solutions, int(self.n_poses[k]), pose_rows, poses, True),
+                            int(self.total[k]), self.case, float(self.closest[k]), bool(self.consistent[k]),
+                            _STATUS[int(self.status[k])], self.stance, self.sensed.copy())
 
 
 def _batch(robot, q, mask, legs, distances, world, tolerance) -> StanceBatch:

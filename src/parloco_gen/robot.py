@@ -619,7 +619,12 @@ class Robot:
         solution. Returns a :class:`parloco_gen._stance_fk.StanceResult` (``.solutions``,
         ``.poses`` one per assembly mode, ``.total``, ``.case``, ``.closest``,
         ``.consistent``, ``.status``). Raises ValueError for a bad mask, stance or shape, NaN
-        readings, distances that violate the triangle inequality or collinear feet.
+        readings, distances that violate the triangle inequality or collinear feet. A result's
+        arrays are its own but not each a separate allocation: a solution's ``pose``, ``joints``
+        and ``feet`` are views (``.base`` set) of the block the call solved into, and
+        ``poses`` are rows of one copy of the distinct poses (memory apart from the solutions';
+        each pose its own copy when leg branches share a pose), so an array's ``.base`` is not
+        None and writing to one changes no other.
 
         Batched: ``joints`` (N, n_legs, 3) with one mask, and ``feet`` (3, 3) or (N, 3, 3) (or
         ``foot_distances`` (3,) or (N, 3)), loops in C and returns a
