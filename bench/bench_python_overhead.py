@@ -13,9 +13,11 @@ every row is timed in ROUNDS rounds, each round going once through all rows (Pyt
 loop), and each row keeps its best Python and its best C time; every round starts with a fixed
 reference loop (pure Python) whose time is printed, so a reader sees how fast the host was in
 each round. Results whose fields are decoded when first read also get rows timing the call
-with every field read ("+ read all", and the fields a controller reads), against the same C
-entry point and budget: what a user who reads the result pays. Nothing is asserted (speed is
-not a unit test). Batches: BATCH items (see there). Arguments: only the rows whose name
+with every field read ("+ read all", and the fields a controller reads), in a table of their
+own: the read's cost (call + read minus the call, both from Python) beside its floor, the
+cheapest numpy construction of as many arrays and records from one buffer, timed in the same
+rounds (see floor_case), and their ratio; the C + 3 us target is the call's (a read of n
+fields makes n objects). Nothing is asserted (speed is not a unit test). Batches: BATCH items (see there). Arguments: only the rows whose name
 contains one of them (e.g. ``bench/bench_python_overhead.py impass.phi``).
 """
 from __future__ import annotations
@@ -59,46 +61,33 @@ ROUNDS = 5  # rounds over all rows (each row keeps its best round)
 # layer does beyond the C call, measured on this 2-core host (load average about 3) with
 # timeit loops of the pieces alone. Printed under the tables for the rows that miss.
 WHY_MISSES = {
-    "impass.inverse_kinematics": "one Solution record per branch (~0.3 us each, ~2.6k instructions under callgrind: "
-                                 "its allocation and its (outputs, k) slot; the fields are decoded when first read), "
-                                 "one copy of the outputs (~0.3 us), the dict's pair lookup and the 7-argument cffi "
-                                 "call (~0.3 us over C)",
-    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, with 8 Solution records (~2.4 us); building "
-                                       "them with map in C (list(map(object.__new__, ...)), map(_at.__set__, ...)) "
-                                       "instead of the Python loop measured 2.0k more instructions per call under "
-                                       "callgrind (24.6k -> 26.6k of Python/cffi work), so the loop stays",
+    "impass.inverse_kinematics": "one Solution record per branch (~0.25 us each: object.__new__ of the record "
+                                 "~0.13 us with its teardown, its (outputs, k) tuple and slot ~0.09 us; the fields "
+                                 "are decoded when first read), the dict's pair lookup, the 7-argument cffi call "
+                                 "(~0.3 us over C) and the call's own uncleared cffi block (~0.15 us)",
+    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, with 8 Solution records (~2.0 us of the "
+                                       "~3.4 us; the rest ~1.4 us: the call with its keyword argument, the pair and "
+                                       "contact lookups, the block and the 7-argument cffi call). Measured and not "
+                                       "taken (timeit, 8 records with teardown): the Python loop 2.01-2.07 us; "
+                                       "list(map(object.__new__, ...)) then a per-record set 2.17-2.38 us, with "
+                                       "enumerate 2.17-2.25; records holding the outputs alone 1.70 us, but a branch "
+                                       "must know its index (a list of ids costs 0.55 us, a list of the records "
+                                       "makes a reference cycle); a metaclass allocating through type.__call__ "
+                                       "1.79 us (changes Solution's metaclass for 0.2 us)",
     "impass.forward_kinematics": "the cffi call and one copy of the 53 outputs; the fields are decoded when read",
-    "strider.forward_displacement + read all": "every FKResult field and every solution's: the decode of the block "
-                                               "(src/parloco_gen/_fk_block.py) costs ~70k instructions under "
-                                               "callgrind for Table 3.4's six solutions, of which the 18 numpy "
-                                               "views (one per pose, joints and feet field: ~1.1k instructions "
-                                               "each with its teardown, the fewest while each field is its own "
-                                               "(4, 4) or (3, 3) ndarray) and the 6 NamedTuples (tuple.__new__ of a "
-                                               "subclass, ~1k each) are most; a pool of views reused once the user "
-                                               "drops them was not built (a user may keep, reshape in place or "
-                                               "freeze a view: refcounts cannot tell it safely)",
-    "Robot.forward_displacement + read all": "as strider.forward_displacement + read all, and one copy of the "
-                                             "distinct poses (the result's poses are arrays of their own, apart "
-                                             "from its solutions')",
-    "strider.forward_displacement": "Python's own work is ~24k instructions under callgrind (25.8k before the default "
-                                    "geometry's cached model and the bool mask's bytes-only key; 5,000 calls, "
-                                    "PYTHONHASHSEED=0) (~3 us: the mask's and "
-                                    "base sides' cache lookups, the reading's cffi pointer, the 11-argument call "
-                                    "into one block, one copy of it into the result, whose fields but case, status "
-                                    "and sensed are read off it on first access); the C solve (88k instructions, "
-                                    "the same count in both) runs slower between Python's work than in the C loop, "
-                                    "which repeats one input: callgrind's cache simulation gives it ~210 L1d misses "
-                                    "per call from Python against <1 in the loop, and ~150 more mispredicted "
-                                    "branches (the loop's I1 misses, ~1.25k per call, are the same)",
-    "Robot.forward_displacement": "Python's own work is ~30k instructions (31.4k before the feet's pointer inline "
-                                  "and the single call's shape known once; 5,000 calls, PYTHONHASHSEED=0) (~3 us: "
-                                  "the joints' and feet's cffi "
-                                  "pointers, the inline stance and cached-mask checks, the 11-argument call, one copy "
-                                  "of the outputs into the result, whose fields are decoded when read); the C solve "
-                                  "(115k instructions, the same count in both) runs slower between Python's work than "
-                                  "in the C loop, which repeats one input (~215 L1d misses and ~140 mispredicted branches "
-                                  "more per call from Python, callgrind's simulation; as "
-                                  "strider.forward_displacement)",
+    "strider.forward_displacement": "Python's own work is ~1.9 us beyond the bare cffi call of parloco_py_stance_fk "
+                                    "(timeit: the keyword call, the reading's, mask's and sides' type checks, their "
+                                    "two tobytes() and the kept setup's lookup, the reading's tobytes(), the "
+                                    "uncleared cffi block ~0.18 us, the FKResult and its two slots ~0.22 us); the C "
+                                    "solve (88k instructions, the same count in both) runs slower between Python's "
+                                    "work than in the C loop, which repeats one input (~0.5 us here: callgrind's "
+                                    "cache simulation gave it ~210 L1d misses per call from Python against <1 in "
+                                    "the loop, and ~150 more mispredicted branches)",
+    "Robot.forward_displacement": "as strider.forward_displacement (the robot's kept setup by mask bytes, stance "
+                                  "and tolerance, the joints' and feet's tobytes(), the StanceResult and its two "
+                                  "slots; ~2.0 us beyond the bare cffi call); the C solve (115k instructions) runs "
+                                  "~0.5 us slower from Python than in the C loop (~215 L1d misses and ~140 "
+                                  "mispredicted branches more per call, callgrind's simulation)",
     "Robot.leg_inverse_kinematics": "~26k instructions of Python/cffi work per call under callgrind (28.1k before "
                                     "the general path moved out of the fast one, whose comprehensions made cells of "
                                     "its locals on every call); 4 Branch NamedTuples (~0.3 us each: the 5-tuple and "
@@ -115,6 +104,25 @@ WHY_MISSES = {
     "Robot.joint_torques": "two inputs' pointers, one output array and its pointer",
     "Robot.tracker.step": "one bytearray copy of the C estimate and a TrackerEstimate that decodes its fields "
                           "when read (~1 us); the reading's pointer and the cffi call (~1 us)",
+}
+# What a read row's cost is beyond its floor (printed under the reading table): measured with
+# timeit loops of one field's first read after the call (best of 7).
+WHY_READS = {
+    "strider.forward_displacement + read all": "the decode of the block (src/parloco_gen/_fk_block.py, ~7.4 us "
+                                               "with teardown for Table 3.4's six solutions: three arrays made "
+                                               "with their shapes, their 18 row views by itemgetter, 6 NamedTuples "
+                                               "by map, the scalars' unpack) against the floor's ~3 us, two "
+                                               "__getattr__ fallbacks (~0.7 us each: the slot's AttributeError "
+                                               "first), the scalars' group (7 slot sets) and the reader's own "
+                                               "tuple(s) per solution",
+    "Robot.forward_displacement + read all": "as strider.forward_displacement + read all, and one copy of the "
+                                             "distinct poses and of the mask (the result's poses and sensed are "
+                                             "arrays of their own)",
+    "Robot.tracker.step + read all": "17 fields in 7 decode groups: each first read through __getattr__ after "
+                                     "the slot's AttributeError (~0.7 us each); pose and joints ~0.7 us each "
+                                     "(one np.ndarray on the bytearray), the masks two arrays and two astype "
+                                     "(~2.6 us), the details the C struct's fields through cffi (~2.7 us), the "
+                                     "case's lookup by the used-joint bytes",
 }
 
 
@@ -491,13 +499,16 @@ def floor_case(read: Case) -> Case:
     records: dict = {}
     _objects_read(read.python(), arrays, records)
     n_arrays, n_records = len(arrays), len(records)
-    buffer = np.zeros(16 * max(n_arrays, 2))
-    views = operator.itemgetter(*range(max(n_arrays, 2)))
+    buffer = np.zeros(16 * max(n_arrays, 1))
+    views = operator.itemgetter(*range(n_arrays)) if n_arrays > 1 else operator.itemgetter(slice(n_arrays))
+    fields = (None,) * n_records  # the records' items when there are fewer arrays than records
 
     def floor():
-        made = views(buffer.reshape(-1, 4, 4))[:n_arrays]
-        source = made if n_arrays >= n_records else (None,) * n_records
-        return made, list(zip(*(source[:n_records],) * 6))
+        made = views(buffer.reshape(-1, 4, 4))
+        return made, list(zip(*((made if n_arrays > 1 and n_arrays >= n_records else fields)[:n_records],) * 6))
+
+    if n_records == 0:
+        floor = (lambda: buffer.reshape(4, 4)) if n_arrays == 1 else (lambda: views(buffer.reshape(-1, 4, 4)))
 
     return Case(f"floor of {read.name}", floor, note=f"{n_arrays} arrays, {n_records} records",
                 floor_of=read.name)
@@ -598,6 +609,11 @@ def print_reads(rows: list[tuple]) -> None:
         floor = python.get(f"floor of {case.name}", math.nan)
         note = next((c.note for c, _, _ in rows if c.floor_of == case.name), "")
         print(f"  {case.name:50s} {py * 1e6:10.2f} {read * 1e6:9.2f} {floor * 1e6:9.2f} {read / floor:6.1f}x  ({note})")
+    explained = [case.name for case, _ in reads if case.name in WHY_READS]
+    if explained:
+        print("\n  where the reads' cost beyond the floor goes:")
+        for name in explained:
+            print(f"    {name}: {WHY_READS[name]}")
 
 
 def main() -> int:
