@@ -52,9 +52,9 @@ class FKSolution(NamedTuple):
 
 class _FKOutputs(LazyFields):
     """What a call wrote, owned by its FKResult: ``_raw`` (a single call's block, see
-    _fk_block, or a batch item's (buffers, k)), ``_entry`` (a single call's validated mask:
-    (mask, C flags, case name, their pointer)). The fields left unset are decoded from them
-    when first read."""
+    _fk_block, or a batch item's arguments of _batch_solutions), ``_entry`` (a single call's
+    validated mask: (mask, C flags, case name, their pointer)). The fields left unset are
+    decoded from them when first read."""
 
     __slots__ = ("_raw", "_entry")
 
@@ -103,7 +103,7 @@ class FKResult(_FKOutputs):
     noisy readings give ``consistent`` False, not an empty result.
 
     A result from :func:`forward_displacement` keeps the block C solved into (its own) and
-    builds each field but ``sensed`` on first access from it (wrapping up to 16 solutions into
+    builds each field on first access from it (wrapping up to 16 solutions into
     numpy views costs more than the solve's Python call otherwise; a controller often reads
     one of them); an item of :class:`FKBatch` builds ``solutions`` and ``poses`` on first
     access. Read-only; its arrays are views of the result's own block or batch.
@@ -353,8 +353,9 @@ _set_raw, _set_entry = _FKOutputs._raw.__set__, _FKOutputs._entry.__set__  # typ
 # The single call's fixed inputs as parloco_py_fk_setup (src/parloco_gen/_python_calls.h) and
 # its mask entry (see _validated_mask), validated once, by (the bool (3, 3) mask's bytes, the
 # float64 (3,) base sides' bytes or None, the float tolerance): a robot's program passes the
-# same ones again and again, and the call then passes C four arguments (against eleven, and
-# three lookups and a pointer to the reading, before: ~0.5 us less per call on this host).
+# same ones again and again, and the call then passes C four arguments (against eleven, two
+# lookups and a pointer to the reading before; with the reading's bytes and the result's own
+# block, Table 3.4's call went from C + 3.95 to C + 2.30 us in bench/bench_python_overhead.py).
 _SETUPS: dict = {}
 
 

@@ -502,7 +502,7 @@ class Solution(Record):
     A record with the NamedTuple's behaviour (fields in order, iteration, unpacking, indexing,
     ``_fields``, ``_asdict``, ``_replace``, ``_make``, pickling; see
     :class:`parloco_gen._lazy_record.Record`), not a ``tuple`` subclass. A closed-form
-    branch keeps its call's outputs (one copy shared by the call's branches) and decodes its
+    branch keeps its call's outputs (one block shared by the call's branches) and decodes its
     fields when one is first read: the call costs about its C solve, not twelve numpy arrays.
     """
 
