@@ -385,9 +385,33 @@ def _readings(q: np.ndarray, entry: _MaskEntry) -> list:
     return list(map(flat.__getitem__, entry.index))
 
 
-def forward_displacement(robot, joints, sensed, stance, foot_distances=None, feet=None,
+def forward_displacement(self, joints, sensed, stance, foot_distances=None, feet=None,
                          tolerance: float = 1e-6):
-    """See :meth:`parloco_gen.Robot.forward_displacement`."""
+    """The body pose from the joints of three legs in stance, every sensing case (Sec. 2.3).
+
+    ``joints`` (n_legs, 3) [rad] (rows of legs outside the stance and unsensed entries are
+    ignored); ``sensed`` (n_legs, 3) bool, at least one per stance leg and six in all;
+    ``stance``: three distinct legs (indices or foot names), in the order that defines the
+    feet P_i, P_j, P_k. The feet on the ground: ``feet`` (3, 3), their world positions
+    (poses then in the world frame), or ``foot_distances`` (|P_iP_j|, |P_jP_k|, |P_kP_i|)
+    [m] (poses in the frame of the feet of Eqs. 2.9-2.11); one of them unless all nine
+    joints are sensed. ``tolerance`` [m]: the largest foot-distance error of a consistent
+    solution. Returns a :class:`parloco_gen._stance_fk.StanceResult` (``.solutions``,
+    ``.poses`` one per assembly mode, ``.total``, ``.case``, ``.closest``,
+    ``.consistent``, ``.status``). Raises ValueError for a bad mask, stance or shape, NaN
+    readings, distances that violate the triangle inequality or collinear feet. A result's
+    arrays are its own but not each a separate allocation: a solution's ``pose``, ``joints``
+    and ``feet`` are views (``.base`` set) of the block the call solved into, and
+    ``poses`` are rows of one copy of the distinct poses (memory apart from the solutions';
+    each pose its own copy when leg branches share a pose), so an array's ``.base`` is not
+    None and writing to one changes no other.
+
+    Batched: ``joints`` (N, n_legs, 3) with one mask, and ``feet`` (3, 3) or (N, 3, 3) (or
+    ``foot_distances`` (3,) or (N, 3)), loops in C and returns a
+    :class:`parloco_gen._stance_fk.StanceBatch` (arrays over the items, ``.status`` per item,
+    ``.result(k)``); a bad item gets status BAD_INPUT instead of an exception.
+    """
+    # (Robot.forward_displacement is this function: ``self`` is the robot)
     # The common single call, inline (a Python call costs ~0.1 us): float64 joints, a bool mask,
     # the stance and a float tolerance seen before with this robot (its _Setup kept in
     # robot._pointers by (the mask's bytes, the stance as given, the tolerance): its cffi
@@ -396,7 +420,7 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
     if foot_distances is None and type(tolerance) is float and type(joints) is np.ndarray \
             and type(sensed) is np.ndarray and joints.dtype is _FLOAT64 and sensed.dtype is _BOOL:
         try:
-            cached = robot._pointers.get((sensed.tobytes(), stance, tolerance))
+            cached = self._pointers.get((sensed.tobytes(), stance, tolerance))
         except TypeError:  # an unhashable stance
             cached = None
         if cached is not None and joints.shape == cached.shape and sensed.shape == cached.shape:
@@ -413,7 +437,7 @@ def forward_displacement(robot, joints, sensed, stance, foot_distances=None, fee
                 _set_out(result, block)
                 _set_entry(result, cached)
                 return result
-    return _forward_checked(robot, joints, sensed, stance, foot_distances, feet, tolerance)
+    return _forward_checked(self, joints, sensed, stance, foot_distances, feet, tolerance)
 
 
 def _forward_checked(robot, joints, sensed, stance, foot_distances, feet, tolerance):

@@ -605,33 +605,9 @@ class Robot:
 
     # ---- stance kinematics (issue: stance kinematics for any robot) ----------------------
 
-    def forward_displacement(self, joints, sensed, stance, foot_distances=None, feet=None,
-                             tolerance: float = 1e-6):
-        """The body pose from the joints of three legs in stance, every sensing case (Sec. 2.3).
-
-        ``joints`` (n_legs, 3) [rad] (rows of legs outside the stance and unsensed entries are
-        ignored); ``sensed`` (n_legs, 3) bool, at least one per stance leg and six in all;
-        ``stance``: three distinct legs (indices or foot names), in the order that defines the
-        feet P_i, P_j, P_k. The feet on the ground: ``feet`` (3, 3), their world positions
-        (poses then in the world frame), or ``foot_distances`` (|P_iP_j|, |P_jP_k|, |P_kP_i|)
-        [m] (poses in the frame of the feet of Eqs. 2.9-2.11); one of them unless all nine
-        joints are sensed. ``tolerance`` [m]: the largest foot-distance error of a consistent
-        solution. Returns a :class:`parloco_gen._stance_fk.StanceResult` (``.solutions``,
-        ``.poses`` one per assembly mode, ``.total``, ``.case``, ``.closest``,
-        ``.consistent``, ``.status``). Raises ValueError for a bad mask, stance or shape, NaN
-        readings, distances that violate the triangle inequality or collinear feet. A result's
-        arrays are its own but not each a separate allocation: a solution's ``pose``, ``joints``
-        and ``feet`` are views (``.base`` set) of the block the call solved into, and
-        ``poses`` are rows of one copy of the distinct poses (memory apart from the solutions';
-        each pose its own copy when leg branches share a pose), so an array's ``.base`` is not
-        None and writing to one changes no other.
-
-        Batched: ``joints`` (N, n_legs, 3) with one mask, and ``feet`` (3, 3) or (N, 3, 3) (or
-        ``foot_distances`` (3,) or (N, 3)), loops in C and returns a
-        :class:`parloco_gen._stance_fk.StanceBatch` (arrays over the items, ``.status`` per item,
-        ``.result(k)``); a bad item gets status BAD_INPUT instead of an exception.
-        """
-        return _stance_fk.forward_displacement(self, joints, sensed, stance, foot_distances, feet, tolerance)
+    # the function itself (src/parloco_gen/_stance_fk.py, its docstring there): a method calling
+    # it cost ~0.15 us more per call (timeit, best of 6 alternated runs)
+    forward_displacement = _stance_fk.forward_displacement
 
     def tracker(self, stance, feet=None, foot_distances=None, initial_pose=None, nominal_joints=None,
                 settings=None):
