@@ -554,3 +554,7 @@ def test_forward_displacements_on_seen_inputs_equal_the_checked_path_and_keep_ev
         rfd(joints, sensed, stance, feet=np.full((3, 3), np.nan))
     with pytest.raises(ValueError):
         rfd(joints, sensed, stance, feet=np.zeros((3, 2)))
+    for spelling in ((0.0, 1.0, 2.0), (False, True, 2)):  # equal to the kept stance as a key, refused by the checks
+        with pytest.raises(ValueError, match="leg must be an index"):
+            rfd(joints, sensed, spelling, feet=feet)
+    assert_same(_fields(rfd(joints, sensed, tuple([0, 1, 2]), feet=feet)), _fields(checked[3]))  # an equal int tuple

@@ -128,13 +128,15 @@ class _Setup(NamedTuple):
     """A single call's fixed inputs, validated: ``setup`` (parloco_py_fk_setup, see
     src/parloco_gen/_python_calls.h), ``mask_entry``, ``legs`` (the stance's indices),
     ``shape`` (n_legs, 3) of the joints and mask it takes, ``poe`` (the stance legs' models'
-    pointer). A robot keeps the ones it has seen (see forward_displacement)."""
+    pointer), ``given`` (the stance as it was given). A robot keeps the ones it has seen (see
+    forward_displacement)."""
 
     setup: object
     mask_entry: _MaskEntry
     legs: tuple
     shape: tuple
     poe: object
+    given: tuple
 
 
 # Validated masks by (mask bytes, stance legs): few distinct ones occur in a program
@@ -339,7 +341,7 @@ _NULL = ffi.NULL
 _SETUPS_KEPT = 1024  # per robot
 
 
-def _new_setup(robot, entry: _MaskEntry, legs: tuple, distances, tolerance: float) -> _Setup:
+def _new_setup(robot, entry: _MaskEntry, stance, legs: tuple, distances, tolerance: float) -> _Setup:
     """The _Setup of validated inputs (``distances``: a float64 (3,) array or None)."""
     setup = ffi.new("parloco_py_fk_setup *")
     setup.n_legs = robot.n_legs
@@ -349,7 +351,8 @@ def _new_setup(robot, entry: _MaskEntry, legs: tuple, distances, tolerance: floa
         setup.has_foot_distances = 1
         setup.foot_distances = distances.tolist()
     setup.tolerance = tolerance
-    return _Setup(setup, entry, legs, (robot.n_legs, 3), robot._pointers.get(legs) or robot._stance_poe_pointer(legs))
+    return _Setup(setup, entry, legs, (robot.n_legs, 3), robot._pointers.get(legs) or robot._stance_poe_pointer(legs),
+                  stance)
 
 
 def _result(block, setup: _Setup) -> "StanceResult":
@@ -415,15 +418,19 @@ def forward_displacement(self, joints, sensed, stance, foot_distances=None, feet
     # The common single call, inline (a Python call costs ~0.1 us): float64 joints, a bool mask,
     # the stance and a float tolerance seen before with this robot (its _Setup kept in
     # robot._pointers by (the mask's bytes, the stance as given, the tolerance): its cffi
-    # objects are not pickled), float64 (3, 3) feet or none. C checks the readings and feet;
-    # a refused call takes the path below, whose checks name the problem.
+    # objects are not pickled; taken only for the stance's very items, as small ints are: a
+    # stance (0.0, 1.0, 2.0) equals (0, 1, 2) as a key but is refused by the checks), float64
+    # (3, 3) feet or none. C checks the readings and feet; a refused call takes the path below,
+    # whose checks name the problem.
     if foot_distances is None and type(tolerance) is float and type(joints) is np.ndarray \
             and type(sensed) is np.ndarray and joints.dtype is _FLOAT64 and sensed.dtype is _BOOL:
         try:
             cached = self._pointers.get((sensed.tobytes(), stance, tolerance))
         except TypeError:  # an unhashable stance
             cached = None
-        if cached is not None and joints.shape == cached.shape and sensed.shape == cached.shape:
+        if cached is not None and joints.shape == cached.shape and sensed.shape == cached.shape and (
+                stance is cached.given or stance[0] is cached.given[0] and stance[1] is cached.given[1]
+                and stance[2] is cached.given[2]):  # the very items (an equal float or bool spelling takes the checks)
             if feet is None:
                 block = _allocate(_BLOCK)
                 status = _solve(cached.poe, cached.setup, joints.tobytes(), _NULL, block)
@@ -482,7 +489,7 @@ def _forward_checked(robot, joints, sensed, stance, foot_distances, feet, tolera
     tolerance = float(tolerance)
     distances = None if foot_distances is None else _distances(foot_distances)
     world = None if feet is None else _world_feet(feet)
-    setup = _new_setup(robot, entry, legs, distances, tolerance)
+    setup = _new_setup(robot, entry, stance, legs, distances, tolerance)
     block = _allocate(_BLOCK)
     status = _solve(setup.poe, setup.setup, q.tobytes(), _NULL if world is None else world.tobytes(), block)
     if status == _BAD_INPUT:
