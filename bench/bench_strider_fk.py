@@ -178,8 +178,8 @@ def c_loop_us(joints, sides, trajectory):
     cold Table 3.4 solve 74.8k instructions at -O2, 78.9k with the extension's flags (its root
     finder 49.3k, 55.9k: -O3 leaves horner2 unpacked, no slower in wall time); a warm solve along
     the path 45.6k and 42.6k (the back-substitution's data-dependent branches made branch-free
-    took 0.2 us off it at the same count: its time goes to mispredictions as much as to
-    instructions)."""
+    took 0.2 us off it at about the same count, 45.2k -> 45.6k and 42.4k -> 42.6k: its time goes
+    to mispredictions as much as to instructions)."""
     feed = f"{len(trajectory)}\n" + "\n".join(" ".join(map(repr, r.ravel().tolist())) for r in trajectory)
     runs = {name: {"single": [], "along": [], "stages": []} for name in BUILDS}
     with tempfile.TemporaryDirectory() as tmp:

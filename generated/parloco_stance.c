@@ -1972,7 +1972,8 @@ PARLOCO_NOINLINE static int fk_222_setup(const fk_context *c, const int unsensed
  * equations inlined; gcc -O2). Not inlined: its locals stay out of fk_222's frame, which is on
  * the deepest stack path (fk_222 -> root finder).
  * Where a warm solve's back-substitution goes (bench/bench_strider_fk.py's path, the C loop,
- * best of alternated runs with a stage removed; 7 starts per solve, 5.3 us -O2): 2.65 us in all,
+ * best of alternated runs with a stage removed; 7 starts per solve, 5.3 us -O2 then, before the
+ * branch-free selections below): 2.65 us in all,
  * Newton 0.55 us, fk_consider_known 0.93 us (0.40 of it the pose, base-frame feet, triangle and
  * stability). Measured and not kept (issue 15, item 5): the starts in lane blocks of four,
  * phase by phase (branches, then Newton in lockstep, then the checks, then the records in

@@ -513,7 +513,7 @@ def test_forward_displacements_on_seen_inputs_equal_the_checked_path_and_keep_ev
                 for world in (feet, np.asfortranarray(feet))]
 
     checked = calls()  # the first calls validate and keep the setups
-    assert len(_strider_fk._SETUPS) == 1 and any(type(key) is tuple and len(key) == 3 and type(key[0]) is bytes
+    assert len(_strider_fk._SETUPS) == 1 and any(type(key) is tuple and len(key) == 4 and type(key[0]) is bytes
                                                  for key in strider_robot._pointers)
     threaded: list = []
     thread = threading.Thread(target=lambda: threaded.append(calls()))
@@ -558,3 +558,69 @@ def test_forward_displacements_on_seen_inputs_equal_the_checked_path_and_keep_ev
         with pytest.raises(ValueError, match="leg must be an index"):
             rfd(joints, sensed, spelling, feet=feet)
     assert_same(_fields(rfd(joints, sensed, tuple([0, 1, 2]), feet=feet)), _fields(checked[3]))  # an equal int tuple
+
+
+def test_seen_base_sides_and_foot_distances_in_any_float_spelling_take_the_kept_setup(strider_robot):
+    """Base sides and foot distances given as a float64 array, a tuple or a list of floats key
+    one kept setup each (the call then takes the fast path, results bit for bit the checked
+    call's); spellings that would equal floats as keys but not pass the checks (complex, bool)
+    and other types key none; feet and distances both given are refused after the distances'
+    setup is kept; a stance that is not a tuple (a frozenset) works on every call."""
+    from parloco_gen import _fk_block, _strider_fk
+
+    pose, feet, joints = _table_stance(strider_robot)
+    sides = np.array([np.linalg.norm(feet[k] - feet[(k + 1) % 3]) for k in range(3)])
+    sensed = np.ones((3, 3), dtype=bool)
+    for leg, joint in thesis.TABLE_3_4_UNSENSED:
+        sensed[leg, joint] = False
+    strider_joints = strider.inverse_displacement(pose, feet)
+    _strider_fk._SETUPS.clear()
+    strider_robot._pointers.clear()
+    key = _fk_block.lengths_key
+    assert key(None) is None and key(sides) == sides.tobytes()
+    assert key(tuple(sides.tolist())) == tuple(sides.tolist()) == key(list(sides))  # list items np.float64
+    for unkeyed in (tuple(complex(x) for x in sides), (True, True, True), (1, 2, 2), sides[:2], sides.astype(np.float32),
+                    np.array([sides]), [[1.0, 2.0, 2.0]], "abc", 3.0):
+        assert key(unkeyed) is _fk_block.UNKEYED, unkeyed
+
+    reference = strider.forward_displacement(strider_joints, sensed, base_sides=sides)
+    for spelling in (tuple(sides.tolist()), sides.tolist(), list(sides)):
+        for _ in range(2):  # checked, then kept
+            assert_same(_fields(strider.forward_displacement(strider_joints, sensed, base_sides=spelling)),
+                        _fields(reference))
+    assert {k[1] for k in _strider_fk._SETUPS} == {sides.tobytes(), tuple(sides.tolist())}
+    with pytest.raises(ValueError, match="triangle"):  # a new bad spelling after the good ones are kept
+        strider.forward_displacement(strider_joints, sensed, base_sides=(1.0, 1.0, 3.0))
+
+    stance = (0, 1, 2)
+    reference = strider_robot.forward_displacement(joints, sensed, stance, foot_distances=sides)
+    for spelling in (sides, tuple(sides.tolist()), sides.tolist()):
+        for _ in range(2):
+            assert_same(_fields(strider_robot.forward_displacement(joints, sensed, stance, foot_distances=spelling)),
+                        _fields(reference))
+    assert {k[3] for k in strider_robot._pointers if type(k) is tuple and len(k) == 4} == \
+        {sides.tobytes(), tuple(sides.tolist())}
+    with pytest.raises(ValueError, match="not both"):
+        strider_robot.forward_displacement(joints, sensed, stance, foot_distances=sides, feet=feet)
+    with_feet = strider_robot.forward_displacement(joints, sensed, stance, feet=feet)
+    for _ in range(3):
+        assert_same(_fields(strider_robot.forward_displacement(joints, sensed, frozenset(stance), feet=feet)),
+                    _fields(with_feet))
+
+
+def test_fk_result_refuses_the_state_of_an_older_pickle_and_can_be_weakly_referenced():
+    """An FKResult pickled before its fields were slots has a dict state: unpickling it names
+    the cause instead of pairing the dict's keys with the fields; weak references work."""
+    import weakref
+
+    pose, feet = _table_pose_feet()
+    sides = np.array([np.linalg.norm(feet[k] - feet[(k + 1) % 3]) for k in range(3)])
+    result = strider.forward_displacement(strider.inverse_displacement(pose, feet), np.array(_TABLE_3_4_MASK),
+                                          base_sides=sides)
+    assert len(result.solutions) == 6
+    assert weakref.ref(result)() is result
+    assert_same(_fields(pickle.loads(pickle.dumps(result))), _fields(result))
+    empty = strider.FKResult.__new__(strider.FKResult)
+    with pytest.raises(TypeError, match="older parloco_gen"):
+        empty.__setstate__({"case": "2-2-2", "status": Status.OK, "_out": np.zeros(3)})
+

@@ -102,3 +102,24 @@ def decode(block, record: type, copy_poses: bool):
                         _ROWS[n](_ndarray((n, 3, 3), _float64, buffer, 8 * FEET_AT)), tail[:n], tail[n:2 * n],
                         tail[2 * n:])
     return records, distinct_poses(records, int(block[TAIL_AT + 2]), pose_rows, poses, copy_poses)
+
+
+_FLOATS = (float, np.float64)
+_FLOAT64 = np.dtype(np.float64)
+UNKEYED = object()  # lengths that key no kept setup
+
+
+def lengths_key(lengths):
+    """The key of three lengths (base sides, foot distances) among kept setups: None for None,
+    a float64 (3,) array's bytes, a tuple or list of three floats as a tuple, else UNKEYED (not
+    kept: validated anew each call). A bytes key never equals a tuple, and equal keys are equal
+    lengths (only floats: 1 + 0j or True would equal 1.0 as a key but not pass the checks)."""
+    if lengths is None:
+        return None
+    if type(lengths) is np.ndarray:
+        return lengths.tobytes() if lengths.dtype is _FLOAT64 and lengths.shape == (3,) else UNKEYED
+    if (type(lengths) is tuple or type(lengths) is list) and len(lengths) == 3:
+        key = tuple(lengths)
+        if type(key[0]) in _FLOATS and type(key[1]) in _FLOATS and type(key[2]) in _FLOATS:
+            return key
+    return UNKEYED

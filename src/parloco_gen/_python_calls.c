@@ -125,12 +125,16 @@ int parloco_py_stance_fk(const double *poe, const parloco_py_fk_setup *setup,
         setup->tolerance, out);
     if (status != PARLOCO_BAD_INPUT) {
         double *tail = out + 34 * M;
-        const int n = (int)tail[3 * M + 1];
+        int n = (int)tail[3 * M + 1];
+        if (n < 0 || n > M) { /* never from the solver; kept in [0, M] so that no write below leaves the block */
+            n = n < 0 ? 0 : M;
+        }
         memcpy(old_tail, tail, sizeof old_tail);
         memcpy(tail, old_tail + 3 * M + 1, 4 * sizeof(double));
+        tail[0] = (double)n;
         tail[4] = (double)status;
         tail[5] = old_tail[M];
-        for (k = 0; k < n && k < M; ++k) {
+        for (k = 0; k < n; ++k) {
             tail[6 + k] = old_tail[k];
             tail[6 + n + k] = old_tail[M + 1 + k];
             tail[6 + 2 * n + k] = old_tail[2 * M + 1 + k];

@@ -19,6 +19,7 @@ from ._arrays import double_ptr, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
 from . import _fk_block
+from ._fk_block import UNKEYED, lengths_key
 from ._lazy_record import LazyFields, _new, _set
 
 MAX_SOLUTIONS = lib.PARLOCO_STANCE_MAX_FK_SOLUTIONS
@@ -417,16 +418,19 @@ def forward_displacement(self, joints, sensed, stance, foot_distances=None, feet
     # (Robot.forward_displacement is this function: ``self`` is the robot)
     # The common single call, inline (a Python call costs ~0.1 us): float64 joints, a bool mask,
     # the stance and a float tolerance seen before with this robot (its _Setup kept in
-    # robot._pointers by (the mask's bytes, the stance as given, the tolerance): its cffi
+    # robot._pointers by (the mask's bytes, the stance tuple as given, the tolerance, the foot
+    # distances' key, see _fk_block.lengths_key): its cffi
     # objects are not pickled; taken only for the stance's very items, as small ints are: a
     # stance (0.0, 1.0, 2.0) equals (0, 1, 2) as a key but is refused by the checks), float64
     # (3, 3) feet or none. C checks the readings and feet; a refused call takes the path below,
     # whose checks name the problem.
-    if foot_distances is None and type(tolerance) is float and type(joints) is np.ndarray \
+    if type(stance) is tuple and type(tolerance) is float and type(joints) is np.ndarray \
             and type(sensed) is np.ndarray and joints.dtype is _FLOAT64 and sensed.dtype is _BOOL:
+        distances_key = lengths_key(foot_distances)
         try:
-            cached = self._pointers.get((sensed.tobytes(), stance, tolerance))
-        except TypeError:  # an unhashable stance
+            cached = self._pointers.get((sensed.tobytes(), stance, tolerance, distances_key)) \
+                if distances_key is not UNKEYED else None
+        except TypeError:  # an unhashable stance item
             cached = None
         if cached is not None and joints.shape == cached.shape and sensed.shape == cached.shape and (
                 stance is cached.given or stance[0] is cached.given[0] and stance[1] is cached.given[1]
@@ -434,7 +438,8 @@ def forward_displacement(self, joints, sensed, stance, foot_distances=None, feet
             if feet is None:
                 block = _allocate(_BLOCK)
                 status = _solve(cached.poe, cached.setup, joints.tobytes(), _NULL, block)
-            elif type(feet) is np.ndarray and feet.dtype is _FLOAT64 and feet.shape == (3, 3):
+            elif distances_key is None and type(feet) is np.ndarray and feet.dtype is _FLOAT64 \
+                    and feet.shape == (3, 3):  # (feet and distances both given: the checks refuse them)
                 block = _allocate(_BLOCK)
                 status = _solve(cached.poe, cached.setup, joints.tobytes(), feet.tobytes(), block)
             else:
@@ -494,11 +499,13 @@ def _forward_checked(robot, joints, sensed, stance, foot_distances, feet, tolera
     status = _solve(setup.poe, setup.setup, q.tobytes(), _NULL if world is None else world.tobytes(), block)
     if status == _BAD_INPUT:
         raise ValueError("forward_displacement: the solver refused the input (a model or reading out of range)")
-    if foot_distances is None and type(sensed) is np.ndarray and sensed.dtype is _BOOL \
-            and type(joints) is np.ndarray and joints.dtype is _FLOAT64 and len(robot._pointers) < _SETUPS_KEPT:
+    distances_key = lengths_key(foot_distances)
+    if type(stance) is tuple and distances_key is not UNKEYED and type(sensed) is np.ndarray \
+            and sensed.dtype is _BOOL and type(joints) is np.ndarray and joints.dtype is _FLOAT64 \
+            and len(robot._pointers) < _SETUPS_KEPT:
         try:  # the fast path's key (see forward_displacement)
-            robot._pointers[sensed.tobytes(), stance, tolerance] = setup
-        except TypeError:  # an unhashable stance
+            robot._pointers[sensed.tobytes(), stance, tolerance, distances_key] = setup
+        except TypeError:  # an unhashable stance item
             pass
     return _result(block, setup)
 

@@ -13,12 +13,14 @@ from __future__ import annotations
 
 import itertools
 import math
+import dataclasses
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 
 from . import _fk_block
+from ._fk_block import UNKEYED, lengths_key
 from ._arrays import _DOUBLES, _FLOAT64, _INTS, as_array, double_ptr, exact_pointer, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
@@ -56,7 +58,7 @@ class _FKOutputs(LazyFields):
     validated mask: (mask, C flags, case name, their pointer)). The fields left unset are
     decoded from them when first read."""
 
-    __slots__ = ("_raw", "_entry")
+    __slots__ = ("_raw", "_entry", "__weakref__")
 
     # a single call's scalars in one group (one short read of the block, one __getattr__ for
     # them all), its records in another (the costly part, for a caller who reads them)
@@ -117,6 +119,15 @@ class FKResult(_FKOutputs):
     sensed: np.ndarray = field(repr=False)
     poses: tuple
     consistent: bool
+
+    def __setstate__(self, state):
+        # (the pickled state is the fields' values in order; dataclass's own __setstate__ would
+        # pair a dict state, an FKResult pickled before its fields were slots, with the wrong fields)
+        if type(state) is dict:
+            raise TypeError("this FKResult was pickled by an older parloco_gen (its fields in a __dict__): "
+                            "solve it again to pickle it with this version")
+        for name, value in zip((f.name for f in dataclasses.fields(self)), state):
+            _set_object(self, name, value)
 
 
 _MASKS: dict = {}  # validated masks by their bytes: (mask, C flags, case name)
@@ -211,18 +222,12 @@ def _sides_pointer(base_sides, mask: np.ndarray):
     if base_sides is None:
         _base_sides(None, mask)
         return ffi.NULL
-    try:
-        if type(base_sides) is np.ndarray:  # by value only as a float64 (3,): equal bytes, equal lengths
-            key = base_sides.tobytes() if base_sides.dtype is _FLOAT64 and base_sides.shape == (3,) else None
-        else:
-            key = tuple(base_sides)
-        cached = _SIDES.get(key)
-    except (TypeError, AttributeError):  # unhashable items: validated below, not cached
-        key, cached = None, None
+    key = lengths_key(base_sides)  # by value: equal bytes or equal floats, equal lengths
+    cached = _SIDES.get(key) if key is not UNKEYED else None
     if cached is not None:
         return cached
     pointer = ffi.new("double[3]", _base_sides(base_sides, mask).tolist())
-    if key is not None and len(_SIDES) < _CACHE_LIMIT:
+    if key is not UNKEYED and len(_SIDES) < _CACHE_LIMIT:
         _SIDES[key] = pointer
     return pointer
 
@@ -420,12 +425,8 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
     if type(joints) is np.ndarray and type(sensed) is np.ndarray and type(tolerance) is float \
             and joints.dtype is _FLOAT64 and joints.shape == (3, 3) and sensed.dtype is _BOOL \
             and sensed.shape == (3, 3):
-        if base_sides is None:
-            cached = _SETUPS.get((sensed.tobytes(), None, tolerance))
-        elif type(base_sides) is np.ndarray and base_sides.dtype is _FLOAT64 and base_sides.shape == (3,):
-            cached = _SETUPS.get((sensed.tobytes(), base_sides.tobytes(), tolerance))
-        else:
-            cached = None
+        sides_key = lengths_key(base_sides)
+        cached = _SETUPS.get((sensed.tobytes(), sides_key, tolerance)) if sides_key is not UNKEYED else None
         if cached is not None:  # (as _forward_one, written out inline)
             block = _allocate(_BLOCK)
             if _solve(model, cached[0], joints.tobytes(), _NULL, block) != 3:  # PARLOCO_BAD_INPUT
@@ -449,18 +450,23 @@ def forward_displacement(joints, sensed, geometry=None, base_sides=None, toleran
             raise ValueError(f"tolerance must be a finite non-negative length, got {tolerance!r}") from None
     if not 0.0 <= tolerance < math.inf:
         raise ValueError(f"tolerance must be a finite non-negative length, got {tolerance!r}")
-    values = _joints(joints, mask)  # raises for a bad sensed reading
-    if values.ndim == 2:
+    single = type(joints) is np.ndarray and joints.dtype is _FLOAT64 and joints.shape == (3, 3)
+    if single:  # one float64 reading: C checks it (the checks below run only when C refuses it)
+        values = joints
+    else:
+        values = _joints(joints, mask)  # raises for a bad sensed reading
+        single = values.ndim == 2
+    if single:
         setup = _new_setup(mask_entry, sides_pointer, tolerance)
         if type(sensed) is np.ndarray and sensed.dtype is _BOOL and sensed.shape == (3, 3) \
                 and len(_SETUPS) < _CACHE_LIMIT:  # the fast path's key (see _SETUPS)
-            if base_sides is None:
-                _SETUPS[sensed.tobytes(), None, tolerance] = (setup, mask_entry)
-            elif type(base_sides) is np.ndarray and base_sides.dtype is _FLOAT64 and base_sides.shape == (3,):
-                _SETUPS[sensed.tobytes(), base_sides.tobytes(), tolerance] = (setup, mask_entry)
+            sides_key = lengths_key(base_sides)
+            if sides_key is not UNKEYED:
+                _SETUPS[sensed.tobytes(), sides_key, tolerance] = (setup, mask_entry)
         result = _forward_one(model, values.tobytes(), setup, mask_entry)
-        if result is None:  # pragma: no cover - validated above
-            raise ValueError("forward_displacement: invalid input (PARLOCO_BAD_INPUT)")
+        if result is None:  # C refused the reading: the checks name the problem
+            _joints(joints, mask)
+            raise ValueError("forward_displacement: invalid input (PARLOCO_BAD_INPUT)")  # pragma: no cover
         return result
     batch_shape = values.shape[:-2]
     flat = np.ascontiguousarray(values.reshape(-1, 3, 3))
