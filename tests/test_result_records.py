@@ -474,6 +474,21 @@ def test_single_forward_displacements_decode_their_block_as_the_batch_item(strid
 
 # ---- the single forward displacements' kept setups (parloco_py_stance_fk) -------------------
 
+def _table_3_4_fresh_setups(robot):
+    """Table 3.4's inputs (feet, the robot's joints, base sides, mask, strider's joints) with no
+    kept setup yet, in the strider module or in ``robot``."""
+    from parloco_gen import _strider_fk
+
+    pose, feet, joints = _table_stance(robot)
+    sides = np.array([np.linalg.norm(feet[k] - feet[(k + 1) % 3]) for k in range(3)])
+    sensed = np.ones((3, 3), dtype=bool)
+    for leg, joint in thesis.TABLE_3_4_UNSENSED:
+        sensed[leg, joint] = False
+    _strider_fk._SETUPS.clear()
+    robot._pointers.clear()
+    return feet, joints, sides, sensed, strider.inverse_displacement(pose, feet)
+
+
 def _fields(result):
     import dataclasses
 
@@ -491,15 +506,8 @@ def test_forward_displacements_on_seen_inputs_equal_the_checked_path_and_keep_ev
 
     from parloco_gen import _strider_fk
 
-    pose, feet, joints = _table_stance(strider_robot)
-    sides = np.array([np.linalg.norm(feet[k] - feet[(k + 1) % 3]) for k in range(3)])
-    sensed = np.ones((3, 3), dtype=bool)
-    for leg, joint in thesis.TABLE_3_4_UNSENSED:
-        sensed[leg, joint] = False
-    strider_joints = strider.inverse_displacement(pose, feet)
+    feet, joints, sides, sensed, strider_joints = _table_3_4_fresh_setups(strider_robot)
     stance = (0, 1, 2)
-    _strider_fk._SETUPS.clear()
-    strider_robot._pointers.clear()
 
     def calls():
         strided = np.zeros((3, 6))
@@ -568,14 +576,7 @@ def test_seen_base_sides_and_foot_distances_in_any_float_spelling_take_the_kept_
     setup is kept; a stance that is not a tuple (a frozenset) works on every call."""
     from parloco_gen import _fk_block, _strider_fk
 
-    pose, feet, joints = _table_stance(strider_robot)
-    sides = np.array([np.linalg.norm(feet[k] - feet[(k + 1) % 3]) for k in range(3)])
-    sensed = np.ones((3, 3), dtype=bool)
-    for leg, joint in thesis.TABLE_3_4_UNSENSED:
-        sensed[leg, joint] = False
-    strider_joints = strider.inverse_displacement(pose, feet)
-    _strider_fk._SETUPS.clear()
-    strider_robot._pointers.clear()
+    feet, joints, sides, sensed, strider_joints = _table_3_4_fresh_setups(strider_robot)
     key = _fk_block.lengths_key
     assert key(None) is None and key(sides) == sides.tobytes()
     assert key(tuple(sides.tolist())) == tuple(sides.tolist()) == key(list(sides))  # list items np.float64
