@@ -104,6 +104,21 @@ def decode(block, record: type, copy_poses: bool):
     return records, distinct_poses(records, int(block[TAIL_AT + 2]), pose_rows, poses, copy_poses)
 
 
+def fk_setup(n_legs: int, legs, sensed: list, distances, tolerance: float):
+    """parloco_py_fk_setup (src/parloco_gen/_python_calls.h) of validated inputs: the robot's
+    leg count, the three stance legs, the C flags of the (n_legs, 3) mask as a list, the three
+    foot distances (a sequence of floats) or None, the tolerance [m]."""
+    setup = ffi.new("parloco_py_fk_setup *")
+    setup.n_legs = n_legs
+    setup.legs = list(legs)
+    setup.sensed = sensed
+    if distances is not None:
+        setup.has_foot_distances = 1
+        setup.foot_distances = list(distances)
+    setup.tolerance = tolerance
+    return setup
+
+
 _FLOATS = (float, np.float64)
 _FLOAT64 = np.dtype(np.float64)
 UNKEYED = object()  # lengths that key no kept setup

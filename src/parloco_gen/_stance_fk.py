@@ -19,7 +19,7 @@ from ._arrays import double_ptr, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
 from . import _fk_block
-from ._fk_block import UNKEYED, lengths_key
+from ._fk_block import UNKEYED, fk_setup, lengths_key
 from ._lazy_record import LazyFields, _new, _set
 
 MAX_SOLUTIONS = lib.PARLOCO_STANCE_MAX_FK_SOLUTIONS
@@ -344,14 +344,8 @@ _SETUPS_KEPT = 1024  # per robot
 
 def _new_setup(robot, entry: _MaskEntry, stance, legs: tuple, distances, tolerance: float) -> _Setup:
     """The _Setup of validated inputs (``distances``: a float64 (3,) array or None)."""
-    setup = ffi.new("parloco_py_fk_setup *")
-    setup.n_legs = robot.n_legs
-    setup.legs = list(legs)
-    setup.sensed = entry.c_mask.ravel().tolist()
-    if distances is not None:
-        setup.has_foot_distances = 1
-        setup.foot_distances = distances.tolist()
-    setup.tolerance = tolerance
+    setup = fk_setup(robot.n_legs, legs, entry.c_mask.ravel().tolist(), None if distances is None else distances.tolist(),
+                     tolerance)
     return _Setup(setup, entry, legs, (robot.n_legs, 3), robot._pointers.get(legs) or robot._stance_poe_pointer(legs),
                   stance)
 

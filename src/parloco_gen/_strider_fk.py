@@ -20,7 +20,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _fk_block
-from ._fk_block import UNKEYED, lengths_key
+from ._fk_block import UNKEYED, fk_setup, lengths_key
 from ._arrays import _DOUBLES, _FLOAT64, _INTS, as_array, double_ptr, exact_pointer, int_ptr
 from ._core import ffi, lib
 from ._errors import Status
@@ -367,15 +367,8 @@ _SETUPS: dict = {}
 def _new_setup(mask_entry, sides_pointer, tolerance: float):
     """parloco_py_fk_setup of a validated mask entry, base sides (a cffi double[3] or NULL)
     and tolerance: legs 1-3 of three."""
-    setup = ffi.new("parloco_py_fk_setup *")
-    setup.n_legs = 3
-    setup.legs = [0, 1, 2]
-    setup.sensed = mask_entry[1].tolist()
-    if sides_pointer != _NULL:
-        setup.has_foot_distances = 1
-        setup.foot_distances = list(sides_pointer[0:3])
-    setup.tolerance = tolerance
-    return setup
+    return fk_setup(3, (0, 1, 2), mask_entry[1].tolist(), None if sides_pointer == _NULL else sides_pointer[0:3],
+                    tolerance)
 
 
 def _forward_one(model, reading: bytes, setup, mask_entry):
