@@ -83,8 +83,8 @@ WHY_MISSES = {
                                     "work than in the C loop, which repeats one input (~0.5 us here: callgrind's "
                                     "cache simulation gave it ~210 L1d misses per call from Python against <1 in "
                                     "the loop, and ~150 more mispredicted branches)",
-    "Robot.forward_displacement": "as strider.forward_displacement (the robot's kept setup by mask bytes, stance "
-                                  "and tolerance, the joints' and feet's tobytes(), the StanceResult and its two "
+    "Robot.forward_displacement": "as strider.forward_displacement (the robot's kept setup by mask bytes, stance, "
+                                  "tolerance and foot distances, the joints' and feet's tobytes(), the StanceResult and its two "
                                   "slots; ~2.0 us beyond the bare cffi call); the C solve (115k instructions) runs "
                                   "~0.5 us slower from Python than in the C loop (~215 L1d misses and ~140 "
                                   "mispredicted branches more per call, callgrind's simulation)",

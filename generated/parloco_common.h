@@ -61,6 +61,13 @@ int parloco_check_rigid_transform(const double transform[16]);
  * float-to-double promotion that clang -Wdouble-promotion reports. */
 #define PARLOCO_NAN ((double)NAN)
 
+/** parloco_wrap_angle with its common case, an angle already in (-pi, pi] (atan2's, or one
+ *  Newton step away), decided at the call site: the same result, and no call in hot loops. */
+static inline double parloco_wrap_angle_inline(double angle)
+{
+    return (angle > -PARLOCO_PI && angle <= PARLOCO_PI) ? angle : parloco_wrap_angle(angle);
+}
+
 /* atan(t) = t + t^3 P(t^2) on |t| <= tan(pi/8): P interpolated at Chebyshev nodes at derive
  * time (derive/codegen/numeric.py), relative kernel error 5e-18. */
 #define PARLOCO_TAN_PI_8 0.41421356237309503

@@ -2133,7 +2133,7 @@ static double leg_norm3(const double v[3])
 static int leg_fit_limit_wrapped(double *angle, double lower, double upper)
 {
     /* atan2 results are in [-pi, pi] already; only Newton steps can leave it */
-    const double wrapped = (*angle > PARLOCO_PI || *angle <= -PARLOCO_PI) ? parloco_wrap_angle(*angle) : *angle;
+    const double wrapped = parloco_wrap_angle_inline(*angle);
     if (wrapped >= lower && wrapped <= upper) {
         *angle = wrapped;
         return 1;

@@ -1306,13 +1306,6 @@ static int fk_pose_finite(const double pose[16])
     return sum == 0.0;
 }
 
-/* parloco_wrap_angle with its common case inlined: an angle already in (-pi, pi] (the same
- * bits; the 2-2-2 back-substitution wraps six angles per candidate). */
-static double fk_wrap(double angle)
-{
-    return (angle > -PARLOCO_PI && angle <= PARLOCO_PI) ? angle : parloco_wrap_angle(angle);
-}
-
 /* |a - b| wrapped into [0, pi]; for a, b wrapped already (|a - b| <= 2 pi) without fmod. */
 static double fk_wrapped_difference(double a, double b)
 {
@@ -1849,7 +1842,7 @@ static double fk_newton(const double q[27], double theta[3], double trig[6], dou
             break; /* a nearly singular J: a step of more than half a turn is no local correction */
         }
         for (k = 0; k < 3; ++k) {
-            trial[k] = fk_wrap(theta[k] - delta[k]);
+            trial[k] = parloco_wrap_angle_inline(theta[k] - delta[k]);
             fk_trig_after_step(trial[k], delta[k], trig + 2 * k, trial_trig + 2 * k);
         }
         size = fk_loops_at(q, trial_trig, e, NULL); /* the Jacobian only if another step follows */
@@ -2042,9 +2035,9 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
             work[i] = c->readings_wrapped[i];
         }
         /* wrapped into (-pi, pi] (atan2 may give -pi, and Newton may not have stepped) */
-        work[unsensed[0]] = fk_wrap(solved[0] + shift);
-        work[3 + unsensed[1]] = fk_wrap(solved[1]);
-        work[6 + unsensed[2]] = fk_wrap(solved[2]);
+        work[unsensed[0]] = parloco_wrap_angle_inline(solved[0] + shift);
+        work[3 + unsensed[1]] = parloco_wrap_angle_inline(solved[1]);
+        work[6 + unsensed[2]] = parloco_wrap_angle_inline(solved[2]);
         for (leg = 0; leg < 3; ++leg) { /* each foot on its circle (Eq. 2.12) at Newton's cos, sin */
             const double *circle = circles + 9 * leg, co = trig[2 * leg], si = trig[2 * leg + 1];
             feet[3 * leg] = circle[0] + circle[3] * co + circle[6] * si;

@@ -10,6 +10,9 @@ from ._core import ffi
 RIGID_TOLERANCE = 1e-9  # PARLOCO_RIGID_TOLERANCE in parloco_common.h
 _DOUBLES = ffi.typeof("double[]")
 _INTS = ffi.typeof("int[]")
+# A cffi block a call's outputs are written into and its result keeps: not cleared (C writes
+# every value that is read).
+uncleared_allocate = ffi.new_allocator(should_clear_after_alloc=False)
 
 
 def as_array(value, name: str, trailing: tuple[int, ...]) -> np.ndarray:

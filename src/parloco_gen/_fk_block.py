@@ -24,6 +24,7 @@ from itertools import repeat
 
 import numpy as np
 
+from ._arrays import uncleared_allocate
 from ._core import ffi, lib
 
 MAX_SOLUTIONS = lib.PARLOCO_STANCE_MAX_FK_SOLUTIONS
@@ -40,7 +41,7 @@ SIZE = TAIL_AT + TAIL_SIZE
 # n_solutions slots, the whole tail).
 # (callers write ``allocate(BLOCK)`` inline: a Python function around it costs ~0.06 us more)
 BLOCK = ffi.typeof(f"double[{SIZE}]")
-allocate = ffi.new_allocator(should_clear_after_alloc=False)
+allocate = uncleared_allocate
 _unpack, _buffer, _float64, _ndarray = ffi.unpack, ffi.buffer, np.dtype(np.float64), np.ndarray
 _new_tuple = tuple.__new__  # a NamedTuple from its values without its Python-level __new__
 
@@ -120,7 +121,6 @@ def fk_setup(n_legs: int, legs, sensed: list, distances, tolerance: float):
 
 
 _FLOATS = (float, np.float64)
-_FLOAT64 = np.dtype(np.float64)
 UNKEYED = object()  # lengths that key no kept setup
 
 
@@ -132,7 +132,7 @@ def lengths_key(lengths):
     if lengths is None:
         return None
     if type(lengths) is np.ndarray:
-        return lengths.tobytes() if lengths.dtype is _FLOAT64 and lengths.shape == (3,) else UNKEYED
+        return lengths.tobytes() if lengths.dtype is _float64 and lengths.shape == (3,) else UNKEYED
     if (type(lengths) is tuple or type(lengths) is list) and len(lengths) == 3:
         key = tuple(lengths)
         if type(key[0]) in _FLOATS and type(key[1]) in _FLOATS and type(key[2]) in _FLOATS:

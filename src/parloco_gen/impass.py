@@ -41,7 +41,7 @@ from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
-from ._arrays import _DOUBLES, _INTS, as_array, double_ptr, int_ptr, require_finite
+from ._arrays import _DOUBLES, _INTS, as_array, double_ptr, int_ptr, require_finite, uncleared_allocate
 from ._core import ffi, lib
 from ._errors import SingularConfigurationWarning, Status, UnreachableError
 from ._lazy_record import LazyFields, Record, _set
@@ -745,7 +745,7 @@ _ik_scratch = threading.local()
 # count rows of each output and all the flags).
 _py_inverse_kinematics = lib.parloco_py_impass_inverse_kinematics_count
 _PY_IK_BLOCK = ffi.typeof(f"double[{26 * _N}]")
-_allocate = ffi.new_allocator(should_clear_after_alloc=False)
+_allocate = uncleared_allocate
 _unpack = ffi.unpack
 _DEFAULT_GEOMETRY_PTR = _DEFAULT_GEOMETRY._ptr  # type: ignore[attr-defined]
 
