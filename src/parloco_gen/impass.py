@@ -597,9 +597,11 @@ _MIXED = ("targets {} mix B and y_b: the virtual serial method solves two entrie
 #: Both spellings of every pair of target names, in TARGETS order (the dict fast path).
 _ORDERED = {(a, b): (a, b) for i, a in enumerate(TARGETS) for b in TARGETS[i + 1:]}
 _ORDERED.update({(b, a): (a, b) for (a, b) in list(_ORDERED)})
-#: inverse_kinematics' fast path: a dict's keys as given -> (the pair's C code, the names in
-#: TARGETS order), for the pairs solved in closed form.
-_CLOSED_FORM_PAIRS = {given: (_PAIRS[names], *names) for given, names in _ORDERED.items() if names in _PAIRS}
+#: inverse_kinematics' fast path: (the dict's keys as given, the contact) -> (the pair's C code,
+#: the names in TARGETS order, the contact's code, whether the constant is spoke_difference), for
+#: the pairs solved in closed form.
+_CLOSED_FORM_CALLS = {(*given, contact): (_PAIRS[names], *names, code, contact == "parallel")
+                      for given, names in _ORDERED.items() if names in _PAIRS for contact, code in CONTACTS.items()}
 _PARALLEL = CONTACTS["parallel"]
 _FLOAT64 = np.dtype(np.float64)
 _from_buffer = ffi.from_buffer
@@ -657,29 +659,29 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
     computed in one C loop; items with NaN/inf targets get Status.BAD_INPUT, unreachable ones
     Status.UNREACHABLE and count 0, undetermined ones Status.SINGULAR.
     """
-    closed_form = _CLOSED_FORM_PAIRS.get(tuple(targets)) if type(targets) is dict else None
-    if closed_form is not None and geometry is None and type(contact) is str and method == "virtual_serial":
+    if type(targets) is dict and geometry is None and method == "virtual_serial":
         # The common single call (two float targets of a closed-form pair, the default
         # geometry, a float topology constant) goes straight to C, which checks every input;
         # a refused or undetermined one takes the path below, whose checks name the problem.
-        pair, first, second = closed_form
-        first, second = targets[first], targets[second]
-        if contact == "parallel":
-            code, topology, misplaced = _PARALLEL, spoke_difference, contact_distance
-        else:
-            code, topology, misplaced = CONTACTS.get(contact), contact_distance, spoke_difference
-        if type(first) is float and type(second) is float and type(topology) is float and misplaced is None \
-                and code is not None:
-            block = _allocate(_PY_IK_BLOCK)
-            n = _py_inverse_kinematics(_DEFAULT_GEOMETRY_PTR, code, topology, pair, first, second, block)
-            if n >= 0:  # (else minus BAD_INPUT or SINGULAR): the branches as _lazy_solutions makes them, inline
-                outputs = [block, n, None, None]
-                solutions = []
-                for k in range(n):
-                    solution = _new(Solution)
-                    _set_at(solution, (outputs, k))
-                    solutions.append(solution)
-                return solutions
+        # One lookup by the names as given and the contact (timeit: ~0.05 us less than the
+        # pair's lookup by tuple(targets) and the contact's of its own).
+        try:
+            given_first, given_second = targets
+            fast = _CLOSED_FORM_CALLS.get((given_first, given_second, contact))
+        except (ValueError, TypeError):  # not two targets, or an unhashable contact
+            fast = None
+        if fast is not None:
+            pair, first, second, code, parallel = fast
+            first, second = targets[first], targets[second]
+            if parallel:
+                topology, misplaced = spoke_difference, contact_distance
+            else:
+                topology, misplaced = contact_distance, spoke_difference
+            if type(first) is float and type(second) is float and type(topology) is float and misplaced is None:
+                block = _allocate(_PY_IK_BLOCK)
+                n = _py_inverse_kinematics(_DEFAULT_GEOMETRY_PTR, code, topology, pair, first, second, block)
+                if n >= 0:  # (else minus BAD_INPUT or SINGULAR)
+                    return _lazy_solutions([block, n, None, None], n)
     geo = _geometry(geometry)
     code = _contact(contact)
     names, values = _target_pair(targets)
@@ -794,13 +796,41 @@ _set_at = Solution._at.__set__  # type: ignore[attr-defined]
 def _lazy_solutions(outputs: list, n: int) -> list:
     """The ``n`` branches of one closed-form call, each holding ``outputs`` (the call's own
     copy of the doubles, its ints as a list, None, None) and its index: fields decoded when
-    read (see Solution._decode_scalars)."""
-    solutions = []
-    for k in range(n):
-        solution = _new(Solution)
-        _set_at(solution, (outputs, k))
-        solutions.append(solution)
-    return solutions
+    read (see Solution._decode_scalars).
+
+    Written out for each count up to PARLOCO_IMPASS_MAX_SOLUTIONS (8) rather than as a loop
+    over range(n) with append: 1.86 against 2.13 us for 8 branches, 1.02 against 1.22 us for 4
+    (timeit, alternated runs, with the list's teardown); a comprehension calling a helper per
+    branch took 2.64 us, two branches per loop step 2.51."""
+    if n == 0:
+        return []
+    s0 = _new(Solution); _set_at(s0, (outputs, 0))  # noqa: E702
+    if n == 1:
+        return [s0]
+    s1 = _new(Solution); _set_at(s1, (outputs, 1))  # noqa: E702
+    if n == 2:
+        return [s0, s1]
+    s2 = _new(Solution); _set_at(s2, (outputs, 2))  # noqa: E702
+    if n == 3:
+        return [s0, s1, s2]
+    s3 = _new(Solution); _set_at(s3, (outputs, 3))  # noqa: E702
+    if n == 4:
+        return [s0, s1, s2, s3]
+    s4 = _new(Solution); _set_at(s4, (outputs, 4))  # noqa: E702
+    if n == 5:
+        return [s0, s1, s2, s3, s4]
+    s5 = _new(Solution); _set_at(s5, (outputs, 5))  # noqa: E702
+    if n == 6:
+        return [s0, s1, s2, s3, s4, s5]
+    s6 = _new(Solution); _set_at(s6, (outputs, 6))  # noqa: E702
+    if n == 7:
+        return [s0, s1, s2, s3, s4, s5, s6]
+    s7 = _new(Solution); _set_at(s7, (outputs, 7))  # noqa: E702
+    return [s0, s1, s2, s3, s4, s5, s6, s7]
+
+
+if _N != 8:  # _lazy_solutions writes out at most eight branches
+    raise ImportError(f"parloco_gen._core has PARLOCO_IMPASS_MAX_SOLUTIONS = {_N}, expected 8: rebuild it (make build)")
 
 
 def _label(geo: Geometry, code: int, joints: np.ndarray, pose: np.ndarray):
