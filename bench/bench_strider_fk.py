@@ -162,6 +162,7 @@ def _c_bench(tmp, name, flags):
 
 
 ROUNDS, REPEATS = 6, 1500  # alternated runs per build, solves per trial (five trials per run)
+BATCH_RUNS = 15  # runs of the batched Python call (its best kept)
 
 
 def c_loop_us(joints, sides, trajectory):
@@ -231,9 +232,12 @@ def main() -> int:
     us_read = min(timeit.repeat(
         lambda: [s.pose for s in strider.forward_displacement(joints, mask, base_sides=sides).solutions],
         number=calls, repeat=5)) / calls * 1e6
+    # the batched call as bench_python_overhead times its [batch] rows: one call at a time (each
+    # with fresh outputs: 9 MB for 2,000 items), its best run kept (15 here: 3 runs of a 20 ms
+    # call on this shared host could all land in slow spells)
     batch = np.broadcast_to(joints, (2000, 3, 3)).copy()
     us_batch = min(timeit.repeat(lambda: strider.forward_displacement(batch, mask, base_sides=sides),
-                                 number=1, repeat=3)) / len(batch) * 1e6
+                                 number=1, repeat=BATCH_RUNS)) / len(batch) * 1e6
     found = numpy_pipeline(joints, sides)
     us_numpy = min(timeit.repeat(lambda: numpy_pipeline(joints, sides), number=20, repeat=3)) / 20 * 1e6
     rows = []
@@ -283,6 +287,10 @@ def main() -> int:
     us_c = loops["extension flags"][0][0]
     print(f"  Python over the C loop built as Python's: one call +{us_python - us_c:.2f} us (target <= 3), reading "
           f"every solution +{us_read - us_c:.2f} us; batch {us_batch / us_c:.2f}x the C loop per item (target <= 1.5)")
+    print("  (batch: Python's one call over 2,000 copies of the reading, per item, best of "
+          f"{BATCH_RUNS} calls, against the C loop's cold solve of that reading with outputs reused;")
+    print("  bench/bench_python_overhead.py's [batch] rows time the Python call the same way, against the C "
+          "batch loop over the same items into outputs allocated once)")
     print(f"  load average at the end: {_load_average()}")
     return 0
 

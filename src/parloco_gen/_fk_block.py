@@ -28,6 +28,28 @@ from ._arrays import uncleared_allocate
 from ._core import ffi, lib
 
 MAX_SOLUTIONS = lib.PARLOCO_STANCE_MAX_FK_SOLUTIONS
+
+
+def batch_solution_arrays(count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A batch's (poses (count, M, 4, 4), joints (count, M, 3, 3), feet (count, M, 3, 3),
+    residuals (count, M)), M = MAX_SOLUTIONS, NaN beyond what the C loop writes: views of one
+    allocation of 35 M doubles per item, for strider.forward_displacement's and
+    Robot.forward_displacement's batches.
+
+    One block, not four arrays: as four, the poses' lifted glibc's mmap threshold to its size
+    and the others came from the heap, whose free top then exceeded the trim threshold (twice
+    the mmap threshold) and went back to the kernel after every call, so that each call
+    page-faulted its 9 MB (2,000 items) in again: these buffers took 6-9 ms for 2,000 items
+    (3-4.5 us per item, timeit best of 15), against 0.6 ms as one block, which lifts the
+    threshold to its own size and is reused from the heap; Table 3.4's reading batched over
+    2,000 went from 12.0-12.2 to 8.8-9.1 us per item (alternated runs). Keeping one of the four
+    keeps the block's memory (the batch results hold all four)."""
+    size = count * MAX_SOLUTIONS
+    block = np.full(35 * size, np.nan)
+    return (block[:16 * size].reshape(count, MAX_SOLUTIONS, 4, 4),
+            block[16 * size:25 * size].reshape(count, MAX_SOLUTIONS, 3, 3),
+            block[25 * size:34 * size].reshape(count, MAX_SOLUTIONS, 3, 3),
+            block[34 * size:].reshape(count, MAX_SOLUTIONS))
 _M = MAX_SOLUTIONS
 JOINTS_AT = 16 * _M  # offsets in the block of doubles
 FEET_AT = JOINTS_AT + 9 * _M

@@ -301,10 +301,9 @@ def _batch(robot, q, mask, legs, distances, world, tolerance) -> StanceBatch:
     if world is not None:
         w = np.ascontiguousarray(np.broadcast_to(np.asarray(world, dtype=np.float64), (n, 3, 3)))
     poe = robot._stance_poe(legs)
-    out = {"poses": np.full((n, MAX_SOLUTIONS, 4, 4), np.nan), "joints": np.full((n, MAX_SOLUTIONS, 3, 3), np.nan),
-           "feet": np.full((n, MAX_SOLUTIONS, 3, 3), np.nan), "residuals": np.full((n, MAX_SOLUTIONS), np.nan),
-           "stable": np.zeros((n, MAX_SOLUTIONS), dtype=np.intc),
-           "pose_index": np.full((n, MAX_SOLUTIONS), -1, dtype=np.intc)}
+    out = dict(zip(("poses", "joints", "feet", "residuals"), _fk_block.batch_solution_arrays(n)))  # (one block)
+    out.update({"stable": np.zeros((n, MAX_SOLUTIONS), dtype=np.intc),
+                "pose_index": np.full((n, MAX_SOLUTIONS), -1, dtype=np.intc)})
     for name in ("n_solutions", "total", "status", "n_poses", "consistent"):
         out[name] = np.zeros(n, dtype=np.intc)
     out["closest"] = np.empty(n)

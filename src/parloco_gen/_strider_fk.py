@@ -251,11 +251,8 @@ class _Buffers:
 
     def __init__(self, count: int):
         # NaN beyond each item's `count` solutions (the C loop writes only those): FKBatch's
-        # fixed-capacity arrays.
-        self.poses = np.full((count, MAX_SOLUTIONS, 4, 4), np.nan)
-        self.joints = np.full((count, MAX_SOLUTIONS, 3, 3), np.nan)
-        self.feet = np.full((count, MAX_SOLUTIONS, 3, 3), np.nan)
-        self.residuals = np.full((count, MAX_SOLUTIONS), np.nan)
+        # fixed-capacity arrays (the four float ones views of one block: see there)
+        self.poses, self.joints, self.feet, self.residuals = _fk_block.batch_solution_arrays(count)
         self.stable = np.zeros((count, MAX_SOLUTIONS), dtype=np.intc)
         self.pose_index = np.full((count, MAX_SOLUTIONS), -1, dtype=np.intc)
         self.count = np.zeros(count, dtype=np.intc)
