@@ -6,6 +6,7 @@ survives pickle and deepcopy with the same fields.
 from __future__ import annotations
 
 import copy
+import math
 import pickle
 from pathlib import Path
 
@@ -625,3 +626,76 @@ def test_fk_result_refuses_the_state_of_an_older_pickle_and_can_be_weakly_refere
     with pytest.raises(TypeError, match="older parloco_gen"):
         empty.__setstate__({"case": "2-2-2", "status": Status.OK, "_out": np.zeros(3)})
 
+
+
+def test_impass_fast_path_equals_the_checked_path_for_every_branch_count_and_keeps_every_refusal():
+    from parloco_gen import impass
+
+    fk_skew = impass.forward_kinematics(0.3, 12.0, 8.0, "skew")
+    skew = {"h14": float(fk_skew.pose[0, 3]), "h24": float(fk_skew.pose[1, 3])}
+    calls = [(skew, "skew", {"contact_distance": fk_skew.contact_distance}),
+             ({"h24": skew["h24"], "h14": skew["h14"]}, "skew", {"contact_distance": fk_skew.contact_distance}),
+             ({"h14": 5.336, "h24": 4.438}, "parallel", {"spoke_difference": 4.0}),
+             ({"h34": 4.438, "h24": 5.0}, "parallel", {"spoke_difference": 4.0}),
+             ({"h12": 0.3, "h22": 0.8}, "parallel", {"spoke_difference": 4.0}),
+             ({"h14": 50.0, "h24": 4.0}, "parallel", {"spoke_difference": 4.0})]
+    counts = set()
+    for targets, contact, constant in calls:
+        fast = impass.inverse_kinematics(targets, contact, **constant)
+        checked = impass.inverse_kinematics(targets, contact, geometry=impass.Geometry(), **constant)
+        counts.add(len(fast))
+        assert type(fast) is list and len(fast) == len(checked)
+        for got, expected in zip(fast, checked):
+            assert type(got) is impass.Solution
+            assert_same(got, expected)
+    assert {0, 4, 8} <= counts
+    # every count the written-out builder takes: branch k holds (outputs, k)
+    outputs = [None, 0, None, None]
+    for n in range(impass._N + 1):
+        made = impass._lazy_solutions(outputs, n)
+        assert type(made) is list and [s._at for s in made] == [(outputs, k) for k in range(n)]
+        assert all(type(s) is impass.Solution for s in made) and len({id(s) for s in made}) == n
+    # what the fast path does not take gets the checked path's errors
+    targets = {"h14": 5.336, "h24": 4.438}
+    for bad, message in [({"targets": {"h14": 1.0, "h24": 2.0, "h34": 3.0}}, "exactly two"),
+                         ({"targets": {"h14": 1.0}}, "exactly two"),
+                         ({"targets": {"h14": 1.0, "hxx": 2.0}}, "unknown target"),
+                         ({"targets": {"h14": math.nan, "h24": 2.0}}, "finite"),
+                         ({"contact": ["skew"]}, "contact must be one of"),
+                         ({"contact": "tilted"}, "contact must be one of"),
+                         ({"contact_distance": 3.0}, "contact_distance applies to contact=.skew."),
+                         ({"spoke_difference": math.inf}, "spoke_difference must be finite")]:
+        arguments = {"targets": targets, "contact": "parallel", "spoke_difference": 4.0, **bad}
+        with pytest.raises(ValueError, match=message):
+            impass.inverse_kinematics(**arguments)
+
+
+def test_batch_solution_arrays_are_views_of_a_fresh_nan_block_per_call():
+    from parloco_gen import _fk_block
+
+    m = _fk_block.MAX_SOLUTIONS
+    for count in (0, 1, 3):
+        arrays = _fk_block.batch_solution_arrays(count)
+        shapes = [(count, m, 4, 4), (count, m, 3, 3), (count, m, 3, 3), (count, m)]
+        assert [a.shape for a in arrays] == shapes
+        assert all(a.dtype == np.float64 and a.flags.c_contiguous and a.flags.writeable for a in arrays)
+        assert all(np.isnan(a).all() for a in arrays)
+        if count:
+            assert len({a.base.ctypes.data for a in arrays}) == 1  # one block
+            again = _fk_block.batch_solution_arrays(count)
+            assert not any(np.shares_memory(a, b) for a in arrays for b in again)
+            assert not any(np.shares_memory(a, b) for k, a in enumerate(arrays) for b in arrays[k + 1:])
+    pose = strider.body_pose(thesis.TABLE_3_1["roll"], thesis.TABLE_3_1["pitch"], thesis.TABLE_3_1["yaw"],
+                             thesis.TABLE_3_1["position"])
+    feet = np.array(thesis.TABLE_3_2)
+    joints = strider.inverse_displacement(pose, feet)
+    sides = np.array([np.linalg.norm(feet[i] - feet[(i + 1) % 3]) for i in range(3)])
+    sensed = np.array(_TABLE_3_4_MASK)
+    batch = strider.forward_displacement(np.stack([joints, joints]), sensed, base_sides=sides)
+    single = strider.forward_displacement(joints, sensed, base_sides=sides)
+    n = len(single.solutions)
+    assert n > 0
+    for k in range(2):
+        assert int(batch.count[k]) == n
+        np.testing.assert_array_equal(batch.poses[k, :n], np.array([s.pose for s in single.solutions]))
+        assert np.isnan(batch.poses[k, n:]).all() and np.isnan(batch.residuals[k, n:]).all()
