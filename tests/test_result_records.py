@@ -645,8 +645,10 @@ def test_impass_fast_path_equals_the_checked_path_for_every_branch_count_and_kee
         checked = impass.inverse_kinematics(targets, contact, geometry=impass.Geometry(), **constant)
         counts.add(len(fast))
         assert type(fast) is list and len(fast) == len(checked)
+        for k in reversed(range(len(fast))):  # the last branch's fields decoded first
+            assert type(fast[k]) is impass.Solution
+            assert (fast[k].flags, fast[k].d2) == (checked[k].flags, checked[k].d2)
         for got, expected in zip(fast, checked):
-            assert type(got) is impass.Solution
             assert_same(got, expected)
     assert {0, 4, 8} <= counts
     # every count the written-out builder takes: branch k holds (outputs, k)

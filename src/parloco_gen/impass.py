@@ -484,8 +484,7 @@ class _DecodedField:
     def __get__(self, solution, owner=None):
         if solution is None:
             return self
-        self.decode(solution)
-        return solution.__dict__[self.name]
+        return self.decode(solution)[self.name]  # (the decoder returns the instance's __dict__)
 
 
 _ARRAY_FIELDS = ("virtual_joints", "pose", "tail_contact")
@@ -524,25 +523,29 @@ class Solution(Record):
     # A closed-form branch: _at = (outputs, k), branch k of a call whose outputs = [its own copy
     # of the doubles (a numpy copy of the scratch of _new_ik_scratch, or the fast path's cffi
     # block, laid out as _PY_IK_BLOCK with the flags after the poses), its ints as a list (the
-    # fast path: its count until decoded from those flags), its joints as floats or None, its
-    # array blocks or None], shared by the call's branches. (C writes the first count rows of
-    # each output: the decoders read no other.)
+    # fast path: its count), its joints as floats or None, its array blocks or None], shared by
+    # the call's branches. (C writes the first count rows of each output: the decoders read no
+    # other.) Each decoder returns the instance's __dict__ (see _DecodedField.__get__).
 
-    def _decode_scalars(self) -> None:
+    def _decode_scalars(self) -> dict:
         outputs, k = self._at
-        joints = outputs[2]
-        if joints is None:
-            if type(outputs[1]) is int:  # the fast path's block (cffi) and count: the flags as doubles after the poses
-                block, n = outputs[0], outputs[1]
-                flags = list(map(int, _unpack(block + 25 * _N, n)))  # (map: ~0.3 us less than a comprehension)
-                joints = _unpack(block, 3 * n)
-                outputs[1:3] = flags, joints  # both at once: another thread reading a branch sees both or neither
-            else:
-                joints = outputs[2] = outputs[0][:3 * outputs[1][_N]].tolist()
-        self.__dict__.update(theta=joints[3 * k], d1=joints[3 * k + 1], d2=joints[3 * k + 2], flags=outputs[1][k],
-                             method="virtual_serial", residual=0.0)
+        doubles, fields = outputs[0], self.__dict__
+        if type(doubles) is not np.ndarray:
+            # the fast path's cffi block: this branch's four values read from it, no list of every
+            # branch's (timeit: the first branch's first read 1.2 against 2.6 us when the flags and
+            # joints of all were unpacked into lists first; 0.6 against 0.8 us each after it)
+            fields["theta"], fields["d1"], fields["d2"] = doubles[3 * k], doubles[3 * k + 1], doubles[3 * k + 2]
+            fields["flags"] = int(doubles[_FLAGS_AT + k])
+        else:
+            joints = outputs[2]
+            if joints is None:
+                joints = outputs[2] = doubles[:3 * outputs[1][_N]].tolist()
+            fields["theta"], fields["d1"], fields["d2"] = joints[3 * k], joints[3 * k + 1], joints[3 * k + 2]
+            fields["flags"] = outputs[1][k]
+        fields["method"], fields["residual"] = "virtual_serial", 0.0
+        return fields
 
-    def _decode_arrays(self) -> None:
+    def _decode_arrays(self) -> dict:
         outputs, k = self._at
         blocks = outputs[3]
         if blocks is None:  # (an integer index makes a view more cheaply than a slice)
@@ -552,7 +555,9 @@ class Solution(Record):
             blocks = outputs[3] = (doubles[3 * _N:6 * _N].reshape(_N, 3), doubles[6 * _N:9 * _N].reshape(_N, 3),
                                    doubles[9 * _N:25 * _N].reshape(_N, 4, 4))
         virtual, tail, pose = blocks  # views of the shared copy, as the eager tuples held
-        self.__dict__.update(virtual_joints=virtual[k], tail_contact=tail[k], pose=pose[k])
+        fields = self.__dict__
+        fields["virtual_joints"], fields["tail_contact"], fields["pose"] = virtual[k], tail[k], pose[k]
+        return fields
 
     @property
     def feasible(self) -> bool:
@@ -747,8 +752,8 @@ _ik_scratch = threading.local()
 # count rows of each output and all the flags).
 _py_inverse_kinematics = lib.parloco_py_impass_inverse_kinematics_count
 _PY_IK_BLOCK = ffi.typeof(f"double[{26 * _N}]")
+_FLAGS_AT = 25 * _N  # (the block's flags, as doubles, after the poses)
 _allocate = uncleared_allocate
-_unpack = ffi.unpack
 _DEFAULT_GEOMETRY_PTR = _DEFAULT_GEOMETRY._ptr  # type: ignore[attr-defined]
 
 
