@@ -5,7 +5,9 @@ For each function: us per call from Python and us per call of its C entry point,
 loop (bench/c_bench_python_overhead.c, built with the extension's flags) on the same inputs
 (written by this script as raw float64 files), and the difference. Batched calls: ns per item
 from Python and in the C batch loop (the entry point the Python call makes, over the same
-items into outputs allocated once), and their ratio. Targets (issue 15, item 2): a single call
+items into outputs allocated once; the Python call makes fresh outputs every time, as a user's
+does: bench/bench_strider_fk.py's batch line times it the same way, against its single-reading
+C loop), and their ratio. Targets (issue 15, item 2): a single call
 at most its C call + 3 us, a batched call at most 1.5x its C loop per item. Functions with no C
 entry point of their own (pure Python/numpy, or composed of several C calls in Python) are
 listed with their Python time only. The shared host's speed swings 1.5-2x between minutes, so
