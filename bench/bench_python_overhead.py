@@ -5,7 +5,9 @@ For each function: us per call from Python and us per call of its C entry point,
 loop (bench/c_bench_python_overhead.c, built with the extension's flags) on the same inputs
 (written by this script as raw float64 files), and the difference. Batched calls: ns per item
 from Python and in the C batch loop (the entry point the Python call makes, over the same
-items into outputs allocated once), and their ratio. Targets (issue 15, item 2): a single call
+items into outputs allocated once; the Python call makes fresh outputs every time, as a user's
+does: bench/bench_strider_fk.py's batch line times it the same way, against its single-reading
+C loop), and their ratio. Targets (issue 15, item 2): a single call
 at most its C call + 3 us, a batched call at most 1.5x its C loop per item. Functions with no C
 entry point of their own (pure Python/numpy, or composed of several C calls in Python) are
 listed with their Python time only. The shared host's speed swings 1.5-2x between minutes, so
@@ -63,17 +65,23 @@ ROUNDS = 5  # rounds over all rows (each row keeps its best round)
 WHY_MISSES = {
     "impass.inverse_kinematics": "one Solution record per branch (~0.25 us each: object.__new__ of the record "
                                  "~0.13 us with its teardown, its (outputs, k) tuple and slot ~0.09 us; the fields "
-                                 "are decoded when first read), the dict's pair lookup, the 7-argument cffi call "
+                                 "are decoded when first read), the one lookup by the keys and contact, the 7-argument cffi call "
                                  "(~0.3 us over C) and the call's own uncleared cffi block (~0.15 us)",
-    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, with 8 Solution records (~2.0 us of the "
-                                       "~3.4 us; the rest ~1.4 us: the call with its keyword argument, the pair and "
-                                       "contact lookups, the block and the 7-argument cffi call). Measured and not "
-                                       "taken (timeit, 8 records with teardown): the Python loop 2.01-2.07 us; "
-                                       "list(map(object.__new__, ...)) then a per-record set 2.17-2.38 us, with "
-                                       "enumerate 2.17-2.25; records holding the outputs alone 1.70 us, but a branch "
-                                       "must know its index (a list of ids costs 0.55 us, a list of the records "
-                                       "makes a reference cycle); a metaclass allocating through type.__call__ "
-                                       "1.79 us (changes Solution's metaclass for 0.2 us)",
+    "impass.inverse_kinematics(skew)": "as impass.inverse_kinematics, with 8 Solution records (~1.8 us of the "
+                                       "~3.2 us, written out per count: the range loop with append took 2.1; the "
+                                       "rest: the call with its keyword argument ~0.08 us, the one lookup by the "
+                                       "keys and the contact ~0.15-0.2 us, the targets' and constant's checks "
+                                       "~0.2 us, the block ~0.2-0.3 us and the 7-argument cffi call ~0.3 us over "
+                                       "C; staged timeit of the path). Measured and not taken (timeit, 8 records "
+                                       "with teardown): list(map(object.__new__, ...)) then a per-record set "
+                                       "2.17-2.75 us; a helper per record 2.64, two records per loop step 2.51; "
+                                       "records holding the outputs alone 1.70 us, but a branch must know its "
+                                       "index (a list of ids costs 0.55 us, a list of the records makes a "
+                                       "reference cycle); a metaclass allocating through type.__call__ 1.79 us "
+                                       "(changes Solution's metaclass for 0.2 us); object.__setattr__ for the "
+                                       "slot 2.74 against the slot's __set__ 2.11 (loop form); the block returned "
+                                       "by value as a struct (cffi allocates it) 0.08 us less than the allocation "
+                                       "and pointer (a prototype; not taken for that)",
     "impass.forward_kinematics": "the cffi call and one copy of the 53 outputs; the fields are decoded when read",
     "strider.forward_displacement": "Python's own work is ~1.9 us beyond the bare cffi call of parloco_py_stance_fk "
                                     "(timeit: the keyword call, the reading's, mask's and sides' type checks, their "
@@ -88,13 +96,18 @@ WHY_MISSES = {
                                   "slots; ~2.0 us beyond the bare cffi call); the C solve (115k instructions) runs "
                                   "~0.5 us slower from Python than in the C loop (~215 L1d misses and ~140 "
                                   "mispredicted branches more per call, callgrind's simulation)",
-    "Robot.leg_inverse_kinematics": "~26k instructions of Python/cffi work per call under callgrind (28.1k before "
-                                    "the general path moved out of the fast one, whose comprehensions made cells of "
-                                    "its locals on every call); 4 Branch NamedTuples (~0.3 us each: the 5-tuple and "
-                                    "tuple.__new__ of a tuple "
-                                    "subclass, ~2k instructions under callgrind with its teardown), each with its "
-                                    "joints a row of one copy of the four (~0.2 us each: one copy, four views), the "
-                                    "12 slot outputs as floats, the foot's checks and the packed cffi call (~0.5 us)",
+    "Robot.leg_inverse_kinematics": "~26k instructions of Python/cffi work per call under callgrind; staged timeit "
+                                    "of the fast path: the method call, leg lookup and foot checks ~0.25 us, the "
+                                    "scratch, foot.tolist() and kept model ~0.3 us, the cffi call ~0.2 us over C, "
+                                    "the 12 slot outputs as floats with the reachability test ~0.3 us, one copy "
+                                    "of the four rows ~0.3-0.45 us and their four views ~0.45-0.6 us (numpy 2.4: "
+                                    "~0.12 us a view; the array's iterator 1.4 us for four, itemgetter the same "
+                                    "as indexing), the 4 Branch NamedTuples ~0.75-0.85 us (tuple.__new__ of a "
+                                    "tuple subclass; map over zip 1.19 us against 0.74). Measured and not taken: "
+                                    "the flags as bytes read through a bool view's tolist() 0.48 against 0.42 us "
+                                    "for the eight comparisons, a tuple membership test for reachability 0.21 "
+                                    "against 0.17, a kept attribute for the model pointer ~0.04 us less than the "
+                                    "dict lookup",
     "Robot.inverse_displacement": "one C call does every leg's IK and the branch choice; the rest is the pose's, "
                                   "feet's and output's cffi pointers (~0.3 us each)",
     "Robot.least_squares_pose": "two inputs' cffi pointers, the per-stance cache lookup, the 7-argument call and "

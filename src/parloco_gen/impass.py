@@ -484,8 +484,7 @@ class _DecodedField:
     def __get__(self, solution, owner=None):
         if solution is None:
             return self
-        self.decode(solution)
-        return solution.__dict__[self.name]
+        return self.decode(solution)[self.name]  # (the decoder returns the instance's __dict__)
 
 
 _ARRAY_FIELDS = ("virtual_joints", "pose", "tail_contact")
@@ -524,25 +523,29 @@ class Solution(Record):
     # A closed-form branch: _at = (outputs, k), branch k of a call whose outputs = [its own copy
     # of the doubles (a numpy copy of the scratch of _new_ik_scratch, or the fast path's cffi
     # block, laid out as _PY_IK_BLOCK with the flags after the poses), its ints as a list (the
-    # fast path: its count until decoded from those flags), its joints as floats or None, its
-    # array blocks or None], shared by the call's branches. (C writes the first count rows of
-    # each output: the decoders read no other.)
+    # fast path: its count), its joints as floats or None, its array blocks or None], shared by
+    # the call's branches. (C writes the first count rows of each output: the decoders read no
+    # other.) Each decoder returns the instance's __dict__ (see _DecodedField.__get__).
 
-    def _decode_scalars(self) -> None:
+    def _decode_scalars(self) -> dict:
         outputs, k = self._at
-        joints = outputs[2]
-        if joints is None:
-            if type(outputs[1]) is int:  # the fast path's block (cffi) and count: the flags as doubles after the poses
-                block, n = outputs[0], outputs[1]
-                flags = list(map(int, _unpack(block + 25 * _N, n)))  # (map: ~0.3 us less than a comprehension)
-                joints = _unpack(block, 3 * n)
-                outputs[1:3] = flags, joints  # both at once: another thread reading a branch sees both or neither
-            else:
-                joints = outputs[2] = outputs[0][:3 * outputs[1][_N]].tolist()
-        self.__dict__.update(theta=joints[3 * k], d1=joints[3 * k + 1], d2=joints[3 * k + 2], flags=outputs[1][k],
-                             method="virtual_serial", residual=0.0)
+        doubles, fields = outputs[0], self.__dict__
+        if type(doubles) is not np.ndarray:
+            # the fast path's cffi block: this branch's four values read from it, no list of every
+            # branch's (timeit: the first branch's first read 1.2 against 2.6 us when the flags and
+            # joints of all were unpacked into lists first; 0.6 against 0.8 us each after it)
+            fields["theta"], fields["d1"], fields["d2"] = doubles[3 * k], doubles[3 * k + 1], doubles[3 * k + 2]
+            fields["flags"] = int(doubles[_FLAGS_AT + k])
+        else:
+            joints = outputs[2]
+            if joints is None:
+                joints = outputs[2] = doubles[:3 * outputs[1][_N]].tolist()
+            fields["theta"], fields["d1"], fields["d2"] = joints[3 * k], joints[3 * k + 1], joints[3 * k + 2]
+            fields["flags"] = outputs[1][k]
+        fields["method"], fields["residual"] = "virtual_serial", 0.0
+        return fields
 
-    def _decode_arrays(self) -> None:
+    def _decode_arrays(self) -> dict:
         outputs, k = self._at
         blocks = outputs[3]
         if blocks is None:  # (an integer index makes a view more cheaply than a slice)
@@ -552,7 +555,9 @@ class Solution(Record):
             blocks = outputs[3] = (doubles[3 * _N:6 * _N].reshape(_N, 3), doubles[6 * _N:9 * _N].reshape(_N, 3),
                                    doubles[9 * _N:25 * _N].reshape(_N, 4, 4))
         virtual, tail, pose = blocks  # views of the shared copy, as the eager tuples held
-        self.__dict__.update(virtual_joints=virtual[k], tail_contact=tail[k], pose=pose[k])
+        fields = self.__dict__
+        fields["virtual_joints"], fields["tail_contact"], fields["pose"] = virtual[k], tail[k], pose[k]
+        return fields
 
     @property
     def feasible(self) -> bool:
@@ -597,9 +602,11 @@ _MIXED = ("targets {} mix B and y_b: the virtual serial method solves two entrie
 #: Both spellings of every pair of target names, in TARGETS order (the dict fast path).
 _ORDERED = {(a, b): (a, b) for i, a in enumerate(TARGETS) for b in TARGETS[i + 1:]}
 _ORDERED.update({(b, a): (a, b) for (a, b) in list(_ORDERED)})
-#: inverse_kinematics' fast path: a dict's keys as given -> (the pair's C code, the names in
-#: TARGETS order), for the pairs solved in closed form.
-_CLOSED_FORM_PAIRS = {given: (_PAIRS[names], *names) for given, names in _ORDERED.items() if names in _PAIRS}
+#: inverse_kinematics' fast path: (the dict's keys as given, the contact) -> (the pair's C code,
+#: the names in TARGETS order, the contact's code, whether the constant is spoke_difference), for
+#: the pairs solved in closed form.
+_CLOSED_FORM_CALLS = {(*given, contact): (_PAIRS[names], *names, code, contact == "parallel")
+                      for given, names in _ORDERED.items() if names in _PAIRS for contact, code in CONTACTS.items()}
 _PARALLEL = CONTACTS["parallel"]
 _FLOAT64 = np.dtype(np.float64)
 _from_buffer = ffi.from_buffer
@@ -657,29 +664,29 @@ def inverse_kinematics(targets, contact: str = "parallel", geometry: Optional[Ge
     computed in one C loop; items with NaN/inf targets get Status.BAD_INPUT, unreachable ones
     Status.UNREACHABLE and count 0, undetermined ones Status.SINGULAR.
     """
-    closed_form = _CLOSED_FORM_PAIRS.get(tuple(targets)) if type(targets) is dict else None
-    if closed_form is not None and geometry is None and type(contact) is str and method == "virtual_serial":
+    if type(targets) is dict and geometry is None and method == "virtual_serial":
         # The common single call (two float targets of a closed-form pair, the default
         # geometry, a float topology constant) goes straight to C, which checks every input;
         # a refused or undetermined one takes the path below, whose checks name the problem.
-        pair, first, second = closed_form
-        first, second = targets[first], targets[second]
-        if contact == "parallel":
-            code, topology, misplaced = _PARALLEL, spoke_difference, contact_distance
-        else:
-            code, topology, misplaced = CONTACTS.get(contact), contact_distance, spoke_difference
-        if type(first) is float and type(second) is float and type(topology) is float and misplaced is None \
-                and code is not None:
-            block = _allocate(_PY_IK_BLOCK)
-            n = _py_inverse_kinematics(_DEFAULT_GEOMETRY_PTR, code, topology, pair, first, second, block)
-            if n >= 0:  # (else minus BAD_INPUT or SINGULAR): the branches as _lazy_solutions makes them, inline
-                outputs = [block, n, None, None]
-                solutions = []
-                for k in range(n):
-                    solution = _new(Solution)
-                    _set_at(solution, (outputs, k))
-                    solutions.append(solution)
-                return solutions
+        # One lookup by the names as given and the contact (timeit: ~0.05 us less than the
+        # pair's lookup by tuple(targets) and the contact's of its own).
+        try:
+            given_first, given_second = targets
+            fast = _CLOSED_FORM_CALLS.get((given_first, given_second, contact))
+        except (ValueError, TypeError):  # not two targets, or an unhashable contact
+            fast = None
+        if fast is not None:
+            pair, first, second, code, parallel = fast
+            first, second = targets[first], targets[second]
+            if parallel:
+                topology, misplaced = spoke_difference, contact_distance
+            else:
+                topology, misplaced = contact_distance, spoke_difference
+            if type(first) is float and type(second) is float and type(topology) is float and misplaced is None:
+                block = _allocate(_PY_IK_BLOCK)
+                n = _py_inverse_kinematics(_DEFAULT_GEOMETRY_PTR, code, topology, pair, first, second, block)
+                if n >= 0:  # (else minus BAD_INPUT or SINGULAR)
+                    return _lazy_solutions([block, n, None, None], n)
     geo = _geometry(geometry)
     code = _contact(contact)
     names, values = _target_pair(targets)
@@ -745,8 +752,8 @@ _ik_scratch = threading.local()
 # count rows of each output and all the flags).
 _py_inverse_kinematics = lib.parloco_py_impass_inverse_kinematics_count
 _PY_IK_BLOCK = ffi.typeof(f"double[{26 * _N}]")
+_FLAGS_AT = 25 * _N  # (the block's flags, as doubles, after the poses)
 _allocate = uncleared_allocate
-_unpack = ffi.unpack
 _DEFAULT_GEOMETRY_PTR = _DEFAULT_GEOMETRY._ptr  # type: ignore[attr-defined]
 
 
@@ -794,13 +801,41 @@ _set_at = Solution._at.__set__  # type: ignore[attr-defined]
 def _lazy_solutions(outputs: list, n: int) -> list:
     """The ``n`` branches of one closed-form call, each holding ``outputs`` (the call's own
     copy of the doubles, its ints as a list, None, None) and its index: fields decoded when
-    read (see Solution._decode_scalars)."""
-    solutions = []
-    for k in range(n):
-        solution = _new(Solution)
-        _set_at(solution, (outputs, k))
-        solutions.append(solution)
-    return solutions
+    read (see Solution._decode_scalars).
+
+    Written out for each count up to PARLOCO_IMPASS_MAX_SOLUTIONS (8) rather than as a loop
+    over range(n) with append: 1.86 against 2.13 us for 8 branches, 1.02 against 1.22 us for 4
+    (timeit, alternated runs, with the list's teardown); a comprehension calling a helper per
+    branch took 2.64 us, two branches per loop step 2.51."""
+    if n == 0:
+        return []
+    s0 = _new(Solution); _set_at(s0, (outputs, 0))  # noqa: E702
+    if n == 1:
+        return [s0]
+    s1 = _new(Solution); _set_at(s1, (outputs, 1))  # noqa: E702
+    if n == 2:
+        return [s0, s1]
+    s2 = _new(Solution); _set_at(s2, (outputs, 2))  # noqa: E702
+    if n == 3:
+        return [s0, s1, s2]
+    s3 = _new(Solution); _set_at(s3, (outputs, 3))  # noqa: E702
+    if n == 4:
+        return [s0, s1, s2, s3]
+    s4 = _new(Solution); _set_at(s4, (outputs, 4))  # noqa: E702
+    if n == 5:
+        return [s0, s1, s2, s3, s4]
+    s5 = _new(Solution); _set_at(s5, (outputs, 5))  # noqa: E702
+    if n == 6:
+        return [s0, s1, s2, s3, s4, s5]
+    s6 = _new(Solution); _set_at(s6, (outputs, 6))  # noqa: E702
+    if n == 7:
+        return [s0, s1, s2, s3, s4, s5, s6]
+    s7 = _new(Solution); _set_at(s7, (outputs, 7))  # noqa: E702
+    return [s0, s1, s2, s3, s4, s5, s6, s7]
+
+
+if _N != 8:  # _lazy_solutions writes out at most eight branches
+    raise ImportError(f"parloco_gen._core has PARLOCO_IMPASS_MAX_SOLUTIONS = {_N}, expected 8: rebuild it (make build)")
 
 
 def _label(geo: Geometry, code: int, joints: np.ndarray, pose: np.ndarray):
