@@ -2228,6 +2228,10 @@ int parloco_poly_roots_ex(int degree, const double coeffs[], double roots_re[], 
 int parloco_poly_roots_warm(int degree, const double coeffs[], int n_start, const double start_re[],
                             const double start_im[], double roots_re[], double roots_im[],
                             int *n_roots, double root_error[], int converged[], int *iterations);
+int parloco_poly_roots_warm_near_axis(int degree, const double coeffs[], int n_start, const double start_re[],
+                                      const double start_im[], double window, double roots_re[],
+                                      double roots_im[], int *n_roots, double root_error[], int converged[],
+                                      int *iterations);
 int parloco_poly_roots_predict(int n, const double re[], const double im[], int n_before,
                                const double before_re[], const double before_im[], double out_re[],
                                double out_im[]);

@@ -82,6 +82,24 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int n_start, cons
                             const double start_im[], double roots_re[], double roots_im[],
                             int *n_roots, double root_error[], int converged[], int *iterations);
 
+/* Same as parloco_poly_roots_warm, for a caller that needs full accuracy only near the
+ * real axis (the 2-2-2 forward displacement, which back-substitutes only real and nearly
+ * real roots and keeps the others as the next step's start): in the Newton phase, a pair
+ * whose inclusion disc after a step (the disc that parloco_poly_roots_warm certifies, from
+ * that step's evaluation) lies wholly in |Im z| > window (1 + |Re z|) is taken after that
+ * step, unpolished: accurate to about the square of its start's error (1e-10 from a start
+ * 1e-5 off) instead of to rounding, root_error[k] that disc's bound (about the start's
+ * error).  It is still certified as one of the n roots (disjoint discs, the Vieta check),
+ * and stays beyond the window.  Every root within the window, every real root and the
+ * whole solve on any fallback (Aberth's iteration, the cold start) are as
+ * parloco_poly_roots_warm gives them, bit for bit, whenever its Newton result is taken
+ * too.  window = 0: parloco_poly_roots_warm.  PARLOCO_BAD_INPUT also for window < 0 or
+ * NaN. */
+int parloco_poly_roots_warm_near_axis(int degree, const double coeffs[], int n_start, const double start_re[],
+                                      const double start_im[], double window, double roots_re[],
+                                      double roots_im[], int *n_roots, double root_error[], int converged[],
+                                      int *iterations);
+
 /* Starting points for the next step of a trajectory from the roots of its last two steps
  * (re, im: the last, n of them; before_re, before_im: the step before, n_before of them;
  * both in this file's output order): root k is extrapolated linearly from root k of the step

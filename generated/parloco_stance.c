@@ -1042,6 +1042,14 @@ static int stance_leg_torus(const double *model, int leg);
  * themselves (and the ends of near-real pairs) found fewer solutions in a cluster than it has
  * roots, 2-2-2 tries six more starts per clustered root (+-1, 2, 4 spans). */
 #define FK_CLUSTER 1e-2
+/* A warm solve's root finder polishes to rounding only the roots within this * (1 + |Re t|)
+ * of the real axis (parloco_poly_roots_warm_near_axis): a pair certified beyond it, twice the
+ * widest window the tests below look into (fk_222_near_axis), is beyond that window both
+ * polished and not, so every decision of the back-substitution is the same; its roots only
+ * start the next step (to 1e-10 from a start 1e-5 off instead of to rounding). On
+ * bench/bench_strider_fk.py's path: 45.6k -> 43.4k instructions per warm solve (callgrind,
+ * gcc -O2), 5.04 -> 4.78 us (best of alternated runs; runtime/parloco_roots.c's header). */
+#define FK_POLISHED_WINDOW (4.0 * FK_NEAR_REAL)
 /* At a double root of the 2-2-2 polynomial (two assembly modes merging: a forward singularity,
  * e.g. a symmetric standing stance) Newton converges only linearly and may stop with the loop
  * equations closed to little better than sqrt(eps). A root whose loops close to within this
@@ -2142,8 +2150,8 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
     if (warm) { /* from the last two calls' roots extrapolated (a trajectory moves smoothly) */
         (void)parloco_poly_roots_predict(c->warm->n_roots, c->warm->re, c->warm->im, c->warm->n_before,
                                          c->warm->before_re, c->warm->before_im, start_re, start_im);
-        status = parloco_poly_roots_warm(16, coefficients, c->warm->n_roots, start_re, start_im, re, im, &roots,
-                                         NULL, NULL, NULL);
+        status = parloco_poly_roots_warm_near_axis(16, coefficients, c->warm->n_roots, start_re, start_im,
+                                                   FK_POLISHED_WINDOW, re, im, &roots, NULL, NULL, NULL);
     } else { /* cold (one root-finder entry point for both: one frame less on the stack) */
         status = parloco_poly_roots_warm(16, coefficients, 0, NULL, NULL, re, im, &roots, NULL, NULL, NULL);
     }

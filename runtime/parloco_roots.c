@@ -82,6 +82,18 @@
  *     the root finder went from 19.0k to 14.8k instructions per warm solve,
  *     14.4k since its status checks count without a branch per item (plus
  *     1.6k for the prediction; callgrind, gcc -O2).
+ *   - parloco_poly_roots_warm_near_axis (the 2-2-2 solve's warm call): the same, except that
+ *     a pair whose inclusion disc after a Newton step lies wholly beyond a window around the
+ *     real axis is taken then, unpolished (the disc from that step's evaluation, as at a
+ *     stopping sweep: aberth_update's window).  The 2-2-2 solve back-substitutes only the
+ *     roots near the axis, and a far pair's 1e-10 instead of 1e-16 does not change the next
+ *     step's extrapolation from a 1e-5 prediction error.  On that path the pairs went from
+ *     1.94 to 1.0 Newton updates each and newton_from from 10.9k to 8.7k instructions per
+ *     solve (the solve 45.6k -> 43.4k, callgrind, gcc -O2; 5.04 -> 4.78 us at -O2 and 4.67 ->
+ *     4.49 us with the extension's flags, best of alternated runs); Newton's result is taken
+ *     at the same 488 of 499 steps.  The roots of a step after a fallback differ in their
+ *     last bits (Aberth's sums see the unpolished pairs), and so every later step's (the
+ *     bench path's joints and poses by at most 4e-14 relative).
  * Warm-start variants measured on that path, not taken:
  *   - plain Newton from the previous step's roots (no extrapolation): 4-6 sweeps (the roots move
  *     by up to 5e-3 relative per step: 18.38 -> 18.47), Newton's result taken at 409 of 499 steps;
@@ -541,16 +553,27 @@ static int eval_finish(int n, double zr, double zi, const eval_t *E, double *nr,
     return conv;
 }
 
+/* Inclusion radius of a converged approximation, in units of its error estimate err:
+ * err >= |p(z0)/p'(z0)| at the point z0 of the stopping sweep (|p| plus its rounding
+ * bound), a disc of radius n |p(z0)/p'(z0)| around z0 holds a root (the Newton inclusion
+ * theorem), and the final step moved z0 by |p/p'| <= err: a disc of (n + 1) err around
+ * the returned point holds a root.  Doubled for the rounding of p'. */
+#define WARM_INCLUSION(n) (2.0 * (double)((n) + 1))
+
 /* Apply the Aberth correction num / (den - num S) to approximation i of Z
  * (E: its evaluation, S = S_i).  upper != 0: the approximation represents a
  * conjugate pair and is reflected back into the upper half plane (the pair
  * as a set is unchanged).  Applies the stopping rules; returns 1 when the
- * approximation has converged (its err is then set). */
+ * approximation has converged (its err is then set).  window > 0 (a pair in the warm
+ * start's Newton phase, parloco_poly_roots_warm_near_axis): the pair is also taken as
+ * converged after this step when the disc of WARM_INCLUSION err around it (err from this
+ * evaluation, as at a stopping sweep) lies wholly in Im z > window (1 + |Re z|): it holds a
+ * root there, and the step's own error (about the square of the start's) is not polished. */
 static int aberth_update(const poly_t *P, approx_t *Z, int i, const eval_t *E, double Sr,
-                         double Si, int upper)
+                         double Si, int upper, double window)
 {
     double nr, ni, dr, di, bnd, br, bi, cr = 0.0, ci = 0.0, xr, xi;
-    int cv = eval_finish(P->n, Z->re[i], Z->im[i], E, &nr, &ni, &dr, &di, &bnd);
+    int cv = eval_finish(P->n, Z->re[i], Z->im[i], E, &nr, &ni, &dr, &di, &bnd), stepped = 1;
     br = dr - (nr * Sr - ni * Si);
     bi = di - (nr * Si + ni * Sr);
     {
@@ -573,6 +596,7 @@ static int aberth_update(const poly_t *P, approx_t *Z, int i, const eval_t *E, d
         xr = Z->re[i] * 1.0007 - Z->im[i] * 7e-4 + 1e-3 * sc;
         xi = Z->im[i] * 1.0007 + Z->re[i] * 7e-4 + 7e-4 * sc;
         cv = 0;
+        stepped = 0;
         Z->cprev[i] = 0.0;
     } else if (!cv) {
         const double cm = fabs(cr) + fabs(ci), cp = Z->cprev[i], zm = fabs(xr) + fabs(xi);
@@ -589,6 +613,11 @@ static int aberth_update(const poly_t *P, approx_t *Z, int i, const eval_t *E, d
     }
     Z->re[i] = xr;
     Z->im[i] = xi;
+    if (!cv && window > 0.0 && stepped && !Z->sym[i]) {
+        const double dm = cabs2(dr, di);
+        const double radius = WARM_INCLUSION(P->n) * ((dm > 0.0) ? (cabs2(nr, ni) + bnd) / dm : HUGE_VAL);
+        cv = xi - radius > window * (1.0 + fabs(xr) + radius); /* (false for an infinite radius) */
+    }
     if (cv) {
         /* first-order rounding-limited error estimate (|p| + g S) / |p'| */
         const double dm = cabs2(dr, di);
@@ -1112,16 +1141,16 @@ static void general_sweep(const poly_t *P, approx_t *Z, int n)
         if (j >= n) {
             horner1(n, &A);
             gsum1(n, i, Z, &S[0], &S[1]);
-            (void)aberth_update(P, Z, i, &A, S[0], S[1], 0);
+            (void)aberth_update(P, Z, i, &A, S[0], S[1], 0, 0.0);
             break;
         }
         eval_prep(P, Z->re[j], Z->im[j], &B);
         horner2(n, &A, &B);
         gsum2(n, i, j, Z, S);
         add_inv(Z->re[i] - Z->re[j], Z->im[i] - Z->im[j], &S[0], &S[1]);
-        (void)aberth_update(P, Z, i, &A, S[0], S[1], 0);
+        (void)aberth_update(P, Z, i, &A, S[0], S[1], 0, 0.0);
         add_inv(Z->re[j] - Z->re[i], Z->im[j] - Z->im[i], &S[2], &S[3]);
-        (void)aberth_update(P, Z, j, &B, S[2], S[3], 0);
+        (void)aberth_update(P, Z, j, &B, S[2], S[3], 0, 0.0);
         i = j + 1;
     }
 }
@@ -1137,7 +1166,8 @@ static void general_sweep(const poly_t *P, approx_t *Z, int n)
  * each of its two callers gets it with `sums` a constant (as a shared function the flag cost the
  * cold Table 3.4 solve 0.45k and the warm one 0.26k instructions, callgrind -O2; worst stack
  * unchanged, make cross). */
-static PARLOCO_KERNEL_INLINE int symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc, int sums)
+static PARLOCO_KERNEL_INLINE int symmetric_sweep(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc, int sums,
+                                                 double window)
 {
     const int n = P->n;
     int i = 0, j;
@@ -1190,7 +1220,7 @@ static PARLOCO_KERNEL_INLINE int symmetric_sweep(const poly_t *P, approx_t *X, i
             horner1(n, &A);
             if (sums)
                 ysum(X, nr, Y, nc, i, -1, &Sr, &Si);
-            (void)aberth_update(P, Y, i, &A, Sr, Si, 1);
+            (void)aberth_update(P, Y, i, &A, Sr, Si, 1, window);
             return sums || !Y->sym[i];
         }
         eval_prep(P, Y->re[j], Y->im[j], &B);
@@ -1199,10 +1229,10 @@ static PARLOCO_KERNEL_INLINE int symmetric_sweep(const poly_t *P, approx_t *X, i
             ysum2(X, nr, Y, nc, i, j, S4);
             ysum_cross(Y, i, j, &S4[0], &S4[1]);
         }
-        (void)aberth_update(P, Y, i, &A, S4[0], S4[1], 1);
+        (void)aberth_update(P, Y, i, &A, S4[0], S4[1], 1, window);
         if (sums)
             ysum_cross(Y, j, i, &S4[2], &S4[3]);
-        (void)aberth_update(P, Y, j, &B, S4[2], S4[3], 1);
+        (void)aberth_update(P, Y, j, &B, S4[2], S4[3], 1, window);
         if (!sums && (Y->sym[i] || Y->sym[j]))
             return 0;
         i = j + 1;
@@ -1314,7 +1344,7 @@ static int aberth_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc
             break;
         if ((it >= SYM_SWEEPS_MIN && 4 * act <= n) || it >= SYM_SWEEPS_MAX)
             break;
-        (void)symmetric_sweep(P, X, nr, Y, nc, 1);
+        (void)symmetric_sweep(P, X, nr, Y, nc, 1, 0.0);
         split_fallen_pairs(P, X, &nr, Y, &nc);
         ++it;
     }
@@ -1408,13 +1438,6 @@ static int warm_start(const poly_t *P, int m, const double *sre, const double *s
 /* ------------------------------------------------------------------------ */
 /* warm start: Newton alone, certified                                      */
 
-/* Inclusion radius of a converged approximation, in units of its error estimate err:
- * err >= |p(z0)/p'(z0)| at the point z0 of the stopping sweep (|p| plus its rounding
- * bound), a disc of radius n |p(z0)/p'(z0)| around z0 holds a root (the Newton inclusion
- * theorem), and the final step moved z0 by |p/p'| <= err: a disc of (n + 1) err around
- * the returned point holds a root.  Doubled for the rounding of p'. */
-#define WARM_INCLUSION(n) (2.0 * (double)((n) + 1))
-
 /* The Newton phase's result is the set of all n roots: every approximation converged and
  * the n inclusion discs (WARM_INCLUSION err around each real, each pair representative and
  * its conjugate) are pairwise disjoint, so each holds exactly one of the n roots.  (Two
@@ -1460,13 +1483,13 @@ static int newton_certified(const poly_t *P, const approx_t *X, int nr, const ap
 #define WARM_NEWTON_SWEEPS 6
 #endif
 PARLOCO_NOINLINE static int newton_from(const poly_t *P, approx_t *X, int nr, approx_t *Y, int nc, approx_t *Z,
-                                        int *sweeps)
+                                        int *sweeps, double window)
 {
     int k, it = 0;
     start_iteration(X, nr, Y, nc);
     while (it < WARM_NEWTON_SWEEPS && count_active(X, nr) + count_active(Y, nc) > 0) {
         ++it;
-        if (!symmetric_sweep(P, X, nr, Y, nc, 0)) { /* plain Newton */
+        if (!symmetric_sweep(P, X, nr, Y, nc, 0, window)) { /* plain Newton */
             *sweeps = it;
             return 0;
         }
@@ -1503,13 +1526,14 @@ static int vieta_ok(const poly_t *P, const approx_t *Z, int n);
  * when certified, else the Aberth iteration runs from the same start.  One call of
  * aberth_from, and one call of this function, so that it is inlined with a single X, Y
  * (stack goal). */
-static int aberth(const poly_t *P, int m, const double *sre, const double *sim, approx_t *Z, int *newton)
+static int aberth(const poly_t *P, int m, const double *sre, const double *sim, approx_t *Z, int *newton,
+                  double window)
 {
     approx_t X, Y;
     int nr = (m > 0) ? warm_start(P, m, sre, sim, &X, &Y) : -1, nc = (P->n - nr) / 2, it = 0;
     *newton = 0;
     if (nr >= 0) {
-        if (newton_from(P, &X, nr, &Y, nc, Z, &it) && vieta_ok(P, Z, P->n)) {
+        if (newton_from(P, &X, nr, &Y, nc, Z, &it, window) && vieta_ok(P, Z, P->n)) {
             *newton = 1;
             return it;
         }
@@ -1760,6 +1784,15 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
                             const double start_im[], double roots_re[], double roots_im[],
                             int *n_roots, double root_error[], int converged[], int *iterations)
 {
+    return parloco_poly_roots_warm_near_axis(degree, coeffs, m, start_re, start_im, 0.0, roots_re, roots_im,
+                                             n_roots, root_error, converged, iterations);
+}
+
+int parloco_poly_roots_warm_near_axis(int degree, const double coeffs[], int m, const double start_re[],
+                                      const double start_im[], double window, double roots_re[],
+                                      double roots_im[], int *n_roots, double root_error[], int converged[],
+                                      int *iterations)
+{
     poly_t P;
     approx_t Z;
     double norm = 0.0, gam;
@@ -1771,7 +1804,7 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
         *iterations = 0;
     if (coeffs == NULL || roots_re == NULL || roots_im == NULL || n_roots == NULL)
         return PARLOCO_BAD_INPUT;
-    if (m < 0 || (m > 0 && (start_re == NULL || start_im == NULL)))
+    if (m < 0 || (m > 0 && (start_re == NULL || start_im == NULL)) || !(window >= 0.0))
         return PARLOCO_BAD_INPUT;
     if (degree < 1 || degree > NMAX)
         return PARLOCO_BAD_INPUT;
@@ -1828,11 +1861,12 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int m, const doub
     if (n >= 1) {
 #ifdef PARLOCO_ROOTS_NO_SYMMETRY
         (void)newton;
+        (void)window;
         iters = aberth_general_only(&P, &Z);
         classify_and_pair(&P, &Z, n);
         consistent = vieta_ok(&P, &Z, n);
 #else
-        iters = aberth(&P, m, start_re, start_im, &Z, &newton);
+        iters = aberth(&P, m, start_re, start_im, &Z, &newton, window);
         /* (a certified Newton result is exact reals and pairs, classified and checked already) */
         if (!newton)
             classify_and_pair(&P, &Z, n);

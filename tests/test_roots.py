@@ -317,6 +317,70 @@ def test_warm_start_bad_input():
     assert n[0] == 0
 
 
+def solve_warm_near_axis(coefficients, start, window):
+    """parloco_poly_roots_warm_near_axis; (status, roots, errors, sweeps)."""
+    c = ffi.new("double[]", [float(x) for x in coefficients])
+    start = list(start)
+    sre = ffi.new("double[]", [z.real for z in start] or [0.0])
+    sim = ffi.new("double[]", [z.imag for z in start] or [0.0])
+    re, im, err = ffi.new("double[16]"), ffi.new("double[16]"), ffi.new("double[16]")
+    n, it = ffi.new("int *"), ffi.new("int *")
+    status = lib.parloco_poly_roots_warm_near_axis(len(coefficients) - 1, c, len(start), sre, sim, window, re, im,
+                                                   n, err, ffi.NULL, it)
+    return (status, np.array([complex(re[k], im[k]) for k in range(n[0])]), np.array([err[k] for k in range(n[0])]),
+            it[0])
+
+
+def test_warm_start_near_axis_polishes_only_within_its_window():
+    """The 2-2-2 solve's root finder: from a start 1e-5 off, the roots within the window (every
+    real, the pairs near the axis) are parloco_poly_roots_warm's bit for bit; a pair beyond it
+    may be taken after one Newton step, unpolished, yet within its error bound of an exact root
+    that lies beyond the window too; window 0 is parloco_poly_roots_warm itself."""
+    rng = np.random.default_rng(5)
+    window, unpolished, newton_both = 0.05, 0, 0
+    for _ in range(16):
+        n_real = 2 * rng.integers(0, 5)
+        real = rng.uniform(-3, 3, n_real)
+        pairs = rng.uniform(-2, 2, (8 - n_real // 2, 2)) + [0, 0.3]
+        pairs[0, 1] = 0.02 * (1 + abs(pairs[0, 0]))  # one pair inside the window
+        expected = list(real) + [complex(a, b) for a, b in pairs] + [complex(a, -b) for a, b in pairs]
+        previous = np.real(np.polynomial.polynomial.polyfromroots(expected))
+        coefficients = previous * (1.0 + 1e-5 * rng.normal(size=17))
+        _, start = solve(previous)
+        status, polished, sweeps_polished = solve_warm(coefficients, start)
+        near_status, roots, errors, sweeps_near = solve_warm_near_axis(coefficients, start, window)
+        assert status == near_status == OK and len(roots) == 16
+        check_structure(roots)
+        assert np.array_equal(solve_warm_near_axis(coefficients, start, 0.0)[1], polished)
+        with mpmath.workdps(50):
+            exact = [complex(z) for z in mpmath.polyroots([mpmath.mpf(c) for c in coefficients[::-1]],
+                                                          maxsteps=500, extraprec=500)]
+        both_newton = sweeps_polished <= 6 and sweeps_near <= 6  # (WARM_NEWTON_SWEEPS: no fallback)
+        newton_both += both_newton
+        for z, r in match(roots, exact):
+            k = int(np.argmin(np.abs(roots - z)))
+            if abs(z.imag) <= window * (1 + abs(z.real)):
+                assert abs(z - r) <= (64 * condition(coefficients, r) * U + 4 * U) * abs(r)
+                if both_newton:
+                    assert z in polished  # the same bits
+            else:
+                assert abs(z - r) <= 2 * 17 * errors[k]  # within its inclusion disc
+                assert abs(r.imag) > window * (1 + abs(r.real))
+                unpolished += z not in polished
+    assert newton_both >= 8 and unpolished > 0, (newton_both, unpolished)  # 11 of 16, and 104 roots
+
+
+def test_warm_start_near_axis_bad_window():
+    c = ffi.new("double[]", [1.0, 2.0, 1.0])
+    re, im, n = ffi.new("double[16]"), ffi.new("double[16]"), ffi.new("int *")
+    start = ffi.new("double[]", [-1.0, -1.0])
+    zero = ffi.new("double[]", [0.0, 0.0])
+    for window in (-1e-3, math.nan):
+        assert lib.parloco_poly_roots_warm_near_axis(2, c, 2, start, zero, window, re, im, n, ffi.NULL, ffi.NULL,
+                                                     ffi.NULL) == BAD_INPUT
+        assert n[0] == 0
+
+
 def test_generated_copies_are_the_runtime_files_byte_for_byte():
     """runtime/ is the only place the root finder is written; generated/ carries a copy."""
     from pathlib import Path
