@@ -1446,6 +1446,7 @@ static int warm_start(const poly_t *P, int m, const double *sre, const double *s
 static int newton_certified(const poly_t *P, const approx_t *X, int nr, const approx_t *Y, int nc)
 {
     const double f = WARM_INCLUSION(P->n);
+    double worst = 0.0;
     int i, j;
     for (i = 0; i < nr; ++i) {
         if (!X->conv[i])
@@ -1455,7 +1456,13 @@ static int newton_certified(const poly_t *P, const approx_t *X, int nr, const ap
             if (!(fabs(X->re[i] - X->re[j]) > r))
                 return 0;
         }
-        for (j = 0; j < nc; ++j) { /* the same distance to y and to conj y */
+        worst = (X->err[i] > worst || X->err[i] != X->err[i]) ? X->err[i] : worst; /* (a NaN stays) */
+    }
+    for (j = 0; j < nc; ++j) { /* the same distance to y and to conj y */
+        const double bound = f * (worst + Y->err[j]);
+        if (Y->im[j] * Y->im[j] > bound * bound)
+            continue; /* every real's test below passes: Im^2 > bound^2 >= r^2 (rounding is monotonic) */
+        for (i = 0; i < nr; ++i) {
             const double u = X->re[i] - Y->re[j], r = f * (X->err[i] + Y->err[j]);
             if (!(u * u + Y->im[j] * Y->im[j] > r * r))
                 return 0;

@@ -1306,12 +1306,11 @@ static int fk_triangle_ok(const double feet[9])
  * sum tests all 12 entries (the last row is 0 0 0 1 by construction). */
 static int fk_pose_finite(const double pose[16])
 {
-    double sum = 0.0;
-    int k;
-    for (k = 0; k < 12; ++k) {
-        sum += pose[k] * 0.0;
-    }
-    return sum == 0.0;
+    /* (three rows summed apart, then together: a chain a third as long, the same verdict) */
+    const double row0 = (pose[0] * 0.0 + pose[1] * 0.0) + (pose[2] * 0.0 + pose[3] * 0.0);
+    const double row1 = (pose[4] * 0.0 + pose[5] * 0.0) + (pose[6] * 0.0 + pose[7] * 0.0);
+    const double row2 = (pose[8] * 0.0 + pose[9] * 0.0) + (pose[10] * 0.0 + pose[11] * 0.0);
+    return (row0 + row1) + row2 == 0.0;
 }
 
 /* |a - b| wrapped into [0, pi]; for a, b wrapped already (|a - b| <= 2 pi) without fmod. */
@@ -1324,14 +1323,16 @@ static double fk_wrapped_difference(double a, double b)
     return folded < d ? folded : d; /* d up to pi, else 2 pi - d (a minimum: no branch on the data) */
 }
 
+/* (x, y) not right of any side P_k -> P_k+1 (all three sides, & not an early return: no
+ * branch on the data; the sides written out, not indexed mod 3) */
+static int fk_left_of(const double p[3], const double q[3], double x, double y)
+{
+    return !((q[0] - p[0]) * (y - p[1]) - (q[1] - p[1]) * (x - p[0]) < 0.0);
+}
+
 static int fk_inside_triangle(const double feet[9], double x, double y)
 {
-    int k, inside = 1;
-    for (k = 0; k < 3; ++k) { /* (all three sides, & not an early return: no branch on the data) */
-        const double *p = feet + 3 * k, *q = feet + 3 * ((k + 1) % 3);
-        inside &= !((q[0] - p[0]) * (y - p[1]) - (q[1] - p[1]) * (x - p[0]) < 0.0);
-    }
-    return inside;
+    return fk_left_of(feet, feet + 3, x, y) & fk_left_of(feet + 3, feet + 6, x, y) & fk_left_of(feet + 6, feet, x, y);
 }
 
 /* Body-frame feet mapped by o_T_b into the base frame (z = 0 there by construction). */
@@ -1488,12 +1489,13 @@ static void fk_consider_known(fk_context *c, const double closed_form[9], const 
                                 same[2] ? c->reading_trig[2 * j + 5] : sin(q[j + 2])};
         fk_leg_foot_from_trig(c->model, leg, trig, feet + 3 * leg);
     }
-    if (c->have_sides) {
+    if (c->have_sides) { /* d12, d23, d31 (written out, not indexed mod 3) */
+        const double errors[3] = {fabs(fk_distance(feet, feet + 3) - c->sides[0]),
+                                  fabs(fk_distance(feet + 3, feet + 6) - c->sides[1]),
+                                  fabs(fk_distance(feet + 6, feet) - c->sides[2])};
         for (leg = 0; leg < 3; ++leg) {
-            const int next = (leg + 1) % 3;
-            const double error = fabs(fk_distance(feet + 3 * leg, feet + 3 * next) - c->sides[leg]); /* d12, d23, d31 */
-            residual = error > residual ? error : residual; /* (a maximum and a NaN flag: no branch on the data) */
-            not_a_number |= error != error;
+            residual = errors[leg] > residual ? errors[leg] : residual; /* (a maximum and a NaN flag: no branch on the data) */
+            not_a_number |= errors[leg] != errors[leg];
         }
         residual = not_a_number ? PARLOCO_NAN : residual;
     }
@@ -2281,7 +2283,7 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
     for (k = 0; k < 9; ++k) { /* (2-2-2 takes its feet from the circles: no reading's cos, sin) */
         c.reading_trig[2 * k] = two_two_two ? 0.0 : cos(joints[k]);
         c.reading_trig[2 * k + 1] = two_two_two ? 0.0 : sin(joints[k]);
-        c.readings_wrapped[k] = parloco_wrap_angle(joints[k]);
+        c.readings_wrapped[k] = parloco_wrap_angle_inline(joints[k]);
     }
     c.have_sides = base_sides != NULL;
     for (k = 0; k < 3; ++k) {
