@@ -1626,6 +1626,7 @@ static void fk_keep_best_fits(fk_context *c)
  * the number of distinct poses. */
 static int fk_index_poses(const fk_context *c, int pose_index[16])
 {
+    const double position_limit = FK_SAME_POSE * (1.0 + c->scale);
     int first[FK_MAX], n_poses = 0, s, p, k;
     for (s = 0; s < c->count; ++s) {
         const double *pose = c->poses + 16 * s;
@@ -1633,7 +1634,6 @@ static int fk_index_poses(const fk_context *c, int pose_index[16])
         for (p = 0; p < n_poses && pose_index[s] < 0; ++p) {
             const double *other = c->poses + 16 * first[p];
             double rotation = 0.0, position = 0.0;
-            const double position_limit = FK_SAME_POSE * (1.0 + c->scale);
             /* (all 12 entries without the early exit, branch-free: 0.7k instructions more per warm
                solve and no faster, bench/bench_strider_fk.py's path) */
             for (k = 0; k < 12 && rotation <= FK_SAME_POSE && position <= position_limit; ++k) {
@@ -2078,8 +2078,9 @@ static int fk_222_near_real_upper(const double re[16], const double im[16], int 
  * FK_NEAR_REAL (1 + |Re t_r|) of the real axis (1 + |Re t_r| <= (1 + |Re t|) / (1 - FK_CLUSTER)):
  * the tests run over these near[0..n_near - 1] (in index order) instead of all 16 roots, with
  * the same outcome (callgrind on bench/bench_strider_fk.py's path: 7 of the 16 roots, fk_222's own
- * instructions 2.82k -> 1.91k per warm solve). */
-static int fk_222_near_axis(const double re[16], const double im[16], int roots, int near[16])
+ * instructions 2.82k -> 1.91k per warm solve). *n_ordered: how many of the first of them are
+ * real (Im t = 0 exactly), finite and ascending, as the root finder returns its real roots. */
+static int fk_222_near_axis(const double re[16], const double im[16], int roots, int near[16], int *n_ordered)
 {
     int r, n_near = 0;
     for (r = 0; r < roots; ++r) {
@@ -2087,17 +2088,37 @@ static int fk_222_near_axis(const double re[16], const double im[16], int roots,
             near[n_near++] = r;
         }
     }
+    for (*n_ordered = 0; *n_ordered < n_near; ++*n_ordered) {
+        const int k = near[*n_ordered];
+        if (!(im[k] == 0.0 && fabs(re[k]) < HUGE_VAL && (*n_ordered == 0 || re[near[*n_ordered - 1]] <= re[k]))) {
+            break;
+        }
+    }
     return n_near;
 }
 
-/* The span of root r's cluster: the largest gap to a (near-)real root within FK_CLUSTER of it,
- * or its own |Im t| when larger; 0 for an isolated root (no spread starts then). */
-static double fk_222_cluster_span(const double re[16], const double im[16], const int near[16], int n_near, int r)
+/* The span of root r = near[at]'s cluster: the largest gap to a (near-)real root within
+ * FK_CLUSTER of it, or its own |Im t| when larger; 0 for an isolated root (no spread starts
+ * then). Among the ordered reals (near[0..n_ordered - 1], fk_222_near_axis) the gap grows away
+ * from r, so each side is scanned outward only while it is within FK_CLUSTER: the same maximum
+ * (callgrind on bench/bench_strider_fk.py's path: 0.72k -> 0.2k instructions per warm solve). */
+static double fk_222_cluster_span(const double re[16], const double im[16], const int near[16], int n_near,
+                                  int n_ordered, int at)
 {
-    const double scale_t = 1.0 + fabs(re[r]);
+    const int r = near[at];
+    const double scale_t = 1.0 + fabs(re[r]), reach = FK_CLUSTER * scale_t;
     double span = 0.0;
-    int i;
-    for (i = 0; i < n_near; ++i) {
+    int i = 0;
+    if (at < n_ordered) {
+        for (i = at - 1; i >= 0 && re[r] - re[near[i]] <= reach; --i) {
+            span = re[r] - re[near[i]] > span ? re[r] - re[near[i]] : span;
+        }
+        for (i = at + 1; i < n_ordered && re[near[i]] - re[r] <= reach; ++i) {
+            span = re[near[i]] - re[r] > span ? re[near[i]] - re[r] : span;
+        }
+        i = n_ordered; /* the rest as below */
+    }
+    for (; i < n_near; ++i) {
         const int other = near[i];
         const double gap = fabs(re[other] - re[r]);
         /* (gap times a 0/1 factor, branch-free: 0.7k instructions more per warm solve, no faster) */
@@ -2138,7 +2159,7 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
 {
     double q[27], circles[27], coefficients[17], re[16], im[16], start_re[16], start_im[16], solution_t[FK_MAX],
            shift = 0.0, scale = 0.0;
-    int near[16], k, i, r, roots = 0, n_near, status, n_t = 0, warm;
+    int near[16], k, i, r, roots = 0, n_near, n_ordered, status, n_t = 0, warm;
     for (k = 0; k < 3; ++k) {
         scale = c->sides[k] * c->sides[k] > scale ? c->sides[k] * c->sides[k] : scale;
     }
@@ -2176,7 +2197,7 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
         return PARLOCO_SINGULAR;
     }
     *n_total = roots;
-    n_near = fk_222_near_axis(re, im, roots, near); /* (every real and near-real root among them) */
+    n_near = fk_222_near_axis(re, im, roots, near, &n_ordered); /* (every real and near-real root among them) */
     /* first every real root, and both ends of each pair near the real axis (two close real roots
        that rounding turned into a complex pair): Newton from each, the loop equations decide */
     for (i = 0; i < n_near; ++i) {
@@ -2198,7 +2219,7 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
         if (!fk_222_real(re, im, r) && !fk_222_near_real_upper(re, im, r)) {
             continue; /* complex (and each near-real pair is started from its upper member) */
         }
-        span = fk_222_cluster_span(re, im, near, n_near, r);
+        span = fk_222_cluster_span(re, im, near, n_near, n_ordered, i);
         if (!(span > 0.0)
             || fk_222_cluster_found(c, re, im, near, n_near, r, span * (1.0 + 1e-3), unsensed[0], shift,
                                     solution_t, &n_t)) {

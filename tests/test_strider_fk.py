@@ -666,6 +666,46 @@ def test_warm_start_through_theta_pi_gives_the_cold_solutions():
             assert warm.n_roots == 16 and warm.n_before == (16 if k > steps[0] else 0)
 
 
+
+def test_warm_start_through_clustered_roots_gives_the_cold_solutions():
+    """Random 2-2-2 readings whose polynomial has real roots in a cluster (closer than 1e-2 (1 +
+    |t|), as in test_2_2_2_roots_in_a_cluster_each_give_their_solution) or a complex pair near
+    the real axis, each moved along a short random path: the warm calls, whose root finder
+    polishes only the roots near the axis (parloco_poly_roots_warm_near_axis), have the cold
+    calls' status, total and solutions at every step (the cluster and pair tests see the same
+    roots near the axis; 8 paths, 4 of them with a pair near the axis, with this seed)."""
+    rng = np.random.default_rng(34)
+    paths = near_pairs = 0
+    for _ in range(400):
+        if paths >= 8:
+            break
+        joints = np.column_stack([rng.uniform(-0.6, 0.6, 3), rng.uniform(0.3, 1.2, 3), -rng.uniform(0.4, 1.6, 3)])
+        unsensed = rng.integers(0, 3, 3)
+        roots = np.roots(strider.fk_polynomial(joints, unsensed, None,
+                                               _sides(strider.feet_from_joints(joints, np.eye(4))))[::-1])
+        scale = 1.0 + np.abs(roots.real)
+        real = np.abs(roots.imag) <= 1e-7 * scale
+        values = np.sort(roots.real[real])
+        near_pair = bool(np.any(~real & (np.abs(roots.imag) <= 2e-2 * scale)))
+        if not near_pair and not np.any(np.diff(values) <= 1e-2 * (1.0 + np.abs(values[1:]))):
+            continue
+        paths += 1
+        near_pairs += near_pair
+        mask = np.ones((3, 3), dtype=bool)
+        mask[[0, 1, 2], unsensed] = False
+        direction = rng.normal(size=(3, 3))
+        warm = ffi.new("parloco_strider_fk_warm_start *")
+        for k in range(12):
+            step = joints + 2e-4 * k * direction
+            sides = _sides(strider.feet_from_joints(step, np.eye(4)))
+            cold = _fk_c(step, mask, sides, ffi.NULL)
+            hot = _fk_c(step, mask, sides, warm)
+            assert hot[:2] == cold[:2] and hot[2].shape == cold[2].shape, (paths, k, hot[:2], cold[:2])
+            order_hot, order_cold = np.lexsort(hot[2].T), np.lexsort(cold[2].T)
+            np.testing.assert_allclose(hot[2][order_hot], cold[2][order_cold], atol=1e-9)
+            np.testing.assert_allclose(hot[3][order_hot], cold[3][order_cold], atol=1e-9)
+    assert paths == 8 and near_pairs >= 1, (paths, near_pairs)
+
 # ---- assembly modes: distinct body poses (issue 15, item 3) ----
 
 @pytest.mark.parametrize("sensed_joint", [0, 1, 2], ids=["ring", "torus", "sphere"])
