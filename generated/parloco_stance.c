@@ -1634,6 +1634,9 @@ static int fk_index_poses(const fk_context *c, int pose_index[16])
         for (p = 0; p < n_poses && pose_index[s] < 0; ++p) {
             const double *other = c->poses + 16 * first[p];
             double rotation = 0.0, position = 0.0;
+            if (fabs(pose[0] - other[0]) > FK_SAME_POSE) {
+                continue; /* the first entry alone differs (the loop below would stop there) */
+            }
             /* (all 12 entries without the early exit, branch-free: 0.7k instructions more per warm
                solve and no faster, bench/bench_strider_fk.py's path) */
             for (k = 0; k < 12 && rotation <= FK_SAME_POSE && position <= position_limit; ++k) {
@@ -2033,7 +2036,8 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
         solved[0] = 2.0 * atan(t);
         { /* theta2, theta3 in the two lanes of one kernel pass, parloco_atan2 bit for bit (the
              extension's -O3 vectorises it: 0.3k instructions fewer per warm solve, callgrind;
-             -O2 does not, and counts the same as two calls) */
+             -O2 does not, and counts the same as two calls; theta1 as a third lane, from its
+             cos, sin, instead of 2 atan t: 42.0k -> 42.3k per warm solve at -O2, not taken) */
             const double lane_y[2] = {trig[3], trig[5]}, lane_x[2] = {trig[2], trig[4]};
             parloco_atan2_lanes(2, lane_y, lane_x, solved + 1);
         }
