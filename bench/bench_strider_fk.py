@@ -175,11 +175,13 @@ def c_loop_us(joints, sides, trajectory):
     build's rows could all land in slow spells (a morning's run put the extension's build 1.7x
     behind -O2; alternated A/B runs and callgrind, 90k against 87k instructions per solve, show
     the two builds equally fast). Callgrind now (gcc 12, bench/c_bench_strider_fk.c's solves): a
-    cold Table 3.4 solve 74.8k instructions at -O2, 78.9k with the extension's flags (its root
+    cold Table 3.4 solve 74.1k instructions at -O2, 78.8k with the extension's flags (its root
     finder 49.3k, 55.9k: -O3 leaves horner2 unpacked, no slower in wall time); a warm solve along
-    the path 45.6k and 42.6k (the back-substitution's data-dependent branches made branch-free
-    took 0.2 us off it at about the same count, 45.2k -> 45.6k and 42.4k -> 42.6k: its time goes
-    to mispredictions as much as to instructions)."""
+    the path 41.8k and 38.8k (45.6k and 42.6k before its root finder polished only the roots
+    near the real axis, parloco_poly_roots_warm_near_axis, 43.4k and 40.0k then; the
+    back-substitution's data-dependent branches made branch-free had taken 0.2 us off it at
+    about the same count, 45.2k -> 45.6k and 42.4k -> 42.6k: its time goes to mispredictions
+    as much as to instructions)."""
     feed = f"{len(trajectory)}\n" + "\n".join(" ".join(map(repr, r.ravel().tolist())) for r in trajectory)
     runs = {name: {"single": [], "along": [], "stages": []} for name in BUILDS}
     with tempfile.TemporaryDirectory() as tmp:
