@@ -266,7 +266,7 @@ def main() -> int:
     for name, (_, (_, us_warm_path, _, _, us_polynomial, us_roots), _) in loops.items():
         print(f"  where a warm-started solve's time goes along the path ({name}; each stage alone, best of its runs, "
               f"beside a {us_warm_path:.2f} us solve): the polynomial {us_polynomial:.2f} us, its 16 roots from the "
-              f"last two steps' (parloco_poly_roots_predict + parloco_poly_roots_warm) {us_roots:.2f} us, "
+              f"last two steps' (parloco_poly_roots_predict + parloco_poly_roots_warm_near_axis) {us_roots:.2f} us, "
               f"back-substitution and the rest (the difference) {us_warm_path - us_polynomial - us_roots:.2f} us")
     print(f"  baseline (a) numpy pipeline: {us_numpy:.0f} us, {len(found)} real solutions")
     if us_fsolve:

@@ -9,7 +9,8 @@
  * passes each, the real solutions found by each, and the warm solve's first two stages alone
  * along the path (us per step, best of five passes, alternated with the others): the degree-16
  * polynomial (parloco_stance_fk_polynomial) and its roots as the warm solve finds them (the
- * last two steps' roots extrapolated, parloco_poly_roots_predict, and parloco_poly_roots_warm).
+ * last two steps' roots extrapolated, parloco_poly_roots_predict, and
+ * parloco_poly_roots_warm_near_axis, as the solve calls it).
  * With a last argument "stages": the solve's first two stages alone, `repeats` times each, best
  * of five, each trial also timing the whole cold solve (so that the three come from the same
  * moments of a shared host): the degree-16 polynomial (parloco_stance_fk_polynomial, Eqs.
@@ -30,6 +31,10 @@ static double now_seconds(void)
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
+
+/* The window the 2-2-2 solve's warm call polishes within (templates/_fk_solver.jinja's
+ * FK_POLISHED_WINDOW, 4 FK_NEAR_REAL). */
+#define FK_POLISHED_WINDOW 4e-2
 
 static double trajectory[9 * 4096];
 static double trajectory_polynomials[17 * 4096];
@@ -79,8 +84,9 @@ static void trajectory_stages(const double *model, long count, const double side
             (void)parloco_poly_roots_predict(n_roots[last], re[last], im[last], n_roots[next], re[next], im[next],
                                              start_re, start_im);
         }
-        status = parloco_poly_roots_warm(16, trajectory_polynomials + 17 * r, n_roots[last], start_re, start_im,
-                                         re[next], im[next], &n_roots[next], NULL, NULL, NULL);
+        status = parloco_poly_roots_warm_near_axis(16, trajectory_polynomials + 17 * r, n_roots[last], start_re,
+                                                   start_im, FK_POLISHED_WINDOW, re[next], im[next], &n_roots[next],
+                                                   NULL, NULL, NULL);
         if (status != 0) {
             n_roots[next] = 0;
         }
