@@ -1042,6 +1042,14 @@ static int stance_leg_torus(const double *model, int leg);
  * themselves (and the ends of near-real pairs) found fewer solutions in a cluster than it has
  * roots, 2-2-2 tries six more starts per clustered root (+-1, 2, 4 spans). */
 #define FK_CLUSTER 1e-2
+/* A warm solve's root finder polishes to rounding only the roots within this * (1 + |Re t|)
+ * of the real axis (parloco_poly_roots_warm_near_axis): a pair certified beyond it, twice the
+ * widest window the tests below look into (fk_222_near_axis), is beyond that window both
+ * polished and not, so every decision of the back-substitution is the same; its roots only
+ * start the next step (to 1e-10 from a start 1e-5 off instead of to rounding). On
+ * bench/bench_strider_fk.py's path: 45.6k -> 43.4k instructions per warm solve (callgrind,
+ * gcc -O2), 5.04 -> 4.78 us (best of alternated runs; runtime/parloco_roots.c's header). */
+#define FK_POLISHED_WINDOW (4.0 * FK_NEAR_REAL)
 /* At a double root of the 2-2-2 polynomial (two assembly modes merging: a forward singularity,
  * e.g. a symmetric standing stance) Newton converges only linearly and may stop with the loop
  * equations closed to little better than sqrt(eps). A root whose loops close to within this
@@ -1298,12 +1306,11 @@ static int fk_triangle_ok(const double feet[9])
  * sum tests all 12 entries (the last row is 0 0 0 1 by construction). */
 static int fk_pose_finite(const double pose[16])
 {
-    double sum = 0.0;
-    int k;
-    for (k = 0; k < 12; ++k) {
-        sum += pose[k] * 0.0;
-    }
-    return sum == 0.0;
+    /* (three rows summed apart, then together: a chain a third as long, the same verdict) */
+    const double row0 = (pose[0] * 0.0 + pose[1] * 0.0) + (pose[2] * 0.0 + pose[3] * 0.0);
+    const double row1 = (pose[4] * 0.0 + pose[5] * 0.0) + (pose[6] * 0.0 + pose[7] * 0.0);
+    const double row2 = (pose[8] * 0.0 + pose[9] * 0.0) + (pose[10] * 0.0 + pose[11] * 0.0);
+    return (row0 + row1) + row2 == 0.0;
 }
 
 /* |a - b| wrapped into [0, pi]; for a, b wrapped already (|a - b| <= 2 pi) without fmod. */
@@ -1316,14 +1323,16 @@ static double fk_wrapped_difference(double a, double b)
     return folded < d ? folded : d; /* d up to pi, else 2 pi - d (a minimum: no branch on the data) */
 }
 
+/* (x, y) not right of any side P_k -> P_k+1 (all three sides, & not an early return: no
+ * branch on the data; the sides written out, not indexed mod 3) */
+static int fk_left_of(const double p[3], const double q[3], double x, double y)
+{
+    return !((q[0] - p[0]) * (y - p[1]) - (q[1] - p[1]) * (x - p[0]) < 0.0);
+}
+
 static int fk_inside_triangle(const double feet[9], double x, double y)
 {
-    int k, inside = 1;
-    for (k = 0; k < 3; ++k) { /* (all three sides, & not an early return: no branch on the data) */
-        const double *p = feet + 3 * k, *q = feet + 3 * ((k + 1) % 3);
-        inside &= !((q[0] - p[0]) * (y - p[1]) - (q[1] - p[1]) * (x - p[0]) < 0.0);
-    }
-    return inside;
+    return fk_left_of(feet, feet + 3, x, y) & fk_left_of(feet + 3, feet + 6, x, y) & fk_left_of(feet + 6, feet, x, y);
 }
 
 /* Body-frame feet mapped by o_T_b into the base frame (z = 0 there by construction). */
@@ -1480,12 +1489,13 @@ static void fk_consider_known(fk_context *c, const double closed_form[9], const 
                                 same[2] ? c->reading_trig[2 * j + 5] : sin(q[j + 2])};
         fk_leg_foot_from_trig(c->model, leg, trig, feet + 3 * leg);
     }
-    if (c->have_sides) {
+    if (c->have_sides) { /* d12, d23, d31 (written out, not indexed mod 3) */
+        const double errors[3] = {fabs(fk_distance(feet, feet + 3) - c->sides[0]),
+                                  fabs(fk_distance(feet + 3, feet + 6) - c->sides[1]),
+                                  fabs(fk_distance(feet + 6, feet) - c->sides[2])};
         for (leg = 0; leg < 3; ++leg) {
-            const int next = (leg + 1) % 3;
-            const double error = fabs(fk_distance(feet + 3 * leg, feet + 3 * next) - c->sides[leg]); /* d12, d23, d31 */
-            residual = error > residual ? error : residual; /* (a maximum and a NaN flag: no branch on the data) */
-            not_a_number |= error != error;
+            residual = errors[leg] > residual ? errors[leg] : residual; /* (a maximum and a NaN flag: no branch on the data) */
+            not_a_number |= errors[leg] != errors[leg];
         }
         residual = not_a_number ? PARLOCO_NAN : residual;
     }
@@ -1616,6 +1626,7 @@ static void fk_keep_best_fits(fk_context *c)
  * the number of distinct poses. */
 static int fk_index_poses(const fk_context *c, int pose_index[16])
 {
+    const double position_limit = FK_SAME_POSE * (1.0 + c->scale);
     int first[FK_MAX], n_poses = 0, s, p, k;
     for (s = 0; s < c->count; ++s) {
         const double *pose = c->poses + 16 * s;
@@ -1623,7 +1634,9 @@ static int fk_index_poses(const fk_context *c, int pose_index[16])
         for (p = 0; p < n_poses && pose_index[s] < 0; ++p) {
             const double *other = c->poses + 16 * first[p];
             double rotation = 0.0, position = 0.0;
-            const double position_limit = FK_SAME_POSE * (1.0 + c->scale);
+            if (fabs(pose[0] - other[0]) > FK_SAME_POSE) {
+                continue; /* the first entry alone differs (the loop below would stop there) */
+            }
             /* (all 12 entries without the early exit, branch-free: 0.7k instructions more per warm
                solve and no faster, bench/bench_strider_fk.py's path) */
             for (k = 0; k < 12 && rotation <= FK_SAME_POSE && position <= position_limit; ++k) {
@@ -2023,7 +2036,8 @@ PARLOCO_NOINLINE static void fk_222_start(fk_context *c, const double q[27], con
         solved[0] = 2.0 * atan(t);
         { /* theta2, theta3 in the two lanes of one kernel pass, parloco_atan2 bit for bit (the
              extension's -O3 vectorises it: 0.3k instructions fewer per warm solve, callgrind;
-             -O2 does not, and counts the same as two calls) */
+             -O2 does not, and counts the same as two calls; theta1 as a third lane, from its
+             cos, sin, instead of 2 atan t: 42.0k -> 42.3k per warm solve at -O2, not taken) */
             const double lane_y[2] = {trig[3], trig[5]}, lane_x[2] = {trig[2], trig[4]};
             parloco_atan2_lanes(2, lane_y, lane_x, solved + 1);
         }
@@ -2068,8 +2082,9 @@ static int fk_222_near_real_upper(const double re[16], const double im[16], int 
  * FK_NEAR_REAL (1 + |Re t_r|) of the real axis (1 + |Re t_r| <= (1 + |Re t|) / (1 - FK_CLUSTER)):
  * the tests run over these near[0..n_near - 1] (in index order) instead of all 16 roots, with
  * the same outcome (callgrind on bench/bench_strider_fk.py's path: 7 of the 16 roots, fk_222's own
- * instructions 2.82k -> 1.91k per warm solve). */
-static int fk_222_near_axis(const double re[16], const double im[16], int roots, int near[16])
+ * instructions 2.82k -> 1.91k per warm solve). *n_ordered: how many of the first of them are
+ * real (Im t = 0 exactly), finite and ascending, as the root finder returns its real roots. */
+static int fk_222_near_axis(const double re[16], const double im[16], int roots, int near[16], int *n_ordered)
 {
     int r, n_near = 0;
     for (r = 0; r < roots; ++r) {
@@ -2077,17 +2092,37 @@ static int fk_222_near_axis(const double re[16], const double im[16], int roots,
             near[n_near++] = r;
         }
     }
+    for (*n_ordered = 0; *n_ordered < n_near; ++*n_ordered) {
+        const int k = near[*n_ordered];
+        if (!(im[k] == 0.0 && fabs(re[k]) < HUGE_VAL && (*n_ordered == 0 || re[near[*n_ordered - 1]] <= re[k]))) {
+            break;
+        }
+    }
     return n_near;
 }
 
-/* The span of root r's cluster: the largest gap to a (near-)real root within FK_CLUSTER of it,
- * or its own |Im t| when larger; 0 for an isolated root (no spread starts then). */
-static double fk_222_cluster_span(const double re[16], const double im[16], const int near[16], int n_near, int r)
+/* The span of root r = near[at]'s cluster: the largest gap to a (near-)real root within
+ * FK_CLUSTER of it, or its own |Im t| when larger; 0 for an isolated root (no spread starts
+ * then). Among the ordered reals (near[0..n_ordered - 1], fk_222_near_axis) the gap grows away
+ * from r, so each side is scanned outward only while it is within FK_CLUSTER: the same maximum
+ * (callgrind on bench/bench_strider_fk.py's path: 0.72k -> 0.2k instructions per warm solve). */
+static double fk_222_cluster_span(const double re[16], const double im[16], const int near[16], int n_near,
+                                  int n_ordered, int at)
 {
-    const double scale_t = 1.0 + fabs(re[r]);
+    const int r = near[at];
+    const double scale_t = 1.0 + fabs(re[r]), reach = FK_CLUSTER * scale_t;
     double span = 0.0;
-    int i;
-    for (i = 0; i < n_near; ++i) {
+    int i = 0;
+    if (at < n_ordered) {
+        for (i = at - 1; i >= 0 && re[r] - re[near[i]] <= reach; --i) {
+            span = re[r] - re[near[i]] > span ? re[r] - re[near[i]] : span;
+        }
+        for (i = at + 1; i < n_ordered && re[near[i]] - re[r] <= reach; ++i) {
+            span = re[near[i]] - re[r] > span ? re[near[i]] - re[r] : span;
+        }
+        i = n_ordered; /* the rest as below */
+    }
+    for (; i < n_near; ++i) {
         const int other = near[i];
         const double gap = fabs(re[other] - re[r]);
         /* (gap times a 0/1 factor, branch-free: 0.7k instructions more per warm solve, no faster) */
@@ -2128,7 +2163,7 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
 {
     double q[27], circles[27], coefficients[17], re[16], im[16], start_re[16], start_im[16], solution_t[FK_MAX],
            shift = 0.0, scale = 0.0;
-    int near[16], k, i, r, roots = 0, n_near, status, n_t = 0, warm;
+    int near[16], k, i, r, roots = 0, n_near, n_ordered, status, n_t = 0, warm;
     for (k = 0; k < 3; ++k) {
         scale = c->sides[k] * c->sides[k] > scale ? c->sides[k] * c->sides[k] : scale;
     }
@@ -2142,8 +2177,8 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
     if (warm) { /* from the last two calls' roots extrapolated (a trajectory moves smoothly) */
         (void)parloco_poly_roots_predict(c->warm->n_roots, c->warm->re, c->warm->im, c->warm->n_before,
                                          c->warm->before_re, c->warm->before_im, start_re, start_im);
-        status = parloco_poly_roots_warm(16, coefficients, c->warm->n_roots, start_re, start_im, re, im, &roots,
-                                         NULL, NULL, NULL);
+        status = parloco_poly_roots_warm_near_axis(16, coefficients, c->warm->n_roots, start_re, start_im,
+                                                   FK_POLISHED_WINDOW, re, im, &roots, NULL, NULL, NULL);
     } else { /* cold (one root-finder entry point for both: one frame less on the stack) */
         status = parloco_poly_roots_warm(16, coefficients, 0, NULL, NULL, re, im, &roots, NULL, NULL, NULL);
     }
@@ -2166,7 +2201,7 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
         return PARLOCO_SINGULAR;
     }
     *n_total = roots;
-    n_near = fk_222_near_axis(re, im, roots, near); /* (every real and near-real root among them) */
+    n_near = fk_222_near_axis(re, im, roots, near, &n_ordered); /* (every real and near-real root among them) */
     /* first every real root, and both ends of each pair near the real axis (two close real roots
        that rounding turned into a complex pair): Newton from each, the loop equations decide */
     for (i = 0; i < n_near; ++i) {
@@ -2188,7 +2223,7 @@ PARLOCO_NOINLINE static int fk_222(fk_context *c, const int unsensed[3], int *n_
         if (!fk_222_real(re, im, r) && !fk_222_near_real_upper(re, im, r)) {
             continue; /* complex (and each near-real pair is started from its upper member) */
         }
-        span = fk_222_cluster_span(re, im, near, n_near, r);
+        span = fk_222_cluster_span(re, im, near, n_near, n_ordered, i);
         if (!(span > 0.0)
             || fk_222_cluster_found(c, re, im, near, n_near, r, span * (1.0 + 1e-3), unsensed[0], shift,
                                     solution_t, &n_t)) {
@@ -2273,7 +2308,7 @@ static int fk_run(const double *model, const double joints[9], const int sensed[
     for (k = 0; k < 9; ++k) { /* (2-2-2 takes its feet from the circles: no reading's cos, sin) */
         c.reading_trig[2 * k] = two_two_two ? 0.0 : cos(joints[k]);
         c.reading_trig[2 * k + 1] = two_two_two ? 0.0 : sin(joints[k]);
-        c.readings_wrapped[k] = parloco_wrap_angle(joints[k]);
+        c.readings_wrapped[k] = parloco_wrap_angle_inline(joints[k]);
     }
     c.have_sides = base_sides != NULL;
     for (k = 0; k < 3; ++k) {
