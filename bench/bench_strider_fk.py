@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import subprocess
 import tempfile
 import timeit
@@ -153,10 +154,19 @@ BUILDS = {"-O2": ["-std=c99", "-O2"],
                               *(f"-D{name}={value}" for name, value in _build_ffi.DEFINE_MACROS)]}
 
 
+def _polished_window() -> str:
+    """FK_POLISHED_WINDOW of generated/parloco_strider_fk.c as a C expression (its
+    FK_NEAR_REAL written in), for the C bench's warm root stage."""
+    source = (ROOT / "generated" / "parloco_strider_fk.c").read_text()
+    macros = dict(re.findall(r"^#define (FK_POLISHED_WINDOW|FK_NEAR_REAL) (.+)$", source, re.MULTILINE))
+    return macros["FK_POLISHED_WINDOW"].replace("FK_NEAR_REAL", f"({macros['FK_NEAR_REAL']})")
+
+
 def _c_bench(tmp, name, flags):
     exe = Path(tmp) / f"c_bench_strider_fk_{len(name)}"
     sources = sorted(str(p) for p in (ROOT / "generated").glob("*.c"))
-    subprocess.run([os.environ.get("CC", "cc"), *flags, "-I", str(ROOT / "generated"),
+    subprocess.run([os.environ.get("CC", "cc"), *flags, f"-DFK_POLISHED_WINDOW={_polished_window()}",
+                    "-I", str(ROOT / "generated"),
                     str(ROOT / "bench" / "c_bench_strider_fk.c"), *sources, "-lm", "-o", str(exe)], check=True)
     return exe
 

@@ -32,9 +32,11 @@ static double now_seconds(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-/* The window the 2-2-2 solve's warm call polishes within (templates/_fk_solver.jinja's
- * FK_POLISHED_WINDOW, 4 FK_NEAR_REAL). */
-#define FK_POLISHED_WINDOW 4e-2
+/* The window the 2-2-2 solve's warm call polishes within: bench/bench_strider_fk.py passes
+ * generated/parloco_strider_fk.c's FK_POLISHED_WINDOW (-D), so the two cannot drift apart. */
+#ifndef FK_POLISHED_WINDOW
+#error "build with -DFK_POLISHED_WINDOW=... (bench/bench_strider_fk.py does)"
+#endif
 
 static double trajectory[9 * 4096];
 static double trajectory_polynomials[17 * 4096];

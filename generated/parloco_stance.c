@@ -1323,13 +1323,14 @@ static double fk_wrapped_difference(double a, double b)
     return folded < d ? folded : d; /* d up to pi, else 2 pi - d (a minimum: no branch on the data) */
 }
 
-/* (x, y) not right of any side P_k -> P_k+1 (all three sides, & not an early return: no
- * branch on the data; the sides written out, not indexed mod 3) */
+/* (x, y) left of or on the side p -> q */
 static int fk_left_of(const double p[3], const double q[3], double x, double y)
 {
     return !((q[0] - p[0]) * (y - p[1]) - (q[1] - p[1]) * (x - p[0]) < 0.0);
 }
 
+/* (x, y) not right of any side P_k -> P_k+1: all three sides, & not an early return (no
+ * branch on the data), the sides written out, not indexed mod 3 */
 static int fk_inside_triangle(const double feet[9], double x, double y)
 {
     return fk_left_of(feet, feet + 3, x, y) & fk_left_of(feet + 3, feet + 6, x, y) & fk_left_of(feet + 6, feet, x, y);

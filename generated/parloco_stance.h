@@ -34,7 +34,8 @@ typedef struct {
     int n_roots;      /* 0: no start (cold) */
     double shift;     /* the parameter shift the roots belong to */
     int unsensed[3];  /* the unsensed joints they belong to */
-    double re[16];    /* the roots, as parloco_poly_roots returned them */
+    double re[16];    /* the roots, as the root finder returned them (pairs far from the real
+                         axis to about 1e-10 when warm: parloco_poly_roots_warm_near_axis) */
     double im[16];
     int n_before;     /* the call before's roots (0: none): with re, im they give the next */
     double before_re[16]; /* start by extrapolation (parloco_poly_roots_predict) */

@@ -140,7 +140,8 @@ typedef struct {
     int n_roots;      /* 0: empty, the next solve starts cold */
     int unsensed[3];  /* the unsensed joint of each leg the roots belong to */
     double shift;     /* the parameter shift they belong to */
-    double re[16];    /* the roots in t1, as parloco_poly_roots returned them */
+    double re[16];    /* the roots in t1, as the root finder returned them (pairs far from the
+                         real axis to about 1e-10 when warm: parloco_poly_roots_warm_near_axis) */
     double im[16];
     int n_before;     /* the call before's roots (0: none): with re, im they give the next */
     double before_re[16]; /* start by extrapolation (parloco_poly_roots_predict) */
@@ -151,9 +152,11 @@ typedef struct {
  * parloco_strider_forward_displacement, for readings along a trajectory: in the 2-2-2 case
  * the root finder starts from the roots of the previous call (kept in *warm, caller-owned)
  * when they belong to the same unsensed joints, instead of its cold start, extrapolated with
- * those of the call before when it had the same joints too; the roots are stored back. Same outputs, statuses and accuracy as the cold call (the root finder's
- * stopping rules and safety net are unchanged; a start only changes how many sweeps it
- * needs). Other sensing cases ignore *warm. warm may be NULL (then this is the cold call).
+ * those of the call before when it had the same joints too; the roots are stored back. Same outputs, statuses and accuracy as the cold call: the root finder
+ * (parloco_poly_roots_warm_near_axis) keeps its stopping rules and safety net for every root
+ * within 4 FK_NEAR_REAL (1 + |Re t|) of the real axis, the only ones back-substituted; the
+ * pairs beyond it are taken after one certified Newton step (about 1e-10 from a start 1e-5
+ * off), which changes no decision of the solve. Other sensing cases ignore *warm. warm may be NULL (then this is the cold call).
  */
 int parloco_strider_forward_displacement_warm(const double model[34], const double joints[9],
                                               const int sensed[9], const double base_sides[3],

@@ -88,14 +88,15 @@ int parloco_poly_roots_warm(int degree, const double coeffs[], int n_start, cons
  * whose inclusion disc after a step (the disc that parloco_poly_roots_warm certifies, from
  * that step's evaluation) lies wholly in |Im z| > window (1 + |Re z|) is taken after that
  * step, unpolished: accurate to about the square of its start's error (1e-10 from a start
- * 1e-5 off) instead of to rounding, root_error[k] that disc's bound (about the start's
- * error).  It is still certified as one of the n roots (disjoint discs, the Vieta check),
+ * 1e-5 off) instead of to rounding; root_error[k] is its error bound (about the start's
+ * error), the disc's radius 2 (n + 1) root_error[k].  It is still certified as one of the n roots (disjoint discs, the Vieta check),
  * and it and the exact root lie beyond the window.  When both this call and
  * parloco_poly_roots_warm take the Newton result, every root within the window (every real
  * one among them) has the same bits in both; when this call falls back to Aberth's
  * iteration (a far pair's wider disc may overlap another), it returns what
  * parloco_poly_roots_warm returns on its own fallback from that start.  window = 0:
- * parloco_poly_roots_warm.  PARLOCO_BAD_INPUT also for window < 0 or NaN. */
+ * parloco_poly_roots_warm, and so is window = +inf (no disc lies beyond it).
+ * PARLOCO_BAD_INPUT also for window < 0 or NaN. */
 int parloco_poly_roots_warm_near_axis(int degree, const double coeffs[], int n_start, const double start_re[],
                                       const double start_im[], double window, double roots_re[],
                                       double roots_im[], int *n_roots, double root_error[], int converged[],

@@ -335,27 +335,39 @@ def test_warm_start_near_axis_polishes_only_within_its_window():
     """The 2-2-2 solve's root finder: from a start 1e-5 off, the roots within the window (every
     real, the pairs near the axis) are parloco_poly_roots_warm's bit for bit; a pair beyond it
     may be taken after one Newton step, unpolished, yet within its error bound of an exact root
-    that lies beyond the window too; window 0 is parloco_poly_roots_warm itself."""
+    that lies beyond the window too; window 0 is parloco_poly_roots_warm itself. A pair whose
+    exact root lies just beyond the window (by 1e-9), so that its disc after one step (radius
+    about 34 times the start's 1e-7 error) still reaches into it, is polished on, to rounding:
+    a window test that ignored the disc's radius would take it after that step (1e-13 off)."""
     rng = np.random.default_rng(5)
-    window, unpolished, newton_both = 0.05, 0, 0
+    unpolished, newton_both = 0, 0
     for _ in range(16):
         n_real = 2 * rng.integers(0, 5)
         real = rng.uniform(-3, 3, n_real)
         pairs = rng.uniform(-2, 2, (8 - n_real // 2, 2)) + [0, 0.3]
         pairs[0, 1] = 0.02 * (1 + abs(pairs[0, 0]))  # one pair inside the window
+        pairs[1, 1] = 0.05 * (1 + abs(pairs[1, 0]))  # and one on its edge: the window is set from it below
         expected = list(real) + [complex(a, b) for a, b in pairs] + [complex(a, -b) for a, b in pairs]
         previous = np.real(np.polynomial.polynomial.polyfromroots(expected))
         coefficients = previous * (1.0 + 1e-5 * rng.normal(size=17))
         _, start = solve(previous)
+        with mpmath.workdps(50):
+            exact = [complex(z) for z in mpmath.polyroots([mpmath.mpf(c) for c in coefficients[::-1]],
+                                                          maxsteps=500, extraprec=500)]
+        edge = min(exact, key=lambda r: abs(r - complex(*pairs[1])))
+        edge = complex(edge.real, abs(edge.imag))
+        window = (edge.imag - 1e-9) / (1 + abs(edge.real))  # its exact root 1e-9 beyond the window
         status, polished, sweeps_polished = solve_warm(coefficients, start)
         near_status, roots, errors, sweeps_near = solve_warm_near_axis(coefficients, start, window)
         assert status == near_status == OK and len(roots) == 16
         check_structure(roots)
         assert np.array_equal(solve_warm_near_axis(coefficients, start, 0.0)[1], polished)
-        with mpmath.workdps(50):
-            exact = [complex(z) for z in mpmath.polyroots([mpmath.mpf(c) for c in coefficients[::-1]],
-                                                          maxsteps=500, extraprec=500)]
-        both_newton = sweeps_polished <= 6 and sweeps_near <= 6  # (WARM_NEWTON_SWEEPS: no fallback)
+        # Newton's result taken by both: this call's proven by a far root left unpolished (a
+        # fallback polishes every root), parloco_poly_roots_warm's by its sweep count
+        # (WARM_NEWTON_SWEEPS; a fallback's sweeps could also be few, which would show here as
+        # different bits within the window)
+        near_newton = any(z not in polished for z in roots if abs(z.imag) > 0.2 * (1 + abs(z.real)))
+        both_newton = near_newton and sweeps_polished <= 6
         newton_both += both_newton
         for z, r in match(roots, exact):
             k = int(np.argmin(np.abs(roots - z)))
@@ -363,6 +375,8 @@ def test_warm_start_near_axis_polishes_only_within_its_window():
                 assert abs(z - r) <= (64 * condition(coefficients, r) * U + 4 * U) * abs(r)
                 if both_newton:
                     assert z in polished  # the same bits
+            elif abs(abs(r.imag) - edge.imag) <= 1e-6:  # the pair on the window's edge
+                assert abs(z - r) <= (64 * condition(coefficients, r) * U + 4 * U) * abs(r)
             else:
                 assert abs(z - r) <= 2 * 17 * errors[k]  # within its inclusion disc
                 assert abs(r.imag) > window * (1 + abs(r.real))

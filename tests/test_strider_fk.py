@@ -704,7 +704,7 @@ def test_warm_start_through_clustered_roots_gives_the_cold_solutions():
             order_hot, order_cold = np.lexsort(hot[2].T), np.lexsort(cold[2].T)
             np.testing.assert_allclose(hot[2][order_hot], cold[2][order_cold], atol=1e-9)
             np.testing.assert_allclose(hot[3][order_hot], cold[3][order_cold], atol=1e-9)
-    assert paths == 8 and near_pairs >= 1, (paths, near_pairs)
+    assert paths == 8 and near_pairs >= 4, (paths, near_pairs)
 
 # ---- assembly modes: distinct body poses (issue 15, item 3) ----
 

@@ -254,6 +254,10 @@ class StanceBatch:
     (N, 16), ``stable`` (N, 16), ``pose_index`` (N, 16); per item ``n_solutions``, ``total``,
     ``n_poses``, ``closest``, ``consistent`` and ``status`` (a bad item, e.g. NaN readings or
     collinear feet, has status BAD_INPUT and no solutions; nothing is raised per item).
+
+    ``poses``, ``joints``, ``feet`` and ``residuals`` are views of one block of memory (one
+    allocation per call, which the heap reuses): keeping any one of them keeps all four's
+    memory, about 4.5 KB per item; copy the one you keep to release the rest.
     """
 
     poses: np.ndarray

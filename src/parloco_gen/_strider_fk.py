@@ -301,6 +301,10 @@ class FKBatch:
     k are its solutions; ``total``, ``closest``, ``status``, ``n_poses`` (distinct body poses),
     ``consistent``: (N,) as in :class:`FKResult`. ``result(k)`` gives item k as an
     :class:`FKResult`.
+
+    ``poses``, ``joints``, ``feet`` and ``residuals`` are views of one block of memory (one
+    allocation per call, which the heap reuses): keeping any one of them keeps all four's
+    memory, about 4.5 KB per item; copy the one you keep to release the rest.
     """
 
     poses: np.ndarray

@@ -800,8 +800,8 @@ _set_at = Solution._at.__set__  # type: ignore[attr-defined]
 
 def _lazy_solutions(outputs: list, n: int) -> list:
     """The ``n`` branches of one closed-form call, each holding ``outputs`` (the call's own
-    copy of the doubles, its ints as a list, None, None) and its index: fields decoded when
-    read (see Solution._decode_scalars).
+    copy of the doubles or the fast path's cffi block, its ints as a list or the fast path's
+    count, None, None) and its index: fields decoded when read (see Solution._decode_scalars).
 
     Written out for each count up to PARLOCO_IMPASS_MAX_SOLUTIONS (8) rather than as a loop
     over range(n) with append: 1.86 against 2.13 us for 8 branches, 1.02 against 1.22 us for 4
