@@ -438,11 +438,13 @@ typedef struct {
  * parloco_strider_forward_displacement, for readings along a trajectory: in the 2-2-2 case
  * the root finder starts from the roots of the previous call (kept in *warm, caller-owned)
  * when they belong to the same unsensed joints, instead of its cold start, extrapolated with
- * those of the call before when it had the same joints too; the roots are stored back. Same outputs, statuses and accuracy as the cold call: the root finder
+ * those of the call before when it had the same joints too; the roots are stored back. Same
+ * outputs, statuses and accuracy as the cold call: the root finder
  * (parloco_poly_roots_warm_near_axis) keeps its stopping rules and safety net for every root
  * within 4 FK_NEAR_REAL (1 + |Re t|) of the real axis, the only ones back-substituted; the
  * pairs beyond it are taken after one certified Newton step (about 1e-10 from a start 1e-5
- * off), which changes no decision of the solve. Other sensing cases ignore *warm. warm may be NULL (then this is the cold call).
+ * off), which changes no decision of the solve. Other sensing cases ignore *warm. warm may be
+ * NULL (then this is the cold call).
  */
 int parloco_strider_forward_displacement_warm(const double model[34], const double joints[9],
                                               const int sensed[9], const double base_sides[3],

@@ -613,16 +613,17 @@ static int aberth_update(const poly_t *P, approx_t *Z, int i, const eval_t *E, d
     }
     Z->re[i] = xr;
     Z->im[i] = xi;
-    if (!cv && window > 0.0 && stepped && !Z->sym[i]) {
-        const double dm = cabs2(dr, di);
-        const double radius = WARM_INCLUSION(P->n) * ((dm > 0.0) ? (cabs2(nr, ni) + bnd) / dm : HUGE_VAL);
-        cv = xi - radius > window * (1.0 + fabs(xr) + radius); /* (false for an infinite radius) */
-    }
-    if (cv) {
-        /* first-order rounding-limited error estimate (|p| + g S) / |p'| */
-        const double dm = cabs2(dr, di);
-        Z->err[i] = (dm > 0.0) ? (cabs2(nr, ni) + bnd) / dm : HUGE_VAL;
-        Z->conv[i] = 1;
+    if (cv || (window > 0.0 && stepped && !Z->sym[i])) {
+        /* first-order rounding-limited error estimate (|p| + g S) / |p'|; a pair in the window's
+           Newton phase is taken when the disc of WARM_INCLUSION err around it lies beyond the
+           window (false for an infinite radius) */
+        const double dm = cabs2(dr, di), err = (dm > 0.0) ? (cabs2(nr, ni) + bnd) / dm : HUGE_VAL;
+        const double radius = WARM_INCLUSION(P->n) * err;
+        cv = cv || xi - radius > window * (1.0 + fabs(xr) + radius);
+        if (cv) {
+            Z->err[i] = err;
+            Z->conv[i] = 1;
+        }
     }
     return cv;
 }
